@@ -1,0 +1,107 @@
+cmake_minimum_required(VERSION 3.21)
+project(parkbench VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Learned and classical path planning for tight parking spaces")
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PARKBENCH_BUILD_TESTS "Build the Catch2 tests" ${PROJECT_IS_TOP_LEVEL})
+option(PARKBENCH_BUILD_EXAMPLES "Build the numbered examples" ${PROJECT_IS_TOP_LEVEL})
+option(PARKBENCH_BUILD_TOOLS "Build the command-line tools" ${PROJECT_IS_TOP_LEVEL})
+option(PARKBENCH_BUILD_BENCHMARKS "Build the Google Benchmark suite" OFF)
+option(PARKBENCH_WERROR "Treat warnings as errors in our own targets" ${PROJECT_IS_TOP_LEVEL})
+option(PARKBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(Threads REQUIRED)
+
+include(GNUInstallDirs)
+
+# Warnings and sanitizers apply to our own targets only, never to a consumer's.
+add_library(parkbench_warnings INTERFACE)
+target_compile_options(parkbench_warnings INTERFACE -Wall -Wextra -Wpedantic
+                       $<$<BOOL:${PARKBENCH_WERROR}>:-Werror>)
+if(PARKBENCH_SANITIZE)
+  target_compile_options(parkbench_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                         -fno-sanitize-recover=all)
+  target_link_options(parkbench_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+# One static library per folder of src/; the umbrella target parkbench::parkbench links them all.
+# parkbench_add_module(NAME DEPS ...) globs src/NAME/*.cpp.
+set(PARKBENCH_MODULES "")
+function(parkbench_add_module name)
+  file(GLOB sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cpp)
+  set(target parkbench_${name})
+  if(sources)
+    add_library(${target} STATIC ${sources})
+    target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:parkbench_warnings>)
+    set(scope PUBLIC)
+  else()
+    add_library(${target} INTERFACE)
+    set(scope INTERFACE)
+  endif()
+  target_include_directories(${target} ${scope}
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_features(${target} ${scope} cxx_std_17)
+  target_link_libraries(${target} ${scope} ${ARGN})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
+  add_library(parkbench::${name} ALIAS ${target})
+  set(PARKBENCH_MODULES ${PARKBENCH_MODULES} ${target} PARENT_SCOPE)
+endfunction()
+
+parkbench_add_module(world Eigen3::Eigen Boost::headers)
+parkbench_add_module(io parkbench_world nlohmann_json::nlohmann_json spdlog::spdlog)
+parkbench_add_module(env parkbench_world Threads::Threads)
+parkbench_add_module(rl parkbench_env Eigen3::Eigen)
+parkbench_add_module(planners parkbench_rl parkbench_world)
+parkbench_add_module(render parkbench_world)
+parkbench_add_module(config parkbench_io parkbench_env parkbench_rl parkbench_planners)
+parkbench_add_module(eval parkbench_config parkbench_planners parkbench_render parkbench_io spdlog::spdlog)
+
+add_library(parkbench INTERFACE)
+target_link_libraries(parkbench INTERFACE ${PARKBENCH_MODULES})
+set_target_properties(parkbench PROPERTIES EXPORT_NAME parkbench)
+add_library(parkbench::parkbench ALIAS parkbench)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(PARKBENCH_SOURCE_SCENARIOS ${PROJECT_SOURCE_DIR}/scenarios)
+
+if(PARKBENCH_BUILD_TOOLS)
+  add_subdirectory(src/tools)
+endif()
+if(PARKBENCH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PARKBENCH_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(PARKBENCH_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+
+# Install and package config, so that another project can find_package(parkbench).
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/parkbench DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS parkbench ${PARKBENCH_MODULES} parkbench_warnings EXPORT parkbench-targets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(EXPORT parkbench-targets NAMESPACE parkbench::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/parkbench)
+configure_package_config_file(src/cmake/parkbench-config.cmake.in
+  ${PROJECT_BINARY_DIR}/parkbench-config.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/parkbench)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/parkbench-config-version.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/parkbench-config.cmake
+              ${PROJECT_BINARY_DIR}/parkbench-config-version.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/parkbench)

@@ -1,0 +1,9 @@
+# Numbered examples; each examples/NN_name.cpp becomes example_NN_name and is run by CI.
+file(GLOB example_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/[0-9][0-9]_*.cpp)
+foreach(source ${example_sources})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(example_${name} ${source})
+  target_link_libraries(example_${name} PRIVATE parkbench::parkbench parkbench_warnings)
+  target_compile_definitions(example_${name} PRIVATE
+    PARKBENCH_EXAMPLE_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+endforeach()

@@ -1,0 +1,42 @@
+#pragma once
+// The discrete primitive actions of paper appendix D (Table "action_space"), as data.
+#include <array>
+#include <cstddef>
+
+#include "parkbench/bicycle_model.hpp"
+
+namespace parkbench {
+
+//! One primitive: steering increment and signed speed held for one time step.
+struct Primitive {
+  double dsteer_deg {0.0};  //!< steering increment [deg]
+  double speed_mps {0.0};   //!< signed longitudinal speed [m/s]
+  const char* name {""};    //!< human-readable description
+};
+
+inline constexpr std::size_t kNumPrimitives = 8;
+
+//! The action set: primitives and the time step that turns a speed into a displacement.
+struct ActionSet {
+  double dt_s {0.1};  //!< time step [s]; ds = speed * dt (0.08 m at 0.8 m/s)
+  std::array<Primitive, kNumPrimitives> primitives {{
+      {-8.0, +0.8, "turn right, forward"},
+      {0.0, +0.8, "straight, forward"},
+      {+8.0, +0.8, "turn left, forward"},
+      {-8.0, -0.8, "turn right, reverse"},
+      {0.0, -0.8, "straight, reverse"},
+      {+8.0, -0.8, "turn left, reverse"},
+      {-8.0, 0.0, "pre-steer right"},
+      {+8.0, 0.0, "pre-steer left"},
+  }};
+
+  //! The bicycle-model control of primitive `index` (0 <= index < kNumPrimitives).
+  Control control(std::size_t index) const {
+    const Primitive& p = primitives[index];
+    return {p.speed_mps * dt_s, deg_to_rad(p.dsteer_deg)};
+  }
+  //! Throws parkbench::Error on a non-positive or non-finite dt or primitive value.
+  void validate() const;
+};
+
+}  // namespace parkbench

@@ -1,0 +1,133 @@
+#pragma once
+// ParkingEnv: the paper's simulator (sections 3.1-3.4, 4.1) with Gymnasium semantics.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "parkbench/actions.hpp"
+#include "parkbench/bicycle_model.hpp"
+#include "parkbench/collision.hpp"
+#include "parkbench/environment.hpp"
+#include "parkbench/rng.hpp"
+#include "parkbench/scenario.hpp"
+
+namespace parkbench {
+
+//! Eq. (2) reward terms.
+struct RewardConfig {
+  double goal {3.0};                //!< R_g, on reaching the target
+  double collision {-3.0};          //!< R_c
+  double out_of_bounds {-3.0};      //!< R_out
+  double direction_change {-0.01};  //!< R_gear, per forward <-> reverse switch
+  double idle {-0.2};               //!< R_idle, per step that changes nothing
+  double time {-0.01};              //!< R_time, every step
+  void validate() const;
+};
+
+struct ObservationConfig {
+  int max_points {64};           //!< N obstacle points observed, nearest first
+  double sensing_range_m {12.0}; //!< points farther are masked; positions are divided by it [m]
+  void validate() const;
+};
+
+struct EnvConfig {
+  VehicleParams vehicle {};
+  ActionSet actions {};
+  RewardConfig reward {};
+  ObservationConfig observation {};
+  CollisionConfig collision {};
+  double goal_position_tol_m {0.2};                //!< geometric-centre distance tolerance [m]
+  double goal_heading_tol_rad {deg_to_rad(3.0)};   //!< heading tolerance [rad]
+  int max_episode_steps {1000};                    //!< truncation limit [primitive steps]
+  //! Out of bounds: the rear axle leaves the box around start, target and obstacle points,
+  //! grown by this margin [m].
+  double bounds_margin_m {3.0};
+  void validate() const;
+};
+
+//! Axis-aligned box in the world frame.
+struct Bounds {
+  double min_x {0.0}, min_y {0.0}, max_x {0.0}, max_y {0.0};  //!< [m]
+  bool contains(const Point2& p) const {
+    return p.x >= min_x && p.x <= max_x && p.y >= min_y && p.y <= max_y;
+  }
+};
+
+//! A scenario prepared for simulation: collision checker, point index and bounds, built once and
+//! shared (read-only) by every env that uses it.
+class World {
+public:
+  World(Scenario scenario, const EnvConfig& config);
+  const Scenario& scenario() const { return scenario_; }
+  const CollisionChecker& checker() const { return checker_; }
+  const Bounds& bounds() const { return bounds_; }
+  //! Writes the indices of the obstacle points within `range` of `p`, nearest first, at most
+  //! `max_count` of them, into `out` (resized; no allocation once its capacity suffices).
+  void nearest_points(const Point2& p, double range, int max_count, std::vector<int>& out) const;
+
+private:
+  Scenario scenario_;
+  CollisionChecker checker_;
+  Bounds bounds_;
+  struct PointGrid;
+  std::shared_ptr<const PointGrid> grid_;
+};
+
+using WorldSet = std::vector<std::shared_ptr<const World>>;
+WorldSet make_worlds(const std::vector<Scenario>& scenarios, const EnvConfig& config);
+
+//! Chooses the start state of an episode (the curriculum plugs in here).
+//! Must be thread-compatible: each env owns its own sampler or calls a const one.
+using StartSampler = std::function<VehicleState(const World& world, int scenario_index, Rng& rng)>;
+
+//! One recorded sample of the episode's trajectory.
+struct TrajectoryPoint {
+  VehicleState state {};
+  int direction {0};  //!< sign of the motion that led here: +1, -1, or 0 (start / steer only)
+};
+
+class ParkingEnv final : public Environment {
+public:
+  ParkingEnv(WorldSet worlds, const EnvConfig& config = {});
+
+  ObservationSpace observation_space() const override;
+  ActionSpace action_space() const override { return {1, static_cast<int>(kNumPrimitives)}; }
+  using Environment::reset;
+  using Environment::step;
+  void reset(std::optional<std::uint64_t> seed, const ResetOptions& options,
+             StepResult& out) override;
+  void step(const int* action, StepResult& out) override;
+
+  //! Default start: the scenario's logged start pose with zero steering.
+  void set_start_sampler(StartSampler sampler);
+  void set_max_episode_steps(int steps);
+
+  const EnvConfig& config() const { return config_; }
+  const WorldSet& worlds() const { return worlds_; }
+  const World& current_world() const;
+  const VehicleState& state() const { return state_; }
+  const std::vector<TrajectoryPoint>& trajectory() const { return trajectory_; }
+  //! Writes the observation for the current state (what reset/step return).
+  void observe(Observation& out) const;
+  //! Indices (into the current scenario's obstacle_points) behind the last observation's points.
+  const std::vector<int>& observed_point_indices() const { return observed_; }
+
+private:
+  WorldSet worlds_;
+  EnvConfig config_;
+  StartSampler sampler_;
+  Rng rng_;
+  int scenario_index_ {0};
+  VehicleState state_ {};
+  int last_direction_ {0};
+  int steps_ {0};
+  int pivots_ {0};
+  double path_length_m_ {0.0};
+  int max_episode_steps_ {1000};
+  std::vector<TrajectoryPoint> trajectory_;
+  mutable std::vector<int> observed_;
+};
+
+}  // namespace parkbench

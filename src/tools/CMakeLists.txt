@@ -1,0 +1,10 @@
+# Each src/tools/parkbench_NAME.cpp is one command-line tool, built into build/bin/.
+find_package(spdlog REQUIRED)
+file(GLOB tool_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/parkbench_*.cpp)
+foreach(source ${tool_sources})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source} ${CMAKE_CURRENT_SOURCE_DIR}/cli_common.cpp)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE parkbench::parkbench spdlog::spdlog parkbench_warnings)
+  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endforeach()

@@ -1,0 +1,127 @@
+#include "cli_common.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <exception>
+#include <iostream>
+#include <unistd.h>
+
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include "parkbench/error.hpp"
+
+namespace parkbench::cli {
+
+Args::Args(int argc, char** argv, std::vector<std::string> value_options,
+           std::vector<std::string> flag_options) {
+  auto contains = [](const std::vector<std::string>& list, const std::string& s) {
+    return std::find(list.begin(), list.end(), s) != list.end();
+  };
+  for (int i = 1; i < argc; ++i) {
+    std::string arg = argv[i];
+    if (arg == "-h" || arg == "--help") {
+      help_ = true;
+      continue;
+    }
+    if (arg == "-o") arg = "--out";
+    if (arg.rfind("--", 0) != 0 || arg.size() == 2) {
+      positional_.push_back(arg);
+      continue;
+    }
+    std::string name = arg.substr(2);
+    std::optional<std::string> inline_value;
+    if (const auto eq = name.find('='); eq != std::string::npos) {
+      inline_value = name.substr(eq + 1);
+      name = name.substr(0, eq);
+    }
+    if (contains(flag_options, name)) {
+      if (inline_value) throw Error("option --" + name + " takes no value");
+      flags_.push_back(name);
+    } else if (contains(value_options, name)) {
+      if (inline_value) {
+        values_[name] = *inline_value;
+      } else {
+        if (i + 1 >= argc) throw Error("option --" + name + " needs a value");
+        values_[name] = argv[++i];
+      }
+    } else {
+      throw Error("unknown option '" + arg + "' (see --help)");
+    }
+  }
+}
+
+bool Args::has(const std::string& name) const {
+  return values_.count(name) > 0 || std::find(flags_.begin(), flags_.end(), name) != flags_.end();
+}
+
+std::optional<std::string> Args::get(const std::string& name) const {
+  if (auto it = values_.find(name); it != values_.end()) return it->second;
+  return std::nullopt;
+}
+
+std::string Args::get_or(const std::string& name, const std::string& fallback) const {
+  return get(name).value_or(fallback);
+}
+
+long Args::get_int(const std::string& name, long fallback) const {
+  const auto text = get(name);
+  if (!text) return fallback;
+  char* end = nullptr;
+  const long value = std::strtol(text->c_str(), &end, 10);
+  if (text->empty() || *end != '\0') throw Error("option --" + name + " = '" + *text + "': not an integer");
+  return value;
+}
+
+double Args::get_double(const std::string& name, double fallback) const {
+  const auto text = get(name);
+  if (!text) return fallback;
+  char* end = nullptr;
+  const double value = std::strtod(text->c_str(), &end);
+  if (text->empty() || *end != '\0' || !std::isfinite(value))
+    throw Error("option --" + name + " = '" + *text + "': not a finite number");
+  return value;
+}
+
+void setup_logging(bool verbose) {
+  auto logger = spdlog::stderr_color_mt("parkbench");
+  spdlog::set_default_logger(logger);
+  spdlog::set_pattern("[%H:%M:%S] %^%l%$ %v");
+  spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info);
+}
+
+Progress::Progress(std::string label, std::size_t total, std::string unit)
+    : label_(std::move(label)), unit_(std::move(unit)), total_(total),
+      start_(std::chrono::steady_clock::now()), last_(start_), tty_(::isatty(2) != 0) {}
+
+void Progress::update(std::size_t done, const std::string& extra) {
+  const auto now = std::chrono::steady_clock::now();
+  if (done < total_ && now - last_ < std::chrono::milliseconds(250)) return;
+  last_ = now;
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  const double rate = elapsed > 0 ? done / elapsed : 0.0;
+  const double eta = rate > 0 ? (total_ - std::min(done, total_)) / rate : 0.0;
+  char line[256];
+  std::snprintf(line, sizeof line, "%s %zu/%zu  %.1f %s/s  elapsed %.1fs  ETA %.1fs", label_.c_str(),
+                done, total_, rate, unit_.c_str(), elapsed, eta);
+  std::cerr << (tty_ ? "\r" : "") << line << (extra.empty() ? "" : "  ") << extra
+            << (tty_ ? "\033[K" : "\n") << std::flush;
+}
+
+void Progress::finish(const std::string& extra) {
+  last_ = start_;
+  update(total_, extra);
+  if (tty_) std::cerr << '\n';
+}
+
+int run_main(int (*body)(int, char**), int argc, char** argv) {
+  try {
+    return body(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return 1;
+  }
+}
+
+}  // namespace parkbench::cli

@@ -1,0 +1,49 @@
+#include "parkbench/vehicle.hpp"
+
+#include <cmath>
+
+#include "parkbench/actions.hpp"
+#include "parkbench/error.hpp"
+
+namespace parkbench {
+namespace {
+void require(bool ok, const char* owner, const char* field, double value, const char* reason) {
+  if (!ok) throw Error(detail::field_message(owner, field, value, reason));
+}
+void require_positive(const char* owner, const char* field, double value) {
+  require(std::isfinite(value) && value > 0.0, owner, field, value, "must be finite and > 0");
+}
+}  // namespace
+
+double VehicleParams::min_turning_radius() const { return wheelbase / std::tan(max_steer_rad); }
+
+void VehicleParams::validate() const {
+  const char* owner = "VehicleParams";
+  require_positive(owner, "wheelbase", wheelbase);
+  require_positive(owner, "width", width);
+  require_positive(owner, "length", length);
+  require_positive(owner, "rear_overhang", rear_overhang);
+  require_positive(owner, "front_overhang", front_overhang);
+  require(std::abs(rear_overhang + front_overhang - length) < 1e-6, owner, "length", length,
+          "must equal rear_overhang + front_overhang");
+  require(front_overhang > wheelbase, owner, "front_overhang", front_overhang,
+          "must exceed the wheelbase (front axle inside the body)");
+  require(std::isfinite(max_steer_rad) && max_steer_rad > 0.0 && max_steer_rad < deg_to_rad(80.0),
+          owner, "max_steer_rad", max_steer_rad, "must be in (0, 80 deg)");
+  require(std::isfinite(crop_l) && crop_l >= 0.0 && 2.0 * crop_l < length, owner, "crop_l", crop_l,
+          "must be >= 0 and below length / 2");
+  require(std::isfinite(crop_w) && crop_w >= 0.0 && 2.0 * crop_w < width, owner, "crop_w", crop_w,
+          "must be >= 0 and below width / 2");
+}
+
+void ActionSet::validate() const {
+  require_positive("ActionSet", "dt_s", dt_s);
+  for (const Primitive& p : primitives) {
+    require(std::isfinite(p.dsteer_deg) && std::abs(p.dsteer_deg) <= 90.0, "ActionSet",
+            "primitives[].dsteer_deg", p.dsteer_deg, "must be finite and within +-90");
+    require(std::isfinite(p.speed_mps) && std::abs(p.speed_mps) <= 20.0, "ActionSet",
+            "primitives[].speed_mps", p.speed_mps, "must be finite and within +-20");
+  }
+}
+
+}  // namespace parkbench

@@ -1,0 +1,25 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+# Shared main: prints the random seed so that any randomised failure can be replayed.
+add_library(parkbench_test_main STATIC main.cpp)
+target_link_libraries(parkbench_test_main PUBLIC Catch2::Catch2 PRIVATE parkbench_warnings)
+target_compile_definitions(parkbench_test_main PUBLIC
+  PARKBENCH_TEST_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared/parkbench/rear_in"
+  PARKBENCH_TEST_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios"
+  PARKBENCH_TEST_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
+target_include_directories(parkbench_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+# tests/MODULE/test_NAME.cpp becomes the executable test_NAME, linked to parkbench_MODULE only,
+# so that a test builds without the modules it does not use.
+foreach(module world io env rl planners render config eval)
+  file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/test_*.cpp)
+  foreach(source ${test_sources})
+    get_filename_component(name ${source} NAME_WE)
+    add_executable(${name} ${source})
+    target_link_libraries(${name} PRIVATE parkbench_${module} parkbench_io parkbench_test_main
+                          parkbench_warnings)
+    catch_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                         PROPERTIES LABELS ${module})
+  endforeach()
+endforeach()

@@ -1,0 +1,29 @@
+#pragma once
+// Helpers shared by the tests: where the real ParkBench copy and the bundled scenarios live.
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace parkbench::test {
+
+//! The real ParkBench folder: $PARKBENCH_DATA if set, else ../shared/parkbench/rear_in.
+inline std::filesystem::path shared_dir() {
+  if (const char* env = std::getenv("PARKBENCH_DATA"); env && *env) return env;
+  return PARKBENCH_TEST_SHARED_DIR;
+}
+inline std::filesystem::path bundled_dir() { return PARKBENCH_TEST_SCENARIO_DIR; }
+inline std::filesystem::path bin_dir() { return PARKBENCH_TEST_BIN_DIR; }
+
+//! All *.json files of a folder, sorted by name (empty if the folder is missing).
+inline std::vector<std::filesystem::path> json_files(const std::filesystem::path& dir) {
+  std::vector<std::filesystem::path> files;
+  if (!std::filesystem::is_directory(dir)) return files;
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    if (entry.path().extension() == ".json") files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+}  // namespace parkbench::test
