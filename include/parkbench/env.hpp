@@ -98,7 +98,9 @@ public:
   using Environment::step;
   void reset(std::optional<std::uint64_t> seed, const ResetOptions& options,
              StepResult& out) override;
-  void step(const int* action, StepResult& out) override;
+  //! Hot path: noexcept, no allocation once `out` was sized by reset(). After termination or
+  //! truncation it is a no-op that returns the terminal result again until the next reset().
+  void step(const int* action, StepResult& out) noexcept override;
 
   //! Default start: the scenario's logged start pose with zero steering.
   void set_start_sampler(StartSampler sampler);
@@ -128,6 +130,11 @@ private:
   int max_episode_steps_ {1000};
   std::vector<TrajectoryPoint> trajectory_;
   mutable std::vector<int> observed_;
+  // The episode's last step result, replayed by step() after termination or truncation.
+  double last_reward_ {0.0};
+  bool last_terminated_ {false};
+  bool last_truncated_ {false};
+  StepInfo last_info_ {};
 };
 
 }  // namespace parkbench

@@ -124,6 +124,8 @@ Scenario parse_scenario(const std::string& json_text, const std::string& source,
   try {
     document = json::parse(json_text);
   } catch (const json::parse_error& e) {
+    throw Error(source + ": malformed JSON at byte " + std::to_string(e.byte) + ": " + e.what());
+  } catch (const json::exception& e) {  // e.g. a number literal that overflows a double
     throw Error(source + ": malformed JSON: " + e.what());
   }
   const Node root {document, "", source};

@@ -1,0 +1,74 @@
+// ParkingEnv::step throughput, observation included: single thread, real ParkBench scenes,
+// uniformly random primitives, auto-reset on termination or truncation (as a vector env does).
+// Target: >= 200,000 steps/s. Run:
+//   build/bin/bench_env --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <vector>
+
+#include "parkbench/env.hpp"
+#include "parkbench/rng.hpp"
+#include "parkbench/scenario_io.hpp"
+
+namespace {
+
+using namespace parkbench;
+
+std::filesystem::path data_dir() {
+  if (const char* env = std::getenv("PARKBENCH_DATA"); env && *env) return env;
+  if (std::filesystem::is_directory(PARKBENCH_BENCH_SHARED_DIR)) return PARKBENCH_BENCH_SHARED_DIR;
+  return PARKBENCH_BENCH_SCENARIO_DIR;
+}
+
+const WorldSet& worlds() {
+  static const WorldSet set = make_worlds(load_scenario_dir(data_dir()), EnvConfig {});
+  return set;
+}
+
+void BM_EnvStep(benchmark::State& state) {
+  ParkingEnv env(worlds());
+  Rng rng(12345);
+  StepResult out;
+  env.reset(12345, {}, out);
+  std::int64_t episodes = 0;
+  for (auto _ : state) {
+    int action = static_cast<int>(rng.below(kNumPrimitives));
+    env.step(&action, out);
+    if (out.terminated || out.truncated) {
+      env.reset(std::nullopt, {}, out);
+      ++episodes;
+    }
+    benchmark::DoNotOptimize(out.reward);
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["steps_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["episodes"] = static_cast<double>(episodes);
+}
+BENCHMARK(BM_EnvStep)->MinTime(1.0);
+
+//! The observation alone (nearest-points query + ego-frame transform), for attribution.
+void BM_EnvObserve(benchmark::State& state) {
+  ParkingEnv env(worlds());
+  Rng rng(777);
+  StepResult out;
+  env.reset(777, {}, out);
+  std::int64_t t = 0;
+  for (auto _ : state) {
+    env.observe(out.observation);
+    benchmark::DoNotOptimize(out.observation.points.data());
+    if (++t % 64 == 0) {  // move on now and then (amortised: 1/64 of a step per iteration)
+      int action = static_cast<int>(rng.below(kNumPrimitives));
+      env.step(&action, out);
+      if (out.terminated || out.truncated) env.reset(std::nullopt, {}, out);
+    }
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_EnvObserve)->MinTime(0.5);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,48 @@
+#pragma once
+// Runs a planner on a set of scenarios (the paper's Table 1 protocol: the logged start pose of
+// every scenario, one plan each) and scores each case with the metrics of eval/metrics.hpp.
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "parkbench/eval/metrics.hpp"
+#include "parkbench/planners/planner.hpp"
+#include "parkbench/scenario.hpp"
+
+namespace parkbench::eval {
+
+//! Makes one planner instance; called once per worker thread, from the calling thread.
+using PlannerFactory = std::function<std::unique_ptr<Planner>()>;
+
+struct EvalOptions {
+  int threads {1};              //!< worker threads, each with its own planner instance
+  PlanOptions plan {};          //!< passed to every plan() call (time budget)
+  SuccessCriteria criteria {};  //!< how a path is judged
+  void validate() const;
+};
+
+//! One scenario's outcome.
+struct CaseResult {
+  std::string scenario;  //!< scenario name
+  CaseMetrics metrics;   //!< metrics.time_s is steady_clock around this case's plan() call
+  PlanResult plan;       //!< the planner's answer (path, status, message)
+};
+
+struct EvalReport {
+  std::string planner;            //!< Planner::name()
+  std::vector<CaseResult> cases;  //!< in the order of the scenarios given
+  Summary summary;
+};
+
+//! Called after each finished case (from a worker thread, serialised by a mutex).
+using CaseCallback = std::function<void(std::size_t done, std::size_t total, const CaseResult&)>;
+
+//! Plans every scenario and scores it against ALL its obstacles. Cases are independent, so the
+//! result does not depend on the thread count except for the measured times. A planner that
+//! throws makes the whole evaluation throw (a misconfigured planner is a set-up error).
+EvalReport evaluate(const std::vector<Scenario>& scenarios, const PlannerFactory& factory,
+                    const EvalOptions& options, const CaseCallback& on_case = {});
+
+}  // namespace parkbench::eval

@@ -1,0 +1,31 @@
+#pragma once
+// Writing an evaluation: the JSON and CSV files of parkbench_eval and the table in the paper's
+// layout (Method | Succ. (%) | Time (s) | Dist. (m) | Pivots).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "parkbench/eval/evaluation.hpp"
+
+namespace parkbench::eval {
+
+//! {"planner","n","success_rate","mean_time_s","mean_distance_m","mean_pivots",
+//!  "cases":[{"scenario","success","status","time_s","distance_m","pivots","message"}]}
+//! success_rate in [0, 1]; means over successful cases.
+std::string report_to_json(const EvalReport& report);
+//! Header "scenario,success,status,time_s,distance_m,pivots,final_position_error_m,
+//! final_heading_error_deg", one line per case.
+std::string report_to_csv(const EvalReport& report);
+//! Both written atomically (temp file + rename); throw parkbench::Error naming the path.
+void save_report_json(const EvalReport& report, const std::filesystem::path& file);
+void save_report_csv(const EvalReport& report, const std::filesystem::path& file);
+
+struct TableRow {
+  std::string method;
+  Summary summary;
+};
+//! A Markdown table, success in percent with one decimal, time with two, distance and pivots
+//! with one decimal, as the paper prints them.
+std::string format_table(const std::vector<TableRow>& rows);
+
+}  // namespace parkbench::eval

@@ -1,0 +1,134 @@
+#pragma once
+// JSON (de)serialisation of every config struct, in one place (nlohmann's to_json / from_json
+// convention, so `json j = cfg;` and `j.get<EnvConfig>()` work).
+//
+// Conventions of the JSON form:
+//  - Keys are the C++ field names, except that angles are written in DEGREES under a "_deg"
+//    key: VehicleParams::max_steer_rad <-> "max_steer_deg", EnvConfig::goal_heading_tol_rad <->
+//    "goal_heading_tol_deg". Every other unit is the one of the field's suffix (_m, _s, _mps).
+//  - Reading: a missing key keeps the struct's default; an unknown key is an error naming the
+//    key and its path (catches typos such as "max_stear_deg"); a wrong type is an error; the
+//    struct's validate() runs last.
+//
+// Other modules append their own declarations below (HybridAStarConfig, PpoConfig, ...), with
+// the definitions in their own src/config/*.cpp, using detail::ConfigReader.
+#include <filesystem>
+#include <initializer_list>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "parkbench/actions.hpp"
+#include "parkbench/collision.hpp"
+#include "parkbench/env.hpp"
+#include "parkbench/error.hpp"
+#include "parkbench/planners/hybrid_astar.hpp"
+#include "parkbench/scenario_io.hpp"
+#include "parkbench/vehicle.hpp"
+
+namespace parkbench {
+
+void to_json(nlohmann::json& j, const VehicleParams& value);
+void from_json(const nlohmann::json& j, VehicleParams& value);
+void to_json(nlohmann::json& j, const ActionSet& value);
+void from_json(const nlohmann::json& j, ActionSet& value);
+void to_json(nlohmann::json& j, const CollisionConfig& value);
+void from_json(const nlohmann::json& j, CollisionConfig& value);
+void to_json(nlohmann::json& j, const LoaderConfig& value);
+void from_json(const nlohmann::json& j, LoaderConfig& value);
+void to_json(nlohmann::json& j, const RewardConfig& value);
+void from_json(const nlohmann::json& j, RewardConfig& value);
+void to_json(nlohmann::json& j, const ObservationConfig& value);
+void from_json(const nlohmann::json& j, ObservationConfig& value);
+void to_json(nlohmann::json& j, const EnvConfig& value);
+void from_json(const nlohmann::json& j, EnvConfig& value);
+
+namespace detail {
+
+//! Reads the keys of one JSON object into struct fields with type checks, remembers which keys
+//! it consumed, and rejects the rest in finish(). Error messages read
+//! "config key 'env/vehicle/max_steer_deg': expected a number, got \"x\"".
+class ConfigReader {
+public:
+  ConfigReader(const nlohmann::json& object, std::string owner);
+  void read(const char* key, double& field);
+  void read(const char* key, int& field);
+  void read(const char* key, bool& field);
+  void read(const char* key, std::string& field);
+  //! JSON degrees into a radian field.
+  void read_deg(const char* key, double& field_rad);
+  //! A nested config object, through its from_json; errors get "key/" prefixed to their path.
+  template <class T>
+  void read_object(const char* key, T& field) {
+    const nlohmann::json* value = take(key);
+    if (!value) return;
+    try {
+      from_json(*value, field);
+    } catch (const Error& e) {
+      throw nested_error(key, e);
+    }
+  }
+  //! The raw value of a key (nullptr when absent); the key counts as known.
+  const nlohmann::json* take(const char* key);
+  //! Throws on the first key of the object that no read() asked for.
+  void finish() const;
+
+private:
+  Error type_error(const char* key, const char* expected, const nlohmann::json& got) const;
+  static Error nested_error(const char* key, const Error& inner);
+  const nlohmann::json& object_;
+  std::string owner_;
+  std::vector<std::string> known_;  //!< every key read() was asked for
+};
+
+nlohmann::json read_json_file(const std::filesystem::path& file);
+//! Prefixes "file: " to a config error message.
+Error file_error(const std::filesystem::path& file, const Error& inner);
+
+}  // namespace detail
+
+namespace io {
+
+//! Reads a config struct from a JSON file; errors name the file and the key.
+template <class T>
+T load_config(const std::filesystem::path& file) {
+  const nlohmann::json j = detail::read_json_file(file);
+  T value {};
+  try {
+    from_json(j, value);
+  } catch (const Error& e) {
+    throw detail::file_error(file, e);
+  }
+  return value;
+}
+
+//! The config as JSON text (2-space indented).
+template <class T>
+std::string config_to_string(const T& value) {
+  nlohmann::json j;
+  to_json(j, value);
+  return j.dump(2) + "\n";
+}
+
+//! Writes JSON (2-space indented), atomically (temp file + rename).
+void write_json_file(const nlohmann::json& j, const std::filesystem::path& file);
+
+//! Writes a config struct as JSON, atomically.
+template <class T>
+void save_config(const T& value, const std::filesystem::path& file) {
+  nlohmann::json j;
+  to_json(j, value);
+  write_json_file(j, file);
+}
+
+}  // namespace io
+}  // namespace parkbench
+
+// Hybrid A* (src/config/planners_json.cpp). Reading also accepts "preset": a name of
+// HybridAStarConfig::preset(), applied before the other keys.
+namespace parkbench {
+void to_json(nlohmann::json& j, const HybridAStarConfig& value);
+void from_json(const nlohmann::json& j, HybridAStarConfig& value);
+}  // namespace parkbench

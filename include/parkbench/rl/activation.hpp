@@ -1,0 +1,34 @@
+#pragma once
+// Element-wise activations with backward passes written in terms of the forward OUTPUT, so that
+// the cache holds one matrix per layer.
+#include <cstdint>
+
+#include "parkbench/rl/parameters.hpp"
+
+namespace parkbench::rl {
+
+enum class Activation : std::int32_t { Tanh = 0, ReLU = 1 };
+const char* to_string(Activation activation);
+
+//! In place: x <- f(x).
+template <class Derived>
+void activate(Activation kind, Eigen::MatrixBase<Derived>& x) {
+  if (kind == Activation::Tanh)
+    x.derived() = x.array().tanh().matrix();
+  else
+    x.derived() = x.array().max(typename Derived::Scalar(0)).matrix();
+}
+
+//! In place: grad <- grad * f'(.), where `output` = f(input) from the forward pass.
+//! tanh' = 1 - y^2; relu' = [y > 0] (the sub-gradient 0 at the kink, as torch).
+template <class DerivedY, class DerivedG>
+void activation_backward(Activation kind, const Eigen::MatrixBase<DerivedY>& output,
+                         Eigen::MatrixBase<DerivedG>& grad) {
+  using S = typename DerivedG::Scalar;
+  if (kind == Activation::Tanh)
+    grad.derived().array() *= S(1) - output.array().square();
+  else
+    grad.derived().array() *= (output.array() > S(0)).template cast<S>();
+}
+
+}  // namespace parkbench::rl

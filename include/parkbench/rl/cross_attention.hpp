@@ -1,0 +1,69 @@
+#pragma once
+// Masked multi-head cross-attention (paper section 3.2, Fig. "feature extractor"): the ego
+// embedding is the single query; the obstacle-point embeddings are keys and values.
+//   q = Wq e + bq, k_n = Wk p_n + bk, v_n = Wv p_n + bv        (per sample)
+//   a_hn = masked_softmax_n(q_h . k_hn / sqrt(d)),  d = embed_dim / num_heads
+//   c_h = sum_n a_hn v_hn,  out = Wo [c_1; ...; c_H] + bo
+// A sample with no valid point gets a = 0, c = 0 and out = bo.
+#include <string>
+
+#include "parkbench/rl/linear.hpp"
+
+namespace parkbench::rl {
+
+//! What backward needs from forward. Shapes for batch B, N points, embed E, H heads.
+template <class S>
+struct CrossAttentionCache {
+  Mat<S> q;        //!< E x B
+  Mat<S> k;        //!< E x (N*B), column b*N + n
+  Mat<S> v;        //!< E x (N*B)
+  Mat<S> weights;  //!< N x (B*H), column b*H + h: attention of head h of sample b
+  Mat<S> context;  //!< E x B, heads stacked (input of Wo)
+};
+
+//! Scratch for backward, kept by the caller so repeated calls do not allocate.
+template <class S>
+struct CrossAttentionScratch {
+  Mat<S> dcontext, dq, dk, dv;
+  Vec<S> dweights, dscores;
+};
+
+template <class S>
+class CrossAttention {
+public:
+  CrossAttention() = default;
+  //! Registers "<name>.{q,k,v,out}.{weight,bias}". embed_dim % num_heads must be 0 (checked
+  //! by NetworkConfig::validate; here only asserted).
+  CrossAttention(Parameters<S>& params, int embed_dim, int num_heads, const std::string& name);
+
+  int embed_dim() const { return embed_dim_; }
+  int num_heads() const { return num_heads_; }
+  const Linear<S>& query() const { return wq_; }
+  const Linear<S>& key() const { return wk_; }
+  const Linear<S>& value() const { return wv_; }
+  const Linear<S>& output() const { return wo_; }
+
+  //! Orthogonal init with `gain` for all four projections, zero biases.
+  void init(Parameters<S>& params, Rng& rng, double gain) const;
+
+  //! query_in: E x B; keys_in: E x (N*B); mask: N x B (1 valid, 0 padding); out: E x B.
+  void forward(const Parameters<S>& params, const Eigen::Ref<const Mat<S>>& query_in,
+               const Eigen::Ref<const Mat<S>>& keys_in, const Eigen::Ref<const Mat<S>>& mask,
+               CrossAttentionCache<S>& cache, Mat<S>& out) const;
+  //! Accumulates all projection gradients; writes dquery_in (E x B) and dkeys_in (E x N*B).
+  //! Masked points get exactly zero gradient from the attention.
+  void backward(Parameters<S>& params, const Eigen::Ref<const Mat<S>>& query_in,
+                const Eigen::Ref<const Mat<S>>& keys_in, const CrossAttentionCache<S>& cache,
+                const Eigen::Ref<const Mat<S>>& dout, CrossAttentionScratch<S>& scratch,
+                Mat<S>& dquery_in, Mat<S>& dkeys_in) const;
+
+private:
+  int embed_dim_ {0};
+  int num_heads_ {1};
+  Linear<S> wq_, wk_, wv_, wo_;
+};
+
+extern template class CrossAttention<float>;
+extern template class CrossAttention<double>;
+
+}  // namespace parkbench::rl

@@ -1,0 +1,32 @@
+#pragma once
+// Architecture of the actor-critic policy network (docs/network.md draws it).
+#include "parkbench/rl/activation.hpp"
+
+namespace parkbench::rl {
+
+struct NetworkConfig {
+  int ego_dim {6};          //!< ego features (Observation::ego)
+  int max_points {64};      //!< N obstacle points (Observation::mask size)
+  int point_dim {2};        //!< features per point (x, y in the normalised ego frame)
+  int embed_dim {32};       //!< E, width of the point/ego embeddings and of the attention
+  int num_heads {2};        //!< H attention heads; E % H == 0
+  int point_hidden {32};    //!< hidden width of the point encoder MLP
+  int ego_hidden {32};      //!< hidden width of the ego encoder MLP
+  int trunk_hidden {64};    //!< width of each actor / critic trunk layer (SB3: 64)
+  int trunk_layers {2};     //!< layers per trunk (SB3 MlpPolicy: pi=[64,64], vf=[64,64])
+  int action_heads {4};     //!< MultiDiscrete heads: h = 4 with action chunking (paper), 1 without
+  int action_choices {8};   //!< choices per head (primitives)
+  bool shared_trunk {false};  //!< one trunk for actor and critic (false: separate, as SB3)
+  bool layer_norm {false};    //!< LayerNorm on the [ego, attention] features before the trunks
+  Activation encoder_activation {Activation::ReLU};  //!< hidden layers of the encoders
+  Activation trunk_activation {Activation::Tanh};    //!< trunk layers (SB3 default tanh)
+
+  int logits_size() const { return action_heads * action_choices; }
+  //! Throws parkbench::Error naming the field and value (e.g. "NetworkConfig.num_heads = 3").
+  void validate() const;
+};
+
+bool operator==(const NetworkConfig& a, const NetworkConfig& b);
+inline bool operator!=(const NetworkConfig& a, const NetworkConfig& b) { return !(a == b); }
+
+}  // namespace parkbench::rl

@@ -1,0 +1,32 @@
+#pragma once
+// PPO hyper-parameters: paper appendix C (Table "RL algorithm settings") where it names a value,
+// Stable-Baselines3 PPO defaults (v2.2.1, the version the paper used) everywhere else.
+#include <optional>
+
+#include "parkbench/rl/ppo_loss.hpp"
+
+namespace parkbench::rl {
+
+struct PpoConfig {
+  //! Rollout length per env [policy steps]. Appendix C's "batch size per GPU 1024" is read as
+  //! 1024 transitions per rollout in total: n_steps * num_envs = 128 * 8 (see docs/training.md).
+  int n_steps {128};
+  int batch_size {256};             //!< minibatch size [transitions] (appendix C: 256)
+  int n_epochs {10};                //!< passes over each rollout (appendix C: 10)
+  double gamma {1.0};               //!< discount (appendix C: 1.0)
+  double gae_lambda {0.95};         //!< GAE lambda (SB3 default)
+  double clip_range {0.2};          //!< surrogate clipping epsilon (SB3 default)
+  std::optional<double> clip_range_vf {};  //!< value clipping; none = off (SB3 default None)
+  bool normalize_advantage {true};  //!< per-minibatch advantage normalisation (SB3 default)
+  double ent_coef {0.001};          //!< entropy bonus (appendix C: 0.001)
+  double vf_coef {0.5};             //!< value loss weight (SB3 default)
+  double max_grad_norm {0.5};       //!< global gradient-norm clip (SB3 default)
+  std::optional<double> target_kl {};  //!< early stop at approx_kl > 1.5 target; none = off
+  double learning_rate {3e-4};      //!< Adam step size, constant schedule (appendix C)
+
+  PpoLossParams loss_params() const { return {clip_range, clip_range_vf, ent_coef, vf_coef}; }
+  //! Throws parkbench::Error naming the field and value ("PpoConfig.batch_size = 0: ...").
+  void validate() const;
+};
+
+}  // namespace parkbench::rl

@@ -1,0 +1,75 @@
+#pragma once
+// PPO's rollout storage (SB3 RolloutBuffer): n_steps transitions of n_envs environments,
+// time-major, plus the GAE advantages and returns computed once the rollout is complete.
+#include <cstdint>
+#include <vector>
+
+#include "parkbench/environment.hpp"
+#include "parkbench/rl/network_config.hpp"
+#include "parkbench/rl/observation_batch.hpp"
+#include "parkbench/rng.hpp"
+
+namespace parkbench::rl {
+
+//! One minibatch gathered from the buffer, contiguous, in the layout ppo_loss() reads.
+struct Minibatch {
+  ObservationBatch observations;
+  std::vector<int> actions;          //!< size * heads
+  std::vector<float> old_log_probs;  //!< size
+  std::vector<float> old_values;     //!< size
+  std::vector<float> advantages;     //!< size (raw; the update normalises them)
+  std::vector<float> returns;        //!< size
+  int size() const { return static_cast<int>(old_log_probs.size()); }
+};
+
+class RolloutBuffer {
+public:
+  //! `config` gives the observation and action sizes. Allocates everything once.
+  RolloutBuffer(const NetworkConfig& config, int n_steps, int n_envs);
+
+  int n_steps() const { return n_steps_; }
+  int n_envs() const { return n_envs_; }
+  int capacity() const { return n_steps_ * n_envs_; }
+  int size() const { return pos_ * n_envs_; }
+  bool full() const { return pos_ == n_steps_; }
+  //! Starts a new rollout (keeps the storage).
+  void reset() { pos_ = 0; }
+
+  //! Stores the observation of env `e` at the current step (no allocation).
+  void set_observation(int env, const Observation& observation);
+  //! Stores what the policy did and what followed for env `e` at the current step. `reward`
+  //! already includes the truncation bootstrap gamma * V(terminal observation).
+  void set_transition(int env, const int* actions, float log_prob, float value, float reward,
+                      bool done);
+  //! Advances to the next step once every env's entries are set.
+  void advance() { ++pos_; }
+
+  //! GAE over the full buffer (see gae.hpp); `last_values` has n_envs entries.
+  void compute_returns_and_advantages(const float* last_values, double gamma, double gae_lambda);
+
+  //! A uniformly random permutation of [0, capacity) from `rng` (Fisher-Yates).
+  void shuffled_indices(Rng& rng, std::vector<int>& indices) const;
+  //! Copies the transitions `indices[begin, begin + count)` into `out` (allocates on growth only).
+  void gather(const std::vector<int>& indices, int begin, int count, Minibatch& out) const;
+
+  // Read access, index i = t * n_envs + e.
+  const ObservationBatch& observations() const { return observations_; }
+  const std::vector<int>& actions() const { return actions_; }
+  const std::vector<float>& log_probs() const { return log_probs_; }
+  const std::vector<float>& values() const { return values_; }
+  const std::vector<float>& rewards() const { return rewards_; }
+  const std::vector<std::uint8_t>& dones() const { return dones_; }
+  const std::vector<float>& advantages() const { return advantages_; }
+  const std::vector<float>& returns() const { return returns_; }
+
+private:
+  NetworkConfig config_;
+  int n_steps_, n_envs_, heads_;
+  int pos_ {0};
+  ObservationBatch observations_;
+  std::vector<int> actions_;
+  std::vector<float> log_probs_, values_, rewards_, advantages_, returns_;
+  std::vector<std::uint8_t> dones_;
+};
+
+}  // namespace parkbench::rl

@@ -1,0 +1,131 @@
+#pragma once
+// The training loop of paper appendix F (Algorithm 1): PPO on a VectorEnv of ParkingEnvs wrapped
+// in ActionChunking, with the curriculum scheduler choosing the start poses. As ensmallen's
+// optimisers, train() takes callbacks (logging, checkpointing, stopping, progress; see
+// callbacks.hpp); the library itself never prints and never configures logging.
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "parkbench/curriculum.hpp"
+#include "parkbench/env.hpp"
+#include "parkbench/rl/checkpoint.hpp"
+#include "parkbench/rl/policy_network.hpp"
+#include "parkbench/rl/ppo.hpp"
+#include "parkbench/rl/rollout_buffer.hpp"
+#include "parkbench/rl/train_config.hpp"
+#include "parkbench/vector_env.hpp"
+
+namespace parkbench::rl {
+
+//! What a callback sees after each PPO update.
+struct TrainProgress {
+  std::int64_t update {0};       //!< updates done (1 after the first)
+  std::int64_t env_steps {0};    //!< primitive env steps done
+  std::int64_t total_env_steps {0};  //!< the budget
+  std::int64_t episodes {0};     //!< finished episodes
+  int stage {1};                 //!< curriculum stage (1-based) after this update
+  double success_rate {0.0};     //!< curriculum window success rate
+  int window {0};                //!< episodes in that window
+  int rollout_episodes {0};      //!< episodes finished during this update's rollout
+  double mean_return {0.0};      //!< their mean undiscounted return (0 if none)
+  double mean_length {0.0};      //!< their mean length [primitive steps] (0 if none)
+  double steps_per_s {0.0};      //!< env steps / wall time of this update (collect + learn)
+  double elapsed_s {0.0};        //!< wall time since train() began [s]
+  double collect_s {0.0};        //!< wall time of this update's rollout collection [s]
+  double learn_s {0.0};          //!< wall time of this update's PPO epochs [s]
+  //! Time left for the stage's budget (FixedSchedule) or else for the whole budget [s].
+  double eta_s {0.0};
+  bool promoted {false};         //!< the stage changed at this update
+  UpdateStats ppo {};
+};
+
+class Trainer;
+
+//! Base of all callbacks; every hook is optional.
+class TrainCallback {
+public:
+  virtual ~TrainCallback() = default;
+  virtual void on_train_begin(Trainer& /*trainer*/) {}
+  //! After each update. Return true to stop training (as in ensmallen).
+  virtual bool on_update(Trainer& /*trainer*/, const TrainProgress& /*progress*/) { return false; }
+  virtual void on_promotion(Trainer& /*trainer*/, const PromotionEvent& /*event*/) {}
+  //! At each checkpoint boundary (every checkpoint_every updates) and when training stops
+  //! between boundaries: the moment to save trainer.checkpoint().
+  virtual void on_checkpoint(Trainer& /*trainer*/) {}
+  virtual void on_train_end(Trainer& /*trainer*/, const TrainProgress& /*progress*/) {}
+};
+
+class Trainer {
+public:
+  //! Validates `config`, builds the envs over `worlds` (shared, read-only), the network and the
+  //! optimiser, all seeded from config.seed. Throws parkbench::Error.
+  Trainer(const TrainConfig& config, WorldSet worlds);
+  ~Trainer();
+  Trainer(const Trainer&) = delete;
+  Trainer& operator=(const Trainer&) = delete;
+
+  //! Trains until config.total_env_steps, a callback returns true or request_stop(). Callbacks
+  //! are taken by reference for the call, ensmallen style: train(ProgressCsv(f), StopFlag(s)).
+  template <class... Callbacks>
+  TrainProgress train(Callbacks&&... callbacks) {
+    std::vector<TrainCallback*> list {static_cast<TrainCallback*>(&callbacks)...};
+    return train_with(list);
+  }
+  TrainProgress train_with(const std::vector<TrainCallback*>& callbacks);
+
+  //! Asks train() to stop after the current update (async-signal-safe: sets an atomic flag).
+  void request_stop() { stop_.store(true); }
+
+  //! Everything needed to continue exactly from here (valid between updates).
+  Checkpoint checkpoint(const std::string& config_json = "") const;
+  //! The network alone, with its env and chunking config (what RlPlanner loads).
+  Checkpoint export_policy(const std::string& config_json = "") const;
+  //! Continues from `checkpoint`; throws parkbench::Error naming the first mismatching field if
+  //! it does not fit this trainer's config, or if it is an exported policy.
+  void restore(const Checkpoint& checkpoint, const std::string& context = "checkpoint");
+
+  //! Greedy success rate over `episodes` episodes of one fresh env at the current stage, from
+  //! `seed` (does not touch the training envs or RNG).
+  double evaluate(int episodes, std::uint64_t seed);
+
+  const TrainConfig& config() const { return config_; }
+  const NetworkConfig& network_config() const { return network_config_; }
+  PolicyNetwork& network() { return *network_; }
+  const PolicyNetwork& network() const { return *network_; }
+  const CurriculumScheduler& curriculum() const { return curriculum_; }
+  std::int64_t updates() const { return updates_; }
+  std::int64_t env_steps() const { return env_steps_; }
+
+private:
+  void sync_envs();
+  void collect_rollout();
+  void on_episode(const EpisodeStats& stats);
+
+  TrainConfig config_;
+  WorldSet worlds_;
+  NetworkConfig network_config_;
+  Rng rng_;
+  std::unique_ptr<PolicyNetwork> network_;
+  std::unique_ptr<Ppo> ppo_;
+  std::unique_ptr<RolloutBuffer> buffer_;
+  std::unique_ptr<VectorEnv> envs_;
+  CurriculumScheduler curriculum_;
+  std::vector<PromotionEvent> promotions_;
+  std::atomic<bool> stop_ {false};
+  bool synced_ {false};
+  std::int64_t updates_ {0}, env_steps_ {0}, episodes_ {0};
+  std::int64_t seen_vec_steps_ {0};
+  // Per-rollout episode statistics.
+  int rollout_episodes_ {0};
+  double rollout_return_ {0.0}, rollout_length_ {0.0};
+  // Acting scratch (allocated once).
+  ObservationBatch act_batch_, final_batch_;
+  ForwardCache act_cache_;
+  NetworkOutput act_out_, final_out_;
+  std::vector<int> actions_, final_envs_;
+  std::vector<float> last_values_, log_probs_;
+};
+
+}  // namespace parkbench::rl

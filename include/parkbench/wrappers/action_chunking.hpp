@@ -1,0 +1,61 @@
+#pragma once
+// Action chunking as an environment wrapper, paper section 3.5 and appendix F (Algorithm 1):
+// one agent decision executes up to h primitive steps of the wrapped environment.
+#include <memory>
+
+#include "parkbench/environment.hpp"
+
+namespace parkbench {
+
+enum class ChunkMode {
+  //! The policy outputs h primitives, one per sub-step (Algorithm 1's a_{t:t+h}):
+  //! action_space = {heads = h * inner.heads, choices = inner.choices}.
+  Sequence,
+  //! The policy outputs one primitive, executed h times: action_space = inner's.
+  Repeat,
+};
+const char* to_string(ChunkMode mode);
+
+struct ActionChunkingConfig {
+  int horizon {4};                     //!< h, primitive steps per decision (paper: 4) [steps]
+  ChunkMode mode {ChunkMode::Sequence}; //!< how the h primitives are encoded in one action
+  void validate() const;
+};
+
+//! Wraps any Environment; it owns it (std::unique_ptr), reachable through inner().
+//! step() runs up to `horizon` inner steps and returns:
+//!  - reward: the sum of the inner rewards (Algorithm 1, R <- R + r);
+//!  - terminated / truncated / observation: those of the last inner step executed; the chunk
+//!    stops early as soon as an inner step ends the episode;
+//!  - info: the last inner step's info (episode counters such as steps, pivots and path length
+//!    are cumulative there), with primitive_steps = primitive steps executed by this call (the
+//!    sum of the inner results' primitive_steps, so nested wrappers count right) and
+//!    direction_change / idle = true if any executed inner step had that flag.
+//! reset() forwards unchanged. The inner steps write straight into the caller's StepResult, so
+//! the wrapper adds no copy and no allocation per step.
+class ActionChunking final : public Environment {
+public:
+  //! Throws parkbench::Error on a null env or an invalid config.
+  explicit ActionChunking(std::unique_ptr<Environment> inner,
+                          const ActionChunkingConfig& config = {});
+
+  ObservationSpace observation_space() const override { return inner_->observation_space(); }
+  ActionSpace action_space() const override;
+  using Environment::reset;
+  using Environment::step;
+  void reset(std::optional<std::uint64_t> seed, const ResetOptions& options,
+             StepResult& out) override;
+  //! `action` holds action_space().heads integers (see ChunkMode). Never throws.
+  void step(const int* action, StepResult& out) override;
+
+  const ActionChunkingConfig& config() const { return config_; }
+  Environment& inner() { return *inner_; }
+  const Environment& inner() const { return *inner_; }
+
+private:
+  std::unique_ptr<Environment> inner_;
+  ActionChunkingConfig config_;
+  ActionSpace inner_space_;
+};
+
+}  // namespace parkbench

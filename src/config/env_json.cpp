@@ -1,0 +1,69 @@
+// JSON form of the environment configs (conventions in io/config_json.hpp). The validate()
+// functions called here belong to src/env.
+#include "parkbench/io/config_json.hpp"
+
+namespace parkbench {
+
+using nlohmann::json;
+
+void to_json(json& j, const RewardConfig& c) {
+  j = json {{"goal", c.goal},
+            {"collision", c.collision},
+            {"out_of_bounds", c.out_of_bounds},
+            {"direction_change", c.direction_change},
+            {"idle", c.idle},
+            {"time", c.time}};
+}
+
+void from_json(const json& j, RewardConfig& c) {
+  detail::ConfigReader r(j, "RewardConfig");
+  r.read("goal", c.goal);
+  r.read("collision", c.collision);
+  r.read("out_of_bounds", c.out_of_bounds);
+  r.read("direction_change", c.direction_change);
+  r.read("idle", c.idle);
+  r.read("time", c.time);
+  r.finish();
+  c.validate();
+}
+
+void to_json(json& j, const ObservationConfig& c) {
+  j = json {{"max_points", c.max_points}, {"sensing_range_m", c.sensing_range_m}};
+}
+
+void from_json(const json& j, ObservationConfig& c) {
+  detail::ConfigReader r(j, "ObservationConfig");
+  r.read("max_points", c.max_points);
+  r.read("sensing_range_m", c.sensing_range_m);
+  r.finish();
+  c.validate();
+}
+
+void to_json(json& j, const EnvConfig& c) {
+  j = json {{"vehicle", c.vehicle},
+            {"actions", c.actions},
+            {"reward", c.reward},
+            {"observation", c.observation},
+            {"collision", c.collision},
+            {"goal_position_tol_m", c.goal_position_tol_m},
+            {"goal_heading_tol_deg", rad_to_deg(c.goal_heading_tol_rad)},
+            {"max_episode_steps", c.max_episode_steps},
+            {"bounds_margin_m", c.bounds_margin_m}};
+}
+
+void from_json(const json& j, EnvConfig& c) {
+  detail::ConfigReader r(j, "EnvConfig");
+  r.read_object("vehicle", c.vehicle);
+  r.read_object("actions", c.actions);
+  r.read_object("reward", c.reward);
+  r.read_object("observation", c.observation);
+  r.read_object("collision", c.collision);
+  r.read("goal_position_tol_m", c.goal_position_tol_m);
+  r.read_deg("goal_heading_tol_deg", c.goal_heading_tol_rad);
+  r.read("max_episode_steps", c.max_episode_steps);
+  r.read("bounds_margin_m", c.bounds_margin_m);
+  r.finish();
+  c.validate();
+}
+
+}  // namespace parkbench

@@ -1,0 +1,61 @@
+// JSON form of the planner configs (conventions in io/config_json.hpp).
+#include <string>
+
+#include "parkbench/io/config_json.hpp"
+
+namespace parkbench {
+
+using nlohmann::json;
+
+void to_json(json& j, const HybridAStarConfig& c) {
+  j = json {{"xy_resolution_m", c.xy_resolution_m},
+            {"yaw_resolution_deg", rad_to_deg(c.yaw_resolution_rad)},
+            {"motion_resolution_m", c.motion_resolution_m},
+            {"n_steer", c.n_steer},
+            {"path_step_m", c.path_step_m},
+            {"switch_back_cost", c.switch_back_cost},
+            {"back_cost", c.back_cost},
+            {"steer_change_cost", c.steer_change_cost},
+            {"steer_cost", c.steer_cost},
+            {"heuristic_cost", c.heuristic_cost},
+            {"back_cost_on_motions", c.back_cost_on_motions},
+            {"obstacle_radius_m", c.obstacle_radius_m},
+            {"heuristic_robot_radius_m", c.heuristic_robot_radius_m},
+            {"grid_margin_cells", c.grid_margin_cells},
+            {"vehicle", c.vehicle},
+            {"collision", c.collision}};
+}
+
+void from_json(const json& j, HybridAStarConfig& c) {
+  detail::ConfigReader r(j, "HybridAStarConfig");
+  // A preset replaces the whole struct first; the other keys then override single fields.
+  std::string preset;
+  r.read("preset", preset);
+  if (!preset.empty()) {
+    try {
+      c = HybridAStarConfig::preset(preset);
+    } catch (const Error& e) {
+      throw Error("config key 'preset' (HybridAStarConfig): " + std::string(e.what()).substr(12));
+    }
+  }
+  r.read("xy_resolution_m", c.xy_resolution_m);
+  r.read_deg("yaw_resolution_deg", c.yaw_resolution_rad);
+  r.read("motion_resolution_m", c.motion_resolution_m);
+  r.read("n_steer", c.n_steer);
+  r.read("path_step_m", c.path_step_m);
+  r.read("switch_back_cost", c.switch_back_cost);
+  r.read("back_cost", c.back_cost);
+  r.read("steer_change_cost", c.steer_change_cost);
+  r.read("steer_cost", c.steer_cost);
+  r.read("heuristic_cost", c.heuristic_cost);
+  r.read("back_cost_on_motions", c.back_cost_on_motions);
+  r.read("obstacle_radius_m", c.obstacle_radius_m);
+  r.read("heuristic_robot_radius_m", c.heuristic_robot_radius_m);
+  r.read("grid_margin_cells", c.grid_margin_cells);
+  r.read_object("vehicle", c.vehicle);
+  r.read_object("collision", c.collision);
+  r.finish();
+  c.validate();
+}
+
+}  // namespace parkbench

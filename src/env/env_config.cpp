@@ -1,0 +1,74 @@
+// validate() of the env's config structs, and Outcome names.
+#include <cmath>
+#include <string>
+
+#include "parkbench/env.hpp"
+#include "parkbench/error.hpp"
+
+namespace parkbench {
+namespace {
+
+template <class T>
+void require(bool ok, const char* owner, const char* field, const T& value, const char* reason) {
+  if (!ok) throw Error(detail::field_message(owner, field, value, reason));
+}
+void require_finite(const char* owner, const char* field, double value) {
+  require(std::isfinite(value), owner, field, value, "must be finite");
+}
+void require_positive(const char* owner, const char* field, double value) {
+  require(std::isfinite(value) && value > 0.0, owner, field, value, "must be finite and > 0");
+}
+void require_non_negative(const char* owner, const char* field, double value) {
+  require(std::isfinite(value) && value >= 0.0, owner, field, value, "must be finite and >= 0");
+}
+
+//! An observation of more points than this is almost surely a typo (and a huge network input).
+constexpr int kMaxObservedPoints = 4096;
+
+}  // namespace
+
+void RewardConfig::validate() const {
+  const char* owner = "RewardConfig";
+  require_finite(owner, "goal", goal);
+  require_finite(owner, "collision", collision);
+  require_finite(owner, "out_of_bounds", out_of_bounds);
+  require_finite(owner, "direction_change", direction_change);
+  require_finite(owner, "idle", idle);
+  require_finite(owner, "time", time);
+}
+
+void ObservationConfig::validate() const {
+  const char* owner = "ObservationConfig";
+  require(max_points >= 1 && max_points <= kMaxObservedPoints, owner, "max_points", max_points,
+          "must be in [1, 4096]");
+  require_positive(owner, "sensing_range_m", sensing_range_m);
+}
+
+void EnvConfig::validate() const {
+  vehicle.validate();
+  actions.validate();
+  reward.validate();
+  observation.validate();
+  const char* owner = "EnvConfig";
+  require_positive(owner, "collision.cell_size_m", collision.cell_size_m);
+  require_non_negative(owner, "collision.safety_margin_m", collision.safety_margin_m);
+  require_positive(owner, "goal_position_tol_m", goal_position_tol_m);
+  require(std::isfinite(goal_heading_tol_rad) && goal_heading_tol_rad > 0.0 &&
+              goal_heading_tol_rad <= kPi,
+          owner, "goal_heading_tol_rad", goal_heading_tol_rad, "must be in (0, pi]");
+  require(max_episode_steps >= 1, owner, "max_episode_steps", max_episode_steps, "must be >= 1");
+  require_non_negative(owner, "bounds_margin_m", bounds_margin_m);
+}
+
+const char* to_string(Outcome outcome) {
+  switch (outcome) {
+    case Outcome::Running: return "running";
+    case Outcome::Goal: return "goal";
+    case Outcome::Collision: return "collision";
+    case Outcome::OutOfBounds: return "out_of_bounds";
+    case Outcome::Truncated: return "truncated";
+  }
+  return "unknown";
+}
+
+}  // namespace parkbench

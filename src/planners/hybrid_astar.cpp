@@ -1,0 +1,328 @@
+// Hybrid A* search, structured as PythonRobotics' hybrid_a_star.py (function names cited below).
+#include "parkbench/planners/hybrid_astar.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <numeric>
+#include <queue>
+#include <tuple>
+#include <utility>
+
+#include "parkbench/bicycle_model.hpp"
+#include "parkbench/planners/holonomic_heuristic.hpp"
+#include "parkbench/planners/reeds_shepp.hpp"
+
+namespace parkbench {
+namespace detail {
+
+std::vector<double> steering_values(const HybridAStarConfig& config) {
+  const double max = config.vehicle.max_steer_rad;
+  std::vector<double> values;
+  const int n = config.n_steer;
+  for (int i = 0; i < n; ++i)
+    values.push_back(n == 1 ? -max : -max + 2.0 * max * static_cast<double>(i) / (n - 1));
+  values.push_back(0.0);  // np.concatenate((np.linspace(...), [0.0]))
+  return values;
+}
+
+double rs_path_cost(const rs::Path& path, const HybridAStarConfig& config) {
+  const double max_steer = config.vehicle.max_steer_rad;
+  double cost = 0.0;
+  for (int i = 0; i < path.count; ++i) {
+    const rs::Segment& s = path.segments[static_cast<std::size_t>(i)];
+    cost += s.length >= 0.0 ? s.length : -s.length * config.back_cost;
+    if (i + 1 < path.count && s.length * path.segments[static_cast<std::size_t>(i) + 1].length < 0.0)
+      cost += config.switch_back_cost;
+    if (s.type != rs::SegmentType::Straight) cost += config.steer_cost * std::abs(max_steer);
+  }
+  auto steer_of = [&](rs::SegmentType type) {
+    return type == rs::SegmentType::Left ? max_steer
+                                         : (type == rs::SegmentType::Right ? -max_steer : 0.0);
+  };
+  for (int i = 0; i + 1 < path.count; ++i)
+    cost += config.steer_change_cost *
+            std::abs(steer_of(path.segments[static_cast<std::size_t>(i) + 1].type) -
+                     steer_of(path.segments[static_cast<std::size_t>(i)].type));
+  return cost;
+}
+
+}  // namespace detail
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+//! calc_cost's penalty for a node whose 2D cell the heuristic cannot reach.
+constexpr double kUnreachablePenalty = 999999999.0;
+
+struct Node {
+  Pose pose {};
+  double steer_rad {0.0};
+  double g {0.0};
+  int parent {-1};
+  int key {0};
+  int direction {1};  //!< +1 forward, -1 reverse; the start counts as forward (as the original)
+};
+
+//! Every sample of one constant-steer motion from `from`: n equal steps of the bicycle model.
+void simulate_motion(const Pose& from, double steer, int direction, double arc_m, double step_m,
+                     const VehicleParams& vehicle, std::vector<Pose>& out) {
+  const int n = std::max(1, static_cast<int>(std::ceil(arc_m / step_m - 1e-9)));
+  const Control control {direction * arc_m / n, 0.0};
+  VehicleState state {from, steer};
+  out.clear();
+  for (int i = 0; i < n; ++i) {
+    state = bicycle_step(state, control, vehicle);
+    state.steer_rad = steer;  // bicycle_step clamps; keep the commanded value exactly
+    out.push_back(state.pose);
+  }
+}
+
+//! Poses along a Reeds-Shepp path at most `step_m` apart, the start excluded.
+void sample_rs(const rs::Path& path, const Pose& start, double radius, double step_m,
+               std::vector<Pose>& out) {
+  out.clear();
+  Pose seg_start = start;
+  for (int i = 0; i < path.count; ++i) {
+    const rs::Segment& s = path.segments[static_cast<std::size_t>(i)];
+    const int n = std::max(1, static_cast<int>(std::ceil(std::abs(s.length) / step_m - 1e-9)));
+    for (int k = 1; k <= n; ++k)
+      out.push_back(rs::advance(seg_start, {s.type, s.length * k / n}, radius));
+    seg_start = rs::advance(seg_start, s, radius);
+  }
+}
+
+//! Any pose in collision? Checks every `stride`-th pose first, so that a colliding candidate
+//! is usually rejected after a few checks; the answer is the same as checking all in order.
+bool any_collision(const std::vector<Pose>& poses, const CollisionChecker& checker) {
+  constexpr std::size_t kStride = 8;
+  for (std::size_t i = kStride - 1; i < poses.size(); i += kStride)
+    if (checker.collides(poses[i])) return true;
+  for (std::size_t i = 0; i < poses.size(); ++i)
+    if ((i + 1) % kStride != 0 && checker.collides(poses[i])) return true;
+  return false;
+}
+
+void sample_polyline(const Polyline& line, double step, std::vector<Point2>& out) {
+  if (line.nodes.empty()) return;
+  out.push_back(line.nodes.front());
+  for (std::size_t i = 0; i + 1 < line.nodes.size(); ++i) {
+    const Point2& a = line.nodes[i];
+    const Point2& b = line.nodes[i + 1];
+    const int n = std::max(1, static_cast<int>(std::ceil(std::hypot(b.x - a.x, b.y - a.y) / step)));
+    for (int k = 1; k <= n; ++k) {
+      const double t = static_cast<double>(k) / n;
+      out.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});
+    }
+  }
+}
+
+bool finite_obstacles(const Scenario& s) {
+  for (const Point2& p : s.obstacle_points)
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) return false;
+  for (const Polyline& line : s.obstacles)
+    for (const Point2& p : line.nodes)
+      if (!std::isfinite(p.x) || !std::isfinite(p.y)) return false;
+  return true;
+}
+
+PlanResult failure(PlanStatus status, std::string message, Clock::time_point t0) {
+  PlanResult result;
+  result.status = status;
+  result.message = std::move(message);
+  result.time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace
+
+HybridAStar::HybridAStar(const HybridAStarConfig& config) : config_(config) { config_.validate(); }
+
+PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& options) {
+  const Clock::time_point t0 = Clock::now();
+  stats_ = {};
+  const HybridAStarConfig& c = config_;
+  if (!is_finite(scenario.start) || !is_finite(scenario.target) || !finite_obstacles(scenario))
+    return failure(PlanStatus::InvalidInput, "non-finite start, target or obstacle coordinate", t0);
+  if (!(std::isfinite(options.time_budget_s) && options.time_budget_s > 0.0))
+    return failure(PlanStatus::InvalidInput,
+                   "time_budget_s = " + std::to_string(options.time_budget_s) + " must be > 0", t0);
+  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
+                                 std::chrono::duration<double>(options.time_budget_s));
+  const Pose start {scenario.start.x, scenario.start.y, normalize_angle(scenario.start.heading_rad)};
+  const Pose goal {scenario.target.x, scenario.target.y, normalize_angle(scenario.target.heading_rad)};
+
+  // Appendix E: only obstacles within obstacle_radius_m of the start take part in the search.
+  const Scenario world = filter_obstacles(scenario, {start.x, start.y}, c.obstacle_radius_m);
+  const CollisionChecker checker(world.obstacles, world.obstacle_points, c.vehicle, c.collision);
+  if (checker.collides(start))
+    return failure(PlanStatus::StartInCollision, "the start pose collides with an obstacle", t0);
+  if (checker.collides(goal))
+    return failure(PlanStatus::NoPath, "the target pose collides with an obstacle", t0);
+
+  // The grid covers the obstacles (Config in the original) and, here, also start and goal.
+  std::vector<Point2> points = world.obstacle_points;
+  for (const Polyline& line : world.obstacles) sample_polyline(line, c.path_step_m, points);
+  stats_.obstacle_points = points.size();
+  GridBox box = GridBox::around(points, {{start.x, start.y}, {goal.x, goal.y}}, c.xy_resolution_m);
+  box.min_x -= c.grid_margin_cells;
+  box.min_y -= c.grid_margin_cells;
+  box.max_x += c.grid_margin_cells;
+  box.max_y += c.grid_margin_cells;
+  const HolonomicHeuristic heuristic(box, points, {goal.x, goal.y}, c.heuristic_robot_radius());
+  stats_.heuristic_cells = heuristic.reachable_cells();
+
+  const int min_yaw = static_cast<int>(std::lround(-kPi / c.yaw_resolution_rad)) - 1;
+  const int max_yaw = static_cast<int>(std::lround(kPi / c.yaw_resolution_rad));
+  const std::size_t xy_cells =
+      static_cast<std::size_t>(box.width()) * static_cast<std::size_t>(box.height());
+  const std::size_t keys = xy_cells * static_cast<std::size_t>(max_yaw - min_yaw + 1);
+  // calc_index: (yaw, y, x) flattened.
+  auto key_of = [&](const Pose& p, int& ix, int& iy) {
+    ix = box.cell(p.x);
+    iy = box.cell(p.y);
+    const int iyaw = static_cast<int>(std::lround(p.heading_rad / c.yaw_resolution_rad));
+    return static_cast<int>(static_cast<std::size_t>(iyaw - min_yaw) * xy_cells +
+                            static_cast<std::size_t>(iy - box.min_y) * box.width() +
+                            static_cast<std::size_t>(ix - box.min_x));
+  };
+  // calc_cost: g + H_COST * h, or a huge penalty where the heuristic has no value.
+  auto f_of = [&](const Node& n, int ix, int iy) {
+    const double h = heuristic.cost(ix, iy);
+    return n.g + (std::isfinite(h) ? c.heuristic_cost * h : kUnreachablePenalty);
+  };
+
+  std::vector<Node> nodes;
+  std::vector<int> best(keys, -1);              // the open node of each cell
+  std::vector<unsigned char> closed(keys, 0);
+  using Item = std::tuple<double, int, int>;    // (f, key, node): ties by index as heapq's tuples
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+
+  {
+    Node s;
+    s.pose = start;
+    int ix = 0, iy = 0;
+    s.key = key_of(start, ix, iy);
+    nodes.push_back(s);
+    best[static_cast<std::size_t>(s.key)] = 0;
+    open.push({f_of(s, ix, iy), s.key, 0});
+  }
+
+  const double radius = c.vehicle.min_turning_radius();
+  const std::vector<double> steers = detail::steering_values(c);
+  std::vector<rs::Path> candidates;
+  std::vector<std::pair<double, std::size_t>> ranked;
+  std::vector<Pose> samples;
+  int final_node = -1;
+  rs::Path final_shot;
+
+  while (final_node < 0) {
+    if (open.empty())
+      return failure(PlanStatus::NoPath,
+                     "open list exhausted after " + std::to_string(stats_.expansions) +
+                         " expansions (heuristic reaches " +
+                         std::to_string(stats_.heuristic_cells) + " cells)",
+                     t0);
+    if (Clock::now() > deadline)
+      return failure(PlanStatus::Timeout,
+                     "time budget " + std::to_string(options.time_budget_s) + " s spent after " +
+                         std::to_string(stats_.expansions) + " expansions (heuristic reaches " +
+                         std::to_string(stats_.heuristic_cells) + " cells)",
+                     t0);
+    const auto [f, key, id] = open.top();
+    (void)f;
+    open.pop();
+    if (closed[static_cast<std::size_t>(key)] || best[static_cast<std::size_t>(key)] != id) continue;
+    closed[static_cast<std::size_t>(key)] = 1;
+    ++stats_.expansions;
+    const Node current = nodes[static_cast<std::size_t>(id)];
+
+    // analytic_expansion: the cheapest collision-free Reeds-Shepp path to the goal, if any.
+    // Checking candidates in increasing cost order and stopping at the first free one gives the
+    // same choice as the original's check-all-then-minimise, at a fraction of the checks.
+    candidates = rs::all_paths(current.pose, goal, radius);
+    ranked.clear();
+    for (std::size_t i = 0; i < candidates.size(); ++i)
+      ranked.push_back({detail::rs_path_cost(candidates[i], c), i});
+    std::stable_sort(ranked.begin(), ranked.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& [cost, index] : ranked) {
+      (void)cost;
+      ++stats_.rs_candidates;
+      sample_rs(candidates[index], current.pose, radius, c.path_step_m, samples);
+      if (!any_collision(samples, checker)) {
+        final_node = id;
+        final_shot = candidates[index];
+        break;
+      }
+    }
+    if (final_node >= 0) break;
+
+    // get_neighbors / calc_next_node: every steering value, forward then reverse.
+    for (const double steer : steers) {
+      for (const int direction : {1, -1}) {
+        simulate_motion(current.pose, steer, direction, c.motion_resolution_m, c.path_step_m,
+                        c.vehicle, samples);
+        int ix = 0, iy = 0;
+        const Pose& end = samples.back();
+        if (!box.contains(box.cell(end.x), box.cell(end.y))) continue;  // verify_index
+        if (any_collision(samples, checker)) continue;
+        const int nkey = key_of(end, ix, iy);
+        if (closed[static_cast<std::size_t>(nkey)]) continue;
+        double added = 0.0;
+        if (direction != current.direction) added += c.switch_back_cost;
+        added += c.steer_cost * std::abs(steer);
+        added += c.steer_change_cost * std::abs(current.steer_rad - steer);
+        const double arc = c.motion_resolution_m *
+                           (direction < 0 && c.back_cost_on_motions ? c.back_cost : 1.0);
+        const double g = current.g + added + arc;
+        const int existing = best[static_cast<std::size_t>(nkey)];
+        if (existing >= 0 && nodes[static_cast<std::size_t>(existing)].g <= g) continue;
+        Node next;
+        next.pose = end;
+        next.steer_rad = steer;
+        next.g = g;
+        next.parent = id;
+        next.key = nkey;
+        next.direction = direction;
+        const int next_id = static_cast<int>(nodes.size());
+        nodes.push_back(next);
+        ++stats_.nodes;
+        best[static_cast<std::size_t>(nkey)] = next_id;
+        open.push({f_of(next, ix, iy), nkey, next_id});
+      }
+    }
+  }
+
+  // get_final_path: the chain of motions from the start, then the Reeds-Shepp shot, resampled.
+  std::vector<int> chain;
+  for (int n = final_node; n >= 0; n = nodes[static_cast<std::size_t>(n)].parent) chain.push_back(n);
+  std::reverse(chain.begin(), chain.end());
+  PlanResult result;
+  result.status = PlanStatus::Success;
+  result.path.push_back({start, 0.0, 1});
+  for (std::size_t i = 1; i < chain.size(); ++i) {
+    const Node& n = nodes[static_cast<std::size_t>(chain[i])];
+    const Node& parent = nodes[static_cast<std::size_t>(n.parent)];
+    simulate_motion(parent.pose, n.steer_rad, n.direction, c.motion_resolution_m, c.path_step_m,
+                    c.vehicle, samples);
+    for (const Pose& p : samples) result.path.push_back({p, n.steer_rad, n.direction});
+  }
+  const std::vector<PathPoint> shot = rs::interpolate(
+      final_shot, nodes[static_cast<std::size_t>(final_node)].pose, radius, c.path_step_m,
+      c.vehicle.wheelbase);
+  for (std::size_t i = 1; i < shot.size(); ++i) result.path.push_back(shot[i]);
+  // The start takes the direction of the first motion (get_final_path: direction[0] = direction[1]).
+  if (result.path.size() > 1) result.path[0].direction = result.path[1].direction;
+  result.message = std::to_string(stats_.expansions) + " expansions, " +
+                   std::to_string(chain.size() - 1) + " motions + Reeds-Shepp " +
+                   final_shot.word() + ", heuristic reaches " +
+                   std::to_string(stats_.heuristic_cells) + " cells";
+  result.time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace parkbench

@@ -1,0 +1,101 @@
+#include "parkbench/rl/callbacks.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <vector>
+
+#include "parkbench/error.hpp"
+
+namespace parkbench::rl {
+
+namespace {
+std::string human_steps(std::int64_t steps) {
+  char buf[32];
+  if (steps >= 1'000'000)
+    std::snprintf(buf, sizeof buf, "%.2fM", steps / 1e6);
+  else if (steps >= 1'000)
+    std::snprintf(buf, sizeof buf, "%.1fk", steps / 1e3);
+  else
+    std::snprintf(buf, sizeof buf, "%lld", static_cast<long long>(steps));
+  return buf;
+}
+std::string human_time(double seconds) {
+  char buf[32];
+  const auto s = static_cast<long long>(seconds + 0.5);
+  if (s >= 3600)
+    std::snprintf(buf, sizeof buf, "%lldh%02lldm", s / 3600, (s / 60) % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%lldm%02llds", s / 60, s % 60);
+  return buf;
+}
+}  // namespace
+
+std::string format_progress(const TrainProgress& p) {
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "update %lld | stage %d | steps %s/%s | %.0f steps/s | ETA %s | success %.2f "
+                "(%d) | return %.3f | length %.1f | pg %.4f | vf %.4f | entropy %.3f | kl %.5f | "
+                "clip %.3f",
+                static_cast<long long>(p.update), p.stage, human_steps(p.env_steps).c_str(),
+                human_steps(p.total_env_steps).c_str(), p.steps_per_s, human_time(p.eta_s).c_str(),
+                p.success_rate, p.window, p.mean_return, p.mean_length, p.ppo.policy_loss,
+                p.ppo.value_loss, -p.ppo.entropy_loss, p.ppo.approx_kl, p.ppo.clip_fraction);
+  return buf;
+}
+
+std::string progress_csv_header() {
+  return "update,env_steps,stage,promoted,steps_per_s,eta_s,elapsed_s,episodes,success_rate,"
+         "window,rollout_episodes,mean_return,mean_length,policy_loss,value_loss,entropy,"
+         "approx_kl,clip_fraction,explained_variance,grad_norm,loss";
+}
+
+std::string progress_csv_row(const TrainProgress& p) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "%lld,%lld,%d,%d,%.1f,%.1f,%.2f,%lld,%.4f,%d,%d,%.5f,%.2f,%.6g,%.6g,%.6g,%.6g,"
+                "%.5f,%.5f,%.5g,%.6g",
+                static_cast<long long>(p.update), static_cast<long long>(p.env_steps), p.stage,
+                p.promoted ? 1 : 0, p.steps_per_s, p.eta_s, p.elapsed_s,
+                static_cast<long long>(p.episodes), p.success_rate, p.window, p.rollout_episodes,
+                p.mean_return, p.mean_length, p.ppo.policy_loss, p.ppo.value_loss,
+                -p.ppo.entropy_loss, p.ppo.approx_kl, p.ppo.clip_fraction,
+                p.ppo.explained_variance, p.ppo.grad_norm, p.ppo.loss);
+  return buf;
+}
+
+ProgressCsv::ProgressCsv(const std::filesystem::path& file) : file_(file) {
+  std::error_code ec;
+  const bool fresh = !std::filesystem::exists(file, ec) || std::filesystem::file_size(file, ec) == 0;
+  out_.open(file, std::ios::app);
+  if (!out_) throw Error(file.string() + ": cannot open the progress CSV for writing");
+  if (fresh) out_ << progress_csv_header() << '\n' << std::flush;
+}
+
+bool ProgressCsv::on_update(Trainer&, const TrainProgress& progress) {
+  out_ << progress_csv_row(progress) << '\n' << std::flush;
+  return false;
+}
+
+SaveCheckpoints::SaveCheckpoints(std::filesystem::path run_dir, std::string config_json, int keep)
+    : run_dir_(std::move(run_dir)), config_json_(std::move(config_json)), keep_(keep) {
+  std::filesystem::create_directories(run_dir_ / "checkpoints");
+}
+
+void SaveCheckpoints::on_checkpoint(Trainer& trainer) {
+  last_ = checkpoint_path(run_dir_, trainer.updates());
+  save_checkpoint(last_, trainer.checkpoint(config_json_));
+  if (keep_ <= 0) return;
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(run_dir_ / "checkpoints"))
+    if (entry.path().extension() == ".pbck") files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  std::error_code ec;
+  for (std::size_t i = 0; i + static_cast<std::size_t>(keep_) < files.size(); ++i)
+    std::filesystem::remove(files[i], ec);  // best effort: a stale file does no harm
+}
+
+void SaveCheckpoints::on_train_end(Trainer& trainer, const TrainProgress&) {
+  save_checkpoint(run_dir_ / "policy.pbck", trainer.export_policy(config_json_));
+}
+
+}  // namespace parkbench::rl

@@ -1,0 +1,321 @@
+#include "parkbench/rl/checkpoint.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <sstream>
+#include <vector>
+
+#include "binary_io.hpp"
+#include "parkbench/error.hpp"
+#include "parkbench/io/atomic_file.hpp"
+#include "parkbench/rl/network_io.hpp"
+
+namespace parkbench::rl {
+
+namespace {
+constexpr char kMagic[8] = {'P', 'B', 'C', 'K', 'P', 'T', '\0', '\n'};
+
+// One field list for writing, reading and comparing: visit(v, config) calls v(key, field) for
+// every field, so the three directions can never disagree on names or order.
+template <class V>
+void visit_env(V& v, EnvConfig& c) {
+  v("env.vehicle.wheelbase", c.vehicle.wheelbase);
+  v("env.vehicle.width", c.vehicle.width);
+  v("env.vehicle.length", c.vehicle.length);
+  v("env.vehicle.rear_overhang", c.vehicle.rear_overhang);
+  v("env.vehicle.front_overhang", c.vehicle.front_overhang);
+  v("env.vehicle.max_steer_rad", c.vehicle.max_steer_rad);
+  v("env.vehicle.crop_l", c.vehicle.crop_l);
+  v("env.vehicle.crop_w", c.vehicle.crop_w);
+  v("env.actions.dt_s", c.actions.dt_s);
+  for (std::size_t i = 0; i < c.actions.primitives.size(); ++i) {
+    const std::string p = "env.actions.primitive" + std::to_string(i);
+    v((p + ".dsteer_deg").c_str(), c.actions.primitives[i].dsteer_deg);
+    v((p + ".speed_mps").c_str(), c.actions.primitives[i].speed_mps);
+  }
+  v("env.reward.goal", c.reward.goal);
+  v("env.reward.collision", c.reward.collision);
+  v("env.reward.out_of_bounds", c.reward.out_of_bounds);
+  v("env.reward.direction_change", c.reward.direction_change);
+  v("env.reward.idle", c.reward.idle);
+  v("env.reward.time", c.reward.time);
+  v("env.observation.max_points", c.observation.max_points);
+  v("env.observation.sensing_range_m", c.observation.sensing_range_m);
+  v("env.collision.cell_size_m", c.collision.cell_size_m);
+  v("env.goal_position_tol_m", c.goal_position_tol_m);
+  v("env.goal_heading_tol_rad", c.goal_heading_tol_rad);
+  v("env.max_episode_steps", c.max_episode_steps);
+  v("env.bounds_margin_m", c.bounds_margin_m);
+}
+
+template <class V>
+void visit_chunking(V& v, ActionChunkingConfig& c) {
+  v("chunking.horizon", c.horizon);
+  v("chunking.mode", c.mode);
+}
+
+template <class V>
+void visit_network(V& v, NetworkConfig& c) {
+  v("network.ego_dim", c.ego_dim);
+  v("network.max_points", c.max_points);
+  v("network.point_dim", c.point_dim);
+  v("network.embed_dim", c.embed_dim);
+  v("network.num_heads", c.num_heads);
+  v("network.point_hidden", c.point_hidden);
+  v("network.ego_hidden", c.ego_hidden);
+  v("network.trunk_hidden", c.trunk_hidden);
+  v("network.trunk_layers", c.trunk_layers);
+  v("network.action_heads", c.action_heads);
+  v("network.action_choices", c.action_choices);
+  v("network.shared_trunk", c.shared_trunk);
+  v("network.layer_norm", c.layer_norm);
+  v("network.encoder_activation", c.encoder_activation);
+  v("network.trunk_activation", c.trunk_activation);
+}
+
+template <class V>
+void visit_state(V& v, TrainerState& t, CurriculumState& c) {
+  v("trainer.updates", t.updates);
+  v("trainer.env_steps", t.env_steps);
+  v("trainer.episodes", t.episodes);
+  v("trainer.seed", t.seed);
+  for (int i = 0; i < 4; ++i) v(("trainer.rng" + std::to_string(i)).c_str(), t.rng[i]);
+  v("curriculum.stage", c.stage);
+  v("curriculum.stage_start_env_steps", c.stage_start_env_steps);
+  v("curriculum.episodes_in_stage", c.episodes_in_stage);
+}
+
+std::string format(double x) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+template <class T>
+std::string format(const T& x) {
+  if constexpr (std::is_enum_v<T>)
+    return std::to_string(static_cast<long long>(x));
+  else if constexpr (std::is_same_v<T, bool>)
+    return x ? "1" : "0";
+  else
+    return std::to_string(x);
+}
+
+//! Collects "key value" pairs in visiting order.
+struct Writer {
+  std::vector<std::pair<std::string, std::string>> fields;
+  template <class T>
+  void operator()(const char* key, T& value) {
+    fields.emplace_back(key, format(value));
+  }
+};
+
+//! Parses each field from the meta map; a missing or malformed value names the key.
+struct Reader {
+  const std::map<std::string, std::string>& meta;
+  const std::string& context;
+  const std::string& text(const char* key) const {
+    const auto it = meta.find(key);
+    if (it == meta.end()) throw Error(context + ": meta field '" + key + "' is missing");
+    return it->second;
+  }
+  [[noreturn]] void bad(const char* key, const std::string& value) const {
+    throw Error(context + ": meta field '" + key + "' has a malformed value '" + value + "'");
+  }
+  template <class T>
+  void operator()(const char* key, T& value) const {
+    const std::string& s = text(key);
+    char* end = nullptr;
+    errno = 0;
+    if constexpr (std::is_floating_point_v<T>) {
+      value = std::strtod(s.c_str(), &end);
+    } else if constexpr (std::is_same_v<T, std::uint64_t>) {
+      value = std::strtoull(s.c_str(), &end, 10);
+    } else {
+      const long long x = std::strtoll(s.c_str(), &end, 10);
+      if constexpr (std::is_enum_v<T> || std::is_same_v<T, bool>)
+        value = static_cast<T>(x);
+      else
+        value = static_cast<T>(x);
+    }
+    if (s.empty() || errno != 0 || end != s.c_str() + s.size()) bad(key, s);
+  }
+};
+
+std::map<std::string, std::string> parse_meta(const std::string& text, const std::string& context) {
+  std::map<std::string, std::string> meta;
+  std::istringstream in(text);
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.empty()) continue;
+    const auto space = line.find(' ');
+    if (space == std::string::npos || space == 0)
+      throw Error(context + ": meta line " + std::to_string(number) + " is not 'key value': '" +
+                  line + "'");
+    meta[line.substr(0, space)] = line.substr(space + 1);
+  }
+  return meta;
+}
+
+void put_section(binary::ByteWriter& w, const std::string& name, const std::string& payload) {
+  w.put(static_cast<std::uint32_t>(name.size()));
+  w.put_bytes(name.data(), name.size());
+  w.put(static_cast<std::uint64_t>(payload.size()));
+  w.put_bytes(payload.data(), payload.size());
+}
+}  // namespace
+
+std::string serialize_checkpoint(const Checkpoint& checkpoint) {
+  Checkpoint c = checkpoint;  // the visitors take non-const references
+  Writer meta;
+  std::string kind = c.is_policy() ? "policy" : "checkpoint";
+  meta.fields.emplace_back("kind", kind);
+  meta.fields.emplace_back("format", "parkbench checkpoint v" + std::to_string(kCheckpointVersion));
+  c.network_config = read_network_config(c.network, "checkpoint network");
+  visit_env(meta, c.env);
+  visit_chunking(meta, c.chunking);
+  visit_network(meta, c.network_config);
+  visit_state(meta, c.trainer, c.curriculum);
+  std::string meta_text;
+  for (const auto& [key, value] : meta.fields) meta_text += key + " " + value + "\n";
+
+  std::vector<std::pair<std::string, const std::string*>> sections;
+  const std::string window(c.curriculum.window.begin(), c.curriculum.window.end());
+  binary::ByteWriter w;
+  w.put_bytes(kMagic, sizeof kMagic);
+  w.put(kCheckpointVersion);
+  const std::uint32_t count = c.is_policy() ? 4 : 5;
+  w.put(count);
+  put_section(w, "meta", meta_text);
+  put_section(w, "network", c.network);
+  if (!c.is_policy()) put_section(w, "optimizer", c.optimizer);
+  put_section(w, "curriculum_window", window);
+  put_section(w, "config_json", c.config_json);
+  const std::uint64_t hash = fnv1a64(w.str().data(), w.str().size());
+  w.put(hash);
+  return std::move(w.str());
+}
+
+Checkpoint deserialize_checkpoint(std::string_view bytes, const std::string& context) {
+  binary::ByteReader r(bytes, context);
+  char magic[8];
+  r.get_bytes(magic, sizeof magic, "magic");
+  if (std::memcmp(magic, kMagic, sizeof magic) != 0)
+    throw Error(context + ": not a parkbench checkpoint (bad magic)");
+  const auto version = r.get<std::uint32_t>("version");
+  if (version != kCheckpointVersion)
+    throw Error(context + ": checkpoint version " + std::to_string(version) +
+                " is not supported (this build reads version " +
+                std::to_string(kCheckpointVersion) + ")");
+  if (bytes.size() < sizeof(std::uint64_t) + 16)
+    throw Error(context + ": truncated checkpoint");
+  std::uint64_t stored_hash;
+  std::memcpy(&stored_hash, bytes.data() + bytes.size() - sizeof stored_hash, sizeof stored_hash);
+  const std::size_t body = bytes.size() - sizeof stored_hash;
+  const auto count = r.get<std::uint32_t>("section count");
+  std::map<std::string, std::string> sections;
+  for (std::uint32_t i = 0; i < count; ++i) {
+    const auto name_size = r.get<std::uint32_t>("section name length");
+    if (name_size > 64) throw Error(context + ": corrupt section header");
+    std::string name(name_size, '\0');
+    r.get_bytes(name.data(), name_size, "section name");
+    const auto size = r.get<std::uint64_t>("section length");
+    if (size > r.remaining()) throw Error(context + ": truncated in section '" + name + "'");
+    std::string payload(size, '\0');
+    r.get_bytes(payload.data(), size, "section payload");
+    sections[name] = std::move(payload);
+  }
+  if (r.remaining() != sizeof stored_hash)
+    throw Error(context + ": truncated or has trailing bytes (" +
+                std::to_string(r.remaining()) + " bytes after the sections, expected 8)");
+  if (fnv1a64(bytes.data(), body) != stored_hash)
+    throw Error(context + ": checksum mismatch (the file is corrupt)");
+
+  auto section = [&](const char* name) -> std::string& {
+    const auto it = sections.find(name);
+    if (it == sections.end()) throw Error(context + ": section '" + name + "' is missing");
+    return it->second;
+  };
+  Checkpoint c;
+  const auto meta = parse_meta(section("meta"), context);
+  Reader reader {meta, context};
+  visit_env(reader, c.env);
+  visit_chunking(reader, c.chunking);
+  visit_state(reader, c.trainer, c.curriculum);
+  c.network = std::move(section("network"));
+  c.network_config = read_network_config(c.network, context + " (network)");
+  const std::string kind = reader.text("kind");
+  if (kind == "checkpoint")
+    c.optimizer = std::move(section("optimizer"));
+  else if (kind != "policy")
+    throw Error(context + ": meta field 'kind' = '" + kind + "' (expected checkpoint or policy)");
+  const std::string& window = section("curriculum_window");
+  c.curriculum.window.assign(window.begin(), window.end());
+  c.config_json = std::move(section("config_json"));
+  // The meta copy of the network config must agree with the blob's.
+  NetworkConfig meta_network;
+  visit_network(reader, meta_network);
+  if (meta_network != c.network_config)
+    throw Error(context + ": the meta network fields disagree with the network blob");
+  return c;
+}
+
+void save_checkpoint(const std::filesystem::path& file, const Checkpoint& checkpoint) {
+  io::write_file_atomically(file, serialize_checkpoint(checkpoint));
+}
+
+Checkpoint load_checkpoint(const std::filesystem::path& file) {
+  return deserialize_checkpoint(io::read_file(file), file.string());
+}
+
+std::filesystem::path checkpoint_path(const std::filesystem::path& run_dir, std::int64_t updates) {
+  char name[40];
+  std::snprintf(name, sizeof name, "update_%08lld.pbck", static_cast<long long>(updates));
+  return run_dir / "checkpoints" / name;
+}
+
+std::filesystem::path latest_checkpoint(const std::filesystem::path& run_dir) {
+  const std::filesystem::path dir = run_dir / "checkpoints";
+  std::filesystem::path best;
+  std::error_code ec;
+  if (std::filesystem::is_directory(dir, ec)) {
+    for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+      const std::string name = entry.path().filename().string();
+      if (name.rfind("update_", 0) == 0 && entry.path().extension() == ".pbck" &&
+          (best.empty() || name > best.filename().string()))
+        best = entry.path();
+    }
+  }
+  if (best.empty()) throw Error(dir.string() + ": no checkpoint (update_*.pbck) to resume from");
+  return best;
+}
+
+void check_compatible(const Checkpoint& checkpoint, const EnvConfig& env,
+                      const ActionChunkingConfig& chunking, const NetworkConfig& network,
+                      const std::string& context) {
+  Checkpoint a = checkpoint;
+  EnvConfig env_b = env;
+  ActionChunkingConfig chunking_b = chunking;
+  NetworkConfig network_b = network;
+  Writer wa, wb;
+  visit_env(wa, a.env);
+  visit_chunking(wa, a.chunking);
+  visit_network(wa, a.network_config);
+  visit_env(wb, env_b);
+  visit_chunking(wb, chunking_b);
+  visit_network(wb, network_b);
+  for (std::size_t i = 0; i < wa.fields.size(); ++i) {
+    // The step limit follows the curriculum stage, so it is not part of compatibility.
+    if (wa.fields[i].first == "env.max_episode_steps") continue;
+    if (wa.fields[i].second != wb.fields[i].second)
+      throw Error(context + ": " + wa.fields[i].first + " = " + wa.fields[i].second +
+                  " in the checkpoint, " + wb.fields[i].second + " in the config");
+  }
+}
+
+}  // namespace parkbench::rl

@@ -1,0 +1,66 @@
+#include "parkbench/rl/linear.hpp"
+
+#include <Eigen/QR>
+
+namespace parkbench::rl {
+
+template <class S>
+void orthogonal_init(Eigen::Ref<Mat<S>> m, Rng& rng, double gain) {
+  const Eigen::Index rows = m.rows(), cols = m.cols();
+  if (rows == 0 || cols == 0) return;
+  // torch: QR of the taller orientation, so Q has orthonormal columns; transposed back after.
+  const bool transpose = rows < cols;
+  const Eigen::Index r = transpose ? cols : rows, c = transpose ? rows : cols;
+  Eigen::MatrixXd a(r, c);
+  for (Eigen::Index j = 0; j < c; ++j)
+    for (Eigen::Index i = 0; i < r; ++i) a(i, j) = rng.normal();
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr(a);
+  Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(r, c);
+  const Eigen::MatrixXd rr = qr.matrixQR();
+  for (Eigen::Index j = 0; j < c; ++j)
+    if (rr(j, j) < 0.0) q.col(j) = -q.col(j);  // sign(diag R) makes the result uniform
+  q *= gain;
+  if (transpose)
+    m = q.transpose().cast<S>();
+  else
+    m = q.cast<S>();
+}
+
+template <class S>
+Linear<S>::Linear(Parameters<S>& params, int in, int out, const std::string& name)
+    : in_(in), out_(out) {
+  weight_offset_ = params.add(name + ".weight", out, in);
+  bias_offset_ = params.add(name + ".bias", out, 1);
+}
+
+template <class S>
+void Linear<S>::init_orthogonal(Parameters<S>& params, Rng& rng, double gain) const {
+  orthogonal_init<S>(params.value(weight_offset_, out_, in_), rng, gain);
+  params.value(bias_offset_, out_, 1).setZero();
+}
+
+template <class S>
+void Linear<S>::forward(const Parameters<S>& params, const Eigen::Ref<const Mat<S>>& x,
+                        Mat<S>& y) const {
+  y.resize(out_, x.cols());
+  y.noalias() = weight(params) * x;
+  y.colwise() += bias(params).col(0);
+}
+
+template <class S>
+void Linear<S>::backward(Parameters<S>& params, const Eigen::Ref<const Mat<S>>& x,
+                         const Eigen::Ref<const Mat<S>>& dy, Mat<S>* dx) const {
+  params.gradient(weight_offset_, out_, in_).noalias() += dy * x.transpose();
+  params.gradient(bias_offset_, out_, 1).col(0) += dy.rowwise().sum();
+  if (dx) {
+    dx->resize(in_, dy.cols());
+    dx->noalias() = weight(params).transpose() * dy;
+  }
+}
+
+template void orthogonal_init<float>(Eigen::Ref<Mat<float>>, Rng&, double);
+template void orthogonal_init<double>(Eigen::Ref<Mat<double>>, Rng&, double);
+template class Linear<float>;
+template class Linear<double>;
+
+}  // namespace parkbench::rl

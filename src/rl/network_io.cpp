@@ -1,0 +1,145 @@
+#include "parkbench/rl/network_io.hpp"
+
+#include <array>
+#include <cstring>
+
+#include "binary_io.hpp"
+#include "parkbench/error.hpp"
+#include "parkbench/io/atomic_file.hpp"
+
+namespace parkbench::rl {
+
+namespace {
+constexpr char kMagic[8] = {'P', 'B', 'N', 'E', 'T', '\0', '\0', '\0'};
+constexpr std::uint32_t kVersion = 1;
+constexpr std::size_t kConfigFields = 15;
+
+std::array<std::int32_t, kConfigFields> config_fields(const NetworkConfig& c) {
+  return {c.ego_dim, c.max_points, c.point_dim, c.embed_dim, c.num_heads,
+          c.point_hidden, c.ego_hidden, c.trunk_hidden, c.trunk_layers, c.action_heads,
+          c.action_choices, c.shared_trunk ? 1 : 0, c.layer_norm ? 1 : 0,
+          static_cast<std::int32_t>(c.encoder_activation),
+          static_cast<std::int32_t>(c.trunk_activation)};
+}
+
+NetworkConfig config_from_fields(const std::array<std::int32_t, kConfigFields>& f) {
+  NetworkConfig c;
+  c.ego_dim = f[0];
+  c.max_points = f[1];
+  c.point_dim = f[2];
+  c.embed_dim = f[3];
+  c.num_heads = f[4];
+  c.point_hidden = f[5];
+  c.ego_hidden = f[6];
+  c.trunk_hidden = f[7];
+  c.trunk_layers = f[8];
+  c.action_heads = f[9];
+  c.action_choices = f[10];
+  c.shared_trunk = f[11] != 0;
+  c.layer_norm = f[12] != 0;
+  c.encoder_activation = static_cast<Activation>(f[13]);
+  c.trunk_activation = static_cast<Activation>(f[14]);
+  return c;
+}
+
+struct Header {
+  NetworkConfig config;
+  std::uint64_t count {0};
+  std::uint64_t checksum {0};
+};
+
+Header read_header(binary::ByteReader& r) {
+  const std::string& context = r.context();
+  char magic[8];
+  r.get_bytes(magic, sizeof(magic), "magic");
+  if (std::memcmp(magic, kMagic, sizeof(kMagic)) != 0)
+    throw Error(context + ": not a parkbench network (bad magic)");
+  const auto version = r.get<std::uint32_t>("version");
+  if (version != kVersion)
+    throw Error(context + ": unsupported network format version " + std::to_string(version) +
+                " (expected " + std::to_string(kVersion) + ")");
+  std::array<std::int32_t, kConfigFields> fields {};
+  for (auto& field : fields) field = r.get<std::int32_t>("network config");
+  Header header;
+  header.config = config_from_fields(fields);
+  try {
+    header.config.validate();
+  } catch (const Error& e) {
+    throw Error(context + ": invalid stored network config: " + e.what());
+  }
+  header.count = r.get<std::uint64_t>("parameter count");
+  header.checksum = r.get<std::uint64_t>("checksum");
+  return header;
+}
+
+void read_payload(binary::ByteReader& r, const Header& header, Vec<float>& values) {
+  const std::string& context = r.context();
+  if (header.count != static_cast<std::uint64_t>(values.size()))
+    throw Error(context + ": stores " + std::to_string(header.count) +
+                " parameters, the network has " + std::to_string(values.size()));
+  const std::size_t bytes = static_cast<std::size_t>(header.count) * sizeof(float);
+  if (r.remaining() != bytes)
+    throw Error(context + ": parameter payload is " + std::to_string(r.remaining()) +
+                " bytes, expected " + std::to_string(bytes) +
+                (r.remaining() < bytes ? " (truncated)" : " (trailing bytes)"));
+  if (fnv1a64(r.current(), bytes) != header.checksum)
+    throw Error(context + ": checksum mismatch (corrupt parameters)");
+  r.get_bytes(values.data(), bytes, "parameters");
+}
+}  // namespace
+
+std::uint64_t fnv1a64(const void* data, std::size_t size) {
+  std::uint64_t hash = 0xcbf29ce484222325ULL;
+  const auto* bytes = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < size; ++i) {
+    hash ^= bytes[i];
+    hash *= 0x100000001b3ULL;
+  }
+  return hash;
+}
+
+std::string serialize_network(const PolicyNetwork& network) {
+  binary::ByteWriter w;
+  w.put_bytes(kMagic, sizeof(kMagic));
+  w.put(kVersion);
+  for (const std::int32_t field : config_fields(network.config())) w.put(field);
+  const Vec<float>& values = network.parameters();
+  const std::size_t bytes = static_cast<std::size_t>(values.size()) * sizeof(float);
+  w.put(static_cast<std::uint64_t>(values.size()));
+  w.put(fnv1a64(values.data(), bytes));
+  w.put_bytes(values.data(), bytes);
+  return std::move(w.str());
+}
+
+NetworkConfig read_network_config(std::string_view bytes, const std::string& context) {
+  binary::ByteReader r(bytes, context);
+  return read_header(r).config;
+}
+
+PolicyNetwork deserialize_network(std::string_view bytes, const std::string& context) {
+  binary::ByteReader r(bytes, context);
+  const Header header = read_header(r);
+  PolicyNetwork network(header.config);
+  read_payload(r, header, network.parameters());
+  return network;
+}
+
+void load_parameters(PolicyNetwork& network, std::string_view bytes, const std::string& context) {
+  binary::ByteReader r(bytes, context);
+  const Header header = read_header(r);
+  if (header.config != network.config())
+    throw Error(context + ": stored network architecture differs from this network's");
+  Vec<float> values(network.parameters().size());
+  read_payload(r, header, values);  // into a copy, so a failure leaves the network untouched
+  network.parameters() = values;
+}
+
+void save_network(const std::filesystem::path& path, const PolicyNetwork& network) {
+  io::write_file_atomically(path, serialize_network(network));
+}
+
+PolicyNetwork load_network(const std::filesystem::path& path) {
+  return deserialize_network(io::read_file(path), path.string());
+}
+
+}  // namespace parkbench::rl

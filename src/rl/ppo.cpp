@@ -1,0 +1,166 @@
+#include "parkbench/rl/ppo.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "parkbench/error.hpp"
+#include "parkbench/rl/grad_clip.hpp"
+
+namespace parkbench::rl {
+
+namespace {
+void require(bool ok, const char* field, double value, const char* reason) {
+  if (!ok) throw Error(parkbench::detail::field_message("PpoConfig", field, value, reason));
+}
+}  // namespace
+
+void PpoConfig::validate() const {
+  require(n_steps > 0, "n_steps", n_steps, "must be > 0");
+  require(batch_size > 0, "batch_size", batch_size, "must be > 0");
+  require(n_epochs > 0, "n_epochs", n_epochs, "must be > 0");
+  require(gamma >= 0.0 && gamma <= 1.0, "gamma", gamma, "must lie in [0, 1]");
+  require(gae_lambda >= 0.0 && gae_lambda <= 1.0, "gae_lambda", gae_lambda, "must lie in [0, 1]");
+  require(clip_range > 0.0 && std::isfinite(clip_range), "clip_range", clip_range, "must be > 0");
+  if (clip_range_vf)
+    require(*clip_range_vf > 0.0, "clip_range_vf", *clip_range_vf, "must be > 0 (or null)");
+  require(ent_coef >= 0.0 && std::isfinite(ent_coef), "ent_coef", ent_coef, "must be >= 0");
+  require(vf_coef >= 0.0 && std::isfinite(vf_coef), "vf_coef", vf_coef, "must be >= 0");
+  require(max_grad_norm > 0.0, "max_grad_norm", max_grad_norm, "must be > 0");
+  if (target_kl) require(*target_kl > 0.0, "target_kl", *target_kl, "must be > 0 (or null)");
+  require(learning_rate > 0.0 && std::isfinite(learning_rate), "learning_rate", learning_rate,
+          "must be > 0");
+}
+
+float sample_actions(const float* logits, int heads, int choices, Rng& rng, int* actions) {
+  double log_prob = 0.0;
+  for (int k = 0; k < heads; ++k) {
+    const float* z = logits + k * choices;
+    const double lse = detail::log_sum_exp(z, choices);
+    const double u = rng.uniform();
+    double cdf = 0.0;
+    int chosen = choices - 1;  // rounding may leave the CDF a hair below 1
+    for (int j = 0; j < choices; ++j) {
+      cdf += std::exp(z[j] - lse);
+      if (u < cdf) {
+        chosen = j;
+        break;
+      }
+    }
+    actions[k] = chosen;
+    log_prob += z[chosen] - lse;
+  }
+  return static_cast<float>(log_prob);
+}
+
+float greedy_actions(const float* logits, int heads, int choices, int* actions) {
+  double log_prob = 0.0;
+  for (int k = 0; k < heads; ++k) {
+    const float* z = logits + k * choices;
+    actions[k] = static_cast<int>(std::max_element(z, z + choices) - z);
+    log_prob += z[actions[k]] - detail::log_sum_exp(z, choices);
+  }
+  return static_cast<float>(log_prob);
+}
+
+namespace {
+AdamConfig adam_config(const PpoConfig& config) {
+  config.validate();
+  AdamConfig adam;
+  adam.learning_rate = config.learning_rate;
+  return adam;
+}
+
+//! 1 - Var(y - y_pred) / Var(y), NaN-free: 0 when Var(y) = 0 (SB3 returns NaN there).
+double explained_variance(const std::vector<float>& values, const std::vector<float>& returns) {
+  const auto n = static_cast<double>(returns.size());
+  if (n < 2) return 0.0;
+  double mean_y = 0.0, mean_d = 0.0;
+  for (std::size_t i = 0; i < returns.size(); ++i) {
+    mean_y += returns[i];
+    mean_d += returns[i] - values[i];
+  }
+  mean_y /= n;
+  mean_d /= n;
+  double var_y = 0.0, var_d = 0.0;
+  for (std::size_t i = 0; i < returns.size(); ++i) {
+    var_y += (returns[i] - mean_y) * (returns[i] - mean_y);
+    const double d = returns[i] - values[i] - mean_d;
+    var_d += d * d;
+  }
+  return var_y <= 0.0 ? 0.0 : 1.0 - var_d / var_y;
+}
+}  // namespace
+
+Ppo::Ppo(PolicyNetwork& network, const PpoConfig& config)
+    : network_(network), config_(config),
+      adam_(adam_config(config), network.num_parameters()) {}
+
+UpdateStats Ppo::update(const RolloutBuffer& buffer, Rng& rng) {
+  UpdateStats stats;
+  const NetworkConfig& net = network_.config();
+  const PpoLossParams params = config_.loss_params();
+  const int total = buffer.size();
+  double pg_sum = 0.0, vl_sum = 0.0, ent_sum = 0.0, clip_sum = 0.0, norm_sum = 0.0;
+  int counted = 0;
+  for (int epoch = 0; epoch < config_.n_epochs && !stats.early_stopped; ++epoch) {
+    buffer.shuffled_indices(rng, indices_);
+    double kl_sum = 0.0;
+    int kl_count = 0;
+    for (int begin = 0; begin < total; begin += config_.batch_size) {
+      const int count = std::min(config_.batch_size, total - begin);
+      buffer.gather(indices_, begin, count, minibatch_);
+      advantages_.resize(static_cast<std::size_t>(count));
+      if (config_.normalize_advantage)
+        normalize_advantages(minibatch_.advantages.data(), count, advantages_.data());
+      else
+        std::copy_n(minibatch_.advantages.data(), count, advantages_.data());
+
+      network_.forward(minibatch_.observations, cache_, output_);
+      dlogits_.resize(net.logits_size(), count);
+      dvalues_.resize(count);
+      PpoBatch<float> batch;
+      batch.size = count;
+      batch.heads = net.action_heads;
+      batch.choices = net.action_choices;
+      batch.logits = output_.logits.data();
+      batch.values = output_.values.data();
+      batch.actions = minibatch_.actions.data();
+      batch.old_log_probs = minibatch_.old_log_probs.data();
+      batch.old_values = minibatch_.old_values.data();
+      batch.advantages = advantages_.data();
+      batch.returns = minibatch_.returns.data();
+      const PpoLossTerms terms = ppo_loss(batch, params, dlogits_.data(), dvalues_.data());
+      pg_sum += terms.policy_loss;
+      vl_sum += terms.value_loss;
+      ent_sum += terms.entropy_loss;
+      clip_sum += terms.clip_fraction;
+      kl_sum += terms.approx_kl;
+      ++kl_count;
+      ++counted;
+      stats.loss = terms.loss;
+      // SB3 checks the KL of this minibatch before stepping and stops the whole update.
+      if (config_.target_kl && terms.approx_kl > 1.5 * *config_.target_kl) {
+        stats.early_stopped = true;
+        break;
+      }
+      network_.zero_grad();
+      network_.backward(cache_, dlogits_, dvalues_);
+      norm_sum += clip_grad_norm(network_.gradients(), static_cast<float>(config_.max_grad_norm));
+      adam_.step(network_.parameters(), network_.gradients());
+      ++stats.minibatches;
+    }
+    stats.approx_kl = kl_count ? kl_sum / kl_count : 0.0;
+    ++stats.epochs;
+  }
+  if (counted) {
+    stats.policy_loss = pg_sum / counted;
+    stats.value_loss = vl_sum / counted;
+    stats.entropy_loss = ent_sum / counted;
+    stats.clip_fraction = clip_sum / counted;
+  }
+  if (stats.minibatches) stats.grad_norm = norm_sum / stats.minibatches;
+  stats.explained_variance = explained_variance(buffer.values(), buffer.returns());
+  return stats;
+}
+
+}  // namespace parkbench::rl

@@ -1,0 +1,279 @@
+#include "parkbench/rl/trainer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <string>
+
+#include "parkbench/error.hpp"
+#include "parkbench/rl/network_io.hpp"
+
+namespace parkbench::rl {
+
+void TrainConfig::validate() const {
+  auto fail = [](const char* field, auto value, const char* reason) {
+    throw Error(parkbench::detail::field_message("TrainConfig", field, value, reason));
+  };
+  env.validate();
+  chunking.validate();
+  curriculum.validate();
+  ppo.validate();
+  if (num_envs <= 0) fail("num_envs", num_envs, "must be > 0");
+  if (num_threads <= 0) fail("num_threads", num_threads, "must be > 0");
+  if (total_env_steps <= 0) fail("total_env_steps", total_env_steps, "must be > 0");
+  if (checkpoint_every < 0) fail("checkpoint_every", checkpoint_every, "must be >= 0");
+  if (start_stage < 1 || start_stage > static_cast<int>(curriculum.stages.size()))
+    fail("start_stage", start_stage, "must lie in [1, number of curriculum stages]");
+}
+
+NetworkConfig effective_network_config(const TrainConfig& config, const ObservationSpace& obs,
+                                       const ActionSpace& actions) {
+  NetworkConfig n = config.network;
+  n.ego_dim = obs.ego_dim;
+  n.max_points = obs.max_points;
+  n.point_dim = obs.point_dim;
+  n.action_heads = actions.heads;
+  n.action_choices = actions.choices;
+  n.validate();
+  return n;
+}
+
+namespace {
+std::unique_ptr<Environment> make_env(const WorldSet& worlds, const TrainConfig& config,
+                                      int stage, const CurriculumConfig& curriculum) {
+  auto env = std::make_unique<ParkingEnv>(worlds, config.env);
+  apply_curriculum_stage(*env, curriculum, stage);
+  return std::make_unique<ActionChunking>(std::move(env), config.chunking);
+}
+
+CurriculumConfig checked(const TrainConfig& config) {
+  config.validate();
+  return config.curriculum;
+}
+}  // namespace
+
+Trainer::Trainer(const TrainConfig& config, WorldSet worlds)
+    : config_(config), worlds_(std::move(worlds)), rng_(config.seed),
+      curriculum_(checked(config)) {
+  if (worlds_.empty()) throw Error("Trainer: no scenarios to train on");
+  VectorEnvConfig vec;
+  vec.num_envs = config_.num_envs;
+  vec.num_threads = config_.num_threads;
+  const int stage = config_.start_stage;
+  envs_ = std::make_unique<VectorEnv>(
+      [this, stage](int) { return make_env(worlds_, config_, stage, config_.curriculum); }, vec);
+  network_config_ =
+      effective_network_config(config_, envs_->observation_space(), envs_->action_space());
+  network_ = std::make_unique<PolicyNetwork>(network_config_, rng_.split());
+  ppo_ = std::make_unique<Ppo>(*network_, config_.ppo);
+  buffer_ = std::make_unique<RolloutBuffer>(network_config_, config_.ppo.n_steps, config_.num_envs);
+  if (stage > 1) {
+    CurriculumState s;
+    s.stage = stage;
+    curriculum_.restore(s);
+  }
+  curriculum_.set_promotion_callback([this](const PromotionEvent& e) { promotions_.push_back(e); });
+  envs_->set_episode_callback(
+      [this](const EpisodeStats& stats, const StepInfo&) { on_episode(stats); });
+  act_batch_.resize(network_config_, config_.num_envs);
+  actions_.assign(static_cast<std::size_t>(config_.num_envs * network_config_.action_heads), 0);
+  last_values_.assign(static_cast<std::size_t>(config_.num_envs), 0.0f);
+  log_probs_.assign(static_cast<std::size_t>(config_.num_envs), 0.0f);
+  final_envs_.reserve(static_cast<std::size_t>(config_.num_envs));
+}
+
+Trainer::~Trainer() = default;
+
+void Trainer::on_episode(const EpisodeStats& stats) {
+  curriculum_.record_episode(stats.success);
+  ++episodes_;
+  ++rollout_episodes_;
+  rollout_return_ += stats.episode_return;
+  rollout_length_ += stats.length;
+}
+
+// Re-seeding every env from the trainer's RNG at checkpoint boundaries makes the env state a
+// function of the checkpointed state alone: a resumed run then repeats the uninterrupted one.
+void Trainer::sync_envs() {
+  curriculum_.apply(*envs_);
+  envs_->reset(rng_.split());
+  seen_vec_steps_ = envs_->env_steps();
+  synced_ = true;
+}
+
+void Trainer::collect_rollout() {
+  const int n = config_.num_envs;
+  const int heads = network_config_.action_heads;
+  const int choices = network_config_.action_choices;
+  const int row = network_config_.logits_size();
+  const auto gamma = static_cast<float>(config_.ppo.gamma);
+  buffer_->reset();
+  rollout_episodes_ = 0;
+  rollout_return_ = rollout_length_ = 0.0;
+  while (!buffer_->full()) {
+    for (int e = 0; e < n; ++e) {
+      const Observation& obs = envs_->result(e).observation;
+      act_batch_.set(e, obs);
+      buffer_->set_observation(e, obs);
+    }
+    network_->forward(act_batch_, act_cache_, act_out_);
+    for (int e = 0; e < n; ++e)
+      log_probs_[static_cast<std::size_t>(e)] =
+          sample_actions(act_out_.logits.data() + static_cast<long>(e) * row, heads, choices, rng_,
+                         actions_.data() + static_cast<long>(e) * heads);
+    envs_->step(actions_.data());
+    // SB3's truncation handling: a time-limit end is not a terminal state, so its reward gets
+    // gamma * V(final observation) added, as if the episode went on.
+    final_envs_.clear();
+    for (int e = 0; e < n; ++e)
+      if (envs_->truncated()[e] && !envs_->terminated()[e]) final_envs_.push_back(e);
+    if (!final_envs_.empty()) {
+      final_batch_.resize(network_config_, static_cast<int>(final_envs_.size()));
+      for (std::size_t k = 0; k < final_envs_.size(); ++k)
+        final_batch_.set(static_cast<int>(k), envs_->final_observation(final_envs_[k]));
+      network_->forward(final_batch_, act_cache_, final_out_);
+    }
+    std::size_t next_final = 0;
+    for (int e = 0; e < n; ++e) {
+      float reward = static_cast<float>(envs_->rewards()[e]);
+      if (next_final < final_envs_.size() && final_envs_[next_final] == e)
+        reward += gamma * final_out_.values[static_cast<long>(next_final++)];
+      buffer_->set_transition(e, actions_.data() + static_cast<long>(e) * heads,
+                              log_probs_[static_cast<std::size_t>(e)], act_out_.values[e], reward,
+                              envs_->done(e));
+    }
+    buffer_->advance();
+    env_steps_ += envs_->env_steps() - seen_vec_steps_;
+    seen_vec_steps_ = envs_->env_steps();
+  }
+  for (int e = 0; e < n; ++e) act_batch_.set(e, envs_->result(e).observation);
+  network_->forward(act_batch_, act_cache_, act_out_);
+  for (int e = 0; e < n; ++e) last_values_[static_cast<std::size_t>(e)] = act_out_.values[e];
+  buffer_->compute_returns_and_advantages(last_values_.data(), config_.ppo.gamma,
+                                          config_.ppo.gae_lambda);
+}
+
+TrainProgress Trainer::train_with(const std::vector<TrainCallback*>& callbacks) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  stop_.store(false);
+  for (TrainCallback* cb : callbacks) cb->on_train_begin(*this);
+  TrainProgress progress;
+  progress.env_steps = env_steps_;
+  progress.update = updates_;
+  progress.stage = curriculum_.stage();
+  progress.total_env_steps = config_.total_env_steps;
+  bool at_boundary = true;
+  bool stop = false;
+  while (env_steps_ < config_.total_env_steps && !stop && !stop_.load()) {
+    if (!synced_) sync_envs();
+    const auto t0 = Clock::now();
+    const std::int64_t steps_before = env_steps_;
+    collect_rollout();
+    const auto t1 = Clock::now();
+    progress.ppo = ppo_->update(*buffer_, rng_);
+    progress.collect_s = std::chrono::duration<double>(t1 - t0).count();
+    progress.learn_s = std::chrono::duration<double>(Clock::now() - t1).count();
+    ++updates_;
+    const int stage_before = curriculum_.stage();
+    if (curriculum_.maybe_promote(env_steps_)) curriculum_.apply(*envs_);
+    const double dt = std::chrono::duration<double>(Clock::now() - t0).count();
+
+    progress.update = updates_;
+    progress.env_steps = env_steps_;
+    progress.episodes = episodes_;
+    progress.stage = curriculum_.stage();
+    progress.promoted = progress.stage != stage_before;
+    progress.success_rate = curriculum_.success_rate();
+    progress.window = curriculum_.window_size();
+    progress.rollout_episodes = rollout_episodes_;
+    progress.mean_return = rollout_episodes_ ? rollout_return_ / rollout_episodes_ : 0.0;
+    progress.mean_length = rollout_episodes_ ? rollout_length_ / rollout_episodes_ : 0.0;
+    progress.steps_per_s = dt > 0.0 ? static_cast<double>(env_steps_ - steps_before) / dt : 0.0;
+    progress.elapsed_s = std::chrono::duration<double>(Clock::now() - start).count();
+    std::int64_t budget_end = config_.total_env_steps;
+    const auto& fixed = config_.curriculum.stage_env_steps;
+    if (config_.curriculum.rule == PromotionRule::FixedSchedule &&
+        static_cast<std::size_t>(progress.stage - 1) < fixed.size())
+      budget_end = std::min(budget_end, curriculum_.state().stage_start_env_steps +
+                                            fixed[static_cast<std::size_t>(progress.stage - 1)]);
+    progress.eta_s = progress.steps_per_s > 0.0
+                         ? static_cast<double>(std::max<std::int64_t>(0, budget_end - env_steps_)) /
+                               progress.steps_per_s
+                         : 0.0;
+
+    for (const PromotionEvent& e : promotions_)
+      for (TrainCallback* cb : callbacks) cb->on_promotion(*this, e);
+    promotions_.clear();
+    for (TrainCallback* cb : callbacks) stop = cb->on_update(*this, progress) || stop;
+    at_boundary = config_.checkpoint_every > 0 && updates_ % config_.checkpoint_every == 0;
+    if (at_boundary) {
+      for (TrainCallback* cb : callbacks) cb->on_checkpoint(*this);
+      synced_ = false;  // the next rollout starts from re-seeded envs
+    }
+  }
+  if (!at_boundary)
+    for (TrainCallback* cb : callbacks) cb->on_checkpoint(*this);
+  for (TrainCallback* cb : callbacks) cb->on_train_end(*this, progress);
+  return progress;
+}
+
+Checkpoint Trainer::export_policy(const std::string& config_json) const {
+  Checkpoint c;
+  c.env = config_.env;
+  c.chunking = config_.chunking;
+  c.network_config = network_config_;
+  c.network = serialize_network(*network_);
+  c.curriculum = curriculum_.state();
+  c.trainer.updates = updates_;
+  c.trainer.env_steps = env_steps_;
+  c.trainer.episodes = episodes_;
+  c.trainer.seed = config_.seed;
+  c.config_json = config_json;
+  return c;
+}
+
+Checkpoint Trainer::checkpoint(const std::string& config_json) const {
+  Checkpoint c = export_policy(config_json);
+  c.optimizer = ppo_->optimizer().serialize();
+  for (int i = 0; i < 4; ++i) c.trainer.rng[i] = rng_.state()[i];
+  return c;
+}
+
+void Trainer::restore(const Checkpoint& checkpoint, const std::string& context) {
+  if (checkpoint.is_policy())
+    throw Error(context + ": an exported policy has no optimiser state; cannot resume from it");
+  check_compatible(checkpoint, config_.env, config_.chunking, network_config_, context);
+  load_parameters(*network_, checkpoint.network, context);
+  ppo_->optimizer().deserialize(checkpoint.optimizer, context + " (optimizer)");
+  // The optimiser's learning rate follows the current config (a resumed run may change it).
+  ppo_->optimizer().set_learning_rate(config_.ppo.learning_rate);
+  curriculum_.restore(checkpoint.curriculum);
+  updates_ = checkpoint.trainer.updates;
+  env_steps_ = checkpoint.trainer.env_steps;
+  episodes_ = checkpoint.trainer.episodes;
+  std::uint64_t s[4];
+  for (int i = 0; i < 4; ++i) s[i] = checkpoint.trainer.rng[i];
+  rng_.set_state(s);
+  synced_ = false;
+}
+
+double Trainer::evaluate(int episodes, std::uint64_t seed) {
+  auto env = make_env(worlds_, config_, curriculum_.stage(), config_.curriculum);
+  StepResult r;
+  SingleOutput out;
+  std::vector<int> actions(static_cast<std::size_t>(network_config_.action_heads));
+  int successes = 0;
+  for (int k = 0; k < episodes; ++k) {
+    env->reset(k == 0 ? std::optional<std::uint64_t>(seed) : std::nullopt, {}, r);
+    while (!r.terminated && !r.truncated) {
+      network_->act(r.observation, out);
+      greedy_actions(out.logits.data(), network_config_.action_heads,
+                     network_config_.action_choices, actions.data());
+      env->step(actions.data(), r);
+    }
+    if (r.info.outcome == Outcome::Goal) ++successes;
+  }
+  return episodes > 0 ? static_cast<double>(successes) / episodes : 0.0;
+}
+
+}  // namespace parkbench::rl

@@ -1,0 +1,184 @@
+// parkbench_eval: runs a planner on every scenario of a folder and prints the paper's table
+// (Method | Succ. (%) | Time (s) | Dist. (m) | Pivots), optionally writing JSON, CSV and SVGs.
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "cli_common.hpp"
+#include "parkbench/error.hpp"
+#include "parkbench/eval/evaluation.hpp"
+#include "parkbench/eval/report.hpp"
+#include "parkbench/io/config_json.hpp"
+#include "parkbench/planners/planner_registry.hpp"
+#include "parkbench/scenario_io.hpp"
+
+#if __has_include("parkbench/render/svg_renderer.hpp")
+#include "parkbench/render/svg_renderer.hpp"
+#define PARKBENCH_EVAL_HAS_SVG 1
+#endif
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+constexpr const char* kUsage = R"(usage: parkbench_eval --planner NAME [options]
+
+Plans every scenario of a folder from its logged start pose and reports success rate, planning
+time, travel distance and pivots (means over successful cases), as the paper's Table 1.
+
+options:
+  --planner NAME       planner to run (see --list-planners); default hybrid_astar
+  --config FILE        planner config, JSON (keys as in the config struct)
+  --preset NAME        named planner config, e.g. default or paper_new (Hybrid A*)
+  --set K=V[,K=V..]    override config keys, values in JSON (nested keys with '/':
+                       --set xy_resolution_m=1.0,vehicle/max_steer_deg=30)
+  --scenarios DIR      scenario folder; default ../shared/parkbench/rear_in if present,
+                       else scenarios/
+  --only A[,B..]       only the scenarios with these names (file stems)
+  --threads N          cases planned in parallel (default 1); each case's time is its own
+  --time-budget S      planning time budget per case [s] (default 10)
+  --csv FILE           per-case CSV
+  --json FILE          summary and per-case results, JSON
+  --svg-dir DIR        one SVG per case with the planned path
+  --label TEXT         method name in the table (default: planner[/preset])
+  --list-planners      print the known planners and exit
+  --verbose            debug logging
+)";
+
+std::vector<std::string> split(const std::string& text, char sep) {
+  std::vector<std::string> parts;
+  std::string part;
+  std::istringstream in(text);
+  while (std::getline(in, part, sep))
+    if (!part.empty()) parts.push_back(part);
+  return parts;
+}
+
+//! Applies "--set a=1,b/c=true": each value parsed as JSON, else taken as a string.
+void apply_overrides(json& config, const std::string& text) {
+  for (const std::string& item : split(text, ',')) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw parkbench::Error("option --set: '" + item + "' is not KEY=VALUE");
+    const std::string value_text = item.substr(eq + 1);
+    json value = json::parse(value_text, nullptr, /*allow_exceptions=*/false);
+    if (value.is_discarded()) value = value_text;
+    json* node = &config;
+    const std::vector<std::string> keys = split(item.substr(0, eq), '/');
+    for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
+      if (!node->contains(keys[i])) (*node)[keys[i]] = json::object();
+      node = &(*node)[keys[i]];
+      if (!node->is_object()) throw parkbench::Error("option --set: '" + item + "': not an object");
+    }
+    (*node)[keys.back()] = value;
+  }
+}
+
+int run(int argc, char** argv) {
+  const parkbench::cli::Args args(
+      argc, argv,
+      {"planner", "config", "preset", "set", "scenarios", "only", "threads", "time-budget", "csv",
+       "json", "svg-dir", "label"},
+      {"list-planners", "verbose"});
+  if (args.help()) {
+    std::cout << kUsage;
+    return 0;
+  }
+  if (!args.positional().empty())
+    throw parkbench::Error("unexpected argument '" + args.positional().front() + "' (see --help)");
+  parkbench::cli::setup_logging(args.has("verbose"));
+  if (args.has("list-planners")) {
+    for (const auto& e : parkbench::planner_entries())
+      std::cout << e.name << "  " << e.description << '\n';
+    return 0;
+  }
+
+  const std::string planner_name = args.get_or("planner", "hybrid_astar");
+  json config = json::object();
+  if (const auto file = args.get("config")) config = parkbench::detail::read_json_file(*file);
+  if (!config.is_object()) throw parkbench::Error("--config: expected a JSON object");
+  if (const auto preset = args.get("preset")) config["preset"] = *preset;
+  if (const auto set = args.get("set")) apply_overrides(config, *set);
+  // Build one planner up front, so that a bad config fails before any scenario is loaded.
+  const std::string config_source = args.get_or("config", "the command line");
+  try {
+    (void)parkbench::make_planner(planner_name, config);
+  } catch (const parkbench::Error& e) {
+    throw parkbench::Error("planner '" + planner_name + "' config from " + config_source + ": " +
+                           std::string(e.what()).substr(12));
+  }
+
+  parkbench::eval::EvalOptions options;
+  options.threads = static_cast<int>(args.get_int("threads", 1));
+  options.plan.time_budget_s = args.get_double("time-budget", options.plan.time_budget_s);
+  options.validate();
+
+  const fs::path dir =
+      args.has("scenarios") ? fs::path(*args.get("scenarios")) : parkbench::default_scenario_dir();
+  std::vector<parkbench::Scenario> scenarios = parkbench::load_scenario_dir(dir);
+  if (const auto only = args.get("only")) {
+    const std::vector<std::string> names = split(*only, ',');
+    const std::set<std::string> wanted(names.begin(), names.end());
+    std::vector<parkbench::Scenario> kept;
+    for (auto& s : scenarios)
+      if (wanted.count(s.name)) kept.push_back(std::move(s));
+    if (kept.size() != wanted.size())
+      throw parkbench::Error("--only: " + std::to_string(wanted.size() - kept.size()) +
+                             " of the names are not scenarios of " + dir.string());
+    scenarios = std::move(kept);
+  }
+  spdlog::info("{}: {} scenarios from {}, {} thread(s), budget {} s", planner_name,
+               scenarios.size(), dir.string(), options.threads, options.plan.time_budget_s);
+
+  parkbench::cli::Progress progress(planner_name, scenarios.size());
+  std::size_t successes = 0;
+  const parkbench::eval::EvalReport report = parkbench::eval::evaluate(
+      scenarios, [&] { return parkbench::make_planner(planner_name, config); }, options,
+      [&](std::size_t done, std::size_t, const parkbench::eval::CaseResult& c) {
+        if (c.metrics.success) ++successes;
+        spdlog::debug("{}: {} ({:.3f} s) {}", c.scenario, parkbench::to_string(c.metrics.status),
+                      c.metrics.time_s, c.plan.message);
+        progress.update(done, "success " + std::to_string(successes) + "/" + std::to_string(done));
+      });
+  progress.finish("success " + std::to_string(successes) + "/" + std::to_string(scenarios.size()));
+
+  if (const auto file = args.get("json")) parkbench::eval::save_report_json(report, *file);
+  if (const auto file = args.get("csv")) parkbench::eval::save_report_csv(report, *file);
+  if (const auto svg_dir = args.get("svg-dir")) {
+#ifdef PARKBENCH_EVAL_HAS_SVG
+    fs::create_directories(*svg_dir);
+    for (std::size_t i = 0; i < scenarios.size(); ++i) {
+      const auto& c = report.cases[i];
+      parkbench::render::save_svg(scenarios[i], c.plan.path, fs::path(*svg_dir) / (c.scenario + ".svg"));
+    }
+#else
+    throw parkbench::Error("--svg-dir: this build has no SVG renderer");
+#endif
+  }
+
+  std::string label = args.get_or("label", planner_name);
+  if (!args.has("label") && args.has("preset")) label += " (" + *args.get("preset") + ")";
+  std::cout << parkbench::eval::format_table({{label, report.summary}});
+  std::cout << "\nfailed cases (" << report.summary.n - report.summary.successes << "):\n";
+  for (const auto& c : report.cases) {
+    if (c.metrics.success) continue;
+    std::string why = parkbench::to_string(c.metrics.status);
+    if (c.metrics.status == parkbench::PlanStatus::Success)
+      why += c.metrics.reached ? " but the path collides" : " but misses the target";
+    std::cout << "  " << c.scenario << "  " << why << "  (" << c.metrics.time_s << " s)  "
+              << c.plan.message << '\n';
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return parkbench::cli::run_main(run, argc, argv); }

@@ -1,0 +1,469 @@
+// ParkingEnv: Eq. (2) rewards on hand-built scenes, observation frame, determinism, no-op
+// after termination, and that the hot path does not allocate.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "parkbench/env.hpp"
+#include "parkbench/error.hpp"
+#include "parkbench/rng.hpp"
+#include "parkbench/scenario_io.hpp"
+#include "test_support.hpp"
+
+// Counting global allocator: lets a test assert that step() allocates nothing.
+namespace {
+std::atomic<long> g_allocations {0};
+}
+void* operator new(std::size_t size) {
+  ++g_allocations;
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+using namespace parkbench;
+
+namespace {
+
+constexpr double kDs = 0.08;  // 0.8 m/s * 0.1 s
+
+//! Adds a straight wall from a to b, with points every 0.1 m as the loader would make them.
+void add_wall(Scenario& s, Point2 a, Point2 b) {
+  s.obstacles.push_back({{a, b}});
+  const double len = std::hypot(b.x - a.x, b.y - a.y);
+  const int n = static_cast<int>(std::floor(len / 0.1));
+  for (int i = 0; i <= n; ++i) {
+    const double t = len > 0.0 ? (0.1 * i) / len : 0.0;
+    s.obstacle_points.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});
+  }
+}
+
+//! Car at the origin facing +x, target 10 m ahead, a far wall so the bounds are roomy.
+Scenario open_scene() {
+  Scenario s;
+  s.name = "open";
+  s.start = {0.0, 0.0, 0.0};
+  s.target = {10.0, 0.0, 0.0};
+  add_wall(s, {-2.0, 8.0}, {12.0, 8.0});
+  return s;
+}
+
+ParkingEnv make_env(const Scenario& s, const EnvConfig& config = {}) {
+  return ParkingEnv(make_worlds({s}, config), config);
+}
+
+bool same(const StepResult& a, const StepResult& b) {
+  return a.observation.ego == b.observation.ego && a.observation.points == b.observation.points &&
+         a.observation.mask == b.observation.mask && a.reward == b.reward &&
+         a.terminated == b.terminated && a.truncated == b.truncated &&
+         a.info.outcome == b.info.outcome && a.info.steps == b.info.steps &&
+         a.info.direction_change == b.info.direction_change && a.info.idle == b.info.idle &&
+         a.info.path_length_m == b.info.path_length_m && a.info.pivots == b.info.pivots &&
+         a.info.position_error_m == b.info.position_error_m &&
+         a.info.heading_error_rad == b.info.heading_error_rad &&
+         a.info.scenario_index == b.info.scenario_index;
+}
+
+}  // namespace
+
+TEST_CASE("Spaces and outcome names", "[env]") {
+  ParkingEnv env = make_env(open_scene());
+  const ObservationSpace space = env.observation_space();
+  CHECK(space.ego_dim == 6);
+  CHECK(space.max_points == 64);
+  CHECK(space.point_dim == 2);
+  CHECK(space.low == -1.0f);
+  CHECK(space.high == 1.0f);
+  CHECK(env.action_space().heads == 1);
+  CHECK(env.action_space().choices == 8);
+  const StepResult r = env.reset(0);
+  CHECK(r.observation.ego.size() == 6);
+  CHECK(r.observation.points.size() == 128);
+  CHECK(r.observation.mask.size() == 64);
+  CHECK(r.reward == 0.0);
+  CHECK(r.info.outcome == Outcome::Running);
+  CHECK(std::string(to_string(Outcome::OutOfBounds)) == "out_of_bounds");
+  CHECK(std::string(to_string(Outcome::Goal)) == "goal");
+}
+
+TEST_CASE("Reward: time penalty and collision with a wall behind the car", "[env][reward]") {
+  Scenario s = open_scene();
+  add_wall(s, {-1.06, -2.0}, {-1.06, 2.0});  // rear bumper at -1.025: one reverse step hits it
+  ParkingEnv env = make_env(s);
+  env.reset(1);
+  const StepResult fwd = env.step(1);
+  CHECK(fwd.reward == Approx(-0.01));
+  CHECK_FALSE(fwd.terminated);
+  env.reset(1);
+  const StepResult hit = env.step(4);
+  CHECK(hit.terminated);
+  CHECK_FALSE(hit.truncated);
+  CHECK(hit.info.outcome == Outcome::Collision);
+  CHECK(hit.reward == Approx(-3.0 - 0.01));
+}
+
+TEST_CASE("Reward: goal within tolerance", "[env][reward]") {
+  Scenario s = open_scene();
+  s.start = {9.75, 0.0, 0.0};  // 0.25 m short; one forward step brings it to 0.17 m
+  ParkingEnv env = make_env(s);
+  const StepResult r0 = env.reset(0);
+  CHECK(r0.info.position_error_m == Approx(0.25));
+  const StepResult r = env.step(1);
+  CHECK(r.terminated);
+  CHECK(r.info.outcome == Outcome::Goal);
+  CHECK(r.reward == Approx(3.0 - 0.01));
+  CHECK(r.info.position_error_m == Approx(0.17));
+}
+
+TEST_CASE("Goal tolerance edges: 0.19 vs 0.21 m, 2.9 vs 3.1 deg", "[env][reward]") {
+  const Scenario s = open_scene();
+  ParkingEnv env = make_env(s);
+  // Pre-steer (action 7) moves nothing, so the step is judged at the start pose itself.
+  auto outcome_at = [&](Pose start) {
+    ResetOptions options;
+    options.start = start;
+    env.reset(0, options);
+    return env.step(7).info.outcome;
+  };
+  CHECK(outcome_at({10.0, 0.19, 0.0}) == Outcome::Goal);
+  CHECK(outcome_at({10.0, 0.21, 0.0}) == Outcome::Running);
+  CHECK(outcome_at({10.0, 0.0, deg_to_rad(2.9)}) == Outcome::Goal);
+  CHECK(outcome_at({10.0, 0.0, deg_to_rad(-2.9)}) == Outcome::Goal);
+  CHECK(outcome_at({10.0, 0.0, deg_to_rad(3.1)}) == Outcome::Running);
+  // Position is judged at the geometric centre: a rear axle 0.19 m off diagonally still counts.
+  CHECK(outcome_at({10.0 - 0.19 / std::sqrt(2.0), 0.19 / std::sqrt(2.0), 0.0}) == Outcome::Goal);
+}
+
+TEST_CASE("Reward: idle when pre-steering at the limit", "[env][reward]") {
+  ParkingEnv env = make_env(open_scene());
+  ResetOptions options;
+  options.start_steer_rad = env.config().vehicle.max_steer_rad;
+  env.reset(0, options);
+  const StepResult r = env.step(7);
+  CHECK(r.info.idle);
+  CHECK(r.reward == Approx(-0.2 - 0.01));
+  CHECK(r.observation.ego[4] == 1.0f);
+  const StepResult away = env.step(6);  // steering back off the limit is not idle
+  CHECK_FALSE(away.info.idle);
+  CHECK(away.reward == Approx(-0.01));
+}
+
+TEST_CASE("Reward: direction changes, pivots, path length and trajectory", "[env][reward]") {
+  ParkingEnv env = make_env(open_scene());
+  env.reset(0);
+  CHECK(env.step(1).reward == Approx(-0.01));
+  const StepResult rev = env.step(4);
+  CHECK(rev.info.direction_change);
+  CHECK(rev.reward == Approx(-0.02));
+  CHECK(rev.info.pivots == 1);
+  CHECK(rev.observation.ego[5] == -1.0f);
+  const StepResult steer = env.step(7);  // no motion: the gear stays reverse
+  CHECK_FALSE(steer.info.direction_change);
+  CHECK(steer.observation.ego[5] == -1.0f);
+  CHECK_FALSE(env.step(5).info.direction_change);
+  const StepResult fwd = env.step(2);
+  CHECK(fwd.info.direction_change);
+  CHECK(fwd.info.pivots == 2);
+  CHECK(fwd.info.steps == 5);
+  CHECK(fwd.info.path_length_m == Approx(4 * kDs));
+  const auto& traj = env.trajectory();
+  REQUIRE(traj.size() == 6);
+  CHECK(traj[0].state.pose.x == 0.0);
+  CHECK(traj[0].direction == 0);
+  CHECK(traj[1].direction == 1);
+  CHECK(traj[2].direction == -1);
+  CHECK(traj[3].direction == 0);
+  CHECK(traj[4].direction == -1);
+  CHECK(traj[5].direction == 1);
+  CHECK(traj[1].state.pose.x == Approx(kDs));
+  CHECK(traj[5].state.pose.x == env.state().pose.x);
+  env.reset(0);
+  CHECK(env.trajectory().size() == 1);
+}
+
+TEST_CASE("Out of bounds when driving straight away", "[env][reward]") {
+  // Bounds: x in [-2 - 3, 12 + 3]; reversing from x = 0 leaves at step 63 (x = -5.04).
+  ParkingEnv env = make_env(open_scene());
+  env.reset(0);
+  StepResult r;
+  int steps = 0;
+  do {
+    r = env.step(4);
+    ++steps;
+  } while (!r.terminated && steps < 200);
+  CHECK(steps == 63);
+  CHECK(r.info.outcome == Outcome::OutOfBounds);
+  CHECK(r.reward == Approx(-3.0 - 0.01));
+  CHECK(env.state().pose.x < env.current_world().bounds().min_x);
+}
+
+TEST_CASE("Truncation at max_episode_steps", "[env][reward]") {
+  EnvConfig config;
+  config.max_episode_steps = 5;
+  ParkingEnv env = make_env(open_scene(), config);
+  env.reset(0);
+  for (int i = 0; i < 4; ++i) REQUIRE_FALSE(env.step(i % 2 ? 6 : 7).truncated);
+  const StepResult r = env.step(7);
+  CHECK(r.truncated);
+  CHECK_FALSE(r.terminated);
+  CHECK(r.info.outcome == Outcome::Truncated);
+  CHECK(r.reward == Approx(-0.01));
+  env.set_max_episode_steps(2);
+  env.reset(0);
+  env.step(1);
+  CHECK(env.step(1).truncated);
+  CHECK_THROWS_WITH(env.set_max_episode_steps(0), Catch::Contains("max_episode_steps = 0"));
+}
+
+TEST_CASE("After termination step() is a no-op returning the terminal result", "[env]") {
+  Scenario s = open_scene();
+  add_wall(s, {-1.06, -2.0}, {-1.06, 2.0});
+  ParkingEnv env = make_env(s);
+  env.reset(0);
+  const StepResult hit = env.step(4);
+  REQUIRE(hit.terminated);
+  const VehicleState state = env.state();
+  for (int a : {1, 4, 7, -3, 99}) {
+    const StepResult again = env.step(a);
+    CHECK(same(again, hit));
+    CHECK(env.state().pose.x == state.pose.x);
+    CHECK(env.trajectory().size() == 2);
+  }
+  CHECK_FALSE(env.reset(0).terminated);
+  CHECK(env.step(1).info.steps == 1);
+}
+
+TEST_CASE("Out-of-range actions are clamped", "[env]") {
+  ParkingEnv a = make_env(open_scene()), b = make_env(open_scene());
+  a.reset(0);
+  b.reset(0);
+  CHECK(same(a.step(-5), b.step(0)));
+  CHECK(same(a.step(42), b.step(7)));
+}
+
+TEST_CASE("Observation: ego frame, rotation, clipping and masking", "[env][observation]") {
+  Scenario s;
+  s.name = "frame";
+  s.start = {0.0, 0.0, 0.0};
+  s.target = {6.0, 3.0, kPi / 2};
+  s.obstacle_points = {{2.0, 1.0}, {30.0, 0.0}, {-3.0, -4.0}};  // the second is out of range
+  EnvConfig config;
+  config.observation.max_points = 4;
+  ParkingEnv env = make_env(s, config);
+  const StepResult r = env.reset(0);
+  const auto& ego = r.observation.ego;
+  CHECK(ego[0] == Approx(0.5f));
+  CHECK(ego[1] == Approx(0.25f));
+  CHECK(ego[2] == Approx(0.0f).margin(1e-7));
+  CHECK(ego[3] == Approx(1.0f));
+  CHECK(ego[4] == 0.0f);
+  CHECK(ego[5] == 0.0f);
+  const auto& pts = r.observation.points;
+  CHECK(pts[0] == Approx(2.0f / 12.0f));  // nearest: ahead-left
+  CHECK(pts[1] == Approx(1.0f / 12.0f));
+  CHECK(pts[2] == Approx(-3.0f / 12.0f));
+  CHECK(pts[3] == Approx(-4.0f / 12.0f));
+  CHECK(r.observation.mask == std::vector<float> {1.0f, 1.0f, 0.0f, 0.0f});
+  CHECK(pts[4] == 0.0f);
+  CHECK(pts[7] == 0.0f);
+  CHECK(env.observed_point_indices() == std::vector<int> {0, 2});
+
+  SECTION("rotated ego: the point (-1, 2) is ahead-left of a car facing +y") {
+    ResetOptions options;
+    options.start = Pose {0.0, 0.0, kPi / 2};
+    Scenario rot = s;
+    rot.obstacle_points = {{-1.0, 2.0}};
+    rot.target = {-30.0, 40.0, 0.0};  // far away: clipped
+    ParkingEnv renv = make_env(rot, config);
+    const StepResult rr = renv.reset(0, options);
+    CHECK(rr.observation.points[0] == Approx(2.0f / 12.0f));
+    CHECK(rr.observation.points[1] == Approx(1.0f / 12.0f));
+    CHECK(rr.observation.ego[0] == 1.0f);  // 40 m ahead
+    CHECK(rr.observation.ego[1] == 1.0f);  // 30 m left
+    CHECK(rr.observation.ego[2] == Approx(0.0f).margin(1e-7));  // target heading -90 deg rel.
+    CHECK(rr.observation.ego[3] == Approx(-1.0f));
+  }
+  for (float v : r.observation.points) CHECK(std::abs(v) <= 1.0f);
+}
+
+TEST_CASE("Observation on real scenes: nearest first, equal to brute force", "[env][observation][data]") {
+  const auto files = test::json_files(test::shared_dir());
+  if (files.empty()) {
+    WARN("no ParkBench data at " << test::shared_dir() << "; skipped");
+    return;
+  }
+  std::vector<Scenario> scenarios;
+  for (std::size_t i = 0; i < files.size(); i += 10) scenarios.push_back(load_scenario(files[i]));
+  ParkingEnv env(make_worlds(scenarios, EnvConfig {}));
+  Rng actions(7);
+  StepResult r;
+  env.reset(123, {}, r);
+  for (int t = 0; t < 300; ++t) {
+    const Scenario& s = env.current_world().scenario();
+    const Pose ego = env.state().pose;
+    std::vector<std::pair<double, int>> all;
+    for (std::size_t i = 0; i < s.obstacle_points.size(); ++i) {
+      const double dx = s.obstacle_points[i].x - ego.x, dy = s.obstacle_points[i].y - ego.y;
+      if (dx * dx + dy * dy <= 144.0) all.emplace_back(dx * dx + dy * dy, static_cast<int>(i));
+    }
+    std::sort(all.begin(), all.end());
+    const auto& idx = env.observed_point_indices();
+    REQUIRE(idx.size() == std::min<std::size_t>(all.size(), 64));
+    for (std::size_t k = 0; k < idx.size(); ++k) {
+      REQUIRE(idx[k] == all[k].second);
+      const Point2 local = to_local(ego, s.obstacle_points[static_cast<std::size_t>(idx[k])]);
+      REQUIRE(r.observation.points[2 * k] == Approx(local.x / 12.0).margin(1e-6));
+      REQUIRE(r.observation.points[2 * k + 1] == Approx(local.y / 12.0).margin(1e-6));
+      REQUIRE(r.observation.mask[k] == 1.0f);
+    }
+    for (std::size_t k = idx.size(); k < 64; ++k) REQUIRE(r.observation.mask[k] == 0.0f);
+    int a = static_cast<int>(actions.below(8));
+    env.step(&a, r);
+    if (r.terminated || r.truncated) env.reset(std::nullopt, {}, r);
+  }
+}
+
+TEST_CASE("Bundled scenarios: clear logged start, the target pose counts as the goal", "[env][data]") {
+  const auto files = test::json_files(test::bundled_dir());
+  if (files.empty()) {
+    WARN("no bundled scenarios at " << test::bundled_dir() << "; skipped");
+    return;
+  }
+  for (const auto& file : files) {
+    INFO(file);
+    ParkingEnv env(make_worlds({load_scenario(file)}, EnvConfig {}));
+    const StepResult r = env.reset(0);
+    CHECK_FALSE(env.current_world().checker().collides(env.state().pose));
+    CHECK(env.current_world().bounds().contains({env.state().pose.x, env.state().pose.y}));
+    CHECK(r.observation.mask[0] == 1.0f);
+    ResetOptions at_target;
+    at_target.start = env.current_world().scenario().target;
+    env.reset(0, at_target);
+    CHECK(env.step(7).info.outcome == Outcome::Goal);
+  }
+}
+
+TEST_CASE("Determinism: same seed, same episodes, bit for bit", "[env][determinism]") {
+  const std::uint64_t seed = 31337;
+  INFO("seed " << seed);
+  std::vector<Scenario> scenes {open_scene(), open_scene()};
+  scenes[1].start = {2.0, 1.0, 0.3};
+  add_wall(scenes[1], {8.0, -3.0}, {8.0, 3.0});
+  EnvConfig config;
+  config.max_episode_steps = 300;  // several episodes, some of them truncated
+  const WorldSet worlds = make_worlds(scenes, config);
+  auto sampler = [](const World& world, int, Rng& rng) {
+    VehicleState st;
+    st.pose = world.scenario().start;
+    st.pose.x += rng.uniform(-0.5, 0.5);
+    st.pose.heading_rad += rng.uniform(-0.2, 0.2);
+    return st;
+  };
+  ParkingEnv a(worlds, config), b(worlds, config);
+  a.set_start_sampler(sampler);
+  b.set_start_sampler(sampler);
+  Rng ra(seed), rb(seed);
+  StepResult oa, ob;
+  a.reset(seed, {}, oa);
+  b.reset(seed, {}, ob);
+  int episodes = 0;
+  for (int t = 0; t < 3000; ++t) {
+    REQUIRE(same(oa, ob));
+    int xa = static_cast<int>(ra.below(8)), xb = static_cast<int>(rb.below(8));
+    a.step(&xa, oa);
+    b.step(&xb, ob);
+    if (oa.terminated || oa.truncated) {
+      REQUIRE(same(oa, ob));
+      REQUIRE(a.trajectory().size() == b.trajectory().size());
+      a.reset(std::nullopt, {}, oa);
+      b.reset(std::nullopt, {}, ob);
+      ++episodes;
+    }
+  }
+  CHECK(episodes > 3);
+  // A fresh env reseeded with the same seed replays the first episode's start.
+  ParkingEnv c(worlds);
+  c.set_start_sampler(sampler);
+  ParkingEnv d(worlds);
+  d.set_start_sampler(sampler);
+  CHECK(same(c.reset(seed), d.reset(seed)));
+  CHECK(c.state().pose.x == d.state().pose.x);
+}
+
+TEST_CASE("step() does not allocate", "[env][alloc]") {
+  Scenario s = open_scene();
+  add_wall(s, {6.0, -3.0}, {6.0, 3.0});
+  ParkingEnv env = make_env(s);
+  StepResult out;
+  env.reset(5, {}, out);
+  Rng rng(5);
+  long allocations = 0;
+  for (int t = 0; t < 2000; ++t) {
+    int a = static_cast<int>(rng.below(8));
+    const long before = g_allocations.load();
+    env.step(&a, out);
+    allocations += g_allocations.load() - before;
+    if (out.terminated || out.truncated) env.reset(std::nullopt, {}, out);
+  }
+  CHECK(allocations == 0);
+}
+
+TEST_CASE("Config validation and reset errors name the field and value", "[env][config]") {
+  EnvConfig c;
+  c.reward.goal = std::nan("");
+  CHECK_THROWS_WITH(c.validate(), Catch::Contains("RewardConfig.goal = nan"));
+  c = {};
+  c.observation.max_points = 0;
+  CHECK_THROWS_WITH(c.validate(), Catch::Contains("ObservationConfig.max_points = 0"));
+  c = {};
+  c.observation.sensing_range_m = -1.0;
+  CHECK_THROWS_WITH(c.validate(), Catch::Contains("ObservationConfig.sensing_range_m = -1"));
+  c = {};
+  c.goal_position_tol_m = 0.0;
+  CHECK_THROWS_WITH(c.validate(), Catch::Contains("EnvConfig.goal_position_tol_m = 0"));
+  c = {};
+  c.goal_heading_tol_rad = 4.0;
+  CHECK_THROWS_WITH(c.validate(), Catch::Contains("EnvConfig.goal_heading_tol_rad = 4"));
+  c = {};
+  c.max_episode_steps = 0;
+  CHECK_THROWS_WITH(c.validate(), Catch::Contains("EnvConfig.max_episode_steps = 0"));
+  c = {};
+  c.bounds_margin_m = -2.0;
+  CHECK_THROWS_WITH(c.validate(), Catch::Contains("EnvConfig.bounds_margin_m = -2"));
+  c = {};
+  c.collision.cell_size_m = 0.0;
+  CHECK_THROWS_WITH(c.validate(), Catch::Contains("collision.cell_size_m = 0"));
+  c = {};
+  c.vehicle.wheelbase = -1.0;
+  CHECK_THROWS_WITH(c.validate(), Catch::Contains("VehicleParams.wheelbase"));
+  CHECK_THROWS_WITH(ParkingEnv(make_worlds({open_scene()}, EnvConfig {}), c),
+                    Catch::Contains("wheelbase"));
+  CHECK_NOTHROW(EnvConfig {}.validate());
+
+  CHECK_THROWS_WITH(ParkingEnv(WorldSet {}), Catch::Contains("world set is empty"));
+  CHECK_THROWS_WITH(ParkingEnv(WorldSet {nullptr}), Catch::Contains("worlds[0] is null"));
+  ParkingEnv env = make_env(open_scene());
+  ResetOptions bad_index;
+  bad_index.scenario_index = 5;
+  CHECK_THROWS_WITH(env.reset(0, bad_index), Catch::Contains("scenario_index = 5"));
+  ResetOptions bad_start;
+  bad_start.start = Pose {0.0, std::nan(""), 0.0};
+  CHECK_THROWS_WITH(env.reset(0, bad_start), Catch::Contains("ResetOptions.start"));
+  ResetOptions bad_steer;
+  bad_steer.start_steer_rad = 1.0;
+  CHECK_THROWS_WITH(env.reset(0, bad_steer), Catch::Contains("start_steer_rad = 1"));
+  env.set_start_sampler([](const World&, int, Rng&) {
+    VehicleState st;
+    st.pose.x = std::nan("");
+    return st;
+  });
+  CHECK_THROWS_WITH(env.reset(0), Catch::Contains("non-finite state"));
+}

@@ -1,0 +1,186 @@
+// The evaluation runner, its JSON / CSV / table output, the planner registry and the CLI.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "parkbench/error.hpp"
+#include "parkbench/eval/evaluation.hpp"
+#include "parkbench/eval/report.hpp"
+#include "parkbench/io/atomic_file.hpp"
+#include "parkbench/planners/hybrid_astar.hpp"
+#include "parkbench/planners/planner_registry.hpp"
+#include "parkbench/scenario_io.hpp"
+#include "test_support.hpp"
+
+using namespace parkbench;
+using nlohmann::json;
+
+namespace {
+
+Scenario straight(const std::string& name, double distance) {
+  Scenario s;
+  s.name = name;
+  s.start = {0.0, 0.0, 0.0};
+  s.target = {distance, 0.0, 0.0};
+  return s;
+}
+
+//! A planner that drives straight ahead `overshoot` past the target's x (to exercise failures).
+class StraightLine final : public Planner {
+public:
+  std::string name() const override { return "straight_line"; }
+  PlanResult plan(const Scenario& s, const PlanOptions&) override {
+    PlanResult r;
+    r.status = PlanStatus::Success;
+    const double end = s.target.x + (s.name == "miss" ? 1.0 : 0.0);
+    for (double x = 0.0; x < end; x += 0.1) r.path.push_back({{x, 0.0, 0.0}, 0.0, 1});
+    r.path.push_back({{end, 0.0, 0.0}, 0.0, 1});
+    return r;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("evaluate scores every case and summarises", "[evaluation]") {
+  const std::vector<Scenario> scenarios {straight("a", 5.0), straight("miss", 5.0),
+                                         straight("b", 8.0)};
+  eval::EvalOptions options;
+  std::size_t calls = 0;
+  const eval::EvalReport report = eval::evaluate(
+      scenarios, [] { return std::make_unique<StraightLine>(); }, options,
+      [&](std::size_t done, std::size_t total, const eval::CaseResult&) {
+        ++calls;
+        CHECK(done <= total);
+      });
+  CHECK(calls == 3);
+  CHECK(report.planner == "straight_line");
+  REQUIRE(report.cases.size() == 3);
+  CHECK(report.cases[0].scenario == "a");
+  CHECK(report.cases[0].metrics.success);
+  CHECK_FALSE(report.cases[1].metrics.success);
+  CHECK(report.summary.successes == 2);
+  CHECK(report.summary.success_rate == Approx(2.0 / 3.0));
+  CHECK(report.summary.mean_distance_m == Approx(6.5));
+
+  options.threads = 0;
+  REQUIRE_THROWS_WITH(eval::evaluate(scenarios, [] { return std::make_unique<StraightLine>(); },
+                                     options),
+                      Catch::Contains("threads = 0"));
+}
+
+TEST_CASE("evaluate gives the same cases on 1 and 2 threads", "[evaluation]") {
+  std::vector<Scenario> scenarios;
+  for (int i = 0; i < 4; ++i) scenarios.push_back(straight("s" + std::to_string(i), 4.0 + i));
+  scenarios[2].target = {-6.0, 2.0, 0.3};  // needs reversing
+  auto factory = [] { return make_planner("hybrid_astar", json::object()); };
+  eval::EvalOptions options;
+  const eval::EvalReport one = eval::evaluate(scenarios, factory, options);
+  options.threads = 2;
+  const eval::EvalReport two = eval::evaluate(scenarios, factory, options);
+  REQUIRE(one.cases.size() == two.cases.size());
+  for (std::size_t i = 0; i < one.cases.size(); ++i) {
+    CHECK(one.cases[i].metrics.success);
+    CHECK(one.cases[i].metrics.distance_m == two.cases[i].metrics.distance_m);
+    CHECK(one.cases[i].metrics.pivots == two.cases[i].metrics.pivots);
+    CHECK(one.cases[i].plan.path.size() == two.cases[i].plan.path.size());
+  }
+}
+
+TEST_CASE("report JSON, CSV and table", "[evaluation][report]") {
+  const std::vector<Scenario> scenarios {straight("a", 5.0), straight("miss", 5.0)};
+  const eval::EvalReport report =
+      eval::evaluate(scenarios, [] { return std::make_unique<StraightLine>(); }, {});
+  const json j = json::parse(eval::report_to_json(report));
+  for (const char* key :
+       {"planner", "n", "success_rate", "mean_time_s", "mean_distance_m", "mean_pivots", "cases"})
+    CHECK(j.contains(key));
+  CHECK(j["planner"] == "straight_line");
+  CHECK(j["n"] == 2);
+  CHECK(j["success_rate"].get<double>() == Approx(0.5));
+  REQUIRE(j["cases"].size() == 2);
+  for (const char* key : {"scenario", "success", "status", "time_s", "distance_m", "pivots"})
+    CHECK(j["cases"][0].contains(key));
+  CHECK(j["cases"][0]["status"] == "success");
+  CHECK(j["cases"][1]["success"] == false);
+
+  const std::string csv = eval::report_to_csv(report);
+  CHECK(csv.rfind("scenario,success,status,time_s,distance_m,pivots", 0) == 0);
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 3);
+
+  eval::Summary s;
+  s.success_rate = 0.471;
+  s.mean_time_s = 0.4249;
+  s.mean_distance_m = 22.34;
+  s.mean_pivots = 3.16;
+  const std::string table = eval::format_table({{"Hybrid A*", s}});
+  CHECK_THAT(table, Catch::Contains("| Method | Succ. (%) | Time (s) | Dist. (m) | Pivots |"));
+  CHECK_THAT(table, Catch::Contains("| Hybrid A* | 47.1 | 0.42 | 22.3 | 3.2 |"));
+
+  const auto file = std::filesystem::temp_directory_path() / "parkbench_test_report.json";
+  eval::save_report_json(report, file);
+  CHECK(json::parse(io::read_file(file))["n"] == 2);
+  std::filesystem::remove(file);
+}
+
+TEST_CASE("planner registry", "[evaluation][registry]") {
+  CHECK(has_planner("hybrid_astar"));
+  auto planner = make_planner("hybrid_astar", json {{"preset", "paper_new"}, {"n_steer", 9}});
+  auto* hybrid = dynamic_cast<HybridAStar*>(planner.get());
+  REQUIRE(hybrid);
+  CHECK(hybrid->config().switch_back_cost == 2.0);
+  CHECK(hybrid->config().n_steer == 9);
+  CHECK(make_planner("hybrid_astar", json()) != nullptr);
+  REQUIRE_THROWS_WITH(make_planner("dijkstra", json::object()),
+                      Catch::Contains("unknown planner 'dijkstra'") && Catch::Contains("hybrid_astar"));
+  REQUIRE_THROWS_WITH(make_planner("hybrid_astar", json {{"n_stear", 9}}),
+                      Catch::Contains("'n_stear'"));
+  REQUIRE_THROWS_WITH(make_planner("hybrid_astar", json {{"xy_resolution_m", "big"}}),
+                      Catch::Contains("xy_resolution_m"));
+  REQUIRE_THROWS_WITH(make_planner("hybrid_astar", json {{"preset", "nope"}}),
+                      Catch::Contains("unknown preset 'nope'"));
+  register_planner({"straight_line", "test", [](const json&) -> std::unique_ptr<Planner> {
+                      return std::make_unique<StraightLine>();
+                    }});
+  CHECK(make_planner("straight_line", json())->name() == "straight_line");
+  // JSON round trip of the config, degrees included.
+  json j;
+  to_json(j, HybridAStarConfig::preset("paper_new"));
+  CHECK(j["yaw_resolution_deg"].get<double>() == Approx(5.0));
+  HybridAStarConfig back;
+  from_json(j, back);
+  CHECK(back.heuristic_cost == 1.0);
+  CHECK(back.yaw_resolution_rad == Approx(deg_to_rad(5.0)));
+}
+
+TEST_CASE("parkbench_eval CLI", "[evaluation][cli]") {
+  const auto exe = test::bin_dir() / "parkbench_eval";
+  if (!std::filesystem::exists(exe)) {
+    WARN("parkbench_eval not built at " << exe << "; skipped");
+    return;
+  }
+  const auto dir = std::filesystem::temp_directory_path() / "parkbench_test_eval_cli";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "scenarios");
+  save_scenario(straight("one", 6.0), dir / "scenarios" / "one.json");
+  save_scenario(straight("two", 9.0), dir / "scenarios" / "two.json");
+  const std::string base = exe.string() + " --scenarios " + (dir / "scenarios").string();
+  const std::string quiet = " > " + (dir / "out.txt").string() + " 2>&1";
+  REQUIRE(std::system((base + " --threads 2 --json " + (dir / "r.json").string() + " --csv " +
+                       (dir / "r.csv").string() + quiet).c_str()) == 0);
+  const json j = json::parse(io::read_file(dir / "r.json"));
+  CHECK(j["n"] == 2);
+  CHECK(j["success_rate"] == 1.0);
+  CHECK_THAT(io::read_file(dir / "out.txt"), Catch::Contains("| hybrid_astar | 100.0 |"));
+  // Bad input: a clear error and exit status 1.
+  CHECK(std::system((base + " --planner nope" + quiet).c_str()) != 0);
+  CHECK_THAT(io::read_file(dir / "out.txt"), Catch::Contains("unknown planner 'nope'"));
+  CHECK(std::system((base + " --preset nope" + quiet).c_str()) != 0);
+  CHECK(std::system((base + " --threads x" + quiet).c_str()) != 0);
+  CHECK(std::system((exe.string() + " --scenarios /nonexistent/dir" + quiet).c_str()) != 0);
+  std::filesystem::remove_all(dir);
+}

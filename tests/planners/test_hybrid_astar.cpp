@@ -1,0 +1,259 @@
+// Hybrid A* on tiny scenarios built in code, its heuristic against hand values, and its config.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+
+#include "parkbench/collision.hpp"
+#include "parkbench/error.hpp"
+#include "parkbench/planners/holonomic_heuristic.hpp"
+#include "parkbench/planners/hybrid_astar.hpp"
+#include "parkbench/planners/reeds_shepp.hpp"
+#include "parkbench/scenario_io.hpp"
+#include "test_support.hpp"
+
+using namespace parkbench;
+
+namespace {
+
+Scenario open_space(const Pose& target) {
+  Scenario s;
+  s.name = "open";
+  s.start = {0.0, 0.0, 0.0};
+  s.target = target;
+  return s;
+}
+
+void add_wall(Scenario& s, Point2 a, Point2 b) {
+  s.obstacles.push_back({{a, b}});
+  const double len = std::hypot(b.x - a.x, b.y - a.y);
+  const int n = static_cast<int>(std::ceil(len / 0.1));
+  for (int k = 0; k <= n; ++k) {
+    const double t = static_cast<double>(k) / n;
+    s.obstacle_points.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});
+  }
+}
+
+//! The common checks on a successful path: starts at the start, sampled <= 0.1 m, every pose free
+//! (against the full obstacle set), ends at the target.
+void check_path(const Scenario& s, const PlanResult& r) {
+  REQUIRE(r.status == PlanStatus::Success);
+  REQUIRE(r.path.size() >= 2);
+  CHECK(r.path.front().pose.x == Approx(s.start.x));
+  CHECK(r.path.front().pose.y == Approx(s.start.y));
+  const CollisionChecker checker(s, VehicleParams {});
+  double max_gap = 0.0;
+  for (std::size_t i = 0; i < r.path.size(); ++i) {
+    const PathPoint& p = r.path[i];
+    REQUIRE(is_finite(p.pose));
+    REQUIRE((p.direction == 1 || p.direction == -1));
+    REQUIRE_FALSE(checker.collides(p.pose));
+    if (i > 0) {
+      const Pose& q = r.path[i - 1].pose;
+      max_gap = std::max(max_gap, std::hypot(p.pose.x - q.x, p.pose.y - q.y));
+    }
+  }
+  CHECK(max_gap <= 0.1 + 1e-9);
+  const Pose& end = r.path.back().pose;
+  CHECK(std::hypot(end.x - s.target.x, end.y - s.target.y) < 1e-3);
+  CHECK(std::abs(angle_diff(end.heading_rad, s.target.heading_rad)) < 1e-3);
+}
+
+int pivots(const PlanResult& r) {
+  int count = 0;
+  for (std::size_t i = 1; i < r.path.size(); ++i)
+    if (r.path[i].direction != r.path[i - 1].direction) ++count;
+  return count;
+}
+
+}  // namespace
+
+TEST_CASE("Hybrid A* drives straight ahead in open space", "[hybrid_astar]") {
+  const Scenario s = open_space({10.0, 0.0, 0.0});
+  HybridAStar planner;
+  const PlanResult r = planner.plan(s, {});
+  check_path(s, r);
+  CHECK(pivots(r) == 0);
+  CHECK(r.path.back().direction == 1);
+  CHECK(r.time_s > 0.0);
+  CHECK(planner.last_stats().expansions == 1);  // the first Reeds-Shepp shot succeeds
+}
+
+TEST_CASE("Hybrid A* reverses to a goal behind the car", "[hybrid_astar]") {
+  const Scenario s = open_space({-8.0, 1.0, 0.0});
+  HybridAStar planner;
+  const PlanResult r = planner.plan(s, {});
+  check_path(s, r);
+  bool reverses = false;
+  for (const PathPoint& p : r.path) reverses = reverses || p.direction < 0;
+  CHECK(reverses);
+}
+
+TEST_CASE("Hybrid A* detours around a wall", "[hybrid_astar]") {
+  Scenario s = open_space({16.0, 0.0, 0.0});
+  add_wall(s, {8.0, -2.0}, {8.0, 2.0});
+  HybridAStarConfig config;
+  config.grid_margin_cells = 16;  // room beside the wall
+  HybridAStar planner(config);
+  const PlanResult r = planner.plan(s, {});
+  INFO(r.message);
+  check_path(s, r);
+  double max_offset = 0.0;  // the straight line is blocked, so the path must swerve
+  for (const PathPoint& p : r.path) max_offset = std::max(max_offset, std::abs(p.pose.y));
+  CHECK(max_offset > 1.5);
+}
+
+TEST_CASE("Hybrid A* reports NoPath when the car is walled in", "[hybrid_astar]") {
+  Scenario s = open_space({15.0, 0.0, 0.0});
+  add_wall(s, {-2.0, -1.5}, {5.0, -1.5});
+  add_wall(s, {5.0, -1.5}, {5.0, 1.5});
+  add_wall(s, {5.0, 1.5}, {-2.0, 1.5});
+  add_wall(s, {-2.0, 1.5}, {-2.0, -1.5});
+  HybridAStar planner;
+  const PlanResult r = planner.plan(s, {});
+  INFO(r.message);
+  CHECK(r.status == PlanStatus::NoPath);
+  CHECK(r.path.empty());
+  CHECK(planner.last_stats().expansions >= 1);
+}
+
+TEST_CASE("Hybrid A* failure statuses", "[hybrid_astar]") {
+  HybridAStar planner;
+  SECTION("start in collision") {
+    Scenario s = open_space({10.0, 0.0, 0.0});
+    add_wall(s, {1.0, -0.5}, {1.0, 0.5});
+    CHECK(planner.plan(s, {}).status == PlanStatus::StartInCollision);
+  }
+  SECTION("tiny time budget") {
+    Scenario s = open_space({16.0, 0.0, 0.0});
+    add_wall(s, {8.0, -2.0}, {8.0, 2.0});
+    PlanOptions options;
+    options.time_budget_s = 1e-9;
+    const PlanResult r = planner.plan(s, options);
+    CHECK(r.status == PlanStatus::Timeout);
+    CHECK_THAT(r.message, Catch::Contains("time budget"));
+  }
+  SECTION("non-finite input") {
+    Scenario s = open_space({NAN, 0.0, 0.0});
+    CHECK(planner.plan(s, {}).status == PlanStatus::InvalidInput);
+    s = open_space({10.0, 0.0, 0.0});
+    s.obstacle_points.push_back({INFINITY, 0.0});
+    CHECK(planner.plan(s, {}).status == PlanStatus::InvalidInput);
+    PlanOptions options;
+    options.time_budget_s = -1.0;
+    CHECK(planner.plan(open_space({10.0, 0.0, 0.0}), options).status == PlanStatus::InvalidInput);
+  }
+  SECTION("to_string") {
+    CHECK(std::string(to_string(PlanStatus::StartInCollision)) == "start_in_collision");
+    CHECK(std::string(to_string(PlanStatus::Timeout)) == "timeout");
+  }
+}
+
+TEST_CASE("Hybrid A* ignores obstacles beyond the radius", "[hybrid_astar]") {
+  Scenario s = open_space({10.0, 0.0, 0.0});
+  add_wall(s, {30.0, -5.0}, {30.0, 5.0});     // beyond 25 m: dropped
+  add_wall(s, {20.0, -40.0}, {20.0, 40.0});   // crosses the disc: clipped
+  const Scenario f = filter_obstacles(s, {0.0, 0.0}, 25.0);
+  REQUIRE(f.obstacles.size() == 1);
+  REQUIRE(f.obstacles[0].nodes.size() == 2);
+  CHECK(f.obstacles[0].nodes[0].y == Approx(-15.0));
+  CHECK(f.obstacles[0].nodes[1].y == Approx(15.0));
+  for (const Point2& p : f.obstacle_points) CHECK(std::hypot(p.x, p.y) <= 25.0);
+  CHECK(f.obstacle_points.size() < s.obstacle_points.size());
+}
+
+TEST_CASE("Holonomic heuristic matches hand-computed Dijkstra values", "[hybrid_astar][heuristic]") {
+  GridBox box;
+  box.resolution_m = 1.0;
+  box.min_x = box.min_y = 0;
+  box.max_x = box.max_y = 4;
+  const double r2 = std::sqrt(2.0);
+  SECTION("free grid: octile distance") {
+    const HolonomicHeuristic h(box, {}, {0.0, 0.0}, 0.5);
+    CHECK(h.cost(0, 0) == 0.0);
+    CHECK(h.cost(4, 0) == Approx(4.0));
+    CHECK(h.cost(4, 4) == Approx(4.0 * r2));
+    CHECK(h.cost(4, 2) == Approx(2.0 + 2.0 * r2));
+    CHECK(h.reachable_cells() == 25);
+    CHECK(h.cost(5, 0) == HolonomicHeuristic::kUnreachable);
+  }
+  SECTION("one blocked cell on the diagonal") {
+    const HolonomicHeuristic h(box, {{2.4, 2.0}}, {0.0, 0.0}, 0.5);
+    CHECK(h.blocked(2, 2));
+    CHECK_FALSE(h.blocked(3, 2));
+    CHECK(h.cost(2, 2) == HolonomicHeuristic::kUnreachable);
+    CHECK(h.cost(4, 4) == Approx(2.0 + 3.0 * r2));
+    CHECK(h.reachable_cells() == 24);
+  }
+  SECTION("the goal cell is never blocked, its blocked neighbours are") {
+    const HolonomicHeuristic h(box, {{0.0, 0.0}}, {0.0, 0.0}, 1.0);
+    CHECK(h.cost(0, 0) == 0.0);
+    CHECK(h.cost(1, 0) == HolonomicHeuristic::kUnreachable);
+    CHECK(h.cost(1, 1) == Approx(r2));
+  }
+  SECTION("world points map to cells by rounding") {
+    const HolonomicHeuristic h(box, {}, {0.2, -0.3}, 0.5);
+    CHECK(h.cost_at({3.6, 0.4}) == Approx(4.0));
+  }
+}
+
+TEST_CASE("Hybrid A* cost terms as in hybrid_a_star.py", "[hybrid_astar]") {
+  HybridAStarConfig c;
+  const double max = c.vehicle.max_steer_rad;
+  const auto steers = detail::steering_values(c);
+  REQUIRE(steers.size() == 21);
+  CHECK(steers.front() == Approx(-max));
+  CHECK(steers[19] == Approx(max));
+  CHECK(steers.back() == 0.0);
+
+  rs::Path p;
+  p.segments[0] = {rs::SegmentType::Left, 2.0};
+  p.segments[1] = {rs::SegmentType::Straight, 3.0};
+  p.segments[2] = {rs::SegmentType::Right, -1.0};
+  p.count = 3;
+  // 2 + 3 forward, 1 * BACK_COST reverse, one cusp, two curves, steer changes max + max.
+  CHECK(detail::rs_path_cost(p, c) == Approx(5.0 + 5.0 + 100.0 + 2.0 * max + 5.0 * 2.0 * max));
+  const HybridAStarConfig n = HybridAStarConfig::preset("paper_new");
+  CHECK(detail::rs_path_cost(p, n) == Approx(5.0 + 1.3 + 2.0 + 0.2 * 2.0 * max + 0.1 * 2.0 * max));
+}
+
+TEST_CASE("HybridAStarConfig validation and presets", "[hybrid_astar][config]") {
+  HybridAStarConfig c;
+  CHECK_NOTHROW(c.validate());
+  CHECK(c.heuristic_robot_radius() == Approx(std::hypot(4.95 / 2.0, 1.0)));
+  c.xy_resolution_m = -1.0;
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("xy_resolution_m = -1"));
+  c = {};
+  c.path_step_m = 0.5;
+  REQUIRE_THROWS_WITH(HybridAStar {c}, Catch::Contains("path_step_m"));
+  c = {};
+  c.n_steer = 0;
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("n_steer = 0"));
+  const HybridAStarConfig n = HybridAStarConfig::preset("paper_new");
+  CHECK(n.switch_back_cost == 2.0);
+  CHECK(n.back_cost == 1.3);
+  CHECK(n.heuristic_cost == 1.0);
+  CHECK(n.xy_resolution_m == 0.5);
+  REQUIRE_THROWS_WITH(HybridAStarConfig::preset("fast"), Catch::Contains("unknown preset 'fast'"));
+}
+
+TEST_CASE("Hybrid A* on a real ParkBench scenario", "[hybrid_astar][parkbench]") {
+  const auto files = test::json_files(test::shared_dir());
+  if (files.empty()) {
+    WARN("ParkBench data not found at " << test::shared_dir() << "; skipped");
+    return;
+  }
+  const Scenario s = load_scenario(files.front());
+  HybridAStar planner;
+  PlanOptions options;
+  options.time_budget_s = 2.0;
+  const PlanResult r = planner.plan(s, options);
+  INFO(s.name << ": " << to_string(r.status) << " " << r.message);
+  CHECK(r.status != PlanStatus::InvalidInput);
+  CHECK(r.status != PlanStatus::StartInCollision);
+  if (r.status == PlanStatus::Success) {
+    const CollisionChecker all(s, VehicleParams {});
+    for (const PathPoint& p : r.path) CHECK_FALSE(all.collides(p.pose));
+  }
+  CHECK(r.time_s < 2.5);
+}
