@@ -35,11 +35,12 @@ if(PARKBENCH_SANITIZE)
 endif()
 
 # One static library per folder of src/; the umbrella target parkbench::parkbench links them all.
-# parkbench_add_module(NAME DEPS ...) globs src/NAME/*.cpp.
+# parkbench_add_module(NAME DEPS ...) globs src/NAME/*.cpp into target parkbench_NAME_lib
+# (exported as parkbench::NAME).
 set(PARKBENCH_MODULES "")
 function(parkbench_add_module name)
   file(GLOB sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cpp)
-  set(target parkbench_${name})
+  set(target parkbench_${name}_lib)
   if(sources)
     add_library(${target} STATIC ${sources})
     target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:parkbench_warnings>)
@@ -59,13 +60,13 @@ function(parkbench_add_module name)
 endfunction()
 
 parkbench_add_module(world Eigen3::Eigen Boost::headers)
-parkbench_add_module(io parkbench_world nlohmann_json::nlohmann_json spdlog::spdlog)
-parkbench_add_module(env parkbench_world Threads::Threads)
-parkbench_add_module(rl parkbench_env Eigen3::Eigen)
-parkbench_add_module(planners parkbench_rl parkbench_world)
-parkbench_add_module(render parkbench_world)
-parkbench_add_module(config parkbench_io parkbench_env parkbench_rl parkbench_planners)
-parkbench_add_module(eval parkbench_config parkbench_planners parkbench_render parkbench_io spdlog::spdlog)
+parkbench_add_module(io parkbench_world_lib nlohmann_json::nlohmann_json spdlog::spdlog)
+parkbench_add_module(env parkbench_world_lib Threads::Threads)
+parkbench_add_module(rl parkbench_env_lib Eigen3::Eigen)
+parkbench_add_module(planners parkbench_rl_lib parkbench_world_lib)
+parkbench_add_module(render parkbench_world_lib parkbench_io_lib)
+parkbench_add_module(config parkbench_io_lib parkbench_env_lib parkbench_rl_lib parkbench_planners_lib)
+parkbench_add_module(eval parkbench_config_lib parkbench_planners_lib parkbench_render_lib parkbench_io_lib spdlog::spdlog)
 
 add_library(parkbench INTERFACE)
 target_link_libraries(parkbench INTERFACE ${PARKBENCH_MODULES})

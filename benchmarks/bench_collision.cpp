@@ -38,8 +38,8 @@ std::vector<Pose> sample_poses(const Scenario& scene, std::uint64_t seed) {
   for (Pose& pose : poses) {
     if (rng.uniform() < 0.8) {
       const double t = rng.uniform();
-      const double heading =
-          scene.start.heading_rad + t * angle_diff(scene.target.heading_rad, scene.start.heading_rad);
+      const double heading = scene.start.heading_rad +
+                             t * angle_diff(scene.target.heading_rad, scene.start.heading_rad);
       pose = {scene.start.x + t * (scene.target.x - scene.start.x) + 1.5 * rng.normal(),
               scene.start.y + t * (scene.target.y - scene.start.y) + 1.5 * rng.normal(),
               normalize_angle(heading + 0.5 * rng.normal())};
@@ -56,7 +56,7 @@ struct SceneCase {
   CollisionChecker checker;
   std::vector<Pose> poses;
   std::vector<Pose> free_poses;  //!< the collision-free ones, repeated up to kPosesPerScene
-  double hit_fraction {0.0};
+  double hit_fraction{0.0};
 };
 
 std::vector<SceneCase>& cases() {
@@ -102,8 +102,8 @@ public:
       if (run.run_type != Run::RT_Iteration || run.error_occurred) continue;
       const auto it = run.counters.find("qps");
       if (it == run.counters.end()) continue;
-      const std::string family = run.run_name.function_name.substr(
-          0, run.run_name.function_name.find('/'));
+      const std::string family =
+          run.run_name.function_name.substr(0, run.run_name.function_name.find('/'));
       qps_[family].push_back(it->second.value);
     }
     ConsoleReporter::ReportRuns(runs);
@@ -115,11 +115,14 @@ public:
     for (const auto& [family, values] : qps_) {
       std::vector<double> v = values;
       std::sort(v.begin(), v.end());
-      auto quantile = [&](double q) { return v[static_cast<std::size_t>(q * (v.size() - 1) + 0.5)]; };
+      auto quantile = [&](double q) {
+        return v[static_cast<std::size_t>(q * (v.size() - 1) + 0.5)];
+      };
       medians[family] = quantile(0.5);
-      std::printf("  %-12s scenes %3zu  median %12.0f  min %12.0f  p25 %12.0f  p75 %12.0f  max %12.0f\n",
-                  family.c_str(), v.size(), quantile(0.5), v.front(), quantile(0.25),
-                  quantile(0.75), v.back());
+      std::printf(
+          "  %-12s scenes %3zu  median %12.0f  min %12.0f  p25 %12.0f  p75 %12.0f  max %12.0f\n",
+          family.c_str(), v.size(), quantile(0.5), v.front(), quantile(0.25), quantile(0.75),
+          v.back());
     }
     if (medians.count("collides") && medians.count("brute_force"))
       std::printf("  median speed-up of the grid over brute force: %.0fx\n",
@@ -139,8 +142,8 @@ int main(int argc, char** argv) {
   all.reserve(scenes.size());
   std::uint64_t seed = 20261214;
   for (const Scenario& scene : scenes) {
-    SceneCase c {scene.name, CollisionChecker(scene, VehicleParams {}), sample_poses(scene, seed++), {},
-                 0.0};
+    SceneCase c{
+        scene.name, CollisionChecker(scene, VehicleParams{}), sample_poses(scene, seed++), {}, 0.0};
     std::size_t hits = 0;
     for (const Pose& pose : c.poses) {
       if (c.checker.collides(pose))

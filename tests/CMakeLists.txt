@@ -10,14 +10,14 @@ target_compile_definitions(parkbench_test_main PUBLIC
   PARKBENCH_TEST_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
 target_include_directories(parkbench_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
-# tests/MODULE/test_NAME.cpp becomes the executable test_NAME, linked to parkbench_MODULE only,
+# tests/MODULE/test_NAME.cpp becomes the executable test_NAME, linked to parkbench_MODULE_lib only,
 # so that a test builds without the modules it does not use.
 foreach(module world io env rl planners render config eval)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/test_*.cpp)
   foreach(source ${test_sources})
     get_filename_component(name ${source} NAME_WE)
     add_executable(${name} ${source})
-    target_link_libraries(${name} PRIVATE parkbench_${module} parkbench_io parkbench_test_main
+    target_link_libraries(${name} PRIVATE parkbench_${module}_lib parkbench_io_lib parkbench_test_main
                           parkbench_warnings)
     catch_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                          PROPERTIES LABELS ${module})

@@ -23,12 +23,12 @@ const char* to_string(StartMode mode);
 //! One curriculum stage. Distances are straight-line rear-axle distances from the target pose;
 //! heading deviations are |heading - target heading|.
 struct CurriculumStage {
-  StartMode mode {StartMode::RolloutHeading};
-  double min_distance_m {0.5};     //!< rollout stops once this far from the target... [m]
-  double max_distance_m {1.5};     //!< ...and never ends farther than this [m]
-  double max_heading_deg {20.0};   //!< heading deviation bound: the sampling range (±) for
+  StartMode mode{StartMode::RolloutHeading};
+  double min_distance_m{0.5};      //!< rollout stops once this far from the target... [m]
+  double max_distance_m{1.5};      //!< ...and never ends farther than this [m]
+  double max_heading_deg{20.0};    //!< heading deviation bound: the sampling range (±) for
                                    //!< SampledHeading, an accept limit for RolloutHeading [deg]
-  int max_episode_steps {100};     //!< episode limit in this stage [primitive steps]
+  int max_episode_steps{100};      //!< episode limit in this stage [primitive steps]
   void validate(int stage) const;  //!< `stage` (1-based) names it in messages
 };
 
@@ -37,17 +37,17 @@ std::vector<CurriculumStage> default_curriculum_stages();
 
 //! How RolloutFromTarget drives the car out of the slot.
 struct RolloutConfig {
-  double step_m {0.08};              //!< displacement per step, one primitive (0.8 m/s * 0.1 s) [m]
-  double steer_step_deg {8.0};       //!< steering change per step, as the primitives [deg]
-  double min_segment_m {0.4};        //!< piecewise-constant steering: shortest segment [m]
-  double max_segment_m {2.5};        //!< longest segment [m]
-  double reverse_probability {0.15}; //!< chance that a segment after the first one reverses
+  double step_m{0.08};               //!< displacement per step, one primitive (0.8 m/s * 0.1 s) [m]
+  double steer_step_deg{8.0};        //!< steering change per step, as the primitives [deg]
+  double min_segment_m{0.4};         //!< piecewise-constant steering: shortest segment [m]
+  double max_segment_m{2.5};         //!< longest segment [m]
+  double reverse_probability{0.15};  //!< chance that a segment after the first one reverses
   //! An attempt is abandoned after (path_factor * distance + 2 m) / step_m steps.
-  double path_factor {4.0};
-  double max_rewind_m {2.0};         //!< a blocked step backs up a random stretch up to this [m]
-  int max_blocked {20};              //!< blocked steps (collision/out of bounds) per attempt
-  int max_attempts {16};             //!< rollout attempts before falling back
-  int heading_tries {48};            //!< heading samples per position (SampledHeading)
+  double path_factor{4.0};
+  double max_rewind_m{2.0};  //!< a blocked step backs up a random stretch up to this [m]
+  int max_blocked{20};       //!< blocked steps (collision/out of bounds) per attempt
+  int max_attempts{16};      //!< rollout attempts before falling back
+  int heading_tries{48};     //!< heading samples per position (SampledHeading)
   void validate() const;
 };
 
@@ -57,27 +57,27 @@ enum class PromotionRule {
 };
 
 struct CurriculumConfig {
-  std::vector<CurriculumStage> stages {default_curriculum_stages()};  //!< stage 1 first
-  RolloutConfig rollout {};
-  PromotionRule rule {PromotionRule::SuccessRate};
-  int window_episodes {200};         //!< W, episodes in the success-rate window
-  double success_threshold {0.8};    //!< promote when the window's success rate reaches this
-  int min_episodes_per_stage {200};  //!< and at least this many episodes were run in the stage
+  std::vector<CurriculumStage> stages{default_curriculum_stages()};  //!< stage 1 first
+  RolloutConfig rollout{};
+  PromotionRule rule{PromotionRule::SuccessRate};
+  int window_episodes{200};         //!< W, episodes in the success-rate window
+  double success_threshold{0.8};    //!< promote when the window's success rate reaches this
+  int min_episodes_per_stage{200};  //!< and at least this many episodes were run in the stage
   //! FixedSchedule: env steps to spend in stage s (entry s-1), one entry per stage but the last
   //! (which runs until training stops) [primitive steps].
-  std::vector<std::int64_t> stage_env_steps {};
+  std::vector<std::int64_t> stage_env_steps{};
   //! Share of episodes that start as in an earlier stage (uniformly chosen), against forgetting.
   //! They count towards the success window like any other episode.
-  double replay_fraction {0.1};
+  double replay_fraction{0.1};
   void validate() const;
 };
 
 //! Diagnostics of one spawn (for tests and statistics).
 struct SpawnInfo {
-  int attempts {0};          //!< rollout attempts used
-  bool fallback {false};     //!< no attempt hit the distance range: closest valid pose used
-  bool heading_kept {false}; //!< SampledHeading found no free heading: rollout heading kept
-  double distance_m {0.0};   //!< achieved rear-axle distance from the target [m]
+  int attempts{0};           //!< rollout attempts used
+  bool fallback{false};      //!< no attempt hit the distance range: closest valid pose used
+  bool heading_kept{false};  //!< SampledHeading found no free heading: rollout heading kept
+  double distance_m{0.0};    //!< achieved rear-axle distance from the target [m]
 };
 
 //! RolloutFromTarget of Algorithm 1: starts at the target with zero steering and drives out with
@@ -103,20 +103,20 @@ ParkingEnv* find_parking_env(Environment& env);
 //! A promotion, for logging: message() = "curriculum: stage 3 -> 4 at 1.2M steps (success 0.83
 //! over 200)".
 struct PromotionEvent {
-  int from_stage {1};
-  int to_stage {2};
-  std::int64_t env_steps {0};
-  double success_rate {0.0};   //!< window success rate (SuccessRate rule)
-  int window {0};              //!< episodes in the window
+  int from_stage{1};
+  int to_stage{2};
+  std::int64_t env_steps{0};
+  double success_rate{0.0};  //!< window success rate (SuccessRate rule)
+  int window{0};             //!< episodes in the window
   std::string message() const;
 };
 
 //! Checkpointable state of a scheduler.
 struct CurriculumState {
-  int stage {1};                          //!< 1-based
-  std::int64_t stage_start_env_steps {0}; //!< env step count when the stage began
-  std::int64_t episodes_in_stage {0};
-  std::vector<std::uint8_t> window {};    //!< recent outcomes (1 = success), oldest first
+  int stage{1};                           //!< 1-based
+  std::int64_t stage_start_env_steps{0};  //!< env step count when the stage began
+  std::int64_t episodes_in_stage{0};
+  std::vector<std::uint8_t> window{};  //!< recent outcomes (1 = success), oldest first
 };
 
 //! Holds the current stage and decides promotions. Not thread-safe: call it from the learner's
@@ -127,7 +127,9 @@ public:
 
   int stage() const { return stage_; }  //!< 1-based, 1 .. num_stages()
   int num_stages() const { return static_cast<int>(config_.stages.size()); }
-  const CurriculumStage& current() const { return config_.stages[static_cast<std::size_t>(stage_ - 1)]; }
+  const CurriculumStage& current() const {
+    return config_.stages[static_cast<std::size_t>(stage_ - 1)];
+  }
   const CurriculumConfig& config() const { return config_; }
 
   void record_episode(bool success);
@@ -156,13 +158,13 @@ private:
   void clear_window();
 
   CurriculumConfig config_;
-  int stage_ {1};
-  std::int64_t stage_start_env_steps_ {0};
-  std::int64_t episodes_in_stage_ {0};
+  int stage_{1};
+  std::int64_t stage_start_env_steps_{0};
+  std::int64_t episodes_in_stage_{0};
   std::vector<std::uint8_t> ring_;  // window_episodes slots
-  int head_ {0};                    // next slot to write
-  int count_ {0};
-  int successes_ {0};
+  int head_{0};                     // next slot to write
+  int count_{0};
+  int successes_{0};
   std::function<void(const PromotionEvent&)> on_promote_;
 };
 

@@ -30,7 +30,8 @@ public:
   //! bodies throw, the first exception is rethrown here after all indices have finished.
   template <class Body>
   void parallel_for(int n, Body& body) {
-    run(n, [](void* context, int i) { (*static_cast<Body*>(context))(i); }, &body);
+    run(
+        n, [](void* context, int i) { (*static_cast<Body*>(context))(i); }, &body);
   }
 
   //! Type-erased form of parallel_for: fn(context, i).
@@ -44,14 +45,14 @@ private:
   std::mutex mutex_;
   std::condition_variable start_cv_;
   std::condition_variable done_cv_;
-  bool stop_ {false};
-  unsigned long long generation_ {0};  // incremented once per job; workers wait for a change
-  int busy_workers_ {0};               // workers still inside the current job
+  bool stop_{false};
+  unsigned long long generation_{0};  // incremented once per job; workers wait for a change
+  int busy_workers_{0};               // workers still inside the current job
   // The current job (written under mutex_ before generation_ changes).
-  void (*fn_)(void*, int) {nullptr};
-  void* context_ {nullptr};
-  int n_ {0};
-  std::atomic<int> next_ {0};
+  void (*fn_)(void*, int){nullptr};
+  void* context_{nullptr};
+  int n_{0};
+  std::atomic<int> next_{0};
   std::exception_ptr error_;
   std::mutex error_mutex_;
 };

@@ -13,22 +13,22 @@
 namespace parkbench {
 
 struct VectorEnvConfig {
-  int num_envs {8};     //!< N environments
-  int num_threads {1};  //!< threads that step them, caller included; 1 = inline
+  int num_envs{8};     //!< N environments
+  int num_threads{1};  //!< threads that step them, caller included; 1 = inline
   void validate() const;
 };
 
 //! Summary of one finished episode, handed to the episode callback.
 struct EpisodeStats {
-  int env_index {0};
-  bool success {false};             //!< ended at the goal
-  Outcome outcome {Outcome::Running};
-  double episode_return {0.0};      //!< undiscounted sum of rewards
-  int length {0};                   //!< primitive steps (the final info's `steps`)
-  int decisions {0};                //!< VectorEnv::step calls (agent actions) in the episode
-  int pivots {0};                   //!< direction changes
-  double path_length_m {0.0};       //!< [m]
-  int scenario_index {0};
+  int env_index{0};
+  bool success{false};  //!< ended at the goal
+  Outcome outcome{Outcome::Running};
+  double episode_return{0.0};  //!< undiscounted sum of rewards
+  int length{0};               //!< primitive steps (the final info's `steps`)
+  int decisions{0};            //!< VectorEnv::step calls (agent actions) in the episode
+  int pivots{0};               //!< direction changes
+  double path_length_m{0.0};   //!< [m]
+  int scenario_index{0};
 };
 
 //! Builds environment `index` (0-based). Called N times, in index order, on the caller's thread.
@@ -98,23 +98,23 @@ private:
 
   std::vector<std::unique_ptr<Environment>> envs_;
   ThreadPool pool_;
-  ObservationSpace observation_space_ {};
-  ActionSpace action_space_ {};
+  ObservationSpace observation_space_{};
+  ActionSpace action_space_{};
   std::vector<StepResult> results_;
   std::vector<Observation> final_observations_;
   std::vector<StepInfo> final_infos_;
   std::vector<double> rewards_;
   std::vector<std::uint8_t> terminated_, truncated_, done_;
-  std::vector<double> returns_;      // running episode return per env
-  std::vector<int> decisions_;       // running step() count per env
-  std::vector<int> primitive_steps_; // primitive steps of the last step, per env
+  std::vector<double> returns_;         // running episode return per env
+  std::vector<int> decisions_;          // running step() count per env
+  std::vector<int> primitive_steps_;    // primitive steps of the last step, per env
   std::vector<EpisodeStats> finished_;  // per env, filled when done(i)
-  std::vector<std::uint64_t> seeds_;  // per env seed of the pending reset
+  std::vector<std::uint64_t> seeds_;    // per env seed of the pending reset
   std::vector<std::uint8_t> has_seed_;
-  const int* actions_ {nullptr};
+  const int* actions_{nullptr};
   EpisodeCallback callback_;
-  std::int64_t env_steps_ {0};
-  std::int64_t episodes_ {0};
+  std::int64_t env_steps_{0};
+  std::int64_t episodes_{0};
 };
 
 }  // namespace parkbench

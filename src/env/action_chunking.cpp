@@ -8,8 +8,10 @@ namespace parkbench {
 
 const char* to_string(ChunkMode mode) {
   switch (mode) {
-    case ChunkMode::Sequence: return "sequence";
-    case ChunkMode::Repeat: return "repeat";
+    case ChunkMode::Sequence:
+      return "sequence";
+    case ChunkMode::Repeat:
+      return "repeat";
   }
   return "unknown";
 }
@@ -17,8 +19,8 @@ const char* to_string(ChunkMode mode) {
 void ActionChunkingConfig::validate() const {
   // An upper limit keeps a typo (400 instead of 4) from silently producing a huge action head.
   if (horizon < 1 || horizon > 64)
-    throw Error(detail::field_message("ActionChunkingConfig", "horizon", horizon,
-                                      "must be in [1, 64]"));
+    throw Error(
+        detail::field_message("ActionChunkingConfig", "horizon", horizon, "must be in [1, 64]"));
   if (mode != ChunkMode::Sequence && mode != ChunkMode::Repeat)
     throw Error(detail::field_message("ActionChunkingConfig", "mode", static_cast<int>(mode),
                                       "must be Sequence or Repeat"));
@@ -32,8 +34,8 @@ ActionChunking::ActionChunking(std::unique_ptr<Environment> inner,
   inner_space_ = inner_->action_space();
   if (inner_space_.heads < 1 || inner_space_.choices < 1)
     throw Error("ActionChunking: the wrapped environment's action space {heads = " +
-                std::to_string(inner_space_.heads) + ", choices = " +
-                std::to_string(inner_space_.choices) + "} is empty");
+                std::to_string(inner_space_.heads) +
+                ", choices = " + std::to_string(inner_space_.choices) + "} is empty");
 }
 
 ActionSpace ActionChunking::action_space() const {

@@ -22,18 +22,24 @@ void require(bool ok, const std::string& owner, const char* field, const T& valu
 std::string format_steps(std::int64_t steps) {
   char buffer[32];
   const double s = static_cast<double>(steps);
-  if (steps >= 1000000) std::snprintf(buffer, sizeof buffer, "%.1fM", s / 1e6);
-  else if (steps >= 1000) std::snprintf(buffer, sizeof buffer, "%.1fk", s / 1e3);
-  else std::snprintf(buffer, sizeof buffer, "%lld", static_cast<long long>(steps));
+  if (steps >= 1000000)
+    std::snprintf(buffer, sizeof buffer, "%.1fM", s / 1e6);
+  else if (steps >= 1000)
+    std::snprintf(buffer, sizeof buffer, "%.1fk", s / 1e3);
+  else
+    std::snprintf(buffer, sizeof buffer, "%lld", static_cast<long long>(steps));
   return buffer;
 }
 }  // namespace
 
 const char* to_string(StartMode mode) {
   switch (mode) {
-    case StartMode::RolloutHeading: return "rollout_heading";
-    case StartMode::SampledHeading: return "sampled_heading";
-    case StartMode::LoggedStart: return "logged_start";
+    case StartMode::RolloutHeading:
+      return "rollout_heading";
+    case StartMode::SampledHeading:
+      return "sampled_heading";
+    case StartMode::LoggedStart:
+      return "logged_start";
   }
   return "unknown";
 }
@@ -43,14 +49,10 @@ std::vector<CurriculumStage> default_curriculum_stages() {
   // which covers the logged starts' typical misalignment with the slot. Step limits: appendix C.
   using M = StartMode;
   return {
-      {M::RolloutHeading, 0.5, 1.5, 20.0, 100},
-      {M::RolloutHeading, 1.0, 3.0, 40.0, 200},
-      {M::SampledHeading, 2.0, 4.0, 15.0, 400},
-      {M::SampledHeading, 3.0, 6.0, 30.0, 400},
-      {M::SampledHeading, 4.0, 8.0, 50.0, 800},
-      {M::SampledHeading, 6.0, 10.0, 75.0, 800},
-      {M::SampledHeading, 8.0, 14.0, 100.0, 800},
-      {M::LoggedStart, 0.0, 0.0, 0.0, 1000},
+      {M::RolloutHeading, 0.5, 1.5, 20.0, 100},   {M::RolloutHeading, 1.0, 3.0, 40.0, 200},
+      {M::SampledHeading, 2.0, 4.0, 15.0, 400},   {M::SampledHeading, 3.0, 6.0, 30.0, 400},
+      {M::SampledHeading, 4.0, 8.0, 50.0, 800},   {M::SampledHeading, 6.0, 10.0, 75.0, 800},
+      {M::SampledHeading, 8.0, 14.0, 100.0, 800}, {M::LoggedStart, 0.0, 0.0, 0.0, 1000},
   };
 }
 
@@ -106,9 +108,8 @@ void CurriculumConfig::validate() const {
     require(stage_env_steps.size() + 1 == stages.size(), owner, "stage_env_steps.size()",
             stage_env_steps.size(), "FixedSchedule needs one entry per stage but the last");
     for (std::size_t s = 0; s < stage_env_steps.size(); ++s)
-      require(stage_env_steps[s] > 0, owner,
-              ("stage_env_steps[" + std::to_string(s) + "]").c_str(), stage_env_steps[s],
-              "must be > 0");
+      require(stage_env_steps[s] > 0, owner, ("stage_env_steps[" + std::to_string(s) + "]").c_str(),
+              stage_env_steps[s], "must be > 0");
   } else {
     require(rule == PromotionRule::SuccessRate, owner, "rule", static_cast<int>(rule),
             "unknown promotion rule");
@@ -120,8 +121,8 @@ StartSampler make_start_sampler(const CurriculumConfig& config, int stage) {
   require(stage >= 1 && stage <= static_cast<int>(config.stages.size()), "make_start_sampler",
           "stage", stage, "out of range");
   const std::size_t index = static_cast<std::size_t>(stage - 1);
-  return [stages = config.stages, rollout = config.rollout, replay = config.replay_fraction,
-          index](const World& world, int /*scenario_index*/, Rng& rng) {
+  return [stages = config.stages, rollout = config.rollout, replay = config.replay_fraction, index](
+             const World& world, int /*scenario_index*/, Rng& rng) {
     std::size_t s = index;
     if (s > 0 && replay > 0.0 && rng.uniform() < replay) s = static_cast<std::size_t>(rng.below(s));
     return rollout_from_target(world, stages[s], rollout, rng);
@@ -135,7 +136,8 @@ void apply_curriculum_stage(ParkingEnv& env, const CurriculumConfig& config, int
 
 ParkingEnv* find_parking_env(Environment& env) {
   if (auto* parking = dynamic_cast<ParkingEnv*>(&env)) return parking;
-  if (auto* chunking = dynamic_cast<ActionChunking*>(&env)) return find_parking_env(chunking->inner());
+  if (auto* chunking = dynamic_cast<ActionChunking*>(&env))
+    return find_parking_env(chunking->inner());
   return nullptr;
 }
 
@@ -159,8 +161,10 @@ void CurriculumScheduler::clear_window() {
 
 void CurriculumScheduler::record_episode(bool success) {
   const int w = config_.window_episodes;
-  if (count_ == w) successes_ -= ring_[static_cast<std::size_t>(head_)];
-  else ++count_;
+  if (count_ == w)
+    successes_ -= ring_[static_cast<std::size_t>(head_)];
+  else
+    ++count_;
   ring_[static_cast<std::size_t>(head_)] = success ? 1 : 0;
   successes_ += success ? 1 : 0;
   head_ = (head_ + 1) % w;
@@ -176,14 +180,13 @@ bool CurriculumScheduler::maybe_promote(std::int64_t env_steps) {
   bool promote = false;
   if (config_.rule == PromotionRule::SuccessRate) {
     promote = episodes_in_stage_ >= config_.min_episodes_per_stage &&
-              count_ >= config_.window_episodes &&
-              success_rate() >= config_.success_threshold;
+              count_ >= config_.window_episodes && success_rate() >= config_.success_threshold;
   } else {
     promote = env_steps - stage_start_env_steps_ >=
               config_.stage_env_steps[static_cast<std::size_t>(stage_ - 1)];
   }
   if (!promote) return false;
-  const PromotionEvent event {stage_, stage_ + 1, env_steps, success_rate(), count_};
+  const PromotionEvent event{stage_, stage_ + 1, env_steps, success_rate(), count_};
   ++stage_;
   stage_start_env_steps_ = env_steps;
   episodes_in_stage_ = 0;

@@ -20,7 +20,9 @@ struct Spawner {
   bool valid(const Pose& pose) const {
     return world.bounds().contains({pose.x, pose.y}) && !world.checker().collides(pose);
   }
-  double distance(const Pose& pose) const { return std::hypot(pose.x - target.x, pose.y - target.y); }
+  double distance(const Pose& pose) const {
+    return std::hypot(pose.x - target.x, pose.y - target.y);
+  }
   double heading_dev_deg(const Pose& pose) const {
     return rad_to_deg(std::abs(angle_diff(pose.heading_rad, target.heading_rad)));
   }
@@ -34,9 +36,9 @@ struct Spawner {
 };
 
 struct Candidate {
-  Pose pose {};
-  double score {std::numeric_limits<double>::infinity()};  // lower is better
-  double distance {0.0};
+  Pose pose{};
+  double score{std::numeric_limits<double>::infinity()};  // lower is better
+  double distance{0.0};
 };
 
 //! Drives out of the slot; returns the first pose at distance >= goal (heading accepted), or
@@ -96,8 +98,8 @@ Pose drive_out(Spawner& sp, const CurriculumStage& stage, bool check_heading, Sp
       segment_left -= cfg.step_m;
       const double d = sp.distance(next.pose);
       if (heading_ok(next.pose)) {
-        const double outside = std::max(0.0, stage.min_distance_m - d) +
-                               std::max(0.0, d - stage.max_distance_m);
+        const double outside =
+            std::max(0.0, stage.min_distance_m - d) + std::max(0.0, d - stage.max_distance_m);
         const double score = outside * 1e3 + std::abs(d - goal);
         if (score < best.score) best = {next.pose, score, d};
       }
@@ -122,14 +124,14 @@ VehicleState rollout_from_target(const World& world, const CurriculumStage& stag
                                  const RolloutConfig& config, Rng& rng, SpawnInfo* info) {
   SpawnInfo local;
   SpawnInfo& out = info ? *info : local;
-  out = SpawnInfo {};
+  out = SpawnInfo{};
   const Scenario& scenario = world.scenario();
   if (stage.mode == StartMode::LoggedStart) {
-    out.distance_m = std::hypot(scenario.start.x - scenario.target.x,
-                                scenario.start.y - scenario.target.y);
+    out.distance_m =
+        std::hypot(scenario.start.x - scenario.target.x, scenario.start.y - scenario.target.y);
     return {scenario.start, 0.0};
   }
-  Spawner sp {world, world.checker().footprint().vehicle(), config, rng, scenario.target};
+  Spawner sp{world, world.checker().footprint().vehicle(), config, rng, scenario.target};
   if (stage.mode == StartMode::RolloutHeading)
     return {drive_out(sp, stage, /*check_heading=*/true, out), 0.0};
 
@@ -147,8 +149,8 @@ VehicleState rollout_from_target(const World& world, const CurriculumStage& stag
     out.distance_m = drive_info.distance_m;
     const double range = deg_to_rad(stage.max_heading_deg);
     for (int t = 0; t < config.heading_tries; ++t) {
-      const Pose pose {position.x, position.y,
-                       normalize_angle(scenario.target.heading_rad + rng.uniform(-range, range))};
+      const Pose pose{position.x, position.y,
+                      normalize_angle(scenario.target.heading_rad + rng.uniform(-range, range))};
       if (sp.valid(pose)) return {pose, 0.0};
     }
     if (sp.heading_dev_deg(position) <= stage.max_heading_deg) {

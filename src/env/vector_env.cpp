@@ -27,7 +27,8 @@ void VectorEnvConfig::validate() const {
 
 std::uint64_t derive_env_seed(std::uint64_t seed, int index) {
   // Two rounds so that neighbouring (seed, index) pairs give unrelated streams.
-  return splitmix64(splitmix64(seed) ^ (0xD1B54A32D192ED03ULL * (static_cast<std::uint64_t>(index) + 1)));
+  return splitmix64(splitmix64(seed) ^
+                    (0xD1B54A32D192ED03ULL * (static_cast<std::uint64_t>(index) + 1)));
 }
 
 VectorEnv::VectorEnv(const EnvFactory& factory, const VectorEnvConfig& config)
@@ -36,7 +37,8 @@ VectorEnv::VectorEnv(const EnvFactory& factory, const VectorEnvConfig& config)
   envs_.reserve(at(config.num_envs));
   for (int i = 0; i < config.num_envs; ++i) {
     auto env = factory(i);
-    if (!env) throw Error("VectorEnv: the factory returned a null env for index " + std::to_string(i));
+    if (!env)
+      throw Error("VectorEnv: the factory returned a null env for index " + std::to_string(i));
     const ObservationSpace obs = env->observation_space();
     const ActionSpace act = env->action_space();
     if (i == 0) {
@@ -44,8 +46,8 @@ VectorEnv::VectorEnv(const EnvFactory& factory, const VectorEnvConfig& config)
       action_space_ = act;
     } else if (obs.ego_dim != observation_space_.ego_dim ||
                obs.max_points != observation_space_.max_points ||
-               obs.point_dim != observation_space_.point_dim ||
-               act.heads != action_space_.heads || act.choices != action_space_.choices) {
+               obs.point_dim != observation_space_.point_dim || act.heads != action_space_.heads ||
+               act.choices != action_space_.choices) {
       throw Error("VectorEnv: env " + std::to_string(i) +
                   " has other observation/action spaces than env 0 (action heads " +
                   std::to_string(act.heads) + " vs " + std::to_string(action_space_.heads) + ")");
@@ -72,10 +74,10 @@ void VectorEnv::reset_one(int i) {
   const std::size_t k = at(i);
   StepResult& r = results_[k];
   envs_[k]->reset(has_seed_[k] ? std::optional<std::uint64_t>(seeds_[k]) : std::nullopt,
-                  ResetOptions {}, r);
+                  ResetOptions{}, r);
   // Same-sized buffers in the final slot, so that the swap in step_one never reallocates.
   final_observations_[k] = r.observation;
-  final_infos_[k] = StepInfo {};
+  final_infos_[k] = StepInfo{};
   rewards_[k] = 0.0;
   terminated_[k] = truncated_[k] = done_[k] = 0;
   returns_[k] = 0.0;
@@ -122,7 +124,7 @@ void VectorEnv::step_one(int i) {
   std::swap(final_observations_[k], r.observation);  // buffers trade places, nothing is copied
   const double reward = r.reward;
   const bool terminated = r.terminated, truncated = r.truncated;
-  envs_[k]->reset(std::nullopt, ResetOptions {}, r);
+  envs_[k]->reset(std::nullopt, ResetOptions{}, r);
   r.reward = reward;
   r.terminated = terminated;
   r.truncated = truncated;

@@ -187,57 +187,39 @@ void with_symmetries(Formula formula, Make make, double x, double y, double phi,
   }
 }
 
+// The base words, in unit lengths, of each formula's solution (t, u, v).
+Word lsl(double t, double u, double v) { return make_word({L, S, L}, {t, u, v}); }
+Word lsr(double t, double u, double v) { return make_word({L, S, R}, {t, u, v}); }
+Word lrl(double t, double u, double v) { return make_word({L, R, L}, {t, u, v}); }
+Word lrlr_cusp_middle(double t, double u, double v) {
+  return make_word({L, R, L, R}, {t, u, -u, v});
+}
+Word lrlr_two_cusps(double t, double u, double v) { return make_word({L, R, L, R}, {t, u, u, v}); }
+Word lrsl(double t, double u, double v) { return make_word({L, R, S, L}, {t, -kHalfPi, u, v}); }
+Word lrsr(double t, double u, double v) { return make_word({L, R, S, R}, {t, -kHalfPi, u, v}); }
+Word lrslr(double t, double u, double v) {
+  return make_word({L, R, S, L, R}, {t, -kHalfPi, u, -kHalfPi, v});
+}
+
 //! Calls emit(Word) for every candidate of the five families, in a fixed order.
 template <class Emit>
 void for_each_candidate(double x, double y, double phi, Emit& emit) {
   // CSC, formulas 8.1 and 8.2.
-  with_symmetries(
-      lp_sp_lp,
-      [](double t, double u, double v) {
-        return make_word({L, S, L}, {t, u, v});
-      },
-      x, y, phi, false, emit);
-  with_symmetries(
-      lp_sp_rp,
-      [](double t, double u, double v) {
-        return make_word({L, S, R}, {t, u, v});
-      },
-      x, y, phi, false, emit);
+  with_symmetries(lp_sp_lp, lsl, x, y, phi, false, emit);
+  with_symmetries(lp_sp_rp, lsr, x, y, phi, false, emit);
   // CCC, formulas 8.3 / 8.4, forwards and backwards (C|C|C, C|CC, CC|C).
-  const auto lrl = [](double t, double u, double v) { return make_word({L, R, L}, {t, u, v}); };
   with_symmetries(lp_rm_l, lrl, x, y, phi, false, emit);
   with_symmetries(lp_rm_l, lrl, x, y, phi, true, emit);
   // CCCC, formulas 8.7 (CCu|CuC) and 8.8 (C|CuCu|C).
-  with_symmetries(
-      lp_rup_lum_rm,
-      [](double t, double u, double v) {
-        return make_word({L, R, L, R}, {t, u, -u, v});
-      },
-      x, y, phi, false, emit);
-  with_symmetries(
-      lp_rum_lum_rp,
-      [](double t, double u, double v) {
-        return make_word({L, R, L, R}, {t, u, u, v});
-      },
-      x, y, phi, false, emit);
+  with_symmetries(lp_rup_lum_rm, lrlr_cusp_middle, x, y, phi, false, emit);
+  with_symmetries(lp_rum_lum_rp, lrlr_two_cusps, x, y, phi, false, emit);
   // CCSC, formulas 8.9 and 8.10, forwards (C|C(pi/2)SC) and backwards (CSC(pi/2)|C).
-  const auto lrsl = [](double t, double u, double v) {
-    return make_word({L, R, S, L}, {t, -kHalfPi, u, v});
-  };
-  const auto lrsr = [](double t, double u, double v) {
-    return make_word({L, R, S, R}, {t, -kHalfPi, u, v});
-  };
   with_symmetries(lp_rm_sm_lm, lrsl, x, y, phi, false, emit);
   with_symmetries(lp_rm_sm_rm, lrsr, x, y, phi, false, emit);
   with_symmetries(lp_rm_sm_lm, lrsl, x, y, phi, true, emit);
   with_symmetries(lp_rm_sm_rm, lrsr, x, y, phi, true, emit);
   // CCSCC, formula 8.11 (C|C(pi/2)SC(pi/2)|C).
-  with_symmetries(
-      lp_rm_s_lm_rp,
-      [](double t, double u, double v) {
-        return make_word({L, R, S, L, R}, {t, -kHalfPi, u, -kHalfPi, v});
-      },
-      x, y, phi, false, emit);
+  with_symmetries(lp_rm_s_lm_rp, lrslr, x, y, phi, false, emit);
 }
 
 //! Scales to metres, drops rounding-noise segments and merges neighbours of equal type and sign.

@@ -18,10 +18,12 @@ constexpr const char* kPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
 
 std::string tick_label(double value, double step) {
   char buffer[32];
-  const double magnitude = std::max(std::abs(value), std::abs(step));
-  if (magnitude >= 1e5)
-    std::snprintf(buffer, sizeof buffer, "%.3g", value);
-  else {
+  // Env-step axes run into millions: 500k, 1.5M read better than 5e+05, 1.5e+06.
+  if (step >= 1000.0) {
+    const bool mega = step >= 1e5 && std::abs(value) >= 1e6 - 0.5 * step;
+    const double scaled = value / (mega ? 1e6 : 1e3);
+    std::snprintf(buffer, sizeof buffer, "%g%s", scaled, value == 0.0 ? "" : mega ? "M" : "k");
+  } else {
     const int decimals = step >= 1.0 ? 0 : static_cast<int>(std::ceil(-std::log10(step) - 1e-9));
     std::snprintf(buffer, sizeof buffer, "%.*f", std::min(decimals, 6), value);
   }
@@ -113,12 +115,18 @@ std::string line_plot_svg(const LinePlot& plot) {
     const std::string colour = s.colour.empty() ? kPalette[k % 8] : s.colour;
     // NaN splits the series into separate polylines.
     std::string points;
+    std::size_t run = 0;  // points in the current run
     auto flush = [&] {
-      if (!points.empty())
+      if (run == 1) {  // an isolated value (NaN on both sides) shows as a dot
+        const std::size_t comma = points.find(',');
+        svg.add("<circle class=\"series\" cx=\"" + points.substr(0, comma) + "\" cy=\"" +
+                points.substr(comma + 1) + "\" r=\"3\" fill=\"" + detail::escape_xml(colour) + "\"/>");
+      } else if (run > 1)
         svg.add("<polyline class=\"series\" points=\"" + points + "\" fill=\"none\" stroke=\"" +
                 detail::escape_xml(colour) + "\" stroke-width=\"2\"" +
                 (s.dashed ? " stroke-dasharray=\"6,4\"" : "") + "/>");
       points.clear();
+      run = 0;
     };
     for (std::size_t i = 0; i < plot.x.size(); ++i) {
       if (!std::isfinite(s.y[i]) || !std::isfinite(plot.x[i])) {
@@ -127,9 +135,18 @@ std::string line_plot_svg(const LinePlot& plot) {
       }
       const double y = std::clamp(s.y[i], y_lo, y_hi);
       points += (points.empty() ? "" : " ") + num(px(plot.x[i])) + "," + num(py(y));
+      ++run;
     }
     flush();
-    // Legend, top right inside the axes.
+  }
+  if (!plot.series.empty())
+    svg.add("<rect class=\"legend-box\" x=\"" + num(left + w - 156.0) + "\" y=\"" + num(top + 2.0) +
+            "\" width=\"152\" height=\"" + num(18.0 * static_cast<double>(plot.series.size()) + 4.0) +
+            "\" fill=\"white\" fill-opacity=\"0.85\"/>");
+  // Legend last, top right inside the axes, so that no line crosses it.
+  for (std::size_t k = 0; k < plot.series.size(); ++k) {
+    const LineSeries& s = plot.series[k];
+    const std::string colour = s.colour.empty() ? kPalette[k % 8] : s.colour;
     const double ly = top + 14.0 + 18.0 * static_cast<double>(k), lx = left + w - 150.0;
     svg.add("<line class=\"legend\" x1=\"" + num(lx) + "\" y1=\"" + num(ly - 4.0) + "\" x2=\"" +
             num(lx + 24.0) + "\" y2=\"" + num(ly - 4.0) + "\" stroke=\"" + detail::escape_xml(colour) +

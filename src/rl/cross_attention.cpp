@@ -34,24 +34,37 @@ void CrossAttention<S>::forward(const Parameters<S>& params,
                                 CrossAttentionCache<S>& cache, Mat<S>& out) const {
   const int batch = static_cast<int>(query_in.cols());
   const int n = static_cast<int>(mask.rows());
-  const int d = embed_dim_ / num_heads_;
+  const int heads = num_heads_, d = embed_dim_ / num_heads_;
   const S scale = S(1) / std::sqrt(static_cast<S>(d));
+  const auto wk = wk_.weight(params);
+  const auto wv = wv_.weight(params);
+  const auto bv = wv_.bias(params);
   wq_.forward(params, query_in, cache.q);
-  wk_.forward(params, keys_in, cache.k);
-  wv_.forward(params, keys_in, cache.v);
-  cache.weights.resize(n, batch * num_heads_);
+  cache.key_query.resize(embed_dim_, heads * batch);
+  cache.pooled.resize(embed_dim_, heads * batch);
+  cache.weight_sums.resize(heads, batch);
+  cache.weights.resize(n, batch * heads);
   cache.context.resize(embed_dim_, batch);
+  for (int h = 0; h < heads; ++h)
+    cache.key_query.middleCols(h * batch, batch).noalias() =
+        wk.middleRows(h * d, d).transpose() * cache.q.middleRows(h * d, d);
   for (int b = 0; b < batch; ++b) {
-    for (int h = 0; h < num_heads_; ++h) {
-      const auto k_bh = cache.k.block(h * d, b * n, d, n);
-      const auto v_bh = cache.v.block(h * d, b * n, d, n);
-      auto w = cache.weights.col(b * num_heads_ + h);
-      // Scores go into the weight column first, then are softmaxed in place (aliasing-safe:
-      // masked_softmax reads score i before writing weight i, and the max pass is separate).
-      w.noalias() = (k_bh.transpose() * cache.q.block(h * d, b, d, 1)) * scale;
+    const auto points = keys_in.middleCols(b * n, n);
+    for (int h = 0; h < heads; ++h) {
+      auto w = cache.weights.col(b * heads + h);
+      // Scores go into the weight column, then are softmaxed in place (masked_softmax reads
+      // score i before it writes weight i).
+      w.noalias() = points.transpose() * cache.key_query.col(h * batch + b);
+      w *= scale;
       masked_softmax(w.data(), mask.col(b).data(), n, w.data());
-      cache.context.block(h * d, b, d, 1).noalias() = v_bh * w;
+      cache.pooled.col(h * batch + b).noalias() = points * w;
+      cache.weight_sums(h, b) = w.sum();
     }
+  }
+  for (int h = 0; h < heads; ++h) {
+    auto context = cache.context.middleRows(h * d, d);
+    context.noalias() = wv.middleRows(h * d, d) * cache.pooled.middleCols(h * batch, batch);
+    context.noalias() += bv.middleRows(h * d, d) * cache.weight_sums.row(h);
   }
   wo_.forward(params, cache.context, out);
 }
@@ -65,37 +78,54 @@ void CrossAttention<S>::backward(Parameters<S>& params, const Eigen::Ref<const M
                                  Mat<S>& dkeys_in) const {
   const int batch = static_cast<int>(query_in.cols());
   const int n = static_cast<int>(cache.weights.rows());
-  const int d = embed_dim_ / num_heads_;
+  const int heads = num_heads_, d = embed_dim_ / num_heads_, e = embed_dim_;
   const S scale = S(1) / std::sqrt(static_cast<S>(d));
+  const auto wk = wk_.weight(params);
+  const auto wv = wv_.weight(params);
+  auto grad_wk = params.gradient(wk_.weight_offset(), e, e);
+  auto grad_wv = params.gradient(wv_.weight_offset(), e, e);
+  auto grad_bv = params.gradient(wv_.bias_offset(), e, 1);
+
   wo_.backward(params, cache.context, dout, &scratch.dcontext);
-  scratch.dq.resize(embed_dim_, batch);
-  scratch.dk.resize(embed_dim_, static_cast<Eigen::Index>(n) * batch);
-  scratch.dv.resize(embed_dim_, static_cast<Eigen::Index>(n) * batch);
+  scratch.dpooled.resize(e, heads * batch);
+  scratch.dkey_query.resize(e, heads * batch);
+  scratch.dq.resize(e, batch);
   scratch.dweights.resize(n);
   scratch.dscores.resize(n);
+  dkeys_in.setZero(e, static_cast<Eigen::Index>(n) * batch);
+
+  // context_h = Wv_h pooled_h + bv_h sums_h^T.
+  for (int h = 0; h < heads; ++h) {
+    const auto dcontext = scratch.dcontext.middleRows(h * d, d);
+    grad_wv.middleRows(h * d, d).noalias() +=
+        dcontext * cache.pooled.middleCols(h * batch, batch).transpose();
+    grad_bv.middleRows(h * d, d).noalias() += dcontext * cache.weight_sums.row(h).transpose();
+    scratch.dpooled.middleCols(h * batch, batch).noalias() =
+        wv.middleRows(h * d, d).transpose() * dcontext;
+  }
   for (int b = 0; b < batch; ++b) {
-    for (int h = 0; h < num_heads_; ++h) {
-      const auto w = cache.weights.col(b * num_heads_ + h);
-      const auto k_bh = cache.k.block(h * d, b * n, d, n);
-      const auto v_bh = cache.v.block(h * d, b * n, d, n);
-      const auto dc = scratch.dcontext.block(h * d, b, d, 1);
-      // context = V w  ->  dV = dc w^T, dw = V^T dc.
-      scratch.dv.block(h * d, b * n, d, n).noalias() = dc * w.transpose();
-      scratch.dweights.noalias() = v_bh.transpose() * dc;
+    const auto points = keys_in.middleCols(b * n, n);
+    auto dpoints = dkeys_in.middleCols(b * n, n);
+    for (int h = 0; h < heads; ++h) {
+      const auto w = cache.weights.col(b * heads + h);
+      const auto dpooled = scratch.dpooled.col(h * batch + b);
+      // pooled = P w.
+      scratch.dweights.noalias() = points.transpose() * dpooled;
+      dpoints.noalias() += dpooled * w.transpose();
+      // (The weight sum's own gradient is zero: it is constant, 1 or 0.)
       masked_softmax_backward(w.data(), scratch.dweights.data(), n, scratch.dscores.data());
-      // scores = scale K^T q  ->  dq = scale K ds, dK = scale q ds^T.
-      scratch.dq.block(h * d, b, d, 1).noalias() = (k_bh * scratch.dscores) * scale;
-      scratch.dk.block(h * d, b * n, d, n).noalias() =
-          (cache.q.block(h * d, b, d, 1) * scratch.dscores.transpose()) * scale;
+      // scores = scale P^T key_query. Padded points have ds = 0 and w = 0: zero gradient.
+      scratch.dkey_query.col(h * batch + b).noalias() = (points * scratch.dscores) * scale;
+      dpoints.noalias() += (scale * cache.key_query.col(h * batch + b)) * scratch.dscores.transpose();
     }
   }
+  // key_query_h = Wk_h^T q_h.
+  for (int h = 0; h < heads; ++h) {
+    const auto dkq = scratch.dkey_query.middleCols(h * batch, batch);
+    grad_wk.middleRows(h * d, d).noalias() += cache.q.middleRows(h * d, d) * dkq.transpose();
+    scratch.dq.middleRows(h * d, d).noalias() = wk.middleRows(h * d, d) * dkq;
+  }
   wq_.backward(params, query_in, scratch.dq, &dquery_in);
-  wk_.backward(params, keys_in, scratch.dk, &dkeys_in);
-  // dkeys_in = Wk^T dK + Wv^T dV (keys and values come from the same embeddings).
-  params.gradient(wv_.weight_offset(), embed_dim_, embed_dim_).noalias() +=
-      scratch.dv * keys_in.transpose();
-  params.gradient(wv_.bias_offset(), embed_dim_, 1).col(0) += scratch.dv.rowwise().sum();
-  dkeys_in.noalias() += wv_.weight(params).transpose() * scratch.dv;
 }
 
 template class CrossAttention<float>;

@@ -257,23 +257,41 @@ void Trainer::restore(const Checkpoint& checkpoint, const std::string& context) 
   synced_ = false;
 }
 
-double Trainer::evaluate(int episodes, std::uint64_t seed) {
+EvalResult Trainer::evaluate(int episodes, std::uint64_t seed, bool greedy) {
   auto env = make_env(worlds_, config_, curriculum_.stage(), config_.curriculum);
+  Rng rng(seed);
   StepResult r;
   SingleOutput out;
   std::vector<int> actions(static_cast<std::size_t>(network_config_.action_heads));
-  int successes = 0;
+  EvalResult result;
+  result.episodes = episodes;
   for (int k = 0; k < episodes; ++k) {
     env->reset(k == 0 ? std::optional<std::uint64_t>(seed) : std::nullopt, {}, r);
     while (!r.terminated && !r.truncated) {
       network_->act(r.observation, out);
-      greedy_actions(out.logits.data(), network_config_.action_heads,
-                     network_config_.action_choices, actions.data());
+      if (greedy)
+        greedy_actions(out.logits.data(), network_config_.action_heads,
+                       network_config_.action_choices, actions.data());
+      else
+        sample_actions(out.logits.data(), network_config_.action_heads,
+                       network_config_.action_choices, rng, actions.data());
       env->step(actions.data(), r);
     }
-    if (r.info.outcome == Outcome::Goal) ++successes;
+    const Outcome o = r.info.outcome;
+    result.success_rate += o == Outcome::Goal;
+    result.collision_rate += o == Outcome::Collision;
+    result.out_of_bounds_rate += o == Outcome::OutOfBounds;
+    result.truncated_rate += o == Outcome::Truncated || (r.truncated && o != Outcome::Goal);
+    result.mean_length += r.info.steps;
   }
-  return episodes > 0 ? static_cast<double>(successes) / episodes : 0.0;
+  if (episodes > 0) {
+    result.success_rate /= episodes;
+    result.collision_rate /= episodes;
+    result.out_of_bounds_rate /= episodes;
+    result.truncated_rate /= episodes;
+    result.mean_length /= episodes;
+  }
+  return result;
 }
 
 }  // namespace parkbench::rl

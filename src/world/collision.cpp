@@ -2,17 +2,16 @@
 
 #include <algorithm>
 #include <array>
-#include <cmath>
-#include <cstdint>
-#include <limits>
-#include <string>
-#include <utility>
-
 #include <boost/geometry/algorithms/covered_by.hpp>
 #include <boost/geometry/algorithms/intersects.hpp>
 #include <boost/geometry/geometries/polygon.hpp>
 #include <boost/geometry/geometries/register/point.hpp>
 #include <boost/geometry/geometries/segment.hpp>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <utility>
 
 #include "parkbench/error.hpp"
 
@@ -36,10 +35,10 @@ struct Segment {
 //! the loader uses to clear the target). The result is again a cropped rectangle with the same
 //! chamfer angle, so one set of numbers serves the fast test and the Boost reference alike.
 struct Octagon {
-  double hx {0.0}, hy {0.0};      //!< half length / half width [m]
-  double cl {0.0}, cw {0.0};      //!< crops [m]; both 0 when the shape is a plain rectangle
-  double hd {0.0};                //!< half width of the chamfer slabs along (cw, +-cl)
-  std::array<Point2, 4> half {};  //!< vertices 0..3 (4..7 are their negatives)
+  double hx{0.0}, hy{0.0};       //!< half length / half width [m]
+  double cl{0.0}, cw{0.0};       //!< crops [m]; both 0 when the shape is a plain rectangle
+  double hd{0.0};                //!< half width of the chamfer slabs along (cw, +-cl)
+  std::array<Point2, 4> half{};  //!< vertices 0..3 (4..7 are their negatives)
 
   Octagon(const VehicleParams& v, double margin) {
     hx = 0.5 * v.length + margin;
@@ -82,7 +81,7 @@ struct Octagon {
 
   //! The eight vertices in the rear-axle frame (centre at x = center_x), counter-clockwise.
   std::array<Point2, 8> vertices(double center_x) const {
-    std::array<Point2, 8> out {};
+    std::array<Point2, 8> out{};
     for (int i = 0; i < 4; ++i) {
       out[i] = {center_x + half[i].x, half[i].y};
       out[i + 4] = {center_x - half[i].x, -half[i].y};
@@ -161,9 +160,9 @@ private:
     return (h ^ (h >> 29)) & mask_;
   }
 
-  double min_x_ {0.0}, min_y_ {0.0}, inv_cell_ {1.0};
-  std::int64_t nx_ {1}, ny_ {1};
-  std::uint64_t mask_ {0};  //!< 0: dense grid; else hashed, buckets - 1
+  double min_x_{0.0}, min_y_{0.0}, inv_cell_{1.0};
+  std::int64_t nx_{1}, ny_{1};
+  std::uint64_t mask_{0};  //!< 0: dense grid; else hashed, buckets - 1
   std::vector<std::uint32_t> start_;
   std::vector<Item> items_;
 };
@@ -176,8 +175,8 @@ bool usable(const Point2& p) {
 }
 
 std::string bad_coordinate(const std::string& where, const Point2& p) {
-  return "CollisionChecker: " + where + " = (" + std::to_string(p.x) + ", " +
-         std::to_string(p.y) + "): must be finite and within 1e9 m of the origin";
+  return "CollisionChecker: " + where + " = (" + std::to_string(p.x) + ", " + std::to_string(p.y) +
+         "): must be finite and within 1e9 m of the origin";
 }
 
 }  // namespace
@@ -194,7 +193,7 @@ void CollisionConfig::validate() const {
 struct CollisionChecker::Impl {
   Footprint footprint;
   Octagon shape;
-  double center_x {0.0};  //!< geometric centre ahead of the rear axle [m]
+  double center_x{0.0};           //!< geometric centre ahead of the rear axle [m]
   std::vector<Segment> segments;  //!< the original segments, for the reference test
   std::vector<Point2> points;
   Grid<Segment> segment_grid;  //!< pieces of at most half a cell
@@ -203,21 +202,22 @@ struct CollisionChecker::Impl {
   //! a box check. Real scenes have none; they stop one stray long edge from bloating the index.
   std::vector<Segment> long_segments;
   static constexpr double kMaxPieces = 512.0;
-  double min_x {0.0}, max_x {-1.0}, min_y {0.0}, max_y {-1.0};  //!< bounds of the item keys
-  double inflate {0.0};  //!< largest piece half-length [m]
+  double min_x{0.0}, max_x{-1.0}, min_y{0.0}, max_y{-1.0};  //!< bounds of the item keys
+  double inflate{0.0};                                      //!< largest piece half-length [m]
 
   Impl(const std::vector<Polyline>& polylines, const std::vector<Point2>& pts,
        const VehicleParams& vehicle, const CollisionConfig& config)
-      : footprint(vehicle), shape(vehicle, config.safety_margin_m),
-        center_x(vehicle.center_offset()), points(pts) {
+      : footprint(vehicle),
+        shape(vehicle, config.safety_margin_m),
+        center_x(vehicle.center_offset()),
+        points(pts) {
     config.validate();
     for (std::size_t l = 0; l < polylines.size(); ++l) {
       const auto& nodes = polylines[l].nodes;
       for (std::size_t n = 0; n < nodes.size(); ++n)
         if (!usable(nodes[n]))
-          throw Error(bad_coordinate("polylines[" + std::to_string(l) + "].nodes[" +
-                                         std::to_string(n) + "]",
-                                     nodes[n]));
+          throw Error(bad_coordinate(
+              "polylines[" + std::to_string(l) + "].nodes[" + std::to_string(n) + "]", nodes[n]));
       // A single-node polyline is a point obstacle: keep it as a zero-length segment.
       if (nodes.size() == 1) segments.push_back({nodes[0], nodes[0]});
       for (std::size_t n = 1; n < nodes.size(); ++n) segments.push_back({nodes[n - 1], nodes[n]});
@@ -244,8 +244,8 @@ struct CollisionChecker::Impl {
       Point2 from = s.a;
       for (std::size_t k = 1; k <= steps; ++k) {
         const double t = static_cast<double>(k) / static_cast<double>(steps);
-        const Point2 to = k == steps ? s.b : Point2 {s.a.x + t * (s.b.x - s.a.x),
-                                                     s.a.y + t * (s.b.y - s.a.y)};
+        const Point2 to =
+            k == steps ? s.b : Point2{s.a.x + t * (s.b.x - s.a.x), s.a.y + t * (s.b.y - s.a.y)};
         pieces.push_back({from, to});
         piece_keys.push_back({0.5 * (from.x + to.x), 0.5 * (from.y + to.y)});
         inflate = std::max(inflate, 0.5 * std::hypot(to.x - from.x, to.y - from.y));

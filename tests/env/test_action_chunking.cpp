@@ -1,7 +1,6 @@
 // ActionChunking (paper section 3.5, Algorithm 1): reward summing, early stop at termination and
 // truncation, both chunk modes, nested wrappers, and equivalence with h plain ParkingEnv steps.
 #include <catch2/catch.hpp>
-
 #include <memory>
 #include <vector>
 
@@ -30,7 +29,7 @@ public:
   void reset(std::optional<std::uint64_t>, const ResetOptions&, StepResult& out) override {
     position_ = 0;
     steps_ = 0;
-    out = StepResult {};
+    out = StepResult{};
     out.observation.ego.assign(1, 0.0f);
   }
   void step(const int* action, StepResult& out) override {
@@ -49,8 +48,9 @@ public:
     out.info.primitive_steps = 1;
     out.info.direction_change = delta < 0;
     out.info.idle = delta == 0;
-    out.info.outcome = out.terminated ? Outcome::Goal : out.truncated ? Outcome::Truncated
-                                                                     : Outcome::Running;
+    out.info.outcome = out.terminated  ? Outcome::Goal
+                       : out.truncated ? Outcome::Truncated
+                                       : Outcome::Running;
   }
   static double reward_of(int step) {
     double r = 1.0;
@@ -61,14 +61,14 @@ public:
 
 private:
   int heads_, goal_, max_steps_;
-  int position_ {0};
-  int steps_ {0};
+  int position_{0};
+  int steps_{0};
 };
 
 ActionChunking wrap(std::unique_ptr<CounterEnv> env, int h, ChunkMode mode,
                     CounterEnv** raw = nullptr) {
   if (raw) *raw = env.get();
-  return ActionChunking(std::move(env), ActionChunkingConfig {h, mode});
+  return ActionChunking(std::move(env), ActionChunkingConfig{h, mode});
 }
 
 }  // namespace
@@ -83,7 +83,7 @@ TEST_CASE("Sequence mode: action space, summed rewards, last observation", "[chu
   env.reset(std::nullopt, {}, out);
   const int actions[4] = {2, 2, 0, 1};
   env.step(actions, out);
-  CHECK(inner->executed == std::vector<int> {2, 2, 0, 1});
+  CHECK(inner->executed == std::vector<int>{2, 2, 0, 1});
   CHECK(out.reward == 1111.0);  // 1 + 10 + 100 + 1000: all four steps ran
   CHECK(out.info.primitive_steps == 4);
   CHECK(out.info.steps == 4);
@@ -115,7 +115,8 @@ TEST_CASE("Chunk stops at termination; the rest of the chunk is not executed", "
 
 TEST_CASE("Chunk stops at truncation", "[chunking]") {
   CounterEnv* inner = nullptr;
-  ActionChunking env = wrap(std::make_unique<CounterEnv>(1, 100, 6), 4, ChunkMode::Sequence, &inner);
+  ActionChunking env =
+      wrap(std::make_unique<CounterEnv>(1, 100, 6), 4, ChunkMode::Sequence, &inner);
   StepResult out;
   env.reset(std::nullopt, {}, out);
   const int actions[4] = {1, 1, 1, 1};
@@ -138,7 +139,7 @@ TEST_CASE("Repeat mode: one action executed h times", "[chunking]") {
   env.reset(std::nullopt, {}, out);
   const int action = 0;
   env.step(&action, out);
-  CHECK(inner->executed == std::vector<int> {0, 0, 0});
+  CHECK(inner->executed == std::vector<int>{0, 0, 0});
   CHECK(out.observation.ego[0] == -3.0f);
   CHECK(out.reward == 111.0);
   CHECK(out.info.primitive_steps == 3);
@@ -153,30 +154,30 @@ TEST_CASE("Multi-head inner env and nested wrappers", "[chunking]") {
     env.reset(std::nullopt, {}, out);
     const int actions[6] = {2, 1, 0, 0, 2, 2};
     env.step(actions, out);
-    CHECK(inner->executed == std::vector<int> {2, 1, 0, 0, 2, 2});
+    CHECK(inner->executed == std::vector<int>{2, 1, 0, 0, 2, 2});
     CHECK(out.observation.ego[0] == 1.0f);  // +1, -2, +2
   }
   SECTION("repeat of sequence: primitive_steps add up") {
     auto counter = std::make_unique<CounterEnv>(1, 100);
     CounterEnv* inner = counter.get();
     auto seq = std::make_unique<ActionChunking>(std::move(counter),
-                                                ActionChunkingConfig {2, ChunkMode::Sequence});
+                                                ActionChunkingConfig{2, ChunkMode::Sequence});
     ActionChunking env(std::move(seq), {3, ChunkMode::Repeat});
     CHECK(env.action_space().heads == 2);
     StepResult out;
     env.reset(std::nullopt, {}, out);
     const int actions[2] = {2, 0};
     env.step(actions, out);
-    CHECK(inner->executed == std::vector<int> {2, 0, 2, 0, 2, 0});
+    CHECK(inner->executed == std::vector<int>{2, 0, 2, 0, 2, 0});
     CHECK(out.info.primitive_steps == 6);
     CHECK(out.reward == 111111.0);
   }
 }
 
 TEST_CASE("Config and construction errors name the field and value", "[chunking][config]") {
-  CHECK_THROWS_WITH((ActionChunkingConfig {0, ChunkMode::Sequence}.validate()),
+  CHECK_THROWS_WITH((ActionChunkingConfig{0, ChunkMode::Sequence}.validate()),
                     Catch::Contains("ActionChunkingConfig.horizon = 0"));
-  CHECK_THROWS_WITH((ActionChunkingConfig {65, ChunkMode::Repeat}.validate()),
+  CHECK_THROWS_WITH((ActionChunkingConfig{65, ChunkMode::Repeat}.validate()),
                     Catch::Contains("horizon = 65"));
   CHECK_THROWS_WITH(ActionChunking(nullptr), Catch::Contains("null"));
   CHECK_THROWS_AS(ActionChunking(std::make_unique<CounterEnv>(), {-1, ChunkMode::Repeat}), Error);

@@ -2,7 +2,6 @@
 // bounds and inside its stage's ranges; spawns are deterministic; the scheduler promotes by
 // hand-fed outcomes and by a fixed schedule, and its state survives a round trip.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <string>
 #include <vector>
@@ -24,8 +23,9 @@ const WorldSet& test_worlds() {
     std::vector<Scenario> scenes;
     const auto real = test::json_files(test::shared_dir());
     for (std::size_t i = 0; i < real.size(); i += 4) scenes.push_back(load_scenario(real[i]));
-    for (const auto& file : test::json_files(test::bundled_dir())) scenes.push_back(load_scenario(file));
-    return make_worlds(scenes, EnvConfig {});
+    for (const auto& file : test::json_files(test::bundled_dir()))
+      scenes.push_back(load_scenario(file));
+    return make_worlds(scenes, EnvConfig{});
   }();
   return worlds;
 }
@@ -51,7 +51,7 @@ TEST_CASE("Default stages follow the paper", "[curriculum]") {
     CHECK(stages[s].max_distance_m > stages[s - 1].max_distance_m);
   }
   CHECK(stages[6].max_heading_deg >= 90.0);
-  CHECK_NOTHROW(CurriculumConfig {}.validate());
+  CHECK_NOTHROW(CurriculumConfig{}.validate());
   CHECK(std::string(to_string(StartMode::SampledHeading)) == "sampled_heading");
 }
 
@@ -121,7 +121,7 @@ TEST_CASE("Start sampler and stage application on ParkingEnv", "[curriculum][env
   const WorldSet& worlds = test_worlds();
   CurriculumConfig config;
   config.replay_fraction = 0.0;
-  ParkingEnv env(worlds, EnvConfig {});
+  ParkingEnv env(worlds, EnvConfig{});
   apply_curriculum_stage(env, config, 1);
   StepResult out;
   env.reset(3, {}, out);
@@ -158,7 +158,7 @@ TEST_CASE("Start sampler and stage application on ParkingEnv", "[curriculum][env
     CHECK(env.state().pose.x == env.current_world().scenario().start.x);
   }
   SECTION("find_parking_env unwraps ActionChunking") {
-    ActionChunking chunked(std::make_unique<ParkingEnv>(worlds, EnvConfig {}));
+    ActionChunking chunked(std::make_unique<ParkingEnv>(worlds, EnvConfig{}));
     CHECK(find_parking_env(chunked) == &chunked.inner());
   }
   CHECK_THROWS_WITH(make_start_sampler(config, 9), Catch::Contains("stage = 9"));
@@ -240,7 +240,7 @@ TEST_CASE("Scheduler state round trip", "[curriculum][scheduler]") {
   const CurriculumState s = a.state();
   CHECK(s.stage == 1);
   CHECK(s.episodes_in_stage == 6);
-  CHECK(s.window == std::vector<std::uint8_t> {1, 1, 0, 1});
+  CHECK(s.window == std::vector<std::uint8_t>{1, 1, 0, 1});
   CurriculumScheduler b(config);
   b.restore(s);
   CHECK(b.success_rate() == a.success_rate());
@@ -259,7 +259,8 @@ TEST_CASE("Scheduler state round trip", "[curriculum][scheduler]") {
 TEST_CASE("Curriculum config errors name the field and value", "[curriculum][config]") {
   CurriculumConfig c;
   c.stages[2].min_distance_m = -1.0;
-  CHECK_THROWS_WITH(c.validate(), Catch::Contains("CurriculumConfig.stages[2].min_distance_m = -1"));
+  CHECK_THROWS_WITH(c.validate(),
+                    Catch::Contains("CurriculumConfig.stages[2].min_distance_m = -1"));
   c = {};
   c.stages[4].max_heading_deg = 200.0;
   CHECK_THROWS_WITH(c.validate(), Catch::Contains("stages[4].max_heading_deg = 200"));

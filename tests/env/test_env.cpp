@@ -17,10 +17,23 @@
 #include "parkbench/scenario_io.hpp"
 #include "test_support.hpp"
 
-// Counting global allocator: lets a test assert that step() allocates nothing.
+// Counting global allocator: lets a test assert that step() allocates nothing. AddressSanitizer
+// brings its own operator new (mixing the two trips its alloc-dealloc check), so under ASan the
+// test falls back to checking that no buffer moves.
+#if defined(__SANITIZE_ADDRESS__)
+#define PARKBENCH_COUNT_ALLOCATIONS 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define PARKBENCH_COUNT_ALLOCATIONS 0
+#endif
+#endif
+#ifndef PARKBENCH_COUNT_ALLOCATIONS
+#define PARKBENCH_COUNT_ALLOCATIONS 1
+#endif
 namespace {
 std::atomic<long> g_allocations {0};
 }
+#if PARKBENCH_COUNT_ALLOCATIONS
 void* operator new(std::size_t size) {
   ++g_allocations;
   if (void* p = std::malloc(size ? size : 1)) return p;
@@ -28,6 +41,7 @@ void* operator new(std::size_t size) {
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#endif
 
 using namespace parkbench;
 
@@ -406,14 +420,23 @@ TEST_CASE("step() does not allocate", "[env][alloc]") {
   env.reset(5, {}, out);
   Rng rng(5);
   long allocations = 0;
+  bool moved = false;
   for (int t = 0; t < 2000; ++t) {
     int a = static_cast<int>(rng.below(8));
+    const float* ego = out.observation.ego.data();
+    const float* points = out.observation.points.data();
+    const float* mask = out.observation.mask.data();
+    const TrajectoryPoint* traj = env.trajectory().data();
     const long before = g_allocations.load();
     env.step(&a, out);
     allocations += g_allocations.load() - before;
+    moved = moved || ego != out.observation.ego.data() || points != out.observation.points.data() ||
+            mask != out.observation.mask.data() || traj != env.trajectory().data();
     if (out.terminated || out.truncated) env.reset(std::nullopt, {}, out);
   }
   CHECK(allocations == 0);
+  CHECK_FALSE(moved);
+  if (!PARKBENCH_COUNT_ALLOCATIONS) WARN("allocation counting is off under AddressSanitizer");
 }
 
 TEST_CASE("Config validation and reset errors name the field and value", "[env][config]") {

@@ -1,8 +1,7 @@
 // VectorEnv and ThreadPool: same-step auto-reset semantics, seeding, episode statistics, batched
 // views, bit-identical streams across thread counts, and no allocation per step.
-#include <catch2/catch.hpp>
-
 #include <atomic>
+#include <catch2/catch.hpp>
 #include <cstdlib>
 #include <memory>
 #include <new>
@@ -24,7 +23,7 @@
 // the Release run does the check. (GCC flags free() on operator-new memory once inlined, though
 // the pair here is consistent.)
 namespace {
-std::atomic<long> g_allocations {0};
+std::atomic<long> g_allocations{0};
 }
 #if defined(__SANITIZE_ADDRESS__)
 #define PARKBENCH_COUNT_ALLOCATIONS 0
@@ -64,7 +63,7 @@ public:
     out.observation.mask.assign(1, 1.0f);
     out.reward = 0.0;
     out.terminated = out.truncated = false;
-    out.info = StepInfo {};
+    out.info = StepInfo{};
     write(out);
   }
   void step(const int* action, StepResult& out) override {
@@ -77,8 +76,9 @@ public:
     out.info.primitive_steps = 2;
     out.info.pivots = steps_ / 3;
     out.info.path_length_m = 0.1 * steps_;
-    out.info.outcome = out.terminated ? (position_ > 0 ? Outcome::Goal : Outcome::Collision)
-                                      : out.truncated ? Outcome::Truncated : Outcome::Running;
+    out.info.outcome = out.terminated  ? (position_ > 0 ? Outcome::Goal : Outcome::Collision)
+                       : out.truncated ? Outcome::Truncated
+                                       : Outcome::Running;
     write(out);
   }
 
@@ -90,9 +90,9 @@ private:
     out.observation.points[1] = static_cast<float>(index_);
   }
   int index_;
-  Rng rng_ {0};
-  double position_ {0.0};
-  int steps_ {0};
+  Rng rng_{0};
+  double position_{0.0};
+  int steps_{0};
 };
 
 //! Deterministic: env i's episodes last exactly 2 + i steps; ego = {steps, episode}.
@@ -106,7 +106,7 @@ public:
   void reset(std::optional<std::uint64_t>, const ResetOptions&, StepResult& out) override {
     ++episode_;
     steps_ = 0;
-    out = StepResult {};
+    out = StepResult{};
     out.observation.ego = {0.0f, static_cast<float>(episode_)};
     out.info.steps = 0;
   }
@@ -122,8 +122,8 @@ public:
 
 private:
   int length_;
-  int steps_ {0};
-  int episode_ {0};
+  int steps_{0};
+  int episode_{0};
 };
 
 struct Stream {
@@ -289,8 +289,8 @@ TEST_CASE("gather_observations lays batches out row-major", "[vector_env]") {
   for (int i = 0; i < 4; ++i) {
     const auto k = static_cast<std::size_t>(i);
     CHECK(ego[2 * k] == venv.result(i).observation.ego[0]);
-    CHECK(ego[2 * k + 1] == 1.0f);                            // steps
-    CHECK(points[2 * k + 1] == static_cast<float>(i));        // the env's index
+    CHECK(ego[2 * k + 1] == 1.0f);                      // steps
+    CHECK(points[2 * k + 1] == static_cast<float>(i));  // the env's index
     CHECK(mask[k] == 1.0f);
   }
 }
@@ -313,9 +313,9 @@ TEST_CASE("VectorEnv::step does not allocate", "[vector_env][alloc]") {
 }
 
 TEST_CASE("VectorEnv set-up errors", "[vector_env][config]") {
-  CHECK_THROWS_WITH((VectorEnvConfig {0, 1}.validate()),
+  CHECK_THROWS_WITH((VectorEnvConfig{0, 1}.validate()),
                     Catch::Contains("VectorEnvConfig.num_envs = 0"));
-  CHECK_THROWS_WITH((VectorEnvConfig {2, 0}.validate()),
+  CHECK_THROWS_WITH((VectorEnvConfig{2, 0}.validate()),
                     Catch::Contains("VectorEnvConfig.num_threads = 0"));
   CHECK_THROWS_WITH(VectorEnv([](int) { return std::unique_ptr<Environment>(); }, {2, 1}),
                     Catch::Contains("null env for index 0"));
@@ -326,7 +326,7 @@ TEST_CASE("VectorEnv set-up errors", "[vector_env][config]") {
                         },
                         {2, 1}),
                     Catch::Contains("env 1 has other observation/action spaces"));
-  CHECK_THROWS_WITH(VectorEnv(EnvFactory {}, {2, 1}), Catch::Contains("factory is empty"));
+  CHECK_THROWS_WITH(VectorEnv(EnvFactory{}, {2, 1}), Catch::Contains("factory is empty"));
 }
 
 TEST_CASE("VectorEnv over chunked ParkingEnvs: 1 vs 2 threads, curriculum applied",
@@ -339,7 +339,7 @@ TEST_CASE("VectorEnv over chunked ParkingEnvs: 1 vs 2 threads, curriculum applie
   const WorldSet worlds = make_worlds(scenes, config);
   auto factory = [&](int) {
     return std::make_unique<ActionChunking>(std::make_unique<ParkingEnv>(worlds, config),
-                                            ActionChunkingConfig {4, ChunkMode::Sequence});
+                                            ActionChunkingConfig{4, ChunkMode::Sequence});
   };
   auto run = [&](int threads) {
     VectorEnv venv(factory, {4, threads});

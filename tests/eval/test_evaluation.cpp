@@ -12,6 +12,7 @@
 #include "parkbench/eval/evaluation.hpp"
 #include "parkbench/eval/report.hpp"
 #include "parkbench/io/atomic_file.hpp"
+#include "parkbench/io/config_json.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
 #include "parkbench/planners/planner_registry.hpp"
 #include "parkbench/scenario_io.hpp"

@@ -5,7 +5,6 @@
 
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 
 #include "parkbench/rl/callbacks.hpp"
 #include "parkbench/rl/trainer.hpp"
@@ -22,6 +21,10 @@ TrainConfig learning_config(std::uint64_t seed) {
   c.num_envs = 8;
   c.num_threads = 2;
   c.ppo.n_steps = 64;
+  // Faster than the paper's settings so that CI sees the whole climb in seconds: more, smaller
+  // minibatches (64) and a larger step size (1e-3). The PPO maths is the same.
+  c.ppo.batch_size = 64;
+  c.ppo.learning_rate = 1e-3;
   c.checkpoint_every = 0;
   c.start_stage = 1;
   c.total_env_steps = 3'000'000;
@@ -40,15 +43,11 @@ TEST_CASE("PPO learns stage 1 of one scenario from scratch", "[learning][slow]")
   const std::uint64_t seed = GENERATE(1u, 2u, 3u);
   INFO("seed " << seed << ", scenario " << scenario.name);
   TrainConfig config = learning_config(seed);
-  if (const char* s = std::getenv("PB_NSTEPS")) config.ppo.n_steps = std::atoi(s);
-  if (const char* s = std::getenv("PB_BATCH")) config.ppo.batch_size = std::atoi(s);
-  if (const char* s = std::getenv("PB_LR")) config.ppo.learning_rate = std::atof(s);
-  if (const char* s = std::getenv("PB_EPOCHS")) config.ppo.n_epochs = std::atoi(s);
-  if (const char* s = std::getenv("PB_ENVS")) config.num_envs = std::atoi(s);
-  if (const char* s = std::getenv("PB_REPEAT")) config.chunking.mode = ChunkMode::Repeat;
   Trainer trainer(config, make_worlds({scenario}, config.env));
-  const double before = trainer.evaluate(50, 777);
-  std::printf("seed %llu: greedy success before training %.2f\n",
+  // "From scratch" is the untrained stochastic policy (what PPO starts exploring with); the
+  // greedy arg-max of random weights is one fixed action sequence and says little.
+  const double before = trainer.evaluate(100, 777, false).success_rate;
+  std::printf("seed %llu: success before training %.2f\n",
               static_cast<unsigned long long>(seed), before);
   CHECK(before < 0.2);
   double after = 0.0;
@@ -58,7 +57,11 @@ TEST_CASE("PPO learns stage 1 of one scenario from scratch", "[learning][slow]")
     trainer.train(StopAfterUpdates(5), OnUpdate([](const TrainProgress& p) {
                     if (p.update % 5 == 0) std::printf("  %s | collect %.2fs learn %.2fs\n", format_progress(p).c_str(), p.collect_s, p.learn_s);
                   }));
-    after = trainer.evaluate(50, 777);
+    const EvalResult eval = trainer.evaluate(50, 777);
+    after = eval.success_rate;
+    std::printf("   eval: success %.2f collision %.2f oob %.2f truncated %.2f length %.1f\n",
+                eval.success_rate, eval.collision_rate, eval.out_of_bounds_rate,
+                eval.truncated_rate, eval.mean_length);
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::printf("seed %llu: %lld updates, %.0f s, greedy success %.2f\n",

@@ -25,10 +25,10 @@ TEST_CASE("ActionSet::validate names the bad field", "[actions]") {
   ActionSet actions;
   actions.dt_s = 0.0;
   REQUIRE_THROWS_WITH(actions.validate(), Catch::Contains("ActionSet.dt_s = 0"));
-  actions = ActionSet {};
+  actions = ActionSet{};
   actions.primitives[3].speed_mps = 100.0;
   REQUIRE_THROWS_WITH(actions.validate(), Catch::Contains("speed_mps = 100"));
-  actions = ActionSet {};
+  actions = ActionSet{};
   actions.primitives[0].dsteer_deg = -120.0;
   REQUIRE_THROWS_WITH(actions.validate(), Catch::Contains("dsteer_deg = -120"));
 }

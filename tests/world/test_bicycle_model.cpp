@@ -1,6 +1,5 @@
 // bicycle_step, paper Eq. (1), against values worked out by hand.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "parkbench/bicycle_model.hpp"
@@ -8,13 +7,13 @@
 using namespace parkbench;
 
 namespace {
-const VehicleParams kVehicle;                  // W_B = 3 m, delta_max = 32 deg
-const double kTan32 = 0.62486935190932746;     // tan(32 deg)
+const VehicleParams kVehicle;                      // W_B = 3 m, delta_max = 32 deg
+const double kTan32 = 0.62486935190932746;         // tan(32 deg)
 const double kFullLockTurn = 0.08 / 3.0 * kTan32;  // heading change per 0.08 m at full lock
 }  // namespace
 
 TEST_CASE("straight ahead moves along the heading and keeps it", "[bicycle]") {
-  const VehicleState s {{1.0, 2.0, 0.5}, 0.0};
+  const VehicleState s{{1.0, 2.0, 0.5}, 0.0};
   const VehicleState n = bicycle_step(s, {0.08, 0.0}, kVehicle);
   CHECK(n.pose.x == Approx(1.0 + 0.08 * std::cos(0.5)).margin(1e-15));
   CHECK(n.pose.y == Approx(2.0 + 0.08 * std::sin(0.5)).margin(1e-15));
@@ -24,7 +23,7 @@ TEST_CASE("straight ahead moves along the heading and keeps it", "[bicycle]") {
 
 TEST_CASE("a full-lock step turns by ds / W_B * tan(32 deg), moving along the old heading",
           "[bicycle]") {
-  const VehicleState s {{0.0, 0.0, 0.0}, deg_to_rad(32.0)};
+  const VehicleState s{{0.0, 0.0, 0.0}, deg_to_rad(32.0)};
   const VehicleState n = bicycle_step(s, {0.08, 0.0}, kVehicle);
   CHECK(n.pose.x == Approx(0.08).margin(1e-15));  // the old heading, 0, sets the move
   CHECK(n.pose.y == Approx(0.0).margin(1e-15));
@@ -34,14 +33,14 @@ TEST_CASE("a full-lock step turns by ds / W_B * tan(32 deg), moving along the ol
 }
 
 TEST_CASE("steering is clamped to +-32 deg before the move", "[bicycle]") {
-  const VehicleState left {{0.0, 0.0, 0.0}, deg_to_rad(30.0)};
+  const VehicleState left{{0.0, 0.0, 0.0}, deg_to_rad(30.0)};
   const VehicleState n = bicycle_step(left, {0.08, deg_to_rad(8.0)}, kVehicle);
   CHECK(n.steer_rad == Approx(deg_to_rad(32.0)).margin(1e-15));
   // The clamped angle (32, not 38 deg) turns the vehicle in the same step.
   CHECK(n.pose.heading_rad == Approx(kFullLockTurn).margin(1e-15));
   CHECK(n.pose.heading_rad != Approx(0.08 / 3.0 * std::tan(deg_to_rad(38.0))).margin(1e-6));
 
-  const VehicleState right {{0.0, 0.0, 0.0}, deg_to_rad(-30.0)};
+  const VehicleState right{{0.0, 0.0, 0.0}, deg_to_rad(-30.0)};
   const VehicleState m = bicycle_step(right, {0.08, deg_to_rad(-8.0)}, kVehicle);
   CHECK(m.steer_rad == Approx(deg_to_rad(-32.0)).margin(1e-15));
   CHECK(m.pose.heading_rad == Approx(-kFullLockTurn).margin(1e-15));
@@ -54,19 +53,19 @@ TEST_CASE("steering is clamped to +-32 deg before the move", "[bicycle]") {
 }
 
 TEST_CASE("the heading wraps across +-pi", "[bicycle]") {
-  const VehicleState s {{0.0, 0.0, kPi - 0.001}, deg_to_rad(32.0)};
+  const VehicleState s{{0.0, 0.0, kPi - 0.001}, deg_to_rad(32.0)};
   const VehicleState n = bicycle_step(s, {0.08, 0.0}, kVehicle);
   CHECK(n.pose.heading_rad == Approx(-kPi - 0.001 + kFullLockTurn).margin(1e-12));
   CHECK(n.pose.heading_rad >= -kPi);
   CHECK(n.pose.x == Approx(0.08 * std::cos(kPi - 0.001)).margin(1e-15));
 
-  const VehicleState back {{0.0, 0.0, -kPi + 0.001}, deg_to_rad(32.0)};
+  const VehicleState back{{0.0, 0.0, -kPi + 0.001}, deg_to_rad(32.0)};
   const VehicleState m = bicycle_step(back, {-0.08, 0.0}, kVehicle);
   CHECK(m.pose.heading_rad == Approx(kPi + 0.001 - kFullLockTurn).margin(1e-12));
 }
 
 TEST_CASE("reverse moves backwards and turns the other way", "[bicycle]") {
-  const VehicleState s {{5.0, -1.0, kPi / 2.0}, deg_to_rad(32.0)};
+  const VehicleState s{{5.0, -1.0, kPi / 2.0}, deg_to_rad(32.0)};
   const VehicleState n = bicycle_step(s, {-0.08, 0.0}, kVehicle);
   CHECK(n.pose.x == Approx(5.0).margin(1e-15));
   CHECK(n.pose.y == Approx(-1.08).margin(1e-15));

@@ -1,6 +1,5 @@
 // Footprint: the 8-vertex cropped rectangle of paper appendix B.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "parkbench/error.hpp"
@@ -64,7 +63,7 @@ TEST_CASE("contains_local: inside, boundary, cropped corners, just outside", "[f
 
 TEST_CASE("vertices_at places the outline at a rear-axle pose", "[footprint]") {
   const Footprint footprint;
-  const Pose pose {10.0, -5.0, kPi / 2.0};
+  const Pose pose{10.0, -5.0, kPi / 2.0};
   const auto world = footprint.vertices_at(pose);
   for (int i = 0; i < Footprint::kNumVertices; ++i) {
     const Point2 v = footprint.vertices_local()[i];

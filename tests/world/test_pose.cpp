@@ -1,6 +1,5 @@
 // Angle helpers and frame changes of pose.hpp.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <limits>
 
@@ -43,7 +42,7 @@ TEST_CASE("angle_diff is the signed shortest difference", "[pose]") {
 }
 
 TEST_CASE("to_local and to_world are inverse frame changes", "[pose]") {
-  const Pose frame {1.0, 2.0, kPi / 2.0};
+  const Pose frame{1.0, 2.0, kPi / 2.0};
   const Point2 local = to_local(frame, {1.0, 3.0});  // one metre ahead of a car facing +y
   CHECK(local.x == Approx(1.0).margin(1e-12));
   CHECK(local.y == Approx(0.0).margin(1e-12));
@@ -54,8 +53,8 @@ TEST_CASE("to_local and to_world are inverse frame changes", "[pose]") {
   const std::uint64_t seed = 12;
   Rng rng(seed);
   for (int k = 0; k < 1000; ++k) {
-    const Pose f {rng.uniform(-100.0, 100.0), rng.uniform(-100.0, 100.0), rng.uniform(-kPi, kPi)};
-    const Point2 p {rng.uniform(-50.0, 50.0), rng.uniform(-50.0, 50.0)};
+    const Pose f{rng.uniform(-100.0, 100.0), rng.uniform(-100.0, 100.0), rng.uniform(-kPi, kPi)};
+    const Point2 p{rng.uniform(-50.0, 50.0), rng.uniform(-50.0, 50.0)};
     const Point2 back = to_world(f, to_local(f, p));
     INFO("seed " << seed << " sample " << k);
     REQUIRE(back.x == Approx(p.x).margin(1e-9));
@@ -68,8 +67,8 @@ TEST_CASE("to_local and to_world are inverse frame changes", "[pose]") {
 TEST_CASE("is_finite flags any non-finite component", "[pose]") {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  CHECK(is_finite(Pose {1.0, 2.0, 3.0}));
-  CHECK_FALSE(is_finite(Pose {nan, 0.0, 0.0}));
-  CHECK_FALSE(is_finite(Pose {0.0, inf, 0.0}));
-  CHECK_FALSE(is_finite(Pose {0.0, 0.0, -inf}));
+  CHECK(is_finite(Pose{1.0, 2.0, 3.0}));
+  CHECK_FALSE(is_finite(Pose{nan, 0.0, 0.0}));
+  CHECK_FALSE(is_finite(Pose{0.0, inf, 0.0}));
+  CHECK_FALSE(is_finite(Pose{0.0, 0.0, -inf}));
 }

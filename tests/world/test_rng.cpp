@@ -1,7 +1,6 @@
 // Rng: deterministic streams and rough uniformity of the derived distributions.
-#include <catch2/catch.hpp>
-
 #include <array>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -54,7 +53,7 @@ TEST_CASE("uniform, below and normal are roughly as advertised", "[rng]") {
   INFO("seed " << seed);
   Rng rng(seed);
   const int n = 200000;
-  std::array<int, 10> bins {};
+  std::array<int, 10> bins{};
   double sum = 0.0;
   for (int k = 0; k < n; ++k) {
     const double u = rng.uniform();
@@ -66,7 +65,7 @@ TEST_CASE("uniform, below and normal are roughly as advertised", "[rng]") {
   CHECK(sum / n == Approx(0.5).margin(0.005));
   for (const int count : bins) CHECK(count == Approx(n / 10).epsilon(0.03));
 
-  std::array<int, 7> below {};
+  std::array<int, 7> below{};
   for (int k = 0; k < 70000; ++k) {
     const std::uint64_t v = rng.below(7);
     REQUIRE(v < 7);

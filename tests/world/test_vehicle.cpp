@@ -1,6 +1,5 @@
 // VehicleParams: the paper's defaults (appendix B) and validate() messages naming the field.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <limits>
 

@@ -11,20 +11,26 @@
 
 namespace parkbench::rl {
 
-//! What backward needs from forward. Shapes for batch B, N points, embed E, H heads.
+//! What backward needs from forward. Shapes for batch B, N points, embed E, H heads, d = E/H.
+//! The keys and values are never materialised: with one query per sample,
+//!   q_h . (Wk_h p_n + bk_h) = (Wk_h^T q_h) . p_n + const   (the constant cancels in the softmax)
+//!   sum_n a_n (Wv_h p_n + bv_h) = Wv_h (P a) + (sum_n a_n) bv_h
+//! which costs O(E N) per sample and head instead of O(E^2 N). (So bk gets zero gradient, as it
+//! has in the textbook form: a constant shift of the scores does not change the softmax.)
 template <class S>
 struct CrossAttentionCache {
-  Mat<S> q;        //!< E x B
-  Mat<S> k;        //!< E x (N*B), column b*N + n
-  Mat<S> v;        //!< E x (N*B)
-  Mat<S> weights;  //!< N x (B*H), column b*H + h: attention of head h of sample b
-  Mat<S> context;  //!< E x B, heads stacked (input of Wo)
+  Mat<S> q;            //!< E x B
+  Mat<S> key_query;    //!< E x (H*B), column h*B + b: Wk_h^T q_h
+  Mat<S> pooled;       //!< E x (H*B), column h*B + b: P_b a_hb (attention-pooled embeddings)
+  Mat<S> weight_sums;  //!< H x B: sum of the weights, 1 (or 0 with no valid point)
+  Mat<S> weights;      //!< N x (B*H), column b*H + h: attention of head h of sample b
+  Mat<S> context;      //!< E x B, heads stacked (input of Wo)
 };
 
 //! Scratch for backward, kept by the caller so repeated calls do not allocate.
 template <class S>
 struct CrossAttentionScratch {
-  Mat<S> dcontext, dq, dk, dv;
+  Mat<S> dcontext, dq, dpooled, dkey_query;
   Vec<S> dweights, dscores;
 };
 

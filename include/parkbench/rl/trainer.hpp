@@ -43,6 +43,16 @@ struct TrainProgress {
 
 class Trainer;
 
+//! Outcome shares of an evaluation run (Trainer::evaluate).
+struct EvalResult {
+  int episodes {0};
+  double success_rate {0.0};    //!< share that reached the goal
+  double collision_rate {0.0};  //!< share that hit an obstacle
+  double out_of_bounds_rate {0.0};
+  double truncated_rate {0.0};  //!< share that ran into the step limit
+  double mean_length {0.0};     //!< mean episode length [primitive steps]
+};
+
 //! Base of all callbacks; every hook is optional.
 class TrainCallback {
 public:
@@ -86,9 +96,10 @@ public:
   //! it does not fit this trainer's config, or if it is an exported policy.
   void restore(const Checkpoint& checkpoint, const std::string& context = "checkpoint");
 
-  //! Greedy success rate over `episodes` episodes of one fresh env at the current stage, from
-  //! `seed` (does not touch the training envs or RNG).
-  double evaluate(int episodes, std::uint64_t seed);
+  //! Runs `episodes` episodes of one fresh env at the current stage, from `seed`, with greedy
+  //! (arg-max) or sampled actions (sampling from an Rng seeded with `seed` too). Does not touch
+  //! the training envs or RNG.
+  EvalResult evaluate(int episodes, std::uint64_t seed, bool greedy = true);
 
   const TrainConfig& config() const { return config_; }
   const NetworkConfig& network_config() const { return network_config_; }

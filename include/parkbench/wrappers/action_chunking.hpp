@@ -17,8 +17,8 @@ enum class ChunkMode {
 const char* to_string(ChunkMode mode);
 
 struct ActionChunkingConfig {
-  int horizon {4};                     //!< h, primitive steps per decision (paper: 4) [steps]
-  ChunkMode mode {ChunkMode::Sequence}; //!< how the h primitives are encoded in one action
+  int horizon{4};                       //!< h, primitive steps per decision (paper: 4) [steps]
+  ChunkMode mode{ChunkMode::Sequence};  //!< how the h primitives are encoded in one action
   void validate() const;
 };
 
