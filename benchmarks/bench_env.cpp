@@ -23,7 +23,7 @@ std::filesystem::path data_dir() {
 }
 
 const WorldSet& worlds() {
-  static const WorldSet set = make_worlds(load_scenario_dir(data_dir()), EnvConfig {});
+  static const WorldSet set = make_worlds(load_scenario_dir(data_dir()), EnvConfig{});
   return set;
 }
 

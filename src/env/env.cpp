@@ -115,7 +115,7 @@ void ParkingEnv::reset(std::optional<std::uint64_t> seed, const ResetOptions& op
   last_reward_ = 0.0;
   last_terminated_ = false;
   last_truncated_ = false;
-  last_info_ = StepInfo {};
+  last_info_ = StepInfo{};
   last_info_.scenario_index = scenario_index_;
   const Pose& target = world.scenario().target;
   const Point2 centre = geometric_center(state_.pose, config_.vehicle);

@@ -62,11 +62,16 @@ void EnvConfig::validate() const {
 
 const char* to_string(Outcome outcome) {
   switch (outcome) {
-    case Outcome::Running: return "running";
-    case Outcome::Goal: return "goal";
-    case Outcome::Collision: return "collision";
-    case Outcome::OutOfBounds: return "out_of_bounds";
-    case Outcome::Truncated: return "truncated";
+    case Outcome::Running:
+      return "running";
+    case Outcome::Goal:
+      return "goal";
+    case Outcome::Collision:
+      return "collision";
+    case Outcome::OutOfBounds:
+      return "out_of_bounds";
+    case Outcome::Truncated:
+      return "truncated";
   }
   return "unknown";
 }

@@ -30,9 +30,9 @@ using Candidate = std::pair<double, int>;
 //! Uniform grid over the obstacle points in compressed-row form: the points of cell c are
 //! xs/ys/ids[cell_start[c] .. cell_start[c + 1]), each cell's points in increasing index order.
 struct World::PointGrid {
-  double origin_x {0.0}, origin_y {0.0};  //!< lower-left corner of cell (0, 0) [m]
-  double max_x {0.0}, max_y {0.0};        //!< upper-right corner of the points' box [m]
-  int nx {0}, ny {0};
+  double origin_x{0.0}, origin_y{0.0};  //!< lower-left corner of cell (0, 0) [m]
+  double max_x{0.0}, max_y{0.0};        //!< upper-right corner of the points' box [m]
+  int nx{0}, ny{0};
   std::vector<int> cell_start;
   std::vector<double> xs, ys;
   std::vector<int> ids;
@@ -50,7 +50,7 @@ struct World::PointGrid {
     nx = static_cast<int>((max_x - origin_x) / kPointCell_m) + 1;
     ny = static_cast<int>((max_y - origin_y) / kPointCell_m) + 1;
     const std::size_t cells = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
-    if (cells > (std::size_t {1} << 22))
+    if (cells > (std::size_t{1} << 22))
       throw Error("World: obstacle points span " + std::to_string(max_x - origin_x) + " x " +
                   std::to_string(max_y - origin_y) + " m, too large for the point grid");
     std::vector<int> cell_of(points.size());
@@ -80,8 +80,7 @@ struct World::PointGrid {
 };
 
 World::World(Scenario scenario, const EnvConfig& config)
-    : scenario_(std::move(scenario)),
-      checker_(scenario_, config.vehicle, config.collision) {
+    : scenario_(std::move(scenario)), checker_(scenario_, config.vehicle, config.collision) {
   if (!is_finite(scenario_.start) || !is_finite(scenario_.target))
     throw Error("World: scenario '" + scenario_.name + "' has a non-finite start or target");
   // Out-of-bounds box: start, target, every obstacle point and polyline node, grown by the margin.

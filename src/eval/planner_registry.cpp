@@ -10,6 +10,7 @@
 #include "parkbench/error.hpp"
 #include "parkbench/io/config_json.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
+#include "parkbench/planners/rl_planner.hpp"
 
 namespace parkbench {
 namespace {
@@ -22,6 +23,12 @@ std::vector<PlannerEntry> builtin_planners() {
          HybridAStarConfig c;
          if (!config.is_null()) from_json(config, c);
          return std::make_unique<HybridAStar>(c);
+       }},
+      {"rl", "learned PPO policy (paper section 3); config {\"policy\": FILE.pbck}",
+       [](const nlohmann::json& config) -> std::unique_ptr<Planner> {
+         RlPlannerConfig c;
+         if (!config.is_null()) from_json(config, c);
+         return std::make_unique<RlPlanner>(c);
        }},
   };
 }

@@ -46,6 +46,7 @@ void visit_env(V& v, EnvConfig& c) {
   v("env.observation.max_points", c.observation.max_points);
   v("env.observation.sensing_range_m", c.observation.sensing_range_m);
   v("env.collision.cell_size_m", c.collision.cell_size_m);
+  v("env.collision.safety_margin_m", c.collision.safety_margin_m);
   v("env.goal_position_tol_m", c.goal_position_tol_m);
   v("env.goal_heading_tol_rad", c.goal_heading_tol_rad);
   v("env.max_episode_steps", c.max_episode_steps);
@@ -89,9 +90,13 @@ void visit_state(V& v, TrainerState& t, CurriculumState& c) {
   v("curriculum.episodes_in_stage", c.episodes_in_stage);
 }
 
+//! The shortest of %.15g / %.16g / %.17g that reads back as exactly `x` (2.8, not 2.79999...).
 std::string format(double x) {
   char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
+  for (int digits = 15; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+    if (std::strtod(buf, nullptr) == x) break;
+  }
   return buf;
 }
 template <class T>
@@ -136,10 +141,7 @@ struct Reader {
       value = std::strtoull(s.c_str(), &end, 10);
     } else {
       const long long x = std::strtoll(s.c_str(), &end, 10);
-      if constexpr (std::is_enum_v<T> || std::is_same_v<T, bool>)
-        value = static_cast<T>(x);
-      else
-        value = static_cast<T>(x);
+      value = static_cast<T>(x);
     }
     if (s.empty() || errno != 0 || end != s.c_str() + s.size()) bad(key, s);
   }
@@ -184,7 +186,6 @@ std::string serialize_checkpoint(const Checkpoint& checkpoint) {
   std::string meta_text;
   for (const auto& [key, value] : meta.fields) meta_text += key + " " + value + "\n";
 
-  std::vector<std::pair<std::string, const std::string*>> sections;
   const std::string window(c.curriculum.window.begin(), c.curriculum.window.end());
   binary::ByteWriter w;
   w.put_bytes(kMagic, sizeof kMagic);

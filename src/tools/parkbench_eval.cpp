@@ -86,7 +86,7 @@ int run(int argc, char** argv) {
   const parkbench::cli::Args args(
       argc, argv,
       {"planner", "config", "preset", "set", "scenarios", "only", "threads", "time-budget", "csv",
-       "json", "svg-dir", "label"},
+       "json", "svg-dir", "label", "policy"},
       {"list-planners", "verbose"});
   if (args.help()) {
     std::cout << kUsage;
@@ -107,6 +107,8 @@ int run(int argc, char** argv) {
   if (!config.is_object()) throw parkbench::Error("--config: expected a JSON object");
   if (const auto preset = args.get("preset")) config["preset"] = *preset;
   if (const auto set = args.get("set")) apply_overrides(config, *set);
+  // --planner rl --policy FILE: shorthand for the RL planner's {"policy": FILE}.
+  if (const auto policy = args.get("policy")) config["policy"] = *policy;
   // Build one planner up front, so that a bad config fails before any scenario is loaded.
   const std::string config_source = args.get_or("config", "the command line");
   try {
@@ -150,6 +152,8 @@ int run(int argc, char** argv) {
       });
   progress.finish("success " + std::to_string(successes) + "/" + std::to_string(scenarios.size()));
 
+  std::string label = args.get_or("label", planner_name);
+  if (!args.has("label") && args.has("preset")) label += " (" + *args.get("preset") + ")";
   if (const auto file = args.get("json")) parkbench::eval::save_report_json(report, *file);
   if (const auto file = args.get("csv")) parkbench::eval::save_report_csv(report, *file);
   if (const auto svg_dir = args.get("svg-dir")) {
@@ -157,15 +161,19 @@ int run(int argc, char** argv) {
     fs::create_directories(*svg_dir);
     for (std::size_t i = 0; i < scenarios.size(); ++i) {
       const auto& c = report.cases[i];
-      parkbench::render::save_svg(scenarios[i], c.plan.path, fs::path(*svg_dir) / (c.scenario + ".svg"));
+      parkbench::render::SvgOptions svg;
+      svg.title = label + ": " + c.scenario + "  " + parkbench::to_string(c.metrics.status) +
+                  (c.metrics.success ? "" : " (failed)");
+      svg.path = c.plan.path;
+      svg.footprints_every_m = 2.0;
+      parkbench::render::save_svg(parkbench::render::scenario_svg(scenarios[i], svg),
+                                  fs::path(*svg_dir) / (c.scenario + ".svg"));
     }
 #else
     throw parkbench::Error("--svg-dir: this build has no SVG renderer");
 #endif
   }
 
-  std::string label = args.get_or("label", planner_name);
-  if (!args.has("label") && args.has("preset")) label += " (" + *args.get("preset") + ")";
   std::cout << parkbench::eval::format_table({{label, report.summary}});
   std::cout << "\nfailed cases (" << report.summary.n - report.summary.successes << "):\n";
   for (const auto& c : report.cases) {

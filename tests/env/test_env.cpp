@@ -1,9 +1,8 @@
 // ParkingEnv: Eq. (2) rewards on hand-built scenes, observation frame, determinism, no-op
 // after termination, and that the hot path does not allocate.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
 #include <atomic>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
 #include <new>
@@ -31,7 +30,7 @@
 #define PARKBENCH_COUNT_ALLOCATIONS 1
 #endif
 namespace {
-std::atomic<long> g_allocations {0};
+std::atomic<long> g_allocations{0};
 }
 #if PARKBENCH_COUNT_ALLOCATIONS
 void* operator new(std::size_t size) {
@@ -285,14 +284,14 @@ TEST_CASE("Observation: ego frame, rotation, clipping and masking", "[env][obser
   CHECK(pts[1] == Approx(1.0f / 12.0f));
   CHECK(pts[2] == Approx(-3.0f / 12.0f));
   CHECK(pts[3] == Approx(-4.0f / 12.0f));
-  CHECK(r.observation.mask == std::vector<float> {1.0f, 1.0f, 0.0f, 0.0f});
+  CHECK(r.observation.mask == std::vector<float>{1.0f, 1.0f, 0.0f, 0.0f});
   CHECK(pts[4] == 0.0f);
   CHECK(pts[7] == 0.0f);
-  CHECK(env.observed_point_indices() == std::vector<int> {0, 2});
+  CHECK(env.observed_point_indices() == std::vector<int>{0, 2});
 
   SECTION("rotated ego: the point (-1, 2) is ahead-left of a car facing +y") {
     ResetOptions options;
-    options.start = Pose {0.0, 0.0, kPi / 2};
+    options.start = Pose{0.0, 0.0, kPi / 2};
     Scenario rot = s;
     rot.obstacle_points = {{-1.0, 2.0}};
     rot.target = {-30.0, 40.0, 0.0};  // far away: clipped
@@ -300,15 +299,16 @@ TEST_CASE("Observation: ego frame, rotation, clipping and masking", "[env][obser
     const StepResult rr = renv.reset(0, options);
     CHECK(rr.observation.points[0] == Approx(2.0f / 12.0f));
     CHECK(rr.observation.points[1] == Approx(1.0f / 12.0f));
-    CHECK(rr.observation.ego[0] == 1.0f);  // 40 m ahead
-    CHECK(rr.observation.ego[1] == 1.0f);  // 30 m left
+    CHECK(rr.observation.ego[0] == 1.0f);                       // 40 m ahead
+    CHECK(rr.observation.ego[1] == 1.0f);                       // 30 m left
     CHECK(rr.observation.ego[2] == Approx(0.0f).margin(1e-7));  // target heading -90 deg rel.
     CHECK(rr.observation.ego[3] == Approx(-1.0f));
   }
   for (float v : r.observation.points) CHECK(std::abs(v) <= 1.0f);
 }
 
-TEST_CASE("Observation on real scenes: nearest first, equal to brute force", "[env][observation][data]") {
+TEST_CASE("Observation on real scenes: nearest first, equal to brute force",
+          "[env][observation][data]") {
   const auto files = test::json_files(test::shared_dir());
   if (files.empty()) {
     WARN("no ParkBench data at " << test::shared_dir() << "; skipped");
@@ -316,7 +316,7 @@ TEST_CASE("Observation on real scenes: nearest first, equal to brute force", "[e
   }
   std::vector<Scenario> scenarios;
   for (std::size_t i = 0; i < files.size(); i += 10) scenarios.push_back(load_scenario(files[i]));
-  ParkingEnv env(make_worlds(scenarios, EnvConfig {}));
+  ParkingEnv env(make_worlds(scenarios, EnvConfig{}));
   Rng actions(7);
   StepResult r;
   env.reset(123, {}, r);
@@ -345,7 +345,8 @@ TEST_CASE("Observation on real scenes: nearest first, equal to brute force", "[e
   }
 }
 
-TEST_CASE("Bundled scenarios: clear logged start, the target pose counts as the goal", "[env][data]") {
+TEST_CASE("Bundled scenarios: clear logged start, the target pose counts as the goal",
+          "[env][data]") {
   const auto files = test::json_files(test::bundled_dir());
   if (files.empty()) {
     WARN("no bundled scenarios at " << test::bundled_dir() << "; skipped");
@@ -353,7 +354,7 @@ TEST_CASE("Bundled scenarios: clear logged start, the target pose counts as the 
   }
   for (const auto& file : files) {
     INFO(file);
-    ParkingEnv env(make_worlds({load_scenario(file)}, EnvConfig {}));
+    ParkingEnv env(make_worlds({load_scenario(file)}, EnvConfig{}));
     const StepResult r = env.reset(0);
     CHECK_FALSE(env.current_world().checker().collides(env.state().pose));
     CHECK(env.current_world().bounds().contains({env.state().pose.x, env.state().pose.y}));
@@ -368,7 +369,7 @@ TEST_CASE("Bundled scenarios: clear logged start, the target pose counts as the 
 TEST_CASE("Determinism: same seed, same episodes, bit for bit", "[env][determinism]") {
   const std::uint64_t seed = 31337;
   INFO("seed " << seed);
-  std::vector<Scenario> scenes {open_scene(), open_scene()};
+  std::vector<Scenario> scenes{open_scene(), open_scene()};
   scenes[1].start = {2.0, 1.0, 0.3};
   add_wall(scenes[1], {8.0, -3.0}, {8.0, 3.0});
   EnvConfig config;
@@ -467,18 +468,18 @@ TEST_CASE("Config validation and reset errors name the field and value", "[env][
   c = {};
   c.vehicle.wheelbase = -1.0;
   CHECK_THROWS_WITH(c.validate(), Catch::Contains("VehicleParams.wheelbase"));
-  CHECK_THROWS_WITH(ParkingEnv(make_worlds({open_scene()}, EnvConfig {}), c),
+  CHECK_THROWS_WITH(ParkingEnv(make_worlds({open_scene()}, EnvConfig{}), c),
                     Catch::Contains("wheelbase"));
-  CHECK_NOTHROW(EnvConfig {}.validate());
+  CHECK_NOTHROW(EnvConfig{}.validate());
 
-  CHECK_THROWS_WITH(ParkingEnv(WorldSet {}), Catch::Contains("world set is empty"));
-  CHECK_THROWS_WITH(ParkingEnv(WorldSet {nullptr}), Catch::Contains("worlds[0] is null"));
+  CHECK_THROWS_WITH(ParkingEnv(WorldSet{}), Catch::Contains("world set is empty"));
+  CHECK_THROWS_WITH(ParkingEnv(WorldSet{nullptr}), Catch::Contains("worlds[0] is null"));
   ParkingEnv env = make_env(open_scene());
   ResetOptions bad_index;
   bad_index.scenario_index = 5;
   CHECK_THROWS_WITH(env.reset(0, bad_index), Catch::Contains("scenario_index = 5"));
   ResetOptions bad_start;
-  bad_start.start = Pose {0.0, std::nan(""), 0.0};
+  bad_start.start = Pose{0.0, std::nan(""), 0.0};
   CHECK_THROWS_WITH(env.reset(0, bad_start), Catch::Contains("ResetOptions.start"));
   ResetOptions bad_steer;
   bad_steer.start_steer_rad = 1.0;

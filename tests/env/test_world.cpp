@@ -1,7 +1,6 @@
 // World: out-of-bounds box and the nearest-points query, checked against brute force.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <thread>
 #include <utility>
@@ -69,12 +68,12 @@ TEST_CASE("World::nearest_points matches brute force on random clouds", "[env][w
   // Exact ties: a lattice at 0.5 m puts many points at equal distances from lattice queries.
   for (int i = 0; i < 20; ++i)
     for (int j = 0; j < 20; ++j) pts.push_back({0.5 * i, 0.5 * j});
-  const World world(scenario_with_points(pts), EnvConfig {});
+  const World world(scenario_with_points(pts), EnvConfig{});
   std::vector<int> out;
   for (int q = 0; q < 400; ++q) {
-    const Point2 p = q % 4 == 0 ? Point2 {0.5 * static_cast<double>(rng.below(20)),
-                                          0.5 * static_cast<double>(rng.below(20))}
-                                : Point2 {rng.uniform(-40.0, 45.0), rng.uniform(-30.0, 35.0)};
+    const Point2 p = q % 4 == 0 ? Point2{0.5 * static_cast<double>(rng.below(20)),
+                                         0.5 * static_cast<double>(rng.below(20))}
+                                : Point2{rng.uniform(-40.0, 45.0), rng.uniform(-30.0, 35.0)};
     const double range = rng.uniform(0.0, 15.0);
     const int max_count = 1 + static_cast<int>(rng.below(100));
     world.nearest_points(p, range, max_count, out);
@@ -85,13 +84,13 @@ TEST_CASE("World::nearest_points matches brute force on random clouds", "[env][w
 }
 
 TEST_CASE("World::nearest_points edge cases", "[env][world]") {
-  const World world(scenario_with_points({{1.0, 0.0}, {-1.0, 0.0}, {0.0, 3.0}}), EnvConfig {});
-  std::vector<int> out {7, 8, 9};
+  const World world(scenario_with_points({{1.0, 0.0}, {-1.0, 0.0}, {0.0, 3.0}}), EnvConfig{});
+  std::vector<int> out{7, 8, 9};
   SECTION("ties broken by index") {
     world.nearest_points({0.0, 0.0}, 5.0, 3, out);
-    CHECK(out == std::vector<int> {0, 1, 2});
+    CHECK(out == std::vector<int>{0, 1, 2});
     world.nearest_points({0.0, 0.0}, 5.0, 1, out);
-    CHECK(out == std::vector<int> {0});
+    CHECK(out == std::vector<int>{0});
   }
   SECTION("range boundary is inclusive") {
     world.nearest_points({0.0, 0.0}, 3.0, 10, out);
@@ -108,7 +107,7 @@ TEST_CASE("World::nearest_points edge cases", "[env][world]") {
     CHECK(out.empty());
   }
   SECTION("no points at all") {
-    const World empty(scenario_with_points({}), EnvConfig {});
+    const World empty(scenario_with_points({}), EnvConfig{});
     empty.nearest_points({0.0, 0.0}, 12.0, 10, out);
     CHECK(out.empty());
   }
@@ -117,7 +116,7 @@ TEST_CASE("World::nearest_points edge cases", "[env][world]") {
 TEST_CASE("World::nearest_points does not reallocate once sized", "[env][world]") {
   std::vector<Point2> pts;
   for (int i = 0; i < 300; ++i) pts.push_back({0.1 * i, 0.05 * i});
-  const World world(scenario_with_points(pts), EnvConfig {});
+  const World world(scenario_with_points(pts), EnvConfig{});
   std::vector<int> out;
   out.reserve(64);
   const int* data = out.data();
@@ -131,10 +130,12 @@ TEST_CASE("World::nearest_points does not reallocate once sized", "[env][world]"
 TEST_CASE("World shared between threads gives the same answers", "[env][world]") {
   Rng rng(99);
   std::vector<Point2> pts;
-  for (int i = 0; i < 2000; ++i) pts.push_back({rng.uniform(-30.0, 30.0), rng.uniform(-30.0, 30.0)});
-  const World world(scenario_with_points(pts), EnvConfig {});
+  for (int i = 0; i < 2000; ++i)
+    pts.push_back({rng.uniform(-30.0, 30.0), rng.uniform(-30.0, 30.0)});
+  const World world(scenario_with_points(pts), EnvConfig{});
   std::vector<Point2> queries;
-  for (int i = 0; i < 300; ++i) queries.push_back({rng.uniform(-30.0, 30.0), rng.uniform(-30.0, 30.0)});
+  for (int i = 0; i < 300; ++i)
+    queries.push_back({rng.uniform(-30.0, 30.0), rng.uniform(-30.0, 30.0)});
   auto run = [&](std::vector<std::vector<int>>& results) {
     std::vector<int> out;
     for (const Point2& q : queries) {
@@ -161,12 +162,12 @@ TEST_CASE("World::nearest_points on real ParkBench scenes", "[env][world][data]"
   std::vector<int> out;
   for (std::size_t f = 0; f < files.size(); f += 5) {
     const Scenario s = load_scenario(files[f]);
-    const World world(s, EnvConfig {});
+    const World world(s, EnvConfig{});
     INFO(files[f]);
     for (int q = 0; q < 40; ++q) {
       const double t = rng.uniform();
-      const Point2 p {s.start.x + t * (s.target.x - s.start.x) + rng.uniform(-3.0, 3.0),
-                      s.start.y + t * (s.target.y - s.start.y) + rng.uniform(-3.0, 3.0)};
+      const Point2 p{s.start.x + t * (s.target.x - s.start.x) + rng.uniform(-3.0, 3.0),
+                     s.start.y + t * (s.target.y - s.start.y) + rng.uniform(-3.0, 3.0)};
       world.nearest_points(p, 12.0, 64, out);
       REQUIRE(out == brute_nearest(s.obstacle_points, p, 12.0, 64));
     }
@@ -174,9 +175,9 @@ TEST_CASE("World::nearest_points on real ParkBench scenes", "[env][world][data]"
 }
 
 TEST_CASE("make_worlds builds one world per scenario", "[env][world]") {
-  const std::vector<Scenario> scenarios {scenario_with_points({{1.0, 1.0}}),
-                                         scenario_with_points({{2.0, 2.0}, {3.0, 3.0}})};
-  const WorldSet worlds = make_worlds(scenarios, EnvConfig {});
+  const std::vector<Scenario> scenarios{scenario_with_points({{1.0, 1.0}}),
+                                        scenario_with_points({{2.0, 2.0}, {3.0, 3.0}})};
+  const WorldSet worlds = make_worlds(scenarios, EnvConfig{});
   REQUIRE(worlds.size() == 2);
   CHECK(worlds[1]->scenario().obstacle_points.size() == 2);
 }

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -167,8 +168,11 @@ TEST_CASE("parkbench_eval CLI", "[evaluation][cli]") {
   const auto dir = std::filesystem::temp_directory_path() / "parkbench_test_eval_cli";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir / "scenarios");
-  save_scenario(straight("one", 6.0), dir / "scenarios" / "one.json");
-  save_scenario(straight("two", 9.0), dir / "scenarios" / "two.json");
+  for (const auto& [name, distance] : {std::pair<const char*, double> {"one", 6.0}, {"two", 9.0}}) {
+    Scenario s = straight(name, distance);
+    s.obstacles.push_back({{{-5.0, 6.0}, {20.0, 6.0}}});  // the loader wants an obstacle
+    save_scenario(s, dir / "scenarios" / (std::string(name) + ".json"));
+  }
   const std::string base = exe.string() + " --scenarios " + (dir / "scenarios").string();
   const std::string quiet = " > " + (dir / "out.txt").string() + " 2>&1";
   REQUIRE(std::system((base + " --threads 2 --json " + (dir / "r.json").string() + " --csv " +

@@ -132,3 +132,30 @@ namespace parkbench {
 void to_json(nlohmann::json& j, const HybridAStarConfig& value);
 void from_json(const nlohmann::json& j, HybridAStarConfig& value);
 }  // namespace parkbench
+
+// ---- rl (src/config/rl_json.cpp) ----
+#include "parkbench/curriculum.hpp"
+#include "parkbench/planners/rl_planner.hpp"
+#include "parkbench/rl/network_config.hpp"
+#include "parkbench/rl/ppo_config.hpp"
+#include "parkbench/rl/train_config.hpp"
+#include "parkbench/wrappers/action_chunking.hpp"
+
+namespace parkbench {
+void to_json(nlohmann::json& j, const ActionChunkingConfig& value);
+void from_json(const nlohmann::json& j, ActionChunkingConfig& value);
+void to_json(nlohmann::json& j, const CurriculumStage& value);
+void from_json(const nlohmann::json& j, CurriculumStage& value);
+void to_json(nlohmann::json& j, const CurriculumConfig& value);
+void from_json(const nlohmann::json& j, CurriculumConfig& value);
+void to_json(nlohmann::json& j, const RlPlannerConfig& value);
+void from_json(const nlohmann::json& j, RlPlannerConfig& value);
+namespace rl {
+void to_json(nlohmann::json& j, const NetworkConfig& value);
+void from_json(const nlohmann::json& j, NetworkConfig& value);
+void to_json(nlohmann::json& j, const PpoConfig& value);
+void from_json(const nlohmann::json& j, PpoConfig& value);
+void to_json(nlohmann::json& j, const TrainConfig& value);
+void from_json(const nlohmann::json& j, TrainConfig& value);
+}  // namespace rl
+}  // namespace parkbench

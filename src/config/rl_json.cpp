@@ -1,0 +1,237 @@
+// JSON for the rl configs (conventions: include/parkbench/io/config_json.hpp).
+#include <nlohmann/json.hpp>
+
+#include "parkbench/io/config_json.hpp"
+
+namespace parkbench {
+
+namespace {
+using nlohmann::json;
+
+template <class T>
+void read_integer(detail::ConfigReader& r, const char* key, T& field, const std::string& owner) {
+  const json* v = r.take(key);
+  if (!v) return;
+  if (!v->is_number_integer())
+    throw Error("config key '" + owner + "/" + key + "': expected an integer, got " + v->dump());
+  field = v->get<T>();
+}
+void read_optional(detail::ConfigReader& r, const char* key, std::optional<double>& field,
+                   const std::string& owner) {
+  const json* v = r.take(key);
+  if (!v) return;
+  if (v->is_null()) {
+    field.reset();
+  } else if (v->is_number()) {
+    field = v->get<double>();
+  } else {
+    throw Error("config key '" + owner + "/" + key + "': expected a number or null, got " +
+                v->dump());
+  }
+}
+template <class E, std::size_t N>
+void read_enum(detail::ConfigReader& r, const char* key, E& field, const std::string& owner,
+               const std::pair<const char*, E> (&names)[N]) {
+  const json* v = r.take(key);
+  if (!v) return;
+  std::string known;
+  for (const auto& [name, value] : names) {
+    if (v->is_string() && v->get<std::string>() == name) {
+      field = value;
+      return;
+    }
+    known += std::string(known.empty() ? "" : ", ") + name;
+  }
+  throw Error("config key '" + owner + "/" + key + "': " + v->dump() + " is not one of " + known);
+}
+json optional_json(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
+constexpr std::pair<const char*, ChunkMode> kChunkModes[] = {{"sequence", ChunkMode::Sequence},
+                                                             {"repeat", ChunkMode::Repeat}};
+constexpr std::pair<const char*, StartMode> kStartModes[] = {
+    {"rollout_heading", StartMode::RolloutHeading},
+    {"sampled_heading", StartMode::SampledHeading},
+    {"logged_start", StartMode::LoggedStart}};
+constexpr std::pair<const char*, PromotionRule> kRules[] = {
+    {"success_rate", PromotionRule::SuccessRate}, {"fixed_schedule", PromotionRule::FixedSchedule}};
+constexpr std::pair<const char*, rl::Activation> kActivations[] = {
+    {"relu", rl::Activation::ReLU}, {"tanh", rl::Activation::Tanh}};
+template <class E, std::size_t N>
+const char* name_of(E value, const std::pair<const char*, E> (&names)[N]) {
+  for (const auto& [name, v] : names)
+    if (v == value) return name;
+  return "?";
+}
+}  // namespace
+
+void to_json(json& j, const ActionChunkingConfig& v) {
+  j = json {{"horizon", v.horizon}, {"mode", name_of(v.mode, kChunkModes)}};
+}
+void from_json(const json& j, ActionChunkingConfig& v) {
+  parkbench::detail::ConfigReader r(j, "chunking");
+  r.read("horizon", v.horizon);
+  read_enum(r, "mode", v.mode, "chunking", kChunkModes);
+  r.finish();
+  v.validate();
+}
+
+void to_json(json& j, const CurriculumStage& v) {
+  j = json {{"mode", name_of(v.mode, kStartModes)}, {"min_distance_m", v.min_distance_m},
+            {"max_distance_m", v.max_distance_m}, {"max_heading_deg", v.max_heading_deg},
+            {"max_episode_steps", v.max_episode_steps}};
+}
+void from_json(const json& j, CurriculumStage& v) {
+  parkbench::detail::ConfigReader r(j, "stage");
+  read_enum(r, "mode", v.mode, "stage", kStartModes);
+  r.read("min_distance_m", v.min_distance_m);
+  r.read("max_distance_m", v.max_distance_m);
+  r.read("max_heading_deg", v.max_heading_deg);
+  r.read("max_episode_steps", v.max_episode_steps);
+  r.finish();
+}
+
+void to_json(json& j, const CurriculumConfig& v) {
+  j = json {{"stages", v.stages},
+            {"rule", name_of(v.rule, kRules)},
+            {"window_episodes", v.window_episodes},
+            {"success_threshold", v.success_threshold},
+            {"min_episodes_per_stage", v.min_episodes_per_stage},
+            {"stage_env_steps", v.stage_env_steps},
+            {"replay_fraction", v.replay_fraction}};
+}
+void from_json(const json& j, CurriculumConfig& v) {
+  parkbench::detail::ConfigReader r(j, "curriculum");
+  if (const json* stages = r.take("stages")) {
+    if (!stages->is_array()) throw Error("config key 'curriculum/stages': expected an array");
+    v.stages.clear();
+    for (std::size_t i = 0; i < stages->size(); ++i) {
+      CurriculumStage s;
+      try {
+        from_json((*stages)[i], s);
+      } catch (const Error& e) {
+        throw Error("config key 'curriculum/stages/" + std::to_string(i) + "': " + e.what());
+      }
+      v.stages.push_back(s);
+    }
+  }
+  read_enum(r, "rule", v.rule, "curriculum", kRules);
+  r.read("window_episodes", v.window_episodes);
+  r.read("success_threshold", v.success_threshold);
+  r.read("min_episodes_per_stage", v.min_episodes_per_stage);
+  if (const json* steps = r.take("stage_env_steps")) v.stage_env_steps = steps->get<std::vector<std::int64_t>>();
+  r.read("replay_fraction", v.replay_fraction);
+  r.finish();
+  v.validate();
+}
+
+void to_json(json& j, const RlPlannerConfig& v) {
+  j = json {{"policy", v.policy}, {"max_steps", v.max_steps}};
+}
+void from_json(const json& j, RlPlannerConfig& v) {
+  parkbench::detail::ConfigReader r(j, "rl");
+  r.read("policy", v.policy);
+  r.read("max_steps", v.max_steps);
+  r.finish();
+  v.validate();
+}
+
+namespace rl {
+
+void to_json(json& j, const NetworkConfig& v) {
+  j = json {{"ego_dim", v.ego_dim},           {"max_points", v.max_points},
+            {"point_dim", v.point_dim},       {"embed_dim", v.embed_dim},
+            {"num_heads", v.num_heads},       {"point_hidden", v.point_hidden},
+            {"ego_hidden", v.ego_hidden},     {"trunk_hidden", v.trunk_hidden},
+            {"trunk_layers", v.trunk_layers}, {"action_heads", v.action_heads},
+            {"action_choices", v.action_choices}, {"shared_trunk", v.shared_trunk},
+            {"layer_norm", v.layer_norm},
+            {"encoder_activation", name_of(v.encoder_activation, kActivations)},
+            {"trunk_activation", name_of(v.trunk_activation, kActivations)}};
+}
+void from_json(const json& j, NetworkConfig& v) {
+  parkbench::detail::ConfigReader r(j, "network");
+  r.read("ego_dim", v.ego_dim);
+  r.read("max_points", v.max_points);
+  r.read("point_dim", v.point_dim);
+  r.read("embed_dim", v.embed_dim);
+  r.read("num_heads", v.num_heads);
+  r.read("point_hidden", v.point_hidden);
+  r.read("ego_hidden", v.ego_hidden);
+  r.read("trunk_hidden", v.trunk_hidden);
+  r.read("trunk_layers", v.trunk_layers);
+  r.read("action_heads", v.action_heads);
+  r.read("action_choices", v.action_choices);
+  r.read("shared_trunk", v.shared_trunk);
+  r.read("layer_norm", v.layer_norm);
+  read_enum(r, "encoder_activation", v.encoder_activation, "network", kActivations);
+  read_enum(r, "trunk_activation", v.trunk_activation, "network", kActivations);
+  r.finish();
+  v.validate();
+}
+
+void to_json(json& j, const PpoConfig& v) {
+  j = json {{"n_steps", v.n_steps},
+            {"batch_size", v.batch_size},
+            {"n_epochs", v.n_epochs},
+            {"gamma", v.gamma},
+            {"gae_lambda", v.gae_lambda},
+            {"clip_range", v.clip_range},
+            {"clip_range_vf", optional_json(v.clip_range_vf)},
+            {"normalize_advantage", v.normalize_advantage},
+            {"ent_coef", v.ent_coef},
+            {"vf_coef", v.vf_coef},
+            {"max_grad_norm", v.max_grad_norm},
+            {"target_kl", optional_json(v.target_kl)},
+            {"learning_rate", v.learning_rate}};
+}
+void from_json(const json& j, PpoConfig& v) {
+  parkbench::detail::ConfigReader r(j, "ppo");
+  r.read("n_steps", v.n_steps);
+  r.read("batch_size", v.batch_size);
+  r.read("n_epochs", v.n_epochs);
+  r.read("gamma", v.gamma);
+  r.read("gae_lambda", v.gae_lambda);
+  r.read("clip_range", v.clip_range);
+  read_optional(r, "clip_range_vf", v.clip_range_vf, "ppo");
+  r.read("normalize_advantage", v.normalize_advantage);
+  r.read("ent_coef", v.ent_coef);
+  r.read("vf_coef", v.vf_coef);
+  r.read("max_grad_norm", v.max_grad_norm);
+  read_optional(r, "target_kl", v.target_kl, "ppo");
+  r.read("learning_rate", v.learning_rate);
+  r.finish();
+  v.validate();
+}
+
+void to_json(json& j, const TrainConfig& v) {
+  j = json {{"env", v.env},
+            {"chunking", v.chunking},
+            {"curriculum", v.curriculum},
+            {"network", v.network},
+            {"ppo", v.ppo},
+            {"num_envs", v.num_envs},
+            {"num_threads", v.num_threads},
+            {"total_env_steps", v.total_env_steps},
+            {"seed", v.seed},
+            {"checkpoint_every", v.checkpoint_every},
+            {"start_stage", v.start_stage}};
+}
+void from_json(const json& j, TrainConfig& v) {
+  parkbench::detail::ConfigReader r(j, "train");
+  r.read_object("env", v.env);
+  r.read_object("chunking", v.chunking);
+  r.read_object("curriculum", v.curriculum);
+  r.read_object("network", v.network);
+  r.read_object("ppo", v.ppo);
+  r.read("num_envs", v.num_envs);
+  r.read("num_threads", v.num_threads);
+  read_integer(r, "total_env_steps", v.total_env_steps, "train");
+  read_integer(r, "seed", v.seed, "train");
+  r.read("checkpoint_every", v.checkpoint_every);
+  r.read("start_stage", v.start_stage);
+  r.finish();
+  v.validate();
+}
+
+}  // namespace rl
+}  // namespace parkbench

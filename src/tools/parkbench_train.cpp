@@ -1,0 +1,122 @@
+// parkbench_train: trains the RL planner with PPO, action chunking and the curriculum
+// (paper appendix F, Algorithm 1). See docs/training.md.
+//
+//   parkbench_train --scenarios DIR --config FILE --out RUN_DIR [--resume] [--threads N]
+//                   [--seed S] [--total-steps N] [--verbose]
+//
+// Writes RUN_DIR/config.json (the full effective config), progress.csv (one row per update),
+// learning_curve.svg (refreshed every few updates), checkpoints/update_N.pbck (atomic, every
+// checkpoint_every updates and on SIGINT/SIGTERM) and policy.pbck (the exported policy).
+#include <atomic>
+#include <csignal>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "cli_common.hpp"
+#include "parkbench/error.hpp"
+#include "parkbench/io/atomic_file.hpp"
+#include "parkbench/io/config_json.hpp"
+#include "parkbench/render/line_plot.hpp"
+#include "parkbench/rl/callbacks.hpp"
+#include "parkbench/rl/trainer.hpp"
+#include "parkbench/scenario_io.hpp"
+
+namespace fs = std::filesystem;
+using namespace parkbench;
+
+namespace {
+std::atomic<bool> g_stop {false};
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+//! Learning curve: success rate and mean return against env steps, stage changes marked.
+class LearningCurve : public rl::TrainCallback {
+public:
+  LearningCurve(fs::path file, int every) : file_(std::move(file)), every_(every) {}
+  bool on_update(rl::Trainer&, const rl::TrainProgress& p) override {
+    plot_.x.push_back(static_cast<double>(p.env_steps));
+    success_.push_back(p.success_rate);
+    returns_.push_back(p.rollout_episodes ? p.mean_return : std::nan(""));
+    if (p.promoted)
+      plot_.markers.push_back({static_cast<double>(p.env_steps), "stage " + std::to_string(p.stage)});
+    if (++count_ % every_ == 0) write();
+    return false;
+  }
+  void on_train_end(rl::Trainer&, const rl::TrainProgress&) override { write(); }
+
+private:
+  void write() {
+    if (plot_.x.empty()) return;
+    plot_.title = "parkbench_train learning curve";
+    plot_.x_label = "env steps";
+    plot_.y_label = "success rate / mean return";
+    plot_.series = {{"success rate", success_, "", false}, {"mean return", returns_, "", true}};
+    io::write_file_atomically(file_, render::line_plot_svg(plot_));
+  }
+  fs::path file_;
+  int every_, count_ {0};
+  render::LinePlot plot_;
+  std::vector<double> success_, returns_;
+};
+
+int train_main(int argc, char** argv) {
+  cli::Args args(argc, argv, {"scenarios", "config", "out", "threads", "seed", "total-steps"},
+                 {"resume", "verbose"});
+  if (args.help()) {
+    std::cout << "usage: parkbench_train --scenarios DIR --config FILE --out RUN_DIR [--resume]\n"
+                 "                       [--threads N] [--seed S] [--total-steps N] [--verbose]\n";
+    return 0;
+  }
+  cli::setup_logging(args.has("verbose"));
+  const auto scenarios_dir = args.get("scenarios");
+  const auto out = args.get("out");
+  if (!scenarios_dir || !out) throw Error("--scenarios DIR and --out RUN_DIR are required");
+  const fs::path run_dir = *out;
+
+  rl::TrainConfig config;
+  if (const auto file = args.get("config")) config = io::load_config<rl::TrainConfig>(*file);
+  if (args.has("threads")) config.num_threads = static_cast<int>(args.get_int("threads", 2));
+  if (args.has("seed")) config.seed = static_cast<std::uint64_t>(args.get_int("seed", 0));
+  if (args.has("total-steps")) config.total_env_steps = args.get_int("total-steps", 0);
+  config.validate();
+
+  const std::vector<Scenario> scenarios = load_scenario_dir(*scenarios_dir);
+  if (scenarios.empty()) throw Error(*scenarios_dir + ": no scenario files");
+  fs::create_directories(run_dir);
+  rl::Trainer trainer(config, make_worlds(scenarios, config.env));
+  rl::TrainConfig effective = config;
+  effective.network = trainer.network_config();
+  nlohmann::json j = effective;
+  const std::string config_json = j.dump(2) + "\n";
+  io::write_file_atomically(run_dir / "config.json", config_json);
+  spdlog::info("{} scenarios, {} envs on {} threads, {} network parameters; config in {}",
+               scenarios.size(), config.num_envs, config.num_threads,
+               trainer.network().num_parameters(), (run_dir / "config.json").string());
+
+  if (args.has("resume")) {
+    const fs::path latest = rl::latest_checkpoint(run_dir);
+    trainer.restore(rl::load_checkpoint(latest), latest.string());
+    spdlog::info("resumed from {} (update {}, {} env steps, stage {})", latest.string(),
+                 trainer.updates(), trainer.env_steps(), trainer.curriculum().stage());
+  } else if (fs::exists(run_dir / "progress.csv")) {
+    fs::remove(run_dir / "progress.csv");  // a fresh run starts a fresh log
+  }
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  rl::SaveCheckpoints checkpoints(run_dir, config_json);
+  const rl::TrainProgress last = trainer.train(
+      rl::OnUpdate([](const rl::TrainProgress& p) { spdlog::info("{}", rl::format_progress(p)); }),
+      rl::ProgressCsv(run_dir / "progress.csv"), LearningCurve(run_dir / "learning_curve.svg", 5),
+      checkpoints, rl::StopFlag(g_stop));
+  spdlog::info("{} after {} updates, {} env steps; last checkpoint {}; policy {}",
+               g_stop.load() ? "stopped by signal" : "done", last.update, last.env_steps,
+               checkpoints.last_saved().string(), (run_dir / "policy.pbck").string());
+  return 0;
+}
+}  // namespace
+
+int main(int argc, char** argv) { return cli::run_main(train_main, argc, argv); }
