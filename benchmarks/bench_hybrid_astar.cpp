@@ -3,7 +3,7 @@
 //       --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
-#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -19,8 +19,8 @@ std::filesystem::path data_dir() {
 }
 
 //! Scenarios solved quickly by the default configuration, so that each run is short.
-const std::vector<std::string> kScenarios = {"1712150592870565232", "1716367391520637426",
-                                             "1722516455093532633"};
+const std::vector<std::string> kScenarios = {"1712307156373336040", "1713582781806139544",
+                                             "1713942877466113008"};
 
 void BM_HybridAStar(benchmark::State& state, const std::string& name, const std::string& preset) {
   const auto file = data_dir() / (name + ".json");

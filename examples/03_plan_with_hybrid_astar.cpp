@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "parkbench/collision.hpp"
+#include "parkbench/error.hpp"
 #include "parkbench/eval/metrics.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
 #include "parkbench/scenario_io.hpp"

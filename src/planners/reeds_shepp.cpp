@@ -32,9 +32,14 @@ constexpr SegmentType R = SegmentType::Right;
 double mod2pi(double a) { return normalize_angle(a); }
 
 void polar(double x, double y, double& rho, double& theta) {
-  rho = std::hypot(x, y);
+  rho = std::sqrt(x * x + y * y);
   theta = std::atan2(y, x);
 }
+
+//! The goal in the start frame at unit radius, with the sine and cosine every formula needs.
+struct Goal {
+  double x, y, phi, sin_phi, cos_phi;
+};
 
 //! A candidate in unit-radius lengths, before symmetry transforms.
 struct Word {
@@ -51,36 +56,36 @@ Word make_word(std::initializer_list<SegmentType> types, std::initializer_list<d
   return word;
 }
 
-// ---- The formulas. Each solves for the base word from (0,0,0) to (x, y, phi), unit radius. ----
+// ---- The formulas. Each solves for the base word from (0,0,0) to the goal, unit radius. ----
 
 // 8.1: L+ S+ L+
-bool lp_sp_lp(double x, double y, double phi, double& t, double& u, double& v) {
-  polar(x - std::sin(phi), y - 1.0 + std::cos(phi), u, t);
+bool lp_sp_lp(const Goal& g, double& t, double& u, double& v) {
+  polar(g.x - g.sin_phi, g.y - 1.0 + g.cos_phi, u, t);
   if (t < -kSignSlack) return false;
-  v = mod2pi(phi - t);
+  v = mod2pi(g.phi - t);
   return v >= -kSignSlack;
 }
 
 // 8.2: L+ S+ R+
-bool lp_sp_rp(double x, double y, double phi, double& t, double& u, double& v) {
+bool lp_sp_rp(const Goal& g, double& t, double& u, double& v) {
   double rho = 0.0, theta = 0.0;
-  polar(x + std::sin(phi), y - 1.0 - std::cos(phi), rho, theta);
+  polar(g.x + g.sin_phi, g.y - 1.0 - g.cos_phi, rho, theta);
   const double rho_sq = rho * rho;
   if (rho_sq < 4.0) return false;
   u = std::sqrt(rho_sq - 4.0);
   t = mod2pi(theta + std::atan2(2.0, u));
-  v = mod2pi(t - phi);
+  v = mod2pi(t - g.phi);
   return t >= -kSignSlack && v >= -kSignSlack;
 }
 
 // 8.3 / 8.4 (the paper has a typo here; this is the corrected form): L+ R- L(either sign)
-bool lp_rm_l(double x, double y, double phi, double& t, double& u, double& v) {
+bool lp_rm_l(const Goal& g, double& t, double& u, double& v) {
   double rho = 0.0, theta = 0.0;
-  polar(x - std::sin(phi), y - 1.0 + std::cos(phi), rho, theta);
+  polar(g.x - g.sin_phi, g.y - 1.0 + g.cos_phi, rho, theta);
   if (rho > 4.0) return false;
   u = -2.0 * std::asin(0.25 * rho);
   t = mod2pi(theta + 0.5 * u + kPi);
-  v = mod2pi(phi - t + u);
+  v = mod2pi(g.phi - t + u);
   return t >= -kSignSlack && u <= kSignSlack;
 }
 
@@ -96,60 +101,60 @@ void tau_omega(double u, double v, double xi, double eta, double phi, double& ta
 }
 
 // 8.7: L+ R+(u) L-(u) R-
-bool lp_rup_lum_rm(double x, double y, double phi, double& t, double& u, double& v) {
-  const double xi = x + std::sin(phi), eta = y - 1.0 - std::cos(phi);
-  const double rho = 0.25 * (2.0 + std::hypot(xi, eta));
+bool lp_rup_lum_rm(const Goal& g, double& t, double& u, double& v) {
+  const double xi = g.x + g.sin_phi, eta = g.y - 1.0 - g.cos_phi;
+  const double rho = 0.25 * (2.0 + std::sqrt(xi * xi + eta * eta));
   if (rho > 1.0) return false;
   u = std::acos(rho);
-  tau_omega(u, -u, xi, eta, phi, t, v);
+  tau_omega(u, -u, xi, eta, g.phi, t, v);
   return t >= -kSignSlack && v <= kSignSlack;
 }
 
 // 8.8: L+ R-(u) L-(u) R+
-bool lp_rum_lum_rp(double x, double y, double phi, double& t, double& u, double& v) {
-  const double xi = x + std::sin(phi), eta = y - 1.0 - std::cos(phi);
+bool lp_rum_lum_rp(const Goal& g, double& t, double& u, double& v) {
+  const double xi = g.x + g.sin_phi, eta = g.y - 1.0 - g.cos_phi;
   const double rho = (20.0 - xi * xi - eta * eta) / 16.0;
   if (rho < 0.0 || rho > 1.0) return false;
   u = -std::acos(rho);
   if (u < -kHalfPi) return false;
-  tau_omega(u, u, xi, eta, phi, t, v);
+  tau_omega(u, u, xi, eta, g.phi, t, v);
   return t >= -kSignSlack && v >= -kSignSlack;
 }
 
 // 8.9: L+ R-(pi/2) S- L-
-bool lp_rm_sm_lm(double x, double y, double phi, double& t, double& u, double& v) {
+bool lp_rm_sm_lm(const Goal& g, double& t, double& u, double& v) {
   double rho = 0.0, theta = 0.0;
-  polar(x - std::sin(phi), y - 1.0 + std::cos(phi), rho, theta);
+  polar(g.x - g.sin_phi, g.y - 1.0 + g.cos_phi, rho, theta);
   if (rho < 2.0) return false;
   const double r = std::sqrt(rho * rho - 4.0);
   u = 2.0 - r;
   t = mod2pi(theta + std::atan2(r, -2.0));
-  v = mod2pi(phi - kHalfPi - t);
+  v = mod2pi(g.phi - kHalfPi - t);
   return t >= -kSignSlack && u <= kSignSlack && v <= kSignSlack;
 }
 
 // 8.10: L+ R-(pi/2) S- R-
-bool lp_rm_sm_rm(double x, double y, double phi, double& t, double& u, double& v) {
+bool lp_rm_sm_rm(const Goal& g, double& t, double& u, double& v) {
   double rho = 0.0, theta = 0.0;
-  const double xi = x + std::sin(phi), eta = y - 1.0 - std::cos(phi);
+  const double xi = g.x + g.sin_phi, eta = g.y - 1.0 - g.cos_phi;
   polar(-eta, xi, rho, theta);
   if (rho < 2.0) return false;
   t = theta;
   u = 2.0 - rho;
-  v = mod2pi(t + kHalfPi - phi);
+  v = mod2pi(t + kHalfPi - g.phi);
   return t >= -kSignSlack && u <= kSignSlack && v <= kSignSlack;
 }
 
 // 8.11 (typo in the paper; corrected form): L+ R-(pi/2) S- L-(pi/2) R+
-bool lp_rm_s_lm_rp(double x, double y, double phi, double& t, double& u, double& v) {
+bool lp_rm_s_lm_rp(const Goal& g, double& t, double& u, double& v) {
   double rho = 0.0, theta = 0.0;
-  const double xi = x + std::sin(phi), eta = y - 1.0 - std::cos(phi);
+  const double xi = g.x + g.sin_phi, eta = g.y - 1.0 - g.cos_phi;
   polar(xi, eta, rho, theta);
   if (rho < 2.0) return false;
   u = 4.0 - std::sqrt(rho * rho - 4.0);
   if (u > kSignSlack) return false;
   t = mod2pi(std::atan2((4.0 - u) * xi - 2.0 * eta, -2.0 * xi + (u - 4.0) * eta));
-  v = mod2pi(t - phi);
+  v = mod2pi(t - g.phi);
   return t >= -kSignSlack && v >= -kSignSlack;
 }
 
@@ -162,18 +167,20 @@ SegmentType reflected(SegmentType type) { return type == L ? R : (type == R ? L 
 //! reflection (x, -y, -phi) swaps L and R; both -> (-x, -y, phi). With `backwards`, the goal is
 //! first replaced by the start seen from the goal, and the word is emitted in reverse order.
 template <class Formula, class Make, class Emit>
-void with_symmetries(Formula formula, Make make, double x, double y, double phi, bool backwards,
-                     Emit& emit) {
+void with_symmetries(Formula formula, Make make, const Goal& goal, bool backwards, Emit& emit) {
+  Goal base = goal;
   if (backwards) {
-    const double c = std::cos(phi), s = std::sin(phi);
-    const double xb = x * c + y * s, yb = x * s - y * c;
-    x = xb;
-    y = yb;
+    base.x = goal.x * goal.cos_phi + goal.y * goal.sin_phi;
+    base.y = goal.x * goal.sin_phi - goal.y * goal.cos_phi;
   }
   for (int variant = 0; variant < 4; ++variant) {
     const bool flip = (variant & 1) != 0, reflect = (variant & 2) != 0;
+    const bool negate_phi = flip != reflect;
+    const Goal g{flip ? -base.x : base.x, reflect ? -base.y : base.y,
+                 negate_phi ? -base.phi : base.phi, negate_phi ? -base.sin_phi : base.sin_phi,
+                 base.cos_phi};
     double t = 0.0, u = 0.0, v = 0.0;
-    if (!formula(flip ? -x : x, reflect ? -y : y, flip != reflect ? -phi : phi, t, u, v)) continue;
+    if (!formula(g, t, u, v)) continue;
     Word word = make(t, u, v);
     for (int i = 0; i < word.count; ++i) {
       if (flip) word.lengths[i] = -word.lengths[i];
@@ -203,23 +210,23 @@ Word lrslr(double t, double u, double v) {
 
 //! Calls emit(Word) for every candidate of the five families, in a fixed order.
 template <class Emit>
-void for_each_candidate(double x, double y, double phi, Emit& emit) {
+void for_each_candidate(const Goal& g, Emit& emit) {
   // CSC, formulas 8.1 and 8.2.
-  with_symmetries(lp_sp_lp, lsl, x, y, phi, false, emit);
-  with_symmetries(lp_sp_rp, lsr, x, y, phi, false, emit);
+  with_symmetries(lp_sp_lp, lsl, g, false, emit);
+  with_symmetries(lp_sp_rp, lsr, g, false, emit);
   // CCC, formulas 8.3 / 8.4, forwards and backwards (C|C|C, C|CC, CC|C).
-  with_symmetries(lp_rm_l, lrl, x, y, phi, false, emit);
-  with_symmetries(lp_rm_l, lrl, x, y, phi, true, emit);
+  with_symmetries(lp_rm_l, lrl, g, false, emit);
+  with_symmetries(lp_rm_l, lrl, g, true, emit);
   // CCCC, formulas 8.7 (CCu|CuC) and 8.8 (C|CuCu|C).
-  with_symmetries(lp_rup_lum_rm, lrlr_cusp_middle, x, y, phi, false, emit);
-  with_symmetries(lp_rum_lum_rp, lrlr_two_cusps, x, y, phi, false, emit);
+  with_symmetries(lp_rup_lum_rm, lrlr_cusp_middle, g, false, emit);
+  with_symmetries(lp_rum_lum_rp, lrlr_two_cusps, g, false, emit);
   // CCSC, formulas 8.9 and 8.10, forwards (C|C(pi/2)SC) and backwards (CSC(pi/2)|C).
-  with_symmetries(lp_rm_sm_lm, lrsl, x, y, phi, false, emit);
-  with_symmetries(lp_rm_sm_rm, lrsr, x, y, phi, false, emit);
-  with_symmetries(lp_rm_sm_lm, lrsl, x, y, phi, true, emit);
-  with_symmetries(lp_rm_sm_rm, lrsr, x, y, phi, true, emit);
+  with_symmetries(lp_rm_sm_lm, lrsl, g, false, emit);
+  with_symmetries(lp_rm_sm_rm, lrsr, g, false, emit);
+  with_symmetries(lp_rm_sm_lm, lrsl, g, true, emit);
+  with_symmetries(lp_rm_sm_rm, lrsr, g, true, emit);
   // CCSCC, formula 8.11 (C|C(pi/2)SC(pi/2)|C).
-  with_symmetries(lp_rm_s_lm_rp, lrslr, x, y, phi, false, emit);
+  with_symmetries(lp_rm_s_lm_rp, lrslr, g, false, emit);
 }
 
 //! Scales to metres, drops rounding-noise segments and merges neighbours of equal type and sign.
@@ -243,13 +250,10 @@ Path to_path(const Word& word, double radius) {
 }
 
 //! Goal in the start frame, divided by the radius: the formulas' (x, y, phi).
-struct UnitGoal {
-  double x, y, phi;
-};
-
-UnitGoal unit_goal(const Pose& start, const Pose& goal, double radius) {
+Goal unit_goal(const Pose& start, const Pose& goal, double radius) {
   const Point2 local = to_local(start, {goal.x, goal.y});
-  return {local.x / radius, local.y / radius, angle_diff(goal.heading_rad, start.heading_rad)};
+  const double phi = angle_diff(goal.heading_rad, start.heading_rad);
+  return {local.x / radius, local.y / radius, phi, std::sin(phi), std::cos(phi)};
 }
 
 bool reaches(const Path& path, const Pose& start, const Pose& goal, double radius) {
@@ -306,29 +310,29 @@ Pose end_pose(const Path& path, const Pose& start, double turning_radius) {
 
 std::vector<Path> all_paths(const Pose& start, const Pose& goal, double turning_radius) {
   check_inputs(start, goal, turning_radius, "all_paths");
-  const UnitGoal g = unit_goal(start, goal, turning_radius);
+  const Goal g = unit_goal(start, goal, turning_radius);
   std::vector<Path> paths;
   auto emit = [&](const Word& word) {
     Path path = to_path(word, turning_radius);
     if (reaches(path, start, goal, turning_radius)) paths.push_back(path);
   };
-  for_each_candidate(g.x, g.y, g.phi, emit);
+  for_each_candidate(g, emit);
   return paths;
 }
 
 std::vector<Path> detail::unchecked_paths(const Pose& start, const Pose& goal,
                                           double turning_radius) {
   check_inputs(start, goal, turning_radius, "unchecked_paths");
-  const UnitGoal g = unit_goal(start, goal, turning_radius);
+  const Goal g = unit_goal(start, goal, turning_radius);
   std::vector<Path> paths;
   auto emit = [&](const Word& word) { paths.push_back(to_path(word, turning_radius)); };
-  for_each_candidate(g.x, g.y, g.phi, emit);
+  for_each_candidate(g, emit);
   return paths;
 }
 
 std::optional<Path> shortest_path(const Pose& start, const Pose& goal, double turning_radius) {
   check_inputs(start, goal, turning_radius, "shortest_path");
-  const UnitGoal g = unit_goal(start, goal, turning_radius);
+  const Goal g = unit_goal(start, goal, turning_radius);
   std::optional<Path> best;
   // Compared on the same metre lengths that all_paths reports, so that shortest <= every
   // candidate holds exactly; only a candidate that would win pays for the end-pose check.
@@ -338,7 +342,7 @@ std::optional<Path> shortest_path(const Pose& start, const Pose& goal, double tu
     if (!reaches(path, start, goal, turning_radius)) return;
     best = path;
   };
-  for_each_candidate(g.x, g.y, g.phi, emit);
+  for_each_candidate(g, emit);
   return best;
 }
 
@@ -364,6 +368,14 @@ std::vector<PathPoint> interpolate(const Path& path, const Pose& start, double t
                                      : (type == SegmentType::Right ? -full_steer : 0.0);
   };
 
+  // Bounded before any cast to int, so an absurd step is an error rather than an overflow.
+  constexpr double kMaxPoints = 1e7;
+  double wanted = 1.0;
+  for (int i = 0; i < path.count; ++i) wanted += std::fabs(path.segments[i].length) / step + 1.0;
+  if (!(wanted <= kMaxPoints))
+    throw Error("rs::interpolate: step = " + std::to_string(step) + " gives " +
+                std::to_string(wanted) + " points for a path of " +
+                std::to_string(path.total_length) + " m (limit 1e7)");
   std::size_t total = 1;
   for (int i = 0; i < path.count; ++i)
     total += static_cast<std::size_t>(pieces_of(path.segments[i]));

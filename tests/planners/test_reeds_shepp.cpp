@@ -364,4 +364,5 @@ TEST_CASE("invalid inputs throw parkbench::Error naming the argument", "[reeds_s
   const rs::Path p = *rs::shortest_path(a, b, 1.0);
   REQUIRE_THROWS_WITH(rs::interpolate(p, a, 1.0, 0.0), Contains("step = 0"));
   REQUIRE_THROWS_WITH(rs::interpolate(p, a, 1.0, 0.1, -3.0), Contains("wheelbase"));
+  REQUIRE_THROWS_WITH(rs::interpolate(p, a, 1.0, 1e-12), Contains("limit 1e7"));
 }

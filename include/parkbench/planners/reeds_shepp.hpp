@@ -57,7 +57,8 @@ std::optional<Path> shortest_path(const Pose& start, const Pose& goal, double tu
 //! segment's), steer_rad = +atan(wheelbase / radius) on Left, -atan(...) on Right, 0 on Straight;
 //! steer_rad is 0 everywhere when wheelbase == 0. Headings are normalised to [-pi, pi].
 //! The empty path gives the single point `start`.
-//! Throws parkbench::Error if turning_radius or step is not finite and > 0, or wheelbase < 0.
+//! Throws parkbench::Error if turning_radius or step is not finite and > 0, if wheelbase < 0,
+//! or if the samples would exceed 1e7 points.
 std::vector<PathPoint> interpolate(const Path& path, const Pose& start, double turning_radius,
                                    double step, double wheelbase = 0.0);
 
