@@ -15,6 +15,7 @@ option(PARKBENCH_BUILD_TOOLS "Build the command-line tools" ${PROJECT_IS_TOP_LEV
 option(PARKBENCH_BUILD_BENCHMARKS "Build the Google Benchmark suite" OFF)
 option(PARKBENCH_WERROR "Treat warnings as errors in our own targets" ${PROJECT_IS_TOP_LEVEL})
 option(PARKBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PARKBENCH_NATIVE "Compile our own targets with -march=native (faster, not portable)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
@@ -28,9 +29,15 @@ include(GNUInstallDirs)
 add_library(parkbench_warnings INTERFACE)
 target_compile_options(parkbench_warnings INTERFACE -Wall -Wextra -Wpedantic
                        $<$<BOOL:${PARKBENCH_WERROR}>:-Werror>)
+if(PARKBENCH_NATIVE)
+  # Opt-in only: wider SIMD for Eigen (AVX2/AVX-512), but the binaries run only on this CPU kind.
+  target_compile_options(parkbench_warnings INTERFACE -march=native)
+endif()
 if(PARKBENCH_SANITIZE)
+  # GCC 12 reports false -Wmaybe-uninitialized inside std::function/<regex> once sanitizers
+  # instrument the code; the sanitizers themselves are the stronger check here.
   target_compile_options(parkbench_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
-                         -fno-sanitize-recover=all)
+                         -fno-sanitize-recover=all -Wno-maybe-uninitialized)
   target_link_options(parkbench_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 

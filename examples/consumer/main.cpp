@@ -3,8 +3,8 @@
 #include <cstdio>
 #include <exception>
 
-#include <parkbench/collision.hpp>
-#include <parkbench/scenario_io.hpp>
+// The umbrella header, so that CI proves every public header compiles outside the tree.
+#include <parkbench/parkbench.hpp>
 
 int main(int argc, char** argv) {
   if (argc != 2) {

@@ -92,7 +92,9 @@ void CrossAttention<S>::backward(Parameters<S>& params, const Eigen::Ref<const M
   scratch.dq.resize(e, batch);
   scratch.dweights.resize(n);
   scratch.dscores.resize(n);
-  dkeys_in.setZero(e, static_cast<Eigen::Index>(n) * batch);
+  dkeys_in.resize(e, static_cast<Eigen::Index>(n) * batch);
+  scratch.outer_left.resize(e, 2 * heads);
+  scratch.outer_right.resize(2 * heads, n);
 
   // context_h = Wv_h pooled_h + bv_h sums_h^T.
   for (int h = 0; h < heads; ++h) {
@@ -111,13 +113,18 @@ void CrossAttention<S>::backward(Parameters<S>& params, const Eigen::Ref<const M
       const auto dpooled = scratch.dpooled.col(h * batch + b);
       // pooled = P w.
       scratch.dweights.noalias() = points.transpose() * dpooled;
-      dpoints.noalias() += dpooled * w.transpose();
       // (The weight sum's own gradient is zero: it is constant, 1 or 0.)
       masked_softmax_backward(w.data(), scratch.dweights.data(), n, scratch.dscores.data());
       // scores = scale P^T key_query. Padded points have ds = 0 and w = 0: zero gradient.
       scratch.dkey_query.col(h * batch + b).noalias() = (points * scratch.dscores) * scale;
-      dpoints.noalias() += (scale * cache.key_query.col(h * batch + b)) * scratch.dscores.transpose();
+      // dP gets the rank-1 terms dpooled w^T and (scale kq) ds^T of every head; they are
+      // collected and applied as one E x 2H x N product, which writes dP once.
+      scratch.outer_left.col(2 * h) = dpooled;
+      scratch.outer_left.col(2 * h + 1) = scale * cache.key_query.col(h * batch + b);
+      scratch.outer_right.row(2 * h) = w.transpose();
+      scratch.outer_right.row(2 * h + 1) = scratch.dscores.transpose();
     }
+    dpoints.noalias() = scratch.outer_left.lazyProduct(scratch.outer_right);
   }
   // key_query_h = Wk_h^T q_h.
   for (int h = 0; h < heads; ++h) {

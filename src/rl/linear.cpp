@@ -4,6 +4,10 @@
 
 namespace parkbench::rl {
 
+namespace {
+constexpr int kNarrowInput = 4;  //!< inputs up to this width skip Eigen's GEMM in forward
+}  // namespace
+
 template <class S>
 void orthogonal_init(Eigen::Ref<Mat<S>> m, Rng& rng, double gain) {
   const Eigen::Index rows = m.rows(), cols = m.cols();
@@ -42,9 +46,24 @@ void Linear<S>::init_orthogonal(Parameters<S>& params, Rng& rng, double gain) co
 template <class S>
 void Linear<S>::forward(const Parameters<S>& params, const Eigen::Ref<const Mat<S>>& x,
                         Mat<S>& y) const {
-  y.resize(out_, x.cols());
-  y.noalias() = weight(params) * x;
-  y.colwise() += bias(params).col(0);
+  const Eigen::Index n = x.cols();
+  y.resize(out_, n);
+  const auto w = weight(params);
+  const auto b = bias(params).col(0);
+  if (in_ <= kNarrowInput) {
+    // A GEMM with depth 2 (the point encoder's first layer) spends its time packing; column by
+    // column it is one pass over y.
+    for (Eigen::Index j = 0; j < n; ++j) {
+      auto yj = y.col(j);
+      yj = b;
+      for (int k = 0; k < in_; ++k) yj += w.col(k) * x(k, j);
+    }
+    return;
+  }
+  // Bias first, then accumulate: Eigen's "y = W x" zero-fills y before its GEMM, so this saves
+  // one pass over y.
+  y = b.replicate(1, n);
+  y.noalias() += w * x;
 }
 
 template <class S>

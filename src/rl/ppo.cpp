@@ -91,9 +91,37 @@ double explained_variance(const std::vector<float>& values, const std::vector<fl
 }
 }  // namespace
 
-Ppo::Ppo(PolicyNetwork& network, const PpoConfig& config)
+Ppo::Ppo(PolicyNetwork& network, const PpoConfig& config, int num_threads)
     : network_(network), config_(config),
-      adam_(adam_config(config), network.num_parameters()) {}
+      adam_(adam_config(config), network.num_parameters()),
+      shards_(static_cast<std::size_t>(kPpoShards)),
+      pool_(std::make_unique<ThreadPool>(num_threads)) {
+  for (Shard& shard : shards_) shard.network = std::make_unique<PolicyNetwork>(network);
+}
+
+Ppo::~Ppo() = default;
+
+// Phase 0: gather the shard's transitions and run its forward on parameters copied from the
+// main network; phase 1: its backward into the replica's own gradients. A shard only touches its
+// own state, so any thread may run it.
+void Ppo::run_shards(int phase) {
+  auto body = [this, phase](int s) {
+    Shard& shard = shards_[static_cast<std::size_t>(s)];
+    if (shard.count == 0) return;
+    if (phase == 0) {
+      shard.network->parameters() = network_.parameters();
+      shard_buffer_->gather(*shard_indices_, shard_offset_ + shard.begin, shard.count,
+                            shard.minibatch);
+      shard.network->forward(shard.minibatch.observations, shard.cache, shard.output);
+    } else {
+      shard.dlogits = dlogits_.middleCols(shard.begin, shard.count);
+      shard.dvalues = dvalues_.segment(shard.begin, shard.count);
+      shard.network->zero_grad();
+      shard.network->backward(shard.cache, shard.dlogits, shard.dvalues);
+    }
+  };
+  pool_->parallel_for(kPpoShards, body);
+}
 
 UpdateStats Ppo::update(const RolloutBuffer& buffer, Rng& rng) {
   UpdateStats stats;
@@ -115,7 +143,23 @@ UpdateStats Ppo::update(const RolloutBuffer& buffer, Rng& rng) {
       else
         std::copy_n(minibatch_.advantages.data(), count, advantages_.data());
 
-      network_.forward(minibatch_.observations, cache_, output_);
+      // Sharded forward: fixed shard boundaries, so the result is independent of the threads.
+      shard_buffer_ = &buffer;
+      shard_indices_ = &indices_;
+      shard_offset_ = begin;
+      for (int s = 0; s < kPpoShards; ++s) {
+        Shard& shard = shards_[static_cast<std::size_t>(s)];
+        shard.begin = s * count / kPpoShards;
+        shard.count = (s + 1) * count / kPpoShards - shard.begin;
+      }
+      run_shards(0);
+      output_.logits.resize(net.logits_size(), count);
+      output_.values.resize(count);
+      for (const Shard& shard : shards_) {
+        if (shard.count == 0) continue;
+        output_.logits.middleCols(shard.begin, shard.count) = shard.output.logits;
+        output_.values.segment(shard.begin, shard.count) = shard.output.values;
+      }
       dlogits_.resize(net.logits_size(), count);
       dvalues_.resize(count);
       PpoBatch<float> batch;
@@ -143,8 +187,11 @@ UpdateStats Ppo::update(const RolloutBuffer& buffer, Rng& rng) {
         stats.early_stopped = true;
         break;
       }
+      run_shards(1);
+      // Shard gradients summed in shard order (deterministic).
       network_.zero_grad();
-      network_.backward(cache_, dlogits_, dvalues_);
+      for (const Shard& shard : shards_)
+        if (shard.count > 0) network_.gradients() += shard.network->gradients();
       norm_sum += clip_grad_norm(network_.gradients(), static_cast<float>(config_.max_grad_norm));
       adam_.step(network_.parameters(), network_.gradients());
       ++stats.minibatches;

@@ -64,7 +64,7 @@ Trainer::Trainer(const TrainConfig& config, WorldSet worlds)
   network_config_ =
       effective_network_config(config_, envs_->observation_space(), envs_->action_space());
   network_ = std::make_unique<PolicyNetwork>(network_config_, rng_.split());
-  ppo_ = std::make_unique<Ppo>(*network_, config_.ppo);
+  ppo_ = std::make_unique<Ppo>(*network_, config_.ppo, config_.num_threads);
   buffer_ = std::make_unique<RolloutBuffer>(network_config_, config_.ppo.n_steps, config_.num_envs);
   if (stage > 1) {
     CurriculumState s;

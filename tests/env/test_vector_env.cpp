@@ -306,8 +306,9 @@ TEST_CASE("VectorEnv::step does not allocate", "[vector_env][alloc]") {
     venv.step(actions.data());  // warm-up
     const long before = g_allocations.load();
     for (int t = 0; t < 500; ++t) venv.step(actions.data());
+    const long allocated = g_allocations.load() - before;  // read before INFO, which allocates
     INFO("threads " << threads);
-    CHECK(g_allocations.load() - before == 0);
+    CHECK(allocated == 0);
     CHECK(episodes > 10);
   }
 }

@@ -82,6 +82,25 @@ TEST_CASE("A resumed run is bit-identical to an uninterrupted one", "[checkpoint
   fs::remove_all(dir);
 }
 
+TEST_CASE("Training is bit-identical for any thread count", "[checkpoint][threads]") {
+  // The PPO minibatch is split into a fixed number of shards (kPpoShards) whatever the thread
+  // count, and the shard gradients are summed in order; the envs own their state per index.
+  TrainConfig config = small_config();
+  config.ppo.batch_size = 23;  // uneven shards, and a short last minibatch (48 = 23 + 23 + 2)
+  config.num_threads = 1;
+  Trainer one(config, worlds(config));
+  const TrainProgress a = one.train(StopAfterUpdates(3));
+  config.num_threads = 3;
+  Trainer three(config, worlds(config));
+  const TrainProgress b = three.train(StopAfterUpdates(3));
+  CHECK(b.env_steps == a.env_steps);
+  CHECK(b.ppo.policy_loss == a.ppo.policy_loss);
+  CHECK(b.ppo.value_loss == a.ppo.value_loss);
+  const bool same_weights = one.network().parameters() == three.network().parameters();
+  CHECK(same_weights);
+  CHECK(one.network().parameters().allFinite());
+}
+
 TEST_CASE("Checkpoint round trip keeps every field", "[checkpoint]") {
   const TrainConfig config = small_config();
   Trainer trainer(config, worlds(config));

@@ -31,6 +31,7 @@ struct CrossAttentionCache {
 template <class S>
 struct CrossAttentionScratch {
   Mat<S> dcontext, dq, dpooled, dkey_query;
+  Mat<S> outer_left, outer_right;  //!< E x 2H and 2H x N: one sample's rank-1 terms of dP
   Vec<S> dweights, dscores;
 };
 

@@ -3,6 +3,12 @@
 // the rollout in shuffled minibatches; per minibatch: advantage normalisation, the clipped
 // surrogate + value + entropy loss (ppo_loss.hpp), back-propagation, global-norm clipping and an
 // Adam step. Collecting the rollout is the Trainer's job (trainer.hpp).
+//
+// Each minibatch is split into kPpoShards fixed shards (a number independent of the thread
+// count); each shard runs forward/backward on its own replica of the network, in parallel on a
+// ThreadPool, and the shard gradients are summed in shard order. So an update gives bit-identical
+// parameters for any num_threads.
+#include <memory>
 #include <vector>
 
 #include "parkbench/rl/adam.hpp"
@@ -10,6 +16,7 @@
 #include "parkbench/rl/ppo_config.hpp"
 #include "parkbench/rl/rollout_buffer.hpp"
 #include "parkbench/rng.hpp"
+#include "parkbench/thread_pool.hpp"
 
 namespace parkbench::rl {
 
@@ -34,10 +41,17 @@ float sample_actions(const float* logits, int heads, int choices, Rng& rng, int*
 //! Greedy actions (arg-max per head; lowest index on ties). Returns the log-prob.
 float greedy_actions(const float* logits, int heads, int choices, int* actions);
 
+//! Shards per minibatch (fixed, so that results do not depend on the thread count).
+constexpr int kPpoShards = 4;
+
 class Ppo {
 public:
   //! Validates `config`; the optimiser is sized for `network` (which must outlive this).
-  Ppo(PolicyNetwork& network, const PpoConfig& config);
+  //! `num_threads` (>= 1, caller included) run the minibatch shards; it does not change results.
+  Ppo(PolicyNetwork& network, const PpoConfig& config, int num_threads = 1);
+  ~Ppo();
+  Ppo(const Ppo&) = delete;
+  Ppo& operator=(const Ppo&) = delete;
 
   const PpoConfig& config() const { return config_; }
   PolicyNetwork& network() { return network_; }
@@ -49,6 +63,19 @@ public:
   UpdateStats update(const RolloutBuffer& buffer, Rng& rng);
 
 private:
+  //! Per-shard state: a replica of the network (own gradients and backward scratch) and its
+  //! slice of the minibatch.
+  struct Shard {
+    std::unique_ptr<PolicyNetwork> network;
+    Minibatch minibatch;
+    ForwardCache cache;
+    NetworkOutput output;
+    Mat<float> dlogits;
+    Vec<float> dvalues;
+    int begin {0}, count {0};  //!< columns of the minibatch
+  };
+  void run_shards(int phase);
+
   PolicyNetwork& network_;
   PpoConfig config_;
   Adam adam_;
@@ -56,10 +83,14 @@ private:
   std::vector<int> indices_;
   Minibatch minibatch_;
   std::vector<float> advantages_;
-  ForwardCache cache_;
   NetworkOutput output_;
   Mat<float> dlogits_;
   Vec<float> dvalues_;
+  std::vector<Shard> shards_;
+  std::unique_ptr<ThreadPool> pool_;
+  const std::vector<int>* shard_indices_ {nullptr};
+  const RolloutBuffer* shard_buffer_ {nullptr};
+  int shard_offset_ {0};
 };
 
 }  // namespace parkbench::rl
