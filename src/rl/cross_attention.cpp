@@ -124,7 +124,17 @@ void CrossAttention<S>::backward(Parameters<S>& params, const Eigen::Ref<const M
       scratch.outer_right.row(2 * h) = w.transpose();
       scratch.outer_right.row(2 * h + 1) = scratch.dscores.transpose();
     }
-    dpoints.noalias() = scratch.outer_left.lazyProduct(scratch.outer_right);
+    const S* left = scratch.outer_left.data();
+    const int terms = 2 * heads;
+    for (int j = 0; j < n; ++j) {
+      S* dj = dpoints.col(j).data();
+      for (int i = 0; i < e; ++i) dj[i] = S(0);
+      for (int r = 0; r < terms; ++r) {
+        const S coeff = scratch.outer_right(r, j);
+        const S* lr = left + static_cast<Eigen::Index>(r) * e;
+        for (int i = 0; i < e; ++i) dj[i] += lr[i] * coeff;
+      }
+    }
   }
   // key_query_h = Wk_h^T q_h.
   for (int h = 0; h < heads; ++h) {

@@ -48,22 +48,24 @@ void Linear<S>::forward(const Parameters<S>& params, const Eigen::Ref<const Mat<
                         Mat<S>& y) const {
   const Eigen::Index n = x.cols();
   y.resize(out_, n);
-  const auto w = weight(params);
-  const auto b = bias(params).col(0);
-  if (in_ <= kNarrowInput) {
-    // A GEMM with depth 2 (the point encoder's first layer) spends its time packing; column by
-    // column it is one pass over y.
-    for (Eigen::Index j = 0; j < n; ++j) {
-      auto yj = y.col(j);
-      yj = b;
-      for (int k = 0; k < in_; ++k) yj += w.col(k) * x(k, j);
-    }
-    return;
-  }
+  const S* w = params.values().data() + weight_offset_;
+  const S* b = params.values().data() + bias_offset_;
   // Bias first, then accumulate: Eigen's "y = W x" zero-fills y before its GEMM, so this saves
-  // one pass over y.
-  y = b.replicate(1, n);
-  y.noalias() += w * x;
+  // one pass over y. Plain loops over a column of out_ (<= a few dozen) values stay in L1 and
+  // vectorise.
+  for (Eigen::Index j = 0; j < n; ++j) {
+    S* yj = y.data() + j * out_;
+    for (int i = 0; i < out_; ++i) yj[i] = b[i];
+    if (in_ <= kNarrowInput) {
+      // A GEMM of depth 2 (the point encoder's first layer) spends its time packing.
+      for (int k = 0; k < in_; ++k) {
+        const S xk = x(k, j);
+        const S* wk = w + static_cast<Eigen::Index>(k) * out_;
+        for (int i = 0; i < out_; ++i) yj[i] += wk[i] * xk;
+      }
+    }
+  }
+  if (in_ > kNarrowInput) y.noalias() += weight(params) * x;
 }
 
 template <class S>
