@@ -19,10 +19,7 @@
 #include "parkbench/planners/planner_registry.hpp"
 #include "parkbench/scenario_io.hpp"
 
-#if __has_include("parkbench/render/svg_renderer.hpp")
 #include "parkbench/render/svg_renderer.hpp"
-#define PARKBENCH_EVAL_HAS_SVG 1
-#endif
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -37,6 +34,7 @@ time, travel distance and pivots (means over successful cases), as the paper's T
 options:
   --planner NAME       planner to run (see --list-planners); default hybrid_astar
   --config FILE        planner config, JSON (keys as in the config struct)
+  --policy FILE        RL planner: the checkpoint or exported policy (config key "policy")
   --preset NAME        named planner config, e.g. default or paper_new (Hybrid A*)
   --set K=V[,K=V..]    override config keys, values in JSON (nested keys with '/':
                        --set xy_resolution_m=1.0,vehicle/max_steer_deg=30)
@@ -157,7 +155,6 @@ int run(int argc, char** argv) {
   if (const auto file = args.get("json")) parkbench::eval::save_report_json(report, *file);
   if (const auto file = args.get("csv")) parkbench::eval::save_report_csv(report, *file);
   if (const auto svg_dir = args.get("svg-dir")) {
-#ifdef PARKBENCH_EVAL_HAS_SVG
     fs::create_directories(*svg_dir);
     for (std::size_t i = 0; i < scenarios.size(); ++i) {
       const auto& c = report.cases[i];
@@ -169,9 +166,6 @@ int run(int argc, char** argv) {
       parkbench::render::save_svg(parkbench::render::scenario_svg(scenarios[i], svg),
                                   fs::path(*svg_dir) / (c.scenario + ".svg"));
     }
-#else
-    throw parkbench::Error("--svg-dir: this build has no SVG renderer");
-#endif
   }
 
   std::cout << parkbench::eval::format_table({{label, report.summary}});

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <array>
+// Boost 1.74's Geometry still includes a header it deprecated itself; the notice is not ours.
+#define BOOST_ALLOW_DEPRECATED_HEADERS
 #include <boost/geometry/algorithms/covered_by.hpp>
 #include <boost/geometry/algorithms/intersects.hpp>
 #include <boost/geometry/geometries/polygon.hpp>

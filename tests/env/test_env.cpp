@@ -16,31 +16,7 @@
 #include "parkbench/scenario_io.hpp"
 #include "test_support.hpp"
 
-// Counting global allocator: lets a test assert that step() allocates nothing. AddressSanitizer
-// brings its own operator new (mixing the two trips its alloc-dealloc check), so under ASan the
-// test falls back to checking that no buffer moves.
-#if defined(__SANITIZE_ADDRESS__)
-#define PARKBENCH_COUNT_ALLOCATIONS 0
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define PARKBENCH_COUNT_ALLOCATIONS 0
-#endif
-#endif
-#ifndef PARKBENCH_COUNT_ALLOCATIONS
-#define PARKBENCH_COUNT_ALLOCATIONS 1
-#endif
-namespace {
-std::atomic<long> g_allocations{0};
-}
-#if PARKBENCH_COUNT_ALLOCATIONS
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#endif
+#include "allocation_counter.hpp"
 
 using namespace parkbench;
 

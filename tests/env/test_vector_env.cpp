@@ -18,28 +18,7 @@
 #include "parkbench/wrappers/action_chunking.hpp"
 #include "test_support.hpp"
 
-// Counting global allocator: lets a test assert that VectorEnv::step allocates nothing. Not under
-// AddressSanitizer, whose own operator new some allocations still reach (mixing the two aborts);
-// the Release run does the check. (GCC flags free() on operator-new memory once inlined, though
-// the pair here is consistent.)
-namespace {
-std::atomic<long> g_allocations{0};
-}
-#if defined(__SANITIZE_ADDRESS__)
-#define PARKBENCH_COUNT_ALLOCATIONS 0
-#else
-#define PARKBENCH_COUNT_ALLOCATIONS 1
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#endif
+#include "allocation_counter.hpp"
 
 using namespace parkbench;
 
