@@ -52,8 +52,9 @@ TEST_CASE("PPO learns stage 1 of one scenario from scratch", "[learning][slow]")
   CHECK(before < 0.2);
   double after = 0.0;
   const auto start = std::chrono::steady_clock::now();
-  // Train in short bursts and evaluate greedily; stop as soon as the policy is good enough.
-  for (int round = 0; round < 40 && after < 0.8; ++round) {
+  // Train in bursts of 5 updates and evaluate greedily; stop as soon as the policy is good
+  // enough. The budget is in updates, not seconds, so the outcome never depends on the machine.
+  for (int round = 0; round < 12 && after < 0.8; ++round) {
     trainer.train(StopAfterUpdates(5), OnUpdate([](const TrainProgress& p) {
                     if (p.update % 5 == 0) std::printf("  %s | collect %.2fs learn %.2fs\n", format_progress(p).c_str(), p.collect_s, p.learn_s);
                   }));
@@ -67,7 +68,6 @@ TEST_CASE("PPO learns stage 1 of one scenario from scratch", "[learning][slow]")
     std::printf("seed %llu: %lld updates, %.0f s, greedy success %.2f\n",
                 static_cast<unsigned long long>(seed), static_cast<long long>(trainer.updates()),
                 elapsed, after);
-    if (elapsed > 50.0) break;
   }
   CHECK(after >= 0.8);
 }
