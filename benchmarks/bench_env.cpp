@@ -4,6 +4,8 @@
 //   build/bin/bench_env --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include "bench_support.hpp"
+
 #include <cstdlib>
 #include <filesystem>
 #include <vector>
@@ -16,16 +18,8 @@ namespace {
 
 using namespace parkbench;
 
-std::filesystem::path data_dir() {
-  if (const char* env = std::getenv("PARKBENCH_DATA"); env && *env) return env;
-  if (std::filesystem::is_directory(PARKBENCH_BENCH_SHARED_DIR)) return PARKBENCH_BENCH_SHARED_DIR;
-  return PARKBENCH_BENCH_SCENARIO_DIR;
-}
-
-const WorldSet& worlds() {
-  static const WorldSet set = make_worlds(load_scenario_dir(data_dir()), EnvConfig{});
-  return set;
-}
+using bench::data_dir;
+using bench::worlds;
 
 void BM_EnvStep(benchmark::State& state) {
   ParkingEnv env(worlds());

@@ -3,6 +3,8 @@
 //   build/bin/bench_load --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include "bench_support.hpp"
+
 #include <cstdlib>
 #include <filesystem>
 
@@ -12,11 +14,7 @@
 
 namespace {
 
-std::filesystem::path data_dir() {
-  if (const char* env = std::getenv("PARKBENCH_DATA"); env && *env) return env;
-  if (std::filesystem::is_directory(PARKBENCH_BENCH_SHARED_DIR)) return PARKBENCH_BENCH_SHARED_DIR;
-  return PARKBENCH_BENCH_SCENARIO_DIR;
-}
+using parkbench::bench::data_dir;
 
 void BM_LoadOneFile(benchmark::State& state) {
   spdlog::set_level(spdlog::level::err);  // the outlier warnings would flood the output

@@ -9,6 +9,8 @@
 //   build/bin/bench_ppo --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include "bench_support.hpp"
+
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
@@ -25,16 +27,8 @@ namespace {
 using namespace parkbench;
 using namespace parkbench::rl;
 
-std::filesystem::path data_dir() {
-  if (const char* env = std::getenv("PARKBENCH_DATA"); env && *env) return env;
-  if (std::filesystem::is_directory(PARKBENCH_BENCH_SHARED_DIR)) return PARKBENCH_BENCH_SHARED_DIR;
-  return PARKBENCH_BENCH_SCENARIO_DIR;
-}
-
-const WorldSet& worlds() {
-  static const WorldSet set = make_worlds(load_scenario_dir(data_dir()), EnvConfig{});
-  return set;
-}
+using bench::data_dir;
+using bench::worlds;
 
 // A full default-sized buffer (128 steps x 8 envs) of real observations: 8 ParkingEnvs driven by
 // the policy's sampled first primitive, so the valid-point counts are those training sees.
