@@ -26,9 +26,20 @@ struct RewardConfig {
   void validate() const;
 };
 
+//! Which N obstacle points the observation shows.
+enum class PointSelection {
+  //! The N nearest to the rear axle, nearest first. At 0.1 m contour spacing 64 points cover
+  //! only ~6 m of the nearest wall, so the car is blind to the other side of its slot.
+  Nearest,
+  //! Lidar-like: the nearest point (to the geometric centre) in each of N equal angular sectors
+  //! around the centre, in the ego frame, in sector order; empty sectors are masked.
+  Sectors,
+};
+
 struct ObservationConfig {
-  int max_points {64};           //!< N obstacle points observed, nearest first
-  double sensing_range_m {12.0}; //!< points farther are masked; positions are divided by it [m]
+  int max_points {64};           //!< N obstacle points observed (N sectors for Sectors)
+  double sensing_range_m {12.0}; //!< points farther from the rear axle are masked; positions are divided by it [m]
+  PointSelection selection {PointSelection::Sectors};
   void validate() const;
 };
 
@@ -55,6 +66,11 @@ struct Bounds {
   }
 };
 
+//! atan2 to within 2e-5 rad and several times cheaper than std::atan2 (observation hot path).
+double fast_atan2(double y, double x);
+//! Sector in [0, sectors) of the direction (dx, dy): equal sectors counter-clockwise from +x.
+int angular_sector(double dx, double dy, int sectors);
+
 //! A scenario prepared for simulation: collision checker, point index and bounds, built once and
 //! shared (read-only) by every env that uses it.
 class World {
@@ -66,6 +82,11 @@ public:
   //! Writes the indices of the obstacle points within `range` of `p`, nearest first, at most
   //! `max_count` of them, into `out` (resized; no allocation once its capacity suffices).
   void nearest_points(const Point2& p, double range, int max_count, std::vector<int>& out) const;
+  //! Writes, for each of `sectors` equal angular sectors around `center` (sector 0 starts at
+  //! `heading_rad`, counter-clockwise), the index of the point nearest to `center` among those
+  //! within `range` of `p`, in sector order, skipping empty sectors. Ties: the smaller index.
+  void sector_points(const Point2& p, const Point2& center, double heading_rad, double range,
+                     int sectors, std::vector<int>& out) const;
 
 private:
   Scenario scenario_;

@@ -28,13 +28,24 @@ void from_json(const json& j, RewardConfig& c) {
 }
 
 void to_json(json& j, const ObservationConfig& c) {
-  j = json {{"max_points", c.max_points}, {"sensing_range_m", c.sensing_range_m}};
+  j = json {{"max_points", c.max_points},
+            {"sensing_range_m", c.sensing_range_m},
+            {"point_selection", c.selection == PointSelection::Sectors ? "sectors" : "nearest"}};
 }
 
 void from_json(const json& j, ObservationConfig& c) {
   detail::ConfigReader r(j, "ObservationConfig");
   r.read("max_points", c.max_points);
   r.read("sensing_range_m", c.sensing_range_m);
+  std::string selection = c.selection == PointSelection::Sectors ? "sectors" : "nearest";
+  r.read("point_selection", selection);
+  if (selection == "sectors")
+    c.selection = PointSelection::Sectors;
+  else if (selection == "nearest")
+    c.selection = PointSelection::Nearest;
+  else
+    throw Error("config key 'point_selection' (ObservationConfig): \"" + selection +
+                "\" is not one of nearest, sectors");
   r.finish();
   c.validate();
 }

@@ -229,7 +229,11 @@ void ParkingEnv::observe(Observation& out) const {
   const auto n = static_cast<std::size_t>(oc.max_points);
   out.points.resize(2 * n);
   out.mask.resize(n);
-  world.nearest_points({ego.x, ego.y}, oc.sensing_range_m, oc.max_points, observed_);
+  if (oc.selection == PointSelection::Sectors)
+    world.sector_points({ego.x, ego.y}, geometric_center(ego, config_.vehicle), ego.heading_rad,
+                        oc.sensing_range_m, oc.max_points, observed_);
+  else
+    world.nearest_points({ego.x, ego.y}, oc.sensing_range_m, oc.max_points, observed_);
   const std::vector<Point2>& pts = scenario.obstacle_points;
   std::size_t k = 0;
   for (; k < observed_.size(); ++k) {

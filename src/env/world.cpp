@@ -170,6 +170,64 @@ void World::nearest_points(const Point2& p, double range, int max_count,
   for (const Candidate& cand : found) out.push_back(cand.second);
 }
 
+double fast_atan2(double y, double x) {
+  const double ax = std::abs(x), ay = std::abs(y);
+  const double hi = std::max(ax, ay);
+  if (hi == 0.0) return 0.0;
+  const double z = std::min(ax, ay) / hi, z2 = z * z;
+  // Minimax polynomial for atan on [0, 1], |error| < 2e-5 rad.
+  double a = z * (0.9998660 + z2 * (-0.3302995 + z2 * (0.1801410 + z2 * (-0.0851330 + z2 * 0.0208351))));
+  if (ay > ax) a = 1.5707963267948966 - a;
+  if (x < 0.0) a = 3.141592653589793 - a;
+  return y < 0.0 ? -a : a;
+}
+
+int angular_sector(double dx, double dy, int sectors) {
+  double a = fast_atan2(dy, dx);
+  if (a < 0.0) a += 6.283185307179586;
+  const int k = static_cast<int>(a * (sectors / 6.283185307179586));
+  return std::clamp(k, 0, sectors - 1);
+}
+
+void World::sector_points(const Point2& p, const Point2& center, double heading_rad, double range,
+                          int sectors, std::vector<int>& out) const {
+  out.clear();
+  const PointGrid& g = *grid_;
+  if (g.ids.empty() || sectors <= 0 || !(range >= 0.0) || !std::isfinite(p.x) ||
+      !std::isfinite(p.y) || !std::isfinite(center.x) || !std::isfinite(center.y) ||
+      !std::isfinite(heading_rad))
+    return;
+  const double gap_x = std::max({g.origin_x - p.x, p.x - g.max_x, 0.0});
+  const double gap_y = std::max({g.origin_y - p.y, p.y - g.max_y, 0.0});
+  const double range2 = range * range;
+  if (gap_x * gap_x + gap_y * gap_y > range2) return;
+
+  // Best (squared distance to the centre, index) per sector; thread-local as in nearest_points.
+  thread_local std::vector<Candidate> best;
+  best.assign(static_cast<std::size_t>(sectors), {std::numeric_limits<double>::infinity(), -1});
+  const double c = std::cos(heading_rad), s = std::sin(heading_rad);
+  const int x0 = std::clamp(static_cast<int>(std::floor((p.x - range - g.origin_x) / kPointCell_m)), 0, g.nx - 1);
+  const int x1 = std::clamp(static_cast<int>(std::floor((p.x + range - g.origin_x) / kPointCell_m)), 0, g.nx - 1);
+  const int y0 = std::clamp(static_cast<int>(std::floor((p.y - range - g.origin_y) / kPointCell_m)), 0, g.ny - 1);
+  const int y1 = std::clamp(static_cast<int>(std::floor((p.y + range - g.origin_y) / kPointCell_m)), 0, g.ny - 1);
+  for (int iy = y0; iy <= y1; ++iy) {
+    const std::size_t row = static_cast<std::size_t>(iy) * static_cast<std::size_t>(g.nx);
+    const auto begin = static_cast<std::size_t>(g.cell_start[row + static_cast<std::size_t>(x0)]);
+    const auto end = static_cast<std::size_t>(g.cell_start[row + static_cast<std::size_t>(x1) + 1]);
+    for (std::size_t k = begin; k < end; ++k) {  // cells x0..x1 of a row are contiguous
+      const double px = g.xs[k] - p.x, py = g.ys[k] - p.y;
+      if (px * px + py * py > range2) continue;
+      const double dx = g.xs[k] - center.x, dy = g.ys[k] - center.y;
+      const Candidate cand {dx * dx + dy * dy, g.ids[k]};
+      Candidate& slot = best[static_cast<std::size_t>(
+          angular_sector(c * dx + s * dy, -s * dx + c * dy, sectors))];
+      if (slot.second < 0 || cand < slot) slot = cand;
+    }
+  }
+  for (const Candidate& cand : best)
+    if (cand.second >= 0) out.push_back(cand.second);
+}
+
 WorldSet make_worlds(const std::vector<Scenario>& scenarios, const EnvConfig& config) {
   WorldSet worlds;
   worlds.reserve(scenarios.size());

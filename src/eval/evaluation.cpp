@@ -7,6 +7,7 @@
 #include <exception>
 #include <functional>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "parkbench/collision.hpp"
@@ -21,6 +22,16 @@ void EvalOptions::validate() const {
     throw Error(detail::field_message("EvalOptions", "plan.time_budget_s", plan.time_budget_s,
                                       "must be finite and > 0"));
   criteria.validate();
+  perturbation.validate();
+}
+
+std::uint64_t case_key(const std::string& scenario_name) {
+  std::uint64_t h = 14695981039346656037ULL;
+  for (const char c : scenario_name) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ULL;
+  }
+  return h;
 }
 
 EvalReport evaluate(const std::vector<Scenario>& scenarios, const PlannerFactory& factory,
@@ -53,11 +64,18 @@ EvalReport evaluate(const std::vector<Scenario>& scenarios, const PlannerFactory
         if (error) return;
       }
       try {
-        const Scenario& s = scenarios[i];
+        const Scenario& logged = scenarios[i];
         CaseResult& out = report.cases[i];
-        out.scenario = s.name;
+        out.scenario = logged.name;
+        std::optional<PerturbedCase> perturbed;
+        if (options.perturbation.active())
+          perturbed = perturb(logged, options.perturbation, case_key(logged.name),
+                              options.criteria.vehicle, options.criteria.collision);
+        const Scenario& s = perturbed ? perturbed->truth : logged;
+        out.start = s.start;
+        out.start_kept = perturbed && perturbed->start_kept;
         const auto t0 = std::chrono::steady_clock::now();
-        out.plan = planner.plan(s, options.plan);
+        out.plan = planner.plan(perturbed ? perturbed->perceived : s, options.plan);
         const double time_s =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         // Judged against every obstacle of the scenario, whatever subset the planner used.

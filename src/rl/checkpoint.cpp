@@ -45,6 +45,7 @@ void visit_env(V& v, EnvConfig& c) {
   v("env.reward.time", c.reward.time);
   v("env.observation.max_points", c.observation.max_points);
   v("env.observation.sensing_range_m", c.observation.sensing_range_m);
+  v("env.observation.selection", c.observation.selection);
   v("env.collision.cell_size_m", c.collision.cell_size_m);
   v("env.collision.safety_margin_m", c.collision.safety_margin_m);
   v("env.goal_position_tol_m", c.goal_position_tol_m);
@@ -124,8 +125,13 @@ struct Reader {
   const std::string& context;
   const std::string& text(const char* key) const {
     const auto it = meta.find(key);
-    if (it == meta.end()) throw Error(context + ": meta field '" + key + "' is missing");
-    return it->second;
+    if (it != meta.end()) return it->second;
+    // Fields added after v1 checkpoints were written: their absence means the old behaviour.
+    static const std::map<std::string, std::string> kLegacyDefaults {
+        {"env.observation.selection", "0"}};  // PointSelection::Nearest
+    const auto legacy = kLegacyDefaults.find(key);
+    if (legacy != kLegacyDefaults.end()) return legacy->second;
+    throw Error(context + ": meta field '" + key + "' is missing");
   }
   [[noreturn]] void bad(const char* key, const std::string& value) const {
     throw Error(context + ": meta field '" + key + "' has a malformed value '" + value + "'");

@@ -74,14 +74,17 @@ long Args::get_int(const std::string& name, long fallback) const {
   return value;
 }
 
+double parse_double(const std::string& what, const std::string& text) {
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(value))
+    throw Error(what + " = '" + text + "': not a finite number");
+  return value;
+}
+
 double Args::get_double(const std::string& name, double fallback) const {
   const auto text = get(name);
-  if (!text) return fallback;
-  char* end = nullptr;
-  const double value = std::strtod(text->c_str(), &end);
-  if (text->empty() || *end != '\0' || !std::isfinite(value))
-    throw Error("option --" + name + " = '" + *text + "': not a finite number");
-  return value;
+  return text ? parse_double("option --" + name, *text) : fallback;
 }
 
 void setup_logging(bool verbose) {

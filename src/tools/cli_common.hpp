@@ -32,6 +32,9 @@ private:
   bool help_ {false};
 };
 
+//! A finite number from `text`; anything else throws parkbench::Error naming `what`.
+double parse_double(const std::string& what, const std::string& text);
+
 //! Console logging for the CLIs (the library never configures sinks itself).
 void setup_logging(bool verbose);
 

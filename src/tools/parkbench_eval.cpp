@@ -47,6 +47,14 @@ options:
   --json FILE          summary and per-case results, JSON
   --svg-dir DIR        one SVG per case with the planned path
   --label TEXT         method name in the table (default: planner[/preset])
+
+robustness (the planner sees a perturbed scene; success is judged in the true one):
+  --perturb-start M,D  shift each start by up to +-M m in x and y and +-D deg in heading
+                       (redrawn until collision-free)
+  --point-noise S      Gaussian noise of sigma S m on every obstacle point the planner sees
+  --keep-points F      the planner sees each obstacle point with probability F
+  --seed S             first perturbation seed (default 1)
+  --repeat N           evaluate N seeds (S, S+1, ...) and pool their cases (default 1)
   --list-planners      print the known planners and exit
   --verbose            debug logging
 )";
@@ -84,7 +92,8 @@ int run(int argc, char** argv) {
   const parkbench::cli::Args args(
       argc, argv,
       {"planner", "config", "preset", "set", "scenarios", "only", "threads", "time-budget", "csv",
-       "json", "svg-dir", "label", "policy"},
+       "json", "svg-dir", "label", "policy", "perturb-start", "point-noise", "keep-points", "seed",
+       "repeat"},
       {"list-planners", "verbose"});
   if (args.help()) {
     std::cout << kUsage;
@@ -119,6 +128,20 @@ int run(int argc, char** argv) {
   parkbench::eval::EvalOptions options;
   options.threads = static_cast<int>(args.get_int("threads", 1));
   options.plan.time_budget_s = args.get_double("time-budget", options.plan.time_budget_s);
+  parkbench::eval::Perturbation& perturbation = options.perturbation;
+  if (const auto start = args.get("perturb-start")) {
+    const std::vector<std::string> parts = split(*start, ',');
+    if (parts.size() != 2) throw parkbench::Error("--perturb-start: expected M,DEG, got '" + *start + "'");
+    perturbation.start_position_m = parkbench::cli::parse_double("option --perturb-start", parts[0]);
+    perturbation.start_heading_deg = parkbench::cli::parse_double("option --perturb-start", parts[1]);
+  }
+  perturbation.point_noise_sigma_m = args.get_double("point-noise", 0.0);
+  perturbation.keep_fraction = args.get_double("keep-points", 1.0);
+  const auto first_seed = static_cast<std::uint64_t>(args.get_int("seed", 1));
+  const auto repeats = args.get_int("repeat", 1);
+  if (repeats < 1 || repeats > 1000) throw parkbench::Error("--repeat: must be in [1, 1000]");
+  if (repeats > 1 && !perturbation.active())
+    throw parkbench::Error("--repeat: without a perturbation every repeat is the same run");
   options.validate();
 
   const fs::path dir =
@@ -138,17 +161,36 @@ int run(int argc, char** argv) {
   spdlog::info("{}: {} scenarios from {}, {} thread(s), budget {} s", planner_name,
                scenarios.size(), dir.string(), options.threads, options.plan.time_budget_s);
 
-  parkbench::cli::Progress progress(planner_name, scenarios.size());
-  std::size_t successes = 0;
-  const parkbench::eval::EvalReport report = parkbench::eval::evaluate(
-      scenarios, [&] { return parkbench::make_planner(planner_name, config); }, options,
-      [&](std::size_t done, std::size_t, const parkbench::eval::CaseResult& c) {
-        if (c.metrics.success) ++successes;
-        spdlog::debug("{}: {} ({:.3f} s) {}", c.scenario, parkbench::to_string(c.metrics.status),
-                      c.metrics.time_s, c.plan.message);
-        progress.update(done, "success " + std::to_string(successes) + "/" + std::to_string(done));
-      });
-  progress.finish("success " + std::to_string(successes) + "/" + std::to_string(scenarios.size()));
+  const std::size_t total = scenarios.size() * static_cast<std::size_t>(repeats);
+  parkbench::cli::Progress progress(planner_name, total);
+  std::size_t successes = 0, finished = 0;
+  parkbench::eval::EvalReport report;
+  std::vector<parkbench::eval::CaseMetrics> pooled;
+  std::vector<std::size_t> case_scenario;  // report.cases[k] is scenarios[case_scenario[k]]
+  for (std::int64_t r = 0; r < repeats; ++r) {
+    options.perturbation.seed = first_seed + static_cast<std::uint64_t>(r);
+    const parkbench::eval::EvalReport one = parkbench::eval::evaluate(
+        scenarios, [&] { return parkbench::make_planner(planner_name, config); }, options,
+        [&](std::size_t, std::size_t, const parkbench::eval::CaseResult& c) {
+          if (c.metrics.success) ++successes;
+          spdlog::debug("{}: {} ({:.3f} s) {}", c.scenario, parkbench::to_string(c.metrics.status),
+                        c.metrics.time_s, c.plan.message);
+          ++finished;
+          progress.update(finished, "success " + std::to_string(successes) + "/" +
+                                        std::to_string(finished));
+        });
+    if (options.perturbation.active())
+      spdlog::info("seed {}: success {}/{}", options.perturbation.seed, one.summary.successes,
+                   one.summary.n);
+    report.planner = one.planner;
+    for (std::size_t i = 0; i < one.cases.size(); ++i) {
+      report.cases.push_back(one.cases[i]);
+      pooled.push_back(one.cases[i].metrics);
+      case_scenario.push_back(i);
+    }
+  }
+  report.summary = parkbench::eval::summarize(pooled);
+  progress.finish("success " + std::to_string(successes) + "/" + std::to_string(total));
 
   std::string label = args.get_or("label", planner_name);
   if (!args.has("label") && args.has("preset")) label += " (" + *args.get("preset") + ")";
@@ -156,15 +198,20 @@ int run(int argc, char** argv) {
   if (const auto file = args.get("csv")) parkbench::eval::save_report_csv(report, *file);
   if (const auto svg_dir = args.get("svg-dir")) {
     fs::create_directories(*svg_dir);
-    for (std::size_t i = 0; i < scenarios.size(); ++i) {
-      const auto& c = report.cases[i];
+    for (std::size_t k = 0; k < report.cases.size(); ++k) {
+      const auto& c = report.cases[k];
+      parkbench::Scenario shown = scenarios[case_scenario[k]];
+      shown.start = c.start;
+      const std::string stem = repeats > 1 ? c.scenario + "_seed" +
+                                                 std::to_string(first_seed + k / scenarios.size())
+                                           : c.scenario;
       parkbench::render::SvgOptions svg;
       svg.title = label + ": " + c.scenario + "  " + parkbench::to_string(c.metrics.status) +
                   (c.metrics.success ? "" : " (failed)");
       svg.path = c.plan.path;
       svg.footprints_every_m = 2.0;
-      parkbench::render::save_svg(parkbench::render::scenario_svg(scenarios[i], svg),
-                                  fs::path(*svg_dir) / (c.scenario + ".svg"));
+      parkbench::render::save_svg(parkbench::render::scenario_svg(shown, svg),
+                                  fs::path(*svg_dir) / (stem + ".svg"));
     }
   }
 
@@ -175,6 +222,7 @@ int run(int argc, char** argv) {
     std::string why = parkbench::to_string(c.metrics.status);
     if (c.metrics.status == parkbench::PlanStatus::Success)
       why += c.metrics.reached ? " but the path collides" : " but misses the target";
+    if (c.start_kept) why += " (no clear shifted start: logged start used)";
     std::cout << "  " << c.scenario << "  " << why << "  (" << c.metrics.time_s << " s)  "
               << c.plan.message << '\n';
   }

@@ -16,6 +16,7 @@ TEST_CASE("configs survive a JSON round trip", "[config_json]") {
   env.actions.primitives[2].dsteer_deg = 6.0;
   env.reward.goal = 5.0;
   env.observation.max_points = 32;
+  env.observation.selection = PointSelection::Nearest;
   env.collision.safety_margin_m = 0.1;
   env.goal_heading_tol_rad = deg_to_rad(5.0);
   env.max_episode_steps = 500;
@@ -29,6 +30,8 @@ TEST_CASE("configs survive a JSON round trip", "[config_json]") {
   CHECK(back.actions.primitives[2].dsteer_deg == 6.0);
   CHECK(back.reward.goal == 5.0);
   CHECK(back.observation.max_points == 32);
+  CHECK(back.observation.selection == PointSelection::Nearest);
+  CHECK(j["observation"]["point_selection"] == "nearest");
   CHECK(back.collision.safety_margin_m == 0.1);
   CHECK(back.goal_heading_tol_rad == Approx(deg_to_rad(5.0)));
   CHECK(back.max_episode_steps == 500);
@@ -59,6 +62,9 @@ TEST_CASE("typos, wrong types and invalid values are errors naming the key", "[c
   REQUIRE_THROWS_WITH(json::parse(R"({"wheelbase": "3"})").get<VehicleParams>(),
                       Catch::Contains("config key 'wheelbase'") &&
                           Catch::Contains("expected a finite number, got \"3\""));
+  REQUIRE_THROWS_WITH(
+      json::parse(R"({"observation": {"point_selection": "random"}})").get<EnvConfig>(),
+      Catch::Contains("'observation/point_selection'") && Catch::Contains("nearest, sectors"));
   REQUIRE_THROWS_WITH(json::parse(R"({"observation": {"max_points": 6.5}})").get<EnvConfig>(),
                       Catch::Contains("'observation/max_points'") && Catch::Contains("integer"));
   REQUIRE_THROWS_WITH(json::parse(R"({"clear_target_footprint": 1})").get<LoaderConfig>(),

@@ -292,7 +292,9 @@ TEST_CASE("Observation on real scenes: nearest first, equal to brute force",
   }
   std::vector<Scenario> scenarios;
   for (std::size_t i = 0; i < files.size(); i += 10) scenarios.push_back(load_scenario(files[i]));
-  ParkingEnv env(make_worlds(scenarios, EnvConfig{}));
+  EnvConfig config;
+  config.observation.selection = PointSelection::Nearest;
+  ParkingEnv env(make_worlds(scenarios, config), config);
   Rng actions(7);
   StepResult r;
   env.reset(123, {}, r);

@@ -167,3 +167,23 @@ TEST_CASE("Corrupt, truncated and mismatched checkpoints give clear errors", "[c
   REQUIRE_THROWS_WITH(load_checkpoint(dir / "missing.pbck"), Catch::Contains("missing.pbck"));
   fs::remove_all(dir);
 }
+
+TEST_CASE("A checkpoint from before point selection existed loads as Nearest", "[checkpoint]") {
+  // Written by the first training run (PBCKPT v1 without env.observation.selection).
+  const fs::path old = fs::path(PARKBENCH_TEST_SCENARIO_DIR).parent_path() / "models" /
+                       "ppo_cl_chunk_nearest" / "checkpoints" / "update_00004876.pbck";
+  if (!fs::exists(old)) {
+    WARN(old << " not found; skipped");
+    return;
+  }
+  const Checkpoint c = load_checkpoint(old);
+  CHECK(c.env.observation.selection == PointSelection::Nearest);
+  CHECK(c.trainer.updates == 4876);
+  const fs::path dir = temp_dir("parkbench_ckpt_legacy");
+  save_checkpoint(dir / "again.pbck", c);
+  CHECK(load_checkpoint(dir / "again.pbck").env.observation.selection == PointSelection::Nearest);
+  Checkpoint sectors = c;
+  sectors.env.observation.selection = PointSelection::Sectors;
+  save_checkpoint(dir / "sectors.pbck", sectors);
+  CHECK(load_checkpoint(dir / "sectors.pbck").env.observation.selection == PointSelection::Sectors);
+}

@@ -2,12 +2,14 @@
 // Runs a planner on a set of scenarios (the paper's Table 1 protocol: the logged start pose of
 // every scenario, one plan each) and scores each case with the metrics of eval/metrics.hpp.
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "parkbench/eval/metrics.hpp"
+#include "parkbench/eval/perturbation.hpp"
 #include "parkbench/planners/planner.hpp"
 #include "parkbench/scenario.hpp"
 
@@ -16,10 +18,16 @@ namespace parkbench::eval {
 //! Makes one planner instance; called once per worker thread, from the calling thread.
 using PlannerFactory = std::function<std::unique_ptr<Planner>()>;
 
+//! FNV-1a of a scenario name: the per-case key of a perturbation, independent of case order.
+std::uint64_t case_key(const std::string& scenario_name);
+
 struct EvalOptions {
   int threads {1};              //!< worker threads, each with its own planner instance
   PlanOptions plan {};          //!< passed to every plan() call (time budget)
   SuccessCriteria criteria {};  //!< how a path is judged
+  //! Robustness runs: each case is planned on perturb(scenario, perturbation, hash of its name)
+  //! and judged in that case's true scene. Inactive by default (the paper's protocol).
+  Perturbation perturbation {};
   void validate() const;
 };
 
@@ -28,6 +36,8 @@ struct CaseResult {
   std::string scenario;  //!< scenario name
   CaseMetrics metrics;   //!< metrics.time_s is steady_clock around this case's plan() call
   PlanResult plan;       //!< the planner's answer (path, status, message)
+  Pose start {};         //!< the start planned from (shifted under a perturbation)
+  bool start_kept {false};  //!< perturbation: no clear shifted start, the logged one was used
 };
 
 struct EvalReport {
