@@ -23,6 +23,10 @@ struct RewardConfig {
   double direction_change {-0.01};  //!< R_gear, per forward <-> reverse switch
   double idle {-0.2};               //!< R_idle, per step that changes nothing
   double time {-0.01};              //!< R_time, every step
+  //! Not in the paper: a collision or out-of-bounds ending is also charged R_time for every step
+  //! left until the step limit. Without it, with gamma = 1, crashing early (-3) beats running
+  //! out of time (-0.01 x 400 .. 1000 steps), and a policy unsure of a start learns to crash.
+  bool charge_remaining_time {false};
   void validate() const;
 };
 

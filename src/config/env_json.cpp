@@ -12,7 +12,8 @@ void to_json(json& j, const RewardConfig& c) {
             {"out_of_bounds", c.out_of_bounds},
             {"direction_change", c.direction_change},
             {"idle", c.idle},
-            {"time", c.time}};
+            {"time", c.time},
+            {"charge_remaining_time", c.charge_remaining_time}};
 }
 
 void from_json(const json& j, RewardConfig& c) {
@@ -23,6 +24,7 @@ void from_json(const json& j, RewardConfig& c) {
   r.read("direction_change", c.direction_change);
   r.read("idle", c.idle);
   r.read("time", c.time);
+  r.read("charge_remaining_time", c.charge_remaining_time);
   r.finish();
   c.validate();
 }

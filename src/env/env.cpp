@@ -184,6 +184,9 @@ void ParkingEnv::step(const int* action, StepResult& out) noexcept {
               state_.pose.heading_rad == previous.pose.heading_rad &&
               state_.steer_rad == previous.steer_rad;
   if (info.idle) reward += r.idle;
+  if (r.charge_remaining_time &&
+      (info.outcome == Outcome::Collision || info.outcome == Outcome::OutOfBounds))
+    reward += r.time * std::max(0, max_episode_steps_ - steps_);
   const bool truncated = !terminated && steps_ >= max_episode_steps_;
   if (truncated) info.outcome = Outcome::Truncated;
 

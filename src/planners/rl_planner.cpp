@@ -67,13 +67,14 @@ PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options)
   reset.scenario_index = 0;
   reset.start = scenario.start;
   env.reset(0, reset, r);
-  while (!r.terminated && !r.truncated) {
+  for (int decision = 0; !r.terminated && !r.truncated; ++decision) {
     if (elapsed() > options.time_budget_s) {
       result.status = PlanStatus::Timeout;
       result.message = "time budget exceeded";
       break;
     }
     network_->act(r.observation, out);
+    if (observer_) observer_(decision, *inner, r.observation, out);
     rl::greedy_actions(out.logits.data(), net.action_heads, net.action_choices, actions.data());
     env.step(actions.data(), r);
   }

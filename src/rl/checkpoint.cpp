@@ -43,6 +43,7 @@ void visit_env(V& v, EnvConfig& c) {
   v("env.reward.direction_change", c.reward.direction_change);
   v("env.reward.idle", c.reward.idle);
   v("env.reward.time", c.reward.time);
+  v("env.reward.charge_remaining_time", c.reward.charge_remaining_time);
   v("env.observation.max_points", c.observation.max_points);
   v("env.observation.sensing_range_m", c.observation.sensing_range_m);
   v("env.observation.selection", c.observation.selection);
@@ -128,7 +129,8 @@ struct Reader {
     if (it != meta.end()) return it->second;
     // Fields added after v1 checkpoints were written: their absence means the old behaviour.
     static const std::map<std::string, std::string> kLegacyDefaults {
-        {"env.observation.selection", "0"}};  // PointSelection::Nearest
+        {"env.observation.selection", "0"},  // PointSelection::Nearest
+        {"env.reward.charge_remaining_time", "0"}};
     const auto legacy = kLegacyDefaults.find(key);
     if (legacy != kLegacyDefaults.end()) return legacy->second;
     throw Error(context + ": meta field '" + key + "' is missing");

@@ -15,6 +15,7 @@ TEST_CASE("configs survive a JSON round trip", "[config_json]") {
   env.actions.dt_s = 0.2;
   env.actions.primitives[2].dsteer_deg = 6.0;
   env.reward.goal = 5.0;
+  env.reward.charge_remaining_time = true;
   env.observation.max_points = 32;
   env.observation.selection = PointSelection::Nearest;
   env.collision.safety_margin_m = 0.1;
@@ -29,6 +30,7 @@ TEST_CASE("configs survive a JSON round trip", "[config_json]") {
   CHECK(back.actions.dt_s == 0.2);
   CHECK(back.actions.primitives[2].dsteer_deg == 6.0);
   CHECK(back.reward.goal == 5.0);
+  CHECK(back.reward.charge_remaining_time);
   CHECK(back.observation.max_points == 32);
   CHECK(back.observation.selection == PointSelection::Nearest);
   CHECK(j["observation"]["point_selection"] == "nearest");

@@ -194,6 +194,37 @@ TEST_CASE("Out of bounds when driving straight away", "[env][reward]") {
   CHECK(env.state().pose.x < env.current_world().bounds().min_x);
 }
 
+TEST_CASE("charge_remaining_time: an early crash costs what running out of time would",
+          "[env][reward]") {
+  EnvConfig config;
+  config.reward.charge_remaining_time = true;
+  config.max_episode_steps = 400;
+  Scenario s = open_scene();
+  add_wall(s, {-1.06, -2.0}, {-1.06, 2.0});
+  ParkingEnv env = make_env(s, config);
+  env.reset(1);
+  CHECK(env.step(1).reward == Approx(-0.01));  // ordinary steps unchanged
+  env.reset(1);
+  const StepResult hit = env.step(4);  // crash at step 1: 399 steps left
+  CHECK(hit.info.outcome == Outcome::Collision);
+  CHECK(hit.reward == Approx(-3.0 - 0.01 - 0.01 * 399));
+  // Out of bounds at step 63 of 400, in the open scene.
+  ParkingEnv open = make_env(open_scene(), config);
+  open.reset(0);
+  StepResult r;
+  do r = open.step(4);
+  while (!r.terminated);
+  CHECK(r.info.outcome == Outcome::OutOfBounds);
+  CHECK(r.reward == Approx(-3.0 - 0.01 - 0.01 * (400 - 63)));
+  // The goal and truncation are not charged.
+  config.max_episode_steps = 3;
+  ParkingEnv short_env = make_env(open_scene(), config);
+  short_env.reset(0);
+  short_env.step(1);
+  short_env.step(1);
+  CHECK(short_env.step(1).reward == Approx(-0.01));
+}
+
 TEST_CASE("Truncation at max_episode_steps", "[env][reward]") {
   EnvConfig config;
   config.max_episode_steps = 5;

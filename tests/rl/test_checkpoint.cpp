@@ -168,7 +168,7 @@ TEST_CASE("Corrupt, truncated and mismatched checkpoints give clear errors", "[c
   fs::remove_all(dir);
 }
 
-TEST_CASE("A checkpoint from before point selection existed loads as Nearest", "[checkpoint]") {
+TEST_CASE("A checkpoint from before point selection and charge_remaining_time loads as before", "[checkpoint]") {
   // Written by the first training run (PBCKPT v1 without env.observation.selection).
   const fs::path old = fs::path(PARKBENCH_TEST_SCENARIO_DIR).parent_path() / "models" /
                        "ppo_cl_chunk_nearest" / "checkpoints" / "update_00004876.pbck";
@@ -178,12 +178,16 @@ TEST_CASE("A checkpoint from before point selection existed loads as Nearest", "
   }
   const Checkpoint c = load_checkpoint(old);
   CHECK(c.env.observation.selection == PointSelection::Nearest);
+  CHECK_FALSE(c.env.reward.charge_remaining_time);
   CHECK(c.trainer.updates == 4876);
   const fs::path dir = temp_dir("parkbench_ckpt_legacy");
   save_checkpoint(dir / "again.pbck", c);
   CHECK(load_checkpoint(dir / "again.pbck").env.observation.selection == PointSelection::Nearest);
   Checkpoint sectors = c;
   sectors.env.observation.selection = PointSelection::Sectors;
+  sectors.env.reward.charge_remaining_time = true;
   save_checkpoint(dir / "sectors.pbck", sectors);
-  CHECK(load_checkpoint(dir / "sectors.pbck").env.observation.selection == PointSelection::Sectors);
+  const Checkpoint back = load_checkpoint(dir / "sectors.pbck");
+  CHECK(back.env.observation.selection == PointSelection::Sectors);
+  CHECK(back.env.reward.charge_remaining_time);
 }

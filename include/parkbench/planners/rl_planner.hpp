@@ -3,8 +3,10 @@
 // ParkingEnv, wrapped in the ActionChunking the policy was trained with, from the logged start
 // with greedy actions; the trajectory it leaves is the planned path.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "parkbench/planners/planner.hpp"
 #include "parkbench/rl/checkpoint.hpp"
@@ -17,6 +19,15 @@ struct RlPlannerConfig {
   int max_steps {1000};   //!< give up after this many primitive steps [steps]
   void validate() const;  //!< throws parkbench::Error naming the field
 };
+
+class ParkingEnv;
+
+//! Sees every decision of a plan() rollout before it is executed: its index (0 = at the start),
+//! the env (pose, observed point indices), the observation and the network's output (logits,
+//! value, attention weights). For inspection tools; costs nothing when not set.
+using DecisionObserver = std::function<void(int decision, const ParkingEnv& env,
+                                            const Observation& observation,
+                                            const rl::SingleOutput& output)>;
 
 class RlPlanner final : public Planner {
 public:
@@ -32,6 +43,8 @@ public:
   PlanResult plan(const Scenario& scenario, const PlanOptions& options) override;
 
   const rl::NetworkConfig& network_config() const { return network_->config(); }
+  const EnvConfig& env_config() const { return env_config_; }
+  void set_decision_observer(DecisionObserver observer) { observer_ = std::move(observer); }
 
 private:
   void init(const rl::Checkpoint& policy);
@@ -40,6 +53,7 @@ private:
   ActionChunkingConfig chunking_;
   int max_steps_ {1000};
   std::unique_ptr<rl::PolicyNetwork> network_;
+  DecisionObserver observer_;
 };
 
 }  // namespace parkbench
