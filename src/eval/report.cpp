@@ -1,10 +1,12 @@
 #include "parkbench/eval/report.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "parkbench/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
 
 namespace parkbench::eval {
@@ -23,13 +25,17 @@ std::string report_to_json(const EvalReport& report) {
                      {"message", c.plan.message}});
   }
   const Summary& s = report.summary;
-  const json j {{"planner", report.planner},
+  json j {{"planner", report.planner},
                 {"n", s.n},
                 {"success_rate", s.success_rate},
                 {"mean_time_s", s.mean_time_s},
                 {"mean_distance_m", s.mean_distance_m},
                 {"mean_pivots", s.mean_pivots},
                 {"cases", std::move(cases)}};
+  if (!report.label.empty()) j["label"] = report.label;
+  if (!report.cl.empty()) j["cl"] = report.cl;
+  if (!report.chunking.empty()) j["chunking"] = report.chunking;
+  j["successes"] = s.successes;
   return j.dump(2) + "\n";
 }
 
@@ -68,14 +74,59 @@ void save_report_csv(const EvalReport& report, const std::filesystem::path& file
   io::write_file_atomically(file, report_to_csv(report));
 }
 
+EvalReport load_report_summary(const std::filesystem::path& file) {
+  const std::string where = file.string();
+  json j;
+  try {
+    j = json::parse(io::read_file(file));
+  } catch (const json::exception& e) {
+    throw Error(where + ": not valid JSON (" + e.what() + ")");
+  }
+  auto number = [&](const char* key) {
+    if (!j.contains(key) || !j[key].is_number() || !std::isfinite(j[key].get<double>()))
+      throw Error(where + ": '" + key + "' is missing or not a finite number");
+    return j[key].get<double>();
+  };
+  auto text = [&](const char* key) {
+    if (!j.contains(key)) return std::string();
+    if (!j[key].is_string()) throw Error(where + ": '" + key + "' is not a string");
+    return j[key].get<std::string>();
+  };
+  if (!j.is_object()) throw Error(where + ": expected a JSON object");
+  EvalReport r;
+  r.planner = text("planner");
+  r.label = text("label");
+  r.cl = text("cl");
+  r.chunking = text("chunking");
+  const double n = number("n"), rate = number("success_rate");
+  if (n < 0 || n != std::floor(n) || rate < 0.0 || rate > 1.0)
+    throw Error(where + ": 'n' or 'success_rate' out of range");
+  r.summary.n = static_cast<std::size_t>(n);
+  r.summary.success_rate = rate;
+  r.summary.successes = static_cast<std::size_t>(std::lround(rate * n));
+  r.summary.mean_time_s = number("mean_time_s");
+  r.summary.mean_distance_m = number("mean_distance_m");
+  r.summary.mean_pivots = number("mean_pivots");
+  return r;
+}
+
 std::string format_table(const std::vector<TableRow>& rows) {
-  std::string out = "| Method | Succ. (%) | Time (s) | Dist. (m) | Pivots |\n"
-                    "|---|---:|---:|---:|---:|\n";
-  char line[256];
+  bool columns = false;
+  for (const TableRow& r : rows) columns = columns || !r.cl.empty() || !r.chunking.empty();
+  std::string out = columns ? "| Method | CL | Chunking | Succ. (%) | Time (s) | Dist. (m) | Pivots |\n"
+                              "|---|:-:|:-:|---:|---:|---:|---:|\n"
+                            : "| Method | Succ. (%) | Time (s) | Dist. (m) | Pivots |\n"
+                              "|---|---:|---:|---:|---:|\n";
+  char line[512];
   for (const TableRow& r : rows) {
     const Summary& s = r.summary;
-    std::snprintf(line, sizeof line, "| %s | %.1f | %.2f | %.1f | %.1f |\n", r.method.c_str(),
-                  100.0 * s.success_rate, s.mean_time_s, s.mean_distance_m, s.mean_pivots);
+    const std::string method =
+        columns ? r.method + " | " + (r.cl.empty() ? "-" : r.cl) + " | " +
+                      (r.chunking.empty() ? "-" : r.chunking)
+                : r.method;
+    std::snprintf(line, sizeof line, "| %s | %.1f | %.*f | %.1f | %.1f |\n", method.c_str(),
+                  100.0 * s.success_rate, s.mean_time_s < 0.1 ? 4 : 2, s.mean_time_s,
+                  s.mean_distance_m, s.mean_pivots);
     out += line;
   }
   return out;

@@ -104,11 +104,14 @@ std::string line_plot_svg(const LinePlot& plot) {
   if (!plot.title.empty())
     svg.text(plot.width_px / 2.0, 24.0, plot.title, "class=\"title\" font-size=\"16\" text-anchor=\"middle\"");
 
+  std::size_t marker_index = 0;
   for (const VerticalMarker& m : plot.markers) {
     if (!std::isfinite(m.x)) continue;
+    // Labels step down in three rows, so that close markers do not print over each other.
+    const double label_y = top + 12.0 + 13.0 * static_cast<double>(marker_index++ % 3);
     svg.add("<line class=\"marker\" x1=\"" + num(px(m.x)) + "\" y1=\"" + num(top) + "\" x2=\"" +
             num(px(m.x)) + "\" y2=\"" + num(top + h) + "\" stroke=\"#555555\" stroke-dasharray=\"4,3\"/>");
-    svg.text(px(m.x) + 3.0, top + 12.0, m.label, "class=\"marker-label\" font-size=\"11\" fill=\"#555555\"");
+    svg.text(px(m.x) + 3.0, label_y, m.label, "class=\"marker-label\" font-size=\"11\" fill=\"#555555\"");
   }
   for (std::size_t k = 0; k < plot.series.size(); ++k) {
     const LineSeries& s = plot.series[k];
@@ -139,15 +142,22 @@ std::string line_plot_svg(const LinePlot& plot) {
     }
     flush();
   }
+  const double legend_h = 18.0 * static_cast<double>(plot.series.size()) + 4.0;
+  std::size_t longest = 0;
+  for (const LineSeries& s : plot.series) longest = std::max(longest, s.name.size());
+  const double legend_w = std::max(152.0, 40.0 + 7.0 * static_cast<double>(longest));  // ~7 px a glyph at 12 px
+  // Top right, below the marker labels, or bottom right.
+  const double legend_top = plot.legend_bottom ? top + h - legend_h - 2.0
+                                               : top + (plot.markers.empty() ? 2.0 : 44.0);
   if (!plot.series.empty())
-    svg.add("<rect class=\"legend-box\" x=\"" + num(left + w - 156.0) + "\" y=\"" + num(top + 2.0) +
-            "\" width=\"152\" height=\"" + num(18.0 * static_cast<double>(plot.series.size()) + 4.0) +
+    svg.add("<rect class=\"legend-box\" x=\"" + num(left + w - legend_w - 4.0) + "\" y=\"" + num(legend_top) +
+            "\" width=\"" + num(legend_w) + "\" height=\"" + num(legend_h) +
             "\" fill=\"white\" fill-opacity=\"0.85\"/>");
-  // Legend last, top right inside the axes, so that no line crosses it.
+  // Legend last, inside the axes, so that no line crosses it.
   for (std::size_t k = 0; k < plot.series.size(); ++k) {
     const LineSeries& s = plot.series[k];
     const std::string colour = s.colour.empty() ? kPalette[k % 8] : s.colour;
-    const double ly = top + 14.0 + 18.0 * static_cast<double>(k), lx = left + w - 150.0;
+    const double ly = legend_top + 12.0 + 18.0 * static_cast<double>(k), lx = left + w - legend_w + 2.0;
     svg.add("<line class=\"legend\" x1=\"" + num(lx) + "\" y1=\"" + num(ly - 4.0) + "\" x2=\"" +
             num(lx + 24.0) + "\" y2=\"" + num(ly - 4.0) + "\" stroke=\"" + detail::escape_xml(colour) +
             "\" stroke-width=\"2\"" + (s.dashed ? " stroke-dasharray=\"6,4\"" : "") + "/>");

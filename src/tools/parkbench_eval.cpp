@@ -17,6 +17,8 @@
 #include "parkbench/eval/report.hpp"
 #include "parkbench/io/config_json.hpp"
 #include "parkbench/planners/planner_registry.hpp"
+#include "parkbench/rl/checkpoint.hpp"
+#include "parkbench/wrappers/action_chunking.hpp"
 #include "parkbench/scenario_io.hpp"
 
 #include "parkbench/render/svg_renderer.hpp"
@@ -47,6 +49,9 @@ options:
   --json FILE          summary and per-case results, JSON
   --svg-dir DIR        one SVG per case with the planned path
   --label TEXT         method name in the table (default: planner[/preset])
+  --cl TEXT            the table's CL column (default: from the policy's training config for
+                       rl, "✗" otherwise)
+  --chunking TEXT      the table's Chunking column (default: from the policy for rl, "✗")
 
 robustness (the planner sees a perturbed scene; success is judged in the true one):
   --perturb-start M,D  shift each start by up to +-M m in x and y and +-D deg in heading
@@ -88,12 +93,38 @@ void apply_overrides(json& config, const std::string& text) {
   }
 }
 
+struct Columns {
+  std::string cl, chunking;
+};
+
+//! The table's CL and Chunking entries for a policy: from the chunking it was trained with and
+//! its training config's start stage (a run that starts at the last stage has no curriculum).
+Columns policy_columns(const std::string& file) {
+  const parkbench::rl::Checkpoint c = parkbench::rl::load_checkpoint(file);
+  Columns out;
+  out.chunking = c.chunking.horizon <= 1
+                     ? "✗"
+                     : "✓ (h = " + std::to_string(c.chunking.horizon) + ", " +
+                           (c.chunking.mode == parkbench::ChunkMode::Repeat ? "repeat" : "sequence") + ")";
+  const json config = json::parse(c.config_json, nullptr, /*allow_exceptions=*/false);
+  int start_stage = 1, stages = 8;
+  if (config.is_object()) {
+    if (config.contains("start_stage") && config["start_stage"].is_number_integer())
+      start_stage = config["start_stage"].get<int>();
+    if (config.contains("curriculum") && config["curriculum"].contains("stages") &&
+        config["curriculum"]["stages"].is_array())
+      stages = static_cast<int>(config["curriculum"]["stages"].size());
+  }
+  out.cl = start_stage < stages ? "✓" : "✗";
+  return out;
+}
+
 int run(int argc, char** argv) {
   const parkbench::cli::Args args(
       argc, argv,
       {"planner", "config", "preset", "set", "scenarios", "only", "threads", "time-budget", "csv",
        "json", "svg-dir", "label", "policy", "perturb-start", "point-noise", "keep-points", "seed",
-       "repeat"},
+       "repeat", "cl", "chunking"},
       {"list-planners", "verbose"});
   if (args.help()) {
     std::cout << kUsage;
@@ -194,6 +225,14 @@ int run(int argc, char** argv) {
 
   std::string label = args.get_or("label", planner_name);
   if (!args.has("label") && args.has("preset")) label += " (" + *args.get("preset") + ")";
+  report.label = label;
+  report.cl = args.get_or("cl", "✗");
+  report.chunking = args.get_or("chunking", "✗");
+  if (const auto policy = config.find("policy"); policy != config.end() && policy->is_string()) {
+    const Columns c = policy_columns(policy->get<std::string>());
+    if (!args.has("cl")) report.cl = c.cl;
+    if (!args.has("chunking")) report.chunking = c.chunking;
+  }
   if (const auto file = args.get("json")) parkbench::eval::save_report_json(report, *file);
   if (const auto file = args.get("csv")) parkbench::eval::save_report_csv(report, *file);
   if (const auto svg_dir = args.get("svg-dir")) {
@@ -215,7 +254,8 @@ int run(int argc, char** argv) {
     }
   }
 
-  std::cout << parkbench::eval::format_table({{label, report.summary}});
+  std::cout << parkbench::eval::format_table(
+      {{label, report.summary, report.cl, report.chunking}});
   std::cout << "\nfailed cases (" << report.summary.n - report.summary.successes << "):\n";
   for (const auto& c : report.cases) {
     if (c.metrics.success) continue;

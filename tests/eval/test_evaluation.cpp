@@ -129,6 +129,40 @@ TEST_CASE("report JSON, CSV and table", "[evaluation][report]") {
   std::filesystem::remove(file);
 }
 
+TEST_CASE("paper-layout table with CL and Chunking columns, from saved reports", "[evaluation]") {
+  eval::EvalReport report;
+  report.planner = "rl";
+  report.label = "PPO (ours)";
+  report.cl = "yes";
+  report.chunking = "h = 4";
+  report.summary.n = 51;
+  report.summary.successes = 50;
+  report.summary.success_rate = 50.0 / 51.0;
+  report.summary.mean_time_s = 0.00312;
+  report.summary.mean_distance_m = 18.26;
+  report.summary.mean_pivots = 2.04;
+  const auto dir = std::filesystem::temp_directory_path() / "parkbench_test_table";
+  std::filesystem::create_directories(dir);
+  eval::save_report_json(report, dir / "r.json");
+  const eval::EvalReport back = eval::load_report_summary(dir / "r.json");
+  CHECK(back.label == "PPO (ours)");
+  CHECK(back.summary.successes == 50);
+  const std::string table = eval::format_table(
+      {{back.label, back.summary, back.cl, back.chunking}, {"Hybrid A*", back.summary}});
+  CHECK_THAT(table, Catch::StartsWith("| Method | CL | Chunking | Succ. (%) | Time (s) |"));
+  CHECK_THAT(table, Catch::Contains("| PPO (ours) | yes | h = 4 | 98.0 | 0.0031 | 18.3 | 2.0 |"));
+  CHECK_THAT(table, Catch::Contains("| Hybrid A* | - | - | 98.0 |"));
+
+  io::write_file_atomically(dir / "bad.json", "{\"n\": 51, \"success_rate\": 1.5}");
+  CHECK_THROWS_WITH(eval::load_report_summary(dir / "bad.json"), Catch::Contains("bad.json"));
+  io::write_file_atomically(dir / "cut.json", "{\"n\": 51, \"succ");
+  CHECK_THROWS_WITH(eval::load_report_summary(dir / "cut.json"), Catch::Contains("not valid JSON"));
+  io::write_file_atomically(dir / "nan.json",
+                            "{\"n\": 5, \"success_rate\": 0.5, \"mean_time_s\": \"x\"}");
+  CHECK_THROWS_WITH(eval::load_report_summary(dir / "nan.json"), Catch::Contains("mean_time_s"));
+  std::filesystem::remove_all(dir);
+}
+
 TEST_CASE("planner registry", "[evaluation][registry]") {
   CHECK(has_planner("hybrid_astar"));
   auto planner = make_planner("hybrid_astar", json {{"preset", "paper_new"}, {"n_steer", 9}});
@@ -180,7 +214,7 @@ TEST_CASE("parkbench_eval CLI", "[evaluation][cli]") {
   const json j = json::parse(io::read_file(dir / "r.json"));
   CHECK(j["n"] == 2);
   CHECK(j["success_rate"] == 1.0);
-  CHECK_THAT(io::read_file(dir / "out.txt"), Catch::Contains("| hybrid_astar | 100.0 |"));
+  CHECK_THAT(io::read_file(dir / "out.txt"), Catch::Contains("| hybrid_astar | ✗ | ✗ | 100.0 |"));
   // Bad input: a clear error and exit status 1.
   CHECK(std::system((base + " --planner nope" + quiet).c_str()) != 0);
   CHECK_THAT(io::read_file(dir / "out.txt"), Catch::Contains("unknown planner 'nope'"));

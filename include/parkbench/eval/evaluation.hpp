@@ -42,6 +42,8 @@ struct CaseResult {
 
 struct EvalReport {
   std::string planner;            //!< Planner::name()
+  std::string label;              //!< method name for tables (empty: the planner's name)
+  std::string cl, chunking;       //!< table columns "CL" and "Chunking" (empty: not shown)
   std::vector<CaseResult> cases;  //!< in the order of the scenarios given
   Summary summary;
 };

@@ -20,12 +20,18 @@ std::string report_to_csv(const EvalReport& report);
 void save_report_json(const EvalReport& report, const std::filesystem::path& file);
 void save_report_csv(const EvalReport& report, const std::filesystem::path& file);
 
+//! Reads a file written by save_report_json back (summary, label, columns; cases are skipped).
+//! Throws parkbench::Error naming the file and key on a malformed file.
+EvalReport load_report_summary(const std::filesystem::path& file);
+
 struct TableRow {
   std::string method;
   Summary summary;
+  std::string cl {}, chunking {};  //!< shown as columns when any row has them
 };
-//! A Markdown table, success in percent with one decimal, time with two, distance and pivots
-//! with one decimal, as the paper prints them.
+//! A Markdown table in the paper's layout (Method | [CL | Chunking |] Succ. (%) | Time (s) |
+//! Dist. (m) | Pivots): success in percent with one decimal, time with two decimals (four below
+//! 0.1 s, so milliseconds stay visible), distance and pivots with one.
 std::string format_table(const std::vector<TableRow>& rows);
 
 }  // namespace parkbench::eval

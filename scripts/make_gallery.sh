@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# Renders the shipped policy's path on every ParkBench scenario (as the paper's appendix G) and
+# two attention maps, into docs/gallery/, with an index page docs/gallery/README.md.
+#   scripts/make_gallery.sh [POLICY] [SCENARIO_DIR]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+policy=${1:-models/ppo_cl_chunk/policy.pbck}
+scenarios=${2:-${PARKBENCH_DATA:-../shared/parkbench/rear_in}}
+out=docs/gallery
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build -j "$(nproc)" --target parkbench_eval parkbench_attention
+rm -rf "$out" && mkdir -p "$out"
+build/bin/parkbench_eval --planner rl --policy "$policy" --scenarios "$scenarios" \
+  --label "PPO + CL + chunking" --svg-dir "$out" --json "$out/eval.json"
+# Attention at the start and half-way, for the first two scenarios in name order.
+attention=()
+for file in $(ls "$scenarios"/*.json | head -2); do
+  name=$(basename "$file" .json)
+  for decision in 0 -1; do
+    tag=$([ "$decision" = 0 ] && echo start || echo last)
+    build/bin/parkbench_attention --policy "$policy" "$file" --decision "$decision" \
+      -o "$out/attention_${name}_${tag}.svg"
+    attention+=("attention_${name}_${tag}.svg")
+  done
+done
+{
+  echo "# Gallery: the shipped policy on all ParkBench scenarios"
+  echo
+  echo "Made by \`scripts/make_gallery.sh $policy $scenarios\`. Magenta: logged start; cyan:"
+  echo "target; red: obstacles; blue: the planned path (dashed: reverse), grey footprints every 2 m."
+  echo "Failed cases say so in their title."
+  echo
+  echo "## Attention maps"
+  echo
+  echo "Cross-attention weights (mean over the 2 heads) over the 64 observed points, the 20"
+  echo "heaviest ringed; the magenta car is the ego at that decision."
+  echo
+  for f in "${attention[@]}"; do echo "![$f]($f)"; done
+  echo
+  echo "## Paths"
+  echo
+  echo "| | | |"
+  echo "|---|---|---|"
+  row=()
+  for f in $(ls "$out"/*.svg | grep -v attention_); do
+    row+=("![$(basename "$f" .svg)]($(basename "$f"))")
+    if [ ${#row[@]} -eq 3 ]; then echo "| ${row[0]} | ${row[1]} | ${row[2]} |"; row=(); fi
+  done
+  if [ ${#row[@]} -gt 0 ]; then echo "| ${row[*]} |" | sed 's/) !\[/) | ![/g'; fi
+} > "$out/README.md"
+echo "wrote $out/README.md"

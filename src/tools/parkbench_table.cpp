@@ -1,0 +1,58 @@
+// parkbench_table: one table in the paper's layout (Method | CL | Chunking | Succ. (%) |
+// Time (s) | Dist. (m) | Pivots) from several `parkbench_eval --json` files, optionally with the
+// paper's own rows below for reference.
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "cli_common.hpp"
+#include "parkbench/error.hpp"
+#include "parkbench/eval/report.hpp"
+
+namespace parkbench {
+namespace {
+
+constexpr const char* kUsage = R"(usage: parkbench_table REPORT.json [REPORT.json ...] [--paper]
+
+Prints one Markdown table from parkbench_eval --json files, in the given order.
+  --paper   append the paper's Table 1 rows (marked "paper") for reference
+)";
+
+//! The paper's Table 1 (51 ParkBench scenarios, logged starts, a laptop CPU, Python).
+std::vector<eval::TableRow> paper_rows() {
+  auto row = [](const char* method, const char* cl, const char* chunking, double success,
+                double time, double distance, double pivots) {
+    eval::Summary s;
+    s.success_rate = success;
+    s.mean_time_s = time;
+    s.mean_distance_m = distance;
+    s.mean_pivots = pivots;
+    return eval::TableRow {method, s, cl, chunking};
+  };
+  return {row("Hybrid A* (paper)", "✗", "✗", 0.471, 0.42, 22.3, 3.2),
+          row("PPO (paper)", "✓", "✗", 0.627, 0.72, 21.7, 53.4),
+          row("PPO (paper)", "✓", "✓ (h = 4)", 0.922, 0.20, 19.2, 4.3)};
+}
+
+int table_main(int argc, char** argv) {
+  const cli::Args args(argc, argv, {}, {"paper"});
+  if (args.help()) {
+    std::cout << kUsage;
+    return 0;
+  }
+  if (args.positional().empty()) throw Error("expected at least one REPORT.json\n" + std::string(kUsage));
+  std::vector<eval::TableRow> rows;
+  for (const std::string& file : args.positional()) {
+    const eval::EvalReport r = eval::load_report_summary(file);
+    rows.push_back({r.label.empty() ? r.planner : r.label, r.summary, r.cl, r.chunking});
+  }
+  if (args.has("paper"))
+    for (eval::TableRow& row : paper_rows()) rows.push_back(std::move(row));
+  std::cout << eval::format_table(rows);
+  return 0;
+}
+
+}  // namespace
+}  // namespace parkbench
+
+int main(int argc, char** argv) { return parkbench::cli::run_main(parkbench::table_main, argc, argv); }
