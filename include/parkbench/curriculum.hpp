@@ -63,6 +63,9 @@ struct CurriculumConfig {
   int window_episodes{200};         //!< W, episodes in the success-rate window
   double success_threshold{0.8};    //!< promote when the window's success rate reaches this
   int min_episodes_per_stage{200};  //!< and at least this many episodes were run in the stage
+  //! SuccessRate: also promote once a stage has run this many env steps, whatever its success
+  //! (0 = no cap). Bounds the time spent on spawns the policy plateaus on [primitive steps].
+  std::int64_t max_stage_env_steps{0};
   //! FixedSchedule: env steps to spend in stage s (entry s-1), one entry per stage but the last
   //! (which runs until training stops) [primitive steps].
   std::vector<std::int64_t> stage_env_steps{};

@@ -96,6 +96,7 @@ void to_json(json& j, const CurriculumConfig& v) {
             {"window_episodes", v.window_episodes},
             {"success_threshold", v.success_threshold},
             {"min_episodes_per_stage", v.min_episodes_per_stage},
+            {"max_stage_env_steps", v.max_stage_env_steps},
             {"stage_env_steps", v.stage_env_steps},
             {"replay_fraction", v.replay_fraction}};
 }
@@ -118,6 +119,12 @@ void from_json(const json& j, CurriculumConfig& v) {
   r.read("window_episodes", v.window_episodes);
   r.read("success_threshold", v.success_threshold);
   r.read("min_episodes_per_stage", v.min_episodes_per_stage);
+  if (const json* cap = r.take("max_stage_env_steps")) {
+    if (!cap->is_number_integer())
+      throw Error("config key 'curriculum/max_stage_env_steps': expected an integer, got " +
+                  cap->dump());
+    v.max_stage_env_steps = cap->get<std::int64_t>();
+  }
   if (const json* steps = r.take("stage_env_steps")) v.stage_env_steps = steps->get<std::vector<std::int64_t>>();
   r.read("replay_fraction", v.replay_fraction);
   r.finish();

@@ -102,6 +102,8 @@ void CurriculumConfig::validate() const {
           success_threshold, "must be in [0, 1]");
   require(min_episodes_per_stage >= 0, owner, "min_episodes_per_stage", min_episodes_per_stage,
           "must be >= 0");
+  require(max_stage_env_steps >= 0, owner, "max_stage_env_steps", max_stage_env_steps,
+          "must be >= 0 (0: no cap)");
   require(replay_fraction >= 0.0 && replay_fraction <= 1.0, owner, "replay_fraction",
           replay_fraction, "must be in [0, 1]");
   if (rule == PromotionRule::FixedSchedule) {
@@ -179,8 +181,10 @@ bool CurriculumScheduler::maybe_promote(std::int64_t env_steps) {
   if (stage_ >= num_stages()) return false;
   bool promote = false;
   if (config_.rule == PromotionRule::SuccessRate) {
-    promote = episodes_in_stage_ >= config_.min_episodes_per_stage &&
-              count_ >= config_.window_episodes && success_rate() >= config_.success_threshold;
+    promote = (episodes_in_stage_ >= config_.min_episodes_per_stage &&
+               count_ >= config_.window_episodes && success_rate() >= config_.success_threshold) ||
+              (config_.max_stage_env_steps > 0 &&
+               env_steps - stage_start_env_steps_ >= config_.max_stage_env_steps);
   } else {
     promote = env_steps - stage_start_env_steps_ >=
               config_.stage_env_steps[static_cast<std::size_t>(stage_ - 1)];

@@ -231,6 +231,26 @@ TEST_CASE("Fixed-schedule promotion", "[curriculum][scheduler]") {
   CHECK(scheduler.stage() == 4);
 }
 
+TEST_CASE("Success-rate promotion with a step cap per stage", "[curriculum][scheduler]") {
+  CurriculumConfig config;
+  config.window_episodes = 4;
+  config.min_episodes_per_stage = 4;
+  config.max_stage_env_steps = 1000;
+  CurriculumScheduler scheduler(config);
+  for (int i = 0; i < 10; ++i) scheduler.record_episode(false);  // never good enough
+  CHECK_FALSE(scheduler.maybe_promote(999));
+  CHECK(scheduler.maybe_promote(1000));  // the cap
+  CHECK(scheduler.stage() == 2);
+  CHECK_FALSE(scheduler.maybe_promote(1999));
+  for (int i = 0; i < 4; ++i) scheduler.record_episode(true);
+  CHECK(scheduler.maybe_promote(1500));  // the success rate still promotes before the cap
+  CHECK(scheduler.stage() == 3);
+  CHECK_FALSE(scheduler.maybe_promote(2499));
+  CHECK(scheduler.maybe_promote(2500));
+  config.max_stage_env_steps = -1;
+  CHECK_THROWS_WITH(config.validate(), Catch::Contains("max_stage_env_steps"));
+}
+
 TEST_CASE("Scheduler state round trip", "[curriculum][scheduler]") {
   CurriculumConfig config;
   config.window_episodes = 4;
