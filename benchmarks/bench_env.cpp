@@ -1,5 +1,6 @@
 // ParkingEnv::step throughput, observation included: single thread, real ParkBench scenes,
 // uniformly random primitives, auto-reset on termination or truncation (as a vector env does).
+// The argument picks the observation's point selection: 0 = Nearest, 1 = Sectors (default).
 // Target: >= 200,000 steps/s. Run:
 //   build/bin/bench_env --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
@@ -21,8 +22,14 @@ using namespace parkbench;
 using bench::data_dir;
 using bench::worlds;
 
+EnvConfig config_for(const benchmark::State& state) {
+  EnvConfig config;
+  config.observation.selection = state.range(0) == 0 ? PointSelection::Nearest : PointSelection::Sectors;
+  return config;
+}
+
 void BM_EnvStep(benchmark::State& state) {
-  ParkingEnv env(worlds());
+  ParkingEnv env(worlds(), config_for(state));
   Rng rng(12345);
   StepResult out;
   env.reset(12345, {}, out);
@@ -41,11 +48,11 @@ void BM_EnvStep(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["episodes"] = static_cast<double>(episodes);
 }
-BENCHMARK(BM_EnvStep)->MinTime(1.0);
+BENCHMARK(BM_EnvStep)->Arg(0)->Arg(1)->MinTime(1.0);
 
-//! The observation alone (nearest-points query + ego-frame transform), for attribution.
+//! The observation alone (point query + ego-frame transform), for attribution.
 void BM_EnvObserve(benchmark::State& state) {
-  ParkingEnv env(worlds());
+  ParkingEnv env(worlds(), config_for(state));
   Rng rng(777);
   StepResult out;
   env.reset(777, {}, out);
@@ -61,7 +68,7 @@ void BM_EnvObserve(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_EnvObserve)->MinTime(0.5);
+BENCHMARK(BM_EnvObserve)->Arg(0)->Arg(1)->MinTime(0.5);
 
 }  // namespace
 

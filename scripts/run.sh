@@ -1,18 +1,27 @@
 #!/usr/bin/env bash
-# The main job of the README on bundled defaults: installs dependencies, builds, then evaluates
-# the planners on the bundled scenarios and prints the paper's table. Pass a scenario folder
-# (e.g. ../shared/parkbench/rear_in) as the first argument to evaluate another set.
+# The main job of the README: installs dependencies, builds, then evaluates Hybrid A* and the
+# shipped policy (models/ppo_cl_chunk/policy.pbck) from the logged start poses and prints the
+# paper's table. Scenarios: the first argument, else $PARKBENCH_DATA, else
+# ../shared/parkbench/rear_in when present, else the bundled scenarios/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install_deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DPARKBENCH_BUILD_TESTS=OFF >/dev/null
-cmake --build build -j "$(nproc)" --target parkbench_eval parkbench_render parkbench_train
-scenarios=${1:-scenarios}
+cmake --build build -j "$(nproc)" --target parkbench_eval parkbench_table parkbench_render parkbench_train
+default=scenarios
+[ -d ../shared/parkbench/rear_in ] && default=../shared/parkbench/rear_in
+scenarios=${1:-${PARKBENCH_DATA:-$default}}
 mkdir -p out
 build/bin/parkbench_eval --planner hybrid_astar --scenarios "$scenarios" --threads "$(nproc)" \
-  --json out/hybrid_astar.json --svg-dir out/hybrid_astar_svg
+  --label "Hybrid A*" --json out/hybrid_astar.json --svg-dir out/hybrid_astar_svg
+reports=(out/hybrid_astar.json)
 if [ -f models/ppo_cl_chunk/policy.pbck ]; then
+  # One thread: each case's time is the whole policy rollout on one core.
   build/bin/parkbench_eval --planner rl --policy models/ppo_cl_chunk/policy.pbck \
-    --scenarios "$scenarios" --json out/rl.json --svg-dir out/rl_svg
+    --scenarios "$scenarios" --label "PPO (ours)" --json out/rl.json --svg-dir out/rl_svg
+  reports+=(out/rl.json)
 fi
-echo "results and SVG paths in out/"
+echo
+echo "Scenarios: $scenarios"
+build/bin/parkbench_table "${reports[@]}" --paper
+echo "per-case results and SVG paths in out/"

@@ -16,7 +16,10 @@
 #include "parkbench/eval/evaluation.hpp"
 #include "parkbench/eval/report.hpp"
 #include "parkbench/io/config_json.hpp"
+#include "parkbench/curriculum.hpp"
+#include "parkbench/env.hpp"
 #include "parkbench/planners/planner_registry.hpp"
+#include "parkbench/rng.hpp"
 #include "parkbench/rl/checkpoint.hpp"
 #include "parkbench/wrappers/action_chunking.hpp"
 #include "parkbench/scenario_io.hpp"
@@ -53,12 +56,17 @@ options:
                        rl, "✗" otherwise)
   --chunking TEXT      the table's Chunking column (default: from the policy for rl, "✗")
 
+curriculum starts instead of the logged ones (how well a policy generalises):
+  --spawn-stage K      start from poses spawned as curriculum stage K (1-7: rolled out of the
+                       target, docs/training_envs.md), on scenarios drawn uniformly
+  --spawns N           how many such cases (default 200)
+
 robustness (the planner sees a perturbed scene; success is judged in the true one):
   --perturb-start M,D  shift each start by up to +-M m in x and y and +-D deg in heading
                        (redrawn until collision-free)
   --point-noise S      Gaussian noise of sigma S m on every obstacle point the planner sees
   --keep-points F      the planner sees each obstacle point with probability F
-  --seed S             first perturbation seed (default 1)
+  --seed S             seed of the spawns and first perturbation seed (default 1)
   --repeat N           evaluate N seeds (S, S+1, ...) and pool their cases (default 1)
   --list-planners      print the known planners and exit
   --verbose            debug logging
@@ -124,7 +132,7 @@ int run(int argc, char** argv) {
       argc, argv,
       {"planner", "config", "preset", "set", "scenarios", "only", "threads", "time-budget", "csv",
        "json", "svg-dir", "label", "policy", "perturb-start", "point-noise", "keep-points", "seed",
-       "repeat", "cl", "chunking"},
+       "repeat", "cl", "chunking", "spawn-stage", "spawns"},
       {"list-planners", "verbose"});
   if (args.help()) {
     std::cout << kUsage;
@@ -188,6 +196,33 @@ int run(int argc, char** argv) {
       throw parkbench::Error("--only: " + std::to_string(wanted.size() - kept.size()) +
                              " of the names are not scenarios of " + dir.string());
     scenarios = std::move(kept);
+  }
+  if (const auto stage_text = args.get("spawn-stage")) {
+    const long stage = args.get_int("spawn-stage", 1);
+    const long count = args.get_int("spawns", 200);
+    const parkbench::CurriculumConfig curriculum_config;
+    if (stage < 1 || stage >= static_cast<long>(curriculum_config.stages.size()))
+      throw parkbench::Error("--spawn-stage: must be in [1, " +
+                             std::to_string(curriculum_config.stages.size() - 1) +
+                             "] (the last stage is the logged starts)");
+    if (count < 1 || count > 100000) throw parkbench::Error("--spawns: must be in [1, 100000]");
+    if (scenarios.empty()) throw parkbench::Error("--spawn-stage: no scenarios");
+    parkbench::CurriculumConfig no_replay = curriculum_config;
+    no_replay.replay_fraction = 0.0;
+    const parkbench::StartSampler sampler =
+        parkbench::make_start_sampler(no_replay, static_cast<int>(stage));
+    const parkbench::WorldSet worlds = parkbench::make_worlds(scenarios, parkbench::EnvConfig {});
+    parkbench::Rng rng(static_cast<std::uint64_t>(args.get_int("seed", 1)));
+    std::vector<parkbench::Scenario> spawned;
+    for (long k = 0; k < count; ++k) {
+      const auto i = static_cast<std::size_t>(rng.below(scenarios.size()));
+      parkbench::Scenario s = scenarios[i];
+      s.start = sampler(*worlds[i], static_cast<int>(i), rng).pose;
+      s.name += "#" + std::to_string(k);
+      spawned.push_back(std::move(s));
+    }
+    scenarios = std::move(spawned);
+    spdlog::info("{} starts spawned as curriculum stage {}", scenarios.size(), stage);
   }
   spdlog::info("{}: {} scenarios from {}, {} thread(s), budget {} s", planner_name,
                scenarios.size(), dir.string(), options.threads, options.plan.time_budget_s);
