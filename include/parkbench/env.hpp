@@ -125,7 +125,11 @@ public:
              StepResult& out) override;
   //! Hot path: noexcept, no allocation once `out` was sized by reset(). After termination or
   //! truncation it is a no-op that returns the terminal result again until the next reset().
-  void step(const int* action, StepResult& out) noexcept override;
+  void step(const int* action, StepResult& out) noexcept override { advance(action, out, true); }
+  //! Skips the observation (the costly part: the point query) unless the episode ends.
+  void step_unobserved(const int* action, StepResult& out) noexcept override {
+    advance(action, out, false);
+  }
 
   //! Default start: the scenario's logged start pose with zero steering.
   void set_start_sampler(StartSampler sampler);
@@ -142,6 +146,7 @@ public:
   const std::vector<int>& observed_point_indices() const { return observed_; }
 
 private:
+  void advance(const int* action, StepResult& out, bool observe_always) noexcept;
   WorldSet worlds_;
   EnvConfig config_;
   StartSampler sampler_;

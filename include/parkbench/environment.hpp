@@ -78,6 +78,10 @@ public:
   //! Applies one action (action_space().heads integers). Hot path: never throws, no allocation.
   //! An out-of-range action index is clamped into range.
   virtual void step(const int* action, StepResult& out) = 0;
+  //! As step(), except that `out.observation` may be left stale unless the step ends the
+  //! episode: for wrappers that overwrite it anyway (ActionChunking's inner sub-steps), so that
+  //! an env can skip building it. Everything else in `out` is as step() would give.
+  virtual void step_unobserved(const int* action, StepResult& out) { step(action, out); }
 
   // Conveniences for users and tests (they allocate).
   StepResult reset(std::optional<std::uint64_t> seed = std::nullopt,

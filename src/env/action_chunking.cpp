@@ -57,7 +57,11 @@ void ActionChunking::step(const int* action, StepResult& out) {
   bool any_idle = false;
   int executed = 0;
   for (int k = 0; k < config_.horizon; ++k) {
-    inner_->step(action + k * stride, out);
+    // Only the last sub-step's observation is returned: the others need not be built.
+    if (k + 1 < config_.horizon)
+      inner_->step_unobserved(action + k * stride, out);
+    else
+      inner_->step(action + k * stride, out);
     // Summing the inner counts keeps nested wrappers right; a plain env reports 1 (or 0 if it
     // does not fill the field, which still is one primitive).
     executed += out.info.primitive_steps > 0 ? out.info.primitive_steps : 1;

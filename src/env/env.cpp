@@ -128,7 +128,7 @@ void ParkingEnv::reset(std::optional<std::uint64_t> seed, const ResetOptions& op
   out.info = last_info_;
 }
 
-void ParkingEnv::step(const int* action, StepResult& out) noexcept {
+void ParkingEnv::advance(const int* action, StepResult& out, bool observe_always) noexcept {
   if (last_terminated_ || last_truncated_) {
     // After the episode ended: a no-op replaying the terminal result until reset().
     observe(out.observation);
@@ -198,7 +198,7 @@ void ParkingEnv::step(const int* action, StepResult& out) noexcept {
   info.pivots = pivots_;
   info.scenario_index = scenario_index_;
 
-  observe(out.observation);
+  if (observe_always || terminated || truncated) observe(out.observation);
   out.reward = reward;
   out.terminated = terminated;
   out.truncated = truncated;

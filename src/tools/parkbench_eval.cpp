@@ -284,6 +284,7 @@ int run(int argc, char** argv) {
                   (c.metrics.success ? "" : " (failed)");
       svg.path = c.plan.path;
       svg.footprints_every_m = 2.0;
+      svg.draw_points = false;  // the polylines show the same contours at a fraction of the size
       parkbench::render::save_svg(parkbench::render::scenario_svg(shown, svg),
                                   fs::path(*svg_dir) / (stem + ".svg"));
     }

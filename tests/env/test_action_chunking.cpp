@@ -237,3 +237,34 @@ TEST_CASE("On ParkingEnv: one chunk equals h plain steps, bit for bit", "[chunki
   REQUIRE(inner != nullptr);
   CHECK(inner->state().pose.x == plain.state().pose.x);
 }
+
+TEST_CASE("ParkingEnv::step_unobserved: same step, observation only when the episode ends",
+          "[chunking][data]") {
+  const auto files = test::json_files(test::shared_dir());
+  REQUIRE(!files.empty());
+  const EnvConfig config;
+  const WorldSet worlds = make_worlds({load_scenario(files.front())}, config);
+  ParkingEnv observed(worlds, config), unobserved(worlds, config);
+  StepResult a, b;
+  observed.reset(std::uint64_t {5}, {}, a);
+  unobserved.reset(std::uint64_t {5}, {}, b);
+  const std::vector<float> stale = b.observation.points;
+  Rng rng(8);
+  bool ended = false;
+  for (int t = 0; t < 2000 && !ended; ++t) {
+    const int action = static_cast<int>(rng.below(8));
+    observed.step(&action, a);
+    unobserved.step_unobserved(&action, b);
+    REQUIRE(b.reward == a.reward);
+    REQUIRE(b.info.steps == a.info.steps);
+    REQUIRE(unobserved.state().pose.x == observed.state().pose.x);
+    ended = a.terminated || a.truncated;
+    REQUIRE((b.terminated || b.truncated) == ended);
+    if (ended) {
+      REQUIRE(b.observation.points == a.observation.points);  // built at the end
+    } else {
+      REQUIRE(b.observation.points == stale);  // left alone before
+    }
+  }
+  CHECK(ended);
+}
