@@ -36,7 +36,7 @@ done
   echo
   echo "## Attention maps"
   echo
-  echo "Cross-attention weights (mean over the 2 heads) over the 64 observed points, the 20"
+  echo "Cross-attention weights (mean over the 2 heads) over the observed points (one per non-empty sector, up to 64), the 20"
   echo "heaviest ringed; the magenta car is the ego at that decision."
   echo
   for f in "${attention[@]}"; do echo "![$f]($f)"; done
