@@ -4,7 +4,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include "parkbench/scenario.hpp"
 
 namespace parkbench::test {
 
@@ -24,6 +27,16 @@ inline std::vector<std::filesystem::path> json_files(const std::filesystem::path
     if (entry.path().extension() == ".json") files.push_back(entry.path());
   std::sort(files.begin(), files.end());
   return files;
+}
+
+//! A scene of bare obstacle points (no polylines), start at the origin, target at (5, 1, 0.5).
+inline Scenario scenario_with_points(std::vector<Point2> points) {
+  Scenario s;
+  s.name = "points";
+  s.start = {0.0, 0.0, 0.0};
+  s.target = {5.0, 1.0, 0.5};
+  s.obstacle_points = std::move(points);
+  return s;
 }
 
 }  // namespace parkbench::test

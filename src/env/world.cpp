@@ -72,6 +72,15 @@ struct World::PointGrid {
     }
   }
 
+  //! True when some point may lie within `range` of p: p and range are valid and the points'
+  //! box is within reach (which also keeps the callers' cell arithmetic bounded).
+  bool in_reach(const Point2& p, double range) const {
+    if (ids.empty() || !(range >= 0.0) || !std::isfinite(p.x) || !std::isfinite(p.y)) return false;
+    const double gap_x = std::max({origin_x - p.x, p.x - max_x, 0.0});
+    const double gap_y = std::max({origin_y - p.y, p.y - max_y, 0.0});
+    return gap_x * gap_x + gap_y * gap_y <= range * range;
+  }
+
   int cell_index(double x, double y) const {
     const int cx = std::clamp(static_cast<int>((x - origin_x) / kPointCell_m), 0, nx - 1);
     const int cy = std::clamp(static_cast<int>((y - origin_y) / kPointCell_m), 0, ny - 1);
@@ -102,14 +111,8 @@ void World::nearest_points(const Point2& p, double range, int max_count,
                            std::vector<int>& out) const {
   out.clear();
   const PointGrid& g = *grid_;
-  if (g.ids.empty() || max_count <= 0 || !(range >= 0.0) || !std::isfinite(p.x) ||
-      !std::isfinite(p.y))
-    return;
-  // Nothing within range of the points' box: also keeps the cell arithmetic below bounded.
-  const double gap_x = std::max({g.origin_x - p.x, p.x - g.max_x, 0.0});
-  const double gap_y = std::max({g.origin_y - p.y, p.y - g.max_y, 0.0});
+  if (max_count <= 0 || !g.in_reach(p, range)) return;
   const double range2 = range * range;
-  if (gap_x * gap_x + gap_y * gap_y > range2) return;
 
   // Thread-local scratch: the World is shared read-only between threads. It is reserved for
   // every point of the scene, so once a thread has queried its largest scene it never allocates.
@@ -193,14 +196,10 @@ void World::sector_points(const Point2& p, const Point2& center, double heading_
                           int sectors, std::vector<int>& out) const {
   out.clear();
   const PointGrid& g = *grid_;
-  if (g.ids.empty() || sectors <= 0 || !(range >= 0.0) || !std::isfinite(p.x) ||
-      !std::isfinite(p.y) || !std::isfinite(center.x) || !std::isfinite(center.y) ||
-      !std::isfinite(heading_rad))
+  if (sectors <= 0 || !g.in_reach(p, range) || !std::isfinite(center.x) ||
+      !std::isfinite(center.y) || !std::isfinite(heading_rad))
     return;
-  const double gap_x = std::max({g.origin_x - p.x, p.x - g.max_x, 0.0});
-  const double gap_y = std::max({g.origin_y - p.y, p.y - g.max_y, 0.0});
   const double range2 = range * range;
-  if (gap_x * gap_x + gap_y * gap_y > range2) return;
 
   // Best (squared distance to the centre, index) per sector; thread-local as in nearest_points.
   thread_local std::vector<Candidate> best;

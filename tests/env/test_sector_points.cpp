@@ -12,6 +12,7 @@
 #include "test_support.hpp"
 
 using namespace parkbench;
+using test::scenario_with_points;
 
 namespace {
 
@@ -36,15 +37,6 @@ std::vector<int> brute_sectors(const std::vector<Point2>& pts, const Point2& p,
   for (const auto& b : best)
     if (b.second >= 0) out.push_back(b.second);
   return out;
-}
-
-Scenario scenario_with_points(std::vector<Point2> points) {
-  Scenario s;
-  s.name = "points";
-  s.start = {0.0, 0.0, 0.0};
-  s.target = {5.0, 1.0, 0.5};
-  s.obstacle_points = std::move(points);
-  return s;
 }
 
 }  // namespace

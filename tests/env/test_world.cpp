@@ -12,6 +12,7 @@
 #include "test_support.hpp"
 
 using namespace parkbench;
+using test::scenario_with_points;
 
 namespace {
 
@@ -29,15 +30,6 @@ std::vector<int> brute_nearest(const std::vector<Point2>& pts, const Point2& p, 
   for (std::size_t i = 0; i < all.size() && static_cast<int>(i) < max_count; ++i)
     out.push_back(all[i].second);
   return out;
-}
-
-Scenario scenario_with_points(std::vector<Point2> points) {
-  Scenario s;
-  s.name = "points";
-  s.start = {0.0, 0.0, 0.0};
-  s.target = {5.0, 1.0, 0.5};
-  s.obstacle_points = std::move(points);
-  return s;
 }
 
 }  // namespace
