@@ -124,9 +124,13 @@ std::string format_table(const std::vector<TableRow>& rows) {
         columns ? r.method + " | " + (r.cl.empty() ? "-" : r.cl) + " | " +
                       (r.chunking.empty() ? "-" : r.chunking)
                 : r.method;
-    std::snprintf(line, sizeof line, "| %s | %.1f | %.*f | %.1f | %.1f |\n", method.c_str(),
-                  100.0 * s.success_rate, s.mean_time_s < 0.1 ? 4 : 2, s.mean_time_s,
-                  s.mean_distance_m, s.mean_pivots);
+    if (s.n > 0 && s.successes == 0)  // no successful case: the means do not exist
+      std::snprintf(line, sizeof line, "| %s | %.1f | - | - | - |\n", method.c_str(),
+                    100.0 * s.success_rate);
+    else
+      std::snprintf(line, sizeof line, "| %s | %.1f | %.*f | %.1f | %.1f |\n", method.c_str(),
+                    100.0 * s.success_rate, s.mean_time_s < 0.1 ? 4 : 2, s.mean_time_s,
+                    s.mean_distance_m, s.mean_pivots);
     out += line;
   }
   return out;

@@ -152,6 +152,13 @@ TEST_CASE("paper-layout table with CL and Chunking columns, from saved reports",
   CHECK_THAT(table, Catch::StartsWith("| Method | CL | Chunking | Succ. (%) | Time (s) |"));
   CHECK_THAT(table, Catch::Contains("| PPO (ours) | yes | h = 4 | 98.0 | 0.0031 | 18.3 | 2.0 |"));
   CHECK_THAT(table, Catch::Contains("| Hybrid A* | - | - | 98.0 |"));
+  eval::Summary none;
+  none.n = 51;
+  CHECK_THAT(eval::format_table({{"PPO", none}}), Catch::Contains("| PPO | 0.0 | - | - | - |"));
+  eval::Summary paper;  // a row typed in from a paper: no case count
+  paper.success_rate = 0.922;
+  paper.mean_time_s = 0.2;
+  CHECK_THAT(eval::format_table({{"paper", paper}}), Catch::Contains("| paper | 92.2 | 0.20 |"));
 
   io::write_file_atomically(dir / "bad.json", "{\"n\": 51, \"success_rate\": 1.5}");
   CHECK_THROWS_WITH(eval::load_report_summary(dir / "bad.json"), Catch::Contains("bad.json"));
