@@ -18,7 +18,7 @@ reports=(out/hybrid_astar.json)
 if [ -f models/ppo_cl_chunk/policy.pbck ]; then
   # One thread: each case's time is the whole policy rollout on one core.
   build/bin/parkbench_eval --planner rl --policy models/ppo_cl_chunk/policy.pbck \
-    --scenarios "$scenarios" --label "PPO (ours)" --json out/rl.json --svg-dir out/rl_svg
+    --scenarios "$scenarios" --label "PPO + CL + chunking (ours)" --json out/rl.json --svg-dir out/rl_svg
   reports+=(out/rl.json)
 fi
 echo
