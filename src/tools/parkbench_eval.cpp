@@ -31,6 +31,8 @@ using nlohmann::json;
 
 namespace {
 
+constexpr const char* kShippedPolicy = "models/ppo_cl_chunk/policy.pbck";
+
 constexpr const char* kUsage = R"(usage: parkbench_eval --planner NAME [options]
 
 Plans every scenario of a folder from its logged start pose and reports success rate, planning
@@ -39,7 +41,8 @@ time, travel distance and pivots (means over successful cases), as the paper's T
 options:
   --planner NAME       planner to run (see --list-planners); default hybrid_astar
   --config FILE        planner config, JSON (keys as in the config struct)
-  --policy FILE        RL planner: the checkpoint or exported policy (config key "policy")
+  --policy FILE        RL planner: the checkpoint or exported policy (config key "policy");
+                       default models/ppo_cl_chunk/policy.pbck, the shipped one
   --preset NAME        named planner config, e.g. default or paper_new (Hybrid A*)
   --set K=V[,K=V..]    override config keys, values in JSON (nested keys with '/':
                        --set xy_resolution_m=1.0,vehicle/max_steer_deg=30)
@@ -155,6 +158,13 @@ int run(int argc, char** argv) {
   if (const auto set = args.get("set")) apply_overrides(config, *set);
   // --planner rl --policy FILE: shorthand for the RL planner's {"policy": FILE}.
   if (const auto policy = args.get("policy")) config["policy"] = *policy;
+  // Without a policy the RL planner uses the shipped one (run from the repository root).
+  if (planner_name == "rl" && !config.contains("policy")) {
+    if (!fs::exists(kShippedPolicy))
+      throw parkbench::Error(std::string("--planner rl: no --policy given and the shipped policy ") +
+                             kShippedPolicy + " is not here (run from the repository root)");
+    config["policy"] = kShippedPolicy;
+  }
   // Build one planner up front, so that a bad config fails before any scenario is loaded.
   const std::string config_source = args.get_or("config", "the command line");
   try {

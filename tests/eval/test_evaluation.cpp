@@ -228,5 +228,19 @@ TEST_CASE("parkbench_eval CLI", "[evaluation][cli]") {
   CHECK(std::system((base + " --preset nope" + quiet).c_str()) != 0);
   CHECK(std::system((base + " --threads x" + quiet).c_str()) != 0);
   CHECK(std::system((exe.string() + " --scenarios /nonexistent/dir" + quiet).c_str()) != 0);
+  CHECK(std::system((base + " --repeat 2" + quiet).c_str()) != 0);
+  CHECK_THAT(io::read_file(dir / "out.txt"), Catch::Contains("without a perturbation"));
+  CHECK(std::system((base + " --perturb-start 0.3" + quiet).c_str()) != 0);
+  CHECK_THAT(io::read_file(dir / "out.txt"), Catch::Contains("expected M,DEG"));
+  CHECK(std::system((base + " --spawn-stage 8" + quiet).c_str()) != 0);
+  CHECK_THAT(io::read_file(dir / "out.txt"), Catch::Contains("--spawn-stage"));
+  // --planner rl without --policy runs the shipped policy (the tests run in the source tree).
+  if (std::filesystem::exists("models/ppo_cl_chunk/policy.pbck")) {
+    REQUIRE(std::system((base + " --planner rl --json " + (dir / "rl.json").string() + quiet).c_str()) == 0);
+    const json rl = json::parse(io::read_file(dir / "rl.json"));
+    CHECK(rl["planner"] == "rl");
+    CHECK(rl["chunking"] == "✓ (h = 4, sequence)");
+    CHECK(rl["cl"] == "✓");
+  }
   std::filesystem::remove_all(dir);
 }
