@@ -146,9 +146,8 @@ std::string line_plot_svg(const LinePlot& plot) {
   std::size_t longest = 0;
   for (const LineSeries& s : plot.series) longest = std::max(longest, s.name.size());
   const double legend_w = std::max(152.0, 40.0 + 7.0 * static_cast<double>(longest));  // ~7 px a glyph at 12 px
-  // Top right, below the marker labels, or bottom right.
-  const double legend_top = plot.legend_bottom ? top + h - legend_h - 2.0
-                                               : top + (plot.markers.empty() ? 2.0 : 44.0);
+  // Top right, below the marker labels.
+  const double legend_top = top + (plot.markers.empty() ? 2.0 : 44.0);
   if (!plot.series.empty())
     svg.add("<rect class=\"legend-box\" x=\"" + num(left + w - legend_w - 4.0) + "\" y=\"" + num(legend_top) +
             "\" width=\"" + num(legend_w) + "\" height=\"" + num(legend_h) +

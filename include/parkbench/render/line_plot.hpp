@@ -26,7 +26,6 @@ struct LinePlot {
   std::vector<LineSeries> series;
   std::vector<VerticalMarker> markers;
   double y_min {0.0}, y_max {0.0};   //!< fixed y range when y_min < y_max, else automatic
-  bool legend_bottom {false};        //!< legend bottom right instead of top right (rising curves)
   double width_px {800.0};
   double height_px {450.0};
 };
