@@ -67,10 +67,12 @@ EvalReport evaluate(const std::vector<Scenario>& scenarios, const PlannerFactory
         const Scenario& logged = scenarios[i];
         CaseResult& out = report.cases[i];
         out.scenario = logged.name;
+        // Judged against every obstacle of the scenario, whatever subset the planner used; a
+        // perturbation only moves the start, so the same checker serves it.
+        const CollisionChecker all(logged, options.criteria.vehicle, options.criteria.collision);
         std::optional<PerturbedCase> perturbed;
         if (options.perturbation.active())
-          perturbed = perturb(logged, options.perturbation, case_key(logged.name),
-                              options.criteria.vehicle, options.criteria.collision);
+          perturbed = perturb(logged, options.perturbation, case_key(logged.name), all);
         const Scenario& s = perturbed ? perturbed->truth : logged;
         out.start = s.start;
         out.start_kept = perturbed && perturbed->start_kept;
@@ -78,8 +80,6 @@ EvalReport evaluate(const std::vector<Scenario>& scenarios, const PlannerFactory
         out.plan = planner.plan(perturbed ? perturbed->perceived : s, options.plan);
         const double time_s =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        // Judged against every obstacle of the scenario, whatever subset the planner used.
-        const CollisionChecker all(s, options.criteria.vehicle, options.criteria.collision);
         out.metrics = evaluate_case(s, out.plan, time_s, all, options.criteria);
         std::lock_guard<std::mutex> lock(mutex);
         ++done;

@@ -29,6 +29,11 @@ void Perturbation::validate() const {
 
 PerturbedCase perturb(const Scenario& scenario, const Perturbation& p, std::uint64_t case_index,
                       const VehicleParams& vehicle, const CollisionConfig& collision) {
+  return perturb(scenario, p, case_index, CollisionChecker(scenario, vehicle, collision));
+}
+
+PerturbedCase perturb(const Scenario& scenario, const Perturbation& p, std::uint64_t case_index,
+                      const CollisionChecker& checker) {
   p.validate();
   // Separate streams for the start and the points, so adding noise leaves the starts unchanged.
   Rng start_rng(p.seed * 0x9E3779B97F4A7C15ULL + 2 * case_index + 1);
@@ -36,7 +41,6 @@ PerturbedCase perturb(const Scenario& scenario, const Perturbation& p, std::uint
   PerturbedCase out;
   out.truth = scenario;
   if (p.shifts_start()) {
-    const CollisionChecker checker(scenario, vehicle, collision);
     const double dpsi = deg_to_rad(p.start_heading_deg);
     out.start_kept = true;
     while (out.start_draws < kMaxStartDraws) {
@@ -54,7 +58,7 @@ PerturbedCase perturb(const Scenario& scenario, const Perturbation& p, std::uint
   }
   out.perceived = out.truth;
   if (p.changes_points()) {
-    const Footprint footprint(vehicle);
+    const Footprint& footprint = checker.footprint();
     out.perceived.obstacles.clear();
     std::vector<Point2>& points = out.perceived.obstacle_points;
     points.clear();

@@ -37,5 +37,8 @@ struct PerturbedCase {
 PerturbedCase perturb(const Scenario& scenario, const Perturbation& perturbation,
                       std::uint64_t case_index, const VehicleParams& vehicle = {},
                       const CollisionConfig& collision = {});
+//! The same with the true scene's checker already built (its footprint is the vehicle's).
+PerturbedCase perturb(const Scenario& scenario, const Perturbation& perturbation,
+                      std::uint64_t case_index, const CollisionChecker& truth);
 
 }  // namespace parkbench::eval
