@@ -4,6 +4,7 @@
 // growing distance and heading perturbation, plus the scheduler that promotes between them.
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,11 @@ enum class StartMode {
   RolloutHeading,  //!< stages 1-2: pose and heading exactly as the rollout left them
   SampledHeading,  //!< stages 3-7: rollout position, heading resampled around the target's
   LoggedStart,     //!< stage 8: the scenario's logged start pose
+  //! Not in the paper: a state of one of the scenario's demonstrations (DemonstrationStates),
+  //! with a share of the demonstration left to drive drawn in [min_share, max_share]: a reverse
+  //! curriculum along expert paths. Scenarios without a demonstration fall back to
+  //! RolloutHeading with the stage's distance and heading fields.
+  Demonstration,
 };
 const char* to_string(StartMode mode);
 
@@ -29,6 +35,8 @@ struct CurriculumStage {
   double max_heading_deg{20.0};    //!< heading deviation bound: the sampling range (±) for
                                    //!< SampledHeading, an accept limit for RolloutHeading [deg]
   int max_episode_steps{100};      //!< episode limit in this stage [primitive steps]
+  double min_share{0.0};           //!< Demonstration: least share of the demonstration left
+  double max_share{1.0};           //!< Demonstration: most share left (1: its start)
   void validate(int stage) const;  //!< `stage` (1-based) names it in messages
 };
 
@@ -92,13 +100,27 @@ struct SpawnInfo {
 VehicleState rollout_from_target(const World& world, const CurriculumStage& stage,
                                  const RolloutConfig& config, Rng& rng, SpawnInfo* info = nullptr);
 
+//! For StartMode::Demonstration: per scenario (index into the env's WorldSet), the state
+//! sequences of its demonstrations, each from its start to the state before the goal step.
+using DemonstrationStates = std::vector<std::vector<std::vector<VehicleState>>>;
+
+//! A Demonstration-mode start: a demonstration of `scenario_index` drawn uniformly, then a state
+//! on it with share s ~ U[stage.min_share, stage.max_share] of its steps left to drive. Falls
+//! back to rollout_from_target (as RolloutHeading) when `demos` has none for the scenario.
+VehicleState demonstration_start(const World& world, int scenario_index, const CurriculumStage& stage,
+                                 const RolloutConfig& config, const DemonstrationStates* demos,
+                                 Rng& rng);
+
 //! A StartSampler (for ParkingEnv::set_start_sampler) spawning as stage `stage` (1-based),
-//! with the config's replay fraction. Stateless: safe to share between envs and threads.
-StartSampler make_start_sampler(const CurriculumConfig& config, int stage);
+//! with the config's replay fraction; `demos` serves Demonstration stages. Stateless: safe to
+//! share between envs and threads.
+StartSampler make_start_sampler(const CurriculumConfig& config, int stage,
+                                std::shared_ptr<const DemonstrationStates> demos = nullptr);
 
 //! Sets env's start sampler and max_episode_steps for `stage` (1-based). The sampler acts from
 //! the next reset on, the step limit at once.
-void apply_curriculum_stage(ParkingEnv& env, const CurriculumConfig& config, int stage);
+void apply_curriculum_stage(ParkingEnv& env, const CurriculumConfig& config, int stage,
+                            std::shared_ptr<const DemonstrationStates> demos = nullptr);
 
 //! The ParkingEnv inside `env` (itself, or under ActionChunking wrappers), or nullptr.
 ParkingEnv* find_parking_env(Environment& env);
@@ -151,7 +173,11 @@ public:
   //! Applies the current stage to every ParkingEnv of `envs` (found through wrappers);
   //! throws parkbench::Error if some env has none.
   void apply(VectorEnv& envs) const;
-  void apply(ParkingEnv& env) const { apply_curriculum_stage(env, config_, stage_); }
+  void apply(ParkingEnv& env) const { apply_curriculum_stage(env, config_, stage_, demos_); }
+  //! The demonstrations Demonstration stages spawn on (from the next apply() on).
+  void set_demonstrations(std::shared_ptr<const DemonstrationStates> demos) {
+    demos_ = std::move(demos);
+  }
 
   CurriculumState state() const;
   //! Throws parkbench::Error on a state that does not fit this config.
@@ -169,6 +195,7 @@ private:
   int count_{0};
   int successes_{0};
   std::function<void(const PromotionEvent&)> on_promote_;
+  std::shared_ptr<const DemonstrationStates> demos_;
 };
 
 }  // namespace parkbench

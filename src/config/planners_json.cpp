@@ -58,4 +58,33 @@ void from_json(const json& j, HybridAStarConfig& c) {
   c.validate();
 }
 
+void to_json(json& j, const PrimitiveSearchConfig& c) {
+  j = json {{"xy_resolution_m", c.xy_resolution_m},
+            {"yaw_resolution_deg", c.yaw_resolution_deg},
+            {"move_repeat", c.move_repeat},
+            {"step_cost", c.step_cost},
+            {"reverse_factor", c.reverse_factor},
+            {"switch_cost", c.switch_cost},
+            {"heuristic_weight", c.heuristic_weight},
+            {"heuristic_clearance_m", c.heuristic_clearance_m},
+            {"heuristic_resolution_m", c.heuristic_resolution_m},
+            {"max_expansions", c.max_expansions}};
+}
+
+void from_json(const json& j, PrimitiveSearchConfig& c) {
+  detail::ConfigReader r(j, "PrimitiveSearchConfig");
+  r.read("xy_resolution_m", c.xy_resolution_m);
+  r.read("yaw_resolution_deg", c.yaw_resolution_deg);
+  r.read("move_repeat", c.move_repeat);
+  r.read("step_cost", c.step_cost);
+  r.read("reverse_factor", c.reverse_factor);
+  r.read("switch_cost", c.switch_cost);
+  r.read("heuristic_weight", c.heuristic_weight);
+  r.read("heuristic_clearance_m", c.heuristic_clearance_m);
+  r.read("heuristic_resolution_m", c.heuristic_resolution_m);
+  r.read("max_expansions", c.max_expansions);
+  r.finish();
+  c.validate();
+}
+
 }  // namespace parkbench

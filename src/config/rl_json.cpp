@@ -51,7 +51,8 @@ constexpr std::pair<const char*, ChunkMode> kChunkModes[] = {{"sequence", ChunkM
 constexpr std::pair<const char*, StartMode> kStartModes[] = {
     {"rollout_heading", StartMode::RolloutHeading},
     {"sampled_heading", StartMode::SampledHeading},
-    {"logged_start", StartMode::LoggedStart}};
+    {"logged_start", StartMode::LoggedStart},
+    {"demonstration", StartMode::Demonstration}};
 constexpr std::pair<const char*, PromotionRule> kRules[] = {
     {"success_rate", PromotionRule::SuccessRate}, {"fixed_schedule", PromotionRule::FixedSchedule}};
 constexpr std::pair<const char*, rl::Activation> kActivations[] = {
@@ -79,6 +80,10 @@ void to_json(json& j, const CurriculumStage& v) {
   j = json {{"mode", name_of(v.mode, kStartModes)}, {"min_distance_m", v.min_distance_m},
             {"max_distance_m", v.max_distance_m}, {"max_heading_deg", v.max_heading_deg},
             {"max_episode_steps", v.max_episode_steps}};
+  if (v.mode == StartMode::Demonstration) {
+    j["min_share"] = v.min_share;
+    j["max_share"] = v.max_share;
+  }
 }
 void from_json(const json& j, CurriculumStage& v) {
   parkbench::detail::ConfigReader r(j, "stage");
@@ -87,6 +92,8 @@ void from_json(const json& j, CurriculumStage& v) {
   r.read("max_distance_m", v.max_distance_m);
   r.read("max_heading_deg", v.max_heading_deg);
   r.read("max_episode_steps", v.max_episode_steps);
+  r.read("min_share", v.min_share);
+  r.read("max_share", v.max_share);
   r.finish();
 }
 
@@ -222,6 +229,7 @@ void to_json(json& j, const TrainConfig& v) {
             {"seed", v.seed},
             {"checkpoint_every", v.checkpoint_every},
             {"start_stage", v.start_stage}};
+  if (!v.demonstrations.empty()) j["demonstrations"] = v.demonstrations;
 }
 void from_json(const json& j, TrainConfig& v) {
   parkbench::detail::ConfigReader r(j, "train");
@@ -236,6 +244,7 @@ void from_json(const json& j, TrainConfig& v) {
   read_integer(r, "seed", v.seed, "train");
   r.read("checkpoint_every", v.checkpoint_every);
   r.read("start_stage", v.start_stage);
+  r.read("demonstrations", v.demonstrations);
   r.finish();
   v.validate();
 }

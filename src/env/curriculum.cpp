@@ -40,6 +40,8 @@ const char* to_string(StartMode mode) {
       return "sampled_heading";
     case StartMode::LoggedStart:
       return "logged_start";
+    case StartMode::Demonstration:
+      return "demonstration";
   }
   return "unknown";
 }
@@ -59,8 +61,12 @@ std::vector<CurriculumStage> default_curriculum_stages() {
 void CurriculumStage::validate(int stage) const {
   const std::string owner = "CurriculumConfig.stages[" + std::to_string(stage - 1) + "]";
   require(mode == StartMode::RolloutHeading || mode == StartMode::SampledHeading ||
-              mode == StartMode::LoggedStart,
+              mode == StartMode::LoggedStart || mode == StartMode::Demonstration,
           owner, "mode", static_cast<int>(mode), "unknown start mode");
+  require(std::isfinite(min_share) && min_share >= 0.0 && min_share <= 1.0, owner, "min_share",
+          min_share, "must be in [0, 1]");
+  require(std::isfinite(max_share) && max_share >= min_share && max_share <= 1.0, owner,
+          "max_share", max_share, "must be in [min_share, 1]");
   require(max_episode_steps > 0, owner, "max_episode_steps", max_episode_steps, "must be > 0");
   if (mode == StartMode::LoggedStart) return;
   require(std::isfinite(min_distance_m) && min_distance_m > 0.0, owner, "min_distance_m",
@@ -118,21 +124,43 @@ void CurriculumConfig::validate() const {
   }
 }
 
-StartSampler make_start_sampler(const CurriculumConfig& config, int stage) {
+VehicleState demonstration_start(const World& world, int scenario_index, const CurriculumStage& stage,
+                                 const RolloutConfig& config, const DemonstrationStates* demos,
+                                 Rng& rng) {
+  if (!demos || scenario_index < 0 || scenario_index >= static_cast<int>(demos->size()) ||
+      (*demos)[static_cast<std::size_t>(scenario_index)].empty()) {
+    CurriculumStage fallback = stage;
+    fallback.mode = StartMode::RolloutHeading;
+    return rollout_from_target(world, fallback, config, rng);
+  }
+  const auto& list = (*demos)[static_cast<std::size_t>(scenario_index)];
+  const auto& states = list[static_cast<std::size_t>(rng.below(list.size()))];
+  const double share = rng.uniform(stage.min_share, stage.max_share);
+  // share 1 is the start (index 0); share 0 the last state before the goal step.
+  const auto last = static_cast<double>(states.size() - 1);
+  const auto index = static_cast<std::size_t>(std::lround((1.0 - share) * last));
+  return states[std::min(index, states.size() - 1)];
+}
+
+StartSampler make_start_sampler(const CurriculumConfig& config, int stage,
+                                std::shared_ptr<const DemonstrationStates> demos) {
   config.validate();
   require(stage >= 1 && stage <= static_cast<int>(config.stages.size()), "make_start_sampler",
           "stage", stage, "out of range");
   const std::size_t index = static_cast<std::size_t>(stage - 1);
-  return [stages = config.stages, rollout = config.rollout, replay = config.replay_fraction, index](
-             const World& world, int /*scenario_index*/, Rng& rng) {
+  return [stages = config.stages, rollout = config.rollout, replay = config.replay_fraction, index,
+          demos = std::move(demos)](const World& world, int scenario_index, Rng& rng) {
     std::size_t s = index;
     if (s > 0 && replay > 0.0 && rng.uniform() < replay) s = static_cast<std::size_t>(rng.below(s));
+    if (stages[s].mode == StartMode::Demonstration)
+      return demonstration_start(world, scenario_index, stages[s], rollout, demos.get(), rng);
     return rollout_from_target(world, stages[s], rollout, rng);
   };
 }
 
-void apply_curriculum_stage(ParkingEnv& env, const CurriculumConfig& config, int stage) {
-  env.set_start_sampler(make_start_sampler(config, stage));
+void apply_curriculum_stage(ParkingEnv& env, const CurriculumConfig& config, int stage,
+                            std::shared_ptr<const DemonstrationStates> demos) {
+  env.set_start_sampler(make_start_sampler(config, stage, std::move(demos)));
   env.set_max_episode_steps(config.stages[static_cast<std::size_t>(stage - 1)].max_episode_steps);
 }
 

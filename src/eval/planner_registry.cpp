@@ -10,6 +10,7 @@
 #include "parkbench/error.hpp"
 #include "parkbench/io/config_json.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
+#include "parkbench/planners/primitive_search.hpp"
 #include "parkbench/planners/rl_planner.hpp"
 
 namespace parkbench {
@@ -23,6 +24,25 @@ std::vector<PlannerEntry> builtin_planners() {
          HybridAStarConfig c;
          if (!config.is_null()) from_json(config, c);
          return std::make_unique<HybridAStar>(c);
+       }},
+      {"primitive_astar",
+       "A* over the env's 8 primitives (the demonstration expert); config: its keys + \"env\"",
+       [](const nlohmann::json& config) -> std::unique_ptr<Planner> {
+         PrimitiveSearchConfig c;
+         EnvConfig env;
+         if (!config.is_null()) {
+           nlohmann::json rest = config;
+           if (rest.is_object() && rest.contains("env")) {
+             try {
+               from_json(rest.at("env"), env);
+             } catch (const Error& e) {
+               throw Error("config key 'env': " + std::string(e.what()).substr(12));
+             }
+             rest.erase("env");
+           }
+           from_json(rest, c);
+         }
+         return std::make_unique<PrimitiveAStar>(c, env);
        }},
       {"rl", "learned PPO policy (paper section 3); config {\"policy\": FILE.pbck}",
        [](const nlohmann::json& config) -> std::unique_ptr<Planner> {

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "parkbench/error.hpp"
+#include "parkbench/rl/demonstration.hpp"
 #include "parkbench/rl/network_io.hpp"
 
 namespace parkbench::rl {
@@ -71,6 +72,9 @@ Trainer::Trainer(const TrainConfig& config, WorldSet worlds)
     s.stage = stage;
     curriculum_.restore(s);
   }
+  if (!config_.demonstrations.empty())
+    curriculum_.set_demonstrations(std::make_shared<const DemonstrationStates>(demonstration_states(
+        load_demonstrations(config_.demonstrations), worlds_, config_.env)));
   curriculum_.set_promotion_callback([this](const PromotionEvent& e) { promotions_.push_back(e); });
   envs_->set_episode_callback(
       [this](const EpisodeStats& stats, const StepInfo&) { on_episode(stats); });

@@ -2,8 +2,12 @@
 // (paper appendix F, Algorithm 1). See docs/training.md.
 //
 //   parkbench_train --scenarios DIR --config FILE --out RUN_DIR [--resume] [--threads N]
-//                   [--seed S] [--total-steps N] [--verbose]
+//                   [--seed S] [--total-steps N] [--demos FILE [--bc-epochs N] [--bc-lr X]
+//                   [--bc-only]] [--verbose]
 //
+// With --demos (and not --resume), the network is first behaviour-cloned on the demonstrations
+// (rl/behaviour_cloning.hpp): RUN_DIR/bc.csv has one row per epoch and RUN_DIR/bc_policy.pbck
+// the cloned policy; PPO then fine-tunes it.
 // Writes RUN_DIR/config.json (the full effective config), progress.csv (one row per update),
 // learning_curve.svg (refreshed every few updates), checkpoints/update_N.pbck (atomic, every
 // checkpoint_every updates and on SIGINT/SIGTERM) and policy.pbck (the exported policy).
@@ -21,6 +25,7 @@
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/io/config_json.hpp"
 #include "parkbench/render/line_plot.hpp"
+#include "parkbench/rl/behaviour_cloning.hpp"
 #include "parkbench/rl/callbacks.hpp"
 #include "parkbench/rl/trainer.hpp"
 #include "parkbench/scenario_io.hpp"
@@ -62,12 +67,49 @@ private:
   std::vector<double> success_, returns_;
 };
 
+//! Behaviour cloning before PPO: replays the demonstrations, trains on them, writes bc.csv and
+//! bc_policy.pbck.
+void clone_demonstrations(rl::Trainer& trainer, const rl::TrainConfig& config,
+                          const WorldSet& worlds, const std::string& demos_file,
+                          const rl::BehaviourCloningConfig& bc, const fs::path& run_dir,
+                          const std::string& config_json) {
+  const std::vector<rl::Demonstration> demos = rl::load_demonstrations(demos_file);
+  std::vector<rl::ReplayFailure> failures;
+  const rl::DemoSamples samples =
+      rl::replay_demonstrations(demos, worlds, config.env, config.chunking, &failures);
+  for (const rl::ReplayFailure& f : failures)
+    spdlog::warn("demonstration {} ({}) skipped: {}", f.demo_index,
+                 demos[static_cast<std::size_t>(f.demo_index)].scenario, f.reason);
+  spdlog::info("behaviour cloning on {} decisions from {} of {} demonstrations, {} epochs",
+               samples.size(), demos.size() - failures.size(), demos.size(), bc.epochs);
+  std::string csv = "epoch,loss,action_loss,value_loss,head_accuracy,chunk_accuracy,elapsed_s\n";
+  rl::behaviour_clone(trainer.network(), samples, bc, [&](const rl::BcEpochStats& e) {
+    spdlog::info("bc epoch {}/{}  loss {:.4f}  action {:.4f}  value {:.4f}  heads right {:.3f}  "
+                 "chunks right {:.3f}  {:.1f} s  ETA {:.0f} s",
+                 e.epoch, bc.epochs, e.terms.loss, e.terms.action_loss, e.terms.value_loss,
+                 e.terms.head_accuracy, e.terms.chunk_accuracy, e.elapsed_s,
+                 e.elapsed_s / e.epoch * (bc.epochs - e.epoch));
+    csv += fmt::format("{},{},{},{},{},{},{}\n", e.epoch, e.terms.loss, e.terms.action_loss,
+                       e.terms.value_loss, e.terms.head_accuracy, e.terms.chunk_accuracy,
+                       e.elapsed_s);
+    io::write_file_atomically(run_dir / "bc.csv", csv);
+  });
+  rl::save_checkpoint(run_dir / "bc_policy.pbck", trainer.export_policy(config_json));
+  spdlog::info("cloned policy written to {}", (run_dir / "bc_policy.pbck").string());
+}
+
 int train_main(int argc, char** argv) {
-  cli::Args args(argc, argv, {"scenarios", "config", "out", "threads", "seed", "total-steps"},
-                 {"resume", "verbose"});
+  cli::Args args(argc, argv,
+                 {"scenarios", "config", "out", "threads", "seed", "total-steps", "demos",
+                  "bc-epochs", "bc-lr"},
+                 {"resume", "verbose", "bc-only"});
   if (args.help()) {
     std::cout << "usage: parkbench_train --scenarios DIR --config FILE --out RUN_DIR [--resume]\n"
-                 "                       [--threads N] [--seed S] [--total-steps N] [--verbose]\n";
+                 "                       [--threads N] [--seed S] [--total-steps N] [--verbose]\n"
+                 "                       [--demos FILE [--bc-epochs N] [--bc-lr X] [--bc-only]]\n\n"
+                 "--demos FILE   behaviour-clone the network on parkbench_demos' output before PPO\n"
+                 "               (not with --resume); --bc-epochs (default 40), --bc-lr (1e-3);\n"
+                 "               --bc-only stops after cloning\n";
     return 0;
   }
   cli::setup_logging(args.has("verbose"));
@@ -103,6 +145,17 @@ int train_main(int argc, char** argv) {
                  trainer.updates(), trainer.env_steps(), trainer.curriculum().stage());
   } else if (fs::exists(run_dir / "progress.csv")) {
     fs::remove(run_dir / "progress.csv");  // a fresh run starts a fresh log
+  }
+  if (const auto demos_file = args.get("demos"); demos_file && !args.has("resume")) {
+    rl::BehaviourCloningConfig bc;
+    bc.epochs = static_cast<int>(args.get_int("bc-epochs", bc.epochs));
+    bc.learning_rate = args.get_double("bc-lr", bc.learning_rate);
+    bc.seed = config.seed;
+    clone_demonstrations(trainer, config, make_worlds(scenarios, config.env), *demos_file, bc,
+                         run_dir, config_json);
+    if (args.has("bc-only")) return 0;
+  } else if (args.has("bc-only")) {
+    throw Error("--bc-only needs --demos FILE (and no --resume)");
   }
 
   std::signal(SIGINT, on_signal);

@@ -25,6 +25,7 @@
 #include "parkbench/env.hpp"
 #include "parkbench/error.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
+#include "parkbench/planners/primitive_search.hpp"
 #include "parkbench/scenario_io.hpp"
 #include "parkbench/vehicle.hpp"
 
@@ -131,6 +132,8 @@ void save_config(const T& value, const std::filesystem::path& file) {
 namespace parkbench {
 void to_json(nlohmann::json& j, const HybridAStarConfig& value);
 void from_json(const nlohmann::json& j, HybridAStarConfig& value);
+void to_json(nlohmann::json& j, const PrimitiveSearchConfig& value);
+void from_json(const nlohmann::json& j, PrimitiveSearchConfig& value);
 }  // namespace parkbench
 
 // ---- rl (src/config/rl_json.cpp) ----

@@ -2,6 +2,7 @@
 // Everything one training run needs (paper appendix F, Algorithm 1): the simulator, the chunking
 // wrapper, the curriculum, the network, PPO and the run's own settings.
 #include <cstdint>
+#include <string>
 
 #include "parkbench/curriculum.hpp"
 #include "parkbench/env.hpp"
@@ -27,6 +28,9 @@ struct TrainConfig {
   //! checkpoint is saved) so that a resumed run is bit-identical (docs/training.md). 0 = never.
   int checkpoint_every {50};
   int start_stage {1};                 //!< curriculum stage to begin in (1-based)
+  //! Demonstrations file (parkbench_demos) that Demonstration curriculum stages spawn on;
+  //! empty: none (those stages then fall back to rollouts).
+  std::string demonstrations {};
 
   //! Throws parkbench::Error naming the field and value; also validates the nested configs.
   void validate() const;
