@@ -193,6 +193,8 @@ void to_json(json& j, const PpoConfig& v) {
             {"clip_range_vf", optional_json(v.clip_range_vf)},
             {"normalize_advantage", v.normalize_advantage},
             {"ent_coef", v.ent_coef},
+            {"bc_coef", v.bc_coef},
+            {"bc_batch_size", v.bc_batch_size},
             {"vf_coef", v.vf_coef},
             {"max_grad_norm", v.max_grad_norm},
             {"target_kl", optional_json(v.target_kl)},
@@ -209,6 +211,8 @@ void from_json(const json& j, PpoConfig& v) {
   read_optional(r, "clip_range_vf", v.clip_range_vf, "ppo");
   r.read("normalize_advantage", v.normalize_advantage);
   r.read("ent_coef", v.ent_coef);
+  r.read("bc_coef", v.bc_coef);
+  r.read("bc_batch_size", v.bc_batch_size);
   r.read("vf_coef", v.vf_coef);
   r.read("max_grad_norm", v.max_grad_norm);
   read_optional(r, "target_kl", v.target_kl, "ppo");

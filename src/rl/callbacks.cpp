@@ -40,7 +40,12 @@ std::string format_progress(const TrainProgress& p) {
                 human_steps(p.total_env_steps).c_str(), p.steps_per_s, human_time(p.eta_s).c_str(),
                 p.success_rate, p.window, p.mean_return, p.mean_length, p.ppo.policy_loss,
                 p.ppo.value_loss, -p.ppo.entropy_loss, p.ppo.approx_kl, p.ppo.clip_fraction);
-  return buf;
+  std::string line = buf;
+  if (p.ppo.bc_loss > 0.0) {
+    std::snprintf(buf, sizeof buf, " | bc %.4f", p.ppo.bc_loss);
+    line += buf;
+  }
+  return line;
 }
 
 std::string progress_csv_header() {

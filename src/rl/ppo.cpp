@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "parkbench/error.hpp"
+#include "parkbench/rl/behaviour_cloning.hpp"
 #include "parkbench/rl/grad_clip.hpp"
 
 namespace parkbench::rl {
@@ -24,6 +25,8 @@ void PpoConfig::validate() const {
   if (clip_range_vf)
     require(*clip_range_vf > 0.0, "clip_range_vf", *clip_range_vf, "must be > 0 (or null)");
   require(ent_coef >= 0.0 && std::isfinite(ent_coef), "ent_coef", ent_coef, "must be >= 0");
+  require(bc_coef >= 0.0 && std::isfinite(bc_coef), "bc_coef", bc_coef, "must be >= 0");
+  require(bc_batch_size >= 1, "bc_batch_size", bc_batch_size, "must be >= 1");
   require(vf_coef >= 0.0 && std::isfinite(vf_coef), "vf_coef", vf_coef, "must be >= 0");
   require(max_grad_norm > 0.0, "max_grad_norm", max_grad_norm, "must be > 0");
   if (target_kl) require(*target_kl > 0.0, "target_kl", *target_kl, "must be > 0 (or null)");
@@ -123,12 +126,46 @@ void Ppo::run_shards(int phase) {
   pool_->parallel_for(kPpoShards, body);
 }
 
+void Ppo::set_demonstrations(const DemoSamples* demos) {
+  if (demos && demos->size() > 0 && demos->heads != network_.config().action_heads)
+    throw Error("Ppo::set_demonstrations: samples have " + std::to_string(demos->heads) +
+                " action heads, the network " + std::to_string(network_.config().action_heads));
+  demos_ = demos;
+}
+
+// bc_coef * d(cross-entropy)/d(parameters) on bc_batch_size demonstration samples drawn with
+// `rng`, added to the network's gradients (the actor only: the demonstrations' returns are not
+// the current policy's). Returns the minibatch's cross-entropy.
+double Ppo::add_bc_gradient(Rng& rng) {
+  const NetworkConfig& net = network_.config();
+  const int count = config_.bc_batch_size;
+  bc_batch_.resize(net, count);
+  bc_actions_.resize(static_cast<std::size_t>(count) * net.action_heads);
+  bc_returns_.assign(static_cast<std::size_t>(count), 0.0f);
+  for (int b = 0; b < count; ++b) {
+    const auto s = static_cast<std::size_t>(rng.below(static_cast<std::uint64_t>(demos_->size())));
+    bc_batch_.set(b, demos_->observations[s]);
+    std::copy_n(demos_->actions.begin() + static_cast<std::ptrdiff_t>(s) * net.action_heads,
+                net.action_heads, bc_actions_.begin() + static_cast<std::ptrdiff_t>(b) * net.action_heads);
+  }
+  network_.forward(bc_batch_, bc_cache_, bc_output_);
+  bc_dlogits_.resize(net.logits_size(), count);
+  bc_dvalues_.setZero(count);
+  const BcLossTerms terms =
+      bc_loss(count, net.action_heads, net.action_choices, bc_output_.logits.data(),
+              bc_output_.values.data(), bc_actions_.data(), bc_returns_.data(), 0.0,
+              bc_dlogits_.data(), static_cast<float*>(nullptr));
+  bc_dlogits_ *= static_cast<float>(config_.bc_coef);
+  network_.backward(bc_cache_, bc_dlogits_, bc_dvalues_);  // accumulates
+  return terms.action_loss;
+}
+
 UpdateStats Ppo::update(const RolloutBuffer& buffer, Rng& rng) {
   UpdateStats stats;
   const NetworkConfig& net = network_.config();
   const PpoLossParams params = config_.loss_params();
   const int total = buffer.size();
-  double pg_sum = 0.0, vl_sum = 0.0, ent_sum = 0.0, clip_sum = 0.0, norm_sum = 0.0;
+  double pg_sum = 0.0, vl_sum = 0.0, ent_sum = 0.0, clip_sum = 0.0, norm_sum = 0.0, bc_sum = 0.0;
   int counted = 0;
   for (int epoch = 0; epoch < config_.n_epochs && !stats.early_stopped; ++epoch) {
     buffer.shuffled_indices(rng, indices_);
@@ -192,6 +229,7 @@ UpdateStats Ppo::update(const RolloutBuffer& buffer, Rng& rng) {
       network_.zero_grad();
       for (const Shard& shard : shards_)
         if (shard.count > 0) network_.gradients() += shard.network->gradients();
+      if (demos_ && config_.bc_coef > 0.0 && demos_->size() > 0) bc_sum += add_bc_gradient(rng);
       norm_sum += clip_grad_norm(network_.gradients(), static_cast<float>(config_.max_grad_norm));
       adam_.step(network_.parameters(), network_.gradients());
       ++stats.minibatches;
@@ -205,7 +243,10 @@ UpdateStats Ppo::update(const RolloutBuffer& buffer, Rng& rng) {
     stats.entropy_loss = ent_sum / counted;
     stats.clip_fraction = clip_sum / counted;
   }
-  if (stats.minibatches) stats.grad_norm = norm_sum / stats.minibatches;
+  if (stats.minibatches) {
+    stats.grad_norm = norm_sum / stats.minibatches;
+    stats.bc_loss = bc_sum / stats.minibatches;
+  }
   stats.explained_variance = explained_variance(buffer.values(), buffer.returns());
   return stats;
 }

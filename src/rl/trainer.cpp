@@ -72,9 +72,17 @@ Trainer::Trainer(const TrainConfig& config, WorldSet worlds)
     s.stage = stage;
     curriculum_.restore(s);
   }
-  if (!config_.demonstrations.empty())
-    curriculum_.set_demonstrations(std::make_shared<const DemonstrationStates>(demonstration_states(
-        load_demonstrations(config_.demonstrations), worlds_, config_.env)));
+  if (!config_.demonstrations.empty()) {
+    const std::vector<Demonstration> demos = load_demonstrations(config_.demonstrations);
+    curriculum_.set_demonstrations(std::make_shared<const DemonstrationStates>(
+        demonstration_states(demos, worlds_, config_.env)));
+    if (config_.ppo.bc_coef > 0.0) {
+      demo_samples_ = replay_demonstrations(demos, worlds_, config_.env, config_.chunking);
+      ppo_->set_demonstrations(&demo_samples_);
+    }
+  } else if (config_.ppo.bc_coef > 0.0) {
+    throw Error("TrainConfig: ppo.bc_coef > 0 needs \"demonstrations\": FILE");
+  }
   curriculum_.set_promotion_callback([this](const PromotionEvent& e) { promotions_.push_back(e); });
   envs_->set_episode_callback(
       [this](const EpisodeStats& stats, const StepInfo&) { on_episode(stats); });

@@ -11,6 +11,7 @@
 #include "parkbench/error.hpp"
 #include "parkbench/planners/demonstration_search.hpp"
 #include "parkbench/rl/demonstration.hpp"
+#include "parkbench/rl/trainer.hpp"
 #include "parkbench/scenario_io.hpp"
 #include "test_support.hpp"
 
@@ -166,4 +167,63 @@ TEST_CASE("malformed demonstration files give clear errors", "[demonstrations]")
              Catch::Contains("non-empty"));
   fs::remove(file);
   CHECK_THROWS_WITH(rl::load_demonstrations(file), Catch::Contains("cannot open"));
+}
+
+TEST_CASE("PPO with the behaviour-cloning term trains on Demonstration stages, reproducibly",
+          "[demonstrations][ppo]") {
+  const EnvConfig env;
+  const WorldSet worlds = angled_world(env);
+  const DemonstrationSet set = generate_demonstrations(worlds, env, small_config(2));
+  REQUIRE(set.demos.size() == 3);
+  const fs::path file = temp_file("ppo_demos.json");
+  rl::save_demonstrations(set.demos, file);
+
+  rl::TrainConfig c;
+  c.seed = 3;
+  c.num_envs = 2;
+  c.num_threads = 2;
+  c.ppo.n_steps = 16;
+  c.ppo.batch_size = 16;
+  c.ppo.n_epochs = 2;
+  c.ppo.bc_coef = 0.5;
+  c.ppo.bc_batch_size = 8;
+  c.network.embed_dim = 16;
+  c.network.point_hidden = 16;
+  c.network.ego_hidden = 16;
+  c.network.trunk_hidden = 32;
+  c.total_env_steps = 6 * 16 * 2 * 4;  // six updates of 2 envs x 16 decisions x 4 steps
+  CurriculumStage stage;
+  stage.mode = StartMode::Demonstration;
+  stage.max_share = 0.3;
+  stage.max_episode_steps = 100;
+  c.curriculum.stages = {stage};
+  c.demonstrations = file.string();
+
+  struct Record : rl::TrainCallback {
+    std::vector<double> bc;
+    bool on_update(rl::Trainer&, const rl::TrainProgress& p) override {
+      bc.push_back(p.ppo.bc_loss);
+      return false;
+    }
+  };
+  auto run = [&] {
+    rl::Trainer trainer(c, worlds);
+    Record record;
+    trainer.train(record);
+    return std::make_pair(record.bc, trainer.network().parameters());
+  };
+  const auto [bc, params] = run();
+  REQUIRE(bc.size() >= 6);  // chunks cut short at an episode end count fewer steps
+  for (double v : bc) CHECK(v > 0.0);
+  const auto [bc_again, params_again] = run();
+  CHECK(bc_again == bc);
+  CHECK(params_again == params);
+
+  rl::TrainConfig no_demos = c;
+  no_demos.demonstrations.clear();
+  CHECK_THROWS_WITH(rl::Trainer(no_demos, worlds), Catch::Contains("bc_coef"));
+  rl::TrainConfig bad = c;
+  bad.ppo.bc_coef = -1.0;
+  CHECK_THROWS_WITH(rl::Trainer(bad, worlds), Catch::Contains("bc_coef"));
+  fs::remove(file);
 }

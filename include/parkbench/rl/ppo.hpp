@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "parkbench/rl/adam.hpp"
+#include "parkbench/rl/demonstration.hpp"
 #include "parkbench/rl/policy_network.hpp"
 #include "parkbench/rl/ppo_config.hpp"
 #include "parkbench/rl/rollout_buffer.hpp"
@@ -33,6 +34,7 @@ struct UpdateStats {
   int epochs {0};                   //!< epochs run (fewer if target_kl stopped early)
   int minibatches {0};              //!< optimiser steps taken
   bool early_stopped {false};       //!< target_kl triggered
+  double bc_loss {0.0};             //!< mean demonstration cross-entropy (bc_coef > 0)
 };
 
 //! Sampling from the MultiDiscrete policy: one categorical per head, inverse CDF on rng.uniform()
@@ -61,6 +63,9 @@ public:
   //! One PPO update from a full buffer whose advantages are computed. Minibatch order comes from
   //! `rng`. Allocates only on the first call (scratch grows once).
   UpdateStats update(const RolloutBuffer& buffer, Rng& rng);
+  //! Demonstration samples for the bc_coef term (not owned; must outlive this; nullptr = none).
+  //! Throws parkbench::Error if their action heads do not match the network.
+  void set_demonstrations(const DemoSamples* demos);
 
 private:
   //! Per-shard state: a replica of the network (own gradients and backward scratch) and its
@@ -75,6 +80,7 @@ private:
     int begin {0}, count {0};  //!< columns of the minibatch
   };
   void run_shards(int phase);
+  double add_bc_gradient(Rng& rng);
 
   PolicyNetwork& network_;
   PpoConfig config_;
@@ -85,6 +91,14 @@ private:
   std::vector<float> advantages_;
   NetworkOutput output_;
   Mat<float> dlogits_;
+  const DemoSamples* demos_ {nullptr};
+  ObservationBatch bc_batch_;
+  ForwardCache bc_cache_;
+  NetworkOutput bc_output_;
+  Mat<float> bc_dlogits_;
+  Vec<float> bc_dvalues_;
+  std::vector<int> bc_actions_;
+  std::vector<float> bc_returns_;
   Vec<float> dvalues_;
   std::vector<Shard> shards_;
   std::unique_ptr<ThreadPool> pool_;

@@ -23,6 +23,11 @@ struct PpoConfig {
   double max_grad_norm {0.5};       //!< global gradient-norm clip (SB3 default)
   std::optional<double> target_kl {};  //!< early stop at approx_kl > 1.5 target; none = off
   double learning_rate {3e-4};      //!< Adam step size, constant schedule (appendix C)
+  //! Not in the paper: weight of a behaviour-cloning term (cross-entropy on demonstration
+  //! samples, Ppo::set_demonstrations) added to every minibatch's gradient, as DAPG
+  //! (Rajeswaran et al. 2018) does. 0 = off.
+  double bc_coef {0.0};
+  int bc_batch_size {64};           //!< demonstration samples per minibatch for that term
 
   PpoLossParams loss_params() const { return {clip_range, clip_range_vf, ent_coef, vf_coef}; }
   //! Throws parkbench::Error naming the field and value ("PpoConfig.batch_size = 0: ...").

@@ -120,6 +120,7 @@ private:
   Rng rng_;
   std::unique_ptr<PolicyNetwork> network_;
   std::unique_ptr<Ppo> ppo_;
+  DemoSamples demo_samples_;  // for ppo.bc_coef > 0
   std::unique_ptr<RolloutBuffer> buffer_;
   std::unique_ptr<VectorEnv> envs_;
   CurriculumScheduler curriculum_;
