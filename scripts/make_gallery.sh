@@ -5,7 +5,7 @@
 #   scripts/make_gallery.sh [POLICY] [SCENARIO_DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-policy=${1:-models/ppo_cl_chunk/policy.pbck}
+policy=${1:-models/ppo_cl_chunk_demo/policy.pbck}
 scenarios=${2:-${PARKBENCH_DATA:-../shared/parkbench/rear_in}}
 out=docs/gallery
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null

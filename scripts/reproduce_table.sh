@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Every row of docs/results.md's main table, measured in one run on this machine: Hybrid A*
-# (default and paper_new weights), the shipped PPO + CL + chunking policy and the ablations
-# (repeat chunks, no chunking, no curriculum), then the paper's rows. RL cases run on one
-# thread (time = the whole rollout on one core); Hybrid A* uses every core, 10 s per case.
+# (default and paper_new weights), the primitive A* expert, the shipped policy (PPO + CL along
+# demonstrations + chunking), its behaviour-cloning start, and the rollout-curriculum runs
+# (chunking, repeat chunks, no chunking, no curriculum), then the paper's rows. RL cases run on
+# one thread (time = the whole rollout on one core); the searches use every core, 10 s per case.
 #   scripts/reproduce_table.sh [SCENARIO_DIR] [OUT_DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,13 +16,16 @@ eval_rl() {  # label, policy, json
   build/bin/parkbench_eval --planner rl --policy "$2" --scenarios "$scenarios" --label "$1" \
     --json "$out/$3.json" --csv "$out/$3.csv"
 }
-eval_rl "PPO + CL + chunking (ours, shipped)" models/ppo_cl_chunk/policy.pbck ppo_cl_chunk
+eval_rl "PPO + demo CL + chunking + BC term (ours, shipped)" models/ppo_cl_chunk_demo/policy.pbck \
+  ppo_cl_chunk_demo
+eval_rl "behaviour cloning only (its start)" models/ppo_cl_chunk_demo/bc_policy.pbck bc_only
+eval_rl "PPO + rollout CL + chunking (ours)" models/ppo_cl_chunk/policy.pbck ppo_cl_chunk
 for name in ppo_cl_repeat ppo_cl ppo; do
   policy=models/ablations/$name/policy.pbck
   [ -f "$policy" ] || { echo "skipping $name: $policy not found"; continue; }
   case $name in
-    ppo_cl_repeat) label="PPO + CL + repeat chunks (ours)";;
-    ppo_cl) label="PPO + CL (ours)";;
+    ppo_cl_repeat) label="PPO + rollout CL + repeat chunks (ours)";;
+    ppo_cl) label="PPO + rollout CL (ours)";;
     ppo) label="PPO (ours)";;
   esac
   eval_rl "$label" "$policy" "$name"
@@ -30,8 +34,12 @@ build/bin/parkbench_eval --planner hybrid_astar --scenarios "$scenarios" --threa
   --label "Hybrid A* (ours)" --json "$out/hybrid_astar.json" --csv "$out/hybrid_astar.csv"
 build/bin/parkbench_eval --planner hybrid_astar --preset paper_new --scenarios "$scenarios" \
   --threads "$(nproc)" --label "Hybrid A* (ours, paper_new)" --json "$out/hybrid_astar_paper_new.json"
-reports=("$out/hybrid_astar.json" "$out/hybrid_astar_paper_new.json")
-for name in ppo ppo_cl ppo_cl_repeat ppo_cl_chunk; do
+build/bin/parkbench_eval --planner primitive_astar --scenarios "$scenarios" --threads "$(nproc)" \
+  --set heuristic_weight=2.0,xy_resolution_m=0.15,yaw_resolution_deg=3.0 \
+  --label "primitive A* (the expert, weight 2)" --json "$out/primitive_astar.json" \
+  --csv "$out/primitive_astar.csv"
+reports=("$out/hybrid_astar.json" "$out/hybrid_astar_paper_new.json" "$out/primitive_astar.json")
+for name in ppo ppo_cl ppo_cl_repeat ppo_cl_chunk bc_only ppo_cl_chunk_demo; do
   [ -f "$out/$name.json" ] && reports+=("$out/$name.json")
 done
 build/bin/parkbench_table "${reports[@]}" --paper | tee "$out/table.md"

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The main job of the README: installs dependencies, builds, then evaluates Hybrid A* and the
-# shipped policy (models/ppo_cl_chunk/policy.pbck) from the logged start poses and prints the
+# shipped policy (models/ppo_cl_chunk_demo/policy.pbck) from the logged start poses and prints the
 # paper's table. Scenarios: the first argument, else $PARKBENCH_DATA, else
 # ../shared/parkbench/rear_in when present, else the bundled scenarios/.
 set -euo pipefail
@@ -15,9 +15,9 @@ mkdir -p out
 build/bin/parkbench_eval --planner hybrid_astar --scenarios "$scenarios" --threads "$(nproc)" \
   --label "Hybrid A*" --json out/hybrid_astar.json --svg-dir out/hybrid_astar_svg
 reports=(out/hybrid_astar.json)
-if [ -f models/ppo_cl_chunk/policy.pbck ]; then
+if [ -f models/ppo_cl_chunk_demo/policy.pbck ]; then
   # One thread: each case's time is the whole policy rollout on one core.
-  build/bin/parkbench_eval --planner rl --policy models/ppo_cl_chunk/policy.pbck \
+  build/bin/parkbench_eval --planner rl --policy models/ppo_cl_chunk_demo/policy.pbck \
     --scenarios "$scenarios" --label "PPO + CL + chunking (ours)" --json out/rl.json --svg-dir out/rl_svg
   reports+=(out/rl.json)
 fi

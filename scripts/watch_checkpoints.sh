@@ -3,7 +3,8 @@
 #   scripts/watch_checkpoints.sh RUN_DIR [SCENARIO_DIR] [PERIOD_S]
 # Every PERIOD_S seconds (default 120) the newest checkpoint of RUN_DIR/checkpoints is planned on
 # every scenario with parkbench_eval (1 thread); one row per checkpoint goes to
-# RUN_DIR/logged_starts.csv (update, successes, cases, mean distance, mean pivots), and the best one
+# RUN_DIR/logged_starts.csv (update, successes, cases, success_rate, mean distance, mean pivots;
+# `parkbench_curve RUN_DIR/logged_starts.csv --x updates` draws it), and the best one
 # so far (most successes, then fewest pivots) is copied to RUN_DIR/best.pbck. Stops when the
 # trainer's process has been gone for two periods (a resume restarts it) and its last checkpoint
 # was evaluated.
@@ -13,7 +14,7 @@ run_dir=${1:?usage: scripts/watch_checkpoints.sh RUN_DIR [SCENARIO_DIR] [PERIOD_
 scenarios=${2:-${PARKBENCH_DATA:-../shared/parkbench/rear_in}}
 period=${3:-120}
 csv="$run_dir/logged_starts.csv"
-[ -f "$csv" ] || echo "update,successes,cases,distance_m,pivots" > "$csv"
+[ -f "$csv" ] || echo "update,successes,cases,success_rate,distance_m,pivots" > "$csv"
 best=-1
 best_pivots=1e9
 if [ -f "$run_dir/best.txt" ]; then read -r best best_pivots < "$run_dir/best.txt"; fi
@@ -32,13 +33,13 @@ while true; do
 import json, sys
 s = json.load(open(sys.argv[1]))
 d, p = s.get("mean_distance_m") or 0.0, s.get("mean_pivots") or 0.0
-print(f'{sys.argv[2]},{s["successes"]},{s["n"]},{d:.2f},{p:.2f}')
+print(f'{sys.argv[2]},{s["successes"]},{s["n"]},{s["successes"] / s["n"]:.4f},{d:.2f},{p:.2f}')
 PY
 )
       echo "$row" >> "$csv"
       echo "$(date +%H:%M:%S) $row"
       successes=$(echo "$row" | cut -d, -f2)
-      pivots=$(echo "$row" | cut -d, -f5)
+      pivots=$(echo "$row" | cut -d, -f6)
       if [ "$successes" -gt "$best" ] || { [ "$successes" -eq "$best" ] &&
            python3 -c "import sys; sys.exit(0 if $pivots < $best_pivots else 1)"; }; then
         best=$successes

@@ -210,4 +210,40 @@ DemonstrationSet generate_demonstrations(const WorldSet& worlds, const EnvConfig
   return set;
 }
 
+DemonstrationSet demonstrations_from_states(const WorldSet& worlds, const EnvConfig& env,
+                                            const DemonstrationConfig& config,
+                                            const std::vector<int>& world_index,
+                                            const std::vector<VehicleState>& starts,
+                                            const std::function<void(int, int)>& progress) {
+  config.validate();
+  env.validate();
+  if (world_index.size() != starts.size())
+    throw Error("demonstrations_from_states: " + std::to_string(world_index.size()) +
+                " world indices for " + std::to_string(starts.size()) + " starts");
+  for (int w : world_index)
+    if (w < 0 || w >= static_cast<int>(worlds.size()))
+      throw Error("demonstrations_from_states: world index " + std::to_string(w) + " out of range");
+  const int count = static_cast<int>(starts.size());
+  std::vector<SearchOutcome> outcomes(static_cast<std::size_t>(count));
+  run_parallel(
+      count, config.threads,
+      [&](int i) {
+        const auto k = static_cast<std::size_t>(i);
+        outcomes[k] = search(*worlds[static_cast<std::size_t>(world_index[k])], env, config, starts[k]);
+      },
+      progress, 0, count);
+  DemonstrationSet set;
+  for (int i = 0; i < count; ++i) {
+    const SearchOutcome& o = outcomes[static_cast<std::size_t>(i)];
+    set.search_s += o.time_s;
+    if (o.demo) set.demos.push_back(*o.demo);
+    else
+      set.failures.push_back(
+          {worlds[static_cast<std::size_t>(world_index[static_cast<std::size_t>(i)])]->scenario().name,
+           false, o.reason});
+  }
+  set.searches = count;
+  return set;
+}
+
 }  // namespace parkbench

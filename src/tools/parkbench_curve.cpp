@@ -17,10 +17,13 @@
 namespace parkbench {
 namespace {
 
-constexpr const char* kUsage = R"(usage: parkbench_curve PROGRESS.csv[=LABEL] [...] [--x steps|updates] [--title T] -o OUT.svg
+constexpr const char* kUsage = R"(usage: parkbench_curve PROGRESS.csv[=LABEL] [...] [--x steps|updates] [--title T]
+                       [--y-label T] -o OUT.svg
 
 Plots the success rate (window of parkbench_train's success column) of each run against env
-steps (or PPO updates); the first run's stage promotions are marked.
+steps (or PPO updates); the first run's stage promotions are marked. Any CSV with an
+"update" (or "env_steps") and a "success_rate" column works, e.g. the logged_starts.csv of
+scripts/watch_checkpoints.sh; "stage" and "promoted" columns are optional.
 )";
 
 struct Run {
@@ -47,13 +50,21 @@ Run read_run(const std::string& spec, bool by_updates) {
   std::string line;
   if (!std::getline(in, line)) throw Error(file + ": empty file");
   const std::vector<std::string> header = split_csv_line(line);
-  auto column = [&](const char* name) {
+  auto find = [&](const char* name) {
     for (std::size_t i = 0; i < header.size(); ++i)
       if (header[i] == name) return i;
-    throw Error(file + ": no column '" + std::string(name) + "' in the header");
+    return std::string::npos;
   };
-  const std::size_t c_x = column(by_updates ? "update" : "env_steps"), c_stage = column("stage"),
-                    c_promoted = column("promoted"), c_success = column("success_rate");
+  auto column = [&](const char* name) {
+    const std::size_t i = find(name);
+    if (i == std::string::npos)
+      throw Error(file + ": no column '" + std::string(name) + "' in the header");
+    return i;
+  };
+  const std::size_t c_x = column(by_updates ? "update" : "env_steps"),
+                    c_success = column("success_rate");
+  const std::size_t c_stage = find("stage"), c_promoted = find("promoted");
+  const bool has_stages = c_stage != std::string::npos && c_promoted != std::string::npos;
   int number = 1;
   while (std::getline(in, line)) {
     ++number;
@@ -67,7 +78,7 @@ Run read_run(const std::string& spec, bool by_updates) {
     const double x = cli::parse_double(where + " x", cells[c_x]);
     run.x.push_back(x);
     run.success.push_back(cli::parse_double(where + " success_rate", cells[c_success]));
-    if (cells[c_promoted] == "1")
+    if (has_stages && cells[c_promoted] == "1")
       run.markers.push_back({x, "stage " + cells[c_stage]});
   }
   if (run.x.empty()) throw Error(file + ": no data rows");
@@ -75,7 +86,7 @@ Run read_run(const std::string& spec, bool by_updates) {
 }
 
 int curve_main(int argc, char** argv) {
-  const cli::Args args(argc, argv, {"x", "title", "out"}, {"verbose"});
+  const cli::Args args(argc, argv, {"x", "title", "out", "y-label"}, {"verbose"});
   if (args.help()) {
     std::cout << kUsage;
     return 0;
@@ -98,7 +109,7 @@ int curve_main(int argc, char** argv) {
   render::LinePlot plot;
   plot.title = args.get_or("title", "learning curve");
   plot.x_label = x_axis == "updates" ? "PPO updates" : "env steps (primitive)";
-  plot.y_label = "training success rate";
+  plot.y_label = args.get_or("y-label", "training success rate");
   plot.x = xs;
   plot.y_min = 0.0;
   plot.y_max = 1.0;

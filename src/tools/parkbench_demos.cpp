@@ -3,6 +3,9 @@
 //
 //   parkbench_demos [--scenarios DIR] [--config TRAIN.json] [--extra N] [--threads N]
 //                   [--seed S] -o DEMOS.json
+//   parkbench_demos --policy FILE [--recovery N] [--merge OLD.json] ... -o DEMOS.json
+// The second form is DAgger-style aggregation: the policy plans from every logged start, and the
+// expert searches from N states of each failed rollout.
 #include <filesystem>
 #include <iostream>
 
@@ -12,6 +15,7 @@
 #include "parkbench/error.hpp"
 #include "parkbench/io/config_json.hpp"
 #include "parkbench/planners/demonstration_search.hpp"
+#include "parkbench/planners/rl_planner.hpp"
 #include "parkbench/rl/train_config.hpp"
 #include "parkbench/scenario_io.hpp"
 
@@ -21,14 +25,21 @@ using namespace parkbench;
 namespace {
 
 int demos_main(int argc, char** argv) {
-  cli::Args args(argc, argv, {"scenarios", "config", "extra", "threads", "seed", "out"}, {"verbose"});
+  cli::Args args(argc, argv,
+                 {"scenarios", "config", "extra", "threads", "seed", "out", "policy", "recovery",
+                  "merge"},
+                 {"verbose"});
   if (args.help()) {
     std::cout << "usage: parkbench_demos [--scenarios DIR] [--config TRAIN.json] [--extra N]\n"
                  "                       [--threads N] [--seed S] -o DEMOS.json\n\n"
                  "Searches the env's own primitive actions (A*, the expert) from every logged start\n"
                  "and from N perturbed states per scenario (default 16), and writes the action\n"
                  "sequences. --config: the training config whose env (vehicle, actions, tolerances)\n"
-                 "the demonstrations must follow.\n";
+                 "the demonstrations must follow.\n\n"
+                 "  --policy FILE   instead: plan every logged start with this policy and search from\n"
+                 "                  N states (--recovery, default 3) of each failed rollout, spread\n"
+                 "                  evenly before its end (DAgger-style aggregation)\n"
+                 "  --merge OLD     write OLD's demonstrations first, then the new ones\n";
     return 0;
   }
   cli::setup_logging(args.has("verbose"));
@@ -48,6 +59,43 @@ int demos_main(int argc, char** argv) {
   const std::vector<Scenario> scenarios = load_scenario_dir(dir);
   if (scenarios.empty()) throw Error(dir + ": no scenario files");
   const WorldSet worlds = make_worlds(scenarios, train.env);
+  std::vector<rl::Demonstration> merged;
+  if (const auto old = args.get("merge")) merged = rl::load_demonstrations(*old);
+  if (const auto policy = args.get("policy")) {
+    const int per_failure = static_cast<int>(args.get_int("recovery", 3));
+    if (per_failure < 1) throw Error("--recovery must be >= 1");
+    RlPlanner planner(RlPlannerConfig {*policy, 1000});
+    std::vector<int> world_index;
+    std::vector<VehicleState> starts;
+    int failed = 0;
+    for (std::size_t w = 0; w < worlds.size(); ++w) {
+      const PlanResult r = planner.plan(worlds[w]->scenario(), {});
+      if (r.status == PlanStatus::Success || r.path.size() < 2) continue;
+      ++failed;
+      // States spread over the rollout before its end: where the policy still could recover.
+      for (int k = 1; k <= per_failure; ++k) {
+        const std::size_t i = (r.path.size() - 1) * static_cast<std::size_t>(k) /
+                              static_cast<std::size_t>(per_failure + 1);
+        const PathPoint& p = r.path[i];
+        if (worlds[w]->checker().collides(p.pose)) continue;
+        world_index.push_back(static_cast<int>(w));
+        starts.push_back({p.pose, p.steer_rad});
+      }
+    }
+    cli::Progress progress("recovery demonstrations", starts.size(), "searches");
+    const DemonstrationSet set = demonstrations_from_states(
+        worlds, train.env, config, world_index, starts,
+        [&](int done, int) { progress.update(static_cast<std::size_t>(done)); });
+    progress.finish();
+    const std::size_t added = set.demos.size();
+    merged.insert(merged.end(), set.demos.begin(), set.demos.end());
+    rl::save_demonstrations(merged, *out);
+    spdlog::info("policy failed {}/{} logged starts; {} recovery demonstrations from {} searches "
+                 "({} failed) in {:.1f} s of search; {} demonstrations written to {}",
+                 failed, worlds.size(), added, set.searches, set.failures.size(), set.search_s,
+                 merged.size(), *out);
+    return 0;
+  }
   cli::Progress progress("demonstrations", scenarios.size() * (1 + config.extra_per_scenario),
                          "searches");
   const DemonstrationSet set = generate_demonstrations(
@@ -59,10 +107,11 @@ int demos_main(int argc, char** argv) {
   for (const DemonstrationFailure& f : set.failures) logged += f.logged_start ? 1 : 0;
   std::size_t steps = 0;
   for (const rl::Demonstration& d : set.demos) steps += d.actions.size();
-  rl::save_demonstrations(set.demos, *out);
+  merged.insert(merged.end(), set.demos.begin(), set.demos.end());
+  rl::save_demonstrations(merged, *out);
   spdlog::info("{} demonstrations ({} primitive steps) from {} searches in {:.1f} s of search; "
                "logged starts solved {}/{}; written to {}",
-               set.demos.size(), steps, set.searches, set.search_s,
+               merged.size(), steps, set.searches, set.search_s,
                static_cast<int>(scenarios.size()) - logged, scenarios.size(), *out);
   return 0;
 }

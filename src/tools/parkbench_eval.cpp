@@ -31,7 +31,7 @@ using nlohmann::json;
 
 namespace {
 
-constexpr const char* kShippedPolicy = "models/ppo_cl_chunk/policy.pbck";
+constexpr const char* kShippedPolicy = "models/ppo_cl_chunk_demo/policy.pbck";
 
 constexpr const char* kUsage = R"(usage: parkbench_eval --planner NAME [options]
 
@@ -42,7 +42,7 @@ options:
   --planner NAME       planner to run (see --list-planners); default hybrid_astar
   --config FILE        planner config, JSON (keys as in the config struct)
   --policy FILE        RL planner: the checkpoint or exported policy (config key "policy");
-                       default models/ppo_cl_chunk/policy.pbck, the shipped one
+                       default models/ppo_cl_chunk_demo/policy.pbck, the shipped one
   --preset NAME        named planner config, e.g. default or paper_new (Hybrid A*)
   --set K=V[,K=V..]    override config keys, values in JSON (nested keys with '/':
                        --set xy_resolution_m=1.0,vehicle/max_steer_deg=30)

@@ -101,7 +101,7 @@ void clone_demonstrations(rl::Trainer& trainer, const rl::TrainConfig& config,
 int train_main(int argc, char** argv) {
   cli::Args args(argc, argv,
                  {"scenarios", "config", "out", "threads", "seed", "total-steps", "demos",
-                  "bc-epochs", "bc-lr"},
+                  "bc-epochs", "bc-lr", "export"},
                  {"resume", "verbose", "bc-only"});
   if (args.help()) {
     std::cout << "usage: parkbench_train --scenarios DIR --config FILE --out RUN_DIR [--resume]\n"
@@ -109,7 +109,19 @@ int train_main(int argc, char** argv) {
                  "                       [--demos FILE [--bc-epochs N] [--bc-lr X] [--bc-only]]\n\n"
                  "--demos FILE   behaviour-clone the network on parkbench_demos' output before PPO\n"
                  "               (not with --resume); --bc-epochs (default 40), --bc-lr (1e-3);\n"
-                 "               --bc-only stops after cloning\n";
+                 "               --bc-only stops after cloning\n"
+                 "--export CKPT --out POLICY.pbck\n"
+                 "               writes checkpoint CKPT as an exported policy (no optimiser state)\n";
+    return 0;
+  }
+  if (const auto checkpoint = args.get("export")) {
+    const auto out = args.get("out");
+    if (!out) throw Error("--export CKPT needs --out POLICY.pbck");
+    rl::Checkpoint c = rl::load_checkpoint(*checkpoint);
+    c.optimizer.clear();
+    rl::save_checkpoint(*out, c);
+    std::cout << "wrote " << *out << " (policy of " << *checkpoint << ", update " << c.trainer.updates
+              << ", " << c.trainer.env_steps << " env steps)\n";
     return 0;
   }
   cli::setup_logging(args.has("verbose"));

@@ -235,12 +235,11 @@ TEST_CASE("parkbench_eval CLI", "[evaluation][cli]") {
   CHECK(std::system((base + " --spawn-stage 8" + quiet).c_str()) != 0);
   CHECK_THAT(io::read_file(dir / "out.txt"), Catch::Contains("--spawn-stage"));
   // --planner rl without --policy runs the shipped policy (the tests run in the source tree).
-  if (std::filesystem::exists("models/ppo_cl_chunk/policy.pbck")) {
-    REQUIRE(std::system((base + " --planner rl --json " + (dir / "rl.json").string() + quiet).c_str()) == 0);
-    const json rl = json::parse(io::read_file(dir / "rl.json"));
-    CHECK(rl["planner"] == "rl");
-    CHECK(rl["chunking"] == "✓ (h = 4, sequence)");
-    CHECK(rl["cl"] == "✓");
-  }
+  REQUIRE(std::filesystem::exists("models/ppo_cl_chunk_demo/policy.pbck"));
+  REQUIRE(std::system((base + " --planner rl --json " + (dir / "rl.json").string() + quiet).c_str()) == 0);
+  const json rl = json::parse(io::read_file(dir / "rl.json"));
+  CHECK(rl["planner"] == "rl");
+  CHECK(rl["chunking"] == "✓ (h = 4, sequence)");
+  CHECK(rl["cl"] == "✓");
   std::filesystem::remove_all(dir);
 }

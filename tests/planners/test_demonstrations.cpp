@@ -227,3 +227,26 @@ TEST_CASE("PPO with the behaviour-cloning term trains on Demonstration stages, r
   CHECK_THROWS_WITH(rl::Trainer(bad, worlds), Catch::Contains("bc_coef"));
   fs::remove(file);
 }
+
+TEST_CASE("demonstrations from given states: one search each, failures listed", "[demonstrations]") {
+  const EnvConfig env;
+  const WorldSet worlds = angled_world(env);
+  VehicleState start;
+  start.pose = worlds[0]->scenario().start;
+  VehicleState inside;
+  const Point2 p = worlds[0]->scenario().obstacle_points.front();
+  inside.pose = {p.x - 1.0, p.y, 0.0};
+  REQUIRE(worlds[0]->checker().collides(inside.pose));
+  const DemonstrationSet set =
+      demonstrations_from_states(worlds, env, small_config(2), {0, 0}, {start, inside});
+  CHECK(set.searches == 2);
+  REQUIRE(set.demos.size() == 1);
+  CHECK(set.demos[0].start.pose.x == start.pose.x);
+  REQUIRE(set.failures.size() == 1);
+  CHECK_FALSE(set.failures[0].logged_start);
+  CHECK_THAT(set.failures[0].reason, Catch::Contains("collides"));
+  CHECK_THROWS_WITH(demonstrations_from_states(worlds, env, small_config(1), {0}, {}),
+                    Catch::Contains("1 world indices for 0 starts"));
+  CHECK_THROWS_WITH(demonstrations_from_states(worlds, env, small_config(1), {4}, {start}),
+                    Catch::Contains("out of range"));
+}

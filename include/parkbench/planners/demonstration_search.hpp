@@ -41,6 +41,15 @@ struct DemonstrationSet {
   double search_s {0.0};  //!< summed search time (over threads) [s]
 };
 
+//! DAgger-style aggregation: expert demonstrations from `starts` (e.g. states a policy visited
+//! before it failed), one search each, on config.threads threads; `world_index[i]` names the
+//! world of `starts[i]`. Failures are listed with logged_start = false. Deterministic.
+DemonstrationSet demonstrations_from_states(const WorldSet& worlds, const EnvConfig& env,
+                                            const DemonstrationConfig& config,
+                                            const std::vector<int>& world_index,
+                                            const std::vector<VehicleState>& starts,
+                                            const std::function<void(int, int)>& progress = {});
+
 //! Runs the searches on config.threads threads. Deterministic: the result does not depend on the
 //! thread count. `progress(done, total)` is called from the calling thread only.
 DemonstrationSet generate_demonstrations(const WorldSet& worlds, const EnvConfig& env,
