@@ -27,6 +27,7 @@
 #include "parkbench/render/line_plot.hpp"
 #include "parkbench/rl/behaviour_cloning.hpp"
 #include "parkbench/rl/callbacks.hpp"
+#include "parkbench/rl/network_io.hpp"
 #include "parkbench/rl/trainer.hpp"
 #include "parkbench/scenario_io.hpp"
 
@@ -101,7 +102,7 @@ void clone_demonstrations(rl::Trainer& trainer, const rl::TrainConfig& config,
 int train_main(int argc, char** argv) {
   cli::Args args(argc, argv,
                  {"scenarios", "config", "out", "threads", "seed", "total-steps", "demos",
-                  "bc-epochs", "bc-lr", "export"},
+                  "bc-epochs", "bc-lr", "export", "init"},
                  {"resume", "verbose", "bc-only"});
   if (args.help()) {
     std::cout << "usage: parkbench_train --scenarios DIR --config FILE --out RUN_DIR [--resume]\n"
@@ -110,6 +111,7 @@ int train_main(int argc, char** argv) {
                  "--demos FILE   behaviour-clone the network on parkbench_demos' output before PPO\n"
                  "               (not with --resume); --bc-epochs (default 40), --bc-lr (1e-3);\n"
                  "               --bc-only stops after cloning\n"
+                 "--init CKPT    start a fresh run (or the cloning) from CKPT's network weights\n"
                  "--export CKPT --out POLICY.pbck\n"
                  "               writes checkpoint CKPT as an exported policy (no optimiser state)\n";
     return 0;
@@ -157,6 +159,11 @@ int train_main(int argc, char** argv) {
                  trainer.updates(), trainer.env_steps(), trainer.curriculum().stage());
   } else if (fs::exists(run_dir / "progress.csv")) {
     fs::remove(run_dir / "progress.csv");  // a fresh run starts a fresh log
+  }
+  if (const auto init = args.get("init")) {
+    if (args.has("resume")) throw Error("--init and --resume exclude each other");
+    rl::load_parameters(trainer.network(), rl::load_checkpoint(*init).network, *init);
+    spdlog::info("network weights from {}", *init);
   }
   if (const auto demos_file = args.get("demos"); demos_file && !args.has("resume")) {
     rl::BehaviourCloningConfig bc;
