@@ -102,6 +102,14 @@ std::optional<VehicleState> perturb(const World& world, const VehicleState& base
   return std::nullopt;
 }
 
+// Adds one search's demonstration, or its failure, to `set`.
+void collect(DemonstrationSet& set, const SearchOutcome& outcome, const World& world,
+             bool logged_start) {
+  set.search_s += outcome.time_s;
+  if (outcome.demo) set.demos.push_back(*outcome.demo);
+  else set.failures.push_back({world.scenario().name, logged_start, outcome.reason});
+}
+
 // Runs jobs [0, count) on `threads` threads; `progress` is called on the calling thread.
 template <class Work>
 void run_parallel(int count, int threads, const Work& work,
@@ -191,21 +199,11 @@ DemonstrationSet generate_demonstrations(const WorldSet& worlds, const EnvConfig
       },
       progress, n, total);
 
-  for (int i = 0; i < n; ++i) {
-    const SearchOutcome& o = base[static_cast<std::size_t>(i)];
-    set.search_s += o.time_s;
-    if (o.demo) set.demos.push_back(*o.demo);
-    else set.failures.push_back({worlds[static_cast<std::size_t>(i)]->scenario().name, true, o.reason});
-  }
-  for (int job = 0; job < extras; ++job) {
-    const SearchOutcome& o = extra[static_cast<std::size_t>(job)];
-    set.search_s += o.time_s;
-    if (o.demo) set.demos.push_back(*o.demo);
-    else
-      set.failures.push_back(
-          {worlds[static_cast<std::size_t>(job / config.extra_per_scenario)]->scenario().name,
-           false, o.reason});
-  }
+  for (int i = 0; i < n; ++i)
+    collect(set, base[static_cast<std::size_t>(i)], *worlds[static_cast<std::size_t>(i)], true);
+  for (int job = 0; job < extras; ++job)
+    collect(set, extra[static_cast<std::size_t>(job)],
+            *worlds[static_cast<std::size_t>(job / config.extra_per_scenario)], false);
   set.searches = total;
   return set;
 }
@@ -234,13 +232,8 @@ DemonstrationSet demonstrations_from_states(const WorldSet& worlds, const EnvCon
       progress, 0, count);
   DemonstrationSet set;
   for (int i = 0; i < count; ++i) {
-    const SearchOutcome& o = outcomes[static_cast<std::size_t>(i)];
-    set.search_s += o.time_s;
-    if (o.demo) set.demos.push_back(*o.demo);
-    else
-      set.failures.push_back(
-          {worlds[static_cast<std::size_t>(world_index[static_cast<std::size_t>(i)])]->scenario().name,
-           false, o.reason});
+    const auto k = static_cast<std::size_t>(i);
+    collect(set, outcomes[k], *worlds[static_cast<std::size_t>(world_index[k])], false);
   }
   set.searches = count;
   return set;
