@@ -12,13 +12,14 @@ out=${2:-out/table}
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j "$(nproc)" --target parkbench_eval parkbench_table
 mkdir -p "$out"
-eval_rl() {  # label, policy, json
+eval_rl() {  # label, policy, json, [extra parkbench_eval flags]
   build/bin/parkbench_eval --planner rl --policy "$2" --scenarios "$scenarios" --label "$1" \
-    --json "$out/$3.json" --csv "$out/$3.csv"
+    --json "$out/$3.json" --csv "$out/$3.csv" "${@:4}"
 }
 eval_rl "PPO + demo CL + chunking + BC term (ours, shipped)" models/ppo_cl_chunk_demo/policy.pbck \
   ppo_cl_chunk_demo
-eval_rl "behaviour cloning only (its start)" models/ppo_cl_chunk_demo/bc_policy.pbck bc_only
+eval_rl "behaviour cloning only (its start)" models/ppo_cl_chunk_demo/bc_policy.pbck bc_only \
+  --cl "✗"
 eval_rl "PPO + rollout CL + chunking (ours)" models/ppo_cl_chunk/policy.pbck ppo_cl_chunk
 for name in ppo_cl_repeat ppo_cl ppo; do
   policy=models/ablations/$name/policy.pbck
