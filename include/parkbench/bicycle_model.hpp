@@ -19,6 +19,9 @@ struct Control {
   double dsteer_rad {0.0};  //!< steering increment [rad]
 };
 
+//! Sign of a displacement: +1 forward, -1 reverse, 0 no motion.
+inline int motion_sign(double ds_m) { return ds_m > 0.0 ? 1 : (ds_m < 0.0 ? -1 : 0); }
+
 //! Eq. (1): the steering increment is applied and clamped first, then the pose moves by ds along
 //! the heading and the heading turns by ds / W_B * tan(delta). Heading normalised to [-pi, pi].
 inline VehicleState bicycle_step(const VehicleState& state, const Control& control,

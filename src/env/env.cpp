@@ -15,8 +15,6 @@ constexpr int kEgoDim = 6;
 
 float clip_unit(double v) { return static_cast<float>(std::clamp(v, -1.0, 1.0)); }
 
-int motion_sign(double ds_m) { return ds_m > 0.0 ? 1 : (ds_m < 0.0 ? -1 : 0); }
-
 }  // namespace
 
 ParkingEnv::ParkingEnv(WorldSet worlds, const EnvConfig& config)

@@ -77,15 +77,6 @@ SearchOutcome search(const World& world, const EnvConfig& env, const Demonstrati
   return out;
 }
 
-// The states a demonstration passes through (start first), by replaying it with the model.
-std::vector<VehicleState> demo_states(const rl::Demonstration& demo, const EnvConfig& env) {
-  std::vector<VehicleState> states {demo.start};
-  for (int a : demo.actions)
-    states.push_back(bicycle_step(states.back(), env.actions.control(static_cast<std::size_t>(a)),
-                                  env.vehicle));
-  return states;
-}
-
 // A collision-free, in-bounds perturbation of `base`; nullopt after 50 tries.
 std::optional<VehicleState> perturb(const World& world, const VehicleState& base,
                                     const DemonstrationConfig& config, Rng& rng) {
@@ -186,8 +177,8 @@ DemonstrationSet generate_demonstrations(const WorldSet& worlds, const EnvConfig
         const bool along = k >= static_cast<int>(std::lround(config.start_share * config.extra_per_scenario));
         const auto& first = base[static_cast<std::size_t>(i)].demo;
         if (along && first) {
-          const std::vector<VehicleState> states = demo_states(*first, env);
-          around = states[static_cast<std::size_t>(rng.below(states.size() - 1))];
+          const std::vector<VehicleState> states = rl::demonstration_path(*first, env);
+          around = states[static_cast<std::size_t>(rng.below(states.size()))];
         }
         const auto start = perturb(world, around, config, rng);
         SearchOutcome& out = extra[static_cast<std::size_t>(job)];

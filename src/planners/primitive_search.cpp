@@ -43,8 +43,6 @@ void PrimitiveSearchConfig::validate() const {
 
 namespace {
 
-int motion_sign(double ds_m) { return ds_m > 0.0 ? 1 : (ds_m < 0.0 ? -1 : 0); }
-
 struct Node {
   VehicleState state;
   int direction {0};  // sign of the last motion

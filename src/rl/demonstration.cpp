@@ -103,6 +103,14 @@ std::vector<int> canonical_actions(const Demonstration& demo, const EnvConfig& e
 
 }  // namespace
 
+std::vector<VehicleState> demonstration_path(const Demonstration& demo, const EnvConfig& env) {
+  std::vector<VehicleState> states {demo.start};
+  for (std::size_t k = 0; k + 1 < demo.actions.size(); ++k)
+    states.push_back(bicycle_step(
+        states.back(), env.actions.control(static_cast<std::size_t>(demo.actions[k])), env.vehicle));
+  return states;
+}
+
 DemonstrationStates demonstration_states(const std::vector<Demonstration>& demos,
                                          const WorldSet& worlds, const EnvConfig& env) {
   std::map<std::string, std::size_t> index_of;
@@ -111,11 +119,7 @@ DemonstrationStates demonstration_states(const std::vector<Demonstration>& demos
   for (const Demonstration& demo : demos) {
     const auto found = index_of.find(demo.scenario);
     if (found == index_of.end()) continue;
-    std::vector<VehicleState> states {demo.start};
-    for (std::size_t k = 0; k + 1 < demo.actions.size(); ++k)
-      states.push_back(bicycle_step(
-          states.back(), env.actions.control(static_cast<std::size_t>(demo.actions[k])), env.vehicle));
-    out[found->second].push_back(std::move(states));
+    out[found->second].push_back(demonstration_path(demo, env));
   }
   return out;
 }

@@ -45,9 +45,8 @@ int demos_main(int argc, char** argv) {
   cli::setup_logging(args.has("verbose"));
   const auto out = args.get("out");
   if (!out) throw Error("-o/--out DEMOS.json is required");
-  const std::string dir = args.get_or("scenarios", fs::exists("../shared/parkbench/rear_in")
-                                                       ? "../shared/parkbench/rear_in"
-                                                       : "scenarios");
+  const std::string dir = args.has("scenarios") ? *args.get("scenarios")
+                                                : default_scenario_dir().string();
   rl::TrainConfig train;
   if (const auto file = args.get("config")) train = io::load_config<rl::TrainConfig>(*file);
   DemonstrationConfig config;

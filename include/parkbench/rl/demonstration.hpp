@@ -25,7 +25,11 @@ void save_demonstrations(const std::vector<Demonstration>& demos,
 //! entry on malformed JSON, missing fields, non-finite numbers or out-of-range actions.
 std::vector<Demonstration> load_demonstrations(const std::filesystem::path& file);
 
-//! The states each demonstration passes through (start first, the goal step's result left out),
+//! The states `demo` passes through under `env`'s model: its start, then the result of every
+//! action but the last (the goal step's result is left out).
+std::vector<VehicleState> demonstration_path(const Demonstration& demo, const EnvConfig& env);
+
+//! The states each demonstration passes through (demonstration_path),
 //! grouped by the index of its scenario in `worlds`, for Demonstration curriculum stages.
 //! Demonstrations of scenarios not in `worlds` are left out.
 DemonstrationStates demonstration_states(const std::vector<Demonstration>& demos,
