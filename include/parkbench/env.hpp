@@ -113,6 +113,20 @@ struct TrajectoryPoint {
   int direction {0};  //!< sign of the motion that led here: +1, -1, or 0 (start / steer only)
 };
 
+//! The part of ParkingEnv's state that one step reads and changes, for look-ahead:
+//! ParkingEnv::simulate() advances a copy by the env's own rules and leaves the env alone.
+struct LookaheadState {
+  VehicleState vehicle {};
+  int last_direction {0};  //!< sign of the last non-zero displacement (0: none yet)
+  int steps {0};           //!< primitive steps taken in the episode
+};
+
+//! What one simulated step did.
+struct LookaheadStep {
+  Outcome outcome {Outcome::Running};  //!< Truncated once the step limit is reached
+  bool direction_change {false};
+};
+
 class ParkingEnv final : public Environment {
 public:
   ParkingEnv(WorldSet worlds, const EnvConfig& config = {});
@@ -139,14 +153,26 @@ public:
   const WorldSet& worlds() const { return worlds_; }
   const World& current_world() const;
   const VehicleState& state() const { return state_; }
+  //! The current state for simulate(); after the episode ended simulate() only replays its end.
+  LookaheadState lookahead_state() const { return {state_, last_direction_, steps_}; }
+  //! Advances `s` by `primitive` (clamped like step()'s action) with step()'s dynamics, terminal
+  //! checks (collision, out of bounds, goal, in that order) and step limit, in the current
+  //! scenario; the env is not changed. Allocation-free.
+  LookaheadStep simulate(LookaheadState& s, int primitive) const noexcept;
   const std::vector<TrajectoryPoint>& trajectory() const { return trajectory_; }
   //! Writes the observation for the current state (what reset/step return).
-  void observe(Observation& out) const;
+  void observe(Observation& out) const { observe(lookahead_state(), out); }
+  //! The observation the env would return in state `s` (look-ahead); like observe(), it sets
+  //! observed_point_indices().
+  void observe(const LookaheadState& s, Observation& out) const;
   //! Indices (into the current scenario's obstacle_points) behind the last observation's points.
   const std::vector<int>& observed_point_indices() const { return observed_; }
 
 private:
   void advance(const int* action, StepResult& out, bool observe_always) noexcept;
+  //! Eq. (2)'s terminal event at `s`, Running when none; writes the goal errors.
+  Outcome terminal_outcome(const VehicleState& s, double& position_error_m,
+                           double& heading_error_rad) const noexcept;
   WorldSet worlds_;
   EnvConfig config_;
   StartSampler sampler_;

@@ -139,12 +139,23 @@ void from_json(const json& j, CurriculumConfig& v) {
 }
 
 void to_json(json& j, const RlPlannerConfig& v) {
-  j = json {{"policy", v.policy}, {"max_steps", v.max_steps}};
+  j = json {{"policy", v.policy},
+            {"max_steps", v.max_steps},
+            {"shield", v.shield},
+            {"shield_pivot_penalty", v.shield_pivot_penalty},
+            {"shield_max_nodes", v.shield_max_nodes},
+            {"shield_lookahead", v.shield_lookahead},
+            {"shield_candidates", v.shield_candidates}};
 }
 void from_json(const json& j, RlPlannerConfig& v) {
   parkbench::detail::ConfigReader r(j, "rl");
   r.read("policy", v.policy);
   r.read("max_steps", v.max_steps);
+  r.read("shield", v.shield);
+  r.read("shield_pivot_penalty", v.shield_pivot_penalty);
+  r.read("shield_max_nodes", v.shield_max_nodes);
+  r.read("shield_lookahead", v.shield_lookahead);
+  r.read("shield_candidates", v.shield_candidates);
   r.finish();
   v.validate();
 }

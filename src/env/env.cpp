@@ -126,6 +126,43 @@ void ParkingEnv::reset(std::optional<std::uint64_t> seed, const ResetOptions& op
   out.info = last_info_;
 }
 
+Outcome ParkingEnv::terminal_outcome(const VehicleState& s, double& position_error_m,
+                                     double& heading_error_rad) const noexcept {
+  const World& world = current_world();
+  const Scenario& scenario = world.scenario();
+  const Point2 centre = geometric_center(s.pose, config_.vehicle);
+  const Point2 goal = geometric_center(scenario.target, config_.vehicle);
+  position_error_m = std::hypot(centre.x - goal.x, centre.y - goal.y);
+  heading_error_rad = std::abs(angle_diff(s.pose.heading_rad, scenario.target.heading_rad));
+  if (world.checker().collides(s.pose)) return Outcome::Collision;
+  if (!world.bounds().contains({s.pose.x, s.pose.y})) return Outcome::OutOfBounds;
+  if (position_error_m <= config_.goal_position_tol_m &&
+      heading_error_rad <= config_.goal_heading_tol_rad)
+    return Outcome::Goal;
+  return Outcome::Running;
+}
+
+LookaheadStep ParkingEnv::simulate(LookaheadState& s, int primitive) const noexcept {
+  LookaheadStep step;
+  if (last_terminated_ || last_truncated_) {
+    step.outcome = last_info_.outcome;
+    return step;
+  }
+  const int index = std::clamp(primitive, 0, static_cast<int>(kNumPrimitives) - 1);
+  const Control control = config_.actions.control(static_cast<std::size_t>(index));
+  s.vehicle = bicycle_step(s.vehicle, control, config_.vehicle);
+  ++s.steps;
+  const int direction = motion_sign(control.ds_m);
+  step.direction_change = direction != 0 && s.last_direction != 0 && direction != s.last_direction;
+  if (direction != 0) s.last_direction = direction;
+  double position_error_m = 0.0;
+  double heading_error_rad = 0.0;
+  step.outcome = terminal_outcome(s.vehicle, position_error_m, heading_error_rad);
+  if (step.outcome == Outcome::Running && s.steps >= max_episode_steps_)
+    step.outcome = Outcome::Truncated;
+  return step;
+}
+
 void ParkingEnv::advance(const int* action, StepResult& out, bool observe_always) noexcept {
   if (last_terminated_ || last_truncated_) {
     // After the episode ended: a no-op replaying the terminal result until reset().
@@ -136,8 +173,6 @@ void ParkingEnv::advance(const int* action, StepResult& out, bool observe_always
     out.info = last_info_;
     return;
   }
-  const World& world = current_world();
-  const Scenario& scenario = world.scenario();
   const int index = std::clamp(action ? *action : 0, 0, static_cast<int>(kNumPrimitives) - 1);
   const Control control = config_.actions.control(static_cast<std::size_t>(index));
 
@@ -147,31 +182,15 @@ void ParkingEnv::advance(const int* action, StepResult& out, bool observe_always
   ++steps_;
   path_length_m_ += std::abs(control.ds_m);
 
-  // Eq. (2): the terminal events are exclusive, checked in the order collision, out of bounds,
-  // goal; the shaping terms add to whichever applies.
+  // Eq. (2): the terminal events are exclusive; the shaping terms add to whichever applies.
   const RewardConfig& r = config_.reward;
   StepInfo info;
   double reward = r.time;
-  bool terminated = false;
-  const Point2 centre = geometric_center(state_.pose, config_.vehicle);
-  const Point2 goal = geometric_center(scenario.target, config_.vehicle);
-  info.position_error_m = std::hypot(centre.x - goal.x, centre.y - goal.y);
-  info.heading_error_rad =
-      std::abs(angle_diff(state_.pose.heading_rad, scenario.target.heading_rad));
-  if (world.checker().collides(state_.pose)) {
-    terminated = true;
-    reward += r.collision;
-    info.outcome = Outcome::Collision;
-  } else if (!world.bounds().contains({state_.pose.x, state_.pose.y})) {
-    terminated = true;
-    reward += r.out_of_bounds;
-    info.outcome = Outcome::OutOfBounds;
-  } else if (info.position_error_m <= config_.goal_position_tol_m &&
-             info.heading_error_rad <= config_.goal_heading_tol_rad) {
-    terminated = true;
-    reward += r.goal;
-    info.outcome = Outcome::Goal;
-  }
+  info.outcome = terminal_outcome(state_, info.position_error_m, info.heading_error_rad);
+  const bool terminated = info.outcome != Outcome::Running;
+  if (info.outcome == Outcome::Collision) reward += r.collision;
+  if (info.outcome == Outcome::OutOfBounds) reward += r.out_of_bounds;
+  if (info.outcome == Outcome::Goal) reward += r.goal;
   if (direction != 0 && last_direction_ != 0 && direction != last_direction_) {
     info.direction_change = true;
     reward += r.direction_change;
@@ -209,11 +228,11 @@ void ParkingEnv::advance(const int* action, StepResult& out, bool observe_always
 
 // Ego-centric observation (section 3.2): everything in the rear-axle frame, divided by the
 // sensing range and clipped to [-1, 1].
-void ParkingEnv::observe(Observation& out) const {
+void ParkingEnv::observe(const LookaheadState& state, Observation& out) const {
   const ObservationConfig& oc = config_.observation;
   const World& world = current_world();
   const Scenario& scenario = world.scenario();
-  const Pose& ego = state_.pose;
+  const Pose& ego = state.vehicle.pose;
   const double inv_range = 1.0 / oc.sensing_range_m;
   const double c = std::cos(ego.heading_rad), s = std::sin(ego.heading_rad);
 
@@ -224,8 +243,8 @@ void ParkingEnv::observe(Observation& out) const {
   out.ego[1] = clip_unit((-s * tdx + c * tdy) * inv_range);
   out.ego[2] = static_cast<float>(std::cos(dtheta));
   out.ego[3] = static_cast<float>(std::sin(dtheta));
-  out.ego[4] = clip_unit(state_.steer_rad / config_.vehicle.max_steer_rad);
-  out.ego[5] = static_cast<float>(last_direction_);
+  out.ego[4] = clip_unit(state.vehicle.steer_rad / config_.vehicle.max_steer_rad);
+  out.ego[5] = static_cast<float>(state.last_direction);
 
   const auto n = static_cast<std::size_t>(oc.max_points);
   out.points.resize(2 * n);

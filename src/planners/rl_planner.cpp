@@ -1,6 +1,8 @@
 #include "parkbench/planners/rl_planner.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <vector>
 
 #include "parkbench/env.hpp"
@@ -16,11 +18,40 @@ void RlPlannerConfig::validate() const {
     throw Error("RlPlannerConfig.policy is empty: give the policy file (\"policy\": PATH)");
   if (max_steps <= 0)
     throw Error(detail::field_message("RlPlannerConfig", "max_steps", max_steps, "must be > 0"));
+  if (!(std::isfinite(shield_pivot_penalty) && shield_pivot_penalty >= 0.0))
+    throw Error(detail::field_message("RlPlannerConfig", "shield_pivot_penalty",
+                                      shield_pivot_penalty, "must be finite and >= 0"));
+  if (shield_lookahead < 0)
+    throw Error(detail::field_message("RlPlannerConfig", "shield_lookahead", shield_lookahead,
+                                      "must be >= 0"));
+  if (shield_candidates < 1)
+    throw Error(detail::field_message("RlPlannerConfig", "shield_candidates", shield_candidates,
+                                      "must be >= 1"));
+  if (shield_max_nodes < 1)
+    throw Error(detail::field_message("RlPlannerConfig", "shield_max_nodes", shield_max_nodes,
+                                      "must be >= 1"));
 }
 
-RlPlanner::RlPlanner(const RlPlannerConfig& config) : max_steps_(config.max_steps) {
+RlPlanner::RlPlanner(const RlPlannerConfig& config)
+    : max_steps_(config.max_steps),
+      shield_enabled_(config.shield),
+      shield_ {config.shield_pivot_penalty, config.shield_max_nodes},
+      shield_lookahead_(config.shield_lookahead),
+      shield_candidates_(config.shield_candidates) {
   config.validate();
   init(rl::load_checkpoint(config.policy));
+}
+
+RlPlanner::RlPlanner(const rl::Checkpoint& policy, const RlPlannerConfig& config)
+    : max_steps_(config.max_steps),
+      shield_enabled_(config.shield),
+      shield_ {config.shield_pivot_penalty, config.shield_max_nodes},
+      shield_lookahead_(config.shield_lookahead),
+      shield_candidates_(config.shield_candidates) {
+  RlPlannerConfig checked = config;
+  if (checked.policy.empty()) checked.policy = "(in memory)";
+  checked.validate();
+  init(policy);
 }
 
 RlPlanner::RlPlanner(const rl::Checkpoint& policy, int max_steps) : max_steps_(max_steps) {
@@ -34,6 +65,54 @@ void RlPlanner::init(const rl::Checkpoint& policy) {
   env_config_.max_episode_steps = max_steps_;
   chunking_ = policy.chunking;
   network_ = std::make_unique<rl::PolicyNetwork>(rl::deserialize_network(policy.network, "policy"));
+}
+
+namespace {
+bool crashes(Outcome outcome) {
+  return outcome == Outcome::Collision || outcome == Outcome::OutOfBounds;
+}
+}  // namespace
+
+bool RlPlanner::continuation_crashes(const ParkingEnv& env, LookaheadState s) {
+  const rl::NetworkConfig& net = network_->config();
+  lookahead_actions_.resize(static_cast<std::size_t>(net.action_heads));
+  for (int decision = 0; decision < shield_lookahead_; ++decision) {
+    env.observe(s, lookahead_observation_);
+    network_->act(lookahead_observation_, lookahead_output_);
+    rl::greedy_actions(lookahead_output_.logits.data(), net.action_heads, net.action_choices,
+                       lookahead_actions_.data());
+    const LookaheadState from = s;
+    const Outcome outcome =
+        simulate_chunk(env, chunking_, from, lookahead_actions_.data(), net.action_heads, s);
+    if (outcome != Outcome::Running) return crashes(outcome);
+  }
+  return false;
+}
+
+bool RlPlanner::shield(const ParkingEnv& env, const float* logits, std::vector<int>& actions) {
+  const rl::NetworkConfig& net = network_->config();
+  const int heads = net.action_heads;
+  LookaheadState end;
+  const Outcome greedy =
+      simulate_chunk(env, chunking_, env.lookahead_state(), actions.data(), heads, end);
+  if (!crashes(greedy) &&
+      (greedy != Outcome::Running || shield_lookahead_ == 0 || !continuation_crashes(env, end)))
+    return false;
+  const int count = shield_lookahead_ == 0 ? 1 : shield_candidates_;
+  safe_chunks(env, chunking_, logits, heads, net.action_choices, shield_, count, actions.data(),
+              candidates_);
+  const SafeChunk* pick = nullptr;
+  for (const SafeChunk& c : candidates_) {
+    if (c.actions == actions) continue;  // the greedy chunk itself failed the look-ahead
+    if (pick == nullptr) pick = &c;  // the fallback: the best safe chunk
+    if (shield_lookahead_ == 0 || c.ends_episode || !continuation_crashes(env, c.end)) {
+      pick = &c;
+      break;
+    }
+  }
+  if (pick == nullptr) return false;
+  actions = pick->actions;
+  return true;
 }
 
 PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options) {
@@ -67,6 +146,7 @@ PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options)
   reset.scenario_index = 0;
   reset.start = scenario.start;
   env.reset(0, reset, r);
+  shield_interventions_ = 0;
   for (int decision = 0; !r.terminated && !r.truncated; ++decision) {
     if (elapsed() > options.time_budget_s) {
       result.status = PlanStatus::Timeout;
@@ -76,6 +156,7 @@ PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options)
     network_->act(r.observation, out);
     if (observer_) observer_(decision, *inner, r.observation, out);
     rl::greedy_actions(out.logits.data(), net.action_heads, net.action_choices, actions.data());
+    if (shield_enabled_ && shield(*inner, out.logits.data(), actions)) ++shield_interventions_;
     env.step(actions.data(), r);
   }
   int direction = 1;

@@ -500,3 +500,45 @@ TEST_CASE("Config validation and reset errors name the field and value", "[env][
   });
   CHECK_THROWS_WITH(env.reset(0), Catch::Contains("non-finite state"));
 }
+
+TEST_CASE("simulate() predicts step() exactly and leaves the env alone", "[env][lookahead]") {
+  std::vector<Scenario> scenes {open_scene()};
+  add_wall(scenes[0], {6.0, -3.0}, {6.0, 3.0});  // forward runs hit it (bumper 2.1 m from it)
+  EnvConfig config;
+  config.max_episode_steps = 120;
+  const WorldSet worlds = make_worlds(scenes, config);
+  ParkingEnv env(worlds, config);
+  Rng rng(7);
+  StepResult out;
+  env.reset(7, {}, out);
+  int checked = 0;
+  std::vector<int> ends(5, 0);
+  for (int t = 0; t < 20000; ++t) {
+    const int action = static_cast<int>(rng.below(8));
+    LookaheadState predicted = env.lookahead_state();
+    const VehicleState before = env.state();
+    const LookaheadStep step = env.simulate(predicted, action);
+    CHECK(env.state().pose.x == before.pose.x);  // simulate changed nothing
+    env.step(&action, out);
+    REQUIRE(step.outcome == out.info.outcome);
+    REQUIRE(step.direction_change == out.info.direction_change);
+    REQUIRE(predicted.vehicle.pose.x == env.state().pose.x);
+    REQUIRE(predicted.vehicle.pose.y == env.state().pose.y);
+    REQUIRE(predicted.vehicle.pose.heading_rad == env.state().pose.heading_rad);
+    REQUIRE(predicted.vehicle.steer_rad == env.state().steer_rad);
+    REQUIRE(predicted.steps == out.info.steps);
+    ++checked;
+    if (out.terminated || out.truncated) {
+      ++ends[static_cast<int>(out.info.outcome)];
+      // After the end simulate() replays the end, like step().
+      LookaheadState after = env.lookahead_state();
+      CHECK(env.simulate(after, 1).outcome == out.info.outcome);
+      env.reset(std::nullopt, {}, out);
+    }
+  }
+  CHECK(checked == 20000);
+  INFO("collisions " << ends[2] << ", out of bounds " << ends[3] << ", truncated " << ends[4]);
+  CHECK(ends[static_cast<int>(Outcome::Collision)] > 0);
+  CHECK(ends[static_cast<int>(Outcome::OutOfBounds)] + ends[static_cast<int>(Outcome::Truncated)] >
+        0);
+}

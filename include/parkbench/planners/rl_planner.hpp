@@ -1,7 +1,9 @@
 #pragma once
 // The learned planner of the paper (section 3, Figure "method"): the trained policy drives
 // ParkingEnv, wrapped in the ActionChunking the policy was trained with, from the logged start
-// with greedy actions; the trajectory it leaves is the planned path.
+// with greedy actions; the trajectory it leaves is the planned path. Optionally a safety shield
+// (not in the paper) looks one decision ahead and swaps a chunk that would crash for the most
+// probable one that does not.
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -9,6 +11,7 @@
 #include <utility>
 
 #include "parkbench/planners/planner.hpp"
+#include "parkbench/planners/safety_shield.hpp"
 #include "parkbench/rl/checkpoint.hpp"
 #include "parkbench/rl/policy_network.hpp"
 
@@ -17,10 +20,18 @@ namespace parkbench {
 struct RlPlannerConfig {
   std::string policy;     //!< checkpoint or exported policy file (.pbck)
   int max_steps {1000};   //!< give up after this many primitive steps [steps]
+  //! Safety shield (not in the paper; planners/safety_shield.hpp): a greedy chunk that would
+  //! crash is replaced by the best-scoring one that does not. Off: the paper's planner.
+  bool shield {false};
+  double shield_pivot_penalty {0.0};  //!< score cost of a direction change in a chunk (>= 0)
+  int shield_max_nodes {4096};        //!< search nodes per intervention; then the greedy runs
+  //! Look-ahead: a chunk also counts as crashing when the greedy policy, continued from where it
+  //! leaves the car, crashes within this many decisions (0: only the chunk itself).
+  int shield_lookahead {0};
+  //! With look-ahead: safe chunks tried, best first; when none passes, the best safe one runs.
+  int shield_candidates {8};
   void validate() const;  //!< throws parkbench::Error naming the field
 };
-
-class ParkingEnv;
 
 //! Sees every decision of a plan() rollout before it is executed: its index (0 = at the start),
 //! the env (pose, observed point indices), the observation and the network's output (logits,
@@ -33,7 +44,9 @@ class RlPlanner final : public Planner {
 public:
   //! Loads `config.policy`; throws parkbench::Error naming the file on a bad or missing file.
   explicit RlPlanner(const RlPlannerConfig& config);
-  //! From a policy already in memory (a checkpoint or an exported policy).
+  //! From a policy already in memory (a checkpoint or an exported policy); `config.policy` is
+  //! ignored.
+  RlPlanner(const rl::Checkpoint& policy, const RlPlannerConfig& config);
   RlPlanner(const rl::Checkpoint& policy, int max_steps = 1000);
 
   std::string name() const override { return "rl"; }
@@ -44,16 +57,32 @@ public:
 
   const rl::NetworkConfig& network_config() const { return network_->config(); }
   const EnvConfig& env_config() const { return env_config_; }
+  //! Decisions of the last plan() whose chunk the shield replaced.
+  int shield_interventions() const { return shield_interventions_; }
   void set_decision_observer(DecisionObserver observer) { observer_ = std::move(observer); }
 
 private:
   void init(const rl::Checkpoint& policy);
+  //! Whether the greedy policy, from `s`, crashes within shield_lookahead_ decisions.
+  bool continuation_crashes(const ParkingEnv& env, LookaheadState s);
+  //! The shield (with look-ahead); true when it replaced `actions`.
+  bool shield(const ParkingEnv& env, const float* logits, std::vector<int>& actions);
 
   EnvConfig env_config_;
   ActionChunkingConfig chunking_;
   int max_steps_ {1000};
+  bool shield_enabled_ {false};
+  ShieldConfig shield_;
+  int shield_lookahead_ {0};
+  int shield_candidates_ {8};
+  // Scratch for the look-ahead.
+  Observation lookahead_observation_;
+  rl::SingleOutput lookahead_output_;
+  std::vector<int> lookahead_actions_;
+  std::vector<SafeChunk> candidates_;
   std::unique_ptr<rl::PolicyNetwork> network_;
   DecisionObserver observer_;
+  int shield_interventions_ {0};
 };
 
 }  // namespace parkbench

@@ -1,0 +1,47 @@
+#pragma once
+// A safety shield for a chunked policy (not in the paper): before a decision is executed its
+// chunk is simulated with the env's own rules (ParkingEnv::simulate); a chunk that would end in
+// a collision or out of bounds is swapped for the best-scoring chunk that does not.
+#include <vector>
+
+#include "parkbench/env.hpp"
+#include "parkbench/wrappers/action_chunking.hpp"
+
+namespace parkbench {
+
+struct ShieldConfig {
+  double pivot_penalty {0.0};  //!< score cost of a direction change inside a chunk (>= 0)
+  int max_nodes {4096};        //!< search nodes per intervention; past it the chunk is kept
+};
+
+//! A chunk that does not crash, with where it leaves the car.
+struct SafeChunk {
+  std::vector<int> actions;  //!< the policy's heads (ChunkMode)
+  double score {0.0};        //!< sum of the heads' log-softmax - pivot_penalty * direction changes
+  LookaheadState end;        //!< the state after it
+  bool ends_episode {false};  //!< it reaches the goal or the step limit (later heads unexecuted)
+};
+
+//! Simulates `actions` (`heads` integers, ChunkMode `chunking.mode`) from `from`; returns the
+//! outcome of the step that ended the episode, Running when none did; `end` gets the state.
+Outcome simulate_chunk(const ParkingEnv& env, const ActionChunkingConfig& chunking,
+                       const LookaheadState& from, const int* actions, int heads,
+                       LookaheadState& end);
+
+//! The up to `count` best-scoring safe chunks from `env`'s state, best first, into `out`, for a
+//! policy with `heads` x `choices` logits. Exact: best-first search over the chunk's steps with
+//! crashing prefixes pruned (scores only fall with depth), at most config.max_nodes nodes. A chunk
+//! that reaches the goal or the step limit early is complete; its unexecuted heads are taken from
+//! `fill`. Ties: the first in choice order.
+void safe_chunks(const ParkingEnv& env, const ActionChunkingConfig& chunking, const float* logits,
+                 int heads, int choices, const ShieldConfig& config, int count, const int* fill,
+                 std::vector<SafeChunk>& out);
+
+//! The one-decision shield. `actions` holds the policy's greedy choice. When executing it would
+//! crash, writes the best safe chunk (safe_chunks) into `actions` and returns true; returns
+//! false, `actions` unchanged, when the greedy chunk is safe or no safe chunk was found.
+bool shield_chunk(const ParkingEnv& env, const ActionChunkingConfig& chunking,
+                  const float* logits, int heads, int choices, const ShieldConfig& config,
+                  int* actions);
+
+}  // namespace parkbench

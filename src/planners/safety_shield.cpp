@@ -1,0 +1,109 @@
+#include "parkbench/planners/safety_shield.hpp"
+
+#include <algorithm>
+#include <queue>
+
+#include "parkbench/rl/ppo_loss.hpp"
+
+namespace parkbench {
+
+namespace {
+// Executes one head's choice from `s`: one primitive in Sequence mode, `horizon` in Repeat mode;
+// stops at the first step that ends the episode.
+LookaheadStep simulate_head(const ParkingEnv& env, const ActionChunkingConfig& chunking, int choice,
+                            LookaheadState& s, int& direction_changes) {
+  LookaheadStep step;
+  const int repeats = chunking.mode == ChunkMode::Sequence ? 1 : chunking.horizon;
+  for (int k = 0; k < repeats && step.outcome == Outcome::Running; ++k) {
+    step = env.simulate(s, choice);
+    direction_changes += step.direction_change ? 1 : 0;
+  }
+  return step;
+}
+
+bool crashes(Outcome outcome) {
+  return outcome == Outcome::Collision || outcome == Outcome::OutOfBounds;
+}
+}  // namespace
+
+Outcome simulate_chunk(const ParkingEnv& env, const ActionChunkingConfig& chunking,
+                       const LookaheadState& from, const int* actions, int heads,
+                       LookaheadState& end) {
+  end = from;
+  int ignored = 0;
+  for (int head = 0; head < heads; ++head) {
+    const LookaheadStep step = simulate_head(env, chunking, actions[head], end, ignored);
+    if (step.outcome != Outcome::Running) return step.outcome;
+  }
+  return Outcome::Running;
+}
+
+void safe_chunks(const ParkingEnv& env, const ActionChunkingConfig& chunking, const float* logits,
+                 int heads, int choices, const ShieldConfig& config, int count, const int* fill,
+                 std::vector<SafeChunk>& out) {
+  out.clear();
+  struct Node {
+    double score;
+    int depth;  // heads chosen (heads once complete)
+    int parent;
+    int choice;
+    bool ended;  // the episode ended inside the chunk
+    LookaheadState state;
+  };
+  std::vector<Node> nodes {{0.0, 0, -1, -1, false, env.lookahead_state()}};
+  std::vector<double> log_norm(static_cast<std::size_t>(heads));
+  for (int head = 0; head < heads; ++head)
+    log_norm[head] = rl::detail::log_sum_exp(logits + head * choices, choices);
+  auto worse = [&](int a, int b) {  // ties: the earlier node first
+    return nodes[a].score < nodes[b].score || (nodes[a].score == nodes[b].score && a > b);
+  };
+  std::priority_queue<int, std::vector<int>, decltype(worse)> open(worse);
+  open.push(0);
+  while (!open.empty() && static_cast<int>(out.size()) < count) {
+    const int index = open.top();
+    open.pop();
+    if (nodes[index].depth == heads) {
+      SafeChunk chunk;
+      chunk.actions.assign(fill, fill + heads);
+      for (int i = index; nodes[i].parent >= 0; i = nodes[i].parent)
+        chunk.actions[nodes[nodes[i].parent].depth] = nodes[i].choice;
+      chunk.score = nodes[index].score;
+      chunk.end = nodes[index].state;
+      chunk.ends_episode = nodes[index].ended;
+      out.push_back(std::move(chunk));
+      continue;
+    }
+    if (static_cast<int>(nodes.size()) + choices > config.max_nodes) continue;
+    const int head = nodes[index].depth;
+    for (int choice = 0; choice < choices; ++choice) {
+      Node child = nodes[index];
+      child.parent = index;
+      child.choice = choice;
+      child.depth = head + 1;
+      int changes = 0;
+      const LookaheadStep step = simulate_head(env, chunking, choice, child.state, changes);
+      if (crashes(step.outcome)) continue;
+      child.score += logits[head * choices + choice] - log_norm[head] -
+                     config.pivot_penalty * changes;
+      child.ended = step.outcome != Outcome::Running;
+      if (child.ended) child.depth = heads;  // later heads: unexecuted
+      nodes.push_back(child);
+      open.push(static_cast<int>(nodes.size()) - 1);
+    }
+  }
+}
+
+bool shield_chunk(const ParkingEnv& env, const ActionChunkingConfig& chunking,
+                  const float* logits, int heads, int choices, const ShieldConfig& config,
+                  int* actions) {
+  LookaheadState end;
+  if (!crashes(simulate_chunk(env, chunking, env.lookahead_state(), actions, heads, end)))
+    return false;
+  std::vector<SafeChunk> best;
+  safe_chunks(env, chunking, logits, heads, choices, config, 1, actions, best);
+  if (best.empty()) return false;
+  std::copy(best.front().actions.begin(), best.front().actions.end(), actions);
+  return true;
+}
+
+}  // namespace parkbench

@@ -1,0 +1,196 @@
+// Safety shield: its pick equals the brute-force best of all 8^4 chunks, it intervenes only
+// where the greedy chunk crashes, and with it an RlPlanner rollout never crashes.
+#include <catch2/catch.hpp>
+
+#include <array>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "parkbench/planners/rl_planner.hpp"
+#include "parkbench/planners/safety_shield.hpp"
+#include "parkbench/rl/ppo_loss.hpp"
+#include "parkbench/rl/trainer.hpp"
+#include "parkbench/rng.hpp"
+#include "parkbench/scenario_io.hpp"
+#include "test_support.hpp"
+
+using namespace parkbench;
+
+namespace {
+
+constexpr int kHeads = 4;
+constexpr int kChoices = 8;
+
+void add_wall(Scenario& s, Point2 a, Point2 b) {
+  s.obstacles.push_back({{a, b}});
+  const double len = std::hypot(b.x - a.x, b.y - a.y);
+  const int n = static_cast<int>(std::floor(len / 0.1));
+  for (int i = 0; i <= n; ++i) {
+    const double t = (0.1 * i) / len;
+    s.obstacle_points.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});
+  }
+}
+
+// A tight box around the car (bumpers 0.175 m and 0.275 m from its ends, sides 0.5 m away) and
+// the target far away, so that no chunk reaches the goal and many chunks crash.
+Scenario boxed_scene() {
+  Scenario s;
+  s.name = "box";
+  s.start = {0.0, 0.0, 0.0};
+  s.target = {-30.0, 0.0, 0.0};
+  add_wall(s, {-1.3, -1.5}, {4.1, -1.5});
+  add_wall(s, {4.1, -1.5}, {4.1, 1.5});
+  add_wall(s, {4.1, 1.5}, {-1.3, 1.5});
+  add_wall(s, {-1.3, 1.5}, {-1.3, -1.5});
+  return s;
+}
+
+struct Brute {
+  bool found {false};
+  double score {-std::numeric_limits<double>::infinity()};
+  std::array<int, kHeads> chunk {};
+};
+
+// Every chunk executed on a copy of the env with step(); the best safe one by the shield's score.
+Brute brute_force(const ParkingEnv& env, const float* logits, double pivot_penalty) {
+  Brute best;
+  std::array<double, kHeads> norm {};
+  for (int h = 0; h < kHeads; ++h) norm[h] = rl::detail::log_sum_exp(logits + h * kChoices, kChoices);
+  for (int code = 0; code < 4096; ++code) {
+    std::array<int, kHeads> chunk {code & 7, (code >> 3) & 7, (code >> 6) & 7, (code >> 9) & 7};
+    ParkingEnv copy = env;
+    StepResult r;
+    double score = 0.0;
+    bool crashed = false;
+    for (int h = 0; h < kHeads; ++h) {
+      copy.step(&chunk[h], r);
+      score += logits[h * kChoices + chunk[h]] - norm[h] - (r.info.direction_change ? pivot_penalty : 0.0);
+      if (r.info.outcome == Outcome::Collision || r.info.outcome == Outcome::OutOfBounds) crashed = true;
+      if (r.terminated || r.truncated) break;
+    }
+    if (!crashed && score > best.score) best = {true, score, chunk};
+  }
+  return best;
+}
+
+rl::Checkpoint untrained_policy(const Scenario& s) {
+  rl::TrainConfig c;
+  c.num_envs = 1;
+  c.num_threads = 1;
+  c.seed = 11;
+  rl::Trainer trainer(c, make_worlds({s}, c.env));
+  return trainer.export_policy();
+}
+
+}  // namespace
+
+TEST_CASE("Shield picks the brute-force best safe chunk, and only when the greedy one crashes",
+          "[shield]") {
+  const Scenario scene = boxed_scene();
+  const WorldSet worlds = make_worlds({scene}, EnvConfig {});
+  ParkingEnv env(worlds);
+  const ActionChunkingConfig chunking;  // h = 4, sequence
+  Rng rng(2024);
+  int interventions = 0, kept = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    // A random safe state in the box: up to 40 random primitives that do not crash, then random logits.
+    ResetOptions options;
+    env.reset(trial, options);
+    StepResult r;
+    for (int t = 0; t < 40; ++t) {
+      int a = static_cast<int>(rng.below(8));
+      LookaheadState probe = env.lookahead_state();
+      const Outcome next = env.simulate(probe, a).outcome;
+      if (next == Outcome::Collision || next == Outcome::OutOfBounds) continue;
+      env.step(&a, r);
+    }
+    std::vector<float> logits(kHeads * kChoices);
+    for (float& z : logits) z = static_cast<float>(rng.uniform(-3.0, 3.0));
+    // Make the greedy chunk drive hard forward half of the time, so that it often crashes.
+    if (trial % 2 == 0)
+      for (int h = 0; h < kHeads; ++h) logits[h * kChoices + 1] = 6.0f;
+    std::array<int, kHeads> greedy {};
+    rl::greedy_actions(logits.data(), kHeads, kChoices, greedy.data());
+    const double penalty = trial % 3 == 0 ? 0.0 : 1.5;
+    const Brute best = brute_force(env, logits.data(), penalty);
+    std::array<int, kHeads> actions = greedy;
+    const bool replaced = shield_chunk(env, chunking, logits.data(), kHeads, kChoices,
+                                       {penalty, 1 << 20}, actions.data());
+    // Greedy safe <=> the brute-force best safe chunk at penalty 0 could be the greedy one.
+    ParkingEnv copy = env;
+    bool greedy_crashes = false;
+    for (int h = 0; h < kHeads && !greedy_crashes; ++h) {
+      copy.step(&greedy[h], r);
+      greedy_crashes = r.info.outcome == Outcome::Collision || r.info.outcome == Outcome::OutOfBounds;
+      if (r.terminated || r.truncated) break;
+    }
+    INFO("trial " << trial);
+    CHECK(replaced == (greedy_crashes && best.found));
+    if (replaced) {
+      ++interventions;
+      CHECK(actions == best.chunk);
+    } else {
+      ++kept;
+      CHECK(actions == greedy);
+    }
+  }
+  CHECK(interventions >= 5);  // the test exercises both branches
+  CHECK(kept >= 5);
+}
+
+TEST_CASE("Shield: a node budget too small for any safe chunk keeps the greedy one", "[shield]") {
+  const Scenario scene = boxed_scene();
+  ParkingEnv env(make_worlds({scene}, EnvConfig {}));
+  env.reset(0);
+  StepResult r;
+  std::vector<float> logits(kHeads * kChoices, 0.0f);
+  for (int h = 0; h < kHeads; ++h) logits[h * kChoices + 1] = 5.0f;  // straight on
+  std::array<int, kHeads> actions {1, 1, 1, 1};
+  CHECK_FALSE(shield_chunk(env, {}, logits.data(), kHeads, kChoices, {0.0, 1}, actions.data()));
+  CHECK(actions == std::array<int, kHeads> {1, 1, 1, 1});
+  CHECK(shield_chunk(env, {}, logits.data(), kHeads, kChoices, {0.0, 4096}, actions.data()));
+  LookaheadState s = env.lookahead_state();
+  for (int a : actions) {
+    const Outcome o = env.simulate(s, a).outcome;
+    CHECK(o != Outcome::Collision);
+  }
+}
+
+TEST_CASE("RlPlanner with the shield never ends in a collision", "[shield][rl_planner]") {
+  const auto files = test::json_files(test::bundled_dir());
+  REQUIRE(!files.empty());
+  int unshielded_crashes = 0;
+  for (const auto& file : files) {
+    const Scenario s = load_scenario(file);
+    const rl::Checkpoint policy = untrained_policy(s);
+    RlPlannerConfig config;
+    config.max_steps = 300;
+    RlPlanner plain(policy, config);
+    config.shield = true;
+    RlPlanner shielded(policy, config);
+    const PlanResult a = plain.plan(s, {});
+    const PlanResult b = shielded.plan(s, {});
+    INFO(file << ": " << a.message << " / " << b.message);
+    if (a.message.find("collision") != std::string::npos ||
+        a.message.find("out_of_bounds") != std::string::npos)
+      ++unshielded_crashes;
+    CHECK(b.message.find("collision") == std::string::npos);
+    CHECK(b.message.find("out_of_bounds") == std::string::npos);
+    CHECK((plain.shield_interventions() == 0));
+    if (a.message.find("collision") != std::string::npos) CHECK(shielded.shield_interventions() > 0);
+  }
+  CHECK(unshielded_crashes > 0);  // without the shield the untrained policy does crash
+}
+
+TEST_CASE("Shield config is validated", "[shield][config]") {
+  RlPlannerConfig c;
+  c.policy = "p.pbck";
+  c.shield_pivot_penalty = -1.0;
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("shield_pivot_penalty"));
+  c.shield_pivot_penalty = std::numeric_limits<double>::quiet_NaN();
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("shield_pivot_penalty"));
+  c.shield_pivot_penalty = 0.0;
+  c.shield_max_nodes = 0;
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("shield_max_nodes"));
+}
