@@ -149,6 +149,16 @@ void to_json(json& j, const RlPlannerConfig& v) {
 }
 void from_json(const json& j, RlPlannerConfig& v) {
   parkbench::detail::ConfigReader r(j, "rl");
+  // A preset replaces the whole struct first; the other keys then override single fields.
+  std::string preset;
+  r.read("preset", preset);
+  if (!preset.empty()) {
+    try {
+      v = RlPlannerConfig::preset(preset);
+    } catch (const Error& e) {
+      throw Error("config key 'preset' (rl): " + std::string(e.what()).substr(12));
+    }
+  }
   r.read("policy", v.policy);
   r.read("max_steps", v.max_steps);
   r.read("shield", v.shield);

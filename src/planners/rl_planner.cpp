@@ -32,6 +32,19 @@ void RlPlannerConfig::validate() const {
                                       "must be >= 1"));
 }
 
+std::vector<std::string> RlPlannerConfig::preset_names() { return {"greedy", "shielded"}; }
+
+RlPlannerConfig RlPlannerConfig::preset(const std::string& name) {
+  RlPlannerConfig c;
+  if (name == "greedy") return c;
+  if (name == "shielded") {
+    c.shield = true;
+    c.shield_lookahead = 1;
+    return c;
+  }
+  throw Error("RlPlannerConfig: unknown preset '" + name + "' (known: greedy, shielded)");
+}
+
 RlPlanner::RlPlanner(const RlPlannerConfig& config)
     : max_steps_(config.max_steps),
       shield_enabled_(config.shield),

@@ -102,3 +102,35 @@ TEST_CASE("configs save atomically and load from files", "[config_json]") {
   REQUIRE_THROWS_WITH(io::load_config<EnvConfig>(file), Catch::Contains("cannot open"));
   CHECK(io::config_to_string(VehicleParams {}).find("\"max_steer_deg\": 32") != std::string::npos);
 }
+
+TEST_CASE("RL planner config: round trip, presets, errors", "[config_json]") {
+  RlPlannerConfig c;
+  c.policy = "p.pbck";
+  c.max_steps = 700;
+  c.shield = true;
+  c.shield_pivot_penalty = 0.5;
+  c.shield_lookahead = 3;
+  c.shield_candidates = 5;
+  c.shield_max_nodes = 999;
+  const json j = c;
+  const auto back = j.get<RlPlannerConfig>();
+  CHECK(back.policy == "p.pbck");
+  CHECK(back.max_steps == 700);
+  CHECK(back.shield);
+  CHECK(back.shield_pivot_penalty == 0.5);
+  CHECK(back.shield_lookahead == 3);
+  CHECK(back.shield_candidates == 5);
+  CHECK(back.shield_max_nodes == 999);
+  // A preset first, then single keys override it.
+  const auto preset = json {{"preset", "shielded"}, {"policy", "q.pbck"}, {"shield_lookahead", 2}}
+                          .get<RlPlannerConfig>();
+  CHECK(preset.shield);
+  CHECK(preset.shield_lookahead == 2);
+  CHECK(preset.policy == "q.pbck");
+  REQUIRE_THROWS_WITH((json {{"preset", "nope"}, {"policy", "q"}}.get<RlPlannerConfig>()),
+                      Catch::Contains("unknown preset 'nope'"));
+  REQUIRE_THROWS_WITH((json {{"policy", "q"}, {"shield_lookahead", -1}}.get<RlPlannerConfig>()),
+                      Catch::Contains("shield_lookahead"));
+  REQUIRE_THROWS_WITH((json {{"policy", "q"}, {"sheild", true}}.get<RlPlannerConfig>()),
+                      Catch::Contains("sheild"));
+}

@@ -194,3 +194,13 @@ TEST_CASE("Shield config is validated", "[shield][config]") {
   c.shield_max_nodes = 0;
   REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("shield_max_nodes"));
 }
+
+TEST_CASE("RL presets: greedy is the paper's planner, shielded adds the shield", "[shield][config]") {
+  const RlPlannerConfig greedy = RlPlannerConfig::preset("greedy");
+  CHECK_FALSE(greedy.shield);
+  const RlPlannerConfig shielded = RlPlannerConfig::preset("shielded");
+  CHECK(shielded.shield);
+  CHECK(shielded.shield_lookahead == 1);
+  CHECK(RlPlannerConfig::preset_names() == std::vector<std::string> {"greedy", "shielded"});
+  REQUIRE_THROWS_WITH(RlPlannerConfig::preset("bogus"), Catch::Contains("known: greedy, shielded"));
+}

@@ -9,6 +9,7 @@
 #include <memory>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "parkbench/planners/planner.hpp"
 #include "parkbench/planners/safety_shield.hpp"
@@ -31,6 +32,10 @@ struct RlPlannerConfig {
   //! With look-ahead: safe chunks tried, best first; when none passes, the best safe one runs.
   int shield_candidates {8};
   void validate() const;  //!< throws parkbench::Error naming the field
+  //! "greedy": the paper's planner (the defaults); "shielded": the shield with a one-decision
+  //! look-ahead (docs/results.md, "Safety shield"). `policy` stays empty.
+  static RlPlannerConfig preset(const std::string& name);
+  static std::vector<std::string> preset_names();
 };
 
 //! Sees every decision of a plan() rollout before it is executed: its index (0 = at the start),
