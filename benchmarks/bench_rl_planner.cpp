@@ -1,0 +1,58 @@
+// The shipped policy as a planner: one whole rollout per logged start of ParkBench (the bundled
+// scenarios when ParkBench is absent), greedy (the paper's planner) and with the safety shield.
+// Reported: time per plan (all scenarios, one core) and the shield's interventions per plan.
+//   cmake -DPARKBENCH_BUILD_BENCHMARKS=ON ... && bench_rl_planner --benchmark_repetitions=5
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "parkbench/planners/rl_planner.hpp"
+#include "parkbench/scenario_io.hpp"
+
+namespace {
+
+const std::vector<parkbench::Scenario>& scenarios() {
+  static const std::vector<parkbench::Scenario> all = [] {
+    const std::filesystem::path shared = PARKBENCH_BENCH_SHARED_DIR;
+    return parkbench::load_scenario_dir(std::filesystem::exists(shared)
+                                            ? shared
+                                            : std::filesystem::path(PARKBENCH_BENCH_SCENARIO_DIR));
+  }();
+  return all;
+}
+
+void BM_PlanAllScenarios(benchmark::State& state, const std::string& preset) {
+  parkbench::RlPlannerConfig config = parkbench::RlPlannerConfig::preset(preset);
+  config.policy = PARKBENCH_BENCH_SHIPPED_POLICY;
+  parkbench::RlPlanner planner(config);
+  const auto& cases = scenarios();
+  int successes = 0;
+  long interventions = 0;
+  for (auto _ : state) {
+    successes = 0;
+    interventions = 0;
+    for (const parkbench::Scenario& s : cases) {
+      const parkbench::PlanResult r = planner.plan(s, {});
+      successes += r.status == parkbench::PlanStatus::Success ? 1 : 0;
+      interventions += planner.shield_interventions();
+      benchmark::DoNotOptimize(r.path.data());
+    }
+  }
+  const double n = static_cast<double>(cases.size());
+  state.counters["plans"] = n;
+  state.counters["successes"] = successes;
+  state.counters["interventions/plan"] = static_cast<double>(interventions) / n;
+  state.counters["time/plan"] = benchmark::Counter(
+      n, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(BM_PlanAllScenarios, greedy, std::string("greedy"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PlanAllScenarios, shielded, std::string("shielded"))
+    ->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();
