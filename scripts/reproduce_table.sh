@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Every row of docs/results.md's main table, measured in one run on this machine: Hybrid A*
 # (default and paper_new weights), the primitive A* expert, the shipped policy (PPO + CL along
-# demonstrations + chunking), its behaviour-cloning start, and the rollout-curriculum runs
-# (chunking, repeat chunks, no chunking, no curriculum), then the paper's rows. RL cases run on
+# demonstrations + chunking) greedy and with the safety shield, its behaviour-cloning start,
+# and the rollout-curriculum runs (chunking, repeat chunks, no chunking, no curriculum), then
+# the paper's rows. RL cases run on
 # one thread (time = the whole rollout on one core); the searches use every core, 10 s per case.
 #   scripts/reproduce_table.sh [SCENARIO_DIR] [OUT_DIR]
 set -euo pipefail
@@ -18,6 +19,8 @@ eval_rl() {  # label, policy, json, [extra parkbench_eval flags]
 }
 eval_rl "PPO + demo CL + chunking + BC term (ours, shipped)" models/ppo_cl_chunk_demo/policy.pbck \
   ppo_cl_chunk_demo
+eval_rl "the same + safety shield (ours, shipped, --preset shielded)" \
+  models/ppo_cl_chunk_demo/policy.pbck ppo_cl_chunk_demo_shielded --preset shielded
 eval_rl "behaviour cloning only (its start)" models/ppo_cl_chunk_demo/bc_policy.pbck bc_only \
   --cl "✗"
 eval_rl "PPO + rollout CL + chunking (ours)" models/ppo_cl_chunk/policy.pbck ppo_cl_chunk
@@ -40,7 +43,7 @@ build/bin/parkbench_eval --planner primitive_astar --scenarios "$scenarios" --th
   --label "primitive A* (the expert, weight 2)" --json "$out/primitive_astar.json" \
   --csv "$out/primitive_astar.csv"
 reports=("$out/hybrid_astar.json" "$out/hybrid_astar_paper_new.json" "$out/primitive_astar.json")
-for name in ppo ppo_cl ppo_cl_repeat ppo_cl_chunk bc_only ppo_cl_chunk_demo; do
+for name in ppo ppo_cl ppo_cl_repeat ppo_cl_chunk bc_only ppo_cl_chunk_demo ppo_cl_chunk_demo_shielded; do
   [ -f "$out/$name.json" ] && reports+=("$out/$name.json")
 done
 build/bin/parkbench_table "${reports[@]}" --paper | tee "$out/table.md"

@@ -304,7 +304,7 @@ std::filesystem::path latest_checkpoint(const std::filesystem::path& run_dir) {
   return best;
 }
 
-void check_compatible(const Checkpoint& checkpoint, const EnvConfig& env,
+std::vector<std::string> check_compatible(const Checkpoint& checkpoint, const EnvConfig& env,
                       const ActionChunkingConfig& chunking, const NetworkConfig& network,
                       const std::string& context) {
   Checkpoint a = checkpoint;
@@ -318,13 +318,20 @@ void check_compatible(const Checkpoint& checkpoint, const EnvConfig& env,
   visit_env(wb, env_b);
   visit_chunking(wb, chunking_b);
   visit_network(wb, network_b);
+  std::vector<std::string> reward_changes;
   for (std::size_t i = 0; i < wa.fields.size(); ++i) {
     // The step limit follows the curriculum stage, so it is not part of compatibility.
     if (wa.fields[i].first == "env.max_episode_steps") continue;
-    if (wa.fields[i].second != wb.fields[i].second)
-      throw Error(context + ": " + wa.fields[i].first + " = " + wa.fields[i].second +
-                  " in the checkpoint, " + wb.fields[i].second + " in the config");
+    if (wa.fields[i].second == wb.fields[i].second) continue;
+    if (wa.fields[i].first.rfind("env.reward.", 0) == 0) {
+      reward_changes.push_back(wa.fields[i].first + ": " + wa.fields[i].second + " -> " +
+                               wb.fields[i].second);
+      continue;
+    }
+    throw Error(context + ": " + wa.fields[i].first + " = " + wa.fields[i].second +
+                " in the checkpoint, " + wb.fields[i].second + " in the config");
   }
+  return reward_changes;
 }
 
 }  // namespace parkbench::rl

@@ -251,10 +251,12 @@ Checkpoint Trainer::checkpoint(const std::string& config_json) const {
   return c;
 }
 
-void Trainer::restore(const Checkpoint& checkpoint, const std::string& context) {
+std::vector<std::string> Trainer::restore(const Checkpoint& checkpoint,
+                                          const std::string& context) {
   if (checkpoint.is_policy())
     throw Error(context + ": an exported policy has no optimiser state; cannot resume from it");
-  check_compatible(checkpoint, config_.env, config_.chunking, network_config_, context);
+  std::vector<std::string> reward_changes =
+      check_compatible(checkpoint, config_.env, config_.chunking, network_config_, context);
   load_parameters(*network_, checkpoint.network, context);
   ppo_->optimizer().deserialize(checkpoint.optimizer, context + " (optimizer)");
   // The optimiser's learning rate follows the current config (a resumed run may change it).
@@ -267,6 +269,7 @@ void Trainer::restore(const Checkpoint& checkpoint, const std::string& context) 
   for (int i = 0; i < 4; ++i) s[i] = checkpoint.trainer.rng[i];
   rng_.set_state(s);
   synced_ = false;
+  return reward_changes;
 }
 
 EvalResult Trainer::evaluate(int episodes, std::uint64_t seed, bool greedy) {

@@ -154,7 +154,8 @@ int train_main(int argc, char** argv) {
 
   if (args.has("resume")) {
     const fs::path latest = rl::latest_checkpoint(run_dir);
-    trainer.restore(rl::load_checkpoint(latest), latest.string());
+    for (const std::string& change : trainer.restore(rl::load_checkpoint(latest), latest.string()))
+      spdlog::warn("reward changed on resume: {}", change);
     spdlog::info("resumed from {} (update {}, {} env steps, stage {})", latest.string(),
                  trainer.updates(), trainer.env_steps(), trainer.curriculum().stage());
   } else if (fs::exists(run_dir / "progress.csv")) {

@@ -157,6 +157,15 @@ TEST_CASE("Corrupt, truncated and mismatched checkpoints give clear errors", "[c
   Trainer other_car(wheel, worlds(wheel));
   REQUIRE_THROWS_WITH(other_car.restore(deserialize_checkpoint(bytes, "ck.pbck"), "ck.pbck"),
                       Catch::Contains("env.vehicle.wheelbase = 3 in the checkpoint, 2.8"));
+  // Reward weights may change on resume (reshaping); they are reported, not refused.
+  TrainConfig reshaped = config;
+  reshaped.env.reward.direction_change = -0.05;
+  Trainer reshaped_trainer(reshaped, worlds(reshaped));
+  const std::vector<std::string> changes =
+      reshaped_trainer.restore(deserialize_checkpoint(bytes, "ck.pbck"), "ck.pbck");
+  REQUIRE(changes.size() == 1);
+  CHECK_THAT(changes[0], Catch::Contains("env.reward.direction_change"));
+  CHECK(reshaped_trainer.updates() == trainer.updates());
   REQUIRE_THROWS_WITH(
       trainer.restore(deserialize_checkpoint(serialize_checkpoint(trainer.export_policy()), "p"),
                       "p"),

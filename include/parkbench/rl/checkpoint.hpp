@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 #include <string_view>
 
 #include "parkbench/curriculum.hpp"
@@ -63,7 +64,9 @@ std::filesystem::path latest_checkpoint(const std::filesystem::path& run_dir);
 
 //! Throws parkbench::Error naming the first field where `checkpoint` differs from the given
 //! configuration ("<context>: env.vehicle.wheelbase = 3 in the checkpoint, 2.8 in the config").
-void check_compatible(const Checkpoint& checkpoint, const EnvConfig& env,
+//! The reward weights (env.reward.*) may differ, as the learning rate may: a resumed run can
+//! reshape its reward. Returns those differences, one "field: old -> new" each, for the log.
+std::vector<std::string> check_compatible(const Checkpoint& checkpoint, const EnvConfig& env,
                       const ActionChunkingConfig& chunking, const NetworkConfig& network,
                       const std::string& context);
 

@@ -93,8 +93,9 @@ public:
   //! The network alone, with its env and chunking config (what RlPlanner loads).
   Checkpoint export_policy(const std::string& config_json = "") const;
   //! Continues from `checkpoint`; throws parkbench::Error naming the first mismatching field if
-  //! it does not fit this trainer's config, or if it is an exported policy.
-  void restore(const Checkpoint& checkpoint, const std::string& context = "checkpoint");
+  //! it does not fit this trainer's config, or if it is an exported policy. Returns the reward
+  //! weights that changed (check_compatible), for the log.
+  std::vector<std::string> restore(const Checkpoint& checkpoint, const std::string& context = "checkpoint");
 
   //! Runs `episodes` episodes of one fresh env at the current stage, from `seed`, with greedy
   //! (arg-max) or sampled actions (sampling from an Rng seeded with `seed` too). Does not touch
