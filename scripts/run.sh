@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job of the README: installs dependencies, builds, then evaluates Hybrid A* and the
-# shipped policy (models/ppo_cl_chunk_demo/policy.pbck) from the logged start poses and prints the
-# paper's table. Scenarios: the first argument, else $PARKBENCH_DATA, else
+# shipped policy (models/ppo_cl_chunk_demo/policy.pbck; greedy, and with the safety shield) from
+# the logged start poses and prints the paper's table. Scenarios: the first argument, else $PARKBENCH_DATA, else
 # ../shared/parkbench/rear_in when present, else the bundled scenarios/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -19,7 +19,10 @@ if [ -f models/ppo_cl_chunk_demo/policy.pbck ]; then
   # One thread: each case's time is the whole policy rollout on one core.
   build/bin/parkbench_eval --planner rl --policy models/ppo_cl_chunk_demo/policy.pbck \
     --scenarios "$scenarios" --label "PPO + CL + chunking (ours)" --json out/rl.json --svg-dir out/rl_svg
-  reports+=(out/rl.json)
+  build/bin/parkbench_eval --planner rl --preset shielded --policy models/ppo_cl_chunk_demo/policy.pbck \
+    --scenarios "$scenarios" --label "PPO + CL + chunking + shield (ours)" --json out/rl_shielded.json \
+    --svg-dir out/rl_shielded_svg
+  reports+=(out/rl.json out/rl_shielded.json)
 fi
 echo
 echo "Scenarios: $scenarios"
