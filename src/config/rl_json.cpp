@@ -145,7 +145,8 @@ void to_json(json& j, const RlPlannerConfig& v) {
             {"shield_pivot_penalty", v.shield_pivot_penalty},
             {"shield_max_nodes", v.shield_max_nodes},
             {"shield_lookahead", v.shield_lookahead},
-            {"shield_candidates", v.shield_candidates}};
+            {"shield_candidates", v.shield_candidates},
+            {"shield_avoid_revisits", v.shield_avoid_revisits}};
 }
 void from_json(const json& j, RlPlannerConfig& v) {
   parkbench::detail::ConfigReader r(j, "rl");
@@ -166,6 +167,7 @@ void from_json(const json& j, RlPlannerConfig& v) {
   r.read("shield_max_nodes", v.shield_max_nodes);
   r.read("shield_lookahead", v.shield_lookahead);
   r.read("shield_candidates", v.shield_candidates);
+  r.read("shield_avoid_revisits", v.shield_avoid_revisits);
   r.finish();
   v.validate();
 }

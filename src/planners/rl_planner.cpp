@@ -40,6 +40,7 @@ RlPlannerConfig RlPlannerConfig::preset(const std::string& name) {
   if (name == "shielded") {
     c.shield = true;
     c.shield_lookahead = 1;
+    c.shield_avoid_revisits = true;
     return c;
   }
   throw Error("RlPlannerConfig: unknown preset '" + name + "' (known: greedy, shielded)");
@@ -50,7 +51,8 @@ RlPlanner::RlPlanner(const RlPlannerConfig& config)
       shield_enabled_(config.shield),
       shield_ {config.shield_pivot_penalty, config.shield_max_nodes},
       shield_lookahead_(config.shield_lookahead),
-      shield_candidates_(config.shield_candidates) {
+      shield_candidates_(config.shield_candidates),
+      shield_avoid_revisits_(config.shield_avoid_revisits) {
   config.validate();
   init(rl::load_checkpoint(config.policy));
 }
@@ -60,7 +62,8 @@ RlPlanner::RlPlanner(const rl::Checkpoint& policy, const RlPlannerConfig& config
       shield_enabled_(config.shield),
       shield_ {config.shield_pivot_penalty, config.shield_max_nodes},
       shield_lookahead_(config.shield_lookahead),
-      shield_candidates_(config.shield_candidates) {
+      shield_candidates_(config.shield_candidates),
+      shield_avoid_revisits_(config.shield_avoid_revisits) {
   RlPlannerConfig checked = config;
   if (checked.policy.empty()) checked.policy = "(in memory)";
   checked.validate();
@@ -83,6 +86,18 @@ void RlPlanner::init(const rl::Checkpoint& policy) {
 namespace {
 bool crashes(Outcome outcome) {
   return outcome == Outcome::Collision || outcome == Outcome::OutOfBounds;
+}
+// A decision state on a 2 cm / 0.5 deg / 1 deg-of-steering grid, with the last motion sign
+// (16 bits per coordinate: the grid wraps every 1.3 km, far beyond any scene).
+std::uint64_t state_key(const LookaheadState& s) {
+  auto cell = [](double v, double size) {
+    return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / size)) & 0xFFFF);
+  };
+  const VehicleState& v = s.vehicle;
+  return cell(v.pose.x, 0.02) | cell(v.pose.y, 0.02) << 16 |
+         cell(v.pose.heading_rad, deg_to_rad(0.5)) << 32 |
+         (cell(v.steer_rad, deg_to_rad(1.0)) & 0xFF) << 48 |
+         static_cast<std::uint64_t>(s.last_direction + 1) << 56;
 }
 }  // namespace
 
@@ -117,6 +132,8 @@ bool RlPlanner::shield(const ParkingEnv& env, const float* logits, std::vector<i
   const SafeChunk* pick = nullptr;
   for (const SafeChunk& c : candidates_) {
     if (c.actions == actions) continue;  // the greedy chunk itself failed the look-ahead
+    // Loop guard: a state the rollout has already decided in would replay the same decision.
+    if (shield_avoid_revisits_ && visited_.count(state_key(c.end)) != 0) continue;
     if (pick == nullptr) pick = &c;  // the fallback: the best safe chunk
     if (shield_lookahead_ == 0 || c.ends_episode || !continuation_crashes(env, c.end)) {
       pick = &c;
@@ -160,6 +177,7 @@ PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options)
   reset.start = scenario.start;
   env.reset(0, reset, r);
   shield_interventions_ = 0;
+  visited_.clear();
   for (int decision = 0; !r.terminated && !r.truncated; ++decision) {
     if (elapsed() > options.time_budget_s) {
       result.status = PlanStatus::Timeout;
@@ -169,6 +187,7 @@ PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options)
     network_->act(r.observation, out);
     if (observer_) observer_(decision, *inner, r.observation, out);
     rl::greedy_actions(out.logits.data(), net.action_heads, net.action_choices, actions.data());
+    if (shield_avoid_revisits_) visited_.insert(state_key(inner->lookahead_state()));
     if (shield_enabled_ && shield(*inner, out.logits.data(), actions)) ++shield_interventions_;
     env.step(actions.data(), r);
   }

@@ -112,6 +112,7 @@ TEST_CASE("RL planner config: round trip, presets, errors", "[config_json]") {
   c.shield_lookahead = 3;
   c.shield_candidates = 5;
   c.shield_max_nodes = 999;
+  c.shield_avoid_revisits = true;
   const json j = c;
   const auto back = j.get<RlPlannerConfig>();
   CHECK(back.policy == "p.pbck");
@@ -121,6 +122,7 @@ TEST_CASE("RL planner config: round trip, presets, errors", "[config_json]") {
   CHECK(back.shield_lookahead == 3);
   CHECK(back.shield_candidates == 5);
   CHECK(back.shield_max_nodes == 999);
+  CHECK(back.shield_avoid_revisits);
   // A preset first, then single keys override it.
   const auto preset = json {{"preset", "shielded"}, {"policy", "q.pbck"}, {"shield_lookahead", 2}}
                           .get<RlPlannerConfig>();

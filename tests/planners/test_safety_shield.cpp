@@ -169,8 +169,17 @@ TEST_CASE("RlPlanner with the shield never ends in a collision", "[shield][rl_pl
     RlPlanner plain(policy, config);
     config.shield = true;
     RlPlanner shielded(policy, config);
+    RlPlannerConfig guarded_config = RlPlannerConfig::preset("shielded");
+    guarded_config.max_steps = 300;
+    RlPlanner guarded(policy, guarded_config);  // look-ahead and loop guard
     const PlanResult a = plain.plan(s, {});
     const PlanResult b = shielded.plan(s, {});
+    const PlanResult c = guarded.plan(s, {});
+    const PlanResult c_again = guarded.plan(s, {});  // no state leaks from one plan to the next
+    CHECK(c.message.find("collision") == std::string::npos);
+    CHECK(c.message.find("out_of_bounds") == std::string::npos);
+    REQUIRE(c_again.path.size() == c.path.size());
+    CHECK(c_again.path.back().pose.x == c.path.back().pose.x);
     INFO(file << ": " << a.message << " / " << b.message);
     if (a.message.find("collision") != std::string::npos ||
         a.message.find("out_of_bounds") != std::string::npos)
@@ -201,6 +210,7 @@ TEST_CASE("RL presets: greedy is the paper's planner, shielded adds the shield",
   const RlPlannerConfig shielded = RlPlannerConfig::preset("shielded");
   CHECK(shielded.shield);
   CHECK(shielded.shield_lookahead == 1);
+  CHECK(shielded.shield_avoid_revisits);
   CHECK(RlPlannerConfig::preset_names() == std::vector<std::string> {"greedy", "shielded"});
   REQUIRE_THROWS_WITH(RlPlannerConfig::preset("bogus"), Catch::Contains("known: greedy, shielded"));
 }

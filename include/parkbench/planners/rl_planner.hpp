@@ -9,6 +9,7 @@
 #include <memory>
 #include <string>
 #include <utility>
+#include <unordered_set>
 #include <vector>
 
 #include "parkbench/planners/planner.hpp"
@@ -31,9 +32,13 @@ struct RlPlannerConfig {
   int shield_lookahead {0};
   //! With look-ahead: safe chunks tried, best first; when none passes, the best safe one runs.
   int shield_candidates {8};
+  //! Loop guard: with look-ahead, a replacement chunk must not end in a state (2 cm, 0.5 deg,
+  //! 1 deg of steering, motion sign) where the rollout already made a decision; the greedy
+  //! policy would repeat itself there.
+  bool shield_avoid_revisits {false};
   void validate() const;  //!< throws parkbench::Error naming the field
   //! "greedy": the paper's planner (the defaults); "shielded": the shield with a one-decision
-  //! look-ahead (docs/results.md, "Safety shield"). `policy` stays empty.
+  //! look-ahead and the loop guard (docs/results.md, "Safety shield"). `policy` stays empty.
   static RlPlannerConfig preset(const std::string& name);
   static std::vector<std::string> preset_names();
 };
@@ -80,11 +85,13 @@ private:
   ShieldConfig shield_;
   int shield_lookahead_ {0};
   int shield_candidates_ {8};
+  bool shield_avoid_revisits_ {false};
   // Scratch for the look-ahead.
   Observation lookahead_observation_;
   rl::SingleOutput lookahead_output_;
   std::vector<int> lookahead_actions_;
   std::vector<SafeChunk> candidates_;
+  std::unordered_set<std::uint64_t> visited_;
   std::unique_ptr<rl::PolicyNetwork> network_;
   DecisionObserver observer_;
   int shield_interventions_ {0};
