@@ -46,28 +46,27 @@ RlPlannerConfig RlPlannerConfig::preset(const std::string& name) {
   throw Error("RlPlannerConfig: unknown preset '" + name + "' (known: greedy, shielded)");
 }
 
-RlPlanner::RlPlanner(const RlPlannerConfig& config)
-    : max_steps_(config.max_steps),
-      shield_enabled_(config.shield),
-      shield_ {config.shield_pivot_penalty, config.shield_max_nodes},
-      shield_lookahead_(config.shield_lookahead),
-      shield_candidates_(config.shield_candidates),
-      shield_avoid_revisits_(config.shield_avoid_revisits) {
+RlPlanner::RlPlanner(const RlPlannerConfig& config) {
   config.validate();
+  configure(config);
   init(rl::load_checkpoint(config.policy));
 }
 
-RlPlanner::RlPlanner(const rl::Checkpoint& policy, const RlPlannerConfig& config)
-    : max_steps_(config.max_steps),
-      shield_enabled_(config.shield),
-      shield_ {config.shield_pivot_penalty, config.shield_max_nodes},
-      shield_lookahead_(config.shield_lookahead),
-      shield_candidates_(config.shield_candidates),
-      shield_avoid_revisits_(config.shield_avoid_revisits) {
+RlPlanner::RlPlanner(const rl::Checkpoint& policy, const RlPlannerConfig& config) {
   RlPlannerConfig checked = config;
   if (checked.policy.empty()) checked.policy = "(in memory)";
   checked.validate();
+  configure(config);
   init(policy);
+}
+
+void RlPlanner::configure(const RlPlannerConfig& config) {
+  max_steps_ = config.max_steps;
+  shield_enabled_ = config.shield;
+  shield_ = {config.shield_pivot_penalty, config.shield_max_nodes};
+  shield_lookahead_ = config.shield_lookahead;
+  shield_candidates_ = config.shield_candidates;
+  shield_avoid_revisits_ = config.shield_avoid_revisits;
 }
 
 RlPlanner::RlPlanner(const rl::Checkpoint& policy, int max_steps) : max_steps_(max_steps) {
@@ -84,9 +83,6 @@ void RlPlanner::init(const rl::Checkpoint& policy) {
 }
 
 namespace {
-bool crashes(Outcome outcome) {
-  return outcome == Outcome::Collision || outcome == Outcome::OutOfBounds;
-}
 // A decision state on a 2 cm / 0.5 deg / 1 deg-of-steering grid, with the last motion sign
 // (16 bits per coordinate: the grid wraps every 1.3 km, far beyond any scene).
 std::uint64_t state_key(const LookaheadState& s) {
@@ -112,7 +108,7 @@ bool RlPlanner::continuation_crashes(const ParkingEnv& env, LookaheadState s) {
     const LookaheadState from = s;
     const Outcome outcome =
         simulate_chunk(env, chunking_, from, lookahead_actions_.data(), net.action_heads, s);
-    if (outcome != Outcome::Running) return crashes(outcome);
+    if (outcome != Outcome::Running) return is_crash(outcome);
   }
   return false;
 }
@@ -123,7 +119,7 @@ bool RlPlanner::shield(const ParkingEnv& env, const float* logits, std::vector<i
   LookaheadState end;
   const Outcome greedy =
       simulate_chunk(env, chunking_, env.lookahead_state(), actions.data(), heads, end);
-  if (!crashes(greedy) &&
+  if (!is_crash(greedy) &&
       (greedy != Outcome::Running || shield_lookahead_ == 0 || !continuation_crashes(env, end)))
     return false;
   const int count = shield_lookahead_ == 0 ? 1 : shield_candidates_;

@@ -20,10 +20,6 @@ LookaheadStep simulate_head(const ParkingEnv& env, const ActionChunkingConfig& c
   }
   return step;
 }
-
-bool crashes(Outcome outcome) {
-  return outcome == Outcome::Collision || outcome == Outcome::OutOfBounds;
-}
 }  // namespace
 
 Outcome simulate_chunk(const ParkingEnv& env, const ActionChunkingConfig& chunking,
@@ -82,7 +78,7 @@ void safe_chunks(const ParkingEnv& env, const ActionChunkingConfig& chunking, co
       child.depth = head + 1;
       int changes = 0;
       const LookaheadStep step = simulate_head(env, chunking, choice, child.state, changes);
-      if (crashes(step.outcome)) continue;
+      if (is_crash(step.outcome)) continue;
       child.score += logits[head * choices + choice] - log_norm[head] -
                      config.pivot_penalty * changes;
       child.ended = step.outcome != Outcome::Running;
@@ -97,7 +93,7 @@ bool shield_chunk(const ParkingEnv& env, const ActionChunkingConfig& chunking,
                   const float* logits, int heads, int choices, const ShieldConfig& config,
                   int* actions) {
   LookaheadState end;
-  if (!crashes(simulate_chunk(env, chunking, env.lookahead_state(), actions, heads, end)))
+  if (!is_crash(simulate_chunk(env, chunking, env.lookahead_state(), actions, heads, end)))
     return false;
   std::vector<SafeChunk> best;
   safe_chunks(env, chunking, logits, heads, choices, config, 1, actions, best);

@@ -72,6 +72,7 @@ public:
   void set_decision_observer(DecisionObserver observer) { observer_ = std::move(observer); }
 
 private:
+  void configure(const RlPlannerConfig& config);  // the fields below, from a validated config
   void init(const rl::Checkpoint& policy);
   //! Whether the greedy policy, from `s`, crashes within shield_lookahead_ decisions.
   bool continuation_crashes(const ParkingEnv& env, LookaheadState s);

@@ -14,6 +14,11 @@ struct ShieldConfig {
   int max_nodes {4096};        //!< search nodes per intervention; past it the chunk is kept
 };
 
+//! What the shield prevents: a collision or leaving the bounds.
+inline bool is_crash(Outcome outcome) {
+  return outcome == Outcome::Collision || outcome == Outcome::OutOfBounds;
+}
+
 //! A chunk that does not crash, with where it leaves the car.
 struct SafeChunk {
   std::vector<int> actions;  //!< the policy's heads (ChunkMode)
