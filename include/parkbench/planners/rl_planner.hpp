@@ -2,14 +2,14 @@
 // The learned planner of the paper (section 3, Figure "method"): the trained policy drives
 // ParkingEnv, wrapped in the ActionChunking the policy was trained with, from the logged start
 // with greedy actions; the trajectory it leaves is the planned path. Optionally a safety shield
-// (not in the paper) looks one decision ahead and swaps a chunk that would crash for the most
-// probable one that does not.
+// (not in the paper) simulates each chunk first and swaps one that would crash, or lead into a
+// crash within the look-ahead, for the most probable one that does not.
 #include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
-#include <utility>
 #include <unordered_set>
+#include <utility>
 #include <vector>
 
 #include "parkbench/planners/planner.hpp"
