@@ -42,6 +42,7 @@
 #include "parkbench/planners/planner_registry.hpp"
 #include "parkbench/planners/reeds_shepp.hpp"
 #include "parkbench/planners/rl_planner.hpp"
+#include "parkbench/planners/safety_shield.hpp"
 
 // Rendering
 #include "parkbench/render/line_plot.hpp"
