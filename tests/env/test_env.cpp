@@ -501,7 +501,7 @@ TEST_CASE("Config validation and reset errors name the field and value", "[env][
   CHECK_THROWS_WITH(env.reset(0), Catch::Contains("non-finite state"));
 }
 
-TEST_CASE("simulate() predicts step() exactly and leaves the env alone", "[env][lookahead]") {
+TEST_CASE("simulate() and observe(state) predict step() exactly and leave the env alone", "[env][lookahead]") {
   std::vector<Scenario> scenes {open_scene()};
   add_wall(scenes[0], {6.0, -3.0}, {6.0, 3.0});  // forward runs hit it (bumper 2.1 m from it)
   EnvConfig config;
@@ -519,7 +519,12 @@ TEST_CASE("simulate() predicts step() exactly and leaves the env alone", "[env][
     const VehicleState before = env.state();
     const LookaheadStep step = env.simulate(predicted, action);
     CHECK(env.state().pose.x == before.pose.x);  // simulate changed nothing
+    Observation seen;
+    env.observe(predicted, seen);  // what the env will observe there
     env.step(&action, out);
+    REQUIRE(seen.ego == out.observation.ego);
+    REQUIRE(seen.points == out.observation.points);
+    REQUIRE(seen.mask == out.observation.mask);
     REQUIRE(step.outcome == out.info.outcome);
     REQUIRE(step.direction_change == out.info.direction_change);
     REQUIRE(predicted.vehicle.pose.x == env.state().pose.x);
