@@ -241,5 +241,11 @@ TEST_CASE("parkbench_eval CLI", "[evaluation][cli]") {
   CHECK(rl["planner"] == "rl");
   CHECK(rl["chunking"] == "✓ (h = 4, sequence)");
   CHECK(rl["cl"] == "✓");
+  // The same policy with the safety shield: a planner preset, labelled as such.
+  REQUIRE(std::system((base + " --planner rl --preset shielded --json " + (dir / "shielded.json").string() +
+                       quiet).c_str()) == 0);
+  const json shielded = json::parse(io::read_file(dir / "shielded.json"));
+  CHECK(shielded["label"] == "rl (shielded)");
+  CHECK(shielded["successes"].get<int>() >= rl["successes"].get<int>());
   std::filesystem::remove_all(dir);
 }
