@@ -9,6 +9,7 @@
 #include "parkbench/rl/trainer.hpp"
 #include "parkbench/scenario_io.hpp"
 #include "test_support.hpp"
+#include "untrained_policy.hpp"
 
 using namespace parkbench;
 namespace fs = std::filesystem;
@@ -19,14 +20,7 @@ Scenario bundled() {
   REQUIRE(!files.empty());
   return load_scenario(files.front());
 }
-rl::Checkpoint untrained_policy(const Scenario& s) {
-  rl::TrainConfig c;
-  c.num_envs = 1;
-  c.num_threads = 1;
-  c.seed = 5;
-  rl::Trainer trainer(c, make_worlds({s}, c.env));
-  return trainer.export_policy();
-}
+rl::Checkpoint untrained_policy(const Scenario& s) { return test::untrained_policy(s, 5); }
 }  // namespace
 
 TEST_CASE("RlPlanner returns the policy's trajectory from the logged start", "[rl_planner]") {

@@ -10,10 +10,10 @@
 #include "parkbench/planners/rl_planner.hpp"
 #include "parkbench/planners/safety_shield.hpp"
 #include "parkbench/rl/ppo_loss.hpp"
-#include "parkbench/rl/trainer.hpp"
 #include "parkbench/rng.hpp"
 #include "parkbench/scenario_io.hpp"
 #include "test_support.hpp"
+#include "untrained_policy.hpp"
 
 using namespace parkbench;
 
@@ -72,15 +72,6 @@ Brute brute_force(const ParkingEnv& env, const float* logits, double pivot_penal
     if (!crashed && score > best.score) best = {true, score, chunk};
   }
   return best;
-}
-
-rl::Checkpoint untrained_policy(const Scenario& s) {
-  rl::TrainConfig c;
-  c.num_envs = 1;
-  c.num_threads = 1;
-  c.seed = 11;
-  rl::Trainer trainer(c, make_worlds({s}, c.env));
-  return trainer.export_policy();
 }
 
 }  // namespace
@@ -163,7 +154,7 @@ TEST_CASE("RlPlanner with the shield never ends in a collision", "[shield][rl_pl
   int unshielded_crashes = 0;
   for (const auto& file : files) {
     const Scenario s = load_scenario(file);
-    const rl::Checkpoint policy = untrained_policy(s);
+    const rl::Checkpoint policy = test::untrained_policy(s, 11);
     RlPlannerConfig config;
     config.max_steps = 300;
     RlPlanner plain(policy, config);
