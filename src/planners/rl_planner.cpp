@@ -103,6 +103,7 @@ bool RlPlanner::continuation_crashes(const ParkingEnv& env, LookaheadState s) {
   for (int decision = 0; decision < shield_lookahead_; ++decision) {
     env.observe(s, lookahead_observation_);
     network_->act(lookahead_observation_, lookahead_output_);
+    if (decision == 0) next_output_ = lookahead_output_;  // the next decision's, if it is taken
     rl::greedy_actions(lookahead_output_.logits.data(), net.action_heads, net.action_choices,
                        lookahead_actions_.data());
     const LookaheadState from = s;
@@ -119,9 +120,14 @@ bool RlPlanner::shield(const ParkingEnv& env, const float* logits, std::vector<i
   LookaheadState end;
   const Outcome greedy =
       simulate_chunk(env, chunking_, env.lookahead_state(), actions.data(), heads, end);
-  if (!is_crash(greedy) &&
-      (greedy != Outcome::Running || shield_lookahead_ == 0 || !continuation_crashes(env, end)))
-    return false;
+  next_output_ready_ = false;
+  if (!is_crash(greedy)) {
+    if (greedy != Outcome::Running || shield_lookahead_ == 0) return false;
+    if (!continuation_crashes(env, end)) {
+      next_output_ready_ = true;
+      return false;
+    }
+  }
   const int count = shield_lookahead_ == 0 ? 1 : shield_candidates_;
   safe_chunks(env, chunking_, logits, heads, net.action_choices, shield_, count, actions.data(),
               candidates_);
@@ -131,8 +137,13 @@ bool RlPlanner::shield(const ParkingEnv& env, const float* logits, std::vector<i
     // Loop guard: a state the rollout has already decided in would replay the same decision.
     if (shield_avoid_revisits_ && visited_.count(state_key(c.end)) != 0) continue;
     if (pick == nullptr) pick = &c;  // the fallback: the best safe chunk
-    if (shield_lookahead_ == 0 || c.ends_episode || !continuation_crashes(env, c.end)) {
+    if (shield_lookahead_ == 0 || c.ends_episode) {
       pick = &c;
+      break;
+    }
+    if (!continuation_crashes(env, c.end)) {
+      pick = &c;
+      next_output_ready_ = true;
       break;
     }
   }
@@ -173,6 +184,7 @@ PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options)
   reset.start = scenario.start;
   env.reset(0, reset, r);
   shield_interventions_ = 0;
+  next_output_ready_ = false;
   visited_.clear();
   for (int decision = 0; !r.terminated && !r.truncated; ++decision) {
     if (elapsed() > options.time_budget_s) {
@@ -180,7 +192,12 @@ PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options)
       result.message = "time budget exceeded";
       break;
     }
-    network_->act(r.observation, out);
+    // The look-ahead already ran the network on this state (same observation, bit for bit).
+    if (next_output_ready_)
+      std::swap(out, next_output_);
+    else
+      network_->act(r.observation, out);
+    next_output_ready_ = false;
     if (observer_) observer_(decision, *inner, r.observation, out);
     rl::greedy_actions(out.logits.data(), net.action_heads, net.action_choices, actions.data());
     if (shield_avoid_revisits_) visited_.insert(state_key(inner->lookahead_state()));

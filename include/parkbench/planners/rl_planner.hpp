@@ -92,6 +92,9 @@ private:
   rl::SingleOutput lookahead_output_;
   std::vector<int> lookahead_actions_;
   std::vector<SafeChunk> candidates_;
+  // The look-ahead's network output at the state the executed chunk leads to, reused there.
+  rl::SingleOutput next_output_;
+  bool next_output_ready_ {false};
   std::unordered_set<std::uint64_t> visited_;
   std::unique_ptr<rl::PolicyNetwork> network_;
   DecisionObserver observer_;
