@@ -146,7 +146,17 @@ void to_json(json& j, const RlPlannerConfig& v) {
             {"shield_max_nodes", v.shield_max_nodes},
             {"shield_lookahead", v.shield_lookahead},
             {"shield_candidates", v.shield_candidates},
-            {"shield_avoid_revisits", v.shield_avoid_revisits}};
+            {"shield_avoid_revisits", v.shield_avoid_revisits},
+            {"rollouts", v.rollouts},
+            {"sample_temperature", v.sample_temperature},
+            {"sample_seed", v.sample_seed},
+            {"sample_max_steps", v.sample_max_steps},
+            {"stop_at_first_success", v.stop_at_first_success},
+            {"goal_shot", v.goal_shot},
+            {"goal_shot_radius_m", v.goal_shot_radius_m},
+            {"goal_shot_candidates", v.goal_shot_candidates},
+            {"goal_shot_steer_levels", v.goal_shot_steer_levels},
+            {"goal_shot_max_pivots", v.goal_shot_max_pivots}};
 }
 void from_json(const json& j, RlPlannerConfig& v) {
   parkbench::detail::ConfigReader r(j, "rl");
@@ -168,6 +178,16 @@ void from_json(const json& j, RlPlannerConfig& v) {
   r.read("shield_lookahead", v.shield_lookahead);
   r.read("shield_candidates", v.shield_candidates);
   r.read("shield_avoid_revisits", v.shield_avoid_revisits);
+  r.read("rollouts", v.rollouts);
+  r.read("sample_temperature", v.sample_temperature);
+  r.read("sample_seed", v.sample_seed);
+  r.read("sample_max_steps", v.sample_max_steps);
+  r.read("stop_at_first_success", v.stop_at_first_success);
+  r.read("goal_shot", v.goal_shot);
+  r.read("goal_shot_radius_m", v.goal_shot_radius_m);
+  r.read("goal_shot_candidates", v.goal_shot_candidates);
+  r.read("goal_shot_steer_levels", v.goal_shot_steer_levels);
+  r.read("goal_shot_max_pivots", v.goal_shot_max_pivots);
   r.finish();
   v.validate();
 }

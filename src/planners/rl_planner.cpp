@@ -30,9 +30,25 @@ void RlPlannerConfig::validate() const {
   if (shield_max_nodes < 1)
     throw Error(detail::field_message("RlPlannerConfig", "shield_max_nodes", shield_max_nodes,
                                       "must be >= 1"));
+  if (rollouts < 1)
+    throw Error(detail::field_message("RlPlannerConfig", "rollouts", rollouts, "must be >= 1"));
+  if (!(std::isfinite(sample_temperature) && sample_temperature > 0.0))
+    throw Error(detail::field_message("RlPlannerConfig", "sample_temperature",
+                                      sample_temperature, "must be finite and > 0"));
+  if (goal_shot) GoalShotConfig {goal_shot_radius_m, goal_shot_candidates, goal_shot_steer_levels,
+                    goal_shot_max_pivots}
+        .validate();
+  if (sample_max_steps < 1)
+    throw Error(detail::field_message("RlPlannerConfig", "sample_max_steps", sample_max_steps,
+                                      "must be >= 1"));
+  if (sample_seed < 0)
+    throw Error(detail::field_message("RlPlannerConfig", "sample_seed", sample_seed,
+                                      "must be >= 0"));
 }
 
-std::vector<std::string> RlPlannerConfig::preset_names() { return {"greedy", "shielded"}; }
+std::vector<std::string> RlPlannerConfig::preset_names() {
+  return {"greedy", "shielded", "shielded_shot", "retry"};
+}
 
 RlPlannerConfig RlPlannerConfig::preset(const std::string& name) {
   RlPlannerConfig c;
@@ -43,7 +59,20 @@ RlPlannerConfig RlPlannerConfig::preset(const std::string& name) {
     c.shield_avoid_revisits = true;
     return c;
   }
-  throw Error("RlPlannerConfig: unknown preset '" + name + "' (known: greedy, shielded)");
+  if (name == "shielded_shot" || name == "retry") {
+    // With the goal shot the look-ahead no longer pays for itself (same successes and pivots
+    // on ParkBench, twice the time; docs/results.md).
+    c.shield = true;
+    c.goal_shot = true;
+    if (name == "retry") {
+      c.rollouts = 8;
+      c.sample_temperature = 0.5;
+      c.stop_at_first_success = true;
+    }
+    return c;
+  }
+  throw Error("RlPlannerConfig: unknown preset '" + name +
+              "' (known: greedy, shielded, shielded_shot, retry)");
 }
 
 RlPlanner::RlPlanner(const RlPlannerConfig& config) {
@@ -67,6 +96,14 @@ void RlPlanner::configure(const RlPlannerConfig& config) {
   shield_lookahead_ = config.shield_lookahead;
   shield_candidates_ = config.shield_candidates;
   shield_avoid_revisits_ = config.shield_avoid_revisits;
+  rollouts_ = config.rollouts;
+  sample_temperature_ = config.sample_temperature;
+  sample_seed_ = config.sample_seed;
+  sample_max_steps_ = config.sample_max_steps;
+  stop_at_first_success_ = config.stop_at_first_success;
+  goal_shot_enabled_ = config.goal_shot;
+  goal_shot_ = {config.goal_shot_radius_m, config.goal_shot_candidates,
+                config.goal_shot_steer_levels, config.goal_shot_max_pivots};
 }
 
 RlPlanner::RlPlanner(const rl::Checkpoint& policy, int max_steps) : max_steps_(max_steps) {
@@ -80,6 +117,13 @@ void RlPlanner::init(const rl::Checkpoint& policy) {
   env_config_.max_episode_steps = max_steps_;
   chunking_ = policy.chunking;
   network_ = std::make_unique<rl::PolicyNetwork>(rl::deserialize_network(policy.network, "policy"));
+  if (goal_shot_enabled_) {
+    const std::optional<ShotPrimitives> found = find_shot_primitives(env_config_.actions);
+    if (!found)
+      throw Error("RlPlannerConfig.goal_shot: the policy's action set lacks a forward or reverse "
+                  "primitive that keeps the steering, or a standstill steering primitive");
+    shot_primitives_ = *found;
+  }
 }
 
 namespace {
@@ -152,11 +196,76 @@ bool RlPlanner::shield(const ParkingEnv& env, const float* logits, std::vector<i
   return true;
 }
 
+bool RlPlanner::rollout(ActionChunking& env, ParkingEnv& inner, const Pose& start, Rng* sampler,
+                        const RolloutSummary* bound, const std::function<double()>& elapsed,
+                        double time_budget_s, RolloutSummary& summary) {
+  const rl::NetworkConfig& net = network_->config();
+  const int heads = net.action_heads, choices = net.action_choices;
+  std::vector<int> actions(static_cast<std::size_t>(heads));
+  rl::SingleOutput out;
+  StepResult& r = summary.last;
+  ResetOptions reset;
+  reset.scenario_index = 0;
+  reset.start = start;
+  env.reset(0, reset, r);
+  summary.interventions = 0;
+  next_output_ready_ = false;
+  visited_.clear();
+  const bool observed = observer_ && sampler == nullptr;
+  for (int decision = 0; !r.terminated && !r.truncated; ++decision) {
+    if (elapsed() > time_budget_s) return false;
+    // Pivots and length only grow: past the best success this rollout cannot be chosen.
+    if ((bound != nullptr && (r.info.pivots > bound->pivots ||
+                              (r.info.pivots == bound->pivots &&
+                               r.info.path_length_m >= bound->length_m))) ||
+        (sampler != nullptr && r.info.steps >= sample_max_steps_)) {
+      summary.pruned = true;
+      break;
+    }
+    if (goal_shot_enabled_ && goal_shot(inner, shot_primitives_, goal_shot_, shot_actions_)) {
+      for (const int primitive : shot_actions_) {
+        inner.step_unobserved(&primitive, r);
+        if (r.terminated || r.truncated) break;
+      }
+      summary.shot = true;
+      break;
+    }
+    // The look-ahead already ran the network on this state (same observation, bit for bit).
+    if (next_output_ready_)
+      std::swap(out, next_output_);
+    else
+      network_->act(r.observation, out);
+    next_output_ready_ = false;
+    if (observed) observer_(decision, inner, r.observation, out);
+    const float* logits = out.logits.data();
+    if (sampler == nullptr) {
+      rl::greedy_actions(logits, heads, choices, actions.data());
+    } else {
+      tempered_logits_.assign(out.logits.begin(), out.logits.end());
+      for (float& z : tempered_logits_) z = static_cast<float>(z / sample_temperature_);
+      logits = tempered_logits_.data();
+      rl::sample_actions(logits, heads, choices, *sampler, actions.data());
+    }
+    if (shield_avoid_revisits_) visited_.insert(state_key(inner.lookahead_state()));
+    if (shield_enabled_ && shield(inner, logits, actions)) ++summary.interventions;
+    env.step(actions.data(), r);
+  }
+  summary.goal = !summary.pruned && r.info.outcome == Outcome::Goal;
+  summary.pivots = r.info.pivots;
+  summary.length_m = r.info.path_length_m;
+  return true;
+}
+
 PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  const std::function<double()> elapsed = [&] {
+    return std::chrono::duration<double>(Clock::now() - start).count();
+  };
   PlanResult result;
+  shield_interventions_ = 0;
+  chosen_rollout_ = 0;
+  ended_with_shot_ = false;
   if (!is_finite(scenario.start) || !is_finite(scenario.target)) {
     result.status = PlanStatus::InvalidInput;
     result.message = "start or target pose is not finite";
@@ -175,51 +284,52 @@ PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options)
   inner->set_max_episode_steps(max_steps_);
   ActionChunking env(std::move(parking), chunking_);
 
-  const rl::NetworkConfig& net = network_->config();
-  std::vector<int> actions(static_cast<std::size_t>(net.action_heads));
-  rl::SingleOutput out;
-  StepResult r;
-  ResetOptions reset;
-  reset.scenario_index = 0;
-  reset.start = scenario.start;
-  env.reset(0, reset, r);
-  shield_interventions_ = 0;
-  next_output_ready_ = false;
-  visited_.clear();
-  for (int decision = 0; !r.terminated && !r.truncated; ++decision) {
-    if (elapsed() > options.time_budget_s) {
-      result.status = PlanStatus::Timeout;
-      result.message = "time budget exceeded";
+  auto take_path = [&] {
+    result.path.clear();
+    int direction = 1;
+    for (const TrajectoryPoint& p : inner->trajectory()) {
+      if (p.direction != 0) direction = p.direction;
+      result.path.push_back({p.state.pose, p.state.steer_rad, direction});
+    }
+  };
+  RolloutSummary best, current;
+  bool found = false, timed_out = false;
+  StepResult greedy_end;
+  for (int i = 0; i < rollouts_ && !(found && stop_at_first_success_); ++i) {
+    Rng sampler(static_cast<std::uint64_t>(sample_seed_) + static_cast<std::uint64_t>(i));
+    current = RolloutSummary {};
+    if (!rollout(env, *inner, scenario.start, i == 0 ? nullptr : &sampler, found ? &best : nullptr,
+                 elapsed, options.time_budget_s, current)) {
+      timed_out = true;
+      if (i == 0) take_path();
       break;
     }
-    // The look-ahead already ran the network on this state (same observation, bit for bit).
-    if (next_output_ready_)
-      std::swap(out, next_output_);
-    else
-      network_->act(r.observation, out);
-    next_output_ready_ = false;
-    if (observer_) observer_(decision, *inner, r.observation, out);
-    rl::greedy_actions(out.logits.data(), net.action_heads, net.action_choices, actions.data());
-    if (shield_avoid_revisits_) visited_.insert(state_key(inner->lookahead_state()));
-    if (shield_enabled_ && shield(*inner, out.logits.data(), actions)) ++shield_interventions_;
-    env.step(actions.data(), r);
-  }
-  int direction = 1;
-  for (const TrajectoryPoint& p : inner->trajectory()) {
-    if (p.direction != 0) direction = p.direction;
-    result.path.push_back({p.state.pose, p.state.steer_rad, direction});
-  }
-  if (result.status != PlanStatus::Timeout) {
-    if (r.info.outcome == Outcome::Goal) {
-      result.status = PlanStatus::Success;
-    } else {
-      result.status = PlanStatus::NoPath;
-      result.message = std::string("policy episode ended without reaching the goal: ") +
-                       to_string(r.truncated && r.info.outcome == Outcome::Running
-                                     ? Outcome::Truncated
-                                     : r.info.outcome) +
-                       " after " + std::to_string(r.info.steps) + " steps";
+    if (i == 0) greedy_end = current.last;
+    if (current.goal) {
+      best = current;
+      found = true;
+      chosen_rollout_ = i;
+      shield_interventions_ = current.interventions;
+      ended_with_shot_ = current.shot;
+      take_path();
+    } else if (i == 0) {
+      shield_interventions_ = current.interventions;
+      take_path();  // the fallback when no rollout succeeds
     }
+  }
+  if (found) {
+    result.status = PlanStatus::Success;
+  } else if (timed_out) {
+    result.status = PlanStatus::Timeout;
+    result.message = "time budget exceeded";
+  } else {
+    const StepResult& r = greedy_end;
+    result.status = PlanStatus::NoPath;
+    result.message = std::string("policy episode ended without reaching the goal: ") +
+                     to_string(r.truncated && r.info.outcome == Outcome::Running
+                                   ? Outcome::Truncated
+                                   : r.info.outcome) +
+                     " after " + std::to_string(r.info.steps) + " steps";
   }
   result.time_s = elapsed();
   return result;

@@ -43,8 +43,9 @@ options:
   --config FILE        planner config, JSON (keys as in the config struct)
   --policy FILE        RL planner: the checkpoint or exported policy (config key "policy");
                        default models/ppo_cl_chunk_demo/policy.pbck, the shipped one
-  --preset NAME        named planner config: default or paper_new (Hybrid A*), greedy or
-                       shielded (rl; shielded adds the safety shield, docs/results.md)
+  --preset NAME        named planner config: default or paper_new (Hybrid A*); greedy,
+                       shielded, shielded_shot or retry (rl: the safety shield, the goal
+                       shot, sampled retries; docs/results.md, "Test-time aids")
   --set K=V[,K=V..]    override config keys, values in JSON (nested keys with '/':
                        --set xy_resolution_m=1.0,vehicle/max_steer_deg=30)
   --scenarios DIR      scenario folder; default ../shared/parkbench/rear_in if present,

@@ -113,6 +113,16 @@ TEST_CASE("RL planner config: round trip, presets, errors", "[config_json]") {
   c.shield_candidates = 5;
   c.shield_max_nodes = 999;
   c.shield_avoid_revisits = true;
+  c.rollouts = 3;
+  c.sample_temperature = 0.7;
+  c.sample_seed = 9;
+  c.sample_max_steps = 321;
+  c.stop_at_first_success = true;
+  c.goal_shot = true;
+  c.goal_shot_radius_m = 7.5;
+  c.goal_shot_candidates = 11;
+  c.goal_shot_steer_levels = 2;
+  c.goal_shot_max_pivots = 2;
   const json j = c;
   const auto back = j.get<RlPlannerConfig>();
   CHECK(back.policy == "p.pbck");
@@ -123,6 +133,16 @@ TEST_CASE("RL planner config: round trip, presets, errors", "[config_json]") {
   CHECK(back.shield_candidates == 5);
   CHECK(back.shield_max_nodes == 999);
   CHECK(back.shield_avoid_revisits);
+  CHECK(back.rollouts == 3);
+  CHECK(back.sample_temperature == 0.7);
+  CHECK(back.sample_seed == 9);
+  CHECK(back.sample_max_steps == 321);
+  CHECK(back.stop_at_first_success);
+  CHECK(back.goal_shot);
+  CHECK(back.goal_shot_radius_m == 7.5);
+  CHECK(back.goal_shot_candidates == 11);
+  CHECK(back.goal_shot_steer_levels == 2);
+  CHECK(back.goal_shot_max_pivots == 2);
   // A preset first, then single keys override it.
   const auto preset = json {{"preset", "shielded"}, {"policy", "q.pbck"}, {"shield_lookahead", 2}}
                           .get<RlPlannerConfig>();
@@ -133,6 +153,11 @@ TEST_CASE("RL planner config: round trip, presets, errors", "[config_json]") {
                       Catch::Contains("unknown preset 'nope'"));
   REQUIRE_THROWS_WITH((json {{"policy", "q"}, {"shield_lookahead", -1}}.get<RlPlannerConfig>()),
                       Catch::Contains("shield_lookahead"));
+  REQUIRE_THROWS_WITH((json {{"policy", "q"}, {"rollouts", 0}}.get<RlPlannerConfig>()),
+                      Catch::Contains("rollouts"));
+  REQUIRE_THROWS_WITH(
+      (json {{"policy", "q"}, {"goal_shot", true}, {"goal_shot_radius_m", 0}}.get<RlPlannerConfig>()),
+      Catch::Contains("radius_m"));
   REQUIRE_THROWS_WITH((json {{"policy", "q"}, {"sheild", true}}.get<RlPlannerConfig>()),
                       Catch::Contains("sheild"));
 }

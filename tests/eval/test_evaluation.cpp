@@ -247,5 +247,11 @@ TEST_CASE("parkbench_eval CLI", "[evaluation][cli]") {
   const json shielded = json::parse(io::read_file(dir / "shielded.json"));
   CHECK(shielded["label"] == "rl (shielded)");
   CHECK(shielded["successes"].get<int>() >= rl["successes"].get<int>());
+  // Retry keeps every greedy success and may add some.
+  REQUIRE(std::system((base + " --planner rl --preset retry --json " + (dir / "retry.json").string() +
+                       quiet).c_str()) == 0);
+  const json retry = json::parse(io::read_file(dir / "retry.json"));
+  CHECK(retry["label"] == "rl (retry)");
+  CHECK(retry["successes"].get<int>() >= rl["successes"].get<int>());
   std::filesystem::remove_all(dir);
 }

@@ -74,3 +74,102 @@ TEST_CASE("RlPlanner loads a policy file and names bad ones", "[rl_planner]") {
   REQUIRE_THROWS_WITH(RlPlanner(config), Catch::Contains("parkbench_test_rl_planner.pbck"));
   REQUIRE_THROWS_WITH(RlPlanner(RlPlannerConfig {}), Catch::Contains("policy is empty"));
 }
+
+namespace {
+int pivots_of(const PlanResult& r) {
+  int pivots = 0, last = 0;
+  for (const PathPoint& p : r.path) {
+    if (last != 0 && p.direction != last) ++pivots;
+    last = p.direction;
+  }
+  return pivots;
+}
+}  // namespace
+
+TEST_CASE("RlPlanner with several rollouts: deterministic, never worse than the greedy one",
+          "[rl_planner]") {
+  // Open ground, the target just beyond the goal shot's reach: a rollout that drifts towards it
+  // parks, one that drifts away does not.
+  std::vector<Scenario> scenes;
+  for (int k = 0; k < 8; ++k) {
+    const double a = 0.785 * k;
+    Scenario s = test::scenario_with_points({{-30.0, 30.0}, {30.0, 30.0}, {-30.0, -30.0}});
+    s.name = "open " + std::to_string(k);
+    s.target = {12.5 * std::cos(a), 12.5 * std::sin(a), 0.3 * k};
+    scenes.push_back(s);
+  }
+  int rescued = 0, improved = 0;
+  for (const Scenario& s : scenes) {
+    const std::string file = s.name;
+    const rl::Checkpoint policy = test::untrained_policy(s, 7);
+    RlPlannerConfig config;
+    config.max_steps = 400;
+    config.goal_shot = true;
+    config.goal_shot_max_pivots = 3;
+    RlPlanner greedy(policy, config);
+    config.rollouts = 6;
+    config.sample_max_steps = 400;
+    RlPlanner best(policy, config);
+    config.stop_at_first_success = true;
+    RlPlanner retry(policy, config);
+    const PlanResult g = greedy.plan(s, {});
+    const PlanResult b = best.plan(s, {});
+    const PlanResult b_again = best.plan(s, {});
+    const PlanResult r = retry.plan(s, {});
+    INFO(file << ": greedy " << g.message << ", best of 6 " << b.message);
+    REQUIRE(b_again.path.size() == b.path.size());
+    CHECK(b_again.path.back().pose.x == b.path.back().pose.x);
+    CHECK(b_again.path.back().pose.heading_rad == b.path.back().pose.heading_rad);
+    CHECK(best.chosen_rollout() >= 0);
+    CHECK(best.chosen_rollout() < 6);
+    CHECK((r.status == PlanStatus::Success) == (b.status == PlanStatus::Success));
+    if (g.status == PlanStatus::Success) {
+      REQUIRE(b.status == PlanStatus::Success);
+      CHECK(pivots_of(b) <= pivots_of(g));
+      improved += pivots_of(b) < pivots_of(g) ? 1 : 0;
+      // Retry keeps a greedy success as it is.
+      CHECK(retry.chosen_rollout() == 0);
+      CHECK(r.path.size() == g.path.size());
+    } else {
+      if (b.status != PlanStatus::Success) {
+        CHECK(b.path.size() == g.path.size());  // a failure reports the greedy rollout's path
+      } else {
+        ++rescued;
+        CHECK(best.chosen_rollout() > 0);
+      }
+    }
+  }
+  INFO("rescued " << rescued << ", fewer pivots " << improved);
+  CHECK(rescued + improved > 0);  // the sampled rollouts matter somewhere
+}
+
+TEST_CASE("RlPlanner rollout and goal-shot settings are validated", "[rl_planner][config]") {
+  RlPlannerConfig c;
+  c.policy = "p.pbck";
+  c.rollouts = 0;
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("rollouts"));
+  c = {};
+  c.policy = "p.pbck";
+  c.sample_temperature = 0.0;
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("sample_temperature"));
+  c.sample_temperature = std::numeric_limits<double>::quiet_NaN();
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("sample_temperature"));
+  c.sample_temperature = 1.0;
+  c.sample_seed = -1;
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("sample_seed"));
+  c.sample_seed = 0;
+  c.sample_max_steps = 0;
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("sample_max_steps"));
+  c.sample_max_steps = 500;
+  c.goal_shot = true;
+  c.goal_shot_radius_m = -1.0;
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("radius_m"));
+  c.goal_shot_radius_m = 12.0;
+  c.goal_shot_candidates = 0;
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("candidates"));
+  c.goal_shot_candidates = 8;
+  c.goal_shot_max_pivots = -2;
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("max_pivots"));
+  c.goal_shot_max_pivots = 1;
+  CHECK_NOTHROW(c.validate());
+}

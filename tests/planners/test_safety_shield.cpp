@@ -195,13 +195,30 @@ TEST_CASE("Shield config is validated", "[shield][config]") {
   REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("shield_max_nodes"));
 }
 
-TEST_CASE("RL presets: greedy is the paper's planner, shielded adds the shield", "[shield][config]") {
+TEST_CASE("RL presets: greedy is the paper's planner, the others add test-time aids",
+          "[shield][config]") {
   const RlPlannerConfig greedy = RlPlannerConfig::preset("greedy");
   CHECK_FALSE(greedy.shield);
+  CHECK_FALSE(greedy.goal_shot);
+  CHECK(greedy.rollouts == 1);
   const RlPlannerConfig shielded = RlPlannerConfig::preset("shielded");
   CHECK(shielded.shield);
   CHECK(shielded.shield_lookahead == 1);
   CHECK(shielded.shield_avoid_revisits);
-  CHECK(RlPlannerConfig::preset_names() == std::vector<std::string> {"greedy", "shielded"});
-  REQUIRE_THROWS_WITH(RlPlannerConfig::preset("bogus"), Catch::Contains("known: greedy, shielded"));
+  CHECK_FALSE(shielded.goal_shot);
+  const RlPlannerConfig shot = RlPlannerConfig::preset("shielded_shot");
+  CHECK(shot.shield);
+  CHECK(shot.shield_lookahead == 0);
+  CHECK(shot.goal_shot);
+  CHECK(shot.rollouts == 1);
+  const RlPlannerConfig retry = RlPlannerConfig::preset("retry");
+  CHECK(retry.shield);
+  CHECK(retry.goal_shot);
+  CHECK(retry.rollouts == 8);
+  CHECK(retry.sample_temperature == 0.5);
+  CHECK(retry.stop_at_first_success);
+  CHECK(RlPlannerConfig::preset_names() ==
+        std::vector<std::string> {"greedy", "shielded", "shielded_shot", "retry"});
+  REQUIRE_THROWS_WITH(RlPlannerConfig::preset("bogus"),
+                      Catch::Contains("known: greedy, shielded, shielded_shot, retry"));
 }

@@ -3,7 +3,9 @@
 // ParkingEnv, wrapped in the ActionChunking the policy was trained with, from the logged start
 // with greedy actions; the trajectory it leaves is the planned path. Optionally a safety shield
 // (not in the paper) simulates each chunk first and swaps one that would crash, or lead into a
-// crash within the look-ahead, for the most probable one that does not.
+// crash within the look-ahead, for the most probable one that does not. Optionally (not in the
+// paper either) it runs several rollouts, the greedy one and some sampled from the policy, and
+// keeps the successful one with the fewest pivots.
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -12,10 +14,13 @@
 #include <utility>
 #include <vector>
 
+#include "parkbench/planners/goal_shot.hpp"
 #include "parkbench/planners/planner.hpp"
 #include "parkbench/planners/safety_shield.hpp"
 #include "parkbench/rl/checkpoint.hpp"
 #include "parkbench/rl/policy_network.hpp"
+#include "parkbench/rng.hpp"
+#include "parkbench/wrappers/action_chunking.hpp"
 
 namespace parkbench {
 
@@ -36,16 +41,42 @@ struct RlPlannerConfig {
   //! 1 deg of steering, motion sign) where the rollout already made a decision; the greedy
   //! policy would repeat itself there.
   bool shield_avoid_revisits {false};
+  //! Best of several rollouts: rollout 0 is the greedy one; rollout i > 0 samples every head
+  //! from the policy's softmax at `sample_temperature` (logits / T) with Rng(sample_seed + i).
+  //! The plan is the successful rollout with the fewest pivots, then the shortest, then the
+  //! earliest; when none succeeds, the greedy rollout's. 1: only the greedy rollout.
+  int rollouts {1};
+  //! Goal shot (planners/goal_shot.hpp): before each decision within goal_shot_radius_m of the
+  //! target, a collision-free Reeds-Shepp path to the goal, driven with the primitives, ends
+  //! the rollout. Needs forward/reverse primitives that keep the steering and standstill
+  //! steering primitives in the action set.
+  bool goal_shot {false};
+  double goal_shot_radius_m {12.0};
+  int goal_shot_candidates {8};
+  int goal_shot_steer_levels {1};  //!< GoalShotConfig::steer_levels
+  int goal_shot_max_pivots {1};    //!< GoalShotConfig::max_pivots
+  double sample_temperature {1.0};  //!< > 0; below 1 sharpens the policy towards greedy
+  int sample_seed {0};  //!< >= 0
+  //! A sampled rollout gives up after this many primitive steps (a wandering one would
+  //! otherwise run to max_steps and cost as much as five plans).
+  int sample_max_steps {500};
+  //! Stop at the first successful rollout instead of looking for fewer pivots: the sampled
+  //! rollouts then only run where the greedy one fails, and cost nothing elsewhere.
+  bool stop_at_first_success {false};
   void validate() const;  //!< throws parkbench::Error naming the field
   //! "greedy": the paper's planner (the defaults); "shielded": the shield with a one-decision
-  //! look-ahead and the loop guard (docs/results.md, "Safety shield"). `policy` stays empty.
+  //! look-ahead and the loop guard; "shielded_shot": the shield (crash check only) and the goal
+  //! shot; "retry": "shielded_shot", and where it fails up to 7 more rollouts sampled at
+  //! temperature 0.5 until one succeeds (docs/results.md, "Test-time aids"). `policy` stays
+  //! empty.
   static RlPlannerConfig preset(const std::string& name);
   static std::vector<std::string> preset_names();
 };
 
 //! Sees every decision of a plan() rollout before it is executed: its index (0 = at the start),
 //! the env (pose, observed point indices), the observation and the network's output (logits,
-//! value, attention weights). For inspection tools; costs nothing when not set.
+//! value, attention weights). For inspection tools; costs nothing when not set. With several
+//! rollouts it sees the greedy one (rollout 0) only.
 using DecisionObserver = std::function<void(int decision, const ParkingEnv& env,
                                             const Observation& observation,
                                             const rl::SingleOutput& output)>;
@@ -67,11 +98,31 @@ public:
 
   const rl::NetworkConfig& network_config() const { return network_->config(); }
   const EnvConfig& env_config() const { return env_config_; }
-  //! Decisions of the last plan() whose chunk the shield replaced.
+  //! Decisions of the last plan()'s chosen rollout whose chunk the shield replaced.
   int shield_interventions() const { return shield_interventions_; }
+  //! Which rollout the last plan() returned (0: the greedy one).
+  int chosen_rollout() const { return chosen_rollout_; }
+  //! Whether the last plan()'s chosen rollout ended with a goal shot.
+  bool ended_with_shot() const { return ended_with_shot_; }
   void set_decision_observer(DecisionObserver observer) { observer_ = std::move(observer); }
 
 private:
+  //! What one rollout left: its outcome, length, pivots and shield interventions.
+  struct RolloutSummary {
+    StepResult last;
+    bool goal {false};
+    bool pruned {false};  // stopped early: it could no longer beat the best success
+    int pivots {0};
+    double length_m {0.0};
+    int interventions {0};
+    bool shot {false};  // it ended with a goal shot
+  };
+  //! Runs one rollout of `env` from `start`; greedy when `sampler` is null. `bound`, when set,
+  //! is the best success so far: the rollout stops once its pivots and length cannot beat it.
+  //! False when the time budget ran out.
+  bool rollout(ActionChunking& env, ParkingEnv& inner, const Pose& start, Rng* sampler,
+               const RolloutSummary* bound, const std::function<double()>& elapsed,
+               double time_budget_s, RolloutSummary& summary);
   void configure(const RlPlannerConfig& config);  // the fields below, from a validated config
   void init(const rl::Checkpoint& policy);
   //! Whether the greedy policy, from `s`, crashes within shield_lookahead_ decisions.
@@ -98,7 +149,19 @@ private:
   std::unordered_set<std::uint64_t> visited_;
   std::unique_ptr<rl::PolicyNetwork> network_;
   DecisionObserver observer_;
+  int rollouts_ {1};
+  double sample_temperature_ {1.0};
+  int sample_seed_ {0};
+  int sample_max_steps_ {500};
+  bool stop_at_first_success_ {false};
+  std::vector<float> tempered_logits_;
+  bool goal_shot_enabled_ {false};
+  GoalShotConfig goal_shot_;
+  ShotPrimitives shot_primitives_;
+  std::vector<int> shot_actions_;
+  bool ended_with_shot_ {false};
   int shield_interventions_ {0};
+  int chosen_rollout_ {0};
 };
 
 }  // namespace parkbench

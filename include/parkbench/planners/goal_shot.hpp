@@ -1,0 +1,61 @@
+#pragma once
+// The goal shot (not in the paper): Hybrid A*'s analytic expansion, for the learned planner.
+// From the car's state, a Reeds-Shepp path to the target is driven with the env's own
+// primitives (steer at standstill to full lock or straight, then hold the steering) and
+// simulated by the env's rules; the first candidate that reaches the goal without a crash wins.
+// Executed this way the path is a plain sequence of primitive steps, so it is judged exactly
+// like the policy's own steps.
+#include <optional>
+#include <vector>
+
+#include "parkbench/actions.hpp"
+#include "parkbench/env.hpp"
+#include "parkbench/planners/reeds_shepp.hpp"
+#include "parkbench/vehicle.hpp"
+
+namespace parkbench {
+
+struct GoalShotConfig {
+  double radius_m {12.0};  //!< tried only within this geometric-centre distance of the target [m]
+  //! Reeds-Shepp candidates simulated per try, fewest direction changes first, then shortest.
+  int candidates {8};
+  //! Turning radii tried: full lock, then each a standstill steering step less (1: full lock
+  //! only; a wider arc fits where full lock hits the slot's corner).
+  int steer_levels {1};
+  //! Candidates adding more direction changes are not tried (the policy may do better).
+  int max_pivots {1};
+  void validate() const;  //!< throws parkbench::Error naming the field
+};
+
+//! The primitives a shot drives with, found in an action set by what they do.
+struct ShotPrimitives {
+  int forward {-1};      //!< moves forward, keeps the steering
+  int reverse {-1};      //!< moves backward, keeps the steering
+  int steer_left {-1};   //!< standstill, steering up
+  int steer_right {-1};  //!< standstill, steering down
+  double step_m {0.0};          //!< distance of one forward or reverse step [m]
+  double steer_step_rad {0.0};  //!< steering change of one standstill step [rad]
+};
+
+//! The four primitives of a shot; std::nullopt when the set lacks one (then no shot is possible).
+std::optional<ShotPrimitives> find_shot_primitives(const ActionSet& actions);
+
+//! The primitive steps that drive `path` (arcs at steering +-`arc_steer_rad`) from steering
+//! `steer_rad`: before each segment the steering goes to +arc_steer_rad (L), -arc_steer_rad (R)
+//! or straight (S) at standstill, then round(|length| / step) steps hold it (at least one).
+//! Clears `out` first.
+void shot_actions(const rs::Path& path, double arc_steer_rad, double steer_rad,
+                  const ShotPrimitives& primitives, const VehicleParams& vehicle,
+                  std::vector<int>& out);
+
+//! Direction changes a path adds when driven after motion sign `last_direction` (0: none yet).
+int shot_pivots(const rs::Path& path, int last_direction);
+
+//! Tries a shot from `env`'s current state to its target. True when a candidate reaches the
+//! goal without a collision or leaving the bounds; `out` then holds its primitive steps up to
+//! the one that reaches the goal. False (and `out` unspecified) when the car is farther than
+//! config.radius_m or no candidate succeeds. Leaves the env alone.
+bool goal_shot(const ParkingEnv& env, const ShotPrimitives& primitives,
+               const GoalShotConfig& config, std::vector<int>& out);
+
+}  // namespace parkbench

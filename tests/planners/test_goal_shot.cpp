@@ -1,0 +1,203 @@
+// Goal shot: the primitives it drives with, the steps it emits for a Reeds-Shepp path, and that
+// what it returns really reaches the goal when replayed with ParkingEnv::step().
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "parkbench/env.hpp"
+#include "parkbench/planners/goal_shot.hpp"
+#include "parkbench/planners/rl_planner.hpp"
+#include "test_support.hpp"
+#include "untrained_policy.hpp"
+
+using namespace parkbench;
+
+namespace {
+
+void add_wall(Scenario& s, Point2 a, Point2 b) {
+  s.obstacles.push_back({{a, b}});
+  const double len = std::hypot(b.x - a.x, b.y - a.y);
+  const int n = static_cast<int>(std::floor(len / 0.1));
+  for (int i = 0; i <= n; ++i) {
+    const double t = (0.1 * i) / len;
+    s.obstacle_points.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});
+  }
+}
+
+// Open ground with one far wall (an empty obstacle list is not a scene), start at the origin.
+Scenario open_scene(const Pose& target) {
+  Scenario s;
+  s.name = "open";
+  s.start = {0.0, 0.0, 0.0};
+  s.target = target;
+  add_wall(s, {-20.0, 25.0}, {20.0, 25.0});
+  return s;
+}
+
+ParkingEnv env_at_start(const Scenario& s) {
+  ParkingEnv env(make_worlds({s}, EnvConfig {}), EnvConfig {});
+  StepResult r;
+  env.reset(0, {}, r);
+  return env;
+}
+
+struct Replay {
+  Outcome outcome {Outcome::Running};
+  int pivots {0};
+  bool crashed {false};
+};
+
+// The shot's steps through the env's own step(), as the planner executes them.
+Replay replay(ParkingEnv env, const std::vector<int>& actions) {
+  Replay out;
+  StepResult r;
+  for (const int a : actions) {
+    env.step(&a, r);
+    out.crashed |= r.info.outcome == Outcome::Collision || r.info.outcome == Outcome::OutOfBounds;
+    if (r.terminated || r.truncated) break;
+  }
+  out.outcome = r.info.outcome;
+  out.pivots = r.info.pivots;
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("Goal shot finds its primitives by what they do", "[goal_shot]") {
+  const auto p = find_shot_primitives(ActionSet {});
+  REQUIRE(p.has_value());
+  CHECK(p->forward == 1);
+  CHECK(p->reverse == 4);
+  CHECK(p->steer_left == 7);
+  CHECK(p->steer_right == 6);
+  CHECK(p->step_m == Approx(0.08));
+  CHECK(p->steer_step_rad == Approx(deg_to_rad(8.0)));
+  ActionSet no_presteer;
+  no_presteer.primitives[6].speed_mps = 0.8;
+  no_presteer.primitives[7].speed_mps = 0.8;
+  CHECK_FALSE(find_shot_primitives(no_presteer).has_value());
+  ActionSet uneven;  // reverse covers a different distance than forward
+  uneven.primitives[4].speed_mps = -0.4;
+  CHECK_FALSE(find_shot_primitives(uneven).has_value());
+}
+
+TEST_CASE("Goal shot: steps of a path and the pivots it adds", "[goal_shot]") {
+  const ShotPrimitives p = *find_shot_primitives(ActionSet {});
+  const VehicleParams vehicle;
+  rs::Path path;
+  path.count = 3;
+  path.segments[0] = {rs::SegmentType::Left, 1.03};      // 12.9 -> 13 steps
+  path.segments[1] = {rs::SegmentType::Straight, -0.5};  // 6.25 -> 6 steps
+  path.segments[2] = {rs::SegmentType::Right, 0.01};     // rounds to 0: still one step
+  std::vector<int> steps;
+  shot_actions(path, vehicle.max_steer_rad, deg_to_rad(-16.0), p, vehicle, steps);
+  std::vector<int> expected(6, 7);            // -16 deg -> +32 deg: six steps left
+  expected.insert(expected.end(), 13, 1);     // hold, forward
+  expected.insert(expected.end(), 4, 6);      // +32 -> 0
+  expected.insert(expected.end(), 6, 4);      // hold, reverse
+  expected.insert(expected.end(), 4, 6);      // 0 -> -32
+  expected.push_back(1);
+  CHECK(steps == expected);
+  // A narrower arc: +-24 deg.
+  shot_actions(path, deg_to_rad(24.0), 0.0, p, vehicle, steps);
+  CHECK(std::count(steps.begin(), steps.begin() + 3, 7) == 3);
+  CHECK(steps[3] == 1);
+
+  CHECK(shot_pivots(path, 0) == 2);
+  CHECK(shot_pivots(path, 1) == 2);
+  CHECK(shot_pivots(path, -1) == 3);
+  CHECK(shot_pivots(rs::Path {}, 1) == 0);
+}
+
+TEST_CASE("Goal shot reaches the goal in open ground, replayed by step()", "[goal_shot]") {
+  const ShotPrimitives p = *find_shot_primitives(ActionSet {});
+  const Pose targets[] = {{6.0, 2.5, 0.3}, {-5.0, 3.0, 0.0}, {4.0, -4.0, -1.2}, {-3.0, -6.0, 2.8}};
+  for (const Pose& target : targets) {
+    const Scenario s = open_scene(target);
+    const ParkingEnv env = env_at_start(s);
+    for (const int max_pivots : {0, 1, 3}) {
+      GoalShotConfig config;
+      config.max_pivots = max_pivots;
+      std::vector<int> steps;
+      INFO("target " << target.x << ", " << target.y << ", max pivots " << max_pivots);
+      if (!goal_shot(env, p, config, steps)) {
+        CHECK(max_pivots < 3);  // with three cusps allowed every target here is reachable
+        continue;
+      }
+      const Replay r = replay(env, steps);
+      CHECK(r.outcome == Outcome::Goal);
+      CHECK_FALSE(r.crashed);
+      CHECK(r.pivots <= max_pivots);
+    }
+  }
+}
+
+TEST_CASE("Goal shot refuses far targets and blocked ones", "[goal_shot]") {
+  const ShotPrimitives p = *find_shot_primitives(ActionSet {});
+  std::vector<int> steps;
+  GoalShotConfig config;
+  config.max_pivots = 3;
+  {  // farther than the radius
+    const Scenario s = open_scene({14.0, 0.0, 0.0});
+    CHECK_FALSE(goal_shot(env_at_start(s), p, config, steps));
+    config.radius_m = 20.0;
+    CHECK(goal_shot(env_at_start(s), p, config, steps));
+    config.radius_m = 12.0;
+  }
+  {  // the target is walled in: every candidate crashes
+    Scenario s = open_scene({7.0, 0.0, 0.0});
+    const Point2 c = geometric_center(s.target, VehicleParams {});
+    add_wall(s, {c.x - 3.5, c.y - 1.8}, {c.x + 3.5, c.y - 1.8});
+    add_wall(s, {c.x + 3.5, c.y - 1.8}, {c.x + 3.5, c.y + 1.8});
+    add_wall(s, {c.x + 3.5, c.y + 1.8}, {c.x - 3.5, c.y + 1.8});
+    add_wall(s, {c.x - 3.5, c.y + 1.8}, {c.x - 3.5, c.y - 1.8});
+    config.candidates = 48;
+    CHECK_FALSE(goal_shot(env_at_start(s), p, config, steps));
+  }
+}
+
+TEST_CASE("Goal shot config is validated", "[goal_shot][config]") {
+  GoalShotConfig c;
+  c.radius_m = 0.0;
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("radius_m"));
+  c.radius_m = std::numeric_limits<double>::infinity();
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("radius_m"));
+  c = {};
+  c.candidates = 0;
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("candidates"));
+  c = {};
+  c.steer_levels = 0;
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("steer_levels"));
+  c = {};
+  c.max_pivots = -1;
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("max_pivots"));
+}
+
+TEST_CASE("RlPlanner with the goal shot parks an untrained policy near the target",
+          "[goal_shot][rl_planner]") {
+  const Scenario s = open_scene({6.0, 2.0, 0.2});
+  const rl::Checkpoint policy = test::untrained_policy(s, 3);
+  RlPlannerConfig config;
+  config.max_steps = 300;
+  RlPlanner plain(policy, config);
+  CHECK(plain.plan(s, {}).status != PlanStatus::Success);  // the untrained policy alone does not
+  config.goal_shot = true;
+  RlPlanner shot(policy, config);
+  const PlanResult r = shot.plan(s, {});
+  REQUIRE(r.status == PlanStatus::Success);
+  CHECK(shot.ended_with_shot());
+  const VehicleParams vehicle;
+  CHECK(std::hypot(geometric_center(r.path.back().pose, vehicle).x -
+                       geometric_center(s.target, vehicle).x,
+                   geometric_center(r.path.back().pose, vehicle).y -
+                       geometric_center(s.target, vehicle).y) <= 0.2);
+  // An action set without standstill steering cannot shoot: a clear error at construction.
+  rl::Checkpoint odd = policy;
+  odd.env.actions.primitives[6].speed_mps = 0.8;
+  odd.env.actions.primitives[7].speed_mps = 0.8;
+  REQUIRE_THROWS_WITH(RlPlanner(odd, config), Catch::Contains("goal_shot"));
+}
