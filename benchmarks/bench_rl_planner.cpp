@@ -1,6 +1,8 @@
 // The shipped policy as a planner: one whole rollout per logged start of ParkBench (the bundled
-// scenarios when ParkBench is absent), greedy (the paper's planner) and with the safety shield.
-// Reported: time per plan (all scenarios, one core) and the shield's interventions per plan.
+// scenarios when ParkBench is absent), for each RL preset: greedy (the paper's planner), with the
+// safety shield, with the shield and the goal shot, and with sampled retries on top.
+// Reported: time per plan (all scenarios, one core), successes, the shield's interventions and
+// the plans that ended with a goal shot.
 //   cmake -DPARKBENCH_BUILD_BENCHMARKS=ON ... && bench_rl_planner --benchmark_repetitions=5
 #include <benchmark/benchmark.h>
 
@@ -30,13 +32,16 @@ void BM_PlanAllScenarios(benchmark::State& state, const std::string& preset) {
   const auto& cases = scenarios();
   int successes = 0;
   long interventions = 0;
+  int shots = 0;
   for (auto _ : state) {
     successes = 0;
     interventions = 0;
+    shots = 0;
     for (const parkbench::Scenario& s : cases) {
       const parkbench::PlanResult r = planner.plan(s, {});
       successes += r.status == parkbench::PlanStatus::Success ? 1 : 0;
       interventions += planner.shield_interventions();
+      shots += r.status == parkbench::PlanStatus::Success && planner.ended_with_shot() ? 1 : 0;
       benchmark::DoNotOptimize(r.path.data());
     }
   }
@@ -44,6 +49,7 @@ void BM_PlanAllScenarios(benchmark::State& state, const std::string& preset) {
   state.counters["plans"] = n;
   state.counters["successes"] = successes;
   state.counters["interventions/plan"] = static_cast<double>(interventions) / n;
+  state.counters["shots"] = shots;
   state.counters["time/plan"] = benchmark::Counter(
       n, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
@@ -53,6 +59,10 @@ void BM_PlanAllScenarios(benchmark::State& state, const std::string& preset) {
 BENCHMARK_CAPTURE(BM_PlanAllScenarios, greedy, std::string("greedy"))
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_PlanAllScenarios, shielded, std::string("shielded"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PlanAllScenarios, shielded_shot, std::string("shielded_shot"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PlanAllScenarios, retry, std::string("retry"))
     ->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Renders the shipped policy's (greedy and with the safety shield) and Hybrid A*'s paths on every
+# Renders the shipped policy's (greedy, and with --preset retry) and Hybrid A*'s paths on every
 # ParkBench scenario (as the paper's appendix G) and two attention maps, into docs/gallery/, with an index page
 # docs/gallery/README.md.
 #   scripts/make_gallery.sh [POLICY] [SCENARIO_DIR]
@@ -10,12 +10,12 @@ scenarios=${2:-${PARKBENCH_DATA:-../shared/parkbench/rear_in}}
 out=docs/gallery
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j "$(nproc)" --target parkbench_eval parkbench_attention
-rm -rf "$out" && mkdir -p "$out/rl" "$out/rl_shielded" "$out/hybrid_astar"
+rm -rf "$out" && mkdir -p "$out/rl" "$out/rl_retry" "$out/hybrid_astar"
 build/bin/parkbench_eval --planner rl --policy "$policy" --scenarios "$scenarios" \
   --label "PPO + CL + chunking" --svg-dir "$out/rl" --json "$out/rl/eval.json"
-build/bin/parkbench_eval --planner rl --preset shielded --policy "$policy" --scenarios "$scenarios" \
-  --label "PPO + CL + chunking + shield" --svg-dir "$out/rl_shielded" \
-  --json "$out/rl_shielded/eval.json"
+build/bin/parkbench_eval --planner rl --preset retry --policy "$policy" --scenarios "$scenarios" \
+  --label "PPO + CL + chunking + shield + goal shot + retries" --svg-dir "$out/rl_retry" \
+  --json "$out/rl_retry/eval.json"
 build/bin/parkbench_eval --planner hybrid_astar --scenarios "$scenarios" --threads "$(nproc)" \
   --label "Hybrid A*" --svg-dir "$out/hybrid_astar" --json "$out/hybrid_astar/eval.json"
 # Attention at the first and at the last decision, for the first two scenarios in name order.
@@ -44,7 +44,7 @@ done
   echo
   for f in "${attention[@]}"; do echo "![$f]($f)"; done
   echo
-  for planner in rl rl_shielded hybrid_astar; do
+  for planner in rl rl_retry hybrid_astar; do
     echo "## Paths: $planner"
     echo
     echo "| | | |"

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Every row of docs/results.md's main table, measured in one run on this machine: Hybrid A*
 # (default and paper_new weights), the primitive A* expert, the shipped policy (PPO + CL along
-# demonstrations + chunking) greedy and with the safety shield, its behaviour-cloning start,
+# demonstrations + chunking) greedy and with the test-time aids (safety shield, goal shot,
+# sampled retries; docs/results.md, "Test-time aids"), its behaviour-cloning start,
 # and the rollout-curriculum runs (chunking, repeat chunks, no chunking, no curriculum), then
 # the paper's rows. RL cases run on
 # one thread (time = the whole rollout on one core); the searches use every core, 10 s per case.
@@ -21,6 +22,10 @@ eval_rl "PPO + demo CL + chunking + BC term (ours, shipped)" models/ppo_cl_chunk
   ppo_cl_chunk_demo
 eval_rl "the same + safety shield (ours, shipped, --preset shielded)" \
   models/ppo_cl_chunk_demo/policy.pbck ppo_cl_chunk_demo_shielded --preset shielded
+eval_rl "the same + shield + goal shot (ours, shipped, --preset shielded_shot)" \
+  models/ppo_cl_chunk_demo/policy.pbck ppo_cl_chunk_demo_shot --preset shielded_shot
+eval_rl "the same + shield + goal shot + retries (ours, shipped, --preset retry)" \
+  models/ppo_cl_chunk_demo/policy.pbck ppo_cl_chunk_demo_retry --preset retry
 eval_rl "behaviour cloning only (its start)" models/ppo_cl_chunk_demo/bc_policy.pbck bc_only \
   --cl "✗"
 eval_rl "PPO + rollout CL + chunking (ours)" models/ppo_cl_chunk/policy.pbck ppo_cl_chunk
@@ -43,7 +48,8 @@ build/bin/parkbench_eval --planner primitive_astar --scenarios "$scenarios" --th
   --label "primitive A* (the expert, weight 2)" --json "$out/primitive_astar.json" \
   --csv "$out/primitive_astar.csv"
 reports=("$out/hybrid_astar.json" "$out/hybrid_astar_paper_new.json" "$out/primitive_astar.json")
-for name in ppo ppo_cl ppo_cl_repeat ppo_cl_chunk bc_only ppo_cl_chunk_demo ppo_cl_chunk_demo_shielded; do
+for name in ppo ppo_cl ppo_cl_repeat ppo_cl_chunk bc_only ppo_cl_chunk_demo ppo_cl_chunk_demo_shielded \
+  ppo_cl_chunk_demo_shot ppo_cl_chunk_demo_retry; do
   [ -f "$out/$name.json" ] && reports+=("$out/$name.json")
 done
 build/bin/parkbench_table "${reports[@]}" --paper | tee "$out/table.md"

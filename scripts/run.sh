@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The main job of the README: installs dependencies, builds, then evaluates Hybrid A* and the
-# shipped policy (models/ppo_cl_chunk_demo/policy.pbck; greedy, and with the safety shield) from
+# shipped policy (models/ppo_cl_chunk_demo/policy.pbck; greedy, and with the test-time aids) from
 # the logged start poses and prints the paper's table. Scenarios: the first argument, else $PARKBENCH_DATA, else
 # ../shared/parkbench/rear_in when present, else the bundled scenarios/.
 set -euo pipefail
@@ -22,7 +22,10 @@ if [ -f models/ppo_cl_chunk_demo/policy.pbck ]; then
   build/bin/parkbench_eval --planner rl --preset shielded --policy models/ppo_cl_chunk_demo/policy.pbck \
     --scenarios "$scenarios" --label "PPO + CL + chunking + shield (ours)" --json out/rl_shielded.json \
     --svg-dir out/rl_shielded_svg
-  reports+=(out/rl.json out/rl_shielded.json)
+  build/bin/parkbench_eval --planner rl --preset retry --policy models/ppo_cl_chunk_demo/policy.pbck \
+    --scenarios "$scenarios" --label "PPO + CL + chunking + shield + goal shot + retries (ours)" \
+    --json out/rl_retry.json --svg-dir out/rl_retry_svg
+  reports+=(out/rl.json out/rl_shielded.json out/rl_retry.json)
 fi
 echo
 echo "Scenarios: $scenarios"
