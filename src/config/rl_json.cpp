@@ -55,6 +55,10 @@ constexpr std::pair<const char*, StartMode> kStartModes[] = {
     {"demonstration", StartMode::Demonstration}};
 constexpr std::pair<const char*, PromotionRule> kRules[] = {
     {"success_rate", PromotionRule::SuccessRate}, {"fixed_schedule", PromotionRule::FixedSchedule}};
+constexpr std::pair<const char*, RolloutSelection> kRolloutSelections[] = {
+    {"best_of_all", RolloutSelection::BestOfAll},
+    {"best_if_greedy_fails", RolloutSelection::BestIfGreedyFails},
+    {"first_success", RolloutSelection::FirstSuccess}};
 constexpr std::pair<const char*, rl::Activation> kActivations[] = {
     {"relu", rl::Activation::ReLU}, {"tanh", rl::Activation::Tanh}};
 template <class E, std::size_t N>
@@ -151,7 +155,7 @@ void to_json(json& j, const RlPlannerConfig& v) {
             {"sample_temperature", v.sample_temperature},
             {"sample_seed", v.sample_seed},
             {"sample_max_steps", v.sample_max_steps},
-            {"stop_at_first_success", v.stop_at_first_success},
+            {"rollout_selection", name_of(v.rollout_selection, kRolloutSelections)},
             {"goal_shot", v.goal_shot},
             {"goal_shot_radius_m", v.goal_shot_radius_m},
             {"goal_shot_candidates", v.goal_shot_candidates},
@@ -182,7 +186,7 @@ void from_json(const json& j, RlPlannerConfig& v) {
   r.read("sample_temperature", v.sample_temperature);
   r.read("sample_seed", v.sample_seed);
   r.read("sample_max_steps", v.sample_max_steps);
-  r.read("stop_at_first_success", v.stop_at_first_success);
+  read_enum(r, "rollout_selection", v.rollout_selection, "rl", kRolloutSelections);
   r.read("goal_shot", v.goal_shot);
   r.read("goal_shot_radius_m", v.goal_shot_radius_m);
   r.read("goal_shot_candidates", v.goal_shot_candidates);

@@ -13,6 +13,7 @@
 
 namespace parkbench {
 
+
 void RlPlannerConfig::validate() const {
   if (policy.empty())
     throw Error("RlPlannerConfig.policy is empty: give the policy file (\"policy\": PATH)");
@@ -67,7 +68,7 @@ RlPlannerConfig RlPlannerConfig::preset(const std::string& name) {
     if (name == "retry") {
       c.rollouts = 8;
       c.sample_temperature = 0.5;
-      c.stop_at_first_success = true;
+      c.rollout_selection = RolloutSelection::BestIfGreedyFails;
     }
     return c;
   }
@@ -100,7 +101,7 @@ void RlPlanner::configure(const RlPlannerConfig& config) {
   sample_temperature_ = config.sample_temperature;
   sample_seed_ = config.sample_seed;
   sample_max_steps_ = config.sample_max_steps;
-  stop_at_first_success_ = config.stop_at_first_success;
+  rollout_selection_ = config.rollout_selection;
   goal_shot_enabled_ = config.goal_shot;
   goal_shot_ = {config.goal_shot_radius_m, config.goal_shot_candidates,
                 config.goal_shot_steer_levels, config.goal_shot_max_pivots};
@@ -295,7 +296,11 @@ PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options)
   RolloutSummary best, current;
   bool found = false, timed_out = false;
   StepResult greedy_end;
-  for (int i = 0; i < rollouts_ && !(found && stop_at_first_success_); ++i) {
+  for (int i = 0; i < rollouts_; ++i) {
+    const bool greedy_won = found && chosen_rollout_ == 0;
+    if ((found && rollout_selection_ == RolloutSelection::FirstSuccess) ||
+        (greedy_won && rollout_selection_ == RolloutSelection::BestIfGreedyFails))
+      break;
     Rng sampler(static_cast<std::uint64_t>(sample_seed_) + static_cast<std::uint64_t>(i));
     current = RolloutSummary {};
     if (!rollout(env, *inner, scenario.start, i == 0 ? nullptr : &sampler, found ? &best : nullptr,

@@ -117,7 +117,7 @@ TEST_CASE("RL planner config: round trip, presets, errors", "[config_json]") {
   c.sample_temperature = 0.7;
   c.sample_seed = 9;
   c.sample_max_steps = 321;
-  c.stop_at_first_success = true;
+  c.rollout_selection = RolloutSelection::FirstSuccess;
   c.goal_shot = true;
   c.goal_shot_radius_m = 7.5;
   c.goal_shot_candidates = 11;
@@ -137,7 +137,7 @@ TEST_CASE("RL planner config: round trip, presets, errors", "[config_json]") {
   CHECK(back.sample_temperature == 0.7);
   CHECK(back.sample_seed == 9);
   CHECK(back.sample_max_steps == 321);
-  CHECK(back.stop_at_first_success);
+  CHECK(back.rollout_selection == RolloutSelection::FirstSuccess);
   CHECK(back.goal_shot);
   CHECK(back.goal_shot_radius_m == 7.5);
   CHECK(back.goal_shot_candidates == 11);

@@ -110,12 +110,15 @@ TEST_CASE("RlPlanner with several rollouts: deterministic, never worse than the 
     config.rollouts = 6;
     config.sample_max_steps = 400;
     RlPlanner best(policy, config);
-    config.stop_at_first_success = true;
+    config.rollout_selection = RolloutSelection::BestIfGreedyFails;
     RlPlanner retry(policy, config);
+    config.rollout_selection = RolloutSelection::FirstSuccess;
+    RlPlanner first(policy, config);
     const PlanResult g = greedy.plan(s, {});
     const PlanResult b = best.plan(s, {});
     const PlanResult b_again = best.plan(s, {});
     const PlanResult r = retry.plan(s, {});
+    const PlanResult f = first.plan(s, {});
     INFO(file << ": greedy " << g.message << ", best of 6 " << b.message);
     REQUIRE(b_again.path.size() == b.path.size());
     CHECK(b_again.path.back().pose.x == b.path.back().pose.x);
@@ -123,19 +126,28 @@ TEST_CASE("RlPlanner with several rollouts: deterministic, never worse than the 
     CHECK(best.chosen_rollout() >= 0);
     CHECK(best.chosen_rollout() < 6);
     CHECK((r.status == PlanStatus::Success) == (b.status == PlanStatus::Success));
+    CHECK((f.status == PlanStatus::Success) == (b.status == PlanStatus::Success));
     if (g.status == PlanStatus::Success) {
       REQUIRE(b.status == PlanStatus::Success);
       CHECK(pivots_of(b) <= pivots_of(g));
       improved += pivots_of(b) < pivots_of(g) ? 1 : 0;
-      // Retry keeps a greedy success as it is.
+      // The other two keep a greedy success as it is.
       CHECK(retry.chosen_rollout() == 0);
       CHECK(r.path.size() == g.path.size());
+      CHECK(first.chosen_rollout() == 0);
+      CHECK(f.path.size() == g.path.size());
     } else {
       if (b.status != PlanStatus::Success) {
         CHECK(b.path.size() == g.path.size());  // a failure reports the greedy rollout's path
       } else {
         ++rescued;
         CHECK(best.chosen_rollout() > 0);
+        // Once the greedy rollout failed, BestIfGreedyFails is BestOfAll; FirstSuccess takes
+        // the earliest success, never one with fewer pivots.
+        CHECK(retry.chosen_rollout() == best.chosen_rollout());
+        CHECK(r.path.size() == b.path.size());
+        CHECK(first.chosen_rollout() <= best.chosen_rollout());
+        CHECK(pivots_of(f) >= pivots_of(b));
       }
     }
   }

@@ -216,7 +216,7 @@ TEST_CASE("RL presets: greedy is the paper's planner, the others add test-time a
   CHECK(retry.goal_shot);
   CHECK(retry.rollouts == 8);
   CHECK(retry.sample_temperature == 0.5);
-  CHECK(retry.stop_at_first_success);
+  CHECK(retry.rollout_selection == RolloutSelection::BestIfGreedyFails);
   CHECK(RlPlannerConfig::preset_names() ==
         std::vector<std::string> {"greedy", "shielded", "shielded_shot", "retry"});
   REQUIRE_THROWS_WITH(RlPlannerConfig::preset("bogus"),

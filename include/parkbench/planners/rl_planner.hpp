@@ -24,6 +24,18 @@
 
 namespace parkbench {
 
+//! Which of several rollouts a plan keeps (RlPlannerConfig::rollouts).
+enum class RolloutSelection {
+  //! Every rollout runs; the successful one with the fewest pivots, then the shortest, then the
+  //! earliest.
+  BestOfAll,
+  //! The sampled rollouts run only when the greedy one fails; then the best of them as above.
+  //! Costs nothing where the greedy rollout succeeds.
+  BestIfGreedyFails,
+  //! Rollouts run in order until one succeeds.
+  FirstSuccess,
+};
+
 struct RlPlannerConfig {
   std::string policy;     //!< checkpoint or exported policy file (.pbck)
   int max_steps {1000};   //!< give up after this many primitive steps [steps]
@@ -41,10 +53,9 @@ struct RlPlannerConfig {
   //! 1 deg of steering, motion sign) where the rollout already made a decision; the greedy
   //! policy would repeat itself there.
   bool shield_avoid_revisits {false};
-  //! Best of several rollouts: rollout 0 is the greedy one; rollout i > 0 samples every head
-  //! from the policy's softmax at `sample_temperature` (logits / T) with Rng(sample_seed + i).
-  //! The plan is the successful rollout with the fewest pivots, then the shortest, then the
-  //! earliest; when none succeeds, the greedy rollout's. 1: only the greedy rollout.
+  //! Several rollouts: rollout 0 is the greedy one; rollout i > 0 samples every head from the
+  //! policy's softmax at `sample_temperature` (logits / T) with Rng(sample_seed + i). Which
+  //! one the plan is: `rollout_selection`; when none succeeds, the greedy rollout's.
   int rollouts {1};
   //! Goal shot (planners/goal_shot.hpp): before each decision within goal_shot_radius_m of the
   //! target, a collision-free Reeds-Shepp path to the goal, driven with the primitives, ends
@@ -60,9 +71,7 @@ struct RlPlannerConfig {
   //! A sampled rollout gives up after this many primitive steps (a wandering one would
   //! otherwise run to max_steps and cost as much as five plans).
   int sample_max_steps {500};
-  //! Stop at the first successful rollout instead of looking for fewer pivots: the sampled
-  //! rollouts then only run where the greedy one fails, and cost nothing elsewhere.
-  bool stop_at_first_success {false};
+  RolloutSelection rollout_selection {RolloutSelection::BestOfAll};
   void validate() const;  //!< throws parkbench::Error naming the field
   //! "greedy": the paper's planner (the defaults); "shielded": the shield with a one-decision
   //! look-ahead and the loop guard; "shielded_shot": the shield (crash check only) and the goal
@@ -153,7 +162,7 @@ private:
   double sample_temperature_ {1.0};
   int sample_seed_ {0};
   int sample_max_steps_ {500};
-  bool stop_at_first_success_ {false};
+  RolloutSelection rollout_selection_ {RolloutSelection::BestOfAll};
   std::vector<float> tempered_logits_;
   bool goal_shot_enabled_ {false};
   GoalShotConfig goal_shot_;
