@@ -23,6 +23,8 @@ settings=(
   "shield + goal shot, at most 3 pivots|shield=true,$shot,goal_shot_max_pivots=3"
   "shield + goal shot, radius 8 m|shield=true,$shot,goal_shot_radius_m=8"
   "shield + goal shot, 2 steering levels, 16 candidates|shield=true,$shot,goal_shot_steer_levels=2,goal_shot_candidates=16"
+  "shield + goal shot, margin 0.1 m|shield=true,$shot,goal_shot_margin_m=0.1"
+  "shield + goal shot, margin 0.2 m|shield=true,$shot,goal_shot_margin_m=0.2"
   "shielded preset + goal shot|shield=true,shield_lookahead=1,shield_avoid_revisits=true,$shot"
   "shielded_shot + best of 2 (T 0.5)|shield=true,$shot,rollouts=2,sample_temperature=0.5"
   "shielded_shot + best of 4 (T 0.5)|shield=true,$shot,rollouts=4,sample_temperature=0.5"

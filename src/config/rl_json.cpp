@@ -160,7 +160,8 @@ void to_json(json& j, const RlPlannerConfig& v) {
             {"goal_shot_radius_m", v.goal_shot_radius_m},
             {"goal_shot_candidates", v.goal_shot_candidates},
             {"goal_shot_steer_levels", v.goal_shot_steer_levels},
-            {"goal_shot_max_pivots", v.goal_shot_max_pivots}};
+            {"goal_shot_max_pivots", v.goal_shot_max_pivots},
+            {"goal_shot_margin_m", v.goal_shot_margin_m}};
 }
 void from_json(const json& j, RlPlannerConfig& v) {
   parkbench::detail::ConfigReader r(j, "rl");
@@ -192,6 +193,7 @@ void from_json(const json& j, RlPlannerConfig& v) {
   r.read("goal_shot_candidates", v.goal_shot_candidates);
   r.read("goal_shot_steer_levels", v.goal_shot_steer_levels);
   r.read("goal_shot_max_pivots", v.goal_shot_max_pivots);
+  r.read("goal_shot_margin_m", v.goal_shot_margin_m);
   r.finish();
   v.validate();
 }

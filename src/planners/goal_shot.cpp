@@ -85,9 +85,13 @@ int shot_pivots(const rs::Path& path, int last_direction) {
 
 bool goal_shot(const ParkingEnv& env, const ShotPrimitives& primitives,
                const GoalShotConfig& config, std::vector<int>& out) {
+  return goal_shot(env, env.lookahead_state(), primitives, config, out);
+}
+
+bool goal_shot(const ParkingEnv& env, const LookaheadState& from, const ShotPrimitives& primitives,
+               const GoalShotConfig& config, std::vector<int>& out) {
   const EnvConfig& cfg = env.config();
   const Pose& target = env.current_world().scenario().target;
-  const LookaheadState from = env.lookahead_state();
   const Point2 c = geometric_center(from.vehicle.pose, cfg.vehicle);
   const Point2 t = geometric_center(target, cfg.vehicle);
   if (std::hypot(c.x - t.x, c.y - t.y) > config.radius_m) return false;

@@ -39,6 +39,10 @@ void RlPlannerConfig::validate() const {
   if (goal_shot) GoalShotConfig {goal_shot_radius_m, goal_shot_candidates, goal_shot_steer_levels,
                     goal_shot_max_pivots}
         .validate();
+  if (!(std::isfinite(goal_shot_margin_m) && goal_shot_margin_m >= 0.0 &&
+        goal_shot_margin_m <= 1.0))
+    throw Error(detail::field_message("RlPlannerConfig", "goal_shot_margin_m", goal_shot_margin_m,
+                                      "must be in [0, 1]"));
   if (sample_max_steps < 1)
     throw Error(detail::field_message("RlPlannerConfig", "sample_max_steps", sample_max_steps,
                                       "must be >= 1"));
@@ -103,6 +107,7 @@ void RlPlanner::configure(const RlPlannerConfig& config) {
   sample_max_steps_ = config.sample_max_steps;
   rollout_selection_ = config.rollout_selection;
   goal_shot_enabled_ = config.goal_shot;
+  goal_shot_margin_m_ = config.goal_shot_margin_m;
   goal_shot_ = {config.goal_shot_radius_m, config.goal_shot_candidates,
                 config.goal_shot_steer_levels, config.goal_shot_max_pivots};
 }
@@ -124,6 +129,8 @@ void RlPlanner::init(const rl::Checkpoint& policy) {
       throw Error("RlPlannerConfig.goal_shot: the policy's action set lacks a forward or reverse "
                   "primitive that keeps the steering, or a standstill steering primitive");
     shot_primitives_ = *found;
+    shot_env_config_ = env_config_;
+    shot_env_config_.collision.safety_margin_m += goal_shot_margin_m_;
   }
 }
 
@@ -223,7 +230,9 @@ bool RlPlanner::rollout(ActionChunking& env, ParkingEnv& inner, const Pose& star
       summary.pruned = true;
       break;
     }
-    if (goal_shot_enabled_ && goal_shot(inner, shot_primitives_, goal_shot_, shot_actions_)) {
+    const ParkingEnv& shot_env = shot_env_ ? *shot_env_ : inner;
+    if (goal_shot_enabled_ && goal_shot(shot_env, inner.lookahead_state(), shot_primitives_,
+                                        goal_shot_, shot_actions_)) {
       for (const int primitive : shot_actions_) {
         inner.step_unobserved(&primitive, r);
         if (r.terminated || r.truncated) break;
@@ -284,6 +293,12 @@ PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options)
   ParkingEnv* inner = parking.get();
   inner->set_max_episode_steps(max_steps_);
   ActionChunking env(std::move(parking), chunking_);
+  shot_env_.reset();
+  if (goal_shot_enabled_ && goal_shot_margin_m_ > 0.0) {
+    shot_env_ = std::make_unique<ParkingEnv>(
+        WorldSet {std::make_shared<const World>(scenario, shot_env_config_)}, shot_env_config_);
+    shot_env_->set_max_episode_steps(max_steps_);
+  }
 
   auto take_path = [&] {
     result.path.clear();

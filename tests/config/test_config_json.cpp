@@ -123,6 +123,7 @@ TEST_CASE("RL planner config: round trip, presets, errors", "[config_json]") {
   c.goal_shot_candidates = 11;
   c.goal_shot_steer_levels = 2;
   c.goal_shot_max_pivots = 2;
+  c.goal_shot_margin_m = 0.25;
   const json j = c;
   const auto back = j.get<RlPlannerConfig>();
   CHECK(back.policy == "p.pbck");
@@ -143,6 +144,7 @@ TEST_CASE("RL planner config: round trip, presets, errors", "[config_json]") {
   CHECK(back.goal_shot_candidates == 11);
   CHECK(back.goal_shot_steer_levels == 2);
   CHECK(back.goal_shot_max_pivots == 2);
+  CHECK(back.goal_shot_margin_m == 0.25);
   // A preset first, then single keys override it.
   const auto preset = json {{"preset", "shielded"}, {"policy", "q.pbck"}, {"shield_lookahead", 2}}
                           .get<RlPlannerConfig>();

@@ -201,3 +201,34 @@ TEST_CASE("RlPlanner with the goal shot parks an untrained policy near the targe
   odd.env.actions.primitives[7].speed_mps = 0.8;
   REQUIRE_THROWS_WITH(RlPlanner(odd, config), Catch::Contains("goal_shot"));
 }
+
+TEST_CASE("Goal shot margin: the shot keeps its distance from obstacles", "[goal_shot]") {
+  // Straight ahead to the target, a wall 0.2 m beside the car's flank all the way.
+  Scenario s = open_scene({8.0, 0.0, 0.0});
+  add_wall(s, {-2.0, 1.2}, {14.0, 1.2});
+  const ShotPrimitives p = *find_shot_primitives(ActionSet {});
+  const ParkingEnv env = env_at_start(s);
+  std::vector<int> steps;
+  REQUIRE(goal_shot(env, p, {}, steps));
+  CHECK(replay(env, steps).outcome == Outcome::Goal);
+  EnvConfig wide;
+  wide.collision.safety_margin_m = 0.5;
+  const ParkingEnv margin_env(make_worlds({s}, wide), wide);
+  CHECK_FALSE(goal_shot(margin_env, env.lookahead_state(), p, {}, steps));
+
+  // Through the planner: the same scene, an untrained policy, the shot with and without margin.
+  const rl::Checkpoint policy = test::untrained_policy(s, 3);
+  RlPlannerConfig config;
+  config.max_steps = 100;
+  config.goal_shot = true;
+  RlPlanner tight(policy, config);
+  REQUIRE(tight.plan(s, {}).status == PlanStatus::Success);
+  CHECK(tight.ended_with_shot());
+  config.goal_shot_margin_m = 0.5;
+  RlPlanner careful(policy, config);
+  careful.plan(s, {});
+  CHECK_FALSE(careful.ended_with_shot());
+  config.goal_shot_margin_m = 1.5;
+  config.policy = "p.pbck";
+  REQUIRE_THROWS_WITH(config.validate(), Catch::Contains("goal_shot_margin_m"));
+}

@@ -57,5 +57,9 @@ int shot_pivots(const rs::Path& path, int last_direction);
 //! config.radius_m or no candidate succeeds. Leaves the env alone.
 bool goal_shot(const ParkingEnv& env, const ShotPrimitives& primitives,
                const GoalShotConfig& config, std::vector<int>& out);
+//! The same from state `from`, simulated in `env` (e.g. an env of the same scene with a larger
+//! collision margin, so that the shot keeps its distance from obstacles it may not see exactly).
+bool goal_shot(const ParkingEnv& env, const LookaheadState& from, const ShotPrimitives& primitives,
+               const GoalShotConfig& config, std::vector<int>& out);
 
 }  // namespace parkbench

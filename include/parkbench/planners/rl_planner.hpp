@@ -66,6 +66,9 @@ struct RlPlannerConfig {
   int goal_shot_candidates {8};
   int goal_shot_steer_levels {1};  //!< GoalShotConfig::steer_levels
   int goal_shot_max_pivots {1};    //!< GoalShotConfig::max_pivots
+  //! The shot is simulated with the footprint grown by this much more than the env's [m]: a
+  //! Reeds-Shepp path at full lock hugs the obstacles, and the planner may see them inexactly.
+  double goal_shot_margin_m {0.0};
   double sample_temperature {1.0};  //!< > 0; below 1 sharpens the policy towards greedy
   int sample_seed {0};  //!< >= 0
   //! A sampled rollout gives up after this many primitive steps (a wandering one would
@@ -168,6 +171,9 @@ private:
   GoalShotConfig goal_shot_;
   ShotPrimitives shot_primitives_;
   std::vector<int> shot_actions_;
+  double goal_shot_margin_m_ {0.0};
+  EnvConfig shot_env_config_;  // env_config_ with the shot's margin
+  std::unique_ptr<ParkingEnv> shot_env_;  // this plan's scene with the shot's margin, or null
   bool ended_with_shot_ {false};
   int shield_interventions_ {0};
   int chosen_rollout_ {0};
