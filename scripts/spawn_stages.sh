@@ -12,7 +12,9 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j "$(nproc)" --target parkbench_eval >/dev/null
 mkdir -p "$out"
 presets=(greedy shielded shielded_shot retry)
-echo "| start | ${presets[*]} |" | sed 's/ \([a-z_]*\) / \1 | /g'
+header="| start |"
+for preset in "${presets[@]}"; do header="$header $preset |"; done
+echo "$header"
 echo "|---|$(printf -- '---:|%.0s' "${presets[@]}")"
 for stage in 1 3 5 7; do
   row="| stage $stage |"
