@@ -31,7 +31,8 @@ settings=(
   "shielded_shot + best of 8 (T 0.5)|shield=true,$shot,rollouts=8,sample_temperature=0.5"
   "shielded_shot; where it fails, first success of 7 samples (T 0.5)|shield=true,$shot,rollouts=8,sample_temperature=0.5,rollout_selection=first_success"
   "shielded_shot; where it fails, best of 3 samples (T 0.5)|shield=true,$shot,rollouts=4,sample_temperature=0.5,rollout_selection=best_if_greedy_fails"
-  "shielded_shot; where it fails, best of 7 samples (T 0.5, --preset retry)|shield=true,$shot,rollouts=8,sample_temperature=0.5,rollout_selection=best_if_greedy_fails"
+  "shielded_shot; where it fails, best of 7 samples (T 0.5), greedy loops run on|shield=true,$shot,rollouts=8,sample_temperature=0.5,rollout_selection=best_if_greedy_fails"
+  "shielded_shot; where it fails, best of 7 samples (T 0.5), greedy loops stopped (--preset retry)|shield=true,$shot,rollouts=8,sample_temperature=0.5,rollout_selection=best_if_greedy_fails,stop_greedy_loops=true"
   "shielded_shot; where it fails, best of 15 samples (T 0.5)|shield=true,$shot,rollouts=16,sample_temperature=0.5,rollout_selection=best_if_greedy_fails"
   "shielded_shot; where it fails, best of 7 samples (T 1.0)|shield=true,$shot,rollouts=8,sample_temperature=1.0,rollout_selection=best_if_greedy_fails"
 )

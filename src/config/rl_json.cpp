@@ -156,6 +156,7 @@ void to_json(json& j, const RlPlannerConfig& v) {
             {"sample_seed", v.sample_seed},
             {"sample_max_steps", v.sample_max_steps},
             {"rollout_selection", name_of(v.rollout_selection, kRolloutSelections)},
+            {"stop_greedy_loops", v.stop_greedy_loops},
             {"goal_shot", v.goal_shot},
             {"goal_shot_radius_m", v.goal_shot_radius_m},
             {"goal_shot_candidates", v.goal_shot_candidates},
@@ -188,6 +189,7 @@ void from_json(const json& j, RlPlannerConfig& v) {
   r.read("sample_seed", v.sample_seed);
   r.read("sample_max_steps", v.sample_max_steps);
   read_enum(r, "rollout_selection", v.rollout_selection, "rl", kRolloutSelections);
+  r.read("stop_greedy_loops", v.stop_greedy_loops);
   r.read("goal_shot", v.goal_shot);
   r.read("goal_shot_radius_m", v.goal_shot_radius_m);
   r.read("goal_shot_candidates", v.goal_shot_candidates);

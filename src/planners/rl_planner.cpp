@@ -73,6 +73,7 @@ RlPlannerConfig RlPlannerConfig::preset(const std::string& name) {
       c.rollouts = 8;
       c.sample_temperature = 0.5;
       c.rollout_selection = RolloutSelection::BestIfGreedyFails;
+      c.stop_greedy_loops = true;
     }
     return c;
   }
@@ -106,6 +107,7 @@ void RlPlanner::configure(const RlPlannerConfig& config) {
   sample_seed_ = config.sample_seed;
   sample_max_steps_ = config.sample_max_steps;
   rollout_selection_ = config.rollout_selection;
+  stop_greedy_loops_ = config.stop_greedy_loops;
   goal_shot_enabled_ = config.goal_shot;
   goal_shot_margin_m_ = config.goal_shot_margin_m;
   goal_shot_ = {config.goal_shot_radius_m, config.goal_shot_candidates,
@@ -220,6 +222,8 @@ bool RlPlanner::rollout(ActionChunking& env, ParkingEnv& inner, const Pose& star
   next_output_ready_ = false;
   visited_.clear();
   const bool observed = observer_ && sampler == nullptr;
+  const bool watch_loops = stop_greedy_loops_ && rollouts_ > 1 && sampler == nullptr;
+  decided_.clear();
   for (int decision = 0; !r.terminated && !r.truncated; ++decision) {
     if (elapsed() > time_budget_s) return false;
     // Pivots and length only grow: past the best success this rollout cannot be chosen.
@@ -228,6 +232,10 @@ bool RlPlanner::rollout(ActionChunking& env, ParkingEnv& inner, const Pose& star
                                r.info.path_length_m >= bound->length_m))) ||
         (sampler != nullptr && r.info.steps >= sample_max_steps_)) {
       summary.pruned = true;
+      break;
+    }
+    if (watch_loops && !decided_.insert(state_key(inner.lookahead_state())).second) {
+      summary.looped = true;
       break;
     }
     const ParkingEnv& shot_env = shot_env_ ? *shot_env_ : inner;
@@ -260,7 +268,7 @@ bool RlPlanner::rollout(ActionChunking& env, ParkingEnv& inner, const Pose& star
     if (shield_enabled_ && shield(inner, logits, actions)) ++summary.interventions;
     env.step(actions.data(), r);
   }
-  summary.goal = !summary.pruned && r.info.outcome == Outcome::Goal;
+  summary.goal = !summary.pruned && !summary.looped && r.info.outcome == Outcome::Goal;
   summary.pivots = r.info.pivots;
   summary.length_m = r.info.path_length_m;
   return true;
@@ -311,6 +319,7 @@ PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options)
   RolloutSummary best, current;
   bool found = false, timed_out = false;
   StepResult greedy_end;
+  bool greedy_looped = false;
   for (int i = 0; i < rollouts_; ++i) {
     const bool greedy_won = found && chosen_rollout_ == 0;
     if ((found && rollout_selection_ == RolloutSelection::FirstSuccess) ||
@@ -324,7 +333,10 @@ PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options)
       if (i == 0) take_path();
       break;
     }
-    if (i == 0) greedy_end = current.last;
+    if (i == 0) {
+      greedy_end = current.last;
+      greedy_looped = current.looped;
+    }
     if (current.goal) {
       best = current;
       found = true;
@@ -345,11 +357,15 @@ PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options)
   } else {
     const StepResult& r = greedy_end;
     result.status = PlanStatus::NoPath;
-    result.message = std::string("policy episode ended without reaching the goal: ") +
-                     to_string(r.truncated && r.info.outcome == Outcome::Running
-                                   ? Outcome::Truncated
-                                   : r.info.outcome) +
-                     " after " + std::to_string(r.info.steps) + " steps";
+    if (greedy_looped) {
+      result.message = "policy rollout came back to a state it had decided in (a loop) after " +
+                       std::to_string(r.info.steps) + " steps, and no sampled rollout succeeded";
+    } else {
+      const Outcome end = r.truncated && r.info.outcome == Outcome::Running ? Outcome::Truncated
+                                                                            : r.info.outcome;
+      result.message = std::string("policy episode ended without reaching the goal: ") +
+                       to_string(end) + " after " + std::to_string(r.info.steps) + " steps";
+    }
   }
   result.time_s = elapsed();
   return result;

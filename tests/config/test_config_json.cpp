@@ -124,6 +124,7 @@ TEST_CASE("RL planner config: round trip, presets, errors", "[config_json]") {
   c.goal_shot_steer_levels = 2;
   c.goal_shot_max_pivots = 2;
   c.goal_shot_margin_m = 0.25;
+  c.stop_greedy_loops = true;
   const json j = c;
   const auto back = j.get<RlPlannerConfig>();
   CHECK(back.policy == "p.pbck");
@@ -145,6 +146,7 @@ TEST_CASE("RL planner config: round trip, presets, errors", "[config_json]") {
   CHECK(back.goal_shot_steer_levels == 2);
   CHECK(back.goal_shot_max_pivots == 2);
   CHECK(back.goal_shot_margin_m == 0.25);
+  CHECK(back.stop_greedy_loops);
   // A preset first, then single keys override it.
   const auto preset = json {{"preset", "shielded"}, {"policy", "q.pbck"}, {"shield_lookahead", 2}}
                           .get<RlPlannerConfig>();

@@ -185,3 +185,37 @@ TEST_CASE("RlPlanner rollout and goal-shot settings are validated", "[rl_planner
   c.goal_shot_max_pivots = 1;
   CHECK_NOTHROW(c.validate());
 }
+
+TEST_CASE("RlPlanner stop_greedy_loops ends a circling greedy rollout early", "[rl_planner]") {
+  // A box just larger than the car, the target far outside: the shield keeps the car safe, so
+  // the greedy rollout can only shuffle in place until the step limit.
+  Scenario s = test::scenario_with_points({});
+  s.target = {-30.0, 0.0, 0.0};
+  for (double x = -1.4; x <= 4.2; x += 0.1) {
+    s.obstacle_points.push_back({x, -1.5});
+    s.obstacle_points.push_back({x, 1.5});
+  }
+  for (double y = -1.5; y <= 1.5; y += 0.1) {
+    s.obstacle_points.push_back({-1.4, y});
+    s.obstacle_points.push_back({4.2, y});
+  }
+  const rl::Checkpoint policy = test::untrained_policy(s, 5);
+  RlPlannerConfig config;
+  config.shield = true;
+  config.rollouts = 2;
+  config.sample_max_steps = 50;
+  RlPlanner circling(policy, config);
+  config.stop_greedy_loops = true;
+  RlPlanner stopped(policy, config);
+  const PlanResult a = circling.plan(s, {});
+  const PlanResult b = stopped.plan(s, {});
+  REQUIRE(a.status == PlanStatus::NoPath);
+  REQUIRE(b.status == PlanStatus::NoPath);
+  CHECK_THAT(b.message, Catch::Contains("a loop"));
+  CHECK(b.path.size() < a.path.size());
+  // The path it reports is the greedy one's up to the loop: a prefix of the full rollout.
+  for (std::size_t i = 0; i < b.path.size(); ++i) {
+    CHECK(b.path[i].pose.x == a.path[i].pose.x);
+    CHECK(b.path[i].pose.y == a.path[i].pose.y);
+  }
+}

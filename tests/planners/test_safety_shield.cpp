@@ -217,6 +217,8 @@ TEST_CASE("RL presets: greedy is the paper's planner, the others add test-time a
   CHECK(retry.rollouts == 8);
   CHECK(retry.sample_temperature == 0.5);
   CHECK(retry.rollout_selection == RolloutSelection::BestIfGreedyFails);
+  CHECK(retry.stop_greedy_loops);
+  CHECK_FALSE(shot.stop_greedy_loops);
   CHECK(RlPlannerConfig::preset_names() ==
         std::vector<std::string> {"greedy", "shielded", "shielded_shot", "retry"});
   REQUIRE_THROWS_WITH(RlPlannerConfig::preset("bogus"),

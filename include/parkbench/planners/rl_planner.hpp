@@ -75,6 +75,10 @@ struct RlPlannerConfig {
   //! otherwise run to max_steps and cost as much as five plans).
   int sample_max_steps {500};
   RolloutSelection rollout_selection {RolloutSelection::BestOfAll};
+  //! With rollouts > 1: the greedy rollout ends as failed when it comes back to a decision state
+  //! (the loop guard's grid) it has already decided in. The deterministic policy would circle
+  //! there until the step limit; the sampled rollouts get the time instead.
+  bool stop_greedy_loops {false};
   void validate() const;  //!< throws parkbench::Error naming the field
   //! "greedy": the paper's planner (the defaults); "shielded": the shield with a one-decision
   //! look-ahead and the loop guard; "shielded_shot": the shield (crash check only) and the goal
@@ -128,6 +132,7 @@ private:
     double length_m {0.0};
     int interventions {0};
     bool shot {false};  // it ended with a goal shot
+    bool looped {false};  // stop_greedy_loops ended it
   };
   //! Runs one rollout of `env` from `start`; greedy when `sampler` is null. `bound`, when set,
   //! is the best success so far: the rollout stops once its pivots and length cannot beat it.
@@ -166,6 +171,8 @@ private:
   int sample_seed_ {0};
   int sample_max_steps_ {500};
   RolloutSelection rollout_selection_ {RolloutSelection::BestOfAll};
+  bool stop_greedy_loops_ {false};
+  std::unordered_set<std::uint64_t> decided_;  // the greedy rollout's decision states
   std::vector<float> tempered_logits_;
   bool goal_shot_enabled_ {false};
   GoalShotConfig goal_shot_;

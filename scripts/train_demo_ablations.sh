@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# The chunking ablation of the shipped recipe (docs/results.md, "Ablation: chunking in the demo
+# recipe"): the same config as models/ppo_cl_chunk_demo (demonstration curriculum, cloning warm
+# start of 30 epochs, cloning term 0.3, 1,184 demonstrations) from scratch at lr 3e-4, one
+# thread, with and without h = 4 chunking:
+#   demo_no_chunking   h = 1, 2.12 M primitive steps (2,075 updates; 25 min here)
+#   demo_chunking_2m   h = 4, the same 2.12 M steps (529 updates; 2 min)
+#   demo_chunking_8m   h = 4, 8.0 M steps (1,986 updates; 6.5 min)
+#   scripts/train_demo_ablations.sh [RUN_ROOT] [SCENARIO_DIR]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=${1:-runs/demo_ablations}
+scenarios=${2:-${PARKBENCH_DATA:-../shared/parkbench/rear_in}}
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build -j "$(nproc)" --target parkbench_train
+for entry in demo_no_chunking:2124800 demo_chunking_2m:2124800 demo_chunking_8m:8000000; do
+  name=${entry%%:*}
+  build/bin/parkbench_train --scenarios "$scenarios" --config models/ablations/$name/train_config.json \
+    --out "$root/$name" --demos models/ppo_cl_chunk_demo/demonstrations.json --bc-epochs 30 \
+    --bc-lr 1e-3 --threads 1 --total-steps "${entry#*:}"
+done
