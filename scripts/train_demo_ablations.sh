@@ -3,9 +3,9 @@
 # recipe"): the same config as models/ppo_cl_chunk_demo (demonstration curriculum, cloning warm
 # start of 30 epochs, cloning term 0.3, 1,184 demonstrations) from scratch at lr 3e-4, one
 # thread, with and without h = 4 chunking:
-#   demo_no_chunking   h = 1, 2.12 M primitive steps (2,075 updates; 25 min here)
-#   demo_chunking_2m   h = 4, the same 2.12 M steps (529 updates; 2 min)
-#   demo_chunking_8m   h = 4, 8.0 M steps (1,986 updates; 6.5 min)
+#   demo_no_chunking   h = 1, 2.12 M primitive steps (2,075 updates; 24 min here)
+#   demo_chunking_2m   h = 4, the same 2.12 M steps (529 updates; 1.4 min)
+#   demo_chunking_8m   h = 4, 8.0 M steps (1,986 updates; 6.8 min)
 #   scripts/train_demo_ablations.sh [RUN_ROOT] [SCENARIO_DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
