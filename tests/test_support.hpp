@@ -1,6 +1,7 @@
 #pragma once
 // Helpers shared by the tests: where the real ParkBench copy and the bundled scenarios live.
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -27,6 +28,17 @@ inline std::vector<std::filesystem::path> json_files(const std::filesystem::path
     if (entry.path().extension() == ".json") files.push_back(entry.path());
   std::sort(files.begin(), files.end());
   return files;
+}
+
+//! Adds a straight wall from a to b, with points every 0.1 m as the loader would make them.
+inline void add_wall(Scenario& s, Point2 a, Point2 b) {
+  s.obstacles.push_back({{a, b}});
+  const double len = std::hypot(b.x - a.x, b.y - a.y);
+  const int n = static_cast<int>(std::floor(len / 0.1));
+  for (int i = 0; i <= n; ++i) {
+    const double t = len > 0.0 ? (0.1 * i) / len : 0.0;
+    s.obstacle_points.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});
+  }
 }
 
 //! A scene of bare obstacle points (no polylines), start at the origin, target at (5, 1, 0.5).

@@ -13,6 +13,9 @@
 
 namespace parkbench {
 
+GoalShotConfig RlPlannerConfig::goal_shot_config() const {
+  return {goal_shot_radius_m, goal_shot_candidates, goal_shot_steer_levels, goal_shot_max_pivots};
+}
 
 void RlPlannerConfig::validate() const {
   if (policy.empty())
@@ -36,9 +39,7 @@ void RlPlannerConfig::validate() const {
   if (!(std::isfinite(sample_temperature) && sample_temperature > 0.0))
     throw Error(detail::field_message("RlPlannerConfig", "sample_temperature",
                                       sample_temperature, "must be finite and > 0"));
-  if (goal_shot) GoalShotConfig {goal_shot_radius_m, goal_shot_candidates, goal_shot_steer_levels,
-                    goal_shot_max_pivots}
-        .validate();
+  if (goal_shot) goal_shot_config().validate();
   if (!(std::isfinite(goal_shot_margin_m) && goal_shot_margin_m >= 0.0 &&
         goal_shot_margin_m <= 1.0))
     throw Error(detail::field_message("RlPlannerConfig", "goal_shot_margin_m", goal_shot_margin_m,
@@ -96,43 +97,33 @@ RlPlanner::RlPlanner(const rl::Checkpoint& policy, const RlPlannerConfig& config
 }
 
 void RlPlanner::configure(const RlPlannerConfig& config) {
-  max_steps_ = config.max_steps;
-  shield_enabled_ = config.shield;
+  config_ = config;
   shield_ = {config.shield_pivot_penalty, config.shield_max_nodes};
-  shield_lookahead_ = config.shield_lookahead;
-  shield_candidates_ = config.shield_candidates;
-  shield_avoid_revisits_ = config.shield_avoid_revisits;
-  rollouts_ = config.rollouts;
-  sample_temperature_ = config.sample_temperature;
-  sample_seed_ = config.sample_seed;
-  sample_max_steps_ = config.sample_max_steps;
-  rollout_selection_ = config.rollout_selection;
-  stop_greedy_loops_ = config.stop_greedy_loops;
-  goal_shot_enabled_ = config.goal_shot;
-  goal_shot_margin_m_ = config.goal_shot_margin_m;
-  goal_shot_ = {config.goal_shot_radius_m, config.goal_shot_candidates,
-                config.goal_shot_steer_levels, config.goal_shot_max_pivots};
+  goal_shot_ = config.goal_shot_config();
 }
 
-RlPlanner::RlPlanner(const rl::Checkpoint& policy, int max_steps) : max_steps_(max_steps) {
+RlPlanner::RlPlanner(const rl::Checkpoint& policy, int max_steps) {
   if (max_steps <= 0)
     throw Error(detail::field_message("RlPlanner", "max_steps", max_steps, "must be > 0"));
+  RlPlannerConfig config;
+  config.max_steps = max_steps;
+  configure(config);
   init(policy);
 }
 
 void RlPlanner::init(const rl::Checkpoint& policy) {
   env_config_ = policy.env;
-  env_config_.max_episode_steps = max_steps_;
+  env_config_.max_episode_steps = config_.max_steps;
   chunking_ = policy.chunking;
   network_ = std::make_unique<rl::PolicyNetwork>(rl::deserialize_network(policy.network, "policy"));
-  if (goal_shot_enabled_) {
+  if (config_.goal_shot) {
     const std::optional<ShotPrimitives> found = find_shot_primitives(env_config_.actions);
     if (!found)
       throw Error("RlPlannerConfig.goal_shot: the policy's action set lacks a forward or reverse "
                   "primitive that keeps the steering, or a standstill steering primitive");
     shot_primitives_ = *found;
     shot_env_config_ = env_config_;
-    shot_env_config_.collision.safety_margin_m += goal_shot_margin_m_;
+    shot_env_config_.collision.safety_margin_m += config_.goal_shot_margin_m;
   }
 }
 
@@ -154,7 +145,7 @@ std::uint64_t state_key(const LookaheadState& s) {
 bool RlPlanner::continuation_crashes(const ParkingEnv& env, LookaheadState s) {
   const rl::NetworkConfig& net = network_->config();
   lookahead_actions_.resize(static_cast<std::size_t>(net.action_heads));
-  for (int decision = 0; decision < shield_lookahead_; ++decision) {
+  for (int decision = 0; decision < config_.shield_lookahead; ++decision) {
     env.observe(s, lookahead_observation_);
     network_->act(lookahead_observation_, lookahead_output_);
     if (decision == 0) next_output_ = lookahead_output_;  // the next decision's, if it is taken
@@ -176,22 +167,22 @@ bool RlPlanner::shield(const ParkingEnv& env, const float* logits, std::vector<i
       simulate_chunk(env, chunking_, env.lookahead_state(), actions.data(), heads, end);
   next_output_ready_ = false;
   if (!is_crash(greedy)) {
-    if (greedy != Outcome::Running || shield_lookahead_ == 0) return false;
+    if (greedy != Outcome::Running || config_.shield_lookahead == 0) return false;
     if (!continuation_crashes(env, end)) {
       next_output_ready_ = true;
       return false;
     }
   }
-  const int count = shield_lookahead_ == 0 ? 1 : shield_candidates_;
+  const int count = config_.shield_lookahead == 0 ? 1 : config_.shield_candidates;
   safe_chunks(env, chunking_, logits, heads, net.action_choices, shield_, count, actions.data(),
               candidates_);
   const SafeChunk* pick = nullptr;
   for (const SafeChunk& c : candidates_) {
     if (c.actions == actions) continue;  // the greedy chunk itself failed the look-ahead
     // Loop guard: a state the rollout has already decided in would replay the same decision.
-    if (shield_avoid_revisits_ && visited_.count(state_key(c.end)) != 0) continue;
+    if (config_.shield_avoid_revisits && visited_.count(state_key(c.end)) != 0) continue;
     if (pick == nullptr) pick = &c;  // the fallback: the best safe chunk
-    if (shield_lookahead_ == 0 || c.ends_episode) {
+    if (config_.shield_lookahead == 0 || c.ends_episode) {
       pick = &c;
       break;
     }
@@ -206,9 +197,10 @@ bool RlPlanner::shield(const ParkingEnv& env, const float* logits, std::vector<i
   return true;
 }
 
-bool RlPlanner::rollout(ActionChunking& env, ParkingEnv& inner, const Pose& start, Rng* sampler,
-                        const RolloutSummary* bound, const std::function<double()>& elapsed,
-                        double time_budget_s, RolloutSummary& summary) {
+bool RlPlanner::rollout(ActionChunking& env, ParkingEnv& inner, const ParkingEnv& shot_env,
+                        const Pose& start, Rng* sampler, const RolloutSummary* bound,
+                        const std::function<double()>& elapsed, double time_budget_s,
+                        RolloutSummary& summary) {
   const rl::NetworkConfig& net = network_->config();
   const int heads = net.action_heads, choices = net.action_choices;
   std::vector<int> actions(static_cast<std::size_t>(heads));
@@ -222,7 +214,8 @@ bool RlPlanner::rollout(ActionChunking& env, ParkingEnv& inner, const Pose& star
   next_output_ready_ = false;
   visited_.clear();
   const bool observed = observer_ && sampler == nullptr;
-  const bool watch_loops = stop_greedy_loops_ && rollouts_ > 1 && sampler == nullptr;
+  const bool watch_loops =
+      config_.stop_greedy_loops && config_.rollouts > 1 && sampler == nullptr;
   decided_.clear();
   for (int decision = 0; !r.terminated && !r.truncated; ++decision) {
     if (elapsed() > time_budget_s) return false;
@@ -230,7 +223,7 @@ bool RlPlanner::rollout(ActionChunking& env, ParkingEnv& inner, const Pose& star
     if ((bound != nullptr && (r.info.pivots > bound->pivots ||
                               (r.info.pivots == bound->pivots &&
                                r.info.path_length_m >= bound->length_m))) ||
-        (sampler != nullptr && r.info.steps >= sample_max_steps_)) {
+        (sampler != nullptr && r.info.steps >= config_.sample_max_steps)) {
       summary.pruned = true;
       break;
     }
@@ -238,8 +231,7 @@ bool RlPlanner::rollout(ActionChunking& env, ParkingEnv& inner, const Pose& star
       summary.looped = true;
       break;
     }
-    const ParkingEnv& shot_env = shot_env_ ? *shot_env_ : inner;
-    if (goal_shot_enabled_ && goal_shot(shot_env, inner.lookahead_state(), shot_primitives_,
+    if (config_.goal_shot && goal_shot(shot_env, inner.lookahead_state(), shot_primitives_,
                                         goal_shot_, shot_actions_)) {
       for (const int primitive : shot_actions_) {
         inner.step_unobserved(&primitive, r);
@@ -260,12 +252,12 @@ bool RlPlanner::rollout(ActionChunking& env, ParkingEnv& inner, const Pose& star
       rl::greedy_actions(logits, heads, choices, actions.data());
     } else {
       tempered_logits_.assign(out.logits.begin(), out.logits.end());
-      for (float& z : tempered_logits_) z = static_cast<float>(z / sample_temperature_);
+      for (float& z : tempered_logits_) z = static_cast<float>(z / config_.sample_temperature);
       logits = tempered_logits_.data();
       rl::sample_actions(logits, heads, choices, *sampler, actions.data());
     }
-    if (shield_avoid_revisits_) visited_.insert(state_key(inner.lookahead_state()));
-    if (shield_enabled_ && shield(inner, logits, actions)) ++summary.interventions;
+    if (config_.shield_avoid_revisits) visited_.insert(state_key(inner.lookahead_state()));
+    if (config_.shield && shield(inner, logits, actions)) ++summary.interventions;
     env.step(actions.data(), r);
   }
   summary.goal = !summary.pruned && !summary.looped && r.info.outcome == Outcome::Goal;
@@ -299,14 +291,16 @@ PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options)
   }
   auto parking = std::make_unique<ParkingEnv>(WorldSet {world}, env_config_);
   ParkingEnv* inner = parking.get();
-  inner->set_max_episode_steps(max_steps_);
+  inner->set_max_episode_steps(config_.max_steps);
   ActionChunking env(std::move(parking), chunking_);
-  shot_env_.reset();
-  if (goal_shot_enabled_ && goal_shot_margin_m_ > 0.0) {
-    shot_env_ = std::make_unique<ParkingEnv>(
+  // The goal shot simulates in the same env, or in one of the same scene with its margin.
+  std::unique_ptr<ParkingEnv> margin_env;
+  if (config_.goal_shot && config_.goal_shot_margin_m > 0.0) {
+    margin_env = std::make_unique<ParkingEnv>(
         WorldSet {std::make_shared<const World>(scenario, shot_env_config_)}, shot_env_config_);
-    shot_env_->set_max_episode_steps(max_steps_);
+    margin_env->set_max_episode_steps(config_.max_steps);
   }
+  const ParkingEnv& shot_env = margin_env ? *margin_env : *inner;
 
   auto take_path = [&] {
     result.path.clear();
@@ -320,15 +314,15 @@ PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options)
   bool found = false, timed_out = false;
   StepResult greedy_end;
   bool greedy_looped = false;
-  for (int i = 0; i < rollouts_; ++i) {
+  for (int i = 0; i < config_.rollouts; ++i) {
     const bool greedy_won = found && chosen_rollout_ == 0;
-    if ((found && rollout_selection_ == RolloutSelection::FirstSuccess) ||
-        (greedy_won && rollout_selection_ == RolloutSelection::BestIfGreedyFails))
+    if ((found && config_.rollout_selection == RolloutSelection::FirstSuccess) ||
+        (greedy_won && config_.rollout_selection == RolloutSelection::BestIfGreedyFails))
       break;
-    Rng sampler(static_cast<std::uint64_t>(sample_seed_) + static_cast<std::uint64_t>(i));
+    Rng sampler(static_cast<std::uint64_t>(config_.sample_seed) + static_cast<std::uint64_t>(i));
     current = RolloutSummary {};
-    if (!rollout(env, *inner, scenario.start, i == 0 ? nullptr : &sampler, found ? &best : nullptr,
-                 elapsed, options.time_budget_s, current)) {
+    if (!rollout(env, *inner, shot_env, scenario.start, i == 0 ? nullptr : &sampler,
+                 found ? &best : nullptr, elapsed, options.time_budget_s, current)) {
       timed_out = true;
       if (i == 0) take_path();
       break;

@@ -24,24 +24,13 @@ namespace {
 
 constexpr double kDs = 0.08;  // 0.8 m/s * 0.1 s
 
-//! Adds a straight wall from a to b, with points every 0.1 m as the loader would make them.
-void add_wall(Scenario& s, Point2 a, Point2 b) {
-  s.obstacles.push_back({{a, b}});
-  const double len = std::hypot(b.x - a.x, b.y - a.y);
-  const int n = static_cast<int>(std::floor(len / 0.1));
-  for (int i = 0; i <= n; ++i) {
-    const double t = len > 0.0 ? (0.1 * i) / len : 0.0;
-    s.obstacle_points.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});
-  }
-}
-
 //! Car at the origin facing +x, target 10 m ahead, a far wall so the bounds are roomy.
 Scenario open_scene() {
   Scenario s;
   s.name = "open";
   s.start = {0.0, 0.0, 0.0};
   s.target = {10.0, 0.0, 0.0};
-  add_wall(s, {-2.0, 8.0}, {12.0, 8.0});
+  test::add_wall(s, {-2.0, 8.0}, {12.0, 8.0});
   return s;
 }
 
@@ -85,7 +74,7 @@ TEST_CASE("Spaces and outcome names", "[env]") {
 
 TEST_CASE("Reward: time penalty and collision with a wall behind the car", "[env][reward]") {
   Scenario s = open_scene();
-  add_wall(s, {-1.06, -2.0}, {-1.06, 2.0});  // rear bumper at -1.025: one reverse step hits it
+  test::add_wall(s, {-1.06, -2.0}, {-1.06, 2.0});  // rear bumper at -1.025: one reverse step hits it
   ParkingEnv env = make_env(s);
   env.reset(1);
   const StepResult fwd = env.step(1);
@@ -200,7 +189,7 @@ TEST_CASE("charge_remaining_time: an early crash costs what running out of time 
   config.reward.charge_remaining_time = true;
   config.max_episode_steps = 400;
   Scenario s = open_scene();
-  add_wall(s, {-1.06, -2.0}, {-1.06, 2.0});
+  test::add_wall(s, {-1.06, -2.0}, {-1.06, 2.0});
   ParkingEnv env = make_env(s, config);
   env.reset(1);
   CHECK(env.step(1).reward == Approx(-0.01));  // ordinary steps unchanged
@@ -245,7 +234,7 @@ TEST_CASE("Truncation at max_episode_steps", "[env][reward]") {
 
 TEST_CASE("After termination step() is a no-op returning the terminal result", "[env]") {
   Scenario s = open_scene();
-  add_wall(s, {-1.06, -2.0}, {-1.06, 2.0});
+  test::add_wall(s, {-1.06, -2.0}, {-1.06, 2.0});
   ParkingEnv env = make_env(s);
   env.reset(0);
   const StepResult hit = env.step(4);
@@ -380,7 +369,7 @@ TEST_CASE("Determinism: same seed, same episodes, bit for bit", "[env][determini
   INFO("seed " << seed);
   std::vector<Scenario> scenes{open_scene(), open_scene()};
   scenes[1].start = {2.0, 1.0, 0.3};
-  add_wall(scenes[1], {8.0, -3.0}, {8.0, 3.0});
+  test::add_wall(scenes[1], {8.0, -3.0}, {8.0, 3.0});
   EnvConfig config;
   config.max_episode_steps = 300;  // several episodes, some of them truncated
   const WorldSet worlds = make_worlds(scenes, config);
@@ -424,7 +413,7 @@ TEST_CASE("Determinism: same seed, same episodes, bit for bit", "[env][determini
 
 TEST_CASE("step() does not allocate", "[env][alloc]") {
   Scenario s = open_scene();
-  add_wall(s, {6.0, -3.0}, {6.0, 3.0});
+  test::add_wall(s, {6.0, -3.0}, {6.0, 3.0});
   ParkingEnv env = make_env(s);
   StepResult out;
   env.reset(5, {}, out);
@@ -503,7 +492,7 @@ TEST_CASE("Config validation and reset errors name the field and value", "[env][
 
 TEST_CASE("simulate() and observe(state) predict step() exactly and leave the env alone", "[env][lookahead]") {
   std::vector<Scenario> scenes {open_scene()};
-  add_wall(scenes[0], {6.0, -3.0}, {6.0, 3.0});  // forward runs hit it (bumper 2.1 m from it)
+  test::add_wall(scenes[0], {6.0, -3.0}, {6.0, 3.0});  // forward runs hit it (bumper 2.1 m from it)
   EnvConfig config;
   config.max_episode_steps = 120;
   const WorldSet worlds = make_worlds(scenes, config);

@@ -18,23 +18,13 @@ using namespace parkbench;
 
 namespace {
 
-void add_wall(Scenario& s, Point2 a, Point2 b) {
-  s.obstacles.push_back({{a, b}});
-  const double len = std::hypot(b.x - a.x, b.y - a.y);
-  const int n = static_cast<int>(std::floor(len / 0.1));
-  for (int i = 0; i <= n; ++i) {
-    const double t = (0.1 * i) / len;
-    s.obstacle_points.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});
-  }
-}
-
 // Open ground with one far wall (an empty obstacle list is not a scene), start at the origin.
 Scenario open_scene(const Pose& target) {
   Scenario s;
   s.name = "open";
   s.start = {0.0, 0.0, 0.0};
   s.target = target;
-  add_wall(s, {-20.0, 25.0}, {20.0, 25.0});
+  test::add_wall(s, {-20.0, 25.0}, {20.0, 25.0});
   return s;
 }
 
@@ -151,10 +141,10 @@ TEST_CASE("Goal shot refuses far targets and blocked ones", "[goal_shot]") {
   {  // the target is walled in: every candidate crashes
     Scenario s = open_scene({7.0, 0.0, 0.0});
     const Point2 c = geometric_center(s.target, VehicleParams {});
-    add_wall(s, {c.x - 3.5, c.y - 1.8}, {c.x + 3.5, c.y - 1.8});
-    add_wall(s, {c.x + 3.5, c.y - 1.8}, {c.x + 3.5, c.y + 1.8});
-    add_wall(s, {c.x + 3.5, c.y + 1.8}, {c.x - 3.5, c.y + 1.8});
-    add_wall(s, {c.x - 3.5, c.y + 1.8}, {c.x - 3.5, c.y - 1.8});
+    test::add_wall(s, {c.x - 3.5, c.y - 1.8}, {c.x + 3.5, c.y - 1.8});
+    test::add_wall(s, {c.x + 3.5, c.y - 1.8}, {c.x + 3.5, c.y + 1.8});
+    test::add_wall(s, {c.x + 3.5, c.y + 1.8}, {c.x - 3.5, c.y + 1.8});
+    test::add_wall(s, {c.x - 3.5, c.y + 1.8}, {c.x - 3.5, c.y - 1.8});
     config.candidates = 48;
     CHECK_FALSE(goal_shot(env_at_start(s), p, config, steps));
   }
@@ -205,7 +195,7 @@ TEST_CASE("RlPlanner with the goal shot parks an untrained policy near the targe
 TEST_CASE("Goal shot margin: the shot keeps its distance from obstacles", "[goal_shot]") {
   // Straight ahead to the target, a wall 0.2 m beside the car's flank all the way.
   Scenario s = open_scene({8.0, 0.0, 0.0});
-  add_wall(s, {-2.0, 1.2}, {14.0, 1.2});
+  test::add_wall(s, {-2.0, 1.2}, {14.0, 1.2});
   const ShotPrimitives p = *find_shot_primitives(ActionSet {});
   const ParkingEnv env = env_at_start(s);
   std::vector<int> steps;

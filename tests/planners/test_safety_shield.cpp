@@ -22,16 +22,6 @@ namespace {
 constexpr int kHeads = 4;
 constexpr int kChoices = 8;
 
-void add_wall(Scenario& s, Point2 a, Point2 b) {
-  s.obstacles.push_back({{a, b}});
-  const double len = std::hypot(b.x - a.x, b.y - a.y);
-  const int n = static_cast<int>(std::floor(len / 0.1));
-  for (int i = 0; i <= n; ++i) {
-    const double t = (0.1 * i) / len;
-    s.obstacle_points.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});
-  }
-}
-
 // A tight box around the car (bumpers 0.175 m and 0.275 m from its ends, sides 0.5 m away) and
 // the target far away, so that no chunk reaches the goal and many chunks crash.
 Scenario boxed_scene() {
@@ -39,10 +29,10 @@ Scenario boxed_scene() {
   s.name = "box";
   s.start = {0.0, 0.0, 0.0};
   s.target = {-30.0, 0.0, 0.0};
-  add_wall(s, {-1.3, -1.5}, {4.1, -1.5});
-  add_wall(s, {4.1, -1.5}, {4.1, 1.5});
-  add_wall(s, {4.1, 1.5}, {-1.3, 1.5});
-  add_wall(s, {-1.3, 1.5}, {-1.3, -1.5});
+  test::add_wall(s, {-1.3, -1.5}, {4.1, -1.5});
+  test::add_wall(s, {4.1, -1.5}, {4.1, 1.5});
+  test::add_wall(s, {4.1, 1.5}, {-1.3, 1.5});
+  test::add_wall(s, {-1.3, 1.5}, {-1.3, -1.5});
   return s;
 }
 

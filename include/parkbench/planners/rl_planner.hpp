@@ -79,6 +79,7 @@ struct RlPlannerConfig {
   //! (the loop guard's grid) it has already decided in. The deterministic policy would circle
   //! there until the step limit; the sampled rollouts get the time instead.
   bool stop_greedy_loops {false};
+  GoalShotConfig goal_shot_config() const;  //!< the goal_shot_* fields
   void validate() const;  //!< throws parkbench::Error naming the field
   //! "greedy": the paper's planner (the defaults); "shielded": the shield with a one-decision
   //! look-ahead and the loop guard; "shielded_shot": the shield (crash check only) and the goal
@@ -134,27 +135,26 @@ private:
     bool shot {false};  // it ended with a goal shot
     bool looped {false};  // stop_greedy_loops ended it
   };
-  //! Runs one rollout of `env` from `start`; greedy when `sampler` is null. `bound`, when set,
-  //! is the best success so far: the rollout stops once its pivots and length cannot beat it.
-  //! False when the time budget ran out.
-  bool rollout(ActionChunking& env, ParkingEnv& inner, const Pose& start, Rng* sampler,
-               const RolloutSummary* bound, const std::function<double()>& elapsed,
-               double time_budget_s, RolloutSummary& summary);
-  void configure(const RlPlannerConfig& config);  // the fields below, from a validated config
+  //! Runs one rollout of `env` (wrapping `inner`) from `start`; greedy when `sampler` is null;
+  //! goal shots are simulated in `shot_env`. `bound`, when set, is the best success so far: the
+  //! rollout stops once its pivots and length cannot beat it. False when the time budget ran
+  //! out.
+  bool rollout(ActionChunking& env, ParkingEnv& inner, const ParkingEnv& shot_env,
+               const Pose& start, Rng* sampler, const RolloutSummary* bound,
+               const std::function<double()>& elapsed, double time_budget_s,
+               RolloutSummary& summary);
+  void configure(const RlPlannerConfig& config);  // config_ and what derives from it
   void init(const rl::Checkpoint& policy);
   //! Whether the greedy policy, from `s`, crashes within shield_lookahead_ decisions.
   bool continuation_crashes(const ParkingEnv& env, LookaheadState s);
   //! The shield (with look-ahead); true when it replaced `actions`.
   bool shield(const ParkingEnv& env, const float* logits, std::vector<int>& actions);
 
+  RlPlannerConfig config_;  // validated; `policy` is not used after construction
   EnvConfig env_config_;
   ActionChunkingConfig chunking_;
-  int max_steps_ {1000};
-  bool shield_enabled_ {false};
-  ShieldConfig shield_;
-  int shield_lookahead_ {0};
-  int shield_candidates_ {8};
-  bool shield_avoid_revisits_ {false};
+  ShieldConfig shield_;       // from config_
+  GoalShotConfig goal_shot_;  // from config_
   // Scratch for the look-ahead.
   Observation lookahead_observation_;
   rl::SingleOutput lookahead_output_;
@@ -166,21 +166,11 @@ private:
   std::unordered_set<std::uint64_t> visited_;
   std::unique_ptr<rl::PolicyNetwork> network_;
   DecisionObserver observer_;
-  int rollouts_ {1};
-  double sample_temperature_ {1.0};
-  int sample_seed_ {0};
-  int sample_max_steps_ {500};
-  RolloutSelection rollout_selection_ {RolloutSelection::BestOfAll};
-  bool stop_greedy_loops_ {false};
   std::unordered_set<std::uint64_t> decided_;  // the greedy rollout's decision states
   std::vector<float> tempered_logits_;
-  bool goal_shot_enabled_ {false};
-  GoalShotConfig goal_shot_;
   ShotPrimitives shot_primitives_;
   std::vector<int> shot_actions_;
-  double goal_shot_margin_m_ {0.0};
   EnvConfig shot_env_config_;  // env_config_ with the shot's margin
-  std::unique_ptr<ParkingEnv> shot_env_;  // this plan's scene with the shot's margin, or null
   bool ended_with_shot_ {false};
   int shield_interventions_ {0};
   int chosen_rollout_ {0};
