@@ -1,0 +1,59 @@
+#pragma once
+// Procedural parking scenes in four families (rear-in, head-in, parallel, angled), written as
+// ordinary Scenario values so that every tool and the ParkBench writer take them unchanged.
+// Deterministic: (config, family, level, seed, index) gives the same scene on any machine and
+// thread count. Contract shared by the generator, parkbench_generate and the evaluation suite.
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "parkbench/scenario.hpp"
+
+namespace parkbench::generator {
+
+enum class Family { RearIn, HeadIn, Parallel, Angled };
+const char* to_string(Family family);  //!< "rear_in", "head_in", "parallel", "angled"
+//! Throws parkbench::Error naming the unknown family and the known ones.
+Family family_from_string(const std::string& name);
+
+//! Seed ranges reserved per purpose, so that training, validation and test scenes never
+//! overlap: a set's seed must lie in exactly one range (docs/generator.md).
+inline constexpr std::uint64_t kTrainSeedBegin = 0;
+inline constexpr std::uint64_t kValidationSeedBegin = 1'000'000;
+inline constexpr std::uint64_t kTestSeedBegin = 2'000'000;
+inline constexpr std::uint64_t kSeedEnd = 3'000'000;
+
+struct GeneratorConfig;  // all families and named levels; defined in generator_config.hpp
+
+//! The built-in config (the defaults of the rear-in family follow ParkBench's measurements).
+GeneratorConfig default_generator_config();
+//! Reads a generator config JSON; throws parkbench::Error naming the file and the key.
+GeneratorConfig load_generator_config(const std::filesystem::path& file);
+
+//! One set of scenes: the first n candidates (index 0, 1, ...) that pass the solvability check.
+struct SetRequest {
+  Family family {Family::RearIn};
+  std::string level;          //!< named difficulty level; empty = the family's default level
+  std::uint64_t seed {0};     //!< set seed, in one of the reserved ranges
+  int n {1};                  //!< scenes wanted
+  int threads {1};            //!< worker threads; the result does not depend on it
+  bool check_solvable {true}; //!< keep only scenes an expert planner parks within its budget
+};
+
+struct SetResult {
+  std::vector<Scenario> scenes;  //!< n scenes, named "<family>_<level>_<seed>_<index>"
+  int candidates {0};            //!< candidates generated (kept + discarded)
+  int discarded {0};             //!< candidates the solvability check rejected
+  double generate_s {0.0};       //!< wall time spent generating [s]
+  double check_s {0.0};          //!< wall time spent in the solvability check [s]
+};
+
+//! One candidate scene, unchecked. Throws parkbench::Error on an unknown level.
+Scenario generate_scene(const GeneratorConfig& config, Family family, const std::string& level,
+                        std::uint64_t seed, std::size_t index);
+//! A whole set; throws parkbench::Error on a bad request (unknown level, n < 1, ...).
+SetResult generate_set(const GeneratorConfig& config, const SetRequest& request);
+
+}  // namespace parkbench::generator
