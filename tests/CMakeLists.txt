@@ -2,7 +2,7 @@ find_package(Catch2 2 REQUIRED)
 include(Catch)
 
 # Shared main: prints the random seed so that any randomised failure can be replayed.
-add_library(parkbench_test_main STATIC main.cpp)
+add_library(parkbench_test_main STATIC main.cpp allocation_counter.cpp)
 target_link_libraries(parkbench_test_main PUBLIC Catch2::Catch2 PRIVATE parkbench_warnings)
 target_compile_definitions(parkbench_test_main PUBLIC
   PARKBENCH_TEST_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared/parkbench/rear_in"
@@ -10,16 +10,20 @@ target_compile_definitions(parkbench_test_main PUBLIC
   PARKBENCH_TEST_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
 target_include_directories(parkbench_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
-# tests/MODULE/test_NAME.cpp becomes the executable test_NAME, linked to parkbench_MODULE_lib only,
-# so that a test builds without the modules it does not use.
+# All tests/MODULE/test_*.cpp of a module form one executable, test_MODULE, linked to
+# parkbench_MODULE_lib only, so that a test builds without the modules it does not use. One
+# executable per module (not per file) and a precompiled Catch2 header keep the build short:
+# catch.hpp is parsed once per module instead of once per file, and there are 8 links, not 43.
 foreach(module world io env rl planners render config eval)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/test_*.cpp)
-  foreach(source ${test_sources})
-    get_filename_component(name ${source} NAME_WE)
-    add_executable(${name} ${source})
-    target_link_libraries(${name} PRIVATE parkbench_${module}_lib parkbench_io_lib parkbench_test_main
-                          parkbench_warnings)
-    catch_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                         PROPERTIES LABELS ${module})
-  endforeach()
+  if(NOT test_sources)
+    continue()
+  endif()
+  set(name test_${module})
+  add_executable(${name} ${test_sources})
+  target_link_libraries(${name} PRIVATE parkbench_${module}_lib parkbench_io_lib parkbench_test_main
+                        parkbench_warnings)
+  target_precompile_headers(${name} PRIVATE <catch2/catch.hpp>)
+  catch_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       PROPERTIES LABELS ${module})
 endforeach()

@@ -9,6 +9,9 @@ int main(int argc, char* argv[]) {
   Catch::Session session;
   if (const int rc = session.applyCommandLine(argc, argv); rc != 0) return rc;
   if (session.configData().rngSeed == 0) session.configData().rngSeed = 20261214;
-  std::cout << "parkbench tests: rng seed " << session.configData().rngSeed << '\n';
+  // Not while CTest lists the tests: catch_discover_tests would take the line for a test name.
+  const auto& data = session.configData();
+  if (!data.listTests && !data.listTestNamesOnly && !data.listTags && !data.listReporters)
+    std::cout << "parkbench tests: rng seed " << data.rngSeed << '\n';
   return session.run();
 }
