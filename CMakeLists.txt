@@ -16,6 +16,7 @@ option(PARKBENCH_BUILD_BENCHMARKS "Build the Google Benchmark suite" OFF)
 option(PARKBENCH_WERROR "Treat warnings as errors in our own targets" ${PROJECT_IS_TOP_LEVEL})
 option(PARKBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PARKBENCH_NATIVE "Compile our own targets with -march=native (faster, not portable)" OFF)
+option(PARKBENCH_PYTHON "Build the Python module parkbench (pybind11; docs/python.md)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
@@ -95,6 +96,9 @@ if(PARKBENCH_BUILD_EXAMPLES)
 endif()
 if(PARKBENCH_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(PARKBENCH_PYTHON)
+  add_subdirectory(python)
 endif()
 
 # Install and package config, so that another project can find_package(parkbench).

@@ -15,6 +15,10 @@ namespace parkbench {
 struct VectorEnvConfig {
   int num_envs{8};     //!< N environments
   int num_threads{1};  //!< threads that step them, caller included; 1 = inline
+  //! false: the envs step with Environment::step_unobserved, so result(i).observation is stale
+  //! unless done(i) (final_observation(i) and the reset's observation are always right). For
+  //! callers that need no observation, e.g. scripted rollouts and the binding's speed mode.
+  bool observe{true};
   void validate() const;
 };
 
@@ -98,6 +102,7 @@ private:
 
   std::vector<std::unique_ptr<Environment>> envs_;
   ThreadPool pool_;
+  bool observe_{true};
   ObservationSpace observation_space_{};
   ActionSpace action_space_{};
   std::vector<StepResult> results_;

@@ -352,3 +352,36 @@ TEST_CASE("VectorEnv over chunked ParkingEnvs: 1 vs 2 threads, curriculum applie
   CHECK(one.second > 0);
   CHECK(one.first == two.first);
 }
+
+TEST_CASE("VectorEnv with observe = false: same rewards, ends and final observations",
+          "[vector_env][observe]") {
+  const std::vector<Scenario> scenes = load_scenario_dir(test::bundled_dir());
+  const EnvConfig config;
+  const WorldSet worlds = make_worlds(scenes, config);
+  auto run = [&](bool observe) {
+    VectorEnvConfig vc{3, 1};
+    vc.observe = observe;
+    VectorEnv venv([&](int) { return std::make_unique<ParkingEnv>(worlds, config); }, vc);
+    venv.reset(7);
+    Rng rng(7);
+    std::vector<int> actions(3);
+    std::vector<double> out;
+    for (int t = 0; t < 3000; ++t) {
+      for (int& a : actions) a = static_cast<int>(rng.below(8));
+      venv.step(actions.data());
+      for (int i = 0; i < 3; ++i) {
+        out.push_back(venv.rewards()[i] + 10.0 * venv.terminated()[i] + 20.0 * venv.truncated()[i]);
+        if (!venv.done(i)) continue;
+        // The ending observation and the reset's are built even without observe.
+        for (float v : venv.final_observation(i).points) out.push_back(v);
+        for (float v : venv.result(i).observation.ego) out.push_back(v);
+      }
+    }
+    return std::make_pair(out, venv.episodes());
+  };
+  const auto observed = run(true);
+  const auto unobserved = run(false);
+  REQUIRE(observed.second > 5);
+  CHECK(observed.second == unobserved.second);
+  CHECK(observed.first == unobserved.first);
+}

@@ -1,0 +1,91 @@
+"""Turning the Python-side arguments (paths, dicts, Scene objects) into what _core takes."""
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+from typing import Any, Iterable, List, Optional, Tuple, Union
+
+from . import _core
+
+PathLike = Union[str, "os.PathLike[str]"]
+ScenesLike = Union[PathLike, _core.Scene, Iterable[Union[PathLike, _core.Scene]]]
+
+#: The shipped policy (models/ppo_cl_chunk_demo/policy.pbck), the "rl" planner's default.
+SHIPPED_POLICY = str(Path(__file__).resolve().parent / "data" / "policy.pbck")
+
+
+def load_scenes(scenarios: ScenesLike) -> List[_core.Scene]:
+    """Scenes from a folder (every ``*.json``, sorted by name), a file, a Scene, or a list of
+    these. Raises parkbench.Error naming the file on bad input."""
+    if isinstance(scenarios, _core.Scene):
+        return [scenarios]
+    if isinstance(scenarios, (str, os.PathLike)):
+        return _load_path(Path(scenarios))
+    if isinstance(scenarios, Iterable):
+        scenes: List[_core.Scene] = []
+        for item in scenarios:
+            scenes += load_scenes(item)
+        if not scenes:
+            raise ValueError("scenarios: the list is empty")
+        return scenes
+    raise TypeError(f"scenarios: expected a folder, a file, a Scene or a list of them, got "
+                    f"{type(scenarios).__name__}")
+
+
+def _load_path(path: Path) -> List[_core.Scene]:
+    if path.is_dir():
+        return list(_core.load_scene_dir(path))
+    return [_core.load_scene(path)]
+
+
+def config_json(config: Any, what: str = "config") -> Tuple[str, str]:
+    """(JSON text, source name) of a config given as None, a dict, a JSON file or JSON text."""
+    if config is None:
+        return "{}", what
+    if isinstance(config, dict):
+        return json.dumps(config), what
+    if isinstance(config, (str, os.PathLike)):
+        text = os.fspath(config)
+        if isinstance(config, str) and text.lstrip().startswith("{"):
+            return text, what
+        path = Path(text)
+        if not path.is_file():
+            raise _core.Error(f"[parkbench] {what}: no such file '{text}'")
+        return path.read_text(), str(path)
+    raise TypeError(f"{what}: expected None, a dict, a JSON file or JSON text, got "
+                    f"{type(config).__name__}")
+
+
+def config_dict(config: Any, what: str = "config") -> dict:
+    """A config (None, dict, file, JSON text) as a dict, for adding keys such as "preset"."""
+    text, source = config_json(config, what)
+    try:
+        value = json.loads(text)
+    except json.JSONDecodeError as e:
+        raise _core.Error(f"[parkbench] {source}: not valid JSON: {e}") from None
+    if not isinstance(value, dict):
+        raise _core.Error(f"[parkbench] {source}: expected a JSON object")
+    return value
+
+
+def chunking_json(chunking: Any) -> Optional[str]:
+    """None (no chunking), a horizon (sequence mode), or an ActionChunkingConfig dict."""
+    if chunking is None or chunking is False:
+        return None
+    if isinstance(chunking, bool):
+        return "{}"
+    if isinstance(chunking, int):
+        return json.dumps({"horizon": chunking})
+    if isinstance(chunking, dict):
+        return json.dumps(chunking)
+    raise TypeError(f"chunking: expected None, a horizon or a dict, got {type(chunking).__name__}")
+
+
+def curriculum_json(curriculum: Any) -> Optional[str]:
+    """None/False (logged starts), True (the paper's 8 stages) or a CurriculumConfig dict/file."""
+    if curriculum is None or curriculum is False:
+        return None
+    if curriculum is True:
+        return "{}"
+    return config_json(curriculum, "curriculum")[0]

@@ -1,0 +1,223 @@
+"""ParkingEnv and VectorEnv: the C++ parking simulator with the Gymnasium API."""
+from __future__ import annotations
+
+from typing import Any, Dict, Optional, Tuple
+
+import numpy as np
+
+from . import _core
+from ._inputs import ScenesLike, chunking_json, config_json, curriculum_json, load_scenes
+
+try:  # a real gymnasium.Env with gymnasium.spaces when gymnasium is installed
+    import gymnasium as _gym
+    from gymnasium import spaces as _spaces
+
+    _EnvBase: Any = _gym.Env
+    HAVE_GYMNASIUM = True
+except ImportError:  # Debian does not package gymnasium: the same API with our own spaces
+    from . import spaces as _spaces
+
+    _EnvBase = object
+    HAVE_GYMNASIUM = False
+
+#: The values of info["outcome"] (the VectorEnv's info["outcome"] holds their index).
+OUTCOMES = ("running", "goal", "collision", "out_of_bounds", "truncated")
+
+
+def _observation_space(core: Any, batch: Optional[int] = None) -> Any:
+    lead = () if batch is None else (batch,)
+    return _spaces.Dict({
+        "ego": _spaces.Box(core.low, core.high, lead + (core.ego_dim,), np.float32),
+        "points": _spaces.Box(core.low, core.high, lead + (core.max_points, core.point_dim),
+                              np.float32),
+        "mask": _spaces.Box(0.0, 1.0, lead + (core.max_points,), np.float32),
+    })
+
+
+def _action_space(core: Any, batch: Optional[int] = None) -> Any:
+    if batch is None:
+        if core.heads == 1:
+            return _spaces.Discrete(core.choices)
+        return _spaces.MultiDiscrete([core.choices] * core.heads)
+    shape = (batch,) if core.heads == 1 else (batch, core.heads)
+    return _spaces.MultiDiscrete(np.full(shape, core.choices, dtype=np.int64))
+
+
+class ParkingEnv(_EnvBase):
+    """The parking env of the paper (kinematic bicycle, 8 primitives, eq. (2) reward) with the
+    Gymnasium API.
+
+    Args:
+        scenarios: a folder of ParkBench JSON files, one file, a Scene, or a list of these. Each
+            reset draws one of them (or takes ``options["scenario_index"]``).
+        config: the EnvConfig as a dict, a JSON file or JSON text (keys as in
+            docs/environment.md; an unknown key is an error); None for the defaults.
+        chunking: action chunking (paper section 3.5): a horizon h (one action = h primitives,
+            ``MultiDiscrete([8] * h)``) or ``{"horizon": h, "mode": "sequence" | "repeat"}``.
+        curriculum: True for the paper's 8 curriculum stages (start poses rolled out of the
+            target), or a CurriculumConfig dict / file; None for the logged start poses.
+        curriculum_stage: the stage (1-based) to start in.
+        promote: let the curriculum promote itself by its rule after each finished episode.
+        observe: False skips building observations in step() (returns None instead), a speed
+            mode for rollouts that need none; reset() and episode ends still observe.
+        render_mode: "svg" (render() returns the SVG text) or None.
+
+    Observations are dicts {"ego": (6,), "points": (N, 2), "mask": (N,)} of float32 in
+    [-1, 1] (ego frame, divided by the sensing range), the layout the C++ networks take.
+    Bad input raises: ValueError (parkbench.Error for bad configs and files, ValueError for a
+    wrong action), RuntimeError for step() before reset() or after the episode ended.
+    """
+
+    metadata = {"render_modes": ["svg"], "render_fps": 10}
+
+    def __init__(self, scenarios: ScenesLike, config: Any = None, *, chunking: Any = None,
+                 curriculum: Any = None, curriculum_stage: int = 1, promote: bool = True,
+                 observe: bool = True, render_mode: Optional[str] = "svg") -> None:
+        if render_mode not in (None, "svg"):
+            raise ValueError(f"render_mode: {render_mode!r} is not one of None, 'svg'")
+        text, source = config_json(config)
+        self._core = _core.ParkingEnv(load_scenes(scenarios), text, source,
+                                      chunking_json(chunking), curriculum_json(curriculum),
+                                      curriculum_stage, promote, observe)
+        self.render_mode = render_mode
+        self.observation_space = _observation_space(self._core)
+        self.action_space = _action_space(self._core)
+
+    def reset(self, *, seed: Optional[int] = None,
+              options: Optional[Dict[str, Any]] = None) -> Tuple[Dict[str, np.ndarray], dict]:
+        """Starts an episode; a seed reseeds the env (same seed, same episode), without one the
+        random stream continues. options: "scenario_index", "start" (x, y, heading_rad) and
+        "start_steer_rad". Returns (observation, info)."""
+        if HAVE_GYMNASIUM:
+            super().reset(seed=seed)
+        return self._core.reset(seed, options)
+
+    def step(self, action: Any) -> Tuple[Any, float, bool, bool, dict]:
+        """One agent action (an int in [0, 8), or h of them with chunking). Returns
+        (observation, reward, terminated, truncated, info)."""
+        return self._core.step(action)
+
+    def render(self) -> Optional[str]:
+        """The episode so far as SVG text: obstacles, start and target footprints, the driven
+        path (solid forward, dashed reverse) with footprints every metre."""
+        if self.render_mode is None:
+            return None
+        return self._core.render()
+
+    def close(self) -> None:
+        """Nothing to release (kept for the Gymnasium API)."""
+
+    def set_curriculum_stage(self, stage: int) -> None:
+        """Moves the curriculum to `stage` (1-based): start sampler and step limit."""
+        self._core.set_curriculum_stage(stage)
+
+    @property
+    def curriculum_stage(self) -> Optional[int]:
+        """The current curriculum stage, None without a curriculum."""
+        return self._core.curriculum_stage
+
+    @property
+    def state(self) -> Tuple[float, float, float, float]:
+        """(x, y, heading_rad, steer_rad) of the rear axle now."""
+        return self._core.state
+
+    @property
+    def trajectory(self) -> np.ndarray:
+        """The episode's states, (K, 5): x, y, heading_rad, steer_rad, direction."""
+        return self._core.trajectory
+
+    @property
+    def scene(self) -> _core.Scene:
+        """The scene of the current episode."""
+        return self._core.scene
+
+    @property
+    def scenes(self) -> list:
+        """All scenes the env draws from."""
+        return self._core.scenes
+
+    @property
+    def unwrapped(self) -> "ParkingEnv":
+        return self
+
+    def __repr__(self) -> str:
+        return f"<parkbench.ParkingEnv: {self._core.num_scenes} scenes, {self.action_space}>"
+
+
+class VectorEnv:
+    """N ParkingEnvs stepped in C++ in one call, batched NumPy results (EnvPool / Gymnasium
+    vector-env conventions), same-step auto-reset as parkbench::VectorEnv.
+
+    ``step(actions)`` takes an integer array of shape (N,) (or (N, h) with chunking) and returns
+    (obs, rewards, terminated, truncated, infos): obs = {"ego": (N, 6), "points": (N, P, 2),
+    "mask": (N, P)}; rewards float64 (N,); terminated / truncated bool (N,); infos a dict of
+    (N,) arrays (the fields of ParkingEnv's info; "outcome" as an index into OUTCOMES).
+    Where env i's episode ended, its entry of obs is already the first observation of the next
+    episode; the ending observation and info are in infos["final_obs"] / infos["final_info"]
+    (rows where infos["_final_obs"] is True; final_info also has "episode_return",
+    "episode_length" and "episode_decisions").
+
+    Args beyond ParkingEnv's:
+        num_envs: N.
+        num_threads: threads that step the envs (the caller's included); results are
+            bit-identical for any count.
+        copy: True (default, as Gymnasium) returns fresh arrays from every call. False returns
+            the same arrays every time, overwritten by the next step(): rewards, terminated and
+            truncated are then read-only views of the C++ buffers, nothing is copied.
+
+    ``reset(seed=s)`` seeds env i with ``derive_env_seed(s, i)``; ``ParkingEnv`` reset with that
+    seed and stepped with the same actions gives the same results.
+    """
+
+    metadata = {"autoreset_mode": "SameStep", "render_modes": ["svg"]}
+
+    def __init__(self, scenarios: ScenesLike, num_envs: int = 8, config: Any = None, *,
+                 num_threads: int = 1, copy: bool = True, chunking: Any = None,
+                 curriculum: Any = None, curriculum_stage: int = 1, promote: bool = True,
+                 observe: bool = True) -> None:
+        text, source = config_json(config)
+        self._core = _core.VectorEnv(load_scenes(scenarios), num_envs, num_threads, copy, text,
+                                     source, chunking_json(chunking), curriculum_json(curriculum),
+                                     curriculum_stage, promote, observe)
+        self.num_envs = self._core.num_envs
+        self.single_observation_space = _observation_space(self._core)
+        self.single_action_space = _action_space(self._core)
+        self.observation_space = _observation_space(self._core, self.num_envs)
+        self.action_space = _action_space(self._core, self.num_envs)
+
+    def reset(self, *, seed: Optional[int] = None,
+              options: Optional[Dict[str, Any]] = None) -> Tuple[Dict[str, np.ndarray], dict]:
+        """Resets every env (seeded per env from `seed`). Returns (obs, infos)."""
+        return self._core.reset(seed, options)
+
+    def step(self, actions: Any) -> Tuple[Any, np.ndarray, np.ndarray, np.ndarray, dict]:
+        """Steps every env once; see the class docstring for the results."""
+        return self._core.step(actions)
+
+    def render(self, index: int = 0) -> str:
+        """Env `index`'s episode so far as SVG text."""
+        return self._core.render(index)
+
+    def close(self) -> None:
+        """Nothing to release (kept for the Gymnasium API)."""
+
+    def set_curriculum_stage(self, stage: int) -> None:
+        """Moves every env's curriculum to `stage` (1-based)."""
+        self._core.set_curriculum_stage(stage)
+
+    @property
+    def curriculum_stage(self) -> Optional[int]:
+        return self._core.curriculum_stage
+
+    @property
+    def env_steps(self) -> int:
+        """Primitive steps executed since construction."""
+        return self._core.env_steps
+
+    @property
+    def episodes(self) -> int:
+        """Episodes finished since construction."""
+        return self._core.episodes
+
+    def __repr__(self) -> str:
+        return f"<parkbench.VectorEnv: {self.num_envs} envs, {self.single_action_space}>"

@@ -1,0 +1,130 @@
+"""Planning (every planner of the C++ registry) and evaluation (parkbench_eval's JSON)."""
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass, field
+from typing import Any, Dict, List, Optional, Tuple
+
+import numpy as np
+
+from . import _core
+from ._inputs import SHIPPED_POLICY, PathLike, ScenesLike, config_dict, load_scenes
+
+
+@dataclass
+class Plan:
+    """One planner answer, judged by the evaluator's own check (as parkbench_eval judges it).
+
+    ``success`` is the evaluator's verdict: the path ends at the target within the env's
+    tolerances and no pose on it collides with any obstacle of the scene; ``status`` is what
+    the planner itself reported.
+    """
+
+    planner: str
+    status: str                  #: "success", "no_path", "timeout", "start_in_collision", ...
+    path: np.ndarray             #: (K, 5): x, y, heading_rad, steer_rad, direction (+1 / -1)
+    time_s: float                #: planning wall time [s]
+    message: str
+    success: bool
+    reached: bool                #: the final pose is within the goal tolerances
+    collision_free: bool
+    distance_m: float
+    pivots: int
+    final_position_error_m: float
+    final_heading_error_rad: float
+
+    def to_json(self) -> str:
+        """The path as the JSON the CLIs read ({"path": [{"x", "y", "heading", ...}]})."""
+        return _core.path_to_json(self.path)
+
+
+def planners() -> List[Tuple[str, str]]:
+    """(name, description) of every registered planner, sorted by name."""
+    return list(_core.planners())
+
+
+def planner_presets(planner: str) -> List[str]:
+    """The preset names a planner accepts (empty when it has none)."""
+    return list(_core.planner_presets(planner))
+
+
+def _planner_config(planner: str, preset: Optional[str], config: Any,
+                    policy: Optional[PathLike]) -> Dict[str, Any]:
+    c = config_dict(config, f"planner '{planner}' config")
+    if preset is not None:
+        c["preset"] = preset
+    if policy is not None:
+        c["policy"] = os.fspath(policy)
+    if planner == "rl" and "policy" not in c:
+        c["policy"] = SHIPPED_POLICY
+    return c
+
+
+def _scene(scene: Any) -> _core.Scene:
+    if isinstance(scene, _core.Scene):
+        return scene
+    scenes = load_scenes(scene)
+    if len(scenes) != 1:
+        raise ValueError(f"scene: expected one scene, got {len(scenes)}")
+    return scenes[0]
+
+
+def plan(scene: Any, planner: str = "hybrid_astar", preset: Optional[str] = None,
+         config: Any = None, *, policy: Optional[PathLike] = None,
+         time_budget_s: float = 10.0) -> Plan:
+    """Plans from the scene's start to its target.
+
+    Args:
+        scene: a Scene or a ParkBench JSON file.
+        planner: a name of planners(): "hybrid_astar", "primitive_astar", "rl", ...
+        preset: a named config (planner_presets(planner)), e.g. "paper_new" for Hybrid A*,
+            "greedy", "shielded", "shielded_shot" or "retry" for "rl".
+        config: the planner's config keys (dict, JSON file or text), applied after the preset.
+        policy: "rl": the checkpoint or exported policy; default the shipped one.
+        time_budget_s: the planner returns "timeout" past this wall time.
+
+    Raises parkbench.Error (a ValueError) naming the unknown planner, preset or config key.
+    """
+    scene = _scene(scene)
+    c = _planner_config(planner, preset, config, policy)
+    d = _core.plan(scene, planner, json.dumps(c), float(time_budget_s))
+    return Plan(planner=d["planner"], status=d["status"], path=d["path"], time_s=d["time_s"],
+                message=d["message"], **d["metrics"])
+
+
+def score(scene: Any, path: Any) -> Dict[str, Any]:
+    """The evaluator's check of any path ((K, 5) or (K, 3) array): success, reached,
+    collision_free, distance_m, pivots, final errors."""
+    return dict(_core.score(_scene(scene), np.asarray(path, dtype=np.float64)))
+
+
+def evaluate(scenarios: ScenesLike, planner: str = "hybrid_astar", preset: Optional[str] = None,
+             config: Any = None, *, policy: Optional[PathLike] = None, threads: int = 1,
+             time_budget_s: float = 10.0, label: Optional[str] = None, cl: Optional[str] = None,
+             chunking: Optional[str] = None, json_path: Optional[PathLike] = None,
+             csv_path: Optional[PathLike] = None) -> Dict[str, Any]:
+    """Plans every scene from its logged start and scores it: parkbench_eval's protocol.
+
+    Returns the report as the dict of parkbench_eval's --json file (same keys, same values but
+    the measured times); json_path / csv_path also write its JSON and CSV files (atomically).
+    label defaults to parkbench_eval's ("planner (preset)"), cl / chunking to its columns.
+    """
+    scenes = load_scenes(scenarios)
+    c = _planner_config(planner, preset, config, policy)
+    if label is None:
+        label = planner + (f" ({preset})" if preset is not None else "")
+    text = _core.evaluate(scenes, planner, json.dumps(c), int(threads), float(time_budget_s),
+                          label, cl, chunking,
+                          None if json_path is None else os.fspath(json_path),
+                          None if csv_path is None else os.fspath(csv_path))
+    return json.loads(text)
+
+
+def render_svg(scene: Any, path: Any = None, *, title: str = "",
+               footprints_every_m: float = 0.0, draw_points: bool = True) -> str:
+    """The scene (and a path, e.g. Plan.path) as SVG text in the paper's colours."""
+    if isinstance(path, Plan):
+        path = path.path
+    return _core.render_svg(_scene(scene), None if path is None else np.asarray(path, np.float64),
+                            title, float(footprints_every_m), bool(draw_points))

@@ -1,0 +1,23 @@
+// The extension module parkbench._core; the Python package parkbench (python/parkbench/) builds
+// the public, Gymnasium-shaped API on top of it.
+#include "bindings.hpp"
+#include "parkbench/error.hpp"
+
+namespace parkbench::python {
+void bind_scenes(py::module_& m);
+void bind_parking_env(py::module_& m);
+void bind_vector_env(py::module_& m);
+void bind_planning(py::module_& m);
+}  // namespace parkbench::python
+
+PYBIND11_MODULE(_core, m) {
+  namespace py = pybind11;
+  m.doc() = "parkbench C++ core (use the parkbench package, not this module)";
+  // Every parkbench::Error is bad input (a file, a config key, a value): a ValueError subclass
+  // carrying the C++ message.
+  py::register_exception<parkbench::Error>(m, "Error", PyExc_ValueError);
+  parkbench::python::bind_scenes(m);
+  parkbench::python::bind_parking_env(m);
+  parkbench::python::bind_vector_env(m);
+  parkbench::python::bind_planning(m);
+}
