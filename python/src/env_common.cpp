@@ -4,6 +4,7 @@
 #include <string>
 
 #include <nlohmann/json.hpp>
+#include <pybind11/stl.h>
 
 #include "parkbench/error.hpp"
 #include "parkbench/io/config_json.hpp"
@@ -128,6 +129,8 @@ void parse_actions(py::handle action, int rows, int heads, int choices, int* out
   }
 }
 
+static void parse_reset_option(const std::string& key, py::handle value, ResetOptions& out);
+
 ResetOptions parse_reset_options(py::handle options) {
   ResetOptions out;
   if (options.is_none()) return out;
@@ -136,10 +139,22 @@ ResetOptions parse_reset_options(py::handle options) {
                 py::str(py::type::handle_of(options)).cast<std::string>());
   for (const auto& [key_handle, value] : options.cast<py::dict>()) {
     const std::string key = py::str(key_handle).cast<std::string>();
+    try {
+      parse_reset_option(key, value, out);
+    } catch (const py::cast_error&) {
+      value_error("reset options '" + key + "': " + py::repr(value).cast<std::string>() +
+                  " has the wrong type");
+    }
+  }
+  return out;
+}
+
+static void parse_reset_option(const std::string& key, py::handle value, ResetOptions& out) {
+  {
     if (key == "scenario_index") {
       if (!value.is_none()) out.scenario_index = value.cast<int>();
     } else if (key == "start") {
-      if (value.is_none()) continue;
+      if (value.is_none()) return;
       const auto v = value.cast<std::vector<double>>();
       if (v.size() != 3)
         value_error("reset options 'start': expected (x, y, heading_rad), got " +
@@ -152,7 +167,6 @@ ResetOptions parse_reset_options(py::handle options) {
                   "' (known: scenario_index, start, start_steer_rad)");
     }
   }
-  return out;
 }
 
 py::str outcome_name(Outcome outcome) {
