@@ -4,7 +4,7 @@ The C++ parking env with the Gymnasium API (ParkingEnv), a batched vector env st
 (VectorEnv), scene loading, every planner of the registry (plan) and evaluations with
 parkbench_eval's JSON (evaluate). See docs/python.md.
 """
-from ._core import Error, Scene, derive_env_seed, load_path, parse_scene
+from ._core import Error, Scene, derive_env_seed, load_path, parse_scene, set_log_level
 from ._inputs import SHIPPED_POLICY, load_scenes
 from .envs import HAVE_GYMNASIUM, OUTCOMES, ParkingEnv, VectorEnv
 from .planning import Plan, evaluate, plan, planner_presets, planners, render_svg, score
@@ -12,6 +12,6 @@ from .planning import Plan, evaluate, plan, planner_presets, planners, render_sv
 __all__ = [
     "Error", "Scene", "load_scenes", "parse_scene", "load_path", "derive_env_seed",
     "ParkingEnv", "VectorEnv", "OUTCOMES", "HAVE_GYMNASIUM", "SHIPPED_POLICY",
-    "Plan", "plan", "score", "evaluate", "planners", "planner_presets", "render_svg",
+    "set_log_level", "Plan", "plan", "score", "evaluate", "planners", "planner_presets", "render_svg",
 ]
 __version__ = "0.1.0"

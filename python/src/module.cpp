@@ -1,5 +1,7 @@
 // The extension module parkbench._core; the Python package parkbench (python/parkbench/) builds
 // the public, Gymnasium-shaped API on top of it.
+#include <spdlog/spdlog.h>
+
 #include "bindings.hpp"
 #include "parkbench/error.hpp"
 
@@ -20,4 +22,11 @@ PYBIND11_MODULE(_core, m) {
   parkbench::python::bind_parking_env(m);
   parkbench::python::bind_vector_env(m);
   parkbench::python::bind_planning(m);
+  m.def("set_log_level", [](const std::string& level) {
+    const spdlog::level::level_enum value = spdlog::level::from_str(level);
+    if (value == spdlog::level::off && level != "off")
+      throw py::value_error("set_log_level: '" + level +
+                            "' is not one of trace, debug, info, warning, error, critical, off");
+    spdlog::set_level(value);
+  }, py::arg("level"), "Level of the library's log messages (default \"info\"; on stdout).");
 }
