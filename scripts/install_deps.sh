@@ -2,7 +2,8 @@
 # Installs the Debian 12 packages parkbench builds with. Does nothing when they are all present.
 set -euo pipefail
 packages=(build-essential cmake libeigen3-dev libboost-dev nlohmann-json3-dev catch2
-          libspdlog-dev libbenchmark-dev)
+          libspdlog-dev libbenchmark-dev
+          pybind11-dev python3-dev python3-numpy python3-pytest)  # the Python bindings
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -6,6 +6,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install_deps.sh
 build=${PARKBENCH_BUILD_DIR:-build}
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=${PARKBENCH_BUILD_TYPE:-Release} ${PARKBENCH_CMAKE_ARGS:-}
+# The Python bindings and their tests are on unless the caller passes its own CMake arguments
+# (as the sanitizer run does: an ASan-built extension does not load into a plain python3).
+cmake_args=${PARKBENCH_CMAKE_ARGS--DPARKBENCH_PYTHON=ON}
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=${PARKBENCH_BUILD_TYPE:-Release} $cmake_args
 cmake --build "$build" -j "$(nproc)"
 ctest --test-dir "$build" --output-on-failure -j "$(nproc)" ${PARKBENCH_CTEST_ARGS:-}

@@ -118,28 +118,42 @@ private:
   void require_started(const char* what) const {
     if (!started_) throw std::runtime_error(std::string("ParkingEnv.") + what + ": call reset() first");
   }
+  //! Dict keys made once: building a str per key and step would cost ~1 µs a step.
+  struct Keys {
+    py::str ego {"ego"}, points {"points"}, mask {"mask"}, outcome {"outcome"},
+        is_success {"is_success"}, steps {"steps"}, primitive_steps {"primitive_steps"},
+        direction_change {"direction_change"}, idle {"idle"}, path_length_m {"path_length_m"},
+        pivots {"pivots"}, position_error_m {"position_error_m"},
+        heading_error_rad {"heading_error_rad"}, scenario_index {"scenario_index"};
+  };
+  static const Keys& keys() {
+    static const Keys* k = new Keys;  // leaked on purpose, as outcome_name()'s strings
+    return *k;
+  }
   py::dict observation() const {
+    const Keys& k = keys();
     const Observation& o = result_.observation;
     py::dict d;
-    d["ego"] = copy_array(o.ego.data(), {obs_space_.ego_dim});
-    d["points"] = copy_array(o.points.data(), {obs_space_.max_points, obs_space_.point_dim});
-    d["mask"] = copy_array(o.mask.data(), {obs_space_.max_points});
+    d[k.ego] = copy_array(o.ego.data(), {obs_space_.ego_dim});
+    d[k.points] = copy_array(o.points.data(), {obs_space_.max_points, obs_space_.point_dim});
+    d[k.mask] = copy_array(o.mask.data(), {obs_space_.max_points});
     return d;
   }
   py::dict info() const {
+    const Keys& k = keys();
     const StepInfo& i = result_.info;
     py::dict d;
-    d["outcome"] = outcome_name(i.outcome);
-    d["is_success"] = py::bool_(i.outcome == Outcome::Goal);
-    d["steps"] = i.steps;
-    d["primitive_steps"] = i.primitive_steps;
-    d["direction_change"] = py::bool_(i.direction_change);
-    d["idle"] = py::bool_(i.idle);
-    d["path_length_m"] = i.path_length_m;
-    d["pivots"] = i.pivots;
-    d["position_error_m"] = i.position_error_m;
-    d["heading_error_rad"] = i.heading_error_rad;
-    d["scenario_index"] = i.scenario_index;
+    d[k.outcome] = outcome_name(i.outcome);
+    d[k.is_success] = py::bool_(i.outcome == Outcome::Goal);
+    d[k.steps] = py::int_(i.steps);
+    d[k.primitive_steps] = py::int_(i.primitive_steps);
+    d[k.direction_change] = py::bool_(i.direction_change);
+    d[k.idle] = py::bool_(i.idle);
+    d[k.path_length_m] = py::float_(i.path_length_m);
+    d[k.pivots] = py::int_(i.pivots);
+    d[k.position_error_m] = py::float_(i.position_error_m);
+    d[k.heading_error_rad] = py::float_(i.heading_error_rad);
+    d[k.scenario_index] = py::int_(i.scenario_index);
     return d;
   }
 
