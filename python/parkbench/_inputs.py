@@ -15,17 +15,20 @@ ScenesLike = Union[PathLike, _core.Scene, Iterable[Union[PathLike, _core.Scene]]
 SHIPPED_POLICY = str(Path(__file__).resolve().parent / "data" / "policy.pbck")
 
 
-def load_scenes(scenarios: ScenesLike) -> List[_core.Scene]:
-    """Scenes from a folder (every ``*.json``, sorted by name), a file, a Scene, or a list of
-    these. Raises parkbench.Error naming the file on bad input."""
+def load_scenes(scenarios: ScenesLike, loader: Any = None) -> List[_core.Scene]:
+    """Scenes from a folder (every scene file, sorted by name), a file, a Scene, or a list of
+    these. `loader`: the LoaderConfig (dict, JSON file or text: point_spacing_m,
+    outlier_radius_m, clear_target_footprint, vehicle). Raises parkbench.Error naming the file
+    on bad input."""
     if isinstance(scenarios, _core.Scene):
         return [scenarios]
+    text = config_json(loader, "loader")[0]
     if isinstance(scenarios, (str, os.PathLike)):
-        return _load_path(Path(scenarios))
+        return _load_path(Path(scenarios), text)
     if isinstance(scenarios, Iterable):
         scenes: List[_core.Scene] = []
         for item in scenarios:
-            scenes += load_scenes(item)
+            scenes += load_scenes(item, loader)
         if not scenes:
             raise ValueError("scenarios: the list is empty")
         return scenes
@@ -33,10 +36,10 @@ def load_scenes(scenarios: ScenesLike) -> List[_core.Scene]:
                     f"{type(scenarios).__name__}")
 
 
-def _load_path(path: Path) -> List[_core.Scene]:
+def _load_path(path: Path, loader_json: str) -> List[_core.Scene]:
     if path.is_dir():
-        return list(_core.load_scene_dir(path))
-    return [_core.load_scene(path)]
+        return list(_core.load_scene_dir(path, loader_json))
+    return [_core.load_scene(path, loader_json)]
 
 
 def config_json(config: Any, what: str = "config") -> Tuple[str, str]:

@@ -7,6 +7,7 @@
 
 #include "bindings.hpp"
 #include "parkbench/error.hpp"
+#include "parkbench/io/config_json.hpp"
 #include "parkbench/render/svg_renderer.hpp"
 #include "parkbench/scenario_io.hpp"
 
@@ -49,6 +50,18 @@ std::vector<PathPoint> array_to_path(py::handle array) {
 }
 
 namespace {
+
+LoaderConfig parse_loader_config(const std::string& text) {
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded()) throw Error("loader: not valid JSON");
+  LoaderConfig config;
+  try {
+    from_json(j, config);
+  } catch (const Error& e) {
+    throw Error("loader: " + std::string(e.what()).substr(12));
+  }
+  return config;
+}
 
 py::tuple pose_tuple(const Pose& p) { return py::make_tuple(p.x, p.y, p.heading_rad); }
 Pose tuple_pose(const std::vector<double>& v, const char* what) {
@@ -106,13 +119,23 @@ void bind_scenes(py::module_& m) {
                " polylines, " + std::to_string(s.obstacle_points.size()) + " points>";
       });
 
-  m.def("load_scene", [](const std::filesystem::path& file) { return load_scenario(file); },
-        py::arg("file"), "Loads one ParkBench JSON file.");
-  m.def("load_scene_dir", [](const std::filesystem::path& dir) { return load_scenario_dir(dir); },
-        py::arg("dir"), "Loads every *.json of a folder, sorted by file name.");
+  m.def("load_scene",
+        [](const std::filesystem::path& file, const std::string& loader_json) {
+          return load_scenario(file, parse_loader_config(loader_json));
+        },
+        py::arg("file"), py::arg("loader_json") = "{}", "Loads one scene file.");
+  m.def("load_scene_dir",
+        [](const std::filesystem::path& dir, const std::string& loader_json) {
+          return load_scenario_dir(dir, parse_loader_config(loader_json));
+        },
+        py::arg("dir"), py::arg("loader_json") = "{}",
+        "Loads every scene file of a folder, sorted by file name.");
   m.def("parse_scene",
-        [](const std::string& text, const std::string& source) { return parse_scenario(text, source); },
-        py::arg("text"), py::arg("source") = "text", "Parses ParkBench JSON text.");
+        [](const std::string& text, const std::string& source, const std::string& loader_json) {
+          return parse_scenario(text, source, parse_loader_config(loader_json));
+        },
+        py::arg("text"), py::arg("source") = "text", py::arg("loader_json") = "{}",
+        "Parses ParkBench JSON text.");
   m.def("default_scene_dir", [](const std::filesystem::path& fallback) {
           return default_scenario_dir(fallback);
         }, py::arg("fallback"));
