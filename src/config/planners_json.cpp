@@ -22,6 +22,7 @@ void to_json(json& j, const HybridAStarConfig& c) {
             {"obstacle_radius_m", c.obstacle_radius_m},
             {"heuristic_robot_radius_m", c.heuristic_robot_radius_m},
             {"grid_margin_cells", c.grid_margin_cells},
+            {"max_expansions", c.max_expansions},
             {"vehicle", c.vehicle},
             {"collision", c.collision}};
 }
@@ -52,6 +53,7 @@ void from_json(const json& j, HybridAStarConfig& c) {
   r.read("obstacle_radius_m", c.obstacle_radius_m);
   r.read("heuristic_robot_radius_m", c.heuristic_robot_radius_m);
   r.read("grid_margin_cells", c.grid_margin_cells);
+  r.read("max_expansions", c.max_expansions);
   r.read_object("vehicle", c.vehicle);
   r.read_object("collision", c.collision);
   r.finish();

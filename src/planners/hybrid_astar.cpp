@@ -232,6 +232,9 @@ PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& option
                          std::to_string(stats_.expansions) + " expansions (heuristic reaches " +
                          std::to_string(stats_.heuristic_cells) + " cells)",
                      t0);
+    if (c.max_expansions > 0 && stats_.expansions >= static_cast<std::size_t>(c.max_expansions))
+      return failure(PlanStatus::NoPath,
+                     "expansion budget " + std::to_string(c.max_expansions) + " spent", t0);
     const auto [f, key, id] = open.top();
     (void)f;
     open.pop();

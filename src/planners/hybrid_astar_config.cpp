@@ -40,6 +40,7 @@ void HybridAStarConfig::validate() const {
           heuristic_robot_radius_m, "must be finite (< 0 selects the bubble radius)");
   require(grid_margin_cells >= 0 && grid_margin_cells <= 1000, "grid_margin_cells",
           grid_margin_cells, "must be in [0, 1000]");
+  require(max_expansions >= 0, "max_expansions", max_expansions, "must be >= 0 (0: no limit)");
   vehicle.validate();
   collision.validate();
 }

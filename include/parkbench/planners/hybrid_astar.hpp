@@ -39,6 +39,9 @@ struct HybridAStarConfig {
   double heuristic_robot_radius_m {-1.0};
   //! Extra cells around the obstacles' box that the search may use (the original: 0).
   int grid_margin_cells {0};
+  //! NoPath after this many expansions; 0: no limit. A count, unlike the time budget, gives the
+  //! same verdict on every machine (the scene generator's solvability check uses it).
+  int max_expansions {0};
 
   VehicleParams vehicle {};      //!< same footprint and steering limit as the environment
   CollisionConfig collision {};  //!< same collision checker settings as the environment

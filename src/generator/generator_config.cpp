@@ -1,0 +1,445 @@
+// The generator config: defaults, validation and its JSON form (conventions of
+// io/config_json.hpp: a missing key keeps the default, an unknown key is an error naming it).
+#include "parkbench/generator/generator_config.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "parkbench/error.hpp"
+#include "parkbench/io/config_json.hpp"
+
+namespace parkbench::generator {
+
+using nlohmann::json;
+
+namespace {
+
+std::string range_text(const Range& r) {
+  std::ostringstream out;
+  out << "[" << r.min << ", " << r.max << "]";
+  return out.str();
+}
+
+void require(bool ok, const std::string& owner, const std::string& field, const std::string& value,
+             const std::string& reason) {
+  if (!ok) throw Error(owner + "." + field + " = " + value + ": " + reason);
+}
+
+void require_range(const Range& r, const std::string& owner, const char* field, double lo,
+                   double hi) {
+  const bool ok = std::isfinite(r.min) && std::isfinite(r.max) && r.min <= r.max && r.min >= lo &&
+                  r.max <= hi;
+  std::ostringstream reason;
+  reason << "must be [min, max] with " << lo << " <= min <= max <= " << hi;
+  require(ok, owner, field, range_text(r), reason.str());
+}
+
+void require_value(double v, const std::string& owner, const char* field, double lo, double hi) {
+  std::ostringstream value, reason;
+  value << v;
+  reason << "must be in [" << lo << ", " << hi << "]";
+  require(std::isfinite(v) && v >= lo && v <= hi, owner, field, value.str(), reason.str());
+}
+
+void require_prob(double p, const std::string& owner, const char* field) {
+  require_value(p, owner, field, 0.0, 1.0);
+}
+
+json range_json(const Range& r) { return json::array({r.min, r.max}); }
+
+void read_range(detail::ConfigReader& reader, const char* key, Range& field) {
+  const json* value = reader.take(key);
+  if (!value) return;
+  const bool ok = value->is_array() && value->size() == 2 && (*value)[0].is_number() &&
+                  (*value)[1].is_number() && std::isfinite((*value)[0].get<double>()) &&
+                  std::isfinite((*value)[1].get<double>());
+  if (!ok)
+    throw Error(std::string("config key '") + key +
+                "' (LevelConfig): expected [min, max], two finite numbers, got " + value->dump());
+  field.min = (*value)[0].get<double>();
+  field.max = (*value)[1].get<double>();
+}
+
+// ---- defaults ---------------------------------------------------------------------------------
+// rear_in "medium" follows ParkBench's measured distributions (docs/generator.md, measured with
+// `parkbench_generate --measure`); easy widens slot and aisle, hard narrows them and adds clutter.
+
+LevelConfig rear_in_medium() {
+  LevelConfig c;
+  // ParkBench: free gap across the target 2.28 / 2.87 / 3.79 m (q25 / median / q75), free space
+  // ahead 4.47 / 5.39 / 6.74 m, start 5.4 / 6.0 / 6.6 m out of the slot and 2.7 / 3.5 / 4.6 m
+  // along the aisle from it, mostly before it, heading within a few degrees of the aisle.
+  c.slot_width_m = {2.1, 2.7};
+  c.slot_depth_m = {5.0, 5.6};
+  c.aisle_width_m = {3.8, 7.2};
+  c.slots_per_side = 3;
+  c.adjacent_occupied_prob = 0.9;
+  c.car_offset_m = 0.15;
+  c.gap_prob = 0.35;
+  c.gap_length_m = {0.1, 0.6};
+  c.hidden_side_prob = 0.7;
+  c.far_row_prob = 0.35;
+  c.far_wall_prob = 0.8;
+  c.start_along_m = {-5.0, 1.0};
+  c.start_lane = {0.25, 0.52};
+  c.start_heading_deg = 4.0;
+  return c;
+}
+
+LevelConfig easier(LevelConfig c) {
+  c.slot_width_m = {c.slot_width_m.min + 0.3, c.slot_width_m.max + 0.4};
+  c.aisle_width_m = {c.aisle_width_m.min + 1.0, c.aisle_width_m.max + 1.0};
+  c.start_along_m = {c.start_along_m.min + 1.0, c.start_along_m.max - 1.0};
+  c.occupied_prob = 0.6;
+  c.adjacent_occupied_prob = 0.6;
+  c.car_angle_deg = 2.0;
+  c.pillar_prob = 0.0;
+  c.far_row_prob = 0.3;
+  c.far_wall_prob = 0.2;
+  c.start_heading_deg = 0.5 * c.start_heading_deg;
+  return c;
+}
+
+LevelConfig harder(LevelConfig c, double slot_min_cut_m, double slot_max_cut_m,
+                   double aisle_cut_m) {
+  c.slot_width_m = {c.slot_width_m.min - slot_min_cut_m, c.slot_width_m.max - slot_max_cut_m};
+  c.aisle_width_m = {c.aisle_width_m.min - aisle_cut_m, c.aisle_width_m.max - aisle_cut_m};
+  c.occupied_prob = 0.95;
+  c.adjacent_occupied_prob = 1.0;
+  c.car_offset_m = 0.2;
+  c.car_angle_deg = 3.0;
+  c.pillar_prob = 0.3;
+  c.far_row_prob = 0.6;
+  c.far_wall_prob = 0.4;
+  c.start_along_m = {c.start_along_m.min - 3.0, c.start_along_m.max + 3.0};
+  c.start_heading_deg = 2.0 * c.start_heading_deg;
+  return c;
+}
+
+FamilyConfig three_levels(const LevelConfig& medium, double slot_min_cut_m, double slot_max_cut_m,
+                          double aisle_cut_m) {
+  FamilyConfig f;
+  f.default_level = "medium";
+  f.levels["easy"] = easier(medium);
+  f.levels["medium"] = medium;
+  f.levels["hard"] = harder(medium, slot_min_cut_m, slot_max_cut_m, aisle_cut_m);
+  return f;
+}
+
+LevelConfig head_in_medium() {
+  LevelConfig c = rear_in_medium();
+  // Driving in forwards swings the front out wide: a head-in car needs more aisle than a
+  // reversing one, and the driver starts before the slot.
+  c.slot_width_m = {2.3, 2.8};
+  c.aisle_width_m = {5.0, 7.5};
+  c.start_along_m = {-7.0, -2.0};
+  c.start_lane = {0.4, 0.7};
+  return c;
+}
+
+LevelConfig parallel_medium() {
+  LevelConfig c;
+  c.slot_width_m = {6.0, 7.0};  // slot length along the kerb
+  c.slot_depth_m = {2.2, 2.6};
+  c.aisle_width_m = {4.0, 6.0};
+  c.target_back_gap_m = {0.15, 0.35};
+  c.slots_per_side = 2;
+  c.car_offset_m = 0.15;
+  c.car_depth_offset_m = 0.3;
+  c.car_angle_deg = 2.0;
+  c.back_boundary_prob = 0.8;
+  c.pillar_prob = 0.0;
+  c.far_row_prob = 0.4;
+  c.far_wall_prob = 0.4;
+  // A parallel parker drives past the slot and reverses in.
+  c.start_along_m = {-3.0, 6.0};
+  c.start_lane = {0.3, 0.6};
+  return c;
+}
+
+LevelConfig angled_medium() {
+  LevelConfig c = rear_in_medium();
+  c.slot_angle_deg = {45.0, 75.0};
+  c.slot_width_m = {2.3, 2.8};
+  c.aisle_width_m = {4.0, 6.0};
+  c.start_along_m = {-8.0, -3.0};
+  c.start_lane = {0.4, 0.7};
+  return c;
+}
+
+}  // namespace
+
+GeneratorConfig default_generator_config() {
+  GeneratorConfig c;
+  // Hard: tighter slots (the perpendicular ones are at the car's width + 0.1 m already) and
+  // aisles, more clutter, a wider spread of starts.
+  c.rear_in = three_levels(rear_in_medium(), 0.0, 0.3, 0.5);
+  c.head_in = three_levels(head_in_medium(), 0.1, 0.3, 0.5);
+  c.parallel = three_levels(parallel_medium(), 0.4, 0.4, 0.5);
+  c.angled = three_levels(angled_medium(), 0.1, 0.3, 0.5);
+  return c;
+}
+
+// ---- validation --------------------------------------------------------------------------------
+
+void LevelConfig::validate(Family family, const VehicleParams& vehicle,
+                           const std::string& owner) const {
+  require_range(slot_width_m, owner, "slot_width_m", 0.0, 20.0);
+  require_range(slot_depth_m, owner, "slot_depth_m", 0.0, 20.0);
+  require_range(slot_angle_deg, owner, "slot_angle_deg", 30.0, 90.0);
+  require_range(aisle_width_m, owner, "aisle_width_m", 0.0, 30.0);
+  require_value(slots_per_side, owner, "slots_per_side", 0, 10);
+  require_range(target_back_gap_m, owner, "target_back_gap_m", 0.05, 5.0);
+  require_value(target_offset_m, owner, "target_offset_m", 0.0, 2.0);
+  require_value(target_angle_deg, owner, "target_angle_deg", 0.0, 10.0);
+  require_prob(occupied_prob, owner, "occupied_prob");
+  require_prob(adjacent_occupied_prob, owner, "adjacent_occupied_prob");
+  require_range(car_length_m, owner, "car_length_m", 2.0, 8.0);
+  require_range(car_width_m, owner, "car_width_m", 1.0, 3.0);
+  require_value(car_offset_m, owner, "car_offset_m", 0.0, 2.0);
+  require_value(car_depth_offset_m, owner, "car_depth_offset_m", 0.0, 2.0);
+  require_value(car_angle_deg, owner, "car_angle_deg", 0.0, 15.0);
+  require_range(segment_length_m, owner, "segment_length_m", 0.05, 20.0);
+  require_prob(gap_prob, owner, "gap_prob");
+  require_range(gap_length_m, owner, "gap_length_m", 0.0, 2.0);
+  require_prob(hidden_side_prob, owner, "hidden_side_prob");
+  require_prob(back_boundary_prob, owner, "back_boundary_prob");
+  require_prob(back_fence_prob, owner, "back_fence_prob");
+  require_prob(pillar_prob, owner, "pillar_prob");
+  require_range(pillar_size_m, owner, "pillar_size_m", 0.1, 2.0);
+  require_prob(far_row_prob, owner, "far_row_prob");
+  require_prob(far_wall_prob, owner, "far_wall_prob");
+  require_range(start_along_m, owner, "start_along_m", -30.0, 30.0);
+  require_range(start_lane, owner, "start_lane", 0.0, 1.0);
+  require_value(start_heading_deg, owner, "start_heading_deg", 0.0, 45.0);
+  require_prob(reverse_travel_prob, owner, "reverse_travel_prob");
+
+  // Impossible combinations, checked for the worst case of every range.
+  if (family == Family::Parallel) {
+    const double need = vehicle.length + 0.3;
+    require(slot_width_m.min >= need, owner, "slot_width_m", range_text(slot_width_m),
+            "slot shorter than the car: a parallel slot must be at least the car's length + "
+            "0.3 m = " + std::to_string(need) + " m long");
+    require(slot_depth_m.min >= vehicle.width, owner, "slot_depth_m", range_text(slot_depth_m),
+            "slot narrower than the car: a parallel slot must be at least the car's width deep");
+  } else {
+    // Parked neighbours are pushed aside until they clear the target, so the slot itself
+    // only has to hold the car.
+    require(slot_width_m.min >= vehicle.width + 0.1, owner, "slot_width_m", range_text(slot_width_m),
+            "slot narrower than the car: the slot pitch must be at least the car's width + 0.1 m = " +
+                std::to_string(vehicle.width + 0.1) + " m");
+    require(slot_depth_m.min >= target_back_gap_m.max + 0.5 * vehicle.length, owner,
+            "slot_depth_m", range_text(slot_depth_m),
+            "slot too shallow: at least half the car must lie inside the slot");
+  }
+  const double min_aisle = vehicle.width + 1.0;
+  require(aisle_width_m.min >= min_aisle, owner, "aisle_width_m", range_text(aisle_width_m),
+          "aisle too narrow for any manoeuvre: the car needs its width + 1 m = " +
+              std::to_string(min_aisle) + " m to drive along it");
+}
+
+const FamilyConfig& GeneratorConfig::family(Family f) const {
+  switch (f) {
+    case Family::RearIn: return rear_in;
+    case Family::HeadIn: return head_in;
+    case Family::Parallel: return parallel;
+    case Family::Angled: return angled;
+  }
+  return rear_in;
+}
+
+FamilyConfig& GeneratorConfig::family(Family f) {
+  return const_cast<FamilyConfig&>(static_cast<const GeneratorConfig&>(*this).family(f));
+}
+
+std::string GeneratorConfig::level_name(Family f, const std::string& name) const {
+  return name.empty() ? family(f).default_level : name;
+}
+
+const LevelConfig& GeneratorConfig::level(Family f, const std::string& name) const {
+  const FamilyConfig& fam = family(f);
+  const std::string resolved = level_name(f, name);
+  const auto it = fam.levels.find(resolved);
+  if (it == fam.levels.end()) {
+    std::string known;
+    for (const auto& entry : fam.levels) known += (known.empty() ? "" : ", ") + entry.first;
+    throw Error(std::string("generator: unknown level '") + resolved + "' of family " +
+                to_string(f) + "; known levels: " + known);
+  }
+  return it->second;
+}
+
+void GeneratorConfig::validate() const {
+  vehicle.validate();
+  require_value(check.primitive_max_expansions, "GeneratorConfig.check",
+                "primitive_max_expansions", 0, 1e8);
+  require_value(check.hybrid_max_expansions, "GeneratorConfig.check", "hybrid_max_expansions", 0,
+                1e8);
+  require(check.primitive_max_expansions > 0 || check.hybrid_max_expansions > 0,
+          "GeneratorConfig", "check", "{0, 0}", "at least one planner needs a budget > 0");
+  for (const Family f : {Family::RearIn, Family::HeadIn, Family::Parallel, Family::Angled}) {
+    const FamilyConfig& fam = family(f);
+    const std::string owner = std::string("GeneratorConfig.") + to_string(f);
+    require(!fam.levels.empty(), owner, "levels", "{}", "a family needs at least one level");
+    require(fam.levels.count(fam.default_level) == 1, owner, "default_level",
+            "'" + fam.default_level + "'", "names no level of the family");
+    for (const auto& [name, level] : fam.levels) level.validate(f, vehicle, owner + "." + name);
+  }
+}
+
+// ---- JSON --------------------------------------------------------------------------------------
+
+void to_json(json& j, const LevelConfig& c) {
+  j = json {{"slot_width_m", range_json(c.slot_width_m)},
+            {"slot_depth_m", range_json(c.slot_depth_m)},
+            {"slot_angle_deg", range_json(c.slot_angle_deg)},
+            {"aisle_width_m", range_json(c.aisle_width_m)},
+            {"slots_per_side", c.slots_per_side},
+            {"target_back_gap_m", range_json(c.target_back_gap_m)},
+            {"target_offset_m", c.target_offset_m},
+            {"target_angle_deg", c.target_angle_deg},
+            {"occupied_prob", c.occupied_prob},
+            {"adjacent_occupied_prob", c.adjacent_occupied_prob},
+            {"car_length_m", range_json(c.car_length_m)},
+            {"car_width_m", range_json(c.car_width_m)},
+            {"car_offset_m", c.car_offset_m},
+            {"car_depth_offset_m", c.car_depth_offset_m},
+            {"car_angle_deg", c.car_angle_deg},
+            {"segment_length_m", range_json(c.segment_length_m)},
+            {"gap_prob", c.gap_prob},
+            {"gap_length_m", range_json(c.gap_length_m)},
+            {"hidden_side_prob", c.hidden_side_prob},
+            {"back_boundary_prob", c.back_boundary_prob},
+            {"back_fence_prob", c.back_fence_prob},
+            {"pillar_prob", c.pillar_prob},
+            {"pillar_size_m", range_json(c.pillar_size_m)},
+            {"far_row_prob", c.far_row_prob},
+            {"far_wall_prob", c.far_wall_prob},
+            {"start_along_m", range_json(c.start_along_m)},
+            {"start_lane", range_json(c.start_lane)},
+            {"start_heading_deg", c.start_heading_deg},
+            {"reverse_travel_prob", c.reverse_travel_prob}};
+}
+
+void from_json(const json& j, LevelConfig& c) {
+  detail::ConfigReader r(j, "LevelConfig");
+  read_range(r, "slot_width_m", c.slot_width_m);
+  read_range(r, "slot_depth_m", c.slot_depth_m);
+  read_range(r, "slot_angle_deg", c.slot_angle_deg);
+  read_range(r, "aisle_width_m", c.aisle_width_m);
+  r.read("slots_per_side", c.slots_per_side);
+  read_range(r, "target_back_gap_m", c.target_back_gap_m);
+  r.read("target_offset_m", c.target_offset_m);
+  r.read("target_angle_deg", c.target_angle_deg);
+  r.read("occupied_prob", c.occupied_prob);
+  r.read("adjacent_occupied_prob", c.adjacent_occupied_prob);
+  read_range(r, "car_length_m", c.car_length_m);
+  read_range(r, "car_width_m", c.car_width_m);
+  r.read("car_offset_m", c.car_offset_m);
+  r.read("car_depth_offset_m", c.car_depth_offset_m);
+  r.read("car_angle_deg", c.car_angle_deg);
+  read_range(r, "segment_length_m", c.segment_length_m);
+  r.read("gap_prob", c.gap_prob);
+  read_range(r, "gap_length_m", c.gap_length_m);
+  r.read("hidden_side_prob", c.hidden_side_prob);
+  r.read("back_boundary_prob", c.back_boundary_prob);
+  r.read("back_fence_prob", c.back_fence_prob);
+  r.read("pillar_prob", c.pillar_prob);
+  read_range(r, "pillar_size_m", c.pillar_size_m);
+  r.read("far_row_prob", c.far_row_prob);
+  r.read("far_wall_prob", c.far_wall_prob);
+  read_range(r, "start_along_m", c.start_along_m);
+  read_range(r, "start_lane", c.start_lane);
+  r.read("start_heading_deg", c.start_heading_deg);
+  r.read("reverse_travel_prob", c.reverse_travel_prob);
+  r.finish();
+}
+
+void to_json(json& j, const FamilyConfig& c) {
+  json levels = json::object();
+  for (const auto& [name, level] : c.levels) to_json(levels[name], level);
+  j = json {{"default_level", c.default_level}, {"levels", std::move(levels)}};
+}
+
+void from_json(const json& j, FamilyConfig& c) {
+  detail::ConfigReader r(j, "FamilyConfig");
+  r.read("default_level", c.default_level);
+  if (const json* levels = r.take("levels")) {
+    if (!levels->is_object())
+      throw Error("config key 'levels' (FamilyConfig): expected an object of named levels, got " +
+                  levels->dump().substr(0, 40));
+    // A level given in the file starts from the built-in level of that name when there is one
+    // (so a file may override single fields), else from the LevelConfig defaults (a new level).
+    for (const auto& [name, value] : levels->items()) {
+      LevelConfig level = c.levels.count(name) ? c.levels.at(name) : LevelConfig {};
+      try {
+        from_json(value, level);
+      } catch (const Error& e) {
+        const std::string message = e.what();
+        const std::string prefix = "[parkbench] config key '";
+        if (message.rfind(prefix, 0) == 0)
+          throw Error("config key 'levels/" + name + "/" + message.substr(prefix.size()));
+        throw Error("config key 'levels/" + name + "': " + message.substr(12));
+      }
+      c.levels[name] = level;
+    }
+  }
+  r.finish();
+}
+
+void to_json(json& j, const CheckConfig& c) {
+  j = json {{"primitive_max_expansions", c.primitive_max_expansions},
+            {"hybrid_max_expansions", c.hybrid_max_expansions}};
+}
+
+void from_json(const json& j, CheckConfig& c) {
+  detail::ConfigReader r(j, "CheckConfig");
+  r.read("primitive_max_expansions", c.primitive_max_expansions);
+  r.read("hybrid_max_expansions", c.hybrid_max_expansions);
+  r.finish();
+}
+
+void to_json(json& j, const GeneratorConfig& c) {
+  json rear_in, head_in, parallel, angled, check, vehicle;
+  to_json(rear_in, c.rear_in);
+  to_json(head_in, c.head_in);
+  to_json(parallel, c.parallel);
+  to_json(angled, c.angled);
+  to_json(check, c.check);
+  parkbench::to_json(vehicle, c.vehicle);
+  j = json {{"rear_in", std::move(rear_in)},   {"head_in", std::move(head_in)},
+            {"parallel", std::move(parallel)}, {"angled", std::move(angled)},
+            {"check", std::move(check)},       {"vehicle", std::move(vehicle)}};
+}
+
+void from_json(const json& j, GeneratorConfig& c) {
+  c = default_generator_config();
+  detail::ConfigReader r(j, "GeneratorConfig");
+  r.read_object("rear_in", c.rear_in);
+  r.read_object("head_in", c.head_in);
+  r.read_object("parallel", c.parallel);
+  r.read_object("angled", c.angled);
+  r.read_object("check", c.check);
+  r.read_object("vehicle", c.vehicle);
+  r.finish();
+  c.validate();
+}
+
+std::string generator_config_to_string(const GeneratorConfig& value) {
+  json j;
+  to_json(j, value);
+  return j.dump(2) + "\n";
+}
+
+GeneratorConfig load_generator_config(const std::filesystem::path& file) {
+  const json j = detail::read_json_file(file);
+  GeneratorConfig config;
+  try {
+    from_json(j, config);
+  } catch (const Error& e) {
+    throw detail::file_error(file, e);
+  }
+  return config;
+}
+
+}  // namespace parkbench::generator

@@ -1,0 +1,518 @@
+// Procedural parking scenes. Every family is built in the slot frame of generator_config.hpp
+// (aisle along +x above y = 0, slot row below, target slot at x = 0, travel along +x), then
+// mirrored for the other travel direction and placed in the world with a random rotation.
+#include "parkbench/generator/scene_generator.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "parkbench/collision.hpp"
+#include "parkbench/detail/polyline_ops.hpp"
+#include "parkbench/error.hpp"
+#include "parkbench/footprint.hpp"
+#include "parkbench/generator/generator_config.hpp"
+#include "parkbench/rng.hpp"
+#include "parkbench/scenario_io.hpp"
+
+namespace parkbench::generator {
+
+const char* to_string(Family family) {
+  switch (family) {
+    case Family::RearIn: return "rear_in";
+    case Family::HeadIn: return "head_in";
+    case Family::Parallel: return "parallel";
+    case Family::Angled: return "angled";
+  }
+  return "?";
+}
+
+Family family_from_string(const std::string& name) {
+  for (const Family f : {Family::RearIn, Family::HeadIn, Family::Parallel, Family::Angled})
+    if (name == to_string(f)) return f;
+  throw Error("unknown scene family '" + name + "'; known families: rear_in, head_in, parallel, angled");
+}
+
+namespace {
+
+constexpr double kHalfPi = 1.5707963267948966;
+//! Obstacles keep this far from the target footprint, so that the loader's clearing of the
+//! target (1 mm) never cuts anything and a saved scene loads back unchanged [m].
+constexpr double kTargetClearance_m = 0.05;
+//! Coordinates are rounded to this grid: short files, and the same text wherever the last bits
+//! of sin / cos differ between maths libraries [m, rad].
+constexpr double kRound = 1e-4;
+
+double draw(Rng& rng, const Range& r) { return r.min == r.max ? r.min : rng.uniform(r.min, r.max); }
+double symmetric(Rng& rng, double half_width) { return rng.uniform(-half_width, half_width); }
+bool chance(Rng& rng, double p) { return rng.uniform() < p; }
+
+Point2 rotate(const Point2& p, double angle_rad) {
+  const double c = std::cos(angle_rad), s = std::sin(angle_rad);
+  return {c * p.x - s * p.y, s * p.x + c * p.y};
+}
+double distance(const Point2& a, const Point2& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+Point2 add(const Point2& a, const Point2& b) { return {a.x + b.x, a.y + b.y}; }
+Point2 scale(const Point2& a, double k) { return {a.x * k, a.y * k}; }
+
+//! A parked car (or pillar) as an oriented box: centre, yaw (+x of the box), length, width.
+struct Box {
+  Point2 center {};
+  double yaw_rad {0.0};
+  double length_m {0.0};
+  double width_m {0.0};
+  bool contains(const Point2& p, double margin_m) const {
+    const Point2 local = rotate({p.x - center.x, p.y - center.y}, -yaw_rad);
+    return std::abs(local.x) <= 0.5 * length_m + margin_m &&
+           std::abs(local.y) <= 0.5 * width_m + margin_m;
+  }
+  std::array<Point2, 4> corners() const {
+    const double hl = 0.5 * length_m, hw = 0.5 * width_m;
+    std::array<Point2, 4> out {};
+    const Point2 local[4] = {{hl, hw}, {-hl, hw}, {-hl, -hw}, {hl, -hw}};
+    for (int i = 0; i < 4; ++i) out[static_cast<std::size_t>(i)] = add(center, rotate(local[i], yaw_rad));
+    return out;
+  }
+  double min_y() const {
+    double y = center.y;
+    for (const Point2& c : corners()) y = std::min(y, c.y);
+    return y;
+  }
+  double max_y() const {
+    double y = center.y;
+    for (const Point2& c : corners()) y = std::max(y, c.y);
+    return y;
+  }
+};
+
+bool boxes_overlap(const Box& a, const Box& b, double margin_m) {
+  for (const Point2& c : a.corners())
+    if (b.contains(c, margin_m)) return true;
+  for (const Point2& c : b.corners())
+    if (a.contains(c, margin_m)) return true;
+  return a.contains(b.center, margin_m) || b.contains(a.center, margin_m);
+}
+
+//! Parked cars keep this far from the target footprint and from each other [m]; more than
+//! kTargetClearance_m, so that no outline fragment of a car is ever dropped near the target.
+constexpr double kCarClearance_m = 0.1;
+
+//! Does the box come within the region (a footprint grown by its margin)? Tests the box's edges
+//! at 5 cm and the footprint's vertices inside the box.
+bool box_meets_region(const Box& box, const detail::ConvexRegion& region,
+                      const Footprint::Vertices& footprint) {
+  const auto c = box.corners();
+  for (std::size_t e = 0; e < 4; ++e) {
+    const Point2& a = c[e];
+    const Point2& b = c[(e + 1) % 4];
+    const int steps = static_cast<int>(std::ceil(distance(a, b) / 0.05));
+    for (int k = 0; k <= steps; ++k) {
+      const double t = static_cast<double>(k) / steps;
+      if (region.contains({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)})) return true;
+    }
+  }
+  for (const Point2& v : footprint)
+    if (box.contains(v, kCarClearance_m)) return true;
+  return false;
+}
+
+//! Builds the scene in the slot frame.
+class SceneBuilder {
+public:
+  SceneBuilder(const LevelConfig& level, const VehicleParams& vehicle, Rng& rng)
+      : level_(level), vehicle_(vehicle), rng_(rng) {}
+
+  //! Draws an outline as ParkBench's sensors see it: fragments of segment_length_m with gaps.
+  //! `nodes` is an open polyline (repeat the first node at the end for a closed one).
+  void draw_fragments(const std::vector<Point2>& nodes) {
+    std::vector<double> cum(nodes.size(), 0.0);
+    for (std::size_t i = 1; i < nodes.size(); ++i)
+      cum[i] = cum[i - 1] + distance(nodes[i - 1], nodes[i]);
+    const double total = cum.back();
+    if (total <= 0.0) return;
+    auto point_at = [&](double s) {
+      std::size_t k = 1;
+      while (k + 1 < nodes.size() && cum[k] < s) ++k;
+      const double seg = cum[k] - cum[k - 1];
+      const double t = seg > 0.0 ? (s - cum[k - 1]) / seg : 0.0;
+      return Point2 {nodes[k - 1].x + t * (nodes[k].x - nodes[k - 1].x),
+                     nodes[k - 1].y + t * (nodes[k].y - nodes[k - 1].y)};
+    };
+    // A random phase, so that fragments and gaps do not always start at the same corner.
+    double s = rng_.uniform(0.0, 0.5 * level_.gap_length_m.max);
+    while (s < total - 1e-6) {
+      const double end = std::min(total, s + draw(rng_, level_.segment_length_m));
+      Polyline line;
+      line.nodes.push_back(point_at(s));
+      for (std::size_t i = 1; i + 1 < nodes.size(); ++i)
+        if (cum[i] > s && cum[i] < end) line.nodes.push_back(nodes[i]);
+      line.nodes.push_back(point_at(end));
+      obstacles_.push_back(std::move(line));
+      s = end;
+      if (chance(rng_, level_.gap_prob)) s += draw(rng_, level_.gap_length_m);
+    }
+  }
+
+  //! A parked car's outline with cropped corners; the end facing away from the aisle
+  //! (`hidden_end` = +1 the box's +x end, -1 its -x end) is left out with hidden_side_prob.
+  void draw_car(const Box& car, int hidden_end) {
+    const double hl = 0.5 * car.length_m, hw = 0.5 * car.width_m;
+    const double cl = std::min(0.3, 0.25 * car.length_m), cw = std::min(0.2, 0.25 * car.width_m);
+    // Counter-clockwise from the -x end's lower corner, so that the -x end is the last edge.
+    std::vector<Point2> local = {{-hl, -hw + cw}, {-hl + cl, -hw}, {hl - cl, -hw}, {hl, -hw + cw},
+                                 {hl, hw - cw},   {hl - cl, hw},   {-hl + cl, hw}, {-hl, hw - cw}};
+    if (hidden_end > 0) {
+      // Start after the +x end instead, so that it is the edge left out.
+      std::rotate(local.begin(), local.begin() + 4, local.end());
+    }
+    if (!chance(rng_, level_.hidden_side_prob)) local.push_back(local.front());
+    std::vector<Point2> world;
+    world.reserve(local.size());
+    for (const Point2& p : local) world.push_back(add(car.center, rotate(p, car.yaw_rad)));
+    draw_fragments(world);
+    boxes_.push_back(car);
+  }
+
+  void draw_pillar(const Box& pillar) {
+    const auto c = pillar.corners();
+    draw_fragments({c[0], c[1], c[2], c[3], c[0]});
+    boxes_.push_back(pillar);
+  }
+
+  //! A kerb or wall (solid, fragmented) or fence (dashed) along y = y0 from x0 to x1.
+  void draw_line(double x0, double x1, double y0, bool dashed) {
+    if (!dashed) {
+      draw_fragments({{x0, y0}, {x1, y0}});
+      return;
+    }
+    for (double x = x0; x < x1;) {
+      const double end = std::min(x1, x + rng_.uniform(0.8, 2.0));
+      obstacles_.push_back(Polyline {{{x, y0}, {end, y0}}});
+      x = end + rng_.uniform(0.3, 1.0);
+    }
+  }
+
+  //! Slides `car` along `away` (a unit vector) in 2 cm steps until it keeps kCarClearance_m from
+  //! the target footprint and from every box drawn so far; false when 2 m do not suffice.
+  bool make_room(Box& car, const Footprint::Vertices& target, const Point2& away) const {
+    const detail::ConvexRegion region(target, kCarClearance_m);
+    for (int step = 0; step <= 100; ++step) {
+      if (!box_meets_region(car, region, target) && !overlaps_any_box(car, kCarClearance_m))
+        return true;
+      car.center = add(car.center, scale(away, 0.02));
+    }
+    return false;
+  }
+
+  bool overlaps_any_box(const Box& b, double margin_m) const {
+    for (const Box& other : boxes_)
+      if (boxes_overlap(b, other, margin_m)) return true;
+    return false;
+  }
+
+  std::vector<Polyline>& obstacles() { return obstacles_; }
+  const LevelConfig& level() const { return level_; }
+  const VehicleParams& vehicle() const { return vehicle_; }
+  Rng& rng() { return rng_; }
+
+private:
+  const LevelConfig& level_;
+  const VehicleParams& vehicle_;
+  Rng& rng_;
+  std::vector<Polyline> obstacles_;
+  std::vector<Box> boxes_;
+};
+
+struct LocalScene {
+  Pose target {};
+  double aisle_width_m {0.0};
+  double row_half_length_m {0.0};  //!< the slot row spans x in [-this, +this]
+};
+
+//! A random parked car of a slot: size, offsets and yaw from the level. `axis_rad` is the slot
+//! axis pointing out of the slot towards the aisle; `mouth` is where that axis crosses y = 0;
+//! `back_y` the slot's back line. The car is pushed out of the slot until it clears the back line.
+Box parked_car(SceneBuilder& b, const Point2& mouth, double axis_rad, double depth_m,
+               double back_y, double max_offset_m) {
+  const LevelConfig& l = b.level();
+  Rng& rng = b.rng();
+  Box car;
+  car.length_m = draw(rng, l.car_length_m);
+  car.width_m = draw(rng, l.car_width_m);
+  car.yaw_rad = axis_rad + symmetric(rng, deg_to_rad(l.car_angle_deg));
+  const Point2 axis {std::cos(axis_rad), std::sin(axis_rad)};
+  const Point2 across {-axis.y, axis.x};
+  // From the mouth into the slot: the car's back end sits 0.15 m to car_depth_offset_m + 0.15 m
+  // short of the slot's depth.
+  const double depth_of_center =
+      depth_m - 0.15 - rng.uniform(0.0, l.car_depth_offset_m) - 0.5 * car.length_m;
+  car.center = add(add(mouth, scale(axis, -depth_of_center)),
+                   scale(across, symmetric(rng, max_offset_m)));
+  const double low = car.min_y() - (back_y + 0.1);
+  if (low < 0.0 && axis.y > 1e-6) car.center = add(car.center, scale(axis, -low / axis.y));
+  return car;
+}
+
+//! The rear-axle pose of the ego car parked in a slot along `axis_rad` (towards the aisle):
+//! facing the aisle (rear-in) or facing the slot's back (head-in), its far end `back_gap` in
+//! front of the back line, measured at its lowest footprint corner.
+Pose parked_target(const Footprint& footprint, const VehicleParams& v, const Point2& mouth,
+                   double axis_rad, double back_y, double back_gap, double offset_m,
+                   double yaw_error_rad, bool facing_aisle) {
+  (void)v;
+  const Point2 axis {std::cos(axis_rad), std::sin(axis_rad)};
+  const Point2 across {-axis.y, axis.x};
+  const double heading = (facing_aisle ? axis_rad : axis_rad + kPi) + yaw_error_rad;
+  // Start with the rear axle on the axis at the mouth, then slide along the axis until the
+  // lowest corner sits back_gap above the back line.
+  Pose pose {mouth.x + offset_m * across.x, mouth.y + offset_m * across.y, heading};
+  double low = pose.y;
+  for (const Point2& c : footprint.vertices_at(pose)) low = std::min(low, c.y);
+  const double shift = (low - (back_y + back_gap)) / axis.y;  // axis.y > 0 for every slot row
+  pose.x -= shift * axis.x;
+  pose.y -= shift * axis.y;
+  return pose;
+}
+
+//! Perpendicular (rear-in, head-in) and angled rows below the aisle, and the target in it.
+LocalScene build_slot_row(SceneBuilder& b, Family family, const Footprint& footprint) {
+  const LevelConfig& l = b.level();
+  const VehicleParams& v = b.vehicle();
+  Rng& rng = b.rng();
+  const double width = draw(rng, l.slot_width_m);
+  const double depth = draw(rng, l.slot_depth_m);
+  const double angle = family == Family::Angled ? deg_to_rad(draw(rng, l.slot_angle_deg)) : kHalfPi;
+  // Axis out of the slot towards the aisle: straight up for perpendicular slots; for angled
+  // ones tilted back against the travel direction, so that a driver along +x turns in forwards.
+  const double axis_rad = kPi - angle;
+  const double pitch = width / std::sin(angle);  // slot spacing along the aisle
+  const double back_y = -depth * std::sin(angle);
+  LocalScene scene;
+  scene.aisle_width_m = draw(rng, l.aisle_width_m);
+  const bool facing_aisle = family == Family::RearIn;
+  const double back_gap = draw(rng, l.target_back_gap_m);
+  scene.target = parked_target(footprint, v, {0.0, 0.0}, axis_rad, back_y, back_gap,
+                               symmetric(rng, l.target_offset_m),
+                               symmetric(rng, deg_to_rad(l.target_angle_deg)), facing_aisle);
+  const int n = l.slots_per_side;
+  const Footprint::Vertices target_vertices = footprint.vertices_at(scene.target);
+  // Inner slots first, so that a car pushed aside by the target pushes the next one in turn.
+  for (int k = 1; k <= 2 * n; ++k) {
+    const int i = (k % 2 == 1 ? 1 : -1) * ((k + 1) / 2);
+    const double p = std::abs(i) == 1 ? l.adjacent_occupied_prob : l.occupied_prob;
+    if (!chance(rng, p)) continue;
+    Box car = parked_car(b, {i * pitch, 0.0}, axis_rad, depth, back_y, l.car_offset_m);
+    if (b.make_room(car, target_vertices, {i > 0 ? 1.0 : -1.0, 0.0})) b.draw_car(car, -1);
+  }
+  scene.row_half_length_m = (n + 0.5) * pitch;
+  if (chance(rng, l.back_boundary_prob)) {
+    const double y = back_y - rng.uniform(0.0, 0.3);
+    b.draw_line(-scene.row_half_length_m, scene.row_half_length_m, y,
+                chance(rng, l.back_fence_prob));
+  }
+  // Pillars at the back ends of the slot lines, where they leave the cars and the target room.
+  const detail::ConvexRegion keep_clear(target_vertices, kCarClearance_m);
+  for (int i = -n; i < n; ++i) {
+    if (!chance(rng, l.pillar_prob)) continue;
+    Box pillar;
+    pillar.length_m = pillar.width_m = draw(rng, l.pillar_size_m);
+    pillar.yaw_rad = axis_rad;
+    const Point2 axis {std::cos(axis_rad), std::sin(axis_rad)};
+    const Point2 line_back {(i + 0.5) * pitch + back_y * axis.x / axis.y, back_y};
+    pillar.center = add(line_back, scale(axis, 0.5 * pillar.length_m));
+    if (!b.overlaps_any_box(pillar, 0.05) && !box_meets_region(pillar, keep_clear, target_vertices))
+      b.draw_pillar(pillar);
+  }
+  return scene;
+}
+
+LocalScene build_parallel_row(SceneBuilder& b, const Footprint& footprint) {
+  const LevelConfig& l = b.level();
+  const VehicleParams& v = b.vehicle();
+  Rng& rng = b.rng();
+  const double length = draw(rng, l.slot_width_m);
+  const double depth = draw(rng, l.slot_depth_m);
+  const double back_y = -depth;
+  LocalScene scene;
+  scene.aisle_width_m = draw(rng, l.aisle_width_m);
+  // The target: facing the travel direction, centred in the slot (up to target_offset_m along
+  // it), back_gap from the kerb side.
+  const double back_gap = draw(rng, l.target_back_gap_m);
+  const double along = symmetric(rng, l.target_offset_m);
+  Pose target {along - v.center_offset(), 0.0, symmetric(rng, deg_to_rad(l.target_angle_deg))};
+  double low = 0.0;
+  for (const Point2& c : footprint.vertices_at(target)) low = std::min(low, c.y);
+  target.y = back_y + back_gap - low;
+  scene.target = target;
+  const int n = std::max(1, l.slots_per_side);
+  const Footprint::Vertices target_vertices = footprint.vertices_at(scene.target);
+  for (int k = 1; k <= 2 * n; ++k) {
+    const int i = (k % 2 == 1 ? 1 : -1) * ((k + 1) / 2);
+    const double p = std::abs(i) == 1 ? l.adjacent_occupied_prob : l.occupied_prob;
+    if (!chance(rng, p)) continue;
+    Box car;
+    car.length_m = draw(rng, l.car_length_m);
+    car.width_m = draw(rng, l.car_width_m);
+    car.yaw_rad = symmetric(rng, deg_to_rad(l.car_angle_deg));
+    car.center = {i * length + symmetric(rng, l.car_depth_offset_m), 0.0};
+    car.center.y = back_y + 0.1 + rng.uniform(0.0, l.car_offset_m) + 0.5 * car.width_m;
+    const double low_car = car.min_y() - (back_y + 0.05);
+    if (low_car < 0.0) car.center.y -= low_car;
+    // The kerb side is hidden from the aisle.
+    Box rotated = car;
+    rotated.yaw_rad += kHalfPi;
+    std::swap(rotated.length_m, rotated.width_m);
+    if (b.make_room(rotated, target_vertices, {i > 0 ? 1.0 : -1.0, 0.0})) b.draw_car(rotated, -1);
+  }
+  scene.row_half_length_m = (n + 0.5) * length;
+  if (chance(rng, l.back_boundary_prob))
+    b.draw_line(-scene.row_half_length_m, scene.row_half_length_m,
+                back_y - rng.uniform(0.0, 0.2), chance(rng, l.back_fence_prob));
+  return scene;
+}
+
+//! The far side of the aisle (y > aisle width): a facing row of cars, a wall, or nothing.
+void build_far_side(SceneBuilder& b, Family family, const LocalScene& scene) {
+  const LevelConfig& l = b.level();
+  Rng& rng = b.rng();
+  const double y0 = scene.aisle_width_m;
+  const double half = scene.row_half_length_m;
+  if (chance(rng, l.far_row_prob)) {
+    if (family == Family::Parallel) {
+      for (double x = -half + rng.uniform(0.0, 3.0); x < half;) {
+        const double car_length = draw(rng, l.car_length_m);
+        if (chance(rng, l.occupied_prob)) {
+          Box car;
+          car.length_m = draw(rng, l.car_width_m);
+          car.width_m = car_length;
+          car.yaw_rad = kHalfPi + symmetric(rng, deg_to_rad(l.car_angle_deg));
+          car.center = {x + 0.5 * car_length, y0 + 0.1 + 0.5 * car.length_m +
+                                                  rng.uniform(0.0, l.car_offset_m)};
+          b.draw_car(car, 1);
+        }
+        x += car_length + rng.uniform(0.6, 1.5);
+      }
+    } else {
+      const double width = draw(rng, l.slot_width_m);
+      const double depth = draw(rng, l.slot_depth_m);
+      const double phase = rng.uniform(0.0, width);
+      for (double x = -half + phase; x < half; x += width) {
+        if (!chance(rng, l.occupied_prob)) continue;
+        // Facing row: slot axis pointing down into the aisle; the car's back end lies at the
+        // row's back line y0 + depth.
+        Box car;
+        car.length_m = draw(rng, l.car_length_m);
+        car.width_m = draw(rng, l.car_width_m);
+        car.yaw_rad = -kHalfPi + symmetric(rng, deg_to_rad(l.car_angle_deg));
+        const double back = y0 + depth - 0.15 - rng.uniform(0.0, l.car_depth_offset_m);
+        car.center = {x + symmetric(rng, l.car_offset_m), back - 0.5 * car.length_m};
+        const double low = car.min_y() - (y0 + 0.05);
+        if (low < 0.0) car.center.y -= low;
+        b.draw_car(car, -1);  // -x end of a car with yaw -pi/2 is its end at the far back
+      }
+    }
+  } else if (chance(rng, l.far_wall_prob)) {
+    b.draw_line(-half, half, y0 + rng.uniform(0.0, 0.3), chance(rng, l.back_fence_prob));
+  }
+}
+
+double round_to_grid(double v) { return std::round(v / kRound) * kRound; }
+Pose round_pose(const Pose& p) {
+  return {round_to_grid(p.x), round_to_grid(p.y), round_to_grid(normalize_angle(p.heading_rad))};
+}
+
+//! splitmix64's finaliser: a bijective mix, so distinct (seed, index) give distinct streams.
+std::uint64_t mix64(std::uint64_t z) {
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+std::uint64_t fnv1a(const std::string& text) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (const char ch : text) {
+    h ^= static_cast<unsigned char>(ch);
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+}  // namespace
+
+Scenario generate_scene(const GeneratorConfig& config, Family family, const std::string& level_name,
+                        std::uint64_t seed, std::size_t index) {
+  const LevelConfig& level = config.level(family, level_name);
+  const std::string resolved = config.level_name(family, level_name);
+  // One stream per (family, level, seed, index): scenes never share random numbers, so a set is
+  // the same for any thread count and any subset of indices.
+  std::uint64_t key = mix64(seed ^ mix64(fnv1a(std::string(to_string(family)) + "/" + resolved)));
+  key = mix64(key ^ mix64(static_cast<std::uint64_t>(index) + 0x9E3779B97F4A7C15ULL));
+  Rng rng(key);
+
+  const VehicleParams& v = config.vehicle;
+  const Footprint footprint(v);
+  SceneBuilder builder(level, v, rng);
+  const LocalScene local = family == Family::Parallel ? build_parallel_row(builder, footprint)
+                                                      : build_slot_row(builder, family, footprint);
+  build_far_side(builder, family, local);
+
+  // World placement: optional mirror (travel along -x), a random rotation and offset.
+  const bool mirror = chance(rng, level.reverse_travel_prob);
+  const double rotation = rng.uniform(-kPi, kPi);
+  const Point2 offset {rng.uniform(-50.0, 50.0), rng.uniform(-50.0, 50.0)};
+  auto place_point = [&](Point2 p) {
+    if (mirror) p.x = -p.x;
+    const Point2 r = rotate(p, rotation);
+    return Point2 {round_to_grid(r.x + offset.x), round_to_grid(r.y + offset.y)};
+  };
+  auto place_pose = [&](const Pose& p) {
+    const Point2 xy = place_point({p.x, p.y});
+    const double h = (mirror ? kPi - p.heading_rad : p.heading_rad) + rotation;
+    return round_pose({xy.x, xy.y, h});
+  };
+
+  Scenario scene;
+  scene.name = std::string(to_string(family)) + "_" + resolved + "_" + std::to_string(seed) + "_" +
+               std::to_string(index);
+  scene.target = place_pose(local.target);
+  // Safety net: no fragment may come near the target footprint (the builders keep their clearance
+  // by construction and validate(); this keeps the loader's clearing a no-op in every case).
+  const detail::ConvexRegion keep_out(footprint.vertices_at(scene.target), kTargetClearance_m);
+  for (Polyline& line : builder.obstacles()) {
+    Polyline placed;
+    placed.nodes.reserve(line.nodes.size());
+    for (const Point2& p : line.nodes) placed.nodes.push_back(place_point(p));
+    bool near_target = false;
+    for (std::size_t k = 0; k < placed.nodes.size() && !near_target; ++k) {
+      double t0 = 0.0, t1 = 0.0;
+      near_target = keep_out.contains(placed.nodes[k]) ||
+                    (k + 1 < placed.nodes.size() &&
+                     keep_out.clip(placed.nodes[k], placed.nodes[k + 1], t0, t1));
+    }
+    if (!near_target && placed.nodes.size() >= 2) scene.obstacles.push_back(std::move(placed));
+  }
+  const LoaderConfig loader {};
+  for (const Polyline& line : scene.obstacles)
+    detail::interpolate_polyline(line, loader.point_spacing_m, scene.obstacle_points);
+
+  // The start: in the aisle, heading along it, where the level puts the driver; resampled until
+  // its footprint is free (a start that stays blocked is left to the solvability check).
+  const CollisionChecker checker(scene.obstacles, scene.obstacle_points, v, CollisionConfig {});
+  for (int attempt = 0; attempt < 32; ++attempt) {
+    const double along = draw(rng, level.start_along_m);
+    const double lane = draw(rng, level.start_lane);
+    const double heading = symmetric(rng, deg_to_rad(level.start_heading_deg));
+    // start_along_m places the car's geometric centre relative to the slot centre.
+    const Pose local_start {along - v.center_offset() * std::cos(heading),
+                            lane * local.aisle_width_m - v.center_offset() * std::sin(heading),
+                            heading};
+    scene.start = place_pose(local_start);
+    if (!checker.collides(scene.start)) break;
+  }
+  return scene;
+}
+
+}  // namespace parkbench::generator

@@ -1,0 +1,98 @@
+// generate_set: the first n candidates of a (family, level, seed) stream that pass the check.
+#include <algorithm>
+#include <chrono>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "parkbench/error.hpp"
+#include "parkbench/generator/generator_config.hpp"
+#include "parkbench/generator/scene_generator.hpp"
+#include "parkbench/generator/solvability.hpp"
+#include "parkbench/thread_pool.hpp"
+
+namespace parkbench::generator {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+}  // namespace
+
+void validate_seed(std::uint64_t seed) {
+  if (seed >= kSeedEnd)
+    throw Error("generator: seed " + std::to_string(seed) +
+                " lies outside the reserved ranges (training [0, 1000000), validation [1000000, "
+                "2000000), test [2000000, 3000000))");
+}
+
+const char* seed_purpose(std::uint64_t seed) {
+  validate_seed(seed);
+  if (seed >= kTestSeedBegin) return "test";
+  if (seed >= kValidationSeedBegin) return "validation";
+  return "training";
+}
+
+SetResult generate_set(const GeneratorConfig& config, const SetRequest& request) {
+  config.validate();
+  const std::string level = config.level_name(request.family, request.level);
+  (void)config.level(request.family, level);  // throws on an unknown level
+  if (request.n < 1 || request.n > 1'000'000)
+    throw Error("generator: n = " + std::to_string(request.n) + " must be in [1, 1000000]");
+  if (request.threads < 1 || request.threads > 256)
+    throw Error("generator: threads = " + std::to_string(request.threads) + " must be in [1, 256]");
+  validate_seed(request.seed);
+  // The seed's range must hold the whole set's scenes: indices never leave the set's own seed,
+  // so one check of the seed suffices.
+
+  // A level whose scenes the check rejects nearly always is a config error, not bad luck.
+  const int max_candidates = 20 * request.n + 100;
+  SetResult result;
+  ThreadPool pool(request.threads);
+  std::vector<Scenario> batch;
+  std::vector<char> solved;
+  int next = 0;
+  while (static_cast<int>(result.scenes.size()) < request.n) {
+    if (next >= max_candidates)
+      throw Error("generator: only " + std::to_string(result.scenes.size()) + " of " +
+                  std::to_string(request.n) + " scenes of " + to_string(request.family) + "/" +
+                  level + " passed the solvability check in " + std::to_string(next) +
+                  " candidates; the level is too hard for the check's budgets");
+    // Batches only decide how much work runs in parallel; which scenes are kept depends on the
+    // index order alone, so the set is the same for every thread count.
+    const int missing = request.n - static_cast<int>(result.scenes.size());
+    const int size = std::min(max_candidates - next,
+                              std::max(missing + missing / 8, request.threads));
+    batch.assign(static_cast<std::size_t>(size), Scenario {});
+    solved.assign(static_cast<std::size_t>(size), 1);
+    const auto t0 = Clock::now();
+    auto make = [&](int i) {
+      batch[static_cast<std::size_t>(i)] =
+          generate_scene(config, request.family, level, request.seed,
+                         static_cast<std::size_t>(next + i));
+    };
+    pool.parallel_for(size, make);
+    result.generate_s += seconds_since(t0);
+    if (request.check_solvable) {
+      const auto t1 = Clock::now();
+      auto check = [&](int i) {
+        solved[static_cast<std::size_t>(i)] =
+            check_solvable(batch[static_cast<std::size_t>(i)], config).solved ? 1 : 0;
+      };
+      pool.parallel_for(size, check);
+      result.check_s += seconds_since(t1);
+    }
+    for (int i = 0; i < size && static_cast<int>(result.scenes.size()) < request.n; ++i) {
+      ++result.candidates;
+      if (solved[static_cast<std::size_t>(i)])
+        result.scenes.push_back(std::move(batch[static_cast<std::size_t>(i)]));
+      else
+        ++result.discarded;
+    }
+    next += size;
+  }
+  return result;
+}
+
+}  // namespace parkbench::generator

@@ -1,0 +1,211 @@
+// parkbench_generate: procedural parking scenes in the ParkBench JSON format.
+//
+//   parkbench_generate --family rear_in|head_in|parallel|angled [--level L] --n N --seed S
+//                      --out DIR [--threads T] [--config FILE] [--no-check]
+//   parkbench_generate --print-config                      (the built-in config as JSON)
+//   parkbench_generate --measure DIR [--measure-against DIR2] [--plot OUT.svg] [--table OUT.md]
+//
+// Seeds: training [0, 1000000), validation [1000000, 2000000), test [2000000, 3000000)
+// (docs/generator.md). Each scene is written atomically as DIR/<family>_<level>_<seed>_<index>.json.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli_common.hpp"
+#include "parkbench/error.hpp"
+#include "parkbench/generator/generator_config.hpp"
+#include "parkbench/generator/scene_generator.hpp"
+#include "parkbench/generator/scene_stats.hpp"
+#include "parkbench/io/atomic_file.hpp"
+#include "parkbench/render/line_plot.hpp"
+#include "parkbench/scenario_io.hpp"
+
+namespace {
+
+using namespace parkbench;
+using namespace parkbench::generator;
+
+constexpr const char* kUsage =
+    "usage: parkbench_generate --family rear_in|head_in|parallel|angled [--level L] --n N\n"
+    "                          --seed S --out DIR [--threads T] [--config FILE] [--no-check]\n"
+    "       parkbench_generate --print-config\n"
+    "       parkbench_generate --measure DIR [--measure-against DIR2] [--plot OUT.svg]\n"
+    "                          [--table OUT.md]\n"
+    "seeds: training [0, 1000000), validation [1000000, 2000000), test [2000000, 3000000)\n";
+
+std::uint64_t parse_seed(const std::string& text) {
+  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos || text.size() > 19)
+    throw Error("option --seed = '" + text + "': not a non-negative integer");
+  const std::uint64_t seed = std::stoull(text);
+  validate_seed(seed);
+  return seed;
+}
+
+// ---- --measure --------------------------------------------------------------------------------
+
+struct Measured {
+  std::string label;
+  std::vector<SceneStats> stats;
+};
+
+Measured measure_dir(const std::string& dir) {
+  Measured m;
+  m.label = std::filesystem::path(dir).lexically_normal().filename().string();
+  if (m.label.empty()) m.label = dir;
+  for (const Scenario& s : load_scenario_dir(dir)) m.stats.push_back(measure_scene(s));
+  return m;
+}
+
+std::vector<double> field_values(const Measured& m, std::size_t field) {
+  std::vector<double> v;
+  for (const SceneStats& s : m.stats)
+    if (const double x = scene_stat(s, field); std::isfinite(x)) v.push_back(x);
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+double quantile(const std::vector<double>& sorted, double q) {
+  if (sorted.empty()) return std::nan("");
+  const double pos = q * static_cast<double>(sorted.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(sorted.size() - 1, lo + 1);
+  return sorted[lo] + (pos - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
+}
+
+std::string fixed(double v, int digits) {
+  if (!std::isfinite(v)) return "-";
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(digits) << v;
+  return out.str();
+}
+
+std::string measure_table(const std::vector<Measured>& sets) {
+  std::ostringstream out;
+  out << "| measure | set | scenes measured | min | q25 | median | q75 | max |\n"
+      << "|---|---|---|---|---|---|---|---|\n";
+  const auto& names = scene_stat_names();
+  for (std::size_t f = 0; f < names.size(); ++f) {
+    for (const Measured& m : sets) {
+      const std::vector<double> v = field_values(m, f);
+      const int d = names[f] == "points" ? 0 : 2;
+      out << "| " << names[f] << " | " << m.label << " | " << v.size() << "/" << m.stats.size()
+          << " | " << fixed(quantile(v, 0.0), d) << " | " << fixed(quantile(v, 0.25), d) << " | "
+          << fixed(quantile(v, 0.5), d) << " | " << fixed(quantile(v, 0.75), d) << " | "
+          << fixed(quantile(v, 1.0), d) << " |\n";
+    }
+  }
+  return out.str();
+}
+
+//! One panel per measure: each set's quantile function (value over the fraction of scenes), side
+//! by side; panels are nested SVGs on a grid.
+std::string measure_plot(const std::vector<Measured>& sets) {
+  const auto& names = scene_stat_names();
+  const int columns = 2;
+  const double w = 520.0, h = 300.0;
+  const int rows = static_cast<int>((names.size() + columns - 1) / columns);
+  std::ostringstream out;
+  out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << columns * w << "\" height=\""
+      << rows * h << "\" viewBox=\"0 0 " << columns * w << " " << rows * h << "\">\n"
+      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  const int samples = 101;
+  for (std::size_t f = 0; f < names.size(); ++f) {
+    render::LinePlot plot;
+    plot.title = names[f] + " (quantiles over scenes)";
+    plot.x_label = "fraction of scenes";
+    plot.y_label = names[f];
+    plot.width_px = w;
+    plot.height_px = h;
+    for (int i = 0; i < samples; ++i) plot.x.push_back(static_cast<double>(i) / (samples - 1));
+    for (std::size_t k = 0; k < sets.size(); ++k) {
+      const std::vector<double> v = field_values(sets[k], f);
+      render::LineSeries series;
+      series.name = sets[k].label + " (" + std::to_string(v.size()) + ")";
+      series.dashed = k > 0;
+      for (const double x : plot.x) series.y.push_back(quantile(v, x));
+      plot.series.push_back(std::move(series));
+    }
+    std::string panel = render::line_plot_svg(plot);
+    if (const auto p = panel.find("<svg"); p != std::string::npos) panel = panel.substr(p);
+    const double x0 = static_cast<double>(f % columns) * w;
+    const double y0 = static_cast<double>(f / columns) * h;
+    // Place the panel by giving the nested <svg> an x/y.
+    panel.insert(4, " x=\"" + fixed(x0, 0) + "\" y=\"" + fixed(y0, 0) + "\"");
+    out << panel << "\n";
+  }
+  out << "</svg>\n";
+  return out.str();
+}
+
+int measure_main(const cli::Args& args) {
+  std::vector<Measured> sets {measure_dir(*args.get("measure"))};
+  if (const auto other = args.get("measure-against")) sets.push_back(measure_dir(*other));
+  const std::string table = measure_table(sets);
+  std::cout << table;
+  if (const auto file = args.get("table")) io::write_file_atomically(*file, table);
+  if (const auto file = args.get("plot")) io::write_file_atomically(*file, measure_plot(sets));
+  return 0;
+}
+
+// ---- generation ---------------------------------------------------------------------------------
+
+int body(int argc, char** argv) {
+  const cli::Args args(argc, argv,
+                       {"family", "level", "n", "seed", "out", "threads", "config", "measure",
+                        "measure-against", "plot", "table"},
+                       {"no-check", "print-config", "verbose"});
+  if (args.help()) {
+    std::cout << kUsage;
+    return 0;
+  }
+  cli::setup_logging(args.has("verbose"));
+  if (args.has("measure")) return measure_main(args);
+  const GeneratorConfig config = args.has("config") ? load_generator_config(*args.get("config"))
+                                                    : default_generator_config();
+  if (args.has("print-config")) {
+    std::cout << generator_config_to_string(config);
+    return 0;
+  }
+  for (const char* required : {"family", "n", "seed", "out"})
+    if (!args.has(required))
+      throw Error(std::string("option --") + required + " is required\n" + kUsage);
+  SetRequest request;
+  request.family = family_from_string(*args.get("family"));
+  request.level = args.get_or("level", "");
+  request.seed = parse_seed(*args.get("seed"));
+  const long n = args.get_int("n", 0);
+  if (n < 1 || n > 1'000'000) throw Error("option --n = " + std::to_string(n) + ": must be in [1, 1000000]");
+  request.n = static_cast<int>(n);
+  const long threads = args.get_int("threads", 1);
+  if (threads < 1 || threads > 256)
+    throw Error("option --threads = " + std::to_string(threads) + ": must be in [1, 256]");
+  request.threads = static_cast<int>(threads);
+  request.check_solvable = !args.has("no-check");
+  const std::filesystem::path out = *args.get("out");
+  (void)config.level(request.family, request.level);  // an unknown level fails before any work
+
+  const SetResult result = generate_set(config, request);
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec) throw Error(out.string() + ": cannot create the output folder: " + ec.message());
+  for (const Scenario& scene : result.scenes) save_scenario(scene, out / (scene.name + ".json"));
+  const std::string level = config.level_name(request.family, request.level);
+  std::cout << "wrote " << result.scenes.size() << " scenes (" << to_string(request.family) << "/"
+            << level << ", seed " << request.seed << ", " << seed_purpose(request.seed)
+            << " range) to " << out.string() << "\n"
+            << "candidates " << result.candidates << ", discarded " << result.discarded << " ("
+            << fixed(100.0 * result.discarded / std::max(1, result.candidates), 1)
+            << " %), generate " << fixed(result.generate_s, 3) << " s, check "
+            << fixed(result.check_s, 3) << " s\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return parkbench::cli::run_main(body, argc, argv); }

@@ -1,0 +1,215 @@
+// The scene generator: determinism, loadable and solvable scenes of every family and level,
+// the ParkBench round trip, and bad requests.
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "parkbench/collision.hpp"
+#include "parkbench/error.hpp"
+#include "parkbench/footprint.hpp"
+#include "parkbench/generator/generator_config.hpp"
+#include "parkbench/generator/scene_generator.hpp"
+#include "parkbench/generator/solvability.hpp"
+#include "parkbench/scenario_io.hpp"
+#include "test_support.hpp"
+
+using namespace parkbench;
+using namespace parkbench::generator;
+using Catch::Matchers::Contains;
+
+namespace {
+
+const Family kFamilies[] = {Family::RearIn, Family::HeadIn, Family::Parallel, Family::Angled};
+
+std::filesystem::path temp_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("parkbench_test_generator_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+void require_same_points(const std::vector<Point2>& a, const std::vector<Point2>& b) {
+  REQUIRE(a.size() == b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    REQUIRE(a[i].x == b[i].x);
+    REQUIRE(a[i].y == b[i].y);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("generate_scene is a function of (config, family, level, seed, index)", "[generator]") {
+  const GeneratorConfig config = default_generator_config();
+  for (const Family f : kFamilies) {
+    const std::string a = scenario_to_json(generate_scene(config, f, "medium", 17, 3));
+    CHECK(a == scenario_to_json(generate_scene(config, f, "medium", 17, 3)));
+    CHECK(a == scenario_to_json(generate_scene(config, f, "", 17, 3)));  // default level
+    CHECK(a != scenario_to_json(generate_scene(config, f, "medium", 17, 4)));
+    CHECK(a != scenario_to_json(generate_scene(config, f, "medium", 18, 3)));
+    CHECK(a != scenario_to_json(generate_scene(config, f, "hard", 17, 3)));
+  }
+  CHECK(generate_scene(config, Family::Angled, "easy", 2'000'000, 12).name == "angled_easy_2000000_12");
+}
+
+TEST_CASE("generate_set gives the same files for 1 and 3 threads", "[generator]") {
+  const GeneratorConfig config = default_generator_config();
+  SetRequest request;
+  request.family = Family::RearIn;
+  request.seed = 1'000'123;
+  request.n = 6;
+  request.check_solvable = true;
+  request.threads = 1;
+  const SetResult one = generate_set(config, request);
+  request.threads = 3;
+  const SetResult three = generate_set(config, request);
+  REQUIRE(one.scenes.size() == 6);
+  REQUIRE(three.scenes.size() == 6);
+  CHECK(one.candidates == three.candidates);
+  CHECK(one.discarded == three.discarded);
+  CHECK(one.candidates == one.discarded + 6);
+  for (std::size_t i = 0; i < 6; ++i)
+    CHECK(scenario_to_json(one.scenes[i]) == scenario_to_json(three.scenes[i]));
+}
+
+TEST_CASE("every family and level emits loadable, collision-free-start, solvable scenes",
+          "[generator]") {
+  const GeneratorConfig config = default_generator_config();
+  const auto dir = temp_dir("families");
+  for (const Family f : kFamilies) {
+    for (const auto& [level, unused] : config.family(f).levels) {
+      (void)unused;
+      SetRequest request;
+      request.family = f;
+      request.level = level;
+      request.seed = 42;
+      request.n = 1;
+      request.threads = 1;
+      const SetResult set = generate_set(config, request);
+      INFO(to_string(f) << "/" << level << ": " << set.candidates << " candidates, "
+                        << set.discarded << " discarded");
+      REQUIRE(set.scenes.size() == 1);
+      CHECK(set.candidates == set.discarded + 1);
+      for (const Scenario& scene : set.scenes) {
+        INFO(scene.name);
+        const auto file = dir / (scene.name + ".json");
+        save_scenario(scene, file);
+        const Scenario loaded = load_scenario(file);
+        CHECK(loaded.dropped_outliers == 0);
+        const CollisionChecker checker(loaded, config.vehicle);
+        CHECK_FALSE(checker.collides(loaded.start));
+        CHECK_FALSE(checker.collides(loaded.target));
+        // Enough obstacles to be a car park, not an empty field.
+        CHECK(loaded.obstacle_points.size() > 100);
+        CHECK(check_solvable(loaded, config).solved);
+      }
+    }
+  }
+}
+
+TEST_CASE("save_scenario and load_scenario round-trip a generated scene unchanged", "[generator]") {
+  const GeneratorConfig config = default_generator_config();
+  const auto dir = temp_dir("roundtrip");
+  for (const Family f : kFamilies) {
+    for (std::size_t index = 0; index < 8; ++index) {
+      const Scenario scene = generate_scene(config, f, "hard", 7, index);
+      INFO(scene.name);
+      const auto file = dir / (scene.name + ".json");
+      save_scenario(scene, file);
+      const Scenario loaded = load_scenario(file);
+      CHECK(loaded.name == scene.name);
+      CHECK(loaded.start.x == scene.start.x);
+      CHECK(loaded.start.y == scene.start.y);
+      CHECK(loaded.start.heading_rad == scene.start.heading_rad);
+      CHECK(loaded.target.x == scene.target.x);
+      CHECK(loaded.target.y == scene.target.y);
+      CHECK(loaded.target.heading_rad == scene.target.heading_rad);
+      CHECK(loaded.dropped_outliers == 0);
+      REQUIRE(loaded.obstacles.size() == scene.obstacles.size());
+      for (std::size_t k = 0; k < scene.obstacles.size(); ++k)
+        require_same_points(loaded.obstacles[k].nodes, scene.obstacles[k].nodes);
+      require_same_points(loaded.obstacle_points, scene.obstacle_points);
+      CHECK(scenario_to_json(loaded) == scenario_to_json(scene));
+    }
+  }
+}
+
+TEST_CASE("the start lies in the aisle, heading along it", "[generator]") {
+  const GeneratorConfig config = default_generator_config();
+  for (const Family f : kFamilies) {
+    int forward = 0, backward = 0;
+    for (std::size_t index = 0; index < 40; ++index) {
+      const Scenario s = generate_scene(config, f, "medium", 3, index);
+      const double change = std::abs(angle_diff(s.start.heading_rad, s.target.heading_rad));
+      if (f == Family::Parallel) {
+        CHECK(change < deg_to_rad(12.0));  // parallel: start and target along the aisle
+      } else if (f == Family::Angled) {
+        CHECK(change > deg_to_rad(30.0));
+        CHECK(change < deg_to_rad(90.0));
+      } else {
+        CHECK(std::abs(change - kPi / 2) < deg_to_rad(12.0));
+      }
+      // Both directions of travel occur: the target lies left or right of the start heading.
+      const double dx = s.target.x - s.start.x, dy = s.target.y - s.start.y;
+      const double side = std::cos(s.start.heading_rad) * dy - std::sin(s.start.heading_rad) * dx;
+      (side > 0 ? forward : backward) += 1;
+    }
+    INFO(to_string(f));
+    CHECK(forward > 5);
+    CHECK(backward > 5);
+  }
+}
+
+TEST_CASE("bad set requests are errors", "[generator]") {
+  const GeneratorConfig config = default_generator_config();
+  SetRequest request;
+  request.check_solvable = false;
+  SECTION("unknown level") {
+    request.level = "extreme";
+    REQUIRE_THROWS_WITH(generate_set(config, request),
+                        Contains("unknown level 'extreme'") && Contains("easy, hard, medium"));
+    REQUIRE_THROWS_WITH(generate_scene(config, Family::Parallel, "extreme", 0, 0),
+                        Contains("unknown level 'extreme' of family parallel"));
+  }
+  SECTION("n < 1") {
+    request.n = 0;
+    REQUIRE_THROWS_WITH(generate_set(config, request), Contains("n = 0"));
+  }
+  SECTION("threads < 1") {
+    request.threads = 0;
+    REQUIRE_THROWS_WITH(generate_set(config, request), Contains("threads = 0"));
+  }
+  SECTION("seed outside the reserved ranges") {
+    request.seed = kSeedEnd + 5;
+    REQUIRE_THROWS_WITH(generate_set(config, request), Contains("seed 3000005"));
+  }
+  SECTION("an invalid config") {
+    GeneratorConfig bad = config;
+    bad.rear_in.levels["medium"].slot_width_m = {2.0, 2.2};
+    REQUIRE_THROWS_WITH(generate_set(bad, request), Contains("slot narrower than the car"));
+  }
+}
+
+TEST_CASE("parkbench_generate writes a set and rejects bad input with exit code 1", "[generator][cli]") {
+  const auto tool = test::bin_dir() / "parkbench_generate";
+  if (!std::filesystem::exists(tool)) {
+    WARN("parkbench_generate not built; skipped");
+    return;
+  }
+  const auto dir = temp_dir("cli");
+  auto run = [&](const std::string& args) {
+    const std::string command = tool.string() + " " + args + " > " + (dir / "log.txt").string() + " 2>&1";
+    const int status = std::system(command.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  CHECK(run("--family parallel --level easy --n 2 --seed 5 --no-check --threads 2 --out " +
+            (dir / "set").string()) == 0);
+  CHECK(test::json_files(dir / "set").size() == 2);
+  CHECK(run("--family head_in --n 2 --seed 3000000 --out " + (dir / "bad").string()) == 1);
+  CHECK(run("--family diagonal --n 2 --seed 5 --out " + (dir / "bad").string()) == 1);
+  CHECK(run("--family rear_in --level extreme --n 2 --seed 5 --out " + (dir / "bad").string()) == 1);
+  CHECK(run("--family rear_in --n 0 --seed 5 --out " + (dir / "bad").string()) == 1);
+  CHECK(run("--family rear_in --n 2 --seed 5 --config /nonexistent.json --out " + (dir / "bad").string()) == 1);
+  CHECK_FALSE(std::filesystem::exists(dir / "bad"));
+}
