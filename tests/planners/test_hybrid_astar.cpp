@@ -103,6 +103,32 @@ TEST_CASE("Hybrid A* detours around a wall", "[hybrid_astar]") {
   CHECK(max_offset > 1.5);
 }
 
+TEST_CASE("Hybrid A* stops at its expansion budget", "[hybrid_astar]") {
+  // Walled in: the unlimited search exhausts its open list; a budget stops it earlier.
+  Scenario s = open_space({15.0, 0.0, 0.0});
+  add_wall(s, {-2.0, -1.5}, {5.0, -1.5});
+  add_wall(s, {5.0, -1.5}, {5.0, 1.5});
+  add_wall(s, {5.0, 1.5}, {-2.0, 1.5});
+  add_wall(s, {-2.0, 1.5}, {-2.0, -1.5});
+  HybridAStarConfig config;
+  HybridAStar unlimited(config);
+  REQUIRE(unlimited.plan(s, {}).status == PlanStatus::NoPath);
+  const std::size_t exhausted = unlimited.last_stats().expansions;
+  REQUIRE(exhausted > 4);
+  config.max_expansions = static_cast<int>(exhausted / 2);
+  HybridAStar capped(config);
+  const PlanResult r = capped.plan(s, {});
+  CHECK(r.status == PlanStatus::NoPath);
+  CHECK_THAT(r.message, Catch::Matchers::Contains("expansion budget"));
+  CHECK(capped.last_stats().expansions == exhausted / 2);
+  // A budget of one expansion still finds the direct shot in open space.
+  config.max_expansions = 1;
+  HybridAStar one(config);
+  CHECK(one.plan(open_space({10.0, 0.0, 0.0}), {}).status == PlanStatus::Success);
+  config.max_expansions = -1;
+  CHECK_THROWS_WITH(HybridAStar(config), Catch::Matchers::Contains("max_expansions"));
+}
+
 TEST_CASE("Hybrid A* reports NoPath when the car is walled in", "[hybrid_astar]") {
   Scenario s = open_space({15.0, 0.0, 0.0});
   add_wall(s, {-2.0, -1.5}, {5.0, -1.5});
