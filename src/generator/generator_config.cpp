@@ -130,10 +130,10 @@ LevelConfig head_in_medium() {
   LevelConfig c = rear_in_medium();
   // Driving in forwards swings the front out wide: a head-in car needs more aisle than a
   // reversing one, and the driver starts before the slot.
-  c.slot_width_m = {2.3, 2.8};
-  c.aisle_width_m = {5.0, 7.5};
-  c.start_along_m = {-7.0, -2.0};
-  c.start_lane = {0.4, 0.7};
+  c.slot_width_m = {2.4, 2.9};
+  c.aisle_width_m = {5.5, 8.0};
+  c.start_along_m = {-9.0, -3.0};
+  c.start_lane = {0.5, 0.8};
   return c;
 }
 
