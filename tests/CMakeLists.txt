@@ -6,6 +6,7 @@ add_library(parkbench_test_main STATIC main.cpp)
 target_link_libraries(parkbench_test_main PUBLIC Catch2::Catch2 PRIVATE parkbench_warnings)
 target_compile_definitions(parkbench_test_main PUBLIC
   PARKBENCH_TEST_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared/parkbench/rear_in"
+  PARKBENCH_TEST_TPCAP_DIR="${PROJECT_SOURCE_DIR}/../shared/tpcap"
   PARKBENCH_TEST_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios"
   PARKBENCH_TEST_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
 target_include_directories(parkbench_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -17,6 +17,11 @@ inline std::filesystem::path shared_dir() {
   if (const char* env = std::getenv("PARKBENCH_DATA"); env && *env) return env;
   return PARKBENCH_TEST_SHARED_DIR;
 }
+//! The TPCAP cases: $PARKBENCH_TPCAP_DATA if set, else ../shared/tpcap.
+inline std::filesystem::path tpcap_dir() {
+  if (const char* env = std::getenv("PARKBENCH_TPCAP_DATA"); env && *env) return env;
+  return PARKBENCH_TEST_TPCAP_DIR;
+}
 inline std::filesystem::path bundled_dir() { return PARKBENCH_TEST_SCENARIO_DIR; }
 inline std::filesystem::path bin_dir() { return PARKBENCH_TEST_BIN_DIR; }
 

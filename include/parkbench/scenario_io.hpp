@@ -22,9 +22,11 @@ struct LoaderConfig {
 //! Parses one ParkBench JSON document. `source` names the file in error messages.
 Scenario parse_scenario(const std::string& json_text, const std::string& source,
                         const LoaderConfig& config = {});
-//! Loads one file; throws parkbench::Error naming the file and JSON path on any bad input.
+//! Loads one file by its extension: *.csv as a TPCAP case (io/tpcap_io.hpp), anything else
+//! as ParkBench JSON; throws parkbench::Error naming the file and the field on any bad input.
 Scenario load_scenario(const std::filesystem::path& file, const LoaderConfig& config = {});
-//! Loads every *.json of a folder, sorted by file name. Throws if the folder has none.
+//! Loads every *.json (ParkBench) and *.csv (TPCAP) of a folder, sorted by file name. Throws
+//! if the folder has none.
 std::vector<Scenario> load_scenario_dir(const std::filesystem::path& dir,
                                         const LoaderConfig& config = {});
 //! Writes a scenario back in ParkBench format (atomically: temp file + rename).
@@ -35,5 +37,12 @@ std::string scenario_to_json(const Scenario& scenario);
 //! Where scenarios are read from by default: $PARKBENCH_DATA if set, else
 //! ../shared/parkbench/rear_in (relative to the working directory) if it exists, else `fallback`.
 std::filesystem::path default_scenario_dir(const std::filesystem::path& fallback = "scenarios");
+
+namespace detail {
+//! The last step of every loader: points interpolated along the polylines, then (when
+//! config.clear_target_footprint) the target footprint cleared of points and polyline parts.
+//! Returns how many polylines were cut.
+std::size_t interpolate_and_clear(Scenario& scenario, const LoaderConfig& config);
+}  // namespace detail
 
 }  // namespace parkbench

@@ -1,5 +1,8 @@
 #pragma once
 // Vehicle geometry and steering limit, paper appendix B (Table "bicycle_params").
+#include <string>
+#include <vector>
+
 #include "parkbench/pose.hpp"
 
 namespace parkbench {
@@ -21,6 +24,18 @@ struct VehicleParams {
   double min_turning_radius() const;
   //! Throws parkbench::Error naming the first bad field.
   void validate() const;
+
+  //! The ParkBench car of the paper (the defaults above); preset name "parkbench".
+  static VehicleParams parkbench() { return {}; }
+  //! The TPCAP 2022 car (shared/tpcap/README.md, from the competition's demos): wheelbase
+  //! 2.8 m, overhangs 0.929 m behind the rear axle and 0.96 m ahead of the front axle, width
+  //! 1.942 m, |steer| <= 0.75 rad; a plain rectangle, as the competition checks it (no corner
+  //! crop). Preset name "tpcap".
+  static VehicleParams tpcap();
+  //! A preset by name; throws parkbench::Error naming the unknown name and the known ones.
+  static VehicleParams preset(const std::string& name);
+  //! The preset names, in a fixed order.
+  static std::vector<std::string> preset_names();
 };
 
 //! Geometric centre of the footprint in the world frame for a rear-axle pose.

@@ -14,8 +14,19 @@ void to_json(json& j, const VehicleParams& v) {
             {"crop_l", v.crop_l},               {"crop_w", v.crop_w}};
 }
 
+//! Reading also accepts "preset": a name of VehicleParams::preset(), applied before the other
+//! keys ({"preset": "tpcap", "max_steer_deg": 40} is the TPCAP car with a wider lock).
 void from_json(const json& j, VehicleParams& v) {
   detail::ConfigReader r(j, "VehicleParams");
+  std::string preset;
+  r.read("preset", preset);
+  if (!preset.empty()) {
+    try {
+      v = VehicleParams::preset(preset);
+    } catch (const Error& e) {
+      throw Error("config key 'preset' (VehicleParams): " + std::string(e.what()).substr(12));
+    }
+  }
   r.read("wheelbase", v.wheelbase);
   r.read("width", v.width);
   r.read("length", v.length);

@@ -3,6 +3,7 @@
 #include "parkbench/scenario_io.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 
@@ -13,6 +14,7 @@
 #include "parkbench/error.hpp"
 #include "parkbench/footprint.hpp"
 #include "parkbench/io/atomic_file.hpp"
+#include "parkbench/io/tpcap_io.hpp"
 
 namespace parkbench {
 namespace {
@@ -184,27 +186,42 @@ Scenario parse_scenario(const std::string& json_text, const std::string& source,
     spdlog::warn("{}: dropped {} obstacle node(s) farther than {} m from start and target", source,
                  scenario.dropped_outliers, config.outlier_radius_m);
 
-  // Points from the uncut polylines, then clearing, as the reference loader does.
-  for (const Polyline& line : scenario.obstacles)
-    detail::interpolate_polyline(line, config.point_spacing_m, scenario.obstacle_points);
-  if (config.clear_target_footprint) {
-    const Footprint footprint(config.vehicle);
-    const detail::ConvexRegion region(footprint.vertices_at(target), kClearMargin_m);
-    auto& points = scenario.obstacle_points;
-    points.erase(std::remove_if(points.begin(), points.end(),
-                                [&](const Point2& p) { return region.contains(p); }),
-                 points.end());
-    const std::size_t cut = detail::cut_polylines(scenario.obstacles, region);
-    if (cut > 0) spdlog::debug("{}: cut {} polyline(s) out of the target footprint", source, cut);
-  }
+  const std::size_t cut = detail::interpolate_and_clear(scenario, config);
+  if (cut > 0) spdlog::debug("{}: cut {} polyline(s) out of the target footprint", source, cut);
   if (scenario.obstacles.empty() && scenario.obstacle_points.empty())
     objects.fail("no obstacles left after loading (empty list, or all dropped as outliers)");
   return scenario;
 }
 
+namespace detail {
+std::size_t interpolate_and_clear(Scenario& scenario, const LoaderConfig& config) {
+  // Points from the uncut polylines, then clearing, as the reference loader does.
+  for (const Polyline& line : scenario.obstacles)
+    interpolate_polyline(line, config.point_spacing_m, scenario.obstacle_points);
+  if (!config.clear_target_footprint) return 0;
+  const Footprint footprint(config.vehicle);
+  const ConvexRegion region(footprint.vertices_at(scenario.target), kClearMargin_m);
+  auto& points = scenario.obstacle_points;
+  points.erase(std::remove_if(points.begin(), points.end(),
+                              [&](const Point2& p) { return region.contains(p); }),
+               points.end());
+  return cut_polylines(scenario.obstacles, region);
+}
+}  // namespace detail
+
+namespace {
+bool is_tpcap_file(const std::filesystem::path& file) {
+  std::string ext = file.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext == ".csv";
+}
+}  // namespace
+
 Scenario load_scenario(const std::filesystem::path& file, const LoaderConfig& config) {
   if (!std::filesystem::is_regular_file(file))
     throw Error(file.string() + ": no such scenario file");
+  if (is_tpcap_file(file)) return io::load_tpcap(file, config);
   return parse_scenario(io::read_file(file), file.string(), config);
 }
 
@@ -213,9 +230,12 @@ std::vector<Scenario> load_scenario_dir(const std::filesystem::path& dir,
   if (!std::filesystem::is_directory(dir)) throw Error(dir.string() + ": no such scenario folder");
   std::vector<std::filesystem::path> files;
   for (const auto& entry : std::filesystem::directory_iterator(dir))
-    if (entry.is_regular_file() && entry.path().extension() == ".json")
+    if (entry.is_regular_file() &&
+        (entry.path().extension() == ".json" || is_tpcap_file(entry.path())))
       files.push_back(entry.path());
-  if (files.empty()) throw Error(dir.string() + ": folder holds no *.json scenario files");
+  if (files.empty())
+    throw Error(dir.string() +
+                ": folder holds no *.json (ParkBench) or *.csv (TPCAP) scenario files");
   std::sort(files.begin(), files.end());
   std::vector<Scenario> scenarios;
   scenarios.reserve(files.size());

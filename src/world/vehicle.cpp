@@ -36,6 +36,29 @@ void VehicleParams::validate() const {
           "must be >= 0 and below width / 2");
 }
 
+VehicleParams VehicleParams::tpcap() {
+  VehicleParams v;
+  v.wheelbase = 2.8;
+  v.width = 1.942;
+  v.rear_overhang = 0.929;
+  v.front_overhang = 2.8 + 0.96;  // measured from the rear axle, as in ParkBench
+  v.length = v.rear_overhang + v.front_overhang;  // 4.689 m
+  v.max_steer_rad = 0.75;
+  v.crop_l = 0.0;
+  v.crop_w = 0.0;
+  return v;
+}
+
+std::vector<std::string> VehicleParams::preset_names() { return {"parkbench", "tpcap"}; }
+
+VehicleParams VehicleParams::preset(const std::string& name) {
+  if (name == "parkbench") return parkbench();
+  if (name == "tpcap") return tpcap();
+  std::string known;
+  for (const std::string& n : preset_names()) known += (known.empty() ? "" : ", ") + n;
+  throw Error("unknown vehicle preset '" + name + "' (known: " + known + ")");
+}
+
 void ActionSet::validate() const {
   require_positive("ActionSet", "dt_s", dt_s);
   for (const Primitive& p : primitives) {
