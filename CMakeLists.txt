@@ -75,6 +75,9 @@ parkbench_add_module(render parkbench_world_lib parkbench_io_lib)
 parkbench_add_module(config parkbench_io_lib parkbench_env_lib parkbench_rl_lib parkbench_planners_lib)
 parkbench_add_module(eval parkbench_config_lib parkbench_planners_lib parkbench_render_lib parkbench_io_lib spdlog::spdlog)
 parkbench_add_module(generator parkbench_eval_lib parkbench_config_lib parkbench_planners_lib parkbench_io_lib)
+# Evaluation suites (include/parkbench/eval/suite.hpp): above eval and the generator, whose
+# solvability check itself uses eval.
+parkbench_add_module(suite parkbench_eval_lib parkbench_generator_lib parkbench_config_lib)
 
 add_library(parkbench INTERFACE)
 target_link_libraries(parkbench INTERFACE ${PARKBENCH_MODULES})
@@ -101,6 +104,7 @@ endif()
 # Install and package config, so that another project can find_package(parkbench).
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/parkbench DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY configs/suites/ DESTINATION ${CMAKE_INSTALL_DATADIR}/parkbench/suites)
 install(TARGETS parkbench ${PARKBENCH_MODULES} parkbench_warnings EXPORT parkbench-targets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -110,13 +110,15 @@ EvalReport load_report_summary(const std::filesystem::path& file) {
   return r;
 }
 
-std::string format_table(const std::vector<TableRow>& rows) {
+std::string format_table(const std::vector<TableRow>& rows, const std::string& first_column) {
   bool columns = false;
   for (const TableRow& r : rows) columns = columns || !r.cl.empty() || !r.chunking.empty();
-  std::string out = columns ? "| Method | CL | Chunking | Succ. (%) | Time (s) | Dist. (m) | Pivots |\n"
-                              "|---|:-:|:-:|---:|---:|---:|---:|\n"
-                            : "| Method | Succ. (%) | Time (s) | Dist. (m) | Pivots |\n"
-                              "|---|---:|---:|---:|---:|\n";
+  std::string out =
+      "| " + first_column +
+      (columns ? " | CL | Chunking | Succ. (%) | Time (s) | Dist. (m) | Pivots |\n"
+                 "|---|:-:|:-:|---:|---:|---:|---:|\n"
+               : " | Succ. (%) | Time (s) | Dist. (m) | Pivots |\n"
+                 "|---|---:|---:|---:|---:|\n");
   char line[512];
   for (const TableRow& r : rows) {
     const Summary& s = r.summary;

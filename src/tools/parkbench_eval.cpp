@@ -15,6 +15,7 @@
 #include "parkbench/error.hpp"
 #include "parkbench/eval/evaluation.hpp"
 #include "parkbench/eval/report.hpp"
+#include "parkbench/eval/suite.hpp"
 #include "parkbench/io/config_json.hpp"
 #include "parkbench/curriculum.hpp"
 #include "parkbench/env.hpp"
@@ -73,6 +74,10 @@ robustness (the planner sees a perturbed scene; success is judged in the true on
   --keep-points F      the planner sees each obstacle point with probability F
   --seed S             seed of the spawns and first perturbation seed (default 1)
   --repeat N           evaluate N seeds (S, S+1, ...) and pool their cases (default 1)
+  --suite NAME|FILE    evaluate on every set of a suite (docs/suite.md) and print a row per
+                       set; NAME is looked up as configs/suites/NAME.json (working directory,
+                       source tree, install share dir), e.g. --suite generalisation. Takes
+                       --threads, --time-budget, --json, --label and the robustness options
   --list-planners      print the known planners and exit
   --verbose            debug logging
 )";
@@ -132,12 +137,81 @@ Columns policy_columns(const std::string& file) {
   return out;
 }
 
+//! Where `--suite NAME` looks for NAME.json: the working directory's configs/suites, then the
+//! source tree's and the install prefix's (both fixed at build time), then share/ next to the
+//! executable (a relocated install).
+std::vector<fs::path> suite_search_dirs() {
+  std::vector<fs::path> dirs {fs::path("configs") / "suites", PARKBENCH_SOURCE_SUITE_DIR,
+                              PARKBENCH_INSTALL_SUITE_DIR};
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) dirs.push_back(exe.parent_path().parent_path() / "share" / "parkbench" / "suites");
+  return dirs;
+}
+
+//! parkbench_eval --suite: one planner on every set of the suite, a table row per set.
+int run_suite(const parkbench::cli::Args& args, const std::string& suite_arg,
+              const std::string& planner_name, const json& config,
+              const parkbench::eval::EvalOptions& options) {
+  for (const char* option : {"scenarios", "only", "spawn-stage", "spawns", "repeat", "csv",
+                             "svg-dir", "cl", "chunking"})
+    if (args.has(option))
+      throw parkbench::Error(std::string("--suite: --") + option +
+                             " does not apply to a suite (its sets come from the suite file)");
+  const fs::path file = parkbench::eval::find_suite(suite_arg, suite_search_dirs());
+  const parkbench::eval::Suite suite = parkbench::eval::load_suite(file);
+  spdlog::info("suite {} ({}): {} sets", suite.name, file.string(), suite.sets.size());
+  const std::vector<parkbench::eval::LoadedSet> sets =
+      parkbench::eval::load_suite_sets(suite, options.threads);
+  std::size_t total = 0;
+  for (const auto& s : sets) total += s.scenarios.size();
+  spdlog::info("{}: {} cases in {} sets, {} thread(s), budget {} s", planner_name, total,
+               sets.size(), options.threads, options.plan.time_budget_s);
+
+  parkbench::cli::Progress progress(planner_name, total);
+  std::size_t finished = 0, successes = 0;
+  parkbench::eval::SuiteReport report = parkbench::eval::run_suite(
+      suite.name, sets, [&] { return parkbench::make_planner(planner_name, config); }, options,
+      [&](const std::string& set, std::size_t, std::size_t, const parkbench::eval::CaseResult& c) {
+        if (c.metrics.success) ++successes;
+        spdlog::debug("{}/{}: {} ({:.3f} s) {}", set, c.scenario,
+                      parkbench::to_string(c.metrics.status), c.metrics.time_s, c.plan.message);
+        ++finished;
+        progress.update(finished, set + ", success " + std::to_string(successes) + "/" +
+                                      std::to_string(finished));
+      });
+  progress.finish("success " + std::to_string(successes) + "/" + std::to_string(total));
+  std::string label = args.get_or("label", planner_name);
+  if (!args.has("label") && args.has("preset")) label += " (" + *args.get("preset") + ")";
+  report.label = label;
+  if (const auto out = args.get("json")) parkbench::eval::save_suite_report_json(report, *out);
+
+  std::cout << label << " on suite " << suite.name << ":\n\n"
+            << parkbench::eval::format_suite_table(report);
+  for (const auto& s : report.sets) {
+    if (s.skipped || s.report.summary.successes == s.report.summary.n) continue;
+    const std::size_t failed = s.report.summary.n - s.report.summary.successes;
+    std::cout << "\n" << s.name << ": failed " << failed << ":";
+    std::size_t shown = 0;  // the first few; --json has every case
+    for (const auto& c : s.report.cases) {
+      if (c.metrics.success) continue;
+      if (++shown > 12) {
+        std::cout << " ... (--json lists all)";
+        break;
+      }
+      std::cout << ' ' << c.scenario << " (" << parkbench::to_string(c.metrics.status) << ")";
+    }
+  }
+  std::cout << '\n';
+  return 0;
+}
+
 int run(int argc, char** argv) {
   const parkbench::cli::Args args(
       argc, argv,
       {"planner", "config", "preset", "set", "scenarios", "only", "threads", "time-budget", "csv",
        "json", "svg-dir", "label", "policy", "perturb-start", "point-noise", "keep-points", "seed",
-       "repeat", "cl", "chunking", "spawn-stage", "spawns"},
+       "repeat", "cl", "chunking", "spawn-stage", "spawns", "suite"},
       {"list-planners", "verbose"});
   if (args.help()) {
     std::cout << kUsage;
@@ -194,6 +268,9 @@ int run(int argc, char** argv) {
   if (repeats > 1 && !perturbation.active())
     throw parkbench::Error("--repeat: without a perturbation every repeat is the same run");
   options.validate();
+
+  if (const auto suite = args.get("suite"))
+    return run_suite(args, *suite, planner_name, config, options);
 
   const fs::path dir =
       args.has("scenarios") ? fs::path(*args.get("scenarios")) : parkbench::default_scenario_dir();

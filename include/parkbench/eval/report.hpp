@@ -32,7 +32,8 @@ struct TableRow {
 //! A Markdown table in the paper's layout (Method | [CL | Chunking |] Succ. (%) | Time (s) |
 //! Dist. (m) | Pivots): success in percent with one decimal, time with two decimals (four below
 //! 0.1 s, so milliseconds stay visible), distance and pivots with one; "-" for the means of a
-//! row with cases but no success.
-std::string format_table(const std::vector<TableRow>& rows);
+//! row with cases but no success. `first_column` heads the first column (a suite's "Set").
+std::string format_table(const std::vector<TableRow>& rows,
+                         const std::string& first_column = "Method");
 
 }  // namespace parkbench::eval

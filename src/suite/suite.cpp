@@ -1,0 +1,299 @@
+// Evaluation suites: parsing the suite file, loading or generating its sets, running one
+// planner on all of them with eval::evaluate(), and the suite's JSON and table.
+#include "parkbench/eval/suite.hpp"
+
+#include <optional>
+#include <set>
+#include <system_error>
+
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "parkbench/error.hpp"
+#include "parkbench/eval/report.hpp"
+#include "parkbench/generator/generator_config.hpp"
+#include "parkbench/io/atomic_file.hpp"
+#include "parkbench/io/config_json.hpp"
+#include "parkbench/scenario_io.hpp"
+
+namespace parkbench::eval {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+constexpr const char* kKeyPrefix = "[parkbench] config key '";
+
+//! "config key 'KEY/inner...'" from an error raised while reading the value of KEY.
+Error nested(const std::string& key, const Error& inner) {
+  const std::string message = inner.what();
+  const std::string prefix = kKeyPrefix;
+  if (message.rfind(prefix, 0) == 0)
+    return Error("config key '" + key + "/" + message.substr(prefix.size()));
+  return Error("config key '" + key + "': " + message.substr(12));
+}
+
+[[noreturn]] void key_error(const std::string& key, const std::string& what) {
+  throw Error("config key '" + key + "': " + what);
+}
+
+//! The "generate" object of a set.
+generator::SetRequest read_request(const json& j) {
+  detail::ConfigReader r(j, "generated set");
+  generator::SetRequest request;
+  std::string family;
+  r.read("family", family);
+  if (family.empty()) key_error("family", "missing (rear_in, head_in, parallel or angled)");
+  try {
+    request.family = generator::family_from_string(family);
+  } catch (const Error& e) {
+    throw nested("family", e);
+  }
+  r.read("level", request.level);
+  const json* seed = r.take("seed");
+  if (!seed) key_error("seed", "missing (a seed of a reserved range, docs/suite.md)");
+  if (!seed->is_number_unsigned())
+    key_error("seed", "expected a non-negative integer, got " + seed->dump());
+  request.seed = seed->get<std::uint64_t>();
+  try {
+    (void)seed_range(request.seed);
+  } catch (const Error& e) {
+    throw nested("seed", e);
+  }
+  if (!j.contains("n")) key_error("n", "missing (scenes in the set)");
+  r.read("n", request.n);
+  if (request.n < 1 || request.n > 100000)
+    key_error("n", std::to_string(request.n) + " is out of range [1, 100000]");
+  r.read("check_solvable", request.check_solvable);
+  r.finish();
+  return request;
+}
+
+SuiteSet read_set(const json& j) {
+  detail::ConfigReader r(j, "suite set");
+  SuiteSet set;
+  r.read("name", set.name);
+  if (set.name.empty()) key_error("name", "missing or empty");
+  r.read("about", set.about);
+  std::string folder;
+  r.read("folder", folder);
+  r.read("optional", set.optional);
+  const json* generate = r.take("generate");
+  r.finish();
+  if (folder.empty() == (generate == nullptr))
+    key_error("folder", "a set has either \"folder\" (a folder of scenario files) or "
+                        "\"generate\" (a generated set), not both nor neither");
+  if (generate) {
+    if (set.optional) key_error("optional", "only a folder set can be optional");
+    set.generated = true;
+    try {
+      set.generate = read_request(*generate);
+    } catch (const Error& e) {
+      throw nested("generate", e);
+    }
+  } else {
+    set.folder = folder;
+  }
+  return set;
+}
+
+std::string describe(const generator::SetRequest& r) {
+  return std::string(generator::to_string(r.family)) + "/" +
+         (r.level.empty() ? "default" : r.level) + " seed " + std::to_string(r.seed) + " (" +
+         to_string(seed_range(r.seed)) + " seeds)";
+}
+
+}  // namespace
+
+const char* to_string(SeedRange range) {
+  switch (range) {
+    case SeedRange::Train: return "train";
+    case SeedRange::Validation: return "validation";
+    case SeedRange::Test: return "test";
+  }
+  return "?";
+}
+
+SeedRange seed_range(std::uint64_t seed) {
+  if (seed >= generator::kTestSeedBegin && seed < generator::kSeedEnd) return SeedRange::Test;
+  if (seed >= generator::kValidationSeedBegin && seed < generator::kTestSeedBegin)
+    return SeedRange::Validation;
+  if (seed < generator::kValidationSeedBegin) return SeedRange::Train;  // kTrainSeedBegin is 0
+  throw Error("seed " + std::to_string(seed) + " lies outside the reserved ranges (train [" +
+              std::to_string(generator::kTrainSeedBegin) + ", " +
+              std::to_string(generator::kValidationSeedBegin) + "), validation [" +
+              std::to_string(generator::kValidationSeedBegin) + ", " +
+              std::to_string(generator::kTestSeedBegin) + "), test [" +
+              std::to_string(generator::kTestSeedBegin) + ", " +
+              std::to_string(generator::kSeedEnd) + "))");
+}
+
+Suite parse_suite(const json& document, const std::string& source) {
+  try {
+    detail::ConfigReader r(document, "suite");
+    Suite suite;
+    suite.source = source;
+    r.read("suite", suite.name);
+    std::string description;
+    r.read("description", description);
+    const json* sets = r.take("sets");
+    r.finish();
+    if (suite.name.empty()) suite.name = fs::path(source).stem().string();
+    if (!sets) key_error("sets", "missing (the list of sets)");
+    if (!sets->is_array() || sets->empty())
+      key_error("sets", "expected a non-empty array of sets, got " + sets->dump().substr(0, 40));
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < sets->size(); ++i) {
+      const std::string key = "sets[" + std::to_string(i) + "]";
+      try {
+        suite.sets.push_back(read_set((*sets)[i]));
+      } catch (const Error& e) {
+        throw nested(key, e);
+      }
+      if (!names.insert(suite.sets.back().name).second)
+        key_error(key + "/name", "'" + suite.sets.back().name + "' names two sets");
+    }
+    return suite;
+  } catch (const Error& e) {
+    throw detail::file_error(source, e);
+  }
+}
+
+Suite load_suite(const fs::path& file) {
+  if (!fs::is_regular_file(file)) throw Error(file.string() + ": no such suite file");
+  return parse_suite(detail::read_json_file(file), file.string());
+}
+
+fs::path find_suite(const std::string& name_or_file, const std::vector<fs::path>& search_dirs) {
+  if (name_or_file.empty()) throw Error("--suite: empty suite name");
+  std::error_code ec;
+  if (fs::is_regular_file(name_or_file, ec)) return name_or_file;
+  const bool plain_name = fs::path(name_or_file).filename() == name_or_file &&
+                          fs::path(name_or_file).extension() != ".json";
+  std::string looked = name_or_file;
+  if (plain_name) {
+    for (const fs::path& dir : search_dirs) {
+      const fs::path candidate = dir / (name_or_file + ".json");
+      if (fs::is_regular_file(candidate, ec)) return candidate;
+      looked += ", " + candidate.string();
+    }
+  }
+  throw Error("suite '" + name_or_file + "' not found (looked for " + looked + ")");
+}
+
+std::vector<LoadedSet> load_suite_sets(const Suite& suite, int threads) {
+  std::vector<LoadedSet> out;
+  std::optional<generator::GeneratorConfig> config;  // built only when a set is generated
+  for (std::size_t i = 0; i < suite.sets.size(); ++i) {
+    const SuiteSet& set = suite.sets[i];
+    const std::string where = suite.source + ": sets[" + std::to_string(i) + "] ('" + set.name + "')";
+    LoadedSet loaded;
+    loaded.name = set.name;
+    if (set.generated) {
+      if (!config) config = generator::default_generator_config();
+      generator::SetRequest request = set.generate;
+      request.threads = threads;
+      loaded.kind = "generated";
+      loaded.origin = describe(request);
+      try {
+        loaded.generation = generator::generate_set(*config, request);
+      } catch (const Error& e) {
+        throw Error(where + ": " + std::string(e.what()).substr(12));
+      }
+      loaded.scenarios = loaded.generation.scenes;
+      spdlog::info("{}: {} scenes of {} generated in {:.1f} s (+{:.1f} s solvability check, "
+                   "{} of {} candidates discarded)",
+                   set.name, loaded.scenarios.size(), loaded.origin, loaded.generation.generate_s,
+                   loaded.generation.check_s, loaded.generation.discarded,
+                   loaded.generation.candidates);
+    } else {
+      loaded.kind = "folder";
+      loaded.origin = set.folder.string();
+      if (!fs::is_directory(set.folder)) {
+        const std::string reason = "folder " + set.folder.string() +
+                                   " not found (relative paths are taken from the working "
+                                   "directory)";
+        if (!set.optional) throw Error(where + ": " + reason);
+        spdlog::warn("{}: skipped, {}", set.name, reason);
+        loaded.skipped = true;
+        loaded.skip_reason = reason;
+      } else {
+        try {
+          loaded.scenarios = load_scenario_dir(set.folder);
+        } catch (const Error& e) {
+          throw Error(where + ": " + std::string(e.what()).substr(12));
+        }
+      }
+    }
+    out.push_back(std::move(loaded));
+  }
+  return out;
+}
+
+SuiteReport run_suite(const std::string& suite_name, const std::vector<LoadedSet>& sets,
+                      const PlannerFactory& factory, const EvalOptions& options,
+                      const SuiteCaseCallback& on_case) {
+  SuiteReport report;
+  report.suite = suite_name;
+  for (const LoadedSet& set : sets) {
+    SetReport r;
+    r.name = set.name;
+    r.kind = set.kind;
+    r.origin = set.origin;
+    r.skipped = set.skipped;
+    r.skip_reason = set.skip_reason;
+    if (!set.skipped) {
+      r.report = evaluate(set.scenarios, factory, options,
+                          [&](std::size_t done, std::size_t total, const CaseResult& c) {
+                            if (on_case) on_case(set.name, done, total, c);
+                          });
+      report.planner = r.report.planner;
+    }
+    report.sets.push_back(std::move(r));
+  }
+  if (report.planner.empty() && factory) report.planner = factory()->name();
+  return report;
+}
+
+std::string suite_report_to_json(const SuiteReport& report) {
+  json sets = json::array(), skipped = json::array();
+  for (const SetReport& s : report.sets) {
+    if (s.skipped) {
+      skipped.push_back({{"name", s.name}, {"origin", s.origin}, {"reason", s.skip_reason}});
+      continue;
+    }
+    // The set's summary and cases exactly as a single-folder run writes them.
+    json one = json::parse(report_to_json(s.report));
+    json entry {{"name", s.name}, {"kind", s.kind}, {"origin", s.origin}};
+    for (const char* key : {"n", "successes", "success_rate", "mean_time_s", "mean_distance_m",
+                            "mean_pivots", "cases"})
+      entry[key] = std::move(one[key]);
+    sets.push_back(std::move(entry));
+  }
+  json j {{"suite", report.suite}, {"planner", report.planner}, {"sets", std::move(sets)},
+          {"skipped", std::move(skipped)}};
+  if (!report.label.empty()) j["label"] = report.label;
+  return j.dump(2) + "\n";
+}
+
+void save_suite_report_json(const SuiteReport& report, const fs::path& file) {
+  io::write_file_atomically(file, suite_report_to_json(report));
+}
+
+std::string format_suite_table(const SuiteReport& report) {
+  std::vector<TableRow> rows;
+  std::string skipped;
+  for (const SetReport& s : report.sets) {
+    if (s.skipped) {
+      skipped += "  " + s.name + ": skipped, " + s.skip_reason + "\n";
+      continue;
+    }
+    rows.push_back({s.name + " (n = " + std::to_string(s.report.summary.n) + ")",
+                    s.report.summary});
+  }
+  std::string out = format_table(rows, "Set");
+  if (!skipped.empty()) out += "\n" + skipped;
+  return out;
+}
+
+}  // namespace parkbench::eval
