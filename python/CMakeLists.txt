@@ -31,6 +31,11 @@ foreach(file ${package_files})
   configure_file(${file} ${package_dir}/${name} COPYONLY)
 endforeach()
 configure_file(${shipped_policy} ${package_dir}/data/policy.pbck COPYONLY)
+file(GLOB suite_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/suites/*.json)
+foreach(file ${suite_files})
+  get_filename_component(name ${file} NAME)
+  configure_file(${file} ${package_dir}/data/suites/${name} COPYONLY)
+endforeach()
 
 # Relative to the install prefix: /usr/local/lib/python3.X/dist-packages is on Debian's sys.path.
 set(PARKBENCH_PYTHON_INSTALL_DIR
@@ -41,6 +46,8 @@ install(TARGETS parkbench_python LIBRARY DESTINATION ${PARKBENCH_PYTHON_INSTALL_
 install(FILES ${package_files} DESTINATION ${PARKBENCH_PYTHON_INSTALL_DIR}/parkbench
         COMPONENT python)
 install(FILES ${shipped_policy} DESTINATION ${PARKBENCH_PYTHON_INSTALL_DIR}/parkbench/data
+        COMPONENT python)
+install(FILES ${suite_files} DESTINATION ${PARKBENCH_PYTHON_INSTALL_DIR}/parkbench/data/suites
         COMPONENT python)
 
 if(PARKBENCH_BUILD_TESTS)

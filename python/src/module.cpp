@@ -10,6 +10,7 @@ void bind_scenes(py::module_& m);
 void bind_parking_env(py::module_& m);
 void bind_vector_env(py::module_& m);
 void bind_planning(py::module_& m);
+void bind_generator(py::module_& m);
 }  // namespace parkbench::python
 
 PYBIND11_MODULE(_core, m) {
@@ -22,6 +23,7 @@ PYBIND11_MODULE(_core, m) {
   parkbench::python::bind_parking_env(m);
   parkbench::python::bind_vector_env(m);
   parkbench::python::bind_planning(m);
+  parkbench::python::bind_generator(m);
   m.def("set_log_level", [](const std::string& level) {
     const spdlog::level::level_enum value = spdlog::level::from_str(level);
     if (value == spdlog::level::off && level != "off")

@@ -33,7 +33,7 @@ def test_vector_env_million_steps(scenario_dir):
     assert growth < LIMIT_KB, f"RSS grew by {growth} kB over 10^6 steps"
 
 
-def test_single_env_hundred_thousand_steps(scenario_dir):
+def test_single_env_fifty_thousand_steps(scenario_dir):
     env = pb.ParkingEnv(scenario_dir, curriculum=True, promote=False)
     env.reset(seed=2)
     actions = np.random.default_rng(2).integers(8, size=4096).tolist()
