@@ -56,7 +56,6 @@ class ParkingEnv:
     high: float
     heads: int
     choices: int
-    max_episode_steps: int
     env_steps: int
     done: bool
     state: Tuple[float, float, float, float]

@@ -81,7 +81,6 @@ public:
 
   const ObservationSpace& obs_space() const { return obs_space_; }
   const ActionSpace& act_space() const { return act_space_; }
-  const ParkingEnv& base() const { return *base_; }
   std::int64_t env_steps() const { return env_steps_; }
   bool done() const { return done_; }
   py::tuple state() const {
@@ -214,8 +213,6 @@ void bind_parking_env(py::module_& m) {
       .def_property_readonly("high", [](const CoreEnv& e) { return e.obs_space().high; })
       .def_property_readonly("heads", [](const CoreEnv& e) { return e.act_space().heads; })
       .def_property_readonly("choices", [](const CoreEnv& e) { return e.act_space().choices; })
-      .def_property_readonly("max_episode_steps",
-                             [](const CoreEnv& e) { return e.base().config().max_episode_steps; })
       .def_property_readonly("env_steps", &CoreEnv::env_steps)
       .def_property_readonly("done", &CoreEnv::done)
       .def_property_readonly("state", &CoreEnv::state)
