@@ -16,6 +16,7 @@ option(PARKBENCH_BUILD_BENCHMARKS "Build the Google Benchmark suite" OFF)
 option(PARKBENCH_WERROR "Treat warnings as errors in our own targets" ${PROJECT_IS_TOP_LEVEL})
 option(PARKBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PARKBENCH_NATIVE "Compile our own targets with -march=native (faster, not portable)" OFF)
+option(PARKBENCH_PYTHON "Build the Python module parkbench (pybind11; docs/python.md)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
@@ -74,6 +75,10 @@ parkbench_add_module(planners parkbench_rl_lib parkbench_world_lib)
 parkbench_add_module(render parkbench_world_lib parkbench_io_lib)
 parkbench_add_module(config parkbench_io_lib parkbench_env_lib parkbench_rl_lib parkbench_planners_lib)
 parkbench_add_module(eval parkbench_config_lib parkbench_planners_lib parkbench_render_lib parkbench_io_lib spdlog::spdlog)
+parkbench_add_module(generator parkbench_eval_lib parkbench_config_lib parkbench_planners_lib parkbench_io_lib)
+# Evaluation suites (include/parkbench/eval/suite.hpp): above eval and the generator, whose
+# solvability check itself uses eval.
+parkbench_add_module(suite parkbench_eval_lib parkbench_generator_lib parkbench_config_lib)
 
 add_library(parkbench INTERFACE)
 target_link_libraries(parkbench INTERFACE ${PARKBENCH_MODULES})
@@ -96,10 +101,14 @@ endif()
 if(PARKBENCH_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
+if(PARKBENCH_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # Install and package config, so that another project can find_package(parkbench).
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/parkbench DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY configs/suites/ DESTINATION ${CMAKE_INSTALL_DATADIR}/parkbench/suites)
 install(TARGETS parkbench ${PARKBENCH_MODULES} parkbench_warnings EXPORT parkbench-targets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
