@@ -53,7 +53,8 @@ void BM_GenerateSceneJson(benchmark::State& state) {
 void BM_CheckSolvable(benchmark::State& state) {
   const Family family = family_of(state);
   std::vector<Scenario> scenes;
-  for (std::size_t i = 0; i < 32; ++i) scenes.push_back(generate_scene(config(), family, "medium", 0, i));
+  for (std::size_t i = 0; i < 32; ++i)
+    scenes.push_back(generate_scene(config(), family, "medium", 0, i));
   std::size_t k = 0, solved = 0;
   for (auto _ : state) {
     const SolvabilityResult r = check_solvable(scenes[k++ % scenes.size()], config());

@@ -14,6 +14,12 @@ using nlohmann::json;
 
 namespace {
 
+std::string number_text(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
 std::string range_text(const Range& r) {
   std::ostringstream out;
   out << "[" << r.min << ", " << r.max << "]";
@@ -27,8 +33,8 @@ void require(bool ok, const std::string& owner, const std::string& field, const 
 
 void require_range(const Range& r, const std::string& owner, const char* field, double lo,
                    double hi) {
-  const bool ok = std::isfinite(r.min) && std::isfinite(r.max) && r.min <= r.max && r.min >= lo &&
-                  r.max <= hi;
+  const bool ok =
+      std::isfinite(r.min) && std::isfinite(r.max) && r.min <= r.max && r.min >= lo && r.max <= hi;
   std::ostringstream reason;
   reason << "must be [min, max] with " << lo << " <= min <= max <= " << hi;
   require(ok, owner, field, range_text(r), reason.str());
@@ -219,31 +225,37 @@ void LevelConfig::validate(Family family, const VehicleParams& vehicle,
     const double need = vehicle.length + 0.3;
     require(slot_width_m.min >= need, owner, "slot_width_m", range_text(slot_width_m),
             "slot shorter than the car: a parallel slot must be at least the car's length + "
-            "0.3 m = " + std::to_string(need) + " m long");
+            "0.3 m = " +
+                number_text(need) + " m long");
     require(slot_depth_m.min >= vehicle.width, owner, "slot_depth_m", range_text(slot_depth_m),
             "slot narrower than the car: a parallel slot must be at least the car's width deep");
   } else {
     // Parked neighbours are pushed aside until they clear the target, so the slot itself
     // only has to hold the car.
-    require(slot_width_m.min >= vehicle.width + 0.1, owner, "slot_width_m", range_text(slot_width_m),
-            "slot narrower than the car: the slot pitch must be at least the car's width + 0.1 m = " +
-                std::to_string(vehicle.width + 0.1) + " m");
-    require(slot_depth_m.min >= target_back_gap_m.max + 0.5 * vehicle.length, owner,
-            "slot_depth_m", range_text(slot_depth_m),
+    require(
+        slot_width_m.min >= vehicle.width + 0.1, owner, "slot_width_m", range_text(slot_width_m),
+        "slot narrower than the car: the slot pitch must be at least the car's width + 0.1 m = " +
+            number_text(vehicle.width + 0.1) + " m");
+    require(slot_depth_m.min >= target_back_gap_m.max + 0.5 * vehicle.length, owner, "slot_depth_m",
+            range_text(slot_depth_m),
             "slot too shallow: at least half the car must lie inside the slot");
   }
   const double min_aisle = vehicle.width + 1.0;
   require(aisle_width_m.min >= min_aisle, owner, "aisle_width_m", range_text(aisle_width_m),
           "aisle too narrow for any manoeuvre: the car needs its width + 1 m = " +
-              std::to_string(min_aisle) + " m to drive along it");
+              number_text(min_aisle) + " m to drive along it");
 }
 
 const FamilyConfig& GeneratorConfig::family(Family f) const {
   switch (f) {
-    case Family::RearIn: return rear_in;
-    case Family::HeadIn: return head_in;
-    case Family::Parallel: return parallel;
-    case Family::Angled: return angled;
+    case Family::RearIn:
+      return rear_in;
+    case Family::HeadIn:
+      return head_in;
+    case Family::Parallel:
+      return parallel;
+    case Family::Angled:
+      return angled;
   }
   return rear_in;
 }
@@ -271,12 +283,12 @@ const LevelConfig& GeneratorConfig::level(Family f, const std::string& name) con
 
 void GeneratorConfig::validate() const {
   vehicle.validate();
-  require_value(check.primitive_max_expansions, "GeneratorConfig.check",
-                "primitive_max_expansions", 0, 1e8);
+  require_value(check.primitive_max_expansions, "GeneratorConfig.check", "primitive_max_expansions",
+                0, 1e8);
   require_value(check.hybrid_max_expansions, "GeneratorConfig.check", "hybrid_max_expansions", 0,
                 1e8);
-  require(check.primitive_max_expansions > 0 || check.hybrid_max_expansions > 0,
-          "GeneratorConfig", "check", "{0, 0}", "at least one planner needs a budget > 0");
+  require(check.primitive_max_expansions > 0 || check.hybrid_max_expansions > 0, "GeneratorConfig",
+          "check", "{0, 0}", "at least one planner needs a budget > 0");
   for (const Family f : {Family::RearIn, Family::HeadIn, Family::Parallel, Family::Angled}) {
     const FamilyConfig& fam = family(f);
     const std::string owner = std::string("GeneratorConfig.") + to_string(f);
@@ -290,35 +302,35 @@ void GeneratorConfig::validate() const {
 // ---- JSON --------------------------------------------------------------------------------------
 
 void to_json(json& j, const LevelConfig& c) {
-  j = json {{"slot_width_m", range_json(c.slot_width_m)},
-            {"slot_depth_m", range_json(c.slot_depth_m)},
-            {"slot_angle_deg", range_json(c.slot_angle_deg)},
-            {"aisle_width_m", range_json(c.aisle_width_m)},
-            {"slots_per_side", c.slots_per_side},
-            {"target_back_gap_m", range_json(c.target_back_gap_m)},
-            {"target_offset_m", c.target_offset_m},
-            {"target_angle_deg", c.target_angle_deg},
-            {"occupied_prob", c.occupied_prob},
-            {"adjacent_occupied_prob", c.adjacent_occupied_prob},
-            {"car_length_m", range_json(c.car_length_m)},
-            {"car_width_m", range_json(c.car_width_m)},
-            {"car_offset_m", c.car_offset_m},
-            {"car_depth_offset_m", c.car_depth_offset_m},
-            {"car_angle_deg", c.car_angle_deg},
-            {"segment_length_m", range_json(c.segment_length_m)},
-            {"gap_prob", c.gap_prob},
-            {"gap_length_m", range_json(c.gap_length_m)},
-            {"hidden_side_prob", c.hidden_side_prob},
-            {"back_boundary_prob", c.back_boundary_prob},
-            {"back_fence_prob", c.back_fence_prob},
-            {"pillar_prob", c.pillar_prob},
-            {"pillar_size_m", range_json(c.pillar_size_m)},
-            {"far_row_prob", c.far_row_prob},
-            {"far_wall_prob", c.far_wall_prob},
-            {"start_along_m", range_json(c.start_along_m)},
-            {"start_lane", range_json(c.start_lane)},
-            {"start_heading_deg", c.start_heading_deg},
-            {"reverse_travel_prob", c.reverse_travel_prob}};
+  j = json{{"slot_width_m", range_json(c.slot_width_m)},
+           {"slot_depth_m", range_json(c.slot_depth_m)},
+           {"slot_angle_deg", range_json(c.slot_angle_deg)},
+           {"aisle_width_m", range_json(c.aisle_width_m)},
+           {"slots_per_side", c.slots_per_side},
+           {"target_back_gap_m", range_json(c.target_back_gap_m)},
+           {"target_offset_m", c.target_offset_m},
+           {"target_angle_deg", c.target_angle_deg},
+           {"occupied_prob", c.occupied_prob},
+           {"adjacent_occupied_prob", c.adjacent_occupied_prob},
+           {"car_length_m", range_json(c.car_length_m)},
+           {"car_width_m", range_json(c.car_width_m)},
+           {"car_offset_m", c.car_offset_m},
+           {"car_depth_offset_m", c.car_depth_offset_m},
+           {"car_angle_deg", c.car_angle_deg},
+           {"segment_length_m", range_json(c.segment_length_m)},
+           {"gap_prob", c.gap_prob},
+           {"gap_length_m", range_json(c.gap_length_m)},
+           {"hidden_side_prob", c.hidden_side_prob},
+           {"back_boundary_prob", c.back_boundary_prob},
+           {"back_fence_prob", c.back_fence_prob},
+           {"pillar_prob", c.pillar_prob},
+           {"pillar_size_m", range_json(c.pillar_size_m)},
+           {"far_row_prob", c.far_row_prob},
+           {"far_wall_prob", c.far_wall_prob},
+           {"start_along_m", range_json(c.start_along_m)},
+           {"start_lane", range_json(c.start_lane)},
+           {"start_heading_deg", c.start_heading_deg},
+           {"reverse_travel_prob", c.reverse_travel_prob}};
 }
 
 void from_json(const json& j, LevelConfig& c) {
@@ -358,7 +370,7 @@ void from_json(const json& j, LevelConfig& c) {
 void to_json(json& j, const FamilyConfig& c) {
   json levels = json::object();
   for (const auto& [name, level] : c.levels) to_json(levels[name], level);
-  j = json {{"default_level", c.default_level}, {"levels", std::move(levels)}};
+  j = json{{"default_level", c.default_level}, {"levels", std::move(levels)}};
 }
 
 void from_json(const json& j, FamilyConfig& c) {
@@ -371,7 +383,7 @@ void from_json(const json& j, FamilyConfig& c) {
     // A level given in the file starts from the built-in level of that name when there is one
     // (so a file may override single fields), else from the LevelConfig defaults (a new level).
     for (const auto& [name, value] : levels->items()) {
-      LevelConfig level = c.levels.count(name) ? c.levels.at(name) : LevelConfig {};
+      LevelConfig level = c.levels.count(name) ? c.levels.at(name) : LevelConfig{};
       try {
         from_json(value, level);
       } catch (const Error& e) {
@@ -388,8 +400,8 @@ void from_json(const json& j, FamilyConfig& c) {
 }
 
 void to_json(json& j, const CheckConfig& c) {
-  j = json {{"primitive_max_expansions", c.primitive_max_expansions},
-            {"hybrid_max_expansions", c.hybrid_max_expansions}};
+  j = json{{"primitive_max_expansions", c.primitive_max_expansions},
+           {"hybrid_max_expansions", c.hybrid_max_expansions}};
 }
 
 void from_json(const json& j, CheckConfig& c) {
@@ -407,9 +419,9 @@ void to_json(json& j, const GeneratorConfig& c) {
   to_json(angled, c.angled);
   to_json(check, c.check);
   parkbench::to_json(vehicle, c.vehicle);
-  j = json {{"rear_in", std::move(rear_in)},   {"head_in", std::move(head_in)},
-            {"parallel", std::move(parallel)}, {"angled", std::move(angled)},
-            {"check", std::move(check)},       {"vehicle", std::move(vehicle)}};
+  j = json{{"rear_in", std::move(rear_in)},   {"head_in", std::move(head_in)},
+           {"parallel", std::move(parallel)}, {"angled", std::move(angled)},
+           {"check", std::move(check)},       {"vehicle", std::move(vehicle)}};
 }
 
 void from_json(const json& j, GeneratorConfig& c) {

@@ -22,10 +22,14 @@ namespace parkbench::generator {
 
 const char* to_string(Family family) {
   switch (family) {
-    case Family::RearIn: return "rear_in";
-    case Family::HeadIn: return "head_in";
-    case Family::Parallel: return "parallel";
-    case Family::Angled: return "angled";
+    case Family::RearIn:
+      return "rear_in";
+    case Family::HeadIn:
+      return "head_in";
+    case Family::Parallel:
+      return "parallel";
+    case Family::Angled:
+      return "angled";
   }
   return "?";
 }
@@ -33,7 +37,8 @@ const char* to_string(Family family) {
 Family family_from_string(const std::string& name) {
   for (const Family f : {Family::RearIn, Family::HeadIn, Family::Parallel, Family::Angled})
     if (name == to_string(f)) return f;
-  throw Error("unknown scene family '" + name + "'; known families: rear_in, head_in, parallel, angled");
+  throw Error("unknown scene family '" + name +
+              "'; known families: rear_in, head_in, parallel, angled");
 }
 
 namespace {
@@ -60,10 +65,10 @@ Point2 scale(const Point2& a, double k) { return {a.x * k, a.y * k}; }
 
 //! A parked car (or pillar) as an oriented box: centre, yaw (+x of the box), length, width.
 struct Box {
-  Point2 center {};
-  double yaw_rad {0.0};
-  double length_m {0.0};
-  double width_m {0.0};
+  Point2 center{};
+  double yaw_rad{0.0};
+  double length_m{0.0};
+  double width_m{0.0};
   bool contains(const Point2& p, double margin_m) const {
     const Point2 local = rotate({p.x - center.x, p.y - center.y}, -yaw_rad);
     return std::abs(local.x) <= 0.5 * length_m + margin_m &&
@@ -71,9 +76,10 @@ struct Box {
   }
   std::array<Point2, 4> corners() const {
     const double hl = 0.5 * length_m, hw = 0.5 * width_m;
-    std::array<Point2, 4> out {};
+    std::array<Point2, 4> out{};
     const Point2 local[4] = {{hl, hw}, {-hl, hw}, {-hl, -hw}, {hl, -hw}};
-    for (int i = 0; i < 4; ++i) out[static_cast<std::size_t>(i)] = add(center, rotate(local[i], yaw_rad));
+    for (int i = 0; i < 4; ++i)
+      out[static_cast<std::size_t>(i)] = add(center, rotate(local[i], yaw_rad));
     return out;
   }
   double min_y() const {
@@ -138,8 +144,8 @@ public:
       while (k + 1 < nodes.size() && cum[k] < s) ++k;
       const double seg = cum[k] - cum[k - 1];
       const double t = seg > 0.0 ? (s - cum[k - 1]) / seg : 0.0;
-      return Point2 {nodes[k - 1].x + t * (nodes[k].x - nodes[k - 1].x),
-                     nodes[k - 1].y + t * (nodes[k].y - nodes[k - 1].y)};
+      return Point2{nodes[k - 1].x + t * (nodes[k].x - nodes[k - 1].x),
+                    nodes[k - 1].y + t * (nodes[k].y - nodes[k - 1].y)};
     };
     // A random phase, so that fragments and gaps do not always start at the same corner.
     double s = rng_.uniform(0.0, 0.5 * level_.gap_length_m.max);
@@ -190,7 +196,7 @@ public:
     }
     for (double x = x0; x < x1;) {
       const double end = std::min(x1, x + rng_.uniform(0.8, 2.0));
-      obstacles_.push_back(Polyline {{{x, y0}, {end, y0}}});
+      obstacles_.push_back(Polyline{{{x, y0}, {end, y0}}});
       x = end + rng_.uniform(0.3, 1.0);
     }
   }
@@ -227,30 +233,30 @@ private:
 };
 
 struct LocalScene {
-  Pose target {};
-  double aisle_width_m {0.0};
-  double row_half_length_m {0.0};  //!< the slot row spans x in [-this, +this]
+  Pose target{};
+  double aisle_width_m{0.0};
+  double row_half_length_m{0.0};  //!< the slot row spans x in [-this, +this]
 };
 
 //! A random parked car of a slot: size, offsets and yaw from the level. `axis_rad` is the slot
 //! axis pointing out of the slot towards the aisle; `mouth` is where that axis crosses y = 0;
 //! `back_y` the slot's back line. The car is pushed out of the slot until it clears the back line.
-Box parked_car(SceneBuilder& b, const Point2& mouth, double axis_rad, double depth_m,
-               double back_y, double max_offset_m) {
+Box parked_car(SceneBuilder& b, const Point2& mouth, double axis_rad, double depth_m, double back_y,
+               double max_offset_m) {
   const LevelConfig& l = b.level();
   Rng& rng = b.rng();
   Box car;
   car.length_m = draw(rng, l.car_length_m);
   car.width_m = draw(rng, l.car_width_m);
   car.yaw_rad = axis_rad + symmetric(rng, deg_to_rad(l.car_angle_deg));
-  const Point2 axis {std::cos(axis_rad), std::sin(axis_rad)};
-  const Point2 across {-axis.y, axis.x};
+  const Point2 axis{std::cos(axis_rad), std::sin(axis_rad)};
+  const Point2 across{-axis.y, axis.x};
   // From the mouth into the slot: the car's back end sits 0.15 m to car_depth_offset_m + 0.15 m
   // short of the slot's depth.
   const double depth_of_center =
       depth_m - 0.15 - rng.uniform(0.0, l.car_depth_offset_m) - 0.5 * car.length_m;
-  car.center = add(add(mouth, scale(axis, -depth_of_center)),
-                   scale(across, symmetric(rng, max_offset_m)));
+  car.center =
+      add(add(mouth, scale(axis, -depth_of_center)), scale(across, symmetric(rng, max_offset_m)));
   const double low = car.min_y() - (back_y + 0.1);
   if (low < 0.0 && axis.y > 1e-6) car.center = add(car.center, scale(axis, -low / axis.y));
   return car;
@@ -263,12 +269,12 @@ Pose parked_target(const Footprint& footprint, const VehicleParams& v, const Poi
                    double axis_rad, double back_y, double back_gap, double offset_m,
                    double yaw_error_rad, bool facing_aisle) {
   (void)v;
-  const Point2 axis {std::cos(axis_rad), std::sin(axis_rad)};
-  const Point2 across {-axis.y, axis.x};
+  const Point2 axis{std::cos(axis_rad), std::sin(axis_rad)};
+  const Point2 across{-axis.y, axis.x};
   const double heading = (facing_aisle ? axis_rad : axis_rad + kPi) + yaw_error_rad;
   // Start with the rear axle on the axis at the mouth, then slide along the axis until the
   // lowest corner sits back_gap above the back line.
-  Pose pose {mouth.x + offset_m * across.x, mouth.y + offset_m * across.y, heading};
+  Pose pose{mouth.x + offset_m * across.x, mouth.y + offset_m * across.y, heading};
   double low = pose.y;
   for (const Point2& c : footprint.vertices_at(pose)) low = std::min(low, c.y);
   const double shift = (low - (back_y + back_gap)) / axis.y;  // axis.y > 0 for every slot row
@@ -320,8 +326,8 @@ LocalScene build_slot_row(SceneBuilder& b, Family family, const Footprint& footp
     Box pillar;
     pillar.length_m = pillar.width_m = draw(rng, l.pillar_size_m);
     pillar.yaw_rad = axis_rad;
-    const Point2 axis {std::cos(axis_rad), std::sin(axis_rad)};
-    const Point2 line_back {(i + 0.5) * pitch + back_y * axis.x / axis.y, back_y};
+    const Point2 axis{std::cos(axis_rad), std::sin(axis_rad)};
+    const Point2 line_back{(i + 0.5) * pitch + back_y * axis.x / axis.y, back_y};
     pillar.center = add(line_back, scale(axis, 0.5 * pillar.length_m));
     if (!b.overlaps_any_box(pillar, 0.05) && !box_meets_region(pillar, keep_clear, target_vertices))
       b.draw_pillar(pillar);
@@ -342,7 +348,7 @@ LocalScene build_parallel_row(SceneBuilder& b, const Footprint& footprint) {
   // it), back_gap from the kerb side.
   const double back_gap = draw(rng, l.target_back_gap_m);
   const double along = symmetric(rng, l.target_offset_m);
-  Pose target {along - v.center_offset(), 0.0, symmetric(rng, deg_to_rad(l.target_angle_deg))};
+  Pose target{along - v.center_offset(), 0.0, symmetric(rng, deg_to_rad(l.target_angle_deg))};
   double low = 0.0;
   for (const Point2& c : footprint.vertices_at(target)) low = std::min(low, c.y);
   target.y = back_y + back_gap - low;
@@ -369,8 +375,8 @@ LocalScene build_parallel_row(SceneBuilder& b, const Footprint& footprint) {
   }
   scene.row_half_length_m = (n + 0.5) * length;
   if (chance(rng, l.back_boundary_prob))
-    b.draw_line(-scene.row_half_length_m, scene.row_half_length_m,
-                back_y - rng.uniform(0.0, 0.2), chance(rng, l.back_fence_prob));
+    b.draw_line(-scene.row_half_length_m, scene.row_half_length_m, back_y - rng.uniform(0.0, 0.2),
+                chance(rng, l.back_fence_prob));
   return scene;
 }
 
@@ -389,8 +395,8 @@ void build_far_side(SceneBuilder& b, Family family, const LocalScene& scene) {
           car.length_m = draw(rng, l.car_width_m);
           car.width_m = car_length;
           car.yaw_rad = kHalfPi + symmetric(rng, deg_to_rad(l.car_angle_deg));
-          car.center = {x + 0.5 * car_length, y0 + 0.1 + 0.5 * car.length_m +
-                                                  rng.uniform(0.0, l.car_offset_m)};
+          car.center = {x + 0.5 * car_length,
+                        y0 + 0.1 + 0.5 * car.length_m + rng.uniform(0.0, l.car_offset_m)};
           b.draw_car(car, 1);
         }
         x += car_length + rng.uniform(0.6, 1.5);
@@ -462,11 +468,11 @@ Scenario generate_scene(const GeneratorConfig& config, Family family, const std:
   // World placement: optional mirror (travel along -x), a random rotation and offset.
   const bool mirror = chance(rng, level.reverse_travel_prob);
   const double rotation = rng.uniform(-kPi, kPi);
-  const Point2 offset {rng.uniform(-50.0, 50.0), rng.uniform(-50.0, 50.0)};
+  const Point2 offset{rng.uniform(-50.0, 50.0), rng.uniform(-50.0, 50.0)};
   auto place_point = [&](Point2 p) {
     if (mirror) p.x = -p.x;
     const Point2 r = rotate(p, rotation);
-    return Point2 {round_to_grid(r.x + offset.x), round_to_grid(r.y + offset.y)};
+    return Point2{round_to_grid(r.x + offset.x), round_to_grid(r.y + offset.y)};
   };
   auto place_pose = [&](const Pose& p) {
     const Point2 xy = place_point({p.x, p.y});
@@ -494,21 +500,21 @@ Scenario generate_scene(const GeneratorConfig& config, Family family, const std:
     }
     if (!near_target && placed.nodes.size() >= 2) scene.obstacles.push_back(std::move(placed));
   }
-  const LoaderConfig loader {};
+  const LoaderConfig loader{};
   for (const Polyline& line : scene.obstacles)
     detail::interpolate_polyline(line, loader.point_spacing_m, scene.obstacle_points);
 
   // The start: in the aisle, heading along it, where the level puts the driver; resampled until
   // its footprint is free (a start that stays blocked is left to the solvability check).
-  const CollisionChecker checker(scene.obstacles, scene.obstacle_points, v, CollisionConfig {});
+  const CollisionChecker checker(scene.obstacles, scene.obstacle_points, v, CollisionConfig{});
   for (int attempt = 0; attempt < 32; ++attempt) {
     const double along = draw(rng, level.start_along_m);
     const double lane = draw(rng, level.start_lane);
     const double heading = symmetric(rng, deg_to_rad(level.start_heading_deg));
     // start_along_m places the car's geometric centre relative to the slot centre.
-    const Pose local_start {along - v.center_offset() * std::cos(heading),
-                            lane * local.aisle_width_m - v.center_offset() * std::sin(heading),
-                            heading};
+    const Pose local_start{along - v.center_offset() * std::cos(heading),
+                           lane * local.aisle_width_m - v.center_offset() * std::sin(heading),
+                           heading};
     scene.start = place_pose(local_start);
     if (!checker.collides(scene.start)) break;
   }

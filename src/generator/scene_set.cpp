@@ -62,15 +62,14 @@ SetResult generate_set(const GeneratorConfig& config, const SetRequest& request)
     // Batches only decide how much work runs in parallel; which scenes are kept depends on the
     // index order alone, so the set is the same for every thread count.
     const int missing = request.n - static_cast<int>(result.scenes.size());
-    const int size = std::min(max_candidates - next,
-                              std::max(missing + missing / 8, request.threads));
-    batch.assign(static_cast<std::size_t>(size), Scenario {});
+    const int size =
+        std::min(max_candidates - next, std::max(missing + missing / 8, request.threads));
+    batch.assign(static_cast<std::size_t>(size), Scenario{});
     solved.assign(static_cast<std::size_t>(size), 1);
     const auto t0 = Clock::now();
     auto make = [&](int i) {
-      batch[static_cast<std::size_t>(i)] =
-          generate_scene(config, request.family, level, request.seed,
-                         static_cast<std::size_t>(next + i));
+      batch[static_cast<std::size_t>(i)] = generate_scene(
+          config, request.family, level, request.seed, static_cast<std::size_t>(next + i));
     };
     pool.parallel_for(size, make);
     result.generate_s += seconds_since(t0);

@@ -40,21 +40,29 @@ SceneStats measure_scene(const Scenario& scene, const VehicleParams& v) {
 
 const std::vector<std::string>& scene_stat_names() {
   static const std::vector<std::string> names = {
-      "slot_width_m",   "free_ahead_m",  "start_distance_m", "heading_change_deg",
-      "start_ahead_m",  "start_lateral_m", "points"};
+      "slot_width_m",    "free_ahead_m", "start_distance_m", "heading_change_deg", "start_ahead_m",
+      "start_lateral_m", "points"};
   return names;
 }
 
 double scene_stat(const SceneStats& s, std::size_t field) {
   switch (field) {
-    case 0: return s.slot_width_m;
-    case 1: return s.free_ahead_m;
-    case 2: return s.start_distance_m;
-    case 3: return s.heading_change_deg;
-    case 4: return s.start_ahead_m;
-    case 5: return s.start_lateral_m;
-    case 6: return s.points;
-    default: return std::numeric_limits<double>::quiet_NaN();
+    case 0:
+      return s.slot_width_m;
+    case 1:
+      return s.free_ahead_m;
+    case 2:
+      return s.start_distance_m;
+    case 3:
+      return s.heading_change_deg;
+    case 4:
+      return s.start_ahead_m;
+    case 5:
+      return s.start_lateral_m;
+    case 6:
+      return s.points;
+    default:
+      return std::numeric_limits<double>::quiet_NaN();
   }
 }
 

@@ -25,7 +25,8 @@ SolvabilityResult check_solvable(const Scenario& scene, const GeneratorConfig& c
   PlanOptions options;
   options.time_budget_s = kUnlimited_s;
   auto judge = [&](const PlanResult& plan, const char* name) {
-    const eval::CaseMetrics m = eval::evaluate_case(scene, plan, plan.time_s, all_obstacles, criteria);
+    const eval::CaseMetrics m =
+        eval::evaluate_case(scene, plan, plan.time_s, all_obstacles, criteria);
     if (!m.success) return false;
     out.solved = true;
     out.planner = name;
@@ -42,7 +43,8 @@ SolvabilityResult check_solvable(const Scenario& scene, const GeneratorConfig& c
     HybridAStar planner(hybrid);
     PlanResult plan = planner.plan(scene, options);
     out.hybrid_expansions = planner.last_stats().expansions;
-    if (!(plan.status == PlanStatus::Success && judge(plan, "hybrid_astar"))) out.plan = std::move(plan);
+    if (!(plan.status == PlanStatus::Success && judge(plan, "hybrid_astar")))
+      out.plan = std::move(plan);
   }
   if (!out.solved && config.check.primitive_max_expansions > 0) {
     PrimitiveSearchConfig search;

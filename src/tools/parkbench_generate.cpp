@@ -6,7 +6,8 @@
 //   parkbench_generate --measure DIR [--measure-against DIR2] [--plot OUT.svg] [--table OUT.md]
 //
 // Seeds: training [0, 1000000), validation [1000000, 2000000), test [2000000, 3000000)
-// (docs/generator.md). Each scene is written atomically as DIR/<family>_<level>_<seed>_<index>.json.
+// (docs/generator.md). Each scene is written atomically as
+// DIR/<family>_<level>_<seed>_<index>.json.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -144,7 +145,7 @@ std::string measure_plot(const std::vector<Measured>& sets) {
 }
 
 int measure_main(const cli::Args& args) {
-  std::vector<Measured> sets {measure_dir(*args.get("measure"))};
+  std::vector<Measured> sets{measure_dir(*args.get("measure"))};
   if (const auto other = args.get("measure-against")) sets.push_back(measure_dir(*other));
   const std::string table = measure_table(sets);
   std::cout << table;
@@ -166,8 +167,8 @@ int body(int argc, char** argv) {
   }
   cli::setup_logging(args.has("verbose"));
   if (args.has("measure")) return measure_main(args);
-  const GeneratorConfig config = args.has("config") ? load_generator_config(*args.get("config"))
-                                                    : default_generator_config();
+  const GeneratorConfig config =
+      args.has("config") ? load_generator_config(*args.get("config")) : default_generator_config();
   if (args.has("print-config")) {
     std::cout << generator_config_to_string(config);
     return 0;
@@ -180,7 +181,8 @@ int body(int argc, char** argv) {
   request.level = args.get_or("level", "");
   request.seed = parse_seed(*args.get("seed"));
   const long n = args.get_int("n", 0);
-  if (n < 1 || n > 1'000'000) throw Error("option --n = " + std::to_string(n) + ": must be in [1, 1000000]");
+  if (n < 1 || n > 1'000'000)
+    throw Error("option --n = " + std::to_string(n) + ": must be in [1, 1000000]");
   request.n = static_cast<int>(n);
   const long threads = args.get_int("threads", 1);
   if (threads < 1 || threads > 256)

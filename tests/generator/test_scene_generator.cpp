@@ -1,7 +1,6 @@
 // The scene generator: determinism, loadable and solvable scenes of every family and level,
 // the ParkBench round trip, and bad requests.
 #include <catch2/catch.hpp>
-
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -50,7 +49,8 @@ TEST_CASE("generate_scene is a function of (config, family, level, seed, index)"
     CHECK(a != scenario_to_json(generate_scene(config, f, "medium", 18, 3)));
     CHECK(a != scenario_to_json(generate_scene(config, f, "hard", 17, 3)));
   }
-  CHECK(generate_scene(config, Family::Angled, "easy", 2'000'000, 12).name == "angled_easy_2000000_12");
+  CHECK(generate_scene(config, Family::Angled, "easy", 2'000'000, 12).name ==
+        "angled_easy_2000000_12");
 }
 
 TEST_CASE("generate_set gives the same files for 1 and 3 threads", "[generator]") {
@@ -191,7 +191,8 @@ TEST_CASE("bad set requests are errors", "[generator]") {
   }
 }
 
-TEST_CASE("parkbench_generate writes a set and rejects bad input with exit code 1", "[generator][cli]") {
+TEST_CASE("parkbench_generate writes a set and rejects bad input with exit code 1",
+          "[generator][cli]") {
   const auto tool = test::bin_dir() / "parkbench_generate";
   if (!std::filesystem::exists(tool)) {
     WARN("parkbench_generate not built; skipped");
@@ -199,7 +200,8 @@ TEST_CASE("parkbench_generate writes a set and rejects bad input with exit code 
   }
   const auto dir = temp_dir("cli");
   auto run = [&](const std::string& args) {
-    const std::string command = tool.string() + " " + args + " > " + (dir / "log.txt").string() + " 2>&1";
+    const std::string command =
+        tool.string() + " " + args + " > " + (dir / "log.txt").string() + " 2>&1";
     const int status = std::system(command.c_str());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   };
@@ -208,8 +210,10 @@ TEST_CASE("parkbench_generate writes a set and rejects bad input with exit code 
   CHECK(test::json_files(dir / "set").size() == 2);
   CHECK(run("--family head_in --n 2 --seed 3000000 --out " + (dir / "bad").string()) == 1);
   CHECK(run("--family diagonal --n 2 --seed 5 --out " + (dir / "bad").string()) == 1);
-  CHECK(run("--family rear_in --level extreme --n 2 --seed 5 --out " + (dir / "bad").string()) == 1);
+  CHECK(run("--family rear_in --level extreme --n 2 --seed 5 --out " + (dir / "bad").string()) ==
+        1);
   CHECK(run("--family rear_in --n 0 --seed 5 --out " + (dir / "bad").string()) == 1);
-  CHECK(run("--family rear_in --n 2 --seed 5 --config /nonexistent.json --out " + (dir / "bad").string()) == 1);
+  CHECK(run("--family rear_in --n 2 --seed 5 --config /nonexistent.json --out " +
+            (dir / "bad").string()) == 1);
   CHECK_FALSE(std::filesystem::exists(dir / "bad"));
 }

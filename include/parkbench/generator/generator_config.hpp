@@ -10,9 +10,8 @@
 // rotation and offset.
 #include <cstdint>
 #include <map>
-#include <string>
-
 #include <nlohmann/json_fwd.hpp>
+#include <string>
 
 #include "parkbench/generator/scene_generator.hpp"
 #include "parkbench/vehicle.hpp"
@@ -21,54 +20,54 @@ namespace parkbench::generator {
 
 //! A closed interval sampled uniformly; min == max gives a fixed value. JSON: [min, max].
 struct Range {
-  double min {0.0};
-  double max {0.0};
+  double min{0.0};
+  double max{0.0};
 };
 
 struct LevelConfig {
   // The slot row.
   //! Perpendicular and angled: slot pitch across the cars (line to line); parallel: slot length
   //! along the aisle [m].
-  Range slot_width_m {2.6, 3.0};
+  Range slot_width_m{2.6, 3.0};
   //! Perpendicular and angled: slot depth along the cars; parallel: depth across the aisle [m].
-  Range slot_depth_m {5.0, 5.6};
-  Range slot_angle_deg {60.0, 60.0};  //!< angled family: angle between slot and aisle [deg]
-  Range aisle_width_m {5.5, 7.5};     //!< free width from the slot mouths to the far side [m]
-  int slots_per_side {4};             //!< slots on each side of the target along the row
+  Range slot_depth_m{5.0, 5.6};
+  Range slot_angle_deg{60.0, 60.0};  //!< angled family: angle between slot and aisle [deg]
+  Range aisle_width_m{5.5, 7.5};     //!< free width from the slot mouths to the far side [m]
+  int slots_per_side{4};             //!< slots on each side of the target along the row
   //! Gap between the target's footprint and the slot's back line (kerb side) [m].
-  Range target_back_gap_m {0.2, 0.5};
-  double target_offset_m {0.1};       //!< max lateral offset of the target in its slot [m]
-  double target_angle_deg {1.5};      //!< max yaw of the target against the slot axis [deg]
+  Range target_back_gap_m{0.2, 0.5};
+  double target_offset_m{0.1};   //!< max lateral offset of the target in its slot [m]
+  double target_angle_deg{1.5};  //!< max yaw of the target against the slot axis [deg]
 
   // Parked cars.
-  double occupied_prob {0.85};        //!< each other slot holds a parked car
-  double adjacent_occupied_prob {0.9};  //!< each of the target's two neighbour slots holds one
-  Range car_length_m {4.3, 5.1};      //!< parked car length [m]
-  Range car_width_m {1.75, 1.95};     //!< parked car width [m]
-  double car_offset_m {0.2};          //!< max lateral offset of a parked car from its slot centre [m]
-  double car_depth_offset_m {0.4};    //!< max shift of a parked car along its slot [m]
-  double car_angle_deg {3.0};         //!< max yaw of a parked car against its slot [deg]
+  double occupied_prob{0.85};          //!< each other slot holds a parked car
+  double adjacent_occupied_prob{0.9};  //!< each of the target's two neighbour slots holds one
+  Range car_length_m{4.3, 5.1};        //!< parked car length [m]
+  Range car_width_m{1.75, 1.95};       //!< parked car width [m]
+  double car_offset_m{0.2};        //!< max lateral offset of a parked car from its slot centre [m]
+  double car_depth_offset_m{0.4};  //!< max shift of a parked car along its slot [m]
+  double car_angle_deg{3.0};       //!< max yaw of a parked car against its slot [deg]
 
   // How outlines are drawn (ParkBench's contours are sensor fragments, not closed boxes).
-  Range segment_length_m {0.3, 1.2};  //!< length of one drawn fragment [m]
-  double gap_prob {0.25};             //!< after each fragment, probability of a gap
-  Range gap_length_m {0.1, 0.4};      //!< length of a gap in an outline [m]
-  double hidden_side_prob {0.6};      //!< a parked car's side away from the aisle is not drawn
+  Range segment_length_m{0.3, 1.2};  //!< length of one drawn fragment [m]
+  double gap_prob{0.25};             //!< after each fragment, probability of a gap
+  Range gap_length_m{0.1, 0.4};      //!< length of a gap in an outline [m]
+  double hidden_side_prob{0.6};      //!< a parked car's side away from the aisle is not drawn
 
   // Surroundings.
-  double back_boundary_prob {0.6};    //!< a kerb, wall or fence along the slots' back line
-  double back_fence_prob {0.3};       //!< that boundary is a dashed fence (else a solid line)
-  double pillar_prob {0.15};          //!< a pillar at each slot-line end at the back
-  Range pillar_size_m {0.4, 0.7};     //!< pillar edge [m]
-  double far_row_prob {0.5};          //!< a facing row of parked cars across the aisle
-  double far_wall_prob {0.4};         //!< else: a wall on the far side (else: open)
+  double back_boundary_prob{0.6};  //!< a kerb, wall or fence along the slots' back line
+  double back_fence_prob{0.3};     //!< that boundary is a dashed fence (else a solid line)
+  double pillar_prob{0.15};        //!< a pillar at each slot-line end at the back
+  Range pillar_size_m{0.4, 0.7};   //!< pillar edge [m]
+  double far_row_prob{0.5};        //!< a facing row of parked cars across the aisle
+  double far_wall_prob{0.4};       //!< else: a wall on the far side (else: open)
 
   // The start pose, relative to the target slot, travelling along the aisle.
   //! Along the aisle from the slot centre in the travel direction [m] (< 0: before the slot).
-  Range start_along_m {-2.0, 7.0};
-  Range start_lane {0.35, 0.65};      //!< rear axle's place across the aisle, fraction of its width
-  double start_heading_deg {8.0};     //!< max deviation of the start heading from the aisle [deg]
-  double reverse_travel_prob {0.5};   //!< travel along -x: mirrored scene (slot on the other side)
+  Range start_along_m{-2.0, 7.0};
+  Range start_lane{0.35, 0.65};     //!< rear axle's place across the aisle, fraction of its width
+  double start_heading_deg{8.0};    //!< max deviation of the start heading from the aisle [deg]
+  double reverse_travel_prob{0.5};  //!< travel along -x: mirrored scene (slot on the other side)
 
   //! Throws parkbench::Error naming `owner`, the field and the value on a bad or impossible
   //! combination (slot narrower than the car, aisle too narrow to drive along, ...).
@@ -77,15 +76,16 @@ struct LevelConfig {
 
 //! One family's levels; `default_level` is used when a request names none.
 struct FamilyConfig {
-  std::string default_level {"medium"};
+  std::string default_level{"medium"};
   std::map<std::string, LevelConfig> levels;
 };
 
-//! The solvability check: a scene is kept when Hybrid A* or the primitive expert parks it within its
-//! expansion budget (a count, not a time, so the verdict is the same on every machine).
+//! The solvability check: a scene is kept when Hybrid A* or the primitive expert parks it within
+//! its expansion budget (a count, not a time, so the verdict is the same on every machine).
 struct CheckConfig {
-  int primitive_max_expansions {30'000};  //!< the primitive expert's budget, tried second [expansions]
-  int hybrid_max_expansions {5'000};      //!< Hybrid A*'s budget, tried first [expansions]
+  int primitive_max_expansions{
+      30'000};                       //!< the primitive expert's budget, tried second [expansions]
+  int hybrid_max_expansions{5'000};  //!< Hybrid A*'s budget, tried first [expansions]
 };
 
 struct GeneratorConfig {
@@ -94,7 +94,7 @@ struct GeneratorConfig {
   FamilyConfig parallel;
   FamilyConfig angled;
   CheckConfig check;
-  VehicleParams vehicle {};  //!< the ego car the scenes are sized and checked for
+  VehicleParams vehicle{};  //!< the ego car the scenes are sized and checked for
 
   const FamilyConfig& family(Family f) const;
   FamilyConfig& family(Family f);

@@ -14,15 +14,15 @@ namespace parkbench::generator {
 struct SceneStats {
   //! Free gap across the parked car: nearest obstacle point left plus nearest right, among the
   //! points beside the car's length, each side searched up to 6 m [m].
-  double slot_width_m {0.0};
+  double slot_width_m{0.0};
   //! Free distance straight ahead of the parked car's front bumper, within its width, up to
   //! 20 m: for a rear-in target the rest of the slot plus the aisle [m].
-  double free_ahead_m {0.0};
-  double start_distance_m {0.0};    //!< rear axle start to target [m]
-  double heading_change_deg {0.0};  //!< |start heading - target heading| [deg], in [0, 180]
-  double start_ahead_m {0.0};       //!< start rear axle along the target heading [m]
-  double start_lateral_m {0.0};     //!< start rear axle across the target heading (|y|) [m]
-  double points {0.0};              //!< obstacle points after loading
+  double free_ahead_m{0.0};
+  double start_distance_m{0.0};    //!< rear axle start to target [m]
+  double heading_change_deg{0.0};  //!< |start heading - target heading| [deg], in [0, 180]
+  double start_ahead_m{0.0};       //!< start rear axle along the target heading [m]
+  double start_lateral_m{0.0};     //!< start rear axle across the target heading (|y|) [m]
+  double points{0.0};              //!< obstacle points after loading
 };
 
 SceneStats measure_scene(const Scenario& scene, const VehicleParams& vehicle = {});

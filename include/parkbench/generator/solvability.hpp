@@ -12,12 +12,12 @@
 namespace parkbench::generator {
 
 struct SolvabilityResult {
-  bool solved {false};
-  std::string planner;         //!< "primitive_astar" or "hybrid_astar" when solved, else ""
-  PlanResult plan;             //!< the solving plan (or Hybrid A*'s failure when none solved)
-  std::size_t hybrid_expansions {0};     //!< Hybrid A*'s expansions (0 when not run)
-  bool primitive_run {false};            //!< the primitive expert was tried
-  double time_s {0.0};         //!< wall time of the whole check [s] (reported, never decides)
+  bool solved{false};
+  std::string planner;               //!< "primitive_astar" or "hybrid_astar" when solved, else ""
+  PlanResult plan;                   //!< the solving plan (or Hybrid A*'s failure when none solved)
+  std::size_t hybrid_expansions{0};  //!< Hybrid A*'s expansions (0 when not run)
+  bool primitive_run{false};         //!< the primitive expert was tried
+  double time_s{0.0};                //!< wall time of the whole check [s] (reported, never decides)
 };
 
 //! Tries Hybrid A*, then the primitive expert, each within its budget of config.check (a budget
