@@ -1,0 +1,127 @@
+// The built-in generator config (configs/generator.json is its JSON form).
+#include "parkbench/generator/generator_config.hpp"
+
+namespace parkbench::generator {
+
+namespace {
+
+// rear_in "medium" follows ParkBench's measured distributions (docs/generator.md, measured with
+// `parkbench_generate --measure`); easy widens slot and aisle, hard narrows them and adds clutter.
+
+LevelConfig rear_in_medium() {
+  LevelConfig c;
+  // ParkBench: free gap across the target 2.28 / 2.87 / 3.79 m (q25 / median / q75), free space
+  // ahead 4.47 / 5.39 / 6.74 m, start 5.4 / 6.0 / 6.6 m out of the slot and 2.7 / 3.5 / 4.6 m
+  // along the aisle from it, mostly before it, heading within a few degrees of the aisle.
+  c.slot_width_m = {2.1, 2.7};
+  c.slot_depth_m = {5.0, 5.6};
+  c.aisle_width_m = {3.8, 7.2};
+  c.slots_per_side = 3;
+  c.adjacent_occupied_prob = 0.9;
+  c.car_offset_m = 0.15;
+  c.gap_prob = 0.35;
+  c.gap_length_m = {0.1, 0.6};
+  c.hidden_side_prob = 0.7;
+  c.far_row_prob = 0.35;
+  c.far_wall_prob = 0.8;
+  c.start_along_m = {-5.0, 1.0};
+  c.start_lane = {0.25, 0.52};
+  c.start_heading_deg = 4.0;
+  return c;
+}
+
+LevelConfig easier(LevelConfig c) {
+  c.slot_width_m = {c.slot_width_m.min + 0.3, c.slot_width_m.max + 0.4};
+  c.aisle_width_m = {c.aisle_width_m.min + 1.0, c.aisle_width_m.max + 1.0};
+  c.start_along_m = {c.start_along_m.min + 1.0, c.start_along_m.max - 1.0};
+  c.occupied_prob = 0.6;
+  c.adjacent_occupied_prob = 0.6;
+  c.car_angle_deg = 2.0;
+  c.pillar_prob = 0.0;
+  c.far_row_prob = 0.3;
+  c.far_wall_prob = 0.2;
+  c.start_heading_deg = 0.5 * c.start_heading_deg;
+  return c;
+}
+
+LevelConfig harder(LevelConfig c, double slot_min_cut_m, double slot_max_cut_m,
+                   double aisle_cut_m) {
+  c.slot_width_m = {c.slot_width_m.min - slot_min_cut_m, c.slot_width_m.max - slot_max_cut_m};
+  c.aisle_width_m = {c.aisle_width_m.min - aisle_cut_m, c.aisle_width_m.max - aisle_cut_m};
+  c.occupied_prob = 0.95;
+  c.adjacent_occupied_prob = 1.0;
+  c.car_offset_m = 0.2;
+  c.car_angle_deg = 3.0;
+  c.pillar_prob = 0.3;
+  c.far_row_prob = 0.6;
+  c.far_wall_prob = 0.4;
+  c.start_along_m = {c.start_along_m.min - 3.0, c.start_along_m.max + 3.0};
+  c.start_heading_deg = 2.0 * c.start_heading_deg;
+  return c;
+}
+
+FamilyConfig three_levels(const LevelConfig& medium, double slot_min_cut_m, double slot_max_cut_m,
+                          double aisle_cut_m) {
+  FamilyConfig f;
+  f.default_level = "medium";
+  f.levels["easy"] = easier(medium);
+  f.levels["medium"] = medium;
+  f.levels["hard"] = harder(medium, slot_min_cut_m, slot_max_cut_m, aisle_cut_m);
+  return f;
+}
+
+LevelConfig head_in_medium() {
+  LevelConfig c = rear_in_medium();
+  // Driving in forwards swings the front out wide: a head-in car needs more aisle than a
+  // reversing one, and the driver starts before the slot.
+  c.slot_width_m = {2.4, 2.9};
+  c.aisle_width_m = {5.5, 8.0};
+  c.start_along_m = {-9.0, -3.0};
+  c.start_lane = {0.5, 0.8};
+  return c;
+}
+
+LevelConfig parallel_medium() {
+  LevelConfig c;
+  c.slot_width_m = {6.0, 7.0};  // slot length along the kerb
+  c.slot_depth_m = {2.2, 2.6};
+  c.aisle_width_m = {4.0, 6.0};
+  c.target_back_gap_m = {0.15, 0.35};
+  c.slots_per_side = 2;
+  c.car_offset_m = 0.15;
+  c.car_depth_offset_m = 0.3;
+  c.car_angle_deg = 2.0;
+  c.back_boundary_prob = 0.8;
+  c.pillar_prob = 0.0;
+  c.far_row_prob = 0.4;
+  c.far_wall_prob = 0.4;
+  // A parallel parker drives past the slot and reverses in.
+  c.start_along_m = {-3.0, 6.0};
+  c.start_lane = {0.3, 0.6};
+  return c;
+}
+
+LevelConfig angled_medium() {
+  LevelConfig c = rear_in_medium();
+  c.slot_angle_deg = {45.0, 75.0};
+  c.slot_width_m = {2.3, 2.8};
+  c.aisle_width_m = {4.0, 6.0};
+  c.start_along_m = {-8.0, -3.0};
+  c.start_lane = {0.4, 0.7};
+  return c;
+}
+
+}  // namespace
+
+GeneratorConfig default_generator_config() {
+  GeneratorConfig c;
+  // Hard: tighter slots (the perpendicular ones are at the car's width + 0.1 m already) and
+  // aisles, more clutter, a wider spread of starts.
+  c.rear_in = three_levels(rear_in_medium(), 0.0, 0.3, 0.5);
+  c.head_in = three_levels(head_in_medium(), 0.1, 0.3, 0.5);
+  c.parallel = three_levels(parallel_medium(), 0.4, 0.4, 0.5);
+  c.angled = three_levels(angled_medium(), 0.1, 0.3, 0.5);
+  return c;
+}
+
+}  // namespace parkbench::generator
