@@ -1,9 +1,18 @@
 // The built-in generator config (configs/generator.json is its JSON form).
+#include <cmath>
+
 #include "parkbench/generator/generator_config.hpp"
 
 namespace parkbench::generator {
 
 namespace {
+
+//! r shifted by (d_min, d_max), rounded to the millimetre so that the JSON form stays short
+//! (2.4, not 2.4000000000000004).
+Range shifted(const Range& r, double d_min, double d_max) {
+  auto mm = [](double v) { return std::round(v * 1000.0) / 1000.0; };
+  return {mm(r.min + d_min), mm(r.max + d_max)};
+}
 
 // rear_in "medium" follows ParkBench's measured distributions (docs/generator.md, measured with
 // `parkbench_generate --measure`); easy widens slot and aisle, hard narrows them and adds clutter.
@@ -31,9 +40,9 @@ LevelConfig rear_in_medium() {
 }
 
 LevelConfig easier(LevelConfig c) {
-  c.slot_width_m = {c.slot_width_m.min + 0.3, c.slot_width_m.max + 0.4};
-  c.aisle_width_m = {c.aisle_width_m.min + 1.0, c.aisle_width_m.max + 1.0};
-  c.start_along_m = {c.start_along_m.min + 1.0, c.start_along_m.max - 1.0};
+  c.slot_width_m = shifted(c.slot_width_m, 0.3, 0.4);
+  c.aisle_width_m = shifted(c.aisle_width_m, 1.0, 1.0);
+  c.start_along_m = shifted(c.start_along_m, 1.0, -1.0);
   c.occupied_prob = 0.6;
   c.adjacent_occupied_prob = 0.6;
   c.car_angle_deg = 2.0;
@@ -46,8 +55,8 @@ LevelConfig easier(LevelConfig c) {
 
 LevelConfig harder(LevelConfig c, double slot_min_cut_m, double slot_max_cut_m,
                    double aisle_cut_m) {
-  c.slot_width_m = {c.slot_width_m.min - slot_min_cut_m, c.slot_width_m.max - slot_max_cut_m};
-  c.aisle_width_m = {c.aisle_width_m.min - aisle_cut_m, c.aisle_width_m.max - aisle_cut_m};
+  c.slot_width_m = shifted(c.slot_width_m, -slot_min_cut_m, -slot_max_cut_m);
+  c.aisle_width_m = shifted(c.aisle_width_m, -aisle_cut_m, -aisle_cut_m);
   c.occupied_prob = 0.95;
   c.adjacent_occupied_prob = 1.0;
   c.car_offset_m = 0.2;
@@ -55,7 +64,7 @@ LevelConfig harder(LevelConfig c, double slot_min_cut_m, double slot_max_cut_m,
   c.pillar_prob = 0.3;
   c.far_row_prob = 0.6;
   c.far_wall_prob = 0.4;
-  c.start_along_m = {c.start_along_m.min - 3.0, c.start_along_m.max + 3.0};
+  c.start_along_m = shifted(c.start_along_m, -3.0, 3.0);
   c.start_heading_deg = 2.0 * c.start_heading_deg;
   return c;
 }
