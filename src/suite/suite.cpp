@@ -97,10 +97,9 @@ SuiteSet read_set(const json& j) {
   return set;
 }
 
-std::string describe(const generator::SetRequest& r) {
-  return std::string(generator::to_string(r.family)) + "/" +
-         (r.level.empty() ? "default" : r.level) + " seed " + std::to_string(r.seed) + " (" +
-         to_string(seed_range(r.seed)) + " seeds)";
+std::string describe(const generator::GeneratorConfig& config, const generator::SetRequest& r) {
+  return std::string(generator::to_string(r.family)) + "/" + config.level_name(r.family, r.level) +
+         " seed " + std::to_string(r.seed) + " (" + to_string(seed_range(r.seed)) + " seeds)";
 }
 
 }  // namespace
@@ -194,8 +193,8 @@ std::vector<LoadedSet> load_suite_sets(const Suite& suite, int threads) {
       generator::SetRequest request = set.generate;
       request.threads = threads;
       loaded.kind = "generated";
-      loaded.origin = describe(request);
       try {
+        loaded.origin = describe(*config, request);
         loaded.generation = generator::generate_set(*config, request);
       } catch (const Error& e) {
         throw Error(where + ": " + std::string(e.what()).substr(12));
