@@ -19,6 +19,10 @@ void to_json(json& j, const HybridAStarConfig& c) {
             {"steer_cost", c.steer_cost},
             {"heuristic_cost", c.heuristic_cost},
             {"back_cost_on_motions", c.back_cost_on_motions},
+            {"heuristic", to_string(c.heuristic)},
+            {"search_from_goal", c.search_from_goal},
+            {"shot_spacing_m", c.shot_spacing_m},
+            {"max_shot_candidates", c.max_shot_candidates},
             {"obstacle_radius_m", c.obstacle_radius_m},
             {"heuristic_robot_radius_m", c.heuristic_robot_radius_m},
             {"grid_margin_cells", c.grid_margin_cells},
@@ -49,6 +53,16 @@ void from_json(const json& j, HybridAStarConfig& c) {
   r.read("steer_cost", c.steer_cost);
   r.read("heuristic_cost", c.heuristic_cost);
   r.read("back_cost_on_motions", c.back_cost_on_motions);
+  std::string heuristic = to_string(c.heuristic);
+  r.read("heuristic", heuristic);
+  try {
+    c.heuristic = hybrid_heuristic_from_string(heuristic);
+  } catch (const Error& e) {
+    throw Error("config key 'heuristic' (HybridAStarConfig): " + std::string(e.what()).substr(12));
+  }
+  r.read("search_from_goal", c.search_from_goal);
+  r.read("shot_spacing_m", c.shot_spacing_m);
+  r.read("max_shot_candidates", c.max_shot_candidates);
   r.read("obstacle_radius_m", c.obstacle_radius_m);
   r.read("heuristic_robot_radius_m", c.heuristic_robot_radius_m);
   r.read("grid_margin_cells", c.grid_margin_cells);

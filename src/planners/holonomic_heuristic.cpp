@@ -47,7 +47,8 @@ GridBox GridBox::around(const std::vector<Point2>& points, const std::vector<Poi
 }
 
 HolonomicHeuristic::HolonomicHeuristic(const GridBox& box, const std::vector<Point2>& obstacle_points,
-                                       const Point2& goal, double robot_radius_m)
+                                       const Point2& goal, double robot_radius_m,
+                                       bool value_blocked_border)
     : box_(box) {
   if (!(std::isfinite(robot_radius_m) && robot_radius_m >= 0.0))
     throw Error(detail::field_message("HolonomicHeuristic", "robot_radius_m", robot_radius_m,
@@ -100,8 +101,13 @@ HolonomicHeuristic::HolonomicHeuristic(const GridBox& box, const std::vector<Poi
       const int nx = x + kDx[k], ny = y + kDy[k];
       if (!box_.contains(nx, ny)) continue;
       const auto n = static_cast<std::size_t>(flat(nx, ny));
-      if (closed[n] || blocked_[n]) continue;
+      if (closed[n]) continue;
       const double nc = c + (k < 4 ? 1.0 : diagonal);
+      if (blocked_[n]) {
+        if (value_blocked_border && (!blocked_[static_cast<std::size_t>(id)] || id == goal_flat))
+          cost_[n] = std::min(cost_[n], nc);
+        continue;
+      }
       if (nc < cost_[n]) {
         cost_[n] = nc;
         open.push({nc, static_cast<int>(n)});

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <numeric>
+#include <optional>
 #include <queue>
 #include <tuple>
 #include <utility>
@@ -57,6 +58,9 @@ using Clock = std::chrono::steady_clock;
 
 //! calc_cost's penalty for a node whose 2D cell the heuristic cannot reach.
 constexpr double kUnreachablePenalty = 999999999.0;
+//! The Reeds-Shepp-grid heuristic's penalty for such a node [m]: large against any parking
+//! manoeuvre, small enough that the Reeds-Shepp length still orders those nodes.
+constexpr double kUnreachableMetres = 1.0e4;
 
 struct Node {
   Pose pose {};
@@ -81,17 +85,19 @@ void simulate_motion(const Pose& from, double steer, int direction, double arc_m
   }
 }
 
-//! Poses along a Reeds-Shepp path at most `step_m` apart, the start excluded.
+//! Poses along a Reeds-Shepp path at most `step_m` apart, the start excluded: exactly the poses
+//! rs::interpolate returns, so that the shot checked is the shot returned.
 void sample_rs(const rs::Path& path, const Pose& start, double radius, double step_m,
                std::vector<Pose>& out) {
   out.clear();
   Pose seg_start = start;
+  seg_start.heading_rad = normalize_angle(start.heading_rad);
   for (int i = 0; i < path.count; ++i) {
     const rs::Segment& s = path.segments[static_cast<std::size_t>(i)];
-    const int n = std::max(1, static_cast<int>(std::ceil(std::abs(s.length) / step_m - 1e-9)));
+    const int n = std::max(1, static_cast<int>(std::ceil(std::fabs(s.length) / step_m)));
     for (int k = 1; k <= n; ++k)
-      out.push_back(rs::advance(seg_start, {s.type, s.length * k / n}, radius));
-    seg_start = rs::advance(seg_start, s, radius);
+      out.push_back(rs::advance(seg_start, {s.type, k == n ? s.length : s.length * k / n}, radius));
+    seg_start = out.back();
   }
 }
 
@@ -104,6 +110,14 @@ bool any_collision(const std::vector<Pose>& poses, const CollisionChecker& check
   for (std::size_t i = 0; i < poses.size(); ++i)
     if ((i + 1) % kStride != 0 && checker.collides(poses[i])) return true;
   return false;
+}
+
+//! Index of the first colliding point, or path.size(): the evaluation's test
+//! (eval::first_collision; the planners module does not depend on eval).
+std::size_t eval_first_collision(const std::vector<PathPoint>& path, const CollisionChecker& checker) {
+  for (std::size_t i = 0; i < path.size(); ++i)
+    if (checker.collides(path[i].pose)) return i;
+  return path.size();
 }
 
 void sample_polyline(const Polyline& line, double step, std::vector<Point2>& out) {
@@ -126,6 +140,20 @@ bool finite_obstacles(const Scenario& s) {
   for (const Polyline& line : s.obstacles)
     for (const Point2& p : line.nodes)
       if (!std::isfinite(p.x) || !std::isfinite(p.y)) return false;
+  return true;
+}
+
+//! True when filter_obstacles kept every obstacle unchanged, so the search's checker is the
+//! evaluation's.
+bool same_obstacles(const Scenario& a, const Scenario& b) {
+  if (a.obstacle_points.size() != b.obstacle_points.size() || a.obstacles.size() != b.obstacles.size())
+    return false;
+  auto same = [](const Point2& p, const Point2& q) { return p.x == q.x && p.y == q.y; };
+  for (std::size_t i = 0; i < a.obstacles.size(); ++i) {
+    const std::vector<Point2>& na = a.obstacles[i].nodes;
+    const std::vector<Point2>& nb = b.obstacles[i].nodes;
+    if (na.size() != nb.size() || !std::equal(na.begin(), na.end(), nb.begin(), same)) return false;
+  }
   return true;
 }
 
@@ -156,11 +184,18 @@ PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& option
   const Pose goal {scenario.target.x, scenario.target.y, normalize_angle(scenario.target.heading_rad)};
 
   // Appendix E: only obstacles within obstacle_radius_m of the start take part in the search.
+  // The evaluation judges a path against every obstacle, so when the filter dropped any, a second
+  // checker over all of them validates the path before it is returned: TPCAP case 19's goal lies
+  // 38.5 m from its start, and the paper's 25 m radius dropped the obstacles around the goal.
   const Scenario world = filter_obstacles(scenario, {start.x, start.y}, c.obstacle_radius_m);
   const CollisionChecker checker(world.obstacles, world.obstacle_points, c.vehicle, c.collision);
-  if (checker.collides(start))
+  std::optional<CollisionChecker> all_obstacles;
+  if (!same_obstacles(world, scenario))
+    all_obstacles.emplace(scenario.obstacles, scenario.obstacle_points, c.vehicle, c.collision);
+  const CollisionChecker& judge = all_obstacles ? *all_obstacles : checker;
+  if (judge.collides(start))
     return failure(PlanStatus::StartInCollision, "the start pose collides with an obstacle", t0);
-  if (checker.collides(goal))
+  if (judge.collides(goal))
     return failure(PlanStatus::NoPath, "the target pose collides with an obstacle", t0);
 
   // The grid covers the obstacles (Config in the original) and, here, also start and goal.
@@ -172,8 +207,17 @@ PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& option
   box.min_y -= c.grid_margin_cells;
   box.max_x += c.grid_margin_cells;
   box.max_y += c.grid_margin_cells;
-  const HolonomicHeuristic heuristic(box, points, {goal.x, goal.y}, c.heuristic_robot_radius());
+  const bool rs_grid = c.heuristic == HybridHeuristic::ReedsSheppGrid;
+  // Searching from the goal, the tight part (leaving the slot) is searched and the shot goes to
+  // the start, in the open aisle, where it rarely hits anything. Motions are reversible, so the
+  // path found is driven backwards: its directions flip.
+  const bool reversed = c.search_from_goal;
+  const Pose root = reversed ? goal : start;
+  const Pose aim = reversed ? start : goal;
+  const HolonomicHeuristic heuristic(box, points, {aim.x, aim.y}, c.heuristic_robot_radius(),
+                                     rs_grid);
   stats_.heuristic_cells = heuristic.reachable_cells();
+  const double radius = c.vehicle.min_turning_radius();
 
   const int min_yaw = static_cast<int>(std::lround(-kPi / c.yaw_resolution_rad)) - 1;
   const int max_yaw = static_cast<int>(std::lround(kPi / c.yaw_resolution_rad));
@@ -189,10 +233,25 @@ PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& option
                             static_cast<std::size_t>(iy - box.min_y) * box.width() +
                             static_cast<std::size_t>(ix - box.min_x));
   };
-  // calc_cost: g + H_COST * h, or a huge penalty where the heuristic has no value.
+  // Grid distance to the goal in metres (the shot schedule's measure); the Reeds-Shepp length
+  // where the grid has no value.
+  auto grid_m = [&](const Pose& p, int ix, int iy) {
+    const double h = heuristic.cost(ix, iy);
+    if (std::isfinite(h)) return h * c.xy_resolution_m;
+    const auto shortest = rs::shortest_path(p, aim, radius);
+    return shortest ? shortest->total_length : kUnreachablePenalty;
+  };
+  // calc_cost: g + H_COST * h, or a huge penalty where the heuristic has no value. The
+  // Reeds-Shepp-grid heuristic is in metres: the larger of the obstacle-free Reeds-Shepp length
+  // (it knows the turning radius and the heading) and the grid distance (it knows the obstacles).
   auto f_of = [&](const Node& n, int ix, int iy) {
     const double h = heuristic.cost(ix, iy);
-    return n.g + (std::isfinite(h) ? c.heuristic_cost * h : kUnreachablePenalty);
+    if (!rs_grid) return n.g + (std::isfinite(h) ? c.heuristic_cost * h : kUnreachablePenalty);
+    const auto shortest = rs::shortest_path(n.pose, aim, radius);
+    const double rs_m = shortest ? shortest->total_length : 0.0;
+    const double estimate = std::isfinite(h) ? std::max(rs_m, h * c.xy_resolution_m)
+                                             : rs_m + kUnreachableMetres;
+    return n.g + c.heuristic_cost * estimate;
   };
 
   std::vector<Node> nodes;
@@ -203,21 +262,61 @@ PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& option
 
   {
     Node s;
-    s.pose = start;
+    s.pose = root;
+    // The original counts the start as driving forward; from the goal, no direction is set.
+    s.direction = reversed ? 0 : 1;
     int ix = 0, iy = 0;
-    s.key = key_of(start, ix, iy);
+    s.key = key_of(root, ix, iy);
     nodes.push_back(s);
     best[static_cast<std::size_t>(s.key)] = 0;
     open.push({f_of(s, ix, iy), s.key, 0});
   }
 
-  const double radius = c.vehicle.min_turning_radius();
   const std::vector<double> steers = detail::steering_values(c);
   std::vector<rs::Path> candidates;
   std::vector<std::pair<double, std::size_t>> ranked;
   std::vector<Pose> samples;
+  std::vector<PathPoint> path;
+
+  // get_final_path: the chain of motions from the start to `node`, then the Reeds-Shepp shot,
+  // resampled exactly as they were checked.
+  auto assemble = [&](int node, const rs::Path& shot, std::vector<PathPoint>& out) {
+    std::vector<int> chain;
+    for (int n = node; n >= 0; n = nodes[static_cast<std::size_t>(n)].parent) chain.push_back(n);
+    std::reverse(chain.begin(), chain.end());
+    out.clear();
+    out.push_back({root, 0.0, 1});
+    for (std::size_t i = 1; i < chain.size(); ++i) {
+      const Node& n = nodes[static_cast<std::size_t>(chain[i])];
+      const Node& parent = nodes[static_cast<std::size_t>(n.parent)];
+      simulate_motion(parent.pose, n.steer_rad, n.direction, c.motion_resolution_m, c.path_step_m,
+                      c.vehicle, samples);
+      for (const Pose& p : samples) out.push_back({p, n.steer_rad, n.direction});
+    }
+    const std::vector<PathPoint> tail = rs::interpolate(
+        shot, nodes[static_cast<std::size_t>(node)].pose, radius, c.path_step_m, c.vehicle.wheelbase);
+    for (std::size_t i = 1; i < tail.size(); ++i) out.push_back(tail[i]);
+    if (reversed) {
+      // Point i of the driven path is reached by undoing the searched motion that reached the
+      // driven point i - 1: same steering, opposite direction (filled downwards, so that
+      // driven[i - 1] still holds the searched values when read).
+      std::vector<PathPoint> driven(out.rbegin(), out.rend());
+      for (std::size_t i = driven.size(); i-- > 1;) {
+        driven[i].direction = -driven[i - 1].direction;
+        driven[i].steer_rad = driven[i - 1].steer_rad;
+      }
+      out = std::move(driven);
+      out.front().pose = start;  // the shot ends there up to rounding
+    }
+    // The start takes the direction of the first motion (get_final_path: direction[0] = direction[1]).
+    if (out.size() > 1) out[0].direction = out[1].direction;
+    return chain.size() - 1;
+  };
+
   int final_node = -1;
   rs::Path final_shot;
+  std::size_t motions = 0;
+  std::size_t until_shot = 0;  // expansions left before the next analytic expansion
 
   while (final_node < 0) {
     if (open.empty())
@@ -242,24 +341,48 @@ PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& option
 
     // analytic_expansion: the cheapest collision-free Reeds-Shepp path to the goal, if any.
     // Checking candidates in increasing cost order and stopping at the first free one gives the
-    // same choice as the original's check-all-then-minimise, at a fraction of the checks.
-    candidates = rs::all_paths(current.pose, goal, radius);
-    ranked.clear();
-    for (std::size_t i = 0; i < candidates.size(); ++i)
-      ranked.push_back({detail::rs_path_cost(candidates[i], c), i});
-    std::stable_sort(ranked.begin(), ranked.end(),
-                     [](const auto& a, const auto& b) { return a.first < b.first; });
-    for (const auto& [cost, index] : ranked) {
-      (void)cost;
-      ++stats_.rs_candidates;
-      sample_rs(candidates[index], current.pose, radius, c.path_step_m, samples);
-      if (!any_collision(samples, checker)) {
+    // same choice as the original's check-all-then-minimise, at a fraction of the checks. A
+    // candidate free in the search's obstacles is accepted only if the whole path is free of
+    // every obstacle, pose by pose as returned: "success" means what the evaluation means.
+    if (until_shot == 0) {
+      ++stats_.shots;
+      candidates = rs::all_paths(current.pose, aim, radius);
+      ranked.clear();
+      for (std::size_t i = 0; i < candidates.size(); ++i) {
+        rs::Path driven = candidates[i];  // as driven: backwards when searching from the goal
+        if (reversed)
+          for (int k = 0; k < driven.count; ++k)
+            driven.segments[static_cast<std::size_t>(k)].length *= -1.0;
+        ranked.push_back({detail::rs_path_cost(driven, c), i});
+      }
+      std::stable_sort(ranked.begin(), ranked.end(),
+                       [](const auto& a, const auto& b) { return a.first < b.first; });
+      if (c.max_shot_candidates > 0 && ranked.size() > static_cast<std::size_t>(c.max_shot_candidates))
+        ranked.resize(static_cast<std::size_t>(c.max_shot_candidates));
+      for (const auto& [cost, index] : ranked) {
+        (void)cost;
+        ++stats_.rs_candidates;
+        sample_rs(candidates[index], current.pose, radius, c.path_step_m, samples);
+        if (any_collision(samples, checker)) continue;
+        motions = assemble(id, candidates[index], path);
+        if (eval_first_collision(path, judge) != path.size()) {
+          ++stats_.rejected_final;
+          continue;
+        }
         final_node = id;
         final_shot = candidates[index];
         break;
       }
+      if (final_node >= 0) break;
+      if (c.shot_spacing_m > 0.0) {
+        int ix = 0, iy = 0;
+        (void)key_of(current.pose, ix, iy);
+        until_shot = static_cast<std::size_t>(
+            std::min(1e6, std::ceil(grid_m(current.pose, ix, iy) / c.shot_spacing_m)));
+      }
+    } else {
+      --until_shot;
     }
-    if (final_node >= 0) break;
 
     // get_neighbors / calc_next_node: every steering value, forward then reverse.
     for (const double steer : steers) {
@@ -273,11 +396,12 @@ PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& option
         const int nkey = key_of(end, ix, iy);
         if (closed[static_cast<std::size_t>(nkey)]) continue;
         double added = 0.0;
-        if (direction != current.direction) added += c.switch_back_cost;
+        if (current.direction != 0 && direction != current.direction) added += c.switch_back_cost;
         added += c.steer_cost * std::abs(steer);
         added += c.steer_change_cost * std::abs(current.steer_rad - steer);
+        const int driven = reversed ? -direction : direction;
         const double arc = c.motion_resolution_m *
-                           (direction < 0 && c.back_cost_on_motions ? c.back_cost : 1.0);
+                           (driven < 0 && c.back_cost_on_motions ? c.back_cost : 1.0);
         const double g = current.g + added + arc;
         const int existing = best[static_cast<std::size_t>(nkey)];
         if (existing >= 0 && nodes[static_cast<std::size_t>(existing)].g <= g) continue;
@@ -297,30 +421,15 @@ PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& option
     }
   }
 
-  // get_final_path: the chain of motions from the start, then the Reeds-Shepp shot, resampled.
-  std::vector<int> chain;
-  for (int n = final_node; n >= 0; n = nodes[static_cast<std::size_t>(n)].parent) chain.push_back(n);
-  std::reverse(chain.begin(), chain.end());
   PlanResult result;
   result.status = PlanStatus::Success;
-  result.path.push_back({start, 0.0, 1});
-  for (std::size_t i = 1; i < chain.size(); ++i) {
-    const Node& n = nodes[static_cast<std::size_t>(chain[i])];
-    const Node& parent = nodes[static_cast<std::size_t>(n.parent)];
-    simulate_motion(parent.pose, n.steer_rad, n.direction, c.motion_resolution_m, c.path_step_m,
-                    c.vehicle, samples);
-    for (const Pose& p : samples) result.path.push_back({p, n.steer_rad, n.direction});
-  }
-  const std::vector<PathPoint> shot = rs::interpolate(
-      final_shot, nodes[static_cast<std::size_t>(final_node)].pose, radius, c.path_step_m,
-      c.vehicle.wheelbase);
-  for (std::size_t i = 1; i < shot.size(); ++i) result.path.push_back(shot[i]);
-  // The start takes the direction of the first motion (get_final_path: direction[0] = direction[1]).
-  if (result.path.size() > 1) result.path[0].direction = result.path[1].direction;
-  result.message = std::to_string(stats_.expansions) + " expansions, " +
-                   std::to_string(chain.size() - 1) + " motions + Reeds-Shepp " +
-                   final_shot.word() + ", heuristic reaches " +
+  result.path = std::move(path);
+  result.message = std::to_string(stats_.expansions) + " expansions, " + std::to_string(motions) +
+                   " motions + Reeds-Shepp " + final_shot.word() + ", heuristic reaches " +
                    std::to_string(stats_.heuristic_cells) + " cells";
+  if (stats_.rejected_final > 0)
+    result.message += ", " + std::to_string(stats_.rejected_final) +
+                      " shot(s) rejected for obstacles beyond obstacle_radius_m";
   result.time_s = std::chrono::duration<double>(Clock::now() - t0).count();
   return result;
 }

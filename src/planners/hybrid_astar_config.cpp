@@ -35,6 +35,11 @@ void HybridAStarConfig::validate() const {
   require_non_negative("steer_change_cost", steer_change_cost);
   require_non_negative("steer_cost", steer_cost);
   require_non_negative("heuristic_cost", heuristic_cost);
+  require(heuristic == HybridHeuristic::Holonomic || heuristic == HybridHeuristic::ReedsSheppGrid,
+          "heuristic", static_cast<int>(heuristic), "must be holonomic or reeds_shepp_grid");
+  require_non_negative("shot_spacing_m", shot_spacing_m);
+  require(max_shot_candidates >= 0 && max_shot_candidates <= 1000, "max_shot_candidates",
+          max_shot_candidates, "must be in [0, 1000] (0: all)");
   require_positive("obstacle_radius_m", obstacle_radius_m);
   require(std::isfinite(heuristic_robot_radius_m), "heuristic_robot_radius_m",
           heuristic_robot_radius_m, "must be finite (< 0 selects the bubble radius)");
@@ -50,11 +55,44 @@ double HybridAStarConfig::heuristic_robot_radius() const {
   return std::hypot(0.5 * vehicle.length, 0.5 * vehicle.width);
 }
 
-std::vector<std::string> HybridAStarConfig::preset_names() { return {"default", "paper_new"}; }
+const char* to_string(HybridHeuristic heuristic) {
+  return heuristic == HybridHeuristic::Holonomic ? "holonomic" : "reeds_shepp_grid";
+}
+
+HybridHeuristic hybrid_heuristic_from_string(const std::string& name) {
+  if (name == "holonomic") return HybridHeuristic::Holonomic;
+  if (name == "reeds_shepp_grid") return HybridHeuristic::ReedsSheppGrid;
+  throw Error("HybridAStarConfig: heuristic = '" + name +
+              "' is unknown (known: holonomic, reeds_shepp_grid)");
+}
+
+std::vector<std::string> HybridAStarConfig::preset_names() {
+  return {"default", "paper", "paper_new"};
+}
 
 HybridAStarConfig HybridAStarConfig::preset(const std::string& name) {
   HybridAStarConfig config;
   if (name == "default" || name.empty()) return config;
+  if (name == "paper" || name == "paper_new") {
+    // Appendix E's best configuration (bold row: xy 0.5 m, yaw 5 deg, motion 1.0 m, 20 steering
+    // values, obstacles within 25 m of the start) with PythonRobotics' default cost weights and
+    // its holonomic heuristic, a shot at every expansion and no grid margin.
+    config.n_steer = 20;
+    config.switch_back_cost = 100.0;
+    config.back_cost = 5.0;
+    config.steer_change_cost = 5.0;
+    config.steer_cost = 1.0;
+    config.heuristic_cost = 5.0;
+    config.back_cost_on_motions = false;
+    config.heuristic = HybridHeuristic::Holonomic;
+    config.search_from_goal = false;
+    config.shot_spacing_m = 0.0;
+    config.max_shot_candidates = 0;
+    config.obstacle_radius_m = 25.0;
+    config.heuristic_robot_radius_m = -1.0;
+    config.grid_margin_cells = 0;
+  }
+  if (name == "paper") return config;
   if (name == "paper_new") {
     // Appendix E, "New values": switch-back 2.0, reverse 1.3, steer 0.2, steer change 0.1,
     // heuristic 1.0; grid and motions as the best configuration.
@@ -65,7 +103,8 @@ HybridAStarConfig HybridAStarConfig::preset(const std::string& name) {
     config.heuristic_cost = 1.0;
     return config;
   }
-  throw Error("HybridAStarConfig: unknown preset '" + name + "' (known: default, paper_new)");
+  throw Error("HybridAStarConfig: unknown preset '" + name +
+              "' (known: default, paper, paper_new)");
 }
 
 namespace {

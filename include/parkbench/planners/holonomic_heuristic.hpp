@@ -40,8 +40,11 @@ public:
   //! Blocks every cell whose centre lies within `robot_radius_m` of an obstacle point, then runs
   //! Dijkstra from the goal's cell (never blocked itself, as in the original) over the box.
   //! If the goal's cell lies outside `box`, every cell is unreachable.
+  //! `value_blocked_border`: blocked cells next to a reached free cell get a cost too (one step
+  //! more, never expanded from), so a pose whose cell is just inside the blocked margin, as a
+  //! parked car's often is, still has an estimate (the original leaves them unreachable).
   HolonomicHeuristic(const GridBox& box, const std::vector<Point2>& obstacle_points,
-                     const Point2& goal, double robot_radius_m);
+                     const Point2& goal, double robot_radius_m, bool value_blocked_border = false);
 
   //! Cost in cells from cell (ix, iy) to the goal; kUnreachable if blocked, outside or cut off.
   double cost(int ix, int iy) const;

@@ -2,8 +2,10 @@
 // Hybrid A*: the paper's classical baseline (section 2.1, appendix E), a C++ port of
 // PythonRobotics' PathPlanning/HybridAStar/hybrid_a_star.py with the same search structure:
 // an (x, y, yaw) grid, constant-steer motion primitives forward and reverse, g-costs with
-// switch-back / steering penalties, a holonomic-with-obstacles heuristic weighted by H_COST, and a
-// Reeds-Shepp shot to the goal at every expansion.
+// switch-back / steering penalties, a weighted heuristic and Reeds-Shepp shots to the goal.
+// preset("paper") is the port as the paper ran it (holonomic heuristic, a shot at every
+// expansion); the default replaces the heuristic, which walls off tight slots, and spaces the
+// shots out.
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -14,31 +16,63 @@
 
 namespace parkbench {
 
-//! Defaults are the paper's best configuration (appendix E, bold row: xy 0.5 m, yaw 5 deg,
-//! motion 1.0 m, 20 steering values) with PythonRobotics' default cost weights.
+//! Which cost-to-go estimate orders the search.
+enum class HybridHeuristic {
+  //! PythonRobotics' holonomic-with-obstacles Dijkstra in cell units, H_COST-weighted; cells
+  //! whose centre lies within the bubble radius (2.67 m for our car) of an obstacle are walled
+  //! off, so in a tight slot only the goal cell has a value (the paper's setting).
+  Holonomic,
+  //! max(Reeds-Shepp length without obstacles, grid distance in metres), weighted by
+  //! heuristic_cost; the grid blocks only cells within heuristic_robot_radius_m of an obstacle
+  //! and gives blocked cells next to free ones a value, so the slot is never walled off.
+  ReedsSheppGrid,
+};
+const char* to_string(HybridHeuristic heuristic);
+//! "holonomic" or "reeds_shepp_grid"; throws parkbench::Error naming the value otherwise.
+HybridHeuristic hybrid_heuristic_from_string(const std::string& name);
+
+//! Defaults: our configuration (faster and with shorter paths than the paper's on ParkBench,
+//! see docs/planners.md). The paper's best configuration (appendix E, bold row) is
+//! preset("paper"), and appendix E's "new values" are preset("paper_new").
 struct HybridAStarConfig {
   double xy_resolution_m {0.5};                  //!< (x, y) cell edge of the search grid [m]
   double yaw_resolution_rad {deg_to_rad(5.0)};   //!< heading bin of the search grid [rad]
   double motion_resolution_m {1.0};              //!< arc length of one motion primitive [m]
-  int n_steer {20};  //!< steering values linspace(-max, +max, n), plus 0 as in the original
-  double path_step_m {0.1};  //!< sampling of motions and RS paths; also the collision-check step [m]
+  int n_steer {6};  //!< steering values linspace(-max, +max, n), plus 0 as in the original
+  //! Sampling of motions and RS paths, and the collision-check step: the returned path is exactly
+  //! the poses that were checked [m].
+  double path_step_m {0.1};
 
-  // Cost weights, names as in hybrid_a_star.py.
-  double switch_back_cost {100.0};  //!< SB_COST, per forward <-> reverse change
-  double back_cost {5.0};           //!< BACK_COST, factor on reverse length (RS shots only, as the original)
-  double steer_change_cost {5.0};   //!< STEER_CHANGE_COST, per rad of steering change
-  double steer_cost {1.0};          //!< STEER_COST, per rad of steering
-  double heuristic_cost {5.0};      //!< H_COST, weight on the holonomic heuristic (cell units)
+  // Cost weights, names as in hybrid_a_star.py. Units: metres of driving (the paper's values are
+  // PythonRobotics' unitless weights).
+  double switch_back_cost {4.0};    //!< SB_COST, per forward <-> reverse change
+  double back_cost {1.5};           //!< BACK_COST, factor on reverse length
+  double steer_change_cost {0.5};   //!< STEER_CHANGE_COST, per rad of steering change
+  double steer_cost {0.2};          //!< STEER_COST, per rad of steering
+  double heuristic_cost {2.0};      //!< H_COST, weight on the heuristic (cells or metres, see heuristic)
   //! Also charge BACK_COST on reverse search motions (the original charges it on RS shots only).
-  bool back_cost_on_motions {false};
+  bool back_cost_on_motions {true};
+  HybridHeuristic heuristic {HybridHeuristic::ReedsSheppGrid};  //!< cost-to-go estimate
+  //! Search from the target towards the start (the original: from the start). The hard part of
+  //! parking is the slot; searched from there, the Reeds-Shepp shot ends in the open aisle.
+  bool search_from_goal {true};
 
-  //! Obstacles farther than this from the start are left out of the search [m] (appendix E).
-  double obstacle_radius_m {25.0};
+  //! Analytic-expansion schedule: the Reeds-Shepp shot is tried at the start and then after every
+  //! ceil(h / shot_spacing_m) expansions, h the grid distance to the goal in metres, so it is
+  //! tried often near the goal and rarely far away (Dolgov et al. 2008). 0: at every expansion
+  //! (the original) [m].
+  double shot_spacing_m {2.0};
+  //! The shot tries the cheapest this many Reeds-Shepp candidates (0: all, the original).
+  int max_shot_candidates {0};
+
+  //! Obstacles farther than this from the start are left out of the search [m] (appendix E: 25).
+  //! The final path is checked against every obstacle whatever this is.
+  double obstacle_radius_m {60.0};
   //! Robot radius of the heuristic's obstacle map [m]; < 0 means the original's bubble radius,
   //! hypot(L / 2, W / 2) of `vehicle`.
-  double heuristic_robot_radius_m {-1.0};
+  double heuristic_robot_radius_m {0.8};
   //! Extra cells around the obstacles' box that the search may use (the original: 0).
-  int grid_margin_cells {0};
+  int grid_margin_cells {4};
 
   VehicleParams vehicle {};      //!< same footprint and steering limit as the environment
   CollisionConfig collision {};  //!< same collision checker settings as the environment
@@ -47,8 +81,10 @@ struct HybridAStarConfig {
   void validate() const;
   //! Resolved heuristic robot radius [m].
   double heuristic_robot_radius() const;
-  //! A named configuration: "default" (the above) or "paper_new" (appendix E's "new values":
-  //! switch-back 2.0, reverse 1.3, steer 0.2, steer change 0.1, heuristic 1.0). Throws on others.
+  //! A named configuration: "default" (the above); "paper" (appendix E's best configuration with
+  //! PythonRobotics' cost weights and heuristic, the paper's Table 1 row); "paper_new" (as
+  //! "paper" with appendix E's "new values": switch-back 2.0, reverse 1.3, steer 0.2, steer
+  //! change 0.1, heuristic 1.0). Throws parkbench::Error on others.
   static HybridAStarConfig preset(const std::string& name);
   static std::vector<std::string> preset_names();
 };
@@ -58,6 +94,8 @@ struct HybridAStarStats {
   std::size_t expansions {0};      //!< nodes popped and expanded
   std::size_t nodes {0};           //!< nodes created
   std::size_t rs_candidates {0};   //!< Reeds-Shepp candidates collision-checked
+  std::size_t shots {0};           //!< analytic expansions tried
+  std::size_t rejected_final {0};  //!< shots free in the search but colliding in the full scene
   int heuristic_cells {0};         //!< reachable cells of the holonomic heuristic
   std::size_t obstacle_points {0}; //!< obstacle points after the radius filter
 };
@@ -68,7 +106,8 @@ public:
   explicit HybridAStar(const HybridAStarConfig& config = {});
 
   std::string name() const override { return "hybrid_astar"; }
-  //! Success: path from start to the exact target, sampled <= path_step_m. NoPath: open list
+  //! Success: path from start to the exact target, sampled <= path_step_m, every pose checked
+  //! free against ALL the scenario's obstacles (as the evaluation checks it). NoPath: open list
   //! exhausted. Timeout: options.time_budget_s passed. StartInCollision, InvalidInput as named.
   PlanResult plan(const Scenario& scenario, const PlanOptions& options) override;
 
