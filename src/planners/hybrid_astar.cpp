@@ -2,6 +2,7 @@
 #include "parkbench/planners/hybrid_astar.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -85,20 +86,37 @@ void simulate_motion(const Pose& from, double steer, int direction, double arc_m
   }
 }
 
-//! Poses along a Reeds-Shepp path at most `step_m` apart, the start excluded: exactly the poses
-//! rs::interpolate returns, so that the shot checked is the shot returned.
-void sample_rs(const rs::Path& path, const Pose& start, double radius, double step_m,
-               std::vector<Pose>& out) {
-  out.clear();
-  Pose seg_start = start;
-  seg_start.heading_rad = normalize_angle(start.heading_rad);
+//! Does any pose of rs::interpolate(path, start, radius, step_m) collide? The same poses, computed
+//! one by one (each closed-form from its segment's start, as rs::interpolate does), every 8th
+//! first, so that a blocked candidate, the common case, costs a few poses instead of all of them.
+bool rs_collides(const rs::Path& path, const Pose& start, double radius, double step_m,
+                 const CollisionChecker& checker) {
+  constexpr int kStride = 8;
+  std::array<Pose, 5> seg_start {};
+  std::array<int, 5> pieces {};
+  Pose p = start;
+  p.heading_rad = normalize_angle(start.heading_rad);
   for (int i = 0; i < path.count; ++i) {
     const rs::Segment& s = path.segments[static_cast<std::size_t>(i)];
-    const int n = std::max(1, static_cast<int>(std::ceil(std::fabs(s.length) / step_m)));
-    for (int k = 1; k <= n; ++k)
-      out.push_back(rs::advance(seg_start, {s.type, k == n ? s.length : s.length * k / n}, radius));
-    seg_start = out.back();
+    seg_start[static_cast<std::size_t>(i)] = p;
+    pieces[static_cast<std::size_t>(i)] =
+        std::max(1, static_cast<int>(std::ceil(std::fabs(s.length) / step_m)));
+    p = rs::advance(p, s, radius);
   }
+  for (const bool coarse : {true, false}) {
+    int index = 0;
+    for (int i = 0; i < path.count; ++i) {
+      const rs::Segment& s = path.segments[static_cast<std::size_t>(i)];
+      const int n = pieces[static_cast<std::size_t>(i)];
+      for (int k = 1; k <= n; ++k, ++index) {
+        if (((index + 1) % kStride == 0) != coarse) continue;
+        const Pose q = rs::advance(seg_start[static_cast<std::size_t>(i)],
+                                   {s.type, k == n ? s.length : s.length * k / n}, radius);
+        if (checker.collides(q)) return true;
+      }
+    }
+  }
+  return false;
 }
 
 //! Any pose in collision? Checks every `stride`-th pose first, so that a colliding candidate
@@ -362,8 +380,7 @@ PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& option
       for (const auto& [cost, index] : ranked) {
         (void)cost;
         ++stats_.rs_candidates;
-        sample_rs(candidates[index], current.pose, radius, c.path_step_m, samples);
-        if (any_collision(samples, checker)) continue;
+        if (rs_collides(candidates[index], current.pose, radius, c.path_step_m, checker)) continue;
         motions = assemble(id, candidates[index], path);
         if (eval_first_collision(path, judge) != path.size()) {
           ++stats_.rejected_final;

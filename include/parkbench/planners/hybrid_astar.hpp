@@ -38,7 +38,7 @@ struct HybridAStarConfig {
   double xy_resolution_m {0.5};                  //!< (x, y) cell edge of the search grid [m]
   double yaw_resolution_rad {deg_to_rad(5.0)};   //!< heading bin of the search grid [rad]
   double motion_resolution_m {1.0};              //!< arc length of one motion primitive [m]
-  int n_steer {6};  //!< steering values linspace(-max, +max, n), plus 0 as in the original
+  int n_steer {4};  //!< steering values linspace(-max, +max, n), plus 0 as in the original
   //! Sampling of motions and RS paths, and the collision-check step: the returned path is exactly
   //! the poses that were checked [m].
   double path_step_m {0.1};
