@@ -75,6 +75,23 @@ parkbench_add_module(render parkbench_world_lib parkbench_io_lib)
 parkbench_add_module(config parkbench_io_lib parkbench_env_lib parkbench_rl_lib parkbench_planners_lib)
 parkbench_add_module(eval parkbench_config_lib parkbench_planners_lib parkbench_render_lib parkbench_io_lib spdlog::spdlog)
 
+# OMPL (optional, Debian libompl-dev): the ompl_* planners of the registry (planners/ompl_planner.hpp).
+find_package(ompl QUIET)
+option(PARKBENCH_WITH_OMPL "Build the OMPL planners (needs OMPL, e.g. Debian libompl-dev)" ${OMPL_FOUND})
+if(PARKBENCH_WITH_OMPL)
+  if(NOT OMPL_FOUND)
+    message(FATAL_ERROR "PARKBENCH_WITH_OMPL=ON but OMPL was not found (Debian: apt-get install libompl-dev)")
+  endif()
+  # Only OMPL's own include folder, as SYSTEM: its config also lists /usr/include.
+  target_include_directories(parkbench_planners_lib SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
+  # libompl.so alone: it brings its own Boost and ODE libraries, whose -dev packages (listed in
+  # OMPL_LIBRARIES) Debian's libompl-dev does not pull in.
+  list(GET OMPL_LIBRARIES 0 PARKBENCH_OMPL_LIBRARY)
+  target_link_libraries(parkbench_planners_lib PRIVATE ${PARKBENCH_OMPL_LIBRARY})
+  target_compile_definitions(parkbench_planners_lib PRIVATE PARKBENCH_HAVE_OMPL=1)
+  message(STATUS "parkbench: OMPL ${OMPL_VERSION} found, ompl_* planners enabled")
+endif()
+
 add_library(parkbench INTERFACE)
 target_link_libraries(parkbench INTERFACE ${PARKBENCH_MODULES})
 set_target_properties(parkbench PROPERTIES EXPORT_NAME parkbench)

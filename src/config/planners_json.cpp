@@ -72,6 +72,39 @@ void from_json(const json& j, HybridAStarConfig& c) {
   c.validate();
 }
 
+void to_json(json& j, const OmplPlannerConfig& c) {
+  j = json {{"algorithm", to_string(c.algorithm)},
+            {"range_m", c.range_m},
+            {"simplify", c.simplify},
+            {"motion_check_step_m", c.motion_check_step_m},
+            {"bounds_margin_m", c.bounds_margin_m},
+            {"position_tol_m", c.position_tol_m},
+            {"heading_tol_deg", rad_to_deg(c.heading_tol_rad)},
+            {"vehicle", c.vehicle},
+            {"collision", c.collision}};
+}
+
+void from_json(const json& j, OmplPlannerConfig& c) {
+  detail::ConfigReader r(j, "OmplPlannerConfig");
+  std::string algorithm = to_string(c.algorithm);
+  r.read("algorithm", algorithm);
+  try {
+    c.algorithm = ompl_algorithm_from_string(algorithm);
+  } catch (const Error& e) {
+    throw Error("config key 'algorithm' (OmplPlannerConfig): " + std::string(e.what()).substr(12));
+  }
+  r.read("range_m", c.range_m);
+  r.read("simplify", c.simplify);
+  r.read("motion_check_step_m", c.motion_check_step_m);
+  r.read("bounds_margin_m", c.bounds_margin_m);
+  r.read("position_tol_m", c.position_tol_m);
+  r.read_deg("heading_tol_deg", c.heading_tol_rad);
+  r.read_object("vehicle", c.vehicle);
+  r.read_object("collision", c.collision);
+  r.finish();
+  c.validate();
+}
+
 void to_json(json& j, const PrimitiveSearchConfig& c) {
   j = json {{"xy_resolution_m", c.xy_resolution_m},
             {"yaw_resolution_deg", c.yaw_resolution_deg},

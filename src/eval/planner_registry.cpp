@@ -10,6 +10,7 @@
 #include "parkbench/error.hpp"
 #include "parkbench/io/config_json.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
+#include "parkbench/planners/ompl_planner.hpp"
 #include "parkbench/planners/primitive_search.hpp"
 #include "parkbench/planners/rl_planner.hpp"
 
@@ -53,11 +54,40 @@ std::vector<PlannerEntry> builtin_planners() {
   };
 }
 
+//! ompl_rrtconnect, ompl_rrtstar, ompl_bitstar: registered in every build, so that asking for one
+//! in a build without OMPL gets an error naming the CMake option rather than "unknown planner".
+void add_ompl_planners(std::vector<PlannerEntry>& entries) {
+  for (const OmplAlgorithm algorithm :
+       {OmplAlgorithm::RrtConnect, OmplAlgorithm::RrtStar, OmplAlgorithm::BitStar}) {
+    const std::string name = std::string("ompl_") + to_string(algorithm);
+    const char* what = algorithm == OmplAlgorithm::RrtConnect
+                           ? "first solution, then OMPL's simplifier in the remaining budget"
+                           : (algorithm == OmplAlgorithm::RrtStar ? "anytime, whole budget"
+                                                                  : "no pruning, whole budget");
+    entries.push_back(
+        {name,
+         "OMPL " + std::string(to_string(algorithm)) + " on a Reeds-Shepp space (" + what +
+             (ompl_available() ? ")" : "; not in this build: -DPARKBENCH_WITH_OMPL=ON)"),
+         [algorithm](const nlohmann::json& config) -> std::unique_ptr<Planner> {
+           OmplPlannerConfig c;
+           c.algorithm = algorithm;
+           if (!config.is_null()) {
+             if (config.is_object() && config.contains("algorithm"))
+               throw Error("config key 'algorithm' (OmplPlannerConfig): set by the planner's name");
+             from_json(config, c);
+           }
+           return make_ompl_planner(c);
+         }});
+  }
+}
+
 struct Registry {
   std::mutex mutex;
   std::map<std::string, PlannerEntry> entries;
   Registry() {
-    for (PlannerEntry& e : builtin_planners()) entries[e.name] = std::move(e);
+    std::vector<PlannerEntry> all = builtin_planners();
+    add_ompl_planners(all);
+    for (PlannerEntry& e : all) entries[e.name] = std::move(e);
   }
 };
 

@@ -43,7 +43,7 @@ options:
   --config FILE        planner config, JSON (keys as in the config struct)
   --policy FILE        RL planner: the checkpoint or exported policy (config key "policy");
                        default models/ppo_cl_chunk_demo/policy.pbck, the shipped one
-  --preset NAME        named planner config: default or paper_new (Hybrid A*); greedy,
+  --preset NAME        named planner config: default, paper or paper_new (Hybrid A*); greedy,
                        shielded, shielded_shot or retry (rl: the safety shield, the goal
                        shot, sampled retries; docs/results.md, "Test-time aids")
   --set K=V[,K=V..]    override config keys, values in JSON (nested keys with '/':
@@ -71,7 +71,8 @@ robustness (the planner sees a perturbed scene; success is judged in the true on
                        (redrawn until collision-free)
   --point-noise S      Gaussian noise of sigma S m on every obstacle point the planner sees
   --keep-points F      the planner sees each obstacle point with probability F
-  --seed S             seed of the spawns and first perturbation seed (default 1)
+  --seed S             seed of the spawns, the first perturbation and randomised planners
+                       (OMPL's; default 1)
   --repeat N           evaluate N seeds (S, S+1, ...) and pool their cases (default 1)
   --list-planners      print the known planners and exit
   --verbose            debug logging
@@ -247,6 +248,7 @@ int run(int argc, char** argv) {
   std::vector<std::size_t> case_scenario;  // report.cases[k] is scenarios[case_scenario[k]]
   for (std::int64_t r = 0; r < repeats; ++r) {
     options.perturbation.seed = first_seed + static_cast<std::uint64_t>(r);
+    options.plan.seed = options.perturbation.seed;
     const parkbench::eval::EvalReport one = parkbench::eval::evaluate(
         scenarios, [&] { return parkbench::make_planner(planner_name, config); }, options,
         [&](std::size_t, std::size_t, const parkbench::eval::CaseResult& c) {

@@ -25,6 +25,7 @@
 #include "parkbench/env.hpp"
 #include "parkbench/error.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
+#include "parkbench/planners/ompl_planner.hpp"
 #include "parkbench/planners/primitive_search.hpp"
 #include "parkbench/scenario_io.hpp"
 #include "parkbench/vehicle.hpp"
@@ -134,6 +135,9 @@ void to_json(nlohmann::json& j, const HybridAStarConfig& value);
 void from_json(const nlohmann::json& j, HybridAStarConfig& value);
 void to_json(nlohmann::json& j, const PrimitiveSearchConfig& value);
 void from_json(const nlohmann::json& j, PrimitiveSearchConfig& value);
+//! OMPL planners: "algorithm" is the registry's suffix (set by it), "heading_tol_deg" in degrees.
+void to_json(nlohmann::json& j, const OmplPlannerConfig& value);
+void from_json(const nlohmann::json& j, OmplPlannerConfig& value);
 }  // namespace parkbench
 
 // ---- rl (src/config/rl_json.cpp) ----

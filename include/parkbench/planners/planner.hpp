@@ -1,5 +1,6 @@
 #pragma once
 // The interface every planner implements (Hybrid A*, the RL planner, ...), and its in/out types.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,9 @@ struct PathPoint {
 
 struct PlanOptions {
   double time_budget_s {10.0};  //!< wall-clock budget; the planner returns Timeout past it [s]
+  //! Seed of randomised planners (OMPL's); each combines it with the scenario's name, so a case
+  //! plans the same whichever thread or order runs it. parkbench_eval's --seed.
+  std::uint64_t seed {1};
 };
 
 //! What every planner returns. `path` is sampled at most 0.1 m apart and starts at the start pose.
