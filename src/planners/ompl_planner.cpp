@@ -10,7 +10,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <limits>
 #include <mutex>
 #include <utility>
 
@@ -141,7 +140,10 @@ public:
     set_pose(st, {center_.x + r * std::cos(a) - off * std::cos(h),
                   center_.y + r * std::sin(a) - off * std::sin(h), h});
   }
-  unsigned int maxSampleCount() const override { return std::numeric_limits<unsigned int>::max(); }
+  //! Distinct goal states a planner may draw. BIT* adds every goal state it can get to its graph
+  //! up front, so "unbounded" makes it grow without end; 100 is plenty for RRT-Connect's goal
+  //! tree and RRT*'s goal bias.
+  unsigned int maxSampleCount() const override { return 100; }
 
 private:
   Pose target_;
@@ -288,23 +290,38 @@ PlanResult OmplPlanner::plan(const Scenario& scenario, const PlanOptions& option
     if (simplifier) simplifier->simplify(solution, ptc);
 
     // Every Reeds-Shepp piece resampled at exactly the poses the motion validator checked
-    // (t = j / validSegmentCount), so that the evaluation re-checks what was checked.
+    // (t = j / validSegmentCount), plus each cusp, so that a direction change is a point of the
+    // path as in rs::interpolate; all are re-checked below.
     const double full_steer = std::atan(c.vehicle.wheelbase / radius);
     ob::State* tmp = si->allocState();
     path.push_back({pose_of(solution.getState(0)), 0.0, 1});
+    std::vector<double> ts;
     for (std::size_t i = 0; i + 1 < solution.getStateCount(); ++i) {
       const ob::State* a = solution.getState(i);
       const ob::State* b = solution.getState(i + 1);
       const ob::ReedsSheppStateSpace::ReedsSheppPath rs = space->reedsShepp(a, b);
       const unsigned int n = space->validSegmentCount(a, b);
-      for (unsigned int j = 1; j <= n; ++j) {
-        const double t = static_cast<double>(j) / n;
-        if (j < n) space->interpolate(a, rs, t, tmp);
+      ts.clear();
+      for (unsigned int j = 1; j <= n; ++j) ts.push_back(static_cast<double>(j) / n);
+      double seen = 0.0, last_sign = 0.0;
+      for (int k = 0; k < 5; ++k) {
+        const double len = rs.length_[k];
+        if (rs.type_[k] == ob::ReedsSheppStateSpace::RS_NOP || len == 0.0) continue;
+        if (last_sign != 0.0 && last_sign * len < 0.0 && rs.length() > 0.0)
+          ts.push_back(seen / rs.length());
+        last_sign = len;
+        seen += std::abs(len);
+      }
+      std::sort(ts.begin(), ts.end());
+      for (const double t : ts) {
         PathPoint point;
-        point.pose = pose_of(j < n ? tmp : b);
-        // The segment this sample lies on: its sign is the direction, its type the steering.
+        const bool end = t >= 1.0;
+        if (!end) space->interpolate(a, rs, t, tmp);
+        point.pose = pose_of(end ? b : tmp);
+        // The segment this sample lies on (a boundary belongs to the earlier one): its sign is
+        // the direction, its type the steering.
         const double along = t * rs.length();  // both in units of the turning radius
-        double seen = 0.0;
+        double done = 0.0;
         for (int k = 0; k < 5; ++k) {
           const double len = rs.length_[k];
           if (rs.type_[k] == ob::ReedsSheppStateSpace::RS_NOP || len == 0.0) continue;
@@ -313,8 +330,8 @@ PlanResult OmplPlanner::plan(const Scenario& scenario, const PlanOptions& option
                                 ? full_steer
                                 : (rs.type_[k] == ob::ReedsSheppStateSpace::RS_RIGHT ? -full_steer
                                                                                       : 0.0);
-          seen += std::abs(len);
-          if (along <= seen + 1e-12) break;
+          done += std::abs(len);
+          if (along <= done + 1e-12) break;
         }
         path.push_back(point);
       }

@@ -15,6 +15,7 @@
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/io/config_json.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
+#include "parkbench/planners/ompl_planner.hpp"
 #include "parkbench/planners/planner_registry.hpp"
 #include "parkbench/scenario_io.hpp"
 #include "test_support.hpp"
@@ -186,6 +187,22 @@ TEST_CASE("planner registry", "[evaluation][registry]") {
                       Catch::Contains("xy_resolution_m"));
   REQUIRE_THROWS_WITH(make_planner("hybrid_astar", json {{"preset", "nope"}}),
                       Catch::Contains("unknown preset 'nope'"));
+  // The OMPL planners are registered in every build; their configs are checked in every build.
+  CHECK(has_planner("ompl_rrtconnect"));
+  CHECK(has_planner("ompl_rrtstar"));
+  CHECK(has_planner("ompl_bitstar"));
+  REQUIRE_THROWS_WITH(make_planner("ompl_rrtconnect", json {{"range_m", -2.0}}),
+                      Catch::Contains("range_m = -2"));
+  REQUIRE_THROWS_WITH(make_planner("ompl_rrtstar", json {{"rang_m", 2.0}}),
+                      Catch::Contains("'rang_m'"));
+  REQUIRE_THROWS_WITH(make_planner("ompl_bitstar", json {{"algorithm", "rrtstar"}}),
+                      Catch::Contains("set by the planner's name"));
+  if (ompl_available()) {
+    CHECK(make_planner("ompl_bitstar", json::object())->name() == "ompl_bitstar");
+  } else {
+    REQUIRE_THROWS_WITH(make_planner("ompl_rrtconnect", json::object()),
+                        Catch::Contains("-DPARKBENCH_WITH_OMPL=ON"));
+  }
   register_planner({"straight_line", "test", [](const json&) -> std::unique_ptr<Planner> {
                       return std::make_unique<StraightLine>();
                     }});

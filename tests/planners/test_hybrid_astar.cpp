@@ -54,6 +54,14 @@ void check_path(const Scenario& s, const PlanResult& r) {
     }
   }
   CHECK(max_gap <= 0.1 + 1e-9);
+  // Each point's direction is the way the car moved to reach it (searching from the goal flips
+  // every motion, so this catches a reversal off by one point).
+  for (std::size_t i = 1; i < r.path.size(); ++i) {
+    const Pose& a = r.path[i - 1].pose;
+    const Pose& b = r.path[i].pose;
+    const double along = (b.x - a.x) * std::cos(a.heading_rad) + (b.y - a.y) * std::sin(a.heading_rad);
+    if (std::abs(along) > 1e-6) CHECK(along * r.path[i].direction > 0.0);
+  }
   const Pose& end = r.path.back().pose;
   CHECK(std::hypot(end.x - s.target.x, end.y - s.target.y) < 1e-3);
   CHECK(std::abs(angle_diff(end.heading_rad, s.target.heading_rad)) < 1e-3);
@@ -191,6 +199,17 @@ TEST_CASE("Holonomic heuristic matches hand-computed Dijkstra values", "[hybrid_
     CHECK(h.cost(1, 0) == HolonomicHeuristic::kUnreachable);
     CHECK(h.cost(1, 1) == Approx(r2));
   }
+  SECTION("blocked cells next to free ones get a value when asked") {
+    // Obstacle at (2, 2), radius 1.0: blocks (2, 2) and its four straight neighbours.
+    const HolonomicHeuristic plain(box, {{2.0, 2.0}}, {0.0, 0.0}, 1.0);
+    const HolonomicHeuristic valued(box, {{2.0, 2.0}}, {0.0, 0.0}, 1.0, true);
+    CHECK(plain.cost(2, 1) == HolonomicHeuristic::kUnreachable);
+    CHECK(valued.blocked(2, 1));
+    CHECK(valued.cost(2, 1) == Approx(1.0 + r2));  // one diagonal step from free (1, 0)
+    CHECK(valued.cost(2, 2) == Approx(2.0 * r2));  // diagonal from free (1, 1)
+    CHECK(plain.reachable_cells() == valued.reachable_cells());  // never expanded from
+    CHECK(valued.cost(4, 4) == plain.cost(4, 4));  // free cells unchanged
+  }
   SECTION("world points map to cells by rounding") {
     const HolonomicHeuristic h(box, {}, {0.2, -0.3}, 0.5);
     CHECK(h.cost_at({3.6, 0.4}) == Approx(4.0));
@@ -198,7 +217,7 @@ TEST_CASE("Holonomic heuristic matches hand-computed Dijkstra values", "[hybrid_
 }
 
 TEST_CASE("Hybrid A* cost terms as in hybrid_a_star.py", "[hybrid_astar]") {
-  HybridAStarConfig c;
+  const HybridAStarConfig c = HybridAStarConfig::preset("paper");
   const double max = c.vehicle.max_steer_rad;
   const auto steers = detail::steering_values(c);
   REQUIRE(steers.size() == 21);
@@ -220,7 +239,9 @@ TEST_CASE("Hybrid A* cost terms as in hybrid_a_star.py", "[hybrid_astar]") {
 TEST_CASE("HybridAStarConfig validation and presets", "[hybrid_astar][config]") {
   HybridAStarConfig c;
   CHECK_NOTHROW(c.validate());
-  CHECK(c.heuristic_robot_radius() == Approx(std::hypot(4.95 / 2.0, 1.0)));
+  CHECK(c.heuristic_robot_radius() == Approx(0.8));
+  CHECK(HybridAStarConfig::preset("paper").heuristic_robot_radius() ==
+        Approx(std::hypot(4.95 / 2.0, 1.0)));
   c.xy_resolution_m = -1.0;
   REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("xy_resolution_m = -1"));
   c = {};
@@ -234,6 +255,33 @@ TEST_CASE("HybridAStarConfig validation and presets", "[hybrid_astar][config]") 
   CHECK(n.back_cost == 1.3);
   CHECK(n.heuristic_cost == 1.0);
   CHECK(n.xy_resolution_m == 0.5);
+  CHECK(n.n_steer == 20);
+  CHECK(n.heuristic == HybridHeuristic::Holonomic);
+  CHECK_FALSE(n.search_from_goal);
+  // "paper" is the port as the paper ran it: PythonRobotics' weights, heuristic and schedule.
+  const HybridAStarConfig paper = HybridAStarConfig::preset("paper");
+  CHECK(paper.switch_back_cost == 100.0);
+  CHECK(paper.back_cost == 5.0);
+  CHECK(paper.steer_change_cost == 5.0);
+  CHECK(paper.steer_cost == 1.0);
+  CHECK(paper.heuristic_cost == 5.0);
+  CHECK(paper.n_steer == 20);
+  CHECK(paper.obstacle_radius_m == 25.0);
+  CHECK(paper.heuristic_robot_radius_m < 0.0);
+  CHECK(paper.grid_margin_cells == 0);
+  CHECK(paper.shot_spacing_m == 0.0);
+  CHECK_FALSE(paper.back_cost_on_motions);
+  CHECK_FALSE(paper.search_from_goal);
+  CHECK(paper.heuristic == HybridHeuristic::Holonomic);
+  CHECK(HybridAStarConfig::preset("default").heuristic == HybridHeuristic::ReedsSheppGrid);
+  c = {};
+  c.shot_spacing_m = -1.0;
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("shot_spacing_m = -1"));
+  c = {};
+  c.max_shot_candidates = -2;
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("max_shot_candidates = -2"));
+  CHECK(hybrid_heuristic_from_string("holonomic") == HybridHeuristic::Holonomic);
+  REQUIRE_THROWS_WITH(hybrid_heuristic_from_string("euclid"), Catch::Contains("'euclid'"));
   REQUIRE_THROWS_WITH(HybridAStarConfig::preset("fast"), Catch::Contains("unknown preset 'fast'"));
 }
 
@@ -256,4 +304,58 @@ TEST_CASE("Hybrid A* on a real ParkBench scenario", "[hybrid_astar][parkbench]")
     for (const PathPoint& p : r.path) CHECK_FALSE(all.collides(p.pose));
   }
   CHECK(r.time_s < 2.5);
+}
+
+TEST_CASE("Hybrid A* checks its path against obstacles beyond obstacle_radius_m", "[hybrid_astar]") {
+  // Issue 17, TPCAP case 19: the goal lies farther from the start than the obstacle radius, so the
+  // search does not see the obstacles around the goal. The straight shot below crosses a wall it
+  // cannot see; it must be rejected, and any success must be free of every obstacle.
+  Scenario s = open_space({40.0, 0.0, 0.0});
+  add_wall(s, {30.0, -1.5}, {30.0, 1.5});  // 30 m from the start: filtered out at 25 m
+  for (const std::string preset : {"paper", "default"}) {
+    HybridAStarConfig config = HybridAStarConfig::preset(preset);
+    config.obstacle_radius_m = 25.0;
+    config.grid_margin_cells = 12;
+    HybridAStar planner(config);
+    PlanOptions options;
+    options.time_budget_s = 2.0;
+    const PlanResult r = planner.plan(s, options);
+    INFO(preset << ": " << to_string(r.status) << " " << r.message);
+    CHECK(planner.last_stats().rejected_final >= 1);
+    if (r.status == PlanStatus::Success) check_path(s, r);
+  }
+}
+
+TEST_CASE("Hybrid A* searching from the goal or the start", "[hybrid_astar]") {
+  // A slot 2.6 m wide between two walls, the target backed in: both directions find a valid path.
+  Scenario s = open_space({8.0, -6.0, kPi / 2.0});
+  s.start = {0.0, 0.0, 0.0};
+  add_wall(s, {6.7, -9.5}, {6.7, -3.5});
+  add_wall(s, {9.3, -9.5}, {9.3, -3.5});
+  add_wall(s, {6.7, -9.5}, {9.3, -9.5});
+  for (const bool from_goal : {true, false}) {
+    HybridAStarConfig config;
+    config.search_from_goal = from_goal;
+    HybridAStar planner(config);
+    const PlanResult r = planner.plan(s, {});
+    INFO("from_goal " << from_goal << ": " << r.message);
+    check_path(s, r);
+  }
+}
+
+TEST_CASE("Hybrid A* falls back to the start side when the target leaves no room", "[hybrid_astar]") {
+  // The target footprint is walled in 0.1 m all round: no motion leaves it, so the search from
+  // the goal ends at once and the start side is searched (and fails too: it is truly closed).
+  Scenario s = open_space({10.0, 0.0, 0.0});
+  const double x0 = 10.0 - 1.025 - 0.1, x1 = 10.0 + 3.925 + 0.1, y = 1.1;
+  add_wall(s, {x0, -y}, {x1, -y});
+  add_wall(s, {x1, -y}, {x1, y});
+  add_wall(s, {x1, y}, {x0, y});
+  add_wall(s, {x0, y}, {x0, -y});
+  HybridAStar planner;
+  const PlanResult r = planner.plan(s, {});
+  INFO(r.message);
+  CHECK(r.status == PlanStatus::NoPath);
+  CHECK_THAT(r.message, Catch::Contains("from the goal: open list exhausted after 1 expansions") &&
+                            Catch::Contains("from the start: open list exhausted"));
 }
