@@ -45,7 +45,7 @@ void BM_HybridAStar(benchmark::State& state, const std::string& name, const std:
 
 int register_all() {
   for (const std::string& name : kScenarios)
-    for (const char* preset : {"default", "paper_new"})
+    for (const char* preset : {"default", "paper", "paper_new"})
       benchmark::RegisterBenchmark(("HybridAStar/" + std::string(preset) + "/" + name).c_str(),
                                    BM_HybridAStar, name, std::string(preset))
           ->Unit(benchmark::kMillisecond)

@@ -2,7 +2,7 @@
 //
 // Loads one scenario (a file given on the command line, else the first of the default scenario
 // folder: the real ParkBench copy when present, else the bundled scenarios/), runs Hybrid A* with
-// the paper's best configuration (appendix E) and prints the outcome and the paper's metrics:
+// the paper's best configuration (appendix E, preset "paper") and prints the outcome and the paper's metrics:
 // status, travel distance, pivots (forward <-> reverse changes) and planning time.
 #include <filesystem>
 #include <iostream>
@@ -28,7 +28,8 @@ int main(int argc, char** argv) {
     }
     const parkbench::Scenario scenario = parkbench::load_scenario(file);
 
-    parkbench::HybridAStar planner;  // defaults = the paper's best configuration
+    // The paper's best configuration; HybridAStarConfig{} is our faster default (docs/planners.md).
+    parkbench::HybridAStar planner(parkbench::HybridAStarConfig::preset("paper"));
     parkbench::PlanOptions options;
     options.time_budget_s = 10.0;
     const parkbench::PlanResult result = planner.plan(scenario, options);

@@ -2,7 +2,8 @@
 # Installs the Debian 12 packages parkbench builds with. Does nothing when they are all present.
 set -euo pipefail
 packages=(build-essential cmake libeigen3-dev libboost-dev nlohmann-json3-dev catch2
-          libspdlog-dev libbenchmark-dev)
+          libspdlog-dev libbenchmark-dev
+          libompl-dev)  # optional: the ompl_* planners (PARKBENCH_WITH_OMPL)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

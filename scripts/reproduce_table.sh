@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Every row of docs/results.md's main table, measured in one run on this machine: Hybrid A*
-# (default and paper_new weights), the primitive A* expert, the shipped policy (PPO + CL along
+# (the paper's configuration, preset paper, and paper_new weights), the primitive A* expert, the shipped policy (PPO + CL along
 # demonstrations + chunking) greedy and with the test-time aids (safety shield, goal shot,
 # sampled retries; docs/results.md, "Test-time aids"), its behaviour-cloning start,
 # and the rollout-curriculum runs (chunking, repeat chunks, no chunking, no curriculum), then
@@ -39,7 +39,7 @@ for name in ppo_cl_repeat ppo_cl ppo; do
   esac
   eval_rl "$label" "$policy" "$name"
 done
-build/bin/parkbench_eval --planner hybrid_astar --scenarios "$scenarios" --threads "$(nproc)" \
+build/bin/parkbench_eval --planner hybrid_astar --preset paper --scenarios "$scenarios" --threads "$(nproc)" \
   --label "Hybrid A* (ours)" --json "$out/hybrid_astar.json" --csv "$out/hybrid_astar.csv"
 build/bin/parkbench_eval --planner hybrid_astar --preset paper_new --scenarios "$scenarios" \
   --threads "$(nproc)" --label "Hybrid A* (ours, paper_new)" --json "$out/hybrid_astar_paper_new.json"
