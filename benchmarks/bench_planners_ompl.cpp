@@ -29,7 +29,8 @@ const std::vector<parkbench::Scenario>& scenarios() {
 
 //! Per benchmark name, the mean time per plan() [s] and whether every call succeeded.
 struct Outcome {
-  double seconds {0.0};
+  double wall_s {0.0};  //!< steady-clock time per call [s]
+  double cpu_s {0.0};   //!< this process's CPU time per call [s]: the one-core figure on a busy machine
   bool success {false};
 };
 std::map<std::string, Outcome>& outcomes() {
@@ -66,8 +67,8 @@ public:
     for (const Run& run : runs) {
       if (run.error_occurred || run.run_type != Run::RT_Iteration) continue;
       const auto it = run.counters.find("success");
-      outcomes()[run.benchmark_name()] = {
-          run.GetAdjustedRealTime() / 1e3,  // reported in ms
+      outcomes()[run.run_name.function_name] = {  // "RRTConnect/<scene>", no "/iterations:3"
+          run.GetAdjustedRealTime() / 1e3, run.GetAdjustedCPUTime() / 1e3,  // reported in ms
           it != run.counters.end() && it->second.value > 0.5};
     }
     benchmark::ConsoleReporter::ReportRuns(runs);
@@ -86,14 +87,16 @@ int main(int argc, char** argv) {
           ->Iterations(3);
   RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
-  std::vector<double> ratios;
+  std::vector<double> ratios, cpu_ratios;
   int hybrid_only = 0, ompl_only = 0;
   for (const parkbench::Scenario& s : scenarios()) {
     const auto h = outcomes().find("HybridAStar/" + s.name);
     const auto o = outcomes().find("RRTConnect/" + s.name);
     if (h == outcomes().end() || o == outcomes().end()) continue;
-    if (h->second.success && o->second.success)
-      ratios.push_back(o->second.seconds / h->second.seconds);
+    if (h->second.success && o->second.success) {
+      ratios.push_back(o->second.wall_s / h->second.wall_s);
+      cpu_ratios.push_back(o->second.cpu_s / h->second.cpu_s);
+    }
     else if (h->second.success)
       ++hybrid_only;
     else if (o->second.success)
@@ -103,12 +106,18 @@ int main(int argc, char** argv) {
     std::printf("no scene solved by both planners\n");
     return 0;
   }
-  std::sort(ratios.begin(), ratios.end());
-  const std::size_t n = ratios.size();
-  const double median = n % 2 ? ratios[n / 2] : 0.5 * (ratios[n / 2 - 1] + ratios[n / 2]);
-  std::printf("RRT-Connect / Hybrid A* planning time over %zu scenes both solve: median %.2f, "
-              "min %.2f, max %.2f; solved by Hybrid A* only: %d, by RRT-Connect only: %d\n",
-              n, median, ratios.front(), ratios.back(), hybrid_only, ompl_only);
+  auto report = [&](std::vector<double>& r, const char* clock) {
+    std::sort(r.begin(), r.end());
+    const std::size_t n = r.size();
+    const double median = n % 2 ? r[n / 2] : 0.5 * (r[n / 2 - 1] + r[n / 2]);
+    std::printf("RRT-Connect / Hybrid A* planning time (%s) over %zu scenes both solve: median "
+                "%.2f, min %.2f, max %.2f\n",
+                clock, n, median, r.front(), r.back());
+  };
+  report(ratios, "wall clock");
+  report(cpu_ratios, "CPU time");
+  std::printf("solved (all 3 calls) by Hybrid A* only: %d, by RRT-Connect only: %d\n", hybrid_only,
+              ompl_only);
   benchmark::Shutdown();
   return 0;
 }
