@@ -3,7 +3,8 @@
 set -euo pipefail
 packages=(build-essential cmake libeigen3-dev libboost-dev nlohmann-json3-dev catch2
           libspdlog-dev libbenchmark-dev
-          pybind11-dev python3-dev python3-numpy python3-pytest)  # the Python bindings
+          pybind11-dev python3-dev python3-numpy python3-pytest  # the Python bindings
+          libompl-dev)  # optional: the ompl_* planners (PARKBENCH_WITH_OMPL)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -19,6 +19,10 @@ void to_json(json& j, const HybridAStarConfig& c) {
             {"steer_cost", c.steer_cost},
             {"heuristic_cost", c.heuristic_cost},
             {"back_cost_on_motions", c.back_cost_on_motions},
+            {"heuristic", to_string(c.heuristic)},
+            {"search_from_goal", c.search_from_goal},
+            {"shot_spacing_m", c.shot_spacing_m},
+            {"max_shot_candidates", c.max_shot_candidates},
             {"obstacle_radius_m", c.obstacle_radius_m},
             {"heuristic_robot_radius_m", c.heuristic_robot_radius_m},
             {"grid_margin_cells", c.grid_margin_cells},
@@ -50,10 +54,53 @@ void from_json(const json& j, HybridAStarConfig& c) {
   r.read("steer_cost", c.steer_cost);
   r.read("heuristic_cost", c.heuristic_cost);
   r.read("back_cost_on_motions", c.back_cost_on_motions);
+  std::string heuristic = to_string(c.heuristic);
+  r.read("heuristic", heuristic);
+  try {
+    c.heuristic = hybrid_heuristic_from_string(heuristic);
+  } catch (const Error& e) {
+    throw Error("config key 'heuristic' (HybridAStarConfig): " + std::string(e.what()).substr(12));
+  }
+  r.read("search_from_goal", c.search_from_goal);
+  r.read("shot_spacing_m", c.shot_spacing_m);
+  r.read("max_shot_candidates", c.max_shot_candidates);
   r.read("obstacle_radius_m", c.obstacle_radius_m);
   r.read("heuristic_robot_radius_m", c.heuristic_robot_radius_m);
   r.read("grid_margin_cells", c.grid_margin_cells);
   r.read("max_expansions", c.max_expansions);
+  r.read_object("vehicle", c.vehicle);
+  r.read_object("collision", c.collision);
+  r.finish();
+  c.validate();
+}
+
+void to_json(json& j, const OmplPlannerConfig& c) {
+  j = json {{"algorithm", to_string(c.algorithm)},
+            {"range_m", c.range_m},
+            {"simplify", c.simplify},
+            {"motion_check_step_m", c.motion_check_step_m},
+            {"bounds_margin_m", c.bounds_margin_m},
+            {"position_tol_m", c.position_tol_m},
+            {"heading_tol_deg", rad_to_deg(c.heading_tol_rad)},
+            {"vehicle", c.vehicle},
+            {"collision", c.collision}};
+}
+
+void from_json(const json& j, OmplPlannerConfig& c) {
+  detail::ConfigReader r(j, "OmplPlannerConfig");
+  std::string algorithm = to_string(c.algorithm);
+  r.read("algorithm", algorithm);
+  try {
+    c.algorithm = ompl_algorithm_from_string(algorithm);
+  } catch (const Error& e) {
+    throw Error("config key 'algorithm' (OmplPlannerConfig): " + std::string(e.what()).substr(12));
+  }
+  r.read("range_m", c.range_m);
+  r.read("simplify", c.simplify);
+  r.read("motion_check_step_m", c.motion_check_step_m);
+  r.read("bounds_margin_m", c.bounds_margin_m);
+  r.read("position_tol_m", c.position_tol_m);
+  r.read_deg("heading_tol_deg", c.heading_tol_rad);
   r.read_object("vehicle", c.vehicle);
   r.read_object("collision", c.collision);
   r.finish();

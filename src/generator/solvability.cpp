@@ -37,7 +37,9 @@ SolvabilityResult check_solvable(const Scenario& scene, const GeneratorConfig& c
   // Reeds-Shepp shots finish most parking manoeuvres in a few hundred expansions); the primitive
   // expert catches the scenes where its coarse grid misses a tight slot.
   if (config.check.hybrid_max_expansions > 0) {
-    HybridAStarConfig hybrid;
+    // Pinned to the paper's port, the settings the discard rates in docs/generator.md were
+    // measured with: a new Hybrid A* default must not change which scenes a seed gives.
+    HybridAStarConfig hybrid = HybridAStarConfig::preset("paper");
     hybrid.vehicle = config.vehicle;
     hybrid.max_expansions = config.check.hybrid_max_expansions;
     HybridAStar planner(hybrid);
