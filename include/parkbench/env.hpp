@@ -106,6 +106,9 @@ WorldSet make_worlds(const std::vector<Scenario>& scenarios, const EnvConfig& co
 //! Chooses the start state of an episode (the curriculum plugs in here).
 //! Must be thread-compatible: each env owns its own sampler or calls a const one.
 using StartSampler = std::function<VehicleState(const World& world, int scenario_index, Rng& rng)>;
+//! Chooses the scenario (index into the env's WorldSet) of an episode whose ResetOptions name
+//! none, from the env's RNG (the automatic curriculum plugs in here). Same rules as StartSampler.
+using ScenarioChooser = std::function<int(Rng& rng)>;
 
 //! One recorded sample of the episode's trajectory.
 struct TrajectoryPoint {
@@ -148,6 +151,12 @@ public:
   //! Default start: the scenario's logged start pose with zero steering.
   void set_start_sampler(StartSampler sampler);
   void set_max_episode_steps(int steps);
+  //! Default (empty chooser): uniform over the worlds. Acts from the next reset on.
+  void set_scenario_chooser(ScenarioChooser chooser);
+  //! One episode step limit per scenario (index = scenario), applied at each reset; empty (the
+  //! default): the set_max_episode_steps value for every scenario. Throws parkbench::Error
+  //! unless it is empty or has one limit >= 1 per world.
+  void set_scenario_step_limits(std::vector<int> limits);
 
   const EnvConfig& config() const { return config_; }
   const WorldSet& worlds() const { return worlds_; }
@@ -176,6 +185,8 @@ private:
   WorldSet worlds_;
   EnvConfig config_;
   StartSampler sampler_;
+  ScenarioChooser chooser_;
+  std::vector<int> step_limits_;
   Rng rng_;
   int scenario_index_ {0};
   VehicleState state_ {};

@@ -101,6 +101,26 @@ void from_json(const json& j, CurriculumStage& v) {
   r.finish();
 }
 
+void to_json(json& j, const AutoCurriculumConfig& v) {
+  j = json {{"enabled", v.enabled},
+            {"lo", v.lo},
+            {"hi", v.hi},
+            {"window_episodes", v.window_episodes},
+            {"min_episodes", v.min_episodes},
+            {"mastered_weight", v.mastered_weight}};
+}
+void from_json(const json& j, AutoCurriculumConfig& v) {
+  parkbench::detail::ConfigReader r(j, "auto_curriculum");
+  r.read("enabled", v.enabled);
+  r.read("lo", v.lo);
+  r.read("hi", v.hi);
+  r.read("window_episodes", v.window_episodes);
+  r.read("min_episodes", v.min_episodes);
+  r.read("mastered_weight", v.mastered_weight);
+  r.finish();
+  v.validate();
+}
+
 void to_json(json& j, const CurriculumConfig& v) {
   j = json {{"stages", v.stages},
             {"rule", name_of(v.rule, kRules)},
@@ -285,6 +305,98 @@ void to_json(json& j, const TrainConfig& v) {
             {"checkpoint_every", v.checkpoint_every},
             {"start_stage", v.start_stage}};
   if (!v.demonstrations.empty()) j["demonstrations"] = v.demonstrations;
+  // The pipeline sections only where used, so that older configs write what they always did.
+  if (!v.scenes.empty()) j["scenes"] = v.scenes;
+  if (v.validation.every_updates > 0 || !v.validation.scenes.empty()) j["validation"] = v.validation;
+  if (v.expert.enabled) j["expert"] = v.expert;
+  if (v.auto_curriculum.enabled) j["auto_curriculum"] = v.auto_curriculum;
+}
+
+void to_json(json& j, const GeneratedScenes& v) {
+  j = json {{"family", v.family}, {"level", v.level}, {"seed", v.seed}, {"n", v.n}};
+}
+void from_json(const json& j, GeneratedScenes& v) {
+  parkbench::detail::ConfigReader r(j, "generated");
+  r.read("family", v.family);
+  r.read("level", v.level);
+  read_integer(r, "seed", v.seed, "generated");
+  r.read("n", v.n);
+  r.finish();
+}
+
+void to_json(json& j, const SceneSources& v) {
+  j = json {{"generated", v.generated}, {"folders", v.folders},
+            {"generator_config", v.generator_config}, {"check_solvable", v.check_solvable},
+            {"threads", v.threads}};
+}
+void from_json(const json& j, SceneSources& v) {
+  parkbench::detail::ConfigReader r(j, "scenes");
+  if (const json* list = r.take("generated")) {
+    if (!list->is_array()) throw Error("config key 'scenes/generated': expected an array");
+    v.generated.clear();
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      GeneratedScenes g;
+      try {
+        from_json((*list)[i], g);
+      } catch (const Error& e) {
+        throw Error("config key 'scenes/generated/" + std::to_string(i) + "': " + e.what());
+      }
+      v.generated.push_back(g);
+    }
+  }
+  if (const json* list = r.take("folders")) {
+    if (!list->is_array()) throw Error("config key 'scenes/folders': expected an array");
+    v.folders.clear();
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      if (!(*list)[i].is_string())
+        throw Error("config key 'scenes/folders/" + std::to_string(i) +
+                    "': expected a string, got " + (*list)[i].dump());
+      v.folders.push_back((*list)[i].get<std::string>());
+    }
+  }
+  r.read("generator_config", v.generator_config);
+  r.read("check_solvable", v.check_solvable);
+  r.read("threads", v.threads);
+  r.finish();
+}
+
+void to_json(json& j, const ValidationConfig& v) {
+  j = json {{"scenes", v.scenes}, {"every_updates", v.every_updates},
+            {"max_episode_steps", v.max_episode_steps}};
+}
+void from_json(const json& j, ValidationConfig& v) {
+  parkbench::detail::ConfigReader r(j, "validation");
+  r.read_object("scenes", v.scenes);
+  r.read("every_updates", v.every_updates);
+  r.read("max_episode_steps", v.max_episode_steps);
+  r.finish();
+}
+
+void to_json(json& j, const ExpertConfig& v) {
+  j = json {{"enabled", v.enabled},
+            {"extra_per_scenario", v.extra_per_scenario},
+            {"start_share", v.start_share},
+            {"perturb_xy_m", v.perturb_xy_m},
+            {"perturb_heading_deg", v.perturb_heading_deg},
+            {"seed", v.seed},
+            {"threads", v.threads},
+            {"part_scenes", v.part_scenes},
+            {"bc_epochs", v.bc_epochs},
+            {"bc_learning_rate", v.bc_learning_rate}};
+}
+void from_json(const json& j, ExpertConfig& v) {
+  parkbench::detail::ConfigReader r(j, "expert");
+  r.read("enabled", v.enabled);
+  r.read("extra_per_scenario", v.extra_per_scenario);
+  r.read("start_share", v.start_share);
+  r.read("perturb_xy_m", v.perturb_xy_m);
+  r.read("perturb_heading_deg", v.perturb_heading_deg);
+  read_integer(r, "seed", v.seed, "expert");
+  r.read("threads", v.threads);
+  r.read("part_scenes", v.part_scenes);
+  r.read("bc_epochs", v.bc_epochs);
+  r.read("bc_learning_rate", v.bc_learning_rate);
+  r.finish();
 }
 void from_json(const json& j, TrainConfig& v) {
   parkbench::detail::ConfigReader r(j, "train");
@@ -300,6 +412,10 @@ void from_json(const json& j, TrainConfig& v) {
   r.read("checkpoint_every", v.checkpoint_every);
   r.read("start_stage", v.start_stage);
   r.read("demonstrations", v.demonstrations);
+  r.read_object("scenes", v.scenes);
+  r.read_object("validation", v.validation);
+  r.read_object("expert", v.expert);
+  r.read_object("auto_curriculum", v.auto_curriculum);
   r.finish();
   v.validate();
 }

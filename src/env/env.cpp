@@ -44,6 +44,21 @@ ObservationSpace ParkingEnv::observation_space() const {
 
 void ParkingEnv::set_start_sampler(StartSampler sampler) { sampler_ = std::move(sampler); }
 
+void ParkingEnv::set_scenario_chooser(ScenarioChooser chooser) { chooser_ = std::move(chooser); }
+
+void ParkingEnv::set_scenario_step_limits(std::vector<int> limits) {
+  if (!limits.empty() && limits.size() != worlds_.size())
+    throw Error(detail::field_message("ParkingEnv", "scenario_step_limits.size()", limits.size(),
+                                      "must be 0 or the number of worlds (" +
+                                          std::to_string(worlds_.size()) + ")"));
+  for (std::size_t i = 0; i < limits.size(); ++i)
+    if (limits[i] < 1)
+      throw Error(detail::field_message(
+          "ParkingEnv", ("scenario_step_limits[" + std::to_string(i) + "]").c_str(), limits[i],
+          "must be >= 1"));
+  step_limits_ = std::move(limits);
+}
+
 void ParkingEnv::set_max_episode_steps(int steps) {
   if (steps < 1)
     throw Error(detail::field_message("ParkingEnv", "max_episode_steps", steps, "must be >= 1"));
@@ -65,9 +80,15 @@ void ParkingEnv::reset(std::optional<std::uint64_t> seed, const ResetOptions& op
     if (index < 0 || index >= num_worlds)
       throw Error(detail::field_message("ResetOptions", "scenario_index", index,
                                         "must be in [0, " + std::to_string(num_worlds) + ")"));
+  } else if (chooser_) {
+    index = chooser_(rng_);
+    if (index < 0 || index >= num_worlds)
+      throw Error(detail::field_message("ParkingEnv", "scenario chooser result", index,
+                                        "must be in [0, " + std::to_string(num_worlds) + ")"));
   } else {
     index = static_cast<int>(rng_.below(static_cast<std::uint64_t>(num_worlds)));
   }
+  if (!step_limits_.empty()) max_episode_steps_ = step_limits_[static_cast<std::size_t>(index)];
   const World& world = *worlds_[static_cast<std::size_t>(index)];
 
   VehicleState start;

@@ -45,16 +45,40 @@ std::string format_progress(const TrainProgress& p) {
     std::snprintf(buf, sizeof buf, " | bc %.4f", p.ppo.bc_loss);
     line += buf;
   }
+  if (!p.groups.empty()) {
+    line += " | groups";
+    for (const GroupProgress& g : p.groups) {
+      if (!g.unlocked) continue;
+      std::snprintf(buf, sizeof buf, " %s s%d %.2f%s", g.name.c_str(), g.stage, g.success_rate,
+                    g.mastered ? "*" : "");
+      line += buf;
+    }
+  }
+  if (p.validation.ran) {
+    std::snprintf(buf, sizeof buf, " | validation %.3f (best %.3f at update %lld)",
+                  p.validation.success_rate, p.validation.best_success,
+                  static_cast<long long>(p.validation.best_update));
+    line += buf;
+  }
   return line;
 }
 
-std::string progress_csv_header() {
-  return "update,env_steps,stage,promoted,steps_per_s,eta_s,elapsed_s,episodes,success_rate,"
-         "window,rollout_episodes,mean_return,mean_length,policy_loss,value_loss,entropy,"
-         "approx_kl,clip_fraction,explained_variance,grad_norm,loss";
+std::string progress_csv_header(const std::vector<std::string>& groups,
+                                const std::vector<std::string>& validation_groups,
+                                bool validation) {
+  std::string header =
+      "update,env_steps,stage,promoted,steps_per_s,eta_s,elapsed_s,episodes,success_rate,"
+      "window,rollout_episodes,mean_return,mean_length,policy_loss,value_loss,entropy,"
+      "approx_kl,clip_fraction,explained_variance,grad_norm,loss";
+  for (const std::string& g : groups) header += "," + g + ":stage," + g + ":success," + g + ":share";
+  if (validation) {
+    header += ",val_update,val_success,val_best,val_best_update";
+    for (const std::string& g : validation_groups) header += ",val:" + g;
+  }
+  return header;
 }
 
-std::string progress_csv_row(const TrainProgress& p) {
+std::string progress_csv_row(const TrainProgress& p, bool validation) {
   char buf[512];
   std::snprintf(buf, sizeof buf,
                 "%lld,%lld,%d,%d,%.1f,%.1f,%.2f,%lld,%.4f,%d,%d,%.5f,%.2f,%.6g,%.6g,%.6g,%.6g,"
@@ -65,7 +89,23 @@ std::string progress_csv_row(const TrainProgress& p) {
                 p.mean_return, p.mean_length, p.ppo.policy_loss, p.ppo.value_loss,
                 -p.ppo.entropy_loss, p.ppo.approx_kl, p.ppo.clip_fraction,
                 p.ppo.explained_variance, p.ppo.grad_norm, p.ppo.loss);
-  return buf;
+  std::string row = buf;
+  for (const GroupProgress& g : p.groups) {
+    std::snprintf(buf, sizeof buf, ",%d,%.4f,%.4f", g.stage, g.success_rate, g.share);
+    row += buf;
+  }
+  if (validation) {
+    // The latest measurement is repeated until the next one (val_update says when it was).
+    const ValidationProgress& v = p.validation;
+    std::snprintf(buf, sizeof buf, ",%lld,%.4f,%.4f,%lld", static_cast<long long>(v.update),
+                  v.success_rate, v.best_success, static_cast<long long>(v.best_update));
+    row += buf;
+    for (double x : v.group_success) {
+      std::snprintf(buf, sizeof buf, ",%.4f", x);
+      row += buf;
+    }
+  }
+  return row;
 }
 
 ProgressCsv::ProgressCsv(const std::filesystem::path& file) : file_(file) {
@@ -76,8 +116,30 @@ ProgressCsv::ProgressCsv(const std::filesystem::path& file) : file_(file) {
   if (fresh) out_ << progress_csv_header() << '\n' << std::flush;
 }
 
+namespace {
+std::vector<std::string> group_names(const SceneGroups& groups) {
+  std::vector<std::string> names;
+  for (const SceneGroup& g : groups.groups) names.push_back(g.name);
+  return names;
+}
+}  // namespace
+
+ProgressCsv::ProgressCsv(const std::filesystem::path& file, const Trainer& trainer)
+    : file_(file), validation_(trainer.config().validation.enabled()) {
+  std::error_code ec;
+  const bool fresh = !std::filesystem::exists(file, ec) || std::filesystem::file_size(file, ec) == 0;
+  out_.open(file, std::ios::app);
+  if (!out_) throw Error(file.string() + ": cannot open the progress CSV for writing");
+  const std::vector<std::string> groups =
+      trainer.auto_curriculum() ? group_names(trainer.auto_curriculum()->groups())
+                                : std::vector<std::string> {};
+  std::vector<std::string> validation_groups;
+  if (validation_) validation_groups = group_names(trainer.validation_groups());
+  if (fresh) out_ << progress_csv_header(groups, validation_groups, validation_) << '\n' << std::flush;
+}
+
 bool ProgressCsv::on_update(Trainer&, const TrainProgress& progress) {
-  out_ << progress_csv_row(progress) << '\n' << std::flush;
+  out_ << progress_csv_row(progress, validation_) << '\n' << std::flush;
   return false;
 }
 
@@ -97,6 +159,12 @@ void SaveCheckpoints::on_checkpoint(Trainer& trainer) {
   std::error_code ec;
   for (std::size_t i = 0; i + static_cast<std::size_t>(keep_) < files.size(); ++i)
     std::filesystem::remove(files[i], ec);  // best effort: a stale file does no harm
+}
+
+bool SaveCheckpoints::on_update(Trainer& trainer, const TrainProgress& progress) {
+  if (progress.validation.ran && progress.validation.new_best)
+    save_checkpoint(run_dir_ / "best.pbck", trainer.export_policy(config_json_));
+  return false;
 }
 
 void SaveCheckpoints::on_train_end(Trainer& trainer, const TrainProgress&) {

@@ -198,13 +198,19 @@ std::string serialize_checkpoint(const Checkpoint& checkpoint) {
   binary::ByteWriter w;
   w.put_bytes(kMagic, sizeof kMagic);
   w.put(kCheckpointVersion);
-  const std::uint32_t count = c.is_policy() ? 4 : 5;
+  const std::uint32_t count =
+      (c.is_policy() ? 4 : 5) + static_cast<std::uint32_t>(c.extra_sections.size());
   w.put(count);
   put_section(w, "meta", meta_text);
   put_section(w, "network", c.network);
   if (!c.is_policy()) put_section(w, "optimizer", c.optimizer);
   put_section(w, "curriculum_window", window);
   put_section(w, "config_json", c.config_json);
+  for (const auto& [name, payload] : c.extra_sections) {
+    if (name.empty() || name.size() > 64)
+      throw Error("checkpoint: extra section name '" + name + "' must have 1 to 64 characters");
+    put_section(w, name, payload);
+  }
   const std::uint64_t hash = fnv1a64(w.str().data(), w.str().size());
   w.put(hash);
   return std::move(w.str());
@@ -266,6 +272,10 @@ Checkpoint deserialize_checkpoint(std::string_view bytes, const std::string& con
   const std::string& window = section("curriculum_window");
   c.curriculum.window.assign(window.begin(), window.end());
   c.config_json = std::move(section("config_json"));
+  for (auto& [name, payload] : sections)
+    if (name != "meta" && name != "network" && name != "optimizer" &&
+        name != "curriculum_window" && name != "config_json")
+      c.extra_sections[name] = std::move(payload);
   // The meta copy of the network config must agree with the blob's.
   NetworkConfig meta_network;
   visit_network(reader, meta_network);

@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <sstream>
 #include <string>
 
 #include "parkbench/error.hpp"
+#include "parkbench/generator/scene_generator.hpp"
 #include "parkbench/rl/demonstration.hpp"
 #include "parkbench/rl/network_io.hpp"
 
@@ -24,6 +27,12 @@ void TrainConfig::validate() const {
   if (checkpoint_every < 0) fail("checkpoint_every", checkpoint_every, "must be >= 0");
   if (start_stage < 1 || start_stage > static_cast<int>(curriculum.stages.size()))
     fail("start_stage", start_stage, "must lie in [1, number of curriculum stages]");
+  // Training scenes from the training seed range only: validation and test scenes stay unseen.
+  scenes.validate("TrainConfig.scenes", generator::kTrainSeedBegin,
+                  generator::kValidationSeedBegin, "training");
+  validation.validate();
+  expert.validate();
+  auto_curriculum.validate();
 }
 
 NetworkConfig effective_network_config(const TrainConfig& config, const ObservationSpace& obs,
@@ -52,10 +61,14 @@ CurriculumConfig checked(const TrainConfig& config) {
 }
 }  // namespace
 
-Trainer::Trainer(const TrainConfig& config, WorldSet worlds)
+Trainer::Trainer(const TrainConfig& config, WorldSet worlds, SceneGroups groups)
     : config_(config), worlds_(std::move(worlds)), rng_(config.seed),
       curriculum_(checked(config)) {
   if (worlds_.empty()) throw Error("Trainer: no scenarios to train on");
+  if (config_.auto_curriculum.enabled)
+    auto_ = std::make_unique<AutoCurriculum>(
+        config_.auto_curriculum, config_.curriculum,
+        groups.empty() ? SceneGroups::single(worlds_.size()) : std::move(groups));
   VectorEnvConfig vec;
   vec.num_envs = config_.num_envs;
   vec.num_threads = config_.num_threads;
@@ -74,8 +87,10 @@ Trainer::Trainer(const TrainConfig& config, WorldSet worlds)
   }
   if (!config_.demonstrations.empty()) {
     const std::vector<Demonstration> demos = load_demonstrations(config_.demonstrations);
-    curriculum_.set_demonstrations(std::make_shared<const DemonstrationStates>(
-        demonstration_states(demos, worlds_, config_.env)));
+    auto states = std::make_shared<const DemonstrationStates>(
+        demonstration_states(demos, worlds_, config_.env));
+    curriculum_.set_demonstrations(states);
+    if (auto_) auto_->set_demonstrations(states);
     if (config_.ppo.bc_coef > 0.0) {
       demo_samples_ = replay_demonstrations(demos, worlds_, config_.env, config_.chunking);
       ppo_->set_demonstrations(&demo_samples_);
@@ -97,6 +112,7 @@ Trainer::~Trainer() = default;
 
 void Trainer::on_episode(const EpisodeStats& stats) {
   curriculum_.record_episode(stats.success);
+  if (auto_) auto_->record_episode(stats.scenario_index, stats.success);
   ++episodes_;
   ++rollout_episodes_;
   rollout_return_ += stats.episode_return;
@@ -107,6 +123,7 @@ void Trainer::on_episode(const EpisodeStats& stats) {
 // function of the checkpointed state alone: a resumed run then repeats the uninterrupted one.
 void Trainer::sync_envs() {
   curriculum_.apply(*envs_);
+  if (auto_) auto_->apply(*envs_);
   envs_->reset(rng_.split());
   seen_vec_steps_ = envs_->env_steps();
   synced_ = true;
@@ -168,6 +185,8 @@ TrainProgress Trainer::train_with(const std::vector<TrainCallback*>& callbacks) 
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   stop_.store(false);
+  if (config_.validation.enabled() && validation_worlds_.empty())
+    throw Error("Trainer: validation.every_updates > 0 needs set_validation_scenes() first");
   for (TrainCallback* cb : callbacks) cb->on_train_begin(*this);
   TrainProgress progress;
   progress.env_steps = env_steps_;
@@ -187,7 +206,19 @@ TrainProgress Trainer::train_with(const std::vector<TrainCallback*>& callbacks) 
     progress.learn_s = std::chrono::duration<double>(Clock::now() - t1).count();
     ++updates_;
     const int stage_before = curriculum_.stage();
-    if (curriculum_.maybe_promote(env_steps_)) curriculum_.apply(*envs_);
+    std::vector<GroupEvent> group_events;
+    if (auto_) {
+      // Per-group stages replace the global promotion; decided here, on the learner's thread,
+      // between vector-env steps, so the thread count cannot change what the envs see.
+      group_events = auto_->update(env_steps_);
+      if (!group_events.empty()) auto_->apply(*envs_);
+    } else if (curriculum_.maybe_promote(env_steps_)) {
+      curriculum_.apply(*envs_);
+    }
+    validation_.ran = false;
+    validation_.new_best = false;
+    if (config_.validation.enabled() && updates_ % config_.validation.every_updates == 0)
+      run_validation(validation_);
     const double dt = std::chrono::duration<double>(Clock::now() - t0).count();
 
     progress.update = updates_;
@@ -213,9 +244,27 @@ TrainProgress Trainer::train_with(const std::vector<TrainCallback*>& callbacks) 
                                progress.steps_per_s
                          : 0.0;
 
+    if (auto_) {
+      progress.groups.resize(static_cast<std::size_t>(auto_->num_groups()));
+      const std::vector<double> shares = auto_->shares();
+      for (int g = 0; g < auto_->num_groups(); ++g) {
+        GroupProgress& gp = progress.groups[static_cast<std::size_t>(g)];
+        gp.name = auto_->groups().groups[static_cast<std::size_t>(g)].name;
+        gp.stage = auto_->stage(g);
+        gp.success_rate = auto_->success_rate(g);
+        gp.window = auto_->window_size(g);
+        gp.share = shares[static_cast<std::size_t>(g)];
+        gp.unlocked = auto_->unlocked(g);
+        gp.mastered = auto_->mastered(g);
+      }
+    }
+    progress.validation = validation_;
+
     for (const PromotionEvent& e : promotions_)
       for (TrainCallback* cb : callbacks) cb->on_promotion(*this, e);
     promotions_.clear();
+    for (const GroupEvent& e : group_events)
+      for (TrainCallback* cb : callbacks) cb->on_group_event(*this, e);
     for (TrainCallback* cb : callbacks) stop = cb->on_update(*this, progress) || stop;
     at_boundary = config_.checkpoint_every > 0 && updates_ % config_.checkpoint_every == 0;
     if (at_boundary) {
@@ -244,10 +293,49 @@ Checkpoint Trainer::export_policy(const std::string& config_json) const {
   return c;
 }
 
+namespace {
+std::string format_exact(double x) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+std::string serialize_validation(const ValidationProgress& v) {
+  std::string text = "update " + std::to_string(v.update) + "\nsuccess_rate " +
+                     format_exact(v.success_rate) + "\nbest_success " +
+                     format_exact(v.best_success) + "\nbest_update " +
+                     std::to_string(v.best_update) + "\ngroup_success";
+  for (double x : v.group_success) text += " " + format_exact(x);
+  return text + "\n";
+}
+
+ValidationProgress parse_validation(const std::string& text, std::size_t groups,
+                                    const std::string& context) {
+  ValidationProgress v;
+  std::istringstream in(text);
+  std::string key, group_key;
+  bool ok = static_cast<bool>(in >> key >> v.update) && key == "update" &&
+            (in >> key >> v.success_rate) && key == "success_rate" &&
+            (in >> key >> v.best_success) && key == "best_success" &&
+            (in >> key >> v.best_update) && key == "best_update" && (in >> group_key) &&
+            group_key == "group_success";
+  double x = 0.0;
+  while (ok && in >> x) v.group_success.push_back(x);
+  if (!ok || (v.update > 0 && v.group_success.size() != groups))
+    throw Error(context + ": section 'validation' is malformed or has " +
+                std::to_string(v.group_success.size()) + " group values for " +
+                std::to_string(groups) + " validation groups");
+  return v;
+}
+}  // namespace
+
 Checkpoint Trainer::checkpoint(const std::string& config_json) const {
   Checkpoint c = export_policy(config_json);
   c.optimizer = ppo_->optimizer().serialize();
   for (int i = 0; i < 4; ++i) c.trainer.rng[i] = rng_.state()[i];
+  // Optional sections only where the run uses them: other checkpoints keep their bytes.
+  if (auto_) c.extra_sections["auto_curriculum"] = auto_->serialize_state();
+  if (config_.validation.enabled()) c.extra_sections["validation"] = serialize_validation(validation_);
   return c;
 }
 
@@ -268,8 +356,81 @@ std::vector<std::string> Trainer::restore(const Checkpoint& checkpoint,
   std::uint64_t s[4];
   for (int i = 0; i < 4; ++i) s[i] = checkpoint.trainer.rng[i];
   rng_.set_state(s);
+  if (auto_) {
+    // A checkpoint from before the automatic curriculum was switched on starts it fresh.
+    const auto it = checkpoint.extra_sections.find("auto_curriculum");
+    if (it != checkpoint.extra_sections.end()) auto_->restore_serialized(it->second, context);
+  }
+  if (config_.validation.enabled()) {
+    const auto it = checkpoint.extra_sections.find("validation");
+    if (it != checkpoint.extra_sections.end())
+    {
+      validation_ = parse_validation(it->second, validation_groups_.groups.size(), context);
+      validation_.group_success.resize(validation_groups_.groups.size(), 0.0);
+    }
+  }
   synced_ = false;
   return reward_changes;
+}
+
+void Trainer::set_validation_scenes(WorldSet worlds, SceneGroups groups) {
+  if (worlds.empty()) throw Error("Trainer::set_validation_scenes: no validation scenes");
+  if (groups.empty()) groups = SceneGroups::single(worlds.size(), "validation");
+  groups.validate(worlds.size());
+  validation_worlds_ = std::move(worlds);
+  validation_groups_ = std::move(groups);
+  // One value per group from the start, so every progress row has the same columns.
+  validation_.group_success.assign(validation_groups_.groups.size(), 0.0);
+}
+
+std::vector<std::uint8_t> Trainer::validate_policy() const {
+  if (validation_worlds_.empty())
+    throw Error("Trainer::validate_policy: no validation scenes (set_validation_scenes)");
+  auto parking = std::make_unique<ParkingEnv>(validation_worlds_, config_.env);
+  parking->set_max_episode_steps(config_.validation.max_episode_steps);
+  ActionChunking env(std::move(parking), config_.chunking);
+  StepResult r;
+  SingleOutput out;
+  std::vector<int> actions(static_cast<std::size_t>(network_config_.action_heads));
+  std::vector<std::uint8_t> success(validation_worlds_.size(), 0);
+  ResetOptions options;
+  for (std::size_t i = 0; i < validation_worlds_.size(); ++i) {
+    // No start sampler: the scene's logged start, so the RNG plays no part.
+    options.scenario_index = static_cast<int>(i);
+    env.reset(std::uint64_t {0}, options, r);
+    while (!r.terminated && !r.truncated) {
+      network_->act(r.observation, out);
+      greedy_actions(out.logits.data(), network_config_.action_heads,
+                     network_config_.action_choices, actions.data());
+      env.step(actions.data(), r);
+    }
+    success[i] = r.info.outcome == Outcome::Goal ? 1 : 0;
+  }
+  return success;
+}
+
+void Trainer::run_validation(ValidationProgress& v) {
+  const std::vector<std::uint8_t> success = validate_policy();
+  const std::size_t groups = validation_groups_.groups.size();
+  std::vector<double> hits(groups, 0.0), counts(groups, 0.0);
+  double total = 0.0;
+  for (std::size_t i = 0; i < success.size(); ++i) {
+    const auto g = static_cast<std::size_t>(validation_groups_.scenario_group[i]);
+    hits[g] += success[i];
+    counts[g] += 1.0;
+    total += success[i];
+  }
+  v.ran = true;
+  v.update = updates_;
+  v.success_rate = total / static_cast<double>(success.size());
+  v.group_success.assign(groups, 0.0);
+  for (std::size_t g = 0; g < groups; ++g) v.group_success[g] = hits[g] / counts[g];
+  // Strictly better only: of equal checkpoints the earliest stays the best.
+  v.new_best = v.success_rate > v.best_success;
+  if (v.new_best) {
+    v.best_success = v.success_rate;
+    v.best_update = updates_;
+  }
 }
 
 EvalResult Trainer::evaluate(int episodes, std::uint64_t seed, bool greedy) {

@@ -153,7 +153,17 @@ void to_json(nlohmann::json& j, const CurriculumConfig& value);
 void from_json(const nlohmann::json& j, CurriculumConfig& value);
 void to_json(nlohmann::json& j, const RlPlannerConfig& value);
 void from_json(const nlohmann::json& j, RlPlannerConfig& value);
+void to_json(nlohmann::json& j, const AutoCurriculumConfig& value);
+void from_json(const nlohmann::json& j, AutoCurriculumConfig& value);
 namespace rl {
+void to_json(nlohmann::json& j, const GeneratedScenes& value);
+void from_json(const nlohmann::json& j, GeneratedScenes& value);
+void to_json(nlohmann::json& j, const SceneSources& value);
+void from_json(const nlohmann::json& j, SceneSources& value);
+void to_json(nlohmann::json& j, const ValidationConfig& value);
+void from_json(const nlohmann::json& j, ValidationConfig& value);
+void to_json(nlohmann::json& j, const ExpertConfig& value);
+void from_json(const nlohmann::json& j, ExpertConfig& value);
 void to_json(nlohmann::json& j, const NetworkConfig& value);
 void from_json(const nlohmann::json& j, NetworkConfig& value);
 void to_json(nlohmann::json& j, const PpoConfig& value);

@@ -17,9 +17,15 @@ namespace parkbench::rl {
 //! entropy and approx-KL.
 std::string format_progress(const TrainProgress& progress);
 
-//! Column names of ProgressCsv, comma-separated.
-std::string progress_csv_header();
-std::string progress_csv_row(const TrainProgress& progress);
+//! Column names of ProgressCsv, comma-separated. With automatic-curriculum groups, three
+//! columns per group follow (<name>:stage, <name>:success, <name>:share); with validation,
+//! val_update, val_success, val_best, val_best_update and val:<name> per validation group.
+std::string progress_csv_header(const std::vector<std::string>& groups = {},
+                                const std::vector<std::string>& validation_groups = {},
+                                bool validation = false);
+//! One row; its extra columns follow progress.groups and progress.validation (when
+//! `validation`), matching the header made for the same run.
+std::string progress_csv_row(const TrainProgress& progress, bool validation = false);
 
 //! Calls a function after each update (e.g. to log format_progress()).
 class OnUpdate : public TrainCallback {
@@ -39,20 +45,25 @@ private:
 class ProgressCsv : public TrainCallback {
 public:
   explicit ProgressCsv(const std::filesystem::path& file);
+  //! With the trainer's scene groups and validation columns (progress_csv_header).
+  ProgressCsv(const std::filesystem::path& file, const Trainer& trainer);
   bool on_update(Trainer&, const TrainProgress& progress) override;
 
 private:
   std::filesystem::path file_;
   std::ofstream out_;
+  bool validation_ {false};
 };
 
 //! Saves trainer.checkpoint() atomically to RUN_DIR/checkpoints/update_N.pbck at every boundary
 //! and when training stops, keeping the newest `keep` files (0 = all); on train end also exports
-//! the policy to RUN_DIR/policy.pbck.
+//! the policy to RUN_DIR/policy.pbck. When a validation beats every earlier one it exports the
+//! policy to RUN_DIR/best.pbck (model selection on the validation scenes).
 class SaveCheckpoints : public TrainCallback {
 public:
   SaveCheckpoints(std::filesystem::path run_dir, std::string config_json = "", int keep = 3);
   void on_checkpoint(Trainer& trainer) override;
+  bool on_update(Trainer& trainer, const TrainProgress& progress) override;
   void on_train_end(Trainer& trainer, const TrainProgress& progress) override;
   const std::filesystem::path& last_saved() const { return last_; }
 

@@ -9,10 +9,11 @@
 // ActionChunkingConfig and NetworkConfig field, trainer counters, RNG and curriculum state),
 // "network" (serialize_network bytes), "optimizer" (Adam::serialize bytes; absent in an exported
 // policy), "curriculum_window" (the success window), "config_json" (the run's effective config as
-// JSON, for people; may be empty). Everything is checked on load: a corrupt, truncated or
+// JSON, for people; may be empty), then any extra sections (Checkpoint::extra_sections). Everything is checked on load: a corrupt, truncated or
 // mismatched file throws parkbench::Error naming the file and what is wrong.
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 #include <string_view>
@@ -44,6 +45,10 @@ struct Checkpoint {
   TrainerState trainer {};
   CurriculumState curriculum {};
   std::string config_json; //!< effective TrainConfig as JSON (informative)
+  //! Optional sections after the five above, by name ("auto_curriculum", "validation"), for
+  //! state that only some runs have; written only when present, so a checkpoint without them
+  //! has the same bytes as before they existed, and older files load with none.
+  std::map<std::string, std::string> extra_sections {};
   bool is_policy() const { return optimizer.empty(); }
 };
 

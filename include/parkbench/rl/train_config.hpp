@@ -4,13 +4,44 @@
 #include <cstdint>
 #include <string>
 
+#include "parkbench/auto_curriculum.hpp"
 #include "parkbench/curriculum.hpp"
 #include "parkbench/env.hpp"
 #include "parkbench/rl/network_config.hpp"
 #include "parkbench/rl/ppo_config.hpp"
+#include "parkbench/rl/scene_sources.hpp"
 #include "parkbench/wrappers/action_chunking.hpp"
 
 namespace parkbench::rl {
+
+//! Validation during training (model selection on generated validation scenes only): every
+//! `every_updates` updates the greedy policy drives each validation scene from its logged start.
+struct ValidationConfig {
+  SceneSources scenes {};      //!< generated sets with seeds in the validation range only
+  int every_updates {0};       //!< period [updates]; 0 = no validation
+  int max_episode_steps {1000};  //!< step limit of a validation episode [primitive steps]
+  //! The trainer validates on the scenes it is given (Trainer::set_validation_scenes);
+  //! parkbench_train gives it `scenes`.
+  bool enabled() const { return every_updates > 0; }
+  void validate() const;
+};
+
+//! The expert phases before PPO, run by parkbench_train when `enabled`: demonstrations from
+//! the primitive A* expert (planners/demonstration_search.hpp) on every training scene, cached
+//! in the run folder in parts of `part_scenes` scenes, then behaviour cloning on them.
+struct ExpertConfig {
+  bool enabled {false};
+  int extra_per_scenario {2};       //!< searches from perturbed states per scene
+  double start_share {0.5};         //!< share of those around the logged start
+  double perturb_xy_m {0.3};        //!< uniform shift in x and y, +- [m]
+  double perturb_heading_deg {6.0}; //!< uniform heading change, +- [deg]
+  std::uint64_t seed {1};           //!< perturbations; part k uses seed + k
+  int threads {2};                  //!< search threads (results do not depend on it)
+  int part_scenes {50};             //!< scenes per cached part file: the resume granularity
+  int bc_epochs {40};               //!< behaviour-cloning epochs (0 = no cloning)
+  double bc_learning_rate {1e-3};   //!< behaviour-cloning Adam step size
+  void validate() const;
+};
 
 struct TrainConfig {
   EnvConfig env {};                    //!< the simulator (max_episode_steps: set per stage)
@@ -31,6 +62,13 @@ struct TrainConfig {
   //! Demonstrations file (parkbench_demos) that Demonstration curriculum stages spawn on;
   //! empty: none (those stages then fall back to rollouts).
   std::string demonstrations {};
+  //! Not in the paper: the scenes to train on (parkbench_train then needs no --scenarios).
+  //! Generated sets must use training seeds (generator::kTrainSeedBegin ..).
+  SceneSources scenes {};
+  ValidationConfig validation {};
+  ExpertConfig expert {};
+  //! Per-scene-group stages instead of one stage for all (auto_curriculum.hpp).
+  AutoCurriculumConfig auto_curriculum {};
 
   //! Throws parkbench::Error naming the field and value; also validates the nested configs.
   void validate() const;

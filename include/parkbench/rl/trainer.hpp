@@ -6,8 +6,10 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
+#include "parkbench/auto_curriculum.hpp"
 #include "parkbench/curriculum.hpp"
 #include "parkbench/env.hpp"
 #include "parkbench/rl/checkpoint.hpp"
@@ -18,6 +20,28 @@
 #include "parkbench/vector_env.hpp"
 
 namespace parkbench::rl {
+
+//! One scene group of the automatic curriculum after an update.
+struct GroupProgress {
+  std::string name;
+  int stage {1};
+  double success_rate {0.0};  //!< window success
+  int window {0};             //!< episodes in the window
+  double share {0.0};         //!< share of new episodes it gets
+  bool unlocked {false};
+  bool mastered {false};
+};
+
+//! The latest validation (ValidationConfig): greedy success from each validation scene's start.
+struct ValidationProgress {
+  bool ran {false};                   //!< measured at this update
+  std::int64_t update {0};            //!< update it was measured at (0: never yet)
+  double success_rate {0.0};          //!< over all validation scenes
+  std::vector<double> group_success;  //!< per validation group, in validation_groups() order
+  bool new_best {false};              //!< this measurement beat every earlier one
+  double best_success {-1.0};         //!< best so far (-1: none yet)
+  std::int64_t best_update {0};       //!< update of the best
+};
 
 //! What a callback sees after each PPO update.
 struct TrainProgress {
@@ -39,6 +63,8 @@ struct TrainProgress {
   double eta_s {0.0};
   bool promoted {false};         //!< the stage changed at this update
   UpdateStats ppo {};
+  std::vector<GroupProgress> groups;  //!< automatic curriculum only, one per scene group
+  ValidationProgress validation {};   //!< with ValidationConfig only
 };
 
 class Trainer;
@@ -61,6 +87,8 @@ public:
   //! After each update. Return true to stop training (as in ensmallen).
   virtual bool on_update(Trainer& /*trainer*/, const TrainProgress& /*progress*/) { return false; }
   virtual void on_promotion(Trainer& /*trainer*/, const PromotionEvent& /*event*/) {}
+  //! A change made by the automatic curriculum (after the update, before on_update).
+  virtual void on_group_event(Trainer& /*trainer*/, const GroupEvent& /*event*/) {}
   //! At each checkpoint boundary (every checkpoint_every updates) and when training stops
   //! between boundaries: the moment to save trainer.checkpoint().
   virtual void on_checkpoint(Trainer& /*trainer*/) {}
@@ -70,8 +98,9 @@ public:
 class Trainer {
 public:
   //! Validates `config`, builds the envs over `worlds` (shared, read-only), the network and the
-  //! optimiser, all seeded from config.seed. Throws parkbench::Error.
-  Trainer(const TrainConfig& config, WorldSet worlds);
+  //! optimiser, all seeded from config.seed. With config.auto_curriculum.enabled, `groups`
+  //! groups the worlds (empty: one group of all). Throws parkbench::Error.
+  Trainer(const TrainConfig& config, WorldSet worlds, SceneGroups groups = {});
   ~Trainer();
   Trainer(const Trainer&) = delete;
   Trainer& operator=(const Trainer&) = delete;
@@ -107,6 +136,16 @@ public:
   PolicyNetwork& network() { return *network_; }
   const PolicyNetwork& network() const { return *network_; }
   const CurriculumScheduler& curriculum() const { return curriculum_; }
+  //! The automatic curriculum, or nullptr when config.auto_curriculum is off.
+  const AutoCurriculum* auto_curriculum() const { return auto_.get(); }
+
+  //! The scenes validation runs on (config.validation.every_updates > 0 needs them before
+  //! train()); `groups` groups them for the per-group numbers (empty: one group).
+  void set_validation_scenes(WorldSet worlds, SceneGroups groups = {});
+  const SceneGroups& validation_groups() const { return validation_groups_; }
+  //! Greedy episodes from every validation scene's logged start; per-scene success (1/0) in
+  //! world order. Does not touch the training envs or RNG. Deterministic.
+  std::vector<std::uint8_t> validate_policy() const;
   std::int64_t updates() const { return updates_; }
   std::int64_t env_steps() const { return env_steps_; }
 
@@ -114,6 +153,7 @@ private:
   void sync_envs();
   void collect_rollout();
   void on_episode(const EpisodeStats& stats);
+  void run_validation(ValidationProgress& out);
 
   TrainConfig config_;
   WorldSet worlds_;
@@ -125,6 +165,10 @@ private:
   std::unique_ptr<RolloutBuffer> buffer_;
   std::unique_ptr<VectorEnv> envs_;
   CurriculumScheduler curriculum_;
+  std::unique_ptr<AutoCurriculum> auto_;
+  WorldSet validation_worlds_;
+  SceneGroups validation_groups_;
+  ValidationProgress validation_;  // the latest validation and the best so far
   std::vector<PromotionEvent> promotions_;
   std::atomic<bool> stop_ {false};
   bool synced_ {false};

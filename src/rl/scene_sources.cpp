@@ -1,0 +1,73 @@
+// Validation of the scene sources and of the pipeline sections of TrainConfig.
+#include "parkbench/rl/scene_sources.hpp"
+
+#include <cmath>
+
+#include "parkbench/error.hpp"
+#include "parkbench/generator/scene_generator.hpp"
+#include "parkbench/rl/train_config.hpp"
+
+namespace parkbench::rl {
+namespace {
+template <class T>
+void require(bool ok, const std::string& owner, const std::string& field, const T& value,
+             const std::string& reason) {
+  if (!ok) throw Error(parkbench::detail::field_message(owner, field, value, reason));
+}
+}  // namespace
+
+void SceneSources::validate(const std::string& owner, std::uint64_t seed_begin,
+                            std::uint64_t seed_end, const std::string& range) const {
+  require(threads >= 1, owner, "threads", threads, "must be >= 1");
+  for (std::size_t i = 0; i < generated.size(); ++i) {
+    const GeneratedScenes& g = generated[i];
+    const std::string field = "generated[" + std::to_string(i) + "]";
+    // The generator's family names (generator::to_string(Family)); checked here without
+    // linking the generator, which sits above this library.
+    require(g.family == "rear_in" || g.family == "head_in" || g.family == "parallel" ||
+                g.family == "angled",
+            owner, field + ".family", g.family, "is not one of rear_in, head_in, parallel, angled");
+    require(g.n >= 1, owner, field + ".n", g.n, "must be >= 1");
+    require(g.seed >= seed_begin && g.seed < seed_end, owner, field + ".seed", g.seed,
+            "lies outside the " + range + " seed range [" + std::to_string(seed_begin) + ", " +
+                std::to_string(seed_end) + ")");
+    // A set's scenes are (seed, index 0 .. n-1); two sets of one family and level must not
+    // share a seed, or they would hold the same scenes twice.
+    for (std::size_t k = 0; k < i; ++k)
+      require(!(generated[k].family == g.family && generated[k].level == g.level &&
+                generated[k].seed == g.seed),
+              owner, field + ".seed", g.seed,
+              "repeats generated[" + std::to_string(k) + "] (same family, level and seed)");
+  }
+  for (std::size_t i = 0; i < folders.size(); ++i)
+    require(!folders[i].empty(), owner, "folders[" + std::to_string(i) + "]", "\"\"",
+            "must name a folder");
+}
+
+void ValidationConfig::validate() const {
+  const std::string owner = "TrainConfig.validation";
+  require(every_updates >= 0, owner, "every_updates", every_updates, "must be >= 0 (0: off)");
+  require(max_episode_steps >= 1, owner, "max_episode_steps", max_episode_steps, "must be >= 1");
+  require(scenes.folders.empty(), owner, "scenes.folders.size()", scenes.folders.size(),
+          "validation uses generated validation sets only (their seeds are checked)");
+  scenes.validate(owner + ".scenes", generator::kValidationSeedBegin, generator::kTestSeedBegin,
+                  "validation");
+}
+
+void ExpertConfig::validate() const {
+  const std::string owner = "TrainConfig.expert";
+  require(extra_per_scenario >= 0, owner, "extra_per_scenario", extra_per_scenario, "must be >= 0");
+  require(start_share >= 0.0 && start_share <= 1.0, owner, "start_share", start_share,
+          "must be in [0, 1]");
+  require(std::isfinite(perturb_xy_m) && perturb_xy_m >= 0.0, owner, "perturb_xy_m",
+          perturb_xy_m, "must be finite and >= 0");
+  require(std::isfinite(perturb_heading_deg) && perturb_heading_deg >= 0.0, owner,
+          "perturb_heading_deg", perturb_heading_deg, "must be finite and >= 0");
+  require(threads >= 1, owner, "threads", threads, "must be >= 1");
+  require(part_scenes >= 1, owner, "part_scenes", part_scenes, "must be >= 1");
+  require(bc_epochs >= 0, owner, "bc_epochs", bc_epochs, "must be >= 0");
+  require(std::isfinite(bc_learning_rate) && bc_learning_rate > 0.0, owner, "bc_learning_rate",
+          bc_learning_rate, "must be finite and > 0");
+}
+
+}  // namespace parkbench::rl
