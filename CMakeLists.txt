@@ -75,6 +75,8 @@ parkbench_add_module(render parkbench_world_lib parkbench_io_lib)
 parkbench_add_module(config parkbench_io_lib parkbench_env_lib parkbench_rl_lib parkbench_planners_lib)
 parkbench_add_module(eval parkbench_config_lib parkbench_planners_lib parkbench_render_lib parkbench_io_lib spdlog::spdlog)
 parkbench_add_module(generator parkbench_eval_lib parkbench_config_lib parkbench_planners_lib parkbench_io_lib)
+# The training pipeline of parkbench_train (docs/generalist.md): scenes, expert phases.
+parkbench_add_module(pipeline parkbench_generator_lib parkbench_config_lib parkbench_planners_lib parkbench_rl_lib)
 
 add_library(parkbench INTERFACE)
 target_link_libraries(parkbench INTERFACE ${PARKBENCH_MODULES})

@@ -24,6 +24,9 @@
 #include "parkbench/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/io/config_json.hpp"
+#include "parkbench/pipeline/expert_phases.hpp"
+#include "parkbench/pipeline/scene_cache.hpp"
+#include "parkbench/pipeline/training_scenes.hpp"
 #include "parkbench/render/line_plot.hpp"
 #include "parkbench/rl/behaviour_cloning.hpp"
 #include "parkbench/rl/callbacks.hpp"
@@ -99,13 +102,144 @@ void clone_demonstrations(rl::Trainer& trainer, const rl::TrainConfig& config,
   spdlog::info("cloned policy written to {}", (run_dir / "bc_policy.pbck").string());
 }
 
+//! Whether RUN_DIR/checkpoints holds a checkpoint (the folder exists from the first start on).
+bool has_checkpoint(const fs::path& run_dir) {
+  std::error_code ec;
+  if (!fs::is_directory(run_dir / "checkpoints", ec)) return false;
+  for (const auto& entry : fs::directory_iterator(run_dir / "checkpoints", ec))
+    if (entry.path().filename().string().rfind("update_", 0) == 0 &&
+        entry.path().extension() == ".pbck")
+      return true;
+  return false;
+}
+
+//! Logs the automatic curriculum's changes.
+class LogGroupEvents : public rl::TrainCallback {
+public:
+  void on_group_event(rl::Trainer&, const GroupEvent& e) override { spdlog::info("{}", e.message()); }
+  void on_promotion(rl::Trainer&, const PromotionEvent& e) override { spdlog::info("{}", e.message()); }
+};
+
+//! The one-command pipeline (docs/generalist.md): a config with a `scenes` section.
+int pipeline_main(const cli::Args& args, rl::TrainConfig config, const fs::path& run_dir) {
+  if (args.has("scenarios"))
+    throw Error("the config has a 'scenes' section; --scenarios is not used with it");
+  for (const char* option : {"demos", "init", "bc-epochs", "bc-lr"})
+    if (args.has(option))
+      throw Error(std::string("--") + option + " is not used with a 'scenes' config (its 'expert' "
+                  "section runs the demonstrations and the cloning)");
+  if (args.has("bc-only")) throw Error("--bc-only is not used with a 'scenes' config");
+  if (config.expert.enabled && !config.demonstrations.empty())
+    throw Error("the config has both 'expert.enabled' and 'demonstrations'; the expert phase "
+                "writes RUN_DIR/demonstrations.json itself");
+  if (config.validation.enabled() && config.validation.scenes.empty())
+    throw Error("validation.every_updates > 0 needs validation.scenes (generated validation sets)");
+  const bool resume = args.has("resume");
+  const bool has_run = fs::exists(run_dir / "sources.json") || has_checkpoint(run_dir);
+  if (has_run && !resume)
+    throw Error(run_dir.string() + " holds a run; pass --resume to continue it, or choose a new --out");
+  fs::create_directories(run_dir);
+  pipeline::check_run_sources(config, run_dir);
+  auto log = [](const std::string& line) { spdlog::info("{}", line); };
+
+  // Scenes, made in-process: deterministic, so every start trains on the same scenes.
+  const pipeline::SetMaker make_set = pipeline::generator_set_maker();
+  fs::create_directories(run_dir / "scenes");
+  bool cached = false;
+  const pipeline::SceneSet train =
+      pipeline::cached_scene_set(config.scenes, make_set, run_dir / "scenes" / "train.bin", &cached);
+  for (const std::string& line : train.summary)
+    spdlog::info("training scenes{}: {}", cached ? " (cached)" : "", line);
+  const WorldSet worlds = make_worlds(train.scenes, config.env);
+  WorldSet validation_worlds;
+  SceneGroups validation_groups;
+  if (config.validation.enabled()) {
+    const pipeline::SceneSet validation = pipeline::cached_scene_set(
+        config.validation.scenes, make_set, run_dir / "scenes" / "validation.bin", &cached);
+    for (const std::string& line : validation.summary)
+      spdlog::info("validation scenes{}: {}", cached ? " (cached)" : "", line);
+    validation_worlds = make_worlds(validation.scenes, config.env);
+    validation_groups = validation.groups;
+  }
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  // Phase 1: expert demonstrations (cached in parts, resumable).
+  if (config.expert.enabled) {
+    const pipeline::ExpertDemos demos = pipeline::expert_demonstrations(
+        worlds, config.env, config.expert, run_dir, log, &g_stop);
+    if (!demos.complete) {
+      spdlog::info("stopped by signal during the demonstrations; --resume continues them");
+      return 0;
+    }
+    config.demonstrations = (run_dir / "demonstrations.json").string();
+  }
+
+  rl::Trainer trainer(config, worlds, train.groups);
+  if (config.validation.enabled()) trainer.set_validation_scenes(validation_worlds, validation_groups);
+  rl::TrainConfig effective = config;
+  effective.network = trainer.network_config();
+  nlohmann::json j = effective;
+  const std::string config_json = j.dump(2) + "\n";
+  io::write_file_atomically(run_dir / "config.json", config_json);
+  spdlog::info("{} training scenes in {} groups, {} validation scenes, {} envs on {} threads, {} "
+               "network parameters",
+               worlds.size(), train.groups.groups.size(), validation_worlds.size(),
+               config.num_envs, config.num_threads, trainer.network().num_parameters());
+
+  bool resumed = false;
+  if (resume && has_checkpoint(run_dir)) {
+    const fs::path latest = rl::latest_checkpoint(run_dir);
+    for (const std::string& change : trainer.restore(rl::load_checkpoint(latest), latest.string()))
+      spdlog::warn("reward changed on resume: {}", change);
+    spdlog::info("resumed from {} (update {}, {} env steps)", latest.string(), trainer.updates(),
+                 trainer.env_steps());
+    resumed = true;
+  }
+  if (!resumed) {
+    // Phase 2: behaviour cloning (skipped when its policy exists: the cloned weights are read).
+    if (fs::exists(run_dir / "progress.csv")) fs::remove(run_dir / "progress.csv");
+    if (config.expert.enabled && config.expert.bc_epochs > 0) {
+      const fs::path bc_file = run_dir / "bc_policy.pbck";
+      if (fs::exists(bc_file)) {
+        rl::load_parameters(trainer.network(), rl::load_checkpoint(bc_file).network, bc_file.string());
+        spdlog::info("behaviour cloning done before: weights from {}", bc_file.string());
+      } else {
+        pipeline::behaviour_clone_phase(trainer, rl::load_demonstrations(config.demonstrations),
+                                        worlds, config.expert.bc_epochs,
+                                        config.expert.bc_learning_rate, config.seed, run_dir,
+                                        config_json, log);
+      }
+    }
+    if (g_stop.load()) return 0;
+  }
+
+  // Phase 3: PPO (with the cloning term and the curriculum the config names).
+  rl::SaveCheckpoints checkpoints(run_dir, config_json);
+  const rl::TrainProgress last = trainer.train(
+      rl::OnUpdate([](const rl::TrainProgress& p) { spdlog::info("{}", rl::format_progress(p)); }),
+      rl::ProgressCsv(run_dir / "progress.csv", trainer), LearningCurve(run_dir / "learning_curve.svg", 5),
+      LogGroupEvents(), checkpoints, rl::StopFlag(g_stop));
+  spdlog::info("{} after {} updates, {} env steps; last checkpoint {}; policy {}{}",
+               g_stop.load() ? "stopped by signal" : "done", last.update, last.env_steps,
+               checkpoints.last_saved().string(), (run_dir / "policy.pbck").string(),
+               config.validation.enabled()
+                   ? fmt::format("; best validation {:.3f} at update {} ({})",
+                                 last.validation.best_success, last.validation.best_update,
+                                 (run_dir / "best.pbck").string())
+                   : std::string());
+  return 0;
+}
+
 int train_main(int argc, char** argv) {
   cli::Args args(argc, argv,
                  {"scenarios", "config", "out", "threads", "seed", "total-steps", "demos",
                   "bc-epochs", "bc-lr", "export", "init"},
                  {"resume", "verbose", "bc-only"});
   if (args.help()) {
-    std::cout << "usage: parkbench_train --scenarios DIR --config FILE --out RUN_DIR [--resume]\n"
+    std::cout << "usage: parkbench_train --config FILE --out RUN_DIR [--resume] [--threads N]\n"
+                 "         (a config with a 'scenes' section: the whole pipeline, docs/generalist.md)\n"
+                 "       parkbench_train --scenarios DIR --config FILE --out RUN_DIR [--resume]\n"
                  "                       [--threads N] [--seed S] [--total-steps N] [--verbose]\n"
                  "                       [--demos FILE [--bc-epochs N] [--bc-lr X] [--bc-only]]\n\n"
                  "--demos FILE   behaviour-clone the network on parkbench_demos' output before PPO\n"
@@ -129,15 +263,18 @@ int train_main(int argc, char** argv) {
   cli::setup_logging(args.has("verbose"));
   const auto scenarios_dir = args.get("scenarios");
   const auto out = args.get("out");
-  if (!scenarios_dir || !out) throw Error("--scenarios DIR and --out RUN_DIR are required");
-  const fs::path run_dir = *out;
-
   rl::TrainConfig config;
   if (const auto file = args.get("config")) config = io::load_config<rl::TrainConfig>(*file);
   if (args.has("threads")) config.num_threads = static_cast<int>(args.get_int("threads", 2));
   if (args.has("seed")) config.seed = static_cast<std::uint64_t>(args.get_int("seed", 0));
   if (args.has("total-steps")) config.total_env_steps = args.get_int("total-steps", 0);
   config.validate();
+  if (!config.scenes.empty()) {
+    if (!out) throw Error("--out RUN_DIR is required");
+    return pipeline_main(args, config, *out);
+  }
+  if (!scenarios_dir || !out) throw Error("--scenarios DIR and --out RUN_DIR are required");
+  const fs::path run_dir = *out;
 
   const std::vector<Scenario> scenarios = load_scenario_dir(*scenarios_dir);
   if (scenarios.empty()) throw Error(*scenarios_dir + ": no scenario files");

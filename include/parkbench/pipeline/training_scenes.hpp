@@ -1,0 +1,41 @@
+#pragma once
+// The scenes a TrainConfig's `scenes` (or `validation.scenes`) section names, made in-process:
+// generated sets (deterministic: the same config gives the same scenes on every start, so a
+// resumed run trains on exactly the scenes it began with) and scenario folders, in source
+// order, grouped for the automatic curriculum.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "parkbench/auto_curriculum.hpp"
+#include "parkbench/rl/scene_sources.hpp"
+#include "parkbench/scenario.hpp"
+#include "parkbench/scenario_io.hpp"
+
+namespace parkbench::pipeline {
+
+//! Makes one generated set of `sources` (its generator config, threads and solvability check).
+//! The tools pass generator_set_maker(); tests may pass a smaller one.
+using SetMaker =
+    std::function<std::vector<Scenario>(const rl::GeneratedScenes& set, const rl::SceneSources& sources)>;
+
+//! The scene generator's own set maker: generator::generate_set with the sources' generator
+//! config (or the built-in one), threads and check_solvable. Throws parkbench::Error on a bad
+//! request (unknown level, unreadable generator config) or when a set comes back short.
+SetMaker generator_set_maker();
+
+struct SceneSet {
+  std::vector<Scenario> scenes;
+  //! Groups: one per (family, level) of the generated sets, named "family/level" ("family/
+  //! default" for the family's default level), ranked in the order the levels first appear for
+  //! their family; then one per folder, named by the folder, a family of its own.
+  SceneGroups groups;
+  std::vector<std::string> summary;  //!< one line per source, for the log
+};
+
+//! Makes every source in order. Throws parkbench::Error on an empty result, an unreadable
+//! folder, or two scenes with one name (demonstrations are matched to scenes by name).
+SceneSet make_scene_set(const rl::SceneSources& sources, const SetMaker& make_set,
+                        const LoaderConfig& loader = {});
+
+}  // namespace parkbench::pipeline

@@ -1,0 +1,231 @@
+// The pipeline's pieces on the bundled scenes: scene sources and their groups, expert
+// demonstrations cached in parts (an interrupted phase resumes to the same file, for any thread
+// count), behaviour cloning's files, and the run folder's record of its sources.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+
+#include "parkbench/error.hpp"
+#include "parkbench/io/atomic_file.hpp"
+#include "parkbench/pipeline/expert_phases.hpp"
+#include "parkbench/pipeline/scene_cache.hpp"
+#include "parkbench/pipeline/training_scenes.hpp"
+#include "parkbench/rl/checkpoint.hpp"
+#include "parkbench/rl/network_io.hpp"
+#include "test_support.hpp"
+
+using namespace parkbench;
+namespace fs = std::filesystem;
+
+namespace {
+fs::path temp_dir(const char* name) {
+  const fs::path dir = fs::temp_directory_path() / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+//! A set maker that hands out copies of the bundled scenes, renamed per set (the real one is
+//! generator_set_maker(), tested with the generator).
+pipeline::SetMaker bundled_maker(int* calls = nullptr) {
+  return [calls](const rl::GeneratedScenes& set, const rl::SceneSources&) {
+    if (calls) ++*calls;
+    const std::vector<Scenario> bundled = load_scenario_dir(test::bundled_dir());
+    std::vector<Scenario> out;
+    for (int i = 0; i < set.n; ++i) {
+      Scenario s = bundled[static_cast<std::size_t>(i) % bundled.size()];
+      s.name = set.family + "_" + set.level + "_" + std::to_string(set.seed) + "_" + std::to_string(i);
+      out.push_back(s);
+    }
+    return out;
+  };
+}
+
+rl::ExpertConfig small_expert() {
+  rl::ExpertConfig e;
+  e.enabled = true;
+  e.extra_per_scenario = 1;
+  e.part_scenes = 2;
+  e.threads = 2;
+  e.bc_epochs = 2;
+  return e;
+}
+}  // namespace
+
+TEST_CASE("Scene sources: generated sets and folders, grouped by family and level", "[pipeline]") {
+  rl::SceneSources sources;
+  sources.generated = {{"rear_in", "easy", 0, 2}, {"parallel", "", 5, 1}, {"rear_in", "hard", 9, 3},
+                       {"rear_in", "easy", 11, 1}};
+  sources.folders = {test::bundled_dir().string()};
+  int calls = 0;
+  const pipeline::SceneSet set = pipeline::make_scene_set(sources, bundled_maker(&calls));
+  CHECK(calls == 4);
+  REQUIRE(set.scenes.size() == 2 + 1 + 3 + 1 + 5);
+  REQUIRE(set.groups.groups.size() == 4);
+  CHECK(set.groups.groups[0].name == "rear_in/easy");
+  CHECK(set.groups.groups[0].level == 0);
+  CHECK(set.groups.groups[1].name == "parallel/default");
+  CHECK(set.groups.groups[1].level == 0);
+  CHECK(set.groups.groups[2].name == "rear_in/hard");
+  CHECK(set.groups.groups[2].level == 1);  // the second level of rear_in to appear
+  CHECK(set.groups.groups[3].name == "scenarios");
+  CHECK(set.groups.scenario_group ==
+        std::vector<int> {0, 0, 1, 2, 2, 2, 0, 3, 3, 3, 3, 3});
+  CHECK(set.scenes[6].name == "rear_in_easy_11_0");
+  CHECK(set.summary.size() == 5);
+
+  // Two scenes of one name would confuse the demonstrations.
+  sources.folders.push_back(test::bundled_dir().string() + "/");
+  CHECK_THROWS_WITH(pipeline::make_scene_set(sources, bundled_maker()),
+                    Catch::Contains("group name 'scenarios' is taken"));
+  sources.folders.clear();
+  sources.generated = {{"rear_in", "easy", 0, 2}};
+  auto short_maker = [](const rl::GeneratedScenes&, const rl::SceneSources&) {
+    return std::vector<Scenario>(1);
+  };
+  CHECK_THROWS_WITH(pipeline::make_scene_set(sources, short_maker),
+                    Catch::Contains("made 1 scenes, 2 asked for"));
+  CHECK_THROWS_WITH(pipeline::make_scene_set(rl::SceneSources {}, bundled_maker()),
+                    Catch::Contains("no sources"));
+}
+
+TEST_CASE("Expert demonstrations are cached in parts and resume to the same file",
+          "[pipeline][demonstrations]") {
+  // Five generated easy rear-in scenes (the expert parks them in about a second each).
+  const EnvConfig env;
+  rl::SceneSources sources;
+  sources.generated = {{"rear_in", "easy", 0, 5}};
+  const WorldSet worlds =
+      make_worlds(pipeline::make_scene_set(sources, pipeline::generator_set_maker()).scenes, env);
+  REQUIRE(worlds.size() == 5);
+  const fs::path a = temp_dir("parkbench_test_expert_a");
+  rl::ExpertConfig expert = small_expert();
+  expert.extra_per_scenario = 0;
+  std::vector<std::string> log;
+  const pipeline::ExpertDemos first = pipeline::expert_demonstrations(
+      worlds, env, expert, a, [&](const std::string& line) { log.push_back(line); });
+  REQUIRE(first.complete);
+  CHECK(first.parts_searched == 3);  // 2 + 2 + 1 scenes
+  CHECK(first.demos.size() == 5);
+  CHECK(first.failed_logged_starts == 0);
+  CHECK(fs::exists(a / "demos" / "part_00000.json"));
+  CHECK(fs::exists(a / "demos" / "part_00002.json"));
+  const std::string merged = io::read_file(a / "demonstrations.json");
+
+  // Done: read back, nothing searched.
+  const pipeline::ExpertDemos again = pipeline::expert_demonstrations(worlds, env, expert, a);
+  CHECK(again.parts_searched == 0);
+  CHECK(again.demos.size() == first.demos.size());
+
+  // Interrupted after part 0 (parts 1, 2 and the merged file missing), with another thread
+  // count: resumes at part 1 and writes the same bytes.
+  fs::remove(a / "demonstrations.json");
+  fs::remove(a / "demos" / "part_00001.json");
+  fs::remove(a / "demos" / "part_00002.json");
+  std::atomic<bool> stop {true};
+  const pipeline::ExpertDemos stopped = pipeline::expert_demonstrations(worlds, env, expert, a, {}, &stop);
+  CHECK_FALSE(stopped.complete);
+  CHECK_FALSE(fs::exists(a / "demonstrations.json"));
+  rl::ExpertConfig one_thread = expert;
+  one_thread.threads = 1;
+  const pipeline::ExpertDemos resumed = pipeline::expert_demonstrations(worlds, env, one_thread, a);
+  CHECK(resumed.complete);
+  CHECK(resumed.parts_searched == 2);
+  CHECK(io::read_file(a / "demonstrations.json") == merged);
+
+  // Behaviour cloning writes its log and its policy; the policy's weights are the network's.
+  rl::TrainConfig config;
+  config.num_envs = 2;
+  config.ppo.n_steps = 8;
+  config.ppo.batch_size = 8;
+  config.network.embed_dim = 16;
+  config.network.point_hidden = 16;
+  config.network.ego_hidden = 16;
+  config.network.trunk_hidden = 32;
+  rl::Trainer trainer(config, worlds);
+  const auto before = trainer.network().parameters();
+  pipeline::behaviour_clone_phase(trainer, resumed.demos, worlds, 2, 1e-3, 0, a, "{}");
+  CHECK(trainer.network().parameters() != before);
+  const rl::Checkpoint bc = rl::load_checkpoint(a / "bc_policy.pbck");
+  CHECK(bc.is_policy());
+  CHECK(bc.network == rl::serialize_network(trainer.network()));
+  const std::string csv = io::read_file(a / "bc.csv");
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 3);  // header + 2 epochs
+  fs::remove_all(a);
+}
+
+TEST_CASE("A run folder records its sources; a resume with other sources is refused", "[pipeline]") {
+  const fs::path dir = temp_dir("parkbench_test_sources");
+  rl::TrainConfig config;
+  config.scenes.generated = {{"rear_in", "", 0, 10}};
+  pipeline::check_run_sources(config, dir);
+  REQUIRE(fs::exists(dir / "sources.json"));
+  CHECK_NOTHROW(pipeline::check_run_sources(config, dir));
+  config.scenes.threads = 7;  // thread counts change no result
+  config.expert.threads = 3;
+  CHECK_NOTHROW(pipeline::check_run_sources(config, dir));
+  config.scenes.generated[0].n = 11;
+  CHECK_THROWS_WITH(pipeline::check_run_sources(config, dir), Catch::Contains("'scenes' section"));
+  config.scenes.generated[0].n = 10;
+  config.expert.extra_per_scenario = 5;
+  CHECK_THROWS_WITH(pipeline::check_run_sources(config, dir), Catch::Contains("'expert' section"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("The scene cache gives back the scenes bit for bit and only for its sources",
+          "[pipeline][cache]") {
+  const fs::path dir = temp_dir("parkbench_test_scene_cache");
+  rl::SceneSources sources;
+  sources.generated = {{"parallel", "easy", 3, 3}, {"rear_in", "easy", 4, 2}};
+  sources.folders = {test::bundled_dir().string()};
+  sources.threads = 2;
+  bool cached = true;
+  const pipeline::SceneSet made =
+      pipeline::cached_scene_set(sources, pipeline::generator_set_maker(), dir / "c.bin", &cached);
+  CHECK_FALSE(cached);
+  sources.threads = 1;  // not part of the key
+  int calls = 0;
+  const pipeline::SceneSet read =
+      pipeline::cached_scene_set(sources, bundled_maker(&calls), dir / "c.bin", &cached);
+  CHECK(cached);
+  CHECK(calls == 0);
+  REQUIRE(read.scenes.size() == made.scenes.size());
+  for (std::size_t i = 0; i < made.scenes.size(); ++i) {
+    const Scenario& x = made.scenes[i];
+    const Scenario& y = read.scenes[i];
+    CHECK(x.name == y.name);
+    CHECK(x.source_path == y.source_path);
+    CHECK((x.start.x == y.start.x && x.start.y == y.start.y && x.start.heading_rad == y.start.heading_rad));
+    CHECK((x.target.x == y.target.x && x.target.heading_rad == y.target.heading_rad));
+    REQUIRE(x.obstacles.size() == y.obstacles.size());
+    for (std::size_t k = 0; k < x.obstacles.size(); ++k)
+      for (std::size_t m = 0; m < x.obstacles[k].nodes.size(); ++m)
+        CHECK((x.obstacles[k].nodes[m].x == y.obstacles[k].nodes[m].x &&
+               x.obstacles[k].nodes[m].y == y.obstacles[k].nodes[m].y));
+    REQUIRE(x.obstacle_points.size() == y.obstacle_points.size());
+    bool same = true;
+    for (std::size_t k = 0; k < x.obstacle_points.size(); ++k)
+      same = same && x.obstacle_points[k].x == y.obstacle_points[k].x &&
+             x.obstacle_points[k].y == y.obstacle_points[k].y;
+    CHECK(same);
+  }
+  CHECK(read.groups.scenario_group == made.groups.scenario_group);
+  CHECK(read.groups.groups.size() == made.groups.groups.size());
+  CHECK(read.summary == made.summary);
+
+  // Other sources: made again (and the cache rewritten for them).
+  sources.generated[1].n = 1;
+  pipeline::cached_scene_set(sources, bundled_maker(&calls), dir / "c.bin", &cached);
+  CHECK_FALSE(cached);
+  CHECK(calls == 2);
+  // A damaged file is an error naming it.
+  std::string bytes = io::read_file(dir / "c.bin");
+  bytes[bytes.size() / 2] ^= 0x5a;
+  io::write_file_atomically(dir / "c.bin", bytes);
+  CHECK_THROWS_WITH(pipeline::cached_scene_set(sources, bundled_maker(), dir / "c.bin"),
+                    Catch::Contains("c.bin: checksum mismatch"));
+  io::write_file_atomically(dir / "c.bin", "nonsense");
+  CHECK_THROWS_WITH(pipeline::cached_scene_set(sources, bundled_maker(), dir / "c.bin"),
+                    Catch::Contains("bad magic"));
+  fs::remove_all(dir);
+}

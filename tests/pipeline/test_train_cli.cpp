@@ -1,0 +1,111 @@
+// The one-command pipeline through parkbench_train with configs/generalist_smoke.json (a few
+// generated scenes, a few updates): every phase runs and leaves its files; an interrupted run
+// resumed with --resume ends bit-identical to an uninterrupted one; a run folder is never
+// restarted by accident; a config that trains on validation seeds is refused. Skipped when the
+// tool has not been built.
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sys/wait.h>
+
+#include <nlohmann/json.hpp>
+
+#include "parkbench/io/atomic_file.hpp"
+#include "parkbench/rl/checkpoint.hpp"
+#include "test_support.hpp"
+
+namespace fs = std::filesystem;
+using namespace parkbench;
+
+namespace {
+struct Run {
+  int code;
+  std::string output;
+};
+Run train(const std::string& arguments) {
+  const fs::path log = fs::temp_directory_path() / "parkbench_test_train_cli.log";
+  const std::string command = (test::bin_dir() / "parkbench_train").string() + " " + arguments +
+                              " > " + log.string() + " 2>&1";
+  const int status = std::system(command.c_str());
+  Run result {WIFEXITED(status) ? WEXITSTATUS(status) : -1, io::read_file(log)};
+  fs::remove(log);
+  return result;
+}
+fs::path smoke_config() { return test::bundled_dir().parent_path() / "configs" / "generalist_smoke.json"; }
+fs::path fresh(const char* name) {
+  const fs::path dir = fs::temp_directory_path() / name;
+  fs::remove_all(dir);
+  return dir;
+}
+}  // namespace
+
+TEST_CASE("parkbench_train runs the whole pipeline from a config and resumes it exactly",
+          "[pipeline][cli][resume]") {
+  if (!fs::exists(test::bin_dir() / "parkbench_train")) {
+    WARN("parkbench_train not built; skipping");
+    return;
+  }
+  REQUIRE(fs::exists(smoke_config()));
+  const std::string config = "--config " + smoke_config().string();
+  const nlohmann::json smoke = nlohmann::json::parse(io::read_file(smoke_config()));
+  const auto total = smoke["total_env_steps"].get<long>();
+
+  // Uninterrupted.
+  const fs::path a = fresh("parkbench_test_pipeline_a");
+  const Run full = train(config + " --out " + a.string());
+  INFO(full.output);
+  REQUIRE(full.code == 0);
+  for (const char* file : {"sources.json", "scenes/train.bin", "scenes/validation.bin",
+                           "demos/part_00000.json", "demonstrations.json", "bc.csv",
+                           "bc_policy.pbck", "config.json", "progress.csv", "best.pbck",
+                           "policy.pbck", "learning_curve.svg"})
+    CHECK(fs::exists(a / file));
+  const std::string progress = io::read_file(a / "progress.csv");
+  CHECK(progress.find("rear_in/easy:stage") != std::string::npos);
+  CHECK(progress.find("val:rear_in/easy") != std::string::npos);
+
+  // Interrupted half-way (every update is a checkpoint boundary in the smoke config), then
+  // resumed: same scenes (from the cache), demonstrations and cloning skipped, same end.
+  const fs::path b = fresh("parkbench_test_pipeline_b");
+  const Run half = train(config + " --out " + b.string() + " --total-steps " + std::to_string(total / 2));
+  INFO(half.output);
+  REQUIRE(half.code == 0);
+  const Run again = train(config + " --out " + b.string());
+  CHECK(again.code == 1);
+  CHECK(again.output.find("pass --resume") != std::string::npos);
+  const Run resumed = train(config + " --out " + b.string() + " --resume");
+  INFO(resumed.output);
+  REQUIRE(resumed.code == 0);
+  CHECK(resumed.output.find("(cached)") != std::string::npos);
+  CHECK(resumed.output.find("behaviour cloning on") == std::string::npos);
+  CHECK(resumed.output.find("resumed from") != std::string::npos);
+  // The same state (the embedded config names each run's own folder, so not the same bytes).
+  const fs::path end_a = rl::latest_checkpoint(a), end_b = rl::latest_checkpoint(b);
+  CHECK(end_a.filename() == end_b.filename());
+  const rl::Checkpoint ca = rl::load_checkpoint(end_a), cb = rl::load_checkpoint(end_b);
+  CHECK(ca.network == cb.network);
+  CHECK(ca.optimizer == cb.optimizer);
+  CHECK(ca.trainer.env_steps == cb.trainer.env_steps);
+  CHECK(ca.trainer.episodes == cb.trainer.episodes);
+  for (int i = 0; i < 4; ++i) CHECK(ca.trainer.rng[i] == cb.trainer.rng[i]);
+  CHECK(ca.extra_sections == cb.extra_sections);
+  CHECK(ca.extra_sections.count("auto_curriculum") == 1);
+  CHECK(rl::load_checkpoint(a / "best.pbck").network == rl::load_checkpoint(b / "best.pbck").network);
+  CHECK(io::read_file(a / "demonstrations.json") == io::read_file(b / "demonstrations.json"));
+
+  // Training on validation seeds is refused before anything runs.
+  nlohmann::json bad = smoke;
+  bad["scenes"]["generated"][0]["seed"] = 1'000'000;
+  const fs::path bad_file = fs::temp_directory_path() / "parkbench_test_pipeline_bad.json";
+  io::write_file_atomically(bad_file, bad.dump());
+  const fs::path c = fresh("parkbench_test_pipeline_c");
+  const Run refused = train("--config " + bad_file.string() + " --out " + c.string());
+  CHECK(refused.code == 1);
+  CHECK(refused.output.find("training seed range") != std::string::npos);
+  CHECK_FALSE(fs::exists(c));
+  fs::remove(bad_file);
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
