@@ -26,6 +26,10 @@ struct AutoCurriculumConfig {
   //! Sampling weight of a mastered group, against forgetting (a learning group has weight 1,
   //! a locked one 0).
   double mastered_weight {0.1};
+  //! A group that has run this many episodes in its stage with a window success of at least lo
+  //! moves on as if it had reached hi (promoted, or mastered at the last stage), so that a
+  //! plateau below hi cannot hold a family's harder levels back for ever. 0 = no cap [episodes].
+  int max_stage_episodes {0};
   void validate() const;           //!< throws parkbench::Error naming the field
 };
 

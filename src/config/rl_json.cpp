@@ -107,7 +107,8 @@ void to_json(json& j, const AutoCurriculumConfig& v) {
             {"hi", v.hi},
             {"window_episodes", v.window_episodes},
             {"min_episodes", v.min_episodes},
-            {"mastered_weight", v.mastered_weight}};
+            {"mastered_weight", v.mastered_weight},
+            {"max_stage_episodes", v.max_stage_episodes}};
 }
 void from_json(const json& j, AutoCurriculumConfig& v) {
   parkbench::detail::ConfigReader r(j, "auto_curriculum");
@@ -117,6 +118,7 @@ void from_json(const json& j, AutoCurriculumConfig& v) {
   r.read("window_episodes", v.window_episodes);
   r.read("min_episodes", v.min_episodes);
   r.read("mastered_weight", v.mastered_weight);
+  r.read("max_stage_episodes", v.max_stage_episodes);
   r.finish();
   v.validate();
 }

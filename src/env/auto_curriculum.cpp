@@ -40,6 +40,8 @@ void AutoCurriculumConfig::validate() const {
   require(min_episodes >= 0, owner, "min_episodes", min_episodes, "must be >= 0");
   require(std::isfinite(mastered_weight) && mastered_weight >= 0.0 && mastered_weight <= 1.0,
           owner, "mastered_weight", mastered_weight, "must be in [0, 1]");
+  require(max_stage_episodes >= 0, owner, "max_stage_episodes", max_stage_episodes,
+          "must be >= 0 (0: no cap)");
 }
 
 void SceneGroups::validate(std::size_t num_worlds) const {
@@ -164,7 +166,9 @@ std::vector<GroupEvent> AutoCurriculum::update(std::int64_t env_steps) {
     e.success_rate = rate;
     e.env_steps = env_steps;
     bool changed_stage = false;
-    if (rate >= config_.hi) {
+    const bool capped = config_.max_stage_episodes > 0 &&
+                        s.episodes_in_stage >= config_.max_stage_episodes && rate >= config_.lo;
+    if (rate >= config_.hi || capped) {
       if (s.stage < last) {
         e.kind = GroupEvent::Kind::Promoted;
         ++s.stage;

@@ -160,29 +160,37 @@ std::optional<SceneSet> load_scene_cache(const std::filesystem::path& file, cons
   set.summary.resize(r.count(8));
   for (std::string& line : set.summary) line = r.text();
   if (!r.done()) throw Error(context + ": trailing bytes in the scene cache");
-  try {
-    set.groups.validate(set.scenes.size());
-  } catch (const Error& e) {
-    throw Error(context + ": " + e.what());
+  if (!set.groups.empty()) {
+    try {
+      set.groups.validate(set.scenes.size());
+    } catch (const Error& e) {
+      throw Error(context + ": " + e.what());
+    }
   }
   return set;
 }
 
-SceneSet cached_scene_set(const rl::SceneSources& sources, const SetMaker& make_set,
-                          const std::filesystem::path& file, bool* from_cache) {
-  rl::SceneSources keyed = sources;
-  keyed.threads = 1;
-  std::string key = nlohmann::json(keyed).dump();
-  // An edited generator config makes other scenes from the same sources.
-  if (!sources.generator_config.empty()) key += "\n" + io::read_file(sources.generator_config);
-  if (std::optional<SceneSet> cached = load_scene_cache(file, key)) {
-    if (from_cache) *from_cache = true;
-    return std::move(*cached);
-  }
-  SceneSet set = make_scene_set(sources, make_set);
-  save_scene_cache(file, key, set);
-  if (from_cache) *from_cache = false;
-  return set;
+SetMaker cached_set_maker(SetMaker inner, const std::filesystem::path& dir, int* cached) {
+  return [inner = std::move(inner), dir, cached](const rl::GeneratedScenes& set,
+                                                 const rl::SceneSources& sources) {
+    std::string key = nlohmann::json(set).dump() +
+                      (sources.check_solvable ? " checked" : " unchecked");
+    // An edited generator config makes other scenes from the same request.
+    if (!sources.generator_config.empty()) key += "\n" + io::read_file(sources.generator_config);
+    const std::string level = set.level.empty() ? "default" : set.level;
+    const std::filesystem::path file = dir / ("set_" + set.family + "_" + level + "_" +
+                                              std::to_string(set.seed) + "_" +
+                                              std::to_string(set.n) + ".bin");
+    if (std::optional<SceneSet> hit = load_scene_cache(file, key)) {
+      if (cached) ++*cached;
+      return std::move(hit->scenes);
+    }
+    SceneSet made;
+    made.scenes = inner(set, sources);
+    std::filesystem::create_directories(dir);
+    save_scene_cache(file, key, made);
+    return std::move(made.scenes);
+  };
 }
 
 }  // namespace parkbench::pipeline

@@ -143,25 +143,28 @@ int pipeline_main(const cli::Args& args, rl::TrainConfig config, const fs::path&
   auto log = [](const std::string& line) { spdlog::info("{}", line); };
 
   // Scenes, made in-process: deterministic, so every start trains on the same scenes.
-  const pipeline::SetMaker make_set = pipeline::generator_set_maker();
-  fs::create_directories(run_dir / "scenes");
-  bool cached = false;
-  const pipeline::SceneSet train =
-      pipeline::cached_scene_set(config.scenes, make_set, run_dir / "scenes" / "train.bin", &cached);
-  for (const std::string& line : train.summary)
-    spdlog::info("training scenes{}: {}", cached ? " (cached)" : "", line);
+  int cached = 0;
+  const pipeline::SetMaker generate = [](const rl::GeneratedScenes& set,
+                                         const rl::SceneSources& sources) {
+    spdlog::info("generating {} {}/{} scenes, seed {} ...", set.n, set.family,
+                 set.level.empty() ? "default" : set.level, set.seed);
+    return pipeline::generator_set_maker()(set, sources);
+  };
+  const pipeline::SetMaker make_set =
+      pipeline::cached_set_maker(generate, run_dir / "scenes", &cached);
+  const pipeline::SceneSet train = pipeline::make_scene_set(config.scenes, make_set);
+  for (const std::string& line : train.summary) spdlog::info("training scenes: {}", line);
   const WorldSet worlds = make_worlds(train.scenes, config.env);
   WorldSet validation_worlds;
   SceneGroups validation_groups;
   if (config.validation.enabled()) {
-    const pipeline::SceneSet validation = pipeline::cached_scene_set(
-        config.validation.scenes, make_set, run_dir / "scenes" / "validation.bin", &cached);
-    for (const std::string& line : validation.summary)
-      spdlog::info("validation scenes{}: {}", cached ? " (cached)" : "", line);
+    const pipeline::SceneSet validation = pipeline::make_scene_set(config.validation.scenes, make_set);
+    for (const std::string& line : validation.summary) spdlog::info("validation scenes: {}", line);
     validation_worlds = make_worlds(validation.scenes, config.env);
     validation_groups = validation.groups;
   }
 
+  if (cached > 0) spdlog::info("{} generated sets read from {}", cached, (run_dir / "scenes").string());
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   // Phase 1: expert demonstrations (cached in parts, resumable).

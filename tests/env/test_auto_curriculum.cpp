@@ -134,6 +134,23 @@ TEST_CASE("Groups are promoted at hi, demoted below lo, mastered at the last sta
   CHECK_THROWS_AS(a.record_episode(5, true), Error);
 }
 
+TEST_CASE("A stage cap moves a group on from a plateau above lo", "[auto_curriculum]") {
+  AutoCurriculumConfig config = small_config();
+  config.max_stage_episodes = 30;
+  AutoCurriculum a(config, three_stages(), three_groups());
+  feed(a, 0, 20, 10);  // 0.5 over the window, 20 episodes in the stage
+  CHECK(a.update(0).empty());
+  feed(a, 0, 10, 5);  // 30 episodes in the stage, window 0.5 >= lo
+  auto events = a.update(0);
+  REQUIRE(events.size() == 1);
+  CHECK(events[0].kind == GroupEvent::Kind::Promoted);
+  // Below lo the cap does not promote (it demotes, as always).
+  feed(a, 0, 30, 2);
+  events = a.update(0);
+  REQUIRE(events.size() == 1);
+  CHECK(events[0].kind == GroupEvent::Kind::Demoted);
+}
+
 TEST_CASE("Weights: locked 0, mastered the replay weight, learning 1", "[auto_curriculum]") {
   AutoCurriculum a(small_config(), three_stages(), three_groups());
   CHECK(a.weights() == std::vector<double> {1.0, 0.0, 1.0});

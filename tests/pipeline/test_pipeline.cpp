@@ -4,9 +4,12 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <set>
 
 #include "parkbench/error.hpp"
+#include "parkbench/generator/scene_generator.hpp"
 #include "parkbench/io/atomic_file.hpp"
+#include "parkbench/io/config_json.hpp"
 #include "parkbench/pipeline/expert_phases.hpp"
 #include "parkbench/pipeline/scene_cache.hpp"
 #include "parkbench/pipeline/training_scenes.hpp"
@@ -172,22 +175,23 @@ TEST_CASE("A run folder records its sources; a resume with other sources is refu
   fs::remove_all(dir);
 }
 
-TEST_CASE("The scene cache gives back the scenes bit for bit and only for its sources",
+TEST_CASE("The scene cache gives back each generated set bit for bit, only for its request",
           "[pipeline][cache]") {
   const fs::path dir = temp_dir("parkbench_test_scene_cache");
   rl::SceneSources sources;
   sources.generated = {{"parallel", "easy", 3, 3}, {"rear_in", "easy", 4, 2}};
   sources.folders = {test::bundled_dir().string()};
   sources.threads = 2;
-  bool cached = true;
-  const pipeline::SceneSet made =
-      pipeline::cached_scene_set(sources, pipeline::generator_set_maker(), dir / "c.bin", &cached);
-  CHECK_FALSE(cached);
+  int cached = 0;
+  const pipeline::SceneSet made = pipeline::make_scene_set(
+      sources, pipeline::cached_set_maker(pipeline::generator_set_maker(), dir, &cached));
+  CHECK(cached == 0);
+  CHECK(fs::exists(dir / "set_parallel_easy_3_3.bin"));
   sources.threads = 1;  // not part of the key
   int calls = 0;
   const pipeline::SceneSet read =
-      pipeline::cached_scene_set(sources, bundled_maker(&calls), dir / "c.bin", &cached);
-  CHECK(cached);
+      pipeline::make_scene_set(sources, pipeline::cached_set_maker(bundled_maker(&calls), dir, &cached));
+  CHECK(cached == 2);
   CHECK(calls == 0);
   REQUIRE(read.scenes.size() == made.scenes.size());
   for (std::size_t i = 0; i < made.scenes.size(); ++i) {
@@ -210,22 +214,45 @@ TEST_CASE("The scene cache gives back the scenes bit for bit and only for its so
     CHECK(same);
   }
   CHECK(read.groups.scenario_group == made.groups.scenario_group);
-  CHECK(read.groups.groups.size() == made.groups.groups.size());
   CHECK(read.summary == made.summary);
 
-  // Other sources: made again (and the cache rewritten for them).
+  // Another request: only that set is made again.
   sources.generated[1].n = 1;
-  pipeline::cached_scene_set(sources, bundled_maker(&calls), dir / "c.bin", &cached);
-  CHECK_FALSE(cached);
-  CHECK(calls == 2);
+  cached = 0;
+  pipeline::make_scene_set(sources, pipeline::cached_set_maker(bundled_maker(&calls), dir, &cached));
+  CHECK(cached == 1);
+  CHECK(calls == 1);
   // A damaged file is an error naming it.
-  std::string bytes = io::read_file(dir / "c.bin");
+  const fs::path file = dir / "set_parallel_easy_3_3.bin";
+  std::string bytes = io::read_file(file);
   bytes[bytes.size() / 2] ^= 0x5a;
-  io::write_file_atomically(dir / "c.bin", bytes);
-  CHECK_THROWS_WITH(pipeline::cached_scene_set(sources, bundled_maker(), dir / "c.bin"),
-                    Catch::Contains("c.bin: checksum mismatch"));
-  io::write_file_atomically(dir / "c.bin", "nonsense");
-  CHECK_THROWS_WITH(pipeline::cached_scene_set(sources, bundled_maker(), dir / "c.bin"),
+  io::write_file_atomically(file, bytes);
+  CHECK_THROWS_WITH(pipeline::make_scene_set(sources, pipeline::cached_set_maker(bundled_maker(), dir)),
+                    Catch::Contains("set_parallel_easy_3_3.bin: checksum mismatch"));
+  io::write_file_atomically(file, "nonsense");
+  CHECK_THROWS_WITH(pipeline::make_scene_set(sources, pipeline::cached_set_maker(bundled_maker(), dir)),
                     Catch::Contains("bad magic"));
   fs::remove_all(dir);
+}
+
+TEST_CASE("configs/generalist.json: all four families, training seeds only, no ParkBench",
+          "[pipeline][config]") {
+  const fs::path configs = test::bundled_dir().parent_path() / "configs";
+  for (const char* name : {"generalist.json", "generalist_smoke.json"}) {
+    INFO(name);
+    const rl::TrainConfig c = io::load_config<rl::TrainConfig>(configs / name);  // validates
+    CHECK(c.scenes.folders.empty());  // ParkBench (or any folder) stays out
+    CHECK(c.expert.enabled);
+    CHECK(c.auto_curriculum.enabled);
+    CHECK(c.validation.enabled());
+    for (const rl::GeneratedScenes& g : c.scenes.generated) CHECK(g.seed < generator::kValidationSeedBegin);
+    for (const rl::GeneratedScenes& g : c.validation.scenes.generated) {
+      CHECK(g.seed >= generator::kValidationSeedBegin);
+      CHECK(g.seed < generator::kTestSeedBegin);
+    }
+  }
+  const rl::TrainConfig g = io::load_config<rl::TrainConfig>(configs / "generalist.json");
+  std::set<std::string> families;
+  for (const rl::GeneratedScenes& s : g.scenes.generated) families.insert(s.family);
+  CHECK(families == std::set<std::string> {"angled", "head_in", "parallel", "rear_in"});
 }

@@ -57,7 +57,8 @@ TEST_CASE("parkbench_train runs the whole pipeline from a config and resumes it 
   const Run full = train(config + " --out " + a.string());
   INFO(full.output);
   REQUIRE(full.code == 0);
-  for (const char* file : {"sources.json", "scenes/train.bin", "scenes/validation.bin",
+  for (const char* file : {"sources.json", "scenes/set_rear_in_easy_0_2.bin",
+                           "scenes/set_rear_in_easy_1000000_1.bin",
                            "demos/part_00000.json", "demonstrations.json", "bc.csv",
                            "bc_policy.pbck", "config.json", "progress.csv", "best.pbck",
                            "policy.pbck", "learning_curve.svg"})
@@ -78,7 +79,8 @@ TEST_CASE("parkbench_train runs the whole pipeline from a config and resumes it 
   const Run resumed = train(config + " --out " + b.string() + " --resume");
   INFO(resumed.output);
   REQUIRE(resumed.code == 0);
-  CHECK(resumed.output.find("(cached)") != std::string::npos);
+  CHECK(resumed.output.find("3 generated sets read from") != std::string::npos);
+  CHECK(resumed.output.find("generating") == std::string::npos);
   CHECK(resumed.output.find("behaviour cloning on") == std::string::npos);
   CHECK(resumed.output.find("resumed from") != std::string::npos);
   // The same state (the embedded config names each run's own folder, so not the same bytes).

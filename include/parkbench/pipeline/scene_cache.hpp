@@ -17,10 +17,11 @@ void save_scene_cache(const std::filesystem::path& file, const std::string& key,
 //! parkbench::Error naming the file when it is damaged (bad magic, truncated, checksum).
 std::optional<SceneSet> load_scene_cache(const std::filesystem::path& file, const std::string& key);
 
-//! make_scene_set() through the cache `file`: read when it holds these sources, else made and
-//! written. The key is the sources as JSON without the thread count (no result depends on it)
-//! and the generator config file's text, if the sources name one.
-SceneSet cached_scene_set(const rl::SceneSources& sources, const SetMaker& make_set,
-                          const std::filesystem::path& file, bool* from_cache = nullptr);
+//! `inner` with a cache per generated set in `dir` (set_<family>_<level>_<seed>_<n>.bin): a set
+//! is read when its file holds the same request, else made and written at once, so a run
+//! interrupted while generating resumes with the sets already made. The key is the set, the
+//! solvability check and the generator config file's text (thread counts change no result).
+//! `cached`, if given, counts the sets read from the cache.
+SetMaker cached_set_maker(SetMaker inner, const std::filesystem::path& dir, int* cached = nullptr);
 
 }  // namespace parkbench::pipeline
