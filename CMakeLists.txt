@@ -74,6 +74,7 @@ parkbench_add_module(planners parkbench_rl_lib parkbench_world_lib)
 parkbench_add_module(render parkbench_world_lib parkbench_io_lib)
 parkbench_add_module(config parkbench_io_lib parkbench_env_lib parkbench_rl_lib parkbench_planners_lib)
 parkbench_add_module(eval parkbench_config_lib parkbench_planners_lib parkbench_render_lib parkbench_io_lib spdlog::spdlog)
+parkbench_add_module(classic parkbench_config_lib parkbench_rl_lib parkbench_env_lib)
 
 add_library(parkbench INTERFACE)
 target_link_libraries(parkbench INTERFACE ${PARKBENCH_MODULES})

@@ -12,7 +12,7 @@ target_include_directories(parkbench_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 
 # tests/MODULE/test_NAME.cpp becomes the executable test_NAME, linked to parkbench_MODULE_lib only,
 # so that a test builds without the modules it does not use.
-foreach(module world io env rl planners render config eval)
+foreach(module world io env rl planners render config eval classic)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/test_*.cpp)
   foreach(source ${test_sources})
     get_filename_component(name ${source} NAME_WE)

@@ -1,4 +1,7 @@
 // JSON for the rl configs (conventions: include/parkbench/io/config_json.hpp).
+#include <cmath>
+#include <sstream>
+
 #include <nlohmann/json.hpp>
 
 #include "parkbench/io/config_json.hpp"
@@ -45,6 +48,50 @@ void read_enum(detail::ConfigReader& r, const char* key, E& field, const std::st
   throw Error("config key '" + owner + "/" + key + "': " + v->dump() + " is not one of " + known);
 }
 json optional_json(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
+// A scheduled hyper-parameter as the RL Zoo writes it: a number (constant) or "lin_<number>"
+// (linear in progress_remaining, SB3's linear_schedule). The value's range is checked by
+// PpoConfig::validate(); here only the form.
+void read_schedule(detail::ConfigReader& r, const char* key, double& value, rl::Schedule& schedule,
+                   const std::string& owner) {
+  const json* v = r.take(key);
+  if (!v) return;
+  const std::string where = "config key '" + owner + "/" + key + "': ";
+  if (v->is_number()) {
+    if (!std::isfinite(v->get<double>()))
+      throw Error(where + "value " + v->dump() + " must be finite");
+    value = v->get<double>();
+    schedule = rl::Schedule::Constant;
+    return;
+  }
+  if (!v->is_string())
+    throw Error(where + "expected a number or \"lin_<number>\", got " + v->dump());
+  const std::string text = v->get<std::string>();
+  const std::string prefix = "lin_";
+  std::size_t used = 0;
+  double parsed = 0.0;
+  bool ok = text.rfind(prefix, 0) == 0 && text.size() > prefix.size();
+  if (ok) {
+    try {
+      parsed = std::stod(text.substr(prefix.size()), &used);
+    } catch (const std::exception&) {
+      ok = false;
+    }
+    ok = ok && used == text.size() - prefix.size();
+  }
+  if (!ok) throw Error(where + "expected a number or \"lin_<number>\", got " + v->dump());
+  if (!std::isfinite(parsed) || parsed < 0.0)
+    throw Error(where + "schedule value " + v->dump() + " must be finite and >= 0");
+  value = parsed;
+  schedule = rl::Schedule::Linear;
+}
+json schedule_json(double value, rl::Schedule schedule) {
+  if (schedule == rl::Schedule::Constant) return json(value);
+  std::ostringstream text;
+  text.precision(17);
+  text << "lin_" << value;
+  return json(text.str());
+}
 
 constexpr std::pair<const char*, ChunkMode> kChunkModes[] = {{"sequence", ChunkMode::Sequence},
                                                              {"repeat", ChunkMode::Repeat}};
@@ -240,7 +287,7 @@ void to_json(json& j, const PpoConfig& v) {
             {"n_epochs", v.n_epochs},
             {"gamma", v.gamma},
             {"gae_lambda", v.gae_lambda},
-            {"clip_range", v.clip_range},
+            {"clip_range", schedule_json(v.clip_range, v.clip_range_schedule)},
             {"clip_range_vf", optional_json(v.clip_range_vf)},
             {"normalize_advantage", v.normalize_advantage},
             {"ent_coef", v.ent_coef},
@@ -249,7 +296,7 @@ void to_json(json& j, const PpoConfig& v) {
             {"vf_coef", v.vf_coef},
             {"max_grad_norm", v.max_grad_norm},
             {"target_kl", optional_json(v.target_kl)},
-            {"learning_rate", v.learning_rate}};
+            {"learning_rate", schedule_json(v.learning_rate, v.learning_rate_schedule)}};
 }
 void from_json(const json& j, PpoConfig& v) {
   parkbench::detail::ConfigReader r(j, "ppo");
@@ -258,7 +305,7 @@ void from_json(const json& j, PpoConfig& v) {
   r.read("n_epochs", v.n_epochs);
   r.read("gamma", v.gamma);
   r.read("gae_lambda", v.gae_lambda);
-  r.read("clip_range", v.clip_range);
+  read_schedule(r, "clip_range", v.clip_range, v.clip_range_schedule, "ppo");
   read_optional(r, "clip_range_vf", v.clip_range_vf, "ppo");
   r.read("normalize_advantage", v.normalize_advantage);
   r.read("ent_coef", v.ent_coef);
@@ -267,7 +314,7 @@ void from_json(const json& j, PpoConfig& v) {
   r.read("vf_coef", v.vf_coef);
   r.read("max_grad_norm", v.max_grad_norm);
   read_optional(r, "target_kl", v.target_kl, "ppo");
-  r.read("learning_rate", v.learning_rate);
+  read_schedule(r, "learning_rate", v.learning_rate, v.learning_rate_schedule, "ppo");
   r.finish();
   v.validate();
 }

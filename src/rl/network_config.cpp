@@ -18,7 +18,9 @@ void require_activation(const char* field, Activation a) {
 
 void NetworkConfig::validate() const {
   require_positive("ego_dim", ego_dim);
-  require_positive("max_points", max_points);
+  if (max_points < 0)
+    throw Error(detail::field_message("NetworkConfig", "max_points", max_points,
+                                      "must be >= 0 (0: no points, an MLP on the ego features)"));
   require_positive("point_dim", point_dim);
   require_positive("embed_dim", embed_dim);
   require_positive("num_heads", num_heads);

@@ -20,12 +20,14 @@ BasicPolicyNetwork<S>::BasicPolicyNetwork(const NetworkConfig& config, std::uint
     : config_(config) {
   config_.validate();
   const NetworkConfig& c = config_;
-  point_l1_ = Linear<S>(params_, c.point_dim, c.point_hidden, "point_encoder.0");
-  point_l2_ = Linear<S>(params_, c.point_hidden, c.embed_dim, "point_encoder.1");
-  ego_l1_ = Linear<S>(params_, c.ego_dim, c.ego_hidden, "ego_encoder.0");
-  ego_l2_ = Linear<S>(params_, c.ego_hidden, c.embed_dim, "ego_encoder.1");
-  attention_ = CrossAttention<S>(params_, c.embed_dim, c.num_heads, "attention");
-  const int features = 2 * c.embed_dim;
+  if (c.has_points()) {
+    point_l1_ = Linear<S>(params_, c.point_dim, c.point_hidden, "point_encoder.0");
+    point_l2_ = Linear<S>(params_, c.point_hidden, c.embed_dim, "point_encoder.1");
+    ego_l1_ = Linear<S>(params_, c.ego_dim, c.ego_hidden, "ego_encoder.0");
+    ego_l2_ = Linear<S>(params_, c.ego_hidden, c.embed_dim, "ego_encoder.1");
+    attention_ = CrossAttention<S>(params_, c.embed_dim, c.num_heads, "attention");
+  }
+  const int features = c.feature_dim();
   if (c.layer_norm) norm_ = LayerNorm<S>(params_, features, "feature_norm");
   auto build_trunk = [&](Trunk& trunk, const std::string& name) {
     int in = features;
@@ -45,11 +47,13 @@ BasicPolicyNetwork<S>::BasicPolicyNetwork(const NetworkConfig& config, std::uint
 template <class S>
 void BasicPolicyNetwork<S>::init(std::uint64_t seed) {
   Rng rng(seed);
-  point_l1_.init_orthogonal(params_, rng, kHiddenGain);
-  point_l2_.init_orthogonal(params_, rng, kHiddenGain);
-  ego_l1_.init_orthogonal(params_, rng, kHiddenGain);
-  ego_l2_.init_orthogonal(params_, rng, kHiddenGain);
-  attention_.init(params_, rng, kAttentionGain);
+  if (config_.has_points()) {
+    point_l1_.init_orthogonal(params_, rng, kHiddenGain);
+    point_l2_.init_orthogonal(params_, rng, kHiddenGain);
+    ego_l1_.init_orthogonal(params_, rng, kHiddenGain);
+    ego_l2_.init_orthogonal(params_, rng, kHiddenGain);
+    attention_.init(params_, rng, kAttentionGain);
+  }
   if (config_.layer_norm) norm_.init(params_);
   for (const auto& layer : actor_.layers) layer.init_orthogonal(params_, rng, kHiddenGain);
   for (const auto& layer : critic_.layers) layer.init_orthogonal(params_, rng, kHiddenGain);
@@ -78,22 +82,30 @@ void BasicPolicyNetwork<S>::forward(const BasicObservationBatch<S>& batch,
   cache.input.points = batch.points;
   cache.input.mask = batch.mask;
 
-  point_l1_.forward(params_, cache.input.points, cache.point_hidden);
-  activate(c.encoder_activation, cache.point_hidden);
-  point_l2_.forward(params_, cache.point_hidden, cache.point_embed);
-  ego_l1_.forward(params_, cache.input.ego, cache.ego_hidden);
-  activate(c.encoder_activation, cache.ego_hidden);
-  ego_l2_.forward(params_, cache.ego_hidden, cache.ego_embed);
+  if (!c.has_points()) {
+    // MlpPolicy form: the trunks read the ego features as they are (SB3's FlattenExtractor).
+    if (c.layer_norm)
+      norm_.forward(params_, cache.input.ego, cache.norm, cache.trunk_input);
+    else
+      cache.trunk_input = cache.input.ego;
+  } else {
+    point_l1_.forward(params_, cache.input.points, cache.point_hidden);
+    activate(c.encoder_activation, cache.point_hidden);
+    point_l2_.forward(params_, cache.point_hidden, cache.point_embed);
+    ego_l1_.forward(params_, cache.input.ego, cache.ego_hidden);
+    activate(c.encoder_activation, cache.ego_hidden);
+    ego_l2_.forward(params_, cache.ego_hidden, cache.ego_embed);
 
-  attention_.forward(params_, cache.ego_embed, cache.point_embed, cache.input.mask,
-                     cache.attention, cache.attention_out);
-  cache.features.resize(2 * c.embed_dim, b);
-  cache.features.topRows(c.embed_dim) = cache.ego_embed;
-  cache.features.bottomRows(c.embed_dim) = cache.attention_out;
-  if (c.layer_norm)
-    norm_.forward(params_, cache.features, cache.norm, cache.trunk_input);
-  else
-    cache.trunk_input = cache.features;
+    attention_.forward(params_, cache.ego_embed, cache.point_embed, cache.input.mask,
+                       cache.attention, cache.attention_out);
+    cache.features.resize(2 * c.embed_dim, b);
+    cache.features.topRows(c.embed_dim) = cache.ego_embed;
+    cache.features.bottomRows(c.embed_dim) = cache.attention_out;
+    if (c.layer_norm)
+      norm_.forward(params_, cache.features, cache.norm, cache.trunk_input);
+    else
+      cache.trunk_input = cache.features;
+  }
 
   forward_trunk(actor_, cache.trunk_input, cache.actor_hidden);
   const Mat<S>& actor_last =
@@ -148,6 +160,13 @@ void BasicPolicyNetwork<S>::backward(const BasicForwardCache<S>& cache, const Ma
     norm_.backward(params_, cache.norm, g_trunk_in_, g_features_);
   else
     std::swap(g_features_, g_trunk_in_);
+  if (!c.has_points()) {  // the features are the ego input itself
+    if (input_grads) {
+      input_grads->ego = g_features_;
+      input_grads->points.resize(c.point_dim, 0);
+    }
+    return;
+  }
 
   g_ego_embed_ = g_features_.topRows(c.embed_dim);
   g_attention_out_ = g_features_.bottomRows(c.embed_dim);

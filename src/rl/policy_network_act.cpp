@@ -25,32 +25,33 @@ void BasicPolicyNetwork<S>::prepare(BasicActWorkspace<S>& ws) const {
   ws.q.resize(e, 1);
   ws.context.resize(e, 1);
   ws.attention_out.resize(e, 1);
-  ws.features.resize(2 * e, 1);
-  ws.normed.resize(2 * e, 1);
+  ws.features.resize(c.feature_dim(), 1);
+  ws.normed.resize(c.feature_dim(), 1);
   ws.hidden_a.resize(c.trunk_hidden, 1);
   ws.hidden_b.resize(c.trunk_hidden, 1);
   ws.scores.resize(n);
   ws.weights.resize(n);
   if (ws.ones.size() != n) ws.ones.setOnes(n);
-  ws.norm.normalized.resize(2 * e, 1);
+  ws.norm.normalized.resize(c.feature_dim(), 1);
   ws.norm.inv_std.resize(1);
   ws.valid_index.reserve(static_cast<std::size_t>(n));
 }
 
 template <class S>
-void BasicPolicyNetwork<S>::act(const Observation& observation, BasicActWorkspace<S>& ws,
-                                BasicSingleOutput<S>& out) const {
+const Mat<S>* BasicPolicyNetwork<S>::features(const Observation& observation,
+                                              BasicActWorkspace<S>& ws,
+                                              BasicSingleOutput<S>& out) const {
   const NetworkConfig& c = config_;
   const int n = c.max_points, pd = c.point_dim, e = c.embed_dim, heads = c.num_heads;
   const int d = e / heads;
-  assert(observation.ego.size() == static_cast<std::size_t>(c.ego_dim));
-  assert(observation.points.size() == static_cast<std::size_t>(n * pd));
-  assert(observation.mask.size() == static_cast<std::size_t>(n));
-  prepare(ws);
-  out.logits.resize(c.logits_size());
-  out.attention.resize(n, heads);
-  out.attention_mean.resize(n);
-
+  if (!c.has_points()) {  // MlpPolicy form: the ego features themselves
+    out.valid_points = 0;
+    for (int k = 0; k < c.ego_dim; ++k)
+      ws.features(k, 0) = static_cast<S>(observation.ego[static_cast<std::size_t>(k)]);
+    if (!c.layer_norm) return &ws.features;
+    norm_.forward(params_, ws.features, ws.norm, ws.normed);
+    return &ws.normed;
+  }
   // Compact the valid points: padded ones contribute nothing (weight 0), so skipping them is
   // exact and makes the cost proportional to the points actually seen.
   ws.valid_index.clear();
@@ -113,11 +114,25 @@ void BasicPolicyNetwork<S>::act(const Observation& observation, BasicActWorkspac
 
   ws.features.topRows(e) = ws.ego_embed;
   ws.features.bottomRows(e) = ws.attention_out;
-  const Mat<S>* x = &ws.features;
-  if (c.layer_norm) {
-    norm_.forward(params_, ws.features, ws.norm, ws.normed);
-    x = &ws.normed;
-  }
+  if (!c.layer_norm) return &ws.features;
+  norm_.forward(params_, ws.features, ws.norm, ws.normed);
+  return &ws.normed;
+}
+
+template <class S>
+void BasicPolicyNetwork<S>::act(const Observation& observation, BasicActWorkspace<S>& ws,
+                                BasicSingleOutput<S>& out) const {
+  const NetworkConfig& c = config_;
+  const int n = c.max_points, heads = c.num_heads;
+  assert(observation.ego.size() == static_cast<std::size_t>(c.ego_dim));
+  assert(observation.points.size() == static_cast<std::size_t>(n * c.point_dim));
+  assert(observation.mask.size() == static_cast<std::size_t>(n));
+  prepare(ws);
+  out.logits.resize(c.logits_size());
+  out.attention.resize(n, heads);
+  out.attention_mean.resize(n);
+  const Mat<S>* x = features(observation, ws, out);
+
   auto run_trunk = [&](const Trunk& trunk) -> const Mat<S>* {
     const Mat<S>* in = x;
     Mat<S>* buffers[2] = {&ws.hidden_a, &ws.hidden_b};
@@ -140,6 +155,12 @@ void BasicPolicyNetwork<S>::act(const Observation& observation, BasicActWorkspac
 
 template void BasicPolicyNetwork<float>::prepare(BasicActWorkspace<float>&) const;
 template void BasicPolicyNetwork<double>::prepare(BasicActWorkspace<double>&) const;
+template const Mat<float>* BasicPolicyNetwork<float>::features(const Observation&,
+                                                              BasicActWorkspace<float>&,
+                                                              BasicSingleOutput<float>&) const;
+template const Mat<double>* BasicPolicyNetwork<double>::features(const Observation&,
+                                                                BasicActWorkspace<double>&,
+                                                                BasicSingleOutput<double>&) const;
 template void BasicPolicyNetwork<float>::act(const Observation&, BasicActWorkspace<float>&,
                                              BasicSingleOutput<float>&) const;
 template void BasicPolicyNetwork<double>::act(const Observation&, BasicActWorkspace<double>&,

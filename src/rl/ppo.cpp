@@ -21,9 +21,11 @@ void PpoConfig::validate() const {
   require(n_epochs > 0, "n_epochs", n_epochs, "must be > 0");
   require(gamma >= 0.0 && gamma <= 1.0, "gamma", gamma, "must lie in [0, 1]");
   require(gae_lambda >= 0.0 && gae_lambda <= 1.0, "gae_lambda", gae_lambda, "must lie in [0, 1]");
-  require(clip_range > 0.0 && std::isfinite(clip_range), "clip_range", clip_range, "must be > 0");
+  require(clip_range > 0.0 && std::isfinite(clip_range), "clip_range", clip_range,
+          "must be finite and > 0");
   if (clip_range_vf)
-    require(*clip_range_vf > 0.0, "clip_range_vf", *clip_range_vf, "must be > 0 (or null)");
+    require(*clip_range_vf > 0.0 && std::isfinite(*clip_range_vf), "clip_range_vf",
+            *clip_range_vf, "must be finite and > 0 (or null)");
   require(ent_coef >= 0.0 && std::isfinite(ent_coef), "ent_coef", ent_coef, "must be >= 0");
   require(bc_coef >= 0.0 && std::isfinite(bc_coef), "bc_coef", bc_coef, "must be >= 0");
   require(bc_batch_size >= 1, "bc_batch_size", bc_batch_size, "must be >= 1");
@@ -31,7 +33,12 @@ void PpoConfig::validate() const {
   require(max_grad_norm > 0.0, "max_grad_norm", max_grad_norm, "must be > 0");
   if (target_kl) require(*target_kl > 0.0, "target_kl", *target_kl, "must be > 0 (or null)");
   require(learning_rate > 0.0 && std::isfinite(learning_rate), "learning_rate", learning_rate,
-          "must be > 0");
+          "must be finite and > 0");
+  auto known = [](Schedule s) { return s == Schedule::Constant || s == Schedule::Linear; };
+  require(known(learning_rate_schedule), "learning_rate_schedule",
+          static_cast<int>(learning_rate_schedule), "unknown schedule (constant or linear)");
+  require(known(clip_range_schedule), "clip_range_schedule",
+          static_cast<int>(clip_range_schedule), "unknown schedule (constant or linear)");
 }
 
 float sample_actions(const float* logits, int heads, int choices, Rng& rng, int* actions) {
@@ -160,10 +167,17 @@ double Ppo::add_bc_gradient(Rng& rng) {
   return terms.action_loss;
 }
 
-UpdateStats Ppo::update(const RolloutBuffer& buffer, Rng& rng) {
+UpdateStats Ppo::update(const RolloutBuffer& buffer, Rng& rng, double progress_remaining) {
   UpdateStats stats;
   const NetworkConfig& net = network_.config();
-  const PpoLossParams params = config_.loss_params();
+  progress_remaining = std::clamp(progress_remaining, 0.0, 1.0);
+  const PpoLossParams params = config_.loss_params(progress_remaining);
+  // As SB3's _update_learning_rate at the start of train(); a constant schedule leaves the
+  // optimiser's rate alone (a resumed parking run may have set it from its own config).
+  if (config_.learning_rate_schedule != Schedule::Constant)
+    adam_.set_learning_rate(config_.learning_rate_at(progress_remaining));
+  stats.learning_rate = adam_.config().learning_rate;
+  stats.clip_range = params.clip_range;
   const int total = buffer.size();
   double pg_sum = 0.0, vl_sum = 0.0, ent_sum = 0.0, clip_sum = 0.0, norm_sum = 0.0, bc_sum = 0.0;
   int counted = 0;

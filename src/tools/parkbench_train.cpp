@@ -4,6 +4,13 @@
 //   parkbench_train --scenarios DIR --config FILE --out RUN_DIR [--resume] [--threads N]
 //                   [--seed S] [--total-steps N] [--demos FILE [--bc-epochs N] [--bc-lr X]
 //                   [--bc-only]] [--verbose]
+//   parkbench_train --env cartpole|acrobot [--config FILE] --out RUN_DIR [--seed S]
+//                   [--total-steps N] [--threads N]
+//
+// With --env, PPO trains on a classic-control task (classic/classic_trainer.hpp) with the RL
+// Zoo's hyper-parameters (configs/<env>.json; the same values are built in and used when
+// --config is left out) and writes RUN_DIR/config.json, progress.csv and summary.json
+// (docs/ppo_check.md).
 //
 // With --demos (and not --resume), the network is first behaviour-cloned on the demonstrations
 // (rl/behaviour_cloning.hpp): RUN_DIR/bc.csv has one row per epoch and RUN_DIR/bc_policy.pbck
@@ -11,6 +18,7 @@
 // Writes RUN_DIR/config.json (the full effective config), progress.csv (one row per update),
 // learning_curve.svg (refreshed every few updates), checkpoints/update_N.pbck (atomic, every
 // checkpoint_every updates and on SIGINT/SIGTERM) and policy.pbck (the exported policy).
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cmath>
@@ -21,6 +29,8 @@
 #include <spdlog/spdlog.h>
 
 #include "cli_common.hpp"
+#include "parkbench/classic/classic_config_json.hpp"
+#include "parkbench/classic/classic_trainer.hpp"
 #include "parkbench/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/io/config_json.hpp"
@@ -99,10 +109,75 @@ void clone_demonstrations(rl::Trainer& trainer, const rl::TrainConfig& config,
   spdlog::info("cloned policy written to {}", (run_dir / "bc_policy.pbck").string());
 }
 
+std::string csv_number(double v) { return std::isfinite(v) ? fmt::format("{}", v) : ""; }
+
+//! --env: PPO on a classic-control task; config.json, progress.csv and summary.json in RUN_DIR.
+int classic_main(const cli::Args& args, const std::string& env) {
+  for (const char* parking_only : {"scenarios", "resume", "demos", "bc-only", "init", "export"})
+    if (args.has(parking_only))
+      throw Error(std::string("--") + parking_only + " does not apply to --env " + env);
+  const auto out = args.get("out");
+  if (!out) throw Error("--env " + env + " needs --out RUN_DIR");
+  const auto config_file = args.get("config");
+  classic::ClassicTrainConfig config =
+      config_file ? classic::load_classic_config(*config_file, env) : classic::ClassicTrainConfig::zoo(env);
+  if (args.has("seed")) {
+    const long seed = args.get_int("seed", 0);
+    if (seed < 0) throw Error("--seed " + std::to_string(seed) + ": must be >= 0");
+    config.seed = static_cast<std::uint64_t>(seed);
+  }
+  if (args.has("total-steps")) config.total_env_steps = args.get_int("total-steps", 0);
+  if (args.has("threads")) config.num_threads = static_cast<int>(args.get_int("threads", 1));
+  config.validate();
+  const fs::path run_dir = *out;
+  fs::create_directories(run_dir);
+  nlohmann::json effective = config;
+  io::write_file_atomically(run_dir / "config.json", effective.dump(2) + "\n");
+
+  classic::ClassicTrainer trainer(config);
+  spdlog::info("{} ({}): {} envs, {} env steps, seed {}, {} network parameters", env,
+               classic::gym_id(env), config.num_envs, config.total_env_steps, config.seed,
+               trainer.network().num_parameters());
+  std::string csv =
+      "update,env_steps,episodes,rollout_episodes,mean_return,mean_length,eval_mean_return,"
+      "eval_std_return,learning_rate,clip_range,policy_loss,value_loss,entropy_loss,approx_kl,"
+      "clip_fraction,explained_variance,elapsed_s\n";
+  double wall_s = 0.0;
+  const classic::ClassicEval final_eval = trainer.train([&](const classic::ClassicProgress& p) {
+    const double nan = std::nan("");
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", p.update, p.env_steps,
+                       p.episodes, p.rollout_episodes, csv_number(p.mean_return),
+                       csv_number(p.mean_length), csv_number(p.evaluated ? p.eval.mean_return : nan),
+                       csv_number(p.evaluated ? p.eval.std_return : nan), p.ppo.learning_rate,
+                       p.ppo.clip_range, p.ppo.policy_loss, p.ppo.value_loss, p.ppo.entropy_loss,
+                       p.ppo.approx_kl, p.ppo.clip_fraction, p.ppo.explained_variance, p.elapsed_s);
+    wall_s = p.elapsed_s;
+    if (p.evaluated)
+      spdlog::info("update {}  {} steps  train return {:.1f}  eval {:.1f} +- {:.1f}  {:.1f} s",
+                   p.update, p.env_steps, p.mean_return, p.eval.mean_return, p.eval.std_return,
+                   p.elapsed_s);
+  });
+  io::write_file_atomically(run_dir / "progress.csv", csv);
+  const nlohmann::json summary {{"env", env},
+                                {"gym_id", classic::gym_id(env)},
+                                {"seed", config.seed},
+                                {"steps", trainer.env_steps()},
+                                {"eval_episodes", final_eval.episodes},
+                                {"eval_mean_return", final_eval.mean_return},
+                                {"eval_std_return", final_eval.std_return},
+                                {"eval_mean_length", final_eval.mean_length},
+                                {"wall_s", wall_s}};
+  io::write_file_atomically(run_dir / "summary.json", summary.dump(2) + "\n");
+  spdlog::info("{}: eval {:.2f} +- {:.2f} over {} episodes after {} steps, {:.1f} s; {}", env,
+               final_eval.mean_return, final_eval.std_return, final_eval.episodes,
+               trainer.env_steps(), wall_s, (run_dir / "summary.json").string());
+  return 0;
+}
+
 int train_main(int argc, char** argv) {
   cli::Args args(argc, argv,
                  {"scenarios", "config", "out", "threads", "seed", "total-steps", "demos",
-                  "bc-epochs", "bc-lr", "export", "init"},
+                  "bc-epochs", "bc-lr", "export", "init", "env"},
                  {"resume", "verbose", "bc-only"});
   if (args.help()) {
     std::cout << "usage: parkbench_train --scenarios DIR --config FILE --out RUN_DIR [--resume]\n"
@@ -113,8 +188,19 @@ int train_main(int argc, char** argv) {
                  "               --bc-only stops after cloning\n"
                  "--init CKPT    start a fresh run (or the cloning) from CKPT's network weights\n"
                  "--export CKPT --out POLICY.pbck\n"
-                 "               writes checkpoint CKPT as an exported policy (no optimiser state)\n";
+                 "               writes checkpoint CKPT as an exported policy (no optimiser state)\n\n"
+                 "       parkbench_train --env cartpole|acrobot [--config FILE] --out RUN_DIR\n"
+                 "                       [--seed S] [--total-steps N] [--threads N]\n"
+                 "               PPO on a classic-control task with the RL Zoo's hyper-parameters\n"
+                 "               (configs/<env>.json); writes progress.csv and summary.json\n";
     return 0;
+  }
+  if (const auto env = args.get("env")) {
+    cli::setup_logging(args.has("verbose"));
+    const auto& names = classic::env_names();
+    if (std::find(names.begin(), names.end(), *env) == names.end())
+      throw Error("--env '" + *env + "': unknown environment (cartpole or acrobot)");
+    return classic_main(args, *env);
   }
   if (const auto checkpoint = args.get("export")) {
     const auto out = args.get("out");

@@ -231,8 +231,8 @@ TEST_CASE("NetworkConfig::validate names the field", "[nn]") {
   REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("NetworkConfig.num_heads = 3") &&
                                         Catch::Contains("embed_dim = 32"));
   c = NetworkConfig {};
-  c.max_points = 0;
-  REQUIRE_THROWS_WITH(PolicyNetwork(c), Catch::Contains("NetworkConfig.max_points = 0"));
+  c.max_points = -1;  // 0 is the MLP form (test_mlp_policy.cpp)
+  REQUIRE_THROWS_WITH(PolicyNetwork(c), Catch::Contains("NetworkConfig.max_points = -1"));
   c = NetworkConfig {};
   c.trunk_activation = static_cast<Activation>(9);
   REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("trunk_activation = 9"));

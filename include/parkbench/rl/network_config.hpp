@@ -6,7 +6,10 @@ namespace parkbench::rl {
 
 struct NetworkConfig {
   int ego_dim {6};          //!< ego features (Observation::ego)
-  int max_points {64};      //!< N obstacle points (Observation::mask size)
+  //! N obstacle points (Observation::mask size). 0: an environment without points (classic
+  //! control); the network is then SB3's MlpPolicy, the ego features feeding the trunks
+  //! directly, with no encoders and no attention (the fields of those are unused).
+  int max_points {64};
   int point_dim {2};        //!< features per point (x, y in the normalised ego frame)
   int embed_dim {32};       //!< E, width of the point/ego embeddings and of the attention
   int num_heads {2};        //!< H attention heads; E % H == 0
@@ -22,6 +25,10 @@ struct NetworkConfig {
   Activation trunk_activation {Activation::Tanh};    //!< trunk layers (SB3 default tanh)
 
   int logits_size() const { return action_heads * action_choices; }
+  //! The cross-attention feature extractor is built (max_points > 0), else the MLP form.
+  bool has_points() const { return max_points > 0; }
+  //! Width of the features the trunks read: [ego embedding; attention], or the raw ego features.
+  int feature_dim() const { return has_points() ? 2 * embed_dim : ego_dim; }
   //! Throws parkbench::Error naming the field and value (e.g. "NetworkConfig.num_heads = 3").
   void validate() const;
 };

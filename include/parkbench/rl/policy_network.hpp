@@ -119,6 +119,9 @@ private:
   void backward_trunk(const Trunk& trunk, const Mat<S>& x, const std::vector<Mat<S>>& hidden,
                       Mat<S>& grad, Mat<S>& dx);
   void prepare(BasicActWorkspace<S>& ws) const;
+  //! act()'s feature extractor: writes the trunk input into `ws` and returns it.
+  const Mat<S>* features(const Observation& observation, BasicActWorkspace<S>& ws,
+                         BasicSingleOutput<S>& out) const;
 
   NetworkConfig config_;
   Parameters<S> params_;

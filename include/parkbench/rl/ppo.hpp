@@ -35,6 +35,8 @@ struct UpdateStats {
   int minibatches {0};              //!< optimiser steps taken
   bool early_stopped {false};       //!< target_kl triggered
   double bc_loss {0.0};             //!< mean demonstration cross-entropy (bc_coef > 0)
+  double learning_rate {0.0};       //!< Adam step size of this update (after its schedule)
+  double clip_range {0.0};          //!< surrogate clip epsilon of this update (after its schedule)
 };
 
 //! Sampling from the MultiDiscrete policy: one categorical per head, inverse CDF on rng.uniform()
@@ -61,8 +63,10 @@ public:
   const Adam& optimizer() const { return adam_; }
 
   //! One PPO update from a full buffer whose advantages are computed. Minibatch order comes from
-  //! `rng`. Allocates only on the first call (scratch grows once).
-  UpdateStats update(const RolloutBuffer& buffer, Rng& rng);
+  //! `rng`. `progress_remaining` (SB3's: 1 - env steps done / budget, clamped to [0, 1]) drives
+  //! the learning-rate and clip-range schedules; constant schedules ignore it. Allocates only on
+  //! the first call (scratch grows once).
+  UpdateStats update(const RolloutBuffer& buffer, Rng& rng, double progress_remaining = 1.0);
   //! Demonstration samples for the bc_coef term (not owned; must outlive this; nullptr = none).
   //! Throws parkbench::Error if their action heads do not match the network.
   void set_demonstrations(const DemoSamples* demos);
