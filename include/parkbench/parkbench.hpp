@@ -44,6 +44,11 @@
 #include "parkbench/planners/rl_planner.hpp"
 #include "parkbench/planners/safety_shield.hpp"
 
+// Classic-control tasks (the PPO check against published SB3 results)
+#include "parkbench/classic/acrobot.hpp"
+#include "parkbench/classic/cartpole.hpp"
+#include "parkbench/classic/classic_trainer.hpp"
+
 // Rendering
 #include "parkbench/render/line_plot.hpp"
 #include "parkbench/render/svg_renderer.hpp"

@@ -18,12 +18,18 @@ namespace parkbench {
 namespace {
 
 constexpr const char* kUsage = R"(usage: parkbench_curve PROGRESS.csv[=LABEL] [...] [--x steps|updates] [--title T]
-                       [--y-label T] -o OUT.svg
+                       [--y-label T] [--column NAME] [--y-min Y --y-max Y]
+                       [--reference Y=LABEL] -o OUT.svg
 
 Plots the success rate (window of parkbench_train's success column) of each run against env
 steps (or PPO updates); the first run's stage promotions are marked. Any CSV with an
 "update" (or "env_steps") and a "success_rate" column works, e.g. the logged_starts.csv of
 scripts/watch_checkpoints.sh; "stage" and "promoted" columns are optional.
+
+--column NAME   plot that column instead of success_rate (rows where it is empty are skipped,
+                e.g. eval_mean_return of parkbench_train --env); the y range is then automatic
+                unless --y-min/--y-max give it
+--reference Y=LABEL  a dashed horizontal line at Y (a published result, say)
 )";
 
 struct Run {
@@ -40,7 +46,7 @@ std::vector<std::string> split_csv_line(const std::string& line) {
   return cells;
 }
 
-Run read_run(const std::string& spec, bool by_updates) {
+Run read_run(const std::string& spec, bool by_updates, const std::string& y_column) {
   const auto eq = spec.find('=');
   const std::string file = spec.substr(0, eq);
   Run run;
@@ -62,7 +68,7 @@ Run read_run(const std::string& spec, bool by_updates) {
     return i;
   };
   const std::size_t c_x = column(by_updates ? "update" : "env_steps"),
-                    c_success = column("success_rate");
+                    c_success = column(y_column.c_str());
   const std::size_t c_stage = find("stage"), c_promoted = find("promoted");
   const bool has_stages = c_stage != std::string::npos && c_promoted != std::string::npos;
   int number = 1;
@@ -75,9 +81,10 @@ Run read_run(const std::string& spec, bool by_updates) {
                   std::to_string(cells.size()) + " fields, the header " +
                   std::to_string(header.size()));
     const std::string where = file + ": line " + std::to_string(number);
+    if (cells[c_success].empty()) continue;  // e.g. no evaluation at this update
     const double x = cli::parse_double(where + " x", cells[c_x]);
     run.x.push_back(x);
-    run.success.push_back(cli::parse_double(where + " success_rate", cells[c_success]));
+    run.success.push_back(cli::parse_double(where + " " + y_column, cells[c_success]));
     if (has_stages && cells[c_promoted] == "1")
       run.markers.push_back({x, "stage " + cells[c_stage]});
   }
@@ -86,7 +93,9 @@ Run read_run(const std::string& spec, bool by_updates) {
 }
 
 int curve_main(int argc, char** argv) {
-  const cli::Args args(argc, argv, {"x", "title", "out", "y-label"}, {"verbose"});
+  const cli::Args args(argc, argv,
+                       {"x", "title", "out", "y-label", "column", "y-min", "y-max", "reference"},
+                       {"verbose"});
   if (args.help()) {
     std::cout << kUsage;
     return 0;
@@ -98,7 +107,9 @@ int curve_main(int argc, char** argv) {
   if (x_axis != "steps" && x_axis != "updates") throw Error("option --x: steps or updates");
 
   std::vector<Run> runs;
-  for (const std::string& spec : args.positional()) runs.push_back(read_run(spec, x_axis == "updates"));
+  const std::string y_column = args.get_or("column", "success_rate");
+  for (const std::string& spec : args.positional())
+    runs.push_back(read_run(spec, x_axis == "updates", y_column));
   // One shared x axis: 400 even steps up to the longest run; each run is interpolated linearly
   // on it (NaN past its own end), which keeps the SVG small for runs of many thousand updates.
   double x_max = 0.0;
@@ -109,10 +120,17 @@ int curve_main(int argc, char** argv) {
   render::LinePlot plot;
   plot.title = args.get_or("title", "learning curve");
   plot.x_label = x_axis == "updates" ? "PPO updates" : "env steps (primitive)";
-  plot.y_label = args.get_or("y-label", "training success rate");
+  plot.y_label = args.get_or("y-label", y_column == "success_rate" ? "training success rate" : y_column);
   plot.x = xs;
-  plot.y_min = 0.0;
-  plot.y_max = 1.0;
+  if (y_column == "success_rate") {
+    plot.y_min = 0.0;
+    plot.y_max = 1.0;
+  }
+  if (args.has("y-min") || args.has("y-max")) {
+    plot.y_min = args.get_double("y-min", 0.0);
+    plot.y_max = args.get_double("y-max", 1.0);
+    if (!(plot.y_min < plot.y_max)) throw Error("options --y-min/--y-max: need y-min < y-max");
+  }
   plot.markers = runs.front().markers;
   for (const Run& r : runs) {
     render::LineSeries s;
@@ -128,6 +146,15 @@ int curve_main(int argc, char** argv) {
       s.y[k] = r.success[j] + t * (r.success[n] - r.success[j]);
     }
     plot.series.push_back(std::move(s));
+  }
+  if (const auto reference = args.get("reference")) {
+    const auto eq = reference->find('=');
+    render::LineSeries line;
+    line.name = eq == std::string::npos ? "reference" : reference->substr(eq + 1);
+    line.y.assign(xs.size(), cli::parse_double("option --reference", reference->substr(0, eq)));
+    line.colour = "#000000";
+    line.dashed = true;
+    plot.series.push_back(std::move(line));
   }
   io::write_file_atomically(*out, render::line_plot_svg(plot));
   std::cout << "wrote " << *out << " (" << runs.size() << " run(s), " << xs.size() << " x values)\n";
