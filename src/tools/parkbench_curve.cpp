@@ -43,6 +43,7 @@ std::vector<std::string> split_csv_line(const std::string& line) {
   std::string cell;
   std::istringstream in(line);
   while (std::getline(in, cell, ',')) cells.push_back(cell);
+  if (!line.empty() && line.back() == ',') cells.emplace_back();  // a trailing empty field
   return cells;
 }
 
