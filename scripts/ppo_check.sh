@@ -2,7 +2,7 @@
 # The PPO check of docs/ppo_check.md: our PPO with the RL Zoo's hyper-parameters on CartPole-v1
 # and Acrobot-v1, 5 seeds each, one after the other (niced), then the learning curves and the
 # table rows.
-#   scripts/ppo_check.sh [OUT_DIR]        (default runs/ppo_check; needs build/bin and jq)
+#   scripts/ppo_check.sh [OUT_DIR]        (default runs/ppo_check; needs build/bin)
 # Writes OUT_DIR/<env>_s<seed>/{config.json,progress.csv,summary.json}, OUT_DIR/<env>_s<seed>.time
 # (/usr/bin/time: wall, user, sys seconds), docs/img/ppo_check_<env>.svg and prints the table.
 set -euo pipefail

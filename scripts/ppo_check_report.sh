@@ -7,6 +7,8 @@ out=${1:?usage: scripts/ppo_check_report.sh OUT_DIR}
 declare -A zoo=([cartpole]=500 [acrobot]=-73.5)
 declare -A target=([cartpole]=475 [acrobot]=-100)
 declare -A title=([cartpole]="CartPole-v1" [acrobot]="Acrobot-v1")
+# One number of a summary.json (nlohmann's 2-space layout: one key per line).
+field() { sed -n "s/^ *\"$2\": \([^,]*\),\{0,1\}$/\1/p" "$1"; }
 for env in cartpole acrobot; do
   csvs=()
   for seed in 0 1 2 3 4; do csvs+=("$out/${env}_s${seed}/progress.csv=seed $seed"); done
@@ -20,11 +22,11 @@ for env in cartpole acrobot; do
   for seed in 0 1 2 3 4; do
     s="$out/${env}_s${seed}/summary.json"
     read -r wall user sys < "$out/${env}_s${seed}.time"
-    mean=$(jq -r .eval_mean_return "$s")
-    ok=$(jq -r "if .eval_mean_return >= ${target[$env]} then \"yes\" else \"no\" end" "$s")
+    mean=$(field "$s" eval_mean_return)
+    ok=$(awk -v m="$mean" -v t="${target[$env]}" 'BEGIN { print (m >= t) ? "yes" : "no" }')
     [ "$ok" = yes ] && hits=$((hits + 1))
-    printf "| | %s | %s | %.1f +- %.1f | %s | %s | %.1f |\n" "$seed" "$(jq -r .steps "$s")" \
-      "$mean" "$(jq -r .eval_std_return "$s")" "$ok" "$wall" "$(echo "$user + $sys" | bc)"
+    printf "| | %s | %s | %.1f +- %.1f | %s | %s | %.1f |\n" "$seed" "$(field "$s" steps)" \
+      "$mean" "$(field "$s" eval_std_return)" "$ok" "$wall" "$(awk -v u="$user" -v s="$sys" 'BEGIN { print u + s }')"
   done
   echo "| | **$hits of 5** | | | | | |"
   echo

@@ -1,5 +1,8 @@
 #include "parkbench/classic/classic_config_json.hpp"
 
+#include <algorithm>
+#include <type_traits>
+
 #include "parkbench/io/config_json.hpp"
 
 namespace parkbench::classic {
