@@ -182,7 +182,10 @@ TrainProgress Trainer::train_with(const std::vector<TrainCallback*>& callbacks) 
     const std::int64_t steps_before = env_steps_;
     collect_rollout();
     const auto t1 = Clock::now();
-    progress.ppo = ppo_->update(*buffer_, rng_);
+    // SB3's progress_remaining drives lin_ schedules; constant ones (the defaults) ignore it.
+    const double progress_remaining =
+        1.0 - static_cast<double>(env_steps_) / static_cast<double>(config_.total_env_steps);
+    progress.ppo = ppo_->update(*buffer_, rng_, progress_remaining);
     progress.collect_s = std::chrono::duration<double>(t1 - t0).count();
     progress.learn_s = std::chrono::duration<double>(Clock::now() - t1).count();
     ++updates_;
