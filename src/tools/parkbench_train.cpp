@@ -236,7 +236,7 @@ int pipeline_main(const cli::Args& args, rl::TrainConfig config, const fs::path&
   spdlog::info("{} after {} updates, {} env steps; last checkpoint {}; policy {}{}",
                g_stop.load() ? "stopped by signal" : "done", last.update, last.env_steps,
                checkpoints.last_saved().string(), (run_dir / "policy.pbck").string(),
-               config.validation.enabled()
+               config.validation.enabled() && last.validation.best_update > 0
                    ? fmt::format("; best validation {:.3f} at update {} ({})",
                                  last.validation.best_success, last.validation.best_update,
                                  (run_dir / "best.pbck").string())
