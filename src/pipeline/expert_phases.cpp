@@ -129,7 +129,7 @@ void behaviour_clone_phase(rl::Trainer& trainer, const std::vector<rl::Demonstra
   say(log, "cloned policy written to " + (run_dir / "bc_policy.pbck").string());
 }
 
-void check_run_sources(const rl::TrainConfig& config, const fs::path& run_dir) {
+void check_run_sources(const rl::TrainConfig& config, const fs::path& run_dir, bool write) {
   rl::SceneSources scenes = config.scenes;
   rl::SceneSources validation = config.validation.scenes;
   rl::ExpertConfig expert = config.expert;
@@ -141,7 +141,7 @@ void check_run_sources(const rl::TrainConfig& config, const fs::path& run_dir) {
                                  {"chunking", config.chunking}};
   const fs::path file = run_dir / "sources.json";
   if (!fs::exists(file)) {
-    io::write_file_atomically(file, record.dump(2) + "\n");
+    if (write) io::write_file_atomically(file, record.dump(2) + "\n");
     return;
   }
   const nlohmann::json old = parkbench::detail::read_json_file(file);

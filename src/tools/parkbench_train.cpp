@@ -149,7 +149,7 @@ int pipeline_main(const cli::Args& args, rl::TrainConfig config, const fs::path&
   if (has_run && !resume)
     throw Error(run_dir.string() + " holds a run; pass --resume to continue it, or choose a new --out");
   fs::create_directories(run_dir);
-  pipeline::check_run_sources(config, run_dir);
+  pipeline::check_run_sources(config, run_dir, false);
   auto log = [](const std::string& line) { spdlog::info("{}", line); };
 
   // Scenes, made in-process: deterministic, so every start trains on the same scenes.
@@ -175,6 +175,7 @@ int pipeline_main(const cli::Args& args, rl::TrainConfig config, const fs::path&
   }
 
   if (cached > 0) spdlog::info("{} generated sets read from {}", cached, (run_dir / "scenes").string());
+  pipeline::check_run_sources(config, run_dir);  // the scenes exist: record what they came from
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   // Phase 1: expert demonstrations (cached in parts, resumable).

@@ -161,6 +161,8 @@ TEST_CASE("A run folder records its sources; a resume with other sources is refu
   const fs::path dir = temp_dir("parkbench_test_sources");
   rl::TrainConfig config;
   config.scenes.generated = {{"rear_in", "", 0, 10}};
+  pipeline::check_run_sources(config, dir, false);  // check only: nothing written
+  CHECK_FALSE(fs::exists(dir / "sources.json"));
   pipeline::check_run_sources(config, dir);
   REQUIRE(fs::exists(dir / "sources.json"));
   CHECK_NOTHROW(pipeline::check_run_sources(config, dir));

@@ -107,6 +107,15 @@ TEST_CASE("parkbench_train runs the whole pipeline from a config and resumes it 
   CHECK(refused.code == 1);
   CHECK(refused.output.find("training seed range") != std::string::npos);
   CHECK_FALSE(fs::exists(c));
+  // An unknown level fails while making the scenes and leaves no record of a run behind.
+  bad = smoke;
+  bad["scenes"]["generated"][0]["level"] = "impossible";
+  io::write_file_atomically(bad_file, bad.dump());
+  const Run unknown = train("--config " + bad_file.string() + " --out " + c.string());
+  CHECK(unknown.code == 1);
+  CHECK(unknown.output.find("impossible") != std::string::npos);
+  CHECK_FALSE(fs::exists(c / "sources.json"));
+  fs::remove_all(c);
   fs::remove(bad_file);
   fs::remove_all(a);
   fs::remove_all(b);

@@ -49,9 +49,11 @@ void behaviour_clone_phase(rl::Trainer& trainer, const std::vector<rl::Demonstra
 
 //! The run folder's record of what it was made from: the scene sources, the validation scenes,
 //! the expert settings, the env and the chunking, as JSON (thread counts left out: they change
-//! no result). A fresh run writes it to RUN_DIR/sources.json; a resumed run must match it
-//! (else parkbench::Error naming the section that changed), so cached scenes, demonstrations
-//! and checkpoints are never mixed with another config's.
-void check_run_sources(const rl::TrainConfig& config, const std::filesystem::path& run_dir);
+//! no result). When RUN_DIR/sources.json exists the config must match it (else parkbench::Error
+//! naming the section that changed), so cached scenes, demonstrations and checkpoints are never
+//! mixed with another config's; when it does not and `write`, it is written (parkbench_train
+//! does so once the scenes are made, so a config that fails there leaves no record).
+void check_run_sources(const rl::TrainConfig& config, const std::filesystem::path& run_dir,
+                       bool write = true);
 
 }  // namespace parkbench::pipeline
