@@ -58,7 +58,8 @@ public:
   }
   std::uint64_t count(std::size_t item_bytes) {
     const auto n = get<std::uint64_t>();
-    need(n * item_bytes);  // a damaged count cannot make us allocate beyond the file
+    // A damaged count cannot make us allocate beyond the file (division: no overflow).
+    if (n > (end_ - pos_) / item_bytes) throw Error(context_ + ": truncated scene cache");
     return n;
   }
   Point2 point() {
