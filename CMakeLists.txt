@@ -80,6 +80,10 @@ parkbench_add_module(generator parkbench_eval_lib parkbench_config_lib parkbench
 # solvability check itself uses eval.
 parkbench_add_module(suite parkbench_eval_lib parkbench_generator_lib parkbench_config_lib)
 
+# The training pipeline of parkbench_train (docs/generalist.md): scenes, expert phases.
+parkbench_add_module(pipeline parkbench_generator_lib parkbench_config_lib parkbench_planners_lib parkbench_rl_lib)
+parkbench_add_module(classic parkbench_config_lib parkbench_rl_lib parkbench_env_lib)
+
 # OMPL (optional, Debian libompl-dev): the ompl_* planners of the registry (planners/ompl_planner.hpp).
 find_package(ompl QUIET)
 option(PARKBENCH_WITH_OMPL "Build the OMPL planners (needs OMPL, e.g. Debian libompl-dev)" ${OMPL_FOUND})

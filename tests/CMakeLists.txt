@@ -15,7 +15,7 @@ target_include_directories(parkbench_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 # parkbench_MODULE_lib only, so that a test builds without the modules it does not use. One
 # executable per module (not per file) and a precompiled Catch2 header keep the build short:
 # catch.hpp is parsed once per module instead of once per file, and there are 8 links, not 43.
-foreach(module world io env rl planners render config eval generator suite)
+foreach(module world io env rl planners render config eval generator suite pipeline classic)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/test_*.cpp)
   if(NOT test_sources)
     continue()

@@ -1,4 +1,7 @@
 // JSON for the rl configs (conventions: include/parkbench/io/config_json.hpp).
+#include <cmath>
+#include <sstream>
+
 #include <nlohmann/json.hpp>
 
 #include "parkbench/io/config_json.hpp"
@@ -45,6 +48,50 @@ void read_enum(detail::ConfigReader& r, const char* key, E& field, const std::st
   throw Error("config key '" + owner + "/" + key + "': " + v->dump() + " is not one of " + known);
 }
 json optional_json(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
+// A scheduled hyper-parameter as the RL Zoo writes it: a number (constant) or "lin_<number>"
+// (linear in progress_remaining, SB3's linear_schedule). The value's range is checked by
+// PpoConfig::validate(); here only the form.
+void read_schedule(detail::ConfigReader& r, const char* key, double& value, rl::Schedule& schedule,
+                   const std::string& owner) {
+  const json* v = r.take(key);
+  if (!v) return;
+  const std::string where = "config key '" + owner + "/" + key + "': ";
+  if (v->is_number()) {
+    if (!std::isfinite(v->get<double>()))
+      throw Error(where + "value " + v->dump() + " must be finite");
+    value = v->get<double>();
+    schedule = rl::Schedule::Constant;
+    return;
+  }
+  if (!v->is_string())
+    throw Error(where + "expected a number or \"lin_<number>\", got " + v->dump());
+  const std::string text = v->get<std::string>();
+  const std::string prefix = "lin_";
+  std::size_t used = 0;
+  double parsed = 0.0;
+  bool ok = text.rfind(prefix, 0) == 0 && text.size() > prefix.size();
+  if (ok) {
+    try {
+      parsed = std::stod(text.substr(prefix.size()), &used);
+    } catch (const std::exception&) {
+      ok = false;
+    }
+    ok = ok && used == text.size() - prefix.size();
+  }
+  if (!ok) throw Error(where + "expected a number or \"lin_<number>\", got " + v->dump());
+  if (!std::isfinite(parsed) || parsed < 0.0)
+    throw Error(where + "schedule value " + v->dump() + " must be finite and >= 0");
+  value = parsed;
+  schedule = rl::Schedule::Linear;
+}
+json schedule_json(double value, rl::Schedule schedule) {
+  if (schedule == rl::Schedule::Constant) return json(value);
+  std::ostringstream text;
+  text.precision(17);
+  text << "lin_" << value;
+  return json(text.str());
+}
 
 constexpr std::pair<const char*, ChunkMode> kChunkModes[] = {{"sequence", ChunkMode::Sequence},
                                                              {"repeat", ChunkMode::Repeat}};
@@ -99,6 +146,28 @@ void from_json(const json& j, CurriculumStage& v) {
   r.read("min_share", v.min_share);
   r.read("max_share", v.max_share);
   r.finish();
+}
+
+void to_json(json& j, const AutoCurriculumConfig& v) {
+  j = json {{"enabled", v.enabled},
+            {"lo", v.lo},
+            {"hi", v.hi},
+            {"window_episodes", v.window_episodes},
+            {"min_episodes", v.min_episodes},
+            {"mastered_weight", v.mastered_weight},
+            {"max_stage_episodes", v.max_stage_episodes}};
+}
+void from_json(const json& j, AutoCurriculumConfig& v) {
+  parkbench::detail::ConfigReader r(j, "auto_curriculum");
+  r.read("enabled", v.enabled);
+  r.read("lo", v.lo);
+  r.read("hi", v.hi);
+  r.read("window_episodes", v.window_episodes);
+  r.read("min_episodes", v.min_episodes);
+  r.read("mastered_weight", v.mastered_weight);
+  r.read("max_stage_episodes", v.max_stage_episodes);
+  r.finish();
+  v.validate();
 }
 
 void to_json(json& j, const CurriculumConfig& v) {
@@ -240,7 +309,7 @@ void to_json(json& j, const PpoConfig& v) {
             {"n_epochs", v.n_epochs},
             {"gamma", v.gamma},
             {"gae_lambda", v.gae_lambda},
-            {"clip_range", v.clip_range},
+            {"clip_range", schedule_json(v.clip_range, v.clip_range_schedule)},
             {"clip_range_vf", optional_json(v.clip_range_vf)},
             {"normalize_advantage", v.normalize_advantage},
             {"ent_coef", v.ent_coef},
@@ -249,7 +318,7 @@ void to_json(json& j, const PpoConfig& v) {
             {"vf_coef", v.vf_coef},
             {"max_grad_norm", v.max_grad_norm},
             {"target_kl", optional_json(v.target_kl)},
-            {"learning_rate", v.learning_rate}};
+            {"learning_rate", schedule_json(v.learning_rate, v.learning_rate_schedule)}};
 }
 void from_json(const json& j, PpoConfig& v) {
   parkbench::detail::ConfigReader r(j, "ppo");
@@ -258,7 +327,7 @@ void from_json(const json& j, PpoConfig& v) {
   r.read("n_epochs", v.n_epochs);
   r.read("gamma", v.gamma);
   r.read("gae_lambda", v.gae_lambda);
-  r.read("clip_range", v.clip_range);
+  read_schedule(r, "clip_range", v.clip_range, v.clip_range_schedule, "ppo");
   read_optional(r, "clip_range_vf", v.clip_range_vf, "ppo");
   r.read("normalize_advantage", v.normalize_advantage);
   r.read("ent_coef", v.ent_coef);
@@ -267,7 +336,7 @@ void from_json(const json& j, PpoConfig& v) {
   r.read("vf_coef", v.vf_coef);
   r.read("max_grad_norm", v.max_grad_norm);
   read_optional(r, "target_kl", v.target_kl, "ppo");
-  r.read("learning_rate", v.learning_rate);
+  read_schedule(r, "learning_rate", v.learning_rate, v.learning_rate_schedule, "ppo");
   r.finish();
   v.validate();
 }
@@ -285,6 +354,98 @@ void to_json(json& j, const TrainConfig& v) {
             {"checkpoint_every", v.checkpoint_every},
             {"start_stage", v.start_stage}};
   if (!v.demonstrations.empty()) j["demonstrations"] = v.demonstrations;
+  // The pipeline sections only where used, so that older configs write what they always did.
+  if (!v.scenes.empty()) j["scenes"] = v.scenes;
+  if (v.validation.every_updates > 0 || !v.validation.scenes.empty()) j["validation"] = v.validation;
+  if (v.expert.enabled) j["expert"] = v.expert;
+  if (v.auto_curriculum.enabled) j["auto_curriculum"] = v.auto_curriculum;
+}
+
+void to_json(json& j, const GeneratedScenes& v) {
+  j = json {{"family", v.family}, {"level", v.level}, {"seed", v.seed}, {"n", v.n}};
+}
+void from_json(const json& j, GeneratedScenes& v) {
+  parkbench::detail::ConfigReader r(j, "generated");
+  r.read("family", v.family);
+  r.read("level", v.level);
+  read_integer(r, "seed", v.seed, "generated");
+  r.read("n", v.n);
+  r.finish();
+}
+
+void to_json(json& j, const SceneSources& v) {
+  j = json {{"generated", v.generated}, {"folders", v.folders},
+            {"generator_config", v.generator_config}, {"check_solvable", v.check_solvable},
+            {"threads", v.threads}};
+}
+void from_json(const json& j, SceneSources& v) {
+  parkbench::detail::ConfigReader r(j, "scenes");
+  if (const json* list = r.take("generated")) {
+    if (!list->is_array()) throw Error("config key 'scenes/generated': expected an array");
+    v.generated.clear();
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      GeneratedScenes g;
+      try {
+        from_json((*list)[i], g);
+      } catch (const Error& e) {
+        throw Error("config key 'scenes/generated/" + std::to_string(i) + "': " + e.what());
+      }
+      v.generated.push_back(g);
+    }
+  }
+  if (const json* list = r.take("folders")) {
+    if (!list->is_array()) throw Error("config key 'scenes/folders': expected an array");
+    v.folders.clear();
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      if (!(*list)[i].is_string())
+        throw Error("config key 'scenes/folders/" + std::to_string(i) +
+                    "': expected a string, got " + (*list)[i].dump());
+      v.folders.push_back((*list)[i].get<std::string>());
+    }
+  }
+  r.read("generator_config", v.generator_config);
+  r.read("check_solvable", v.check_solvable);
+  r.read("threads", v.threads);
+  r.finish();
+}
+
+void to_json(json& j, const ValidationConfig& v) {
+  j = json {{"scenes", v.scenes}, {"every_updates", v.every_updates},
+            {"max_episode_steps", v.max_episode_steps}};
+}
+void from_json(const json& j, ValidationConfig& v) {
+  parkbench::detail::ConfigReader r(j, "validation");
+  r.read_object("scenes", v.scenes);
+  r.read("every_updates", v.every_updates);
+  r.read("max_episode_steps", v.max_episode_steps);
+  r.finish();
+}
+
+void to_json(json& j, const ExpertConfig& v) {
+  j = json {{"enabled", v.enabled},
+            {"extra_per_scenario", v.extra_per_scenario},
+            {"start_share", v.start_share},
+            {"perturb_xy_m", v.perturb_xy_m},
+            {"perturb_heading_deg", v.perturb_heading_deg},
+            {"seed", v.seed},
+            {"threads", v.threads},
+            {"part_scenes", v.part_scenes},
+            {"bc_epochs", v.bc_epochs},
+            {"bc_learning_rate", v.bc_learning_rate}};
+}
+void from_json(const json& j, ExpertConfig& v) {
+  parkbench::detail::ConfigReader r(j, "expert");
+  r.read("enabled", v.enabled);
+  r.read("extra_per_scenario", v.extra_per_scenario);
+  r.read("start_share", v.start_share);
+  r.read("perturb_xy_m", v.perturb_xy_m);
+  r.read("perturb_heading_deg", v.perturb_heading_deg);
+  read_integer(r, "seed", v.seed, "expert");
+  r.read("threads", v.threads);
+  r.read("part_scenes", v.part_scenes);
+  r.read("bc_epochs", v.bc_epochs);
+  r.read("bc_learning_rate", v.bc_learning_rate);
+  r.finish();
 }
 void from_json(const json& j, TrainConfig& v) {
   parkbench::detail::ConfigReader r(j, "train");
@@ -300,6 +461,10 @@ void from_json(const json& j, TrainConfig& v) {
   r.read("checkpoint_every", v.checkpoint_every);
   r.read("start_stage", v.start_stage);
   r.read("demonstrations", v.demonstrations);
+  r.read_object("scenes", v.scenes);
+  r.read_object("validation", v.validation);
+  r.read_object("expert", v.expert);
+  r.read_object("auto_curriculum", v.auto_curriculum);
   r.finish();
   v.validate();
 }

@@ -4,6 +4,13 @@
 //   parkbench_train --scenarios DIR --config FILE --out RUN_DIR [--resume] [--threads N]
 //                   [--seed S] [--total-steps N] [--demos FILE [--bc-epochs N] [--bc-lr X]
 //                   [--bc-only]] [--verbose]
+//   parkbench_train --env cartpole|acrobot [--config FILE] --out RUN_DIR [--seed S]
+//                   [--total-steps N] [--threads N]
+//
+// With --env, PPO trains on a classic-control task (classic/classic_trainer.hpp) with the RL
+// Zoo's hyper-parameters (configs/<env>.json; the same values are built in and used when
+// --config is left out) and writes RUN_DIR/config.json, progress.csv and summary.json
+// (docs/ppo_check.md).
 //
 // With --demos (and not --resume), the network is first behaviour-cloned on the demonstrations
 // (rl/behaviour_cloning.hpp): RUN_DIR/bc.csv has one row per epoch and RUN_DIR/bc_policy.pbck
@@ -11,6 +18,7 @@
 // Writes RUN_DIR/config.json (the full effective config), progress.csv (one row per update),
 // learning_curve.svg (refreshed every few updates), checkpoints/update_N.pbck (atomic, every
 // checkpoint_every updates and on SIGINT/SIGTERM) and policy.pbck (the exported policy).
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cmath>
@@ -21,9 +29,14 @@
 #include <spdlog/spdlog.h>
 
 #include "cli_common.hpp"
+#include "parkbench/classic/classic_config_json.hpp"
+#include "parkbench/classic/classic_trainer.hpp"
 #include "parkbench/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/io/config_json.hpp"
+#include "parkbench/pipeline/expert_phases.hpp"
+#include "parkbench/pipeline/scene_cache.hpp"
+#include "parkbench/pipeline/training_scenes.hpp"
 #include "parkbench/render/line_plot.hpp"
 #include "parkbench/rl/behaviour_cloning.hpp"
 #include "parkbench/rl/callbacks.hpp"
@@ -99,13 +112,213 @@ void clone_demonstrations(rl::Trainer& trainer, const rl::TrainConfig& config,
   spdlog::info("cloned policy written to {}", (run_dir / "bc_policy.pbck").string());
 }
 
+//! Whether RUN_DIR/checkpoints holds a checkpoint (the folder exists from the first start on).
+bool has_checkpoint(const fs::path& run_dir) {
+  std::error_code ec;
+  if (!fs::is_directory(run_dir / "checkpoints", ec)) return false;
+  for (const auto& entry : fs::directory_iterator(run_dir / "checkpoints", ec))
+    if (entry.path().filename().string().rfind("update_", 0) == 0 &&
+        entry.path().extension() == ".pbck")
+      return true;
+  return false;
+}
+
+//! Logs the automatic curriculum's changes.
+class LogGroupEvents : public rl::TrainCallback {
+public:
+  void on_group_event(rl::Trainer&, const GroupEvent& e) override { spdlog::info("{}", e.message()); }
+  void on_promotion(rl::Trainer&, const PromotionEvent& e) override { spdlog::info("{}", e.message()); }
+};
+
+//! The one-command pipeline (docs/generalist.md): a config with a `scenes` section.
+int pipeline_main(const cli::Args& args, rl::TrainConfig config, const fs::path& run_dir) {
+  if (args.has("scenarios"))
+    throw Error("the config has a 'scenes' section; --scenarios is not used with it");
+  for (const char* option : {"demos", "init", "bc-epochs", "bc-lr"})
+    if (args.has(option))
+      throw Error(std::string("--") + option + " is not used with a 'scenes' config (its 'expert' "
+                  "section runs the demonstrations and the cloning)");
+  if (args.has("bc-only")) throw Error("--bc-only is not used with a 'scenes' config");
+  if (config.expert.enabled && !config.demonstrations.empty())
+    throw Error("the config has both 'expert.enabled' and 'demonstrations'; the expert phase "
+                "writes RUN_DIR/demonstrations.json itself");
+  if (config.validation.enabled() && config.validation.scenes.empty())
+    throw Error("validation.every_updates > 0 needs validation.scenes (generated validation sets)");
+  const bool resume = args.has("resume");
+  const bool has_run = fs::exists(run_dir / "sources.json") || has_checkpoint(run_dir);
+  if (has_run && !resume)
+    throw Error(run_dir.string() + " holds a run; pass --resume to continue it, or choose a new --out");
+  fs::create_directories(run_dir);
+  pipeline::check_run_sources(config, run_dir, false);
+  auto log = [](const std::string& line) { spdlog::info("{}", line); };
+
+  // Scenes, made in-process: deterministic, so every start trains on the same scenes.
+  int cached = 0;
+  const pipeline::SetMaker generate = [](const rl::GeneratedScenes& set,
+                                         const rl::SceneSources& sources) {
+    spdlog::info("generating {} {}/{} scenes, seed {} ...", set.n, set.family,
+                 set.level.empty() ? "default" : set.level, set.seed);
+    return pipeline::generator_set_maker()(set, sources);
+  };
+  const pipeline::SetMaker make_set =
+      pipeline::cached_set_maker(generate, run_dir / "scenes", &cached);
+  const pipeline::SceneSet train = pipeline::make_scene_set(config.scenes, make_set);
+  for (const std::string& line : train.summary) spdlog::info("training scenes: {}", line);
+  const WorldSet worlds = make_worlds(train.scenes, config.env);
+  WorldSet validation_worlds;
+  SceneGroups validation_groups;
+  if (config.validation.enabled()) {
+    const pipeline::SceneSet validation = pipeline::make_scene_set(config.validation.scenes, make_set);
+    for (const std::string& line : validation.summary) spdlog::info("validation scenes: {}", line);
+    validation_worlds = make_worlds(validation.scenes, config.env);
+    validation_groups = validation.groups;
+  }
+
+  if (cached > 0) spdlog::info("{} generated sets read from {}", cached, (run_dir / "scenes").string());
+  pipeline::check_run_sources(config, run_dir);  // the scenes exist: record what they came from
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  // Phase 1: expert demonstrations (cached in parts, resumable).
+  if (config.expert.enabled) {
+    const pipeline::ExpertDemos demos = pipeline::expert_demonstrations(
+        worlds, config.env, config.expert, run_dir, log, &g_stop);
+    if (!demos.complete) {
+      spdlog::info("stopped by signal during the demonstrations; --resume continues them");
+      return 0;
+    }
+    config.demonstrations = (run_dir / "demonstrations.json").string();
+  }
+
+  rl::Trainer trainer(config, worlds, train.groups);
+  if (config.validation.enabled()) trainer.set_validation_scenes(validation_worlds, validation_groups);
+  rl::TrainConfig effective = config;
+  effective.network = trainer.network_config();
+  nlohmann::json j = effective;
+  const std::string config_json = j.dump(2) + "\n";
+  io::write_file_atomically(run_dir / "config.json", config_json);
+  spdlog::info("{} training scenes in {} groups, {} validation scenes, {} envs on {} threads, {} "
+               "network parameters",
+               worlds.size(), train.groups.groups.size(), validation_worlds.size(),
+               config.num_envs, config.num_threads, trainer.network().num_parameters());
+
+  bool resumed = false;
+  if (resume && has_checkpoint(run_dir)) {
+    const fs::path latest = rl::latest_checkpoint(run_dir);
+    for (const std::string& change : trainer.restore(rl::load_checkpoint(latest), latest.string()))
+      spdlog::warn("reward changed on resume: {}", change);
+    spdlog::info("resumed from {} (update {}, {} env steps)", latest.string(), trainer.updates(),
+                 trainer.env_steps());
+    resumed = true;
+  }
+  if (!resumed) {
+    // Phase 2: behaviour cloning (skipped when its policy exists: the cloned weights are read).
+    if (fs::exists(run_dir / "progress.csv")) fs::remove(run_dir / "progress.csv");
+    if (config.expert.enabled && config.expert.bc_epochs > 0) {
+      const fs::path bc_file = run_dir / "bc_policy.pbck";
+      if (fs::exists(bc_file)) {
+        rl::load_parameters(trainer.network(), rl::load_checkpoint(bc_file).network, bc_file.string());
+        spdlog::info("behaviour cloning done before: weights from {}", bc_file.string());
+      } else {
+        pipeline::behaviour_clone_phase(trainer, rl::load_demonstrations(config.demonstrations),
+                                        worlds, config.expert.bc_epochs,
+                                        config.expert.bc_learning_rate, config.seed, run_dir,
+                                        config_json, log);
+      }
+    }
+    if (g_stop.load()) return 0;
+  }
+
+  // Phase 3: PPO (with the cloning term and the curriculum the config names).
+  rl::SaveCheckpoints checkpoints(run_dir, config_json);
+  const rl::TrainProgress last = trainer.train(
+      rl::OnUpdate([](const rl::TrainProgress& p) { spdlog::info("{}", rl::format_progress(p)); }),
+      rl::ProgressCsv(run_dir / "progress.csv", trainer), LearningCurve(run_dir / "learning_curve.svg", 5),
+      LogGroupEvents(), checkpoints, rl::StopFlag(g_stop));
+  spdlog::info("{} after {} updates, {} env steps; last checkpoint {}; policy {}{}",
+               g_stop.load() ? "stopped by signal" : "done", last.update, last.env_steps,
+               checkpoints.last_saved().string(), (run_dir / "policy.pbck").string(),
+               config.validation.enabled() && last.validation.best_update > 0
+                   ? fmt::format("; best validation {:.3f} at update {} ({})",
+                                 last.validation.best_success, last.validation.best_update,
+                                 (run_dir / "best.pbck").string())
+                   : std::string());
+  return 0;
+}
+
+std::string csv_number(double v) { return std::isfinite(v) ? fmt::format("{}", v) : ""; }
+
+//! --env: PPO on a classic-control task; config.json, progress.csv and summary.json in RUN_DIR.
+int classic_main(const cli::Args& args, const std::string& env) {
+  for (const char* parking_only : {"scenarios", "resume", "demos", "bc-only", "init", "export"})
+    if (args.has(parking_only))
+      throw Error(std::string("--") + parking_only + " does not apply to --env " + env);
+  const auto out = args.get("out");
+  if (!out) throw Error("--env " + env + " needs --out RUN_DIR");
+  const auto config_file = args.get("config");
+  classic::ClassicTrainConfig config =
+      config_file ? classic::load_classic_config(*config_file, env) : classic::ClassicTrainConfig::zoo(env);
+  if (args.has("seed")) {
+    const long seed = args.get_int("seed", 0);
+    if (seed < 0) throw Error("--seed " + std::to_string(seed) + ": must be >= 0");
+    config.seed = static_cast<std::uint64_t>(seed);
+  }
+  if (args.has("total-steps")) config.total_env_steps = args.get_int("total-steps", 0);
+  if (args.has("threads")) config.num_threads = static_cast<int>(args.get_int("threads", 1));
+  config.validate();
+  const fs::path run_dir = *out;
+  fs::create_directories(run_dir);
+  nlohmann::json effective = config;
+  io::write_file_atomically(run_dir / "config.json", effective.dump(2) + "\n");
+
+  classic::ClassicTrainer trainer(config);
+  spdlog::info("{} ({}): {} envs, {} env steps, seed {}, {} network parameters", env,
+               classic::gym_id(env), config.num_envs, config.total_env_steps, config.seed,
+               trainer.network().num_parameters());
+  std::string csv =
+      "update,env_steps,episodes,rollout_episodes,mean_return,mean_length,eval_mean_return,"
+      "eval_std_return,learning_rate,clip_range,policy_loss,value_loss,entropy_loss,approx_kl,"
+      "clip_fraction,explained_variance,elapsed_s\n";
+  double wall_s = 0.0;
+  const classic::ClassicEval final_eval = trainer.train([&](const classic::ClassicProgress& p) {
+    const double nan = std::nan("");
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", p.update, p.env_steps,
+                       p.episodes, p.rollout_episodes, csv_number(p.mean_return),
+                       csv_number(p.mean_length), csv_number(p.evaluated ? p.eval.mean_return : nan),
+                       csv_number(p.evaluated ? p.eval.std_return : nan), p.ppo.learning_rate,
+                       p.ppo.clip_range, p.ppo.policy_loss, p.ppo.value_loss, p.ppo.entropy_loss,
+                       p.ppo.approx_kl, p.ppo.clip_fraction, p.ppo.explained_variance, p.elapsed_s);
+    wall_s = p.elapsed_s;
+    if (p.evaluated)
+      spdlog::info("update {}  {} steps  train return {:.1f}  eval {:.1f} +- {:.1f}  {:.1f} s",
+                   p.update, p.env_steps, p.mean_return, p.eval.mean_return, p.eval.std_return,
+                   p.elapsed_s);
+  });
+  io::write_file_atomically(run_dir / "progress.csv", csv);
+  const nlohmann::json summary {{"env", env},
+                                {"gym_id", classic::gym_id(env)},
+                                {"seed", config.seed},
+                                {"steps", trainer.env_steps()},
+                                {"eval_episodes", final_eval.episodes},
+                                {"eval_mean_return", final_eval.mean_return},
+                                {"eval_std_return", final_eval.std_return},
+                                {"eval_mean_length", final_eval.mean_length},
+                                {"wall_s", wall_s}};
+  io::write_file_atomically(run_dir / "summary.json", summary.dump(2) + "\n");
+  spdlog::info("{}: eval {:.2f} +- {:.2f} over {} episodes after {} steps, {:.1f} s; {}", env,
+               final_eval.mean_return, final_eval.std_return, final_eval.episodes,
+               trainer.env_steps(), wall_s, (run_dir / "summary.json").string());
+  return 0;
+}
+
 int train_main(int argc, char** argv) {
   cli::Args args(argc, argv,
                  {"scenarios", "config", "out", "threads", "seed", "total-steps", "demos",
-                  "bc-epochs", "bc-lr", "export", "init"},
+                  "bc-epochs", "bc-lr", "export", "init", "env"},
                  {"resume", "verbose", "bc-only"});
   if (args.help()) {
-    std::cout << "usage: parkbench_train --scenarios DIR --config FILE --out RUN_DIR [--resume]\n"
+    std::cout << "usage: parkbench_train --config FILE --out RUN_DIR [--resume] [--threads N]\n"
+                 "         (a config with a 'scenes' section: the whole pipeline, docs/generalist.md)\n"
+                 "       parkbench_train --scenarios DIR --config FILE --out RUN_DIR [--resume]\n"
                  "                       [--threads N] [--seed S] [--total-steps N] [--verbose]\n"
                  "                       [--demos FILE [--bc-epochs N] [--bc-lr X] [--bc-only]]\n\n"
                  "--demos FILE   behaviour-clone the network on parkbench_demos' output before PPO\n"
@@ -113,8 +326,19 @@ int train_main(int argc, char** argv) {
                  "               --bc-only stops after cloning\n"
                  "--init CKPT    start a fresh run (or the cloning) from CKPT's network weights\n"
                  "--export CKPT --out POLICY.pbck\n"
-                 "               writes checkpoint CKPT as an exported policy (no optimiser state)\n";
+                 "               writes checkpoint CKPT as an exported policy (no optimiser state)\n\n"
+                 "       parkbench_train --env cartpole|acrobot [--config FILE] --out RUN_DIR\n"
+                 "                       [--seed S] [--total-steps N] [--threads N]\n"
+                 "               PPO on a classic-control task with the RL Zoo's hyper-parameters\n"
+                 "               (configs/<env>.json); writes progress.csv and summary.json\n";
     return 0;
+  }
+  if (const auto env = args.get("env")) {
+    cli::setup_logging(args.has("verbose"));
+    const auto& names = classic::env_names();
+    if (std::find(names.begin(), names.end(), *env) == names.end())
+      throw Error("--env '" + *env + "': unknown environment (cartpole or acrobot)");
+    return classic_main(args, *env);
   }
   if (const auto checkpoint = args.get("export")) {
     const auto out = args.get("out");
@@ -129,15 +353,18 @@ int train_main(int argc, char** argv) {
   cli::setup_logging(args.has("verbose"));
   const auto scenarios_dir = args.get("scenarios");
   const auto out = args.get("out");
-  if (!scenarios_dir || !out) throw Error("--scenarios DIR and --out RUN_DIR are required");
-  const fs::path run_dir = *out;
-
   rl::TrainConfig config;
   if (const auto file = args.get("config")) config = io::load_config<rl::TrainConfig>(*file);
   if (args.has("threads")) config.num_threads = static_cast<int>(args.get_int("threads", 2));
   if (args.has("seed")) config.seed = static_cast<std::uint64_t>(args.get_int("seed", 0));
   if (args.has("total-steps")) config.total_env_steps = args.get_int("total-steps", 0);
   config.validate();
+  if (!config.scenes.empty()) {
+    if (!out) throw Error("--out RUN_DIR is required");
+    return pipeline_main(args, config, *out);
+  }
+  if (!scenarios_dir || !out) throw Error("--scenarios DIR and --out RUN_DIR are required");
+  const fs::path run_dir = *out;
 
   const std::vector<Scenario> scenarios = load_scenario_dir(*scenarios_dir);
   if (scenarios.empty()) throw Error(*scenarios_dir + ": no scenario files");
