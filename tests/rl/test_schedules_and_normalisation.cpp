@@ -4,13 +4,18 @@
 // schedules is tested in tests/config/test_ppo_schedule_json.cpp.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
 
 #include "parkbench/error.hpp"
+#include "parkbench/rl/callbacks.hpp"
 #include "parkbench/rl/ppo.hpp"
 #include "parkbench/rl/running_mean_std.hpp"
+#include "parkbench/rl/trainer.hpp"
+#include "parkbench/scenario_io.hpp"
+#include "test_support.hpp"
 
 using namespace parkbench;
 using namespace parkbench::rl;
@@ -127,4 +132,32 @@ TEST_CASE("RunningMeanStd merges batches as SB3's", "[normalisation]") {
   CHECK(out[1] == 10.0f);
   rms.update(a.data(), 0);  // an empty batch changes nothing
   CHECK(rms.count() == Approx(n));
+}
+
+TEST_CASE("the parking Trainer drives the schedules with SB3's progress_remaining",
+          "[ppo][schedule][trainer]") {
+  const auto files = parkbench::test::json_files(parkbench::test::bundled_dir());
+  REQUIRE(!files.empty());
+  const Scenario scenario = load_scenario(files.front());
+  TrainConfig config;
+  config.num_envs = 2;
+  config.num_threads = 1;
+  config.ppo.n_steps = 16;
+  config.ppo.batch_size = 32;
+  config.ppo.n_epochs = 1;
+  config.ppo.learning_rate = 1e-3;
+  config.ppo.learning_rate_schedule = Schedule::Linear;
+  config.checkpoint_every = 0;
+  config.total_env_steps = 1000;
+  Trainer trainer(config, make_worlds({scenario}, config.env));
+  std::vector<TrainProgress> seen;
+  trainer.train(StopAfterUpdates(3), OnUpdate([&](const TrainProgress& p) { seen.push_back(p); }));
+  REQUIRE(seen.size() == 3);
+  for (const TrainProgress& p : seen) {
+    INFO("update " << p.update << ", " << p.env_steps << " env steps");
+    const double remaining = std::max(0.0, 1.0 - static_cast<double>(p.env_steps) / 1000.0);
+    CHECK(p.ppo.learning_rate == Approx(1e-3 * remaining));
+    CHECK(p.ppo.clip_range == 0.2);  // constant
+  }
+  CHECK(seen.back().ppo.learning_rate < seen.front().ppo.learning_rate);
 }
