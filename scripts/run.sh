@@ -7,6 +7,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install_deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DPARKBENCH_BUILD_TESTS=OFF >/dev/null
+# scripts/check_test_command.sh stops here, to check the README's order: this, then test.sh.
+[ -n "${PARKBENCH_CONFIGURE_ONLY:-}" ] && exit 0
 cmake --build build -j "$(nproc)" --target parkbench_eval parkbench_table parkbench_render parkbench_train
 default=scenarios
 [ -d ../shared/parkbench/rear_in ] && default=../shared/parkbench/rear_in

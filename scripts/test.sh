@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # The test command of the README: installs dependencies, builds everything, runs all tests.
 # PARKBENCH_BUILD_DIR (default build) and PARKBENCH_CMAKE_ARGS tune it; CI also uses it for the
-# sanitizer run.
+# sanitizer run. The tests are switched on whatever the build folder's cache says (scripts/run.sh
+# configures the same build/ without them), and finding no test is a failure, not a pass.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install_deps.sh
 build=${PARKBENCH_BUILD_DIR:-build}
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=${PARKBENCH_BUILD_TYPE:-Release} ${PARKBENCH_CMAKE_ARGS:-}
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=${PARKBENCH_BUILD_TYPE:-Release} ${PARKBENCH_CMAKE_ARGS:-} \
+  -DPARKBENCH_BUILD_TESTS=ON
 cmake --build "$build" -j "$(nproc)"
-ctest --test-dir "$build" --output-on-failure -j "$(nproc)" ${PARKBENCH_CTEST_ARGS:-}
+ctest --test-dir "$build" --output-on-failure --no-tests=error -j "$(nproc)" ${PARKBENCH_CTEST_ARGS:-}

@@ -7,7 +7,8 @@ target_link_libraries(parkbench_test_main PUBLIC Catch2::Catch2 PRIVATE parkbenc
 target_compile_definitions(parkbench_test_main PUBLIC
   PARKBENCH_TEST_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared/parkbench/rear_in"
   PARKBENCH_TEST_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios"
-  PARKBENCH_TEST_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
+  PARKBENCH_TEST_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
+  PARKBENCH_TEST_BUILD_DIR="${PROJECT_BINARY_DIR}" PARKBENCH_TEST_CMAKE="${CMAKE_COMMAND}")
 target_include_directories(parkbench_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 # tests/MODULE/test_NAME.cpp becomes the executable test_NAME, linked to parkbench_MODULE_lib only,

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "parkbench/io/atomic_file.hpp"
+#include "parkbench/io/json_limits.hpp"
 
 namespace parkbench::detail {
 namespace {
@@ -91,12 +92,7 @@ void ConfigReader::finish() const {
 }
 
 nlohmann::json read_json_file(const std::filesystem::path& file) {
-  const std::string text = io::read_file(file);
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(file.string() + ": malformed JSON: " + e.what());
-  }
+  return io::parse_json(io::read_file(file), file.string());
 }
 
 Error file_error(const std::filesystem::path& file, const Error& inner) {

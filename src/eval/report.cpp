@@ -8,6 +8,7 @@
 
 #include "parkbench/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
+#include "parkbench/io/json_limits.hpp"
 
 namespace parkbench::eval {
 
@@ -76,12 +77,7 @@ void save_report_csv(const EvalReport& report, const std::filesystem::path& file
 
 EvalReport load_report_summary(const std::filesystem::path& file) {
   const std::string where = file.string();
-  json j;
-  try {
-    j = json::parse(io::read_file(file));
-  } catch (const json::exception& e) {
-    throw Error(where + ": not valid JSON (" + e.what() + ")");
-  }
+  const json j = io::parse_json(io::read_file(file), where);
   auto number = [&](const char* key) {
     if (!j.contains(key) || !j[key].is_number() || !std::isfinite(j[key].get<double>()))
       throw Error(where + ": '" + key + "' is missing or not a finite number");

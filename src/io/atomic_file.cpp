@@ -2,7 +2,6 @@
 
 #include <cstdio>
 #include <fstream>
-#include <sstream>
 #include <unistd.h>
 
 #include "parkbench/error.hpp"
@@ -30,13 +29,27 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
   }
 }
 
-std::string read_file(const std::filesystem::path& path) {
+std::string read_file(const std::filesystem::path& path, std::size_t max_bytes) {
+  auto too_large = [&](const std::string& size) {
+    return Error("'" + path.string() + "' is " + size + " bytes, larger than the limit of " +
+                 std::to_string(max_bytes) + " bytes for an input file");
+  };
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(path, ec)) {
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
+    if (!ec && size > max_bytes) throw too_large(std::to_string(size));
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error("cannot open '" + path.string() + "' for reading");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
+  // In chunks, so that a pipe or device (no size up front) is cut off at the limit too.
+  std::string text;
+  char chunk[1 << 16];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > max_bytes) throw too_large("more than " + std::to_string(max_bytes));
+  }
   if (in.bad()) throw Error("failed reading '" + path.string() + "'");
-  return buffer.str();
+  return text;
 }
 
 }  // namespace parkbench::io

@@ -6,6 +6,7 @@
 
 #include "parkbench/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
+#include "parkbench/io/json_limits.hpp"
 
 namespace parkbench::io {
 namespace {
@@ -38,12 +39,7 @@ std::string path_to_json(const std::vector<PathPoint>& path) {
 }
 
 std::vector<PathPoint> parse_path(const std::string& json_text, const std::string& source) {
-  json document;
-  try {
-    document = json::parse(json_text);
-  } catch (const json::exception& e) {
-    throw Error(source + ": malformed JSON: " + e.what());
-  }
+  const json document = parse_json(json_text, source);
   if (!document.is_object() || !document.contains("path"))
     throw Error(source + ": expected an object with key 'path'");
   const json& points = document["path"];

@@ -13,6 +13,7 @@
 #include "parkbench/error.hpp"
 #include "parkbench/footprint.hpp"
 #include "parkbench/io/atomic_file.hpp"
+#include "parkbench/io/json_limits.hpp"
 
 namespace parkbench {
 namespace {
@@ -120,14 +121,7 @@ void LoaderConfig::validate() const {
 Scenario parse_scenario(const std::string& json_text, const std::string& source,
                         const LoaderConfig& config) {
   config.validate();
-  json document;
-  try {
-    document = json::parse(json_text);
-  } catch (const json::parse_error& e) {
-    throw Error(source + ": malformed JSON at byte " + std::to_string(e.byte) + ": " + e.what());
-  } catch (const json::exception& e) {  // e.g. a number literal that overflows a double
-    throw Error(source + ": malformed JSON: " + e.what());
-  }
+  const json document = io::parse_json(json_text, source);
   const Node root {document, "", source};
   const Node frame = root.child("Frames").child("0");
   const Node request = frame.child("PlanningRequest");

@@ -128,6 +128,9 @@ bool goal_shot(const ParkingEnv& env, const LookaheadState& from, const ShotPrim
     ++tried;
     shot_actions(paths[r.index], r.arc_steer_rad, from.vehicle.steer_rad, primitives, cfg.vehicle,
                  out);
+    // The empty word (already on the target pose, straight wheels): the env judges the goal only
+    // after a step, and a standstill steering step keeps the pose.
+    if (out.empty()) out.push_back(primitives.steer_left);
     // The rounded steps may end a little short or long: the goal test decides, with up to two
     // more steps of the last motion.
     const int last = out.back();

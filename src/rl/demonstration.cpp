@@ -1,7 +1,6 @@
 #include "parkbench/rl/demonstration.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <sstream>
 #include <map>
 #include <memory>
@@ -10,6 +9,7 @@
 
 #include "parkbench/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
+#include "parkbench/io/json_limits.hpp"
 
 namespace parkbench::rl {
 
@@ -30,16 +30,7 @@ void save_demonstrations(const std::vector<Demonstration>& demos,
 
 std::vector<Demonstration> load_demonstrations(const std::filesystem::path& file) {
   const std::string where = file.string();
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw Error(where + ": cannot open the demonstrations file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  json j;
-  try {
-    j = json::parse(text.str());
-  } catch (const json::exception& e) {
-    throw Error(where + ": malformed JSON (" + e.what() + ")");
-  }
+  const json j = io::parse_json(io::read_file(file), where);
   if (!j.is_object() || j.value("format", "") != "parkbench-demonstrations")
     throw Error(where + ": not a demonstrations file (no \"format\": \"parkbench-demonstrations\")");
   if (j.value("version", 0) != 1)

@@ -8,3 +8,12 @@ foreach(source ${tool_sources})
   target_link_libraries(${name} PRIVATE parkbench::parkbench spdlog::spdlog parkbench_warnings)
   install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()
+
+# The shipped policy, for --planner rl without --policy (cli_common.cpp: find_shipped_policy looks
+# in <prefix>/share/parkbench/ beside the executable and in the configured install prefix).
+set(PARKBENCH_DATA_SUBDIR ${CMAKE_INSTALL_DATADIR}/parkbench)
+set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/cli_common.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  PARKBENCH_DATA_SUBDIR="${PARKBENCH_DATA_SUBDIR}"
+  PARKBENCH_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/parkbench")
+install(FILES ${PROJECT_SOURCE_DIR}/models/ppo_cl_chunk_demo/policy.pbck
+        DESTINATION ${PARKBENCH_DATA_SUBDIR}/models/ppo_cl_chunk_demo)

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <unistd.h>
 
@@ -116,6 +117,33 @@ void Progress::finish(const std::string& extra) {
   last_ = start_;
   update(total_, extra);
   if (tty_) std::cerr << '\n';
+}
+
+std::vector<std::string> shipped_policy_candidates() {
+  namespace fs = std::filesystem;
+  const fs::path relative = fs::path("models") / "ppo_cl_chunk_demo" / "policy.pbck";
+  std::vector<std::string> out {relative.string()};
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path bin = exe.parent_path();
+    out.push_back((bin.parent_path() / PARKBENCH_DATA_SUBDIR / relative).lexically_normal().string());
+    out.push_back((bin.parent_path().parent_path() / relative).lexically_normal().string());
+  }
+  out.push_back((fs::path(PARKBENCH_INSTALL_DATADIR) / relative).lexically_normal().string());
+  return out;
+}
+
+std::string find_shipped_policy() {
+  const std::vector<std::string> candidates = shipped_policy_candidates();
+  std::string searched;
+  for (const std::string& c : candidates) {
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(c, ec)) return c;
+    searched += "\n  " + c;
+  }
+  throw Error("no --policy given and the shipped policy is in none of the places searched:" +
+              searched + "\n(give --policy FILE, or install with cmake --install)");
 }
 
 int run_main(int (*body)(int, char**), int argc, char** argv) {

@@ -52,6 +52,15 @@ private:
   bool tty_;
 };
 
+//! Where the shipped policy (models/ppo_cl_chunk_demo/policy.pbck, relative to a data root) is
+//! looked for, in order: the working directory (a repository checkout), the installed data
+//! directory next to the executable (<prefix>/bin/.. /share/parkbench, so a moved installation
+//! works), the repository above a build tree's bin/ (<repo>/<build>/bin/../..), and the data
+//! directory of the configured install prefix.
+std::vector<std::string> shipped_policy_candidates();
+//! The first candidate that exists; else throws parkbench::Error naming every place searched.
+std::string find_shipped_policy();
+
 //! Runs `body`, turning a parkbench::Error or std::exception into "error: ..." and exit code 1.
 int run_main(int (*body)(int, char**), int argc, char** argv);
 

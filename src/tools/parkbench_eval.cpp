@@ -16,6 +16,7 @@
 #include "parkbench/eval/evaluation.hpp"
 #include "parkbench/eval/report.hpp"
 #include "parkbench/io/config_json.hpp"
+#include "parkbench/io/json_limits.hpp"
 #include "parkbench/curriculum.hpp"
 #include "parkbench/env.hpp"
 #include "parkbench/planners/planner_registry.hpp"
@@ -31,8 +32,6 @@ using nlohmann::json;
 
 namespace {
 
-constexpr const char* kShippedPolicy = "models/ppo_cl_chunk_demo/policy.pbck";
-
 constexpr const char* kUsage = R"(usage: parkbench_eval --planner NAME [options]
 
 Plans every scenario of a folder from its logged start pose and reports success rate, planning
@@ -42,7 +41,8 @@ options:
   --planner NAME       planner to run (see --list-planners); default hybrid_astar
   --config FILE        planner config, JSON (keys as in the config struct)
   --policy FILE        RL planner: the checkpoint or exported policy (config key "policy");
-                       default models/ppo_cl_chunk_demo/policy.pbck, the shipped one
+                       default the shipped models/ppo_cl_chunk_demo/policy.pbck, looked up in
+                       the working directory, then in the installed share/parkbench/
   --preset NAME        named planner config: default or paper_new (Hybrid A*); greedy,
                        shielded, shielded_shot or retry (rl: the safety shield, the goal
                        shot, sampled retries; docs/results.md, "Test-time aids")
@@ -93,6 +93,7 @@ void apply_overrides(json& config, const std::string& text) {
     if (eq == std::string::npos || eq == 0)
       throw parkbench::Error("option --set: '" + item + "' is not KEY=VALUE");
     const std::string value_text = item.substr(eq + 1);
+    parkbench::io::check_json_limits(value_text, "option --set: '" + item + "'");
     json value = json::parse(value_text, nullptr, /*allow_exceptions=*/false);
     if (value.is_discarded()) value = value_text;
     json* node = &config;
@@ -119,6 +120,7 @@ Columns policy_columns(const std::string& file) {
                      ? "✗"
                      : "✓ (h = " + std::to_string(c.chunking.horizon) + ", " +
                            (c.chunking.mode == parkbench::ChunkMode::Repeat ? "repeat" : "sequence") + ")";
+  parkbench::io::check_json_limits(c.config_json, file + ": the training config it embeds");
   const json config = json::parse(c.config_json, nullptr, /*allow_exceptions=*/false);
   int start_stage = 1, stages = 8;
   if (config.is_object()) {
@@ -160,12 +162,15 @@ int run(int argc, char** argv) {
   if (const auto set = args.get("set")) apply_overrides(config, *set);
   // --planner rl --policy FILE: shorthand for the RL planner's {"policy": FILE}.
   if (const auto policy = args.get("policy")) config["policy"] = *policy;
-  // Without a policy the RL planner uses the shipped one (run from the repository root).
+  // Without a policy the RL planner uses the shipped one (cli::find_shipped_policy: the
+  // checkout, the installed data directory).
   if (planner_name == "rl" && !config.contains("policy")) {
-    if (!fs::exists(kShippedPolicy))
-      throw parkbench::Error(std::string("--planner rl: no --policy given and the shipped policy ") +
-                             kShippedPolicy + " is not here (run from the repository root)");
-    config["policy"] = kShippedPolicy;
+    try {
+      config["policy"] = parkbench::cli::find_shipped_policy();
+    } catch (const parkbench::Error& e) {
+      throw parkbench::Error("--planner rl: " + std::string(e.what()).substr(12));
+    }
+    spdlog::info("--planner rl: the shipped policy {}", config["policy"].get<std::string>());
   }
   // Build one planner up front, so that a bad config fails before any scenario is loaded.
   const std::string config_source = args.get_or("config", "the command line");

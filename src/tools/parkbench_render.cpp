@@ -14,6 +14,7 @@
 #include "cli_common.hpp"
 #include "parkbench/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
+#include "parkbench/io/json_limits.hpp"
 #include "parkbench/io/path_io.hpp"
 #include "parkbench/render/svg_renderer.hpp"
 #include "parkbench/scenario_io.hpp"
@@ -34,12 +35,7 @@ double finite_number(const json& value, const std::string& where) {
 }
 
 std::vector<render::WeightedPoint> load_weights(const std::string& file, const Scenario& scenario) {
-  json document;
-  try {
-    document = json::parse(io::read_file(file));
-  } catch (const json::exception& e) {
-    throw Error(file + ": malformed JSON: " + e.what());
-  }
+  const json document = parkbench::io::parse_json(parkbench::io::read_file(file), file);
   std::vector<render::WeightedPoint> out;
   if (document.is_object() && document.contains("weights")) {
     const json& weights = document["weights"];

@@ -163,7 +163,7 @@ TEST_CASE("paper-layout table with CL and Chunking columns, from saved reports",
   io::write_file_atomically(dir / "bad.json", "{\"n\": 51, \"success_rate\": 1.5}");
   CHECK_THROWS_WITH(eval::load_report_summary(dir / "bad.json"), Catch::Contains("bad.json"));
   io::write_file_atomically(dir / "cut.json", "{\"n\": 51, \"succ");
-  CHECK_THROWS_WITH(eval::load_report_summary(dir / "cut.json"), Catch::Contains("not valid JSON"));
+  CHECK_THROWS_WITH(eval::load_report_summary(dir / "cut.json"), Catch::Contains("malformed JSON"));
   io::write_file_atomically(dir / "nan.json",
                             "{\"n\": 5, \"success_rate\": 0.5, \"mean_time_s\": \"x\"}");
   CHECK_THROWS_WITH(eval::load_report_summary(dir / "nan.json"), Catch::Contains("mean_time_s"));

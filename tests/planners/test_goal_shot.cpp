@@ -150,6 +150,44 @@ TEST_CASE("Goal shot refuses far targets and blocked ones", "[goal_shot]") {
   }
 }
 
+TEST_CASE("Goal shot from the target pose itself: one standstill step, no empty word",
+          "[goal_shot]") {
+  // Regression (issue 17): start == target gave a zero-length Reeds-Shepp word, no steps, and
+  // out.back() of an empty vector (SIGSEGV in --preset shielded_shot / retry).
+  const ShotPrimitives p = *find_shot_primitives(ActionSet {});
+  Scenario s = open_scene({0.0, 0.0, 0.0});
+  s.target = s.start;
+  const ParkingEnv env = env_at_start(s);
+  std::vector<int> steps;
+  REQUIRE(goal_shot(env, p, GoalShotConfig {}, steps));
+  REQUIRE(steps.size() == 1);
+  CHECK(env.config().actions.control(static_cast<std::size_t>(steps.front())).ds_m == 0.0);
+  CHECK(replay(env, steps).outcome == Outcome::Goal);
+}
+
+TEST_CASE("RlPlanner presets with the goal shot succeed when start == target",
+          "[goal_shot][rl_planner]") {
+  Scenario s = open_scene({6.0, 2.0, 0.2});
+  s.start = s.target;
+  const rl::Checkpoint policy = test::untrained_policy(s, 3);
+  for (const std::string& name : RlPlannerConfig::preset_names()) {
+    INFO("preset " << name);
+    RlPlannerConfig config = RlPlannerConfig::preset(name);
+    config.max_steps = 50;
+    RlPlanner planner(policy, config);
+    const PlanResult r = planner.plan(s, {});
+    INFO(r.message);
+    REQUIRE(!r.path.empty());
+    CHECK(r.path.front().pose.x == s.start.x);
+    if (config.goal_shot) {
+      CHECK(r.status == PlanStatus::Success);
+      CHECK(planner.ended_with_shot());
+      CHECK(r.path.back().pose.x == s.target.x);
+      CHECK(r.path.back().pose.y == s.target.y);
+    }
+  }
+}
+
 TEST_CASE("Goal shot config is validated", "[goal_shot][config]") {
   GoalShotConfig c;
   c.radius_m = 0.0;

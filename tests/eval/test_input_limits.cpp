@@ -1,0 +1,102 @@
+// Input limits shared by every reader (issue 17): JSON nested deeper than io::kMaxJsonDepth, JSON
+// text over io::kMaxJsonBytes and files over io::kMaxReadBytes get a parkbench::Error naming the
+// file, before anything can overflow the stack or exhaust memory. Each reader is tried, since each
+// must go through io::parse_json / io::read_file.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <unistd.h>
+
+#include "parkbench/error.hpp"
+#include "parkbench/eval/report.hpp"
+#include "parkbench/io/atomic_file.hpp"
+#include "parkbench/io/config_json.hpp"
+#include "parkbench/io/json_limits.hpp"
+#include "parkbench/io/path_io.hpp"
+#include "parkbench/rl/checkpoint.hpp"
+#include "parkbench/rl/demonstration.hpp"
+#include "parkbench/scenario_io.hpp"
+
+using namespace parkbench;
+namespace fs = std::filesystem;
+
+namespace {
+std::string nested(int depth, char open = '[', char close = ']') {
+  return std::string(static_cast<std::size_t>(depth), open) +
+         std::string(static_cast<std::size_t>(depth), close);
+}
+std::string nested_objects(int depth) {
+  std::string text;
+  for (int i = 0; i < depth; ++i) text += "{\"a\":";
+  text += "0";
+  text += std::string(static_cast<std::size_t>(depth), '}');
+  return text;
+}
+struct TempDir {
+  fs::path path = fs::temp_directory_path() /
+                  ("parkbench_test_input_limits_" + std::to_string(::getpid()));
+  TempDir() { fs::create_directories(path); }
+  ~TempDir() { fs::remove_all(path); }
+  fs::path write(const std::string& name, const std::string& text) const {
+    std::ofstream(path / name, std::ios::binary) << text;
+    return path / name;
+  }
+};
+}  // namespace
+
+TEST_CASE("JSON nesting: the limit, brackets in strings, objects", "[input_limits]") {
+  CHECK_NOTHROW(io::check_json_limits(nested(io::kMaxJsonDepth), "t"));
+  REQUIRE_THROWS_WITH(io::check_json_limits(nested(io::kMaxJsonDepth + 1), "t.json"),
+                      Catch::Contains("t.json") && Catch::Contains("deeper than 64"));
+  CHECK_THROWS_WITH(io::check_json_limits(nested_objects(io::kMaxJsonDepth + 1), "t"),
+                    Catch::Contains("deeper than"));
+  // Brackets inside strings, escaped quotes included, are text, not nesting.
+  const std::string in_string = "[\"" + nested(1000) + "\\\"" + nested(1000) + "\"]";
+  CHECK_NOTHROW(io::check_json_limits(in_string, "t"));
+  CHECK(io::parse_json(in_string, "t").size() == 1);
+  CHECK_THROWS_WITH(io::parse_json("[1, 2", "cut.json"),
+                    Catch::Contains("cut.json") && Catch::Contains("malformed JSON"));
+}
+
+TEST_CASE("100,000 nested arrays: every JSON reader says so, none overflows", "[input_limits]") {
+  // Regression (issue 17): this scenario file killed parkbench_eval with SIGSEGV (nlohmann's
+  // copy constructor recursing once per level).
+  TempDir dir;
+  const std::string deep = nested(100000);
+  const auto deep_file = [&](const std::string& name) { return dir.write(name, deep); };
+  const auto rejects = [](const fs::path& file, auto&& load) {
+    INFO(file);
+    REQUIRE_THROWS_WITH(load(file), Catch::Contains(file.filename().string()) &&
+                                        Catch::Contains("deeper than"));
+  };
+  rejects(deep_file("scene.json"), [](const fs::path& f) { return load_scenario(f); });
+  rejects(deep_file("path.json"), [](const fs::path& f) { return io::load_path(f); });
+  rejects(deep_file("config.json"),
+          [](const fs::path& f) { return io::load_config<RlPlannerConfig>(f); });
+  rejects(deep_file("train.json"), [](const fs::path& f) { return detail::read_json_file(f); });
+  rejects(deep_file("report.json"), [](const fs::path& f) { return eval::load_report_summary(f); });
+  rejects(deep_file("demos.json"), [](const fs::path& f) { return rl::load_demonstrations(f); });
+  CHECK_THROWS_WITH(parse_scenario(nested_objects(100000), "objects.json"),
+                    Catch::Contains("objects.json") && Catch::Contains("deeper than"));
+}
+
+TEST_CASE("Oversized input files are refused before they are read", "[input_limits]") {
+  TempDir dir;
+  // A sparse 1 GiB file: no disk blocks and no memory, but file_size() says 1 GiB.
+  const fs::path huge = dir.path / "huge.json";
+  std::ofstream(huge).put(' ');
+  fs::resize_file(huge, std::uintmax_t {1} << 30);
+  REQUIRE_THROWS_WITH(load_scenario(huge),
+                      Catch::Contains("huge.json") && Catch::Contains("larger than the limit"));
+  CHECK_THROWS_WITH(rl::load_checkpoint(huge), Catch::Contains("larger than the limit"));
+  CHECK_THROWS_WITH(io::load_path(huge), Catch::Contains("larger than the limit"));
+  // A stream without a size up front (a character device) is cut off at the limit while read.
+  CHECK_THROWS_WITH(io::read_file("/dev/zero", 1 << 20), Catch::Contains("larger than"));
+  // JSON text is capped lower than files: the parsed document takes ~17x the text.
+  const fs::path big = dir.path / "big.json";
+  std::ofstream(big) << std::string(io::kMaxJsonBytes + 1, ' ');
+  CHECK_THROWS_WITH(load_scenario(big),
+                    Catch::Contains("big.json") && Catch::Contains("larger than the limit"));
+}
