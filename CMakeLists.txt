@@ -15,6 +15,7 @@ option(PARKBENCH_BUILD_TOOLS "Build the command-line tools" ${PROJECT_IS_TOP_LEV
 option(PARKBENCH_BUILD_BENCHMARKS "Build the Google Benchmark suite" OFF)
 option(PARKBENCH_WERROR "Treat warnings as errors in our own targets" ${PROJECT_IS_TOP_LEVEL})
 option(PARKBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PARKBENCH_FUZZ "Build the libFuzzer targets of fuzz/ (clang; ASan + UBSan)" OFF)
 option(PARKBENCH_NATIVE "Compile our own targets with -march=native (faster, not portable)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -38,6 +39,12 @@ if(PARKBENCH_SANITIZE)
   # instrument the code; the sanitizers themselves are the stronger check here.
   target_compile_options(parkbench_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                          -fno-sanitize-recover=all -Wno-maybe-uninitialized)
+  target_link_options(parkbench_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+if(PARKBENCH_FUZZ)  # fuzz/CMakeLists.txt, scripts/fuzz.sh
+  target_compile_options(parkbench_warnings INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                         -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(parkbench_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
@@ -95,6 +102,9 @@ if(PARKBENCH_BUILD_EXAMPLES)
 endif()
 if(PARKBENCH_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(PARKBENCH_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # Install and package config, so that another project can find_package(parkbench).

@@ -1,0 +1,36 @@
+# libFuzzer targets (-DPARKBENCH_FUZZ=ON, clang only; scripts/fuzz.sh builds and runs them):
+# one per input format, plus the planner fuzzer. Everything of ours is instrumented with
+# ASan + UBSan + libFuzzer's coverage (the top-level CMakeLists.txt adds the flags).
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "PARKBENCH_FUZZ needs clang (libFuzzer), e.g. -DCMAKE_CXX_COMPILER=clang++-14")
+endif()
+foreach(name scenario config checkpoint path planners)
+  add_executable(fuzz_${name} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${name}.cpp)
+  target_link_libraries(fuzz_${name} PRIVATE parkbench::parkbench spdlog::spdlog parkbench_warnings)
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+endforeach()
+
+# Seed corpora, made from the repository's own files at configure time (never from the
+# ParkBench / TPCAP data, which may not be redistributed): build-dir/fuzz/seeds/<name>/.
+set(seeds ${CMAKE_CURRENT_BINARY_DIR}/seeds)
+file(REMOVE_RECURSE ${seeds})
+file(GLOB scenario_seeds ${PROJECT_SOURCE_DIR}/scenarios/*.json)
+file(GLOB_RECURSE config_seeds ${PROJECT_SOURCE_DIR}/models/*.json ${PROJECT_SOURCE_DIR}/examples/*.json)
+list(FILTER config_seeds EXCLUDE REGEX "demonstrations\\.json$")
+file(GLOB checkpoint_seeds ${PROJECT_SOURCE_DIR}/models/*/policy.pbck
+     ${PROJECT_SOURCE_DIR}/models/*/bc_policy.pbck ${PROJECT_SOURCE_DIR}/models/ablations/*/*.pbck)
+file(COPY ${scenario_seeds} DESTINATION ${seeds}/scenario)
+# Same file names in different folders: copy one by one under distinct names.
+foreach(kind config checkpoint)
+  set(i 0)
+  foreach(file ${${kind}_seeds})
+    get_filename_component(ext ${file} EXT)
+    configure_file(${file} ${seeds}/${kind}/seed_${i}${ext} COPYONLY)
+    math(EXPR i "${i} + 1")
+  endforeach()
+endforeach()
+file(WRITE ${seeds}/path/seed_0.json
+     "{\"path\": [{\"x\": 1.0, \"y\": 2.0, \"heading\": 0.5, \"steer\": 0.1, \"direction\": 1},\n"
+     "          {\"x\": 0.9, \"y\": 2.0, \"heading\": 0.5, \"direction\": -1}]}\n")
+file(WRITE ${seeds}/path/seed_1.json "{\"path\": [{\"x\": 0, \"y\": 0, \"heading\": 0}]}\n")
+file(MAKE_DIRECTORY ${seeds}/planners)

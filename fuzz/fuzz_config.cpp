@@ -1,0 +1,57 @@
+// Planner, environment and training config JSON: every config struct reads the same input
+// (from_json, then validate()), and the registry builds its planners from it.
+#include "fuzz_support.hpp"
+#include "parkbench/error.hpp"
+#include "parkbench/io/config_json.hpp"
+#include "parkbench/io/json_limits.hpp"
+#include "parkbench/planners/planner_registry.hpp"
+
+namespace {
+template <class T>
+void read_as(const nlohmann::json& j) {
+  try {
+    T value {};
+    from_json(j, value);
+    value.validate();
+  } catch (const parkbench::Error&) {
+  }
+}
+}  // namespace
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  parkbench::fuzz::quiet();
+  return 0;
+}
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace parkbench;
+  nlohmann::json j;
+  try {
+    j = io::parse_json(fuzz::text_of(data, size), "fuzz.json");
+  } catch (const Error&) {
+    return 0;
+  }
+  read_as<HybridAStarConfig>(j);
+  read_as<PrimitiveSearchConfig>(j);
+  read_as<EnvConfig>(j);
+  read_as<LoaderConfig>(j);
+  read_as<CurriculumConfig>(j);
+  read_as<ActionChunkingConfig>(j);
+  read_as<rl::NetworkConfig>(j);
+  read_as<rl::PpoConfig>(j);
+  read_as<rl::TrainConfig>(j);
+  try {
+    RlPlannerConfig c;
+    from_json(j, c);
+    c.policy = "(fuzz)";  // a file is not read here: fuzz_checkpoint covers those
+    c.validate();
+  } catch (const Error&) {
+  }
+  for (const char* planner : {"hybrid_astar", "primitive_astar"}) {
+    try {
+      (void)make_planner(planner, j);
+    } catch (const Error&) {
+    }
+  }
+  return 0;
+}

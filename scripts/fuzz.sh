@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets of fuzz/ (clang 14, ASan + UBSan) in build-fuzz/ and runs each
+# for SECONDS (default 30): first once over its regression inputs fuzz/regressions/NAME/ (every
+# crash found so far), then fuzzing from the seeds (made from scenarios/ and models/ at configure
+# time) with the JSON-key dictionary. Any crash fails the script; its input is left in
+# build-fuzz/fuzz/. Runs at nice 19 (the machine may be shared). PARKBENCH_FUZZERS picks a subset.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${1:-30}
+build=${PARKBENCH_FUZZ_BUILD_DIR:-build-fuzz}
+names=${PARKBENCH_FUZZERS:-scenario config checkpoint path planners}
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 \
+  -DPARKBENCH_FUZZ=ON -DPARKBENCH_BUILD_TESTS=OFF \
+  -DPARKBENCH_BUILD_EXAMPLES=OFF -DPARKBENCH_BUILD_TOOLS=OFF -DPARKBENCH_WERROR=OFF \
+  ${PARKBENCH_CMAKE_ARGS:-} >/dev/null
+targets=()
+for name in $names; do targets+=("fuzz_$name"); done
+nice -n 19 cmake --build "$build" -j "$(nproc)" --target "${targets[@]}"
+for name in $names; do
+  binary="$build/bin/fuzz_$name"
+  corpus="$build/fuzz/corpus/$name"
+  mkdir -p "$corpus"
+  if compgen -G "fuzz/regressions/$name/*" >/dev/null; then
+    echo "--- fuzz_$name: regression inputs"
+    "$binary" fuzz/regressions/"$name"/*
+  fi
+  dict=()
+  case $name in scenario|config|path) dict=(-dict=fuzz/json.dict) ;; esac
+  echo "--- fuzz_$name: ${seconds} s"
+  log="$build/fuzz/$name.log"
+  rc=0
+  nice -n 19 "$binary" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2048 \
+    -print_final_stats=1 "${dict[@]}" -artifact_prefix="$build/fuzz/crash_${name}_" \
+    "$corpus" "$build/fuzz/seeds/$name" >"$log" 2>&1 || rc=$?
+  grep -E "^#[0-9]+ +(INITED|DONE)|stat::number_of_executed_units" "$log" || true
+  if [ "$rc" -ne 0 ]; then
+    tail -n 60 "$log"
+    echo "fuzz_$name: crashed (exit $rc; input and log in $build/fuzz/)"
+    exit 1
+  fi
+done
+echo "fuzzers: no crash"
