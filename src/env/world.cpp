@@ -6,6 +6,7 @@
 
 #include "parkbench/env.hpp"
 #include "parkbench/error.hpp"
+#include "parkbench/limits.hpp"
 
 namespace parkbench {
 namespace {
@@ -88,10 +89,23 @@ struct World::PointGrid {
   }
 };
 
+namespace {
+// Checked before the collision checker and the point grid are built from the points.
+Scenario within_limits(Scenario scenario) {
+  if (scenario.obstacle_points.size() > kMaxObstaclePoints)
+    throw Error("World: scenario '" + scenario.name + "' has " +
+                std::to_string(scenario.obstacle_points.size()) +
+                " obstacle points, more than the limit of " + std::to_string(kMaxObstaclePoints));
+  return scenario;
+}
+}  // namespace
+
 World::World(Scenario scenario, const EnvConfig& config)
-    : scenario_(std::move(scenario)), checker_(scenario_, config.vehicle, config.collision) {
+    : scenario_(within_limits(std::move(scenario))),
+      checker_(scenario_, config.vehicle, config.collision) {
   if (!is_finite(scenario_.start) || !is_finite(scenario_.target))
     throw Error("World: scenario '" + scenario_.name + "' has a non-finite start or target");
+
   // Out-of-bounds box: start, target, every obstacle point and polyline node, grown by the margin.
   bounds_ = {scenario_.start.x, scenario_.start.y, scenario_.start.x, scenario_.start.y};
   grow(bounds_, scenario_.target.x, scenario_.target.y);

@@ -6,16 +6,31 @@
 
 namespace parkbench::detail {
 
+namespace {
+// Even subdivision keeps every gap <= spacing and lands exactly on the next node.
+double segment_steps(Point2 a, Point2 b, double spacing_m) {
+  const double length = std::hypot(b.x - a.x, b.y - a.y);
+  return length <= 0.0 ? 0.0 : std::max(1.0, std::ceil(length / spacing_m - 1e-9));
+}
+}  // namespace
+
+double interpolated_point_count(const Polyline& line, double spacing_m) {
+  if (line.nodes.empty()) return 0.0;
+  double count = 1.0;
+  for (std::size_t i = 1; i < line.nodes.size(); ++i)
+    count += segment_steps(line.nodes[i - 1], line.nodes[i], spacing_m);
+  return count;
+}
+
 void interpolate_polyline(const Polyline& line, double spacing_m, std::vector<Point2>& out) {
   const auto& nodes = line.nodes;
   if (nodes.empty()) return;
   out.push_back(nodes.front());
   for (std::size_t i = 1; i < nodes.size(); ++i) {
     const Point2 a = nodes[i - 1], b = nodes[i];
-    const double length = std::hypot(b.x - a.x, b.y - a.y);
-    if (length <= 0.0) continue;
-    // Even subdivision keeps every gap <= spacing and lands exactly on the next node.
-    const auto steps = static_cast<std::size_t>(std::max(1.0, std::ceil(length / spacing_m - 1e-9)));
+    const double exact_steps = segment_steps(a, b, spacing_m);
+    if (exact_steps == 0.0) continue;
+    const auto steps = static_cast<std::size_t>(exact_steps);
     for (std::size_t k = 1; k < steps; ++k) {
       const double t = static_cast<double>(k) / static_cast<double>(steps);
       out.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});

@@ -14,6 +14,7 @@
 #include "parkbench/footprint.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/io/json_limits.hpp"
+#include "parkbench/limits.hpp"
 
 namespace parkbench {
 namespace {
@@ -178,7 +179,15 @@ Scenario parse_scenario(const std::string& json_text, const std::string& source,
     spdlog::warn("{}: dropped {} obstacle node(s) farther than {} m from start and target", source,
                  scenario.dropped_outliers, config.outlier_radius_m);
 
-  // Points from the uncut polylines, then clearing, as the reference loader does.
+  // Points from the uncut polylines, then clearing, as the reference loader does; counted first,
+  // so that a hostile file (long polylines, a tiny spacing) fails before it allocates.
+  double count = 0.0;
+  for (const Polyline& line : scenario.obstacles)
+    count += detail::interpolated_point_count(line, config.point_spacing_m);
+  if (count > static_cast<double>(kMaxObstaclePoints))
+    objects.fail("the polylines make " + std::to_string(static_cast<long long>(count)) +
+                 " obstacle points at a spacing of " + std::to_string(config.point_spacing_m) +
+                 " m, more than the limit of " + std::to_string(kMaxObstaclePoints));
   for (const Polyline& line : scenario.obstacles)
     detail::interpolate_polyline(line, config.point_spacing_m, scenario.obstacle_points);
   if (config.clear_target_footprint) {

@@ -1,13 +1,21 @@
 #include "parkbench/rl/network_config.hpp"
 
+#include <string>
+
 #include "parkbench/error.hpp"
 
 namespace parkbench::rl {
 
 namespace {
-void require_positive(const char* field, int value) {
+// Sizes past these are typos or hostile files, not networks: a width of 1e9 would allocate
+// terabytes (docs/reliability.md, "Bounded resources").
+constexpr int kMaxWidth = 4096, kMaxTrunkLayers = 64, kMaxActionHeads = 64, kMaxPoints = 4096;
+void require_positive(const char* field, int value, int max = kMaxWidth) {
   if (value <= 0)
     throw Error(detail::field_message("NetworkConfig", field, value, "must be positive"));
+  if (value > max)
+    throw Error(detail::field_message("NetworkConfig", field, value,
+                                      "must be <= " + std::to_string(max)));
 }
 void require_activation(const char* field, Activation a) {
   if (a != Activation::Tanh && a != Activation::ReLU)
@@ -18,18 +26,18 @@ void require_activation(const char* field, Activation a) {
 
 void NetworkConfig::validate() const {
   require_positive("ego_dim", ego_dim);
-  require_positive("max_points", max_points);
+  require_positive("max_points", max_points, kMaxPoints);
   require_positive("point_dim", point_dim);
   require_positive("embed_dim", embed_dim);
   require_positive("num_heads", num_heads);
   require_positive("point_hidden", point_hidden);
   require_positive("ego_hidden", ego_hidden);
   require_positive("trunk_hidden", trunk_hidden);
-  require_positive("action_heads", action_heads);
-  require_positive("action_choices", action_choices);
-  if (trunk_layers < 0)
+  require_positive("action_heads", action_heads, kMaxActionHeads);
+  require_positive("action_choices", action_choices, kMaxActionHeads);
+  if (trunk_layers < 0 || trunk_layers > kMaxTrunkLayers)
     throw Error(detail::field_message("NetworkConfig", "trunk_layers", trunk_layers,
-                                      "must be >= 0"));
+                                      "must be in [0, " + std::to_string(kMaxTrunkLayers) + "]"));
   if (embed_dim % num_heads != 0)
     throw Error(detail::field_message("NetworkConfig", "num_heads", num_heads,
                                       "must divide embed_dim = " + std::to_string(embed_dim)));

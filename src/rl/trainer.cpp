@@ -10,6 +10,13 @@
 
 namespace parkbench::rl {
 
+namespace {
+// Upper bounds that keep a typo (1e9 envs) from allocating until the kernel kills the run: the
+// rollout buffer holds num_envs * n_steps observations (docs/reliability.md).
+constexpr int kMaxEnvs = 4096, kMaxThreads = 256;
+constexpr std::int64_t kMaxRolloutTransitions = 1 << 20;
+}  // namespace
+
 void TrainConfig::validate() const {
   auto fail = [](const char* field, auto value, const char* reason) {
     throw Error(parkbench::detail::field_message("TrainConfig", field, value, reason));
@@ -18,8 +25,13 @@ void TrainConfig::validate() const {
   chunking.validate();
   curriculum.validate();
   ppo.validate();
-  if (num_envs <= 0) fail("num_envs", num_envs, "must be > 0");
-  if (num_threads <= 0) fail("num_threads", num_threads, "must be > 0");
+  if (num_envs <= 0 || num_envs > kMaxEnvs) fail("num_envs", num_envs, "must be in [1, 4096]");
+  if (num_threads <= 0 || num_threads > kMaxThreads)
+    fail("num_threads", num_threads, "must be in [1, 256]");
+  if (static_cast<std::int64_t>(num_envs) * ppo.n_steps > kMaxRolloutTransitions)
+    fail("num_envs", num_envs,
+         ("times ppo.n_steps = " + std::to_string(ppo.n_steps) +
+          " must be <= 1048576 transitions per rollout").c_str());
   if (total_env_steps <= 0) fail("total_env_steps", total_env_steps, "must be > 0");
   if (checkpoint_every < 0) fail("checkpoint_every", checkpoint_every, "must be >= 0");
   if (start_stage < 1 || start_stage > static_cast<int>(curriculum.stages.size()))

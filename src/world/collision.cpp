@@ -16,6 +16,7 @@
 #include <utility>
 
 #include "parkbench/error.hpp"
+#include "parkbench/limits.hpp"
 
 BOOST_GEOMETRY_REGISTER_POINT_2D(parkbench::Point2, double, boost::geometry::cs::cartesian, x, y)
 
@@ -341,10 +342,24 @@ CollisionChecker::CollisionChecker(const Scenario& scenario, const VehicleParams
                                    const CollisionConfig& config)
     : CollisionChecker(scenario.obstacles, scenario.obstacle_points, vehicle, config) {}
 
+namespace {
+// The memory bound of a scene (limits.hpp): checked before the index is built.
+void check_obstacle_count(const std::vector<Polyline>& polylines,
+                          const std::vector<Point2>& points) {
+  std::size_t nodes = 0;
+  for (const Polyline& line : polylines) nodes += line.nodes.size();
+  if (points.size() > kMaxObstaclePoints || nodes > kMaxObstaclePoints)
+    throw Error("CollisionChecker: " + std::to_string(points.size()) + " obstacle points and " +
+                std::to_string(nodes) + " polyline nodes; each may be at most " +
+                std::to_string(kMaxObstaclePoints));
+}
+}  // namespace
+
 CollisionChecker::CollisionChecker(const std::vector<Polyline>& polylines,
                                    const std::vector<Point2>& points, const VehicleParams& vehicle,
                                    const CollisionConfig& config)
-    : impl_(std::make_unique<Impl>(polylines, points, vehicle, config)) {}
+    : impl_((check_obstacle_count(polylines, points),
+             std::make_unique<Impl>(polylines, points, vehicle, config))) {}
 
 CollisionChecker::~CollisionChecker() = default;
 CollisionChecker::CollisionChecker(CollisionChecker&&) noexcept = default;

@@ -13,6 +13,9 @@ namespace parkbench::detail {
 //! Points along a polyline at most `spacing_m` apart: both end nodes included, every node
 //! included exactly once, zero-length segments skipped. Appends to `out`.
 void interpolate_polyline(const Polyline& line, double spacing_m, std::vector<Point2>& out);
+//! How many points interpolate_polyline appends, without making them (a double: a hostile
+//! polyline may ask for more than any integer type counts).
+double interpolated_point_count(const Polyline& line, double spacing_m);
 
 //! A convex polygon (counter-clockwise) grown outward by `margin_m` along its edge normals.
 class ConvexRegion {
