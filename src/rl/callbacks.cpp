@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <vector>
 
 #include "parkbench/error.hpp"
+#include "parkbench/io/atomic_file.hpp"
 
 namespace parkbench::rl {
 
@@ -77,13 +79,40 @@ ProgressCsv::ProgressCsv(const std::filesystem::path& file) : file_(file) {
 }
 
 bool ProgressCsv::on_update(Trainer&, const TrainProgress& progress) {
+  if (first_) {
+    first_ = false;
+    drop_rows_from(progress.update);
+  }
   out_ << progress_csv_row(progress) << '\n' << std::flush;
   return false;
+}
+
+void ProgressCsv::drop_rows_from(std::int64_t update) {
+  const std::string text = io::read_file(file_);
+  std::string kept;
+  std::size_t begin = 0;
+  for (std::size_t end; (end = text.find('\n', begin)) != std::string::npos; begin = end + 1) {
+    const std::string line = text.substr(begin, end - begin + 1);
+    // The header and rows of earlier updates stay; a row that does not start with a number
+    // (a cut one glued to the next) goes.
+    char* stop = nullptr;
+    const long long row_update = std::strtoll(line.c_str(), &stop, 10);
+    if (begin == 0 || (stop != line.c_str() && *stop == ',' && row_update < update)) kept += line;
+  }
+  if (kept == text) return;
+  out_.close();
+  io::write_file_atomically(file_, kept.empty() ? progress_csv_header() + "\n" : kept);
+  out_.open(file_, std::ios::app);
+  if (!out_) throw Error(file_.string() + ": cannot open the progress CSV for writing");
 }
 
 SaveCheckpoints::SaveCheckpoints(std::filesystem::path run_dir, std::string config_json, int keep)
     : run_dir_(std::move(run_dir)), config_json_(std::move(config_json)), keep_(keep) {
   std::filesystem::create_directories(run_dir_ / "checkpoints");
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(run_dir_ / "checkpoints", ec))
+    if (entry.path().filename().string().find(".pbck.tmp.") != std::string::npos)
+      std::filesystem::remove(entry.path(), ec);  // best effort, as the pruning below
 }
 
 void SaveCheckpoints::on_checkpoint(Trainer& trainer) {

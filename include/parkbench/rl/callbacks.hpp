@@ -35,20 +35,27 @@ private:
 };
 
 //! Appends one row per update to a CSV file (header written when the file is new or empty), so
-//! that a resumed run continues the same file. Throws parkbench::Error if it cannot be opened.
+//! that a resumed run continues the same file. A run killed after its last checkpoint logged
+//! updates that the resumed run does again, and maybe half a row: at its first update the file
+//! is cut back (atomically) to the complete rows before that update. Throws parkbench::Error if
+//! the file cannot be opened.
 class ProgressCsv : public TrainCallback {
 public:
   explicit ProgressCsv(const std::filesystem::path& file);
   bool on_update(Trainer&, const TrainProgress& progress) override;
 
 private:
+  void drop_rows_from(std::int64_t update);
+
   std::filesystem::path file_;
   std::ofstream out_;
+  bool first_ {true};
 };
 
 //! Saves trainer.checkpoint() atomically to RUN_DIR/checkpoints/update_N.pbck at every boundary
 //! and when training stops, keeping the newest `keep` files (0 = all); on train end also exports
-//! the policy to RUN_DIR/policy.pbck.
+//! the policy to RUN_DIR/policy.pbck. On construction it deletes the temp files a killed writer
+//! left in RUN_DIR/checkpoints (update_N.pbck.tmp.PID: never a checkpoint, but they pile up).
 class SaveCheckpoints : public TrainCallback {
 public:
   SaveCheckpoints(std::filesystem::path run_dir, std::string config_json = "", int keep = 3);
