@@ -207,11 +207,16 @@ int run(int argc, char** argv) {
     const std::vector<std::string> names = split(*only, ',');
     const std::set<std::string> wanted(names.begin(), names.end());
     std::vector<parkbench::Scenario> kept;
-    for (auto& s : scenarios)
+    std::set<std::string> missing = wanted;
+    for (auto& s : scenarios) {
+      missing.erase(s.name);
       if (wanted.count(s.name)) kept.push_back(std::move(s));
-    if (kept.size() != wanted.size())
-      throw parkbench::Error("--only: " + std::to_string(wanted.size() - kept.size()) +
-                             " of the names are not scenarios of " + dir.string());
+    }
+    if (!missing.empty()) {
+      std::string list;
+      for (const std::string& name : missing) list += (list.empty() ? "" : ", ") + name;
+      throw parkbench::Error("--only: not scenarios of " + dir.string() + ": " + list);
+    }
     scenarios = std::move(kept);
   }
   if (const auto stage_text = args.get("spawn-stage")) {

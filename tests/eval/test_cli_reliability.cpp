@@ -1,0 +1,167 @@
+// parkbench_eval on degenerate input, as a new user would try it (issue 17): start == target with
+// the goal-shot presets, a scenario of 100,000 nested arrays, and --planner rl without --policy
+// from an installed, then moved, executable (and from a lone copy that has no policy near it).
+// Skipped when the tool has not been built.
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "parkbench/io/atomic_file.hpp"
+#include "parkbench/scenario_io.hpp"
+#include "test_support.hpp"
+
+using namespace parkbench;
+namespace fs = std::filesystem;
+
+namespace {
+struct Run {
+  int code;  // the exit code, or -1 when killed by a signal
+  std::string output;
+};
+//! Runs `command` in `dir` with stdout and stderr captured.
+Run run_in(const fs::path& dir, const std::string& command) {
+  const fs::path log = dir / "command.log";
+  const std::string line = "cd '" + dir.string() + "' && " + command + " > '" + log.string() +
+                           "' 2>&1";
+  const int status = std::system(line.c_str());
+  Run result {WIFEXITED(status) ? WEXITSTATUS(status) : -1, io::read_file(log)};
+  fs::remove(log);
+  return result;
+}
+struct TempDir {
+  fs::path path = fs::temp_directory_path() /
+                  ("parkbench_test_cli_reliability_" + std::to_string(::getpid()));
+  TempDir() { fs::create_directories(path); }
+  ~TempDir() { fs::remove_all(path); }
+};
+const fs::path kEval = test::bin_dir() / "parkbench_eval";
+const fs::path kRepo = test::bundled_dir().parent_path();
+}  // namespace
+
+TEST_CASE("parkbench_eval: start == target with every rl preset", "[cli][rl_planner]") {
+  if (!fs::exists(kEval)) {
+    WARN("parkbench_eval not built; skipping");
+    return;
+  }
+  // Regression: shielded_shot and retry died with SIGSEGV here (the goal shot's empty word).
+  TempDir dir;
+  fs::create_directories(dir.path / "scenes");
+  Scenario s = load_scenario(test::bundled_dir() / "perpendicular_slot.json");
+  s.start = s.target;
+  save_scenario(s, dir.path / "scenes" / "at_target.json");
+  for (const char* preset : {"greedy", "shielded", "shielded_shot", "retry"}) {
+    INFO("preset " << preset);
+    const Run r = run_in(kRepo, "'" + kEval.string() + "' --planner rl --preset " + preset +
+                                    " --scenarios '" + (dir.path / "scenes").string() + "'");
+    INFO(r.output);
+    CHECK(r.code == 0);
+    CHECK(r.output.find("failed cases (0)") != std::string::npos);
+  }
+}
+
+TEST_CASE("parkbench_eval: 100,000 nested arrays are a clear error for every planner", "[cli]") {
+  if (!fs::exists(kEval)) {
+    WARN("parkbench_eval not built; skipping");
+    return;
+  }
+  TempDir dir;
+  fs::create_directories(dir.path / "scenes");
+  std::ofstream(dir.path / "scenes" / "deep.json")
+      << std::string(100000, '[') << std::string(100000, ']');
+  for (const char* planner : {"hybrid_astar", "rl"}) {
+    INFO("planner " << planner);
+    const Run r = run_in(kRepo, "'" + kEval.string() + "' --planner " + planner +
+                                    " --scenarios '" + (dir.path / "scenes").string() + "'");
+    INFO(r.output);
+    CHECK(r.code == 1);
+    CHECK(r.output.find("deep.json: JSON nests arrays/objects deeper than 64") !=
+          std::string::npos);
+  }
+}
+
+TEST_CASE("parkbench_eval finds the shipped policy when installed and moved, names where it looked",
+          "[cli][install]") {
+  if (!fs::exists(kEval)) {
+    WARN("parkbench_eval not built; skipping");
+    return;
+  }
+  TempDir dir;
+  // cmake --install, then move the whole prefix: the lookup must not depend on the prefix the
+  // build was configured with, nor on the working directory (here: one without models/).
+  const fs::path prefix = dir.path / "prefix", moved = dir.path / "moved";
+  const Run install = run_in(dir.path, "'" PARKBENCH_TEST_CMAKE "' --install '" PARKBENCH_TEST_BUILD_DIR
+                                       "' --prefix '" + prefix.string() + "'");
+  INFO(install.output);
+  REQUIRE(install.code == 0);
+  REQUIRE(fs::is_regular_file(prefix / "share/parkbench/models/ppo_cl_chunk_demo/policy.pbck"));
+  fs::rename(prefix, moved);
+  fs::create_directories(dir.path / "work");
+  const Run found = run_in(dir.path / "work", "'" + (moved / "bin/parkbench_eval").string() +
+                                                  "' --planner rl --scenarios '" +
+                                                  test::bundled_dir().string() +
+                                                  "' --only perpendicular_slot");
+  INFO(found.output);
+  CHECK(found.code == 0);
+  CHECK(found.output.find((moved / "share/parkbench/models/ppo_cl_chunk_demo/policy.pbck")
+                              .string()) != std::string::npos);
+
+  // A lone copy of the executable with no policy anywhere near: exit 1, every place named.
+  fs::create_directories(dir.path / "lone/bin");
+  fs::copy_file(kEval, dir.path / "lone/bin/parkbench_eval");
+  const Run lost = run_in(dir.path / "work", "'" + (dir.path / "lone/bin/parkbench_eval").string() +
+                                                 "' --planner rl --scenarios '" +
+                                                 test::bundled_dir().string() + "'");
+  INFO(lost.output);
+  CHECK(lost.code == 1);
+  CHECK(lost.output.find("no --policy given") != std::string::npos);
+  CHECK(lost.output.find("\n  models/ppo_cl_chunk_demo/policy.pbck") != std::string::npos);
+  CHECK(lost.output.find((dir.path / "lone/share/parkbench/models/ppo_cl_chunk_demo/policy.pbck")
+                             .string()) != std::string::npos);
+  CHECK(lost.output.find("share/parkbench/models/ppo_cl_chunk_demo/policy.pbck\n") !=
+        std::string::npos);
+}
+
+TEST_CASE("parkbench_eval: bad flags exit 1 with an error naming the flag", "[cli]") {
+  if (!fs::exists(kEval)) {
+    WARN("parkbench_eval not built; skipping");
+    return;
+  }
+  TempDir dir;
+  std::ofstream(dir.path / "not_json.json") << "{\"xy_resolution_m\": ";
+  const std::string scenes = " --scenarios '" + test::bundled_dir().string() + "'";
+  const struct {
+    std::string flags, message;
+  } cases[] = {
+      {"--no-such-flag 1", "--no-such-flag"},
+      {"--threads x", "--threads"},
+      {"--threads 0", "threads"},
+      {"--time-budget -1", "time_budget_s"},
+      {"--planner nope", "nope"},
+      {"--preset nope", "nope"},
+      {"--set xy_resolution_m", "is not KEY=VALUE"},
+      {"--set xy_resolution_m=-1", "xy_resolution_m"},
+      {"--set " + std::string(200, '[') + "=1", "unknown key"},
+      {"--set a=" + std::string(100, '['), "deeper than 64"},
+      {"--config /nonexistent/c.json", "/nonexistent/c.json"},
+      {"--config '" + (dir.path / "not_json.json").string() + "'", "malformed JSON"},
+      {"--planner rl --policy /nonexistent/p.pbck", "/nonexistent/p.pbck"},
+      {"--planner rl --policy '" + (dir.path / "not_json.json").string() + "'", "not_json.json"},
+      {"--only no_such_scene", "no_such_scene"},
+      {"--repeat 0", "--repeat"},
+      {"--perturb-start 0.3", "--perturb-start"},
+      {"--spawn-stage 9", "spawn"},
+  };
+  for (const auto& c : cases) {
+    INFO("flags: " << c.flags);
+    const Run r = run_in(kRepo, "'" + kEval.string() + "'" + scenes + " " + c.flags);
+    INFO(r.output);
+    CHECK(r.code == 1);
+    CHECK(r.output.find("error: ") != std::string::npos);
+    CHECK(r.output.find(c.message) != std::string::npos);
+  }
+}
