@@ -12,6 +12,8 @@
 #include <unistd.h>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "fuzz_support.hpp"
 #include "parkbench/detail/polyline_ops.hpp"
 #include "parkbench/error.hpp"
@@ -66,11 +68,12 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   for (const PlannerEntry& e : planner_entries()) {
     if (e.name == "rl") {
       for (const std::string& preset : RlPlannerConfig::preset_names())
-        g_planners.push_back({"rl/" + preset, make_planner("rl", {{"policy", policy},
-                                                                  {"preset", preset},
-                                                                  {"max_steps", 80}})});
+        g_planners.push_back(
+            {"rl/" + preset, make_planner("rl", nlohmann::json {{"policy", policy},
+                                                                {"preset", preset},
+                                                                {"max_steps", 80}})});
     } else if (e.name == "primitive_astar") {
-      g_planners.push_back({e.name, make_planner(e.name, {{"max_expansions", 3000}})});
+      g_planners.push_back({e.name, make_planner(e.name, nlohmann::json {{"max_expansions", 3000}})});
     } else {
       g_planners.push_back({e.name, make_planner(e.name, nlohmann::json::object())});
     }

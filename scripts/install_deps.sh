@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages parkbench builds with. Does nothing when they are all present.
 set -euo pipefail
+# clang-14 + libclang-rt-14-dev: the libFuzzer targets of fuzz/ (scripts/fuzz.sh).
 packages=(build-essential cmake libeigen3-dev libboost-dev nlohmann-json3-dev catch2
-          libspdlog-dev libbenchmark-dev)
+          libspdlog-dev libbenchmark-dev clang-14 libclang-rt-14-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -92,7 +92,7 @@ void ConfigReader::finish() const {
 }
 
 nlohmann::json read_json_file(const std::filesystem::path& file) {
-  return io::parse_json(io::read_file(file), file.string());
+  return io::parse_json(io::read_file(file, io::kMaxJsonBytes), file.string());
 }
 
 Error file_error(const std::filesystem::path& file, const Error& inner) {

@@ -77,7 +77,7 @@ void save_report_csv(const EvalReport& report, const std::filesystem::path& file
 
 EvalReport load_report_summary(const std::filesystem::path& file) {
   const std::string where = file.string();
-  const json j = io::parse_json(io::read_file(file), where);
+  const json j = io::parse_json(io::read_file(file, io::kMaxJsonBytes), where);
   auto number = [&](const char* key) {
     if (!j.contains(key) || !j[key].is_number() || !std::isfinite(j[key].get<double>()))
       throw Error(where + ": '" + key + "' is missing or not a finite number");

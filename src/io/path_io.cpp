@@ -65,7 +65,7 @@ std::vector<PathPoint> parse_path(const std::string& json_text, const std::strin
 }
 
 std::vector<PathPoint> load_path(const std::filesystem::path& file) {
-  return parse_path(read_file(file), file.string());
+  return parse_path(read_file(file, kMaxJsonBytes), file.string());
 }
 
 void save_path(const std::vector<PathPoint>& path, const std::filesystem::path& file) {

@@ -208,7 +208,7 @@ Scenario parse_scenario(const std::string& json_text, const std::string& source,
 Scenario load_scenario(const std::filesystem::path& file, const LoaderConfig& config) {
   if (!std::filesystem::is_regular_file(file))
     throw Error(file.string() + ": no such scenario file");
-  return parse_scenario(io::read_file(file), file.string(), config);
+  return parse_scenario(io::read_file(file, io::kMaxJsonBytes), file.string(), config);
 }
 
 std::vector<Scenario> load_scenario_dir(const std::filesystem::path& dir,

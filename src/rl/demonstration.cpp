@@ -30,7 +30,7 @@ void save_demonstrations(const std::vector<Demonstration>& demos,
 
 std::vector<Demonstration> load_demonstrations(const std::filesystem::path& file) {
   const std::string where = file.string();
-  const json j = io::parse_json(io::read_file(file), where);
+  const json j = io::parse_json(io::read_file(file, io::kMaxJsonBytes), where);
   if (!j.is_object() || j.value("format", "") != "parkbench-demonstrations")
     throw Error(where + ": not a demonstrations file (no \"format\": \"parkbench-demonstrations\")");
   if (j.value("version", 0) != 1)

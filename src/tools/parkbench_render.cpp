@@ -35,7 +35,7 @@ double finite_number(const json& value, const std::string& where) {
 }
 
 std::vector<render::WeightedPoint> load_weights(const std::string& file, const Scenario& scenario) {
-  const json document = parkbench::io::parse_json(parkbench::io::read_file(file), file);
+  const json document = parkbench::io::parse_json(parkbench::io::read_file(file, parkbench::io::kMaxJsonBytes), file);
   std::vector<render::WeightedPoint> out;
   if (document.is_object() && document.contains("weights")) {
     const json& weights = document["weights"];

@@ -14,7 +14,8 @@ namespace parkbench::io {
 //! Deepest nesting of arrays and objects accepted. ParkBench scenes nest 9 deep, configs and
 //! checkpoints' embedded configs 4.
 inline constexpr int kMaxJsonDepth = 64;
-//! Largest JSON text accepted [bytes]. The parsed document takes up to ~17x the text (measured:
+//! Largest JSON text accepted [bytes]; the JSON readers also pass it to read_file(), so a larger
+//! file is refused before it is read. The parsed document takes up to ~18x the text (measured:
 //! docs/reliability.md), so this bounds one parse at ~0.6 GB; real scenes are < 0.25 MB.
 inline constexpr std::size_t kMaxJsonBytes = std::size_t {32} << 20;
 
