@@ -4,7 +4,7 @@
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "PARKBENCH_FUZZ needs clang (libFuzzer), e.g. -DCMAKE_CXX_COMPILER=clang++-14")
 endif()
-foreach(name scenario config checkpoint path planners)
+foreach(name scenario tpcap config checkpoint path planners)
   add_executable(fuzz_${name} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${name}.cpp)
   target_link_libraries(fuzz_${name} PRIVATE parkbench::parkbench spdlog::spdlog parkbench_warnings)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
@@ -15,7 +15,9 @@ endforeach()
 set(seeds ${CMAKE_CURRENT_BINARY_DIR}/seeds)
 file(REMOVE_RECURSE ${seeds})
 file(GLOB scenario_seeds ${PROJECT_SOURCE_DIR}/scenarios/*.json)
-file(GLOB_RECURSE config_seeds ${PROJECT_SOURCE_DIR}/models/*.json ${PROJECT_SOURCE_DIR}/examples/*.json)
+# TPCAP seeds: the loader's own test writes cases in the released layout; here two written ones
+# (the competition's CSVs may not be redistributed).
+file(GLOB_RECURSE config_seeds ${PROJECT_SOURCE_DIR}/models/*.json ${PROJECT_SOURCE_DIR}/configs/*.json)
 list(FILTER config_seeds EXCLUDE REGEX "demonstrations\\.json$")
 file(GLOB checkpoint_seeds ${PROJECT_SOURCE_DIR}/models/*/policy.pbck
      ${PROJECT_SOURCE_DIR}/models/*/bc_policy.pbck ${PROJECT_SOURCE_DIR}/models/ablations/*/*.pbck)
@@ -33,4 +35,7 @@ file(WRITE ${seeds}/path/seed_0.json
      "{\"path\": [{\"x\": 1.0, \"y\": 2.0, \"heading\": 0.5, \"steer\": 0.1, \"direction\": 1},\n"
      "          {\"x\": 0.9, \"y\": 2.0, \"heading\": 0.5, \"direction\": -1}]}\n")
 file(WRITE ${seeds}/path/seed_1.json "{\"path\": [{\"x\": 0, \"y\": 0, \"heading\": 0}]}\n")
+file(WRITE ${seeds}/tpcap/seed_0.csv
+     "1.5,-2.0,0.1,10.0,3.0,3.2,2,4,3,0,5,2,5,2,8,0,8,8,9,12,9,10,12\r\n")
+file(WRITE ${seeds}/tpcap/seed_1.csv "0\n0\n0\n9\n1\n-3\n1\n3\n4\n4\n6\n4\n5\n6\n")
 file(MAKE_DIRECTORY ${seeds}/planners)

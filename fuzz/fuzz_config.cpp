@@ -1,7 +1,9 @@
-// Planner, environment and training config JSON: every config struct reads the same input
-// (from_json, then validate()), and the registry builds its planners from it.
+// Planner, environment, training, generator and suite config JSON: every config struct reads the
+// same input (from_json, then validate()), the registry builds its planners from it, and it is
+// parsed as an evaluation suite file.
 #include "fuzz_support.hpp"
 #include "parkbench/error.hpp"
+#include "parkbench/eval/suite.hpp"
 #include "parkbench/io/config_json.hpp"
 #include "parkbench/io/json_limits.hpp"
 #include "parkbench/planners/planner_registry.hpp"
@@ -45,6 +47,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     from_json(j, c);
     c.policy = "(fuzz)";  // a file is not read here: fuzz_checkpoint covers those
     c.validate();
+  } catch (const Error&) {
+  }
+  try {
+    (void)eval::parse_suite(j, "fuzz.json");
   } catch (const Error&) {
   }
   for (const char* planner : {"hybrid_astar", "primitive_astar"}) {

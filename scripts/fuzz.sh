@@ -8,7 +8,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-30}
 build=${PARKBENCH_FUZZ_BUILD_DIR:-build-fuzz}
-names=${PARKBENCH_FUZZERS:-scenario config checkpoint path planners}
+names=${PARKBENCH_FUZZERS:-scenario tpcap config checkpoint path planners}
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 \
   -DPARKBENCH_FUZZ=ON -DPARKBENCH_BUILD_TESTS=OFF \
   -DPARKBENCH_BUILD_EXAMPLES=OFF -DPARKBENCH_BUILD_TOOLS=OFF -DPARKBENCH_WERROR=OFF \

@@ -6,6 +6,7 @@ add_library(parkbench_test_main STATIC main.cpp)
 target_link_libraries(parkbench_test_main PUBLIC Catch2::Catch2 PRIVATE parkbench_warnings)
 target_compile_definitions(parkbench_test_main PUBLIC
   PARKBENCH_TEST_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared/parkbench/rear_in"
+  PARKBENCH_TEST_TPCAP_DIR="${PROJECT_SOURCE_DIR}/../shared/tpcap"
   PARKBENCH_TEST_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios"
   PARKBENCH_TEST_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
   PARKBENCH_TEST_BUILD_DIR="${PROJECT_BINARY_DIR}" PARKBENCH_TEST_CMAKE="${CMAKE_COMMAND}")
@@ -13,7 +14,7 @@ target_include_directories(parkbench_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 
 # tests/MODULE/test_NAME.cpp becomes the executable test_NAME, linked to parkbench_MODULE_lib only,
 # so that a test builds without the modules it does not use.
-foreach(module world io env rl planners render config eval)
+foreach(module world io env rl planners render config eval generator suite)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/test_*.cpp)
   foreach(source ${test_sources})
     get_filename_component(name ${source} NAME_WE)

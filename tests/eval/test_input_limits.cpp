@@ -92,6 +92,11 @@ TEST_CASE("Oversized input files are refused before they are read", "[input_limi
                       Catch::Contains("huge.json") && Catch::Contains("larger than the limit"));
   CHECK_THROWS_WITH(rl::load_checkpoint(huge), Catch::Contains("larger than the limit"));
   CHECK_THROWS_WITH(io::load_path(huge), Catch::Contains("larger than the limit"));
+  const fs::path huge_csv = dir.path / "huge.csv";  // a TPCAP case
+  std::ofstream(huge_csv).put(' ');
+  fs::resize_file(huge_csv, std::uintmax_t {1} << 30);
+  CHECK_THROWS_WITH(load_scenario(huge_csv),
+                    Catch::Contains("huge.csv") && Catch::Contains("larger than the limit"));
   // A stream without a size up front (a character device) is cut off at the limit while read.
   CHECK_THROWS_WITH(io::read_file("/dev/zero", 1 << 20), Catch::Contains("larger than"));
   // JSON text is capped lower than files: the parsed document takes ~17x the text.
