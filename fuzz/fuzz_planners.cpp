@@ -5,6 +5,7 @@
 // (eval::evaluate_case: reaches the target and no path pose collides with any obstacle).
 #include <fuzzer/FuzzedDataProvider.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
@@ -48,8 +49,9 @@ std::string policy_file() {
   c.num_envs = 1;
   c.num_threads = 1;
   rl::Trainer trainer(c, make_worlds({open_scene()}, c.env));
-  const std::filesystem::path file = std::filesystem::temp_directory_path() /
-                                     ("parkbench_fuzz_policy_" + std::to_string(::getpid()) + ".pbck");
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() /
+      ("parkbench_fuzz_policy_" + std::to_string(::getpid()) + ".pbck");
   rl::save_checkpoint(file, trainer.export_policy());
   return file.string();
 }
@@ -72,10 +74,16 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
             {"rl/" + preset, make_planner("rl", nlohmann::json {{"policy", policy},
                                                                 {"preset", preset},
                                                                 {"max_steps", 80}})});
-    } else if (e.name == "primitive_astar") {
-      g_planners.push_back({e.name, make_planner(e.name, nlohmann::json {{"max_expansions", 3000}})});
     } else {
-      g_planners.push_back({e.name, make_planner(e.name, nlohmann::json::object())});
+      // An expansion budget where the planner has one (Hybrid A*, primitive A*); else its
+      // defaults, bounded by the time budget.
+      std::unique_ptr<Planner> planner;
+      try {
+        planner = make_planner(e.name, nlohmann::json {{"max_expansions", 3000}});
+      } catch (const Error&) {
+        planner = make_planner(e.name, nlohmann::json::object());
+      }
+      g_planners.push_back({e.name, std::move(planner)});
     }
   }
   std::filesystem::remove(policy);  // the planners hold the loaded policy
@@ -130,7 +138,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const CollisionChecker all(s, criteria.vehicle, criteria.collision);
     const eval::CaseMetrics m = eval::evaluate_case(s, r, r.time_s, all, criteria);
     if (!m.success) {
-      std::fprintf(stderr, "%s reported success, the evaluation says: reached %d, collision-free %d\n",
+      std::fprintf(stderr,
+                   "%s reported success, the evaluation says: reached %d, collision-free %d\n",
                    entry.label.c_str(), m.reached ? 1 : 0, m.collision_free ? 1 : 0);
       std::abort();
     }
