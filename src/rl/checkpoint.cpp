@@ -255,6 +255,14 @@ Checkpoint deserialize_checkpoint(std::string_view bytes, const std::string& con
   Reader reader {meta, context};
   visit_env(reader, c.env);
   visit_chunking(reader, c.chunking);
+  // The checksum proves only that the file is what its writer wrote: a hand-made or foreign file
+  // may carry any values, so they are validated as a config file's would be.
+  try {
+    c.env.validate();
+    c.chunking.validate();
+  } catch (const Error& e) {
+    throw Error(context + ": " + std::string(e.what()).substr(12));
+  }
   visit_state(reader, c.trainer, c.curriculum);
   c.network = std::move(section("network"));
   c.network_config = read_network_config(c.network, context + " (network)");

@@ -200,3 +200,19 @@ TEST_CASE("A checkpoint from before point selection and charge_remaining_time lo
   CHECK(back.env.observation.selection == PointSelection::Sectors);
   CHECK(back.env.reward.charge_remaining_time);
 }
+
+TEST_CASE("A checkpoint whose checksum holds but whose values are invalid is refused",
+          "[checkpoint]") {
+  // A hand-made or foreign file passes the checksum with any values (issue 17): validated like a
+  // config file, the error names the file and the field.
+  const TrainConfig config = small_config();
+  Trainer trainer(config, worlds(config));
+  Checkpoint bad = trainer.checkpoint();
+  bad.env.vehicle.wheelbase = -1.0;
+  REQUIRE_THROWS_WITH(deserialize_checkpoint(serialize_checkpoint(bad), "bad.pbck"),
+                      Catch::Contains("bad.pbck") && Catch::Contains("wheelbase"));
+  bad = trainer.checkpoint();
+  bad.chunking.horizon = 0;
+  REQUIRE_THROWS_WITH(deserialize_checkpoint(serialize_checkpoint(bad), "bad.pbck"),
+                      Catch::Contains("bad.pbck") && Catch::Contains("horizon"));
+}
