@@ -35,7 +35,7 @@ Scenario long_scene(double span_m) {
 }
 }  // namespace
 
-TEST_CASE("A scene spanning 10 km loads and simulates; 10 km x 10 km is refused clearly",
+TEST_CASE("A scene spanning 10 km loads and simulates, 10 km x 10 km is refused clearly",
           "[resource_limits]") {
   const Scenario s = parse_scenario(scenario_to_json(long_scene(10'000.0)), "long.json");
   CHECK(s.obstacle_points.size() > 100'000);  // 0.1 m apart over 10 km
