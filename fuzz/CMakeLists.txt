@@ -4,9 +4,16 @@
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "PARKBENCH_FUZZ needs clang (libFuzzer), e.g. -DCMAKE_CXX_COMPILER=clang++-14")
 endif()
+# Each links only the modules it needs, so that the file-format fuzzers build quickly.
+set(fuzz_scenario_libs parkbench_env_lib parkbench_io_lib)
+set(fuzz_tpcap_libs parkbench_env_lib parkbench_io_lib)
+set(fuzz_path_libs parkbench_io_lib)
+set(fuzz_config_libs parkbench::parkbench)
+set(fuzz_checkpoint_libs parkbench_planners_lib parkbench_rl_lib)
+set(fuzz_planners_libs parkbench::parkbench)
 foreach(name scenario tpcap config checkpoint path planners)
   add_executable(fuzz_${name} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${name}.cpp)
-  target_link_libraries(fuzz_${name} PRIVATE parkbench::parkbench spdlog::spdlog parkbench_warnings)
+  target_link_libraries(fuzz_${name} PRIVATE ${fuzz_${name}_libs} spdlog::spdlog parkbench_warnings)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
 endforeach()
 
