@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages parkbench builds with. Does nothing when they are all present.
 set -euo pipefail
+# clang-14 + libclang-rt-14-dev: the libFuzzer targets of fuzz/ (scripts/fuzz.sh).
 packages=(build-essential cmake libeigen3-dev libboost-dev nlohmann-json3-dev catch2
-          libspdlog-dev libbenchmark-dev
+          libspdlog-dev libbenchmark-dev ccache
           pybind11-dev python3-dev python3-numpy python3-pytest  # the Python bindings
+          clang-14 libclang-rt-14-dev  # the libFuzzer fuzzers (fuzz/, scripts/fuzz.sh)
           libompl-dev)  # optional: the ompl_* planners (PARKBENCH_WITH_OMPL)
 missing=()
 for p in "${packages[@]}"; do

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The test command of the README: installs dependencies, builds everything, runs all tests.
 # PARKBENCH_BUILD_DIR (default build) and PARKBENCH_CMAKE_ARGS tune it; CI also uses it for the
-# sanitizer run.
+# sanitizer run. The tests are switched on whatever the build folder's cache says (scripts/run.sh
+# configures the same build/ without them), and finding no test is a failure, not a pass.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install_deps.sh
@@ -9,6 +10,10 @@ build=${PARKBENCH_BUILD_DIR:-build}
 # The Python bindings and their tests are on unless the caller passes its own CMake arguments
 # (as the sanitizer run does: an ASan-built extension does not load into a plain python3).
 cmake_args=${PARKBENCH_CMAKE_ARGS--DPARKBENCH_PYTHON=ON}
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=${PARKBENCH_BUILD_TYPE:-Release} $cmake_args
+# ccache only shortens rebuilds (CI's sanitizer pass, a second run); results are the same without.
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=${PARKBENCH_BUILD_TYPE:-Release} $cmake_args \
+  -DPARKBENCH_BUILD_TESTS=ON "${launcher[@]}"
 cmake --build "$build" -j "$(nproc)"
-ctest --test-dir "$build" --output-on-failure -j "$(nproc)" ${PARKBENCH_CTEST_ARGS:-}
+ctest --test-dir "$build" --output-on-failure --no-tests=error -j "$(nproc)" ${PARKBENCH_CTEST_ARGS:-}

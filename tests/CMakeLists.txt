@@ -8,7 +8,8 @@ target_compile_definitions(parkbench_test_main PUBLIC
   PARKBENCH_TEST_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared/parkbench/rear_in"
   PARKBENCH_TEST_TPCAP_DIR="${PROJECT_SOURCE_DIR}/../shared/tpcap"
   PARKBENCH_TEST_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios"
-  PARKBENCH_TEST_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
+  PARKBENCH_TEST_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
+  PARKBENCH_TEST_BUILD_DIR="${PROJECT_BINARY_DIR}" PARKBENCH_TEST_CMAKE="${CMAKE_COMMAND}")
 target_include_directories(parkbench_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 # All tests/MODULE/test_*.cpp of a module form one executable, test_MODULE, linked to

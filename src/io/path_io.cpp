@@ -6,6 +6,7 @@
 
 #include "parkbench/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
+#include "parkbench/io/json_limits.hpp"
 
 namespace parkbench::io {
 namespace {
@@ -38,12 +39,7 @@ std::string path_to_json(const std::vector<PathPoint>& path) {
 }
 
 std::vector<PathPoint> parse_path(const std::string& json_text, const std::string& source) {
-  json document;
-  try {
-    document = json::parse(json_text);
-  } catch (const json::exception& e) {
-    throw Error(source + ": malformed JSON: " + e.what());
-  }
+  const json document = parse_json(json_text, source);
   if (!document.is_object() || !document.contains("path"))
     throw Error(source + ": expected an object with key 'path'");
   const json& points = document["path"];
@@ -69,7 +65,7 @@ std::vector<PathPoint> parse_path(const std::string& json_text, const std::strin
 }
 
 std::vector<PathPoint> load_path(const std::filesystem::path& file) {
-  return parse_path(read_file(file), file.string());
+  return parse_path(read_file(file, kMaxJsonBytes), file.string());
 }
 
 void save_path(const std::vector<PathPoint>& path, const std::filesystem::path& file) {

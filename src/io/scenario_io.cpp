@@ -14,7 +14,9 @@
 #include "parkbench/error.hpp"
 #include "parkbench/footprint.hpp"
 #include "parkbench/io/atomic_file.hpp"
+#include "parkbench/io/json_limits.hpp"
 #include "parkbench/io/tpcap_io.hpp"
+#include "parkbench/limits.hpp"
 
 namespace parkbench {
 namespace {
@@ -122,14 +124,7 @@ void LoaderConfig::validate() const {
 Scenario parse_scenario(const std::string& json_text, const std::string& source,
                         const LoaderConfig& config) {
   config.validate();
-  json document;
-  try {
-    document = json::parse(json_text);
-  } catch (const json::parse_error& e) {
-    throw Error(source + ": malformed JSON at byte " + std::to_string(e.byte) + ": " + e.what());
-  } catch (const json::exception& e) {  // e.g. a number literal that overflows a double
-    throw Error(source + ": malformed JSON: " + e.what());
-  }
+  const json document = io::parse_json(json_text, source);
   const Node root {document, "", source};
   const Node frame = root.child("Frames").child("0");
   const Node request = frame.child("PlanningRequest");
@@ -195,6 +190,16 @@ Scenario parse_scenario(const std::string& json_text, const std::string& source,
 
 namespace detail {
 std::size_t interpolate_and_clear(Scenario& scenario, const LoaderConfig& config) {
+  // Counted first, so that a hostile file (long polylines, a tiny spacing) fails before it
+  // allocates (limits.hpp).
+  double count = 0.0;
+  for (const Polyline& line : scenario.obstacles)
+    count += interpolated_point_count(line, config.point_spacing_m);
+  if (count > static_cast<double>(kMaxObstaclePoints))
+    throw Error((scenario.source_path.empty() ? scenario.name : scenario.source_path) +
+                ": the polylines make " + std::to_string(static_cast<long long>(count)) +
+                " obstacle points at a spacing of " + std::to_string(config.point_spacing_m) +
+                " m, more than the limit of " + std::to_string(kMaxObstaclePoints));
   // Points from the uncut polylines, then clearing, as the reference loader does.
   for (const Polyline& line : scenario.obstacles)
     interpolate_polyline(line, config.point_spacing_m, scenario.obstacle_points);
@@ -222,7 +227,7 @@ Scenario load_scenario(const std::filesystem::path& file, const LoaderConfig& co
   if (!std::filesystem::is_regular_file(file))
     throw Error(file.string() + ": no such scenario file");
   if (is_tpcap_file(file)) return io::load_tpcap(file, config);
-  return parse_scenario(io::read_file(file), file.string(), config);
+  return parse_scenario(io::read_file(file, io::kMaxJsonBytes), file.string(), config);
 }
 
 std::vector<Scenario> load_scenario_dir(const std::filesystem::path& dir,

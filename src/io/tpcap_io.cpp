@@ -12,6 +12,7 @@
 
 #include "parkbench/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
+#include "parkbench/io/json_limits.hpp"
 
 namespace parkbench::io {
 namespace {
@@ -202,7 +203,8 @@ Scenario parse_tpcap(const std::string& text, const std::string& source,
 
 Scenario load_tpcap(const std::filesystem::path& file, const LoaderConfig& config) {
   if (!std::filesystem::is_regular_file(file)) throw Error(file.string() + ": no such TPCAP file");
-  return parse_tpcap(read_file(file), file.string(), config);
+  // The JSON text cap (32 MiB) for CSV too: released cases are < 1 kB, parsed values ~4x text.
+  return parse_tpcap(read_file(file, kMaxJsonBytes), file.string(), config);
 }
 
 }  // namespace parkbench::io
