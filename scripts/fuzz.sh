@@ -32,7 +32,7 @@ for name in $names; do
   nice -n 19 "$binary" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2048 \
     -print_final_stats=1 "${dict[@]}" -artifact_prefix="$build/fuzz/crash_${name}_" \
     "$corpus" "$build/fuzz/seeds/$name" >"$log" 2>&1 || rc=$?
-  grep -E "^#[0-9]+ +(INITED|DONE)|stat::number_of_executed_units" "$log" || true
+  grep -E "^#[0-9]+[[:space:]]+(INITED|DONE)|stat::number_of_executed_units" "$log" || true
   if [ "$rc" -ne 0 ]; then
     tail -n 60 "$log"
     echo "fuzz_$name: crashed (exit $rc; input and log in $build/fuzz/)"
