@@ -8,6 +8,8 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <string>
+#include <unistd.h>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -37,7 +39,8 @@ struct Run {
   std::string output;
 };
 Run run_train(const std::string& arguments) {
-  const fs::path log = fs::temp_directory_path() / "parkbench_test_classic_cli.log";
+  const fs::path log = fs::temp_directory_path() /
+                       ("parkbench_test_classic_cli_" + std::to_string(::getpid()) + ".log");  // per process: CTest runs in parallel
   const std::string command = (test::bin_dir() / "parkbench_train").string() + " " + arguments +
                               " > " + log.string() + " 2>&1";
   const int status = std::system(command.c_str());

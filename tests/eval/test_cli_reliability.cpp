@@ -23,9 +23,11 @@ struct Run {
   int code;  // the exit code, or -1 when killed by a signal
   std::string output;
 };
-//! Runs `command` in `dir` with stdout and stderr captured.
+//! Runs `command` in `dir` with stdout and stderr captured. The log lives in the temp folder,
+//! named by pid: CTest runs these tests in parallel processes, often with the same `dir`.
 Run run_in(const fs::path& dir, const std::string& command) {
-  const fs::path log = dir / "command.log";
+  const fs::path log = fs::temp_directory_path() /
+                       ("parkbench_test_cli_reliability_" + std::to_string(::getpid()) + ".log");
   const std::string line = "cd '" + dir.string() + "' && " + command + " > '" + log.string() +
                            "' 2>&1";
   const int status = std::system(line.c_str());

@@ -7,6 +7,8 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <string>
+#include <unistd.h>
 #include <fstream>
 #include <sys/wait.h>
 
@@ -25,7 +27,8 @@ struct Run {
   std::string output;
 };
 Run train(const std::string& arguments) {
-  const fs::path log = fs::temp_directory_path() / "parkbench_test_train_cli.log";
+  const fs::path log = fs::temp_directory_path() /
+                       ("parkbench_test_train_cli_" + std::to_string(::getpid()) + ".log");  // per process: CTest runs in parallel
   const std::string command = (test::bin_dir() / "parkbench_train").string() + " " + arguments +
                               " > " + log.string() + " 2>&1";
   const int status = std::system(command.c_str());

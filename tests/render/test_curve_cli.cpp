@@ -6,6 +6,8 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <string>
+#include <unistd.h>
 #include <fstream>
 
 #include "parkbench/io/atomic_file.hpp"
@@ -19,7 +21,8 @@ struct Run {
   std::string output;
 };
 Run run(const std::string& arguments) {
-  const fs::path log = fs::temp_directory_path() / "parkbench_test_curve_cli.log";
+  const fs::path log = fs::temp_directory_path() /
+                       ("parkbench_test_curve_cli_" + std::to_string(::getpid()) + ".log");  // per process: CTest runs in parallel
   const std::string command = (parkbench::test::bin_dir() / "parkbench_curve").string() + " " +
                               arguments + " > " + log.string() + " 2>&1";
   const int status = std::system(command.c_str());
