@@ -8,6 +8,7 @@
 #include <map>
 #include <sstream>
 
+#include "parkbench/detail/format_steps.hpp"
 #include "parkbench/error.hpp"
 #include "parkbench/vector_env.hpp"
 
@@ -17,18 +18,6 @@ template <class T>
 void require(bool ok, const std::string& owner, const std::string& field, const T& value,
              const std::string& reason) {
   if (!ok) throw Error(detail::field_message(owner, field, value, reason));
-}
-
-std::string format_steps(std::int64_t steps) {
-  char buffer[32];
-  const double s = static_cast<double>(steps);
-  if (steps >= 1000000)
-    std::snprintf(buffer, sizeof buffer, "%.1fM", s / 1e6);
-  else if (steps >= 1000)
-    std::snprintf(buffer, sizeof buffer, "%.1fk", s / 1e3);
-  else
-    std::snprintf(buffer, sizeof buffer, "%lld", static_cast<long long>(steps));
-  return buffer;
 }
 }  // namespace
 
@@ -103,7 +92,7 @@ std::string GroupEvent::message() const {
       what = "unlocked";
       break;
   }
-  return "auto curriculum: " + name + " " + what + " at " + format_steps(env_steps) +
+  return "auto curriculum: " + name + " " + what + " at " + detail::format_steps(env_steps) +
          " steps (success " + rate + ")";
 }
 

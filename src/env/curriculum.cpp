@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <string>
 
+#include "parkbench/detail/format_steps.hpp"
 #include "parkbench/error.hpp"
 #include "parkbench/vector_env.hpp"
 #include "parkbench/wrappers/action_chunking.hpp"
@@ -17,18 +18,6 @@ template <class T>
 void require(bool ok, const std::string& owner, const char* field, const T& value,
              const char* reason) {
   if (!ok) throw Error(detail::field_message(owner, field, value, reason));
-}
-
-std::string format_steps(std::int64_t steps) {
-  char buffer[32];
-  const double s = static_cast<double>(steps);
-  if (steps >= 1000000)
-    std::snprintf(buffer, sizeof buffer, "%.1fM", s / 1e6);
-  else if (steps >= 1000)
-    std::snprintf(buffer, sizeof buffer, "%.1fk", s / 1e3);
-  else
-    std::snprintf(buffer, sizeof buffer, "%lld", static_cast<long long>(steps));
-  return buffer;
 }
 }  // namespace
 
@@ -175,7 +164,7 @@ std::string PromotionEvent::message() const {
   char rate[32];
   std::snprintf(rate, sizeof rate, "%.2f", success_rate);
   return "curriculum: stage " + std::to_string(from_stage) + " -> " + std::to_string(to_stage) +
-         " at " + format_steps(env_steps) + " steps (success " + rate + " over " +
+         " at " + detail::format_steps(env_steps) + " steps (success " + rate + " over " +
          std::to_string(window) + ")";
 }
 
