@@ -77,6 +77,10 @@ endfunction()
 parkbench_add_module(world Eigen3::Eigen Boost::headers)
 parkbench_add_module(io parkbench_world_lib nlohmann_json::nlohmann_json spdlog::spdlog)
 parkbench_add_module(env parkbench_world_lib Threads::Threads)
+# The sector observation's per-point loop (src/env/world.cpp) vectorises only when the compiler
+# may compute a floating-point value before the select that picks it. Nothing here reads the
+# floating-point exception flags, and the computed bits stay the same.
+set_source_files_properties(src/env/world.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 parkbench_add_module(rl parkbench_env_lib parkbench_io_lib Eigen3::Eigen)
 parkbench_add_module(planners parkbench_rl_lib parkbench_world_lib)
 parkbench_add_module(render parkbench_world_lib parkbench_io_lib)

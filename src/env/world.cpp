@@ -187,24 +187,90 @@ void World::nearest_points(const Point2& p, double range, int max_count,
   for (const Candidate& cand : found) out.push_back(cand.second);
 }
 
-double fast_atan2(double y, double x) {
+namespace {
+
+// fast_atan2 without branches: the quadrant tests are selects, so a loop over points vectorises
+// (the branches were taken at random, one misprediction per test). Same arithmetic, same bits.
+inline double atan2_approx(double y, double x) {
   const double ax = std::abs(x), ay = std::abs(y);
-  const double hi = std::max(ax, ay);
-  if (hi == 0.0) return 0.0;
-  const double z = std::min(ax, ay) / hi, z2 = z * z;
+  const double hi = ax > ay ? ax : ay, lo = ax > ay ? ay : ax;
+  const double z = lo / (hi == 0.0 ? 1.0 : hi), z2 = z * z;  // (0, 0) gives 0
   // Minimax polynomial for atan on [0, 1], |error| < 2e-5 rad.
-  double a = z * (0.9998660 + z2 * (-0.3302995 + z2 * (0.1801410 + z2 * (-0.0851330 + z2 * 0.0208351))));
-  if (ay > ax) a = 1.5707963267948966 - a;
-  if (x < 0.0) a = 3.141592653589793 - a;
-  return y < 0.0 ? -a : a;
+  const double a0 = z * (0.9998660 + z2 * (-0.3302995 + z2 * (0.1801410 + z2 * (-0.0851330 + z2 * 0.0208351))));
+  // Every candidate is computed before it is selected: floating-point operations may not be
+  // hoisted out of a branch (-ftrapping-math), but a select of computed values vectorises.
+  const double a0_mirrored = 1.5707963267948966 - a0;
+  const double a1 = ay > ax ? a0_mirrored : a0;
+  const double a1_mirrored = 3.141592653589793 - a1;
+  const double a2 = x < 0.0 ? a1_mirrored : a1;
+  const double a2_negated = -a2;
+  return y < 0.0 ? a2_negated : a2;
 }
 
-int angular_sector(double dx, double dy, int sectors) {
-  double a = fast_atan2(dy, dx);
-  if (a < 0.0) a += 6.283185307179586;
-  const int k = static_cast<int>(a * (sectors / 6.283185307179586));
-  return std::clamp(k, 0, sectors - 1);
+inline int sector_of(double dx, double dy, int sectors) {
+  const double a = atan2_approx(dy, dx);
+  const double a_wrapped = a + 6.283185307179586;
+  const int k = static_cast<int>((a < 0.0 ? a_wrapped : a) * (sectors / 6.283185307179586));
+  return k < 0 ? 0 : (k > sectors - 1 ? sectors - 1 : k);
 }
+
+// x86-64: an AVX2 copy beside the baseline one, picked at load time (four doubles a lane
+// instead of two; FMA stays off, so both give the same bits).
+#if defined(__x86_64__) && defined(__ELF__) && (defined(__GNUC__) || defined(__clang__))
+#define PARKBENCH_AVX2_CLONE __attribute__((target_clones("avx2", "default")))
+#else
+#define PARKBENCH_AVX2_CLONE
+#endif
+
+//! atan2_approx in single precision: eight lanes to AVX2's four. It only sorts points into
+//! sectors away from the sector edges (see sector_keys), so its rounding never decides a sector.
+inline float atan2_approx_float(float y, float x) {
+  const float ax = std::abs(x), ay = std::abs(y);
+  const float hi = ax > ay ? ax : ay, lo = ax > ay ? ay : ax;
+  const float z = lo / (hi == 0.0f ? 1.0f : hi), z2 = z * z;
+  const float a0 = z * (0.9998660f + z2 * (-0.3302995f + z2 * (0.1801410f + z2 * (-0.0851330f + z2 * 0.0208351f))));
+  const float a0_mirrored = 1.5707963f - a0;
+  const float a1 = ay > ax ? a0_mirrored : a0;
+  const float a1_mirrored = 3.14159265f - a1;
+  const float a2 = x < 0.0f ? a1_mirrored : a1;
+  const float a2_negated = -a2;
+  return y < 0.0f ? a2_negated : a2;
+}
+
+//! Marks a point whose sector the single-precision pass leaves to sector_of.
+constexpr int kSectorUndecided = -2;
+
+//! The branch-free pass of sector_points over n points: each point's squared distance to the
+//! centre and its key, -1 when farther than sqrt(range2) from p, else its sector, or
+//! kSectorUndecided when the point lies within `edge_band` (in sector widths) of a sector edge.
+//! The single-precision angle differs from sector_of's double one by about 1e-6 rad, so away
+//! from the edges both give the same sector; near them the caller asks sector_of.
+PARKBENCH_AVX2_CLONE
+void sector_keys(const double* xs, const double* ys, std::size_t n, Point2 p, Point2 center,
+                 double c, double s, double range2, int sectors, float edge_band, int* key,
+                 double* dist2) {
+  const float per_rad = static_cast<float>(sectors / 6.283185307179586);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double px = xs[i] - p.x, py = ys[i] - p.y;
+    const double dx = xs[i] - center.x, dy = ys[i] - center.y;
+    dist2[i] = dx * dx + dy * dy;
+    const float a = atan2_approx_float(static_cast<float>(-s * dx + c * dy),
+                                       static_cast<float>(c * dx + s * dy));
+    const float a_wrapped = a + 6.2831853f;
+    const float t = (a < 0.0f ? a_wrapped : a) * per_rad;  // in [0, sectors]
+    const int k = static_cast<int>(t);
+    const float frac = t - static_cast<float>(k);
+    const bool near_edge = frac < edge_band || frac > 1.0f - edge_band;
+    const int sector = near_edge ? kSectorUndecided : k;
+    key[i] = px * px + py * py > range2 ? -1 : sector;
+  }
+}
+
+}  // namespace
+
+double fast_atan2(double y, double x) { return atan2_approx(y, x); }
+
+int angular_sector(double dx, double dy, int sectors) { return sector_of(dx, dy, sectors); }
 
 void World::sector_points(const Point2& p, const Point2& center, double heading_rad, double range,
                           int sectors, std::vector<int>& out) const {
@@ -215,10 +281,18 @@ void World::sector_points(const Point2& p, const Point2& center, double heading_
     return;
   const double range2 = range * range;
 
-  // Best (squared distance to the centre, index) per sector; thread-local as in nearest_points.
+  // Best (squared distance to the centre, index) per sector; thread-local as in nearest_points,
+  // and the keys of one block of points on the stack.
   thread_local std::vector<Candidate> best;
   best.assign(static_cast<std::size_t>(sectors), {std::numeric_limits<double>::infinity(), -1});
+  constexpr std::size_t kBlock = 256;
+  int key[kBlock];
+  double dist2[kBlock];
   const double c = std::cos(heading_rad), s = std::sin(heading_rad);
+  // Sector edges within this many sector widths of a point's single-precision angle: 1e-4 rad
+  // (about 50 times the angle's rounding) plus the rounding of the product with `sectors`.
+  // From about 30,000 sectors on, the band covers every point and the double path decides all.
+  const float edge_band = static_cast<float>(1e-4 * sectors / 6.283185307179586 + 1e-6 * sectors);
   const int x0 = std::clamp(static_cast<int>(std::floor((p.x - range - g.origin_x) / kPointCell_m)), 0, g.nx - 1);
   const int x1 = std::clamp(static_cast<int>(std::floor((p.x + range - g.origin_x) / kPointCell_m)), 0, g.nx - 1);
   const int y0 = std::clamp(static_cast<int>(std::floor((p.y - range - g.origin_y) / kPointCell_m)), 0, g.ny - 1);
@@ -227,14 +301,24 @@ void World::sector_points(const Point2& p, const Point2& center, double heading_
     const std::size_t row = static_cast<std::size_t>(iy) * static_cast<std::size_t>(g.nx);
     const auto begin = static_cast<std::size_t>(g.cell_start[row + static_cast<std::size_t>(x0)]);
     const auto end = static_cast<std::size_t>(g.cell_start[row + static_cast<std::size_t>(x1) + 1]);
-    for (std::size_t k = begin; k < end; ++k) {  // cells x0..x1 of a row are contiguous
-      const double px = g.xs[k] - p.x, py = g.ys[k] - p.y;
-      if (px * px + py * py > range2) continue;
-      const double dx = g.xs[k] - center.x, dy = g.ys[k] - center.y;
-      const Candidate cand {dx * dx + dy * dy, g.ids[k]};
-      Candidate& slot = best[static_cast<std::size_t>(
-          angular_sector(c * dx + s * dy, -s * dx + c * dy, sectors))];
-      if (slot.second < 0 || cand < slot) slot = cand;
+    // Cells x0..x1 of a row are contiguous. Two passes over blocks of points: a branch-free one
+    // that the compiler vectorises gives each point its key and squared distance, then a scalar
+    // one keeps the best per sector.
+    for (std::size_t block = begin; block < end; block += kBlock) {
+      const std::size_t count = std::min(kBlock, end - block);
+      sector_keys(g.xs.data() + block, g.ys.data() + block, count, p, center, c, s, range2,
+                  sectors, edge_band, key, dist2);
+      for (std::size_t i = 0; i < count; ++i) {
+        int sector = key[i];
+        if (sector == -1) continue;
+        if (sector == kSectorUndecided) {  // near an edge: the double-precision answer decides
+          const double dx = g.xs[block + i] - center.x, dy = g.ys[block + i] - center.y;
+          sector = sector_of(c * dx + s * dy, -s * dx + c * dy, sectors);
+        }
+        const Candidate cand {dist2[i], g.ids[block + i]};
+        Candidate& slot = best[static_cast<std::size_t>(sector)];
+        if (slot.second < 0 || cand < slot) slot = cand;
+      }
     }
   }
   for (const Candidate& cand : best)

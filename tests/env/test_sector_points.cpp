@@ -2,6 +2,7 @@
 // brute force, and the Sectors observation on real scenes.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <utility>
 #include <vector>
@@ -55,6 +56,37 @@ TEST_CASE("fast_atan2 agrees with std::atan2 to 2e-5 rad everywhere", "[env][sec
   CHECK(fast_atan2(-1.0, 0.0) == Approx(-M_PI / 2));
 }
 
+// The implementation before it became branch-free (so that the point loop vectorises): the new
+// one must give the same bits, or every sector observation of a trained policy would change.
+namespace {
+double branchy_atan2(double y, double x) {
+  const double ax = std::abs(x), ay = std::abs(y);
+  const double hi = std::max(ax, ay);
+  if (hi == 0.0) return 0.0;
+  const double z = std::min(ax, ay) / hi, z2 = z * z;
+  double a = z * (0.9998660 + z2 * (-0.3302995 + z2 * (0.1801410 + z2 * (-0.0851330 + z2 * 0.0208351))));
+  if (ay > ax) a = 1.5707963267948966 - a;
+  if (x < 0.0) a = 3.141592653589793 - a;
+  return y < 0.0 ? -a : a;
+}
+}  // namespace
+
+TEST_CASE("fast_atan2 is bit for bit the branchy original", "[env][sectors]") {
+  Rng rng(2026);
+  const double special[] = {0.0, -0.0, 1.0, -1.0, 1e-300, -1e-300, 3.5, -3.5, 1e6, -1e6};
+  for (double y : special)
+    for (double x : special) REQUIRE(fast_atan2(y, x) == branchy_atan2(y, x));
+  for (int i = 0; i < 1000000; ++i) {
+    const double scale = std::pow(10.0, rng.uniform(-3.0, 3.0));
+    const double x = scale * rng.uniform(-1.0, 1.0), y = scale * rng.uniform(-1.0, 1.0);
+    const double a = fast_atan2(y, x), b = branchy_atan2(y, x);
+    if (std::memcmp(&a, &b, sizeof a) != 0) FAIL("fast_atan2(" << y << ", " << x << ") = " << a << ", was " << b);
+    const double d = rng.uniform(-1.0, 1.0);  // |x| == |y|: the mirror test's tie
+    REQUIRE(fast_atan2(d, d) == branchy_atan2(d, d));
+    REQUIRE(fast_atan2(-d, d) == branchy_atan2(-d, d));
+  }
+}
+
 TEST_CASE("angular_sector splits the circle into equal counter-clockwise sectors", "[env][sectors]") {
   const int n = 8;
   for (int k = 0; k < n; ++k) {
@@ -96,6 +128,30 @@ TEST_CASE("World::sector_points matches brute force on random clouds", "[env][se
                   << sectors);
     REQUIRE(out == brute_sectors(pts, p, center, heading, range, sectors));
     REQUIRE(static_cast<int>(out.size()) <= sectors);
+  }
+}
+
+TEST_CASE("World::sector_points matches brute force for points on the sector edges", "[env][sectors]") {
+  // The point loop sorts points into sectors in single precision and leaves those near an edge
+  // to the double-precision angle: points placed on the edges (and 1e-7 .. 1e-4 rad beside them)
+  // are where the two could disagree.
+  Rng rng(4242);
+  for (const int sectors : {1, 2, 3, 7, 64, 360, 1000, 5000, 40000}) {
+    const Point2 center {0.3, -0.2};
+    const double heading = rng.uniform(-M_PI, M_PI);
+    std::vector<Point2> pts;
+    for (int i = 0; i < 3000; ++i) {
+      const int k = static_cast<int>(rng.below(static_cast<std::uint64_t>(sectors)));
+      const double offsets[] = {0.0, 1e-7, -1e-7, 1e-5, -1e-5, 1e-4, -1e-4};
+      const double a = heading + k * kTwoPi / sectors + offsets[rng.below(7)];
+      const double r = rng.uniform(0.05, 11.0);
+      pts.push_back({center.x + r * std::cos(a), center.y + r * std::sin(a)});
+    }
+    const World world(scenario_with_points(pts), EnvConfig {});
+    std::vector<int> out;
+    INFO("sectors " << sectors);
+    world.sector_points(center, center, heading, 12.0, sectors, out);
+    REQUIRE(out == brute_sectors(pts, center, center, heading, 12.0, sectors));
   }
 }
 
