@@ -48,7 +48,8 @@ GridBox GridBox::around(const std::vector<Point2>& points, const std::vector<Poi
 
 HolonomicHeuristic::HolonomicHeuristic(const GridBox& box, const std::vector<Point2>& obstacle_points,
                                        const Point2& goal, double robot_radius_m,
-                                       bool value_blocked_border)
+                                       bool value_blocked_border,
+                                       std::chrono::steady_clock::time_point deadline)
     : box_(box) {
   if (!(std::isfinite(robot_radius_m) && robot_radius_m >= 0.0))
     throw Error(detail::field_message("HolonomicHeuristic", "robot_radius_m", robot_radius_m,
@@ -90,7 +91,12 @@ HolonomicHeuristic::HolonomicHeuristic(const GridBox& box, const std::vector<Poi
   static constexpr int kDy[8] = {0, 1, 0, -1, -1, 1, -1, 1};
   const double diagonal = std::sqrt(2.0);
   const int width = box_.width();
-  while (!open.empty()) {
+  constexpr int kPopsPerClockRead = 4096;
+  for (int pops = 1; !open.empty(); ++pops) {
+    if (pops % kPopsPerClockRead == 0 && std::chrono::steady_clock::now() > deadline) {
+      timed_out_ = true;
+      return;
+    }
     const auto [c, id] = open.top();
     open.pop();
     if (closed[static_cast<std::size_t>(id)]) continue;

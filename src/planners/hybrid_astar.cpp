@@ -233,8 +233,14 @@ PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& option
     const Pose root = reversed ? goal : start;
     const Pose aim = reversed ? start : goal;
     const HolonomicHeuristic heuristic(box, points, {aim.x, aim.y}, c.heuristic_robot_radius(),
-                                       rs_grid);
+                                       rs_grid, deadline);
     stats_.heuristic_cells = heuristic.reachable_cells();
+    if (heuristic.timed_out())
+      return failure(PlanStatus::Timeout,
+                     "time budget " + std::to_string(options.time_budget_s) +
+                         " s spent building the holonomic heuristic (" +
+                         std::to_string(box.width()) + " x " + std::to_string(box.height()) +
+                         " cells)", t0);
     const double radius = c.vehicle.min_turning_radius();
 
     const int min_yaw = static_cast<int>(std::lround(-kPi / c.yaw_resolution_rad)) - 1;

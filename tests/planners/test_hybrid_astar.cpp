@@ -1,6 +1,7 @@
 // Hybrid A* on tiny scenarios built in code, its heuristic against hand values, and its config.
 #include <catch2/catch.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 
@@ -166,6 +167,33 @@ TEST_CASE("Hybrid A* failure statuses", "[hybrid_astar]") {
     const PlanResult r = planner.plan(s, options);
     CHECK(r.status == PlanStatus::Timeout);
     CHECK_THAT(r.message, Catch::Contains("time budget"));
+  }
+  SECTION("a huge box: the heuristic's Dijkstra keeps the time budget") {
+    // fuzz_planners found it: a goal 1 km from the start gives a box of millions of cells, whose
+    // Dijkstra took 24 s under ASan while the budget was 0.3 s.
+    Scenario s = open_space({700.0, 700.0, 0.0});
+    add_wall(s, {5.0, -2.0}, {5.0, 2.0});
+    PlanOptions options;
+    options.time_budget_s = 0.02;
+    const auto t0 = std::chrono::steady_clock::now();
+    const PlanResult r = planner.plan(s, options);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    CHECK(r.status == PlanStatus::Timeout);
+    CHECK_THAT(r.message, Catch::Contains("holonomic heuristic"));
+    CHECK(seconds < 2.0);  // the box alone takes ~0.1 s to allocate; the full Dijkstra seconds
+  }
+  SECTION("HolonomicHeuristic stops at its deadline and says so") {
+    GridBox box;
+    box.min_x = box.min_y = -1000;
+    box.max_x = box.max_y = 1000;
+    const HolonomicHeuristic cut(box, {}, {0.0, 0.0}, 0.5, false, std::chrono::steady_clock::now());
+    CHECK(cut.timed_out());
+    CHECK(cut.reachable_cells() < 4096);
+    box.min_x = box.min_y = -20;
+    box.max_x = box.max_y = 20;
+    const HolonomicHeuristic full(box, {}, {0.0, 0.0}, 0.5);
+    CHECK_FALSE(full.timed_out());
+    CHECK(full.reachable_cells() == 41 * 41);
   }
   SECTION("non-finite input") {
     Scenario s = open_space({NAN, 0.0, 0.0});

@@ -2,6 +2,7 @@
 // The "holonomic with obstacles" heuristic of Hybrid A*: Dijkstra from the goal over an
 // 8-connected 2D grid whose cells near an obstacle are blocked. Mirrors PythonRobotics'
 // dynamic_programming_heuristic.calc_distance_heuristic (paper section 2.1, appendix E).
+#include <chrono>
 #include <limits>
 #include <vector>
 
@@ -43,8 +44,12 @@ public:
   //! `value_blocked_border`: blocked cells next to a reached free cell get a cost too (one step
   //! more, never expanded from), so a pose whose cell is just inside the blocked margin, as a
   //! parked car's often is, still has an estimate (the original leaves them unreachable).
+  //! `deadline`: Dijkstra stops there (a box of millions of cells takes seconds) and
+  //! timed_out() says so; the costs are then incomplete and must not be used.
   HolonomicHeuristic(const GridBox& box, const std::vector<Point2>& obstacle_points,
-                     const Point2& goal, double robot_radius_m, bool value_blocked_border = false);
+                     const Point2& goal, double robot_radius_m, bool value_blocked_border = false,
+                     std::chrono::steady_clock::time_point deadline =
+                         std::chrono::steady_clock::time_point::max());
 
   //! Cost in cells from cell (ix, iy) to the goal; kUnreachable if blocked, outside or cut off.
   double cost(int ix, int iy) const;
@@ -54,6 +59,8 @@ public:
   const GridBox& box() const { return box_; }
   //! Number of cells with a finite cost (the original's len(closed_set)).
   int reachable_cells() const { return reachable_; }
+  //! True when the deadline stopped Dijkstra before it had reached every cell it could.
+  bool timed_out() const { return timed_out_; }
 
 private:
   int flat(int ix, int iy) const { return (iy - box_.min_y) * box_.width() + (ix - box_.min_x); }
@@ -63,6 +70,7 @@ private:
   std::vector<unsigned char> blocked_;
   std::vector<double> cost_;
   int reachable_ {0};
+  bool timed_out_ {false};
 };
 
 }  // namespace parkbench
