@@ -5,5 +5,6 @@ foreach(source ${example_sources})
   add_executable(example_${name} ${source})
   target_link_libraries(example_${name} PRIVATE parkbench::parkbench parkbench_warnings)
   target_compile_definitions(example_${name} PRIVATE
-    PARKBENCH_EXAMPLE_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+    PARKBENCH_EXAMPLE_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios"
+    PARKBENCH_EXAMPLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
