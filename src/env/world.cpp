@@ -190,25 +190,29 @@ void World::nearest_points(const Point2& p, double range, int max_count,
 namespace {
 
 // fast_atan2 without branches: the quadrant tests are selects, so a loop over points vectorises
-// (the branches were taken at random, one misprediction per test). Same arithmetic, same bits.
-inline double atan2_approx(double y, double x) {
-  const double ax = std::abs(x), ay = std::abs(y);
-  const double hi = ax > ay ? ax : ay, lo = ax > ay ? ay : ax;
-  const double z = lo / (hi == 0.0 ? 1.0 : hi), z2 = z * z;  // (0, 0) gives 0
+// (the branches were taken at random, one misprediction per test). For Real = double it gives
+// the same bits as the branchy original (test_sector_points); the float instance serves the
+// single-precision pass of sector_keys.
+template <class Real>
+inline Real atan2_approx(Real y, Real x) {
+  const Real ax = std::abs(x), ay = std::abs(y);
+  const Real hi = ax > ay ? ax : ay, lo = ax > ay ? ay : ax;
+  const Real z = lo / (hi == Real(0) ? Real(1) : hi), z2 = z * z;  // (0, 0) gives 0
   // Minimax polynomial for atan on [0, 1], |error| < 2e-5 rad.
-  const double a0 = z * (0.9998660 + z2 * (-0.3302995 + z2 * (0.1801410 + z2 * (-0.0851330 + z2 * 0.0208351))));
+  const Real a0 = z * (Real(0.9998660) + z2 * (Real(-0.3302995) + z2 * (Real(0.1801410) +
+                  z2 * (Real(-0.0851330) + z2 * Real(0.0208351)))));
   // Every candidate is computed before it is selected: floating-point operations may not be
   // hoisted out of a branch (-ftrapping-math), but a select of computed values vectorises.
-  const double a0_mirrored = 1.5707963267948966 - a0;
-  const double a1 = ay > ax ? a0_mirrored : a0;
-  const double a1_mirrored = 3.141592653589793 - a1;
-  const double a2 = x < 0.0 ? a1_mirrored : a1;
-  const double a2_negated = -a2;
-  return y < 0.0 ? a2_negated : a2;
+  const Real a0_mirrored = Real(1.5707963267948966) - a0;
+  const Real a1 = ay > ax ? a0_mirrored : a0;
+  const Real a1_mirrored = Real(3.141592653589793) - a1;
+  const Real a2 = x < Real(0) ? a1_mirrored : a1;
+  const Real a2_negated = -a2;
+  return y < Real(0) ? a2_negated : a2;
 }
 
 inline int sector_of(double dx, double dy, int sectors) {
-  const double a = atan2_approx(dy, dx);
+  const double a = atan2_approx<double>(dy, dx);
   const double a_wrapped = a + 6.283185307179586;
   const int k = static_cast<int>((a < 0.0 ? a_wrapped : a) * (sectors / 6.283185307179586));
   return k < 0 ? 0 : (k > sectors - 1 ? sectors - 1 : k);
@@ -221,21 +225,6 @@ inline int sector_of(double dx, double dy, int sectors) {
 #else
 #define PARKBENCH_AVX2_CLONE
 #endif
-
-//! atan2_approx in single precision: eight lanes to AVX2's four. It only sorts points into
-//! sectors away from the sector edges (see sector_keys), so its rounding never decides a sector.
-inline float atan2_approx_float(float y, float x) {
-  const float ax = std::abs(x), ay = std::abs(y);
-  const float hi = ax > ay ? ax : ay, lo = ax > ay ? ay : ax;
-  const float z = lo / (hi == 0.0f ? 1.0f : hi), z2 = z * z;
-  const float a0 = z * (0.9998660f + z2 * (-0.3302995f + z2 * (0.1801410f + z2 * (-0.0851330f + z2 * 0.0208351f))));
-  const float a0_mirrored = 1.5707963f - a0;
-  const float a1 = ay > ax ? a0_mirrored : a0;
-  const float a1_mirrored = 3.14159265f - a1;
-  const float a2 = x < 0.0f ? a1_mirrored : a1;
-  const float a2_negated = -a2;
-  return y < 0.0f ? a2_negated : a2;
-}
 
 //! Marks a point whose sector the single-precision pass leaves to sector_of.
 constexpr int kSectorUndecided = -2;
@@ -254,8 +243,8 @@ void sector_keys(const double* xs, const double* ys, std::size_t n, Point2 p, Po
     const double px = xs[i] - p.x, py = ys[i] - p.y;
     const double dx = xs[i] - center.x, dy = ys[i] - center.y;
     dist2[i] = dx * dx + dy * dy;
-    const float a = atan2_approx_float(static_cast<float>(-s * dx + c * dy),
-                                       static_cast<float>(c * dx + s * dy));
+    const float a = atan2_approx<float>(static_cast<float>(-s * dx + c * dy),
+                                        static_cast<float>(c * dx + s * dy));
     const float a_wrapped = a + 6.2831853f;
     const float t = (a < 0.0f ? a_wrapped : a) * per_rad;  // in [0, sectors]
     const int k = static_cast<int>(t);
@@ -268,7 +257,7 @@ void sector_keys(const double* xs, const double* ys, std::size_t n, Point2 p, Po
 
 }  // namespace
 
-double fast_atan2(double y, double x) { return atan2_approx(y, x); }
+double fast_atan2(double y, double x) { return atan2_approx<double>(y, x); }
 
 int angular_sector(double dx, double dy, int sectors) { return sector_of(dx, dy, sectors); }
 
