@@ -175,13 +175,6 @@ bool same_obstacles(const Scenario& a, const Scenario& b) {
   return true;
 }
 
-PlanResult failure(PlanStatus status, std::string message, Clock::time_point t0) {
-  PlanResult result;
-  result.status = status;
-  result.message = std::move(message);
-  result.time_s = std::chrono::duration<double>(Clock::now() - t0).count();
-  return result;
-}
 
 }  // namespace
 
@@ -192,9 +185,9 @@ PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& option
   stats_ = {};
   const HybridAStarConfig& c = config_;
   if (!is_finite(scenario.start) || !is_finite(scenario.target) || !finite_obstacles(scenario))
-    return failure(PlanStatus::InvalidInput, "non-finite start, target or obstacle coordinate", t0);
+    return plan_failure(PlanStatus::InvalidInput, "non-finite start, target or obstacle coordinate", t0);
   if (!(std::isfinite(options.time_budget_s) && options.time_budget_s > 0.0))
-    return failure(PlanStatus::InvalidInput,
+    return plan_failure(PlanStatus::InvalidInput,
                    "time_budget_s = " + std::to_string(options.time_budget_s) + " must be > 0", t0);
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
                                  std::chrono::duration<double>(options.time_budget_s));
@@ -212,9 +205,9 @@ PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& option
     all_obstacles.emplace(scenario.obstacles, scenario.obstacle_points, c.vehicle, c.collision);
   const CollisionChecker& judge = all_obstacles ? *all_obstacles : checker;
   if (judge.collides(start))
-    return failure(PlanStatus::StartInCollision, "the start pose collides with an obstacle", t0);
+    return plan_failure(PlanStatus::StartInCollision, "the start pose collides with an obstacle", t0);
   if (judge.collides(goal))
-    return failure(PlanStatus::NoPath, "the target pose collides with an obstacle", t0);
+    return plan_failure(PlanStatus::NoPath, "the target pose collides with an obstacle", t0);
 
   // The grid covers the obstacles (Config in the original) and, here, also start and goal.
   std::vector<Point2> points = world.obstacle_points;
@@ -236,7 +229,7 @@ PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& option
                                        rs_grid, deadline);
     stats_.heuristic_cells = heuristic.reachable_cells();
     if (heuristic.timed_out())
-      return failure(PlanStatus::Timeout,
+      return plan_failure(PlanStatus::Timeout,
                      "time budget " + std::to_string(options.time_budget_s) +
                          " s spent building the holonomic heuristic (" +
                          std::to_string(box.width()) + " x " + std::to_string(box.height()) +
@@ -344,19 +337,19 @@ PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& option
 
     while (final_node < 0) {
       if (open.empty())
-        return failure(PlanStatus::NoPath,
+        return plan_failure(PlanStatus::NoPath,
                        "open list exhausted after " + std::to_string(stats_.expansions) +
                            " expansions (heuristic reaches " +
                            std::to_string(stats_.heuristic_cells) + " cells)",
                        t0);
       if (Clock::now() > deadline)
-        return failure(PlanStatus::Timeout,
+        return plan_failure(PlanStatus::Timeout,
                        "time budget " + std::to_string(options.time_budget_s) + " s spent after " +
                            std::to_string(stats_.expansions) + " expansions (heuristic reaches " +
                            std::to_string(stats_.heuristic_cells) + " cells)",
                        t0);
       if (c.max_expansions > 0 && stats_.expansions >= static_cast<std::size_t>(c.max_expansions))
-        return failure(PlanStatus::NoPath,
+        return plan_failure(PlanStatus::NoPath,
                        "expansion budget " + std::to_string(c.max_expansions) + " spent", t0);
       const auto [f, key, id] = open.top();
       (void)f;

@@ -193,30 +193,22 @@ private:
   OmplPlannerConfig config_;
 };
 
-PlanResult failure(PlanStatus status, std::string message, Clock::time_point t0) {
-  PlanResult r;
-  r.status = status;
-  r.message = std::move(message);
-  r.time_s = std::chrono::duration<double>(Clock::now() - t0).count();
-  return r;
-}
-
 PlanResult OmplPlanner::plan(const Scenario& scenario, const PlanOptions& options) {
   const Clock::time_point t0 = Clock::now();
   const OmplPlannerConfig& c = config_;
   if (!is_finite(scenario.start) || !is_finite(scenario.target) || !finite_obstacles(scenario))
-    return failure(PlanStatus::InvalidInput, "non-finite start, target or obstacle coordinate", t0);
+    return plan_failure(PlanStatus::InvalidInput, "non-finite start, target or obstacle coordinate", t0);
   if (!(std::isfinite(options.time_budget_s) && options.time_budget_s > 0.0))
-    return failure(PlanStatus::InvalidInput,
+    return plan_failure(PlanStatus::InvalidInput,
                    "time_budget_s = " + std::to_string(options.time_budget_s) + " must be > 0", t0);
   const Pose start {scenario.start.x, scenario.start.y, normalize_angle(scenario.start.heading_rad)};
   const Pose target {scenario.target.x, scenario.target.y,
                      normalize_angle(scenario.target.heading_rad)};
   const CollisionChecker checker(scenario, c.vehicle, c.collision);
   if (checker.collides(start))
-    return failure(PlanStatus::StartInCollision, "the start pose collides with an obstacle", t0);
+    return plan_failure(PlanStatus::StartInCollision, "the start pose collides with an obstacle", t0);
   if (checker.collides(target))
-    return failure(PlanStatus::NoPath, "the target pose collides with an obstacle", t0);
+    return plan_failure(PlanStatus::NoPath, "the target pose collides with an obstacle", t0);
 
   Rng seeds(options.seed ^ fnv1a(scenario.name));
   const double radius = c.vehicle.min_turning_radius();
@@ -279,7 +271,7 @@ PlanResult OmplPlanner::plan(const Scenario& scenario, const PlanOptions& option
     const ob::PlannerStatus status = planner->solve(ptc);
     if (status != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) {
       const bool timeout = Clock::now() > deadline;
-      return failure(timeout ? PlanStatus::Timeout : PlanStatus::NoPath,
+      return plan_failure(timeout ? PlanStatus::Timeout : PlanStatus::NoPath,
                      std::string(timeout ? "time budget " + std::to_string(options.time_budget_s) +
                                                " s spent: "
                                          : "") +
@@ -343,9 +335,9 @@ PlanResult OmplPlanner::plan(const Scenario& scenario, const PlanOptions& option
   // The evaluation's test, on the poses returned.
   for (const PathPoint& p : path)
     if (checker.collides(p.pose))
-      return failure(PlanStatus::NoPath, "internal: a returned pose collides", t0);
+      return plan_failure(PlanStatus::NoPath, "internal: a returned pose collides", t0);
   if (!goal->reaches(path.back().pose))
-    return failure(PlanStatus::NoPath, "internal: the path's end misses the goal test", t0);
+    return plan_failure(PlanStatus::NoPath, "internal: the path's end misses the goal test", t0);
   PlanResult result;
   result.status = PlanStatus::Success;
   result.path = std::move(path);

@@ -1,7 +1,9 @@
 #pragma once
 // The interface every planner implements (Hybrid A*, the RL planner, ...), and its in/out types.
+#include <chrono>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "parkbench/scenario.hpp"
@@ -32,6 +34,16 @@ struct PlanResult {
   double time_s {0.0};    //!< planning wall time [s]
   std::string message;    //!< human-readable detail (why it failed)
 };
+
+//! A failed plan: `status`, why, and the time since `t0`, when planning began.
+inline PlanResult plan_failure(PlanStatus status, std::string message,
+                               std::chrono::steady_clock::time_point t0) {
+  PlanResult result;
+  result.status = status;
+  result.message = std::move(message);
+  result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
 
 class Planner {
 public:
