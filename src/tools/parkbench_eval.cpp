@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -25,6 +26,7 @@
 #include "parkbench/rl/checkpoint.hpp"
 #include "parkbench/wrappers/action_chunking.hpp"
 #include "parkbench/scenario_io.hpp"
+#include "parkbench/vehicle.hpp"
 
 #include "parkbench/render/svg_renderer.hpp"
 
@@ -49,6 +51,8 @@ options:
                        shot, sampled retries; docs/results.md, "Test-time aids")
   --set K=V[,K=V..]    override config keys, values in JSON (nested keys with '/':
                        --set xy_resolution_m=1.0,vehicle/max_steer_deg=30)
+  --vehicle NAME       the car, parkbench (default) or tpcap: the planner's and the judge's
+                       (not for rl, whose policy fixes its car)
   --scenarios DIR      scenario folder; default ../shared/parkbench/rear_in if present,
                        else scenarios/
   --only A[,B..]       only the scenarios with these names (file stems)
@@ -214,7 +218,7 @@ int run(int argc, char** argv) {
       argc, argv,
       {"planner", "config", "preset", "set", "scenarios", "only", "threads", "time-budget", "csv",
        "json", "svg-dir", "label", "policy", "perturb-start", "point-noise", "keep-points", "seed",
-       "repeat", "cl", "chunking", "spawn-stage", "spawns", "suite"},
+       "repeat", "cl", "chunking", "spawn-stage", "spawns", "suite", "vehicle"},
       {"list-planners", "verbose"});
   if (args.help()) {
     std::cout << kUsage;
@@ -247,6 +251,24 @@ int run(int argc, char** argv) {
     }
     spdlog::info("--planner rl: the shipped policy {}", config["policy"].get<std::string>());
   }
+  // --vehicle NAME: the planner's car ({"vehicle": {"preset": NAME}}, inside "env" for the
+  // primitive expert) and the judge's; a planner that trained with a car keeps it.
+  std::optional<parkbench::VehicleParams> vehicle;
+  if (const auto name = args.get("vehicle")) {
+    try {
+      vehicle = parkbench::VehicleParams::preset(*name);
+    } catch (const parkbench::Error& e) {
+      throw parkbench::Error("--vehicle: " + std::string(e.what()).substr(12));
+    }
+    if (planner_name == "rl")
+      throw parkbench::Error("--vehicle: the rl planner drives the car its policy was trained "
+                             "with; --vehicle applies to the search planners");
+    json& target = planner_name == "primitive_astar" ? config["env"] : config;
+    if (!target.contains("vehicle")) target["vehicle"] = json::object();
+    if (!target["vehicle"].is_object())
+      throw parkbench::Error("--vehicle: the config's 'vehicle' is not an object");
+    target["vehicle"]["preset"] = *name;
+  }
   // Build one planner up front, so that a bad config fails before any scenario is loaded.
   const std::string config_source = args.get_or("config", "the command line");
   try {
@@ -259,6 +281,7 @@ int run(int argc, char** argv) {
   parkbench::eval::EvalOptions options;
   options.threads = static_cast<int>(args.get_int("threads", 1));
   options.plan.time_budget_s = args.get_double("time-budget", options.plan.time_budget_s);
+  if (vehicle) options.criteria.vehicle = *vehicle;
   parkbench::eval::Perturbation& perturbation = options.perturbation;
   if (const auto start = args.get("perturb-start")) {
     const std::vector<std::string> parts = split(*start, ',');

@@ -11,6 +11,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/scenario_io.hpp"
 #include "test_support.hpp"
@@ -157,6 +159,9 @@ TEST_CASE("parkbench_eval: bad flags exit 1 with an error naming the flag", "[cl
       {"--repeat 0", "--repeat"},
       {"--perturb-start 0.3", "--perturb-start"},
       {"--spawn-stage 9", "spawn"},
+      {"--vehicle bus", "unknown vehicle preset 'bus'"},
+      {"--planner rl --vehicle tpcap", "its policy was trained with"},
+      {"--set vehicle=3 --vehicle tpcap", "'vehicle' is not an object"},
   };
   for (const auto& c : cases) {
     INFO("flags: " << c.flags);
@@ -166,4 +171,36 @@ TEST_CASE("parkbench_eval: bad flags exit 1 with an error naming the flag", "[cl
     CHECK(r.output.find("error: ") != std::string::npos);
     CHECK(r.output.find(c.message) != std::string::npos);
   }
+}
+
+TEST_CASE("parkbench_eval --vehicle tpcap: the planner and the judge drive the TPCAP car", "[cli]") {
+  if (!fs::exists(kEval)) {
+    WARN("parkbench_eval not built; skipping");
+    return;
+  }
+  // Walls 0.985 m either side of the start: the TPCAP car (1.942 m wide) fits between them and
+  // drives out forwards, the ParkBench car (2.0 m) starts in collision. So the case parks with
+  // --vehicle tpcap and cannot with the default car.
+  TempDir dir;
+  fs::create_directories(dir.path / "scenes");
+  Scenario s;
+  s.name = "narrow_start";
+  s.start = {0.0, 0.0, 0.0};
+  s.target = {10.0, 0.0, 0.0};
+  s.obstacles.push_back(Polyline {{{-2.0, 0.985}, {5.0, 0.985}}});
+  s.obstacles.push_back(Polyline {{{-2.0, -0.985}, {5.0, -0.985}}});
+  s.obstacles.push_back(Polyline {{{-6.0, -6.0}, {20.0, -6.0}, {20.0, 6.0}, {-6.0, 6.0}, {-6.0, -6.0}}});
+  save_scenario(s, dir.path / "scenes" / "narrow_start.json");
+  const fs::path json_file = dir.path / "report.json";
+  auto successes = [&](const std::string& vehicle) {
+    const Run r = run_in(kRepo, "'" + kEval.string() + "' --planner hybrid_astar --time-budget 5" +
+                                    vehicle + " --json '" + json_file.string() +
+                                    "' --scenarios '" + (dir.path / "scenes").string() + "'");
+    INFO(r.output);
+    REQUIRE(r.code == 0);
+    return nlohmann::json::parse(io::read_file(json_file)).at("successes").get<int>();
+  };
+  CHECK(successes(" --vehicle tpcap") == 1);
+  CHECK(successes("") == 0);
+  CHECK(successes(" --vehicle parkbench") == 0);
 }
