@@ -1,10 +1,15 @@
 #pragma once
-// Helpers shared by the tests: where the real ParkBench copy and the bundled scenarios live.
+// Helpers shared by the tests: where the real ParkBench copy and the bundled scenarios live, and
+// running a command-line tool with its output captured.
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <utility>
 #include <vector>
 
@@ -24,6 +29,25 @@ inline std::filesystem::path tpcap_dir() {
 }
 inline std::filesystem::path bundled_dir() { return PARKBENCH_TEST_SCENARIO_DIR; }
 inline std::filesystem::path bin_dir() { return PARKBENCH_TEST_BIN_DIR; }
+
+//! A shell command's exit code (-1 when a signal ended it) and what it printed (stdout and
+//! stderr together).
+struct CommandRun {
+  int code;
+  std::string output;
+};
+
+//! Runs `command` through the shell, its output captured in a log named by the process id:
+//! CTest runs the test cases of one file in parallel processes, so a shared name would race.
+inline CommandRun run_command(const std::string& command) {
+  const std::filesystem::path log = std::filesystem::temp_directory_path() /
+                                    ("parkbench_test_command_" + std::to_string(::getpid()) + ".log");
+  const int status = std::system((command + " > '" + log.string() + "' 2>&1").c_str());
+  std::ostringstream output;
+  output << std::ifstream(log).rdbuf();
+  std::filesystem::remove(log);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output.str()};
+}
 
 //! All *.json files of a folder, sorted by name (empty if the folder is missing).
 inline std::vector<std::filesystem::path> json_files(const std::filesystem::path& dir) {

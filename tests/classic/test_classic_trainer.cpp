@@ -4,12 +4,10 @@
 // configs equal the built-in Zoo values, and bad configs and CLI input.
 #include <catch2/catch.hpp>
 
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <string>
-#include <unistd.h>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -34,19 +32,9 @@ fs::path write_config(const std::string& name, const std::string& text) {
   return file;
 }
 
-struct Run {
-  int code;
-  std::string output;
-};
+using Run = test::CommandRun;
 Run run_train(const std::string& arguments) {
-  const fs::path log = fs::temp_directory_path() /
-                       ("parkbench_test_classic_cli_" + std::to_string(::getpid()) + ".log");  // per process: CTest runs in parallel
-  const std::string command = (test::bin_dir() / "parkbench_train").string() + " " + arguments +
-                              " > " + log.string() + " 2>&1";
-  const int status = std::system(command.c_str());
-  Run result {WIFEXITED(status) ? WEXITSTATUS(status) : -1, io::read_file(log)};
-  fs::remove(log);
-  return result;
+  return test::run_command((test::bin_dir() / "parkbench_train").string() + " " + arguments);
 }
 }  // namespace
 

@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
@@ -21,21 +20,10 @@ using namespace parkbench;
 namespace fs = std::filesystem;
 
 namespace {
-struct Run {
-  int code;  // the exit code, or -1 when killed by a signal
-  std::string output;
-};
-//! Runs `command` in `dir` with stdout and stderr captured. The log lives in the temp folder,
-//! named by pid: CTest runs these tests in parallel processes, often with the same `dir`.
+using Run = test::CommandRun;
+//! Runs `command` in `dir` (CTest runs these tests in parallel processes, often with the same dir).
 Run run_in(const fs::path& dir, const std::string& command) {
-  const fs::path log = fs::temp_directory_path() /
-                       ("parkbench_test_cli_reliability_" + std::to_string(::getpid()) + ".log");
-  const std::string line = "cd '" + dir.string() + "' && " + command + " > '" + log.string() +
-                           "' 2>&1";
-  const int status = std::system(line.c_str());
-  Run result {WIFEXITED(status) ? WEXITSTATUS(status) : -1, io::read_file(log)};
-  fs::remove(log);
-  return result;
+  return test::run_command("cd '" + dir.string() + "' && " + command);
 }
 struct TempDir {
   fs::path path = fs::temp_directory_path() /

@@ -8,9 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
-#include <unistd.h>
 #include <fstream>
-#include <sys/wait.h>
 
 #include <nlohmann/json.hpp>
 
@@ -22,19 +20,9 @@ namespace fs = std::filesystem;
 using namespace parkbench;
 
 namespace {
-struct Run {
-  int code;
-  std::string output;
-};
+using Run = test::CommandRun;
 Run train(const std::string& arguments) {
-  const fs::path log = fs::temp_directory_path() /
-                       ("parkbench_test_train_cli_" + std::to_string(::getpid()) + ".log");  // per process: CTest runs in parallel
-  const std::string command = (test::bin_dir() / "parkbench_train").string() + " " + arguments +
-                              " > " + log.string() + " 2>&1";
-  const int status = std::system(command.c_str());
-  Run result {WIFEXITED(status) ? WEXITSTATUS(status) : -1, io::read_file(log)};
-  fs::remove(log);
-  return result;
+  return test::run_command((test::bin_dir() / "parkbench_train").string() + " " + arguments);
 }
 fs::path smoke_config() { return test::bundled_dir().parent_path() / "configs" / "generalist_smoke.json"; }
 fs::path fresh(const char* name) {

@@ -2,12 +2,10 @@
 // success_rate with empty cells skipped, a dashed reference line, a fixed y range.
 #include <catch2/catch.hpp>
 
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <string>
-#include <unistd.h>
 #include <fstream>
 
 #include "parkbench/io/atomic_file.hpp"
@@ -16,19 +14,10 @@
 namespace fs = std::filesystem;
 
 namespace {
-struct Run {
-  int code;
-  std::string output;
-};
+using Run = parkbench::test::CommandRun;
 Run run(const std::string& arguments) {
-  const fs::path log = fs::temp_directory_path() /
-                       ("parkbench_test_curve_cli_" + std::to_string(::getpid()) + ".log");  // per process: CTest runs in parallel
-  const std::string command = (parkbench::test::bin_dir() / "parkbench_curve").string() + " " +
-                              arguments + " > " + log.string() + " 2>&1";
-  const int status = std::system(command.c_str());
-  Run result {WIFEXITED(status) ? WEXITSTATUS(status) : -1, parkbench::io::read_file(log)};
-  fs::remove(log);
-  return result;
+  return parkbench::test::run_command((parkbench::test::bin_dir() / "parkbench_curve").string() +
+                                      " " + arguments);
 }
 }  // namespace
 

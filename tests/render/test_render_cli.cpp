@@ -5,7 +5,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sys/wait.h>
 #include <string>
 
 #include "parkbench/io/atomic_file.hpp"
@@ -15,19 +14,10 @@
 namespace fs = std::filesystem;
 
 namespace {
-struct Run {
-  int code;
-  std::string output;
-};
+using Run = parkbench::test::CommandRun;
 Run run(const std::string& arguments) {
-  const fs::path log = fs::temp_directory_path() / "parkbench_test_render_cli.log";
-  const std::string command =
-      (parkbench::test::bin_dir() / "parkbench_render").string() + " " + arguments + " > " +
-      log.string() + " 2>&1";
-  const int status = std::system(command.c_str());
-  Run result {WIFEXITED(status) ? WEXITSTATUS(status) : -1, parkbench::io::read_file(log)};
-  fs::remove(log);
-  return result;
+  return parkbench::test::run_command((parkbench::test::bin_dir() / "parkbench_render").string() +
+                                      " " + arguments);
 }
 void write(const fs::path& file, const std::string& text) { std::ofstream(file) << text; }
 }  // namespace
