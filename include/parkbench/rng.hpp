@@ -36,6 +36,11 @@ public:
     const double u2 = uniform();
     return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
   }
+  //! Skips `n` raw draws (what n next_u64() calls would consume): a rank that samples only its
+  //! own envs' actions stays in step with the one stream a single process uses for all envs.
+  void discard(std::uint64_t n) {
+    for (std::uint64_t i = 0; i < n; ++i) next_u64();
+  }
   //! Seed for an independent stream, e.g. one per environment of a vector env.
   std::uint64_t split() { return next_u64() ^ 0x9E3779B97F4A7C15ULL; }
 

@@ -19,6 +19,9 @@ struct VectorEnvConfig {
   //! unless done(i) (final_observation(i) and the reset's observation are always right). For
   //! callers that need no observation, e.g. scripted rollouts and the binding's speed mode.
   bool observe{true};
+  //! Global index of env 0, for a VectorEnv that is one rank's share of a larger set
+  //! (docs/cluster.md): env i is seeded, and reports episodes, as env first_env_index + i.
+  int first_env_index{0};
   void validate() const;
 };
 
@@ -59,11 +62,12 @@ public:
   VectorEnv(const EnvFactory& factory, const VectorEnvConfig& config);
 
   int num_envs() const { return static_cast<int>(envs_.size()); }
+  int first_env_index() const { return first_env_index_; }
   int num_threads() const { return pool_.num_threads(); }
   ObservationSpace observation_space() const { return observation_space_; }  //!< of one env
   ActionSpace action_space() const { return action_space_; }                 //!< of one env
 
-  //! Resets every env; with a seed, env i is reseeded with derive_env_seed(seed, i).
+  //! Resets every env; with a seed, env i is reseeded with derive_env_seed(seed, first + i).
   void reset(std::optional<std::uint64_t> seed = std::nullopt);
   //! Steps every env: `actions` holds num_envs * action_space().heads integers, env-major.
   //! Hot path: no allocation (beyond what an env or the callback does itself).
@@ -103,6 +107,7 @@ private:
   std::vector<std::unique_ptr<Environment>> envs_;
   ThreadPool pool_;
   bool observe_{true};
+  int first_env_index_{0};
   ObservationSpace observation_space_{};
   ActionSpace action_space_{};
   std::vector<StepResult> results_;

@@ -20,6 +20,9 @@ std::size_t at(int i) { return static_cast<std::size_t>(i); }
 void VectorEnvConfig::validate() const {
   if (num_envs < 1)
     throw Error(detail::field_message("VectorEnvConfig", "num_envs", num_envs, "must be >= 1"));
+  if (first_env_index < 0)
+    throw Error(detail::field_message("VectorEnvConfig", "first_env_index", first_env_index,
+                                      "must be >= 0"));
   if (num_threads < 1 || num_threads > 256)
     throw Error(detail::field_message("VectorEnvConfig", "num_threads", num_threads,
                                       "must be in [1, 256]"));
@@ -33,7 +36,7 @@ std::uint64_t derive_env_seed(std::uint64_t seed, int index) {
 
 VectorEnv::VectorEnv(const EnvFactory& factory, const VectorEnvConfig& config)
     : pool_((config.validate(), std::min(config.num_threads, config.num_envs))),
-      observe_(config.observe) {
+      observe_(config.observe), first_env_index_(config.first_env_index) {
   if (!factory) throw Error("VectorEnv: the env factory is empty");
   envs_.reserve(at(config.num_envs));
   for (int i = 0; i < config.num_envs; ++i) {
@@ -89,7 +92,7 @@ void VectorEnv::reset_one(int i) {
 void VectorEnv::reset(std::optional<std::uint64_t> seed) {
   for (int i = 0; i < num_envs(); ++i) {
     has_seed_[at(i)] = seed.has_value();
-    seeds_[at(i)] = seed ? derive_env_seed(*seed, i) : 0;
+    seeds_[at(i)] = seed ? derive_env_seed(*seed, first_env_index_ + i) : 0;
   }
   auto body = [this](int i) { reset_one(i); };
   pool_.parallel_for(num_envs(), body);
@@ -114,7 +117,7 @@ void VectorEnv::step_one(int i) {
   done_[k] = 1;
   const StepInfo& info = r.info;
   EpisodeStats& stats = finished_[k];
-  stats.env_index = i;
+  stats.env_index = first_env_index_ + i;
   stats.success = info.outcome == Outcome::Goal;
   stats.outcome = info.outcome;
   stats.episode_return = returns_[k];

@@ -117,7 +117,7 @@ Ppo::~Ppo() = default;
 void Ppo::run_shards(int phase) {
   auto body = [this, phase](int s) {
     Shard& shard = shards_[static_cast<std::size_t>(s)];
-    if (shard.count == 0) return;
+    if (shard.count == 0 || !my_shards_.contains(s)) return;
     if (phase == 0) {
       shard.network->parameters() = network_.parameters();
       shard_buffer_->gather(*shard_indices_, shard_offset_ + shard.begin, shard.count,
@@ -131,6 +131,55 @@ void Ppo::run_shards(int phase) {
     }
   };
   pool_->parallel_for(kPpoShards, body);
+}
+
+void Ppo::set_communicator(const mpi::Communicator* comm) {
+  comm_ = comm && comm->size() > 1 ? comm : nullptr;
+  my_shards_ = comm_ ? mpi::my_block(kPpoShards, *comm_) : mpi::Block {0, kPpoShards};
+}
+
+void Ppo::exchange_shards(int phase) {
+  if (!comm_) return;
+  const int logits = network_.config().logits_size();
+  const auto params = static_cast<std::size_t>(network_.num_parameters());
+  auto shard_floats = [&](const Shard& s) {
+    return phase == 0 ? static_cast<std::size_t>(s.count) * static_cast<std::size_t>(logits + 1)
+                      : params;
+  };
+  send_.clear();
+  for (int s = my_shards_.begin; s < my_shards_.end(); ++s) {
+    const Shard& shard = shards_[static_cast<std::size_t>(s)];
+    if (shard.count == 0) continue;
+    if (phase == 0) {
+      send_.insert(send_.end(), shard.output.logits.data(),
+                   shard.output.logits.data() + shard.output.logits.size());
+      send_.insert(send_.end(), shard.output.values.data(),
+                   shard.output.values.data() + shard.output.values.size());
+    } else {
+      const auto& g = shard.network->gradients();
+      send_.insert(send_.end(), g.data(), g.data() + g.size());
+    }
+  }
+  received_ = mpi::allgather_values(*comm_, send_);
+  // Rank blocks are in shard order, so the concatenation is the shards' data in shard order.
+  std::size_t at = 0;
+  for (int s = 0; s < kPpoShards; ++s) {
+    Shard& shard = shards_[static_cast<std::size_t>(s)];
+    if (shard.count == 0) continue;
+    const float* data = received_.data() + at;
+    at += shard_floats(shard);
+    if (my_shards_.contains(s)) continue;
+    if (phase == 0) {
+      shard.output.logits = Eigen::Map<const Mat<float>>(data, logits, shard.count);
+      shard.output.values = Eigen::Map<const Vec<float>>(data + static_cast<std::ptrdiff_t>(logits) * shard.count, shard.count);
+    } else {
+      shard.network->gradients() = Eigen::Map<const Vec<float>>(data, static_cast<Eigen::Index>(params));
+    }
+  }
+  if (at != received_.size())
+    throw mpi::CollectiveError("Ppo: the ranks' shard " + std::string(phase == 0 ? "outputs" : "gradients") +
+                            " do not add up (" + std::to_string(received_.size()) + " floats, " +
+                            std::to_string(at) + " expected)");
 }
 
 void Ppo::set_demonstrations(const DemoSamples* demos) {
@@ -204,6 +253,7 @@ UpdateStats Ppo::update(const RolloutBuffer& buffer, Rng& rng, double progress_r
         shard.count = (s + 1) * count / kPpoShards - shard.begin;
       }
       run_shards(0);
+      exchange_shards(0);
       output_.logits.resize(net.logits_size(), count);
       output_.values.resize(count);
       for (const Shard& shard : shards_) {
@@ -239,6 +289,7 @@ UpdateStats Ppo::update(const RolloutBuffer& buffer, Rng& rng, double progress_r
         break;
       }
       run_shards(1);
+      exchange_shards(1);
       // Shard gradients summed in shard order (deterministic).
       network_.zero_grad();
       for (const Shard& shard : shards_)

@@ -88,4 +88,88 @@ void RolloutBuffer::gather(const std::vector<int>& indices, int begin, int count
   }
 }
 
+namespace {
+template <class T>
+std::size_t bytes_of(const std::vector<T>& v) {
+  return v.size() * sizeof(T);
+}
+template <class M>
+std::size_t bytes_of_matrix(const M& m) {
+  return static_cast<std::size_t>(m.size()) * sizeof(float);
+}
+}  // namespace
+
+void RolloutBuffer::pack(std::vector<std::uint8_t>& bytes) const {
+  bytes.clear();
+  auto put = [&bytes](const void* data, std::size_t size) {
+    const auto* p = static_cast<const std::uint8_t*>(data);
+    bytes.insert(bytes.end(), p, p + size);
+  };
+  put(observations_.ego.data(), bytes_of_matrix(observations_.ego));
+  put(observations_.points.data(), bytes_of_matrix(observations_.points));
+  put(observations_.mask.data(), bytes_of_matrix(observations_.mask));
+  put(actions_.data(), bytes_of(actions_));
+  put(log_probs_.data(), bytes_of(log_probs_));
+  put(values_.data(), bytes_of(values_));
+  put(rewards_.data(), bytes_of(rewards_));
+  put(advantages_.data(), bytes_of(advantages_));
+  put(returns_.data(), bytes_of(returns_));
+  put(dones_.data(), bytes_of(dones_));
+}
+
+void RolloutBuffer::unpack(const std::uint8_t* bytes, std::size_t size) {
+  const std::size_t expected =
+      bytes_of_matrix(observations_.ego) + bytes_of_matrix(observations_.points) +
+      bytes_of_matrix(observations_.mask) + bytes_of(actions_) + bytes_of(log_probs_) +
+      bytes_of(values_) + bytes_of(rewards_) + bytes_of(advantages_) + bytes_of(returns_) +
+      bytes_of(dones_);
+  if (size != expected)
+    throw Error("RolloutBuffer::unpack: " + std::to_string(size) + " bytes for a buffer of " +
+                std::to_string(expected) + " (ranks with different configs?)");
+  auto get = [&bytes](void* data, std::size_t n) {
+    std::copy_n(bytes, n, static_cast<std::uint8_t*>(data));
+    bytes += n;
+  };
+  get(observations_.ego.data(), bytes_of_matrix(observations_.ego));
+  get(observations_.points.data(), bytes_of_matrix(observations_.points));
+  get(observations_.mask.data(), bytes_of_matrix(observations_.mask));
+  get(actions_.data(), bytes_of(actions_));
+  get(log_probs_.data(), bytes_of(log_probs_));
+  get(values_.data(), bytes_of(values_));
+  get(rewards_.data(), bytes_of(rewards_));
+  get(advantages_.data(), bytes_of(advantages_));
+  get(returns_.data(), bytes_of(returns_));
+  get(dones_.data(), bytes_of(dones_));
+  pos_ = n_steps_;
+}
+
+void RolloutBuffer::copy_envs_from(const RolloutBuffer& part, int first_env) {
+  if (part.n_steps_ != n_steps_ || !part.full() || first_env < 0 ||
+      first_env + part.n_envs_ > n_envs_ || part.heads_ != heads_)
+    throw Error("RolloutBuffer::copy_envs_from: a part of " + std::to_string(part.n_envs_) +
+                " envs x " + std::to_string(part.n_steps_) + " steps does not fit at env " +
+                std::to_string(first_env) + " of " + std::to_string(n_envs_) + " x " +
+                std::to_string(n_steps_));
+  const int points = config_.max_points;
+  const auto heads = static_cast<std::size_t>(heads_);
+  for (int t = 0; t < n_steps_; ++t)
+    for (int e = 0; e < part.n_envs_; ++e) {
+      const int from = t * part.n_envs_ + e, to = t * n_envs_ + first_env + e;
+      const auto sf = static_cast<std::size_t>(from), st = static_cast<std::size_t>(to);
+      observations_.ego.col(to) = part.observations_.ego.col(from);
+      observations_.points.middleCols(static_cast<long>(to) * points, points) =
+          part.observations_.points.middleCols(static_cast<long>(from) * points, points);
+      observations_.mask.col(to) = part.observations_.mask.col(from);
+      std::copy_n(part.actions_.begin() + static_cast<long>(sf * heads), heads,
+                  actions_.begin() + static_cast<long>(st * heads));
+      log_probs_[st] = part.log_probs_[sf];
+      values_[st] = part.values_[sf];
+      rewards_[st] = part.rewards_[sf];
+      advantages_[st] = part.advantages_[sf];
+      returns_[st] = part.returns_[sf];
+      dones_[st] = part.dones_[sf];
+    }
+  pos_ = n_steps_;
+}
+
 }  // namespace parkbench::rl

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "parkbench/error.hpp"
+#include "parkbench/mpi/rank_checks.hpp"
 #include "parkbench/generator/scene_generator.hpp"
 #include "parkbench/rl/demonstration.hpp"
 #include "parkbench/rl/network_io.hpp"
@@ -71,18 +72,34 @@ CurriculumConfig checked(const TrainConfig& config) {
   config.validate();
   return config.curriculum;
 }
+
+//! Columns of a batch of `count` that forward_like_one_process needs (2 for a padded one).
+int batch_columns(int count, int total) { return count == 1 && total > 1 ? 2 : count; }
+
+const mpi::Communicator& single_process() {
+  static const mpi::SingleProcess single;
+  return single;
+}
 }  // namespace
 
-Trainer::Trainer(const TrainConfig& config, WorldSet worlds, SceneGroups groups)
-    : config_(config), worlds_(std::move(worlds)), rng_(config.seed),
-      curriculum_(checked(config)) {
+Trainer::Trainer(const TrainConfig& config, WorldSet worlds, SceneGroups groups,
+                 const mpi::Communicator* comm)
+    : config_(config), comm_(comm ? comm : &single_process()),
+      share_(mpi::my_block(config.num_envs, *comm_)), worlds_(std::move(worlds)),
+      rng_(config.seed), curriculum_(checked(config)) {
   if (worlds_.empty()) throw Error("Trainer: no scenarios to train on");
+  if (config_.num_envs < comm_->size())
+    throw mpi::CollectiveError(parkbench::detail::field_message(
+        "TrainConfig", "num_envs", config_.num_envs,
+        "fewer envs than the " + std::to_string(comm_->size()) +
+            " ranks (num_envs counts the envs of all ranks together; each needs one)"));
   if (config_.auto_curriculum.enabled)
     auto_ = std::make_unique<AutoCurriculum>(
         config_.auto_curriculum, config_.curriculum,
         groups.empty() ? SceneGroups::single(worlds_.size()) : std::move(groups));
   VectorEnvConfig vec;
-  vec.num_envs = config_.num_envs;
+  vec.num_envs = share_.count;
+  vec.first_env_index = share_.begin;
   vec.num_threads = config_.num_threads;
   const int stage = config_.start_stage;
   envs_ = std::make_unique<VectorEnv>(
@@ -91,7 +108,10 @@ Trainer::Trainer(const TrainConfig& config, WorldSet worlds, SceneGroups groups)
       effective_network_config(config_, envs_->observation_space(), envs_->action_space());
   network_ = std::make_unique<PolicyNetwork>(network_config_, rng_.split());
   ppo_ = std::make_unique<Ppo>(*network_, config_.ppo, config_.num_threads);
+  ppo_->set_communicator(comm_);
   buffer_ = std::make_unique<RolloutBuffer>(network_config_, config_.ppo.n_steps, config_.num_envs);
+  if (comm_->size() > 1)
+    local_buffer_ = std::make_unique<RolloutBuffer>(network_config_, config_.ppo.n_steps, share_.count);
   if (stage > 1) {
     CurriculumState s;
     s.stage = stage;
@@ -111,24 +131,122 @@ Trainer::Trainer(const TrainConfig& config, WorldSet worlds, SceneGroups groups)
     throw Error("TrainConfig: ppo.bc_coef > 0 needs \"demonstrations\": FILE");
   }
   curriculum_.set_promotion_callback([this](const PromotionEvent& e) { promotions_.push_back(e); });
-  envs_->set_episode_callback(
-      [this](const EpisodeStats& stats, const StepInfo&) { on_episode(stats); });
-  act_batch_.resize(network_config_, config_.num_envs);
-  actions_.assign(static_cast<std::size_t>(config_.num_envs * network_config_.action_heads), 0);
-  last_values_.assign(static_cast<std::size_t>(config_.num_envs), 0.0f);
-  log_probs_.assign(static_cast<std::size_t>(config_.num_envs), 0.0f);
-  final_envs_.reserve(static_cast<std::size_t>(config_.num_envs));
+  // Episodes are replayed after the rollout, in (step, global env) order: the order one process
+  // sees them in, whatever the ranks. Nothing reads the curriculum during a rollout.
+  envs_->set_episode_callback([this](const EpisodeStats& stats, const StepInfo&) {
+    const RolloutBuffer& collecting = local_buffer_ ? *local_buffer_ : *buffer_;
+    episode_records_.push_back({collecting.size() / collecting.n_envs(), stats.env_index,
+                                stats.scenario_index, stats.length, stats.success ? std::uint8_t {1} : std::uint8_t {0},
+                                stats.episode_return});
+  });
+  const int n = share_.count;
+  act_batch_.resize(network_config_, batch_columns(n, config_.num_envs));
+  actions_.assign(static_cast<std::size_t>(n * network_config_.action_heads), 0);
+  last_values_.assign(static_cast<std::size_t>(n), 0.0f);
+  log_probs_.assign(static_cast<std::size_t>(n), 0.0f);
+  finals_per_step_.assign(static_cast<std::size_t>(config_.ppo.n_steps), 0);
 }
 
 Trainer::~Trainer() = default;
 
-void Trainer::on_episode(const EpisodeStats& stats) {
-  curriculum_.record_episode(stats.success);
-  if (auto_) auto_->record_episode(stats.scenario_index, stats.success);
+void Trainer::on_episode(bool success, int scenario_index, double episode_return, int length) {
+  curriculum_.record_episode(success);
+  if (auto_) auto_->record_episode(scenario_index, success);
   ++episodes_;
   ++rollout_episodes_;
-  rollout_return_ += stats.episode_return;
-  rollout_length_ += stats.length;
+  rollout_return_ += episode_return;
+  rollout_length_ += length;
+}
+
+void Trainer::gather_rollout(std::int64_t local_steps) {
+  if (local_buffer_) {
+    local_buffer_->pack(pack_scratch_);
+    std::vector<std::uint8_t> all;
+    std::vector<std::size_t> sizes;
+    comm_->allgather(pack_scratch_.data(), pack_scratch_.size(), all, sizes);
+    std::size_t at = 0;
+    for (int r = 0; r < comm_->size(); ++r) {
+      const mpi::Block block = mpi::block_of(config_.num_envs, r, comm_->size());
+      // Blocks differ by at most one env: at most two scratch shapes.
+      auto part = std::find_if(rank_parts_.begin(), rank_parts_.end(),
+                               [&](const auto& p) { return p->n_envs() == block.count; });
+      if (part == rank_parts_.end())
+        part = rank_parts_.insert(rank_parts_.end(),
+                                  std::make_unique<RolloutBuffer>(network_config_, config_.ppo.n_steps, block.count));
+      (*part)->unpack(all.data() + at, sizes[static_cast<std::size_t>(r)]);
+      buffer_->copy_envs_from(**part, block.begin);
+      at += sizes[static_cast<std::size_t>(r)];
+    }
+    for (std::int64_t steps : mpi::allgather_value(*comm_, local_steps)) env_steps_ += steps;
+    episode_records_ = mpi::allgather_values(*comm_, episode_records_);
+    // Each rank's records are in (step, env) order and the ranks' env blocks in rank order.
+    std::stable_sort(episode_records_.begin(), episode_records_.end(),
+                     [](const EpisodeRecord& a, const EpisodeRecord& b) { return a.step < b.step; });
+  } else {
+    env_steps_ += local_steps;
+  }
+  for (const EpisodeRecord& e : episode_records_)
+    on_episode(e.success != 0, e.scenario_index, e.episode_return, e.length);
+  episode_records_.clear();
+}
+
+// Eigen computes a one-column product as a matrix-vector product, whose sums run in another
+// order than the matrix-matrix product of two or more columns (which gives each column the same
+// bits whatever the column count). So a rank whose share of a batch is one column, where one
+// process would forward two or more, forwards its column twice.
+void Trainer::forward_like_one_process(ObservationBatch& batch, int count, int total,
+                                       NetworkOutput& out) {
+  if (count == 1 && total > 1) {
+    batch.ego.col(1) = batch.ego.col(0);
+    const int points = network_config_.max_points;
+    batch.points.middleCols(points, points) = batch.points.middleCols(0, points);
+    batch.mask.col(1) = batch.mask.col(0);
+  }
+  network_->forward(batch, act_cache_, out);
+}
+
+// SB3's truncation handling: a time-limit end is not a terminal state, so its reward gets
+// gamma * V(final observation) added, as if the episode went on. One forward per step over that
+// step's truncated envs, as one process does it; run after the rollout so that the ranks need
+// to agree only once on how many envs each step had truncated.
+void Trainer::bootstrap_truncations(RolloutBuffer& buffer) {
+  std::vector<int> global = finals_per_step_;
+  if (comm_->size() > 1) {
+    const std::vector<int> all = mpi::allgather_values(*comm_, finals_per_step_);
+    std::fill(global.begin(), global.end(), 0);
+    for (std::size_t i = 0; i < all.size(); ++i) global[i % global.size()] += all[i];
+  }
+  const auto gamma = static_cast<float>(config_.ppo.gamma);
+  std::size_t k = 0;
+  for (int t = 0; t < config_.ppo.n_steps; ++t) {
+    const int count = finals_per_step_[static_cast<std::size_t>(t)];
+    if (count == 0) continue;
+    final_batch_.resize(network_config_, batch_columns(count, global[static_cast<std::size_t>(t)]));
+    for (int j = 0; j < count; ++j)
+      final_batch_.set(j, final_observations_[k + static_cast<std::size_t>(j)]);
+    forward_like_one_process(final_batch_, count, global[static_cast<std::size_t>(t)], final_out_);
+    for (int j = 0; j < count; ++j, ++k)
+      buffer.add_reward(t, final_env_[k], gamma * final_out_.values[j]);
+  }
+}
+
+bool Trainer::agreed_stop(bool stop) const {
+  return comm_->size() > 1 ? mpi::any_rank(*comm_, stop) : stop;
+}
+
+// Every rank must hold the same bits after each update; a checksum of everything an update
+// changes finds a rank that went its own way (another binary, a lost message) at once.
+void Trainer::check_same_state() const {
+  if (comm_->size() == 1) return;
+  const auto& p = network_->parameters();
+  const Adam& adam = ppo_->optimizer();
+  std::uint64_t h = mpi::fnv1a(p.data(), sizeof(float) * static_cast<std::size_t>(p.size()));
+  h = mpi::fnv1a(adam.first_moment().data(), sizeof(float) * static_cast<std::size_t>(adam.size()), h);
+  h = mpi::fnv1a(adam.second_moment().data(), sizeof(float) * static_cast<std::size_t>(adam.size()), h);
+  h = mpi::fnv1a(rng_.state(), 4 * sizeof(std::uint64_t), h);
+  mpi::require_same_on_all_ranks(*comm_, h,
+                                 "the parameters, optimiser state and RNG at update " +
+                                     std::to_string(updates_));
 }
 
 // Re-seeding every env from the trainer's RNG at checkpoint boundaries makes the env state a
@@ -142,55 +260,62 @@ void Trainer::sync_envs() {
 }
 
 void Trainer::collect_rollout() {
-  const int n = config_.num_envs;
+  const int n = share_.count;
   const int heads = network_config_.action_heads;
   const int choices = network_config_.action_choices;
   const int row = network_config_.logits_size();
-  const auto gamma = static_cast<float>(config_.ppo.gamma);
-  buffer_->reset();
+  RolloutBuffer& buffer = local_buffer_ ? *local_buffer_ : *buffer_;
+  // One process draws `heads` uniforms per env in env order; a rank draws its own envs' and
+  // skips the others', so that the stream stays the single-process one.
+  const auto skip_before = static_cast<std::uint64_t>(share_.begin) * static_cast<std::uint64_t>(heads);
+  const auto skip_after =
+      static_cast<std::uint64_t>(config_.num_envs - share_.end()) * static_cast<std::uint64_t>(heads);
+  buffer.reset();
+  episode_records_.clear();
   rollout_episodes_ = 0;
   rollout_return_ = rollout_length_ = 0.0;
-  while (!buffer_->full()) {
+  std::fill(finals_per_step_.begin(), finals_per_step_.end(), 0);
+  final_env_.clear();
+  std::size_t finals = 0;
+  while (!buffer.full()) {
+    const int t = buffer.size() / buffer.n_envs();
     for (int e = 0; e < n; ++e) {
       const Observation& obs = envs_->result(e).observation;
       act_batch_.set(e, obs);
-      buffer_->set_observation(e, obs);
+      buffer.set_observation(e, obs);
     }
-    network_->forward(act_batch_, act_cache_, act_out_);
+    forward_like_one_process(act_batch_, n, config_.num_envs, act_out_);
+    rng_.discard(skip_before);
     for (int e = 0; e < n; ++e)
       log_probs_[static_cast<std::size_t>(e)] =
           sample_actions(act_out_.logits.data() + static_cast<long>(e) * row, heads, choices, rng_,
                          actions_.data() + static_cast<long>(e) * heads);
+    rng_.discard(skip_after);
     envs_->step(actions_.data());
-    // SB3's truncation handling: a time-limit end is not a terminal state, so its reward gets
-    // gamma * V(final observation) added, as if the episode went on.
-    final_envs_.clear();
-    for (int e = 0; e < n; ++e)
-      if (envs_->truncated()[e] && !envs_->terminated()[e]) final_envs_.push_back(e);
-    if (!final_envs_.empty()) {
-      final_batch_.resize(network_config_, static_cast<int>(final_envs_.size()));
-      for (std::size_t k = 0; k < final_envs_.size(); ++k)
-        final_batch_.set(static_cast<int>(k), envs_->final_observation(final_envs_[k]));
-      network_->forward(final_batch_, act_cache_, final_out_);
-    }
-    std::size_t next_final = 0;
     for (int e = 0; e < n; ++e) {
-      float reward = static_cast<float>(envs_->rewards()[e]);
-      if (next_final < final_envs_.size() && final_envs_[next_final] == e)
-        reward += gamma * final_out_.values[static_cast<long>(next_final++)];
-      buffer_->set_transition(e, actions_.data() + static_cast<long>(e) * heads,
-                              log_probs_[static_cast<std::size_t>(e)], act_out_.values[e], reward,
-                              envs_->done(e));
+      if (envs_->truncated()[e] && !envs_->terminated()[e]) {
+        // Kept for bootstrap_truncations (assignment reuses the stored vectors' capacity).
+        if (finals == final_observations_.size()) final_observations_.emplace_back();
+        final_observations_[finals++] = envs_->final_observation(e);
+        final_env_.push_back(e);
+        ++finals_per_step_[static_cast<std::size_t>(t)];
+      }
+      buffer.set_transition(e, actions_.data() + static_cast<long>(e) * heads,
+                             log_probs_[static_cast<std::size_t>(e)], act_out_.values[e],
+                             static_cast<float>(envs_->rewards()[e]), envs_->done(e));
     }
-    buffer_->advance();
-    env_steps_ += envs_->env_steps() - seen_vec_steps_;
-    seen_vec_steps_ = envs_->env_steps();
+    buffer.advance();
   }
+  bootstrap_truncations(buffer);
   for (int e = 0; e < n; ++e) act_batch_.set(e, envs_->result(e).observation);
-  network_->forward(act_batch_, act_cache_, act_out_);
+  forward_like_one_process(act_batch_, n, config_.num_envs, act_out_);
   for (int e = 0; e < n; ++e) last_values_[static_cast<std::size_t>(e)] = act_out_.values[e];
-  buffer_->compute_returns_and_advantages(last_values_.data(), config_.ppo.gamma,
-                                          config_.ppo.gae_lambda);
+  // GAE runs along each env's own steps, so each rank can run it on its envs alone.
+  buffer.compute_returns_and_advantages(last_values_.data(), config_.ppo.gamma,
+                                        config_.ppo.gae_lambda);
+  const std::int64_t local_steps = envs_->env_steps() - seen_vec_steps_;
+  seen_vec_steps_ = envs_->env_steps();
+  gather_rollout(local_steps);
 }
 
 TrainProgress Trainer::train_with(const std::vector<TrainCallback*>& callbacks) {
@@ -199,6 +324,7 @@ TrainProgress Trainer::train_with(const std::vector<TrainCallback*>& callbacks) 
   stop_.store(false);
   if (config_.validation.enabled() && validation_worlds_.empty())
     throw Error("Trainer: validation.every_updates > 0 needs set_validation_scenes() first");
+  check_same_state();  // e.g. a rank that resumed from another checkpoint
   for (TrainCallback* cb : callbacks) cb->on_train_begin(*this);
   TrainProgress progress;
   progress.env_steps = env_steps_;
@@ -207,7 +333,8 @@ TrainProgress Trainer::train_with(const std::vector<TrainCallback*>& callbacks) 
   progress.total_env_steps = config_.total_env_steps;
   bool at_boundary = true;
   bool stop = false;
-  while (env_steps_ < config_.total_env_steps && !stop && !stop_.load()) {
+  // Every rank stops at the same update: a stop asked on one (a callback, a signal) is agreed.
+  while (env_steps_ < config_.total_env_steps && !agreed_stop(stop || stop_.load())) {
     if (!synced_) sync_envs();
     const auto t0 = Clock::now();
     const std::int64_t steps_before = env_steps_;
@@ -217,6 +344,7 @@ TrainProgress Trainer::train_with(const std::vector<TrainCallback*>& callbacks) 
     const double progress_remaining =
         1.0 - static_cast<double>(env_steps_) / static_cast<double>(config_.total_env_steps);
     progress.ppo = ppo_->update(*buffer_, rng_, progress_remaining);
+    check_same_state();
     progress.collect_s = std::chrono::duration<double>(t1 - t0).count();
     progress.learn_s = std::chrono::duration<double>(Clock::now() - t1).count();
     ++updates_;
@@ -407,11 +535,14 @@ std::vector<std::uint8_t> Trainer::validate_policy() const {
   StepResult r;
   SingleOutput out;
   std::vector<int> actions(static_cast<std::size_t>(network_config_.action_heads));
-  std::vector<std::uint8_t> success(validation_worlds_.size(), 0);
+  // Each rank runs its block of the scenes (an episode depends on its scene alone).
+  const mpi::Block mine = mpi::my_block(static_cast<int>(validation_worlds_.size()), *comm_);
+  std::vector<std::uint8_t> success(static_cast<std::size_t>(mine.count), 0);
   ResetOptions options;
-  for (std::size_t i = 0; i < validation_worlds_.size(); ++i) {
+  for (int k = 0; k < mine.count; ++k) {
+    const auto i = static_cast<std::size_t>(k);
     // No start sampler: the scene's logged start, so the RNG plays no part.
-    options.scenario_index = static_cast<int>(i);
+    options.scenario_index = mine.begin + k;
     env.reset(std::uint64_t {0}, options, r);
     while (!r.terminated && !r.truncated) {
       network_->act(r.observation, out);
@@ -421,7 +552,7 @@ std::vector<std::uint8_t> Trainer::validate_policy() const {
     }
     success[i] = r.info.outcome == Outcome::Goal ? 1 : 0;
   }
-  return success;
+  return comm_->size() > 1 ? mpi::allgather_values(*comm_, success) : success;
 }
 
 void Trainer::run_validation(ValidationProgress& v) {

@@ -12,6 +12,7 @@
 #include <spdlog/spdlog.h>
 
 #include "parkbench/error.hpp"
+#include "parkbench/mpi/job.hpp"
 
 namespace parkbench::cli {
 
@@ -93,6 +94,11 @@ void setup_logging(bool verbose) {
   spdlog::set_default_logger(logger);
   spdlog::set_pattern("[%H:%M:%S] %^%l%$ %v");
   spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info);
+  // In an MPI job rank 0 logs the progress; the others only what goes wrong, with their rank.
+  if (const mpi::Communicator* job = mpi::started_job(); job && job->size() > 1) {
+    spdlog::set_pattern("[%H:%M:%S] rank " + std::to_string(job->rank()) + " %^%l%$ %v");
+    if (!job->is_root()) spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::warn);
+  }
 }
 
 Progress::Progress(std::string label, std::size_t total, std::string unit)
@@ -147,10 +153,22 @@ std::string find_shipped_policy() {
 }
 
 int run_main(int (*body)(int, char**), int argc, char** argv) {
+  const auto where = [] {
+    const mpi::Communicator* job = mpi::started_job();
+    return job && job->size() > 1
+               ? " (rank " + std::to_string(job->rank()) + " of " + std::to_string(job->size()) + ")"
+               : std::string();
+  };
   try {
     return body(argc, argv);
+  } catch (const mpi::CollectiveError& e) {
+    // Every rank has thrown this at the same point: each says so and the job ends normally.
+    std::cerr << "error" << where() << ": " << e.what() << std::endl;
+    return 1;
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << '\n';
+    std::cerr << "error" << where() << ": " << e.what() << std::endl;
+    // This rank alone failed; the others may wait for it in a collective: end them all.
+    if (const mpi::Communicator* job = mpi::started_job(); job && job->size() > 1) job->abort(1);
     return 1;
   }
 }

@@ -18,10 +18,15 @@
 // Writes RUN_DIR/config.json (the full effective config), progress.csv (one row per update),
 // learning_curve.svg (refreshed every few updates), checkpoints/update_N.pbck (atomic, every
 // checkpoint_every updates and on SIGINT/SIGTERM) and policy.pbck (the exported policy).
+//
+// Under mpirun (a build with PARKBENCH_MPI), the ranks train data-parallel: num_envs counts the
+// envs of all ranks together, every update is bit-identical to one process with all of them,
+// and rank 0 alone writes RUN_DIR (docs/cluster.md).
 #include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 
@@ -34,6 +39,9 @@
 #include "parkbench/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/io/config_json.hpp"
+#include "parkbench/mpi/job.hpp"
+#include "parkbench/mpi/rank_checks.hpp"
+#include "parkbench/mpi/root_work.hpp"
 #include "parkbench/pipeline/expert_phases.hpp"
 #include "parkbench/pipeline/scene_cache.hpp"
 #include "parkbench/pipeline/training_scenes.hpp"
@@ -123,6 +131,49 @@ bool has_checkpoint(const fs::path& run_dir) {
   return false;
 }
 
+//! What every rank must agree on before it trains: the effective config and the options that
+//! change the run (not --out, which may name another path to the same folder on each machine).
+std::string run_identity(const cli::Args& args, const rl::TrainConfig& config) {
+  std::string text = nlohmann::json(config).dump();
+  for (const char* option : {"scenarios", "demos", "init", "bc-epochs", "bc-lr"})
+    text += std::string("\n") + option + " " + args.get_or(option, "-");
+  for (const char* flag : {"resume", "bc-only"}) text += std::string("\n") + flag + " " + (args.has(flag) ? "1" : "0");
+  return text;
+}
+
+//! Rank 0's network weights on every rank (after a phase that rank 0 ran alone).
+void share_root_weights(const mpi::Communicator& comm, rl::Trainer& trainer) {
+  if (comm.size() == 1) return;
+  auto& p = trainer.network().parameters();
+  std::vector<std::uint8_t> bytes(reinterpret_cast<const std::uint8_t*>(p.data()),
+                                  reinterpret_cast<const std::uint8_t*>(p.data() + p.size()));
+  comm.broadcast(bytes);
+  std::memcpy(p.data(), bytes.data(), bytes.size());
+}
+
+//! The latest checkpoint of RUN_DIR, read by rank 0 and sent to all (the others need no access
+//! to the run folder). Returns its path for the log.
+fs::path restore_latest(const mpi::Communicator& comm, rl::Trainer& trainer, const fs::path& run_dir) {
+  fs::path latest;
+  const std::string bytes = mpi::from_root(comm, [&] {
+    latest = rl::latest_checkpoint(run_dir);
+    return io::read_file(latest);
+  });
+  const std::string name = mpi::broadcast_string(comm, latest.string());
+  for (const std::string& change : trainer.restore(rl::deserialize_checkpoint(bytes, name), name))
+    spdlog::warn("reward changed on resume: {}", change);
+  return name;
+}
+
+//! The run's callbacks: all on rank 0; elsewhere only the stop flag (the stop is agreed).
+rl::TrainProgress train_on_ranks(const mpi::Communicator& comm, rl::Trainer& trainer,
+                                 std::vector<rl::TrainCallback*> root_callbacks) {
+  rl::StopFlag stop(g_stop);
+  if (!comm.is_root()) root_callbacks.clear();
+  root_callbacks.push_back(&stop);
+  return trainer.train_with(root_callbacks);
+}
+
 //! Logs the automatic curriculum's changes.
 class LogGroupEvents : public rl::TrainCallback {
 public:
@@ -131,7 +182,11 @@ public:
 };
 
 //! The one-command pipeline (docs/generalist.md): a config with a `scenes` section.
-int pipeline_main(const cli::Args& args, rl::TrainConfig config, const fs::path& run_dir) {
+//! Under MPI rank 0 runs the single-process phases (scenes, demonstrations, cloning) and writes
+//! RUN_DIR; the other ranks then read the scenes and demonstrations from RUN_DIR (a shared file
+//! system) and get the cloned weights from rank 0.
+int pipeline_main(const cli::Args& args, rl::TrainConfig config, const fs::path& run_dir,
+                  const mpi::Communicator& comm) {
   if (args.has("scenarios"))
     throw Error("the config has a 'scenes' section; --scenarios is not used with it");
   for (const char* option : {"demos", "init", "bc-epochs", "bc-lr"})
@@ -145,11 +200,13 @@ int pipeline_main(const cli::Args& args, rl::TrainConfig config, const fs::path&
   if (config.validation.enabled() && config.validation.scenes.empty())
     throw Error("validation.every_updates > 0 needs validation.scenes (generated validation sets)");
   const bool resume = args.has("resume");
-  const bool has_run = fs::exists(run_dir / "sources.json") || has_checkpoint(run_dir);
-  if (has_run && !resume)
-    throw Error(run_dir.string() + " holds a run; pass --resume to continue it, or choose a new --out");
-  fs::create_directories(run_dir);
-  pipeline::check_run_sources(config, run_dir, false);
+  mpi::on_root(comm, [&] {
+    const bool has_run = fs::exists(run_dir / "sources.json") || has_checkpoint(run_dir);
+    if (has_run && !resume)
+      throw Error(run_dir.string() + " holds a run; pass --resume to continue it, or choose a new --out");
+    fs::create_directories(run_dir);
+    pipeline::check_run_sources(config, run_dir, false);
+  });
   auto log = [](const std::string& line) { spdlog::info("{}", line); };
 
   // Scenes, made in-process: deterministic, so every start trains on the same scenes.
@@ -162,81 +219,105 @@ int pipeline_main(const cli::Args& args, rl::TrainConfig config, const fs::path&
   };
   const pipeline::SetMaker make_set =
       pipeline::cached_set_maker(generate, run_dir / "scenes", &cached);
-  const pipeline::SceneSet train = pipeline::make_scene_set(config.scenes, make_set);
-  for (const std::string& line : train.summary) spdlog::info("training scenes: {}", line);
-  const WorldSet worlds = make_worlds(train.scenes, config.env);
-  WorldSet validation_worlds;
+  pipeline::SceneSet train;
+  WorldSet worlds, validation_worlds;
   SceneGroups validation_groups;
-  if (config.validation.enabled()) {
-    const pipeline::SceneSet validation = pipeline::make_scene_set(config.validation.scenes, make_set);
-    for (const std::string& line : validation.summary) spdlog::info("validation scenes: {}", line);
-    validation_worlds = make_worlds(validation.scenes, config.env);
-    validation_groups = validation.groups;
-  }
-
-  if (cached > 0) spdlog::info("{} generated sets read from {}", cached, (run_dir / "scenes").string());
-  pipeline::check_run_sources(config, run_dir);  // the scenes exist: record what they came from
+  // Rank 0 first (it generates and caches the sets), then the others (they read its cache).
+  auto make_scenes = [&] {
+    train = pipeline::make_scene_set(config.scenes, make_set);
+    for (const std::string& line : train.summary) spdlog::info("training scenes: {}", line);
+    worlds = make_worlds(train.scenes, config.env);
+    if (config.validation.enabled()) {
+      const pipeline::SceneSet validation = pipeline::make_scene_set(config.validation.scenes, make_set);
+      for (const std::string& line : validation.summary) spdlog::info("validation scenes: {}", line);
+      validation_worlds = make_worlds(validation.scenes, config.env);
+      validation_groups = validation.groups;
+    }
+  };
+  mpi::on_root(comm, [&] {
+    make_scenes();
+    if (cached > 0) spdlog::info("{} generated sets read from {}", cached, (run_dir / "scenes").string());
+    pipeline::check_run_sources(config, run_dir);  // the scenes exist: record what they came from
+  });
+  if (!comm.is_root()) make_scenes();
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  // Phase 1: expert demonstrations (cached in parts, resumable).
+  // Phase 1: expert demonstrations (cached in parts, resumable), on rank 0.
   if (config.expert.enabled) {
-    const pipeline::ExpertDemos demos = pipeline::expert_demonstrations(
-        worlds, config.env, config.expert, run_dir, log, &g_stop);
-    if (!demos.complete) {
+    bool complete = true;
+    mpi::on_root(comm, [&] {
+      complete = pipeline::expert_demonstrations(worlds, config.env, config.expert, run_dir, log,
+                                                 &g_stop).complete;
+    });
+    if (mpi::broadcast_string(comm, complete ? "1" : "0") != "1") {
       spdlog::info("stopped by signal during the demonstrations; --resume continues them");
       return 0;
     }
     config.demonstrations = (run_dir / "demonstrations.json").string();
   }
 
-  rl::Trainer trainer(config, worlds, train.groups);
+  rl::Trainer trainer(config, worlds, train.groups, &comm);
   if (config.validation.enabled()) trainer.set_validation_scenes(validation_worlds, validation_groups);
   rl::TrainConfig effective = config;
   effective.network = trainer.network_config();
   nlohmann::json j = effective;
   const std::string config_json = j.dump(2) + "\n";
-  io::write_file_atomically(run_dir / "config.json", config_json);
-  spdlog::info("{} training scenes in {} groups, {} validation scenes, {} envs on {} threads, {} "
+  mpi::on_root(comm, [&] { io::write_file_atomically(run_dir / "config.json", config_json); });
+  spdlog::info("{} training scenes in {} groups, {} validation scenes, {} envs on {} threads{}, {} "
                "network parameters",
                worlds.size(), train.groups.groups.size(), validation_worlds.size(),
-               config.num_envs, config.num_threads, trainer.network().num_parameters());
+               config.num_envs, config.num_threads,
+               comm.size() > 1 ? fmt::format(" per rank, {} ranks", comm.size()) : std::string(),
+               trainer.network().num_parameters());
 
   bool resumed = false;
-  if (resume && has_checkpoint(run_dir)) {
-    const fs::path latest = rl::latest_checkpoint(run_dir);
-    for (const std::string& change : trainer.restore(rl::load_checkpoint(latest), latest.string()))
-      spdlog::warn("reward changed on resume: {}", change);
+  if (resume && mpi::broadcast_string(comm, comm.is_root() && has_checkpoint(run_dir) ? "1" : "0") == "1") {
+    const fs::path latest = restore_latest(comm, trainer, run_dir);
     spdlog::info("resumed from {} (update {}, {} env steps)", latest.string(), trainer.updates(),
                  trainer.env_steps());
     resumed = true;
   }
   if (!resumed) {
-    // Phase 2: behaviour cloning (skipped when its policy exists: the cloned weights are read).
-    if (fs::exists(run_dir / "progress.csv")) fs::remove(run_dir / "progress.csv");
-    if (config.expert.enabled && config.expert.bc_epochs > 0) {
-      const fs::path bc_file = run_dir / "bc_policy.pbck";
-      if (fs::exists(bc_file)) {
-        rl::load_parameters(trainer.network(), rl::load_checkpoint(bc_file).network, bc_file.string());
-        spdlog::info("behaviour cloning done before: weights from {}", bc_file.string());
-      } else {
-        pipeline::behaviour_clone_phase(trainer, rl::load_demonstrations(config.demonstrations),
-                                        worlds, config.expert.bc_epochs,
-                                        config.expert.bc_learning_rate, config.seed, run_dir,
-                                        config_json, log);
+    // Phase 2: behaviour cloning on rank 0 (skipped when its policy exists: the cloned weights
+    // are read), its weights then sent to every rank.
+    mpi::on_root(comm, [&] {
+      if (fs::exists(run_dir / "progress.csv")) fs::remove(run_dir / "progress.csv");
+      if (config.expert.enabled && config.expert.bc_epochs > 0) {
+        const fs::path bc_file = run_dir / "bc_policy.pbck";
+        if (fs::exists(bc_file)) {
+          rl::load_parameters(trainer.network(), rl::load_checkpoint(bc_file).network, bc_file.string());
+          spdlog::info("behaviour cloning done before: weights from {}", bc_file.string());
+        } else {
+          pipeline::behaviour_clone_phase(trainer, rl::load_demonstrations(config.demonstrations),
+                                          worlds, config.expert.bc_epochs,
+                                          config.expert.bc_learning_rate, config.seed, run_dir,
+                                          config_json, log);
+        }
       }
-    }
-    if (g_stop.load()) return 0;
+    });
+    share_root_weights(comm, trainer);
+    if (comm.size() > 1 ? mpi::any_rank(comm, g_stop.load()) : g_stop.load()) return 0;
   }
 
   // Phase 3: PPO (with the cloning term and the curriculum the config names).
-  rl::SaveCheckpoints checkpoints(run_dir, config_json);
-  const rl::TrainProgress last = trainer.train(
-      rl::OnUpdate([](const rl::TrainProgress& p) { spdlog::info("{}", rl::format_progress(p)); }),
-      rl::ProgressCsv(run_dir / "progress.csv", trainer), LearningCurve(run_dir / "learning_curve.svg", 5),
-      LogGroupEvents(), checkpoints, rl::StopFlag(g_stop));
+  std::unique_ptr<rl::SaveCheckpoints> checkpoints;
+  std::unique_ptr<rl::ProgressCsv> progress_csv;
+  if (comm.is_root()) {
+    checkpoints = std::make_unique<rl::SaveCheckpoints>(run_dir, config_json);
+    progress_csv = std::make_unique<rl::ProgressCsv>(run_dir / "progress.csv", trainer);
+  }
+  rl::OnUpdate log_progress([](const rl::TrainProgress& p) { spdlog::info("{}", rl::format_progress(p)); });
+  LearningCurve curve(run_dir / "learning_curve.svg", 5);
+  LogGroupEvents group_events;
+  const rl::TrainProgress last = train_on_ranks(
+      comm, trainer,
+      comm.is_root() ? std::vector<rl::TrainCallback*> {&log_progress, progress_csv.get(), &curve,
+                                                        &group_events, checkpoints.get()}
+                     : std::vector<rl::TrainCallback*> {});
+  if (!comm.is_root()) return 0;
   spdlog::info("{} after {} updates, {} env steps; last checkpoint {}; policy {}{}",
                g_stop.load() ? "stopped by signal" : "done", last.update, last.env_steps,
-               checkpoints.last_saved().string(), (run_dir / "policy.pbck").string(),
+               checkpoints->last_saved().string(), (run_dir / "policy.pbck").string(),
                config.validation.enabled() && last.validation.best_update > 0
                    ? fmt::format("; best validation {:.3f} at update {} ({})",
                                  last.validation.best_success, last.validation.best_update,
@@ -333,6 +414,9 @@ int train_main(int argc, char** argv) {
                  "               (configs/<env>.json); writes progress.csv and summary.json\n";
     return 0;
   }
+  const mpi::Communicator& comm = mpi::job();
+  if (comm.size() > 1 && (args.has("env") || args.has("export")))
+    throw mpi::CollectiveError("--env and --export run in one process; start them without mpirun");
   if (const auto env = args.get("env")) {
     cli::setup_logging(args.has("verbose"));
     const auto& names = classic::env_names();
@@ -358,39 +442,46 @@ int train_main(int argc, char** argv) {
   if (args.has("threads")) config.num_threads = static_cast<int>(args.get_int("threads", 2));
   if (args.has("seed")) config.seed = static_cast<std::uint64_t>(args.get_int("seed", 0));
   if (args.has("total-steps")) config.total_env_steps = args.get_int("total-steps", 0);
+  // Before validation too: a rank with another config must not fail (or pass) alone.
+  mpi::require_same_run(comm, run_identity(args, config));
   config.validate();
   if (!config.scenes.empty()) {
     if (!out) throw Error("--out RUN_DIR is required");
-    return pipeline_main(args, config, *out);
+    return pipeline_main(args, config, *out, comm);
   }
   if (!scenarios_dir || !out) throw Error("--scenarios DIR and --out RUN_DIR are required");
   const fs::path run_dir = *out;
 
   const std::vector<Scenario> scenarios = load_scenario_dir(*scenarios_dir);
   if (scenarios.empty()) throw Error(*scenarios_dir + ": no scenario files");
-  fs::create_directories(run_dir);
-  rl::Trainer trainer(config, make_worlds(scenarios, config.env));
+  rl::Trainer trainer(config, make_worlds(scenarios, config.env), {}, &comm);
   rl::TrainConfig effective = config;
   effective.network = trainer.network_config();
   nlohmann::json j = effective;
   const std::string config_json = j.dump(2) + "\n";
-  io::write_file_atomically(run_dir / "config.json", config_json);
-  spdlog::info("{} scenarios, {} envs on {} threads, {} network parameters; config in {}",
+  mpi::on_root(comm, [&] {
+    fs::create_directories(run_dir);
+    io::write_file_atomically(run_dir / "config.json", config_json);
+  });
+  spdlog::info("{} scenarios, {} envs on {} threads{}, {} network parameters; config in {}",
                scenarios.size(), config.num_envs, config.num_threads,
+               comm.size() > 1 ? fmt::format(" per rank, {} ranks", comm.size()) : std::string(),
                trainer.network().num_parameters(), (run_dir / "config.json").string());
 
   if (args.has("resume")) {
-    const fs::path latest = rl::latest_checkpoint(run_dir);
-    for (const std::string& change : trainer.restore(rl::load_checkpoint(latest), latest.string()))
-      spdlog::warn("reward changed on resume: {}", change);
+    const fs::path latest = restore_latest(comm, trainer, run_dir);
     spdlog::info("resumed from {} (update {}, {} env steps, stage {})", latest.string(),
                  trainer.updates(), trainer.env_steps(), trainer.curriculum().stage());
-  } else if (fs::exists(run_dir / "progress.csv")) {
-    fs::remove(run_dir / "progress.csv");  // a fresh run starts a fresh log
+  } else {
+    mpi::on_root(comm, [&] {
+      if (fs::exists(run_dir / "progress.csv"))
+        fs::remove(run_dir / "progress.csv");  // a fresh run starts a fresh log
+    });
   }
   if (const auto init = args.get("init")) {
     if (args.has("resume")) throw Error("--init and --resume exclude each other");
-    rl::load_parameters(trainer.network(), rl::load_checkpoint(*init).network, *init);
+    const std::string bytes = mpi::from_root(comm, [&] { return io::read_file(*init); });
+    rl::load_parameters(trainer.network(), rl::deserialize_checkpoint(bytes, *init).network, *init);
     spdlog::info("network weights from {}", *init);
   }
   if (const auto demos_file = args.get("demos"); demos_file && !args.has("resume")) {
@@ -398,8 +489,11 @@ int train_main(int argc, char** argv) {
     bc.epochs = static_cast<int>(args.get_int("bc-epochs", bc.epochs));
     bc.learning_rate = args.get_double("bc-lr", bc.learning_rate);
     bc.seed = config.seed;
-    clone_demonstrations(trainer, config, make_worlds(scenarios, config.env), *demos_file, bc,
-                         run_dir, config_json);
+    mpi::on_root(comm, [&] {
+      clone_demonstrations(trainer, config, make_worlds(scenarios, config.env), *demos_file, bc,
+                           run_dir, config_json);
+    });
+    share_root_weights(comm, trainer);
     if (args.has("bc-only")) return 0;
   } else if (args.has("bc-only")) {
     throw Error("--bc-only needs --demos FILE (and no --resume)");
@@ -407,14 +501,23 @@ int train_main(int argc, char** argv) {
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  rl::SaveCheckpoints checkpoints(run_dir, config_json);
-  const rl::TrainProgress last = trainer.train(
-      rl::OnUpdate([](const rl::TrainProgress& p) { spdlog::info("{}", rl::format_progress(p)); }),
-      rl::ProgressCsv(run_dir / "progress.csv"), LearningCurve(run_dir / "learning_curve.svg", 5),
-      checkpoints, rl::StopFlag(g_stop));
+  std::unique_ptr<rl::SaveCheckpoints> checkpoints;
+  std::unique_ptr<rl::ProgressCsv> progress_csv;
+  if (comm.is_root()) {
+    checkpoints = std::make_unique<rl::SaveCheckpoints>(run_dir, config_json);
+    progress_csv = std::make_unique<rl::ProgressCsv>(run_dir / "progress.csv");
+  }
+  rl::OnUpdate log_progress([](const rl::TrainProgress& p) { spdlog::info("{}", rl::format_progress(p)); });
+  LearningCurve curve(run_dir / "learning_curve.svg", 5);
+  const rl::TrainProgress last = train_on_ranks(
+      comm, trainer,
+      comm.is_root() ? std::vector<rl::TrainCallback*> {&log_progress, progress_csv.get(), &curve,
+                                                        checkpoints.get()}
+                     : std::vector<rl::TrainCallback*> {});
+  if (!comm.is_root()) return 0;
   spdlog::info("{} after {} updates, {} env steps; last checkpoint {}; policy {}",
                g_stop.load() ? "stopped by signal" : "done", last.update, last.env_steps,
-               checkpoints.last_saved().string(), (run_dir / "policy.pbck").string());
+               checkpoints->last_saved().string(), (run_dir / "policy.pbck").string());
   return 0;
 }
 }  // namespace

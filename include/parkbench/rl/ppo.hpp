@@ -7,10 +7,15 @@
 // Each minibatch is split into kPpoShards fixed shards (a number independent of the thread
 // count); each shard runs forward/backward on its own replica of the network, in parallel on a
 // ThreadPool, and the shard gradients are summed in shard order. So an update gives bit-identical
-// parameters for any num_threads.
+// parameters for any num_threads. With a Communicator of N ranks (set_communicator), every rank
+// holds the whole rollout, rank r runs only its block of shards, and the ranks exchange the shard
+// outputs and gradients (allgather, rank order = shard order); every rank then sums the shard
+// gradients in shard order and takes the same Adam step: the same bits as one process.
 #include <memory>
 #include <vector>
 
+#include "parkbench/mpi/communicator.hpp"
+#include "parkbench/mpi/work_share.hpp"
 #include "parkbench/rl/adam.hpp"
 #include "parkbench/rl/demonstration.hpp"
 #include "parkbench/rl/policy_network.hpp"
@@ -70,6 +75,9 @@ public:
   //! Demonstration samples for the bc_coef term (not owned; must outlive this; nullptr = none).
   //! Throws parkbench::Error if their action heads do not match the network.
   void set_demonstrations(const DemoSamples* demos);
+  //! Splits the shards over the ranks of `comm` (not owned; must outlive this; nullptr or one
+  //! rank: all shards here). Every rank must call update() with the same buffer and Rng state.
+  void set_communicator(const mpi::Communicator* comm);
 
 private:
   //! Per-shard state: a replica of the network (own gradients and backward scratch) and its
@@ -84,6 +92,9 @@ private:
     int begin {0}, count {0};  //!< columns of the minibatch
   };
   void run_shards(int phase);
+  //! Ranks > 1: every shard's logits and values (phase 0) or gradients (phase 1) from the rank
+  //! that ran it, into the shards of this rank that did not.
+  void exchange_shards(int phase);
   double add_bc_gradient(Rng& rng);
 
   PolicyNetwork& network_;
@@ -109,6 +120,9 @@ private:
   const std::vector<int>* shard_indices_ {nullptr};
   const RolloutBuffer* shard_buffer_ {nullptr};
   int shard_offset_ {0};
+  const mpi::Communicator* comm_ {nullptr};
+  mpi::Block my_shards_ {0, kPpoShards};
+  std::vector<float> send_, received_;
 };
 
 }  // namespace parkbench::rl

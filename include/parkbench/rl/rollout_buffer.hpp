@@ -41,11 +41,25 @@ public:
   //! already includes the truncation bootstrap gamma * V(terminal observation).
   void set_transition(int env, const int* actions, float log_prob, float value, float reward,
                       bool done);
+  //! Adds `delta` to the reward stored for env `env` at step `step` (the truncation bootstrap,
+  //! added once the rollout is complete).
+  void add_reward(int step, int env, float delta) {
+    rewards_[static_cast<std::size_t>(step * n_envs_ + env)] += delta;
+  }
   //! Advances to the next step once every env's entries are set.
   void advance() { ++pos_; }
 
   //! GAE over the full buffer (see gae.hpp); `last_values` has n_envs entries.
   void compute_returns_and_advantages(const float* last_values, double gamma, double gae_lambda);
+
+  //! Every stored field, for another rank (same n_steps and config): time-major, field by field.
+  void pack(std::vector<std::uint8_t>& bytes) const;
+  //! Fills this buffer (full, advantages included) from pack()'s output of a same-shaped buffer.
+  //! Throws parkbench::Error if the byte count does not fit.
+  void unpack(const std::uint8_t* bytes, std::size_t size);
+  //! Copies every step of `part` (same n_steps, full) into envs [first_env, first_env +
+  //! part.n_envs()) and marks this buffer full: one rank's envs into the global rollout.
+  void copy_envs_from(const RolloutBuffer& part, int first_env);
 
   //! A uniformly random permutation of [0, capacity) from `rng` (Fisher-Yates).
   void shuffled_indices(Rng& rng, std::vector<int>& indices) const;

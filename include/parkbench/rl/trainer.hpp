@@ -12,6 +12,8 @@
 #include "parkbench/auto_curriculum.hpp"
 #include "parkbench/curriculum.hpp"
 #include "parkbench/env.hpp"
+#include "parkbench/mpi/communicator.hpp"
+#include "parkbench/mpi/work_share.hpp"
 #include "parkbench/rl/checkpoint.hpp"
 #include "parkbench/rl/policy_network.hpp"
 #include "parkbench/rl/ppo.hpp"
@@ -100,7 +102,14 @@ public:
   //! Validates `config`, builds the envs over `worlds` (shared, read-only), the network and the
   //! optimiser, all seeded from config.seed. With config.auto_curriculum.enabled, `groups`
   //! groups the worlds (empty: one group of all). Throws parkbench::Error.
-  Trainer(const TrainConfig& config, WorldSet worlds, SceneGroups groups = {});
+  //!
+  //! With `comm` of N ranks (not owned; must outlive this; docs/cluster.md), this rank steps its
+  //! block of the config.num_envs envs (mpi::block_of), the ranks exchange their rollouts and
+  //! PPO shards, and every rank ends each update with the same bits as one process with all
+  //! config.num_envs envs. Every rank must construct, restore and train() alike; callbacks that
+  //! write files belong on rank 0 only.
+  Trainer(const TrainConfig& config, WorldSet worlds, SceneGroups groups = {},
+          const mpi::Communicator* comm = nullptr);
   ~Trainer();
   Trainer(const Trainer&) = delete;
   Trainer& operator=(const Trainer&) = delete;
@@ -144,25 +153,51 @@ public:
   void set_validation_scenes(WorldSet worlds, SceneGroups groups = {});
   const SceneGroups& validation_groups() const { return validation_groups_; }
   //! Greedy episodes from every validation scene's logged start; per-scene success (1/0) in
-  //! world order. Does not touch the training envs or RNG. Deterministic.
+  //! world order. Does not touch the training envs or RNG. Deterministic. Collective with ranks
+  //! > 1 (each runs its block of the scenes).
   std::vector<std::uint8_t> validate_policy() const;
   std::int64_t updates() const { return updates_; }
+  const mpi::Communicator& communicator() const { return *comm_; }
+  //! This rank's block of the config.num_envs envs (all of them in one process).
+  mpi::Block env_share() const { return share_; }
   std::int64_t env_steps() const { return env_steps_; }
 
 private:
   void sync_envs();
   void collect_rollout();
-  void on_episode(const EpisodeStats& stats);
+  void on_episode(bool success, int scenario_index, double episode_return, int length);
+  //! Ranks > 1: the ranks' rollouts into buffer_, episodes and env steps merged in global order.
+  void gather_rollout(std::int64_t local_steps);
+  bool agreed_stop(bool stop) const;
+  void bootstrap_truncations(RolloutBuffer& buffer);
+  //! Forward of `batch`'s first `count` columns (sized by batch_columns), with the bits one
+  //! process gets when it forwards them within a batch of `total`.
+  void forward_like_one_process(ObservationBatch& batch, int count, int total, NetworkOutput& out);
+  void check_same_state() const;
   void run_validation(ValidationProgress& out);
 
+  //! A finished episode, kept until the rollout ends so that the ranks' episodes can be
+  //! replayed in the single-process order (step, global env index).
+  struct EpisodeRecord {
+    std::int32_t step, env, scenario_index, length;
+    std::uint8_t success;
+    double episode_return;
+  };
+
   TrainConfig config_;
+  const mpi::Communicator* comm_;
+  mpi::Block share_;
   WorldSet worlds_;
   NetworkConfig network_config_;
   Rng rng_;
   std::unique_ptr<PolicyNetwork> network_;
   std::unique_ptr<Ppo> ppo_;
   DemoSamples demo_samples_;  // for ppo.bc_coef > 0
-  std::unique_ptr<RolloutBuffer> buffer_;
+  std::unique_ptr<RolloutBuffer> buffer_;        // the whole rollout (all ranks' envs)
+  std::unique_ptr<RolloutBuffer> local_buffer_;  // ranks > 1: this rank's envs
+  std::vector<std::unique_ptr<RolloutBuffer>> rank_parts_;  // ranks > 1: scratch per rank
+  std::vector<EpisodeRecord> episode_records_;
+  std::vector<std::uint8_t> pack_scratch_;
   std::unique_ptr<VectorEnv> envs_;
   CurriculumScheduler curriculum_;
   std::unique_ptr<AutoCurriculum> auto_;
@@ -181,7 +216,10 @@ private:
   ObservationBatch act_batch_, final_batch_;
   ForwardCache act_cache_;
   NetworkOutput act_out_, final_out_;
-  std::vector<int> actions_, final_envs_;
+  std::vector<int> actions_;
+  // Truncated episodes' final observations of this rollout, bootstrapped after it.
+  std::vector<Observation> final_observations_;
+  std::vector<int> final_env_, finals_per_step_;
   std::vector<float> last_values_, log_probs_;
 };
 
