@@ -6,7 +6,8 @@ packages=(build-essential cmake libeigen3-dev libboost-dev nlohmann-json3-dev ca
           libspdlog-dev libbenchmark-dev ccache
           pybind11-dev python3-dev python3-numpy python3-pytest  # the Python bindings
           clang-14 libclang-rt-14-dev  # the libFuzzer fuzzers (fuzz/, scripts/fuzz.sh)
-          libompl-dev)  # optional: the ompl_* planners (PARKBENCH_WITH_OMPL)
+          libompl-dev  # optional: the ompl_* planners (PARKBENCH_WITH_OMPL)
+          libopenmpi-dev openmpi-bin)  # optional: data-parallel training over MPI (PARKBENCH_MPI)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

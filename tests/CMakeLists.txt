@@ -16,7 +16,11 @@ target_include_directories(parkbench_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 # parkbench_MODULE_lib only, so that a test builds without the modules it does not use. One
 # executable per module (not per file) and a precompiled Catch2 header keep the build short:
 # catch.hpp is parsed once per module instead of once per file, and there are 8 links, not 43.
-foreach(module world io env rl planners render config eval generator suite pipeline classic)
+set(test_modules world io env rl planners render config eval generator suite pipeline classic)
+if(PARKBENCH_MPI)
+  list(APPEND test_modules mpi)  # tests/mpi/: mpirun -np 2 against one process
+endif()
+foreach(module ${test_modules})
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/test_*.cpp)
   if(NOT test_sources)
     continue()
@@ -29,3 +33,6 @@ foreach(module world io env rl planners render config eval generator suite pipel
   catch_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                        PROPERTIES LABELS ${module})
 endforeach()
+if(PARKBENCH_MPI)
+  target_compile_definitions(test_mpi PRIVATE PARKBENCH_TEST_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()

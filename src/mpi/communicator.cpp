@@ -56,9 +56,9 @@ void require_same_on_all_ranks(const Communicator& comm, std::uint64_t checksum,
   for (std::size_t r = 1; r < all.size(); ++r)
     if (all[r] != all[0]) differ += (differ.empty() ? "" : ", ") + std::to_string(r);
   if (!differ.empty())
-    throw CollectiveError("ranks differ in " + what + ": rank(s) " + differ + " against rank 0 (of " +
-                       std::to_string(all.size()) +
-                       "); start every rank with the same binary, config and options");
+    throw CollectiveError("ranks differ in " + what + ": rank(s) " + differ +
+                          " differ from rank 0 (" + std::to_string(all.size()) +
+                          " ranks); start every rank with the same binary, config and options");
 }
 
 void require_same_run(const Communicator& comm, const std::string& config_text) {

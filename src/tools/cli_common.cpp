@@ -163,10 +163,10 @@ int run_main(int (*body)(int, char**), int argc, char** argv) {
     return body(argc, argv);
   } catch (const mpi::CollectiveError& e) {
     // Every rank has thrown this at the same point: each says so and the job ends normally.
-    std::cerr << "error" << where() << ": " << e.what() << std::endl;
+    std::cerr << "error" + where() + ": " + e.what() + "\n" << std::flush;  // one write per rank
     return 1;
   } catch (const std::exception& e) {
-    std::cerr << "error" << where() << ": " << e.what() << std::endl;
+    std::cerr << "error" + where() + ": " + e.what() + "\n" << std::flush;
     // This rank alone failed; the others may wait for it in a collective: end them all.
     if (const mpi::Communicator* job = mpi::started_job(); job && job->size() > 1) job->abort(1);
     return 1;

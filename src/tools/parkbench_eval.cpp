@@ -1,5 +1,7 @@
 // parkbench_eval: runs a planner on every scenario of a folder and prints the paper's table
 // (Method | Succ. (%) | Time (s) | Dist. (m) | Pivots), optionally writing JSON, CSV and SVGs.
+// Under mpirun the ranks split the cases and rank 0 writes the one table and JSON, identical to
+// one process except for the measured times (docs/cluster.md).
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
@@ -14,7 +16,10 @@
 #include "cli_common.hpp"
 #include "parkbench/error.hpp"
 #include "parkbench/eval/evaluation.hpp"
+#include "parkbench/eval/rank_evaluation.hpp"
 #include "parkbench/eval/report.hpp"
+#include "parkbench/mpi/job.hpp"
+#include "parkbench/mpi/rank_checks.hpp"
 #include "parkbench/eval/suite.hpp"
 #include "parkbench/io/config_json.hpp"
 #include "parkbench/io/json_limits.hpp"
@@ -222,7 +227,16 @@ int run(int argc, char** argv) {
   }
   if (!args.positional().empty())
     throw parkbench::Error("unexpected argument '" + args.positional().front() + "' (see --help)");
+  const parkbench::mpi::Communicator& comm = parkbench::mpi::job();
+  {
+    std::string command_line;  // every rank must run the same evaluation
+    for (int i = 1; i < argc; ++i) command_line += std::string(argv[i]) + '\n';
+    parkbench::mpi::require_same_run(comm, command_line);
+  }
   parkbench::cli::setup_logging(args.has("verbose"));
+  if (comm.size() > 1 && (args.has("suite") || args.has("list-planners")))
+    throw parkbench::mpi::CollectiveError("--suite and --list-planners run in one process; start "
+                                          "them without mpirun");
   if (args.has("list-planners")) {
     for (const auto& e : parkbench::planner_entries())
       std::cout << e.name << "  " << e.description << '\n';
@@ -336,15 +350,16 @@ int run(int argc, char** argv) {
   for (std::int64_t r = 0; r < repeats; ++r) {
     options.perturbation.seed = first_seed + static_cast<std::uint64_t>(r);
     options.plan.seed = options.perturbation.seed;
-    const parkbench::eval::EvalReport one = parkbench::eval::evaluate(
-        scenarios, [&] { return parkbench::make_planner(planner_name, config); }, options,
+    const parkbench::eval::EvalReport one = parkbench::eval::evaluate_on_ranks(
+        comm, scenarios, [&] { return parkbench::make_planner(planner_name, config); }, options,
         [&](std::size_t, std::size_t, const parkbench::eval::CaseResult& c) {
           if (c.metrics.success) ++successes;
           spdlog::debug("{}: {} ({:.3f} s) {}", c.scenario, parkbench::to_string(c.metrics.status),
                         c.metrics.time_s, c.plan.message);
           ++finished;
-          progress.update(finished, "success " + std::to_string(successes) + "/" +
-                                        std::to_string(finished));
+          if (comm.is_root())  // rank 0's own cases: its share of the total
+            progress.update(finished * static_cast<std::size_t>(comm.size()),
+                            "success " + std::to_string(successes) + "/" + std::to_string(finished));
         });
     if (options.perturbation.active())
       spdlog::info("seed {}: success {}/{}", options.perturbation.seed, one.summary.successes,
@@ -357,7 +372,8 @@ int run(int argc, char** argv) {
     }
   }
   report.summary = parkbench::eval::summarize(pooled);
-  progress.finish("success " + std::to_string(successes) + "/" + std::to_string(total));
+  if (!comm.is_root()) return 0;  // rank 0 writes the one table and the files
+  progress.finish("success " + std::to_string(report.summary.successes) + "/" + std::to_string(total));
 
   std::string label = args.get_or("label", planner_name);
   if (!args.has("label") && args.has("preset")) label += " (" + *args.get("preset") + ")";

@@ -267,7 +267,7 @@ int pipeline_main(const cli::Args& args, rl::TrainConfig config, const fs::path&
                "network parameters",
                worlds.size(), train.groups.groups.size(), validation_worlds.size(),
                config.num_envs, config.num_threads,
-               comm.size() > 1 ? fmt::format(" per rank, {} ranks", comm.size()) : std::string(),
+               comm.size() > 1 ? fmt::format(" per rank and {} ranks", comm.size()) : std::string(),
                trainer.network().num_parameters());
 
   bool resumed = false;
@@ -306,7 +306,11 @@ int pipeline_main(const cli::Args& args, rl::TrainConfig config, const fs::path&
     checkpoints = std::make_unique<rl::SaveCheckpoints>(run_dir, config_json);
     progress_csv = std::make_unique<rl::ProgressCsv>(run_dir / "progress.csv", trainer);
   }
-  rl::OnUpdate log_progress([](const rl::TrainProgress& p) { spdlog::info("{}", rl::format_progress(p)); });
+  rl::OnUpdate log_progress([](const rl::TrainProgress& p) {
+    spdlog::info("{}", rl::format_progress(p));
+    // The split that docs/cluster.md's scaling model starts from.
+    spdlog::debug("update {}: collect {:.4f} s, learn {:.4f} s", p.update, p.collect_s, p.learn_s);
+  });
   LearningCurve curve(run_dir / "learning_curve.svg", 5);
   LogGroupEvents group_events;
   const rl::TrainProgress last = train_on_ranks(
@@ -465,7 +469,7 @@ int train_main(int argc, char** argv) {
   });
   spdlog::info("{} scenarios, {} envs on {} threads{}, {} network parameters; config in {}",
                scenarios.size(), config.num_envs, config.num_threads,
-               comm.size() > 1 ? fmt::format(" per rank, {} ranks", comm.size()) : std::string(),
+               comm.size() > 1 ? fmt::format(" per rank and {} ranks", comm.size()) : std::string(),
                trainer.network().num_parameters(), (run_dir / "config.json").string());
 
   if (args.has("resume")) {
@@ -507,7 +511,11 @@ int train_main(int argc, char** argv) {
     checkpoints = std::make_unique<rl::SaveCheckpoints>(run_dir, config_json);
     progress_csv = std::make_unique<rl::ProgressCsv>(run_dir / "progress.csv");
   }
-  rl::OnUpdate log_progress([](const rl::TrainProgress& p) { spdlog::info("{}", rl::format_progress(p)); });
+  rl::OnUpdate log_progress([](const rl::TrainProgress& p) {
+    spdlog::info("{}", rl::format_progress(p));
+    // The split that docs/cluster.md's scaling model starts from.
+    spdlog::debug("update {}: collect {:.4f} s, learn {:.4f} s", p.update, p.collect_s, p.learn_s);
+  });
   LearningCurve curve(run_dir / "learning_curve.svg", 5);
   const rl::TrainProgress last = train_on_ranks(
       comm, trainer,

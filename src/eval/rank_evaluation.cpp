@@ -1,0 +1,129 @@
+#include "parkbench/eval/rank_evaluation.hpp"
+
+#include <cstring>
+#include <exception>
+#include <type_traits>
+
+#include "parkbench/error.hpp"
+#include "parkbench/mpi/work_share.hpp"
+
+namespace parkbench::eval {
+
+namespace {
+class Writer {
+public:
+  template <class T>
+  void put(const T& value) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    const auto* p = reinterpret_cast<const char*>(&value);
+    bytes.append(p, sizeof(T));
+  }
+  void put_string(const std::string& s) {
+    put<std::uint64_t>(s.size());
+    bytes += s;
+  }
+  std::string bytes;
+};
+
+class Reader {
+public:
+  explicit Reader(const std::string& bytes) : bytes_(bytes) {}
+  template <class T>
+  T get() {
+    static_assert(std::is_trivially_copyable_v<T>);
+    need(sizeof(T));
+    T value;
+    std::memcpy(&value, bytes_.data() + at_, sizeof(T));
+    at_ += sizeof(T);
+    return value;
+  }
+  std::string get_string() {
+    const auto n = static_cast<std::size_t>(get<std::uint64_t>());
+    need(n);
+    std::string s = bytes_.substr(at_, n);
+    at_ += n;
+    return s;
+  }
+  bool done() const { return at_ == bytes_.size(); }
+
+private:
+  void need(std::size_t n) const {
+    if (bytes_.size() - at_ < n) throw Error("unpack_cases: the case bytes end early");
+  }
+  const std::string& bytes_;
+  std::size_t at_ {0};
+};
+}  // namespace
+
+std::string pack_cases(const std::vector<CaseResult>& cases) {
+  Writer w;
+  w.put<std::uint64_t>(cases.size());
+  for (const CaseResult& c : cases) {
+    w.put_string(c.scenario);
+    w.put(c.metrics);  // plain numbers and an enum
+    w.put(c.plan.status);
+    w.put<std::uint64_t>(c.plan.path.size());
+    for (const PathPoint& p : c.plan.path) w.put(p);
+    w.put(c.plan.time_s);
+    w.put_string(c.plan.message);
+    w.put(c.start);
+    w.put(c.start_kept);
+  }
+  return std::move(w.bytes);
+}
+
+std::vector<CaseResult> unpack_cases(const std::string& bytes) {
+  Reader r(bytes);
+  std::vector<CaseResult> cases(static_cast<std::size_t>(r.get<std::uint64_t>()));
+  for (CaseResult& c : cases) {
+    c.scenario = r.get_string();
+    c.metrics = r.get<CaseMetrics>();
+    c.plan.status = r.get<PlanStatus>();
+    c.plan.path.resize(static_cast<std::size_t>(r.get<std::uint64_t>()));
+    for (PathPoint& p : c.plan.path) p = r.get<PathPoint>();
+    c.plan.time_s = r.get<double>();
+    c.plan.message = r.get_string();
+    c.start = r.get<Pose>();
+    c.start_kept = r.get<bool>();
+  }
+  if (!r.done()) throw Error("unpack_cases: bytes left after the last case");
+  return cases;
+}
+
+EvalReport evaluate_on_ranks(const mpi::Communicator& comm, const std::vector<Scenario>& scenarios,
+                             const PlannerFactory& factory, const EvalOptions& options,
+                             const CaseCallback& on_case) {
+  if (comm.size() == 1) return evaluate(scenarios, factory, options, on_case);
+  const mpi::Block mine = mpi::my_block(static_cast<int>(scenarios.size()), comm);
+  const std::vector<Scenario> part(scenarios.begin() + mine.begin, scenarios.begin() + mine.end());
+  EvalReport report;
+  std::string error;
+  try {
+    if (!part.empty()) report = evaluate(part, factory, options, on_case);
+    else if (factory) report.planner = factory()->name();
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  // Every rank learns of a failure on any rank, so none waits for cases that never come.
+  std::vector<std::uint8_t> bytes;
+  std::vector<std::size_t> sizes;
+  const std::string sent = error.empty() ? "+" + pack_cases(report.cases) : "-" + error;
+  comm.allgather(sent.data(), sent.size(), bytes, sizes);
+  std::vector<CaseResult> all;
+  std::size_t at = 0;
+  for (std::size_t r = 0; r < sizes.size(); ++r) {
+    const std::string piece(reinterpret_cast<const char*>(bytes.data()) + at, sizes[r]);
+    at += sizes[r];
+    if (piece.empty() || piece[0] == '-')
+      throw mpi::CollectiveError("evaluation failed on rank " + std::to_string(r) + ": " +
+                                 piece.substr(piece.empty() ? 0 : 1));
+    for (CaseResult& c : unpack_cases(piece.substr(1))) all.push_back(std::move(c));
+  }
+  report.cases = std::move(all);
+  std::vector<CaseMetrics> metrics;
+  for (const CaseResult& c : report.cases) metrics.push_back(c.metrics);
+  report.summary = summarize(metrics);
+  return report;
+}
+
+}  // namespace parkbench::eval
