@@ -1,6 +1,7 @@
 #include "parkbench/rl/ppo.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "parkbench/error.hpp"
@@ -115,6 +116,7 @@ Ppo::~Ppo() = default;
 // main network; phase 1: its backward into the replica's own gradients. A shard only touches its
 // own state, so any thread may run it.
 void Ppo::run_shards(int phase) {
+  const auto start = std::chrono::steady_clock::now();
   auto body = [this, phase](int s) {
     Shard& shard = shards_[static_cast<std::size_t>(s)];
     if (shard.count == 0 || !my_shards_.contains(s)) return;
@@ -131,6 +133,7 @@ void Ppo::run_shards(int phase) {
     }
   };
   pool_->parallel_for(kPpoShards, body);
+  shard_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 void Ppo::set_communicator(const mpi::Communicator* comm) {
@@ -140,6 +143,7 @@ void Ppo::set_communicator(const mpi::Communicator* comm) {
 
 void Ppo::exchange_shards(int phase) {
   if (!comm_) return;
+  const auto start = std::chrono::steady_clock::now();
   const int logits = network_.config().logits_size();
   const auto params = static_cast<std::size_t>(network_.num_parameters());
   auto shard_floats = [&](const Shard& s) {
@@ -180,6 +184,7 @@ void Ppo::exchange_shards(int phase) {
     throw mpi::CollectiveError("Ppo: the ranks' shard " + std::string(phase == 0 ? "outputs" : "gradients") +
                             " do not add up (" + std::to_string(received_.size()) + " floats, " +
                             std::to_string(at) + " expected)");
+  exchange_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 void Ppo::set_demonstrations(const DemoSamples* demos) {
@@ -228,6 +233,7 @@ UpdateStats Ppo::update(const RolloutBuffer& buffer, Rng& rng, double progress_r
   stats.learning_rate = adam_.config().learning_rate;
   stats.clip_range = params.clip_range;
   const int total = buffer.size();
+  exchange_s_ = shard_s_ = 0.0;
   double pg_sum = 0.0, vl_sum = 0.0, ent_sum = 0.0, clip_sum = 0.0, norm_sum = 0.0, bc_sum = 0.0;
   int counted = 0;
   for (int epoch = 0; epoch < config_.n_epochs && !stats.early_stopped; ++epoch) {
@@ -313,6 +319,8 @@ UpdateStats Ppo::update(const RolloutBuffer& buffer, Rng& rng, double progress_r
     stats.bc_loss = bc_sum / stats.minibatches;
   }
   stats.explained_variance = explained_variance(buffer.values(), buffer.returns());
+  stats.exchange_s = exchange_s_;
+  stats.shard_s = shard_s_;
   return stats;
 }
 

@@ -159,6 +159,7 @@ void Trainer::on_episode(bool success, int scenario_index, double episode_return
 }
 
 void Trainer::gather_rollout(std::int64_t local_steps) {
+  const auto start = std::chrono::steady_clock::now();
   if (local_buffer_) {
     local_buffer_->pack(pack_scratch_);
     std::vector<std::uint8_t> all;
@@ -188,6 +189,7 @@ void Trainer::gather_rollout(std::int64_t local_steps) {
   for (const EpisodeRecord& e : episode_records_)
     on_episode(e.success != 0, e.scenario_index, e.episode_return, e.length);
   episode_records_.clear();
+  gather_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 // Eigen computes a one-column product as a matrix-vector product, whose sums run in another
@@ -347,6 +349,7 @@ TrainProgress Trainer::train_with(const std::vector<TrainCallback*>& callbacks) 
     check_same_state();
     progress.collect_s = std::chrono::duration<double>(t1 - t0).count();
     progress.learn_s = std::chrono::duration<double>(Clock::now() - t1).count();
+    progress.gather_s = gather_s_;
     ++updates_;
     const int stage_before = curriculum_.stage();
     std::vector<GroupEvent> group_events;

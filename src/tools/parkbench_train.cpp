@@ -309,7 +309,9 @@ int pipeline_main(const cli::Args& args, rl::TrainConfig config, const fs::path&
   rl::OnUpdate log_progress([](const rl::TrainProgress& p) {
     spdlog::info("{}", rl::format_progress(p));
     // The split that docs/cluster.md's scaling model starts from.
-    spdlog::debug("update {}: collect {:.4f} s, learn {:.4f} s", p.update, p.collect_s, p.learn_s);
+    spdlog::debug("update {}: collect {:.4f} s (rollout exchange {:.4f} s), learn {:.4f} s (shards "
+                  "{:.4f} s, shard exchange {:.4f} s)", p.update, p.collect_s, p.gather_s, p.learn_s,
+                  p.ppo.shard_s, p.ppo.exchange_s);
   });
   LearningCurve curve(run_dir / "learning_curve.svg", 5);
   LogGroupEvents group_events;
@@ -514,7 +516,9 @@ int train_main(int argc, char** argv) {
   rl::OnUpdate log_progress([](const rl::TrainProgress& p) {
     spdlog::info("{}", rl::format_progress(p));
     // The split that docs/cluster.md's scaling model starts from.
-    spdlog::debug("update {}: collect {:.4f} s, learn {:.4f} s", p.update, p.collect_s, p.learn_s);
+    spdlog::debug("update {}: collect {:.4f} s (rollout exchange {:.4f} s), learn {:.4f} s (shards "
+                  "{:.4f} s, shard exchange {:.4f} s)", p.update, p.collect_s, p.gather_s, p.learn_s,
+                  p.ppo.shard_s, p.ppo.exchange_s);
   });
   LearningCurve curve(run_dir / "learning_curve.svg", 5);
   const rl::TrainProgress last = train_on_ranks(

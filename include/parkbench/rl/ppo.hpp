@@ -42,6 +42,8 @@ struct UpdateStats {
   double bc_loss {0.0};             //!< mean demonstration cross-entropy (bc_coef > 0)
   double learning_rate {0.0};       //!< Adam step size of this update (after its schedule)
   double clip_range {0.0};          //!< surrogate clip epsilon of this update (after its schedule)
+  double shard_s {0.0};             //!< wall time of this rank's shard forwards/backwards [s]
+  double exchange_s {0.0};          //!< wall time in the ranks' shard exchanges (0 in one process) [s]
 };
 
 //! Sampling from the MultiDiscrete policy: one categorical per head, inverse CDF on rng.uniform()
@@ -123,6 +125,7 @@ private:
   const mpi::Communicator* comm_ {nullptr};
   mpi::Block my_shards_ {0, kPpoShards};
   std::vector<float> send_, received_;
+  double exchange_s_ {0.0}, shard_s_ {0.0};
 };
 
 }  // namespace parkbench::rl

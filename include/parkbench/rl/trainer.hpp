@@ -61,6 +61,9 @@ struct TrainProgress {
   double elapsed_s {0.0};        //!< wall time since train() began [s]
   double collect_s {0.0};        //!< wall time of this update's rollout collection [s]
   double learn_s {0.0};          //!< wall time of this update's PPO epochs [s]
+  //! Of collect_s: the ranks' rollout exchange (0 in one process) [s]; ppo.exchange_s is
+  //! learn_s's shard exchanges.
+  double gather_s {0.0};
   //! Time left for the stage's budget (FixedSchedule) or else for the whole budget [s].
   double eta_s {0.0};
   bool promoted {false};         //!< the stage changed at this update
@@ -198,6 +201,7 @@ private:
   std::vector<std::unique_ptr<RolloutBuffer>> rank_parts_;  // ranks > 1: scratch per rank
   std::vector<EpisodeRecord> episode_records_;
   std::vector<std::uint8_t> pack_scratch_;
+  double gather_s_ {0.0};  // wall time of the last gather_rollout
   std::unique_ptr<VectorEnv> envs_;
   CurriculumScheduler curriculum_;
   std::unique_ptr<AutoCurriculum> auto_;

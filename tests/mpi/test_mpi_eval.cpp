@@ -1,0 +1,90 @@
+// parkbench_eval under `mpirun --oversubscribe -np 2`: the ranks split the cases and rank 0
+// writes one JSON and one table, identical to one process except for the measured times; a
+// planner config that fails ends every rank with the error.
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "parkbench/io/atomic_file.hpp"
+#include "test_support.hpp"
+
+namespace fs = std::filesystem;
+using namespace parkbench;
+
+namespace {
+struct Run {
+  int code;
+  std::string output;
+};
+
+Run shell(const std::string& command) {
+  const fs::path log = fs::temp_directory_path() /
+                       ("parkbench_test_mpi_eval_" + std::to_string(::getpid()) + ".log");
+  const std::string full = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 timeout 120 " +
+                           command + " > " + log.string() + " 2>&1";
+  const int status = std::system(full.c_str());
+  Run result {WIFEXITED(status) ? WEXITSTATUS(status) : -1, io::read_file(log)};
+  fs::remove(log);
+  return result;
+}
+
+//! The report without its measured times (every key with "time" in its name).
+nlohmann::json without_times(const nlohmann::json& j) {
+  if (j.is_object()) {
+    nlohmann::json out = nlohmann::json::object();
+    for (auto it = j.begin(); it != j.end(); ++it)
+      if (it.key().find("time") == std::string::npos) out[it.key()] = without_times(it.value());
+    return out;
+  }
+  if (j.is_array()) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& v : j) out.push_back(without_times(v));
+    return out;
+  }
+  return j;
+}
+}  // namespace
+
+TEST_CASE("parkbench_eval on 2 ranks writes the one-process report", "[mpi][cli][eval]") {
+  const fs::path eval = test::bin_dir() / "parkbench_eval";
+  if (!fs::exists(eval)) {
+    WARN("parkbench_eval not built; skipping");
+    return;
+  }
+  const std::string pid = std::to_string(::getpid());
+  const fs::path one = fs::temp_directory_path() / ("parkbench_test_mpi_eval_1_" + pid + ".json");
+  const fs::path two = fs::temp_directory_path() / ("parkbench_test_mpi_eval_2_" + pid + ".json");
+  // 5 scenarios: 2 + 3 cases; a start perturbation makes the seeds matter too.
+  const std::string args = " --planner hybrid_astar --scenarios " + test::bundled_dir().string() +
+                           " --perturb-start 0.3,10 --seed 4 --json ";
+  const Run single = shell(eval.string() + args + one.string());
+  INFO(single.output);
+  REQUIRE(single.code == 0);
+  const Run ranks = shell(std::string(PARKBENCH_TEST_MPIEXEC) + " --oversubscribe -np 2 " +
+                          eval.string() + args + two.string());
+  INFO(ranks.output);
+  REQUIRE(ranks.code == 0);
+  const auto a = nlohmann::json::parse(io::read_file(one));
+  const auto b = nlohmann::json::parse(io::read_file(two));
+  CHECK(a["cases"].size() == 5);
+  CHECK(without_times(a) == without_times(b));
+  CHECK(ranks.output.find("| hybrid_astar |") != std::string::npos);
+  CHECK(ranks.output.find("rank 1") == std::string::npos);  // one table, from rank 0
+  fs::remove(one);
+  fs::remove(two);
+
+  // A bad planner config fails on every rank alike: one clear error each, no hang.
+  const Run bad = shell(std::string(PARKBENCH_TEST_MPIEXEC) + " --oversubscribe -np 2 " +
+                        eval.string() + " --planner no_such_planner --scenarios " +
+                        test::bundled_dir().string());
+  INFO(bad.output);
+  CHECK(bad.code != 0);
+  CHECK(bad.code != 124);
+  CHECK(bad.output.find("no_such_planner") != std::string::npos);
+}
