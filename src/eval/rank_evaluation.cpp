@@ -1,62 +1,15 @@
 #include "parkbench/eval/rank_evaluation.hpp"
 
-#include <cstring>
 #include <exception>
-#include <type_traits>
 
 #include "parkbench/error.hpp"
+#include "parkbench/mpi/byte_stream.hpp"
 #include "parkbench/mpi/work_share.hpp"
 
 namespace parkbench::eval {
 
-namespace {
-class Writer {
-public:
-  template <class T>
-  void put(const T& value) {
-    static_assert(std::is_trivially_copyable_v<T>);
-    const auto* p = reinterpret_cast<const char*>(&value);
-    bytes.append(p, sizeof(T));
-  }
-  void put_string(const std::string& s) {
-    put<std::uint64_t>(s.size());
-    bytes += s;
-  }
-  std::string bytes;
-};
-
-class Reader {
-public:
-  explicit Reader(const std::string& bytes) : bytes_(bytes) {}
-  template <class T>
-  T get() {
-    static_assert(std::is_trivially_copyable_v<T>);
-    need(sizeof(T));
-    T value;
-    std::memcpy(&value, bytes_.data() + at_, sizeof(T));
-    at_ += sizeof(T);
-    return value;
-  }
-  std::string get_string() {
-    const auto n = static_cast<std::size_t>(get<std::uint64_t>());
-    need(n);
-    std::string s = bytes_.substr(at_, n);
-    at_ += n;
-    return s;
-  }
-  bool done() const { return at_ == bytes_.size(); }
-
-private:
-  void need(std::size_t n) const {
-    if (bytes_.size() - at_ < n) throw Error("unpack_cases: the case bytes end early");
-  }
-  const std::string& bytes_;
-  std::size_t at_ {0};
-};
-}  // namespace
-
 std::string pack_cases(const std::vector<CaseResult>& cases) {
-  Writer w;
+  mpi::ByteWriter w;
   w.put<std::uint64_t>(cases.size());
   for (const CaseResult& c : cases) {
     w.put_string(c.scenario);
@@ -69,11 +22,11 @@ std::string pack_cases(const std::vector<CaseResult>& cases) {
     w.put(c.start);
     w.put(c.start_kept);
   }
-  return std::move(w.bytes);
+  return w.take();
 }
 
 std::vector<CaseResult> unpack_cases(const std::string& bytes) {
-  Reader r(bytes);
+  mpi::ByteReader r(bytes, "unpack_cases");
   std::vector<CaseResult> cases(static_cast<std::size_t>(r.get<std::uint64_t>()));
   for (CaseResult& c : cases) {
     c.scenario = r.get_string();
@@ -105,15 +58,11 @@ EvalReport evaluate_on_ranks(const mpi::Communicator& comm, const std::vector<Sc
     error = e.what();
   }
   // Every rank learns of a failure on any rank, so none waits for cases that never come.
-  std::vector<std::uint8_t> bytes;
-  std::vector<std::size_t> sizes;
-  const std::string sent = error.empty() ? "+" + pack_cases(report.cases) : "-" + error;
-  comm.allgather(sent.data(), sent.size(), bytes, sizes);
+  const std::vector<std::string> pieces = mpi::allgather_strings(
+      comm, error.empty() ? "+" + pack_cases(report.cases) : "-" + error);
   std::vector<CaseResult> all;
-  std::size_t at = 0;
-  for (std::size_t r = 0; r < sizes.size(); ++r) {
-    const std::string piece(reinterpret_cast<const char*>(bytes.data()) + at, sizes[r]);
-    at += sizes[r];
+  for (std::size_t r = 0; r < pieces.size(); ++r) {
+    const std::string& piece = pieces[r];
     if (piece.empty() || piece[0] == '-')
       throw mpi::CollectiveError("evaluation failed on rank " + std::to_string(r) + ": " +
                                  piece.substr(piece.empty() ? 0 : 1));

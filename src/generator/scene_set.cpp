@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "parkbench/error.hpp"
+#include "parkbench/mpi/work_share.hpp"
 #include "parkbench/generator/generator_config.hpp"
 #include "parkbench/generator/scene_generator.hpp"
 #include "parkbench/generator/solvability.hpp"
@@ -34,7 +35,10 @@ const char* seed_purpose(std::uint64_t seed) {
   return "training";
 }
 
-SetResult generate_set(const GeneratorConfig& config, const SetRequest& request) {
+SetResult generate_set(const GeneratorConfig& config, const SetRequest& request,
+                       const mpi::Communicator* comm) {
+  if (comm && comm->size() == 1) comm = nullptr;
+  const int ranks = comm ? comm->size() : 1;
   config.validate();
   const std::string level = config.level_name(request.family, request.level);
   (void)config.level(request.family, level);  // throws on an unknown level
@@ -63,7 +67,7 @@ SetResult generate_set(const GeneratorConfig& config, const SetRequest& request)
     // index order alone, so the set is the same for every thread count.
     const int missing = request.n - static_cast<int>(result.scenes.size());
     const int size =
-        std::min(max_candidates - next, std::max(missing + missing / 8, request.threads));
+        std::min(max_candidates - next, std::max(missing + missing / 8, request.threads * ranks));
     batch.assign(static_cast<std::size_t>(size), Scenario{});
     solved.assign(static_cast<std::size_t>(size), 1);
     const auto t0 = Clock::now();
@@ -75,12 +79,17 @@ SetResult generate_set(const GeneratorConfig& config, const SetRequest& request)
     result.generate_s += seconds_since(t0);
     if (request.check_solvable) {
       const auto t1 = Clock::now();
-      auto check = [&](int i) {
-        solved[static_cast<std::size_t>(i)] =
-            check_solvable(batch[static_cast<std::size_t>(i)], config).solved ? 1 : 0;
+      const mpi::Block mine = comm ? mpi::my_block(size, *comm) : mpi::Block {0, size};
+      auto check = [&](int k) {
+        const auto i = static_cast<std::size_t>(mine.begin + k);
+        solved[i] = check_solvable(batch[i], config).solved ? 1 : 0;
       };
-      pool.parallel_for(size, check);
+      pool.parallel_for(mine.count, check);
       result.check_s += seconds_since(t1);
+      // Blocks in rank order: the gathered verdicts are the batch's, in index order.
+      if (comm)
+        solved = mpi::allgather_values(*comm, solved.data() + mine.begin,
+                                       static_cast<std::size_t>(mine.count));
     }
     for (int i = 0; i < size && static_cast<int>(result.scenes.size()) < request.n; ++i) {
       ++result.candidates;

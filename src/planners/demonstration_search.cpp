@@ -9,6 +9,8 @@
 #include <thread>
 
 #include "parkbench/error.hpp"
+#include "parkbench/mpi/byte_stream.hpp"
+#include "parkbench/mpi/work_share.hpp"
 #include "parkbench/rng.hpp"
 
 namespace parkbench {
@@ -141,20 +143,71 @@ void run_parallel(int count, int threads, const Work& work,
 
 }  // namespace
 
+namespace {
+void pack_outcome(mpi::ByteWriter& w, const SearchOutcome& o) {
+  w.put<std::uint8_t>(o.demo ? 1 : 0);
+  if (o.demo) {
+    w.put_string(o.demo->scenario);
+    w.put(o.demo->start);
+    w.put_vector(o.demo->actions);
+  }
+  w.put_string(o.reason);
+  w.put(o.time_s);
+}
+
+SearchOutcome unpack_outcome(mpi::ByteReader& r) {
+  SearchOutcome o;
+  if (r.get<std::uint8_t>()) {
+    rl::Demonstration d;
+    d.scenario = r.get_string();
+    d.start = r.get<VehicleState>();
+    d.actions = r.get_vector<int>();
+    o.demo = std::move(d);
+  }
+  o.reason = r.get_string();
+  o.time_s = r.get<double>();
+  return o;
+}
+
+// Every rank's block of `base` (worlds) and `extra` (their jobs) to every rank.
+void exchange_outcomes(const mpi::Communicator& comm, int n, int per_world,
+                       std::vector<SearchOutcome>& base, std::vector<SearchOutcome>& extra) {
+  const mpi::Block mine = mpi::my_block(n, comm);
+  mpi::ByteWriter w;
+  for (int i = mine.begin; i < mine.end(); ++i) pack_outcome(w, base[static_cast<std::size_t>(i)]);
+  for (int job = mine.begin * per_world; job < mine.end() * per_world; ++job)
+    pack_outcome(w, extra[static_cast<std::size_t>(job)]);
+  const std::vector<std::string> pieces = mpi::allgather_strings(comm, w.bytes());
+  for (int rank = 0; rank < comm.size(); ++rank) {
+    if (rank == comm.rank()) continue;
+    const mpi::Block b = mpi::block_of(n, rank, comm.size());
+    mpi::ByteReader r(pieces[static_cast<std::size_t>(rank)], "demonstrations of rank " + std::to_string(rank));
+    for (int i = b.begin; i < b.end(); ++i) base[static_cast<std::size_t>(i)] = unpack_outcome(r);
+    for (int job = b.begin * per_world; job < b.end() * per_world; ++job)
+      extra[static_cast<std::size_t>(job)] = unpack_outcome(r);
+  }
+}
+}  // namespace
+
 DemonstrationSet generate_demonstrations(const WorldSet& worlds, const EnvConfig& env,
                                          const DemonstrationConfig& config,
-                                         const std::function<void(int, int)>& progress) {
+                                         const std::function<void(int, int)>& progress,
+                                         const mpi::Communicator* comm) {
   config.validate();
   env.validate();
   const int n = static_cast<int>(worlds.size());
-  const int total = n * (1 + config.extra_per_scenario);
+  if (comm && comm->size() == 1) comm = nullptr;
+  // This rank's worlds; a world's perturbed jobs stay with it (they start along its demo).
+  const mpi::Block mine = comm ? mpi::my_block(n, *comm) : mpi::Block {0, n};
+  const int total = mine.count * (1 + config.extra_per_scenario);
   DemonstrationSet set;
 
   // Phase 1: the logged starts (zero steering, as ParkingEnv's default start).
   std::vector<SearchOutcome> base(static_cast<std::size_t>(n));
   run_parallel(
-      n, config.threads,
-      [&](int i) {
+      mine.count, config.threads,
+      [&, first = mine.begin](int local) {
+        const int i = first + local;
         VehicleState start;
         start.pose = worlds[static_cast<std::size_t>(i)]->scenario().start;
         base[static_cast<std::size_t>(i)] = search(*worlds[static_cast<std::size_t>(i)], env, config, start);
@@ -166,8 +219,9 @@ DemonstrationSet generate_demonstrations(const WorldSet& worlds, const EnvConfig
   const int extras = n * config.extra_per_scenario;
   std::vector<SearchOutcome> extra(static_cast<std::size_t>(extras));
   run_parallel(
-      extras, config.threads,
-      [&](int job) {
+      mine.count * config.extra_per_scenario, config.threads,
+      [&, first = mine.begin * config.extra_per_scenario](int local) {
+        const int job = first + local;
         const int i = job / std::max(1, config.extra_per_scenario);
         const int k = job % std::max(1, config.extra_per_scenario);
         const World& world = *worlds[static_cast<std::size_t>(i)];
@@ -188,14 +242,15 @@ DemonstrationSet generate_demonstrations(const WorldSet& worlds, const EnvConfig
         }
         out = search(world, env, config, *start);
       },
-      progress, n, total);
+      progress, mine.count, total);
+  if (comm) exchange_outcomes(*comm, n, config.extra_per_scenario, base, extra);
 
   for (int i = 0; i < n; ++i)
     collect(set, base[static_cast<std::size_t>(i)], *worlds[static_cast<std::size_t>(i)], true);
   for (int job = 0; job < extras; ++job)
     collect(set, extra[static_cast<std::size_t>(job)],
             *worlds[static_cast<std::size_t>(job / config.extra_per_scenario)], false);
-  set.searches = total;
+  set.searches = n * (1 + config.extra_per_scenario);
   return set;
 }
 

@@ -14,6 +14,8 @@
 #include "cli_common.hpp"
 #include "parkbench/error.hpp"
 #include "parkbench/io/config_json.hpp"
+#include "parkbench/mpi/job.hpp"
+#include "parkbench/mpi/rank_checks.hpp"
 #include "parkbench/planners/demonstration_search.hpp"
 #include "parkbench/planners/rl_planner.hpp"
 #include "parkbench/rl/train_config.hpp"
@@ -42,7 +44,16 @@ int demos_main(int argc, char** argv) {
                  "  --merge OLD     write OLD's demonstrations first, then the new ones\n";
     return 0;
   }
+  // Under mpirun the ranks split the scenarios; rank 0 writes the one file (docs/cluster.md).
+  const mpi::Communicator& comm = mpi::job();
+  {
+    std::string command_line;
+    for (int i = 1; i < argc; ++i) command_line += std::string(argv[i]) + '\n';
+    mpi::require_same_run(comm, command_line);
+  }
   cli::setup_logging(args.has("verbose"));
+  if (comm.size() > 1 && args.has("policy"))
+    throw mpi::CollectiveError("--policy runs in one process; start it without mpirun");
   const auto out = args.get("out");
   if (!out) throw Error("-o/--out DEMOS.json is required");
   const std::string dir = args.has("scenarios") ? *args.get("scenarios")
@@ -98,7 +109,13 @@ int demos_main(int argc, char** argv) {
   cli::Progress progress("demonstrations", scenarios.size() * (1 + config.extra_per_scenario),
                          "searches");
   const DemonstrationSet set = generate_demonstrations(
-      worlds, train.env, config, [&](int done, int) { progress.update(static_cast<std::size_t>(done)); });
+      worlds, train.env, config,
+      [&](int done, int) {
+        if (comm.is_root())  // rank 0's own searches, scaled to the whole job
+          progress.update(static_cast<std::size_t>(done) * static_cast<std::size_t>(comm.size()));
+      },
+      &comm);
+  if (!comm.is_root()) return 0;
   progress.finish();
   for (const DemonstrationFailure& f : set.failures)
     if (f.logged_start) spdlog::warn("no demonstration from the logged start of {}: {}", f.scenario, f.reason);

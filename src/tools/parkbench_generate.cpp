@@ -24,6 +24,8 @@
 #include "parkbench/generator/scene_generator.hpp"
 #include "parkbench/generator/scene_stats.hpp"
 #include "parkbench/io/atomic_file.hpp"
+#include "parkbench/mpi/job.hpp"
+#include "parkbench/mpi/rank_checks.hpp"
 #include "parkbench/render/line_plot.hpp"
 #include "parkbench/scenario_io.hpp"
 
@@ -165,11 +167,19 @@ int body(int argc, char** argv) {
     std::cout << kUsage;
     return 0;
   }
+  // Under mpirun the ranks share the solvability checks; rank 0 writes (docs/cluster.md).
+  const mpi::Communicator& comm = mpi::job();
+  {
+    std::string command_line;
+    for (int i = 1; i < argc; ++i) command_line += std::string(argv[i]) + '\n';
+    mpi::require_same_run(comm, command_line);
+  }
   cli::setup_logging(args.has("verbose"));
-  if (args.has("measure")) return measure_main(args);
+  if (args.has("measure")) return comm.is_root() ? measure_main(args) : 0;
   const GeneratorConfig config =
       args.has("config") ? load_generator_config(*args.get("config")) : default_generator_config();
   if (args.has("print-config")) {
+    if (!comm.is_root()) return 0;
     std::cout << generator_config_to_string(config);
     return 0;
   }
@@ -192,7 +202,8 @@ int body(int argc, char** argv) {
   const std::filesystem::path out = *args.get("out");
   (void)config.level(request.family, request.level);  // an unknown level fails before any work
 
-  const SetResult result = generate_set(config, request);
+  const SetResult result = generate_set(config, request, &comm);
+  if (!comm.is_root()) return 0;
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
   if (ec) throw Error(out.string() + ": cannot create the output folder: " + ec.message());

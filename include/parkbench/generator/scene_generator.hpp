@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "parkbench/mpi/communicator.hpp"
 #include "parkbench/scenario.hpp"
 
 namespace parkbench::generator {
@@ -53,7 +54,11 @@ struct SetResult {
 //! One candidate scene, unchecked. Throws parkbench::Error on an unknown level.
 Scenario generate_scene(const GeneratorConfig& config, Family family, const std::string& level,
                         std::uint64_t seed, std::size_t index);
-//! A whole set; throws parkbench::Error on a bad request (unknown level, n < 1, ...).
-SetResult generate_set(const GeneratorConfig& config, const SetRequest& request);
+//! A whole set; throws parkbench::Error on a bad request (unknown level, n < 1, ...). With `comm`
+//! of several ranks (collective; docs/cluster.md) every rank makes each batch's candidates (cheap)
+//! but checks only its block of them, and the ranks share the verdicts: every rank returns the
+//! one-process set (generate_s and check_s are this rank's).
+SetResult generate_set(const GeneratorConfig& config, const SetRequest& request,
+                       const mpi::Communicator* comm = nullptr);
 
 }  // namespace parkbench::generator

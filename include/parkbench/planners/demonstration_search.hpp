@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "parkbench/planners/primitive_search.hpp"
+#include "parkbench/mpi/communicator.hpp"
 #include "parkbench/rl/demonstration.hpp"
 
 namespace parkbench {
@@ -52,8 +53,14 @@ DemonstrationSet demonstrations_from_states(const WorldSet& worlds, const EnvCon
 
 //! Runs the searches on config.threads threads. Deterministic: the result does not depend on the
 //! thread count. `progress(done, total)` is called from the calling thread only.
+//!
+//! With `comm` of several ranks (collective; docs/cluster.md) each rank searches its block of
+//! the worlds (their logged starts and their perturbed starts, each seeded by its global job
+//! index) and every rank returns the whole set, identical to one process except search_s;
+//! `progress` counts this rank's searches.
 DemonstrationSet generate_demonstrations(const WorldSet& worlds, const EnvConfig& env,
                                          const DemonstrationConfig& config,
-                                         const std::function<void(int, int)>& progress = {});
+                                         const std::function<void(int, int)>& progress = {},
+                                         const mpi::Communicator* comm = nullptr);
 
 }  // namespace parkbench
