@@ -173,6 +173,8 @@ private:
   void gather_rollout(std::int64_t local_steps);
   bool agreed_stop(bool stop) const;
   void bootstrap_truncations(RolloutBuffer& buffer);
+  //! Columns of a batch of `count` that forward_like_one_process needs (2 for a padded one).
+  static int batch_columns(int count, int total);
   //! Forward of `batch`'s first `count` columns (sized by batch_columns), with the bits one
   //! process gets when it forwards them within a batch of `total`.
   void forward_like_one_process(ObservationBatch& batch, int count, int total, NetworkOutput& out);
