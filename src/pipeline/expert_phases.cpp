@@ -29,26 +29,39 @@ fs::path part_file(const fs::path& run_dir, int part) {
 
 ExpertDemos expert_demonstrations(const WorldSet& worlds, const EnvConfig& env,
                                   const rl::ExpertConfig& expert, const fs::path& run_dir,
-                                  const LogFn& log, const std::atomic<bool>* stop) {
+                                  const LogFn& log, const std::atomic<bool>* stop,
+                                  const mpi::Communicator* comm) {
   expert.validate();
+  if (comm && comm->size() == 1) comm = nullptr;
+  const bool root = !comm || comm->is_root();
+  // Rank 0's view of the files, on every rank (the others never read them).
+  auto root_sees = [&](bool seen) {
+    return comm ? mpi::broadcast_string(*comm, root && seen ? "1" : "0") == "1" : seen;
+  };
+  auto stop_asked = [&] {
+    const bool asked = stop && stop->load();
+    return comm ? mpi::any_rank(*comm, asked) : asked;
+  };
   ExpertDemos result;
   const fs::path merged = run_dir / "demonstrations.json";
-  if (fs::exists(merged)) {
-    result.demos = rl::load_demonstrations(merged);
+  if (root_sees(fs::exists(merged))) {
+    if (root) {
+      result.demos = rl::load_demonstrations(merged);
+      say(log, "demonstrations: " + std::to_string(result.demos.size()) + " read from " +
+                   merged.string());
+    }
     result.complete = true;
-    say(log, "demonstrations: " + std::to_string(result.demos.size()) + " read from " +
-                 merged.string());
     return result;
   }
-  fs::create_directories(run_dir / "demos");
+  if (root) fs::create_directories(run_dir / "demos");
   const int n = static_cast<int>(worlds.size());
   const int per_part = expert.part_scenes;
   const int parts = (n + per_part - 1) / per_part;
   std::vector<rl::Demonstration> all;
   for (int part = 0; part < parts; ++part) {
     const fs::path file = part_file(run_dir, part);
-    if (!fs::exists(file)) {
-      if (stop && stop->load()) return result;
+    if (!root_sees(fs::exists(file))) {
+      if (stop_asked()) return result;
       const int begin = part * per_part;
       const int end = std::min(n, begin + per_part);
       WorldSet subset(worlds.begin() + begin, worlds.begin() + end);
@@ -59,7 +72,8 @@ ExpertDemos expert_demonstrations(const WorldSet& worlds, const EnvConfig& env,
       config.perturb_heading_deg = expert.perturb_heading_deg;
       config.seed = expert.seed + static_cast<std::uint64_t>(part);
       config.threads = expert.threads;
-      const DemonstrationSet set = generate_demonstrations(subset, env, config);
+      const DemonstrationSet set = generate_demonstrations(subset, env, config, {}, comm);
+      if (!root) continue;
       int failed = 0;
       for (const DemonstrationFailure& f : set.failures) {
         if (!f.logged_start) continue;
@@ -78,13 +92,15 @@ ExpertDemos expert_demonstrations(const WorldSet& worlds, const EnvConfig& env,
                     set.search_s);
       say(log, line);
     }
+    if (!root) continue;
     // Always the file's version, so that a fresh and a resumed run see the same numbers.
     const std::vector<rl::Demonstration> demos = rl::load_demonstrations(file);
     all.insert(all.end(), demos.begin(), demos.end());
   }
+  result.complete = true;
+  if (!root) return result;
   rl::save_demonstrations(all, merged);
   result.demos = rl::load_demonstrations(merged);
-  result.complete = true;
   say(log, "demonstrations: " + std::to_string(result.demos.size()) + " written to " +
                merged.string());
   return result;

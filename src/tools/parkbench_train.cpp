@@ -242,13 +242,12 @@ int pipeline_main(const cli::Args& args, rl::TrainConfig config, const fs::path&
   if (!comm.is_root()) make_scenes();
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  // Phase 1: expert demonstrations (cached in parts, resumable), on rank 0.
+  // Phase 1: expert demonstrations (cached in parts, resumable), the searches split over the
+  // ranks, the files written by rank 0.
   if (config.expert.enabled) {
-    bool complete = true;
-    mpi::on_root(comm, [&] {
-      complete = pipeline::expert_demonstrations(worlds, config.env, config.expert, run_dir, log,
-                                                 &g_stop).complete;
-    });
+    const bool complete = pipeline::expert_demonstrations(worlds, config.env, config.expert,
+                                                          run_dir, log, &g_stop, &comm).complete;
+    // Rank 0 has written demonstrations.json once it gets here: the others may then read it.
     if (mpi::broadcast_string(comm, complete ? "1" : "0") != "1") {
       spdlog::info("stopped by signal during the demonstrations; --resume continues them");
       return 0;

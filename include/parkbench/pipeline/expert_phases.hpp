@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "parkbench/mpi/communicator.hpp"
 #include "parkbench/env.hpp"
 #include "parkbench/rl/demonstration.hpp"
 #include "parkbench/rl/train_config.hpp"
@@ -34,10 +35,16 @@ struct ExpertDemos {
 //! searched again, so an interrupted phase resumes at its first missing part and gives the same
 //! file as an uninterrupted one, for any thread count. `stop` (may be null) is checked between
 //! parts.
+//!
+//! With `comm` of several ranks (collective; RUN_DIR on a shared file system; docs/cluster.md)
+//! the ranks split each part's searches (generate_demonstrations) and rank 0 alone reads and
+//! writes the files: the same files as one process; `demos` is filled on rank 0 only. The stop
+//! is agreed between parts, so every rank returns the same `complete`.
 ExpertDemos expert_demonstrations(const WorldSet& worlds, const EnvConfig& env,
                                   const rl::ExpertConfig& expert,
                                   const std::filesystem::path& run_dir, const LogFn& log = {},
-                                  const std::atomic<bool>* stop = nullptr);
+                                  const std::atomic<bool>* stop = nullptr,
+                                  const mpi::Communicator* comm = nullptr);
 
 //! Behaviour cloning of trainer.network() on `demos` (rl/behaviour_cloning.hpp: `epochs`
 //! epochs at `learning_rate`, shuffled from `seed`): writes RUN_DIR/bc.csv (one row per epoch)
