@@ -132,9 +132,12 @@ bool has_checkpoint(const fs::path& run_dir) {
 }
 
 //! What every rank must agree on before it trains: the effective config and the options that
-//! change the run (not --out, which may name another path to the same folder on each machine).
+//! change the run (not --out, which may name another path to the same folder on each machine,
+//! nor the thread count).
 std::string run_identity(const cli::Args& args, const rl::TrainConfig& config) {
-  std::string text = nlohmann::json(config).dump();
+  rl::TrainConfig compared = config;
+  compared.num_threads = 1;  // threads per rank may differ by machine: they never change results
+  std::string text = nlohmann::json(compared).dump();
   for (const char* option : {"scenarios", "demos", "init", "bc-epochs", "bc-lr"})
     text += std::string("\n") + option + " " + args.get_or(option, "-");
   for (const char* flag : {"resume", "bc-only"}) text += std::string("\n") + flag + " " + (args.has(flag) ? "1" : "0");
