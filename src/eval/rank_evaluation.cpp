@@ -52,14 +52,16 @@ EvalReport evaluate_on_ranks(const mpi::Communicator& comm, const std::vector<Sc
   EvalReport report;
   std::string error;
   try {
-    if (!part.empty()) report = evaluate(part, factory, options, on_case);
-    else if (factory) report.planner = factory()->name();
+    if (!part.empty())
+      report = evaluate(part, factory, options, on_case);
+    else if (factory)
+      report.planner = factory()->name();
   } catch (const std::exception& e) {
     error = e.what();
   }
   // Every rank learns of a failure on any rank, so none waits for cases that never come.
-  const std::vector<std::string> pieces = mpi::allgather_strings(
-      comm, error.empty() ? "+" + pack_cases(report.cases) : "-" + error);
+  const std::vector<std::string> pieces =
+      mpi::allgather_strings(comm, error.empty() ? "+" + pack_cases(report.cases) : "-" + error);
   std::vector<CaseResult> all;
   for (std::size_t r = 0; r < pieces.size(); ++r) {
     const std::string& piece = pieces[r];

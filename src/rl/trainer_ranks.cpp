@@ -26,8 +26,9 @@ void Trainer::gather_rollout(std::int64_t local_steps) {
       auto part = std::find_if(rank_parts_.begin(), rank_parts_.end(),
                                [&](const auto& p) { return p->n_envs() == block.count; });
       if (part == rank_parts_.end())
-        part = rank_parts_.insert(rank_parts_.end(),
-                                  std::make_unique<RolloutBuffer>(network_config_, config_.ppo.n_steps, block.count));
+        part = rank_parts_.insert(
+            rank_parts_.end(),
+            std::make_unique<RolloutBuffer>(network_config_, config_.ppo.n_steps, block.count));
       (*part)->unpack(all.data() + at, sizes[static_cast<std::size_t>(r)]);
       buffer_->copy_envs_from(**part, block.begin);
       at += sizes[static_cast<std::size_t>(r)];
@@ -35,8 +36,9 @@ void Trainer::gather_rollout(std::int64_t local_steps) {
     for (std::int64_t steps : mpi::allgather_value(*comm_, local_steps)) env_steps_ += steps;
     episode_records_ = mpi::allgather_values(*comm_, episode_records_);
     // Each rank's records are in (step, env) order and the ranks' env blocks in rank order.
-    std::stable_sort(episode_records_.begin(), episode_records_.end(),
-                     [](const EpisodeRecord& a, const EpisodeRecord& b) { return a.step < b.step; });
+    std::stable_sort(
+        episode_records_.begin(), episode_records_.end(),
+        [](const EpisodeRecord& a, const EpisodeRecord& b) { return a.step < b.step; });
   } else {
     env_steps_ += local_steps;
   }
@@ -97,12 +99,13 @@ void Trainer::check_same_state() const {
   const auto& p = network_->parameters();
   const Adam& adam = ppo_->optimizer();
   std::uint64_t h = mpi::fnv1a(p.data(), sizeof(float) * static_cast<std::size_t>(p.size()));
-  h = mpi::fnv1a(adam.first_moment().data(), sizeof(float) * static_cast<std::size_t>(adam.size()), h);
-  h = mpi::fnv1a(adam.second_moment().data(), sizeof(float) * static_cast<std::size_t>(adam.size()), h);
+  h = mpi::fnv1a(adam.first_moment().data(), sizeof(float) * static_cast<std::size_t>(adam.size()),
+                 h);
+  h = mpi::fnv1a(adam.second_moment().data(), sizeof(float) * static_cast<std::size_t>(adam.size()),
+                 h);
   h = mpi::fnv1a(rng_.state(), 4 * sizeof(std::uint64_t), h);
-  mpi::require_same_on_all_ranks(*comm_, h,
-                                 "the parameters, optimiser state and RNG at update " +
-                                     std::to_string(updates_));
+  mpi::require_same_on_all_ranks(
+      *comm_, h, "the parameters, optimiser state and RNG at update " + std::to_string(updates_));
 }
 
 }  // namespace parkbench::rl

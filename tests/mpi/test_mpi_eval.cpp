@@ -1,15 +1,14 @@
 // parkbench_eval under `mpirun --oversubscribe -np 2`: the ranks split the cases and rank 0
 // writes one JSON and one table, identical to one process except for the measured times; a
 // planner config that fails ends every rank with the error.
-#include <catch2/catch.hpp>
-
-#include <cstdlib>
-#include <filesystem>
-#include <string>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <filesystem>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "parkbench/io/atomic_file.hpp"
 #include "test_support.hpp"
@@ -26,10 +25,11 @@ struct Run {
 Run shell(const std::string& command) {
   const fs::path log = fs::temp_directory_path() /
                        ("parkbench_test_mpi_eval_" + std::to_string(::getpid()) + ".log");
-  const std::string full = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 timeout 120 " +
-                           command + " > " + log.string() + " 2>&1";
+  const std::string full =
+      "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 timeout 120 " + command + " > " +
+      log.string() + " 2>&1";
   const int status = std::system(full.c_str());
-  Run result {WIFEXITED(status) ? WEXITSTATUS(status) : -1, io::read_file(log)};
+  Run result{WIFEXITED(status) ? WEXITSTATUS(status) : -1, io::read_file(log)};
   fs::remove(log);
   return result;
 }
@@ -80,9 +80,9 @@ TEST_CASE("parkbench_eval on 2 ranks writes the one-process report", "[mpi][cli]
   fs::remove(two);
 
   // A bad planner config fails on every rank alike: one clear error each, no hang.
-  const Run bad = shell(std::string(PARKBENCH_TEST_MPIEXEC) + " --oversubscribe -np 2 " +
-                        eval.string() + " --planner no_such_planner --scenarios " +
-                        test::bundled_dir().string());
+  const Run bad =
+      shell(std::string(PARKBENCH_TEST_MPIEXEC) + " --oversubscribe -np 2 " + eval.string() +
+            " --planner no_such_planner --scenarios " + test::bundled_dir().string());
   INFO(bad.output);
   CHECK(bad.code != 0);
   CHECK(bad.code != 124);

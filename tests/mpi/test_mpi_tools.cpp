@@ -1,12 +1,12 @@
 // parkbench_demos and parkbench_generate under `mpirun --oversubscribe -np 2`: the ranks split
 // the searches and the solvability checks, rank 0 writes exactly the one-process output.
-#include <catch2/catch.hpp>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "parkbench/io/atomic_file.hpp"
 #include "test_support.hpp"
@@ -18,8 +18,9 @@ namespace {
 int shell(const std::string& command) {
   const fs::path log = fs::temp_directory_path() /
                        ("parkbench_test_mpi_tools_" + std::to_string(::getpid()) + ".log");
-  const std::string full = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 timeout 300 " +
-                           command + " > " + log.string() + " 2>&1";
+  const std::string full =
+      "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 timeout 300 " + command + " > " +
+      log.string() + " 2>&1";
   const int status = std::system(full.c_str());
   UNSCOPED_INFO(io::read_file(log));
   fs::remove(log);
@@ -39,7 +40,8 @@ TEST_CASE("parkbench_demos on 2 ranks writes the one-process demonstrations", "[
   fs::remove_all(scenes);
   fs::create_directories(scenes);
   for (const char* name : {"angled_slot", "perpendicular_slot", "narrow_aisle"})
-    fs::copy_file(test::bundled_dir() / (std::string(name) + ".json"), scenes / (std::string(name) + ".json"));
+    fs::copy_file(test::bundled_dir() / (std::string(name) + ".json"),
+                  scenes / (std::string(name) + ".json"));
   const fs::path one = temp("parkbench_test_mpi_demos_1") += ".json";
   const fs::path two = temp("parkbench_test_mpi_demos_2") += ".json";
   const std::string args = " --scenarios " + scenes.string() + " --extra 1 --seed 3 -o ";

@@ -3,14 +3,14 @@
 // and an uneven split, the scenario-folder mode and the whole pipeline); a resume works, with the
 // same or another rank count; ranks with different configs or binaries, a missing hostfile and
 // a killed rank end the job with a clear error, no hang and no run folder.
-#include <catch2/catch.hpp>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "parkbench/io/atomic_file.hpp"
 #include "test_support.hpp"
@@ -29,17 +29,19 @@ std::string pid_name(const std::string& name) { return name + "_" + std::to_stri
 //! Runs `command` under a 120 s timeout (exit code 124 is a hang), output captured per process.
 Run shell(const std::string& command) {
   const fs::path log = fs::temp_directory_path() / (pid_name("parkbench_test_mpi") + ".log");
-  const std::string full = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 timeout 120 " +
-                           command + " > " + log.string() + " 2>&1";
+  const std::string full =
+      "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 timeout 120 " + command + " > " +
+      log.string() + " 2>&1";
   const int status = std::system(full.c_str());
-  Run result {WIFEXITED(status) ? WEXITSTATUS(status) : -1, io::read_file(log)};
+  Run result{WIFEXITED(status) ? WEXITSTATUS(status) : -1, io::read_file(log)};
   fs::remove(log);
   return result;
 }
 
 std::string train_bin() { return (test::bin_dir() / "parkbench_train").string(); }
 std::string mpirun(int ranks) {
-  return std::string(PARKBENCH_TEST_MPIEXEC) + " --oversubscribe -np " + std::to_string(ranks) + " ";
+  return std::string(PARKBENCH_TEST_MPIEXEC) + " --oversubscribe -np " + std::to_string(ranks) +
+         " ";
 }
 
 fs::path write_config(const std::string& name, int num_envs, int checkpoint_every) {
@@ -149,13 +151,15 @@ TEST_CASE("the whole pipeline on 2 ranks ends as in one process", "[mpi][cli][pi
 TEST_CASE("a run of 2 ranks resumes exactly, with 2 ranks or with 1", "[mpi][cli][resume]") {
   if (!built()) return;
   const fs::path config = write_config("parkbench_test_mpi_resume_config", 4, 1);
-  const std::string args = "--scenarios " + test::bundled_dir().string() + " --config " + config.string();
+  const std::string args =
+      "--scenarios " + test::bundled_dir().string() + " --config " + config.string();
   const fs::path full = fresh("parkbench_test_mpi_resume");
   const fs::path single = single_then_ranks(args, full, 2);  // single: uninterrupted reference
   for (int resume_ranks : {2, 1}) {
     INFO("resumed on " << resume_ranks << " rank(s)");
     fs::remove_all(full);
-    const Run half = shell(mpirun(2) + train_bin() + " " + args + " --total-steps 1000 --out " + full.string());
+    const Run half =
+        shell(mpirun(2) + train_bin() + " " + args + " --total-steps 1000 --out " + full.string());
     INFO(half.output);
     REQUIRE(half.code == 0);
     const Run rest = shell((resume_ranks > 1 ? mpirun(resume_ranks) : std::string()) + train_bin() +
@@ -179,31 +183,35 @@ TEST_CASE("bad MPI input ends every rank with a clear error, no hang, no run fol
   const std::string mpiexec = std::string(PARKBENCH_TEST_MPIEXEC) + " --oversubscribe ";
 
   SECTION("ranks with different configs") {
-    const Run r = shell(mpiexec + "-np 1 " + train_bin() + scenarios + " --config " + config.string() +
-                        " --out " + dir.string() + " : -np 1 " + train_bin() + scenarios +
-                        " --config " + other.string() + " --out " + dir.string());
+    const Run r = shell(mpiexec + "-np 1 " + train_bin() + scenarios + " --config " +
+                        config.string() + " --out " + dir.string() + " : -np 1 " + train_bin() +
+                        scenarios + " --config " + other.string() + " --out " + dir.string());
     INFO(r.output);
     CHECK(r.code != 0);
     CHECK(r.code != 124);
-    CHECK(r.output.find("error (rank 0 of 2): [parkbench] ranks differ in the effective config") != std::string::npos);
-    CHECK(r.output.find("error (rank 1 of 2): [parkbench] ranks differ in the effective config") != std::string::npos);
+    CHECK(r.output.find("error (rank 0 of 2): [parkbench] ranks differ in the effective config") !=
+          std::string::npos);
+    CHECK(r.output.find("error (rank 1 of 2): [parkbench] ranks differ in the effective config") !=
+          std::string::npos);
   }
   SECTION("ranks with different binaries") {
     const fs::path copy = fs::temp_directory_path() / pid_name("parkbench_test_mpi_train_copy");
     fs::copy_file(train_bin(), copy, fs::copy_options::overwrite_existing);
     shell("sh -c 'printf x >> " + copy.string() + "'");  // runs the same, is another file
-    const Run r = shell(mpiexec + "-np 1 " + train_bin() + scenarios + " --config " + config.string() +
-                        " --out " + dir.string() + " : -np 1 " + copy.string() + scenarios +
-                        " --config " + config.string() + " --out " + dir.string());
+    const Run r = shell(mpiexec + "-np 1 " + train_bin() + scenarios + " --config " +
+                        config.string() + " --out " + dir.string() + " : -np 1 " + copy.string() +
+                        scenarios + " --config " + config.string() + " --out " + dir.string());
     INFO(r.output);
     CHECK(r.code != 0);
     CHECK(r.code != 124);
-    CHECK(r.output.find("error (rank 1 of 2): [parkbench] ranks differ in the executable") != std::string::npos);
+    CHECK(r.output.find("error (rank 1 of 2): [parkbench] ranks differ in the executable") !=
+          std::string::npos);
     fs::remove(copy);
   }
   SECTION("a missing hostfile") {
-    const Run r = shell(mpiexec + "--hostfile " + (dir.string() + "_no_such_hostfile") + " -np 2 " +
-                        train_bin() + scenarios + " --config " + config.string() + " --out " + dir.string());
+    const Run r =
+        shell(mpiexec + "--hostfile " + (dir.string() + "_no_such_hostfile") + " -np 2 " +
+              train_bin() + scenarios + " --config " + config.string() + " --out " + dir.string());
     INFO(r.output);
     CHECK(r.code != 0);
     CHECK(r.code != 124);
@@ -215,14 +223,17 @@ TEST_CASE("bad MPI input ends every rank with a clear error, no hang, no run fol
     INFO(r.output);
     CHECK(r.code != 0);
     CHECK(r.code != 124);
-    CHECK(r.output.find("error (rank 2 of 3): [parkbench] TrainConfig.num_envs = 2: fewer envs than the 3 ranks") != std::string::npos);
+    CHECK(r.output.find("error (rank 2 of 3): [parkbench] TrainConfig.num_envs = 2: fewer envs "
+                        "than the 3 ranks") != std::string::npos);
   }
   SECTION("a rank killed during training") {
-    const fs::path long_config = fs::temp_directory_path() / pid_name("parkbench_test_mpi_long.json");
+    const fs::path long_config =
+        fs::temp_directory_path() / pid_name("parkbench_test_mpi_long.json");
     std::string text = io::read_file(config);
     text.replace(text.find("2000"), 4, "200000000");
     io::write_file_atomically(long_config, text);
-    const std::string run = scenarios + " --config " + long_config.string() + " --out " + dir.string();
+    const std::string run =
+        scenarios + " --config " + long_config.string() + " --out " + dir.string();
     const Run r = shell(mpiexec + "-np 1 " + train_bin() + run + " : -np 1 timeout -s KILL 3 " +
                         train_bin() + run);
     INFO(r.output);

@@ -29,10 +29,10 @@ TEST_CASE("SingleProcess collectives are copies and its checks always pass", "[m
   const mpi::SingleProcess single;
   CHECK(single.rank() == 0);
   CHECK(single.size() == 1);
-  const std::vector<int> values {3, 1, 2};
+  const std::vector<int> values{3, 1, 2};
   std::vector<std::size_t> counts;
   CHECK(mpi::allgather_values(single, values, &counts) == values);
-  CHECK(counts == std::vector<std::size_t> {3});
+  CHECK(counts == std::vector<std::size_t>{3});
   CHECK_FALSE(mpi::any_rank(single, false));
   CHECK(mpi::any_rank(single, true));
   CHECK(mpi::broadcast_string(single, "abc") == "abc");

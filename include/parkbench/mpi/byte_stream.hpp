@@ -76,12 +76,13 @@ private:
     if (size_ - at_ < n) throw Error(what_ + ": the bytes end early");
   }
   const char* data_;
-  std::size_t size_, at_ {0};
+  std::size_t size_, at_{0};
   std::string what_;
 };
 
 //! Every rank's bytes, in rank order (one string per rank).
-inline std::vector<std::string> allgather_strings(const Communicator& comm, const std::string& mine) {
+inline std::vector<std::string> allgather_strings(const Communicator& comm,
+                                                  const std::string& mine) {
   std::vector<std::uint8_t> bytes;
   std::vector<std::size_t> sizes;
   comm.allgather(mine.data(), mine.size(), bytes, sizes);

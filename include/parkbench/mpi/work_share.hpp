@@ -8,8 +8,8 @@ namespace parkbench::mpi {
 
 //! Items [begin, begin + count) of a list.
 struct Block {
-  int begin {0};
-  int count {0};
+  int begin{0};
+  int count{0};
   int end() const { return begin + count; }
   bool contains(int i) const { return i >= begin && i < end(); }
 };

@@ -43,7 +43,7 @@ struct UpdateStats {
   double learning_rate {0.0};       //!< Adam step size of this update (after its schedule)
   double clip_range {0.0};          //!< surrogate clip epsilon of this update (after its schedule)
   double shard_s {0.0};             //!< wall time of this rank's shard forwards/backwards [s]
-  double exchange_s {0.0};          //!< wall time in the ranks' shard exchanges (0 in one process) [s]
+  double exchange_s {0.0};          //!< wall time of the ranks' shard exchanges (0: 1 rank) [s]
 };
 
 //! Sampling from the MultiDiscrete policy: one categorical per head, inverse CDF on rng.uniform()

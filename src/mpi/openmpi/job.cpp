@@ -1,12 +1,12 @@
 // job() of a build with MPI (PARKBENCH_MPI=ON): the MPI world when started by mpirun.
+#include "parkbench/mpi/job.hpp"
+
 #include <mpi.h>
 
 #include <chrono>
 #include <climits>
 #include <cstdlib>
 #include <thread>
-
-#include "parkbench/mpi/job.hpp"
 
 namespace parkbench::mpi {
 namespace {
@@ -56,7 +56,7 @@ public:
     // Every rank sees the same sizes, so every rank throws here together.
     if (total > static_cast<std::uint64_t>(INT_MAX))
       throw CollectiveError("MPI allgather of " + std::to_string(total) +
-                         " bytes exceeds 2 GiB (fewer envs or n_steps per update)");
+                            " bytes exceeds 2 GiB (fewer envs or n_steps per update)");
     sizes.assign(all.begin(), all.end());
     out.resize(total);
     MPI_Allgatherv(data, static_cast<int>(bytes), MPI_BYTE, out.data(), counts.data(),
@@ -81,7 +81,7 @@ public:
   }
 
 private:
-  int rank_ {0}, size_ {1};
+  int rank_{0}, size_{1};
 };
 
 }  // namespace
