@@ -256,6 +256,28 @@ TEST_CASE("Seeds: derived per env, reset without a seed continues the streams", 
   CHECK(third == first);
 }
 
+TEST_CASE("first_env_index: a share of the envs seeds and reports as the whole set", "[vector_env]") {
+  VectorEnv whole([](int i) { return std::make_unique<WalkEnv>(i); }, {4, 1});
+  VectorEnvConfig share_config {2, 1};
+  share_config.first_env_index = 2;
+  VectorEnv share([](int i) { return std::make_unique<WalkEnv>(i + 2); }, share_config);
+  whole.reset(11);
+  share.reset(11);
+  std::vector<float> all(8), part(4);
+  whole.gather_observations(all.data(), nullptr, nullptr);
+  share.gather_observations(part.data(), nullptr, nullptr);
+  CHECK(std::vector<float>(all.begin() + 4, all.end()) == part);
+  std::vector<int> indices;
+  share.set_episode_callback([&](const EpisodeStats& s, const StepInfo&) { indices.push_back(s.env_index); });
+  const std::vector<int> actions(4, 1);
+  for (int k = 0; k < 200; ++k) share.step(actions.data());
+  REQUIRE_FALSE(indices.empty());
+  for (int i : indices) CHECK((i == 2 || i == 3));
+  VectorEnvConfig bad {2, 1};
+  bad.first_env_index = -1;
+  CHECK_THROWS_WITH(bad.validate(), Catch::Contains("first_env_index = -1"));
+}
+
 TEST_CASE("gather_observations lays batches out row-major", "[vector_env]") {
   VectorEnv venv([](int i) { return std::make_unique<WalkEnv>(i); }, {4, 2});
   CHECK(venv.observation_space().ego_dim == 2);

@@ -94,3 +94,50 @@ TEST_CASE("RolloutBuffer rejects empty shapes", "[rollout_buffer]") {
   REQUIRE_THROWS_WITH(RolloutBuffer(tiny_config(), 0, 2), Catch::Contains("n_steps = 0"));
   REQUIRE_THROWS_WITH(RolloutBuffer(tiny_config(), 4, 0), Catch::Contains("n_envs = 0"));
 }
+
+TEST_CASE("RolloutBuffer: ranks' parts pack, unpack and assemble into the whole rollout",
+          "[rollout_buffer][mpi]") {
+  const NetworkConfig c = tiny_config();
+  // The whole rollout (4 envs) and two parts of it (envs 0-1 and 2-3), filled alike.
+  RolloutBuffer whole(c, 3, 4), low(c, 3, 2), high(c, 3, 2);
+  for (int t = 0; t < 3; ++t) {
+    for (int e = 0; e < 4; ++e) {
+      const float id = static_cast<float>(t * 4 + e);
+      const int actions[2] = {t, e};
+      RolloutBuffer& part = e < 2 ? low : high;
+      for (auto [buffer, env] : {std::pair {&whole, e}, std::pair {&part, e % 2}}) {
+        buffer->set_observation(env, obs_with(id, c));
+        buffer->set_transition(env, actions, -id, id * 0.1f, 1.0f + id, e == 3 && t == 1);
+      }
+    }
+    whole.advance();
+    low.advance();
+    high.advance();
+  }
+  whole.add_reward(1, 2, 0.25f);
+  high.add_reward(1, 0, 0.25f);  // global env 2
+  const float last[4] = {0.5f, -0.5f, 1.0f, 0.0f};
+  whole.compute_returns_and_advantages(last, 0.99, 0.95);
+  low.compute_returns_and_advantages(last, 0.99, 0.95);  // GAE runs along each env alone
+  high.compute_returns_and_advantages(last + 2, 0.99, 0.95);
+
+  std::vector<std::uint8_t> bytes;
+  high.pack(bytes);
+  RolloutBuffer sent(c, 3, 2);
+  sent.unpack(bytes.data(), bytes.size());
+  RolloutBuffer assembled(c, 3, 4);
+  assembled.copy_envs_from(low, 0);
+  assembled.copy_envs_from(sent, 2);
+  REQUIRE(assembled.full());
+  CHECK(assembled.rewards() == whole.rewards());
+  CHECK(assembled.advantages() == whole.advantages());
+  CHECK(assembled.returns() == whole.returns());
+  CHECK(assembled.actions() == whole.actions());
+  CHECK(assembled.dones() == whole.dones());
+  CHECK(assembled.log_probs() == whole.log_probs());
+  CHECK(assembled.observations().points == whole.observations().points);
+  CHECK(assembled.observations().ego == whole.observations().ego);
+
+  CHECK_THROWS_WITH(sent.unpack(bytes.data(), bytes.size() - 1), Catch::Contains("bytes for a buffer of"));
+  CHECK_THROWS_WITH(assembled.copy_envs_from(low, 3), Catch::Contains("does not fit at env 3"));
+}
