@@ -256,7 +256,8 @@ TEST_CASE("Seeds: derived per env, reset without a seed continues the streams", 
   CHECK(third == first);
 }
 
-TEST_CASE("first_env_index: a share of the envs seeds and reports as the whole set", "[vector_env]") {
+TEST_CASE("first_env_index: a share of the envs seeds and reports as the whole set",
+          "[vector_env]") {
   VectorEnv whole([](int i) { return std::make_unique<WalkEnv>(i); }, {4, 1});
   VectorEnvConfig share_config {2, 1};
   share_config.first_env_index = 2;
@@ -268,7 +269,8 @@ TEST_CASE("first_env_index: a share of the envs seeds and reports as the whole s
   share.gather_observations(part.data(), nullptr, nullptr);
   CHECK(std::vector<float>(all.begin() + 4, all.end()) == part);
   std::vector<int> indices;
-  share.set_episode_callback([&](const EpisodeStats& s, const StepInfo&) { indices.push_back(s.env_index); });
+  share.set_episode_callback(
+      [&](const EpisodeStats& s, const StepInfo&) { indices.push_back(s.env_index); });
   const std::vector<int> actions(4, 1);
   for (int k = 0; k < 200; ++k) share.step(actions.data());
   REQUIRE_FALSE(indices.empty());

@@ -138,6 +138,7 @@ TEST_CASE("RolloutBuffer: ranks' parts pack, unpack and assemble into the whole 
   CHECK(assembled.observations().points == whole.observations().points);
   CHECK(assembled.observations().ego == whole.observations().ego);
 
-  CHECK_THROWS_WITH(sent.unpack(bytes.data(), bytes.size() - 1), Catch::Contains("bytes for a buffer of"));
+  CHECK_THROWS_WITH(sent.unpack(bytes.data(), bytes.size() - 1),
+                    Catch::Contains("bytes for a buffer of"));
   CHECK_THROWS_WITH(assembled.copy_envs_from(low, 3), Catch::Contains("does not fit at env 3"));
 }
