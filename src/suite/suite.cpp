@@ -10,6 +10,7 @@
 #include <spdlog/spdlog.h>
 
 #include "parkbench/error.hpp"
+#include "parkbench/eval/rank_evaluation.hpp"
 #include "parkbench/eval/report.hpp"
 #include "parkbench/generator/generator_config.hpp"
 #include "parkbench/io/atomic_file.hpp"
@@ -231,7 +232,8 @@ std::vector<LoadedSet> load_suite_sets(const Suite& suite, int threads) {
 
 SuiteReport run_suite(const std::string& suite_name, const std::vector<LoadedSet>& sets,
                       const PlannerFactory& factory, const EvalOptions& options,
-                      const SuiteCaseCallback& on_case) {
+                      const SuiteCaseCallback& on_case, const mpi::Communicator* comm) {
+  const mpi::SingleProcess single;
   SuiteReport report;
   report.suite = suite_name;
   for (const LoadedSet& set : sets) {
@@ -242,10 +244,10 @@ SuiteReport run_suite(const std::string& suite_name, const std::vector<LoadedSet
     r.skipped = set.skipped;
     r.skip_reason = set.skip_reason;
     if (!set.skipped) {
-      r.report = evaluate(set.scenarios, factory, options,
-                          [&](std::size_t done, std::size_t total, const CaseResult& c) {
-                            if (on_case) on_case(set.name, done, total, c);
-                          });
+      r.report = evaluate_on_ranks(comm ? *comm : single, set.scenarios, factory, options,
+                                   [&](std::size_t done, std::size_t total, const CaseResult& c) {
+                                     if (on_case) on_case(set.name, done, total, c);
+                                   });
       report.planner = r.report.planner;
     }
     report.sets.push_back(std::move(r));

@@ -160,7 +160,8 @@ std::vector<fs::path> suite_search_dirs() {
 //! parkbench_eval --suite: one planner on every set of the suite, a table row per set.
 int run_suite(const parkbench::cli::Args& args, const std::string& suite_arg,
               const std::string& planner_name, const json& config,
-              const parkbench::eval::EvalOptions& options) {
+              const parkbench::eval::EvalOptions& options,
+              const parkbench::mpi::Communicator& comm) {
   for (const char* option : {"scenarios", "only", "spawn-stage", "spawns", "repeat", "csv",
                              "svg-dir", "cl", "chunking"})
     if (args.has(option))
@@ -185,10 +186,16 @@ int run_suite(const parkbench::cli::Args& args, const std::string& suite_arg,
         spdlog::debug("{}/{}: {} ({:.3f} s) {}", set, c.scenario,
                       parkbench::to_string(c.metrics.status), c.metrics.time_s, c.plan.message);
         ++finished;
-        progress.update(finished, set + ", success " + std::to_string(successes) + "/" +
-                                      std::to_string(finished));
-      });
-  progress.finish("success " + std::to_string(successes) + "/" + std::to_string(total));
+        if (comm.is_root())  // rank 0's own cases: its share of the total
+          progress.update(finished * static_cast<std::size_t>(comm.size()),
+                          set + ", success " + std::to_string(successes) + "/" +
+                              std::to_string(finished));
+      },
+      &comm);
+  if (!comm.is_root()) return 0;  // rank 0 writes the one table and JSON
+  std::size_t all_successes = 0;
+  for (const auto& s : report.sets) all_successes += s.skipped ? 0 : s.report.summary.successes;
+  progress.finish("success " + std::to_string(all_successes) + "/" + std::to_string(total));
   std::string label = args.get_or("label", planner_name);
   if (!args.has("label") && args.has("preset")) label += " (" + *args.get("preset") + ")";
   report.label = label;
@@ -234,9 +241,9 @@ int run(int argc, char** argv) {
     parkbench::mpi::require_same_run(comm, command_line);
   }
   parkbench::cli::setup_logging(args.has("verbose"));
-  if (comm.size() > 1 && (args.has("suite") || args.has("list-planners")))
-    throw parkbench::mpi::CollectiveError("--suite and --list-planners run in one process; start "
-                                          "them without mpirun");
+  if (comm.size() > 1 && args.has("list-planners"))
+    throw parkbench::mpi::CollectiveError("--list-planners runs in one process; start it without "
+                                          "mpirun");
   if (args.has("list-planners")) {
     for (const auto& e : parkbench::planner_entries())
       std::cout << e.name << "  " << e.description << '\n';
@@ -290,7 +297,7 @@ int run(int argc, char** argv) {
   options.validate();
 
   if (const auto suite = args.get("suite"))
-    return run_suite(args, *suite, planner_name, config, options);
+    return run_suite(args, *suite, planner_name, config, options, comm);
 
   const fs::path dir =
       args.has("scenarios") ? fs::path(*args.get("scenarios")) : parkbench::default_scenario_dir();

@@ -1,6 +1,7 @@
-// parkbench_eval under `mpirun --oversubscribe -np 2`: the ranks split the cases and rank 0
-// writes one JSON and one table, identical to one process except for the measured times; a
-// planner config that fails ends every rank with the error.
+// parkbench_eval under `mpirun --oversubscribe -np 2`: the ranks split the cases (of a folder,
+// and of every set of a suite) and rank 0 writes one JSON and one table, identical to one
+// process except for the measured times; a planner config that fails ends every rank with the
+// error.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -87,4 +88,31 @@ TEST_CASE("parkbench_eval on 2 ranks writes the one-process report", "[mpi][cli]
   CHECK(bad.code != 0);
   CHECK(bad.code != 124);
   CHECK(bad.output.find("no_such_planner") != std::string::npos);
+}
+
+TEST_CASE("parkbench_eval --suite on 2 ranks writes the one-process suite report",
+          "[mpi][cli][eval][suite]") {
+  const fs::path eval = test::bin_dir() / "parkbench_eval";
+  if (!fs::exists(eval)) return;
+  const std::string pid = std::to_string(::getpid());
+  const fs::path suite = fs::temp_directory_path() / ("parkbench_test_mpi_suite_" + pid + ".json");
+  io::write_file_atomically(
+      suite, "{\"suite\": \"mpi_test\", \"sets\": [{\"name\": \"bundled\", \"folder\": \"" +
+                 test::bundled_dir().string() +
+                 "\"}, {\"name\": \"gen\", \"generate\": {\"family\": \"rear_in\", "
+                 "\"seed\": 2000000, \"n\": 3}}]}\n");
+  const fs::path one = fs::temp_directory_path() / ("parkbench_test_mpi_suite_1_" + pid + ".json");
+  const fs::path two = fs::temp_directory_path() / ("parkbench_test_mpi_suite_2_" + pid + ".json");
+  const std::string args = " --planner hybrid_astar --suite " + suite.string() + " --json ";
+  const Run single = shell(eval.string() + args + one.string());
+  INFO(single.output);
+  REQUIRE(single.code == 0);
+  const Run ranks = shell(std::string(PARKBENCH_TEST_MPIEXEC) + " --oversubscribe -np 2 " +
+                          eval.string() + args + two.string());
+  INFO(ranks.output);
+  REQUIRE(ranks.code == 0);
+  const auto a = nlohmann::json::parse(io::read_file(one));
+  CHECK(without_times(a) == without_times(nlohmann::json::parse(io::read_file(two))));
+  CHECK(a.dump().find("gen") != std::string::npos);
+  for (const fs::path& f : {suite, one, two}) fs::remove(f);
 }

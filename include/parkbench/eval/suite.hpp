@@ -11,6 +11,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "parkbench/mpi/communicator.hpp"
 #include "parkbench/eval/evaluation.hpp"
 #include "parkbench/generator/scene_generator.hpp"
 #include "parkbench/scenario.hpp"
@@ -92,10 +93,13 @@ using SuiteCaseCallback = std::function<void(const std::string& set, std::size_t
                                              std::size_t total, const CaseResult& result)>;
 
 //! Evaluates one planner on every loaded set with eval::evaluate() (the same protocol and
-//! success check as a single-folder run). Skipped sets are carried over as skipped.
+//! success check as a single-folder run). Skipped sets are carried over as skipped. With `comm`
+//! of several ranks (collective) each set's cases are split over them (evaluate_on_ranks) and
+//! every rank returns the whole report; `on_case` sees this rank's cases.
 SuiteReport run_suite(const std::string& suite_name, const std::vector<LoadedSet>& sets,
                       const PlannerFactory& factory, const EvalOptions& options,
-                      const SuiteCaseCallback& on_case = {});
+                      const SuiteCaseCallback& on_case = {},
+                      const mpi::Communicator* comm = nullptr);
 
 //! {"suite", "planner", ["label",] "sets": [{"name", "kind", "origin", "n", "successes",
 //!  "success_rate", "mean_time_s", "mean_distance_m", "mean_pivots", "cases": [...]}],
