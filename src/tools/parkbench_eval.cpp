@@ -366,7 +366,8 @@ int run(int argc, char** argv) {
           ++finished;
           if (comm.is_root())  // rank 0's own cases: its share of the total
             progress.update(finished * static_cast<std::size_t>(comm.size()),
-                            "success " + std::to_string(successes) + "/" + std::to_string(finished));
+                            "success " + std::to_string(successes) + "/" +
+                                std::to_string(finished));
         });
     if (options.perturbation.active())
       spdlog::info("seed {}: success {}/{}", options.perturbation.seed, one.summary.successes,
@@ -380,7 +381,8 @@ int run(int argc, char** argv) {
   }
   report.summary = parkbench::eval::summarize(pooled);
   if (!comm.is_root()) return 0;  // rank 0 writes the one table and the files
-  progress.finish("success " + std::to_string(report.summary.successes) + "/" + std::to_string(total));
+  progress.finish("success " + std::to_string(report.summary.successes) + "/" +
+                  std::to_string(total));
 
   std::string label = args.get_or("label", planner_name);
   if (!args.has("label") && args.has("preset")) label += " (" + *args.get("preset") + ")";
