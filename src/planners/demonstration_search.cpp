@@ -181,7 +181,8 @@ void exchange_outcomes(const mpi::Communicator& comm, int n, int per_world,
   for (int rank = 0; rank < comm.size(); ++rank) {
     if (rank == comm.rank()) continue;
     const mpi::Block b = mpi::block_of(n, rank, comm.size());
-    mpi::ByteReader r(pieces[static_cast<std::size_t>(rank)], "demonstrations of rank " + std::to_string(rank));
+    mpi::ByteReader r(pieces[static_cast<std::size_t>(rank)],
+                      "demonstrations of rank " + std::to_string(rank));
     for (int i = b.begin; i < b.end(); ++i) base[static_cast<std::size_t>(i)] = unpack_outcome(r);
     for (int job = b.begin * per_world; job < b.end() * per_world; ++job)
       extra[static_cast<std::size_t>(job)] = unpack_outcome(r);

@@ -175,15 +175,18 @@ void Ppo::exchange_shards(int phase) {
     if (my_shards_.contains(s)) continue;
     if (phase == 0) {
       shard.output.logits = Eigen::Map<const Mat<float>>(data, logits, shard.count);
-      shard.output.values = Eigen::Map<const Vec<float>>(data + static_cast<std::ptrdiff_t>(logits) * shard.count, shard.count);
+      shard.output.values = Eigen::Map<const Vec<float>>(
+          data + static_cast<std::ptrdiff_t>(logits) * shard.count, shard.count);
     } else {
-      shard.network->gradients() = Eigen::Map<const Vec<float>>(data, static_cast<Eigen::Index>(params));
+      shard.network->gradients() =
+          Eigen::Map<const Vec<float>>(data, static_cast<Eigen::Index>(params));
     }
   }
   if (at != received_.size())
-    throw mpi::CollectiveError("Ppo: the ranks' shard " + std::string(phase == 0 ? "outputs" : "gradients") +
-                            " do not add up (" + std::to_string(received_.size()) + " floats, " +
-                            std::to_string(at) + " expected)");
+    throw mpi::CollectiveError("Ppo: the ranks' shard " +
+                               std::string(phase == 0 ? "outputs" : "gradients") +
+                               " do not add up (" + std::to_string(received_.size()) +
+                               " floats, " + std::to_string(at) + " expected)");
   exchange_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 

@@ -107,7 +107,8 @@ Trainer::Trainer(const TrainConfig& config, WorldSet worlds, SceneGroups groups,
   ppo_->set_communicator(comm_);
   buffer_ = std::make_unique<RolloutBuffer>(network_config_, config_.ppo.n_steps, config_.num_envs);
   if (comm_->size() > 1)
-    local_buffer_ = std::make_unique<RolloutBuffer>(network_config_, config_.ppo.n_steps, share_.count);
+    local_buffer_ =
+        std::make_unique<RolloutBuffer>(network_config_, config_.ppo.n_steps, share_.count);
   if (stage > 1) {
     CurriculumState s;
     s.stage = stage;
@@ -132,7 +133,8 @@ Trainer::Trainer(const TrainConfig& config, WorldSet worlds, SceneGroups groups,
   envs_->set_episode_callback([this](const EpisodeStats& stats, const StepInfo&) {
     const RolloutBuffer& collecting = local_buffer_ ? *local_buffer_ : *buffer_;
     episode_records_.push_back({collecting.size() / collecting.n_envs(), stats.env_index,
-                                stats.scenario_index, stats.length, stats.success ? std::uint8_t {1} : std::uint8_t {0},
+                                stats.scenario_index, stats.length,
+                                static_cast<std::uint8_t>(stats.success ? 1 : 0),
                                 stats.episode_return});
   });
   const int n = share_.count;
@@ -172,9 +174,9 @@ void Trainer::collect_rollout() {
   RolloutBuffer& buffer = local_buffer_ ? *local_buffer_ : *buffer_;
   // One process draws `heads` uniforms per env in env order; a rank draws its own envs' and
   // skips the others', so that the stream stays the single-process one.
-  const auto skip_before = static_cast<std::uint64_t>(share_.begin) * static_cast<std::uint64_t>(heads);
-  const auto skip_after =
-      static_cast<std::uint64_t>(config_.num_envs - share_.end()) * static_cast<std::uint64_t>(heads);
+  const auto per_env = static_cast<std::uint64_t>(heads);
+  const auto skip_before = static_cast<std::uint64_t>(share_.begin) * per_env;
+  const auto skip_after = static_cast<std::uint64_t>(config_.num_envs - share_.end()) * per_env;
   buffer.reset();
   episode_records_.clear();
   rollout_episodes_ = 0;

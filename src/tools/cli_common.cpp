@@ -156,7 +156,8 @@ int run_main(int (*body)(int, char**), int argc, char** argv) {
   const auto where = [] {
     const mpi::Communicator* job = mpi::started_job();
     return job && job->size() > 1
-               ? " (rank " + std::to_string(job->rank()) + " of " + std::to_string(job->size()) + ")"
+               ? " (rank " + std::to_string(job->rank()) + " of " +
+                     std::to_string(job->size()) + ")"
                : std::string();
   };
   try {

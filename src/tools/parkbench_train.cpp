@@ -140,7 +140,8 @@ std::string run_identity(const cli::Args& args, const rl::TrainConfig& config) {
   std::string text = nlohmann::json(compared).dump();
   for (const char* option : {"scenarios", "demos", "init", "bc-epochs", "bc-lr"})
     text += std::string("\n") + option + " " + args.get_or(option, "-");
-  for (const char* flag : {"resume", "bc-only"}) text += std::string("\n") + flag + " " + (args.has(flag) ? "1" : "0");
+  for (const char* flag : {"resume", "bc-only"})
+    text += std::string("\n") + flag + " " + (args.has(flag) ? "1" : "0");
   return text;
 }
 
@@ -156,7 +157,8 @@ void share_root_weights(const mpi::Communicator& comm, rl::Trainer& trainer) {
 
 //! The latest checkpoint of RUN_DIR, read by rank 0 and sent to all (the others need no access
 //! to the run folder). Returns its path for the log.
-fs::path restore_latest(const mpi::Communicator& comm, rl::Trainer& trainer, const fs::path& run_dir) {
+fs::path restore_latest(const mpi::Communicator& comm, rl::Trainer& trainer,
+                        const fs::path& run_dir) {
   fs::path latest;
   const std::string bytes = mpi::from_root(comm, [&] {
     latest = rl::latest_checkpoint(run_dir);
@@ -206,7 +208,8 @@ int pipeline_main(const cli::Args& args, rl::TrainConfig config, const fs::path&
   mpi::on_root(comm, [&] {
     const bool has_run = fs::exists(run_dir / "sources.json") || has_checkpoint(run_dir);
     if (has_run && !resume)
-      throw Error(run_dir.string() + " holds a run; pass --resume to continue it, or choose a new --out");
+      throw Error(run_dir.string() +
+                  " holds a run; pass --resume to continue it, or choose a new --out");
     fs::create_directories(run_dir);
     pipeline::check_run_sources(config, run_dir, false);
   });
@@ -231,15 +234,18 @@ int pipeline_main(const cli::Args& args, rl::TrainConfig config, const fs::path&
     for (const std::string& line : train.summary) spdlog::info("training scenes: {}", line);
     worlds = make_worlds(train.scenes, config.env);
     if (config.validation.enabled()) {
-      const pipeline::SceneSet validation = pipeline::make_scene_set(config.validation.scenes, make_set);
-      for (const std::string& line : validation.summary) spdlog::info("validation scenes: {}", line);
+      const pipeline::SceneSet validation =
+          pipeline::make_scene_set(config.validation.scenes, make_set);
+      for (const std::string& line : validation.summary)
+        spdlog::info("validation scenes: {}", line);
       validation_worlds = make_worlds(validation.scenes, config.env);
       validation_groups = validation.groups;
     }
   };
   mpi::on_root(comm, [&] {
     make_scenes();
-    if (cached > 0) spdlog::info("{} generated sets read from {}", cached, (run_dir / "scenes").string());
+    if (cached > 0)
+      spdlog::info("{} generated sets read from {}", cached, (run_dir / "scenes").string());
     pipeline::check_run_sources(config, run_dir);  // the scenes exist: record what they came from
   });
   if (!comm.is_root()) make_scenes();
@@ -273,7 +279,9 @@ int pipeline_main(const cli::Args& args, rl::TrainConfig config, const fs::path&
                trainer.network().num_parameters());
 
   bool resumed = false;
-  if (resume && mpi::broadcast_string(comm, comm.is_root() && has_checkpoint(run_dir) ? "1" : "0") == "1") {
+  const bool has_checkpoint_file =
+      mpi::broadcast_string(comm, comm.is_root() && has_checkpoint(run_dir) ? "1" : "0") == "1";
+  if (resume && has_checkpoint_file) {
     const fs::path latest = restore_latest(comm, trainer, run_dir);
     spdlog::info("resumed from {} (update {}, {} env steps)", latest.string(), trainer.updates(),
                  trainer.env_steps());
@@ -287,7 +295,8 @@ int pipeline_main(const cli::Args& args, rl::TrainConfig config, const fs::path&
       if (config.expert.enabled && config.expert.bc_epochs > 0) {
         const fs::path bc_file = run_dir / "bc_policy.pbck";
         if (fs::exists(bc_file)) {
-          rl::load_parameters(trainer.network(), rl::load_checkpoint(bc_file).network, bc_file.string());
+          rl::load_parameters(trainer.network(), rl::load_checkpoint(bc_file).network,
+                              bc_file.string());
           spdlog::info("behaviour cloning done before: weights from {}", bc_file.string());
         } else {
           pipeline::behaviour_clone_phase(trainer, rl::load_demonstrations(config.demonstrations),
@@ -312,8 +321,8 @@ int pipeline_main(const cli::Args& args, rl::TrainConfig config, const fs::path&
     spdlog::info("{}", rl::format_progress(p));
     // The split that docs/cluster.md's scaling model starts from.
     spdlog::debug("update {}: collect {:.4f} s (rollout exchange {:.4f} s), learn {:.4f} s (shards "
-                  "{:.4f} s, shard exchange {:.4f} s)", p.update, p.collect_s, p.gather_s, p.learn_s,
-                  p.ppo.shard_s, p.ppo.exchange_s);
+                  "{:.4f} s, shard exchange {:.4f} s)",
+                  p.update, p.collect_s, p.gather_s, p.learn_s, p.ppo.shard_s, p.ppo.exchange_s);
   });
   LearningCurve curve(run_dir / "learning_curve.svg", 5);
   LogGroupEvents group_events;
@@ -519,8 +528,8 @@ int train_main(int argc, char** argv) {
     spdlog::info("{}", rl::format_progress(p));
     // The split that docs/cluster.md's scaling model starts from.
     spdlog::debug("update {}: collect {:.4f} s (rollout exchange {:.4f} s), learn {:.4f} s (shards "
-                  "{:.4f} s, shard exchange {:.4f} s)", p.update, p.collect_s, p.gather_s, p.learn_s,
-                  p.ppo.shard_s, p.ppo.exchange_s);
+                  "{:.4f} s, shard exchange {:.4f} s)",
+                  p.update, p.collect_s, p.gather_s, p.learn_s, p.ppo.shard_s, p.ppo.exchange_s);
   });
   LearningCurve curve(run_dir / "learning_curve.svg", 5);
   const rl::TrainProgress last = train_on_ranks(
