@@ -81,7 +81,24 @@ parkbench_add_module(env parkbench_world_lib Threads::Threads)
 # may compute a floating-point value before the select that picks it. Nothing here reads the
 # floating-point exception flags, and the computed bits stay the same.
 set_source_files_properties(src/env/world.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
-parkbench_add_module(rl parkbench_env_lib parkbench_io_lib Eigen3::Eigen)
+# Ranks of a data-parallel job (include/parkbench/mpi/, docs/cluster.md): MPI's world when built
+# with PARKBENCH_MPI and started by mpirun, else one process; nothing above it includes <mpi.h>.
+set(MPI_CXX_SKIP_MPICXX ON)  # the C API only; the C++ bindings are deprecated
+find_package(MPI QUIET COMPONENTS CXX)
+option(PARKBENCH_MPI "Data-parallel training and evaluation over MPI (needs e.g. Debian libopenmpi-dev)"
+       ${MPI_CXX_FOUND})
+parkbench_add_module(mpi)
+if(PARKBENCH_MPI)
+  if(NOT MPI_CXX_FOUND)
+    message(FATAL_ERROR "PARKBENCH_MPI=ON but MPI was not found (Debian: apt-get install libopenmpi-dev openmpi-bin)")
+  endif()
+  target_sources(parkbench_mpi_lib PRIVATE ${PROJECT_SOURCE_DIR}/src/mpi/openmpi/job.cpp)
+  target_link_libraries(parkbench_mpi_lib PRIVATE MPI::MPI_CXX)
+  message(STATUS "parkbench: MPI ${MPI_CXX_VERSION} found, data-parallel training enabled")
+else()
+  target_sources(parkbench_mpi_lib PRIVATE ${PROJECT_SOURCE_DIR}/src/mpi/single/job.cpp)
+endif()
+parkbench_add_module(rl parkbench_env_lib parkbench_io_lib parkbench_mpi_lib Eigen3::Eigen)
 parkbench_add_module(planners parkbench_rl_lib parkbench_world_lib)
 parkbench_add_module(render parkbench_world_lib parkbench_io_lib)
 parkbench_add_module(config parkbench_io_lib parkbench_env_lib parkbench_rl_lib parkbench_planners_lib)

@@ -1,6 +1,7 @@
 #include "parkbench/rl/ppo.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "parkbench/error.hpp"
@@ -115,9 +116,10 @@ Ppo::~Ppo() = default;
 // main network; phase 1: its backward into the replica's own gradients. A shard only touches its
 // own state, so any thread may run it.
 void Ppo::run_shards(int phase) {
+  const auto start = std::chrono::steady_clock::now();
   auto body = [this, phase](int s) {
     Shard& shard = shards_[static_cast<std::size_t>(s)];
-    if (shard.count == 0) return;
+    if (shard.count == 0 || !my_shards_.contains(s)) return;
     if (phase == 0) {
       shard.network->parameters() = network_.parameters();
       shard_buffer_->gather(*shard_indices_, shard_offset_ + shard.begin, shard.count,
@@ -131,6 +133,61 @@ void Ppo::run_shards(int phase) {
     }
   };
   pool_->parallel_for(kPpoShards, body);
+  shard_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void Ppo::set_communicator(const mpi::Communicator* comm) {
+  comm_ = comm && comm->size() > 1 ? comm : nullptr;
+  my_shards_ = comm_ ? mpi::my_block(kPpoShards, *comm_) : mpi::Block {0, kPpoShards};
+}
+
+void Ppo::exchange_shards(int phase) {
+  if (!comm_) return;
+  const auto start = std::chrono::steady_clock::now();
+  const int logits = network_.config().logits_size();
+  const auto params = static_cast<std::size_t>(network_.num_parameters());
+  auto shard_floats = [&](const Shard& s) {
+    return phase == 0 ? static_cast<std::size_t>(s.count) * static_cast<std::size_t>(logits + 1)
+                      : params;
+  };
+  send_.clear();
+  for (int s = my_shards_.begin; s < my_shards_.end(); ++s) {
+    const Shard& shard = shards_[static_cast<std::size_t>(s)];
+    if (shard.count == 0) continue;
+    if (phase == 0) {
+      send_.insert(send_.end(), shard.output.logits.data(),
+                   shard.output.logits.data() + shard.output.logits.size());
+      send_.insert(send_.end(), shard.output.values.data(),
+                   shard.output.values.data() + shard.output.values.size());
+    } else {
+      const auto& g = shard.network->gradients();
+      send_.insert(send_.end(), g.data(), g.data() + g.size());
+    }
+  }
+  received_ = mpi::allgather_values(*comm_, send_);
+  // Rank blocks are in shard order, so the concatenation is the shards' data in shard order.
+  std::size_t at = 0;
+  for (int s = 0; s < kPpoShards; ++s) {
+    Shard& shard = shards_[static_cast<std::size_t>(s)];
+    if (shard.count == 0) continue;
+    const float* data = received_.data() + at;
+    at += shard_floats(shard);
+    if (my_shards_.contains(s)) continue;
+    if (phase == 0) {
+      shard.output.logits = Eigen::Map<const Mat<float>>(data, logits, shard.count);
+      shard.output.values = Eigen::Map<const Vec<float>>(
+          data + static_cast<std::ptrdiff_t>(logits) * shard.count, shard.count);
+    } else {
+      shard.network->gradients() =
+          Eigen::Map<const Vec<float>>(data, static_cast<Eigen::Index>(params));
+    }
+  }
+  if (at != received_.size())
+    throw mpi::CollectiveError("Ppo: the ranks' shard " +
+                               std::string(phase == 0 ? "outputs" : "gradients") +
+                               " do not add up (" + std::to_string(received_.size()) +
+                               " floats, " + std::to_string(at) + " expected)");
+  exchange_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 void Ppo::set_demonstrations(const DemoSamples* demos) {
@@ -179,6 +236,7 @@ UpdateStats Ppo::update(const RolloutBuffer& buffer, Rng& rng, double progress_r
   stats.learning_rate = adam_.config().learning_rate;
   stats.clip_range = params.clip_range;
   const int total = buffer.size();
+  exchange_s_ = shard_s_ = 0.0;
   double pg_sum = 0.0, vl_sum = 0.0, ent_sum = 0.0, clip_sum = 0.0, norm_sum = 0.0, bc_sum = 0.0;
   int counted = 0;
   for (int epoch = 0; epoch < config_.n_epochs && !stats.early_stopped; ++epoch) {
@@ -204,6 +262,7 @@ UpdateStats Ppo::update(const RolloutBuffer& buffer, Rng& rng, double progress_r
         shard.count = (s + 1) * count / kPpoShards - shard.begin;
       }
       run_shards(0);
+      exchange_shards(0);
       output_.logits.resize(net.logits_size(), count);
       output_.values.resize(count);
       for (const Shard& shard : shards_) {
@@ -239,6 +298,7 @@ UpdateStats Ppo::update(const RolloutBuffer& buffer, Rng& rng, double progress_r
         break;
       }
       run_shards(1);
+      exchange_shards(1);
       // Shard gradients summed in shard order (deterministic).
       network_.zero_grad();
       for (const Shard& shard : shards_)
@@ -262,6 +322,8 @@ UpdateStats Ppo::update(const RolloutBuffer& buffer, Rng& rng, double progress_r
     stats.bc_loss = bc_sum / stats.minibatches;
   }
   stats.explained_variance = explained_variance(buffer.values(), buffer.returns());
+  stats.exchange_s = exchange_s_;
+  stats.shard_s = shard_s_;
   return stats;
 }
 

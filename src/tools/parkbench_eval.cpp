@@ -1,5 +1,7 @@
 // parkbench_eval: runs a planner on every scenario of a folder and prints the paper's table
 // (Method | Succ. (%) | Time (s) | Dist. (m) | Pivots), optionally writing JSON, CSV and SVGs.
+// Under mpirun the ranks split the cases and rank 0 writes the one table and JSON, identical to
+// one process except for the measured times (docs/cluster.md).
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
@@ -15,7 +17,10 @@
 #include "cli_common.hpp"
 #include "parkbench/error.hpp"
 #include "parkbench/eval/evaluation.hpp"
+#include "parkbench/eval/rank_evaluation.hpp"
 #include "parkbench/eval/report.hpp"
+#include "parkbench/mpi/job.hpp"
+#include "parkbench/mpi/rank_checks.hpp"
 #include "parkbench/eval/suite.hpp"
 #include "parkbench/io/config_json.hpp"
 #include "parkbench/io/json_limits.hpp"
@@ -159,7 +164,8 @@ std::vector<fs::path> suite_search_dirs() {
 //! parkbench_eval --suite: one planner on every set of the suite, a table row per set.
 int run_suite(const parkbench::cli::Args& args, const std::string& suite_arg,
               const std::string& planner_name, const json& config,
-              const parkbench::eval::EvalOptions& options) {
+              const parkbench::eval::EvalOptions& options,
+              const parkbench::mpi::Communicator& comm) {
   for (const char* option : {"scenarios", "only", "spawn-stage", "spawns", "repeat", "csv",
                              "svg-dir", "cl", "chunking"})
     if (args.has(option))
@@ -184,10 +190,16 @@ int run_suite(const parkbench::cli::Args& args, const std::string& suite_arg,
         spdlog::debug("{}/{}: {} ({:.3f} s) {}", set, c.scenario,
                       parkbench::to_string(c.metrics.status), c.metrics.time_s, c.plan.message);
         ++finished;
-        progress.update(finished, set + ", success " + std::to_string(successes) + "/" +
-                                      std::to_string(finished));
-      });
-  progress.finish("success " + std::to_string(successes) + "/" + std::to_string(total));
+        if (comm.is_root())  // rank 0's own cases: its share of the total
+          progress.update(finished * static_cast<std::size_t>(comm.size()),
+                          set + ", success " + std::to_string(successes) + "/" +
+                              std::to_string(finished));
+      },
+      &comm);
+  if (!comm.is_root()) return 0;  // rank 0 writes the one table and JSON
+  std::size_t all_successes = 0;
+  for (const auto& s : report.sets) all_successes += s.skipped ? 0 : s.report.summary.successes;
+  progress.finish("success " + std::to_string(all_successes) + "/" + std::to_string(total));
   std::string label = args.get_or("label", planner_name);
   if (!args.has("label") && args.has("preset")) label += " (" + *args.get("preset") + ")";
   report.label = label;
@@ -226,7 +238,16 @@ int run(int argc, char** argv) {
   }
   if (!args.positional().empty())
     throw parkbench::Error("unexpected argument '" + args.positional().front() + "' (see --help)");
+  const parkbench::mpi::Communicator& comm = parkbench::mpi::job();
+  {
+    std::string command_line;  // every rank must run the same evaluation
+    for (int i = 1; i < argc; ++i) command_line += std::string(argv[i]) + '\n';
+    parkbench::mpi::require_same_run(comm, command_line);
+  }
   parkbench::cli::setup_logging(args.has("verbose"));
+  if (comm.size() > 1 && args.has("list-planners"))
+    throw parkbench::mpi::CollectiveError("--list-planners runs in one process; start it without "
+                                          "mpirun");
   if (args.has("list-planners")) {
     for (const auto& e : parkbench::planner_entries())
       std::cout << e.name << "  " << e.description << '\n';
@@ -299,7 +320,7 @@ int run(int argc, char** argv) {
   options.validate();
 
   if (const auto suite = args.get("suite"))
-    return run_suite(args, *suite, planner_name, config, options);
+    return run_suite(args, *suite, planner_name, config, options, comm);
 
   const fs::path dir =
       args.has("scenarios") ? fs::path(*args.get("scenarios")) : parkbench::default_scenario_dir();
@@ -359,15 +380,17 @@ int run(int argc, char** argv) {
   for (std::int64_t r = 0; r < repeats; ++r) {
     options.perturbation.seed = first_seed + static_cast<std::uint64_t>(r);
     options.plan.seed = options.perturbation.seed;
-    const parkbench::eval::EvalReport one = parkbench::eval::evaluate(
-        scenarios, [&] { return parkbench::make_planner(planner_name, config); }, options,
+    const parkbench::eval::EvalReport one = parkbench::eval::evaluate_on_ranks(
+        comm, scenarios, [&] { return parkbench::make_planner(planner_name, config); }, options,
         [&](std::size_t, std::size_t, const parkbench::eval::CaseResult& c) {
           if (c.metrics.success) ++successes;
           spdlog::debug("{}: {} ({:.3f} s) {}", c.scenario, parkbench::to_string(c.metrics.status),
                         c.metrics.time_s, c.plan.message);
           ++finished;
-          progress.update(finished, "success " + std::to_string(successes) + "/" +
-                                        std::to_string(finished));
+          if (comm.is_root())  // rank 0's own cases: its share of the total
+            progress.update(finished * static_cast<std::size_t>(comm.size()),
+                            "success " + std::to_string(successes) + "/" +
+                                std::to_string(finished));
         });
     if (options.perturbation.active())
       spdlog::info("seed {}: success {}/{}", options.perturbation.seed, one.summary.successes,
@@ -380,7 +403,9 @@ int run(int argc, char** argv) {
     }
   }
   report.summary = parkbench::eval::summarize(pooled);
-  progress.finish("success " + std::to_string(successes) + "/" + std::to_string(total));
+  if (!comm.is_root()) return 0;  // rank 0 writes the one table and the files
+  progress.finish("success " + std::to_string(report.summary.successes) + "/" +
+                  std::to_string(total));
 
   std::string label = args.get_or("label", planner_name);
   if (!args.has("label") && args.has("preset")) label += " (" + *args.get("preset") + ")";
