@@ -318,6 +318,8 @@ int run(int argc, char** argv) {
   if (repeats > 1 && !perturbation.active())
     throw parkbench::Error("--repeat: without a perturbation every repeat is the same run");
   options.validate();
+  // The seed of randomised planners (OMPL's); the folder mode below sets it per repeat.
+  options.plan.seed = first_seed;
 
   if (const auto suite = args.get("suite"))
     return run_suite(args, *suite, planner_name, config, options, comm);
