@@ -2,7 +2,6 @@
 // and of every set of a suite) and rank 0 writes one JSON and one table, identical to one
 // process except for the measured times; a planner config that fails ends every rank with the
 // error.
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
@@ -12,28 +11,16 @@
 #include <string>
 
 #include "parkbench/io/atomic_file.hpp"
+#include "mpi_test_support.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
 using namespace parkbench;
 
 namespace {
-struct Run {
-  int code;
-  std::string output;
-};
+using Run = test::CommandRun;
 
-Run shell(const std::string& command) {
-  const fs::path log = fs::temp_directory_path() /
-                       ("parkbench_test_mpi_eval_" + std::to_string(::getpid()) + ".log");
-  const std::string full =
-      "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 timeout 120 " + command + " > " +
-      log.string() + " 2>&1";
-  const int status = std::system(full.c_str());
-  Run result{WIFEXITED(status) ? WEXITSTATUS(status) : -1, io::read_file(log)};
-  fs::remove(log);
-  return result;
-}
+Run shell(const std::string& command) { return test::run_mpi_command(command, 120); }
 
 //! The report without its measured times (every key with "time" in its name).
 nlohmann::json without_times(const nlohmann::json& j) {

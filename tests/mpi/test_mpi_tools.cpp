@@ -1,6 +1,5 @@
 // parkbench_demos and parkbench_generate under `mpirun --oversubscribe -np 2`: the ranks split
 // the searches and the solvability checks, rank 0 writes exactly the one-process output.
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
@@ -9,6 +8,7 @@
 #include <string>
 
 #include "parkbench/io/atomic_file.hpp"
+#include "mpi_test_support.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -16,15 +16,9 @@ using namespace parkbench;
 
 namespace {
 int shell(const std::string& command) {
-  const fs::path log = fs::temp_directory_path() /
-                       ("parkbench_test_mpi_tools_" + std::to_string(::getpid()) + ".log");
-  const std::string full =
-      "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 timeout 300 " + command + " > " +
-      log.string() + " 2>&1";
-  const int status = std::system(full.c_str());
-  UNSCOPED_INFO(io::read_file(log));
-  fs::remove(log);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const test::CommandRun run = test::run_mpi_command(command, 300);
+  UNSCOPED_INFO(run.output);
+  return run.code;
 }
 std::string two_ranks() { return std::string(PARKBENCH_TEST_MPIEXEC) + " --oversubscribe -np 2 "; }
 fs::path temp(const std::string& name) {

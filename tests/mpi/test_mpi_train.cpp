@@ -3,7 +3,6 @@
 // and an uneven split, the scenario-folder mode and the whole pipeline); a resume works, with the
 // same or another rank count; ranks with different configs or binaries, a missing hostfile and
 // a killed rank end the job with a clear error, no hang and no run folder.
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
@@ -13,30 +12,19 @@
 #include <string>
 
 #include "parkbench/io/atomic_file.hpp"
+#include "mpi_test_support.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
 using namespace parkbench;
 
 namespace {
-struct Run {
-  int code;
-  std::string output;
-};
+using Run = test::CommandRun;
 
 std::string pid_name(const std::string& name) { return name + "_" + std::to_string(::getpid()); }
 
 //! Runs `command` under a 120 s timeout (exit code 124 is a hang), output captured per process.
-Run shell(const std::string& command) {
-  const fs::path log = fs::temp_directory_path() / (pid_name("parkbench_test_mpi") + ".log");
-  const std::string full =
-      "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 timeout 120 " + command + " > " +
-      log.string() + " 2>&1";
-  const int status = std::system(full.c_str());
-  Run result{WIFEXITED(status) ? WEXITSTATUS(status) : -1, io::read_file(log)};
-  fs::remove(log);
-  return result;
-}
+Run shell(const std::string& command) { return test::run_mpi_command(command, 120); }
 
 std::string train_bin() { return (test::bin_dir() / "parkbench_train").string(); }
 std::string mpirun(int ranks) {
