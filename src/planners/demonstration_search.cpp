@@ -221,8 +221,8 @@ DemonstrationSet generate_demonstrations(const WorldSet& worlds, const EnvConfig
   std::vector<SearchOutcome> extra(static_cast<std::size_t>(extras));
   run_parallel(
       mine.count * config.extra_per_scenario, config.threads,
-      [&, first = mine.begin * config.extra_per_scenario](int local) {
-        const int job = first + local;
+      [&, first_job = mine.begin * config.extra_per_scenario](int local) {
+        const int job = first_job + local;
         const int i = job / std::max(1, config.extra_per_scenario);
         const int k = job % std::max(1, config.extra_per_scenario);
         const World& world = *worlds[static_cast<std::size_t>(i)];
