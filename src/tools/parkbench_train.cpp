@@ -56,6 +56,16 @@ namespace fs = std::filesystem;
 using namespace parkbench;
 
 namespace {
+
+//! The progress line of one PPO update, and at debug level the time split that
+//! docs/cluster.md's scaling model starts from.
+void log_update(const rl::TrainProgress& p) {
+  spdlog::info("{}", rl::format_progress(p));
+  spdlog::debug("update {}: collect {:.4f} s (rollout exchange {:.4f} s), learn {:.4f} s (shards "
+                "{:.4f} s, shard exchange {:.4f} s)",
+                p.update, p.collect_s, p.gather_s, p.learn_s, p.ppo.shard_s, p.ppo.exchange_s);
+}
+
 std::atomic<bool> g_stop {false};
 extern "C" void on_signal(int) { g_stop.store(true); }
 
@@ -317,13 +327,7 @@ int pipeline_main(const cli::Args& args, rl::TrainConfig config, const fs::path&
     checkpoints = std::make_unique<rl::SaveCheckpoints>(run_dir, config_json);
     progress_csv = std::make_unique<rl::ProgressCsv>(run_dir / "progress.csv", trainer);
   }
-  rl::OnUpdate log_progress([](const rl::TrainProgress& p) {
-    spdlog::info("{}", rl::format_progress(p));
-    // The split that docs/cluster.md's scaling model starts from.
-    spdlog::debug("update {}: collect {:.4f} s (rollout exchange {:.4f} s), learn {:.4f} s (shards "
-                  "{:.4f} s, shard exchange {:.4f} s)",
-                  p.update, p.collect_s, p.gather_s, p.learn_s, p.ppo.shard_s, p.ppo.exchange_s);
-  });
+  rl::OnUpdate log_progress(log_update);
   LearningCurve curve(run_dir / "learning_curve.svg", 5);
   LogGroupEvents group_events;
   const rl::TrainProgress last = train_on_ranks(
@@ -524,13 +528,7 @@ int train_main(int argc, char** argv) {
     checkpoints = std::make_unique<rl::SaveCheckpoints>(run_dir, config_json);
     progress_csv = std::make_unique<rl::ProgressCsv>(run_dir / "progress.csv");
   }
-  rl::OnUpdate log_progress([](const rl::TrainProgress& p) {
-    spdlog::info("{}", rl::format_progress(p));
-    // The split that docs/cluster.md's scaling model starts from.
-    spdlog::debug("update {}: collect {:.4f} s (rollout exchange {:.4f} s), learn {:.4f} s (shards "
-                  "{:.4f} s, shard exchange {:.4f} s)",
-                  p.update, p.collect_s, p.gather_s, p.learn_s, p.ppo.shard_s, p.ppo.exchange_s);
-  });
+  rl::OnUpdate log_progress(log_update);
   LearningCurve curve(run_dir / "learning_curve.svg", 5);
   const rl::TrainProgress last = train_on_ranks(
       comm, trainer,
