@@ -16,4 +16,13 @@ command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=${PARKBENCH_BUILD_TYPE:-Release} $cmake_args \
   -DPARKBENCH_BUILD_TESTS=ON "${launcher[@]}"
 cmake --build "$build" -j "$(nproc)"
+# A test binary that dies before main (a sanitizer's start-up, a static initialiser) registers no
+# tests, and CTest would then run the others and pass: every binary must list at least one test.
+for binary in "$build"/bin/test_*; do
+  listed=$("$binary" --list-test-names-only 2>&1 | grep -c . || true)
+  if [ "$listed" -eq 0 ] || "$binary" --list-test-names-only 2>&1 | grep -q "Sanitizer"; then
+    echo "$binary lists no tests (it fails before main):"; "$binary" --list-test-names-only || true
+    exit 1
+  fi
+done
 ctest --test-dir "$build" --output-on-failure --no-tests=error -j "$(nproc)" ${PARKBENCH_CTEST_ARGS:-}

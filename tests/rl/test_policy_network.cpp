@@ -6,13 +6,15 @@
 #include <cstdlib>
 #include <vector>
 
+#include "allocation_counter.hpp"
 #include "gradcheck.hpp"
 #include "parkbench/error.hpp"
 #include "parkbench/rl/policy_network.hpp"
 
-#if !defined(__SANITIZE_ADDRESS__)
+#if PARKBENCH_COUNT_ALLOCATIONS
 // Counts malloc calls (Eigen and operator new both end up here) so that the test can prove the
-// hot path does not allocate. Not under ASan, which owns malloc itself.
+// hot path does not allocate. Not under ASan (gcc's or clang's: allocation_counter.hpp detects
+// both), which owns malloc itself: overriding it there kills the binary during ASan's start-up.
 #define PARKBENCH_COUNT_MALLOC 1
 extern "C" void* __libc_malloc(std::size_t size);
 namespace {
