@@ -12,6 +12,12 @@ struct Primitive {
   double dsteer_deg {0.0};  //!< steering increment [deg]
   double speed_mps {0.0};   //!< signed longitudinal speed [m/s]
   const char* name {""};    //!< human-readable description
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.field("dsteer_deg", self.dsteer_deg);
+    v.field("speed_mps", self.speed_mps);
+    v.label("name", self.name);  // the paper's fixed description: written, never read
+  }
 };
 
 inline constexpr std::size_t kNumPrimitives = 8;
@@ -31,6 +37,12 @@ struct ActionSet {
   }};
 
   //! The bicycle-model control of primitive `index` (0 <= index < kNumPrimitives).
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.field("dt_s", self.dt_s);
+    v.list("primitives", self.primitives);
+  }
+
   Control control(std::size_t index) const {
     const Primitive& p = primitives[index];
     return {p.speed_mps * dt_s, deg_to_rad(p.dsteer_deg)};

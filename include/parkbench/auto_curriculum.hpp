@@ -30,6 +30,16 @@ struct AutoCurriculumConfig {
   //! moves on as if it had reached hi (promoted, or mastered at the last stage), so that a
   //! plateau below hi cannot hold a family's harder levels back for ever. 0 = no cap [episodes].
   int max_stage_episodes {0};
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.field("enabled", self.enabled);
+    v.field("lo", self.lo);
+    v.field("hi", self.hi);
+    v.field("window_episodes", self.window_episodes);
+    v.field("min_episodes", self.min_episodes);
+    v.field("mastered_weight", self.mastered_weight);
+    v.field("max_stage_episodes", self.max_stage_episodes);
+  }
   void validate() const;           //!< throws parkbench::Error naming the field
 };
 

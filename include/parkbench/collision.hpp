@@ -13,7 +13,12 @@ struct CollisionConfig {
   double cell_size_m {1.0};  //!< edge of a spatial-index cell [m]
   //! Extra clearance: the footprint is treated as grown by this distance [m] (0 = exact).
   double safety_margin_m {0.0};
-  //! Throws parkbench::Error naming the field: cell_size_m finite and > 0, margin finite, >= 0.
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.field("cell_size_m", self.cell_size_m);
+    v.field("safety_margin_m", self.safety_margin_m);
+  }
+  //! Throws parkbench::Error naming the field: cell_size_m in [0.05, 100], margin in [0, 5].
   void validate() const;
 };
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "parkbench/config/fields.hpp"
 #include "parkbench/env.hpp"
 
 namespace parkbench {
@@ -24,6 +25,11 @@ enum class StartMode {
   //! RolloutHeading with the stage's distance and heading fields.
   Demonstration,
 };
+inline constexpr config::Choice<StartMode> kStartModeNames[] = {
+    {"rollout_heading", StartMode::RolloutHeading},
+    {"sampled_heading", StartMode::SampledHeading},
+    {"logged_start", StartMode::LoggedStart},
+    {"demonstration", StartMode::Demonstration}};
 const char* to_string(StartMode mode);
 
 //! One curriculum stage. Distances are straight-line rear-axle distances from the target pose;
@@ -37,6 +43,17 @@ struct CurriculumStage {
   int max_episode_steps{100};      //!< episode limit in this stage [primitive steps]
   double min_share{0.0};           //!< Demonstration: least share of the demonstration left
   double max_share{1.0};           //!< Demonstration: most share left (1: its start)
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.choice("mode", self.mode, kStartModeNames);
+    v.field("min_distance_m", self.min_distance_m);
+    v.field("max_distance_m", self.max_distance_m);
+    v.field("max_heading_deg", self.max_heading_deg);
+    v.field("max_episode_steps", self.max_episode_steps);
+    const bool demonstration = self.mode == StartMode::Demonstration;
+    v.field("min_share", self.min_share, config::written_if(demonstration));
+    v.field("max_share", self.max_share, config::written_if(demonstration));
+  }
   void validate(int stage) const;  //!< `stage` (1-based) names it in messages
 };
 
@@ -56,6 +73,19 @@ struct RolloutConfig {
   int max_blocked{20};       //!< blocked steps (collision/out of bounds) per attempt
   int max_attempts{16};      //!< rollout attempts before falling back
   int heading_tries{48};     //!< heading samples per position (SampledHeading)
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.field("step_m", self.step_m);
+    v.field("steer_step_deg", self.steer_step_deg);
+    v.field("min_segment_m", self.min_segment_m);
+    v.field("max_segment_m", self.max_segment_m);
+    v.field("reverse_probability", self.reverse_probability);
+    v.field("path_factor", self.path_factor);
+    v.field("max_rewind_m", self.max_rewind_m);
+    v.field("max_blocked", self.max_blocked);
+    v.field("max_attempts", self.max_attempts);
+    v.field("heading_tries", self.heading_tries);
+  }
   void validate() const;
 };
 
@@ -63,6 +93,9 @@ enum class PromotionRule {
   SuccessRate,    //!< window success rate >= threshold, after a minimum number of episodes
   FixedSchedule,  //!< after a fixed number of env steps in each stage
 };
+inline constexpr config::Choice<PromotionRule> kPromotionRuleNames[] = {
+    {"success_rate", PromotionRule::SuccessRate},
+    {"fixed_schedule", PromotionRule::FixedSchedule}};
 
 struct CurriculumConfig {
   std::vector<CurriculumStage> stages{default_curriculum_stages()};  //!< stage 1 first
@@ -80,6 +113,18 @@ struct CurriculumConfig {
   //! Share of episodes that start as in an earlier stage (uniformly chosen), against forgetting.
   //! They count towards the success window like any other episode.
   double replay_fraction{0.1};
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.list("stages", self.stages);
+    v.object("rollout", self.rollout);
+    v.choice("rule", self.rule, kPromotionRuleNames);
+    v.field("window_episodes", self.window_episodes);
+    v.field("success_threshold", self.success_threshold);
+    v.field("min_episodes_per_stage", self.min_episodes_per_stage);
+    v.field("max_stage_env_steps", self.max_stage_env_steps);
+    v.field("stage_env_steps", self.stage_env_steps);
+    v.field("replay_fraction", self.replay_fraction);
+  }
   void validate() const;
 };
 

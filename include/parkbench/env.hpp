@@ -9,6 +9,7 @@
 #include "parkbench/actions.hpp"
 #include "parkbench/bicycle_model.hpp"
 #include "parkbench/collision.hpp"
+#include "parkbench/config/fields.hpp"
 #include "parkbench/environment.hpp"
 #include "parkbench/rng.hpp"
 #include "parkbench/scenario.hpp"
@@ -27,6 +28,17 @@ struct RewardConfig {
   //! left until the step limit. Without it, with gamma = 1, crashing early (-3) beats running
   //! out of time (-0.01 x 400 .. 1000 steps), and a policy unsure of a start learns to crash.
   bool charge_remaining_time {false};
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.field("goal", self.goal);
+    v.field("collision", self.collision);
+    v.field("out_of_bounds", self.out_of_bounds);
+    v.field("direction_change", self.direction_change);
+    v.field("idle", self.idle);
+    v.field("time", self.time);
+    // Checkpoints older than the field ran without it.
+    v.field("charge_remaining_time", self.charge_remaining_time, config::checkpoint_legacy("0"));
+  }
   void validate() const;
 };
 
@@ -40,10 +52,20 @@ enum class PointSelection {
   Sectors,
 };
 
+inline constexpr config::Choice<PointSelection> kPointSelectionNames[] = {
+    {"nearest", PointSelection::Nearest}, {"sectors", PointSelection::Sectors}};
+
 struct ObservationConfig {
   int max_points {64};           //!< N obstacle points observed (N sectors for Sectors)
   double sensing_range_m {12.0}; //!< points farther from the rear axle are masked; positions are divided by it [m]
   PointSelection selection {PointSelection::Sectors};
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.field("max_points", self.max_points);
+    v.field("sensing_range_m", self.sensing_range_m);
+    // Checkpoints older than the field observed the nearest points (0 = Nearest).
+    v.choice("point_selection", self.selection, kPointSelectionNames, config::checkpoint_legacy("0"));
+  }
   void validate() const;
 };
 
@@ -59,6 +81,18 @@ struct EnvConfig {
   //! Out of bounds: the rear axle leaves the box around start, target and obstacle points,
   //! grown by this margin [m].
   double bounds_margin_m {3.0};
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.object("vehicle", self.vehicle);
+    v.object("actions", self.actions);
+    v.object("reward", self.reward);
+    v.object("observation", self.observation);
+    v.object("collision", self.collision);
+    v.field("goal_position_tol_m", self.goal_position_tol_m);
+    v.angle("goal_heading_tol_rad", self.goal_heading_tol_rad);
+    v.field("max_episode_steps", self.max_episode_steps);
+    v.field("bounds_margin_m", self.bounds_margin_m);
+  }
   void validate() const;
 };
 

@@ -16,6 +16,13 @@ struct LoaderConfig {
   //! Drop obstacle points inside the footprint at the target, and cut polylines there too.
   bool clear_target_footprint {true};
   VehicleParams vehicle {};       //!< footprint used to clear the target
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.field("point_spacing_m", self.point_spacing_m);
+    v.field("outlier_radius_m", self.outlier_radius_m);
+    v.field("clear_target_footprint", self.clear_target_footprint);
+    v.object("vehicle", self.vehicle);
+  }
   void validate() const;
 };
 

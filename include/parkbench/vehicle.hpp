@@ -19,6 +19,19 @@ struct VehicleParams {
   double crop_w {0.2};                      //!< lateral corner crop of the footprint [m]
 
   //! Distance from the rear axle forward to the geometric centre: (L_F - L_B) / 2 [m].
+  //! The field table (config/fields.hpp): JSON, checkpoint metadata, compatibility.
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.field("wheelbase", self.wheelbase);
+    v.field("width", self.width);
+    v.field("length", self.length);
+    v.field("rear_overhang", self.rear_overhang);
+    v.field("front_overhang", self.front_overhang);
+    v.angle("max_steer_rad", self.max_steer_rad);
+    v.field("crop_l", self.crop_l);
+    v.field("crop_w", self.crop_w);
+  }
+
   double center_offset() const { return 0.5 * (front_overhang - rear_overhang); }
   //! Minimum turning radius of the rear axle at full steering [m].
   double min_turning_radius() const;

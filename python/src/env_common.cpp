@@ -32,7 +32,7 @@ T parse_config(const std::string& text, const std::string& source) {
   try {
     if (!j.is_null()) from_json(j, value);
   } catch (const Error& e) {
-    throw Error(source + ": " + std::string(e.what()).substr(12));  // drop the inner prefix
+    throw Error(source + ": " + e.message());
   }
   return value;
 }

@@ -40,7 +40,7 @@ std::unique_ptr<Planner> make_named_planner(const std::string& name, const nlohm
   try {
     return make_planner(name, config);
   } catch (const Error& e) {
-    throw Error("planner '" + name + "' config: " + std::string(e.what()).substr(12));
+    throw Error("planner '" + name + "' config: " + e.message());
   }
 }
 

@@ -58,7 +58,7 @@ LoaderConfig parse_loader_config(const std::string& text) {
   try {
     from_json(j, config);
   } catch (const Error& e) {
-    throw Error("loader: " + std::string(e.what()).substr(12));
+    throw Error("loader: " + e.message());
   }
   return config;
 }

@@ -89,7 +89,7 @@ def test_bad_config_names_the_key(scenario_dir, tmp_path):
         pb.ParkingEnv(scenario_dir, config={"max_episode_steps": 0})
     bad = tmp_path / "env.json"
     bad.write_text('{"reward": {"goal": "high"}}')
-    with pytest.raises(pb.Error, match=r"env.json: config key 'reward/goal' .*expected a finite number, got \"high\""):
+    with pytest.raises(pb.Error, match=r"env.json: config key 'reward/goal': expected a finite number, got \"high\""):
         pb.ParkingEnv(scenario_dir, config=bad)
     with pytest.raises(pb.Error, match="not valid JSON"):
         pb.ParkingEnv(scenario_dir, config="{oops")

@@ -41,7 +41,7 @@ Error ConfigReader::nested_error(const char* key, const Error& inner) {
   const std::string prefix = kKeyPrefix;
   if (message.rfind(prefix, 0) == 0)
     return Error("config key '" + std::string(key) + "/" + message.substr(prefix.size()));
-  return Error("config key '" + std::string(key) + "': " + message.substr(12));  // drop "[parkbench] "
+  return Error("config key '" + std::string(key) + "': " + inner.message());
 }
 
 void ConfigReader::read(const char* key, double& field) {
@@ -96,7 +96,7 @@ nlohmann::json read_json_file(const std::filesystem::path& file) {
 }
 
 Error file_error(const std::filesystem::path& file, const Error& inner) {
-  return Error(file.string() + ": " + std::string(inner.what()).substr(12));
+  return Error(file.string() + ": " + inner.message());
 }
 
 }  // namespace parkbench::detail

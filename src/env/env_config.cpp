@@ -49,9 +49,8 @@ void EnvConfig::validate() const {
   actions.validate();
   reward.validate();
   observation.validate();
+  collision.validate();
   const char* owner = "EnvConfig";
-  require_positive(owner, "collision.cell_size_m", collision.cell_size_m);
-  require_non_negative(owner, "collision.safety_margin_m", collision.safety_margin_m);
   require_positive(owner, "goal_position_tol_m", goal_position_tol_m);
   require(std::isfinite(goal_heading_tol_rad) && goal_heading_tol_rad > 0.0 &&
               goal_heading_tol_rad <= kPi,

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "parkbench/error.hpp"
+#include "parkbench/config/field_json.hpp"
 #include "parkbench/io/config_json.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
 #include "parkbench/planners/ompl_planner.hpp"
@@ -34,11 +35,7 @@ std::vector<PlannerEntry> builtin_planners() {
          if (!config.is_null()) {
            nlohmann::json rest = config;
            if (rest.is_object() && rest.contains("env")) {
-             try {
-               from_json(rest.at("env"), env);
-             } catch (const Error& e) {
-               throw Error("config key 'env': " + std::string(e.what()).substr(12));
-             }
+             config::read_json(rest.at("env"), env, "env");
              rest.erase("env");
            }
            from_json(rest, c);

@@ -273,7 +273,7 @@ void from_json(const json& j, FamilyConfig& c) {
         const std::string prefix = "[parkbench] config key '";
         if (message.rfind(prefix, 0) == 0)
           throw Error("config key 'levels/" + name + "/" + message.substr(prefix.size()));
-        throw Error("config key 'levels/" + name + "': " + message.substr(12));
+        throw Error("config key 'levels/" + name + "': " + e.message());
       }
       c.levels[name] = level;
     }

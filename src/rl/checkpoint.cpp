@@ -1,15 +1,20 @@
 #include "parkbench/rl/checkpoint.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <map>
 #include <sstream>
+#include <string>
+#include <tuple>
+#include <type_traits>
 #include <vector>
 
 #include "binary_io.hpp"
+#include "parkbench/config/fields.hpp"
 #include "parkbench/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/rl/network_io.hpp"
@@ -19,65 +24,74 @@ namespace parkbench::rl {
 namespace {
 constexpr char kMagic[8] = {'P', 'B', 'C', 'K', 'P', 'T', '\0', '\n'};
 
-// One field list for writing, reading and comparing: visit(v, config) calls v(key, field) for
-// every field, so the three directions can never disagree on names or order.
-template <class V>
-void visit_env(V& v, EnvConfig& c) {
-  v("env.vehicle.wheelbase", c.vehicle.wheelbase);
-  v("env.vehicle.width", c.vehicle.width);
-  v("env.vehicle.length", c.vehicle.length);
-  v("env.vehicle.rear_overhang", c.vehicle.rear_overhang);
-  v("env.vehicle.front_overhang", c.vehicle.front_overhang);
-  v("env.vehicle.max_steer_rad", c.vehicle.max_steer_rad);
-  v("env.vehicle.crop_l", c.vehicle.crop_l);
-  v("env.vehicle.crop_w", c.vehicle.crop_w);
-  v("env.actions.dt_s", c.actions.dt_s);
-  for (std::size_t i = 0; i < c.actions.primitives.size(); ++i) {
-    const std::string p = "env.actions.primitive" + std::to_string(i);
-    v((p + ".dsteer_deg").c_str(), c.actions.primitives[i].dsteer_deg);
-    v((p + ".speed_mps").c_str(), c.actions.primitives[i].speed_mps);
+// The config part of the metadata is the structs' own field tables (config/fields.hpp),
+// flattened: FlatFields hands every leaf to `leaf(key, value, legacy)` with the keys joined by
+// '.', as "env.vehicle.wheelbase". Writing, reading and comparing walk the same tables, so they
+// can never disagree on names or order. Angles keep their radian field name and value.
+template <class Leaf>
+class FlatFields {
+public:
+  FlatFields(Leaf& leaf, std::string prefix) : leaf_(leaf), prefix_(std::move(prefix)) {}
+  template <class T>
+  void field(const char* key, T& value, config::FieldOptions o = {}) {
+    leaf_(prefix_ + key, value, o.legacy);
   }
-  v("env.reward.goal", c.reward.goal);
-  v("env.reward.collision", c.reward.collision);
-  v("env.reward.out_of_bounds", c.reward.out_of_bounds);
-  v("env.reward.direction_change", c.reward.direction_change);
-  v("env.reward.idle", c.reward.idle);
-  v("env.reward.time", c.reward.time);
-  v("env.reward.charge_remaining_time", c.reward.charge_remaining_time);
-  v("env.observation.max_points", c.observation.max_points);
-  v("env.observation.sensing_range_m", c.observation.sensing_range_m);
-  v("env.observation.selection", c.observation.selection);
-  v("env.collision.cell_size_m", c.collision.cell_size_m);
-  v("env.collision.safety_margin_m", c.collision.safety_margin_m);
-  v("env.goal_position_tol_m", c.goal_position_tol_m);
-  v("env.goal_heading_tol_rad", c.goal_heading_tol_rad);
-  v("env.max_episode_steps", c.max_episode_steps);
-  v("env.bounds_margin_m", c.bounds_margin_m);
+  template <class T>
+  void angle(const char* key, T& value_rad, config::FieldOptions o = {}) {
+    leaf_(prefix_ + key, value_rad, o.legacy);
+  }
+  template <class E, std::size_t N>
+  void choice(const char* key, E& value, const config::Choice<std::remove_const_t<E>> (&)[N],
+              config::FieldOptions o = {}) {
+    leaf_(prefix_ + key, value, o.legacy);
+  }
+  template <class T>
+  void object(const char* key, T& value, config::FieldOptions = {}) {
+    FlatFields inner(leaf_, prefix_ + key + ".");
+    std::remove_const_t<T>::fields(value, inner);
+  }
+  template <class List>
+  void list(const char* key, List& values, config::FieldOptions = {}) {
+    static_assert(std::tuple_size<std::remove_const_t<List>>::value > 0,
+                  "checkpoint metadata holds fixed-size lists (std::array) only");
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      FlatFields inner(leaf_, prefix_ + key + "." + std::to_string(i) + ".");
+      std::remove_const_t<typename List::value_type>::fields(values[i], inner);
+    }
+  }
+  //! A fixed description, not state.
+  template <class T>
+  void label(const char*, T&, config::FieldOptions = {}) {}
+  // No optional() or schedule(): a struct in the checkpoint's metadata cannot have them (the
+  // build fails when one is added).
+
+private:
+  Leaf& leaf_;
+  std::string prefix_;
+};
+
+template <class Leaf, class Config>
+void visit_config(Leaf& leaf, const char* prefix, Config& config) {
+  FlatFields<Leaf> flat(leaf, prefix);
+  Config::fields(config, flat);
 }
 
 template <class V>
-void visit_chunking(V& v, ActionChunkingConfig& c) {
-  v("chunking.horizon", c.horizon);
-  v("chunking.mode", c.mode);
+void visit_configs(V& v, EnvConfig& env, ActionChunkingConfig& chunking) {
+  visit_config(v, "env.", env);
+  visit_config(v, "chunking.", chunking);
 }
 
-template <class V>
-void visit_network(V& v, NetworkConfig& c) {
-  v("network.ego_dim", c.ego_dim);
-  v("network.max_points", c.max_points);
-  v("network.point_dim", c.point_dim);
-  v("network.embed_dim", c.embed_dim);
-  v("network.num_heads", c.num_heads);
-  v("network.point_hidden", c.point_hidden);
-  v("network.ego_hidden", c.ego_hidden);
-  v("network.trunk_hidden", c.trunk_hidden);
-  v("network.trunk_layers", c.trunk_layers);
-  v("network.action_heads", c.action_heads);
-  v("network.action_choices", c.action_choices);
-  v("network.shared_trunk", c.shared_trunk);
-  v("network.layer_norm", c.layer_norm);
-  v("network.encoder_activation", c.encoder_activation);
-  v("network.trunk_activation", c.trunk_activation);
+//! The name a key had in the files of earlier builds (the table's names changed since).
+std::string earlier_meta_key(const std::string& key) {
+  if (key == "env.observation.point_selection") return "env.observation.selection";
+  const std::string primitives = "env.actions.primitives.";  // was "env.actions.primitive0."
+  if (key.rfind(primitives, 0) == 0) {
+    const std::size_t dot = key.find('.', primitives.size());
+    return "env.actions.primitive" + key.substr(primitives.size(), dot - primitives.size()) +
+           key.substr(dot);
+  }
+  return {};
 }
 
 template <class V>
@@ -115,7 +129,7 @@ std::string format(const T& x) {
 struct Writer {
   std::vector<std::pair<std::string, std::string>> fields;
   template <class T>
-  void operator()(const char* key, T& value) {
+  void operator()(const std::string& key, T& value, const char* /*legacy*/ = nullptr) {
     fields.emplace_back(key, format(value));
   }
 };
@@ -124,23 +138,21 @@ struct Writer {
 struct Reader {
   const std::map<std::string, std::string>& meta;
   const std::string& context;
-  const std::string& text(const char* key) const {
-    const auto it = meta.find(key);
+  //! The value of `key`, under its name in earlier files if need be; for a field added after
+  //! a file was written, the value its table says such files imply.
+  std::string text(const std::string& key, const char* legacy = nullptr) const {
+    auto it = meta.find(key);
+    if (it == meta.end()) it = meta.find(earlier_meta_key(key));
     if (it != meta.end()) return it->second;
-    // Fields added after v1 checkpoints were written: their absence means the old behaviour.
-    static const std::map<std::string, std::string> kLegacyDefaults {
-        {"env.observation.selection", "0"},  // PointSelection::Nearest
-        {"env.reward.charge_remaining_time", "0"}};
-    const auto legacy = kLegacyDefaults.find(key);
-    if (legacy != kLegacyDefaults.end()) return legacy->second;
+    if (legacy) return legacy;
     throw Error(context + ": meta field '" + key + "' is missing");
   }
-  [[noreturn]] void bad(const char* key, const std::string& value) const {
+  [[noreturn]] void bad(const std::string& key, const std::string& value) const {
     throw Error(context + ": meta field '" + key + "' has a malformed value '" + value + "'");
   }
   template <class T>
-  void operator()(const char* key, T& value) const {
-    const std::string& s = text(key);
+  void operator()(const std::string& key, T& value, const char* legacy = nullptr) const {
+    const std::string s = text(key, legacy);
     char* end = nullptr;
     errno = 0;
     if constexpr (std::is_floating_point_v<T>) {
@@ -187,9 +199,8 @@ std::string serialize_checkpoint(const Checkpoint& checkpoint) {
   meta.fields.emplace_back("kind", kind);
   meta.fields.emplace_back("format", "parkbench checkpoint v" + std::to_string(kCheckpointVersion));
   c.network_config = read_network_config(c.network, "checkpoint network");
-  visit_env(meta, c.env);
-  visit_chunking(meta, c.chunking);
-  visit_network(meta, c.network_config);
+  visit_configs(meta, c.env, c.chunking);
+  visit_config(meta, "network.", c.network_config);
   visit_state(meta, c.trainer, c.curriculum);
   std::string meta_text;
   for (const auto& [key, value] : meta.fields) meta_text += key + " " + value + "\n";
@@ -259,15 +270,14 @@ Checkpoint deserialize_checkpoint(std::string_view bytes, const std::string& con
   Checkpoint c;
   const auto meta = parse_meta(section("meta"), context);
   Reader reader {meta, context};
-  visit_env(reader, c.env);
-  visit_chunking(reader, c.chunking);
+  visit_configs(reader, c.env, c.chunking);
   // The checksum proves only that the file is what its writer wrote: a hand-made or foreign file
   // may carry any values, so they are validated as a config file's would be.
   try {
     c.env.validate();
     c.chunking.validate();
   } catch (const Error& e) {
-    throw Error(context + ": " + std::string(e.what()).substr(12));
+    throw Error(context + ": " + e.message());
   }
   visit_state(reader, c.trainer, c.curriculum);
   c.network = std::move(section("network"));
@@ -286,7 +296,7 @@ Checkpoint deserialize_checkpoint(std::string_view bytes, const std::string& con
       c.extra_sections[name] = std::move(payload);
   // The meta copy of the network config must agree with the blob's.
   NetworkConfig meta_network;
-  visit_network(reader, meta_network);
+  visit_config(reader, "network.", meta_network);
   if (meta_network != c.network_config)
     throw Error(context + ": the meta network fields disagree with the network blob");
   return c;
@@ -330,12 +340,10 @@ std::vector<std::string> check_compatible(const Checkpoint& checkpoint, const En
   ActionChunkingConfig chunking_b = chunking;
   NetworkConfig network_b = network;
   Writer wa, wb;
-  visit_env(wa, a.env);
-  visit_chunking(wa, a.chunking);
-  visit_network(wa, a.network_config);
-  visit_env(wb, env_b);
-  visit_chunking(wb, chunking_b);
-  visit_network(wb, network_b);
+  visit_configs(wa, a.env, a.chunking);
+  visit_config(wa, "network.", a.network_config);
+  visit_configs(wb, env_b, chunking_b);
+  visit_config(wb, "network.", network_b);
   std::vector<std::string> reward_changes;
   for (std::size_t i = 0; i < wa.fields.size(); ++i) {
     // The step limit follows the curriculum stage, so it is not part of compatibility.

@@ -31,7 +31,7 @@ Error nested(const std::string& key, const Error& inner) {
   const std::string prefix = kKeyPrefix;
   if (message.rfind(prefix, 0) == 0)
     return Error("config key '" + key + "/" + message.substr(prefix.size()));
-  return Error("config key '" + key + "': " + message.substr(12));
+  return Error("config key '" + key + "': " + inner.message());
 }
 
 [[noreturn]] void key_error(const std::string& key, const std::string& what) {
@@ -198,7 +198,7 @@ std::vector<LoadedSet> load_suite_sets(const Suite& suite, int threads) {
         loaded.origin = describe(*config, request);
         loaded.generation = generator::generate_set(*config, request);
       } catch (const Error& e) {
-        throw Error(where + ": " + std::string(e.what()).substr(12));
+        throw Error(where + ": " + e.message());
       }
       loaded.scenarios = loaded.generation.scenes;
       spdlog::info("{}: {} scenes of {} generated in {:.1f} s (+{:.1f} s solvability check, "
@@ -221,7 +221,7 @@ std::vector<LoadedSet> load_suite_sets(const Suite& suite, int threads) {
         try {
           loaded.scenarios = load_scenario_dir(set.folder);
         } catch (const Error& e) {
-          throw Error(where + ": " + std::string(e.what()).substr(12));
+          throw Error(where + ": " + e.message());
         }
       }
     }

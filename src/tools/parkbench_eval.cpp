@@ -268,7 +268,7 @@ int run(int argc, char** argv) {
     try {
       config["policy"] = parkbench::cli::find_shipped_policy();
     } catch (const parkbench::Error& e) {
-      throw parkbench::Error("--planner rl: " + std::string(e.what()).substr(12));
+      throw parkbench::Error("--planner rl: " + e.message());
     }
     spdlog::info("--planner rl: the shipped policy {}", config["policy"].get<std::string>());
   }
@@ -279,7 +279,7 @@ int run(int argc, char** argv) {
     try {
       vehicle = parkbench::VehicleParams::preset(*name);
     } catch (const parkbench::Error& e) {
-      throw parkbench::Error("--vehicle: " + std::string(e.what()).substr(12));
+      throw parkbench::Error("--vehicle: " + e.message());
     }
     if (planner_name == "rl")
       throw parkbench::Error("--vehicle: the rl planner drives the car its policy was trained "
@@ -296,7 +296,7 @@ int run(int argc, char** argv) {
     (void)parkbench::make_planner(planner_name, config);
   } catch (const parkbench::Error& e) {
     throw parkbench::Error("planner '" + planner_name + "' config from " + config_source + ": " +
-                           std::string(e.what()).substr(12));
+                           e.message());
   }
 
   parkbench::eval::EvalOptions options;

@@ -184,13 +184,15 @@ std::string bad_coordinate(const std::string& where, const Point2& p) {
 
 }  // namespace
 
+// The bounds keep the index sane: a cell far below the footprint's size makes millions of
+// cells, and a margin of metres makes every parking slot look blocked.
 void CollisionConfig::validate() const {
-  if (!(std::isfinite(cell_size_m) && cell_size_m > 0.0))
+  if (!(cell_size_m >= 0.05 && cell_size_m <= 100.0))
     throw Error(detail::field_message("CollisionConfig", "cell_size_m", cell_size_m,
-                                      "must be finite and > 0"));
-  if (!(std::isfinite(safety_margin_m) && safety_margin_m >= 0.0))
+                                      "must be in [0.05, 100]"));
+  if (!(safety_margin_m >= 0.0 && safety_margin_m <= 5.0))
     throw Error(detail::field_message("CollisionConfig", "safety_margin_m", safety_margin_m,
-                                      "must be finite and >= 0"));
+                                      "must be in [0, 5]"));
 }
 
 struct CollisionChecker::Impl {

@@ -48,7 +48,7 @@ TEST_CASE("vehicle presets in JSON: the preset first, then single keys", "[vehic
   const LoaderConfig loader = json {{"vehicle", {{"preset", "tpcap"}}}}.get<LoaderConfig>();
   CHECK(loader.vehicle.width == 1.942);
   REQUIRE_THROWS_WITH(json({{"preset", "bus"}}).get<VehicleParams>(),
-                      Catch::Contains("config key 'preset' (VehicleParams): unknown vehicle "
+                      Catch::Contains("config key 'preset': unknown vehicle "
                                       "preset 'bus'"));
   REQUIRE_THROWS_WITH(json({{"preset", 3}}).get<VehicleParams>(), Catch::Contains("preset"));
 }

@@ -462,7 +462,7 @@ TEST_CASE("Config validation and reset errors name the field and value", "[env][
   CHECK_THROWS_WITH(c.validate(), Catch::Contains("EnvConfig.bounds_margin_m = -2"));
   c = {};
   c.collision.cell_size_m = 0.0;
-  CHECK_THROWS_WITH(c.validate(), Catch::Contains("collision.cell_size_m = 0"));
+  CHECK_THROWS_WITH(c.validate(), Catch::Contains("CollisionConfig.cell_size_m = 0"));
   c = {};
   c.vehicle.wheelbase = -1.0;
   CHECK_THROWS_WITH(c.validate(), Catch::Contains("VehicleParams.wheelbase"));

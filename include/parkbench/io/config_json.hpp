@@ -8,10 +8,12 @@
 //    "goal_heading_tol_deg". Every other unit is the one of the field's suffix (_m, _s, _mps).
 //  - Reading: a missing key keeps the struct's default; an unknown key is an error naming the
 //    key and its path (catches typos such as "max_stear_deg"); a wrong type is an error; the
-//    struct's validate() runs last.
+//    struct's validate() runs last. Errors read "config key 'env/vehicle/max_stear_deg': ...".
 //
-// Other modules append their own declarations below (HybridAStarConfig, PpoConfig, ...), with
-// the definitions in their own src/config/*.cpp, using detail::ConfigReader.
+// The structs below have field tables (config/fields.hpp); their functions are the generic
+// config::write_json / read_json (config/field_json.hpp), one line each in
+// src/config/field_tables_json.cpp. detail::ConfigReader remains for the hand-written readers
+// of the generator, suite and classic-control configs.
 #include <filesystem>
 #include <initializer_list>
 #include <string>
@@ -153,6 +155,8 @@ void to_json(nlohmann::json& j, const ActionChunkingConfig& value);
 void from_json(const nlohmann::json& j, ActionChunkingConfig& value);
 void to_json(nlohmann::json& j, const CurriculumStage& value);
 void from_json(const nlohmann::json& j, CurriculumStage& value);
+void to_json(nlohmann::json& j, const RolloutConfig& value);
+void from_json(const nlohmann::json& j, RolloutConfig& value);
 void to_json(nlohmann::json& j, const CurriculumConfig& value);
 void from_json(const nlohmann::json& j, CurriculumConfig& value);
 void to_json(nlohmann::json& j, const RlPlannerConfig& value);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "parkbench/collision.hpp"
+#include "parkbench/config/fields.hpp"
 #include "parkbench/planners/planner.hpp"
 #include "parkbench/vehicle.hpp"
 
@@ -34,6 +35,9 @@ HybridHeuristic hybrid_heuristic_from_string(const std::string& name);
 //! Defaults: our configuration (faster and with shorter paths than the paper's on ParkBench,
 //! see docs/planners.md). The paper's best configuration (appendix E, bold row) is
 //! preset("paper"), and appendix E's "new values" are preset("paper_new").
+inline constexpr config::Choice<HybridHeuristic> kHybridHeuristicNames[] = {
+    {"holonomic", HybridHeuristic::Holonomic}, {"reeds_shepp_grid", HybridHeuristic::ReedsSheppGrid}};
+
 struct HybridAStarConfig {
   double xy_resolution_m {0.5};                  //!< (x, y) cell edge of the search grid [m]
   double yaw_resolution_rad {deg_to_rad(5.0)};   //!< heading bin of the search grid [rad]
@@ -81,6 +85,31 @@ struct HybridAStarConfig {
   CollisionConfig collision {};  //!< same collision checker settings as the environment
 
   //! Throws parkbench::Error naming the first bad field and its value.
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.field("xy_resolution_m", self.xy_resolution_m);
+    v.angle("yaw_resolution_rad", self.yaw_resolution_rad);
+    v.field("motion_resolution_m", self.motion_resolution_m);
+    v.field("n_steer", self.n_steer);
+    v.field("path_step_m", self.path_step_m);
+    v.field("switch_back_cost", self.switch_back_cost);
+    v.field("back_cost", self.back_cost);
+    v.field("steer_change_cost", self.steer_change_cost);
+    v.field("steer_cost", self.steer_cost);
+    v.field("heuristic_cost", self.heuristic_cost);
+    v.field("back_cost_on_motions", self.back_cost_on_motions);
+    v.choice("heuristic", self.heuristic, kHybridHeuristicNames);
+    v.field("search_from_goal", self.search_from_goal);
+    v.field("shot_spacing_m", self.shot_spacing_m);
+    v.field("max_shot_candidates", self.max_shot_candidates);
+    v.field("obstacle_radius_m", self.obstacle_radius_m);
+    v.field("heuristic_robot_radius_m", self.heuristic_robot_radius_m);
+    v.field("grid_margin_cells", self.grid_margin_cells);
+    v.field("max_expansions", self.max_expansions);
+    v.object("vehicle", self.vehicle);
+    v.object("collision", self.collision);
+  }
+
   void validate() const;
   //! Resolved heuristic robot radius [m].
   double heuristic_robot_radius() const;

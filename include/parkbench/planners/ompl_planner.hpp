@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "parkbench/collision.hpp"
+#include "parkbench/config/fields.hpp"
 #include "parkbench/planners/planner.hpp"
 #include "parkbench/vehicle.hpp"
 
@@ -24,6 +25,11 @@ enum class OmplAlgorithm {
 const char* to_string(OmplAlgorithm algorithm);
 //! Throws parkbench::Error naming the value and the known ones.
 OmplAlgorithm ompl_algorithm_from_string(const std::string& name);
+
+inline constexpr config::Choice<OmplAlgorithm> kOmplAlgorithmNames[] = {
+    {"rrtconnect", OmplAlgorithm::RrtConnect},
+    {"rrtstar", OmplAlgorithm::RrtStar},
+    {"bitstar", OmplAlgorithm::BitStar}};
 
 struct OmplPlannerConfig {
   OmplAlgorithm algorithm {OmplAlgorithm::RrtConnect};  //!< which OMPL planner
@@ -44,6 +50,19 @@ struct OmplPlannerConfig {
   CollisionConfig collision {};  //!< collision checker settings
 
   //! Throws parkbench::Error naming the first bad field and its value.
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.choice("algorithm", self.algorithm, kOmplAlgorithmNames);
+    v.field("range_m", self.range_m);
+    v.field("simplify", self.simplify);
+    v.field("motion_check_step_m", self.motion_check_step_m);
+    v.field("bounds_margin_m", self.bounds_margin_m);
+    v.field("position_tol_m", self.position_tol_m);
+    v.angle("heading_tol_rad", self.heading_tol_rad);
+    v.object("vehicle", self.vehicle);
+    v.object("collision", self.collision);
+  }
+
   void validate() const;
 };
 

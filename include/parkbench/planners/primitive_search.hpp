@@ -26,6 +26,19 @@ struct PrimitiveSearchConfig {
   double heuristic_clearance_m {0.8};
   double heuristic_resolution_m {0.25};  //!< holonomic heuristic grid cell [m]
   int max_expansions {4'000'000};  //!< NoPath after this many expansions
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.field("xy_resolution_m", self.xy_resolution_m);
+    v.field("yaw_resolution_deg", self.yaw_resolution_deg);
+    v.field("move_repeat", self.move_repeat);
+    v.field("step_cost", self.step_cost);
+    v.field("reverse_factor", self.reverse_factor);
+    v.field("switch_cost", self.switch_cost);
+    v.field("heuristic_weight", self.heuristic_weight);
+    v.field("heuristic_clearance_m", self.heuristic_clearance_m);
+    v.field("heuristic_resolution_m", self.heuristic_resolution_m);
+    v.field("max_expansions", self.max_expansions);
+  }
   void validate() const;  //!< throws parkbench::Error naming the first bad field
 };
 

@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "parkbench/config/fields.hpp"
 #include "parkbench/planners/goal_shot.hpp"
 #include "parkbench/planners/planner.hpp"
 #include "parkbench/planners/safety_shield.hpp"
@@ -35,6 +36,10 @@ enum class RolloutSelection {
   //! Rollouts run in order until one succeeds.
   FirstSuccess,
 };
+inline constexpr config::Choice<RolloutSelection> kRolloutSelectionNames[] = {
+    {"best_of_all", RolloutSelection::BestOfAll},
+    {"best_if_greedy_fails", RolloutSelection::BestIfGreedyFails},
+    {"first_success", RolloutSelection::FirstSuccess}};
 
 struct RlPlannerConfig {
   std::string policy;     //!< checkpoint or exported policy file (.pbck)
@@ -79,6 +84,29 @@ struct RlPlannerConfig {
   //! (the loop guard's grid) it has already decided in. The deterministic policy would circle
   //! there until the step limit; the sampled rollouts get the time instead.
   bool stop_greedy_loops {false};
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.field("policy", self.policy);
+    v.field("max_steps", self.max_steps);
+    v.field("shield", self.shield);
+    v.field("shield_pivot_penalty", self.shield_pivot_penalty);
+    v.field("shield_max_nodes", self.shield_max_nodes);
+    v.field("shield_lookahead", self.shield_lookahead);
+    v.field("shield_candidates", self.shield_candidates);
+    v.field("shield_avoid_revisits", self.shield_avoid_revisits);
+    v.field("rollouts", self.rollouts);
+    v.field("sample_temperature", self.sample_temperature);
+    v.field("sample_seed", self.sample_seed);
+    v.field("sample_max_steps", self.sample_max_steps);
+    v.choice("rollout_selection", self.rollout_selection, kRolloutSelectionNames);
+    v.field("stop_greedy_loops", self.stop_greedy_loops);
+    v.field("goal_shot", self.goal_shot);
+    v.field("goal_shot_radius_m", self.goal_shot_radius_m);
+    v.field("goal_shot_candidates", self.goal_shot_candidates);
+    v.field("goal_shot_steer_levels", self.goal_shot_steer_levels);
+    v.field("goal_shot_max_pivots", self.goal_shot_max_pivots);
+    v.field("goal_shot_margin_m", self.goal_shot_margin_m);
+  }
   GoalShotConfig goal_shot_config() const;  //!< the goal_shot_* fields
   void validate() const;  //!< throws parkbench::Error naming the field
   //! "greedy": the paper's planner (the defaults); "shielded": the shield with a one-decision

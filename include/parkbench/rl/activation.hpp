@@ -3,11 +3,14 @@
 // the cache holds one matrix per layer.
 #include <cstdint>
 
+#include "parkbench/config/fields.hpp"
 #include "parkbench/rl/parameters.hpp"
 
 namespace parkbench::rl {
 
 enum class Activation : std::int32_t { Tanh = 0, ReLU = 1 };
+inline constexpr config::Choice<Activation> kActivationNames[] = {{"relu", Activation::ReLU},
+                                                                  {"tanh", Activation::Tanh}};
 const char* to_string(Activation activation);
 
 //! In place: x <- f(x).

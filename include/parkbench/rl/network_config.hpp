@@ -24,6 +24,25 @@ struct NetworkConfig {
   Activation encoder_activation {Activation::ReLU};  //!< hidden layers of the encoders
   Activation trunk_activation {Activation::Tanh};    //!< trunk layers (SB3 default tanh)
 
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.field("ego_dim", self.ego_dim);
+    v.field("max_points", self.max_points);
+    v.field("point_dim", self.point_dim);
+    v.field("embed_dim", self.embed_dim);
+    v.field("num_heads", self.num_heads);
+    v.field("point_hidden", self.point_hidden);
+    v.field("ego_hidden", self.ego_hidden);
+    v.field("trunk_hidden", self.trunk_hidden);
+    v.field("trunk_layers", self.trunk_layers);
+    v.field("action_heads", self.action_heads);
+    v.field("action_choices", self.action_choices);
+    v.field("shared_trunk", self.shared_trunk);
+    v.field("layer_norm", self.layer_norm);
+    v.choice("encoder_activation", self.encoder_activation, kActivationNames);
+    v.choice("trunk_activation", self.trunk_activation, kActivationNames);
+  }
+
   int logits_size() const { return action_heads * action_choices; }
   //! The cross-attention feature extractor is built (max_points > 0), else the MLP form.
   bool has_points() const { return max_points > 0; }

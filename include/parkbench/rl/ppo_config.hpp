@@ -43,6 +43,25 @@ struct PpoConfig {
   double bc_coef {0.0};
   int bc_batch_size {64};           //!< demonstration samples per minibatch for that term
 
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.field("n_steps", self.n_steps);
+    v.field("batch_size", self.batch_size);
+    v.field("n_epochs", self.n_epochs);
+    v.field("gamma", self.gamma);
+    v.field("gae_lambda", self.gae_lambda);
+    v.schedule("clip_range", self.clip_range, self.clip_range_schedule);
+    v.optional("clip_range_vf", self.clip_range_vf);
+    v.field("normalize_advantage", self.normalize_advantage);
+    v.field("ent_coef", self.ent_coef);
+    v.field("bc_coef", self.bc_coef);
+    v.field("bc_batch_size", self.bc_batch_size);
+    v.field("vf_coef", self.vf_coef);
+    v.field("max_grad_norm", self.max_grad_norm);
+    v.optional("target_kl", self.target_kl);
+    v.schedule("learning_rate", self.learning_rate, self.learning_rate_schedule);
+  }
+
   //! The loss coefficients at `progress_remaining` (clip_range scheduled).
   PpoLossParams loss_params(double progress_remaining = 1.0) const {
     return {schedule_value(clip_range_schedule, clip_range, progress_remaining), clip_range_vf,

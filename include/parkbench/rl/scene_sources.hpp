@@ -16,6 +16,13 @@ struct GeneratedScenes {
   std::string level {};            //!< named generator level; empty = the family's default
   std::uint64_t seed {0};          //!< set seed (must lie in the range of the set's purpose)
   int n {1};                       //!< scenes in the set
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.field("family", self.family);
+    v.field("level", self.level);
+    v.field("seed", self.seed);
+    v.field("n", self.n);
+  }
 };
 
 //! What a run trains (or validates) on. The scene groups of the automatic curriculum follow
@@ -27,6 +34,14 @@ struct SceneSources {
   std::string generator_config {};      //!< generator config JSON; empty = the built-in one
   bool check_solvable {true};           //!< keep only scenes the generator's expert parks
   int threads {2};                      //!< generator threads (results do not depend on it)
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.list("generated", self.generated);
+    v.field("folders", self.folders);
+    v.field("generator_config", self.generator_config);
+    v.field("check_solvable", self.check_solvable);
+    v.field("threads", self.threads);
+  }
   bool empty() const { return generated.empty() && folders.empty(); }
   //! Throws parkbench::Error naming `owner` and the field: n < 1, threads < 1, empty folder
   //! names, or a set seed outside [seed_begin, seed_end), which the message calls `range`.

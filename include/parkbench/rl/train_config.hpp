@@ -5,6 +5,7 @@
 #include <string>
 
 #include "parkbench/auto_curriculum.hpp"
+#include "parkbench/config/fields.hpp"
 #include "parkbench/curriculum.hpp"
 #include "parkbench/env.hpp"
 #include "parkbench/rl/network_config.hpp"
@@ -20,6 +21,12 @@ struct ValidationConfig {
   SceneSources scenes {};      //!< generated sets with seeds in the validation range only
   int every_updates {0};       //!< period [updates]; 0 = no validation
   int max_episode_steps {1000};  //!< step limit of a validation episode [primitive steps]
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.object("scenes", self.scenes);
+    v.field("every_updates", self.every_updates);
+    v.field("max_episode_steps", self.max_episode_steps);
+  }
   //! The trainer validates on the scenes it is given (Trainer::set_validation_scenes);
   //! parkbench_train gives it `scenes`.
   bool enabled() const { return every_updates > 0; }
@@ -40,6 +47,19 @@ struct ExpertConfig {
   int part_scenes {50};             //!< scenes per cached part file: the resume granularity
   int bc_epochs {40};               //!< behaviour-cloning epochs (0 = no cloning)
   double bc_learning_rate {1e-3};   //!< behaviour-cloning Adam step size
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.field("enabled", self.enabled);
+    v.field("extra_per_scenario", self.extra_per_scenario);
+    v.field("start_share", self.start_share);
+    v.field("perturb_xy_m", self.perturb_xy_m);
+    v.field("perturb_heading_deg", self.perturb_heading_deg);
+    v.field("seed", self.seed);
+    v.field("threads", self.threads);
+    v.field("part_scenes", self.part_scenes);
+    v.field("bc_epochs", self.bc_epochs);
+    v.field("bc_learning_rate", self.bc_learning_rate);
+  }
   void validate() const;
 };
 
@@ -69,6 +89,29 @@ struct TrainConfig {
   ExpertConfig expert {};
   //! Per-scene-group stages instead of one stage for all (auto_curriculum.hpp).
   AutoCurriculumConfig auto_curriculum {};
+
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    using config::written_if;
+    v.object("env", self.env);
+    v.object("chunking", self.chunking);
+    v.object("curriculum", self.curriculum);
+    v.object("network", self.network);
+    v.object("ppo", self.ppo);
+    v.field("num_envs", self.num_envs);
+    v.field("num_threads", self.num_threads);
+    v.field("total_env_steps", self.total_env_steps);
+    v.field("seed", self.seed);
+    v.field("checkpoint_every", self.checkpoint_every);
+    v.field("start_stage", self.start_stage);
+    // The optional sections only where used, so that older configs write what they always did.
+    v.field("demonstrations", self.demonstrations, written_if(!self.demonstrations.empty()));
+    v.object("scenes", self.scenes, written_if(!self.scenes.empty()));
+    v.object("validation", self.validation,
+             written_if(self.validation.every_updates > 0 || !self.validation.scenes.empty()));
+    v.object("expert", self.expert, written_if(self.expert.enabled));
+    v.object("auto_curriculum", self.auto_curriculum, written_if(self.auto_curriculum.enabled));
+  }
 
   //! Throws parkbench::Error naming the field and value; also validates the nested configs.
   void validate() const;

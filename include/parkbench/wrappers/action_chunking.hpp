@@ -3,6 +3,7 @@
 // one agent decision executes up to h primitive steps of the wrapped environment.
 #include <memory>
 
+#include "parkbench/config/fields.hpp"
 #include "parkbench/environment.hpp"
 
 namespace parkbench {
@@ -14,11 +15,18 @@ enum class ChunkMode {
   //! The policy outputs one primitive, executed h times: action_space = inner's.
   Repeat,
 };
+inline constexpr config::Choice<ChunkMode> kChunkModeNames[] = {{"sequence", ChunkMode::Sequence},
+                                                              {"repeat", ChunkMode::Repeat}};
 const char* to_string(ChunkMode mode);
 
 struct ActionChunkingConfig {
   int horizon{4};                       //!< h, primitive steps per decision (paper: 4) [steps]
   ChunkMode mode{ChunkMode::Sequence};  //!< how the h primitives are encoded in one action
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.field("horizon", self.horizon);
+    v.choice("mode", self.mode, kChunkModeNames);
+  }
   void validate() const;
 };
 

@@ -1,0 +1,36 @@
+// to_json / from_json of every config struct with a field table: one line per struct, the
+// fields themselves are in the struct's own header (config/fields.hpp explains the table).
+#include "parkbench/config/field_json.hpp"
+#include "parkbench/io/config_json.hpp"
+
+#define PARKBENCH_FIELD_TABLE_JSON(T)                                                       \
+  void to_json(nlohmann::json& j, const T& value) { config::write_json(j, value); }        \
+  void from_json(const nlohmann::json& j, T& value) { config::read_json(j, value); }
+
+namespace parkbench {
+PARKBENCH_FIELD_TABLE_JSON(VehicleParams)
+PARKBENCH_FIELD_TABLE_JSON(ActionSet)
+PARKBENCH_FIELD_TABLE_JSON(CollisionConfig)
+PARKBENCH_FIELD_TABLE_JSON(LoaderConfig)
+PARKBENCH_FIELD_TABLE_JSON(RewardConfig)
+PARKBENCH_FIELD_TABLE_JSON(ObservationConfig)
+PARKBENCH_FIELD_TABLE_JSON(EnvConfig)
+PARKBENCH_FIELD_TABLE_JSON(HybridAStarConfig)
+PARKBENCH_FIELD_TABLE_JSON(PrimitiveSearchConfig)
+PARKBENCH_FIELD_TABLE_JSON(OmplPlannerConfig)
+PARKBENCH_FIELD_TABLE_JSON(ActionChunkingConfig)
+PARKBENCH_FIELD_TABLE_JSON(CurriculumStage)
+PARKBENCH_FIELD_TABLE_JSON(RolloutConfig)
+PARKBENCH_FIELD_TABLE_JSON(CurriculumConfig)
+PARKBENCH_FIELD_TABLE_JSON(RlPlannerConfig)
+PARKBENCH_FIELD_TABLE_JSON(AutoCurriculumConfig)
+namespace rl {
+PARKBENCH_FIELD_TABLE_JSON(GeneratedScenes)
+PARKBENCH_FIELD_TABLE_JSON(SceneSources)
+PARKBENCH_FIELD_TABLE_JSON(ValidationConfig)
+PARKBENCH_FIELD_TABLE_JSON(ExpertConfig)
+PARKBENCH_FIELD_TABLE_JSON(NetworkConfig)
+PARKBENCH_FIELD_TABLE_JSON(PpoConfig)
+PARKBENCH_FIELD_TABLE_JSON(TrainConfig)
+}  // namespace rl
+}  // namespace parkbench
