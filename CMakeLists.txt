@@ -74,9 +74,11 @@ function(parkbench_add_module name)
   set(PARKBENCH_MODULES ${PARKBENCH_MODULES} ${target} PARENT_SCOPE)
 endfunction()
 
-parkbench_add_module(world Eigen3::Eigen Boost::headers)
-parkbench_add_module(io parkbench_world_lib nlohmann_json::nlohmann_json spdlog::spdlog)
-parkbench_add_module(env parkbench_world_lib Threads::Threads)
+# The planning core (include/parkbench/core/): pose, vehicle, footprint, collision checker,
+# Reeds-Shepp, scenario; everything else builds on it.
+parkbench_add_module(core Eigen3::Eigen Boost::headers)
+parkbench_add_module(io parkbench_core_lib nlohmann_json::nlohmann_json spdlog::spdlog)
+parkbench_add_module(env parkbench_core_lib Threads::Threads)
 # The sector observation's per-point loop (src/env/world.cpp) vectorises only when the compiler
 # may compute a floating-point value before the select that picks it. Nothing here reads the
 # floating-point exception flags, and the computed bits stay the same.
@@ -99,17 +101,26 @@ else()
   target_sources(parkbench_mpi_lib PRIVATE ${PROJECT_SOURCE_DIR}/src/mpi/single/job.cpp)
 endif()
 parkbench_add_module(rl parkbench_env_lib parkbench_io_lib parkbench_mpi_lib Eigen3::Eigen)
-parkbench_add_module(planners parkbench_rl_lib parkbench_world_lib)
-parkbench_add_module(render parkbench_world_lib parkbench_io_lib)
-parkbench_add_module(config parkbench_io_lib parkbench_env_lib parkbench_rl_lib parkbench_planners_lib)
-parkbench_add_module(eval parkbench_config_lib parkbench_planners_lib parkbench_render_lib parkbench_io_lib spdlog::spdlog)
+# The search planners (Hybrid A*, primitive A*, OMPL): no PPO or network code.
+parkbench_add_module(planners parkbench_env_lib parkbench_core_lib)
+# Planning with a learned policy and for one (include/parkbench/learned/): the RL planner, its
+# safety shield and goal shot, and the primitive A* expert's demonstrations for behaviour cloning.
+parkbench_add_module(learned parkbench_planners_lib parkbench_rl_lib parkbench_mpi_lib)
+parkbench_add_module(render parkbench_core_lib parkbench_io_lib)
+parkbench_add_module(config parkbench_io_lib parkbench_env_lib parkbench_rl_lib parkbench_planners_lib
+                     parkbench_learned_lib)
+# The planner registry (include/parkbench/eval/planner_registry.hpp) lives here, the lowest
+# module that sees every planner and its JSON config.
+parkbench_add_module(eval parkbench_config_lib parkbench_planners_lib parkbench_learned_lib parkbench_render_lib
+                     parkbench_io_lib spdlog::spdlog)
 parkbench_add_module(generator parkbench_eval_lib parkbench_config_lib parkbench_planners_lib parkbench_io_lib)
-# Evaluation suites (include/parkbench/eval/suite.hpp): above eval and the generator, whose
+# Evaluation suites (include/parkbench/suite/suite.hpp): above eval and the generator, whose
 # solvability check itself uses eval.
 parkbench_add_module(suite parkbench_eval_lib parkbench_generator_lib parkbench_config_lib)
 
 # The training pipeline of parkbench_train (docs/generalist.md): scenes, expert phases.
-parkbench_add_module(pipeline parkbench_generator_lib parkbench_config_lib parkbench_planners_lib parkbench_rl_lib)
+parkbench_add_module(pipeline parkbench_generator_lib parkbench_config_lib parkbench_planners_lib
+                     parkbench_learned_lib parkbench_rl_lib)
 parkbench_add_module(classic parkbench_config_lib parkbench_rl_lib parkbench_env_lib)
 
 # OMPL (optional, Debian libompl-dev): the ompl_* planners of the registry (planners/ompl_planner.hpp).

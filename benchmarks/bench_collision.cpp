@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
-#include "parkbench/collision.hpp"
-#include "parkbench/rng.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/core/collision.hpp"
+#include "parkbench/core/rng.hpp"
+#include "parkbench/io/scenario_io.hpp"
 
 namespace {
 

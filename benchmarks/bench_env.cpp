@@ -11,9 +11,9 @@
 #include <filesystem>
 #include <vector>
 
-#include "parkbench/env.hpp"
-#include "parkbench/rng.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/env/parking_env.hpp"
+#include "parkbench/core/rng.hpp"
+#include "parkbench/io/scenario_io.hpp"
 
 namespace {
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "parkbench/planners/hybrid_astar.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/io/scenario_io.hpp"
 
 namespace {
 

@@ -10,7 +10,7 @@
 
 #include <spdlog/spdlog.h>
 
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/io/scenario_io.hpp"
 
 namespace {
 

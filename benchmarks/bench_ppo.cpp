@@ -16,11 +16,11 @@
 #include <memory>
 #include <vector>
 
-#include "parkbench/env.hpp"
+#include "parkbench/env/parking_env.hpp"
 #include "parkbench/rl/ppo.hpp"
 #include "parkbench/rl/trainer.hpp"
-#include "parkbench/scenario_io.hpp"
-#include "parkbench/wrappers/action_chunking.hpp"
+#include "parkbench/io/scenario_io.hpp"
+#include "parkbench/env/action_chunking.hpp"
 
 namespace {
 

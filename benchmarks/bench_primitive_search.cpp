@@ -7,10 +7,10 @@
 #include <memory>
 #include <string>
 
-#include "parkbench/planners/demonstration_search.hpp"
+#include "parkbench/learned/demonstration_search.hpp"
 #include "parkbench/planners/primitive_search.hpp"
 #include "parkbench/rl/behaviour_cloning.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/io/scenario_io.hpp"
 
 namespace {
 

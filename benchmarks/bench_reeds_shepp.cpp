@@ -5,8 +5,8 @@
 
 #include <vector>
 
-#include "parkbench/planners/reeds_shepp.hpp"
-#include "parkbench/rng.hpp"
+#include "parkbench/core/reeds_shepp.hpp"
+#include "parkbench/core/rng.hpp"
 
 namespace {
 

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "parkbench/planners/rl_planner.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/learned/rl_planner.hpp"
+#include "parkbench/io/scenario_io.hpp"
 
 namespace {
 

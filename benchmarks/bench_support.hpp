@@ -3,8 +3,8 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "parkbench/env.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/env/parking_env.hpp"
+#include "parkbench/io/scenario_io.hpp"
 
 namespace parkbench::bench {
 

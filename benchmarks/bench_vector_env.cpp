@@ -10,9 +10,9 @@
 #include <memory>
 #include <vector>
 
-#include "parkbench/env.hpp"
-#include "parkbench/rng.hpp"
-#include "parkbench/vector_env.hpp"
+#include "parkbench/env/parking_env.hpp"
+#include "parkbench/core/rng.hpp"
+#include "parkbench/env/vector_env.hpp"
 
 namespace {
 

@@ -11,7 +11,7 @@
 #include <filesystem>
 
 #include "parkbench/render/svg_renderer.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/io/scenario_io.hpp"
 
 int main(int argc, char** argv) {
   try {

@@ -11,9 +11,9 @@
 #include <utility>
 #include <vector>
 
-#include "parkbench/env.hpp"
-#include "parkbench/error.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/env/parking_env.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/io/scenario_io.hpp"
 
 int main(int argc, char** argv) {
   namespace fs = std::filesystem;

@@ -7,11 +7,11 @@
 #include <filesystem>
 #include <iostream>
 
-#include "parkbench/collision.hpp"
-#include "parkbench/error.hpp"
+#include "parkbench/core/collision.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/eval/metrics.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/io/scenario_io.hpp"
 
 int main(int argc, char** argv) {
   namespace fs = std::filesystem;

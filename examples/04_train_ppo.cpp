@@ -6,7 +6,7 @@
 
 #include "parkbench/rl/callbacks.hpp"
 #include "parkbench/rl/trainer.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/io/scenario_io.hpp"
 
 int main() {
   using namespace parkbench;

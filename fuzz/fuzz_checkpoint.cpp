@@ -1,8 +1,8 @@
 // Checkpoint and exported-policy files (.pbck): deserialize_checkpoint, the network blob on its
 // own, and an RlPlanner built from whatever loaded (its env, chunking and network together).
 #include "fuzz_support.hpp"
-#include "parkbench/error.hpp"
-#include "parkbench/planners/rl_planner.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/learned/rl_planner.hpp"
 #include "parkbench/rl/checkpoint.hpp"
 #include "parkbench/rl/network_io.hpp"
 

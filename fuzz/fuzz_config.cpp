@@ -2,11 +2,11 @@
 // same input (from_json, then validate()), the registry builds its planners from it, and it is
 // parsed as an evaluation suite file.
 #include "fuzz_support.hpp"
-#include "parkbench/error.hpp"
-#include "parkbench/eval/suite.hpp"
-#include "parkbench/io/config_json.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/suite/suite.hpp"
+#include "parkbench/config/config_json.hpp"
 #include "parkbench/io/json_limits.hpp"
-#include "parkbench/planners/planner_registry.hpp"
+#include "parkbench/eval/planner_registry.hpp"
 
 namespace {
 template <class T>

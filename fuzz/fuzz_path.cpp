@@ -3,7 +3,7 @@
 #include <cstdlib>
 
 #include "fuzz_support.hpp"
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/io/path_io.hpp"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {

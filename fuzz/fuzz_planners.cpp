@@ -16,11 +16,11 @@
 #include <nlohmann/json.hpp>
 
 #include "fuzz_support.hpp"
-#include "parkbench/detail/polyline_ops.hpp"
-#include "parkbench/error.hpp"
+#include "parkbench/io/detail/polyline_ops.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/eval/metrics.hpp"
-#include "parkbench/planners/planner_registry.hpp"
-#include "parkbench/planners/rl_planner.hpp"
+#include "parkbench/eval/planner_registry.hpp"
+#include "parkbench/learned/rl_planner.hpp"
 #include "parkbench/rl/checkpoint.hpp"
 #include "parkbench/rl/trainer.hpp"
 

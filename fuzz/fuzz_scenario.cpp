@@ -1,9 +1,9 @@
 // ParkBench scenario JSON: parse_scenario, then a World (collision checker, point grid, bounds)
 // from whatever it accepted.
 #include "fuzz_support.hpp"
-#include "parkbench/env.hpp"
-#include "parkbench/error.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/env/parking_env.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/io/scenario_io.hpp"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   parkbench::fuzz::quiet();

@@ -1,7 +1,7 @@
 // TPCAP case CSV (branch suite's io/tpcap_io): parse_tpcap, then a World from what it accepted.
 #include "fuzz_support.hpp"
-#include "parkbench/env.hpp"
-#include "parkbench/error.hpp"
+#include "parkbench/env/parking_env.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/io/tpcap_io.hpp"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {

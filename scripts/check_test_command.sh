@@ -8,7 +8,7 @@ PARKBENCH_CONFIGURE_ONLY=1 scripts/run.sh
 grep -q '^PARKBENCH_BUILD_TESTS:BOOL=OFF' build/CMakeCache.txt  # the trap is set
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
-PARKBENCH_CTEST_ARGS="-L world" scripts/test.sh | tee "$log"
+PARKBENCH_CTEST_ARGS="-L core" scripts/test.sh | tee "$log"
 grep -Eq '100% tests passed, 0 tests failed out of [1-9]' "$log" ||
   { echo "check_test_command: scripts/test.sh ran no test after scripts/run.sh"; exit 1; }
 if PARKBENCH_CTEST_ARGS="-R ^no_such_test$" scripts/test.sh >"$log" 2>&1; then

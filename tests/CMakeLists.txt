@@ -16,7 +16,7 @@ target_include_directories(parkbench_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 # parkbench_MODULE_lib only, so that a test builds without the modules it does not use. One
 # executable per module (not per file) and a precompiled Catch2 header keep the build short:
 # catch.hpp is parsed once per module instead of once per file, and there are 8 links, not 43.
-set(test_modules world io env rl planners render config eval generator suite pipeline classic)
+set(test_modules core io env rl planners learned render config eval generator suite pipeline classic)
 if(PARKBENCH_MPI)
   list(APPEND test_modules mpi)  # tests/mpi/: mpirun -np 2 against one process
 endif()

@@ -13,7 +13,7 @@
 #include <utility>
 #include <vector>
 
-#include "parkbench/scenario.hpp"
+#include "parkbench/core/scenario.hpp"
 
 namespace parkbench::test {
 

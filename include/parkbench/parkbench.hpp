@@ -1,54 +1,131 @@
 #pragma once
-// Umbrella header: the whole public API of parkbench in one include.
+// Umbrella header: the whole public API of parkbench in one include, module by module
+// (include/parkbench/<module>/ mirrors src/<module>/; internals in <module>/detail/ are left out).
 
-// World model
-#include "parkbench/actions.hpp"
-#include "parkbench/bicycle_model.hpp"
-#include "parkbench/collision.hpp"
-#include "parkbench/error.hpp"
-#include "parkbench/footprint.hpp"
-#include "parkbench/pose.hpp"
-#include "parkbench/rng.hpp"
-#include "parkbench/scenario.hpp"
-#include "parkbench/vehicle.hpp"
+// The planning core (header-only: parkbench::core)
+#include "parkbench/core/actions.hpp"
+#include "parkbench/core/bicycle_model.hpp"
+#include "parkbench/core/collision.hpp"
+#include "parkbench/core/collision_config.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/core/footprint.hpp"
+#include "parkbench/core/limits.hpp"
+#include "parkbench/core/path_point.hpp"
+#include "parkbench/core/plan_result.hpp"
+#include "parkbench/core/pose.hpp"
+#include "parkbench/core/reeds_shepp.hpp"
+#include "parkbench/core/rng.hpp"
+#include "parkbench/core/scenario.hpp"
+#include "parkbench/core/vehicle.hpp"
 
-// Scenario files, paths, configs
+// Scenario, path and TPCAP files
 #include "parkbench/io/atomic_file.hpp"
-#include "parkbench/io/config_json.hpp"
+#include "parkbench/io/json_limits.hpp"
 #include "parkbench/io/path_io.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/io/scenario_io.hpp"
+#include "parkbench/io/tpcap_io.hpp"
 
 // Environment and training environments
-#include "parkbench/curriculum.hpp"
-#include "parkbench/env.hpp"
-#include "parkbench/environment.hpp"
-#include "parkbench/thread_pool.hpp"
-#include "parkbench/vector_env.hpp"
-#include "parkbench/wrappers/action_chunking.hpp"
+#include "parkbench/env/action_chunking.hpp"
+#include "parkbench/env/angular_sector.hpp"
+#include "parkbench/env/auto_curriculum.hpp"
+#include "parkbench/env/bounds.hpp"
+#include "parkbench/env/curriculum.hpp"
+#include "parkbench/env/env_config.hpp"
+#include "parkbench/env/environment.hpp"
+#include "parkbench/env/lookahead.hpp"
+#include "parkbench/env/observation.hpp"
+#include "parkbench/env/outcome.hpp"
+#include "parkbench/env/parking_env.hpp"
+#include "parkbench/env/reset_options.hpp"
+#include "parkbench/env/spaces.hpp"
+#include "parkbench/env/start_sampler.hpp"
+#include "parkbench/env/step_result.hpp"
+#include "parkbench/env/thread_pool.hpp"
+#include "parkbench/env/trajectory_point.hpp"
+#include "parkbench/env/vector_env.hpp"
+#include "parkbench/env/world.hpp"
+
+// Ranks of a data-parallel job
+#include "parkbench/mpi/byte_stream.hpp"
+#include "parkbench/mpi/communicator.hpp"
+#include "parkbench/mpi/job.hpp"
+#include "parkbench/mpi/rank_checks.hpp"
+#include "parkbench/mpi/root_work.hpp"
+#include "parkbench/mpi/work_share.hpp"
 
 // Learning
+#include "parkbench/rl/activation.hpp"
 #include "parkbench/rl/adam.hpp"
+#include "parkbench/rl/behaviour_cloning.hpp"
+#include "parkbench/rl/callbacks.hpp"
 #include "parkbench/rl/checkpoint.hpp"
+#include "parkbench/rl/cross_attention.hpp"
+#include "parkbench/rl/demonstration.hpp"
+#include "parkbench/rl/gae.hpp"
+#include "parkbench/rl/grad_clip.hpp"
+#include "parkbench/rl/layer_norm.hpp"
+#include "parkbench/rl/linear.hpp"
+#include "parkbench/rl/masked_softmax.hpp"
+#include "parkbench/rl/network_config.hpp"
+#include "parkbench/rl/network_io.hpp"
+#include "parkbench/rl/observation_batch.hpp"
+#include "parkbench/rl/parameters.hpp"
 #include "parkbench/rl/policy_network.hpp"
 #include "parkbench/rl/ppo.hpp"
+#include "parkbench/rl/ppo_config.hpp"
+#include "parkbench/rl/ppo_loss.hpp"
+#include "parkbench/rl/rollout_buffer.hpp"
+#include "parkbench/rl/running_mean_std.hpp"
+#include "parkbench/rl/scene_sources.hpp"
+#include "parkbench/rl/train_config.hpp"
 #include "parkbench/rl/trainer.hpp"
 
-// Planners and evaluation
-#include "parkbench/eval/evaluation.hpp"
-#include "parkbench/eval/metrics.hpp"
-#include "parkbench/eval/report.hpp"
+// Search planners
+#include "parkbench/planners/holonomic_heuristic.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
+#include "parkbench/planners/ompl_planner.hpp"
 #include "parkbench/planners/planner.hpp"
-#include "parkbench/planners/planner_registry.hpp"
-#include "parkbench/planners/reeds_shepp.hpp"
-#include "parkbench/planners/rl_planner.hpp"
-#include "parkbench/planners/safety_shield.hpp"
+#include "parkbench/planners/primitive_search.hpp"
 
-// Classic-control tasks (the PPO check against published SB3 results)
-#include "parkbench/classic/acrobot.hpp"
-#include "parkbench/classic/cartpole.hpp"
-#include "parkbench/classic/classic_trainer.hpp"
+// Planning with a learned policy
+#include "parkbench/learned/demonstration_search.hpp"
+#include "parkbench/learned/goal_shot.hpp"
+#include "parkbench/learned/rl_planner.hpp"
+#include "parkbench/learned/safety_shield.hpp"
 
 // Rendering
 #include "parkbench/render/line_plot.hpp"
 #include "parkbench/render/svg_renderer.hpp"
+#include "parkbench/render/svg_writer.hpp"
+
+// JSON configs
+#include "parkbench/config/config_json.hpp"
+
+// Evaluation and the planner registry
+#include "parkbench/eval/evaluation.hpp"
+#include "parkbench/eval/metrics.hpp"
+#include "parkbench/eval/perturbation.hpp"
+#include "parkbench/eval/planner_registry.hpp"
+#include "parkbench/eval/rank_evaluation.hpp"
+#include "parkbench/eval/report.hpp"
+
+// Scene generator
+#include "parkbench/generator/generator_config.hpp"
+#include "parkbench/generator/scene_generator.hpp"
+#include "parkbench/generator/scene_stats.hpp"
+#include "parkbench/generator/solvability.hpp"
+
+// Evaluation suites
+#include "parkbench/suite/suite.hpp"
+
+// Training pipeline
+#include "parkbench/pipeline/expert_phases.hpp"
+#include "parkbench/pipeline/scene_cache.hpp"
+#include "parkbench/pipeline/training_scenes.hpp"
+
+// Classic-control tasks (the PPO check against published SB3 results)
+#include "parkbench/classic/acrobot.hpp"
+#include "parkbench/classic/cartpole.hpp"
+#include "parkbench/classic/classic_config_json.hpp"
+#include "parkbench/classic/classic_trainer.hpp"

@@ -10,10 +10,10 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
-#include "parkbench/curriculum.hpp"
-#include "parkbench/env.hpp"
-#include "parkbench/environment.hpp"
-#include "parkbench/wrappers/action_chunking.hpp"
+#include "parkbench/env/curriculum.hpp"
+#include "parkbench/env/parking_env.hpp"
+#include "parkbench/env/environment.hpp"
+#include "parkbench/env/action_chunking.hpp"
 
 namespace parkbench::python {
 

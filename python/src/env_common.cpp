@@ -6,8 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <pybind11/stl.h>
 
-#include "parkbench/error.hpp"
-#include "parkbench/io/config_json.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/config/config_json.hpp"
 
 namespace parkbench::python {
 

@@ -1,5 +1,5 @@
 // parkbench._core: generated scenes (generator/scene_generator.hpp) and evaluation suites
-// (eval/suite.hpp), as parkbench_generate and parkbench_eval --suite run them.
+// (suite/suite.hpp), as parkbench_generate and parkbench_eval --suite run them.
 #include <string>
 #include <vector>
 
@@ -8,11 +8,11 @@
 #include <pybind11/stl/filesystem.h>
 
 #include "bindings.hpp"
-#include "parkbench/error.hpp"
-#include "parkbench/eval/suite.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/suite/suite.hpp"
 #include "parkbench/generator/generator_config.hpp"
 #include "parkbench/generator/scene_generator.hpp"
-#include "parkbench/planners/planner_registry.hpp"
+#include "parkbench/eval/planner_registry.hpp"
 
 namespace parkbench::python {
 namespace {

@@ -3,7 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include "bindings.hpp"
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 
 namespace parkbench::python {
 void bind_scenes(py::module_& m);

@@ -7,7 +7,7 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/render/svg_renderer.hpp"
 
 namespace parkbench::python {

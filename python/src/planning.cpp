@@ -9,16 +9,16 @@
 #include <pybind11/stl/filesystem.h>
 
 #include "bindings.hpp"
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/eval/evaluation.hpp"
 #include "parkbench/eval/metrics.hpp"
 #include "parkbench/eval/report.hpp"
 #include "parkbench/io/path_io.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
-#include "parkbench/planners/planner_registry.hpp"
-#include "parkbench/planners/rl_planner.hpp"
+#include "parkbench/eval/planner_registry.hpp"
+#include "parkbench/learned/rl_planner.hpp"
 #include "parkbench/rl/checkpoint.hpp"
-#include "parkbench/vector_env.hpp"
+#include "parkbench/env/vector_env.hpp"
 
 namespace parkbench::python {
 

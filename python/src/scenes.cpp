@@ -6,10 +6,10 @@
 #include <pybind11/stl/filesystem.h>
 
 #include "bindings.hpp"
-#include "parkbench/error.hpp"
-#include "parkbench/io/config_json.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/config/config_json.hpp"
 #include "parkbench/render/svg_renderer.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/io/scenario_io.hpp"
 
 namespace parkbench::python {
 

@@ -7,9 +7,9 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/render/svg_renderer.hpp"
-#include "parkbench/vector_env.hpp"
+#include "parkbench/env/vector_env.hpp"
 
 namespace parkbench::python {
 

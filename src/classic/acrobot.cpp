@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 
 namespace parkbench::classic {
 

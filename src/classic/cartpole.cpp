@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 
 namespace parkbench::classic {
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <type_traits>
 
-#include "parkbench/io/config_json.hpp"
+#include "parkbench/config/config_json.hpp"
 
 namespace parkbench::classic {
 

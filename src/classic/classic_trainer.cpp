@@ -5,9 +5,9 @@
 #include <cmath>
 #include <limits>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/rl/rollout_buffer.hpp"
-#include "parkbench/vector_env.hpp"
+#include "parkbench/env/vector_env.hpp"
 
 namespace parkbench::classic {
 

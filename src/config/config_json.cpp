@@ -1,5 +1,5 @@
 // The shared machinery of config (de)serialisation: typed key reads and unknown-key checks.
-#include "parkbench/io/config_json.hpp"
+#include "parkbench/config/config_json.hpp"
 
 #include <algorithm>
 #include <cmath>

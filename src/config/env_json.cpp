@@ -1,6 +1,6 @@
-// JSON form of the environment configs (conventions in io/config_json.hpp). The validate()
+// JSON form of the environment configs (conventions in config/config_json.hpp). The validate()
 // functions called here belong to src/env.
-#include "parkbench/io/config_json.hpp"
+#include "parkbench/config/config_json.hpp"
 
 namespace parkbench {
 

@@ -1,7 +1,7 @@
-// JSON form of the planner configs (conventions in io/config_json.hpp).
+// JSON form of the planner configs (conventions in config/config_json.hpp).
 #include <string>
 
-#include "parkbench/io/config_json.hpp"
+#include "parkbench/config/config_json.hpp"
 
 namespace parkbench {
 

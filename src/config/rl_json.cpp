@@ -1,10 +1,10 @@
-// JSON for the rl configs (conventions: include/parkbench/io/config_json.hpp).
+// JSON for the rl configs (conventions: include/parkbench/config/config_json.hpp).
 #include <cmath>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
-#include "parkbench/io/config_json.hpp"
+#include "parkbench/config/config_json.hpp"
 
 namespace parkbench {
 

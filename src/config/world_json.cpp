@@ -1,7 +1,7 @@
-// JSON form of the world-model and loader configs (conventions in io/config_json.hpp).
+// JSON form of the world-model and loader configs (conventions in config/config_json.hpp).
 #include <cmath>
 
-#include "parkbench/io/config_json.hpp"
+#include "parkbench/config/config_json.hpp"
 
 namespace parkbench {
 

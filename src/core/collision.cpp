@@ -1,4 +1,4 @@
-#include "parkbench/collision.hpp"
+#include "parkbench/core/collision.hpp"
 
 #include <algorithm>
 #include <array>
@@ -15,8 +15,8 @@
 #include <string>
 #include <utility>
 
-#include "parkbench/error.hpp"
-#include "parkbench/limits.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/core/limits.hpp"
 
 BOOST_GEOMETRY_REGISTER_POINT_2D(parkbench::Point2, double, boost::geometry::cs::cartesian, x, y)
 

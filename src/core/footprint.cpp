@@ -1,4 +1,4 @@
-#include "parkbench/footprint.hpp"
+#include "parkbench/core/footprint.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,14 +1,14 @@
 // Reeds-Shepp curves (Reeds & Shepp 1990). The formula numbers 8.1-8.11 are those of the paper's
 // section 8; the candidate set (each formula with time-flip, reflection, both, and the backwards
 // variant for CCC and CCSC) follows the usual OMPL arrangement, which yields all 48 words.
-#include "parkbench/planners/reeds_shepp.hpp"
+#include "parkbench/core/reeds_shepp.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
 #include <limits>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 
 namespace parkbench::rs {
 namespace {

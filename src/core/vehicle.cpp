@@ -1,9 +1,9 @@
-#include "parkbench/vehicle.hpp"
+#include "parkbench/core/vehicle.hpp"
 
 #include <cmath>
 
-#include "parkbench/actions.hpp"
-#include "parkbench/error.hpp"
+#include "parkbench/core/actions.hpp"
+#include "parkbench/core/error.hpp"
 
 namespace parkbench {
 namespace {

@@ -1,6 +1,6 @@
 // Automatic curriculum: per-group stages, promotion / demotion / mastery rules and the
 // scenario chooser and start sampler that carry them into the envs.
-#include "parkbench/auto_curriculum.hpp"
+#include "parkbench/env/auto_curriculum.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,9 +8,9 @@
 #include <map>
 #include <sstream>
 
-#include "parkbench/detail/format_steps.hpp"
-#include "parkbench/error.hpp"
-#include "parkbench/vector_env.hpp"
+#include "parkbench/env/detail/format_steps.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/env/vector_env.hpp"
 
 namespace parkbench {
 namespace {

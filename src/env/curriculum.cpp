@@ -1,16 +1,16 @@
 // Curriculum configuration, stage application and the promotion scheduler (paper section 4.1).
 // The spawning itself (RolloutFromTarget) lives in curriculum_rollout.cpp.
-#include "parkbench/curriculum.hpp"
+#include "parkbench/env/curriculum.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
 
-#include "parkbench/detail/format_steps.hpp"
-#include "parkbench/error.hpp"
-#include "parkbench/vector_env.hpp"
-#include "parkbench/wrappers/action_chunking.hpp"
+#include "parkbench/env/detail/format_steps.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/env/vector_env.hpp"
+#include "parkbench/env/action_chunking.hpp"
 
 namespace parkbench {
 namespace {

@@ -5,7 +5,7 @@
 #include <limits>
 #include <vector>
 
-#include "parkbench/curriculum.hpp"
+#include "parkbench/env/curriculum.hpp"
 
 namespace parkbench {
 namespace {

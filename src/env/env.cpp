@@ -1,12 +1,12 @@
 // ParkingEnv: the closed-loop simulator of paper sections 3.1-3.4 with the Eq. (2) reward.
-#include "parkbench/env.hpp"
+#include "parkbench/env/parking_env.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <string>
 #include <utility>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 
 namespace parkbench {
 namespace {

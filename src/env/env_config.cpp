@@ -2,8 +2,8 @@
 #include <cmath>
 #include <string>
 
-#include "parkbench/env.hpp"
-#include "parkbench/error.hpp"
+#include "parkbench/env/parking_env.hpp"
+#include "parkbench/core/error.hpp"
 
 namespace parkbench {
 namespace {

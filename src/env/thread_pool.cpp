@@ -1,6 +1,6 @@
-#include "parkbench/thread_pool.hpp"
+#include "parkbench/env/thread_pool.hpp"
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 
 namespace parkbench {
 

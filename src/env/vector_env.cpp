@@ -1,10 +1,10 @@
-#include "parkbench/vector_env.hpp"
+#include "parkbench/env/vector_env.hpp"
 
 #include <algorithm>
 #include <string>
 #include <utility>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 
 namespace parkbench {
 namespace {

@@ -4,9 +4,9 @@
 #include <limits>
 #include <utility>
 
-#include "parkbench/env.hpp"
-#include "parkbench/error.hpp"
-#include "parkbench/limits.hpp"
+#include "parkbench/env/parking_env.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/core/limits.hpp"
 
 namespace parkbench {
 namespace {

@@ -10,8 +10,8 @@
 #include <optional>
 #include <thread>
 
-#include "parkbench/collision.hpp"
-#include "parkbench/error.hpp"
+#include "parkbench/core/collision.hpp"
+#include "parkbench/core/error.hpp"
 
 namespace parkbench::eval {
 

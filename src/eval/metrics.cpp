@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 
 namespace parkbench::eval {
 

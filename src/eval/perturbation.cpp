@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "parkbench/error.hpp"
-#include "parkbench/footprint.hpp"
-#include "parkbench/rng.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/core/footprint.hpp"
+#include "parkbench/core/rng.hpp"
 
 namespace parkbench::eval {
 namespace {

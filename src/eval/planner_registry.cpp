@@ -1,4 +1,4 @@
-#include "parkbench/planners/planner_registry.hpp"
+#include "parkbench/eval/planner_registry.hpp"
 
 #include <algorithm>
 #include <map>
@@ -7,12 +7,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "parkbench/error.hpp"
-#include "parkbench/io/config_json.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/config/config_json.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
 #include "parkbench/planners/ompl_planner.hpp"
 #include "parkbench/planners/primitive_search.hpp"
-#include "parkbench/planners/rl_planner.hpp"
+#include "parkbench/learned/rl_planner.hpp"
 
 namespace parkbench {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <exception>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/mpi/byte_stream.hpp"
 #include "parkbench/mpi/work_share.hpp"
 

@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/io/json_limits.hpp"
 

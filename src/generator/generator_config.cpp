@@ -1,12 +1,12 @@
 // The generator config: defaults, validation and its JSON form (conventions of
-// io/config_json.hpp: a missing key keeps the default, an unknown key is an error naming it).
+// config/config_json.hpp: a missing key keeps the default, an unknown key is an error naming it).
 #include "parkbench/generator/generator_config.hpp"
 
 #include <cmath>
 #include <sstream>
 
-#include "parkbench/error.hpp"
-#include "parkbench/io/config_json.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/config/config_json.hpp"
 
 namespace parkbench::generator {
 

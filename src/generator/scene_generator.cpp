@@ -10,13 +10,13 @@
 #include <utility>
 #include <vector>
 
-#include "parkbench/collision.hpp"
-#include "parkbench/detail/polyline_ops.hpp"
-#include "parkbench/error.hpp"
-#include "parkbench/footprint.hpp"
+#include "parkbench/core/collision.hpp"
+#include "parkbench/io/detail/polyline_ops.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/core/footprint.hpp"
 #include "parkbench/generator/generator_config.hpp"
-#include "parkbench/rng.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/core/rng.hpp"
+#include "parkbench/io/scenario_io.hpp"
 
 namespace parkbench::generator {
 

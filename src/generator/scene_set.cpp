@@ -5,12 +5,12 @@
 #include <string>
 #include <vector>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/mpi/work_share.hpp"
 #include "parkbench/generator/generator_config.hpp"
 #include "parkbench/generator/scene_generator.hpp"
 #include "parkbench/generator/solvability.hpp"
-#include "parkbench/thread_pool.hpp"
+#include "parkbench/env/thread_pool.hpp"
 
 namespace parkbench::generator {
 

@@ -3,8 +3,8 @@
 
 #include <chrono>
 
-#include "parkbench/collision.hpp"
-#include "parkbench/env.hpp"
+#include "parkbench/core/collision.hpp"
+#include "parkbench/env/parking_env.hpp"
 #include "parkbench/eval/metrics.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
 #include "parkbench/planners/primitive_search.hpp"

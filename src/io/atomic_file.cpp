@@ -4,7 +4,7 @@
 #include <fstream>
 #include <unistd.h>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 
 namespace parkbench::io {
 

@@ -1,6 +1,6 @@
 #include "parkbench/io/json_limits.hpp"
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 
 namespace parkbench::io {
 

@@ -1,4 +1,4 @@
-#include "parkbench/detail/polyline_ops.hpp"
+#include "parkbench/io/detail/polyline_ops.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 // ParkBench loader and writer. The format and its traps are described in
 // shared/parkbench/README.md; every rejection names the file and the JSON path.
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/io/scenario_io.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -10,13 +10,13 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
-#include "parkbench/detail/polyline_ops.hpp"
-#include "parkbench/error.hpp"
-#include "parkbench/footprint.hpp"
+#include "parkbench/io/detail/polyline_ops.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/core/footprint.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/io/json_limits.hpp"
 #include "parkbench/io/tpcap_io.hpp"
-#include "parkbench/limits.hpp"
+#include "parkbench/core/limits.hpp"
 
 namespace parkbench {
 namespace {

@@ -10,7 +10,7 @@
 
 #include <spdlog/spdlog.h>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/io/json_limits.hpp"
 

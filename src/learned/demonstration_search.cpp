@@ -1,4 +1,4 @@
-#include "parkbench/planners/demonstration_search.hpp"
+#include "parkbench/learned/demonstration_search.hpp"
 
 #include <atomic>
 #include <chrono>
@@ -8,10 +8,10 @@
 #include <optional>
 #include <thread>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/mpi/byte_stream.hpp"
 #include "parkbench/mpi/work_share.hpp"
-#include "parkbench/rng.hpp"
+#include "parkbench/core/rng.hpp"
 
 namespace parkbench {
 

@@ -1,9 +1,9 @@
-#include "parkbench/planners/goal_shot.hpp"
+#include "parkbench/learned/goal_shot.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 
 namespace parkbench {
 

@@ -1,15 +1,15 @@
-#include "parkbench/planners/rl_planner.hpp"
+#include "parkbench/learned/rl_planner.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <vector>
 
-#include "parkbench/env.hpp"
-#include "parkbench/error.hpp"
+#include "parkbench/env/parking_env.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/rl/network_io.hpp"
 #include "parkbench/rl/ppo.hpp"
-#include "parkbench/wrappers/action_chunking.hpp"
+#include "parkbench/env/action_chunking.hpp"
 
 namespace parkbench {
 

@@ -1,4 +1,4 @@
-#include "parkbench/planners/safety_shield.hpp"
+#include "parkbench/learned/safety_shield.hpp"
 
 #include <algorithm>
 #include <queue>

@@ -5,10 +5,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
-#include "parkbench/io/config_json.hpp"
-#include "parkbench/planners/demonstration_search.hpp"
+#include "parkbench/config/config_json.hpp"
+#include "parkbench/learned/demonstration_search.hpp"
 #include "parkbench/rl/behaviour_cloning.hpp"
 #include "parkbench/rl/checkpoint.hpp"
 

@@ -1,7 +1,7 @@
 // The set maker of the real scene generator (generator/scene_generator.hpp).
 #include <memory>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/generator/generator_config.hpp"
 #include "parkbench/generator/scene_generator.hpp"
 #include "parkbench/pipeline/training_scenes.hpp"

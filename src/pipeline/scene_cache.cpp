@@ -6,9 +6,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
-#include "parkbench/io/config_json.hpp"
+#include "parkbench/config/config_json.hpp"
 #include "parkbench/rl/network_io.hpp"
 
 namespace parkbench::pipeline {

@@ -5,7 +5,7 @@
 #include <map>
 #include <utility>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 
 namespace parkbench::pipeline {
 

@@ -7,7 +7,7 @@
 #include <queue>
 #include <utility>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 
 namespace parkbench {
 

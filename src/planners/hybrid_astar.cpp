@@ -13,9 +13,9 @@
 #include <tuple>
 #include <utility>
 
-#include "parkbench/bicycle_model.hpp"
+#include "parkbench/core/bicycle_model.hpp"
 #include "parkbench/planners/holonomic_heuristic.hpp"
-#include "parkbench/planners/reeds_shepp.hpp"
+#include "parkbench/core/reeds_shepp.hpp"
 
 namespace parkbench {
 namespace detail {

@@ -3,7 +3,7 @@
 #include <string>
 #include <utility>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
 
 namespace parkbench {

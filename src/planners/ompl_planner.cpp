@@ -2,7 +2,7 @@
 // (PARKBENCH_HAVE_OMPL); otherwise make_ompl_planner() explains how to get it.
 #include "parkbench/planners/ompl_planner.hpp"
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 
 #ifdef PARKBENCH_HAVE_OMPL
 
@@ -26,7 +26,7 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
-#include "parkbench/rng.hpp"
+#include "parkbench/core/rng.hpp"
 
 namespace parkbench {
 namespace {

@@ -2,7 +2,7 @@
 #include <cmath>
 #include <string>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/planners/ompl_planner.hpp"
 
 namespace parkbench {

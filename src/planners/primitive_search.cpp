@@ -8,9 +8,9 @@
 #include <queue>
 #include <unordered_map>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/planners/holonomic_heuristic.hpp"
-#include "parkbench/planners/reeds_shepp.hpp"
+#include "parkbench/core/reeds_shepp.hpp"
 
 namespace parkbench {
 

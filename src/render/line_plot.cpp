@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <limits>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/render/svg_writer.hpp"
 
 namespace parkbench::render {

@@ -5,7 +5,7 @@
 #include <limits>
 #include <numeric>
 
-#include "parkbench/footprint.hpp"
+#include "parkbench/core/footprint.hpp"
 #include "parkbench/render/svg_writer.hpp"
 
 namespace parkbench::render {

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "binary_io.hpp"
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/rl/network_io.hpp"
 
 namespace parkbench::rl {

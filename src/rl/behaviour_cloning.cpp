@@ -4,11 +4,11 @@
 #include <chrono>
 #include <numeric>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/rl/adam.hpp"
 #include "parkbench/rl/grad_clip.hpp"
 #include "parkbench/rl/observation_batch.hpp"
-#include "parkbench/rng.hpp"
+#include "parkbench/core/rng.hpp"
 
 namespace parkbench::rl {
 

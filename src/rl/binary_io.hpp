@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 
 namespace parkbench::rl::binary {
 

@@ -5,7 +5,7 @@
 #include <cstdlib>
 #include <vector>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
 
 namespace parkbench::rl {

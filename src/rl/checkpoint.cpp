@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "binary_io.hpp"
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/rl/network_io.hpp"
 

@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 
 namespace parkbench::rl {
 

@@ -4,7 +4,7 @@
 #include <cstring>
 
 #include "binary_io.hpp"
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
 
 namespace parkbench::rl {

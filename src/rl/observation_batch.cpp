@@ -3,7 +3,7 @@
 #include <cassert>
 #include <string>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 
 namespace parkbench::rl {
 

@@ -4,7 +4,7 @@
 #include <chrono>
 #include <cmath>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/rl/behaviour_cloning.hpp"
 #include "parkbench/rl/grad_clip.hpp"
 

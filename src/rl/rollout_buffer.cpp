@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <string>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/rl/gae.hpp"
 
 namespace parkbench::rl {

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/generator/scene_generator.hpp"
 #include "parkbench/rl/train_config.hpp"
 

@@ -6,7 +6,7 @@
 #include <sstream>
 #include <string>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/generator/scene_generator.hpp"
 #include "parkbench/rl/demonstration.hpp"
 #include "parkbench/rl/network_io.hpp"

@@ -1,6 +1,6 @@
 // Evaluation suites: parsing the suite file, loading or generating its sets, running one
 // planner on all of them with eval::evaluate(), and the suite's JSON and table.
-#include "parkbench/eval/suite.hpp"
+#include "parkbench/suite/suite.hpp"
 
 #include <optional>
 #include <set>
@@ -9,13 +9,13 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/eval/rank_evaluation.hpp"
 #include "parkbench/eval/report.hpp"
 #include "parkbench/generator/generator_config.hpp"
 #include "parkbench/io/atomic_file.hpp"
-#include "parkbench/io/config_json.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/config/config_json.hpp"
+#include "parkbench/io/scenario_io.hpp"
 
 namespace parkbench::eval {
 namespace {

@@ -9,12 +9,12 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_common.hpp"
-#include "parkbench/env.hpp"
-#include "parkbench/error.hpp"
+#include "parkbench/env/parking_env.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
-#include "parkbench/planners/rl_planner.hpp"
+#include "parkbench/learned/rl_planner.hpp"
 #include "parkbench/render/svg_renderer.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/io/scenario_io.hpp"
 
 namespace parkbench {
 namespace {

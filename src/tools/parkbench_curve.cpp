@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "cli_common.hpp"
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/render/line_plot.hpp"
 

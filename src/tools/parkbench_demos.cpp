@@ -1,5 +1,5 @@
 // parkbench_demos: demonstrations for behaviour cloning, from the primitive A* expert
-// (planners/demonstration_search.hpp). See docs/training.md, "Demonstrations".
+// (learned/demonstration_search.hpp). See docs/training.md, "Demonstrations".
 //
 //   parkbench_demos [--scenarios DIR] [--config TRAIN.json] [--extra N] [--threads N]
 //                   [--seed S] -o DEMOS.json
@@ -12,14 +12,14 @@
 #include <spdlog/spdlog.h>
 
 #include "cli_common.hpp"
-#include "parkbench/error.hpp"
-#include "parkbench/io/config_json.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/config/config_json.hpp"
 #include "parkbench/mpi/job.hpp"
 #include "parkbench/mpi/rank_checks.hpp"
-#include "parkbench/planners/demonstration_search.hpp"
-#include "parkbench/planners/rl_planner.hpp"
+#include "parkbench/learned/demonstration_search.hpp"
+#include "parkbench/learned/rl_planner.hpp"
 #include "parkbench/rl/train_config.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/io/scenario_io.hpp"
 
 namespace fs = std::filesystem;
 using namespace parkbench;

@@ -12,12 +12,12 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_common.hpp"
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/io/json_limits.hpp"
 #include "parkbench/io/path_io.hpp"
 #include "parkbench/render/svg_renderer.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/io/scenario_io.hpp"
 
 namespace {
 

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "cli_common.hpp"
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/eval/report.hpp"
 
 namespace parkbench {

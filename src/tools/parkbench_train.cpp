@@ -36,9 +36,9 @@
 #include "cli_common.hpp"
 #include "parkbench/classic/classic_config_json.hpp"
 #include "parkbench/classic/classic_trainer.hpp"
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
-#include "parkbench/io/config_json.hpp"
+#include "parkbench/config/config_json.hpp"
 #include "parkbench/mpi/job.hpp"
 #include "parkbench/mpi/rank_checks.hpp"
 #include "parkbench/mpi/root_work.hpp"
@@ -50,7 +50,7 @@
 #include "parkbench/rl/callbacks.hpp"
 #include "parkbench/rl/network_io.hpp"
 #include "parkbench/rl/trainer.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/io/scenario_io.hpp"
 
 namespace fs = std::filesystem;
 using namespace parkbench;

@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "parkbench/classic/acrobot.hpp"
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 
 using namespace parkbench;
 using namespace parkbench::classic;

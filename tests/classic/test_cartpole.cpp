@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "parkbench/classic/cartpole.hpp"
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 
 using namespace parkbench;
 using namespace parkbench::classic;

@@ -14,7 +14,7 @@
 
 #include "parkbench/classic/classic_config_json.hpp"
 #include "parkbench/classic/classic_trainer.hpp"
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "test_support.hpp"
 

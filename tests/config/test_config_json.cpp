@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "parkbench/io/config_json.hpp"
+#include "parkbench/config/config_json.hpp"
 
 using namespace parkbench;
 using nlohmann::json;

@@ -7,8 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "parkbench/error.hpp"
-#include "parkbench/io/config_json.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/config/config_json.hpp"
 
 using namespace parkbench;
 using namespace parkbench::rl;

@@ -5,10 +5,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "parkbench/error.hpp"
-#include "parkbench/footprint.hpp"
-#include "parkbench/io/config_json.hpp"
-#include "parkbench/vehicle.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/core/footprint.hpp"
+#include "parkbench/config/config_json.hpp"
+#include "parkbench/core/vehicle.hpp"
 
 using namespace parkbench;
 using nlohmann::json;

@@ -1,8 +1,8 @@
 // ActionSet: the 8 primitives of paper appendix D and their bicycle-model controls.
 #include <catch2/catch.hpp>
 
-#include "parkbench/actions.hpp"
-#include "parkbench/error.hpp"
+#include "parkbench/core/actions.hpp"
+#include "parkbench/core/error.hpp"
 
 using namespace parkbench;
 

@@ -2,7 +2,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "parkbench/bicycle_model.hpp"
+#include "parkbench/core/bicycle_model.hpp"
 
 using namespace parkbench;
 

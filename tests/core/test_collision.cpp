@@ -7,10 +7,10 @@
 #include <limits>
 #include <vector>
 
-#include "parkbench/collision.hpp"
-#include "parkbench/error.hpp"
-#include "parkbench/rng.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/core/collision.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/core/rng.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;

@@ -2,8 +2,8 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "parkbench/error.hpp"
-#include "parkbench/footprint.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/core/footprint.hpp"
 
 using namespace parkbench;
 

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <limits>
 
-#include "parkbench/pose.hpp"
-#include "parkbench/rng.hpp"
+#include "parkbench/core/pose.hpp"
+#include "parkbench/core/rng.hpp"
 
 using namespace parkbench;
 

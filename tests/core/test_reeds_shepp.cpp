@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "parkbench/planners/reeds_shepp.hpp"
-#include "parkbench/rng.hpp"
+#include "parkbench/core/reeds_shepp.hpp"
+#include "parkbench/core/rng.hpp"
 
 using namespace parkbench;
 using Catch::Matchers::Contains;

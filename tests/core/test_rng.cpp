@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "parkbench/rng.hpp"
+#include "parkbench/core/rng.hpp"
 
 using namespace parkbench;
 

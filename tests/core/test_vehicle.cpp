@@ -3,8 +3,8 @@
 #include <cmath>
 #include <limits>
 
-#include "parkbench/error.hpp"
-#include "parkbench/vehicle.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/core/vehicle.hpp"
 
 using namespace parkbench;
 using Catch::Contains;

@@ -4,11 +4,11 @@
 #include <memory>
 #include <vector>
 
-#include "parkbench/env.hpp"
-#include "parkbench/error.hpp"
-#include "parkbench/rng.hpp"
-#include "parkbench/scenario_io.hpp"
-#include "parkbench/wrappers/action_chunking.hpp"
+#include "parkbench/env/parking_env.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/core/rng.hpp"
+#include "parkbench/io/scenario_io.hpp"
+#include "parkbench/env/action_chunking.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;

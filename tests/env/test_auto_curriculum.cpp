@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
-#include "parkbench/auto_curriculum.hpp"
-#include "parkbench/error.hpp"
-#include "parkbench/scenario_io.hpp"
-#include "parkbench/vector_env.hpp"
-#include "parkbench/wrappers/action_chunking.hpp"
+#include "parkbench/env/auto_curriculum.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/io/scenario_io.hpp"
+#include "parkbench/env/vector_env.hpp"
+#include "parkbench/env/action_chunking.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;

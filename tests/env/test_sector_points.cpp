@@ -7,9 +7,9 @@
 #include <utility>
 #include <vector>
 
-#include "parkbench/env.hpp"
-#include "parkbench/rng.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/env/parking_env.hpp"
+#include "parkbench/core/rng.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;

@@ -8,14 +8,14 @@
 #include <stdexcept>
 #include <vector>
 
-#include "parkbench/curriculum.hpp"
-#include "parkbench/env.hpp"
-#include "parkbench/error.hpp"
-#include "parkbench/rng.hpp"
-#include "parkbench/scenario_io.hpp"
-#include "parkbench/thread_pool.hpp"
-#include "parkbench/vector_env.hpp"
-#include "parkbench/wrappers/action_chunking.hpp"
+#include "parkbench/env/curriculum.hpp"
+#include "parkbench/env/parking_env.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/core/rng.hpp"
+#include "parkbench/io/scenario_io.hpp"
+#include "parkbench/env/thread_pool.hpp"
+#include "parkbench/env/vector_env.hpp"
+#include "parkbench/env/action_chunking.hpp"
 #include "test_support.hpp"
 
 #include "allocation_counter.hpp"

@@ -13,7 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "parkbench/io/atomic_file.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;

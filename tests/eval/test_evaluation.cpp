@@ -9,15 +9,15 @@
 
 #include <nlohmann/json.hpp>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/eval/evaluation.hpp"
 #include "parkbench/eval/report.hpp"
 #include "parkbench/io/atomic_file.hpp"
-#include "parkbench/io/config_json.hpp"
+#include "parkbench/config/config_json.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
 #include "parkbench/planners/ompl_planner.hpp"
-#include "parkbench/planners/planner_registry.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/eval/planner_registry.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;

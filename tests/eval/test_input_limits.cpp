@@ -9,15 +9,15 @@
 #include <string>
 #include <unistd.h>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/eval/report.hpp"
 #include "parkbench/io/atomic_file.hpp"
-#include "parkbench/io/config_json.hpp"
+#include "parkbench/config/config_json.hpp"
 #include "parkbench/io/json_limits.hpp"
 #include "parkbench/io/path_io.hpp"
 #include "parkbench/rl/checkpoint.hpp"
 #include "parkbench/rl/demonstration.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/io/scenario_io.hpp"
 
 using namespace parkbench;
 namespace fs = std::filesystem;

@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "parkbench/collision.hpp"
-#include "parkbench/error.hpp"
+#include "parkbench/core/collision.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/eval/metrics.hpp"
 
 using namespace parkbench;

@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/eval/evaluation.hpp"
 #include "parkbench/eval/perturbation.hpp"
-#include "parkbench/footprint.hpp"
+#include "parkbench/core/footprint.hpp"
 
 using namespace parkbench;
 

@@ -9,14 +9,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include "parkbench/collision.hpp"
-#include "parkbench/env.hpp"
-#include "parkbench/error.hpp"
-#include "parkbench/limits.hpp"
-#include "parkbench/planners/planner_registry.hpp"
+#include "parkbench/core/collision.hpp"
+#include "parkbench/env/parking_env.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/core/limits.hpp"
+#include "parkbench/eval/planner_registry.hpp"
 #include "parkbench/rl/network_config.hpp"
 #include "parkbench/rl/train_config.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;

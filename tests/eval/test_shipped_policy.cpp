@@ -7,8 +7,8 @@
 #include <memory>
 
 #include "parkbench/eval/evaluation.hpp"
-#include "parkbench/planners/rl_planner.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/learned/rl_planner.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;

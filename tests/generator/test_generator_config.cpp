@@ -4,7 +4,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/generator/generator_config.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "test_support.hpp"

@@ -5,13 +5,13 @@
 #include <filesystem>
 #include <string>
 
-#include "parkbench/collision.hpp"
-#include "parkbench/error.hpp"
-#include "parkbench/footprint.hpp"
+#include "parkbench/core/collision.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/core/footprint.hpp"
 #include "parkbench/generator/generator_config.hpp"
 #include "parkbench/generator/scene_generator.hpp"
 #include "parkbench/generator/solvability.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "parkbench/collision.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/core/collision.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;

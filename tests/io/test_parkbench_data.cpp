@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "parkbench/footprint.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/core/footprint.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;

@@ -3,7 +3,7 @@
 
 #include <filesystem>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/io/path_io.hpp"
 
 using namespace parkbench;

@@ -9,11 +9,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "parkbench/detail/polyline_ops.hpp"
-#include "parkbench/error.hpp"
-#include "parkbench/footprint.hpp"
-#include "parkbench/rng.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/io/detail/polyline_ops.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/core/footprint.hpp"
+#include "parkbench/core/rng.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;

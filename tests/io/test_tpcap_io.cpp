@@ -8,12 +8,12 @@
 #include <fstream>
 #include <string>
 
-#include "parkbench/collision.hpp"
-#include "parkbench/error.hpp"
-#include "parkbench/footprint.hpp"
+#include "parkbench/core/collision.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/core/footprint.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/io/tpcap_io.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;

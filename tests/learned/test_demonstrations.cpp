@@ -7,12 +7,12 @@
 #include <fstream>
 #include <memory>
 
-#include "parkbench/curriculum.hpp"
-#include "parkbench/error.hpp"
-#include "parkbench/planners/demonstration_search.hpp"
+#include "parkbench/env/curriculum.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/learned/demonstration_search.hpp"
 #include "parkbench/rl/demonstration.hpp"
 #include "parkbench/rl/trainer.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;

@@ -8,9 +8,9 @@
 #include <memory>
 #include <vector>
 
-#include "parkbench/env.hpp"
-#include "parkbench/planners/goal_shot.hpp"
-#include "parkbench/planners/rl_planner.hpp"
+#include "parkbench/env/parking_env.hpp"
+#include "parkbench/learned/goal_shot.hpp"
+#include "parkbench/learned/rl_planner.hpp"
 #include "test_support.hpp"
 #include "untrained_policy.hpp"
 

@@ -5,9 +5,9 @@
 #include <filesystem>
 #include <limits>
 
-#include "parkbench/planners/rl_planner.hpp"
+#include "parkbench/learned/rl_planner.hpp"
 #include "parkbench/rl/trainer.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 #include "untrained_policy.hpp"
 

@@ -7,11 +7,11 @@
 #include <limits>
 #include <vector>
 
-#include "parkbench/planners/rl_planner.hpp"
-#include "parkbench/planners/safety_shield.hpp"
+#include "parkbench/learned/rl_planner.hpp"
+#include "parkbench/learned/safety_shield.hpp"
 #include "parkbench/rl/ppo_loss.hpp"
-#include "parkbench/rng.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/core/rng.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 #include "untrained_policy.hpp"
 

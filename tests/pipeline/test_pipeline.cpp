@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <set>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/generator/scene_generator.hpp"
 #include "parkbench/io/atomic_file.hpp"
-#include "parkbench/io/config_json.hpp"
+#include "parkbench/config/config_json.hpp"
 #include "parkbench/pipeline/expert_phases.hpp"
 #include "parkbench/pipeline/scene_cache.hpp"
 #include "parkbench/pipeline/training_scenes.hpp"

@@ -5,12 +5,12 @@
 #include <cmath>
 #include <filesystem>
 
-#include "parkbench/collision.hpp"
-#include "parkbench/error.hpp"
+#include "parkbench/core/collision.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/planners/holonomic_heuristic.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
-#include "parkbench/planners/reeds_shepp.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/core/reeds_shepp.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "parkbench/collision.hpp"
-#include "parkbench/error.hpp"
+#include "parkbench/core/collision.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/planners/ompl_planner.hpp"
 
 using namespace parkbench;

@@ -10,7 +10,7 @@
 
 #include <Eigen/Core>
 
-#include "parkbench/rng.hpp"
+#include "parkbench/core/rng.hpp"
 
 namespace parkbench::test {
 

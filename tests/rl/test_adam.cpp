@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/rl/adam.hpp"
 
 using namespace parkbench;

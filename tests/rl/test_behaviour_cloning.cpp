@@ -8,7 +8,7 @@
 #include <Eigen/Core>
 
 #include "gradcheck.hpp"
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/rl/behaviour_cloning.hpp"
 
 using namespace parkbench;

@@ -22,7 +22,7 @@
 #include <unistd.h>
 #include <vector>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/rl/checkpoint.hpp"
 #include "test_support.hpp"

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "parkbench/rl/gae.hpp"
-#include "parkbench/rng.hpp"
+#include "parkbench/core/rng.hpp"
 
 using parkbench::rl::compute_gae;
 using parkbench::rl::GaeInput;

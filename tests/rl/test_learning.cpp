@@ -8,7 +8,7 @@
 
 #include "parkbench/rl/callbacks.hpp"
 #include "parkbench/rl/trainer.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;

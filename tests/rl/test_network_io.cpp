@@ -3,7 +3,7 @@
 
 #include <filesystem>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/rl/network_io.hpp"
 

@@ -8,7 +8,7 @@
 
 #include "allocation_counter.hpp"
 #include "gradcheck.hpp"
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/rl/policy_network.hpp"
 
 #if PARKBENCH_COUNT_ALLOCATIONS

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "parkbench/rl/ppo_loss.hpp"
-#include "parkbench/rng.hpp"
+#include "parkbench/core/rng.hpp"
 
 using namespace parkbench::rl;
 

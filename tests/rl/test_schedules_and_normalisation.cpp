@@ -9,12 +9,12 @@
 #include <limits>
 #include <vector>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/rl/callbacks.hpp"
 #include "parkbench/rl/ppo.hpp"
 #include "parkbench/rl/running_mean_std.hpp"
 #include "parkbench/rl/trainer.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;

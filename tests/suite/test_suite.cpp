@@ -10,10 +10,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "parkbench/error.hpp"
-#include "parkbench/eval/suite.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/suite/suite.hpp"
 #include "parkbench/io/atomic_file.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;

@@ -12,8 +12,8 @@
 #include <array>
 #include <cstdint>
 
-#include "parkbench/environment.hpp"
-#include "parkbench/rng.hpp"
+#include "parkbench/env/environment.hpp"
+#include "parkbench/core/rng.hpp"
 
 namespace parkbench::classic {
 

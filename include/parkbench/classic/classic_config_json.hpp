@@ -1,5 +1,5 @@
 #pragma once
-// JSON form of the classic-control configs (conventions: parkbench/io/config_json.hpp). A
+// JSON form of the classic-control configs (conventions: parkbench/config/config_json.hpp). A
 // ClassicTrainConfig file reads as the RL Zoo's hyperparams/ppo.yml entry does: keys left out
 // keep SB3's defaults; "learning_rate" and "clip_range" take a number or "lin_<number>"; the
 // env's own section ("cartpole" or "acrobot") is allowed only for that env.

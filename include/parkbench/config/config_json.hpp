@@ -20,15 +20,15 @@
 
 #include <nlohmann/json.hpp>
 
-#include "parkbench/actions.hpp"
-#include "parkbench/collision.hpp"
-#include "parkbench/env.hpp"
-#include "parkbench/error.hpp"
+#include "parkbench/core/actions.hpp"
+#include "parkbench/core/collision.hpp"
+#include "parkbench/env/parking_env.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
 #include "parkbench/planners/ompl_planner.hpp"
 #include "parkbench/planners/primitive_search.hpp"
-#include "parkbench/scenario_io.hpp"
-#include "parkbench/vehicle.hpp"
+#include "parkbench/io/scenario_io.hpp"
+#include "parkbench/core/vehicle.hpp"
 
 namespace parkbench {
 
@@ -141,12 +141,12 @@ void from_json(const nlohmann::json& j, OmplPlannerConfig& value);
 }  // namespace parkbench
 
 // ---- rl (src/config/rl_json.cpp) ----
-#include "parkbench/curriculum.hpp"
-#include "parkbench/planners/rl_planner.hpp"
+#include "parkbench/env/curriculum.hpp"
+#include "parkbench/learned/rl_planner.hpp"
 #include "parkbench/rl/network_config.hpp"
 #include "parkbench/rl/ppo_config.hpp"
 #include "parkbench/rl/train_config.hpp"
-#include "parkbench/wrappers/action_chunking.hpp"
+#include "parkbench/env/action_chunking.hpp"
 
 namespace parkbench {
 void to_json(nlohmann::json& j, const ActionChunkingConfig& value);

@@ -3,7 +3,7 @@
 #include <array>
 #include <cstddef>
 
-#include "parkbench/bicycle_model.hpp"
+#include "parkbench/core/bicycle_model.hpp"
 
 namespace parkbench {
 

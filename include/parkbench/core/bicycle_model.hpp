@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "parkbench/vehicle.hpp"
+#include "parkbench/core/vehicle.hpp"
 
 namespace parkbench {
 

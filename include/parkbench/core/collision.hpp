@@ -4,18 +4,11 @@
 #include <memory>
 #include <vector>
 
-#include "parkbench/footprint.hpp"
-#include "parkbench/scenario.hpp"
+#include "parkbench/core/collision_config.hpp"
+#include "parkbench/core/footprint.hpp"
+#include "parkbench/core/scenario.hpp"
 
 namespace parkbench {
-
-struct CollisionConfig {
-  double cell_size_m {1.0};  //!< edge of a spatial-index cell [m]
-  //! Extra clearance: the footprint is treated as grown by this distance [m] (0 = exact).
-  double safety_margin_m {0.0};
-  //! Throws parkbench::Error naming the field: cell_size_m finite and > 0, margin finite, >= 0.
-  void validate() const;
-};
 
 //! Does the 8-vertex footprint at a pose touch any obstacle? Exact polygon-vs-segment tests on
 //! the scenario's polylines plus point-in-polygon on its obstacle points; only obstacles in grid

@@ -2,7 +2,7 @@
 // The 8-vertex cropped-rectangle footprint of paper appendix B.
 #include <array>
 
-#include "parkbench/vehicle.hpp"
+#include "parkbench/core/vehicle.hpp"
 
 namespace parkbench {
 

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "parkbench/planners/planner.hpp"
-#include "parkbench/pose.hpp"
+#include "parkbench/core/path_point.hpp"
+#include "parkbench/core/pose.hpp"
 
 namespace parkbench::rs {
 

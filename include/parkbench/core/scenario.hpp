@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "parkbench/pose.hpp"
+#include "parkbench/core/pose.hpp"
 
 namespace parkbench {
 

@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "parkbench/pose.hpp"
+#include "parkbench/core/pose.hpp"
 
 namespace parkbench {
 

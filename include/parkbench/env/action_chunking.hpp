@@ -3,7 +3,7 @@
 // one agent decision executes up to h primitive steps of the wrapped environment.
 #include <memory>
 
-#include "parkbench/environment.hpp"
+#include "parkbench/env/environment.hpp"
 
 namespace parkbench {
 

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "parkbench/curriculum.hpp"
-#include "parkbench/env.hpp"
+#include "parkbench/env/curriculum.hpp"
+#include "parkbench/env/parking_env.hpp"
 
 namespace parkbench {
 

@@ -3,68 +3,13 @@
 // (action chunking, ...) and algorithms (PPO, ...) compose with any environment.
 #include <cstdint>
 #include <optional>
-#include <string>
 #include <vector>
 
-#include "parkbench/pose.hpp"
+#include "parkbench/env/reset_options.hpp"
+#include "parkbench/env/spaces.hpp"
+#include "parkbench/env/step_result.hpp"
 
 namespace parkbench {
-
-//! Observation layout: ego features, then up to max_points obstacle points (point_dim each, ego
-//! frame, normalised) with a validity mask. All float32, as the networks consume them.
-struct ObservationSpace {
-  int ego_dim {0};
-  int max_points {0};
-  int point_dim {2};
-  float low {-1.0f};   //!< every feature lies in [low, high]
-  float high {1.0f};
-};
-
-//! MultiDiscrete action space: `heads` independent choices, each in [0, choices).
-//! A plain ParkingEnv has heads = 1, choices = 8; a sequence-chunking wrapper has heads = h.
-struct ActionSpace {
-  int heads {1};
-  int choices {8};
-};
-
-struct Observation {
-  std::vector<float> ego;     //!< ego_dim features
-  std::vector<float> points;  //!< max_points * point_dim, nearest first, zero-padded
-  std::vector<float> mask;    //!< max_points entries, 1 = real point, 0 = padding
-};
-
-enum class Outcome { Running, Goal, Collision, OutOfBounds, Truncated };
-const char* to_string(Outcome outcome);
-
-//! Per-step diagnostics (Gym's info dict, typed).
-struct StepInfo {
-  Outcome outcome {Outcome::Running};
-  bool direction_change {false};  //!< this step's motion sign differs from the last non-zero one
-  bool idle {false};              //!< this step changed neither pose nor steering
-  int steps {0};                  //!< primitive steps taken in this episode
-  int primitive_steps {0};        //!< primitive steps executed by this call (chunking: up to h)
-  double path_length_m {0.0};     //!< distance travelled in this episode [m]
-  int pivots {0};                 //!< direction changes in this episode
-  double position_error_m {0.0};  //!< geometric-centre distance to the target's [m]
-  double heading_error_rad {0.0}; //!< |heading - target heading| [rad]
-  int scenario_index {0};         //!< which scenario of the env's set this episode uses
-};
-
-//! Gymnasium's (observation, reward, terminated, truncated, info).
-struct StepResult {
-  Observation observation;
-  double reward {0.0};
-  bool terminated {false};  //!< goal, collision or out of bounds
-  bool truncated {false};   //!< episode step limit reached
-  StepInfo info {};
-};
-
-//! Optional overrides for one reset (Gym's `options`).
-struct ResetOptions {
-  std::optional<int> scenario_index;  //!< which scenario; default: drawn from the env's RNG
-  std::optional<Pose> start;          //!< start pose; default: the start sampler's choice
-  std::optional<double> start_steer_rad;  //!< initial steering; default 0
-};
 
 class Environment {
 public:

@@ -7,8 +7,8 @@
 #include <optional>
 #include <vector>
 
-#include "parkbench/environment.hpp"
-#include "parkbench/thread_pool.hpp"
+#include "parkbench/env/environment.hpp"
+#include "parkbench/env/thread_pool.hpp"
 
 namespace parkbench {
 

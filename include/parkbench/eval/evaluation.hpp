@@ -11,7 +11,7 @@
 #include "parkbench/eval/metrics.hpp"
 #include "parkbench/eval/perturbation.hpp"
 #include "parkbench/planners/planner.hpp"
-#include "parkbench/scenario.hpp"
+#include "parkbench/core/scenario.hpp"
 
 namespace parkbench::eval {
 

@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "parkbench/collision.hpp"
-#include "parkbench/planners/planner.hpp"
-#include "parkbench/vehicle.hpp"
+#include "parkbench/core/collision.hpp"
+#include "parkbench/core/plan_result.hpp"
+#include "parkbench/core/vehicle.hpp"
 
 namespace parkbench::eval {
 

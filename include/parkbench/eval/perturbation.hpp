@@ -4,9 +4,9 @@
 // path is judged in the true scene from that same start.
 #include <cstdint>
 
-#include "parkbench/collision.hpp"
-#include "parkbench/scenario.hpp"
-#include "parkbench/vehicle.hpp"
+#include "parkbench/core/collision.hpp"
+#include "parkbench/core/scenario.hpp"
+#include "parkbench/core/vehicle.hpp"
 
 namespace parkbench::eval {
 

@@ -14,7 +14,7 @@
 #include <string>
 
 #include "parkbench/generator/scene_generator.hpp"
-#include "parkbench/vehicle.hpp"
+#include "parkbench/core/vehicle.hpp"
 
 namespace parkbench::generator {
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "parkbench/mpi/communicator.hpp"
-#include "parkbench/scenario.hpp"
+#include "parkbench/core/scenario.hpp"
 
 namespace parkbench::generator {
 

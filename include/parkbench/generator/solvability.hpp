@@ -6,8 +6,8 @@
 #include <string>
 
 #include "parkbench/generator/generator_config.hpp"
-#include "parkbench/planners/planner.hpp"
-#include "parkbench/scenario.hpp"
+#include "parkbench/core/plan_result.hpp"
+#include "parkbench/core/scenario.hpp"
 
 namespace parkbench::generator {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "parkbench/planners/planner.hpp"
+#include "parkbench/core/path_point.hpp"
 
 namespace parkbench::io {
 

@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "parkbench/scenario.hpp"
-#include "parkbench/vehicle.hpp"
+#include "parkbench/core/scenario.hpp"
+#include "parkbench/core/vehicle.hpp"
 
 namespace parkbench {
 

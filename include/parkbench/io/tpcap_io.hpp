@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
-#include "parkbench/pose.hpp"
-#include "parkbench/scenario.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/core/pose.hpp"
+#include "parkbench/core/scenario.hpp"
+#include "parkbench/io/scenario_io.hpp"
 
 namespace parkbench::io {
 

@@ -8,10 +8,10 @@
 #include <optional>
 #include <vector>
 
-#include "parkbench/actions.hpp"
-#include "parkbench/env.hpp"
-#include "parkbench/planners/reeds_shepp.hpp"
-#include "parkbench/vehicle.hpp"
+#include "parkbench/core/actions.hpp"
+#include "parkbench/env/parking_env.hpp"
+#include "parkbench/core/reeds_shepp.hpp"
+#include "parkbench/core/vehicle.hpp"
 
 namespace parkbench {
 

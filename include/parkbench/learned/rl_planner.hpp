@@ -14,13 +14,13 @@
 #include <utility>
 #include <vector>
 
-#include "parkbench/planners/goal_shot.hpp"
+#include "parkbench/learned/goal_shot.hpp"
 #include "parkbench/planners/planner.hpp"
-#include "parkbench/planners/safety_shield.hpp"
+#include "parkbench/learned/safety_shield.hpp"
 #include "parkbench/rl/checkpoint.hpp"
 #include "parkbench/rl/policy_network.hpp"
-#include "parkbench/rng.hpp"
-#include "parkbench/wrappers/action_chunking.hpp"
+#include "parkbench/core/rng.hpp"
+#include "parkbench/env/action_chunking.hpp"
 
 namespace parkbench {
 
@@ -39,7 +39,7 @@ enum class RolloutSelection {
 struct RlPlannerConfig {
   std::string policy;     //!< checkpoint or exported policy file (.pbck)
   int max_steps {1000};   //!< give up after this many primitive steps [steps]
-  //! Safety shield (not in the paper; planners/safety_shield.hpp): a greedy chunk that would
+  //! Safety shield (not in the paper; learned/safety_shield.hpp): a greedy chunk that would
   //! crash is replaced by the best-scoring one that does not. Off: the paper's planner.
   bool shield {false};
   double shield_pivot_penalty {0.0};  //!< score cost of a direction change in a chunk (>= 0)
@@ -57,7 +57,7 @@ struct RlPlannerConfig {
   //! policy's softmax at `sample_temperature` (logits / T) with Rng(sample_seed + i). Which
   //! one the plan is: `rollout_selection`; when none succeeds, the greedy rollout's.
   int rollouts {1};
-  //! Goal shot (planners/goal_shot.hpp): before each decision within goal_shot_radius_m of the
+  //! Goal shot (learned/goal_shot.hpp): before each decision within goal_shot_radius_m of the
   //! target, a collision-free Reeds-Shepp path to the goal, driven with the primitives, ends
   //! the rollout. Needs forward/reverse primitives that keep the steering and standstill
   //! steering primitives in the action set.

@@ -4,8 +4,8 @@
 // a collision or out of bounds is swapped for the best-scoring chunk that does not.
 #include <vector>
 
-#include "parkbench/env.hpp"
-#include "parkbench/wrappers/action_chunking.hpp"
+#include "parkbench/env/parking_env.hpp"
+#include "parkbench/env/action_chunking.hpp"
 
 namespace parkbench {
 

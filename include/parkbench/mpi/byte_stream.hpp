@@ -7,7 +7,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/mpi/communicator.hpp"
 
 namespace parkbench::mpi {

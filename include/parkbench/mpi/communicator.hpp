@@ -11,7 +11,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
 
 namespace parkbench::mpi {
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "parkbench/mpi/communicator.hpp"
-#include "parkbench/env.hpp"
+#include "parkbench/env/parking_env.hpp"
 #include "parkbench/rl/demonstration.hpp"
 #include "parkbench/rl/train_config.hpp"
 #include "parkbench/rl/trainer.hpp"
@@ -27,7 +27,7 @@ struct ExpertDemos {
   int failed_logged_starts {0};   //!< in the parts searched now: scenes the expert could not park from their logged start
 };
 
-//! Demonstrations of the primitive A* expert (planners/demonstration_search.hpp) from every
+//! Demonstrations of the primitive A* expert (learned/demonstration_search.hpp) from every
 //! world's logged start and expert.extra_per_scenario perturbed states. Worlds are searched in
 //! parts of expert.part_scenes (part k: worlds [k p, (k + 1) p), perturbation seed
 //! expert.seed + k), each written atomically to RUN_DIR/demos/part_NNNNN.json; once all exist

@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "parkbench/auto_curriculum.hpp"
+#include "parkbench/env/auto_curriculum.hpp"
 #include "parkbench/rl/scene_sources.hpp"
-#include "parkbench/scenario.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/core/scenario.hpp"
+#include "parkbench/io/scenario_io.hpp"
 
 namespace parkbench::pipeline {
 

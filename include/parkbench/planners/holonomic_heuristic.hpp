@@ -6,7 +6,7 @@
 #include <limits>
 #include <vector>
 
-#include "parkbench/pose.hpp"
+#include "parkbench/core/pose.hpp"
 
 namespace parkbench {
 

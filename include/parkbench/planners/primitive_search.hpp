@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "parkbench/env.hpp"
+#include "parkbench/env/parking_env.hpp"
 #include "parkbench/planners/planner.hpp"
 
 namespace parkbench {

@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "parkbench/io/atomic_file.hpp"
-#include "parkbench/planners/planner.hpp"
-#include "parkbench/scenario.hpp"
-#include "parkbench/vehicle.hpp"
+#include "parkbench/core/path_point.hpp"
+#include "parkbench/core/scenario.hpp"
+#include "parkbench/core/vehicle.hpp"
 
 namespace parkbench::render {
 

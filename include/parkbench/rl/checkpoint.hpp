@@ -18,10 +18,10 @@
 #include <vector>
 #include <string_view>
 
-#include "parkbench/curriculum.hpp"
-#include "parkbench/env.hpp"
+#include "parkbench/env/curriculum.hpp"
+#include "parkbench/env/parking_env.hpp"
 #include "parkbench/rl/network_config.hpp"
-#include "parkbench/wrappers/action_chunking.hpp"
+#include "parkbench/env/action_chunking.hpp"
 
 namespace parkbench::rl {
 

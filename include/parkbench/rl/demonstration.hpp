@@ -1,14 +1,14 @@
 #pragma once
 // Demonstrations: primitive action sequences that drive ParkingEnv from a start state to the goal
-// (made by the primitive A* expert, planners/demonstration_search.hpp), their JSON file, and
+// (made by the primitive A* expert, learned/demonstration_search.hpp), their JSON file, and
 // their replay into (observation, chunk action, return) samples for behaviour cloning.
 #include <filesystem>
 #include <string>
 #include <vector>
 
-#include "parkbench/curriculum.hpp"
-#include "parkbench/env.hpp"
-#include "parkbench/wrappers/action_chunking.hpp"
+#include "parkbench/env/curriculum.hpp"
+#include "parkbench/env/parking_env.hpp"
+#include "parkbench/env/action_chunking.hpp"
 
 namespace parkbench::rl {
 

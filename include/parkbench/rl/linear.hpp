@@ -3,7 +3,7 @@
 #include <string>
 
 #include "parkbench/rl/parameters.hpp"
-#include "parkbench/rng.hpp"
+#include "parkbench/core/rng.hpp"
 
 namespace parkbench::rl {
 

@@ -2,7 +2,7 @@
 // A batch of observations as the network consumes it: one sample per column.
 #include <vector>
 
-#include "parkbench/environment.hpp"
+#include "parkbench/env/environment.hpp"
 #include "parkbench/rl/network_config.hpp"
 #include "parkbench/rl/parameters.hpp"
 

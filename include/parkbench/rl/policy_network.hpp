@@ -9,7 +9,7 @@
 // Batches are one sample per column. See docs/network.md for sizes and initialisation.
 #include <vector>
 
-#include "parkbench/environment.hpp"
+#include "parkbench/env/environment.hpp"
 #include "parkbench/rl/cross_attention.hpp"
 #include "parkbench/rl/layer_norm.hpp"
 #include "parkbench/rl/linear.hpp"

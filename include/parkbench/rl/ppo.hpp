@@ -21,8 +21,8 @@
 #include "parkbench/rl/policy_network.hpp"
 #include "parkbench/rl/ppo_config.hpp"
 #include "parkbench/rl/rollout_buffer.hpp"
-#include "parkbench/rng.hpp"
-#include "parkbench/thread_pool.hpp"
+#include "parkbench/core/rng.hpp"
+#include "parkbench/env/thread_pool.hpp"
 
 namespace parkbench::rl {
 

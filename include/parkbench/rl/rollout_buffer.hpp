@@ -4,10 +4,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "parkbench/environment.hpp"
+#include "parkbench/env/environment.hpp"
 #include "parkbench/rl/network_config.hpp"
 #include "parkbench/rl/observation_batch.hpp"
-#include "parkbench/rng.hpp"
+#include "parkbench/core/rng.hpp"
 
 namespace parkbench::rl {
 

@@ -4,13 +4,13 @@
 #include <cstdint>
 #include <string>
 
-#include "parkbench/auto_curriculum.hpp"
-#include "parkbench/curriculum.hpp"
-#include "parkbench/env.hpp"
+#include "parkbench/env/auto_curriculum.hpp"
+#include "parkbench/env/curriculum.hpp"
+#include "parkbench/env/parking_env.hpp"
 #include "parkbench/rl/network_config.hpp"
 #include "parkbench/rl/ppo_config.hpp"
 #include "parkbench/rl/scene_sources.hpp"
-#include "parkbench/wrappers/action_chunking.hpp"
+#include "parkbench/env/action_chunking.hpp"
 
 namespace parkbench::rl {
 
@@ -27,7 +27,7 @@ struct ValidationConfig {
 };
 
 //! The expert phases before PPO, run by parkbench_train when `enabled`: demonstrations from
-//! the primitive A* expert (planners/demonstration_search.hpp) on every training scene, cached
+//! the primitive A* expert (learned/demonstration_search.hpp) on every training scene, cached
 //! in the run folder in parts of `part_scenes` scenes, then behaviour cloning on them.
 struct ExpertConfig {
   bool enabled {false};

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "parkbench/auto_curriculum.hpp"
-#include "parkbench/curriculum.hpp"
-#include "parkbench/env.hpp"
+#include "parkbench/env/auto_curriculum.hpp"
+#include "parkbench/env/curriculum.hpp"
+#include "parkbench/env/parking_env.hpp"
 #include "parkbench/mpi/communicator.hpp"
 #include "parkbench/mpi/work_share.hpp"
 #include "parkbench/rl/checkpoint.hpp"
@@ -19,7 +19,7 @@
 #include "parkbench/rl/ppo.hpp"
 #include "parkbench/rl/rollout_buffer.hpp"
 #include "parkbench/rl/train_config.hpp"
-#include "parkbench/vector_env.hpp"
+#include "parkbench/env/vector_env.hpp"
 
 namespace parkbench::rl {
 

@@ -14,7 +14,7 @@
 #include "parkbench/mpi/communicator.hpp"
 #include "parkbench/eval/evaluation.hpp"
 #include "parkbench/generator/scene_generator.hpp"
-#include "parkbench/scenario.hpp"
+#include "parkbench/core/scenario.hpp"
 
 namespace parkbench::eval {
 

@@ -5,8 +5,8 @@
 #include <cstddef>
 #include <vector>
 
-#include "parkbench/footprint.hpp"
-#include "parkbench/scenario.hpp"
+#include "parkbench/core/footprint.hpp"
+#include "parkbench/core/scenario.hpp"
 
 namespace parkbench::detail {
 

@@ -1,0 +1,45 @@
+#pragma once
+// What every planner returns (planners/planner.hpp), as the evaluation reads it: status, path,
+// time. Kept apart from the Planner interface so that the evaluation and the tools use it
+// without any planner.
+#include <chrono>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "parkbench/core/path_point.hpp"
+
+namespace parkbench {
+
+enum class PlanStatus { Success, NoPath, Timeout, StartInCollision, InvalidInput };
+
+inline const char* to_string(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::Success: return "success";
+    case PlanStatus::NoPath: return "no_path";
+    case PlanStatus::Timeout: return "timeout";
+    case PlanStatus::StartInCollision: return "start_in_collision";
+    case PlanStatus::InvalidInput: return "invalid_input";
+  }
+  return "unknown";
+}
+
+//! What every planner returns. `path` is sampled at most 0.1 m apart and starts at the start pose.
+struct PlanResult {
+  PlanStatus status {PlanStatus::NoPath};
+  std::vector<PathPoint> path;
+  double time_s {0.0};    //!< planning wall time [s]
+  std::string message;    //!< human-readable detail (why it failed)
+};
+
+//! A failed plan: `status`, why, and the time since `t0`, when planning began.
+inline PlanResult plan_failure(PlanStatus status, std::string message,
+                               std::chrono::steady_clock::time_point t0) {
+  PlanResult result;
+  result.status = status;
+  result.message = std::move(message);
+  result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace parkbench
