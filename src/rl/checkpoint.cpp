@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "binary_io.hpp"
-#include "parkbench/config/fields.hpp"
-#include "parkbench/error.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/core/field_table.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/rl/network_io.hpp"
 
@@ -24,7 +24,7 @@ namespace parkbench::rl {
 namespace {
 constexpr char kMagic[8] = {'P', 'B', 'C', 'K', 'P', 'T', '\0', '\n'};
 
-// The config part of the metadata is the structs' own field tables (config/fields.hpp),
+// The config part of the metadata is the structs' own field tables (core/field_table.hpp),
 // flattened: FlatFields hands every leaf to `leaf(key, value, legacy)` with the keys joined by
 // '.', as "env.vehicle.wheelbase". Writing, reading and comparing walk the same tables, so they
 // can never disagree on names or order. Angles keep their radian field name and value.

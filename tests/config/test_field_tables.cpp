@@ -1,4 +1,4 @@
-// The field tables (config/fields.hpp) of every config struct: each field, changed on its own,
+// The field tables (core/field_table.hpp) of every config struct: each field, changed on its own,
 // survives JSON out and in and changes the written JSON (so no field is left out of a table);
 // the checkpoint's metadata carries the env, chunking and network tables; error paths.
 #include <catch2/catch.hpp>
@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "parkbench/config/field_json.hpp"
-#include "parkbench/io/config_json.hpp"
+#include "parkbench/config/config_json.hpp"
 #include "parkbench/rl/checkpoint.hpp"
 #include "parkbench/rl/network_io.hpp"
 #include "parkbench/rl/policy_network.hpp"

@@ -7,9 +7,11 @@
 #include <utility>
 #include <vector>
 
-#include "parkbench/env.hpp"
-#include "parkbench/rng.hpp"
-#include "parkbench/scenario_io.hpp"
+#include "parkbench/env/angular_sector.hpp"
+#include "parkbench/env/parking_env.hpp"
+#include "parkbench/env/world.hpp"
+#include "parkbench/core/rng.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;

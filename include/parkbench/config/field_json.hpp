@@ -1,5 +1,5 @@
 #pragma once
-// JSON in and out of any struct with a field table (config/fields.hpp). The conventions of the
+// JSON in and out of any struct with a field table (core/field_table.hpp). The conventions of the
 // JSON form are those of io/config_json.hpp: keys are the field names, angles in degrees under a
 // "_deg" key; reading keeps the default of a missing key and rejects unknown keys and wrong
 // types. Every error is built here, as "config key 'a/b/0/c': what is wrong".
@@ -15,9 +15,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "parkbench/config/fields.hpp"
-#include "parkbench/error.hpp"
-#include "parkbench/pose.hpp"
+#include "parkbench/core/field_table.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/core/pose.hpp"
 
 namespace parkbench::config {
 

@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "parkbench/collision.hpp"
-#include "parkbench/config/fields.hpp"
+#include "parkbench/core/collision.hpp"
+#include "parkbench/core/field_table.hpp"
 #include "parkbench/planners/planner.hpp"
-#include "parkbench/vehicle.hpp"
+#include "parkbench/core/vehicle.hpp"
 
 namespace parkbench {
 

@@ -3,7 +3,7 @@
 // the cache holds one matrix per layer.
 #include <cstdint>
 
-#include "parkbench/config/fields.hpp"
+#include "parkbench/core/field_table.hpp"
 #include "parkbench/rl/parameters.hpp"
 
 namespace parkbench::rl {

@@ -1,0 +1,368 @@
+#include "parkbench/learned/rl_planner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <vector>
+
+#include "parkbench/env/parking_env.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/rl/network_io.hpp"
+#include "parkbench/rl/ppo.hpp"
+#include "parkbench/env/action_chunking.hpp"
+
+namespace parkbench {
+
+GoalShotConfig RlPlannerConfig::goal_shot_config() const {
+  return {goal_shot_radius_m, goal_shot_candidates, goal_shot_steer_levels, goal_shot_max_pivots};
+}
+
+void RlPlannerConfig::validate() const {
+  if (policy.empty())
+    throw Error("RlPlannerConfig.policy is empty: give the policy file (\"policy\": PATH)");
+  if (max_steps <= 0)
+    throw Error(detail::field_message("RlPlannerConfig", "max_steps", max_steps, "must be > 0"));
+  if (!(std::isfinite(shield_pivot_penalty) && shield_pivot_penalty >= 0.0))
+    throw Error(detail::field_message("RlPlannerConfig", "shield_pivot_penalty",
+                                      shield_pivot_penalty, "must be finite and >= 0"));
+  if (shield_lookahead < 0)
+    throw Error(detail::field_message("RlPlannerConfig", "shield_lookahead", shield_lookahead,
+                                      "must be >= 0"));
+  if (shield_candidates < 1)
+    throw Error(detail::field_message("RlPlannerConfig", "shield_candidates", shield_candidates,
+                                      "must be >= 1"));
+  if (shield_max_nodes < 1)
+    throw Error(detail::field_message("RlPlannerConfig", "shield_max_nodes", shield_max_nodes,
+                                      "must be >= 1"));
+  if (rollouts < 1)
+    throw Error(detail::field_message("RlPlannerConfig", "rollouts", rollouts, "must be >= 1"));
+  if (!(std::isfinite(sample_temperature) && sample_temperature > 0.0))
+    throw Error(detail::field_message("RlPlannerConfig", "sample_temperature",
+                                      sample_temperature, "must be finite and > 0"));
+  if (goal_shot) goal_shot_config().validate();
+  if (!(std::isfinite(goal_shot_margin_m) && goal_shot_margin_m >= 0.0 &&
+        goal_shot_margin_m <= 1.0))
+    throw Error(detail::field_message("RlPlannerConfig", "goal_shot_margin_m", goal_shot_margin_m,
+                                      "must be in [0, 1]"));
+  if (sample_max_steps < 1)
+    throw Error(detail::field_message("RlPlannerConfig", "sample_max_steps", sample_max_steps,
+                                      "must be >= 1"));
+  if (sample_seed < 0)
+    throw Error(detail::field_message("RlPlannerConfig", "sample_seed", sample_seed,
+                                      "must be >= 0"));
+}
+
+std::vector<std::string> RlPlannerConfig::preset_names() {
+  return {"greedy", "shielded", "shielded_shot", "retry"};
+}
+
+RlPlannerConfig RlPlannerConfig::preset(const std::string& name) {
+  RlPlannerConfig c;
+  if (name == "greedy") return c;
+  if (name == "shielded") {
+    c.shield = true;
+    c.shield_lookahead = 1;
+    c.shield_avoid_revisits = true;
+    return c;
+  }
+  if (name == "shielded_shot" || name == "retry") {
+    // With the goal shot the look-ahead no longer pays for itself (same successes and pivots
+    // on ParkBench, twice the time; docs/results.md).
+    c.shield = true;
+    c.goal_shot = true;
+    if (name == "retry") {
+      c.rollouts = 8;
+      c.sample_temperature = 0.5;
+      c.rollout_selection = RolloutSelection::BestIfGreedyFails;
+      c.stop_greedy_loops = true;
+    }
+    return c;
+  }
+  throw Error("RlPlannerConfig: unknown preset '" + name +
+              "' (known: greedy, shielded, shielded_shot, retry)");
+}
+
+RlPlanner::RlPlanner(const RlPlannerConfig& config) {
+  config.validate();
+  configure(config);
+  init(rl::load_checkpoint(config.policy));
+}
+
+RlPlanner::RlPlanner(const rl::Checkpoint& policy, const RlPlannerConfig& config) {
+  RlPlannerConfig checked = config;
+  if (checked.policy.empty()) checked.policy = "(in memory)";
+  checked.validate();
+  configure(config);
+  init(policy);
+}
+
+void RlPlanner::configure(const RlPlannerConfig& config) {
+  config_ = config;
+  shield_ = {config.shield_pivot_penalty, config.shield_max_nodes};
+  goal_shot_ = config.goal_shot_config();
+}
+
+RlPlanner::RlPlanner(const rl::Checkpoint& policy, int max_steps) {
+  if (max_steps <= 0)
+    throw Error(detail::field_message("RlPlanner", "max_steps", max_steps, "must be > 0"));
+  RlPlannerConfig config;
+  config.max_steps = max_steps;
+  configure(config);
+  init(policy);
+}
+
+void RlPlanner::init(const rl::Checkpoint& policy) {
+  env_config_ = policy.env;
+  env_config_.max_episode_steps = config_.max_steps;
+  chunking_ = policy.chunking;
+  network_ = std::make_unique<rl::PolicyNetwork>(rl::deserialize_network(policy.network, "policy"));
+  if (config_.goal_shot) {
+    const std::optional<ShotPrimitives> found = find_shot_primitives(env_config_.actions);
+    if (!found)
+      throw Error("RlPlannerConfig.goal_shot: the policy's action set lacks a forward or reverse "
+                  "primitive that keeps the steering, or a standstill steering primitive");
+    shot_primitives_ = *found;
+    shot_env_config_ = env_config_;
+    shot_env_config_.collision.safety_margin_m += config_.goal_shot_margin_m;
+  }
+}
+
+namespace {
+// A decision state on a 2 cm / 0.5 deg / 1 deg-of-steering grid, with the last motion sign
+// (16 bits per coordinate: the grid wraps every 1.3 km, far beyond any scene).
+std::uint64_t state_key(const LookaheadState& s) {
+  auto cell = [](double v, double size) {
+    return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / size)) & 0xFFFF);
+  };
+  const VehicleState& v = s.vehicle;
+  return cell(v.pose.x, 0.02) | cell(v.pose.y, 0.02) << 16 |
+         cell(v.pose.heading_rad, deg_to_rad(0.5)) << 32 |
+         (cell(v.steer_rad, deg_to_rad(1.0)) & 0xFF) << 48 |
+         static_cast<std::uint64_t>(s.last_direction + 1) << 56;
+}
+}  // namespace
+
+bool RlPlanner::continuation_crashes(const ParkingEnv& env, LookaheadState s) {
+  const rl::NetworkConfig& net = network_->config();
+  lookahead_actions_.resize(static_cast<std::size_t>(net.action_heads));
+  for (int decision = 0; decision < config_.shield_lookahead; ++decision) {
+    env.observe(s, lookahead_observation_);
+    network_->act(lookahead_observation_, lookahead_output_);
+    if (decision == 0) next_output_ = lookahead_output_;  // the next decision's, if it is taken
+    rl::greedy_actions(lookahead_output_.logits.data(), net.action_heads, net.action_choices,
+                       lookahead_actions_.data());
+    const LookaheadState from = s;
+    const Outcome outcome =
+        simulate_chunk(env, chunking_, from, lookahead_actions_.data(), net.action_heads, s);
+    if (outcome != Outcome::Running) return is_crash(outcome);
+  }
+  return false;
+}
+
+bool RlPlanner::shield(const ParkingEnv& env, const float* logits, std::vector<int>& actions) {
+  const rl::NetworkConfig& net = network_->config();
+  const int heads = net.action_heads;
+  LookaheadState end;
+  const Outcome greedy =
+      simulate_chunk(env, chunking_, env.lookahead_state(), actions.data(), heads, end);
+  next_output_ready_ = false;
+  if (!is_crash(greedy)) {
+    if (greedy != Outcome::Running || config_.shield_lookahead == 0) return false;
+    if (!continuation_crashes(env, end)) {
+      next_output_ready_ = true;
+      return false;
+    }
+  }
+  const int count = config_.shield_lookahead == 0 ? 1 : config_.shield_candidates;
+  safe_chunks(env, chunking_, logits, heads, net.action_choices, shield_, count, actions.data(),
+              candidates_);
+  const SafeChunk* pick = nullptr;
+  for (const SafeChunk& c : candidates_) {
+    if (c.actions == actions) continue;  // the greedy chunk itself failed the look-ahead
+    // Loop guard: a state the rollout has already decided in would replay the same decision.
+    if (config_.shield_avoid_revisits && visited_.count(state_key(c.end)) != 0) continue;
+    if (pick == nullptr) pick = &c;  // the fallback: the best safe chunk
+    if (config_.shield_lookahead == 0 || c.ends_episode) {
+      pick = &c;
+      break;
+    }
+    if (!continuation_crashes(env, c.end)) {
+      pick = &c;
+      next_output_ready_ = true;
+      break;
+    }
+  }
+  if (pick == nullptr) return false;
+  actions = pick->actions;
+  return true;
+}
+
+bool RlPlanner::rollout(ActionChunking& env, ParkingEnv& inner, const ParkingEnv& shot_env,
+                        const Pose& start, Rng* sampler, const RolloutSummary* bound,
+                        const std::function<double()>& elapsed, double time_budget_s,
+                        RolloutSummary& summary) {
+  const rl::NetworkConfig& net = network_->config();
+  const int heads = net.action_heads, choices = net.action_choices;
+  std::vector<int> actions(static_cast<std::size_t>(heads));
+  rl::SingleOutput out;
+  StepResult& r = summary.last;
+  ResetOptions reset;
+  reset.scenario_index = 0;
+  reset.start = start;
+  env.reset(0, reset, r);
+  summary.interventions = 0;
+  next_output_ready_ = false;
+  visited_.clear();
+  const bool observed = observer_ && sampler == nullptr;
+  const bool watch_loops =
+      config_.stop_greedy_loops && config_.rollouts > 1 && sampler == nullptr;
+  decided_.clear();
+  for (int decision = 0; !r.terminated && !r.truncated; ++decision) {
+    if (elapsed() > time_budget_s) return false;
+    // Pivots and length only grow: past the best success this rollout cannot be chosen.
+    if ((bound != nullptr && (r.info.pivots > bound->pivots ||
+                              (r.info.pivots == bound->pivots &&
+                               r.info.path_length_m >= bound->length_m))) ||
+        (sampler != nullptr && r.info.steps >= config_.sample_max_steps)) {
+      summary.pruned = true;
+      break;
+    }
+    if (watch_loops && !decided_.insert(state_key(inner.lookahead_state())).second) {
+      summary.looped = true;
+      break;
+    }
+    if (config_.goal_shot && goal_shot(shot_env, inner.lookahead_state(), shot_primitives_,
+                                        goal_shot_, shot_actions_)) {
+      for (const int primitive : shot_actions_) {
+        inner.step_unobserved(&primitive, r);
+        if (r.terminated || r.truncated) break;
+      }
+      summary.shot = true;
+      break;
+    }
+    // The look-ahead already ran the network on this state (same observation, bit for bit).
+    if (next_output_ready_)
+      std::swap(out, next_output_);
+    else
+      network_->act(r.observation, out);
+    next_output_ready_ = false;
+    if (observed) observer_(decision, inner, r.observation, out);
+    const float* logits = out.logits.data();
+    if (sampler == nullptr) {
+      rl::greedy_actions(logits, heads, choices, actions.data());
+    } else {
+      tempered_logits_.assign(out.logits.begin(), out.logits.end());
+      for (float& z : tempered_logits_) z = static_cast<float>(z / config_.sample_temperature);
+      logits = tempered_logits_.data();
+      rl::sample_actions(logits, heads, choices, *sampler, actions.data());
+    }
+    if (config_.shield_avoid_revisits) visited_.insert(state_key(inner.lookahead_state()));
+    if (config_.shield && shield(inner, logits, actions)) ++summary.interventions;
+    env.step(actions.data(), r);
+  }
+  summary.goal = !summary.pruned && !summary.looped && r.info.outcome == Outcome::Goal;
+  summary.pivots = r.info.pivots;
+  summary.length_m = r.info.path_length_m;
+  return true;
+}
+
+PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  const std::function<double()> elapsed = [&] {
+    return std::chrono::duration<double>(Clock::now() - start).count();
+  };
+  PlanResult result;
+  shield_interventions_ = 0;
+  chosen_rollout_ = 0;
+  ended_with_shot_ = false;
+  if (!is_finite(scenario.start) || !is_finite(scenario.target)) {
+    result.status = PlanStatus::InvalidInput;
+    result.message = "start or target pose is not finite";
+    result.time_s = elapsed();
+    return result;
+  }
+  auto world = std::make_shared<const World>(scenario, env_config_);
+  if (world->checker().collides(scenario.start)) {
+    result.status = PlanStatus::StartInCollision;
+    result.message = "the start pose collides with an obstacle";
+    result.time_s = elapsed();
+    return result;
+  }
+  auto parking = std::make_unique<ParkingEnv>(WorldSet {world}, env_config_);
+  ParkingEnv* inner = parking.get();
+  inner->set_max_episode_steps(config_.max_steps);
+  ActionChunking env(std::move(parking), chunking_);
+  // The goal shot simulates in the same env, or in one of the same scene with its margin.
+  std::unique_ptr<ParkingEnv> margin_env;
+  if (config_.goal_shot && config_.goal_shot_margin_m > 0.0) {
+    margin_env = std::make_unique<ParkingEnv>(
+        WorldSet {std::make_shared<const World>(scenario, shot_env_config_)}, shot_env_config_);
+    margin_env->set_max_episode_steps(config_.max_steps);
+  }
+  const ParkingEnv& shot_env = margin_env ? *margin_env : *inner;
+
+  auto take_path = [&] {
+    result.path.clear();
+    int direction = 1;
+    for (const TrajectoryPoint& p : inner->trajectory()) {
+      if (p.direction != 0) direction = p.direction;
+      result.path.push_back({p.state.pose, p.state.steer_rad, direction});
+    }
+  };
+  RolloutSummary best, current;
+  bool found = false, timed_out = false;
+  StepResult greedy_end;
+  bool greedy_looped = false;
+  for (int i = 0; i < config_.rollouts; ++i) {
+    const bool greedy_won = found && chosen_rollout_ == 0;
+    if ((found && config_.rollout_selection == RolloutSelection::FirstSuccess) ||
+        (greedy_won && config_.rollout_selection == RolloutSelection::BestIfGreedyFails))
+      break;
+    Rng sampler(static_cast<std::uint64_t>(config_.sample_seed) + static_cast<std::uint64_t>(i));
+    current = RolloutSummary {};
+    if (!rollout(env, *inner, shot_env, scenario.start, i == 0 ? nullptr : &sampler,
+                 found ? &best : nullptr, elapsed, options.time_budget_s, current)) {
+      timed_out = true;
+      if (i == 0) take_path();
+      break;
+    }
+    if (i == 0) {
+      greedy_end = current.last;
+      greedy_looped = current.looped;
+    }
+    if (current.goal) {
+      best = current;
+      found = true;
+      chosen_rollout_ = i;
+      shield_interventions_ = current.interventions;
+      ended_with_shot_ = current.shot;
+      take_path();
+    } else if (i == 0) {
+      shield_interventions_ = current.interventions;
+      take_path();  // the fallback when no rollout succeeds
+    }
+  }
+  if (found) {
+    result.status = PlanStatus::Success;
+  } else if (timed_out) {
+    result.status = PlanStatus::Timeout;
+    result.message = "time budget exceeded";
+  } else {
+    const StepResult& r = greedy_end;
+    result.status = PlanStatus::NoPath;
+    if (greedy_looped) {
+      result.message = "policy rollout came back to a state it had decided in (a loop) after " +
+                       std::to_string(r.info.steps) + " steps, and no sampled rollout succeeded";
+    } else {
+      const Outcome end = r.truncated && r.info.outcome == Outcome::Running ? Outcome::Truncated
+                                                                            : r.info.outcome;
+      result.message = std::string("policy episode ended without reaching the goal: ") +
+                       to_string(end) + " after " + std::to_string(r.info.steps) + " steps";
+    }
+  }
+  result.time_s = elapsed();
+  return result;
+}
+
+}  // namespace parkbench
