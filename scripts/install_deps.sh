@@ -4,6 +4,7 @@ set -euo pipefail
 # clang-14 + libclang-rt-14-dev: the libFuzzer targets of fuzz/ (scripts/fuzz.sh).
 packages=(build-essential cmake libeigen3-dev libboost-dev nlohmann-json3-dev catch2
           libspdlog-dev libbenchmark-dev ccache
+          libcli11-dev  # the command-line tools' argument parsing (src/tools/)
           pybind11-dev python3-dev python3-numpy python3-pytest  # the Python bindings
           clang-14 libclang-rt-14-dev  # the libFuzzer fuzzers (fuzz/, scripts/fuzz.sh)
           libompl-dev  # optional: the ompl_* planners (PARKBENCH_WITH_OMPL)

@@ -1,11 +1,15 @@
 # Each src/tools/parkbench_NAME.cpp is one command-line tool, built into build/bin/.
 find_package(spdlog REQUIRED)
+# The tools' argument parsing (cli_common.hpp); header-only, Debian libcli11-dev. Linked to the
+# tools alone: the library and its installed package do not need it.
+find_package(CLI11 CONFIG REQUIRED)
 file(GLOB tool_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/parkbench_*.cpp)
 foreach(source ${tool_sources})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source} ${CMAKE_CURRENT_SOURCE_DIR}/cli_common.cpp)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE parkbench::parkbench spdlog::spdlog parkbench_warnings)
+  target_link_libraries(${name} PRIVATE parkbench::parkbench spdlog::spdlog CLI11::CLI11
+                        parkbench_warnings)
   if(name STREQUAL "parkbench_eval")
     # Where --suite NAME finds configs/suites/NAME.json (docs/suite.md).
     target_compile_definitions(${name} PRIVATE
