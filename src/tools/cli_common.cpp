@@ -1,6 +1,7 @@
 #include "cli_common.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <exception>
@@ -16,64 +17,141 @@
 
 namespace parkbench::cli {
 
-Args::Args(int argc, char** argv, std::vector<std::string> value_options,
-           std::vector<std::string> flag_options) {
-  auto contains = [](const std::vector<std::string>& list, const std::string& s) {
-    return std::find(list.begin(), list.end(), s) != list.end();
-  };
-  for (int i = 1; i < argc; ++i) {
-    std::string arg = argv[i];
-    if (arg == "-h" || arg == "--help") {
-      help_ = true;
-      continue;
-    }
-    if (arg == "-o") arg = "--out";
-    if (arg.rfind("--", 0) != 0 || arg.size() == 2) {
-      positional_.push_back(arg);
-      continue;
-    }
-    std::string name = arg.substr(2);
-    std::optional<std::string> inline_value;
-    if (const auto eq = name.find('='); eq != std::string::npos) {
-      inline_value = name.substr(eq + 1);
-      name = name.substr(0, eq);
-    }
-    if (contains(flag_options, name)) {
-      if (inline_value) throw Error("option --" + name + " takes no value");
-      flags_.push_back(name);
-    } else if (contains(value_options, name)) {
-      if (inline_value) {
-        values_[name] = *inline_value;
-      } else {
-        if (i + 1 >= argc) throw Error("option --" + name + " needs a value");
-        values_[name] = argv[++i];
-      }
-    } else {
-      throw Error("unknown option '" + arg + "' (see --help)");
-    }
+namespace {
+
+//! --help as the hand-written parser printed it: the tool's usage text first, then the options,
+//! each with its metavar alone (the validators' own descriptions left out: the texts say the
+//! ranges and defaults).
+class UsageFormatter : public CLI::Formatter {
+public:
+  explicit UsageFormatter(std::string usage) : usage_(std::move(usage)) { column_width(24); }
+  std::string make_description(const CLI::App*) const override { return ""; }
+  std::string make_usage(const CLI::App*, std::string) const override { return usage_ + "\n"; }
+  std::string make_option_opts(const CLI::Option* opt) const override {
+    if (opt->get_type_size() == 0) return "";  // a flag
+    const std::string type = opt->get_type_name();
+    const std::string metavar = type.substr(0, type.find(':'));
+    return metavar.empty() ? "" : " " + metavar;
   }
+
+private:
+  std::string usage_;
+};
+
+}  // namespace
+
+void init_app(CLI::App& app, std::string usage) {
+  if (!usage.empty() && usage.back() == '\n') usage.pop_back();
+  app.formatter(std::make_shared<UsageFormatter>(std::move(usage)));
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
 }
 
-bool Args::has(const std::string& name) const {
-  return values_.count(name) > 0 || std::find(flags_.begin(), flags_.end(), name) != flags_.end();
+bool parse(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success&) {  // --help
+    std::string help = app.help();
+    // CLI11 puts two blank lines before each option group; one is enough.
+    for (std::size_t at; (at = help.find("\n\n\n")) != std::string::npos;) help.erase(at, 1);
+    std::cout << help;
+    return false;
+  } catch (const CLI::ParseError& e) {
+    throw Error(std::string(e.what()) + " (see --help)");
+  }
+  return true;
 }
 
-std::optional<std::string> Args::get(const std::string& name) const {
-  if (auto it = values_.find(name); it != values_.end()) return it->second;
-  return std::nullopt;
+const CLI::Validator Integer(
+    [](std::string& text) -> std::string {
+      errno = 0;
+      char* end = nullptr;
+      const long value = std::strtol(text.c_str(), &end, 10);
+      if (text.empty() || *end != '\0' || errno == ERANGE) return "'" + text + "' is not an integer";
+      text = std::to_string(value);
+      return "";
+    },
+    "", "integer");
+
+const CLI::Validator FiniteNumber(
+    [](std::string& text) -> std::string {
+      char* end = nullptr;
+      const double value = std::strtod(text.c_str(), &end);
+      if (text.empty() || *end != '\0' || !std::isfinite(value))
+        return "'" + text + "' is not a finite number";
+      // 17 significant digits name the same double; CLI11's long double read of them rounds
+      // back to it (they lie far closer to it than to the midpoint to either neighbour).
+      char exact[32];
+      std::snprintf(exact, sizeof exact, "%.17g", value);
+      text = exact;
+      return "";
+    },
+    "", "finite number");
+
+const CLI::Validator SeedText(
+    [](std::string& text) -> std::string {
+      const std::string message = "'" + text + "' is not a non-negative integer below 2^64";
+      if (text.empty() || text.size() > 20 || text.find_first_not_of("0123456789") != std::string::npos)
+        return message;
+      errno = 0;
+      const unsigned long long value = std::strtoull(text.c_str(), nullptr, 10);
+      if (errno == ERANGE) return message;
+      text = std::to_string(value);
+      return "";
+    },
+    "", "seed");
+
+CLI::Validator in_range(long lo, long hi) { return CLI::Range(lo, hi).description(""); }
+
+namespace {
+//! `text` (a number: FiniteNumber or Integer ran first) compared with `bound`.
+std::string compare(const std::string& text, double bound, bool strict) {
+  const double value = std::strtod(text.c_str(), nullptr);
+  if (strict ? value > bound : value >= bound) return "";
+  char bound_text[32];
+  std::snprintf(bound_text, sizeof bound_text, "%g", bound);
+  return "'" + text + "' must be " + (strict ? "> " : ">= ") + bound_text;
+}
+}  // namespace
+
+CLI::Validator at_least(double lo) {
+  return CLI::Validator([lo](std::string& text) { return compare(text, lo, false); }, "");
 }
 
-std::string Args::get_or(const std::string& name, const std::string& fallback) const {
-  return get(name).value_or(fallback);
+const CLI::Validator Positive([](std::string& text) { return compare(text, 0.0, true); }, "");
+
+CLI::Option* add_scenarios(CLI::App& app, std::optional<std::string>& dir, const std::string& help) {
+  return app.add_option("--scenarios", dir, help)->type_name("DIR");
 }
 
-long Args::get_int(const std::string& name, long fallback) const {
-  const auto text = get(name);
-  if (!text) return fallback;
-  char* end = nullptr;
-  const long value = std::strtol(text->c_str(), &end, 10);
-  if (text->empty() || *end != '\0') throw Error("option --" + name + " = '" + *text + "': not an integer");
-  return value;
+CLI::Option* add_config(CLI::App& app, std::optional<std::string>& file, const std::string& help,
+                        const std::string& metavar) {
+  return add_input_file(app, "--config", file, help, metavar);
+}
+
+CLI::Option* add_out(CLI::App& app, std::optional<std::string>& out, const std::string& metavar,
+                     const std::string& help) {
+  return app.add_option("-o,--out", out, help)->type_name(metavar);
+}
+
+CLI::Option* add_threads(CLI::App& app, std::optional<int>& threads, const std::string& help) {
+  return app.add_option("--threads", threads, help)
+      ->type_name("N")
+      ->transform(Integer)
+      ->check(in_range(1, 256));
+}
+
+CLI::Option* add_seed(CLI::App& app, std::optional<std::uint64_t>& seed, const std::string& help) {
+  return app.add_option("--seed", seed, help)->type_name("S")->transform(SeedText);
+}
+
+CLI::Option* add_verbose(CLI::App& app, bool& verbose) {
+  return app.add_flag("--verbose", verbose, "debug logging");
+}
+
+CLI::Option* add_input_file(CLI::App& app, const std::string& name,
+                            std::optional<std::string>& file, const std::string& help,
+                            const std::string& metavar) {
+  return app.add_option(name, file, help)->type_name(metavar)->check(CLI::ExistingFile);
 }
 
 double parse_double(const std::string& what, const std::string& text) {
@@ -84,9 +162,10 @@ double parse_double(const std::string& what, const std::string& text) {
   return value;
 }
 
-double Args::get_double(const std::string& name, double fallback) const {
-  const auto text = get(name);
-  return text ? parse_double("option --" + name, *text) : fallback;
+std::string command_line_text(int argc, char** argv) {
+  std::string text;
+  for (int i = 1; i < argc; ++i) text += std::string(argv[i]) + '\n';
+  return text;
 }
 
 void setup_logging(bool verbose) {

@@ -1,36 +1,67 @@
 #pragma once
-// Small shared pieces of the command-line tools: argument parsing with clear errors, logging
-// set-up, and a progress line with rate and ETA.
+// Small shared pieces of the command-line tools: argument parsing on CLI11 with clear errors
+// and the flags several tools share, logging set-up, and a progress line with rate and ETA.
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
-#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
 namespace parkbench::cli {
 
-//! Parses "--name value", "--flag" and positional arguments. Unknown options are an error.
-class Args {
-public:
-  //! `value_options` take a value, `flag_options` do not. Names without the leading "--".
-  Args(int argc, char** argv, std::vector<std::string> value_options,
-       std::vector<std::string> flag_options);
-  bool help() const { return help_; }
-  bool has(const std::string& name) const;
-  std::optional<std::string> get(const std::string& name) const;
-  std::string get_or(const std::string& name, const std::string& fallback) const;
-  //! Integer/double options; a malformed value throws parkbench::Error naming the option.
-  long get_int(const std::string& name, long fallback) const;
-  double get_double(const std::string& name, double fallback) const;
-  const std::vector<std::string>& positional() const { return positional_; }
+//! Sets up a tool's parser: --help prints `usage` (the synopsis lines and what the tool does),
+//! then each option with its text. An option given twice takes its last value, as the
+//! hand-written parser before CLI11 did (a script may append an override).
+void init_app(CLI::App& app, std::string usage);
 
-private:
-  std::map<std::string, std::string> values_;
-  std::vector<std::string> flags_;
-  std::vector<std::string> positional_;
-  bool help_ {false};
-};
+//! Parses the command line into `app`. Returns false after --help (printed to stdout; the tool
+//! then exits 0). A bad command line (unknown flag, missing or malformed value, a value out of
+//! range, a missing required option) throws parkbench::Error with CLI11's message, which names
+//! the flag and the value.
+bool parse(CLI::App& app, int argc, char** argv);
+
+//! Validators for option values, applied to the text before CLI11 converts it.
+//! A decimal integer, written back plain: CLI11 itself reads "010" as octal and "0x10" as hex,
+//! the hand-written parser read both as decimal ("010") or refused them ("0x10").
+extern const CLI::Validator Integer;
+//! A finite number, read as std::strtod reads it and written back exactly (CLI11 converts
+//! through long double, which may round a decimal differently in the last bit).
+extern const CLI::Validator FiniteNumber;
+//! A seed: a non-negative decimal integer below 2^64 (CLI11 would wrap "-4" around).
+extern const CLI::Validator SeedText;
+//! CLI::Range without its text in the help (the option's own text says the range).
+CLI::Validator in_range(long lo, long hi);
+//! A number >= lo / > 0 (CLI::NonNegativeNumber and PositiveNumber would print the whole range
+//! of double in their message).
+CLI::Validator at_least(double lo);
+extern const CLI::Validator Positive;
+
+//! The flags that several tools share, each declared once here with its validation; `help` is
+//! the tool's own text for it.
+//! --scenarios DIR (the tools fall back to default_scenario_dir() where it is optional).
+CLI::Option* add_scenarios(CLI::App& app, std::optional<std::string>& dir, const std::string& help);
+//! --config FILE, an existing file.
+CLI::Option* add_config(CLI::App& app, std::optional<std::string>& file, const std::string& help,
+                        const std::string& metavar = "FILE");
+//! -o/--out PATH (a file or a folder, as `metavar` says).
+CLI::Option* add_out(CLI::App& app, std::optional<std::string>& out, const std::string& metavar,
+                     const std::string& help);
+//! --threads N in [1, 256].
+CLI::Option* add_threads(CLI::App& app, std::optional<int>& threads, const std::string& help);
+//! --seed S, a non-negative integer below 2^64.
+CLI::Option* add_seed(CLI::App& app, std::optional<std::uint64_t>& seed, const std::string& help);
+//! --verbose: debug logging.
+CLI::Option* add_verbose(CLI::App& app, bool& verbose);
+//! An input file that must exist (--policy, --demos, --path, ...).
+CLI::Option* add_input_file(CLI::App& app, const std::string& name,
+                            std::optional<std::string>& file, const std::string& help,
+                            const std::string& metavar = "FILE");
+
+//! The command line as one text (an argument a line), which every rank of an MPI job must share.
+std::string command_line_text(int argc, char** argv);
 
 //! A finite number from `text`; anything else throws parkbench::Error naming `what`.
 double parse_double(const std::string& what, const std::string& text);

@@ -24,14 +24,6 @@ constexpr const char* kUsage = R"(usage: parkbench_attention --policy FILE SCENA
 Rolls the policy out greedily from the scenario's logged start and draws the attention weights
 (mean over heads) of one decision over the obstacle points the policy observed. The ego drawn in
 magenta is the pose at that decision; the blue path is the whole rollout.
-
-options:
-  --policy FILE    the checkpoint or exported policy (.pbck)
-  --decision K     which decision (0 = at the start; default 0); -1 = the last one
-  --top-k K        ring the K heaviest points (default 20, as the paper)
-  --json FILE      also write {"decision", "pose", "points": [[x, y, w], ...]} (world frame)
-  --title TEXT     picture title (default: scenario, decision and outcome)
-  -o, --out FILE   the SVG to write
 )";
 
 struct Snapshot {
@@ -41,25 +33,35 @@ struct Snapshot {
 };
 
 int attention_main(int argc, char** argv) {
-  const cli::Args args(argc, argv, {"policy", "decision", "top-k", "json", "title", "out"},
-                       {"verbose"});
-  if (args.help()) {
-    std::cout << kUsage;
-    return 0;
-  }
-  cli::setup_logging(args.has("verbose"));
-  if (args.positional().size() != 1)
-    throw Error("expected exactly one SCENARIO.json\n" + std::string(kUsage));
-  const auto policy = args.get("policy");
-  if (!policy) throw Error("missing --policy FILE\n" + std::string(kUsage));
-  const auto out = args.get("out");
-  if (!out) throw Error("missing -o OUT.svg\n" + std::string(kUsage));
-  const long wanted = args.get_int("decision", 0);
-  if (wanted < -1) throw Error("option --decision must be >= -1");
-  const long top_k = args.get_int("top-k", 20);
-  if (top_k < 0 || top_k > 4096) throw Error("option --top-k must be in [0, 4096]");
+  CLI::App app;
+  cli::init_app(app, kUsage);
+  std::string scenario_file;
+  std::optional<std::string> policy, out, json_file, title;
+  long wanted = 0, top_k = 20;
+  bool verbose = false;
+  app.add_option("SCENARIO.json", scenario_file, "the scenario to roll out")->required()->type_name("");
+  cli::add_input_file(app, "--policy", policy, "the checkpoint or exported policy (.pbck)")
+      ->required();
+  app.add_option("--decision", wanted,
+                 "which decision (0 = at the start; default 0); -1 = the last one")
+      ->type_name("K")
+      ->transform(cli::Integer)
+      ->check(cli::at_least(-1));
+  app.add_option("--top-k", top_k, "ring the K heaviest points (default 20, as the paper)")
+      ->type_name("K")
+      ->transform(cli::Integer)
+      ->check(cli::in_range(0, 4096));
+  app.add_option("--json", json_file,
+                 "also write {\"decision\", \"pose\", \"points\": [[x, y, w], ...]} (world frame)")
+      ->type_name("FILE");
+  app.add_option("--title", title, "picture title (default: scenario, decision and outcome)")
+      ->type_name("TEXT");
+  cli::add_out(app, out, "FILE", "the SVG to write")->required();
+  cli::add_verbose(app, verbose);
+  if (!cli::parse(app, argc, argv)) return 0;
+  cli::setup_logging(verbose);
 
-  const Scenario scenario = load_scenario(args.positional()[0]);
+  const Scenario scenario = load_scenario(scenario_file);
   RlPlanner planner(RlPlannerConfig {*policy});
   Snapshot snap;
   int decisions = 0;
@@ -87,7 +89,7 @@ int attention_main(int argc, char** argv) {
   Scenario shown = scenario;
   shown.start = snap.pose;  // the renderer draws the start footprint: here, the ego at K
   render::SvgOptions options;
-  options.title = args.get_or("title", scenario.name + ": attention at decision " +
+  options.title = title.value_or(scenario.name + ": attention at decision " +
                                            std::to_string(snap.decision) + " of " +
                                            std::to_string(decisions) + ", " +
                                            to_string(plan.status));
@@ -96,7 +98,7 @@ int attention_main(int argc, char** argv) {
   options.top_k = static_cast<int>(top_k);
   options.vehicle = planner.env_config().vehicle;
   render::save_svg(render::scenario_svg(shown, options), *out);
-  if (const auto file = args.get("json")) {
+  if (const auto& file = json_file) {
     nlohmann::json j;
     j["scenario"] = scenario.name;
     j["decision"] = snap.decision;

@@ -25,11 +25,6 @@ Plots the success rate (window of parkbench_train's success column) of each run 
 steps (or PPO updates); the first run's stage promotions are marked. Any CSV with an
 "update" (or "env_steps") and a "success_rate" column works, e.g. the logged_starts.csv of
 scripts/watch_checkpoints.sh; "stage" and "promoted" columns are optional.
-
---column NAME   plot that column instead of success_rate (rows where it is empty are skipped,
-                e.g. eval_mean_return of parkbench_train --env); the y range is then automatic
-                unless --y-min/--y-max give it
---reference Y=LABEL  a dashed horizontal line at Y (a published result, say)
 )";
 
 struct Run {
@@ -93,23 +88,56 @@ Run read_run(const std::string& spec, bool by_updates, const std::string& y_colu
   return run;
 }
 
+//! "Y=LABEL" or "Y", Y a finite number.
+const CLI::Validator kReference(
+    [](std::string& text) -> std::string {
+      try {
+        (void)cli::parse_double("Y", text.substr(0, text.find('=')));
+      } catch (const Error&) {
+        return "'" + text + "': expected Y=LABEL with Y a finite number";
+      }
+      return "";
+    },
+    "");
+
 int curve_main(int argc, char** argv) {
-  const cli::Args args(argc, argv,
-                       {"x", "title", "out", "y-label", "column", "y-min", "y-max", "reference"},
-                       {"verbose"});
-  if (args.help()) {
-    std::cout << kUsage;
-    return 0;
-  }
-  if (args.positional().empty()) throw Error("expected at least one PROGRESS.csv\n" + std::string(kUsage));
-  const auto out = args.get("out");
-  if (!out) throw Error("missing -o OUT.svg\n" + std::string(kUsage));
-  const std::string x_axis = args.get_or("x", "steps");
-  if (x_axis != "steps" && x_axis != "updates") throw Error("option --x: steps or updates");
+  CLI::App app;
+  cli::init_app(app, kUsage);
+  std::vector<std::string> specs;
+  std::optional<std::string> out, title, y_label, reference;
+  std::string x_axis = "steps", y_column = "success_rate";
+  std::optional<double> y_min, y_max;
+  bool verbose = false;
+  app.add_option("PROGRESS.csv[=LABEL]", specs, "the runs' CSV files, each optionally labelled")
+      ->required()
+      ->type_name("")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  app.add_option("--x", x_axis, "the x axis: env steps (default) or PPO updates")
+      ->type_name("steps|updates")
+      ->check(CLI::IsMember({"steps", "updates"}).description(""));
+  app.add_option("--title", title, "picture title (default \"learning curve\")")->type_name("T");
+  app.add_option("--y-label", y_label, "the y axis' label")->type_name("T");
+  app.add_option("--column", y_column,
+                 "plot that column instead of success_rate (rows where it is empty are\n"
+                 "skipped, e.g. eval_mean_return of parkbench_train --env); the y range\n"
+                 "is then automatic unless --y-min/--y-max give it")
+      ->type_name("NAME");
+  app.add_option("--y-min", y_min, "the y range's low end (with --y-max)")
+      ->type_name("Y")
+      ->transform(cli::FiniteNumber);
+  app.add_option("--y-max", y_max, "the y range's high end (with --y-min)")
+      ->type_name("Y")
+      ->transform(cli::FiniteNumber);
+  app.add_option("--reference", reference,
+                 "a dashed horizontal line at Y (a published result, say)")
+      ->type_name("Y=LABEL")
+      ->check(kReference);
+  cli::add_out(app, out, "OUT.svg", "the SVG to write")->required();
+  cli::add_verbose(app, verbose);
+  if (!cli::parse(app, argc, argv)) return 0;
 
   std::vector<Run> runs;
-  const std::string y_column = args.get_or("column", "success_rate");
-  for (const std::string& spec : args.positional())
+  for (const std::string& spec : specs)
     runs.push_back(read_run(spec, x_axis == "updates", y_column));
   // One shared x axis: 400 even steps up to the longest run; each run is interpolated linearly
   // on it (NaN past its own end), which keeps the SVG small for runs of many thousand updates.
@@ -119,17 +147,17 @@ int curve_main(int argc, char** argv) {
   std::vector<double> xs;
   for (int i = 0; i <= kSamples; ++i) xs.push_back(x_max * i / kSamples);
   render::LinePlot plot;
-  plot.title = args.get_or("title", "learning curve");
+  plot.title = title.value_or("learning curve");
   plot.x_label = x_axis == "updates" ? "PPO updates" : "env steps (primitive)";
-  plot.y_label = args.get_or("y-label", y_column == "success_rate" ? "training success rate" : y_column);
+  plot.y_label = y_label.value_or(y_column == "success_rate" ? "training success rate" : y_column);
   plot.x = xs;
   if (y_column == "success_rate") {
     plot.y_min = 0.0;
     plot.y_max = 1.0;
   }
-  if (args.has("y-min") || args.has("y-max")) {
-    plot.y_min = args.get_double("y-min", 0.0);
-    plot.y_max = args.get_double("y-max", 1.0);
+  if (y_min || y_max) {
+    plot.y_min = y_min.value_or(0.0);
+    plot.y_max = y_max.value_or(1.0);
     if (!(plot.y_min < plot.y_max)) throw Error("options --y-min/--y-max: need y-min < y-max");
   }
   plot.markers = runs.front().markers;
@@ -148,7 +176,7 @@ int curve_main(int argc, char** argv) {
     }
     plot.series.push_back(std::move(s));
   }
-  if (const auto reference = args.get("reference")) {
+  if (reference) {
     const auto eq = reference->find('=');
     render::LineSeries line;
     line.name = eq == std::string::npos ? "reference" : reference->substr(eq + 1);

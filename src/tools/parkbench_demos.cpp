@@ -26,54 +26,69 @@ using namespace parkbench;
 
 namespace {
 
+constexpr const char* kUsage =
+    "usage: parkbench_demos [--scenarios DIR] [--config TRAIN.json] [--extra N]\n"
+    "                       [--threads N] [--seed S] -o DEMOS.json\n"
+    "       parkbench_demos --policy FILE [--recovery N] [--merge OLD.json] ... -o DEMOS.json\n\n"
+    "Searches the env's own primitive actions (A*, the expert) from every logged start\n"
+    "and from N perturbed states per scenario (default 16), and writes the action\n"
+    "sequences. --config: the training config whose env (vehicle, actions, tolerances)\n"
+    "the demonstrations must follow.\n";
+
 int demos_main(int argc, char** argv) {
-  cli::Args args(argc, argv,
-                 {"scenarios", "config", "extra", "threads", "seed", "out", "policy", "recovery",
-                  "merge"},
-                 {"verbose"});
-  if (args.help()) {
-    std::cout << "usage: parkbench_demos [--scenarios DIR] [--config TRAIN.json] [--extra N]\n"
-                 "                       [--threads N] [--seed S] -o DEMOS.json\n\n"
-                 "Searches the env's own primitive actions (A*, the expert) from every logged start\n"
-                 "and from N perturbed states per scenario (default 16), and writes the action\n"
-                 "sequences. --config: the training config whose env (vehicle, actions, tolerances)\n"
-                 "the demonstrations must follow.\n\n"
-                 "  --policy FILE   instead: plan every logged start with this policy and search from\n"
-                 "                  N states (--recovery, default 3) of each failed rollout, spread\n"
-                 "                  evenly before its end (DAgger-style aggregation)\n"
-                 "  --merge OLD     write OLD's demonstrations first, then the new ones\n";
-    return 0;
-  }
+  CLI::App app;
+  cli::init_app(app, kUsage);
+  std::optional<std::string> scenarios_dir, config_file, out, policy, merge;
+  std::optional<int> extra, threads, recovery;
+  std::optional<std::uint64_t> seed;
+  bool verbose = false;
+  cli::add_scenarios(app, scenarios_dir,
+                     "scenario folder; default ../shared/parkbench/rear_in if present,\n"
+                     "else scenarios/");
+  cli::add_config(app, config_file,
+                  "the training config whose env (vehicle, actions, tolerances) the\n"
+                  "demonstrations must follow",
+                  "TRAIN.json");
+  app.add_option("--extra", extra, "perturbed states searched per scenario (default 16)")
+      ->type_name("N")
+      ->transform(cli::Integer);
+  cli::add_threads(app, threads, "searches in parallel (default 2)");
+  cli::add_seed(app, seed, "seed of the perturbed states (default 1)");
+  cli::add_out(app, out, "DEMOS.json", "the demonstrations to write")->required();
+  cli::add_input_file(app, "--policy", policy,
+                      "instead: plan every logged start with this policy and search from\n"
+                      "N states (--recovery, default 3) of each failed rollout, spread\n"
+                      "evenly before its end (DAgger-style aggregation)");
+  app.add_option("--recovery", recovery, "with --policy: states searched per failed rollout (default 3)")
+      ->type_name("N")
+      ->transform(cli::Integer)
+      ->check(cli::Positive);
+  cli::add_input_file(app, "--merge", merge, "write OLD's demonstrations first, then the new ones",
+                      "OLD");
+  cli::add_verbose(app, verbose);
+  if (!cli::parse(app, argc, argv)) return 0;
   // Under mpirun the ranks split the scenarios; rank 0 writes the one file (docs/cluster.md).
   const mpi::Communicator& comm = mpi::job();
-  {
-    std::string command_line;
-    for (int i = 1; i < argc; ++i) command_line += std::string(argv[i]) + '\n';
-    mpi::require_same_run(comm, command_line);
-  }
-  cli::setup_logging(args.has("verbose"));
-  if (comm.size() > 1 && args.has("policy"))
+  mpi::require_same_run(comm, cli::command_line_text(argc, argv));
+  cli::setup_logging(verbose);
+  if (comm.size() > 1 && policy)
     throw mpi::CollectiveError("--policy runs in one process; start it without mpirun");
-  const auto out = args.get("out");
-  if (!out) throw Error("-o/--out DEMOS.json is required");
-  const std::string dir = args.has("scenarios") ? *args.get("scenarios")
-                                                : default_scenario_dir().string();
+  const std::string dir = scenarios_dir.value_or(default_scenario_dir().string());
   rl::TrainConfig train;
-  if (const auto file = args.get("config")) train = io::load_config<rl::TrainConfig>(*file);
+  if (config_file) train = io::load_config<rl::TrainConfig>(*config_file);
   DemonstrationConfig config;
-  config.extra_per_scenario = static_cast<int>(args.get_int("extra", config.extra_per_scenario));
-  config.threads = static_cast<int>(args.get_int("threads", config.threads));
-  config.seed = static_cast<std::uint64_t>(args.get_int("seed", 1));
+  config.extra_per_scenario = extra.value_or(config.extra_per_scenario);
+  config.threads = threads.value_or(config.threads);
+  config.seed = seed.value_or(1);
   config.validate();
 
   const std::vector<Scenario> scenarios = load_scenario_dir(dir);
   if (scenarios.empty()) throw Error(dir + ": no scenario files");
   const WorldSet worlds = make_worlds(scenarios, train.env);
   std::vector<rl::Demonstration> merged;
-  if (const auto old = args.get("merge")) merged = rl::load_demonstrations(*old);
-  if (const auto policy = args.get("policy")) {
-    const int per_failure = static_cast<int>(args.get_int("recovery", 3));
-    if (per_failure < 1) throw Error("--recovery must be >= 1");
+  if (merge) merged = rl::load_demonstrations(*merge);
+  if (policy) {
+    const int per_failure = recovery.value_or(3);  // >= 1
     RlPlanner planner(RlPlannerConfig {*policy, 1000});
     std::vector<int> world_index;
     std::vector<VehicleState> starts;

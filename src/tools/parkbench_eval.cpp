@@ -41,56 +41,145 @@ using nlohmann::json;
 namespace {
 
 constexpr const char* kUsage = R"(usage: parkbench_eval --planner NAME [options]
+       parkbench_eval --planner NAME --suite NAME|FILE [options]
 
 Plans every scenario of a folder from its logged start pose and reports success rate, planning
 time, travel distance and pivots (means over successful cases), as the paper's Table 1.
-
-options:
-  --planner NAME       planner to run (see --list-planners); default hybrid_astar
-  --config FILE        planner config, JSON (keys as in the config struct)
-  --policy FILE        RL planner: the checkpoint or exported policy (config key "policy");
-                       default the shipped models/ppo_cl_chunk_demo/policy.pbck, looked up in
-                       the working directory, then in the installed share/parkbench/
-  --preset NAME        named planner config: default, paper or paper_new (Hybrid A*); greedy,
-                       shielded, shielded_shot or retry (rl: the safety shield, the goal
-                       shot, sampled retries; docs/results.md, "Test-time aids")
-  --set K=V[,K=V..]    override config keys, values in JSON (nested keys with '/':
-                       --set xy_resolution_m=1.0,vehicle/max_steer_deg=30)
-  --vehicle NAME       the car, parkbench (default) or tpcap: the planner's and the judge's
-                       (not for rl, whose policy fixes its car)
-  --scenarios DIR      scenario folder; default ../shared/parkbench/rear_in if present,
-                       else scenarios/
-  --only A[,B..]       only the scenarios with these names (file stems)
-  --threads N          cases planned in parallel (default 1); each case's time is its own
-  --time-budget S      planning time budget per case [s] (default 10)
-  --csv FILE           per-case CSV
-  --json FILE          summary and per-case results, JSON
-  --svg-dir DIR        one SVG per case with the planned path
-  --label TEXT         method name in the table (default: planner[/preset])
-  --cl TEXT            the table's CL column (default: from the policy's training config for
-                       rl, "✗" otherwise)
-  --chunking TEXT      the table's Chunking column (default: from the policy for rl, "✗")
-
-curriculum starts instead of the logged ones (how well a policy generalises):
-  --spawn-stage K      start from poses spawned as curriculum stage K (1-7: rolled out of the
-                       target, docs/training_envs.md), on scenarios drawn uniformly
-  --spawns N           how many such cases (default 200)
-
-robustness (the planner sees a perturbed scene; success is judged in the true one):
-  --perturb-start M,D  shift each start by up to +-M m in x and y and +-D deg in heading
-                       (redrawn until collision-free)
-  --point-noise S      Gaussian noise of sigma S m on every obstacle point the planner sees
-  --keep-points F      the planner sees each obstacle point with probability F
-  --seed S             seed of the spawns, the first perturbation and randomised planners
-                       (OMPL's; default 1)
-  --repeat N           evaluate N seeds (S, S+1, ...) and pool their cases (default 1)
-  --suite NAME|FILE    evaluate on every set of a suite (docs/suite.md) and print a row per
-                       set; NAME is looked up as configs/suites/NAME.json (working directory,
-                       source tree, install share dir), e.g. --suite generalisation. Takes
-                       --threads, --time-budget, --json, --label and the robustness options
-  --list-planners      print the known planners and exit
-  --verbose            debug logging
 )";
+
+//! The command line, parsed.
+struct Flags {
+  std::string planner {"hybrid_astar"};
+  std::optional<std::string> config, policy, preset, set, vehicle, scenarios, only, csv, json,
+      svg_dir, label, cl, chunking, perturb_start, suite;
+  std::optional<int> threads;
+  std::optional<double> time_budget, point_noise, keep_points;
+  std::optional<long> spawn_stage, spawns, repeat;
+  std::optional<std::uint64_t> seed;
+  bool list_planners {false}, verbose {false};
+};
+
+//! "M,DEG": two finite numbers.
+const CLI::Validator kMetresDegrees(
+    [](std::string& text) -> std::string {
+      const auto comma = text.find(',');
+      try {
+        if (comma == std::string::npos || text.find(',', comma + 1) != std::string::npos)
+          throw parkbench::Error("");
+        (void)parkbench::cli::parse_double("M", text.substr(0, comma));
+        (void)parkbench::cli::parse_double("DEG", text.substr(comma + 1));
+      } catch (const parkbench::Error&) {
+        return "expected M,DEG (two finite numbers), got '" + text + "'";
+      }
+      return "";
+    },
+    "");
+
+void declare(CLI::App& app, Flags& f) {
+  namespace cli = parkbench::cli;
+  std::vector<std::string> planners;
+  for (const auto& e : parkbench::planner_entries()) planners.push_back(e.name);
+  app.add_option("--planner", f.planner,
+                 "planner to run (see --list-planners); default hybrid_astar")
+      ->type_name("NAME")
+      ->check(CLI::IsMember(planners).description(""));
+  cli::add_config(app, f.config, "planner config, JSON (keys as in the config struct)");
+  cli::add_input_file(app, "--policy", f.policy,
+                      "RL planner: the checkpoint or exported policy (config key \"policy\");\n"
+                      "default the shipped models/ppo_cl_chunk_demo/policy.pbck, looked up in\n"
+                      "the working directory, then in the installed share/parkbench/");
+  app.add_option("--preset", f.preset,
+                 "named planner config: default, paper or paper_new (Hybrid A*); greedy,\n"
+                 "shielded, shielded_shot or retry (rl: the safety shield, the goal\n"
+                 "shot, sampled retries; docs/results.md, \"Test-time aids\")")
+      ->type_name("NAME");
+  app.add_option("--set", f.set,
+                 "override config keys, values in JSON (nested keys with '/':\n"
+                 "--set xy_resolution_m=1.0,vehicle/max_steer_deg=30)")
+      ->type_name("K=V[,K=V..]");
+  app.add_option("--vehicle", f.vehicle,
+                 "the car, parkbench (default) or tpcap: the planner's and the judge's\n"
+                 "(not for rl, whose policy fixes its car)")
+      ->type_name("NAME");
+  cli::add_scenarios(app, f.scenarios,
+                     "scenario folder; default ../shared/parkbench/rear_in if present,\n"
+                     "else scenarios/");
+  app.add_option("--only", f.only, "only the scenarios with these names (file stems)")
+      ->type_name("A[,B..]");
+  cli::add_threads(app, f.threads,
+                   "cases planned in parallel (default 1); each case's time is its own");
+  app.add_option("--time-budget", f.time_budget,
+                 "planning time budget per case [s] (default 10)")
+      ->type_name("S")
+      ->transform(cli::FiniteNumber)
+      ->check(cli::Positive);
+  app.add_option("--csv", f.csv, "per-case CSV")->type_name("FILE");
+  app.add_option("--json", f.json, "summary and per-case results, JSON")->type_name("FILE");
+  app.add_option("--svg-dir", f.svg_dir, "one SVG per case with the planned path")
+      ->type_name("DIR");
+  app.add_option("--label", f.label, "method name in the table (default: planner[/preset])")
+      ->type_name("TEXT");
+  app.add_option("--cl", f.cl,
+                 "the table's CL column (default: from the policy's training config for\n"
+                 "rl, \"✗\" otherwise)")
+      ->type_name("TEXT");
+  app.add_option("--chunking", f.chunking,
+                 "the table's Chunking column (default: from the policy for rl, \"✗\")")
+      ->type_name("TEXT");
+
+  const std::string starts = "curriculum starts instead of the logged ones (how well a policy generalises)";
+  const long stages = static_cast<long>(parkbench::CurriculumConfig {}.stages.size());
+  app.add_option("--spawn-stage", f.spawn_stage,
+                 "start from poses spawned as curriculum stage K (1-" + std::to_string(stages - 1) +
+                     ": rolled out of the\ntarget, docs/training_envs.md), on scenarios drawn "
+                     "uniformly\n(the last stage is the logged starts)")
+      ->type_name("K")
+      ->transform(cli::Integer)
+      ->check(cli::in_range(1, stages - 1))
+      ->group(starts);
+  app.add_option("--spawns", f.spawns, "how many such cases (default 200)")
+      ->type_name("N")
+      ->transform(cli::Integer)
+      ->check(cli::in_range(1, 100000))
+      ->group(starts);
+
+  const std::string robustness =
+      "robustness (the planner sees a perturbed scene; success is judged in the true one)";
+  app.add_option("--perturb-start", f.perturb_start,
+                 "shift each start by up to +-M m in x and y and +-D deg in heading\n"
+                 "(redrawn until collision-free)")
+      ->type_name("M,D")
+      ->check(kMetresDegrees)
+      ->group(robustness);
+  app.add_option("--point-noise", f.point_noise,
+                 "Gaussian noise of sigma S m on every obstacle point the planner sees")
+      ->type_name("S")
+      ->transform(cli::FiniteNumber)
+      ->group(robustness);
+  app.add_option("--keep-points", f.keep_points,
+                 "the planner sees each obstacle point with probability F")
+      ->type_name("F")
+      ->transform(cli::FiniteNumber)
+      ->group(robustness);
+  cli::add_seed(app, f.seed,
+                "seed of the spawns, the first perturbation and randomised planners\n"
+                "(OMPL's; default 1)")
+      ->group(robustness);
+  app.add_option("--repeat", f.repeat,
+                 "evaluate N seeds (S, S+1, ...) and pool their cases (default 1)")
+      ->type_name("N")
+      ->transform(cli::Integer)
+      ->check(cli::in_range(1, 1000))
+      ->group(robustness);
+  app.add_option("--suite", f.suite,
+                 "evaluate on every set of a suite (docs/suite.md) and print a row per\n"
+                 "set; NAME is looked up as configs/suites/NAME.json (working directory,\n"
+                 "source tree, install share dir), e.g. --suite generalisation. Takes\n"
+                 "--threads, --time-budget, --json, --label and the robustness options")
+      ->type_name("NAME|FILE");
+  app.add_flag("--list-planners", f.list_planners, "print the known planners and exit");
+  cli::add_verbose(app, f.verbose);
+}
 
 std::vector<std::string> split(const std::string& text, char sep) {
   std::vector<std::string> parts;
@@ -162,13 +251,13 @@ std::vector<fs::path> suite_search_dirs() {
 }
 
 //! parkbench_eval --suite: one planner on every set of the suite, a table row per set.
-int run_suite(const parkbench::cli::Args& args, const std::string& suite_arg,
+int run_suite(const CLI::App& app, const Flags& flags, const std::string& suite_arg,
               const std::string& planner_name, const json& config,
               const parkbench::eval::EvalOptions& options,
               const parkbench::mpi::Communicator& comm) {
   for (const char* option : {"scenarios", "only", "spawn-stage", "spawns", "repeat", "csv",
                              "svg-dir", "cl", "chunking"})
-    if (args.has(option))
+    if (app.count(std::string("--") + option) > 0)
       throw parkbench::Error(std::string("--suite: --") + option +
                              " does not apply to a suite (its sets come from the suite file)");
   const fs::path file = parkbench::eval::find_suite(suite_arg, suite_search_dirs());
@@ -200,10 +289,10 @@ int run_suite(const parkbench::cli::Args& args, const std::string& suite_arg,
   std::size_t all_successes = 0;
   for (const auto& s : report.sets) all_successes += s.skipped ? 0 : s.report.summary.successes;
   progress.finish("success " + std::to_string(all_successes) + "/" + std::to_string(total));
-  std::string label = args.get_or("label", planner_name);
-  if (!args.has("label") && args.has("preset")) label += " (" + *args.get("preset") + ")";
+  std::string label = flags.label.value_or(planner_name);
+  if (!flags.label && flags.preset) label += " (" + *flags.preset + ")";
   report.label = label;
-  if (const auto out = args.get("json")) parkbench::eval::save_suite_report_json(report, *out);
+  if (flags.json) parkbench::eval::save_suite_report_json(report, *flags.json);
 
   std::cout << label << " on suite " << suite.name << ":\n\n"
             << parkbench::eval::format_suite_table(report);
@@ -226,42 +315,32 @@ int run_suite(const parkbench::cli::Args& args, const std::string& suite_arg,
 }
 
 int run(int argc, char** argv) {
-  const parkbench::cli::Args args(
-      argc, argv,
-      {"planner", "config", "preset", "set", "scenarios", "only", "threads", "time-budget", "csv",
-       "json", "svg-dir", "label", "policy", "perturb-start", "point-noise", "keep-points", "seed",
-       "repeat", "cl", "chunking", "spawn-stage", "spawns", "suite", "vehicle"},
-      {"list-planners", "verbose"});
-  if (args.help()) {
-    std::cout << kUsage;
-    return 0;
-  }
-  if (!args.positional().empty())
-    throw parkbench::Error("unexpected argument '" + args.positional().front() + "' (see --help)");
+  CLI::App app;
+  parkbench::cli::init_app(app, kUsage);
+  Flags flags;
+  declare(app, flags);
+  if (!parkbench::cli::parse(app, argc, argv)) return 0;
   const parkbench::mpi::Communicator& comm = parkbench::mpi::job();
-  {
-    std::string command_line;  // every rank must run the same evaluation
-    for (int i = 1; i < argc; ++i) command_line += std::string(argv[i]) + '\n';
-    parkbench::mpi::require_same_run(comm, command_line);
-  }
-  parkbench::cli::setup_logging(args.has("verbose"));
-  if (comm.size() > 1 && args.has("list-planners"))
+  // Every rank must run the same evaluation.
+  parkbench::mpi::require_same_run(comm, parkbench::cli::command_line_text(argc, argv));
+  parkbench::cli::setup_logging(flags.verbose);
+  if (comm.size() > 1 && flags.list_planners)
     throw parkbench::mpi::CollectiveError("--list-planners runs in one process; start it without "
                                           "mpirun");
-  if (args.has("list-planners")) {
+  if (flags.list_planners) {
     for (const auto& e : parkbench::planner_entries())
       std::cout << e.name << "  " << e.description << '\n';
     return 0;
   }
 
-  const std::string planner_name = args.get_or("planner", "hybrid_astar");
+  const std::string planner_name = flags.planner;
   json config = json::object();
-  if (const auto file = args.get("config")) config = parkbench::detail::read_json_file(*file);
+  if (flags.config) config = parkbench::detail::read_json_file(*flags.config);
   if (!config.is_object()) throw parkbench::Error("--config: expected a JSON object");
-  if (const auto preset = args.get("preset")) config["preset"] = *preset;
-  if (const auto set = args.get("set")) apply_overrides(config, *set);
+  if (flags.preset) config["preset"] = *flags.preset;
+  if (flags.set) apply_overrides(config, *flags.set);
   // --planner rl --policy FILE: shorthand for the RL planner's {"policy": FILE}.
-  if (const auto policy = args.get("policy")) config["policy"] = *policy;
+  if (flags.policy) config["policy"] = *flags.policy;
   // Without a policy the RL planner uses the shipped one (cli::find_shipped_policy: the
   // checkout, the installed data directory).
   if (planner_name == "rl" && !config.contains("policy")) {
@@ -275,7 +354,7 @@ int run(int argc, char** argv) {
   // --vehicle NAME: the planner's car ({"vehicle": {"preset": NAME}}, inside "env" for the
   // primitive expert) and the judge's; a planner that trained with a car keeps it.
   std::optional<parkbench::VehicleParams> vehicle;
-  if (const auto name = args.get("vehicle")) {
+  if (const auto& name = flags.vehicle) {
     try {
       vehicle = parkbench::VehicleParams::preset(*name);
     } catch (const parkbench::Error& e) {
@@ -291,7 +370,7 @@ int run(int argc, char** argv) {
     target["vehicle"]["preset"] = *name;
   }
   // Build one planner up front, so that a bad config fails before any scenario is loaded.
-  const std::string config_source = args.get_or("config", "the command line");
+  const std::string config_source = flags.config.value_or("the command line");
   try {
     (void)parkbench::make_planner(planner_name, config);
   } catch (const parkbench::Error& e) {
@@ -300,34 +379,31 @@ int run(int argc, char** argv) {
   }
 
   parkbench::eval::EvalOptions options;
-  options.threads = static_cast<int>(args.get_int("threads", 1));
-  options.plan.time_budget_s = args.get_double("time-budget", options.plan.time_budget_s);
+  options.threads = flags.threads.value_or(1);
+  options.plan.time_budget_s = flags.time_budget.value_or(options.plan.time_budget_s);
   if (vehicle) options.criteria.vehicle = *vehicle;
   parkbench::eval::Perturbation& perturbation = options.perturbation;
-  if (const auto start = args.get("perturb-start")) {
+  if (const auto& start = flags.perturb_start) {  // two finite numbers (kMetresDegrees)
     const std::vector<std::string> parts = split(*start, ',');
-    if (parts.size() != 2) throw parkbench::Error("--perturb-start: expected M,DEG, got '" + *start + "'");
     perturbation.start_position_m = parkbench::cli::parse_double("option --perturb-start", parts[0]);
     perturbation.start_heading_deg = parkbench::cli::parse_double("option --perturb-start", parts[1]);
   }
-  perturbation.point_noise_sigma_m = args.get_double("point-noise", 0.0);
-  perturbation.keep_fraction = args.get_double("keep-points", 1.0);
-  const auto first_seed = static_cast<std::uint64_t>(args.get_int("seed", 1));
-  const auto repeats = args.get_int("repeat", 1);
-  if (repeats < 1 || repeats > 1000) throw parkbench::Error("--repeat: must be in [1, 1000]");
+  perturbation.point_noise_sigma_m = flags.point_noise.value_or(0.0);
+  perturbation.keep_fraction = flags.keep_points.value_or(1.0);
+  const std::uint64_t first_seed = flags.seed.value_or(1);
+  const long repeats = flags.repeat.value_or(1);  // in [1, 1000]
   if (repeats > 1 && !perturbation.active())
     throw parkbench::Error("--repeat: without a perturbation every repeat is the same run");
   options.validate();
   // The seed of randomised planners (OMPL's); the folder mode below sets it per repeat.
   options.plan.seed = first_seed;
 
-  if (const auto suite = args.get("suite"))
-    return run_suite(args, *suite, planner_name, config, options, comm);
+  if (flags.suite) return run_suite(app, flags, *flags.suite, planner_name, config, options, comm);
 
   const fs::path dir =
-      args.has("scenarios") ? fs::path(*args.get("scenarios")) : parkbench::default_scenario_dir();
+      flags.scenarios ? fs::path(*flags.scenarios) : parkbench::default_scenario_dir();
   std::vector<parkbench::Scenario> scenarios = parkbench::load_scenario_dir(dir);
-  if (const auto only = args.get("only")) {
+  if (const auto& only = flags.only) {
     const std::vector<std::string> names = split(*only, ',');
     const std::set<std::string> wanted(names.begin(), names.end());
     std::vector<parkbench::Scenario> kept;
@@ -343,22 +419,17 @@ int run(int argc, char** argv) {
     }
     scenarios = std::move(kept);
   }
-  if (const auto stage_text = args.get("spawn-stage")) {
-    const long stage = args.get_int("spawn-stage", 1);
-    const long count = args.get_int("spawns", 200);
+  if (flags.spawn_stage) {
+    const long stage = *flags.spawn_stage;       // in [1, stages - 1]
+    const long count = flags.spawns.value_or(200);  // in [1, 100000]
     const parkbench::CurriculumConfig curriculum_config;
-    if (stage < 1 || stage >= static_cast<long>(curriculum_config.stages.size()))
-      throw parkbench::Error("--spawn-stage: must be in [1, " +
-                             std::to_string(curriculum_config.stages.size() - 1) +
-                             "] (the last stage is the logged starts)");
-    if (count < 1 || count > 100000) throw parkbench::Error("--spawns: must be in [1, 100000]");
     if (scenarios.empty()) throw parkbench::Error("--spawn-stage: no scenarios");
     parkbench::CurriculumConfig no_replay = curriculum_config;
     no_replay.replay_fraction = 0.0;
     const parkbench::StartSampler sampler =
         parkbench::make_start_sampler(no_replay, static_cast<int>(stage));
     const parkbench::WorldSet worlds = parkbench::make_worlds(scenarios, parkbench::EnvConfig {});
-    parkbench::Rng rng(static_cast<std::uint64_t>(args.get_int("seed", 1)));
+    parkbench::Rng rng(first_seed);
     std::vector<parkbench::Scenario> spawned;
     for (long k = 0; k < count; ++k) {
       const auto i = static_cast<std::size_t>(rng.below(scenarios.size()));
@@ -409,19 +480,19 @@ int run(int argc, char** argv) {
   progress.finish("success " + std::to_string(report.summary.successes) + "/" +
                   std::to_string(total));
 
-  std::string label = args.get_or("label", planner_name);
-  if (!args.has("label") && args.has("preset")) label += " (" + *args.get("preset") + ")";
+  std::string label = flags.label.value_or(planner_name);
+  if (!flags.label && flags.preset) label += " (" + *flags.preset + ")";
   report.label = label;
-  report.cl = args.get_or("cl", "✗");
-  report.chunking = args.get_or("chunking", "✗");
+  report.cl = flags.cl.value_or("✗");
+  report.chunking = flags.chunking.value_or("✗");
   if (const auto policy = config.find("policy"); policy != config.end() && policy->is_string()) {
     const Columns c = policy_columns(policy->get<std::string>());
-    if (!args.has("cl")) report.cl = c.cl;
-    if (!args.has("chunking")) report.chunking = c.chunking;
+    if (!flags.cl) report.cl = c.cl;
+    if (!flags.chunking) report.chunking = c.chunking;
   }
-  if (const auto file = args.get("json")) parkbench::eval::save_report_json(report, *file);
-  if (const auto file = args.get("csv")) parkbench::eval::save_report_csv(report, *file);
-  if (const auto svg_dir = args.get("svg-dir")) {
+  if (flags.json) parkbench::eval::save_report_json(report, *flags.json);
+  if (flags.csv) parkbench::eval::save_report_csv(report, *flags.csv);
+  if (const auto& svg_dir = flags.svg_dir) {
     fs::create_directories(*svg_dir);
     for (std::size_t k = 0; k < report.cases.size(); ++k) {
       const auto& c = report.cases[k];

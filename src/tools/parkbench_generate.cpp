@@ -42,12 +42,44 @@ constexpr const char* kUsage =
     "                          [--table OUT.md]\n"
     "seeds: training [0, 1000000), validation [1000000, 2000000), test [2000000, 3000000)\n";
 
-std::uint64_t parse_seed(const std::string& text) {
-  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos || text.size() > 19)
-    throw Error("option --seed = '" + text + "': not a non-negative integer");
-  const std::uint64_t seed = std::stoull(text);
-  validate_seed(seed);
-  return seed;
+//! The command line, parsed.
+struct Flags {
+  std::optional<std::string> family, level, out, config, measure, measure_against, plot, table;
+  std::optional<int> n, threads;
+  std::optional<std::uint64_t> seed;
+  bool no_check {false}, print_config {false}, verbose {false};
+};
+
+void declare(CLI::App& app, Flags& f) {
+  std::vector<std::string> families;
+  for (const Family family : {Family::RearIn, Family::HeadIn, Family::Parallel, Family::Angled})
+    families.push_back(to_string(family));
+  app.add_option("--family", f.family, "the scene family")
+      ->type_name("rear_in|head_in|parallel|angled")
+      ->check(CLI::IsMember(families).description(""));
+  app.add_option("--level", f.level, "the family's difficulty level (default: its default level)")
+      ->type_name("L");
+  app.add_option("--n", f.n, "how many scenes, in [1, 1000000]")
+      ->type_name("N")
+      ->transform(cli::Integer)
+      ->check(cli::in_range(1, 1'000'000));
+  cli::add_seed(app, f.seed,
+                "the set's seed: training [0, 1000000), validation [1000000, 2000000),\n"
+                "test [2000000, 3000000)");
+  cli::add_out(app, f.out, "DIR", "the folder the scenes are written to");
+  cli::add_threads(app, f.threads, "threads generating and checking scenes (default 1)");
+  cli::add_config(app, f.config, "the generator config (default: the built-in one)");
+  app.add_flag("--no-check", f.no_check, "skip the solvability check of each scene");
+  app.add_flag("--print-config", f.print_config, "print the generator config as JSON and exit");
+  app.add_option("--measure", f.measure, "measure the scenes of DIR and print a table")
+      ->type_name("DIR");
+  app.add_option("--measure-against", f.measure_against, "with --measure: a second set beside it")
+      ->type_name("DIR2");
+  app.add_option("--plot", f.plot, "with --measure: the quantile plots as SVG")
+      ->type_name("OUT.svg");
+  app.add_option("--table", f.table, "with --measure: the table as Markdown")
+      ->type_name("OUT.md");
+  cli::add_verbose(app, f.verbose);
 }
 
 // ---- --measure --------------------------------------------------------------------------------
@@ -146,60 +178,49 @@ std::string measure_plot(const std::vector<Measured>& sets) {
   return out.str();
 }
 
-int measure_main(const cli::Args& args) {
-  std::vector<Measured> sets{measure_dir(*args.get("measure"))};
-  if (const auto other = args.get("measure-against")) sets.push_back(measure_dir(*other));
+int measure_main(const Flags& flags) {
+  std::vector<Measured> sets{measure_dir(*flags.measure)};
+  if (flags.measure_against) sets.push_back(measure_dir(*flags.measure_against));
   const std::string table = measure_table(sets);
   std::cout << table;
-  if (const auto file = args.get("table")) io::write_file_atomically(*file, table);
-  if (const auto file = args.get("plot")) io::write_file_atomically(*file, measure_plot(sets));
+  if (flags.table) io::write_file_atomically(*flags.table, table);
+  if (flags.plot) io::write_file_atomically(*flags.plot, measure_plot(sets));
   return 0;
 }
 
 // ---- generation ---------------------------------------------------------------------------------
 
 int body(int argc, char** argv) {
-  const cli::Args args(argc, argv,
-                       {"family", "level", "n", "seed", "out", "threads", "config", "measure",
-                        "measure-against", "plot", "table"},
-                       {"no-check", "print-config", "verbose"});
-  if (args.help()) {
-    std::cout << kUsage;
-    return 0;
-  }
+  CLI::App app;
+  cli::init_app(app, kUsage);
+  Flags flags;
+  declare(app, flags);
+  if (!cli::parse(app, argc, argv)) return 0;
   // Under mpirun the ranks share the solvability checks; rank 0 writes (docs/cluster.md).
   const mpi::Communicator& comm = mpi::job();
-  {
-    std::string command_line;
-    for (int i = 1; i < argc; ++i) command_line += std::string(argv[i]) + '\n';
-    mpi::require_same_run(comm, command_line);
-  }
-  cli::setup_logging(args.has("verbose"));
-  if (args.has("measure")) return comm.is_root() ? measure_main(args) : 0;
+  mpi::require_same_run(comm, cli::command_line_text(argc, argv));
+  cli::setup_logging(flags.verbose);
+  if (flags.measure) return comm.is_root() ? measure_main(flags) : 0;
   const GeneratorConfig config =
-      args.has("config") ? load_generator_config(*args.get("config")) : default_generator_config();
-  if (args.has("print-config")) {
+      flags.config ? load_generator_config(*flags.config) : default_generator_config();
+  if (flags.print_config) {
     if (!comm.is_root()) return 0;
     std::cout << generator_config_to_string(config);
     return 0;
   }
+  // Required unless --measure or --print-config, so checked here rather than by the parser.
   for (const char* required : {"family", "n", "seed", "out"})
-    if (!args.has(required))
-      throw Error(std::string("option --") + required + " is required\n" + kUsage);
+    if (app.count(std::string("--") + required) == 0)
+      throw Error(std::string("option --") + required + " is required (see --help)");
   SetRequest request;
-  request.family = family_from_string(*args.get("family"));
-  request.level = args.get_or("level", "");
-  request.seed = parse_seed(*args.get("seed"));
-  const long n = args.get_int("n", 0);
-  if (n < 1 || n > 1'000'000)
-    throw Error("option --n = " + std::to_string(n) + ": must be in [1, 1000000]");
-  request.n = static_cast<int>(n);
-  const long threads = args.get_int("threads", 1);
-  if (threads < 1 || threads > 256)
-    throw Error("option --threads = " + std::to_string(threads) + ": must be in [1, 256]");
-  request.threads = static_cast<int>(threads);
-  request.check_solvable = !args.has("no-check");
-  const std::filesystem::path out = *args.get("out");
+  request.family = family_from_string(*flags.family);
+  request.level = flags.level.value_or("");
+  request.seed = *flags.seed;
+  validate_seed(request.seed);
+  request.n = *flags.n;              // in [1, 1000000]
+  request.threads = flags.threads.value_or(1);  // in [1, 256]
+  request.check_solvable = !flags.no_check;
+  const std::filesystem::path out = *flags.out;
   (void)config.level(request.family, request.level);  // an unknown level fails before any work
 
   const SetResult result = generate_set(config, request, &comm);

@@ -64,28 +64,45 @@ std::vector<render::WeightedPoint> load_weights(const std::string& file, const S
 }
 
 int render_main(int argc, char** argv) {
-  const cli::Args args(argc, argv, {"path", "weights", "footprints-every", "title", "top-k", "out"},
-                       {"verbose"});
-  if (args.help()) {
-    std::cout << kUsage;
-    return 0;
-  }
-  cli::setup_logging(args.has("verbose"));
-  if (args.positional().size() != 1) throw Error("expected exactly one SCENARIO.json\n" + std::string(kUsage));
-  const auto out = args.get("out");
-  if (!out) throw Error("missing -o OUT.svg\n" + std::string(kUsage));
+  CLI::App app;
+  cli::init_app(app, kUsage);
+  std::string scenario_file;
+  std::optional<std::string> out, path_file, weights_file, title;
+  std::optional<double> footprints_every;
+  std::optional<int> top_k;
+  bool verbose = false;
+  // No ExistingFile check: the loader's message says what was expected ("no such scenario file").
+  app.add_option("SCENARIO.json", scenario_file, "the scenario to draw")->required()->type_name("");
+  cli::add_input_file(app, "--path", path_file,
+                      "a path to draw: {\"path\": [{\"x\":..,\"y\":..,\"heading\":..,\"steer\":..,"
+                      "\n\"direction\":..}, ...]}",
+                      "PATH.json");
+  cli::add_input_file(app, "--weights", weights_file,
+                      "an attention map: {\"weights\": [w0, w1, ...]} aligned with the\n"
+                      "scenario's interpolated obstacle points, or {\"points\": [[x, y, w], ...]}",
+                      "W.json");
+  app.add_option("--footprints-every", footprints_every,
+                 "draw the car's footprint every M m along the path (default 0: none)")
+      ->type_name("M")
+      ->transform(cli::FiniteNumber)
+      ->check(cli::at_least(0.0));
+  app.add_option("--title", title, "picture title")->type_name("T");
+  app.add_option("--top-k", top_k, "ring the K heaviest weighted points, in [0, 100000]")
+      ->type_name("K")
+      ->transform(cli::Integer)
+      ->check(cli::in_range(0, 100000));
+  cli::add_out(app, out, "OUT.svg", "the SVG to write")->required();
+  cli::add_verbose(app, verbose);
+  if (!cli::parse(app, argc, argv)) return 0;
+  cli::setup_logging(verbose);
 
-  const Scenario scenario = load_scenario(args.positional()[0]);
+  const Scenario scenario = load_scenario(scenario_file);
   render::SvgOptions options;
-  options.title = args.get_or("title", "");
-  if (const auto path = args.get("path")) options.path = io::load_path(*path);
-  if (const auto weights = args.get("weights")) options.weights = load_weights(*weights, scenario);
-  options.footprints_every_m = args.get_double("footprints-every", 0.0);
-  if (options.footprints_every_m < 0.0) throw Error("option --footprints-every must be >= 0");
-  const long top_k = args.get_int("top-k", options.top_k);
-  if (top_k < 0 || top_k > 100000) throw Error("option --top-k = " + std::to_string(top_k) + ": must be in [0, 100000]");
-  options.top_k = static_cast<int>(top_k);
-
+  options.title = title.value_or("");
+  if (path_file) options.path = io::load_path(*path_file);
+  if (weights_file) options.weights = load_weights(*weights_file, scenario);
+  options.footprints_every_m = footprints_every.value_or(0.0);  // >= 0
+  options.top_k = top_k.value_or(options.top_k);                // in [0, 100000]
   render::save_svg(render::scenario_svg(scenario, options), *out);
   std::cout << "wrote " << *out << " (" << scenario.obstacles.size() << " polylines, "
             << scenario.obstacle_points.size() << " points, " << options.path.size()

@@ -15,7 +15,6 @@ namespace {
 constexpr const char* kUsage = R"(usage: parkbench_table REPORT.json [REPORT.json ...] [--paper]
 
 Prints one Markdown table from parkbench_eval --json files, in the given order.
-  --paper   append the paper's Table 1 rows (marked "paper") for reference
 )";
 
 //! The paper's Table 1 (51 ParkBench scenarios, logged starts, a laptop CPU, Python).
@@ -35,18 +34,22 @@ std::vector<eval::TableRow> paper_rows() {
 }
 
 int table_main(int argc, char** argv) {
-  const cli::Args args(argc, argv, {}, {"paper"});
-  if (args.help()) {
-    std::cout << kUsage;
-    return 0;
-  }
-  if (args.positional().empty()) throw Error("expected at least one REPORT.json\n" + std::string(kUsage));
+  CLI::App app;
+  cli::init_app(app, kUsage);
+  std::vector<std::string> files;
+  bool paper = false;
+  app.add_option("REPORT.json", files, "parkbench_eval --json files, a row each")
+      ->required()
+      ->type_name("")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  app.add_flag("--paper", paper, "append the paper's Table 1 rows (marked \"paper\") for reference");
+  if (!cli::parse(app, argc, argv)) return 0;
   std::vector<eval::TableRow> rows;
-  for (const std::string& file : args.positional()) {
+  for (const std::string& file : files) {
     const eval::EvalReport r = eval::load_report_summary(file);
     rows.push_back({r.label.empty() ? r.planner : r.label, r.summary, r.cl, r.chunking});
   }
-  if (args.has("paper"))
+  if (paper)
     for (eval::TableRow& row : paper_rows()) rows.push_back(std::move(row));
   std::cout << eval::format_table(rows);
   return 0;

@@ -57,6 +57,67 @@ using namespace parkbench;
 
 namespace {
 
+constexpr const char* kUsage =
+    "usage: parkbench_train --config FILE --out RUN_DIR [--resume] [--threads N]\n"
+    "         (a config with a 'scenes' section: the whole pipeline, docs/generalist.md)\n"
+    "       parkbench_train --scenarios DIR --config FILE --out RUN_DIR [--resume]\n"
+    "                       [--threads N] [--seed S] [--total-steps N] [--verbose]\n"
+    "                       [--demos FILE [--bc-epochs N] [--bc-lr X] [--bc-only]]\n"
+    "       parkbench_train --export CKPT --out POLICY.pbck\n"
+    "       parkbench_train --env cartpole|acrobot [--config FILE] --out RUN_DIR\n"
+    "                       [--seed S] [--total-steps N] [--threads N]\n";
+
+//! The command line, parsed.
+struct Flags {
+  std::optional<std::string> scenarios, config, out, demos, export_checkpoint, init, env;
+  std::optional<int> threads, bc_epochs;
+  std::optional<long> total_steps;
+  std::optional<std::uint64_t> seed;
+  std::optional<double> bc_lr;
+  bool resume {false}, verbose {false}, bc_only {false};
+};
+
+void declare(CLI::App& app, Flags& f) {
+  cli::add_scenarios(app, f.scenarios, "the scenarios to train on (not with a 'scenes' config)");
+  cli::add_config(app, f.config,
+                  "the training config (rl::TrainConfig as JSON); with --env the\n"
+                  "classic-control config (default: configs/<env>.json's values)");
+  cli::add_out(app, f.out, "RUN_DIR",
+               "the run folder (config.json, progress.csv, checkpoints/, policy.pbck);\n"
+               "with --export the policy file to write");
+  app.add_flag("--resume", f.resume, "continue the run in RUN_DIR from its latest checkpoint");
+  cli::add_threads(app, f.threads, "threads stepping the envs (default: the config's)");
+  cli::add_seed(app, f.seed, "the run's seed (default: the config's)");
+  app.add_option("--total-steps", f.total_steps, "env steps to train for (default: the config's)")
+      ->type_name("N")
+      ->transform(cli::Integer);
+  cli::add_input_file(app, "--demos", f.demos,
+                      "behaviour-clone the network on parkbench_demos' output before PPO\n"
+                      "(not with --resume); --bc-epochs (default 40), --bc-lr (1e-3);\n"
+                      "--bc-only stops after cloning");
+  app.add_option("--bc-epochs", f.bc_epochs, "behaviour-cloning epochs (default 40)")
+      ->type_name("N")
+      ->transform(cli::Integer);
+  app.add_option("--bc-lr", f.bc_lr, "behaviour-cloning learning rate (default 1e-3)")
+      ->type_name("X")
+      ->transform(cli::FiniteNumber);
+  app.add_flag("--bc-only", f.bc_only, "stop after the behaviour cloning");
+  auto* init = cli::add_input_file(app, "--init", f.init,
+                                   "start a fresh run (or the cloning) from CKPT's network weights",
+                                   "CKPT");
+  cli::add_input_file(app, "--export", f.export_checkpoint,
+                      "with --out POLICY.pbck: writes checkpoint CKPT as an exported policy\n"
+                      "(no optimiser state)",
+                      "CKPT");
+  app.add_option("--env", f.env,
+                 "PPO on a classic-control task with the RL Zoo's hyper-parameters\n"
+                 "(configs/<env>.json); writes progress.csv and summary.json")
+      ->type_name("cartpole|acrobot")
+      ->check(CLI::IsMember(classic::env_names()).description(""));
+  cli::add_verbose(app, f.verbose);
+  init->excludes("--resume");
+}
+
 //! The progress line of one PPO update, and at debug level the time split that
 //! docs/cluster.md's scaling model starts from.
 void log_update(const rl::TrainProgress& p) {
@@ -144,14 +205,16 @@ bool has_checkpoint(const fs::path& run_dir) {
 //! What every rank must agree on before it trains: the effective config and the options that
 //! change the run (not --out, which may name another path to the same folder on each machine,
 //! nor the thread count).
-std::string run_identity(const cli::Args& args, const rl::TrainConfig& config) {
+std::string run_identity(const CLI::App& app, const rl::TrainConfig& config) {
   rl::TrainConfig compared = config;
   compared.num_threads = 1;  // threads per rank may differ by machine: they never change results
   std::string text = nlohmann::json(compared).dump();
-  for (const char* option : {"scenarios", "demos", "init", "bc-epochs", "bc-lr"})
-    text += std::string("\n") + option + " " + args.get_or(option, "-");
+  for (const char* option : {"scenarios", "demos", "init", "bc-epochs", "bc-lr"}) {
+    const CLI::Option* o = app.get_option(std::string("--") + option);
+    text += std::string("\n") + option + " " + (o->count() ? o->as<std::string>() : "-");
+  }
   for (const char* flag : {"resume", "bc-only"})
-    text += std::string("\n") + flag + " " + (args.has(flag) ? "1" : "0");
+    text += std::string("\n") + flag + " " + (app.count(std::string("--") + flag) ? "1" : "0");
   return text;
 }
 
@@ -200,21 +263,21 @@ public:
 //! Under MPI rank 0 runs the single-process phases (scenes, demonstrations, cloning) and writes
 //! RUN_DIR; the other ranks then read the scenes and demonstrations from RUN_DIR (a shared file
 //! system) and get the cloned weights from rank 0.
-int pipeline_main(const cli::Args& args, rl::TrainConfig config, const fs::path& run_dir,
-                  const mpi::Communicator& comm) {
-  if (args.has("scenarios"))
+int pipeline_main(const CLI::App& app, const Flags& flags, rl::TrainConfig config,
+                  const fs::path& run_dir, const mpi::Communicator& comm) {
+  if (flags.scenarios)
     throw Error("the config has a 'scenes' section; --scenarios is not used with it");
   for (const char* option : {"demos", "init", "bc-epochs", "bc-lr"})
-    if (args.has(option))
+    if (app.count(std::string("--") + option))
       throw Error(std::string("--") + option + " is not used with a 'scenes' config (its 'expert' "
                   "section runs the demonstrations and the cloning)");
-  if (args.has("bc-only")) throw Error("--bc-only is not used with a 'scenes' config");
+  if (flags.bc_only) throw Error("--bc-only is not used with a 'scenes' config");
   if (config.expert.enabled && !config.demonstrations.empty())
     throw Error("the config has both 'expert.enabled' and 'demonstrations'; the expert phase "
                 "writes RUN_DIR/demonstrations.json itself");
   if (config.validation.enabled() && config.validation.scenes.empty())
     throw Error("validation.every_updates > 0 needs validation.scenes (generated validation sets)");
-  const bool resume = args.has("resume");
+  const bool resume = flags.resume;
   mpi::on_root(comm, [&] {
     const bool has_run = fs::exists(run_dir / "sources.json") || has_checkpoint(run_dir);
     if (has_run && !resume)
@@ -350,22 +413,18 @@ int pipeline_main(const cli::Args& args, rl::TrainConfig config, const fs::path&
 std::string csv_number(double v) { return std::isfinite(v) ? fmt::format("{}", v) : ""; }
 
 //! --env: PPO on a classic-control task; config.json, progress.csv and summary.json in RUN_DIR.
-int classic_main(const cli::Args& args, const std::string& env) {
+int classic_main(const CLI::App& app, const Flags& flags, const std::string& env) {
   for (const char* parking_only : {"scenarios", "resume", "demos", "bc-only", "init", "export"})
-    if (args.has(parking_only))
+    if (app.count(std::string("--") + parking_only))
       throw Error(std::string("--") + parking_only + " does not apply to --env " + env);
-  const auto out = args.get("out");
+  const auto& out = flags.out;
   if (!out) throw Error("--env " + env + " needs --out RUN_DIR");
-  const auto config_file = args.get("config");
+  const auto& config_file = flags.config;
   classic::ClassicTrainConfig config =
       config_file ? classic::load_classic_config(*config_file, env) : classic::ClassicTrainConfig::zoo(env);
-  if (args.has("seed")) {
-    const long seed = args.get_int("seed", 0);
-    if (seed < 0) throw Error("--seed " + std::to_string(seed) + ": must be >= 0");
-    config.seed = static_cast<std::uint64_t>(seed);
-  }
-  if (args.has("total-steps")) config.total_env_steps = args.get_int("total-steps", 0);
-  if (args.has("threads")) config.num_threads = static_cast<int>(args.get_int("threads", 1));
+  if (flags.seed) config.seed = *flags.seed;  // non-negative (cli::add_seed)
+  if (flags.total_steps) config.total_env_steps = *flags.total_steps;
+  if (flags.threads) config.num_threads = *flags.threads;
   config.validate();
   const fs::path run_dir = *out;
   fs::create_directories(run_dir);
@@ -413,40 +472,20 @@ int classic_main(const cli::Args& args, const std::string& env) {
 }
 
 int train_main(int argc, char** argv) {
-  cli::Args args(argc, argv,
-                 {"scenarios", "config", "out", "threads", "seed", "total-steps", "demos",
-                  "bc-epochs", "bc-lr", "export", "init", "env"},
-                 {"resume", "verbose", "bc-only"});
-  if (args.help()) {
-    std::cout << "usage: parkbench_train --config FILE --out RUN_DIR [--resume] [--threads N]\n"
-                 "         (a config with a 'scenes' section: the whole pipeline, docs/generalist.md)\n"
-                 "       parkbench_train --scenarios DIR --config FILE --out RUN_DIR [--resume]\n"
-                 "                       [--threads N] [--seed S] [--total-steps N] [--verbose]\n"
-                 "                       [--demos FILE [--bc-epochs N] [--bc-lr X] [--bc-only]]\n\n"
-                 "--demos FILE   behaviour-clone the network on parkbench_demos' output before PPO\n"
-                 "               (not with --resume); --bc-epochs (default 40), --bc-lr (1e-3);\n"
-                 "               --bc-only stops after cloning\n"
-                 "--init CKPT    start a fresh run (or the cloning) from CKPT's network weights\n"
-                 "--export CKPT --out POLICY.pbck\n"
-                 "               writes checkpoint CKPT as an exported policy (no optimiser state)\n\n"
-                 "       parkbench_train --env cartpole|acrobot [--config FILE] --out RUN_DIR\n"
-                 "                       [--seed S] [--total-steps N] [--threads N]\n"
-                 "               PPO on a classic-control task with the RL Zoo's hyper-parameters\n"
-                 "               (configs/<env>.json); writes progress.csv and summary.json\n";
-    return 0;
-  }
+  CLI::App app;
+  cli::init_app(app, kUsage);
+  Flags flags;
+  declare(app, flags);
+  if (!cli::parse(app, argc, argv)) return 0;
   const mpi::Communicator& comm = mpi::job();
-  if (comm.size() > 1 && (args.has("env") || args.has("export")))
+  if (comm.size() > 1 && (flags.env || flags.export_checkpoint))
     throw mpi::CollectiveError("--env and --export run in one process; start them without mpirun");
-  if (const auto env = args.get("env")) {
-    cli::setup_logging(args.has("verbose"));
-    const auto& names = classic::env_names();
-    if (std::find(names.begin(), names.end(), *env) == names.end())
-      throw Error("--env '" + *env + "': unknown environment (cartpole or acrobot)");
-    return classic_main(args, *env);
+  if (const auto& env = flags.env) {  // one of classic::env_names()
+    cli::setup_logging(flags.verbose);
+    return classic_main(app, flags, *env);
   }
-  if (const auto checkpoint = args.get("export")) {
-    const auto out = args.get("out");
+  if (const auto& checkpoint = flags.export_checkpoint) {
+    const auto& out = flags.out;
     if (!out) throw Error("--export CKPT needs --out POLICY.pbck");
     rl::Checkpoint c = rl::load_checkpoint(*checkpoint);
     c.optimizer.clear();
@@ -455,20 +494,20 @@ int train_main(int argc, char** argv) {
               << ", " << c.trainer.env_steps << " env steps)\n";
     return 0;
   }
-  cli::setup_logging(args.has("verbose"));
-  const auto scenarios_dir = args.get("scenarios");
-  const auto out = args.get("out");
+  cli::setup_logging(flags.verbose);
+  const auto& scenarios_dir = flags.scenarios;
+  const auto& out = flags.out;
   rl::TrainConfig config;
-  if (const auto file = args.get("config")) config = io::load_config<rl::TrainConfig>(*file);
-  if (args.has("threads")) config.num_threads = static_cast<int>(args.get_int("threads", 2));
-  if (args.has("seed")) config.seed = static_cast<std::uint64_t>(args.get_int("seed", 0));
-  if (args.has("total-steps")) config.total_env_steps = args.get_int("total-steps", 0);
+  if (flags.config) config = io::load_config<rl::TrainConfig>(*flags.config);
+  if (flags.threads) config.num_threads = *flags.threads;
+  if (flags.seed) config.seed = *flags.seed;
+  if (flags.total_steps) config.total_env_steps = *flags.total_steps;
   // Before validation too: a rank with another config must not fail (or pass) alone.
-  mpi::require_same_run(comm, run_identity(args, config));
+  mpi::require_same_run(comm, run_identity(app, config));
   config.validate();
   if (!config.scenes.empty()) {
     if (!out) throw Error("--out RUN_DIR is required");
-    return pipeline_main(args, config, *out, comm);
+    return pipeline_main(app, flags, config, *out, comm);
   }
   if (!scenarios_dir || !out) throw Error("--scenarios DIR and --out RUN_DIR are required");
   const fs::path run_dir = *out;
@@ -489,7 +528,7 @@ int train_main(int argc, char** argv) {
                comm.size() > 1 ? fmt::format(" per rank and {} ranks", comm.size()) : std::string(),
                trainer.network().num_parameters(), (run_dir / "config.json").string());
 
-  if (args.has("resume")) {
+  if (flags.resume) {
     const fs::path latest = restore_latest(comm, trainer, run_dir);
     spdlog::info("resumed from {} (update {}, {} env steps, stage {})", latest.string(),
                  trainer.updates(), trainer.env_steps(), trainer.curriculum().stage());
@@ -499,24 +538,23 @@ int train_main(int argc, char** argv) {
         fs::remove(run_dir / "progress.csv");  // a fresh run starts a fresh log
     });
   }
-  if (const auto init = args.get("init")) {
-    if (args.has("resume")) throw Error("--init and --resume exclude each other");
+  if (const auto& init = flags.init) {  // not with --resume (excluded by the parser)
     const std::string bytes = mpi::from_root(comm, [&] { return io::read_file(*init); });
     rl::load_parameters(trainer.network(), rl::deserialize_checkpoint(bytes, *init).network, *init);
     spdlog::info("network weights from {}", *init);
   }
-  if (const auto demos_file = args.get("demos"); demos_file && !args.has("resume")) {
+  if (const auto& demos_file = flags.demos; demos_file && !flags.resume) {
     rl::BehaviourCloningConfig bc;
-    bc.epochs = static_cast<int>(args.get_int("bc-epochs", bc.epochs));
-    bc.learning_rate = args.get_double("bc-lr", bc.learning_rate);
+    bc.epochs = flags.bc_epochs.value_or(bc.epochs);
+    bc.learning_rate = flags.bc_lr.value_or(bc.learning_rate);
     bc.seed = config.seed;
     mpi::on_root(comm, [&] {
       clone_demonstrations(trainer, config, make_worlds(scenarios, config.env), *demos_file, bc,
                            run_dir, config_json);
     });
     share_root_weights(comm, trainer);
-    if (args.has("bc-only")) return 0;
-  } else if (args.has("bc-only")) {
+    if (flags.bc_only) return 0;
+  } else if (flags.bc_only) {
     throw Error("--bc-only needs --demos FILE (and no --resume)");
   }
 

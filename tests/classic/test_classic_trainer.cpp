@@ -149,7 +149,7 @@ TEST_CASE("parkbench_train --env: outputs and bad input", "[classic][cli]") {
 
   Run bad = run_train("--env pendulum --out " + out.string());
   CHECK(bad.code == 1);
-  CHECK_THAT(bad.output, Catch::Contains("--env 'pendulum'"));
+  CHECK_THAT(bad.output, Catch::Contains("--env: pendulum not in {cartpole,acrobot}"));
   const fs::path other = write_config("other", R"({"acrobot": {}})");
   bad = run_train("--env cartpole --config " + other.string() + " --out " + out.string());
   CHECK(bad.code == 1);

@@ -132,7 +132,7 @@ TEST_CASE("parkbench_eval: bad flags exit 1 with an error naming the flag", "[cl
       {"--no-such-flag 1", "--no-such-flag"},
       {"--threads x", "--threads"},
       {"--threads 0", "threads"},
-      {"--time-budget -1", "time_budget_s"},
+      {"--time-budget -1", "--time-budget: '-1' must be > 0"},
       {"--planner nope", "nope"},
       {"--preset nope", "nope"},
       {"--set xy_resolution_m", "is not KEY=VALUE"},

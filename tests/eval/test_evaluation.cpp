@@ -241,7 +241,7 @@ TEST_CASE("parkbench_eval CLI", "[evaluation][cli]") {
   CHECK_THAT(io::read_file(dir / "out.txt"), Catch::Contains("| hybrid_astar | ✗ | ✗ | 100.0 |"));
   // Bad input: a clear error and exit status 1.
   CHECK(std::system((base + " --planner nope" + quiet).c_str()) != 0);
-  CHECK_THAT(io::read_file(dir / "out.txt"), Catch::Contains("unknown planner 'nope'"));
+  CHECK_THAT(io::read_file(dir / "out.txt"), Catch::Contains("--planner: nope not in {"));
   CHECK(std::system((base + " --preset nope" + quiet).c_str()) != 0);
   CHECK(std::system((base + " --threads x" + quiet).c_str()) != 0);
   CHECK(std::system((exe.string() + " --scenarios /nonexistent/dir" + quiet).c_str()) != 0);

@@ -56,7 +56,7 @@ TEST_CASE("parkbench_render draws scenarios and rejects bad input", "[render][cl
         std::string::npos);
   const Run no_out = run(scenario);
   CHECK(no_out.code == 1);
-  CHECK(no_out.output.find("missing -o") != std::string::npos);
+  CHECK(no_out.output.find("error: [parkbench] --out is required") != std::string::npos);
   write(path, R"({"path": [{"x": 1}]})");
   const Run bad_path = run(scenario + " --path " + path.string() + " -o " + out.string());
   CHECK(bad_path.code == 1);
