@@ -1,0 +1,138 @@
+// The command lines of every tool in src/tools/ (parsed by CLI11 through cli_common): --help
+// exits 0 and shows the usage and each option's text; bad input (an unknown flag, a missing or
+// malformed value, a value out of range, a missing required option) exits 1 with "error: " and
+// a message naming the flag and the value, before any work. Skipped when a tool is not built.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <string>
+#include <unistd.h>
+
+#include "test_support.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+using Run = parkbench::test::CommandRun;
+Run run_tool(const std::string& tool, const std::string& arguments) {
+  return parkbench::test::run_command("'" + (parkbench::test::bin_dir() / tool).string() + "' " +
+                                      arguments);
+}
+bool built(const std::string& tool) { return fs::exists(parkbench::test::bin_dir() / tool); }
+struct TempDir {
+  fs::path path = fs::temp_directory_path() /
+                  ("parkbench_test_cli_parsing_" + std::to_string(::getpid()));
+  TempDir() { fs::create_directories(path); }
+  ~TempDir() { fs::remove_all(path); }
+};
+const std::string kScene = (parkbench::test::bundled_dir() / "perpendicular_slot.json").string();
+}  // namespace
+
+TEST_CASE("every tool: --help exits 0 with its usage and option texts", "[cli]") {
+  const struct {
+    std::string tool, usage, option_text;
+  } cases[] = {
+      {"parkbench_eval", "usage: parkbench_eval --planner NAME", "cases planned in parallel"},
+      {"parkbench_train", "usage: parkbench_train --config FILE", "behaviour-clone the network"},
+      {"parkbench_generate", "usage: parkbench_generate --family", "training [0, 1000000)"},
+      {"parkbench_render", "usage: parkbench_render SCENARIO.json", "the SVG to write"},
+      {"parkbench_demos", "usage: parkbench_demos [--scenarios DIR]", "DAgger-style aggregation"},
+      {"parkbench_curve", "usage: parkbench_curve PROGRESS.csv", "a dashed horizontal line at Y"},
+      {"parkbench_table", "usage: parkbench_table REPORT.json", "append the paper's Table 1 rows"},
+      {"parkbench_attention", "usage: parkbench_attention --policy FILE", "ring the K heaviest"},
+  };
+  for (const auto& c : cases) {
+    if (!built(c.tool)) {
+      WARN(c.tool << " not built; skipping");
+      continue;
+    }
+    INFO(c.tool);
+    for (const char* flag : {"--help", "-h"}) {
+      const Run r = run_tool(c.tool, flag);
+      INFO(r.output);
+      CHECK(r.code == 0);
+      CHECK(r.output.rfind(c.usage, 0) == 0);  // the usage first, as before CLI11
+      CHECK(r.output.find(c.option_text) != std::string::npos);
+    }
+  }
+}
+
+TEST_CASE("every tool: bad flags exit 1 with an error naming the flag and the value", "[cli]") {
+  TempDir dir;
+  const std::string out = " -o '" + (dir.path / "out").string() + "'";
+  const struct {
+    std::string tool, arguments, message;
+  } cases[] = {
+      // Shared by all: an unknown flag, a missing value, a value for a flag.
+      {"parkbench_eval", "--no-such-flag", "not expected: --no-such-flag"},
+      {"parkbench_train", "--no-such-flag 3", "were not expected: 3 --no-such-flag"},
+      {"parkbench_generate", "--family", "--family"},
+      {"parkbench_render", kScene + out + " --title", "--title"},
+      {"parkbench_demos", "--no-such-flag" + out, "--no-such-flag"},
+      {"parkbench_curve", "a.csv --x", "--x"},
+      {"parkbench_table", "--paper=maybe r.json", "--paper"},
+      {"parkbench_attention", "--policy", "--policy"},
+      // Numbers: not an integer, not finite, out of range; seeds are non-negative.
+      {"parkbench_eval", "--threads 2.5", "--threads: '2.5' is not an integer"},
+      {"parkbench_eval", "--threads 0x10", "--threads: '0x10' is not an integer"},
+      {"parkbench_eval", "--threads 257", "--threads: Value 257 not in range 1 to 256"},
+      {"parkbench_eval", "--time-budget nan", "--time-budget: 'nan' is not a finite number"},
+      {"parkbench_eval", "--time-budget 0", "--time-budget: '0' must be > 0"},
+      {"parkbench_eval", "--seed -1", "--seed: '-1' is not a non-negative integer"},
+      {"parkbench_eval", "--spawns 0", "--spawns: Value 0 not in range 1 to 100000"},
+      {"parkbench_eval", "--perturb-start 0.3,x", "--perturb-start: expected M,DEG"},
+      {"parkbench_eval", "--planner nope", "--planner: nope not in {"},
+      {"parkbench_eval", "--config /nonexistent/c.json", "--config: File does not exist"},
+      {"parkbench_train", "--env cartpole --seed -4" + out, "--seed: '-4' is not a non-negative"},
+      {"parkbench_train", "--env pendulum" + out, "--env: pendulum not in {cartpole,acrobot}"},
+      {"parkbench_train", "--bc-lr 1e999" + out, "--bc-lr: '1e999' is not a finite number"},
+      {"parkbench_train", "--init " + kScene + " --resume" + out, "--resume excludes --init"},
+      {"parkbench_train", "--demos /nonexistent.json" + out, "--demos: File does not exist"},
+      {"parkbench_generate", "--family diagonal --n 1 --seed 0" + out, "--family: diagonal not in"},
+      {"parkbench_generate", "--family rear_in --n 0 --seed 0" + out, "--n: Value 0 not in range"},
+      {"parkbench_generate", "--family rear_in --n 1 --seed 3000000" + out, "3000000"},
+      {"parkbench_generate", "--family rear_in --n 1" + out, "option --seed is required"},
+      {"parkbench_render", kScene + out + " --top-k -1", "--top-k: Value -1 not in range"},
+      {"parkbench_render", kScene + out + " --footprints-every -1", "'-1' must be >= 0"},
+      {"parkbench_render", kScene, "--out is required"},
+      {"parkbench_render", kScene + " " + kScene + out, "not expected: " + kScene},
+      {"parkbench_demos", "--recovery 0" + out, "--recovery: '0' must be > 0"},
+      {"parkbench_demos", "--threads 0" + out, "--threads: Value 0 not in range 1 to 256"},
+      {"parkbench_demos", "", "--out is required"},
+      {"parkbench_curve", out, "PROGRESS.csv[=LABEL] is required"},
+      {"parkbench_curve", "a.csv --x days" + out, "--x: days not in {steps,updates}"},
+      {"parkbench_curve", "a.csv --y-min x" + out, "--y-min: 'x' is not a finite number"},
+      {"parkbench_curve", "a.csv --reference abc=x" + out, "--reference: 'abc=x': expected Y=LABEL"},
+      {"parkbench_table", "", "REPORT.json is required"},
+      {"parkbench_attention", kScene + out, "--policy is required"},
+      {"parkbench_attention", kScene + out + " --policy " + kScene + " --decision -2",
+       "--decision: '-2' must be >= -1"},
+  };
+  for (const auto& c : cases) {
+    if (!built(c.tool)) {
+      WARN(c.tool << " not built; skipping");
+      continue;
+    }
+    INFO(c.tool << " " << c.arguments);
+    const Run r = run_tool(c.tool, c.arguments);
+    INFO(r.output);
+    CHECK(r.code == 1);
+    CHECK(r.output.find("error: ") != std::string::npos);
+    CHECK(r.output.find(c.message) != std::string::npos);
+  }
+}
+
+TEST_CASE("integers are read as decimal, an option given twice takes the last value", "[cli]") {
+  if (!built("parkbench_generate")) {
+    WARN("parkbench_generate not built; skipping");
+    return;
+  }
+  // CLI11 alone would read "010" as octal (8 scenes); the hand-written parser read 10, as now.
+  TempDir dir;
+  const Run r = run_tool("parkbench_generate", "--family rear_in --n 3 --n 010 --seed 7 --no-check "
+                                               "--out '" + (dir.path / "scenes").string() + "'");
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  CHECK(r.output.find("wrote 10 scenes") != std::string::npos);
+  CHECK(parkbench::test::json_files(dir.path / "scenes").size() == 10);
+}
