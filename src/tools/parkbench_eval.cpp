@@ -15,6 +15,7 @@
 #include <spdlog/spdlog.h>
 
 #include "cli_common.hpp"
+#include "eval_sweep.hpp"
 #include "parkbench/error.hpp"
 #include "parkbench/eval/evaluation.hpp"
 #include "parkbench/eval/rank_evaluation.hpp"
@@ -22,6 +23,7 @@
 #include "parkbench/mpi/job.hpp"
 #include "parkbench/mpi/rank_checks.hpp"
 #include "parkbench/eval/suite.hpp"
+#include "parkbench/io/atomic_file.hpp"
 #include "parkbench/io/config_json.hpp"
 #include "parkbench/io/json_limits.hpp"
 #include "parkbench/curriculum.hpp"
@@ -51,7 +53,7 @@ time, travel distance and pivots (means over successful cases), as the paper's T
 struct Flags {
   std::string planner {"hybrid_astar"};
   std::optional<std::string> config, policy, preset, set, vehicle, scenarios, only, csv, json,
-      svg_dir, label, cl, chunking, perturb_start, suite;
+      svg_dir, label, cl, chunking, perturb_start, suite, sweep;
   std::optional<int> threads;
   std::optional<double> time_budget, point_noise, keep_points;
   std::optional<long> spawn_stage, spawns, repeat;
@@ -177,6 +179,12 @@ void declare(CLI::App& app, Flags& f) {
                  "source tree, install share dir), e.g. --suite generalisation. Takes\n"
                  "--threads, --time-budget, --json, --label and the robustness options")
       ->type_name("NAME|FILE");
+  parkbench::cli::add_input_file(
+      app, "--sweep", f.sweep,
+      "evaluate the folder under each setting of FILE (JSON: {\"settings\": [{\"label\": ..,\n"
+      "\"preset\": .., \"set\": \"K=V,..\"}, ..]}, on top of --preset/--set) and print a row\n"
+      "per setting; --json FILE gets every setting's report (configs/sweeps/, docs/results.md)")
+      ->excludes("--suite");
   app.add_flag("--list-planners", f.list_planners, "print the known planners and exit");
   cli::add_verbose(app, f.verbose);
 }
@@ -314,6 +322,103 @@ int run_suite(const CLI::App& app, const Flags& flags, const std::string& suite_
   return 0;
 }
 
+//! One planner config on every scenario under `repeats` seeds (first_seed, first_seed + 1, ...),
+//! the cases pooled into one report; rank 0 shows the progress.
+struct Pooled {
+  parkbench::eval::EvalReport report;
+  std::vector<std::size_t> case_scenario;  //!< report.cases[k] is scenarios[case_scenario[k]]
+};
+Pooled evaluate_repeats(const parkbench::mpi::Communicator& comm,
+                        const std::vector<parkbench::Scenario>& scenarios,
+                        const std::string& planner_name, const json& config,
+                        parkbench::eval::EvalOptions options, long repeats,
+                        std::uint64_t first_seed, const std::string& progress_label) {
+  const std::size_t total = scenarios.size() * static_cast<std::size_t>(repeats);
+  parkbench::cli::Progress progress(progress_label, total);
+  std::size_t successes = 0, finished = 0;
+  Pooled out;
+  parkbench::eval::EvalReport& report = out.report;
+  std::vector<parkbench::eval::CaseMetrics> pooled;
+  for (std::int64_t r = 0; r < repeats; ++r) {
+    options.perturbation.seed = first_seed + static_cast<std::uint64_t>(r);
+    options.plan.seed = options.perturbation.seed;
+    const parkbench::eval::EvalReport one = parkbench::eval::evaluate_on_ranks(
+        comm, scenarios, [&] { return parkbench::make_planner(planner_name, config); }, options,
+        [&](std::size_t, std::size_t, const parkbench::eval::CaseResult& c) {
+          if (c.metrics.success) ++successes;
+          spdlog::debug("{}: {} ({:.3f} s) {}", c.scenario, parkbench::to_string(c.metrics.status),
+                        c.metrics.time_s, c.plan.message);
+          ++finished;
+          if (comm.is_root())  // rank 0's own cases: its share of the total
+            progress.update(finished * static_cast<std::size_t>(comm.size()),
+                            "success " + std::to_string(successes) + "/" +
+                                std::to_string(finished));
+        });
+    if (options.perturbation.active())
+      spdlog::info("seed {}: success {}/{}", options.perturbation.seed, one.summary.successes,
+                   one.summary.n);
+    report.planner = one.planner;
+    for (std::size_t i = 0; i < one.cases.size(); ++i) {
+      report.cases.push_back(one.cases[i]);
+      pooled.push_back(one.cases[i].metrics);
+      out.case_scenario.push_back(i);
+    }
+  }
+  report.summary = parkbench::eval::summarize(pooled);
+  if (comm.is_root())
+    progress.finish("success " + std::to_string(report.summary.successes) + "/" +
+                    std::to_string(total));
+  return out;
+}
+
+//! parkbench_eval --sweep FILE: the folder's cases under each setting of FILE (eval_sweep.hpp),
+//! a Markdown row per setting; --json FILE gets every setting's report.
+int run_sweep(const Flags& flags, const std::string& file,
+              const std::vector<parkbench::Scenario>& scenarios, const std::string& planner_name,
+              const json& base_config, const parkbench::eval::EvalOptions& options, long repeats,
+              std::uint64_t first_seed, const parkbench::mpi::Communicator& comm) {
+  for (const auto& [given, option] :
+       {std::pair {flags.csv.has_value(), "--csv"}, {flags.svg_dir.has_value(), "--svg-dir"},
+        {flags.label.has_value(), "--label"}, {flags.cl.has_value(), "--cl"},
+        {flags.chunking.has_value(), "--chunking"}})
+    if (given)
+      throw parkbench::Error(std::string("--sweep: ") + option +
+                             " does not apply to a sweep (a row per setting, labelled by it)");
+  const std::vector<parkbench::cli::SweepSetting> settings = parkbench::cli::load_sweep(file);
+  std::vector<json> configs;
+  for (const parkbench::cli::SweepSetting& setting : settings) {
+    json config = base_config;
+    if (setting.preset) config["preset"] = *setting.preset;
+    if (setting.set) apply_overrides(config, *setting.set);
+    try {  // every setting's config is checked before the first runs
+      (void)parkbench::make_planner(planner_name, config);
+    } catch (const parkbench::Error& e) {
+      throw parkbench::Error(file + ": setting '" + setting.label + "': " +
+                             std::string(e.what()).substr(12));
+    }
+    configs.push_back(std::move(config));
+  }
+  spdlog::info("sweep {}: {} settings of {} on {} scenarios", file, settings.size(), planner_name,
+               scenarios.size());
+  std::vector<parkbench::cli::SweepRow> rows;
+  json reports = json::array();
+  for (std::size_t i = 0; i < settings.size(); ++i) {
+    Pooled pooled = evaluate_repeats(comm, scenarios, planner_name, configs[i], options, repeats,
+                                     first_seed, settings[i].label);
+    if (!comm.is_root()) continue;
+    pooled.report.label = settings[i].label;
+    rows.push_back({settings[i].label, pooled.report.summary});
+    if (flags.json) reports.push_back(json::parse(parkbench::eval::report_to_json(pooled.report)));
+  }
+  if (!comm.is_root()) return 0;
+  if (flags.json) {
+    const json document {{"sweep", file}, {"planner", planner_name}, {"settings", reports}};
+    parkbench::io::write_file_atomically(*flags.json, document.dump(2) + "\n");
+  }
+  std::cout << parkbench::cli::format_sweep_table(rows);
+  return 0;
+}
+
 int run(int argc, char** argv) {
   CLI::App app;
   parkbench::cli::init_app(app, kUsage);
@@ -444,41 +549,15 @@ int run(int argc, char** argv) {
   spdlog::info("{}: {} scenarios from {}, {} thread(s), budget {} s", planner_name,
                scenarios.size(), dir.string(), options.threads, options.plan.time_budget_s);
 
-  const std::size_t total = scenarios.size() * static_cast<std::size_t>(repeats);
-  parkbench::cli::Progress progress(planner_name, total);
-  std::size_t successes = 0, finished = 0;
-  parkbench::eval::EvalReport report;
-  std::vector<parkbench::eval::CaseMetrics> pooled;
-  std::vector<std::size_t> case_scenario;  // report.cases[k] is scenarios[case_scenario[k]]
-  for (std::int64_t r = 0; r < repeats; ++r) {
-    options.perturbation.seed = first_seed + static_cast<std::uint64_t>(r);
-    options.plan.seed = options.perturbation.seed;
-    const parkbench::eval::EvalReport one = parkbench::eval::evaluate_on_ranks(
-        comm, scenarios, [&] { return parkbench::make_planner(planner_name, config); }, options,
-        [&](std::size_t, std::size_t, const parkbench::eval::CaseResult& c) {
-          if (c.metrics.success) ++successes;
-          spdlog::debug("{}: {} ({:.3f} s) {}", c.scenario, parkbench::to_string(c.metrics.status),
-                        c.metrics.time_s, c.plan.message);
-          ++finished;
-          if (comm.is_root())  // rank 0's own cases: its share of the total
-            progress.update(finished * static_cast<std::size_t>(comm.size()),
-                            "success " + std::to_string(successes) + "/" +
-                                std::to_string(finished));
-        });
-    if (options.perturbation.active())
-      spdlog::info("seed {}: success {}/{}", options.perturbation.seed, one.summary.successes,
-                   one.summary.n);
-    report.planner = one.planner;
-    for (std::size_t i = 0; i < one.cases.size(); ++i) {
-      report.cases.push_back(one.cases[i]);
-      pooled.push_back(one.cases[i].metrics);
-      case_scenario.push_back(i);
-    }
-  }
-  report.summary = parkbench::eval::summarize(pooled);
+  if (flags.sweep)
+    return run_sweep(flags, *flags.sweep, scenarios, planner_name, config, options, repeats,
+                     first_seed, comm);
+  Pooled pooled =
+      evaluate_repeats(comm, scenarios, planner_name, config, options, repeats, first_seed,
+                       planner_name);
   if (!comm.is_root()) return 0;  // rank 0 writes the one table and the files
-  progress.finish("success " + std::to_string(report.summary.successes) + "/" +
-                  std::to_string(total));
+  parkbench::eval::EvalReport& report = pooled.report;
+  const std::vector<std::size_t>& case_scenario = pooled.case_scenario;
 
   std::string label = flags.label.value_or(planner_name);
   if (!flags.label && flags.preset) label += " (" + *flags.preset + ")";

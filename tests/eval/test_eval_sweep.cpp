@@ -1,0 +1,116 @@
+// parkbench_eval --sweep FILE: each setting's row is what a separate run with that --preset/--set
+// gives; a bad sweep file or a flag that does not apply is an error before any case runs.
+// Skipped when the tool has not been built.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "parkbench/io/atomic_file.hpp"
+#include "test_support.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+using Run = parkbench::test::CommandRun;
+struct TempDir {
+  fs::path path = fs::temp_directory_path() /
+                  ("parkbench_test_eval_sweep_" + std::to_string(::getpid()));
+  TempDir() { fs::create_directories(path); }
+  ~TempDir() { fs::remove_all(path); }
+};
+const fs::path kEval = parkbench::test::bin_dir() / "parkbench_eval";
+const fs::path kRepo = parkbench::test::bundled_dir().parent_path();
+//! parkbench_eval with the shipped policy on the bundled scenarios (deterministic: greedy or
+//! seeded samples), one thread.
+Run eval(const std::string& flags) {
+  return parkbench::test::run_command(
+      "'" + kEval.string() + "' --planner rl --policy '" +
+      (kRepo / "models/ppo_cl_chunk_demo/policy.pbck").string() + "' --scenarios '" +
+      parkbench::test::bundled_dir().string() + "' --threads 1 " + flags);
+}
+}  // namespace
+
+TEST_CASE("parkbench_eval --sweep: a row per setting, as separate runs give", "[cli][sweep]") {
+  if (!fs::exists(kEval)) {
+    WARN("parkbench_eval not built; skipping");
+    return;
+  }
+  TempDir dir;
+  const fs::path sweep = dir.path / "sweep.json";
+  std::ofstream(sweep) << R"({"settings": [
+    {"label": "greedy"},
+    {"label": "shielded preset", "preset": "shielded"},
+    {"label": "shield + goal shot", "set": "shield=true,goal_shot=true"}]})";
+  const fs::path report = dir.path / "report.json";
+  const Run r = eval("--sweep '" + sweep.string() + "' --json '" + report.string() + "'");
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  CHECK(r.output.find("| setting | success | time (ms) | distance (m) | pivots |") !=
+        std::string::npos);
+  const json swept = json::parse(parkbench::io::read_file(report));
+  REQUIRE(swept.at("settings").size() == 3);
+  const char* flags[] = {"", "--preset shielded", "--set shield=true,goal_shot=true"};
+  const char* labels[] = {"greedy", "shielded preset", "shield + goal shot"};
+  for (int i = 0; i < 3; ++i) {
+    INFO("setting " << labels[i]);
+    const fs::path one = dir.path / ("one_" + std::to_string(i) + ".json");
+    const Run single = eval(std::string(flags[i]) + " --json '" + one.string() + "'");
+    REQUIRE(single.code == 0);
+    const json expected = json::parse(parkbench::io::read_file(one));
+    const json& got = swept["settings"][i];
+    CHECK(got.at("label") == labels[i]);
+    CHECK(got.at("successes") == expected.at("successes"));
+    CHECK(got.at("n") == expected.at("n"));
+    CHECK(got.at("mean_distance_m") == expected.at("mean_distance_m"));
+    CHECK(got.at("mean_pivots") == expected.at("mean_pivots"));
+    const std::string row = "| " + std::string(labels[i]) + " | " +
+                            std::to_string(expected.at("successes").get<int>()) + "/" +
+                            std::to_string(expected.at("n").get<int>()) + " | ";
+    CHECK(r.output.find(row) != std::string::npos);
+  }
+}
+
+TEST_CASE("parkbench_eval --sweep: bad files and flags that do not apply", "[cli][sweep]") {
+  if (!fs::exists(kEval)) {
+    WARN("parkbench_eval not built; skipping");
+    return;
+  }
+  TempDir dir;
+  auto file = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir.path / name) << text;
+    return " --sweep '" + (dir.path / name).string() + "'";
+  };
+  const std::string good = file("good.json", R"({"settings": [{"label": "greedy"}]})");
+  const struct {
+    std::string flags, message;
+  } cases[] = {
+      {" --sweep /nonexistent/s.json", "--sweep: File does not exist: /nonexistent/s.json"},
+      {file("empty.json", R"({"settings": []})"), "with at least one setting"},
+      {file("key.json", R"({"settings": [{"label": "a", "sett": "x=1"}]})"),
+       "key.json: settings[0]: unknown key 'sett'"},
+      {file("label.json", R"({"settings": [{"set": "shield=true"}]})"),
+       "label.json: settings[0]/label: missing or empty"},
+      {file("type.json", R"({"settings": [{"label": "a", "set": {"shield": true}}]})"),
+       "type.json: settings[0]/set: expected a string"},
+      {file("bad_set.json", R"({"settings": [{"label": "mine", "set": "no_such_key=1"}]})"),
+       "setting 'mine': "},
+      {good + " --csv x.csv", "--sweep: --csv does not apply"},
+      {good + " --label x", "--sweep: --label does not apply"},
+      {good + " --suite generalisation", "--suite excludes --sweep"},
+  };
+  for (const auto& c : cases) {
+    INFO("flags: " << c.flags);
+    const Run r = eval(c.flags);
+    INFO(r.output);
+    CHECK(r.code == 1);
+    CHECK(r.output.find("error: ") != std::string::npos);
+    CHECK(r.output.find(c.message) != std::string::npos);
+    CHECK(r.output.find("| setting |") == std::string::npos);
+  }
+}
