@@ -91,10 +91,13 @@ void declare(CLI::App& app, Flags& f) {
   app.add_option("--total-steps", f.total_steps, "env steps to train for (default: the config's)")
       ->type_name("N")
       ->transform(cli::Integer);
-  cli::add_input_file(app, "--demos", f.demos,
-                      "behaviour-clone the network on parkbench_demos' output before PPO\n"
-                      "(not with --resume); --bc-epochs (default 40), --bc-lr (1e-3);\n"
-                      "--bc-only stops after cloning");
+  // --demos and --init: no ExistingFile check, since under MPI only rank 0 reads them (the other
+  // ranks, maybe on other machines, get what they need from it).
+  app.add_option("--demos", f.demos,
+                 "behaviour-clone the network on parkbench_demos' output before PPO\n"
+                 "(not with --resume); --bc-epochs (default 40), --bc-lr (1e-3);\n"
+                 "--bc-only stops after cloning")
+      ->type_name("FILE");
   app.add_option("--bc-epochs", f.bc_epochs, "behaviour-cloning epochs (default 40)")
       ->type_name("N")
       ->transform(cli::Integer);
@@ -102,9 +105,9 @@ void declare(CLI::App& app, Flags& f) {
       ->type_name("X")
       ->transform(cli::FiniteNumber);
   app.add_flag("--bc-only", f.bc_only, "stop after the behaviour cloning");
-  auto* init = cli::add_input_file(app, "--init", f.init,
-                                   "start a fresh run (or the cloning) from CKPT's network weights",
-                                   "CKPT");
+  auto* init = app.add_option("--init", f.init,
+                              "start a fresh run (or the cloning) from CKPT's network weights")
+                   ->type_name("CKPT");
   cli::add_input_file(app, "--export", f.export_checkpoint,
                       "with --out POLICY.pbck: writes checkpoint CKPT as an exported policy\n"
                       "(no optimiser state)",

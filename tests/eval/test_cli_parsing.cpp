@@ -20,8 +20,8 @@ Run run_tool(const std::string& tool, const std::string& arguments) {
 }
 bool built(const std::string& tool) { return fs::exists(parkbench::test::bin_dir() / tool); }
 struct TempDir {
-  fs::path path = fs::temp_directory_path() /
-                  ("parkbench_test_cli_parsing_" + std::to_string(::getpid()));
+  fs::path path =
+      fs::temp_directory_path() / ("parkbench_test_cli_parsing_" + std::to_string(::getpid()));
   TempDir() { fs::create_directories(path); }
   ~TempDir() { fs::remove_all(path); }
 };
@@ -87,7 +87,7 @@ TEST_CASE("every tool: bad flags exit 1 with an error naming the flag and the va
       {"parkbench_train", "--env pendulum" + out, "--env: pendulum not in {cartpole,acrobot}"},
       {"parkbench_train", "--bc-lr 1e999" + out, "--bc-lr: '1e999' is not a finite number"},
       {"parkbench_train", "--init " + kScene + " --resume" + out, "--resume excludes --init"},
-      {"parkbench_train", "--demos /nonexistent.json" + out, "--demos: File does not exist"},
+      {"parkbench_train", "--export /nonexistent.pbck" + out, "--export: File does not exist"},
       {"parkbench_generate", "--family diagonal --n 1 --seed 0" + out, "--family: diagonal not in"},
       {"parkbench_generate", "--family rear_in --n 0 --seed 0" + out, "--n: Value 0 not in range"},
       {"parkbench_generate", "--family rear_in --n 1 --seed 3000000" + out, "3000000"},
@@ -102,7 +102,8 @@ TEST_CASE("every tool: bad flags exit 1 with an error naming the flag and the va
       {"parkbench_curve", out, "PROGRESS.csv[=LABEL] is required"},
       {"parkbench_curve", "a.csv --x days" + out, "--x: days not in {steps,updates}"},
       {"parkbench_curve", "a.csv --y-min x" + out, "--y-min: 'x' is not a finite number"},
-      {"parkbench_curve", "a.csv --reference abc=x" + out, "--reference: 'abc=x': expected Y=LABEL"},
+      {"parkbench_curve", "a.csv --reference abc=x" + out,
+       "--reference: 'abc=x': expected Y=LABEL"},
       {"parkbench_table", "", "REPORT.json is required"},
       {"parkbench_attention", kScene + out, "--policy is required"},
       {"parkbench_attention", kScene + out + " --policy " + kScene + " --decision -2",
@@ -129,8 +130,10 @@ TEST_CASE("integers are read as decimal, an option given twice takes the last va
   }
   // CLI11 alone would read "010" as octal (8 scenes); the hand-written parser read 10, as now.
   TempDir dir;
-  const Run r = run_tool("parkbench_generate", "--family rear_in --n 3 --n 010 --seed 7 --no-check "
-                                               "--out '" + (dir.path / "scenes").string() + "'");
+  const Run r = run_tool("parkbench_generate",
+                         "--family rear_in --n 3 --n 010 --seed 7 --no-check "
+                         "--out '" +
+                             (dir.path / "scenes").string() + "'");
   INFO(r.output);
   REQUIRE(r.code == 0);
   CHECK(r.output.find("wrote 10 scenes") != std::string::npos);
