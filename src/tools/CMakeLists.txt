@@ -11,7 +11,8 @@ foreach(source ${tool_sources})
   target_link_libraries(${name} PRIVATE parkbench::parkbench spdlog::spdlog CLI11::CLI11
                         parkbench_warnings)
   if(name STREQUAL "parkbench_eval")
-    target_sources(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/eval_sweep.cpp)
+    target_sources(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/eval_flags.cpp
+                                   ${CMAKE_CURRENT_SOURCE_DIR}/eval_sweep.cpp)
     # Where --suite NAME finds configs/suites/NAME.json (docs/suite.md).
     target_compile_definitions(${name} PRIVATE
       PARKBENCH_SOURCE_SUITE_DIR="${PROJECT_SOURCE_DIR}/configs/suites"

@@ -66,7 +66,8 @@ const CLI::Validator Integer(
       errno = 0;
       char* end = nullptr;
       const long value = std::strtol(text.c_str(), &end, 10);
-      if (text.empty() || *end != '\0' || errno == ERANGE) return "'" + text + "' is not an integer";
+      if (text.empty() || *end != '\0' || errno == ERANGE)
+        return "'" + text + "' is not an integer";
       text = std::to_string(value);
       return "";
     },
@@ -90,7 +91,8 @@ const CLI::Validator FiniteNumber(
 const CLI::Validator SeedText(
     [](std::string& text) -> std::string {
       const std::string message = "'" + text + "' is not a non-negative integer below 2^64";
-      if (text.empty() || text.size() > 20 || text.find_first_not_of("0123456789") != std::string::npos)
+      if (text.empty() || text.size() > 20 ||
+          text.find_first_not_of("0123456789") != std::string::npos)
         return message;
       errno = 0;
       const unsigned long long value = std::strtoull(text.c_str(), nullptr, 10);
@@ -119,7 +121,8 @@ CLI::Validator at_least(double lo) {
 
 const CLI::Validator Positive([](std::string& text) { return compare(text, 0.0, true); }, "");
 
-CLI::Option* add_scenarios(CLI::App& app, std::optional<std::string>& dir, const std::string& help) {
+CLI::Option* add_scenarios(CLI::App& app, std::optional<std::string>& dir,
+                           const std::string& help) {
   return app.add_option("--scenarios", dir, help)->type_name("DIR");
 }
 

@@ -42,7 +42,8 @@ extern const CLI::Validator Positive;
 //! The flags that several tools share, each declared once here with its validation; `help` is
 //! the tool's own text for it.
 //! --scenarios DIR (the tools fall back to default_scenario_dir() where it is optional).
-CLI::Option* add_scenarios(CLI::App& app, std::optional<std::string>& dir, const std::string& help);
+CLI::Option* add_scenarios(CLI::App& app, std::optional<std::string>& dir,
+                           const std::string& help);
 //! --config FILE, an existing file.
 CLI::Option* add_config(CLI::App& app, std::optional<std::string>& file, const std::string& help,
                         const std::string& metavar = "FILE");

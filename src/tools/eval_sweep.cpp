@@ -14,7 +14,8 @@ std::vector<SweepSetting> load_sweep(const std::string& file) {
   const nlohmann::json document = io::parse_json(io::read_file(file, io::kMaxJsonBytes), file);
   if (!document.is_object() || !document.contains("settings") || !document["settings"].is_array() ||
       document["settings"].empty())
-    throw Error(file + ": expected {\"settings\": [{\"label\": ..}, ...]} with at least one setting");
+    throw Error(file +
+                ": expected {\"settings\": [{\"label\": ..}, ...]} with at least one setting");
   for (const auto& [key, value] : document.items())
     if (key != "settings") throw Error(file + ": unknown key '" + key + "' (known: settings)");
   std::vector<SweepSetting> settings;
@@ -27,7 +28,8 @@ std::vector<SweepSetting> load_sweep(const std::string& file) {
     for (const auto& [key, value] : entry.items()) {
       if (key != "label" && key != "preset" && key != "set")
         throw Error(where + ": unknown key '" + key + "' (known: label, preset, set)");
-      if (!value.is_string()) throw Error(where + "/" + key + ": expected a string, got " + value.dump());
+      if (!value.is_string())
+        throw Error(where + "/" + key + ": expected a string, got " + value.dump());
       const std::string text = value.get<std::string>();
       if (key == "label") s.label = text;
       if (key == "preset") s.preset = text;
@@ -40,8 +42,9 @@ std::vector<SweepSetting> load_sweep(const std::string& file) {
 }
 
 std::string format_sweep_table(const std::vector<SweepRow>& rows) {
-  std::string out = "| setting | success | time (ms) | distance (m) | pivots |\n"
-                    "|---|---:|---:|---:|---:|\n";
+  std::string out =
+      "| setting | success | time (ms) | distance (m) | pivots |\n"
+      "|---|---:|---:|---:|---:|\n";
   for (const SweepRow& row : rows) {
     const eval::Summary& s = row.summary;
     auto mean = [&](double value, const char* format) {

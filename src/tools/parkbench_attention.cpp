@@ -39,7 +39,9 @@ int attention_main(int argc, char** argv) {
   std::optional<std::string> policy, out, json_file, title;
   long wanted = 0, top_k = 20;
   bool verbose = false;
-  app.add_option("SCENARIO.json", scenario_file, "the scenario to roll out")->required()->type_name("");
+  app.add_option("SCENARIO.json", scenario_file, "the scenario to roll out")
+      ->required()
+      ->type_name("");
   cli::add_input_file(app, "--policy", policy, "the checkpoint or exported policy (.pbck)")
       ->required();
   app.add_option("--decision", wanted,

@@ -59,7 +59,8 @@ int demos_main(int argc, char** argv) {
                       "instead: plan every logged start with this policy and search from\n"
                       "N states (--recovery, default 3) of each failed rollout, spread\n"
                       "evenly before its end (DAgger-style aggregation)");
-  app.add_option("--recovery", recovery, "with --policy: states searched per failed rollout (default 3)")
+  app.add_option("--recovery", recovery,
+                 "with --policy: states searched per failed rollout (default 3)")
       ->type_name("N")
       ->transform(cli::Integer)
       ->check(cli::Positive);

@@ -15,6 +15,7 @@
 #include <spdlog/spdlog.h>
 
 #include "cli_common.hpp"
+#include "eval_flags.hpp"
 #include "eval_sweep.hpp"
 #include "parkbench/error.hpp"
 #include "parkbench/eval/evaluation.hpp"
@@ -41,153 +42,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-constexpr const char* kUsage = R"(usage: parkbench_eval --planner NAME [options]
-       parkbench_eval --planner NAME --suite NAME|FILE [options]
-
-Plans every scenario of a folder from its logged start pose and reports success rate, planning
-time, travel distance and pivots (means over successful cases), as the paper's Table 1.
-)";
-
-//! The command line, parsed.
-struct Flags {
-  std::string planner {"hybrid_astar"};
-  std::optional<std::string> config, policy, preset, set, vehicle, scenarios, only, csv, json,
-      svg_dir, label, cl, chunking, perturb_start, suite, sweep;
-  std::optional<int> threads;
-  std::optional<double> time_budget, point_noise, keep_points;
-  std::optional<long> spawn_stage, spawns, repeat;
-  std::optional<std::uint64_t> seed;
-  bool list_planners {false}, verbose {false};
-};
-
-//! "M,DEG": two finite numbers.
-const CLI::Validator kMetresDegrees(
-    [](std::string& text) -> std::string {
-      const auto comma = text.find(',');
-      try {
-        if (comma == std::string::npos || text.find(',', comma + 1) != std::string::npos)
-          throw parkbench::Error("");
-        (void)parkbench::cli::parse_double("M", text.substr(0, comma));
-        (void)parkbench::cli::parse_double("DEG", text.substr(comma + 1));
-      } catch (const parkbench::Error&) {
-        return "expected M,DEG (two finite numbers), got '" + text + "'";
-      }
-      return "";
-    },
-    "");
-
-void declare(CLI::App& app, Flags& f) {
-  namespace cli = parkbench::cli;
-  std::vector<std::string> planners;
-  for (const auto& e : parkbench::planner_entries()) planners.push_back(e.name);
-  app.add_option("--planner", f.planner,
-                 "planner to run (see --list-planners); default hybrid_astar")
-      ->type_name("NAME")
-      ->check(CLI::IsMember(planners).description(""));
-  cli::add_config(app, f.config, "planner config, JSON (keys as in the config struct)");
-  cli::add_input_file(app, "--policy", f.policy,
-                      "RL planner: the checkpoint or exported policy (config key \"policy\");\n"
-                      "default the shipped models/ppo_cl_chunk_demo/policy.pbck, looked up in\n"
-                      "the working directory, then in the installed share/parkbench/");
-  app.add_option("--preset", f.preset,
-                 "named planner config: default, paper or paper_new (Hybrid A*); greedy,\n"
-                 "shielded, shielded_shot or retry (rl: the safety shield, the goal\n"
-                 "shot, sampled retries; docs/results.md, \"Test-time aids\")")
-      ->type_name("NAME");
-  app.add_option("--set", f.set,
-                 "override config keys, values in JSON (nested keys with '/':\n"
-                 "--set xy_resolution_m=1.0,vehicle/max_steer_deg=30)")
-      ->type_name("K=V[,K=V..]");
-  app.add_option("--vehicle", f.vehicle,
-                 "the car, parkbench (default) or tpcap: the planner's and the judge's\n"
-                 "(not for rl, whose policy fixes its car)")
-      ->type_name("NAME");
-  cli::add_scenarios(app, f.scenarios,
-                     "scenario folder; default ../shared/parkbench/rear_in if present,\n"
-                     "else scenarios/");
-  app.add_option("--only", f.only, "only the scenarios with these names (file stems)")
-      ->type_name("A[,B..]");
-  cli::add_threads(app, f.threads,
-                   "cases planned in parallel (default 1); each case's time is its own");
-  app.add_option("--time-budget", f.time_budget,
-                 "planning time budget per case [s] (default 10)")
-      ->type_name("S")
-      ->transform(cli::FiniteNumber)
-      ->check(cli::Positive);
-  app.add_option("--csv", f.csv, "per-case CSV")->type_name("FILE");
-  app.add_option("--json", f.json, "summary and per-case results, JSON")->type_name("FILE");
-  app.add_option("--svg-dir", f.svg_dir, "one SVG per case with the planned path")
-      ->type_name("DIR");
-  app.add_option("--label", f.label, "method name in the table (default: planner[/preset])")
-      ->type_name("TEXT");
-  app.add_option("--cl", f.cl,
-                 "the table's CL column (default: from the policy's training config for\n"
-                 "rl, \"✗\" otherwise)")
-      ->type_name("TEXT");
-  app.add_option("--chunking", f.chunking,
-                 "the table's Chunking column (default: from the policy for rl, \"✗\")")
-      ->type_name("TEXT");
-
-  const std::string starts = "curriculum starts instead of the logged ones (how well a policy generalises)";
-  const long stages = static_cast<long>(parkbench::CurriculumConfig {}.stages.size());
-  app.add_option("--spawn-stage", f.spawn_stage,
-                 "start from poses spawned as curriculum stage K (1-" + std::to_string(stages - 1) +
-                     ": rolled out of the\ntarget, docs/training_envs.md), on scenarios drawn "
-                     "uniformly\n(the last stage is the logged starts)")
-      ->type_name("K")
-      ->transform(cli::Integer)
-      ->check(cli::in_range(1, stages - 1))
-      ->group(starts);
-  app.add_option("--spawns", f.spawns, "how many such cases (default 200)")
-      ->type_name("N")
-      ->transform(cli::Integer)
-      ->check(cli::in_range(1, 100000))
-      ->group(starts);
-
-  const std::string robustness =
-      "robustness (the planner sees a perturbed scene; success is judged in the true one)";
-  app.add_option("--perturb-start", f.perturb_start,
-                 "shift each start by up to +-M m in x and y and +-D deg in heading\n"
-                 "(redrawn until collision-free)")
-      ->type_name("M,D")
-      ->check(kMetresDegrees)
-      ->group(robustness);
-  app.add_option("--point-noise", f.point_noise,
-                 "Gaussian noise of sigma S m on every obstacle point the planner sees")
-      ->type_name("S")
-      ->transform(cli::FiniteNumber)
-      ->group(robustness);
-  app.add_option("--keep-points", f.keep_points,
-                 "the planner sees each obstacle point with probability F")
-      ->type_name("F")
-      ->transform(cli::FiniteNumber)
-      ->group(robustness);
-  cli::add_seed(app, f.seed,
-                "seed of the spawns, the first perturbation and randomised planners\n"
-                "(OMPL's; default 1)")
-      ->group(robustness);
-  app.add_option("--repeat", f.repeat,
-                 "evaluate N seeds (S, S+1, ...) and pool their cases (default 1)")
-      ->type_name("N")
-      ->transform(cli::Integer)
-      ->check(cli::in_range(1, 1000))
-      ->group(robustness);
-  app.add_option("--suite", f.suite,
-                 "evaluate on every set of a suite (docs/suite.md) and print a row per\n"
-                 "set; NAME is looked up as configs/suites/NAME.json (working directory,\n"
-                 "source tree, install share dir), e.g. --suite generalisation. Takes\n"
-                 "--threads, --time-budget, --json, --label and the robustness options")
-      ->type_name("NAME|FILE");
-  parkbench::cli::add_input_file(
-      app, "--sweep", f.sweep,
-      "evaluate the folder under each setting of FILE (JSON: {\"settings\": [{\"label\": ..,\n"
-      "\"preset\": .., \"set\": \"K=V,..\"}, ..]}, on top of --preset/--set) and print a row\n"
-      "per setting; --json FILE gets every setting's report (configs/sweeps/, docs/results.md)")
-      ->excludes("--suite");
-  app.add_flag("--list-planners", f.list_planners, "print the known planners and exit");
-  cli::add_verbose(app, f.verbose);
-}
 
 std::vector<std::string> split(const std::string& text, char sep) {
   std::vector<std::string> parts;
@@ -259,8 +113,8 @@ std::vector<fs::path> suite_search_dirs() {
 }
 
 //! parkbench_eval --suite: one planner on every set of the suite, a table row per set.
-int run_suite(const CLI::App& app, const Flags& flags, const std::string& suite_arg,
-              const std::string& planner_name, const json& config,
+int run_suite(const CLI::App& app, const parkbench::cli::EvalFlags& flags,
+              const std::string& suite_arg, const std::string& planner_name, const json& config,
               const parkbench::eval::EvalOptions& options,
               const parkbench::mpi::Communicator& comm) {
   for (const char* option : {"scenarios", "only", "spawn-stage", "spawns", "repeat", "csv",
@@ -373,7 +227,7 @@ Pooled evaluate_repeats(const parkbench::mpi::Communicator& comm,
 
 //! parkbench_eval --sweep FILE: the folder's cases under each setting of FILE (eval_sweep.hpp),
 //! a Markdown row per setting; --json FILE gets every setting's report.
-int run_sweep(const Flags& flags, const std::string& file,
+int run_sweep(const parkbench::cli::EvalFlags& flags, const std::string& file,
               const std::vector<parkbench::Scenario>& scenarios, const std::string& planner_name,
               const json& base_config, const parkbench::eval::EvalOptions& options, long repeats,
               std::uint64_t first_seed, const parkbench::mpi::Communicator& comm) {
@@ -421,9 +275,9 @@ int run_sweep(const Flags& flags, const std::string& file,
 
 int run(int argc, char** argv) {
   CLI::App app;
-  parkbench::cli::init_app(app, kUsage);
-  Flags flags;
-  declare(app, flags);
+  parkbench::cli::init_app(app, parkbench::cli::kEvalUsage);
+  parkbench::cli::EvalFlags flags;
+  parkbench::cli::declare_eval_flags(app, flags);
   if (!parkbench::cli::parse(app, argc, argv)) return 0;
   const parkbench::mpi::Communicator& comm = parkbench::mpi::job();
   // Every rank must run the same evaluation.

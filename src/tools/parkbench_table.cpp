@@ -42,7 +42,8 @@ int table_main(int argc, char** argv) {
       ->required()
       ->type_name("")
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  app.add_flag("--paper", paper, "append the paper's Table 1 rows (marked \"paper\") for reference");
+  app.add_flag("--paper", paper,
+               "append the paper's Table 1 rows (marked \"paper\") for reference");
   if (!cli::parse(app, argc, argv)) return 0;
   std::vector<eval::TableRow> rows;
   for (const std::string& file : files) {

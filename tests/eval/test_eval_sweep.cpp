@@ -19,8 +19,8 @@ using nlohmann::json;
 namespace {
 using Run = parkbench::test::CommandRun;
 struct TempDir {
-  fs::path path = fs::temp_directory_path() /
-                  ("parkbench_test_eval_sweep_" + std::to_string(::getpid()));
+  fs::path path =
+      fs::temp_directory_path() / ("parkbench_test_eval_sweep_" + std::to_string(::getpid()));
   TempDir() { fs::create_directories(path); }
   ~TempDir() { fs::remove_all(path); }
 };
@@ -29,10 +29,10 @@ const fs::path kRepo = parkbench::test::bundled_dir().parent_path();
 //! parkbench_eval with the shipped policy on the bundled scenarios (deterministic: greedy or
 //! seeded samples), one thread.
 Run eval(const std::string& flags) {
-  return parkbench::test::run_command(
-      "'" + kEval.string() + "' --planner rl --policy '" +
-      (kRepo / "models/ppo_cl_chunk_demo/policy.pbck").string() + "' --scenarios '" +
-      parkbench::test::bundled_dir().string() + "' --threads 1 " + flags);
+  return parkbench::test::run_command("'" + kEval.string() + "' --planner rl --policy '" +
+                                      (kRepo / "models/ppo_cl_chunk_demo/policy.pbck").string() +
+                                      "' --scenarios '" + parkbench::test::bundled_dir().string() +
+                                      "' --threads 1 " + flags);
 }
 }  // namespace
 

@@ -1,0 +1,148 @@
+#include "eval_flags.hpp"
+
+#include "cli_common.hpp"
+#include "parkbench/curriculum.hpp"
+#include "parkbench/error.hpp"
+#include "parkbench/planners/planner_registry.hpp"
+
+namespace parkbench::cli {
+
+const char* const kEvalUsage = R"(usage: parkbench_eval --planner NAME [options]
+       parkbench_eval --planner NAME --suite NAME|FILE [options]
+       parkbench_eval --planner NAME --sweep FILE [options]
+
+Plans every scenario of a folder from its logged start pose and reports success rate, planning
+time, travel distance and pivots (means over successful cases), as the paper's Table 1.
+)";
+
+namespace {
+
+//! "M,DEG": two finite numbers.
+const CLI::Validator kMetresDegrees(
+    [](std::string& text) -> std::string {
+      const auto comma = text.find(',');
+      try {
+        if (comma == std::string::npos || text.find(',', comma + 1) != std::string::npos)
+          throw Error("");
+        (void)parse_double("M", text.substr(0, comma));
+        (void)parse_double("DEG", text.substr(comma + 1));
+      } catch (const Error&) {
+        return "expected M,DEG (two finite numbers), got '" + text + "'";
+      }
+      return "";
+    },
+    "");
+
+}  // namespace
+
+void declare_eval_flags(CLI::App& app, EvalFlags& f) {
+  std::vector<std::string> planners;
+  for (const auto& e : planner_entries()) planners.push_back(e.name);
+  app.add_option("--planner", f.planner,
+                 "planner to run (see --list-planners); default hybrid_astar")
+      ->type_name("NAME")
+      ->check(CLI::IsMember(planners).description(""));
+  add_config(app, f.config, "planner config, JSON (keys as in the config struct)");
+  add_input_file(app, "--policy", f.policy,
+                 "RL planner: the checkpoint or exported policy (config key \"policy\");\n"
+                 "default the shipped models/ppo_cl_chunk_demo/policy.pbck, looked up in\n"
+                 "the working directory, then in the installed share/parkbench/");
+  app.add_option("--preset", f.preset,
+                 "named planner config: default, paper or paper_new (Hybrid A*); greedy,\n"
+                 "shielded, shielded_shot or retry (rl: the safety shield, the goal\n"
+                 "shot, sampled retries; docs/results.md, \"Test-time aids\")")
+      ->type_name("NAME");
+  app.add_option("--set", f.set,
+                 "override config keys, values in JSON (nested keys with '/':\n"
+                 "--set xy_resolution_m=1.0,vehicle/max_steer_deg=30)")
+      ->type_name("K=V[,K=V..]");
+  app.add_option("--vehicle", f.vehicle,
+                 "the car, parkbench (default) or tpcap: the planner's and the judge's\n"
+                 "(not for rl, whose policy fixes its car)")
+      ->type_name("NAME");
+  add_scenarios(app, f.scenarios,
+                "scenario folder; default ../shared/parkbench/rear_in if present,\n"
+                "else scenarios/");
+  app.add_option("--only", f.only, "only the scenarios with these names (file stems)")
+      ->type_name("A[,B..]");
+  add_threads(app, f.threads, "cases planned in parallel (default 1); each case's time is its own");
+  app.add_option("--time-budget", f.time_budget, "planning time budget per case [s] (default 10)")
+      ->type_name("S")
+      ->transform(FiniteNumber)
+      ->check(Positive);
+  app.add_option("--csv", f.csv, "per-case CSV")->type_name("FILE");
+  app.add_option("--json", f.json, "summary and per-case results, JSON")->type_name("FILE");
+  app.add_option("--svg-dir", f.svg_dir, "one SVG per case with the planned path")
+      ->type_name("DIR");
+  app.add_option("--label", f.label, "method name in the table (default: planner[/preset])")
+      ->type_name("TEXT");
+  app.add_option("--cl", f.cl,
+                 "the table's CL column (default: from the policy's training config for\n"
+                 "rl, \"✗\" otherwise)")
+      ->type_name("TEXT");
+  app.add_option("--chunking", f.chunking,
+                 "the table's Chunking column (default: from the policy for rl, \"✗\")")
+      ->type_name("TEXT");
+
+  const std::string starts =
+      "curriculum starts instead of the logged ones (how well a policy generalises)";
+  const long stages = static_cast<long>(CurriculumConfig{}.stages.size());
+  app.add_option("--spawn-stage", f.spawn_stage,
+                 "start from poses spawned as curriculum stage K (1-" + std::to_string(stages - 1) +
+                     ": rolled out of the\ntarget, docs/training_envs.md), on scenarios drawn "
+                     "uniformly\n(the last stage is the logged starts)")
+      ->type_name("K")
+      ->transform(Integer)
+      ->check(in_range(1, stages - 1))
+      ->group(starts);
+  app.add_option("--spawns", f.spawns, "how many such cases (default 200)")
+      ->type_name("N")
+      ->transform(Integer)
+      ->check(in_range(1, 100000))
+      ->group(starts);
+
+  const std::string robustness =
+      "robustness (the planner sees a perturbed scene; success is judged in the true one)";
+  app.add_option("--perturb-start", f.perturb_start,
+                 "shift each start by up to +-M m in x and y and +-D deg in heading\n"
+                 "(redrawn until collision-free)")
+      ->type_name("M,D")
+      ->check(kMetresDegrees)
+      ->group(robustness);
+  app.add_option("--point-noise", f.point_noise,
+                 "Gaussian noise of sigma S m on every obstacle point the planner sees")
+      ->type_name("S")
+      ->transform(FiniteNumber)
+      ->group(robustness);
+  app.add_option("--keep-points", f.keep_points,
+                 "the planner sees each obstacle point with probability F")
+      ->type_name("F")
+      ->transform(FiniteNumber)
+      ->group(robustness);
+  add_seed(app, f.seed,
+           "seed of the spawns, the first perturbation and randomised planners\n"
+           "(OMPL's; default 1)")
+      ->group(robustness);
+  app.add_option("--repeat", f.repeat,
+                 "evaluate N seeds (S, S+1, ...) and pool their cases (default 1)")
+      ->type_name("N")
+      ->transform(Integer)
+      ->check(in_range(1, 1000))
+      ->group(robustness);
+  app.add_option("--suite", f.suite,
+                 "evaluate on every set of a suite (docs/suite.md) and print a row per\n"
+                 "set; NAME is looked up as configs/suites/NAME.json (working directory,\n"
+                 "source tree, install share dir), e.g. --suite generalisation. Takes\n"
+                 "--threads, --time-budget, --json, --label and the robustness options")
+      ->type_name("NAME|FILE");
+  add_input_file(
+      app, "--sweep", f.sweep,
+      "evaluate the folder under each setting of FILE (JSON: {\"settings\": [{\"label\": ..,\n"
+      "\"preset\": .., \"set\": \"K=V,..\"}, ..]}, on top of --preset/--set) and print a row\n"
+      "per setting; --json FILE gets every setting's report (configs/sweeps/, docs/results.md)")
+      ->excludes("--suite");
+  app.add_flag("--list-planners", f.list_planners, "print the known planners and exit");
+  add_verbose(app, f.verbose);
+}
+
+}  // namespace parkbench::cli
