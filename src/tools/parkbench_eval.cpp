@@ -226,7 +226,8 @@ Pooled evaluate_repeats(const parkbench::mpi::Communicator& comm,
 }
 
 //! parkbench_eval --sweep FILE: the folder's cases under each setting of FILE (eval_sweep.hpp),
-//! a Markdown row per setting; --json FILE gets every setting's report.
+//! a Markdown row per setting, or with the file's perturbations a row per perturbation and a
+//! column per setting; --json FILE gets every run's report.
 int run_sweep(const parkbench::cli::EvalFlags& flags, const std::string& file,
               const std::vector<parkbench::Scenario>& scenarios, const std::string& planner_name,
               const json& base_config, const parkbench::eval::EvalOptions& options, long repeats,
@@ -238,7 +239,16 @@ int run_sweep(const parkbench::cli::EvalFlags& flags, const std::string& file,
     if (given)
       throw parkbench::Error(std::string("--sweep: ") + option +
                              " does not apply to a sweep (a row per setting, labelled by it)");
-  const std::vector<parkbench::cli::SweepSetting> settings = parkbench::cli::load_sweep(file);
+  const parkbench::cli::Sweep sweep = parkbench::cli::load_sweep(file);
+  const std::vector<parkbench::cli::SweepSetting>& settings = sweep.settings;
+  if (!sweep.perturbations.empty())
+    for (const auto& [given, option] :
+         {std::pair {flags.perturb_start.has_value(), "--perturb-start"},
+          {flags.point_noise.has_value(), "--point-noise"},
+          {flags.keep_points.has_value(), "--keep-points"}, {flags.repeat.has_value(), "--repeat"}})
+      if (given)
+        throw parkbench::Error(std::string("--sweep: ") + option + " does not apply: " + file +
+                               " has perturbations (a row each)");
   std::vector<json> configs;
   for (const parkbench::cli::SweepSetting& setting : settings) {
     json config = base_config;
@@ -254,6 +264,41 @@ int run_sweep(const parkbench::cli::EvalFlags& flags, const std::string& file,
   }
   spdlog::info("sweep {}: {} settings of {} on {} scenarios", file, settings.size(), planner_name,
                scenarios.size());
+  if (!sweep.perturbations.empty()) {
+    std::vector<std::vector<parkbench::cli::SweepCell>> cells;
+    json reports = json::array();
+    for (const parkbench::cli::SweepPerturbation& p : sweep.perturbations) {
+      parkbench::eval::EvalOptions perturbed = options;
+      perturbed.perturbation = p.perturbation;
+      cells.emplace_back();
+      for (std::size_t i = 0; i < settings.size(); ++i) {
+        Pooled pooled = evaluate_repeats(comm, scenarios, planner_name, configs[i], perturbed,
+                                         p.repeat, first_seed, p.label + " / " + settings[i].label);
+        if (!comm.is_root()) continue;
+        parkbench::cli::SweepCell cell;
+        cell.cases_per_seed = scenarios.size();
+        const auto& cases = pooled.report.cases;  // seed after seed, scenarios in order
+        for (std::size_t k = 0; k < cases.size(); ++k) {
+          if (k % scenarios.size() == 0) cell.successes.push_back(0);
+          cell.successes.back() += cases[k].metrics.success ? 1 : 0;
+        }
+        cells.back().push_back(std::move(cell));
+        pooled.report.label = settings[i].label;
+        if (flags.json) {
+          json one = json::parse(parkbench::eval::report_to_json(pooled.report));
+          one["perturbation"] = p.label;
+          reports.push_back(std::move(one));
+        }
+      }
+    }
+    if (!comm.is_root()) return 0;
+    if (flags.json) {
+      const json document {{"sweep", file}, {"planner", planner_name}, {"runs", reports}};
+      parkbench::io::write_file_atomically(*flags.json, document.dump(2) + "\n");
+    }
+    std::cout << parkbench::cli::format_sweep_grid(sweep, cells);
+    return 0;
+  }
   std::vector<parkbench::cli::SweepRow> rows;
   json reports = json::array();
   for (std::size_t i = 0; i < settings.size(); ++i) {

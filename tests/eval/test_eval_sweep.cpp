@@ -1,12 +1,15 @@
 // parkbench_eval --sweep FILE: each setting's row is what a separate run with that --preset/--set
-// gives; a bad sweep file or a flag that does not apply is an error before any case runs.
+// gives, and with perturbations each cell what a run with those flags and --repeat gives; a bad
+// sweep file or a flag that does not apply is an error before any case runs.
 // Skipped when the tool has not been built.
 #include <catch2/catch.hpp>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <unistd.h>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -76,6 +79,69 @@ TEST_CASE("parkbench_eval --sweep: a row per setting, as separate runs give", "[
   }
 }
 
+TEST_CASE("parkbench_eval --sweep with perturbations: per-seed successes as --repeat gives",
+          "[cli][sweep]") {
+  if (!fs::exists(kEval)) {
+    WARN("parkbench_eval not built; skipping");
+    return;
+  }
+  TempDir dir;
+  const fs::path sweep = dir.path / "grid.json";
+  std::ofstream(sweep) << R"({"settings": [{"label": "greedy"}, {"label": "sh", "preset": "shielded"}],
+    "perturbations": [{"label": "none"},
+                      {"label": "noise", "point_noise": 0.05, "repeat": 2},
+                      {"label": "shift", "perturb_start": "0.3,5", "keep_points": 0.5}]})";
+  const fs::path report = dir.path / "grid_report.json";
+  const Run r = eval("--seed 4 --sweep '" + sweep.string() + "' --json '" + report.string() + "'");
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  CHECK(r.output.find("| perturbation | flags | greedy | sh |\n|---|---|---:|---:|\n") !=
+        std::string::npos);
+  const json runs = json::parse(parkbench::io::read_file(report)).at("runs");
+  REQUIRE(runs.size() == 6);
+  const char* flags[] = {"", "--point-noise 0.05 --repeat 2",
+                         "--perturb-start 0.3,5 --keep-points 0.5"};
+  const char* shown[] = {"", "`--point-noise 0.05`", "`--perturb-start 0.3,5 --keep-points 0.5`"};
+  const char* labels[] = {"none", "noise", "shift"};
+  for (int p = 0; p < 3; ++p) {
+    std::string row = "| " + std::string(labels[p]) + " | " + shown[p] + " |";
+    for (int s = 0; s < 2; ++s) {
+      INFO("perturbation " << labels[p] << ", setting " << s);
+      const fs::path one = dir.path / "one.json";
+      const Run single = eval("--seed 4 " + std::string(flags[p]) +
+                              (s == 1 ? " --preset shielded" : "") + " --json '" + one.string() +
+                              "'");
+      INFO(single.output);
+      REQUIRE(single.code == 0);
+      const json expected = json::parse(parkbench::io::read_file(one));
+      const json& got = runs[2 * p + s];
+      CHECK(got.at("perturbation") == labels[p]);
+      auto successes = [](const json& cases) {
+        std::vector<bool> out;
+        for (const json& c : cases) out.push_back(c.at("success").get<bool>());
+        return out;
+      };
+      CHECK(successes(got.at("cases")) == successes(expected.at("cases")));
+      std::size_t total = 0;
+      std::string counts;
+      const json& cases = expected.at("cases");
+      const std::size_t seeds = p == 1 ? 2 : 1, per = cases.size() / seeds;
+      for (std::size_t k = 0; k < seeds; ++k) {
+        int n = 0;
+        for (std::size_t c = k * per; c < (k + 1) * per; ++c) n += cases[c].at("success").get<bool>();
+        counts += (k ? ", " : "") + std::to_string(n);
+        total += static_cast<std::size_t>(n);
+      }
+      char rate[32];
+      std::snprintf(rate, sizeof rate, "%.1f", 100.0 * total / cases.size());
+      row += " " + counts + " of " + std::to_string(per) + " (" + rate + " %) |";
+      CHECK(got.at("successes") == expected.at("successes"));
+    }
+    INFO("row " << row);
+    CHECK(r.output.find(row + "\n") != std::string::npos);
+  }
+}
+
 TEST_CASE("parkbench_eval --sweep: bad files and flags that do not apply", "[cli][sweep]") {
   if (!fs::exists(kEval)) {
     WARN("parkbench_eval not built; skipping");
@@ -103,6 +169,21 @@ TEST_CASE("parkbench_eval --sweep: bad files and flags that do not apply", "[cli
       {good + " --csv x.csv", "--sweep: --csv does not apply"},
       {good + " --label x", "--sweep: --label does not apply"},
       {good + " --suite generalisation", "--suite excludes --sweep"},
+      {file("pkey.json", R"({"settings": [{"label": "a"}], "perturbations": [{"label": "p",
+          "noise": 1}]})"),
+       "pkey.json: perturbations[0]: unknown key 'noise'"},
+      {file("prep.json", R"({"settings": [{"label": "a"}], "perturbations": [{"label": "p",
+          "repeat": 3}]})"),
+       "prep.json: perturbations[0]/repeat: without a perturbation"},
+      {file("pkeep.json", R"({"settings": [{"label": "a"}], "perturbations": [{"label": "p",
+          "keep_points": 2}]})"),
+       "pkeep.json: perturbations[0]: "},
+      {file("pstart.json", R"({"settings": [{"label": "a"}], "perturbations": [{"label": "p",
+          "perturb_start": 0.3}]})"),
+       "pstart.json: perturbations[0]/perturb_start: expected \"M,DEG\""},
+      {file("grid.json", R"({"settings": [{"label": "a"}], "perturbations": [{"label": "p"}]})") +
+           " --point-noise 0.1",
+       "--sweep: --point-noise does not apply"},
   };
   for (const auto& c : cases) {
     INFO("flags: " << c.flags);
