@@ -12,7 +12,8 @@ foreach(source ${tool_sources})
                         parkbench_warnings)
   if(name STREQUAL "parkbench_eval")
     target_sources(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/eval_flags.cpp
-                                   ${CMAKE_CURRENT_SOURCE_DIR}/eval_sweep.cpp)
+                                   ${CMAKE_CURRENT_SOURCE_DIR}/eval_sweep.cpp
+                                   ${CMAKE_CURRENT_SOURCE_DIR}/eval_watch.cpp)
     # Where --suite NAME finds configs/suites/NAME.json (docs/suite.md).
     target_compile_definitions(${name} PRIVATE
       PARKBENCH_SOURCE_SUITE_DIR="${PROJECT_SOURCE_DIR}/configs/suites"

@@ -141,6 +141,20 @@ void declare_eval_flags(CLI::App& app, EvalFlags& f) {
       "\"preset\": .., \"set\": \"K=V,..\"}, ..]}, on top of --preset/--set) and print a row\n"
       "per setting; --json FILE gets every setting's report (configs/sweeps/, docs/results.md)")
       ->excludes("--suite");
+  app.add_option("--watch", f.watch,
+                 "score a training run's checkpoints while it trains (--planner rl): every\n"
+                 "--period S (default 120) the newest of RUN_DIR/checkpoints is evaluated, a row\n"
+                 "goes to RUN_DIR/logged_starts.csv (parkbench_curve ... --x updates draws it)\n"
+                 "and the best so far (most successes, then fewest pivots) to RUN_DIR/best.pbck;\n"
+                 "ends when the trainer (parkbench_train ... --out RUN_DIR) has been gone for\n"
+                 "two periods")
+      ->type_name("RUN_DIR")
+      ->check(CLI::ExistingDirectory.description(""));
+  app.add_option("--period", f.period, "with --watch: seconds between looks (default 120)")
+      ->type_name("S")
+      ->transform(FiniteNumber)
+      ->check(at_least(0.0))
+      ->needs("--watch");
   app.add_flag("--list-planners", f.list_planners, "print the known planners and exit");
   add_verbose(app, f.verbose);
 }

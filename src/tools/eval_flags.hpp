@@ -15,9 +15,9 @@ extern const char* const kEvalUsage;
 struct EvalFlags {
   std::string planner {"hybrid_astar"};
   std::optional<std::string> config, policy, preset, set, vehicle, scenarios, only, csv, json,
-      svg_dir, label, cl, chunking, perturb_start, suite, sweep;
+      svg_dir, label, cl, chunking, perturb_start, suite, sweep, watch;
   std::optional<int> threads;
-  std::optional<double> time_budget, point_noise, keep_points;
+  std::optional<double> time_budget, point_noise, keep_points, period;
   std::optional<long> spawn_stage, spawns, repeat;
   std::optional<std::uint64_t> seed;
   bool list_planners {false}, verbose {false};

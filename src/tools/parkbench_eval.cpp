@@ -17,6 +17,7 @@
 #include "cli_common.hpp"
 #include "eval_flags.hpp"
 #include "eval_sweep.hpp"
+#include "eval_watch.hpp"
 #include "parkbench/error.hpp"
 #include "parkbench/eval/evaluation.hpp"
 #include "parkbench/eval/rank_evaluation.hpp"
@@ -318,6 +319,23 @@ int run_sweep(const parkbench::cli::EvalFlags& flags, const std::string& file,
   return 0;
 }
 
+//! --watch RUN_DIR: the rl planner on the folder, one process; no report files (the CSV in
+//! RUN_DIR is its output).
+void check_watch_flags(const CLI::App& app, const parkbench::cli::EvalFlags& flags,
+                       const parkbench::mpi::Communicator& comm) {
+  if (comm.size() > 1)
+    throw parkbench::mpi::CollectiveError("--watch runs in one process; start it without mpirun");
+  if (app.count("--planner") && flags.planner != "rl")
+    throw parkbench::Error("--watch: scores a training run's checkpoints: --planner rl only");
+  for (const char* option :
+       {"--policy", "--suite", "--sweep", "--json", "--csv", "--svg-dir", "--label", "--cl",
+        "--chunking"})
+    if (app.count(option))
+      throw parkbench::Error(std::string("--watch: ") + option +
+                             " does not apply (RUN_DIR/logged_starts.csv gets a row per "
+                             "checkpoint)");
+}
+
 int run(int argc, char** argv) {
   CLI::App app;
   parkbench::cli::init_app(app, parkbench::cli::kEvalUsage);
@@ -337,7 +355,7 @@ int run(int argc, char** argv) {
     return 0;
   }
 
-  const std::string planner_name = flags.planner;
+  const std::string planner_name = flags.watch ? "rl" : flags.planner;
   json config = json::object();
   if (flags.config) config = parkbench::detail::read_json_file(*flags.config);
   if (!config.is_object()) throw parkbench::Error("--config: expected a JSON object");
@@ -347,7 +365,8 @@ int run(int argc, char** argv) {
   if (flags.policy) config["policy"] = *flags.policy;
   // Without a policy the RL planner uses the shipped one (cli::find_shipped_policy: the
   // checkout, the installed data directory).
-  if (planner_name == "rl" && !config.contains("policy")) {
+  if (flags.watch) check_watch_flags(app, flags, comm);
+  if (planner_name == "rl" && !config.contains("policy") && !flags.watch) {
     try {
       config["policy"] = parkbench::cli::find_shipped_policy();
     } catch (const parkbench::Error& e) {
@@ -374,9 +393,10 @@ int run(int argc, char** argv) {
     target["vehicle"]["preset"] = *name;
   }
   // Build one planner up front, so that a bad config fails before any scenario is loaded.
+  // (--watch: the first checkpoint, when it comes, is the policy.)
   const std::string config_source = flags.config.value_or("the command line");
   try {
-    (void)parkbench::make_planner(planner_name, config);
+    if (!flags.watch) (void)parkbench::make_planner(planner_name, config);
   } catch (const parkbench::Error& e) {
     throw parkbench::Error("planner '" + planner_name + "' config from " + config_source + ": " +
                            std::string(e.what()).substr(12));
@@ -448,6 +468,21 @@ int run(int argc, char** argv) {
   spdlog::info("{}: {} scenarios from {}, {} thread(s), budget {} s", planner_name,
                scenarios.size(), dir.string(), options.threads, options.plan.time_budget_s);
 
+  if (flags.watch) {
+    parkbench::cli::WatchOptions watch;
+    watch.run_dir = *flags.watch;
+    watch.period_s = flags.period.value_or(watch.period_s);
+    spdlog::info("watching {}/checkpoints every {} s", watch.run_dir.string(), watch.period_s);
+    parkbench::cli::watch_checkpoints(
+        watch, [&](const std::string& policy, const std::string& label) {
+          json with_policy = config;
+          with_policy["policy"] = policy;
+          return evaluate_repeats(comm, scenarios, planner_name, with_policy, options, repeats,
+                                  first_seed, label)
+              .report.summary;
+        });
+    return 0;
+  }
   if (flags.sweep)
     return run_sweep(flags, *flags.sweep, scenarios, planner_name, config, options, repeats,
                      first_seed, comm);
