@@ -15,6 +15,9 @@
 #include <spdlog/spdlog.h>
 
 #include "cli_common.hpp"
+#include "eval_flags.hpp"
+#include "eval_sweep.hpp"
+#include "eval_watch.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/eval/evaluation.hpp"
 #include "parkbench/eval/rank_evaluation.hpp"
@@ -22,6 +25,7 @@
 #include "parkbench/mpi/job.hpp"
 #include "parkbench/mpi/rank_checks.hpp"
 #include "parkbench/suite/suite.hpp"
+#include "parkbench/io/atomic_file.hpp"
 #include "parkbench/config/config_json.hpp"
 #include "parkbench/io/json_limits.hpp"
 #include "parkbench/env/curriculum.hpp"
@@ -39,58 +43,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-constexpr const char* kUsage = R"(usage: parkbench_eval --planner NAME [options]
-
-Plans every scenario of a folder from its logged start pose and reports success rate, planning
-time, travel distance and pivots (means over successful cases), as the paper's Table 1.
-
-options:
-  --planner NAME       planner to run (see --list-planners); default hybrid_astar
-  --config FILE        planner config, JSON (keys as in the config struct)
-  --policy FILE        RL planner: the checkpoint or exported policy (config key "policy");
-                       default the shipped models/ppo_cl_chunk_demo/policy.pbck, looked up in
-                       the working directory, then in the installed share/parkbench/
-  --preset NAME        named planner config: default, paper or paper_new (Hybrid A*); greedy,
-                       shielded, shielded_shot or retry (rl: the safety shield, the goal
-                       shot, sampled retries; docs/results.md, "Test-time aids")
-  --set K=V[,K=V..]    override config keys, values in JSON (nested keys with '/':
-                       --set xy_resolution_m=1.0,vehicle/max_steer_deg=30)
-  --vehicle NAME       the car, parkbench (default) or tpcap: the planner's and the judge's
-                       (not for rl, whose policy fixes its car)
-  --scenarios DIR      scenario folder; default ../shared/parkbench/rear_in if present,
-                       else scenarios/
-  --only A[,B..]       only the scenarios with these names (file stems)
-  --threads N          cases planned in parallel (default 1); each case's time is its own
-  --time-budget S      planning time budget per case [s] (default 10)
-  --csv FILE           per-case CSV
-  --json FILE          summary and per-case results, JSON
-  --svg-dir DIR        one SVG per case with the planned path
-  --label TEXT         method name in the table (default: planner[/preset])
-  --cl TEXT            the table's CL column (default: from the policy's training config for
-                       rl, "✗" otherwise)
-  --chunking TEXT      the table's Chunking column (default: from the policy for rl, "✗")
-
-curriculum starts instead of the logged ones (how well a policy generalises):
-  --spawn-stage K      start from poses spawned as curriculum stage K (1-7: rolled out of the
-                       target, docs/training_envs.md), on scenarios drawn uniformly
-  --spawns N           how many such cases (default 200)
-
-robustness (the planner sees a perturbed scene; success is judged in the true one):
-  --perturb-start M,D  shift each start by up to +-M m in x and y and +-D deg in heading
-                       (redrawn until collision-free)
-  --point-noise S      Gaussian noise of sigma S m on every obstacle point the planner sees
-  --keep-points F      the planner sees each obstacle point with probability F
-  --seed S             seed of the spawns, the first perturbation and randomised planners
-                       (OMPL's; default 1)
-  --repeat N           evaluate N seeds (S, S+1, ...) and pool their cases (default 1)
-  --suite NAME|FILE    evaluate on every set of a suite (docs/suite.md) and print a row per
-                       set; NAME is looked up as configs/suites/NAME.json (working directory,
-                       source tree, install share dir), e.g. --suite generalisation. Takes
-                       --threads, --time-budget, --json, --label and the robustness options
-  --list-planners      print the known planners and exit
-  --verbose            debug logging
-)";
 
 std::vector<std::string> split(const std::string& text, char sep) {
   std::vector<std::string> parts;
@@ -162,13 +114,13 @@ std::vector<fs::path> suite_search_dirs() {
 }
 
 //! parkbench_eval --suite: one planner on every set of the suite, a table row per set.
-int run_suite(const parkbench::cli::Args& args, const std::string& suite_arg,
-              const std::string& planner_name, const json& config,
+int run_suite(const CLI::App& app, const parkbench::cli::EvalFlags& flags,
+              const std::string& suite_arg, const std::string& planner_name, const json& config,
               const parkbench::eval::EvalOptions& options,
               const parkbench::mpi::Communicator& comm) {
   for (const char* option : {"scenarios", "only", "spawn-stage", "spawns", "repeat", "csv",
                              "svg-dir", "cl", "chunking"})
-    if (args.has(option))
+    if (app.count(std::string("--") + option) > 0)
       throw parkbench::Error(std::string("--suite: --") + option +
                              " does not apply to a suite (its sets come from the suite file)");
   const fs::path file = parkbench::eval::find_suite(suite_arg, suite_search_dirs());
@@ -200,10 +152,10 @@ int run_suite(const parkbench::cli::Args& args, const std::string& suite_arg,
   std::size_t all_successes = 0;
   for (const auto& s : report.sets) all_successes += s.skipped ? 0 : s.report.summary.successes;
   progress.finish("success " + std::to_string(all_successes) + "/" + std::to_string(total));
-  std::string label = args.get_or("label", planner_name);
-  if (!args.has("label") && args.has("preset")) label += " (" + *args.get("preset") + ")";
+  std::string label = flags.label.value_or(planner_name);
+  if (!flags.label && flags.preset) label += " (" + *flags.preset + ")";
   report.label = label;
-  if (const auto out = args.get("json")) parkbench::eval::save_suite_report_json(report, *out);
+  if (flags.json) parkbench::eval::save_suite_report_json(report, *flags.json);
 
   std::cout << label << " on suite " << suite.name << ":\n\n"
             << parkbench::eval::format_suite_table(report);
@@ -225,160 +177,23 @@ int run_suite(const parkbench::cli::Args& args, const std::string& suite_arg,
   return 0;
 }
 
-int run(int argc, char** argv) {
-  const parkbench::cli::Args args(
-      argc, argv,
-      {"planner", "config", "preset", "set", "scenarios", "only", "threads", "time-budget", "csv",
-       "json", "svg-dir", "label", "policy", "perturb-start", "point-noise", "keep-points", "seed",
-       "repeat", "cl", "chunking", "spawn-stage", "spawns", "suite", "vehicle"},
-      {"list-planners", "verbose"});
-  if (args.help()) {
-    std::cout << kUsage;
-    return 0;
-  }
-  if (!args.positional().empty())
-    throw parkbench::Error("unexpected argument '" + args.positional().front() + "' (see --help)");
-  const parkbench::mpi::Communicator& comm = parkbench::mpi::job();
-  {
-    std::string command_line;  // every rank must run the same evaluation
-    for (int i = 1; i < argc; ++i) command_line += std::string(argv[i]) + '\n';
-    parkbench::mpi::require_same_run(comm, command_line);
-  }
-  parkbench::cli::setup_logging(args.has("verbose"));
-  if (comm.size() > 1 && args.has("list-planners"))
-    throw parkbench::mpi::CollectiveError("--list-planners runs in one process; start it without "
-                                          "mpirun");
-  if (args.has("list-planners")) {
-    for (const auto& e : parkbench::planner_entries())
-      std::cout << e.name << "  " << e.description << '\n';
-    return 0;
-  }
-
-  const std::string planner_name = args.get_or("planner", "hybrid_astar");
-  json config = json::object();
-  if (const auto file = args.get("config")) config = parkbench::detail::read_json_file(*file);
-  if (!config.is_object()) throw parkbench::Error("--config: expected a JSON object");
-  if (const auto preset = args.get("preset")) config["preset"] = *preset;
-  if (const auto set = args.get("set")) apply_overrides(config, *set);
-  // --planner rl --policy FILE: shorthand for the RL planner's {"policy": FILE}.
-  if (const auto policy = args.get("policy")) config["policy"] = *policy;
-  // Without a policy the RL planner uses the shipped one (cli::find_shipped_policy: the
-  // checkout, the installed data directory).
-  if (planner_name == "rl" && !config.contains("policy")) {
-    try {
-      config["policy"] = parkbench::cli::find_shipped_policy();
-    } catch (const parkbench::Error& e) {
-      throw parkbench::Error("--planner rl: " + e.message());
-    }
-    spdlog::info("--planner rl: the shipped policy {}", config["policy"].get<std::string>());
-  }
-  // --vehicle NAME: the planner's car ({"vehicle": {"preset": NAME}}, inside "env" for the
-  // primitive expert) and the judge's; a planner that trained with a car keeps it.
-  std::optional<parkbench::VehicleParams> vehicle;
-  if (const auto name = args.get("vehicle")) {
-    try {
-      vehicle = parkbench::VehicleParams::preset(*name);
-    } catch (const parkbench::Error& e) {
-      throw parkbench::Error("--vehicle: " + e.message());
-    }
-    if (planner_name == "rl")
-      throw parkbench::Error("--vehicle: the rl planner drives the car its policy was trained "
-                             "with; --vehicle applies to the search planners");
-    json& target = planner_name == "primitive_astar" ? config["env"] : config;
-    if (!target.contains("vehicle")) target["vehicle"] = json::object();
-    if (!target["vehicle"].is_object())
-      throw parkbench::Error("--vehicle: the config's 'vehicle' is not an object");
-    target["vehicle"]["preset"] = *name;
-  }
-  // Build one planner up front, so that a bad config fails before any scenario is loaded.
-  const std::string config_source = args.get_or("config", "the command line");
-  try {
-    (void)parkbench::make_planner(planner_name, config);
-  } catch (const parkbench::Error& e) {
-    throw parkbench::Error("planner '" + planner_name + "' config from " + config_source + ": " +
-                           e.message());
-  }
-
-  parkbench::eval::EvalOptions options;
-  options.threads = static_cast<int>(args.get_int("threads", 1));
-  options.plan.time_budget_s = args.get_double("time-budget", options.plan.time_budget_s);
-  if (vehicle) options.criteria.vehicle = *vehicle;
-  parkbench::eval::Perturbation& perturbation = options.perturbation;
-  if (const auto start = args.get("perturb-start")) {
-    const std::vector<std::string> parts = split(*start, ',');
-    if (parts.size() != 2) throw parkbench::Error("--perturb-start: expected M,DEG, got '" + *start + "'");
-    perturbation.start_position_m = parkbench::cli::parse_double("option --perturb-start", parts[0]);
-    perturbation.start_heading_deg = parkbench::cli::parse_double("option --perturb-start", parts[1]);
-  }
-  perturbation.point_noise_sigma_m = args.get_double("point-noise", 0.0);
-  perturbation.keep_fraction = args.get_double("keep-points", 1.0);
-  const auto first_seed = static_cast<std::uint64_t>(args.get_int("seed", 1));
-  const auto repeats = args.get_int("repeat", 1);
-  if (repeats < 1 || repeats > 1000) throw parkbench::Error("--repeat: must be in [1, 1000]");
-  if (repeats > 1 && !perturbation.active())
-    throw parkbench::Error("--repeat: without a perturbation every repeat is the same run");
-  options.validate();
-  // The seed of randomised planners (OMPL's); the folder mode below sets it per repeat.
-  options.plan.seed = first_seed;
-
-  if (const auto suite = args.get("suite"))
-    return run_suite(args, *suite, planner_name, config, options, comm);
-
-  const fs::path dir =
-      args.has("scenarios") ? fs::path(*args.get("scenarios")) : parkbench::default_scenario_dir();
-  std::vector<parkbench::Scenario> scenarios = parkbench::load_scenario_dir(dir);
-  if (const auto only = args.get("only")) {
-    const std::vector<std::string> names = split(*only, ',');
-    const std::set<std::string> wanted(names.begin(), names.end());
-    std::vector<parkbench::Scenario> kept;
-    std::set<std::string> missing = wanted;
-    for (auto& s : scenarios) {
-      missing.erase(s.name);
-      if (wanted.count(s.name)) kept.push_back(std::move(s));
-    }
-    if (!missing.empty()) {
-      std::string list;
-      for (const std::string& name : missing) list += (list.empty() ? "" : ", ") + name;
-      throw parkbench::Error("--only: not scenarios of " + dir.string() + ": " + list);
-    }
-    scenarios = std::move(kept);
-  }
-  if (const auto stage_text = args.get("spawn-stage")) {
-    const long stage = args.get_int("spawn-stage", 1);
-    const long count = args.get_int("spawns", 200);
-    const parkbench::CurriculumConfig curriculum_config;
-    if (stage < 1 || stage >= static_cast<long>(curriculum_config.stages.size()))
-      throw parkbench::Error("--spawn-stage: must be in [1, " +
-                             std::to_string(curriculum_config.stages.size() - 1) +
-                             "] (the last stage is the logged starts)");
-    if (count < 1 || count > 100000) throw parkbench::Error("--spawns: must be in [1, 100000]");
-    if (scenarios.empty()) throw parkbench::Error("--spawn-stage: no scenarios");
-    parkbench::CurriculumConfig no_replay = curriculum_config;
-    no_replay.replay_fraction = 0.0;
-    const parkbench::StartSampler sampler =
-        parkbench::make_start_sampler(no_replay, static_cast<int>(stage));
-    const parkbench::WorldSet worlds = parkbench::make_worlds(scenarios, parkbench::EnvConfig {});
-    parkbench::Rng rng(static_cast<std::uint64_t>(args.get_int("seed", 1)));
-    std::vector<parkbench::Scenario> spawned;
-    for (long k = 0; k < count; ++k) {
-      const auto i = static_cast<std::size_t>(rng.below(scenarios.size()));
-      parkbench::Scenario s = scenarios[i];
-      s.start = sampler(*worlds[i], static_cast<int>(i), rng).pose;
-      s.name += "#" + std::to_string(k);
-      spawned.push_back(std::move(s));
-    }
-    scenarios = std::move(spawned);
-    spdlog::info("{} starts spawned as curriculum stage {}", scenarios.size(), stage);
-  }
-  spdlog::info("{}: {} scenarios from {}, {} thread(s), budget {} s", planner_name,
-               scenarios.size(), dir.string(), options.threads, options.plan.time_budget_s);
-
-  const std::size_t total = scenarios.size() * static_cast<std::size_t>(repeats);
-  parkbench::cli::Progress progress(planner_name, total);
-  std::size_t successes = 0, finished = 0;
+//! One planner config on every scenario under `repeats` seeds (first_seed, first_seed + 1, ...),
+//! the cases pooled into one report; rank 0 shows the progress.
+struct Pooled {
   parkbench::eval::EvalReport report;
+  std::vector<std::size_t> case_scenario;  //!< report.cases[k] is scenarios[case_scenario[k]]
+};
+Pooled evaluate_repeats(const parkbench::mpi::Communicator& comm,
+                        const std::vector<parkbench::Scenario>& scenarios,
+                        const std::string& planner_name, const json& config,
+                        parkbench::eval::EvalOptions options, long repeats,
+                        std::uint64_t first_seed, const std::string& progress_label) {
+  const std::size_t total = scenarios.size() * static_cast<std::size_t>(repeats);
+  parkbench::cli::Progress progress(progress_label, total);
+  std::size_t successes = 0, finished = 0;
+  Pooled out;
+  parkbench::eval::EvalReport& report = out.report;
   std::vector<parkbench::eval::CaseMetrics> pooled;
-  std::vector<std::size_t> case_scenario;  // report.cases[k] is scenarios[case_scenario[k]]
   for (std::int64_t r = 0; r < repeats; ++r) {
     options.perturbation.seed = first_seed + static_cast<std::uint64_t>(r);
     options.plan.seed = options.perturbation.seed;
@@ -401,27 +216,296 @@ int run(int argc, char** argv) {
     for (std::size_t i = 0; i < one.cases.size(); ++i) {
       report.cases.push_back(one.cases[i]);
       pooled.push_back(one.cases[i].metrics);
-      case_scenario.push_back(i);
+      out.case_scenario.push_back(i);
     }
   }
   report.summary = parkbench::eval::summarize(pooled);
-  if (!comm.is_root()) return 0;  // rank 0 writes the one table and the files
-  progress.finish("success " + std::to_string(report.summary.successes) + "/" +
-                  std::to_string(total));
+  if (comm.is_root())
+    progress.finish("success " + std::to_string(report.summary.successes) + "/" +
+                    std::to_string(total));
+  return out;
+}
 
-  std::string label = args.get_or("label", planner_name);
-  if (!args.has("label") && args.has("preset")) label += " (" + *args.get("preset") + ")";
+//! parkbench_eval --sweep FILE: the folder's cases under each setting of FILE (eval_sweep.hpp),
+//! a Markdown row per setting, or with the file's perturbations a row per perturbation and a
+//! column per setting; --json FILE gets every run's report.
+int run_sweep(const parkbench::cli::EvalFlags& flags, const std::string& file,
+              const std::vector<parkbench::Scenario>& scenarios, const std::string& planner_name,
+              const json& base_config, const parkbench::eval::EvalOptions& options, long repeats,
+              std::uint64_t first_seed, const parkbench::mpi::Communicator& comm) {
+  for (const auto& [given, option] :
+       {std::pair {flags.csv.has_value(), "--csv"}, {flags.svg_dir.has_value(), "--svg-dir"},
+        {flags.label.has_value(), "--label"}, {flags.cl.has_value(), "--cl"},
+        {flags.chunking.has_value(), "--chunking"}})
+    if (given)
+      throw parkbench::Error(std::string("--sweep: ") + option +
+                             " does not apply to a sweep (a row per setting, labelled by it)");
+  const parkbench::cli::Sweep sweep = parkbench::cli::load_sweep(file);
+  const std::vector<parkbench::cli::SweepSetting>& settings = sweep.settings;
+  if (!sweep.perturbations.empty())
+    for (const auto& [given, option] :
+         {std::pair {flags.perturb_start.has_value(), "--perturb-start"},
+          {flags.point_noise.has_value(), "--point-noise"},
+          {flags.keep_points.has_value(), "--keep-points"}, {flags.repeat.has_value(), "--repeat"}})
+      if (given)
+        throw parkbench::Error(std::string("--sweep: ") + option + " does not apply: " + file +
+                               " has perturbations (a row each)");
+  std::vector<json> configs;
+  for (const parkbench::cli::SweepSetting& setting : settings) {
+    json config = base_config;
+    if (setting.preset) config["preset"] = *setting.preset;
+    if (setting.set) apply_overrides(config, *setting.set);
+    try {  // every setting's config is checked before the first runs
+      (void)parkbench::make_planner(planner_name, config);
+    } catch (const parkbench::Error& e) {
+      throw parkbench::Error(file + ": setting '" + setting.label + "': " +
+                             e.message());
+    }
+    configs.push_back(std::move(config));
+  }
+  spdlog::info("sweep {}: {} settings of {} on {} scenarios", file, settings.size(), planner_name,
+               scenarios.size());
+  if (!sweep.perturbations.empty()) {
+    std::vector<std::vector<parkbench::cli::SweepCell>> cells;
+    json reports = json::array();
+    for (const parkbench::cli::SweepPerturbation& p : sweep.perturbations) {
+      parkbench::eval::EvalOptions perturbed = options;
+      perturbed.perturbation = p.perturbation;
+      cells.emplace_back();
+      for (std::size_t i = 0; i < settings.size(); ++i) {
+        Pooled pooled = evaluate_repeats(comm, scenarios, planner_name, configs[i], perturbed,
+                                         p.repeat, first_seed, p.label + " / " + settings[i].label);
+        if (!comm.is_root()) continue;
+        parkbench::cli::SweepCell cell;
+        cell.cases_per_seed = scenarios.size();
+        const auto& cases = pooled.report.cases;  // seed after seed, scenarios in order
+        for (std::size_t k = 0; k < cases.size(); ++k) {
+          if (k % scenarios.size() == 0) cell.successes.push_back(0);
+          cell.successes.back() += cases[k].metrics.success ? 1 : 0;
+        }
+        cells.back().push_back(std::move(cell));
+        pooled.report.label = settings[i].label;
+        if (flags.json) {
+          json one = json::parse(parkbench::eval::report_to_json(pooled.report));
+          one["perturbation"] = p.label;
+          reports.push_back(std::move(one));
+        }
+      }
+    }
+    if (!comm.is_root()) return 0;
+    if (flags.json) {
+      const json document {{"sweep", file}, {"planner", planner_name}, {"runs", reports}};
+      parkbench::io::write_file_atomically(*flags.json, document.dump(2) + "\n");
+    }
+    std::cout << parkbench::cli::format_sweep_grid(sweep, cells);
+    return 0;
+  }
+  std::vector<parkbench::cli::SweepRow> rows;
+  json reports = json::array();
+  for (std::size_t i = 0; i < settings.size(); ++i) {
+    Pooled pooled = evaluate_repeats(comm, scenarios, planner_name, configs[i], options, repeats,
+                                     first_seed, settings[i].label);
+    if (!comm.is_root()) continue;
+    pooled.report.label = settings[i].label;
+    rows.push_back({settings[i].label, pooled.report.summary});
+    if (flags.json) reports.push_back(json::parse(parkbench::eval::report_to_json(pooled.report)));
+  }
+  if (!comm.is_root()) return 0;
+  if (flags.json) {
+    const json document {{"sweep", file}, {"planner", planner_name}, {"settings", reports}};
+    parkbench::io::write_file_atomically(*flags.json, document.dump(2) + "\n");
+  }
+  std::cout << parkbench::cli::format_sweep_table(rows);
+  return 0;
+}
+
+//! --watch RUN_DIR: the rl planner on the folder, one process; no report files (the CSV in
+//! RUN_DIR is its output).
+void check_watch_flags(const CLI::App& app, const parkbench::cli::EvalFlags& flags,
+                       const parkbench::mpi::Communicator& comm) {
+  if (comm.size() > 1)
+    throw parkbench::mpi::CollectiveError("--watch runs in one process; start it without mpirun");
+  if (app.count("--planner") && flags.planner != "rl")
+    throw parkbench::Error("--watch: scores a training run's checkpoints: --planner rl only");
+  for (const char* option :
+       {"--policy", "--suite", "--sweep", "--json", "--csv", "--svg-dir", "--label", "--cl",
+        "--chunking"})
+    if (app.count(option))
+      throw parkbench::Error(std::string("--watch: ") + option +
+                             " does not apply (RUN_DIR/logged_starts.csv gets a row per "
+                             "checkpoint)");
+}
+
+int run(int argc, char** argv) {
+  CLI::App app;
+  parkbench::cli::init_app(app, parkbench::cli::kEvalUsage);
+  parkbench::cli::EvalFlags flags;
+  parkbench::cli::declare_eval_flags(app, flags);
+  if (!parkbench::cli::parse(app, argc, argv)) return 0;
+  const parkbench::mpi::Communicator& comm = parkbench::mpi::job();
+  // Every rank must run the same evaluation.
+  parkbench::mpi::require_same_run(comm, parkbench::cli::command_line_text(argc, argv));
+  parkbench::cli::setup_logging(flags.verbose);
+  if (comm.size() > 1 && flags.list_planners)
+    throw parkbench::mpi::CollectiveError("--list-planners runs in one process; start it without "
+                                          "mpirun");
+  if (flags.list_planners) {
+    for (const auto& e : parkbench::planner_entries())
+      std::cout << e.name << "  " << e.description << '\n';
+    return 0;
+  }
+
+  const std::string planner_name = flags.watch ? "rl" : flags.planner;
+  json config = json::object();
+  if (flags.config) config = parkbench::detail::read_json_file(*flags.config);
+  if (!config.is_object()) throw parkbench::Error("--config: expected a JSON object");
+  if (flags.preset) config["preset"] = *flags.preset;
+  if (flags.set) apply_overrides(config, *flags.set);
+  // --planner rl --policy FILE: shorthand for the RL planner's {"policy": FILE}.
+  if (flags.policy) config["policy"] = *flags.policy;
+  // Without a policy the RL planner uses the shipped one (cli::find_shipped_policy: the
+  // checkout, the installed data directory).
+  if (flags.watch) check_watch_flags(app, flags, comm);
+  if (planner_name == "rl" && !config.contains("policy") && !flags.watch) {
+    try {
+      config["policy"] = parkbench::cli::find_shipped_policy();
+    } catch (const parkbench::Error& e) {
+      throw parkbench::Error("--planner rl: " + e.message());
+    }
+    spdlog::info("--planner rl: the shipped policy {}", config["policy"].get<std::string>());
+  }
+  // --vehicle NAME: the planner's car ({"vehicle": {"preset": NAME}}, inside "env" for the
+  // primitive expert) and the judge's; a planner that trained with a car keeps it.
+  std::optional<parkbench::VehicleParams> vehicle;
+  if (const auto& name = flags.vehicle) {
+    try {
+      vehicle = parkbench::VehicleParams::preset(*name);
+    } catch (const parkbench::Error& e) {
+      throw parkbench::Error("--vehicle: " + e.message());
+    }
+    if (planner_name == "rl")
+      throw parkbench::Error("--vehicle: the rl planner drives the car its policy was trained "
+                             "with; --vehicle applies to the search planners");
+    json& target = planner_name == "primitive_astar" ? config["env"] : config;
+    if (!target.contains("vehicle")) target["vehicle"] = json::object();
+    if (!target["vehicle"].is_object())
+      throw parkbench::Error("--vehicle: the config's 'vehicle' is not an object");
+    target["vehicle"]["preset"] = *name;
+  }
+  // Build one planner up front, so that a bad config fails before any scenario is loaded.
+  // (--watch: the first checkpoint, when it comes, is the policy.)
+  const std::string config_source = flags.config.value_or("the command line");
+  try {
+    if (!flags.watch) (void)parkbench::make_planner(planner_name, config);
+  } catch (const parkbench::Error& e) {
+    throw parkbench::Error("planner '" + planner_name + "' config from " + config_source + ": " +
+                           e.message());
+  }
+
+  parkbench::eval::EvalOptions options;
+  options.threads = flags.threads.value_or(1);
+  options.plan.time_budget_s = flags.time_budget.value_or(options.plan.time_budget_s);
+  if (vehicle) options.criteria.vehicle = *vehicle;
+  parkbench::eval::Perturbation& perturbation = options.perturbation;
+  if (const auto& start = flags.perturb_start) {  // two finite numbers (kMetresDegrees)
+    const std::vector<std::string> parts = split(*start, ',');
+    perturbation.start_position_m = parkbench::cli::parse_double("option --perturb-start", parts[0]);
+    perturbation.start_heading_deg = parkbench::cli::parse_double("option --perturb-start", parts[1]);
+  }
+  perturbation.point_noise_sigma_m = flags.point_noise.value_or(0.0);
+  perturbation.keep_fraction = flags.keep_points.value_or(1.0);
+  const std::uint64_t first_seed = flags.seed.value_or(1);
+  const long repeats = flags.repeat.value_or(1);  // in [1, 1000]
+  if (repeats > 1 && !perturbation.active())
+    throw parkbench::Error("--repeat: without a perturbation every repeat is the same run");
+  options.validate();
+  // The seed of randomised planners (OMPL's); the folder mode below sets it per repeat.
+  options.plan.seed = first_seed;
+
+  if (flags.suite) return run_suite(app, flags, *flags.suite, planner_name, config, options, comm);
+
+  const fs::path dir =
+      flags.scenarios ? fs::path(*flags.scenarios) : parkbench::default_scenario_dir();
+  std::vector<parkbench::Scenario> scenarios = parkbench::load_scenario_dir(dir);
+  if (const auto& only = flags.only) {
+    const std::vector<std::string> names = split(*only, ',');
+    const std::set<std::string> wanted(names.begin(), names.end());
+    std::vector<parkbench::Scenario> kept;
+    std::set<std::string> missing = wanted;
+    for (auto& s : scenarios) {
+      missing.erase(s.name);
+      if (wanted.count(s.name)) kept.push_back(std::move(s));
+    }
+    if (!missing.empty()) {
+      std::string list;
+      for (const std::string& name : missing) list += (list.empty() ? "" : ", ") + name;
+      throw parkbench::Error("--only: not scenarios of " + dir.string() + ": " + list);
+    }
+    scenarios = std::move(kept);
+  }
+  if (flags.spawn_stage) {
+    const long stage = *flags.spawn_stage;       // in [1, stages - 1]
+    const long count = flags.spawns.value_or(200);  // in [1, 100000]
+    const parkbench::CurriculumConfig curriculum_config;
+    if (scenarios.empty()) throw parkbench::Error("--spawn-stage: no scenarios");
+    parkbench::CurriculumConfig no_replay = curriculum_config;
+    no_replay.replay_fraction = 0.0;
+    const parkbench::StartSampler sampler =
+        parkbench::make_start_sampler(no_replay, static_cast<int>(stage));
+    const parkbench::WorldSet worlds = parkbench::make_worlds(scenarios, parkbench::EnvConfig {});
+    parkbench::Rng rng(first_seed);
+    std::vector<parkbench::Scenario> spawned;
+    for (long k = 0; k < count; ++k) {
+      const auto i = static_cast<std::size_t>(rng.below(scenarios.size()));
+      parkbench::Scenario s = scenarios[i];
+      s.start = sampler(*worlds[i], static_cast<int>(i), rng).pose;
+      s.name += "#" + std::to_string(k);
+      spawned.push_back(std::move(s));
+    }
+    scenarios = std::move(spawned);
+    spdlog::info("{} starts spawned as curriculum stage {}", scenarios.size(), stage);
+  }
+  spdlog::info("{}: {} scenarios from {}, {} thread(s), budget {} s", planner_name,
+               scenarios.size(), dir.string(), options.threads, options.plan.time_budget_s);
+
+  if (flags.watch) {
+    parkbench::cli::WatchOptions watch;
+    watch.run_dir = *flags.watch;
+    watch.period_s = flags.period.value_or(watch.period_s);
+    spdlog::info("watching {}/checkpoints every {} s", watch.run_dir.string(), watch.period_s);
+    parkbench::cli::watch_checkpoints(
+        watch, [&](const std::string& policy, const std::string& label) {
+          json with_policy = config;
+          with_policy["policy"] = policy;
+          return evaluate_repeats(comm, scenarios, planner_name, with_policy, options, repeats,
+                                  first_seed, label)
+              .report.summary;
+        });
+    return 0;
+  }
+  if (flags.sweep)
+    return run_sweep(flags, *flags.sweep, scenarios, planner_name, config, options, repeats,
+                     first_seed, comm);
+  Pooled pooled =
+      evaluate_repeats(comm, scenarios, planner_name, config, options, repeats, first_seed,
+                       planner_name);
+  if (!comm.is_root()) return 0;  // rank 0 writes the one table and the files
+  parkbench::eval::EvalReport& report = pooled.report;
+  const std::vector<std::size_t>& case_scenario = pooled.case_scenario;
+
+  std::string label = flags.label.value_or(planner_name);
+  if (!flags.label && flags.preset) label += " (" + *flags.preset + ")";
   report.label = label;
-  report.cl = args.get_or("cl", "✗");
-  report.chunking = args.get_or("chunking", "✗");
+  report.cl = flags.cl.value_or("✗");
+  report.chunking = flags.chunking.value_or("✗");
   if (const auto policy = config.find("policy"); policy != config.end() && policy->is_string()) {
     const Columns c = policy_columns(policy->get<std::string>());
-    if (!args.has("cl")) report.cl = c.cl;
-    if (!args.has("chunking")) report.chunking = c.chunking;
+    if (!flags.cl) report.cl = c.cl;
+    if (!flags.chunking) report.chunking = c.chunking;
   }
-  if (const auto file = args.get("json")) parkbench::eval::save_report_json(report, *file);
-  if (const auto file = args.get("csv")) parkbench::eval::save_report_csv(report, *file);
-  if (const auto svg_dir = args.get("svg-dir")) {
+  if (flags.json) parkbench::eval::save_report_json(report, *flags.json);
+  if (flags.csv) parkbench::eval::save_report_csv(report, *flags.csv);
+  if (const auto& svg_dir = flags.svg_dir) {
     fs::create_directories(*svg_dir);
     for (std::size_t k = 0; k < report.cases.size(); ++k) {
       const auto& c = report.cases[k];
