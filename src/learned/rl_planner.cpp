@@ -13,75 +13,6 @@
 
 namespace parkbench {
 
-GoalShotConfig RlPlannerConfig::goal_shot_config() const {
-  return {goal_shot_radius_m, goal_shot_candidates, goal_shot_steer_levels, goal_shot_max_pivots};
-}
-
-void RlPlannerConfig::validate() const {
-  if (policy.empty())
-    throw Error("RlPlannerConfig.policy is empty: give the policy file (\"policy\": PATH)");
-  if (max_steps <= 0)
-    throw Error(detail::field_message("RlPlannerConfig", "max_steps", max_steps, "must be > 0"));
-  if (!(std::isfinite(shield_pivot_penalty) && shield_pivot_penalty >= 0.0))
-    throw Error(detail::field_message("RlPlannerConfig", "shield_pivot_penalty",
-                                      shield_pivot_penalty, "must be finite and >= 0"));
-  if (shield_lookahead < 0)
-    throw Error(detail::field_message("RlPlannerConfig", "shield_lookahead", shield_lookahead,
-                                      "must be >= 0"));
-  if (shield_candidates < 1)
-    throw Error(detail::field_message("RlPlannerConfig", "shield_candidates", shield_candidates,
-                                      "must be >= 1"));
-  if (shield_max_nodes < 1)
-    throw Error(detail::field_message("RlPlannerConfig", "shield_max_nodes", shield_max_nodes,
-                                      "must be >= 1"));
-  if (rollouts < 1)
-    throw Error(detail::field_message("RlPlannerConfig", "rollouts", rollouts, "must be >= 1"));
-  if (!(std::isfinite(sample_temperature) && sample_temperature > 0.0))
-    throw Error(detail::field_message("RlPlannerConfig", "sample_temperature",
-                                      sample_temperature, "must be finite and > 0"));
-  if (goal_shot) goal_shot_config().validate();
-  if (!(std::isfinite(goal_shot_margin_m) && goal_shot_margin_m >= 0.0 &&
-        goal_shot_margin_m <= 1.0))
-    throw Error(detail::field_message("RlPlannerConfig", "goal_shot_margin_m", goal_shot_margin_m,
-                                      "must be in [0, 1]"));
-  if (sample_max_steps < 1)
-    throw Error(detail::field_message("RlPlannerConfig", "sample_max_steps", sample_max_steps,
-                                      "must be >= 1"));
-  if (sample_seed < 0)
-    throw Error(detail::field_message("RlPlannerConfig", "sample_seed", sample_seed,
-                                      "must be >= 0"));
-}
-
-std::vector<std::string> RlPlannerConfig::preset_names() {
-  return {"greedy", "shielded", "shielded_shot", "retry"};
-}
-
-RlPlannerConfig RlPlannerConfig::preset(const std::string& name) {
-  RlPlannerConfig c;
-  if (name == "greedy") return c;
-  if (name == "shielded") {
-    c.shield = true;
-    c.shield_lookahead = 1;
-    c.shield_avoid_revisits = true;
-    return c;
-  }
-  if (name == "shielded_shot" || name == "retry") {
-    // With the goal shot the look-ahead no longer pays for itself (same successes and pivots
-    // on ParkBench, twice the time; docs/results.md).
-    c.shield = true;
-    c.goal_shot = true;
-    if (name == "retry") {
-      c.rollouts = 8;
-      c.sample_temperature = 0.5;
-      c.rollout_selection = RolloutSelection::BestIfGreedyFails;
-      c.stop_greedy_loops = true;
-    }
-    return c;
-  }
-  throw Error("RlPlannerConfig: unknown preset '" + name +
-              "' (known: greedy, shielded, shielded_shot, retry)");
-}
-
 RlPlanner::RlPlanner(const RlPlannerConfig& config) {
   config.validate();
   configure(config);
@@ -98,8 +29,8 @@ RlPlanner::RlPlanner(const rl::Checkpoint& policy, const RlPlannerConfig& config
 
 void RlPlanner::configure(const RlPlannerConfig& config) {
   config_ = config;
-  shield_ = {config.shield_pivot_penalty, config.shield_max_nodes};
-  goal_shot_ = config.goal_shot_config();
+  shield_ = config.shield.search;
+  goal_shot_ = config.goal_shot.shot;
 }
 
 RlPlanner::RlPlanner(const rl::Checkpoint& policy, int max_steps) {
@@ -116,14 +47,14 @@ void RlPlanner::init(const rl::Checkpoint& policy) {
   env_config_.max_episode_steps = config_.max_steps;
   chunking_ = policy.chunking;
   network_ = std::make_unique<rl::PolicyNetwork>(rl::deserialize_network(policy.network, "policy"));
-  if (config_.goal_shot) {
+  if (config_.goal_shot.enabled) {
     const std::optional<ShotPrimitives> found = find_shot_primitives(env_config_.actions);
     if (!found)
       throw Error("RlPlannerConfig.goal_shot: the policy's action set lacks a forward or reverse "
                   "primitive that keeps the steering, or a standstill steering primitive");
     shot_primitives_ = *found;
     shot_env_config_ = env_config_;
-    shot_env_config_.collision.safety_margin_m += config_.goal_shot_margin_m;
+    shot_env_config_.collision.safety_margin_m += config_.goal_shot.margin_m;
   }
 }
 
@@ -145,7 +76,7 @@ std::uint64_t state_key(const LookaheadState& s) {
 bool RlPlanner::continuation_crashes(const ParkingEnv& env, LookaheadState s) {
   const rl::NetworkConfig& net = network_->config();
   lookahead_actions_.resize(static_cast<std::size_t>(net.action_heads));
-  for (int decision = 0; decision < config_.shield_lookahead; ++decision) {
+  for (int decision = 0; decision < config_.shield.lookahead; ++decision) {
     env.observe(s, lookahead_observation_);
     network_->act(lookahead_observation_, lookahead_output_);
     if (decision == 0) next_output_ = lookahead_output_;  // the next decision's, if it is taken
@@ -167,22 +98,22 @@ bool RlPlanner::shield(const ParkingEnv& env, const float* logits, std::vector<i
       simulate_chunk(env, chunking_, env.lookahead_state(), actions.data(), heads, end);
   next_output_ready_ = false;
   if (!is_crash(greedy)) {
-    if (greedy != Outcome::Running || config_.shield_lookahead == 0) return false;
+    if (greedy != Outcome::Running || config_.shield.lookahead == 0) return false;
     if (!continuation_crashes(env, end)) {
       next_output_ready_ = true;
       return false;
     }
   }
-  const int count = config_.shield_lookahead == 0 ? 1 : config_.shield_candidates;
+  const int count = config_.shield.lookahead == 0 ? 1 : config_.shield.candidates;
   safe_chunks(env, chunking_, logits, heads, net.action_choices, shield_, count, actions.data(),
               candidates_);
   const SafeChunk* pick = nullptr;
   for (const SafeChunk& c : candidates_) {
     if (c.actions == actions) continue;  // the greedy chunk itself failed the look-ahead
     // Loop guard: a state the rollout has already decided in would replay the same decision.
-    if (config_.shield_avoid_revisits && visited_.count(state_key(c.end)) != 0) continue;
+    if (config_.shield.avoid_revisits && visited_.count(state_key(c.end)) != 0) continue;
     if (pick == nullptr) pick = &c;  // the fallback: the best safe chunk
-    if (config_.shield_lookahead == 0 || c.ends_episode) {
+    if (config_.shield.lookahead == 0 || c.ends_episode) {
       pick = &c;
       break;
     }
@@ -215,7 +146,7 @@ bool RlPlanner::rollout(ActionChunking& env, ParkingEnv& inner, const ParkingEnv
   visited_.clear();
   const bool observed = observer_ && sampler == nullptr;
   const bool watch_loops =
-      config_.stop_greedy_loops && config_.rollouts > 1 && sampler == nullptr;
+      config_.retry.stop_greedy_loops && config_.retry.rollouts > 1 && sampler == nullptr;
   decided_.clear();
   for (int decision = 0; !r.terminated && !r.truncated; ++decision) {
     if (elapsed() > time_budget_s) return false;
@@ -223,7 +154,7 @@ bool RlPlanner::rollout(ActionChunking& env, ParkingEnv& inner, const ParkingEnv
     if ((bound != nullptr && (r.info.pivots > bound->pivots ||
                               (r.info.pivots == bound->pivots &&
                                r.info.path_length_m >= bound->length_m))) ||
-        (sampler != nullptr && r.info.steps >= config_.sample_max_steps)) {
+        (sampler != nullptr && r.info.steps >= config_.retry.max_steps)) {
       summary.pruned = true;
       break;
     }
@@ -231,7 +162,7 @@ bool RlPlanner::rollout(ActionChunking& env, ParkingEnv& inner, const ParkingEnv
       summary.looped = true;
       break;
     }
-    if (config_.goal_shot && goal_shot(shot_env, inner.lookahead_state(), shot_primitives_,
+    if (config_.goal_shot.enabled && goal_shot(shot_env, inner.lookahead_state(), shot_primitives_,
                                         goal_shot_, shot_actions_)) {
       for (const int primitive : shot_actions_) {
         inner.step_unobserved(&primitive, r);
@@ -252,12 +183,12 @@ bool RlPlanner::rollout(ActionChunking& env, ParkingEnv& inner, const ParkingEnv
       rl::greedy_actions(logits, heads, choices, actions.data());
     } else {
       tempered_logits_.assign(out.logits.begin(), out.logits.end());
-      for (float& z : tempered_logits_) z = static_cast<float>(z / config_.sample_temperature);
+      for (float& z : tempered_logits_) z = static_cast<float>(z / config_.retry.temperature);
       logits = tempered_logits_.data();
       rl::sample_actions(logits, heads, choices, *sampler, actions.data());
     }
-    if (config_.shield_avoid_revisits) visited_.insert(state_key(inner.lookahead_state()));
-    if (config_.shield && shield(inner, logits, actions)) ++summary.interventions;
+    if (config_.shield.avoid_revisits) visited_.insert(state_key(inner.lookahead_state()));
+    if (config_.shield.enabled && shield(inner, logits, actions)) ++summary.interventions;
     env.step(actions.data(), r);
   }
   summary.goal = !summary.pruned && !summary.looped && r.info.outcome == Outcome::Goal;
@@ -295,7 +226,7 @@ PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options)
   ActionChunking env(std::move(parking), chunking_);
   // The goal shot simulates in the same env, or in one of the same scene with its margin.
   std::unique_ptr<ParkingEnv> margin_env;
-  if (config_.goal_shot && config_.goal_shot_margin_m > 0.0) {
+  if (config_.goal_shot.enabled && config_.goal_shot.margin_m > 0.0) {
     margin_env = std::make_unique<ParkingEnv>(
         WorldSet {std::make_shared<const World>(scenario, shot_env_config_)}, shot_env_config_);
     margin_env->set_max_episode_steps(config_.max_steps);
@@ -314,12 +245,12 @@ PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options)
   bool found = false, timed_out = false;
   StepResult greedy_end;
   bool greedy_looped = false;
-  for (int i = 0; i < config_.rollouts; ++i) {
+  for (int i = 0; i < config_.retry.rollouts; ++i) {
     const bool greedy_won = found && chosen_rollout_ == 0;
-    if ((found && config_.rollout_selection == RolloutSelection::FirstSuccess) ||
-        (greedy_won && config_.rollout_selection == RolloutSelection::BestIfGreedyFails))
+    if ((found && config_.retry.selection == RolloutSelection::FirstSuccess) ||
+        (greedy_won && config_.retry.selection == RolloutSelection::BestIfGreedyFails))
       break;
-    Rng sampler(static_cast<std::uint64_t>(config_.sample_seed) + static_cast<std::uint64_t>(i));
+    Rng sampler(static_cast<std::uint64_t>(config_.retry.seed) + static_cast<std::uint64_t>(i));
     current = RolloutSummary {};
     if (!rollout(env, *inner, shot_env, scenario.start, i == 0 ? nullptr : &sampler,
                  found ? &best : nullptr, elapsed, options.time_budget_s, current)) {

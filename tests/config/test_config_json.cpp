@@ -107,61 +107,74 @@ TEST_CASE("RL planner config: round trip, presets, errors", "[config_json]") {
   RlPlannerConfig c;
   c.policy = "p.pbck";
   c.max_steps = 700;
-  c.shield = true;
-  c.shield_pivot_penalty = 0.5;
-  c.shield_lookahead = 3;
-  c.shield_candidates = 5;
-  c.shield_max_nodes = 999;
-  c.shield_avoid_revisits = true;
-  c.rollouts = 3;
-  c.sample_temperature = 0.7;
-  c.sample_seed = 9;
-  c.sample_max_steps = 321;
-  c.rollout_selection = RolloutSelection::FirstSuccess;
-  c.goal_shot = true;
-  c.goal_shot_radius_m = 7.5;
-  c.goal_shot_candidates = 11;
-  c.goal_shot_steer_levels = 2;
-  c.goal_shot_max_pivots = 2;
-  c.goal_shot_margin_m = 0.25;
-  c.stop_greedy_loops = true;
+  c.shield.enabled = true;
+  c.shield.search.pivot_penalty = 0.5;
+  c.shield.lookahead = 3;
+  c.shield.candidates = 5;
+  c.shield.search.max_nodes = 999;
+  c.shield.avoid_revisits = true;
+  c.retry.rollouts = 3;
+  c.retry.temperature = 0.7;
+  c.retry.seed = 9;
+  c.retry.max_steps = 321;
+  c.retry.selection = RolloutSelection::FirstSuccess;
+  c.goal_shot.enabled = true;
+  c.goal_shot.shot.radius_m = 7.5;
+  c.goal_shot.shot.candidates = 11;
+  c.goal_shot.shot.steer_levels = 2;
+  c.goal_shot.shot.max_pivots = 2;
+  c.goal_shot.margin_m = 0.25;
+  c.retry.stop_greedy_loops = true;
   const json j = c;
   const auto back = j.get<RlPlannerConfig>();
   CHECK(back.policy == "p.pbck");
   CHECK(back.max_steps == 700);
-  CHECK(back.shield);
-  CHECK(back.shield_pivot_penalty == 0.5);
-  CHECK(back.shield_lookahead == 3);
-  CHECK(back.shield_candidates == 5);
-  CHECK(back.shield_max_nodes == 999);
-  CHECK(back.shield_avoid_revisits);
-  CHECK(back.rollouts == 3);
-  CHECK(back.sample_temperature == 0.7);
-  CHECK(back.sample_seed == 9);
-  CHECK(back.sample_max_steps == 321);
-  CHECK(back.rollout_selection == RolloutSelection::FirstSuccess);
-  CHECK(back.goal_shot);
-  CHECK(back.goal_shot_radius_m == 7.5);
-  CHECK(back.goal_shot_candidates == 11);
-  CHECK(back.goal_shot_steer_levels == 2);
-  CHECK(back.goal_shot_max_pivots == 2);
-  CHECK(back.goal_shot_margin_m == 0.25);
-  CHECK(back.stop_greedy_loops);
+  CHECK(back.shield.enabled);
+  CHECK(back.shield.search.pivot_penalty == 0.5);
+  CHECK(back.shield.lookahead == 3);
+  CHECK(back.shield.candidates == 5);
+  CHECK(back.shield.search.max_nodes == 999);
+  CHECK(back.shield.avoid_revisits);
+  CHECK(back.retry.rollouts == 3);
+  CHECK(back.retry.temperature == 0.7);
+  CHECK(back.retry.seed == 9);
+  CHECK(back.retry.max_steps == 321);
+  CHECK(back.retry.selection == RolloutSelection::FirstSuccess);
+  CHECK(back.goal_shot.enabled);
+  CHECK(back.goal_shot.shot.radius_m == 7.5);
+  CHECK(back.goal_shot.shot.candidates == 11);
+  CHECK(back.goal_shot.shot.steer_levels == 2);
+  CHECK(back.goal_shot.shot.max_pivots == 2);
+  CHECK(back.goal_shot.margin_m == 0.25);
+  CHECK(back.retry.stop_greedy_loops);
   // A preset first, then single keys override it.
-  const auto preset = json {{"preset", "shielded"}, {"policy", "q.pbck"}, {"shield_lookahead", 2}}
+  CHECK(j["shield"]["lookahead"] == 3);  // nested sections, one per aid
+  CHECK(j["goal_shot"]["radius_m"] == 7.5);
+  CHECK(j["retry"]["selection"] == "first_success");
+  const auto preset = json::parse(R"({"preset": "shielded", "policy": "q.pbck",
+                                      "shield": {"lookahead": 2}})")
                           .get<RlPlannerConfig>();
-  CHECK(preset.shield);
-  CHECK(preset.shield_lookahead == 2);
+  CHECK(preset.shield.enabled);
+  CHECK(preset.shield.lookahead == 2);
   CHECK(preset.policy == "q.pbck");
   REQUIRE_THROWS_WITH((json {{"preset", "nope"}, {"policy", "q"}}.get<RlPlannerConfig>()),
                       Catch::Contains("unknown preset 'nope'"));
-  REQUIRE_THROWS_WITH((json {{"policy", "q"}, {"shield_lookahead", -1}}.get<RlPlannerConfig>()),
-                      Catch::Contains("shield_lookahead"));
-  REQUIRE_THROWS_WITH((json {{"policy", "q"}, {"rollouts", 0}}.get<RlPlannerConfig>()),
-                      Catch::Contains("rollouts"));
-  REQUIRE_THROWS_WITH(
-      (json {{"policy", "q"}, {"goal_shot", true}, {"goal_shot_radius_m", 0}}.get<RlPlannerConfig>()),
-      Catch::Contains("radius_m"));
+  const auto fails = [](const char* text) {
+    try {
+      (void)json::parse(text).get<RlPlannerConfig>();
+    } catch (const Error& e) {
+      return e.message();
+    }
+    return std::string("no error");
+  };
+  CHECK(fails(R"({"policy": "q", "shield": {"lookahead": -1}})") ==
+        "config key 'shield': RlShieldConfig.lookahead = -1: must be >= 0");
+  CHECK(fails(R"({"policy": "q", "retry": {"rollouts": 0}})") ==
+        "config key 'retry': RetryConfig.rollouts = 0: must be >= 1");
+  CHECK_THAT(fails(R"({"policy": "q", "goal_shot": {"enabled": true, "radius_m": 0}})"),
+             Catch::StartsWith("config key 'goal_shot': GoalShotConfig.radius_m = 0"));
+  CHECK_THAT(fails(R"({"policy": "q", "shield_lookahead": 1})"),  // the flat keys of before
+             Catch::StartsWith("config key 'shield_lookahead': unknown key"));
   REQUIRE_THROWS_WITH((json {{"policy", "q"}, {"sheild", true}}.get<RlPlannerConfig>()),
                       Catch::Contains("sheild"));
 }

@@ -49,7 +49,7 @@ TEST_CASE("parkbench_eval --sweep: a row per setting, as separate runs give", "[
   std::ofstream(sweep) << R"({"settings": [
     {"label": "greedy"},
     {"label": "shielded preset", "preset": "shielded"},
-    {"label": "shield + goal shot", "set": "shield=true,goal_shot=true"}]})";
+    {"label": "shield + goal shot", "set": "shield/enabled=true,goal_shot/enabled=true"}]})";
   const fs::path report = dir.path / "report.json";
   const Run r = eval("--sweep '" + sweep.string() + "' --json '" + report.string() + "'");
   INFO(r.output);
@@ -58,7 +58,7 @@ TEST_CASE("parkbench_eval --sweep: a row per setting, as separate runs give", "[
         std::string::npos);
   const json swept = json::parse(parkbench::io::read_file(report));
   REQUIRE(swept.at("settings").size() == 3);
-  const char* flags[] = {"", "--preset shielded", "--set shield=true,goal_shot=true"};
+  const char* flags[] = {"", "--preset shielded", "--set shield/enabled=true,goal_shot/enabled=true"};
   const char* labels[] = {"greedy", "shielded preset", "shield + goal shot"};
   for (int i = 0; i < 3; ++i) {
     INFO("setting " << labels[i]);
@@ -160,9 +160,9 @@ TEST_CASE("parkbench_eval --sweep: bad files and flags that do not apply", "[cli
       {file("empty.json", R"({"settings": []})"), "with at least one setting"},
       {file("key.json", R"({"settings": [{"label": "a", "sett": "x=1"}]})"),
        "key.json: settings[0]: unknown key 'sett'"},
-      {file("label.json", R"({"settings": [{"set": "shield=true"}]})"),
+      {file("label.json", R"({"settings": [{"set": "shield/enabled=true"}]})"),
        "label.json: settings[0]/label: missing or empty"},
-      {file("type.json", R"({"settings": [{"label": "a", "set": {"shield": true}}]})"),
+      {file("type.json", R"({"settings": [{"label": "a", "set": {"shield": {"enabled": true}}}]})"),
        "type.json: settings[0]/set: expected a string"},
       {file("bad_set.json", R"({"settings": [{"label": "mine", "set": "no_such_key=1"}]})"),
        "setting 'mine': "},

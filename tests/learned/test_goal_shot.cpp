@@ -179,7 +179,7 @@ TEST_CASE("RlPlanner presets with the goal shot succeed when start == target",
     INFO(r.message);
     REQUIRE(!r.path.empty());
     CHECK(r.path.front().pose.x == s.start.x);
-    if (config.goal_shot) {
+    if (config.goal_shot.enabled) {
       CHECK(r.status == PlanStatus::Success);
       CHECK(planner.ended_with_shot());
       CHECK(r.path.back().pose.x == s.target.x);
@@ -213,7 +213,7 @@ TEST_CASE("RlPlanner with the goal shot parks an untrained policy near the targe
   config.max_steps = 300;
   RlPlanner plain(policy, config);
   CHECK(plain.plan(s, {}).status != PlanStatus::Success);  // the untrained policy alone does not
-  config.goal_shot = true;
+  config.goal_shot.enabled = true;
   RlPlanner shot(policy, config);
   const PlanResult r = shot.plan(s, {});
   REQUIRE(r.status == PlanStatus::Success);
@@ -248,15 +248,15 @@ TEST_CASE("Goal shot margin: the shot keeps its distance from obstacles", "[goal
   const rl::Checkpoint policy = test::untrained_policy(s, 3);
   RlPlannerConfig config;
   config.max_steps = 100;
-  config.goal_shot = true;
+  config.goal_shot.enabled = true;
   RlPlanner tight(policy, config);
   REQUIRE(tight.plan(s, {}).status == PlanStatus::Success);
   CHECK(tight.ended_with_shot());
-  config.goal_shot_margin_m = 0.5;
+  config.goal_shot.margin_m = 0.5;
   RlPlanner careful(policy, config);
   careful.plan(s, {});
   CHECK_FALSE(careful.ended_with_shot());
-  config.goal_shot_margin_m = 1.5;
+  config.goal_shot.margin_m = 1.5;
   config.policy = "p.pbck";
-  REQUIRE_THROWS_WITH(config.validate(), Catch::Contains("goal_shot_margin_m"));
+  REQUIRE_THROWS_WITH(config.validate(), Catch::Contains("RlGoalShotConfig.margin_m"));
 }

@@ -148,7 +148,7 @@ TEST_CASE("RlPlanner with the shield never ends in a collision", "[shield][rl_pl
     RlPlannerConfig config;
     config.max_steps = 300;
     RlPlanner plain(policy, config);
-    config.shield = true;
+    config.shield.enabled = true;
     RlPlanner shielded(policy, config);
     RlPlannerConfig guarded_config = RlPlannerConfig::preset("shielded");
     guarded_config.max_steps = 300;
@@ -176,39 +176,39 @@ TEST_CASE("RlPlanner with the shield never ends in a collision", "[shield][rl_pl
 TEST_CASE("Shield config is validated", "[shield][config]") {
   RlPlannerConfig c;
   c.policy = "p.pbck";
-  c.shield_pivot_penalty = -1.0;
-  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("shield_pivot_penalty"));
-  c.shield_pivot_penalty = std::numeric_limits<double>::quiet_NaN();
-  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("shield_pivot_penalty"));
-  c.shield_pivot_penalty = 0.0;
-  c.shield_max_nodes = 0;
-  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("shield_max_nodes"));
+  c.shield.search.pivot_penalty = -1.0;
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("RlShieldConfig.pivot_penalty"));
+  c.shield.search.pivot_penalty = std::numeric_limits<double>::quiet_NaN();
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("RlShieldConfig.pivot_penalty"));
+  c.shield.search.pivot_penalty = 0.0;
+  c.shield.search.max_nodes = 0;
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("RlShieldConfig.max_nodes"));
 }
 
 TEST_CASE("RL presets: greedy is the paper's planner, the others add test-time aids",
           "[shield][config]") {
   const RlPlannerConfig greedy = RlPlannerConfig::preset("greedy");
-  CHECK_FALSE(greedy.shield);
-  CHECK_FALSE(greedy.goal_shot);
-  CHECK(greedy.rollouts == 1);
+  CHECK_FALSE(greedy.shield.enabled);
+  CHECK_FALSE(greedy.goal_shot.enabled);
+  CHECK(greedy.retry.rollouts == 1);
   const RlPlannerConfig shielded = RlPlannerConfig::preset("shielded");
-  CHECK(shielded.shield);
-  CHECK(shielded.shield_lookahead == 1);
-  CHECK(shielded.shield_avoid_revisits);
-  CHECK_FALSE(shielded.goal_shot);
+  CHECK(shielded.shield.enabled);
+  CHECK(shielded.shield.lookahead == 1);
+  CHECK(shielded.shield.avoid_revisits);
+  CHECK_FALSE(shielded.goal_shot.enabled);
   const RlPlannerConfig shot = RlPlannerConfig::preset("shielded_shot");
-  CHECK(shot.shield);
-  CHECK(shot.shield_lookahead == 0);
-  CHECK(shot.goal_shot);
-  CHECK(shot.rollouts == 1);
+  CHECK(shot.shield.enabled);
+  CHECK(shot.shield.lookahead == 0);
+  CHECK(shot.goal_shot.enabled);
+  CHECK(shot.retry.rollouts == 1);
   const RlPlannerConfig retry = RlPlannerConfig::preset("retry");
-  CHECK(retry.shield);
-  CHECK(retry.goal_shot);
-  CHECK(retry.rollouts == 8);
-  CHECK(retry.sample_temperature == 0.5);
-  CHECK(retry.rollout_selection == RolloutSelection::BestIfGreedyFails);
-  CHECK(retry.stop_greedy_loops);
-  CHECK_FALSE(shot.stop_greedy_loops);
+  CHECK(retry.shield.enabled);
+  CHECK(retry.goal_shot.enabled);
+  CHECK(retry.retry.rollouts == 8);
+  CHECK(retry.retry.temperature == 0.5);
+  CHECK(retry.retry.selection == RolloutSelection::BestIfGreedyFails);
+  CHECK(retry.retry.stop_greedy_loops);
+  CHECK_FALSE(shot.retry.stop_greedy_loops);
   CHECK(RlPlannerConfig::preset_names() ==
         std::vector<std::string> {"greedy", "shielded", "shielded_shot", "retry"});
   REQUIRE_THROWS_WITH(RlPlannerConfig::preset("bogus"),

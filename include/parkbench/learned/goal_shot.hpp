@@ -24,6 +24,13 @@ struct GoalShotConfig {
   int steer_levels {1};
   //! Candidates adding more direction changes are not tried (the policy may do better).
   int max_pivots {1};
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.field("radius_m", self.radius_m);
+    v.field("candidates", self.candidates);
+    v.field("steer_levels", self.steer_levels);
+    v.field("max_pivots", self.max_pivots);
+  }
   void validate() const;  //!< throws parkbench::Error naming the field
 };
 

@@ -12,6 +12,11 @@ namespace parkbench {
 struct ShieldConfig {
   double pivot_penalty {0.0};  //!< score cost of a direction change inside a chunk (>= 0)
   int max_nodes {4096};        //!< search nodes per intervention; past it the chunk is kept
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.field("pivot_penalty", self.pivot_penalty);
+    v.field("max_nodes", self.max_nodes);
+  }
 };
 
 //! What the shield prevents: a collision or leaving the bounds.

@@ -1,0 +1,89 @@
+// RlPlannerConfig: validation of each section, and the presets, which are data.
+#include "parkbench/learned/rl_planner_config.hpp"
+
+#include <cmath>
+
+#include "parkbench/config/field_json.hpp"
+#include "parkbench/core/error.hpp"
+
+namespace parkbench {
+namespace {
+
+template <class T>
+void require(bool ok, const char* owner, const char* field, const T& value, const char* reason) {
+  if (!ok) throw Error(detail::field_message(owner, field, value, reason));
+}
+
+struct RlPreset {
+  const char* name;
+  const char* json;  //!< applied to the defaults; the reasons are in docs/results.md
+};
+// With the goal shot the look-ahead no longer pays for itself (same successes and pivots on
+// ParkBench, twice the time), so the shot presets check the chunk itself only.
+constexpr RlPreset kPresets[] = {
+    {"greedy", "{}"},  // the paper's planner
+    {"shielded", R"({"shield": {"enabled": true, "lookahead": 1, "avoid_revisits": true}})"},
+    {"shielded_shot", R"({"shield": {"enabled": true}, "goal_shot": {"enabled": true}})"},
+    {"retry", R"({"shield": {"enabled": true}, "goal_shot": {"enabled": true},
+                  "retry": {"rollouts": 8, "temperature": 0.5,
+                            "selection": "best_if_greedy_fails", "stop_greedy_loops": true}})"},
+};
+
+}  // namespace
+
+void RlShieldConfig::validate() const {
+  const char* owner = "RlShieldConfig";
+  require(std::isfinite(search.pivot_penalty) && search.pivot_penalty >= 0.0, owner,
+          "pivot_penalty", search.pivot_penalty, "must be finite and >= 0");
+  require(search.max_nodes >= 1, owner, "max_nodes", search.max_nodes, "must be >= 1");
+  require(lookahead >= 0, owner, "lookahead", lookahead, "must be >= 0");
+  require(candidates >= 1, owner, "candidates", candidates, "must be >= 1");
+}
+
+void RlGoalShotConfig::validate() const {
+  if (enabled) shot.validate();
+  require(std::isfinite(margin_m) && margin_m >= 0.0 && margin_m <= 1.0, "RlGoalShotConfig",
+          "margin_m", margin_m, "must be in [0, 1]");
+}
+
+void RetryConfig::validate() const {
+  const char* owner = "RetryConfig";
+  require(rollouts >= 1, owner, "rollouts", rollouts, "must be >= 1");
+  require(std::isfinite(temperature) && temperature > 0.0, owner, "temperature", temperature,
+          "must be finite and > 0");
+  require(seed >= 0, owner, "seed", seed, "must be >= 0");
+  require(max_steps >= 1, owner, "max_steps", max_steps, "must be >= 1");
+}
+
+void RlPlannerConfig::validate() const {
+  if (policy.empty())
+    throw Error("RlPlannerConfig.policy is empty: give the policy file (\"policy\": PATH)");
+  require(max_steps > 0, "RlPlannerConfig", "max_steps", max_steps, "must be > 0");
+  shield.validate();
+  goal_shot.validate();
+  retry.validate();
+}
+
+std::vector<std::string> RlPlannerConfig::preset_names() {
+  std::vector<std::string> names;
+  for (const RlPreset& p : kPresets) names.emplace_back(p.name);
+  return names;
+}
+
+RlPlannerConfig RlPlannerConfig::preset(const std::string& name) {
+  for (const RlPreset& p : kPresets) {
+    if (name != p.name) continue;
+    // Read field by field, not with read_json: a preset has no policy, which validate() wants.
+    RlPlannerConfig c;
+    const nlohmann::json settings = nlohmann::json::parse(p.json);
+    config::detail::JsonReader reader(settings, "");
+    RlPlannerConfig::fields(c, reader);
+    reader.finish();
+    return c;
+  }
+  std::string known;
+  for (const RlPreset& p : kPresets) known += (known.empty() ? "" : ", ") + std::string(p.name);
+  throw Error("RlPlannerConfig: unknown preset '" + name + "' (known: " + known + ")");
+}
+
+}  // namespace parkbench
