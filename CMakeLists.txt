@@ -74,8 +74,9 @@ function(parkbench_add_module name)
   set(PARKBENCH_MODULES ${PARKBENCH_MODULES} ${target} PARENT_SCOPE)
 endfunction()
 
-# The planning core (include/parkbench/core/): pose, vehicle, footprint, collision checker,
-# Reeds-Shepp, scenario; everything else builds on it.
+# The planning core (include/parkbench/core/): pose, vehicle, bicycle model, footprint, collision
+# checker, Reeds-Shepp, scenario. Header-only (no src/core/), so parkbench::core is an INTERFACE
+# target and a program can use the core by include path alone (examples/05_core_only.cpp).
 parkbench_add_module(core Eigen3::Eigen Boost::headers)
 parkbench_add_module(io parkbench_core_lib nlohmann_json::nlohmann_json spdlog::spdlog)
 parkbench_add_module(env parkbench_core_lib Threads::Threads)

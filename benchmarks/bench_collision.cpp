@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "parkbench/core/collision.hpp"
+#include "parkbench/core/collision_brute_force.hpp"
 #include "parkbench/core/rng.hpp"
 #include "parkbench/io/scenario_io.hpp"
 

@@ -3,7 +3,11 @@ file(GLOB example_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/[0-9][0-
 foreach(source ${example_sources})
   get_filename_component(name ${source} NAME_WE)
   add_executable(example_${name} ${source})
-  target_link_libraries(example_${name} PRIVATE parkbench::parkbench parkbench_warnings)
+  if(name MATCHES "core_only$")  # header-only: the INTERFACE target parkbench::core alone
+    target_link_libraries(example_${name} PRIVATE parkbench::core parkbench_warnings)
+  else()
+    target_link_libraries(example_${name} PRIVATE parkbench::parkbench parkbench_warnings)
+  endif()
   target_compile_definitions(example_${name} PRIVATE
     PARKBENCH_EXAMPLE_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios"
     PARKBENCH_EXAMPLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "parkbench/core/collision.hpp"
+#include "parkbench/core/collision_brute_force.hpp"
 #include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 

@@ -1,9 +1,11 @@
 #pragma once
 // The discrete primitive actions of paper appendix D (Table "action_space"), as data.
 #include <array>
+#include <cmath>
 #include <cstddef>
 
 #include "parkbench/core/bicycle_model.hpp"
+#include "parkbench/core/detail/require.hpp"
 
 namespace parkbench {
 
@@ -48,7 +50,15 @@ struct ActionSet {
     return {p.speed_mps * dt_s, deg_to_rad(p.dsteer_deg)};
   }
   //! Throws parkbench::Error on a non-positive or non-finite dt or primitive value.
-  void validate() const;
+  void validate() const {
+    detail::require_positive("ActionSet", "dt_s", dt_s);
+    for (const Primitive& p : primitives) {
+      detail::require(std::isfinite(p.dsteer_deg) && std::abs(p.dsteer_deg) <= 90.0, "ActionSet",
+                      "primitives[].dsteer_deg", p.dsteer_deg, "must be finite and within +-90");
+      detail::require(std::isfinite(p.speed_mps) && std::abs(p.speed_mps) <= 20.0, "ActionSet",
+                      "primitives[].speed_mps", p.speed_mps, "must be finite and within +-20");
+    }
+  }
 };
 
 }  // namespace parkbench

@@ -1,5 +1,7 @@
 #pragma once
-// Footprint-vs-obstacle collision checks on Boost.Geometry behind a uniform-grid index.
+// Footprint-vs-obstacle collision checks behind a uniform-grid index. Header-only: the
+// implementation is detail/collision_impl.hpp; the Boost.Geometry reference answer is
+// core/collision_brute_force.hpp, so that checking collisions does not parse Boost.Geometry.
 #include <cstddef>
 #include <memory>
 #include <vector>
@@ -25,8 +27,9 @@ public:
 
   //! Hot path: no allocation, never throws. A non-finite pose counts as a collision.
   bool collides(const Pose& pose) const noexcept;
-  //! Reference answer: tests every segment and point with Boost.Geometry, no index.
-  bool collides_brute_force(const Pose& pose) const;
+  //! Reference answer: tests every segment and point with Boost.Geometry, no index. Defined in
+  //! core/collision_brute_force.hpp: include that to call it.
+  inline bool collides_brute_force(const Pose& pose) const;
 
   const Footprint& footprint() const;
   std::size_t num_segments() const;
@@ -38,3 +41,5 @@ private:
 };
 
 }  // namespace parkbench
+
+#include "parkbench/core/detail/collision_impl.hpp"

@@ -33,3 +33,5 @@ private:
 };
 
 }  // namespace parkbench
+
+#include "parkbench/core/detail/footprint_impl.hpp"

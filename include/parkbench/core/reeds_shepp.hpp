@@ -76,3 +76,5 @@ std::vector<Path> unchecked_paths(const Pose& start, const Pose& goal, double tu
 }  // namespace detail
 
 }  // namespace parkbench::rs
+
+#include "parkbench/core/detail/reeds_shepp_impl.hpp"

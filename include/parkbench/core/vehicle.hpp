@@ -57,3 +57,5 @@ inline Point2 geometric_center(const Pose& rear_axle, const VehicleParams& vehic
 }
 
 }  // namespace parkbench
+
+#include "parkbench/core/detail/vehicle_impl.hpp"

@@ -1,23 +1,22 @@
-#include "parkbench/core/vehicle.hpp"
-
+#pragma once
+// The inline implementation of core/vehicle.hpp (which includes this file): turning radius,
+// validation and the presets.
 #include <cmath>
+#include <string>
+#include <vector>
 
-#include "parkbench/core/actions.hpp"
+#include "parkbench/core/detail/require.hpp"
 #include "parkbench/core/error.hpp"
 
 namespace parkbench {
-namespace {
-void require(bool ok, const char* owner, const char* field, double value, const char* reason) {
-  if (!ok) throw Error(detail::field_message(owner, field, value, reason));
-}
-void require_positive(const char* owner, const char* field, double value) {
-  require(std::isfinite(value) && value > 0.0, owner, field, value, "must be finite and > 0");
-}
-}  // namespace
 
-double VehicleParams::min_turning_radius() const { return wheelbase / std::tan(max_steer_rad); }
+inline double VehicleParams::min_turning_radius() const {
+  return wheelbase / std::tan(max_steer_rad);
+}
 
-void VehicleParams::validate() const {
+inline void VehicleParams::validate() const {
+  using detail::require;
+  using detail::require_positive;
   const char* owner = "VehicleParams";
   require_positive(owner, "wheelbase", wheelbase);
   require_positive(owner, "width", width);
@@ -36,7 +35,7 @@ void VehicleParams::validate() const {
           "must be >= 0 and below width / 2");
 }
 
-VehicleParams VehicleParams::tpcap() {
+inline VehicleParams VehicleParams::tpcap() {
   VehicleParams v;
   v.wheelbase = 2.8;
   v.width = 1.942;
@@ -49,24 +48,14 @@ VehicleParams VehicleParams::tpcap() {
   return v;
 }
 
-std::vector<std::string> VehicleParams::preset_names() { return {"parkbench", "tpcap"}; }
+inline std::vector<std::string> VehicleParams::preset_names() { return {"parkbench", "tpcap"}; }
 
-VehicleParams VehicleParams::preset(const std::string& name) {
+inline VehicleParams VehicleParams::preset(const std::string& name) {
   if (name == "parkbench") return parkbench();
   if (name == "tpcap") return tpcap();
   std::string known;
   for (const std::string& n : preset_names()) known += (known.empty() ? "" : ", ") + n;
   throw Error("unknown vehicle preset '" + name + "' (known: " + known + ")");
-}
-
-void ActionSet::validate() const {
-  require_positive("ActionSet", "dt_s", dt_s);
-  for (const Primitive& p : primitives) {
-    require(std::isfinite(p.dsteer_deg) && std::abs(p.dsteer_deg) <= 90.0, "ActionSet",
-            "primitives[].dsteer_deg", p.dsteer_deg, "must be finite and within +-90");
-    require(std::isfinite(p.speed_mps) && std::abs(p.speed_mps) <= 20.0, "ActionSet",
-            "primitives[].speed_mps", p.speed_mps, "must be finite and within +-20");
-  }
 }
 
 }  // namespace parkbench

@@ -1,11 +1,11 @@
-#include "parkbench/core/footprint.hpp"
-
+#pragma once
+// The inline implementation of core/footprint.hpp, which includes this file.
 #include <algorithm>
 #include <cmath>
 
 namespace parkbench {
 
-Footprint::Footprint(const VehicleParams& vehicle) : vehicle_(vehicle) {
+inline Footprint::Footprint(const VehicleParams& vehicle) : vehicle_(vehicle) {
   vehicle_.validate();
   const double lb = vehicle.rear_overhang, lf = vehicle.front_overhang;
   const double hw = 0.5 * vehicle.width, cl = vehicle.crop_l, cw = vehicle.crop_w;
@@ -18,7 +18,7 @@ Footprint::Footprint(const VehicleParams& vehicle) : vehicle_(vehicle) {
     radius_ = std::max(radius_, std::hypot(v.x - center_x_, v.y));
 }
 
-Footprint::Vertices Footprint::vertices_at(const Pose& pose) const {
+inline Footprint::Vertices Footprint::vertices_at(const Pose& pose) const {
   Vertices world {};
   const double c = std::cos(pose.heading_rad), s = std::sin(pose.heading_rad);
   for (int i = 0; i < kNumVertices; ++i) {
@@ -28,7 +28,7 @@ Footprint::Vertices Footprint::vertices_at(const Pose& pose) const {
   return world;
 }
 
-bool Footprint::contains_local(const Point2& p) const {
+inline bool Footprint::contains_local(const Point2& p) const {
   // Convex and counter-clockwise: inside iff left of (or on) every edge.
   for (int i = 0; i < kNumVertices; ++i) {
     const Point2& a = local_[i];

@@ -1,31 +1,22 @@
-#include "parkbench/core/collision.hpp"
-
+#pragma once
+// The inline implementation of core/collision.hpp, which includes this file: the footprint as a
+// cropped rectangle and the uniform-grid index behind CollisionChecker::collides(). No
+// Boost.Geometry here: only the brute-force reference (core/collision_brute_force.hpp) uses it.
 #include <algorithm>
 #include <array>
-// Boost 1.74's Geometry still includes a header it deprecated itself; the notice is not ours.
-#define BOOST_ALLOW_DEPRECATED_HEADERS
-#include <boost/geometry/algorithms/covered_by.hpp>
-#include <boost/geometry/algorithms/intersects.hpp>
-#include <boost/geometry/geometries/polygon.hpp>
-#include <boost/geometry/geometries/register/point.hpp>
-#include <boost/geometry/geometries/segment.hpp>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "parkbench/core/error.hpp"
 #include "parkbench/core/limits.hpp"
 
-BOOST_GEOMETRY_REGISTER_POINT_2D(parkbench::Point2, double, boost::geometry::cs::cartesian, x, y)
-
 namespace parkbench {
-namespace {
-
-namespace bg = boost::geometry;
-using BgPolygon = bg::model::polygon<Point2, /*ClockWise=*/false, /*Closed=*/true>;
-using BgSegment = bg::model::segment<Point2>;
+namespace detail::collision {
 
 //! An obstacle segment (or a piece of one); a == b for a degenerate one.
 struct Segment {
@@ -171,31 +162,35 @@ private:
 };
 
 //! Coordinates beyond this are rejected: they would overflow the grid's extent arithmetic.
-constexpr double kMaxCoordinate = 1e9;  // [m]
+inline constexpr double kMaxCoordinate = 1e9;  // [m]
 
-bool usable(const Point2& p) {
+inline bool usable(const Point2& p) {
   return std::abs(p.x) <= kMaxCoordinate && std::abs(p.y) <= kMaxCoordinate;  // false for NaN
 }
 
-std::string bad_coordinate(const std::string& where, const Point2& p) {
+inline std::string bad_coordinate(const std::string& where, const Point2& p) {
   return "CollisionChecker: " + where + " = (" + std::to_string(p.x) + ", " + std::to_string(p.y) +
          "): must be finite and within 1e9 m of the origin";
 }
 
-}  // namespace
-
-// The bounds keep the index sane: a cell far below the footprint's size makes millions of
-// cells, and a margin of metres makes every parking slot look blocked.
-void CollisionConfig::validate() const {
-  if (!(cell_size_m >= 0.05 && cell_size_m <= 100.0))
-    throw Error(detail::field_message("CollisionConfig", "cell_size_m", cell_size_m,
-                                      "must be in [0.05, 100]"));
-  if (!(safety_margin_m >= 0.0 && safety_margin_m <= 5.0))
-    throw Error(detail::field_message("CollisionConfig", "safety_margin_m", safety_margin_m,
-                                      "must be in [0, 5]"));
+// The memory bound of a scene (limits.hpp): checked before the index is built.
+inline void check_obstacle_count(const std::vector<Polyline>& polylines,
+                                 const std::vector<Point2>& points) {
+  std::size_t nodes = 0;
+  for (const Polyline& line : polylines) nodes += line.nodes.size();
+  if (points.size() > kMaxObstaclePoints || nodes > kMaxObstaclePoints)
+    throw Error("CollisionChecker: " + std::to_string(points.size()) + " obstacle points and " +
+                std::to_string(nodes) + " polyline nodes; each may be at most " +
+                std::to_string(kMaxObstaclePoints));
 }
 
+}  // namespace detail::collision
+
 struct CollisionChecker::Impl {
+  using Octagon = detail::collision::Octagon;
+  using Segment = detail::collision::Segment;
+  template <class Item>
+  using Grid = detail::collision::Grid<Item>;
   Footprint footprint;
   Octagon shape;
   double center_x{0.0};           //!< geometric centre ahead of the rear axle [m]
@@ -220,16 +215,17 @@ struct CollisionChecker::Impl {
     for (std::size_t l = 0; l < polylines.size(); ++l) {
       const auto& nodes = polylines[l].nodes;
       for (std::size_t n = 0; n < nodes.size(); ++n)
-        if (!usable(nodes[n]))
-          throw Error(bad_coordinate(
+        if (!detail::collision::usable(nodes[n]))
+          throw Error(detail::collision::bad_coordinate(
               "polylines[" + std::to_string(l) + "].nodes[" + std::to_string(n) + "]", nodes[n]));
       // A single-node polyline is a point obstacle: keep it as a zero-length segment.
       if (nodes.size() == 1) segments.push_back({nodes[0], nodes[0]});
       for (std::size_t n = 1; n < nodes.size(); ++n) segments.push_back({nodes[n - 1], nodes[n]});
     }
     for (std::size_t k = 0; k < points.size(); ++k)
-      if (!usable(points[k]))
-        throw Error(bad_coordinate("points[" + std::to_string(k) + "]", points[k]));
+      if (!detail::collision::usable(points[k]))
+        throw Error(
+            detail::collision::bad_coordinate("points[" + std::to_string(k) + "]", points[k]));
     build_index(config.cell_size_m);
   }
 
@@ -322,57 +318,28 @@ struct CollisionChecker::Impl {
       return shape.contains(c * dx + s * dy, c * dy - s * dx);
     });
   }
-
-  bool collides_brute_force(const Pose& pose) const {
-    if (!is_finite(pose)) return true;
-    BgPolygon polygon;
-    for (const Point2& v : shape.vertices(center_x)) polygon.outer().push_back(to_world(pose, v));
-    polygon.outer().push_back(polygon.outer().front());
-    for (const Segment& seg : segments) {
-      const bool degenerate = seg.a.x == seg.b.x && seg.a.y == seg.b.y;
-      if (degenerate ? bg::covered_by(seg.a, polygon)
-                     : bg::intersects(BgSegment(seg.a, seg.b), polygon))
-        return true;
-    }
-    for (const Point2& p : points)
-      if (bg::covered_by(p, polygon)) return true;
-    return false;
-  }
 };
 
-CollisionChecker::CollisionChecker(const Scenario& scenario, const VehicleParams& vehicle,
-                                   const CollisionConfig& config)
+inline CollisionChecker::CollisionChecker(const Scenario& scenario, const VehicleParams& vehicle,
+                                          const CollisionConfig& config)
     : CollisionChecker(scenario.obstacles, scenario.obstacle_points, vehicle, config) {}
 
-namespace {
-// The memory bound of a scene (limits.hpp): checked before the index is built.
-void check_obstacle_count(const std::vector<Polyline>& polylines,
-                          const std::vector<Point2>& points) {
-  std::size_t nodes = 0;
-  for (const Polyline& line : polylines) nodes += line.nodes.size();
-  if (points.size() > kMaxObstaclePoints || nodes > kMaxObstaclePoints)
-    throw Error("CollisionChecker: " + std::to_string(points.size()) + " obstacle points and " +
-                std::to_string(nodes) + " polyline nodes; each may be at most " +
-                std::to_string(kMaxObstaclePoints));
-}
-}  // namespace
-
-CollisionChecker::CollisionChecker(const std::vector<Polyline>& polylines,
-                                   const std::vector<Point2>& points, const VehicleParams& vehicle,
-                                   const CollisionConfig& config)
-    : impl_((check_obstacle_count(polylines, points),
+inline CollisionChecker::CollisionChecker(const std::vector<Polyline>& polylines,
+                                          const std::vector<Point2>& points,
+                                          const VehicleParams& vehicle,
+                                          const CollisionConfig& config)
+    : impl_((detail::collision::check_obstacle_count(polylines, points),
              std::make_unique<Impl>(polylines, points, vehicle, config))) {}
 
-CollisionChecker::~CollisionChecker() = default;
-CollisionChecker::CollisionChecker(CollisionChecker&&) noexcept = default;
-CollisionChecker& CollisionChecker::operator=(CollisionChecker&&) noexcept = default;
+inline CollisionChecker::~CollisionChecker() = default;
+inline CollisionChecker::CollisionChecker(CollisionChecker&&) noexcept = default;
+inline CollisionChecker& CollisionChecker::operator=(CollisionChecker&&) noexcept = default;
 
-bool CollisionChecker::collides(const Pose& pose) const noexcept { return impl_->collides(pose); }
-bool CollisionChecker::collides_brute_force(const Pose& pose) const {
-  return impl_->collides_brute_force(pose);
+inline bool CollisionChecker::collides(const Pose& pose) const noexcept {
+  return impl_->collides(pose);
 }
-const Footprint& CollisionChecker::footprint() const { return impl_->footprint; }
-std::size_t CollisionChecker::num_segments() const { return impl_->segments.size(); }
-std::size_t CollisionChecker::num_points() const { return impl_->points.size(); }
+inline const Footprint& CollisionChecker::footprint() const { return impl_->footprint; }
+inline std::size_t CollisionChecker::num_segments() const { return impl_->segments.size(); }
+inline std::size_t CollisionChecker::num_points() const { return impl_->points.size(); }
 
 }  // namespace parkbench

@@ -1,37 +1,41 @@
-// Reeds-Shepp curves (Reeds & Shepp 1990). The formula numbers 8.1-8.11 are those of the paper's
-// section 8; the candidate set (each formula with time-flip, reflection, both, and the backwards
-// variant for CCC and CCSC) follows the usual OMPL arrangement, which yields all 48 words.
-#include "parkbench/core/reeds_shepp.hpp"
+#pragma once
+// Reeds-Shepp curves (Reeds & Shepp 1990), the inline implementation of core/reeds_shepp.hpp,
+// which includes this file. The formula numbers 8.1-8.11 are those of the paper's section 8; the
+// candidate set (each formula with time-flip, reflection, both, and the backwards variant for CCC
+// and CCSC) follows the usual OMPL arrangement, which yields all 48 words.
 
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
 #include <limits>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "parkbench/core/error.hpp"
 
 namespace parkbench::rs {
-namespace {
+namespace detail {
 
-constexpr double kHalfPi = 0.5 * kPi;
+inline constexpr double kHalfPi = 0.5 * kPi;
 // Slack on the formulas' sign conditions (t >= 0, u <= 0, ...), as in the common implementations:
 // a length that is zero up to rounding must not discard the candidate.
-constexpr double kSignSlack = 10.0 * std::numeric_limits<double>::epsilon();
+inline constexpr double kSignSlack = 10.0 * std::numeric_limits<double>::epsilon();
 // Segments shorter than this (unit radius) are dropped: they are rounding noise of a degenerate
 // word, e.g. the zero-length arcs of LSL for a straight line.
-constexpr double kTinySegment = 1e-10;
+inline constexpr double kTinySegment = 1e-10;
 // A candidate must reach the goal this closely [m] and [rad]; a defence against a formula applied
 // outside its domain, not a tolerance the formulas need.
-constexpr double kGoalTolerance = 1e-6;
+inline constexpr double kGoalTolerance = 1e-6;
 
-constexpr SegmentType L = SegmentType::Left;
-constexpr SegmentType S = SegmentType::Straight;
-constexpr SegmentType R = SegmentType::Right;
+inline constexpr SegmentType L = SegmentType::Left;
+inline constexpr SegmentType S = SegmentType::Straight;
+inline constexpr SegmentType R = SegmentType::Right;
 
 //! Wraps into [-pi, pi] (the formulas' mod2pi).
-double mod2pi(double a) { return normalize_angle(a); }
+inline double mod2pi(double a) { return normalize_angle(a); }
 
-void polar(double x, double y, double& rho, double& theta) {
+inline void polar(double x, double y, double& rho, double& theta) {
   rho = std::sqrt(x * x + y * y);
   theta = std::atan2(y, x);
 }
@@ -48,7 +52,8 @@ struct Word {
   int count{0};
 };
 
-Word make_word(std::initializer_list<SegmentType> types, std::initializer_list<double> lengths) {
+inline Word make_word(std::initializer_list<SegmentType> types,
+                      std::initializer_list<double> lengths) {
   Word word;
   std::copy(types.begin(), types.end(), word.types.begin());
   std::copy(lengths.begin(), lengths.end(), word.lengths.begin());
@@ -59,7 +64,7 @@ Word make_word(std::initializer_list<SegmentType> types, std::initializer_list<d
 // ---- The formulas. Each solves for the base word from (0,0,0) to the goal, unit radius. ----
 
 // 8.1: L+ S+ L+
-bool lp_sp_lp(const Goal& g, double& t, double& u, double& v) {
+inline bool lp_sp_lp(const Goal& g, double& t, double& u, double& v) {
   polar(g.x - g.sin_phi, g.y - 1.0 + g.cos_phi, u, t);
   if (t < -kSignSlack) return false;
   v = mod2pi(g.phi - t);
@@ -67,7 +72,7 @@ bool lp_sp_lp(const Goal& g, double& t, double& u, double& v) {
 }
 
 // 8.2: L+ S+ R+
-bool lp_sp_rp(const Goal& g, double& t, double& u, double& v) {
+inline bool lp_sp_rp(const Goal& g, double& t, double& u, double& v) {
   double rho = 0.0, theta = 0.0;
   polar(g.x + g.sin_phi, g.y - 1.0 - g.cos_phi, rho, theta);
   const double rho_sq = rho * rho;
@@ -79,7 +84,7 @@ bool lp_sp_rp(const Goal& g, double& t, double& u, double& v) {
 }
 
 // 8.3 / 8.4 (the paper has a typo here; this is the corrected form): L+ R- L(either sign)
-bool lp_rm_l(const Goal& g, double& t, double& u, double& v) {
+inline bool lp_rm_l(const Goal& g, double& t, double& u, double& v) {
   double rho = 0.0, theta = 0.0;
   polar(g.x - g.sin_phi, g.y - 1.0 + g.cos_phi, rho, theta);
   if (rho > 4.0) return false;
@@ -90,7 +95,8 @@ bool lp_rm_l(const Goal& g, double& t, double& u, double& v) {
 }
 
 //! Shared step of 8.7 and 8.8: the first and last arcs once the middle arcs u, v are known.
-void tau_omega(double u, double v, double xi, double eta, double phi, double& tau, double& omega) {
+inline void tau_omega(double u, double v, double xi, double eta, double phi, double& tau,
+                      double& omega) {
   const double delta = mod2pi(u - v);
   const double a = std::sin(u) - std::sin(delta);
   const double b = std::cos(u) - std::cos(delta) - 1.0;
@@ -101,7 +107,7 @@ void tau_omega(double u, double v, double xi, double eta, double phi, double& ta
 }
 
 // 8.7: L+ R+(u) L-(u) R-
-bool lp_rup_lum_rm(const Goal& g, double& t, double& u, double& v) {
+inline bool lp_rup_lum_rm(const Goal& g, double& t, double& u, double& v) {
   const double xi = g.x + g.sin_phi, eta = g.y - 1.0 - g.cos_phi;
   const double rho = 0.25 * (2.0 + std::sqrt(xi * xi + eta * eta));
   if (rho > 1.0) return false;
@@ -111,7 +117,7 @@ bool lp_rup_lum_rm(const Goal& g, double& t, double& u, double& v) {
 }
 
 // 8.8: L+ R-(u) L-(u) R+
-bool lp_rum_lum_rp(const Goal& g, double& t, double& u, double& v) {
+inline bool lp_rum_lum_rp(const Goal& g, double& t, double& u, double& v) {
   const double xi = g.x + g.sin_phi, eta = g.y - 1.0 - g.cos_phi;
   const double rho = (20.0 - xi * xi - eta * eta) / 16.0;
   if (rho < 0.0 || rho > 1.0) return false;
@@ -122,7 +128,7 @@ bool lp_rum_lum_rp(const Goal& g, double& t, double& u, double& v) {
 }
 
 // 8.9: L+ R-(pi/2) S- L-
-bool lp_rm_sm_lm(const Goal& g, double& t, double& u, double& v) {
+inline bool lp_rm_sm_lm(const Goal& g, double& t, double& u, double& v) {
   double rho = 0.0, theta = 0.0;
   polar(g.x - g.sin_phi, g.y - 1.0 + g.cos_phi, rho, theta);
   if (rho < 2.0) return false;
@@ -134,7 +140,7 @@ bool lp_rm_sm_lm(const Goal& g, double& t, double& u, double& v) {
 }
 
 // 8.10: L+ R-(pi/2) S- R-
-bool lp_rm_sm_rm(const Goal& g, double& t, double& u, double& v) {
+inline bool lp_rm_sm_rm(const Goal& g, double& t, double& u, double& v) {
   double rho = 0.0, theta = 0.0;
   const double xi = g.x + g.sin_phi, eta = g.y - 1.0 - g.cos_phi;
   polar(-eta, xi, rho, theta);
@@ -146,7 +152,7 @@ bool lp_rm_sm_rm(const Goal& g, double& t, double& u, double& v) {
 }
 
 // 8.11 (typo in the paper; corrected form): L+ R-(pi/2) S- L-(pi/2) R+
-bool lp_rm_s_lm_rp(const Goal& g, double& t, double& u, double& v) {
+inline bool lp_rm_s_lm_rp(const Goal& g, double& t, double& u, double& v) {
   double rho = 0.0, theta = 0.0;
   const double xi = g.x + g.sin_phi, eta = g.y - 1.0 - g.cos_phi;
   polar(xi, eta, rho, theta);
@@ -160,7 +166,7 @@ bool lp_rm_s_lm_rp(const Goal& g, double& t, double& u, double& v) {
 
 // ---- Symmetries ----
 
-SegmentType reflected(SegmentType type) { return type == L ? R : (type == R ? L : S); }
+inline SegmentType reflected(SegmentType type) { return type == L ? R : (type == R ? L : S); }
 
 //! Applies `formula` to the goal under the four symmetries of the paper's section 7 and emits
 //! each solution mapped back: time-flip (x, y, phi) -> (-x, y, -phi) reverses every length;
@@ -195,16 +201,22 @@ void with_symmetries(Formula formula, Make make, const Goal& goal, bool backward
 }
 
 // The base words, in unit lengths, of each formula's solution (t, u, v).
-Word lsl(double t, double u, double v) { return make_word({L, S, L}, {t, u, v}); }
-Word lsr(double t, double u, double v) { return make_word({L, S, R}, {t, u, v}); }
-Word lrl(double t, double u, double v) { return make_word({L, R, L}, {t, u, v}); }
-Word lrlr_cusp_middle(double t, double u, double v) {
+inline Word lsl(double t, double u, double v) { return make_word({L, S, L}, {t, u, v}); }
+inline Word lsr(double t, double u, double v) { return make_word({L, S, R}, {t, u, v}); }
+inline Word lrl(double t, double u, double v) { return make_word({L, R, L}, {t, u, v}); }
+inline Word lrlr_cusp_middle(double t, double u, double v) {
   return make_word({L, R, L, R}, {t, u, -u, v});
 }
-Word lrlr_two_cusps(double t, double u, double v) { return make_word({L, R, L, R}, {t, u, u, v}); }
-Word lrsl(double t, double u, double v) { return make_word({L, R, S, L}, {t, -kHalfPi, u, v}); }
-Word lrsr(double t, double u, double v) { return make_word({L, R, S, R}, {t, -kHalfPi, u, v}); }
-Word lrslr(double t, double u, double v) {
+inline Word lrlr_two_cusps(double t, double u, double v) {
+  return make_word({L, R, L, R}, {t, u, u, v});
+}
+inline Word lrsl(double t, double u, double v) {
+  return make_word({L, R, S, L}, {t, -kHalfPi, u, v});
+}
+inline Word lrsr(double t, double u, double v) {
+  return make_word({L, R, S, R}, {t, -kHalfPi, u, v});
+}
+inline Word lrslr(double t, double u, double v) {
   return make_word({L, R, S, L, R}, {t, -kHalfPi, u, -kHalfPi, v});
 }
 
@@ -230,7 +242,7 @@ void for_each_candidate(const Goal& g, Emit& emit) {
 }
 
 //! Scales to metres, drops rounding-noise segments and merges neighbours of equal type and sign.
-Path to_path(const Word& word, double radius) {
+inline Path to_path(const Word& word, double radius) {
   Path path;
   for (int i = 0; i < word.count; ++i) {
     if (std::fabs(word.lengths[i]) < kTinySegment) continue;
@@ -250,19 +262,19 @@ Path to_path(const Word& word, double radius) {
 }
 
 //! Goal in the start frame, divided by the radius: the formulas' (x, y, phi).
-Goal unit_goal(const Pose& start, const Pose& goal, double radius) {
+inline Goal unit_goal(const Pose& start, const Pose& goal, double radius) {
   const Point2 local = to_local(start, {goal.x, goal.y});
   const double phi = angle_diff(goal.heading_rad, start.heading_rad);
   return {local.x / radius, local.y / radius, phi, std::sin(phi), std::cos(phi)};
 }
 
-bool reaches(const Path& path, const Pose& start, const Pose& goal, double radius) {
+inline bool reaches(const Path& path, const Pose& start, const Pose& goal, double radius) {
   const Pose end = end_pose(path, start, radius);
   return std::hypot(end.x - goal.x, end.y - goal.y) <= kGoalTolerance &&
          std::fabs(angle_diff(end.heading_rad, goal.heading_rad)) <= kGoalTolerance;
 }
 
-void check_inputs(const Pose& start, const Pose& goal, double radius, const char* function) {
+inline void check_inputs(const Pose& start, const Pose& goal, double radius, const char* function) {
   if (!(std::isfinite(radius) && radius > 0.0))
     throw Error(std::string("rs::") + function + ": turning_radius = " + std::to_string(radius) +
                 " (must be finite and > 0)");
@@ -270,9 +282,9 @@ void check_inputs(const Pose& start, const Pose& goal, double radius, const char
     throw Error(std::string("rs::") + function + ": start or goal pose is not finite");
 }
 
-}  // namespace
+}  // namespace detail
 
-std::string Path::word() const {
+inline std::string Path::word() const {
   std::string out;
   out.reserve(2 * static_cast<std::size_t>(count));
   for (int i = 0; i < count; ++i) {
@@ -282,7 +294,7 @@ std::string Path::word() const {
   return out;
 }
 
-Pose advance(const Pose& start, const Segment& segment, double turning_radius) {
+inline Pose advance(const Pose& start, const Segment& segment, double turning_radius) {
   Pose end = start;
   const double h = start.heading_rad;
   if (segment.type == SegmentType::Straight) {
@@ -301,14 +313,15 @@ Pose advance(const Pose& start, const Segment& segment, double turning_radius) {
   return end;
 }
 
-Pose end_pose(const Path& path, const Pose& start, double turning_radius) {
+inline Pose end_pose(const Path& path, const Pose& start, double turning_radius) {
   Pose pose = start;
   for (int i = 0; i < path.count; ++i) pose = advance(pose, path.segments[i], turning_radius);
   pose.heading_rad = normalize_angle(pose.heading_rad);
   return pose;
 }
 
-std::vector<Path> all_paths(const Pose& start, const Pose& goal, double turning_radius) {
+inline std::vector<Path> all_paths(const Pose& start, const Pose& goal, double turning_radius) {
+  using namespace detail;
   check_inputs(start, goal, turning_radius, "all_paths");
   const Goal g = unit_goal(start, goal, turning_radius);
   std::vector<Path> paths;
@@ -320,7 +333,7 @@ std::vector<Path> all_paths(const Pose& start, const Pose& goal, double turning_
   return paths;
 }
 
-std::vector<Path> detail::unchecked_paths(const Pose& start, const Pose& goal,
+inline std::vector<Path> detail::unchecked_paths(const Pose& start, const Pose& goal,
                                           double turning_radius) {
   check_inputs(start, goal, turning_radius, "unchecked_paths");
   const Goal g = unit_goal(start, goal, turning_radius);
@@ -330,7 +343,9 @@ std::vector<Path> detail::unchecked_paths(const Pose& start, const Pose& goal,
   return paths;
 }
 
-std::optional<Path> shortest_path(const Pose& start, const Pose& goal, double turning_radius) {
+inline std::optional<Path> shortest_path(const Pose& start, const Pose& goal,
+                                         double turning_radius) {
+  using namespace detail;
   check_inputs(start, goal, turning_radius, "shortest_path");
   const Goal g = unit_goal(start, goal, turning_radius);
   std::optional<Path> best;
@@ -346,8 +361,8 @@ std::optional<Path> shortest_path(const Pose& start, const Pose& goal, double tu
   return best;
 }
 
-std::vector<PathPoint> interpolate(const Path& path, const Pose& start, double turning_radius,
-                                   double step, double wheelbase) {
+inline std::vector<PathPoint> interpolate(const Path& path, const Pose& start,
+                                          double turning_radius, double step, double wheelbase) {
   if (!(std::isfinite(turning_radius) && turning_radius > 0.0))
     throw Error("rs::interpolate: turning_radius = " + std::to_string(turning_radius) +
                 " (must be finite and > 0)");
