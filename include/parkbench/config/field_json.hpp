@@ -100,6 +100,8 @@ public:
     if (!object_.is_object())
       throw error_at(path_, "expected a JSON object, got " + short_dump(object_));
   }
+  //! The reader keeps a reference to the object: a temporary would be gone by the first read.
+  JsonReader(nlohmann::json&&, std::string) = delete;
 
   //! The raw value of a key (nullptr when absent); the key counts as known.
   const nlohmann::json* take(const char* key) {
