@@ -10,6 +10,7 @@
 #include "parkbench/rl/network_io.hpp"
 #include "parkbench/rl/ppo.hpp"
 #include "parkbench/env/action_chunking.hpp"
+#include "decision_state_key.hpp"
 
 namespace parkbench {
 
@@ -58,76 +59,6 @@ void RlPlanner::init(const rl::Checkpoint& policy) {
   }
 }
 
-namespace {
-// A decision state on a 2 cm / 0.5 deg / 1 deg-of-steering grid, with the last motion sign
-// (16 bits per coordinate: the grid wraps every 1.3 km, far beyond any scene).
-std::uint64_t state_key(const LookaheadState& s) {
-  auto cell = [](double v, double size) {
-    return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / size)) & 0xFFFF);
-  };
-  const VehicleState& v = s.vehicle;
-  return cell(v.pose.x, 0.02) | cell(v.pose.y, 0.02) << 16 |
-         cell(v.pose.heading_rad, deg_to_rad(0.5)) << 32 |
-         (cell(v.steer_rad, deg_to_rad(1.0)) & 0xFF) << 48 |
-         static_cast<std::uint64_t>(s.last_direction + 1) << 56;
-}
-}  // namespace
-
-bool RlPlanner::continuation_crashes(const ParkingEnv& env, LookaheadState s) {
-  const rl::NetworkConfig& net = network_->config();
-  lookahead_actions_.resize(static_cast<std::size_t>(net.action_heads));
-  for (int decision = 0; decision < config_.shield.lookahead; ++decision) {
-    env.observe(s, lookahead_observation_);
-    network_->act(lookahead_observation_, lookahead_output_);
-    if (decision == 0) next_output_ = lookahead_output_;  // the next decision's, if it is taken
-    rl::greedy_actions(lookahead_output_.logits.data(), net.action_heads, net.action_choices,
-                       lookahead_actions_.data());
-    const LookaheadState from = s;
-    const Outcome outcome =
-        simulate_chunk(env, chunking_, from, lookahead_actions_.data(), net.action_heads, s);
-    if (outcome != Outcome::Running) return is_crash(outcome);
-  }
-  return false;
-}
-
-bool RlPlanner::shield(const ParkingEnv& env, const float* logits, std::vector<int>& actions) {
-  const rl::NetworkConfig& net = network_->config();
-  const int heads = net.action_heads;
-  LookaheadState end;
-  const Outcome greedy =
-      simulate_chunk(env, chunking_, env.lookahead_state(), actions.data(), heads, end);
-  next_output_ready_ = false;
-  if (!is_crash(greedy)) {
-    if (greedy != Outcome::Running || config_.shield.lookahead == 0) return false;
-    if (!continuation_crashes(env, end)) {
-      next_output_ready_ = true;
-      return false;
-    }
-  }
-  const int count = config_.shield.lookahead == 0 ? 1 : config_.shield.candidates;
-  safe_chunks(env, chunking_, logits, heads, net.action_choices, shield_, count, actions.data(),
-              candidates_);
-  const SafeChunk* pick = nullptr;
-  for (const SafeChunk& c : candidates_) {
-    if (c.actions == actions) continue;  // the greedy chunk itself failed the look-ahead
-    // Loop guard: a state the rollout has already decided in would replay the same decision.
-    if (config_.shield.avoid_revisits && visited_.count(state_key(c.end)) != 0) continue;
-    if (pick == nullptr) pick = &c;  // the fallback: the best safe chunk
-    if (config_.shield.lookahead == 0 || c.ends_episode) {
-      pick = &c;
-      break;
-    }
-    if (!continuation_crashes(env, c.end)) {
-      pick = &c;
-      next_output_ready_ = true;
-      break;
-    }
-  }
-  if (pick == nullptr) return false;
-  actions = pick->actions;
-  return true;
-}
-
 bool RlPlanner::rollout(ActionChunking& env, ParkingEnv& inner, const ParkingEnv& shot_env,
                         const Pose& start, Rng* sampler, const RolloutSummary* bound,
                         const std::function<double()>& elapsed, double time_budget_s,
@@ -158,7 +89,7 @@ bool RlPlanner::rollout(ActionChunking& env, ParkingEnv& inner, const ParkingEnv
       summary.pruned = true;
       break;
     }
-    if (watch_loops && !decided_.insert(state_key(inner.lookahead_state())).second) {
+    if (watch_loops && !decided_.insert(detail::state_key(inner.lookahead_state())).second) {
       summary.looped = true;
       break;
     }
@@ -187,7 +118,7 @@ bool RlPlanner::rollout(ActionChunking& env, ParkingEnv& inner, const ParkingEnv
       logits = tempered_logits_.data();
       rl::sample_actions(logits, heads, choices, *sampler, actions.data());
     }
-    if (config_.shield.avoid_revisits) visited_.insert(state_key(inner.lookahead_state()));
+    if (config_.shield.avoid_revisits) visited_.insert(detail::state_key(inner.lookahead_state()));
     if (config_.shield.enabled && shield(inner, logits, actions)) ++summary.interventions;
     env.step(actions.data(), r);
   }
