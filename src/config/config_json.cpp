@@ -4,18 +4,14 @@
 #include <algorithm>
 #include <cmath>
 
+#include "parkbench/config/field_json.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/io/json_limits.hpp"
 
 namespace parkbench::detail {
+using config::short_dump;
 namespace {
 constexpr const char* kKeyPrefix = "[parkbench] config key '";
-
-std::string short_dump(const nlohmann::json& value) {
-  std::string text = value.dump();
-  if (text.size() > 40) text = text.substr(0, 37) + "...";
-  return text;
-}
 }  // namespace
 
 ConfigReader::ConfigReader(const nlohmann::json& object, std::string owner)

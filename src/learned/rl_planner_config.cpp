@@ -4,15 +4,12 @@
 #include <cmath>
 
 #include "parkbench/config/field_json.hpp"
+#include "parkbench/core/detail/require.hpp"
 #include "parkbench/core/error.hpp"
 
 namespace parkbench {
+using detail::require;
 namespace {
-
-template <class T>
-void require(bool ok, const char* owner, const char* field, const T& value, const char* reason) {
-  if (!ok) throw Error(detail::field_message(owner, field, value, reason));
-}
 
 struct RlPreset {
   const char* name;
@@ -82,7 +79,7 @@ RlPlannerConfig RlPlannerConfig::preset(const std::string& name) {
     return c;
   }
   std::string known;
-  for (const RlPreset& p : kPresets) known += (known.empty() ? "" : ", ") + std::string(p.name);
+  for (const std::string& n : preset_names()) known += (known.empty() ? "" : ", ") + n;
   throw Error("RlPlannerConfig: unknown preset '" + name + "' (known: " + known + ")");
 }
 

@@ -104,8 +104,8 @@ public:
   JsonReader(nlohmann::json&&, std::string) = delete;
 
   //! The raw value of a key (nullptr when absent); the key counts as known.
-  const nlohmann::json* take(const char* key) {
-    known_.emplace_back(key);
+  const nlohmann::json* take(const std::string& key) {
+    known_.push_back(key);
     const auto it = object_.find(key);
     return it == object_.end() ? nullptr : &*it;
   }
@@ -127,7 +127,7 @@ public:
   }
   void angle(const char* key, double& value_rad, FieldOptions = {}) {
     const std::string json_key = degree_key(key);
-    if (const nlohmann::json* v = take_owned(json_key)) {
+    if (const nlohmann::json* v = take(json_key)) {
       double degrees = 0.0;
       parse(*v, degrees, join_path(path_, json_key));
       value_rad = deg_to_rad(degrees);
@@ -218,11 +218,6 @@ public:
   }
 
 private:
-  const nlohmann::json* take_owned(const std::string& key) {
-    known_.push_back(key);
-    const auto it = object_.find(key);
-    return it == object_.end() ? nullptr : &*it;
-  }
   static Error error_at(const std::string& path, const std::string& message) {
     return path.empty() ? Error(message) : key_error(path, message);
   }
