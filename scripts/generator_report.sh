@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The numbers and the plot of docs/generator.md:
 #  1. ParkBench (if present) against a generated rear_in/medium set of 200 scenes (training seed
-#     0): table docs/generator/measure.md, plot docs/generator/measure.svg;
+#     0): table docs/generator/measure.md, plot docs/generator/measure.svg; the same against
+#     rear_in/dead_end: measure_dead_end.md / .svg;
 #  2. the solvability check's discard rate and cost per family and level, 50 scenes each
 #     (training seed 0): docs/generator/discard_rates.md.
 #   scripts/generator_report.sh [THREADS] [N]
@@ -18,21 +19,25 @@ cmake --build build -j "$(nproc)" --target parkbench_generate
 mkdir -p "$out"
 gen=build/bin/parkbench_generate
 
-"$gen" --family rear_in --level medium --n 200 --seed 0 --threads "$threads" \
-  --out "$work/generated_rear_in"
-if [ -d "$parkbench" ]; then
-  "$gen" --measure "$parkbench" --measure-against "$work/generated_rear_in" \
-    --table "$out/measure.md" --plot "$out/measure.svg" 2>/dev/null
-else
-  echo "no ParkBench copy at $parkbench: measuring the generated set only" >&2
-  "$gen" --measure "$work/generated_rear_in" --table "$out/measure.md" --plot "$out/measure.svg"
-fi
+for level in medium dead_end; do
+  suffix=$([ "$level" = medium ] && echo "" || echo "_$level")
+  "$gen" --family rear_in --level "$level" --n 200 --seed 0 --threads "$threads" \
+    --out "$work/generated_rear_in$suffix"
+  if [ -d "$parkbench" ]; then
+    "$gen" --measure "$parkbench" --measure-against "$work/generated_rear_in$suffix" \
+      --table "$out/measure$suffix.md" --plot "$out/measure$suffix.svg" 2>/dev/null
+  else
+    echo "no ParkBench copy at $parkbench: measuring the generated set only" >&2
+    "$gen" --measure "$work/generated_rear_in$suffix" --table "$out/measure$suffix.md" \
+      --plot "$out/measure$suffix.svg"
+  fi
+done
 
 {
   echo "| family | level | kept | candidates | discarded | discard rate | generate [s] | check [s] | check per candidate [s] |"
   echo "|---|---|---|---|---|---|---|---|---|"
   for family in rear_in head_in parallel angled; do
-    for level in easy medium hard; do
+    for level in easy medium hard dead_end; do
       line=$("$gen" --family "$family" --level "$level" --n "$n" --seed 0 --threads "$threads" \
         --out "$work/$family.$level" | tail -1)
       # "candidates C, discarded D (R %), generate G s, check K s"

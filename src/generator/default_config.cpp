@@ -120,6 +120,13 @@ LevelConfig angled_medium() {
   return c;
 }
 
+void add_dead_end(FamilyConfig& family, const Range& gap_m) {
+  LevelConfig c = family.levels.at("medium");
+  c.aisle_end_prob = 1.0;
+  c.aisle_end_gap_m = gap_m;
+  family.levels["dead_end"] = c;
+}
+
 }  // namespace
 
 GeneratorConfig default_generator_config() {
@@ -130,6 +137,14 @@ GeneratorConfig default_generator_config() {
   c.head_in = three_levels(head_in_medium(), 0.1, 0.3, 0.5);
   c.parallel = three_levels(parallel_medium(), 0.4, 0.4, 0.5);
   c.angled = three_levels(angled_medium(), 0.1, 0.3, 0.5);
+  // dead_end: medium with a wall across the aisle ahead of the start. ParkBench's drivers mostly
+  // stop close to one (free distance ahead of the front bumper 0.7 / 1.3 / 2.2 / 4.2 m at q10 /
+  // q25 / median / q75, 63 % under 3 m; docs/generator.md), which no other level has. Head-in and
+  // angled drivers start farther before the slot, so their wall stands farther ahead.
+  add_dead_end(c.rear_in, {0.3, 4.5});
+  add_dead_end(c.head_in, {2.5, 8.0});
+  add_dead_end(c.parallel, {0.5, 4.5});
+  add_dead_end(c.angled, {2.5, 8.0});
   return c;
 }
 

@@ -101,6 +101,8 @@ void LevelConfig::validate(Family family, const VehicleParams& vehicle,
   require_range(start_lane, owner, "start_lane", 0.0, 1.0);
   require_value(start_heading_deg, owner, "start_heading_deg", 0.0, 45.0);
   require_prob(reverse_travel_prob, owner, "reverse_travel_prob");
+  require_prob(aisle_end_prob, owner, "aisle_end_prob");
+  require_range(aisle_end_gap_m, owner, "aisle_end_gap_m", 0.1, 20.0);
 
   // Impossible combinations, checked for the worst case of every range.
   if (family == Family::Parallel) {
@@ -212,7 +214,9 @@ void to_json(json& j, const LevelConfig& c) {
            {"start_along_m", range_json(c.start_along_m)},
            {"start_lane", range_json(c.start_lane)},
            {"start_heading_deg", c.start_heading_deg},
-           {"reverse_travel_prob", c.reverse_travel_prob}};
+           {"reverse_travel_prob", c.reverse_travel_prob},
+           {"aisle_end_prob", c.aisle_end_prob},
+           {"aisle_end_gap_m", range_json(c.aisle_end_gap_m)}};
 }
 
 void from_json(const json& j, LevelConfig& c) {
@@ -246,6 +250,8 @@ void from_json(const json& j, LevelConfig& c) {
   read_range(r, "start_lane", c.start_lane);
   r.read("start_heading_deg", c.start_heading_deg);
   r.read("reverse_travel_prob", c.reverse_travel_prob);
+  r.read("aisle_end_prob", c.aisle_end_prob);
+  read_range(r, "aisle_end_gap_m", c.aisle_end_gap_m);
   r.finish();
 }
 

@@ -487,36 +487,51 @@ Scenario generate_scene(const GeneratorConfig& config, Family family, const std:
   // Safety net: no fragment may come near the target footprint (the builders keep their clearance
   // by construction and validate(); this keeps the loader's clearing a no-op in every case).
   const detail::ConvexRegion keep_out(footprint.vertices_at(scene.target), kTargetClearance_m);
-  for (Polyline& line : builder.obstacles()) {
-    Polyline placed;
-    placed.nodes.reserve(line.nodes.size());
-    for (const Point2& p : line.nodes) placed.nodes.push_back(place_point(p));
-    bool near_target = false;
-    for (std::size_t k = 0; k < placed.nodes.size() && !near_target; ++k) {
-      double t0 = 0.0, t1 = 0.0;
-      near_target = keep_out.contains(placed.nodes[k]) ||
-                    (k + 1 < placed.nodes.size() &&
-                     keep_out.clip(placed.nodes[k], placed.nodes[k + 1], t0, t1));
-    }
-    if (!near_target && placed.nodes.size() >= 2) scene.obstacles.push_back(std::move(placed));
-  }
   const LoaderConfig loader{};
-  for (const Polyline& line : scene.obstacles)
-    detail::interpolate_polyline(line, loader.point_spacing_m, scene.obstacle_points);
+  auto place_obstacles = [&](std::size_t first) {
+    for (std::size_t i = first; i < builder.obstacles().size(); ++i) {
+      const Polyline& line = builder.obstacles()[i];
+      Polyline placed;
+      placed.nodes.reserve(line.nodes.size());
+      for (const Point2& p : line.nodes) placed.nodes.push_back(place_point(p));
+      bool near_target = false;
+      for (std::size_t k = 0; k < placed.nodes.size() && !near_target; ++k) {
+        double t0 = 0.0, t1 = 0.0;
+        near_target = keep_out.contains(placed.nodes[k]) ||
+                      (k + 1 < placed.nodes.size() &&
+                       keep_out.clip(placed.nodes[k], placed.nodes[k + 1], t0, t1));
+      }
+      if (near_target || placed.nodes.size() < 2) continue;
+      detail::interpolate_polyline(placed, loader.point_spacing_m, scene.obstacle_points);
+      scene.obstacles.push_back(std::move(placed));
+    }
+  };
+  place_obstacles(0);
 
   // The start: in the aisle, heading along it, where the level puts the driver; resampled until
   // its footprint is free (a start that stays blocked is left to the solvability check).
   const CollisionChecker checker(scene.obstacles, scene.obstacle_points, v, CollisionConfig{});
+  Pose local_start{};
   for (int attempt = 0; attempt < 32; ++attempt) {
     const double along = draw(rng, level.start_along_m);
     const double lane = draw(rng, level.start_lane);
     const double heading = symmetric(rng, deg_to_rad(level.start_heading_deg));
     // start_along_m places the car's geometric centre relative to the slot centre.
-    const Pose local_start{along - v.center_offset() * std::cos(heading),
-                           lane * local.aisle_width_m - v.center_offset() * std::sin(heading),
-                           heading};
+    local_start = {along - v.center_offset() * std::cos(heading),
+                   lane * local.aisle_width_m - v.center_offset() * std::sin(heading), heading};
     scene.start = place_pose(local_start);
     if (!checker.collides(scene.start)) break;
+  }
+  // The dead end: drawn last, in front of the start's foremost corner, so that the scenes of
+  // levels without it keep every random draw they had before the field existed.
+  if (level.aisle_end_prob > 0.0 && chance(rng, level.aisle_end_prob)) {
+    double front_x = local_start.x;
+    for (const Point2& corner : footprint.vertices_at(local_start))
+      front_x = std::max(front_x, corner.x);
+    const double wall_x = front_x + draw(rng, level.aisle_end_gap_m);
+    const std::size_t first = builder.obstacles().size();
+    builder.draw_fragments({{wall_x, 0.0}, {wall_x, local.aisle_width_m + 0.3}});
+    place_obstacles(first);
   }
   return scene;
 }

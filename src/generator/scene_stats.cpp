@@ -35,13 +35,23 @@ SceneStats measure_scene(const Scenario& scene, const VehicleParams& v) {
   s.start_ahead_m = c * dx + sn * dy;
   s.start_lateral_m = std::abs(-sn * dx + c * dy);
   s.points = static_cast<double>(scene.obstacle_points.size());
+  const Pose& start = scene.start;
+  const double sc = std::cos(start.heading_rad), ss = std::sin(start.heading_rad);
+  double start_ahead = kAheadRange_m;
+  for (const Point2& p : scene.obstacle_points) {
+    const double px = p.x - start.x, py = p.y - start.y;
+    const double x = sc * px + ss * py, y = -ss * px + sc * py;
+    if (std::abs(y) <= 0.5 * v.width && x > v.front_overhang)
+      start_ahead = std::min(start_ahead, x - v.front_overhang);
+  }
+  s.start_free_ahead_m = start_ahead < kAheadRange_m ? start_ahead : nan;
   return s;
 }
 
 const std::vector<std::string>& scene_stat_names() {
   static const std::vector<std::string> names = {
       "slot_width_m",    "free_ahead_m", "start_distance_m", "heading_change_deg", "start_ahead_m",
-      "start_lateral_m", "points"};
+      "start_lateral_m", "points", "start_free_ahead_m"};
   return names;
 }
 
@@ -61,6 +71,8 @@ double scene_stat(const SceneStats& s, std::size_t field) {
       return s.start_lateral_m;
     case 6:
       return s.points;
+    case 7:
+      return s.start_free_ahead_m;
     default:
       return std::numeric_limits<double>::quiet_NaN();
   }

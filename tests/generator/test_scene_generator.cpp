@@ -1,6 +1,7 @@
 // The scene generator: determinism, loadable and solvable scenes of every family and level,
 // the ParkBench round trip, and bad requests.
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -10,6 +11,7 @@
 #include "parkbench/core/footprint.hpp"
 #include "parkbench/generator/generator_config.hpp"
 #include "parkbench/generator/scene_generator.hpp"
+#include "parkbench/generator/scene_stats.hpp"
 #include "parkbench/generator/solvability.hpp"
 #include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
@@ -158,6 +160,79 @@ TEST_CASE("the start lies in the aisle, heading along it", "[generator]") {
     INFO(to_string(f));
     CHECK(forward > 5);
     CHECK(backward > 5);
+  }
+}
+
+TEST_CASE("measure_scene against hand values", "[generator]") {
+  const VehicleParams v;  // front overhang 3.925 m, rear 1.025 m, width 2.0 m
+  Scenario s;
+  s.target = {0.0, 0.0, 0.0};
+  s.start = {10.0, 4.0, kPi / 2};  // heading +y
+  s.obstacle_points = {
+      {1.0, 1.3},              // beside the target's length, left: 1.3 m
+      {2.0, -0.9},             // right: 0.9 m
+      {3.925 + 2.5, 0.2},      // ahead of the target's bumper: 2.5 m
+      {10.5, 4.0 + 3.925 + 1.5},  // ahead of the start's bumper: 1.5 m
+      {10.0, 4.0 + 3.925 + 0.7 + 20.0}};  // beyond 20 m: not counted
+  const SceneStats m = measure_scene(s, v);
+  CHECK(m.slot_width_m == Approx(2.2));
+  CHECK(m.free_ahead_m == Approx(2.5));
+  CHECK(m.start_free_ahead_m == Approx(1.5));
+  CHECK(m.start_distance_m == Approx(std::hypot(10.0, 4.0)));
+  CHECK(m.heading_change_deg == Approx(90.0));
+  CHECK(m.start_ahead_m == Approx(10.0));
+  CHECK(m.start_lateral_m == Approx(4.0));
+  CHECK(m.points == 5.0);
+  s.obstacle_points.erase(s.obstacle_points.begin() + 3);
+  CHECK(std::isnan(measure_scene(s, v).start_free_ahead_m));  // open ahead
+  REQUIRE(scene_stat_names().size() == 8);
+  CHECK(scene_stat_names()[7] == "start_free_ahead_m");
+  CHECK(scene_stat(m, 7) == m.start_free_ahead_m);
+}
+
+TEST_CASE("dead_end: a wall across the aisle ahead of the start, drawn after everything else",
+          "[generator]") {
+  const GeneratorConfig config = default_generator_config();
+  const VehicleParams& v = config.vehicle;
+  for (const Family f : kFamilies) {
+    INFO(to_string(f));
+    const LevelConfig& level = config.level(f, "dead_end");
+    int blocked = 0, open = 0;
+    for (std::size_t index = 0; index < 20; ++index) {
+      const double ahead =
+          measure_scene(generate_scene(config, f, "dead_end", 5, index), v).start_free_ahead_m;
+      // The heading's few degrees and the fragments' gaps put the nearest point a little
+      // farther than the wall's distance from the foremost corner; never nearer.
+      if (!std::isnan(ahead)) CHECK(ahead >= level.aisle_end_gap_m.min - 1e-3);
+      if (ahead <= level.aisle_end_gap_m.max + 0.5) ++blocked;  // false for NaN (open)
+      if (std::isnan(measure_scene(generate_scene(config, f, "medium", 5, index), v)
+                         .start_free_ahead_m))
+        ++open;
+    }
+    CHECK(blocked >= 18);  // a gap in the fragments may let a lane through now and then
+    CHECK(open >= 10);     // without the wall the aisle ahead is mostly open
+  }
+
+  // The wall only adds to a scene: with it switched on under the same level name, start,
+  // target and every earlier obstacle are unchanged, so levels without it (aisle_end_prob 0)
+  // keep the scenes they had before the field existed.
+  GeneratorConfig with_wall = config;
+  with_wall.rear_in.levels["medium"].aisle_end_prob = 1.0;
+  GeneratorConfig other_gap = config;
+  other_gap.rear_in.levels["medium"].aisle_end_gap_m = {7.0, 9.0};  // not drawn at prob 0
+  for (std::size_t index = 0; index < 5; ++index) {
+    const Scenario plain = generate_scene(config, Family::RearIn, "medium", 8, index);
+    const Scenario walled = generate_scene(with_wall, Family::RearIn, "medium", 8, index);
+    CHECK(scenario_to_json(plain) ==
+          scenario_to_json(generate_scene(other_gap, Family::RearIn, "medium", 8, index)));
+    CHECK(walled.start.x == plain.start.x);
+    CHECK(walled.start.heading_rad == plain.start.heading_rad);
+    CHECK(walled.target.y == plain.target.y);
+    REQUIRE(walled.obstacles.size() > plain.obstacles.size());
+    for (std::size_t i = 0; i < plain.obstacles.size(); ++i) {
+      REQUIRE(walled.obstacles[i].nodes.size() == plain.obstacles[i].nodes.size());
+      CHECK(walled.obstacles[i].nodes.front().x == plain.obstacles[i].nodes.front().x);
+    }
   }
 }
 

@@ -240,7 +240,7 @@ TEST_CASE("The scene cache gives back each generated set bit for bit, only for i
 TEST_CASE("configs/generalist.json: all four families, training seeds only, no ParkBench",
           "[pipeline][config]") {
   const fs::path configs = test::bundled_dir().parent_path() / "configs";
-  for (const char* name : {"generalist.json", "generalist_smoke.json"}) {
+  for (const char* name : {"generalist.json", "generalist_v1.json", "generalist_smoke.json"}) {
     INFO(name);
     const rl::TrainConfig c = io::load_config<rl::TrainConfig>(configs / name);  // validates
     CHECK(c.scenes.folders.empty());  // ParkBench (or any folder) stays out
@@ -255,6 +255,11 @@ TEST_CASE("configs/generalist.json: all four families, training seeds only, no P
   }
   const rl::TrainConfig g = io::load_config<rl::TrainConfig>(configs / "generalist.json");
   std::set<std::string> families;
-  for (const rl::GeneratedScenes& s : g.scenes.generated) families.insert(s.family);
+  std::set<std::string> dead_ends;
+  for (const rl::GeneratedScenes& s : g.scenes.generated) {
+    families.insert(s.family);
+    if (s.level == "dead_end") dead_ends.insert(s.family);
+  }
   CHECK(families == std::set<std::string> {"angled", "head_in", "parallel", "rear_in"});
+  CHECK(dead_ends == families);  // v2: every family also learns the aisle's dead end
 }

@@ -68,6 +68,10 @@ struct LevelConfig {
   Range start_lane{0.35, 0.65};     //!< rear axle's place across the aisle, fraction of its width
   double start_heading_deg{8.0};    //!< max deviation of the start heading from the aisle [deg]
   double reverse_travel_prob{0.5};  //!< travel along -x: mirrored scene (slot on the other side)
+  //! A wall across the aisle ahead of the start: a dead end, as in most ParkBench scenes (the
+  //! driver has stopped with a wall or car 2.2 m ahead of the bumper, median; docs/generator.md).
+  double aisle_end_prob{0.0};
+  Range aisle_end_gap_m{0.3, 4.5};  //!< free distance from the start's front bumper to it [m]
 
   //! Throws parkbench::Error naming `owner`, the field and the value on a bad or impossible
   //! combination (slot narrower than the car, aisle too narrow to drive along, ...).

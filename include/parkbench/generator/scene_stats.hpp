@@ -23,6 +23,9 @@ struct SceneStats {
   double start_ahead_m{0.0};       //!< start rear axle along the target heading [m]
   double start_lateral_m{0.0};     //!< start rear axle across the target heading (|y|) [m]
   double points{0.0};              //!< obstacle points after loading
+  //! Free distance straight ahead of the *start's* front bumper, within the car's width, up to
+  //! 20 m: how far the driver can go on before a wall or car (the dead end) [m].
+  double start_free_ahead_m{0.0};
 };
 
 SceneStats measure_scene(const Scenario& scene, const VehicleParams& vehicle = {});
