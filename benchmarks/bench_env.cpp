@@ -5,14 +5,13 @@
 //   build/bin/bench_env --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
-#include "bench_support.hpp"
-
 #include <cstdlib>
 #include <filesystem>
 #include <vector>
 
-#include "parkbench/env/parking_env.hpp"
+#include "bench_support.hpp"
 #include "parkbench/core/rng.hpp"
+#include "parkbench/env/parking_env.hpp"
 #include "parkbench/io/scenario_io.hpp"
 
 namespace {
@@ -24,7 +23,8 @@ using bench::worlds;
 
 EnvConfig config_for(const benchmark::State& state) {
   EnvConfig config;
-  config.observation.selection = state.range(0) == 0 ? PointSelection::Nearest : PointSelection::Sectors;
+  config.observation.selection =
+      state.range(0) == 0 ? PointSelection::Nearest : PointSelection::Sectors;
   return config;
 }
 

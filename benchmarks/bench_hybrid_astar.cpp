@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "parkbench/planners/hybrid_astar.hpp"
 #include "parkbench/io/scenario_io.hpp"
+#include "parkbench/planners/hybrid_astar.hpp"
 
 namespace {
 

@@ -2,14 +2,12 @@
 // 0.1 m, outliers, target clearing). Reports median and spread over repetitions:
 //   build/bin/bench_load --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
-
-#include "bench_support.hpp"
+#include <spdlog/spdlog.h>
 
 #include <cstdlib>
 #include <filesystem>
 
-#include <spdlog/spdlog.h>
-
+#include "bench_support.hpp"
 #include "parkbench/io/scenario_io.hpp"
 
 namespace {
@@ -21,7 +19,8 @@ void BM_LoadOneFile(benchmark::State& state) {
   const auto dir = data_dir();
   std::filesystem::path file;
   for (const auto& entry : std::filesystem::directory_iterator(dir))
-    if (entry.path().extension() == ".json" && (file.empty() || entry.path() < file)) file = entry.path();
+    if (entry.path().extension() == ".json" && (file.empty() || entry.path() < file))
+      file = entry.path();
   std::size_t points = 0;
   for (auto _ : state) {
     const parkbench::Scenario s = parkbench::load_scenario(file);

@@ -29,9 +29,10 @@ const std::vector<parkbench::Scenario>& scenarios() {
 
 //! Per benchmark name, the mean time per plan() [s] and whether every call succeeded.
 struct Outcome {
-  double wall_s {0.0};  //!< steady-clock time per call [s]
-  double cpu_s {0.0};   //!< this process's CPU time per call [s]: the one-core figure on a busy machine
-  bool success {false};
+  double wall_s{0.0};  //!< steady-clock time per call [s]
+  double cpu_s{
+      0.0};  //!< this process's CPU time per call [s]: the one-core figure on a busy machine
+  bool success{false};
 };
 std::map<std::string, Outcome>& outcomes() {
   static std::map<std::string, Outcome> map;
@@ -67,7 +68,8 @@ public:
     for (const Run& run : runs) {
       if (run.error_occurred || run.run_type != Run::RT_Iteration) continue;
       const auto it = run.counters.find("success");
-      outcomes()[run.run_name.function_name] = {  // "RRTConnect/<scene>", no "/iterations:3"
+      outcomes()[run.run_name.function_name] = {
+          // "RRTConnect/<scene>", no "/iterations:3"
           run.GetAdjustedRealTime() / 1e3, run.GetAdjustedCPUTime() / 1e3,  // reported in ms
           it != run.counters.end() && it->second.value > 0.5};
     }
@@ -96,8 +98,7 @@ int main(int argc, char** argv) {
     if (h->second.success && o->second.success) {
       ratios.push_back(o->second.wall_s / h->second.wall_s);
       cpu_ratios.push_back(o->second.cpu_s / h->second.cpu_s);
-    }
-    else if (h->second.success)
+    } else if (h->second.success)
       ++hybrid_only;
     else if (o->second.success)
       ++ompl_only;
@@ -110,9 +111,10 @@ int main(int argc, char** argv) {
     std::sort(r.begin(), r.end());
     const std::size_t n = r.size();
     const double median = n % 2 ? r[n / 2] : 0.5 * (r[n / 2 - 1] + r[n / 2]);
-    std::printf("RRT-Connect / Hybrid A* planning time (%s) over %zu scenes both solve: median "
-                "%.2f, min %.2f, max %.2f\n",
-                clock, n, median, r.front(), r.back());
+    std::printf(
+        "RRT-Connect / Hybrid A* planning time (%s) over %zu scenes both solve: median "
+        "%.2f, min %.2f, max %.2f\n",
+        clock, n, median, r.front(), r.back());
   };
   report(ratios, "wall clock");
   report(cpu_ratios, "CPU time");

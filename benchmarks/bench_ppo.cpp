@@ -9,18 +9,17 @@
 //   build/bin/bench_ppo --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
-#include "bench_support.hpp"
-
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <vector>
 
+#include "bench_support.hpp"
+#include "parkbench/env/action_chunking.hpp"
 #include "parkbench/env/parking_env.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "parkbench/rl/ppo.hpp"
 #include "parkbench/rl/trainer.hpp"
-#include "parkbench/io/scenario_io.hpp"
-#include "parkbench/env/action_chunking.hpp"
 
 namespace {
 
@@ -39,7 +38,8 @@ void fill_buffer(const PolicyNetwork& net, RolloutBuffer& buffer, Rng& rng) {
   std::vector<StepResult> results(static_cast<std::size_t>(n));
   for (int e = 0; e < n; ++e) {
     envs.emplace_back(worlds());
-    envs.back().reset(static_cast<std::uint64_t>(100 + e), {}, results[static_cast<std::size_t>(e)]);
+    envs.back().reset(static_cast<std::uint64_t>(100 + e), {},
+                      results[static_cast<std::size_t>(e)]);
   }
   ObservationBatch batch;
   batch.resize(c, n);
@@ -55,8 +55,9 @@ void fill_buffer(const PolicyNetwork& net, RolloutBuffer& buffer, Rng& rng) {
     net.forward(batch, cache, out);
     for (int e = 0; e < n; ++e) {
       StepResult& r = results[static_cast<std::size_t>(e)];
-      const float log_prob = sample_actions(out.logits.data() + static_cast<long>(e) * c.logits_size(),
-                                            c.action_heads, c.action_choices, rng, actions.data());
+      const float log_prob =
+          sample_actions(out.logits.data() + static_cast<long>(e) * c.logits_size(), c.action_heads,
+                         c.action_choices, rng, actions.data());
       envs[static_cast<std::size_t>(e)].step(actions.data(), r);
       const bool done = r.terminated || r.truncated;
       buffer.set_transition(e, actions.data(), log_prob, out.values[e],
@@ -72,8 +73,8 @@ void fill_buffer(const PolicyNetwork& net, RolloutBuffer& buffer, Rng& rng) {
 void BM_PpoUpdate(benchmark::State& state) {
   TrainConfig defaults;
   ActionChunking chunked(std::make_unique<ParkingEnv>(worlds()), defaults.chunking);
-  const NetworkConfig config = effective_network_config(defaults, chunked.observation_space(),
-                                                        chunked.action_space());
+  const NetworkConfig config =
+      effective_network_config(defaults, chunked.observation_space(), chunked.action_space());
   PolicyNetwork net(config, 1);
   RolloutBuffer buffer(config, defaults.ppo.n_steps, defaults.num_envs);
   Rng rng(7);
@@ -85,8 +86,8 @@ void BM_PpoUpdate(benchmark::State& state) {
     benchmark::DoNotOptimize(stats.loss);
   }
   const double samples = static_cast<double>(defaults.ppo.n_epochs) * buffer.size();
-  state.counters["samples_per_s"] =
-      benchmark::Counter(samples * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["samples_per_s"] = benchmark::Counter(
+      samples * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 // Argument: threads.
 BENCHMARK(BM_PpoUpdate)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
@@ -100,7 +101,7 @@ public:
 void BM_TrainE2E(benchmark::State& state) {
   TrainConfig config;  // defaults: 8 envs, h = 4, 1024 transitions, 10 epochs, minibatch 256
   config.num_threads = static_cast<int>(state.range(0));
-  config.total_env_steps = std::int64_t {1} << 40;
+  config.total_env_steps = std::int64_t{1} << 40;
   config.seed = 11;
   Trainer trainer(config, worlds());
   StopAfterOne stop;

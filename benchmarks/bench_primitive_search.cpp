@@ -7,10 +7,10 @@
 #include <memory>
 #include <string>
 
+#include "parkbench/io/scenario_io.hpp"
 #include "parkbench/learned/demonstration_search.hpp"
 #include "parkbench/planners/primitive_search.hpp"
 #include "parkbench/rl/behaviour_cloning.hpp"
-#include "parkbench/io/scenario_io.hpp"
 
 namespace {
 
@@ -20,7 +20,8 @@ std::filesystem::path scenario_file(const std::string& name) {
 
 void BM_PrimitiveSearch(benchmark::State& state, const std::string& name) {
   const parkbench::EnvConfig env;
-  auto world = std::make_shared<const parkbench::World>(parkbench::load_scenario(scenario_file(name)), env);
+  auto world =
+      std::make_shared<const parkbench::World>(parkbench::load_scenario(scenario_file(name)), env);
   parkbench::VehicleState start;
   start.pose = world->scenario().start;
   std::size_t expansions = 0, steps = 0;
@@ -55,9 +56,10 @@ void BM_BehaviourCloningEpoch(benchmark::State& state) {
   parkbench::rl::PolicyNetwork network(net, 1);
   parkbench::rl::BehaviourCloningConfig bc;
   bc.epochs = 1;
-  for (auto _ : state) benchmark::DoNotOptimize(parkbench::rl::behaviour_clone(network, samples, bc));
-  state.counters["samples/s"] =
-      benchmark::Counter(static_cast<double>(samples.size()), benchmark::Counter::kIsIterationInvariantRate);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(parkbench::rl::behaviour_clone(network, samples, bc));
+  state.counters["samples/s"] = benchmark::Counter(static_cast<double>(samples.size()),
+                                                   benchmark::Counter::kIsIterationInvariantRate);
 }
 
 int register_all() {

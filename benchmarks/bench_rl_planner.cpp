@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "parkbench/learned/rl_planner.hpp"
 #include "parkbench/io/scenario_io.hpp"
+#include "parkbench/learned/rl_planner.hpp"
 
 namespace {
 
@@ -62,7 +62,6 @@ BENCHMARK_CAPTURE(BM_PlanAllScenarios, shielded, std::string("shielded"))
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_PlanAllScenarios, shielded_shot, std::string("shielded_shot"))
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PlanAllScenarios, retry, std::string("retry"))
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PlanAllScenarios, retry, std::string("retry"))->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

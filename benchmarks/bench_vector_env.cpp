@@ -5,13 +5,12 @@
 //   build/bin/bench_vector_env --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
-#include "bench_support.hpp"
-
 #include <memory>
 #include <vector>
 
-#include "parkbench/env/parking_env.hpp"
+#include "bench_support.hpp"
 #include "parkbench/core/rng.hpp"
+#include "parkbench/env/parking_env.hpp"
 #include "parkbench/env/vector_env.hpp"
 
 namespace {
@@ -21,9 +20,10 @@ using namespace parkbench;
 void BM_VectorEnvStep(benchmark::State& state) {
   constexpr int kEnvs = 8;
   EnvConfig config;
-  config.observation.selection = state.range(1) == 0 ? PointSelection::Nearest : PointSelection::Sectors;
+  config.observation.selection =
+      state.range(1) == 0 ? PointSelection::Nearest : PointSelection::Sectors;
   const WorldSet worlds = make_worlds(load_scenario_dir(bench::data_dir()), config);
-  VectorEnvConfig vc {kEnvs, 1};
+  VectorEnvConfig vc{kEnvs, 1};
   vc.observe = state.range(0) != 0;
   VectorEnv envs([&](int) { return std::make_unique<ParkingEnv>(worlds, config); }, vc);
   envs.reset(12345);
@@ -35,8 +35,8 @@ void BM_VectorEnvStep(benchmark::State& state) {
     benchmark::DoNotOptimize(envs.rewards());
   }
   state.SetItemsProcessed(state.iterations() * kEnvs);
-  state.counters["steps_per_s"] =
-      benchmark::Counter(static_cast<double>(state.iterations() * kEnvs), benchmark::Counter::kIsRate);
+  state.counters["steps_per_s"] = benchmark::Counter(
+      static_cast<double>(state.iterations() * kEnvs), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_VectorEnvStep)->Args({1, 1})->Args({1, 0})->Args({0, 1})->MinTime(1.0);
 

@@ -15,15 +15,15 @@ int main(int argc, char** argv) {
     const std::string dir = PARKBENCH_EXAMPLE_SOURCE_DIR;
     const Scenario scene = load_scenario(argc > 1 ? argv[1] : dir + "/scenarios/angled_slot.json");
 
-    HybridAStar astar;                                  // our default settings (docs/planners.md)
+    HybridAStar astar;  // our default settings (docs/planners.md)
     RlPlannerConfig config = RlPlannerConfig::preset("retry");  // with the test-time aids
     config.policy = argc > 2 ? argv[2] : dir + "/models/ppo_cl_chunk_demo/policy.pbck";
     RlPlanner policy(config);
 
-    const eval::SuccessCriteria criteria;               // 0.2 m, 3 degrees, no collision
+    const eval::SuccessCriteria criteria;  // 0.2 m, 3 degrees, no collision
     const CollisionChecker judge(scene, criteria.vehicle);
     for (Planner* planner : {static_cast<Planner*>(&astar), static_cast<Planner*>(&policy)}) {
-      const PlanResult plan = planner->plan(scene, PlanOptions {});
+      const PlanResult plan = planner->plan(scene, PlanOptions{});
       const auto m = eval::evaluate_case(scene, plan, plan.time_s, judge, criteria);
       std::printf("%-12s %-8s %6.2f m %2d pivots %8.2f ms\n", planner->name().c_str(),
                   m.success ? "parked" : "failed", m.distance_m, m.pivots, 1e3 * plan.time_s);

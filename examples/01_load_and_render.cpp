@@ -10,8 +10,8 @@
 #include <exception>
 #include <filesystem>
 
-#include "parkbench/render/svg_renderer.hpp"
 #include "parkbench/io/scenario_io.hpp"
+#include "parkbench/render/svg_renderer.hpp"
 
 int main(int argc, char** argv) {
   try {

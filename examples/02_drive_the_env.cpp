@@ -11,8 +11,8 @@
 #include <utility>
 #include <vector>
 
-#include "parkbench/env/parking_env.hpp"
 #include "parkbench/core/error.hpp"
+#include "parkbench/env/parking_env.hpp"
 #include "parkbench/io/scenario_io.hpp"
 
 int main(int argc, char** argv) {

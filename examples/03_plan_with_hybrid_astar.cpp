@@ -2,16 +2,16 @@
 //
 // Loads one scenario (a file given on the command line, else the first of the default scenario
 // folder: the real ParkBench copy when present, else the bundled scenarios/), runs Hybrid A* with
-// the paper's best configuration (appendix E, preset "paper") and prints the outcome and the paper's metrics:
-// status, travel distance, pivots (forward <-> reverse changes) and planning time.
+// the paper's best configuration (appendix E, preset "paper") and prints the outcome and the
+// paper's metrics: status, travel distance, pivots (forward <-> reverse changes) and planning time.
 #include <filesystem>
 #include <iostream>
 
 #include "parkbench/core/collision.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/eval/metrics.hpp"
-#include "parkbench/planners/hybrid_astar.hpp"
 #include "parkbench/io/scenario_io.hpp"
+#include "parkbench/planners/hybrid_astar.hpp"
 
 int main(int argc, char** argv) {
   namespace fs = std::filesystem;

@@ -4,9 +4,9 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "parkbench/io/scenario_io.hpp"
 #include "parkbench/rl/callbacks.hpp"
 #include "parkbench/rl/trainer.hpp"
-#include "parkbench/io/scenario_io.hpp"
 
 int main() {
   using namespace parkbench;
@@ -14,7 +14,7 @@ int main() {
       load_scenario(std::filesystem::path(PARKBENCH_EXAMPLE_SCENARIO_DIR) / "angled_slot.json");
   rl::TrainConfig config;
   config.seed = 1;
-  config.ppo.n_steps = 64;       // 8 envs x 64 = 512 decisions per update
+  config.ppo.n_steps = 64;  // 8 envs x 64 = 512 decisions per update
   config.ppo.batch_size = 64;
   config.ppo.learning_rate = 1e-3;
   config.checkpoint_every = 0;

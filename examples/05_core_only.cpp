@@ -42,10 +42,10 @@ int main() {
   Scenario scenario;
   scenario.name = "core_only_slot";
   scenario.start = {-4.0, 3.5, 0.0};
-  scenario.target = {1.5, -4.8, kPi / 2};  // rear axle in the slot, nose towards the aisle
-  add_box(scenario, -1.0, -5.5, 0.0, -0.5);   // left neighbour
-  add_box(scenario, 3.0, -5.5, 4.0, -0.5);    // right neighbour
-  add_box(scenario, -6.0, -6.5, 9.0, -6.0);   // kerb
+  scenario.target = {1.5, -4.8, kPi / 2};    // rear axle in the slot, nose towards the aisle
+  add_box(scenario, -1.0, -5.5, 0.0, -0.5);  // left neighbour
+  add_box(scenario, 3.0, -5.5, 4.0, -0.5);   // right neighbour
+  add_box(scenario, -6.0, -6.5, 9.0, -6.0);  // kerb
 
   const VehicleParams vehicle;  // the ParkBench car of the paper
   const CollisionChecker checker(scenario, vehicle);

@@ -2,17 +2,17 @@
 // same input (from_json, then validate()), the registry builds its planners from it, and it is
 // parsed as an evaluation suite file.
 #include "fuzz_support.hpp"
-#include "parkbench/core/error.hpp"
-#include "parkbench/suite/suite.hpp"
 #include "parkbench/config/config_json.hpp"
-#include "parkbench/io/json_limits.hpp"
+#include "parkbench/core/error.hpp"
 #include "parkbench/eval/planner_registry.hpp"
+#include "parkbench/io/json_limits.hpp"
+#include "parkbench/suite/suite.hpp"
 
 namespace {
 template <class T>
 void read_as(const nlohmann::json& j) {
   try {
-    T value {};
+    T value{};
     from_json(j, value);
     value.validate();
   } catch (const parkbench::Error&) {

@@ -4,22 +4,21 @@
 // too large), and every reported success must be a success by the evaluation's own check
 // (eval::evaluate_case: reaches the target and no path pose collides with any obstacle).
 #include <fuzzer/FuzzedDataProvider.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "fuzz_support.hpp"
-#include "parkbench/io/detail/polyline_ops.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/eval/metrics.hpp"
 #include "parkbench/eval/planner_registry.hpp"
+#include "parkbench/io/detail/polyline_ops.hpp"
 #include "parkbench/learned/rl_planner.hpp"
 #include "parkbench/rl/checkpoint.hpp"
 #include "parkbench/rl/trainer.hpp"
@@ -58,8 +57,7 @@ std::string policy_file() {
 
 Pose pose(FuzzedDataProvider& in, double scale) {
   return {in.ConsumeFloatingPointInRange(-scale, scale),
-          in.ConsumeFloatingPointInRange(-scale, scale),
-          in.ConsumeFloatingPointInRange(-3.2, 3.2)};
+          in.ConsumeFloatingPointInRange(-scale, scale), in.ConsumeFloatingPointInRange(-3.2, 3.2)};
 }
 
 }  // namespace
@@ -71,15 +69,15 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
     if (e.name == "rl") {
       for (const std::string& preset : RlPlannerConfig::preset_names())
         g_planners.push_back(
-            {"rl/" + preset, make_planner("rl", nlohmann::json {{"policy", policy},
-                                                                {"preset", preset},
-                                                                {"max_steps", 80}})});
+            {"rl/" + preset,
+             make_planner(
+                 "rl", nlohmann::json{{"policy", policy}, {"preset", preset}, {"max_steps", 80}})});
     } else {
       // An expansion budget where the planner has one (Hybrid A*, primitive A*); else its
       // defaults, bounded by the time budget.
       std::unique_ptr<Planner> planner;
       try {
-        planner = make_planner(e.name, nlohmann::json {{"max_expansions", 3000}});
+        planner = make_planner(e.name, nlohmann::json{{"max_expansions", 3000}});
       } catch (const Error&) {
         planner = make_planner(e.name, nlohmann::json::object());
       }
@@ -113,14 +111,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (s.obstacles.empty()) s = open_scene();  // an empty obstacle list is not a scene
   s.target = pose(in, scale);
   switch (in.ConsumeIntegralInRange<int>(0, 3)) {
-    case 0: s.start = s.target; break;                      // equal
-    case 1: {                                               // on an obstacle node
+    case 0:
+      s.start = s.target;
+      break;   // equal
+    case 1: {  // on an obstacle node
       const Point2 p = s.obstacles.front().nodes.front();
       s.start = {p.x, p.y, in.ConsumeFloatingPointInRange(-3.2, 3.2)};
       break;
     }
-    case 2: s.start = pose(in, scale * 10.0); break;        // far apart
-    default: s.start = pose(in, scale); break;
+    case 2:
+      s.start = pose(in, scale * 10.0);
+      break;  // far apart
+    default:
+      s.start = pose(in, scale);
+      break;
   }
   Entry& entry = g_planners[in.ConsumeIntegralInRange<std::size_t>(0, g_planners.size() - 1)];
   PlanOptions options;

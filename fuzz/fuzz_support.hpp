@@ -1,11 +1,11 @@
 #pragma once
 // Shared by the fuzzers: quiet logging, and the rule every fuzzer checks: bad input may only
 // ever end in a parkbench::Error (anything else escapes and libFuzzer reports it as a crash).
+#include <spdlog/spdlog.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <string>
-
-#include <spdlog/spdlog.h>
 
 namespace parkbench::fuzz {
 

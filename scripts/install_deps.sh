@@ -7,6 +7,7 @@ packages=(build-essential cmake libeigen3-dev libboost-dev nlohmann-json3-dev ca
           libcli11-dev  # the command-line tools' argument parsing (src/tools/)
           pybind11-dev python3-dev python3-numpy python3-pytest  # the Python bindings
           clang-14 libclang-rt-14-dev  # the libFuzzer fuzzers (fuzz/, scripts/fuzz.sh)
+          clang-format-14  # the formatting check (scripts/check_format.sh, .clang-format)
           libompl-dev  # optional: the ompl_* planners (PARKBENCH_WITH_OMPL)
           libopenmpi-dev openmpi-bin)  # optional: data-parallel training over MPI (PARKBENCH_MPI)
 missing=()

@@ -1,7 +1,7 @@
 // The counting global operator new behind allocation_counter.hpp (one definition for all tests).
 #include "allocation_counter.hpp"
 
-std::atomic<long> g_allocations {0};
+std::atomic<long> g_allocations{0};
 
 #if PARKBENCH_COUNT_ALLOCATIONS
 #if defined(__GNUC__) && !defined(__clang__)

@@ -2,7 +2,6 @@
 // (set with --rng-seed) so a failing randomised test can be replayed exactly.
 #define CATCH_CONFIG_RUNNER
 #include <catch2/catch.hpp>
-
 #include <iostream>
 
 int main(int argc, char* argv[]) {

@@ -1,6 +1,9 @@
 #pragma once
 // Helpers shared by the tests: where the real ParkBench copy and the bundled scenarios live, and
 // running a command-line tool with its output captured.
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -8,8 +11,6 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
 #include <utility>
 #include <vector>
 
@@ -40,8 +41,9 @@ struct CommandRun {
 //! Runs `command` through the shell, its output captured in a log named by the process id:
 //! CTest runs the test cases of one file in parallel processes, so a shared name would race.
 inline CommandRun run_command(const std::string& command) {
-  const std::filesystem::path log = std::filesystem::temp_directory_path() /
-                                    ("parkbench_test_command_" + std::to_string(::getpid()) + ".log");
+  const std::filesystem::path log =
+      std::filesystem::temp_directory_path() /
+      ("parkbench_test_command_" + std::to_string(::getpid()) + ".log");
   const int status = std::system((command + " > '" + log.string() + "' 2>&1").c_str());
   std::ostringstream output;
   output << std::ifstream(log).rdbuf();

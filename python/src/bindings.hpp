@@ -1,19 +1,19 @@
 #pragma once
 // Shared pieces of the pybind11 module parkbench._core: building envs from the Python-side
 // arguments, turning Python actions into the ints the C++ envs take, and NumPy helpers.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
 #include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include <pybind11/numpy.h>
-#include <pybind11/pybind11.h>
-
-#include "parkbench/env/curriculum.hpp"
-#include "parkbench/env/parking_env.hpp"
-#include "parkbench/env/environment.hpp"
 #include "parkbench/env/action_chunking.hpp"
+#include "parkbench/env/curriculum.hpp"
+#include "parkbench/env/environment.hpp"
+#include "parkbench/env/parking_env.hpp"
 
 namespace parkbench::python {
 
@@ -22,12 +22,12 @@ namespace py = pybind11;
 //! What ParkingEnv and VectorEnv are built from (the Python constructors' keyword arguments).
 struct EnvSpec {
   WorldSet worlds;
-  EnvConfig config {};
+  EnvConfig config{};
   std::optional<ActionChunkingConfig> chunking;  //!< none: one primitive per step
   std::optional<CurriculumConfig> curriculum;    //!< none: the logged starts
-  int curriculum_stage {1};                      //!< 1-based start stage of the curriculum
-  bool promote {true};                           //!< the scheduler promotes by its rule
-  bool observe {true};  //!< false: steps skip the observation (the speed mode)
+  int curriculum_stage{1};                       //!< 1-based start stage of the curriculum
+  bool promote{true};                            //!< the scheduler promotes by its rule
+  bool observe{true};  //!< false: steps skip the observation (the speed mode)
 };
 
 //! One env as the spec says: ParkingEnv, under ActionChunking when asked. The curriculum stage

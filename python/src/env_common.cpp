@@ -1,13 +1,12 @@
-#include "bindings.hpp"
-
-#include <array>
-#include <string>
-
-#include <nlohmann/json.hpp>
 #include <pybind11/stl.h>
 
-#include "parkbench/core/error.hpp"
+#include <array>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "bindings.hpp"
 #include "parkbench/config/config_json.hpp"
+#include "parkbench/core/error.hpp"
 
 namespace parkbench::python {
 
@@ -28,7 +27,7 @@ nlohmann::json parse_json(const std::string& text, const std::string& source) {
 template <class T>
 T parse_config(const std::string& text, const std::string& source) {
   const nlohmann::json j = parse_json(text, source);
-  T value {};
+  T value{};
   try {
     if (!j.is_null()) from_json(j, value);
   } catch (const Error& e) {
@@ -65,11 +64,11 @@ void parse_actions(py::handle action, int rows, int heads, int choices, int* out
   // Fast path: a plain Python int (not bool) for a single choice.
   if (PyLong_Check(action.ptr()) && !PyBool_Check(action.ptr())) {
     if (total != 1)
-      value_error("action: expected an integer array of shape " +
-                  std::string(rows == 1 ? "(" + std::to_string(heads) + ",)"
-                                        : "(" + std::to_string(rows) + ", " +
-                                              std::to_string(heads) + ")") +
-                  ", got a scalar");
+      value_error(
+          "action: expected an integer array of shape " +
+          std::string(rows == 1 ? "(" + std::to_string(heads) + ",)"
+                                : "(" + std::to_string(rows) + ", " + std::to_string(heads) + ")") +
+          ", got a scalar");
     int overflow = 0;
     const long long v = PyLong_AsLongLongAndOverflow(action.ptr(), &overflow);
     if (overflow || v < 0 || v >= choices)
@@ -81,22 +80,26 @@ void parse_actions(py::handle action, int rows, int heads, int choices, int* out
   if (PyBool_Check(action.ptr())) value_error("action: expected an integer, got bool");
   if (action.is_none()) value_error("action: expected an integer action, got None");
   py::array a = py::array::ensure(action);
-  if (!a) value_error("action: expected an integer or an integer array, got " +
-                      py::str(py::type::handle_of(action)).cast<std::string>());
+  if (!a)
+    value_error("action: expected an integer or an integer array, got " +
+                py::str(py::type::handle_of(action)).cast<std::string>());
   const char kind = a.dtype().kind();
   if (kind != 'i' && kind != 'u')
-    value_error("action: expected an integer dtype, got " +
-                py::str(a.dtype()).cast<std::string>() + " (dtype kind '" + kind + "')");
+    value_error("action: expected an integer dtype, got " + py::str(a.dtype()).cast<std::string>() +
+                " (dtype kind '" + kind + "')");
   // Accepted shapes (see the header).
   bool ok = false;
-  if (a.ndim() == 0) ok = total == 1;
-  else if (a.ndim() == 1) ok = a.shape(0) == (rows == 1 ? heads : rows) && (rows == 1 || heads == 1);
-  else if (a.ndim() == 2) ok = a.shape(0) == rows && a.shape(1) == heads;
+  if (a.ndim() == 0)
+    ok = total == 1;
+  else if (a.ndim() == 1)
+    ok = a.shape(0) == (rows == 1 ? heads : rows) && (rows == 1 || heads == 1);
+  else if (a.ndim() == 2)
+    ok = a.shape(0) == rows && a.shape(1) == heads;
   if (!ok) {
-    std::string want = rows == 1 ? "(" + std::to_string(heads) + ",)"
-                                 : (heads == 1 ? "(" + std::to_string(rows) + ",)"
-                                               : "(" + std::to_string(rows) + ", " +
-                                                     std::to_string(heads) + ")");
+    std::string want =
+        rows == 1 ? "(" + std::to_string(heads) + ",)"
+                  : (heads == 1 ? "(" + std::to_string(rows) + ",)"
+                                : "(" + std::to_string(rows) + ", " + std::to_string(heads) + ")");
     if (total == 1) want = "() or (1,) or a scalar";
     value_error("action: expected shape " + want + ", got " + shape_text(a));
   }
@@ -159,7 +162,7 @@ static void parse_reset_option(const std::string& key, py::handle value, ResetOp
       if (v.size() != 3)
         value_error("reset options 'start': expected (x, y, heading_rad), got " +
                     std::to_string(v.size()) + " values");
-      out.start = Pose {v[0], v[1], v[2]};
+      out.start = Pose{v[0], v[1], v[2]};
     } else if (key == "start_steer_rad") {
       if (!value.is_none()) out.start_steer_rad = value.cast<double>();
     } else {
@@ -171,7 +174,7 @@ static void parse_reset_option(const std::string& key, py::handle value, ResetOp
 
 py::str outcome_name(Outcome outcome) {
   // Leaked on purpose: destroying Python objects after the interpreter finalised would crash.
-  static const std::array<py::str, 5>* names = new std::array<py::str, 5> {
+  static const std::array<py::str, 5>* names = new std::array<py::str, 5>{
       py::str(to_string(Outcome::Running)), py::str(to_string(Outcome::Goal)),
       py::str(to_string(Outcome::Collision)), py::str(to_string(Outcome::OutOfBounds)),
       py::str(to_string(Outcome::Truncated))};

@@ -1,18 +1,18 @@
 // parkbench._core: generated scenes (generator/scene_generator.hpp) and evaluation suites
 // (suite/suite.hpp), as parkbench_generate and parkbench_eval --suite run them.
-#include <string>
-#include <vector>
-
-#include <nlohmann/json.hpp>
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
 #include "bindings.hpp"
 #include "parkbench/core/error.hpp"
-#include "parkbench/suite/suite.hpp"
+#include "parkbench/eval/planner_registry.hpp"
 #include "parkbench/generator/generator_config.hpp"
 #include "parkbench/generator/scene_generator.hpp"
-#include "parkbench/eval/planner_registry.hpp"
+#include "parkbench/suite/suite.hpp"
 
 namespace parkbench::python {
 namespace {
@@ -61,8 +61,8 @@ std::string evaluate_suite(const std::string& suite_name_or_file,
   {
     py::gil_scoped_release release;
     const std::vector<eval::LoadedSet> sets = eval::load_suite_sets(suite, threads);
-    report = eval::run_suite(suite.name, sets, [&] { return make_planner(planner_name, config); },
-                             options);
+    report = eval::run_suite(
+        suite.name, sets, [&] { return make_planner(planner_name, config); }, options);
   }
   report.label = label;
   if (json_file) eval::save_suite_report_json(report, *json_file);
@@ -83,18 +83,22 @@ void bind_generator(py::module_& m) {
       },
       py::arg("family"), py::arg("level"), py::arg("seed"), py::arg("index"),
       py::arg("config_file"));
-  m.def("generator_levels", [](const std::string& family,
-                               const std::optional<std::filesystem::path>& config_file) {
-    const generator::GeneratorConfig config = generator_config(config_file);
-    const generator::FamilyConfig& f = config.family(generator::family_from_string(family));
-    std::vector<std::string> names;
-    for (const auto& [name, level] : f.levels) names.push_back(name);
-    return py::make_tuple(names, f.default_level);
-  }, py::arg("family"), py::arg("config_file"));
-  m.attr("SEED_RANGES") = py::dict(
-      py::arg("train") = py::make_tuple(generator::kTrainSeedBegin, generator::kValidationSeedBegin),
-      py::arg("validation") = py::make_tuple(generator::kValidationSeedBegin, generator::kTestSeedBegin),
-      py::arg("test") = py::make_tuple(generator::kTestSeedBegin, generator::kSeedEnd));
+  m.def(
+      "generator_levels",
+      [](const std::string& family, const std::optional<std::filesystem::path>& config_file) {
+        const generator::GeneratorConfig config = generator_config(config_file);
+        const generator::FamilyConfig& f = config.family(generator::family_from_string(family));
+        std::vector<std::string> names;
+        for (const auto& [name, level] : f.levels) names.push_back(name);
+        return py::make_tuple(names, f.default_level);
+      },
+      py::arg("family"), py::arg("config_file"));
+  m.attr("SEED_RANGES") =
+      py::dict(py::arg("train") =
+                   py::make_tuple(generator::kTrainSeedBegin, generator::kValidationSeedBegin),
+               py::arg("validation") =
+                   py::make_tuple(generator::kValidationSeedBegin, generator::kTestSeedBegin),
+               py::arg("test") = py::make_tuple(generator::kTestSeedBegin, generator::kSeedEnd));
   m.def("evaluate_suite", &evaluate_suite, py::arg("suite"), py::arg("search_dirs"),
         py::arg("planner"), py::arg("config_json"), py::arg("threads"), py::arg("time_budget_s"),
         py::arg("label"), py::arg("json_file"));

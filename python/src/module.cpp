@@ -24,11 +24,15 @@ PYBIND11_MODULE(_core, m) {
   parkbench::python::bind_vector_env(m);
   parkbench::python::bind_planning(m);
   parkbench::python::bind_generator(m);
-  m.def("set_log_level", [](const std::string& level) {
-    const spdlog::level::level_enum value = spdlog::level::from_str(level);
-    if (value == spdlog::level::off && level != "off")
-      throw py::value_error("set_log_level: '" + level +
-                            "' is not one of trace, debug, info, warning, error, critical, off");
-    spdlog::set_level(value);
-  }, py::arg("level"), "Level of the library's log messages (default \"info\"; on stdout).");
+  m.def(
+      "set_log_level",
+      [](const std::string& level) {
+        const spdlog::level::level_enum value = spdlog::level::from_str(level);
+        if (value == spdlog::level::off && level != "off")
+          throw py::value_error(
+              "set_log_level: '" + level +
+              "' is not one of trace, debug, info, warning, error, critical, off");
+        spdlog::set_level(value);
+      },
+      py::arg("level"), "Level of the library's log messages (default \"info\"; on stdout).");
 }

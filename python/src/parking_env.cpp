@@ -1,10 +1,10 @@
 // parkbench._core.ParkingEnv: one env (ParkingEnv, optionally under ActionChunking) with the
 // Gymnasium step/reset contract; the Python class parkbench.ParkingEnv wraps it.
+#include <pybind11/stl.h>
+
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <pybind11/stl.h>
 
 #include "bindings.hpp"
 #include "parkbench/core/error.hpp"
@@ -16,8 +16,11 @@ namespace {
 class CoreEnv {
 public:
   explicit CoreEnv(EnvSpec spec)
-      : spec_(std::move(spec)), env_(make_env(spec_)), base_(find_parking_env(*env_)),
-        obs_space_(env_->observation_space()), act_space_(env_->action_space()),
+      : spec_(std::move(spec)),
+        env_(make_env(spec_)),
+        base_(find_parking_env(*env_)),
+        obs_space_(env_->observation_space()),
+        act_space_(env_->action_space()),
         action_(static_cast<std::size_t>(act_space_.heads), 0) {
     if (spec_.curriculum) {
       scheduler_.emplace(*spec_.curriculum);
@@ -34,13 +37,16 @@ public:
   }
 
   py::tuple step(py::handle action) {
-    if (!started_) throw std::runtime_error("ParkingEnv.step: call reset() before the first step()");
+    if (!started_)
+      throw std::runtime_error("ParkingEnv.step: call reset() before the first step()");
     if (done_)
       throw std::runtime_error(
           "ParkingEnv.step: the episode has ended (terminated or truncated); call reset() first");
     parse_actions(action, 1, act_space_.heads, act_space_.choices, action_.data());
-    if (spec_.observe) env_->step(action_.data(), result_);
-    else env_->step_unobserved(action_.data(), result_);
+    if (spec_.observe)
+      env_->step(action_.data(), result_);
+    else
+      env_->step_unobserved(action_.data(), result_);
     env_steps_ += result_.info.primitive_steps > 0 ? result_.info.primitive_steps : 1;
     done_ = result_.terminated || result_.truncated;
     if (done_ && scheduler_) {
@@ -70,14 +76,17 @@ public:
   }
 
   void set_stage(int stage) {
-    if (!scheduler_) throw std::runtime_error("no curriculum: construct the env with curriculum=True or a config");
+    if (!scheduler_)
+      throw std::runtime_error("no curriculum: construct the env with curriculum=True or a config");
     CurriculumState state;
     state.stage = stage;
     state.stage_start_env_steps = env_steps_;
     scheduler_->restore(state);
     scheduler_->apply(*base_);
   }
-  py::object stage() const { return scheduler_ ? py::object(py::int_(scheduler_->stage())) : py::none(); }
+  py::object stage() const {
+    return scheduler_ ? py::object(py::int_(scheduler_->stage())) : py::none();
+  }
 
   const ObservationSpace& obs_space() const { return obs_space_; }
   const ActionSpace& act_space() const { return act_space_; }
@@ -90,7 +99,7 @@ public:
   }
   py::array_t<double> trajectory() const {
     const auto& t = base_->trajectory();
-    py::array_t<double> out({static_cast<py::ssize_t>(t.size()), py::ssize_t {5}});
+    py::array_t<double> out({static_cast<py::ssize_t>(t.size()), py::ssize_t{5}});
     auto v = out.mutable_unchecked<2>();
     for (std::size_t k = 0; k < t.size(); ++k) {
       const auto i = static_cast<py::ssize_t>(k);
@@ -115,15 +124,16 @@ public:
 
 private:
   void require_started(const char* what) const {
-    if (!started_) throw std::runtime_error(std::string("ParkingEnv.") + what + ": call reset() first");
+    if (!started_)
+      throw std::runtime_error(std::string("ParkingEnv.") + what + ": call reset() first");
   }
   //! Dict keys made once: building a str per key and step would cost ~1 µs a step.
   struct Keys {
-    py::str ego {"ego"}, points {"points"}, mask {"mask"}, outcome {"outcome"},
-        is_success {"is_success"}, steps {"steps"}, primitive_steps {"primitive_steps"},
-        direction_change {"direction_change"}, idle {"idle"}, path_length_m {"path_length_m"},
-        pivots {"pivots"}, position_error_m {"position_error_m"},
-        heading_error_rad {"heading_error_rad"}, scenario_index {"scenario_index"};
+    py::str ego{"ego"}, points{"points"}, mask{"mask"}, outcome{"outcome"},
+        is_success{"is_success"}, steps{"steps"}, primitive_steps{"primitive_steps"},
+        direction_change{"direction_change"}, idle{"idle"}, path_length_m{"path_length_m"},
+        pivots{"pivots"}, position_error_m{"position_error_m"},
+        heading_error_rad{"heading_error_rad"}, scenario_index{"scenario_index"};
   };
   static const Keys& keys() {
     static const Keys* k = new Keys;  // leaked on purpose, as outcome_name()'s strings
@@ -164,9 +174,9 @@ private:
   std::vector<int> action_;
   StepResult result_;
   std::optional<CurriculumScheduler> scheduler_;
-  std::int64_t env_steps_ {0};
-  bool started_ {false};
-  bool done_ {false};
+  std::int64_t env_steps_{0};
+  bool started_{false};
+  bool done_{false};
 };
 
 }  // namespace
@@ -194,9 +204,9 @@ void bind_parking_env(py::module_& m) {
                        const std::string& config_source, const std::optional<std::string>& chunking,
                        const std::optional<std::string>& curriculum, int curriculum_stage,
                        bool promote, bool observe) {
-             return std::make_unique<CoreEnv>(make_spec(scenes, config_json, config_source, chunking,
-                                                        curriculum, curriculum_stage, promote,
-                                                        observe));
+             return std::make_unique<CoreEnv>(make_spec(scenes, config_json, config_source,
+                                                        chunking, curriculum, curriculum_stage,
+                                                        promote, observe));
            }),
            py::arg("scenes"), py::arg("config_json") = "{}", py::arg("config_source") = "config",
            py::arg("chunking_json") = py::none(), py::arg("curriculum_json") = py::none(),
@@ -207,7 +217,8 @@ void bind_parking_env(py::module_& m) {
       .def("set_curriculum_stage", &CoreEnv::set_stage, py::arg("stage"))
       .def_property_readonly("curriculum_stage", &CoreEnv::stage)
       .def_property_readonly("ego_dim", [](const CoreEnv& e) { return e.obs_space().ego_dim; })
-      .def_property_readonly("max_points", [](const CoreEnv& e) { return e.obs_space().max_points; })
+      .def_property_readonly("max_points",
+                             [](const CoreEnv& e) { return e.obs_space().max_points; })
       .def_property_readonly("point_dim", [](const CoreEnv& e) { return e.obs_space().point_dim; })
       .def_property_readonly("low", [](const CoreEnv& e) { return e.obs_space().low; })
       .def_property_readonly("high", [](const CoreEnv& e) { return e.obs_space().high; })

@@ -1,24 +1,24 @@
 // parkbench._core: the planner registry, one plan scored by the evaluator's own check, and
 // evaluations written as parkbench_eval writes them.
-#include <chrono>
-#include <string>
-#include <vector>
-
-#include <nlohmann/json.hpp>
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
 #include "bindings.hpp"
 #include "parkbench/core/error.hpp"
+#include "parkbench/env/vector_env.hpp"
 #include "parkbench/eval/evaluation.hpp"
 #include "parkbench/eval/metrics.hpp"
+#include "parkbench/eval/planner_registry.hpp"
 #include "parkbench/eval/report.hpp"
 #include "parkbench/io/path_io.hpp"
-#include "parkbench/planners/hybrid_astar.hpp"
-#include "parkbench/eval/planner_registry.hpp"
 #include "parkbench/learned/rl_planner.hpp"
+#include "parkbench/planners/hybrid_astar.hpp"
 #include "parkbench/rl/checkpoint.hpp"
-#include "parkbench/env/vector_env.hpp"
 
 namespace parkbench::python {
 
@@ -62,7 +62,8 @@ py::dict plan(const Scenario& scene, const std::string& planner_name,
   std::unique_ptr<Planner> planner = make_named_planner(planner_name, config);
   PlanOptions options;
   options.time_budget_s = time_budget_s;
-  if (!(time_budget_s > 0.0)) throw Error("time_budget_s = " + std::to_string(time_budget_s) + ": must be > 0");
+  if (!(time_budget_s > 0.0))
+    throw Error("time_budget_s = " + std::to_string(time_budget_s) + ": must be > 0");
   PlanResult result;
   eval::CaseMetrics metrics;
   {
@@ -157,22 +158,28 @@ void bind_planning(py::module_& m) {
     for (const PlannerEntry& e : planner_entries()) out.emplace_back(e.name, e.description);
     return out;
   });
-  m.def("planner_presets", [](const std::string& name) -> std::vector<std::string> {
-    if (name == "hybrid_astar") return HybridAStarConfig::preset_names();
-    if (name == "rl") return RlPlannerConfig::preset_names();
-    if (!has_planner(name)) (void)make_planner(name, nullptr);  // throws "unknown planner"
-    return {};
-  }, py::arg("planner"));
+  m.def(
+      "planner_presets",
+      [](const std::string& name) -> std::vector<std::string> {
+        if (name == "hybrid_astar") return HybridAStarConfig::preset_names();
+        if (name == "rl") return RlPlannerConfig::preset_names();
+        if (!has_planner(name)) (void)make_planner(name, nullptr);  // throws "unknown planner"
+        return {};
+      },
+      py::arg("planner"));
   m.def("plan", &plan, py::arg("scene"), py::arg("planner"), py::arg("config_json"),
         py::arg("time_budget_s"));
   m.def("score", &score, py::arg("scene"), py::arg("path"));
   m.def("evaluate", &evaluate, py::arg("scenes"), py::arg("planner"), py::arg("config_json"),
         py::arg("threads"), py::arg("time_budget_s"), py::arg("label"), py::arg("cl"),
         py::arg("chunking"), py::arg("json_file"), py::arg("csv_file"));
-  m.def("path_to_json", [](py::handle path) { return io::path_to_json(array_to_path(path)); },
-        py::arg("path"));
-  m.def("load_path", [](const std::filesystem::path& file) { return path_to_array(io::load_path(file)); },
-        py::arg("file"));
+  m.def(
+      "path_to_json", [](py::handle path) { return io::path_to_json(array_to_path(path)); },
+      py::arg("path"));
+  m.def(
+      "load_path",
+      [](const std::filesystem::path& file) { return path_to_array(io::load_path(file)); },
+      py::arg("file"));
   m.def("derive_env_seed", &derive_env_seed, py::arg("seed"), py::arg("index"));
 }
 

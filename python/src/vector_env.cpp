@@ -1,15 +1,16 @@
 // parkbench._core.VectorEnv: N envs stepped in C++ per call (parkbench::VectorEnv, same-step
 // auto-reset), results in NumPy arrays that the C++ side writes in place.
+#include "parkbench/env/vector_env.hpp"
+
+#include <pybind11/stl.h>
+
 #include <string>
 #include <utility>
 #include <vector>
 
-#include <pybind11/stl.h>
-
 #include "bindings.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/render/svg_renderer.hpp"
-#include "parkbench/env/vector_env.hpp"
 
 namespace parkbench::python {
 
@@ -29,8 +30,17 @@ struct InfoArrays {
   py::dict dict;
 
   explicit InfoArrays(py::ssize_t n)
-      : outcome(n), is_success(n), direction_change(n), idle(n), steps(n), primitive_steps(n), pivots(n), scenario_index(n),
-        path_length_m(n), position_error_m(n), heading_error_rad(n) {
+      : outcome(n),
+        is_success(n),
+        direction_change(n),
+        idle(n),
+        steps(n),
+        primitive_steps(n),
+        pivots(n),
+        scenario_index(n),
+        path_length_m(n),
+        position_error_m(n),
+        heading_error_rad(n) {
     dict["outcome"] = outcome;
     dict["is_success"] = is_success;
     dict["steps"] = steps;
@@ -67,8 +77,9 @@ struct ObsArrays {
   py::array_t<float> ego, points, mask;
   py::dict dict;
   ObsArrays(py::ssize_t n, const ObservationSpace& s)
-      : ego({n, py::ssize_t {s.ego_dim}}), points({n, py::ssize_t {s.max_points}, py::ssize_t {s.point_dim}}),
-        mask({n, py::ssize_t {s.max_points}}) {
+      : ego({n, py::ssize_t{s.ego_dim}}),
+        points({n, py::ssize_t{s.max_points}, py::ssize_t{s.point_dim}}),
+        mask({n, py::ssize_t{s.max_points}}) {
     std::fill_n(ego.mutable_data(), ego.size(), 0.0f);
     std::fill_n(points.mutable_data(), points.size(), 0.0f);
     std::fill_n(mask.mutable_data(), mask.size(), 0.0f);
@@ -94,9 +105,12 @@ struct ObsArrays {
 py::dict copy_dict(const py::dict& d) {
   py::dict out;
   for (const auto& [key, value] : d) {
-    if (py::isinstance<py::dict>(value)) out[key] = copy_dict(value.cast<py::dict>());
-    else if (py::isinstance<py::array>(value)) out[key] = value.attr("copy")();
-    else out[key] = value;
+    if (py::isinstance<py::dict>(value))
+      out[key] = copy_dict(value.cast<py::dict>());
+    else if (py::isinstance<py::array>(value))
+      out[key] = value.attr("copy")();
+    else
+      out[key] = value;
   }
   return out;
 }
@@ -107,11 +121,17 @@ public:
       : spec_(std::move(spec)),
         envs_(std::make_shared<VectorEnv>([this](int) { return make_env(spec_); },
                                           vector_config(num_envs, num_threads, spec_.observe))),
-        n_(envs_->num_envs()), copy_(copy),
+        n_(envs_->num_envs()),
+        copy_(copy),
         actions_(static_cast<std::size_t>(n_ * envs_->action_space().heads)),
-        obs_(n_, envs_->observation_space()), final_obs_(n_, envs_->observation_space()),
-        info_(n_), final_info_(n_), done_(n_),
-        episode_return_(n_), episode_length_(n_), episode_decisions_(n_) {
+        obs_(n_, envs_->observation_space()),
+        final_obs_(n_, envs_->observation_space()),
+        info_(n_),
+        final_info_(n_),
+        done_(n_),
+        episode_return_(n_),
+        episode_length_(n_),
+        episode_decisions_(n_) {
     std::fill_n(done_.mutable_data(), n_, false);
     std::fill_n(episode_return_.mutable_data(), n_, 0.0);
     std::fill_n(episode_length_.mutable_data(), n_, 0);
@@ -131,13 +151,12 @@ public:
     }
     // Zero-copy views of the C++ reward and flag vectors. Their base (a capsule sharing the
     // VectorEnv) keeps the memory alive as long as any view lives, without a reference cycle.
-    const py::capsule owner(new std::shared_ptr<VectorEnv>(envs_), [](void* p) {
-      delete static_cast<std::shared_ptr<VectorEnv>*>(p);
-    });
+    const py::capsule owner(new std::shared_ptr<VectorEnv>(envs_),
+                            [](void* p) { delete static_cast<std::shared_ptr<VectorEnv>*>(p); });
     const py::ssize_t n = n_;
-    rewards_ = py::array_t<double>({n}, {py::ssize_t {sizeof(double)}}, envs_->rewards(), owner);
-    terminated_ = py::array(py::dtype("bool"), {n}, {py::ssize_t {1}}, envs_->terminated(), owner);
-    truncated_ = py::array(py::dtype("bool"), {n}, {py::ssize_t {1}}, envs_->truncated(), owner);
+    rewards_ = py::array_t<double>({n}, {py::ssize_t{sizeof(double)}}, envs_->rewards(), owner);
+    terminated_ = py::array(py::dtype("bool"), {n}, {py::ssize_t{1}}, envs_->terminated(), owner);
+    truncated_ = py::array(py::dtype("bool"), {n}, {py::ssize_t{1}}, envs_->truncated(), owner);
     // Views that Python cannot write through: the C++ side owns the memory.
     rewards_.attr("flags").attr("writeable") = false;
     terminated_.attr("flags").attr("writeable") = false;
@@ -152,8 +171,9 @@ public:
 
   py::tuple reset(std::optional<std::uint64_t> seed, py::handle options) {
     if (!options.is_none())
-      throw py::value_error("VectorEnv.reset: options are not supported (only a seed); use "
-                            "parkbench.ParkingEnv for per-episode options");
+      throw py::value_error(
+          "VectorEnv.reset: options are not supported (only a seed); use "
+          "parkbench.ParkingEnv for per-episode options");
     {
       py::gil_scoped_release release;
       envs_->reset(seed);
@@ -211,21 +231,24 @@ public:
   }
 
   void set_stage(int stage) {
-    if (!scheduler_) throw std::runtime_error("no curriculum: construct the env with curriculum=True or a config");
+    if (!scheduler_)
+      throw std::runtime_error("no curriculum: construct the env with curriculum=True or a config");
     CurriculumState state;
     state.stage = stage;
     state.stage_start_env_steps = envs_->env_steps();
     scheduler_->restore(state);
     scheduler_->apply(*envs_);
   }
-  py::object stage() const { return scheduler_ ? py::object(py::int_(scheduler_->stage())) : py::none(); }
+  py::object stage() const {
+    return scheduler_ ? py::object(py::int_(scheduler_->stage())) : py::none();
+  }
 
   int num_envs() const { return static_cast<int>(n_); }
   const VectorEnv& envs() const { return *envs_; }
 
 private:
   static VectorEnvConfig vector_config(int num_envs, int num_threads, bool observe) {
-    VectorEnvConfig c {num_envs, num_threads};
+    VectorEnvConfig c{num_envs, num_threads};
     c.observe = observe;
     c.validate();
     return c;
@@ -250,7 +273,7 @@ private:
   py::array terminated_, truncated_;
   py::dict infos_;
   std::optional<CurriculumScheduler> scheduler_;
-  bool started_ {false};
+  bool started_{false};
 };
 
 }  // namespace
@@ -273,23 +296,36 @@ void bind_vector_env(py::module_& m) {
            py::arg("config_source") = "config", py::arg("chunking_json") = py::none(),
            py::arg("curriculum_json") = py::none(), py::arg("curriculum_stage") = 1,
            py::arg("promote") = true, py::arg("observe") = true)
-      .def("reset", &CoreVectorEnv::reset, py::arg("seed") = py::none(), py::arg("options") = py::none())
+      .def("reset", &CoreVectorEnv::reset, py::arg("seed") = py::none(),
+           py::arg("options") = py::none())
       .def("step", &CoreVectorEnv::step, py::arg("actions"))
       .def("render", &CoreVectorEnv::render, py::arg("index") = 0,
            py::arg("footprints_every_m") = 1.0)
       .def("set_curriculum_stage", &CoreVectorEnv::set_stage, py::arg("stage"))
       .def_property_readonly("curriculum_stage", &CoreVectorEnv::stage)
       .def_property_readonly("num_envs", &CoreVectorEnv::num_envs)
-      .def_property_readonly("num_threads", [](const CoreVectorEnv& e) { return e.envs().num_threads(); })
-      .def_property_readonly("ego_dim", [](const CoreVectorEnv& e) { return e.envs().observation_space().ego_dim; })
-      .def_property_readonly("max_points", [](const CoreVectorEnv& e) { return e.envs().observation_space().max_points; })
-      .def_property_readonly("point_dim", [](const CoreVectorEnv& e) { return e.envs().observation_space().point_dim; })
-      .def_property_readonly("low", [](const CoreVectorEnv& e) { return e.envs().observation_space().low; })
-      .def_property_readonly("high", [](const CoreVectorEnv& e) { return e.envs().observation_space().high; })
-      .def_property_readonly("heads", [](const CoreVectorEnv& e) { return e.envs().action_space().heads; })
-      .def_property_readonly("choices", [](const CoreVectorEnv& e) { return e.envs().action_space().choices; })
-      .def_property_readonly("env_steps", [](const CoreVectorEnv& e) { return e.envs().env_steps(); })
-      .def_property_readonly("episodes", [](const CoreVectorEnv& e) { return e.envs().episodes(); });
+      .def_property_readonly("num_threads",
+                             [](const CoreVectorEnv& e) { return e.envs().num_threads(); })
+      .def_property_readonly(
+          "ego_dim", [](const CoreVectorEnv& e) { return e.envs().observation_space().ego_dim; })
+      .def_property_readonly(
+          "max_points",
+          [](const CoreVectorEnv& e) { return e.envs().observation_space().max_points; })
+      .def_property_readonly(
+          "point_dim",
+          [](const CoreVectorEnv& e) { return e.envs().observation_space().point_dim; })
+      .def_property_readonly(
+          "low", [](const CoreVectorEnv& e) { return e.envs().observation_space().low; })
+      .def_property_readonly(
+          "high", [](const CoreVectorEnv& e) { return e.envs().observation_space().high; })
+      .def_property_readonly("heads",
+                             [](const CoreVectorEnv& e) { return e.envs().action_space().heads; })
+      .def_property_readonly("choices",
+                             [](const CoreVectorEnv& e) { return e.envs().action_space().choices; })
+      .def_property_readonly("env_steps",
+                             [](const CoreVectorEnv& e) { return e.envs().env_steps(); })
+      .def_property_readonly("episodes",
+                             [](const CoreVectorEnv& e) { return e.envs().episodes(); });
 }
 
 }  // namespace parkbench::python

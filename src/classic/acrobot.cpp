@@ -61,7 +61,7 @@ Acrobot::State Acrobot::dynamics(const State& s, int action) {
   constexpr double kTorque[3] = {-1.0, 0.0, 1.0};
   const double torque = kTorque[std::clamp(action, 0, 2)];
   auto add = [](const State& y, double h, const State& k) {
-    return State {y[0] + h * k[0], y[1] + h * k[1], y[2] + h * k[2], y[3] + h * k[3]};
+    return State{y[0] + h * k[0], y[1] + h * k[1], y[2] + h * k[2], y[3] + h * k[3]};
   };
   constexpr double dt = kDt, dt2 = kDt / 2.0;
   const State k1 = derivatives(s, torque);
@@ -107,7 +107,7 @@ void Acrobot::reset(std::optional<std::uint64_t> seed, const ResetOptions& /*opt
   observe(out.observation);
   out.reward = 0.0;
   out.terminated = out.truncated = false;
-  out.info = StepInfo {};
+  out.info = StepInfo{};
 }
 
 void Acrobot::step(const int* action, StepResult& out) {
@@ -118,10 +118,10 @@ void Acrobot::step(const int* action, StepResult& out) {
   out.truncated = steps_ >= config_.max_episode_steps;
   out.reward = out.terminated ? 0.0 : -1.0;
   observe(out.observation);
-  out.info = StepInfo {};
+  out.info = StepInfo{};
   out.info.steps = steps_;
   out.info.primitive_steps = 1;
-  out.info.outcome = out.terminated   ? Outcome::Goal
+  out.info.outcome = out.terminated  ? Outcome::Goal
                      : out.truncated ? Outcome::Truncated
                                      : Outcome::Running;
 }

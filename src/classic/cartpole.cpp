@@ -36,8 +36,9 @@ CartPole::State CartPole::dynamics(const State& s, int action) {
   const double costheta = std::cos(theta);
   const double sintheta = std::sin(theta);
   const double temp = (force + polemass_length * (theta_dot * theta_dot) * sintheta) / total_mass;
-  const double thetaacc = (kGravity * sintheta - costheta * temp) /
-                          (kHalfLength * (4.0 / 3.0 - kMassPole * (costheta * costheta) / total_mass));
+  const double thetaacc =
+      (kGravity * sintheta - costheta * temp) /
+      (kHalfLength * (4.0 / 3.0 - kMassPole * (costheta * costheta) / total_mass));
   const double xacc = temp - polemass_length * thetaacc * costheta / total_mass;
   // kinematics_integrator = "euler": positions advance with the old velocities.
   return {x + kTau * x_dot, x_dot + kTau * xacc, theta + kTau * theta_dot,
@@ -64,7 +65,7 @@ void CartPole::reset(std::optional<std::uint64_t> seed, const ResetOptions& /*op
   observe(out.observation);
   out.reward = 0.0;
   out.terminated = out.truncated = false;
-  out.info = StepInfo {};
+  out.info = StepInfo{};
 }
 
 void CartPole::step(const int* action, StepResult& out) {
@@ -72,17 +73,17 @@ void CartPole::step(const int* action, StepResult& out) {
   state_ = dynamics(state_, a);
   ++steps_;
   const double x = state_[0], theta = state_[2];
-  out.terminated = x < -kXThreshold || x > kXThreshold || theta < -kThetaThreshold ||
-                   theta > kThetaThreshold;
+  out.terminated =
+      x < -kXThreshold || x > kXThreshold || theta < -kThetaThreshold || theta > kThetaThreshold;
   // As Gymnasium's TimeLimit: set at the limit even when the step also terminates.
   out.truncated = steps_ >= config_.max_episode_steps;
   out.reward = 1.0;  // every step, the terminating one included
   observe(out.observation);
-  out.info = StepInfo {};
+  out.info = StepInfo{};
   out.info.steps = steps_;
   out.info.primitive_steps = 1;
   // The pole fell or the cart left the track: a failure, reported as leaving the bounds.
-  out.info.outcome = out.terminated   ? Outcome::OutOfBounds
+  out.info.outcome = out.terminated  ? Outcome::OutOfBounds
                      : out.truncated ? Outcome::Truncated
                                      : Outcome::Running;
 }

@@ -9,14 +9,18 @@ namespace parkbench::classic {
 
 using nlohmann::json;
 
-void to_json(json& j, const CartPoleConfig& v) { j = json {{"max_episode_steps", v.max_episode_steps}}; }
+void to_json(json& j, const CartPoleConfig& v) {
+  j = json{{"max_episode_steps", v.max_episode_steps}};
+}
 void from_json(const json& j, CartPoleConfig& v) {
   parkbench::detail::ConfigReader r(j, "cartpole");
   r.read("max_episode_steps", v.max_episode_steps);
   r.finish();
   v.validate();
 }
-void to_json(json& j, const AcrobotConfig& v) { j = json {{"max_episode_steps", v.max_episode_steps}}; }
+void to_json(json& j, const AcrobotConfig& v) {
+  j = json{{"max_episode_steps", v.max_episode_steps}};
+}
 void from_json(const json& j, AcrobotConfig& v) {
   parkbench::detail::ConfigReader r(j, "acrobot");
   r.read("max_episode_steps", v.max_episode_steps);
@@ -25,19 +29,19 @@ void from_json(const json& j, AcrobotConfig& v) {
 }
 
 void to_json(json& j, const ClassicTrainConfig& v) {
-  j = json {{"env", v.env},
-            {"network", v.network},
-            {"ppo", v.ppo},
-            {"num_envs", v.num_envs},
-            {"num_threads", v.num_threads},
-            {"total_env_steps", v.total_env_steps},
-            {"seed", v.seed},
-            {"normalize_observations", v.normalize_observations},
-            {"normalize_rewards", v.normalize_rewards},
-            {"clip_observations", v.clip_observations},
-            {"clip_rewards", v.clip_rewards},
-            {"eval_episodes", v.eval_episodes},
-            {"eval_every_steps", v.eval_every_steps}};
+  j = json{{"env", v.env},
+           {"network", v.network},
+           {"ppo", v.ppo},
+           {"num_envs", v.num_envs},
+           {"num_threads", v.num_threads},
+           {"total_env_steps", v.total_env_steps},
+           {"seed", v.seed},
+           {"normalize_observations", v.normalize_observations},
+           {"normalize_rewards", v.normalize_rewards},
+           {"clip_observations", v.clip_observations},
+           {"clip_rewards", v.clip_rewards},
+           {"eval_episodes", v.eval_episodes},
+           {"eval_every_steps", v.eval_every_steps}};
   if (v.env == "cartpole") j["cartpole"] = v.cartpole;
   if (v.env == "acrobot") j["acrobot"] = v.acrobot;
 }
@@ -48,8 +52,8 @@ void read_int64(const json& j, const char* key, T& field) {
   const json* v = j.contains(key) ? &j.at(key) : nullptr;
   if (!v) return;
   if (!v->is_number_integer() || (std::is_unsigned_v<T> && v->get<long long>() < 0))
-    throw Error(std::string("config key 'classic/") + key + "': expected a non-negative integer, got " +
-                v->dump());
+    throw Error(std::string("config key 'classic/") + key +
+                "': expected a non-negative integer, got " + v->dump());
   field = v->get<T>();
 }
 }  // namespace
@@ -59,7 +63,8 @@ void from_json(const json& j, ClassicTrainConfig& v) {
   parkbench::detail::ConfigReader r(j, "classic");
   r.read("env", v.env);
   if (std::find(env_names().begin(), env_names().end(), v.env) == env_names().end())
-    throw Error("config key 'classic/env': unknown env \"" + v.env + "\" (known: cartpole, acrobot)");
+    throw Error("config key 'classic/env': unknown env \"" + v.env +
+                "\" (known: cartpole, acrobot)");
   for (const std::string& other : env_names())
     if (other != v.env && j.contains(other))
       throw Error("config key 'classic/" + other + "': belongs to env '" + other +

@@ -6,13 +6,13 @@
 #include <limits>
 
 #include "parkbench/core/error.hpp"
-#include "parkbench/rl/rollout_buffer.hpp"
 #include "parkbench/env/vector_env.hpp"
+#include "parkbench/rl/rollout_buffer.hpp"
 
 namespace parkbench::classic {
 
 const std::vector<std::string>& env_names() {
-  static const std::vector<std::string> names {"cartpole", "acrobot"};
+  static const std::vector<std::string> names{"cartpole", "acrobot"};
   return names;
 }
 
@@ -121,7 +121,7 @@ struct ClassicTrainer::State {
   Rng rng;
   std::vector<Observation> observations;  //!< per env, normalised as the policy sees them
   Observation final_observation;
-  std::vector<double> returns;            //!< VecNormalize's discounted running returns
+  std::vector<double> returns;  //!< VecNormalize's discounted running returns
   std::vector<double> scratch;
   rl::ObservationBatch batch, final_batch;
   rl::ForwardCache cache;
@@ -134,7 +134,9 @@ namespace {
 constexpr std::uint64_t kEvalStream = 0x5EED0E7A1ULL;  // keeps evaluation apart from training
 }
 
-std::uint64_t ClassicTrainer::eval_seed() const { return derive_env_seed(config_.seed, 0) ^ kEvalStream; }
+std::uint64_t ClassicTrainer::eval_seed() const {
+  return derive_env_seed(config_.seed, 0) ^ kEvalStream;
+}
 
 ClassicTrainer::ClassicTrainer(const ClassicTrainConfig& config)
     : config_(config), state_(std::make_unique<State>()) {
@@ -155,8 +157,8 @@ ClassicTrainer::ClassicTrainer(const ClassicTrainConfig& config)
   network_config_.validate();
   network_ = std::make_unique<rl::PolicyNetwork>(network_config_, s.rng.split());
   ppo_ = std::make_unique<rl::Ppo>(*network_, config_.ppo, 1);
-  s.buffer = std::make_unique<rl::RolloutBuffer>(network_config_, config_.ppo.n_steps,
-                                                 config_.num_envs);
+  s.buffer =
+      std::make_unique<rl::RolloutBuffer>(network_config_, config_.ppo.n_steps, config_.num_envs);
   obs_rms_ = rl::RunningMeanStd(obs.ego_dim);
   ret_rms_ = rl::RunningMeanStd(1);
   const auto n = static_cast<std::size_t>(config_.num_envs);
@@ -204,8 +206,8 @@ void ClassicTrainer::normalize_observations(bool update) {
 float ClassicTrainer::normalize_reward(double reward) const {
   if (!config_.normalize_rewards) return static_cast<float>(reward);
   const double scale = std::sqrt(ret_rms_.var()[0] + 1e-8);
-  return static_cast<float>(std::clamp(reward / scale, -config_.clip_rewards,
-                                       config_.clip_rewards));
+  return static_cast<float>(
+      std::clamp(reward / scale, -config_.clip_rewards, config_.clip_rewards));
 }
 
 void ClassicTrainer::collect_rollout() {

@@ -53,7 +53,8 @@ void ConfigReader::read(const char* key, int& field) {
   if (!value) return;
   if (!value->is_number_integer()) throw type_error(key, "an integer", *value);
   const auto wide = value->get<long long>();
-  if (wide < -2147483647LL || wide > 2147483647LL) throw type_error(key, "a 32-bit integer", *value);
+  if (wide < -2147483647LL || wide > 2147483647LL)
+    throw type_error(key, "a 32-bit integer", *value);
   field = static_cast<int>(wide);
 }
 

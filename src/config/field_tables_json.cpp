@@ -1,10 +1,10 @@
 // to_json / from_json of every config struct with a field table: one line per struct, the
 // fields themselves are in the struct's own header (core/field_table.hpp explains the table).
-#include "parkbench/config/field_json.hpp"
 #include "parkbench/config/config_json.hpp"
+#include "parkbench/config/field_json.hpp"
 
-#define PARKBENCH_FIELD_TABLE_JSON(T)                                                       \
-  void to_json(nlohmann::json& j, const T& value) { config::write_json(j, value); }        \
+#define PARKBENCH_FIELD_TABLE_JSON(T)                                               \
+  void to_json(nlohmann::json& j, const T& value) { config::write_json(j, value); } \
   void from_json(const nlohmann::json& j, T& value) { config::read_json(j, value); }
 
 namespace parkbench {

@@ -8,8 +8,8 @@
 #include <map>
 #include <sstream>
 
-#include "parkbench/env/detail/format_steps.hpp"
 #include "parkbench/core/error.hpp"
+#include "parkbench/env/detail/format_steps.hpp"
 #include "parkbench/env/vector_env.hpp"
 
 namespace parkbench {
@@ -27,8 +27,8 @@ void AutoCurriculumConfig::validate() const {
   require(std::isfinite(hi) && hi > lo && hi <= 1.0, owner, "hi", hi, "must be in (lo, 1]");
   require(window_episodes >= 1, owner, "window_episodes", window_episodes, "must be >= 1");
   require(min_episodes >= 0, owner, "min_episodes", min_episodes, "must be >= 0");
-  require(std::isfinite(mastered_weight) && mastered_weight >= 0.0 && mastered_weight <= 1.0,
-          owner, "mastered_weight", mastered_weight, "must be in [0, 1]");
+  require(std::isfinite(mastered_weight) && mastered_weight >= 0.0 && mastered_weight <= 1.0, owner,
+          "mastered_weight", mastered_weight, "must be in [0, 1]");
   require(max_stage_episodes >= 0, owner, "max_stage_episodes", max_stage_episodes,
           "must be >= 0 (0: no cap)");
 }
@@ -37,8 +37,8 @@ void SceneGroups::validate(std::size_t num_worlds) const {
   const std::string owner = "SceneGroups";
   require(!groups.empty(), owner, "groups.size()", groups.size(), "needs at least one group");
   require(scenario_group.size() == num_worlds, owner, "scenario_group.size()",
-          scenario_group.size(), "must equal the number of worlds (" +
-                                     std::to_string(num_worlds) + ")");
+          scenario_group.size(),
+          "must equal the number of worlds (" + std::to_string(num_worlds) + ")");
   std::vector<int> count(groups.size(), 0);
   for (std::size_t i = 0; i < scenario_group.size(); ++i) {
     const int g = scenario_group[i];
@@ -48,8 +48,8 @@ void SceneGroups::validate(std::size_t num_worlds) const {
   }
   std::map<std::string, std::vector<int>> levels;
   for (std::size_t g = 0; g < groups.size(); ++g) {
-    require(count[g] > 0, owner, "groups[" + std::to_string(g) + "] ('" + groups[g].name + "')",
-            0, "has no worlds");
+    require(count[g] > 0, owner, "groups[" + std::to_string(g) + "] ('" + groups[g].name + "')", 0,
+            "has no worlds");
     require(!groups[g].name.empty() && groups[g].name.find_first_of(" \n\t") == std::string::npos,
             owner, "groups[" + std::to_string(g) + "].name", groups[g].name,
             "must be non-empty and without white space");
@@ -61,8 +61,8 @@ void SceneGroups::validate(std::size_t num_worlds) const {
   for (auto& [family, list] : levels) {
     std::sort(list.begin(), list.end());
     for (std::size_t k = 0; k < list.size(); ++k)
-      require(list[k] == static_cast<int>(k), owner, "levels of family '" + family + "'",
-              list[k], "must be 0, 1, 2, ... (one group per level)");
+      require(list[k] == static_cast<int>(k), owner, "levels of family '" + family + "'", list[k],
+              "must be 0, 1, 2, ... (one group per level)");
   }
 }
 
@@ -105,7 +105,7 @@ AutoCurriculum::AutoCurriculum(AutoCurriculumConfig config, CurriculumConfig cur
   members_.assign(groups_.groups.size(), {});
   for (std::size_t i = 0; i < groups_.scenario_group.size(); ++i)
     members_[static_cast<std::size_t>(groups_.scenario_group[i])].push_back(static_cast<int>(i));
-  state_.assign(groups_.groups.size(), GroupState {});
+  state_.assign(groups_.groups.size(), GroupState{});
   successes_.assign(groups_.groups.size(), 0);
   for (std::size_t g = 0; g < groups_.groups.size(); ++g)
     state_[g].unlocked = groups_.groups[g].level == 0;
@@ -115,7 +115,8 @@ void AutoCurriculum::record_episode(int scenario_index, bool success) {
   if (scenario_index < 0 || scenario_index >= static_cast<int>(groups_.scenario_group.size()))
     throw Error(detail::field_message("AutoCurriculum", "scenario_index", scenario_index,
                                       "is not a world of this curriculum"));
-  const auto g = static_cast<std::size_t>(groups_.scenario_group[static_cast<std::size_t>(scenario_index)]);
+  const auto g =
+      static_cast<std::size_t>(groups_.scenario_group[static_cast<std::size_t>(scenario_index)]);
   GroupState& s = state_[g];
   s.window.push_back(success ? 1 : 0);
   successes_[g] += success ? 1 : 0;
@@ -263,7 +264,8 @@ void AutoCurriculum::apply(ParkingEnv& env) const {
   env.set_start_sampler([stages = curriculum_.stages, rollout = curriculum_.rollout,
                          replay = curriculum_.replay_fraction, world_stage,
                          demos = demos_](const World& world, int scenario_index, Rng& rng) {
-    std::size_t s = static_cast<std::size_t>(world_stage[static_cast<std::size_t>(scenario_index)] - 1);
+    std::size_t s =
+        static_cast<std::size_t>(world_stage[static_cast<std::size_t>(scenario_index)] - 1);
     if (s > 0 && replay > 0.0 && rng.uniform() < replay) s = static_cast<std::size_t>(rng.below(s));
     if (stages[s].mode == StartMode::Demonstration)
       return demonstration_start(world, scenario_index, stages[s], rollout, demos.get(), rng);
@@ -320,8 +322,8 @@ std::string AutoCurriculum::serialize_state() const {
     if (window.empty()) window = "-";
     text += groups_.groups[g].name + " " + std::to_string(s.stage) + " " +
             (s.unlocked ? "1" : "0") + " " + (s.mastered ? "1" : "0") + " " +
-            std::to_string(s.episodes) + " " + std::to_string(s.episodes_in_stage) + " " +
-            window + "\n";
+            std::to_string(s.episodes) + " " + std::to_string(s.episodes_in_stage) + " " + window +
+            "\n";
   }
   return text;
 }
@@ -342,8 +344,10 @@ void AutoCurriculum::restore_serialized(const std::string& text, const std::stri
     if (!(fields >> name >> s.stage >> unlocked >> mastered >> s.episodes >> s.episodes_in_stage >>
           window) ||
         (unlocked != 0 && unlocked != 1) || (mastered != 0 && mastered != 1))
-      throw Error(at + " is not 'name stage unlocked mastered episodes episodes_in_stage "
-                       "window': '" + line + "'");
+      throw Error(at +
+                  " is not 'name stage unlocked mastered episodes episodes_in_stage "
+                  "window': '" +
+                  line + "'");
     const std::size_t g = state.size();
     if (g >= groups_.groups.size() || groups_.groups[g].name != name)
       throw Error(at + ": group '" + name + "' where this run has " +

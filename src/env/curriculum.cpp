@@ -7,10 +7,10 @@
 #include <cstdio>
 #include <string>
 
-#include "parkbench/env/detail/format_steps.hpp"
 #include "parkbench/core/error.hpp"
-#include "parkbench/env/vector_env.hpp"
 #include "parkbench/env/action_chunking.hpp"
+#include "parkbench/env/detail/format_steps.hpp"
+#include "parkbench/env/vector_env.hpp"
 
 namespace parkbench {
 namespace {
@@ -113,9 +113,9 @@ void CurriculumConfig::validate() const {
   }
 }
 
-VehicleState demonstration_start(const World& world, int scenario_index, const CurriculumStage& stage,
-                                 const RolloutConfig& config, const DemonstrationStates* demos,
-                                 Rng& rng) {
+VehicleState demonstration_start(const World& world, int scenario_index,
+                                 const CurriculumStage& stage, const RolloutConfig& config,
+                                 const DemonstrationStates* demos, Rng& rng) {
   if (!demos || scenario_index < 0 || scenario_index >= static_cast<int>(demos->size()) ||
       (*demos)[static_cast<std::size_t>(scenario_index)].empty()) {
     CurriculumStage fallback = stage;

@@ -1,12 +1,11 @@
 // ParkingEnv: the closed-loop simulator of paper sections 3.1-3.4 with the Eq. (2) reward.
-#include "parkbench/env/parking_env.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <string>
 #include <utility>
 
 #include "parkbench/core/error.hpp"
+#include "parkbench/env/parking_env.hpp"
 
 namespace parkbench {
 namespace {
@@ -48,14 +47,14 @@ void ParkingEnv::set_scenario_chooser(ScenarioChooser chooser) { chooser_ = std:
 
 void ParkingEnv::set_scenario_step_limits(std::vector<int> limits) {
   if (!limits.empty() && limits.size() != worlds_.size())
-    throw Error(detail::field_message("ParkingEnv", "scenario_step_limits.size()", limits.size(),
-                                      "must be 0 or the number of worlds (" +
-                                          std::to_string(worlds_.size()) + ")"));
+    throw Error(detail::field_message(
+        "ParkingEnv", "scenario_step_limits.size()", limits.size(),
+        "must be 0 or the number of worlds (" + std::to_string(worlds_.size()) + ")"));
   for (std::size_t i = 0; i < limits.size(); ++i)
     if (limits[i] < 1)
-      throw Error(detail::field_message(
-          "ParkingEnv", ("scenario_step_limits[" + std::to_string(i) + "]").c_str(), limits[i],
-          "must be >= 1"));
+      throw Error(detail::field_message("ParkingEnv",
+                                        ("scenario_step_limits[" + std::to_string(i) + "]").c_str(),
+                                        limits[i], "must be >= 1"));
   step_limits_ = std::move(limits);
 }
 

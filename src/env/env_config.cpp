@@ -2,8 +2,8 @@
 #include <cmath>
 #include <string>
 
-#include "parkbench/env/parking_env.hpp"
 #include "parkbench/core/error.hpp"
+#include "parkbench/env/parking_env.hpp"
 
 namespace parkbench {
 namespace {

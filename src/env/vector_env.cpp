@@ -36,7 +36,8 @@ std::uint64_t derive_env_seed(std::uint64_t seed, int index) {
 
 VectorEnv::VectorEnv(const EnvFactory& factory, const VectorEnvConfig& config)
     : pool_((config.validate(), std::min(config.num_threads, config.num_envs))),
-      observe_(config.observe), first_env_index_(config.first_env_index) {
+      observe_(config.observe),
+      first_env_index_(config.first_env_index) {
   if (!factory) throw Error("VectorEnv: the env factory is empty");
   envs_.reserve(at(config.num_envs));
   for (int i = 0; i < config.num_envs; ++i) {
@@ -102,8 +103,10 @@ void VectorEnv::step_one(int i) {
   const std::size_t k = at(i);
   StepResult& r = results_[k];
   const int* action = actions_ + static_cast<std::ptrdiff_t>(i) * action_space_.heads;
-  if (observe_) envs_[k]->step(action, r);
-  else envs_[k]->step_unobserved(action, r);
+  if (observe_)
+    envs_[k]->step(action, r);
+  else
+    envs_[k]->step_unobserved(action, r);
   returns_[k] += r.reward;
   decisions_[k] += 1;
   primitive_steps_[k] = r.info.primitive_steps > 0 ? r.info.primitive_steps : 1;

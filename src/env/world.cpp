@@ -4,9 +4,9 @@
 #include <limits>
 #include <utility>
 
-#include "parkbench/env/parking_env.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/core/limits.hpp"
+#include "parkbench/env/parking_env.hpp"
 
 namespace parkbench {
 namespace {
@@ -199,8 +199,10 @@ inline Real atan2_approx(Real y, Real x) {
   const Real hi = ax > ay ? ax : ay, lo = ax > ay ? ay : ax;
   const Real z = lo / (hi == Real(0) ? Real(1) : hi), z2 = z * z;  // (0, 0) gives 0
   // Minimax polynomial for atan on [0, 1], |error| < 2e-5 rad.
-  const Real a0 = z * (Real(0.9998660) + z2 * (Real(-0.3302995) + z2 * (Real(0.1801410) +
-                  z2 * (Real(-0.0851330) + z2 * Real(0.0208351)))));
+  const Real a0 =
+      z * (Real(0.9998660) +
+           z2 * (Real(-0.3302995) +
+                 z2 * (Real(0.1801410) + z2 * (Real(-0.0851330) + z2 * Real(0.0208351)))));
   // Every candidate is computed before it is selected: floating-point operations may not be
   // hoisted out of a branch (-ftrapping-math), but a select of computed values vectorises.
   const Real a0_mirrored = Real(1.5707963267948966) - a0;
@@ -282,10 +284,14 @@ void World::sector_points(const Point2& p, const Point2& center, double heading_
   // (about 50 times the angle's rounding) plus the rounding of the product with `sectors`.
   // From about 30,000 sectors on, the band covers every point and the double path decides all.
   const float edge_band = static_cast<float>(1e-4 * sectors / 6.283185307179586 + 1e-6 * sectors);
-  const int x0 = std::clamp(static_cast<int>(std::floor((p.x - range - g.origin_x) / kPointCell_m)), 0, g.nx - 1);
-  const int x1 = std::clamp(static_cast<int>(std::floor((p.x + range - g.origin_x) / kPointCell_m)), 0, g.nx - 1);
-  const int y0 = std::clamp(static_cast<int>(std::floor((p.y - range - g.origin_y) / kPointCell_m)), 0, g.ny - 1);
-  const int y1 = std::clamp(static_cast<int>(std::floor((p.y + range - g.origin_y) / kPointCell_m)), 0, g.ny - 1);
+  const int x0 = std::clamp(static_cast<int>(std::floor((p.x - range - g.origin_x) / kPointCell_m)),
+                            0, g.nx - 1);
+  const int x1 = std::clamp(static_cast<int>(std::floor((p.x + range - g.origin_x) / kPointCell_m)),
+                            0, g.nx - 1);
+  const int y0 = std::clamp(static_cast<int>(std::floor((p.y - range - g.origin_y) / kPointCell_m)),
+                            0, g.ny - 1);
+  const int y1 = std::clamp(static_cast<int>(std::floor((p.y + range - g.origin_y) / kPointCell_m)),
+                            0, g.ny - 1);
   for (int iy = y0; iy <= y1; ++iy) {
     const std::size_t row = static_cast<std::size_t>(iy) * static_cast<std::size_t>(g.nx);
     const auto begin = static_cast<std::size_t>(g.cell_start[row + static_cast<std::size_t>(x0)]);
@@ -295,8 +301,8 @@ void World::sector_points(const Point2& p, const Point2& center, double heading_
     // one keeps the best per sector.
     for (std::size_t block = begin; block < end; block += kBlock) {
       const std::size_t count = std::min(kBlock, end - block);
-      sector_keys(g.xs.data() + block, g.ys.data() + block, count, p, center, c, s, range2,
-                  sectors, edge_band, key, dist2);
+      sector_keys(g.xs.data() + block, g.ys.data() + block, count, p, center, c, s, range2, sectors,
+                  edge_band, key, dist2);
       for (std::size_t i = 0; i < count; ++i) {
         int sector = key[i];
         if (sector == -1) continue;
@@ -304,7 +310,7 @@ void World::sector_points(const Point2& p, const Point2& center, double heading_
           const double dx = g.xs[block + i] - center.x, dy = g.ys[block + i] - center.y;
           sector = sector_of(c * dx + s * dy, -s * dx + c * dy, sectors);
         }
-        const Candidate cand {dist2[i], g.ids[block + i]};
+        const Candidate cand{dist2[i], g.ids[block + i]};
         Candidate& slot = best[static_cast<std::size_t>(sector)];
         if (slot.second < 0 || cand < slot) slot = cand;
       }

@@ -38,9 +38,8 @@ EvalReport evaluate(const std::vector<Scenario>& scenarios, const PlannerFactory
                     const EvalOptions& options, const CaseCallback& on_case) {
   options.validate();
   if (!factory) throw Error("evaluate: no planner factory given");
-  const std::size_t workers =
-      std::max<std::size_t>(1, std::min<std::size_t>(static_cast<std::size_t>(options.threads),
-                                                     scenarios.size()));
+  const std::size_t workers = std::max<std::size_t>(
+      1, std::min<std::size_t>(static_cast<std::size_t>(options.threads), scenarios.size()));
   std::vector<std::unique_ptr<Planner>> planners;
   for (std::size_t w = 0; w < workers; ++w) {
     planners.push_back(factory());
@@ -50,7 +49,7 @@ EvalReport evaluate(const std::vector<Scenario>& scenarios, const PlannerFactory
   EvalReport report;
   report.planner = planners.front()->name();
   report.cases.resize(scenarios.size());
-  std::atomic<std::size_t> next {0};
+  std::atomic<std::size_t> next{0};
   std::size_t done = 0;
   std::mutex mutex;
   std::exception_ptr error;

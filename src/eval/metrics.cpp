@@ -42,7 +42,8 @@ double center_distance(const Pose& a, const Pose& b, const VehicleParams& vehicl
 
 bool reaches_target(const Pose& final_pose, const Pose& target, const SuccessCriteria& criteria) {
   return center_distance(final_pose, target, criteria.vehicle) <= criteria.position_tol_m &&
-         std::abs(angle_diff(final_pose.heading_rad, target.heading_rad)) <= criteria.heading_tol_rad;
+         std::abs(angle_diff(final_pose.heading_rad, target.heading_rad)) <=
+             criteria.heading_tol_rad;
 }
 
 std::size_t first_collision(const std::vector<PathPoint>& path, const CollisionChecker& checker) {

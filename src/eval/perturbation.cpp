@@ -12,9 +12,9 @@ constexpr int kMaxStartDraws = 100;
 
 void require_range(const char* field, double value, double lo, double hi) {
   if (!(std::isfinite(value) && value >= lo && value <= hi))
-    throw Error(detail::field_message("Perturbation", field, value,
-                                      "must be in [" + std::to_string(lo) + ", " +
-                                          std::to_string(hi) + "]"));
+    throw Error(detail::field_message(
+        "Perturbation", field, value,
+        "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]"));
 }
 }  // namespace
 
@@ -23,8 +23,8 @@ void Perturbation::validate() const {
   require_range("start_heading_deg", start_heading_deg, 0.0, 180.0);
   require_range("point_noise_sigma_m", point_noise_sigma_m, 0.0, 2.0);
   if (!(std::isfinite(keep_fraction) && keep_fraction > 0.0 && keep_fraction <= 1.0))
-    throw Error(detail::field_message("Perturbation", "keep_fraction", keep_fraction,
-                                      "must be in (0, 1]"));
+    throw Error(
+        detail::field_message("Perturbation", "keep_fraction", keep_fraction, "must be in (0, 1]"));
 }
 
 PerturbedCase perturb(const Scenario& scenario, const Perturbation& p, std::uint64_t case_index,

@@ -3,17 +3,16 @@
 #include <algorithm>
 #include <map>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <utility>
 
-#include <nlohmann/json.hpp>
-
-#include "parkbench/core/error.hpp"
 #include "parkbench/config/config_json.hpp"
 #include "parkbench/config/field_json.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/learned/rl_planner.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
 #include "parkbench/planners/ompl_planner.hpp"
 #include "parkbench/planners/primitive_search.hpp"
-#include "parkbench/learned/rl_planner.hpp"
 
 namespace parkbench {
 namespace {

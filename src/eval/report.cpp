@@ -2,9 +2,8 @@
 
 #include <cmath>
 #include <cstdio>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "parkbench/core/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
@@ -26,13 +25,13 @@ std::string report_to_json(const EvalReport& report) {
                      {"message", c.plan.message}});
   }
   const Summary& s = report.summary;
-  json j {{"planner", report.planner},
-                {"n", s.n},
-                {"success_rate", s.success_rate},
-                {"mean_time_s", s.mean_time_s},
-                {"mean_distance_m", s.mean_distance_m},
-                {"mean_pivots", s.mean_pivots},
-                {"cases", std::move(cases)}};
+  json j{{"planner", report.planner},
+         {"n", s.n},
+         {"success_rate", s.success_rate},
+         {"mean_time_s", s.mean_time_s},
+         {"mean_distance_m", s.mean_distance_m},
+         {"mean_pivots", s.mean_pivots},
+         {"cases", std::move(cases)}};
   if (!report.label.empty()) j["label"] = report.label;
   if (!report.cl.empty()) j["cl"] = report.cl;
   if (!report.chunking.empty()) j["chunking"] = report.chunking;
@@ -109,19 +108,17 @@ EvalReport load_report_summary(const std::filesystem::path& file) {
 std::string format_table(const std::vector<TableRow>& rows, const std::string& first_column) {
   bool columns = false;
   for (const TableRow& r : rows) columns = columns || !r.cl.empty() || !r.chunking.empty();
-  std::string out =
-      "| " + first_column +
-      (columns ? " | CL | Chunking | Succ. (%) | Time (s) | Dist. (m) | Pivots |\n"
-                 "|---|:-:|:-:|---:|---:|---:|---:|\n"
-               : " | Succ. (%) | Time (s) | Dist. (m) | Pivots |\n"
-                 "|---|---:|---:|---:|---:|\n");
+  std::string out = "| " + first_column +
+                    (columns ? " | CL | Chunking | Succ. (%) | Time (s) | Dist. (m) | Pivots |\n"
+                               "|---|:-:|:-:|---:|---:|---:|---:|\n"
+                             : " | Succ. (%) | Time (s) | Dist. (m) | Pivots |\n"
+                               "|---|---:|---:|---:|---:|\n");
   char line[512];
   for (const TableRow& r : rows) {
     const Summary& s = r.summary;
-    const std::string method =
-        columns ? r.method + " | " + (r.cl.empty() ? "-" : r.cl) + " | " +
-                      (r.chunking.empty() ? "-" : r.chunking)
-                : r.method;
+    const std::string method = columns ? r.method + " | " + (r.cl.empty() ? "-" : r.cl) + " | " +
+                                             (r.chunking.empty() ? "-" : r.chunking)
+                                       : r.method;
     if (s.n > 0 && s.successes == 0)  // no successful case: the means do not exist
       std::snprintf(line, sizeof line, "| %s | %.1f | - | - | - |\n", method.c_str(),
                     100.0 * s.success_rate);

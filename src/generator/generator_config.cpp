@@ -5,8 +5,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "parkbench/core/error.hpp"
 #include "parkbench/config/config_json.hpp"
+#include "parkbench/core/error.hpp"
 
 namespace parkbench::generator {
 

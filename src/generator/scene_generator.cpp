@@ -11,11 +11,11 @@
 #include <vector>
 
 #include "parkbench/core/collision.hpp"
-#include "parkbench/io/detail/polyline_ops.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/core/footprint.hpp"
-#include "parkbench/generator/generator_config.hpp"
 #include "parkbench/core/rng.hpp"
+#include "parkbench/generator/generator_config.hpp"
+#include "parkbench/io/detail/polyline_ops.hpp"
 #include "parkbench/io/scenario_io.hpp"
 
 namespace parkbench::generator {

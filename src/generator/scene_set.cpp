@@ -6,11 +6,11 @@
 #include <vector>
 
 #include "parkbench/core/error.hpp"
-#include "parkbench/mpi/work_share.hpp"
+#include "parkbench/env/thread_pool.hpp"
 #include "parkbench/generator/generator_config.hpp"
 #include "parkbench/generator/scene_generator.hpp"
 #include "parkbench/generator/solvability.hpp"
-#include "parkbench/env/thread_pool.hpp"
+#include "parkbench/mpi/work_share.hpp"
 
 namespace parkbench::generator {
 
@@ -79,7 +79,7 @@ SetResult generate_set(const GeneratorConfig& config, const SetRequest& request,
     result.generate_s += seconds_since(t0);
     if (request.check_solvable) {
       const auto t1 = Clock::now();
-      const mpi::Block mine = comm ? mpi::my_block(size, *comm) : mpi::Block {0, size};
+      const mpi::Block mine = comm ? mpi::my_block(size, *comm) : mpi::Block{0, size};
       auto check = [&](int k) {
         const auto i = static_cast<std::size_t>(mine.begin + k);
         solved[i] = check_solvable(batch[i], config).solved ? 1 : 0;

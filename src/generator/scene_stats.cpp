@@ -50,8 +50,8 @@ SceneStats measure_scene(const Scenario& scene, const VehicleParams& v) {
 
 const std::vector<std::string>& scene_stat_names() {
   static const std::vector<std::string> names = {
-      "slot_width_m",    "free_ahead_m", "start_distance_m", "heading_change_deg", "start_ahead_m",
-      "start_lateral_m", "points", "start_free_ahead_m"};
+      "slot_width_m",  "free_ahead_m",    "start_distance_m", "heading_change_deg",
+      "start_ahead_m", "start_lateral_m", "points",           "start_free_ahead_m"};
   return names;
 }
 

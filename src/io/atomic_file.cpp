@@ -1,8 +1,9 @@
 #include "parkbench/io/atomic_file.hpp"
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <fstream>
-#include <unistd.h>
 
 #include "parkbench/core/error.hpp"
 
@@ -25,7 +26,8 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
   std::filesystem::rename(temp, path, ec);
   if (ec) {
     std::remove(temp.c_str());
-    throw Error("cannot rename '" + temp.string() + "' to '" + path.string() + "': " + ec.message());
+    throw Error("cannot rename '" + temp.string() + "' to '" + path.string() +
+                "': " + ec.message());
   }
 }
 

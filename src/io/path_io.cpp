@@ -1,7 +1,6 @@
 #include "parkbench/io/path_io.hpp"
 
 #include <cmath>
-
 #include <nlohmann/json.hpp>
 
 #include "parkbench/core/error.hpp"
@@ -35,7 +34,7 @@ std::string path_to_json(const std::vector<PathPoint>& path) {
                       {"heading", p.pose.heading_rad},
                       {"steer", p.steer_rad},
                       {"direction", p.direction}});
-  return json {{"path", std::move(points)}}.dump(1) + "\n";
+  return json{{"path", std::move(points)}}.dump(1) + "\n";
 }
 
 std::vector<PathPoint> parse_path(const std::string& json_text, const std::string& source) {

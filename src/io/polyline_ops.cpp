@@ -58,7 +58,7 @@ bool ConvexRegion::clip(const Point2& a, const Point2& b, double& t_in, double& 
   // Cyrus-Beck: intersect the half-planes n.(p - a_i) <= margin along p(t) = a + t (b - a).
   t_in = 0.0;
   t_out = 1.0;
-  const Point2 d {b.x - a.x, b.y - a.y};
+  const Point2 d{b.x - a.x, b.y - a.y};
   for (std::size_t i = 0; i < a_.size(); ++i) {
     const double num = margin_m_ - (n_[i].x * (a.x - a_[i].x) + n_[i].y * (a.y - a_[i].y));
     const double den = n_[i].x * d.x + n_[i].y * d.y;
@@ -82,15 +82,17 @@ std::size_t cut_polylines(std::vector<Polyline>& lines, const ConvexRegion& regi
   std::size_t cut = 0;
   for (const Polyline& line : lines) {
     if (line.nodes.size() < 2) {
-      if (line.nodes.empty() || !region.contains(line.nodes.front())) result.push_back(line);
-      else ++cut;
+      if (line.nodes.empty() || !region.contains(line.nodes.front()))
+        result.push_back(line);
+      else
+        ++cut;
       continue;
     }
     bool was_cut = false;
     Polyline current;
     auto flush = [&] {
       if (current.nodes.size() >= 2) result.push_back(std::move(current));
-      current = Polyline {};
+      current = Polyline{};
     };
     for (std::size_t i = 1; i < line.nodes.size(); ++i) {
       const Point2 a = line.nodes[i - 1], b = line.nodes[i];
@@ -101,7 +103,7 @@ std::size_t cut_polylines(std::vector<Polyline>& lines, const ConvexRegion& regi
         continue;
       }
       was_cut = true;
-      const Point2 d {b.x - a.x, b.y - a.y};
+      const Point2 d{b.x - a.x, b.y - a.y};
       if (t_in > 1e-12) current.nodes.push_back({a.x + t_in * d.x, a.y + t_in * d.y});
       flush();
       if (t_out < 1.0 - 1e-12) {

@@ -2,21 +2,21 @@
 // shared/parkbench/README.md; every rejection names the file and the JSON path.
 #include "parkbench/io/scenario_io.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
-
 #include <nlohmann/json.hpp>
-#include <spdlog/spdlog.h>
 
-#include "parkbench/io/detail/polyline_ops.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/core/footprint.hpp"
+#include "parkbench/core/limits.hpp"
 #include "parkbench/io/atomic_file.hpp"
+#include "parkbench/io/detail/polyline_ops.hpp"
 #include "parkbench/io/json_limits.hpp"
 #include "parkbench/io/tpcap_io.hpp"
-#include "parkbench/core/limits.hpp"
 
 namespace parkbench {
 namespace {
@@ -113,9 +113,9 @@ json point_json(const Point2& p) { return json::array({p.x, p.y}); }
 }  // namespace
 
 void LoaderConfig::validate() const {
-  require_number(std::isfinite(point_spacing_m) && point_spacing_m >= 0.005 &&
-                     point_spacing_m <= 10.0,
-                 "point_spacing_m", point_spacing_m, "must be in [0.005, 10]");
+  require_number(
+      std::isfinite(point_spacing_m) && point_spacing_m >= 0.005 && point_spacing_m <= 10.0,
+      "point_spacing_m", point_spacing_m, "must be in [0.005, 10]");
   require_number(std::isfinite(outlier_radius_m) && outlier_radius_m > 0.0, "outlier_radius_m",
                  outlier_radius_m, "must be finite and > 0");
   vehicle.validate();
@@ -125,7 +125,7 @@ Scenario parse_scenario(const std::string& json_text, const std::string& source,
                         const LoaderConfig& config) {
   config.validate();
   const json document = io::parse_json(json_text, source);
-  const Node root {document, "", source};
+  const Node root{document, "", source};
   const Node frame = root.child("Frames").child("0");
   const Node request = frame.child("PlanningRequest");
 
@@ -136,7 +136,7 @@ Scenario parse_scenario(const std::string& json_text, const std::string& source,
   Pose target = read_target(request);
 
   // Poses live in the planning frame; obstacles in the NFM frame. Shift the poses.
-  Point2 offset {0.0, 0.0};
+  Point2 offset{0.0, 0.0};
   if (request.find("m_origin")) {
     const Point2 origin = read_xy(request.child("m_origin"));
     offset.x += origin.x;
@@ -158,19 +158,19 @@ Scenario parse_scenario(const std::string& json_text, const std::string& source,
 
   // Obstacles; nodes far from both start and target are outliers and split their polyline.
   const Node objects = frame.child("NfmAggregatedPolygonObjects");
-  const Point2 start_xy {start.x, start.y}, target_xy {target.x, target.y};
+  const Point2 start_xy{start.x, start.y}, target_xy{target.x, target.y};
   for (std::size_t i = 0; i < objects.array().size(); ++i) {
     const Node nodes = objects.at(i).child("nfmPolygonObjectNodes");
     Polyline current;
     for (std::size_t k = 0; k < nodes.array().size(); ++k) {
       const Node node = nodes.at(k);
-      const Point2 p {node.child("m_x").number(), node.child("m_y").number()};
+      const Point2 p{node.child("m_x").number(), node.child("m_y").number()};
       check_coordinate(node, p);
       if (distance(p, start_xy) > config.outlier_radius_m &&
           distance(p, target_xy) > config.outlier_radius_m) {
         ++scenario.dropped_outliers;
         if (!current.nodes.empty()) scenario.obstacles.push_back(std::move(current));
-        current = Polyline {};
+        current = Polyline{};
         continue;
       }
       current.nodes.push_back(p);
@@ -279,7 +279,8 @@ void save_scenario(const Scenario& scenario, const std::filesystem::path& file) 
 
 std::filesystem::path default_scenario_dir(const std::filesystem::path& fallback) {
   if (const char* env = std::getenv("PARKBENCH_DATA"); env && *env) return env;
-  const std::filesystem::path shared = std::filesystem::path("..") / "shared" / "parkbench" / "rear_in";
+  const std::filesystem::path shared =
+      std::filesystem::path("..") / "shared" / "parkbench" / "rear_in";
   if (std::filesystem::is_directory(shared)) return shared;
   return fallback;
 }

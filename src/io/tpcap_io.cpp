@@ -2,13 +2,13 @@
 // rejection names the file and the value (index and meaning).
 #include "parkbench/io/tpcap_io.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <cmath>
 #include <cstddef>
 #include <cstdlib>
 #include <string>
 #include <vector>
-
-#include <spdlog/spdlog.h>
 
 #include "parkbench/core/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
@@ -22,10 +22,9 @@ namespace {
 constexpr double kAbsurdCoordinate_m = 1e7;
 //! Values in the header: start, goal, obstacle count.
 constexpr std::size_t kHeaderValues = 7;
-const char* const kHeaderNames[kHeaderValues] = {"x0 (start x)", "y0 (start y)",
-                                                 "theta0 (start heading)", "xf (goal x)",
-                                                 "yf (goal y)", "thetaf (goal heading)",
-                                                 "m (obstacle count)"};
+const char* const kHeaderNames[kHeaderValues] = {
+    "x0 (start x)", "y0 (start y)",          "theta0 (start heading)", "xf (goal x)",
+    "yf (goal y)",  "thetaf (goal heading)", "m (obstacle count)"};
 
 std::string trim(const std::string& s) {
   const char* space = " \t\r\n\f\v";
@@ -111,9 +110,9 @@ TpcapCase parse_tpcap_case(const std::string& text, const std::string& source) {
                                   static_cast<double>(row.size()),
                                   "is out of range (a case needs at least one obstacle)");
   if (row.size() < kHeaderValues + m)
-    row.fail("truncated row: " + std::to_string(row.size()) + " values, but m = " +
-             std::to_string(m) + " obstacles need " + std::to_string(kHeaderValues + m) +
-             " for the header and the vertex counts alone");
+    row.fail("truncated row: " + std::to_string(row.size()) +
+             " values, but m = " + std::to_string(m) + " obstacles need " +
+             std::to_string(kHeaderValues + m) + " for the header and the vertex counts alone");
   std::vector<std::size_t> counts(m);
   std::size_t expected = kHeaderValues + m;
   for (std::size_t k = 0; k < m; ++k) {
@@ -156,7 +155,7 @@ Scenario tpcap_to_scenario(const TpcapCase& c, const std::string& source,
   // and the difference of two nearby doubles is exact, so the local frame loses nothing.
   const Point2 origin = tpcap_origin(c);
   auto local = [&](const Point2& p, const std::string& what) {
-    const Point2 q {p.x - origin.x, p.y - origin.y};
+    const Point2 q{p.x - origin.x, p.y - origin.y};
     if (std::abs(q.x) > kAbsurdCoordinate_m || std::abs(q.y) > kAbsurdCoordinate_m)
       throw Error(source + ": " + what + " lies " + std::to_string(std::hypot(q.x, q.y)) +
                   " m from the goal (more than 1e7 m: corrupt data)");
@@ -177,8 +176,8 @@ Scenario tpcap_to_scenario(const TpcapCase& c, const std::string& source,
     Polyline line;
     line.nodes.reserve(polygon.size() + 1);
     for (std::size_t j = 0; j < polygon.size(); ++j)
-      line.nodes.push_back(local(polygon[j], "obstacle " + std::to_string(k) + ", vertex " +
-                                                 std::to_string(j)));
+      line.nodes.push_back(
+          local(polygon[j], "obstacle " + std::to_string(k) + ", vertex " + std::to_string(j)));
     // The closing edge is implicit in TPCAP; a file that repeats the first vertex has it already.
     if (line.nodes.back().x != line.nodes.front().x || line.nodes.back().y != line.nodes.front().y)
       line.nodes.push_back(line.nodes.front());
@@ -188,9 +187,10 @@ Scenario tpcap_to_scenario(const TpcapCase& c, const std::string& source,
   // TPCAP goals are free for the TPCAP car; a cut means a larger car (e.g. ParkBench's) was
   // asked to park there, and the scene it is judged in is no longer the competition's.
   if (cut > 0)
-    spdlog::warn("{}: the target footprint of the {:.3f} m x {:.3f} m car overlaps {} obstacle "
-                 "polygon(s); cut out of them, as the ParkBench loader does",
-                 source, config.vehicle.length, config.vehicle.width, cut);
+    spdlog::warn(
+        "{}: the target footprint of the {:.3f} m x {:.3f} m car overlaps {} obstacle "
+        "polygon(s); cut out of them, as the ParkBench loader does",
+        source, config.vehicle.length, config.vehicle.width, cut);
   if (scenario.obstacle_points.empty() && scenario.obstacles.empty())
     throw Error(source + ": no obstacles left after clearing the target footprint");
   return scenario;

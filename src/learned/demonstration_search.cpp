@@ -9,9 +9,9 @@
 #include <thread>
 
 #include "parkbench/core/error.hpp"
+#include "parkbench/core/rng.hpp"
 #include "parkbench/mpi/byte_stream.hpp"
 #include "parkbench/mpi/work_share.hpp"
-#include "parkbench/core/rng.hpp"
 
 namespace parkbench {
 
@@ -37,7 +37,8 @@ void DemonstrationConfig::validate() const {
   };
   check(extra_per_scenario >= 0, "extra_per_scenario", extra_per_scenario, "must be >= 0");
   check(start_share >= 0 && start_share <= 1, "start_share", start_share, "must be in [0, 1]");
-  check(std::isfinite(perturb_xy_m) && perturb_xy_m >= 0, "perturb_xy_m", perturb_xy_m, "must be >= 0");
+  check(std::isfinite(perturb_xy_m) && perturb_xy_m >= 0, "perturb_xy_m", perturb_xy_m,
+        "must be >= 0");
   check(std::isfinite(perturb_heading_deg) && perturb_heading_deg >= 0, "perturb_heading_deg",
         perturb_heading_deg, "must be >= 0");
   check(threads >= 1, "threads", threads, "must be >= 1");
@@ -46,19 +47,19 @@ void DemonstrationConfig::validate() const {
 namespace {
 
 struct Job {
-  int world {0};
-  int extra {-1};  // -1: the logged start
+  int world{0};
+  int extra{-1};  // -1: the logged start
 };
 
 struct SearchOutcome {
   std::optional<rl::Demonstration> demo;
   std::string reason;
-  double time_s {0.0};
+  double time_s{0.0};
 };
 
 // Tries the cascade from `start`; the first success wins.
 SearchOutcome search(const World& world, const EnvConfig& env, const DemonstrationConfig& config,
-               const VehicleState& start) {
+                     const VehicleState& start) {
   SearchOutcome out;
   std::string reasons;
   for (const PrimitiveSearchConfig& c : config.cascade) {
@@ -69,7 +70,7 @@ SearchOutcome search(const World& world, const EnvConfig& env, const Demonstrati
         out.reason = "the start is already at the goal";
         return out;
       }
-      out.demo = rl::Demonstration {world.scenario().name, start, r.actions};
+      out.demo = rl::Demonstration{world.scenario().name, start, r.actions};
       return out;
     }
     reasons += (reasons.empty() ? "" : "; ") + r.message;
@@ -86,9 +87,9 @@ std::optional<VehicleState> perturb(const World& world, const VehicleState& base
     VehicleState s = base;
     s.pose.x += rng.uniform(-config.perturb_xy_m, config.perturb_xy_m);
     s.pose.y += rng.uniform(-config.perturb_xy_m, config.perturb_xy_m);
-    s.pose.heading_rad = normalize_angle(
-        s.pose.heading_rad +
-        deg_to_rad(rng.uniform(-config.perturb_heading_deg, config.perturb_heading_deg)));
+    s.pose.heading_rad =
+        normalize_angle(s.pose.heading_rad + deg_to_rad(rng.uniform(-config.perturb_heading_deg,
+                                                                    config.perturb_heading_deg)));
     if (!world.checker().collides(s.pose) && world.bounds().contains({s.pose.x, s.pose.y}))
       return s;
   }
@@ -99,15 +100,17 @@ std::optional<VehicleState> perturb(const World& world, const VehicleState& base
 void collect(DemonstrationSet& set, const SearchOutcome& outcome, const World& world,
              bool logged_start) {
   set.search_s += outcome.time_s;
-  if (outcome.demo) set.demos.push_back(*outcome.demo);
-  else set.failures.push_back({world.scenario().name, logged_start, outcome.reason});
+  if (outcome.demo)
+    set.demos.push_back(*outcome.demo);
+  else
+    set.failures.push_back({world.scenario().name, logged_start, outcome.reason});
 }
 
 // Runs jobs [0, count) on `threads` threads; `progress` is called on the calling thread.
 template <class Work>
 void run_parallel(int count, int threads, const Work& work,
                   const std::function<void(int, int)>& progress, int done_before, int total) {
-  std::atomic<int> next {0};
+  std::atomic<int> next{0};
   std::mutex mutex;
   std::condition_variable changed;
   int done = 0;
@@ -199,7 +202,7 @@ DemonstrationSet generate_demonstrations(const WorldSet& worlds, const EnvConfig
   const int n = static_cast<int>(worlds.size());
   if (comm && comm->size() == 1) comm = nullptr;
   // This rank's worlds; a world's perturbed jobs stay with it (they start along its demo).
-  const mpi::Block mine = comm ? mpi::my_block(n, *comm) : mpi::Block {0, n};
+  const mpi::Block mine = comm ? mpi::my_block(n, *comm) : mpi::Block{0, n};
   const int total = mine.count * (1 + config.extra_per_scenario);
   DemonstrationSet set;
 
@@ -211,7 +214,8 @@ DemonstrationSet generate_demonstrations(const WorldSet& worlds, const EnvConfig
         const int i = first + local;
         VehicleState start;
         start.pose = worlds[static_cast<std::size_t>(i)]->scenario().start;
-        base[static_cast<std::size_t>(i)] = search(*worlds[static_cast<std::size_t>(i)], env, config, start);
+        base[static_cast<std::size_t>(i)] =
+            search(*worlds[static_cast<std::size_t>(i)], env, config, start);
       },
       progress, 0, total);
 
@@ -229,7 +233,8 @@ DemonstrationSet generate_demonstrations(const WorldSet& worlds, const EnvConfig
         Rng rng(config.seed ^ (0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(job + 1)));
         VehicleState around;
         around.pose = world.scenario().start;
-        const bool along = k >= static_cast<int>(std::lround(config.start_share * config.extra_per_scenario));
+        const bool along =
+            k >= static_cast<int>(std::lround(config.start_share * config.extra_per_scenario));
         const auto& first = base[static_cast<std::size_t>(i)].demo;
         if (along && first) {
           const std::vector<VehicleState> states = rl::demonstration_path(*first, env);
@@ -274,7 +279,8 @@ DemonstrationSet demonstrations_from_states(const WorldSet& worlds, const EnvCon
       count, config.threads,
       [&](int i) {
         const auto k = static_cast<std::size_t>(i);
-        outcomes[k] = search(*worlds[static_cast<std::size_t>(world_index[k])], env, config, starts[k]);
+        outcomes[k] =
+            search(*worlds[static_cast<std::size_t>(world_index[k])], env, config, starts[k]);
       },
       progress, 0, count);
   DemonstrationSet set;

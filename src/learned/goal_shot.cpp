@@ -9,14 +9,13 @@ namespace parkbench {
 
 void GoalShotConfig::validate() const {
   if (!(std::isfinite(radius_m) && radius_m > 0.0))
-    throw Error(detail::field_message("GoalShotConfig", "radius_m", radius_m,
-                                      "must be finite and > 0"));
+    throw Error(
+        detail::field_message("GoalShotConfig", "radius_m", radius_m, "must be finite and > 0"));
   if (candidates < 1)
-    throw Error(detail::field_message("GoalShotConfig", "candidates", candidates,
-                                      "must be >= 1"));
+    throw Error(detail::field_message("GoalShotConfig", "candidates", candidates, "must be >= 1"));
   if (steer_levels < 1)
-    throw Error(detail::field_message("GoalShotConfig", "steer_levels", steer_levels,
-                                      "must be >= 1"));
+    throw Error(
+        detail::field_message("GoalShotConfig", "steer_levels", steer_levels, "must be >= 1"));
   if (max_pivots < 0)
     throw Error(detail::field_message("GoalShotConfig", "max_pivots", max_pivots, "must be >= 0"));
 }
@@ -65,8 +64,7 @@ void shot_actions(const rs::Path& path, double arc_steer_rad, double steer_rad,
       steer = std::clamp(next, -vehicle.max_steer_rad, vehicle.max_steer_rad);
       if ((up && steer > target) || (!up && steer < target)) break;  // off the grid: overshoot
     }
-    const long steps =
-        std::max(1L, std::lround(std::abs(segment.length) / primitives.step_m));
+    const long steps = std::max(1L, std::lround(std::abs(segment.length) / primitives.step_m));
     out.insert(out.end(), static_cast<std::size_t>(steps),
                segment.length > 0.0 ? primitives.forward : primitives.reverse);
   }
@@ -109,8 +107,8 @@ bool goal_shot(const ParkingEnv& env, const LookaheadState& from, const ShotPrim
     if (steer <= 1e-9) break;
     const double radius = cfg.vehicle.wheelbase / std::tan(steer);
     for (const rs::Path& path : rs::all_paths(from.vehicle.pose, target, radius)) {
-      ranked.push_back({shot_pivots(path, from.last_direction), path.total_length, paths.size(),
-                        steer});
+      ranked.push_back(
+          {shot_pivots(path, from.last_direction), path.total_length, paths.size(), steer});
       paths.push_back(path);
     }
   }

@@ -5,12 +5,12 @@
 #include <cmath>
 #include <vector>
 
-#include "parkbench/env/parking_env.hpp"
+#include "decision_state_key.hpp"
 #include "parkbench/core/error.hpp"
+#include "parkbench/env/action_chunking.hpp"
+#include "parkbench/env/parking_env.hpp"
 #include "parkbench/rl/network_io.hpp"
 #include "parkbench/rl/ppo.hpp"
-#include "parkbench/env/action_chunking.hpp"
-#include "decision_state_key.hpp"
 
 namespace parkbench {
 
@@ -51,8 +51,9 @@ void RlPlanner::init(const rl::Checkpoint& policy) {
   if (config_.goal_shot.enabled) {
     const std::optional<ShotPrimitives> found = find_shot_primitives(env_config_.actions);
     if (!found)
-      throw Error("RlPlannerConfig.goal_shot: the policy's action set lacks a forward or reverse "
-                  "primitive that keeps the steering, or a standstill steering primitive");
+      throw Error(
+          "RlPlannerConfig.goal_shot: the policy's action set lacks a forward or reverse "
+          "primitive that keeps the steering, or a standstill steering primitive");
     shot_primitives_ = *found;
     shot_env_config_ = env_config_;
     shot_env_config_.collision.safety_margin_m += config_.goal_shot.margin_m;
@@ -82,9 +83,9 @@ bool RlPlanner::rollout(ActionChunking& env, ParkingEnv& inner, const ParkingEnv
   for (int decision = 0; !r.terminated && !r.truncated; ++decision) {
     if (elapsed() > time_budget_s) return false;
     // Pivots and length only grow: past the best success this rollout cannot be chosen.
-    if ((bound != nullptr && (r.info.pivots > bound->pivots ||
-                              (r.info.pivots == bound->pivots &&
-                               r.info.path_length_m >= bound->length_m))) ||
+    if ((bound != nullptr &&
+         (r.info.pivots > bound->pivots ||
+          (r.info.pivots == bound->pivots && r.info.path_length_m >= bound->length_m))) ||
         (sampler != nullptr && r.info.steps >= config_.retry.max_steps)) {
       summary.pruned = true;
       break;
@@ -93,8 +94,8 @@ bool RlPlanner::rollout(ActionChunking& env, ParkingEnv& inner, const ParkingEnv
       summary.looped = true;
       break;
     }
-    if (config_.goal_shot.enabled && goal_shot(shot_env, inner.lookahead_state(), shot_primitives_,
-                                        goal_shot_, shot_actions_)) {
+    if (config_.goal_shot.enabled &&
+        goal_shot(shot_env, inner.lookahead_state(), shot_primitives_, goal_shot_, shot_actions_)) {
       for (const int primitive : shot_actions_) {
         inner.step_unobserved(&primitive, r);
         if (r.terminated || r.truncated) break;
@@ -151,7 +152,7 @@ PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options)
     result.time_s = elapsed();
     return result;
   }
-  auto parking = std::make_unique<ParkingEnv>(WorldSet {world}, env_config_);
+  auto parking = std::make_unique<ParkingEnv>(WorldSet{world}, env_config_);
   ParkingEnv* inner = parking.get();
   inner->set_max_episode_steps(config_.max_steps);
   ActionChunking env(std::move(parking), chunking_);
@@ -159,7 +160,7 @@ PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options)
   std::unique_ptr<ParkingEnv> margin_env;
   if (config_.goal_shot.enabled && config_.goal_shot.margin_m > 0.0) {
     margin_env = std::make_unique<ParkingEnv>(
-        WorldSet {std::make_shared<const World>(scenario, shot_env_config_)}, shot_env_config_);
+        WorldSet{std::make_shared<const World>(scenario, shot_env_config_)}, shot_env_config_);
     margin_env->set_max_episode_steps(config_.max_steps);
   }
   const ParkingEnv& shot_env = margin_env ? *margin_env : *inner;
@@ -182,7 +183,7 @@ PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options)
         (greedy_won && config_.retry.selection == RolloutSelection::BestIfGreedyFails))
       break;
     Rng sampler(static_cast<std::uint64_t>(config_.retry.seed) + static_cast<std::uint64_t>(i));
-    current = RolloutSummary {};
+    current = RolloutSummary{};
     if (!rollout(env, *inner, shot_env, scenario.start, i == 0 ? nullptr : &sampler,
                  found ? &best : nullptr, elapsed, options.time_budget_s, current)) {
       timed_out = true;
@@ -217,8 +218,8 @@ PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options)
       result.message = "policy rollout came back to a state it had decided in (a loop) after " +
                        std::to_string(r.info.steps) + " steps, and no sampled rollout succeeded";
     } else {
-      const Outcome end = r.truncated && r.info.outcome == Outcome::Running ? Outcome::Truncated
-                                                                            : r.info.outcome;
+      const Outcome end =
+          r.truncated && r.info.outcome == Outcome::Running ? Outcome::Truncated : r.info.outcome;
       result.message = std::string("policy episode ended without reaching the goal: ") +
                        to_string(end) + " after " + std::to_string(r.info.steps) + " steps";
     }

@@ -46,7 +46,7 @@ void safe_chunks(const ParkingEnv& env, const ActionChunkingConfig& chunking, co
     bool ended;  // the episode ended inside the chunk
     LookaheadState state;
   };
-  std::vector<Node> nodes {{0.0, 0, -1, -1, false, env.lookahead_state()}};
+  std::vector<Node> nodes{{0.0, 0, -1, -1, false, env.lookahead_state()}};
   std::vector<double> log_norm(static_cast<std::size_t>(heads));
   for (int head = 0; head < heads; ++head)
     log_norm[head] = rl::detail::log_sum_exp(logits + head * choices, choices);
@@ -79,8 +79,8 @@ void safe_chunks(const ParkingEnv& env, const ActionChunkingConfig& chunking, co
       int changes = 0;
       const LookaheadStep step = simulate_head(env, chunking, choice, child.state, changes);
       if (is_crash(step.outcome)) continue;
-      child.score += logits[head * choices + choice] - log_norm[head] -
-                     config.pivot_penalty * changes;
+      child.score +=
+          logits[head * choices + choice] - log_norm[head] - config.pivot_penalty * changes;
       child.ended = step.outcome != Outcome::Running;
       if (child.ended) child.depth = heads;  // later heads: unexecuted
       nodes.push_back(child);
@@ -89,9 +89,8 @@ void safe_chunks(const ParkingEnv& env, const ActionChunkingConfig& chunking, co
   }
 }
 
-bool shield_chunk(const ParkingEnv& env, const ActionChunkingConfig& chunking,
-                  const float* logits, int heads, int choices, const ShieldConfig& config,
-                  int* actions) {
+bool shield_chunk(const ParkingEnv& env, const ActionChunkingConfig& chunking, const float* logits,
+                  int heads, int choices, const ShieldConfig& config, int* actions) {
   LookaheadState end;
   if (!is_crash(simulate_chunk(env, chunking, env.lookahead_state(), actions, heads, end)))
     return false;

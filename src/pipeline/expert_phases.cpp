@@ -2,12 +2,11 @@
 #include "parkbench/pipeline/expert_phases.hpp"
 
 #include <cstdio>
-
 #include <nlohmann/json.hpp>
 
+#include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
-#include "parkbench/config/config_json.hpp"
 #include "parkbench/learned/demonstration_search.hpp"
 #include "parkbench/rl/behaviour_cloning.hpp"
 #include "parkbench/rl/checkpoint.hpp"
@@ -101,8 +100,8 @@ ExpertDemos expert_demonstrations(const WorldSet& worlds, const EnvConfig& env,
   if (!root) return result;
   rl::save_demonstrations(all, merged);
   result.demos = rl::load_demonstrations(merged);
-  say(log, "demonstrations: " + std::to_string(result.demos.size()) + " written to " +
-               merged.string());
+  say(log,
+      "demonstrations: " + std::to_string(result.demos.size()) + " written to " + merged.string());
   return result;
 }
 

@@ -10,13 +10,15 @@ namespace parkbench::pipeline {
 
 SetMaker generator_set_maker() {
   // The generator config is read once per sources' file name and kept by the maker.
-  auto cache = std::make_shared<std::pair<std::string, std::shared_ptr<generator::GeneratorConfig>>>();
+  auto cache =
+      std::make_shared<std::pair<std::string, std::shared_ptr<generator::GeneratorConfig>>>();
   return [cache](const rl::GeneratedScenes& set, const rl::SceneSources& sources) {
     if (!cache->second || cache->first != sources.generator_config) {
       cache->first = sources.generator_config;
       cache->second = std::make_shared<generator::GeneratorConfig>(
-          sources.generator_config.empty() ? generator::default_generator_config()
-                                           : generator::load_generator_config(sources.generator_config));
+          sources.generator_config.empty()
+              ? generator::default_generator_config()
+              : generator::load_generator_config(sources.generator_config));
     }
     generator::SetRequest request;
     request.family = generator::family_from_string(set.family);

@@ -3,12 +3,11 @@
 
 #include <cstdint>
 #include <cstring>
-
 #include <nlohmann/json.hpp>
 
+#include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
-#include "parkbench/config/config_json.hpp"
 #include "parkbench/rl/network_io.hpp"
 
 namespace parkbench::pipeline {
@@ -84,11 +83,12 @@ private:
   const std::string& bytes_;
   std::size_t end_;
   std::string context_;
-  std::size_t pos_ {sizeof kMagic};
+  std::size_t pos_{sizeof kMagic};
 };
 }  // namespace
 
-void save_scene_cache(const std::filesystem::path& file, const std::string& key, const SceneSet& set) {
+void save_scene_cache(const std::filesystem::path& file, const std::string& key,
+                      const SceneSet& set) {
   Writer w;
   w.out.append(kMagic, sizeof kMagic);
   w.put(key);
@@ -121,7 +121,8 @@ void save_scene_cache(const std::filesystem::path& file, const std::string& key,
   io::write_file_atomically(file, w.out);
 }
 
-std::optional<SceneSet> load_scene_cache(const std::filesystem::path& file, const std::string& key) {
+std::optional<SceneSet> load_scene_cache(const std::filesystem::path& file,
+                                         const std::string& key) {
   if (!std::filesystem::exists(file)) return std::nullopt;
   const std::string bytes = io::read_file(file);
   const std::string context = file.string();
@@ -131,7 +132,8 @@ std::optional<SceneSet> load_scene_cache(const std::filesystem::path& file, cons
   std::uint64_t hash = 0;
   std::memcpy(&hash, bytes.data() + end, sizeof hash);
   if (rl::fnv1a64(bytes.data(), end) != hash)
-    throw Error(context + ": checksum mismatch (the scene cache is damaged); delete it to regenerate");
+    throw Error(context +
+                ": checksum mismatch (the scene cache is damaged); delete it to regenerate");
   Reader r(bytes, end, context);
   if (r.text() != key) return std::nullopt;  // made for other sources
   SceneSet set;
@@ -174,14 +176,14 @@ std::optional<SceneSet> load_scene_cache(const std::filesystem::path& file, cons
 SetMaker cached_set_maker(SetMaker inner, const std::filesystem::path& dir, int* cached) {
   return [inner = std::move(inner), dir, cached](const rl::GeneratedScenes& set,
                                                  const rl::SceneSources& sources) {
-    std::string key = nlohmann::json(set).dump() +
-                      (sources.check_solvable ? " checked" : " unchecked");
+    std::string key =
+        nlohmann::json(set).dump() + (sources.check_solvable ? " checked" : " unchecked");
     // An edited generator config makes other scenes from the same request.
     if (!sources.generator_config.empty()) key += "\n" + io::read_file(sources.generator_config);
     const std::string level = set.level.empty() ? "default" : set.level;
-    const std::filesystem::path file = dir / ("set_" + set.family + "_" + level + "_" +
-                                              std::to_string(set.seed) + "_" +
-                                              std::to_string(set.n) + ".bin");
+    const std::filesystem::path file =
+        dir / ("set_" + set.family + "_" + level + "_" + std::to_string(set.seed) + "_" +
+               std::to_string(set.n) + ".bin");
     if (std::optional<SceneSet> hit = load_scene_cache(file, key)) {
       if (cached) ++*cached;
       return std::move(hit->scenes);

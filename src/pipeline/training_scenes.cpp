@@ -44,13 +44,15 @@ SceneSet make_scene_set(const rl::SceneSources& sources, const SetMaker& make_se
                     "'): its group name '" + name + "' is taken; rename the folder");
     std::vector<Scenario> scenes = load_scenario_dir(dir, loader);
     set.groups.groups.push_back({name, name, 0});
-    set.summary.push_back(name + ": " + std::to_string(scenes.size()) + " scenes from " + dir.string());
+    set.summary.push_back(name + ": " + std::to_string(scenes.size()) + " scenes from " +
+                          dir.string());
     for (Scenario& s : scenes) {
       set.scenes.push_back(std::move(s));
       set.groups.scenario_group.push_back(static_cast<int>(set.groups.groups.size()) - 1);
     }
   }
-  if (set.scenes.empty()) throw Error("scenes: no sources (scenes.generated and scenes.folders are empty)");
+  if (set.scenes.empty())
+    throw Error("scenes: no sources (scenes.generated and scenes.folders are empty)");
   std::map<std::string, std::size_t> names;
   for (std::size_t i = 0; i < set.scenes.size(); ++i) {
     const auto [it, added] = names.emplace(set.scenes[i].name, i);

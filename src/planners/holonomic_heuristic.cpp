@@ -18,8 +18,8 @@ int GridBox::cell(double coordinate_m) const {
 GridBox GridBox::around(const std::vector<Point2>& points, const std::vector<Point2>& extra,
                         double resolution_m) {
   if (!(std::isfinite(resolution_m) && resolution_m > 0.0))
-    throw Error(detail::field_message("GridBox", "resolution_m", resolution_m,
-                                      "must be finite and > 0"));
+    throw Error(
+        detail::field_message("GridBox", "resolution_m", resolution_m, "must be finite and > 0"));
   GridBox box;
   box.resolution_m = resolution_m;
   bool first = true;
@@ -46,7 +46,8 @@ GridBox GridBox::around(const std::vector<Point2>& points, const std::vector<Poi
   return box;
 }
 
-HolonomicHeuristic::HolonomicHeuristic(const GridBox& box, const std::vector<Point2>& obstacle_points,
+HolonomicHeuristic::HolonomicHeuristic(const GridBox& box,
+                                       const std::vector<Point2>& obstacle_points,
                                        const Point2& goal, double robot_radius_m,
                                        bool value_blocked_border,
                                        std::chrono::steady_clock::time_point deadline)
@@ -68,7 +69,8 @@ HolonomicHeuristic::HolonomicHeuristic(const GridBox& box, const std::vector<Poi
     const int cx = box_.cell(p.x), cy = box_.cell(p.y);
     for (int iy = std::max(box_.min_y, cy - reach); iy <= std::min(box_.max_y, cy + reach); ++iy) {
       const double dy = iy * res - p.y;
-      for (int ix = std::max(box_.min_x, cx - reach); ix <= std::min(box_.max_x, cx + reach); ++ix) {
+      for (int ix = std::max(box_.min_x, cx - reach); ix <= std::min(box_.max_x, cx + reach);
+           ++ix) {
         const double dx = ix * res - p.x;
         if (dx * dx + dy * dy <= r2) blocked_[static_cast<std::size_t>(flat(ix, iy))] = 1;
       }

@@ -14,8 +14,8 @@
 #include <utility>
 
 #include "parkbench/core/bicycle_model.hpp"
-#include "parkbench/planners/holonomic_heuristic.hpp"
 #include "parkbench/core/reeds_shepp.hpp"
+#include "parkbench/planners/holonomic_heuristic.hpp"
 
 namespace parkbench {
 namespace detail {
@@ -36,7 +36,8 @@ double rs_path_cost(const rs::Path& path, const HybridAStarConfig& config) {
   for (int i = 0; i < path.count; ++i) {
     const rs::Segment& s = path.segments[static_cast<std::size_t>(i)];
     cost += s.length >= 0.0 ? s.length : -s.length * config.back_cost;
-    if (i + 1 < path.count && s.length * path.segments[static_cast<std::size_t>(i) + 1].length < 0.0)
+    if (i + 1 < path.count &&
+        s.length * path.segments[static_cast<std::size_t>(i) + 1].length < 0.0)
       cost += config.switch_back_cost;
     if (s.type != rs::SegmentType::Straight) cost += config.steer_cost * std::abs(max_steer);
   }
@@ -64,20 +65,20 @@ constexpr double kUnreachablePenalty = 999999999.0;
 constexpr double kUnreachableMetres = 1.0e4;
 
 struct Node {
-  Pose pose {};
-  double steer_rad {0.0};
-  double g {0.0};
-  int parent {-1};
-  int key {0};
-  int direction {1};  //!< +1 forward, -1 reverse; the start counts as forward (as the original)
+  Pose pose{};
+  double steer_rad{0.0};
+  double g{0.0};
+  int parent{-1};
+  int key{0};
+  int direction{1};  //!< +1 forward, -1 reverse; the start counts as forward (as the original)
 };
 
 //! Every sample of one constant-steer motion from `from`: n equal steps of the bicycle model.
 void simulate_motion(const Pose& from, double steer, int direction, double arc_m, double step_m,
                      const VehicleParams& vehicle, std::vector<Pose>& out) {
   const int n = std::max(1, static_cast<int>(std::ceil(arc_m / step_m - 1e-9)));
-  const Control control {direction * arc_m / n, 0.0};
-  VehicleState state {from, steer};
+  const Control control{direction * arc_m / n, 0.0};
+  VehicleState state{from, steer};
   out.clear();
   for (int i = 0; i < n; ++i) {
     state = bicycle_step(state, control, vehicle);
@@ -92,8 +93,8 @@ void simulate_motion(const Pose& from, double steer, int direction, double arc_m
 bool rs_collides(const rs::Path& path, const Pose& start, double radius, double step_m,
                  const CollisionChecker& checker) {
   constexpr int kStride = 8;
-  std::array<Pose, 5> seg_start {};
-  std::array<int, 5> pieces {};
+  std::array<Pose, 5> seg_start{};
+  std::array<int, 5> pieces{};
   Pose p = start;
   p.heading_rad = normalize_angle(start.heading_rad);
   for (int i = 0; i < path.count; ++i) {
@@ -132,7 +133,8 @@ bool any_collision(const std::vector<Pose>& poses, const CollisionChecker& check
 
 //! Index of the first colliding point, or path.size(): the evaluation's test
 //! (eval::first_collision; the planners module does not depend on eval).
-std::size_t eval_first_collision(const std::vector<PathPoint>& path, const CollisionChecker& checker) {
+std::size_t eval_first_collision(const std::vector<PathPoint>& path,
+                                 const CollisionChecker& checker) {
   for (std::size_t i = 0; i < path.size(); ++i)
     if (checker.collides(path[i].pose)) return i;
   return path.size();
@@ -164,7 +166,8 @@ bool finite_obstacles(const Scenario& s) {
 //! True when filter_obstacles kept every obstacle unchanged, so the search's checker is the
 //! evaluation's.
 bool same_obstacles(const Scenario& a, const Scenario& b) {
-  if (a.obstacle_points.size() != b.obstacle_points.size() || a.obstacles.size() != b.obstacles.size())
+  if (a.obstacle_points.size() != b.obstacle_points.size() ||
+      a.obstacles.size() != b.obstacles.size())
     return false;
   auto same = [](const Point2& p, const Point2& q) { return p.x == q.x && p.y == q.y; };
   for (std::size_t i = 0; i < a.obstacles.size(); ++i) {
@@ -175,7 +178,6 @@ bool same_obstacles(const Scenario& a, const Scenario& b) {
   return true;
 }
 
-
 }  // namespace
 
 HybridAStar::HybridAStar(const HybridAStarConfig& config) : config_(config) { config_.validate(); }
@@ -185,14 +187,17 @@ PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& option
   stats_ = {};
   const HybridAStarConfig& c = config_;
   if (!is_finite(scenario.start) || !is_finite(scenario.target) || !finite_obstacles(scenario))
-    return plan_failure(PlanStatus::InvalidInput, "non-finite start, target or obstacle coordinate", t0);
+    return plan_failure(PlanStatus::InvalidInput, "non-finite start, target or obstacle coordinate",
+                        t0);
   if (!(std::isfinite(options.time_budget_s) && options.time_budget_s > 0.0))
     return plan_failure(PlanStatus::InvalidInput,
-                   "time_budget_s = " + std::to_string(options.time_budget_s) + " must be > 0", t0);
+                        "time_budget_s = " + std::to_string(options.time_budget_s) + " must be > 0",
+                        t0);
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
                                  std::chrono::duration<double>(options.time_budget_s));
-  const Pose start {scenario.start.x, scenario.start.y, normalize_angle(scenario.start.heading_rad)};
-  const Pose goal {scenario.target.x, scenario.target.y, normalize_angle(scenario.target.heading_rad)};
+  const Pose start{scenario.start.x, scenario.start.y, normalize_angle(scenario.start.heading_rad)};
+  const Pose goal{scenario.target.x, scenario.target.y,
+                  normalize_angle(scenario.target.heading_rad)};
 
   // Appendix E: only obstacles within obstacle_radius_m of the start take part in the search.
   // The evaluation judges a path against every obstacle, so when the filter dropped any, a second
@@ -205,7 +210,8 @@ PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& option
     all_obstacles.emplace(scenario.obstacles, scenario.obstacle_points, c.vehicle, c.collision);
   const CollisionChecker& judge = all_obstacles ? *all_obstacles : checker;
   if (judge.collides(start))
-    return plan_failure(PlanStatus::StartInCollision, "the start pose collides with an obstacle", t0);
+    return plan_failure(PlanStatus::StartInCollision, "the start pose collides with an obstacle",
+                        t0);
   if (judge.collides(goal))
     return plan_failure(PlanStatus::NoPath, "the target pose collides with an obstacle", t0);
 
@@ -230,10 +236,11 @@ PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& option
     stats_.heuristic_cells = heuristic.reachable_cells();
     if (heuristic.timed_out())
       return plan_failure(PlanStatus::Timeout,
-                     "time budget " + std::to_string(options.time_budget_s) +
-                         " s spent building the holonomic heuristic (" +
-                         std::to_string(box.width()) + " x " + std::to_string(box.height()) +
-                         " cells)", t0);
+                          "time budget " + std::to_string(options.time_budget_s) +
+                              " s spent building the holonomic heuristic (" +
+                              std::to_string(box.width()) + " x " + std::to_string(box.height()) +
+                              " cells)",
+                          t0);
     const double radius = c.vehicle.min_turning_radius();
 
     const int min_yaw = static_cast<int>(std::lround(-kPi / c.yaw_resolution_rad)) - 1;
@@ -266,15 +273,15 @@ PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& option
       if (!rs_grid) return n.g + (std::isfinite(h) ? c.heuristic_cost * h : kUnreachablePenalty);
       const auto shortest = rs::shortest_path(n.pose, aim, radius);
       const double rs_m = shortest ? shortest->total_length : 0.0;
-      const double estimate = std::isfinite(h) ? std::max(rs_m, h * c.xy_resolution_m)
-                                               : rs_m + kUnreachableMetres;
+      const double estimate =
+          std::isfinite(h) ? std::max(rs_m, h * c.xy_resolution_m) : rs_m + kUnreachableMetres;
       return n.g + c.heuristic_cost * estimate;
     };
 
     std::vector<Node> nodes;
-    std::vector<int> best(keys, -1);              // the open node of each cell
+    std::vector<int> best(keys, -1);  // the open node of each cell
     std::vector<unsigned char> closed(keys, 0);
-    using Item = std::tuple<double, int, int>;    // (f, key, node): ties by index as heapq's tuples
+    using Item = std::tuple<double, int, int>;  // (f, key, node): ties by index as heapq's tuples
     std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
 
     {
@@ -310,8 +317,9 @@ PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& option
                         c.vehicle, samples);
         for (const Pose& p : samples) out.push_back({p, n.steer_rad, n.direction});
       }
-      const std::vector<PathPoint> tail = rs::interpolate(
-          shot, nodes[static_cast<std::size_t>(node)].pose, radius, c.path_step_m, c.vehicle.wheelbase);
+      const std::vector<PathPoint> tail =
+          rs::interpolate(shot, nodes[static_cast<std::size_t>(node)].pose, radius, c.path_step_m,
+                          c.vehicle.wheelbase);
       for (std::size_t i = 1; i < tail.size(); ++i) out.push_back(tail[i]);
       if (reversed) {
         // Point i of the driven path is reached by undoing the searched motion that reached the
@@ -325,7 +333,8 @@ PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& option
         out = std::move(driven);
         out.front().pose = start;  // the shot ends there up to rounding
       }
-      // The start takes the direction of the first motion (get_final_path: direction[0] = direction[1]).
+      // The start takes the direction of the first motion (get_final_path: direction[0] =
+      // direction[1]).
       if (out.size() > 1) out[0].direction = out[1].direction;
       return chain.size() - 1;
     };
@@ -338,23 +347,25 @@ PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& option
     while (final_node < 0) {
       if (open.empty())
         return plan_failure(PlanStatus::NoPath,
-                       "open list exhausted after " + std::to_string(stats_.expansions) +
-                           " expansions (heuristic reaches " +
-                           std::to_string(stats_.heuristic_cells) + " cells)",
-                       t0);
+                            "open list exhausted after " + std::to_string(stats_.expansions) +
+                                " expansions (heuristic reaches " +
+                                std::to_string(stats_.heuristic_cells) + " cells)",
+                            t0);
       if (Clock::now() > deadline)
         return plan_failure(PlanStatus::Timeout,
-                       "time budget " + std::to_string(options.time_budget_s) + " s spent after " +
-                           std::to_string(stats_.expansions) + " expansions (heuristic reaches " +
-                           std::to_string(stats_.heuristic_cells) + " cells)",
-                       t0);
+                            "time budget " + std::to_string(options.time_budget_s) +
+                                " s spent after " + std::to_string(stats_.expansions) +
+                                " expansions (heuristic reaches " +
+                                std::to_string(stats_.heuristic_cells) + " cells)",
+                            t0);
       if (c.max_expansions > 0 && stats_.expansions >= static_cast<std::size_t>(c.max_expansions))
         return plan_failure(PlanStatus::NoPath,
-                       "expansion budget " + std::to_string(c.max_expansions) + " spent", t0);
+                            "expansion budget " + std::to_string(c.max_expansions) + " spent", t0);
       const auto [f, key, id] = open.top();
       (void)f;
       open.pop();
-      if (closed[static_cast<std::size_t>(key)] || best[static_cast<std::size_t>(key)] != id) continue;
+      if (closed[static_cast<std::size_t>(key)] || best[static_cast<std::size_t>(key)] != id)
+        continue;
       closed[static_cast<std::size_t>(key)] = 1;
       ++stats_.expansions;
       const Node current = nodes[static_cast<std::size_t>(id)];
@@ -377,12 +388,14 @@ PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& option
         }
         std::stable_sort(ranked.begin(), ranked.end(),
                          [](const auto& a, const auto& b) { return a.first < b.first; });
-        if (c.max_shot_candidates > 0 && ranked.size() > static_cast<std::size_t>(c.max_shot_candidates))
+        if (c.max_shot_candidates > 0 &&
+            ranked.size() > static_cast<std::size_t>(c.max_shot_candidates))
           ranked.resize(static_cast<std::size_t>(c.max_shot_candidates));
         for (const auto& [cost, index] : ranked) {
           (void)cost;
           ++stats_.rs_candidates;
-          if (rs_collides(candidates[index], current.pose, radius, c.path_step_m, checker)) continue;
+          if (rs_collides(candidates[index], current.pose, radius, c.path_step_m, checker))
+            continue;
           motions = assemble(id, candidates[index], path);
           if (eval_first_collision(path, judge) != path.size()) {
             ++stats_.rejected_final;
@@ -419,8 +432,8 @@ PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& option
           added += c.steer_cost * std::abs(steer);
           added += c.steer_change_cost * std::abs(current.steer_rad - steer);
           const int driven = reversed ? -direction : direction;
-          const double arc = c.motion_resolution_m *
-                             (driven < 0 && c.back_cost_on_motions ? c.back_cost : 1.0);
+          const double arc =
+              c.motion_resolution_m * (driven < 0 && c.back_cost_on_motions ? c.back_cost : 1.0);
           const double g = current.g + added + arc;
           const int existing = best[static_cast<std::size_t>(nkey)];
           if (existing >= 0 && nodes[static_cast<std::size_t>(existing)].g <= g) continue;

@@ -23,9 +23,9 @@ void require_non_negative(const char* field, double value) {
 
 void HybridAStarConfig::validate() const {
   require_positive("xy_resolution_m", xy_resolution_m);
-  require(std::isfinite(yaw_resolution_rad) && yaw_resolution_rad > 0.0 &&
-              yaw_resolution_rad <= kPi,
-          "yaw_resolution_rad", yaw_resolution_rad, "must be in (0, pi]");
+  require(
+      std::isfinite(yaw_resolution_rad) && yaw_resolution_rad > 0.0 && yaw_resolution_rad <= kPi,
+      "yaw_resolution_rad", yaw_resolution_rad, "must be in (0, pi]");
   require_positive("motion_resolution_m", motion_resolution_m);
   require(n_steer >= 1 && n_steer <= 201, "n_steer", n_steer, "must be in [1, 201]");
   require(std::isfinite(path_step_m) && path_step_m > 0.0 && path_step_m <= 0.1, "path_step_m",

@@ -6,13 +6,6 @@
 
 #ifdef PARKBENCH_HAVE_OMPL
 
-#include <algorithm>
-#include <chrono>
-#include <cmath>
-#include <cstdint>
-#include <mutex>
-#include <utility>
-
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateSampler.h>
@@ -25,6 +18,13 @@
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <mutex>
+#include <utility>
 
 #include "parkbench/core/rng.hpp"
 
@@ -88,8 +88,8 @@ public:
   }
   ob::StateSamplerPtr allocDefaultStateSampler() const override {
     std::lock_guard<std::mutex> lock(mutex_);
-    return std::make_shared<SeededSampler>(this, static_cast<std::uint_fast32_t>(
-                                                     seeds_.next_u64() % 4294967291ULL + 1));
+    return std::make_shared<SeededSampler>(
+        this, static_cast<std::uint_fast32_t>(seeds_.next_u64() % 4294967291ULL + 1));
   }
 
 private:
@@ -105,7 +105,9 @@ class ParkingGoal final : public ob::GoalSampleableRegion {
 public:
   ParkingGoal(const ob::SpaceInformationPtr& si, const Pose& target, const OmplPlannerConfig& c,
               std::uint64_t seed)
-      : ob::GoalSampleableRegion(si), target_(target), config_(c),
+      : ob::GoalSampleableRegion(si),
+        target_(target),
+        config_(c),
         center_(geometric_center(target, c.vehicle)) {
     setThreshold(0.0);
     rng_.setLocalSeed(static_cast<std::uint_fast32_t>(seed % 4294967291ULL + 1));
@@ -135,7 +137,8 @@ public:
     // by a margin, so rounding never decides.
     const double r = 0.9 * config_.position_tol_m * std::sqrt(rng_.uniform01());
     const double a = rng_.uniformReal(-kPi, kPi);
-    const double h = target_.heading_rad + 0.9 * config_.heading_tol_rad * rng_.uniformReal(-1.0, 1.0);
+    const double h =
+        target_.heading_rad + 0.9 * config_.heading_tol_rad * rng_.uniformReal(-1.0, 1.0);
     const double off = config_.vehicle.center_offset();
     set_pose(st, {center_.x + r * std::cos(a) - off * std::cos(h),
                   center_.y + r * std::sin(a) - off * std::sin(h), h});
@@ -150,7 +153,7 @@ private:
   OmplPlannerConfig config_;
   Point2 center_;
   mutable ompl::RNG rng_;
-  mutable std::size_t samples_ {0};
+  mutable std::size_t samples_{0};
 };
 
 //! OMPL's process-wide seed sequence: reseeded, under this lock, right before each plan's OMPL
@@ -197,16 +200,19 @@ PlanResult OmplPlanner::plan(const Scenario& scenario, const PlanOptions& option
   const Clock::time_point t0 = Clock::now();
   const OmplPlannerConfig& c = config_;
   if (!is_finite(scenario.start) || !is_finite(scenario.target) || !finite_obstacles(scenario))
-    return plan_failure(PlanStatus::InvalidInput, "non-finite start, target or obstacle coordinate", t0);
+    return plan_failure(PlanStatus::InvalidInput, "non-finite start, target or obstacle coordinate",
+                        t0);
   if (!(std::isfinite(options.time_budget_s) && options.time_budget_s > 0.0))
     return plan_failure(PlanStatus::InvalidInput,
-                   "time_budget_s = " + std::to_string(options.time_budget_s) + " must be > 0", t0);
-  const Pose start {scenario.start.x, scenario.start.y, normalize_angle(scenario.start.heading_rad)};
-  const Pose target {scenario.target.x, scenario.target.y,
-                     normalize_angle(scenario.target.heading_rad)};
+                        "time_budget_s = " + std::to_string(options.time_budget_s) + " must be > 0",
+                        t0);
+  const Pose start{scenario.start.x, scenario.start.y, normalize_angle(scenario.start.heading_rad)};
+  const Pose target{scenario.target.x, scenario.target.y,
+                    normalize_angle(scenario.target.heading_rad)};
   const CollisionChecker checker(scenario, c.vehicle, c.collision);
   if (checker.collides(start))
-    return plan_failure(PlanStatus::StartInCollision, "the start pose collides with an obstacle", t0);
+    return plan_failure(PlanStatus::StartInCollision, "the start pose collides with an obstacle",
+                        t0);
   if (checker.collides(target))
     return plan_failure(PlanStatus::NoPath, "the target pose collides with an obstacle", t0);
 
@@ -220,7 +226,8 @@ PlanResult OmplPlanner::plan(const Scenario& scenario, const PlanOptions& option
   bounds.setHigh(1, std::max(start.y, target.y) + c.bounds_margin_m);
   space->setBounds(bounds);
   auto si = std::make_shared<ob::SpaceInformation>(space);
-  si->setStateValidityChecker([&checker](const ob::State* s) { return !checker.collides(pose_of(s)); });
+  si->setStateValidityChecker(
+      [&checker](const ob::State* s) { return !checker.collides(pose_of(s)); });
   si->setMotionValidator(std::make_shared<ob::ReedsSheppMotionValidator>(si));
   si->setup();
 
@@ -271,12 +278,13 @@ PlanResult OmplPlanner::plan(const Scenario& scenario, const PlanOptions& option
     const ob::PlannerStatus status = planner->solve(ptc);
     if (status != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) {
       const bool timeout = Clock::now() > deadline;
-      return plan_failure(timeout ? PlanStatus::Timeout : PlanStatus::NoPath,
-                     std::string(timeout ? "time budget " + std::to_string(options.time_budget_s) +
-                                               " s spent: "
-                                         : "") +
-                         "OMPL " + planner->getName() + ": " + status.asString(),
-                     t0);
+      return plan_failure(
+          timeout ? PlanStatus::Timeout : PlanStatus::NoPath,
+          std::string(timeout
+                          ? "time budget " + std::to_string(options.time_budget_s) + " s spent: "
+                          : "") +
+              "OMPL " + planner->getName() + ": " + status.asString(),
+          t0);
     }
     og::PathGeometric& solution = *pdef->getSolutionPath()->as<og::PathGeometric>();
     if (simplifier) simplifier->simplify(solution, ptc);
@@ -318,10 +326,10 @@ PlanResult OmplPlanner::plan(const Scenario& scenario, const PlanOptions& option
           const double len = rs.length_[k];
           if (rs.type_[k] == ob::ReedsSheppStateSpace::RS_NOP || len == 0.0) continue;
           point.direction = len > 0.0 ? 1 : -1;
-          point.steer_rad = rs.type_[k] == ob::ReedsSheppStateSpace::RS_LEFT
-                                ? full_steer
-                                : (rs.type_[k] == ob::ReedsSheppStateSpace::RS_RIGHT ? -full_steer
-                                                                                      : 0.0);
+          point.steer_rad =
+              rs.type_[k] == ob::ReedsSheppStateSpace::RS_LEFT
+                  ? full_steer
+                  : (rs.type_[k] == ob::ReedsSheppStateSpace::RS_RIGHT ? -full_steer : 0.0);
           done += std::abs(len);
           if (along <= done + 1e-12) break;
         }

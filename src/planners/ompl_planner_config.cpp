@@ -16,9 +16,12 @@ void require(bool ok, const char* field, double value, const char* reason) {
 
 const char* to_string(OmplAlgorithm algorithm) {
   switch (algorithm) {
-    case OmplAlgorithm::RrtConnect: return "rrtconnect";
-    case OmplAlgorithm::RrtStar: return "rrtstar";
-    case OmplAlgorithm::BitStar: return "bitstar";
+    case OmplAlgorithm::RrtConnect:
+      return "rrtconnect";
+    case OmplAlgorithm::RrtStar:
+      return "rrtstar";
+    case OmplAlgorithm::BitStar:
+      return "bitstar";
   }
   return "?";
 }
@@ -37,10 +40,10 @@ void OmplPlannerConfig::validate() const {
           "algorithm", static_cast<int>(algorithm), "must be rrtconnect, rrtstar or bitstar");
   require(std::isfinite(range_m) && range_m >= 0.0, "range_m", range_m,
           "must be finite and >= 0 (0: OMPL's default)");
-  require(std::isfinite(motion_check_step_m) && motion_check_step_m > 0.0 &&
-              motion_check_step_m <= 0.1,
-          "motion_check_step_m", motion_check_step_m,
-          "must be in (0, 0.1] (paths are sampled at most 0.1 m apart)");
+  require(
+      std::isfinite(motion_check_step_m) && motion_check_step_m > 0.0 && motion_check_step_m <= 0.1,
+      "motion_check_step_m", motion_check_step_m,
+      "must be in (0, 0.1] (paths are sampled at most 0.1 m apart)");
   require(std::isfinite(bounds_margin_m) && bounds_margin_m >= 0.0 && bounds_margin_m <= 1000.0,
           "bounds_margin_m", bounds_margin_m, "must be in [0, 1000]");
   require(std::isfinite(position_tol_m) && position_tol_m > 0.0, "position_tol_m", position_tol_m,

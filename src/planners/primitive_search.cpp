@@ -9,8 +9,8 @@
 #include <unordered_map>
 
 #include "parkbench/core/error.hpp"
-#include "parkbench/planners/holonomic_heuristic.hpp"
 #include "parkbench/core/reeds_shepp.hpp"
+#include "parkbench/planners/holonomic_heuristic.hpp"
 
 namespace parkbench {
 
@@ -28,11 +28,11 @@ void PrimitiveSearchConfig::validate() const {
     throw Error(detail::field_message("PrimitiveSearchConfig", "move_repeat", move_repeat,
                                       "must be in 1..64"));
   if (!(std::isfinite(switch_cost) && switch_cost >= 0.0))
-    throw Error(detail::field_message("PrimitiveSearchConfig", "switch_cost", switch_cost,
-                                      "must be >= 0"));
+    throw Error(
+        detail::field_message("PrimitiveSearchConfig", "switch_cost", switch_cost, "must be >= 0"));
   if (!(std::isfinite(heuristic_weight) && heuristic_weight >= 1.0))
-    throw Error(detail::field_message("PrimitiveSearchConfig", "heuristic_weight",
-                                      heuristic_weight, "must be >= 1"));
+    throw Error(detail::field_message("PrimitiveSearchConfig", "heuristic_weight", heuristic_weight,
+                                      "must be >= 1"));
   if (!(std::isfinite(heuristic_clearance_m) && heuristic_clearance_m >= 0.0))
     throw Error(detail::field_message("PrimitiveSearchConfig", "heuristic_clearance_m",
                                       heuristic_clearance_m, "must be >= 0"));
@@ -45,11 +45,11 @@ namespace {
 
 struct Node {
   VehicleState state;
-  int direction {0};  // sign of the last motion
-  double g {0.0};
-  int parent {-1};
-  int action {-1};  // primitive of the expansion that reached this node
-  int repeat {0};   // ...and how many times it was applied
+  int direction{0};  // sign of the last motion
+  double g{0.0};
+  int parent{-1};
+  int action{-1};  // primitive of the expansion that reached this node
+  int repeat{0};   // ...and how many times it was applied
 };
 
 struct Open {
@@ -72,8 +72,7 @@ bool at_goal(const VehicleState& s, const Scenario& scenario, const EnvConfig& e
 
 PrimitiveSearchResult search_primitives(const World& world, const EnvConfig& env,
                                         const VehicleState& start, int start_direction,
-                                        const PrimitiveSearchConfig& config,
-                                        double time_budget_s) {
+                                        const PrimitiveSearchConfig& config, double time_budget_s) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
@@ -93,10 +92,11 @@ PrimitiveSearchResult search_primitives(const World& world, const EnvConfig& env
   if (at_goal(start, scenario, env, goal_centre)) return finish(PlanStatus::Success, "");
 
   const Bounds& bounds = world.bounds();
-  const GridBox box = GridBox::around(
-      scenario.obstacle_points,
-      {{bounds.min_x, bounds.min_y}, {bounds.max_x, bounds.max_y}, {scenario.target.x, scenario.target.y}},
-      config.heuristic_resolution_m);
+  const GridBox box = GridBox::around(scenario.obstacle_points,
+                                      {{bounds.min_x, bounds.min_y},
+                                       {bounds.max_x, bounds.max_y},
+                                       {scenario.target.x, scenario.target.y}},
+                                      config.heuristic_resolution_m);
   const HolonomicHeuristic holonomic(box, scenario.obstacle_points,
                                      {scenario.target.x, scenario.target.y},
                                      config.heuristic_clearance_m);
@@ -116,11 +116,14 @@ PrimitiveSearchResult search_primitives(const World& world, const EnvConfig& env
                                            : std::abs(env.actions.primitives[0].dsteer_deg));
   const double yaw_bin = deg_to_rad(config.yaw_resolution_deg);
   auto key = [&](const VehicleState& s, int direction) {
-    const auto ix = static_cast<std::uint64_t>(std::lround((s.pose.x - bounds.min_x) / config.xy_resolution_m) & 0xFFFF);
-    const auto iy = static_cast<std::uint64_t>(std::lround((s.pose.y - bounds.min_y) / config.xy_resolution_m) & 0xFFFF);
-    const auto iyaw = static_cast<std::uint64_t>(
-        std::lround((s.pose.heading_rad + kPi) / yaw_bin) & 0x3FF);
-    const auto isteer = static_cast<std::uint64_t>((std::lround(s.steer_rad / steer_unit) + 64) & 0x7F);
+    const auto ix = static_cast<std::uint64_t>(
+        std::lround((s.pose.x - bounds.min_x) / config.xy_resolution_m) & 0xFFFF);
+    const auto iy = static_cast<std::uint64_t>(
+        std::lround((s.pose.y - bounds.min_y) / config.xy_resolution_m) & 0xFFFF);
+    const auto iyaw =
+        static_cast<std::uint64_t>(std::lround((s.pose.heading_rad + kPi) / yaw_bin) & 0x3FF);
+    const auto isteer =
+        static_cast<std::uint64_t>((std::lround(s.steer_rad / steer_unit) + 64) & 0x7F);
     const auto idir = static_cast<std::uint64_t>(direction + 1);
     return ix | (iy << 16) | (iyaw << 32) | (isteer << 42) | (idir << 49);
   };
@@ -151,8 +154,8 @@ PrimitiveSearchResult search_primitives(const World& world, const EnvConfig& env
     const Node current = nodes[static_cast<std::size_t>(top.node)];
     if (current.g > best_g[key(current.state, current.direction)]) continue;  // stale entry
     if (++result.expansions > static_cast<std::size_t>(config.max_expansions))
-      return finish(PlanStatus::NoPath, "no path within " + std::to_string(config.max_expansions) +
-                                            " expansions");
+      return finish(PlanStatus::NoPath,
+                    "no path within " + std::to_string(config.max_expansions) + " expansions");
     if ((result.expansions & 255) == 0 && elapsed() > time_budget_s)
       return finish(PlanStatus::Timeout, "time budget exceeded after " +
                                              std::to_string(result.expansions) + " expansions");
@@ -172,8 +175,8 @@ PrimitiveSearchResult search_primitives(const World& world, const EnvConfig& env
         if (direction == 0 && next.steer_rad == s.steer_rad) break;  // idle: nothing to gain
         s = next;
         g += step;
-        if (direction != 0 && (world.checker().collides(s.pose) ||
-                               !bounds.contains({s.pose.x, s.pose.y})))
+        if (direction != 0 &&
+            (world.checker().collides(s.pose) || !bounds.contains({s.pose.x, s.pose.y})))
           break;
         if (at_goal(s, scenario, env, goal_centre)) {
           reconstruct(top.node, action, k);
@@ -191,8 +194,8 @@ PrimitiveSearchResult search_primitives(const World& world, const EnvConfig& env
       }
     }
   }
-  return finish(PlanStatus::NoPath, "open list exhausted after " +
-                                        std::to_string(result.expansions) + " expansions");
+  return finish(PlanStatus::NoPath,
+                "open list exhausted after " + std::to_string(result.expansions) + " expansions");
 }
 
 PrimitiveAStar::PrimitiveAStar(const PrimitiveSearchConfig& config, const EnvConfig& env)
@@ -220,7 +223,7 @@ PlanResult PrimitiveAStar::plan(const Scenario& scenario, const PlanOptions& opt
     // Replay in the env itself: the path is what ParkingEnv does with these actions.
     EnvConfig replay_config = env_;
     replay_config.max_episode_steps = static_cast<int>(found.actions.size()) + 1;
-    ParkingEnv replay(WorldSet {world}, replay_config);
+    ParkingEnv replay(WorldSet{world}, replay_config);
     StepResult r;
     ResetOptions reset;
     reset.scenario_index = 0;
@@ -229,8 +232,8 @@ PlanResult PrimitiveAStar::plan(const Scenario& scenario, const PlanOptions& opt
     for (int a : found.actions) replay.step(&a, r);
     if (r.info.outcome != Outcome::Goal) {
       result.status = PlanStatus::NoPath;
-      result.message = std::string("replay of the searched actions ended in ") +
-                       to_string(r.info.outcome);
+      result.message =
+          std::string("replay of the searched actions ended in ") + to_string(r.info.outcome);
     }
     int direction = 1;
     for (const TrajectoryPoint& p : replay.trajectory()) {

@@ -93,16 +93,21 @@ std::string line_plot_svg(const LinePlot& plot) {
   svg.add("<rect class=\"axes\" x=\"" + num(left) + "\" y=\"" + num(top) + "\" width=\"" + num(w) +
           "\" height=\"" + num(h) + "\" fill=\"none\" stroke=\"black\"/>");
   for (double t : x_ticks)
-    svg.text(px(t), top + h + 18.0, tick_label(t, x_step), "class=\"tick\" font-size=\"12\" text-anchor=\"middle\"");
+    svg.text(px(t), top + h + 18.0, tick_label(t, x_step),
+             "class=\"tick\" font-size=\"12\" text-anchor=\"middle\"");
   for (double t : y_ticks)
-    svg.text(left - 6.0, py(t) + 4.0, tick_label(t, y_step), "class=\"tick\" font-size=\"12\" text-anchor=\"end\"");
+    svg.text(left - 6.0, py(t) + 4.0, tick_label(t, y_step),
+             "class=\"tick\" font-size=\"12\" text-anchor=\"end\"");
   if (!plot.x_label.empty())
-    svg.text(left + w / 2.0, plot.height_px - 12.0, plot.x_label, "font-size=\"14\" text-anchor=\"middle\"");
+    svg.text(left + w / 2.0, plot.height_px - 12.0, plot.x_label,
+             "font-size=\"14\" text-anchor=\"middle\"");
   if (!plot.y_label.empty())
     svg.text(16.0, top + h / 2.0, plot.y_label,
-             "font-size=\"14\" text-anchor=\"middle\" transform=\"rotate(-90 16 " + num(top + h / 2.0) + ")\"");
+             "font-size=\"14\" text-anchor=\"middle\" transform=\"rotate(-90 16 " +
+                 num(top + h / 2.0) + ")\"");
   if (!plot.title.empty())
-    svg.text(plot.width_px / 2.0, 24.0, plot.title, "class=\"title\" font-size=\"16\" text-anchor=\"middle\"");
+    svg.text(plot.width_px / 2.0, 24.0, plot.title,
+             "class=\"title\" font-size=\"16\" text-anchor=\"middle\"");
 
   std::size_t marker_index = 0;
   for (const VerticalMarker& m : plot.markers) {
@@ -110,8 +115,10 @@ std::string line_plot_svg(const LinePlot& plot) {
     // Labels step down in three rows, so that close markers do not print over each other.
     const double label_y = top + 12.0 + 13.0 * static_cast<double>(marker_index++ % 3);
     svg.add("<line class=\"marker\" x1=\"" + num(px(m.x)) + "\" y1=\"" + num(top) + "\" x2=\"" +
-            num(px(m.x)) + "\" y2=\"" + num(top + h) + "\" stroke=\"#555555\" stroke-dasharray=\"4,3\"/>");
-    svg.text(px(m.x) + 3.0, label_y, m.label, "class=\"marker-label\" font-size=\"11\" fill=\"#555555\"");
+            num(px(m.x)) + "\" y2=\"" + num(top + h) +
+            "\" stroke=\"#555555\" stroke-dasharray=\"4,3\"/>");
+    svg.text(px(m.x) + 3.0, label_y, m.label,
+             "class=\"marker-label\" font-size=\"11\" fill=\"#555555\"");
   }
   for (std::size_t k = 0; k < plot.series.size(); ++k) {
     const LineSeries& s = plot.series[k];
@@ -123,7 +130,8 @@ std::string line_plot_svg(const LinePlot& plot) {
       if (run == 1) {  // an isolated value (NaN on both sides) shows as a dot
         const std::size_t comma = points.find(',');
         svg.add("<circle class=\"series\" cx=\"" + points.substr(0, comma) + "\" cy=\"" +
-                points.substr(comma + 1) + "\" r=\"3\" fill=\"" + detail::escape_xml(colour) + "\"/>");
+                points.substr(comma + 1) + "\" r=\"3\" fill=\"" + detail::escape_xml(colour) +
+                "\"/>");
       } else if (run > 1)
         svg.add("<polyline class=\"series\" points=\"" + points + "\" fill=\"none\" stroke=\"" +
                 detail::escape_xml(colour) + "\" stroke-width=\"2\"" +
@@ -145,21 +153,24 @@ std::string line_plot_svg(const LinePlot& plot) {
   const double legend_h = 18.0 * static_cast<double>(plot.series.size()) + 4.0;
   std::size_t longest = 0;
   for (const LineSeries& s : plot.series) longest = std::max(longest, s.name.size());
-  const double legend_w = std::max(152.0, 40.0 + 7.0 * static_cast<double>(longest));  // ~7 px a glyph at 12 px
+  const double legend_w =
+      std::max(152.0, 40.0 + 7.0 * static_cast<double>(longest));  // ~7 px a glyph at 12 px
   // Top right, below the marker labels.
   const double legend_top = top + (plot.markers.empty() ? 2.0 : 44.0);
   if (!plot.series.empty())
-    svg.add("<rect class=\"legend-box\" x=\"" + num(left + w - legend_w - 4.0) + "\" y=\"" + num(legend_top) +
-            "\" width=\"" + num(legend_w) + "\" height=\"" + num(legend_h) +
+    svg.add("<rect class=\"legend-box\" x=\"" + num(left + w - legend_w - 4.0) + "\" y=\"" +
+            num(legend_top) + "\" width=\"" + num(legend_w) + "\" height=\"" + num(legend_h) +
             "\" fill=\"white\" fill-opacity=\"0.85\"/>");
   // Legend last, inside the axes, so that no line crosses it.
   for (std::size_t k = 0; k < plot.series.size(); ++k) {
     const LineSeries& s = plot.series[k];
     const std::string colour = s.colour.empty() ? kPalette[k % 8] : s.colour;
-    const double ly = legend_top + 12.0 + 18.0 * static_cast<double>(k), lx = left + w - legend_w + 2.0;
+    const double ly = legend_top + 12.0 + 18.0 * static_cast<double>(k),
+                 lx = left + w - legend_w + 2.0;
     svg.add("<line class=\"legend\" x1=\"" + num(lx) + "\" y1=\"" + num(ly - 4.0) + "\" x2=\"" +
-            num(lx + 24.0) + "\" y2=\"" + num(ly - 4.0) + "\" stroke=\"" + detail::escape_xml(colour) +
-            "\" stroke-width=\"2\"" + (s.dashed ? " stroke-dasharray=\"6,4\"" : "") + "/>");
+            num(lx + 24.0) + "\" y2=\"" + num(ly - 4.0) + "\" stroke=\"" +
+            detail::escape_xml(colour) + "\" stroke-width=\"2\"" +
+            (s.dashed ? " stroke-dasharray=\"6,4\"" : "") + "/>");
     svg.text(lx + 30.0, ly, s.name, "class=\"legend\" font-size=\"12\"");
   }
   return svg.finish();

@@ -22,14 +22,14 @@ constexpr const char* kGhost = "#999999";
 
 //! World metres to picture pixels, y flipped so that world +y is up.
 struct View {
-  double min_x {0.0}, max_y {0.0}, scale {1.0};
+  double min_x{0.0}, max_y{0.0}, scale{1.0};
   double px(double x) const { return (x - min_x) * scale; }
   double py(double y) const { return (max_y - y) * scale; }
 };
 
 struct Box {
-  double min_x {std::numeric_limits<double>::infinity()}, min_y {min_x};
-  double max_x {-min_x}, max_y {-min_x};
+  double min_x{std::numeric_limits<double>::infinity()}, min_y{min_x};
+  double max_x{-min_x}, max_y{-min_x};
   void add(const Point2& p) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y)) return;
     min_x = std::min(min_x, p.x);
@@ -149,7 +149,8 @@ std::string scenario_svg(const Scenario& scenario, const SvgOptions& options) {
                 num(view.py(line.nodes[0].y)) + "\" r=\"" + num(2.0 * point_r) + "\"/>");
       else if (line.nodes.size() > 1)
         svg.add("<polyline points=\"" +
-                points_attr(view, line.nodes.data(), line.nodes.data() + line.nodes.size()) + "\"/>");
+                points_attr(view, line.nodes.data(), line.nodes.data() + line.nodes.size()) +
+                "\"/>");
     }
     svg.add("</g>");
   }
@@ -174,7 +175,8 @@ std::string scenario_svg(const Scenario& scenario, const SvgOptions& options) {
     };
     std::stable_sort(order.begin(), order.end(),
                      [&](std::size_t a, std::size_t b) { return weight_of(a) < weight_of(b); });
-    const std::size_t top_k = std::min(order.size(), static_cast<std::size_t>(std::max(0, options.top_k)));
+    const std::size_t top_k =
+        std::min(order.size(), static_cast<std::size_t>(std::max(0, options.top_k)));
     svg.add("<g class=\"attention\">");
     for (std::size_t rank = 0; rank < order.size(); ++rank) {
       const WeightedPoint& p = options.weights[order[rank]];
@@ -203,11 +205,13 @@ std::string scenario_svg(const Scenario& scenario, const SvgOptions& options) {
   }
   svg.add(footprint_polygon(view, fp, scenario.target,
                             "class=\"target\" fill=\"" + std::string(kTarget) +
-                                "\" fill-opacity=\"0.25\" stroke=\"" + kTarget + "\" stroke-width=\"2\""));
+                                "\" fill-opacity=\"0.25\" stroke=\"" + kTarget +
+                                "\" stroke-width=\"2\""));
   svg.add(heading_arrow(view, fp, scenario.target, kTarget));
   svg.add(footprint_polygon(view, fp, scenario.start,
                             "class=\"start\" fill=\"" + std::string(kStart) +
-                                "\" fill-opacity=\"0.2\" stroke=\"" + kStart + "\" stroke-width=\"2\""));
+                                "\" fill-opacity=\"0.2\" stroke=\"" + kStart +
+                                "\" stroke-width=\"2\""));
   svg.add(heading_arrow(view, fp, scenario.start, kStart));
   if (!options.path.empty()) {
     svg.add("<g class=\"path\">");

@@ -18,11 +18,20 @@ std::string escape_xml(const std::string& text) {
   out.reserve(text.size());
   for (const char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -30,7 +39,8 @@ std::string escape_xml(const std::string& text) {
 
 SvgWriter::SvgWriter(double width_px, double height_px) : width_(width_px), height_(height_px) {}
 
-void SvgWriter::text(double x, double y, const std::string& content, const std::string& attributes) {
+void SvgWriter::text(double x, double y, const std::string& content,
+                     const std::string& attributes) {
   add("<text x=\"" + num(x) + "\" y=\"" + num(y) + "\" " + attributes + ">" + escape_xml(content) +
       "</text>");
 }
@@ -38,10 +48,10 @@ void SvgWriter::text(double x, double y, const std::string& content, const std::
 std::string SvgWriter::finish() const {
   const std::string w = num(width_), h = num(height_);
   return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-         "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + w + "\" height=\"" + h +
-         "\" viewBox=\"0 0 " + w + " " + h + "\" font-family=\"sans-serif\">\n" +
-         "<rect x=\"0\" y=\"0\" width=\"" + w + "\" height=\"" + h + "\" fill=\"white\"/>\n" + body_ +
-         "</svg>\n";
+         "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" +
+         w + "\" height=\"" + h + "\" viewBox=\"0 0 " + w + " " + h +
+         "\" font-family=\"sans-serif\">\n" + "<rect x=\"0\" y=\"0\" width=\"" + w +
+         "\" height=\"" + h + "\" fill=\"white\"/>\n" + body_ + "</svg>\n";
 }
 
 }  // namespace parkbench::render::detail

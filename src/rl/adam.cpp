@@ -39,7 +39,8 @@ void Adam::reset() {
   step_ = 0;
 }
 
-void Adam::step(Eigen::Ref<Eigen::VectorXf> params, const Eigen::Ref<const Eigen::VectorXf>& grads) {
+void Adam::step(Eigen::Ref<Eigen::VectorXf> params,
+                const Eigen::Ref<const Eigen::VectorXf>& grads) {
   assert(params.size() == m_.size() && grads.size() == m_.size());
   ++step_;
   const auto b1 = static_cast<float>(config_.beta1), b2 = static_cast<float>(config_.beta2);

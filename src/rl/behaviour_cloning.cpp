@@ -5,10 +5,10 @@
 #include <numeric>
 
 #include "parkbench/core/error.hpp"
+#include "parkbench/core/rng.hpp"
 #include "parkbench/rl/adam.hpp"
 #include "parkbench/rl/grad_clip.hpp"
 #include "parkbench/rl/observation_batch.hpp"
-#include "parkbench/core/rng.hpp"
 
 namespace parkbench::rl {
 
@@ -25,9 +25,9 @@ void BehaviourCloningConfig::validate() const {
         "must be > 0");
 }
 
-std::vector<BcEpochStats> behaviour_clone(PolicyNetwork& network, const DemoSamples& samples,
-                                          const BehaviourCloningConfig& config,
-                                          const std::function<void(const BcEpochStats&)>& on_epoch) {
+std::vector<BcEpochStats> behaviour_clone(
+    PolicyNetwork& network, const DemoSamples& samples, const BehaviourCloningConfig& config,
+    const std::function<void(const BcEpochStats&)>& on_epoch) {
   config.validate();
   const NetworkConfig& net = network.config();
   const int n = samples.size();
@@ -43,7 +43,8 @@ std::vector<BcEpochStats> behaviour_clone(PolicyNetwork& network, const DemoSamp
     if (a < 0 || a >= net.action_choices)
       throw Error("behaviour cloning: action " + std::to_string(a) + " outside 0.." +
                   std::to_string(net.action_choices - 1));
-  for (int i = 0; i < n; ++i) check_observation(net, samples.observations[static_cast<std::size_t>(i)], i);
+  for (int i = 0; i < n; ++i)
+    check_observation(net, samples.observations[static_cast<std::size_t>(i)], i);
 
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
@@ -79,7 +80,8 @@ std::vector<BcEpochStats> behaviour_clone(PolicyNetwork& network, const DemoSamp
         const int s = order[static_cast<std::size_t>(first + b)];
         batch.set(b, samples.observations[static_cast<std::size_t>(s)]);
         std::copy_n(samples.actions.begin() + static_cast<std::ptrdiff_t>(s) * net.action_heads,
-                    net.action_heads, actions.begin() + static_cast<std::ptrdiff_t>(b) * net.action_heads);
+                    net.action_heads,
+                    actions.begin() + static_cast<std::ptrdiff_t>(b) * net.action_heads);
         returns[static_cast<std::size_t>(b)] = samples.returns[static_cast<std::size_t>(s)];
       }
       network.forward(batch, cache, out);

@@ -31,7 +31,8 @@ private:
 
 class ByteReader {
 public:
-  ByteReader(std::string_view bytes, const std::string& context) : bytes_(bytes), context_(context) {}
+  ByteReader(std::string_view bytes, const std::string& context)
+      : bytes_(bytes), context_(context) {}
   template <class T>
   T get(const char* what) {
     T value;
@@ -53,7 +54,7 @@ public:
 private:
   std::string_view bytes_;
   std::string context_;
-  std::size_t pos_ {0};
+  std::size_t pos_{0};
 };
 
 }  // namespace parkbench::rl::binary

@@ -72,7 +72,8 @@ std::string progress_csv_header(const std::vector<std::string>& groups,
       "update,env_steps,stage,promoted,steps_per_s,eta_s,elapsed_s,episodes,success_rate,"
       "window,rollout_episodes,mean_return,mean_length,policy_loss,value_loss,entropy,"
       "approx_kl,clip_fraction,explained_variance,grad_norm,loss";
-  for (const std::string& g : groups) header += "," + g + ":stage," + g + ":success," + g + ":share";
+  for (const std::string& g : groups)
+    header += "," + g + ":stage," + g + ":success," + g + ":share";
   if (validation) {
     header += ",val_update,val_success,val_best,val_best_update";
     for (const std::string& g : validation_groups) header += ",val:" + g;
@@ -89,8 +90,8 @@ std::string progress_csv_row(const TrainProgress& p, bool validation) {
                 p.promoted ? 1 : 0, p.steps_per_s, p.eta_s, p.elapsed_s,
                 static_cast<long long>(p.episodes), p.success_rate, p.window, p.rollout_episodes,
                 p.mean_return, p.mean_length, p.ppo.policy_loss, p.ppo.value_loss,
-                -p.ppo.entropy_loss, p.ppo.approx_kl, p.ppo.clip_fraction,
-                p.ppo.explained_variance, p.ppo.grad_norm, p.ppo.loss);
+                -p.ppo.entropy_loss, p.ppo.approx_kl, p.ppo.clip_fraction, p.ppo.explained_variance,
+                p.ppo.grad_norm, p.ppo.loss);
   std::string row = buf;
   for (const GroupProgress& g : p.groups) {
     std::snprintf(buf, sizeof buf, ",%d,%.4f,%.4f", g.stage, g.success_rate, g.share);
@@ -112,7 +113,8 @@ std::string progress_csv_row(const TrainProgress& p, bool validation) {
 
 ProgressCsv::ProgressCsv(const std::filesystem::path& file) : file_(file) {
   std::error_code ec;
-  const bool fresh = !std::filesystem::exists(file, ec) || std::filesystem::file_size(file, ec) == 0;
+  const bool fresh =
+      !std::filesystem::exists(file, ec) || std::filesystem::file_size(file, ec) == 0;
   out_.open(file, std::ios::app);
   if (!out_) throw Error(file.string() + ": cannot open the progress CSV for writing");
   if (fresh) out_ << progress_csv_header() << '\n' << std::flush;
@@ -129,15 +131,17 @@ std::vector<std::string> group_names(const SceneGroups& groups) {
 ProgressCsv::ProgressCsv(const std::filesystem::path& file, const Trainer& trainer)
     : file_(file), validation_(trainer.config().validation.enabled()) {
   std::error_code ec;
-  const bool fresh = !std::filesystem::exists(file, ec) || std::filesystem::file_size(file, ec) == 0;
+  const bool fresh =
+      !std::filesystem::exists(file, ec) || std::filesystem::file_size(file, ec) == 0;
   out_.open(file, std::ios::app);
   if (!out_) throw Error(file.string() + ": cannot open the progress CSV for writing");
-  const std::vector<std::string> groups =
-      trainer.auto_curriculum() ? group_names(trainer.auto_curriculum()->groups())
-                                : std::vector<std::string> {};
+  const std::vector<std::string> groups = trainer.auto_curriculum()
+                                              ? group_names(trainer.auto_curriculum()->groups())
+                                              : std::vector<std::string>{};
   std::vector<std::string> validation_groups;
   if (validation_) validation_groups = group_names(trainer.validation_groups());
-  if (fresh) out_ << progress_csv_header(groups, validation_groups, validation_) << '\n' << std::flush;
+  if (fresh)
+    out_ << progress_csv_header(groups, validation_groups, validation_) << '\n' << std::flush;
 }
 
 bool ProgressCsv::on_update(Trainer&, const TrainProgress& progress) {

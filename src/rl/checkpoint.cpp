@@ -238,8 +238,7 @@ Checkpoint deserialize_checkpoint(std::string_view bytes, const std::string& con
     throw Error(context + ": checkpoint version " + std::to_string(version) +
                 " is not supported (this build reads version " +
                 std::to_string(kCheckpointVersion) + ")");
-  if (bytes.size() < sizeof(std::uint64_t) + 16)
-    throw Error(context + ": truncated checkpoint");
+  if (bytes.size() < sizeof(std::uint64_t) + 16) throw Error(context + ": truncated checkpoint");
   std::uint64_t stored_hash;
   std::memcpy(&stored_hash, bytes.data() + bytes.size() - sizeof stored_hash, sizeof stored_hash);
   const std::size_t body = bytes.size() - sizeof stored_hash;
@@ -257,8 +256,8 @@ Checkpoint deserialize_checkpoint(std::string_view bytes, const std::string& con
     sections[name] = std::move(payload);
   }
   if (r.remaining() != sizeof stored_hash)
-    throw Error(context + ": truncated or has trailing bytes (" +
-                std::to_string(r.remaining()) + " bytes after the sections, expected 8)");
+    throw Error(context + ": truncated or has trailing bytes (" + std::to_string(r.remaining()) +
+                " bytes after the sections, expected 8)");
   if (fnv1a64(bytes.data(), body) != stored_hash)
     throw Error(context + ": checksum mismatch (the file is corrupt)");
 
@@ -269,7 +268,7 @@ Checkpoint deserialize_checkpoint(std::string_view bytes, const std::string& con
   };
   Checkpoint c;
   const auto meta = parse_meta(section("meta"), context);
-  Reader reader {meta, context};
+  Reader reader{meta, context};
   visit_configs(reader, c.env, c.chunking);
   // The checksum proves only that the file is what its writer wrote: a hand-made or foreign file
   // may carry any values, so they are validated as a config file's would be.
@@ -291,8 +290,8 @@ Checkpoint deserialize_checkpoint(std::string_view bytes, const std::string& con
   c.curriculum.window.assign(window.begin(), window.end());
   c.config_json = std::move(section("config_json"));
   for (auto& [name, payload] : sections)
-    if (name != "meta" && name != "network" && name != "optimizer" &&
-        name != "curriculum_window" && name != "config_json")
+    if (name != "meta" && name != "network" && name != "optimizer" && name != "curriculum_window" &&
+        name != "config_json")
       c.extra_sections[name] = std::move(payload);
   // The meta copy of the network config must agree with the blob's.
   NetworkConfig meta_network;
@@ -333,8 +332,9 @@ std::filesystem::path latest_checkpoint(const std::filesystem::path& run_dir) {
 }
 
 std::vector<std::string> check_compatible(const Checkpoint& checkpoint, const EnvConfig& env,
-                      const ActionChunkingConfig& chunking, const NetworkConfig& network,
-                      const std::string& context) {
+                                          const ActionChunkingConfig& chunking,
+                                          const NetworkConfig& network,
+                                          const std::string& context) {
   Checkpoint a = checkpoint;
   EnvConfig env_b = env;
   ActionChunkingConfig chunking_b = chunking;

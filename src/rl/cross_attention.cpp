@@ -10,7 +10,8 @@ namespace parkbench::rl {
 template <class S>
 CrossAttention<S>::CrossAttention(Parameters<S>& params, int embed_dim, int num_heads,
                                   const std::string& name)
-    : embed_dim_(embed_dim), num_heads_(num_heads),
+    : embed_dim_(embed_dim),
+      num_heads_(num_heads),
       wq_(params, embed_dim, embed_dim, name + ".q"),
       wk_(params, embed_dim, embed_dim, name + ".k"),
       wv_(params, embed_dim, embed_dim, name + ".v"),
@@ -30,8 +31,8 @@ template <class S>
 void CrossAttention<S>::forward(const Parameters<S>& params,
                                 const Eigen::Ref<const Mat<S>>& query_in,
                                 const Eigen::Ref<const Mat<S>>& keys_in,
-                                const Eigen::Ref<const Mat<S>>& mask,
-                                CrossAttentionCache<S>& cache, Mat<S>& out) const {
+                                const Eigen::Ref<const Mat<S>>& mask, CrossAttentionCache<S>& cache,
+                                Mat<S>& out) const {
   const int batch = static_cast<int>(query_in.cols());
   const int n = static_cast<int>(mask.rows());
   const int heads = num_heads_, d = embed_dim_ / num_heads_;

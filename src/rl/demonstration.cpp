@@ -1,11 +1,10 @@
 #include "parkbench/rl/demonstration.hpp"
 
 #include <cmath>
-#include <sstream>
 #include <map>
 #include <memory>
-
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "parkbench/core/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
@@ -32,9 +31,11 @@ std::vector<Demonstration> load_demonstrations(const std::filesystem::path& file
   const std::string where = file.string();
   const json j = io::parse_json(io::read_file(file, io::kMaxJsonBytes), where);
   if (!j.is_object() || j.value("format", "") != "parkbench-demonstrations")
-    throw Error(where + ": not a demonstrations file (no \"format\": \"parkbench-demonstrations\")");
+    throw Error(where +
+                ": not a demonstrations file (no \"format\": \"parkbench-demonstrations\")");
   if (j.value("version", 0) != 1)
-    throw Error(where + ": unsupported demonstrations version " + j.value("version", json(0)).dump());
+    throw Error(where + ": unsupported demonstrations version " +
+                j.value("version", json(0)).dump());
   const auto list = j.find("demonstrations");
   if (list == j.end() || !list->is_array()) throw Error(where + ": no \"demonstrations\" array");
   std::vector<Demonstration> demos;
@@ -54,7 +55,8 @@ std::vector<Demonstration> load_demonstrations(const std::filesystem::path& file
     if (!e["scenario"].is_string()) throw Error(entry + ".scenario is not a string");
     d.scenario = e["scenario"].get<std::string>();
     const json& start = e["start"];
-    if (!start.is_array() || start.size() != 3) throw Error(entry + ".start is not [x, y, heading]");
+    if (!start.is_array() || start.size() != 3)
+      throw Error(entry + ".start is not [x, y, heading]");
     d.start.pose = {number(start[0], "start[0]"), number(start[1], "start[1]"),
                     number(start[2], "start[2]")};
     d.start.steer_rad = number(e["start_steer_rad"], "start_steer_rad");
@@ -80,7 +82,8 @@ std::vector<int> canonical_actions(const Demonstration& demo, const EnvConfig& e
   VehicleState s = demo.start;
   for (int& a : out) {
     const Primitive& p = env.actions.primitives[static_cast<std::size_t>(a)];
-    const VehicleState next = bicycle_step(s, env.actions.control(static_cast<std::size_t>(a)), env.vehicle);
+    const VehicleState next =
+        bicycle_step(s, env.actions.control(static_cast<std::size_t>(a)), env.vehicle);
     if (p.dsteer_deg != 0.0 && p.speed_mps != 0.0 && next.steer_rad == s.steer_rad) {
       for (std::size_t j = 0; j < kNumPrimitives; ++j)
         if (env.actions.primitives[j].dsteer_deg == 0.0 &&
@@ -95,10 +98,11 @@ std::vector<int> canonical_actions(const Demonstration& demo, const EnvConfig& e
 }  // namespace
 
 std::vector<VehicleState> demonstration_path(const Demonstration& demo, const EnvConfig& env) {
-  std::vector<VehicleState> states {demo.start};
+  std::vector<VehicleState> states{demo.start};
   for (std::size_t k = 0; k + 1 < demo.actions.size(); ++k)
-    states.push_back(bicycle_step(
-        states.back(), env.actions.control(static_cast<std::size_t>(demo.actions[k])), env.vehicle));
+    states.push_back(bicycle_step(states.back(),
+                                  env.actions.control(static_cast<std::size_t>(demo.actions[k])),
+                                  env.vehicle));
   return states;
 }
 
@@ -169,7 +173,8 @@ DemoSamples replay_demonstrations(const std::vector<Demonstration>& demos, const
     for (int k = 0; k < n && !r.terminated && !r.truncated; k += h) {
       samples.observations.push_back(r.observation);
       for (int j = 0; j < samples.heads; ++j)
-        chunk[static_cast<std::size_t>(j)] = actions[static_cast<std::size_t>(std::min(n - 1, k + j))];
+        chunk[static_cast<std::size_t>(j)] =
+            actions[static_cast<std::size_t>(std::min(n - 1, k + j))];
       samples.actions.insert(samples.actions.end(), chunk.begin(), chunk.end());
       samples.demo_index.push_back(static_cast<int>(d));
       wrapped.step(chunk.data(), r);

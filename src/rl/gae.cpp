@@ -14,8 +14,8 @@ void compute_gae(const GaeInput& in, double gamma, double gae_lambda, float* adv
       const double next_non_terminal = in.dones[i] ? 0.0 : 1.0;
       const double next_value =
           t == in.n_steps - 1 ? in.last_values[e] : in.values[(t + 1) * n + e];
-      const double delta =
-          in.rewards[i] + gamma * next_value * next_non_terminal - static_cast<double>(in.values[i]);
+      const double delta = in.rewards[i] + gamma * next_value * next_non_terminal -
+                           static_cast<double>(in.values[i]);
       last_gae = delta + gamma * gae_lambda * next_non_terminal * last_gae;
       advantages[i] = static_cast<float>(last_gae);
       returns[i] = static_cast<float>(last_gae + in.values[i]);

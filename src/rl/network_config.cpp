@@ -14,8 +14,8 @@ void require_positive(const char* field, int value, int max = kMaxWidth) {
   if (value <= 0)
     throw Error(detail::field_message("NetworkConfig", field, value, "must be positive"));
   if (value > max)
-    throw Error(detail::field_message("NetworkConfig", field, value,
-                                      "must be <= " + std::to_string(max)));
+    throw Error(
+        detail::field_message("NetworkConfig", field, value, "must be <= " + std::to_string(max)));
 }
 void require_activation(const char* field, Activation a) {
   if (a != Activation::Tanh && a != Activation::ReLU)
@@ -27,9 +27,9 @@ void require_activation(const char* field, Activation a) {
 void NetworkConfig::validate() const {
   require_positive("ego_dim", ego_dim);
   if (max_points < 0 || max_points > kMaxPoints)
-    throw Error(detail::field_message(
-        "NetworkConfig", "max_points", max_points,
-        "must be in [0, " + std::to_string(kMaxPoints) + "] (0: no points, an MLP on the ego features)"));
+    throw Error(detail::field_message("NetworkConfig", "max_points", max_points,
+                                      "must be in [0, " + std::to_string(kMaxPoints) +
+                                          "] (0: no points, an MLP on the ego features)"));
   require_positive("point_dim", point_dim);
   require_positive("embed_dim", embed_dim);
   require_positive("num_heads", num_heads);
@@ -55,8 +55,7 @@ bool operator==(const NetworkConfig& a, const NetworkConfig& b) {
          a.trunk_hidden == b.trunk_hidden && a.trunk_layers == b.trunk_layers &&
          a.action_heads == b.action_heads && a.action_choices == b.action_choices &&
          a.shared_trunk == b.shared_trunk && a.layer_norm == b.layer_norm &&
-         a.encoder_activation == b.encoder_activation &&
-         a.trunk_activation == b.trunk_activation;
+         a.encoder_activation == b.encoder_activation && a.trunk_activation == b.trunk_activation;
 }
 
 }  // namespace parkbench::rl

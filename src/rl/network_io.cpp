@@ -15,9 +15,19 @@ constexpr std::uint32_t kVersion = 1;
 constexpr std::size_t kConfigFields = 15;
 
 std::array<std::int32_t, kConfigFields> config_fields(const NetworkConfig& c) {
-  return {c.ego_dim, c.max_points, c.point_dim, c.embed_dim, c.num_heads,
-          c.point_hidden, c.ego_hidden, c.trunk_hidden, c.trunk_layers, c.action_heads,
-          c.action_choices, c.shared_trunk ? 1 : 0, c.layer_norm ? 1 : 0,
+  return {c.ego_dim,
+          c.max_points,
+          c.point_dim,
+          c.embed_dim,
+          c.num_heads,
+          c.point_hidden,
+          c.ego_hidden,
+          c.trunk_hidden,
+          c.trunk_layers,
+          c.action_heads,
+          c.action_choices,
+          c.shared_trunk ? 1 : 0,
+          c.layer_norm ? 1 : 0,
           static_cast<std::int32_t>(c.encoder_activation),
           static_cast<std::int32_t>(c.trunk_activation)};
 }
@@ -44,8 +54,8 @@ NetworkConfig config_from_fields(const std::array<std::int32_t, kConfigFields>& 
 
 struct Header {
   NetworkConfig config;
-  std::uint64_t count {0};
-  std::uint64_t checksum {0};
+  std::uint64_t count{0};
+  std::uint64_t checksum{0};
 };
 
 Header read_header(binary::ByteReader& r) {
@@ -58,7 +68,7 @@ Header read_header(binary::ByteReader& r) {
   if (version != kVersion)
     throw Error(context + ": unsupported network format version " + std::to_string(version) +
                 " (expected " + std::to_string(kVersion) + ")");
-  std::array<std::int32_t, kConfigFields> fields {};
+  std::array<std::int32_t, kConfigFields> fields{};
   for (auto& field : fields) field = r.get<std::int32_t>("network config");
   Header header;
   header.config = config_from_fields(fields);

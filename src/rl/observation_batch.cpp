@@ -33,8 +33,8 @@ void BasicObservationBatch<S>::set(int index, const Observation& observation) {
   assert(observation.points.size() == static_cast<std::size_t>(points.rows() * n));
   assert(observation.mask.size() == static_cast<std::size_t>(n));
   using FloatMat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic>;
-  ego.col(index) = Eigen::Map<const Eigen::VectorXf>(observation.ego.data(), ego.rows())
-                       .template cast<S>();
+  ego.col(index) =
+      Eigen::Map<const Eigen::VectorXf>(observation.ego.data(), ego.rows()).template cast<S>();
   // Observation::points is interleaved (x0, y0, x1, y1, ...), i.e. column-major point_dim x N.
   points.middleCols(index * n, n) =
       Eigen::Map<const FloatMat>(observation.points.data(), points.rows(), n).template cast<S>();
@@ -48,8 +48,7 @@ void BasicObservationBatch<S>::pack(const NetworkConfig& config,
   for (std::size_t i = 0; i < observations.size(); ++i)
     check_observation(config, observations[i], static_cast<int>(i));
   resize(config, static_cast<int>(observations.size()));
-  for (std::size_t i = 0; i < observations.size(); ++i)
-    set(static_cast<int>(i), observations[i]);
+  for (std::size_t i = 0; i < observations.size(); ++i) set(static_cast<int>(i), observations[i]);
 }
 
 template struct BasicObservationBatch<float>;

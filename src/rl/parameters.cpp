@@ -21,8 +21,10 @@ template class Parameters<double>;
 
 const char* to_string(Activation activation) {
   switch (activation) {
-    case Activation::Tanh: return "tanh";
-    case Activation::ReLU: return "relu";
+    case Activation::Tanh:
+      return "tanh";
+    case Activation::ReLU:
+      return "relu";
   }
   return "unknown";
 }

@@ -74,8 +74,7 @@ void BasicPolicyNetwork<S>::forward_trunk(const Trunk& trunk, const Mat<S>& x,
 
 template <class S>
 void BasicPolicyNetwork<S>::forward(const BasicObservationBatch<S>& batch,
-                                    BasicForwardCache<S>& cache,
-                                    BasicNetworkOutput<S>& out) const {
+                                    BasicForwardCache<S>& cache, BasicNetworkOutput<S>& out) const {
   const NetworkConfig& c = config_;
   const Eigen::Index b = batch.size();
   cache.input.ego = batch.ego;
@@ -115,7 +114,7 @@ void BasicPolicyNetwork<S>::forward(const BasicObservationBatch<S>& batch,
     forward_trunk(critic_, cache.trunk_input, cache.critic_hidden);
   else
     cache.critic_hidden.clear();
-  const Mat<S>& critic_last = c.shared_trunk ? actor_last
+  const Mat<S>& critic_last = c.shared_trunk                ? actor_last
                               : cache.critic_hidden.empty() ? cache.trunk_input
                                                             : cache.critic_hidden.back();
   out.values.resize(b);
@@ -142,7 +141,7 @@ void BasicPolicyNetwork<S>::backward(const BasicForwardCache<S>& cache, const Ma
   const NetworkConfig& c = config_;
   const Mat<S>& actor_last =
       cache.actor_hidden.empty() ? cache.trunk_input : cache.actor_hidden.back();
-  const Mat<S>& critic_last = c.shared_trunk ? actor_last
+  const Mat<S>& critic_last = c.shared_trunk                ? actor_last
                               : cache.critic_hidden.empty() ? cache.trunk_input
                                                             : cache.critic_hidden.back();
   g_values_ = dvalues.transpose();

@@ -60,8 +60,9 @@ const Mat<S>* BasicPolicyNetwork<S>::features(const Observation& observation,
   const int m = static_cast<int>(ws.valid_index.size());
   out.valid_points = m;
   for (int j = 0; j < m; ++j) {
-    const float* point = observation.points.data() +
-                         static_cast<std::ptrdiff_t>(ws.valid_index[static_cast<std::size_t>(j)]) * pd;
+    const float* point =
+        observation.points.data() +
+        static_cast<std::ptrdiff_t>(ws.valid_index[static_cast<std::size_t>(j)]) * pd;
     for (int k = 0; k < pd; ++k) ws.points(k, j) = static_cast<S>(point[k]);
   }
 
@@ -156,11 +157,11 @@ void BasicPolicyNetwork<S>::act(const Observation& observation, BasicActWorkspac
 template void BasicPolicyNetwork<float>::prepare(BasicActWorkspace<float>&) const;
 template void BasicPolicyNetwork<double>::prepare(BasicActWorkspace<double>&) const;
 template const Mat<float>* BasicPolicyNetwork<float>::features(const Observation&,
-                                                              BasicActWorkspace<float>&,
-                                                              BasicSingleOutput<float>&) const;
+                                                               BasicActWorkspace<float>&,
+                                                               BasicSingleOutput<float>&) const;
 template const Mat<double>* BasicPolicyNetwork<double>::features(const Observation&,
-                                                                BasicActWorkspace<double>&,
-                                                                BasicSingleOutput<double>&) const;
+                                                                 BasicActWorkspace<double>&,
+                                                                 BasicSingleOutput<double>&) const;
 template void BasicPolicyNetwork<float>::act(const Observation&, BasicActWorkspace<float>&,
                                              BasicSingleOutput<float>&) const;
 template void BasicPolicyNetwork<double>::act(const Observation&, BasicActWorkspace<double>&,

@@ -25,8 +25,8 @@ void PpoConfig::validate() const {
   require(clip_range > 0.0 && std::isfinite(clip_range), "clip_range", clip_range,
           "must be finite and > 0");
   if (clip_range_vf)
-    require(*clip_range_vf > 0.0 && std::isfinite(*clip_range_vf), "clip_range_vf",
-            *clip_range_vf, "must be finite and > 0 (or null)");
+    require(*clip_range_vf > 0.0 && std::isfinite(*clip_range_vf), "clip_range_vf", *clip_range_vf,
+            "must be finite and > 0 (or null)");
   require(ent_coef >= 0.0 && std::isfinite(ent_coef), "ent_coef", ent_coef, "must be >= 0");
   require(bc_coef >= 0.0 && std::isfinite(bc_coef), "bc_coef", bc_coef, "must be >= 0");
   require(bc_batch_size >= 1, "bc_batch_size", bc_batch_size, "must be >= 1");
@@ -38,8 +38,8 @@ void PpoConfig::validate() const {
   auto known = [](Schedule s) { return s == Schedule::Constant || s == Schedule::Linear; };
   require(known(learning_rate_schedule), "learning_rate_schedule",
           static_cast<int>(learning_rate_schedule), "unknown schedule (constant or linear)");
-  require(known(clip_range_schedule), "clip_range_schedule",
-          static_cast<int>(clip_range_schedule), "unknown schedule (constant or linear)");
+  require(known(clip_range_schedule), "clip_range_schedule", static_cast<int>(clip_range_schedule),
+          "unknown schedule (constant or linear)");
 }
 
 float sample_actions(const float* logits, int heads, int choices, Rng& rng, int* actions) {
@@ -103,7 +103,8 @@ double explained_variance(const std::vector<float>& values, const std::vector<fl
 }  // namespace
 
 Ppo::Ppo(PolicyNetwork& network, const PpoConfig& config, int num_threads)
-    : network_(network), config_(config),
+    : network_(network),
+      config_(config),
       adam_(adam_config(config), network.num_parameters()),
       shards_(static_cast<std::size_t>(kPpoShards)),
       pool_(std::make_unique<ThreadPool>(num_threads)) {
@@ -138,7 +139,7 @@ void Ppo::run_shards(int phase) {
 
 void Ppo::set_communicator(const mpi::Communicator* comm) {
   comm_ = comm && comm->size() > 1 ? comm : nullptr;
-  my_shards_ = comm_ ? mpi::my_block(kPpoShards, *comm_) : mpi::Block {0, kPpoShards};
+  my_shards_ = comm_ ? mpi::my_block(kPpoShards, *comm_) : mpi::Block{0, kPpoShards};
 }
 
 void Ppo::exchange_shards(int phase) {
@@ -185,8 +186,8 @@ void Ppo::exchange_shards(int phase) {
   if (at != received_.size())
     throw mpi::CollectiveError("Ppo: the ranks' shard " +
                                std::string(phase == 0 ? "outputs" : "gradients") +
-                               " do not add up (" + std::to_string(received_.size()) +
-                               " floats, " + std::to_string(at) + " expected)");
+                               " do not add up (" + std::to_string(received_.size()) + " floats, " +
+                               std::to_string(at) + " expected)");
   exchange_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
@@ -210,7 +211,8 @@ double Ppo::add_bc_gradient(Rng& rng) {
     const auto s = static_cast<std::size_t>(rng.below(static_cast<std::uint64_t>(demos_->size())));
     bc_batch_.set(b, demos_->observations[s]);
     std::copy_n(demos_->actions.begin() + static_cast<std::ptrdiff_t>(s) * net.action_heads,
-                net.action_heads, bc_actions_.begin() + static_cast<std::ptrdiff_t>(b) * net.action_heads);
+                net.action_heads,
+                bc_actions_.begin() + static_cast<std::ptrdiff_t>(b) * net.action_heads);
   }
   network_.forward(bc_batch_, bc_cache_, bc_output_);
   bc_dlogits_.resize(net.logits_size(), count);

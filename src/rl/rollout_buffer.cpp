@@ -11,7 +11,8 @@ namespace parkbench::rl {
 RolloutBuffer::RolloutBuffer(const NetworkConfig& config, int n_steps, int n_envs)
     : config_(config), n_steps_(n_steps), n_envs_(n_envs), heads_(config.action_heads) {
   if (n_steps <= 0)
-    throw Error(parkbench::detail::field_message("RolloutBuffer", "n_steps", n_steps, "must be > 0"));
+    throw Error(
+        parkbench::detail::field_message("RolloutBuffer", "n_steps", n_steps, "must be > 0"));
   if (n_envs <= 0)
     throw Error(parkbench::detail::field_message("RolloutBuffer", "n_envs", n_envs, "must be > 0"));
   const auto total = static_cast<std::size_t>(capacity());
@@ -118,11 +119,11 @@ void RolloutBuffer::pack(std::vector<std::uint8_t>& bytes) const {
 }
 
 void RolloutBuffer::unpack(const std::uint8_t* bytes, std::size_t size) {
-  const std::size_t expected =
-      bytes_of_matrix(observations_.ego) + bytes_of_matrix(observations_.points) +
-      bytes_of_matrix(observations_.mask) + bytes_of(actions_) + bytes_of(log_probs_) +
-      bytes_of(values_) + bytes_of(rewards_) + bytes_of(advantages_) + bytes_of(returns_) +
-      bytes_of(dones_);
+  const std::size_t expected = bytes_of_matrix(observations_.ego) +
+                               bytes_of_matrix(observations_.points) +
+                               bytes_of_matrix(observations_.mask) + bytes_of(actions_) +
+                               bytes_of(log_probs_) + bytes_of(values_) + bytes_of(rewards_) +
+                               bytes_of(advantages_) + bytes_of(returns_) + bytes_of(dones_);
   if (size != expected)
     throw Error("RolloutBuffer::unpack: " + std::to_string(size) + " bytes for a buffer of " +
                 std::to_string(expected) + " (ranks with different configs?)");

@@ -6,8 +6,11 @@
 namespace parkbench::rl {
 
 RunningMeanStd::RunningMeanStd(int dim, double epsilon)
-    : mean_(static_cast<std::size_t>(dim), 0.0), var_(static_cast<std::size_t>(dim), 1.0),
-      count_(epsilon), batch_mean_(mean_.size()), batch_var_(mean_.size()) {}
+    : mean_(static_cast<std::size_t>(dim), 0.0),
+      var_(static_cast<std::size_t>(dim), 1.0),
+      count_(epsilon),
+      batch_mean_(mean_.size()),
+      batch_var_(mean_.size()) {}
 
 void RunningMeanStd::update(const double* samples, int rows) {
   if (rows <= 0) return;
@@ -15,7 +18,8 @@ void RunningMeanStd::update(const double* samples, int rows) {
   std::fill(batch_mean_.begin(), batch_mean_.end(), 0.0);
   std::fill(batch_var_.begin(), batch_var_.end(), 0.0);
   for (int r = 0; r < rows; ++r)
-    for (std::size_t k = 0; k < d; ++k) batch_mean_[k] += samples[static_cast<std::size_t>(r) * d + k];
+    for (std::size_t k = 0; k < d; ++k)
+      batch_mean_[k] += samples[static_cast<std::size_t>(r) * d + k];
   for (std::size_t k = 0; k < d; ++k) batch_mean_[k] /= rows;
   for (int r = 0; r < rows; ++r)
     for (std::size_t k = 0; k < d; ++k) {

@@ -59,8 +59,8 @@ void ExpertConfig::validate() const {
   require(extra_per_scenario >= 0, owner, "extra_per_scenario", extra_per_scenario, "must be >= 0");
   require(start_share >= 0.0 && start_share <= 1.0, owner, "start_share", start_share,
           "must be in [0, 1]");
-  require(std::isfinite(perturb_xy_m) && perturb_xy_m >= 0.0, owner, "perturb_xy_m",
-          perturb_xy_m, "must be finite and >= 0");
+  require(std::isfinite(perturb_xy_m) && perturb_xy_m >= 0.0, owner, "perturb_xy_m", perturb_xy_m,
+          "must be finite and >= 0");
   require(std::isfinite(perturb_heading_deg) && perturb_heading_deg >= 0.0, owner,
           "perturb_heading_deg", perturb_heading_deg, "must be finite and >= 0");
   require(threads >= 1, owner, "threads", threads, "must be >= 1");

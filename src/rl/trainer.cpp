@@ -34,14 +34,15 @@ void TrainConfig::validate() const {
   if (static_cast<std::int64_t>(num_envs) * ppo.n_steps > kMaxRolloutTransitions)
     fail("num_envs", num_envs,
          ("times ppo.n_steps = " + std::to_string(ppo.n_steps) +
-          " must be <= 1048576 transitions per rollout").c_str());
+          " must be <= 1048576 transitions per rollout")
+             .c_str());
   if (total_env_steps <= 0) fail("total_env_steps", total_env_steps, "must be > 0");
   if (checkpoint_every < 0) fail("checkpoint_every", checkpoint_every, "must be >= 0");
   if (start_stage < 1 || start_stage > static_cast<int>(curriculum.stages.size()))
     fail("start_stage", start_stage, "must lie in [1, number of curriculum stages]");
   // Training scenes from the training seed range only: validation and test scenes stay unseen.
-  scenes.validate("TrainConfig.scenes", generator::kTrainSeedBegin,
-                  generator::kValidationSeedBegin, "training");
+  scenes.validate("TrainConfig.scenes", generator::kTrainSeedBegin, generator::kValidationSeedBegin,
+                  "training");
   validation.validate();
   expert.validate();
   auto_curriculum.validate();
@@ -60,8 +61,8 @@ NetworkConfig effective_network_config(const TrainConfig& config, const Observat
 }
 
 namespace {
-std::unique_ptr<Environment> make_env(const WorldSet& worlds, const TrainConfig& config,
-                                      int stage, const CurriculumConfig& curriculum) {
+std::unique_ptr<Environment> make_env(const WorldSet& worlds, const TrainConfig& config, int stage,
+                                      const CurriculumConfig& curriculum) {
   auto env = std::make_unique<ParkingEnv>(worlds, config.env);
   apply_curriculum_stage(*env, curriculum, stage);
   return std::make_unique<ActionChunking>(std::move(env), config.chunking);
@@ -80,9 +81,12 @@ const mpi::Communicator& single_process() {
 
 Trainer::Trainer(const TrainConfig& config, WorldSet worlds, SceneGroups groups,
                  const mpi::Communicator* comm)
-    : config_(config), comm_(comm ? comm : &single_process()),
-      share_(mpi::my_block(config.num_envs, *comm_)), worlds_(std::move(worlds)),
-      rng_(config.seed), curriculum_(checked(config)) {
+    : config_(config),
+      comm_(comm ? comm : &single_process()),
+      share_(mpi::my_block(config.num_envs, *comm_)),
+      worlds_(std::move(worlds)),
+      rng_(config.seed),
+      curriculum_(checked(config)) {
   if (worlds_.empty()) throw Error("Trainer: no scenarios to train on");
   if (config_.num_envs < comm_->size())
     throw mpi::CollectiveError(parkbench::detail::field_message(
@@ -132,10 +136,9 @@ Trainer::Trainer(const TrainConfig& config, WorldSet worlds, SceneGroups groups,
   // sees them in, whatever the ranks. Nothing reads the curriculum during a rollout.
   envs_->set_episode_callback([this](const EpisodeStats& stats, const StepInfo&) {
     const RolloutBuffer& collecting = local_buffer_ ? *local_buffer_ : *buffer_;
-    episode_records_.push_back({collecting.size() / collecting.n_envs(), stats.env_index,
-                                stats.scenario_index, stats.length,
-                                static_cast<std::uint8_t>(stats.success ? 1 : 0),
-                                stats.episode_return});
+    episode_records_.push_back(
+        {collecting.size() / collecting.n_envs(), stats.env_index, stats.scenario_index,
+         stats.length, static_cast<std::uint8_t>(stats.success ? 1 : 0), stats.episode_return});
   });
   const int n = share_.count;
   act_batch_.resize(network_config_, batch_columns(n, config_.num_envs));
@@ -208,8 +211,8 @@ void Trainer::collect_rollout() {
         ++finals_per_step_[static_cast<std::size_t>(t)];
       }
       buffer.set_transition(e, actions_.data() + static_cast<long>(e) * heads,
-                             log_probs_[static_cast<std::size_t>(e)], act_out_.values[e],
-                             static_cast<float>(envs_->rewards()[e]), envs_->done(e));
+                            log_probs_[static_cast<std::size_t>(e)], act_out_.values[e],
+                            static_cast<float>(envs_->rewards()[e]), envs_->done(e));
     }
     buffer.advance();
   }
@@ -386,7 +389,8 @@ Checkpoint Trainer::checkpoint(const std::string& config_json) const {
   for (int i = 0; i < 4; ++i) c.trainer.rng[i] = rng_.state()[i];
   // Optional sections only where the run uses them: other checkpoints keep their bytes.
   if (auto_) c.extra_sections["auto_curriculum"] = auto_->serialize_state();
-  if (config_.validation.enabled()) c.extra_sections["validation"] = serialize_validation(validation_);
+  if (config_.validation.enabled())
+    c.extra_sections["validation"] = serialize_validation(validation_);
   return c;
 }
 
@@ -414,8 +418,7 @@ std::vector<std::string> Trainer::restore(const Checkpoint& checkpoint,
   }
   if (config_.validation.enabled()) {
     const auto it = checkpoint.extra_sections.find("validation");
-    if (it != checkpoint.extra_sections.end())
-    {
+    if (it != checkpoint.extra_sections.end()) {
       validation_ = parse_validation(it->second, validation_groups_.groups.size(), context);
       validation_.group_success.resize(validation_groups_.groups.size(), 0.0);
     }
@@ -451,7 +454,7 @@ std::vector<std::uint8_t> Trainer::validate_policy() const {
     const auto i = static_cast<std::size_t>(k);
     // No start sampler: the scene's logged start, so the RNG plays no part.
     options.scenario_index = mine.begin + k;
-    env.reset(std::uint64_t {0}, options, r);
+    env.reset(std::uint64_t{0}, options, r);
     while (!r.terminated && !r.truncated) {
       network_->act(r.observation, out);
       greedy_actions(out.logits.data(), network_config_.action_heads,

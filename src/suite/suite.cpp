@@ -2,19 +2,19 @@
 // planner on all of them with eval::evaluate(), and the suite's JSON and table.
 #include "parkbench/suite/suite.hpp"
 
+#include <spdlog/spdlog.h>
+
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
 #include <system_error>
 
-#include <nlohmann/json.hpp>
-#include <spdlog/spdlog.h>
-
+#include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/eval/rank_evaluation.hpp"
 #include "parkbench/eval/report.hpp"
 #include "parkbench/generator/generator_config.hpp"
 #include "parkbench/io/atomic_file.hpp"
-#include "parkbench/config/config_json.hpp"
 #include "parkbench/io/scenario_io.hpp"
 
 namespace parkbench::eval {
@@ -82,8 +82,9 @@ SuiteSet read_set(const json& j) {
   const json* generate = r.take("generate");
   r.finish();
   if (folder.empty() == (generate == nullptr))
-    key_error("folder", "a set has either \"folder\" (a folder of scenario files) or "
-                        "\"generate\" (a generated set), not both nor neither");
+    key_error("folder",
+              "a set has either \"folder\" (a folder of scenario files) or "
+              "\"generate\" (a generated set), not both nor neither");
   if (generate) {
     if (set.optional) key_error("optional", "only a folder set can be optional");
     set.generated = true;
@@ -107,9 +108,12 @@ std::string describe(const generator::GeneratorConfig& config, const generator::
 
 const char* to_string(SeedRange range) {
   switch (range) {
-    case SeedRange::Train: return "train";
-    case SeedRange::Validation: return "validation";
-    case SeedRange::Test: return "test";
+    case SeedRange::Train:
+      return "train";
+    case SeedRange::Validation:
+      return "validation";
+    case SeedRange::Test:
+      return "test";
   }
   return "?";
 }
@@ -186,7 +190,8 @@ std::vector<LoadedSet> load_suite_sets(const Suite& suite, int threads) {
   std::optional<generator::GeneratorConfig> config;  // built only when a set is generated
   for (std::size_t i = 0; i < suite.sets.size(); ++i) {
     const SuiteSet& set = suite.sets[i];
-    const std::string where = suite.source + ": sets[" + std::to_string(i) + "] ('" + set.name + "')";
+    const std::string where =
+        suite.source + ": sets[" + std::to_string(i) + "] ('" + set.name + "')";
     LoadedSet loaded;
     loaded.name = set.name;
     if (set.generated) {
@@ -201,11 +206,11 @@ std::vector<LoadedSet> load_suite_sets(const Suite& suite, int threads) {
         throw Error(where + ": " + e.message());
       }
       loaded.scenarios = loaded.generation.scenes;
-      spdlog::info("{}: {} scenes of {} generated in {:.1f} s (+{:.1f} s solvability check, "
-                   "{} of {} candidates discarded)",
-                   set.name, loaded.scenarios.size(), loaded.origin, loaded.generation.generate_s,
-                   loaded.generation.check_s, loaded.generation.discarded,
-                   loaded.generation.candidates);
+      spdlog::info(
+          "{}: {} scenes of {} generated in {:.1f} s (+{:.1f} s solvability check, "
+          "{} of {} candidates discarded)",
+          set.name, loaded.scenarios.size(), loaded.origin, loaded.generation.generate_s,
+          loaded.generation.check_s, loaded.generation.discarded, loaded.generation.candidates);
     } else {
       loaded.kind = "folder";
       loaded.origin = set.folder.string();
@@ -265,14 +270,16 @@ std::string suite_report_to_json(const SuiteReport& report) {
     }
     // The set's summary and cases exactly as a single-folder run writes them.
     json one = json::parse(report_to_json(s.report));
-    json entry {{"name", s.name}, {"kind", s.kind}, {"origin", s.origin}};
+    json entry{{"name", s.name}, {"kind", s.kind}, {"origin", s.origin}};
     for (const char* key : {"n", "successes", "success_rate", "mean_time_s", "mean_distance_m",
                             "mean_pivots", "cases"})
       entry[key] = std::move(one[key]);
     sets.push_back(std::move(entry));
   }
-  json j {{"suite", report.suite}, {"planner", report.planner}, {"sets", std::move(sets)},
-          {"skipped", std::move(skipped)}};
+  json j{{"suite", report.suite},
+         {"planner", report.planner},
+         {"sets", std::move(sets)},
+         {"skipped", std::move(skipped)}};
   if (!report.label.empty()) j["label"] = report.label;
   return j.dump(2) + "\n";
 }
@@ -289,8 +296,8 @@ std::string format_suite_table(const SuiteReport& report) {
       skipped += "  " + s.name + ": skipped, " + s.skip_reason + "\n";
       continue;
     }
-    rows.push_back({s.name + " (n = " + std::to_string(s.report.summary.n) + ")",
-                    s.report.summary});
+    rows.push_back(
+        {s.name + " (n = " + std::to_string(s.report.summary.n) + ")", s.report.summary});
   }
   std::string out = format_table(rows, "Set");
   if (!skipped.empty()) out += "\n" + skipped;

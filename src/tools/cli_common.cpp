@@ -1,5 +1,9 @@
 #include "cli_common.hpp"
 
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -7,10 +11,6 @@
 #include <exception>
 #include <filesystem>
 #include <iostream>
-#include <unistd.h>
-
-#include <spdlog/sinks/stdout_color_sinks.h>
-#include <spdlog/spdlog.h>
 
 #include "parkbench/core/error.hpp"
 #include "parkbench/mpi/job.hpp"
@@ -184,8 +184,12 @@ void setup_logging(bool verbose) {
 }
 
 Progress::Progress(std::string label, std::size_t total, std::string unit)
-    : label_(std::move(label)), unit_(std::move(unit)), total_(total),
-      start_(std::chrono::steady_clock::now()), last_(start_), tty_(::isatty(2) != 0) {}
+    : label_(std::move(label)),
+      unit_(std::move(unit)),
+      total_(total),
+      start_(std::chrono::steady_clock::now()),
+      last_(start_),
+      tty_(::isatty(2) != 0) {}
 
 void Progress::update(std::size_t done, const std::string& extra) {
   const auto now = std::chrono::steady_clock::now();
@@ -195,8 +199,8 @@ void Progress::update(std::size_t done, const std::string& extra) {
   const double rate = elapsed > 0 ? done / elapsed : 0.0;
   const double eta = rate > 0 ? (total_ - std::min(done, total_)) / rate : 0.0;
   char line[256];
-  std::snprintf(line, sizeof line, "%s %zu/%zu  %.1f %s/s  elapsed %.1fs  ETA %.1fs", label_.c_str(),
-                done, total_, rate, unit_.c_str(), elapsed, eta);
+  std::snprintf(line, sizeof line, "%s %zu/%zu  %.1f %s/s  elapsed %.1fs  ETA %.1fs",
+                label_.c_str(), done, total_, rate, unit_.c_str(), elapsed, eta);
   std::cerr << (tty_ ? "\r" : "") << line << (extra.empty() ? "" : "  ") << extra
             << (tty_ ? "\033[K" : "\n") << std::flush;
 }
@@ -210,12 +214,13 @@ void Progress::finish(const std::string& extra) {
 std::vector<std::string> shipped_policy_candidates() {
   namespace fs = std::filesystem;
   const fs::path relative = fs::path("models") / "ppo_cl_chunk_demo" / "policy.pbck";
-  std::vector<std::string> out {relative.string()};
+  std::vector<std::string> out{relative.string()};
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
     const fs::path bin = exe.parent_path();
-    out.push_back((bin.parent_path() / PARKBENCH_DATA_SUBDIR / relative).lexically_normal().string());
+    out.push_back(
+        (bin.parent_path() / PARKBENCH_DATA_SUBDIR / relative).lexically_normal().string());
     out.push_back((bin.parent_path().parent_path() / relative).lexically_normal().string());
   }
   out.push_back((fs::path(PARKBENCH_INSTALL_DATADIR) / relative).lexically_normal().string());
@@ -237,10 +242,9 @@ std::string find_shipped_policy() {
 int run_main(int (*body)(int, char**), int argc, char** argv) {
   const auto where = [] {
     const mpi::Communicator* job = mpi::started_job();
-    return job && job->size() > 1
-               ? " (rank " + std::to_string(job->rank()) + " of " +
-                     std::to_string(job->size()) + ")"
-               : std::string();
+    return job && job->size() > 1 ? " (rank " + std::to_string(job->rank()) + " of " +
+                                        std::to_string(job->size()) + ")"
+                                  : std::string();
   };
   try {
     return body(argc, argv);

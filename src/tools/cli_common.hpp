@@ -1,14 +1,13 @@
 #pragma once
 // Small shared pieces of the command-line tools: argument parsing on CLI11 with clear errors
 // and the flags several tools share, logging set-up, and a progress line with rate and ETA.
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 namespace parkbench::cli {
 
@@ -42,8 +41,7 @@ extern const CLI::Validator Positive;
 //! The flags that several tools share, each declared once here with its validation; `help` is
 //! the tool's own text for it.
 //! --scenarios DIR (the tools fall back to default_scenario_dir() where it is optional).
-CLI::Option* add_scenarios(CLI::App& app, std::optional<std::string>& dir,
-                           const std::string& help);
+CLI::Option* add_scenarios(CLI::App& app, std::optional<std::string>& dir, const std::string& help);
 //! --config FILE, an existing file.
 CLI::Option* add_config(CLI::App& app, std::optional<std::string>& file, const std::string& help,
                         const std::string& metavar = "FILE");
@@ -70,7 +68,8 @@ double parse_double(const std::string& what, const std::string& text);
 //! Console logging for the CLIs (the library never configures sinks itself).
 void setup_logging(bool verbose);
 
-//! Prints "label  done/total  rate/s  ETA" on one refreshed line (stderr), at most 4 times a second.
+//! Prints "label  done/total  rate/s  ETA" on one refreshed line (stderr), at most 4 times a
+//! second.
 class Progress {
 public:
   Progress(std::string label, std::size_t total, std::string unit = "cases");

@@ -1,8 +1,8 @@
 #include "eval_flags.hpp"
 
 #include "cli_common.hpp"
-#include "parkbench/env/curriculum.hpp"
 #include "parkbench/core/error.hpp"
+#include "parkbench/env/curriculum.hpp"
 #include "parkbench/eval/planner_registry.hpp"
 
 namespace parkbench::cli {

@@ -1,10 +1,9 @@
 #pragma once
 // parkbench_eval's command line: its flags, their texts and validation (CLI11, cli_common.hpp).
+#include <CLI/CLI.hpp>
 #include <cstdint>
 #include <optional>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 namespace parkbench::cli {
 
@@ -13,14 +12,14 @@ extern const char* const kEvalUsage;
 
 //! parkbench_eval's command line, parsed; unset optionals take the defaults in the help texts.
 struct EvalFlags {
-  std::string planner {"hybrid_astar"};
+  std::string planner{"hybrid_astar"};
   std::optional<std::string> config, policy, preset, set, vehicle, scenarios, only, csv, json,
       svg_dir, label, cl, chunking, perturb_start, suite, sweep, watch;
   std::optional<int> threads;
   std::optional<double> time_budget, point_noise, keep_points, period;
   std::optional<long> spawn_stage, spawns, repeat;
   std::optional<std::uint64_t> seed;
-  bool list_planners {false}, verbose {false};
+  bool list_planners{false}, verbose{false};
 };
 
 //! Declares every flag of parkbench_eval on `app`, bound to `f`.

@@ -1,7 +1,6 @@
 #include "eval_sweep.hpp"
 
 #include <cstdio>
-
 #include <nlohmann/json.hpp>
 
 #include "cli_common.hpp"
@@ -97,8 +96,8 @@ std::vector<SweepPerturbation> read_perturbations(const nlohmann::json& list,
 
 Sweep load_sweep(const std::string& file) {
   const nlohmann::json document = io::parse_json(io::read_file(file, io::kMaxJsonBytes), file);
-  if (!document.is_object() || !document.contains("settings") ||
-      !document["settings"].is_array() || document["settings"].empty())
+  if (!document.is_object() || !document.contains("settings") || !document["settings"].is_array() ||
+      document["settings"].empty())
     throw Error(file +
                 ": expected {\"settings\": [{\"label\": ..}, ...]} with at least one setting");
   for (const auto& [key, value] : document.items())

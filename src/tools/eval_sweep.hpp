@@ -22,9 +22,9 @@ struct SweepSetting {
 
 //! One perturbation of the grid: replaces the command line's robustness options.
 struct SweepPerturbation {
-  std::string label;  //!< the row's name
+  std::string label;                //!< the row's name
   eval::Perturbation perturbation;  //!< seed unset: --seed, --seed + 1, ... per repeat
-  int repeat {1};     //!< seeds, as --repeat [1, 1000]
+  int repeat{1};                    //!< seeds, as --repeat [1, 1000]
   std::string flags;  //!< the same as parkbench_eval flags, for the table: "--point-noise 0.05"
 };
 
@@ -51,7 +51,7 @@ std::string format_sweep_table(const std::vector<SweepRow>& rows);
 //! Successes of one setting under one perturbation, per seed.
 struct SweepCell {
   std::vector<std::size_t> successes;  //!< one per seed
-  std::size_t cases_per_seed {0};
+  std::size_t cases_per_seed{0};
 };
 
 //! "| perturbation | flags | SETTING | ... |" and a row per perturbation, each cell "a, b, c of

@@ -1,5 +1,8 @@
 #include "eval_watch.hpp"
 
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -8,10 +11,7 @@
 #include <iostream>
 #include <sstream>
 #include <thread>
-#include <unistd.h>
 #include <vector>
-
-#include <spdlog/spdlog.h>
 
 #include "parkbench/core/error.hpp"
 #include "parkbench/io/atomic_file.hpp"

@@ -11,7 +11,7 @@ namespace parkbench::cli {
 
 struct WatchOptions {
   std::filesystem::path run_dir;
-  double period_s {120.0};  //!< between looks at RUN_DIR/checkpoints [s]
+  double period_s{120.0};  //!< between looks at RUN_DIR/checkpoints [s]
 };
 
 //! Evaluates the checkpoint at `policy_file` (a snapshot of update `label`) on every case.

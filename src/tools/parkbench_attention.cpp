@@ -3,23 +3,23 @@
 // weights over the obstacle points it observed (mean over heads), the heaviest ringed, with the
 // whole path and the ego at that decision (paper Figure "attention maps").
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "cli_common.hpp"
-#include "parkbench/env/parking_env.hpp"
 #include "parkbench/core/error.hpp"
+#include "parkbench/env/parking_env.hpp"
 #include "parkbench/io/atomic_file.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "parkbench/learned/rl_planner.hpp"
 #include "parkbench/render/svg_renderer.hpp"
-#include "parkbench/io/scenario_io.hpp"
 
 namespace parkbench {
 namespace {
 
-constexpr const char* kUsage = R"(usage: parkbench_attention --policy FILE SCENARIO.json [options] -o OUT.svg
+constexpr const char* kUsage =
+    R"(usage: parkbench_attention --policy FILE SCENARIO.json [options] -o OUT.svg
 
 Rolls the policy out greedily from the scenario's logged start and draws the attention weights
 (mean over heads) of one decision over the obstacle points the policy observed. The ego drawn in
@@ -27,8 +27,8 @@ magenta is the pose at that decision; the blue path is the whole rollout.
 )";
 
 struct Snapshot {
-  int decision {-1};
-  Pose pose {};
+  int decision{-1};
+  Pose pose{};
   std::vector<render::WeightedPoint> weights;
 };
 
@@ -64,7 +64,7 @@ int attention_main(int argc, char** argv) {
   cli::setup_logging(verbose);
 
   const Scenario scenario = load_scenario(scenario_file);
-  RlPlanner planner(RlPlannerConfig {*policy});
+  RlPlanner planner(RlPlannerConfig{*policy});
   Snapshot snap;
   int decisions = 0;
   planner.set_decision_observer([&](int decision, const ParkingEnv& env, const Observation& obs,
@@ -78,11 +78,12 @@ int attention_main(int argc, char** argv) {
     const std::vector<Point2>& pts = env.current_world().scenario().obstacle_points;
     for (std::size_t k = 0; k < ids.size(); ++k) {
       if (obs.mask[k] <= 0.5f) continue;
-      snap.weights.push_back({pts[static_cast<std::size_t>(ids[k])],
-                              static_cast<double>(output.attention_mean(static_cast<Eigen::Index>(k)))});
+      snap.weights.push_back(
+          {pts[static_cast<std::size_t>(ids[k])],
+           static_cast<double>(output.attention_mean(static_cast<Eigen::Index>(k)))});
     }
   });
-  const PlanResult plan = planner.plan(scenario, PlanOptions {});
+  const PlanResult plan = planner.plan(scenario, PlanOptions{});
   if (snap.decision < 0)
     throw Error("--decision " + std::to_string(wanted) + ": the rollout made only " +
                 std::to_string(decisions) + " decisions (0 .. " + std::to_string(decisions - 1) +
@@ -91,10 +92,9 @@ int attention_main(int argc, char** argv) {
   Scenario shown = scenario;
   shown.start = snap.pose;  // the renderer draws the start footprint: here, the ego at K
   render::SvgOptions options;
-  options.title = title.value_or(scenario.name + ": attention at decision " +
-                                           std::to_string(snap.decision) + " of " +
-                                           std::to_string(decisions) + ", " +
-                                           to_string(plan.status));
+  options.title =
+      title.value_or(scenario.name + ": attention at decision " + std::to_string(snap.decision) +
+                     " of " + std::to_string(decisions) + ", " + to_string(plan.status));
   options.path = plan.path;
   options.weights = snap.weights;
   options.top_k = static_cast<int>(top_k);

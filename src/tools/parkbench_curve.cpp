@@ -17,7 +17,8 @@
 namespace parkbench {
 namespace {
 
-constexpr const char* kUsage = R"(usage: parkbench_curve PROGRESS.csv[=LABEL] [...] [--x steps|updates] [--title T]
+constexpr const char* kUsage =
+    R"(usage: parkbench_curve PROGRESS.csv[=LABEL] [...] [--x steps|updates] [--title T]
                        [--y-label T] [--column NAME] [--y-min Y --y-max Y]
                        [--reference Y=LABEL] -o OUT.svg
 
@@ -186,11 +187,14 @@ int curve_main(int argc, char** argv) {
     plot.series.push_back(std::move(line));
   }
   io::write_file_atomically(*out, render::line_plot_svg(plot));
-  std::cout << "wrote " << *out << " (" << runs.size() << " run(s), " << xs.size() << " x values)\n";
+  std::cout << "wrote " << *out << " (" << runs.size() << " run(s), " << xs.size()
+            << " x values)\n";
   return 0;
 }
 
 }  // namespace
 }  // namespace parkbench
 
-int main(int argc, char** argv) { return parkbench::cli::run_main(parkbench::curve_main, argc, argv); }
+int main(int argc, char** argv) {
+  return parkbench::cli::run_main(parkbench::curve_main, argc, argv);
+}

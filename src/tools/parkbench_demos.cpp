@@ -6,20 +6,20 @@
 //   parkbench_demos --policy FILE [--recovery N] [--merge OLD.json] ... -o DEMOS.json
 // The second form is DAgger-style aggregation: the policy plans from every logged start, and the
 // expert searches from N states of each failed rollout.
+#include <spdlog/spdlog.h>
+
 #include <filesystem>
 #include <iostream>
 
-#include <spdlog/spdlog.h>
-
 #include "cli_common.hpp"
-#include "parkbench/core/error.hpp"
 #include "parkbench/config/config_json.hpp"
-#include "parkbench/mpi/job.hpp"
-#include "parkbench/mpi/rank_checks.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "parkbench/learned/demonstration_search.hpp"
 #include "parkbench/learned/rl_planner.hpp"
+#include "parkbench/mpi/job.hpp"
+#include "parkbench/mpi/rank_checks.hpp"
 #include "parkbench/rl/train_config.hpp"
-#include "parkbench/io/scenario_io.hpp"
 
 namespace fs = std::filesystem;
 using namespace parkbench;
@@ -90,7 +90,7 @@ int demos_main(int argc, char** argv) {
   if (merge) merged = rl::load_demonstrations(*merge);
   if (policy) {
     const int per_failure = recovery.value_or(3);  // >= 1
-    RlPlanner planner(RlPlannerConfig {*policy, 1000});
+    RlPlanner planner(RlPlannerConfig{*policy, 1000});
     std::vector<int> world_index;
     std::vector<VehicleState> starts;
     int failed = 0;
@@ -116,10 +116,11 @@ int demos_main(int argc, char** argv) {
     const std::size_t added = set.demos.size();
     merged.insert(merged.end(), set.demos.begin(), set.demos.end());
     rl::save_demonstrations(merged, *out);
-    spdlog::info("policy failed {}/{} logged starts; {} recovery demonstrations from {} searches "
-                 "({} failed) in {:.1f} s of search; {} demonstrations written to {}",
-                 failed, worlds.size(), added, set.searches, set.failures.size(), set.search_s,
-                 merged.size(), *out);
+    spdlog::info(
+        "policy failed {}/{} logged starts; {} recovery demonstrations from {} searches "
+        "({} failed) in {:.1f} s of search; {} demonstrations written to {}",
+        failed, worlds.size(), added, set.searches, set.failures.size(), set.search_s,
+        merged.size(), *out);
     return 0;
   }
   cli::Progress progress("demonstrations", scenarios.size() * (1 + config.extra_per_scenario),
@@ -134,17 +135,19 @@ int demos_main(int argc, char** argv) {
   if (!comm.is_root()) return 0;
   progress.finish();
   for (const DemonstrationFailure& f : set.failures)
-    if (f.logged_start) spdlog::warn("no demonstration from the logged start of {}: {}", f.scenario, f.reason);
+    if (f.logged_start)
+      spdlog::warn("no demonstration from the logged start of {}: {}", f.scenario, f.reason);
   int logged = 0;
   for (const DemonstrationFailure& f : set.failures) logged += f.logged_start ? 1 : 0;
   std::size_t steps = 0;
   for (const rl::Demonstration& d : set.demos) steps += d.actions.size();
   merged.insert(merged.end(), set.demos.begin(), set.demos.end());
   rl::save_demonstrations(merged, *out);
-  spdlog::info("{} demonstrations ({} primitive steps) from {} searches in {:.1f} s of search; "
-               "logged starts solved {}/{}; written to {}",
-               merged.size(), steps, set.searches, set.search_s,
-               static_cast<int>(scenarios.size()) - logged, scenarios.size(), *out);
+  spdlog::info(
+      "{} demonstrations ({} primitive steps) from {} searches in {:.1f} s of search; "
+      "logged starts solved {}/{}; written to {}",
+      merged.size(), steps, set.searches, set.search_s, static_cast<int>(scenarios.size()) - logged,
+      scenarios.size(), *out);
   return 0;
 }
 

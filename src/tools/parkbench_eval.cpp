@@ -2,42 +2,41 @@
 // (Method | Succ. (%) | Time (s) | Dist. (m) | Pivots), optionally writing JSON, CSV and SVGs.
 // Under mpirun the ranks split the cases and rank 0 writes the one table and JSON, identical to
 // one process except for the measured times (docs/cluster.md).
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-#include <spdlog/spdlog.h>
-
 #include "cli_common.hpp"
 #include "eval_flags.hpp"
 #include "eval_sweep.hpp"
 #include "eval_watch.hpp"
-#include "parkbench/core/error.hpp"
-#include "parkbench/eval/evaluation.hpp"
-#include "parkbench/eval/rank_evaluation.hpp"
-#include "parkbench/eval/report.hpp"
-#include "parkbench/mpi/job.hpp"
-#include "parkbench/mpi/rank_checks.hpp"
-#include "parkbench/suite/suite.hpp"
-#include "parkbench/io/atomic_file.hpp"
 #include "parkbench/config/config_json.hpp"
-#include "parkbench/io/json_limits.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/core/rng.hpp"
+#include "parkbench/core/vehicle.hpp"
+#include "parkbench/env/action_chunking.hpp"
 #include "parkbench/env/curriculum.hpp"
 #include "parkbench/env/parking_env.hpp"
+#include "parkbench/eval/evaluation.hpp"
 #include "parkbench/eval/planner_registry.hpp"
-#include "parkbench/core/rng.hpp"
-#include "parkbench/rl/checkpoint.hpp"
-#include "parkbench/env/action_chunking.hpp"
+#include "parkbench/eval/rank_evaluation.hpp"
+#include "parkbench/eval/report.hpp"
+#include "parkbench/io/atomic_file.hpp"
+#include "parkbench/io/json_limits.hpp"
 #include "parkbench/io/scenario_io.hpp"
-#include "parkbench/core/vehicle.hpp"
-
+#include "parkbench/mpi/job.hpp"
+#include "parkbench/mpi/rank_checks.hpp"
 #include "parkbench/render/svg_renderer.hpp"
+#include "parkbench/rl/checkpoint.hpp"
+#include "parkbench/suite/suite.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -83,10 +82,11 @@ struct Columns {
 Columns policy_columns(const std::string& file) {
   const parkbench::rl::Checkpoint c = parkbench::rl::load_checkpoint(file);
   Columns out;
-  out.chunking = c.chunking.horizon <= 1
-                     ? "✗"
-                     : "✓ (h = " + std::to_string(c.chunking.horizon) + ", " +
-                           (c.chunking.mode == parkbench::ChunkMode::Repeat ? "repeat" : "sequence") + ")";
+  out.chunking =
+      c.chunking.horizon <= 1
+          ? "✗"
+          : "✓ (h = " + std::to_string(c.chunking.horizon) + ", " +
+                (c.chunking.mode == parkbench::ChunkMode::Repeat ? "repeat" : "sequence") + ")";
   parkbench::io::check_json_limits(c.config_json, file + ": the training config it embeds");
   const json config = json::parse(c.config_json, nullptr, /*allow_exceptions=*/false);
   int start_stage = 1, stages = 8;
@@ -105,8 +105,8 @@ Columns policy_columns(const std::string& file) {
 //! source tree's and the install prefix's (both fixed at build time), then share/ next to the
 //! executable (a relocated install).
 std::vector<fs::path> suite_search_dirs() {
-  std::vector<fs::path> dirs {fs::path("configs") / "suites", PARKBENCH_SOURCE_SUITE_DIR,
-                              PARKBENCH_INSTALL_SUITE_DIR};
+  std::vector<fs::path> dirs{fs::path("configs") / "suites", PARKBENCH_SOURCE_SUITE_DIR,
+                             PARKBENCH_INSTALL_SUITE_DIR};
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) dirs.push_back(exe.parent_path().parent_path() / "share" / "parkbench" / "suites");
@@ -118,8 +118,8 @@ int run_suite(const CLI::App& app, const parkbench::cli::EvalFlags& flags,
               const std::string& suite_arg, const std::string& planner_name, const json& config,
               const parkbench::eval::EvalOptions& options,
               const parkbench::mpi::Communicator& comm) {
-  for (const char* option : {"scenarios", "only", "spawn-stage", "spawns", "repeat", "csv",
-                             "svg-dir", "cl", "chunking"})
+  for (const char* option :
+       {"scenarios", "only", "spawn-stage", "spawns", "repeat", "csv", "svg-dir", "cl", "chunking"})
     if (app.count(std::string("--") + option) > 0)
       throw parkbench::Error(std::string("--suite: --") + option +
                              " does not apply to a suite (its sets come from the suite file)");
@@ -143,9 +143,9 @@ int run_suite(const CLI::App& app, const parkbench::cli::EvalFlags& flags,
                       parkbench::to_string(c.metrics.status), c.metrics.time_s, c.plan.message);
         ++finished;
         if (comm.is_root())  // rank 0's own cases: its share of the total
-          progress.update(finished * static_cast<std::size_t>(comm.size()),
-                          set + ", success " + std::to_string(successes) + "/" +
-                              std::to_string(finished));
+          progress.update(
+              finished * static_cast<std::size_t>(comm.size()),
+              set + ", success " + std::to_string(successes) + "/" + std::to_string(finished));
       },
       &comm);
   if (!comm.is_root()) return 0;  // rank 0 writes the one table and JSON
@@ -205,9 +205,9 @@ Pooled evaluate_repeats(const parkbench::mpi::Communicator& comm,
                         c.metrics.time_s, c.plan.message);
           ++finished;
           if (comm.is_root())  // rank 0's own cases: its share of the total
-            progress.update(finished * static_cast<std::size_t>(comm.size()),
-                            "success " + std::to_string(successes) + "/" +
-                                std::to_string(finished));
+            progress.update(
+                finished * static_cast<std::size_t>(comm.size()),
+                "success " + std::to_string(successes) + "/" + std::to_string(finished));
         });
     if (options.perturbation.active())
       spdlog::info("seed {}: success {}/{}", options.perturbation.seed, one.summary.successes,
@@ -233,10 +233,11 @@ int run_sweep(const parkbench::cli::EvalFlags& flags, const std::string& file,
               const std::vector<parkbench::Scenario>& scenarios, const std::string& planner_name,
               const json& base_config, const parkbench::eval::EvalOptions& options, long repeats,
               std::uint64_t first_seed, const parkbench::mpi::Communicator& comm) {
-  for (const auto& [given, option] :
-       {std::pair {flags.csv.has_value(), "--csv"}, {flags.svg_dir.has_value(), "--svg-dir"},
-        {flags.label.has_value(), "--label"}, {flags.cl.has_value(), "--cl"},
-        {flags.chunking.has_value(), "--chunking"}})
+  for (const auto& [given, option] : {std::pair{flags.csv.has_value(), "--csv"},
+                                      {flags.svg_dir.has_value(), "--svg-dir"},
+                                      {flags.label.has_value(), "--label"},
+                                      {flags.cl.has_value(), "--cl"},
+                                      {flags.chunking.has_value(), "--chunking"}})
     if (given)
       throw parkbench::Error(std::string("--sweep: ") + option +
                              " does not apply to a sweep (a row per setting, labelled by it)");
@@ -244,9 +245,10 @@ int run_sweep(const parkbench::cli::EvalFlags& flags, const std::string& file,
   const std::vector<parkbench::cli::SweepSetting>& settings = sweep.settings;
   if (!sweep.perturbations.empty())
     for (const auto& [given, option] :
-         {std::pair {flags.perturb_start.has_value(), "--perturb-start"},
+         {std::pair{flags.perturb_start.has_value(), "--perturb-start"},
           {flags.point_noise.has_value(), "--point-noise"},
-          {flags.keep_points.has_value(), "--keep-points"}, {flags.repeat.has_value(), "--repeat"}})
+          {flags.keep_points.has_value(), "--keep-points"},
+          {flags.repeat.has_value(), "--repeat"}})
       if (given)
         throw parkbench::Error(std::string("--sweep: ") + option + " does not apply: " + file +
                                " has perturbations (a row each)");
@@ -258,8 +260,7 @@ int run_sweep(const parkbench::cli::EvalFlags& flags, const std::string& file,
     try {  // every setting's config is checked before the first runs
       (void)parkbench::make_planner(planner_name, config);
     } catch (const parkbench::Error& e) {
-      throw parkbench::Error(file + ": setting '" + setting.label + "': " +
-                             e.message());
+      throw parkbench::Error(file + ": setting '" + setting.label + "': " + e.message());
     }
     configs.push_back(std::move(config));
   }
@@ -294,7 +295,7 @@ int run_sweep(const parkbench::cli::EvalFlags& flags, const std::string& file,
     }
     if (!comm.is_root()) return 0;
     if (flags.json) {
-      const json document {{"sweep", file}, {"planner", planner_name}, {"runs", reports}};
+      const json document{{"sweep", file}, {"planner", planner_name}, {"runs", reports}};
       parkbench::io::write_file_atomically(*flags.json, document.dump(2) + "\n");
     }
     std::cout << parkbench::cli::format_sweep_grid(sweep, cells);
@@ -312,7 +313,7 @@ int run_sweep(const parkbench::cli::EvalFlags& flags, const std::string& file,
   }
   if (!comm.is_root()) return 0;
   if (flags.json) {
-    const json document {{"sweep", file}, {"planner", planner_name}, {"settings", reports}};
+    const json document{{"sweep", file}, {"planner", planner_name}, {"settings", reports}};
     parkbench::io::write_file_atomically(*flags.json, document.dump(2) + "\n");
   }
   std::cout << parkbench::cli::format_sweep_table(rows);
@@ -327,9 +328,8 @@ void check_watch_flags(const CLI::App& app, const parkbench::cli::EvalFlags& fla
     throw parkbench::mpi::CollectiveError("--watch runs in one process; start it without mpirun");
   if (app.count("--planner") && flags.planner != "rl")
     throw parkbench::Error("--watch: scores a training run's checkpoints: --planner rl only");
-  for (const char* option :
-       {"--policy", "--suite", "--sweep", "--json", "--csv", "--svg-dir", "--label", "--cl",
-        "--chunking"})
+  for (const char* option : {"--policy", "--suite", "--sweep", "--json", "--csv", "--svg-dir",
+                             "--label", "--cl", "--chunking"})
     if (app.count(option))
       throw parkbench::Error(std::string("--watch: ") + option +
                              " does not apply (RUN_DIR/logged_starts.csv gets a row per "
@@ -347,8 +347,9 @@ int run(int argc, char** argv) {
   parkbench::mpi::require_same_run(comm, parkbench::cli::command_line_text(argc, argv));
   parkbench::cli::setup_logging(flags.verbose);
   if (comm.size() > 1 && flags.list_planners)
-    throw parkbench::mpi::CollectiveError("--list-planners runs in one process; start it without "
-                                          "mpirun");
+    throw parkbench::mpi::CollectiveError(
+        "--list-planners runs in one process; start it without "
+        "mpirun");
   if (flags.list_planners) {
     for (const auto& e : parkbench::planner_entries())
       std::cout << e.name << "  " << e.description << '\n';
@@ -384,8 +385,9 @@ int run(int argc, char** argv) {
       throw parkbench::Error("--vehicle: " + e.message());
     }
     if (planner_name == "rl")
-      throw parkbench::Error("--vehicle: the rl planner drives the car its policy was trained "
-                             "with; --vehicle applies to the search planners");
+      throw parkbench::Error(
+          "--vehicle: the rl planner drives the car its policy was trained "
+          "with; --vehicle applies to the search planners");
     json& target = planner_name == "primitive_astar" ? config["env"] : config;
     if (!target.contains("vehicle")) target["vehicle"] = json::object();
     if (!target["vehicle"].is_object())
@@ -409,8 +411,10 @@ int run(int argc, char** argv) {
   parkbench::eval::Perturbation& perturbation = options.perturbation;
   if (const auto& start = flags.perturb_start) {  // two finite numbers (kMetresDegrees)
     const std::vector<std::string> parts = split(*start, ',');
-    perturbation.start_position_m = parkbench::cli::parse_double("option --perturb-start", parts[0]);
-    perturbation.start_heading_deg = parkbench::cli::parse_double("option --perturb-start", parts[1]);
+    perturbation.start_position_m =
+        parkbench::cli::parse_double("option --perturb-start", parts[0]);
+    perturbation.start_heading_deg =
+        parkbench::cli::parse_double("option --perturb-start", parts[1]);
   }
   perturbation.point_noise_sigma_m = flags.point_noise.value_or(0.0);
   perturbation.keep_fraction = flags.keep_points.value_or(1.0);
@@ -444,7 +448,7 @@ int run(int argc, char** argv) {
     scenarios = std::move(kept);
   }
   if (flags.spawn_stage) {
-    const long stage = *flags.spawn_stage;       // in [1, stages - 1]
+    const long stage = *flags.spawn_stage;          // in [1, stages - 1]
     const long count = flags.spawns.value_or(200);  // in [1, 100000]
     const parkbench::CurriculumConfig curriculum_config;
     if (scenarios.empty()) throw parkbench::Error("--spawn-stage: no scenarios");
@@ -452,7 +456,7 @@ int run(int argc, char** argv) {
     no_replay.replay_fraction = 0.0;
     const parkbench::StartSampler sampler =
         parkbench::make_start_sampler(no_replay, static_cast<int>(stage));
-    const parkbench::WorldSet worlds = parkbench::make_worlds(scenarios, parkbench::EnvConfig {});
+    const parkbench::WorldSet worlds = parkbench::make_worlds(scenarios, parkbench::EnvConfig{});
     parkbench::Rng rng(first_seed);
     std::vector<parkbench::Scenario> spawned;
     for (long k = 0; k < count; ++k) {
@@ -486,9 +490,8 @@ int run(int argc, char** argv) {
   if (flags.sweep)
     return run_sweep(flags, *flags.sweep, scenarios, planner_name, config, options, repeats,
                      first_seed, comm);
-  Pooled pooled =
-      evaluate_repeats(comm, scenarios, planner_name, config, options, repeats, first_seed,
-                       planner_name);
+  Pooled pooled = evaluate_repeats(comm, scenarios, planner_name, config, options, repeats,
+                                   first_seed, planner_name);
   if (!comm.is_root()) return 0;  // rank 0 writes the one table and the files
   parkbench::eval::EvalReport& report = pooled.report;
   const std::vector<std::size_t>& case_scenario = pooled.case_scenario;
@@ -511,9 +514,9 @@ int run(int argc, char** argv) {
       const auto& c = report.cases[k];
       parkbench::Scenario shown = scenarios[case_scenario[k]];
       shown.start = c.start;
-      const std::string stem = repeats > 1 ? c.scenario + "_seed" +
-                                                 std::to_string(first_seed + k / scenarios.size())
-                                           : c.scenario;
+      const std::string stem =
+          repeats > 1 ? c.scenario + "_seed" + std::to_string(first_seed + k / scenarios.size())
+                      : c.scenario;
       parkbench::render::SvgOptions svg;
       svg.title = label + ": " + c.scenario + "  " + parkbench::to_string(c.metrics.status) +
                   (c.metrics.success ? "" : " (failed)");
@@ -525,8 +528,7 @@ int run(int argc, char** argv) {
     }
   }
 
-  std::cout << parkbench::eval::format_table(
-      {{label, report.summary, report.cl, report.chunking}});
+  std::cout << parkbench::eval::format_table({{label, report.summary, report.cl, report.chunking}});
   std::cout << "\nfailed cases (" << report.summary.n - report.summary.successes << "):\n";
   for (const auto& c : report.cases) {
     if (c.metrics.success) continue;

@@ -24,10 +24,10 @@
 #include "parkbench/generator/scene_generator.hpp"
 #include "parkbench/generator/scene_stats.hpp"
 #include "parkbench/io/atomic_file.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "parkbench/mpi/job.hpp"
 #include "parkbench/mpi/rank_checks.hpp"
 #include "parkbench/render/line_plot.hpp"
-#include "parkbench/io/scenario_io.hpp"
 
 namespace {
 
@@ -47,7 +47,7 @@ struct Flags {
   std::optional<std::string> family, level, out, config, measure, measure_against, plot, table;
   std::optional<int> n, threads;
   std::optional<std::uint64_t> seed;
-  bool no_check {false}, print_config {false}, verbose {false};
+  bool no_check{false}, print_config{false}, verbose{false};
 };
 
 void declare(CLI::App& app, Flags& f) {
@@ -77,8 +77,7 @@ void declare(CLI::App& app, Flags& f) {
       ->type_name("DIR2");
   app.add_option("--plot", f.plot, "with --measure: the quantile plots as SVG")
       ->type_name("OUT.svg");
-  app.add_option("--table", f.table, "with --measure: the table as Markdown")
-      ->type_name("OUT.md");
+  app.add_option("--table", f.table, "with --measure: the table as Markdown")->type_name("OUT.md");
   cli::add_verbose(app, f.verbose);
 }
 
@@ -217,7 +216,7 @@ int body(int argc, char** argv) {
   request.level = flags.level.value_or("");
   request.seed = *flags.seed;
   validate_seed(request.seed);
-  request.n = *flags.n;              // in [1, 1000000]
+  request.n = *flags.n;                         // in [1, 1000000]
   request.threads = flags.threads.value_or(1);  // in [1, 256]
   request.check_solvable = !flags.no_check;
   const std::filesystem::path out = *flags.out;

@@ -8,7 +8,6 @@
 //            or {"points": [[x, y, w], ...]}.
 #include <cmath>
 #include <iostream>
-
 #include <nlohmann/json.hpp>
 
 #include "cli_common.hpp"
@@ -16,8 +15,8 @@
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/io/json_limits.hpp"
 #include "parkbench/io/path_io.hpp"
-#include "parkbench/render/svg_renderer.hpp"
 #include "parkbench/io/scenario_io.hpp"
+#include "parkbench/render/svg_renderer.hpp"
 
 namespace {
 
@@ -26,7 +25,8 @@ using nlohmann::json;
 
 constexpr const char* kUsage =
     "usage: parkbench_render SCENARIO.json [--path PATH.json] [--weights W.json]\n"
-    "                        [--footprints-every M] [--title T] [--top-k K] [--verbose] -o OUT.svg\n";
+    "                        [--footprints-every M] [--title T] [--top-k K] [--verbose] -o "
+    "OUT.svg\n";
 
 double finite_number(const json& value, const std::string& where) {
   if (!value.is_number() || !std::isfinite(value.get<double>()))
@@ -43,8 +43,8 @@ std::vector<render::WeightedPoint> load_weights(const std::string& file, const S
     if (!weights.is_array()) throw Error(file + ": weights: expected an array");
     if (weights.size() != scenario.obstacle_points.size())
       throw Error(file + ": weights: " + std::to_string(weights.size()) +
-                  " values, but the scenario has " + std::to_string(scenario.obstacle_points.size()) +
-                  " obstacle points");
+                  " values, but the scenario has " +
+                  std::to_string(scenario.obstacle_points.size()) + " obstacle points");
     for (std::size_t i = 0; i < weights.size(); ++i)
       out.push_back({scenario.obstacle_points[i],
                      finite_number(weights[i], file + ": weights[" + std::to_string(i) + "]")});
@@ -53,9 +53,11 @@ std::vector<render::WeightedPoint> load_weights(const std::string& file, const S
     if (!points.is_array()) throw Error(file + ": points: expected an array");
     for (std::size_t i = 0; i < points.size(); ++i) {
       const std::string where = file + ": points[" + std::to_string(i) + "]";
-      if (!points[i].is_array() || points[i].size() != 3) throw Error(where + ": expected [x, y, w]");
-      out.push_back({{finite_number(points[i][0], where + "[0]"), finite_number(points[i][1], where + "[1]")},
-                     finite_number(points[i][2], where + "[2]")});
+      if (!points[i].is_array() || points[i].size() != 3)
+        throw Error(where + ": expected [x, y, w]");
+      out.push_back(
+          {{finite_number(points[i][0], where + "[0]"), finite_number(points[i][1], where + "[1]")},
+           finite_number(points[i][2], where + "[2]")});
     }
   } else {
     throw Error(file + ": expected an object with key 'weights' or 'points'");

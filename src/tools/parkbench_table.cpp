@@ -26,7 +26,7 @@ std::vector<eval::TableRow> paper_rows() {
     s.mean_time_s = time;
     s.mean_distance_m = distance;
     s.mean_pivots = pivots;
-    return eval::TableRow {method, s, cl, chunking};
+    return eval::TableRow{method, s, cl, chunking};
   };
   return {row("Hybrid A* (paper)", "✗", "✗", 0.471, 0.42, 22.3, 3.2),
           row("PPO (paper)", "✓", "✗", 0.627, 0.72, 21.7, 53.4),
@@ -59,4 +59,6 @@ int table_main(int argc, char** argv) {
 }  // namespace
 }  // namespace parkbench
 
-int main(int argc, char** argv) { return parkbench::cli::run_main(parkbench::table_main, argc, argv); }
+int main(int argc, char** argv) {
+  return parkbench::cli::run_main(parkbench::table_main, argc, argv);
+}

@@ -22,23 +22,24 @@
 // Under mpirun (a build with PARKBENCH_MPI), the ranks train data-parallel: num_envs counts the
 // envs of all ranks together, every update is bit-identical to one process with all of them,
 // and rank 0 alone writes RUN_DIR (docs/cluster.md).
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <atomic>
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
-
 #include <nlohmann/json.hpp>
-#include <spdlog/spdlog.h>
 
 #include "cli_common.hpp"
 #include "parkbench/classic/classic_config_json.hpp"
 #include "parkbench/classic/classic_trainer.hpp"
+#include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
-#include "parkbench/config/config_json.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "parkbench/mpi/job.hpp"
 #include "parkbench/mpi/rank_checks.hpp"
 #include "parkbench/mpi/root_work.hpp"
@@ -50,7 +51,6 @@
 #include "parkbench/rl/callbacks.hpp"
 #include "parkbench/rl/network_io.hpp"
 #include "parkbench/rl/trainer.hpp"
-#include "parkbench/io/scenario_io.hpp"
 
 namespace fs = std::filesystem;
 using namespace parkbench;
@@ -74,7 +74,7 @@ struct Flags {
   std::optional<long> total_steps;
   std::optional<std::uint64_t> seed;
   std::optional<double> bc_lr;
-  bool resume {false}, verbose {false}, bc_only {false};
+  bool resume{false}, verbose{false}, bc_only{false};
 };
 
 void declare(CLI::App& app, Flags& f) {
@@ -125,12 +125,13 @@ void declare(CLI::App& app, Flags& f) {
 //! docs/cluster.md's scaling model starts from.
 void log_update(const rl::TrainProgress& p) {
   spdlog::info("{}", rl::format_progress(p));
-  spdlog::debug("update {}: collect {:.4f} s (rollout exchange {:.4f} s), learn {:.4f} s (shards "
-                "{:.4f} s, shard exchange {:.4f} s)",
-                p.update, p.collect_s, p.gather_s, p.learn_s, p.ppo.shard_s, p.ppo.exchange_s);
+  spdlog::debug(
+      "update {}: collect {:.4f} s (rollout exchange {:.4f} s), learn {:.4f} s (shards "
+      "{:.4f} s, shard exchange {:.4f} s)",
+      p.update, p.collect_s, p.gather_s, p.learn_s, p.ppo.shard_s, p.ppo.exchange_s);
 }
 
-std::atomic<bool> g_stop {false};
+std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }
 
 //! Learning curve: success rate and mean return against env steps, stage changes marked.
@@ -142,7 +143,8 @@ public:
     success_.push_back(p.success_rate);
     returns_.push_back(p.rollout_episodes ? p.mean_return : std::nan(""));
     if (p.promoted)
-      plot_.markers.push_back({static_cast<double>(p.env_steps), "stage " + std::to_string(p.stage)});
+      plot_.markers.push_back(
+          {static_cast<double>(p.env_steps), "stage " + std::to_string(p.stage)});
     if (++count_ % every_ == 0) write();
     return false;
   }
@@ -158,7 +160,7 @@ private:
     io::write_file_atomically(file_, render::line_plot_svg(plot_));
   }
   fs::path file_;
-  int every_, count_ {0};
+  int every_, count_{0};
   render::LinePlot plot_;
   std::vector<double> success_, returns_;
 };
@@ -180,14 +182,15 @@ void clone_demonstrations(rl::Trainer& trainer, const rl::TrainConfig& config,
                samples.size(), demos.size() - failures.size(), demos.size(), bc.epochs);
   std::string csv = "epoch,loss,action_loss,value_loss,head_accuracy,chunk_accuracy,elapsed_s\n";
   rl::behaviour_clone(trainer.network(), samples, bc, [&](const rl::BcEpochStats& e) {
-    spdlog::info("bc epoch {}/{}  loss {:.4f}  action {:.4f}  value {:.4f}  heads right {:.3f}  "
-                 "chunks right {:.3f}  {:.1f} s  ETA {:.0f} s",
-                 e.epoch, bc.epochs, e.terms.loss, e.terms.action_loss, e.terms.value_loss,
-                 e.terms.head_accuracy, e.terms.chunk_accuracy, e.elapsed_s,
-                 e.elapsed_s / e.epoch * (bc.epochs - e.epoch));
-    csv += fmt::format("{},{},{},{},{},{},{}\n", e.epoch, e.terms.loss, e.terms.action_loss,
-                       e.terms.value_loss, e.terms.head_accuracy, e.terms.chunk_accuracy,
-                       e.elapsed_s);
+    spdlog::info(
+        "bc epoch {}/{}  loss {:.4f}  action {:.4f}  value {:.4f}  heads right {:.3f}  "
+        "chunks right {:.3f}  {:.1f} s  ETA {:.0f} s",
+        e.epoch, bc.epochs, e.terms.loss, e.terms.action_loss, e.terms.value_loss,
+        e.terms.head_accuracy, e.terms.chunk_accuracy, e.elapsed_s,
+        e.elapsed_s / e.epoch * (bc.epochs - e.epoch));
+    csv +=
+        fmt::format("{},{},{},{},{},{},{}\n", e.epoch, e.terms.loss, e.terms.action_loss,
+                    e.terms.value_loss, e.terms.head_accuracy, e.terms.chunk_accuracy, e.elapsed_s);
     io::write_file_atomically(run_dir / "bc.csv", csv);
   });
   rl::save_checkpoint(run_dir / "bc_policy.pbck", trainer.export_policy(config_json));
@@ -258,8 +261,12 @@ rl::TrainProgress train_on_ranks(const mpi::Communicator& comm, rl::Trainer& tra
 //! Logs the automatic curriculum's changes.
 class LogGroupEvents : public rl::TrainCallback {
 public:
-  void on_group_event(rl::Trainer&, const GroupEvent& e) override { spdlog::info("{}", e.message()); }
-  void on_promotion(rl::Trainer&, const PromotionEvent& e) override { spdlog::info("{}", e.message()); }
+  void on_group_event(rl::Trainer&, const GroupEvent& e) override {
+    spdlog::info("{}", e.message());
+  }
+  void on_promotion(rl::Trainer&, const PromotionEvent& e) override {
+    spdlog::info("{}", e.message());
+  }
 };
 
 //! The one-command pipeline (docs/generalist.md): a config with a `scenes` section.
@@ -272,12 +279,14 @@ int pipeline_main(const CLI::App& app, const Flags& flags, rl::TrainConfig confi
     throw Error("the config has a 'scenes' section; --scenarios is not used with it");
   for (const char* option : {"demos", "init", "bc-epochs", "bc-lr"})
     if (app.count(std::string("--") + option))
-      throw Error(std::string("--") + option + " is not used with a 'scenes' config (its 'expert' "
+      throw Error(std::string("--") + option +
+                  " is not used with a 'scenes' config (its 'expert' "
                   "section runs the demonstrations and the cloning)");
   if (flags.bc_only) throw Error("--bc-only is not used with a 'scenes' config");
   if (config.expert.enabled && !config.demonstrations.empty())
-    throw Error("the config has both 'expert.enabled' and 'demonstrations'; the expert phase "
-                "writes RUN_DIR/demonstrations.json itself");
+    throw Error(
+        "the config has both 'expert.enabled' and 'demonstrations'; the expert phase "
+        "writes RUN_DIR/demonstrations.json itself");
   if (config.validation.enabled() && config.validation.scenes.empty())
     throw Error("validation.every_updates > 0 needs validation.scenes (generated validation sets)");
   const bool resume = flags.resume;
@@ -331,7 +340,8 @@ int pipeline_main(const CLI::App& app, const Flags& flags, rl::TrainConfig confi
   // ranks, the files written by rank 0.
   if (config.expert.enabled) {
     const bool complete = pipeline::expert_demonstrations(worlds, config.env, config.expert,
-                                                          run_dir, log, &g_stop, &comm).complete;
+                                                          run_dir, log, &g_stop, &comm)
+                              .complete;
     // Rank 0 has written demonstrations.json once it gets here: the others may then read it.
     if (mpi::broadcast_string(comm, complete ? "1" : "0") != "1") {
       spdlog::info("stopped by signal during the demonstrations; --resume continues them");
@@ -341,18 +351,20 @@ int pipeline_main(const CLI::App& app, const Flags& flags, rl::TrainConfig confi
   }
 
   rl::Trainer trainer(config, worlds, train.groups, &comm);
-  if (config.validation.enabled()) trainer.set_validation_scenes(validation_worlds, validation_groups);
+  if (config.validation.enabled())
+    trainer.set_validation_scenes(validation_worlds, validation_groups);
   rl::TrainConfig effective = config;
   effective.network = trainer.network_config();
   nlohmann::json j = effective;
   const std::string config_json = j.dump(2) + "\n";
   mpi::on_root(comm, [&] { io::write_file_atomically(run_dir / "config.json", config_json); });
-  spdlog::info("{} training scenes in {} groups, {} validation scenes, {} envs on {} threads{}, {} "
-               "network parameters",
-               worlds.size(), train.groups.groups.size(), validation_worlds.size(),
-               config.num_envs, config.num_threads,
-               comm.size() > 1 ? fmt::format(" per rank and {} ranks", comm.size()) : std::string(),
-               trainer.network().num_parameters());
+  spdlog::info(
+      "{} training scenes in {} groups, {} validation scenes, {} envs on {} threads{}, {} "
+      "network parameters",
+      worlds.size(), train.groups.groups.size(), validation_worlds.size(), config.num_envs,
+      config.num_threads,
+      comm.size() > 1 ? fmt::format(" per rank and {} ranks", comm.size()) : std::string(),
+      trainer.network().num_parameters());
 
   bool resumed = false;
   const bool has_checkpoint_file =
@@ -398,18 +410,18 @@ int pipeline_main(const CLI::App& app, const Flags& flags, rl::TrainConfig confi
   LogGroupEvents group_events;
   const rl::TrainProgress last = train_on_ranks(
       comm, trainer,
-      comm.is_root() ? std::vector<rl::TrainCallback*> {&log_progress, progress_csv.get(), &curve,
-                                                        &group_events, checkpoints.get()}
-                     : std::vector<rl::TrainCallback*> {});
+      comm.is_root() ? std::vector<rl::TrainCallback*>{&log_progress, progress_csv.get(), &curve,
+                                                       &group_events, checkpoints.get()}
+                     : std::vector<rl::TrainCallback*>{});
   if (!comm.is_root()) return 0;
-  spdlog::info("{} after {} updates, {} env steps; last checkpoint {}; policy {}{}",
-               g_stop.load() ? "stopped by signal" : "done", last.update, last.env_steps,
-               checkpoints->last_saved().string(), (run_dir / "policy.pbck").string(),
-               config.validation.enabled() && last.validation.best_update > 0
-                   ? fmt::format("; best validation {:.3f} at update {} ({})",
-                                 last.validation.best_success, last.validation.best_update,
-                                 (run_dir / "best.pbck").string())
-                   : std::string());
+  spdlog::info(
+      "{} after {} updates, {} env steps; last checkpoint {}; policy {}{}",
+      g_stop.load() ? "stopped by signal" : "done", last.update, last.env_steps,
+      checkpoints->last_saved().string(), (run_dir / "policy.pbck").string(),
+      config.validation.enabled() && last.validation.best_update > 0
+          ? fmt::format("; best validation {:.3f} at update {} ({})", last.validation.best_success,
+                        last.validation.best_update, (run_dir / "best.pbck").string())
+          : std::string());
   return 0;
 }
 
@@ -423,8 +435,8 @@ int classic_main(const CLI::App& app, const Flags& flags, const std::string& env
   const auto& out = flags.out;
   if (!out) throw Error("--env " + env + " needs --out RUN_DIR");
   const auto& config_file = flags.config;
-  classic::ClassicTrainConfig config =
-      config_file ? classic::load_classic_config(*config_file, env) : classic::ClassicTrainConfig::zoo(env);
+  classic::ClassicTrainConfig config = config_file ? classic::load_classic_config(*config_file, env)
+                                                   : classic::ClassicTrainConfig::zoo(env);
   if (flags.seed) config.seed = *flags.seed;  // non-negative (cli::add_seed)
   if (flags.total_steps) config.total_env_steps = *flags.total_steps;
   if (flags.threads) config.num_threads = *flags.threads;
@@ -445,12 +457,13 @@ int classic_main(const CLI::App& app, const Flags& flags, const std::string& env
   double wall_s = 0.0;
   const classic::ClassicEval final_eval = trainer.train([&](const classic::ClassicProgress& p) {
     const double nan = std::nan("");
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", p.update, p.env_steps,
-                       p.episodes, p.rollout_episodes, csv_number(p.mean_return),
-                       csv_number(p.mean_length), csv_number(p.evaluated ? p.eval.mean_return : nan),
-                       csv_number(p.evaluated ? p.eval.std_return : nan), p.ppo.learning_rate,
-                       p.ppo.clip_range, p.ppo.policy_loss, p.ppo.value_loss, p.ppo.entropy_loss,
-                       p.ppo.approx_kl, p.ppo.clip_fraction, p.ppo.explained_variance, p.elapsed_s);
+    csv +=
+        fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", p.update, p.env_steps,
+                    p.episodes, p.rollout_episodes, csv_number(p.mean_return),
+                    csv_number(p.mean_length), csv_number(p.evaluated ? p.eval.mean_return : nan),
+                    csv_number(p.evaluated ? p.eval.std_return : nan), p.ppo.learning_rate,
+                    p.ppo.clip_range, p.ppo.policy_loss, p.ppo.value_loss, p.ppo.entropy_loss,
+                    p.ppo.approx_kl, p.ppo.clip_fraction, p.ppo.explained_variance, p.elapsed_s);
     wall_s = p.elapsed_s;
     if (p.evaluated)
       spdlog::info("update {}  {} steps  train return {:.1f}  eval {:.1f} +- {:.1f}  {:.1f} s",
@@ -458,15 +471,15 @@ int classic_main(const CLI::App& app, const Flags& flags, const std::string& env
                    p.elapsed_s);
   });
   io::write_file_atomically(run_dir / "progress.csv", csv);
-  const nlohmann::json summary {{"env", env},
-                                {"gym_id", classic::gym_id(env)},
-                                {"seed", config.seed},
-                                {"steps", trainer.env_steps()},
-                                {"eval_episodes", final_eval.episodes},
-                                {"eval_mean_return", final_eval.mean_return},
-                                {"eval_std_return", final_eval.std_return},
-                                {"eval_mean_length", final_eval.mean_length},
-                                {"wall_s", wall_s}};
+  const nlohmann::json summary{{"env", env},
+                               {"gym_id", classic::gym_id(env)},
+                               {"seed", config.seed},
+                               {"steps", trainer.env_steps()},
+                               {"eval_episodes", final_eval.episodes},
+                               {"eval_mean_return", final_eval.mean_return},
+                               {"eval_std_return", final_eval.std_return},
+                               {"eval_mean_length", final_eval.mean_length},
+                               {"wall_s", wall_s}};
   io::write_file_atomically(run_dir / "summary.json", summary.dump(2) + "\n");
   spdlog::info("{}: eval {:.2f} +- {:.2f} over {} episodes after {} steps, {:.1f} s; {}", env,
                final_eval.mean_return, final_eval.std_return, final_eval.episodes,
@@ -493,8 +506,8 @@ int train_main(int argc, char** argv) {
     rl::Checkpoint c = rl::load_checkpoint(*checkpoint);
     c.optimizer.clear();
     rl::save_checkpoint(*out, c);
-    std::cout << "wrote " << *out << " (policy of " << *checkpoint << ", update " << c.trainer.updates
-              << ", " << c.trainer.env_steps << " env steps)\n";
+    std::cout << "wrote " << *out << " (policy of " << *checkpoint << ", update "
+              << c.trainer.updates << ", " << c.trainer.env_steps << " env steps)\n";
     return 0;
   }
   cli::setup_logging(flags.verbose);
@@ -573,9 +586,9 @@ int train_main(int argc, char** argv) {
   LearningCurve curve(run_dir / "learning_curve.svg", 5);
   const rl::TrainProgress last = train_on_ranks(
       comm, trainer,
-      comm.is_root() ? std::vector<rl::TrainCallback*> {&log_progress, progress_csv.get(), &curve,
-                                                        checkpoints.get()}
-                     : std::vector<rl::TrainCallback*> {});
+      comm.is_root() ? std::vector<rl::TrainCallback*>{&log_progress, progress_csv.get(), &curve,
+                                                       checkpoints.get()}
+                     : std::vector<rl::TrainCallback*>{});
   if (!comm.is_root()) return 0;
   spdlog::info("{} after {} updates, {} env steps; last checkpoint {}; policy {}",
                g_stop.load() ? "stopped by signal" : "done", last.update, last.env_steps,

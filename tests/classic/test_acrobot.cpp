@@ -3,7 +3,6 @@
 // transcribed in Python (float64, tests/classic/reference_trajectories.py), the goal test,
 // reward, truncation, spaces and seeding.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "parkbench/classic/acrobot.hpp"
@@ -37,18 +36,23 @@ TEST_CASE("Acrobot: derivatives at rest by hand", "[classic][acrobot]") {
 
 TEST_CASE("Acrobot: 40-step reference trajectory", "[classic][acrobot]") {
   // Start (0.05, -0.03, 0.02, 0.01), action at step t (1-based) = t % 3.
-  Acrobot::State s {0.05, -0.03, 0.02, 0.01};
+  Acrobot::State s{0.05, -0.03, 0.02, 0.01};
   for (int t = 1; t <= 40; ++t) {
     s = Acrobot::dynamics(s, t % 3);
     if (t == 1)
-      check_state(s, {0.04722774383341854, -0.02025946833616004, -0.046780434736391846,
-                      0.08517331950487741}, 1e-14);
+      check_state(
+          s,
+          {0.04722774383341854, -0.02025946833616004, -0.046780434736391846, 0.08517331950487741},
+          1e-14);
     if (t == 20)
-      check_state(s, {0.03924048266010377, -0.010950812956412696, -0.007637767140526941,
-                      0.013484709617747004}, 1e-12);
+      check_state(
+          s,
+          {0.03924048266010377, -0.010950812956412696, -0.007637767140526941, 0.013484709617747004},
+          1e-12);
   }
-  check_state(s, {-0.02832020830396241, 0.029143680591083687, 0.11773951735058179,
-                  -0.37614283310133767}, 1e-12);
+  check_state(
+      s, {-0.02832020830396241, 0.029143680591083687, 0.11773951735058179, -0.37614283310133767},
+      1e-12);
 }
 
 TEST_CASE("Acrobot: swinging up ends at the goal with reward 0", "[classic][acrobot]") {
@@ -72,8 +76,9 @@ TEST_CASE("Acrobot: swinging up ends at the goal with reward 0", "[classic][acro
   CHECK(r.reward == 0.0);
   CHECK(total == -72.0);
   CHECK(r.info.outcome == Outcome::Goal);
-  check_state(env.state(), {-1.8188137670543634, -1.345566712512808, -1.5034264341790928,
-                            3.9342329437236354}, 1e-9);
+  check_state(env.state(),
+              {-1.8188137670543634, -1.345566712512808, -1.5034264341790928, 3.9342329437236354},
+              1e-9);
   const Acrobot::State& s = env.state();
   CHECK(-std::cos(s[0]) - std::cos(s[0] + s[1]) > 1.0);
   REQUIRE(r.observation.ego.size() == 6);
@@ -86,8 +91,8 @@ TEST_CASE("Acrobot: swinging up ends at the goal with reward 0", "[classic][acro
 }
 
 TEST_CASE("Acrobot: goal test, wrapping and velocity bounds", "[classic][acrobot]") {
-  CHECK(Acrobot::terminal({Acrobot::kPi, 0.0, 0.0, 0.0}));  // straight up: height 2 > 1
-  CHECK_FALSE(Acrobot::terminal({0.0, 0.0, 0.0, 0.0}));    // straight down: height -2
+  CHECK(Acrobot::terminal({Acrobot::kPi, 0.0, 0.0, 0.0}));            // straight up: height 2 > 1
+  CHECK_FALSE(Acrobot::terminal({0.0, 0.0, 0.0, 0.0}));               // straight down: height -2
   CHECK_FALSE(Acrobot::terminal({Acrobot::kPi / 2, 0.0, 0.0, 0.0}));  // horizontal: 0
   // Huge velocities are clipped to 4 pi and 9 pi after the step; angles stay in [-pi, pi].
   const Acrobot::State s = Acrobot::dynamics({3.0, -3.0, 100.0, -100.0}, 1);
@@ -101,7 +106,7 @@ TEST_CASE("Acrobot: goal test, wrapping and velocity bounds", "[classic][acrobot
 }
 
 TEST_CASE("Acrobot: truncation, spaces and seeded resets", "[classic][acrobot]") {
-  CHECK(AcrobotConfig {}.max_episode_steps == 500);
+  CHECK(AcrobotConfig{}.max_episode_steps == 500);
   Acrobot env;  // hanging still with no torque never reaches the goal: truncated at 500
   StepResult r = env.reset(3);
   for (float v : r.observation.ego) CHECK(std::isfinite(v));

@@ -2,7 +2,6 @@
 // trajectory and its termination step computed with Gymnasium's step() transcribed in Python
 // (float64, tests/classic/reference_trajectories.py), reward, truncation, spaces and seeding.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "parkbench/classic/cartpole.hpp"
@@ -14,7 +13,8 @@ using namespace parkbench::classic;
 TEST_CASE("CartPole: one step by hand", "[classic][cartpole]") {
   // From rest with the push to the right (F = +10 N):
   //   temp = F / (m_c + m_p) = 10 / 1.1
-  //   theta_acc = (g sin 0 - cos 0 * temp) / (l (4/3 - m_p cos^2 0 / 1.1)) = -temp / (0.5 * 1.2424..)
+  //   theta_acc = (g sin 0 - cos 0 * temp) / (l (4/3 - m_p cos^2 0 / 1.1)) = -temp / (0.5
+  //   * 1.2424..)
   //             = -14.6341463...
   //   x_acc = temp - m_p l theta_acc cos 0 / 1.1 = 9.7560975...
   // Euler with tau = 0.02: x and theta keep their old (zero) velocities' values.
@@ -34,7 +34,7 @@ TEST_CASE("CartPole: one step by hand", "[classic][cartpole]") {
 
 TEST_CASE("CartPole: 30-step reference trajectory", "[classic][cartpole]") {
   // Start (0.01, -0.02, 0.03, -0.04), action at step t (1-based) = (t / 3) % 2.
-  CartPole::State s {0.01, -0.02, 0.03, -0.04};
+  CartPole::State s{0.01, -0.02, 0.03, -0.04};
   for (int t = 1; t <= 30; ++t) {
     s = CartPole::dynamics(s, (t / 3) % 2);
     if (t == 10) {
@@ -90,7 +90,7 @@ TEST_CASE("CartPole: reward, termination, observation", "[classic][cartpole]") {
 }
 
 TEST_CASE("CartPole: truncation at max_episode_steps", "[classic][cartpole]") {
-  CHECK(CartPoleConfig {}.max_episode_steps == 500);
+  CHECK(CartPoleConfig{}.max_episode_steps == 500);
   CartPoleConfig config;
   config.max_episode_steps = 4;
   CartPole env(config);

@@ -3,14 +3,11 @@
 // of .ci/run leaves it out as it does the parking learning test), determinism, the committed
 // configs equal the built-in Zoo values, and bad configs and CLI input.
 #include <catch2/catch.hpp>
-
-
 #include <cstdlib>
 #include <filesystem>
-#include <string>
 #include <fstream>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "parkbench/classic/classic_config_json.hpp"
 #include "parkbench/classic/classic_trainer.hpp"
@@ -117,7 +114,8 @@ TEST_CASE("bad classic configs name the key", "[classic][config]") {
   fails("cartpole", R"({"ppo": {"learning_rate": -0.001}})", "learning_rate = -0.001");
   fails("cartpole", R"({"total_env_steps": -5})", "total_env_steps");
   fails("acrobot", R"({"clip_observations": 0})", "clip_observations = 0");
-  REQUIRE_THROWS_WITH(ClassicTrainConfig::zoo("pendulum"), Catch::Contains("unknown env 'pendulum'"));
+  REQUIRE_THROWS_WITH(ClassicTrainConfig::zoo("pendulum"),
+                      Catch::Contains("unknown env 'pendulum'"));
 }
 
 TEST_CASE("parkbench_train --env: outputs and bad input", "[classic][cli]") {
@@ -127,16 +125,16 @@ TEST_CASE("parkbench_train --env: outputs and bad input", "[classic][cli]") {
   }
   const fs::path out = fs::temp_directory_path() / "parkbench_test_classic_run";
   fs::remove_all(out);
-  const fs::path small = write_config(
-      "small", R"({"env": "cartpole", "total_env_steps": 512, "eval_every_steps": 256,
+  const fs::path small =
+      write_config("small", R"({"env": "cartpole", "total_env_steps": 512, "eval_every_steps": 256,
                    "eval_episodes": 3, "ppo": {"n_steps": 32, "batch_size": 128}})");
-  const Run ok = run_train("--env cartpole --config " + small.string() + " --out " +
-                           out.string() + " --seed 3");
+  const Run ok = run_train("--env cartpole --config " + small.string() + " --out " + out.string() +
+                           " --seed 3");
   INFO(ok.output);
   REQUIRE(ok.code == 0);
   const json summary = json::parse(io::read_file(out / "summary.json"));
-  for (const char* key : {"env", "seed", "steps", "eval_episodes", "eval_mean_return",
-                          "eval_std_return", "wall_s"})
+  for (const char* key :
+       {"env", "seed", "steps", "eval_episodes", "eval_mean_return", "eval_std_return", "wall_s"})
     CHECK(summary.contains(key));
   CHECK(summary.at("env") == "cartpole");
   CHECK(summary.at("seed") == 3);

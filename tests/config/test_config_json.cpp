@@ -1,6 +1,5 @@
 // JSON form of the config structs: round trip, defaults, degrees, typo and type errors.
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 #include <fstream>
 
@@ -51,13 +50,14 @@ TEST_CASE("missing keys keep their defaults", "[config_json]") {
   const auto env = json::parse(R"({"vehicle": {"max_steer_deg": 28}, "max_episode_steps": 300})")
                        .get<EnvConfig>();
   CHECK(env.vehicle.max_steer_rad == Approx(deg_to_rad(28.0)));
-  CHECK(env.vehicle.wheelbase == VehicleParams {}.wheelbase);
+  CHECK(env.vehicle.wheelbase == VehicleParams{}.wheelbase);
   CHECK(env.max_episode_steps == 300);
-  CHECK(env.reward.goal == RewardConfig {}.goal);
-  CHECK(json::object().get<VehicleParams>().max_steer_rad == VehicleParams {}.max_steer_rad);
+  CHECK(env.reward.goal == RewardConfig{}.goal);
+  CHECK(json::object().get<VehicleParams>().max_steer_rad == VehicleParams{}.max_steer_rad);
 }
 
-TEST_CASE("typos, wrong types and invalid values are errors naming the key", "[config_json][errors]") {
+TEST_CASE("typos, wrong types and invalid values are errors naming the key",
+          "[config_json][errors]") {
   REQUIRE_THROWS_WITH(json::parse(R"({"vehicle": {"max_stear_deg": 28}})").get<EnvConfig>(),
                       Catch::Contains("config key 'vehicle/max_stear_deg'") &&
                           Catch::Contains("unknown key") && Catch::Contains("max_steer_deg"));
@@ -100,7 +100,7 @@ TEST_CASE("configs save atomically and load from files", "[config_json]") {
   REQUIRE_THROWS_WITH(io::load_config<EnvConfig>(file), Catch::Contains("malformed JSON"));
   std::filesystem::remove(file);
   REQUIRE_THROWS_WITH(io::load_config<EnvConfig>(file), Catch::Contains("cannot open"));
-  CHECK(io::config_to_string(VehicleParams {}).find("\"max_steer_deg\": 32") != std::string::npos);
+  CHECK(io::config_to_string(VehicleParams{}).find("\"max_steer_deg\": 32") != std::string::npos);
 }
 
 TEST_CASE("RL planner config: round trip, presets, errors", "[config_json]") {
@@ -157,7 +157,7 @@ TEST_CASE("RL planner config: round trip, presets, errors", "[config_json]") {
   CHECK(preset.shield.enabled);
   CHECK(preset.shield.lookahead == 2);
   CHECK(preset.policy == "q.pbck");
-  REQUIRE_THROWS_WITH((json {{"preset", "nope"}, {"policy", "q"}}.get<RlPlannerConfig>()),
+  REQUIRE_THROWS_WITH((json{{"preset", "nope"}, {"policy", "q"}}.get<RlPlannerConfig>()),
                       Catch::Contains("unknown preset 'nope'"));
   const auto fails = [](const char* text) {
     try {
@@ -175,6 +175,6 @@ TEST_CASE("RL planner config: round trip, presets, errors", "[config_json]") {
              Catch::StartsWith("config key 'goal_shot': GoalShotConfig.radius_m = 0"));
   CHECK_THAT(fails(R"({"policy": "q", "shield_lookahead": 1})"),  // the flat keys of before
              Catch::StartsWith("config key 'shield_lookahead': unknown key"));
-  REQUIRE_THROWS_WITH((json {{"policy", "q"}, {"sheild", true}}.get<RlPlannerConfig>()),
+  REQUIRE_THROWS_WITH((json{{"policy", "q"}, {"sheild", true}}.get<RlPlannerConfig>()),
                       Catch::Contains("sheild"));
 }

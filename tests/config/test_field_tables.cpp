@@ -1,15 +1,14 @@
 // The field tables (core/field_table.hpp) of every config struct: each field, changed on its own,
 // survives JSON out and in and changes the written JSON (so no field is left out of a table);
 // the checkpoint's metadata carries the env, chunking and network tables; error paths.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <string>
 #include <vector>
 
-#include "parkbench/config/field_json.hpp"
 #include "parkbench/config/config_json.hpp"
+#include "parkbench/config/field_json.hpp"
 #include "parkbench/rl/checkpoint.hpp"
 #include "parkbench/rl/network_io.hpp"
 #include "parkbench/rl/policy_network.hpp"
@@ -22,7 +21,8 @@ namespace {
 //! Changes the `target`-th leaf of a table (depth first) with the `variant`-th candidate value,
 //! and counts the leaves it passes.
 struct ChangeOne {
-  ChangeOne(int target_leaf, int candidate_variant) : target(target_leaf), variant(candidate_variant) {}
+  ChangeOne(int target_leaf, int candidate_variant)
+      : target(target_leaf), variant(candidate_variant) {}
   int target;
   int variant;
   int leaf = 0;
@@ -150,50 +150,50 @@ FieldReport check_every_field(const T& base) {
 
 using Keys = std::vector<std::string>;
 //! The vehicle's three lengths must add up, so none changes alone.
-const Keys kVehicleLengths {"length", "rear_overhang", "front_overhang"};
+const Keys kVehicleLengths{"length", "rear_overhang", "front_overhang"};
 
 template <class T>
 void check_table(const T& base, const Keys& untested = {}) {
   const FieldReport report = check_every_field(base);
-  CHECK(report.not_written == Keys {});
-  CHECK(report.not_read == Keys {});
+  CHECK(report.not_written == Keys{});
+  CHECK(report.not_read == Keys{});
   CHECK(report.untested == untested);
 }
 
 }  // namespace
 
 TEST_CASE("every field of every config table goes out to JSON and back", "[config][fields]") {
-  check_table(VehicleParams {}, kVehicleLengths);
-  check_table(ActionSet {});
-  check_table(CollisionConfig {});
-  check_table(LoaderConfig {}, kVehicleLengths);
-  check_table(RewardConfig {});
-  check_table(ObservationConfig {});
-  check_table(EnvConfig {}, kVehicleLengths);
-  check_table(HybridAStarConfig {}, kVehicleLengths);
-  check_table(PrimitiveSearchConfig {});
-  check_table(OmplPlannerConfig {}, kVehicleLengths);
-  check_table(ActionChunkingConfig {});
-  check_table(RolloutConfig {});
+  check_table(VehicleParams{}, kVehicleLengths);
+  check_table(ActionSet{});
+  check_table(CollisionConfig{});
+  check_table(LoaderConfig{}, kVehicleLengths);
+  check_table(RewardConfig{});
+  check_table(ObservationConfig{});
+  check_table(EnvConfig{}, kVehicleLengths);
+  check_table(HybridAStarConfig{}, kVehicleLengths);
+  check_table(PrimitiveSearchConfig{});
+  check_table(OmplPlannerConfig{}, kVehicleLengths);
+  check_table(ActionChunkingConfig{});
+  check_table(RolloutConfig{});
   // The shares are written for demonstration stages only: all but the logged-start one here.
   CurriculumConfig curriculum;
   for (std::size_t s = 0; s + 1 < curriculum.stages.size(); ++s)
     curriculum.stages[s].mode = StartMode::Demonstration;
-  const Keys logged_start_shares {"min_share", "max_share"};
+  const Keys logged_start_shares{"min_share", "max_share"};
   CHECK(check_every_field(curriculum).not_written == logged_start_shares);
   // The logged-start stage has no distances, so no other mode is valid for it, and
   // fixed_schedule needs stage_env_steps.
-  CHECK(check_every_field(curriculum).untested == Keys {"mode", "rule"});
-  check_table(AutoCurriculumConfig {});
+  CHECK(check_every_field(curriculum).untested == Keys{"mode", "rule"});
+  check_table(AutoCurriculumConfig{});
   RlPlannerConfig rl_planner;
   rl_planner.policy = "policy.pbck";  // validate() wants one
   check_table(rl_planner);
-  check_table(rl::NetworkConfig {});
-  check_table(rl::PpoConfig {});
+  check_table(rl::NetworkConfig{});
+  check_table(rl::PpoConfig{});
   rl::SceneSources sources;
   sources.generated.push_back({});
   check_table(sources);
-  check_table(rl::ExpertConfig {});
+  check_table(rl::ExpertConfig{});
   rl::TrainConfig train;
   train.expert.enabled = true;  // the optional sections are written only when used
   train.auto_curriculum.enabled = true;
@@ -204,10 +204,10 @@ TEST_CASE("every field of every config table goes out to JSON and back", "[confi
   CHECK(report.not_written == logged_start_shares);
   // Disabled, the expert and automatic-curriculum sections are not written, so their
   // "enabled": false does not come back: by design, an unused section stays out of the file.
-  CHECK(report.not_read == Keys {"enabled", "enabled"});
+  CHECK(report.not_read == Keys{"enabled", "enabled"});
   // TrainConfig::validate() knows the generator's families and wants existing folders.
   CHECK(report.untested ==
-        Keys {"length", "rear_overhang", "front_overhang", "mode", "rule", "family", "folders"});
+        Keys{"length", "rear_overhang", "front_overhang", "mode", "rule", "family", "folders"});
 }
 
 TEST_CASE("the curriculum's rollout settings are read and written", "[config][fields]") {
@@ -235,8 +235,10 @@ TEST_CASE("config errors name the whole key path in one format", "[config][field
         "sampled_heading, logged_start, demonstration");
   CHECK(message(json::parse(R"({"env": {"vehicle": {"wheelbase": "long"}}})")) ==
         "config key 'env/vehicle/wheelbase': expected a finite number, got \"long\"");
-  CHECK_THAT(message(json::parse(R"({"env": {"actions": {"primitives": [{}, {}, {}, {}, {}, {}, {}, {"speed": 1}]}}})")),
-             Catch::StartsWith("config key 'env/actions/primitives/7/speed': unknown key"));
+  CHECK_THAT(
+      message(json::parse(
+          R"({"env": {"actions": {"primitives": [{}, {}, {}, {}, {}, {}, {}, {"speed": 1}]}}})")),
+      Catch::StartsWith("config key 'env/actions/primitives/7/speed': unknown key"));
   CHECK_THAT(message(json::parse(R"({"ppo": {"batch_size": 0}})")),
              Catch::StartsWith("config key 'ppo': PpoConfig.batch_size = 0"));
   CHECK_THAT(message(json::parse(R"({"env": {"vehicle": {"preset": "truck"}}})")),

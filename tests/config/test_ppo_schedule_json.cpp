@@ -1,21 +1,20 @@
 // PpoConfig's JSON form of SB3 / RL Zoo schedules: a number (constant) or "lin_<number>";
 // negative, non-finite or malformed values fail naming the key.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <limits>
-
 #include <nlohmann/json.hpp>
 
-#include "parkbench/core/error.hpp"
 #include "parkbench/config/config_json.hpp"
+#include "parkbench/core/error.hpp"
 
 using namespace parkbench;
 using namespace parkbench::rl;
 
 TEST_CASE("PpoConfig JSON: lin_ schedules and bad values", "[ppo][schedule][config]") {
   using nlohmann::json;
-  const PpoConfig lin = json {{"learning_rate", "lin_0.001"}, {"clip_range", "lin_0.2"}}.get<PpoConfig>();
+  const PpoConfig lin =
+      json{{"learning_rate", "lin_0.001"}, {"clip_range", "lin_0.2"}}.get<PpoConfig>();
   CHECK(lin.learning_rate == 0.001);
   CHECK(lin.learning_rate_schedule == Schedule::Linear);
   CHECK(lin.clip_range == 0.2);
@@ -24,7 +23,7 @@ TEST_CASE("PpoConfig JSON: lin_ schedules and bad values", "[ppo][schedule][conf
   const json back = lin;
   CHECK(back.at("learning_rate") == "lin_0.001");
   CHECK(back.get<PpoConfig>().learning_rate == 0.001);
-  const json constant = PpoConfig {};
+  const json constant = PpoConfig{};
   CHECK(constant.at("learning_rate").is_number());
   CHECK(constant.at("clip_range").is_number());
 
@@ -43,8 +42,7 @@ TEST_CASE("PpoConfig JSON: lin_ schedules and bad values", "[ppo][schedule][conf
   PpoConfig p;
   p.learning_rate = std::numeric_limits<double>::infinity();
   REQUIRE_THROWS_WITH(p.validate(), Catch::Contains("learning_rate = inf"));
-  p = PpoConfig {};
+  p = PpoConfig{};
   p.clip_range_vf = std::nan("");
   REQUIRE_THROWS_WITH(p.validate(), Catch::Contains("clip_range_vf"));
 }
-

@@ -1,13 +1,11 @@
 // The named vehicle presets (ParkBench car, TPCAP car) in C++ and in JSON configs.
 #include <catch2/catch.hpp>
-
 #include <cmath>
-
 #include <nlohmann/json.hpp>
 
+#include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/core/footprint.hpp"
-#include "parkbench/config/config_json.hpp"
 #include "parkbench/core/vehicle.hpp"
 
 using namespace parkbench;
@@ -38,14 +36,15 @@ TEST_CASE("the TPCAP car preset has the competition's geometry", "[vehicle]") {
 }
 
 TEST_CASE("vehicle presets in JSON: the preset first, then single keys", "[vehicle][config_json]") {
-  const VehicleParams t = json {{"preset", "tpcap"}}.get<VehicleParams>();
+  const VehicleParams t = json{{"preset", "tpcap"}}.get<VehicleParams>();
   CHECK(t.wheelbase == 2.8);
   CHECK(t.crop_l == 0.0);
-  const VehicleParams wide = json {{"preset", "tpcap"}, {"max_steer_deg", 40.0}}.get<VehicleParams>();
+  const VehicleParams wide =
+      json{{"preset", "tpcap"}, {"max_steer_deg", 40.0}}.get<VehicleParams>();
   CHECK(wide.wheelbase == 2.8);
   CHECK(wide.max_steer_rad == Approx(deg_to_rad(40.0)));
   // The loader config takes it too, as any config holding a vehicle does.
-  const LoaderConfig loader = json {{"vehicle", {{"preset", "tpcap"}}}}.get<LoaderConfig>();
+  const LoaderConfig loader = json{{"vehicle", {{"preset", "tpcap"}}}}.get<LoaderConfig>();
   CHECK(loader.vehicle.width == 1.942);
   REQUIRE_THROWS_WITH(json({{"preset", "bus"}}).get<VehicleParams>(),
                       Catch::Contains("config key 'preset': unknown vehicle "

@@ -4,11 +4,11 @@
 #include <memory>
 #include <vector>
 
-#include "parkbench/env/parking_env.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/core/rng.hpp"
-#include "parkbench/io/scenario_io.hpp"
 #include "parkbench/env/action_chunking.hpp"
+#include "parkbench/env/parking_env.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;
@@ -246,8 +246,8 @@ TEST_CASE("ParkingEnv::step_unobserved: same step, observation only when the epi
   const WorldSet worlds = make_worlds({load_scenario(files.front())}, config);
   ParkingEnv observed(worlds, config), unobserved(worlds, config);
   StepResult a, b;
-  observed.reset(std::uint64_t {5}, {}, a);
-  unobserved.reset(std::uint64_t {5}, {}, b);
+  observed.reset(std::uint64_t{5}, {}, a);
+  unobserved.reset(std::uint64_t{5}, {}, b);
   const std::vector<float> stale = b.observation.points;
   Rng rng(8);
   bool ended = false;

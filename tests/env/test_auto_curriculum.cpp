@@ -2,16 +2,15 @@
 // weights and the scenario chooser that follows them; per-scene stages and step limits in the
 // env; thread-count independence; the state's text round trip and its errors.
 #include <catch2/catch.hpp>
-
 #include <map>
 #include <string>
 #include <vector>
 
-#include "parkbench/env/auto_curriculum.hpp"
 #include "parkbench/core/error.hpp"
-#include "parkbench/io/scenario_io.hpp"
-#include "parkbench/env/vector_env.hpp"
 #include "parkbench/env/action_chunking.hpp"
+#include "parkbench/env/auto_curriculum.hpp"
+#include "parkbench/env/vector_env.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;
@@ -20,8 +19,9 @@ namespace {
 const WorldSet& bundled_worlds() {
   static const WorldSet worlds = [] {
     std::vector<Scenario> scenes;
-    for (const auto& file : test::json_files(test::bundled_dir())) scenes.push_back(load_scenario(file));
-    return make_worlds(scenes, EnvConfig {});
+    for (const auto& file : test::json_files(test::bundled_dir()))
+      scenes.push_back(load_scenario(file));
+    return make_worlds(scenes, EnvConfig{});
   }();
   return worlds;
 }
@@ -29,7 +29,8 @@ const WorldSet& bundled_worlds() {
 //! Worlds 0-1: rear_in/easy, 2: rear_in/hard, 3-4: parallel/easy.
 SceneGroups three_groups() {
   SceneGroups g;
-  g.groups = {{"rear_in/easy", "rear_in", 0}, {"rear_in/hard", "rear_in", 1},
+  g.groups = {{"rear_in/easy", "rear_in", 0},
+              {"rear_in/hard", "rear_in", 1},
               {"parallel/easy", "parallel", 0}};
   g.scenario_group = {0, 0, 1, 2, 2};
   return g;
@@ -78,7 +79,8 @@ TEST_CASE("Groups are promoted at hi, demoted below lo, mastered at the last sta
   CHECK(events[0].name == "rear_in/easy");
   CHECK(events[0].from_stage == 1);
   CHECK(events[0].to_stage == 2);
-  CHECK(events[0].message() == "auto curriculum: rear_in/easy stage 1 -> 2 at 200 steps (success 1.00)");
+  CHECK(events[0].message() ==
+        "auto curriculum: rear_in/easy stage 1 -> 2 at 200 steps (success 1.00)");
   CHECK(a.stage(0) == 2);
   CHECK(a.window_size(0) == 0);  // a fresh window in the new stage
 
@@ -153,14 +155,14 @@ TEST_CASE("A stage cap moves a group on from a plateau above lo", "[auto_curricu
 
 TEST_CASE("Weights: locked 0, mastered the replay weight, learning 1", "[auto_curriculum]") {
   AutoCurriculum a(small_config(), three_stages(), three_groups());
-  CHECK(a.weights() == std::vector<double> {1.0, 0.0, 1.0});
-  CHECK(a.shares() == std::vector<double> {0.5, 0.0, 0.5});
+  CHECK(a.weights() == std::vector<double>{1.0, 0.0, 1.0});
+  CHECK(a.shares() == std::vector<double>{0.5, 0.0, 0.5});
   for (int s = 0; s < 3; ++s) {
     feed(a, 0, 10, 10);
     a.update(0);
   }
   REQUIRE(a.mastered(0));
-  CHECK(a.weights() == std::vector<double> {0.25, 1.0, 1.0});
+  CHECK(a.weights() == std::vector<double>{0.25, 1.0, 1.0});
   const std::vector<double> shares = a.shares();
   CHECK(shares[0] == Approx(0.25 / 2.25));
   CHECK(shares[1] == Approx(1.0 / 2.25));
@@ -177,10 +179,10 @@ TEST_CASE("The env draws scenes by group weight and spawns at each group's stage
   feed(a, 0, 10, 10);
   a.update(0);
   REQUIRE(a.stage(0) == 3);
-  ParkingEnv env(worlds, EnvConfig {});
+  ParkingEnv env(worlds, EnvConfig{});
   a.apply(env);
   std::map<int, int> counts;
-  env.reset(std::uint64_t {5});
+  env.reset(std::uint64_t{5});
   const int n = 2000;
   for (int k = 0; k < n; ++k) {
     const StepResult r = env.reset();
@@ -225,7 +227,8 @@ TEST_CASE("The env draws scenes by group weight and spawns at each group's stage
   CHECK(steps == 50);
 }
 
-TEST_CASE("Scenario choice and spawns do not depend on the thread count", "[auto_curriculum][threads]") {
+TEST_CASE("Scenario choice and spawns do not depend on the thread count",
+          "[auto_curriculum][threads]") {
   const WorldSet& worlds = bundled_worlds();
   auto run = [&](int threads) {
     AutoCurriculum a(small_config(), three_stages(), three_groups());
@@ -234,8 +237,8 @@ TEST_CASE("Scenario choice and spawns do not depend on the thread count", "[auto
     vc.num_threads = threads;
     VectorEnv envs(
         [&](int) {
-          return std::make_unique<ActionChunking>(std::make_unique<ParkingEnv>(worlds, EnvConfig {}),
-                                                  ActionChunkingConfig {});
+          return std::make_unique<ActionChunking>(std::make_unique<ParkingEnv>(worlds, EnvConfig{}),
+                                                  ActionChunkingConfig{});
         },
         vc);
     std::vector<int> scenes;
@@ -246,7 +249,7 @@ TEST_CASE("Scenario choice and spawns do not depend on the thread count", "[auto
       a.record_episode(s.scenario_index, s.success);
     });
     a.apply(envs);
-    envs.reset(std::uint64_t {3});
+    envs.reset(std::uint64_t{3});
     Rng rng(9);
     std::vector<int> actions(static_cast<std::size_t>(envs.num_envs() * envs.action_space().heads));
     for (int t = 0; t < 300; ++t) {
@@ -319,8 +322,9 @@ TEST_CASE("Scene groups and the config are validated", "[auto_curriculum][config
   c = {};
   c.mastered_weight = 2.0;
   CHECK_THROWS_WITH(c.validate(), Catch::Contains("mastered_weight"));
-  ParkingEnv env(bundled_worlds(), EnvConfig {});
-  CHECK_THROWS_WITH(env.set_scenario_step_limits({10, 10}), Catch::Contains("scenario_step_limits"));
+  ParkingEnv env(bundled_worlds(), EnvConfig{});
+  CHECK_THROWS_WITH(env.set_scenario_step_limits({10, 10}),
+                    Catch::Contains("scenario_step_limits"));
   CHECK_THROWS_WITH(env.set_scenario_step_limits({10, 10, 0, 10, 10}),
                     Catch::Contains("scenario_step_limits[2]"));
   env.set_scenario_chooser([](Rng&) { return 7; });

@@ -6,11 +6,11 @@
 #include <string>
 #include <vector>
 
-#include "parkbench/env/curriculum.hpp"
 #include "parkbench/core/error.hpp"
-#include "parkbench/io/scenario_io.hpp"
-#include "parkbench/env/vector_env.hpp"
 #include "parkbench/env/action_chunking.hpp"
+#include "parkbench/env/curriculum.hpp"
+#include "parkbench/env/vector_env.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;

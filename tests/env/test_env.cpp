@@ -10,13 +10,12 @@
 #include <utility>
 #include <vector>
 
-#include "parkbench/env/parking_env.hpp"
+#include "allocation_counter.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/core/rng.hpp"
+#include "parkbench/env/parking_env.hpp"
 #include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
-
-#include "allocation_counter.hpp"
 
 using namespace parkbench;
 
@@ -74,7 +73,8 @@ TEST_CASE("Spaces and outcome names", "[env]") {
 
 TEST_CASE("Reward: time penalty and collision with a wall behind the car", "[env][reward]") {
   Scenario s = open_scene();
-  test::add_wall(s, {-1.06, -2.0}, {-1.06, 2.0});  // rear bumper at -1.025: one reverse step hits it
+  test::add_wall(s, {-1.06, -2.0},
+                 {-1.06, 2.0});  // rear bumper at -1.025: one reverse step hits it
   ParkingEnv env = make_env(s);
   env.reset(1);
   const StepResult fwd = env.step(1);
@@ -490,8 +490,9 @@ TEST_CASE("Config validation and reset errors name the field and value", "[env][
   CHECK_THROWS_WITH(env.reset(0), Catch::Contains("non-finite state"));
 }
 
-TEST_CASE("simulate() and observe(state) predict step() exactly and leave the env alone", "[env][lookahead]") {
-  std::vector<Scenario> scenes {open_scene()};
+TEST_CASE("simulate() and observe(state) predict step() exactly and leave the env alone",
+          "[env][lookahead]") {
+  std::vector<Scenario> scenes{open_scene()};
   test::add_wall(scenes[0], {6.0, -3.0}, {6.0, 3.0});  // forward runs hit it (bumper 2.1 m from it)
   EnvConfig config;
   config.max_episode_steps = 120;

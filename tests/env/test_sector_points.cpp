@@ -7,10 +7,10 @@
 #include <utility>
 #include <vector>
 
+#include "parkbench/core/rng.hpp"
 #include "parkbench/env/angular_sector.hpp"
 #include "parkbench/env/parking_env.hpp"
 #include "parkbench/env/world.hpp"
-#include "parkbench/core/rng.hpp"
 #include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 
@@ -32,8 +32,9 @@ std::vector<int> brute_sectors(const std::vector<Point2>& pts, const Point2& p,
     const double px = pts[i].x - p.x, py = pts[i].y - p.y;
     if (px * px + py * py > range * range) continue;
     const double dx = pts[i].x - center.x, dy = pts[i].y - center.y;
-    const std::pair<double, int> cand {dx * dx + dy * dy, static_cast<int>(i)};
-    auto& slot = best[static_cast<std::size_t>(angular_sector(c * dx + s * dy, -s * dx + c * dy, sectors))];
+    const std::pair<double, int> cand{dx * dx + dy * dy, static_cast<int>(i)};
+    auto& slot =
+        best[static_cast<std::size_t>(angular_sector(c * dx + s * dy, -s * dx + c * dy, sectors))];
     if (slot.second < 0 || cand < slot) slot = cand;
   }
   std::vector<int> out;
@@ -66,7 +67,8 @@ double branchy_atan2(double y, double x) {
   const double hi = std::max(ax, ay);
   if (hi == 0.0) return 0.0;
   const double z = std::min(ax, ay) / hi, z2 = z * z;
-  double a = z * (0.9998660 + z2 * (-0.3302995 + z2 * (0.1801410 + z2 * (-0.0851330 + z2 * 0.0208351))));
+  double a =
+      z * (0.9998660 + z2 * (-0.3302995 + z2 * (0.1801410 + z2 * (-0.0851330 + z2 * 0.0208351))));
   if (ay > ax) a = 1.5707963267948966 - a;
   if (x < 0.0) a = 3.141592653589793 - a;
   return y < 0.0 ? -a : a;
@@ -82,14 +84,16 @@ TEST_CASE("fast_atan2 is bit for bit the branchy original", "[env][sectors]") {
     const double scale = std::pow(10.0, rng.uniform(-3.0, 3.0));
     const double x = scale * rng.uniform(-1.0, 1.0), y = scale * rng.uniform(-1.0, 1.0);
     const double a = fast_atan2(y, x), b = branchy_atan2(y, x);
-    if (std::memcmp(&a, &b, sizeof a) != 0) FAIL("fast_atan2(" << y << ", " << x << ") = " << a << ", was " << b);
+    if (std::memcmp(&a, &b, sizeof a) != 0)
+      FAIL("fast_atan2(" << y << ", " << x << ") = " << a << ", was " << b);
     const double d = rng.uniform(-1.0, 1.0);  // |x| == |y|: the mirror test's tie
     REQUIRE(fast_atan2(d, d) == branchy_atan2(d, d));
     REQUIRE(fast_atan2(-d, d) == branchy_atan2(-d, d));
   }
 }
 
-TEST_CASE("angular_sector splits the circle into equal counter-clockwise sectors", "[env][sectors]") {
+TEST_CASE("angular_sector splits the circle into equal counter-clockwise sectors",
+          "[env][sectors]") {
   const int n = 8;
   for (int k = 0; k < n; ++k) {
     const double a = (k + 0.5) * kTwoPi / n;  // sector middles: far from any edge
@@ -117,12 +121,12 @@ TEST_CASE("World::sector_points matches brute force on random clouds", "[env][se
   for (int i = 0; i < 800; ++i) pts.push_back({rng.uniform(-20.0, 25.0), rng.uniform(-8.0, 15.0)});
   for (int i = 0; i < 20; ++i)
     for (int j = 0; j < 20; ++j) pts.push_back({0.5 * i, 0.5 * j});  // exact distance ties
-  const World world(scenario_with_points(pts), EnvConfig {});
+  const World world(scenario_with_points(pts), EnvConfig{});
   std::vector<int> out;
   for (int q = 0; q < 400; ++q) {
-    const Point2 p {rng.uniform(-30.0, 35.0), rng.uniform(-20.0, 25.0)};
+    const Point2 p{rng.uniform(-30.0, 35.0), rng.uniform(-20.0, 25.0)};
     const double heading = rng.uniform(-M_PI, M_PI);
-    const Point2 center {p.x + 1.45 * std::cos(heading), p.y + 1.45 * std::sin(heading)};
+    const Point2 center{p.x + 1.45 * std::cos(heading), p.y + 1.45 * std::sin(heading)};
     const double range = rng.uniform(0.0, 15.0);
     const int sectors = 1 + static_cast<int>(rng.below(100));
     world.sector_points(p, center, heading, range, sectors, out);
@@ -133,13 +137,14 @@ TEST_CASE("World::sector_points matches brute force on random clouds", "[env][se
   }
 }
 
-TEST_CASE("World::sector_points matches brute force for points on the sector edges", "[env][sectors]") {
+TEST_CASE("World::sector_points matches brute force for points on the sector edges",
+          "[env][sectors]") {
   // The point loop sorts points into sectors in single precision and leaves those near an edge
   // to the double-precision angle: points placed on the edges (and 1e-7 .. 1e-4 rad beside them)
   // are where the two could disagree.
   Rng rng(4242);
   for (const int sectors : {1, 2, 3, 7, 64, 360, 1000, 5000, 40000}) {
-    const Point2 center {0.3, -0.2};
+    const Point2 center{0.3, -0.2};
     const double heading = rng.uniform(-M_PI, M_PI);
     std::vector<Point2> pts;
     for (int i = 0; i < 3000; ++i) {
@@ -149,7 +154,7 @@ TEST_CASE("World::sector_points matches brute force for points on the sector edg
       const double r = rng.uniform(0.05, 11.0);
       pts.push_back({center.x + r * std::cos(a), center.y + r * std::sin(a)});
     }
-    const World world(scenario_with_points(pts), EnvConfig {});
+    const World world(scenario_with_points(pts), EnvConfig{});
     std::vector<int> out;
     INFO("sectors " << sectors);
     world.sector_points(center, center, heading, 12.0, sectors, out);
@@ -165,7 +170,7 @@ TEST_CASE("World::sector_points sees both sides where nearest_points sees one", 
     pts.push_back({-5.0 + 0.1 * i, 0.3});   // left wall
     pts.push_back({-5.0 + 0.1 * i, -3.5});  // right wall
   }
-  const World world(scenario_with_points(pts), EnvConfig {});
+  const World world(scenario_with_points(pts), EnvConfig{});
   std::vector<int> nearest, sectors;
   world.nearest_points({0.0, 0.0}, 12.0, 64, nearest);
   world.sector_points({0.0, 0.0}, {1.45, 0.0}, 0.0, 12.0, 64, sectors);
@@ -180,19 +185,19 @@ TEST_CASE("World::sector_points sees both sides where nearest_points sees one", 
 }
 
 TEST_CASE("World::sector_points edge cases", "[env][sectors]") {
-  const World world(scenario_with_points({{1.0, 0.0}, {2.0, 0.0}, {0.0, 3.0}}), EnvConfig {});
-  std::vector<int> out {7, 8, 9};
+  const World world(scenario_with_points({{1.0, 0.0}, {2.0, 0.0}, {0.0, 3.0}}), EnvConfig{});
+  std::vector<int> out{7, 8, 9};
   world.sector_points({0.0, 0.0}, {0.0, 0.0}, 0.0, 5.0, 4, out);
-  CHECK(out == std::vector<int> {0, 2});  // sector 0 keeps the nearer of the two
+  CHECK(out == std::vector<int>{0, 2});  // sector 0 keeps the nearer of the two
   world.sector_points({0.0, 0.0}, {0.0, 0.0}, 0.0, 1.5, 4, out);
-  CHECK(out == std::vector<int> {0});  // range is measured from p
+  CHECK(out == std::vector<int>{0});  // range is measured from p
   world.sector_points({500.0, -300.0}, {500.0, -300.0}, 0.0, 12.0, 64, out);
   CHECK(out.empty());
   world.sector_points({0.0, 0.0}, {0.0, 0.0}, std::nan(""), 12.0, 64, out);
   CHECK(out.empty());
   world.sector_points({0.0, 0.0}, {0.0, 0.0}, 0.0, 12.0, 0, out);
   CHECK(out.empty());
-  const World empty(scenario_with_points({}), EnvConfig {});
+  const World empty(scenario_with_points({}), EnvConfig{});
   empty.sector_points({0.0, 0.0}, {0.0, 0.0}, 0.0, 12.0, 64, out);
   CHECK(out.empty());
 }
@@ -211,14 +216,13 @@ TEST_CASE("Sectors observation on real scenes equals brute force", "[env][sector
     const WorldSet worlds = make_worlds({s}, config);
     ParkingEnv env(worlds, config);
     StepResult r;
-    env.reset(std::uint64_t {3}, {}, r);
+    env.reset(std::uint64_t{3}, {}, r);
     INFO(files[f]);
     for (int step = 0; step < 30; ++step) {
       const Pose ego = env.state().pose;
-      const std::vector<int> expected =
-          brute_sectors(s.obstacle_points, {ego.x, ego.y}, geometric_center(ego, config.vehicle),
-                        ego.heading_rad, config.observation.sensing_range_m,
-                        config.observation.max_points);
+      const std::vector<int> expected = brute_sectors(
+          s.obstacle_points, {ego.x, ego.y}, geometric_center(ego, config.vehicle), ego.heading_rad,
+          config.observation.sensing_range_m, config.observation.max_points);
       REQUIRE(env.observed_point_indices() == expected);
       int valid = 0;
       for (float m : r.observation.mask) valid += m > 0.5f;

@@ -8,17 +8,16 @@
 #include <stdexcept>
 #include <vector>
 
-#include "parkbench/env/curriculum.hpp"
-#include "parkbench/env/parking_env.hpp"
+#include "allocation_counter.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/core/rng.hpp"
-#include "parkbench/io/scenario_io.hpp"
+#include "parkbench/env/action_chunking.hpp"
+#include "parkbench/env/curriculum.hpp"
+#include "parkbench/env/parking_env.hpp"
 #include "parkbench/env/thread_pool.hpp"
 #include "parkbench/env/vector_env.hpp"
-#include "parkbench/env/action_chunking.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
-
-#include "allocation_counter.hpp"
 
 using namespace parkbench;
 
@@ -259,7 +258,7 @@ TEST_CASE("Seeds: derived per env, reset without a seed continues the streams", 
 TEST_CASE("first_env_index: a share of the envs seeds and reports as the whole set",
           "[vector_env]") {
   VectorEnv whole([](int i) { return std::make_unique<WalkEnv>(i); }, {4, 1});
-  VectorEnvConfig share_config {2, 1};
+  VectorEnvConfig share_config{2, 1};
   share_config.first_env_index = 2;
   VectorEnv share([](int i) { return std::make_unique<WalkEnv>(i + 2); }, share_config);
   whole.reset(11);
@@ -275,7 +274,7 @@ TEST_CASE("first_env_index: a share of the envs seeds and reports as the whole s
   for (int k = 0; k < 200; ++k) share.step(actions.data());
   REQUIRE_FALSE(indices.empty());
   for (int i : indices) CHECK((i == 2 || i == 3));
-  VectorEnvConfig bad {2, 1};
+  VectorEnvConfig bad{2, 1};
   bad.first_env_index = -1;
   CHECK_THROWS_WITH(bad.validate(), Catch::Contains("first_env_index = -1"));
 }

@@ -6,8 +6,8 @@
 #include <utility>
 #include <vector>
 
-#include "parkbench/env/parking_env.hpp"
 #include "parkbench/core/rng.hpp"
+#include "parkbench/env/parking_env.hpp"
 #include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 

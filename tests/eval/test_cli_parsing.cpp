@@ -2,11 +2,11 @@
 // exits 0 and shows the usage and each option's text; bad input (an unknown flag, a missing or
 // malformed value, a value out of range, a missing required option) exits 1 with "error: " and
 // a message naming the flag and the value, before any work. Skipped when a tool is not built.
-#include <catch2/catch.hpp>
+#include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <filesystem>
 #include <string>
-#include <unistd.h>
 
 #include "test_support.hpp"
 

@@ -2,15 +2,14 @@
 // the goal-shot presets, a scenario of 100,000 nested arrays, and --planner rl without --policy
 // from an installed, then moved, executable (and from a lone copy that has no policy near it).
 // Skipped when the tool has not been built.
-#include <catch2/catch.hpp>
+#include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <string>
-#include <unistd.h>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/io/scenario_io.hpp"
@@ -26,8 +25,8 @@ Run run_in(const fs::path& dir, const std::string& command) {
   return test::run_command("cd '" + dir.string() + "' && " + command);
 }
 struct TempDir {
-  fs::path path = fs::temp_directory_path() /
-                  ("parkbench_test_cli_reliability_" + std::to_string(::getpid()));
+  fs::path path =
+      fs::temp_directory_path() / ("parkbench_test_cli_reliability_" + std::to_string(::getpid()));
   TempDir() { fs::create_directories(path); }
   ~TempDir() { fs::remove_all(path); }
 };
@@ -67,8 +66,8 @@ TEST_CASE("parkbench_eval: 100,000 nested arrays are a clear error for every pla
       << std::string(100000, '[') << std::string(100000, ']');
   for (const char* planner : {"hybrid_astar", "rl"}) {
     INFO("planner " << planner);
-    const Run r = run_in(kRepo, "'" + kEval.string() + "' --planner " + planner +
-                                    " --scenarios '" + (dir.path / "scenes").string() + "'");
+    const Run r = run_in(kRepo, "'" + kEval.string() + "' --planner " + planner + " --scenarios '" +
+                                    (dir.path / "scenes").string() + "'");
     INFO(r.output);
     CHECK(r.code == 1);
     CHECK(r.output.find("deep.json: JSON nests arrays/objects deeper than 64") !=
@@ -86,21 +85,23 @@ TEST_CASE("parkbench_eval finds the shipped policy when installed and moved, nam
   // cmake --install, then move the whole prefix: the lookup must not depend on the prefix the
   // build was configured with, nor on the working directory (here: one without models/).
   const fs::path prefix = dir.path / "prefix", moved = dir.path / "moved";
-  const Run install = run_in(dir.path, "'" PARKBENCH_TEST_CMAKE "' --install '" PARKBENCH_TEST_BUILD_DIR
-                                       "' --prefix '" + prefix.string() + "'");
+  const Run install = run_in(dir.path, "'" PARKBENCH_TEST_CMAKE
+                                       "' --install '" PARKBENCH_TEST_BUILD_DIR "' --prefix '" +
+                                           prefix.string() + "'");
   INFO(install.output);
   REQUIRE(install.code == 0);
   REQUIRE(fs::is_regular_file(prefix / "share/parkbench/models/ppo_cl_chunk_demo/policy.pbck"));
   fs::rename(prefix, moved);
   fs::create_directories(dir.path / "work");
-  const Run found = run_in(dir.path / "work", "'" + (moved / "bin/parkbench_eval").string() +
-                                                  "' --planner rl --scenarios '" +
-                                                  test::bundled_dir().string() +
-                                                  "' --only perpendicular_slot");
+  const Run found =
+      run_in(dir.path / "work", "'" + (moved / "bin/parkbench_eval").string() +
+                                    "' --planner rl --scenarios '" + test::bundled_dir().string() +
+                                    "' --only perpendicular_slot");
   INFO(found.output);
   CHECK(found.code == 0);
-  CHECK(found.output.find((moved / "share/parkbench/models/ppo_cl_chunk_demo/policy.pbck")
-                              .string()) != std::string::npos);
+  CHECK(found.output.find(
+            (moved / "share/parkbench/models/ppo_cl_chunk_demo/policy.pbck").string()) !=
+        std::string::npos);
 
   // A lone copy of the executable with no policy anywhere near: exit 1, every place named.
   fs::create_directories(dir.path / "lone/bin");
@@ -112,8 +113,9 @@ TEST_CASE("parkbench_eval finds the shipped policy when installed and moved, nam
   CHECK(lost.code == 1);
   CHECK(lost.output.find("no --policy given") != std::string::npos);
   CHECK(lost.output.find("\n  models/ppo_cl_chunk_demo/policy.pbck") != std::string::npos);
-  CHECK(lost.output.find((dir.path / "lone/share/parkbench/models/ppo_cl_chunk_demo/policy.pbck")
-                             .string()) != std::string::npos);
+  CHECK(lost.output.find(
+            (dir.path / "lone/share/parkbench/models/ppo_cl_chunk_demo/policy.pbck").string()) !=
+        std::string::npos);
   CHECK(lost.output.find("share/parkbench/models/ppo_cl_chunk_demo/policy.pbck\n") !=
         std::string::npos);
 }
@@ -161,7 +163,8 @@ TEST_CASE("parkbench_eval: bad flags exit 1 with an error naming the flag", "[cl
   }
 }
 
-TEST_CASE("parkbench_eval --vehicle tpcap: the planner and the judge drive the TPCAP car", "[cli]") {
+TEST_CASE("parkbench_eval --vehicle tpcap: the planner and the judge drive the TPCAP car",
+          "[cli]") {
   if (!fs::exists(kEval)) {
     WARN("parkbench_eval not built; skipping");
     return;
@@ -175,15 +178,16 @@ TEST_CASE("parkbench_eval --vehicle tpcap: the planner and the judge drive the T
   s.name = "narrow_start";
   s.start = {0.0, 0.0, 0.0};
   s.target = {10.0, 0.0, 0.0};
-  s.obstacles.push_back(Polyline {{{-2.0, 0.985}, {5.0, 0.985}}});
-  s.obstacles.push_back(Polyline {{{-2.0, -0.985}, {5.0, -0.985}}});
-  s.obstacles.push_back(Polyline {{{-6.0, -6.0}, {20.0, -6.0}, {20.0, 6.0}, {-6.0, 6.0}, {-6.0, -6.0}}});
+  s.obstacles.push_back(Polyline{{{-2.0, 0.985}, {5.0, 0.985}}});
+  s.obstacles.push_back(Polyline{{{-2.0, -0.985}, {5.0, -0.985}}});
+  s.obstacles.push_back(
+      Polyline{{{-6.0, -6.0}, {20.0, -6.0}, {20.0, 6.0}, {-6.0, 6.0}, {-6.0, -6.0}}});
   save_scenario(s, dir.path / "scenes" / "narrow_start.json");
   const fs::path json_file = dir.path / "report.json";
   auto successes = [&](const std::string& vehicle) {
     const Run r = run_in(kRepo, "'" + kEval.string() + "' --planner hybrid_astar --time-budget 5" +
-                                    vehicle + " --json '" + json_file.string() +
-                                    "' --scenarios '" + (dir.path / "scenes").string() + "'");
+                                    vehicle + " --json '" + json_file.string() + "' --scenarios '" +
+                                    (dir.path / "scenes").string() + "'");
     INFO(r.output);
     REQUIRE(r.code == 0);
     return nlohmann::json::parse(io::read_file(json_file)).at("successes").get<int>();

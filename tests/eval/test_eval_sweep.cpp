@@ -2,16 +2,15 @@
 // gives, and with perturbations each cell what a run with those flags and --repeat gives; a bad
 // sweep file or a flag that does not apply is an error before any case runs.
 // Skipped when the tool has not been built.
-#include <catch2/catch.hpp>
+#include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <string>
-#include <unistd.h>
-#include <vector>
-
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "parkbench/io/atomic_file.hpp"
 #include "test_support.hpp"
@@ -58,7 +57,8 @@ TEST_CASE("parkbench_eval --sweep: a row per setting, as separate runs give", "[
         std::string::npos);
   const json swept = json::parse(parkbench::io::read_file(report));
   REQUIRE(swept.at("settings").size() == 3);
-  const char* flags[] = {"", "--preset shielded", "--set shield/enabled=true,goal_shot/enabled=true"};
+  const char* flags[] = {"", "--preset shielded",
+                         "--set shield/enabled=true,goal_shot/enabled=true"};
   const char* labels[] = {"greedy", "shielded preset", "shield + goal shot"};
   for (int i = 0; i < 3; ++i) {
     INFO("setting " << labels[i]);
@@ -87,7 +87,8 @@ TEST_CASE("parkbench_eval --sweep with perturbations: per-seed successes as --re
   }
   TempDir dir;
   const fs::path sweep = dir.path / "grid.json";
-  std::ofstream(sweep) << R"({"settings": [{"label": "greedy"}, {"label": "sh", "preset": "shielded"}],
+  std::ofstream(sweep)
+      << R"({"settings": [{"label": "greedy"}, {"label": "sh", "preset": "shielded"}],
     "perturbations": [{"label": "none"},
                       {"label": "noise", "point_noise": 0.05, "repeat": 2},
                       {"label": "shift", "perturb_start": "0.3,5", "keep_points": 0.5}]})";
@@ -108,9 +109,9 @@ TEST_CASE("parkbench_eval --sweep with perturbations: per-seed successes as --re
     for (int s = 0; s < 2; ++s) {
       INFO("perturbation " << labels[p] << ", setting " << s);
       const fs::path one = dir.path / "one.json";
-      const Run single = eval("--seed 4 " + std::string(flags[p]) +
-                              (s == 1 ? " --preset shielded" : "") + " --json '" + one.string() +
-                              "'");
+      const Run single =
+          eval("--seed 4 " + std::string(flags[p]) + (s == 1 ? " --preset shielded" : "") +
+               " --json '" + one.string() + "'");
       INFO(single.output);
       REQUIRE(single.code == 0);
       const json expected = json::parse(parkbench::io::read_file(one));
@@ -128,7 +129,8 @@ TEST_CASE("parkbench_eval --sweep with perturbations: per-seed successes as --re
       const std::size_t seeds = p == 1 ? 2 : 1, per = cases.size() / seeds;
       for (std::size_t k = 0; k < seeds; ++k) {
         int n = 0;
-        for (std::size_t c = k * per; c < (k + 1) * per; ++c) n += cases[c].at("success").get<bool>();
+        for (std::size_t c = k * per; c < (k + 1) * per; ++c)
+          n += cases[c].at("success").get<bool>();
         counts += (k ? ", " : "") + std::to_string(n);
         total += static_cast<std::size_t>(n);
       }

@@ -2,16 +2,15 @@
 // `parkbench_eval --policy CHECKPOINT` reports, the best kept in best.pbck / best.txt (also
 // across restarts), the end once no trainer runs; its flags checked. Skipped when the tool has not
 // been built.
-#include <catch2/catch.hpp>
+#include <unistd.h>
 
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <string>
-#include <unistd.h>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "parkbench/io/atomic_file.hpp"
 #include "test_support.hpp"
@@ -22,8 +21,8 @@ using nlohmann::json;
 namespace {
 using Run = parkbench::test::CommandRun;
 struct TempDir {
-  fs::path path = fs::temp_directory_path() /
-                  ("parkbench_test_eval_watch_" + std::to_string(::getpid()));
+  fs::path path =
+      fs::temp_directory_path() / ("parkbench_test_eval_watch_" + std::to_string(::getpid()));
   TempDir() { fs::create_directories(path); }
   ~TempDir() { fs::remove_all(path); }
 };
@@ -77,8 +76,7 @@ TEST_CASE("parkbench_eval --watch: a row per checkpoint, the best kept", "[cli][
   REQUIRE(r.code == 0);
   const std::string row55042 = expected_row("55042", second, dir.path);
   CHECK(parkbench::io::read_file(run / "logged_starts.csv") ==
-        "update,successes,cases,success_rate,distance_m,pivots\n" + row5 + "\n" + row55042 +
-            "\n");
+        "update,successes,cases,success_rate,distance_m,pivots\n" + row5 + "\n" + row55042 + "\n");
   const int s5 = std::stoi(row5.substr(2)), s55042 = std::stoi(row55042.substr(6));
   CHECK(parkbench::io::read_file(run / "best.pbck") ==
         parkbench::io::read_file(s55042 > s5 ? second : first));
@@ -99,8 +97,8 @@ TEST_CASE("parkbench_eval --watch: runs while the trainer does", "[cli][watch]")
   const auto start = std::chrono::steady_clock::now();
   const Run r = parkbench::test::run_command(
       "n=parkbench_; bash -c \"exec -a '${n}train --out " + run.string() + "' sleep 2\" & '" +
-      kEval.string() + "' --scenarios '" + parkbench::test::bundled_dir().string() +
-      "' --watch '" + run.string() + "' --period 0.25; status=$?; wait; exit $status");
+      kEval.string() + "' --scenarios '" + parkbench::test::bundled_dir().string() + "' --watch '" +
+      run.string() + "' --period 0.25; status=$?; wait; exit $status");
   const double elapsed_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   INFO(r.output);

@@ -1,23 +1,21 @@
 // The evaluation runner, its JSON / CSV / table output, the planner registry and the CLI.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <utility>
 
-#include <nlohmann/json.hpp>
-
+#include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/eval/evaluation.hpp"
+#include "parkbench/eval/planner_registry.hpp"
 #include "parkbench/eval/report.hpp"
 #include "parkbench/io/atomic_file.hpp"
-#include "parkbench/config/config_json.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
 #include "parkbench/planners/ompl_planner.hpp"
-#include "parkbench/eval/planner_registry.hpp"
-#include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;
@@ -50,8 +48,8 @@ public:
 }  // namespace
 
 TEST_CASE("evaluate scores every case and summarises", "[evaluation]") {
-  const std::vector<Scenario> scenarios {straight("a", 5.0), straight("miss", 5.0),
-                                         straight("b", 8.0)};
+  const std::vector<Scenario> scenarios{straight("a", 5.0), straight("miss", 5.0),
+                                        straight("b", 8.0)};
   eval::EvalOptions options;
   std::size_t calls = 0;
   const eval::EvalReport report = eval::evaluate(
@@ -71,8 +69,8 @@ TEST_CASE("evaluate scores every case and summarises", "[evaluation]") {
   CHECK(report.summary.mean_distance_m == Approx(6.5));
 
   options.threads = 0;
-  REQUIRE_THROWS_WITH(eval::evaluate(scenarios, [] { return std::make_unique<StraightLine>(); },
-                                     options),
+  REQUIRE_THROWS_WITH(eval::evaluate(
+                          scenarios, [] { return std::make_unique<StraightLine>(); }, options),
                       Catch::Contains("threads = 0"));
 }
 
@@ -95,7 +93,7 @@ TEST_CASE("evaluate gives the same cases on 1 and 2 threads", "[evaluation]") {
 }
 
 TEST_CASE("report JSON, CSV and table", "[evaluation][report]") {
-  const std::vector<Scenario> scenarios {straight("a", 5.0), straight("miss", 5.0)};
+  const std::vector<Scenario> scenarios{straight("a", 5.0), straight("miss", 5.0)};
   const eval::EvalReport report =
       eval::evaluate(scenarios, [] { return std::make_unique<StraightLine>(); }, {});
   const json j = json::parse(eval::report_to_json(report));
@@ -173,29 +171,30 @@ TEST_CASE("paper-layout table with CL and Chunking columns, from saved reports",
 
 TEST_CASE("planner registry", "[evaluation][registry]") {
   CHECK(has_planner("hybrid_astar"));
-  auto planner = make_planner("hybrid_astar", json {{"preset", "paper_new"}, {"n_steer", 9}});
+  auto planner = make_planner("hybrid_astar", json{{"preset", "paper_new"}, {"n_steer", 9}});
   auto* hybrid = dynamic_cast<HybridAStar*>(planner.get());
   REQUIRE(hybrid);
   CHECK(hybrid->config().switch_back_cost == 2.0);
   CHECK(hybrid->config().n_steer == 9);
   CHECK(make_planner("hybrid_astar", json()) != nullptr);
-  REQUIRE_THROWS_WITH(make_planner("dijkstra", json::object()),
-                      Catch::Contains("unknown planner 'dijkstra'") && Catch::Contains("hybrid_astar"));
-  REQUIRE_THROWS_WITH(make_planner("hybrid_astar", json {{"n_stear", 9}}),
+  REQUIRE_THROWS_WITH(
+      make_planner("dijkstra", json::object()),
+      Catch::Contains("unknown planner 'dijkstra'") && Catch::Contains("hybrid_astar"));
+  REQUIRE_THROWS_WITH(make_planner("hybrid_astar", json{{"n_stear", 9}}),
                       Catch::Contains("'n_stear'"));
-  REQUIRE_THROWS_WITH(make_planner("hybrid_astar", json {{"xy_resolution_m", "big"}}),
+  REQUIRE_THROWS_WITH(make_planner("hybrid_astar", json{{"xy_resolution_m", "big"}}),
                       Catch::Contains("xy_resolution_m"));
-  REQUIRE_THROWS_WITH(make_planner("hybrid_astar", json {{"preset", "nope"}}),
+  REQUIRE_THROWS_WITH(make_planner("hybrid_astar", json{{"preset", "nope"}}),
                       Catch::Contains("unknown preset 'nope'"));
   // The OMPL planners are registered in every build; their configs are checked in every build.
   CHECK(has_planner("ompl_rrtconnect"));
   CHECK(has_planner("ompl_rrtstar"));
   CHECK(has_planner("ompl_bitstar"));
-  REQUIRE_THROWS_WITH(make_planner("ompl_rrtconnect", json {{"range_m", -2.0}}),
+  REQUIRE_THROWS_WITH(make_planner("ompl_rrtconnect", json{{"range_m", -2.0}}),
                       Catch::Contains("range_m = -2"));
-  REQUIRE_THROWS_WITH(make_planner("ompl_rrtstar", json {{"rang_m", 2.0}}),
+  REQUIRE_THROWS_WITH(make_planner("ompl_rrtstar", json{{"rang_m", 2.0}}),
                       Catch::Contains("'rang_m'"));
-  REQUIRE_THROWS_WITH(make_planner("ompl_bitstar", json {{"algorithm", "rrtstar"}}),
+  REQUIRE_THROWS_WITH(make_planner("ompl_bitstar", json{{"algorithm", "rrtstar"}}),
                       Catch::Contains("set by the planner's name"));
   if (ompl_available()) {
     CHECK(make_planner("ompl_bitstar", json::object())->name() == "ompl_bitstar");
@@ -226,7 +225,7 @@ TEST_CASE("parkbench_eval CLI", "[evaluation][cli]") {
   const auto dir = std::filesystem::temp_directory_path() / "parkbench_test_eval_cli";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir / "scenarios");
-  for (const auto& [name, distance] : {std::pair<const char*, double> {"one", 6.0}, {"two", 9.0}}) {
+  for (const auto& [name, distance] : {std::pair<const char*, double>{"one", 6.0}, {"two", 9.0}}) {
     Scenario s = straight(name, distance);
     s.obstacles.push_back({{{-5.0, 6.0}, {20.0, 6.0}}});  // the loader wants an obstacle
     save_scenario(s, dir / "scenarios" / (std::string(name) + ".json"));
@@ -234,7 +233,8 @@ TEST_CASE("parkbench_eval CLI", "[evaluation][cli]") {
   const std::string base = exe.string() + " --scenarios " + (dir / "scenarios").string();
   const std::string quiet = " > " + (dir / "out.txt").string() + " 2>&1";
   REQUIRE(std::system((base + " --threads 2 --json " + (dir / "r.json").string() + " --csv " +
-                       (dir / "r.csv").string() + quiet).c_str()) == 0);
+                       (dir / "r.csv").string() + quiet)
+                          .c_str()) == 0);
   const json j = json::parse(io::read_file(dir / "r.json"));
   CHECK(j["n"] == 2);
   CHECK(j["success_rate"] == 1.0);
@@ -253,20 +253,23 @@ TEST_CASE("parkbench_eval CLI", "[evaluation][cli]") {
   CHECK_THAT(io::read_file(dir / "out.txt"), Catch::Contains("--spawn-stage"));
   // --planner rl without --policy runs the shipped policy (the tests run in the source tree).
   REQUIRE(std::filesystem::exists("models/ppo_cl_chunk_demo/policy.pbck"));
-  REQUIRE(std::system((base + " --planner rl --json " + (dir / "rl.json").string() + quiet).c_str()) == 0);
+  REQUIRE(std::system(
+              (base + " --planner rl --json " + (dir / "rl.json").string() + quiet).c_str()) == 0);
   const json rl = json::parse(io::read_file(dir / "rl.json"));
   CHECK(rl["planner"] == "rl");
   CHECK(rl["chunking"] == "✓ (h = 4, sequence)");
   CHECK(rl["cl"] == "✓");
   // The same policy with the safety shield: a planner preset, labelled as such.
-  REQUIRE(std::system((base + " --planner rl --preset shielded --json " + (dir / "shielded.json").string() +
-                       quiet).c_str()) == 0);
+  REQUIRE(std::system((base + " --planner rl --preset shielded --json " +
+                       (dir / "shielded.json").string() + quiet)
+                          .c_str()) == 0);
   const json shielded = json::parse(io::read_file(dir / "shielded.json"));
   CHECK(shielded["label"] == "rl (shielded)");
   CHECK(shielded["successes"].get<int>() >= rl["successes"].get<int>());
   // Retry keeps every greedy success and may add some.
-  REQUIRE(std::system((base + " --planner rl --preset retry --json " + (dir / "retry.json").string() +
-                       quiet).c_str()) == 0);
+  REQUIRE(std::system((base + " --planner rl --preset retry --json " +
+                       (dir / "retry.json").string() + quiet)
+                          .c_str()) == 0);
   const json retry = json::parse(io::read_file(dir / "retry.json"));
   CHECK(retry["label"] == "rl (retry)");
   CHECK(retry["successes"].get<int>() >= rl["successes"].get<int>());

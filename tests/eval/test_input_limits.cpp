@@ -2,22 +2,22 @@
 // text over io::kMaxJsonBytes and files over io::kMaxReadBytes get a parkbench::Error naming the
 // file, before anything can overflow the stack or exhaust memory. Each reader is tried, since each
 // must go through io::parse_json / io::read_file.
-#include <catch2/catch.hpp>
+#include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 
+#include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/eval/report.hpp"
 #include "parkbench/io/atomic_file.hpp"
-#include "parkbench/config/config_json.hpp"
 #include "parkbench/io/json_limits.hpp"
 #include "parkbench/io/path_io.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "parkbench/rl/checkpoint.hpp"
 #include "parkbench/rl/demonstration.hpp"
-#include "parkbench/io/scenario_io.hpp"
 
 using namespace parkbench;
 namespace fs = std::filesystem;
@@ -35,8 +35,8 @@ std::string nested_objects(int depth) {
   return text;
 }
 struct TempDir {
-  fs::path path = fs::temp_directory_path() /
-                  ("parkbench_test_input_limits_" + std::to_string(::getpid()));
+  fs::path path =
+      fs::temp_directory_path() / ("parkbench_test_input_limits_" + std::to_string(::getpid()));
   TempDir() { fs::create_directories(path); }
   ~TempDir() { fs::remove_all(path); }
   fs::path write(const std::string& name, const std::string& text) const {
@@ -68,8 +68,8 @@ TEST_CASE("100,000 nested arrays: every JSON reader says so, none overflows", "[
   const auto deep_file = [&](const std::string& name) { return dir.write(name, deep); };
   const auto rejects = [](const fs::path& file, auto&& load) {
     INFO(file);
-    REQUIRE_THROWS_WITH(load(file), Catch::Contains(file.filename().string()) &&
-                                        Catch::Contains("deeper than"));
+    REQUIRE_THROWS_WITH(
+        load(file), Catch::Contains(file.filename().string()) && Catch::Contains("deeper than"));
   };
   rejects(deep_file("scene.json"), [](const fs::path& f) { return load_scenario(f); });
   rejects(deep_file("path.json"), [](const fs::path& f) { return io::load_path(f); });
@@ -87,14 +87,14 @@ TEST_CASE("Oversized input files are refused before they are read", "[input_limi
   // A sparse 1 GiB file: no disk blocks and no memory, but file_size() says 1 GiB.
   const fs::path huge = dir.path / "huge.json";
   std::ofstream(huge).put(' ');
-  fs::resize_file(huge, std::uintmax_t {1} << 30);
+  fs::resize_file(huge, std::uintmax_t{1} << 30);
   REQUIRE_THROWS_WITH(load_scenario(huge),
                       Catch::Contains("huge.json") && Catch::Contains("larger than the limit"));
   CHECK_THROWS_WITH(rl::load_checkpoint(huge), Catch::Contains("larger than the limit"));
   CHECK_THROWS_WITH(io::load_path(huge), Catch::Contains("larger than the limit"));
   const fs::path huge_csv = dir.path / "huge.csv";  // a TPCAP case
   std::ofstream(huge_csv).put(' ');
-  fs::resize_file(huge_csv, std::uintmax_t {1} << 30);
+  fs::resize_file(huge_csv, std::uintmax_t{1} << 30);
   CHECK_THROWS_WITH(load_scenario(huge_csv),
                     Catch::Contains("huge.csv") && Catch::Contains("larger than the limit"));
   // A stream without a size up front (a character device) is cut off at the limit while read.

@@ -1,6 +1,5 @@
 // The evaluation metrics against hand-computed values.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "parkbench/core/collision.hpp"
@@ -20,19 +19,19 @@ TEST_CASE("path_length and count_pivots", "[metrics]") {
   CHECK(path_length({}) == 0.0);
   CHECK(count_pivots({}) == 0);
   // 3-4-5 triangle legs: 3 forward, then 4 reverse, then back to the start (5) forward.
-  const std::vector<PathPoint> path {pt(0, 0, 0, 1), pt(3, 0, 0, 1), pt(3, 4, 0, -1),
-                                     pt(0, 0, 0, 1)};
+  const std::vector<PathPoint> path{pt(0, 0, 0, 1), pt(3, 0, 0, 1), pt(3, 4, 0, -1),
+                                    pt(0, 0, 0, 1)};
   CHECK(path_length(path) == Approx(12.0));
   CHECK(count_pivots(path) == 2);
   // Direction 0 (no motion) is skipped, so it neither adds nor hides a pivot.
-  const std::vector<PathPoint> with_zero {pt(0, 0, 0, 1), pt(1, 0, 0, 0), pt(2, 0, 0, 1),
-                                          pt(1, 0, 0, -1), pt(0, 0, 0, 0), pt(-1, 0, 0, -1)};
+  const std::vector<PathPoint> with_zero{pt(0, 0, 0, 1),  pt(1, 0, 0, 0), pt(2, 0, 0, 1),
+                                         pt(1, 0, 0, -1), pt(0, 0, 0, 0), pt(-1, 0, 0, -1)};
   CHECK(count_pivots(with_zero) == 1);
 }
 
 TEST_CASE("reaches_target uses the geometric centre and the heading", "[metrics]") {
   SuccessCriteria c;
-  const Pose target {10.0, 5.0, 0.5};
+  const Pose target{10.0, 5.0, 0.5};
   CHECK(reaches_target(target, target, c));
   CHECK(reaches_target({10.15, 5.0, 0.5}, target, c));
   CHECK_FALSE(reaches_target({10.25, 5.0, 0.5}, target, c));

@@ -1,16 +1,15 @@
 // Robustness protocol: perturbed starts and perceived points, and evaluate() judging the path in
 // the true scene while the planner sees the perturbed one.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "parkbench/core/error.hpp"
+#include "parkbench/core/footprint.hpp"
 #include "parkbench/eval/evaluation.hpp"
 #include "parkbench/eval/perturbation.hpp"
-#include "parkbench/core/footprint.hpp"
 
 using namespace parkbench;
 
@@ -63,7 +62,7 @@ TEST_CASE("Shifted starts stay in range, clear and reproducible", "[perturbation
   p.start_position_m = 0.3;
   p.start_heading_deg = 5.0;
   p.seed = 3;
-  const CollisionChecker checker(s, VehicleParams {}, CollisionConfig {});
+  const CollisionChecker checker(s, VehicleParams{}, CollisionConfig{});
   bool moved = false;
   for (std::uint64_t k = 0; k < 200; ++k) {
     const eval::PerturbedCase c = eval::perturb(s, p, k);
@@ -153,8 +152,8 @@ TEST_CASE("evaluate plans on the perceived scene and judges in the true one", "[
   eval::EvalOptions options;
   options.perturbation.start_position_m = 0.3;
   options.perturbation.keep_fraction = 0.8;
-  const eval::EvalReport report =
-      eval::evaluate({aisle()}, [&] { return std::make_unique<Recorder>(&seen); }, options);
+  const eval::EvalReport report = eval::evaluate(
+      {aisle()}, [&] { return std::make_unique<Recorder>(&seen); }, options);
   REQUIRE(seen.size() == 1);
   CHECK(seen[0].obstacles.empty());
   CHECK(seen[0].obstacle_points.size() < aisle().obstacle_points.size());

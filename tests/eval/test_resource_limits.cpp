@@ -3,20 +3,18 @@
 // to the kernel's OOM killer. The inputs trip the limits cheaply (no test allocates more than
 // ~20 MB): a loader that counts before it interpolates, limits checked before allocation.
 #include <catch2/catch.hpp>
-
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
 #include "parkbench/core/collision.hpp"
-#include "parkbench/env/parking_env.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/core/limits.hpp"
+#include "parkbench/env/parking_env.hpp"
 #include "parkbench/eval/planner_registry.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "parkbench/rl/network_config.hpp"
 #include "parkbench/rl/train_config.hpp"
-#include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;
@@ -39,13 +37,13 @@ TEST_CASE("A scene spanning 10 km loads and simulates, 10 km x 10 km is refused 
           "[resource_limits]") {
   const Scenario s = parse_scenario(scenario_to_json(long_scene(10'000.0)), "long.json");
   CHECK(s.obstacle_points.size() > 100'000);  // 0.1 m apart over 10 km
-  const World world(s, EnvConfig {});
+  const World world(s, EnvConfig{});
   CHECK(world.bounds().max_x - world.bounds().min_x > 10'000.0);
   CHECK_FALSE(world.checker().collides(s.start));
 
   Scenario square = long_scene(10.0);
   square.obstacle_points = {{-5'000.0, -5'000.0}, {5'000.0, 5'000.0}};
-  REQUIRE_THROWS_WITH(World(square, EnvConfig {}), Catch::Contains("too large for the point grid"));
+  REQUIRE_THROWS_WITH(World(square, EnvConfig{}), Catch::Contains("too large for the point grid"));
 }
 
 TEST_CASE("A file asking for more obstacle points than the limit fails before allocating them",
@@ -53,18 +51,18 @@ TEST_CASE("A file asking for more obstacle points than the limit fails before al
   // 10 km at 5 mm: 2 million points asked for by a 2 kB file.
   LoaderConfig fine;
   fine.point_spacing_m = 0.005;
-  REQUIRE_THROWS_WITH(parse_scenario(scenario_to_json(long_scene(10'000.0)), "fine.json", fine),
-                      Catch::Contains("fine.json") &&
-                          Catch::Contains("more than the limit of 1000000"));
+  REQUIRE_THROWS_WITH(
+      parse_scenario(scenario_to_json(long_scene(10'000.0)), "fine.json", fine),
+      Catch::Contains("fine.json") && Catch::Contains("more than the limit of 1000000"));
 }
 
 TEST_CASE("Scenes built in code with too many points are refused by the checker and World",
           "[resource_limits]") {
   Scenario s = long_scene(10.0);
-  s.obstacle_points.assign(kMaxObstaclePoints + 1, Point2 {3.0, 20.0});  // 16 MB
-  CHECK_THROWS_WITH(CollisionChecker(s, VehicleParams {}, CollisionConfig {}),
+  s.obstacle_points.assign(kMaxObstaclePoints + 1, Point2{3.0, 20.0});  // 16 MB
+  CHECK_THROWS_WITH(CollisionChecker(s, VehicleParams{}, CollisionConfig{}),
                     Catch::Contains("at most 1000000"));
-  CHECK_THROWS_WITH(World(s, EnvConfig {}), Catch::Contains("more than the limit"));
+  CHECK_THROWS_WITH(World(s, EnvConfig{}), Catch::Contains("more than the limit"));
   // Through a planner the scene is an error too, not a crash (the RL planner builds a World).
   for (const PlannerEntry& e : planner_entries()) {
     if (e.name == "rl") continue;  // needs a policy file; its World is the one checked above

@@ -2,13 +2,12 @@
 // and pivot figures docs/results.md reports, as floors and ceilings a regression breaks
 // (planning time is measured by benchmarks/bench_rl_planner.cpp, not here).
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 #include <memory>
 
 #include "parkbench/eval/evaluation.hpp"
-#include "parkbench/learned/rl_planner.hpp"
 #include "parkbench/io/scenario_io.hpp"
+#include "parkbench/learned/rl_planner.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;
@@ -16,9 +15,8 @@ using namespace parkbench;
 namespace {
 eval::Summary run(const std::vector<Scenario>& scenes, const std::string& preset) {
   RlPlannerConfig config = RlPlannerConfig::preset(preset);
-  config.policy = (test::bundled_dir().parent_path() / "models" / "ppo_cl_chunk_demo" /
-                   "policy.pbck")
-                      .string();
+  config.policy =
+      (test::bundled_dir().parent_path() / "models" / "ppo_cl_chunk_demo" / "policy.pbck").string();
   eval::EvalOptions options;
   options.threads = 2;
   return eval::evaluate(

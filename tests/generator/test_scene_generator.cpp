@@ -167,13 +167,12 @@ TEST_CASE("measure_scene against hand values", "[generator]") {
   const VehicleParams v;  // front overhang 3.925 m, rear 1.025 m, width 2.0 m
   Scenario s;
   s.target = {0.0, 0.0, 0.0};
-  s.start = {10.0, 4.0, kPi / 2};  // heading +y
-  s.obstacle_points = {
-      {1.0, 1.3},              // beside the target's length, left: 1.3 m
-      {2.0, -0.9},             // right: 0.9 m
-      {3.925 + 2.5, 0.2},      // ahead of the target's bumper: 2.5 m
-      {10.5, 4.0 + 3.925 + 1.5},  // ahead of the start's bumper: 1.5 m
-      {10.0, 4.0 + 3.925 + 0.7 + 20.0}};  // beyond 20 m: not counted
+  s.start = {10.0, 4.0, kPi / 2};                  // heading +y
+  s.obstacle_points = {{1.0, 1.3},                 // beside the target's length, left: 1.3 m
+                       {2.0, -0.9},                // right: 0.9 m
+                       {3.925 + 2.5, 0.2},         // ahead of the target's bumper: 2.5 m
+                       {10.5, 4.0 + 3.925 + 1.5},  // ahead of the start's bumper: 1.5 m
+                       {10.0, 4.0 + 3.925 + 0.7 + 20.0}};  // beyond 20 m: not counted
   const SceneStats m = measure_scene(s, v);
   CHECK(m.slot_width_m == Approx(2.2));
   CHECK(m.free_ahead_m == Approx(2.5));
@@ -205,8 +204,8 @@ TEST_CASE("dead_end: a wall across the aisle ahead of the start, drawn after eve
       // farther than the wall's distance from the foremost corner; never nearer.
       if (!std::isnan(ahead)) CHECK(ahead >= level.aisle_end_gap_m.min - 1e-3);
       if (ahead <= level.aisle_end_gap_m.max + 0.5) ++blocked;  // false for NaN (open)
-      if (std::isnan(measure_scene(generate_scene(config, f, "medium", 5, index), v)
-                         .start_free_ahead_m))
+      if (std::isnan(
+              measure_scene(generate_scene(config, f, "medium", 5, index), v).start_free_ahead_m))
         ++open;
     }
     CHECK(blocked >= 18);  // a gap in the fragments may let a lane through now and then

@@ -1,7 +1,6 @@
 // The hand-made scenarios shipped in scenarios/: they load, look like ParkBench scenes, and
 // their start and target footprints are free.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "parkbench/core/collision.hpp"

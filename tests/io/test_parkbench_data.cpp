@@ -1,6 +1,5 @@
 // The 51 real ParkBench files (skipped when the shared copy is absent).
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "parkbench/core/footprint.hpp"

@@ -1,6 +1,5 @@
 // Path files: exact round trip and clear errors.
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 
 #include "parkbench/core/error.hpp"

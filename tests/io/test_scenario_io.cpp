@@ -1,18 +1,16 @@
 // Loader and writer of ParkBench scenario files: format traps, error messages, round trip.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
-#include "parkbench/io/detail/polyline_ops.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/core/footprint.hpp"
 #include "parkbench/core/rng.hpp"
+#include "parkbench/io/detail/polyline_ops.hpp"
 #include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 
@@ -69,7 +67,7 @@ TEST_CASE("a minimal document loads with interpolated points", "[scenario_io]") 
 }
 
 TEST_CASE("interpolation keeps shared nodes once and gaps below the spacing", "[scenario_io]") {
-  Polyline line {{{0.0, 0.0}, {1.0, 0.0}, {1.0, 0.25}, {1.0, 0.25}, {1.0, 1.0}}};
+  Polyline line{{{0.0, 0.0}, {1.0, 0.0}, {1.0, 0.25}, {1.0, 0.25}, {1.0, 1.0}}};
   std::vector<Point2> points;
   detail::interpolate_polyline(line, 0.1, points);
   CHECK(points.size() == 11 + 3 + 8);  // 1 m: 10 steps + start, 0.25 m: 3, 0.75 m: 8
@@ -92,7 +90,7 @@ TEST_CASE("the second target spelling and the origin offsets are honoured", "[sc
   CHECK(s.start.y == Approx(-1.0));
   CHECK(s.target.x == Approx(9.0));
   CHECK(s.target.heading_rad == Approx(7.0 - 2.0 * kPi));  // normalised
-  CHECK(s.obstacles[0].nodes[0].y == -3.0);  // obstacles carry no offset
+  CHECK(s.obstacles[0].nodes[0].y == -3.0);                // obstacles carry no offset
 }
 
 TEST_CASE("far outliers are dropped and split their polyline", "[scenario_io]") {
@@ -135,11 +133,12 @@ TEST_CASE("clipping agrees with dense sampling", "[scenario_io][property]") {
   INFO("seed " << seed);
   Rng rng(seed);
   const Footprint fp;
-  const Pose pose {1.0, 2.0, 0.7};
+  const Pose pose{1.0, 2.0, 0.7};
   const detail::ConvexRegion region(fp.vertices_at(pose), 0.0);
   for (int trial = 0; trial < 300; ++trial) {
-    const Point2 a {rng.uniform(-6, 8), rng.uniform(-4, 8)}, b {rng.uniform(-6, 8), rng.uniform(-4, 8)};
-    std::vector<Polyline> lines {{{a, b}}};
+    const Point2 a{rng.uniform(-6, 8), rng.uniform(-4, 8)},
+        b{rng.uniform(-6, 8), rng.uniform(-4, 8)};
+    std::vector<Polyline> lines{{{a, b}}};
     detail::cut_polylines(lines, region);
     for (const Polyline& line : lines)
       for (std::size_t i = 1; i < line.nodes.size(); ++i) {
@@ -148,15 +147,16 @@ TEST_CASE("clipping agrees with dense sampling", "[scenario_io][property]") {
         const double len = std::hypot(q.x - p.x, q.y - p.y);
         if (len < 1e-6) continue;
         const double e = 1e-7 / len;
-        const Point2 p2 {p.x + e * (q.x - p.x), p.y + e * (q.y - p.y)};
-        const Point2 q2 {q.x - e * (q.x - p.x), q.y - e * (q.y - p.y)};
+        const Point2 p2{p.x + e * (q.x - p.x), p.y + e * (q.y - p.y)};
+        const Point2 q2{q.x - e * (q.x - p.x), q.y - e * (q.y - p.y)};
         CHECK_FALSE(segment_touches(fp, pose, p2, q2));
       }
     // Nothing outside is lost: total kept length + inside length = original length.
     double kept = 0.0;
     for (const Polyline& line : lines)
       for (std::size_t i = 1; i < line.nodes.size(); ++i)
-        kept += std::hypot(line.nodes[i].x - line.nodes[i - 1].x, line.nodes[i].y - line.nodes[i - 1].y);
+        kept += std::hypot(line.nodes[i].x - line.nodes[i - 1].x,
+                           line.nodes[i].y - line.nodes[i - 1].y);
     int inside = 0;
     for (int k = 0; k < 10000; ++k) {
       const double t = (k + 0.5) / 10000.0;
@@ -192,7 +192,8 @@ TEST_CASE("bad input names the file, the JSON path and the value", "[scenario_io
                                         Catch::Contains("\"nan\""));
     std::string text = minimal_doc().dump();
     text.replace(text.find("[8.0"), 4, "[1e999");
-    REQUIRE_THROWS_WITH(parse_scenario(text, "foo.json"), Catch::Contains("malformed JSON") && Catch::Contains("overflow"));
+    REQUIRE_THROWS_WITH(parse_scenario(text, "foo.json"),
+                        Catch::Contains("malformed JSON") && Catch::Contains("overflow"));
   }
   SECTION("missing fields") {
     request(doc).erase("m_startPosture");
@@ -204,11 +205,13 @@ TEST_CASE("bad input names the file, the JSON path and the value", "[scenario_io
     doc = minimal_doc();
     request(doc)["m_targetArea"]["m_targetPosture"]["m_pose"] = {1.0, 2.0};
     REQUIRE_THROWS_WITH(parse(doc), Catch::Contains("m_pose: expected at least 3 elements, got 2"));
-    REQUIRE_THROWS_WITH(parse_scenario("[1]", "foo.json"), Catch::Contains("<root>: expected an object"));
+    REQUIRE_THROWS_WITH(parse_scenario("[1]", "foo.json"),
+                        Catch::Contains("<root>: expected an object"));
   }
   SECTION("wrong types") {
     objects(doc) = json::object();
-    REQUIRE_THROWS_WITH(parse(doc), Catch::Contains("NfmAggregatedPolygonObjects: expected an array"));
+    REQUIRE_THROWS_WITH(parse(doc),
+                        Catch::Contains("NfmAggregatedPolygonObjects: expected an array"));
   }
   SECTION("no obstacles") {
     objects(doc) = json::array();
@@ -229,7 +232,8 @@ TEST_CASE("bad input names the file, the JSON path and the value", "[scenario_io
     const fs::path empty = fs::temp_directory_path() / "parkbench_test_empty_dir";
     fs::create_directories(empty);
     REQUIRE_THROWS_WITH(load_scenario_dir(empty), Catch::Contains("holds no *.json"));
-    REQUIRE_THROWS_WITH(load_scenario_dir("/nonexistent"), Catch::Contains("no such scenario folder"));
+    REQUIRE_THROWS_WITH(load_scenario_dir("/nonexistent"),
+                        Catch::Contains("no such scenario folder"));
   }
   SECTION("bad config") {
     LoaderConfig config;

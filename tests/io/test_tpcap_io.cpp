@@ -1,8 +1,7 @@
 // TPCAP case loader: the 20 shared cases (skipped when the copy is absent), each trap of
 // shared/tpcap/README.md, and the rejection of bad rows.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -12,8 +11,8 @@
 #include "parkbench/core/error.hpp"
 #include "parkbench/core/footprint.hpp"
 #include "parkbench/io/atomic_file.hpp"
-#include "parkbench/io/tpcap_io.hpp"
 #include "parkbench/io/scenario_io.hpp"
+#include "parkbench/io/tpcap_io.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;
@@ -26,11 +25,11 @@ struct Expected {
   std::size_t obstacles, vertices;
   double distance_m;
 };
-const Expected kCases[20] = {{3, 12, 4.8},   {3, 12, 13.7}, {3, 12, 9.8},   {33, 132, 3.5},
-                             {53, 212, 7.3}, {29, 116, 13.2}, {3, 12, 6.0}, {3, 12, 10.3},
-                             {2, 8, 19.2},   {5, 23, 24.7}, {5, 25, 30.2},  {5, 22, 22.9},
-                             {4, 16, 7.1},   {4, 16, 11.4}, {4, 16, 8.7},   {11, 54, 7.8},
-                             {10, 67, 7.1},  {12, 88, 5.5}, {37, 353, 38.5}, {16, 88, 19.5}};
+const Expected kCases[20] = {{3, 12, 4.8},   {3, 12, 13.7},   {3, 12, 9.8},    {33, 132, 3.5},
+                             {53, 212, 7.3}, {29, 116, 13.2}, {3, 12, 6.0},    {3, 12, 10.3},
+                             {2, 8, 19.2},   {5, 23, 24.7},   {5, 25, 30.2},   {5, 22, 22.9},
+                             {4, 16, 7.1},   {4, 16, 11.4},   {4, 16, 8.7},    {11, 54, 7.8},
+                             {10, 67, 7.1},  {12, 88, 5.5},   {37, 353, 38.5}, {16, 88, 19.5}};
 
 fs::path case_file(int k) { return test::tpcap_dir() / ("Case" + std::to_string(k) + ".csv"); }
 bool have_cases() {
@@ -84,7 +83,8 @@ TEST_CASE("all 20 TPCAP cases load with the counts of the README", "[tpcap]") {
       CHECK(s.obstacles[i].nodes.front().x == s.obstacles[i].nodes.back().x);
       CHECK(s.obstacles[i].nodes.front().y == s.obstacles[i].nodes.back().y);
     }
-    for (const Point2& p : s.obstacle_points) CHECK_FALSE(car.contains_local(to_local(s.target, p)));
+    for (const Point2& p : s.obstacle_points)
+      CHECK_FALSE(car.contains_local(to_local(s.target, p)));
     const CollisionChecker checker(s, VehicleParams::tpcap());
     CHECK_FALSE(checker.collides(s.target));
   }
@@ -99,7 +99,7 @@ TEST_CASE("a TPCAP folder loads through load_scenario_dir, sorted, non-CSV files
   const std::vector<Scenario> all = load_scenario_dir(test::tpcap_dir());  // README.md, LICENSE
   REQUIRE(all.size() == 20);
   CHECK(all.front().name == "Case1");
-  CHECK(all[1].name == "Case10");  // file-name order, as for ParkBench
+  CHECK(all[1].name == "Case10");                    // file-name order, as for ParkBench
   const Scenario one = load_scenario(case_file(7));  // dispatch on the extension
   CHECK(one.name == "Case7");
   CHECK(one.target.x == 0.0);
@@ -153,8 +153,8 @@ TEST_CASE("TPCAP trap: headings are wrapped, the raw case keeps them", "[tpcap]"
   const Scenario s = parse("0,0,-5.121,10,0,-6.117,1,4,4,-1,6,-1,6,1,4,1");
   CHECK(s.start.heading_rad == Approx(-5.121 + 2 * kPi));
   CHECK(s.target.heading_rad == Approx(-6.117 + 2 * kPi));
-  const io::TpcapCase raw = io::parse_tpcap_case("0,0,-5.121,10,0,-6.117,1,4,4,-1,6,-1,6,1,4,1",
-                                                 "mem.csv");
+  const io::TpcapCase raw =
+      io::parse_tpcap_case("0,0,-5.121,10,0,-6.117,1,4,4,-1,6,-1,6,1,4,1", "mem.csv");
   CHECK(raw.start.heading_rad == -5.121);
   if (have_cases()) {  // README: case 10 thetaf = -6.117, case 12 theta0 = -5.121, case 20 -4.098
     const io::TpcapCase c10 = io::parse_tpcap_case(io::read_file(case_file(10)), "c10");
@@ -193,7 +193,8 @@ TEST_CASE("TPCAP trap: cases 13-15, 1e9 m from the origin, keep their precision"
         extent = std::max({extent, std::abs(p.x), std::abs(p.y)});
       }
     CHECK(extent < 100.0);  // a small local scene, as every downstream float or grid needs
-    CHECK(std::hypot(local.start.x, local.start.y) == Approx(kCases[k - 1].distance_m).margin(0.05));
+    CHECK(std::hypot(local.start.x, local.start.y) ==
+          Approx(kCases[k - 1].distance_m).margin(0.05));
   }
 }
 
@@ -239,8 +240,9 @@ TEST_CASE("bad TPCAP rows name the file and the value", "[tpcap][errors]") {
                                "ask for 16"));
   REQUIRE_THROWS_WITH(bad("0,0,0,10,0,0,1,4,4,-1,6,-1,6,1,4,1,7"),
                       Contains("bad.csv: row too long: 17 values"));
-  REQUIRE_THROWS_WITH(bad("0,0,0,10,0,0,2,4,4,-1,6,-1,6,1,4,1"),
-                      Contains("truncated row: 16 values, but the vertex counts v[7..8] ask for 25"));
+  REQUIRE_THROWS_WITH(
+      bad("0,0,0,10,0,0,2,4,4,-1,6,-1,6,1,4,1"),
+      Contains("truncated row: 16 values, but the vertex counts v[7..8] ask for 25"));
   REQUIRE_THROWS_WITH(bad("0,0,0,10,0,0,1,0"),
                       Contains("v[7] (vertex count of obstacle 0): empty polygon (0 vertices)"));
   REQUIRE_THROWS_WITH(bad("0,0,0,10,0,0,1,2,4,-1,6,-1"),

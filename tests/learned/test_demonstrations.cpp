@@ -1,18 +1,17 @@
 // Demonstrations: expert generation, the JSON file, replay into cloning samples, and the
 // Demonstration curriculum starts.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 
-#include "parkbench/env/curriculum.hpp"
 #include "parkbench/core/error.hpp"
+#include "parkbench/env/curriculum.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "parkbench/learned/demonstration_search.hpp"
 #include "parkbench/rl/demonstration.hpp"
 #include "parkbench/rl/trainer.hpp"
-#include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;
@@ -45,8 +44,8 @@ TEST_CASE("demonstrations: generated, replayed to the goal, independent of threa
   const EnvConfig env;
   const WorldSet worlds = angled_world(env);
   int last_done = 0;
-  const DemonstrationSet one =
-      generate_demonstrations(worlds, env, small_config(1), [&](int done, int) { last_done = done; });
+  const DemonstrationSet one = generate_demonstrations(worlds, env, small_config(1),
+                                                       [&](int done, int) { last_done = done; });
   INFO((one.failures.empty() ? "" : one.failures.front().reason));
   REQUIRE(one.demos.size() == 3);
   CHECK(one.searches == 3);
@@ -121,7 +120,8 @@ TEST_CASE("demonstrations: generated, replayed to the goal, independent of threa
       const VehicleState s = demonstration_start(*worlds[0], 0, stage, {}, states.get(), rng);
       bool is_a_start = false;
       for (const auto& demo : (*states)[0])
-        is_a_start = is_a_start || (s.pose.x == demo.front().pose.x && s.pose.y == demo.front().pose.y);
+        is_a_start =
+            is_a_start || (s.pose.x == demo.front().pose.x && s.pose.y == demo.front().pose.y);
       CHECK(is_a_start);
     }
     stage.min_share = 0.0;
@@ -150,21 +150,34 @@ TEST_CASE("malformed demonstration files give clear errors", "[demonstrations]")
     }
     return std::string("no error");
   };
-  const std::string head = R"({"format": "parkbench-demonstrations", "version": 1, "demonstrations": [)";
-  CHECK_THAT(error_of("{\"format\": \"parkbench-demonstrations\", \"vers"), Catch::Contains("malformed JSON"));
+  const std::string head =
+      R"({"format": "parkbench-demonstrations", "version": 1, "demonstrations": [)";
+  CHECK_THAT(error_of("{\"format\": \"parkbench-demonstrations\", \"vers"),
+             Catch::Contains("malformed JSON"));
   CHECK_THAT(error_of("[1, 2]"), Catch::Contains("not a demonstrations file"));
-  CHECK_THAT(error_of(R"({"format": "parkbench-demonstrations", "version": 7, "demonstrations": []})"),
-             Catch::Contains("version 7"));
+  CHECK_THAT(
+      error_of(R"({"format": "parkbench-demonstrations", "version": 7, "demonstrations": []})"),
+      Catch::Contains("version 7"));
   CHECK_THAT(error_of(head + R"({"scenario": "a", "start": [0, 0, 0], "actions": [1]}]})"),
              Catch::Contains("start_steer_rad"));
-  CHECK_THAT(error_of(head + R"({"scenario": "a", "start": [0, "x", 0], "start_steer_rad": 0, "actions": [1]}]})"),
-             Catch::Contains("start[1] is not a number"));
-  CHECK_THAT(error_of(head + R"({"scenario": "a", "start": [0, 1e999, 0], "start_steer_rad": 0, "actions": [1]}]})"),
-             Catch::Contains("malformed JSON") || Catch::Contains("not finite"));
-  CHECK_THAT(error_of(head + R"({"scenario": "a", "start": [0, 0, 0], "start_steer_rad": 0, "actions": [9]}]})"),
-             Catch::Contains("not a primitive index"));
-  CHECK_THAT(error_of(head + R"({"scenario": "a", "start": [0, 0, 0], "start_steer_rad": 0, "actions": []}]})"),
-             Catch::Contains("non-empty"));
+  CHECK_THAT(
+      error_of(
+          head +
+          R"({"scenario": "a", "start": [0, "x", 0], "start_steer_rad": 0, "actions": [1]}]})"),
+      Catch::Contains("start[1] is not a number"));
+  CHECK_THAT(
+      error_of(
+          head +
+          R"({"scenario": "a", "start": [0, 1e999, 0], "start_steer_rad": 0, "actions": [1]}]})"),
+      Catch::Contains("malformed JSON") || Catch::Contains("not finite"));
+  CHECK_THAT(
+      error_of(head +
+               R"({"scenario": "a", "start": [0, 0, 0], "start_steer_rad": 0, "actions": [9]}]})"),
+      Catch::Contains("not a primitive index"));
+  CHECK_THAT(
+      error_of(head +
+               R"({"scenario": "a", "start": [0, 0, 0], "start_steer_rad": 0, "actions": []}]})"),
+      Catch::Contains("non-empty"));
   fs::remove(file);
   CHECK_THROWS_WITH(rl::load_demonstrations(file), Catch::Contains("cannot open"));
 }
@@ -228,7 +241,8 @@ TEST_CASE("PPO with the behaviour-cloning term trains on Demonstration stages, r
   fs::remove(file);
 }
 
-TEST_CASE("demonstrations from given states: one search each, failures listed", "[demonstrations]") {
+TEST_CASE("demonstrations from given states: one search each, failures listed",
+          "[demonstrations]") {
   const EnvConfig env;
   const WorldSet worlds = angled_world(env);
   VehicleState start;

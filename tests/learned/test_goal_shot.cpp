@@ -1,8 +1,7 @@
 // Goal shot: the primitives it drives with, the steps it emits for a Reeds-Shepp path, and that
 // what it returns really reaches the goal when replayed with ParkingEnv::step().
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -29,16 +28,16 @@ Scenario open_scene(const Pose& target) {
 }
 
 ParkingEnv env_at_start(const Scenario& s) {
-  ParkingEnv env(make_worlds({s}, EnvConfig {}), EnvConfig {});
+  ParkingEnv env(make_worlds({s}, EnvConfig{}), EnvConfig{});
   StepResult r;
   env.reset(0, {}, r);
   return env;
 }
 
 struct Replay {
-  Outcome outcome {Outcome::Running};
-  int pivots {0};
-  bool crashed {false};
+  Outcome outcome{Outcome::Running};
+  int pivots{0};
+  bool crashed{false};
 };
 
 // The shot's steps through the env's own step(), as the planner executes them.
@@ -58,7 +57,7 @@ Replay replay(ParkingEnv env, const std::vector<int>& actions) {
 }  // namespace
 
 TEST_CASE("Goal shot finds its primitives by what they do", "[goal_shot]") {
-  const auto p = find_shot_primitives(ActionSet {});
+  const auto p = find_shot_primitives(ActionSet{});
   REQUIRE(p.has_value());
   CHECK(p->forward == 1);
   CHECK(p->reverse == 4);
@@ -76,7 +75,7 @@ TEST_CASE("Goal shot finds its primitives by what they do", "[goal_shot]") {
 }
 
 TEST_CASE("Goal shot: steps of a path and the pivots it adds", "[goal_shot]") {
-  const ShotPrimitives p = *find_shot_primitives(ActionSet {});
+  const ShotPrimitives p = *find_shot_primitives(ActionSet{});
   const VehicleParams vehicle;
   rs::Path path;
   path.count = 3;
@@ -85,11 +84,11 @@ TEST_CASE("Goal shot: steps of a path and the pivots it adds", "[goal_shot]") {
   path.segments[2] = {rs::SegmentType::Right, 0.01};     // rounds to 0: still one step
   std::vector<int> steps;
   shot_actions(path, vehicle.max_steer_rad, deg_to_rad(-16.0), p, vehicle, steps);
-  std::vector<int> expected(6, 7);            // -16 deg -> +32 deg: six steps left
-  expected.insert(expected.end(), 13, 1);     // hold, forward
-  expected.insert(expected.end(), 4, 6);      // +32 -> 0
-  expected.insert(expected.end(), 6, 4);      // hold, reverse
-  expected.insert(expected.end(), 4, 6);      // 0 -> -32
+  std::vector<int> expected(6, 7);         // -16 deg -> +32 deg: six steps left
+  expected.insert(expected.end(), 13, 1);  // hold, forward
+  expected.insert(expected.end(), 4, 6);   // +32 -> 0
+  expected.insert(expected.end(), 6, 4);   // hold, reverse
+  expected.insert(expected.end(), 4, 6);   // 0 -> -32
   expected.push_back(1);
   CHECK(steps == expected);
   // A narrower arc: +-24 deg.
@@ -100,11 +99,11 @@ TEST_CASE("Goal shot: steps of a path and the pivots it adds", "[goal_shot]") {
   CHECK(shot_pivots(path, 0) == 2);
   CHECK(shot_pivots(path, 1) == 2);
   CHECK(shot_pivots(path, -1) == 3);
-  CHECK(shot_pivots(rs::Path {}, 1) == 0);
+  CHECK(shot_pivots(rs::Path{}, 1) == 0);
 }
 
 TEST_CASE("Goal shot reaches the goal in open ground, replayed by step()", "[goal_shot]") {
-  const ShotPrimitives p = *find_shot_primitives(ActionSet {});
+  const ShotPrimitives p = *find_shot_primitives(ActionSet{});
   const Pose targets[] = {{6.0, 2.5, 0.3}, {-5.0, 3.0, 0.0}, {4.0, -4.0, -1.2}, {-3.0, -6.0, 2.8}};
   for (const Pose& target : targets) {
     const Scenario s = open_scene(target);
@@ -127,7 +126,7 @@ TEST_CASE("Goal shot reaches the goal in open ground, replayed by step()", "[goa
 }
 
 TEST_CASE("Goal shot refuses far targets and blocked ones", "[goal_shot]") {
-  const ShotPrimitives p = *find_shot_primitives(ActionSet {});
+  const ShotPrimitives p = *find_shot_primitives(ActionSet{});
   std::vector<int> steps;
   GoalShotConfig config;
   config.max_pivots = 3;
@@ -140,7 +139,7 @@ TEST_CASE("Goal shot refuses far targets and blocked ones", "[goal_shot]") {
   }
   {  // the target is walled in: every candidate crashes
     Scenario s = open_scene({7.0, 0.0, 0.0});
-    const Point2 c = geometric_center(s.target, VehicleParams {});
+    const Point2 c = geometric_center(s.target, VehicleParams{});
     test::add_wall(s, {c.x - 3.5, c.y - 1.8}, {c.x + 3.5, c.y - 1.8});
     test::add_wall(s, {c.x + 3.5, c.y - 1.8}, {c.x + 3.5, c.y + 1.8});
     test::add_wall(s, {c.x + 3.5, c.y + 1.8}, {c.x - 3.5, c.y + 1.8});
@@ -154,12 +153,12 @@ TEST_CASE("Goal shot from the target pose itself: one standstill step, no empty 
           "[goal_shot]") {
   // Regression (issue 17): start == target gave a zero-length Reeds-Shepp word, no steps, and
   // out.back() of an empty vector (SIGSEGV in --preset shielded_shot / retry).
-  const ShotPrimitives p = *find_shot_primitives(ActionSet {});
+  const ShotPrimitives p = *find_shot_primitives(ActionSet{});
   Scenario s = open_scene({0.0, 0.0, 0.0});
   s.target = s.start;
   const ParkingEnv env = env_at_start(s);
   std::vector<int> steps;
-  REQUIRE(goal_shot(env, p, GoalShotConfig {}, steps));
+  REQUIRE(goal_shot(env, p, GoalShotConfig{}, steps));
   REQUIRE(steps.size() == 1);
   CHECK(env.config().actions.control(static_cast<std::size_t>(steps.front())).ds_m == 0.0);
   CHECK(replay(env, steps).outcome == Outcome::Goal);
@@ -219,10 +218,10 @@ TEST_CASE("RlPlanner with the goal shot parks an untrained policy near the targe
   REQUIRE(r.status == PlanStatus::Success);
   CHECK(shot.ended_with_shot());
   const VehicleParams vehicle;
-  CHECK(std::hypot(geometric_center(r.path.back().pose, vehicle).x -
-                       geometric_center(s.target, vehicle).x,
-                   geometric_center(r.path.back().pose, vehicle).y -
-                       geometric_center(s.target, vehicle).y) <= 0.2);
+  CHECK(std::hypot(
+            geometric_center(r.path.back().pose, vehicle).x - geometric_center(s.target, vehicle).x,
+            geometric_center(r.path.back().pose, vehicle).y -
+                geometric_center(s.target, vehicle).y) <= 0.2);
   // An action set without standstill steering cannot shoot: a clear error at construction.
   rl::Checkpoint odd = policy;
   odd.env.actions.primitives[6].speed_mps = 0.8;
@@ -234,7 +233,7 @@ TEST_CASE("Goal shot margin: the shot keeps its distance from obstacles", "[goal
   // Straight ahead to the target, a wall 0.2 m beside the car's flank all the way.
   Scenario s = open_scene({8.0, 0.0, 0.0});
   test::add_wall(s, {-2.0, 1.2}, {14.0, 1.2});
-  const ShotPrimitives p = *find_shot_primitives(ActionSet {});
+  const ShotPrimitives p = *find_shot_primitives(ActionSet{});
   const ParkingEnv env = env_at_start(s);
   std::vector<int> steps;
   REQUIRE(goal_shot(env, p, {}, steps));

@@ -1,13 +1,12 @@
 // RlPlanner: runs a policy through ParkingEnv + ActionChunking and returns the trajectory.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <filesystem>
 #include <limits>
 
+#include "parkbench/io/scenario_io.hpp"
 #include "parkbench/learned/rl_planner.hpp"
 #include "parkbench/rl/trainer.hpp"
-#include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 #include "untrained_policy.hpp"
 
@@ -72,7 +71,7 @@ TEST_CASE("RlPlanner loads a policy file and names bad ones", "[rl_planner]") {
   CHECK(!planner.plan(s, {}).path.empty());
   fs::remove(file);
   REQUIRE_THROWS_WITH(RlPlanner(config), Catch::Contains("parkbench_test_rl_planner.pbck"));
-  REQUIRE_THROWS_WITH(RlPlanner(RlPlannerConfig {}), Catch::Contains("policy is empty"));
+  REQUIRE_THROWS_WITH(RlPlanner(RlPlannerConfig{}), Catch::Contains("policy is empty"));
 }
 
 namespace {

@@ -1,17 +1,16 @@
 // Safety shield: its pick equals the brute-force best of all 8^4 chunks, it intervenes only
 // where the greedy chunk crashes, and with it an RlPlanner rollout never crashes.
-#include <catch2/catch.hpp>
-
 #include <array>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
 #include <vector>
 
+#include "parkbench/core/rng.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "parkbench/learned/rl_planner.hpp"
 #include "parkbench/learned/safety_shield.hpp"
 #include "parkbench/rl/ppo_loss.hpp"
-#include "parkbench/core/rng.hpp"
-#include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 #include "untrained_policy.hpp"
 
@@ -37,26 +36,29 @@ Scenario boxed_scene() {
 }
 
 struct Brute {
-  bool found {false};
-  double score {-std::numeric_limits<double>::infinity()};
-  std::array<int, kHeads> chunk {};
+  bool found{false};
+  double score{-std::numeric_limits<double>::infinity()};
+  std::array<int, kHeads> chunk{};
 };
 
 // Every chunk executed on a copy of the env with step(); the best safe one by the shield's score.
 Brute brute_force(const ParkingEnv& env, const float* logits, double pivot_penalty) {
   Brute best;
-  std::array<double, kHeads> norm {};
-  for (int h = 0; h < kHeads; ++h) norm[h] = rl::detail::log_sum_exp(logits + h * kChoices, kChoices);
+  std::array<double, kHeads> norm{};
+  for (int h = 0; h < kHeads; ++h)
+    norm[h] = rl::detail::log_sum_exp(logits + h * kChoices, kChoices);
   for (int code = 0; code < 4096; ++code) {
-    std::array<int, kHeads> chunk {code & 7, (code >> 3) & 7, (code >> 6) & 7, (code >> 9) & 7};
+    std::array<int, kHeads> chunk{code & 7, (code >> 3) & 7, (code >> 6) & 7, (code >> 9) & 7};
     ParkingEnv copy = env;
     StepResult r;
     double score = 0.0;
     bool crashed = false;
     for (int h = 0; h < kHeads; ++h) {
       copy.step(&chunk[h], r);
-      score += logits[h * kChoices + chunk[h]] - norm[h] - (r.info.direction_change ? pivot_penalty : 0.0);
-      if (r.info.outcome == Outcome::Collision || r.info.outcome == Outcome::OutOfBounds) crashed = true;
+      score += logits[h * kChoices + chunk[h]] - norm[h] -
+               (r.info.direction_change ? pivot_penalty : 0.0);
+      if (r.info.outcome == Outcome::Collision || r.info.outcome == Outcome::OutOfBounds)
+        crashed = true;
       if (r.terminated || r.truncated) break;
     }
     if (!crashed && score > best.score) best = {true, score, chunk};
@@ -69,13 +71,14 @@ Brute brute_force(const ParkingEnv& env, const float* logits, double pivot_penal
 TEST_CASE("Shield picks the brute-force best safe chunk, and only when the greedy one crashes",
           "[shield]") {
   const Scenario scene = boxed_scene();
-  const WorldSet worlds = make_worlds({scene}, EnvConfig {});
+  const WorldSet worlds = make_worlds({scene}, EnvConfig{});
   ParkingEnv env(worlds);
   const ActionChunkingConfig chunking;  // h = 4, sequence
   Rng rng(2024);
   int interventions = 0, kept = 0;
   for (int trial = 0; trial < 60; ++trial) {
-    // A random safe state in the box: up to 40 random primitives that do not crash, then random logits.
+    // A random safe state in the box: up to 40 random primitives that do not crash, then random
+    // logits.
     ResetOptions options;
     env.reset(trial, options);
     StepResult r;
@@ -91,7 +94,7 @@ TEST_CASE("Shield picks the brute-force best safe chunk, and only when the greed
     // Make the greedy chunk drive hard forward half of the time, so that it often crashes.
     if (trial % 2 == 0)
       for (int h = 0; h < kHeads; ++h) logits[h * kChoices + 1] = 6.0f;
-    std::array<int, kHeads> greedy {};
+    std::array<int, kHeads> greedy{};
     rl::greedy_actions(logits.data(), kHeads, kChoices, greedy.data());
     const double penalty = trial % 3 == 0 ? 0.0 : 1.5;
     const Brute best = brute_force(env, logits.data(), penalty);
@@ -103,7 +106,8 @@ TEST_CASE("Shield picks the brute-force best safe chunk, and only when the greed
     bool greedy_crashes = false;
     for (int h = 0; h < kHeads && !greedy_crashes; ++h) {
       copy.step(&greedy[h], r);
-      greedy_crashes = r.info.outcome == Outcome::Collision || r.info.outcome == Outcome::OutOfBounds;
+      greedy_crashes =
+          r.info.outcome == Outcome::Collision || r.info.outcome == Outcome::OutOfBounds;
       if (r.terminated || r.truncated) break;
     }
     INFO("trial " << trial);
@@ -122,14 +126,14 @@ TEST_CASE("Shield picks the brute-force best safe chunk, and only when the greed
 
 TEST_CASE("Shield: a node budget too small for any safe chunk keeps the greedy one", "[shield]") {
   const Scenario scene = boxed_scene();
-  ParkingEnv env(make_worlds({scene}, EnvConfig {}));
+  ParkingEnv env(make_worlds({scene}, EnvConfig{}));
   env.reset(0);
   StepResult r;
   std::vector<float> logits(kHeads * kChoices, 0.0f);
   for (int h = 0; h < kHeads; ++h) logits[h * kChoices + 1] = 5.0f;  // straight on
-  std::array<int, kHeads> actions {1, 1, 1, 1};
+  std::array<int, kHeads> actions{1, 1, 1, 1};
   CHECK_FALSE(shield_chunk(env, {}, logits.data(), kHeads, kChoices, {0.0, 1}, actions.data()));
-  CHECK(actions == std::array<int, kHeads> {1, 1, 1, 1});
+  CHECK(actions == std::array<int, kHeads>{1, 1, 1, 1});
   CHECK(shield_chunk(env, {}, logits.data(), kHeads, kChoices, {0.0, 4096}, actions.data()));
   LookaheadState s = env.lookahead_state();
   for (int a : actions) {
@@ -168,7 +172,8 @@ TEST_CASE("RlPlanner with the shield never ends in a collision", "[shield][rl_pl
     CHECK(b.message.find("collision") == std::string::npos);
     CHECK(b.message.find("out_of_bounds") == std::string::npos);
     CHECK((plain.shield_interventions() == 0));
-    if (a.message.find("collision") != std::string::npos) CHECK(shielded.shield_interventions() > 0);
+    if (a.message.find("collision") != std::string::npos)
+      CHECK(shielded.shield_interventions() > 0);
   }
   CHECK(unshielded_crashes > 0);  // without the shield the untrained policy does crash
 }
@@ -210,7 +215,7 @@ TEST_CASE("RL presets: greedy is the paper's planner, the others add test-time a
   CHECK(retry.retry.stop_greedy_loops);
   CHECK_FALSE(shot.retry.stop_greedy_loops);
   CHECK(RlPlannerConfig::preset_names() ==
-        std::vector<std::string> {"greedy", "shielded", "shielded_shot", "retry"});
+        std::vector<std::string>{"greedy", "shielded", "shielded_shot", "retry"});
   REQUIRE_THROWS_WITH(RlPlannerConfig::preset("bogus"),
                       Catch::Contains("known: greedy, shielded, shielded_shot, retry"));
 }

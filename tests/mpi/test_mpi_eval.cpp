@@ -10,8 +10,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "parkbench/io/atomic_file.hpp"
 #include "mpi_test_support.hpp"
+#include "parkbench/io/atomic_file.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;

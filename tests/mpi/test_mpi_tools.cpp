@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <string>
 
-#include "parkbench/io/atomic_file.hpp"
 #include "mpi_test_support.hpp"
+#include "parkbench/io/atomic_file.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;

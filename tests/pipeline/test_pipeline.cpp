@@ -2,14 +2,13 @@
 // demonstrations cached in parts (an interrupted phase resumes to the same file, for any thread
 // count), behaviour cloning's files, and the run folder's record of its sources.
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 #include <set>
 
+#include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/generator/scene_generator.hpp"
 #include "parkbench/io/atomic_file.hpp"
-#include "parkbench/config/config_json.hpp"
 #include "parkbench/pipeline/expert_phases.hpp"
 #include "parkbench/pipeline/scene_cache.hpp"
 #include "parkbench/pipeline/training_scenes.hpp"
@@ -37,7 +36,8 @@ pipeline::SetMaker bundled_maker(int* calls = nullptr) {
     std::vector<Scenario> out;
     for (int i = 0; i < set.n; ++i) {
       Scenario s = bundled[static_cast<std::size_t>(i) % bundled.size()];
-      s.name = set.family + "_" + set.level + "_" + std::to_string(set.seed) + "_" + std::to_string(i);
+      s.name =
+          set.family + "_" + set.level + "_" + std::to_string(set.seed) + "_" + std::to_string(i);
       out.push_back(s);
     }
     return out;
@@ -57,7 +57,9 @@ rl::ExpertConfig small_expert() {
 
 TEST_CASE("Scene sources: generated sets and folders, grouped by family and level", "[pipeline]") {
   rl::SceneSources sources;
-  sources.generated = {{"rear_in", "easy", 0, 2}, {"parallel", "", 5, 1}, {"rear_in", "hard", 9, 3},
+  sources.generated = {{"rear_in", "easy", 0, 2},
+                       {"parallel", "", 5, 1},
+                       {"rear_in", "hard", 9, 3},
                        {"rear_in", "easy", 11, 1}};
   sources.folders = {test::bundled_dir().string()};
   int calls = 0;
@@ -72,8 +74,7 @@ TEST_CASE("Scene sources: generated sets and folders, grouped by family and leve
   CHECK(set.groups.groups[2].name == "rear_in/hard");
   CHECK(set.groups.groups[2].level == 1);  // the second level of rear_in to appear
   CHECK(set.groups.groups[3].name == "scenarios");
-  CHECK(set.groups.scenario_group ==
-        std::vector<int> {0, 0, 1, 2, 2, 2, 0, 3, 3, 3, 3, 3});
+  CHECK(set.groups.scenario_group == std::vector<int>{0, 0, 1, 2, 2, 2, 0, 3, 3, 3, 3, 3});
   CHECK(set.scenes[6].name == "rear_in_easy_11_0");
   CHECK(set.summary.size() == 5);
 
@@ -88,7 +89,7 @@ TEST_CASE("Scene sources: generated sets and folders, grouped by family and leve
   };
   CHECK_THROWS_WITH(pipeline::make_scene_set(sources, short_maker),
                     Catch::Contains("made 1 scenes, 2 asked for"));
-  CHECK_THROWS_WITH(pipeline::make_scene_set(rl::SceneSources {}, bundled_maker()),
+  CHECK_THROWS_WITH(pipeline::make_scene_set(rl::SceneSources{}, bundled_maker()),
                     Catch::Contains("no sources"));
 }
 
@@ -125,8 +126,9 @@ TEST_CASE("Expert demonstrations are cached in parts and resume to the same file
   fs::remove(a / "demonstrations.json");
   fs::remove(a / "demos" / "part_00001.json");
   fs::remove(a / "demos" / "part_00002.json");
-  std::atomic<bool> stop {true};
-  const pipeline::ExpertDemos stopped = pipeline::expert_demonstrations(worlds, env, expert, a, {}, &stop);
+  std::atomic<bool> stop{true};
+  const pipeline::ExpertDemos stopped =
+      pipeline::expert_demonstrations(worlds, env, expert, a, {}, &stop);
   CHECK_FALSE(stopped.complete);
   CHECK_FALSE(fs::exists(a / "demonstrations.json"));
   rl::ExpertConfig one_thread = expert;
@@ -157,7 +159,8 @@ TEST_CASE("Expert demonstrations are cached in parts and resume to the same file
   fs::remove_all(a);
 }
 
-TEST_CASE("A run folder records its sources; a resume with other sources is refused", "[pipeline]") {
+TEST_CASE("A run folder records its sources; a resume with other sources is refused",
+          "[pipeline]") {
   const fs::path dir = temp_dir("parkbench_test_sources");
   rl::TrainConfig config;
   config.scenes.generated = {{"rear_in", "", 0, 10}};
@@ -191,8 +194,8 @@ TEST_CASE("The scene cache gives back each generated set bit for bit, only for i
   CHECK(fs::exists(dir / "set_parallel_easy_3_3.bin"));
   sources.threads = 1;  // not part of the key
   int calls = 0;
-  const pipeline::SceneSet read =
-      pipeline::make_scene_set(sources, pipeline::cached_set_maker(bundled_maker(&calls), dir, &cached));
+  const pipeline::SceneSet read = pipeline::make_scene_set(
+      sources, pipeline::cached_set_maker(bundled_maker(&calls), dir, &cached));
   CHECK(cached == 2);
   CHECK(calls == 0);
   REQUIRE(read.scenes.size() == made.scenes.size());
@@ -201,7 +204,8 @@ TEST_CASE("The scene cache gives back each generated set bit for bit, only for i
     const Scenario& y = read.scenes[i];
     CHECK(x.name == y.name);
     CHECK(x.source_path == y.source_path);
-    CHECK((x.start.x == y.start.x && x.start.y == y.start.y && x.start.heading_rad == y.start.heading_rad));
+    CHECK((x.start.x == y.start.x && x.start.y == y.start.y &&
+           x.start.heading_rad == y.start.heading_rad));
     CHECK((x.target.x == y.target.x && x.target.heading_rad == y.target.heading_rad));
     REQUIRE(x.obstacles.size() == y.obstacles.size());
     for (std::size_t k = 0; k < x.obstacles.size(); ++k)
@@ -221,7 +225,8 @@ TEST_CASE("The scene cache gives back each generated set bit for bit, only for i
   // Another request: only that set is made again.
   sources.generated[1].n = 1;
   cached = 0;
-  pipeline::make_scene_set(sources, pipeline::cached_set_maker(bundled_maker(&calls), dir, &cached));
+  pipeline::make_scene_set(sources,
+                           pipeline::cached_set_maker(bundled_maker(&calls), dir, &cached));
   CHECK(cached == 1);
   CHECK(calls == 1);
   // A damaged file is an error naming it.
@@ -229,11 +234,13 @@ TEST_CASE("The scene cache gives back each generated set bit for bit, only for i
   std::string bytes = io::read_file(file);
   bytes[bytes.size() / 2] ^= 0x5a;
   io::write_file_atomically(file, bytes);
-  CHECK_THROWS_WITH(pipeline::make_scene_set(sources, pipeline::cached_set_maker(bundled_maker(), dir)),
-                    Catch::Contains("set_parallel_easy_3_3.bin: checksum mismatch"));
+  CHECK_THROWS_WITH(
+      pipeline::make_scene_set(sources, pipeline::cached_set_maker(bundled_maker(), dir)),
+      Catch::Contains("set_parallel_easy_3_3.bin: checksum mismatch"));
   io::write_file_atomically(file, "nonsense");
-  CHECK_THROWS_WITH(pipeline::make_scene_set(sources, pipeline::cached_set_maker(bundled_maker(), dir)),
-                    Catch::Contains("bad magic"));
+  CHECK_THROWS_WITH(
+      pipeline::make_scene_set(sources, pipeline::cached_set_maker(bundled_maker(), dir)),
+      Catch::Contains("bad magic"));
   fs::remove_all(dir);
 }
 
@@ -247,7 +254,8 @@ TEST_CASE("configs/generalist.json: all four families, training seeds only, no P
     CHECK(c.expert.enabled);
     CHECK(c.auto_curriculum.enabled);
     CHECK(c.validation.enabled());
-    for (const rl::GeneratedScenes& g : c.scenes.generated) CHECK(g.seed < generator::kValidationSeedBegin);
+    for (const rl::GeneratedScenes& g : c.scenes.generated)
+      CHECK(g.seed < generator::kValidationSeedBegin);
     for (const rl::GeneratedScenes& g : c.validation.scenes.generated) {
       CHECK(g.seed >= generator::kValidationSeedBegin);
       CHECK(g.seed < generator::kTestSeedBegin);
@@ -260,6 +268,6 @@ TEST_CASE("configs/generalist.json: all four families, training seeds only, no P
     families.insert(s.family);
     if (s.level == "dead_end") dead_ends.insert(s.family);
   }
-  CHECK(families == std::set<std::string> {"angled", "head_in", "parallel", "rear_in"});
+  CHECK(families == std::set<std::string>{"angled", "head_in", "parallel", "rear_in"});
   CHECK(dead_ends == families);  // v2: every family also learns the aisle's dead end
 }

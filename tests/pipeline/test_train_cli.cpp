@@ -4,13 +4,11 @@
 // restarted by accident; a config that trains on validation seeds is refused. Skipped when the
 // tool has not been built.
 #include <catch2/catch.hpp>
-
 #include <cstdlib>
 #include <filesystem>
-#include <string>
 #include <fstream>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/rl/checkpoint.hpp"
@@ -24,7 +22,9 @@ using Run = test::CommandRun;
 Run train(const std::string& arguments) {
   return test::run_command((test::bin_dir() / "parkbench_train").string() + " " + arguments);
 }
-fs::path smoke_config() { return test::bundled_dir().parent_path() / "configs" / "generalist_smoke.json"; }
+fs::path smoke_config() {
+  return test::bundled_dir().parent_path() / "configs" / "generalist_smoke.json";
+}
 fs::path fresh(const char* name) {
   const fs::path dir = fs::temp_directory_path() / name;
   fs::remove_all(dir);
@@ -48,11 +48,10 @@ TEST_CASE("parkbench_train runs the whole pipeline from a config and resumes it 
   const Run full = train(config + " --out " + a.string());
   INFO(full.output);
   REQUIRE(full.code == 0);
-  for (const char* file : {"sources.json", "scenes/set_rear_in_easy_0_2.bin",
-                           "scenes/set_rear_in_easy_1000000_1.bin",
-                           "demos/part_00000.json", "demonstrations.json", "bc.csv",
-                           "bc_policy.pbck", "config.json", "progress.csv", "best.pbck",
-                           "policy.pbck", "learning_curve.svg"})
+  for (const char* file :
+       {"sources.json", "scenes/set_rear_in_easy_0_2.bin", "scenes/set_rear_in_easy_1000000_1.bin",
+        "demos/part_00000.json", "demonstrations.json", "bc.csv", "bc_policy.pbck", "config.json",
+        "progress.csv", "best.pbck", "policy.pbck", "learning_curve.svg"})
     CHECK(fs::exists(a / file));
   const std::string progress = io::read_file(a / "progress.csv");
   CHECK(progress.find("rear_in/easy:stage") != std::string::npos);
@@ -61,7 +60,8 @@ TEST_CASE("parkbench_train runs the whole pipeline from a config and resumes it 
   // Interrupted half-way (every update is a checkpoint boundary in the smoke config), then
   // resumed: same scenes (from the cache), demonstrations and cloning skipped, same end.
   const fs::path b = fresh("parkbench_test_pipeline_b");
-  const Run half = train(config + " --out " + b.string() + " --total-steps " + std::to_string(total / 2));
+  const Run half =
+      train(config + " --out " + b.string() + " --total-steps " + std::to_string(total / 2));
   INFO(half.output);
   REQUIRE(half.code == 0);
   const Run again = train(config + " --out " + b.string());
@@ -85,7 +85,8 @@ TEST_CASE("parkbench_train runs the whole pipeline from a config and resumes it 
   for (int i = 0; i < 4; ++i) CHECK(ca.trainer.rng[i] == cb.trainer.rng[i]);
   CHECK(ca.extra_sections == cb.extra_sections);
   CHECK(ca.extra_sections.count("auto_curriculum") == 1);
-  CHECK(rl::load_checkpoint(a / "best.pbck").network == rl::load_checkpoint(b / "best.pbck").network);
+  CHECK(rl::load_checkpoint(a / "best.pbck").network ==
+        rl::load_checkpoint(b / "best.pbck").network);
   CHECK(io::read_file(a / "demonstrations.json") == io::read_file(b / "demonstrations.json"));
 
   // Training on validation seeds is refused before anything runs.

@@ -1,16 +1,15 @@
 // Hybrid A* on tiny scenarios built in code, its heuristic against hand values, and its config.
 #include <catch2/catch.hpp>
-
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 
 #include "parkbench/core/collision.hpp"
 #include "parkbench/core/error.hpp"
-#include "parkbench/planners/holonomic_heuristic.hpp"
-#include "parkbench/planners/hybrid_astar.hpp"
 #include "parkbench/core/reeds_shepp.hpp"
 #include "parkbench/io/scenario_io.hpp"
+#include "parkbench/planners/holonomic_heuristic.hpp"
+#include "parkbench/planners/hybrid_astar.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;
@@ -42,7 +41,7 @@ void check_path(const Scenario& s, const PlanResult& r) {
   REQUIRE(r.path.size() >= 2);
   CHECK(r.path.front().pose.x == Approx(s.start.x));
   CHECK(r.path.front().pose.y == Approx(s.start.y));
-  const CollisionChecker checker(s, VehicleParams {});
+  const CollisionChecker checker(s, VehicleParams{});
   double max_gap = 0.0;
   for (std::size_t i = 0; i < r.path.size(); ++i) {
     const PathPoint& p = r.path[i];
@@ -60,7 +59,8 @@ void check_path(const Scenario& s, const PlanResult& r) {
   for (std::size_t i = 1; i < r.path.size(); ++i) {
     const Pose& a = r.path[i - 1].pose;
     const Pose& b = r.path[i].pose;
-    const double along = (b.x - a.x) * std::cos(a.heading_rad) + (b.y - a.y) * std::sin(a.heading_rad);
+    const double along =
+        (b.x - a.x) * std::cos(a.heading_rad) + (b.y - a.y) * std::sin(a.heading_rad);
     if (std::abs(along) > 1e-6) CHECK(along * r.path[i].direction > 0.0);
   }
   const Pose& end = r.path.back().pose;
@@ -177,7 +177,8 @@ TEST_CASE("Hybrid A* failure statuses", "[hybrid_astar]") {
     options.time_budget_s = 0.02;
     const auto t0 = std::chrono::steady_clock::now();
     const PlanResult r = planner.plan(s, options);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     CHECK(r.status == PlanStatus::Timeout);
     CHECK_THAT(r.message, Catch::Contains("holonomic heuristic"));
     CHECK(seconds < 2.0);  // the box alone takes ~0.1 s to allocate; the full Dijkstra seconds
@@ -213,8 +214,8 @@ TEST_CASE("Hybrid A* failure statuses", "[hybrid_astar]") {
 
 TEST_CASE("Hybrid A* ignores obstacles beyond the radius", "[hybrid_astar]") {
   Scenario s = open_space({10.0, 0.0, 0.0});
-  add_wall(s, {30.0, -5.0}, {30.0, 5.0});     // beyond 25 m: dropped
-  add_wall(s, {20.0, -40.0}, {20.0, 40.0});   // crosses the disc: clipped
+  add_wall(s, {30.0, -5.0}, {30.0, 5.0});    // beyond 25 m: dropped
+  add_wall(s, {20.0, -40.0}, {20.0, 40.0});  // crosses the disc: clipped
   const Scenario f = filter_obstacles(s, {0.0, 0.0}, 25.0);
   REQUIRE(f.obstacles.size() == 1);
   REQUIRE(f.obstacles[0].nodes.size() == 2);
@@ -224,7 +225,8 @@ TEST_CASE("Hybrid A* ignores obstacles beyond the radius", "[hybrid_astar]") {
   CHECK(f.obstacle_points.size() < s.obstacle_points.size());
 }
 
-TEST_CASE("Holonomic heuristic matches hand-computed Dijkstra values", "[hybrid_astar][heuristic]") {
+TEST_CASE("Holonomic heuristic matches hand-computed Dijkstra values",
+          "[hybrid_astar][heuristic]") {
   GridBox box;
   box.resolution_m = 1.0;
   box.min_x = box.min_y = 0;
@@ -262,7 +264,7 @@ TEST_CASE("Holonomic heuristic matches hand-computed Dijkstra values", "[hybrid_
     CHECK(valued.cost(2, 1) == Approx(1.0 + r2));  // one diagonal step from free (1, 0)
     CHECK(valued.cost(2, 2) == Approx(2.0 * r2));  // diagonal from free (1, 1)
     CHECK(plain.reachable_cells() == valued.reachable_cells());  // never expanded from
-    CHECK(valued.cost(4, 4) == plain.cost(4, 4));  // free cells unchanged
+    CHECK(valued.cost(4, 4) == plain.cost(4, 4));                // free cells unchanged
   }
   SECTION("world points map to cells by rounding") {
     const HolonomicHeuristic h(box, {}, {0.2, -0.3}, 0.5);
@@ -300,7 +302,7 @@ TEST_CASE("HybridAStarConfig validation and presets", "[hybrid_astar][config]") 
   REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("xy_resolution_m = -1"));
   c = {};
   c.path_step_m = 0.5;
-  REQUIRE_THROWS_WITH(HybridAStar {c}, Catch::Contains("path_step_m"));
+  REQUIRE_THROWS_WITH(HybridAStar{c}, Catch::Contains("path_step_m"));
   c = {};
   c.n_steer = 0;
   REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("n_steer = 0"));
@@ -354,13 +356,14 @@ TEST_CASE("Hybrid A* on a real ParkBench scenario", "[hybrid_astar][parkbench]")
   CHECK(r.status != PlanStatus::InvalidInput);
   CHECK(r.status != PlanStatus::StartInCollision);
   if (r.status == PlanStatus::Success) {
-    const CollisionChecker all(s, VehicleParams {});
+    const CollisionChecker all(s, VehicleParams{});
     for (const PathPoint& p : r.path) CHECK_FALSE(all.collides(p.pose));
   }
   CHECK(r.time_s < 2.5);
 }
 
-TEST_CASE("Hybrid A* checks its path against obstacles beyond obstacle_radius_m", "[hybrid_astar]") {
+TEST_CASE("Hybrid A* checks its path against obstacles beyond obstacle_radius_m",
+          "[hybrid_astar]") {
   // Issue 17, TPCAP case 19: the goal lies farther from the start than the obstacle radius, so the
   // search does not see the obstacles around the goal. The straight shot below crosses a wall it
   // cannot see; it must be rejected, and any success must be free of every obstacle.
@@ -397,7 +400,8 @@ TEST_CASE("Hybrid A* searching from the goal or the start", "[hybrid_astar]") {
   }
 }
 
-TEST_CASE("Hybrid A* falls back to the start side when the target leaves no room", "[hybrid_astar]") {
+TEST_CASE("Hybrid A* falls back to the start side when the target leaves no room",
+          "[hybrid_astar]") {
   // The target footprint is walled in 0.1 m all round: no motion leaves it, so the search from
   // the goal ends at once and the start side is searched (and fails too: it is truly closed).
   Scenario s = open_space({10.0, 0.0, 0.0});

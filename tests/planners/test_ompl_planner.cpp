@@ -1,7 +1,6 @@
 // The OMPL planners: config checks in every build; in a build with OMPL, paths judged like the
 // evaluation judges them, seeding, statuses. Without OMPL, the error that names the CMake option.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "parkbench/core/collision.hpp"
@@ -20,9 +19,7 @@ Scenario scene(const Pose& target) {
   return s;
 }
 
-void add_wall(Scenario& s, Point2 a, Point2 b) {
-  s.obstacles.push_back({{a, b}});
-}
+void add_wall(Scenario& s, Point2 a, Point2 b) { s.obstacles.push_back({{a, b}}); }
 
 //! What the evaluation requires, plus what OMPL 1.5 gets wrong by default: poses at most 0.1 m
 //! apart along the curve, each direction the way the car moved.
@@ -31,20 +28,22 @@ void check_path(const Scenario& s, const PlanResult& r) {
   REQUIRE(r.path.size() >= 2);
   CHECK(r.path.front().pose.x == Approx(s.start.x).margin(1e-9));
   CHECK(r.path.front().pose.y == Approx(s.start.y).margin(1e-9));
-  const CollisionChecker checker(s, VehicleParams {});
+  const CollisionChecker checker(s, VehicleParams{});
   for (const PathPoint& p : r.path) REQUIRE_FALSE(checker.collides(p.pose));
   // The evaluation's goal test (eval::reaches_target): centre within 0.2 m, heading within 3 deg.
   const VehicleParams car;
   const Point2 end = geometric_center(r.path.back().pose, car);
   const Point2 goal = geometric_center(s.target, car);
   CHECK(std::hypot(end.x - goal.x, end.y - goal.y) <= 0.2);
-  CHECK(std::abs(angle_diff(r.path.back().pose.heading_rad, s.target.heading_rad)) <= deg_to_rad(3.0));
+  CHECK(std::abs(angle_diff(r.path.back().pose.heading_rad, s.target.heading_rad)) <=
+        deg_to_rad(3.0));
   for (std::size_t i = 1; i < r.path.size(); ++i) {
     const Pose& a = r.path[i - 1].pose;
     const Pose& b = r.path[i].pose;
     const double gap = std::hypot(b.x - a.x, b.y - a.y);
     REQUIRE(gap <= 0.1 + 1e-9);
-    const double along = (b.x - a.x) * std::cos(a.heading_rad) + (b.y - a.y) * std::sin(a.heading_rad);
+    const double along =
+        (b.x - a.x) * std::cos(a.heading_rad) + (b.y - a.y) * std::sin(a.heading_rad);
     if (std::abs(along) > 1e-4) CHECK(along * r.path[i].direction > 0.0);
   }
 }
@@ -90,7 +89,8 @@ TEST_CASE("OMPL planners plan paths the evaluation accepts", "[ompl]") {
     c.algorithm = algorithm;
     auto planner = make_ompl_planner(c);
     CHECK(planner->name() == std::string("ompl_") + to_string(algorithm));
-    if (algorithm != OmplAlgorithm::RrtConnect) options.time_budget_s = 0.5;  // anytime: whole budget
+    if (algorithm != OmplAlgorithm::RrtConnect)
+      options.time_budget_s = 0.5;  // anytime: whole budget
     const PlanResult r = planner->plan(s, options);
     INFO(planner->name() << ": " << to_string(r.status) << " " << r.message);
     check_path(s, r);

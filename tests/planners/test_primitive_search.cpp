@@ -1,13 +1,12 @@
 // Primitive A*: its action sequences must drive ParkingEnv itself to the goal, step for step.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <limits>
 #include <memory>
 
 #include "parkbench/core/error.hpp"
-#include "parkbench/planners/primitive_search.hpp"
 #include "parkbench/io/scenario_io.hpp"
+#include "parkbench/planners/primitive_search.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;
@@ -17,7 +16,7 @@ Scenario angled_slot() { return load_scenario(test::bundled_dir() / "angled_slot
 
 StepResult replay(const std::shared_ptr<const World>& world, const EnvConfig& env,
                   const VehicleState& start, const std::vector<int>& actions, int& steps) {
-  ParkingEnv replay(WorldSet {world}, env);
+  ParkingEnv replay(WorldSet{world}, env);
   StepResult r;
   ResetOptions reset;
   reset.scenario_index = 0;

@@ -1,12 +1,10 @@
 // parkbench_curve's options for evaluation curves (parkbench_train --env): another column than
 // success_rate with empty cells skipped, a dashed reference line, a fixed y range.
 #include <catch2/catch.hpp>
-
-
 #include <cstdlib>
 #include <filesystem>
-#include <string>
 #include <fstream>
+#include <string>
 
 #include "parkbench/io/atomic_file.hpp"
 #include "test_support.hpp"
@@ -29,9 +27,12 @@ TEST_CASE("parkbench_curve plots an evaluation column with a reference line", "[
   const fs::path tmp = fs::temp_directory_path();
   const fs::path csv = tmp / "parkbench_test_curve.csv";
   const fs::path svg = tmp / "parkbench_test_curve.svg";
-  std::ofstream(csv) << "update,env_steps,eval_mean_return\n1,256,\n2,512,120.5\n3,768,\n4,1024,480\n";
-  Run r = run(csv.string() + "=seed0 --column eval_mean_return --reference 500=RLZooMark "
-              "--y-min 0 --y-max 550 -o " + svg.string());
+  std::ofstream(csv)
+      << "update,env_steps,eval_mean_return\n1,256,\n2,512,120.5\n3,768,\n4,1024,480\n";
+  Run r = run(csv.string() +
+              "=seed0 --column eval_mean_return --reference 500=RLZooMark "
+              "--y-min 0 --y-max 550 -o " +
+              svg.string());
   INFO(r.output);
   REQUIRE(r.code == 0);
   const std::string text = parkbench::io::read_file(svg);

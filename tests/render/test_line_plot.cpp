@@ -1,6 +1,5 @@
 // Line plot SVG: ticks, legend, markers, gaps, errors.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <limits>
 
@@ -25,7 +24,7 @@ TEST_CASE("a learning-curve plot has series, legend and stage markers", "[line_p
   plot.x_label = "env steps";
   plot.y_label = "success rate";
   for (int i = 0; i < 50; ++i) plot.x.push_back(1e4 * i);
-  render::LineSeries success {"success", {}, "", false}, ret {"return", {}, "#123456", true};
+  render::LineSeries success{"success", {}, "", false}, ret{"return", {}, "#123456", true};
   for (int i = 0; i < 50; ++i) {
     success.y.push_back(i / 49.0);
     ret.y.push_back(i == 20 ? std::numeric_limits<double>::quiet_NaN() : std::sin(i * 0.1));

@@ -1,7 +1,6 @@
 // The parkbench_render command line: a good run writes SVG, bad input says "error: ..." and
 // exits 1. Skipped when the tool has not been built.
 #include <catch2/catch.hpp>
-
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -28,7 +27,8 @@ TEST_CASE("parkbench_render draws scenarios and rejects bad input", "[render][cl
     return;
   }
   const fs::path tmp = fs::temp_directory_path();
-  const std::string scenario = (parkbench::test::bundled_dir() / "perpendicular_slot.json").string();
+  const std::string scenario =
+      (parkbench::test::bundled_dir() / "perpendicular_slot.json").string();
   const fs::path out = tmp / "parkbench_test_cli.svg", path = tmp / "parkbench_test_cli_path.json",
                  weights = tmp / "parkbench_test_cli_weights.json";
   write(path, R"({"path": [{"x": -6.5, "y": 3.2, "heading": 0}, {"x": -6.0, "y": 3.2, "heading": 0},

@@ -1,6 +1,5 @@
 // Scenario SVG: well-formed, the expected elements and colours, deterministic.
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 
 #include "parkbench/io/atomic_file.hpp"
@@ -15,8 +14,8 @@ Scenario small_scene() {
   s.name = "small";
   s.start = {-6.0, 3.0, 0.0};
   s.target = {0.0, -3.9, kPi / 2};
-  s.obstacles = {{{{-10.0, -5.4}, {10.0, -5.4}}}, {{{-1.8, -5.0}, {-1.8, 0.0}, {-3.6, 0.0}}},
-                 {{{9.0, 9.0}}}};
+  s.obstacles = {
+      {{{-10.0, -5.4}, {10.0, -5.4}}}, {{{-1.8, -5.0}, {-1.8, 0.0}, {-3.6, 0.0}}}, {{{9.0, 9.0}}}};
   for (int i = 0; i <= 20; ++i) s.obstacle_points.push_back({-10.0 + i, -5.4});
   return s;
 }
@@ -47,7 +46,8 @@ TEST_CASE("paths, footprints, weights and titles appear as asked", "[render]") {
   options.title = "a <title> & more";
   options.path = small_path();
   options.footprints_every_m = 2.0;
-  for (int i = 0; i < 21; ++i) options.weights.push_back({{-10.0 + i, -5.4}, i == 7 ? 10.0 : 0.1 * i});
+  for (int i = 0; i < 21; ++i)
+    options.weights.push_back({{-10.0 + i, -5.4}, i == 7 ? 10.0 : 0.1 * i});
   options.top_k = 3;
   const std::string svg = render::scenario_svg(small_scene(), options);
   CHECK(test::svg_problem(svg).empty());

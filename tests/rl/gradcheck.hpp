@@ -1,6 +1,7 @@
 #pragma once
 // Finite-difference gradient checking for the rl tests: central differences in double
 // precision, compared with a relative-plus-absolute tolerance.
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -8,16 +9,14 @@
 #include <sstream>
 #include <string>
 
-#include <Eigen/Core>
-
 #include "parkbench/core/rng.hpp"
 
 namespace parkbench::test {
 
 struct GradCheckResult {
-  double max_error {0.0};  //!< max |analytic - numeric| / (abs_tol + rel_tol * max(|a|, |n|))
-  int worst_index {-1};
-  double analytic {0.0}, numeric {0.0};
+  double max_error{0.0};  //!< max |analytic - numeric| / (abs_tol + rel_tol * max(|a|, |n|))
+  int worst_index{-1};
+  double analytic{0.0}, numeric{0.0};
   std::string describe(const std::string& what) const {
     std::ostringstream out;
     out << what << ": worst index " << worst_index << " analytic " << analytic << " numeric "

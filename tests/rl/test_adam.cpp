@@ -1,6 +1,5 @@
 // Adam against hand-computed updates, gradient clipping, and the optimiser-state blob.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "parkbench/core/error.hpp"
@@ -65,10 +64,10 @@ TEST_CASE("AdamConfig::validate names the field", "[adam]") {
   AdamConfig config;
   config.beta2 = 1.0;
   REQUIRE_THROWS_WITH(config.validate(), Catch::Contains("AdamConfig.beta2 = 1"));
-  config = AdamConfig {};
+  config = AdamConfig{};
   config.eps = 0.0;
   REQUIRE_THROWS_WITH(Adam(config, 4), Catch::Contains("AdamConfig.eps = 0"));
-  CHECK(AdamConfig {}.eps == 1e-5);  // SB3's PPO choice
+  CHECK(AdamConfig{}.eps == 1e-5);  // SB3's PPO choice
 }
 
 TEST_CASE("clip_grad_norm scales to max_norm and returns the pre-clip norm", "[adam]") {
@@ -95,7 +94,7 @@ TEST_CASE("Adam state round-trips exactly and rejects corrupt blobs", "[adam]") 
   adam.step(p, g);
   const std::string blob = adam.serialize();
 
-  Adam restored(AdamConfig {}, 5);
+  Adam restored(AdamConfig{}, 5);
   restored.deserialize(blob);
   CHECK(restored.steps() == 2);
   CHECK(restored.config().learning_rate == 1e-3);
@@ -106,7 +105,7 @@ TEST_CASE("Adam state round-trips exactly and rejects corrupt blobs", "[adam]") 
   restored.step(p2, g);
   CHECK(p == p2);  // bit-identical continuation
 
-  Adam wrong_size(AdamConfig {}, 4);
+  Adam wrong_size(AdamConfig{}, 4);
   REQUIRE_THROWS_WITH(wrong_size.deserialize(blob, "ckpt.bin"),
                       Catch::Contains("ckpt.bin") && Catch::Contains("has 5 parameters"));
   REQUIRE_THROWS_WITH(restored.deserialize(blob.substr(0, blob.size() - 3), "ckpt.bin"),

@@ -4,16 +4,15 @@
 // runs without these features keep their five sections, and training configs that reach into
 // the validation or test seed ranges are rejected.
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "parkbench/generator/scene_generator.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "parkbench/rl/callbacks.hpp"
 #include "parkbench/rl/checkpoint.hpp"
 #include "parkbench/rl/trainer.hpp"
-#include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;
@@ -49,7 +48,8 @@ TrainConfig auto_config() {
 
 std::vector<Scenario> bundled() {
   std::vector<Scenario> scenes;
-  for (const auto& file : test::json_files(test::bundled_dir())) scenes.push_back(load_scenario(file));
+  for (const auto& file : test::json_files(test::bundled_dir()))
+    scenes.push_back(load_scenario(file));
   REQUIRE(scenes.size() == 5);
   return scenes;
 }
@@ -112,7 +112,8 @@ TEST_CASE("Auto curriculum: a resumed run is bit-identical to an uninterrupted o
   // The groups moved, so the state in the checkpoint matters.
   int moves = 0;
   for (std::size_t k = 1; k < all.all.size(); ++k)
-    for (std::size_t g = 0; g < 3; ++g) moves += all.all[k].groups[g].stage != all.all[k - 1].groups[g].stage;
+    for (std::size_t g = 0; g < 3; ++g)
+      moves += all.all[k].groups[g].stage != all.all[k - 1].groups[g].stage;
   CHECK(moves > 0);
   CHECK(all.all.back().validation.update == 10);
 
@@ -159,7 +160,8 @@ TEST_CASE("Validation: best.pbck is the best validated policy, progress.csv has 
   const fs::path dir = temp_dir("parkbench_test_validation");
   auto t = make_trainer(config);
   Record r;
-  t->train(StopAfterUpdates(6), ProgressCsv(dir / "progress.csv", *t), SaveCheckpoints(dir, "{}"), r);
+  t->train(StopAfterUpdates(6), ProgressCsv(dir / "progress.csv", *t), SaveCheckpoints(dir, "{}"),
+           r);
   int validations = 0;
   for (const TrainProgress& p : r.all) {
     CHECK(p.validation.ran == (p.update % 2 == 0));
@@ -184,7 +186,8 @@ TEST_CASE("Validation: best.pbck is the best validated policy, progress.csv has 
   std::getline(csv, header);
   std::getline(csv, row);
   CHECK(header.find(",a/easy:stage,a/easy:success,a/easy:share,a/hard:stage") != std::string::npos);
-  CHECK(header.find(",val_update,val_success,val_best,val_best_update,val:validation") != std::string::npos);
+  CHECK(header.find(",val_update,val_success,val_best,val_best_update,val:validation") !=
+        std::string::npos);
   auto columns = [](const std::string& s) { return std::count(s.begin(), s.end(), ',') + 1; };
   CHECK(columns(header) == columns(row));
   fs::remove_all(dir);
@@ -221,8 +224,9 @@ TEST_CASE("Training scenes must come from the training seed range", "[config][se
   c.scenes.generated.push_back({"parallel", "hard", generator::kValidationSeedBegin - 1, 10});
   CHECK_NOTHROW(c.validate());
   c.scenes.generated.push_back({"angled", "", generator::kValidationSeedBegin, 10});
-  CHECK_THROWS_WITH(c.validate(), Catch::Contains("TrainConfig.scenes.generated[2].seed = 1000000") &&
-                                      Catch::Contains("training seed range"));
+  CHECK_THROWS_WITH(c.validate(),
+                    Catch::Contains("TrainConfig.scenes.generated[2].seed = 1000000") &&
+                        Catch::Contains("training seed range"));
   c.scenes.generated.back().seed = generator::kTestSeedBegin + 5;
   CHECK_THROWS_WITH(c.validate(), Catch::Contains("training seed range"));
   c.scenes.generated.back() = {"garage", "", 3, 10};
@@ -234,8 +238,9 @@ TEST_CASE("Training scenes must come from the training seed range", "[config][se
   // Validation: the validation range only, generated sets only.
   c.validation.every_updates = 10;
   c.validation.scenes.generated.push_back({"rear_in", "", 7, 10});
-  CHECK_THROWS_WITH(c.validate(), Catch::Contains("TrainConfig.validation.scenes.generated[0].seed = 7") &&
-                                      Catch::Contains("validation seed range"));
+  CHECK_THROWS_WITH(c.validate(),
+                    Catch::Contains("TrainConfig.validation.scenes.generated[0].seed = 7") &&
+                        Catch::Contains("validation seed range"));
   c.validation.scenes.generated[0].seed = generator::kTestSeedBegin;
   CHECK_THROWS_WITH(c.validate(), Catch::Contains("validation seed range"));
   c.validation.scenes.generated[0].seed = generator::kValidationSeedBegin;

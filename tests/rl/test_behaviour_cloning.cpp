@@ -1,11 +1,9 @@
 // Behaviour cloning: the loss against hand-computed values and finite differences, and a run
 // that learns a small labelled set.
+#include <Eigen/Core>
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "gradcheck.hpp"
 #include "parkbench/core/error.hpp"
@@ -27,7 +25,7 @@ TEST_CASE("BC loss on a hand-computed sample", "[behaviour_cloning]") {
   CHECK(t.loss == Approx(-std::log(0.75) + 0.5 * 0.25));
   CHECK(t.head_accuracy == 1.0);
   CHECK(t.chunk_accuracy == 1.0);
-  CHECK(g_logits[0] == Approx(0.25));   // p - onehot
+  CHECK(g_logits[0] == Approx(0.25));  // p - onehot
   CHECK(g_logits[1] == Approx(-0.25));
   CHECK(g_value[0] == Approx(0.5 * 2.0 * 0.5));
   const int other[] = {0};
@@ -86,7 +84,8 @@ DemoSamples toy_samples(const NetworkConfig& net, int count) {
 }
 }  // namespace
 
-TEST_CASE("behaviour cloning learns a learnable labelling, deterministically", "[behaviour_cloning]") {
+TEST_CASE("behaviour cloning learns a learnable labelling, deterministically",
+          "[behaviour_cloning]") {
   NetworkConfig net;
   net.max_points = 4;
   PolicyNetwork network(net, 1);
@@ -111,7 +110,8 @@ TEST_CASE("behaviour cloning rejects samples that do not fit the network", "[beh
   NetworkConfig net;
   net.max_points = 4;
   PolicyNetwork network(net, 1);
-  CHECK_THROWS_WITH(behaviour_clone(network, DemoSamples {}, {}), Catch::Contains("no demonstration"));
+  CHECK_THROWS_WITH(behaviour_clone(network, DemoSamples{}, {}),
+                    Catch::Contains("no demonstration"));
   DemoSamples s = toy_samples(net, 8);
   s.heads = 1;
   CHECK_THROWS_WITH(behaviour_clone(network, s, {}), Catch::Contains("action heads"));

@@ -1,14 +1,13 @@
 // Checkpoints: round trip, clear errors on corrupt / truncated / mismatched files, and a resumed
 // run that is bit-identical to an uninterrupted one with the same checkpoint schedule.
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 
 #include "parkbench/io/atomic_file.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "parkbench/rl/callbacks.hpp"
 #include "parkbench/rl/checkpoint.hpp"
 #include "parkbench/rl/trainer.hpp"
-#include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;
@@ -177,7 +176,8 @@ TEST_CASE("Corrupt, truncated and mismatched checkpoints give clear errors", "[c
   fs::remove_all(dir);
 }
 
-TEST_CASE("A checkpoint from before point selection and charge_remaining_time loads as before", "[checkpoint]") {
+TEST_CASE("A checkpoint from before point selection and charge_remaining_time loads as before",
+          "[checkpoint]") {
   // Written by the first training run (PBCKPT v1 without env.observation.selection).
   const fs::path old = fs::path(PARKBENCH_TEST_SCENARIO_DIR).parent_path() / "models" /
                        "ppo_cl_chunk_nearest" / "checkpoints" / "update_00004876.pbck";

@@ -3,23 +3,23 @@
 // checkpoint loads and is a finished file (never a temp file of a killed writer), at most one
 // checkpoint interval of updates is lost, and the checkpoints only move forward; at the end a
 // resumed run trains on to its budget and exports its policy. Skipped when the tool is not built.
-#include <catch2/catch.hpp>
+#include <fcntl.h>
+#include <poll.h>
+#include <spawn.h>
+#include <sys/inotify.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <chrono>
 #include <csignal>
-#include <fcntl.h>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <random>
-#include <spawn.h>
 #include <string>
-#include <sys/inotify.h>
-#include <sys/wait.h>
-#include <poll.h>
 #include <thread>
-#include <unistd.h>
 #include <vector>
 
 #include "parkbench/core/error.hpp"
@@ -36,8 +36,8 @@ namespace {
 constexpr int kCheckpointEvery = 2;  // [updates]
 
 struct TempDir {
-  fs::path path = fs::temp_directory_path() /
-                  ("parkbench_test_crash_safe_" + std::to_string(::getpid()));
+  fs::path path =
+      fs::temp_directory_path() / ("parkbench_test_crash_safe_" + std::to_string(::getpid()));
   TempDir() { fs::create_directories(path); }
   ~TempDir() { fs::remove_all(path); }
 };
@@ -97,9 +97,13 @@ TEST_CASE("parkbench_train survives SIGKILL at random moments, checkpoint writes
       << R"({"num_envs": 1, "num_threads": 1, "checkpoint_every": )" << kCheckpointEvery
       << R"(, "total_env_steps": 1000000000, "ppo": {"n_steps": 32, "batch_size": 32,
              "n_epochs": 1}})";
-  const std::vector<std::string> base = {train.string(), "--scenarios", scenes.string(),
-                                         "--config", (tmp.path / "config.json").string(),
-                                         "--out", run.string()};
+  const std::vector<std::string> base = {train.string(),
+                                         "--scenarios",
+                                         scenes.string(),
+                                         "--config",
+                                         (tmp.path / "config.json").string(),
+                                         "--out",
+                                         run.string()};
   const fs::path checkpoints = run / "checkpoints";
   fs::create_directories(checkpoints);
   const int watch = inotify_init1(IN_NONBLOCK);
@@ -118,11 +122,11 @@ TEST_CASE("parkbench_train survives SIGKILL at random moments, checkpoint writes
     const pid_t pid = spawn(args, log);
     if (attempt % 2 == 0) {
       // A random moment: start-up, a rollout, an update or a write.
-      std::this_thread::sleep_for(std::chrono::microseconds(
-          std::uniform_int_distribution<int>(0, 300'000)(random)));
+      std::this_thread::sleep_for(
+          std::chrono::microseconds(std::uniform_int_distribution<int>(0, 300'000)(random)));
     } else {
       // Right when the next checkpoint's temp file appears (the writer is writing it).
-      pollfd p {watch, POLLIN, 0};
+      pollfd p{watch, POLLIN, 0};
       if (poll(&p, 1, 3000) > 0) {
         alignas(inotify_event) char buffer[4096];
         (void)read(watch, buffer, sizeof buffer);
@@ -164,7 +168,8 @@ TEST_CASE("parkbench_train survives SIGKILL at random moments, checkpoint writes
   // Resuming continues: two more updates' worth of steps, then the run ends and exports.
   const rl::Checkpoint last = rl::load_checkpoint(rl::latest_checkpoint(run));
   std::vector<std::string> args = base;
-  args.insert(args.end(), {"--resume", "--total-steps", std::to_string(last.trainer.env_steps + 64)});
+  args.insert(args.end(),
+              {"--resume", "--total-steps", std::to_string(last.trainer.env_steps + 64)});
   const pid_t pid = spawn(args, log);
   int status = 0;
   REQUIRE(waitpid(pid, &status, 0) == pid);

@@ -1,7 +1,6 @@
 // Masked multi-head cross-attention: gradient checks (parameters, query, keys), exact zeros for
 // padded points, and the no-valid-point case.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "gradcheck.hpp"
@@ -18,11 +17,11 @@ constexpr std::uint64_t kSeed = 777;
 constexpr int kEmbed = 4, kHeads = 2, kPoints = 5, kBatch = 3;
 
 struct Fixture {
-  Rng rng {kSeed};
+  Rng rng{kSeed};
   Parameters<double> params;
-  CrossAttention<double> attention {params, kEmbed, kHeads, "attn"};
+  CrossAttention<double> attention{params, kEmbed, kHeads, "attn"};
   Eigen::MatrixXd query = random_matrix(rng, kEmbed, kBatch);
-  Eigen::MatrixXd keys = random_matrix(rng, kEmbed, kPoints * kBatch);
+  Eigen::MatrixXd keys = random_matrix(rng, kEmbed, kPoints* kBatch);
   Eigen::MatrixXd mask = Eigen::MatrixXd::Ones(kPoints, kBatch);
   Eigen::MatrixXd r = random_matrix(rng, kEmbed, kBatch);  // loss = sum(r .* out)
   CrossAttentionCache<double> cache;
@@ -68,7 +67,8 @@ TEST_CASE("cross-attention weights are a softmax over valid points only", "[nn][
   const Eigen::VectorXd q = wq * f.query.col(2) + f.attention.query().bias(f.params).col(0);
   Eigen::VectorXd s(kPoints - 1);
   for (int n = 0; n < kPoints - 1; ++n) {
-    const Eigen::VectorXd k = wk * f.keys.col(2 * kPoints + n) + f.attention.key().bias(f.params).col(0);
+    const Eigen::VectorXd k =
+        wk * f.keys.col(2 * kPoints + n) + f.attention.key().bias(f.params).col(0);
     s(n) = q.head(d).dot(k.head(d)) / std::sqrt(double(d));
   }
   const Eigen::VectorXd expected = s.array().exp() / s.array().exp().sum();
@@ -111,10 +111,12 @@ TEST_CASE("cross-attention gradients match finite differences", "[nn][attention]
   auto wrt_params = grad_check(f.params.values(), dparams, loss);
   INFO(wrt_params.describe("params"));
   CHECK(wrt_params.max_error <= 1.0);
-  auto wrt_query = grad_check(flat(f.query), Eigen::Map<const Eigen::VectorXd>(dquery.data(), dquery.size()), loss);
+  auto wrt_query = grad_check(
+      flat(f.query), Eigen::Map<const Eigen::VectorXd>(dquery.data(), dquery.size()), loss);
   INFO(wrt_query.describe("query"));
   CHECK(wrt_query.max_error <= 1.0);
-  auto wrt_keys = grad_check(flat(f.keys), Eigen::Map<const Eigen::VectorXd>(dkeys.data(), dkeys.size()), loss);
+  auto wrt_keys =
+      grad_check(flat(f.keys), Eigen::Map<const Eigen::VectorXd>(dkeys.data(), dkeys.size()), loss);
   INFO(wrt_keys.describe("keys"));
   CHECK(wrt_keys.max_error <= 1.0);
 }

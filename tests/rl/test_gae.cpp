@@ -1,11 +1,10 @@
 // GAE(lambda) against hand-computed values and against the Monte-Carlo brute force.
 #include <catch2/catch.hpp>
-
 #include <cstdint>
 #include <vector>
 
-#include "parkbench/rl/gae.hpp"
 #include "parkbench/core/rng.hpp"
+#include "parkbench/rl/gae.hpp"
 
 using parkbench::rl::compute_gae;
 using parkbench::rl::GaeInput;
@@ -14,9 +13,9 @@ namespace {
 struct Run {
   std::vector<float> adv, ret;
 };
-Run run(int n_steps, int n_envs, const std::vector<float>& rewards, const std::vector<float>& values,
-        const std::vector<std::uint8_t>& dones, const std::vector<float>& last, double gamma,
-        double lambda) {
+Run run(int n_steps, int n_envs, const std::vector<float>& rewards,
+        const std::vector<float>& values, const std::vector<std::uint8_t>& dones,
+        const std::vector<float>& last, double gamma, double lambda) {
   Run r;
   r.adv.assign(rewards.size(), 0.0f);
   r.ret.assign(rewards.size(), 0.0f);
@@ -81,7 +80,7 @@ TEST_CASE("GAE with lambda = 1 equals the Monte-Carlo return minus the value", "
     values[t] = static_cast<float>(rng.uniform(-1, 1));
     dones[t] = rng.uniform() < 0.15 ? 1 : 0;
   }
-  const std::vector<float> last {0.7f};
+  const std::vector<float> last{0.7f};
   const Run r = run(n, 1, rewards, values, dones, last, gamma, 1.0);
   for (int t = 0; t < n; ++t) {
     // Brute force: discounted sum until the episode ends, else bootstrap with the last value.

@@ -1,7 +1,6 @@
 // Linear, activations, layer norm and masked softmax: forward values and finite-difference
 // gradient checks in double precision.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <vector>
 
@@ -60,7 +59,8 @@ TEST_CASE("Linear gradients match finite differences", "[nn][gradcheck]") {
   INFO(wrt_params.describe("params"));
   CHECK(wrt_params.max_error <= 1.0);
   const Eigen::MatrixXd dx_copy = dx;
-  auto wrt_x = grad_check(flat(x), Eigen::Map<const Eigen::VectorXd>(dx_copy.data(), dx_copy.size()), loss);
+  auto wrt_x =
+      grad_check(flat(x), Eigen::Map<const Eigen::VectorXd>(dx_copy.data(), dx_copy.size()), loss);
   INFO(wrt_x.describe("input"));
   CHECK(wrt_x.max_error <= 1.0);
 
@@ -106,7 +106,8 @@ TEST_CASE("activation gradients match finite differences", "[nn][gradcheck]") {
     loss();
     Eigen::MatrixXd grad = r;
     activation_backward(kind, y, grad);
-    auto check = grad_check(flat(x), Eigen::Map<const Eigen::VectorXd>(grad.data(), grad.size()), loss);
+    auto check =
+        grad_check(flat(x), Eigen::Map<const Eigen::VectorXd>(grad.data(), grad.size()), loss);
     INFO(check.describe("input"));
     CHECK(check.max_error <= 1.0);
   }
@@ -145,7 +146,8 @@ TEST_CASE("LayerNorm normalises each column and its gradients match", "[nn][grad
   auto wrt_params = grad_check(params.values(), dparams, loss);
   INFO(wrt_params.describe("params"));
   CHECK(wrt_params.max_error <= 1.0);
-  auto wrt_x = grad_check(flat(x), Eigen::Map<const Eigen::VectorXd>(dx_copy.data(), dx_copy.size()), loss);
+  auto wrt_x =
+      grad_check(flat(x), Eigen::Map<const Eigen::VectorXd>(dx_copy.data(), dx_copy.size()), loss);
   INFO(wrt_x.describe("input"));
   CHECK(wrt_x.max_error <= 1.0);
 }
@@ -163,7 +165,8 @@ TEST_CASE("masked softmax ignores padding and its gradient matches", "[nn][gradc
   CHECK(w(1) == 0.0);
   CHECK(w(4) == 0.0);
   // Against the plain softmax of the valid entries.
-  const double z = std::exp(scores(0)) + std::exp(scores(2)) + std::exp(scores(3)) + std::exp(scores(5));
+  const double z =
+      std::exp(scores(0)) + std::exp(scores(2)) + std::exp(scores(3)) + std::exp(scores(5));
   CHECK(w(3) == Approx(std::exp(scores(3)) / z));
 
   masked_softmax_backward(w.data(), r.data(), n, ds.data());

@@ -2,13 +2,12 @@
 // the greedy success rate climbs from below 20 % to at least 80 %, for three seeds, within the
 // CI time budget (about 2 minutes on 2 cores in total).
 #include <catch2/catch.hpp>
-
 #include <chrono>
 #include <cstdio>
 
+#include "parkbench/io/scenario_io.hpp"
 #include "parkbench/rl/callbacks.hpp"
 #include "parkbench/rl/trainer.hpp"
-#include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;
@@ -47,8 +46,8 @@ TEST_CASE("PPO learns stage 1 of one scenario from scratch", "[learning][slow]")
   // "From scratch" is the untrained stochastic policy (what PPO starts exploring with); the
   // greedy arg-max of random weights is one fixed action sequence and says little.
   const double before = trainer.evaluate(100, 777, false).success_rate;
-  std::printf("seed %llu: success before training %.2f\n",
-              static_cast<unsigned long long>(seed), before);
+  std::printf("seed %llu: success before training %.2f\n", static_cast<unsigned long long>(seed),
+              before);
   CHECK(before < 0.2);
   double after = 0.0;
   const auto start = std::chrono::steady_clock::now();
@@ -56,7 +55,9 @@ TEST_CASE("PPO learns stage 1 of one scenario from scratch", "[learning][slow]")
   // enough. The budget is in updates, not seconds, so the outcome never depends on the machine.
   for (int round = 0; round < 12 && after < 0.8; ++round) {
     trainer.train(StopAfterUpdates(5), OnUpdate([](const TrainProgress& p) {
-                    if (p.update % 5 == 0) std::printf("  %s | collect %.2fs learn %.2fs\n", format_progress(p).c_str(), p.collect_s, p.learn_s);
+                    if (p.update % 5 == 0)
+                      std::printf("  %s | collect %.2fs learn %.2fs\n", format_progress(p).c_str(),
+                                  p.collect_s, p.learn_s);
                   }));
     const EvalResult eval = trainer.evaluate(50, 777);
     after = eval.success_rate;

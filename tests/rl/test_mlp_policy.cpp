@@ -78,9 +78,9 @@ TEST_CASE("MLP form: gradients match finite differences", "[nn][mlp][gradcheck]"
   auto wrt_params = grad_check(net.parameters(), dparams, loss);
   INFO(wrt_params.describe("params"));
   CHECK(wrt_params.max_error <= 1.0);
-  auto wrt_ego = grad_check(Eigen::Map<Eigen::VectorXd>(batch.ego.data(), batch.ego.size()),
-                            Eigen::Map<const Eigen::VectorXd>(input_grads.ego.data(), input_grads.ego.size()),
-                            loss);
+  auto wrt_ego = grad_check(
+      Eigen::Map<Eigen::VectorXd>(batch.ego.data(), batch.ego.size()),
+      Eigen::Map<const Eigen::VectorXd>(input_grads.ego.data(), input_grads.ego.size()), loss);
   INFO(wrt_ego.describe("ego input"));
   CHECK(wrt_ego.max_error <= 1.0);
 }
@@ -114,9 +114,9 @@ TEST_CASE("MLP form: act() matches the batched forward", "[nn][mlp]") {
 TEST_CASE("the cross-attention form keeps its parameter layout", "[nn][mlp]") {
   // The default (parking) network: its blocks and count are what the committed checkpoints
   // hold; the MLP form must not have changed them.
-  const PolicyNetwork net(NetworkConfig {}, kSeed);
+  const PolicyNetwork net(NetworkConfig{}, kSeed);
   REQUIRE(!net.parameter_blocks().empty());
   CHECK(net.parameter_blocks().front().name.rfind("point_encoder.0", 0) == 0);
-  const PolicyNetwork again(NetworkConfig {}, kSeed);
+  const PolicyNetwork again(NetworkConfig{}, kSeed);
   CHECK(net.parameters() == again.parameters());
 }

@@ -1,6 +1,5 @@
 // Saving and loading network parameters: bit-exact round trips and clear errors on bad input.
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 
 #include "parkbench/core/error.hpp"
@@ -43,7 +42,7 @@ TEST_CASE("network files are written atomically and read back", "[nn][io]") {
   const auto dir = std::filesystem::temp_directory_path() / "parkbench_test_network_io";
   std::filesystem::create_directories(dir);
   const auto path = dir / "policy.pbnet";
-  PolicyNetwork net(NetworkConfig {}, 5);
+  PolicyNetwork net(NetworkConfig{}, 5);
   save_network(path, net);
   const PolicyNetwork loaded = load_network(path);
   CHECK(loaded.parameters() == net.parameters());
@@ -75,11 +74,11 @@ TEST_CASE("corrupt, truncated or mismatched network blobs throw", "[nn][io]") {
   REQUIRE_THROWS_WITH(deserialize_network(version), Catch::Contains("version 7"));
   std::string heads = blob;
   heads[12 + 4 * 4] = 3;  // num_heads = 3 does not divide embed_dim = 32
-  REQUIRE_THROWS_WITH(deserialize_network(heads),
-                      Catch::Contains("invalid stored network config") &&
-                          Catch::Contains("num_heads = 3"));
+  REQUIRE_THROWS_WITH(
+      deserialize_network(heads),
+      Catch::Contains("invalid stored network config") && Catch::Contains("num_heads = 3"));
 
-  PolicyNetwork other(NetworkConfig {}, 3);
+  PolicyNetwork other(NetworkConfig{}, 3);
   const Vec<float> before = other.parameters();
   REQUIRE_THROWS_WITH(load_parameters(other, blob, "b.pbnet"),
                       Catch::Contains("b.pbnet") && Catch::Contains("architecture differs"));

@@ -2,7 +2,6 @@
 // single-observation path against the batched one, allocation-free act(), init determinism,
 // parameter count and config validation.
 #include <catch2/catch.hpp>
-
 #include <cstdlib>
 #include <vector>
 
@@ -96,12 +95,15 @@ void check_network_gradients(const NetworkConfig& config) {
   auto wrt_params = grad_check(net.parameters(), dparams, loss);
   INFO(wrt_params.describe("params"));
   CHECK(wrt_params.max_error <= 1.0);
-  auto wrt_ego = grad_check(Eigen::Map<Eigen::VectorXd>(batch.ego.data(), batch.ego.size()),
-                            Eigen::Map<const Eigen::VectorXd>(input_grads.ego.data(), input_grads.ego.size()), loss);
+  auto wrt_ego = grad_check(
+      Eigen::Map<Eigen::VectorXd>(batch.ego.data(), batch.ego.size()),
+      Eigen::Map<const Eigen::VectorXd>(input_grads.ego.data(), input_grads.ego.size()), loss);
   INFO(wrt_ego.describe("ego input"));
   CHECK(wrt_ego.max_error <= 1.0);
-  auto wrt_points = grad_check(Eigen::Map<Eigen::VectorXd>(batch.points.data(), batch.points.size()),
-                               Eigen::Map<const Eigen::VectorXd>(input_grads.points.data(), input_grads.points.size()), loss);
+  auto wrt_points = grad_check(
+      Eigen::Map<Eigen::VectorXd>(batch.points.data(), batch.points.size()),
+      Eigen::Map<const Eigen::VectorXd>(input_grads.points.data(), input_grads.points.size()),
+      loss);
   INFO(wrt_points.describe("points input"));
   CHECK(wrt_points.max_error <= 1.0);
   // Padded points (sample 1 has none valid) get exactly zero gradient.
@@ -157,7 +159,8 @@ TEST_CASE("act() matches the batched forward", "[nn]") {
                   .cwiseAbs()
                   .maxCoeff() < 1e-5f);
       CHECK((single.attention_mean - single.attention.rowwise().mean()).isZero(0.0f));
-      CHECK(single.attention_mean.sum() == Approx(single.valid_points > 0 ? 1.0 : 0.0).margin(1e-5));
+      CHECK(single.attention_mean.sum() ==
+            Approx(single.valid_points > 0 ? 1.0 : 0.0).margin(1e-5));
     }
   }
 }
@@ -185,7 +188,7 @@ TEST_CASE("act() does not allocate after the first call", "[nn]") {
 }
 
 TEST_CASE("the default network has the documented size", "[nn]") {
-  PolicyNetwork net(NetworkConfig {}, 0);
+  PolicyNetwork net(NetworkConfig{}, 0);
   // docs/network.md: encoders 1152 + 1280, attention 4224, trunks 2 x 8320, heads 2080 + 65.
   CHECK(net.num_parameters() == 25441);
   CHECK(net.gradients().size() == net.num_parameters());
@@ -232,10 +235,10 @@ TEST_CASE("NetworkConfig::validate names the field", "[nn]") {
   c.num_heads = 3;
   REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("NetworkConfig.num_heads = 3") &&
                                         Catch::Contains("embed_dim = 32"));
-  c = NetworkConfig {};
+  c = NetworkConfig{};
   c.max_points = -1;  // 0 is the MLP form (test_mlp_policy.cpp)
   REQUIRE_THROWS_WITH(PolicyNetwork(c), Catch::Contains("NetworkConfig.max_points = -1"));
-  c = NetworkConfig {};
+  c = NetworkConfig{};
   c.trunk_activation = static_cast<Activation>(9);
   REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("trunk_activation = 9"));
 }
@@ -246,13 +249,13 @@ TEST_CASE("packing checks observation sizes", "[nn]") {
   auto observations = make_observations(rng, c);
   observations[2].mask.pop_back();
   ObservationBatch batch;
-  REQUIRE_THROWS_WITH(batch.pack(c, observations),
-                      Catch::Contains("observation 2") && Catch::Contains("mask has 4 values") &&
-                          Catch::Contains("expects 5"));
+  REQUIRE_THROWS_WITH(batch.pack(c, observations), Catch::Contains("observation 2") &&
+                                                       Catch::Contains("mask has 4 values") &&
+                                                       Catch::Contains("expects 5"));
   observations[2].mask.push_back(0.0f);
   batch.pack(c, observations);
   CHECK(batch.size() == 4);
   CHECK(batch.points(1, 2) == observations[0].points[5]);  // point 2 of sample 0, y
-  CHECK(batch.mask(1, 2) == 1.0f);  // sample 2 has 2 valid points
+  CHECK(batch.mask(1, 2) == 1.0f);                         // sample 2 has 2 valid points
   CHECK(batch.mask(2, 2) == 0.0f);
 }

@@ -1,11 +1,10 @@
 // The PPO loss terms against hand computations, and its gradients by finite differences.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <vector>
 
-#include "parkbench/rl/ppo_loss.hpp"
 #include "parkbench/core/rng.hpp"
+#include "parkbench/rl/ppo_loss.hpp"
 
 using namespace parkbench::rl;
 
@@ -17,13 +16,13 @@ namespace {
 //  sample 1: logits (ln 3, 0) -> p = (0.75, 0.25); action 1; old log-prob ln 0.25
 //            ratio = 1;  A = -2:  min(-2, -2) = -2
 struct Tiny {
-  std::vector<double> logits {0.0, 0.0, std::log(3.0), 0.0};
-  std::vector<double> values {1.0, 0.0};
-  std::vector<int> actions {0, 1};
-  std::vector<double> old_log_probs {std::log(0.4), std::log(0.25)};
-  std::vector<double> old_values {0.9, 0.5};
-  std::vector<double> advantages {1.0, -2.0};
-  std::vector<double> returns {1.5, -1.0};
+  std::vector<double> logits{0.0, 0.0, std::log(3.0), 0.0};
+  std::vector<double> values{1.0, 0.0};
+  std::vector<int> actions{0, 1};
+  std::vector<double> old_log_probs{std::log(0.4), std::log(0.25)};
+  std::vector<double> old_values{0.9, 0.5};
+  std::vector<double> advantages{1.0, -2.0};
+  std::vector<double> returns{1.5, -1.0};
   PpoBatch<double> batch() const {
     PpoBatch<double> b;
     b.size = 2;
@@ -83,7 +82,7 @@ TEST_CASE("PPO value clipping around the old value", "[ppo_loss]") {
 
 TEST_CASE("PPO advantage normalisation uses the unbiased std", "[ppo_loss]") {
   // mean 2, unbiased std sqrt(((1)^2 + 0 + 1^2) / 2) = 1
-  const std::vector<double> in {1.0, 2.0, 3.0};
+  const std::vector<double> in{1.0, 2.0, 3.0};
   std::vector<double> out(3);
   normalize_advantages(in.data(), 3, out.data());
   CHECK(out[0] == Approx(-1.0));
@@ -98,8 +97,8 @@ TEST_CASE("PPO advantage normalisation uses the unbiased std", "[ppo_loss]") {
 
 TEST_CASE("MultiDiscrete log-prob and entropy are sums over heads", "[ppo_loss]") {
   // head 0: logits (0, 0) -> p 0.5 each; head 1: (ln 3, 0) -> 0.75 / 0.25
-  const std::vector<double> logits {0.0, 0.0, std::log(3.0), 0.0};
-  const std::vector<int> actions {1, 0};
+  const std::vector<double> logits{0.0, 0.0, std::log(3.0), 0.0};
+  const std::vector<int> actions{1, 0};
   double log_prob = 0.0, entropy = 0.0;
   multi_categorical_log_prob_entropy(logits.data(), actions.data(), 2, 2, log_prob, entropy);
   CHECK(log_prob == Approx(std::log(0.5) + std::log(0.75)));

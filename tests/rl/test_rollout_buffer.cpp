@@ -1,7 +1,6 @@
 // RolloutBuffer: storage layout, GAE over the stored data, shuffling and gathering.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <numeric>
 #include <vector>
 
@@ -59,7 +58,7 @@ TEST_CASE("RolloutBuffer stores time-major and gathers minibatches", "[rollout_b
   CHECK(adv == buffer.advantages());
   CHECK(ret == buffer.returns());
 
-  const std::vector<int> indices {5, 0, 3};
+  const std::vector<int> indices{5, 0, 3};
   Minibatch mb;
   buffer.gather(indices, 1, 2, mb);  // transitions 0 and 3
   REQUIRE(mb.size() == 2);
@@ -68,7 +67,7 @@ TEST_CASE("RolloutBuffer stores time-major and gathers minibatches", "[rollout_b
   CHECK(mb.observations.points(1, 2) == 3.5f);  // sample 1's first point, y
   CHECK(mb.old_log_probs[1] == -3.0f);
   CHECK(mb.old_values[1] == Approx(0.3f));
-  CHECK(mb.actions == std::vector<int> {0, 0, 1, 1});  // (t, e) = (0, 0) and (1, 1)
+  CHECK(mb.actions == std::vector<int>{0, 0, 1, 1});  // (t, e) = (0, 0) and (1, 1)
   CHECK(mb.advantages[1] == buffer.advantages()[3]);
   CHECK(mb.returns[0] == buffer.returns()[0]);
 }
@@ -105,7 +104,7 @@ TEST_CASE("RolloutBuffer: ranks' parts pack, unpack and assemble into the whole 
       const float id = static_cast<float>(t * 4 + e);
       const int actions[2] = {t, e};
       RolloutBuffer& part = e < 2 ? low : high;
-      for (auto [buffer, env] : {std::pair {&whole, e}, std::pair {&part, e % 2}}) {
+      for (auto [buffer, env] : {std::pair{&whole, e}, std::pair{&part, e % 2}}) {
         buffer->set_observation(env, obs_with(id, c));
         buffer->set_transition(env, actions, -id, id * 0.1f, 1.0f + id, e == 3 && t == 1);
       }

@@ -2,19 +2,18 @@
 // and the clip range (PpoConfig, Ppo::update's progress_remaining) and
 // the running mean / variance behind observation and reward normalisation. The JSON form of the
 // schedules is tested in tests/config/test_ppo_schedule_json.cpp.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
 #include <vector>
 
 #include "parkbench/core/error.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "parkbench/rl/callbacks.hpp"
 #include "parkbench/rl/ppo.hpp"
 #include "parkbench/rl/running_mean_std.hpp"
 #include "parkbench/rl/trainer.hpp"
-#include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;
@@ -104,13 +103,13 @@ TEST_CASE("Ppo::update follows the schedules; constant ones ignore progress", "[
 
 TEST_CASE("RunningMeanStd merges batches as SB3's", "[normalisation]") {
   RunningMeanStd rms(2);
-  CHECK(rms.mean() == std::vector<double> {0.0, 0.0});
-  CHECK(rms.var() == std::vector<double> {1.0, 1.0});
+  CHECK(rms.mean() == std::vector<double>{0.0, 0.0});
+  CHECK(rms.var() == std::vector<double>{1.0, 1.0});
   CHECK(rms.count() == 1e-4);
   // Two batches; the merged moments are those of all samples together, up to the 1e-4
   // pseudo-sample at mean 0, variance 1 that SB3 starts with.
-  const std::vector<double> a {1, 10, 2, 20, 3, 30};
-  const std::vector<double> b {4, 40, 5, 50};
+  const std::vector<double> a{1, 10, 2, 20, 3, 30};
+  const std::vector<double> b{4, 40, 5, 50};
   rms.update(a.data(), 3);
   rms.update(b.data(), 2);
   const double n = 5 + 1e-4;

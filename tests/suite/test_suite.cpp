@@ -1,19 +1,17 @@
 // Evaluation suites: the suite file (default suite, bad files), loading and generating its sets,
 // the suite's JSON and table, and parkbench_eval --suite.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
 #include "parkbench/core/error.hpp"
-#include "parkbench/suite/suite.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/io/scenario_io.hpp"
+#include "parkbench/suite/suite.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;
@@ -83,8 +81,8 @@ TEST_CASE("the default suite: ParkBench, a 50-scene test set per family, TPCAP, 
     }
   }
   CHECK(families.size() == 4);
-  CHECK(folders == std::set<std::string> {"../shared/parkbench/rear_in", "../shared/tpcap",
-                                          "scenarios"});
+  CHECK(folders ==
+        std::set<std::string>{"../shared/parkbench/rear_in", "../shared/tpcap", "scenarios"});
   REQUIRE_THROWS_WITH(eval::find_suite("nope", {"configs/suites"}),
                       Catch::Contains("suite 'nope' not found (looked for nope, "
                                       "configs/suites/nope.json)"));
@@ -101,8 +99,7 @@ TEST_CASE("seed ranges: train, validation, test, nothing beyond", "[suite]") {
                       Catch::Contains("seed 3000000 lies outside the reserved ranges"));
 }
 
-TEST_CASE("a small suite: one JSON entry and table row per set, skipped sets listed",
-          "[suite]") {
+TEST_CASE("a small suite: one JSON entry and table row per set, skipped sets listed", "[suite]") {
   const fs::path file = temp_dir("small") / "small.json";
   io::write_file_atomically(file, small_suite_text());
   const eval::Suite suite = eval::load_suite(file);
@@ -178,14 +175,14 @@ TEST_CASE("bad suite files name the file and the key", "[suite][errors]") {
                       Contains("bad.json: config key 'sets[0]/n' (suite set): unknown key"));
   REQUIRE_THROWS_WITH(parse_text(R"({"sets": [{"folder": "x"}]})"),
                       Contains("bad.json: config key 'sets[0]/name': missing or empty"));
-  REQUIRE_THROWS_WITH(parse_text(R"({"sets": [{"name": 3, "folder": "x"}]})"),
-                      Contains("bad.json: config key 'sets[0]/name' (suite set): expected a string"));
+  REQUIRE_THROWS_WITH(
+      parse_text(R"({"sets": [{"name": 3, "folder": "x"}]})"),
+      Contains("bad.json: config key 'sets[0]/name' (suite set): expected a string"));
   REQUIRE_THROWS_WITH(parse_text(R"({"sets": [{"name": "a"}]})"),
                       Contains("bad.json: config key 'sets[0]/folder': a set has either"));
-  REQUIRE_THROWS_WITH(
-      parse_text(R"({"sets": [{"name": "a", "folder": "x",
+  REQUIRE_THROWS_WITH(parse_text(R"({"sets": [{"name": "a", "folder": "x",
                                "generate": {"family": "angled", "seed": 2000000, "n": 1}}]})"),
-      Contains("bad.json: config key 'sets[0]/folder': a set has either"));
+                      Contains("bad.json: config key 'sets[0]/folder': a set has either"));
   REQUIRE_THROWS_WITH(parse_text(R"({"sets": [{"name": "a", "folder": "x"},
                                               {"name": "a", "folder": "y"}]})"),
                       Contains("bad.json: config key 'sets[1]/name': 'a' names two sets"));
@@ -216,22 +213,21 @@ TEST_CASE("bad suite files name the file and the key", "[suite][errors]") {
                       Contains("'sets[0]/generate/n' (generated set): expected an integer"));
   REQUIRE_THROWS_WITH(with(R"({"family": "angled", "seed": 2000000, "n": 1, "threads": 4})"),
                       Contains("'sets[0]/generate/threads' (generated set): unknown key"));
-  REQUIRE_THROWS_WITH(
-      parse_text(R"({"sets": [{"name": "g", "optional": true,
+  REQUIRE_THROWS_WITH(parse_text(R"({"sets": [{"name": "g", "optional": true,
                                "generate": {"family": "angled", "seed": 2000000, "n": 1}}]})"),
-      Contains("'sets[0]/optional': only a folder set can be optional"));
+                      Contains("'sets[0]/optional': only a folder set can be optional"));
   REQUIRE_THROWS_WITH(eval::load_suite("/nonexistent/suite.json"),
                       Contains("/nonexistent/suite.json: no such suite file"));
   // A required folder that is absent fails when the sets are loaded, naming file and set.
-  const eval::Suite missing = parse_text(R"({"sets": [{"name": "m", "folder": "/nonexistent/x"}]})");
+  const eval::Suite missing =
+      parse_text(R"({"sets": [{"name": "m", "folder": "/nonexistent/x"}]})");
   REQUIRE_THROWS_WITH(eval::load_suite_sets(missing),
                       Contains("bad.json: sets[0] ('m'): folder /nonexistent/x not found"));
   // A set that names an unknown generator level fails the same way.
   const eval::Suite level = parse_text(
       R"({"sets": [{"name": "l", "generate": {"family": "angled", "level": "no_such_level",
                                                "seed": 2000000, "n": 1}}]})");
-  REQUIRE_THROWS_WITH(eval::load_suite_sets(level),
-                      Contains("bad.json: sets[0] ('l'): "));
+  REQUIRE_THROWS_WITH(eval::load_suite_sets(level), Contains("bad.json: sets[0] ('l'): "));
 }
 
 TEST_CASE("parkbench_eval --suite", "[suite][cli]") {
@@ -245,7 +241,8 @@ TEST_CASE("parkbench_eval --suite", "[suite][cli]") {
   const std::string quiet = " > " + (dir / "out.txt").string() + " 2>&1";
   const std::string base = exe.string() + " --planner hybrid_astar --threads 2 --time-budget 5";
   REQUIRE(std::system((base + " --suite " + (dir / "small.json").string() + " --json " +
-                       (dir / "r.json").string() + quiet).c_str()) == 0);
+                       (dir / "r.json").string() + quiet)
+                          .c_str()) == 0);
   const std::string out = io::read_file(dir / "out.txt");
   CHECK_THAT(out, Catch::Contains("| bundled (n = 5) |"));
   CHECK_THAT(out, Catch::Contains("| tiny (n = 2) |"));
@@ -255,8 +252,9 @@ TEST_CASE("parkbench_eval --suite", "[suite][cli]") {
   // Bad input: exit status 1 and a message naming the file and key.
   io::write_file_atomically(dir / "bad.json", R"({"sets": [{"name": "a", "folder": 7}]})");
   CHECK(std::system((base + " --suite " + (dir / "bad.json").string() + quiet).c_str()) != 0);
-  CHECK_THAT(io::read_file(dir / "out.txt"),
-             Catch::Contains("bad.json: config key 'sets[0]/folder' (suite set): expected a string"));
+  CHECK_THAT(
+      io::read_file(dir / "out.txt"),
+      Catch::Contains("bad.json: config key 'sets[0]/folder' (suite set): expected a string"));
   CHECK(std::system((base + " --suite no_such_suite" + quiet).c_str()) != 0);
   CHECK_THAT(io::read_file(dir / "out.txt"), Catch::Contains("suite 'no_such_suite' not found"));
   CHECK(std::system((base + " --suite generalisation --scenarios scenarios" + quiet).c_str()) != 0);

@@ -12,13 +12,13 @@
 #include <array>
 #include <cstdint>
 
-#include "parkbench/env/environment.hpp"
 #include "parkbench/core/rng.hpp"
+#include "parkbench/env/environment.hpp"
 
 namespace parkbench::classic {
 
 struct AcrobotConfig {
-  int max_episode_steps {500};  //!< truncation [steps] (Acrobot-v1: 500)
+  int max_episode_steps{500};  //!< truncation [steps] (Acrobot-v1: 500)
   //! Throws parkbench::Error naming the field and value.
   void validate() const;
 };
@@ -43,7 +43,7 @@ public:
 
   explicit Acrobot(const AcrobotConfig& config = {});
 
-  ObservationSpace observation_space() const override;  //!< ego_dim 6, no points
+  ObservationSpace observation_space() const override;          //!< ego_dim 6, no points
   ActionSpace action_space() const override { return {1, 3}; }  //!< torque -1, 0, +1 [N m]
   void reset(std::optional<std::uint64_t> seed, const ResetOptions& options,
              StepResult& out) override;
@@ -66,8 +66,8 @@ private:
 
   AcrobotConfig config_;
   Rng rng_;
-  State state_ {};
-  int steps_ {0};
+  State state_{};
+  int steps_{0};
 };
 
 }  // namespace parkbench::classic

@@ -11,26 +11,26 @@
 #include <array>
 #include <cstdint>
 
-#include "parkbench/env/environment.hpp"
 #include "parkbench/core/rng.hpp"
+#include "parkbench/env/environment.hpp"
 
 namespace parkbench::classic {
 
 struct CartPoleConfig {
-  int max_episode_steps {500};  //!< truncation [steps] (CartPole-v1: 500)
+  int max_episode_steps{500};  //!< truncation [steps] (CartPole-v1: 500)
   //! Throws parkbench::Error naming the field and value.
   void validate() const;
 };
 
 class CartPole final : public Environment {
 public:
-  static constexpr double kGravity = 9.8;        //!< [m/s^2]
-  static constexpr double kMassCart = 1.0;       //!< [kg]
-  static constexpr double kMassPole = 0.1;       //!< [kg]
-  static constexpr double kHalfLength = 0.5;     //!< half the pole's length [m]
-  static constexpr double kForceMag = 10.0;      //!< [N]
-  static constexpr double kTau = 0.02;           //!< time step [s]
-  static constexpr double kXThreshold = 2.4;     //!< [m]
+  static constexpr double kGravity = 9.8;     //!< [m/s^2]
+  static constexpr double kMassCart = 1.0;    //!< [kg]
+  static constexpr double kMassPole = 0.1;    //!< [kg]
+  static constexpr double kHalfLength = 0.5;  //!< half the pole's length [m]
+  static constexpr double kForceMag = 10.0;   //!< [N]
+  static constexpr double kTau = 0.02;        //!< time step [s]
+  static constexpr double kXThreshold = 2.4;  //!< [m]
   //! 12 degrees, written as Gymnasium does (12 * 2 * pi / 360) so the double is the same.
   static constexpr double kThetaThreshold = 12 * 2 * 3.141592653589793 / 360;  //!< [rad]
 
@@ -59,8 +59,8 @@ private:
 
   CartPoleConfig config_;
   Rng rng_;
-  State state_ {};
-  int steps_ {0};
+  State state_{};
+  int steps_{0};
 };
 
 }  // namespace parkbench::classic

@@ -4,9 +4,8 @@
 // keep SB3's defaults; "learning_rate" and "clip_range" take a number or "lin_<number>"; the
 // env's own section ("cartpole" or "acrobot") is allowed only for that env.
 #include <filesystem>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "parkbench/classic/classic_trainer.hpp"
 

@@ -30,24 +30,24 @@ std::string gym_id(const std::string& env);
 rl::PpoConfig sb3_ppo_defaults();
 
 struct ClassicTrainConfig {
-  std::string env {"cartpole"};  //!< "cartpole" or "acrobot"
-  CartPoleConfig cartpole {};    //!< used when env = "cartpole"
-  AcrobotConfig acrobot {};      //!< used when env = "acrobot"
+  std::string env{"cartpole"};  //!< "cartpole" or "acrobot"
+  CartPoleConfig cartpole{};    //!< used when env = "cartpole"
+  AcrobotConfig acrobot{};      //!< used when env = "acrobot"
   //! Trunk architecture (SB3 MlpPolicy: pi = vf = [64, 64], tanh); the observation and action
   //! sizes are set from the env, max_points = 0.
-  rl::NetworkConfig network {};
-  rl::PpoConfig ppo {sb3_ppo_defaults()};
-  int num_envs {8};                        //!< parallel envs (Zoo: n_envs)
-  int num_threads {1};                     //!< threads stepping them (these envs are cheap)
-  std::int64_t total_env_steps {100'000};  //!< budget [env steps] (Zoo: n_timesteps)
-  std::uint64_t seed {0};                  //!< network, envs, PPO and evaluation
+  rl::NetworkConfig network{};
+  rl::PpoConfig ppo{sb3_ppo_defaults()};
+  int num_envs{8};                        //!< parallel envs (Zoo: n_envs)
+  int num_threads{1};                     //!< threads stepping them (these envs are cheap)
+  std::int64_t total_env_steps{100'000};  //!< budget [env steps] (Zoo: n_timesteps)
+  std::uint64_t seed{0};                  //!< network, envs, PPO and evaluation
   //! VecNormalize (Zoo: normalize: true sets both, with gamma = ppo.gamma).
-  bool normalize_observations {false};
-  bool normalize_rewards {false};
-  double clip_observations {10.0};         //!< VecNormalize clip_obs
-  double clip_rewards {10.0};              //!< VecNormalize clip_reward
-  int eval_episodes {20};                  //!< episodes of the final (and periodic) evaluation
-  std::int64_t eval_every_steps {10'000};  //!< periodic evaluation period [env steps]; 0 = none
+  bool normalize_observations{false};
+  bool normalize_rewards{false};
+  double clip_observations{10.0};         //!< VecNormalize clip_obs
+  double clip_rewards{10.0};              //!< VecNormalize clip_reward
+  int eval_episodes{20};                  //!< episodes of the final (and periodic) evaluation
+  std::int64_t eval_every_steps{10'000};  //!< periodic evaluation period [env steps]; 0 = none
 
   //! Throws parkbench::Error naming the field and value (also the nested configs).
   void validate() const;
@@ -60,25 +60,25 @@ struct ClassicTrainConfig {
 std::unique_ptr<Environment> make_classic_env(const ClassicTrainConfig& config);
 
 struct ClassicEval {
-  int episodes {0};
-  double mean_return {0.0};  //!< undiscounted, raw rewards
-  double std_return {0.0};   //!< population standard deviation (as SB3's evaluate_policy)
-  double mean_length {0.0};  //!< [steps]
+  int episodes{0};
+  double mean_return{0.0};  //!< undiscounted, raw rewards
+  double std_return{0.0};   //!< population standard deviation (as SB3's evaluate_policy)
+  double mean_length{0.0};  //!< [steps]
 };
 
 //! What the progress callback sees after each PPO update.
 struct ClassicProgress {
-  std::int64_t update {0};
-  std::int64_t env_steps {0};
-  std::int64_t episodes {0};        //!< training episodes finished so far
-  int rollout_episodes {0};         //!< of them, during this update's rollout
-  double mean_return {0.0};         //!< their mean raw return (NaN if none)
-  double mean_length {0.0};         //!< their mean length (NaN if none)
-  double progress_remaining {1.0};  //!< SB3's, after this rollout
-  double elapsed_s {0.0};
-  bool evaluated {false};           //!< an evaluation ran after this update
-  ClassicEval eval {};              //!< valid when evaluated
-  rl::UpdateStats ppo {};
+  std::int64_t update{0};
+  std::int64_t env_steps{0};
+  std::int64_t episodes{0};        //!< training episodes finished so far
+  int rollout_episodes{0};         //!< of them, during this update's rollout
+  double mean_return{0.0};         //!< their mean raw return (NaN if none)
+  double mean_length{0.0};         //!< their mean length (NaN if none)
+  double progress_remaining{1.0};  //!< SB3's, after this rollout
+  double elapsed_s{0.0};
+  bool evaluated{false};  //!< an evaluation ran after this update
+  ClassicEval eval{};     //!< valid when evaluated
+  rl::UpdateStats ppo{};
 };
 
 class ClassicTrainer {
@@ -116,9 +116,9 @@ private:
   std::unique_ptr<rl::PolicyNetwork> network_;
   std::unique_ptr<rl::Ppo> ppo_;
   rl::RunningMeanStd obs_rms_, ret_rms_;
-  std::int64_t env_steps_ {0}, episodes_ {0}, updates_ {0};
-  int rollout_episodes_ {0};
-  double rollout_return_ {0.0}, rollout_length_ {0.0};
+  std::int64_t env_steps_{0}, episodes_{0}, updates_{0};
+  int rollout_episodes_{0};
+  double rollout_return_{0.0}, rollout_length_{0.0};
 };
 
 }  // namespace parkbench::classic

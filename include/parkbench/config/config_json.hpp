@@ -16,21 +16,20 @@
 // of the generator, suite and classic-control configs.
 #include <filesystem>
 #include <initializer_list>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "parkbench/core/actions.hpp"
 #include "parkbench/core/collision.hpp"
-#include "parkbench/env/parking_env.hpp"
 #include "parkbench/core/error.hpp"
+#include "parkbench/core/vehicle.hpp"
+#include "parkbench/env/parking_env.hpp"
+#include "parkbench/io/scenario_io.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
 #include "parkbench/planners/ompl_planner.hpp"
 #include "parkbench/planners/primitive_search.hpp"
-#include "parkbench/io/scenario_io.hpp"
-#include "parkbench/core/vehicle.hpp"
 
 namespace parkbench {
 
@@ -99,7 +98,7 @@ namespace io {
 template <class T>
 T load_config(const std::filesystem::path& file) {
   const nlohmann::json j = detail::read_json_file(file);
-  T value {};
+  T value{};
   try {
     from_json(j, value);
   } catch (const Error& e) {
@@ -143,12 +142,12 @@ void from_json(const nlohmann::json& j, OmplPlannerConfig& value);
 }  // namespace parkbench
 
 // ---- rl (src/config/rl_json.cpp) ----
+#include "parkbench/env/action_chunking.hpp"
 #include "parkbench/env/curriculum.hpp"
 #include "parkbench/learned/rl_planner.hpp"
 #include "parkbench/rl/network_config.hpp"
 #include "parkbench/rl/ppo_config.hpp"
 #include "parkbench/rl/train_config.hpp"
-#include "parkbench/env/action_chunking.hpp"
 
 namespace parkbench {
 void to_json(nlohmann::json& j, const ActionChunkingConfig& value);

@@ -7,16 +7,15 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 #include <string>
 #include <type_traits>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
-#include "parkbench/core/field_table.hpp"
 #include "parkbench/core/error.hpp"
+#include "parkbench/core/field_table.hpp"
 #include "parkbench/core/pose.hpp"
 
 namespace parkbench::config {
@@ -142,8 +141,7 @@ public:
         value = c.value;
         return;
       }
-    throw key_error(join_path(path_, key),
-                    short_dump(*v) + " is not one of " + names_list(names));
+    throw key_error(join_path(path_, key), short_dump(*v) + " is not one of " + names_list(names));
   }
   template <class T>
   void object(const char* key, T& value, FieldOptions = {}) {
@@ -155,7 +153,7 @@ public:
     if (!v) return;
     const std::string path = join_path(path_, key);
     if (!v->is_array()) throw key_error(path, "expected an array, got " + short_dump(*v));
-    values.assign(v->size(), T {});
+    values.assign(v->size(), T{});
     for (std::size_t i = 0; i < v->size(); ++i)
       read_json((*v)[i], values[i], join_path(path, std::to_string(i)));
   }
@@ -165,8 +163,8 @@ public:
     if (!v) return;
     const std::string path = join_path(path_, key);
     if (!v->is_array() || v->size() != N)
-      throw key_error(path, "expected an array of " + std::to_string(N) + " objects, got " +
-                                short_dump(*v));
+      throw key_error(
+          path, "expected an array of " + std::to_string(N) + " objects, got " + short_dump(*v));
     for (std::size_t i = 0; i < N; ++i)
       read_json((*v)[i], values[i], join_path(path, std::to_string(i)));
   }
@@ -192,7 +190,8 @@ public:
       schedule = Schedule::Constant;
       return;
     }
-    if (!v->is_string()) throw key_error(path, std::string("expected ") + expected + ", got " + short_dump(*v));
+    if (!v->is_string())
+      throw key_error(path, std::string("expected ") + expected + ", got " + short_dump(*v));
     const std::string text = v->get<std::string>();
     std::size_t used = 0;
     double parsed = 0.0;
@@ -221,7 +220,8 @@ private:
   static Error error_at(const std::string& path, const std::string& message) {
     return path.empty() ? Error(message) : key_error(path, message);
   }
-  static Error type_error(const std::string& path, const char* expected, const nlohmann::json& got) {
+  static Error type_error(const std::string& path, const char* expected,
+                          const nlohmann::json& got) {
     return key_error(path, std::string("expected ") + expected + ", got " + short_dump(got));
   }
   static void parse(const nlohmann::json& v, double& out, const std::string& path,
@@ -255,8 +255,9 @@ private:
   template <class T>
   static void parse(const nlohmann::json& v, std::vector<T>& out, const std::string& path) {
     if (!v.is_array()) throw type_error(path, "an array", v);
-    out.assign(v.size(), T {});
-    for (std::size_t i = 0; i < v.size(); ++i) parse(v[i], out[i], join_path(path, std::to_string(i)));
+    out.assign(v.size(), T{});
+    for (std::size_t i = 0; i < v.size(); ++i)
+      parse(v[i], out[i], join_path(path, std::to_string(i)));
   }
 
   const nlohmann::json& object_;

@@ -11,9 +11,9 @@ namespace parkbench {
 
 //! One primitive: steering increment and signed speed held for one time step.
 struct Primitive {
-  double dsteer_deg {0.0};  //!< steering increment [deg]
-  double speed_mps {0.0};   //!< signed longitudinal speed [m/s]
-  const char* name {""};    //!< human-readable description
+  double dsteer_deg{0.0};  //!< steering increment [deg]
+  double speed_mps{0.0};   //!< signed longitudinal speed [m/s]
+  const char* name{""};    //!< human-readable description
   template <class Self, class Visitor>
   static void fields(Self& self, Visitor& v) {
     v.field("dsteer_deg", self.dsteer_deg);
@@ -26,8 +26,8 @@ inline constexpr std::size_t kNumPrimitives = 8;
 
 //! The action set: primitives and the time step that turns a speed into a displacement.
 struct ActionSet {
-  double dt_s {0.1};  //!< time step [s]; ds = speed * dt (0.08 m at 0.8 m/s)
-  std::array<Primitive, kNumPrimitives> primitives {{
+  double dt_s{0.1};  //!< time step [s]; ds = speed * dt (0.08 m at 0.8 m/s)
+  std::array<Primitive, kNumPrimitives> primitives{{
       {-8.0, +0.8, "turn right, forward"},
       {0.0, +0.8, "straight, forward"},
       {+8.0, +0.8, "turn left, forward"},

@@ -9,14 +9,14 @@ namespace parkbench {
 
 //! Full ego state: rear-axle pose plus front-wheel steering angle.
 struct VehicleState {
-  Pose pose {};
-  double steer_rad {0.0}; //!< front-wheel angle [rad], |steer| <= max_steer_rad
+  Pose pose{};
+  double steer_rad{0.0};  //!< front-wheel angle [rad], |steer| <= max_steer_rad
 };
 
 //! One discrete control: displacement along the heading and steering increment.
 struct Control {
-  double ds_m {0.0};        //!< signed displacement [m] (+ forward, - reverse)
-  double dsteer_rad {0.0};  //!< steering increment [rad]
+  double ds_m{0.0};        //!< signed displacement [m] (+ forward, - reverse)
+  double dsteer_rad{0.0};  //!< steering increment [rad]
 };
 
 //! Sign of a displacement: +1 forward, -1 reverse, 0 no motion.

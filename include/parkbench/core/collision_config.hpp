@@ -8,9 +8,9 @@
 namespace parkbench {
 
 struct CollisionConfig {
-  double cell_size_m {1.0};  //!< edge of a spatial-index cell [m]
+  double cell_size_m{1.0};  //!< edge of a spatial-index cell [m]
   //! Extra clearance: the footprint is treated as grown by this distance [m] (0 = exact).
-  double safety_margin_m {0.0};
+  double safety_margin_m{0.0};
   template <class Self, class Visitor>
   static void fields(Self& self, Visitor& v) {
     v.field("cell_size_m", self.cell_size_m);

@@ -10,8 +10,7 @@ namespace parkbench {
 //! the file, the JSON path or the config field, and the offending value.
 class Error : public std::runtime_error {
 public:
-  explicit Error(const std::string& message)
-      : std::runtime_error(kPrefix + message) {}
+  explicit Error(const std::string& message) : std::runtime_error(kPrefix + message) {}
   //! The message without its "[parkbench] " prefix, to wrap in another error's context.
   std::string message() const { return what() + (sizeof kPrefix - 1); }
 

@@ -36,8 +36,8 @@ struct Choice {
 };
 
 struct FieldOptions {
-  bool written {true};             //!< false: left out of written JSON (still read)
-  const char* legacy {nullptr};    //!< checkpoint meta value when an old file lacks the field
+  bool written{true};           //!< false: left out of written JSON (still read)
+  const char* legacy{nullptr};  //!< checkpoint meta value when an old file lacks the field
 };
 inline FieldOptions written_if(bool condition) { return {condition, nullptr}; }
 inline FieldOptions checkpoint_legacy(const char* value) { return {true, value}; }
@@ -87,14 +87,14 @@ struct NoVisitor {
 template <class T, class = void>
 struct HasFields : std::false_type {};
 template <class T>
-struct HasFields<T, std::void_t<decltype(T::fields(std::declval<T&>(),
-                                                    std::declval<NoVisitor&>()))>>
+struct HasFields<T,
+                 std::void_t<decltype(T::fields(std::declval<T&>(), std::declval<NoVisitor&>()))>>
     : std::true_type {};
 template <class T, class = void>
 struct HasValidate : std::false_type {};
 template <class T>
-struct HasValidate<T, std::void_t<decltype(std::declval<const T&>().validate())>>
-    : std::true_type {};
+struct HasValidate<T, std::void_t<decltype(std::declval<const T&>().validate())>> : std::true_type {
+};
 template <class T, class = void>
 struct HasPreset : std::false_type {};
 template <class T>

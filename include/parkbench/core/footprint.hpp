@@ -27,9 +27,9 @@ public:
 
 private:
   VehicleParams vehicle_;
-  Vertices local_ {};
-  double center_x_ {0.0};
-  double radius_ {0.0};
+  Vertices local_{};
+  double center_x_{0.0};
+  double radius_{0.0};
 };
 
 }  // namespace parkbench

@@ -7,9 +7,9 @@ namespace parkbench {
 
 //! One sample of a planned path: rear-axle pose, steering and driving direction.
 struct PathPoint {
-  Pose pose {};
-  double steer_rad {0.0};  //!< [rad]
-  int direction {1};       //!< +1 forward, -1 reverse (of the motion that reached this point)
+  Pose pose{};
+  double steer_rad{0.0};  //!< [rad]
+  int direction{1};       //!< +1 forward, -1 reverse (of the motion that reached this point)
 };
 
 }  // namespace parkbench

@@ -15,21 +15,26 @@ enum class PlanStatus { Success, NoPath, Timeout, StartInCollision, InvalidInput
 
 inline const char* to_string(PlanStatus status) {
   switch (status) {
-    case PlanStatus::Success: return "success";
-    case PlanStatus::NoPath: return "no_path";
-    case PlanStatus::Timeout: return "timeout";
-    case PlanStatus::StartInCollision: return "start_in_collision";
-    case PlanStatus::InvalidInput: return "invalid_input";
+    case PlanStatus::Success:
+      return "success";
+    case PlanStatus::NoPath:
+      return "no_path";
+    case PlanStatus::Timeout:
+      return "timeout";
+    case PlanStatus::StartInCollision:
+      return "start_in_collision";
+    case PlanStatus::InvalidInput:
+      return "invalid_input";
   }
   return "unknown";
 }
 
 //! What every planner returns. `path` is sampled at most 0.1 m apart and starts at the start pose.
 struct PlanResult {
-  PlanStatus status {PlanStatus::NoPath};
+  PlanStatus status{PlanStatus::NoPath};
   std::vector<PathPoint> path;
-  double time_s {0.0};    //!< planning wall time [s]
-  std::string message;    //!< human-readable detail (why it failed)
+  double time_s{0.0};   //!< planning wall time [s]
+  std::string message;  //!< human-readable detail (why it failed)
 };
 
 //! A failed plan: `status`, why, and the time since `t0`, when planning began.

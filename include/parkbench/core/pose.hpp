@@ -22,15 +22,15 @@ inline double angle_diff(double a_rad, double b_rad) { return normalize_angle(a_
 
 //! 2D point in metres (world or ego frame, as the variable name says).
 struct Point2 {
-  double x {0.0}; //!< [m]
-  double y {0.0}; //!< [m]
+  double x{0.0};  //!< [m]
+  double y{0.0};  //!< [m]
 };
 
 //! Pose of the rear-axle centre in the world frame; +x forward, +y left of the vehicle.
 struct Pose {
-  double x {0.0};           //!< [m]
-  double y {0.0};           //!< [m]
-  double heading_rad {0.0}; //!< [rad] in [-pi, pi]
+  double x{0.0};            //!< [m]
+  double y{0.0};            //!< [m]
+  double heading_rad{0.0};  //!< [rad] in [-pi, pi]
 };
 
 inline bool is_finite(const Pose& p) {

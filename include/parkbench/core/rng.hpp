@@ -57,7 +57,7 @@ private:
     z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
     return z ^ (z >> 31);
   }
-  std::uint64_t state_[4] {};
+  std::uint64_t state_[4]{};
 };
 
 }  // namespace parkbench

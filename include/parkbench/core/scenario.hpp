@@ -16,13 +16,13 @@ struct Polyline {
 //! A scenario in the world frame. Obstacles come in two forms: the polylines exactly as given,
 //! and points interpolated along them (what the RL observation sees).
 struct Scenario {
-  std::string name;                 //!< e.g. the file stem "1712150592870565232"
-  std::string source_path;          //!< file it was loaded from, empty if built in code
-  Pose start {};                    //!< logged start pose of the rear axle
-  Pose target {};                   //!< target parking pose of the rear axle
-  std::vector<Polyline> obstacles;  //!< contours, far outliers removed
+  std::string name;                     //!< e.g. the file stem "1712150592870565232"
+  std::string source_path;              //!< file it was loaded from, empty if built in code
+  Pose start{};                         //!< logged start pose of the rear axle
+  Pose target{};                        //!< target parking pose of the rear axle
+  std::vector<Polyline> obstacles;      //!< contours, far outliers removed
   std::vector<Point2> obstacle_points;  //!< interpolated, minus points inside the target footprint
-  std::size_t dropped_outliers {0};     //!< obstacle nodes dropped as far outliers
+  std::size_t dropped_outliers{0};      //!< obstacle nodes dropped as far outliers
 };
 
 }  // namespace parkbench

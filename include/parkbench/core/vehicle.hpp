@@ -9,14 +9,14 @@ namespace parkbench {
 
 //! Physical parameters of the ego vehicle. Reference frame: rear-axle centre, +x forward.
 struct VehicleParams {
-  double wheelbase {3.0};                   //!< W_B [m]
-  double width {2.0};                       //!< W [m]
-  double length {4.95};                     //!< L [m], must equal rear_overhang + front_overhang
-  double rear_overhang {1.025};             //!< L_B: rear axle to rear bumper [m]
-  double front_overhang {3.925};            //!< L_F: rear axle to front bumper [m]
-  double max_steer_rad {deg_to_rad(32.0)};  //!< delta_max [rad]
-  double crop_l {0.3};                      //!< longitudinal corner crop of the footprint [m]
-  double crop_w {0.2};                      //!< lateral corner crop of the footprint [m]
+  double wheelbase{3.0};                   //!< W_B [m]
+  double width{2.0};                       //!< W [m]
+  double length{4.95};                     //!< L [m], must equal rear_overhang + front_overhang
+  double rear_overhang{1.025};             //!< L_B: rear axle to rear bumper [m]
+  double front_overhang{3.925};            //!< L_F: rear axle to front bumper [m]
+  double max_steer_rad{deg_to_rad(32.0)};  //!< delta_max [rad]
+  double crop_l{0.3};                      //!< longitudinal corner crop of the footprint [m]
+  double crop_w{0.2};                      //!< lateral corner crop of the footprint [m]
 
   //! Distance from the rear axle forward to the geometric centre: (L_F - L_B) / 2 [m].
   //! The field table (core/field_table.hpp): JSON, checkpoint metadata, compatibility.

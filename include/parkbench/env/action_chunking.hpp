@@ -3,8 +3,8 @@
 // one agent decision executes up to h primitive steps of the wrapped environment.
 #include <memory>
 
-#include "parkbench/env/environment.hpp"
 #include "parkbench/core/field_table.hpp"
+#include "parkbench/env/environment.hpp"
 
 namespace parkbench {
 
@@ -16,7 +16,7 @@ enum class ChunkMode {
   Repeat,
 };
 inline constexpr config::Choice<ChunkMode> kChunkModeNames[] = {{"sequence", ChunkMode::Sequence},
-                                                              {"repeat", ChunkMode::Repeat}};
+                                                                {"repeat", ChunkMode::Repeat}};
 const char* to_string(ChunkMode mode);
 
 struct ActionChunkingConfig {

@@ -16,20 +16,20 @@ namespace parkbench {
 class VectorEnv;
 
 struct AutoCurriculumConfig {
-  bool enabled {false};            //!< off: the fixed CurriculumScheduler drives every scene
+  bool enabled{false};  //!< off: the fixed CurriculumScheduler drives every scene
   //! A group whose window success falls below lo goes back one stage (a mastered one first
   //! loses its mastery); lo and hi bound the band the trainer samples in.
-  double lo {0.3};
-  double hi {0.8};                 //!< window success that promotes a group (masters it at its last stage)
-  int window_episodes {100};       //!< per-group success window [episodes]
-  int min_episodes {100};          //!< episodes in a group's stage before it may move [episodes]
+  double lo{0.3};
+  double hi{0.8};  //!< window success that promotes a group (masters it at its last stage)
+  int window_episodes{100};  //!< per-group success window [episodes]
+  int min_episodes{100};     //!< episodes in a group's stage before it may move [episodes]
   //! Sampling weight of a mastered group, against forgetting (a learning group has weight 1,
   //! a locked one 0).
-  double mastered_weight {0.1};
+  double mastered_weight{0.1};
   //! A group that has run this many episodes in its stage with a window success of at least lo
   //! moves on as if it had reached hi (promoted, or mastered at the last stage), so that a
   //! plateau below hi cannot hold a family's harder levels back for ever. 0 = no cap [episodes].
-  int max_stage_episodes {0};
+  int max_stage_episodes{0};
   template <class Self, class Visitor>
   static void fields(Self& self, Visitor& v) {
     v.field("enabled", self.enabled);
@@ -40,15 +40,15 @@ struct AutoCurriculumConfig {
     v.field("mastered_weight", self.mastered_weight);
     v.field("max_stage_episodes", self.max_stage_episodes);
   }
-  void validate() const;           //!< throws parkbench::Error naming the field
+  void validate() const;  //!< throws parkbench::Error naming the field
 };
 
 //! One group of scenes: its name (for logs and the checkpoint), its family and its level's rank
 //! in the family (0 = the easiest). A family's level k + 1 is unlocked once level k is mastered.
 struct SceneGroup {
-  std::string name;     //!< e.g. "rear_in/easy"
-  std::string family;   //!< groups of one family share it
-  int level {0};        //!< rank within the family, 0 first
+  std::string name;    //!< e.g. "rear_in/easy"
+  std::string family;  //!< groups of one family share it
+  int level{0};        //!< rank within the family, 0 first
 };
 
 //! The groups of a WorldSet: `scenario_group[i]` is the group of world i.
@@ -65,25 +65,26 @@ struct SceneGroups {
 
 //! Checkpointable state of one group.
 struct GroupState {
-  int stage {1};                          //!< 1-based
-  bool unlocked {false};
-  bool mastered {false};
-  std::int64_t episodes {0};              //!< episodes finished in the group, all stages
-  std::int64_t episodes_in_stage {0};
-  std::vector<std::uint8_t> window {};    //!< recent outcomes (1 = success), oldest first
+  int stage{1};  //!< 1-based
+  bool unlocked{false};
+  bool mastered{false};
+  std::int64_t episodes{0};  //!< episodes finished in the group, all stages
+  std::int64_t episodes_in_stage{0};
+  std::vector<std::uint8_t> window{};  //!< recent outcomes (1 = success), oldest first
 };
 
 //! A stage change or a change of a group's status, for the log.
 struct GroupEvent {
   enum class Kind { Promoted, Demoted, Mastered, Unmastered, Unlocked };
-  Kind kind {Kind::Promoted};
-  int group {0};
+  Kind kind{Kind::Promoted};
+  int group{0};
   std::string name;
-  int from_stage {1};
-  int to_stage {1};
-  double success_rate {0.0};  //!< the window success that decided it
-  std::int64_t env_steps {0};
-  std::string message() const;  //!< "auto curriculum: rear_in/easy stage 2 -> 3 at 1.2M steps (success 0.81)"
+  int from_stage{1};
+  int to_stage{1};
+  double success_rate{0.0};  //!< the window success that decided it
+  std::int64_t env_steps{0};
+  std::string message()
+      const;  //!< "auto curriculum: rear_in/easy stage 2 -> 3 at 1.2M steps (success 0.81)"
 };
 
 //! Per-group stages and weights. Not thread-safe: record episodes and update() on the
@@ -142,7 +143,7 @@ private:
   SceneGroups groups_;
   std::vector<std::vector<int>> members_;  // worlds of each group, ascending
   std::vector<GroupState> state_;
-  std::vector<int> successes_;             // per group, in the window
+  std::vector<int> successes_;  // per group, in the window
   std::shared_ptr<const DemonstrationStates> demos_;
 };
 

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "parkbench/env/parking_env.hpp"
 #include "parkbench/core/field_table.hpp"
+#include "parkbench/env/parking_env.hpp"
 
 namespace parkbench {
 
@@ -36,13 +36,13 @@ const char* to_string(StartMode mode);
 //! heading deviations are |heading - target heading|.
 struct CurriculumStage {
   StartMode mode{StartMode::RolloutHeading};
-  double min_distance_m{0.5};      //!< rollout stops once this far from the target... [m]
-  double max_distance_m{1.5};      //!< ...and never ends farther than this [m]
-  double max_heading_deg{20.0};    //!< heading deviation bound: the sampling range (±) for
-                                   //!< SampledHeading, an accept limit for RolloutHeading [deg]
-  int max_episode_steps{100};      //!< episode limit in this stage [primitive steps]
-  double min_share{0.0};           //!< Demonstration: least share of the demonstration left
-  double max_share{1.0};           //!< Demonstration: most share left (1: its start)
+  double min_distance_m{0.5};    //!< rollout stops once this far from the target... [m]
+  double max_distance_m{1.5};    //!< ...and never ends farther than this [m]
+  double max_heading_deg{20.0};  //!< heading deviation bound: the sampling range (±) for
+                                 //!< SampledHeading, an accept limit for RolloutHeading [deg]
+  int max_episode_steps{100};    //!< episode limit in this stage [primitive steps]
+  double min_share{0.0};         //!< Demonstration: least share of the demonstration left
+  double max_share{1.0};         //!< Demonstration: most share left (1: its start)
   template <class Self, class Visitor>
   static void fields(Self& self, Visitor& v) {
     v.choice("mode", self.mode, kStartModeNames);
@@ -94,8 +94,7 @@ enum class PromotionRule {
   FixedSchedule,  //!< after a fixed number of env steps in each stage
 };
 inline constexpr config::Choice<PromotionRule> kPromotionRuleNames[] = {
-    {"success_rate", PromotionRule::SuccessRate},
-    {"fixed_schedule", PromotionRule::FixedSchedule}};
+    {"success_rate", PromotionRule::SuccessRate}, {"fixed_schedule", PromotionRule::FixedSchedule}};
 
 struct CurriculumConfig {
   std::vector<CurriculumStage> stages{default_curriculum_stages()};  //!< stage 1 first
@@ -152,9 +151,9 @@ using DemonstrationStates = std::vector<std::vector<std::vector<VehicleState>>>;
 //! A Demonstration-mode start: a demonstration of `scenario_index` drawn uniformly, then a state
 //! on it with share s ~ U[stage.min_share, stage.max_share] of its steps left to drive. Falls
 //! back to rollout_from_target (as RolloutHeading) when `demos` has none for the scenario.
-VehicleState demonstration_start(const World& world, int scenario_index, const CurriculumStage& stage,
-                                 const RolloutConfig& config, const DemonstrationStates* demos,
-                                 Rng& rng);
+VehicleState demonstration_start(const World& world, int scenario_index,
+                                 const CurriculumStage& stage, const RolloutConfig& config,
+                                 const DemonstrationStates* demos, Rng& rng);
 
 //! A StartSampler (for ParkingEnv::set_start_sampler) spawning as stage `stage` (1-based),
 //! with the config's replay fraction; `demos` serves Demonstration stages. Stateless: safe to

@@ -11,16 +11,16 @@ namespace parkbench {
 
 //! Eq. (2) reward terms.
 struct RewardConfig {
-  double goal {3.0};                //!< R_g, on reaching the target
-  double collision {-3.0};          //!< R_c
-  double out_of_bounds {-3.0};      //!< R_out
-  double direction_change {-0.01};  //!< R_gear, per forward <-> reverse switch
-  double idle {-0.2};               //!< R_idle, per step that changes nothing
-  double time {-0.01};              //!< R_time, every step
+  double goal{3.0};                //!< R_g, on reaching the target
+  double collision{-3.0};          //!< R_c
+  double out_of_bounds{-3.0};      //!< R_out
+  double direction_change{-0.01};  //!< R_gear, per forward <-> reverse switch
+  double idle{-0.2};               //!< R_idle, per step that changes nothing
+  double time{-0.01};              //!< R_time, every step
   //! Not in the paper: a collision or out-of-bounds ending is also charged R_time for every step
   //! left until the step limit. Without it, with gamma = 1, crashing early (-3) beats running
   //! out of time (-0.01 x 400 .. 1000 steps), and a policy unsure of a start learns to crash.
-  bool charge_remaining_time {false};
+  bool charge_remaining_time{false};
   template <class Self, class Visitor>
   static void fields(Self& self, Visitor& v) {
     v.field("goal", self.goal);
@@ -49,31 +49,33 @@ inline constexpr config::Choice<PointSelection> kPointSelectionNames[] = {
     {"nearest", PointSelection::Nearest}, {"sectors", PointSelection::Sectors}};
 
 struct ObservationConfig {
-  int max_points {64};           //!< N obstacle points observed (N sectors for Sectors)
-  double sensing_range_m {12.0}; //!< points farther from the rear axle are masked; positions are divided by it [m]
-  PointSelection selection {PointSelection::Sectors};
+  int max_points{64};  //!< N obstacle points observed (N sectors for Sectors)
+  double sensing_range_m{
+      12.0};  //!< points farther from the rear axle are masked; positions are divided by it [m]
+  PointSelection selection{PointSelection::Sectors};
   template <class Self, class Visitor>
   static void fields(Self& self, Visitor& v) {
     v.field("max_points", self.max_points);
     v.field("sensing_range_m", self.sensing_range_m);
     // Checkpoints older than the field observed the nearest points (0 = Nearest).
-    v.choice("point_selection", self.selection, kPointSelectionNames, config::checkpoint_legacy("0"));
+    v.choice("point_selection", self.selection, kPointSelectionNames,
+             config::checkpoint_legacy("0"));
   }
   void validate() const;
 };
 
 struct EnvConfig {
-  VehicleParams vehicle {};
-  ActionSet actions {};
-  RewardConfig reward {};
-  ObservationConfig observation {};
-  CollisionConfig collision {};
-  double goal_position_tol_m {0.2};                //!< geometric-centre distance tolerance [m]
-  double goal_heading_tol_rad {deg_to_rad(3.0)};   //!< heading tolerance [rad]
-  int max_episode_steps {1000};                    //!< truncation limit [primitive steps]
+  VehicleParams vehicle{};
+  ActionSet actions{};
+  RewardConfig reward{};
+  ObservationConfig observation{};
+  CollisionConfig collision{};
+  double goal_position_tol_m{0.2};               //!< geometric-centre distance tolerance [m]
+  double goal_heading_tol_rad{deg_to_rad(3.0)};  //!< heading tolerance [rad]
+  int max_episode_steps{1000};                   //!< truncation limit [primitive steps]
   //! Out of bounds: the rear axle leaves the box around start, target and obstacle points,
   //! grown by this margin [m].
-  double bounds_margin_m {3.0};
+  double bounds_margin_m{3.0};
   template <class Self, class Visitor>
   static void fields(Self& self, Visitor& v) {
     v.object("vehicle", self.vehicle);

@@ -74,20 +74,20 @@ private:
   ScenarioChooser chooser_;
   std::vector<int> step_limits_;
   Rng rng_;
-  int scenario_index_ {0};
-  VehicleState state_ {};
-  int last_direction_ {0};
-  int steps_ {0};
-  int pivots_ {0};
-  double path_length_m_ {0.0};
-  int max_episode_steps_ {1000};
+  int scenario_index_{0};
+  VehicleState state_{};
+  int last_direction_{0};
+  int steps_{0};
+  int pivots_{0};
+  double path_length_m_{0.0};
+  int max_episode_steps_{1000};
   std::vector<TrajectoryPoint> trajectory_;
   mutable std::vector<int> observed_;
   // The episode's last step result, replayed by step() after termination or truncation.
-  double last_reward_ {0.0};
-  bool last_terminated_ {false};
-  bool last_truncated_ {false};
-  StepInfo last_info_ {};
+  double last_reward_{0.0};
+  bool last_terminated_{false};
+  bool last_truncated_{false};
+  StepInfo last_info_{};
 };
 
 }  // namespace parkbench

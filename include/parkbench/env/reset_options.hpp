@@ -8,8 +8,8 @@ namespace parkbench {
 
 //! Optional overrides for one reset (Gym's `options`).
 struct ResetOptions {
-  std::optional<int> scenario_index;  //!< which scenario; default: drawn from the env's RNG
-  std::optional<Pose> start;          //!< start pose; default: the start sampler's choice
+  std::optional<int> scenario_index;      //!< which scenario; default: drawn from the env's RNG
+  std::optional<Pose> start;              //!< start pose; default: the start sampler's choice
   std::optional<double> start_steer_rad;  //!< initial steering; default 0
 };
 

@@ -6,8 +6,8 @@ namespace parkbench {
 
 //! One recorded sample of the episode's trajectory.
 struct TrajectoryPoint {
-  VehicleState state {};
-  int direction {0};  //!< sign of the motion that led here: +1, -1, or 0 (start / steer only)
+  VehicleState state{};
+  int direction{0};  //!< sign of the motion that led here: +1, -1, or 0 (start / steer only)
 };
 
 }  // namespace parkbench

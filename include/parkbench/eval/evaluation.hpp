@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "parkbench/core/scenario.hpp"
 #include "parkbench/eval/metrics.hpp"
 #include "parkbench/eval/perturbation.hpp"
 #include "parkbench/planners/planner.hpp"
-#include "parkbench/core/scenario.hpp"
 
 namespace parkbench::eval {
 
@@ -22,22 +22,22 @@ using PlannerFactory = std::function<std::unique_ptr<Planner>()>;
 std::uint64_t case_key(const std::string& scenario_name);
 
 struct EvalOptions {
-  int threads {1};              //!< worker threads, each with its own planner instance
-  PlanOptions plan {};          //!< passed to every plan() call (time budget)
-  SuccessCriteria criteria {};  //!< how a path is judged
+  int threads{1};              //!< worker threads, each with its own planner instance
+  PlanOptions plan{};          //!< passed to every plan() call (time budget)
+  SuccessCriteria criteria{};  //!< how a path is judged
   //! Robustness runs: each case is planned on perturb(scenario, perturbation, hash of its name)
   //! and judged in that case's true scene. Inactive by default (the paper's protocol).
-  Perturbation perturbation {};
+  Perturbation perturbation{};
   void validate() const;
 };
 
 //! One scenario's outcome.
 struct CaseResult {
-  std::string scenario;  //!< scenario name
-  CaseMetrics metrics;   //!< metrics.time_s is steady_clock around this case's plan() call
-  PlanResult plan;       //!< the planner's answer (path, status, message)
-  Pose start {};         //!< the start planned from (shifted under a perturbation)
-  bool start_kept {false};  //!< perturbation: no clear shifted start, the logged one was used
+  std::string scenario;    //!< scenario name
+  CaseMetrics metrics;     //!< metrics.time_s is steady_clock around this case's plan() call
+  PlanResult plan;         //!< the planner's answer (path, status, message)
+  Pose start{};            //!< the start planned from (shifted under a perturbation)
+  bool start_kept{false};  //!< perturbation: no clear shifted start, the logged one was used
 };
 
 struct EvalReport {

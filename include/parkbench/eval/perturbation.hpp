@@ -11,11 +11,11 @@
 namespace parkbench::eval {
 
 struct Perturbation {
-  double start_position_m {0.0};     //!< start x and y each shifted uniformly in +-this [m]
-  double start_heading_deg {0.0};    //!< start heading shifted uniformly in +-this [deg]
-  double point_noise_sigma_m {0.0};  //!< Gaussian noise on x and y of every perceived point [m]
-  double keep_fraction {1.0};        //!< each perceived point kept with this probability
-  std::uint64_t seed {0};            //!< with the case index, fixes every draw
+  double start_position_m{0.0};     //!< start x and y each shifted uniformly in +-this [m]
+  double start_heading_deg{0.0};    //!< start heading shifted uniformly in +-this [deg]
+  double point_noise_sigma_m{0.0};  //!< Gaussian noise on x and y of every perceived point [m]
+  double keep_fraction{1.0};        //!< each perceived point kept with this probability
+  std::uint64_t seed{0};            //!< with the case index, fixes every draw
   bool shifts_start() const { return start_position_m > 0.0 || start_heading_deg > 0.0; }
   bool changes_points() const { return point_noise_sigma_m > 0.0 || keep_fraction < 1.0; }
   bool active() const { return shifts_start() || changes_points(); }
@@ -23,10 +23,10 @@ struct Perturbation {
 };
 
 struct PerturbedCase {
-  Scenario truth;      //!< the real scene with the (shifted) start: what success is judged in
-  Scenario perceived;  //!< what the planner is given
-  int start_draws {0}; //!< start poses drawn until one was collision-free (0: start unchanged)
-  bool start_kept {false};  //!< no collision-free shifted start found: the logged one is used
+  Scenario truth;          //!< the real scene with the (shifted) start: what success is judged in
+  Scenario perceived;      //!< what the planner is given
+  int start_draws{0};      //!< start poses drawn until one was collision-free (0: start unchanged)
+  bool start_kept{false};  //!< no collision-free shifted start found: the logged one is used
 };
 
 //! Draws case `case_index`'s perturbation. The shifted start is redrawn (up to 100 times) until

@@ -4,10 +4,9 @@
 // one); code outside the library can also register_planner() its own at start-up.
 #include <functional>
 #include <memory>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json_fwd.hpp>
 
 #include "parkbench/planners/planner.hpp"
 

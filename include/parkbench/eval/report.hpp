@@ -27,7 +27,7 @@ EvalReport load_report_summary(const std::filesystem::path& file);
 struct TableRow {
   std::string method;
   Summary summary;
-  std::string cl {}, chunking {};  //!< shown as columns when any row has them
+  std::string cl{}, chunking{};  //!< shown as columns when any row has them
 };
 //! A Markdown table in the paper's layout (Method | [CL | Chunking |] Succ. (%) | Time (s) |
 //! Dist. (m) | Pivots): success in percent with one decimal, time with two decimals (four below

@@ -13,8 +13,8 @@
 #include <nlohmann/json_fwd.hpp>
 #include <string>
 
-#include "parkbench/generator/scene_generator.hpp"
 #include "parkbench/core/vehicle.hpp"
+#include "parkbench/generator/scene_generator.hpp"
 
 namespace parkbench::generator {
 

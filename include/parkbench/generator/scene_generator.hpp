@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "parkbench/mpi/communicator.hpp"
 #include "parkbench/core/scenario.hpp"
+#include "parkbench/mpi/communicator.hpp"
 
 namespace parkbench::generator {
 
@@ -35,20 +35,20 @@ GeneratorConfig load_generator_config(const std::filesystem::path& file);
 
 //! One set of scenes: the first n candidates (index 0, 1, ...) that pass the solvability check.
 struct SetRequest {
-  Family family {Family::RearIn};
+  Family family{Family::RearIn};
   std::string level;          //!< named difficulty level; empty = the family's default level
-  std::uint64_t seed {0};     //!< set seed, in one of the reserved ranges
-  int n {1};                  //!< scenes wanted
-  int threads {1};            //!< worker threads; the result does not depend on it
-  bool check_solvable {true}; //!< keep only scenes an expert planner parks within its budget
+  std::uint64_t seed{0};      //!< set seed, in one of the reserved ranges
+  int n{1};                   //!< scenes wanted
+  int threads{1};             //!< worker threads; the result does not depend on it
+  bool check_solvable{true};  //!< keep only scenes an expert planner parks within its budget
 };
 
 struct SetResult {
   std::vector<Scenario> scenes;  //!< n scenes, named "<family>_<level>_<seed>_<index>"
-  int candidates {0};            //!< candidates generated (kept + discarded)
-  int discarded {0};             //!< candidates the solvability check rejected
-  double generate_s {0.0};       //!< wall time spent generating [s]
-  double check_s {0.0};          //!< wall time spent in the solvability check [s]
+  int candidates{0};             //!< candidates generated (kept + discarded)
+  int discarded{0};              //!< candidates the solvability check rejected
+  double generate_s{0.0};        //!< wall time spent generating [s]
+  double check_s{0.0};           //!< wall time spent in the solvability check [s]
 };
 
 //! One candidate scene, unchecked. Throws parkbench::Error on an unknown level.

@@ -5,9 +5,9 @@
 #include <cstddef>
 #include <string>
 
-#include "parkbench/generator/generator_config.hpp"
 #include "parkbench/core/plan_result.hpp"
 #include "parkbench/core/scenario.hpp"
+#include "parkbench/generator/generator_config.hpp"
 
 namespace parkbench::generator {
 

@@ -11,7 +11,7 @@ namespace parkbench::io {
 void write_file_atomically(const std::filesystem::path& path, const std::string& contents);
 //! Largest file read_file() accepts [bytes]: every input parkbench reads (scenes, configs,
 //! checkpoints, paths) is far smaller, and a mistaken multi-GB file must fail, not exhaust memory.
-inline constexpr std::size_t kMaxReadBytes = std::size_t {256} << 20;
+inline constexpr std::size_t kMaxReadBytes = std::size_t{256} << 20;
 
 //! Reads a whole file; throws parkbench::Error naming the path if it cannot be read or is
 //! larger than `max_bytes` (checked before reading for a regular file, while reading otherwise).

@@ -4,10 +4,9 @@
 // copy constructor and dump() recurse once per level: 100,000 nested arrays overflow the stack
 // in the first copy or error message. So nesting is checked on the raw text, before parsing.
 #include <cstddef>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
-
-#include <nlohmann/json.hpp>
 
 namespace parkbench::io {
 
@@ -17,7 +16,7 @@ inline constexpr int kMaxJsonDepth = 64;
 //! Largest JSON text accepted [bytes]; the JSON readers also pass it to read_file(), so a larger
 //! file is refused before it is read. The parsed document takes up to ~18x the text (measured:
 //! docs/reliability.md), so this bounds one parse at ~0.6 GB; real scenes are < 0.25 MB.
-inline constexpr std::size_t kMaxJsonBytes = std::size_t {32} << 20;
+inline constexpr std::size_t kMaxJsonBytes = std::size_t{32} << 20;
 
 //! Throws parkbench::Error naming `source` if `text` is longer than kMaxJsonBytes or nests
 //! arrays / objects deeper than kMaxJsonDepth (brackets inside strings do not count).

@@ -10,12 +10,12 @@
 namespace parkbench {
 
 struct LoaderConfig {
-  double point_spacing_m {0.1};   //!< interpolation step along obstacle polylines [m]
+  double point_spacing_m{0.1};  //!< interpolation step along obstacle polylines [m]
   //! Obstacle nodes farther than this from both start and target are dropped as outliers [m].
-  double outlier_radius_m {60.0};
+  double outlier_radius_m{60.0};
   //! Drop obstacle points inside the footprint at the target, and cut polylines there too.
-  bool clear_target_footprint {true};
-  VehicleParams vehicle {};       //!< footprint used to clear the target
+  bool clear_target_footprint{true};
+  VehicleParams vehicle{};  //!< footprint used to clear the target
   template <class Self, class Visitor>
   static void fields(Self& self, Visitor& v) {
     v.field("point_spacing_m", self.point_spacing_m);

@@ -23,9 +23,9 @@ namespace parkbench::io {
 
 //! A case exactly as stored: file frame, headings unwrapped, polygons without a closing vertex.
 struct TpcapCase {
-  Pose start {};                             //!< x0, y0, theta0 [m, m, rad]
-  Pose goal {};                              //!< xf, yf, thetaf [m, m, rad]
-  std::vector<std::vector<Point2>> polygons; //!< obstacle polygons, implicitly closed [m]
+  Pose start{};                               //!< x0, y0, theta0 [m, m, rad]
+  Pose goal{};                                //!< xf, yf, thetaf [m, m, rad]
+  std::vector<std::vector<Point2>> polygons;  //!< obstacle polygons, implicitly closed [m]
 };
 
 //! Parses the number sequence. `source` names the file in errors, which also name the value

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "parkbench/planners/primitive_search.hpp"
 #include "parkbench/mpi/communicator.hpp"
+#include "parkbench/planners/primitive_search.hpp"
 #include "parkbench/rl/demonstration.hpp"
 
 namespace parkbench {
@@ -18,28 +18,28 @@ struct DemonstrationConfig {
   //! Search settings tried in order until one succeeds; their max_expansions bound the effort
   //! (not wall time, so the output does not depend on the machine). Default: fine and nearly
   //! optimal first, coarser and greedier after.
-  std::vector<PrimitiveSearchConfig> cascade {default_cascade()};
-  int extra_per_scenario {16};        //!< searches from perturbed states per scenario
-  double start_share {0.5};           //!< share of those around the logged start (rest: along the demo)
-  double perturb_xy_m {0.3};          //!< uniform shift in x and y, +- [m]
-  double perturb_heading_deg {6.0};   //!< uniform heading change, +- [deg]
-  std::uint64_t seed {1};
-  int threads {2};
+  std::vector<PrimitiveSearchConfig> cascade{default_cascade()};
+  int extra_per_scenario{16};  //!< searches from perturbed states per scenario
+  double start_share{0.5};     //!< share of those around the logged start (rest: along the demo)
+  double perturb_xy_m{0.3};    //!< uniform shift in x and y, +- [m]
+  double perturb_heading_deg{6.0};  //!< uniform heading change, +- [deg]
+  std::uint64_t seed{1};
+  int threads{2};
   void validate() const;  //!< throws parkbench::Error naming the field
   static std::vector<PrimitiveSearchConfig> default_cascade();
 };
 
 struct DemonstrationFailure {
   std::string scenario;
-  bool logged_start {true};  //!< the search from the logged start failed (else a perturbed one)
+  bool logged_start{true};  //!< the search from the logged start failed (else a perturbed one)
   std::string reason;
 };
 
 struct DemonstrationSet {
   std::vector<rl::Demonstration> demos;  //!< logged-start ones first, in scenario order
   std::vector<DemonstrationFailure> failures;
-  int searches {0};
-  double search_s {0.0};  //!< summed search time (over threads) [s]
+  int searches{0};
+  double search_s{0.0};  //!< summed search time (over threads) [s]
 };
 
 //! DAgger-style aggregation: expert demonstrations from `starts` (e.g. states a policy visited

@@ -9,21 +9,21 @@
 #include <vector>
 
 #include "parkbench/core/actions.hpp"
-#include "parkbench/env/parking_env.hpp"
 #include "parkbench/core/reeds_shepp.hpp"
 #include "parkbench/core/vehicle.hpp"
+#include "parkbench/env/parking_env.hpp"
 
 namespace parkbench {
 
 struct GoalShotConfig {
-  double radius_m {12.0};  //!< tried only within this geometric-centre distance of the target [m]
+  double radius_m{12.0};  //!< tried only within this geometric-centre distance of the target [m]
   //! Reeds-Shepp candidates simulated per try, fewest direction changes first, then shortest.
-  int candidates {8};
+  int candidates{8};
   //! Turning radii tried: full lock, then each a standstill steering step less (1: full lock
   //! only; a wider arc fits where full lock hits the slot's corner).
-  int steer_levels {1};
+  int steer_levels{1};
   //! Candidates adding more direction changes are not tried (the policy may do better).
-  int max_pivots {1};
+  int max_pivots{1};
   template <class Self, class Visitor>
   static void fields(Self& self, Visitor& v) {
     v.field("radius_m", self.radius_m);
@@ -36,12 +36,12 @@ struct GoalShotConfig {
 
 //! The primitives a shot drives with, found in an action set by what they do.
 struct ShotPrimitives {
-  int forward {-1};      //!< moves forward, keeps the steering
-  int reverse {-1};      //!< moves backward, keeps the steering
-  int steer_left {-1};   //!< standstill, steering up
-  int steer_right {-1};  //!< standstill, steering down
-  double step_m {0.0};          //!< distance of one forward or reverse step [m]
-  double steer_step_rad {0.0};  //!< steering change of one standstill step [rad]
+  int forward{-1};             //!< moves forward, keeps the steering
+  int reverse{-1};             //!< moves backward, keeps the steering
+  int steer_left{-1};          //!< standstill, steering up
+  int steer_right{-1};         //!< standstill, steering down
+  double step_m{0.0};          //!< distance of one forward or reverse step [m]
+  double steer_step_rad{0.0};  //!< steering change of one standstill step [rad]
 };
 
 //! The four primitives of a shot; std::nullopt when the set lacks one (then no shot is possible).

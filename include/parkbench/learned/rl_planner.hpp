@@ -14,14 +14,14 @@
 #include <utility>
 #include <vector>
 
-#include "parkbench/learned/goal_shot.hpp"
-#include "parkbench/learned/rl_planner_config.hpp"
-#include "parkbench/planners/planner.hpp"
-#include "parkbench/learned/safety_shield.hpp"
-#include "parkbench/rl/checkpoint.hpp"
-#include "parkbench/rl/policy_network.hpp"
 #include "parkbench/core/rng.hpp"
 #include "parkbench/env/action_chunking.hpp"
+#include "parkbench/learned/goal_shot.hpp"
+#include "parkbench/learned/rl_planner_config.hpp"
+#include "parkbench/learned/safety_shield.hpp"
+#include "parkbench/planners/planner.hpp"
+#include "parkbench/rl/checkpoint.hpp"
+#include "parkbench/rl/policy_network.hpp"
 
 namespace parkbench {
 
@@ -29,9 +29,9 @@ namespace parkbench {
 //! the env (pose, observed point indices), the observation and the network's output (logits,
 //! value, attention weights). For inspection tools; costs nothing when not set. With several
 //! rollouts it sees the greedy one (rollout 0) only.
-using DecisionObserver = std::function<void(int decision, const ParkingEnv& env,
-                                            const Observation& observation,
-                                            const rl::SingleOutput& output)>;
+using DecisionObserver =
+    std::function<void(int decision, const ParkingEnv& env, const Observation& observation,
+                       const rl::SingleOutput& output)>;
 
 class RlPlanner final : public Planner {
 public:
@@ -62,13 +62,13 @@ private:
   //! What one rollout left: its outcome, length, pivots and shield interventions.
   struct RolloutSummary {
     StepResult last;
-    bool goal {false};
-    bool pruned {false};  // stopped early: it could no longer beat the best success
-    int pivots {0};
-    double length_m {0.0};
-    int interventions {0};
-    bool shot {false};  // it ended with a goal shot
-    bool looped {false};  // stop_greedy_loops ended it
+    bool goal{false};
+    bool pruned{false};  // stopped early: it could no longer beat the best success
+    int pivots{0};
+    double length_m{0.0};
+    int interventions{0};
+    bool shot{false};    // it ended with a goal shot
+    bool looped{false};  // stop_greedy_loops ended it
   };
   //! Runs one rollout of `env` (wrapping `inner`) from `start`; greedy when `sampler` is null;
   //! goal shots are simulated in `shot_env`. `bound`, when set, is the best success so far: the
@@ -97,7 +97,7 @@ private:
   std::vector<SafeChunk> candidates_;
   // The look-ahead's network output at the state the executed chunk leads to, reused there.
   rl::SingleOutput next_output_;
-  bool next_output_ready_ {false};
+  bool next_output_ready_{false};
   std::unordered_set<std::uint64_t> visited_;
   std::unique_ptr<rl::PolicyNetwork> network_;
   DecisionObserver observer_;
@@ -106,9 +106,9 @@ private:
   ShotPrimitives shot_primitives_;
   std::vector<int> shot_actions_;
   EnvConfig shot_env_config_;  // env_config_ with the shot's margin
-  bool ended_with_shot_ {false};
-  int shield_interventions_ {0};
-  int chosen_rollout_ {0};
+  bool ended_with_shot_{false};
+  int shield_interventions_{0};
+  int chosen_rollout_{0};
 };
 
 }  // namespace parkbench

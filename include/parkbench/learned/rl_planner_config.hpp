@@ -16,17 +16,17 @@ namespace parkbench {
 //! The safety shield (learned/safety_shield.hpp): a greedy chunk that would crash is replaced by
 //! the best-scoring one that does not. Off: the paper's planner.
 struct RlShieldConfig {
-  bool enabled {false};
-  ShieldConfig search {};  //!< the search for a safe chunk (pivot penalty, node budget)
+  bool enabled{false};
+  ShieldConfig search{};  //!< the search for a safe chunk (pivot penalty, node budget)
   //! Look-ahead: a chunk also counts as crashing when the greedy policy, continued from where it
   //! leaves the car, crashes within this many decisions (0: only the chunk itself).
-  int lookahead {0};
+  int lookahead{0};
   //! With look-ahead: safe chunks tried, best first; when none passes, the best safe one runs.
-  int candidates {8};
+  int candidates{8};
   //! Loop guard: with look-ahead, a replacement chunk must not end in a state (2 cm, 0.5 deg,
   //! 1 deg of steering, motion sign) where the rollout already made a decision; the greedy
   //! policy would repeat itself there.
-  bool avoid_revisits {false};
+  bool avoid_revisits{false};
   template <class Self, class Visitor>
   static void fields(Self& self, Visitor& v) {
     v.field("enabled", self.enabled);
@@ -43,11 +43,11 @@ struct RlShieldConfig {
 //! rollout. Needs forward/reverse primitives that keep the steering and standstill steering
 //! primitives in the action set.
 struct RlGoalShotConfig {
-  bool enabled {false};
-  GoalShotConfig shot {};  //!< radius, candidates, steering levels, pivots
+  bool enabled{false};
+  GoalShotConfig shot{};  //!< radius, candidates, steering levels, pivots
   //! The shot is simulated with the footprint grown by this much more than the env's [m]: a
   //! Reeds-Shepp path at full lock hugs the obstacles, and the planner may see them inexactly.
-  double margin_m {0.0};
+  double margin_m{0.0};
   template <class Self, class Visitor>
   static void fields(Self& self, Visitor& v) {
     v.field("enabled", self.enabled);
@@ -77,17 +77,17 @@ inline constexpr config::Choice<RolloutSelection> kRolloutSelectionNames[] = {
 //! policy's softmax at `temperature` (logits / T) with Rng(seed + i). Which one the plan is:
 //! `selection`; when none succeeds, the greedy rollout's.
 struct RetryConfig {
-  int rollouts {1};
-  double temperature {1.0};  //!< > 0; below 1 sharpens the policy towards greedy
-  int seed {0};              //!< >= 0
+  int rollouts{1};
+  double temperature{1.0};  //!< > 0; below 1 sharpens the policy towards greedy
+  int seed{0};              //!< >= 0
   //! A sampled rollout gives up after this many primitive steps (a wandering one would
   //! otherwise run to max_steps and cost as much as five plans).
-  int max_steps {500};
-  RolloutSelection selection {RolloutSelection::BestOfAll};
+  int max_steps{500};
+  RolloutSelection selection{RolloutSelection::BestOfAll};
   //! With rollouts > 1: the greedy rollout ends as failed when it comes back to a decision state
   //! (the loop guard's grid) it has already decided in. The deterministic policy would circle
   //! there until the step limit; the sampled rollouts get the time instead.
-  bool stop_greedy_loops {false};
+  bool stop_greedy_loops{false};
   template <class Self, class Visitor>
   static void fields(Self& self, Visitor& v) {
     v.field("rollouts", self.rollouts);
@@ -101,11 +101,11 @@ struct RetryConfig {
 };
 
 struct RlPlannerConfig {
-  std::string policy;     //!< checkpoint or exported policy file (.pbck)
-  int max_steps {1000};   //!< give up after this many primitive steps [steps]
-  RlShieldConfig shield {};
-  RlGoalShotConfig goal_shot {};
-  RetryConfig retry {};
+  std::string policy;   //!< checkpoint or exported policy file (.pbck)
+  int max_steps{1000};  //!< give up after this many primitive steps [steps]
+  RlShieldConfig shield{};
+  RlGoalShotConfig goal_shot{};
+  RetryConfig retry{};
   template <class Self, class Visitor>
   static void fields(Self& self, Visitor& v) {
     v.field("policy", self.policy);

@@ -4,14 +4,14 @@
 // a collision or out of bounds is swapped for the best-scoring chunk that does not.
 #include <vector>
 
-#include "parkbench/env/parking_env.hpp"
 #include "parkbench/env/action_chunking.hpp"
+#include "parkbench/env/parking_env.hpp"
 
 namespace parkbench {
 
 struct ShieldConfig {
-  double pivot_penalty {0.0};  //!< score cost of a direction change inside a chunk (>= 0)
-  int max_nodes {4096};        //!< search nodes per intervention; past it the chunk is kept
+  double pivot_penalty{0.0};  //!< score cost of a direction change inside a chunk (>= 0)
+  int max_nodes{4096};        //!< search nodes per intervention; past it the chunk is kept
   template <class Self, class Visitor>
   static void fields(Self& self, Visitor& v) {
     v.field("pivot_penalty", self.pivot_penalty);
@@ -27,9 +27,9 @@ inline bool is_crash(Outcome outcome) {
 //! A chunk that does not crash, with where it leaves the car.
 struct SafeChunk {
   std::vector<int> actions;  //!< the policy's heads (ChunkMode)
-  double score {0.0};        //!< sum of the heads' log-softmax - pivot_penalty * direction changes
+  double score{0.0};         //!< sum of the heads' log-softmax - pivot_penalty * direction changes
   LookaheadState end;        //!< the state after it
-  bool ends_episode {false};  //!< it reaches the goal or the step limit (later heads unexecuted)
+  bool ends_episode{false};  //!< it reaches the goal or the step limit (later heads unexecuted)
 };
 
 //! Simulates `actions` (`heads` integers, ChunkMode `chunking.mode`) from `from`; returns the
@@ -50,8 +50,7 @@ void safe_chunks(const ParkingEnv& env, const ActionChunkingConfig& chunking, co
 //! The one-decision shield. `actions` holds the policy's greedy choice. When executing it would
 //! crash, writes the best safe chunk (safe_chunks) into `actions` and returns true; returns
 //! false, `actions` unchanged, when the greedy chunk is safe or no safe chunk was found.
-bool shield_chunk(const ParkingEnv& env, const ActionChunkingConfig& chunking,
-                  const float* logits, int heads, int choices, const ShieldConfig& config,
-                  int* actions);
+bool shield_chunk(const ParkingEnv& env, const ActionChunkingConfig& chunking, const float* logits,
+                  int heads, int choices, const ShieldConfig& config, int* actions);
 
 }  // namespace parkbench

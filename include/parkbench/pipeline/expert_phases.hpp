@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "parkbench/mpi/communicator.hpp"
 #include "parkbench/env/parking_env.hpp"
+#include "parkbench/mpi/communicator.hpp"
 #include "parkbench/rl/demonstration.hpp"
 #include "parkbench/rl/train_config.hpp"
 #include "parkbench/rl/trainer.hpp"
@@ -22,9 +22,10 @@ using LogFn = std::function<void(const std::string&)>;
 
 struct ExpertDemos {
   std::vector<rl::Demonstration> demos;  //!< read back from demonstrations.json
-  bool complete {false};          //!< false: stopped between parts (`stop` was set)
-  int parts_searched {0};         //!< parts searched in this call (the rest came from the cache)
-  int failed_logged_starts {0};   //!< in the parts searched now: scenes the expert could not park from their logged start
+  bool complete{false};                  //!< false: stopped between parts (`stop` was set)
+  int parts_searched{0};  //!< parts searched in this call (the rest came from the cache)
+  int failed_logged_starts{
+      0};  //!< in the parts searched now: scenes the expert could not park from their logged start
 };
 
 //! Demonstrations of the primitive A* expert (learned/demonstration_search.hpp) from every

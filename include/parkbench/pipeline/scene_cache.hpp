@@ -12,7 +12,8 @@
 namespace parkbench::pipeline {
 
 //! Writes `set` with `key` (e.g. the sources as JSON) atomically to `file`.
-void save_scene_cache(const std::filesystem::path& file, const std::string& key, const SceneSet& set);
+void save_scene_cache(const std::filesystem::path& file, const std::string& key,
+                      const SceneSet& set);
 //! The cached set, or nothing when the file is missing or holds another key. Throws
 //! parkbench::Error naming the file when it is damaged (bad magic, truncated, checksum).
 std::optional<SceneSet> load_scene_cache(const std::filesystem::path& file, const std::string& key);

@@ -7,17 +7,17 @@
 #include <string>
 #include <vector>
 
-#include "parkbench/env/auto_curriculum.hpp"
-#include "parkbench/rl/scene_sources.hpp"
 #include "parkbench/core/scenario.hpp"
+#include "parkbench/env/auto_curriculum.hpp"
 #include "parkbench/io/scenario_io.hpp"
+#include "parkbench/rl/scene_sources.hpp"
 
 namespace parkbench::pipeline {
 
 //! Makes one generated set of `sources` (its generator config, threads and solvability check).
 //! The tools pass generator_set_maker(); tests may pass a smaller one.
-using SetMaker =
-    std::function<std::vector<Scenario>(const rl::GeneratedScenes& set, const rl::SceneSources& sources)>;
+using SetMaker = std::function<std::vector<Scenario>(const rl::GeneratedScenes& set,
+                                                     const rl::SceneSources& sources)>;
 
 //! The scene generator's own set maker: generator::generate_set with the sources' generator
 //! config (or the built-in one), threads and check_solvable. Throws parkbench::Error on a bad

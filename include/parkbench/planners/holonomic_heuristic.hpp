@@ -14,9 +14,9 @@ namespace parkbench {
 //! `resolution_m`; cell (ix, iy) is centred at (ix * resolution_m, iy * resolution_m), i.e. a
 //! point maps to its cell by rounding (as PythonRobotics' round(x / resolution)).
 struct GridBox {
-  double resolution_m {0.5};  //!< cell edge [m]
-  int min_x {0}, min_y {0};   //!< inclusive lower cell indices
-  int max_x {0}, max_y {0};   //!< inclusive upper cell indices
+  double resolution_m{0.5};  //!< cell edge [m]
+  int min_x{0}, min_y{0};    //!< inclusive lower cell indices
+  int max_x{0}, max_y{0};    //!< inclusive upper cell indices
 
   int width() const { return max_x - min_x + 1; }
   int height() const { return max_y - min_y + 1; }
@@ -66,11 +66,11 @@ private:
   int flat(int ix, int iy) const { return (iy - box_.min_y) * box_.width() + (ix - box_.min_x); }
 
   GridBox box_;
-  int goal_x_ {0}, goal_y_ {0};
+  int goal_x_{0}, goal_y_{0};
   std::vector<unsigned char> blocked_;
   std::vector<double> cost_;
-  int reachable_ {0};
-  bool timed_out_ {false};
+  int reachable_{0};
+  bool timed_out_{false};
 };
 
 }  // namespace parkbench

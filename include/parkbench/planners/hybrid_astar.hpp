@@ -12,8 +12,8 @@
 
 #include "parkbench/core/collision.hpp"
 #include "parkbench/core/field_table.hpp"
-#include "parkbench/planners/planner.hpp"
 #include "parkbench/core/vehicle.hpp"
+#include "parkbench/planners/planner.hpp"
 
 namespace parkbench {
 
@@ -36,53 +36,54 @@ HybridHeuristic hybrid_heuristic_from_string(const std::string& name);
 //! see docs/planners.md). The paper's best configuration (appendix E, bold row) is
 //! preset("paper"), and appendix E's "new values" are preset("paper_new").
 inline constexpr config::Choice<HybridHeuristic> kHybridHeuristicNames[] = {
-    {"holonomic", HybridHeuristic::Holonomic}, {"reeds_shepp_grid", HybridHeuristic::ReedsSheppGrid}};
+    {"holonomic", HybridHeuristic::Holonomic},
+    {"reeds_shepp_grid", HybridHeuristic::ReedsSheppGrid}};
 
 struct HybridAStarConfig {
-  double xy_resolution_m {0.5};                  //!< (x, y) cell edge of the search grid [m]
-  double yaw_resolution_rad {deg_to_rad(5.0)};   //!< heading bin of the search grid [rad]
-  double motion_resolution_m {1.0};              //!< arc length of one motion primitive [m]
-  int n_steer {4};  //!< steering values linspace(-max, +max, n), plus 0 as in the original
+  double xy_resolution_m{0.5};                 //!< (x, y) cell edge of the search grid [m]
+  double yaw_resolution_rad{deg_to_rad(5.0)};  //!< heading bin of the search grid [rad]
+  double motion_resolution_m{1.0};             //!< arc length of one motion primitive [m]
+  int n_steer{4};  //!< steering values linspace(-max, +max, n), plus 0 as in the original
   //! Sampling of motions and RS paths, and the collision-check step: the returned path is exactly
   //! the poses that were checked [m].
-  double path_step_m {0.1};
+  double path_step_m{0.1};
 
   // Cost weights, names as in hybrid_a_star.py. Units: metres of driving (the paper's values are
   // PythonRobotics' unitless weights).
-  double switch_back_cost {4.0};    //!< SB_COST, per forward <-> reverse change
-  double back_cost {1.5};           //!< BACK_COST, factor on reverse length
-  double steer_change_cost {0.5};   //!< STEER_CHANGE_COST, per rad of steering change
-  double steer_cost {0.2};          //!< STEER_COST, per rad of steering
-  double heuristic_cost {2.0};      //!< H_COST, weight on the heuristic (cells or metres, see heuristic)
+  double switch_back_cost{4.0};   //!< SB_COST, per forward <-> reverse change
+  double back_cost{1.5};          //!< BACK_COST, factor on reverse length
+  double steer_change_cost{0.5};  //!< STEER_CHANGE_COST, per rad of steering change
+  double steer_cost{0.2};         //!< STEER_COST, per rad of steering
+  double heuristic_cost{2.0};  //!< H_COST, weight on the heuristic (cells or metres, see heuristic)
   //! Also charge BACK_COST on reverse search motions (the original charges it on RS shots only).
-  bool back_cost_on_motions {true};
-  HybridHeuristic heuristic {HybridHeuristic::ReedsSheppGrid};  //!< cost-to-go estimate
+  bool back_cost_on_motions{true};
+  HybridHeuristic heuristic{HybridHeuristic::ReedsSheppGrid};  //!< cost-to-go estimate
   //! Search from the target towards the start (the original: from the start). The hard part of
   //! parking is the slot; searched from there, the Reeds-Shepp shot ends in the open aisle.
-  bool search_from_goal {true};
+  bool search_from_goal{true};
 
   //! Analytic-expansion schedule: the Reeds-Shepp shot is tried at the start and then after every
   //! ceil(h / shot_spacing_m) expansions, h the grid distance to the goal in metres, so it is
   //! tried often near the goal and rarely far away (Dolgov et al. 2008). 0: at every expansion
   //! (the original) [m].
-  double shot_spacing_m {2.0};
+  double shot_spacing_m{2.0};
   //! The shot tries the cheapest this many Reeds-Shepp candidates (0: all, the original).
-  int max_shot_candidates {0};
+  int max_shot_candidates{0};
 
   //! Obstacles farther than this from the start are left out of the search [m] (appendix E: 25).
   //! The final path is checked against every obstacle whatever this is.
-  double obstacle_radius_m {60.0};
+  double obstacle_radius_m{60.0};
   //! Robot radius of the heuristic's obstacle map [m]; < 0 means the original's bubble radius,
   //! hypot(L / 2, W / 2) of `vehicle`.
-  double heuristic_robot_radius_m {0.8};
+  double heuristic_robot_radius_m{0.8};
   //! Extra cells around the obstacles' box that the search may use (the original: 0).
-  int grid_margin_cells {4};
+  int grid_margin_cells{4};
   //! NoPath after this many expansions; 0: no limit. A count, unlike the time budget, gives the
   //! same verdict on every machine (the scene generator's solvability check uses it).
-  int max_expansions {0};
+  int max_expansions{0};
 
-  VehicleParams vehicle {};      //!< same footprint and steering limit as the environment
-  CollisionConfig collision {};  //!< same collision checker settings as the environment
+  VehicleParams vehicle{};      //!< same footprint and steering limit as the environment
+  CollisionConfig collision{};  //!< same collision checker settings as the environment
 
   //! Throws parkbench::Error naming the first bad field and its value.
   template <class Self, class Visitor>
@@ -123,13 +124,13 @@ struct HybridAStarConfig {
 
 //! Search statistics of the last plan() call.
 struct HybridAStarStats {
-  std::size_t expansions {0};      //!< nodes popped and expanded
-  std::size_t nodes {0};           //!< nodes created
-  std::size_t rs_candidates {0};   //!< Reeds-Shepp candidates collision-checked
-  std::size_t shots {0};           //!< analytic expansions tried
-  std::size_t rejected_final {0};  //!< shots free in the search but colliding in the full scene
-  int heuristic_cells {0};         //!< reachable cells of the holonomic heuristic
-  std::size_t obstacle_points {0}; //!< obstacle points after the radius filter
+  std::size_t expansions{0};       //!< nodes popped and expanded
+  std::size_t nodes{0};            //!< nodes created
+  std::size_t rs_candidates{0};    //!< Reeds-Shepp candidates collision-checked
+  std::size_t shots{0};            //!< analytic expansions tried
+  std::size_t rejected_final{0};   //!< shots free in the search but colliding in the full scene
+  int heuristic_cells{0};          //!< reachable cells of the holonomic heuristic
+  std::size_t obstacle_points{0};  //!< obstacle points after the radius filter
 };
 
 class HybridAStar final : public Planner {
@@ -148,7 +149,7 @@ public:
 
 private:
   HybridAStarConfig config_;
-  HybridAStarStats stats_ {};
+  HybridAStarStats stats_{};
 };
 
 //! The obstacles the planner searches against: polylines clipped to, and points kept within,

@@ -11,8 +11,8 @@
 
 #include "parkbench/core/collision.hpp"
 #include "parkbench/core/field_table.hpp"
-#include "parkbench/planners/planner.hpp"
 #include "parkbench/core/vehicle.hpp"
+#include "parkbench/planners/planner.hpp"
 
 namespace parkbench {
 
@@ -32,22 +32,22 @@ inline constexpr config::Choice<OmplAlgorithm> kOmplAlgorithmNames[] = {
     {"bitstar", OmplAlgorithm::BitStar}};
 
 struct OmplPlannerConfig {
-  OmplAlgorithm algorithm {OmplAlgorithm::RrtConnect};  //!< which OMPL planner
+  OmplAlgorithm algorithm{OmplAlgorithm::RrtConnect};  //!< which OMPL planner
   //! RRT-Connect / RRT*: longest tree extension, in Reeds-Shepp length; 0 keeps OMPL's default
   //! (20 % of the state space's extent) [m].
-  double range_m {0.0};
+  double range_m{0.0};
   //! RRT-Connect: run OMPL's PathSimplifier on the first solution in the remaining budget.
-  bool simplify {true};
+  bool simplify{true};
   //! Motion checks: poses along each Reeds-Shepp curve at most this far apart, by arc length.
   //! OMPL 1.5's own count goes by chord and heading, which checks a three-point turn between
   //! nearby poses only every metre or more [m].
-  double motion_check_step_m {0.1};
+  double motion_check_step_m{0.1};
   //! The sampled (x, y) box: start and target grown by this much on every side [m].
-  double bounds_margin_m {10.0};
-  double position_tol_m {0.2};                  //!< goal test: footprint centre distance [m]
-  double heading_tol_rad {deg_to_rad(3.0)};     //!< goal test: heading error [rad]
-  VehicleParams vehicle {};      //!< footprint and turning radius
-  CollisionConfig collision {};  //!< collision checker settings
+  double bounds_margin_m{10.0};
+  double position_tol_m{0.2};               //!< goal test: footprint centre distance [m]
+  double heading_tol_rad{deg_to_rad(3.0)};  //!< goal test: heading error [rad]
+  VehicleParams vehicle{};                  //!< footprint and turning radius
+  CollisionConfig collision{};              //!< collision checker settings
 
   //! Throws parkbench::Error naming the first bad field and its value.
   template <class Self, class Visitor>

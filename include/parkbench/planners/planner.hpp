@@ -10,10 +10,10 @@
 namespace parkbench {
 
 struct PlanOptions {
-  double time_budget_s {10.0};  //!< wall-clock budget; the planner returns Timeout past it [s]
+  double time_budget_s{10.0};  //!< wall-clock budget; the planner returns Timeout past it [s]
   //! Seed of randomised planners (OMPL's); each combines it with the scenario's name, so a case
   //! plans the same whichever thread or order runs it. parkbench_eval's --seed.
-  std::uint64_t seed {1};
+  std::uint64_t seed{1};
 };
 
 class Planner {

@@ -14,18 +14,18 @@
 namespace parkbench {
 
 struct PrimitiveSearchConfig {
-  double xy_resolution_m {0.1};       //!< closed-set cell edge of the rear axle [m]
-  double yaw_resolution_deg {2.0};    //!< closed-set heading bin [deg]
-  int move_repeat {4};                //!< primitive steps per driving expansion (one h = 4 chunk)
-  double step_cost {1.0};             //!< cost of one primitive step (the env's R_time) [steps]
-  double reverse_factor {1.0};        //!< factor on the step cost of a reverse step
-  double switch_cost {15.0};          //!< per forward <-> reverse change [steps]
-  double heuristic_weight {1.5};      //!< weight on the heuristic (> 1: faster, less optimal)
+  double xy_resolution_m{0.1};     //!< closed-set cell edge of the rear axle [m]
+  double yaw_resolution_deg{2.0};  //!< closed-set heading bin [deg]
+  int move_repeat{4};              //!< primitive steps per driving expansion (one h = 4 chunk)
+  double step_cost{1.0};           //!< cost of one primitive step (the env's R_time) [steps]
+  double reverse_factor{1.0};      //!< factor on the step cost of a reverse step
+  double switch_cost{15.0};        //!< per forward <-> reverse change [steps]
+  double heuristic_weight{1.5};    //!< weight on the heuristic (> 1: faster, less optimal)
   //! Cells of the holonomic heuristic whose centre lies this close to an obstacle are blocked;
   //! the rear axle is at least W / 2 = 1 m from every point outside the footprint [m].
-  double heuristic_clearance_m {0.8};
-  double heuristic_resolution_m {0.25};  //!< holonomic heuristic grid cell [m]
-  int max_expansions {4'000'000};  //!< NoPath after this many expansions
+  double heuristic_clearance_m{0.8};
+  double heuristic_resolution_m{0.25};  //!< holonomic heuristic grid cell [m]
+  int max_expansions{4'000'000};        //!< NoPath after this many expansions
   template <class Self, class Visitor>
   static void fields(Self& self, Visitor& v) {
     v.field("xy_resolution_m", self.xy_resolution_m);
@@ -43,10 +43,10 @@ struct PrimitiveSearchConfig {
 };
 
 struct PrimitiveSearchResult {
-  PlanStatus status {PlanStatus::NoPath};
+  PlanStatus status{PlanStatus::NoPath};
   std::vector<int> actions;  //!< primitive indices; the last one reaches the goal
-  std::size_t expansions {0};
-  double time_s {0.0};
+  std::size_t expansions{0};
+  double time_s{0.0};
   std::string message;
 };
 
@@ -56,8 +56,7 @@ struct PrimitiveSearchResult {
 //! InvalidInput or StartInCollision. Deterministic.
 PrimitiveSearchResult search_primitives(const World& world, const EnvConfig& env,
                                         const VehicleState& start, int start_direction,
-                                        const PrimitiveSearchConfig& config,
-                                        double time_budget_s);
+                                        const PrimitiveSearchConfig& config, double time_budget_s);
 
 //! The same search as a Planner ("primitive_astar"): plans from the scenario's logged start with
 //! zero steering, and returns the replayed trajectory, one PathPoint per primitive step.

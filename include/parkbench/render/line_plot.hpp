@@ -7,27 +7,27 @@
 namespace parkbench::render {
 
 struct LineSeries {
-  std::string name;        //!< legend entry
-  std::vector<double> y;   //!< one value per x; NaN leaves a gap
-  std::string colour;      //!< CSS colour; empty = next of the default palette
-  bool dashed {false};
+  std::string name;       //!< legend entry
+  std::vector<double> y;  //!< one value per x; NaN leaves a gap
+  std::string colour;     //!< CSS colour; empty = next of the default palette
+  bool dashed{false};
 };
 
 struct VerticalMarker {
-  double x {0.0};      //!< position on the x axis
-  std::string label;   //!< e.g. "stage 2"
+  double x{0.0};      //!< position on the x axis
+  std::string label;  //!< e.g. "stage 2"
 };
 
 struct LinePlot {
   std::string title;
   std::string x_label;
   std::string y_label;
-  std::vector<double> x;             //!< shared x values, increasing
+  std::vector<double> x;  //!< shared x values, increasing
   std::vector<LineSeries> series;
   std::vector<VerticalMarker> markers;
-  double y_min {0.0}, y_max {0.0};   //!< fixed y range when y_min < y_max, else automatic
-  double width_px {800.0};
-  double height_px {450.0};
+  double y_min{0.0}, y_max{0.0};  //!< fixed y range when y_min < y_max, else automatic
+  double width_px{800.0};
+  double height_px{450.0};
 };
 
 //! The plot as SVG text (deterministic). Throws parkbench::Error when a series' length differs

@@ -6,32 +6,32 @@
 #include <string>
 #include <vector>
 
-#include "parkbench/io/atomic_file.hpp"
 #include "parkbench/core/path_point.hpp"
 #include "parkbench/core/scenario.hpp"
 #include "parkbench/core/vehicle.hpp"
+#include "parkbench/io/atomic_file.hpp"
 
 namespace parkbench::render {
 
 //! One obstacle point with a weight (e.g. an attention score); weights need not be normalised.
 struct WeightedPoint {
-  Point2 point {};
-  double weight {0.0};
+  Point2 point{};
+  double weight{0.0};
 };
 
 struct SvgOptions {
-  std::string title;                  //!< drawn at the top when not empty
-  std::vector<PathPoint> path;        //!< drawn when not empty
-  double footprints_every_m {0.0};    //!< grey footprints along the path every this far; 0 = none [m]
+  std::string title;               //!< drawn at the top when not empty
+  std::vector<PathPoint> path;     //!< drawn when not empty
+  double footprints_every_m{0.0};  //!< grey footprints along the path every this far; 0 = none [m]
   //! Attention map: when not empty, these points are drawn coloured and sized by weight instead
   //! of the plain red obstacle points.
   std::vector<WeightedPoint> weights;
-  int top_k {8};                      //!< the K heaviest weighted points get a black ring
-  bool draw_points {true};            //!< the interpolated obstacle points
-  bool draw_polylines {true};         //!< the obstacle polylines as given
-  double margin_m {2.0};              //!< around everything drawn [m]
-  double max_size_px {1000.0};        //!< the longer picture side [px]
-  VehicleParams vehicle {};           //!< footprint shape
+  int top_k{8};                //!< the K heaviest weighted points get a black ring
+  bool draw_points{true};      //!< the interpolated obstacle points
+  bool draw_polylines{true};   //!< the obstacle polylines as given
+  double margin_m{2.0};        //!< around everything drawn [m]
+  double max_size_px{1000.0};  //!< the longer picture side [px]
+  VehicleParams vehicle{};     //!< footprint shape
 };
 
 //! The picture as SVG text; deterministic (same input, same bytes).

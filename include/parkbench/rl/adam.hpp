@@ -1,21 +1,20 @@
 #pragma once
 // Adam (Kingma & Ba 2015) exactly as torch.optim.Adam without weight decay / amsgrad, with the
 // eps = 1e-5 that SB3's ActorCriticPolicy passes for PPO.
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <string_view>
-
-#include <Eigen/Core>
 
 #include "parkbench/rl/grad_clip.hpp"
 
 namespace parkbench::rl {
 
 struct AdamConfig {
-  double learning_rate {3e-4};  //!< step size alpha (SB3 PPO default 3e-4)
-  double beta1 {0.9};           //!< first-moment decay
-  double beta2 {0.999};         //!< second-moment decay
-  double eps {1e-5};            //!< denominator term (SB3 PPO: 1e-5; torch default 1e-8)
+  double learning_rate{3e-4};  //!< step size alpha (SB3 PPO default 3e-4)
+  double beta1{0.9};           //!< first-moment decay
+  double beta2{0.999};         //!< second-moment decay
+  double eps{1e-5};            //!< denominator term (SB3 PPO: 1e-5; torch default 1e-8)
   //! Throws parkbench::Error naming the field and value.
   void validate() const;
 };
@@ -49,7 +48,7 @@ public:
 private:
   AdamConfig config_;
   Eigen::VectorXf m_, v_;
-  std::int64_t step_ {0};
+  std::int64_t step_{0};
 };
 
 }  // namespace parkbench::rl

@@ -14,22 +14,22 @@
 namespace parkbench::rl {
 
 struct BehaviourCloningConfig {
-  int epochs {40};               //!< passes over the samples
-  int batch_size {256};          //!< samples per Adam step
-  double learning_rate {1e-3};   //!< Adam step size
-  double value_coef {0.5};       //!< weight of the value loss
-  double max_grad_norm {1.0};    //!< global-norm clipping
-  std::uint64_t seed {0};        //!< minibatch shuffling
-  void validate() const;         //!< throws parkbench::Error naming the field
+  int epochs{40};              //!< passes over the samples
+  int batch_size{256};         //!< samples per Adam step
+  double learning_rate{1e-3};  //!< Adam step size
+  double value_coef{0.5};      //!< weight of the value loss
+  double max_grad_norm{1.0};   //!< global-norm clipping
+  std::uint64_t seed{0};       //!< minibatch shuffling
+  void validate() const;       //!< throws parkbench::Error naming the field
 };
 
 //! Loss terms of one minibatch.
 struct BcLossTerms {
-  double action_loss {0.0};    //!< mean over samples of -sum_heads log pi(a_head)
-  double value_loss {0.0};     //!< mean (V - R)^2
-  double loss {0.0};           //!< action_loss + value_coef * value_loss
-  double head_accuracy {0.0};  //!< share of heads whose arg-max is the demonstrated action
-  double chunk_accuracy {0.0}; //!< share of samples with every head right
+  double action_loss{0.0};     //!< mean over samples of -sum_heads log pi(a_head)
+  double value_loss{0.0};      //!< mean (V - R)^2
+  double loss{0.0};            //!< action_loss + value_coef * value_loss
+  double head_accuracy{0.0};   //!< share of heads whose arg-max is the demonstrated action
+  double chunk_accuracy{0.0};  //!< share of samples with every head right
 };
 
 //! The behaviour-cloning loss of `size` samples (logits head-major, `heads * choices` per
@@ -56,12 +56,15 @@ BcLossTerms bc_loss(int size, int heads, int choices, const T* logits, const T* 
       for (int j = 0; j < choices; ++j) sum += std::exp(static_cast<double>(z[j] - m));
       const double lse = static_cast<double>(m) + std::log(sum);
       terms.action_loss -= (static_cast<double>(z[a]) - lse) * inv_n;
-      if (best == a) ++right_heads;
-      else all_right = false;
+      if (best == a)
+        ++right_heads;
+      else
+        all_right = false;
       if (grad_logits) {
         T* g = grad_logits + (b * heads + k) * choices;
         for (int j = 0; j < choices; ++j)
-          g[j] = static_cast<T>((std::exp(static_cast<double>(z[j]) - lse) - (j == a ? 1.0 : 0.0)) * inv_n);
+          g[j] = static_cast<T>((std::exp(static_cast<double>(z[j]) - lse) - (j == a ? 1.0 : 0.0)) *
+                                inv_n);
       }
     }
     if (all_right) ++right_chunks;
@@ -77,16 +80,16 @@ BcLossTerms bc_loss(int size, int heads, int choices, const T* logits, const T* 
 
 //! One epoch's means over its minibatches.
 struct BcEpochStats {
-  int epoch {0};  //!< 1-based
-  BcLossTerms terms {};
-  double elapsed_s {0.0};
+  int epoch{0};  //!< 1-based
+  BcLossTerms terms{};
+  double elapsed_s{0.0};
 };
 
 //! Trains `network` on `samples` (actions must have network.config().action_heads per sample and
 //! indices below action_choices; throws parkbench::Error otherwise, or on no samples). Calls
 //! `on_epoch` after each epoch. Deterministic for a given seed.
-std::vector<BcEpochStats> behaviour_clone(PolicyNetwork& network, const DemoSamples& samples,
-                                          const BehaviourCloningConfig& config,
-                                          const std::function<void(const BcEpochStats&)>& on_epoch = {});
+std::vector<BcEpochStats> behaviour_clone(
+    PolicyNetwork& network, const DemoSamples& samples, const BehaviourCloningConfig& config,
+    const std::function<void(const BcEpochStats&)>& on_epoch = {});
 
 }  // namespace parkbench::rl

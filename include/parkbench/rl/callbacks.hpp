@@ -57,8 +57,8 @@ private:
 
   std::filesystem::path file_;
   std::ofstream out_;
-  bool validation_ {false};
-  bool first_ {true};
+  bool validation_{false};
+  bool first_{true};
 };
 
 //! Saves trainer.checkpoint() atomically to RUN_DIR/checkpoints/update_N.pbck at every boundary
@@ -99,7 +99,7 @@ public:
   bool on_update(Trainer&, const TrainProgress&) override { return ++seen_ >= updates_; }
 
 private:
-  std::int64_t updates_, seen_ {0};
+  std::int64_t updates_, seen_{0};
 };
 
 //! Stops once the wall time of this train() call exceeds `seconds`.
@@ -118,7 +118,8 @@ private:
 //! at least `threshold` (in the stage training is in).
 class StopAtSuccess : public TrainCallback {
 public:
-  StopAtSuccess(double threshold, int min_window) : threshold_(threshold), min_window_(min_window) {}
+  StopAtSuccess(double threshold, int min_window)
+      : threshold_(threshold), min_window_(min_window) {}
   bool on_update(Trainer&, const TrainProgress& progress) override {
     return progress.window >= min_window_ && progress.success_rate >= threshold_;
   }

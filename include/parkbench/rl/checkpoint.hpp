@@ -9,19 +9,20 @@
 // ActionChunkingConfig and NetworkConfig field, trainer counters, RNG and curriculum state),
 // "network" (serialize_network bytes), "optimizer" (Adam::serialize bytes; absent in an exported
 // policy), "curriculum_window" (the success window), "config_json" (the run's effective config as
-// JSON, for people; may be empty), then any extra sections (Checkpoint::extra_sections). Everything is checked on load: a corrupt, truncated or
-// mismatched file throws parkbench::Error naming the file and what is wrong.
+// JSON, for people; may be empty), then any extra sections (Checkpoint::extra_sections). Everything
+// is checked on load: a corrupt, truncated or mismatched file throws parkbench::Error naming the
+// file and what is wrong.
 #include <cstdint>
 #include <filesystem>
 #include <map>
 #include <string>
-#include <vector>
 #include <string_view>
+#include <vector>
 
+#include "parkbench/env/action_chunking.hpp"
 #include "parkbench/env/curriculum.hpp"
 #include "parkbench/env/parking_env.hpp"
 #include "parkbench/rl/network_config.hpp"
-#include "parkbench/env/action_chunking.hpp"
 
 namespace parkbench::rl {
 
@@ -29,26 +30,26 @@ inline constexpr std::uint32_t kCheckpointVersion = 1;
 
 //! The trainer's counters and RNG at a rollout boundary.
 struct TrainerState {
-  std::int64_t updates {0};      //!< PPO updates done
-  std::int64_t env_steps {0};    //!< primitive env steps done
-  std::int64_t episodes {0};     //!< finished episodes
-  std::uint64_t rng[4] {};       //!< the trainer's xoshiro state (sampling, shuffling, env seeds)
-  std::uint64_t seed {0};        //!< the run's seed (informative)
+  std::int64_t updates{0};    //!< PPO updates done
+  std::int64_t env_steps{0};  //!< primitive env steps done
+  std::int64_t episodes{0};   //!< finished episodes
+  std::uint64_t rng[4]{};     //!< the trainer's xoshiro state (sampling, shuffling, env seeds)
+  std::uint64_t seed{0};      //!< the run's seed (informative)
 };
 
 struct Checkpoint {
-  EnvConfig env {};
-  ActionChunkingConfig chunking {};
-  NetworkConfig network_config {};  //!< filled on load from the network blob
-  std::string network;     //!< serialize_network() bytes
-  std::string optimizer;   //!< Adam::serialize() bytes; empty in an exported policy
-  TrainerState trainer {};
-  CurriculumState curriculum {};
-  std::string config_json; //!< effective TrainConfig as JSON (informative)
+  EnvConfig env{};
+  ActionChunkingConfig chunking{};
+  NetworkConfig network_config{};  //!< filled on load from the network blob
+  std::string network;             //!< serialize_network() bytes
+  std::string optimizer;           //!< Adam::serialize() bytes; empty in an exported policy
+  TrainerState trainer{};
+  CurriculumState curriculum{};
+  std::string config_json;  //!< effective TrainConfig as JSON (informative)
   //! Optional sections after the five above, by name ("auto_curriculum", "validation"), for
   //! state that only some runs have; written only when present, so a checkpoint without them
   //! has the same bytes as before they existed, and older files load with none.
-  std::map<std::string, std::string> extra_sections {};
+  std::map<std::string, std::string> extra_sections{};
   bool is_policy() const { return optimizer.empty(); }
 };
 
@@ -72,7 +73,7 @@ std::filesystem::path latest_checkpoint(const std::filesystem::path& run_dir);
 //! The reward weights (env.reward.*) may differ, as the learning rate may: a resumed run can
 //! reshape its reward. Returns those differences, one "field: old -> new" each, for the log.
 std::vector<std::string> check_compatible(const Checkpoint& checkpoint, const EnvConfig& env,
-                      const ActionChunkingConfig& chunking, const NetworkConfig& network,
-                      const std::string& context);
+                                          const ActionChunkingConfig& chunking,
+                                          const NetworkConfig& network, const std::string& context);
 
 }  // namespace parkbench::rl

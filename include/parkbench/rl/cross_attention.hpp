@@ -65,8 +65,8 @@ public:
                 Mat<S>& dquery_in, Mat<S>& dkeys_in) const;
 
 private:
-  int embed_dim_ {0};
-  int num_heads_ {1};
+  int embed_dim_{0};
+  int num_heads_{1};
   Linear<S> wq_, wk_, wv_, wo_;
 };
 

@@ -6,16 +6,16 @@
 #include <string>
 #include <vector>
 
+#include "parkbench/env/action_chunking.hpp"
 #include "parkbench/env/curriculum.hpp"
 #include "parkbench/env/parking_env.hpp"
-#include "parkbench/env/action_chunking.hpp"
 
 namespace parkbench::rl {
 
 struct Demonstration {
-  std::string scenario;       //!< the scenario's name (file stem); matched against the worlds
-  VehicleState start {};      //!< start state, steering included; no motion before it
-  std::vector<int> actions;   //!< primitive indices, 0..7; the last one reaches the goal
+  std::string scenario;      //!< the scenario's name (file stem); matched against the worlds
+  VehicleState start{};      //!< start state, steering included; no motion before it
+  std::vector<int> actions;  //!< primitive indices, 0..7; the last one reaches the goal
 };
 
 //! Writes `demos` as JSON, atomically. Throws parkbench::Error on an I/O failure.
@@ -41,13 +41,13 @@ struct DemoSamples {
   std::vector<int> actions;     //!< heads per sample, row-major (padding: the last primitive)
   std::vector<float> returns;   //!< undiscounted return from the decision to the goal
   std::vector<int> demo_index;  //!< the demonstration each sample came from
-  int heads {1};
+  int heads{1};
   int size() const { return static_cast<int>(observations.size()); }
 };
 
 //! Why a demonstration gave no samples.
 struct ReplayFailure {
-  int demo_index {0};
+  int demo_index{0};
   std::string reason;
 };
 

@@ -8,12 +8,12 @@ namespace parkbench::rl {
 //! Layout of every array below: `n_steps * n_envs` entries, index `t * n_envs + e` (time-major,
 //! the order a vector env fills them).
 struct GaeInput {
-  int n_steps {0};
-  int n_envs {0};
-  const float* rewards {nullptr};      //!< r_t (truncation bootstrap already folded in)
-  const float* values {nullptr};       //!< V(s_t) from the rollout
-  const std::uint8_t* dones {nullptr}; //!< 1 if the episode ended after step t (either reason)
-  const float* last_values {nullptr};  //!< n_envs entries: V(s_T) of the observation after the
+  int n_steps{0};
+  int n_envs{0};
+  const float* rewards{nullptr};       //!< r_t (truncation bootstrap already folded in)
+  const float* values{nullptr};        //!< V(s_t) from the rollout
+  const std::uint8_t* dones{nullptr};  //!< 1 if the episode ended after step t (either reason)
+  const float* last_values{nullptr};   //!< n_envs entries: V(s_T) of the observation after the
                                        //!< rollout, bootstrapped unless that step ended an episode
 };
 

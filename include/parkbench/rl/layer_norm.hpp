@@ -29,10 +29,10 @@ public:
                 const Eigen::Ref<const Mat<S>>& dy, Mat<S>& dx) const;
 
 private:
-  int features_ {0};
-  int gain_offset_ {0};
-  int bias_offset_ {0};
-  double eps_ {1e-5};
+  int features_{0};
+  int gain_offset_{0};
+  int bias_offset_{0};
+  double eps_{1e-5};
 };
 
 extern template class LayerNorm<float>;

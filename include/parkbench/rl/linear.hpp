@@ -2,8 +2,8 @@
 // Fully connected layer y = W x + b on a batch (features x batch), with hand-written backward.
 #include <string>
 
-#include "parkbench/rl/parameters.hpp"
 #include "parkbench/core/rng.hpp"
+#include "parkbench/rl/parameters.hpp"
 
 namespace parkbench::rl {
 
@@ -36,10 +36,10 @@ public:
                 const Eigen::Ref<const Mat<S>>& dy, Mat<S>* dx) const;
 
 private:
-  int in_ {0};
-  int out_ {0};
-  int weight_offset_ {0};
-  int bias_offset_ {0};
+  int in_{0};
+  int out_{0};
+  int weight_offset_{0};
+  int bias_offset_{0};
 };
 
 //! Fills `m` (rows x cols) with an orthogonal matrix times `gain`: a QR of a standard normal

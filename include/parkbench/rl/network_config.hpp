@@ -5,24 +5,24 @@
 namespace parkbench::rl {
 
 struct NetworkConfig {
-  int ego_dim {6};          //!< ego features (Observation::ego)
+  int ego_dim{6};  //!< ego features (Observation::ego)
   //! N obstacle points (Observation::mask size). 0: an environment without points (classic
   //! control); the network is then SB3's MlpPolicy, the ego features feeding the trunks
   //! directly, with no encoders and no attention (the fields of those are unused).
-  int max_points {64};
-  int point_dim {2};        //!< features per point (x, y in the normalised ego frame)
-  int embed_dim {32};       //!< E, width of the point/ego embeddings and of the attention
-  int num_heads {2};        //!< H attention heads; E % H == 0
-  int point_hidden {32};    //!< hidden width of the point encoder MLP
-  int ego_hidden {32};      //!< hidden width of the ego encoder MLP
-  int trunk_hidden {64};    //!< width of each actor / critic trunk layer (SB3: 64)
-  int trunk_layers {2};     //!< layers per trunk (SB3 MlpPolicy: pi=[64,64], vf=[64,64])
-  int action_heads {4};     //!< MultiDiscrete heads: h = 4 with action chunking (paper), 1 without
-  int action_choices {8};   //!< choices per head (primitives)
-  bool shared_trunk {false};  //!< one trunk for actor and critic (false: separate, as SB3)
-  bool layer_norm {false};    //!< LayerNorm on the [ego, attention] features before the trunks
-  Activation encoder_activation {Activation::ReLU};  //!< hidden layers of the encoders
-  Activation trunk_activation {Activation::Tanh};    //!< trunk layers (SB3 default tanh)
+  int max_points{64};
+  int point_dim{2};          //!< features per point (x, y in the normalised ego frame)
+  int embed_dim{32};         //!< E, width of the point/ego embeddings and of the attention
+  int num_heads{2};          //!< H attention heads; E % H == 0
+  int point_hidden{32};      //!< hidden width of the point encoder MLP
+  int ego_hidden{32};        //!< hidden width of the ego encoder MLP
+  int trunk_hidden{64};      //!< width of each actor / critic trunk layer (SB3: 64)
+  int trunk_layers{2};       //!< layers per trunk (SB3 MlpPolicy: pi=[64,64], vf=[64,64])
+  int action_heads{4};       //!< MultiDiscrete heads: h = 4 with action chunking (paper), 1 without
+  int action_choices{8};     //!< choices per head (primitives)
+  bool shared_trunk{false};  //!< one trunk for actor and critic (false: separate, as SB3)
+  bool layer_norm{false};    //!< LayerNorm on the [ego, attention] features before the trunks
+  Activation encoder_activation{Activation::ReLU};  //!< hidden layers of the encoders
+  Activation trunk_activation{Activation::Tanh};    //!< trunk layers (SB3 default tanh)
 
   template <class Self, class Visitor>
   static void fields(Self& self, Visitor& v) {

@@ -2,10 +2,9 @@
 // Flat parameter and gradient storage shared by all layers of a network, so that the optimiser,
 // gradient clipping and (de)serialisation see one contiguous vector (as torch's
 // parameters_to_vector would give).
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace parkbench::rl {
 
@@ -20,9 +19,9 @@ using Vec = Eigen::Matrix<S, Eigen::Dynamic, 1>;
 //! cols = 1).
 struct ParameterBlock {
   std::string name;  //!< e.g. "point_encoder.0.weight"
-  int offset {0};    //!< first index in the flat vector
-  int rows {0};
-  int cols {0};
+  int offset{0};     //!< first index in the flat vector
+  int rows{0};
+  int cols{0};
   int size() const { return rows * cols; }
 };
 

@@ -36,7 +36,7 @@ struct BasicForwardCache {
   Mat<S> attention_out;  //!< E x B
   Mat<S> features;       //!< 2E x B, [ego_embed; attention_out]
   LayerNormCache<S> norm;
-  Mat<S> trunk_input;    //!< features, or LayerNorm(features)
+  Mat<S> trunk_input;                 //!< features, or LayerNorm(features)
   std::vector<Mat<S>> actor_hidden;   //!< post-activation outputs of the actor trunk layers
   std::vector<Mat<S>> critic_hidden;  //!< empty when the trunk is shared
 };
@@ -51,11 +51,11 @@ struct BasicInputGradients {
 //! Result of the single-observation path.
 template <class S>
 struct BasicSingleOutput {
-  Vec<S> logits;          //!< action_heads*action_choices
-  S value {0};
+  Vec<S> logits;  //!< action_heads*action_choices
+  S value{0};
   Mat<S> attention;       //!< max_points x num_heads, aligned with the observation's points
   Vec<S> attention_mean;  //!< max_points, mean over heads (0 for padded points)
-  int valid_points {0};
+  int valid_points{0};
 };
 
 //! Pre-sized scratch for act(): after the first call with a given config, act() allocates

@@ -14,6 +14,8 @@
 #include <memory>
 #include <vector>
 
+#include "parkbench/core/rng.hpp"
+#include "parkbench/env/thread_pool.hpp"
 #include "parkbench/mpi/communicator.hpp"
 #include "parkbench/mpi/work_share.hpp"
 #include "parkbench/rl/adam.hpp"
@@ -21,29 +23,27 @@
 #include "parkbench/rl/policy_network.hpp"
 #include "parkbench/rl/ppo_config.hpp"
 #include "parkbench/rl/rollout_buffer.hpp"
-#include "parkbench/core/rng.hpp"
-#include "parkbench/env/thread_pool.hpp"
 
 namespace parkbench::rl {
 
 //! Means over one update, named as SB3 logs them ("train/...").
 struct UpdateStats {
-  double policy_loss {0.0};         //!< mean over all minibatches
-  double value_loss {0.0};          //!< mean over all minibatches
-  double entropy_loss {0.0};        //!< mean over all minibatches (-entropy)
-  double loss {0.0};                //!< total loss of the last minibatch (as SB3)
-  double approx_kl {0.0};           //!< mean over the last epoch's minibatches (as SB3)
-  double clip_fraction {0.0};       //!< mean over all minibatches
-  double explained_variance {0.0};  //!< 1 - Var(R - V) / Var(R) over the rollout
-  double grad_norm {0.0};           //!< mean pre-clipping gradient norm
-  int epochs {0};                   //!< epochs run (fewer if target_kl stopped early)
-  int minibatches {0};              //!< optimiser steps taken
-  bool early_stopped {false};       //!< target_kl triggered
-  double bc_loss {0.0};             //!< mean demonstration cross-entropy (bc_coef > 0)
-  double learning_rate {0.0};       //!< Adam step size of this update (after its schedule)
-  double clip_range {0.0};          //!< surrogate clip epsilon of this update (after its schedule)
-  double shard_s {0.0};             //!< wall time of this rank's shard forwards/backwards [s]
-  double exchange_s {0.0};          //!< wall time of the ranks' shard exchanges (0: 1 rank) [s]
+  double policy_loss{0.0};         //!< mean over all minibatches
+  double value_loss{0.0};          //!< mean over all minibatches
+  double entropy_loss{0.0};        //!< mean over all minibatches (-entropy)
+  double loss{0.0};                //!< total loss of the last minibatch (as SB3)
+  double approx_kl{0.0};           //!< mean over the last epoch's minibatches (as SB3)
+  double clip_fraction{0.0};       //!< mean over all minibatches
+  double explained_variance{0.0};  //!< 1 - Var(R - V) / Var(R) over the rollout
+  double grad_norm{0.0};           //!< mean pre-clipping gradient norm
+  int epochs{0};                   //!< epochs run (fewer if target_kl stopped early)
+  int minibatches{0};              //!< optimiser steps taken
+  bool early_stopped{false};       //!< target_kl triggered
+  double bc_loss{0.0};             //!< mean demonstration cross-entropy (bc_coef > 0)
+  double learning_rate{0.0};       //!< Adam step size of this update (after its schedule)
+  double clip_range{0.0};          //!< surrogate clip epsilon of this update (after its schedule)
+  double shard_s{0.0};             //!< wall time of this rank's shard forwards/backwards [s]
+  double exchange_s{0.0};          //!< wall time of the ranks' shard exchanges (0: 1 rank) [s]
 };
 
 //! Sampling from the MultiDiscrete policy: one categorical per head, inverse CDF on rng.uniform()
@@ -91,7 +91,7 @@ private:
     NetworkOutput output;
     Mat<float> dlogits;
     Vec<float> dvalues;
-    int begin {0}, count {0};  //!< columns of the minibatch
+    int begin{0}, count{0};  //!< columns of the minibatch
   };
   void run_shards(int phase);
   //! Ranks > 1: every shard's logits and values (phase 0) or gradients (phase 1) from the rank
@@ -108,7 +108,7 @@ private:
   std::vector<float> advantages_;
   NetworkOutput output_;
   Mat<float> dlogits_;
-  const DemoSamples* demos_ {nullptr};
+  const DemoSamples* demos_{nullptr};
   ObservationBatch bc_batch_;
   ForwardCache bc_cache_;
   NetworkOutput bc_output_;
@@ -119,13 +119,13 @@ private:
   Vec<float> dvalues_;
   std::vector<Shard> shards_;
   std::unique_ptr<ThreadPool> pool_;
-  const std::vector<int>* shard_indices_ {nullptr};
-  const RolloutBuffer* shard_buffer_ {nullptr};
-  int shard_offset_ {0};
-  const mpi::Communicator* comm_ {nullptr};
-  mpi::Block my_shards_ {0, kPpoShards};
+  const std::vector<int>* shard_indices_{nullptr};
+  const RolloutBuffer* shard_buffer_{nullptr};
+  int shard_offset_{0};
+  const mpi::Communicator* comm_{nullptr};
+  mpi::Block my_shards_{0, kPpoShards};
   std::vector<float> send_, received_;
-  double exchange_s_ {0.0}, shard_s_ {0.0};
+  double exchange_s_{0.0}, shard_s_{0.0};
 };
 
 }  // namespace parkbench::rl

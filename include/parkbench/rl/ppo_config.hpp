@@ -22,26 +22,26 @@ inline double schedule_value(Schedule schedule, double value, double progress_re
 struct PpoConfig {
   //! Rollout length per env [policy steps]. Appendix C's "batch size per GPU 1024" is read as
   //! 1024 transitions per rollout in total: n_steps * num_envs = 128 * 8 (see docs/training.md).
-  int n_steps {128};
-  int batch_size {256};             //!< minibatch size [transitions] (appendix C: 256)
-  int n_epochs {10};                //!< passes over each rollout (appendix C: 10)
-  double gamma {1.0};               //!< discount (appendix C: 1.0)
-  double gae_lambda {0.95};         //!< GAE lambda (SB3 default)
-  double clip_range {0.2};          //!< surrogate clipping epsilon (SB3 default)
-  std::optional<double> clip_range_vf {};  //!< value clipping; none = off (SB3 default None)
-  bool normalize_advantage {true};  //!< per-minibatch advantage normalisation (SB3 default)
-  double ent_coef {0.001};          //!< entropy bonus (appendix C: 0.001)
-  double vf_coef {0.5};             //!< value loss weight (SB3 default)
-  double max_grad_norm {0.5};       //!< global gradient-norm clip (SB3 default)
-  std::optional<double> target_kl {};  //!< early stop at approx_kl > 1.5 target; none = off
-  double learning_rate {3e-4};      //!< Adam step size, initial value (appendix C: 3e-4)
-  Schedule learning_rate_schedule {Schedule::Constant};  //!< (appendix C: constant)
-  Schedule clip_range_schedule {Schedule::Constant};     //!< of clip_range (SB3 default constant)
+  int n_steps{128};
+  int batch_size{256};                    //!< minibatch size [transitions] (appendix C: 256)
+  int n_epochs{10};                       //!< passes over each rollout (appendix C: 10)
+  double gamma{1.0};                      //!< discount (appendix C: 1.0)
+  double gae_lambda{0.95};                //!< GAE lambda (SB3 default)
+  double clip_range{0.2};                 //!< surrogate clipping epsilon (SB3 default)
+  std::optional<double> clip_range_vf{};  //!< value clipping; none = off (SB3 default None)
+  bool normalize_advantage{true};         //!< per-minibatch advantage normalisation (SB3 default)
+  double ent_coef{0.001};                 //!< entropy bonus (appendix C: 0.001)
+  double vf_coef{0.5};                    //!< value loss weight (SB3 default)
+  double max_grad_norm{0.5};              //!< global gradient-norm clip (SB3 default)
+  std::optional<double> target_kl{};      //!< early stop at approx_kl > 1.5 target; none = off
+  double learning_rate{3e-4};             //!< Adam step size, initial value (appendix C: 3e-4)
+  Schedule learning_rate_schedule{Schedule::Constant};  //!< (appendix C: constant)
+  Schedule clip_range_schedule{Schedule::Constant};     //!< of clip_range (SB3 default constant)
   //! Not in the paper: weight of a behaviour-cloning term (cross-entropy on demonstration
   //! samples, Ppo::set_demonstrations) added to every minibatch's gradient, as DAPG
   //! (Rajeswaran et al. 2018) does. 0 = off.
-  double bc_coef {0.0};
-  int bc_batch_size {64};           //!< demonstration samples per minibatch for that term
+  double bc_coef{0.0};
+  int bc_batch_size{64};  //!< demonstration samples per minibatch for that term
 
   template <class Self, class Visitor>
   static void fields(Self& self, Visitor& v) {

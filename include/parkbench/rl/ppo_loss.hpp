@@ -14,10 +14,10 @@ namespace parkbench::rl {
 
 //! The coefficients the loss needs (a view of PpoConfig).
 struct PpoLossParams {
-  double clip_range {0.2};                //!< epsilon of the clipped surrogate
-  std::optional<double> clip_range_vf {}; //!< value clipping around the old value; none = off
-  double ent_coef {0.001};                //!< entropy bonus weight
-  double vf_coef {0.5};                   //!< value loss weight
+  double clip_range{0.2};                 //!< epsilon of the clipped surrogate
+  std::optional<double> clip_range_vf{};  //!< value clipping around the old value; none = off
+  double ent_coef{0.001};                 //!< entropy bonus weight
+  double vf_coef{0.5};                    //!< value loss weight
 };
 
 //! One minibatch, all arrays contiguous. Row b of `logits` holds heads * choices values
@@ -25,26 +25,26 @@ struct PpoLossParams {
 template <class T>
 struct PpoBatch {
   using Scalar = T;
-  int size {0};
-  int heads {1};
-  int choices {8};
-  const T* logits {nullptr};         //!< size * heads * choices, current policy
-  const T* values {nullptr};         //!< size, current value head
-  const int* actions {nullptr};      //!< size * heads, the actions taken in the rollout
-  const T* old_log_probs {nullptr};  //!< size, log pi_old(a|s) from the rollout
-  const T* old_values {nullptr};     //!< size, V_old(s) from the rollout (value clipping only)
-  const T* advantages {nullptr};     //!< size, already normalised if normalisation is on
-  const T* returns {nullptr};        //!< size, value targets
+  int size{0};
+  int heads{1};
+  int choices{8};
+  const T* logits{nullptr};         //!< size * heads * choices, current policy
+  const T* values{nullptr};         //!< size, current value head
+  const int* actions{nullptr};      //!< size * heads, the actions taken in the rollout
+  const T* old_log_probs{nullptr};  //!< size, log pi_old(a|s) from the rollout
+  const T* old_values{nullptr};     //!< size, V_old(s) from the rollout (value clipping only)
+  const T* advantages{nullptr};     //!< size, already normalised if normalisation is on
+  const T* returns{nullptr};        //!< size, value targets
 };
 
 //! SB3's logged quantities for one minibatch ("train/..." keys).
 struct PpoLossTerms {
-  double policy_loss {0.0};    //!< -mean(min(r A, clip(r) A))
-  double value_loss {0.0};     //!< mean((R - V_pred)^2)
-  double entropy_loss {0.0};   //!< -mean(H), H summed over heads
-  double loss {0.0};           //!< policy_loss + ent_coef * entropy_loss + vf_coef * value_loss
-  double approx_kl {0.0};      //!< mean((r - 1) - log r), Schulman's low-variance estimator
-  double clip_fraction {0.0};  //!< share of samples with |r - 1| > clip_range
+  double policy_loss{0.0};    //!< -mean(min(r A, clip(r) A))
+  double value_loss{0.0};     //!< mean((R - V_pred)^2)
+  double entropy_loss{0.0};   //!< -mean(H), H summed over heads
+  double loss{0.0};           //!< policy_loss + ent_coef * entropy_loss + vf_coef * value_loss
+  double approx_kl{0.0};      //!< mean((r - 1) - log r), Schulman's low-variance estimator
+  double clip_fraction{0.0};  //!< share of samples with |r - 1| > clip_range
 };
 
 namespace detail {
@@ -61,8 +61,8 @@ T log_sum_exp(const T* z, int n) {
 
 //! log pi(a|s) and entropy of one sample: sums over the heads' categoricals.
 template <class T>
-void multi_categorical_log_prob_entropy(const T* logits, const int* actions, int heads,
-                                        int choices, T& log_prob, T& entropy) {
+void multi_categorical_log_prob_entropy(const T* logits, const int* actions, int heads, int choices,
+                                        T& log_prob, T& entropy) {
   log_prob = 0;
   entropy = 0;
   for (int k = 0; k < heads; ++k) {
@@ -161,8 +161,8 @@ PpoLossTerms ppo_loss(const PpoBatch<T>& batch, const PpoLossParams& params,
   terms.policy_loss = -pg_sum * inv_n;
   terms.value_loss = vl_sum * inv_n;
   terms.entropy_loss = -ent_sum * inv_n;
-  terms.loss = terms.policy_loss + params.ent_coef * terms.entropy_loss +
-               params.vf_coef * terms.value_loss;
+  terms.loss =
+      terms.policy_loss + params.ent_coef * terms.entropy_loss + params.vf_coef * terms.value_loss;
   terms.approx_kl = kl_sum * inv_n;
   terms.clip_fraction = clipped * inv_n;
   return terms;

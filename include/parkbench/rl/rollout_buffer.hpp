@@ -4,10 +4,10 @@
 #include <cstdint>
 #include <vector>
 
+#include "parkbench/core/rng.hpp"
 #include "parkbench/env/environment.hpp"
 #include "parkbench/rl/network_config.hpp"
 #include "parkbench/rl/observation_batch.hpp"
-#include "parkbench/core/rng.hpp"
 
 namespace parkbench::rl {
 
@@ -79,7 +79,7 @@ public:
 private:
   NetworkConfig config_;
   int n_steps_, n_envs_, heads_;
-  int pos_ {0};
+  int pos_{0};
   ObservationBatch observations_;
   std::vector<int> actions_;
   std::vector<float> log_probs_, values_, rewards_, advantages_, returns_;

@@ -12,10 +12,10 @@ namespace parkbench::rl {
 
 //! One generated set: generate_set(config, {family, level, seed, n, threads, check_solvable}).
 struct GeneratedScenes {
-  std::string family {"rear_in"};  //!< rear_in, head_in, parallel or angled
-  std::string level {};            //!< named generator level; empty = the family's default
-  std::uint64_t seed {0};          //!< set seed (must lie in the range of the set's purpose)
-  int n {1};                       //!< scenes in the set
+  std::string family{"rear_in"};  //!< rear_in, head_in, parallel or angled
+  std::string level{};            //!< named generator level; empty = the family's default
+  std::uint64_t seed{0};          //!< set seed (must lie in the range of the set's purpose)
+  int n{1};                       //!< scenes in the set
   template <class Self, class Visitor>
   static void fields(Self& self, Visitor& v) {
     v.field("family", self.family);
@@ -29,11 +29,11 @@ struct GeneratedScenes {
 //! it: one group per (family, level) of the generated sets, in the order the levels first
 //! appear for their family (that order is the family's difficulty order), and one per folder.
 struct SceneSources {
-  std::vector<GeneratedScenes> generated {};
-  std::vector<std::string> folders {};  //!< scenario folders (every *.json), one group each
-  std::string generator_config {};      //!< generator config JSON; empty = the built-in one
-  bool check_solvable {true};           //!< keep only scenes the generator's expert parks
-  int threads {2};                      //!< generator threads (results do not depend on it)
+  std::vector<GeneratedScenes> generated{};
+  std::vector<std::string> folders{};  //!< scenario folders (every *.json), one group each
+  std::string generator_config{};      //!< generator config JSON; empty = the built-in one
+  bool check_solvable{true};           //!< keep only scenes the generator's expert parks
+  int threads{2};                      //!< generator threads (results do not depend on it)
   template <class Self, class Visitor>
   static void fields(Self& self, Visitor& v) {
     v.list("generated", self.generated);

@@ -4,23 +4,23 @@
 #include <cstdint>
 #include <string>
 
+#include "parkbench/core/field_table.hpp"
+#include "parkbench/env/action_chunking.hpp"
 #include "parkbench/env/auto_curriculum.hpp"
 #include "parkbench/env/curriculum.hpp"
 #include "parkbench/env/parking_env.hpp"
-#include "parkbench/core/field_table.hpp"
 #include "parkbench/rl/network_config.hpp"
 #include "parkbench/rl/ppo_config.hpp"
 #include "parkbench/rl/scene_sources.hpp"
-#include "parkbench/env/action_chunking.hpp"
 
 namespace parkbench::rl {
 
 //! Validation during training (model selection on generated validation scenes only): every
 //! `every_updates` updates the greedy policy drives each validation scene from its logged start.
 struct ValidationConfig {
-  SceneSources scenes {};      //!< generated sets with seeds in the validation range only
-  int every_updates {0};       //!< period [updates]; 0 = no validation
-  int max_episode_steps {1000};  //!< step limit of a validation episode [primitive steps]
+  SceneSources scenes{};        //!< generated sets with seeds in the validation range only
+  int every_updates{0};         //!< period [updates]; 0 = no validation
+  int max_episode_steps{1000};  //!< step limit of a validation episode [primitive steps]
   template <class Self, class Visitor>
   static void fields(Self& self, Visitor& v) {
     v.object("scenes", self.scenes);
@@ -37,16 +37,16 @@ struct ValidationConfig {
 //! the primitive A* expert (learned/demonstration_search.hpp) on every training scene, cached
 //! in the run folder in parts of `part_scenes` scenes, then behaviour cloning on them.
 struct ExpertConfig {
-  bool enabled {false};
-  int extra_per_scenario {2};       //!< searches from perturbed states per scene
-  double start_share {0.5};         //!< share of those around the logged start
-  double perturb_xy_m {0.3};        //!< uniform shift in x and y, +- [m]
-  double perturb_heading_deg {6.0}; //!< uniform heading change, +- [deg]
-  std::uint64_t seed {1};           //!< perturbations; part k uses seed + k
-  int threads {2};                  //!< search threads (results do not depend on it)
-  int part_scenes {50};             //!< scenes per cached part file: the resume granularity
-  int bc_epochs {40};               //!< behaviour-cloning epochs (0 = no cloning)
-  double bc_learning_rate {1e-3};   //!< behaviour-cloning Adam step size
+  bool enabled{false};
+  int extra_per_scenario{2};        //!< searches from perturbed states per scene
+  double start_share{0.5};          //!< share of those around the logged start
+  double perturb_xy_m{0.3};         //!< uniform shift in x and y, +- [m]
+  double perturb_heading_deg{6.0};  //!< uniform heading change, +- [deg]
+  std::uint64_t seed{1};            //!< perturbations; part k uses seed + k
+  int threads{2};                   //!< search threads (results do not depend on it)
+  int part_scenes{50};              //!< scenes per cached part file: the resume granularity
+  int bc_epochs{40};                //!< behaviour-cloning epochs (0 = no cloning)
+  double bc_learning_rate{1e-3};    //!< behaviour-cloning Adam step size
   template <class Self, class Visitor>
   static void fields(Self& self, Visitor& v) {
     v.field("enabled", self.enabled);
@@ -64,31 +64,31 @@ struct ExpertConfig {
 };
 
 struct TrainConfig {
-  EnvConfig env {};                    //!< the simulator (max_episode_steps: set per stage)
-  ActionChunkingConfig chunking {};    //!< h = 4, Sequence (paper 4.1); horizon 1 = no chunking
-  CurriculumConfig curriculum {};      //!< 8 stages, success-rate promotion
+  EnvConfig env{};                  //!< the simulator (max_episode_steps: set per stage)
+  ActionChunkingConfig chunking{};  //!< h = 4, Sequence (paper 4.1); horizon 1 = no chunking
+  CurriculumConfig curriculum{};    //!< 8 stages, success-rate promotion
   //! The network's architecture. Its observation sizes (ego_dim, max_points, point_dim) and
   //! action sizes (action_heads, action_choices) are overwritten from the env's spaces.
-  NetworkConfig network {};
-  PpoConfig ppo {};
-  int num_envs {8};                    //!< parallel environments (VectorEnv)
-  int num_threads {2};                 //!< threads stepping them, caller included
-  std::int64_t total_env_steps {20'000'000};  //!< training budget [primitive env steps]
-  std::uint64_t seed {0};              //!< one seed for the network, the envs and PPO
+  NetworkConfig network{};
+  PpoConfig ppo{};
+  int num_envs{8};                           //!< parallel environments (VectorEnv)
+  int num_threads{2};                        //!< threads stepping them, caller included
+  std::int64_t total_env_steps{20'000'000};  //!< training budget [primitive env steps]
+  std::uint64_t seed{0};                     //!< one seed for the network, the envs and PPO
   //! Checkpoint period [updates]; envs are re-seeded at each of these boundaries (also when no
   //! checkpoint is saved) so that a resumed run is bit-identical (docs/training.md). 0 = never.
-  int checkpoint_every {50};
-  int start_stage {1};                 //!< curriculum stage to begin in (1-based)
+  int checkpoint_every{50};
+  int start_stage{1};  //!< curriculum stage to begin in (1-based)
   //! Demonstrations file (parkbench_demos) that Demonstration curriculum stages spawn on;
   //! empty: none (those stages then fall back to rollouts).
-  std::string demonstrations {};
+  std::string demonstrations{};
   //! Not in the paper: the scenes to train on (parkbench_train then needs no --scenarios).
   //! Generated sets must use training seeds (generator::kTrainSeedBegin ..).
-  SceneSources scenes {};
-  ValidationConfig validation {};
-  ExpertConfig expert {};
+  SceneSources scenes{};
+  ValidationConfig validation{};
+  ExpertConfig expert{};
   //! Per-scene-group stages instead of one stage for all (auto_curriculum.hpp).
-  AutoCurriculumConfig auto_curriculum {};
+  AutoCurriculumConfig auto_curriculum{};
 
   template <class Self, class Visitor>
   static void fields(Self& self, Visitor& v) {

@@ -12,6 +12,7 @@
 #include "parkbench/env/auto_curriculum.hpp"
 #include "parkbench/env/curriculum.hpp"
 #include "parkbench/env/parking_env.hpp"
+#include "parkbench/env/vector_env.hpp"
 #include "parkbench/mpi/communicator.hpp"
 #include "parkbench/mpi/work_share.hpp"
 #include "parkbench/rl/checkpoint.hpp"
@@ -19,69 +20,68 @@
 #include "parkbench/rl/ppo.hpp"
 #include "parkbench/rl/rollout_buffer.hpp"
 #include "parkbench/rl/train_config.hpp"
-#include "parkbench/env/vector_env.hpp"
 
 namespace parkbench::rl {
 
 //! One scene group of the automatic curriculum after an update.
 struct GroupProgress {
   std::string name;
-  int stage {1};
-  double success_rate {0.0};  //!< window success
-  int window {0};             //!< episodes in the window
-  double share {0.0};         //!< share of new episodes it gets
-  bool unlocked {false};
-  bool mastered {false};
+  int stage{1};
+  double success_rate{0.0};  //!< window success
+  int window{0};             //!< episodes in the window
+  double share{0.0};         //!< share of new episodes it gets
+  bool unlocked{false};
+  bool mastered{false};
 };
 
 //! The latest validation (ValidationConfig): greedy success from each validation scene's start.
 struct ValidationProgress {
-  bool ran {false};                   //!< measured at this update
-  std::int64_t update {0};            //!< update it was measured at (0: never yet)
-  double success_rate {0.0};          //!< over all validation scenes
+  bool ran{false};                    //!< measured at this update
+  std::int64_t update{0};             //!< update it was measured at (0: never yet)
+  double success_rate{0.0};           //!< over all validation scenes
   std::vector<double> group_success;  //!< per validation group, in validation_groups() order
-  bool new_best {false};              //!< this measurement beat every earlier one
-  double best_success {-1.0};         //!< best so far (-1: none yet)
-  std::int64_t best_update {0};       //!< update of the best
+  bool new_best{false};               //!< this measurement beat every earlier one
+  double best_success{-1.0};          //!< best so far (-1: none yet)
+  std::int64_t best_update{0};        //!< update of the best
 };
 
 //! What a callback sees after each PPO update.
 struct TrainProgress {
-  std::int64_t update {0};       //!< updates done (1 after the first)
-  std::int64_t env_steps {0};    //!< primitive env steps done
-  std::int64_t total_env_steps {0};  //!< the budget
-  std::int64_t episodes {0};     //!< finished episodes
-  int stage {1};                 //!< curriculum stage (1-based) after this update
-  double success_rate {0.0};     //!< curriculum window success rate
-  int window {0};                //!< episodes in that window
-  int rollout_episodes {0};      //!< episodes finished during this update's rollout
-  double mean_return {0.0};      //!< their mean undiscounted return (0 if none)
-  double mean_length {0.0};      //!< their mean length [primitive steps] (0 if none)
-  double steps_per_s {0.0};      //!< env steps / wall time of this update (collect + learn)
-  double elapsed_s {0.0};        //!< wall time since train() began [s]
-  double collect_s {0.0};        //!< wall time of this update's rollout collection [s]
-  double learn_s {0.0};          //!< wall time of this update's PPO epochs [s]
+  std::int64_t update{0};           //!< updates done (1 after the first)
+  std::int64_t env_steps{0};        //!< primitive env steps done
+  std::int64_t total_env_steps{0};  //!< the budget
+  std::int64_t episodes{0};         //!< finished episodes
+  int stage{1};                     //!< curriculum stage (1-based) after this update
+  double success_rate{0.0};         //!< curriculum window success rate
+  int window{0};                    //!< episodes in that window
+  int rollout_episodes{0};          //!< episodes finished during this update's rollout
+  double mean_return{0.0};          //!< their mean undiscounted return (0 if none)
+  double mean_length{0.0};          //!< their mean length [primitive steps] (0 if none)
+  double steps_per_s{0.0};          //!< env steps / wall time of this update (collect + learn)
+  double elapsed_s{0.0};            //!< wall time since train() began [s]
+  double collect_s{0.0};            //!< wall time of this update's rollout collection [s]
+  double learn_s{0.0};              //!< wall time of this update's PPO epochs [s]
   //! Of collect_s: the ranks' rollout exchange (0 in one process) [s]; ppo.exchange_s is
   //! learn_s's shard exchanges.
-  double gather_s {0.0};
+  double gather_s{0.0};
   //! Time left for the stage's budget (FixedSchedule) or else for the whole budget [s].
-  double eta_s {0.0};
-  bool promoted {false};         //!< the stage changed at this update
-  UpdateStats ppo {};
+  double eta_s{0.0};
+  bool promoted{false};  //!< the stage changed at this update
+  UpdateStats ppo{};
   std::vector<GroupProgress> groups;  //!< automatic curriculum only, one per scene group
-  ValidationProgress validation {};   //!< with ValidationConfig only
+  ValidationProgress validation{};    //!< with ValidationConfig only
 };
 
 class Trainer;
 
 //! Outcome shares of an evaluation run (Trainer::evaluate).
 struct EvalResult {
-  int episodes {0};
-  double success_rate {0.0};    //!< share that reached the goal
-  double collision_rate {0.0};  //!< share that hit an obstacle
-  double out_of_bounds_rate {0.0};
-  double truncated_rate {0.0};  //!< share that ran into the step limit
-  double mean_length {0.0};     //!< mean episode length [primitive steps]
+  int episodes{0};
+  double success_rate{0.0};    //!< share that reached the goal
+  double collision_rate{0.0};  //!< share that hit an obstacle
+  double out_of_bounds_rate{0.0};
+  double truncated_rate{0.0};  //!< share that ran into the step limit
+  double mean_length{0.0};     //!< mean episode length [primitive steps]
 };
 
 //! Base of all callbacks; every hook is optional.
@@ -121,7 +121,7 @@ public:
   //! are taken by reference for the call, ensmallen style: train(ProgressCsv(f), StopFlag(s)).
   template <class... Callbacks>
   TrainProgress train(Callbacks&&... callbacks) {
-    std::vector<TrainCallback*> list {static_cast<TrainCallback*>(&callbacks)...};
+    std::vector<TrainCallback*> list{static_cast<TrainCallback*>(&callbacks)...};
     return train_with(list);
   }
   TrainProgress train_with(const std::vector<TrainCallback*>& callbacks);
@@ -136,7 +136,8 @@ public:
   //! Continues from `checkpoint`; throws parkbench::Error naming the first mismatching field if
   //! it does not fit this trainer's config, or if it is an exported policy. Returns the reward
   //! weights that changed (check_compatible), for the log.
-  std::vector<std::string> restore(const Checkpoint& checkpoint, const std::string& context = "checkpoint");
+  std::vector<std::string> restore(const Checkpoint& checkpoint,
+                                   const std::string& context = "checkpoint");
 
   //! Runs `episodes` episodes of one fresh env at the current stage, from `seed`, with greedy
   //! (arg-max) or sampled actions (sampling from an Rng seeded with `seed` too). Does not touch
@@ -197,13 +198,13 @@ private:
   Rng rng_;
   std::unique_ptr<PolicyNetwork> network_;
   std::unique_ptr<Ppo> ppo_;
-  DemoSamples demo_samples_;  // for ppo.bc_coef > 0
-  std::unique_ptr<RolloutBuffer> buffer_;        // the whole rollout (all ranks' envs)
-  std::unique_ptr<RolloutBuffer> local_buffer_;  // ranks > 1: this rank's envs
+  DemoSamples demo_samples_;                                // for ppo.bc_coef > 0
+  std::unique_ptr<RolloutBuffer> buffer_;                   // the whole rollout (all ranks' envs)
+  std::unique_ptr<RolloutBuffer> local_buffer_;             // ranks > 1: this rank's envs
   std::vector<std::unique_ptr<RolloutBuffer>> rank_parts_;  // ranks > 1: scratch per rank
   std::vector<EpisodeRecord> episode_records_;
   std::vector<std::uint8_t> pack_scratch_;
-  double gather_s_ {0.0};  // wall time of the last gather_rollout
+  double gather_s_{0.0};  // wall time of the last gather_rollout
   std::unique_ptr<VectorEnv> envs_;
   CurriculumScheduler curriculum_;
   std::unique_ptr<AutoCurriculum> auto_;
@@ -211,13 +212,13 @@ private:
   SceneGroups validation_groups_;
   ValidationProgress validation_;  // the latest validation and the best so far
   std::vector<PromotionEvent> promotions_;
-  std::atomic<bool> stop_ {false};
-  bool synced_ {false};
-  std::int64_t updates_ {0}, env_steps_ {0}, episodes_ {0};
-  std::int64_t seen_vec_steps_ {0};
+  std::atomic<bool> stop_{false};
+  bool synced_{false};
+  std::int64_t updates_{0}, env_steps_{0}, episodes_{0};
+  std::int64_t seen_vec_steps_{0};
   // Per-rollout episode statistics.
-  int rollout_episodes_ {0};
-  double rollout_return_ {0.0}, rollout_length_ {0.0};
+  int rollout_episodes_{0};
+  double rollout_return_{0.0}, rollout_length_{0.0};
   // Acting scratch (allocated once).
   ObservationBatch act_batch_, final_batch_;
   ForwardCache act_cache_;

@@ -6,15 +6,14 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json_fwd.hpp>
-
-#include "parkbench/mpi/communicator.hpp"
+#include "parkbench/core/scenario.hpp"
 #include "parkbench/eval/evaluation.hpp"
 #include "parkbench/generator/scene_generator.hpp"
-#include "parkbench/core/scenario.hpp"
+#include "parkbench/mpi/communicator.hpp"
 
 namespace parkbench::eval {
 
@@ -26,23 +25,23 @@ SeedRange seed_range(std::uint64_t seed);
 
 //! One named set of a suite: either a folder of scenario files or a generated set.
 struct SuiteSet {
-  std::string name;               //!< row name in the table and the JSON, unique in the suite
+  std::string name;  //!< row name in the table and the JSON, unique in the suite
   //! Folder of *.json (ParkBench) and/or *.csv (TPCAP) files; empty for a generated set. A
   //! relative path is resolved against the working directory, as --scenarios is.
   std::filesystem::path folder;
   //! A missing folder skips the set with a warning instead of failing the suite (data that is
   //! not shipped, such as ParkBench and TPCAP).
-  bool optional {false};
-  bool generated {false};         //!< true: `generate` describes the set, `folder` is empty
+  bool optional{false};
+  bool generated{false};  //!< true: `generate` describes the set, `folder` is empty
   //! family, level, seed, n, check_solvable; threads are the run's.
-  generator::SetRequest generate {};
-  std::string about;              //!< one line for the docs, not used by the run
+  generator::SetRequest generate{};
+  std::string about;  //!< one line for the docs, not used by the run
 };
 
 struct Suite {
-  std::string name;               //!< "suite" key, else the file stem
-  std::string source;             //!< the file it was read from (error messages)
-  std::vector<SuiteSet> sets;     //!< in the order of the file
+  std::string name;            //!< "suite" key, else the file stem
+  std::string source;          //!< the file it was read from (error messages)
+  std::vector<SuiteSet> sets;  //!< in the order of the file
 };
 
 //! Parses a suite document; `source` names the file in errors ("FILE: config key
@@ -64,9 +63,9 @@ struct LoadedSet {
   std::string kind;                 //!< "folder" or "generated"
   std::string origin;               //!< the folder, or "family/level seed S (test seeds)"
   std::vector<Scenario> scenarios;  //!< empty when skipped
-  bool skipped {false};             //!< optional folder that is absent
+  bool skipped{false};              //!< optional folder that is absent
   std::string skip_reason;
-  generator::SetResult generation {};  //!< generated sets: candidates, discards, times
+  generator::SetResult generation{};  //!< generated sets: candidates, discards, times
 };
 
 //! Loads (or generates) every set. Generated sets use the generator's default config and
@@ -76,15 +75,15 @@ std::vector<LoadedSet> load_suite_sets(const Suite& suite, int threads = 1);
 
 struct SetReport {
   std::string name, kind, origin;
-  bool skipped {false};
+  bool skipped{false};
   std::string skip_reason;
   EvalReport report;  //!< empty when skipped
 };
 
 struct SuiteReport {
-  std::string suite;              //!< Suite::name
-  std::string planner;            //!< Planner::name()
-  std::string label;              //!< method name (e.g. "rl (retry)"); empty: the planner's
+  std::string suite;    //!< Suite::name
+  std::string planner;  //!< Planner::name()
+  std::string label;    //!< method name (e.g. "rl (retry)"); empty: the planner's
   std::vector<SetReport> sets;
 };
 

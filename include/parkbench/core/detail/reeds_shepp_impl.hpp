@@ -334,7 +334,7 @@ inline std::vector<Path> all_paths(const Pose& start, const Pose& goal, double t
 }
 
 inline std::vector<Path> detail::unchecked_paths(const Pose& start, const Pose& goal,
-                                          double turning_radius) {
+                                                 double turning_radius) {
   check_inputs(start, goal, turning_radius, "unchecked_paths");
   const Goal g = unit_goal(start, goal, turning_radius);
   std::vector<Path> paths;

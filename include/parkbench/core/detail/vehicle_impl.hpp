@@ -40,7 +40,7 @@ inline VehicleParams VehicleParams::tpcap() {
   v.wheelbase = 2.8;
   v.width = 1.942;
   v.rear_overhang = 0.929;
-  v.front_overhang = 2.8 + 0.96;  // measured from the rear axle, as in ParkBench
+  v.front_overhang = 2.8 + 0.96;                  // measured from the rear axle, as in ParkBench
   v.length = v.rear_overhang + v.front_overhang;  // 4.689 m
   v.max_steer_rad = 0.75;
   v.crop_l = 0.0;

@@ -28,9 +28,9 @@ public:
   bool clip(const Point2& a, const Point2& b, double& t_in, double& t_out) const;
 
 private:
-  std::array<Point2, Footprint::kNumVertices> a_ {};  //!< a point on each edge
-  std::array<Point2, Footprint::kNumVertices> n_ {};  //!< outward unit normal of each edge
-  double margin_m_ {0.0};
+  std::array<Point2, Footprint::kNumVertices> a_{};  //!< a point on each edge
+  std::array<Point2, Footprint::kNumVertices> n_{};  //!< outward unit normal of each edge
+  double margin_m_{0.0};
 };
 
 //! Removes every part of `lines` inside `region`, splitting a polyline where it enters and
