@@ -9,11 +9,12 @@ scripts/install_deps.sh
 build=${PARKBENCH_BUILD_DIR:-build}
 # The Python bindings and their tests are on unless the caller passes its own CMake arguments
 # (as the sanitizer run does: an ASan-built extension does not load into a plain python3).
-cmake_args=${PARKBENCH_CMAKE_ARGS--DPARKBENCH_PYTHON=ON}
+# Parsed as shell words, so that a quoted value with spaces stays one argument.
+eval "cmake_args=(${PARKBENCH_CMAKE_ARGS--DPARKBENCH_PYTHON=ON})"
 # ccache only shortens rebuilds (CI's sanitizer pass, a second run); results are the same without.
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=${PARKBENCH_BUILD_TYPE:-Release} $cmake_args \
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=${PARKBENCH_BUILD_TYPE:-Release} "${cmake_args[@]}" \
   -DPARKBENCH_BUILD_TESTS=ON "${launcher[@]}"
 cmake --build "$build" -j "$(nproc)"
 # A test binary that dies before main (a sanitizer's start-up, a static initialiser) registers no

@@ -30,6 +30,36 @@ inline std::filesystem::path tpcap_dir() {
 }
 inline std::filesystem::path bundled_dir() { return PARKBENCH_TEST_SCENARIO_DIR; }
 inline std::filesystem::path bin_dir() { return PARKBENCH_TEST_BIN_DIR; }
+inline std::filesystem::path repo_dir() { return bundled_dir().parent_path(); }
+inline std::filesystem::path eval_tool() { return bin_dir() / "parkbench_eval"; }
+
+//! An empty folder `name` + "_" + the process id under the system's temp folder (emptied if it
+//! exists): CTest runs the test cases of one file in parallel processes, so a fixed name races.
+inline std::filesystem::path fresh_dir(const std::string& name) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+//! fresh_dir("parkbench_test_" + tag), removed with everything in it at the end of the scope.
+class TempDir {
+public:
+  explicit TempDir(const std::string& tag) : path(fresh_dir("parkbench_test_" + tag)) {}
+  ~TempDir() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path, ignored);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  //! Writes `text` to the file `name` in the folder and returns its path.
+  std::filesystem::path write(const std::string& name, const std::string& text) const {
+    std::ofstream(path / name, std::ios::binary) << text;
+    return path / name;
+  }
+  const std::filesystem::path path;
+};
 
 //! A shell command's exit code (-1 when a signal ended it) and what it printed (stdout and
 //! stderr together).

@@ -3,13 +3,17 @@ find_package(spdlog REQUIRED)
 # The tools' argument parsing (cli_common.hpp); header-only, Debian libcli11-dev. Linked to the
 # tools alone: the library and its installed package do not need it.
 find_package(CLI11 CONFIG REQUIRED)
+# What every tool shares (cli_common.cpp: CLI11 set-up, logging, the shipped policy's lookup),
+# compiled once: it costs 11-17 s per compile, and there are eight tools.
+add_library(parkbench_cli_common STATIC ${CMAKE_CURRENT_SOURCE_DIR}/cli_common.cpp)
+target_include_directories(parkbench_cli_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(parkbench_cli_common PUBLIC parkbench::parkbench spdlog::spdlog CLI11::CLI11
+                      PRIVATE parkbench_warnings)
 file(GLOB tool_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/parkbench_*.cpp)
 foreach(source ${tool_sources})
   get_filename_component(name ${source} NAME_WE)
-  add_executable(${name} ${source} ${CMAKE_CURRENT_SOURCE_DIR}/cli_common.cpp)
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE parkbench::parkbench spdlog::spdlog CLI11::CLI11
-                        parkbench_warnings)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE parkbench_cli_common parkbench_warnings)
   if(name STREQUAL "parkbench_eval")
     target_sources(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/eval_flags.cpp
                                    ${CMAKE_CURRENT_SOURCE_DIR}/eval_sweep.cpp

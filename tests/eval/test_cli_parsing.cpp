@@ -19,12 +19,6 @@ Run run_tool(const std::string& tool, const std::string& arguments) {
                                       arguments);
 }
 bool built(const std::string& tool) { return fs::exists(parkbench::test::bin_dir() / tool); }
-struct TempDir {
-  fs::path path =
-      fs::temp_directory_path() / ("parkbench_test_cli_parsing_" + std::to_string(::getpid()));
-  TempDir() { fs::create_directories(path); }
-  ~TempDir() { fs::remove_all(path); }
-};
 const std::string kScene = (parkbench::test::bundled_dir() / "perpendicular_slot.json").string();
 }  // namespace
 
@@ -58,7 +52,7 @@ TEST_CASE("every tool: --help exits 0 with its usage and option texts", "[cli]")
 }
 
 TEST_CASE("every tool: bad flags exit 1 with an error naming the flag and the value", "[cli]") {
-  TempDir dir;
+  const parkbench::test::TempDir dir("cli_parsing");
   const std::string out = " -o '" + (dir.path / "out").string() + "'";
   const struct {
     std::string tool, arguments, message;
@@ -129,7 +123,7 @@ TEST_CASE("integers are read as decimal, an option given twice takes the last va
     return;
   }
   // CLI11 alone would read "010" as octal (8 scenes); the hand-written parser read 10, as now.
-  TempDir dir;
+  const parkbench::test::TempDir dir("cli_parsing");
   const Run r = run_tool("parkbench_generate",
                          "--family rear_in --n 3 --n 010 --seed 7 --no-check "
                          "--out '" +

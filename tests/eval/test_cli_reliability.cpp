@@ -24,31 +24,24 @@ using Run = test::CommandRun;
 Run run_in(const fs::path& dir, const std::string& command) {
   return test::run_command("cd '" + dir.string() + "' && " + command);
 }
-struct TempDir {
-  fs::path path =
-      fs::temp_directory_path() / ("parkbench_test_cli_reliability_" + std::to_string(::getpid()));
-  TempDir() { fs::create_directories(path); }
-  ~TempDir() { fs::remove_all(path); }
-};
-const fs::path kEval = test::bin_dir() / "parkbench_eval";
-const fs::path kRepo = test::bundled_dir().parent_path();
 }  // namespace
 
 TEST_CASE("parkbench_eval: start == target with every rl preset", "[cli][rl_planner]") {
-  if (!fs::exists(kEval)) {
+  if (!fs::exists(parkbench::test::eval_tool())) {
     WARN("parkbench_eval not built; skipping");
     return;
   }
   // Regression: shielded_shot and retry died with SIGSEGV here (the goal shot's empty word).
-  TempDir dir;
+  const parkbench::test::TempDir dir("cli_reliability");
   fs::create_directories(dir.path / "scenes");
   Scenario s = load_scenario(test::bundled_dir() / "perpendicular_slot.json");
   s.start = s.target;
   save_scenario(s, dir.path / "scenes" / "at_target.json");
   for (const char* preset : {"greedy", "shielded", "shielded_shot", "retry"}) {
     INFO("preset " << preset);
-    const Run r = run_in(kRepo, "'" + kEval.string() + "' --planner rl --preset " + preset +
-                                    " --scenarios '" + (dir.path / "scenes").string() + "'");
+    const Run r = run_in(parkbench::test::repo_dir(),
+                         "'" + parkbench::test::eval_tool().string() + "' --planner rl --preset " +
+                             preset + " --scenarios '" + (dir.path / "scenes").string() + "'");
     INFO(r.output);
     CHECK(r.code == 0);
     CHECK(r.output.find("failed cases (0)") != std::string::npos);
@@ -56,18 +49,19 @@ TEST_CASE("parkbench_eval: start == target with every rl preset", "[cli][rl_plan
 }
 
 TEST_CASE("parkbench_eval: 100,000 nested arrays are a clear error for every planner", "[cli]") {
-  if (!fs::exists(kEval)) {
+  if (!fs::exists(parkbench::test::eval_tool())) {
     WARN("parkbench_eval not built; skipping");
     return;
   }
-  TempDir dir;
+  const parkbench::test::TempDir dir("cli_reliability");
   fs::create_directories(dir.path / "scenes");
   std::ofstream(dir.path / "scenes" / "deep.json")
       << std::string(100000, '[') << std::string(100000, ']');
   for (const char* planner : {"hybrid_astar", "rl"}) {
     INFO("planner " << planner);
-    const Run r = run_in(kRepo, "'" + kEval.string() + "' --planner " + planner + " --scenarios '" +
-                                    (dir.path / "scenes").string() + "'");
+    const Run r = run_in(parkbench::test::repo_dir(),
+                         "'" + parkbench::test::eval_tool().string() + "' --planner " + planner +
+                             " --scenarios '" + (dir.path / "scenes").string() + "'");
     INFO(r.output);
     CHECK(r.code == 1);
     CHECK(r.output.find("deep.json: JSON nests arrays/objects deeper than 64") !=
@@ -77,11 +71,11 @@ TEST_CASE("parkbench_eval: 100,000 nested arrays are a clear error for every pla
 
 TEST_CASE("parkbench_eval finds the shipped policy when installed and moved, names where it looked",
           "[cli][install]") {
-  if (!fs::exists(kEval)) {
+  if (!fs::exists(parkbench::test::eval_tool())) {
     WARN("parkbench_eval not built; skipping");
     return;
   }
-  TempDir dir;
+  const parkbench::test::TempDir dir("cli_reliability");
   // cmake --install, then move the whole prefix: the lookup must not depend on the prefix the
   // build was configured with, nor on the working directory (here: one without models/).
   const fs::path prefix = dir.path / "prefix", moved = dir.path / "moved";
@@ -105,7 +99,7 @@ TEST_CASE("parkbench_eval finds the shipped policy when installed and moved, nam
 
   // A lone copy of the executable with no policy anywhere near: exit 1, every place named.
   fs::create_directories(dir.path / "lone/bin");
-  fs::copy_file(kEval, dir.path / "lone/bin/parkbench_eval");
+  fs::copy_file(parkbench::test::eval_tool(), dir.path / "lone/bin/parkbench_eval");
   const Run lost = run_in(dir.path / "work", "'" + (dir.path / "lone/bin/parkbench_eval").string() +
                                                  "' --planner rl --scenarios '" +
                                                  test::bundled_dir().string() + "'");
@@ -121,11 +115,11 @@ TEST_CASE("parkbench_eval finds the shipped policy when installed and moved, nam
 }
 
 TEST_CASE("parkbench_eval: bad flags exit 1 with an error naming the flag", "[cli]") {
-  if (!fs::exists(kEval)) {
+  if (!fs::exists(parkbench::test::eval_tool())) {
     WARN("parkbench_eval not built; skipping");
     return;
   }
-  TempDir dir;
+  const parkbench::test::TempDir dir("cli_reliability");
   std::ofstream(dir.path / "not_json.json") << "{\"xy_resolution_m\": ";
   const std::string scenes = " --scenarios '" + test::bundled_dir().string() + "'";
   const struct {
@@ -155,7 +149,8 @@ TEST_CASE("parkbench_eval: bad flags exit 1 with an error naming the flag", "[cl
   };
   for (const auto& c : cases) {
     INFO("flags: " << c.flags);
-    const Run r = run_in(kRepo, "'" + kEval.string() + "'" + scenes + " " + c.flags);
+    const Run r = run_in(parkbench::test::repo_dir(), "'" + parkbench::test::eval_tool().string() +
+                                                          "'" + scenes + " " + c.flags);
     INFO(r.output);
     CHECK(r.code == 1);
     CHECK(r.output.find("error: ") != std::string::npos);
@@ -165,14 +160,14 @@ TEST_CASE("parkbench_eval: bad flags exit 1 with an error naming the flag", "[cl
 
 TEST_CASE("parkbench_eval --vehicle tpcap: the planner and the judge drive the TPCAP car",
           "[cli]") {
-  if (!fs::exists(kEval)) {
+  if (!fs::exists(parkbench::test::eval_tool())) {
     WARN("parkbench_eval not built; skipping");
     return;
   }
   // Walls 0.985 m either side of the start: the TPCAP car (1.942 m wide) fits between them and
   // drives out forwards, the ParkBench car (2.0 m) starts in collision. So the case parks with
   // --vehicle tpcap and cannot with the default car.
-  TempDir dir;
+  const parkbench::test::TempDir dir("cli_reliability");
   fs::create_directories(dir.path / "scenes");
   Scenario s;
   s.name = "narrow_start";
@@ -185,9 +180,11 @@ TEST_CASE("parkbench_eval --vehicle tpcap: the planner and the judge drive the T
   save_scenario(s, dir.path / "scenes" / "narrow_start.json");
   const fs::path json_file = dir.path / "report.json";
   auto successes = [&](const std::string& vehicle) {
-    const Run r = run_in(kRepo, "'" + kEval.string() + "' --planner hybrid_astar --time-budget 5" +
-                                    vehicle + " --json '" + json_file.string() + "' --scenarios '" +
-                                    (dir.path / "scenes").string() + "'");
+    const Run r =
+        run_in(parkbench::test::repo_dir(),
+               "'" + parkbench::test::eval_tool().string() +
+                   "' --planner hybrid_astar --time-budget 5" + vehicle + " --json '" +
+                   json_file.string() + "' --scenarios '" + (dir.path / "scenes").string() + "'");
     INFO(r.output);
     REQUIRE(r.code == 0);
     return nlohmann::json::parse(io::read_file(json_file)).at("successes").get<int>();

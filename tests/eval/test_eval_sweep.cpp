@@ -20,37 +20,29 @@ using nlohmann::json;
 
 namespace {
 using Run = parkbench::test::CommandRun;
-struct TempDir {
-  fs::path path =
-      fs::temp_directory_path() / ("parkbench_test_eval_sweep_" + std::to_string(::getpid()));
-  TempDir() { fs::create_directories(path); }
-  ~TempDir() { fs::remove_all(path); }
-};
-const fs::path kEval = parkbench::test::bin_dir() / "parkbench_eval";
-const fs::path kRepo = parkbench::test::bundled_dir().parent_path();
 //! parkbench_eval with the shipped policy on the bundled scenarios (deterministic: greedy or
 //! seeded samples), one thread.
-Run eval(const std::string& flags) {
-  return parkbench::test::run_command("'" + kEval.string() + "' --planner rl --policy '" +
-                                      (kRepo / "models/ppo_cl_chunk_demo/policy.pbck").string() +
-                                      "' --scenarios '" + parkbench::test::bundled_dir().string() +
-                                      "' --threads 1 " + flags);
+Run sweep_eval(const std::string& flags) {
+  return parkbench::test::run_command(
+      "'" + parkbench::test::eval_tool().string() + "' --planner rl --policy '" +
+      (parkbench::test::repo_dir() / "models/ppo_cl_chunk_demo/policy.pbck").string() +
+      "' --scenarios '" + parkbench::test::bundled_dir().string() + "' --threads 1 " + flags);
 }
 }  // namespace
 
 TEST_CASE("parkbench_eval --sweep: a row per setting, as separate runs give", "[cli][sweep]") {
-  if (!fs::exists(kEval)) {
+  if (!fs::exists(parkbench::test::eval_tool())) {
     WARN("parkbench_eval not built; skipping");
     return;
   }
-  TempDir dir;
+  const parkbench::test::TempDir dir("eval_sweep");
   const fs::path sweep = dir.path / "sweep.json";
   std::ofstream(sweep) << R"({"settings": [
     {"label": "greedy"},
     {"label": "shielded preset", "preset": "shielded"},
     {"label": "shield + goal shot", "set": "shield/enabled=true,goal_shot/enabled=true"}]})";
   const fs::path report = dir.path / "report.json";
-  const Run r = eval("--sweep '" + sweep.string() + "' --json '" + report.string() + "'");
+  const Run r = sweep_eval("--sweep '" + sweep.string() + "' --json '" + report.string() + "'");
   INFO(r.output);
   REQUIRE(r.code == 0);
   CHECK(r.output.find("| setting | success | time (ms) | distance (m) | pivots |") !=
@@ -63,7 +55,7 @@ TEST_CASE("parkbench_eval --sweep: a row per setting, as separate runs give", "[
   for (int i = 0; i < 3; ++i) {
     INFO("setting " << labels[i]);
     const fs::path one = dir.path / ("one_" + std::to_string(i) + ".json");
-    const Run single = eval(std::string(flags[i]) + " --json '" + one.string() + "'");
+    const Run single = sweep_eval(std::string(flags[i]) + " --json '" + one.string() + "'");
     REQUIRE(single.code == 0);
     const json expected = json::parse(parkbench::io::read_file(one));
     const json& got = swept["settings"][i];
@@ -81,11 +73,11 @@ TEST_CASE("parkbench_eval --sweep: a row per setting, as separate runs give", "[
 
 TEST_CASE("parkbench_eval --sweep with perturbations: per-seed successes as --repeat gives",
           "[cli][sweep]") {
-  if (!fs::exists(kEval)) {
+  if (!fs::exists(parkbench::test::eval_tool())) {
     WARN("parkbench_eval not built; skipping");
     return;
   }
-  TempDir dir;
+  const parkbench::test::TempDir dir("eval_sweep");
   const fs::path sweep = dir.path / "grid.json";
   std::ofstream(sweep)
       << R"({"settings": [{"label": "greedy"}, {"label": "sh", "preset": "shielded"}],
@@ -93,7 +85,8 @@ TEST_CASE("parkbench_eval --sweep with perturbations: per-seed successes as --re
                       {"label": "noise", "point_noise": 0.05, "repeat": 2},
                       {"label": "shift", "perturb_start": "0.3,5", "keep_points": 0.5}]})";
   const fs::path report = dir.path / "grid_report.json";
-  const Run r = eval("--seed 4 --sweep '" + sweep.string() + "' --json '" + report.string() + "'");
+  const Run r =
+      sweep_eval("--seed 4 --sweep '" + sweep.string() + "' --json '" + report.string() + "'");
   INFO(r.output);
   REQUIRE(r.code == 0);
   CHECK(r.output.find("| perturbation | flags | greedy | sh |\n|---|---|---:|---:|\n") !=
@@ -110,8 +103,8 @@ TEST_CASE("parkbench_eval --sweep with perturbations: per-seed successes as --re
       INFO("perturbation " << labels[p] << ", setting " << s);
       const fs::path one = dir.path / "one.json";
       const Run single =
-          eval("--seed 4 " + std::string(flags[p]) + (s == 1 ? " --preset shielded" : "") +
-               " --json '" + one.string() + "'");
+          sweep_eval("--seed 4 " + std::string(flags[p]) + (s == 1 ? " --preset shielded" : "") +
+                     " --json '" + one.string() + "'");
       INFO(single.output);
       REQUIRE(single.code == 0);
       const json expected = json::parse(parkbench::io::read_file(one));
@@ -145,11 +138,11 @@ TEST_CASE("parkbench_eval --sweep with perturbations: per-seed successes as --re
 }
 
 TEST_CASE("parkbench_eval --sweep: bad files and flags that do not apply", "[cli][sweep]") {
-  if (!fs::exists(kEval)) {
+  if (!fs::exists(parkbench::test::eval_tool())) {
     WARN("parkbench_eval not built; skipping");
     return;
   }
-  TempDir dir;
+  const parkbench::test::TempDir dir("eval_sweep");
   auto file = [&](const std::string& name, const std::string& text) {
     std::ofstream(dir.path / name) << text;
     return " --sweep '" + (dir.path / name).string() + "'";
@@ -189,7 +182,7 @@ TEST_CASE("parkbench_eval --sweep: bad files and flags that do not apply", "[cli
   };
   for (const auto& c : cases) {
     INFO("flags: " << c.flags);
-    const Run r = eval(c.flags);
+    const Run r = sweep_eval(c.flags);
     INFO(r.output);
     CHECK(r.code == 1);
     CHECK(r.output.find("error: ") != std::string::npos);

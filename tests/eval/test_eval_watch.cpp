@@ -20,23 +20,17 @@ using nlohmann::json;
 
 namespace {
 using Run = parkbench::test::CommandRun;
-struct TempDir {
-  fs::path path =
-      fs::temp_directory_path() / ("parkbench_test_eval_watch_" + std::to_string(::getpid()));
-  TempDir() { fs::create_directories(path); }
-  ~TempDir() { fs::remove_all(path); }
-};
-const fs::path kEval = parkbench::test::bin_dir() / "parkbench_eval";
 const fs::path kModel = parkbench::test::bundled_dir().parent_path() / "models/ppo_cl_chunk_demo";
-Run eval(const std::string& flags) {
-  return parkbench::test::run_command("'" + kEval.string() + "' --scenarios '" +
-                                      parkbench::test::bundled_dir().string() + "' " + flags);
+Run watch_eval(const std::string& flags) {
+  return parkbench::test::run_command("'" + parkbench::test::eval_tool().string() +
+                                      "' --scenarios '" + parkbench::test::bundled_dir().string() +
+                                      "' " + flags);
 }
 //! The CSV row parkbench_eval --policy FILE gives (as scripts/watch_checkpoints.sh wrote it).
 std::string expected_row(const std::string& update, const fs::path& policy, const fs::path& dir) {
   const fs::path report = dir / "one.json";
-  const Run r = eval("--planner rl --threads 1 --policy '" + policy.string() + "' --json '" +
-                     report.string() + "'");
+  const Run r = watch_eval("--planner rl --threads 1 --policy '" + policy.string() + "' --json '" +
+                           report.string() + "'");
   REQUIRE(r.code == 0);
   const json s = json::parse(parkbench::io::read_file(report));
   const int successes = s.at("successes"), n = s.at("n");
@@ -50,18 +44,18 @@ std::string expected_row(const std::string& update, const fs::path& policy, cons
 }  // namespace
 
 TEST_CASE("parkbench_eval --watch: a row per checkpoint, the best kept", "[cli][watch]") {
-  if (!fs::exists(kEval)) {
+  if (!fs::exists(parkbench::test::eval_tool())) {
     WARN("parkbench_eval not built; skipping");
     return;
   }
-  TempDir dir;
+  const parkbench::test::TempDir dir("eval_watch");
   const fs::path run = dir.path / "run";
   fs::create_directories(run / "checkpoints");
   const fs::path first = kModel / "bc_policy.pbck";
   const fs::path second = kModel / "checkpoints/update_00055042.pbck";
   fs::copy_file(first, run / "checkpoints/update_00000005.pbck");
   // No trainer runs for this folder: the newest checkpoint is scored and the watch ends.
-  Run r = eval("--watch '" + run.string() + "' --period 0");
+  Run r = watch_eval("--watch '" + run.string() + "' --period 0");
   INFO(r.output);
   REQUIRE(r.code == 0);
   const std::string row5 = expected_row("5", first, dir.path);
@@ -71,7 +65,7 @@ TEST_CASE("parkbench_eval --watch: a row per checkpoint, the best kept", "[cli][
   CHECK(parkbench::io::read_file(run / "best.pbck") == parkbench::io::read_file(first));
   // A second start (a resumed run) appends and keeps the best of both.
   fs::copy_file(second, run / "checkpoints/update_00055042.pbck");
-  r = eval("--watch '" + run.string() + "' --period 0");
+  r = watch_eval("--watch '" + run.string() + "' --period 0");
   INFO(r.output);
   REQUIRE(r.code == 0);
   const std::string row55042 = expected_row("55042", second, dir.path);
@@ -84,11 +78,11 @@ TEST_CASE("parkbench_eval --watch: a row per checkpoint, the best kept", "[cli][
 }
 
 TEST_CASE("parkbench_eval --watch: runs while the trainer does", "[cli][watch]") {
-  if (!fs::exists(kEval)) {
+  if (!fs::exists(parkbench::test::eval_tool())) {
     WARN("parkbench_eval not built; skipping");
     return;
   }
-  TempDir dir;
+  const parkbench::test::TempDir dir("eval_watch");
   const fs::path run = dir.path / "run";
   fs::create_directories(run / "checkpoints");
   fs::copy_file(kModel / "bc_policy.pbck", run / "checkpoints/update_00000005.pbck");
@@ -97,8 +91,9 @@ TEST_CASE("parkbench_eval --watch: runs while the trainer does", "[cli][watch]")
   const auto start = std::chrono::steady_clock::now();
   const Run r = parkbench::test::run_command(
       "n=parkbench_; bash -c \"exec -a '${n}train --out " + run.string() + "' sleep 2\" & '" +
-      kEval.string() + "' --scenarios '" + parkbench::test::bundled_dir().string() + "' --watch '" +
-      run.string() + "' --period 0.25; status=$?; wait; exit $status");
+      parkbench::test::eval_tool().string() + "' --scenarios '" +
+      parkbench::test::bundled_dir().string() + "' --watch '" + run.string() +
+      "' --period 0.25; status=$?; wait; exit $status");
   const double elapsed_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   INFO(r.output);
@@ -111,11 +106,11 @@ TEST_CASE("parkbench_eval --watch: runs while the trainer does", "[cli][watch]")
 }
 
 TEST_CASE("parkbench_eval --watch: flags that do not apply", "[cli][watch]") {
-  if (!fs::exists(kEval)) {
+  if (!fs::exists(parkbench::test::eval_tool())) {
     WARN("parkbench_eval not built; skipping");
     return;
   }
-  TempDir dir;
+  const parkbench::test::TempDir dir("eval_watch");
   const std::string watch = " --watch '" + dir.path.string() + "'";
   const struct {
     std::string flags, message;
@@ -130,7 +125,7 @@ TEST_CASE("parkbench_eval --watch: flags that do not apply", "[cli][watch]") {
   };
   for (const auto& c : cases) {
     INFO("flags: " << c.flags);
-    const Run r = eval(c.flags);
+    const Run r = watch_eval(c.flags);
     INFO(r.output);
     CHECK(r.code == 1);
     CHECK(r.output.find("error: ") != std::string::npos);

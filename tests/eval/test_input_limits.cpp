@@ -34,16 +34,6 @@ std::string nested_objects(int depth) {
   text += std::string(static_cast<std::size_t>(depth), '}');
   return text;
 }
-struct TempDir {
-  fs::path path =
-      fs::temp_directory_path() / ("parkbench_test_input_limits_" + std::to_string(::getpid()));
-  TempDir() { fs::create_directories(path); }
-  ~TempDir() { fs::remove_all(path); }
-  fs::path write(const std::string& name, const std::string& text) const {
-    std::ofstream(path / name, std::ios::binary) << text;
-    return path / name;
-  }
-};
 }  // namespace
 
 TEST_CASE("JSON nesting: the limit, brackets in strings, objects", "[input_limits]") {
@@ -63,7 +53,7 @@ TEST_CASE("JSON nesting: the limit, brackets in strings, objects", "[input_limit
 TEST_CASE("100,000 nested arrays: every JSON reader says so, none overflows", "[input_limits]") {
   // Regression (issue 17): this scenario file killed parkbench_eval with SIGSEGV (nlohmann's
   // copy constructor recursing once per level).
-  TempDir dir;
+  const parkbench::test::TempDir dir("input_limits");
   const std::string deep = nested(100000);
   const auto deep_file = [&](const std::string& name) { return dir.write(name, deep); };
   const auto rejects = [](const fs::path& file, auto&& load) {
@@ -83,7 +73,7 @@ TEST_CASE("100,000 nested arrays: every JSON reader says so, none overflows", "[
 }
 
 TEST_CASE("Oversized input files are refused before they are read", "[input_limits]") {
-  TempDir dir;
+  const parkbench::test::TempDir dir("input_limits");
   // A sparse 1 GiB file: no disk blocks and no memory, but file_size() says 1 GiB.
   const fs::path huge = dir.path / "huge.json";
   std::ofstream(huge).put(' ');

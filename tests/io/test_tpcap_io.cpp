@@ -46,7 +46,7 @@ LoaderConfig tpcap_car() {
 //! A unit-ish square obstacle 5 m ahead of the start; goal 10 m ahead.
 const std::string kSquare = "0,0,0,10,0,0,1,4,4,-1,6,-1,6,1,4,1\r\n";
 
-Scenario parse(const std::string& text, const LoaderConfig& config = {}) {
+Scenario parse_tpcap(const std::string& text, const LoaderConfig& config = {}) {
   return io::parse_tpcap(text, "mem.csv", config);
 }
 
@@ -106,7 +106,7 @@ TEST_CASE("a TPCAP folder loads through load_scenario_dir, sorted, non-CSV files
 }
 
 TEST_CASE("TPCAP trap: one CRLF row, read to its last value", "[tpcap]") {
-  const Scenario crlf = parse(kSquare);
+  const Scenario crlf = parse_tpcap(kSquare);
   std::string lf = kSquare;
   lf.erase(lf.size() - 2, 1);  // "\r\n" -> "\n"
   std::string bare = kSquare.substr(0, kSquare.size() - 2);
@@ -114,7 +114,7 @@ TEST_CASE("TPCAP trap: one CRLF row, read to its last value", "[tpcap]") {
   for (char& c : column)
     if (c == ',') c = '\n';
   for (const std::string& text : {lf, bare, column, column + "\r\n"}) {
-    const Scenario s = parse(text);
+    const Scenario s = parse_tpcap(text);
     REQUIRE(s.obstacles.size() == 1);
     CHECK(s.obstacles[0].nodes.size() == crlf.obstacles[0].nodes.size());
     CHECK(s.obstacles[0].nodes[3].y == crlf.obstacles[0].nodes[3].y);
@@ -133,7 +133,7 @@ TEST_CASE("TPCAP trap: one CRLF row, read to its last value", "[tpcap]") {
 TEST_CASE("TPCAP trap: polygons are closed implicitly", "[tpcap]") {
   LoaderConfig config;
   config.clear_target_footprint = false;
-  const Scenario s = parse(kSquare, config);
+  const Scenario s = parse_tpcap(kSquare, config);
   REQUIRE(s.obstacles.size() == 1);
   const auto& nodes = s.obstacles[0].nodes;
   REQUIRE(nodes.size() == 5);
@@ -145,12 +145,12 @@ TEST_CASE("TPCAP trap: polygons are closed implicitly", "[tpcap]") {
     if (std::abs(p.x - (4.0 - 10.0)) < 1e-12 && std::abs(p.y) < 0.95) ++on_closing_edge;
   CHECK(on_closing_edge >= 18);  // 2 m at 0.1 m spacing
   // A file that repeats the first vertex is not closed twice.
-  const Scenario repeated = parse("0,0,0,10,0,0,1,5,4,-1,6,-1,6,1,4,1,4,-1", config);
+  const Scenario repeated = parse_tpcap("0,0,0,10,0,0,1,5,4,-1,6,-1,6,1,4,1,4,-1", config);
   CHECK(repeated.obstacles[0].nodes.size() == 5);
 }
 
 TEST_CASE("TPCAP trap: headings are wrapped, the raw case keeps them", "[tpcap]") {
-  const Scenario s = parse("0,0,-5.121,10,0,-6.117,1,4,4,-1,6,-1,6,1,4,1");
+  const Scenario s = parse_tpcap("0,0,-5.121,10,0,-6.117,1,4,4,-1,6,-1,6,1,4,1");
   CHECK(s.start.heading_rad == Approx(-5.121 + 2 * kPi));
   CHECK(s.target.heading_rad == Approx(-6.117 + 2 * kPi));
   const io::TpcapCase raw =
@@ -171,7 +171,7 @@ TEST_CASE("TPCAP trap: cases 13-15, 1e9 m from the origin, keep their precision"
   const std::string far =
       "8712345678.5,-354286007.25,0,8712345688.5,-354286007.25,0,1,3,"
       "8712345683.5,-354286009.25,8712345683.623456,-354286009.25,8712345683.5,-354286008.25";
-  const Scenario s = parse(far);
+  const Scenario s = parse_tpcap(far);
   CHECK(s.start.x == -10.0);
   REQUIRE(s.obstacles.size() == 1);
   CHECK(s.obstacles[0].nodes[1].x - s.obstacles[0].nodes[0].x == Approx(0.123456).margin(1e-5));

@@ -20,7 +20,7 @@ using namespace parkbench;
 namespace {
 using Run = test::CommandRun;
 
-Run shell(const std::string& command) { return test::run_mpi_command(command, 120); }
+Run run_shell(const std::string& command) { return test::run_mpi_command(command, 120); }
 
 //! The report without its measured times (every key with "time" in its name).
 nlohmann::json without_times(const nlohmann::json& j) {
@@ -51,11 +51,11 @@ TEST_CASE("parkbench_eval on 2 ranks writes the one-process report", "[mpi][cli]
   // 5 scenarios: 2 + 3 cases; a start perturbation makes the seeds matter too.
   const std::string args = " --planner hybrid_astar --scenarios " + test::bundled_dir().string() +
                            " --perturb-start 0.3,10 --seed 4 --json ";
-  const Run single = shell(eval.string() + args + one.string());
+  const Run single = run_shell(eval.string() + args + one.string());
   INFO(single.output);
   REQUIRE(single.code == 0);
-  const Run ranks = shell(std::string(PARKBENCH_TEST_MPIEXEC) + " --oversubscribe -np 2 " +
-                          eval.string() + args + two.string());
+  const Run ranks = run_shell(std::string(PARKBENCH_TEST_MPIEXEC) + " --oversubscribe -np 2 " +
+                              eval.string() + args + two.string());
   INFO(ranks.output);
   REQUIRE(ranks.code == 0);
   const auto a = nlohmann::json::parse(io::read_file(one));
@@ -69,8 +69,8 @@ TEST_CASE("parkbench_eval on 2 ranks writes the one-process report", "[mpi][cli]
 
   // A bad planner config fails on every rank alike: one clear error each, no hang.
   const Run bad =
-      shell(std::string(PARKBENCH_TEST_MPIEXEC) + " --oversubscribe -np 2 " + eval.string() +
-            " --planner no_such_planner --scenarios " + test::bundled_dir().string());
+      run_shell(std::string(PARKBENCH_TEST_MPIEXEC) + " --oversubscribe -np 2 " + eval.string() +
+                " --planner no_such_planner --scenarios " + test::bundled_dir().string());
   INFO(bad.output);
   CHECK(bad.code != 0);
   CHECK(bad.code != 124);
@@ -91,11 +91,11 @@ TEST_CASE("parkbench_eval --suite on 2 ranks writes the one-process suite report
   const fs::path one = fs::temp_directory_path() / ("parkbench_test_mpi_suite_1_" + pid + ".json");
   const fs::path two = fs::temp_directory_path() / ("parkbench_test_mpi_suite_2_" + pid + ".json");
   const std::string args = " --planner hybrid_astar --suite " + suite.string() + " --json ";
-  const Run single = shell(eval.string() + args + one.string());
+  const Run single = run_shell(eval.string() + args + one.string());
   INFO(single.output);
   REQUIRE(single.code == 0);
-  const Run ranks = shell(std::string(PARKBENCH_TEST_MPIEXEC) + " --oversubscribe -np 2 " +
-                          eval.string() + args + two.string());
+  const Run ranks = run_shell(std::string(PARKBENCH_TEST_MPIEXEC) + " --oversubscribe -np 2 " +
+                              eval.string() + args + two.string());
   INFO(ranks.output);
   REQUIRE(ranks.code == 0);
   const auto a = nlohmann::json::parse(io::read_file(one));

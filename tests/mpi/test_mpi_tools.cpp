@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 using namespace parkbench;
 
 namespace {
-int shell(const std::string& command) {
+int exit_code_of(const std::string& command) {
   const test::CommandRun run = test::run_mpi_command(command, 300);
   UNSCOPED_INFO(run.output);
   return run.code;
@@ -39,8 +39,8 @@ TEST_CASE("parkbench_demos on 2 ranks writes the one-process demonstrations", "[
   const fs::path one = temp("parkbench_test_mpi_demos_1") += ".json";
   const fs::path two = temp("parkbench_test_mpi_demos_2") += ".json";
   const std::string args = " --scenarios " + scenes.string() + " --extra 1 --seed 3 -o ";
-  REQUIRE(shell(demos.string() + args + one.string()) == 0);
-  REQUIRE(shell(two_ranks() + demos.string() + args + two.string()) == 0);
+  REQUIRE(exit_code_of(demos.string() + args + one.string()) == 0);
+  REQUIRE(exit_code_of(two_ranks() + demos.string() + args + two.string()) == 0);
   CHECK(io::read_file(one) == io::read_file(two));
   fs::remove_all(scenes);
   fs::remove(one);
@@ -55,8 +55,8 @@ TEST_CASE("parkbench_generate on 2 ranks writes the one-process scenes", "[mpi][
   fs::remove_all(one);
   fs::remove_all(two);
   const std::string args = " --family rear_in --level medium --n 5 --seed 11 --out ";
-  REQUIRE(shell(generate.string() + args + one.string()) == 0);
-  REQUIRE(shell(two_ranks() + generate.string() + args + two.string()) == 0);
+  REQUIRE(exit_code_of(generate.string() + args + one.string()) == 0);
+  REQUIRE(exit_code_of(two_ranks() + generate.string() + args + two.string()) == 0);
   int compared = 0;
   for (const auto& entry : fs::directory_iterator(one)) {
     INFO(entry.path().filename().string());

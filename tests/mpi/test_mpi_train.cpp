@@ -24,7 +24,7 @@ using Run = test::CommandRun;
 std::string pid_name(const std::string& name) { return name + "_" + std::to_string(::getpid()); }
 
 //! Runs `command` under a 120 s timeout (exit code 124 is a hang), output captured per process.
-Run shell(const std::string& command) { return test::run_mpi_command(command, 120); }
+Run run_shell_train(const std::string& command) { return test::run_mpi_command(command, 120); }
 
 std::string train_bin() { return (test::bin_dir() / "parkbench_train").string(); }
 std::string mpirun(int ranks) {
@@ -92,11 +92,12 @@ void require_same_run(const fs::path& a, const fs::path& b) {
 fs::path single_then_ranks(const std::string& arguments, const fs::path& dir, int ranks) {
   const fs::path single = dir.string() + "_single";
   fs::remove_all(single);
-  const Run one = shell(train_bin() + " " + arguments + " --out " + dir.string());
+  const Run one = run_shell_train(train_bin() + " " + arguments + " --out " + dir.string());
   INFO(one.output);
   REQUIRE(one.code == 0);
   fs::rename(dir, single);
-  const Run many = shell(mpirun(ranks) + train_bin() + " " + arguments + " --out " + dir.string());
+  const Run many =
+      run_shell_train(mpirun(ranks) + train_bin() + " " + arguments + " --out " + dir.string());
   INFO(many.output);
   REQUIRE(many.code == 0);
   return single;
@@ -146,12 +147,12 @@ TEST_CASE("a run of 2 ranks resumes exactly, with 2 ranks or with 1", "[mpi][cli
   for (int resume_ranks : {2, 1}) {
     INFO("resumed on " << resume_ranks << " rank(s)");
     fs::remove_all(full);
-    const Run half =
-        shell(mpirun(2) + train_bin() + " " + args + " --total-steps 1000 --out " + full.string());
+    const Run half = run_shell_train(mpirun(2) + train_bin() + " " + args +
+                                     " --total-steps 1000 --out " + full.string());
     INFO(half.output);
     REQUIRE(half.code == 0);
-    const Run rest = shell((resume_ranks > 1 ? mpirun(resume_ranks) : std::string()) + train_bin() +
-                           " " + args + " --resume --out " + full.string());
+    const Run rest = run_shell_train((resume_ranks > 1 ? mpirun(resume_ranks) : std::string()) +
+                                     train_bin() + " " + args + " --resume --out " + full.string());
     INFO(rest.output);
     REQUIRE(rest.code == 0);
     CHECK(io::read_file(full / "policy.pbck") == io::read_file(single / "policy.pbck"));
@@ -171,7 +172,8 @@ TEST_CASE("bad MPI input ends every rank with a clear error, no hang, no run fol
   const std::string mpiexec = std::string(PARKBENCH_TEST_MPIEXEC) + " --oversubscribe ";
 
   SECTION("ranks with different configs") {
-    const Run r = shell(mpiexec + "-np 1 " + train_bin() + scenarios + " --config " +
+    const Run r =
+        run_shell_train(mpiexec + "-np 1 " + train_bin() + scenarios + " --config " +
                         config.string() + " --out " + dir.string() + " : -np 1 " + train_bin() +
                         scenarios + " --config " + other.string() + " --out " + dir.string());
     INFO(r.output);
@@ -185,8 +187,9 @@ TEST_CASE("bad MPI input ends every rank with a clear error, no hang, no run fol
   SECTION("ranks with different binaries") {
     const fs::path copy = fs::temp_directory_path() / pid_name("parkbench_test_mpi_train_copy");
     fs::copy_file(train_bin(), copy, fs::copy_options::overwrite_existing);
-    shell("sh -c 'printf x >> " + copy.string() + "'");  // runs the same, is another file
-    const Run r = shell(mpiexec + "-np 1 " + train_bin() + scenarios + " --config " +
+    run_shell_train("sh -c 'printf x >> " + copy.string() + "'");  // runs the same, is another file
+    const Run r =
+        run_shell_train(mpiexec + "-np 1 " + train_bin() + scenarios + " --config " +
                         config.string() + " --out " + dir.string() + " : -np 1 " + copy.string() +
                         scenarios + " --config " + config.string() + " --out " + dir.string());
     INFO(r.output);
@@ -197,17 +200,17 @@ TEST_CASE("bad MPI input ends every rank with a clear error, no hang, no run fol
     fs::remove(copy);
   }
   SECTION("a missing hostfile") {
-    const Run r =
-        shell(mpiexec + "--hostfile " + (dir.string() + "_no_such_hostfile") + " -np 2 " +
-              train_bin() + scenarios + " --config " + config.string() + " --out " + dir.string());
+    const Run r = run_shell_train(mpiexec + "--hostfile " + (dir.string() + "_no_such_hostfile") +
+                                  " -np 2 " + train_bin() + scenarios + " --config " +
+                                  config.string() + " --out " + dir.string());
     INFO(r.output);
     CHECK(r.code != 0);
     CHECK(r.code != 124);
     CHECK(r.output.find("hostfile") != std::string::npos);
   }
   SECTION("fewer envs than ranks") {
-    const Run r = shell(mpirun(3) + train_bin() + scenarios + " --config " + other.string() +
-                        " --out " + dir.string());
+    const Run r = run_shell_train(mpirun(3) + train_bin() + scenarios + " --config " +
+                                  other.string() + " --out " + dir.string());
     INFO(r.output);
     CHECK(r.code != 0);
     CHECK(r.code != 124);
@@ -222,8 +225,8 @@ TEST_CASE("bad MPI input ends every rank with a clear error, no hang, no run fol
     io::write_file_atomically(long_config, text);
     const std::string run =
         scenarios + " --config " + long_config.string() + " --out " + dir.string();
-    const Run r = shell(mpiexec + "-np 1 " + train_bin() + run + " : -np 1 timeout -s KILL 3 " +
-                        train_bin() + run);
+    const Run r = run_shell_train(mpiexec + "-np 1 " + train_bin() + run +
+                                  " : -np 1 timeout -s KILL 3 " + train_bin() + run);
     INFO(r.output);
     CHECK(r.code != 0);
     CHECK(r.code != 124);  // mpirun ended the job: no rank waits for the dead one

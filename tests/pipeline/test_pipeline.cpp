@@ -20,13 +20,6 @@ using namespace parkbench;
 namespace fs = std::filesystem;
 
 namespace {
-fs::path temp_dir(const char* name) {
-  const fs::path dir = fs::temp_directory_path() / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
 //! A set maker that hands out copies of the bundled scenes, renamed per set (the real one is
 //! generator_set_maker(), tested with the generator).
 pipeline::SetMaker bundled_maker(int* calls = nullptr) {
@@ -102,7 +95,7 @@ TEST_CASE("Expert demonstrations are cached in parts and resume to the same file
   const WorldSet worlds =
       make_worlds(pipeline::make_scene_set(sources, pipeline::generator_set_maker()).scenes, env);
   REQUIRE(worlds.size() == 5);
-  const fs::path a = temp_dir("parkbench_test_expert_a");
+  const fs::path a = test::fresh_dir("parkbench_test_expert_a");
   rl::ExpertConfig expert = small_expert();
   expert.extra_per_scenario = 0;
   std::vector<std::string> log;
@@ -161,7 +154,7 @@ TEST_CASE("Expert demonstrations are cached in parts and resume to the same file
 
 TEST_CASE("A run folder records its sources; a resume with other sources is refused",
           "[pipeline]") {
-  const fs::path dir = temp_dir("parkbench_test_sources");
+  const fs::path dir = test::fresh_dir("parkbench_test_sources");
   rl::TrainConfig config;
   config.scenes.generated = {{"rear_in", "", 0, 10}};
   pipeline::check_run_sources(config, dir, false);  // check only: nothing written
@@ -182,7 +175,7 @@ TEST_CASE("A run folder records its sources; a resume with other sources is refu
 
 TEST_CASE("The scene cache gives back each generated set bit for bit, only for its request",
           "[pipeline][cache]") {
-  const fs::path dir = temp_dir("parkbench_test_scene_cache");
+  const fs::path dir = test::fresh_dir("parkbench_test_scene_cache");
   rl::SceneSources sources;
   sources.generated = {{"parallel", "easy", 3, 3}, {"rear_in", "easy", 4, 2}};
   sources.folders = {test::bundled_dir().string()};

@@ -19,11 +19,11 @@ Scenario scene(const Pose& target) {
   return s;
 }
 
-void add_wall(Scenario& s, Point2 a, Point2 b) { s.obstacles.push_back({{a, b}}); }
+void add_wall_line(Scenario& s, Point2 a, Point2 b) { s.obstacles.push_back({{a, b}}); }
 
 //! What the evaluation requires, plus what OMPL 1.5 gets wrong by default: poses at most 0.1 m
 //! apart along the curve, each direction the way the car moved.
-void check_path(const Scenario& s, const PlanResult& r) {
+void check_ompl_path(const Scenario& s, const PlanResult& r) {
   REQUIRE(r.status == PlanStatus::Success);
   REQUIRE(r.path.size() >= 2);
   CHECK(r.path.front().pose.x == Approx(s.start.x).margin(1e-9));
@@ -78,8 +78,8 @@ TEST_CASE("OMPL planners plan paths the evaluation accepts", "[ompl]") {
   }
   // A three-point-turn-like problem: reversing into a bay beside a wall.
   Scenario s = scene({6.0, -5.0, kPi / 2.0});
-  add_wall(s, {3.5, -9.0}, {3.5, -3.0});
-  add_wall(s, {8.6, -9.0}, {8.6, -3.0});
+  add_wall_line(s, {3.5, -9.0}, {3.5, -3.0});
+  add_wall_line(s, {8.6, -9.0}, {8.6, -3.0});
   PlanOptions options;
   options.time_budget_s = 5.0;
   const char* name = GENERATE("rrtconnect", "rrtstar", "bitstar");
@@ -93,14 +93,14 @@ TEST_CASE("OMPL planners plan paths the evaluation accepts", "[ompl]") {
       options.time_budget_s = 0.5;  // anytime: whole budget
     const PlanResult r = planner->plan(s, options);
     INFO(planner->name() << ": " << to_string(r.status) << " " << r.message);
-    check_path(s, r);
+    check_ompl_path(s, r);
   }
 }
 
 TEST_CASE("OMPL RRT-Connect: same seed, same path; statuses", "[ompl]") {
   if (!ompl_available()) return;
   Scenario s = scene({12.0, 3.0, kPi});
-  add_wall(s, {6.0, -3.0}, {6.0, 1.5});
+  add_wall_line(s, {6.0, -3.0}, {6.0, 1.5});
   OmplPlannerConfig c;
   c.simplify = false;  // the simplifier stops on the clock; the first solution does not
   auto a = make_ompl_planner(c);
@@ -111,7 +111,7 @@ TEST_CASE("OMPL RRT-Connect: same seed, same path; statuses", "[ompl]") {
   const PlanResult ra = a->plan(s, options);
   (void)b->plan(scene({5.0, 0.0, 0.0}), options);  // another plan in between changes nothing
   const PlanResult rb = b->plan(s, options);
-  check_path(s, ra);
+  check_ompl_path(s, ra);
   REQUIRE(ra.path.size() == rb.path.size());
   for (std::size_t i = 0; i < ra.path.size(); ++i) {
     CHECK(ra.path[i].pose.x == rb.path[i].pose.x);
@@ -119,7 +119,7 @@ TEST_CASE("OMPL RRT-Connect: same seed, same path; statuses", "[ompl]") {
   }
 
   Scenario blocked = scene({10.0, 0.0, 0.0});
-  add_wall(blocked, {1.0, -0.5}, {1.0, 0.5});
+  add_wall_line(blocked, {1.0, -0.5}, {1.0, 0.5});
   CHECK(a->plan(blocked, options).status == PlanStatus::StartInCollision);
   options.time_budget_s = -1.0;
   CHECK(a->plan(s, options).status == PlanStatus::InvalidInput);

@@ -13,7 +13,7 @@ namespace fs = std::filesystem;
 
 namespace {
 using Run = parkbench::test::CommandRun;
-Run run(const std::string& arguments) {
+Run run_curve(const std::string& arguments) {
   return parkbench::test::run_command((parkbench::test::bin_dir() / "parkbench_curve").string() +
                                       " " + arguments);
 }
@@ -29,23 +29,23 @@ TEST_CASE("parkbench_curve plots an evaluation column with a reference line", "[
   const fs::path svg = tmp / "parkbench_test_curve.svg";
   std::ofstream(csv)
       << "update,env_steps,eval_mean_return\n1,256,\n2,512,120.5\n3,768,\n4,1024,480\n";
-  Run r = run(csv.string() +
-              "=seed0 --column eval_mean_return --reference 500=RLZooMark "
-              "--y-min 0 --y-max 550 -o " +
-              svg.string());
+  Run r = run_curve(csv.string() +
+                    "=seed0 --column eval_mean_return --reference 500=RLZooMark "
+                    "--y-min 0 --y-max 550 -o " +
+                    svg.string());
   INFO(r.output);
   REQUIRE(r.code == 0);
   const std::string text = parkbench::io::read_file(svg);
   CHECK(text.find("RLZooMark") != std::string::npos);
   CHECK(text.find("seed0") != std::string::npos);
   CHECK(text.find("eval_mean_return") != std::string::npos);
-  r = run(csv.string() + " --column nope -o " + svg.string());
+  r = run_curve(csv.string() + " --column nope -o " + svg.string());
   CHECK(r.code == 1);
   CHECK_THAT(r.output, Catch::Contains("no column 'nope'"));
-  r = run(csv.string() + " --column eval_mean_return --y-min 5 --y-max 1 -o " + svg.string());
+  r = run_curve(csv.string() + " --column eval_mean_return --y-min 5 --y-max 1 -o " + svg.string());
   CHECK(r.code == 1);
   CHECK_THAT(r.output, Catch::Contains("y-min < y-max"));
-  r = run(csv.string() + " --column eval_mean_return --reference abc=x -o " + svg.string());
+  r = run_curve(csv.string() + " --column eval_mean_return --reference abc=x -o " + svg.string());
   CHECK(r.code == 1);
   fs::remove(csv);
   fs::remove(svg);

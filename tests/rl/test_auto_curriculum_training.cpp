@@ -69,13 +69,6 @@ std::unique_ptr<Trainer> make_trainer(const TrainConfig& c) {
   return t;
 }
 
-fs::path temp_dir(const char* name) {
-  const fs::path dir = fs::temp_directory_path() / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
 //! Every progress the trainer reports, for comparison.
 struct Record : TrainCallback {
   std::vector<TrainProgress> all;
@@ -117,7 +110,7 @@ TEST_CASE("Auto curriculum: a resumed run is bit-identical to an uninterrupted o
   CHECK(moves > 0);
   CHECK(all.all.back().validation.update == 10);
 
-  const fs::path dir = temp_dir("parkbench_test_auto_resume");
+  const fs::path dir = test::fresh_dir("parkbench_test_auto_resume");
   {
     auto first = make_trainer(config);
     first->train(StopAfterUpdates(6), SaveCheckpoints(dir, "{}"));
@@ -157,7 +150,7 @@ TEST_CASE("Auto curriculum: training does not depend on the thread count",
 TEST_CASE("Validation: best.pbck is the best validated policy, progress.csv has the columns",
           "[validation]") {
   const TrainConfig config = auto_config();
-  const fs::path dir = temp_dir("parkbench_test_validation");
+  const fs::path dir = test::fresh_dir("parkbench_test_validation");
   auto t = make_trainer(config);
   Record r;
   t->train(StopAfterUpdates(6), ProgressCsv(dir / "progress.csv", *t), SaveCheckpoints(dir, "{}"),

@@ -15,7 +15,7 @@ using namespace parkbench::rl;
 namespace fs = std::filesystem;
 
 namespace {
-TrainConfig small_config() {
+TrainConfig small_train_config() {
   TrainConfig c;
   c.seed = 11;
   c.num_envs = 3;
@@ -39,13 +39,6 @@ WorldSet worlds(const TrainConfig& c) {
   REQUIRE(!files.empty());
   return make_worlds({load_scenario(files.front())}, c.env);
 }
-fs::path temp_dir(const char* name) {
-  const fs::path dir = fs::temp_directory_path() / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
 //! Keeps the checkpoint of the last boundary in memory.
 struct Capture : TrainCallback {
   Checkpoint last;
@@ -54,11 +47,11 @@ struct Capture : TrainCallback {
 }  // namespace
 
 TEST_CASE("A resumed run is bit-identical to an uninterrupted one", "[checkpoint][resume]") {
-  const TrainConfig config = small_config();
+  const TrainConfig config = small_train_config();
   Trainer uninterrupted(config, worlds(config));
   const TrainProgress a = uninterrupted.train(StopAfterUpdates(6));
 
-  const fs::path dir = temp_dir("parkbench_test_resume");
+  const fs::path dir = test::fresh_dir("parkbench_test_resume");
   {
     Trainer first(config, worlds(config));
     first.train(StopAfterUpdates(4), SaveCheckpoints(dir, "{}"));
@@ -84,7 +77,7 @@ TEST_CASE("A resumed run is bit-identical to an uninterrupted one", "[checkpoint
 TEST_CASE("Training is bit-identical for any thread count", "[checkpoint][threads]") {
   // The PPO minibatch is split into a fixed number of shards (kPpoShards) whatever the thread
   // count, and the shard gradients are summed in order; the envs own their state per index.
-  TrainConfig config = small_config();
+  TrainConfig config = small_train_config();
   config.ppo.batch_size = 23;  // uneven shards, and a short last minibatch (48 = 23 + 23 + 2)
   config.num_threads = 1;
   Trainer one(config, worlds(config));
@@ -101,7 +94,7 @@ TEST_CASE("Training is bit-identical for any thread count", "[checkpoint][thread
 }
 
 TEST_CASE("Checkpoint round trip keeps every field", "[checkpoint]") {
-  const TrainConfig config = small_config();
+  const TrainConfig config = small_train_config();
   Trainer trainer(config, worlds(config));
   Capture capture;
   trainer.train(StopAfterUpdates(2), capture);
@@ -126,7 +119,7 @@ TEST_CASE("Checkpoint round trip keeps every field", "[checkpoint]") {
 }
 
 TEST_CASE("Corrupt, truncated and mismatched checkpoints give clear errors", "[checkpoint]") {
-  const TrainConfig config = small_config();
+  const TrainConfig config = small_train_config();
   Trainer trainer(config, worlds(config));
   const std::string bytes = serialize_checkpoint(trainer.checkpoint());
 
@@ -170,7 +163,7 @@ TEST_CASE("Corrupt, truncated and mismatched checkpoints give clear errors", "[c
                       "p"),
       Catch::Contains("exported policy"));
 
-  const fs::path dir = temp_dir("parkbench_test_ckpt_errors");
+  const fs::path dir = test::fresh_dir("parkbench_test_ckpt_errors");
   REQUIRE_THROWS_WITH(latest_checkpoint(dir), Catch::Contains("no checkpoint"));
   REQUIRE_THROWS_WITH(load_checkpoint(dir / "missing.pbck"), Catch::Contains("missing.pbck"));
   fs::remove_all(dir);
@@ -189,7 +182,7 @@ TEST_CASE("A checkpoint from before point selection and charge_remaining_time lo
   CHECK(c.env.observation.selection == PointSelection::Nearest);
   CHECK_FALSE(c.env.reward.charge_remaining_time);
   CHECK(c.trainer.updates == 4876);
-  const fs::path dir = temp_dir("parkbench_ckpt_legacy");
+  const fs::path dir = test::fresh_dir("parkbench_ckpt_legacy");
   save_checkpoint(dir / "again.pbck", c);
   CHECK(load_checkpoint(dir / "again.pbck").env.observation.selection == PointSelection::Nearest);
   Checkpoint sectors = c;
@@ -205,7 +198,7 @@ TEST_CASE("A checkpoint whose checksum holds but whose values are invalid is ref
           "[checkpoint]") {
   // A hand-made or foreign file passes the checksum with any values (issue 17): validated like a
   // config file, the error names the file and the field.
-  const TrainConfig config = small_config();
+  const TrainConfig config = small_train_config();
   Trainer trainer(config, worlds(config));
   Checkpoint bad = trainer.checkpoint();
   bad.env.vehicle.wheelbase = -1.0;

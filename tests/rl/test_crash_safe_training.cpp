@@ -35,13 +35,6 @@ namespace fs = std::filesystem;
 namespace {
 constexpr int kCheckpointEvery = 2;  // [updates]
 
-struct TempDir {
-  fs::path path =
-      fs::temp_directory_path() / ("parkbench_test_crash_safe_" + std::to_string(::getpid()));
-  TempDir() { fs::create_directories(path); }
-  ~TempDir() { fs::remove_all(path); }
-};
-
 pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
   std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
@@ -87,7 +80,7 @@ TEST_CASE("parkbench_train survives SIGKILL at random moments, checkpoint writes
     WARN("parkbench_train not built; skipping");
     return;
   }
-  TempDir tmp;
+  const parkbench::test::TempDir tmp("crash_safe");
   const fs::path scenes = tmp.path / "scenes", run = tmp.path / "run", log = tmp.path / "log.txt";
   fs::create_directories(scenes);
   fs::copy_file(test::bundled_dir() / "perpendicular_slot.json", scenes / "one.json");

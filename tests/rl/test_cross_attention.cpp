@@ -13,11 +13,11 @@ using parkbench::test::grad_check;
 using parkbench::test::random_matrix;
 
 namespace {
-constexpr std::uint64_t kSeed = 777;
+constexpr std::uint64_t kAttentionSeed = 777;
 constexpr int kEmbed = 4, kHeads = 2, kPoints = 5, kBatch = 3;
 
 struct Fixture {
-  Rng rng{kSeed};
+  Rng rng{kAttentionSeed};
   Parameters<double> params;
   CrossAttention<double> attention{params, kEmbed, kHeads, "attn"};
   Eigen::MatrixXd query = random_matrix(rng, kEmbed, kBatch);
@@ -102,7 +102,7 @@ TEST_CASE("padded points get exactly zero gradient and do not change the output"
 }
 
 TEST_CASE("cross-attention gradients match finite differences", "[nn][attention][gradcheck]") {
-  INFO("seed " << kSeed);
+  INFO("seed " << kAttentionSeed);
   Fixture f;
   f.backward();
   const Eigen::VectorXd dparams = f.params.gradients();

@@ -17,7 +17,7 @@ using parkbench::test::grad_check;
 using parkbench::test::random_matrix;
 
 namespace {
-constexpr std::uint64_t kSeed = 20240611;
+constexpr std::uint64_t kLayersSeed = 20240611;
 }
 
 TEST_CASE("Linear forward is W x + b per column", "[nn]") {
@@ -39,8 +39,8 @@ TEST_CASE("Linear forward is W x + b per column", "[nn]") {
 }
 
 TEST_CASE("Linear gradients match finite differences", "[nn][gradcheck]") {
-  INFO("seed " << kSeed);
-  Rng rng(kSeed);
+  INFO("seed " << kLayersSeed);
+  Rng rng(kLayersSeed);
   Parameters<double> params;
   Linear<double> layer(params, 4, 3, "fc");
   layer.init_orthogonal(params, rng, 1.0);
@@ -71,14 +71,14 @@ TEST_CASE("Linear gradients match finite differences", "[nn][gradcheck]") {
 
 TEST_CASE("orthogonal init is orthogonal, scaled and seed-deterministic", "[nn]") {
   for (const auto& shape : std::vector<std::pair<int, int>>{{3, 7}, {7, 3}, {5, 5}}) {
-    Rng rng(kSeed);
+    Rng rng(kLayersSeed);
     Mat<double> m(shape.first, shape.second);
     orthogonal_init<double>(m, rng, 2.0);
     const Mat<double> gram = shape.first <= shape.second ? Mat<double>(m * m.transpose())
                                                          : Mat<double>(m.transpose() * m);
     const auto k = std::min(shape.first, shape.second);
     CHECK((gram - 4.0 * Mat<double>::Identity(k, k)).norm() < 1e-10);
-    Rng again(kSeed), other(kSeed + 1);
+    Rng again(kLayersSeed), other(kLayersSeed + 1);
     Mat<double> m2(shape.first, shape.second), m3(shape.first, shape.second);
     orthogonal_init<double>(m2, again, 2.0);
     orthogonal_init<double>(m3, other, 2.0);
@@ -88,10 +88,10 @@ TEST_CASE("orthogonal init is orthogonal, scaled and seed-deterministic", "[nn]"
 }
 
 TEST_CASE("activation gradients match finite differences", "[nn][gradcheck]") {
-  INFO("seed " << kSeed);
+  INFO("seed " << kLayersSeed);
   for (const Activation kind : {Activation::Tanh, Activation::ReLU}) {
     INFO(to_string(kind));
-    Rng rng(kSeed);
+    Rng rng(kLayersSeed);
     Eigen::MatrixXd x = random_matrix(rng, 4, 3);
     // Keep inputs away from ReLU's kink so the finite difference is meaningful.
     for (Eigen::Index i = 0; i < x.size(); ++i)
@@ -119,8 +119,8 @@ TEST_CASE("activation gradients match finite differences", "[nn][gradcheck]") {
 }
 
 TEST_CASE("LayerNorm normalises each column and its gradients match", "[nn][gradcheck]") {
-  INFO("seed " << kSeed);
-  Rng rng(kSeed);
+  INFO("seed " << kLayersSeed);
+  Rng rng(kLayersSeed);
   Parameters<double> params;
   LayerNorm<double> norm(params, 5, "ln");
   norm.init(params);
@@ -153,8 +153,8 @@ TEST_CASE("LayerNorm normalises each column and its gradients match", "[nn][grad
 }
 
 TEST_CASE("masked softmax ignores padding and its gradient matches", "[nn][gradcheck]") {
-  INFO("seed " << kSeed);
-  Rng rng(kSeed);
+  INFO("seed " << kLayersSeed);
+  Rng rng(kLayersSeed);
   const int n = 6;
   Eigen::VectorXd scores = random_matrix(rng, n, 1, 2.0);
   const Eigen::VectorXd mask = (Eigen::VectorXd(n) << 1, 0, 1, 1, 0, 1).finished();

@@ -12,7 +12,7 @@ using parkbench::test::grad_check;
 using parkbench::test::random_matrix;
 
 namespace {
-constexpr std::uint64_t kSeed = 77;
+constexpr std::uint64_t kMlpSeed = 77;
 
 NetworkConfig mlp_config(int ego_dim, int choices) {
   NetworkConfig c;
@@ -33,10 +33,10 @@ Observation ego_observation(Rng& rng, int dim) {
 TEST_CASE("max_points = 0 builds SB3's MlpPolicy", "[nn][mlp]") {
   // SB3 PPO MlpPolicy on CartPole-v1: pi = vf = [64, 64] tanh, action_net 64 -> 2,
   // value_net 64 -> 1: (4*64+64 + 64*64+64) * 2 + 64*2+2 + 64+1 = 9155 parameters.
-  const PolicyNetwork cartpole(mlp_config(4, 2), kSeed);
+  const PolicyNetwork cartpole(mlp_config(4, 2), kMlpSeed);
   CHECK(cartpole.num_parameters() == 9155);
   // Acrobot-v1: 6 inputs, 3 actions.
-  const PolicyNetwork acrobot(mlp_config(6, 3), kSeed);
+  const PolicyNetwork acrobot(mlp_config(6, 3), kMlpSeed);
   CHECK(acrobot.num_parameters() == (6 * 64 + 64 + 64 * 64 + 64) * 2 + 64 * 3 + 3 + 64 + 1);
   for (const ParameterBlock& block : cartpole.parameter_blocks()) {
     INFO(block.name);
@@ -55,8 +55,8 @@ TEST_CASE("MLP form: gradients match finite differences", "[nn][mlp][gradcheck]"
     c.shared_trunk = true;
   }
   SECTION("no trunk layers") { c.trunk_layers = 0; }
-  Rng rng(kSeed);
-  BasicPolicyNetwork<double> net(c, kSeed);
+  Rng rng(kMlpSeed);
+  BasicPolicyNetwork<double> net(c, kMlpSeed);
   net.parameters() += random_matrix(rng, net.num_parameters(), 1, 0.2);
   std::vector<Observation> observations;
   for (int i = 0; i < 4; ++i) observations.push_back(ego_observation(rng, c.ego_dim));
@@ -89,9 +89,9 @@ TEST_CASE("MLP form: act() matches the batched forward", "[nn][mlp]") {
   for (const bool layer_norm : {false, true}) {
     NetworkConfig c = mlp_config(6, 3);
     c.layer_norm = layer_norm;
-    PolicyNetwork net(c, kSeed);
+    PolicyNetwork net(c, kMlpSeed);
     net.parameters() *= 3.0f;
-    Rng rng(kSeed);
+    Rng rng(kMlpSeed);
     std::vector<Observation> observations;
     for (int i = 0; i < 5; ++i) observations.push_back(ego_observation(rng, c.ego_dim));
     ObservationBatch batch;
@@ -114,9 +114,9 @@ TEST_CASE("MLP form: act() matches the batched forward", "[nn][mlp]") {
 TEST_CASE("the cross-attention form keeps its parameter layout", "[nn][mlp]") {
   // The default (parking) network: its blocks and count are what the committed checkpoints
   // hold; the MLP form must not have changed them.
-  const PolicyNetwork net(NetworkConfig{}, kSeed);
+  const PolicyNetwork net(NetworkConfig{}, kMlpSeed);
   REQUIRE(!net.parameter_blocks().empty());
   CHECK(net.parameter_blocks().front().name.rfind("point_encoder.0", 0) == 0);
-  const PolicyNetwork again(NetworkConfig{}, kSeed);
+  const PolicyNetwork again(NetworkConfig{}, kMlpSeed);
   CHECK(net.parameters() == again.parameters());
 }

@@ -32,9 +32,9 @@ using parkbench::test::grad_check;
 using parkbench::test::random_matrix;
 
 namespace {
-constexpr std::uint64_t kSeed = 4242;
+constexpr std::uint64_t kNetworkSeed = 4242;
 
-NetworkConfig small_config() {
+NetworkConfig small_network_config() {
   NetworkConfig c;
   c.ego_dim = 3;
   c.max_points = 5;
@@ -68,9 +68,9 @@ std::vector<Observation> make_observations(Rng& rng, const NetworkConfig& c) {
 }
 
 void check_network_gradients(const NetworkConfig& config) {
-  INFO("seed " << kSeed);
-  Rng rng(kSeed);
-  BasicPolicyNetwork<double> net(config, kSeed);
+  INFO("seed " << kNetworkSeed);
+  Rng rng(kNetworkSeed);
+  BasicPolicyNetwork<double> net(config, kNetworkSeed);
   // Larger-than-SB3 head weights so that every path carries a sizeable gradient.
   net.parameters() += random_matrix(rng, net.num_parameters(), 1, 0.2);
   BasicObservationBatch<double> batch;
@@ -113,11 +113,11 @@ void check_network_gradients(const NetworkConfig& config) {
 }  // namespace
 
 TEST_CASE("network gradients match finite differences (default layout)", "[nn][gradcheck]") {
-  check_network_gradients(small_config());
+  check_network_gradients(small_network_config());
 }
 
 TEST_CASE("network gradients match finite differences (variants)", "[nn][gradcheck]") {
-  NetworkConfig c = small_config();
+  NetworkConfig c = small_network_config();
   c.layer_norm = true;
   c.shared_trunk = true;
   c.encoder_activation = Activation::Tanh;
@@ -125,20 +125,20 @@ TEST_CASE("network gradients match finite differences (variants)", "[nn][gradche
   c.trunk_layers = 0;
   c.action_heads = 1;
   SECTION("no trunk layers") { check_network_gradients(c); }
-  c = small_config();
+  c = small_network_config();
   c.trunk_activation = Activation::ReLU;
   c.num_heads = 1;
   SECTION("relu trunk, one head") { check_network_gradients(c); }
 }
 
 TEST_CASE("act() matches the batched forward", "[nn]") {
-  INFO("seed " << kSeed);
+  INFO("seed " << kNetworkSeed);
   for (const bool layer_norm : {false, true}) {
     NetworkConfig c;  // the default network: 64 points
     c.layer_norm = layer_norm;
-    PolicyNetwork net(c, kSeed);
+    PolicyNetwork net(c, kNetworkSeed);
     net.parameters() *= 3.0f;  // make the actor head (gain 0.01) matter
-    Rng rng(kSeed);
+    Rng rng(kNetworkSeed);
     const auto observations = make_observations(rng, c);
     ObservationBatch batch;
     batch.pack(c, observations);
@@ -170,8 +170,8 @@ TEST_CASE("act() does not allocate after the first call", "[nn]") {
   for (const bool layer_norm : {false, true}) {
     NetworkConfig c;
     c.layer_norm = layer_norm;
-    PolicyNetwork net(c, kSeed);
-    Rng rng(kSeed);
+    PolicyNetwork net(c, kNetworkSeed);
+    Rng rng(kNetworkSeed);
     const auto observations = make_observations(rng, c);
     ActWorkspace ws;
     SingleOutput out;
@@ -212,7 +212,7 @@ TEST_CASE("initialisation is deterministic in the seed", "[nn]") {
 }
 
 TEST_CASE("zero_grad clears and backward accumulates", "[nn]") {
-  const NetworkConfig c = small_config();
+  const NetworkConfig c = small_network_config();
   PolicyNetwork net(c, 1);
   Rng rng(1);
   ObservationBatch batch;
@@ -244,7 +244,7 @@ TEST_CASE("NetworkConfig::validate names the field", "[nn]") {
 }
 
 TEST_CASE("packing checks observation sizes", "[nn]") {
-  const NetworkConfig c = small_config();
+  const NetworkConfig c = small_network_config();
   Rng rng(3);
   auto observations = make_observations(rng, c);
   observations[2].mask.pop_back();
