@@ -8,17 +8,14 @@
 #include <map>
 #include <sstream>
 
+#include "parkbench/core/detail/require.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/env/detail/format_steps.hpp"
 #include "parkbench/env/vector_env.hpp"
 
 namespace parkbench {
 namespace {
-template <class T>
-void require(bool ok, const std::string& owner, const std::string& field, const T& value,
-             const std::string& reason) {
-  if (!ok) throw Error(detail::field_message(owner, field, value, reason));
-}
+using ::parkbench::detail::require;
 }  // namespace
 
 void AutoCurriculumConfig::validate() const {

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <string>
 
+#include "parkbench/core/detail/require.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/env/action_chunking.hpp"
 #include "parkbench/env/detail/format_steps.hpp"
@@ -14,11 +15,7 @@
 
 namespace parkbench {
 namespace {
-template <class T>
-void require(bool ok, const std::string& owner, const char* field, const T& value,
-             const char* reason) {
-  if (!ok) throw Error(detail::field_message(owner, field, value, reason));
-}
+using ::parkbench::detail::require;
 }  // namespace
 
 const char* to_string(StartMode mode) {

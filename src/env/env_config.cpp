@@ -2,16 +2,14 @@
 #include <cmath>
 #include <string>
 
+#include "parkbench/core/detail/require.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/env/parking_env.hpp"
 
 namespace parkbench {
 namespace {
 
-template <class T>
-void require(bool ok, const char* owner, const char* field, const T& value, const char* reason) {
-  if (!ok) throw Error(detail::field_message(owner, field, value, reason));
-}
+using ::parkbench::detail::require;
 void require_finite(const char* owner, const char* field, double value) {
   require(std::isfinite(value), owner, field, value, "must be finite");
 }

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "parkbench/config/config_json.hpp"
+#include "parkbench/core/detail/require.hpp"
 #include "parkbench/core/error.hpp"
 
 namespace parkbench::generator {
@@ -26,10 +27,7 @@ std::string range_text(const Range& r) {
   return out.str();
 }
 
-void require(bool ok, const std::string& owner, const std::string& field, const std::string& value,
-             const std::string& reason) {
-  if (!ok) throw Error(owner + "." + field + " = " + value + ": " + reason);
-}
+using ::parkbench::detail::require;
 
 void require_range(const Range& r, const std::string& owner, const char* field, double lo,
                    double hi) {

@@ -3,14 +3,16 @@
 #include <string>
 #include <utility>
 
+#include "parkbench/core/detail/require.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
 
 namespace parkbench {
 namespace {
 
+//! The library's field check with this file's owner.
 void require(bool ok, const char* field, double value, const char* reason) {
-  if (!ok) throw Error(detail::field_message("HybridAStarConfig", field, value, reason));
+  ::parkbench::detail::require(ok, "HybridAStarConfig", field, value, reason);
 }
 void require_positive(const char* field, double value) {
   require(std::isfinite(value) && value > 0.0, field, value, "must be finite and > 0");

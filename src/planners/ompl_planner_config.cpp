@@ -2,14 +2,16 @@
 #include <cmath>
 #include <string>
 
+#include "parkbench/core/detail/require.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/planners/ompl_planner.hpp"
 
 namespace parkbench {
 namespace {
 
+//! The library's field check with this file's owner.
 void require(bool ok, const char* field, double value, const char* reason) {
-  if (!ok) throw Error(detail::field_message("OmplPlannerConfig", field, value, reason));
+  ::parkbench::detail::require(ok, "OmplPlannerConfig", field, value, reason);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "parkbench/core/detail/require.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/rl/behaviour_cloning.hpp"
 #include "parkbench/rl/grad_clip.hpp"
@@ -11,8 +12,9 @@
 namespace parkbench::rl {
 
 namespace {
+//! The library's field check with this file's owner.
 void require(bool ok, const char* field, double value, const char* reason) {
-  if (!ok) throw Error(parkbench::detail::field_message("PpoConfig", field, value, reason));
+  ::parkbench::detail::require(ok, "PpoConfig", field, value, reason);
 }
 }  // namespace
 

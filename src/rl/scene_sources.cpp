@@ -3,17 +3,14 @@
 
 #include <cmath>
 
+#include "parkbench/core/detail/require.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/generator/scene_generator.hpp"
 #include "parkbench/rl/train_config.hpp"
 
 namespace parkbench::rl {
 namespace {
-template <class T>
-void require(bool ok, const std::string& owner, const std::string& field, const T& value,
-             const std::string& reason) {
-  if (!ok) throw Error(parkbench::detail::field_message(owner, field, value, reason));
-}
+using ::parkbench::detail::require;
 }  // namespace
 
 void SceneSources::validate(const std::string& owner, std::uint64_t seed_begin,

@@ -1,14 +1,18 @@
 #pragma once
-// The checks behind the validate() of the core's config structs: throw parkbench::Error with
-// "Owner.field = value: reason" (core/error.hpp's field_message).
+// The checks behind every config struct's validate(): throw parkbench::Error with
+// "Owner.field = value: reason" (core/error.hpp's field_message), the one format of bad-field
+// errors across the library.
 #include <cmath>
+#include <string>
 
 #include "parkbench/core/error.hpp"
 
 namespace parkbench::detail {
 
-inline void require(bool ok, const char* owner, const char* field, double value,
-                    const char* reason) {
+//! `value` is printed as given: a number, or text the caller formatted (a range, a list).
+template <class T>
+void require(bool ok, const std::string& owner, const std::string& field, const T& value,
+             const std::string& reason) {
   if (!ok) throw Error(field_message(owner, field, value, reason));
 }
 
