@@ -31,6 +31,8 @@
 #include "parkbench/env/auto_curriculum.hpp"
 #include "parkbench/env/bounds.hpp"
 #include "parkbench/env/curriculum.hpp"
+#include "parkbench/env/curriculum_config.hpp"
+#include "parkbench/env/curriculum_spawn.hpp"
 #include "parkbench/env/env_config.hpp"
 #include "parkbench/env/environment.hpp"
 #include "parkbench/env/lookahead.hpp"
