@@ -1,6 +1,8 @@
 // The set maker of the real scene generator (generator/scene_generator.hpp).
 #include <memory>
+#include <nlohmann/json.hpp>
 
+#include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/generator/generator_config.hpp"
 #include "parkbench/generator/scene_generator.hpp"
@@ -29,6 +31,22 @@ SetMaker generator_set_maker() {
     request.check_solvable = sources.check_solvable;
     return generator::generate_set(*cache->second, request).scenes;
   };
+}
+
+std::string generated_set_key(const rl::GeneratedScenes& set, const rl::SceneSources& sources) {
+  const generator::GeneratorConfig config =
+      sources.generator_config.empty() ? generator::default_generator_config()
+                                       : generator::load_generator_config(sources.generator_config);
+  const generator::Family family = generator::family_from_string(set.family);
+  // The resolved values, not the file's text: a reformatted file keeps its cache, an edited
+  // default (a new built-in level setting) does not.
+  const nlohmann::json key = {{"set", set},
+                              {"check_solvable", sources.check_solvable},
+                              {"level", config.level(family, set.level)},
+                              {"check", config.check},
+                              {"vehicle", config.vehicle},
+                              {"generator_version", generator::kSceneGeneratorVersion}};
+  return key.dump();
 }
 
 }  // namespace parkbench::pipeline

@@ -176,10 +176,7 @@ std::optional<SceneSet> load_scene_cache(const std::filesystem::path& file,
 SetMaker cached_set_maker(SetMaker inner, const std::filesystem::path& dir, int* cached) {
   return [inner = std::move(inner), dir, cached](const rl::GeneratedScenes& set,
                                                  const rl::SceneSources& sources) {
-    std::string key =
-        nlohmann::json(set).dump() + (sources.check_solvable ? " checked" : " unchecked");
-    // An edited generator config makes other scenes from the same request.
-    if (!sources.generator_config.empty()) key += "\n" + io::read_file(sources.generator_config);
+    const std::string key = generated_set_key(set, sources);
     const std::string level = set.level.empty() ? "default" : set.level;
     const std::filesystem::path file =
         dir / ("set_" + set.family + "_" + level + "_" + std::to_string(set.seed) + "_" +

@@ -3,10 +3,12 @@
 // count), behaviour cloning's files, and the run folder's record of its sources.
 #include <catch2/catch.hpp>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <set>
 
 #include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
+#include "parkbench/generator/generator_config.hpp"
 #include "parkbench/generator/scene_generator.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/pipeline/expert_phases.hpp"
@@ -234,6 +236,42 @@ TEST_CASE("The scene cache gives back each generated set bit for bit, only for i
   CHECK_THROWS_WITH(
       pipeline::make_scene_set(sources, pipeline::cached_set_maker(bundled_maker(), dir)),
       Catch::Contains("bad magic"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("The scene cache key follows the resolved generator settings, not the file's text",
+          "[pipeline][cache]") {
+  const fs::path dir = test::fresh_dir("parkbench_test_scene_key");
+  const rl::GeneratedScenes set{"rear_in", "easy", 5, 4};
+  rl::SceneSources sources;
+  const std::string builtin = pipeline::generated_set_key(set, sources);
+  CHECK_THAT(builtin, Catch::Contains("\"generator_version\":" +
+                                      std::to_string(generator::kSceneGeneratorVersion)));
+  // The built-in config written out, reformatted: the same scenes, so the same key.
+  nlohmann::json config = nlohmann::json::parse(
+      generator::generator_config_to_string(generator::default_generator_config()));
+  sources.generator_config = (dir / "generator.json").string();
+  io::write_file_atomically(sources.generator_config, config.dump(1));
+  CHECK(pipeline::generated_set_key(set, sources) == builtin);
+  // Another level of the family edited: this set's scenes do not change.
+  config["rear_in"]["levels"]["hard"]["pillar_prob"] = 0.5;
+  io::write_file_atomically(sources.generator_config, config.dump());
+  CHECK(pipeline::generated_set_key(set, sources) == builtin);
+  // The set's own level, the check's budget or the vehicle edited: another key.
+  for (const char* edit : {"level", "check", "vehicle"}) {
+    nlohmann::json changed = config;
+    if (std::string(edit) == "level") changed["rear_in"]["levels"]["easy"]["pillar_prob"] = 0.5;
+    if (std::string(edit) == "check") changed["check"]["hybrid_max_expansions"] = 4000;
+    if (std::string(edit) == "vehicle") changed["vehicle"]["wheelbase"] = 2.9;
+    io::write_file_atomically(sources.generator_config, changed.dump());
+    INFO(edit);
+    CHECK(pipeline::generated_set_key(set, sources) != builtin);
+  }
+  sources.generator_config.clear();
+  sources.check_solvable = !sources.check_solvable;
+  CHECK(pipeline::generated_set_key(set, sources) != builtin);
+  CHECK_THROWS_WITH(pipeline::generated_set_key({"rear_in", "nope", 5, 4}, sources),
+                    Catch::Contains("nope"));
   fs::remove_all(dir);
 }
 

@@ -28,6 +28,10 @@ inline constexpr std::uint64_t kSeedEnd = 3'000'000;
 
 struct GeneratorConfig;  // all families and named levels; defined in generator_config.hpp
 
+//! The drawing code's version: raise it with any change that makes other scenes from the same
+//! config and seed. Caches of generated scenes (a run folder's scenes/) are keyed by it.
+inline constexpr int kSceneGeneratorVersion = 1;
+
 //! The built-in config (the defaults of the rear-in family follow ParkBench's measurements).
 GeneratorConfig default_generator_config();
 //! Reads a generator config JSON; throws parkbench::Error naming the file and the key.

@@ -20,8 +20,8 @@ std::optional<SceneSet> load_scene_cache(const std::filesystem::path& file, cons
 
 //! `inner` with a cache per generated set in `dir` (set_<family>_<level>_<seed>_<n>.bin): a set
 //! is read when its file holds the same request, else made and written at once, so a run
-//! interrupted while generating resumes with the sets already made. The key is the set, the
-//! solvability check and the generator config file's text (thread counts change no result).
+//! interrupted while generating resumes with the sets already made. The key is
+//! generated_set_key(): the request and the resolved generator settings it depends on.
 //! `cached`, if given, counts the sets read from the cache.
 SetMaker cached_set_maker(SetMaker inner, const std::filesystem::path& dir, int* cached = nullptr);
 

@@ -24,6 +24,12 @@ using SetMaker = std::function<std::vector<Scenario>(const rl::GeneratedScenes& 
 //! request (unknown level, unreadable generator config) or when a set comes back short.
 SetMaker generator_set_maker();
 
+//! Everything the scenes of `set` depend on, as text, for caches: the request, the solvability
+//! check, the resolved level's parameters, the check's budgets and the vehicle (from the sources'
+//! generator config, or the built-in one) and generator::kSceneGeneratorVersion. Thread counts
+//! are left out: they change no result. Throws like generator_set_maker() on a bad request.
+std::string generated_set_key(const rl::GeneratedScenes& set, const rl::SceneSources& sources);
+
 struct SceneSet {
   std::vector<Scenario> scenes;
   //! Groups: one per (family, level) of the generated sets, named "family/level" ("family/
