@@ -363,9 +363,7 @@ void AutoCurriculum::restore_serialized(const std::string& text, const std::stri
   try {
     restore(state);
   } catch (const Error& e) {
-    const std::string what = e.what();
-    const std::string prefix = "[parkbench] ";
-    throw Error(context + ": " + (what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what));
+    throw Error(context + ": " + e.message());
   }
 }
 

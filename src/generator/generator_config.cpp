@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "parkbench/config/config_json.hpp"
+#include "parkbench/config/field_json.hpp"
 #include "parkbench/core/detail/require.hpp"
 #include "parkbench/core/error.hpp"
 
@@ -47,21 +48,6 @@ void require_value(double v, const std::string& owner, const char* field, double
 
 void require_prob(double p, const std::string& owner, const char* field) {
   require_value(p, owner, field, 0.0, 1.0);
-}
-
-json range_json(const Range& r) { return json::array({r.min, r.max}); }
-
-void read_range(detail::ConfigReader& reader, const char* key, Range& field) {
-  const json* value = reader.take(key);
-  if (!value) return;
-  const bool ok = value->is_array() && value->size() == 2 && (*value)[0].is_number() &&
-                  (*value)[1].is_number() && std::isfinite((*value)[0].get<double>()) &&
-                  std::isfinite((*value)[1].get<double>());
-  if (!ok)
-    throw Error(std::string("config key '") + key +
-                "' (LevelConfig): expected [min, max], two finite numbers, got " + value->dump());
-  field.min = (*value)[0].get<double>();
-  field.max = (*value)[1].get<double>();
 }
 
 }  // namespace
@@ -181,146 +167,18 @@ void GeneratorConfig::validate() const {
   }
 }
 
-// ---- JSON --------------------------------------------------------------------------------------
+// ---- JSON: the field tables of the header --------------------------------------------------
 
-void to_json(json& j, const LevelConfig& c) {
-  j = json{{"slot_width_m", range_json(c.slot_width_m)},
-           {"slot_depth_m", range_json(c.slot_depth_m)},
-           {"slot_angle_deg", range_json(c.slot_angle_deg)},
-           {"aisle_width_m", range_json(c.aisle_width_m)},
-           {"slots_per_side", c.slots_per_side},
-           {"target_back_gap_m", range_json(c.target_back_gap_m)},
-           {"target_offset_m", c.target_offset_m},
-           {"target_angle_deg", c.target_angle_deg},
-           {"occupied_prob", c.occupied_prob},
-           {"adjacent_occupied_prob", c.adjacent_occupied_prob},
-           {"car_length_m", range_json(c.car_length_m)},
-           {"car_width_m", range_json(c.car_width_m)},
-           {"car_offset_m", c.car_offset_m},
-           {"car_depth_offset_m", c.car_depth_offset_m},
-           {"car_angle_deg", c.car_angle_deg},
-           {"segment_length_m", range_json(c.segment_length_m)},
-           {"gap_prob", c.gap_prob},
-           {"gap_length_m", range_json(c.gap_length_m)},
-           {"hidden_side_prob", c.hidden_side_prob},
-           {"back_boundary_prob", c.back_boundary_prob},
-           {"back_fence_prob", c.back_fence_prob},
-           {"pillar_prob", c.pillar_prob},
-           {"pillar_size_m", range_json(c.pillar_size_m)},
-           {"far_row_prob", c.far_row_prob},
-           {"far_wall_prob", c.far_wall_prob},
-           {"start_along_m", range_json(c.start_along_m)},
-           {"start_lane", range_json(c.start_lane)},
-           {"start_heading_deg", c.start_heading_deg},
-           {"reverse_travel_prob", c.reverse_travel_prob},
-           {"aisle_end_prob", c.aisle_end_prob},
-           {"aisle_end_gap_m", range_json(c.aisle_end_gap_m)}};
-}
-
-void from_json(const json& j, LevelConfig& c) {
-  detail::ConfigReader r(j, "LevelConfig");
-  read_range(r, "slot_width_m", c.slot_width_m);
-  read_range(r, "slot_depth_m", c.slot_depth_m);
-  read_range(r, "slot_angle_deg", c.slot_angle_deg);
-  read_range(r, "aisle_width_m", c.aisle_width_m);
-  r.read("slots_per_side", c.slots_per_side);
-  read_range(r, "target_back_gap_m", c.target_back_gap_m);
-  r.read("target_offset_m", c.target_offset_m);
-  r.read("target_angle_deg", c.target_angle_deg);
-  r.read("occupied_prob", c.occupied_prob);
-  r.read("adjacent_occupied_prob", c.adjacent_occupied_prob);
-  read_range(r, "car_length_m", c.car_length_m);
-  read_range(r, "car_width_m", c.car_width_m);
-  r.read("car_offset_m", c.car_offset_m);
-  r.read("car_depth_offset_m", c.car_depth_offset_m);
-  r.read("car_angle_deg", c.car_angle_deg);
-  read_range(r, "segment_length_m", c.segment_length_m);
-  r.read("gap_prob", c.gap_prob);
-  read_range(r, "gap_length_m", c.gap_length_m);
-  r.read("hidden_side_prob", c.hidden_side_prob);
-  r.read("back_boundary_prob", c.back_boundary_prob);
-  r.read("back_fence_prob", c.back_fence_prob);
-  r.read("pillar_prob", c.pillar_prob);
-  read_range(r, "pillar_size_m", c.pillar_size_m);
-  r.read("far_row_prob", c.far_row_prob);
-  r.read("far_wall_prob", c.far_wall_prob);
-  read_range(r, "start_along_m", c.start_along_m);
-  read_range(r, "start_lane", c.start_lane);
-  r.read("start_heading_deg", c.start_heading_deg);
-  r.read("reverse_travel_prob", c.reverse_travel_prob);
-  r.read("aisle_end_prob", c.aisle_end_prob);
-  read_range(r, "aisle_end_gap_m", c.aisle_end_gap_m);
-  r.finish();
-}
-
-void to_json(json& j, const FamilyConfig& c) {
-  json levels = json::object();
-  for (const auto& [name, level] : c.levels) to_json(levels[name], level);
-  j = json{{"default_level", c.default_level}, {"levels", std::move(levels)}};
-}
-
-void from_json(const json& j, FamilyConfig& c) {
-  detail::ConfigReader r(j, "FamilyConfig");
-  r.read("default_level", c.default_level);
-  if (const json* levels = r.take("levels")) {
-    if (!levels->is_object())
-      throw Error("config key 'levels' (FamilyConfig): expected an object of named levels, got " +
-                  levels->dump().substr(0, 40));
-    // A level given in the file starts from the built-in level of that name when there is one
-    // (so a file may override single fields), else from the LevelConfig defaults (a new level).
-    for (const auto& [name, value] : levels->items()) {
-      LevelConfig level = c.levels.count(name) ? c.levels.at(name) : LevelConfig{};
-      try {
-        from_json(value, level);
-      } catch (const Error& e) {
-        const std::string message = e.what();
-        const std::string prefix = "[parkbench] config key '";
-        if (message.rfind(prefix, 0) == 0)
-          throw Error("config key 'levels/" + name + "/" + message.substr(prefix.size()));
-        throw Error("config key 'levels/" + name + "': " + e.message());
-      }
-      c.levels[name] = level;
-    }
-  }
-  r.finish();
-}
-
-void to_json(json& j, const CheckConfig& c) {
-  j = json{{"primitive_max_expansions", c.primitive_max_expansions},
-           {"hybrid_max_expansions", c.hybrid_max_expansions}};
-}
-
-void from_json(const json& j, CheckConfig& c) {
-  detail::ConfigReader r(j, "CheckConfig");
-  r.read("primitive_max_expansions", c.primitive_max_expansions);
-  r.read("hybrid_max_expansions", c.hybrid_max_expansions);
-  r.finish();
-}
-
-void to_json(json& j, const GeneratorConfig& c) {
-  json rear_in, head_in, parallel, angled, check, vehicle;
-  to_json(rear_in, c.rear_in);
-  to_json(head_in, c.head_in);
-  to_json(parallel, c.parallel);
-  to_json(angled, c.angled);
-  to_json(check, c.check);
-  parkbench::to_json(vehicle, c.vehicle);
-  j = json{{"rear_in", std::move(rear_in)},   {"head_in", std::move(head_in)},
-           {"parallel", std::move(parallel)}, {"angled", std::move(angled)},
-           {"check", std::move(check)},       {"vehicle", std::move(vehicle)}};
-}
-
-void from_json(const json& j, GeneratorConfig& c) {
-  c = default_generator_config();
-  detail::ConfigReader r(j, "GeneratorConfig");
-  r.read_object("rear_in", c.rear_in);
-  r.read_object("head_in", c.head_in);
-  r.read_object("parallel", c.parallel);
-  r.read_object("angled", c.angled);
-  r.read_object("check", c.check);
-  r.read_object("vehicle", c.vehicle);
-  r.finish();
-  c.validate();
+void to_json(json& j, const LevelConfig& value) { config::write_json(j, value); }
+void from_json(const json& j, LevelConfig& value) { config::read_json(j, value); }
+void to_json(json& j, const FamilyConfig& value) { config::write_json(j, value); }
+void from_json(const json& j, FamilyConfig& value) { config::read_json(j, value); }
+void to_json(json& j, const CheckConfig& value) { config::write_json(j, value); }
+void from_json(const json& j, CheckConfig& value) { config::read_json(j, value); }
+void to_json(json& j, const GeneratorConfig& value) { config::write_json(j, value); }
+void from_json(const json& j, GeneratorConfig& value) {
+  value = default_generator_config();
+  config::read_json(j, value);  // runs GeneratorConfig::validate()
 }
 
 std::string generator_config_to_string(const GeneratorConfig& value) {

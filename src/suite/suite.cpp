@@ -10,6 +10,7 @@
 #include <system_error>
 
 #include "parkbench/config/config_json.hpp"
+#include "parkbench/config/field_json.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/eval/rank_evaluation.hpp"
 #include "parkbench/eval/report.hpp"
@@ -23,76 +24,64 @@ namespace {
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-constexpr const char* kKeyPrefix = "[parkbench] config key '";
+using config::join_path;
+using config::key_error;
 
-//! "config key 'KEY/inner...'" from an error raised while reading the value of KEY.
-Error nested(const std::string& key, const Error& inner) {
-  const std::string message = inner.what();
-  const std::string prefix = kKeyPrefix;
-  if (message.rfind(prefix, 0) == 0)
-    return Error("config key '" + key + "/" + message.substr(prefix.size()));
-  return Error("config key '" + key + "': " + inner.message());
-}
-
-[[noreturn]] void key_error(const std::string& key, const std::string& what) {
-  throw Error("config key '" + key + "': " + what);
-}
-
-//! The "generate" object of a set.
-generator::SetRequest read_request(const json& j) {
-  detail::ConfigReader r(j, "generated set");
+//! The "generate" object of a set; `path` is where it sits in the suite file.
+generator::SetRequest read_request(const json& j, const std::string& path) {
+  config::detail::JsonReader r(j, path);
   generator::SetRequest request;
   std::string family;
-  r.read("family", family);
-  if (family.empty()) key_error("family", "missing (rear_in, head_in, parallel or angled)");
+  r.field("family", family);
+  if (family.empty())
+    throw key_error(join_path(path, "family"), "missing (rear_in, head_in, parallel or angled)");
   try {
     request.family = generator::family_from_string(family);
   } catch (const Error& e) {
-    throw nested("family", e);
+    throw key_error(join_path(path, "family"), e.message());
   }
-  r.read("level", request.level);
+  r.field("level", request.level);
+  const std::string seed_key = join_path(path, "seed");
   const json* seed = r.take("seed");
-  if (!seed) key_error("seed", "missing (a seed of a reserved range, docs/suite.md)");
+  if (!seed) throw key_error(seed_key, "missing (a seed of a reserved range, docs/suite.md)");
   if (!seed->is_number_unsigned())
-    key_error("seed", "expected a non-negative integer, got " + seed->dump());
+    throw key_error(seed_key, "expected a non-negative integer, got " + config::short_dump(*seed));
   request.seed = seed->get<std::uint64_t>();
   try {
     (void)seed_range(request.seed);
   } catch (const Error& e) {
-    throw nested("seed", e);
+    throw key_error(seed_key, e.message());
   }
-  if (!j.contains("n")) key_error("n", "missing (scenes in the set)");
-  r.read("n", request.n);
+  if (!j.contains("n")) throw key_error(join_path(path, "n"), "missing (scenes in the set)");
+  r.field("n", request.n);
   if (request.n < 1 || request.n > 100000)
-    key_error("n", std::to_string(request.n) + " is out of range [1, 100000]");
-  r.read("check_solvable", request.check_solvable);
+    throw key_error(join_path(path, "n"),
+                    std::to_string(request.n) + " is out of range [1, 100000]");
+  r.field("check_solvable", request.check_solvable);
   r.finish();
   return request;
 }
 
-SuiteSet read_set(const json& j) {
-  detail::ConfigReader r(j, "suite set");
+SuiteSet read_set(const json& j, const std::string& path) {
+  config::detail::JsonReader r(j, path);
   SuiteSet set;
-  r.read("name", set.name);
-  if (set.name.empty()) key_error("name", "missing or empty");
-  r.read("about", set.about);
+  r.field("name", set.name);
+  if (set.name.empty()) throw key_error(join_path(path, "name"), "missing or empty");
+  r.field("about", set.about);
   std::string folder;
-  r.read("folder", folder);
-  r.read("optional", set.optional);
+  r.field("folder", folder);
+  r.field("optional", set.optional);
   const json* generate = r.take("generate");
   r.finish();
   if (folder.empty() == (generate == nullptr))
-    key_error("folder",
-              "a set has either \"folder\" (a folder of scenario files) or "
-              "\"generate\" (a generated set), not both nor neither");
+    throw key_error(join_path(path, "folder"),
+                    "a set has either \"folder\" (a folder of scenario files) or "
+                    "\"generate\" (a generated set), not both nor neither");
   if (generate) {
-    if (set.optional) key_error("optional", "only a folder set can be optional");
+    if (set.optional)
+      throw key_error(join_path(path, "optional"), "only a folder set can be optional");
     set.generated = true;
-    try {
-      set.generate = read_request(*generate);
-    } catch (const Error& e) {
-      throw nested("generate", e);
-    }
+    set.generate = read_request(*generate, join_path(path, "generate"));
   } else {
     set.folder = folder;
   }
@@ -134,28 +123,27 @@ SeedRange seed_range(std::uint64_t seed) {
 
 Suite parse_suite(const json& document, const std::string& source) {
   try {
-    detail::ConfigReader r(document, "suite");
+    if (!document.is_object())
+      throw Error("suite: expected a JSON object, got " + config::short_dump(document));
+    config::detail::JsonReader r(document, "");
     Suite suite;
     suite.source = source;
-    r.read("suite", suite.name);
+    r.field("suite", suite.name);
     std::string description;
-    r.read("description", description);
+    r.field("description", description);
     const json* sets = r.take("sets");
     r.finish();
     if (suite.name.empty()) suite.name = fs::path(source).stem().string();
-    if (!sets) key_error("sets", "missing (the list of sets)");
+    if (!sets) throw key_error("sets", "missing (the list of sets)");
     if (!sets->is_array() || sets->empty())
-      key_error("sets", "expected a non-empty array of sets, got " + sets->dump().substr(0, 40));
+      throw key_error("sets",
+                      "expected a non-empty array of sets, got " + config::short_dump(*sets));
     std::set<std::string> names;
     for (std::size_t i = 0; i < sets->size(); ++i) {
-      const std::string key = "sets[" + std::to_string(i) + "]";
-      try {
-        suite.sets.push_back(read_set((*sets)[i]));
-      } catch (const Error& e) {
-        throw nested(key, e);
-      }
+      const std::string path = join_path("sets", std::to_string(i));
+      suite.sets.push_back(read_set((*sets)[i], path));
       if (!names.insert(suite.sets.back().name).second)
-        key_error(key + "/name", "'" + suite.sets.back().name + "' names two sets");
+        throw key_error(join_path(path, "name"), "'" + suite.sets.back().name + "' names two sets");
     }
     return suite;
   } catch (const Error& e) {
@@ -191,7 +179,7 @@ std::vector<LoadedSet> load_suite_sets(const Suite& suite, int threads) {
   for (std::size_t i = 0; i < suite.sets.size(); ++i) {
     const SuiteSet& set = suite.sets[i];
     const std::string where =
-        suite.source + ": sets[" + std::to_string(i) + "] ('" + set.name + "')";
+        suite.source + ": sets/" + std::to_string(i) + " ('" + set.name + "')";
     LoadedSet loaded;
     loaded.name = set.name;
     if (set.generated) {

@@ -170,64 +170,63 @@ TEST_CASE("bad suite files name the file and the key", "[suite][errors]") {
   REQUIRE_THROWS_WITH(parse_text(R"({"sets": []})"),
                       Contains("bad.json: config key 'sets': expected a non-empty array"));
   REQUIRE_THROWS_WITH(parse_text(R"({"sets": [{"name": "a", "folder": "x"}], "set": 1})"),
-                      Contains("bad.json: config key 'set' (suite): unknown key"));
+                      Contains("bad.json: config key 'set': unknown key"));
   REQUIRE_THROWS_WITH(parse_text(R"({"sets": [{"name": "a", "folder": "x", "n": 3}]})"),
-                      Contains("bad.json: config key 'sets[0]/n' (suite set): unknown key"));
+                      Contains("bad.json: config key 'sets/0/n': unknown key"));
   REQUIRE_THROWS_WITH(parse_text(R"({"sets": [{"folder": "x"}]})"),
-                      Contains("bad.json: config key 'sets[0]/name': missing or empty"));
-  REQUIRE_THROWS_WITH(
-      parse_text(R"({"sets": [{"name": 3, "folder": "x"}]})"),
-      Contains("bad.json: config key 'sets[0]/name' (suite set): expected a string"));
+                      Contains("bad.json: config key 'sets/0/name': missing or empty"));
+  REQUIRE_THROWS_WITH(parse_text(R"({"sets": [{"name": 3, "folder": "x"}]})"),
+                      Contains("bad.json: config key 'sets/0/name': expected a string"));
   REQUIRE_THROWS_WITH(parse_text(R"({"sets": [{"name": "a"}]})"),
-                      Contains("bad.json: config key 'sets[0]/folder': a set has either"));
+                      Contains("bad.json: config key 'sets/0/folder': a set has either"));
   REQUIRE_THROWS_WITH(parse_text(R"({"sets": [{"name": "a", "folder": "x",
                                "generate": {"family": "angled", "seed": 2000000, "n": 1}}]})"),
-                      Contains("bad.json: config key 'sets[0]/folder': a set has either"));
+                      Contains("bad.json: config key 'sets/0/folder': a set has either"));
   REQUIRE_THROWS_WITH(parse_text(R"({"sets": [{"name": "a", "folder": "x"},
                                               {"name": "a", "folder": "y"}]})"),
-                      Contains("bad.json: config key 'sets[1]/name': 'a' names two sets"));
+                      Contains("bad.json: config key 'sets/1/name': 'a' names two sets"));
   const std::string gen = R"({"sets": [{"name": "g", "generate": GEN}]})";
   auto with = [&](const std::string& request) {
     std::string text = gen;
     return parse_text(text.replace(text.find("GEN"), 3, request));
   };
   REQUIRE_THROWS_WITH(with(R"({"family": "diagonal", "seed": 2000000, "n": 1})"),
-                      Contains("bad.json: config key 'sets[0]/generate/family': "));
+                      Contains("bad.json: config key 'sets/0/generate/family': "));
   REQUIRE_THROWS_WITH(with(R"({"family": "diagonal", "seed": 2000000, "n": 1})"),
                       Contains("diagonal"));
   REQUIRE_THROWS_WITH(with(R"({"seed": 2000000, "n": 1})"),
-                      Contains("bad.json: config key 'sets[0]/generate/family': missing"));
+                      Contains("bad.json: config key 'sets/0/generate/family': missing"));
   REQUIRE_THROWS_WITH(with(R"({"family": "angled", "n": 1})"),
-                      Contains("bad.json: config key 'sets[0]/generate/seed': missing"));
+                      Contains("bad.json: config key 'sets/0/generate/seed': missing"));
   REQUIRE_THROWS_WITH(with(R"({"family": "angled", "seed": -1, "n": 1})"),
-                      Contains("'sets[0]/generate/seed': expected a non-negative integer, got -1"));
+                      Contains("'sets/0/generate/seed': expected a non-negative integer, got -1"));
   REQUIRE_THROWS_WITH(with(R"({"family": "angled", "seed": 2.5, "n": 1})"),
-                      Contains("'sets[0]/generate/seed': expected a non-negative integer"));
+                      Contains("'sets/0/generate/seed': expected a non-negative integer"));
   REQUIRE_THROWS_WITH(with(R"({"family": "angled", "seed": 9000000, "n": 1})"),
-                      Contains("'sets[0]/generate/seed': seed 9000000 lies outside the reserved"));
+                      Contains("'sets/0/generate/seed': seed 9000000 lies outside the reserved"));
   REQUIRE_THROWS_WITH(with(R"({"family": "angled", "seed": 2000000})"),
-                      Contains("'sets[0]/generate/n': missing"));
+                      Contains("'sets/0/generate/n': missing"));
   REQUIRE_THROWS_WITH(with(R"({"family": "angled", "seed": 2000000, "n": 0})"),
-                      Contains("'sets[0]/generate/n': 0 is out of range [1, 100000]"));
+                      Contains("'sets/0/generate/n': 0 is out of range [1, 100000]"));
   REQUIRE_THROWS_WITH(with(R"({"family": "angled", "seed": 2000000, "n": "5"})"),
-                      Contains("'sets[0]/generate/n' (generated set): expected an integer"));
+                      Contains("'sets/0/generate/n': expected an integer"));
   REQUIRE_THROWS_WITH(with(R"({"family": "angled", "seed": 2000000, "n": 1, "threads": 4})"),
-                      Contains("'sets[0]/generate/threads' (generated set): unknown key"));
+                      Contains("'sets/0/generate/threads': unknown key"));
   REQUIRE_THROWS_WITH(parse_text(R"({"sets": [{"name": "g", "optional": true,
                                "generate": {"family": "angled", "seed": 2000000, "n": 1}}]})"),
-                      Contains("'sets[0]/optional': only a folder set can be optional"));
+                      Contains("'sets/0/optional': only a folder set can be optional"));
   REQUIRE_THROWS_WITH(eval::load_suite("/nonexistent/suite.json"),
                       Contains("/nonexistent/suite.json: no such suite file"));
   // A required folder that is absent fails when the sets are loaded, naming file and set.
   const eval::Suite missing =
       parse_text(R"({"sets": [{"name": "m", "folder": "/nonexistent/x"}]})");
   REQUIRE_THROWS_WITH(eval::load_suite_sets(missing),
-                      Contains("bad.json: sets[0] ('m'): folder /nonexistent/x not found"));
+                      Contains("bad.json: sets/0 ('m'): folder /nonexistent/x not found"));
   // A set that names an unknown generator level fails the same way.
   const eval::Suite level = parse_text(
       R"({"sets": [{"name": "l", "generate": {"family": "angled", "level": "no_such_level",
                                                "seed": 2000000, "n": 1}}]})");
-  REQUIRE_THROWS_WITH(eval::load_suite_sets(level), Contains("bad.json: sets[0] ('l'): "));
+  REQUIRE_THROWS_WITH(eval::load_suite_sets(level), Contains("bad.json: sets/0 ('l'): "));
 }
 
 TEST_CASE("parkbench_eval --suite", "[suite][cli]") {
@@ -252,9 +251,8 @@ TEST_CASE("parkbench_eval --suite", "[suite][cli]") {
   // Bad input: exit status 1 and a message naming the file and key.
   io::write_file_atomically(dir / "bad.json", R"({"sets": [{"name": "a", "folder": 7}]})");
   CHECK(std::system((base + " --suite " + (dir / "bad.json").string() + quiet).c_str()) != 0);
-  CHECK_THAT(
-      io::read_file(dir / "out.txt"),
-      Catch::Contains("bad.json: config key 'sets[0]/folder' (suite set): expected a string"));
+  CHECK_THAT(io::read_file(dir / "out.txt"),
+             Catch::Contains("bad.json: config key 'sets/0/folder': expected a string"));
   CHECK(std::system((base + " --suite no_such_suite" + quiet).c_str()) != 0);
   CHECK_THAT(io::read_file(dir / "out.txt"), Catch::Contains("suite 'no_such_suite' not found"));
   CHECK(std::system((base + " --suite generalisation --scenarios scenarios" + quiet).c_str()) != 0);

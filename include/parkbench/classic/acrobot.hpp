@@ -21,6 +21,10 @@ struct AcrobotConfig {
   int max_episode_steps{500};  //!< truncation [steps] (Acrobot-v1: 500)
   //! Throws parkbench::Error naming the field and value.
   void validate() const;
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.field("max_episode_steps", self.max_episode_steps);
+  }
 };
 
 class Acrobot final : public Environment {

@@ -20,6 +20,10 @@ struct CartPoleConfig {
   int max_episode_steps{500};  //!< truncation [steps] (CartPole-v1: 500)
   //! Throws parkbench::Error naming the field and value.
   void validate() const;
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.field("max_episode_steps", self.max_episode_steps);
+  }
 };
 
 class CartPole final : public Environment {

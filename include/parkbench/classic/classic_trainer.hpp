@@ -13,6 +13,7 @@
 
 #include "parkbench/classic/acrobot.hpp"
 #include "parkbench/classic/cartpole.hpp"
+#include "parkbench/core/field_table.hpp"
 #include "parkbench/rl/network_config.hpp"
 #include "parkbench/rl/policy_network.hpp"
 #include "parkbench/rl/ppo.hpp"
@@ -54,6 +55,26 @@ struct ClassicTrainConfig {
   //! The Zoo's hyper-parameters (hyperparams/ppo.yml) for `env`; configs/<env>.json holds the
   //! same values. Throws parkbench::Error for an unknown env.
   static ClassicTrainConfig zoo(const std::string& env);
+
+  //! The JSON form (classic_config_json.hpp); only the chosen env's section is written.
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.field("env", self.env);
+    v.object("cartpole", self.cartpole, config::written_if(self.env == "cartpole"));
+    v.object("acrobot", self.acrobot, config::written_if(self.env == "acrobot"));
+    v.object("network", self.network);
+    v.object("ppo", self.ppo);
+    v.field("num_envs", self.num_envs);
+    v.field("num_threads", self.num_threads);
+    v.field("total_env_steps", self.total_env_steps);
+    v.field("seed", self.seed);
+    v.field("normalize_observations", self.normalize_observations);
+    v.field("normalize_rewards", self.normalize_rewards);
+    v.field("clip_observations", self.clip_observations);
+    v.field("clip_rewards", self.clip_rewards);
+    v.field("eval_episodes", self.eval_episodes);
+    v.field("eval_every_steps", self.eval_every_steps);
+  }
 };
 
 //! Builds one env of `config.env` (throws parkbench::Error for an unknown name).

@@ -12,8 +12,9 @@
 //
 // The structs below have field tables (core/field_table.hpp); their functions are the generic
 // config::write_json / read_json (config/field_json.hpp), one line each in
-// src/config/field_tables_json.cpp. detail::ConfigReader remains for the hand-written readers
-// of the generator, suite and classic-control configs.
+// src/config/field_tables_json.cpp. The generator's and classic-control configs have field tables
+// too, with their JSON functions in their own modules; suite files are read with the same reader
+// (config::detail::JsonReader), so every config error has the one form above.
 #include <filesystem>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
@@ -49,42 +50,6 @@ void to_json(nlohmann::json& j, const EnvConfig& value);
 void from_json(const nlohmann::json& j, EnvConfig& value);
 
 namespace detail {
-
-//! Reads the keys of one JSON object into struct fields with type checks, remembers which keys
-//! it consumed, and rejects the rest in finish(). Error messages read
-//! "config key 'env/vehicle/max_steer_deg': expected a number, got \"x\"".
-class ConfigReader {
-public:
-  ConfigReader(const nlohmann::json& object, std::string owner);
-  void read(const char* key, double& field);
-  void read(const char* key, int& field);
-  void read(const char* key, bool& field);
-  void read(const char* key, std::string& field);
-  //! JSON degrees into a radian field.
-  void read_deg(const char* key, double& field_rad);
-  //! A nested config object, through its from_json; errors get "key/" prefixed to their path.
-  template <class T>
-  void read_object(const char* key, T& field) {
-    const nlohmann::json* value = take(key);
-    if (!value) return;
-    try {
-      from_json(*value, field);
-    } catch (const Error& e) {
-      throw nested_error(key, e);
-    }
-  }
-  //! The raw value of a key (nullptr when absent); the key counts as known.
-  const nlohmann::json* take(const char* key);
-  //! Throws on the first key of the object that no read() asked for.
-  void finish() const;
-
-private:
-  Error type_error(const char* key, const char* expected, const nlohmann::json& got) const;
-  static Error nested_error(const char* key, const Error& inner);
-  const nlohmann::json& object_;
-  std::string owner_;
-  std::vector<std::string> known_;  //!< every key read() was asked for
-};
 
 nlohmann::json read_json_file(const std::filesystem::path& file);
 //! Prefixes "file: " to a config error message.

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
@@ -86,6 +87,17 @@ public:
   }
   void label(const char* key, const char* value, FieldOptions o = {}) {
     if (o.written) out_[key] = value;
+  }
+  template <class Range>
+  void range(const char* key, const Range& value, FieldOptions o = {}) {
+    if (o.written) out_[key] = nlohmann::json::array({value.min, value.max});
+  }
+  template <class Map>
+  void map(const char* key, const Map& values, FieldOptions o = {}) {
+    if (!o.written) return;
+    nlohmann::json object = nlohmann::json::object();
+    for (const auto& [name, value] : values) write_json(object[name], value);
+    out_[key] = std::move(object);
   }
 
 private:
@@ -209,6 +221,32 @@ public:
       throw key_error(path, "schedule value " + short_dump(*v) + " must be finite and >= 0");
     value = parsed;
     schedule = Schedule::Linear;
+  }
+  //! [min, max], two finite numbers; their order is the struct's validate()'s to check.
+  template <class Range>
+  void range(const char* key, Range& value, FieldOptions = {}) {
+    const nlohmann::json* v = take(key);
+    if (!v) return;
+    const bool ok = v->is_array() && v->size() == 2 && (*v)[0].is_number() && (*v)[1].is_number() &&
+                    std::isfinite((*v)[0].get<double>()) && std::isfinite((*v)[1].get<double>());
+    if (!ok) throw type_error(join_path(path_, key), "[min, max], two finite numbers", *v);
+    value.min = (*v)[0].get<double>();
+    value.max = (*v)[1].get<double>();
+  }
+  //! Each named entry is read into the map's entry of that name when there is one (so a file
+  //! may override single fields of it), else into a new default one; other entries stay.
+  template <class T>
+  void map(const char* key, std::map<std::string, T>& values, FieldOptions = {}) {
+    const nlohmann::json* v = take(key);
+    if (!v) return;
+    const std::string path = join_path(path_, key);
+    if (!v->is_object())
+      throw key_error(path, "expected an object of named entries, got " + short_dump(*v));
+    for (const auto& [name, value] : v->items()) {
+      T entry = values.count(name) ? values.at(name) : T{};
+      read_json(value, entry, join_path(path, name));
+      values[name] = std::move(entry);
+    }
   }
   //! Written for the reader's benefit only: accepted as any string, not stored.
   void label(const char* key, const char*, FieldOptions = {}) {

@@ -15,6 +15,8 @@
 //     v.optional("target_kl", self.target_kl);              // std::optional<double>, JSON null
 //     v.schedule("learning_rate", self.learning_rate, self.learning_rate_schedule);
 //     v.label("name", self.name);                           // written, never read or stored
+//     v.range("slot_width_m", self.slot_width_m);           // a {min, max} struct; JSON [min, max]
+//     v.map("levels", self.levels);                         // std::map<std::string, S2>, an object
 //   }
 //
 // Self is S or const S, so one table serves reading and writing. Any call may end with
@@ -83,6 +85,10 @@ struct NoVisitor {
   void schedule(A&&...) {}
   template <class... A>
   void label(A&&...) {}
+  template <class... A>
+  void range(A&&...) {}
+  template <class... A>
+  void map(A&&...) {}
 };
 template <class T, class = void>
 struct HasFields : std::false_type {};

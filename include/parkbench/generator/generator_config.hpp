@@ -76,12 +76,55 @@ struct LevelConfig {
   //! Throws parkbench::Error naming `owner`, the field and the value on a bad or impossible
   //! combination (slot narrower than the car, aisle too narrow to drive along, ...).
   void validate(Family family, const VehicleParams& vehicle, const std::string& owner) const;
+
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.range("slot_width_m", self.slot_width_m);
+    v.range("slot_depth_m", self.slot_depth_m);
+    v.range("slot_angle_deg", self.slot_angle_deg);
+    v.range("aisle_width_m", self.aisle_width_m);
+    v.field("slots_per_side", self.slots_per_side);
+    v.range("target_back_gap_m", self.target_back_gap_m);
+    v.field("target_offset_m", self.target_offset_m);
+    v.field("target_angle_deg", self.target_angle_deg);
+    v.field("occupied_prob", self.occupied_prob);
+    v.field("adjacent_occupied_prob", self.adjacent_occupied_prob);
+    v.range("car_length_m", self.car_length_m);
+    v.range("car_width_m", self.car_width_m);
+    v.field("car_offset_m", self.car_offset_m);
+    v.field("car_depth_offset_m", self.car_depth_offset_m);
+    v.field("car_angle_deg", self.car_angle_deg);
+    v.range("segment_length_m", self.segment_length_m);
+    v.field("gap_prob", self.gap_prob);
+    v.range("gap_length_m", self.gap_length_m);
+    v.field("hidden_side_prob", self.hidden_side_prob);
+    v.field("back_boundary_prob", self.back_boundary_prob);
+    v.field("back_fence_prob", self.back_fence_prob);
+    v.field("pillar_prob", self.pillar_prob);
+    v.range("pillar_size_m", self.pillar_size_m);
+    v.field("far_row_prob", self.far_row_prob);
+    v.field("far_wall_prob", self.far_wall_prob);
+    v.range("start_along_m", self.start_along_m);
+    v.range("start_lane", self.start_lane);
+    v.field("start_heading_deg", self.start_heading_deg);
+    v.field("reverse_travel_prob", self.reverse_travel_prob);
+    v.field("aisle_end_prob", self.aisle_end_prob);
+    v.range("aisle_end_gap_m", self.aisle_end_gap_m);
+  }
 };
 
 //! One family's levels; `default_level` is used when a request names none.
 struct FamilyConfig {
   std::string default_level{"medium"};
+  //! Reading a file: a level it names starts from the built-in level of that name when there is
+  //! one (so a file may override single fields), else from the LevelConfig defaults.
   std::map<std::string, LevelConfig> levels;
+
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.field("default_level", self.default_level);
+    v.map("levels", self.levels);
+  }
 };
 
 //! The solvability check: a scene is kept when Hybrid A* or the primitive expert parks it within
@@ -90,6 +133,12 @@ struct CheckConfig {
   int primitive_max_expansions{
       30'000};                       //!< the primitive expert's budget, tried second [expansions]
   int hybrid_max_expansions{5'000};  //!< Hybrid A*'s budget, tried first [expansions]
+
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.field("primitive_max_expansions", self.primitive_max_expansions);
+    v.field("hybrid_max_expansions", self.hybrid_max_expansions);
+  }
 };
 
 struct GeneratorConfig {
@@ -108,6 +157,17 @@ struct GeneratorConfig {
   std::string level_name(Family f, const std::string& name) const;
   //! Every level of every family, the check and the vehicle; throws on the first bad field.
   void validate() const;
+
+  //! Reading a file starts from default_generator_config(): a file names only what it changes.
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.object("rear_in", self.rear_in);
+    v.object("head_in", self.head_in);
+    v.object("parallel", self.parallel);
+    v.object("angled", self.angled);
+    v.object("check", self.check);
+    v.object("vehicle", self.vehicle);
+  }
 };
 
 //! Throws parkbench::Error when `seed` lies in none of the reserved ranges.
