@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
 
     HybridAStar astar;  // our default settings (docs/planners.md)
     RlPlannerConfig config = RlPlannerConfig::preset("retry");  // with the test-time aids
-    config.policy = argc > 2 ? argv[2] : dir + "/models/ppo_cl_chunk_demo/policy.pbck";
+    config.policy = argc > 2 ? argv[2] : dir + "/models/generalist/policy.pbck";
     RlPlanner policy(config);
 
     const eval::SuccessCriteria criteria;  // 0.2 m, 3 degrees, no collision

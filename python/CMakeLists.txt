@@ -25,7 +25,7 @@ set_target_properties(parkbench_python PROPERTIES OUTPUT_NAME _core
 # The pure-Python files and the shipped policy (the "rl" planner's default) next to _core.
 file(GLOB package_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/parkbench/*.py
      ${CMAKE_CURRENT_SOURCE_DIR}/parkbench/*.pyi ${CMAKE_CURRENT_SOURCE_DIR}/parkbench/py.typed)
-set(shipped_policy ${PROJECT_SOURCE_DIR}/models/ppo_cl_chunk_demo/policy.pbck)
+set(shipped_policy ${PROJECT_SOURCE_DIR}/models/generalist/policy.pbck)
 foreach(file ${package_files})
   get_filename_component(name ${file} NAME)
   configure_file(${file} ${package_dir}/${name} COPYONLY)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# The main job of the README: installs dependencies, builds, then evaluates Hybrid A* and the
-# shipped policy (models/ppo_cl_chunk_demo/policy.pbck; greedy, and with the test-time aids) from
-# the logged start poses and prints the paper's table. Scenarios: the first argument, else $PARKBENCH_DATA, else
+# The main job of the README: installs dependencies, builds, then evaluates Hybrid A* and the two
+# shipped policies (the default models/generalist/policy.pbck and the ParkBench-trained
+# models/ppo_cl_chunk_demo/policy.pbck; greedy, and with the test-time aids) from the logged start
+# poses and prints the paper's table. Scenarios: the first argument, else $PARKBENCH_DATA, else
 # ../shared/parkbench/rear_in when present, else the bundled scenarios/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,18 +18,20 @@ mkdir -p out
 build/bin/parkbench_eval --planner hybrid_astar --scenarios "$scenarios" --threads "$(nproc)" \
   --label "Hybrid A*" --json out/hybrid_astar.json --svg-dir out/hybrid_astar_svg
 reports=(out/hybrid_astar.json)
-if [ -f models/ppo_cl_chunk_demo/policy.pbck ]; then
-  # One thread: each case's time is the whole policy rollout on one core.
-  build/bin/parkbench_eval --planner rl --policy models/ppo_cl_chunk_demo/policy.pbck \
-    --scenarios "$scenarios" --label "PPO + CL + chunking (ours)" --json out/rl.json --svg-dir out/rl_svg
-  build/bin/parkbench_eval --planner rl --preset shielded --policy models/ppo_cl_chunk_demo/policy.pbck \
-    --scenarios "$scenarios" --label "PPO + CL + chunking + shield (ours)" --json out/rl_shielded.json \
-    --svg-dir out/rl_shielded_svg
-  build/bin/parkbench_eval --planner rl --preset retry --policy models/ppo_cl_chunk_demo/policy.pbck \
-    --scenarios "$scenarios" --label "PPO + CL + chunking + shield + goal shot + retries (ours)" \
-    --json out/rl_retry.json --svg-dir out/rl_retry_svg
-  reports+=(out/rl.json out/rl_shielded.json out/rl_retry.json)
-fi
+# The shipped default policy (models/generalist/: generated scenes only, never ParkBench), then the
+# ParkBench-trained policy of the paper's table (on ParkBench its numbers are training numbers).
+# One thread: each case's time is the whole policy rollout on one core.
+rl_rows() {  # policy label-prefix file-prefix
+  build/bin/parkbench_eval --planner rl --policy "$1" --scenarios "$scenarios" --threads 1 \
+    --label "$2" --json "out/$3.json" --svg-dir "out/$3_svg"
+  build/bin/parkbench_eval --planner rl --preset retry --policy "$1" --scenarios "$scenarios" \
+    --threads 1 --label "$2 + shield + goal shot + retries" --json "out/$3_retry.json" \
+    --svg-dir "out/$3_retry_svg"
+  reports+=("out/$3.json" "out/$3_retry.json")
+}
+rl_rows models/generalist/policy.pbck "PPO generalist (ours, never saw ParkBench)" rl
+rl_rows models/ppo_cl_chunk_demo/policy.pbck "PPO + CL + chunking (ours, trained on ParkBench)" \
+  rl_parkbench
 echo
 echo "Scenarios: $scenarios"
 build/bin/parkbench_table "${reports[@]}" --paper

@@ -11,7 +11,7 @@ from . import _core
 PathLike = Union[str, "os.PathLike[str]"]
 ScenesLike = Union[PathLike, _core.Scene, Iterable[Union[PathLike, _core.Scene]]]
 
-#: The shipped policy (models/ppo_cl_chunk_demo/policy.pbck), the "rl" planner's default.
+#: The shipped policy (models/generalist/policy.pbck), the "rl" planner's default.
 SHIPPED_POLICY = str(Path(__file__).resolve().parent / "data" / "policy.pbck")
 
 

@@ -32,5 +32,8 @@ set(PARKBENCH_DATA_SUBDIR ${CMAKE_INSTALL_DATADIR}/parkbench)
 set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/cli_common.cpp APPEND PROPERTY COMPILE_DEFINITIONS
   PARKBENCH_DATA_SUBDIR="${PARKBENCH_DATA_SUBDIR}"
   PARKBENCH_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/parkbench")
+install(FILES ${PROJECT_SOURCE_DIR}/models/generalist/policy.pbck
+        DESTINATION ${PARKBENCH_DATA_SUBDIR}/models/generalist)
+# The ParkBench-trained policy of the paper's table, by name (--policy <share>/models/...).
 install(FILES ${PROJECT_SOURCE_DIR}/models/ppo_cl_chunk_demo/policy.pbck
         DESTINATION ${PARKBENCH_DATA_SUBDIR}/models/ppo_cl_chunk_demo)

@@ -213,7 +213,7 @@ void Progress::finish(const std::string& extra) {
 
 std::vector<std::string> shipped_policy_candidates() {
   namespace fs = std::filesystem;
-  const fs::path relative = fs::path("models") / "ppo_cl_chunk_demo" / "policy.pbck";
+  const fs::path relative = fs::path("models") / "generalist" / "policy.pbck";
   std::vector<std::string> out{relative.string()};
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);

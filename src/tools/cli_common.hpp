@@ -83,7 +83,7 @@ private:
   bool tty_;
 };
 
-//! Where the shipped policy (models/ppo_cl_chunk_demo/policy.pbck, relative to a data root) is
+//! Where the shipped policy (models/generalist/policy.pbck, relative to a data root) is
 //! looked for, in order: the working directory (a repository checkout), the installed data
 //! directory next to the executable (<prefix>/bin/.. /share/parkbench, so a moved installation
 //! works), the repository above a build tree's bin/ (<repo>/<build>/bin/../..), and the data

@@ -45,7 +45,7 @@ void declare_eval_flags(CLI::App& app, EvalFlags& f) {
   add_config(app, f.config, "planner config, JSON (keys as in the config struct)");
   add_input_file(app, "--policy", f.policy,
                  "RL planner: the checkpoint or exported policy (config key \"policy\");\n"
-                 "default the shipped models/ppo_cl_chunk_demo/policy.pbck, looked up in\n"
+                 "default the shipped models/generalist/policy.pbck, looked up in\n"
                  "the working directory, then in the installed share/parkbench/");
   app.add_option("--preset", f.preset,
                  "named planner config: default, paper or paper_new (Hybrid A*); greedy,\n"

@@ -84,7 +84,7 @@ TEST_CASE("parkbench_eval finds the shipped policy when installed and moved, nam
                                            prefix.string() + "'");
   INFO(install.output);
   REQUIRE(install.code == 0);
-  REQUIRE(fs::is_regular_file(prefix / "share/parkbench/models/ppo_cl_chunk_demo/policy.pbck"));
+  REQUIRE(fs::is_regular_file(prefix / "share/parkbench/models/generalist/policy.pbck"));
   fs::rename(prefix, moved);
   fs::create_directories(dir.path / "work");
   const Run found =
@@ -94,7 +94,7 @@ TEST_CASE("parkbench_eval finds the shipped policy when installed and moved, nam
   INFO(found.output);
   CHECK(found.code == 0);
   CHECK(found.output.find(
-            (moved / "share/parkbench/models/ppo_cl_chunk_demo/policy.pbck").string()) !=
+            (moved / "share/parkbench/models/generalist/policy.pbck").string()) !=
         std::string::npos);
 
   // A lone copy of the executable with no policy anywhere near: exit 1, every place named.
@@ -106,11 +106,11 @@ TEST_CASE("parkbench_eval finds the shipped policy when installed and moved, nam
   INFO(lost.output);
   CHECK(lost.code == 1);
   CHECK(lost.output.find("no --policy given") != std::string::npos);
-  CHECK(lost.output.find("\n  models/ppo_cl_chunk_demo/policy.pbck") != std::string::npos);
+  CHECK(lost.output.find("\n  models/generalist/policy.pbck") != std::string::npos);
   CHECK(lost.output.find(
-            (dir.path / "lone/share/parkbench/models/ppo_cl_chunk_demo/policy.pbck").string()) !=
+            (dir.path / "lone/share/parkbench/models/generalist/policy.pbck").string()) !=
         std::string::npos);
-  CHECK(lost.output.find("share/parkbench/models/ppo_cl_chunk_demo/policy.pbck\n") !=
+  CHECK(lost.output.find("share/parkbench/models/generalist/policy.pbck\n") !=
         std::string::npos);
 }
 

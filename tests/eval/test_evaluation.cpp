@@ -252,7 +252,7 @@ TEST_CASE("parkbench_eval CLI", "[evaluation][cli]") {
   CHECK(std::system((base + " --spawn-stage 8" + quiet).c_str()) != 0);
   CHECK_THAT(io::read_file(dir / "out.txt"), Catch::Contains("--spawn-stage"));
   // --planner rl without --policy runs the shipped policy (the tests run in the source tree).
-  REQUIRE(std::filesystem::exists("models/ppo_cl_chunk_demo/policy.pbck"));
+  REQUIRE(std::filesystem::exists("models/generalist/policy.pbck"));
   REQUIRE(std::system(
               (base + " --planner rl --json " + (dir / "rl.json").string() + quiet).c_str()) == 0);
   const json rl = json::parse(io::read_file(dir / "rl.json"));

@@ -1,6 +1,7 @@
-// The shipped policy on the 51 ParkBench scenes, from the logged starts: the success, distance
-// and pivot figures docs/results.md reports, as floors and ceilings a regression breaks
-// (planning time is measured by benchmarks/bench_rl_planner.cpp, not here).
+// The two shipped policies, with the success, distance and pivot figures docs/results.md reports
+// as floors and ceilings a regression breaks (planning time is measured by
+// benchmarks/bench_rl_planner.cpp, not here): the ParkBench-trained policy of the paper's table
+// on its 51 training scenes, and the default policy, the generalist that never saw them.
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <memory>
@@ -13,10 +14,10 @@
 using namespace parkbench;
 
 namespace {
-eval::Summary run(const std::vector<Scenario>& scenes, const std::string& preset) {
+eval::Summary run(const std::vector<Scenario>& scenes, const std::string& preset,
+                  const char* model = "ppo_cl_chunk_demo") {
   RlPlannerConfig config = RlPlannerConfig::preset(preset);
-  config.policy =
-      (test::bundled_dir().parent_path() / "models" / "ppo_cl_chunk_demo" / "policy.pbck").string();
+  config.policy = (test::bundled_dir().parent_path() / "models" / model / "policy.pbck").string();
   eval::EvalOptions options;
   options.threads = 2;
   return eval::evaluate(
@@ -25,7 +26,7 @@ eval::Summary run(const std::vector<Scenario>& scenes, const std::string& preset
 }
 }  // namespace
 
-TEST_CASE("The shipped policy meets the targets on ParkBench", "[evaluation][shipped]") {
+TEST_CASE("The ParkBench-trained policy meets the targets on its training scenes", "[evaluation][shipped]") {
   const auto files = test::json_files(test::shared_dir());
   if (files.empty()) {
     WARN("ParkBench data not found at " << test::shared_dir() << "; skipped");
@@ -46,4 +47,19 @@ TEST_CASE("The shipped policy meets the targets on ParkBench", "[evaluation][shi
   CHECK(retry.successes >= 50);
   CHECK(retry.mean_pivots <= 4.3);
   CHECK(retry.mean_distance_m <= 19.2);
+}
+
+TEST_CASE("The default policy parks in scenes it never trained on", "[evaluation][shipped]") {
+  // Trained on generated scenes of the training seed range only (models/generalist/README.md).
+  const eval::Summary bundled = run(load_scenario_dir(test::bundled_dir()), "greedy", "generalist");
+  CHECK(bundled.n == 5);
+  CHECK(bundled.successes >= 4);
+  const auto files = test::json_files(test::shared_dir());
+  if (files.empty()) {
+    WARN("ParkBench data not found at " << test::shared_dir() << "; skipped");
+    return;
+  }
+  std::vector<Scenario> scenes;
+  for (const auto& f : files) scenes.push_back(load_scenario(f));
+  CHECK(run(scenes, "greedy", "generalist").successes >= 13);
 }
