@@ -93,8 +93,7 @@ TEST_CASE("parkbench_eval finds the shipped policy when installed and moved, nam
                                     "' --only perpendicular_slot");
   INFO(found.output);
   CHECK(found.code == 0);
-  CHECK(found.output.find(
-            (moved / "share/parkbench/models/generalist/policy.pbck").string()) !=
+  CHECK(found.output.find((moved / "share/parkbench/models/generalist/policy.pbck").string()) !=
         std::string::npos);
 
   // A lone copy of the executable with no policy anywhere near: exit 1, every place named.
@@ -110,8 +109,7 @@ TEST_CASE("parkbench_eval finds the shipped policy when installed and moved, nam
   CHECK(lost.output.find(
             (dir.path / "lone/share/parkbench/models/generalist/policy.pbck").string()) !=
         std::string::npos);
-  CHECK(lost.output.find("share/parkbench/models/generalist/policy.pbck\n") !=
-        std::string::npos);
+  CHECK(lost.output.find("share/parkbench/models/generalist/policy.pbck\n") != std::string::npos);
 }
 
 TEST_CASE("parkbench_eval: bad flags exit 1 with an error naming the flag", "[cli]") {

@@ -26,7 +26,8 @@ eval::Summary run(const std::vector<Scenario>& scenes, const std::string& preset
 }
 }  // namespace
 
-TEST_CASE("The ParkBench-trained policy meets the targets on its training scenes", "[evaluation][shipped]") {
+TEST_CASE("The ParkBench-trained policy meets the targets on its training scenes",
+          "[evaluation][shipped]") {
   const auto files = test::json_files(test::shared_dir());
   if (files.empty()) {
     WARN("ParkBench data not found at " << test::shared_dir() << "; skipped");
