@@ -9,5 +9,5 @@ foreach(source ${bench_sources})
   target_compile_definitions(${name} PRIVATE
     PARKBENCH_BENCH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared/parkbench/rear_in"
     PARKBENCH_BENCH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios"
-    PARKBENCH_BENCH_SHIPPED_POLICY="${PROJECT_SOURCE_DIR}/models/ppo_cl_chunk_demo/policy.pbck")
+    PARKBENCH_BENCH_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 endforeach()

@@ -1,8 +1,9 @@
-// The shipped policy as a planner: one whole rollout per logged start of ParkBench (the bundled
-// scenarios when ParkBench is absent), for each RL preset: greedy (the paper's planner), with the
-// safety shield, with the shield and the goal shot, and with sampled retries on top.
-// Reported: time per plan (all scenarios, one core), successes, the shield's interventions and
-// the plans that ended with a goal shot.
+// The two shipped policies as planners (the default generalist, never trained on ParkBench, and
+// the ParkBench-trained one of the paper's table): one whole rollout per logged start of
+// ParkBench (the bundled scenarios when ParkBench is absent), for each RL preset: greedy (the
+// paper's planner), with the safety shield, with the shield and the goal shot, and with sampled
+// retries on top. Reported: time per plan (all scenarios, one core), successes, the shield's
+// interventions and the plans that ended with a goal shot.
 //   cmake -DPARKBENCH_BUILD_BENCHMARKS=ON ... && bench_rl_planner --benchmark_repetitions=5
 #include <benchmark/benchmark.h>
 
@@ -25,9 +26,12 @@ const std::vector<parkbench::Scenario>& scenarios() {
   return all;
 }
 
-void BM_PlanAllScenarios(benchmark::State& state, const std::string& preset) {
+//! `model`: the folder under models/ that holds the policy.pbck.
+void BM_PlanAllScenarios(benchmark::State& state, const std::string& model,
+                         const std::string& preset) {
   parkbench::RlPlannerConfig config = parkbench::RlPlannerConfig::preset(preset);
-  config.policy = PARKBENCH_BENCH_SHIPPED_POLICY;
+  config.policy =
+      (std::filesystem::path(PARKBENCH_BENCH_MODELS_DIR) / model / "policy.pbck").string();
   parkbench::RlPlanner planner(config);
   const auto& cases = scenarios();
   int successes = 0;
@@ -56,12 +60,29 @@ void BM_PlanAllScenarios(benchmark::State& state, const std::string& preset) {
 
 }  // namespace
 
-BENCHMARK_CAPTURE(BM_PlanAllScenarios, greedy, std::string("greedy"))
+BENCHMARK_CAPTURE(BM_PlanAllScenarios, generalist_greedy, std::string("generalist"),
+                  std::string("greedy"))
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PlanAllScenarios, shielded, std::string("shielded"))
+BENCHMARK_CAPTURE(BM_PlanAllScenarios, generalist_shielded, std::string("generalist"),
+                  std::string("shielded"))
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PlanAllScenarios, shielded_shot, std::string("shielded_shot"))
+BENCHMARK_CAPTURE(BM_PlanAllScenarios, generalist_shielded_shot, std::string("generalist"),
+                  std::string("shielded_shot"))
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PlanAllScenarios, retry, std::string("retry"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PlanAllScenarios, generalist_retry, std::string("generalist"),
+                  std::string("retry"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PlanAllScenarios, ppo_cl_chunk_demo_greedy, std::string("ppo_cl_chunk_demo"),
+                  std::string("greedy"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PlanAllScenarios, ppo_cl_chunk_demo_shielded, std::string("ppo_cl_chunk_demo"),
+                  std::string("shielded"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PlanAllScenarios, ppo_cl_chunk_demo_shielded_shot,
+                  std::string("ppo_cl_chunk_demo"), std::string("shielded_shot"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PlanAllScenarios, ppo_cl_chunk_demo_retry, std::string("ppo_cl_chunk_demo"),
+                  std::string("retry"))
+    ->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
