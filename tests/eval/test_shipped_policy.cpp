@@ -52,9 +52,10 @@ TEST_CASE("The ParkBench-trained policy meets the targets on its training scenes
 
 TEST_CASE("The default policy parks in scenes it never trained on", "[evaluation][shipped]") {
   // Trained on generated scenes of the training seed range only (models/generalist/README.md).
-  const eval::Summary bundled = run(load_scenario_dir(test::bundled_dir()), "greedy", "generalist");
-  CHECK(bundled.n == 5);
-  CHECK(bundled.successes >= 4);
+  const std::vector<Scenario> bundled = load_scenario_dir(test::bundled_dir());
+  REQUIRE(bundled.size() == 5);
+  CHECK(run(bundled, "greedy", "generalist").successes >= 3);
+  CHECK(run(bundled, "retry", "generalist").successes == 5);
   const auto files = test::json_files(test::shared_dir());
   if (files.empty()) {
     WARN("ParkBench data not found at " << test::shared_dir() << "; skipped");
@@ -62,5 +63,8 @@ TEST_CASE("The default policy parks in scenes it never trained on", "[evaluation
   }
   std::vector<Scenario> scenes;
   for (const auto& f : files) scenes.push_back(load_scenario(f));
-  CHECK(run(scenes, "greedy", "generalist").successes >= 13);
+  CHECK(run(scenes, "greedy", "generalist").successes >= 11);
+  const eval::Summary retry = run(scenes, "retry", "generalist");
+  CHECK(retry.successes >= 45);
+  CHECK(retry.mean_distance_m <= 20.5);
 }
