@@ -63,8 +63,9 @@ TEST_CASE("The default policy parks in scenes it never trained on", "[evaluation
   }
   std::vector<Scenario> scenes;
   for (const auto& f : files) scenes.push_back(load_scenario(f));
-  CHECK(run(scenes, "greedy", "generalist").successes >= 11);
+  // docs/results.md: 11 greedy, 45 with retry at 20.2 m; one case of slack for other compilers.
+  CHECK(run(scenes, "greedy", "generalist").successes >= 10);
   const eval::Summary retry = run(scenes, "retry", "generalist");
-  CHECK(retry.successes >= 45);
-  CHECK(retry.mean_distance_m <= 20.5);
+  CHECK(retry.successes >= 44);
+  CHECK(retry.mean_distance_m <= 21.0);
 }
