@@ -60,29 +60,17 @@ void BM_PlanAllScenarios(benchmark::State& state, const std::string& model,
 
 }  // namespace
 
-BENCHMARK_CAPTURE(BM_PlanAllScenarios, generalist_greedy, std::string("generalist"),
-                  std::string("greedy"))
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PlanAllScenarios, generalist_shielded, std::string("generalist"),
-                  std::string("shielded"))
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PlanAllScenarios, generalist_shielded_shot, std::string("generalist"),
-                  std::string("shielded_shot"))
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PlanAllScenarios, generalist_retry, std::string("generalist"),
-                  std::string("retry"))
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PlanAllScenarios, ppo_cl_chunk_demo_greedy, std::string("ppo_cl_chunk_demo"),
-                  std::string("greedy"))
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PlanAllScenarios, ppo_cl_chunk_demo_shielded, std::string("ppo_cl_chunk_demo"),
-                  std::string("shielded"))
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PlanAllScenarios, ppo_cl_chunk_demo_shielded_shot,
-                  std::string("ppo_cl_chunk_demo"), std::string("shielded_shot"))
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PlanAllScenarios, ppo_cl_chunk_demo_retry, std::string("ppo_cl_chunk_demo"),
-                  std::string("retry"))
-    ->Unit(benchmark::kMillisecond);
-
-BENCHMARK_MAIN();
+// One benchmark per policy and preset: BM_PlanAllScenarios/<model>_<preset>.
+int main(int argc, char** argv) {
+  for (const char* model : {"generalist", "ppo_cl_chunk_demo"})
+    for (const char* preset : {"greedy", "shielded", "shielded_shot", "retry"})
+      benchmark::RegisterBenchmark(
+          ("BM_PlanAllScenarios/" + std::string(model) + "_" + preset).c_str(), BM_PlanAllScenarios,
+          std::string(model), std::string(preset))
+          ->Unit(benchmark::kMillisecond);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
