@@ -101,7 +101,23 @@ TEST_CASE("parkbench_train survives SIGKILL at random moments, checkpoint writes
   fs::create_directories(checkpoints);
   const int watch = inotify_init1(IN_NONBLOCK);
   REQUIRE(watch >= 0);
-  REQUIRE(inotify_add_watch(watch, checkpoints.c_str(), IN_CREATE) >= 0);
+  // IN_CREATE: a writer's temp file appears; IN_MOVED_TO: it was renamed, a checkpoint is done.
+  REQUIRE(inotify_add_watch(watch, checkpoints.c_str(), IN_CREATE | IN_MOVED_TO) >= 0);
+  // Waits up to 3 s for an event of `mask` in the checkpoint folder.
+  auto wait_for = [&](std::uint32_t mask) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+    while (std::chrono::steady_clock::now() < deadline) {
+      pollfd p{watch, POLLIN, 0};
+      if (poll(&p, 1, 100) <= 0) continue;
+      alignas(inotify_event) char buffer[4096];
+      const ssize_t n = read(watch, buffer, sizeof buffer);
+      for (ssize_t at = 0; at < n;) {
+        const auto* event = reinterpret_cast<const inotify_event*>(buffer + at);
+        if (event->mask & mask) return;
+        at += static_cast<ssize_t>(sizeof(inotify_event) + event->len);
+      }
+    }
+  };
 
   std::mt19937 random(17);
   int kills = 0, kills_in_write = 0;
@@ -118,12 +134,12 @@ TEST_CASE("parkbench_train survives SIGKILL at random moments, checkpoint writes
       std::this_thread::sleep_for(
           std::chrono::microseconds(std::uniform_int_distribution<int>(0, 300'000)(random)));
     } else {
-      // Right when the next checkpoint's temp file appears (the writer is writing it).
-      pollfd p{watch, POLLIN, 0};
-      if (poll(&p, 1, 3000) > 0) {
-        alignas(inotify_event) char buffer[4096];
-        (void)read(watch, buffer, sizeof buffer);
-      }
+      // Right when the next checkpoint's temp file appears (the writer is writing it). While
+      // the run has no checkpoint yet, only after its first one is finished: on a slow build
+      // (sanitizers) the random moments may all fall before it, and a kill in every first
+      // write would keep the run from ever getting one.
+      if (newest < 0) wait_for(IN_MOVED_TO);
+      wait_for(IN_CREATE);
     }
     ::kill(pid, SIGKILL);
     int status = 0;
