@@ -9,10 +9,8 @@ namespace parkbench::classic {
 
 using nlohmann::json;
 
-void to_json(json& j, const CartPoleConfig& value) { config::write_json(j, value); }
-void from_json(const json& j, CartPoleConfig& value) { config::read_json(j, value); }
-void to_json(json& j, const AcrobotConfig& value) { config::write_json(j, value); }
-void from_json(const json& j, AcrobotConfig& value) { config::read_json(j, value); }
+PARKBENCH_FIELD_TABLE_JSON(CartPoleConfig)
+PARKBENCH_FIELD_TABLE_JSON(AcrobotConfig)
 void to_json(json& j, const ClassicTrainConfig& value) { config::write_json(j, value); }
 
 void from_json(const json& j, ClassicTrainConfig& v) {

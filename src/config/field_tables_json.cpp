@@ -3,10 +3,6 @@
 #include "parkbench/config/config_json.hpp"
 #include "parkbench/config/field_json.hpp"
 
-#define PARKBENCH_FIELD_TABLE_JSON(T)                                               \
-  void to_json(nlohmann::json& j, const T& value) { config::write_json(j, value); } \
-  void from_json(const nlohmann::json& j, T& value) { config::read_json(j, value); }
-
 namespace parkbench {
 PARKBENCH_FIELD_TABLE_JSON(VehicleParams)
 PARKBENCH_FIELD_TABLE_JSON(ActionSet)

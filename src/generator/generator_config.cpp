@@ -169,12 +169,9 @@ void GeneratorConfig::validate() const {
 
 // ---- JSON: the field tables of the header --------------------------------------------------
 
-void to_json(json& j, const LevelConfig& value) { config::write_json(j, value); }
-void from_json(const json& j, LevelConfig& value) { config::read_json(j, value); }
-void to_json(json& j, const FamilyConfig& value) { config::write_json(j, value); }
-void from_json(const json& j, FamilyConfig& value) { config::read_json(j, value); }
-void to_json(json& j, const CheckConfig& value) { config::write_json(j, value); }
-void from_json(const json& j, CheckConfig& value) { config::read_json(j, value); }
+PARKBENCH_FIELD_TABLE_JSON(LevelConfig)
+PARKBENCH_FIELD_TABLE_JSON(FamilyConfig)
+PARKBENCH_FIELD_TABLE_JSON(CheckConfig)
 void to_json(json& j, const GeneratorConfig& value) { config::write_json(j, value); }
 void from_json(const json& j, GeneratorConfig& value) {
   value = default_generator_config();

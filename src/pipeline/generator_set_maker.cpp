@@ -10,18 +10,19 @@
 
 namespace parkbench::pipeline {
 
-SetMaker generator_set_maker() {
-  // The generator config is read once per sources' file name and kept by the maker.
-  auto cache =
-      std::make_shared<std::pair<std::string, std::shared_ptr<generator::GeneratorConfig>>>();
-  return [cache](const rl::GeneratedScenes& set, const rl::SceneSources& sources) {
-    if (!cache->second || cache->first != sources.generator_config) {
-      cache->first = sources.generator_config;
-      cache->second = std::make_shared<generator::GeneratorConfig>(
-          sources.generator_config.empty()
-              ? generator::default_generator_config()
-              : generator::load_generator_config(sources.generator_config));
-    }
+const generator::GeneratorConfig& GeneratorConfigs::of(const rl::SceneSources& sources) {
+  std::shared_ptr<const generator::GeneratorConfig>& config = by_file_[sources.generator_config];
+  if (!config)
+    config = std::make_shared<const generator::GeneratorConfig>(
+        sources.generator_config.empty()
+            ? generator::default_generator_config()
+            : generator::load_generator_config(sources.generator_config));
+  return *config;
+}
+
+SetMaker generator_set_maker(std::shared_ptr<GeneratorConfigs> configs) {
+  return [configs = std::move(configs)](const rl::GeneratedScenes& set,
+                                        const rl::SceneSources& sources) {
     generator::SetRequest request;
     request.family = generator::family_from_string(set.family);
     request.level = set.level;
@@ -29,14 +30,13 @@ SetMaker generator_set_maker() {
     request.n = set.n;
     request.threads = sources.threads;
     request.check_solvable = sources.check_solvable;
-    return generator::generate_set(*cache->second, request).scenes;
+    return generator::generate_set(configs->of(sources), request).scenes;
   };
 }
 
-std::string generated_set_key(const rl::GeneratedScenes& set, const rl::SceneSources& sources) {
-  const generator::GeneratorConfig config =
-      sources.generator_config.empty() ? generator::default_generator_config()
-                                       : generator::load_generator_config(sources.generator_config);
+std::string generated_set_key(const rl::GeneratedScenes& set, const rl::SceneSources& sources,
+                              GeneratorConfigs& configs) {
+  const generator::GeneratorConfig& config = configs.of(sources);
   const generator::Family family = generator::family_from_string(set.family);
   // The resolved values, not the file's text: a reformatted file keeps its cache, an edited
   // default (a new built-in level setting) does not.

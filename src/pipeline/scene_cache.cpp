@@ -173,10 +173,11 @@ std::optional<SceneSet> load_scene_cache(const std::filesystem::path& file,
   return set;
 }
 
-SetMaker cached_set_maker(SetMaker inner, const std::filesystem::path& dir, int* cached) {
-  return [inner = std::move(inner), dir, cached](const rl::GeneratedScenes& set,
-                                                 const rl::SceneSources& sources) {
-    const std::string key = generated_set_key(set, sources);
+SetMaker cached_set_maker(SetMaker inner, const std::filesystem::path& dir, int* cached,
+                          std::shared_ptr<GeneratorConfigs> configs) {
+  return [inner = std::move(inner), dir, cached, configs = std::move(configs)](
+             const rl::GeneratedScenes& set, const rl::SceneSources& sources) {
+    const std::string key = generated_set_key(set, sources, *configs);
     const std::string level = set.level.empty() ? "default" : set.level;
     const std::filesystem::path file =
         dir / ("set_" + set.family + "_" + level + "_" + std::to_string(set.seed) + "_" +

@@ -32,9 +32,7 @@ generator::SetRequest read_request(const json& j, const std::string& path) {
   config::detail::JsonReader r(j, path);
   generator::SetRequest request;
   std::string family;
-  r.field("family", family);
-  if (family.empty())
-    throw key_error(join_path(path, "family"), "missing (rear_in, head_in, parallel or angled)");
+  r.required("family", family, "rear_in, head_in, parallel or angled");
   try {
     request.family = generator::family_from_string(family);
   } catch (const Error& e) {
@@ -42,18 +40,16 @@ generator::SetRequest read_request(const json& j, const std::string& path) {
   }
   r.field("level", request.level);
   const std::string seed_key = join_path(path, "seed");
-  const json* seed = r.take("seed");
-  if (!seed) throw key_error(seed_key, "missing (a seed of a reserved range, docs/suite.md)");
-  if (!seed->is_number_unsigned())
-    throw key_error(seed_key, "expected a non-negative integer, got " + config::short_dump(*seed));
-  request.seed = seed->get<std::uint64_t>();
+  const json& seed = r.require("seed", "a seed of a reserved range, docs/suite.md");
+  if (!seed.is_number_unsigned())
+    throw key_error(seed_key, "expected a non-negative integer, got " + config::short_dump(seed));
+  request.seed = seed.get<std::uint64_t>();
   try {
     (void)seed_range(request.seed);
   } catch (const Error& e) {
     throw key_error(seed_key, e.message());
   }
-  if (!j.contains("n")) throw key_error(join_path(path, "n"), "missing (scenes in the set)");
-  r.field("n", request.n);
+  r.required("n", request.n, "scenes in the set");
   if (request.n < 1 || request.n > 100000)
     throw key_error(join_path(path, "n"),
                     std::to_string(request.n) + " is out of range [1, 100000]");
@@ -65,8 +61,8 @@ generator::SetRequest read_request(const json& j, const std::string& path) {
 SuiteSet read_set(const json& j, const std::string& path) {
   config::detail::JsonReader r(j, path);
   SuiteSet set;
-  r.field("name", set.name);
-  if (set.name.empty()) throw key_error(join_path(path, "name"), "missing or empty");
+  r.required("name", set.name, "the set's name");
+  if (set.name.empty()) throw key_error(join_path(path, "name"), "empty");
   r.field("about", set.about);
   std::string folder;
   r.field("folder", folder);
@@ -131,17 +127,16 @@ Suite parse_suite(const json& document, const std::string& source) {
     r.field("suite", suite.name);
     std::string description;
     r.field("description", description);
-    const json* sets = r.take("sets");
+    const json& sets = r.require("sets", "the list of sets");
     r.finish();
     if (suite.name.empty()) suite.name = fs::path(source).stem().string();
-    if (!sets) throw key_error("sets", "missing (the list of sets)");
-    if (!sets->is_array() || sets->empty())
+    if (!sets.is_array() || sets.empty())
       throw key_error("sets",
-                      "expected a non-empty array of sets, got " + config::short_dump(*sets));
+                      "expected a non-empty array of sets, got " + config::short_dump(sets));
     std::set<std::string> names;
-    for (std::size_t i = 0; i < sets->size(); ++i) {
+    for (std::size_t i = 0; i < sets.size(); ++i) {
       const std::string path = join_path("sets", std::to_string(i));
-      suite.sets.push_back(read_set((*sets)[i], path));
+      suite.sets.push_back(read_set(sets[i], path));
       if (!names.insert(suite.sets.back().name).second)
         throw key_error(join_path(path, "name"), "'" + suite.sets.back().name + "' names two sets");
     }

@@ -4,6 +4,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_common.hpp"
+#include "parkbench/config/config_json.hpp"
+#include "parkbench/config/field_json.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/io/json_limits.hpp"
@@ -12,81 +14,74 @@ namespace parkbench::cli {
 
 namespace {
 
-std::vector<SweepSetting> read_settings(const nlohmann::json& list, const std::string& file) {
+using config::join_path;
+using config::key_error;
+
+std::vector<SweepSetting> read_settings(const nlohmann::json& list) {
   std::vector<SweepSetting> settings;
   for (std::size_t i = 0; i < list.size(); ++i) {
-    const std::string where = file + ": settings[" + std::to_string(i) + "]";
-    const nlohmann::json& entry = list[i];
-    if (!entry.is_object()) throw Error(where + ": expected an object");
+    const std::string path = join_path("settings", std::to_string(i));
+    config::detail::JsonReader r(list[i], path);
     SweepSetting s;
-    for (const auto& [key, value] : entry.items()) {
-      if (key != "label" && key != "preset" && key != "set")
-        throw Error(where + ": unknown key '" + key + "' (known: label, preset, set)");
-      if (!value.is_string())
-        throw Error(where + "/" + key + ": expected a string, got " + value.dump());
-      const std::string text = value.get<std::string>();
-      if (key == "label") s.label = text;
-      if (key == "preset") s.preset = text;
-      if (key == "set") s.set = text;
-    }
-    if (s.label.empty()) throw Error(where + "/label: missing or empty");
+    r.required("label", s.label, "the row's name");
+    if (s.label.empty()) throw key_error(join_path(path, "label"), "empty");
+    r.optional("preset", s.preset);
+    r.optional("set", s.set);
+    r.finish();
     settings.push_back(std::move(s));
   }
   return settings;
 }
 
-double finite(const nlohmann::json& value, const std::string& where) {
-  if (!value.is_number()) throw Error(where + ": expected a number, got " + value.dump());
-  return parse_double(where, value.dump());
-}
-
-std::vector<SweepPerturbation> read_perturbations(const nlohmann::json& list,
-                                                  const std::string& file) {
+std::vector<SweepPerturbation> read_perturbations(const nlohmann::json& list) {
   std::vector<SweepPerturbation> out;
   for (std::size_t i = 0; i < list.size(); ++i) {
-    const std::string where = file + ": perturbations[" + std::to_string(i) + "]";
-    const nlohmann::json& entry = list[i];
-    if (!entry.is_object()) throw Error(where + ": expected an object");
+    const std::string path = join_path("perturbations", std::to_string(i));
+    config::detail::JsonReader r(list[i], path);
     SweepPerturbation p;
-    std::string start_flag, noise_flag, keep_flag;  // in parkbench_eval's order, not the file's
-    for (const auto& [key, value] : entry.items()) {
-      const std::string at = where + "/" + key;
-      if (key == "label") {
-        if (!value.is_string()) throw Error(at + ": expected a string, got " + value.dump());
-        p.label = value.get<std::string>();
-      } else if (key == "perturb_start") {
-        const std::string text = value.is_string() ? value.get<std::string>() : "";
-        const auto comma = text.find(',');
-        if (comma == std::string::npos)
-          throw Error(at + ": expected \"M,DEG\", got " + value.dump());
-        p.perturbation.start_position_m = parse_double(at, text.substr(0, comma));
-        p.perturbation.start_heading_deg = parse_double(at, text.substr(comma + 1));
-        start_flag = "--perturb-start " + text;
-      } else if (key == "point_noise") {
-        p.perturbation.point_noise_sigma_m = finite(value, at);
-        noise_flag = "--point-noise " + value.dump();
-      } else if (key == "keep_points") {
-        p.perturbation.keep_fraction = finite(value, at);
-        keep_flag = "--keep-points " + value.dump();
-      } else if (key == "repeat") {
-        if (!value.is_number_integer() || value.get<long>() < 1 || value.get<long>() > 1000)
-          throw Error(at + ": expected an integer in [1, 1000], got " + value.dump());
-        p.repeat = value.get<int>();
-      } else {
-        throw Error(where + ": unknown key '" + key +
-                    "' (known: label, perturb_start, point_noise, keep_points, repeat)");
+    r.required("label", p.label, "the row's name");
+    if (p.label.empty()) throw key_error(join_path(path, "label"), "empty");
+    // The flags in parkbench_eval's order, not the file's.
+    std::optional<std::string> start;
+    r.optional("perturb_start", start);
+    if (start) {
+      const std::string at = join_path(path, "perturb_start");
+      const auto comma = start->find(',');
+      if (comma == std::string::npos)
+        throw key_error(at, "expected \"M,DEG\", got \"" + *start + "\"");
+      try {
+        p.perturbation.start_position_m = parse_double("M", start->substr(0, comma));
+        p.perturbation.start_heading_deg = parse_double("DEG", start->substr(comma + 1));
+      } catch (const Error& e) {
+        throw key_error(at, e.message());
       }
+      p.flags = "--perturb-start " + *start;
     }
-    if (p.label.empty()) throw Error(where + "/label: missing or empty");
+    std::optional<double> noise, keep;
+    r.optional("point_noise", noise);
+    r.optional("keep_points", keep);
+    auto flag = [&](const char* name, const std::optional<double>& value) {
+      if (value)
+        p.flags +=
+            (p.flags.empty() ? "" : " ") + std::string(name) + " " + nlohmann::json(*value).dump();
+    };
+    if (noise) p.perturbation.point_noise_sigma_m = *noise;
+    if (keep) p.perturbation.keep_fraction = *keep;
+    flag("--point-noise", noise);
+    flag("--keep-points", keep);
+    r.field("repeat", p.repeat);
+    r.finish();
+    if (p.repeat < 1 || p.repeat > 1000)
+      throw key_error(join_path(path, "repeat"),
+                      std::to_string(p.repeat) + " is out of range [1, 1000]");
     try {
       p.perturbation.validate();
     } catch (const Error& e) {
-      throw Error(where + ": " + e.message());
+      throw key_error(path, e.message());
     }
     if (p.repeat > 1 && !p.perturbation.active())
-      throw Error(where + "/repeat: without a perturbation every repeat is the same run");
-    for (const std::string& f : {start_flag, noise_flag, keep_flag})
-      if (!f.empty()) p.flags += (p.flags.empty() ? "" : " ") + f;
+      throw key_error(join_path(path, "repeat"),
+                      "without a perturbation every repeat is the same run");
     out.push_back(std::move(p));
   }
   return out;
@@ -96,22 +91,27 @@ std::vector<SweepPerturbation> read_perturbations(const nlohmann::json& list,
 
 Sweep load_sweep(const std::string& file) {
   const nlohmann::json document = io::parse_json(io::read_file(file, io::kMaxJsonBytes), file);
-  if (!document.is_object() || !document.contains("settings") || !document["settings"].is_array() ||
-      document["settings"].empty())
-    throw Error(file +
-                ": expected {\"settings\": [{\"label\": ..}, ...]} with at least one setting");
-  for (const auto& [key, value] : document.items())
-    if (key != "settings" && key != "perturbations")
-      throw Error(file + ": unknown key '" + key + "' (known: settings, perturbations)");
-  Sweep sweep;
-  sweep.settings = read_settings(document["settings"], file);
-  if (document.contains("perturbations")) {
-    const nlohmann::json& list = document["perturbations"];
-    if (!list.is_array() || list.empty())
-      throw Error(file + ": perturbations: expected a non-empty array");
-    sweep.perturbations = read_perturbations(list, file);
+  try {
+    config::detail::JsonReader r(document, "");
+    const nlohmann::json& settings =
+        r.require("settings", "the list of settings, [{\"label\": ..}, ...]");
+    const nlohmann::json* perturbations = r.take("perturbations");
+    r.finish();
+    if (!settings.is_array() || settings.empty())
+      throw key_error("settings", "expected an array with at least one setting, got " +
+                                      config::short_dump(settings));
+    Sweep sweep;
+    sweep.settings = read_settings(settings);
+    if (perturbations) {
+      if (!perturbations->is_array() || perturbations->empty())
+        throw key_error("perturbations",
+                        "expected a non-empty array, got " + config::short_dump(*perturbations));
+      sweep.perturbations = read_perturbations(*perturbations);
+    }
+    return sweep;
+  } catch (const Error& e) {
+    throw detail::file_error(file, e);
   }
-  return sweep;
 }
 
 std::string format_sweep_table(const std::vector<SweepRow>& rows) {

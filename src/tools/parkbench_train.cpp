@@ -302,14 +302,16 @@ int pipeline_main(const CLI::App& app, const Flags& flags, rl::TrainConfig confi
 
   // Scenes, made in-process: deterministic, so every start trains on the same scenes.
   int cached = 0;
-  const pipeline::SetMaker generate = [](const rl::GeneratedScenes& set,
-                                         const rl::SceneSources& sources) {
+  const auto generator_configs = std::make_shared<pipeline::GeneratorConfigs>();
+  const pipeline::SetMaker generator = pipeline::generator_set_maker(generator_configs);
+  const pipeline::SetMaker generate = [generator](const rl::GeneratedScenes& set,
+                                                  const rl::SceneSources& sources) {
     spdlog::info("generating {} {}/{} scenes, seed {} ...", set.n, set.family,
                  set.level.empty() ? "default" : set.level, set.seed);
-    return pipeline::generator_set_maker()(set, sources);
+    return generator(set, sources);
   };
   const pipeline::SetMaker make_set =
-      pipeline::cached_set_maker(generate, run_dir / "scenes", &cached);
+      pipeline::cached_set_maker(generate, run_dir / "scenes", &cached, generator_configs);
   pipeline::SceneSet train;
   WorldSet worlds, validation_worlds;
   SceneGroups validation_groups;

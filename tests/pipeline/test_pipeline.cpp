@@ -244,7 +244,12 @@ TEST_CASE("The scene cache key follows the resolved generator settings, not the 
   const fs::path dir = test::fresh_dir("parkbench_test_scene_key");
   const rl::GeneratedScenes set{"rear_in", "easy", 5, 4};
   rl::SceneSources sources;
-  const std::string builtin = pipeline::generated_set_key(set, sources);
+  // Each key from fresh GeneratorConfigs, as a new run reads the files afresh.
+  auto key = [&](const rl::GeneratedScenes& of) {
+    pipeline::GeneratorConfigs configs;
+    return pipeline::generated_set_key(of, sources, configs);
+  };
+  const std::string builtin = key(set);
   CHECK_THAT(builtin, Catch::Contains("\"generator_version\":" +
                                       std::to_string(generator::kSceneGeneratorVersion)));
   // The built-in config written out, reformatted: the same scenes, so the same key.
@@ -252,11 +257,19 @@ TEST_CASE("The scene cache key follows the resolved generator settings, not the 
       generator::generator_config_to_string(generator::default_generator_config()));
   sources.generator_config = (dir / "generator.json").string();
   io::write_file_atomically(sources.generator_config, config.dump(1));
-  CHECK(pipeline::generated_set_key(set, sources) == builtin);
+  CHECK(key(set) == builtin);
+  // One GeneratorConfigs reads a file once: the maker and the key it serves agree all run long.
+  pipeline::GeneratorConfigs shared;
+  const std::string first = pipeline::generated_set_key(set, sources, shared);
+  nlohmann::json edited = config;
+  edited["rear_in"]["levels"]["easy"]["pillar_prob"] = 0.5;
+  io::write_file_atomically(sources.generator_config, edited.dump());
+  CHECK(pipeline::generated_set_key(set, sources, shared) == first);
+  CHECK(key(set) != first);
   // Another level of the family edited: this set's scenes do not change.
   config["rear_in"]["levels"]["hard"]["pillar_prob"] = 0.5;
   io::write_file_atomically(sources.generator_config, config.dump());
-  CHECK(pipeline::generated_set_key(set, sources) == builtin);
+  CHECK(key(set) == builtin);
   // The set's own level, the check's budget or the vehicle edited: another key.
   for (const char* edit : {"level", "check", "vehicle"}) {
     nlohmann::json changed = config;
@@ -265,13 +278,12 @@ TEST_CASE("The scene cache key follows the resolved generator settings, not the 
     if (std::string(edit) == "vehicle") changed["vehicle"]["wheelbase"] = 2.9;
     io::write_file_atomically(sources.generator_config, changed.dump());
     INFO(edit);
-    CHECK(pipeline::generated_set_key(set, sources) != builtin);
+    CHECK(key(set) != builtin);
   }
   sources.generator_config.clear();
   sources.check_solvable = !sources.check_solvable;
-  CHECK(pipeline::generated_set_key(set, sources) != builtin);
-  CHECK_THROWS_WITH(pipeline::generated_set_key({"rear_in", "nope", 5, 4}, sources),
-                    Catch::Contains("nope"));
+  CHECK(key(set) != builtin);
+  CHECK_THROWS_WITH(key({"rear_in", "nope", 5, 4}), Catch::Contains("nope"));
   fs::remove_all(dir);
 }
 

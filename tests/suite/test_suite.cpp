@@ -174,7 +174,9 @@ TEST_CASE("bad suite files name the file and the key", "[suite][errors]") {
   REQUIRE_THROWS_WITH(parse_text(R"({"sets": [{"name": "a", "folder": "x", "n": 3}]})"),
                       Contains("bad.json: config key 'sets/0/n': unknown key"));
   REQUIRE_THROWS_WITH(parse_text(R"({"sets": [{"folder": "x"}]})"),
-                      Contains("bad.json: config key 'sets/0/name': missing or empty"));
+                      Contains("bad.json: config key 'sets/0/name': missing"));
+  REQUIRE_THROWS_WITH(parse_text(R"({"sets": [{"name": "", "folder": "x"}]})"),
+                      Contains("bad.json: config key 'sets/0/name': empty"));
   REQUIRE_THROWS_WITH(parse_text(R"({"sets": [{"name": 3, "folder": "x"}]})"),
                       Contains("bad.json: config key 'sets/0/name': expected a string"));
   REQUIRE_THROWS_WITH(parse_text(R"({"sets": [{"name": "a"}]})"),

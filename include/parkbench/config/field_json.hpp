@@ -19,6 +19,12 @@
 #include "parkbench/core/field_table.hpp"
 #include "parkbench/core/pose.hpp"
 
+//! Defines nlohmann's to_json / from_json of a struct T with a field table, in T's namespace:
+//! one line per struct in each module's JSON source.
+#define PARKBENCH_FIELD_TABLE_JSON(T)                                                            \
+  void to_json(nlohmann::json& j, const T& value) { ::parkbench::config::write_json(j, value); } \
+  void from_json(const nlohmann::json& j, T& value) { ::parkbench::config::read_json(j, value); }
+
 namespace parkbench::config {
 
 //! "a/b" + "c" = "a/b/c": the one way key paths are joined.
@@ -120,6 +126,18 @@ public:
     const auto it = object_.find(key);
     return it == object_.end() ? nullptr : &*it;
   }
+  //! The raw value of a key that must be there: absent, it is "config key 'path/key': missing
+  //! (what)".
+  const nlohmann::json& require(const std::string& key, const std::string& what) {
+    const nlohmann::json* v = take(key);
+    if (!v) throw key_error(join_path(path_, key), "missing (" + what + ")");
+    return *v;
+  }
+  //! field() of a key that must be there (see require()).
+  template <class T>
+  void required(const char* key, T& value, const std::string& what) {
+    parse(require(key, what), value, join_path(path_, key));
+  }
   //! Throws on the first key that no field of the table declared.
   void finish() const {
     for (const auto& item : object_.items()) {
@@ -190,6 +208,16 @@ public:
     double x = 0.0;
     parse(*v, x, join_path(path_, key), "a finite number or null");
     value = x;
+  }
+  void optional(const char* key, std::optional<std::string>& value, FieldOptions = {}) {
+    const nlohmann::json* v = take(key);
+    if (!v) return;
+    if (v->is_null()) {
+      value.reset();
+      return;
+    }
+    if (!v->is_string()) throw type_error(join_path(path_, key), "a string or null", *v);
+    value = v->get<std::string>();
   }
   template <class Schedule>
   void schedule(const char* key, double& value, Schedule& schedule, FieldOptions = {}) {
