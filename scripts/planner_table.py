@@ -4,11 +4,11 @@ parkbench_eval --json files of one folder (default out/planner_table).
 
 File names say what each run was (docs/results.md lists the commands):
     [PART_]ROW[_sSEED | _seedSEED].bBUDGET.json
-ROW is a key of ROWS below; _sSEED (or _seedSEED) marks one seed of a randomised planner; PART_ ("small_",
-"genset_") marks a run over part of the suite's sets, merged with the others; "tpcapcar_" marks a
-folder run on TPCAP with the TPCAP car (set "tpcap (TPCAP car)"). Runs of one row, set and budget
-with several seeds give the mean and [min, max] over the seeds. Times are over the successful
-cases; "-" where none succeeded.
+ROW is a key of ROWS below; _sSEED (or _seedSEED) marks one seed of a randomised planner.
+PART_ (small_, genset_, gena_, genb_) marks a run over part of the suite's sets, merged with the
+others. tpcapcar_ marks a folder run on TPCAP with the TPCAP car (set "tpcap (TPCAP car)"). Runs
+of one row, set and budget with several seeds give the mean and [min, max] over the seeds.
+Times are over the successful cases; "-" where none succeeded.
 
     python3 scripts/planner_table.py [FOLDER]
 """
@@ -36,8 +36,8 @@ ROWS = {
 }
 SETS = ["parkbench", "gen_rear_in", "gen_head_in", "gen_parallel", "gen_angled", "tpcap",
         "tpcap (TPCAP car)", "bundled"]
-NAME = re.compile(r"^(?:(?:small|genset)_)?(?P<tpcap>tpcapcar_)?(?P<row>.+?)(?:_s(?:eed)?(?P<seed>\d+))?"
-                  r"\.b(?P<budget>\d+)\.json$")
+NAME = re.compile(r"^(?:(?:small|genset|gena|genb)_)?(?P<tpcap>tpcapcar_)?(?P<row>.+?)"
+                  r"(?:_s(?:eed)?(?P<seed>\d+))?\.b(?P<budget>\d+)\.json$")
 
 
 def stats(cases):
