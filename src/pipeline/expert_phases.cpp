@@ -149,19 +149,29 @@ void check_run_sources(const rl::TrainConfig& config, const fs::path& run_dir, b
   rl::SceneSources validation = config.validation.scenes;
   rl::ExpertConfig expert = config.expert;
   scenes.threads = validation.threads = expert.threads = 1;  // no result depends on them
-  const nlohmann::json record = {{"scenes", scenes},
-                                 {"validation_scenes", validation},
-                                 {"expert", expert},
-                                 {"env", config.env},
-                                 {"chunking", config.chunking}};
+  nlohmann::json record = {{"scenes", scenes},
+                           {"validation_scenes", validation},
+                           {"expert", expert},
+                           {"env", config.env},
+                           {"chunking", config.chunking}};
+  // Only when used, so that the runs made before DAgger existed still resume.
+  if (config.dagger.enabled()) {
+    rl::DaggerConfig dagger = config.dagger;
+    dagger.threads = 1;
+    record["dagger"] = dagger;
+  }
   const fs::path file = run_dir / "sources.json";
   if (!fs::exists(file)) {
     if (write) io::write_file_atomically(file, record.dump(2) + "\n");
     return;
   }
   const nlohmann::json old = parkbench::detail::read_json_file(file);
-  for (const auto& [key, value] : record.items())
-    if (!old.contains(key) || old[key] != value)
+  std::vector<std::string> keys;
+  for (const auto& item : record.items()) keys.push_back(item.key());
+  for (const auto& item : old.items())
+    if (!record.contains(item.key())) keys.push_back(item.key());  // a section dropped since
+  for (const std::string& key : keys)
+    if (!old.contains(key) || !record.contains(key) || old[key] != record[key])
       throw Error(file.string() + ": the run was made with another '" + key +
                   "' section than the config has now; cached scenes, demonstrations and "
                   "checkpoints would not match (use a new --out, or restore the config)");

@@ -67,4 +67,13 @@ void ExpertConfig::validate() const {
           bc_learning_rate, "must be finite and > 0");
 }
 
+void DaggerConfig::validate() const {
+  const std::string owner = "TrainConfig.dagger";
+  require(every_updates >= 0, owner, "every_updates", every_updates, "must be >= 0 (0: off)");
+  require(states_per_failure >= 1, owner, "states_per_failure", states_per_failure, "must be >= 1");
+  require(max_searches >= 1, owner, "max_searches", max_searches, "must be >= 1");
+  require(max_episode_steps >= 1, owner, "max_episode_steps", max_episode_steps, "must be >= 1");
+  require(threads >= 1, owner, "threads", threads, "must be >= 1");
+}
+
 }  // namespace parkbench::rl

@@ -45,6 +45,10 @@ void TrainConfig::validate() const {
                   "training");
   validation.validate();
   expert.validate();
+  dagger.validate();
+  // A round's demonstrations act through the cloning term only.
+  if (dagger.enabled() && ppo.bc_coef <= 0.0)
+    fail("dagger.every_updates", dagger.every_updates, "needs ppo.bc_coef > 0");
   auto_curriculum.validate();
 }
 
@@ -126,6 +130,7 @@ Trainer::Trainer(const TrainConfig& config, WorldSet worlds, SceneGroups groups,
     if (auto_) auto_->set_demonstrations(states);
     if (config_.ppo.bc_coef > 0.0) {
       demo_samples_ = replay_demonstrations(demos, worlds_, config_.env, config_.chunking);
+      demo_count_ = static_cast<int>(demos.size());
       ppo_->set_demonstrations(&demo_samples_);
     }
   } else if (config_.ppo.bc_coef > 0.0) {
@@ -330,6 +335,24 @@ TrainProgress Trainer::train_with(const std::vector<TrainCallback*>& callbacks) 
     for (TrainCallback* cb : callbacks) cb->on_checkpoint(*this);
   for (TrainCallback* cb : callbacks) cb->on_train_end(*this, progress);
   return progress;
+}
+
+int Trainer::add_demonstrations(const std::vector<Demonstration>& demos,
+                                std::vector<ReplayFailure>* failures) {
+  if (config_.ppo.bc_coef <= 0.0)
+    throw Error("Trainer::add_demonstrations: needs ppo.bc_coef > 0 (the cloning term)");
+  DemoSamples added =
+      replay_demonstrations(demos, worlds_, config_.env, config_.chunking, failures);
+  for (int& index : added.demo_index) index += demo_count_;
+  demo_count_ += static_cast<int>(demos.size());
+  auto append = [](auto& to, const auto& from) { to.insert(to.end(), from.begin(), from.end()); };
+  append(demo_samples_.observations, added.observations);
+  append(demo_samples_.actions, added.actions);
+  append(demo_samples_.returns, added.returns);
+  append(demo_samples_.demo_index, added.demo_index);
+  demo_samples_.heads = added.heads;
+  ppo_->set_demonstrations(&demo_samples_);  // checks the heads again
+  return added.size();
 }
 
 Checkpoint Trainer::export_policy(const std::string& config_json) const {

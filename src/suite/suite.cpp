@@ -49,10 +49,7 @@ generator::SetRequest read_request(const json& j, const std::string& path) {
   } catch (const Error& e) {
     throw key_error(seed_key, e.message());
   }
-  r.required("n", request.n, "scenes in the set");
-  if (request.n < 1 || request.n > 100000)
-    throw key_error(join_path(path, "n"),
-                    std::to_string(request.n) + " is out of range [1, 100000]");
+  r.required_in("n", request.n, 1, 100000, "scenes in the set");
   r.field("check_solvable", request.check_solvable);
   r.finish();
   return request;

@@ -69,11 +69,8 @@ std::vector<SweepPerturbation> read_perturbations(const nlohmann::json& list) {
     if (keep) p.perturbation.keep_fraction = *keep;
     flag("--point-noise", noise);
     flag("--keep-points", keep);
-    r.field("repeat", p.repeat);
+    r.field_in("repeat", p.repeat, 1, 1000);
     r.finish();
-    if (p.repeat < 1 || p.repeat > 1000)
-      throw key_error(join_path(path, "repeat"),
-                      std::to_string(p.repeat) + " is out of range [1, 1000]");
     try {
       p.perturbation.validate();
     } catch (const Error& e) {

@@ -43,6 +43,7 @@
 #include "parkbench/mpi/job.hpp"
 #include "parkbench/mpi/rank_checks.hpp"
 #include "parkbench/mpi/root_work.hpp"
+#include "parkbench/pipeline/dagger_rounds.hpp"
 #include "parkbench/pipeline/expert_phases.hpp"
 #include "parkbench/pipeline/scene_cache.hpp"
 #include "parkbench/pipeline/training_scenes.hpp"
@@ -287,6 +288,8 @@ int pipeline_main(const CLI::App& app, const Flags& flags, rl::TrainConfig confi
     throw Error(
         "the config has both 'expert.enabled' and 'demonstrations'; the expert phase "
         "writes RUN_DIR/demonstrations.json itself");
+  if (config.dagger.enabled() && comm.size() > 1)
+    throw Error("the 'dagger' rounds run in one process; start the run without mpirun");
   if (config.validation.enabled() && config.validation.scenes.empty())
     throw Error("validation.every_updates > 0 needs validation.scenes (generated validation sets)");
   const bool resume = flags.resume;
@@ -376,6 +379,7 @@ int pipeline_main(const CLI::App& app, const Flags& flags, rl::TrainConfig confi
     spdlog::info("resumed from {} (update {}, {} env steps)", latest.string(), trainer.updates(),
                  trainer.env_steps());
     resumed = true;
+    if (config.dagger.enabled()) pipeline::restore_dagger_rounds(trainer, run_dir, log);
   }
   if (!resumed) {
     // Phase 2: behaviour cloning on rank 0 (skipped when its policy exists: the cloned weights
@@ -410,11 +414,14 @@ int pipeline_main(const CLI::App& app, const Flags& flags, rl::TrainConfig confi
   rl::OnUpdate log_progress(log_update);
   LearningCurve curve(run_dir / "learning_curve.svg", 5);
   LogGroupEvents group_events;
+  // Before the checkpoints: a round's demonstrations belong to the update it ran after.
+  pipeline::DaggerRounds dagger(worlds, config.dagger, run_dir, log);
+  std::vector<rl::TrainCallback*> root_callbacks{&log_progress, progress_csv.get(), &curve,
+                                                 &group_events};
+  if (config.dagger.enabled()) root_callbacks.push_back(&dagger);
+  root_callbacks.push_back(checkpoints.get());
   const rl::TrainProgress last = train_on_ranks(
-      comm, trainer,
-      comm.is_root() ? std::vector<rl::TrainCallback*>{&log_progress, progress_csv.get(), &curve,
-                                                       &group_events, checkpoints.get()}
-                     : std::vector<rl::TrainCallback*>{});
+      comm, trainer, comm.is_root() ? root_callbacks : std::vector<rl::TrainCallback*>{});
   if (!comm.is_root()) return 0;
   spdlog::info(
       "{} after {} updates, {} env steps; last checkpoint {}; policy {}{}",
@@ -527,6 +534,9 @@ int train_main(int argc, char** argv) {
     if (!out) throw Error("--out RUN_DIR is required");
     return pipeline_main(app, flags, config, *out, comm);
   }
+  if (config.dagger.enabled())
+    throw Error(
+        "the config's 'dagger' section needs a 'scenes' config (the pipeline runs the rounds)");
   if (!scenarios_dir || !out) throw Error("--scenarios DIR and --out RUN_DIR are required");
   const fs::path run_dir = *out;
 

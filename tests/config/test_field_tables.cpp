@@ -194,10 +194,13 @@ TEST_CASE("every field of every config table goes out to JSON and back", "[confi
   sources.generated.push_back({});
   check_table(sources);
   check_table(rl::ExpertConfig{});
+  check_table(rl::DaggerConfig{});
   rl::TrainConfig train;
   train.expert.enabled = true;  // the optional sections are written only when used
   train.auto_curriculum.enabled = true;
   train.validation.every_updates = 10;
+  train.dagger.every_updates = 10;
+  train.ppo.bc_coef = 0.3;  // DAgger's rounds need the cloning term
   train.scenes = sources;
   train.curriculum = curriculum;
   const FieldReport report = check_every_field(train);
@@ -245,6 +248,33 @@ TEST_CASE("config errors name the whole key path in one format", "[config][field
              Catch::StartsWith("config key 'env/vehicle/preset': unknown vehicle"));
   CHECK(message(json::parse(R"({"curriculum": {"rollout": {"max_attempts": 1.5}}})")) ==
         "config key 'curriculum/rollout/max_attempts': expected an integer, got 1.5");
+}
+
+TEST_CASE("the reader's ranges: a number outside its bounds names the key and the bounds",
+          "[config][fields]") {
+  const json j = json::parse(R"({"repeat": 1001, "n": 0, "scale": 0.5})");
+  auto error = [&](auto read) {
+    try {
+      config::detail::JsonReader r(j, "sets/0");
+      read(r);
+    } catch (const Error& e) {
+      return e.message();
+    }
+    return std::string("no error");
+  };
+  int repeat = 1, n = 1, absent = 7;
+  double scale = 1.0;
+  CHECK(error([&](auto& r) { r.field_in("repeat", repeat, 1, 1000); }) ==
+        "config key 'sets/0/repeat': 1001 is out of range [1, 1000]");
+  CHECK(error([&](auto& r) { r.required_in("n", n, 1, 100000, "scenes"); }) ==
+        "config key 'sets/0/n': 0 is out of range [1, 100000]");
+  CHECK(error([&](auto& r) { r.required_in("count", n, 1, 9, "what it counts"); }) ==
+        "config key 'sets/0/count': missing (what it counts)");
+  CHECK(error([&](auto& r) { r.field_in("scale", scale, 0.0, 1.0); }) == "no error");
+  CHECK(scale == 0.5);
+  // An absent key keeps its default, even one outside the range (the caller's choice).
+  CHECK(error([&](auto& r) { r.field_in("absent", absent, 1, 5); }) == "no error");
+  CHECK(absent == 7);
 }
 
 TEST_CASE("Error::message() is the message without its prefix", "[config][fields]") {

@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
@@ -130,11 +131,24 @@ TEST_CASE("2 ranks with E envs each give the checkpoints of one process with 2E 
 TEST_CASE("the whole pipeline on 2 ranks ends as in one process", "[mpi][cli][pipeline]") {
   if (!built()) return;
   const fs::path smoke = test::bundled_dir().parent_path() / "configs" / "generalist_smoke.json";
+  // DAgger rounds run in one process: under mpirun they are refused, clearly, before any work.
   const fs::path dir = fresh("parkbench_test_mpi_pipeline");
-  const fs::path single = single_then_ranks("--config " + smoke.string(), dir, 2);
+  const Run refused = run_shell_train(mpirun(2) + train_bin() + " --config " + smoke.string() +
+                                      " --out " + dir.string());
+  CHECK(refused.code != 0);
+  CHECK(refused.output.find("the 'dagger' rounds run in one process") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "sources.json"));
+  fs::remove_all(dir);
+  // Every other phase: the smoke config without its rounds.
+  nlohmann::json config = nlohmann::json::parse(io::read_file(smoke));
+  config.erase("dagger");
+  const fs::path no_dagger = fs::temp_directory_path() / "parkbench_test_mpi_smoke.json";
+  io::write_file_atomically(no_dagger, config.dump(2));
+  const fs::path single = single_then_ranks("--config " + no_dagger.string(), dir, 2);
   require_same_run(single, dir);
   fs::remove_all(single);
   fs::remove_all(dir);
+  fs::remove(no_dagger);
 }
 
 TEST_CASE("a run of 2 ranks resumes exactly, with 2 ranks or with 1", "[mpi][cli][resume]") {

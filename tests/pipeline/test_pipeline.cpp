@@ -11,6 +11,7 @@
 #include "parkbench/generator/generator_config.hpp"
 #include "parkbench/generator/scene_generator.hpp"
 #include "parkbench/io/atomic_file.hpp"
+#include "parkbench/pipeline/dagger_rounds.hpp"
 #include "parkbench/pipeline/expert_phases.hpp"
 #include "parkbench/pipeline/scene_cache.hpp"
 #include "parkbench/pipeline/training_scenes.hpp"
@@ -172,7 +173,108 @@ TEST_CASE("A run folder records its sources; a resume with other sources is refu
   config.scenes.generated[0].n = 10;
   config.expert.extra_per_scenario = 5;
   CHECK_THROWS_WITH(pipeline::check_run_sources(config, dir), Catch::Contains("'expert' section"));
+  config.expert.extra_per_scenario = rl::ExpertConfig{}.extra_per_scenario;
+  // DAgger rounds are recorded when used (runs made before them resume unchanged), and a run
+  // with rounds does not resume without them, or with others.
+  config.dagger.every_updates = 100;
+  CHECK_THROWS_WITH(pipeline::check_run_sources(config, dir), Catch::Contains("'dagger' section"));
   fs::remove_all(dir);
+  pipeline::check_run_sources(config, dir);
+  config.dagger.threads = 5;
+  CHECK_NOTHROW(pipeline::check_run_sources(config, dir));
+  config.dagger.states_per_failure = 2;
+  CHECK_THROWS_WITH(pipeline::check_run_sources(config, dir), Catch::Contains("'dagger' section"));
+  config.dagger.every_updates = 0;
+  CHECK_THROWS_WITH(pipeline::check_run_sources(config, dir), Catch::Contains("'dagger' section"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("DAgger rounds: the expert searches from the failed rollouts, cached per round",
+          "[pipeline][dagger]") {
+  const EnvConfig env;
+  rl::SceneSources sources;
+  sources.generated = {{"rear_in", "easy", 0, 5}};
+  const WorldSet worlds =
+      make_worlds(pipeline::make_scene_set(sources, pipeline::generator_set_maker()).scenes, env);
+  const test::TempDir a("dagger_a"), b("dagger_b");
+  // An untrained network fails every logged start: the expert then has work.
+  rl::ExpertConfig expert = small_expert();
+  expert.extra_per_scenario = 0;
+  const pipeline::ExpertDemos start = pipeline::expert_demonstrations(worlds, env, expert, a.path);
+  REQUIRE(start.demos.size() == 5);
+  rl::TrainConfig config;
+  config.num_envs = 2;
+  config.ppo.n_steps = 8;
+  config.ppo.batch_size = 8;
+  config.ppo.bc_coef = 0.3;
+  config.network.embed_dim = 16;
+  config.network.point_hidden = 16;
+  config.network.ego_hidden = 16;
+  config.network.trunk_hidden = 32;
+  config.demonstrations = (a.path / "demonstrations.json").string();
+  rl::Trainer trainer(config, worlds);
+  rl::DaggerConfig dagger;
+  dagger.every_updates = 10;
+  dagger.states_per_failure = 2;
+  dagger.max_searches = 4;  // 5 failed scenes, 2 searches each: thinned to 2 scenes
+  dagger.max_episode_steps = 150;
+  const pipeline::DaggerRound round =
+      pipeline::dagger_round(trainer.export_policy(), worlds, env, dagger, 10, a.path);
+  CHECK_FALSE(round.read_back);
+  CHECK(round.failed_starts == 5);
+  CHECK(round.searches == 4);
+  CHECK(round.demos.size() + static_cast<std::size_t>(round.search_failures) == 4);
+  REQUIRE_FALSE(round.demos.empty());
+  // Scenes 0 and 2 (thinned evenly).
+  std::set<std::string> scenes;
+  for (const rl::Demonstration& d : round.demos) scenes.insert(d.scenario);
+  CHECK(scenes.size() <= 2);
+  CHECK(scenes.count(worlds[1]->scenario().name) == 0);
+  const fs::path file = pipeline::dagger_round_file(a.path, 10);
+  CHECK(file.filename() == "round_00000010.json");
+  REQUIRE(fs::exists(file));
+
+  // Read back, not run again; and one thread gives the same file.
+  const pipeline::DaggerRound again =
+      pipeline::dagger_round(trainer.export_policy(), worlds, env, dagger, 10, a.path);
+  CHECK(again.read_back);
+  CHECK(again.searches == 0);
+  CHECK(again.demos.size() == round.demos.size());
+  rl::DaggerConfig one_thread = dagger;
+  one_thread.threads = 1;
+  pipeline::dagger_round(trainer.export_policy(), worlds, env, one_thread, 10, b.path);
+  CHECK(io::read_file(pipeline::dagger_round_file(b.path, 10)) == io::read_file(file));
+
+  // The rounds a resume at an update had: only those up to it, in order; stray files ignored.
+  rl::save_demonstrations({}, pipeline::dagger_round_file(a.path, 30));
+  io::write_file_atomically(a.path / "dagger" / "round_00000020.json.tmp", "{");
+  io::write_file_atomically(a.path / "dagger" / "notes.txt", "x");
+  CHECK(pipeline::dagger_rounds_until(a.path, 9).empty());
+  const std::vector<pipeline::DaggerRound> upto29 = pipeline::dagger_rounds_until(a.path, 29);
+  REQUIRE(upto29.size() == 1);
+  CHECK(upto29[0].update == 10);
+  const std::vector<pipeline::DaggerRound> all = pipeline::dagger_rounds_until(a.path, 1000);
+  REQUIRE(all.size() == 2);
+  CHECK(all[1].update == 30);
+
+  // The round's demonstrations join the cloning samples.
+  const int added = trainer.add_demonstrations(round.demos);
+  CHECK(added > 0);
+  CHECK(pipeline::restore_dagger_rounds(trainer, a.path) == 0);  // the trainer is at update 0
+  // A corrupt round file is an error naming it, not a silent skip.
+  io::write_file_atomically(pipeline::dagger_round_file(a.path, 40), "[{\"scenario\": 3}]");
+  CHECK_THROWS_WITH(pipeline::dagger_rounds_until(a.path, 1000),
+                    Catch::Contains("round_00000040.json"));
+
+  // Bad settings are refused by name.
+  rl::DaggerConfig bad = dagger;
+  bad.states_per_failure = 0;
+  CHECK_THROWS_WITH(bad.validate(), Catch::Contains("states_per_failure"));
+  rl::TrainConfig no_cloning = config;
+  no_cloning.ppo.bc_coef = 0.0;
+  no_cloning.demonstrations.clear();
+  no_cloning.dagger = dagger;
+  CHECK_THROWS_WITH(no_cloning.validate(), Catch::Contains("needs ppo.bc_coef > 0"));
 }
 
 TEST_CASE("The scene cache gives back each generated set bit for bit, only for its request",
@@ -290,7 +392,8 @@ TEST_CASE("The scene cache key follows the resolved generator settings, not the 
 TEST_CASE("configs/generalist.json: all four families, training seeds only, no ParkBench",
           "[pipeline][config]") {
   const fs::path configs = test::bundled_dir().parent_path() / "configs";
-  for (const char* name : {"generalist.json", "generalist_v1.json", "generalist_smoke.json"}) {
+  for (const char* name : {"generalist.json", "generalist_v1.json", "generalist_smoke.json",
+                           "generalist_dagger.json"}) {
     INFO(name);
     const rl::TrainConfig c = io::load_config<rl::TrainConfig>(configs / name);  // validates
     CHECK(c.scenes.folders.empty());  // ParkBench (or any folder) stays out
@@ -313,4 +416,10 @@ TEST_CASE("configs/generalist.json: all four families, training seeds only, no P
   }
   CHECK(families == std::set<std::string>{"angled", "head_in", "parallel", "rear_in"});
   CHECK(dead_ends == families);  // v2: every family also learns the aisle's dead end
+  // The DAgger candidate is v2 plus its rounds, nothing else: their effect is measured alone.
+  nlohmann::json v2 = g,
+                 with_rounds = io::load_config<rl::TrainConfig>(configs / "generalist_dagger.json");
+  CHECK(with_rounds["dagger"]["every_updates"].get<int>() > 0);
+  with_rounds.erase("dagger");
+  CHECK(with_rounds == v2);
 }

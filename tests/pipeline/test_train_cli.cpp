@@ -1,8 +1,8 @@
 // The one-command pipeline through parkbench_train with configs/generalist_smoke.json (a few
-// generated scenes, a few updates): every phase runs and leaves its files; an interrupted run
-// resumed with --resume ends bit-identical to an uninterrupted one; a run folder is never
-// restarted by accident; a config that trains on validation seeds is refused. Skipped when the
-// tool has not been built.
+// generated scenes, a few updates, three DAgger rounds): every phase runs and leaves its files; an
+// interrupted run resumed with --resume ends bit-identical to an uninterrupted one; a run folder
+// is never restarted by accident; a config that trains on validation seeds is refused. Skipped
+// when the tool has not been built.
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
@@ -88,6 +88,19 @@ TEST_CASE("parkbench_train runs the whole pipeline from a config and resumes it 
   CHECK(rl::load_checkpoint(a / "best.pbck").network ==
         rl::load_checkpoint(b / "best.pbck").network);
   CHECK(io::read_file(a / "demonstrations.json") == io::read_file(b / "demonstrations.json"));
+  // DAgger rounds (every 5 of the 16 updates in the smoke config): the one before the
+  // interruption at update 8 is read back on resume, the later ones run; both runs aggregate
+  // the same demonstrations.
+  CHECK(full.output.find("DAgger round at update 5: policy failed") != std::string::npos);
+  CHECK(half.output.find("DAgger round at update 5: policy failed") != std::string::npos);
+  CHECK(half.output.find("DAgger round at update 10") == std::string::npos);
+  CHECK(resumed.output.find("DAgger: 1 earlier rounds read back") != std::string::npos);
+  CHECK(resumed.output.find("DAgger round at update 10: policy failed") != std::string::npos);
+  for (const char* round :
+       {"dagger/round_00000005.json", "dagger/round_00000010.json", "dagger/round_00000015.json"}) {
+    REQUIRE(fs::exists(a / round));
+    CHECK(io::read_file(a / round) == io::read_file(b / round));
+  }
 
   // Training on validation seeds is refused before anything runs.
   nlohmann::json bad = smoke;

@@ -136,6 +136,8 @@ void to_json(nlohmann::json& j, const ValidationConfig& value);
 void from_json(const nlohmann::json& j, ValidationConfig& value);
 void to_json(nlohmann::json& j, const ExpertConfig& value);
 void from_json(const nlohmann::json& j, ExpertConfig& value);
+void to_json(nlohmann::json& j, const DaggerConfig& value);
+void from_json(const nlohmann::json& j, DaggerConfig& value);
 void to_json(nlohmann::json& j, const NetworkConfig& value);
 void from_json(const nlohmann::json& j, NetworkConfig& value);
 void to_json(nlohmann::json& j, const PpoConfig& value);

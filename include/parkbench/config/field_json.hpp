@@ -111,6 +111,14 @@ private:
 };
 
 class JsonReader {
+  template <class T>
+  void check_range(const char* key, T value, T lo, T hi) const {
+    if (value < lo || value > hi)
+      throw key_error(join_path(path_, key), nlohmann::json(value).dump() + " is out of range [" +
+                                                 nlohmann::json(lo).dump() + ", " +
+                                                 nlohmann::json(hi).dump() + "]");
+  }
+
 public:
   JsonReader(const nlohmann::json& object, std::string path)
       : object_(object), path_(std::move(path)) {
@@ -137,6 +145,20 @@ public:
   template <class T>
   void required(const char* key, T& value, const std::string& what) {
     parse(require(key, what), value, join_path(path_, key));
+  }
+  //! field() of a number that must lie in [lo, hi] when given: outside it, "config key
+  //! 'path/key': V is out of range [lo, hi]".
+  template <class T>
+  void field_in(const char* key, T& value, T lo, T hi) {
+    const bool given = take(key) != nullptr;
+    field(key, value);
+    if (given) check_range(key, value, lo, hi);
+  }
+  //! required() with the range of field_in().
+  template <class T>
+  void required_in(const char* key, T& value, T lo, T hi, const std::string& what) {
+    required(key, value, what);
+    check_range(key, value, lo, hi);
   }
   //! Throws on the first key that no field of the table declared.
   void finish() const {

@@ -63,6 +63,30 @@ struct ExpertConfig {
   void validate() const;
 };
 
+//! DAgger rounds during PPO, run by parkbench_train's pipeline when `every_updates` > 0: every
+//! that many updates the current policy plans greedily from each training scene's logged start,
+//! and the expert (learned/demonstration_search.hpp) searches from `states_per_failure` states
+//! of each failed rollout, spread evenly before its end; its demonstrations join the cloning
+//! term's samples (ppo.bc_coef) for the rest of the run. Each round is cached in the run folder
+//! (dagger/round_UUUUUUUU.json), so a resumed run aggregates exactly the same demonstrations.
+struct DaggerConfig {
+  int every_updates{0};         //!< updates between rounds (0 = no DAgger)
+  int states_per_failure{3};    //!< expert searches per failed rollout
+  int max_searches{300};        //!< per round; failed scenes are thinned evenly to fit
+  int max_episode_steps{1000};  //!< primitive steps of each policy rollout
+  int threads{2};               //!< search threads (results do not depend on it)
+  bool enabled() const { return every_updates > 0; }
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.field("every_updates", self.every_updates);
+    v.field("states_per_failure", self.states_per_failure);
+    v.field("max_searches", self.max_searches);
+    v.field("max_episode_steps", self.max_episode_steps);
+    v.field("threads", self.threads);
+  }
+  void validate() const;
+};
+
 struct TrainConfig {
   EnvConfig env{};                  //!< the simulator (max_episode_steps: set per stage)
   ActionChunkingConfig chunking{};  //!< h = 4, Sequence (paper 4.1); horizon 1 = no chunking
@@ -87,6 +111,7 @@ struct TrainConfig {
   SceneSources scenes{};
   ValidationConfig validation{};
   ExpertConfig expert{};
+  DaggerConfig dagger{};
   //! Per-scene-group stages instead of one stage for all (auto_curriculum.hpp).
   AutoCurriculumConfig auto_curriculum{};
 
@@ -110,6 +135,7 @@ struct TrainConfig {
     v.object("validation", self.validation,
              written_if(self.validation.every_updates > 0 || !self.validation.scenes.empty()));
     v.object("expert", self.expert, written_if(self.expert.enabled));
+    v.object("dagger", self.dagger, written_if(self.dagger.enabled()));
     v.object("auto_curriculum", self.auto_curriculum, written_if(self.auto_curriculum.enabled));
   }
 

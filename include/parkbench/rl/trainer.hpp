@@ -16,6 +16,7 @@
 #include "parkbench/mpi/communicator.hpp"
 #include "parkbench/mpi/work_share.hpp"
 #include "parkbench/rl/checkpoint.hpp"
+#include "parkbench/rl/demonstration.hpp"
 #include "parkbench/rl/policy_network.hpp"
 #include "parkbench/rl/ppo.hpp"
 #include "parkbench/rl/rollout_buffer.hpp"
@@ -144,6 +145,13 @@ public:
   //! the training envs or RNG.
   EvalResult evaluate(int episodes, std::uint64_t seed, bool greedy = true);
 
+  //! Adds `demos` (e.g. a DAgger round's) to the cloning term's samples for every later update;
+  //! returns the samples added. Demonstrations that do not replay to the goal are skipped and
+  //! listed in `failures` (if given). Needs ppo.bc_coef > 0. Deterministic; collective in the
+  //! sense that every rank must add the same demonstrations at the same update.
+  int add_demonstrations(const std::vector<Demonstration>& demos,
+                         std::vector<ReplayFailure>* failures = nullptr);
+
   const TrainConfig& config() const { return config_; }
   const NetworkConfig& network_config() const { return network_config_; }
   PolicyNetwork& network() { return *network_; }
@@ -199,6 +207,7 @@ private:
   std::unique_ptr<PolicyNetwork> network_;
   std::unique_ptr<Ppo> ppo_;
   DemoSamples demo_samples_;                                // for ppo.bc_coef > 0
+  int demo_count_{0};                                       // demonstrations behind them
   std::unique_ptr<RolloutBuffer> buffer_;                   // the whole rollout (all ranks' envs)
   std::unique_ptr<RolloutBuffer> local_buffer_;             // ranks > 1: this rank's envs
   std::vector<std::unique_ptr<RolloutBuffer>> rank_parts_;  // ranks > 1: scratch per rank
