@@ -33,7 +33,10 @@ foreach(module ${test_modules})
                         parkbench_warnings)
   target_precompile_headers(${name} PRIVATE <catch2/catch.hpp>)
   set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+  # --warn NoTests: a test whose name CTest cannot pass back to Catch (a ';' splits it, as a
+  # CMake list) matches no test case, and fails instead of passing without running.
   catch_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       EXTRA_ARGS --warn NoTests
                        PROPERTIES LABELS ${module})
 endforeach()
 if(PARKBENCH_MPI)

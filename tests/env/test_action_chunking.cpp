@@ -96,7 +96,7 @@ TEST_CASE("Sequence mode: action space, summed rewards, last observation", "[chu
   CHECK(out.info.steps == 8);
 }
 
-TEST_CASE("Chunk stops at termination; the rest of the chunk is not executed", "[chunking]") {
+TEST_CASE("Chunk stops at termination: the rest of the chunk is not executed", "[chunking]") {
   CounterEnv* inner = nullptr;
   ActionChunking env = wrap(std::make_unique<CounterEnv>(1, 2), 4, ChunkMode::Sequence, &inner);
   StepResult out;

@@ -265,7 +265,7 @@ TEST_CASE("Scenario choice and spawns do not depend on the thread count",
   CHECK(one == three);
 }
 
-TEST_CASE("Auto-curriculum state survives its text round trip; bad text is rejected",
+TEST_CASE("Auto-curriculum state survives its text round trip, and bad text is rejected",
           "[auto_curriculum][checkpoint]") {
   AutoCurriculum a(small_config(), three_stages(), three_groups());
   for (int s = 0; s < 3; ++s) {

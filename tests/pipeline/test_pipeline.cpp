@@ -40,6 +40,28 @@ pipeline::SetMaker bundled_maker(int* calls = nullptr) {
   };
 }
 
+//! Five generated easy rear-in scenes (the expert parks them in about a second each).
+WorldSet easy_rear_in_worlds(const EnvConfig& env) {
+  rl::SceneSources sources;
+  sources.generated = {{"rear_in", "easy", 0, 5}};
+  return make_worlds(pipeline::make_scene_set(sources, pipeline::generator_set_maker()).scenes,
+                     env);
+}
+
+//! A trainer config with a tiny network and rollout: the pipeline tests need a network, not
+//! a good one.
+rl::TrainConfig tiny_train_config() {
+  rl::TrainConfig config;
+  config.num_envs = 2;
+  config.ppo.n_steps = 8;
+  config.ppo.batch_size = 8;
+  config.network.embed_dim = 16;
+  config.network.point_hidden = 16;
+  config.network.ego_hidden = 16;
+  config.network.trunk_hidden = 32;
+  return config;
+}
+
 rl::ExpertConfig small_expert() {
   rl::ExpertConfig e;
   e.enabled = true;
@@ -91,12 +113,8 @@ TEST_CASE("Scene sources: generated sets and folders, grouped by family and leve
 
 TEST_CASE("Expert demonstrations are cached in parts and resume to the same file",
           "[pipeline][demonstrations]") {
-  // Five generated easy rear-in scenes (the expert parks them in about a second each).
   const EnvConfig env;
-  rl::SceneSources sources;
-  sources.generated = {{"rear_in", "easy", 0, 5}};
-  const WorldSet worlds =
-      make_worlds(pipeline::make_scene_set(sources, pipeline::generator_set_maker()).scenes, env);
+  const WorldSet worlds = easy_rear_in_worlds(env);
   REQUIRE(worlds.size() == 5);
   const fs::path a = test::fresh_dir("parkbench_test_expert_a");
   rl::ExpertConfig expert = small_expert();
@@ -135,15 +153,7 @@ TEST_CASE("Expert demonstrations are cached in parts and resume to the same file
   CHECK(io::read_file(a / "demonstrations.json") == merged);
 
   // Behaviour cloning writes its log and its policy; the policy's weights are the network's.
-  rl::TrainConfig config;
-  config.num_envs = 2;
-  config.ppo.n_steps = 8;
-  config.ppo.batch_size = 8;
-  config.network.embed_dim = 16;
-  config.network.point_hidden = 16;
-  config.network.ego_hidden = 16;
-  config.network.trunk_hidden = 32;
-  rl::Trainer trainer(config, worlds);
+  rl::Trainer trainer(tiny_train_config(), worlds);
   const auto before = trainer.network().parameters();
   pipeline::behaviour_clone_phase(trainer, resumed.demos, worlds, 2, 1e-3, 0, a, "{}");
   CHECK(trainer.network().parameters() != before);
@@ -155,7 +165,7 @@ TEST_CASE("Expert demonstrations are cached in parts and resume to the same file
   fs::remove_all(a);
 }
 
-TEST_CASE("A run folder records its sources; a resume with other sources is refused",
+TEST_CASE("A run folder records its sources, and a resume with other sources is refused",
           "[pipeline]") {
   const fs::path dir = test::fresh_dir("parkbench_test_sources");
   rl::TrainConfig config;
@@ -178,7 +188,7 @@ TEST_CASE("A run folder records its sources; a resume with other sources is refu
   // with rounds does not resume without them, or with others.
   config.dagger.every_updates = 100;
   CHECK_THROWS_WITH(pipeline::check_run_sources(config, dir), Catch::Contains("'dagger' section"));
-  fs::remove_all(dir);
+  fs::remove(dir / "sources.json");
   pipeline::check_run_sources(config, dir);
   config.dagger.threads = 5;
   CHECK_NOTHROW(pipeline::check_run_sources(config, dir));
@@ -192,25 +202,15 @@ TEST_CASE("A run folder records its sources; a resume with other sources is refu
 TEST_CASE("DAgger rounds: the expert searches from the failed rollouts, cached per round",
           "[pipeline][dagger]") {
   const EnvConfig env;
-  rl::SceneSources sources;
-  sources.generated = {{"rear_in", "easy", 0, 5}};
-  const WorldSet worlds =
-      make_worlds(pipeline::make_scene_set(sources, pipeline::generator_set_maker()).scenes, env);
+  const WorldSet worlds = easy_rear_in_worlds(env);
   const test::TempDir a("dagger_a"), b("dagger_b");
   // An untrained network fails every logged start: the expert then has work.
   rl::ExpertConfig expert = small_expert();
   expert.extra_per_scenario = 0;
   const pipeline::ExpertDemos start = pipeline::expert_demonstrations(worlds, env, expert, a.path);
   REQUIRE(start.demos.size() == 5);
-  rl::TrainConfig config;
-  config.num_envs = 2;
-  config.ppo.n_steps = 8;
-  config.ppo.batch_size = 8;
+  rl::TrainConfig config = tiny_train_config();
   config.ppo.bc_coef = 0.3;
-  config.network.embed_dim = 16;
-  config.network.point_hidden = 16;
-  config.network.ego_hidden = 16;
-  config.network.trunk_hidden = 32;
   config.demonstrations = (a.path / "demonstrations.json").string();
   rl::Trainer trainer(config, worlds);
   rl::DaggerConfig dagger;

@@ -97,7 +97,7 @@ TEST_CASE("OMPL planners plan paths the evaluation accepts", "[ompl]") {
   }
 }
 
-TEST_CASE("OMPL RRT-Connect: same seed, same path; statuses", "[ompl]") {
+TEST_CASE("OMPL RRT-Connect: same seed, same path, and the statuses", "[ompl]") {
   if (!ompl_available()) return;
   Scenario s = scene({12.0, 3.0, kPi});
   add_wall_line(s, {6.0, -3.0}, {6.0, 1.5});
