@@ -99,7 +99,8 @@ TEST_CASE("Spawns are collision-free, in bounds and inside the stage ranges",
   }
 }
 
-TEST_CASE("Same seed, same spawns, and another seed, other spawns", "[curriculum][spawn][determinism]") {
+TEST_CASE("Same seed, same spawns, and another seed, other spawns",
+          "[curriculum][spawn][determinism]") {
   const World& world = *test_worlds()[1];
   const CurriculumConfig config;
   for (int stage = 1; stage <= 7; ++stage) {

@@ -64,7 +64,8 @@ TEST_CASE("schedule_value: constant and SB3's linear", "[ppo][schedule]") {
   CHECK(p.loss_params().clip_range == 0.2);
 }
 
-TEST_CASE("Ppo::update follows the schedules, and constant ones ignore progress", "[ppo][schedule]") {
+TEST_CASE("Ppo::update follows the schedules, and constant ones ignore progress",
+          "[ppo][schedule]") {
   const NetworkConfig c = tiny_mlp();
   const RolloutBuffer buffer = random_buffer(c, 8, 4, 5);
   PpoConfig config;
