@@ -148,8 +148,12 @@ bool DaggerRounds::on_update(rl::Trainer& trainer, const rl::TrainProgress& prog
   if (!config_.enabled() || progress.update % config_.every_updates != 0) return false;
   const DaggerRound round = dagger_round(trainer.export_policy(), worlds_, trainer.config().env,
                                          config_, progress.update, run_dir_);
-  const int samples = trainer.add_demonstrations(round.demos);
+  std::vector<rl::ReplayFailure> skipped;
+  const int samples = trainer.add_demonstrations(round.demos, &skipped);
   if (!log_) return false;
+  for (const rl::ReplayFailure& f : skipped)
+    log_("DAgger round at update " + std::to_string(round.update) + ": demonstration " +
+         std::to_string(f.demo_index) + " skipped: " + f.reason);
   char line[320];
   if (round.read_back)
     std::snprintf(line, sizeof line,
@@ -175,7 +179,12 @@ int restore_dagger_rounds(rl::Trainer& trainer, const fs::path& run_dir, const L
   int samples = 0;
   for (const DaggerRound& round : rounds) {
     demos += round.demos.size();
-    samples += trainer.add_demonstrations(round.demos);
+    std::vector<rl::ReplayFailure> skipped;
+    samples += trainer.add_demonstrations(round.demos, &skipped);
+    if (log)
+      for (const rl::ReplayFailure& f : skipped)
+        log("DAgger round at update " + std::to_string(round.update) + ": demonstration " +
+            std::to_string(f.demo_index) + " skipped: " + f.reason);
   }
   if (log && !rounds.empty())
     log("DAgger: " + std::to_string(rounds.size()) + " earlier rounds read back, " +

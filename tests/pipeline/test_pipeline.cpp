@@ -260,6 +260,12 @@ TEST_CASE("DAgger rounds: the expert searches from the failed rollouts, cached p
   // The round's demonstrations join the cloning samples.
   const int added = trainer.add_demonstrations(round.demos);
   CHECK(added > 0);
+  std::vector<rl::ReplayFailure> skipped;
+  rl::Demonstration stray = round.demos.front();
+  stray.scenario = "not_a_training_scene";
+  CHECK(trainer.add_demonstrations({stray}, &skipped) == 0);
+  REQUIRE(skipped.size() == 1);
+  CHECK(skipped[0].demo_index == 0);
   CHECK(pipeline::restore_dagger_rounds(trainer, a.path) == 0);  // the trainer is at update 0
   // A corrupt round file is an error naming it, not a silent skip.
   io::write_file_atomically(pipeline::dagger_round_file(a.path, 40), "[{\"scenario\": 3}]");
