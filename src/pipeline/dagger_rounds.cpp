@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <exception>
 #include <thread>
 
 #include "parkbench/core/error.hpp"
@@ -47,10 +48,21 @@ std::vector<FailedRollout> failed_rollouts(const rl::Checkpoint& policy, const W
     }
   };
   const int threads = std::max(1, std::min(config.threads, n));
+  // An error in a worker reaches the caller as the exception it was, not as std::terminate.
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
+  auto guarded = [&](int first) {
+    try {
+      plan_stride(first, threads);
+    } catch (...) {
+      errors[static_cast<std::size_t>(first)] = std::current_exception();
+    }
+  };
   std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(plan_stride, t, threads);
-  plan_stride(0, threads);
+  for (int t = 1; t < threads; ++t) pool.emplace_back(guarded, t);
+  guarded(0);
   for (std::thread& t : pool) t.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
   std::vector<FailedRollout> out;
   for (int w = 0; w < n; ++w)
     if (failed[static_cast<std::size_t>(w)])
