@@ -12,6 +12,7 @@
 #include "parkbench/learned/demonstration_search.hpp"
 #include "parkbench/rl/demonstration.hpp"
 #include "parkbench/rl/trainer.hpp"
+#include "rl_test_network.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;
@@ -200,10 +201,7 @@ TEST_CASE("PPO with the behaviour-cloning term trains on Demonstration stages, r
   c.ppo.n_epochs = 2;
   c.ppo.bc_coef = 0.5;
   c.ppo.bc_batch_size = 8;
-  c.network.embed_dim = 16;
-  c.network.point_hidden = 16;
-  c.network.ego_hidden = 16;
-  c.network.trunk_hidden = 32;
+  c.network = test::small_network();
   c.total_env_steps = 6 * 16 * 2 * 4;  // six updates of 2 envs x 16 decisions x 4 steps
   CurriculumStage stage;
   stage.mode = StartMode::Demonstration;

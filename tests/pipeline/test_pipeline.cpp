@@ -17,6 +17,7 @@
 #include "parkbench/pipeline/training_scenes.hpp"
 #include "parkbench/rl/checkpoint.hpp"
 #include "parkbench/rl/network_io.hpp"
+#include "rl_test_network.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;
@@ -55,10 +56,7 @@ rl::TrainConfig tiny_train_config() {
   config.num_envs = 2;
   config.ppo.n_steps = 8;
   config.ppo.batch_size = 8;
-  config.network.embed_dim = 16;
-  config.network.point_hidden = 16;
-  config.network.ego_hidden = 16;
-  config.network.trunk_hidden = 32;
+  config.network = test::small_network();
   return config;
 }
 

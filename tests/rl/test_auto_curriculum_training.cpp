@@ -13,6 +13,7 @@
 #include "parkbench/rl/callbacks.hpp"
 #include "parkbench/rl/checkpoint.hpp"
 #include "parkbench/rl/trainer.hpp"
+#include "rl_test_network.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;
@@ -28,10 +29,7 @@ TrainConfig auto_config() {
   c.ppo.n_steps = 16;
   c.ppo.batch_size = 16;
   c.ppo.n_epochs = 2;
-  c.network.embed_dim = 16;
-  c.network.point_hidden = 16;
-  c.network.ego_hidden = 16;
-  c.network.trunk_hidden = 32;
+  c.network = test::small_network();
   c.checkpoint_every = 2;
   c.total_env_steps = 1'000'000;
   c.auto_curriculum.enabled = true;

@@ -150,9 +150,10 @@ public:
   //! 'path/key': V is out of range [lo, hi]".
   template <class T>
   void field_in(const char* key, T& value, T lo, T hi) {
-    const bool given = take(key) != nullptr;
-    field(key, value);
-    if (given) check_range(key, value, lo, hi);
+    if (const nlohmann::json* v = take(key)) {
+      parse(*v, value, join_path(path_, key));
+      check_range(key, value, lo, hi);
+    }
   }
   //! required() with the range of field_in().
   template <class T>
