@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# Issue 14 item 5: the paper's recipe on ParkBench with one design choice changed at a time, at
+# an equal budget (20 M primitive steps, seed 1, one thread), then the greedy success of each
+# run's last checkpoint per curriculum stage and on the 51 logged starts.
+#   scripts/paper_recipe_ablations.sh train [NAME ...]   # default: every config, in order
+#   scripts/paper_recipe_ablations.sh eval  [NAME ...]
+# Configs: models/paper_recipe/ablations/NAME.json (the recipe's train_config.json plus the
+# change). Runs: $RUN_ROOT/NAME (default runs/paper_recipe_ablations), resumed when a checkpoint
+# exists. Two workers may share the list: each claims a run with an atomic mkdir of NAME.claim
+# (released on exit, also by Ctrl-C); a finished run leaves NAME.done.
+# BIN (default build/bin) picks the binaries, CORE=N pins a worker with taskset.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+mode=${1:?usage: $0 train|eval [NAME ...]}
+shift
+root=${RUN_ROOT:-runs/paper_recipe_ablations}
+scenarios=${PARKBENCH_DATA:-../shared/parkbench/rear_in}
+bin=${BIN:-build/bin}
+pin=()
+[[ -n ${CORE:-} ]] && pin=(taskset -c "$CORE")
+names=("$@")
+if [[ ${#names[@]} -eq 0 ]]; then
+  names=(sectors charge_remaining_time gamma_0.99 network_2x promote_at_0.6 range_20m)
+fi
+mkdir -p "$root"
+
+last_checkpoint() { ls "$1"/checkpoints/update_*.pbck 2>/dev/null | sort | tail -n 1; }
+
+case $mode in
+train)
+  for name in "${names[@]}"; do
+    config=models/paper_recipe/ablations/$name.json
+    [[ -f $config ]] || { echo "no config $config" >&2; exit 1; }
+    [[ -e $root/$name.done ]] && continue
+    mkdir "$root/$name.claim" 2>/dev/null || continue # another worker has it
+    trap 'rmdir "$root/$name.claim"' EXIT
+    resume=()
+    [[ -n $(last_checkpoint "$root/$name") ]] && resume=(--resume)
+    "${pin[@]}" "$bin/parkbench_train" --scenarios "$scenarios" --config "$config" \
+      --out "$root/$name" --seed 1 "${resume[@]}" >>"$root/$name.log" 2>&1
+    # parkbench_train exits 0 when stopped by a signal too; only its "done" line marks the end
+    tail -n 1 "$root/$name.log" | grep -q '] info done after' && touch "$root/$name.done"
+    rmdir "$root/$name.claim"
+    trap - EXIT
+  done
+  ;;
+eval)
+  for name in "${names[@]}"; do
+    checkpoint=$(last_checkpoint "$root/$name")
+    [[ -n $checkpoint ]] || { echo "$name: no checkpoint" >&2; continue; }
+    out=$root/$name/eval
+    mkdir -p "$out"
+    for stage in 1 2 3 4 5 6 7; do
+      "${pin[@]}" "$bin/parkbench_eval" --planner rl --policy "$checkpoint" --scenarios "$scenarios" \
+        --threads 1 --spawn-stage "$stage" --spawns 200 --seed 7 --json "$out/stage$stage.json" >/dev/null
+    done
+    "${pin[@]}" "$bin/parkbench_eval" --planner rl --policy "$checkpoint" --scenarios "$scenarios" \
+      --threads 1 --json "$out/logged.json" >/dev/null
+    echo "$name: $checkpoint evaluated into $out"
+  done
+  ;;
+*)
+  echo "usage: $0 train|eval [NAME ...]" >&2
+  exit 1
+  ;;
+esac
