@@ -82,8 +82,9 @@ parkbench_add_module(io parkbench_core_lib nlohmann_json::nlohmann_json spdlog::
 parkbench_add_module(env parkbench_core_lib Threads::Threads)
 # The sector observation's per-point loop (src/env/world.cpp) vectorises only when the compiler
 # may compute a floating-point value before the select that picks it. Nothing here reads the
-# floating-point exception flags, and the computed bits stay the same.
-set_source_files_properties(src/env/world.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+# floating-point exception flags, and the computed bits stay the same. No contraction: its
+# AVX-512 copy (FMA) must give the bits of the baseline one.
+set_source_files_properties(src/env/world.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-ffp-contract=off")
 # Ranks of a data-parallel job (include/parkbench/mpi/, docs/cluster.md): MPI's world when built
 # with PARKBENCH_MPI and started by mpirun, else one process; nothing above it includes <mpi.h>.
 set(MPI_CXX_SKIP_MPICXX ON)  # the C API only; the C++ bindings are deprecated

@@ -220,12 +220,13 @@ inline int sector_of(double dx, double dy, int sectors) {
   return k < 0 ? 0 : (k > sectors - 1 ? sectors - 1 : k);
 }
 
-// x86-64: an AVX2 copy beside the baseline one, picked at load time (four doubles a lane
-// instead of two; FMA stays off, so both give the same bits).
+// x86-64: AVX-512 and AVX2 copies beside the baseline one, picked at load time (eight or four
+// doubles a lane instead of two). This file is built with -ffp-contract=off, so no copy fuses a
+// multiply and an add and all three give the same bits.
 #if defined(__x86_64__) && defined(__ELF__) && (defined(__GNUC__) || defined(__clang__))
-#define PARKBENCH_AVX2_CLONE __attribute__((target_clones("avx2", "default")))
+#define PARKBENCH_SIMD_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
-#define PARKBENCH_AVX2_CLONE
+#define PARKBENCH_SIMD_CLONES
 #endif
 
 //! Marks a point whose sector the single-precision pass leaves to sector_of.
@@ -236,17 +237,20 @@ constexpr int kSectorUndecided = -2;
 //! kSectorUndecided when the point lies within `edge_band` (in sector widths) of a sector edge.
 //! The single-precision angle differs from sector_of's double one by about 1e-6 rad, so away
 //! from the edges both give the same sector; near them the caller asks sector_of.
-PARKBENCH_AVX2_CLONE
+PARKBENCH_SIMD_CLONES
 void sector_keys(const double* xs, const double* ys, std::size_t n, Point2 p, Point2 center,
                  double c, double s, double range2, int sectors, float edge_band, int* key,
                  double* dist2) {
   const float per_rad = static_cast<float>(sectors / 6.283185307179586);
+  const float cf = static_cast<float>(c), sf = static_cast<float>(s);
   for (std::size_t i = 0; i < n; ++i) {
     const double px = xs[i] - p.x, py = ys[i] - p.y;
     const double dx = xs[i] - center.x, dy = ys[i] - center.y;
     dist2[i] = dx * dx + dy * dy;
-    const float a = atan2_approx<float>(static_cast<float>(-s * dx + c * dy),
-                                        static_cast<float>(c * dx + s * dy));
+    // The rotation in single precision (twice the lanes): its error is relative to |(dx, dy)|,
+    // a few 1e-7 rad of angle at any distance, far inside the edge band.
+    const float fx = static_cast<float>(dx), fy = static_cast<float>(dy);
+    const float a = atan2_approx<float>(-sf * fx + cf * fy, cf * fx + sf * fy);
     const float a_wrapped = a + 6.2831853f;
     const float t = (a < 0.0f ? a_wrapped : a) * per_rad;  // in [0, sectors]
     const int k = static_cast<int>(t);
