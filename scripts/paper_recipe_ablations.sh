@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # Issue 14 item 5: the paper's recipe on ParkBench with one design choice changed at a time, at
 # an equal budget (20 M primitive steps, seed 1, one thread), then the greedy success of each
-# run's last checkpoint per curriculum stage and on the 51 logged starts.
+# run's last checkpoint from 500 spawns of each curriculum stage and from the 51 logged starts.
 #   scripts/paper_recipe_ablations.sh train [NAME ...]   # default: every config, in order
 #   scripts/paper_recipe_ablations.sh eval  [NAME ...]
-# Configs: models/paper_recipe/ablations/NAME.json (the recipe's train_config.json plus the
-# change). Runs: $RUN_ROOT/NAME (default runs/paper_recipe_ablations), resumed when a checkpoint
-# exists. Two workers may share the list: each claims a run with an atomic mkdir of NAME.claim
+#   python3 scripts/paper_recipe_table.py   # the table of docs/ppo_check.md from the above
+# Configs: models/paper_recipe/ablations/NAME.json: `recipe` is the recipe itself
+# (models/paper_recipe/train_config.json at this budget), every other one adds one change.
+# Runs: $RUN_ROOT/NAME (default runs/paper_recipe_ablations), resumed when a checkpoint exists. Two workers may share the list: each claims a run with an atomic mkdir of NAME.claim
 # (released on exit, also by Ctrl-C); a finished run leaves NAME.done.
 # BIN (default build/bin) picks the binaries, CORE=N pins a worker with taskset.
 set -euo pipefail
@@ -20,7 +21,7 @@ pin=()
 [[ -n ${CORE:-} ]] && pin=(taskset -c "$CORE")
 names=("$@")
 if [[ ${#names[@]} -eq 0 ]]; then
-  names=(sectors charge_remaining_time gamma_0.99 network_2x promote_at_0.6 range_20m)
+  names=(recipe sectors charge_remaining_time gamma_0.99 network_2x promote_at_0.6 range_20m)
 fi
 mkdir -p "$root"
 
@@ -49,13 +50,14 @@ eval)
     checkpoint=$(last_checkpoint "$root/$name")
     [[ -n $checkpoint ]] || { echo "$name: no checkpoint" >&2; continue; }
     out=$root/$name/eval
+    rm -rf "$out"
     mkdir -p "$out"
     for stage in 1 2 3 4 5 6 7; do
       "${pin[@]}" "$bin/parkbench_eval" --planner rl --policy "$checkpoint" --scenarios "$scenarios" \
-        --threads 1 --spawn-stage "$stage" --spawns 200 --seed 7 --json "$out/stage$stage.json" >/dev/null
+        --threads 1 --spawn-stage "$stage" --spawns 500 --seed 7 --json "$out/stage$stage.json" >>"$out/eval.log" 2>&1
     done
     "${pin[@]}" "$bin/parkbench_eval" --planner rl --policy "$checkpoint" --scenarios "$scenarios" \
-      --threads 1 --json "$out/logged.json" >/dev/null
+      --threads 1 --json "$out/logged.json" >>"$out/eval.log" 2>&1
     echo "$name: $checkpoint evaluated into $out"
   done
   ;;
