@@ -34,7 +34,10 @@ struct Run {
   std::vector<render::VerticalMarker> markers;
 };
 
-std::vector<std::string> split_csv_line(const std::string& line) {
+//! The fields of one line; a line ending in CRLF (RFC 4180's own ending, Python's csv module's
+//! default) reads as one ending in LF.
+std::vector<std::string> split_csv_line(std::string line) {
+  if (!line.empty() && line.back() == '\r') line.pop_back();
   std::vector<std::string> cells;
   std::string cell;
   std::istringstream in(line);
@@ -71,7 +74,7 @@ Run read_run(const std::string& spec, bool by_updates, const std::string& y_colu
   int number = 1;
   while (std::getline(in, line)) {
     ++number;
-    if (line.empty()) continue;
+    if (line.empty() || line == "\r") continue;
     const std::vector<std::string> cells = split_csv_line(line);
     if (cells.size() != header.size())
       throw Error(file + ": line " + std::to_string(number) + " has " +

@@ -47,6 +47,13 @@ TEST_CASE("parkbench_curve plots an evaluation column with a reference line", "[
   CHECK_THAT(r.output, Catch::Contains("y-min < y-max"));
   r = run_curve(csv.string() + " --column eval_mean_return --reference abc=x -o " + svg.string());
   CHECK(r.code == 1);
+  // CRLF line endings (Python's csv module writes them) read as LF ones.
+  std::ofstream(csv, std::ios::binary)
+      << "update,env_steps,success_rate\r\n1,256,0.25\r\n2,512,0.5\r\n";
+  r = run_curve(csv.string() + "=crlf -o " + svg.string());
+  INFO(r.output);
+  CHECK(r.code == 0);
+  CHECK(parkbench::io::read_file(svg).find("crlf") != std::string::npos);
   fs::remove(csv);
   fs::remove(svg);
 }
