@@ -6,10 +6,12 @@ step wrote (greedy success from 500 spawns of each curriculum stage, and on the 
     python3 scripts/paper_recipe_table.py [RUN_ROOT] [NAME ...]
 
 RUN_ROOT defaults to runs/paper_recipe_ablations; NAME defaults to every folder in it with an
-eval/ folder, in the order given. All numbers are training numbers: the stages' spawns and the
+eval/ folder, in the order given. A run's progress.csv may be gzipped (progress.csv.gz), as the
+committed runs in models/paper_recipe/ablations/runs are. All numbers are training numbers: the stages' spawns and the
 logged starts are the scenes these policies trained on.
 """
 import csv
+import gzip
 import json
 import sys
 from pathlib import Path
@@ -26,7 +28,8 @@ CHANGES = {
 
 
 def progress(run):
-    with open(run / "progress.csv") as f:
+    plain = run / "progress.csv"
+    with (open(plain) if plain.exists() else gzip.open(run / "progress.csv.gz", "rt")) as f:
         rows = list(csv.DictReader(f))
     promotions = [
         f"{int(r['stage']) - 1}>{r['stage']} {int(r['env_steps']) / 1e6:.1f}"
