@@ -18,6 +18,7 @@ from pathlib import Path
 
 CHANGES = {
     "recipe": "none (the paper's recipe: 64 nearest points in 12 m, paper reward, gamma 1)",
+    "recipe_at_13.6m": "none: the recipe's checkpoint at the budget network_2x reached",
     "sectors": "observation: nearest point in each of 64 sectors",
     "range_20m": "observation: 64 nearest points within 20 m",
     "charge_remaining_time": "reward: charge_remaining_time on",
