@@ -7,8 +7,9 @@
 #   python3 scripts/paper_recipe_table.py   # the table of docs/ppo_check.md from the above
 # Configs: models/paper_recipe/ablations/NAME.json: `recipe` is the recipe itself
 # (models/paper_recipe/train_config.json at this budget), every other one adds one change.
-# Runs: $RUN_ROOT/NAME (default runs/paper_recipe_ablations), resumed when a checkpoint exists. Two workers may share the list: each claims a run with an atomic mkdir of NAME.claim
-# (released on exit, also by Ctrl-C); a finished run leaves NAME.done.
+# Runs: $RUN_ROOT/NAME (default runs/paper_recipe_ablations), resumed when a checkpoint exists.
+# Two workers may share the list: each claims a run with an atomic mkdir of NAME.claim (released
+# on exit, also by Ctrl-C); a finished run leaves NAME.done.
 # BIN (default build/bin) picks the binaries, CORE=N pins a worker with taskset.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -53,11 +54,12 @@ eval)
     rm -rf "$out"
     mkdir -p "$out"
     for stage in 1 2 3 4 5 6 7; do
-      "${pin[@]}" "$bin/parkbench_eval" --planner rl --policy "$checkpoint" --scenarios "$scenarios" \
-        --threads 1 --spawn-stage "$stage" --spawns 500 --seed 7 --json "$out/stage$stage.json" >>"$out/eval.log" 2>&1
+      "${pin[@]}" "$bin/parkbench_eval" --planner rl --policy "$checkpoint" \
+        --scenarios "$scenarios" --threads 1 --spawn-stage "$stage" --spawns 500 --seed 7 \
+        --json "$out/stage$stage.json" >>"$out/eval.log" 2>&1
     done
-    "${pin[@]}" "$bin/parkbench_eval" --planner rl --policy "$checkpoint" --scenarios "$scenarios" \
-      --threads 1 --json "$out/logged.json" >>"$out/eval.log" 2>&1
+    "${pin[@]}" "$bin/parkbench_eval" --planner rl --policy "$checkpoint" \
+      --scenarios "$scenarios" --threads 1 --json "$out/logged.json" >>"$out/eval.log" 2>&1
     echo "$name: $checkpoint evaluated into $out"
   done
   ;;

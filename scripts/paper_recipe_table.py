@@ -6,9 +6,9 @@ step wrote (greedy success from 500 spawns of each curriculum stage, and on the 
     python3 scripts/paper_recipe_table.py [RUN_ROOT] [NAME ...]
 
 RUN_ROOT defaults to runs/paper_recipe_ablations; NAME defaults to every folder in it with an
-eval/ folder, in the order given. A run's progress.csv may be gzipped (progress.csv.gz), as the
-committed runs in models/paper_recipe/ablations/runs are. All numbers are training numbers: the stages' spawns and the
-logged starts are the scenes these policies trained on.
+eval/ folder, sorted. A run's progress.csv may be gzipped (progress.csv.gz), as the committed
+runs in models/paper_recipe/ablations/runs are. All numbers are training numbers: the stages'
+spawns and the logged starts are the scenes these policies trained on.
 """
 import csv
 import gzip
@@ -51,7 +51,8 @@ def main():
     root = Path(sys.argv[1]) if len(sys.argv) > 1 else Path("runs/paper_recipe_ablations")
     names = sys.argv[2:] or sorted(p.parent.name for p in root.glob("*/eval"))
     stages = range(1, 8)
-    print("| run | change | steps | stage at the end (promotions: stage, M steps) | training success (last 200 episodes) | "
+    print("| run | change | steps | stage at the end (promotions: stage, M steps) "
+          "| training success (last 200 episodes) | "
           + " | ".join(f"stage {k} spawns" for k in stages) + " | 51 logged starts |")
     print("|---|---|---:|---|---:|" + "---:|" * len(stages) + "---:|")
     for name in names:
@@ -62,8 +63,9 @@ def main():
             ok, n = success(run / "eval" / f"stage{k}.json")
             cells.append(f"{100.0 * ok / n:.1f} %")
         ok, n = success(run / "eval" / "logged.json")
-        print(f"| {name} | {CHANGES.get(name, '?')} | {steps / 1e6:.1f} M | {stage} ({', '.join(promotions) or '-'}) | "
-              f"{train_success:.2f} | " + " | ".join(cells) + f" | {ok}/{n} |")
+        print(f"| {name} | {CHANGES.get(name, '?')} | {steps / 1e6:.1f} M "
+              f"| {stage} ({', '.join(promotions) or '-'}) | {train_success:.2f} | "
+              + " | ".join(cells) + f" | {ok}/{n} |")
 
 
 if __name__ == "__main__":
