@@ -34,10 +34,15 @@ struct Run {
   std::vector<render::VerticalMarker> markers;
 };
 
-//! The fields of one line; a line ending in CRLF (RFC 4180's own ending, Python's csv module's
-//! default) reads as one ending in LF.
-std::vector<std::string> split_csv_line(std::string line) {
+//! One line without its ending: CRLF (RFC 4180's own ending, Python's csv module's default)
+//! reads as LF.
+bool read_line(std::istream& in, std::string& line) {
+  if (!std::getline(in, line)) return false;
   if (!line.empty() && line.back() == '\r') line.pop_back();
+  return true;
+}
+
+std::vector<std::string> split_csv_line(const std::string& line) {
   std::vector<std::string> cells;
   std::string cell;
   std::istringstream in(line);
@@ -54,7 +59,7 @@ Run read_run(const std::string& spec, bool by_updates, const std::string& y_colu
   std::ifstream in(file);
   if (!in) throw Error(file + ": cannot open for reading");
   std::string line;
-  if (!std::getline(in, line)) throw Error(file + ": empty file");
+  if (!read_line(in, line)) throw Error(file + ": empty file");
   const std::vector<std::string> header = split_csv_line(line);
   auto find = [&](const char* name) {
     for (std::size_t i = 0; i < header.size(); ++i)
@@ -72,9 +77,9 @@ Run read_run(const std::string& spec, bool by_updates, const std::string& y_colu
   const std::size_t c_stage = find("stage"), c_promoted = find("promoted");
   const bool has_stages = c_stage != std::string::npos && c_promoted != std::string::npos;
   int number = 1;
-  while (std::getline(in, line)) {
+  while (read_line(in, line)) {
     ++number;
-    if (line.empty() || line == "\r") continue;
+    if (line.empty()) continue;
     const std::vector<std::string> cells = split_csv_line(line);
     if (cells.size() != header.size())
       throw Error(file + ": line " + std::to_string(number) + " has " +
