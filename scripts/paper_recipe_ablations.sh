@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Issue 14 item 5: the paper's recipe on ParkBench with one design choice changed at a time, at
 # an equal budget (20 M primitive steps, seed 1, one thread), then the greedy success of each
-# run's last checkpoint from 500 spawns of each curriculum stage and from the 51 logged starts.
+# run's last checkpoint from 500 spawns of each curriculum stage and from the 51 logged starts
+# (parkbench_eval --sweep configs/sweeps/curriculum_stages.json, into NAME/eval.json).
 #   scripts/paper_recipe_ablations.sh train [NAME ...]   # default: every config, in order
 #   scripts/paper_recipe_ablations.sh eval  [NAME ...]
 #   python3 scripts/paper_recipe_table.py   # the table of docs/ppo_check.md from the above
@@ -50,17 +51,10 @@ eval)
   for name in "${names[@]}"; do
     checkpoint=$(last_checkpoint "$root/$name")
     [[ -n $checkpoint ]] || { echo "$name: no checkpoint" >&2; continue; }
-    out=$root/$name/eval
-    rm -rf "$out"
-    mkdir -p "$out"
-    for stage in 1 2 3 4 5 6 7; do
-      "${pin[@]}" "$bin/parkbench_eval" --planner rl --policy "$checkpoint" \
-        --scenarios "$scenarios" --threads 1 --spawn-stage "$stage" --spawns 500 --seed 7 \
-        --json "$out/stage$stage.json" >>"$out/eval.log" 2>&1
-    done
     "${pin[@]}" "$bin/parkbench_eval" --planner rl --policy "$checkpoint" \
-      --scenarios "$scenarios" --threads 1 --json "$out/logged.json" >>"$out/eval.log" 2>&1
-    echo "$name: $checkpoint evaluated into $out"
+      --scenarios "$scenarios" --threads 1 --sweep configs/sweeps/curriculum_stages.json \
+      --spawns 500 --seed 7 --json "$root/$name/eval.json" >"$root/$name/eval.log" 2>&1
+    echo "$name: $checkpoint evaluated into $root/$name/eval.json"
   done
   ;;
 *)

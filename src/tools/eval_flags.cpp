@@ -138,8 +138,9 @@ void declare_eval_flags(CLI::App& app, EvalFlags& f) {
   add_input_file(
       app, "--sweep", f.sweep,
       "evaluate the folder under each setting of FILE (JSON: {\"settings\": [{\"label\": ..,\n"
-      "\"preset\": .., \"set\": \"K=V,..\"}, ..]}, on top of --preset/--set) and print a row\n"
-      "per setting; --json FILE gets every setting's report (configs/sweeps/, docs/results.md)")
+      "\"preset\": .., \"set\": \"K=V,..\", \"spawn_stage\": K}, ..]}, on top of --preset/--set;\n"
+      "spawn_stage: that setting's cases as --spawn-stage K gives them) and print a row per\n"
+      "setting; --json FILE gets every setting's report (configs/sweeps/, docs/results.md)")
       ->excludes("--suite");
   app.add_option("--watch", f.watch,
                  "score a training run's checkpoints while it trains (--planner rl): every\n"

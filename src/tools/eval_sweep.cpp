@@ -7,6 +7,7 @@
 #include "parkbench/config/config_json.hpp"
 #include "parkbench/config/field_json.hpp"
 #include "parkbench/core/error.hpp"
+#include "parkbench/env/curriculum_config.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/io/json_limits.hpp"
 
@@ -27,6 +28,9 @@ std::vector<SweepSetting> read_settings(const nlohmann::json& list) {
     if (s.label.empty()) throw key_error(join_path(path, "label"), "empty");
     r.optional("preset", s.preset);
     r.optional("set", s.set);
+    int stage = 0;  // not given; 0 itself is out of range
+    r.field_in("spawn_stage", stage, 1, static_cast<int>(CurriculumConfig{}.stages.size()) - 1);
+    if (stage > 0) s.spawn_stage = stage;
     r.finish();
     settings.push_back(std::move(s));
   }

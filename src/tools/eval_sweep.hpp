@@ -18,6 +18,9 @@ struct SweepSetting {
   std::string label;                  //!< the row's name
   std::optional<std::string> preset;  //!< replaces the planner config's "preset"
   std::optional<std::string> set;     //!< overrides as --set takes them: "K=V,K=V"
+  //! Cases spawned as curriculum stage K, as --spawn-stage K gives them (with the command line's
+  //! --spawns and --seed); unset: the folder's logged starts.
+  std::optional<int> spawn_stage;
 };
 
 //! One perturbation of the grid: replaces the command line's robustness options.
@@ -33,7 +36,8 @@ struct Sweep {
   std::vector<SweepPerturbation> perturbations;  //!< empty: a row per setting
 };
 
-//! A sweep file, {"settings": [{"label": .., "preset": .., "set": ..}, ...], "perturbations":
+//! A sweep file, {"settings": [{"label": .., "preset": .., "set": .., "spawn_stage": K}, ...],
+//! "perturbations":
 //! [{"label": .., "perturb_start": "M,DEG", "point_noise": S, "keep_points": F, "repeat": N},
 //! ...]} ("perturbations" optional); throws parkbench::Error naming the file, the entry and
 //! the key.

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
@@ -226,9 +227,33 @@ Pooled evaluate_repeats(const parkbench::mpi::Communicator& comm,
   return out;
 }
 
+constexpr long kDefaultSpawns = 200;  //!< --spawns when not given
+
+//! `count` cases of stage `stage` of the rollout curriculum (no replay of earlier stages), each
+//! on a scenario drawn uniformly; the same cases for the same seed, named "SCENARIO#k".
+std::vector<parkbench::Scenario> spawn_starts(const std::vector<parkbench::Scenario>& scenarios,
+                                              int stage, long count, std::uint64_t seed) {
+  if (scenarios.empty()) throw parkbench::Error("--spawn-stage: no scenarios");
+  parkbench::CurriculumConfig no_replay;
+  no_replay.replay_fraction = 0.0;
+  const parkbench::StartSampler sampler = parkbench::make_start_sampler(no_replay, stage);
+  const parkbench::WorldSet worlds = parkbench::make_worlds(scenarios, parkbench::EnvConfig{});
+  parkbench::Rng rng(seed);
+  std::vector<parkbench::Scenario> spawned;
+  for (long k = 0; k < count; ++k) {
+    const auto i = static_cast<std::size_t>(rng.below(scenarios.size()));
+    parkbench::Scenario s = scenarios[i];
+    s.start = sampler(*worlds[i], static_cast<int>(i), rng).pose;
+    s.name += "#" + std::to_string(k);
+    spawned.push_back(std::move(s));
+  }
+  return spawned;
+}
+
 //! parkbench_eval --sweep FILE: the folder's cases under each setting of FILE (eval_sweep.hpp),
 //! a Markdown row per setting, or with the file's perturbations a row per perturbation and a
-//! column per setting; --json FILE gets every run's report.
+//! column per setting; --json FILE gets every run's report. A setting with a spawn stage runs on
+//! the cases --spawn-stage would give (spawned once per stage).
 int run_sweep(const parkbench::cli::EvalFlags& flags, const std::string& file,
               const std::vector<parkbench::Scenario>& scenarios, const std::string& planner_name,
               const json& base_config, const parkbench::eval::EvalOptions& options, long repeats,
@@ -243,6 +268,19 @@ int run_sweep(const parkbench::cli::EvalFlags& flags, const std::string& file,
                              " does not apply to a sweep (a row per setting, labelled by it)");
   const parkbench::cli::Sweep sweep = parkbench::cli::load_sweep(file);
   const std::vector<parkbench::cli::SweepSetting>& settings = sweep.settings;
+  std::map<int, std::vector<parkbench::Scenario>> spawned;  // stage -> its cases
+  for (const parkbench::cli::SweepSetting& setting : settings)
+    if (setting.spawn_stage && !spawned.count(*setting.spawn_stage)) {
+      if (flags.spawn_stage)
+        throw parkbench::Error("--sweep: --spawn-stage does not apply: setting '" + setting.label +
+                               "' of " + file + " has its own spawn_stage");
+      spawned[*setting.spawn_stage] = spawn_starts(
+          scenarios, *setting.spawn_stage, flags.spawns.value_or(kDefaultSpawns), first_seed);
+    }
+  auto cases_of =
+      [&](const parkbench::cli::SweepSetting& setting) -> const std::vector<parkbench::Scenario>& {
+    return setting.spawn_stage ? spawned.at(*setting.spawn_stage) : scenarios;
+  };
   if (!sweep.perturbations.empty())
     for (const auto& [given, option] :
          {std::pair{flags.perturb_start.has_value(), "--perturb-start"},
@@ -274,14 +312,15 @@ int run_sweep(const parkbench::cli::EvalFlags& flags, const std::string& file,
       perturbed.perturbation = p.perturbation;
       cells.emplace_back();
       for (std::size_t i = 0; i < settings.size(); ++i) {
-        Pooled pooled = evaluate_repeats(comm, scenarios, planner_name, configs[i], perturbed,
+        const std::vector<parkbench::Scenario>& setting_cases = cases_of(settings[i]);
+        Pooled pooled = evaluate_repeats(comm, setting_cases, planner_name, configs[i], perturbed,
                                          p.repeat, first_seed, p.label + " / " + settings[i].label);
         if (!comm.is_root()) continue;
         parkbench::cli::SweepCell cell;
-        cell.cases_per_seed = scenarios.size();
+        cell.cases_per_seed = setting_cases.size();
         const auto& cases = pooled.report.cases;  // seed after seed, scenarios in order
         for (std::size_t k = 0; k < cases.size(); ++k) {
-          if (k % scenarios.size() == 0) cell.successes.push_back(0);
+          if (k % setting_cases.size() == 0) cell.successes.push_back(0);
           cell.successes.back() += cases[k].metrics.success ? 1 : 0;
         }
         cells.back().push_back(std::move(cell));
@@ -304,8 +343,8 @@ int run_sweep(const parkbench::cli::EvalFlags& flags, const std::string& file,
   std::vector<parkbench::cli::SweepRow> rows;
   json reports = json::array();
   for (std::size_t i = 0; i < settings.size(); ++i) {
-    Pooled pooled = evaluate_repeats(comm, scenarios, planner_name, configs[i], options, repeats,
-                                     first_seed, settings[i].label);
+    Pooled pooled = evaluate_repeats(comm, cases_of(settings[i]), planner_name, configs[i], options,
+                                     repeats, first_seed, settings[i].label);
     if (!comm.is_root()) continue;
     pooled.report.label = settings[i].label;
     rows.push_back({settings[i].label, pooled.report.summary});
@@ -448,26 +487,9 @@ int run(int argc, char** argv) {
     scenarios = std::move(kept);
   }
   if (flags.spawn_stage) {
-    const long stage = *flags.spawn_stage;          // in [1, stages - 1]
-    const long count = flags.spawns.value_or(200);  // in [1, 100000]
-    const parkbench::CurriculumConfig curriculum_config;
-    if (scenarios.empty()) throw parkbench::Error("--spawn-stage: no scenarios");
-    parkbench::CurriculumConfig no_replay = curriculum_config;
-    no_replay.replay_fraction = 0.0;
-    const parkbench::StartSampler sampler =
-        parkbench::make_start_sampler(no_replay, static_cast<int>(stage));
-    const parkbench::WorldSet worlds = parkbench::make_worlds(scenarios, parkbench::EnvConfig{});
-    parkbench::Rng rng(first_seed);
-    std::vector<parkbench::Scenario> spawned;
-    for (long k = 0; k < count; ++k) {
-      const auto i = static_cast<std::size_t>(rng.below(scenarios.size()));
-      parkbench::Scenario s = scenarios[i];
-      s.start = sampler(*worlds[i], static_cast<int>(i), rng).pose;
-      s.name += "#" + std::to_string(k);
-      spawned.push_back(std::move(s));
-    }
-    scenarios = std::move(spawned);
-    spdlog::info("{} starts spawned as curriculum stage {}", scenarios.size(), stage);
+    scenarios = spawn_starts(scenarios, static_cast<int>(*flags.spawn_stage),
+                             flags.spawns.value_or(kDefaultSpawns), first_seed);
+    spdlog::info("{} starts spawned as curriculum stage {}", scenarios.size(), *flags.spawn_stage);
   }
   spdlog::info("{}: {} scenarios from {}, {} thread(s), budget {} s", planner_name,
                scenarios.size(), dir.string(), options.threads, options.plan.time_budget_s);

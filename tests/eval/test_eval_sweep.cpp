@@ -1,6 +1,7 @@
 // parkbench_eval --sweep FILE: each setting's row is what a separate run with that --preset/--set
 // gives, and with perturbations each cell what a run with those flags and --repeat gives; a bad
-// sweep file or a flag that does not apply is an error before any case runs.
+// sweep file or a flag that does not apply is an error before any case runs. A setting's
+// spawn_stage gives it the cases --spawn-stage would.
 // Skipped when the tool has not been built.
 #include <unistd.h>
 
@@ -137,6 +138,47 @@ TEST_CASE("parkbench_eval --sweep with perturbations: per-seed successes as --re
   }
 }
 
+TEST_CASE("parkbench_eval --sweep with spawn stages: each setting's cases as --spawn-stage gives",
+          "[cli][sweep]") {
+  if (!fs::exists(parkbench::test::eval_tool())) {
+    WARN("parkbench_eval not built; skipping");
+    return;
+  }
+  const parkbench::test::TempDir dir("eval_sweep");
+  const fs::path sweep = dir.path / "stages.json";
+  std::ofstream(sweep) << R"({"settings": [
+    {"label": "stage 2", "spawn_stage": 2},
+    {"label": "stage 5 shielded", "spawn_stage": 5, "preset": "shielded"},
+    {"label": "logged"},
+    {"label": "stage 2 again", "spawn_stage": 2, "preset": "shielded"}]})";
+  const fs::path report = dir.path / "stages_report.json";
+  const Run r = sweep_eval("--spawns 6 --seed 3 --sweep '" + sweep.string() + "' --json '" +
+                           report.string() + "'");
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  const json swept = json::parse(parkbench::io::read_file(report)).at("settings");
+  REQUIRE(swept.size() == 4);
+  const char* flags[] = {"--spawn-stage 2", "--spawn-stage 5 --preset shielded", "",
+                         "--spawn-stage 2 --preset shielded"};
+  for (int i = 0; i < 4; ++i) {
+    INFO("setting " << i);
+    const fs::path one = dir.path / "one.json";
+    const Run single = sweep_eval("--spawns 6 --seed 3 " + std::string(flags[i]) + " --json '" +
+                                  one.string() + "'");
+    REQUIRE(single.code == 0);
+    const json expected = json::parse(parkbench::io::read_file(one));
+    const json& got = swept[i];
+    REQUIRE(got.at("cases").size() == expected.at("cases").size());
+    for (std::size_t k = 0; k < got.at("cases").size(); ++k) {
+      const json &a = got["cases"][k], &b = expected["cases"][k];
+      CHECK(a.at("scenario") == b.at("scenario"));
+      CHECK(a.at("success") == b.at("success"));
+      CHECK(a.at("distance_m") == b.at("distance_m"));
+    }
+  }
+  CHECK(swept[2].at("cases").size() == 5);  // the bundled folder's logged starts
+}
+
 TEST_CASE("parkbench_eval --sweep: bad files and flags that do not apply", "[cli][sweep]") {
   if (!fs::exists(parkbench::test::eval_tool())) {
     WARN("parkbench_eval not built; skipping");
@@ -164,6 +206,13 @@ TEST_CASE("parkbench_eval --sweep: bad files and flags that do not apply", "[cli
       {good + " --csv x.csv", "--sweep: --csv does not apply"},
       {good + " --label x", "--sweep: --label does not apply"},
       {good + " --suite generalisation", "--suite excludes --sweep"},
+      {file("stage0.json", R"({"settings": [{"label": "a", "spawn_stage": 0}]})"),
+       "stage0.json: config key 'settings/0/spawn_stage': 0 is out of range [1, 7]"},
+      {file("stage8.json", R"({"settings": [{"label": "a", "spawn_stage": 8}]})"),
+       "stage8.json: config key 'settings/0/spawn_stage': 8 is out of range [1, 7]"},
+      {file("stages.json", R"({"settings": [{"label": "s", "spawn_stage": 3}]})") +
+           " --spawn-stage 2",
+       "--sweep: --spawn-stage does not apply: setting 's' of "},
       {file("pkey.json", R"({"settings": [{"label": "a"}], "perturbations": [{"label": "p",
           "noise": 1}]})"),
        "pkey.json: config key 'perturbations/0/noise': unknown key"},
