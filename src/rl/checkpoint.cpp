@@ -315,20 +315,54 @@ std::filesystem::path checkpoint_path(const std::filesystem::path& run_dir, std:
   return run_dir / "checkpoints" / name;
 }
 
-std::filesystem::path latest_checkpoint(const std::filesystem::path& run_dir) {
-  const std::filesystem::path dir = run_dir / "checkpoints";
-  std::filesystem::path best;
+namespace {
+
+//! The checkpoints of RUN_DIR/checkpoints by update: the files named update_N.pbck (N digits);
+//! temporary files of an interrupted write and other names are not checkpoints. Throws
+//! parkbench::Error naming the folder if there is none.
+std::map<std::int64_t, std::filesystem::path> checkpoints_by_update(
+    const std::filesystem::path& run_dir) {
+  std::map<std::int64_t, std::filesystem::path> found;
   std::error_code ec;
-  if (std::filesystem::is_directory(dir, ec)) {
+  const std::filesystem::path dir = run_dir / "checkpoints";
+  if (std::filesystem::is_directory(dir, ec))
     for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
       const std::string name = entry.path().filename().string();
-      if (name.rfind("update_", 0) == 0 && entry.path().extension() == ".pbck" &&
-          (best.empty() || name > best.filename().string()))
-        best = entry.path();
+      if (name.rfind("update_", 0) != 0 || entry.path().extension() != ".pbck") continue;
+      const std::string digits = name.substr(7, name.size() - 7 - 5);
+      if (digits.empty() || digits.size() > 18 ||
+          digits.find_first_not_of("0123456789") != std::string::npos)
+        continue;
+      found[std::stoll(digits)] = entry.path();
     }
-  }
-  if (best.empty()) throw Error(dir.string() + ": no checkpoint (update_*.pbck) to resume from");
-  return best;
+  if (found.empty()) throw Error(dir.string() + ": no checkpoint (update_*.pbck) to resume from");
+  return found;
+}
+
+}  // namespace
+
+std::filesystem::path latest_checkpoint(const std::filesystem::path& run_dir) {
+  return checkpoints_by_update(run_dir).rbegin()->second;
+}
+
+ResumePoint resume_checkpoint(const std::filesystem::path& run_dir, int checkpoint_every) {
+  const auto found = checkpoints_by_update(run_dir);
+  ResumePoint point;
+  const auto newest = found.rbegin();
+  point.file = newest->second;
+  point.updates = newest->first;
+  if (checkpoint_every <= 0) return point;
+  for (auto it = found.rbegin(); it != found.rend(); ++it)
+    if (it->first % checkpoint_every == 0) {
+      point.exact = true;
+      if (it != newest) {
+        point.newer = newest->second;
+        point.file = it->second;
+        point.updates = it->first;
+      }
+      break;
+    }
+  return point;
 }
 
 std::vector<std::string> check_compatible(const Checkpoint& checkpoint, const EnvConfig& env,

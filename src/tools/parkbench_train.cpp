@@ -235,13 +235,28 @@ void share_root_weights(const mpi::Communicator& comm, rl::Trainer& trainer) {
   std::memcpy(p.data(), bytes.data(), bytes.size());
 }
 
-//! The latest checkpoint of RUN_DIR, read by rank 0 and sent to all (the others need no access
-//! to the run folder). Returns its path for the log.
+//! The checkpoint a resume starts from (rl::resume_checkpoint: the newest on a checkpoint
+//! boundary), read by rank 0 and sent to all (the others need no access to the run folder).
+//! Returns its path for the log.
 fs::path restore_latest(const mpi::Communicator& comm, rl::Trainer& trainer,
                         const fs::path& run_dir) {
   fs::path latest;
   const std::string bytes = mpi::from_root(comm, [&] {
-    latest = rl::latest_checkpoint(run_dir);
+    const int every = trainer.config().checkpoint_every;
+    const rl::ResumePoint point = rl::resume_checkpoint(run_dir, every);
+    if (!point.newer.empty())
+      spdlog::info(
+          "{} was written by a stop between checkpoint boundaries (every {} updates), without "
+          "the episodes in flight; resuming from the boundary at update {} instead, so that "
+          "the run repeats the uninterrupted one bit for bit",
+          point.newer.string(), every, point.updates);
+    else if (!point.exact)
+      spdlog::warn(
+          "{} is not on a checkpoint boundary (every {} updates) and no earlier one is kept: "
+          "the envs start fresh episodes here, so the resumed run continues this checkpoint "
+          "but is not the uninterrupted run bit for bit",
+          point.file.string(), every);
+    latest = point.file;
     return io::read_file(latest);
   });
   const std::string name = mpi::broadcast_string(comm, latest.string());

@@ -57,8 +57,10 @@ TEST_CASE("parkbench_train runs the whole pipeline from a config and resumes it 
   CHECK(progress.find("rear_in/easy:stage") != std::string::npos);
   CHECK(progress.find("val:rear_in/easy") != std::string::npos);
 
-  // Interrupted half-way (every update is a checkpoint boundary in the smoke config), then
-  // resumed: same scenes (from the cache), demonstrations and cloning skipped, same end.
+  // Interrupted half-way, at update 8, between the smoke config's checkpoint boundaries (every 3
+  // updates): the resume starts from the boundary at update 6 and runs 7 and 8 again, since the
+  // episodes in flight at 8 are not in its checkpoint. Same scenes (from the cache),
+  // demonstrations and cloning skipped, same end.
   const fs::path b = fresh("parkbench_test_pipeline_b");
   const Run half =
       train(config + " --out " + b.string() + " --total-steps " + std::to_string(total / 2));
@@ -74,6 +76,9 @@ TEST_CASE("parkbench_train runs the whole pipeline from a config and resumes it 
   CHECK(resumed.output.find("generating") == std::string::npos);
   CHECK(resumed.output.find("behaviour cloning on") == std::string::npos);
   CHECK(resumed.output.find("resumed from") != std::string::npos);
+  CHECK(resumed.output.find("update_00000008.pbck was written by a stop between checkpoint "
+                            "boundaries") != std::string::npos);
+  CHECK(resumed.output.find("resuming from the boundary at update 6") != std::string::npos);
   // The same state (the embedded config names each run's own folder, so not the same bytes).
   const fs::path end_a = rl::latest_checkpoint(a), end_b = rl::latest_checkpoint(b);
   CHECK(end_a.filename() == end_b.filename());

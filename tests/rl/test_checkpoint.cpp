@@ -167,6 +167,38 @@ TEST_CASE("Corrupt, truncated and mismatched checkpoints give clear errors", "[c
   fs::remove_all(dir);
 }
 
+TEST_CASE("A resume starts from the newest checkpoint on a boundary", "[checkpoint][resume]") {
+  const fs::path dir = test::fresh_dir("parkbench_test_ckpt_resume_point");
+  REQUIRE_THROWS_WITH(resume_checkpoint(dir, 3), Catch::Contains("no checkpoint"));
+  fs::create_directories(dir / "checkpoints");
+  auto touch = [&](std::int64_t updates) { std::ofstream(checkpoint_path(dir, updates)) << "x"; };
+  touch(5);  // a stop between boundaries, nothing earlier kept
+  std::ofstream(dir / "checkpoints" / "update_notanumber.pbck") << "x";
+  std::ofstream(dir / "checkpoints" / "update_00000009.pbck.tmp.1") << "x";
+  ResumePoint p = resume_checkpoint(dir, 3);
+  CHECK(p.file == checkpoint_path(dir, 5));
+  CHECK(p.updates == 5);
+  CHECK_FALSE(p.exact);
+  CHECK(p.newer.empty());
+  touch(3);
+  touch(6);
+  touch(8);  // the stop: 7 and 8 run again from 6
+  p = resume_checkpoint(dir, 3);
+  CHECK(p.file == checkpoint_path(dir, 6));
+  CHECK(p.updates == 6);
+  CHECK(p.exact);
+  CHECK(p.newer == checkpoint_path(dir, 8));
+  touch(9);  // on a boundary and the newest
+  p = resume_checkpoint(dir, 3);
+  CHECK(p.file == checkpoint_path(dir, 9));
+  CHECK(p.exact);
+  CHECK(p.newer.empty());
+  p = resume_checkpoint(dir, 0);  // no periodic checkpoints: the newest, not exact
+  CHECK(p.file == checkpoint_path(dir, 9));
+  CHECK_FALSE(p.exact);
+  fs::remove_all(dir);
+}
+
 TEST_CASE("A checkpoint from before point selection and charge_remaining_time loads as before",
           "[checkpoint]") {
   // Written by the first training run (PBCKPT v1 without env.observation.selection).

@@ -68,6 +68,23 @@ std::filesystem::path checkpoint_path(const std::filesystem::path& run_dir, std:
 //! the folder if there is none.
 std::filesystem::path latest_checkpoint(const std::filesystem::path& run_dir);
 
+//! Where a resume of RUN_DIR starts (resume_checkpoint()).
+struct ResumePoint {
+  std::filesystem::path file;
+  std::int64_t updates{0};
+  //! On a checkpoint boundary: the resumed run repeats the uninterrupted one bit for bit.
+  bool exact{false};
+  std::filesystem::path newer;  //!< the newest checkpoint when it is not `file`, else empty
+};
+//! The newest checkpoint of RUN_DIR whose update is a multiple of `checkpoint_every`. The
+//! trainer re-seeds every env after such a checkpoint, so the run's state there is all in the
+//! file. A stop between boundaries (a signal, --total-steps) writes a checkpoint too, but the
+//! envs' episodes in flight are not in it: a run resumed from there would differ from the
+//! uninterrupted one. The updates after the boundary are run again instead. The newest checkpoint
+//! (exact = false) when none lies on a boundary or `checkpoint_every` <= 0. Throws
+//! parkbench::Error naming the folder if there is no checkpoint.
+ResumePoint resume_checkpoint(const std::filesystem::path& run_dir, int checkpoint_every);
+
 //! Throws parkbench::Error naming the first field where `checkpoint` differs from the given
 //! configuration ("<context>: env.vehicle.wheelbase = 3 in the checkpoint, 2.8 in the config").
 //! The reward weights (env.reward.*) may differ, as the learning rate may: a resumed run can
