@@ -23,7 +23,8 @@ pin=()
 [[ -n ${CORE:-} ]] && pin=(taskset -c "$CORE")
 names=("$@")
 if [[ ${#names[@]} -eq 0 ]]; then
-  names=(recipe sectors charge_remaining_time gamma_0.99 network_2x promote_at_0.6 range_20m)
+  names=(recipe sectors range_20m charge_remaining_time gamma_0.99 value_clip_0.2 network_2x
+         promote_at_0.6 headings_half)
 fi
 mkdir -p "$root"
 
