@@ -86,7 +86,9 @@ void declare(CLI::App& app, Flags& f) {
   cli::add_out(app, f.out, "RUN_DIR",
                "the run folder (config.json, progress.csv, checkpoints/, policy.pbck);\n"
                "with --export the policy file to write");
-  app.add_flag("--resume", f.resume, "continue the run in RUN_DIR from its latest checkpoint");
+  app.add_flag("--resume", f.resume,
+               "continue the run in RUN_DIR from its newest checkpoint on a boundary\n"
+               "(docs/training.md, \"Exact resume\")");
   cli::add_threads(app, f.threads, "threads stepping the envs (default: the config's)");
   cli::add_seed(app, f.seed, "the run's seed (default: the config's)");
   app.add_option("--total-steps", f.total_steps, "env steps to train for (default: the config's)")
@@ -238,8 +240,8 @@ void share_root_weights(const mpi::Communicator& comm, rl::Trainer& trainer) {
 //! The checkpoint a resume starts from (rl::resume_checkpoint: the newest on a checkpoint
 //! boundary), read by rank 0 and sent to all (the others need no access to the run folder).
 //! Returns its path for the log.
-fs::path restore_latest(const mpi::Communicator& comm, rl::Trainer& trainer,
-                        const fs::path& run_dir) {
+fs::path restore_resume_point(const mpi::Communicator& comm, rl::Trainer& trainer,
+                              const fs::path& run_dir) {
   fs::path latest;
   const std::string bytes = mpi::from_root(comm, [&] {
     const int every = trainer.config().checkpoint_every;
@@ -390,8 +392,8 @@ int pipeline_main(const CLI::App& app, const Flags& flags, rl::TrainConfig confi
   const bool has_checkpoint_file =
       mpi::broadcast_string(comm, comm.is_root() && has_checkpoint(run_dir) ? "1" : "0") == "1";
   if (resume && has_checkpoint_file) {
-    const fs::path latest = restore_latest(comm, trainer, run_dir);
-    spdlog::info("resumed from {} (update {}, {} env steps)", latest.string(), trainer.updates(),
+    const fs::path from = restore_resume_point(comm, trainer, run_dir);
+    spdlog::info("resumed from {} (update {}, {} env steps)", from.string(), trainer.updates(),
                  trainer.env_steps());
     resumed = true;
     if (config.dagger.enabled()) pipeline::restore_dagger_rounds(trainer, run_dir, log);
@@ -572,8 +574,8 @@ int train_main(int argc, char** argv) {
                trainer.network().num_parameters(), (run_dir / "config.json").string());
 
   if (flags.resume) {
-    const fs::path latest = restore_latest(comm, trainer, run_dir);
-    spdlog::info("resumed from {} (update {}, {} env steps, stage {})", latest.string(),
+    const fs::path from = restore_resume_point(comm, trainer, run_dir);
+    spdlog::info("resumed from {} (update {}, {} env steps, stage {})", from.string(),
                  trainer.updates(), trainer.env_steps(), trainer.curriculum().stage());
   } else {
     mpi::on_root(comm, [&] {
