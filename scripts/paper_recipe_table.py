@@ -21,6 +21,9 @@ from pathlib import Path
 
 
 def flatten(value, path=""):
+    """{"a": {"b": [x, y]}} -> {"a/b/0": x, "a/b/1": y}: one entry per leaf, as config keys."""
+    if isinstance(value, list):
+        value = {str(i): item for i, item in enumerate(value)}
     if not isinstance(value, dict):
         return {path: value}
     out = {}
