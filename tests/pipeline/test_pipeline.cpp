@@ -397,7 +397,7 @@ TEST_CASE("configs/generalist.json: all four families, training seeds only, no P
           "[pipeline][config]") {
   const fs::path configs = test::bundled_dir().parent_path() / "configs";
   for (const char* name : {"generalist.json", "generalist_v1.json", "generalist_smoke.json",
-                           "generalist_dagger.json"}) {
+                           "generalist_dagger.json", "generalist_dagger_bc1.json"}) {
     INFO(name);
     const rl::TrainConfig c = io::load_config<rl::TrainConfig>(configs / name);  // validates
     CHECK(c.scenes.folders.empty());  // ParkBench (or any folder) stays out
