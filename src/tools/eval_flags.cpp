@@ -35,6 +35,8 @@ const CLI::Validator kMetresDegrees(
 
 }  // namespace
 
+int max_spawn_stage() { return static_cast<int>(CurriculumConfig{}.stages.size()) - 1; }
+
 void declare_eval_flags(CLI::App& app, EvalFlags& f) {
   std::vector<std::string> planners;
   for (const auto& e : planner_entries()) planners.push_back(e.name);
@@ -86,16 +88,17 @@ void declare_eval_flags(CLI::App& app, EvalFlags& f) {
 
   const std::string starts =
       "curriculum starts instead of the logged ones (how well a policy generalises)";
-  const long stages = static_cast<long>(CurriculumConfig{}.stages.size());
+  const long max_stage = max_spawn_stage();
   app.add_option("--spawn-stage", f.spawn_stage,
-                 "start from poses spawned as curriculum stage K (1-" + std::to_string(stages - 1) +
+                 "start from poses spawned as curriculum stage K (1-" + std::to_string(max_stage) +
                      ": rolled out of the\ntarget, docs/training_envs.md), on scenarios drawn "
                      "uniformly\n(the last stage is the logged starts)")
       ->type_name("K")
       ->transform(Integer)
-      ->check(in_range(1, stages - 1))
+      ->check(in_range(1, max_stage))
       ->group(starts);
-  app.add_option("--spawns", f.spawns, "how many such cases (default 200)")
+  app.add_option("--spawns", f.spawns,
+                 "how many such cases (default " + std::to_string(kDefaultSpawns) + ")")
       ->type_name("N")
       ->transform(Integer)
       ->check(in_range(1, 100000))

@@ -10,6 +10,11 @@ namespace parkbench::cli {
 //! parkbench_eval's --help text before the options.
 extern const char* const kEvalUsage;
 
+//! --spawns when not given.
+constexpr long kDefaultSpawns = 200;
+//! The highest --spawn-stage (and sweep "spawn_stage"): the curriculum's last rollout stage.
+int max_spawn_stage();
+
 //! parkbench_eval's command line, parsed; unset optionals take the defaults in the help texts.
 struct EvalFlags {
   std::string planner{"hybrid_astar"};

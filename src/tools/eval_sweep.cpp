@@ -4,10 +4,10 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_common.hpp"
+#include "eval_flags.hpp"
 #include "parkbench/config/config_json.hpp"
 #include "parkbench/config/field_json.hpp"
 #include "parkbench/core/error.hpp"
-#include "parkbench/env/curriculum_config.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/io/json_limits.hpp"
 
@@ -29,7 +29,7 @@ std::vector<SweepSetting> read_settings(const nlohmann::json& list) {
     r.optional("preset", s.preset);
     r.optional("set", s.set);
     int stage = 0;  // not given; 0 itself is out of range
-    r.field_in("spawn_stage", stage, 1, static_cast<int>(CurriculumConfig{}.stages.size()) - 1);
+    r.field_in("spawn_stage", stage, 1, max_spawn_stage());
     if (stage > 0) s.spawn_stage = stage;
     r.finish();
     settings.push_back(std::move(s));

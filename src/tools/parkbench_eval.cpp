@@ -227,8 +227,6 @@ Pooled evaluate_repeats(const parkbench::mpi::Communicator& comm,
   return out;
 }
 
-constexpr long kDefaultSpawns = 200;  //!< --spawns when not given
-
 //! `count` cases of stage `stage` of the rollout curriculum (no replay of earlier stages), each
 //! on a scenario drawn uniformly; the same cases for the same seed, named "SCENARIO#k".
 std::vector<parkbench::Scenario> spawn_starts(const std::vector<parkbench::Scenario>& scenarios,
@@ -274,8 +272,9 @@ int run_sweep(const parkbench::cli::EvalFlags& flags, const std::string& file,
       if (flags.spawn_stage)
         throw parkbench::Error("--sweep: --spawn-stage does not apply: setting '" + setting.label +
                                "' of " + file + " has its own spawn_stage");
-      spawned[*setting.spawn_stage] = spawn_starts(
-          scenarios, *setting.spawn_stage, flags.spawns.value_or(kDefaultSpawns), first_seed);
+      spawned[*setting.spawn_stage] =
+          spawn_starts(scenarios, *setting.spawn_stage,
+                       flags.spawns.value_or(parkbench::cli::kDefaultSpawns), first_seed);
     }
   auto cases_of =
       [&](const parkbench::cli::SweepSetting& setting) -> const std::vector<parkbench::Scenario>& {
@@ -488,7 +487,7 @@ int run(int argc, char** argv) {
   }
   if (flags.spawn_stage) {
     scenarios = spawn_starts(scenarios, static_cast<int>(*flags.spawn_stage),
-                             flags.spawns.value_or(kDefaultSpawns), first_seed);
+                             flags.spawns.value_or(parkbench::cli::kDefaultSpawns), first_seed);
     spdlog::info("{} starts spawned as curriculum stage {}", scenarios.size(), *flags.spawn_stage);
   }
   spdlog::info("{}: {} scenarios from {}, {} thread(s), budget {} s", planner_name,
