@@ -32,6 +32,9 @@ inline std::filesystem::path bundled_dir() { return PARKBENCH_TEST_SCENARIO_DIR;
 inline std::filesystem::path bin_dir() { return PARKBENCH_TEST_BIN_DIR; }
 inline std::filesystem::path repo_dir() { return bundled_dir().parent_path(); }
 inline std::filesystem::path eval_tool() { return bin_dir() / "parkbench_eval"; }
+//! The description of planners that tests register (fakes that may claim anything), so that a
+//! test about the library's planners can pass over them.
+inline constexpr const char* kTestPlannerDescription = "test planner";
 
 //! An empty folder `name` + "_" + the process id under the system's temp folder (emptied if it
 //! exists): CTest runs the test cases of one file in parallel processes, so a fixed name races.

@@ -202,9 +202,9 @@ TEST_CASE("planner registry", "[evaluation][registry]") {
     REQUIRE_THROWS_WITH(make_planner("ompl_rrtconnect", json::object()),
                         Catch::Contains("-DPARKBENCH_WITH_OMPL=ON"));
   }
-  register_planner({"straight_line", "test", [](const json&) -> std::unique_ptr<Planner> {
-                      return std::make_unique<StraightLine>();
-                    }});
+  register_planner(
+      {"straight_line", test::kTestPlannerDescription,
+       [](const json&) -> std::unique_ptr<Planner> { return std::make_unique<StraightLine>(); }});
   CHECK(make_planner("straight_line", json())->name() == "straight_line");
   // JSON round trip of the config, degrees included.
   json j;

@@ -66,6 +66,9 @@ TEST_CASE("Scenes built in code with too many points are refused by the checker 
   // Through a planner the scene is an error too, not a crash (the RL planner builds a World).
   for (const PlannerEntry& e : planner_entries()) {
     if (e.name == "rl") continue;  // needs a policy file; its World is the one checked above
+    // test_evaluation.cpp registers a fake that claims Success on any scene; when Catch runs
+    // every case in one process it is in the registry here too.
+    if (e.description == test::kTestPlannerDescription) continue;
     INFO("planner " << e.name);
     std::unique_ptr<Planner> planner = make_planner(e.name, nlohmann::json::object());
     try {
