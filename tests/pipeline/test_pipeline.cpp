@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <string>
 
 #include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
@@ -396,8 +397,9 @@ TEST_CASE("The scene cache key follows the resolved generator settings, not the 
 TEST_CASE("configs/generalist.json: all four families, training seeds only, no ParkBench",
           "[pipeline][config]") {
   const fs::path configs = test::bundled_dir().parent_path() / "configs";
-  for (const char* name : {"generalist.json", "generalist_v1.json", "generalist_smoke.json",
-                           "generalist_dagger.json", "generalist_dagger_bc1.json"}) {
+  for (const char* name :
+       {"generalist.json", "generalist_v1.json", "generalist_smoke.json", "generalist_dagger.json",
+        "generalist_dagger_bc1.json", "generalist_seed1.json"}) {
     INFO(name);
     const rl::TrainConfig c = io::load_config<rl::TrainConfig>(configs / name);  // validates
     CHECK(c.scenes.folders.empty());  // ParkBench (or any folder) stays out
@@ -426,4 +428,36 @@ TEST_CASE("configs/generalist.json: all four families, training seeds only, no P
   CHECK(with_rounds["dagger"]["every_updates"].get<int>() > 0);
   with_rounds.erase("dagger");
   CHECK(with_rounds == v2);
+}
+
+TEST_CASE("The issue-19 ablation configs are v2 with one change each", "[pipeline][config]") {
+  const fs::path configs = test::bundled_dir().parent_path() / "configs";
+  const nlohmann::json v2 = io::load_config<rl::TrainConfig>(configs / "generalist.json");
+  // The sections and keys (two levels deep) in which a config's effective JSON differs from v2's.
+  const auto changed = [&](const char* name) {
+    const nlohmann::json c = io::load_config<rl::TrainConfig>(configs / name);  // validates
+    std::set<std::string> paths;
+    for (const nlohmann::json& op : nlohmann::json::diff(v2, c)) {
+      const std::string path = op["path"].get<std::string>();
+      const std::size_t first_end = path.find('/', 1);
+      paths.insert(path.substr(
+          0, first_end == std::string::npos ? first_end : path.find('/', first_end + 1)));
+    }
+    return paths;
+  };
+  CHECK(changed("generalist_seed1.json") == std::set<std::string>{"/seed"});
+  // The paper's global 8 stages with v2's gate (0.8 over 100 episodes, at least 100 in a stage)
+  // and a per-stage cap, instead of per-group stages.
+  CHECK(changed("generalist_fixed_curriculum.json") ==
+        std::set<std::string>{"/auto_curriculum", "/curriculum/max_stage_env_steps",
+                              "/curriculum/min_episodes_per_stage", "/curriculum/window_episodes"});
+  // No expert: no demonstrations, no cloning, so the paper's rollout stages.
+  CHECK(changed("generalist_no_demos.json") ==
+        std::set<std::string>{"/curriculum/stages", "/expert", "/ppo/bc_coef"});
+  const rl::TrainConfig no_demos =
+      io::load_config<rl::TrainConfig>(configs / "generalist_no_demos.json");
+  CHECK_FALSE(no_demos.expert.enabled);
+  CHECK(no_demos.auto_curriculum.enabled);
+  for (const CurriculumStage& stage : no_demos.curriculum.stages)
+    CHECK(stage.mode != StartMode::Demonstration);
 }
