@@ -258,18 +258,39 @@ void AutoCurriculum::apply(ParkingEnv& env) const {
     limits[i] = curriculum_.stages[static_cast<std::size_t>(world_stage[i] - 1)].max_episode_steps;
   }
   // As make_start_sampler, with the stage looked up per world.
-  env.set_start_sampler([stages = curriculum_.stages, rollout = curriculum_.rollout,
-                         replay = curriculum_.replay_fraction, world_stage,
-                         demos = demos_](const World& world, int scenario_index, Rng& rng) {
-    std::size_t s =
-        static_cast<std::size_t>(world_stage[static_cast<std::size_t>(scenario_index)] - 1);
-    if (s > 0 && replay > 0.0 && rng.uniform() < replay) s = static_cast<std::size_t>(rng.below(s));
-    if (stages[s].mode == StartMode::Demonstration)
-      return demonstration_start(world, scenario_index, stages[s], rollout, demos.get(), rng);
-    return rollout_from_target(world, stages[s], rollout, rng);
-  });
+  env.set_start_sampler(
+      [stages = curriculum_.stages, rollout = curriculum_.rollout,
+       replay = curriculum_.replay_fraction, world_stage, demos = demos_, recovery = recovery_,
+       recovery_fraction = recovery_fraction_](const World& world, int scenario_index, Rng& rng) {
+        if (recovery) {
+          const std::vector<VehicleState>& starts =
+              (*recovery)[static_cast<std::size_t>(scenario_index)];
+          if (!starts.empty() && rng.uniform() < recovery_fraction)
+            return starts[static_cast<std::size_t>(rng.below(starts.size()))];
+        }
+        std::size_t s =
+            static_cast<std::size_t>(world_stage[static_cast<std::size_t>(scenario_index)] - 1);
+        if (s > 0 && replay > 0.0 && rng.uniform() < replay)
+          s = static_cast<std::size_t>(rng.below(s));
+        if (stages[s].mode == StartMode::Demonstration)
+          return demonstration_start(world, scenario_index, stages[s], rollout, demos.get(), rng);
+        return rollout_from_target(world, stages[s], rollout, rng);
+      });
   env.set_scenario_step_limits(std::move(limits));
   env.set_scenario_chooser(make_chooser());
+}
+
+void AutoCurriculum::set_recovery_starts(std::shared_ptr<const RecoveryStarts> starts,
+                                         double fraction) {
+  const std::string owner = "AutoCurriculum::set_recovery_starts";
+  require(std::isfinite(fraction) && fraction >= 0.0 && fraction <= 1.0, owner, "fraction",
+          fraction, "must lie in [0, 1]");
+  if (starts)
+    require(starts->size() == groups_.scenario_group.size(), owner, "starts.size()", starts->size(),
+            "must equal the curriculum's worlds (" + std::to_string(groups_.scenario_group.size()) +
+                ")");
+  recovery_ = std::move(starts);
+  recovery_fraction_ = fraction;
 }
 
 void AutoCurriculum::apply(VectorEnv& envs) const {

@@ -162,6 +162,7 @@ bool DaggerRounds::on_update(rl::Trainer& trainer, const rl::TrainProgress& prog
                                          config_, progress.update, run_dir_);
   std::vector<rl::ReplayFailure> skipped;
   const int samples = trainer.add_demonstrations(round.demos, &skipped);
+  const int starts = config_.start_fraction > 0.0 ? trainer.add_recovery_starts(round.demos) : 0;
   if (!log_) return false;
   for (const rl::ReplayFailure& f : skipped)
     log_("DAgger round at update " + std::to_string(round.update) + ": demonstration " +
@@ -182,6 +183,9 @@ bool DaggerRounds::on_update(rl::Trainer& trainer, const rl::TrainProgress& prog
                   round.demos.size(), round.searches, round.search_failures, round.search_s,
                   samples);
   log_(line);
+  if (starts > 0)
+    log_("DAgger round at update " + std::to_string(round.update) + ": " + std::to_string(starts) +
+         " recovery starts added");
   return false;
 }
 
@@ -193,6 +197,7 @@ int restore_dagger_rounds(rl::Trainer& trainer, const fs::path& run_dir, const L
     demos += round.demos.size();
     std::vector<rl::ReplayFailure> skipped;
     samples += trainer.add_demonstrations(round.demos, &skipped);
+    if (trainer.config().dagger.start_fraction > 0.0) trainer.add_recovery_starts(round.demos);
     if (log)
       for (const rl::ReplayFailure& f : skipped)
         log("DAgger round at update " + std::to_string(round.update) + ": demonstration " +

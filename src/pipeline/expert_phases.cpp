@@ -158,6 +158,7 @@ void check_run_sources(const rl::TrainConfig& config, const fs::path& run_dir, b
   if (config.dagger.enabled()) {
     rl::DaggerConfig dagger = config.dagger;
     dagger.threads = 1;
+    dagger.start_fraction = 0.0;  // where episodes start, not how a round is made or cached
     record["dagger"] = dagger;
   }
   const fs::path file = run_dir / "sources.json";

@@ -74,6 +74,8 @@ void DaggerConfig::validate() const {
   require(max_searches >= 1, owner, "max_searches", max_searches, "must be >= 1");
   require(max_episode_steps >= 1, owner, "max_episode_steps", max_episode_steps, "must be >= 1");
   require(threads >= 1, owner, "threads", threads, "must be >= 1");
+  require(std::isfinite(start_fraction) && start_fraction >= 0.0 && start_fraction <= 1.0, owner,
+          "start_fraction", start_fraction, "must lie in [0, 1]");
 }
 
 }  // namespace parkbench::rl

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 
@@ -49,6 +51,9 @@ void TrainConfig::validate() const {
   // A round's demonstrations act through the cloning term only.
   if (dagger.enabled() && ppo.bc_coef <= 0.0)
     fail("dagger.every_updates", dagger.every_updates, "needs ppo.bc_coef > 0");
+  // Recovery starts are spawned by the per-group sampler.
+  if (dagger.start_fraction > 0.0 && !auto_curriculum.enabled)
+    fail("dagger.start_fraction", dagger.start_fraction, "needs auto_curriculum.enabled");
   auto_curriculum.validate();
 }
 
@@ -353,6 +358,25 @@ int Trainer::add_demonstrations(const std::vector<Demonstration>& demos,
   demo_samples_.heads = added.heads;
   ppo_->set_demonstrations(&demo_samples_);  // checks the heads again
   return added.size();
+}
+
+int Trainer::add_recovery_starts(const std::vector<Demonstration>& demos) {
+  if (!auto_)
+    throw Error("Trainer::add_recovery_starts: needs the automatic curriculum (auto_curriculum)");
+  std::map<std::string, std::size_t> index_of;
+  for (std::size_t i = 0; i < worlds_.size(); ++i) index_of.emplace(worlds_[i]->scenario().name, i);
+  recovery_starts_.resize(worlds_.size());
+  int added = 0;
+  for (const Demonstration& demo : demos) {
+    const auto found = index_of.find(demo.scenario);
+    if (found == index_of.end()) continue;
+    recovery_starts_[found->second].push_back(demo.start);
+    ++added;
+  }
+  auto_->set_recovery_starts(std::make_shared<const RecoveryStarts>(recovery_starts_),
+                             config_.dagger.start_fraction);
+  auto_->apply(*envs_);  // between vector-env steps, as the curriculum's own changes
+  return added;
 }
 
 Checkpoint Trainer::export_policy(const std::string& config_json) const {

@@ -3,12 +3,14 @@
 // env; thread-count independence; the state's text round trip and its errors.
 #include <catch2/catch.hpp>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "parkbench/core/error.hpp"
 #include "parkbench/env/action_chunking.hpp"
 #include "parkbench/env/auto_curriculum.hpp"
+#include "parkbench/env/curriculum_spawn.hpp"
 #include "parkbench/env/vector_env.hpp"
 #include "parkbench/io/scenario_io.hpp"
 #include "test_support.hpp"
@@ -225,6 +227,71 @@ TEST_CASE("The env draws scenes by group weight and spawns at each group's stage
   }
   CHECK(r.truncated);
   CHECK(steps == 50);
+}
+
+TEST_CASE("Recovery starts take their share of a scene's episodes, other scenes draw as before",
+          "[auto_curriculum][env]") {
+  const WorldSet& worlds = bundled_worlds();
+  // A collision-free state of world 3 that no stage-1 spawn repeats exactly.
+  Rng state_rng(11);
+  VehicleState recovery =
+      rollout_from_target(*worlds[3], three_stages().stages[1], RolloutConfig{}, state_rng);
+  recovery.pose.x += 1e-9;
+  REQUIRE_FALSE(worlds[3]->checker().collides(recovery.pose));
+  // The starts of the first n resets, from one seed.
+  auto resets = [&](const AutoCurriculum& a, int n) {
+    ParkingEnv env(worlds, EnvConfig{});
+    a.apply(env);
+    env.reset(std::uint64_t{5});
+    std::vector<std::pair<int, VehicleState>> out;
+    for (int k = 0; k < n; ++k) {
+      const int world = env.reset().info.scenario_index;
+      out.emplace_back(world, env.state());
+    }
+    return out;
+  };
+  auto same = [](const VehicleState& a, const VehicleState& b) {
+    return a.pose.x == b.pose.x && a.pose.y == b.pose.y &&
+           a.pose.heading_rad == b.pose.heading_rad && a.steer_rad == b.steer_rad;
+  };
+  AutoCurriculum plain(small_config(), three_stages(), three_groups());
+  const auto before = resets(plain, 400);
+
+  // Starts for world 2 only, whose group is locked: no episode of it, so nothing changes.
+  auto starts = std::make_shared<RecoveryStarts>(worlds.size());
+  (*starts)[2] = {VehicleState{worlds[2]->scenario().start, 0.0}};
+  AutoCurriculum locked(small_config(), three_stages(), three_groups());
+  locked.set_recovery_starts(starts, 1.0);
+  const auto unchanged = resets(locked, 400);
+  REQUIRE(unchanged.size() == before.size());
+  for (std::size_t k = 0; k < before.size(); ++k) {
+    CHECK(unchanged[k].first == before[k].first);
+    CHECK(same(unchanged[k].second, before[k].second));
+  }
+
+  // Starts for world 3 at a share of 0.5: about half of its episodes begin there, no other
+  // world's; at 0 none does.
+  (*starts)[3] = {recovery};
+  AutoCurriculum half(small_config(), three_stages(), three_groups());
+  half.set_recovery_starts(starts, 0.5);
+  int world3 = 0;
+  int at_recovery = 0;
+  for (const auto& [world, state] : resets(half, 2000)) {
+    if (world == 3) ++world3;
+    if (same(state, recovery)) {
+      CHECK(world == 3);
+      ++at_recovery;
+    }
+  }
+  CHECK(world3 > 300);
+  CHECK(at_recovery == Approx(world3 / 2).margin(world3 * 0.1));
+  AutoCurriculum off(small_config(), three_stages(), three_groups());
+  off.set_recovery_starts(starts, 0.0);
+  for (const auto& [world, state] : resets(off, 400)) CHECK_FALSE(same(state, recovery));
+
+  CHECK_THROWS_WITH(off.set_recovery_starts(starts, 1.5), Catch::Contains("fraction"));
+  CHECK_THROWS_WITH(off.set_recovery_starts(std::make_shared<RecoveryStarts>(2), 0.5),
+                    Catch::Contains("starts.size()"));
 }
 
 TEST_CASE("Scenario choice and spawns do not depend on the thread count",

@@ -2,6 +2,7 @@
 // demonstrations cached in parts (an interrupted phase resumes to the same file, for any thread
 // count), behaviour cloning's files, and the run folder's record of its sources.
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -280,6 +281,30 @@ TEST_CASE("DAgger rounds: the expert searches from the failed rollouts, cached p
   no_cloning.demonstrations.clear();
   no_cloning.dagger = dagger;
   CHECK_THROWS_WITH(no_cloning.validate(), Catch::Contains("needs ppo.bc_coef > 0"));
+  bad = dagger;
+  bad.start_fraction = 1.5;
+  CHECK_THROWS_WITH(bad.validate(), Catch::Contains("start_fraction"));
+  bad.start_fraction = std::nan("");
+  CHECK_THROWS_WITH(bad.validate(), Catch::Contains("start_fraction"));
+  rl::TrainConfig fixed_curriculum = config;
+  fixed_curriculum.dagger = dagger;
+  fixed_curriculum.dagger.start_fraction = 0.5;
+  fixed_curriculum.auto_curriculum.enabled = false;
+  CHECK_THROWS_WITH(fixed_curriculum.validate(), Catch::Contains("needs auto_curriculum.enabled"));
+  // The share changes where episodes start, not how a round is made: sources.json leaves it
+  // out, so a run may resume with another share (and the runs before it keep their bytes).
+  const test::TempDir sources_dir("dagger_sources");
+  rl::TrainConfig with_starts = config;
+  with_starts.dagger = dagger;
+  rl::TrainConfig without = with_starts;
+  with_starts.dagger.start_fraction = 0.5;
+  pipeline::check_run_sources(with_starts, sources_dir.path);
+  CHECK(io::read_file(sources_dir.path / "sources.json").find("start_fraction") ==
+        std::string::npos);
+  CHECK_NOTHROW(pipeline::check_run_sources(without, sources_dir.path, false));
+  without.dagger.states_per_failure += 1;
+  CHECK_THROWS_WITH(pipeline::check_run_sources(without, sources_dir.path, false),
+                    Catch::Contains("dagger"));
 }
 
 TEST_CASE("The scene cache gives back each generated set bit for bit, only for its request",

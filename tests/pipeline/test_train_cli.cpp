@@ -101,6 +101,9 @@ TEST_CASE("parkbench_train runs the whole pipeline from a config and resumes it 
   CHECK(half.output.find("DAgger round at update 10") == std::string::npos);
   CHECK(resumed.output.find("DAgger: 1 earlier rounds read back") != std::string::npos);
   CHECK(resumed.output.find("DAgger round at update 10: policy failed") != std::string::npos);
+  // The smoke config's start_fraction also starts episodes at the rounds' recovery states; the
+  // resumed run adds the read-back round's before it goes on, so it still ends as the full run.
+  CHECK(full.output.find("recovery starts added") != std::string::npos);
   for (const char* round :
        {"dagger/round_00000005.json", "dagger/round_00000010.json", "dagger/round_00000015.json"}) {
     REQUIRE(fs::exists(a / round));

@@ -87,6 +87,9 @@ struct GroupEvent {
       const;  //!< "auto curriculum: rear_in/easy stage 2 -> 3 at 1.2M steps (success 0.81)"
 };
 
+//! Per world (index into the env's WorldSet), extra start states.
+using RecoveryStarts = std::vector<std::vector<VehicleState>>;
+
 //! Per-group stages and weights. Not thread-safe: record episodes and update() on the
 //! learner's thread, between vector-env steps; apply() hands each env an immutable copy of the
 //! stages and weights, so envs stepping on other threads never see a change mid-step.
@@ -124,6 +127,10 @@ public:
   void set_demonstrations(std::shared_ptr<const DemonstrationStates> demos) {
     demos_ = std::move(demos);
   }
+  //! Per world, states to start from besides its stage's spawns (DAgger's recovery states): an
+  //! episode of a world that has some starts at one of them, drawn uniformly, with probability
+  //! `fraction`; worlds without any draw exactly as before. Acts from the next apply().
+  void set_recovery_starts(std::shared_ptr<const RecoveryStarts> starts, double fraction);
 
   std::vector<GroupState> state() const;
   //! Throws parkbench::Error on a state that does not fit (group count, stage range, window).
@@ -145,6 +152,8 @@ private:
   std::vector<GroupState> state_;
   std::vector<int> successes_;  // per group, in the window
   std::shared_ptr<const DemonstrationStates> demos_;
+  std::shared_ptr<const RecoveryStarts> recovery_;
+  double recovery_fraction_{0.0};
 };
 
 }  // namespace parkbench

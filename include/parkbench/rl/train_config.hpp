@@ -75,6 +75,10 @@ struct DaggerConfig {
   int max_searches{300};        //!< per round; failed scenes are thinned evenly to fit
   int max_episode_steps{1000};  //!< primitive steps of each policy rollout
   int threads{2};               //!< search threads (results do not depend on it)
+  //! Share of the episodes of a training scene with recovery states (the states its rounds'
+  //! searches started from, on the policy's failed rollouts) that start at one of them, so that
+  //! PPO practises them too; 0: the rounds feed the cloning term only. Needs auto_curriculum.
+  double start_fraction{0.0};
   bool enabled() const { return every_updates > 0; }
   template <class Self, class Visitor>
   static void fields(Self& self, Visitor& v) {
@@ -83,6 +87,8 @@ struct DaggerConfig {
     v.field("max_searches", self.max_searches);
     v.field("max_episode_steps", self.max_episode_steps);
     v.field("threads", self.threads);
+    // Written only when set, so that the configs and sources.json of earlier runs keep their bytes.
+    v.field("start_fraction", self.start_fraction, config::written_if(self.start_fraction != 0.0));
   }
   void validate() const;
 };

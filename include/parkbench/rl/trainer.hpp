@@ -151,6 +151,11 @@ public:
   //! sense that every rank must add the same demonstrations at the same update.
   int add_demonstrations(const std::vector<Demonstration>& demos,
                          std::vector<ReplayFailure>* failures = nullptr);
+  //! Adds the start state of each of `demos` to its scene's recovery starts, where the automatic
+  //! curriculum begins a config.dagger.start_fraction share of that scene's episodes from the
+  //! next reset on; returns the starts added (demonstrations of unknown scenes are passed over).
+  //! Needs the automatic curriculum. Deterministic, like add_demonstrations.
+  int add_recovery_starts(const std::vector<Demonstration>& demos);
 
   const TrainConfig& config() const { return config_; }
   const NetworkConfig& network_config() const { return network_config_; }
@@ -208,6 +213,7 @@ private:
   std::unique_ptr<Ppo> ppo_;
   DemoSamples demo_samples_;                                // for ppo.bc_coef > 0
   int demo_count_{0};                                       // demonstrations behind them
+  RecoveryStarts recovery_starts_;                          // per world, dagger.start_fraction
   std::unique_ptr<RolloutBuffer> buffer_;                   // the whole rollout (all ranks' envs)
   std::unique_ptr<RolloutBuffer> local_buffer_;             // ranks > 1: this rank's envs
   std::vector<std::unique_ptr<RolloutBuffer>> rank_parts_;  // ranks > 1: scratch per rank
