@@ -424,7 +424,7 @@ TEST_CASE("configs/generalist.json: all four families, training seeds only, no P
   const fs::path configs = test::bundled_dir().parent_path() / "configs";
   for (const char* name :
        {"generalist.json", "generalist_v1.json", "generalist_smoke.json", "generalist_dagger.json",
-        "generalist_dagger_bc1.json", "generalist_seed1.json"}) {
+        "generalist_dagger_bc1.json", "generalist_dagger_starts.json", "generalist_seed1.json"}) {
     INFO(name);
     const rl::TrainConfig c = io::load_config<rl::TrainConfig>(configs / name);  // validates
     CHECK(c.scenes.folders.empty());  // ParkBench (or any folder) stays out
@@ -479,6 +479,13 @@ TEST_CASE("The issue-19 ablation configs are v2 with one change each", "[pipelin
   // No expert: no demonstrations, no cloning, so the paper's rollout stages.
   CHECK(changed("generalist_no_demos.json") ==
         std::set<std::string>{"/curriculum/stages", "/expert", "/ppo/bc_coef"});
+  // The recovery-start run is the cloning-weight run (v2 + rounds, bc_coef 1.0) plus the share.
+  nlohmann::json starts =
+      io::load_config<rl::TrainConfig>(configs / "generalist_dagger_starts.json");
+  CHECK(starts["dagger"]["start_fraction"].get<double>() > 0.0);
+  starts["dagger"].erase("start_fraction");
+  CHECK(starts ==
+        nlohmann::json(io::load_config<rl::TrainConfig>(configs / "generalist_dagger_bc1.json")));
   const rl::TrainConfig no_demos =
       io::load_config<rl::TrainConfig>(configs / "generalist_no_demos.json");
   CHECK_FALSE(no_demos.expert.enabled);
