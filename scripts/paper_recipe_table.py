@@ -77,8 +77,8 @@ def main():
         cells = []
         for s in settings:
             ok, n = s["successes"], s["n"]
-            spawned = all("#" in c["scenario"] for c in s["cases"])  # "SCENARIO#k"
-            cells.append(f"{100.0 * ok / n:.1f} %" if spawned else f"{ok}/{n}")
+            # Spawned cases as a rate, the logged starts as a count.
+            cells.append(f"{100.0 * ok / n:.1f} %" if "spawn_stage" in s else f"{ok}/{n}")
         print(f"| {name} | {change(run, root / 'recipe')} | {steps / 1e6:.1f} M "
               f"| {stage} ({', '.join(promotions) or '-'}) | {train_success:.2f} | "
               + " | ".join(cells) + " |")

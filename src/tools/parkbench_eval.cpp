@@ -280,6 +280,12 @@ int run_sweep(const parkbench::cli::EvalFlags& flags, const std::string& file,
       [&](const parkbench::cli::SweepSetting& setting) -> const std::vector<parkbench::Scenario>& {
     return setting.spawn_stage ? spawned.at(*setting.spawn_stage) : scenarios;
   };
+  // A setting's --json report, with the stage its cases were spawned as (absent: logged starts).
+  auto setting_report = [](const Pooled& pooled, const parkbench::cli::SweepSetting& setting) {
+    json report = json::parse(parkbench::eval::report_to_json(pooled.report));
+    if (setting.spawn_stage) report["spawn_stage"] = *setting.spawn_stage;
+    return report;
+  };
   if (!sweep.perturbations.empty())
     for (const auto& [given, option] :
          {std::pair{flags.perturb_start.has_value(), "--perturb-start"},
@@ -325,7 +331,7 @@ int run_sweep(const parkbench::cli::EvalFlags& flags, const std::string& file,
         cells.back().push_back(std::move(cell));
         pooled.report.label = settings[i].label;
         if (flags.json) {
-          json one = json::parse(parkbench::eval::report_to_json(pooled.report));
+          json one = setting_report(pooled, settings[i]);
           one["perturbation"] = p.label;
           reports.push_back(std::move(one));
         }
@@ -347,7 +353,7 @@ int run_sweep(const parkbench::cli::EvalFlags& flags, const std::string& file,
     if (!comm.is_root()) continue;
     pooled.report.label = settings[i].label;
     rows.push_back({settings[i].label, pooled.report.summary});
-    if (flags.json) reports.push_back(json::parse(parkbench::eval::report_to_json(pooled.report)));
+    if (flags.json) reports.push_back(setting_report(pooled, settings[i]));
   }
   if (!comm.is_root()) return 0;
   if (flags.json) {

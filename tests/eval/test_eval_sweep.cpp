@@ -177,6 +177,11 @@ TEST_CASE("parkbench_eval --sweep with spawn stages: each setting's cases as --s
     }
   }
   CHECK(swept[2].at("cases").size() == 5);  // the bundled folder's logged starts
+  // Each report names the stage its cases were spawned as; the logged starts' names none.
+  CHECK(swept[0].at("spawn_stage") == 2);
+  CHECK(swept[1].at("spawn_stage") == 5);
+  CHECK_FALSE(swept[2].contains("spawn_stage"));
+  CHECK(swept[3].at("spawn_stage") == 2);
 }
 
 TEST_CASE("parkbench_eval --sweep: bad files and flags that do not apply", "[cli][sweep]") {
