@@ -33,7 +33,9 @@ target_compile_options(parkbench_warnings INTERFACE -Wall -Wextra -Wpedantic
                        $<$<BOOL:${PARKBENCH_WERROR}>:-Werror>)
 if(PARKBENCH_NATIVE)
   # Opt-in only: wider SIMD for Eigen (AVX2/AVX-512), but the binaries run only on this CPU kind.
-  target_compile_options(parkbench_warnings INTERFACE -march=native)
+  # GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's AVX-512 sqrt packet
+  # (avx512fintrin.h, inlined into rl/adam.cpp), which -Werror would turn into a failed build.
+  target_compile_options(parkbench_warnings INTERFACE -march=native -Wno-maybe-uninitialized)
 endif()
 if(PARKBENCH_SANITIZE)
   # GCC 12 reports false -Wmaybe-uninitialized inside std::function/<regex> once sanitizers
