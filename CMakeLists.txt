@@ -33,9 +33,16 @@ target_compile_options(parkbench_warnings INTERFACE -Wall -Wextra -Wpedantic
                        $<$<BOOL:${PARKBENCH_WERROR}>:-Werror>)
 if(PARKBENCH_NATIVE)
   # Opt-in only: wider SIMD for Eigen (AVX2/AVX-512), but the binaries run only on this CPU kind.
-  # GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's AVX-512 sqrt packet
-  # (avx512fintrin.h, inlined into rl/adam.cpp), which -Werror would turn into a failed build.
-  target_compile_options(parkbench_warnings INTERFACE -march=native -Wno-maybe-uninitialized)
+  # -ffp-contract=off: GCC would otherwise fuse a * b + c into FMAs wherever it likes, and code
+  # paths that must agree bit for bit (fast_atan2 and its reference, MPI ranks against one
+  # process, the geometry's boundary cases) would differ; Eigen's kernels use FMA explicitly.
+  # GCC 12 reports false (maybe-)uninitialized warnings inside avx512fintrin.h (its `__Y = __Y`
+  # idiom, inlined through Eigen's AVX-512 packets), which -Werror would turn into a failed build.
+  # -fno-tree-slp-vectorize: GCC 12's SLP vectoriser with AVX drops the float rounding of
+  # double(float(x)) at -O3 (test_acrobot catches it: Acrobot's float32 state); loops are still
+  # vectorised, and Eigen's kernels are vectorised by hand.
+  target_compile_options(parkbench_warnings INTERFACE -march=native -ffp-contract=off
+                         -fno-tree-slp-vectorize -Wno-maybe-uninitialized -Wno-uninitialized)
 endif()
 if(PARKBENCH_SANITIZE)
   # GCC 12 reports false -Wmaybe-uninitialized inside std::function/<regex> once sanitizers
