@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# Issue 19 items 2 and 6: the generalist v2 against its one-change runs, compared at equal PPO
+# updates on the 160 validation scenes (docs/generalist.md, "Session 15").
+#   scripts/generalist_ablations.sh report   # the validation table and docs/img/generalist_ablations.svg
+#   scripts/generalist_ablations.sh eval     # each run's best.pbck, greedy, on the generalisation suite
+# A run is NAME=PROGRESS[=POLICY]; the defaults are the committed runs in models/. Override with
+# RUNS="NAME=path/progress.csv[.gz]=path/best.pbck ..."; BIN (default build/bin) picks the
+# binaries, OUT (default out/generalist_ablations) where the suite reports go.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+mode=${1:?usage: $0 report|eval}
+bin=${BIN:-build/bin}
+out=${OUT:-out/generalist_ablations}
+read -r -a runs <<<"${RUNS:-v2=models/generalist/run/progress.csv.gz=models/generalist/policy.pbck
+  fixed_curriculum=models/generalist_fixed_curriculum/run/progress.csv.gz=models/generalist_fixed_curriculum/run/best.pbck
+  no_demos=models/generalist_no_demos/run/progress.csv.gz=models/generalist_no_demos/run/best.pbck}"
+mkdir -p "$out"
+
+case $mode in
+report)
+  specs=()
+  for run in "${runs[@]}"; do
+    IFS== read -r name progress _ <<<"$run"
+    specs+=("$progress=$name")
+  done
+  python3 scripts/compare_validation.py "${specs[@]}" --window 2500
+  # The plot: every run cut at the last update that all of them reached (equal budget).
+  tmp=$(mktemp -d)
+  trap 'rm -rf "$tmp"' EXIT
+  last=""
+  for run in "${runs[@]}"; do
+    IFS== read -r name progress _ <<<"$run"
+    if [[ $progress == *.gz ]]; then gunzip -c "$progress" >"$tmp/$name.csv"; else cp "$progress" "$tmp/$name.csv"; fi
+    n=$(tail -n 1 "$tmp/$name.csv" | cut -d, -f1)
+    [[ -z $last || $n -lt $last ]] && last=$n
+  done
+  curves=()
+  for run in "${runs[@]}"; do
+    IFS== read -r name _ <<<"$run"
+    awk -F, -v last="$last" 'NR == 1 || $1 <= last' "$tmp/$name.csv" >"$tmp/$name.cut.csv"
+    curves+=("$tmp/$name.cut.csv=$name")
+  done
+  "$bin/parkbench_curve" "${curves[@]}" --column val_success --y-min 0 --y-max 1 \
+    --title "greedy success on the 160 validation scenes, updates 1-$last" \
+    --y-label "validation success" -o docs/img/generalist_ablations.svg
+  ;;
+eval)
+  for run in "${runs[@]}"; do
+    IFS== read -r name _ policy <<<"$run"
+    [[ -n $policy ]] || continue
+    "$bin/parkbench_eval" --suite generalisation --planner rl --policy "$policy" --threads 1 \
+      --label "$name" --json "$out/$name.json"
+  done
+  ;;
+*)
+  echo "usage: $0 report|eval" >&2
+  exit 2
+  ;;
+esac
