@@ -11,9 +11,10 @@ cd "$(dirname "$0")/.."
 mode=${1:?usage: $0 report|eval}
 bin=${BIN:-build/bin}
 out=${OUT:-out/generalist_ablations}
-read -r -a runs <<<"${RUNS:-v2=models/generalist/run/progress.csv.gz=models/generalist/policy.pbck
+runs=(v2=models/generalist/run/progress.csv.gz=models/generalist/policy.pbck
   fixed_curriculum=models/generalist_fixed_curriculum/run/progress.csv.gz=models/generalist_fixed_curriculum/run/best.pbck
-  no_demos=models/generalist_no_demos/run/progress.csv.gz=models/generalist_no_demos/run/best.pbck}"
+  no_demos=models/generalist_no_demos/run/progress.csv.gz=models/generalist_no_demos/run/best.pbck)
+[[ -n ${RUNS:-} ]] && read -r -a runs <<<"$RUNS"
 mkdir -p "$out"
 
 case $mode in
