@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <map>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -363,16 +362,15 @@ int Trainer::add_demonstrations(const std::vector<Demonstration>& demos,
 int Trainer::add_recovery_starts(const std::vector<Demonstration>& demos) {
   if (!auto_)
     throw Error("Trainer::add_recovery_starts: needs the automatic curriculum (auto_curriculum)");
-  std::map<std::string, std::size_t> index_of;
-  for (std::size_t i = 0; i < worlds_.size(); ++i) index_of.emplace(worlds_[i]->scenario().name, i);
+  // demonstration_states() maps each demonstration to its world; a path's first state is its start.
+  const DemonstrationStates paths = demonstration_states(demos, worlds_, config_.env);
   recovery_starts_.resize(worlds_.size());
   int added = 0;
-  for (const Demonstration& demo : demos) {
-    const auto found = index_of.find(demo.scenario);
-    if (found == index_of.end()) continue;
-    recovery_starts_[found->second].push_back(demo.start);
-    ++added;
-  }
+  for (std::size_t w = 0; w < paths.size(); ++w)
+    for (const std::vector<VehicleState>& path : paths[w]) {
+      recovery_starts_[w].push_back(path.front());
+      ++added;
+    }
   auto_->set_recovery_starts(std::make_shared<const RecoveryStarts>(recovery_starts_),
                              config_.dagger.start_fraction);
   auto_->apply(*envs_);  // between vector-env steps, as the curriculum's own changes
