@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Validation success of two or more parkbench_train runs side by side, at equal updates.
+"""Validation success of two or more parkbench_train runs side by side, at equal updates or steps.
 
 Reads each run's progress.csv (or progress.csv.gz) and takes the rows where validation ran
 (val_update == update). Prints the mean validation success of each run per window of WINDOW
@@ -7,11 +7,16 @@ updates, over the updates where every run has a validation, so the runs are comp
 evaluations.
 
     python3 scripts/compare_validation.py RUN_A/progress.csv[.gz][=LABEL] RUN_B/... [--window N]
-        [--from UPDATE]
+        [--from UPDATE] [--by steps]
 
 Below the table: for each later run, the mean difference from the first run over the common
 evaluations (same update), with its standard error. --from drops the updates before UPDATE
 (e.g. where a resumed run began to differ).
+
+--by steps pairs evaluations at equal primitive env steps instead, for runs whose updates hold
+different numbers of steps (chunk horizons differ): each evaluation of the first run is paired
+with every other run's evaluation nearest in steps, if one lies within half the first run's
+spacing between evaluations. WINDOW is then in millions of steps (default 10).
 """
 import argparse
 import csv
@@ -30,10 +35,32 @@ def validations(path):
     return out
 
 
+def paired_by_steps(runs):
+    """Re-keys every run by the first run's updates: each other run keeps, for each of the first
+    run's evaluations, its own evaluation nearest in env steps (within half a spacing)."""
+    first = runs[0]
+    updates = sorted(first)
+    steps = [first[u][1] for u in updates]
+    spacing = statistics.median(b - a for a, b in zip(steps, steps[1:])) if len(steps) > 1 else 0
+    out = [first]
+    for run in runs[1:]:
+        theirs = sorted(run.values(), key=lambda v: v[1])
+        keyed = {}
+        for u, s in zip(updates, steps):
+            nearest = min(theirs, key=lambda v: abs(v[1] - s), default=None)
+            if nearest and abs(nearest[1] - s) <= spacing / 2:
+                keyed[u] = nearest
+        out.append(keyed)
+    return out
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("runs", nargs="+", help="progress.csv[.gz][=LABEL]")
-    parser.add_argument("--window", type=int, default=2500, help="updates per row (default 2500)")
+    parser.add_argument("--window", type=float, default=None,
+                        help="updates per row (default 2500), or M steps with --by steps (10)")
+    parser.add_argument("--by", choices=("updates", "steps"), default="updates",
+                        help="pair evaluations at equal updates (default) or equal env steps")
     parser.add_argument("--from", dest="first", type=int, default=1,
                         help="compare the updates from this one on (default 1)")
     args = parser.parse_args()
@@ -42,26 +69,36 @@ def main():
         path, _, label = spec.partition("=")
         labels.append(label or path)
         runs.append(validations(path))
+    if args.by == "steps":
+        runs = paired_by_steps(runs)
+        window = (args.window or 10) * 1e6
+    else:
+        window = args.window or 2500
     common = sorted(u for u in set.intersection(*(set(r) for r in runs)) if u >= args.first)
     if not common:
         raise SystemExit("no update has a validation in every run")
-    print("| updates | M steps (first run) | evaluations | " + " | ".join(labels) + " |")
+    print("| updates (first run) | M steps (first run) | evaluations | " + " | ".join(labels) + " |")
     print("|---|---:|---:|" + "---:|" * len(labels))
-    last = common[-1]
-    for lo in range(0, last, args.window):
-        window = [u for u in common if lo < u <= lo + args.window]
-        if not window:
+    # The window's key: updates, or the first run's steps.
+    key = (lambda u: runs[0][u][1]) if args.by == "steps" else (lambda u: u)
+    lo = 0
+    while lo < key(common[-1]):
+        rows = [u for u in common if lo < key(u) <= lo + window]
+        lo += window
+        if not rows:
             continue
-        means = [statistics.mean(r[u][0] for u in window) for r in runs]
-        steps = runs[0][window[-1]][1] / 1e6
-        print(f"| {max(lo + 1, args.first)}-{window[-1]} | {steps:.1f} | {len(window)} | "
+        means = [statistics.mean(r[u][0] for u in rows) for r in runs]
+        steps = runs[0][rows[-1]][1] / 1e6
+        print(f"| {rows[0]}-{rows[-1]} | {steps:.1f} | {len(rows)} | "
               + " | ".join(f"{m:.3f}" for m in means) + " |")
     print()
+    unit = "equal env steps" if args.by == "steps" else "equal updates"
     for label, run in zip(labels[1:], runs[1:]):
         diffs = [run[u][0] - runs[0][u][0] for u in common]
         se = statistics.stdev(diffs) / len(diffs) ** 0.5 if len(diffs) > 1 else float("nan")
         print(f"{label} - {labels[0]}: {statistics.mean(diffs):+.3f} +- {se:.3f} "
-              f"over {len(diffs)} evaluations (updates {common[0]}-{common[-1]})")
+              f"over {len(diffs)} evaluations at {unit} (first run's updates "
+              f"{common[0]}-{common[-1]})")
 
 
 if __name__ == "__main__":

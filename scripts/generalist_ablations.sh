@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
 # Issue 19 items 2 and 6: the generalist v2 against its one-change runs, compared at equal PPO
-# updates on the 160 validation scenes (docs/generalist.md, "Session 15").
-#   scripts/generalist_ablations.sh report   # the validation table and docs/img/generalist_ablations.svg
+# updates on the 160 validation scenes (docs/generalist.md, "Session 15"), and v2 against its run
+# without chunking at equal env steps (an update of it holds a quarter of v2's steps; "Session 16").
+#   scripts/generalist_ablations.sh report   # the validation tables, docs/img/generalist_ablations.svg
+#                                            # and docs/img/generalist_no_chunking.svg
 #   scripts/generalist_ablations.sh eval     # each run's best.pbck, greedy, on the generalisation suite
 # A run is NAME=PROGRESS[=POLICY]; the defaults are the committed runs in models/. Override with
-# RUNS="NAME=path/progress.csv[.gz]=path/best.pbck ..."; BIN (default build/bin) picks the
-# binaries, OUT (default out/generalist_ablations) where the suite reports go.
+# RUNS="NAME=path/progress.csv[.gz]=path/best.pbck ..." (the runs compared at equal updates) and
+# NO_CHUNKING=path/progress.csv[.gz]=path/best.pbck; BIN (default build/bin) picks the binaries,
+# OUT (default out/generalist_ablations) where the suite reports go.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode=${1:?usage: $0 report|eval}
@@ -15,6 +18,7 @@ runs=(v2=models/generalist/run/progress.csv.gz=models/generalist/policy.pbck
   fixed_curriculum=models/generalist_fixed_curriculum/run/progress.csv.gz=models/generalist_fixed_curriculum/run/best.pbck
   no_demos=models/generalist_no_demos/run/progress.csv.gz=models/generalist_no_demos/run/best.pbck)
 [[ -n ${RUNS:-} ]] && read -r -a runs <<<"$RUNS"
+no_chunking=${NO_CHUNKING:-models/generalist_no_chunking/run/progress.csv.gz=models/generalist_no_chunking/run/best.pbck}
 mkdir -p "$out"
 
 case $mode in
@@ -44,9 +48,22 @@ report)
   "$bin/parkbench_curve" "${curves[@]}" --column val_success --y-min 0 --y-max 1 \
     --title "greedy success on the 160 validation scenes, updates 1-$last" \
     --y-label "validation success" -o docs/img/generalist_ablations.svg
+  # Without chunking, against the first run (v2) at equal env steps.
+  IFS== read -r v2_name v2_progress _ <<<"${runs[0]}"
+  IFS== read -r nc_progress _ <<<"$no_chunking"
+  echo
+  python3 scripts/compare_validation.py "$v2_progress=$v2_name" "$nc_progress=no_chunking" \
+    --by steps --window 5
+  if [[ $nc_progress == *.gz ]]; then gunzip -c "$nc_progress" >"$tmp/nc.csv"; else cp "$nc_progress" "$tmp/nc.csv"; fi
+  steps=$(tail -n 1 "$tmp/nc.csv" | cut -d, -f2)
+  awk -F, -v last="$steps" 'NR == 1 || $2 <= last' "$tmp/$v2_name.csv" >"$tmp/v2.steps.csv"
+  "$bin/parkbench_curve" "$tmp/v2.steps.csv=$v2_name, chunks of 4" "$tmp/nc.csv=no chunking" \
+    --column val_success --y-min 0 --y-max 1 \
+    --title "greedy success on the 160 validation scenes, equal env steps" \
+    --y-label "validation success" -o docs/img/generalist_no_chunking.svg
   ;;
 eval)
-  for run in "${runs[@]}"; do
+  for run in "${runs[@]}" "no_chunking=$no_chunking"; do
     IFS== read -r name _ policy <<<"$run"
     [[ -n $policy ]] || continue
     "$bin/parkbench_eval" --suite generalisation --planner rl --policy "$policy" --threads 1 \
