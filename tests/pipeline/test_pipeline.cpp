@@ -473,8 +473,9 @@ TEST_CASE("The issue-19 ablation configs are v2 with one change each", "[pipelin
   CHECK(changed("generalist_seed1.json") == std::set<std::string>{"/seed"});
   // One primitive per decision instead of v2's chunks of 4; the demonstrations replay either way.
   CHECK(changed("generalist_no_chunking.json") == std::set<std::string>{"/chunking/horizon"});
-  CHECK(io::load_config<rl::TrainConfig>(configs / "generalist_no_chunking.json")
-            .chunking.horizon == 1);
+  CHECK(
+      io::load_config<rl::TrainConfig>(configs / "generalist_no_chunking.json").chunking.horizon ==
+      1);
   // The paper's global 8 stages with v2's gate (0.8 over 100 episodes, at least 100 in a stage)
   // and a per-stage cap, instead of per-group stages.
   CHECK(changed("generalist_fixed_curriculum.json") ==
