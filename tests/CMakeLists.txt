@@ -42,3 +42,15 @@ endforeach()
 if(PARKBENCH_MPI)
   target_compile_definitions(test_mpi PRIVATE PARKBENCH_TEST_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
+
+# The scripts that make the docs' comparison tables (tests/scripts/): plain python3, no packages.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  file(GLOB script_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_*.py)
+  foreach(test ${script_tests})
+    get_filename_component(name ${test} NAME_WE)
+    add_test(NAME scripts.${name} COMMAND ${Python3_EXECUTABLE} ${test})
+    set_tests_properties(scripts.${name} PROPERTIES LABELS scripts
+                         ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
+  endforeach()
+endif()
