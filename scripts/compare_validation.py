@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Validation success of two or more parkbench_train runs side by side, at equal updates or steps.
 
-Reads each run's progress.csv (or progress.csv.gz) and takes the rows where validation ran
+Reads each run's progress.csv (or progress.csv.gz, progress.csv.xz) and takes the rows where validation ran
 (val_update == update). Prints the mean validation success of each run per window of WINDOW
 updates, over the updates where every run has a validation, so the runs are compared on the same
 evaluations.
@@ -21,11 +21,12 @@ spacing between evaluations. WINDOW is then in millions of steps (default 10).
 import argparse
 import csv
 import gzip
+import lzma
 import statistics
 
 
 def validations(path):
-    opener = gzip.open if path.endswith(".gz") else open
+    opener = {".gz": gzip.open, ".xz": lzma.open}.get(path[-3:], open)
     out = {}
     with opener(path, "rt") as f:
         for row in csv.DictReader(f):
@@ -56,7 +57,7 @@ def paired_by_steps(runs):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("runs", nargs="+", help="progress.csv[.gz][=LABEL]")
+    parser.add_argument("runs", nargs="+", help="progress.csv[.gz|.xz][=LABEL]")
     parser.add_argument("--window", type=float, default=None,
                         help="updates per row (default 2500), or M steps with --by steps (10)")
     parser.add_argument("--by", choices=("updates", "steps"), default="updates",

@@ -6,7 +6,7 @@
 #                                            # and docs/img/generalist_no_chunking.svg
 #   scripts/generalist_ablations.sh eval     # each run's best.pbck, greedy, on the generalisation suite
 # A run is NAME=PROGRESS[=POLICY]; the defaults are the committed runs in models/. Override with
-# RUNS="NAME=path/progress.csv[.gz]=path/best.pbck ..." (the runs compared at equal updates) and
+# RUNS="NAME=path/progress.csv[.gz|.xz]=path/best.pbck ..." (the runs compared at equal updates) and
 # NO_CHUNKING=path/progress.csv[.gz]=path/best.pbck; BIN (default build/bin) picks the binaries,
 # OUT (default out/generalist_ablations) where the suite reports go.
 set -euo pipefail
@@ -14,12 +14,20 @@ cd "$(dirname "$0")/.."
 mode=${1:?usage: $0 report|eval}
 bin=${BIN:-build/bin}
 out=${OUT:-out/generalist_ablations}
-runs=(v2=models/generalist/run/progress.csv.gz=models/generalist/policy.pbck
+runs=(v2=models/generalist/run/progress.csv.xz=models/generalist/policy.pbck
   fixed_curriculum=models/generalist_fixed_curriculum/run/progress.csv.gz=models/generalist_fixed_curriculum/run/best.pbck
   no_demos=models/generalist_no_demos/run/progress.csv.gz=models/generalist_no_demos/run/best.pbck)
 [[ -n ${RUNS:-} ]] && read -r -a runs <<<"$RUNS"
 no_chunking=${NO_CHUNKING:-models/generalist_no_chunking/run/progress.csv.gz=models/generalist_no_chunking/run/best.pbck}
 mkdir -p "$out"
+# A progress file's CSV text, whether plain, gzipped or xz-compressed.
+unpack() {
+  case $1 in
+  *.gz) gunzip -c "$1" ;;
+  *.xz) xz -dc "$1" ;;
+  *) cat "$1" ;;
+  esac
+}
 
 case $mode in
 report)
@@ -35,7 +43,7 @@ report)
   last=""
   for run in "${runs[@]}"; do
     IFS== read -r name progress _ <<<"$run"
-    if [[ $progress == *.gz ]]; then gunzip -c "$progress" >"$tmp/$name.csv"; else cp "$progress" "$tmp/$name.csv"; fi
+    unpack "$progress" >"$tmp/$name.csv"
     n=$(tail -n 1 "$tmp/$name.csv" | cut -d, -f1)
     [[ -z $last || $n -lt $last ]] && last=$n
   done
@@ -54,7 +62,7 @@ report)
   echo
   python3 scripts/compare_validation.py "$v2_progress=$v2_name" "$nc_progress=no_chunking" \
     --by steps --window 5
-  if [[ $nc_progress == *.gz ]]; then gunzip -c "$nc_progress" >"$tmp/nc.csv"; else cp "$nc_progress" "$tmp/nc.csv"; fi
+  unpack "$nc_progress" >"$tmp/nc.csv"
   steps=$(tail -n 1 "$tmp/nc.csv" | cut -d, -f2)
   awk -F, -v last="$steps" 'NR == 1 || $2 <= last' "$tmp/$v2_name.csv" >"$tmp/v2.steps.csv"
   "$bin/parkbench_curve" "$tmp/v2.steps.csv=$v2_name, chunks of 4" "$tmp/nc.csv=no chunking" \

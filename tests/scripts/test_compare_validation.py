@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """scripts/compare_validation.py on hand-made progress files whose differences are known."""
 import gzip
+import lzma
 import os
 import re
 import subprocess
@@ -13,7 +14,7 @@ SCRIPT = os.path.join(os.path.dirname(__file__), "..", "..", "scripts", "compare
 
 def write_progress(path, steps_per_update, validations, updates):
     """A progress.csv with one row per update; validations maps update -> val_success."""
-    opener = gzip.open if path.endswith(".gz") else open
+    opener = {".gz": gzip.open, ".xz": lzma.open}.get(path[-3:], open)
     with opener(path, "wt") as f:
         f.write("update,env_steps,success_rate,val_update,val_success\n")
         last_val = ""
@@ -64,6 +65,11 @@ class CompareValidation(unittest.TestCase):
         write_progress(short, 1000, {u: 0.2 for u in range(200, 3201, 200)}, 3200)  # to 3.2 M
         _, _, n = run(f"{self.a}=a", f"{short}=short", "--by", "steps")
         self.assertEqual(n, 4)  # A's 0.8, 1.6, 2.4 and 3.2 M steps
+
+    def test_xz_reads_as_gzip_does(self):
+        a_xz = os.path.join(self.dir.name, "a.csv.xz")
+        write_progress(a_xz, 4000, {u: 0.6 for u in range(200, 2001, 200)}, 2000)
+        self.assertEqual(run(f"{self.a}=a", f"{self.b}=b")[0], run(f"{a_xz}=a", f"{self.b}=b")[0])
 
     def test_no_common_evaluation_is_an_error(self):
         late = os.path.join(self.dir.name, "late.csv")
