@@ -19,6 +19,7 @@ with every other run's evaluation nearest in steps, if one lies within half the 
 spacing between evaluations. WINDOW is then in millions of steps (default 10).
 """
 import argparse
+import bisect
 import csv
 import gzip
 import lzma
@@ -46,9 +47,11 @@ def paired_by_steps(runs):
     out = [first]
     for run in runs[1:]:
         theirs = sorted(run.values(), key=lambda v: v[1])
+        their_steps = [v[1] for v in theirs]
         keyed = {}
         for u, s in zip(updates, steps):
-            nearest = min(theirs, key=lambda v: abs(v[1] - s), default=None)
+            i = bisect.bisect_left(their_steps, s)  # the nearest is theirs[i - 1] or theirs[i]
+            nearest = min(theirs[max(i - 1, 0):i + 1], key=lambda v: abs(v[1] - s), default=None)
             if nearest and abs(nearest[1] - s) <= spacing / 2:
                 keyed[u] = nearest
         out.append(keyed)
