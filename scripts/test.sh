@@ -5,6 +5,9 @@
 # configures the same build/ without them), and finding no test is a failure, not a pass.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# ccache keys on paths relative to the repository root, so a second clone (CI's fresh-clone check)
+# reuses the objects of the first.
+export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
 scripts/install_deps.sh
 build=${PARKBENCH_BUILD_DIR:-build}
 # The Python bindings and their tests are on unless the caller passes its own CMake arguments
@@ -26,4 +29,15 @@ for binary in "$build"/bin/test_*; do
     exit 1
   fi
 done
-ctest --test-dir "$build" --output-on-failure --no-tests=error -j "$(nproc)" ${PARKBENCH_CTEST_ARGS:-}
+status=0
+ctest --test-dir "$build" --output-on-failure --no-tests=error -j "$(nproc)" ${PARKBENCH_CTEST_ARGS:-} ||
+  status=$?
+# Why tests were skipped (most often: the ParkBench or TPCAP data is not on this machine), one line
+# per reason with its count: C++ cases print test::report_skip's marker, pytest its -rs summary.
+log="$build/Testing/Temporary/LastTest.log"
+if [ -f "$log" ] && grep -qE '^PARKBENCH_TEST_SKIPPED: |^SKIPPED \[' "$log"; then
+  echo "Skipped, by reason (count, reason):"
+  { grep -hE '^PARKBENCH_TEST_SKIPPED: ' "$log" | sed 's/^PARKBENCH_TEST_SKIPPED: //'
+    grep -hE '^SKIPPED \[' "$log" | sed -E 's/^SKIPPED \[[0-9]+\] [^ ]+: //'; } | sort | uniq -c
+fi
+exit "$status"

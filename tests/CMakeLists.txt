@@ -18,7 +18,8 @@ target_include_directories(parkbench_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 # short: the parkbench, Eigen, Boost and Catch2 headers are parsed once per module, not once per
 # file (403 s of compiler time for the tests before, 180 s after, on this 2-core machine; helpers
 # that two files of a module share live in test_support.hpp, names private to a file are unique).
-set(test_modules core io env rl planners learned render config eval generator suite pipeline classic)
+set(test_modules core io env rl planners learned render config eval generator suite pipeline classic
+    trajectory)
 if(PARKBENCH_MPI)
   list(APPEND test_modules mpi)  # tests/mpi/: mpirun -np 2 against one process
 endif()
@@ -35,9 +36,11 @@ foreach(module ${test_modules})
   set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
   # --warn NoTests: a test whose name CTest cannot pass back to Catch (a ';' splits it, as a
   # CMake list) matches no test case, and fails instead of passing without running.
+  # SKIP_REGULAR_EXPRESSION: the line test::report_skip prints (test_support.hpp) makes CTest
+  # count the case as skipped, e.g. for want of the ParkBench data, instead of passed.
   catch_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                        EXTRA_ARGS --warn NoTests
-                       PROPERTIES LABELS ${module})
+                       PROPERTIES LABELS ${module} SKIP_REGULAR_EXPRESSION "PARKBENCH_TEST_SKIPPED:")
 endforeach()
 if(PARKBENCH_MPI)
   target_compile_definitions(test_mpi PRIVATE PARKBENCH_TEST_MPIEXEC="${MPIEXEC_EXECUTABLE}")

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -29,6 +30,7 @@ inline std::filesystem::path tpcap_dir() {
   return PARKBENCH_TEST_TPCAP_DIR;
 }
 inline std::filesystem::path bundled_dir() { return PARKBENCH_TEST_SCENARIO_DIR; }
+
 inline std::filesystem::path bin_dir() { return PARKBENCH_TEST_BIN_DIR; }
 inline std::filesystem::path repo_dir() { return bundled_dir().parent_path(); }
 inline std::filesystem::path eval_tool() { return bin_dir() / "parkbench_eval"; }
@@ -92,6 +94,54 @@ inline std::vector<std::filesystem::path> json_files(const std::filesystem::path
     if (entry.path().extension() == ".json") files.push_back(entry.path());
   std::sort(files.begin(), files.end());
   return files;
+}
+
+//! The line that marks a test case as skipped. tests/CMakeLists.txt gives it to CTest as the
+//! SKIP_REGULAR_EXPRESSION of every test, so CTest counts the case as skipped (not passed) and
+//! scripts/test.sh lists the reasons after the summary.
+inline constexpr const char* kSkipMarker = "PARKBENCH_TEST_SKIPPED:";
+
+//! Prints the skip line with `reason`; the test case then returns without checking anything.
+inline void report_skip(const std::string& reason) {
+  std::cout << kSkipMarker << ' ' << reason << std::endl;
+}
+
+//! The external data sets: licensed apart from the code, so a fresh clone has neither.
+enum class Dataset { ParkBench, Tpcap };
+
+//! The files of a data set (ParkBench: the 51 *.json scenes; TPCAP: Case1.csv .. Case20.csv),
+//! sorted; empty after printing the skip line when the copy is missing or incomplete. For tests of
+//! the data itself: `const auto files = test::dataset_files(test::Dataset::Tpcap);
+//! if (files.empty()) return;`.
+inline std::vector<std::filesystem::path> dataset_files(Dataset dataset) {
+  std::vector<std::filesystem::path> files;
+  if (dataset == Dataset::ParkBench) {
+    const std::filesystem::path dir = shared_dir();
+    files = json_files(dir);
+    if (files.empty())
+      report_skip("needs the ParkBench scenes, none found at " + dir.string() +
+                  " (set PARKBENCH_DATA)");
+    return files;
+  }
+  const std::filesystem::path dir = tpcap_dir();
+  for (int k = 1; k <= 20; ++k) {
+    const std::filesystem::path file = dir / ("Case" + std::to_string(k) + ".csv");
+    if (!std::filesystem::is_regular_file(file)) {
+      report_skip("needs the 20 TPCAP cases, " + file.string() +
+                  " not found (set PARKBENCH_TPCAP_DATA)");
+      return {};
+    }
+    files.push_back(file);
+  }
+  return files;
+}
+
+//! Scene files for a test of a property that any real scene has, not of the ParkBench data
+//! itself: the ParkBench scenes where present, else the bundled scenarios/ (always in the
+//! repository), so that such a test runs on a fresh clone too.
+inline std::vector<std::filesystem::path> real_scene_files() {
+  std::vector<std::filesystem::path> files = json_files(shared_dir());
+  return files.empty() ? json_files(bundled_dir()) : files;
 }
 
 //! Adds a straight wall from a to b, with points every 0.1 m as the loader would make them.

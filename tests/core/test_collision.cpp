@@ -235,12 +235,8 @@ Counts compare_on_scene(const Scenario& scene, const CollisionConfig& config, Rn
 }  // namespace
 
 TEST_CASE("grid index agrees with the Boost brute force on the real scenes", "[collision]") {
-  const auto files = test::json_files(test::shared_dir());
-  if (files.empty()) {
-    WARN("ParkBench data not found at " << test::shared_dir() << "; skipped");
-    return;
-  }
-  REQUIRE(files.size() == 51);
+  const auto files = test::real_scene_files();
+  REQUIRE(!files.empty());
   const std::uint64_t seed = 20261214;
   std::cout << "collision property test: seed " << seed << '\n';
   Rng rng(seed);
@@ -265,8 +261,8 @@ TEST_CASE("grid index agrees with the Boost brute force on the real scenes", "[c
     target_hits += exact.collides(scene.target) ? 1 : 0;
   }
   std::cout << "collision property test: " << total.hits << " colliding, " << total.misses
-            << " free poses; starts colliding " << start_hits << "/51, targets " << target_hits
-            << "/51\n";
+            << " free poses; starts colliding " << start_hits << "/" << files.size() << ", targets "
+            << target_hits << "/" << files.size() << "\n";
   const std::size_t n = total.hits + total.misses;
   CHECK(total.hits > n / 5);
   CHECK(total.misses > n / 5);

@@ -186,7 +186,7 @@ TEST_CASE("Config and construction errors name the field and value", "[chunking]
 }
 
 TEST_CASE("On ParkingEnv: one chunk equals h plain steps, bit for bit", "[chunking][data]") {
-  const auto files = test::json_files(test::shared_dir());
+  const auto files = test::real_scene_files();
   REQUIRE(files.size() >= 3);
   std::vector<Scenario> scenes;
   for (std::size_t i = 0; i < 3; ++i) scenes.push_back(load_scenario(files[i * 17 % files.size()]));
@@ -240,7 +240,7 @@ TEST_CASE("On ParkingEnv: one chunk equals h plain steps, bit for bit", "[chunki
 
 TEST_CASE("ParkingEnv::step_unobserved: same step, observation only when the episode ends",
           "[chunking][data]") {
-  const auto files = test::json_files(test::shared_dir());
+  const auto files = test::real_scene_files();
   REQUIRE(!files.empty());
   const EnvConfig config;
   const WorldSet worlds = make_worlds({load_scenario(files.front())}, config);

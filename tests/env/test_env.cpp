@@ -305,11 +305,8 @@ TEST_CASE("Observation: ego frame, rotation, clipping and masking", "[env][obser
 
 TEST_CASE("Observation on real scenes: nearest first, equal to brute force",
           "[env][observation][data]") {
-  const auto files = test::json_files(test::shared_dir());
-  if (files.empty()) {
-    WARN("no ParkBench data at " << test::shared_dir() << "; skipped");
-    return;
-  }
+  const auto files = test::real_scene_files();
+  REQUIRE(!files.empty());
   std::vector<Scenario> scenarios;
   for (std::size_t i = 0; i < files.size(); i += 10) scenarios.push_back(load_scenario(files[i]));
   EnvConfig config;

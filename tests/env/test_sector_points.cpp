@@ -203,11 +203,8 @@ TEST_CASE("World::sector_points edge cases", "[env][sectors]") {
 }
 
 TEST_CASE("Sectors observation on real scenes equals brute force", "[env][sectors][data]") {
-  const auto files = test::json_files(test::shared_dir());
-  if (files.empty()) {
-    WARN("no ParkBench data at " << test::shared_dir() << "; skipped");
-    return;
-  }
+  const auto files = test::real_scene_files();
+  REQUIRE(!files.empty());
   EnvConfig config;
   config.observation.selection = PointSelection::Sectors;
   Rng rng(31);

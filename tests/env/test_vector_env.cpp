@@ -334,7 +334,7 @@ TEST_CASE("VectorEnv set-up errors", "[vector_env][config]") {
 
 TEST_CASE("VectorEnv over chunked ParkingEnvs: 1 vs 2 threads, curriculum applied",
           "[vector_env][determinism][data]") {
-  const auto files = test::json_files(test::shared_dir());
+  const auto files = test::real_scene_files();
   REQUIRE(files.size() >= 4);
   std::vector<Scenario> scenes;
   for (std::size_t i = 0; i < 4; ++i) scenes.push_back(load_scenario(files[i * 13 % files.size()]));

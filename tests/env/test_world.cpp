@@ -145,11 +145,8 @@ TEST_CASE("World shared between threads gives the same answers", "[env][world]")
 }
 
 TEST_CASE("World::nearest_points on real ParkBench scenes", "[env][world][data]") {
-  const auto files = test::json_files(test::shared_dir());
-  if (files.empty()) {
-    WARN("no ParkBench data at " << test::shared_dir() << "; skipped");
-    return;
-  }
+  const auto files = test::real_scene_files();
+  REQUIRE(!files.empty());
   Rng rng(2024);
   std::vector<int> out;
   for (std::size_t f = 0; f < files.size(); f += 5) {

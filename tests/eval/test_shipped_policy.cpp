@@ -28,11 +28,8 @@ eval::Summary run(const std::vector<Scenario>& scenes, const std::string& preset
 
 TEST_CASE("The ParkBench-trained policy meets the targets on its training scenes",
           "[evaluation][shipped]") {
-  const auto files = test::json_files(test::shared_dir());
-  if (files.empty()) {
-    WARN("ParkBench data not found at " << test::shared_dir() << "; skipped");
-    return;
-  }
+  const auto files = test::dataset_files(test::Dataset::ParkBench);
+  if (files.empty()) return;
   REQUIRE(files.size() == 51);
   std::vector<Scenario> scenes;
   for (const auto& f : files) scenes.push_back(load_scenario(f));
@@ -56,11 +53,12 @@ TEST_CASE("The default policy parks in scenes it never trained on", "[evaluation
   REQUIRE(bundled.size() == 5);
   CHECK(run(bundled, "greedy", "generalist").successes >= 3);
   CHECK(run(bundled, "retry", "generalist").successes == 5);
-  const auto files = test::json_files(test::shared_dir());
-  if (files.empty()) {
-    WARN("ParkBench data not found at " << test::shared_dir() << "; skipped");
-    return;
-  }
+}
+
+TEST_CASE("The default policy parks in ParkBench scenes it never trained on",
+          "[evaluation][shipped]") {
+  const auto files = test::dataset_files(test::Dataset::ParkBench);
+  if (files.empty()) return;
   std::vector<Scenario> scenes;
   for (const auto& f : files) scenes.push_back(load_scenario(f));
   // docs/results.md: 11 greedy, 45 with retry at 20.2 m; one case of slack for other compilers.

@@ -1,4 +1,4 @@
-// The 51 real ParkBench files (skipped when the shared copy is absent).
+// The 51 real ParkBench files (skipped, as CTest reports, when the copy is absent).
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -9,11 +9,8 @@
 using namespace parkbench;
 
 TEST_CASE("all real ParkBench files load cleanly", "[scenario_io][parkbench]") {
-  const auto files = test::json_files(test::shared_dir());
-  if (files.empty()) {
-    WARN("ParkBench copy not found at " << test::shared_dir() << "; skipping");
-    return;
-  }
+  const auto files = test::dataset_files(test::Dataset::ParkBench);
+  if (files.empty()) return;
   CHECK(files.size() == 51);
   const std::vector<Scenario> all = load_scenario_dir(test::shared_dir());
   REQUIRE(all.size() == files.size());
@@ -41,11 +38,8 @@ TEST_CASE("all real ParkBench files load cleanly", "[scenario_io][parkbench]") {
 }
 
 TEST_CASE("known outlier files report their outliers", "[scenario_io][parkbench]") {
+  if (test::dataset_files(test::Dataset::ParkBench).empty()) return;
   const auto dir = test::shared_dir();
-  if (!std::filesystem::exists(dir / "1735697957942334804.json")) {
-    WARN("ParkBench copy not found; skipping");
-    return;
-  }
   CHECK(load_scenario(dir / "1735697957942334804.json").dropped_outliers == 4);
   CHECK(load_scenario(dir / "1739007408982740636.json").dropped_outliers == 4);
   CHECK(load_scenario(dir / "1743588905465857270.json").obstacles.size() > 10);  // m_targetAreas

@@ -243,12 +243,8 @@ TEST_CASE("bad input names the file, the JSON path and the value", "[scenario_io
 }
 
 TEST_CASE("save then load gives the same scenario", "[scenario_io]") {
-  auto files = test::json_files(test::shared_dir());
-  if (files.empty()) files = test::json_files(test::bundled_dir());
-  if (files.empty()) {
-    WARN("no scenario files found; skipping");
-    return;
-  }
+  const auto files = test::real_scene_files();
+  REQUIRE(!files.empty());
   const fs::path out = fs::temp_directory_path() / "parkbench_test_roundtrip.json";
   for (bool clear : {false, true}) {
     LoaderConfig config;

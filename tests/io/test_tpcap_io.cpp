@@ -32,11 +32,6 @@ const Expected kCases[20] = {{3, 12, 4.8},   {3, 12, 13.7},   {3, 12, 9.8},    {
                              {10, 67, 7.1},  {12, 88, 5.5},   {37, 353, 38.5}, {16, 88, 19.5}};
 
 fs::path case_file(int k) { return test::tpcap_dir() / ("Case" + std::to_string(k) + ".csv"); }
-bool have_cases() {
-  for (int k = 1; k <= 20; ++k)
-    if (!fs::is_regular_file(case_file(k))) return false;
-  return true;
-}
 LoaderConfig tpcap_car() {
   LoaderConfig c;
   c.vehicle = VehicleParams::tpcap();
@@ -53,10 +48,7 @@ Scenario parse_tpcap(const std::string& text, const LoaderConfig& config = {}) {
 }  // namespace
 
 TEST_CASE("all 20 TPCAP cases load with the counts of the README", "[tpcap]") {
-  if (!have_cases()) {
-    WARN("TPCAP copy not found at " << test::tpcap_dir() << "; skipping");
-    return;
-  }
+  if (test::dataset_files(test::Dataset::Tpcap).empty()) return;
   const Footprint car(VehicleParams::tpcap());
   for (int k = 1; k <= 20; ++k) {
     INFO("Case" << k);
@@ -92,10 +84,7 @@ TEST_CASE("all 20 TPCAP cases load with the counts of the README", "[tpcap]") {
 
 TEST_CASE("a TPCAP folder loads through load_scenario_dir, sorted, non-CSV files skipped",
           "[tpcap]") {
-  if (!have_cases()) {
-    WARN("TPCAP copy not found at " << test::tpcap_dir() << "; skipping");
-    return;
-  }
+  if (test::dataset_files(test::Dataset::Tpcap).empty()) return;
   const std::vector<Scenario> all = load_scenario_dir(test::tpcap_dir());  // README.md, LICENSE
   REQUIRE(all.size() == 20);
   CHECK(all.front().name == "Case1");
@@ -122,12 +111,14 @@ TEST_CASE("TPCAP trap: one CRLF row, read to its last value", "[tpcap]") {
   // The last value (y of the last vertex) is 1, not "1\r" or a parse failure.
   REQUIRE(crlf.obstacles[0].nodes.size() == 5);
   CHECK(crlf.obstacles[0].nodes[3].y == 1.0);
-  if (have_cases()) {
-    const std::string text = io::read_file(case_file(1));
-    REQUIRE(text.size() > 2);
-    CHECK(text.substr(text.size() - 2) == "\r\n");  // the shared copy really is CRLF
-    CHECK(std::count(text.begin(), text.end(), '\n') == 1);
-  }
+}
+
+TEST_CASE("TPCAP trap: the published cases really are one CRLF row", "[tpcap]") {
+  if (test::dataset_files(test::Dataset::Tpcap).empty()) return;
+  const std::string text = io::read_file(case_file(1));
+  REQUIRE(text.size() > 2);
+  CHECK(text.substr(text.size() - 2) == "\r\n");
+  CHECK(std::count(text.begin(), text.end(), '\n') == 1);
 }
 
 TEST_CASE("TPCAP trap: polygons are closed implicitly", "[tpcap]") {
@@ -156,14 +147,16 @@ TEST_CASE("TPCAP trap: headings are wrapped, the raw case keeps them", "[tpcap]"
   const io::TpcapCase raw =
       io::parse_tpcap_case("0,0,-5.121,10,0,-6.117,1,4,4,-1,6,-1,6,1,4,1", "mem.csv");
   CHECK(raw.start.heading_rad == -5.121);
-  if (have_cases()) {  // README: case 10 thetaf = -6.117, case 12 theta0 = -5.121, case 20 -4.098
-    const io::TpcapCase c10 = io::parse_tpcap_case(io::read_file(case_file(10)), "c10");
-    CHECK(c10.goal.heading_rad == Approx(-6.117).margin(1e-3));
-    CHECK(load_scenario(case_file(10)).target.heading_rad ==
-          Approx(c10.goal.heading_rad + 2 * kPi));
-    CHECK(load_scenario(case_file(12)).start.heading_rad == Approx(-5.121 + 2 * kPi).margin(1e-3));
-    CHECK(load_scenario(case_file(20)).start.heading_rad == Approx(-4.098 + 2 * kPi).margin(1e-3));
-  }
+}
+
+TEST_CASE("TPCAP trap: the published cases' headings beyond pi are wrapped", "[tpcap]") {
+  if (test::dataset_files(test::Dataset::Tpcap).empty()) return;
+  // README: case 10 thetaf = -6.117, case 12 theta0 = -5.121, case 20 -4.098.
+  const io::TpcapCase c10 = io::parse_tpcap_case(io::read_file(case_file(10)), "c10");
+  CHECK(c10.goal.heading_rad == Approx(-6.117).margin(1e-3));
+  CHECK(load_scenario(case_file(10)).target.heading_rad == Approx(c10.goal.heading_rad + 2 * kPi));
+  CHECK(load_scenario(case_file(12)).start.heading_rad == Approx(-5.121 + 2 * kPi).margin(1e-3));
+  CHECK(load_scenario(case_file(20)).start.heading_rad == Approx(-4.098 + 2 * kPi).margin(1e-3));
 }
 
 TEST_CASE("TPCAP trap: cases 13-15, 1e9 m from the origin, keep their precision", "[tpcap]") {
@@ -175,7 +168,10 @@ TEST_CASE("TPCAP trap: cases 13-15, 1e9 m from the origin, keep their precision"
   CHECK(s.start.x == -10.0);
   REQUIRE(s.obstacles.size() == 1);
   CHECK(s.obstacles[0].nodes[1].x - s.obstacles[0].nodes[0].x == Approx(0.123456).margin(1e-5));
-  if (!have_cases()) return;
+}
+
+TEST_CASE("TPCAP trap: the published cases 13-15 keep their precision", "[tpcap]") {
+  if (test::dataset_files(test::Dataset::Tpcap).empty()) return;
   for (int k = 13; k <= 15; ++k) {
     INFO("Case" << k);
     const io::TpcapCase raw = io::parse_tpcap_case(io::read_file(case_file(k)), "c");
@@ -200,10 +196,7 @@ TEST_CASE("TPCAP trap: cases 13-15, 1e9 m from the origin, keep their precision"
 
 TEST_CASE("TPCAP trap: the 353-vertex case 19 and the redundant obstacles of cases 4-6",
           "[tpcap]") {
-  if (!have_cases()) {
-    WARN("TPCAP copy not found at " << test::tpcap_dir() << "; skipping");
-    return;
-  }
+  if (test::dataset_files(test::Dataset::Tpcap).empty()) return;
   const Scenario s = load_scenario(case_file(19), tpcap_car());
   REQUIRE(s.obstacles.size() == 37);
   std::size_t nodes = 0;

@@ -342,11 +342,8 @@ TEST_CASE("HybridAStarConfig validation and presets", "[hybrid_astar][config]") 
 }
 
 TEST_CASE("Hybrid A* on a real ParkBench scenario", "[hybrid_astar][parkbench]") {
-  const auto files = test::json_files(test::shared_dir());
-  if (files.empty()) {
-    WARN("ParkBench data not found at " << test::shared_dir() << "; skipped");
-    return;
-  }
+  const auto files = test::dataset_files(test::Dataset::ParkBench);
+  if (files.empty()) return;
   const Scenario s = load_scenario(files.front());
   HybridAStar planner;
   PlanOptions options;
