@@ -133,6 +133,9 @@ parkbench_add_module(suite parkbench_eval_lib parkbench_generator_lib parkbench_
 parkbench_add_module(pipeline parkbench_generator_lib parkbench_config_lib parkbench_planners_lib
                      parkbench_learned_lib parkbench_rl_lib)
 parkbench_add_module(classic parkbench_config_lib parkbench_rl_lib parkbench_env_lib)
+# From a path to a drive (include/parkbench/trajectory/, docs/trajectory.md): smoothing, speed
+# profiles, time-stamped trajectories, closed-loop tracking judged by the evaluator's check.
+parkbench_add_module(trajectory parkbench_eval_lib parkbench_render_lib parkbench_io_lib)
 
 # OMPL (optional, Debian libompl-dev): the ompl_* planners of the registry (planners/ompl_planner.hpp).
 find_package(ompl QUIET)

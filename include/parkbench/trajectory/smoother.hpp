@@ -1,0 +1,88 @@
+#pragma once
+// Smoothing a planned path gear segment by gear segment into a curvature-continuous one.
+//
+// Each segment's curvature, read off the planner's poses (piecewise constant between them: the
+// steering of Hybrid A*'s primitives, with jumps), is replaced by its moving average over a
+// window of window_m metres of arc. A box filter turns every curvature step into a linear ramp,
+// a clothoid, so the curvature becomes continuous with a bounded rate, and it leaves a constant
+// curvature alone: a circle stays a circle, a straight line stays straight. Driving the filtered
+// curvature from the segment's start pose misses its end pose by a little; shooting closes the
+// gap exactly (Gauss-Newton on three curvature bumps sin(k pi s / L), k = 1, 2, and the
+// segment's length), so the segment still ends at the planner's cusp, with its heading.
+//
+// Every output pose is checked against the obstacles grown by margin_m. A segment that collides
+// is smoothed again with half the window, down to min_window_m; if every window collides, the
+// planner's own segment is kept and the outcome says so.
+#include <cstddef>
+#include <vector>
+
+#include "parkbench/core/path_point.hpp"
+#include "parkbench/core/scenario.hpp"
+#include "parkbench/core/vehicle.hpp"
+
+namespace parkbench::trajectory {
+
+struct SmootherConfig {
+  double window_m{2.0};       //!< moving-average window of the curvature [m of arc]
+  double min_window_m{0.25};  //!< the smallest window collision repair tries [m]
+  double step_m{0.05};        //!< spacing of the output poses [m]
+  double margin_m{0.0};       //!< clearance every output pose must keep from the obstacles [m]
+  //! Segments shorter than this are too short to smooth and are kept as planned [m].
+  double min_segment_m{0.2};
+  //! Throws parkbench::Error naming the field: windows > 0 with min_window_m <= window_m,
+  //! step_m in (0, 0.1], margin_m in [0, 5] (the collision checker's bound), min_segment_m >= 0.
+  void validate() const;
+};
+
+//! What became of one gear segment.
+enum class SegmentOutcome {
+  Smoothed,  //!< smoothed with the full window
+  Repaired,  //!< the full window collided; a smaller one did not
+  Kept,      //!< every window collided (or the shooting failed): the planner's segment is kept
+  Short,     //!< shorter than min_segment_m: kept as planned
+};
+const char* to_string(SegmentOutcome outcome);
+
+//! One gear segment of a smoothed path: poses at arc lengths s from the segment's start.
+struct SmoothedSegment {
+  int direction{1};               //!< +1 forward, -1 reverse
+  std::vector<PathPoint> points;  //!< first = the segment's start, last = its end (a cusp)
+  std::vector<double> s_m;        //!< arc length of each point from the first [m]
+  std::vector<double> curvature;  //!< tan(steer) / wheelbase at each point [1/m]
+  SegmentOutcome outcome{SegmentOutcome::Smoothed};
+  double window_m{0.0};         //!< the window used (0 when kept)
+  double max_deviation_m{0.0};  //!< largest distance of a point from the planner's segment [m]
+  bool collides{false};         //!< a point touches the obstacles grown by the margin
+
+  double length_m() const { return s_m.empty() ? 0.0 : s_m.back(); }
+};
+
+struct SmoothedPath {
+  std::vector<SmoothedSegment> segments;  //!< in driving order
+  //! Segments where the smoothed path collided and the planner's was kept.
+  std::size_t kept() const;
+  //! All points in driving order, each cusp once: a path as a planner returns it.
+  std::vector<PathPoint> path() const;
+};
+
+//! The planner's path cut at every change of direction; each piece holds both its end points
+//! (a cusp ends one piece and starts the next). Repeated poses are dropped; a point with
+//! direction 0 continues the direction before it. Fewer than two distinct poses: no piece.
+std::vector<std::vector<PathPoint>> split_gear_segments(const std::vector<PathPoint>& path);
+
+//! Smooths every gear segment of `path` (see the top of this file) against all obstacles of
+//! `scenario` grown by config.margin_m. Throws parkbench::Error on an invalid config or vehicle.
+SmoothedPath smooth_path(const std::vector<PathPoint>& path, const Scenario& scenario,
+                         const VehicleParams& vehicle, const SmootherConfig& config = {});
+
+namespace detail {
+//! One segment smoothed with one window, without collision checks. No points when the shooting
+//! does not converge or the curvature exceeds the vehicle's. Exposed so that tests can prove the
+//! filter and the shooting on known curves.
+SmoothedSegment smooth_segment(const std::vector<PathPoint>& segment, double window_m,
+                               double step_m, const VehicleParams& vehicle);
+//! The planner's segment as it is: its points, arc lengths and curvature from its poses.
+SmoothedSegment keep_segment(const std::vector<PathPoint>& segment, const VehicleParams& vehicle);
+}  // namespace detail
+
+}  // namespace parkbench::trajectory

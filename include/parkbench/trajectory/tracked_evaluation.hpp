@@ -1,0 +1,86 @@
+#pragma once
+// Judging the driven path instead of the planned one: a plan is smoothed, timed, tracked in
+// closed loop, and the path the car drove is scored with the evaluator's own check
+// (eval::evaluate_case: goal tolerance, no collision against all obstacles).
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "parkbench/core/plan_result.hpp"
+#include "parkbench/core/scenario.hpp"
+#include "parkbench/eval/evaluation.hpp"
+#include "parkbench/eval/metrics.hpp"
+#include "parkbench/trajectory/motion_limits.hpp"
+#include "parkbench/trajectory/smoother.hpp"
+#include "parkbench/trajectory/tracker.hpp"
+#include "parkbench/trajectory/trajectory.hpp"
+
+namespace parkbench::trajectory {
+
+//! Everything between a plan and its drive.
+struct TrackingOptions {
+  SmootherConfig smoother{};
+  MotionLimits limits{};
+  TrajectoryConfig trajectory{};
+  TrackerConfig tracker{};
+  void validate() const;
+};
+
+//! One case, tracked.
+struct TrackedCase {
+  std::string scenario;
+  bool planned{false};            //!< the plan itself succeeded (only those are tracked)
+  eval::CaseMetrics driven{};     //!< the evaluator's metrics of the driven path
+  bool smoothed_collides{false};  //!< a smoothed pose touches an obstacle (margin 0)
+  std::size_t segments{0};        //!< gear segments
+  std::size_t kept_segments{0};   //!< segments whose smoothing collided: the plan's were kept
+  bool within_limits{false};      //!< the trajectory keeps the motion limits
+  double max_lateral_error_m{0.0};
+  double mean_lateral_error_m{0.0};
+  double trajectory_s{0.0};  //!< the trajectory's duration [s]
+  double manoeuvre_s{0.0};   //!< the tracked car's time to rest at the end [s]
+  bool success() const { return planned && driven.success; }
+};
+
+//! Smooths, times and tracks `plan` and judges the drive in `scenario`, against all its
+//! obstacles with `criteria` (the evaluation's). A failed plan is not tracked (planned false).
+TrackedCase track_case(const Scenario& scenario, const PlanResult& plan,
+                       const eval::SuccessCriteria& criteria, const TrackingOptions& options = {});
+
+//! The tracked row: over the planned successes.
+struct TrackSummary {
+  std::size_t n{0};        //!< cases
+  std::size_t planned{0};  //!< planned successes
+  std::size_t tracked{0};  //!< of those, successes when tracked
+  std::size_t smoothed_collisions{0};
+  std::size_t kept_segments{0}, segments{0};
+  std::size_t outside_limits{0};     //!< trajectories that break a motion limit
+  double max_lateral_error_m{0.0};   //!< the largest over the tracked cases
+  double mean_lateral_error_m{0.0};  //!< mean of the cases' means
+  double mean_manoeuvre_s{0.0};      //!< over tracked successes
+  //! tracked / planned in [0, 1] (0 when nothing was planned).
+  double tracked_rate() const;
+};
+TrackSummary summarize_tracking(const std::vector<TrackedCase>& cases);
+
+//! Every planned success of `report` tracked (`scenarios[i]` is the scene of report.cases[i]),
+//! on `threads` threads; the result is in case order and independent of the thread count.
+std::vector<TrackedCase> track_report(const std::vector<Scenario>& scenarios,
+                                      const eval::EvalReport& report,
+                                      const eval::SuccessCriteria& criteria,
+                                      const TrackingOptions& options, int threads = 1);
+
+//! The table column "Tracked": "tracked/planned (rate %)" and the lateral error, e.g.
+//! "50/51 (98.0 %), 0.04 m".
+std::string track_column(const TrackSummary& summary);
+//! A Markdown table, a row per (label, summary): Tracked (%), Max lat. (m), Mean lat. (m),
+//! Manoeuvre (s), Smoothed coll., Kept seg., Limits ok.
+std::string format_track_table(const std::vector<std::pair<std::string, TrackSummary>>& rows,
+                               const std::string& first_column = "Method");
+//! {"n","planned","tracked","tracked_rate","max_lateral_error_m","mean_lateral_error_m",
+//!  "mean_manoeuvre_s","smoothed_collisions","kept_segments","segments","outside_limits",
+//!  "cases":[{"scenario","planned","success","reached","collision_free","max_lateral_error_m",
+//!  "mean_lateral_error_m","manoeuvre_s","trajectory_s","kept_segments","within_limits"}]}
+std::string tracking_to_json(const TrackSummary& summary, const std::vector<TrackedCase>& cases);
+
+}  // namespace parkbench::trajectory

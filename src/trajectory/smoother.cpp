@@ -1,0 +1,272 @@
+#include "parkbench/trajectory/smoother.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+#include "parkbench/core/collision.hpp"
+#include "parkbench/core/detail/require.hpp"
+
+namespace parkbench::trajectory {
+
+void SmootherConfig::validate() const {
+  const char* owner = "SmootherConfig";
+  parkbench::detail::require_positive(owner, "window_m", window_m);
+  parkbench::detail::require(
+      std::isfinite(min_window_m) && min_window_m > 0.0 && min_window_m <= window_m, owner,
+      "min_window_m", min_window_m, "must be > 0 and <= window_m");
+  parkbench::detail::require(std::isfinite(step_m) && step_m > 0.0 && step_m <= 0.1, owner,
+                             "step_m", step_m,
+                             "must be in (0, 0.1] (planners' paths are at most 0.1 m apart)");
+  parkbench::detail::require(std::isfinite(margin_m) && margin_m >= 0.0 && margin_m <= 5.0, owner,
+                             "margin_m", margin_m, "must be in [0, 5]");
+  parkbench::detail::require(std::isfinite(min_segment_m) && min_segment_m >= 0.0, owner,
+                             "min_segment_m", min_segment_m, "must be finite and >= 0");
+}
+
+const char* to_string(SegmentOutcome outcome) {
+  switch (outcome) {
+    case SegmentOutcome::Smoothed:
+      return "smoothed";
+    case SegmentOutcome::Repaired:
+      return "repaired";
+    case SegmentOutcome::Kept:
+      return "kept";
+    case SegmentOutcome::Short:
+      return "short";
+  }
+  return "unknown";
+}
+
+std::size_t SmoothedPath::kept() const {
+  std::size_t n = 0;
+  for (const SmoothedSegment& s : segments) n += s.outcome == SegmentOutcome::Kept ? 1 : 0;
+  return n;
+}
+
+std::vector<PathPoint> SmoothedPath::path() const {
+  std::vector<PathPoint> out;
+  for (const SmoothedSegment& s : segments)
+    for (std::size_t i = out.empty() ? 0 : 1; i < s.points.size(); ++i) out.push_back(s.points[i]);
+  return out;
+}
+
+std::vector<std::vector<PathPoint>> split_gear_segments(const std::vector<PathPoint>& path) {
+  std::vector<PathPoint> points;
+  for (const PathPoint& p : path)
+    if (points.empty() ||
+        std::hypot(p.pose.x - points.back().pose.x, p.pose.y - points.back().pose.y) > 1e-9)
+      points.push_back(p);
+  std::vector<std::vector<PathPoint>> segments;
+  if (points.size() < 2) return segments;
+  int gear = 0;
+  for (std::size_t i = 1; i < points.size() && gear == 0; ++i) gear = points[i].direction;
+  if (gear == 0) gear = 1;
+  points[0].direction = gear;
+  segments.push_back({points[0]});
+  for (std::size_t i = 1; i < points.size(); ++i) {
+    PathPoint p = points[i];
+    if (p.direction == 0) p.direction = gear;
+    if (p.direction != gear) {  // points[i - 1] is a cusp: it ends one segment, starts the next
+      gear = p.direction;
+      PathPoint cusp = segments.back().back();
+      cusp.direction = gear;
+      segments.push_back({cusp});
+    }
+    segments.back().push_back(p);
+  }
+  return segments;
+}
+
+namespace detail {
+
+namespace {
+
+//! Arc length and curvature of the motion between two poses, taken as a circular arc (exact for
+//! a planner that drives arcs): the chord c and heading change phi give s = c (phi/2) / sin(phi/2).
+void arc_between(const Pose& a, const Pose& b, int gear, double& s, double& curvature) {
+  const double chord = std::hypot(b.x - a.x, b.y - a.y);
+  const double phi = angle_diff(b.heading_rad, a.heading_rad);
+  s = std::abs(phi) > 1e-9 ? chord * 0.5 * phi / std::sin(0.5 * phi) : chord;
+  curvature = s > 0.0 ? gear * phi / s : 0.0;
+}
+
+//! Pose after driving `s` metres (>= 0) in `gear` at constant curvature (exact arc).
+Pose drive_arc(const Pose& from, double s, double curvature, int gear) {
+  const double dtheta = gear * s * curvature;
+  const double half = 0.5 * dtheta;
+  const double chord = std::abs(half) > 1e-12 ? s * std::sin(half) / half : s;
+  const double heading = from.heading_rad + half;
+  return {from.x + gear * chord * std::cos(heading), from.y + gear * chord * std::sin(heading),
+          normalize_angle(from.heading_rad + dtheta)};
+}
+
+//! Distance from p to the polyline through `points`.
+double distance_to_polyline(const Point2& p, const std::vector<PathPoint>& points) {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 1 < points.size(); ++i) {
+    const Pose& a = points[i].pose;
+    const Pose& b = points[i + 1].pose;
+    const double dx = b.x - a.x, dy = b.y - a.y, len2 = dx * dx + dy * dy;
+    const double t =
+        len2 > 0.0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, std::hypot(p.x - a.x - t * dx, p.y - a.y - t * dy));
+  }
+  if (points.size() == 1) best = std::hypot(p.x - points[0].pose.x, p.y - points[0].pose.y);
+  return best;
+}
+
+}  // namespace
+
+SmoothedSegment keep_segment(const std::vector<PathPoint>& segment, const VehicleParams& vehicle) {
+  SmoothedSegment out;
+  out.direction = segment.empty() ? 1 : segment.front().direction;
+  out.outcome = SegmentOutcome::Kept;
+  out.points = segment;
+  out.s_m.assign(segment.size(), 0.0);
+  out.curvature.assign(segment.size(), 0.0);
+  for (std::size_t i = 1; i < segment.size(); ++i) {
+    double s = 0.0, k = 0.0;
+    arc_between(segment[i - 1].pose, segment[i].pose, out.direction, s, k);
+    out.s_m[i] = out.s_m[i - 1] + s;
+    out.curvature[i] = k;  // the curvature of the motion that reached the point, as its steering
+    if (i == 1) out.curvature[0] = k;
+  }
+  for (std::size_t i = 0; i < segment.size(); ++i) {
+    out.points[i].direction = out.direction;
+    out.points[i].steer_rad = std::atan(vehicle.wheelbase * out.curvature[i]);
+  }
+  return out;
+}
+
+SmoothedSegment smooth_segment(const std::vector<PathPoint>& segment, double window_m,
+                               double step_m, const VehicleParams& vehicle) {
+  SmoothedSegment out;
+  out.outcome = SegmentOutcome::Smoothed;
+  out.window_m = window_m;
+  if (segment.size() < 2) return out;
+  const int gear = segment.front().direction;
+  out.direction = gear;
+  // The planner's curvature is piecewise constant between its poses, so its integral K(s) is
+  // piecewise linear and the moving average (K(b) - K(a)) / (b - a) is exact.
+  const std::size_t n_in = segment.size();
+  std::vector<double> s_in(n_in, 0.0), k_in(n_in, 0.0);  // k_in: K at each pose
+  for (std::size_t i = 1; i < n_in; ++i) {
+    double s = 0.0, k = 0.0;
+    arc_between(segment[i - 1].pose, segment[i].pose, gear, s, k);
+    s_in[i] = s_in[i - 1] + s;
+    k_in[i] = k_in[i - 1] + k * s;
+  }
+  const double length = s_in.back();
+  if (!(length > 0.0)) return out;
+  auto integral = [&](double s) {
+    const auto it = std::upper_bound(s_in.begin(), s_in.end(), s);
+    if (it == s_in.begin()) return 0.0;
+    if (it == s_in.end()) return k_in.back();
+    const std::size_t i = static_cast<std::size_t>(it - s_in.begin());
+    const double span = s_in[i] - s_in[i - 1];
+    return k_in[i - 1] + (k_in[i] - k_in[i - 1]) * (span > 0.0 ? (s - s_in[i - 1]) / span : 0.0);
+  };
+  // 1e-9: a length that is a whole number of steps up to rounding gets exactly that many.
+  const int n = std::max(2, static_cast<int>(std::ceil(length / step_m - 1e-9)));
+  std::vector<double> filtered(static_cast<std::size_t>(n) + 1);
+  for (int j = 0; j <= n; ++j) {
+    const double s = length * j / n;
+    const double a = std::max(0.0, s - 0.5 * window_m), b = std::min(length, s + 0.5 * window_m);
+    filtered[static_cast<std::size_t>(j)] = (integral(b) - integral(a)) / (b - a);
+  }
+
+  // Shooting: p = (bump 1, bump 2, change of length) so that the drive ends at the segment's end.
+  const Pose start = segment.front().pose, goal = segment.back().pose;
+  auto curvature_at = [&](const Eigen::Vector3d& p, int j) {
+    const double u = static_cast<double>(j) / n;
+    return filtered[static_cast<std::size_t>(j)] + p[0] * std::sin(kPi * u) +
+           p[1] * std::sin(2.0 * kPi * u);
+  };
+  auto drive = [&](const Eigen::Vector3d& p, std::vector<Pose>* poses) {
+    const double h = (length + p[2]) / n;
+    Pose pose = start;
+    if (poses) poses->assign(1, pose);
+    for (int j = 0; j < n; ++j) {
+      pose = drive_arc(pose, h, 0.5 * (curvature_at(p, j) + curvature_at(p, j + 1)), gear);
+      if (poses) poses->push_back(pose);
+    }
+    return Eigen::Vector3d(pose.x - goal.x, pose.y - goal.y,
+                           angle_diff(pose.heading_rad, goal.heading_rad));
+  };
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  Eigen::Vector3d r = drive(p, nullptr);
+  for (int iteration = 0; iteration < 20 && r.norm() > 1e-9; ++iteration) {
+    Eigen::Matrix3d jacobian;
+    for (int c = 0; c < 3; ++c) {
+      Eigen::Vector3d q = p;
+      q[c] += 1e-6;
+      jacobian.col(c) = (drive(q, nullptr) - r) / 1e-6;
+    }
+    p -= jacobian.colPivHouseholderQr().solve(r);
+    if (!p.allFinite() || length + p[2] <= 0.0) return out;
+    r = drive(p, nullptr);
+  }
+  if (!(r.norm() <= 1e-7)) return out;  // not converged: the caller keeps the planner's segment
+
+  std::vector<Pose> poses;
+  drive(p, &poses);
+  poses.back() = goal;  // the last 1e-7 m, so that the next segment starts exactly here
+  const double kappa_max = std::tan(vehicle.max_steer_rad) / vehicle.wheelbase;
+  const double h = (length + p[2]) / n;
+  for (int j = 0; j <= n; ++j) {
+    const double k = curvature_at(p, j);
+    if (std::abs(k) > kappa_max * (1.0 + 1e-9)) {
+      out.points.clear();
+      return out;
+    }
+    const Pose& pose = poses[static_cast<std::size_t>(j)];
+    out.points.push_back({pose, std::atan(vehicle.wheelbase * k), gear});
+    out.s_m.push_back(h * j);
+    out.curvature.push_back(k);
+    out.max_deviation_m =
+        std::max(out.max_deviation_m, distance_to_polyline({pose.x, pose.y}, segment));
+  }
+  return out;
+}
+
+}  // namespace detail
+
+SmoothedPath smooth_path(const std::vector<PathPoint>& path, const Scenario& scenario,
+                         const VehicleParams& vehicle, const SmootherConfig& config) {
+  config.validate();
+  vehicle.validate();
+  CollisionConfig grown;
+  grown.safety_margin_m = config.margin_m;
+  const CollisionChecker checker(scenario, vehicle, grown);
+  auto collides = [&](const SmoothedSegment& s) {
+    for (const PathPoint& p : s.points)
+      if (checker.collides(p.pose)) return true;
+    return false;
+  };
+  SmoothedPath out;
+  for (const std::vector<PathPoint>& segment : split_gear_segments(path)) {
+    SmoothedSegment kept = detail::keep_segment(segment, vehicle);
+    if (kept.length_m() < config.min_segment_m) {
+      kept.outcome = SegmentOutcome::Short;
+      kept.collides = collides(kept);
+      out.segments.push_back(std::move(kept));
+      continue;
+    }
+    bool done = false;
+    // Halving the window until one is clear: a smaller window hugs the planner's path closer.
+    for (double w = config.window_m; w >= config.min_window_m * (1.0 - 1e-9) && !done; w *= 0.5) {
+      SmoothedSegment smoothed = detail::smooth_segment(segment, w, config.step_m, vehicle);
+      if (smoothed.points.empty() || collides(smoothed)) continue;
+      smoothed.outcome = w == config.window_m ? SegmentOutcome::Smoothed : SegmentOutcome::Repaired;
+      out.segments.push_back(std::move(smoothed));
+      done = true;
+    }
+    if (done) continue;
+    kept.collides = collides(kept);
+    out.segments.push_back(std::move(kept));
+  }
+  return out;
+}
+
+}  // namespace parkbench::trajectory

@@ -1,0 +1,149 @@
+// The smoother on known curves: a circle stays a circle, a straight line stays straight, a
+// curvature step becomes a ramp that ends at the planner's pose; collision repair and the margin.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "parkbench/trajectory/smoother.hpp"
+#include "trajectory_test_paths.hpp"
+
+using namespace parkbench;
+using parkbench::trajectory::SegmentOutcome;
+using parkbench::trajectory::SmootherConfig;
+
+namespace {
+double smoother_test_distance(const Pose& a, const Pose& b) {
+  return std::hypot(a.x - b.x, a.y - b.y);
+}
+}  // namespace
+
+TEST_CASE("smoother: a circle stays a circle", "[trajectory][smoother]") {
+  const double radius = 6.0;  // below the ParkBench car's turning limit (4.8 m)
+  for (const int gear : {1, -1}) {
+    std::vector<PathPoint> arc;
+    test::drive_exact(arc, 1.0 / radius, 7.0, gear, {1.0, 2.0, 0.4});
+    const Pose c0 = arc.front().pose;
+    // The centre lies 1/curvature to the left of the rear axle, whatever the gear.
+    const Point2 centre{c0.x - radius * std::sin(c0.heading_rad),
+                        c0.y + radius * std::cos(c0.heading_rad)};
+    const auto s = trajectory::detail::smooth_segment(arc, 2.0, 0.05, VehicleParams{});
+    REQUIRE(s.points.size() == 141);  // 7 m at 0.05 m
+    for (std::size_t i = 0; i < s.points.size(); ++i) {
+      const Pose& p = s.points[i].pose;
+      CHECK(std::hypot(p.x - centre.x, p.y - centre.y) == Approx(radius).margin(1e-9));
+      CHECK(s.curvature[i] == Approx(1.0 / radius).margin(1e-9));
+      CHECK(s.points[i].direction == gear);
+    }
+    CHECK(s.length_m() == Approx(7.0).margin(1e-9));
+    CHECK(smoother_test_distance(s.points.back().pose, arc.back().pose) < 1e-12);
+    CHECK(s.max_deviation_m < 1e-3);  // the input's chords sit inside the arc by < 0.1^2 / 8R
+  }
+}
+
+TEST_CASE("smoother: a straight line stays straight", "[trajectory][smoother]") {
+  std::vector<PathPoint> line;
+  test::drive_exact(line, 0.0, 5.0, -1, {3.0, -1.0, 2.5});
+  const auto s = trajectory::detail::smooth_segment(line, 2.0, 0.05, VehicleParams{});
+  REQUIRE(s.points.size() == 101);
+  for (std::size_t i = 0; i < s.points.size(); ++i) {
+    const Pose& p = s.points[i].pose;
+    // Signed distance from the line through the start along its heading.
+    const double off = -(p.x - 3.0) * std::sin(2.5) + (p.y + 1.0) * std::cos(2.5);
+    CHECK(std::abs(off) < 1e-12);
+    CHECK(p.heading_rad == Approx(2.5).margin(1e-12));
+    CHECK(s.curvature[i] == Approx(0.0).margin(1e-12));
+    CHECK(s.s_m[i] == Approx(0.05 * static_cast<double>(i)).margin(1e-12));
+  }
+}
+
+TEST_CASE("smoother: a curvature step becomes a continuous ramp ending at the planner's pose",
+          "[trajectory][smoother]") {
+  const double kappa = 0.15, window = 2.0, step = 0.05;
+  std::vector<PathPoint> path;
+  test::drive_exact(path, 0.0, 4.0, 1);
+  test::drive_exact(path, kappa, 4.0, 1);
+  const auto raw = trajectory::detail::keep_segment(path, VehicleParams{});
+  const auto s = trajectory::detail::smooth_segment(path, window, step, VehicleParams{});
+  REQUIRE_FALSE(s.points.empty());
+  CHECK(smoother_test_distance(s.points.front().pose, path.front().pose) == 0.0);
+  CHECK(smoother_test_distance(s.points.back().pose, path.back().pose) < 1e-7);
+  CHECK(std::abs(angle_diff(s.points.back().pose.heading_rad, path.back().pose.heading_rad)) <
+        1e-7);
+  // The planner's curvature jumps by kappa in one step; the box filter spreads it over the
+  // window (slope kappa / window), the shooting's bumps add a little.
+  double raw_jump = 0.0, jump = 0.0;
+  for (std::size_t i = 1; i < raw.curvature.size(); ++i)
+    raw_jump = std::max(raw_jump, std::abs(raw.curvature[i] - raw.curvature[i - 1]));
+  for (std::size_t i = 1; i < s.curvature.size(); ++i)
+    jump = std::max(jump, std::abs(s.curvature[i] - s.curvature[i - 1]));
+  CHECK(raw_jump == Approx(kappa).margin(1e-9));
+  CHECK(jump == Approx(kappa * step / window).epsilon(0.1));
+  // Mid-ramp, at the step itself, the curvature is half of it; far from it, as planned.
+  CHECK(s.curvature[80] == Approx(0.5 * kappa).margin(0.01));
+  CHECK(s.curvature[20] == Approx(0.0).margin(0.01));
+  CHECK(s.curvature[140] == Approx(kappa).margin(0.01));
+  // A window of w cuts the corner by about kappa w^2 / 24 (here 0.025 m), spread by the shooting.
+  CHECK(s.max_deviation_m < 0.05);
+  CHECK(s.max_deviation_m > 0.001);
+}
+
+TEST_CASE("smoother: gear segments are cut at every cusp", "[trajectory][smoother]") {
+  std::vector<PathPoint> path;
+  test::drive_exact(path, 0.1, 2.0, 1);
+  path.push_back(path.back());  // a repeated pose is dropped
+  test::drive_exact(path, -0.1, 1.5, -1);
+  path[5].direction = 0;  // continues the direction before it
+  const auto segments = trajectory::split_gear_segments(path);
+  REQUIRE(segments.size() == 2);
+  CHECK(segments[0].size() == 21);
+  CHECK(segments[1].size() == 16);
+  CHECK(smoother_test_distance(segments[0].back().pose, segments[1].front().pose) == 0.0);
+  CHECK(segments[0][5].direction == 1);
+  CHECK(segments[1].front().direction == -1);
+  CHECK(trajectory::split_gear_segments({path.front()}).empty());
+}
+
+TEST_CASE("smoother: the margin is kept, and where it cannot be the plan is kept and reported",
+          "[trajectory][smoother]") {
+  std::vector<PathPoint> path;
+  test::drive_exact(path, 0.0, 6.0, 1);
+  Scenario scene;
+  // A wall 0.3 m beside the car's left side (half width 1 m) along the whole drive.
+  scene.obstacles = {Polyline{{{-3.0, 1.3}, {12.0, 1.3}}}};
+  SmootherConfig config;
+  auto smoothed = trajectory::smooth_path(path, scene, VehicleParams{}, config);
+  REQUIRE(smoothed.segments.size() == 1);
+  CHECK(smoothed.segments[0].outcome == SegmentOutcome::Smoothed);
+  CHECK_FALSE(smoothed.segments[0].collides);
+  config.margin_m = 0.25;  // still clear
+  smoothed = trajectory::smooth_path(path, scene, VehicleParams{}, config);
+  CHECK(smoothed.segments[0].outcome == SegmentOutcome::Smoothed);
+  config.margin_m = 0.5;  // more than the 0.3 m there is: no window is clear
+  smoothed = trajectory::smooth_path(path, scene, VehicleParams{}, config);
+  REQUIRE(smoothed.segments.size() == 1);
+  CHECK(smoothed.segments[0].outcome == SegmentOutcome::Kept);
+  CHECK(smoothed.segments[0].collides);
+  CHECK(smoothed.kept() == 1);
+  CHECK(smoothed.path().size() == path.size());
+  // A segment below min_segment_m is not smoothed at all.
+  std::vector<PathPoint> stub;
+  test::drive_exact(stub, 0.0, 0.1, 1);
+  const auto short_one = trajectory::smooth_path(stub, Scenario{}, VehicleParams{}, {});
+  REQUIRE(short_one.segments.size() == 1);
+  CHECK(short_one.segments[0].outcome == SegmentOutcome::Short);
+}
+
+TEST_CASE("smoother: configs are validated with the field and value named",
+          "[trajectory][smoother]") {
+  SmootherConfig c;
+  c.window_m = -1.0;
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("SmootherConfig.window_m = -1"));
+  c = {};
+  c.min_window_m = 3.0;
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("SmootherConfig.min_window_m = 3"));
+  c = {};
+  c.step_m = 0.5;
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("SmootherConfig.step_m = 0.5"));
+  c = {};
+  c.margin_m = 6.0;
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("SmootherConfig.margin_m = 6"));
+}
