@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import json
+import operator
 import os
 from pathlib import Path
 from typing import Any, Iterable, List, Optional, Tuple, Union
@@ -92,3 +93,19 @@ def curriculum_json(curriculum: Any) -> Optional[str]:
     if curriculum is True:
         return "{}"
     return config_json(curriculum, "curriculum")[0]
+
+
+def check_seed(seed: Any, what: str = "seed", allow_none: bool = True) -> Optional[int]:
+    """None (if allowed) or an int in [0, 2**64), the seeds the C++ RNGs take; anything else
+    raises an error naming `what` (pybind's own would only dump the function signature)."""
+    if seed is None and allow_none:
+        return None
+    if isinstance(seed, bool):
+        raise TypeError(f"{what}: expected an int or None, got bool")
+    try:
+        value = operator.index(seed)  # int, NumPy integers; not 5.0 or "5"
+    except TypeError:
+        raise TypeError(f"{what}: expected an int or None, got {type(seed).__name__}") from None
+    if not 0 <= value < 2**64:
+        raise ValueError(f"{what} = {value} is out of range [0, 2**64)")
+    return value

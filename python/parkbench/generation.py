@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any, Dict, List, Optional, Tuple
 
 from . import _core
-from ._inputs import PathLike
+from ._inputs import PathLike, check_seed
 from .planning import _planner_config
 
 #: Families of generate(): "rear_in", "head_in", "parallel", "angled".
@@ -35,15 +35,16 @@ def generate(family: str = "rear_in", level: Optional[str] = None, seed: int = 0
     configs/generator.json). With return_stats, returns (scenes, {"candidates", "discarded",
     "generate_s", "check_s"}).
     """
-    scenes, stats = _core.generate(family, level or "", int(seed), int(n), int(threads),
-                                   bool(check_solvable), _config_file(config))
+    scenes, stats = _core.generate(family, level or "", check_seed(seed, allow_none=False), int(n),
+                                   int(threads), bool(check_solvable), _config_file(config))
     return (list(scenes), dict(stats)) if return_stats else list(scenes)
 
 
 def generate_scene(family: str = "rear_in", level: Optional[str] = None, seed: int = 0,
                    index: int = 0, *, config: Optional[PathLike] = None) -> _core.Scene:
     """One candidate scene of (family, level, seed, index), without the solvability check."""
-    return _core.generate_scene(family, level or "", int(seed), int(index), _config_file(config))
+    return _core.generate_scene(family, level or "", check_seed(seed, allow_none=False),
+                                int(index), _config_file(config))
 
 
 def generator_levels(family: str, config: Optional[PathLike] = None) -> Tuple[List[str], str]:

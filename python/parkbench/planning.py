@@ -95,8 +95,12 @@ def plan(scene: Any, planner: str = "hybrid_astar", preset: Optional[str] = None
 
 def score(scene: Any, path: Any) -> Dict[str, Any]:
     """The evaluator's check of any path ((K, 5) or (K, 3) array): success, reached,
-    collision_free, distance_m, pivots, final errors."""
-    return dict(_core.score(_scene(scene), np.asarray(path, dtype=np.float64)))
+    collision_free, distance_m, pivots, final errors. An empty path raises ValueError: there is
+    no final pose to judge."""
+    poses = np.asarray(path, dtype=np.float64)
+    if poses.ndim >= 1 and poses.shape[0] == 0:
+        raise ValueError(f"path: no poses (shape {poses.shape}); score needs at least one")
+    return dict(_core.score(_scene(scene), poses))
 
 
 def evaluate(scenarios: ScenesLike, planner: str = "hybrid_astar", preset: Optional[str] = None,

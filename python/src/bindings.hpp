@@ -40,11 +40,12 @@ ActionChunkingConfig parse_chunking_config(const std::string& json_text);
 CurriculumConfig parse_curriculum_config(const std::string& json_text);
 
 //! Checks a Python action against `rows` x `heads` choices in [0, choices) and writes it to
-//! `out` (rows * heads ints, row-major). Accepts a Python int or NumPy integer scalar when
-//! rows * heads == 1, else an integer array (or sequence) of shape (heads,) for rows == 1
-//! (also () when heads == 1), (rows,) when heads == 1, or (rows, heads). Throws ValueError
-//! naming the shape, dtype or the out-of-range entry; never clamps.
-void parse_actions(py::handle action, int rows, int heads, int choices, int* out);
+//! `out` (rows * heads ints, row-major). Accepts exactly what the action space's `contains`
+//! accepts: unbatched (one env), a Python int or NumPy integer scalar (shape ()) when heads == 1,
+//! else an integer array (or sequence) of shape (heads,); batched (a vector env's space), shape
+//! (rows,) when heads == 1, else (rows, heads). Throws ValueError naming the shape, dtype or the
+//! out-of-range entry; never clamps.
+void parse_actions(py::handle action, int rows, int heads, int choices, bool batched, int* out);
 
 //! A new NumPy array with a copy of `count` values (shape `shape`).
 template <class T>

@@ -57,18 +57,25 @@ std::string shape_text(const py::array& a) {
   return s + ")";
 }
 
+//! The one shape an action may have, as the error messages write it.
+std::string wanted_shape(int rows, int heads, bool batched) {
+  if (!batched) return heads == 1 ? "() or a scalar" : "(" + std::to_string(heads) + ",)";
+  if (heads == 1) return "(" + std::to_string(rows) + ",)";
+  return "(" + std::to_string(rows) + ", " + std::to_string(heads) + ")";
+}
+
 }  // namespace
 
-void parse_actions(py::handle action, int rows, int heads, int choices, int* out) {
+void parse_actions(py::handle action, int rows, int heads, int choices, bool batched, int* out) {
   const int total = rows * heads;
+  // The action space's shape: () for Discrete, (heads,) for MultiDiscrete, a leading batch
+  // axis for a vector env. Nothing else is taken, so step() and contains() agree.
+  const int want_ndim = batched ? (heads == 1 ? 1 : 2) : (heads == 1 ? 0 : 1);
   // Fast path: a plain Python int (not bool) for a single choice.
   if (PyLong_Check(action.ptr()) && !PyBool_Check(action.ptr())) {
-    if (total != 1)
-      value_error(
-          "action: expected an integer array of shape " +
-          std::string(rows == 1 ? "(" + std::to_string(heads) + ",)"
-                                : "(" + std::to_string(rows) + ", " + std::to_string(heads) + ")") +
-          ", got a scalar");
+    if (want_ndim != 0)
+      value_error("action: expected an integer array of shape " +
+                  wanted_shape(rows, heads, batched) + ", got a scalar");
     int overflow = 0;
     const long long v = PyLong_AsLongLongAndOverflow(action.ptr(), &overflow);
     if (overflow || v < 0 || v >= choices)
@@ -87,22 +94,12 @@ void parse_actions(py::handle action, int rows, int heads, int choices, int* out
   if (kind != 'i' && kind != 'u')
     value_error("action: expected an integer dtype, got " + py::str(a.dtype()).cast<std::string>() +
                 " (dtype kind '" + kind + "')");
-  // Accepted shapes (see the header).
-  bool ok = false;
-  if (a.ndim() == 0)
-    ok = total == 1;
-  else if (a.ndim() == 1)
-    ok = a.shape(0) == (rows == 1 ? heads : rows) && (rows == 1 || heads == 1);
-  else if (a.ndim() == 2)
-    ok = a.shape(0) == rows && a.shape(1) == heads;
-  if (!ok) {
-    std::string want =
-        rows == 1 ? "(" + std::to_string(heads) + ",)"
-                  : (heads == 1 ? "(" + std::to_string(rows) + ",)"
-                                : "(" + std::to_string(rows) + ", " + std::to_string(heads) + ")");
-    if (total == 1) want = "() or (1,) or a scalar";
-    value_error("action: expected shape " + want + ", got " + shape_text(a));
-  }
+  bool ok = a.ndim() == want_ndim;
+  if (ok && want_ndim >= 1) ok = a.shape(0) == (batched ? rows : heads);
+  if (ok && want_ndim == 2) ok = a.shape(1) == heads;
+  if (!ok)
+    value_error("action: expected shape " + wanted_shape(rows, heads, batched) + ", got " +
+                shape_text(a));
   auto fail = [&](int k, const std::string& value) {
     value_error("action" + (total == 1 ? std::string() : "[" + std::to_string(k) + "]") + " = " +
                 value + " is out of range [0, " + std::to_string(choices) + ")");

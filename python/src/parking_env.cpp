@@ -42,7 +42,7 @@ public:
     if (done_)
       throw std::runtime_error(
           "ParkingEnv.step: the episode has ended (terminated or truncated); call reset() first");
-    parse_actions(action, 1, act_space_.heads, act_space_.choices, action_.data());
+    parse_actions(action, 1, act_space_.heads, act_space_.choices, false, action_.data());
     if (spec_.observe)
       env_->step(action_.data(), result_);
     else

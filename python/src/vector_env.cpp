@@ -4,6 +4,7 @@
 
 #include <pybind11/stl.h>
 
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -101,18 +102,30 @@ struct ObsArrays {
   }
 };
 
-//! A dict of copies of every array (and nested dict) of `d`.
-py::dict copy_dict(const py::dict& d) {
+//! A dict of copies of every array (and nested dict) of `d`. Read-only arrays (the constant
+//! `_key` masks) are shared, not copied; an array under several keys is copied once.
+py::dict copy_dict(const py::dict& d, py::dict& copies) {
   py::dict out;
   for (const auto& [key, value] : d) {
-    if (py::isinstance<py::dict>(value))
-      out[key] = copy_dict(value.cast<py::dict>());
-    else if (py::isinstance<py::array>(value))
-      out[key] = value.attr("copy")();
-    else
+    if (py::isinstance<py::dict>(value)) {
+      out[key] = copy_dict(value.cast<py::dict>(), copies);
+    } else if (py::isinstance<py::array>(value) &&
+               value.attr("flags").attr("writeable").cast<bool>()) {
+      const py::int_ id(reinterpret_cast<std::uintptr_t>(value.ptr()));
+      if (!copies.contains(id)) copies[id] = value.attr("copy")();
+      out[key] = copies[id];
+    } else {
       out[key] = value;
+    }
   }
   return out;
+}
+
+//! Gymnasium's vector info layout: next to each key, "_key" says which envs have it.
+void add_key_masks(py::dict& d, const py::object& mask) {
+  std::vector<std::string> keys;
+  for (const auto& item : d) keys.push_back(item.first.cast<std::string>());
+  for (const std::string& key : keys) d[py::str("_" + key)] = mask;
 }
 
 class CoreVectorEnv {
@@ -163,6 +176,12 @@ public:
     truncated_.attr("flags").attr("writeable") = false;
     infos_ = py::dict();
     for (const auto& [key, value] : info_.dict) infos_[key] = value;
+    // Every env reports every key each step: one all-true, read-only mask for all of them.
+    py::array_t<bool> all_envs(n);
+    std::fill_n(all_envs.mutable_data(), n, true);
+    all_envs.attr("flags").attr("writeable") = false;
+    add_key_masks(infos_, all_envs);
+    add_key_masks(final_info_.dict, done_);
     infos_["final_obs"] = final_obs_.dict;
     infos_["_final_obs"] = done_;
     infos_["final_info"] = final_info_.dict;
@@ -191,7 +210,7 @@ public:
   py::tuple step(py::handle actions) {
     if (!started_) throw std::runtime_error("VectorEnv.step: call reset() before the first step()");
     const ActionSpace space = envs_->action_space();
-    parse_actions(actions, n_, space.heads, space.choices, actions_.data());
+    parse_actions(actions, n_, space.heads, space.choices, true, actions_.data());
     {
       py::gil_scoped_release release;
       envs_->step(actions_.data());
@@ -255,7 +274,10 @@ private:
   }
   py::object out(const py::object& value) const {
     if (!copy_) return value;
-    if (py::isinstance<py::dict>(value)) return copy_dict(value.cast<py::dict>());
+    if (py::isinstance<py::dict>(value)) {
+      py::dict copies;
+      return copy_dict(value.cast<py::dict>(), copies);
+    }
     return value.attr("copy")();
   }
 

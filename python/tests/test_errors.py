@@ -23,7 +23,10 @@ def env(scenario_dir):
     (True, r"expected an integer, got bool"),
     (None, r"got None"),
     ("1", r"expected an integer dtype"),
-    (np.array([1, 2]), r"expected shape \(\) or \(1,\) or a scalar, got \(2,\)"),
+    (np.array([1, 2]), r"expected shape \(\) or a scalar, got \(2,\)"),
+    (np.array([3]), r"expected shape \(\) or a scalar, got \(1,\)"),
+    ([3], r"expected shape \(\) or a scalar, got \(1,\)"),
+    (np.zeros((1, 1), np.int64), r"got \(1, 1\)"),
     (np.zeros((1, 1, 1), np.int64), r"got \(1, 1, 1\)"),
 ])
 def test_wrong_action_raises_value_error(env, action, message):
@@ -33,8 +36,38 @@ def test_wrong_action_raises_value_error(env, action, message):
 
 
 def test_accepted_action_forms(env):
-    for action in (3, np.int64(3), np.int32(3), np.uint8(3), np.array(3), np.array([3]), [3]):
+    for action in (3, np.int64(3), np.int32(3), np.uint8(3), np.array(3), np.array(3, np.int8)):
         env.step(action)
+
+
+def candidate_actions(shape):
+    """Actions of many forms around `shape` (the space's), in range or not."""
+    zeros = np.zeros(shape, np.int64)
+    out = [0, 7, 8, -1, True, None, 1.0, "1", np.int64(2), np.uint64(2**63), np.array(3),
+           zeros, zeros.astype(np.int8), zeros.astype(np.uint64), zeros.astype(np.float32),
+           zeros + 8, zeros.tolist(), zeros[None], zeros.reshape(-1), zeros.reshape(1, -1),
+           np.zeros((1,), np.int64), np.zeros((1, 1), np.int64), np.zeros((2,) + shape, np.int64)]
+    if zeros.ndim:
+        out.append(np.zeros(shape[:-1] + (2 * shape[-1],), np.int64)[..., ::2])  # strided
+    return out
+
+
+@pytest.mark.parametrize("kwargs, batch", [({}, None), ({"chunking": 4}, None), ({}, 3),
+                                           ({"chunking": 4}, 3), ({}, 1), ({"chunking": 2}, 1)])
+def test_step_accepts_exactly_what_the_action_space_contains(scenario_dir, kwargs, batch):
+    env = (pb.ParkingEnv(scenario_dir, **kwargs) if batch is None
+           else pb.VectorEnv(scenario_dir, batch, **kwargs))
+    env.reset(seed=0)
+    for action in candidate_actions(env.action_space.shape):
+        contained = env.action_space.contains(action)
+        try:
+            *_, terminated, truncated, _ = env.step(action)
+            stepped = True
+        except ValueError:
+            stepped = False
+        assert stepped == contained, (action, contained)
+        if batch is None and stepped and (terminated or truncated):
+            env.reset()
 
 
 def test_chunked_action_shape_and_range(scenario_dir):
@@ -49,6 +82,8 @@ def test_chunked_action_shape_and_range(scenario_dir):
     with pytest.raises(ValueError, match="integer dtype"):
         env.step(np.array([1.0, 2.0, 3.0, 4.0]))
     env.step([1, 2, 3, 4])
+    with pytest.raises(ValueError, match=r"expected shape \(4,\), got \(1, 4\)"):
+        env.step(np.zeros((1, 4), np.int64))
 
 
 def test_vector_action_errors(scenario_dir):
@@ -62,6 +97,8 @@ def test_vector_action_errors(scenario_dir):
         venv.step(np.array([0, 8, 0]))
     with pytest.raises(ValueError, match="integer dtype"):
         venv.step(np.zeros(3))
+    with pytest.raises(ValueError, match=r"expected shape \(3,\), got \(1, 3\)"):
+        venv.step(np.zeros((1, 3), np.int64))
     with pytest.raises(ValueError, match="options are not supported"):
         venv.reset(options={"scenario_index": 0})
     venv.step(np.zeros(3, np.int32))
@@ -132,3 +169,11 @@ def test_unknown_planner_and_preset(scenario_dir):
         pb.evaluate(scene, planner="a_star")
     with pytest.raises(pb.Error, match="unknown planner"):
         pb.planner_presets("a_star")
+
+
+def test_score_of_an_empty_path_raises(scenario_dir):
+    scene = pb.load_scenes(scenario_dir)[0]
+    for empty in (np.zeros((0, 5)), np.zeros((0, 3)), []):
+        with pytest.raises(ValueError, match=r"path: no poses .*score needs at least one"):
+            pb.score(scene, empty)
+    assert not pb.score(scene, np.array([[*scene.start, 0.0, 1.0]]))["reached"]
