@@ -31,6 +31,12 @@ foreach(file ${package_files})
   configure_file(${file} ${package_dir}/${name} COPYONLY)
 endforeach()
 configure_file(${shipped_policy} ${package_dir}/data/policy.pbck COPYONLY)
+# The bundled scenes (scenarios/*.json), the default scenes of the registered env ids.
+file(GLOB scene_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.json)
+foreach(file ${scene_files})
+  get_filename_component(name ${file} NAME)
+  configure_file(${file} ${package_dir}/data/scenarios/${name} COPYONLY)
+endforeach()
 file(GLOB suite_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/suites/*.json)
 foreach(file ${suite_files})
   get_filename_component(name ${file} NAME)
@@ -48,6 +54,8 @@ install(FILES ${package_files} DESTINATION ${PARKBENCH_PYTHON_INSTALL_DIR}/parkb
 install(FILES ${shipped_policy} DESTINATION ${PARKBENCH_PYTHON_INSTALL_DIR}/parkbench/data
         COMPONENT python)
 install(FILES ${suite_files} DESTINATION ${PARKBENCH_PYTHON_INSTALL_DIR}/parkbench/data/suites
+        COMPONENT python)
+install(FILES ${scene_files} DESTINATION ${PARKBENCH_PYTHON_INSTALL_DIR}/parkbench/data/scenarios
         COMPONENT python)
 
 if(PARKBENCH_BUILD_TESTS)

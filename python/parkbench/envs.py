@@ -1,27 +1,25 @@
 """ParkingEnv and VectorEnv: the C++ parking simulator with the Gymnasium API."""
 from __future__ import annotations
 
-from typing import Any, Dict, Optional, Tuple
+import functools
+import operator
+from typing import Any, Dict, Optional, Sequence, Tuple
 
 import numpy as np
 
 from . import _core
-from ._inputs import ScenesLike, chunking_json, config_json, curriculum_json, load_scenes
-
-try:  # a real gymnasium.Env with gymnasium.spaces when gymnasium is installed
-    import gymnasium as _gym
-    from gymnasium import spaces as _spaces
-
-    _EnvBase: Any = _gym.Env
-    HAVE_GYMNASIUM = True
-except ImportError:  # Debian does not package gymnasium: the same API with our own spaces
-    from . import spaces as _spaces
-
-    _EnvBase = object
-    HAVE_GYMNASIUM = False
+from ._gym import (HAVE_GYMNASIUM, AutoresetMode, Closed, EnvBase, Seeding, VectorEnvBase,
+                   entropy_seed, spaces as _spaces)
+from ._inputs import (ScenesLike, check_seed, chunking_json, config_json, curriculum_json,
+                      load_scenes)
 
 #: The values of info["outcome"] (the VectorEnv's info["outcome"] holds their index).
 OUTCOMES = ("running", "goal", "collision", "out_of_bounds", "truncated")
+
+
+def derive_env_seed(seed: int, index: int) -> int:
+    """The seed VectorEnv.reset(seed=seed) gives env `index`: a splitmix64 hash of the pair."""
+    return _core.derive_env_seed(check_seed(seed, allow_none=False), operator.index(index))
 
 
 def _observation_space(core: Any, batch: Optional[int] = None) -> Any:
@@ -43,7 +41,7 @@ def _action_space(core: Any, batch: Optional[int] = None) -> Any:
     return _spaces.MultiDiscrete(np.full(shape, core.choices, dtype=np.int64))
 
 
-class ParkingEnv(_EnvBase):
+class ParkingEnv(Seeding, EnvBase):
     """The parking env of the paper (kinematic bicycle, 8 primitives, eq. (2) reward) with the
     Gymnasium API.
 
@@ -64,8 +62,11 @@ class ParkingEnv(_EnvBase):
 
     Observations are dicts {"ego": (6,), "points": (N, 2), "mask": (N,)} of float32 in
     [-1, 1] (ego frame, divided by the sensing range), the layout the C++ networks take.
+    Seeding as Gymnasium's: reset(seed=s) reseeds the env; the first reset without a seed
+    draws one from the OS (``env.np_random_seed`` tells which), later ones continue the stream.
     Bad input raises: ValueError (parkbench.Error for bad configs and files, ValueError for a
-    wrong action), RuntimeError for step() before reset() or after the episode ended.
+    wrong action or seed), RuntimeError for step() before reset(), after the episode ended or
+    after close().
     """
 
     metadata = {"render_modes": ["svg"], "render_fps": 10}
@@ -82,19 +83,26 @@ class ParkingEnv(_EnvBase):
         self.render_mode = render_mode
         self.observation_space = _observation_space(self._core)
         self.action_space = _action_space(self._core)
+        self._seeded = False  # has the C++ RNG had a seed yet?
 
     def reset(self, *, seed: Optional[int] = None,
               options: Optional[Dict[str, Any]] = None) -> Tuple[Dict[str, np.ndarray], dict]:
-        """Starts an episode; a seed reseeds the env (same seed, same episode), without one the
-        random stream continues. options: "scenario_index", "start" (x, y, heading_rad) and
+        """Starts an episode; a seed reseeds the env (same seed, same episode). Without one the
+        random stream continues, but the first reset draws its seed from the OS, so unseeded
+        envs differ. options: "scenario_index", "start" (x, y, heading_rad) and
         "start_steer_rad". Returns (observation, info)."""
-        if HAVE_GYMNASIUM:
-            super().reset(seed=seed)
+        seed = check_seed(seed)
+        if seed is None and not self._seeded:
+            seed = entropy_seed()
+        if seed is not None:
+            self._seed_np_random(seed)
+            self._seeded = True
         return self._core.reset(seed, options)
 
     def step(self, action: Any) -> Tuple[Any, float, bool, bool, dict]:
-        """One agent action (an int in [0, 8), or h of them with chunking). Returns
-        (observation, reward, terminated, truncated, info)."""
+        """One agent action (an int in [0, 8), or h of them with chunking), exactly as
+        ``action_space.contains`` accepts it. Returns (observation, reward, terminated,
+        truncated, info)."""
         return self._core.step(action)
 
     def render(self) -> Optional[str]:
@@ -105,7 +113,8 @@ class ParkingEnv(_EnvBase):
         return self._core.render()
 
     def close(self) -> None:
-        """Nothing to release (kept for the Gymnasium API)."""
+        """Releases the C++ env; any later use raises RuntimeError. Closing twice is fine."""
+        self._core = Closed("ParkingEnv")
 
     def set_curriculum_stage(self, stage: int) -> None:
         """Moves the curriculum to `stage` (1-based): start sampler and step limit."""
@@ -136,15 +145,13 @@ class ParkingEnv(_EnvBase):
         """All scenes the env draws from."""
         return self._core.scenes
 
-    @property
-    def unwrapped(self) -> "ParkingEnv":
-        return self
-
     def __repr__(self) -> str:
+        if isinstance(self._core, Closed):
+            return "<parkbench.ParkingEnv: closed>"
         return f"<parkbench.ParkingEnv: {self._core.num_scenes} scenes, {self.action_space}>"
 
 
-class VectorEnv:
+class VectorEnv(Seeding, VectorEnvBase):
     """N ParkingEnvs stepped in C++ in one call, batched NumPy results (EnvPool / Gymnasium
     vector-env conventions), same-step auto-reset as parkbench::VectorEnv.
 
@@ -165,11 +172,18 @@ class VectorEnv:
             the same arrays every time, overwritten by the next step(): rewards, terminated and
             truncated are then read-only views of the C++ buffers, nothing is copied.
 
-    ``reset(seed=s)`` seeds env i with ``derive_env_seed(s, i)``; ``ParkingEnv`` reset with that
-    seed and stepped with the same actions gives the same results.
+    Seeding: ``reset(seed=s)`` seeds env i with ``derive_env_seed(s, i)`` (not Gymnasium's
+    ``s + i``: neighbouring seeds would share streams); a ``ParkingEnv`` reset with that seed
+    and stepped with the same actions gives the same results. The first reset without a seed
+    draws ``s`` from the OS (``np_random_seed`` tells which), later ones continue every env's
+    stream. With gymnasium importable this is a ``gymnasium.vector.VectorEnv``;
+    ``metadata["autoreset_mode"]`` is ``AutoresetMode.SAME_STEP``; every info key ``k`` has the
+    mask ``"_k"`` (all true: every env reports every key), ``final_info``'s masks are
+    ``_final_info``.
     """
 
-    metadata = {"autoreset_mode": "SameStep", "render_modes": ["svg"]}
+    metadata = {"autoreset_mode": AutoresetMode.SAME_STEP, "render_modes": ["svg"]}
+    render_mode = "svg"
 
     def __init__(self, scenarios: ScenesLike, num_envs: int = 8, config: Any = None, *,
                  num_threads: int = 1, copy: bool = True, chunking: Any = None,
@@ -184,10 +198,22 @@ class VectorEnv:
         self.single_action_space = _action_space(self._core)
         self.observation_space = _observation_space(self._core, self.num_envs)
         self.action_space = _action_space(self._core, self.num_envs)
+        self.closed = False
+        self._seeded = False
 
     def reset(self, *, seed: Optional[int] = None,
               options: Optional[Dict[str, Any]] = None) -> Tuple[Dict[str, np.ndarray], dict]:
-        """Resets every env (seeded per env from `seed`). Returns (obs, infos)."""
+        """Resets every env: env i with derive_env_seed(seed, i); without a seed the first reset
+        draws it from the OS, later ones continue each env's stream. Returns (obs, infos)."""
+        if isinstance(seed, (list, tuple, np.ndarray)):
+            raise TypeError("seed: expected one int or None (env i gets derive_env_seed(seed, i)), "
+                            "got a sequence of per-env seeds")
+        seed = check_seed(seed)
+        if seed is None and not self._seeded:
+            seed = entropy_seed()
+        if seed is not None:
+            self._seed_np_random(seed)
+            self._seeded = True
         return self._core.reset(seed, options)
 
     def step(self, actions: Any) -> Tuple[Any, np.ndarray, np.ndarray, np.ndarray, dict]:
@@ -195,11 +221,58 @@ class VectorEnv:
         return self._core.step(actions)
 
     def render(self, index: int = 0) -> str:
-        """Env `index`'s episode so far as SVG text."""
+        """Env `index`'s episode so far as SVG text (``call("render")`` gives all of them)."""
         return self._core.render(index)
 
-    def close(self) -> None:
-        """Nothing to release (kept for the Gymnasium API)."""
+    def close(self, **kwargs: Any) -> None:
+        """Releases the C++ envs; any later use raises RuntimeError. Closing twice is fine.
+        Views handed out with copy=False stay valid."""
+        self._core = Closed("VectorEnv")
+        self.closed = True
+
+    # Gymnasium's call / get_attr / set_attr. The envs live in C++, so these reach what one env
+    # exposes: its spaces, render, metadata, render_mode, spec and the (shared) curriculum.
+    _PER_ENV = ("render", "observation_space", "action_space", "metadata", "render_mode", "spec",
+                "curriculum_stage", "set_curriculum_stage")
+
+    def env_attr(self, name: str, index: int) -> Any:
+        """Attribute `name` of env `index` (one of _PER_ENV), as a ParkingEnv would have it."""
+        if name == "render":
+            return functools.partial(self._core.render, index)
+        if name in ("observation_space", "action_space"):
+            return getattr(self, "single_" + name)
+        if name == "metadata":
+            return ParkingEnv.metadata
+        if name in self._PER_ENV:
+            return getattr(self, name)
+        raise AttributeError(f"VectorEnv: the envs have no attribute {name!r} reachable one by "
+                             f"one (known: {', '.join(self._PER_ENV)})")
+
+    def call(self, name: str, *args: Any, **kwargs: Any) -> Tuple[Any, ...]:
+        """Calls method `name` of every env (or reads the attribute), as Gymnasium's."""
+        out = []
+        for i in range(self.num_envs):
+            value = self.env_attr(name, i)
+            out.append(value(*args, **kwargs) if callable(value) else value)
+        return tuple(out)
+
+    def get_attr(self, name: str) -> Tuple[Any, ...]:
+        """Attribute `name` of every env (Gymnasium's get_attr: methods are called)."""
+        return self.call(name)
+
+    def set_attr(self, name: str, values: Any) -> None:
+        """Sets attribute `name` of every env: only "curriculum_stage", which the envs share, so
+        a list must hold one value N times."""
+        if name != "curriculum_stage":
+            raise AttributeError(f"VectorEnv.set_attr: {name!r} cannot be set per env (only "
+                                 "'curriculum_stage')")
+        if isinstance(values, (list, tuple)):
+            if len(values) != self.num_envs or len(set(values)) != 1:
+                raise ValueError(f"VectorEnv.set_attr: the envs share one curriculum, so "
+                                 f"'curriculum_stage' takes one value or {self.num_envs} equal "
+                                 f"ones, got {list(values)}")
+            values = values[0]
+        self.set_curriculum_stage(values)
 
     def set_curriculum_stage(self, stage: int) -> None:
         """Moves every env's curriculum to `stage` (1-based)."""
@@ -208,6 +281,10 @@ class VectorEnv:
     @property
     def curriculum_stage(self) -> Optional[int]:
         return self._core.curriculum_stage
+
+    @curriculum_stage.setter
+    def curriculum_stage(self, stage: int) -> None:
+        self._core.set_curriculum_stage(stage)
 
     @property
     def env_steps(self) -> int:
@@ -220,4 +297,6 @@ class VectorEnv:
         return self._core.episodes
 
     def __repr__(self) -> str:
+        if self.closed:
+            return "<parkbench.VectorEnv: closed>"
         return f"<parkbench.VectorEnv: {self.num_envs} envs, {self.single_action_space}>"

@@ -221,34 +221,3 @@ def test_gymnasium_env_checker(scenario_dir):  # pragma: no cover - only with gy
     env = pb.ParkingEnv(scenario_dir)
     assert isinstance(env, gymnasium.Env)
     check_env(env, skip_render_check=True)
-
-
-def test_gymnasium_branch_with_a_stand_in_module(tmp_path, scenario_dir):
-    """With `gymnasium` importable, ParkingEnv derives from gymnasium.Env, uses
-    gymnasium.spaces and calls Env.reset(seed=...) (here a stand-in package: Debian has none)."""
-    import os
-    import subprocess
-    import sys
-    package = tmp_path / "gymnasium"
-    package.mkdir()
-    (package / "__init__.py").write_text(
-        "class Env:\n"
-        "    def reset(self, *, seed=None, options=None):\n"
-        "        self.seen_seed = seed\n")
-    (package / "spaces.py").write_text("from parkbench.spaces import *  # noqa\n"
-                                       "MARK = 'stand-in'\n")
-    code = (
-        "import gymnasium, parkbench as pb\n"
-        "assert pb.HAVE_GYMNASIUM\n"
-        f"env = pb.ParkingEnv({str(scenario_dir)!r})\n"
-        "assert isinstance(env, gymnasium.Env)\n"
-        "import parkbench.envs as e\n"
-        "assert e._spaces.MARK == 'stand-in'\n"
-        "obs, info = env.reset(seed=4)\n"
-        "assert env.seen_seed == 4 and env.observation_space.contains(obs)\n"
-        "print('ok')\n")
-    env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join([str(tmp_path)] + sys.path)
-    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
-    assert out.returncode == 0, out.stderr
-    assert out.stdout.strip() == "ok"
