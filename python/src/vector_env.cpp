@@ -102,25 +102,6 @@ struct ObsArrays {
   }
 };
 
-//! A dict of copies of every array (and nested dict) of `d`. Read-only arrays (the constant
-//! `_key` masks) are shared, not copied; an array under several keys is copied once.
-py::dict copy_dict(const py::dict& d, py::dict& copies) {
-  py::dict out;
-  for (const auto& [key, value] : d) {
-    if (py::isinstance<py::dict>(value)) {
-      out[key] = copy_dict(value.cast<py::dict>(), copies);
-    } else if (py::isinstance<py::array>(value) &&
-               value.attr("flags").attr("writeable").cast<bool>()) {
-      const py::int_ id(reinterpret_cast<std::uintptr_t>(value.ptr()));
-      if (!copies.contains(id)) copies[id] = value.attr("copy")();
-      out[key] = copies[id];
-    } else {
-      out[key] = value;
-    }
-  }
-  return out;
-}
-
 //! Gymnasium's vector info layout: next to each key, "_key" says which envs have it.
 void add_key_masks(py::dict& d, const py::object& mask) {
   std::vector<std::string> keys;
@@ -177,10 +158,10 @@ public:
     infos_ = py::dict();
     for (const auto& [key, value] : info_.dict) infos_[key] = value;
     // Every env reports every key each step: one all-true, read-only mask for all of them.
-    py::array_t<bool> all_envs(n);
-    std::fill_n(all_envs.mutable_data(), n, true);
-    all_envs.attr("flags").attr("writeable") = false;
-    add_key_masks(infos_, all_envs);
+    all_envs_ = py::array_t<bool>(n);
+    std::fill_n(all_envs_.mutable_data(), n, true);
+    all_envs_.attr("flags").attr("writeable") = false;
+    add_key_masks(infos_, all_envs_);
     add_key_masks(final_info_.dict, done_);
     infos_["final_obs"] = final_obs_.dict;
     infos_["_final_obs"] = done_;
@@ -275,10 +256,30 @@ private:
   py::object out(const py::object& value) const {
     if (!copy_) return value;
     if (py::isinstance<py::dict>(value)) {
-      py::dict copies;
-      return copy_dict(value.cast<py::dict>(), copies);
+      py::object done_copy;
+      return copy_dict(value.cast<py::dict>(), done_copy);
     }
     return value.attr("copy")();
+  }
+  //! A dict of copies of every array (and nested dict) of `d`, except the read-only all-true
+  //! mask, which is shared; done_ (the mask of several keys) is copied once into `done_copy`.
+  py::dict copy_dict(const py::dict& d, py::object& done_copy) const {
+    py::dict copied;
+    for (const auto& [key, value] : d) {
+      if (value.is(all_envs_)) {
+        copied[key] = value;
+      } else if (value.is(done_)) {
+        if (!done_copy) done_copy = done_.attr("copy")();
+        copied[key] = done_copy;
+      } else if (py::isinstance<py::dict>(value)) {
+        copied[key] = copy_dict(value.cast<py::dict>(), done_copy);
+      } else if (py::isinstance<py::array>(value)) {
+        copied[key] = value.attr("copy")();
+      } else {
+        copied[key] = value;
+      }
+    }
+    return copied;
   }
 
   EnvSpec spec_;
@@ -289,6 +290,7 @@ private:
   ObsArrays obs_, final_obs_;
   InfoArrays info_, final_info_;
   py::array_t<bool> done_;
+  py::array_t<bool> all_envs_;  // the "_key" mask of every info key: all true, read-only
   py::array_t<double> episode_return_;
   py::array_t<std::int32_t> episode_length_, episode_decisions_;
   py::array_t<double> rewards_;

@@ -18,12 +18,22 @@ def test_derive_env_seed_is_the_documented_hash():
     assert pb.derive_env_seed(np.int64(21), np.int32(3)) == DERIVED_21_3
 
 
+def start_streams(env, resets=6):
+    """Per env, the start errors of its first `resets` episodes (one value per env and reset).
+    A curriculum start takes one of a few dozen values, so one episode alone may repeat by
+    chance; six in a row from two independent streams almost never do."""
+    rows = [start_errors(env.reset()[1]) for _ in range(resets)]
+    return [tuple(column) for column in zip(*rows)]
+
+
 def test_unseeded_parking_envs_differ(scenario_dir):
-    starts = [start_errors(pb.ParkingEnv(scenario_dir, curriculum=True).reset()[1])[0]
-              for _ in range(4)]
-    assert len(set(starts)) == 4, starts
-    seeded = [start_errors(pb.ParkingEnv(scenario_dir, curriculum=True).reset(seed=0)[1])[0]
-              for _ in range(2)]
+    streams = [start_streams(pb.ParkingEnv(scenario_dir, curriculum=True))[0] for _ in range(4)]
+    assert len(set(streams)) == 4, streams
+    seeded = []
+    for _ in range(2):
+        env = pb.ParkingEnv(scenario_dir, curriculum=True)
+        env.reset(seed=0)
+        seeded.append(start_streams(env)[0])
     assert seeded[0] == seeded[1]
 
 
@@ -54,11 +64,10 @@ def test_np_random_follows_the_seed(scenario_dir):
 
 def test_unseeded_vector_env_rows_differ(scenario_dir):
     venv = pb.VectorEnv(scenario_dir, 8, curriculum=True)
-    obs, infos = venv.reset()
-    assert len(set(start_errors(infos))) == 8
-    assert len({row.tobytes() for row in obs["ego"]}) == 8
-    other = pb.VectorEnv(scenario_dir, 8, curriculum=True)
-    assert start_errors(other.reset()[1]) != start_errors(infos)
+    streams = start_streams(venv)
+    assert len(set(streams)) == 8, streams
+    other = start_streams(pb.VectorEnv(scenario_dir, 8, curriculum=True))
+    assert not set(streams) & set(other)
 
 
 def test_unseeded_vector_env_is_its_drawn_seed(scenario_dir):
