@@ -113,20 +113,19 @@ std::string format_table(const std::vector<TableRow>& rows, const std::string& f
                                "|---|:-:|:-:|---:|---:|---:|---:|\n"
                              : " | Succ. (%) | Time (s) | Dist. (m) | Pivots |\n"
                                "|---|---:|---:|---:|---:|\n");
-  char line[512];
+  char numbers[160];  // the numbers only: the method text may be any length
   for (const TableRow& r : rows) {
     const Summary& s = r.summary;
     const std::string method = columns ? r.method + " | " + (r.cl.empty() ? "-" : r.cl) + " | " +
                                              (r.chunking.empty() ? "-" : r.chunking)
                                        : r.method;
     if (s.n > 0 && s.successes == 0)  // no successful case: the means do not exist
-      std::snprintf(line, sizeof line, "| %s | %.1f | - | - | - |\n", method.c_str(),
-                    100.0 * s.success_rate);
+      std::snprintf(numbers, sizeof numbers, " | %.1f | - | - | - |\n", 100.0 * s.success_rate);
     else
-      std::snprintf(line, sizeof line, "| %s | %.1f | %.*f | %.1f | %.1f |\n", method.c_str(),
+      std::snprintf(numbers, sizeof numbers, " | %.1f | %.*f | %.1f | %.1f |\n",
                     100.0 * s.success_rate, s.mean_time_s < 0.1 ? 4 : 2, s.mean_time_s,
                     s.mean_distance_m, s.mean_pivots);
-    out += line;
+    out += "| " + method + numbers;
   }
   return out;
 }

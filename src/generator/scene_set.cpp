@@ -37,13 +37,23 @@ const char* seed_purpose(std::uint64_t seed) {
 
 SetResult generate_set(const GeneratorConfig& config, const SetRequest& request,
                        const mpi::Communicator* comm) {
+  std::vector<Scenario> scenes;
+  SetResult result = stream_set(
+      config, request, [&](Scenario&& s) { scenes.push_back(std::move(s)); }, comm);
+  result.scenes = std::move(scenes);
+  return result;
+}
+
+SetResult stream_set(const GeneratorConfig& config, const SetRequest& request,
+                     const SceneSink& sink, const mpi::Communicator* comm) {
   if (comm && comm->size() == 1) comm = nullptr;
   const int ranks = comm ? comm->size() : 1;
   config.validate();
   const std::string level = config.level_name(request.family, request.level);
   (void)config.level(request.family, level);  // throws on an unknown level
-  if (request.n < 1 || request.n > 1'000'000)
-    throw Error("generator: n = " + std::to_string(request.n) + " must be in [1, 1000000]");
+  if (request.n < 1 || request.n > kMaxSetScenes)
+    throw Error("generator: n = " + std::to_string(request.n) + " must be in [1, " +
+                std::to_string(kMaxSetScenes) + "]");
   if (request.threads < 1 || request.threads > 256)
     throw Error("generator: threads = " + std::to_string(request.threads) + " must be in [1, 256]");
   validate_seed(request.seed);
@@ -56,18 +66,20 @@ SetResult generate_set(const GeneratorConfig& config, const SetRequest& request,
   ThreadPool pool(request.threads);
   std::vector<Scenario> batch;
   std::vector<char> solved;
-  int next = 0;
-  while (static_cast<int>(result.scenes.size()) < request.n) {
+  int next = 0, kept = 0;
+  const int batch_cap = std::max(kMaxBatch, request.threads * ranks);
+  while (kept < request.n) {
     if (next >= max_candidates)
-      throw Error("generator: only " + std::to_string(result.scenes.size()) + " of " +
-                  std::to_string(request.n) + " scenes of " + to_string(request.family) + "/" +
-                  level + " passed the solvability check in " + std::to_string(next) +
+      throw Error("generator: only " + std::to_string(kept) + " of " + std::to_string(request.n) +
+                  " scenes of " + to_string(request.family) + "/" + level +
+                  " passed the solvability check in " + std::to_string(next) +
                   " candidates; the level is too hard for the check's budgets");
     // Batches only decide how much work runs in parallel; which scenes are kept depends on the
     // index order alone, so the set is the same for every thread count.
-    const int missing = request.n - static_cast<int>(result.scenes.size());
+    const int missing = request.n - kept;
     const int size =
-        std::min(max_candidates - next, std::max(missing + missing / 8, request.threads * ranks));
+        std::min({max_candidates - next, std::max(missing + missing / 8, request.threads * ranks),
+                  batch_cap});
     batch.assign(static_cast<std::size_t>(size), Scenario{});
     solved.assign(static_cast<std::size_t>(size), 1);
     const auto t0 = Clock::now();
@@ -91,12 +103,14 @@ SetResult generate_set(const GeneratorConfig& config, const SetRequest& request,
         solved = mpi::allgather_values(*comm, solved.data() + mine.begin,
                                        static_cast<std::size_t>(mine.count));
     }
-    for (int i = 0; i < size && static_cast<int>(result.scenes.size()) < request.n; ++i) {
+    for (int i = 0; i < size && kept < request.n; ++i) {
       ++result.candidates;
-      if (solved[static_cast<std::size_t>(i)])
-        result.scenes.push_back(std::move(batch[static_cast<std::size_t>(i)]));
-      else
+      if (solved[static_cast<std::size_t>(i)]) {
+        ++kept;
+        sink(std::move(batch[static_cast<std::size_t>(i)]));
+      } else {
         ++result.discarded;
+      }
     }
     next += size;
   }

@@ -15,6 +15,7 @@
 
 #include "parkbench/core/bicycle_model.hpp"
 #include "parkbench/core/reeds_shepp.hpp"
+#include "parkbench/planners/detail/deadline.hpp"
 #include "parkbench/planners/holonomic_heuristic.hpp"
 
 namespace parkbench {
@@ -193,8 +194,7 @@ PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& option
     return plan_failure(PlanStatus::InvalidInput,
                         "time_budget_s = " + std::to_string(options.time_budget_s) + " must be > 0",
                         t0);
-  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
-                                 std::chrono::duration<double>(options.time_budget_s));
+  const auto deadline = detail::deadline_after<Clock>(t0, options.time_budget_s);
   const Pose start{scenario.start.x, scenario.start.y, normalize_angle(scenario.start.heading_rad)};
   const Pose goal{scenario.target.x, scenario.target.y,
                   normalize_angle(scenario.target.heading_rad)};

@@ -27,6 +27,7 @@
 #include <utility>
 
 #include "parkbench/core/rng.hpp"
+#include "parkbench/planners/detail/deadline.hpp"
 
 namespace parkbench {
 namespace {
@@ -272,8 +273,7 @@ PlanResult OmplPlanner::plan(const Scenario& scenario, const PlanOptions& option
       if (c.algorithm == OmplAlgorithm::RrtConnect && c.simplify)
         simplifier = std::make_unique<og::PathSimplifier>(si, pdef->getGoal());
     }
-    const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
-                                   std::chrono::duration<double>(options.time_budget_s));
+    const auto deadline = detail::deadline_after<Clock>(t0, options.time_budget_s);
     const ob::PlannerTerminationCondition ptc([&] { return Clock::now() > deadline; });
     const ob::PlannerStatus status = planner->solve(ptc);
     if (status != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) {

@@ -79,6 +79,16 @@ Header read_header(binary::ByteReader& r) {
   }
   header.count = r.get<std::uint64_t>("parameter count");
   header.checksum = r.get<std::uint64_t>("checksum");
+  // Before any network is built: the count must be the config's and the file must hold it.
+  const std::uint64_t expected = parameter_count(header.config);
+  if (header.count != expected)
+    throw Error(context + ": stores " + std::to_string(header.count) +
+                " parameters, its network config has " + std::to_string(expected));
+  const std::uint64_t bytes = header.count * sizeof(float);
+  if (r.remaining() != bytes)
+    throw Error(context + ": parameter payload is " + std::to_string(r.remaining()) +
+                " bytes, expected " + std::to_string(bytes) +
+                (r.remaining() < bytes ? " (truncated)" : " (trailing bytes)"));
   return header;
 }
 
@@ -97,6 +107,28 @@ void read_payload(binary::ByteReader& r, const Header& header, Vec<float>& value
   r.get_bytes(values.data(), bytes, "parameters");
 }
 }  // namespace
+
+std::uint64_t parameter_count(const NetworkConfig& c) {
+  // The layers PolicyNetwork's constructor registers, in 64 bits (validate()'s limits allow
+  // 64 layers of 4096 x 4096, past the range of int).
+  auto linear = [](std::uint64_t in, std::uint64_t out) { return in * out + out; };
+  auto width = [](int n) { return static_cast<std::uint64_t>(n < 0 ? 0 : n); };
+  std::uint64_t n = 0;
+  const std::uint64_t embed = width(c.embed_dim);
+  if (c.has_points())
+    n += linear(width(c.point_dim), width(c.point_hidden)) + linear(width(c.point_hidden), embed) +
+         linear(width(c.ego_dim), width(c.ego_hidden)) + linear(width(c.ego_hidden), embed) +
+         4 * linear(embed, embed);  // attention q, k, v, out
+  const std::uint64_t features = width(c.feature_dim());
+  if (c.layer_norm) n += 2 * features;
+  const std::uint64_t layers = width(c.trunk_layers), hidden = width(c.trunk_hidden);
+  const std::uint64_t trunk =
+      layers == 0 ? 0 : linear(features, hidden) + (layers - 1) * linear(hidden, hidden);
+  const std::uint64_t trunk_out = layers == 0 ? features : hidden;
+  n += (c.shared_trunk ? 1 : 2) * trunk;
+  n += linear(trunk_out, width(c.logits_size())) + linear(trunk_out, 1);
+  return n;
+}
 
 std::uint64_t fnv1a64(const void* data, std::size_t size) {
   std::uint64_t hash = 0xcbf29ce484222325ULL;

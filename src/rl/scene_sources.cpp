@@ -24,7 +24,9 @@ void SceneSources::validate(const std::string& owner, std::uint64_t seed_begin,
     require(g.family == "rear_in" || g.family == "head_in" || g.family == "parallel" ||
                 g.family == "angled",
             owner, field + ".family", g.family, "is not one of rear_in, head_in, parallel, angled");
-    require(g.n >= 1, owner, field + ".n", g.n, "must be >= 1");
+    // The generator's own bound, checked here so that the message names the config key.
+    require(g.n >= 1 && g.n <= generator::kMaxSetScenes, owner, field + ".n", g.n,
+            "must be in [1, " + std::to_string(generator::kMaxSetScenes) + "]");
     require(g.seed >= seed_begin && g.seed < seed_end, owner, field + ".seed", g.seed,
             "lies outside the " + range + " seed range [" + std::to_string(seed_begin) + ", " +
                 std::to_string(seed_end) + ")");

@@ -2,6 +2,7 @@
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -163,6 +164,79 @@ double parse_double(const std::string& what, const std::string& text) {
   if (text.empty() || *end != '\0' || !std::isfinite(value))
     throw Error(what + " = '" + text + "': not a finite number");
   return value;
+}
+
+namespace {
+
+//! A path resolved for comparison: canonical where it exists (the missing tail appended, as
+//! weakly_canonical does), and its device and inode when it exists.
+struct Resolved {
+  std::filesystem::path path;
+  bool exists{false};
+  dev_t device{0};
+  ino_t inode{0};
+};
+
+Resolved resolve(const std::string& text) {
+  namespace fs = std::filesystem;
+  Resolved r;
+  std::error_code ec;
+  r.path = fs::weakly_canonical(fs::absolute(text, ec), ec);
+  if (ec) r.path = fs::absolute(text).lexically_normal();
+  struct stat st {};
+  if (::stat(text.c_str(), &st) == 0) {
+    r.exists = true;
+    r.device = st.st_dev;
+    r.inode = st.st_ino;
+  }
+  return r;
+}
+
+bool same(const Resolved& a, const Resolved& b) {
+  if (a.exists && b.exists) return a.device == b.device && a.inode == b.inode;
+  return a.path == b.path;
+}
+
+//! Whether `inner` lies inside the folder `outer` (at any depth): one of its parents is it.
+bool inside(const Resolved& inner, const Resolved& outer) {
+  namespace fs = std::filesystem;
+  for (fs::path p = inner.path; p.has_relative_path(); p = p.parent_path()) {
+    const fs::path parent = p.parent_path();
+    if (parent == p) break;
+    if (same(resolve(parent.string()), outer)) return true;
+  }
+  return false;
+}
+
+std::string quoted(const PathFlag& p) { return p.flag + " '" + p.path + "'"; }
+
+}  // namespace
+
+void check_outputs(const std::vector<PathFlag>& outputs, const std::vector<PathFlag>& inputs) {
+  std::vector<Resolved> out_paths;
+  for (const PathFlag& out : outputs) out_paths.push_back(resolve(out.path));
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    const PathFlag& out = outputs[i];
+    const Resolved& o = out_paths[i];
+    for (const PathFlag& in : inputs) {
+      const Resolved r = resolve(in.path);
+      std::string why;
+      if (same(o, r))
+        why = in.folder ? "is the input folder" : "is the input file";
+      else if (out.folder && inside(r, o))
+        why = std::string("is a folder that holds the input ") + (in.folder ? "folder" : "file");
+      else if (in.folder && !out.folder && o.exists && inside(o, r))
+        why = "is a file of the input folder";
+      if (!why.empty())
+        throw Error(quoted(out) + " " + why + " " + quoted(in) +
+                    ": writing it would overwrite the input; choose another output path");
+    }
+    for (std::size_t k = 0; k < i; ++k)
+      if (same(o, out_paths[k]))
+        throw Error(quoted(out) + " and " + quoted(outputs[k]) +
+                    " are the same file: one would overwrite the other; choose another output "
+                    "path");
+  }
 }
 
 std::string command_line_text(int argc, char** argv) {

@@ -59,6 +59,21 @@ CLI::Option* add_input_file(CLI::App& app, const std::string& name,
                             std::optional<std::string>& file, const std::string& help,
                             const std::string& metavar = "FILE");
 
+//! A path the command line gave, with the flag (or positional name) that gave it.
+struct PathFlag {
+  std::string flag;    //!< "--json", "-o/--out", "SCENARIO.json", ...
+  std::string path;    //!< as typed
+  bool folder{false};  //!< a folder: its files are the inputs, or the outputs go inside it
+};
+
+//! The one check every tool makes of its outputs before any work starts: throws
+//! parkbench::Error, naming both flags and the path, when an output resolves to an input file
+//! (or an input folder), when an output folder holds an input (or an input folder holds an
+//! existing output file), or when two outputs are the same file. Paths are compared by their
+//! canonical form and, where both exist, by device and inode, so links, "..", and other
+//! spellings of the same file are caught. Missing outputs are fine (they are to be made).
+void check_outputs(const std::vector<PathFlag>& outputs, const std::vector<PathFlag>& inputs);
+
 //! The command line as one text (an argument a line), which every rank of an MPI job must share.
 std::string command_line_text(int argc, char** argv);
 

@@ -1,5 +1,8 @@
 #include "eval_flags.hpp"
 
+#include <cstdio>
+#include <cstdlib>
+
 #include "cli_common.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/env/curriculum.hpp"
@@ -17,21 +20,38 @@ time, travel distance and pivots (means over successful cases), as the paper's T
 
 namespace {
 
-//! "M,DEG": two finite numbers.
+//! "M,DEG": two finite numbers, M in [0, 10] and DEG in [0, 180] (eval::Perturbation's bounds,
+//! checked here so that the message names the flag, not the field).
 const CLI::Validator kMetresDegrees(
     [](std::string& text) -> std::string {
       const auto comma = text.find(',');
+      double m = 0.0, deg = 0.0;
       try {
         if (comma == std::string::npos || text.find(',', comma + 1) != std::string::npos)
           throw Error("");
-        (void)parse_double("M", text.substr(0, comma));
-        (void)parse_double("DEG", text.substr(comma + 1));
+        m = parse_double("M", text.substr(0, comma));
+        deg = parse_double("DEG", text.substr(comma + 1));
       } catch (const Error&) {
         return "expected M,DEG (two finite numbers), got '" + text + "'";
       }
+      if (!(m >= 0.0 && m <= 10.0)) return "'" + text + "': M must be in [0, 10] m";
+      if (!(deg >= 0.0 && deg <= 180.0)) return "'" + text + "': DEG must be in [0, 180] deg";
       return "";
     },
     "");
+
+//! A number in [lo, hi] (`open_lo`: in (lo, hi]); FiniteNumber ran first.
+CLI::Validator number_in(double lo, double hi, bool open_lo = false) {
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        const double v = std::strtod(text.c_str(), nullptr);
+        if ((open_lo ? v > lo : v >= lo) && v <= hi) return "";
+        char range[64];
+        std::snprintf(range, sizeof range, "%s%g, %g]", open_lo ? "(" : "[", lo, hi);
+        return "'" + text + "' must be in " + range;
+      },
+      "");
+}
 
 }  // namespace
 
@@ -116,11 +136,13 @@ void declare_eval_flags(CLI::App& app, EvalFlags& f) {
                  "Gaussian noise of sigma S m on every obstacle point the planner sees")
       ->type_name("S")
       ->transform(FiniteNumber)
+      ->check(number_in(0.0, 2.0))
       ->group(robustness);
   app.add_option("--keep-points", f.keep_points,
                  "the planner sees each obstacle point with probability F")
       ->type_name("F")
       ->transform(FiniteNumber)
+      ->check(number_in(0.0, 1.0, true))
       ->group(robustness);
   add_seed(app, f.seed,
            "seed of the spawns, the first perturbation and randomised planners\n"

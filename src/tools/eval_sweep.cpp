@@ -26,6 +26,11 @@ std::vector<SweepSetting> read_settings(const nlohmann::json& list) {
     SweepSetting s;
     r.required("label", s.label, "the row's name");
     if (s.label.empty()) throw key_error(join_path(path, "label"), "empty");
+    // Rows are told apart by their labels alone (as a suite's set names).
+    for (std::size_t k = 0; k < settings.size(); ++k)
+      if (settings[k].label == s.label)
+        throw key_error(join_path(path, "label"),
+                        "'" + s.label + "' repeats settings[" + std::to_string(k) + "]'s label");
     r.optional("preset", s.preset);
     r.optional("set", s.set);
     int stage = 0;  // not given; 0 itself is out of range
@@ -45,6 +50,10 @@ std::vector<SweepPerturbation> read_perturbations(const nlohmann::json& list) {
     SweepPerturbation p;
     r.required("label", p.label, "the row's name");
     if (p.label.empty()) throw key_error(join_path(path, "label"), "empty");
+    for (std::size_t k = 0; k < out.size(); ++k)
+      if (out[k].label == p.label)
+        throw key_error(join_path(path, "label"), "'" + p.label + "' repeats perturbations[" +
+                                                      std::to_string(k) + "]'s label");
     // The flags in parkbench_eval's order, not the file's.
     std::optional<std::string> start;
     r.optional("perturb_start", start);
@@ -91,7 +100,11 @@ std::vector<SweepPerturbation> read_perturbations(const nlohmann::json& list) {
 }  // namespace
 
 Sweep load_sweep(const std::string& file) {
-  const nlohmann::json document = io::parse_json(io::read_file(file, io::kMaxJsonBytes), file);
+  return parse_sweep(io::read_file(file, io::kMaxJsonBytes), file);
+}
+
+Sweep parse_sweep(const std::string& text, const std::string& file) {
+  const nlohmann::json document = io::parse_json(text, file);
   try {
     config::detail::JsonReader r(document, "");
     const nlohmann::json& settings =

@@ -42,6 +42,8 @@ struct Sweep {
 //! ...]} ("perturbations" optional); throws parkbench::Error naming the file, the entry and
 //! the key.
 Sweep load_sweep(const std::string& file);
+//! load_sweep on the file's text (`source` names it in errors); fuzz/fuzz_sweep.cpp feeds it.
+Sweep parse_sweep(const std::string& text, const std::string& source);
 
 struct SweepRow {
   std::string label;

@@ -62,6 +62,9 @@ int attention_main(int argc, char** argv) {
   cli::add_verbose(app, verbose);
   if (!cli::parse(app, argc, argv)) return 0;
   cli::setup_logging(verbose);
+  std::vector<cli::PathFlag> outputs{{"-o/--out", *out}};
+  if (json_file) outputs.push_back({"--json", *json_file});
+  cli::check_outputs(outputs, {{"SCENARIO.json", scenario_file}, {"--policy", *policy}});
 
   const Scenario scenario = load_scenario(scenario_file);
   RlPlanner planner(RlPlannerConfig{*policy});

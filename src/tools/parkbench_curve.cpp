@@ -3,7 +3,6 @@
 // stage changes marked. Reads the whole CSV, so the curve covers every resume of a run.
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -28,6 +27,10 @@ steps (or PPO updates); the first run's stage promotions are marked. Any CSV wit
 scripts/watch_checkpoints.sh; "stage" and "promoted" columns are optional.
 )";
 
+//! The largest CSV read [bytes]: a progress.csv of 10^5 updates is ~30 MB; a device or a
+//! mistaken multi-GB file is cut off here instead of filling memory.
+constexpr std::size_t kMaxCsvBytes = std::size_t{64} << 20;
+
 struct Run {
   std::string label;
   std::vector<double> x, success;
@@ -51,13 +54,18 @@ std::vector<std::string> split_csv_line(const std::string& line) {
   return cells;
 }
 
+std::string cli_number(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
 Run read_run(const std::string& spec, bool by_updates, const std::string& y_column) {
   const auto eq = spec.find('=');
   const std::string file = spec.substr(0, eq);
   Run run;
   run.label = eq == std::string::npos ? file : spec.substr(eq + 1);
-  std::ifstream in(file);
-  if (!in) throw Error(file + ": cannot open for reading");
+  std::istringstream in(io::read_file(file, kMaxCsvBytes));
   std::string line;
   if (!read_line(in, line)) throw Error(file + ": empty file");
   const std::vector<std::string> header = split_csv_line(line);
@@ -88,6 +96,11 @@ Run read_run(const std::string& spec, bool by_updates, const std::string& y_colu
     const std::string where = file + ": line " + std::to_string(number);
     if (cells[c_success].empty()) continue;  // e.g. no evaluation at this update
     const double x = cli::parse_double(where + " x", cells[c_x]);
+    // The plot interpolates along x: a row that goes back would draw nothing (runs are logged
+    // in order, a resume cuts the log back first).
+    if (!run.x.empty() && x < run.x.back())
+      throw Error(where + ": " + header[c_x] + " " + cells[c_x] + " is below the previous row's " +
+                  cli_number(run.x.back()) + " (rows must be in increasing order)");
     run.x.push_back(x);
     run.success.push_back(cli::parse_double(where + " " + y_column, cells[c_success]));
     if (has_stages && cells[c_promoted] == "1")
@@ -144,6 +157,10 @@ int curve_main(int argc, char** argv) {
   cli::add_out(app, out, "OUT.svg", "the SVG to write")->required();
   cli::add_verbose(app, verbose);
   if (!cli::parse(app, argc, argv)) return 0;
+  std::vector<cli::PathFlag> inputs;
+  for (const std::string& spec : specs)
+    inputs.push_back({"PROGRESS.csv", spec.substr(0, spec.find('='))});
+  cli::check_outputs({{"-o/--out", *out}}, inputs);
 
   std::vector<Run> runs;
   for (const std::string& spec : specs)

@@ -35,6 +35,9 @@ constexpr const char* kUsage =
     "sequences. --config: the training config whose env (vehicle, actions, tolerances)\n"
     "the demonstrations must follow.\n";
 
+//! The most perturbed states per scenario --extra takes.
+constexpr long kMaxExtra = 10000;
+
 int demos_main(int argc, char** argv) {
   CLI::App app;
   cli::init_app(app, kUsage);
@@ -49,9 +52,13 @@ int demos_main(int argc, char** argv) {
                   "the training config whose env (vehicle, actions, tolerances) the\n"
                   "demonstrations must follow",
                   "TRAIN.json");
-  app.add_option("--extra", extra, "perturbed states searched per scenario (default 16)")
+  // Bounded: each state is a search and a slot in the job list (2e9 of them: bad_alloc).
+  app.add_option("--extra", extra,
+                 "perturbed states searched per scenario, in [0, " + std::to_string(kMaxExtra) +
+                     "] (default 16)")
       ->type_name("N")
-      ->transform(cli::Integer);
+      ->transform(cli::Integer)
+      ->check(cli::in_range(0, kMaxExtra));
   cli::add_threads(app, threads, "searches in parallel (default 2)");
   cli::add_seed(app, seed, "seed of the perturbed states (default 1)");
   cli::add_out(app, out, "DEMOS.json", "the demonstrations to write")->required();
@@ -75,6 +82,12 @@ int demos_main(int argc, char** argv) {
   if (comm.size() > 1 && policy)
     throw mpi::CollectiveError("--policy runs in one process; start it without mpirun");
   const std::string dir = scenarios_dir.value_or(default_scenario_dir().string());
+  std::vector<cli::PathFlag> inputs{
+      {scenarios_dir ? "--scenarios" : "--scenarios (default)", dir, true}};
+  for (const auto& [flag, file] :
+       {std::pair{"--config", &config_file}, {"--policy", &policy}, {"--merge", &merge}})
+    if (*file) inputs.push_back({flag, **file});
+  cli::check_outputs({{"-o/--out", *out}}, inputs);
   rl::TrainConfig train;
   if (config_file) train = io::load_config<rl::TrainConfig>(*config_file);
   DemonstrationConfig config;

@@ -53,14 +53,15 @@ std::vector<std::string> split(const std::string& text, char sep) {
   return parts;
 }
 
-//! Applies "--set a=1,b/c=true": each value parsed as JSON, else taken as a string.
-void apply_overrides(json& config, const std::string& text) {
+//! Applies "--set a=1,b/c=true": each value parsed as JSON, else taken as a string. `what` names
+//! where the text came from in errors ("option --set", or a sweep file's setting).
+void apply_overrides(json& config, const std::string& text, const std::string& what) {
   for (const std::string& item : split(text, ',')) {
     const auto eq = item.find('=');
     if (eq == std::string::npos || eq == 0)
-      throw parkbench::Error("option --set: '" + item + "' is not KEY=VALUE");
+      throw parkbench::Error(what + ": '" + item + "' is not KEY=VALUE");
     const std::string value_text = item.substr(eq + 1);
-    parkbench::io::check_json_limits(value_text, "option --set: '" + item + "'");
+    parkbench::io::check_json_limits(value_text, what + ": '" + item + "'");
     json value = json::parse(value_text, nullptr, /*allow_exceptions=*/false);
     if (value.is_discarded()) value = value_text;
     json* node = &config;
@@ -68,7 +69,7 @@ void apply_overrides(json& config, const std::string& text) {
     for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
       if (!node->contains(keys[i])) (*node)[keys[i]] = json::object();
       node = &(*node)[keys[i]];
-      if (!node->is_object()) throw parkbench::Error("option --set: '" + item + "': not an object");
+      if (!node->is_object()) throw parkbench::Error(what + ": '" + item + "': not an object");
     }
     (*node)[keys.back()] = value;
   }
@@ -126,6 +127,13 @@ int run_suite(const CLI::App& app, const parkbench::cli::EvalFlags& flags,
                              " does not apply to a suite (its sets come from the suite file)");
   const fs::path file = parkbench::eval::find_suite(suite_arg, suite_search_dirs());
   const parkbench::eval::Suite suite = parkbench::eval::load_suite(file);
+  if (flags.json) {  // the suite file and its folders are inputs too
+    std::vector<parkbench::cli::PathFlag> inputs{{"--suite", file.string()}};
+    for (const auto& set : suite.sets)
+      if (!set.generated)
+        inputs.push_back({"--suite set '" + set.name + "'", set.folder.string(), true});
+    parkbench::cli::check_outputs({{"--json", *flags.json}}, inputs);
+  }
   spdlog::info("suite {} ({}): {} sets", suite.name, file.string(), suite.sets.size());
   const std::vector<parkbench::eval::LoadedSet> sets =
       parkbench::eval::load_suite_sets(suite, options.threads);
@@ -266,6 +274,21 @@ int run_sweep(const parkbench::cli::EvalFlags& flags, const std::string& file,
                              " does not apply to a sweep (a row per setting, labelled by it)");
   const parkbench::cli::Sweep sweep = parkbench::cli::load_sweep(file);
   const std::vector<parkbench::cli::SweepSetting>& settings = sweep.settings;
+  std::vector<json> configs;
+  for (const parkbench::cli::SweepSetting& setting : settings) {
+    json config = base_config;
+    if (setting.preset) config["preset"] = *setting.preset;
+    if (setting.set)
+      apply_overrides(config, *setting.set,
+                      file + ": settings[" + std::to_string(configs.size()) + "].set (setting '" +
+                          setting.label + "')");
+    try {  // every setting's config is checked before the first runs
+      (void)parkbench::make_planner(planner_name, config);
+    } catch (const parkbench::Error& e) {
+      throw parkbench::Error(file + ": setting '" + setting.label + "': " + e.message());
+    }
+    configs.push_back(std::move(config));
+  }
   std::map<int, std::vector<parkbench::Scenario>> spawned;  // stage -> its cases
   for (const parkbench::cli::SweepSetting& setting : settings)
     if (setting.spawn_stage && !spawned.count(*setting.spawn_stage)) {
@@ -295,18 +318,6 @@ int run_sweep(const parkbench::cli::EvalFlags& flags, const std::string& file,
       if (given)
         throw parkbench::Error(std::string("--sweep: ") + option + " does not apply: " + file +
                                " has perturbations (a row each)");
-  std::vector<json> configs;
-  for (const parkbench::cli::SweepSetting& setting : settings) {
-    json config = base_config;
-    if (setting.preset) config["preset"] = *setting.preset;
-    if (setting.set) apply_overrides(config, *setting.set);
-    try {  // every setting's config is checked before the first runs
-      (void)parkbench::make_planner(planner_name, config);
-    } catch (const parkbench::Error& e) {
-      throw parkbench::Error(file + ": setting '" + setting.label + "': " + e.message());
-    }
-    configs.push_back(std::move(config));
-  }
   spdlog::info("sweep {}: {} settings of {} on {} scenarios", file, settings.size(), planner_name,
                scenarios.size());
   if (!sweep.perturbations.empty()) {
@@ -364,6 +375,26 @@ int run_sweep(const parkbench::cli::EvalFlags& flags, const std::string& file,
   return 0;
 }
 
+//! The report files against every file the evaluation reads: the scenarios (or the suite's
+//! sets, checked in run_suite), --config, the policy, --sweep.
+void check_eval_outputs(const parkbench::cli::EvalFlags& flags, const json& config,
+                        const fs::path& dir) {
+  using parkbench::cli::PathFlag;
+  std::vector<PathFlag> outputs, inputs;
+  if (flags.json) outputs.push_back({"--json", *flags.json});
+  if (flags.csv) outputs.push_back({"--csv", *flags.csv});
+  if (flags.svg_dir) outputs.push_back({"--svg-dir", *flags.svg_dir, true});
+  if (!flags.suite)
+    inputs.push_back(
+        {flags.scenarios ? "--scenarios" : "--scenarios (default)", dir.string(), true});
+  if (flags.config) inputs.push_back({"--config", *flags.config});
+  if (const auto policy = config.find("policy"); policy != config.end() && policy->is_string())
+    inputs.push_back({flags.policy ? "--policy" : "the planner config's \"policy\"",
+                      policy->get<std::string>()});
+  if (flags.sweep) inputs.push_back({"--sweep", *flags.sweep});
+  parkbench::cli::check_outputs(outputs, inputs);
+}
+
 //! --watch RUN_DIR: the rl planner on the folder, one process; no report files (the CSV in
 //! RUN_DIR is its output).
 void check_watch_flags(const CLI::App& app, const parkbench::cli::EvalFlags& flags,
@@ -405,20 +436,27 @@ int run(int argc, char** argv) {
   if (flags.config) config = parkbench::detail::read_json_file(*flags.config);
   if (!config.is_object()) throw parkbench::Error("--config: expected a JSON object");
   if (flags.preset) config["preset"] = *flags.preset;
-  if (flags.set) apply_overrides(config, *flags.set);
+  if (flags.set) apply_overrides(config, *flags.set, "option --set");
   // --planner rl --policy FILE: shorthand for the RL planner's {"policy": FILE}.
   if (flags.policy) config["policy"] = *flags.policy;
   // Without a policy the RL planner uses the shipped one (cli::find_shipped_policy: the
   // checkout, the installed data directory).
   if (flags.watch) check_watch_flags(app, flags, comm);
-  if (planner_name == "rl" && !config.contains("policy") && !flags.watch) {
+  // The planners driven by a policy: rl, and rl_search, which searches with it.
+  const bool policy_planner = planner_name == "rl" || planner_name == "rl_search";
+  if (policy_planner && !config.contains("policy") && !flags.watch) {
     try {
       config["policy"] = parkbench::cli::find_shipped_policy();
     } catch (const parkbench::Error& e) {
-      throw parkbench::Error("--planner rl: " + e.message());
+      throw parkbench::Error("--planner " + planner_name + ": " + e.message());
     }
-    spdlog::info("--planner rl: the shipped policy {}", config["policy"].get<std::string>());
+    spdlog::info("--planner {}: the shipped policy {}", planner_name,
+                 config["policy"].get<std::string>());
   }
+  // Before any work: no output may overwrite an input (cli::check_outputs).
+  const fs::path dir =
+      flags.scenarios ? fs::path(*flags.scenarios) : parkbench::default_scenario_dir();
+  check_eval_outputs(flags, config, dir);
   // --vehicle NAME: the planner's car ({"vehicle": {"preset": NAME}}, inside "env" for the
   // primitive expert) and the judge's; a planner that trained with a car keeps it.
   std::optional<parkbench::VehicleParams> vehicle;
@@ -428,10 +466,10 @@ int run(int argc, char** argv) {
     } catch (const parkbench::Error& e) {
       throw parkbench::Error("--vehicle: " + e.message());
     }
-    if (planner_name == "rl")
-      throw parkbench::Error(
-          "--vehicle: the rl planner drives the car its policy was trained "
-          "with; --vehicle applies to the search planners");
+    if (policy_planner)
+      throw parkbench::Error("--vehicle: the " + planner_name +
+                             " planner drives the car its policy was trained with; --vehicle "
+                             "applies to the search planners");
     json& target = planner_name == "primitive_astar" ? config["env"] : config;
     if (!target.contains("vehicle")) target["vehicle"] = json::object();
     if (!target["vehicle"].is_object())
@@ -472,8 +510,6 @@ int run(int argc, char** argv) {
 
   if (flags.suite) return run_suite(app, flags, *flags.suite, planner_name, config, options, comm);
 
-  const fs::path dir =
-      flags.scenarios ? fs::path(*flags.scenarios) : parkbench::default_scenario_dir();
   std::vector<parkbench::Scenario> scenarios = parkbench::load_scenario_dir(dir);
   if (const auto& only = flags.only) {
     const std::vector<std::string> names = split(*only, ',');

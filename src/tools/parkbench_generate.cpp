@@ -62,7 +62,7 @@ void declare(CLI::App& app, Flags& f) {
   app.add_option("--n", f.n, "how many scenes, in [1, 1000000]")
       ->type_name("N")
       ->transform(cli::Integer)
-      ->check(cli::in_range(1, 1'000'000));
+      ->check(cli::in_range(1, kMaxSetScenes));
   cli::add_seed(app, f.seed,
                 "the set's seed: training [0, 1000000), validation [1000000, 2000000),\n"
                 "test [2000000, 3000000)");
@@ -178,6 +178,11 @@ std::string measure_plot(const std::vector<Measured>& sets) {
 }
 
 int measure_main(const Flags& flags) {
+  std::vector<cli::PathFlag> outputs, inputs{{"--measure", *flags.measure, true}};
+  if (flags.measure_against) inputs.push_back({"--measure-against", *flags.measure_against, true});
+  if (flags.table) outputs.push_back({"--table", *flags.table});
+  if (flags.plot) outputs.push_back({"--plot", *flags.plot});
+  cli::check_outputs(outputs, inputs);
   std::vector<Measured> sets{measure_dir(*flags.measure)};
   if (flags.measure_against) sets.push_back(measure_dir(*flags.measure_against));
   const std::string table = measure_table(sets);
@@ -200,6 +205,8 @@ int body(int argc, char** argv) {
   mpi::require_same_run(comm, cli::command_line_text(argc, argv));
   cli::setup_logging(flags.verbose);
   if (flags.measure) return comm.is_root() ? measure_main(flags) : 0;
+  if (flags.config && flags.out)  // before any work: the folder must not hold the config
+    cli::check_outputs({{"--out", *flags.out, true}}, {{"--config", *flags.config}});
   const GeneratorConfig config =
       flags.config ? load_generator_config(*flags.config) : default_generator_config();
   if (flags.print_config) {
@@ -222,16 +229,26 @@ int body(int argc, char** argv) {
   const std::filesystem::path out = *flags.out;
   (void)config.level(request.family, request.level);  // an unknown level fails before any work
 
-  const SetResult result = generate_set(config, request, &comm);
+  if (comm.is_root()) {
+    std::error_code ec;
+    std::filesystem::create_directories(out, ec);
+    if (ec) throw Error(out.string() + ": cannot create the output folder: " + ec.message());
+  }
+  // Each scene is written as soon as it is made (rank 0), so memory holds one batch of the set.
+  std::size_t written = 0;
+  const SetResult result = stream_set(
+      config, request,
+      [&](Scenario&& scene) {
+        if (!comm.is_root()) return;
+        save_scenario(scene, out / (scene.name + ".json"));
+        ++written;
+      },
+      &comm);
   if (!comm.is_root()) return 0;
-  std::error_code ec;
-  std::filesystem::create_directories(out, ec);
-  if (ec) throw Error(out.string() + ": cannot create the output folder: " + ec.message());
-  for (const Scenario& scene : result.scenes) save_scenario(scene, out / (scene.name + ".json"));
   const std::string level = config.level_name(request.family, request.level);
-  std::cout << "wrote " << result.scenes.size() << " scenes (" << to_string(request.family) << "/"
-            << level << ", seed " << request.seed << ", " << seed_purpose(request.seed)
-            << " range) to " << out.string() << "\n"
+  std::cout << "wrote " << written << " scenes (" << to_string(request.family) << "/" << level
+            << ", seed " << request.seed << ", " << seed_purpose(request.seed) << " range) to "
+            << out.string() << "\n"
             << "candidates " << result.candidates << ", discarded " << result.discarded << " ("
             << fixed(100.0 * result.discarded / std::max(1, result.candidates), 1)
             << " %), generate " << fixed(result.generate_s, 3) << " s, check "

@@ -97,6 +97,10 @@ int render_main(int argc, char** argv) {
   cli::add_verbose(app, verbose);
   if (!cli::parse(app, argc, argv)) return 0;
   cli::setup_logging(verbose);
+  std::vector<cli::PathFlag> inputs{{"SCENARIO.json", scenario_file}};
+  if (path_file) inputs.push_back({"--path", *path_file});
+  if (weights_file) inputs.push_back({"--weights", *weights_file});
+  cli::check_outputs({{"-o/--out", *out}}, inputs);
 
   const Scenario scenario = load_scenario(scenario_file);
   render::SvgOptions options;

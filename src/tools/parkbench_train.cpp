@@ -91,9 +91,11 @@ void declare(CLI::App& app, Flags& f) {
                "(docs/training.md, \"Exact resume\")");
   cli::add_threads(app, f.threads, "threads stepping the envs (default: the config's)");
   cli::add_seed(app, f.seed, "the run's seed (default: the config's)");
+  // Bounds checked here, so that a bad value names the flag rather than the config field.
   app.add_option("--total-steps", f.total_steps, "env steps to train for (default: the config's)")
       ->type_name("N")
-      ->transform(cli::Integer);
+      ->transform(cli::Integer)
+      ->check(cli::at_least(1));
   // --demos and --init: no ExistingFile check, since under MPI only rank 0 reads them (the other
   // ranks, maybe on other machines, get what they need from it).
   app.add_option("--demos", f.demos,
@@ -103,10 +105,12 @@ void declare(CLI::App& app, Flags& f) {
       ->type_name("FILE");
   app.add_option("--bc-epochs", f.bc_epochs, "behaviour-cloning epochs (default 40)")
       ->type_name("N")
-      ->transform(cli::Integer);
+      ->transform(cli::Integer)
+      ->check(cli::at_least(1));
   app.add_option("--bc-lr", f.bc_lr, "behaviour-cloning learning rate (default 1e-3)")
       ->type_name("X")
-      ->transform(cli::FiniteNumber);
+      ->transform(cli::FiniteNumber)
+      ->check(cli::Positive);
   app.add_flag("--bc-only", f.bc_only, "stop after the behaviour cloning");
   auto* init = app.add_option("--init", f.init,
                               "start a fresh run (or the cloning) from CKPT's network weights")
@@ -513,12 +517,26 @@ int classic_main(const CLI::App& app, const Flags& flags, const std::string& env
   return 0;
 }
 
+//! --out (the run folder, or with --export the policy file) against every input flag.
+void check_train_outputs(const Flags& flags) {
+  if (!flags.out) return;
+  std::vector<cli::PathFlag> inputs;
+  if (flags.scenarios) inputs.push_back({"--scenarios", *flags.scenarios, true});
+  for (const auto& [flag, file] : {std::pair{"--config", &flags.config},
+                                   {"--demos", &flags.demos},
+                                   {"--init", &flags.init},
+                                   {"--export", &flags.export_checkpoint}})
+    if (*file) inputs.push_back({flag, **file});
+  cli::check_outputs({{"--out", *flags.out, !flags.export_checkpoint}}, inputs);
+}
+
 int train_main(int argc, char** argv) {
   CLI::App app;
   cli::init_app(app, kUsage);
   Flags flags;
   declare(app, flags);
   if (!cli::parse(app, argc, argv)) return 0;
+  check_train_outputs(flags);
   const mpi::Communicator& comm = mpi::job();
   if (comm.size() > 1 && (flags.env || flags.export_checkpoint))
     throw mpi::CollectiveError("--env and --export run in one process; start them without mpirun");

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,10 @@ inline constexpr std::uint64_t kTrainSeedBegin = 0;
 inline constexpr std::uint64_t kValidationSeedBegin = 1'000'000;
 inline constexpr std::uint64_t kTestSeedBegin = 2'000'000;
 inline constexpr std::uint64_t kSeedEnd = 3'000'000;
+
+//! The most scenes one set may have (SetRequest::n), wherever a set is asked for: the command
+//! line, a suite file, a training config.
+inline constexpr int kMaxSetScenes = 1'000'000;
 
 struct GeneratorConfig;  // all families and named levels; defined in generator_config.hpp
 
@@ -64,5 +69,16 @@ Scenario generate_scene(const GeneratorConfig& config, Family family, const std:
 //! one-process set (generate_s and check_s are this rank's).
 SetResult generate_set(const GeneratorConfig& config, const SetRequest& request,
                        const mpi::Communicator* comm = nullptr);
+
+//! Receives each scene of a set, in index order, as soon as its batch has been checked.
+using SceneSink = std::function<void(Scenario&&)>;
+//! The most candidates made (and held) at once: a set streams through batches of this size (or
+//! of one candidate per thread and rank, where that is more), never the whole set.
+inline constexpr int kMaxBatch = 256;
+//! generate_set's scenes handed to `sink` one by one instead of collected (result.scenes stays
+//! empty), so that memory holds one batch, not the set: parkbench_generate writes each scene
+//! as it comes. The same scenes in the same order as generate_set; a throw from `sink` ends it.
+SetResult stream_set(const GeneratorConfig& config, const SetRequest& request,
+                     const SceneSink& sink, const mpi::Communicator* comm = nullptr);
 
 }  // namespace parkbench::generator

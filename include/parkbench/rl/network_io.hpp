@@ -15,8 +15,14 @@ namespace parkbench::rl {
 //! FNV-1a 64-bit hash of `size` bytes (used as checksum by the rl blobs).
 std::uint64_t fnv1a64(const void* data, std::size_t size);
 
+//! The parameters a network of `config` has, counted without building it: a blob's header is
+//! checked against this and against the blob's bytes before anything is allocated (a forged
+//! header within NetworkConfig::validate()'s limits could ask for gigabytes).
+std::uint64_t parameter_count(const NetworkConfig& config);
+
 std::string serialize_network(const PolicyNetwork& network);
-//! Reads the config stored in a blob (validating magic, version and sizes, not the payload).
+//! Reads the config stored in a blob (validating magic, version, the parameter count against
+//! the config and the payload's size, not the payload itself).
 NetworkConfig read_network_config(std::string_view bytes, const std::string& context = "network");
 //! Builds a network from a blob. Throws parkbench::Error naming `context` on bad magic,
 //! version, truncation, trailing bytes, checksum or parameter-count mismatch.
