@@ -171,6 +171,7 @@ class VectorEnv(Seeding, VectorEnvBase):
         copy: True (default, as Gymnasium) returns fresh arrays from every call. False returns
             the same arrays every time, overwritten by the next step(): rewards, terminated and
             truncated are then read-only views of the C++ buffers, nothing is copied.
+        render_mode: "svg" (render() returns env 0's SVG text) or None.
 
     Seeding: ``reset(seed=s)`` seeds env i with ``derive_env_seed(s, i)`` (not Gymnasium's
     ``s + i``: neighbouring seeds would share streams); a ``ParkingEnv`` reset with that seed
@@ -183,12 +184,14 @@ class VectorEnv(Seeding, VectorEnvBase):
     """
 
     metadata = {"autoreset_mode": AutoresetMode.SAME_STEP, "render_modes": ["svg"]}
-    render_mode = "svg"
 
     def __init__(self, scenarios: ScenesLike, num_envs: int = 8, config: Any = None, *,
                  num_threads: int = 1, copy: bool = True, chunking: Any = None,
                  curriculum: Any = None, curriculum_stage: int = 1, promote: bool = True,
-                 observe: bool = True) -> None:
+                 observe: bool = True, render_mode: Optional[str] = "svg") -> None:
+        if render_mode not in (None, "svg"):
+            raise ValueError(f"render_mode: {render_mode!r} is not one of None, 'svg'")
+        self.render_mode = render_mode
         text, source = config_json(config)
         self._core = _core.VectorEnv(load_scenes(scenarios), num_envs, num_threads, copy, text,
                                      source, chunking_json(chunking), curriculum_json(curriculum),
@@ -220,8 +223,11 @@ class VectorEnv(Seeding, VectorEnvBase):
         """Steps every env once; see the class docstring for the results."""
         return self._core.step(actions)
 
-    def render(self, index: int = 0) -> str:
-        """Env `index`'s episode so far as SVG text (``call("render")`` gives all of them)."""
+    def render(self, index: int = 0) -> Optional[str]:
+        """Env `index`'s episode so far as SVG text (``call("render")`` gives all of them);
+        None with render_mode None."""
+        if self.render_mode is None:
+            return None
         return self._core.render(index)
 
     def close(self, **kwargs: Any) -> None:
@@ -238,7 +244,7 @@ class VectorEnv(Seeding, VectorEnvBase):
     def env_attr(self, name: str, index: int) -> Any:
         """Attribute `name` of env `index` (one of _PER_ENV), as a ParkingEnv would have it."""
         if name == "render":
-            return functools.partial(self._core.render, index)
+            return functools.partial(self.render, index)
         if name in ("observation_space", "action_space"):
             return getattr(self, "single_" + name)
         if name == "metadata":

@@ -146,3 +146,6 @@ def test_vector_render(scenario_dir):
     assert "env 1" in venv.render(1)
     with pytest.raises(IndexError, match="env index 2"):
         venv.render(2)
+    assert pb.VectorEnv(scenario_dir, 2, render_mode=None).render() is None
+    with pytest.raises(ValueError, match="render_mode: 'rgb_array' is not one of None, 'svg'"):
+        pb.VectorEnv(scenario_dir, 2, render_mode="rgb_array")
