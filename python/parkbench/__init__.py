@@ -22,5 +22,6 @@ __all__ = [
     "ParkingEnv", "VectorEnv", "OUTCOMES", "HAVE_GYMNASIUM", "SHIPPED_POLICY", "AutoresetMode",
     "ENV_IDS", "DEFAULT_SCENARIOS", "make", "make_vec",
     "set_log_level", "Plan", "plan", "score", "evaluate", "planners", "planner_presets", "render_svg",
+    "FAMILIES", "SEED_RANGES", "generate", "generate_scene", "generator_levels", "evaluate_suite",
 ]
 __version__ = "0.1.0"
