@@ -3,6 +3,8 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <functional>
 
 #include "parkbench/core/collision.hpp"
 #include "parkbench/core/detail/require.hpp"
@@ -177,11 +179,19 @@ SmoothedSegment smooth_segment(const std::vector<PathPoint>& segment, double win
   }
 
   // Shooting: p = (bump 1, bump 2, change of length) so that the drive ends at the segment's end.
+  // First each bump is scaled by the room left below the vehicle's curvature limit, so that
+  // |p0| + |p1| <= 1 never exceeds it. Where the filtered curvature is at full lock (Hybrid A*'s
+  // full-lock S-bends) that leaves no room, and the second try uses plain bumps clipped at the
+  // limit: they can still turn less there. The clip keeps the curvature continuous.
+  const double kappa_max = std::tan(vehicle.max_steer_rad) / vehicle.wheelbase;
+  std::vector<double> room(filtered.size());
+  bool scaled = true;
   const Pose start = segment.front().pose, goal = segment.back().pose;
   auto curvature_at = [&](const Eigen::Vector3d& p, int j) {
     const double u = static_cast<double>(j) / n;
-    return filtered[static_cast<std::size_t>(j)] + p[0] * std::sin(kPi * u) +
-           p[1] * std::sin(2.0 * kPi * u);
+    const auto i = static_cast<std::size_t>(j);
+    const double bump = p[0] * std::sin(kPi * u) + p[1] * std::sin(2.0 * kPi * u);
+    return std::clamp(filtered[i] + (scaled ? room[i] : kappa_max) * bump, -kappa_max, kappa_max);
   };
   auto drive = [&](const Eigen::Vector3d& p, std::vector<Pose>* poses) {
     const double h = (length + p[2]) / n;
@@ -194,25 +204,45 @@ SmoothedSegment smooth_segment(const std::vector<PathPoint>& segment, double win
     return Eigen::Vector3d(pose.x - goal.x, pose.y - goal.y,
                            angle_diff(pose.heading_rad, goal.heading_rad));
   };
-  Eigen::Vector3d p = Eigen::Vector3d::Zero();
-  Eigen::Vector3d r = drive(p, nullptr);
-  for (int iteration = 0; iteration < 20 && r.norm() > 1e-9; ++iteration) {
-    Eigen::Matrix3d jacobian;
-    for (int c = 0; c < 3; ++c) {
-      Eigen::Vector3d q = p;
-      q[c] += 1e-6;
-      jacobian.col(c) = (drive(q, nullptr) - r) / 1e-6;
+  for (std::size_t j = 0; j < filtered.size(); ++j)
+    room[j] = std::max(0.0, kappa_max - std::abs(filtered[j]));
+  // Gauss-Newton with backtracking: a full step can overshoot where the bumps have little room.
+  auto shoot = [&](Eigen::Vector3d& p) {
+    p.setZero();
+    Eigen::Vector3d r = drive(p, nullptr);
+    for (int iteration = 0; iteration < 30 && r.norm() > 1e-9; ++iteration) {
+      Eigen::Matrix3d jacobian;
+      for (int c = 0; c < 3; ++c) {  // central: the clip has a kink
+        Eigen::Vector3d hi = p, lo = p;
+        hi[c] += 1e-7;
+        lo[c] -= 1e-7;
+        jacobian.col(c) = (drive(hi, nullptr) - drive(lo, nullptr)) / 2e-7;
+      }
+      const Eigen::Vector3d delta = jacobian.colPivHouseholderQr().solve(r);
+      if (!delta.allFinite()) return false;
+      bool improved = false;
+      for (double step = 1.0; step > 1e-3 && !improved; step *= 0.5) {
+        const Eigen::Vector3d q = p - step * delta;
+        if (std::abs(q[0]) + std::abs(q[1]) > 2.0 || length + q[2] <= 0.0) continue;
+        const Eigen::Vector3d rq = drive(q, nullptr);
+        if (rq.norm() < r.norm()) {
+          p = q;
+          r = rq;
+          improved = true;
+        }
+      }
+      if (!improved) break;
     }
-    p -= jacobian.colPivHouseholderQr().solve(r);
-    if (!p.allFinite() || length + p[2] <= 0.0) return out;
-    r = drive(p, nullptr);
+    return r.norm() <= 1e-7;
+  };
+  Eigen::Vector3d p;
+  if (!shoot(p)) {
+    scaled = false;
+    if (!shoot(p)) return out;  // not converged: the caller keeps the planner's segment
   }
-  if (!(r.norm() <= 1e-7)) return out;  // not converged: the caller keeps the planner's segment
-
   std::vector<Pose> poses;
   drive(p, &poses);
   poses.back() = goal;  // the last 1e-7 m, so that the next segment starts exactly here
-  const double kappa_max = std::tan(vehicle.max_steer_rad) / vehicle.wheelbase;
   const double h = (length + p[2]) / n;
   for (int j = 0; j <= n; ++j) {
     const double k = curvature_at(p, j);
@@ -232,6 +262,29 @@ SmoothedSegment smooth_segment(const std::vector<PathPoint>& segment, double win
 
 }  // namespace detail
 
+namespace {
+
+//! A steering change between two consecutive planner poses above which the car stops and steers
+//! in place rather than crawl (0.05 rad in 0.1 m would allow 1 m/s at 0.5 rad/s).
+constexpr double kSteerJumpRad = 0.05;
+//! How often a piece that cannot be smoothed is cut at its largest curvature jump.
+constexpr int kMaxSplitDepth = 8;
+
+//! Pieces of `piece` cut at every point where the steering jumps by more than kSteerJumpRad.
+std::vector<std::vector<PathPoint>> cut_at_jumps(const std::vector<PathPoint>& piece,
+                                                 const SmoothedSegment& kept) {
+  std::vector<std::vector<PathPoint>> out{{piece.front()}};
+  for (std::size_t i = 1; i < piece.size(); ++i) {
+    out.back().push_back(piece[i]);
+    if (i + 1 < piece.size() &&
+        std::abs(kept.points[i + 1].steer_rad - kept.points[i].steer_rad) > kSteerJumpRad)
+      out.push_back({piece[i]});
+  }
+  return out;
+}
+
+}  // namespace
+
 SmoothedPath smooth_path(const std::vector<PathPoint>& path, const Scenario& scenario,
                          const VehicleParams& vehicle, const SmootherConfig& config) {
   config.validate();
@@ -245,26 +298,63 @@ SmoothedPath smooth_path(const std::vector<PathPoint>& path, const Scenario& sce
     return false;
   };
   SmoothedPath out;
-  for (const std::vector<PathPoint>& segment : split_gear_segments(path)) {
-    SmoothedSegment kept = detail::keep_segment(segment, vehicle);
+  bool steer_stop = false;  // the next piece starts with a stop inside its gear segment
+  auto push = [&](SmoothedSegment s) {
+    s.steer_stop = steer_stop;
+    steer_stop = true;
+    out.segments.push_back(std::move(s));
+  };
+  // One piece driven without stopping: smoothed with the largest window that is clear; if no
+  // window gives a feasible curve (full-lock S-bends: no continuous curvature within the limit
+  // stays close), cut at the largest curvature jump, where the car will stop and steer in place.
+  std::function<void(const std::vector<PathPoint>&, int)> smooth_piece = [&](const std::vector<
+                                                                                 PathPoint>& piece,
+                                                                             int depth) {
+    SmoothedSegment kept = detail::keep_segment(piece, vehicle);
     if (kept.length_m() < config.min_segment_m) {
       kept.outcome = SegmentOutcome::Short;
       kept.collides = collides(kept);
-      out.segments.push_back(std::move(kept));
-      continue;
+      push(std::move(kept));
+      return;
     }
-    bool done = false;
+    bool collided = false;
     // Halving the window until one is clear: a smaller window hugs the planner's path closer.
-    for (double w = config.window_m; w >= config.min_window_m * (1.0 - 1e-9) && !done; w *= 0.5) {
-      SmoothedSegment smoothed = detail::smooth_segment(segment, w, config.step_m, vehicle);
-      if (smoothed.points.empty() || collides(smoothed)) continue;
+    for (double w = config.window_m; w >= config.min_window_m * (1.0 - 1e-9); w *= 0.5) {
+      SmoothedSegment smoothed = detail::smooth_segment(piece, w, config.step_m, vehicle);
+      if (smoothed.points.empty()) continue;
+      if (collides(smoothed)) {
+        collided = true;
+        continue;
+      }
       smoothed.outcome = w == config.window_m ? SegmentOutcome::Smoothed : SegmentOutcome::Repaired;
-      out.segments.push_back(std::move(smoothed));
-      done = true;
+      push(std::move(smoothed));
+      return;
     }
-    if (done) continue;
-    kept.collides = collides(kept);
-    out.segments.push_back(std::move(kept));
+    if (!collided && depth < kMaxSplitDepth) {
+      std::size_t cut = 0;
+      double jump = 1e-9;
+      for (std::size_t i = 1; i + 1 < kept.curvature.size(); ++i)
+        if (std::abs(kept.curvature[i + 1] - kept.curvature[i]) > jump) {
+          jump = std::abs(kept.curvature[i + 1] - kept.curvature[i]);
+          cut = i;
+        }
+      if (cut > 0) {
+        smooth_piece({piece.begin(), piece.begin() + static_cast<std::ptrdiff_t>(cut) + 1},
+                     depth + 1);
+        smooth_piece({piece.begin() + static_cast<std::ptrdiff_t>(cut), piece.end()}, depth + 1);
+        return;
+      }
+    }
+    // Kept as planned; cut where its steering jumps, so that the car stops to steer there.
+    for (const std::vector<PathPoint>& part : cut_at_jumps(piece, kept)) {
+      SmoothedSegment s = detail::keep_segment(part, vehicle);
+      s.collides = collides(s);
+      push(std::move(s));
+    }
+  };
+  for (const std::vector<PathPoint>& segment : split_gear_segments(path)) {
+    steer_stop = false;
+    smooth_piece(segment, 0);
   }
   return out;
 }

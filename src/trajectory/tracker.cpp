@@ -137,30 +137,32 @@ TrackResult track(const Trajectory& trajectory, const VehicleParams& vehicle,
     const Projection here = project(seg.path, {pose.x, pose.y}, near);
     near = here.index;
 
+    // Standing at the end of a piece: brake to rest and turn the wheel to the next piece's start.
+    const bool standing = t > seg.end_s();
     // Speed: the profile's acceleration plus feedback on the speed and the along-path position.
-    const double accel =
+    double accel =
         std::clamp(gear * ref.a_mps2 + config.speed_gain * (gear * ref.v_mps - speed) +
                        config.position_gain * (seg.profile.at(t - seg.start_s).s_m - here.s_m),
                    -limits.max_accel_mps2, limits.max_accel_mps2);
+    if (standing) accel = -std::min(limits.max_accel_mps2, speed / dt);
     const double next_speed = std::clamp(speed + accel * dt, 0.0, limits.max_speed_mps);
 
-    // Steering: while standing at a gear change, the trajectory's own (it turns in place).
     double command = ref.steer_rad;
-    if (t <= seg.end_s() || speed > 1e-3) {
-      if (config.kind == TrackerKind::Stanley) {
-        const double heading_error = angle_diff(here.heading_rad, pose.heading_rad);
-        const double feedback =
-            config.heading_gain * heading_error -
-            std::atan(config.stanley_gain * here.lateral_m / (config.stanley_soft_mps + speed));
-        command = here.steer_rad + gear * feedback;
-      } else {
-        const double lookahead = config.lookahead_min_m + config.lookahead_gain_s * speed;
-        const Point2 target = to_local(pose, point_ahead(seg.path, here.s_m, lookahead));
-        const double x = gear * target.x, y = gear * target.y;  // in the frame of travel
-        const double distance = std::hypot(x, y);
-        const double kappa_travel = distance > 1e-9 ? 2.0 * y / (distance * distance) : 0.0;
-        command = std::atan(gear * wheelbase * kappa_travel);
-      }
+    if (standing) {
+      if (k + 1 < segments.size()) command = segments[k + 1].path.points.front().steer_rad;
+    } else if (config.kind == TrackerKind::Stanley) {
+      const double heading_error = angle_diff(here.heading_rad, pose.heading_rad);
+      const double feedback =
+          config.heading_gain * heading_error -
+          std::atan(config.stanley_gain * here.lateral_m / (config.stanley_soft_mps + speed));
+      command = here.steer_rad + gear * feedback;
+    } else {
+      const double lookahead = config.lookahead_min_m + config.lookahead_gain_s * speed;
+      const Point2 target = to_local(pose, point_ahead(seg.path, here.s_m, lookahead));
+      const double x = gear * target.x, y = gear * target.y;  // in the frame of travel
+      const double distance = std::hypot(x, y);
+      const double kappa_travel = distance > 1e-9 ? 2.0 * y / (distance * distance) : 0.0;
+      command = std::atan(gear * wheelbase * kappa_travel);
     }
     const double max_turn = limits.max_steer_rate_radps * dt;
     steer = std::clamp(steer + std::clamp(command - steer, -max_turn, max_turn),

@@ -86,6 +86,25 @@ TEST_CASE("smoother: a curvature step becomes a continuous ramp ending at the pl
   CHECK(s.max_deviation_m > 0.001);
 }
 
+TEST_CASE("smoother: a full-lock S-bend is cut where the car can steer in place",
+          "[trajectory][smoother]") {
+  // Full right then full left, as Hybrid A* drives: no curvature-continuous curve within the
+  // limit joins its ends closely, so it becomes two smoothed arcs with a stop between them.
+  const double full = std::tan(VehicleParams{}.max_steer_rad) / VehicleParams{}.wheelbase;
+  std::vector<PathPoint> path;
+  test::drive_exact(path, -full, 2.8, 1);
+  test::drive_exact(path, full, 6.0, 1);
+  const auto smoothed = trajectory::smooth_path(path, Scenario{}, VehicleParams{});
+  REQUIRE(smoothed.segments.size() == 2);
+  CHECK_FALSE(smoothed.segments[0].steer_stop);
+  CHECK(smoothed.segments[1].steer_stop);
+  CHECK(smoothed.segments[0].outcome == SegmentOutcome::Smoothed);
+  CHECK(smoothed.segments[1].outcome == SegmentOutcome::Smoothed);
+  CHECK(smoothed.segments[0].length_m() == Approx(2.8).margin(1e-6));
+  CHECK(smoothed.segments[1].curvature.front() == Approx(full).margin(1e-9));
+  CHECK(smoother_test_distance(smoothed.segments[1].points.back().pose, path.back().pose) < 1e-7);
+}
+
 TEST_CASE("smoother: gear segments are cut at every cusp", "[trajectory][smoother]") {
   std::vector<PathPoint> path;
   test::drive_exact(path, 0.1, 2.0, 1);

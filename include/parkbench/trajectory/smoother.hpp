@@ -7,12 +7,17 @@
 // a clothoid, so the curvature becomes continuous with a bounded rate, and it leaves a constant
 // curvature alone: a circle stays a circle, a straight line stays straight. Driving the filtered
 // curvature from the segment's start pose misses its end pose by a little; shooting closes the
-// gap exactly (Gauss-Newton on three curvature bumps sin(k pi s / L), k = 1, 2, and the
+// gap exactly (Gauss-Newton on two curvature bumps sin(k pi s / L), k = 1, 2, and the
 // segment's length), so the segment still ends at the planner's cusp, with its heading.
 //
-// Every output pose is checked against the obstacles grown by margin_m. A segment that collides
-// is smoothed again with half the window, down to min_window_m; if every window collides, the
-// planner's own segment is kept and the outcome says so.
+// A piece no window can smooth within the vehicle's curvature limit (a full-lock S-bend of
+// Hybrid A*: no continuous curvature within the limit stays close to it) is cut at its largest
+// curvature jump, where the car stops and steers in place, and each part is smoothed on its own.
+//
+// Every output pose is checked against the obstacles grown by margin_m. A piece that collides is
+// smoothed again with half the window, down to min_window_m; if every window collides, the
+// planner's own piece is kept (the outcome says so), cut where its steering jumps, so that the
+// car stops to steer there instead of crawling through the jump.
 #include <cstddef>
 #include <vector>
 
@@ -43,7 +48,8 @@ enum class SegmentOutcome {
 };
 const char* to_string(SegmentOutcome outcome);
 
-//! One gear segment of a smoothed path: poses at arc lengths s from the segment's start.
+//! One piece of a smoothed path, driven without stopping (a gear segment, or a part of one):
+//! poses at arc lengths s from the piece's start.
 struct SmoothedSegment {
   int direction{1};               //!< +1 forward, -1 reverse
   std::vector<PathPoint> points;  //!< first = the segment's start, last = its end (a cusp)
@@ -53,13 +59,16 @@ struct SmoothedSegment {
   double window_m{0.0};         //!< the window used (0 when kept)
   double max_deviation_m{0.0};  //!< largest distance of a point from the planner's segment [m]
   bool collides{false};         //!< a point touches the obstacles grown by the margin
+  //! Starts with a stop to steer in place inside its gear segment (at a curvature jump that could
+  //! not be smoothed), rather than at a cusp or the start.
+  bool steer_stop{false};
 
   double length_m() const { return s_m.empty() ? 0.0 : s_m.back(); }
 };
 
 struct SmoothedPath {
-  std::vector<SmoothedSegment> segments;  //!< in driving order
-  //! Segments where the smoothed path collided and the planner's was kept.
+  std::vector<SmoothedSegment> segments;  //!< the pieces, in driving order
+  //! Pieces where the smoothed path collided and the planner's was kept.
   std::size_t kept() const;
   //! All points in driving order, each cusp once: a path as a planner returns it.
   std::vector<PathPoint> path() const;

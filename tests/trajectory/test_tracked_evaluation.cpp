@@ -1,0 +1,50 @@
+// The tracked judge end to end on a bundled scene: Hybrid A* plans, the plan is smoothed, timed
+// and tracked, and the driven path is scored by the evaluator's own check.
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include "parkbench/eval/planner_registry.hpp"
+#include "parkbench/io/scenario_io.hpp"
+#include "parkbench/trajectory/tracked_evaluation.hpp"
+#include "test_support.hpp"
+
+using namespace parkbench;
+using namespace parkbench::trajectory;
+
+TEST_CASE("tracked judge: a Hybrid A* plan on a bundled scene is driven into the slot",
+          "[trajectory][judge]") {
+  const Scenario scene = load_scenario(test::bundled_dir() / "perpendicular_slot.json");
+  const auto planner = make_planner("hybrid_astar", nlohmann::json::object());
+  const PlanResult plan = planner->plan(scene, {});
+  REQUIRE(plan.status == PlanStatus::Success);
+  const eval::SuccessCriteria criteria;
+  const TrackedCase c = track_case(scene, plan, criteria);
+  CHECK(c.planned);
+  CHECK(c.success());
+  CHECK(c.driven.reached);
+  CHECK(c.driven.collision_free);
+  CHECK_FALSE(c.smoothed_collides);
+  CHECK(c.within_limits);
+  CHECK(c.max_lateral_error_m <= 0.10);
+  CHECK(c.manoeuvre_s >= c.trajectory_s);
+  CHECK(c.segments >= 1);
+
+  // A failed plan is not tracked, and the summary counts only planned successes.
+  PlanResult failed;
+  failed.status = PlanStatus::NoPath;
+  const TrackedCase none = track_case(scene, failed, criteria);
+  CHECK_FALSE(none.planned);
+  CHECK_FALSE(none.success());
+  const TrackSummary s = summarize_tracking({c, none});
+  CHECK(s.n == 2);
+  CHECK(s.planned == 1);
+  CHECK(s.tracked == 1);
+  CHECK(s.tracked_rate() == 1.0);
+  CHECK(s.max_lateral_error_m == c.max_lateral_error_m);
+  const std::string table = format_track_table({{"hybrid_astar", s}});
+  CHECK(table.find("| hybrid_astar | 1 | 100.0 |") != std::string::npos);
+  CHECK(track_column(s).rfind("1/1 (100.0 %)", 0) == 0);
+  const nlohmann::json j = nlohmann::json::parse(tracking_to_json(s, {c, none}));
+  CHECK(j["tracked"] == 1);
+  CHECK(j["cases"][1]["planned"] == false);
+}
