@@ -158,7 +158,13 @@ def test_derives_from_sb3s_vec_env_when_importable(tmp_path, scenario_dir):
     package.mkdir(parents=True)
     for folder in (tmp_path / "stable_baselines3", tmp_path / "stable_baselines3" / "common"):
         (folder / "__init__.py").write_text("")
-    (package / "__init__.py").write_text("class VecEnv:\n    pass\n")
+    # SB3's VecEnv is an ABC: instantiating the adapter fails if one abstract method is missing.
+    abstract = ("reset", "step_async", "step_wait", "close", "get_attr", "set_attr", "env_method",
+                "env_is_wrapped")
+    (package / "__init__.py").write_text(
+        "import abc\nclass VecEnv(abc.ABC):\n" + "".join(
+            f"    @abc.abstractmethod\n    def {name}(self, *args, **kwargs): ...\n"
+            for name in abstract))
     code = ("import stable_baselines3.common.vec_env as v, parkbench.sb3 as s\n"
             "assert s.HAVE_SB3 and issubclass(s.VecEnv, v.VecEnv)\n"
             f"e = s.VecEnv({str(scenario_dir)!r}, 2)\n"
