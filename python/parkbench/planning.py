@@ -56,7 +56,7 @@ def _planner_config(planner: str, preset: Optional[str], config: Any,
         c["preset"] = preset
     if policy is not None:
         c["policy"] = os.fspath(policy)
-    if planner == "rl" and "policy" not in c:
+    if planner in ("rl", "rl_search") and "policy" not in c:
         c["policy"] = SHIPPED_POLICY
     return c
 
@@ -77,11 +77,11 @@ def plan(scene: Any, planner: str = "hybrid_astar", preset: Optional[str] = None
 
     Args:
         scene: a Scene or a ParkBench JSON file.
-        planner: a name of planners(): "hybrid_astar", "primitive_astar", "rl", ...
+        planner: a name of planners(): "hybrid_astar", "primitive_astar", "rl", "rl_search", ...
         preset: a named config (planner_presets(planner)), e.g. "paper_new" for Hybrid A*,
             "greedy", "shielded", "shielded_shot" or "retry" for "rl".
         config: the planner's config keys (dict, JSON file or text), applied after the preset.
-        policy: "rl": the checkpoint or exported policy; default the shipped one.
+        policy: "rl", "rl_search": the checkpoint or exported policy; default the shipped one.
         time_budget_s: the planner returns "timeout" past this wall time.
 
     Raises parkbench.Error (a ValueError) naming the unknown planner, preset or config key.

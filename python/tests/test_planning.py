@@ -19,7 +19,7 @@ def without_times(report):
 
 def test_registry_lists_every_planner_and_its_presets():
     names = [name for name, _ in pb.planners()]
-    assert {"hybrid_astar", "primitive_astar", "rl"} <= set(names)
+    assert {"hybrid_astar", "primitive_astar", "rl", "rl_search"} <= set(names)
     assert "paper_new" in pb.planner_presets("hybrid_astar")
     assert {"greedy", "shielded", "shielded_shot", "retry"} <= set(pb.planner_presets("rl"))
     assert pb.planner_presets("primitive_astar") == []
@@ -86,3 +86,15 @@ def test_evaluate_writes_parkbench_evals_json(scenario_dir, bin_dir, tmp_path, p
     assert (tmp_path / "py.csv").read_text().startswith("scenario,success,status")
     if planner == "rl":
         assert report["chunking"].startswith("✓ (h = ")  # the shipped policy's columns
+
+
+def test_rl_search_parks_with_the_shipped_policy_and_the_evaluator_agrees(scenario_dir):
+    for name in FAST_SCENES:
+        scene = pb.load_scenes(scenario_dir / f"{name}.json")[0]
+        plan = pb.plan(scene, "rl_search", time_budget_s=5.0)
+        assert plan.status == "success", name
+        assert pb.score(scene, plan.path)["success"], name
+        again = pb.plan(scene, "rl_search", time_budget_s=5.0)
+        assert np.array_equal(again.path, plan.path), name  # deterministic
+    with pytest.raises(ValueError, match="children"):
+        pb.plan(scene, "rl_search", config={"children": 0})

@@ -10,6 +10,7 @@
 #include "parkbench/config/field_json.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/learned/rl_planner.hpp"
+#include "parkbench/learned/rl_search.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
 #include "parkbench/planners/ompl_planner.hpp"
 #include "parkbench/planners/primitive_search.hpp"
@@ -46,6 +47,14 @@ std::vector<PlannerEntry> builtin_planners() {
          RlPlannerConfig c;
          if (!config.is_null()) from_json(config, c);
          return std::make_unique<RlPlanner>(c);
+       }},
+      {"rl_search",
+       "policy-guided search: best-first over the policy's chunks, goal shots, then Hybrid A*; "
+       "config {\"policy\": FILE.pbck}",
+       [](const nlohmann::json& config) -> std::unique_ptr<Planner> {
+         RlSearchConfig c;
+         if (!config.is_null()) from_json(config, c);
+         return std::make_unique<RlSearch>(c);
        }},
   };
 }

@@ -37,6 +37,14 @@ Outcome simulate_chunk(const ParkingEnv& env, const ActionChunkingConfig& chunki
 void safe_chunks(const ParkingEnv& env, const ActionChunkingConfig& chunking, const float* logits,
                  int heads, int choices, const ShieldConfig& config, int count, const int* fill,
                  std::vector<SafeChunk>& out) {
+  safe_chunks(env, env.lookahead_state(), chunking, logits, heads, choices, config, count, fill,
+              out);
+}
+
+void safe_chunks(const ParkingEnv& env, const LookaheadState& from,
+                 const ActionChunkingConfig& chunking, const float* logits, int heads, int choices,
+                 const ShieldConfig& config, int count, const int* fill,
+                 std::vector<SafeChunk>& out) {
   out.clear();
   struct Node {
     double score;
@@ -46,7 +54,7 @@ void safe_chunks(const ParkingEnv& env, const ActionChunkingConfig& chunking, co
     bool ended;  // the episode ended inside the chunk
     LookaheadState state;
   };
-  std::vector<Node> nodes{{0.0, 0, -1, -1, false, env.lookahead_state()}};
+  std::vector<Node> nodes{{0.0, 0, -1, -1, false, from}};
   std::vector<double> log_norm(static_cast<std::size_t>(heads));
   for (int head = 0; head < heads; ++head)
     log_norm[head] = rl::detail::log_sum_exp(logits + head * choices, choices);

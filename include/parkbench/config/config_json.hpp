@@ -110,6 +110,7 @@ void from_json(const nlohmann::json& j, OmplPlannerConfig& value);
 #include "parkbench/env/action_chunking.hpp"
 #include "parkbench/env/curriculum.hpp"
 #include "parkbench/learned/rl_planner.hpp"
+#include "parkbench/learned/rl_search.hpp"
 #include "parkbench/rl/network_config.hpp"
 #include "parkbench/rl/ppo_config.hpp"
 #include "parkbench/rl/train_config.hpp"
@@ -125,6 +126,8 @@ void to_json(nlohmann::json& j, const CurriculumConfig& value);
 void from_json(const nlohmann::json& j, CurriculumConfig& value);
 void to_json(nlohmann::json& j, const RlPlannerConfig& value);
 void from_json(const nlohmann::json& j, RlPlannerConfig& value);
+void to_json(nlohmann::json& j, const RlSearchConfig& value);
+void from_json(const nlohmann::json& j, RlSearchConfig& value);
 void to_json(nlohmann::json& j, const AutoCurriculumConfig& value);
 void from_json(const nlohmann::json& j, AutoCurriculumConfig& value);
 namespace rl {

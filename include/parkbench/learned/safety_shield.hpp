@@ -46,6 +46,11 @@ Outcome simulate_chunk(const ParkingEnv& env, const ActionChunkingConfig& chunki
 void safe_chunks(const ParkingEnv& env, const ActionChunkingConfig& chunking, const float* logits,
                  int heads, int choices, const ShieldConfig& config, int count, const int* fill,
                  std::vector<SafeChunk>& out);
+//! The same from state `from` instead of the env's own (a search's node).
+void safe_chunks(const ParkingEnv& env, const LookaheadState& from,
+                 const ActionChunkingConfig& chunking, const float* logits, int heads, int choices,
+                 const ShieldConfig& config, int count, const int* fill,
+                 std::vector<SafeChunk>& out);
 
 //! The one-decision shield. `actions` holds the policy's greedy choice. When executing it would
 //! crash, writes the best safe chunk (safe_chunks) into `actions` and returns true; returns
