@@ -11,11 +11,22 @@ set(fuzz_path_libs parkbench_io_lib)
 set(fuzz_config_libs parkbench::parkbench)
 set(fuzz_checkpoint_libs parkbench_learned_lib parkbench_rl_lib)
 set(fuzz_planners_libs parkbench::parkbench)
-foreach(name scenario tpcap config checkpoint path planners)
+set(fuzz_sweep_libs parkbench::parkbench)
+foreach(name scenario tpcap config checkpoint path planners sweep)
   add_executable(fuzz_${name} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${name}.cpp)
   target_link_libraries(fuzz_${name} PRIVATE ${fuzz_${name}_libs} spdlog::spdlog parkbench_warnings)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
 endforeach()
+# The sweep reader lives with parkbench_eval (src/tools/eval_sweep.cpp) and uses the tools'
+# shared parsing helpers: compiled in here, as the tools compile them.
+find_package(CLI11 CONFIG REQUIRED)
+set(tools ${PROJECT_SOURCE_DIR}/src/tools)
+target_sources(fuzz_sweep PRIVATE ${tools}/eval_sweep.cpp ${tools}/eval_flags.cpp
+                                  ${tools}/cli_common.cpp)
+target_include_directories(fuzz_sweep PRIVATE ${tools})
+target_link_libraries(fuzz_sweep PRIVATE CLI11::CLI11)
+target_compile_definitions(fuzz_sweep PRIVATE PARKBENCH_DATA_SUBDIR="share/parkbench"
+                                              PARKBENCH_INSTALL_DATADIR="/nonexistent")
 
 # Seed corpora, made from the repository's own files at configure time (never from the
 # ParkBench / TPCAP data, which may not be redistributed): build-dir/fuzz/seeds/<name>/.
@@ -28,9 +39,11 @@ file(GLOB_RECURSE config_seeds ${PROJECT_SOURCE_DIR}/models/*.json ${PROJECT_SOU
 list(FILTER config_seeds EXCLUDE REGEX "demonstrations\\.json$")
 file(GLOB checkpoint_seeds ${PROJECT_SOURCE_DIR}/models/*/policy.pbck
      ${PROJECT_SOURCE_DIR}/models/*/bc_policy.pbck ${PROJECT_SOURCE_DIR}/models/ablations/*/*.pbck)
+file(GLOB sweep_seeds ${PROJECT_SOURCE_DIR}/configs/sweeps/*.json
+     ${PROJECT_SOURCE_DIR}/configs/suites/*.json)
 file(COPY ${scenario_seeds} DESTINATION ${seeds}/scenario)
 # Same file names in different folders: copy one by one under distinct names.
-foreach(kind config checkpoint)
+foreach(kind config checkpoint sweep)
   set(i 0)
   foreach(file ${${kind}_seeds})
     get_filename_component(ext ${file} EXT)

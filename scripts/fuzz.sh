@@ -9,7 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-30}
 build=${PARKBENCH_FUZZ_BUILD_DIR:-build-fuzz}
-names=${PARKBENCH_FUZZERS:-scenario tpcap config checkpoint path planners}
+names=${PARKBENCH_FUZZERS:-scenario tpcap config checkpoint path planners sweep}
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 \
   -DPARKBENCH_FUZZ=ON -DPARKBENCH_BUILD_TESTS=OFF \
   -DPARKBENCH_BUILD_EXAMPLES=OFF -DPARKBENCH_BUILD_TOOLS=OFF -DPARKBENCH_WERROR=OFF \
@@ -28,7 +28,7 @@ done
 fuzz_one() {
   local name=$1 corpus="$build/fuzz/corpus/$1" dict=()
   mkdir -p "$corpus"
-  case $name in scenario|config|path) dict=(-dict=fuzz/json.dict) ;; esac
+  case $name in scenario|config|path|sweep) dict=(-dict=fuzz/json.dict) ;; esac
   local rc=0
   nice -n 19 "$build/bin/fuzz_$name" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2048 \
     -print_final_stats=1 "${dict[@]}" -artifact_prefix="$build/fuzz/crash_${name}_" \
