@@ -68,7 +68,7 @@ if(PARKBENCH_BUILD_TESTS)
   foreach(test ${python_tests})
     get_filename_component(name ${test} NAME_WE)
     add_test(NAME python.${name}
-             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test}
+             COMMAND ${Python_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider ${test}
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     set_tests_properties(python.${name} PROPERTIES ENVIRONMENT "${test_env}" LABELS python)
   endforeach()
