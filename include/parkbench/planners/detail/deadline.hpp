@@ -15,7 +15,11 @@ typename Clock::time_point deadline_after(typename Clock::time_point start, doub
   // The room left up to the clock's end, in seconds. Half of it is the cut-off, so that the
   // conversion below never rounds past the end (the room is ~292 years on a nanosecond clock:
   // any budget beyond half of it means "no limit").
-  const double room_s = std::chrono::duration<double>(end - start).count();
+  // (In doubles: `end - start` itself would overflow for a start before the clock's epoch.)
+  const auto seconds = [](auto t) {
+    return std::chrono::duration<double>(t.time_since_epoch()).count();
+  };
+  const double room_s = seconds(end) - seconds(start);
   if (!(budget_s < 0.5 * room_s)) return end;
   return start + std::chrono::duration_cast<Duration>(std::chrono::duration<double>(budget_s));
 }
