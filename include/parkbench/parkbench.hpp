@@ -121,6 +121,16 @@
 // Evaluation suites
 #include "parkbench/suite/suite.hpp"
 
+// From a path to a drive: smoothing, speed profiles, trajectories, closed-loop tracking
+#include "parkbench/trajectory/motion_limits.hpp"
+#include "parkbench/trajectory/smoother.hpp"
+#include "parkbench/trajectory/speed_profile.hpp"
+#include "parkbench/trajectory/tracked_evaluation.hpp"
+#include "parkbench/trajectory/tracker.hpp"
+#include "parkbench/trajectory/trajectory.hpp"
+#include "parkbench/trajectory/trajectory_io.hpp"
+#include "parkbench/trajectory/trajectory_plots.hpp"
+
 // Training pipeline
 #include "parkbench/pipeline/expert_phases.hpp"
 #include "parkbench/pipeline/scene_cache.hpp"

@@ -106,13 +106,14 @@ EvalReport load_report_summary(const std::filesystem::path& file) {
 }
 
 std::string format_table(const std::vector<TableRow>& rows, const std::string& first_column) {
-  bool columns = false;
+  bool columns = false, tracked = false;
   for (const TableRow& r : rows) columns = columns || !r.cl.empty() || !r.chunking.empty();
-  std::string out = "| " + first_column +
-                    (columns ? " | CL | Chunking | Succ. (%) | Time (s) | Dist. (m) | Pivots |\n"
-                               "|---|:-:|:-:|---:|---:|---:|---:|\n"
-                             : " | Succ. (%) | Time (s) | Dist. (m) | Pivots |\n"
-                               "|---|---:|---:|---:|---:|\n");
+  for (const TableRow& r : rows) tracked = tracked || !r.tracked.empty();
+  std::string out = "| " + first_column + (columns ? " | CL | Chunking" : "") +
+                    " | Succ. (%) | Time (s) | Dist. (m) | Pivots" + (tracked ? " | Tracked" : "") +
+                    " |\n" +
+                    (columns ? "|---|:-:|:-:|---:|---:|---:|---:" : "|---|---:|---:|---:|---:") +
+                    (tracked ? "|---:" : "") + "|\n";
   char numbers[160];  // the numbers only: the method text may be any length
   for (const TableRow& r : rows) {
     const Summary& s = r.summary;
@@ -120,12 +121,12 @@ std::string format_table(const std::vector<TableRow>& rows, const std::string& f
                                              (r.chunking.empty() ? "-" : r.chunking)
                                        : r.method;
     if (s.n > 0 && s.successes == 0)  // no successful case: the means do not exist
-      std::snprintf(numbers, sizeof numbers, " | %.1f | - | - | - |\n", 100.0 * s.success_rate);
+      std::snprintf(numbers, sizeof numbers, " | %.1f | - | - | -", 100.0 * s.success_rate);
     else
-      std::snprintf(numbers, sizeof numbers, " | %.1f | %.*f | %.1f | %.1f |\n",
-                    100.0 * s.success_rate, s.mean_time_s < 0.1 ? 4 : 2, s.mean_time_s,
-                    s.mean_distance_m, s.mean_pivots);
-    out += "| " + method + numbers;
+      std::snprintf(numbers, sizeof numbers, " | %.1f | %.*f | %.1f | %.1f", 100.0 * s.success_rate,
+                    s.mean_time_s < 0.1 ? 4 : 2, s.mean_time_s, s.mean_distance_m, s.mean_pivots);
+    out += "| " + method + numbers +
+           (tracked ? " | " + (r.tracked.empty() ? "-" : r.tracked) : "") + " |\n";
   }
   return out;
 }

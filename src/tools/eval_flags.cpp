@@ -181,6 +181,12 @@ void declare_eval_flags(CLI::App& app, EvalFlags& f) {
       ->transform(FiniteNumber)
       ->check(at_least(0.0))
       ->needs("--watch");
+  app.add_flag("--track", f.track,
+               "drive every planned success: smooth it, time it, track it in closed loop\n"
+               "and judge the driven path (docs/trajectory.md); adds a Tracked column and\n"
+               "a tracking table, --json gets \"track\", --svg-dir speed and curvature plots")
+      ->excludes("--sweep")
+      ->excludes("--watch");
   app.add_flag("--list-planners", f.list_planners, "print the known planners and exit");
   add_verbose(app, f.verbose);
 }

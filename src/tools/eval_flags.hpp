@@ -24,7 +24,7 @@ struct EvalFlags {
   std::optional<double> time_budget, point_noise, keep_points, period;
   std::optional<long> spawn_stage, spawns, repeat;
   std::optional<std::uint64_t> seed;
-  bool list_planners{false}, verbose{false};
+  bool list_planners{false}, verbose{false}, track{false};
 };
 
 //! Declares every flag of parkbench_eval on `app`, bound to `f`.

@@ -38,6 +38,8 @@
 #include "parkbench/render/svg_renderer.hpp"
 #include "parkbench/rl/checkpoint.hpp"
 #include "parkbench/suite/suite.hpp"
+#include "parkbench/trajectory/tracked_evaluation.hpp"
+#include "parkbench/trajectory/trajectory_plots.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -103,6 +105,19 @@ Columns policy_columns(const std::string& file) {
   return out;
 }
 
+//! --track: every planned success of `report` driven (trajectory/tracked_evaluation.hpp), each
+//! from the start it was planned from; TPCAP's motion limits for TPCAP cases.
+std::vector<parkbench::trajectory::TrackedCase> track_cases(
+    std::vector<parkbench::Scenario> scenes, const parkbench::eval::EvalReport& report,
+    const parkbench::eval::EvalOptions& options, bool tpcap_limits) {
+  for (std::size_t k = 0; k < scenes.size() && k < report.cases.size(); ++k)
+    scenes[k].start = report.cases[k].start;
+  parkbench::trajectory::TrackingOptions track;
+  if (tpcap_limits) track.limits = parkbench::trajectory::MotionLimits::tpcap();
+  return parkbench::trajectory::track_report(scenes, report, options.criteria, track,
+                                             options.threads);
+}
+
 //! Where `--suite NAME` looks for NAME.json: the working directory's configs/suites, then the
 //! source tree's and the install prefix's (both fixed at build time), then share/ next to the
 //! executable (a relocated install).
@@ -164,10 +179,29 @@ int run_suite(const CLI::App& app, const parkbench::cli::EvalFlags& flags,
   std::string label = flags.label.value_or(planner_name);
   if (!flags.label && flags.preset) label += " (" + *flags.preset + ")";
   report.label = label;
-  if (flags.json) parkbench::eval::save_suite_report_json(report, *flags.json);
+  if (flags.json && !flags.track) parkbench::eval::save_suite_report_json(report, *flags.json);
+  // --track: each set's planned successes driven; --json gets each set's "track".
+  std::vector<std::pair<std::string, parkbench::trajectory::TrackSummary>> track_rows;
+  json document = flags.track ? json::parse(parkbench::eval::suite_report_to_json(report)) : json();
+  for (std::size_t i = 0; flags.track && i < report.sets.size() && i < sets.size(); ++i) {
+    if (report.sets[i].skipped) continue;
+    const auto tracked = track_cases(sets[i].scenarios, report.sets[i].report, options,
+                                     report.sets[i].name == "tpcap");
+    track_rows.emplace_back(report.sets[i].name,
+                            parkbench::trajectory::summarize_tracking(tracked));
+    for (json& set : document["sets"])
+      if (set["name"] == report.sets[i].name)
+        set["track"] =
+            json::parse(parkbench::trajectory::tracking_to_json(track_rows.back().second, tracked));
+  }
+  if (flags.json && flags.track)
+    parkbench::io::write_file_atomically(*flags.json, document.dump(2) + "\n");
 
   std::cout << label << " on suite " << suite.name << ":\n\n"
             << parkbench::eval::format_suite_table(report);
+  if (flags.track)
+    std::cout << "\ntracked (the planned successes driven in closed loop):\n\n"
+              << parkbench::trajectory::format_track_table(track_rows, "Set");
   for (const auto& s : report.sets) {
     if (s.skipped || s.report.summary.successes == s.report.summary.n) continue;
     const std::size_t failed = s.report.summary.n - s.report.summary.successes;
@@ -569,7 +603,23 @@ int run(int argc, char** argv) {
     if (!flags.cl) report.cl = c.cl;
     if (!flags.chunking) report.chunking = c.chunking;
   }
-  if (flags.json) parkbench::eval::save_report_json(report, *flags.json);
+  std::vector<parkbench::trajectory::TrackedCase> tracked;
+  parkbench::trajectory::TrackSummary track_summary;
+  if (flags.track) {
+    std::vector<parkbench::Scenario> scenes;
+    for (const std::size_t i : case_scenario) scenes.push_back(scenarios[i]);
+    tracked =
+        track_cases(std::move(scenes), report, options, flags.vehicle && *flags.vehicle == "tpcap");
+    track_summary = parkbench::trajectory::summarize_tracking(tracked);
+  }
+  if (flags.json && flags.track) {
+    json document = json::parse(parkbench::eval::report_to_json(report));
+    document["track"] =
+        json::parse(parkbench::trajectory::tracking_to_json(track_summary, tracked));
+    parkbench::io::write_file_atomically(*flags.json, document.dump(2) + "\n");
+  } else if (flags.json) {
+    parkbench::eval::save_report_json(report, *flags.json);
+  }
   if (flags.csv) parkbench::eval::save_report_csv(report, *flags.csv);
   if (const auto& svg_dir = flags.svg_dir) {
     fs::create_directories(*svg_dir);
@@ -588,10 +638,24 @@ int run(int argc, char** argv) {
       svg.draw_points = false;  // the polylines show the same contours at a fraction of the size
       parkbench::render::save_svg(parkbench::render::scenario_svg(shown, svg),
                                   fs::path(*svg_dir) / (stem + ".svg"));
+      if (k < tracked.size() && tracked[k].planned) {  // --track: beside the path picture
+        const auto& trajectory = tracked[k].trajectory;
+        parkbench::io::write_file_atomically(
+            fs::path(*svg_dir) / (stem + "_speed.svg"),
+            parkbench::trajectory::speed_plot_svg(trajectory, c.scenario + ": speed"));
+        parkbench::io::write_file_atomically(
+            fs::path(*svg_dir) / (stem + "_curvature.svg"),
+            parkbench::trajectory::curvature_plot_svg(trajectory, c.scenario + ": curvature"));
+      }
     }
   }
 
-  std::cout << parkbench::eval::format_table({{label, report.summary, report.cl, report.chunking}});
+  std::cout << parkbench::eval::format_table(
+      {{label, report.summary, report.cl, report.chunking,
+        flags.track ? parkbench::trajectory::track_column(track_summary) : ""}});
+  if (flags.track)
+    std::cout << "\ntracked (the planned successes driven in closed loop):\n\n"
+              << parkbench::trajectory::format_track_table({{label, track_summary}});
   std::cout << "\nfailed cases (" << report.summary.n - report.summary.successes << "):\n";
   for (const auto& c : report.cases) {
     if (c.metrics.success) continue;

@@ -49,6 +49,7 @@ TrackedCase track_case(const Scenario& scenario, const PlanResult& plan,
   out.max_lateral_error_m = drive.max_lateral_error_m;
   out.mean_lateral_error_m = drive.mean_lateral_error_m;
   out.manoeuvre_s = drive.duration_s;
+  out.trajectory = trajectory;
   return out;
 }
 

@@ -144,7 +144,12 @@ TrackResult track(const Trajectory& trajectory, const VehicleParams& vehicle,
         std::clamp(gear * ref.a_mps2 + config.speed_gain * (gear * ref.v_mps - speed) +
                        config.position_gain * (seg.profile.at(t - seg.start_s).s_m - here.s_m),
                    -limits.max_accel_mps2, limits.max_accel_mps2);
-    if (standing) accel = -std::min(limits.max_accel_mps2, speed / dt);
+    // Standing: close the along-path gap to the piece's end (the car never reverses inside a
+    // piece), so that the next piece starts where it was planned to.
+    if (standing)
+      accel = std::clamp(
+          config.position_gain * (seg.path.length_m() - here.s_m) - config.speed_gain * speed,
+          -limits.max_accel_mps2, limits.max_accel_mps2);
     const double next_speed = std::clamp(speed + accel * dt, 0.0, limits.max_speed_mps);
 
     double command = ref.steer_rad;

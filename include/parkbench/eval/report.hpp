@@ -28,11 +28,14 @@ struct TableRow {
   std::string method;
   Summary summary;
   std::string cl{}, chunking{};  //!< shown as columns when any row has them
+  //! parkbench_eval --track's column (trajectory::track_column), last, when any row has one.
+  std::string tracked{};
 };
 //! A Markdown table in the paper's layout (Method | [CL | Chunking |] Succ. (%) | Time (s) |
 //! Dist. (m) | Pivots): success in percent with one decimal, time with two decimals (four below
 //! 0.1 s, so milliseconds stay visible), distance and pivots with one; "-" for the means of a
 //! row with cases but no success. `first_column` heads the first column (a suite's "Set").
+//! A last column "Tracked" when any row has one ("-" for a row without).
 std::string format_table(const std::vector<TableRow>& rows,
                          const std::string& first_column = "Method");
 

@@ -39,6 +39,7 @@ struct TrackedCase {
   double mean_lateral_error_m{0.0};
   double trajectory_s{0.0};  //!< the trajectory's duration [s]
   double manoeuvre_s{0.0};   //!< the tracked car's time to rest at the end [s]
+  Trajectory trajectory;     //!< what the car was asked to drive (empty when not planned)
   bool success() const { return planned && driven.success; }
 };
 

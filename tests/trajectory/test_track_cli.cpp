@@ -1,0 +1,48 @@
+// parkbench_eval --track on a bundled scene: the Tracked column, the tracking table, the JSON's
+// "track" and the speed and curvature plots beside the path picture. Skipped when the tool is
+// not built.
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "parkbench/io/atomic_file.hpp"
+#include "test_support.hpp"
+
+namespace fs = std::filesystem;
+
+TEST_CASE("parkbench_eval --track drives the planned successes", "[trajectory][cli]") {
+  if (!fs::exists(parkbench::test::eval_tool())) {
+    WARN("parkbench_eval not built; skipping");
+    return;
+  }
+  const parkbench::test::TempDir dir("track_cli");
+  const std::string tool = "'" + parkbench::test::eval_tool().string() + "'";
+  const std::string scenes = "'" + parkbench::test::bundled_dir().string() + "'";
+  const auto r = parkbench::test::run_command(
+      tool + " --planner hybrid_astar --scenarios " + scenes +
+      " --only perpendicular_slot,angled_slot --track --json '" + (dir.path / "r.json").string() +
+      "' --svg-dir '" + (dir.path / "svg").string() + "'");
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  CHECK(r.output.find("| Pivots | Tracked |") != std::string::npos);
+  CHECK(r.output.find("2/2 (100.0 %)") != std::string::npos);
+  CHECK(r.output.find("tracked (the planned successes driven in closed loop)") !=
+        std::string::npos);
+  const nlohmann::json j = nlohmann::json::parse(parkbench::io::read_file(dir.path / "r.json"));
+  REQUIRE(j.contains("track"));
+  CHECK(j["track"]["planned"] == 2);
+  CHECK(j["track"]["tracked"] == 2);
+  CHECK(j["track"]["max_lateral_error_m"].get<double>() <= 0.10);
+  CHECK(j["track"]["cases"].size() == 2);
+  CHECK(j["successes"] == 2);  // the planning report itself is unchanged
+  for (const char* file : {"perpendicular_slot.svg", "perpendicular_slot_speed.svg",
+                           "perpendicular_slot_curvature.svg", "angled_slot_speed.svg"})
+    CHECK(fs::exists(dir.path / "svg" / file));
+
+  // A sweep has a row per setting, not a tracked drive per case.
+  const auto sweep = parkbench::test::run_command(tool + " --track --sweep '" +
+                                                  (dir.path / "r.json").string() + "'");
+  CHECK(sweep.code == 1);
+  CHECK(sweep.output.find("--track") != std::string::npos);
+}
