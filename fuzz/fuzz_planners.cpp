@@ -72,6 +72,14 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
             {"rl/" + preset,
              make_planner(
                  "rl", nlohmann::json{{"policy", policy}, {"preset", preset}, {"max_steps", 80}})});
+    } else if (e.name == "rl_search") {
+      // The policy's tree, then Hybrid A*, each with a budget in expansions.
+      g_planners.push_back(
+          {e.name,
+           make_planner(e.name, nlohmann::json{{"policy", policy},
+                                               {"max_steps", 80},
+                                               {"max_expansions", 50},
+                                               {"search_fallback", {{"max_expansions", 3000}}}})});
     } else {
       // An expansion budget where the planner has one (Hybrid A*, primitive A*); else its
       // defaults, bounded by the time budget.

@@ -3,8 +3,8 @@
 # (the paper's configuration, preset paper, and paper_new weights), the primitive A* expert, the shipped policy (PPO + CL along
 # demonstrations + chunking) greedy and with the test-time aids (safety shield, goal shot,
 # sampled retries; docs/results.md, "Test-time aids"), its behaviour-cloning start,
-# and the rollout-curriculum runs (chunking, repeat chunks, no chunking, no curriculum), then
-# the paper's rows. RL cases run on
+# the rollout-curriculum runs (chunking, repeat chunks, no chunking, no curriculum) and the
+# policy-guided search rl_search, then the paper's rows. RL cases run on
 # one thread (time = the whole rollout on one core); the searches use every core, 10 s per case.
 #   scripts/reproduce_table.sh [SCENARIO_DIR] [OUT_DIR]
 set -euo pipefail
@@ -29,6 +29,11 @@ eval_rl "the same + shield + goal shot + retries (ours, shipped, --preset retry)
 eval_rl "behaviour cloning only (its start)" models/ppo_cl_chunk_demo/bc_policy.pbck bc_only \
   --cl "✗"
 eval_rl "PPO + rollout CL + chunking (ours)" models/ppo_cl_chunk/policy.pbck ppo_cl_chunk
+# Policy-guided search (rl_search) with the shipped default policy, then Hybrid A* where its tree
+# holds no path; one thread, as the RL rows.
+build/bin/parkbench_eval --planner rl_search --policy models/generalist/policy.pbck \
+  --scenarios "$scenarios" --threads 1 --label "rl_search: policy-guided search + Hybrid A* (ours)" \
+  --json "$out/rl_search.json" --csv "$out/rl_search.csv"
 for name in ppo_cl_repeat ppo_cl ppo; do
   policy=models/ablations/$name/policy.pbck
   [ -f "$policy" ] || { echo "skipping $name: $policy not found"; continue; }
@@ -49,7 +54,7 @@ build/bin/parkbench_eval --planner primitive_astar --scenarios "$scenarios" --th
   --csv "$out/primitive_astar.csv"
 reports=("$out/hybrid_astar.json" "$out/hybrid_astar_paper_new.json" "$out/primitive_astar.json")
 for name in ppo ppo_cl ppo_cl_repeat ppo_cl_chunk bc_only ppo_cl_chunk_demo ppo_cl_chunk_demo_shielded \
-  ppo_cl_chunk_demo_shot ppo_cl_chunk_demo_retry; do
+  ppo_cl_chunk_demo_shot ppo_cl_chunk_demo_retry rl_search; do
   [ -f "$out/$name.json" ] && reports+=("$out/$name.json")
 done
 build/bin/parkbench_table "${reports[@]}" --paper | tee "$out/table.md"

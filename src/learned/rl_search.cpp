@@ -31,6 +31,8 @@ void RlSearchConfig::validate() const {
           "must be finite and >= 0");
   require(std::isfinite(value_weight) && value_weight >= 0.0, owner, "value_weight", value_weight,
           "must be finite and >= 0");
+  require(std::isfinite(pivot_weight) && pivot_weight >= 0.0, owner, "pivot_weight", pivot_weight,
+          "must be finite and >= 0");
   require(batch >= 1 && batch <= 256, owner, "batch", batch, "must be in [1, 256]");
   require(std::isfinite(xy_resolution_m) && xy_resolution_m >= 0.01 && xy_resolution_m <= 5.0,
           owner, "xy_resolution_m", xy_resolution_m, "must be in [0.01, 5]");
@@ -134,6 +136,7 @@ struct RlSearch::Search {
     int depth{0};
     double log_prior{0.0};
     int output{-1};  // index into `logits` / `values` once evaluated
+    int pivots{0};   // direction changes from the start
   };
   struct Open {
     double priority;
@@ -141,6 +144,7 @@ struct RlSearch::Search {
     int parent;
     double log_prior;
     std::size_t chunk;  // offset of its `heads` actions in `pending`
+    int reached{-1};    // the node it reached, once simulated and requeued for its pivots
   };
   struct Later {  // the open list pops the lowest priority first, of equal ones the newest
     bool operator()(const Open& a, const Open& b) const {
@@ -262,11 +266,11 @@ struct RlSearch::Search {
         step = c.prior_weight * (sum - best);
       }
       const double log_prior = n.log_prior + step;
-      double priority = -log_prior;
+      double priority = -log_prior + c.pivot_weight * n.pivots;
       if (c.order == SearchOrder::Levin) priority += std::log(n.depth + 2.0);
       if (c.value_weight > 0.0)
         priority -= c.value_weight * values[static_cast<std::size_t>(n.output)];
-      open.push({priority, pushed++, id, log_prior, pending.size()});
+      open.push({priority, pushed++, id, log_prior, pending.size(), -1});
       pending.insert(pending.end(), kid.begin(), kid.end());
     }
   }
@@ -416,13 +420,23 @@ PlanResult RlSearch::plan(const Scenario& scenario, const PlanOptions& options) 
            stats_.expansions + reached.size() < static_cast<std::size_t>(config_.max_expansions)) {
       const Search::Open entry = search.open.top();
       search.open.pop();
+      if (entry.reached >= 0) {  // simulated before, its pivots now in its priority
+        reached.push_back(entry.reached);
+        continue;
+      }
       const int* chunk = search.pending.data() + static_cast<std::ptrdiff_t>(entry.chunk);
-      const LookaheadState from = search.nodes[static_cast<std::size_t>(entry.parent)].state;
-      LookaheadState end;
-      const Outcome outcome = simulate_chunk(env, chunking_, from, chunk, search.heads, end);
+      const Search::Node& parent = search.nodes[static_cast<std::size_t>(entry.parent)];
+      LookaheadState end = parent.state;
+      tail.clear();
+      append_primitives(chunking_, chunk, search.heads, tail);
+      Outcome outcome = Outcome::Running;
+      int changes = 0;
+      for (const int primitive : tail) {
+        const LookaheadStep step = env.simulate(end, primitive);
+        changes += step.direction_change ? 1 : 0;
+        if ((outcome = step.outcome) != Outcome::Running) break;
+      }
       if (outcome == Outcome::Goal) {
-        tail.clear();
-        append_primitives(chunking_, chunk, search.heads, tail);
         found = accept(search.primitives_to(entry.parent, tail));
         continue;
       }
@@ -431,7 +445,20 @@ PlanResult RlSearch::plan(const Scenario& scenario, const PlanOptions& options) 
         ++stats_.duplicates;
         continue;
       }
-      reached.push_back(search.add(end, entry.parent, chunk, entry.log_prior));
+      const int pivots = parent.pivots + changes;
+      const int id = search.add(end, entry.parent, chunk, entry.log_prior);
+      search.nodes[static_cast<std::size_t>(id)].pivots = pivots;
+      // A direction change costs pivot_weight: the node goes back in the queue at its true
+      // priority (deferred evaluation learns its pivots only now).
+      if (changes > 0 && config_.pivot_weight > 0.0) {
+        Search::Open again = entry;
+        again.priority += config_.pivot_weight * changes;
+        again.order = search.pushed++;
+        again.reached = id;
+        search.open.push(again);
+        continue;
+      }
+      reached.push_back(id);
     }
     if (found) break;
     search.evaluate(reached, stats_);

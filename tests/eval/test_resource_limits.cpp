@@ -63,14 +63,16 @@ TEST_CASE("Scenes built in code with too many points are refused by the checker 
   CHECK_THROWS_WITH(CollisionChecker(s, VehicleParams{}, CollisionConfig{}),
                     Catch::Contains("at most 1000000"));
   CHECK_THROWS_WITH(World(s, EnvConfig{}), Catch::Contains("more than the limit"));
-  // Through a planner the scene is an error too, not a crash (the RL planner builds a World).
+  // Through a planner the scene is an error too, not a crash (the RL planners build a World).
   for (const PlannerEntry& e : planner_entries()) {
-    if (e.name == "rl") continue;  // needs a policy file; its World is the one checked above
     // test_evaluation.cpp registers a fake that claims Success on any scene; when Catch runs
     // every case in one process it is in the registry here too.
     if (e.description == test::kTestPlannerDescription) continue;
     INFO("planner " << e.name);
-    std::unique_ptr<Planner> planner = make_planner(e.name, nlohmann::json::object());
+    nlohmann::json config = nlohmann::json::object();
+    if (e.name == "rl" || e.name == "rl_search")  // the planners driven by a policy
+      config["policy"] = (test::repo_dir() / "models/generalist/policy.pbck").string();
+    std::unique_ptr<Planner> planner = make_planner(e.name, config);
     try {
       const PlanResult r = planner->plan(s, {});
       CHECK(r.status != PlanStatus::Success);

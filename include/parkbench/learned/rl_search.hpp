@@ -56,6 +56,9 @@ struct RlSearchConfig {
   //! Weight of the critic's value in the priority (subtracted: a higher value is expanded
   //! sooner); 0: the value is not used.
   double value_weight{0.0};
+  //! Priority cost of each direction change on the way (0: pivots cost nothing); a policy's
+  //! path that shuffles back and forth then yields to one that does not.
+  double pivot_weight{0.1};
   int batch{1};  //!< nodes expanded per network call (one batched forward over them)
   //! Duplicate grid: a state whose rear axle, heading, steering and motion sign fall in the cell
   //! of a state already reached is not added again.
@@ -79,6 +82,7 @@ struct RlSearchConfig {
     v.field("lattice_children", self.lattice_children);
     v.field("prior_weight", self.prior_weight);
     v.field("value_weight", self.value_weight);
+    v.field("pivot_weight", self.pivot_weight);
     v.field("batch", self.batch);
     v.field("xy_resolution_m", self.xy_resolution_m);
     v.field("yaw_resolution_deg", self.yaw_resolution_deg);
