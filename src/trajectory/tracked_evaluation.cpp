@@ -39,7 +39,11 @@ TrackedCase track_case(const Scenario& scenario, const PlanResult& plan,
       make_trajectory(smoothed, criteria.vehicle, options.limits, options.trajectory);
   out.within_limits = limit_usage(trajectory).within(options.limits, criteria.vehicle);
   out.trajectory_s = trajectory.duration_s();
-  const TrackResult drive = track(trajectory, criteria.vehicle, options.limits, options.tracker);
+  TrackResult drive = track(trajectory, criteria.vehicle, options.limits, options.tracker);
+  if (drive.driven.empty()) {  // a plan that does not move: the car stays where it stands
+    drive.driven = {plan.path.front()};
+    drive.settled = true;
+  }
   PlanResult driven;
   driven.status = PlanStatus::Success;
   driven.path = drive.driven;

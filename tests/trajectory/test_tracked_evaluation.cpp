@@ -29,6 +29,17 @@ TEST_CASE("tracked judge: a Hybrid A* plan on a bundled scene is driven into the
   CHECK(c.manoeuvre_s >= c.trajectory_s);
   CHECK(c.segments >= 1);
 
+  // A plan that does not move (start on the goal) is driven by standing still.
+  Scenario parked = scene;
+  parked.start = parked.target;
+  PlanResult stay;
+  stay.status = PlanStatus::Success;
+  stay.path = {{parked.target, 0.0, 1}};
+  const TrackedCase still = track_case(parked, stay, criteria);
+  CHECK(still.planned);
+  CHECK(still.success());
+  CHECK(still.segments == 0);
+
   // A failed plan is not tracked, and the summary counts only planned successes.
   PlanResult failed;
   failed.status = PlanStatus::NoPath;
