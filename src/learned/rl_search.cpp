@@ -470,6 +470,9 @@ PlanResult RlSearch::plan(const Scenario& scenario, const PlanOptions& options) 
   stats_.nodes = search.nodes.size();
   if (found) {
     result.time_s = elapsed();
+    result.message = "the policy's tree, " + std::to_string(stats_.expansions) + " expansions" +
+                     (stats_.by_shot ? ", ending with a goal shot" : "");
+    result.expanded = stats_.expanded;
     return result;
   }
   const double left = options.time_budget_s - elapsed();
@@ -481,17 +484,23 @@ PlanResult RlSearch::plan(const Scenario& scenario, const PlanOptions& options) 
     stats_.fallback_expansions = fallback.last_stats().expansions;
     stats_.by_fallback = r.status == PlanStatus::Success;
     r.time_s = elapsed();
-    if (r.status != PlanStatus::Success)
-      r.message = "the policy's tree (" + std::to_string(stats_.expansions) +
-                  " expansions) held no path, then Hybrid A*: " + r.message;
+    r.message = "the policy's tree (" + std::to_string(stats_.expansions) +
+                " expansions) held no path, then Hybrid A*" +
+                (r.status == PlanStatus::Success
+                     ? ", " + std::to_string(stats_.fallback_expansions) + " expansions"
+                     : ": " + r.message);
+    r.expanded.insert(r.expanded.begin(), stats_.expanded.begin(), stats_.expanded.end());
     return r;
   }
-  if (timed_out || left <= 0.0)
-    return plan_failure(PlanStatus::Timeout, "time budget exceeded", t0);
-  return plan_failure(PlanStatus::NoPath,
-                      "no path in the policy's tree after " + std::to_string(stats_.expansions) +
-                          " expansions" + (search.open.empty() ? " (exhausted)" : ""),
-                      t0);
+  PlanResult failed =
+      timed_out || left <= 0.0
+          ? plan_failure(PlanStatus::Timeout, "time budget exceeded", t0)
+          : plan_failure(PlanStatus::NoPath,
+                         "no path in the policy's tree after " + std::to_string(stats_.expansions) +
+                             " expansions" + (search.open.empty() ? " (exhausted)" : ""),
+                         t0);
+  failed.expanded = stats_.expanded;
+  return failed;
 }
 
 }  // namespace parkbench

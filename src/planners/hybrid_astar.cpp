@@ -225,6 +225,7 @@ PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& option
   box.max_x += c.grid_margin_cells;
   box.max_y += c.grid_margin_cells;
   const bool rs_grid = c.heuristic == HybridHeuristic::ReedsSheppGrid;
+  std::vector<Point2> expanded;  // every search's expanded nodes, for pictures (PlanResult)
   auto search = [&](bool reversed) -> PlanResult {
     // Searching from the goal, the tight part (leaving the slot) is searched and the shot goes to
     // the start, in the open aisle, where it rarely hits anything. Motions are reversible, so the
@@ -369,6 +370,7 @@ PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& option
       closed[static_cast<std::size_t>(key)] = 1;
       ++stats_.expansions;
       const Node current = nodes[static_cast<std::size_t>(id)];
+      expanded.push_back({current.pose.x, current.pose.y});
 
       // analytic_expansion: the cheapest collision-free Reeds-Shepp path to the goal, if any.
       // Checking candidates in increasing cost order and stopping at the first free one gives the
@@ -476,6 +478,7 @@ PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& option
     found.message = "from the goal: " + from_goal + "; from the start: " + found.message;
     found.time_s = std::chrono::duration<double>(Clock::now() - t0).count();
   }
+  found.expanded = std::move(expanded);
   return found;
 }
 

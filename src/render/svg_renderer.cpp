@@ -127,6 +127,7 @@ std::string scenario_svg(const Scenario& scenario, const SvgOptions& options) {
     for (const Point2& p : line.nodes) box.add(p);
   for (const Point2& p : scenario.obstacle_points) box.add(p);
   for (const WeightedPoint& p : options.weights) box.add(p.point);
+  for (const Point2& p : options.expanded) box.add(p);
   if (box.empty()) box.add({0.0, 0.0});
 
   const double margin = std::max(0.0, options.margin_m);
@@ -187,6 +188,13 @@ std::string scenario_svg(const Scenario& scenario, const SvgOptions& options) {
               num(point_r * (1.0 + 2.0 * w)) + "\" fill=\"" + heat_colour(w) + "\"" +
               (top ? " stroke=\"black\" stroke-width=\"1.5\"" : "") + "/>");
     }
+    svg.add("</g>");
+  }
+  if (!options.expanded.empty()) {
+    svg.add("<g class=\"expanded\" fill=\"" + std::string(kGhost) + "\">");
+    for (const Point2& p : options.expanded)
+      svg.add("<circle cx=\"" + num(view.px(p.x)) + "\" cy=\"" + num(view.py(p.y)) + "\" r=\"" +
+              num(point_r) + "\"/>");
     svg.add("</g>");
   }
   if (options.footprints_every_m > 0.0 && !options.path.empty()) {

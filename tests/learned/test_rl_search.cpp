@@ -8,6 +8,7 @@
 #include "parkbench/core/collision.hpp"
 #include "parkbench/io/scenario_io.hpp"
 #include "parkbench/learned/rl_search.hpp"
+#include "parkbench/planners/hybrid_astar.hpp"
 #include "parkbench/rl/checkpoint.hpp"
 #include "test_support.hpp"
 #include "untrained_policy.hpp"
@@ -131,6 +132,28 @@ TEST_CASE("rl_search parks in the bundled scenes; every path passes the evaluati
     }
   }
   CHECK(by_tree >= 3);  // the policy's tree alone, without Hybrid A*
+}
+
+TEST_CASE("rl_search and Hybrid A* report the nodes they expanded", "[rl_search]") {
+  const Scenario s = load_scenario(test::bundled_dir() / "narrow_aisle.json");
+  RlSearch tree(shipped_policy(), tree_only());
+  const PlanResult own = tree.plan(s, {});
+  CHECK(own.expanded.size() == tree.last_stats().expansions);
+  REQUIRE(!own.expanded.empty());
+  CHECK(own.expanded.front().x == s.start.x);  // the root: the start
+  HybridAStar astar;
+  const PlanResult searched = astar.plan(s, {});
+  CHECK(searched.expanded.size() == astar.last_stats().expansions);
+  RlSearchConfig hand_over = tree_only();
+  hand_over.hybrid_fallback = true;
+  hand_over.max_expansions = 1;  // one expansion of the tree, then Hybrid A*
+  hand_over.goal_shot.enabled = false;
+  RlSearch both(shipped_policy(), hand_over);
+  const PlanResult joined = both.plan(s, {});
+  CHECK(joined.status == PlanStatus::Success);
+  CHECK(both.last_stats().by_fallback);
+  CHECK(joined.expanded.size() == 1 + both.last_stats().fallback_expansions);
+  CHECK_THAT(joined.message, Catch::Contains("then Hybrid A*"));
 }
 
 TEST_CASE("rl_search: the same scene twice gives the same path, bit for bit", "[rl_search]") {

@@ -35,6 +35,9 @@ struct PlanResult {
   std::vector<PathPoint> path;
   double time_s{0.0};   //!< planning wall time [s]
   std::string message;  //!< human-readable detail (why it failed)
+  //! (x, y) of each node a search expanded, in order, for pictures of the search (parkbench_eval
+  //! --svg-dir); empty for a planner that does not report them.
+  std::vector<Point2> expanded;
 };
 
 //! A failed plan: `status`, why, and the time since `t0`, when planning began.

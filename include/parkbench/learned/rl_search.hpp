@@ -105,7 +105,7 @@ struct RlSearchStats {
   bool by_shot{false};                 //!< the path ends with a goal shot
   bool by_fallback{false};             //!< Hybrid A* found the path
   std::size_t fallback_expansions{0};  //!< Hybrid A*'s expansions
-  //! (x, y) of every expanded node, for pictures of the search.
+  //! (x, y) of every node of the tree expanded (PlanResult::expanded adds Hybrid A*'s after).
   std::vector<Point2> expanded;
 };
 
