@@ -265,19 +265,23 @@ SmoothedSegment smooth_segment(const std::vector<PathPoint>& segment, double win
 namespace {
 
 //! A steering change between two consecutive planner poses above which the car stops and steers
-//! in place rather than crawl (0.05 rad in 0.1 m would allow 1 m/s at 0.5 rad/s).
+//! in place rather than crawl: more than 0.05 rad, or more than 2 rad per metre (which at
+//! 0.5 rad/s would hold the whole piece below 0.25 m/s).
 constexpr double kSteerJumpRad = 0.05;
+constexpr double kSteerJumpRadPerM = 2.0;
 //! How often a piece that cannot be smoothed is cut at its largest curvature jump.
 constexpr int kMaxSplitDepth = 8;
 
-//! Pieces of `piece` cut at every point where the steering jumps by more than kSteerJumpRad.
-std::vector<std::vector<PathPoint>> cut_at_jumps(const std::vector<PathPoint>& piece,
-                                                 const SmoothedSegment& kept) {
-  std::vector<std::vector<PathPoint>> out{{piece.front()}};
+using Piece = std::vector<PathPoint>;
+
+//! Pieces of `piece` (as kept: `kept`) cut at every steering jump.
+std::vector<Piece> cut_at_jumps(const Piece& piece, const SmoothedSegment& kept) {
+  std::vector<Piece> out{{piece.front()}};
   for (std::size_t i = 1; i < piece.size(); ++i) {
     out.back().push_back(piece[i]);
-    if (i + 1 < piece.size() &&
-        std::abs(kept.points[i + 1].steer_rad - kept.points[i].steer_rad) > kSteerJumpRad)
+    if (i + 1 == piece.size()) break;
+    const double turn = std::abs(kept.points[i + 1].steer_rad - kept.points[i].steer_rad);
+    if (turn > kSteerJumpRad || turn > kSteerJumpRadPerM * (kept.s_m[i + 1] - kept.s_m[i]))
       out.push_back({piece[i]});
   }
   return out;
@@ -304,19 +308,21 @@ SmoothedPath smooth_path(const std::vector<PathPoint>& path, const Scenario& sce
     steer_stop = true;
     out.segments.push_back(std::move(s));
   };
+  // Kept as planned; cut where its steering jumps, so that the car stops to steer there.
+  auto keep = [&](const Piece& piece, SegmentOutcome outcome) {
+    for (const Piece& part : cut_at_jumps(piece, detail::keep_segment(piece, vehicle))) {
+      SmoothedSegment s = detail::keep_segment(part, vehicle);
+      s.outcome = outcome;
+      s.collides = collides(s);
+      push(std::move(s));
+    }
+  };
   // One piece driven without stopping: smoothed with the largest window that is clear; if no
   // window gives a feasible curve (full-lock S-bends: no continuous curvature within the limit
   // stays close), cut at the largest curvature jump, where the car will stop and steer in place.
-  std::function<void(const std::vector<PathPoint>&, int)> smooth_piece = [&](const std::vector<
-                                                                                 PathPoint>& piece,
-                                                                             int depth) {
-    SmoothedSegment kept = detail::keep_segment(piece, vehicle);
-    if (kept.length_m() < config.min_segment_m) {
-      kept.outcome = SegmentOutcome::Short;
-      kept.collides = collides(kept);
-      push(std::move(kept));
-      return;
-    }
+  std::function<void(const Piece&, int)> smooth_piece = [&](const Piece& piece, int depth) {
+    const SmoothedSegment kept = detail::keep_segment(piece, vehicle);
+    if (kept.length_m() < config.min_segment_m) return keep(piece, SegmentOutcome::Short);
     bool collided = false;
     // Halving the window until one is clear: a smaller window hugs the planner's path closer.
     for (double w = config.window_m; w >= config.min_window_m * (1.0 - 1e-9); w *= 0.5) {
@@ -327,8 +333,7 @@ SmoothedPath smooth_path(const std::vector<PathPoint>& path, const Scenario& sce
         continue;
       }
       smoothed.outcome = w == config.window_m ? SegmentOutcome::Smoothed : SegmentOutcome::Repaired;
-      push(std::move(smoothed));
-      return;
+      return push(std::move(smoothed));
     }
     if (!collided && depth < kMaxSplitDepth) {
       std::size_t cut = 0;
@@ -339,18 +344,13 @@ SmoothedPath smooth_path(const std::vector<PathPoint>& path, const Scenario& sce
           cut = i;
         }
       if (cut > 0) {
-        smooth_piece({piece.begin(), piece.begin() + static_cast<std::ptrdiff_t>(cut) + 1},
-                     depth + 1);
-        smooth_piece({piece.begin() + static_cast<std::ptrdiff_t>(cut), piece.end()}, depth + 1);
+        const auto at = piece.begin() + static_cast<std::ptrdiff_t>(cut);
+        smooth_piece(Piece(piece.begin(), at + 1), depth + 1);
+        smooth_piece(Piece(at, piece.end()), depth + 1);
         return;
       }
     }
-    // Kept as planned; cut where its steering jumps, so that the car stops to steer there.
-    for (const std::vector<PathPoint>& part : cut_at_jumps(piece, kept)) {
-      SmoothedSegment s = detail::keep_segment(part, vehicle);
-      s.collides = collides(s);
-      push(std::move(s));
-    }
+    keep(piece, SegmentOutcome::Kept);
   };
   for (const std::vector<PathPoint>& segment : split_gear_segments(path)) {
     steer_stop = false;

@@ -143,6 +143,20 @@ TEST_CASE("smoother: the margin is kept, and where it cannot be the plan is kept
   CHECK(smoothed.segments[0].collides);
   CHECK(smoothed.kept() == 1);
   CHECK(smoothed.path().size() == path.size());
+  // Kept pieces are cut where the steering jumps, even by less than 0.05 rad when it does so
+  // over a short distance (here 0.04 rad in 0.01 m), so that the car stops to steer rather than
+  // crawl through the whole piece.
+  std::vector<PathPoint> kink;
+  test::drive_exact(kink, 0.0, 3.0, 1);
+  test::drive_exact(kink, std::tan(0.04) / VehicleParams{}.wheelbase, 0.01, 1, {}, 0.01);
+  test::drive_exact(kink, 0.0, 3.0, 1);
+  smoothed = trajectory::smooth_path(kink, scene, VehicleParams{}, config);
+  // The jump into the 0.01 m arc is a cut; the one out of it, 0.04 rad over the next 0.1 m, is not.
+  REQUIRE(smoothed.segments.size() == 2);
+  CHECK(smoothed.segments[0].length_m() == Approx(3.0).margin(1e-9));
+  CHECK(smoothed.segments[1].steer_stop);
+  CHECK(smoothed.segments[1].points.front().steer_rad == Approx(0.04).margin(1e-6));
+  CHECK(smoothed.kept() == 2);
   // A segment below min_segment_m is not smoothed at all.
   std::vector<PathPoint> stub;
   test::drive_exact(stub, 0.0, 0.1, 1);
