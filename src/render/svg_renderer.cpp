@@ -19,6 +19,7 @@ constexpr const char* kStart = "#ff00ff";
 constexpr const char* kTarget = "#00cccc";
 constexpr const char* kPath = "#1f4fd8";
 constexpr const char* kGhost = "#999999";
+constexpr const char* kExpanded = "#ff7f00";  // a search's expanded nodes
 
 //! World metres to picture pixels, y flipped so that world +y is up.
 struct View {
@@ -191,10 +192,11 @@ std::string scenario_svg(const Scenario& scenario, const SvgOptions& options) {
     svg.add("</g>");
   }
   if (!options.expanded.empty()) {
-    svg.add("<g class=\"expanded\" fill=\"" + std::string(kGhost) + "\">");
+    svg.add("<g class=\"expanded\" fill=\"" + std::string(kExpanded) +
+            "\" fill-opacity=\"0.7\">");
     for (const Point2& p : options.expanded)
       svg.add("<circle cx=\"" + num(view.px(p.x)) + "\" cy=\"" + num(view.py(p.y)) + "\" r=\"" +
-              num(point_r) + "\"/>");
+              num(2.0 * point_r) + "\"/>");
     svg.add("</g>");
   }
   if (options.footprints_every_m > 0.0 && !options.path.empty()) {

@@ -65,7 +65,7 @@ TEST_CASE("paths, footprints, weights and titles appear as asked", "[render]") {
   CHECK(test::count(svg, "<circle") == 21 + 1);  // weighted points replace plain ones
 }
 
-TEST_CASE("a search's expanded nodes are grey dots, and widen the picture", "[render]") {
+TEST_CASE("a search's expanded nodes are orange dots, and widen the picture", "[render]") {
   render::SvgOptions options;
   options.expanded = {{-6.0, 3.0}, {-5.5, 3.2}, {30.0, 3.0}};  // the last lies far to the right
   const std::string plain = render::scenario_svg(small_scene());
@@ -73,7 +73,7 @@ TEST_CASE("a search's expanded nodes are grey dots, and widen the picture", "[re
   CHECK(test::svg_problem(svg).empty());
   const auto group = svg.substr(svg.find("class=\"expanded\""));
   CHECK(test::count(group.substr(0, group.find("</g>")), "<circle") == 3);
-  CHECK(svg.find("#999999") != std::string::npos);
+  CHECK(svg.find("#ff7f00") != std::string::npos);
   CHECK(plain.find("class=\"expanded\"") == std::string::npos);
   CHECK(svg.substr(0, 200) != plain.substr(0, 200));  // the width grew to hold x = 30
 }

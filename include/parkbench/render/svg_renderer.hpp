@@ -26,7 +26,7 @@ struct SvgOptions {
   //! Attention map: when not empty, these points are drawn coloured and sized by weight instead
   //! of the plain red obstacle points.
   std::vector<WeightedPoint> weights;
-  //! Nodes a search expanded: drawn as small grey dots under the path when not empty.
+  //! Nodes a search expanded: drawn as orange dots under the path when not empty.
   std::vector<Point2> expanded;
   int top_k{8};                //!< the K heaviest weighted points get a black ring
   bool draw_points{true};      //!< the interpolated obstacle points
