@@ -19,27 +19,28 @@ namespace parkbench::trajectory {
 
 //! Everything between a plan and its drive.
 struct TrackingOptions {
-  SmootherConfig smoother{};
-  MotionLimits limits{};
-  TrajectoryConfig trajectory{};
-  TrackerConfig tracker{};
+  SmootherConfig smoother{};      //!< how the plan is smoothed
+  MotionLimits limits{};          //!< the trajectory's and the tracked car's limits
+  TrajectoryConfig trajectory{};  //!< sampling and stops
+  TrackerConfig tracker{};        //!< the closed loop
+  //! Throws parkbench::Error naming the first bad field of any of them.
   void validate() const;
 };
 
 //! One case, tracked.
 struct TrackedCase {
-  std::string scenario;
-  bool planned{false};            //!< the plan itself succeeded (only those are tracked)
-  eval::CaseMetrics driven{};     //!< the evaluator's metrics of the driven path
-  bool smoothed_collides{false};  //!< a smoothed pose touches an obstacle (margin 0)
-  std::size_t segments{0};        //!< gear segments
-  std::size_t kept_segments{0};   //!< segments whose smoothing collided: the plan's were kept
-  bool within_limits{false};      //!< the trajectory keeps the motion limits
-  double max_lateral_error_m{0.0};
-  double mean_lateral_error_m{0.0};
-  double trajectory_s{0.0};  //!< the trajectory's duration [s]
-  double manoeuvre_s{0.0};   //!< the tracked car's time to rest at the end [s]
-  Trajectory trajectory;     //!< what the car was asked to drive (empty when not planned)
+  std::string scenario;              //!< scenario name
+  bool planned{false};               //!< the plan itself succeeded (only those are tracked)
+  eval::CaseMetrics driven{};        //!< the evaluator's metrics of the driven path
+  bool smoothed_collides{false};     //!< a smoothed pose touches an obstacle (margin 0)
+  std::size_t segments{0};           //!< pieces driven without stopping (SmoothedPath::segments)
+  std::size_t kept_segments{0};      //!< pieces that could not be smoothed clear: the plan's kept
+  bool within_limits{false};         //!< the trajectory keeps the motion limits
+  double max_lateral_error_m{0.0};   //!< the rear axle's largest distance from the path [m]
+  double mean_lateral_error_m{0.0};  //!< over the simulation's steps [m]
+  double trajectory_s{0.0};          //!< the trajectory's duration [s]
+  double manoeuvre_s{0.0};           //!< the tracked car's time to rest at the end [s]
+  Trajectory trajectory;             //!< what the car was asked to drive (empty when not planned)
   bool success() const { return planned && driven.success; }
 };
 
@@ -50,15 +51,15 @@ TrackedCase track_case(const Scenario& scenario, const PlanResult& plan,
 
 //! The tracked row: over the planned successes.
 struct TrackSummary {
-  std::size_t n{0};        //!< cases
-  std::size_t planned{0};  //!< planned successes
-  std::size_t tracked{0};  //!< of those, successes when tracked
-  std::size_t smoothed_collisions{0};
-  std::size_t kept_segments{0}, segments{0};
-  std::size_t outside_limits{0};     //!< trajectories that break a motion limit
-  double max_lateral_error_m{0.0};   //!< the largest over the tracked cases
-  double mean_lateral_error_m{0.0};  //!< mean of the cases' means
-  double mean_manoeuvre_s{0.0};      //!< over tracked successes
+  std::size_t n{0};                           //!< cases
+  std::size_t planned{0};                     //!< planned successes
+  std::size_t tracked{0};                     //!< of those, successes when tracked
+  std::size_t smoothed_collisions{0};         //!< planned successes whose smoothed path collides
+  std::size_t kept_segments{0}, segments{0};  //!< kept pieces, all pieces
+  std::size_t outside_limits{0};              //!< trajectories that break a motion limit
+  double max_lateral_error_m{0.0};            //!< the largest over the planned successes [m]
+  double mean_lateral_error_m{0.0};           //!< mean of the cases' means [m]
+  double mean_manoeuvre_s{0.0};               //!< over tracked successes
   //! tracked / planned in [0, 1] (0 when nothing was planned).
   double tracked_rate() const;
 };

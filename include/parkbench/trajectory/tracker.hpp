@@ -29,16 +29,16 @@ enum class TrackerKind { PurePursuit, Stanley };
 const char* to_string(TrackerKind kind);
 
 struct TrackerConfig {
-  TrackerKind kind{TrackerKind::Stanley};
-  double dt_s{0.01};             //!< simulation step [s]
-  double lookahead_min_m{1.0};   //!< pure pursuit: the lookahead at standstill [m]
-  double lookahead_gain_s{0.5};  //!< pure pursuit: lookahead grows by this times |v| [s]
-  double stanley_gain{2.0};      //!< Stanley's k [1/s]
-  double stanley_soft_mps{0.5};  //!< Stanley's softening speed [m/s]
-  double heading_gain{1.0};      //!< Stanley: weight of the heading error
-  double speed_gain{2.0};        //!< acceleration per speed error [1/s]
-  double position_gain{1.0};     //!< acceleration per along-path error [1/s^2]
-  double settle_s{3.0};          //!< time allowed after the trajectory's end to come to rest [s]
+  TrackerKind kind{TrackerKind::Stanley};  //!< the path tracker
+  double dt_s{0.01};                       //!< simulation step [s]
+  double lookahead_min_m{1.0};             //!< pure pursuit: the lookahead at standstill [m]
+  double lookahead_gain_s{0.5};            //!< pure pursuit: lookahead grows by this times |v| [s]
+  double stanley_gain{2.0};                //!< Stanley's k [1/s]
+  double stanley_soft_mps{0.5};            //!< Stanley's softening speed [m/s]
+  double heading_gain{1.0};                //!< Stanley: weight of the heading error
+  double speed_gain{2.0};                  //!< acceleration per speed error [1/s]
+  double position_gain{1.0};               //!< acceleration per along-path error [1/s^2]
+  double settle_s{3.0};  //!< time allowed after the trajectory's end to come to rest [s]
   //! Throws parkbench::Error naming the field: dt_s in (0, 0.1], the rest finite and >= 0
   //! (lookahead_min_m > 0).
   void validate() const;

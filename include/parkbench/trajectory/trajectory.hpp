@@ -28,20 +28,20 @@ struct TrajectoryConfig {
 
 //! One sample. v and a are signed along the vehicle's x axis (negative speed in reverse).
 struct TrajectoryPoint {
-  double t_s{0.0};
-  Pose pose{};  //!< rear axle; pose.heading_rad is the yaw
-  double v_mps{0.0};
-  double a_mps2{0.0};
-  double steer_rad{0.0};
+  double t_s{0.0};         //!< time from the start [s]
+  Pose pose{};             //!< rear axle; pose.heading_rad is the yaw
+  double v_mps{0.0};       //!< speed, signed by the gear [m/s]
+  double a_mps2{0.0};      //!< acceleration, signed as v [m/s^2]
+  double steer_rad{0.0};   //!< front-wheel angle [rad]
   double curvature{0.0};   //!< tan(steer) / wheelbase [1/m]
   int gear{1};             //!< +1 forward, -1 reverse
   std::size_t segment{0};  //!< index into Trajectory::segments
 };
 
-//! One gear segment in time: its path, its profile, and when it is driven.
+//! One piece (a gear segment or part of one) in time: its path, its profile, when it is driven.
 struct TrajectorySegment {
-  SmoothedSegment path;
-  SpeedProfile profile;
+  SmoothedSegment path;    //!< the piece's poses
+  SpeedProfile profile;    //!< speed along it, from rest to rest
   double start_s{0.0};     //!< time the segment starts moving [s]
   double stop_s{0.0};      //!< stand-still after it, before the next starts (0 for the last) [s]
   double cruise_mps{0.0};  //!< the speed limit the profile was built with [m/s]
@@ -53,8 +53,8 @@ struct TrajectorySegment {
 };
 
 struct Trajectory {
-  std::vector<TrajectorySegment> segments;
-  std::vector<TrajectoryPoint> points;  //!< every dt_s, plus each segment's start and end
+  std::vector<TrajectorySegment> segments;  //!< the pieces, in driving order
+  std::vector<TrajectoryPoint> points;      //!< every dt_s, plus each segment's start and end
   double duration_s() const { return points.empty() ? 0.0 : points.back().t_s; }
 };
 
