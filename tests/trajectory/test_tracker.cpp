@@ -58,9 +58,12 @@ TEST_CASE("tracker: pure pursuit is exact on a circle and close on a smoothed pa
   // On the circle the lookahead arc is the circle itself; only past the end, where the lookahead
   // point leaves it along the end's tangent, does the car stray, by millimetres.
   CHECK(on_circle.max_lateral_error_m <= 0.02);
-  const TrackResult smoothed = track(tracker_test_trajectory(1), VehicleParams{}, {}, pp);
-  CHECK(smoothed.settled);
-  CHECK(smoothed.max_lateral_error_m <= 0.10);
+  for (const int gear : {1, -1}) {
+    INFO("first gear " << gear);
+    const TrackResult smoothed = track(tracker_test_trajectory(gear), VehicleParams{}, {}, pp);
+    CHECK(smoothed.settled);
+    CHECK(smoothed.max_lateral_error_m <= 0.10);
+  }
 }
 
 TEST_CASE("tracker: the car keeps its steering, steering-rate and acceleration limits",
