@@ -154,6 +154,17 @@ if(PARKBENCH_WITH_OMPL)
   message(STATUS "parkbench: OMPL ${OMPL_VERSION} found, ompl_* planners enabled")
 endif()
 
+# The provenance of every --json report and --version (src/eval/report.cpp): the version and the
+# commit at configure time, on that one file alone, so that a new commit recompiles only it.
+execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse HEAD
+                OUTPUT_VARIABLE PARKBENCH_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET RESULT_VARIABLE git_result)
+if(NOT git_result EQUAL 0 OR NOT PARKBENCH_GIT_COMMIT)
+  set(PARKBENCH_GIT_COMMIT "unknown")
+endif()
+set_property(SOURCE src/eval/report.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  PARKBENCH_VERSION_TEXT="${PROJECT_VERSION}" PARKBENCH_GIT_COMMIT="${PARKBENCH_GIT_COMMIT}")
+
 add_library(parkbench INTERFACE)
 target_link_libraries(parkbench INTERFACE ${PARKBENCH_MODULES})
 set_target_properties(parkbench PROPERTIES EXPORT_NAME parkbench)

@@ -5,8 +5,9 @@
 #   scripts/download_parkbench.sh [TARGET_DIR]     (default: data/parkbench/rear_in)
 #
 # The data is licensed CC-BY-NC-4.0 (academic research and education, attribution required, no
-# commercial use); it is not part of parkbench and must not be committed. Point the library at
-# it with PARKBENCH_DATA=TARGET_DIR.
+# commercial use); it is not part of parkbench and must not be committed (/data/ is ignored).
+# The default is the first folder every tool and the generalisation suite look in (after
+# $PARKBENCH_DATA); for another TARGET_DIR, point them at it with PARKBENCH_DATA=TARGET_DIR.
 set -euo pipefail
 
 repo="dqm5rtfg9b-collab/Constrained_Parking_Scenarios"
@@ -64,4 +65,9 @@ done
 mkdir -p "$target"
 cp "$source_dir"/*.json "$target"/
 echo "download_parkbench: $count files in $target (CC-BY-NC-4.0; see the repository's LICENSE)"
-echo "download_parkbench: use them with PARKBENCH_DATA=$target"
+if [ "$target" = "data/parkbench/rear_in" ]; then
+  # The first place the tools and the generalisation suite look (after $PARKBENCH_DATA).
+  echo "download_parkbench: the tools and the suite read $target when run from the repository root; elsewhere set PARKBENCH_DATA=$(cd "$target" && pwd)"
+else
+  echo "download_parkbench: use them with PARKBENCH_DATA=$target"
+fi

@@ -85,4 +85,9 @@ mkdir -p "$target"
 for i in $(seq 1 20); do cp "$source_dir/Case$i.csv" "$target"/; done
 cp "$top/LICENSE" "$target/LICENSE"
 echo "download_tpcap: 20 cases in $target (BSD-2-Clause, Copyright (c) 2022, Bai Li; see LICENSE)"
-echo "download_tpcap: use them with parkbench_eval --scenarios $target"
+if [ "$target" = "data/tpcap" ]; then
+  # The first place the generalisation suite looks for its tpcap set (after $PARKBENCH_TPCAP_DATA).
+  echo "download_tpcap: the suite reads $target when run from the repository root; elsewhere set PARKBENCH_TPCAP_DATA=$(cd "$target" && pwd); one folder: parkbench_eval --scenarios $target"
+else
+  echo "download_tpcap: use them with parkbench_eval --scenarios $target, in the suite with PARKBENCH_TPCAP_DATA=$target"
+fi

@@ -4,6 +4,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
@@ -61,11 +62,29 @@ SuiteSet read_set(const json& j, const std::string& path) {
   r.required("name", set.name, "the set's name");
   if (set.name.empty()) throw key_error(join_path(path, "name"), "empty");
   r.field("about", set.about);
-  std::string folder;
-  r.field("folder", folder);
+  // "folder": a path, or a list of paths tried in order.
+  std::vector<std::string> folders;
+  if (const json* f = r.take("folder")) {
+    const std::string key = join_path(path, "folder");
+    const bool list = f->is_array() && !f->empty();
+    if (!f->is_string() && !list)
+      throw key_error(
+          key, "expected a folder or a non-empty list of folders, got " + config::short_dump(*f));
+    for (const json& one : list ? *f : json::array({*f})) {
+      if (!one.is_string() || one.get<std::string>().empty())
+        throw key_error(key, "expected a folder path, got " + config::short_dump(one));
+      folders.push_back(one.get<std::string>());
+    }
+  }
+  const std::string folder = folders.empty() ? std::string() : folders.front();
+  r.field("env", set.env);
+  r.field("get", set.get);
   r.field("optional", set.optional);
   const json* generate = r.take("generate");
   r.finish();
+  if (generate && (!set.env.empty() || !set.get.empty()))
+    throw key_error(join_path(path, set.env.empty() ? "get" : "env"),
+                    "only a folder set has \"env\" and \"get\"");
   if (folder.empty() == (generate == nullptr))
     throw key_error(join_path(path, "folder"),
                     "a set has either \"folder\" (a folder of scenario files) or "
@@ -77,8 +96,25 @@ SuiteSet read_set(const json& j, const std::string& path) {
     set.generate = read_request(*generate, join_path(path, "generate"));
   } else {
     set.folder = folder;
+    set.fallbacks.assign(folders.begin() + 1, folders.end());
   }
   return set;
+}
+
+//! A folder set's folder: $env when set (it must exist), else the first of folder and fallbacks
+//! that exists, else `folder` (absent: the caller skips or fails).
+fs::path set_folder(const SuiteSet& set, const std::string& where) {
+  std::error_code ec;
+  if (!set.env.empty())
+    if (const char* value = std::getenv(set.env.c_str()); value && *value) {
+      if (!fs::is_directory(value, ec))
+        throw Error(where + ": $" + set.env + " '" + value + "': no such folder");
+      return value;
+    }
+  if (fs::is_directory(set.folder, ec)) return set.folder;
+  for (const fs::path& f : set.fallbacks)
+    if (fs::is_directory(f, ec)) return f;
+  return set.folder;
 }
 
 std::string describe(const generator::GeneratorConfig& config, const generator::SetRequest& r) {
@@ -162,7 +198,15 @@ fs::path find_suite(const std::string& name_or_file, const std::vector<fs::path>
       looked += ", " + candidate.string();
     }
   }
-  throw Error("suite '" + name_or_file + "' not found (looked for " + looked + ")");
+  // The suites there are, for a misspelt name (the shipped one is spelt "generalisation").
+  std::set<std::string> known;
+  for (const fs::path& dir : search_dirs)
+    for (const auto& entry : fs::directory_iterator(dir, ec))
+      if (entry.path().extension() == ".json") known.insert(entry.path().stem().string());
+  std::string list;
+  for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+  throw Error("suite '" + name_or_file + "' not found (looked for " + looked + ")" +
+              (list.empty() ? std::string() : "; known suites: " + list));
 }
 
 std::vector<LoadedSet> load_suite_sets(const Suite& suite, int threads) {
@@ -193,18 +237,22 @@ std::vector<LoadedSet> load_suite_sets(const Suite& suite, int threads) {
           loaded.generation.check_s, loaded.generation.discarded, loaded.generation.candidates);
     } else {
       loaded.kind = "folder";
-      loaded.origin = set.folder.string();
-      if (!fs::is_directory(set.folder)) {
-        const std::string reason = "folder " + set.folder.string() +
-                                   " not found (relative paths are taken from the working "
-                                   "directory)";
+      const fs::path folder = set_folder(set, where);
+      loaded.origin = folder.string();
+      if (!fs::is_directory(folder)) {
+        std::string tried = set.folder.string();
+        for (const fs::path& f : set.fallbacks) tried += ", " + f.string();
+        std::string reason =
+            "folder " + tried + " not found (relative paths are taken from the working directory)";
+        if (!set.get.empty())
+          reason += "; get it with " + set.get + (set.env.empty() ? "" : " or set $" + set.env);
         if (!set.optional) throw Error(where + ": " + reason);
         spdlog::warn("{}: skipped, {}", set.name, reason);
         loaded.skipped = true;
         loaded.skip_reason = reason;
       } else {
         try {
-          loaded.scenarios = load_scenario_dir(set.folder);
+          loaded.scenarios = load_scenario_dir(folder);
         } catch (const Error& e) {
           throw Error(where + ": " + e.message());
         }
@@ -252,7 +300,7 @@ std::string suite_report_to_json(const SuiteReport& report) {
     json one = json::parse(report_to_json(s.report));
     json entry{{"name", s.name}, {"kind", s.kind}, {"origin", s.origin}};
     for (const char* key : {"n", "successes", "success_rate", "mean_time_s", "mean_distance_m",
-                            "mean_pivots", "cases"})
+                            "mean_pivots", "median_time_s", "p90_time_s", "max_time_s", "cases"})
       entry[key] = std::move(one[key]);
     sets.push_back(std::move(entry));
   }

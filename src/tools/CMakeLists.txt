@@ -5,7 +5,8 @@ find_package(spdlog REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 # What every tool shares (cli_common.cpp: CLI11 set-up, logging, the shipped policy's lookup),
 # compiled once: it costs 11-17 s per compile, and there are eight tools.
-add_library(parkbench_cli_common STATIC ${CMAKE_CURRENT_SOURCE_DIR}/cli_common.cpp)
+add_library(parkbench_cli_common STATIC ${CMAKE_CURRENT_SOURCE_DIR}/cli_common.cpp
+            ${CMAKE_CURRENT_SOURCE_DIR}/provenance.cpp)
 target_include_directories(parkbench_cli_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(parkbench_cli_common PUBLIC parkbench::parkbench spdlog::spdlog CLI11::CLI11
                       PRIVATE parkbench_warnings)

@@ -1,5 +1,6 @@
 #include "cli_common.hpp"
 
+#include <fcntl.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <sys/stat.h>
@@ -9,11 +10,13 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <iostream>
 
 #include "parkbench/core/error.hpp"
+#include "parkbench/eval/report.hpp"
 #include "parkbench/mpi/job.hpp"
 
 namespace parkbench::cli {
@@ -45,9 +48,22 @@ void init_app(CLI::App& app, std::string usage) {
   if (!usage.empty() && usage.back() == '\n') usage.pop_back();
   app.formatter(std::make_shared<UsageFormatter>(std::move(usage)));
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  app.add_flag("--version", "print the parkbench version and commit, and exit");
+}
+
+std::string version_text() {
+  return std::string("parkbench ") + eval::parkbench_version() + " (commit " +
+         eval::parkbench_git_commit() + ")";
 }
 
 bool parse(CLI::App& app, int argc, char** argv) {
+  // --version before the parse: a tool with required options must still answer it.
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "--version") {
+      std::cout << std::filesystem::path(argv[0]).filename().string() << ": " << version_text()
+                << '\n';
+      return false;
+    }
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success&) {  // --help
@@ -148,8 +164,14 @@ CLI::Option* add_seed(CLI::App& app, std::optional<std::uint64_t>& seed, const s
   return app.add_option("--seed", seed, help)->type_name("S")->transform(SeedText);
 }
 
+namespace {
+bool g_quiet = false;  // --quiet: warnings and errors only, Progress prints nothing
+}  // namespace
+
 CLI::Option* add_verbose(CLI::App& app, bool& verbose) {
-  return app.add_flag("--verbose", verbose, "debug logging");
+  CLI::Option* option = app.add_flag("--verbose", verbose, "debug logging");
+  app.add_flag("--quiet", g_quiet, "warnings and errors only, no progress line")->excludes(option);
+  return option;
 }
 
 CLI::Option* add_input_file(CLI::App& app, const std::string& name,
@@ -239,6 +261,81 @@ void check_outputs(const std::vector<PathFlag>& outputs, const std::vector<PathF
   }
 }
 
+void prepare_outputs(const std::vector<PathFlag>& outputs) {
+  namespace fs = std::filesystem;
+  for (const PathFlag& out : outputs) {
+    const auto fail = [&](const std::string& why) { throw Error(quoted(out) + ": " + why); };
+    if (out.path.empty()) fail("empty path");
+    const fs::path path(out.path);
+    std::error_code ec;
+    const fs::file_status status = fs::status(path, ec);
+    if (out.folder && fs::exists(status) && !fs::is_directory(status))
+      fail("exists and is not a folder");
+    if (!out.folder && fs::is_directory(status)) fail("is a folder; give a file path");
+    const fs::path folder = out.folder ? path : path.parent_path();
+    if (!folder.empty()) {
+      fs::create_directories(folder, ec);
+      if (ec) fail("cannot create the folder '" + folder.string() + "': " + ec.message());
+    }
+    // A probe file where the output goes: the outputs are written by temp file and rename
+    // in that folder, so a folder that takes the probe takes them.
+    const fs::path probe = (folder.empty() ? fs::path(".") : folder) /
+                           (".parkbench_probe." + std::to_string(::getpid()));
+    const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+    if (fd < 0)
+      fail("cannot write in '" + (folder.empty() ? std::string(".") : folder.string()) +
+           "': " + std::strerror(errno));
+    ::close(fd);
+    ::unlink(probe.c_str());
+  }
+}
+
+void write_output(const PathFlag& output, const std::function<void()>& write) {
+  try {
+    write();
+  } catch (const Error& e) {
+    throw Error(quoted(output) + ": " + e.message());
+  } catch (const std::filesystem::filesystem_error& e) {
+    throw Error(quoted(output) + ": " + e.code().message());
+  }
+}
+
+std::vector<std::string> default_scenario_candidates() {
+  std::vector<std::string> out;
+  if (const char* env = std::getenv("PARKBENCH_DATA"); env && *env) out.emplace_back(env);
+  for (const char* dir : {"data/parkbench/rear_in", "../shared/parkbench/rear_in", "scenarios"})
+    out.emplace_back(dir);
+  return out;
+}
+
+std::string scenario_folder(const std::optional<std::string>& given) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (given) {
+    if (fs::is_regular_file(*given, ec))
+      throw Error("--scenarios '" + *given +
+                  "': is a file; --scenarios takes a folder of scenario files (pick scenarios "
+                  "by file stem with --only)");
+    if (!fs::is_directory(*given, ec)) throw Error("--scenarios '" + *given + "': no such folder");
+    return *given;
+  }
+  if (const char* env = std::getenv("PARKBENCH_DATA"); env && *env) {
+    if (!fs::is_directory(env, ec))
+      throw Error(std::string("$PARKBENCH_DATA '") + env +
+                  "': no such scenario folder (unset it, or fill it with "
+                  "scripts/download_parkbench.sh " +
+                  env + ")");
+    return env;
+  }
+  std::string searched;
+  for (const std::string& dir : default_scenario_candidates()) {
+    if (fs::is_directory(dir, ec)) return dir;
+    searched += (searched.empty() ? "" : ", ") + dir;
+  }
+  throw Error("no --scenarios given and no scenario folder in the default places (" + searched +
+              "): get ParkBench with scripts/download_parkbench.sh, or give --scenarios DIR");
+}
+
 std::string command_line_text(int argc, char** argv) {
   std::string text;
   for (int i = 1; i < argc; ++i) text += std::string(argv[i]) + '\n';
@@ -249,7 +346,8 @@ void setup_logging(bool verbose) {
   auto logger = spdlog::stderr_color_mt("parkbench");
   spdlog::set_default_logger(logger);
   spdlog::set_pattern("[%H:%M:%S] %^%l%$ %v");
-  spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info);
+  spdlog::set_level(verbose ? spdlog::level::debug
+                            : (g_quiet ? spdlog::level::warn : spdlog::level::info));
   // In an MPI job rank 0 logs the progress; the others only what goes wrong, with their rank.
   if (const mpi::Communicator* job = mpi::started_job(); job && job->size() > 1) {
     spdlog::set_pattern("[%H:%M:%S] rank " + std::to_string(job->rank()) + " %^%l%$ %v");
@@ -266,6 +364,7 @@ Progress::Progress(std::string label, std::size_t total, std::string unit)
       tty_(::isatty(2) != 0) {}
 
 void Progress::update(std::size_t done, const std::string& extra) {
+  if (g_quiet) return;
   const auto now = std::chrono::steady_clock::now();
   if (done < total_ && now - last_ < std::chrono::milliseconds(250)) return;
   last_ = now;
@@ -280,6 +379,7 @@ void Progress::update(std::size_t done, const std::string& extra) {
 }
 
 void Progress::finish(const std::string& extra) {
+  if (g_quiet) return;
   last_ = start_;
   update(total_, extra);
   if (tty_) std::cerr << '\n';
@@ -313,6 +413,24 @@ std::string find_shipped_policy() {
               searched + "\n(give --policy FILE, or install with cmake --install)");
 }
 
+namespace {
+//! An error's text for the user: std::filesystem's "filesystem error: cannot create
+//! directories: No such file or directory [/proc/svgs]" as "'/proc/svgs': cannot create
+//! directories: No such file or directory" (the path first, as parkbench's own errors).
+std::string error_text(const std::exception& e) {
+  const auto* fs_error = dynamic_cast<const std::filesystem::filesystem_error*>(&e);
+  if (!fs_error) return e.what();
+  std::string text = fs_error->what();
+  const std::string prefix = "filesystem error: ";
+  if (text.rfind(prefix, 0) == 0) text.erase(0, prefix.size());
+  if (const auto bracket = text.find(" ["); bracket != std::string::npos) text.erase(bracket);
+  std::string paths;
+  for (const auto* p : {&fs_error->path1(), &fs_error->path2()})
+    if (!p->empty()) paths += (paths.empty() ? "'" : " -> '") + p->string() + "'";
+  return paths.empty() ? text : paths + ": " + text;
+}
+}  // namespace
+
 int run_main(int (*body)(int, char**), int argc, char** argv) {
   const auto where = [] {
     const mpi::Communicator* job = mpi::started_job();
@@ -327,7 +445,7 @@ int run_main(int (*body)(int, char**), int argc, char** argv) {
     std::cerr << "error" + where() + ": " + e.what() + "\n" << std::flush;  // one write per rank
     return 1;
   } catch (const std::exception& e) {
-    std::cerr << "error" + where() + ": " + e.what() + "\n" << std::flush;
+    std::cerr << "error" + where() + ": " + error_text(e) + "\n" << std::flush;
     // This rank alone failed; the others may wait for it in a collective: end them all.
     if (const mpi::Communicator* job = mpi::started_job(); job && job->size() > 1) job->abort(1);
     return 1;

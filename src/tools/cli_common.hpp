@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,10 +17,10 @@ namespace parkbench::cli {
 //! hand-written parser before CLI11 did (a script may append an override).
 void init_app(CLI::App& app, std::string usage);
 
-//! Parses the command line into `app`. Returns false after --help (printed to stdout; the tool
-//! then exits 0). A bad command line (unknown flag, missing or malformed value, a value out of
-//! range, a missing required option) throws parkbench::Error with CLI11's message, which names
-//! the flag and the value.
+//! Parses the command line into `app`. Returns false after --help or --version (printed to
+//! stdout; the tool then exits 0). A bad command line (unknown flag, missing or malformed value, a
+//! value out of range, a missing required option) throws parkbench::Error with CLI11's message,
+//! which names the flag and the value.
 bool parse(CLI::App& app, int argc, char** argv);
 
 //! Validators for option values, applied to the text before CLI11 converts it.
@@ -52,7 +53,8 @@ CLI::Option* add_out(CLI::App& app, std::optional<std::string>& out, const std::
 CLI::Option* add_threads(CLI::App& app, std::optional<int>& threads, const std::string& help);
 //! --seed S, a non-negative integer below 2^64.
 CLI::Option* add_seed(CLI::App& app, std::optional<std::uint64_t>& seed, const std::string& help);
-//! --verbose: debug logging.
+//! --verbose: debug logging; and beside it --quiet: warnings and errors only, no progress line
+//! (setup_logging reads it).
 CLI::Option* add_verbose(CLI::App& app, bool& verbose);
 //! An input file that must exist (--policy, --demos, --path, ...).
 CLI::Option* add_input_file(CLI::App& app, const std::string& name,
@@ -74,13 +76,37 @@ struct PathFlag {
 //! spellings of the same file are caught. Missing outputs are fine (they are to be made).
 void check_outputs(const std::vector<PathFlag>& outputs, const std::vector<PathFlag>& inputs);
 
+//! After check_outputs, still before any work: makes every output writable, so that nothing
+//! computed is lost to a bad path. Creates an output folder (or a file's parent folders) and
+//! writes and removes a probe file in it. Throws parkbench::Error naming the flag, the path and
+//! the OS's reason ("--json 'no/r.json': cannot write in 'no': Permission denied"); refuses a
+//! file output that is a folder and a folder output that is a file.
+void prepare_outputs(const std::vector<PathFlag>& outputs);
+
+//! Runs `write` (which writes the output of `flag`), prefixing any error with the flag, so that
+//! a failure after the work names what the user typed.
+void write_output(const PathFlag& output, const std::function<void()>& write);
+
+//! Where a tool looks for scenarios when --scenarios is not given, in order: $PARKBENCH_DATA,
+//! data/parkbench/rear_in (scripts/download_parkbench.sh's default), ../shared/parkbench/rear_in,
+//! scenarios/ (the bundled five).
+std::vector<std::string> default_scenario_candidates();
+//! The scenario folder of a run: `given` (--scenarios; refused in one line when it is a file or
+//! missing), else the first default candidate that is a folder. Throws parkbench::Error in one
+//! line naming the places searched and how to get the data when none is.
+std::string scenario_folder(const std::optional<std::string>& given);
+
+//! "parkbench 0.1.0 (commit 1a2b3c4d5e6f)": what --version prints after the tool's name.
+std::string version_text();
+
 //! The command line as one text (an argument a line), which every rank of an MPI job must share.
 std::string command_line_text(int argc, char** argv);
 
 //! A finite number from `text`; anything else throws parkbench::Error naming `what`.
 double parse_double(const std::string& what, const std::string& text);
 
-//! Console logging for the CLIs (the library never configures sinks itself).
+//! Console logging for the CLIs (the library never configures sinks itself). With --quiet
+//! (add_verbose): warnings and errors only, and no Progress line.
 void setup_logging(bool verbose);
 
 //! Prints "label  done/total  rate/s  ETA" on one refreshed line (stderr), at most 4 times a

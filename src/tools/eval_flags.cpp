@@ -83,8 +83,9 @@ void declare_eval_flags(CLI::App& app, EvalFlags& f) {
                  "(not for rl, whose policy fixes its car)")
       ->type_name("NAME");
   add_scenarios(app, f.scenarios,
-                "scenario folder; default ../shared/parkbench/rear_in if present,\n"
-                "else scenarios/");
+                "scenario folder; default the first folder of $PARKBENCH_DATA,\n"
+                "data/parkbench/rear_in (scripts/download_parkbench.sh),\n"
+                "../shared/parkbench/rear_in, scenarios/");
   app.add_option("--only", f.only, "only the scenarios with these names (file stems)")
       ->type_name("A[,B..]");
   add_threads(app, f.threads, "cases planned in parallel (default 1); each case's time is its own");

@@ -65,6 +65,7 @@ int attention_main(int argc, char** argv) {
   std::vector<cli::PathFlag> outputs{{"-o/--out", *out}};
   if (json_file) outputs.push_back({"--json", *json_file});
   cli::check_outputs(outputs, {{"SCENARIO.json", scenario_file}, {"--policy", *policy}});
+  cli::prepare_outputs(outputs);
 
   const Scenario scenario = load_scenario(scenario_file);
   RlPlanner planner(RlPlannerConfig{*policy});

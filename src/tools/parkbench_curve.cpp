@@ -161,6 +161,7 @@ int curve_main(int argc, char** argv) {
   for (const std::string& spec : specs)
     inputs.push_back({"PROGRESS.csv", spec.substr(0, spec.find('='))});
   cli::check_outputs({{"-o/--out", *out}}, inputs);
+  cli::prepare_outputs({{"-o/--out", *out}});
 
   std::vector<Run> runs;
   for (const std::string& spec : specs)

@@ -81,13 +81,14 @@ int demos_main(int argc, char** argv) {
   cli::setup_logging(verbose);
   if (comm.size() > 1 && policy)
     throw mpi::CollectiveError("--policy runs in one process; start it without mpirun");
-  const std::string dir = scenarios_dir.value_or(default_scenario_dir().string());
+  const std::string dir = cli::scenario_folder(scenarios_dir);
   std::vector<cli::PathFlag> inputs{
       {scenarios_dir ? "--scenarios" : "--scenarios (default)", dir, true}};
   for (const auto& [flag, file] :
        {std::pair{"--config", &config_file}, {"--policy", &policy}, {"--merge", &merge}})
     if (*file) inputs.push_back({flag, **file});
   cli::check_outputs({{"-o/--out", *out}}, inputs);
+  if (comm.is_root()) cli::prepare_outputs({{"-o/--out", *out}});
   rl::TrainConfig train;
   if (config_file) train = io::load_config<rl::TrainConfig>(*config_file);
   DemonstrationConfig config;

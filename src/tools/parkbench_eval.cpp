@@ -40,6 +40,7 @@
 #include "parkbench/suite/suite.hpp"
 #include "parkbench/trajectory/tracked_evaluation.hpp"
 #include "parkbench/trajectory/trajectory_plots.hpp"
+#include "provenance.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -118,6 +119,16 @@ std::vector<parkbench::trajectory::TrackedCase> track_cases(
                                              options.threads);
 }
 
+//! A --json report, stamped with how it was made (provenance.hpp), written atomically; an error
+//! names --json.
+void write_json(const std::string& file, json document, const parkbench::cli::RunFacts& facts,
+                const parkbench::eval::EvalOptions& options) {
+  parkbench::cli::stamp(document, facts, options);
+  parkbench::cli::write_output({"--json", file}, [&] {
+    parkbench::io::write_file_atomically(file, document.dump(2) + "\n");
+  });
+}
+
 //! Where `--suite NAME` looks for NAME.json: the working directory's configs/suites, then the
 //! source tree's and the install prefix's (both fixed at build time), then share/ next to the
 //! executable (a relocated install).
@@ -133,8 +144,8 @@ std::vector<fs::path> suite_search_dirs() {
 //! parkbench_eval --suite: one planner on every set of the suite, a table row per set.
 int run_suite(const CLI::App& app, const parkbench::cli::EvalFlags& flags,
               const std::string& suite_arg, const std::string& planner_name, const json& config,
-              const parkbench::eval::EvalOptions& options,
-              const parkbench::mpi::Communicator& comm) {
+              const parkbench::eval::EvalOptions& options, const parkbench::mpi::Communicator& comm,
+              const parkbench::cli::RunFacts& facts) {
   for (const char* option :
        {"scenarios", "only", "spawn-stage", "spawns", "repeat", "csv", "svg-dir", "cl", "chunking"})
     if (app.count(std::string("--") + option) > 0)
@@ -179,10 +190,9 @@ int run_suite(const CLI::App& app, const parkbench::cli::EvalFlags& flags,
   std::string label = flags.label.value_or(planner_name);
   if (!flags.label && flags.preset) label += " (" + *flags.preset + ")";
   report.label = label;
-  if (flags.json && !flags.track) parkbench::eval::save_suite_report_json(report, *flags.json);
   // --track: each set's planned successes driven; --json gets each set's "track".
   std::vector<std::pair<std::string, parkbench::trajectory::TrackSummary>> track_rows;
-  json document = flags.track ? json::parse(parkbench::eval::suite_report_to_json(report)) : json();
+  json document = json::parse(parkbench::eval::suite_report_to_json(report));
   for (std::size_t i = 0; flags.track && i < report.sets.size() && i < sets.size(); ++i) {
     if (report.sets[i].skipped) continue;
     const auto tracked = track_cases(sets[i].scenarios, report.sets[i].report, options,
@@ -194,9 +204,6 @@ int run_suite(const CLI::App& app, const parkbench::cli::EvalFlags& flags,
         set["track"] =
             json::parse(parkbench::trajectory::tracking_to_json(track_rows.back().second, tracked));
   }
-  if (flags.json && flags.track)
-    parkbench::io::write_file_atomically(*flags.json, document.dump(2) + "\n");
-
   std::cout << label << " on suite " << suite.name << ":\n\n"
             << parkbench::eval::format_suite_table(report);
   if (flags.track)
@@ -216,7 +223,9 @@ int run_suite(const CLI::App& app, const parkbench::cli::EvalFlags& flags,
       std::cout << ' ' << c.scenario << " (" << parkbench::to_string(c.metrics.status) << ")";
     }
   }
-  std::cout << '\n';
+  std::cout << '\n' << std::flush;
+  // The table is out before the file is written: a failed write loses nothing shown.
+  if (flags.json) write_json(*flags.json, document, facts, options);
   return 0;
 }
 
@@ -297,7 +306,8 @@ std::vector<parkbench::Scenario> spawn_starts(const std::vector<parkbench::Scena
 int run_sweep(const parkbench::cli::EvalFlags& flags, const std::string& file,
               const std::vector<parkbench::Scenario>& scenarios, const std::string& planner_name,
               const json& base_config, const parkbench::eval::EvalOptions& options, long repeats,
-              std::uint64_t first_seed, const parkbench::mpi::Communicator& comm) {
+              std::uint64_t first_seed, const parkbench::mpi::Communicator& comm,
+              const parkbench::cli::RunFacts& facts) {
   for (const auto& [given, option] : {std::pair{flags.csv.has_value(), "--csv"},
                                       {flags.svg_dir.has_value(), "--svg-dir"},
                                       {flags.label.has_value(), "--label"},
@@ -337,10 +347,16 @@ int run_sweep(const parkbench::cli::EvalFlags& flags, const std::string& file,
       [&](const parkbench::cli::SweepSetting& setting) -> const std::vector<parkbench::Scenario>& {
     return setting.spawn_stage ? spawned.at(*setting.spawn_stage) : scenarios;
   };
-  // A setting's --json report, with the stage its cases were spawned as (absent: logged starts).
-  auto setting_report = [](const Pooled& pooled, const parkbench::cli::SweepSetting& setting) {
+  // A setting's --json report, with the stage its cases were spawned as (absent: logged starts)
+  // and the provenance of its own planner config and perturbation.
+  auto setting_report = [&](const Pooled& pooled, const parkbench::cli::SweepSetting& setting,
+                            const json& config, const parkbench::eval::EvalOptions& run_options) {
     json report = json::parse(parkbench::eval::report_to_json(pooled.report));
     if (setting.spawn_stage) report["spawn_stage"] = *setting.spawn_stage;
+    parkbench::cli::RunFacts run = facts;
+    run.config = config;
+    if (setting.preset) run.preset = *setting.preset;
+    report["provenance"] = parkbench::cli::provenance(run, run_options);
     return report;
   };
   if (!sweep.perturbations.empty())
@@ -376,18 +392,17 @@ int run_sweep(const parkbench::cli::EvalFlags& flags, const std::string& file,
         cells.back().push_back(std::move(cell));
         pooled.report.label = settings[i].label;
         if (flags.json) {
-          json one = setting_report(pooled, settings[i]);
+          json one = setting_report(pooled, settings[i], configs[i], perturbed);
           one["perturbation"] = p.label;
           reports.push_back(std::move(one));
         }
       }
     }
     if (!comm.is_root()) return 0;
-    if (flags.json) {
-      const json document{{"sweep", file}, {"planner", planner_name}, {"runs", reports}};
-      parkbench::io::write_file_atomically(*flags.json, document.dump(2) + "\n");
-    }
-    std::cout << parkbench::cli::format_sweep_grid(sweep, cells);
+    std::cout << parkbench::cli::format_sweep_grid(sweep, cells) << std::flush;
+    if (flags.json)
+      write_json(*flags.json, json{{"sweep", file}, {"planner", planner_name}, {"runs", reports}},
+                 facts, options);
     return 0;
   }
   std::vector<parkbench::cli::SweepRow> rows;
@@ -398,14 +413,13 @@ int run_sweep(const parkbench::cli::EvalFlags& flags, const std::string& file,
     if (!comm.is_root()) continue;
     pooled.report.label = settings[i].label;
     rows.push_back({settings[i].label, pooled.report.summary});
-    if (flags.json) reports.push_back(setting_report(pooled, settings[i]));
+    if (flags.json) reports.push_back(setting_report(pooled, settings[i], configs[i], options));
   }
   if (!comm.is_root()) return 0;
-  if (flags.json) {
-    const json document{{"sweep", file}, {"planner", planner_name}, {"settings", reports}};
-    parkbench::io::write_file_atomically(*flags.json, document.dump(2) + "\n");
-  }
-  std::cout << parkbench::cli::format_sweep_table(rows);
+  std::cout << parkbench::cli::format_sweep_table(rows) << std::flush;
+  if (flags.json)
+    write_json(*flags.json, json{{"sweep", file}, {"planner", planner_name}, {"settings", reports}},
+               facts, options);
   return 0;
 }
 
@@ -427,6 +441,8 @@ void check_eval_outputs(const parkbench::cli::EvalFlags& flags, const json& conf
                       policy->get<std::string>()});
   if (flags.sweep) inputs.push_back({"--sweep", *flags.sweep});
   parkbench::cli::check_outputs(outputs, inputs);
+  // Still before any work: the folders made and each output's place writable.
+  parkbench::cli::prepare_outputs(outputs);
 }
 
 //! --watch RUN_DIR: the rl planner on the folder, one process; no report files (the CSV in
@@ -488,8 +504,9 @@ int run(int argc, char** argv) {
                  config["policy"].get<std::string>());
   }
   // Before any work: no output may overwrite an input (cli::check_outputs).
+  // (a suite names its own folders: no default is looked up for it)
   const fs::path dir =
-      flags.scenarios ? fs::path(*flags.scenarios) : parkbench::default_scenario_dir();
+      flags.suite ? fs::path() : fs::path(parkbench::cli::scenario_folder(flags.scenarios));
   check_eval_outputs(flags, config, dir);
   // --vehicle NAME: the planner's car ({"vehicle": {"preset": NAME}}, inside "env" for the
   // primitive expert) and the judge's; a planner that trained with a car keeps it.
@@ -512,12 +529,13 @@ int run(int argc, char** argv) {
   }
   // Build one planner up front, so that a bad config fails before any scenario is loaded.
   // (--watch: the first checkpoint, when it comes, is the policy.)
-  const std::string config_source = flags.config.value_or("the command line");
   try {
     if (!flags.watch) (void)parkbench::make_planner(planner_name, config);
   } catch (const parkbench::Error& e) {
-    throw parkbench::Error("planner '" + planner_name + "' config from " + config_source + ": " +
-                           e.message());
+    throw parkbench::Error((flags.config
+                                ? "planner '" + planner_name + "' config from " + *flags.config
+                                : "--planner " + planner_name) +
+                           ": " + e.message());
   }
 
   parkbench::eval::EvalOptions options;
@@ -542,7 +560,17 @@ int run(int argc, char** argv) {
   // The seed of randomised planners (OMPL's); the folder mode below sets it per repeat.
   options.plan.seed = first_seed;
 
-  if (flags.suite) return run_suite(app, flags, *flags.suite, planner_name, config, options, comm);
+  parkbench::cli::RunFacts facts;
+  facts.planner = planner_name;
+  facts.config = config;
+  if (const auto preset = config.find("preset"); preset != config.end() && preset->is_string())
+    facts.preset = preset->get<std::string>();
+  facts.seed = first_seed;
+  facts.repeat = repeats;
+  facts.argv.assign(argv, argv + argc);
+
+  if (flags.suite)
+    return run_suite(app, flags, *flags.suite, planner_name, config, options, comm, facts);
 
   std::vector<parkbench::Scenario> scenarios = parkbench::load_scenario_dir(dir);
   if (const auto& only = flags.only) {
@@ -557,7 +585,11 @@ int run(int argc, char** argv) {
     if (!missing.empty()) {
       std::string list;
       for (const std::string& name : missing) list += (list.empty() ? "" : ", ") + name;
-      throw parkbench::Error("--only: not scenarios of " + dir.string() + ": " + list);
+      throw parkbench::Error(
+          "--only: not scenarios of " + dir.string() + ": " + list +
+          (fs::path(*missing.begin()).has_extension()
+               ? " (names are file stems, e.g. " + fs::path(*missing.begin()).stem().string() + ")"
+               : std::string()));
     }
     scenarios = std::move(kept);
   }
@@ -586,7 +618,7 @@ int run(int argc, char** argv) {
   }
   if (flags.sweep)
     return run_sweep(flags, *flags.sweep, scenarios, planner_name, config, options, repeats,
-                     first_seed, comm);
+                     first_seed, comm, facts);
   Pooled pooled = evaluate_repeats(comm, scenarios, planner_name, config, options, repeats,
                                    first_seed, planner_name);
   if (!comm.is_root()) return 0;  // rank 0 writes the one table and the files
@@ -612,44 +644,6 @@ int run(int argc, char** argv) {
         track_cases(std::move(scenes), report, options, flags.vehicle && *flags.vehicle == "tpcap");
     track_summary = parkbench::trajectory::summarize_tracking(tracked);
   }
-  if (flags.json && flags.track) {
-    json document = json::parse(parkbench::eval::report_to_json(report));
-    document["track"] =
-        json::parse(parkbench::trajectory::tracking_to_json(track_summary, tracked));
-    parkbench::io::write_file_atomically(*flags.json, document.dump(2) + "\n");
-  } else if (flags.json) {
-    parkbench::eval::save_report_json(report, *flags.json);
-  }
-  if (flags.csv) parkbench::eval::save_report_csv(report, *flags.csv);
-  if (const auto& svg_dir = flags.svg_dir) {
-    fs::create_directories(*svg_dir);
-    for (std::size_t k = 0; k < report.cases.size(); ++k) {
-      const auto& c = report.cases[k];
-      parkbench::Scenario shown = scenarios[case_scenario[k]];
-      shown.start = c.start;
-      const std::string stem =
-          repeats > 1 ? c.scenario + "_seed" + std::to_string(first_seed + k / scenarios.size())
-                      : c.scenario;
-      parkbench::render::SvgOptions svg;
-      svg.title = label + ": " + c.scenario + "  " + parkbench::to_string(c.metrics.status) +
-                  (c.metrics.success ? "" : " (failed)");
-      svg.path = c.plan.path;
-      svg.footprints_every_m = 2.0;
-      svg.draw_points = false;  // the polylines show the same contours at a fraction of the size
-      parkbench::render::save_svg(parkbench::render::scenario_svg(shown, svg),
-                                  fs::path(*svg_dir) / (stem + ".svg"));
-      if (k < tracked.size() && tracked[k].planned) {  // --track: beside the path picture
-        const auto& trajectory = tracked[k].trajectory;
-        parkbench::io::write_file_atomically(
-            fs::path(*svg_dir) / (stem + "_speed.svg"),
-            parkbench::trajectory::speed_plot_svg(trajectory, c.scenario + ": speed"));
-        parkbench::io::write_file_atomically(
-            fs::path(*svg_dir) / (stem + "_curvature.svg"),
-            parkbench::trajectory::curvature_plot_svg(trajectory, c.scenario + ": curvature"));
-      }
-    }
-  }
-
   std::cout << parkbench::eval::format_table(
       {{label, report.summary, report.cl, report.chunking,
         flags.track ? parkbench::trajectory::track_column(track_summary) : ""}});
@@ -665,6 +659,49 @@ int run(int argc, char** argv) {
     if (c.start_kept) why += " (no clear shifted start: logged start used)";
     std::cout << "  " << c.scenario << "  " << why << "  (" << c.metrics.time_s << " s)  "
               << c.plan.message << '\n';
+  }
+  std::cout << std::flush;
+  // The table is out before the files are written: a failed write loses nothing shown.
+  if (flags.json) {
+    json document = json::parse(parkbench::eval::report_to_json(report));
+    if (flags.track)
+      document["track"] =
+          json::parse(parkbench::trajectory::tracking_to_json(track_summary, tracked));
+    write_json(*flags.json, std::move(document), facts, options);
+  }
+  if (flags.csv)
+    parkbench::cli::write_output({"--csv", *flags.csv},
+                                 [&] { parkbench::eval::save_report_csv(report, *flags.csv); });
+  if (const auto& svg_dir = flags.svg_dir) {
+    // The folder was made before the work (cli::prepare_outputs).
+    parkbench::cli::write_output({"--svg-dir", *svg_dir, true}, [&] {
+      for (std::size_t k = 0; k < report.cases.size(); ++k) {
+        const auto& c = report.cases[k];
+        parkbench::Scenario shown = scenarios[case_scenario[k]];
+        shown.start = c.start;
+        const std::string stem =
+            repeats > 1 ? c.scenario + "_seed" + std::to_string(first_seed + k / scenarios.size())
+                        : c.scenario;
+        parkbench::render::SvgOptions svg;
+        svg.title = label + ": " + c.scenario + "  " + parkbench::to_string(c.metrics.status) +
+                    (c.metrics.success ? "" : " (failed)");
+        svg.path = c.plan.path;
+        svg.expanded = c.plan.expanded;  // a search's expanded nodes, grey
+        svg.footprints_every_m = 2.0;
+        svg.draw_points = false;  // the polylines show the same contours at a fraction of the size
+        parkbench::render::save_svg(parkbench::render::scenario_svg(shown, svg),
+                                    fs::path(*svg_dir) / (stem + ".svg"));
+        if (k < tracked.size() && tracked[k].planned) {  // --track: beside the path picture
+          const auto& trajectory = tracked[k].trajectory;
+          parkbench::io::write_file_atomically(
+              fs::path(*svg_dir) / (stem + "_speed.svg"),
+              parkbench::trajectory::speed_plot_svg(trajectory, c.scenario + ": speed"));
+          parkbench::io::write_file_atomically(
+              fs::path(*svg_dir) / (stem + "_curvature.svg"),
+              parkbench::trajectory::curvature_plot_svg(trajectory, c.scenario + ": curvature"));
+        }
+      }
+    });
   }
   return 0;
 }

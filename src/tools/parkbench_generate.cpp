@@ -183,6 +183,7 @@ int measure_main(const Flags& flags) {
   if (flags.table) outputs.push_back({"--table", *flags.table});
   if (flags.plot) outputs.push_back({"--plot", *flags.plot});
   cli::check_outputs(outputs, inputs);
+  cli::prepare_outputs(outputs);
   std::vector<Measured> sets{measure_dir(*flags.measure)};
   if (flags.measure_against) sets.push_back(measure_dir(*flags.measure_against));
   const std::string table = measure_table(sets);
@@ -222,29 +223,32 @@ int body(int argc, char** argv) {
   request.family = family_from_string(*flags.family);
   request.level = flags.level.value_or("");
   request.seed = *flags.seed;
-  validate_seed(request.seed);
+  try {
+    validate_seed(request.seed);
+  } catch (const Error& e) {
+    throw Error("--seed: " + e.message());
+  }
   request.n = *flags.n;                         // in [1, 1000000]
   request.threads = flags.threads.value_or(1);  // in [1, 256]
   request.check_solvable = !flags.no_check;
   const std::filesystem::path out = *flags.out;
   (void)config.level(request.family, request.level);  // an unknown level fails before any work
 
-  if (comm.is_root()) {
-    std::error_code ec;
-    std::filesystem::create_directories(out, ec);
-    if (ec) throw Error(out.string() + ": cannot create the output folder: " + ec.message());
-  }
+  if (comm.is_root()) cli::prepare_outputs({{"--out", out.string(), true}});
+  cli::Progress progress("generate", request.n, "scenes");
   // Each scene is written as soon as it is made (rank 0), so memory holds one batch of the set.
   std::size_t written = 0;
   const SetResult result = stream_set(
       config, request,
       [&](Scenario&& scene) {
         if (!comm.is_root()) return;
-        save_scenario(scene, out / (scene.name + ".json"));
-        ++written;
+        cli::write_output({"--out", out.string(), true},
+                          [&] { save_scenario(scene, out / (scene.name + ".json")); });
+        progress.update(++written);
       },
       &comm);
   if (!comm.is_root()) return 0;
+  progress.finish();
   const std::string level = config.level_name(request.family, request.level);
   std::cout << "wrote " << written << " scenes (" << to_string(request.family) << "/" << level
             << ", seed " << request.seed << ", " << seed_purpose(request.seed) << " range) to "

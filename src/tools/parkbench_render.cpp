@@ -101,6 +101,7 @@ int render_main(int argc, char** argv) {
   if (path_file) inputs.push_back({"--path", *path_file});
   if (weights_file) inputs.push_back({"--weights", *weights_file});
   cli::check_outputs({{"-o/--out", *out}}, inputs);
+  cli::prepare_outputs({{"-o/--out", *out}});
 
   const Scenario scenario = load_scenario(scenario_file);
   render::SvgOptions options;

@@ -14,7 +14,10 @@ namespace {
 
 constexpr const char* kUsage = R"(usage: parkbench_table REPORT.json [REPORT.json ...] [--paper]
 
-Prints one Markdown table from parkbench_eval --json files, in the given order.
+Prints one Markdown table from parkbench_eval --json files, in the given order: a row per
+folder report, per set of a suite report ("LABEL: SET") and per setting of a sweep report.
+Rows are named by their label, else planner (preset); a policy planner's row adds
+[policy FILE SHA-256 prefix] from the report's provenance.
 )";
 
 //! The paper's Table 1 (51 ParkBench scenarios, logged starts, a laptop CPU, Python).
@@ -38,7 +41,7 @@ int table_main(int argc, char** argv) {
   cli::init_app(app, kUsage);
   std::vector<std::string> files;
   bool paper = false;
-  app.add_option("REPORT.json", files, "parkbench_eval --json files, a row each")
+  app.add_option("REPORT.json", files, "parkbench_eval --json files (folder, suite, sweep)")
       ->required()
       ->type_name("")
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
@@ -46,10 +49,8 @@ int table_main(int argc, char** argv) {
                "append the paper's Table 1 rows (marked \"paper\") for reference");
   if (!cli::parse(app, argc, argv)) return 0;
   std::vector<eval::TableRow> rows;
-  for (const std::string& file : files) {
-    const eval::EvalReport r = eval::load_report_summary(file);
-    rows.push_back({r.label.empty() ? r.planner : r.label, r.summary, r.cl, r.chunking});
-  }
+  for (const std::string& file : files)
+    for (eval::TableRow& row : eval::load_table_rows(file)) rows.push_back(std::move(row));
   if (paper)
     for (eval::TableRow& row : paper_rows()) rows.push_back(std::move(row));
   std::cout << eval::format_table(rows);

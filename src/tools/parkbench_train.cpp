@@ -39,6 +39,7 @@
 #include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
+#include "parkbench/io/json_limits.hpp"
 #include "parkbench/io/scenario_io.hpp"
 #include "parkbench/mpi/job.hpp"
 #include "parkbench/mpi/rank_checks.hpp"
@@ -291,6 +292,49 @@ public:
   }
 };
 
+//! What a run leaves in RUN_DIR that a fresh start would mix with or overwrite (any mode): a
+//! checkpoint, the pipeline's record of its scenes, a cloned or exported policy, a finished
+//! classic run's summary. A start killed before its first checkpoint leaves none of them: it
+//! is started again (it has nothing to resume).
+std::string run_file_in(const fs::path& dir) {
+  std::error_code ec;
+  if (has_checkpoint(dir)) return "checkpoints/update_*.pbck";
+  for (const char* name : {"sources.json", "policy.pbck", "bc_policy.pbck", "summary.json"})
+    if (fs::exists(dir / name, ec)) return name;
+  return "";
+}
+
+//! Before any work: a run folder that holds a run is refused without --resume (nothing in it
+//! changes), and the folder is made.
+void prepare_run_folder(const std::string& out, bool resume) {
+  if (const std::string found = run_file_in(out); !found.empty() && !resume)
+    throw Error("--out '" + out + "' holds a run (" + found +
+                "); pass --resume to continue it, or choose a new --out");
+  cli::prepare_outputs({{"--out", out, true}});
+}
+
+//! --resume continues the run of RUN_DIR: the settings that make it that run (the seed, the
+//! envs, the network, the chunking, the env but for its reward) must be the ones given. PPO,
+//! curriculum, reward and step settings may change (docs/training.md, "Exact resume").
+void check_resumed_config(const fs::path& run_dir, const nlohmann::json& given) {
+  const fs::path file = run_dir / "config.json";
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) return;  // a run stopped before its config: nothing to hold
+  nlohmann::json recorded = io::parse_json(io::read_file(file, io::kMaxJsonBytes), file.string());
+  nlohmann::json wanted = given;
+  for (nlohmann::json* j : {&recorded, &wanted})
+    if (j->contains("env") && (*j)["env"].is_object()) (*j)["env"].erase("reward");
+  for (const char* key : {"seed", "num_envs", "network", "chunking", "env"}) {
+    const nlohmann::json a = recorded.value(key, nlohmann::json()),
+                         b = wanted.value(key, nlohmann::json());
+    if (a != b)
+      throw Error("--resume: " + file.string() + " has " + key + " = " + a.dump() +
+                  ", the config given has " + b.dump() +
+                  ": a resume continues the same run (only PPO, curriculum, reward and step "
+                  "settings may change); choose a new --out for a new run");
+  }
+}
+
 //! The one-command pipeline (docs/generalist.md): a config with a `scenes` section.
 //! Under MPI rank 0 runs the single-process phases (scenes, demonstrations, cloning) and writes
 //! RUN_DIR; the other ranks then read the scenes and demonstrations from RUN_DIR (a shared file
@@ -383,7 +427,10 @@ int pipeline_main(const CLI::App& app, const Flags& flags, rl::TrainConfig confi
   effective.network = trainer.network_config();
   nlohmann::json j = effective;
   const std::string config_json = j.dump(2) + "\n";
-  mpi::on_root(comm, [&] { io::write_file_atomically(run_dir / "config.json", config_json); });
+  mpi::on_root(comm, [&] {
+    if (resume) check_resumed_config(run_dir, j);
+    io::write_file_atomically(run_dir / "config.json", config_json);
+  });
   spdlog::info(
       "{} training scenes in {} groups, {} validation scenes, {} envs on {} threads{}, {} "
       "network parameters",
@@ -471,8 +518,8 @@ int classic_main(const CLI::App& app, const Flags& flags, const std::string& env
   if (flags.total_steps) config.total_env_steps = *flags.total_steps;
   if (flags.threads) config.num_threads = *flags.threads;
   config.validate();
+  prepare_run_folder(*out, false);
   const fs::path run_dir = *out;
-  fs::create_directories(run_dir);
   nlohmann::json effective = config;
   io::write_file_atomically(run_dir / "config.json", effective.dump(2) + "\n");
 
@@ -528,6 +575,7 @@ void check_train_outputs(const Flags& flags) {
                                    {"--export", &flags.export_checkpoint}})
     if (*file) inputs.push_back({flag, **file});
   cli::check_outputs({{"--out", *flags.out, !flags.export_checkpoint}}, inputs);
+  if (flags.export_checkpoint) cli::prepare_outputs({{"--out", *flags.out}});
 }
 
 int train_main(int argc, char** argv) {
@@ -565,6 +613,7 @@ int train_main(int argc, char** argv) {
   // Before validation too: a rank with another config must not fail (or pass) alone.
   mpi::require_same_run(comm, run_identity(app, config));
   config.validate();
+  if (out) prepare_run_folder(*out, flags.resume);
   if (!config.scenes.empty()) {
     if (!out) throw Error("--out RUN_DIR is required");
     return pipeline_main(app, flags, config, *out, comm);
@@ -583,6 +632,7 @@ int train_main(int argc, char** argv) {
   nlohmann::json j = effective;
   const std::string config_json = j.dump(2) + "\n";
   mpi::on_root(comm, [&] {
+    if (flags.resume) check_resumed_config(run_dir, j);
     fs::create_directories(run_dir);
     io::write_file_atomically(run_dir / "config.json", config_json);
   });

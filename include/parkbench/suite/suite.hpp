@@ -29,6 +29,13 @@ struct SuiteSet {
   //! Folder of *.json (ParkBench) and/or *.csv (TPCAP) files; empty for a generated set. A
   //! relative path is resolved against the working directory, as --scenarios is.
   std::filesystem::path folder;
+  //! Further folders tried in order when `folder` is absent ("folder": [A, B, ..] in the file).
+  std::vector<std::filesystem::path> fallbacks{};
+  //! An environment variable that, when set and not empty, names the folder instead (it must
+  //! then exist): "env": "PARKBENCH_DATA".
+  std::string env{};
+  //! How to get data that is not shipped, for the one-line skip message: "get": "scripts/..".
+  std::string get{};
   //! A missing folder skips the set with a warning instead of failing the suite (data that is
   //! not shipped, such as ParkBench and TPCAP).
   bool optional{false};
