@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# The main job of the README: installs dependencies, builds, then evaluates Hybrid A* and the two
-# shipped policies (the default models/generalist/policy.pbck and the ParkBench-trained
-# models/ppo_cl_chunk_demo/policy.pbck; greedy, and with the test-time aids) from the logged start
-# poses and prints the paper's table. Scenarios: the first argument, else $PARKBENCH_DATA, else
+# The main job of the README: installs dependencies, builds, then evaluates Hybrid A*, the
+# policy-guided search rl_search, and the two shipped policies (the default
+# models/generalist/policy.pbck and the ParkBench-trained models/ppo_cl_chunk_demo/policy.pbck;
+# greedy, and with the test-time aids) from the logged start poses and prints the paper's table. Scenarios: the first argument, else $PARKBENCH_DATA, else
 # ../shared/parkbench/rear_in when present, else the bundled scenarios/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,7 +21,12 @@ scenarios=${1:-${PARKBENCH_DATA:-$default}}
 mkdir -p out
 build/bin/parkbench_eval --planner hybrid_astar --scenarios "$scenarios" --threads "$(nproc)" \
   --label "Hybrid A*" --json out/hybrid_astar.json --svg-dir out/hybrid_astar_svg
-reports=(out/hybrid_astar.json)
+# Policy-guided search with the shipped default policy, then Hybrid A* where its tree holds no
+# path (docs/rl_search.md); one thread, as the policy rows.
+build/bin/parkbench_eval --planner rl_search --scenarios "$scenarios" --threads 1 \
+  --label "rl_search: policy-guided search + Hybrid A*" --json out/rl_search.json \
+  --svg-dir out/rl_search_svg
+reports=(out/hybrid_astar.json out/rl_search.json)
 # The shipped default policy (models/generalist/: generated scenes only, never ParkBench), then the
 # ParkBench-trained policy of the paper's table (on ParkBench its numbers are training numbers).
 # One thread: each case's time is the whole policy rollout on one core.
