@@ -68,8 +68,8 @@ SuiteSet read_set(const json& j, const std::string& path) {
     const std::string key = join_path(path, "folder");
     const bool list = f->is_array() && !f->empty();
     if (!f->is_string() && !list)
-      throw key_error(
-          key, "expected a folder or a non-empty list of folders, got " + config::short_dump(*f));
+      throw key_error(key, "expected a string (a folder) or a non-empty list of folders, got " +
+                               config::short_dump(*f));
     for (const json& one : list ? *f : json::array({*f})) {
       if (!one.is_string() || one.get<std::string>().empty())
         throw key_error(key, "expected a folder path, got " + config::short_dump(one));

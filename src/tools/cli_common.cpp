@@ -56,6 +56,49 @@ std::string version_text() {
          eval::parkbench_git_commit() + ")";
 }
 
+namespace {
+
+//! Edit distance of two short texts (insertions, deletions, substitutions).
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+//! "; did you mean --planner?" for a flag of the command line that the tool does not have and
+//! that is at most two edits from one it has; "" otherwise.
+std::string did_you_mean(const CLI::App& app, int argc, char** argv) {
+  std::vector<std::string> known;
+  for (const CLI::Option* o : app.get_options())
+    for (const std::string& name : o->get_lnames()) known.push_back("--" + name);
+  for (int i = 1; i < argc; ++i) {
+    std::string given = argv[i];
+    if (given.rfind("--", 0) != 0) continue;
+    given = given.substr(0, given.find('='));
+    if (std::find(known.begin(), known.end(), given) != known.end()) continue;
+    std::string best;
+    std::size_t best_distance = 3;
+    for (const std::string& k : known)
+      if (const std::size_t d = edit_distance(given, k); d < best_distance) {
+        best = k;
+        best_distance = d;
+      }
+    if (!best.empty()) return "; did you mean " + best + " (for " + given + ")?";
+  }
+  return "";
+}
+
+}  // namespace
+
 bool parse(CLI::App& app, int argc, char** argv) {
   // --version before the parse: a tool with required options must still answer it.
   for (int i = 1; i < argc; ++i)
@@ -73,7 +116,7 @@ bool parse(CLI::App& app, int argc, char** argv) {
     std::cout << help;
     return false;
   } catch (const CLI::ParseError& e) {
-    throw Error(std::string(e.what()) + " (see --help)");
+    throw Error(std::string(e.what()) + did_you_mean(app, argc, argv) + " (see --help)");
   }
   return true;
 }

@@ -51,7 +51,7 @@ TEST_CASE("Every mistake of docs/mistakes.md exits 1 with its message", "[trust]
   const std::string eval = "--scenarios {S} --time-budget 1 ";
   const Mistake mistakes[] = {
       {1, "parkbench_eval", eval + "--planer hybrid_astar",
-       "The following arguments were not expected: hybrid_astar --planer"},
+       "were not expected: hybrid_astar --planer; did you mean --planner (for --planer)?"},
       {2, "parkbench_eval", eval + "--planner hybrid_star", "--planner: hybrid_star not in {"},
       {3, "parkbench_eval", eval + "--threads 0", "--threads: Value 0 not in range 1 to 256"},
       {4, "parkbench_eval", "--scenarios {E}", "{E}: folder holds no *.json (ParkBench)"},

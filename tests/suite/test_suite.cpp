@@ -81,8 +81,8 @@ TEST_CASE("the default suite: ParkBench, a 50-scene test set per family, TPCAP, 
     }
   }
   CHECK(families.size() == 4);
-  CHECK(folders ==
-        std::set<std::string>{"../shared/parkbench/rear_in", "../shared/tpcap", "scenarios"});
+  // The download scripts' folders first (../shared/ and $PARKBENCH_DATA: test_trust_suite.cpp).
+  CHECK(folders == std::set<std::string>{"data/parkbench/rear_in", "data/tpcap", "scenarios"});
   REQUIRE_THROWS_WITH(eval::find_suite("nope", {"configs/suites"}),
                       Catch::Contains("suite 'nope' not found (looked for nope, "
                                       "configs/suites/nope.json)"));
