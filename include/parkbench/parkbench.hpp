@@ -128,6 +128,7 @@
 #include "parkbench/trajectory/tracked_evaluation.hpp"
 #include "parkbench/trajectory/tracker.hpp"
 #include "parkbench/trajectory/trajectory.hpp"
+#include "parkbench/trajectory/trajectory_config_json.hpp"
 #include "parkbench/trajectory/trajectory_io.hpp"
 #include "parkbench/trajectory/trajectory_plots.hpp"
 

@@ -188,6 +188,12 @@ void declare_eval_flags(CLI::App& app, EvalFlags& f) {
                "a tracking table, --json gets \"track\", --svg-dir speed and curvature plots")
       ->excludes("--sweep")
       ->excludes("--watch");
+  add_input_file(
+      app, "--track-config", f.track_config,
+      "with --track: smoother, limits, trajectory and tracker settings, JSON\n"
+      "({\"smoother\": {\"margin_m\": 0.05}, \"tracker\": {\"kind\": \"pure_pursuit\"}},\n"
+      "docs/trajectory.md); \"limits\" there replaces TPCAP's for TPCAP cases")
+      ->needs("--track");
   app.add_flag("--list-planners", f.list_planners, "print the known planners and exit");
   add_verbose(app, f.verbose);
 }

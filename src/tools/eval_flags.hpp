@@ -19,7 +19,7 @@ int max_spawn_stage();
 struct EvalFlags {
   std::string planner{"hybrid_astar"};
   std::optional<std::string> config, policy, preset, set, vehicle, scenarios, only, csv, json,
-      svg_dir, label, cl, chunking, perturb_start, suite, sweep, watch;
+      svg_dir, label, cl, chunking, perturb_start, suite, sweep, watch, track_config;
   std::optional<int> threads;
   std::optional<double> time_budget, point_noise, keep_points, period;
   std::optional<long> spawn_stage, spawns, repeat;

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "cli_common.hpp"
+#include "eval_compare.hpp"
 #include "eval_flags.hpp"
 #include "eval_sweep.hpp"
 #include "eval_watch.hpp"
@@ -39,6 +40,7 @@
 #include "parkbench/rl/checkpoint.hpp"
 #include "parkbench/suite/suite.hpp"
 #include "parkbench/trajectory/tracked_evaluation.hpp"
+#include "parkbench/trajectory/trajectory_config_json.hpp"
 #include "parkbench/trajectory/trajectory_plots.hpp"
 #include "provenance.hpp"
 
@@ -106,15 +108,33 @@ Columns policy_columns(const std::string& file) {
   return out;
 }
 
+//! --track's settings: --track-config FILE's (or the defaults), with TPCAP's motion limits for
+//! TPCAP cases unless the file sets "limits".
+parkbench::trajectory::TrackingOptions tracking_options(const parkbench::cli::EvalFlags& flags,
+                                                        bool tpcap_case) {
+  parkbench::trajectory::TrackingOptions track;
+  json file = json::object();
+  if (flags.track_config) file = parkbench::detail::read_json_file(*flags.track_config);
+  try {
+    track = file.get<parkbench::trajectory::TrackingOptions>();
+  } catch (const parkbench::Error& e) {
+    throw parkbench::Error("--track-config " + flags.track_config.value_or("") + ": " +
+                           e.message());
+  }
+  if (tpcap_case && !(file.is_object() && file.contains("limits")))
+    track.limits = parkbench::trajectory::MotionLimits::tpcap();
+  return track;
+}
+
 //! --track: every planned success of `report` driven (trajectory/tracked_evaluation.hpp), each
-//! from the start it was planned from; TPCAP's motion limits for TPCAP cases.
+//! from the start it was planned from.
 std::vector<parkbench::trajectory::TrackedCase> track_cases(
     std::vector<parkbench::Scenario> scenes, const parkbench::eval::EvalReport& report,
-    const parkbench::eval::EvalOptions& options, bool tpcap_limits) {
+    const parkbench::eval::EvalOptions& options, const parkbench::cli::EvalFlags& flags,
+    bool tpcap_case) {
   for (std::size_t k = 0; k < scenes.size() && k < report.cases.size(); ++k)
     scenes[k].start = report.cases[k].start;
-  parkbench::trajectory::TrackingOptions track;
-  if (tpcap_limits) track.limits = parkbench::trajectory::MotionLimits::tpcap();
+  const parkbench::trajectory::TrackingOptions track = tracking_options(flags, tpcap_case);
   return parkbench::trajectory::track_report(scenes, report, options.criteria, track,
                                              options.threads);
 }
@@ -195,7 +215,7 @@ int run_suite(const CLI::App& app, const parkbench::cli::EvalFlags& flags,
   json document = json::parse(parkbench::eval::suite_report_to_json(report));
   for (std::size_t i = 0; flags.track && i < report.sets.size() && i < sets.size(); ++i) {
     if (report.sets[i].skipped) continue;
-    const auto tracked = track_cases(sets[i].scenarios, report.sets[i].report, options,
+    const auto tracked = track_cases(sets[i].scenarios, report.sets[i].report, options, flags,
                                      report.sets[i].name == "tpcap");
     track_rows.emplace_back(report.sets[i].name,
                             parkbench::trajectory::summarize_tracking(tracked));
@@ -461,11 +481,167 @@ void check_watch_flags(const CLI::App& app, const parkbench::cli::EvalFlags& fla
                              "checkpoint)");
 }
 
+//! The scenarios of --only (file stems), in the folder's order; throws naming those missing.
+std::vector<parkbench::Scenario> only_scenarios(std::vector<parkbench::Scenario> scenarios,
+                                                const std::string& only, const fs::path& dir) {
+  const std::vector<std::string> names = split(only, ',');
+  const std::set<std::string> wanted(names.begin(), names.end());
+  std::vector<parkbench::Scenario> kept;
+  std::set<std::string> missing = wanted;
+  for (auto& s : scenarios) {
+    missing.erase(s.name);
+    if (wanted.count(s.name)) kept.push_back(std::move(s));
+  }
+  if (!missing.empty()) {
+    std::string list;
+    for (const std::string& name : missing) list += (list.empty() ? "" : ", ") + name;
+    const fs::path first(*missing.begin());
+    throw parkbench::Error("--only: not scenarios of " + dir.string() + ": " + list +
+                           (first.has_extension()
+                                ? " (names are file stems, e.g. " + first.stem().string() + ")"
+                                : std::string()));
+  }
+  return kept;
+}
+
+//! --paths-dir DIR: each case's planned path as DIR/CASE.json (io::save_path's format, which
+//! parkbench_render --path reads); an error names --paths-dir.
+void write_paths(const std::string& dir, const parkbench::eval::EvalReport& report) {
+  parkbench::cli::write_output({"--paths-dir", dir, true}, [&] {
+    for (const auto& c : report.cases)
+      parkbench::io::save_path(c.plan.path, fs::path(dir) / (c.scenario + ".json"));
+  });
+}
+
+//! parkbench_eval --planner a,b,c: each planner with its defaults on the same cases, one table
+//! (a row per planner), --json with every planner's report and provenance, --budget-plot.
+int compare_planners(const CLI::App& app, const parkbench::cli::EvalFlags& flags,
+                     const parkbench::cli::CompareFlags& compare,
+                     const parkbench::mpi::Communicator& comm, int argc, char** argv) {
+  using parkbench::cli::PathFlag;
+  const std::vector<std::string> planners = parkbench::cli::planner_list(flags.planner);
+  for (const char* option : {"config", "preset", "set", "suite", "sweep", "watch", "track",
+                             "track-config", "label", "cl", "chunking", "csv", "svg-dir",
+                             "repeat", "spawn-stage", "spawns", "perturb-start", "point-noise",
+                             "keep-points"})
+    if (const CLI::Option* o = app.get_option_no_throw(std::string("--") + option);
+        o && o->count() > 0)
+      throw parkbench::Error("--planner " + flags.planner + ": --" + option +
+                             " applies to one planner (several planners run with their "
+                             "defaults; run one planner per call for other settings)");
+  const fs::path dir = parkbench::cli::scenario_folder(flags.scenarios);
+  std::vector<PathFlag> outputs;
+  if (flags.json) outputs.push_back({"--json", *flags.json});
+  if (compare.budget_plot) outputs.push_back({"--budget-plot", *compare.budget_plot});
+  if (compare.paths_dir) outputs.push_back({"--paths-dir", *compare.paths_dir, true});
+  std::vector<PathFlag> inputs{
+      {flags.scenarios ? "--scenarios" : "--scenarios (default)", dir.string(), true}};
+  if (flags.policy) inputs.push_back({"--policy", *flags.policy});
+  parkbench::cli::check_outputs(outputs, inputs);
+  parkbench::cli::prepare_outputs(outputs);
+
+  parkbench::eval::EvalOptions options;
+  options.threads = flags.threads.value_or(1);
+  options.plan.time_budget_s = flags.time_budget.value_or(options.plan.time_budget_s);
+  if (flags.vehicle) {
+    try {
+      options.criteria.vehicle = parkbench::VehicleParams::preset(*flags.vehicle);
+    } catch (const parkbench::Error& e) {
+      throw parkbench::Error("--vehicle: " + e.message());
+    }
+  }
+  const std::uint64_t first_seed = flags.seed.value_or(1);
+  options.plan.seed = first_seed;
+  options.validate();
+  std::vector<json> configs;
+  for (const std::string& name : planners) {
+    json config = json::object();
+    const bool policy_planner = name == "rl" || name == "rl_search";
+    try {
+      if (policy_planner)
+        config["policy"] = flags.policy ? *flags.policy : parkbench::cli::find_shipped_policy();
+      if (flags.vehicle && policy_planner)
+        throw parkbench::Error("--vehicle: the " + name +
+                               " planner drives the car its policy was trained with");
+      if (flags.vehicle)
+        (name == "primitive_astar" ? config["env"] : config)["vehicle"]["preset"] = *flags.vehicle;
+      (void)parkbench::make_planner(name, config);
+    } catch (const parkbench::Error& e) {
+      throw parkbench::Error("--planner " + name + ": " + e.message());
+    }
+    configs.push_back(std::move(config));
+  }
+  std::vector<parkbench::Scenario> scenarios = parkbench::load_scenario_dir(dir);
+  if (flags.only) scenarios = only_scenarios(std::move(scenarios), *flags.only, dir);
+  spdlog::info("{} planners on {} scenarios from {}, {} thread(s), budget {} s", planners.size(),
+               scenarios.size(), dir.string(), options.threads, options.plan.time_budget_s);
+
+  std::vector<parkbench::cli::Compared> runs;
+  std::vector<parkbench::eval::TableRow> rows;
+  json reports = json::array();
+  for (std::size_t i = 0; i < planners.size(); ++i) {
+    Pooled pooled =
+        evaluate_repeats(comm, scenarios, planners[i], configs[i], options, 1, first_seed,
+                         planners[i]);
+    if (!comm.is_root()) continue;
+    parkbench::eval::EvalReport& report = pooled.report;
+    report.label = planners[i];
+    report.cl = report.chunking = "✗";
+    if (const auto policy = configs[i].find("policy"); policy != configs[i].end()) {
+      const Columns c = policy_columns(policy->get<std::string>());
+      report.cl = c.cl;
+      report.chunking = c.chunking;
+    }
+    rows.push_back({report.label, report.summary, report.cl, report.chunking});
+    parkbench::cli::RunFacts facts;
+    facts.planner = planners[i];
+    facts.config = configs[i];
+    facts.seed = first_seed;
+    facts.argv.assign(argv, argv + argc);
+    json one = json::parse(parkbench::eval::report_to_json(report));
+    one["provenance"] = parkbench::cli::provenance(facts, options);
+    reports.push_back(std::move(one));
+    runs.push_back({planners[i], std::move(report)});
+  }
+  if (!comm.is_root()) return 0;
+  std::cout << parkbench::eval::format_table(rows);
+  for (const auto& run : runs)
+    std::cout << "
+"
+              << run.planner << ": failed " << run.report.summary.n - run.report.summary.successes
+              << " of " << run.report.summary.n;
+  std::cout << '
+' << std::flush;
+  // The table is out before the files are written.
+  if (flags.json) {
+    parkbench::cli::RunFacts facts;
+    facts.planner = flags.planner;
+    facts.seed = first_seed;
+    facts.argv.assign(argv, argv + argc);
+    write_json(*flags.json, json{{"planners", planners}, {"runs", std::move(reports)}}, facts,
+               options);
+  }
+  if (compare.budget_plot)
+    parkbench::cli::write_output({"--budget-plot", *compare.budget_plot}, [&] {
+      parkbench::io::write_file_atomically(
+          *compare.budget_plot,
+          parkbench::cli::success_by_time_svg(runs, options.plan.time_budget_s,
+                                              "cases solved within the budget, " +
+                                                  std::to_string(scenarios.size()) + " cases"));
+    });
+  if (compare.paths_dir)
+    for (const auto& run : runs)
+      write_paths((fs::path(*compare.paths_dir) / run.planner).string(), run.report);
+  return 0;
+}
+
 int run(int argc, char** argv) {
   CLI::App app;
   parkbench::cli::init_app(app, parkbench::cli::kEvalUsage);
   parkbench::cli::EvalFlags flags;
   parkbench::cli::declare_eval_flags(app, flags);
+  parkbench::cli::CompareFlags compare;
+  parkbench::cli::declare_compare_flags(app, compare);
   if (!parkbench::cli::parse(app, argc, argv)) return 0;
   const parkbench::mpi::Communicator& comm = parkbench::mpi::job();
   // Every rank must run the same evaluation.
@@ -480,6 +656,14 @@ int run(int argc, char** argv) {
       std::cout << e.name << "  " << e.description << '\n';
     return 0;
   }
+  if (flags.planner.find(',') != std::string::npos)
+    return compare_planners(app, flags, compare, comm, argc, argv);
+  if (compare.paths_dir && (flags.suite || flags.sweep || flags.watch))
+    throw parkbench::Error("--paths-dir: writes the paths of a folder run (not with --suite, "
+                           "--sweep or --watch)");
+  if (compare.budget_plot && (flags.sweep || flags.watch))
+    throw parkbench::Error("--budget-plot: draws a folder or suite run (not with --sweep or "
+                           "--watch)");
 
   const std::string planner_name = flags.watch ? "rl" : flags.planner;
   json config = json::object();
@@ -557,6 +741,7 @@ int run(int argc, char** argv) {
   if (repeats > 1 && !perturbation.active())
     throw parkbench::Error("--repeat: without a perturbation every repeat is the same run");
   options.validate();
+  if (flags.track) (void)tracking_options(flags, false);  // a bad --track-config fails now
   // The seed of randomised planners (OMPL's); the folder mode below sets it per repeat.
   options.plan.seed = first_seed;
 
@@ -640,8 +825,8 @@ int run(int argc, char** argv) {
   if (flags.track) {
     std::vector<parkbench::Scenario> scenes;
     for (const std::size_t i : case_scenario) scenes.push_back(scenarios[i]);
-    tracked =
-        track_cases(std::move(scenes), report, options, flags.vehicle && *flags.vehicle == "tpcap");
+    tracked = track_cases(std::move(scenes), report, options, flags,
+                          flags.vehicle && *flags.vehicle == "tpcap");
     track_summary = parkbench::trajectory::summarize_tracking(tracked);
   }
   std::cout << parkbench::eval::format_table(

@@ -7,9 +7,7 @@
 
 namespace parkbench::trajectory {
 
-const char* to_string(TrackerKind kind) {
-  return kind == TrackerKind::PurePursuit ? "pure_pursuit" : "stanley";
-}
+const char* to_string(TrackerKind kind) { return config::name_of(kind, kTrackerKindNames); }
 
 void TrackerConfig::validate() const {
   const char* owner = "TrackerConfig";

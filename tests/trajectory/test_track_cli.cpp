@@ -40,6 +40,22 @@ TEST_CASE("parkbench_eval --track drives the planned successes", "[trajectory][c
                            "perpendicular_slot_curvature.svg", "angled_slot_speed.svg"})
     CHECK(fs::exists(dir.path / "svg" / file));
 
+  // --track-config: the settings from a file; a bad key fails before any plan, naming it.
+  const auto config = dir.write("track.json", R"({"tracker": {"kind": "pure_pursuit"},
+                                                   "smoother": {"margin_m": 0.02}})");
+  const std::string one = tool + " --planner hybrid_astar --scenarios " + scenes +
+                          " --only perpendicular_slot --track --track-config ";
+  const auto configured = parkbench::test::run_command(one + "'" + config.string() + "'");
+  INFO(configured.output);
+  CHECK(configured.code == 0);
+  CHECK(configured.output.find("| hybrid_astar | 1 |") != std::string::npos);
+  const auto bad = dir.write("bad.json", R"({"tracker": {"kind": "mpc"}})");
+  const auto refused = parkbench::test::run_command(one + "'" + bad.string() + "'");
+  INFO(refused.output);
+  CHECK(refused.code == 1);
+  CHECK(refused.output.find("tracker/kind") != std::string::npos);
+  CHECK(refused.output.find("hybrid_astar 1/1") == std::string::npos);  // nothing planned
+
   // A sweep has a row per setting, not a tracked drive per case.
   const auto sweep = parkbench::test::run_command(tool + " --track --sweep '" +
                                                   (dir.path / "r.json").string() + "'");

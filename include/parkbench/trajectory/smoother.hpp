@@ -21,6 +21,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "parkbench/core/field_table.hpp"
 #include "parkbench/core/path_point.hpp"
 #include "parkbench/core/scenario.hpp"
 #include "parkbench/core/vehicle.hpp"
@@ -34,6 +35,15 @@ struct SmootherConfig {
   double margin_m{0.0};       //!< clearance every output pose must keep from the obstacles [m]
   //! Segments shorter than this are too short to smooth and are kept as planned [m].
   double min_segment_m{0.2};
+  //! The field table (core/field_table.hpp): JSON in trajectory/trajectory_config_json.hpp.
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.field("window_m", self.window_m);
+    v.field("min_window_m", self.min_window_m);
+    v.field("step_m", self.step_m);
+    v.field("margin_m", self.margin_m);
+    v.field("min_segment_m", self.min_segment_m);
+  }
   //! Throws parkbench::Error naming the field: windows > 0 with min_window_m <= window_m,
   //! step_m in (0, 0.1], margin_m in [0, 5] (the collision checker's bound), min_segment_m >= 0.
   void validate() const;

@@ -23,6 +23,13 @@ struct TrackingOptions {
   MotionLimits limits{};          //!< the trajectory's and the tracked car's limits
   TrajectoryConfig trajectory{};  //!< sampling and stops
   TrackerConfig tracker{};        //!< the closed loop
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.object("smoother", self.smoother);
+    v.object("limits", self.limits);
+    v.object("trajectory", self.trajectory);
+    v.object("tracker", self.tracker);
+  }
   //! Throws parkbench::Error naming the first bad field of any of them.
   void validate() const;
 };

@@ -18,6 +18,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "parkbench/core/field_table.hpp"
 #include "parkbench/core/path_point.hpp"
 #include "parkbench/core/vehicle.hpp"
 #include "parkbench/trajectory/motion_limits.hpp"
@@ -27,6 +28,8 @@ namespace parkbench::trajectory {
 
 enum class TrackerKind { PurePursuit, Stanley };
 const char* to_string(TrackerKind kind);
+inline constexpr config::Choice<TrackerKind> kTrackerKindNames[] = {
+    {"stanley", TrackerKind::Stanley}, {"pure_pursuit", TrackerKind::PurePursuit}};
 
 struct TrackerConfig {
   TrackerKind kind{TrackerKind::Stanley};  //!< the path tracker
@@ -39,6 +42,19 @@ struct TrackerConfig {
   double speed_gain{2.0};                  //!< acceleration per speed error [1/s]
   double position_gain{1.0};               //!< acceleration per along-path error [1/s^2]
   double settle_s{3.0};  //!< time allowed after the trajectory's end to come to rest [s]
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.choice("kind", self.kind, kTrackerKindNames);
+    v.field("dt_s", self.dt_s);
+    v.field("lookahead_min_m", self.lookahead_min_m);
+    v.field("lookahead_gain_s", self.lookahead_gain_s);
+    v.field("stanley_gain", self.stanley_gain);
+    v.field("stanley_soft_mps", self.stanley_soft_mps);
+    v.field("heading_gain", self.heading_gain);
+    v.field("speed_gain", self.speed_gain);
+    v.field("position_gain", self.position_gain);
+    v.field("settle_s", self.settle_s);
+  }
   //! Throws parkbench::Error naming the field: dt_s in (0, 0.1], the rest finite and >= 0
   //! (lookahead_min_m > 0).
   void validate() const;

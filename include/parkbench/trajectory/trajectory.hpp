@@ -22,6 +22,11 @@ namespace parkbench::trajectory {
 struct TrajectoryConfig {
   double dt_s{0.05};       //!< spacing of the samples in time [s]
   double min_stop_s{0.5};  //!< the shortest stand-still at a gear change [s]
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.field("dt_s", self.dt_s);
+    v.field("min_stop_s", self.min_stop_s);
+  }
   //! Throws parkbench::Error naming the field: dt_s in (0, 1], min_stop_s in [0, 60].
   void validate() const;
 };
