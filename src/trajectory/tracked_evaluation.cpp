@@ -49,6 +49,7 @@ TrackedCase track_case(const Scenario& scenario, const PlanResult& plan,
   driven.path = drive.driven;
   out.driven = eval::evaluate_case(scenario, driven, plan.time_s, all, criteria);
   // A car still rolling when the time is up has not parked, wherever it is.
+  out.settled = drive.settled;
   out.driven.success = out.driven.success && drive.settled;
   out.max_lateral_error_m = drive.max_lateral_error_m;
   out.mean_lateral_error_m = drive.mean_lateral_error_m;
@@ -146,6 +147,25 @@ std::string format_track_table(const std::vector<std::pair<std::string, TrackSum
   return out;
 }
 
+std::string format_track_failures(const std::vector<TrackedCase>& cases) {
+  std::string out;
+  char line[256];
+  for (const TrackedCase& c : cases) {
+    if (!c.planned || c.success()) continue;
+    std::string why;
+    if (!c.driven.collision_free) why = "collides";
+    if (!c.driven.reached) {
+      std::snprintf(line, sizeof line, "misses the goal (%.3f m, %.2f deg)",
+                    c.driven.final_position_error_m, rad_to_deg(c.driven.final_heading_error_rad));
+      why += (why.empty() ? "" : ", ") + std::string(line);
+    }
+    if (!c.settled) why += (why.empty() ? "" : ", ") + std::string("still moving");
+    std::snprintf(line, sizeof line, " (max lateral error %.3f m)", c.max_lateral_error_m);
+    out += "  " + c.scenario + "  " + why + line + "\n";
+  }
+  return out;
+}
+
 std::string tracking_to_json(const TrackSummary& s, const std::vector<TrackedCase>& cases) {
   using nlohmann::json;
   json list = json::array();
@@ -160,7 +180,9 @@ std::string tracking_to_json(const TrackSummary& s, const std::vector<TrackedCas
                     {"manoeuvre_s", c.manoeuvre_s},
                     {"trajectory_s", c.trajectory_s},
                     {"kept_segments", c.kept_segments},
-                    {"within_limits", c.within_limits}});
+                    {"within_limits", c.within_limits},
+                    {"final_position_error_m", c.driven.final_position_error_m},
+                    {"final_heading_error_deg", rad_to_deg(c.driven.final_heading_error_rad)}});
   const json j{{"n", s.n},
                {"planned", s.planned},
                {"tracked", s.tracked},

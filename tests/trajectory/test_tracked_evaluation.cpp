@@ -55,7 +55,13 @@ TEST_CASE("tracked judge: a Hybrid A* plan on a bundled scene is driven into the
   const std::string table = format_track_table({{"hybrid_astar", s}});
   CHECK(table.find("| hybrid_astar | 1 | 100.0 |") != std::string::npos);
   CHECK(track_column(s).rfind("1/1 (100.0 %)", 0) == 0);
+  CHECK(format_track_failures({c, none}).empty());  // nothing planned failed
+  TrackedCase missed = c;
+  missed.driven.success = missed.driven.reached = false;
+  missed.driven.final_position_error_m = 0.25;
+  CHECK(format_track_failures({missed}).find("misses the goal (0.250 m") != std::string::npos);
   const nlohmann::json j = nlohmann::json::parse(tracking_to_json(s, {c, none}));
+  CHECK(j["cases"][0]["final_position_error_m"].get<double>() < 0.2);
   CHECK(j["tracked"] == 1);
   CHECK(j["cases"][1]["planned"] == false);
 }

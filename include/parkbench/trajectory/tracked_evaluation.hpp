@@ -48,6 +48,7 @@ struct TrackedCase {
   double trajectory_s{0.0};          //!< the trajectory's duration [s]
   double manoeuvre_s{0.0};           //!< the tracked car's time to rest at the end [s]
   Trajectory trajectory;             //!< what the car was asked to drive (empty when not planned)
+  bool settled{false};               //!< the car came to rest in time (TrackResult::settled)
   bool success() const { return planned && driven.success; }
 };
 
@@ -86,10 +87,14 @@ std::string track_column(const TrackSummary& summary);
 //! Manoeuvre (s), Smoothed coll., Kept seg., Limits ok.
 std::string format_track_table(const std::vector<std::pair<std::string, TrackSummary>>& rows,
                                const std::string& first_column = "Method");
+//! The planned successes that failed when tracked, one line each with why: "collides", "misses
+//! the goal (0.21 m, 1.2 deg)", "still moving"; "" when there is none.
+std::string format_track_failures(const std::vector<TrackedCase>& cases);
 //! {"n","planned","tracked","tracked_rate","max_lateral_error_m","mean_lateral_error_m",
 //!  "mean_manoeuvre_s","smoothed_collisions","kept_segments","segments","outside_limits",
 //!  "cases":[{"scenario","planned","success","reached","collision_free","max_lateral_error_m",
-//!  "mean_lateral_error_m","manoeuvre_s","trajectory_s","kept_segments","within_limits"}]}
+//!  "mean_lateral_error_m","manoeuvre_s","trajectory_s","kept_segments","within_limits",
+//!  "final_position_error_m","final_heading_error_deg"}]}
 std::string tracking_to_json(const TrackSummary& summary, const std::vector<TrackedCase>& cases);
 
 }  // namespace parkbench::trajectory
