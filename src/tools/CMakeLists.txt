@@ -17,6 +17,7 @@ foreach(source ${tool_sources})
   target_link_libraries(${name} PRIVATE parkbench_cli_common parkbench_warnings)
   if(name STREQUAL "parkbench_eval")
     target_sources(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/eval_flags.cpp
+                                   ${CMAKE_CURRENT_SOURCE_DIR}/eval_compare.cpp
                                    ${CMAKE_CURRENT_SOURCE_DIR}/eval_sweep.cpp
                                    ${CMAKE_CURRENT_SOURCE_DIR}/eval_watch.cpp)
     # Where --suite NAME finds configs/suites/NAME.json (docs/suite.md).

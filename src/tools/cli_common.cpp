@@ -14,9 +14,12 @@
 #include <exception>
 #include <filesystem>
 #include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "parkbench/core/error.hpp"
 #include "parkbench/eval/report.hpp"
+#include "parkbench/io/json_limits.hpp"
 #include "parkbench/mpi/job.hpp"
 
 namespace parkbench::cli {
@@ -377,6 +380,35 @@ std::string scenario_folder(const std::optional<std::string>& given) {
   }
   throw Error("no --scenarios given and no scenario folder in the default places (" + searched +
               "): get ParkBench with scripts/download_parkbench.sh, or give --scenarios DIR");
+}
+
+void apply_settings(nlohmann::json& config, const std::string& text, const std::string& what) {
+  using nlohmann::json;
+  const auto split = [](const std::string& line, char sep) {
+    std::vector<std::string> parts;
+    std::string part;
+    std::istringstream in(line);
+    while (std::getline(in, part, sep))
+      if (!part.empty()) parts.push_back(part);
+    return parts;
+  };
+  for (const std::string& item : split(text, ',')) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos || eq == 0) throw Error(what + ": '" + item + "' is not KEY=VALUE");
+    const std::string value_text = item.substr(eq + 1);
+    io::check_json_limits(value_text, what + ": '" + item + "'");
+    json value = json::parse(value_text, nullptr, /*allow_exceptions=*/false);
+    if (value.is_discarded()) value = value_text;
+    json* node = &config;
+    const std::vector<std::string> keys = split(item.substr(0, eq), '/');
+    if (keys.empty()) throw Error(what + ": '" + item + "' is not KEY=VALUE");
+    for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
+      if (!node->contains(keys[i])) (*node)[keys[i]] = json::object();
+      node = &(*node)[keys[i]];
+      if (!node->is_object()) throw Error(what + ": '" + item + "': not an object");
+    }
+    (*node)[keys.back()] = value;
+  }
 }
 
 std::string command_line_text(int argc, char** argv) {

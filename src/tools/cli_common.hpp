@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <functional>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -98,6 +99,10 @@ std::string scenario_folder(const std::optional<std::string>& given);
 
 //! "parkbench 0.1.0 (commit 1a2b3c4d5e6f)": what --version prints after the tool's name.
 std::string version_text();
+
+//! Applies "K=V,a/b=V" to a JSON config: each value parsed as JSON, else taken as a string;
+//! nested keys with '/'. `what` names where the text came from in errors ("--set").
+void apply_settings(nlohmann::json& config, const std::string& text, const std::string& what);
 
 //! The command line as one text (an argument a line), which every rank of an MPI job must share.
 std::string command_line_text(int argc, char** argv);

@@ -1,7 +1,9 @@
 #include "eval_flags.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <vector>
 
 #include "cli_common.hpp"
 #include "parkbench/core/error.hpp"
@@ -53,6 +55,26 @@ CLI::Validator number_in(double lo, double hi, bool open_lo = false) {
       "");
 }
 
+//! NAME or NAME,NAME,..: each one of `planners`, with CLI::IsMember's message ("x not in
+//! {a,b}"); several names compare planners (eval_compare.hpp).
+CLI::Validator planner_names(std::vector<std::string> planners) {
+  return CLI::Validator(
+      [planners](std::string& text) -> std::string {
+        std::string known;
+        for (const std::string& p : planners) known += (known.empty() ? "" : ",") + p;
+        std::size_t begin = 0;
+        while (begin <= text.size()) {
+          const std::size_t end = std::min(text.find(',', begin), text.size());
+          const std::string name = text.substr(begin, end - begin);
+          if (std::find(planners.begin(), planners.end(), name) == planners.end())
+            return name + " not in {" + known + "}";
+          begin = end + 1;
+        }
+        return "";
+      },
+      "");
+}
+
 }  // namespace
 
 int max_spawn_stage() { return static_cast<int>(CurriculumConfig{}.stages.size()) - 1; }
@@ -61,9 +83,10 @@ void declare_eval_flags(CLI::App& app, EvalFlags& f) {
   std::vector<std::string> planners;
   for (const auto& e : planner_entries()) planners.push_back(e.name);
   app.add_option("--planner", f.planner,
-                 "planner to run (see --list-planners); default hybrid_astar")
+                 "planner to run (see --list-planners); default hybrid_astar;\n"
+                 "A,B,..: several, each with its defaults, on the same cases, one table")
       ->type_name("NAME")
-      ->check(CLI::IsMember(planners).description(""));
+      ->check(planner_names(planners));
   add_config(app, f.config, "planner config, JSON (keys as in the config struct)");
   add_input_file(app, "--policy", f.policy,
                  "RL planner: the checkpoint or exported policy (config key \"policy\");\n"

@@ -33,6 +33,7 @@
 #include "parkbench/eval/report.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/io/json_limits.hpp"
+#include "parkbench/io/path_io.hpp"
 #include "parkbench/io/scenario_io.hpp"
 #include "parkbench/mpi/job.hpp"
 #include "parkbench/mpi/rank_checks.hpp"
@@ -508,6 +509,7 @@ std::vector<parkbench::Scenario> only_scenarios(std::vector<parkbench::Scenario>
 //! parkbench_render --path reads); an error names --paths-dir.
 void write_paths(const std::string& dir, const parkbench::eval::EvalReport& report) {
   parkbench::cli::write_output({"--paths-dir", dir, true}, [&] {
+    fs::create_directories(dir);  // a planner's folder under it (--planner a,b,c)
     for (const auto& c : report.cases)
       parkbench::io::save_path(c.plan.path, fs::path(dir) / (c.scenario + ".json"));
   });
@@ -520,10 +522,10 @@ int compare_planners(const CLI::App& app, const parkbench::cli::EvalFlags& flags
                      const parkbench::mpi::Communicator& comm, int argc, char** argv) {
   using parkbench::cli::PathFlag;
   const std::vector<std::string> planners = parkbench::cli::planner_list(flags.planner);
-  for (const char* option : {"config", "preset", "set", "suite", "sweep", "watch", "track",
-                             "track-config", "label", "cl", "chunking", "csv", "svg-dir",
-                             "repeat", "spawn-stage", "spawns", "perturb-start", "point-noise",
-                             "keep-points"})
+  for (const char* option :
+       {"config", "preset", "set", "suite", "sweep", "watch", "track", "track-config", "label",
+        "cl", "chunking", "csv", "svg-dir", "repeat", "spawn-stage", "spawns", "perturb-start",
+        "point-noise", "keep-points"})
     if (const CLI::Option* o = app.get_option_no_throw(std::string("--") + option);
         o && o->count() > 0)
       throw parkbench::Error("--planner " + flags.planner + ": --" + option +
@@ -580,9 +582,8 @@ int compare_planners(const CLI::App& app, const parkbench::cli::EvalFlags& flags
   std::vector<parkbench::eval::TableRow> rows;
   json reports = json::array();
   for (std::size_t i = 0; i < planners.size(); ++i) {
-    Pooled pooled =
-        evaluate_repeats(comm, scenarios, planners[i], configs[i], options, 1, first_seed,
-                         planners[i]);
+    Pooled pooled = evaluate_repeats(comm, scenarios, planners[i], configs[i], options, 1,
+                                     first_seed, planners[i]);
     if (!comm.is_root()) continue;
     parkbench::eval::EvalReport& report = pooled.report;
     report.label = planners[i];
@@ -606,12 +607,10 @@ int compare_planners(const CLI::App& app, const parkbench::cli::EvalFlags& flags
   if (!comm.is_root()) return 0;
   std::cout << parkbench::eval::format_table(rows);
   for (const auto& run : runs)
-    std::cout << "
-"
+    std::cout << "\n"
               << run.planner << ": failed " << run.report.summary.n - run.report.summary.successes
               << " of " << run.report.summary.n;
-  std::cout << '
-' << std::flush;
+  std::cout << '\n' << std::flush;
   // The table is out before the files are written.
   if (flags.json) {
     parkbench::cli::RunFacts facts;
@@ -625,9 +624,9 @@ int compare_planners(const CLI::App& app, const parkbench::cli::EvalFlags& flags
     parkbench::cli::write_output({"--budget-plot", *compare.budget_plot}, [&] {
       parkbench::io::write_file_atomically(
           *compare.budget_plot,
-          parkbench::cli::success_by_time_svg(runs, options.plan.time_budget_s,
-                                              "cases solved within the budget, " +
-                                                  std::to_string(scenarios.size()) + " cases"));
+          parkbench::cli::success_by_time_svg(
+              runs, options.plan.time_budget_s,
+              "cases solved within the budget, " + std::to_string(scenarios.size()) + " cases"));
     });
   if (compare.paths_dir)
     for (const auto& run : runs)
@@ -659,11 +658,17 @@ int run(int argc, char** argv) {
   if (flags.planner.find(',') != std::string::npos)
     return compare_planners(app, flags, compare, comm, argc, argv);
   if (compare.paths_dir && (flags.suite || flags.sweep || flags.watch))
-    throw parkbench::Error("--paths-dir: writes the paths of a folder run (not with --suite, "
-                           "--sweep or --watch)");
-  if (compare.budget_plot && (flags.sweep || flags.watch))
-    throw parkbench::Error("--budget-plot: draws a folder or suite run (not with --sweep or "
-                           "--watch)");
+    throw parkbench::Error(
+        "--paths-dir: writes the paths of a folder run (not with --suite, "
+        "--sweep or --watch)");
+  if (compare.paths_dir && flags.repeat.value_or(1) > 1)
+    throw parkbench::Error(
+        "--paths-dir: a path per case and seed is not kept (not with "
+        "--repeat)");
+  if (compare.budget_plot && (flags.suite || flags.sweep || flags.watch))
+    throw parkbench::Error(
+        "--budget-plot: draws a folder run (not with --suite, --sweep or "
+        "--watch)");
 
   const std::string planner_name = flags.watch ? "rl" : flags.planner;
   json config = json::object();
@@ -692,6 +697,13 @@ int run(int argc, char** argv) {
   const fs::path dir =
       flags.suite ? fs::path() : fs::path(parkbench::cli::scenario_folder(flags.scenarios));
   check_eval_outputs(flags, config, dir);
+  std::vector<parkbench::cli::PathFlag> more_outputs;  // --paths-dir, --budget-plot
+  if (compare.paths_dir) more_outputs.push_back({"--paths-dir", *compare.paths_dir, true});
+  if (compare.budget_plot) more_outputs.push_back({"--budget-plot", *compare.budget_plot});
+  if (!more_outputs.empty()) {
+    parkbench::cli::check_outputs(more_outputs, {{"--scenarios", dir.string(), true}});
+    parkbench::cli::prepare_outputs(more_outputs);
+  }
   // --vehicle NAME: the planner's car ({"vehicle": {"preset": NAME}}, inside "env" for the
   // primitive expert) and the judge's; a planner that trained with a car keeps it.
   std::optional<parkbench::VehicleParams> vehicle;
@@ -758,26 +770,7 @@ int run(int argc, char** argv) {
     return run_suite(app, flags, *flags.suite, planner_name, config, options, comm, facts);
 
   std::vector<parkbench::Scenario> scenarios = parkbench::load_scenario_dir(dir);
-  if (const auto& only = flags.only) {
-    const std::vector<std::string> names = split(*only, ',');
-    const std::set<std::string> wanted(names.begin(), names.end());
-    std::vector<parkbench::Scenario> kept;
-    std::set<std::string> missing = wanted;
-    for (auto& s : scenarios) {
-      missing.erase(s.name);
-      if (wanted.count(s.name)) kept.push_back(std::move(s));
-    }
-    if (!missing.empty()) {
-      std::string list;
-      for (const std::string& name : missing) list += (list.empty() ? "" : ", ") + name;
-      throw parkbench::Error(
-          "--only: not scenarios of " + dir.string() + ": " + list +
-          (fs::path(*missing.begin()).has_extension()
-               ? " (names are file stems, e.g. " + fs::path(*missing.begin()).stem().string() + ")"
-               : std::string()));
-    }
-    scenarios = std::move(kept);
-  }
+  if (flags.only) scenarios = only_scenarios(std::move(scenarios), *flags.only, dir);
   if (flags.spawn_stage) {
     scenarios = spawn_starts(scenarios, static_cast<int>(*flags.spawn_stage),
                              flags.spawns.value_or(parkbench::cli::kDefaultSpawns), first_seed);
@@ -888,6 +881,14 @@ int run(int argc, char** argv) {
       }
     });
   }
+  if (compare.paths_dir) write_paths(*compare.paths_dir, report);
+  if (compare.budget_plot)
+    parkbench::cli::write_output({"--budget-plot", *compare.budget_plot}, [&] {
+      parkbench::io::write_file_atomically(
+          *compare.budget_plot,
+          parkbench::cli::success_by_time_svg({{label, report}}, options.plan.time_budget_s,
+                                              label + ": cases solved within the budget"));
+    });
   return 0;
 }
 

@@ -7,6 +7,8 @@
 // W.json:    {"weights": [w0, w1, ...]}  aligned with the scenario's interpolated obstacle points,
 //            or {"points": [[x, y, w], ...]}.
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -65,6 +67,44 @@ std::vector<render::WeightedPoint> load_weights(const std::string& file, const S
   return out;
 }
 
+//! `svg` with a legend of its colours in the top right corner (the renderer's palette,
+//! src/render/svg_renderer.cpp): obstacles, start, target and, when drawn, the path forward
+//! and in reverse.
+std::string with_legend(std::string svg, bool path) {
+  const auto width_at = svg.find("viewBox=\"0 0 ");
+  const auto end = svg.rfind("</svg>");
+  if (width_at == std::string::npos || end == std::string::npos) return svg;
+  const double width = std::strtod(svg.c_str() + width_at + 13, nullptr);
+  struct Entry {
+    const char *text, *colour, *style;
+  };
+  std::vector<Entry> entries{
+      {"obstacles", "#e41a1c", ""}, {"start", "#ff00ff", ""}, {"target", "#00cccc", ""}};
+  if (path) {
+    entries.push_back({"path, forward", "#1f4fd8", ""});
+    entries.push_back({"path, reverse", "#1f4fd8", " stroke-dasharray=\"8,5\""});
+  }
+  const double x = width - 150.0, line = 18.0;
+  char text[512];
+  std::string legend = "<g class=\"legend\" font-size=\"12\">\n";
+  std::snprintf(text, sizeof text,
+                "<rect x=\"%.2f\" y=\"6\" width=\"144\" height=\"%.2f\" fill=\"white\" "
+                "fill-opacity=\"0.85\" stroke=\"#999\"/>\n",
+                x, 8.0 + line * static_cast<double>(entries.size()));
+  legend += text;
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const double y = 20.0 + line * static_cast<double>(i);
+    std::snprintf(text, sizeof text,
+                  "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" stroke=\"%s\" "
+                  "stroke-width=\"2.5\"%s/><text x=\"%.2f\" y=\"%.2f\">%s</text>\n",
+                  x + 8.0, y - 4.0, x + 38.0, y - 4.0, entries[i].colour, entries[i].style,
+                  x + 46.0, y, entries[i].text);
+    legend += text;
+  }
+  svg.insert(end, legend + "</g>\n");
+  return svg;
+}
+
 int render_main(int argc, char** argv) {
   CLI::App app;
   cli::init_app(app, kUsage);
@@ -88,7 +128,9 @@ int render_main(int argc, char** argv) {
       ->type_name("M")
       ->transform(cli::FiniteNumber)
       ->check(cli::at_least(0.0));
-  app.add_option("--title", title, "picture title")->type_name("T");
+  app.add_option("--title", title, "picture title (default: the scenario's name)")->type_name("T");
+  bool no_legend = false;
+  app.add_flag("--no-legend", no_legend, "leave out the legend of the colours");
   app.add_option("--top-k", top_k, "ring the K heaviest weighted points, in [0, 100000]")
       ->type_name("K")
       ->transform(cli::Integer)
@@ -105,12 +147,13 @@ int render_main(int argc, char** argv) {
 
   const Scenario scenario = load_scenario(scenario_file);
   render::SvgOptions options;
-  options.title = title.value_or("");
+  options.title = title.value_or(scenario.name);
   if (path_file) options.path = io::load_path(*path_file);
   if (weights_file) options.weights = load_weights(*weights_file, scenario);
   options.footprints_every_m = footprints_every.value_or(0.0);  // >= 0
   options.top_k = top_k.value_or(options.top_k);                // in [0, 100000]
-  render::save_svg(render::scenario_svg(scenario, options), *out);
+  const std::string svg = render::scenario_svg(scenario, options);
+  io::write_file_atomically(*out, no_legend ? svg : with_legend(svg, !options.path.empty()));
   std::cout << "wrote " << *out << " (" << scenario.obstacles.size() << " polylines, "
             << scenario.obstacle_points.size() << " points, " << options.path.size()
             << " path points)\n";

@@ -71,12 +71,12 @@ constexpr const char* kUsage =
 
 //! The command line, parsed.
 struct Flags {
-  std::optional<std::string> scenarios, config, out, demos, export_checkpoint, init, env;
+  std::optional<std::string> scenarios, config, out, demos, export_checkpoint, init, env, set;
   std::optional<int> threads, bc_epochs;
   std::optional<long> total_steps;
   std::optional<std::uint64_t> seed;
   std::optional<double> bc_lr;
-  bool resume{false}, verbose{false}, bc_only{false};
+  bool resume{false}, verbose{false}, bc_only{false}, print_config{false};
 };
 
 void declare(CLI::App& app, Flags& f) {
@@ -125,6 +125,13 @@ void declare(CLI::App& app, Flags& f) {
                  "(configs/<env>.json); writes progress.csv and summary.json")
       ->type_name("cartpole|acrobot")
       ->check(CLI::IsMember(classic::env_names()).description(""));
+  app.add_option("--set", f.set,
+                 "override config keys, values in JSON (nested keys with '/', as the RL Zoo's\n"
+                 "--hyperparams): --set ppo/learning_rate=1e-4,num_envs=4")
+      ->type_name("K=V[,K=V..]");
+  app.add_flag("--print-config", f.print_config,
+               "print the effective config (--config, --set and the flags applied, defaults\n"
+               "filled in) as JSON and exit; no run folder is touched");
   cli::add_verbose(app, f.verbose);
   init->excludes("--resume");
 }
@@ -506,11 +513,12 @@ std::string csv_number(double v) { return std::isfinite(v) ? fmt::format("{}", v
 
 //! --env: PPO on a classic-control task; config.json, progress.csv and summary.json in RUN_DIR.
 int classic_main(const CLI::App& app, const Flags& flags, const std::string& env) {
-  for (const char* parking_only : {"scenarios", "resume", "demos", "bc-only", "init", "export"})
+  for (const char* parking_only :
+       {"scenarios", "resume", "demos", "bc-only", "init", "export", "set"})
     if (app.count(std::string("--") + parking_only))
       throw Error(std::string("--") + parking_only + " does not apply to --env " + env);
   const auto& out = flags.out;
-  if (!out) throw Error("--env " + env + " needs --out RUN_DIR");
+  if (!out && !flags.print_config) throw Error("--env " + env + " needs --out RUN_DIR");
   const auto& config_file = flags.config;
   classic::ClassicTrainConfig config = config_file ? classic::load_classic_config(*config_file, env)
                                                    : classic::ClassicTrainConfig::zoo(env);
@@ -518,6 +526,10 @@ int classic_main(const CLI::App& app, const Flags& flags, const std::string& env
   if (flags.total_steps) config.total_env_steps = *flags.total_steps;
   if (flags.threads) config.num_threads = *flags.threads;
   config.validate();
+  if (flags.print_config) {
+    std::cout << nlohmann::json(config).dump(2) << '\n';
+    return 0;
+  }
   prepare_run_folder(*out, false);
   const fs::path run_dir = *out;
   nlohmann::json effective = config;
@@ -606,13 +618,29 @@ int train_main(int argc, char** argv) {
   const auto& scenarios_dir = flags.scenarios;
   const auto& out = flags.out;
   rl::TrainConfig config;
-  if (flags.config) config = io::load_config<rl::TrainConfig>(*flags.config);
+  if (flags.set) {
+    nlohmann::json j =
+        flags.config ? detail::read_json_file(*flags.config) : nlohmann::json::object();
+    cli::apply_settings(j, *flags.set, "--set");
+    try {
+      from_json(j, config);
+    } catch (const Error& e) {
+      throw Error((flags.config ? *flags.config + " with " : std::string()) + "--set '" +
+                  *flags.set + "': " + e.message());
+    }
+  } else if (flags.config) {
+    config = io::load_config<rl::TrainConfig>(*flags.config);
+  }
   if (flags.threads) config.num_threads = *flags.threads;
   if (flags.seed) config.seed = *flags.seed;
   if (flags.total_steps) config.total_env_steps = *flags.total_steps;
   // Before validation too: a rank with another config must not fail (or pass) alone.
   mpi::require_same_run(comm, run_identity(app, config));
   config.validate();
+  if (flags.print_config) {
+    if (comm.is_root()) std::cout << nlohmann::json(config).dump(2) << '\n';
+    return 0;
+  }
   if (out) prepare_run_folder(*out, flags.resume);
   if (!config.scenes.empty()) {
     if (!out) throw Error("--out RUN_DIR is required");
