@@ -106,7 +106,7 @@ TEST_CASE("RlSearchConfig: every bad field is named with its value", "[rl_search
   CHECK_THROWS_WITH(RlSearch(missing), Catch::Contains("no/such.pbck"));
 }
 
-TEST_CASE("rl_search parks in the bundled scenes; every path passes the evaluation's check",
+TEST_CASE("rl_search parks in the bundled scenes, and every path passes the evaluation's check",
           "[rl_search]") {
   const std::vector<Scenario> scenes = load_scenario_dir(test::bundled_dir());
   REQUIRE(scenes.size() == 5);
