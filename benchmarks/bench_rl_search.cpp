@@ -5,11 +5,14 @@
 //   bench_rl_search --benchmark_filter='Expansion|Forward' --benchmark_repetitions=5
 //       --benchmark_report_aggregates_only=true
 // Each Set benchmark plans every scene of its set once per iteration; its counters are the
-// set's success rate, mean / p90 / max plan time [ms] and mean expansions (Hybrid A*'s own, or
-// the policy tree's), and for rl_search the share that Hybrid A* found after the tree.
+// set's success rate, mean / p90 / max plan time [ms] over all cases, mean expansions (Hybrid
+// A*'s own, or the policy tree's), for rl_search the share that Hybrid A* found after the tree,
+// and length and direction changes over the successes. scripts/rl_search_table.py makes the
+// tables of docs/rl_search.md from its --benchmark_out JSON.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -86,14 +89,21 @@ void plan_set(benchmark::State& state, const std::string& set, P& planner, Expan
   PlanOptions options;
   options.time_budget_s = 1.0;
   std::vector<double> times;
-  double successes = 0.0, expanded = 0.0, by_fallback = 0.0;
+  double successes = 0.0, expanded = 0.0, by_fallback = 0.0, length = 0.0, pivots = 0.0;
   for (auto _ : state) {
     times.clear();
-    successes = expanded = by_fallback = 0.0;
+    successes = expanded = by_fallback = length = pivots = 0.0;
     for (const Scenario& s : scenes) {
       const PlanResult r = planner.plan(s, options);
       times.push_back(r.time_s);
-      successes += r.status == PlanStatus::Success ? 1.0 : 0.0;
+      if (r.status == PlanStatus::Success) {
+        successes += 1.0;
+        for (std::size_t i = 1; i < r.path.size(); ++i) {
+          length += std::hypot(r.path[i].pose.x - r.path[i - 1].pose.x,
+                               r.path[i].pose.y - r.path[i - 1].pose.y);
+          pivots += r.path[i].direction != r.path[i - 1].direction ? 1.0 : 0.0;
+        }
+      }
       expanded += static_cast<double>(expansions(planner));
       by_fallback += fallback(planner) ? 1.0 : 0.0;
       benchmark::DoNotOptimize(r.path.data());
@@ -110,6 +120,9 @@ void plan_set(benchmark::State& state, const std::string& set, P& planner, Expan
   state.counters["max_ms"] = 1e3 * times.back();
   state.counters["expansions"] = expanded / n;
   state.counters["fallback_pct"] = 100.0 * by_fallback / n;
+  // Over the successes, as the paper's table (the evaluation's path_length and count_pivots).
+  state.counters["length_m"] = successes > 0.0 ? length / successes : 0.0;
+  state.counters["pivots"] = successes > 0.0 ? pivots / successes : 0.0;
 }
 
 void BM_SetHybridAStar(benchmark::State& state, const std::string& set) {
