@@ -8,6 +8,8 @@
 #include <string>
 
 #include "parkbench/core/error.hpp"
+#include "parkbench/generator/generator_config.hpp"
+#include "parkbench/generator/scene_generator.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/suite/suite.hpp"
 #include "test_support.hpp"
@@ -136,4 +138,21 @@ TEST_CASE(
       Catch::Contains(R"(target="${1:-data/parkbench/rear_in}")"));
   CHECK_THAT(parkbench::io::read_file(parkbench::test::repo_dir() / "scripts/download_tpcap.sh"),
              Catch::Contains(R"(target="${1:-data/tpcap}")"));
+}
+
+TEST_CASE("A suite's generated set, streamed with its progress, holds generate_set's scenes",
+          "[trust][suite]") {
+  const parkbench::eval::Suite suite = trust_suite_of(
+      R"({"name": "g", "generate": {"family": "parallel", "seed": 2000077, "n": 3,
+          "check_solvable": false}})");
+  const auto sets = parkbench::eval::load_suite_sets(suite, 1);
+  REQUIRE(sets.size() == 1);
+  const auto direct = parkbench::generator::generate_set(
+      parkbench::generator::default_generator_config(), suite.sets[0].generate);
+  REQUIRE(sets[0].scenarios.size() == direct.scenes.size());
+  for (std::size_t i = 0; i < direct.scenes.size(); ++i) {
+    CHECK(sets[0].scenarios[i].name == direct.scenes[i].name);
+    CHECK(sets[0].scenarios[i].start.x == direct.scenes[i].start.x);
+    CHECK(sets[0].scenarios[i].obstacle_points.size() == direct.scenes[i].obstacle_points.size());
+  }
 }
