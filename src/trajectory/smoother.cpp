@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstddef>
 #include <functional>
+#include <limits>
 
 #include "parkbench/core/collision.hpp"
 #include "parkbench/core/detail/require.hpp"

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "parkbench/core/detail/require.hpp"
 
@@ -49,6 +50,8 @@ Projection project(const SmoothedSegment& path, const Point2& p, std::size_t nea
     return best;
   }
   const std::size_t last = pts.size() - 2;
+  // 20 pieces back and 40 ahead (1 m and 2 m at the smoother's 0.05 m): far more than a step
+  // moves, and too little to jump to where the path passes again.
   const std::size_t from = near > 20 ? near - 20 : 0, to = std::min(last, near + 40);
   double best_d = std::numeric_limits<double>::infinity();
   for (std::size_t i = from; i <= to; ++i) {
