@@ -403,6 +403,7 @@ PlanResult RlSearch::plan(const Scenario& scenario, const PlanOptions& options) 
   search.add(env.lookahead_state(), -1, dummy_chunk, 0.0);
   search.seen.insert(search.key(search.nodes[0].state));
   search.evaluate({0}, stats_);
+  stats_.root_value = search.values[0];
   expand(0);
   std::vector<int> reached;
   std::vector<int> tail;

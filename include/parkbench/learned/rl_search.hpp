@@ -102,6 +102,7 @@ struct RlSearchStats {
   std::size_t network_calls{0};        //!< forward passes (one per batch)
   std::size_t shots{0};                //!< goal shots tried
   std::size_t duplicates{0};           //!< children dropped on the duplicate grid
+  float root_value{0.0f};              //!< the critic's value at the start
   bool by_shot{false};                 //!< the path ends with a goal shot
   bool by_fallback{false};             //!< Hybrid A* found the path
   std::size_t fallback_expansions{0};  //!< Hybrid A*'s expansions
