@@ -27,7 +27,7 @@ SpeedProfile::SpeedProfile(double length_m, double max_speed_mps, double max_acc
   length_ = length_m;
   if (length_m == 0.0) return;
   const double a = max_accel_mps2, j = max_jerk_mps3;
-  // Speeding up from rest to v takes Ta with jerk phases Tj (Eqs. 3.25-3.26 with v0 = v1 = 0),
+  // Speeding up from rest to v takes Ta with jerk phases Tj (sec. 3.4 with v0 = v1 = 0),
   // at a mean speed of v / 2 by symmetry, so a rest-to-rest move without cruise covers v * Ta.
   auto accel_time = [&](double v) {
     const double tj = std::min(a / j, std::sqrt(v / j));

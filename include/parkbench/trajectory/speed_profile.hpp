@@ -1,10 +1,10 @@
 #pragma once
-// The speed along one gear segment: from standstill to standstill over its length, with speed,
+// The speed along one piece of a path: from standstill to standstill over its length, with speed,
 // acceleration and jerk limits. The jerk-limited "double S" profile of Biagiotti & Melchiorri,
 // "Trajectory Planning for Automatic Machines and Robots" (2008), sec. 3.4, for zero initial and
 // final speed and acceleration: seven phases of constant jerk (+J, 0, -J, cruise, -J, 0, +J),
-// shortened symmetrically when the segment is too short to reach the cruise speed (Eqs. 3.25
-// and 3.26 for the peak speed).
+// shortened symmetrically when the segment is too short to reach the cruise speed (the peak
+// speed then solves v^2 / A + v A / J = L, or 2 v^1.5 / sqrt(J) = L below v = A^2 / J).
 #include <array>
 
 namespace parkbench::trajectory {

@@ -10,7 +10,7 @@
 // - Pure pursuit (Coulter 1992): the arc through the path point lookahead metres ahead,
 //   kappa_travel = 2 sin(alpha) / lookahead. Exact on a circle, cuts corners where the
 //   curvature changes.
-// - Stanley (Hoffmann et al. 2007, Eq. 7): steer = the heading error + atan(k e / (k_soft + v)),
+// - Stanley (Hoffmann et al. 2007): steer = the heading error + atan(k e / (k_soft + v)),
 //   here on the rear axle's cross-track error e, added to the trajectory's own steering as the
 //   feedforward; stable in both gears at the rear axle.
 // The speed controller adds feedback on the speed error and the along-path error to the
