@@ -1,5 +1,6 @@
-// 00_quick_start: the README's example. Load a scene, plan it with Hybrid A* and with the shipped
-// policy, judge both paths as the evaluation does, and draw them (SVGs in the temp folder).
+// 00_quick_start: the README's example. Load a scene, plan it with Hybrid A*, with the shipped
+// policy and with the policy-guided search, judge each path as the evaluation does, and draw
+// them (SVGs in the temp folder).
 //
 //   example_00_quick_start [SCENARIO_FILE [POLICY_FILE]]
 #include <cstdio>
@@ -19,10 +20,14 @@ int main(int argc, char** argv) {
     RlPlannerConfig config = RlPlannerConfig::preset("retry");  // with the test-time aids
     config.policy = argc > 2 ? argv[2] : dir + "/models/generalist/policy.pbck";
     RlPlanner policy(config);
+    RlSearchConfig search_config;  // the policy's decisions searched, then Hybrid A*
+    search_config.policy = config.policy;
+    RlSearch search(search_config);
 
     const eval::SuccessCriteria criteria;  // 0.2 m, 3 degrees, no collision
     const CollisionChecker judge(scene, criteria.vehicle);
-    for (Planner* planner : {static_cast<Planner*>(&astar), static_cast<Planner*>(&policy)}) {
+    for (Planner* planner : {static_cast<Planner*>(&astar), static_cast<Planner*>(&policy),
+                             static_cast<Planner*>(&search)}) {
       const PlanResult plan = planner->plan(scene, PlanOptions{});
       const auto m = eval::evaluate_case(scene, plan, plan.time_s, judge, criteria);
       std::printf("%-12s %-8s %6.2f m %2d pivots %8.2f ms\n", planner->name().c_str(),

@@ -94,6 +94,7 @@
 #include "parkbench/learned/demonstration_search.hpp"
 #include "parkbench/learned/goal_shot.hpp"
 #include "parkbench/learned/rl_planner.hpp"
+#include "parkbench/learned/rl_search.hpp"
 #include "parkbench/learned/safety_shield.hpp"
 
 // Rendering
