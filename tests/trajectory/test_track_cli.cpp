@@ -56,6 +56,20 @@ TEST_CASE("parkbench_eval --track drives the planned successes", "[trajectory][c
   CHECK(refused.output.find("tracker/kind") != std::string::npos);
   CHECK(refused.output.find("hybrid_astar 1/1") == std::string::npos);  // nothing planned
 
+  // A suite: a tracking row per set, and each set's "track" in the JSON.
+  const auto suite = dir.write("suite.json", R"({"suite": "two", "sets": [{"name": "bundled",
+      "folder": ")" + parkbench::test::bundled_dir().string() +
+                                                 R"("}]})");
+  const auto suite_run =
+      parkbench::test::run_command(tool + " --planner hybrid_astar --suite '" + suite.string() +
+                                   "' --track --json '" + (dir.path / "s.json").string() + "'");
+  INFO(suite_run.output);
+  REQUIRE(suite_run.code == 0);
+  CHECK(suite_run.output.find("| Set | Planned | Tracked (%)") != std::string::npos);
+  CHECK(suite_run.output.find("| bundled | 5 | 100.0 |") != std::string::npos);
+  const nlohmann::json s = nlohmann::json::parse(parkbench::io::read_file(dir.path / "s.json"));
+  CHECK(s["sets"][0]["track"]["tracked"] == 5);
+
   // A sweep has a row per setting, not a tracked drive per case.
   const auto sweep = parkbench::test::run_command(tool + " --track --sweep '" +
                                                   (dir.path / "r.json").string() + "'");
