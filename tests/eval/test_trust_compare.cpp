@@ -121,7 +121,7 @@ TEST_CASE(
   }
 }
 
-TEST_CASE("parkbench_train --set and --print-config; --quiet; parkbench_generate's progress",
+TEST_CASE("parkbench_train --set and --print-config, --quiet, parkbench_generate progress",
           "[trust][cli][conventions]") {
   const parkbench::test::TempDir dir("trust_conventions");
   if (compare_built("parkbench_train")) {
