@@ -440,6 +440,7 @@ Progress::Progress(std::string label, std::size_t total, std::string unit)
 
 void Progress::update(std::size_t done, const std::string& extra) {
   if (g_quiet) return;
+  if (!tty_ && done >= total_ && !finishing_) return;  // finish() prints it, once
   const auto now = std::chrono::steady_clock::now();
   if (done < total_ && now - last_ < std::chrono::milliseconds(250)) return;
   last_ = now;
@@ -456,7 +457,9 @@ void Progress::update(std::size_t done, const std::string& extra) {
 void Progress::finish(const std::string& extra) {
   if (g_quiet) return;
   last_ = start_;
+  finishing_ = true;
   update(total_, extra);
+  finishing_ = false;
   if (tty_) std::cerr << '\n';
 }
 

@@ -115,7 +115,7 @@ double parse_double(const std::string& what, const std::string& text);
 void setup_logging(bool verbose);
 
 //! Prints "label  done/total  rate/s  ETA" on one refreshed line (stderr), at most 4 times a
-//! second.
+//! second; off a terminal a line each time, the last one once (by finish()).
 class Progress {
 public:
   Progress(std::string label, std::size_t total, std::string unit = "cases");
@@ -127,6 +127,7 @@ private:
   std::size_t total_;
   std::chrono::steady_clock::time_point start_, last_;
   bool tty_;
+  bool finishing_{false};  // finish() prints the last line: update() leaves it to it off a tty
 };
 
 //! Where the shipped policy (models/generalist/policy.pbck, relative to a data root) is
