@@ -19,6 +19,9 @@ void declare_compare_flags(CLI::App& app, CompareFlags& f) {
   app.add_option("--paths-dir", f.paths_dir,
                  "one path file per case (CASE.json, parkbench_render --path reads it)")
       ->type_name("DIR");
+  app.add_flag("--print-config", f.print_config,
+               "print the planner's effective config (--config, --preset, --set,\n"
+               "--policy, --vehicle and the defaults: every field) as JSON and exit");
 }
 
 std::string success_by_time_svg(const std::vector<Compared>& runs, double budget_s,

@@ -12,9 +12,10 @@
 
 namespace parkbench::cli {
 
-//! parkbench_eval's flags beside eval_flags.hpp's: --budget-plot and --paths-dir.
+//! parkbench_eval's flags beside eval_flags.hpp's: --budget-plot, --paths-dir, --print-config.
 struct CompareFlags {
   std::optional<std::string> budget_plot, paths_dir;
+  bool print_config{false};
 };
 //! Declares them on `app`.
 void declare_compare_flags(CLI::App& app, CompareFlags& f);

@@ -694,13 +694,15 @@ int run(int argc, char** argv) {
   }
   // Before any work: no output may overwrite an input (cli::check_outputs).
   // (a suite names its own folders: no default is looked up for it)
-  const fs::path dir =
-      flags.suite ? fs::path() : fs::path(parkbench::cli::scenario_folder(flags.scenarios));
-  check_eval_outputs(flags, config, dir);
+  // (--print-config reads no scenarios and writes nothing)
+  const fs::path dir = flags.suite || compare.print_config
+                           ? fs::path()
+                           : fs::path(parkbench::cli::scenario_folder(flags.scenarios));
+  if (!compare.print_config) check_eval_outputs(flags, config, dir);
   std::vector<parkbench::cli::PathFlag> more_outputs;  // --paths-dir, --budget-plot
   if (compare.paths_dir) more_outputs.push_back({"--paths-dir", *compare.paths_dir, true});
   if (compare.budget_plot) more_outputs.push_back({"--budget-plot", *compare.budget_plot});
-  if (!more_outputs.empty()) {
+  if (!more_outputs.empty() && !compare.print_config) {
     parkbench::cli::check_outputs(more_outputs, {{"--scenarios", dir.string(), true}});
     parkbench::cli::prepare_outputs(more_outputs);
   }
@@ -732,6 +734,11 @@ int run(int argc, char** argv) {
                                 ? "planner '" + planner_name + "' config from " + *flags.config
                                 : "--planner " + planner_name) +
                            ": " + e.message());
+  }
+  if (compare.print_config) {  // every field, as a report's provenance records it
+    if (comm.is_root())
+      std::cout << parkbench::cli::resolved_settings(planner_name, config).dump(2) << '\n';
+    return 0;
   }
 
   parkbench::eval::EvalOptions options;

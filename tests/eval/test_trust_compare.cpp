@@ -162,6 +162,18 @@ TEST_CASE("parkbench_train --set and --print-config, --quiet, parkbench_generate
     CHECK_THAT(quiet.output, Catch::Contains("wrote 2 scenes"));  // the result itself stays
   }
   if (compare_built("parkbench_eval")) {
+    // --print-config: the planner's every field, no scenarios needed, nothing written.
+    const auto printed =
+        parkbench::test::run_command("cd " + compare_q(dir.path) + " && " +
+                                     compare_q(parkbench::test::bin_dir() / "parkbench_eval") +
+                                     " --preset paper --set n_steer=6 --json " +
+                                     compare_q(dir.path / "never/r.json") + " --print-config");
+    INFO(printed.output);
+    REQUIRE(printed.code == 0);
+    const json settings = json::parse(printed.output);
+    CHECK(settings.at("n_steer") == 6);
+    CHECK(settings.contains("xy_resolution_m"));
+    CHECK(!fs::exists(dir.path / "never"));
     const auto quiet = compare_run("parkbench_eval",
                                    "--scenarios scenarios --only angled_slot "
                                    "--time-budget 2 --quiet");
