@@ -59,26 +59,10 @@ std::vector<std::string> split(const std::string& text, char sep) {
   return parts;
 }
 
-//! Applies "--set a=1,b/c=true": each value parsed as JSON, else taken as a string. `what` names
-//! where the text came from in errors ("option --set", or a sweep file's setting).
+//! Applies "--set a=1,b/c=true" (cli::apply_settings); `what` names where the text came from in
+//! errors ("option --set", or a sweep file's setting).
 void apply_overrides(json& config, const std::string& text, const std::string& what) {
-  for (const std::string& item : split(text, ',')) {
-    const auto eq = item.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw parkbench::Error(what + ": '" + item + "' is not KEY=VALUE");
-    const std::string value_text = item.substr(eq + 1);
-    parkbench::io::check_json_limits(value_text, what + ": '" + item + "'");
-    json value = json::parse(value_text, nullptr, /*allow_exceptions=*/false);
-    if (value.is_discarded()) value = value_text;
-    json* node = &config;
-    const std::vector<std::string> keys = split(item.substr(0, eq), '/');
-    for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
-      if (!node->contains(keys[i])) (*node)[keys[i]] = json::object();
-      node = &(*node)[keys[i]];
-      if (!node->is_object()) throw parkbench::Error(what + ": '" + item + "': not an object");
-    }
-    (*node)[keys.back()] = value;
-  }
+  parkbench::cli::apply_settings(config, text, what);
 }
 
 struct Columns {
