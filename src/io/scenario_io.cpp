@@ -279,9 +279,10 @@ void save_scenario(const Scenario& scenario, const std::filesystem::path& file) 
 
 std::filesystem::path default_scenario_dir(const std::filesystem::path& fallback) {
   if (const char* env = std::getenv("PARKBENCH_DATA"); env && *env) return env;
-  const std::filesystem::path shared =
-      std::filesystem::path("..") / "shared" / "parkbench" / "rear_in";
-  if (std::filesystem::is_directory(shared)) return shared;
+  for (const std::filesystem::path& folder :
+       {std::filesystem::path("data") / "parkbench" / "rear_in",
+        std::filesystem::path("..") / "shared" / "parkbench" / "rear_in"})
+    if (std::filesystem::is_directory(folder)) return folder;
   return fallback;
 }
 

@@ -51,7 +51,9 @@ generator::SetRequest read_request(const json& j, const std::string& path) {
   } catch (const Error& e) {
     throw key_error(seed_key, e.message());
   }
-  r.required_in("n", request.n, 1, 100000, "scenes in the set");
+  // A set is held whole while it is evaluated (about 36 KB a generated scene): 10,000 scenes keep
+  // it near 400 MB. Larger sets: parkbench_generate streams them to disk, --scenarios reads them.
+  r.required_in("n", request.n, 1, 10000, "scenes in the set");
   r.field("check_solvable", request.check_solvable);
   r.finish();
   return request;

@@ -209,7 +209,10 @@ TEST_CASE("bad suite files name the file and the key", "[suite][errors]") {
   REQUIRE_THROWS_WITH(with(R"({"family": "angled", "seed": 2000000})"),
                       Contains("'sets/0/generate/n': missing"));
   REQUIRE_THROWS_WITH(with(R"({"family": "angled", "seed": 2000000, "n": 0})"),
-                      Contains("'sets/0/generate/n': 0 is out of range [1, 100000]"));
+                      Contains("'sets/0/generate/n': 0 is out of range [1, 10000]"));
+  // A set is held whole while it is evaluated: 100,000 scenes (3.6 GB) are refused at once.
+  REQUIRE_THROWS_WITH(with(R"({"family": "angled", "seed": 2000000, "n": 100000})"),
+                      Contains("'sets/0/generate/n': 100000 is out of range [1, 10000]"));
   REQUIRE_THROWS_WITH(with(R"({"family": "angled", "seed": 2000000, "n": "5"})"),
                       Contains("'sets/0/generate/n': expected an integer"));
   REQUIRE_THROWS_WITH(with(R"({"family": "angled", "seed": 2000000, "n": 1, "threads": 4})"),

@@ -41,8 +41,9 @@ void save_scenario(const Scenario& scenario, const std::filesystem::path& file);
 //! Serialises a scenario to ParkBench JSON text.
 std::string scenario_to_json(const Scenario& scenario);
 
-//! Where scenarios are read from by default: $PARKBENCH_DATA if set, else
-//! ../shared/parkbench/rear_in (relative to the working directory) if it exists, else `fallback`.
+//! Where scenarios are read from by default: $PARKBENCH_DATA if set, else the first folder that
+//! exists of data/parkbench/rear_in (where scripts/download_parkbench.sh puts the scenes) and
+//! ../shared/parkbench/rear_in (both relative to the working directory), else `fallback`.
 std::filesystem::path default_scenario_dir(const std::filesystem::path& fallback = "scenarios");
 
 namespace detail {
