@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import functools
 import operator
-from typing import Any, Dict, Optional, Tuple
+from typing import Any, Dict, Optional, Tuple, Union
 
 import numpy as np
 
@@ -15,6 +15,7 @@ from ._inputs import (ScenesLike, check_seed, chunking_json, config_json, curric
 
 #: The values of info["outcome"] (the VectorEnv's info["outcome"] holds their index).
 OUTCOMES = ("running", "goal", "collision", "out_of_bounds", "truncated")
+RENDER_MODES = (None, "svg", "rgb_array")
 
 
 def derive_env_seed(seed: int, index: int) -> int:
@@ -58,7 +59,8 @@ class ParkingEnv(Seeding, EnvBase):
         promote: let the curriculum promote itself by its rule after each finished episode.
         observe: False skips building observations in step() (returns None instead), a speed
             mode for rollouts that need none; reset() and episode ends still observe.
-        render_mode: "svg" (render() returns the SVG text) or None.
+        render_mode: "svg" (render() returns the SVG text), "rgb_array" (the same picture as an
+            (H, W, 3) uint8 array, the longer side 600 pixels) or None.
 
     Observations are dicts {"ego": (6,), "points": (N, 2), "mask": (N,)} of float32 in
     [-1, 1] (ego frame, divided by the sensing range), the layout the C++ networks take.
@@ -69,13 +71,13 @@ class ParkingEnv(Seeding, EnvBase):
     after close().
     """
 
-    metadata = {"render_modes": ["svg"], "render_fps": 10}
+    metadata = {"render_modes": ["svg", "rgb_array"], "render_fps": 10}
 
     def __init__(self, scenarios: ScenesLike, config: Any = None, *, chunking: Any = None,
                  curriculum: Any = None, curriculum_stage: int = 1, promote: bool = True,
                  observe: bool = True, render_mode: Optional[str] = "svg") -> None:
-        if render_mode not in (None, "svg"):
-            raise ValueError(f"render_mode: {render_mode!r} is not one of None, 'svg'")
+        if render_mode not in RENDER_MODES:
+            raise ValueError(f"render_mode: {render_mode!r} is not one of None, 'svg', 'rgb_array'")
         text, source = config_json(config)
         self._core = _core.ParkingEnv(load_scenes(scenarios), text, source,
                                       chunking_json(chunking), curriculum_json(curriculum),
@@ -105,11 +107,14 @@ class ParkingEnv(Seeding, EnvBase):
         truncated, info)."""
         return self._core.step(action)
 
-    def render(self) -> Optional[str]:
-        """The episode so far as SVG text: obstacles, start and target footprints, the driven
-        path (solid forward, dashed reverse) with footprints every metre."""
+    def render(self) -> Union[str, np.ndarray, None]:
+        """The episode so far: obstacles, start and target footprints, the driven path (solid
+        forward, dashed reverse in the SVG) with footprints every metre; SVG text, or an
+        (H, W, 3) uint8 image with render_mode "rgb_array"."""
         if self.render_mode is None:
             return None
+        if self.render_mode == "rgb_array":
+            return self._core.render_rgb()
         return self._core.render()
 
     def close(self) -> None:
@@ -171,7 +176,8 @@ class VectorEnv(Seeding, VectorEnvBase):
         copy: True (default, as Gymnasium) returns fresh arrays from every call. False returns
             the same arrays every time, overwritten by the next step(): rewards, terminated and
             truncated are then read-only views of the C++ buffers, nothing is copied.
-        render_mode: "svg" (render() returns env 0's SVG text) or None.
+        render_mode: "svg" (render() returns env 0's SVG text), "rgb_array" (its (H, W, 3) uint8
+            image) or None.
 
     Seeding: ``reset(seed=s)`` seeds env i with ``derive_env_seed(s, i)`` (not Gymnasium's
     ``s + i``: neighbouring seeds would share streams); a ``ParkingEnv`` reset with that seed
@@ -183,14 +189,14 @@ class VectorEnv(Seeding, VectorEnvBase):
     ``_final_info``.
     """
 
-    metadata = {"autoreset_mode": AutoresetMode.SAME_STEP, "render_modes": ["svg"]}
+    metadata = {"autoreset_mode": AutoresetMode.SAME_STEP, "render_modes": ["svg", "rgb_array"]}
 
     def __init__(self, scenarios: ScenesLike, num_envs: int = 8, config: Any = None, *,
                  num_threads: int = 1, copy: bool = True, chunking: Any = None,
                  curriculum: Any = None, curriculum_stage: int = 1, promote: bool = True,
                  observe: bool = True, render_mode: Optional[str] = "svg") -> None:
-        if render_mode not in (None, "svg"):
-            raise ValueError(f"render_mode: {render_mode!r} is not one of None, 'svg'")
+        if render_mode not in RENDER_MODES:
+            raise ValueError(f"render_mode: {render_mode!r} is not one of None, 'svg', 'rgb_array'")
         self.render_mode = render_mode
         text, source = config_json(config)
         self._core = _core.VectorEnv(load_scenes(scenarios), num_envs, num_threads, copy, text,
@@ -223,11 +229,14 @@ class VectorEnv(Seeding, VectorEnvBase):
         """Steps every env once; see the class docstring for the results."""
         return self._core.step(actions)
 
-    def render(self, index: int = 0) -> Optional[str]:
-        """Env `index`'s episode so far as SVG text (``call("render")`` gives all of them);
-        None with render_mode None."""
+    def render(self, index: int = 0) -> Union[str, np.ndarray, None]:
+        """Env `index`'s episode so far as SVG text, or as an (H, W, 3) uint8 image with
+        render_mode "rgb_array" (``call("render")`` gives all of them); None with render_mode
+        None."""
         if self.render_mode is None:
             return None
+        if self.render_mode == "rgb_array":
+            return self._core.render_rgb(index)
         return self._core.render(index)
 
     def close(self, **kwargs: Any) -> None:

@@ -154,13 +154,17 @@ class VecEnv(_VecEnvBase):  # type: ignore[misc, valid-type]
             raise ValueError("options: parkbench's VectorEnv.reset takes no options; use "
                              "parkbench.ParkingEnv for per-episode options")
 
-    def get_images(self) -> List[str]:
-        """Every env's episode so far as SVG text (SB3 expects RGB arrays; there are none)."""
-        return list(self.venv.call("render"))
+    def get_images(self) -> List[np.ndarray]:
+        """Every env's episode so far as an (H, W, 3) uint8 image, as SB3 expects."""
+        return [self.venv._core.render_rgb(i) for i in range(self.num_envs)]
 
-    def render(self, mode: Optional[str] = None) -> Optional[str]:
-        """Env 0's episode as SVG text; None with render_mode None or another mode."""
-        if (mode or self.render_mode) != "svg":
+    def render(self, mode: Optional[str] = None) -> Union[str, np.ndarray, None]:
+        """Env 0's episode: SVG text for "svg", an (H, W, 3) uint8 image for "rgb_array" (the
+        scenes differ in size, so the envs' images are not tiled); None with render_mode None."""
+        mode = mode or self.render_mode
+        if mode == "rgb_array":
+            return self.get_images()[0]
+        if mode != "svg":
             return None
         return self.venv.render(0)
 

@@ -14,6 +14,7 @@
 #include "parkbench/env/curriculum.hpp"
 #include "parkbench/env/environment.hpp"
 #include "parkbench/env/parking_env.hpp"
+#include "parkbench/render/raster.hpp"
 
 namespace parkbench::python {
 
@@ -54,6 +55,11 @@ py::array_t<T> copy_array(const T* data, std::vector<py::ssize_t> shape) {
   const py::ssize_t n = out.size();
   std::copy(data, data + n, out.mutable_data());
   return out;
+}
+
+//! A picture as Gymnasium's "rgb_array": a new (height, width, 3) uint8 array.
+inline py::array_t<std::uint8_t> rgb_array(const render::RgbImage& image) {
+  return copy_array(image.pixels.data(), {image.height, image.width, 3});
 }
 
 //! The ResetOptions of a Gymnasium `options` dict: "scenario_index", "start" (x, y, heading_rad)

@@ -58,8 +58,9 @@ public:
                           info());
   }
 
-  //! The episode so far: scene, start footprint, driven path and footprints along it.
-  std::string render(double footprints_every_m) const {
+  //! The episode so far, to draw: the scene from this episode's start, the driven path and
+  //! footprints along it.
+  std::pair<Scenario, render::SvgOptions> picture(double footprints_every_m) const {
     require_started("render");
     Scenario shown = base_->current_world().scenario();
     const auto& trajectory = base_->trajectory();
@@ -72,7 +73,17 @@ public:
     options.title = shown.name + "  step " + std::to_string(result_.info.steps) + "  " +
                     to_string(result_.info.outcome);
     options.vehicle = spec_.config.vehicle;
+    return {std::move(shown), std::move(options)};
+  }
+  std::string render(double footprints_every_m) const {
+    const auto [shown, options] = picture(footprints_every_m);
     return render::scenario_svg(shown, options);
+  }
+  //! The same picture as an (H, W, 3) uint8 image, the longer side `size_px` pixels.
+  py::array_t<std::uint8_t> render_rgb(double footprints_every_m, double size_px) const {
+    auto [shown, options] = picture(footprints_every_m);
+    options.max_size_px = size_px;
+    return rgb_array(render::scenario_rgb(shown, options));
   }
 
   void set_stage(int stage) {
@@ -214,6 +225,8 @@ void bind_parking_env(py::module_& m) {
       .def("reset", &CoreEnv::reset, py::arg("seed") = py::none(), py::arg("options") = py::none())
       .def("step", &CoreEnv::step, py::arg("action"))
       .def("render", &CoreEnv::render, py::arg("footprints_every_m") = 1.0)
+      .def("render_rgb", &CoreEnv::render_rgb, py::arg("footprints_every_m") = 1.0,
+           py::arg("size_px") = 600.0)
       .def("set_curriculum_stage", &CoreEnv::set_stage, py::arg("stage"))
       .def_property_readonly("curriculum_stage", &CoreEnv::stage)
       .def_property_readonly("ego_dim", [](const CoreEnv& e) { return e.obs_space().ego_dim; })

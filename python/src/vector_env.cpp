@@ -213,7 +213,8 @@ public:
                           out(terminated_), out(truncated_), out(infos_));
   }
 
-  std::string render(int index, double footprints_every_m) {
+  //! Env `index`'s episode so far, to draw (as ParkingEnv's picture).
+  std::pair<Scenario, render::SvgOptions> picture(int index, double footprints_every_m) {
     if (index < 0 || index >= n_)
       throw py::index_error("VectorEnv.render: env index " + std::to_string(index) +
                             " out of range [0, " + std::to_string(n_) + ")");
@@ -227,7 +228,16 @@ public:
     options.footprints_every_m = footprints_every_m;
     options.title = shown.name + "  env " + std::to_string(index);
     options.vehicle = spec_.config.vehicle;
+    return {std::move(shown), std::move(options)};
+  }
+  std::string render(int index, double footprints_every_m) {
+    const auto [shown, options] = picture(index, footprints_every_m);
     return render::scenario_svg(shown, options);
+  }
+  py::array_t<std::uint8_t> render_rgb(int index, double footprints_every_m, double size_px) {
+    auto [shown, options] = picture(index, footprints_every_m);
+    options.max_size_px = size_px;
+    return rgb_array(render::scenario_rgb(shown, options));
   }
 
   void set_stage(int stage) {
@@ -325,6 +335,8 @@ void bind_vector_env(py::module_& m) {
       .def("step", &CoreVectorEnv::step, py::arg("actions"))
       .def("render", &CoreVectorEnv::render, py::arg("index") = 0,
            py::arg("footprints_every_m") = 1.0)
+      .def("render_rgb", &CoreVectorEnv::render_rgb, py::arg("index") = 0,
+           py::arg("footprints_every_m") = 1.0, py::arg("size_px") = 600.0)
       .def("set_curriculum_stage", &CoreVectorEnv::set_stage, py::arg("stage"))
       .def_property_readonly("curriculum_stage", &CoreVectorEnv::stage)
       .def_property_readonly("num_envs", &CoreVectorEnv::num_envs)

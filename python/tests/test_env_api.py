@@ -42,7 +42,7 @@ def test_spaces(env):
     assert set(space.keys()) == {"ego", "points", "mask"}
     assert space["ego"].shape == (6,) and space["ego"].dtype == np.float32
     assert space["points"].shape == (64, 2) and space["mask"].shape == (64,)
-    assert env.metadata["render_modes"] == ["svg"]
+    assert env.metadata["render_modes"] == ["svg", "rgb_array"]
 
 
 def test_reset_and_step_return_gymnasium_tuples(env):
@@ -124,6 +124,23 @@ def test_render_returns_the_episode_as_svg(env):
     assert env.scene.name in svg and "step 20" in svg
     assert pb.ParkingEnv(env.scenes, render_mode=None).render() is None
     env.close()
+
+
+def test_render_rgb_array_is_the_same_picture_in_pixels(scenario_dir):
+    env = pb.ParkingEnv(scenario_dir, render_mode="rgb_array")
+    env.reset(seed=2, options={"scenario_index": 0})
+    for _ in range(20):
+        env.step(1)
+    image = env.render()
+    assert image.dtype == np.uint8 and image.ndim == 3 and image.shape[2] == 3
+    assert max(image.shape[:2]) == 600
+    # White ground, the obstacles' red, the path's blue: each drawn somewhere.
+    colours = {tuple(c) for c in image.reshape(-1, 3)[::7]}
+    assert (255, 255, 255) in colours and (0xe4, 0x1a, 0x1c) in colours
+    assert (0x1f, 0x4f, 0xd8) in colours
+    assert np.array_equal(env.render(), image)  # the same episode, the same picture
+    with pytest.raises(ValueError, match="render_mode: 'png' is not one of None, 'svg', 'rgb_array'"):
+        pb.ParkingEnv(scenario_dir, render_mode="png")
 
 
 def test_trajectory_and_state_follow_the_steps(env):

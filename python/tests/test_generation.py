@@ -106,9 +106,12 @@ def test_evaluate_suite_equals_parkbench_eval(tmp_path, bin_dir, scenario_dir):
                    cwd=scenario_dir.parent)
     cli = json.loads((tmp_path / "cli.json").read_text())
 
-    def strip(r):
+    def strip(r):  # times, and the CLI's provenance stamp, differ between two runs by design
+        for key in ("provenance", "schema", "schema_version"):
+            r.pop(key, None)
         for s in r["sets"]:
-            s.pop("mean_time_s", None)
+            for key in [k for k in s if "time" in k]:
+                s.pop(key)
             for c in s["cases"]:
                 c.pop("time_s")
         return r

@@ -11,8 +11,10 @@ FAST_SCENES = ["angled_slot", "narrow_aisle", "perpendicular_slot", "tight_corne
 
 
 def without_times(report):
-    report = dict(report)
-    report.pop("mean_time_s")
+    """The report without its times and without how the run was made (the CLI's provenance
+    stamp: command line, date, machine), which differ between two runs by design."""
+    report = {k: v for k, v in report.items()
+              if "time" not in k and k not in ("provenance", "schema", "schema_version")}
     report["cases"] = [{k: v for k, v in c.items() if k != "time_s"} for c in report["cases"]]
     return report
 

@@ -41,7 +41,7 @@ def test_the_interface_has_sb3s_methods_and_attributes(scenario_dir):
     assert env.num_envs == 3
     assert env.observation_space == env.venv.single_observation_space
     assert env.action_space.nvec.tolist() == [8, 8]
-    assert env.render_mode == "svg" and env.metadata["render_modes"] == ["svg"]
+    assert env.render_mode == "svg" and env.metadata["render_modes"] == ["svg", "rgb_array"]
     assert env.reset_infos == [{}, {}, {}] and env.unwrapped is env
     assert env.getattr_depth_check("num_envs", True).endswith("sb3.VecEnv")
     assert env.getattr_depth_check("num_envs", False) is None
@@ -132,7 +132,9 @@ def test_attributes_methods_and_wrappers(scenario_dir):
         env.env_method("render_mode")
     assert env.env_is_wrapped(object) == [False] * 3
     assert env.env_is_wrapped(object, indices=[1]) == [False]
-    assert len(env.get_images()) == 3 and "<svg" in env.render()
+    images = env.get_images()
+    assert len(images) == 3 and all(i.dtype == np.uint8 and i.shape[2] == 3 for i in images)
+    assert "<svg" in env.render() and np.array_equal(env.render("rgb_array"), images[0])
     env.set_options(None)
     with pytest.raises(ValueError, match="takes no options"):
         env.set_options({"scenario_index": 0})

@@ -147,5 +147,8 @@ def test_vector_render(scenario_dir):
     with pytest.raises(IndexError, match="env index 2"):
         venv.render(2)
     assert pb.VectorEnv(scenario_dir, 2, render_mode=None).render() is None
-    with pytest.raises(ValueError, match="render_mode: 'rgb_array' is not one of None, 'svg'"):
-        pb.VectorEnv(scenario_dir, 2, render_mode="rgb_array")
+    image = pb.VectorEnv(scenario_dir, 2, render_mode="rgb_array")
+    image.reset(seed=0)
+    assert image.render(1).dtype == np.uint8 and image.render(1).shape[2] == 3
+    with pytest.raises(ValueError, match="render_mode: 'png' is not one of None, 'svg', 'rgb_array'"):
+        pb.VectorEnv(scenario_dir, 2, render_mode="png")

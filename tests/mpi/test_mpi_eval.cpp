@@ -27,7 +27,9 @@ nlohmann::json without_times(const nlohmann::json& j) {
   if (j.is_object()) {
     nlohmann::json out = nlohmann::json::object();
     for (auto it = j.begin(); it != j.end(); ++it)
-      if (it.key().find("time") == std::string::npos) out[it.key()] = without_times(it.value());
+      // How a run was made (command line, date, threads) differs between the two runs by design.
+      if (it.key().find("time") == std::string::npos && it.key() != "provenance")
+        out[it.key()] = without_times(it.value());
     return out;
   }
   if (j.is_array()) {
