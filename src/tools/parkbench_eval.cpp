@@ -197,6 +197,7 @@ int run_suite(const CLI::App& app, const parkbench::cli::EvalFlags& flags,
   report.label = label;
   // --track: each set's planned successes driven; --json gets each set's "track".
   std::vector<std::pair<std::string, parkbench::trajectory::TrackSummary>> track_rows;
+  std::string track_failures;  // each set's, under its name
   json document = json::parse(parkbench::eval::suite_report_to_json(report));
   for (std::size_t i = 0; flags.track && i < report.sets.size() && i < sets.size(); ++i) {
     if (report.sets[i].skipped) continue;
@@ -204,6 +205,8 @@ int run_suite(const CLI::App& app, const parkbench::cli::EvalFlags& flags,
                                      report.sets[i].name == "tpcap");
     track_rows.emplace_back(report.sets[i].name,
                             parkbench::trajectory::summarize_tracking(tracked));
+    if (const std::string why = parkbench::trajectory::format_track_failures(tracked); !why.empty())
+      track_failures += report.sets[i].name + ":\n" + why;
     for (json& set : document["sets"])
       if (set["name"] == report.sets[i].name)
         set["track"] =
@@ -213,7 +216,8 @@ int run_suite(const CLI::App& app, const parkbench::cli::EvalFlags& flags,
             << parkbench::eval::format_suite_table(report);
   if (flags.track)
     std::cout << "\ntracked (the planned successes driven in closed loop):\n\n"
-              << parkbench::trajectory::format_track_table(track_rows, "Set");
+              << parkbench::trajectory::format_track_table(track_rows, "Set")
+              << (track_failures.empty() ? "" : "\ntracked failures:\n" + track_failures);
   for (const auto& s : report.sets) {
     if (s.skipped || s.report.summary.successes == s.report.summary.n) continue;
     const std::size_t failed = s.report.summary.n - s.report.summary.successes;
@@ -818,7 +822,9 @@ int run(int argc, char** argv) {
         flags.track ? parkbench::trajectory::track_column(track_summary) : ""}});
   if (flags.track)
     std::cout << "\ntracked (the planned successes driven in closed loop):\n\n"
-              << parkbench::trajectory::format_track_table({{label, track_summary}});
+              << parkbench::trajectory::format_track_table({{label, track_summary}})
+              << "\ntracked failures (" << track_summary.planned - track_summary.tracked << "):\n"
+              << parkbench::trajectory::format_track_failures(tracked);
   std::cout << "\nfailed cases (" << report.summary.n - report.summary.successes << "):\n";
   for (const auto& c : report.cases) {
     if (c.metrics.success) continue;
