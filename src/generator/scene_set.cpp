@@ -11,6 +11,7 @@
 #include "parkbench/generator/scene_generator.hpp"
 #include "parkbench/generator/solvability.hpp"
 #include "parkbench/mpi/work_share.hpp"
+#include "spdlog/spdlog.h"
 
 namespace parkbench::generator {
 
@@ -114,6 +115,27 @@ SetResult stream_set(const GeneratorConfig& config, const SetRequest& request,
     }
     next += size;
   }
+  return result;
+}
+
+SetResult generate_set_with_progress(const GeneratorConfig& config, const SetRequest& request,
+                                     const std::string& label) {
+  const auto start = std::chrono::steady_clock::now();
+  auto last = start;
+  std::vector<Scenario> scenes;
+  const auto wanted = static_cast<std::size_t>(std::max(request.n, 0));
+  SetResult result = stream_set(config, request, [&](Scenario&& scene) {
+    scenes.push_back(std::move(scene));
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last < std::chrono::seconds(2) || scenes.size() == wanted) return;
+    last = now;
+    const double elapsed = std::chrono::duration<double>(now - start).count();
+    const double eta =
+        elapsed / static_cast<double>(scenes.size()) * static_cast<double>(wanted - scenes.size());
+    spdlog::info("{}: {}/{} scenes generated, elapsed {:.1f} s, ETA {:.1f} s", label, scenes.size(),
+                 wanted, elapsed, eta);
+  });
+  result.scenes = std::move(scenes);
   return result;
 }
 

@@ -1,6 +1,7 @@
 // The set maker of the real scene generator (generator/scene_generator.hpp).
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
@@ -30,7 +31,10 @@ SetMaker generator_set_maker(std::shared_ptr<GeneratorConfigs> configs) {
     request.n = set.n;
     request.threads = sources.threads;
     request.check_solvable = sources.check_solvable;
-    return generator::generate_set(configs->of(sources), request).scenes;
+    return generator::generate_set_with_progress(
+               configs->of(sources), request,
+               "generated set " + set.family + " seed " + std::to_string(set.seed))
+        .scenes;
   };
 }
 

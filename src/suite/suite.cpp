@@ -228,24 +228,7 @@ std::vector<LoadedSet> load_suite_sets(const Suite& suite, int threads) {
       loaded.kind = "generated";
       try {
         loaded.origin = describe(*config, request);
-        // Streamed, so that a long generation shows its progress (at most every 2 s): the
-        // same scenes in the same order as generate_set.
-        const auto start = std::chrono::steady_clock::now();
-        auto last = start;
-        std::vector<Scenario> scenes;
-        const auto wanted = static_cast<std::size_t>(request.n);
-        loaded.generation = generator::stream_set(*config, request, [&](Scenario&& scene) {
-          scenes.push_back(std::move(scene));
-          const auto now = std::chrono::steady_clock::now();
-          if (now - last < std::chrono::seconds(2) || scenes.size() == wanted) return;
-          last = now;
-          const double elapsed = std::chrono::duration<double>(now - start).count();
-          const double eta = elapsed / static_cast<double>(scenes.size()) *
-                             static_cast<double>(wanted - scenes.size());
-          spdlog::info("{}: {}/{} scenes generated, elapsed {:.1f} s, ETA {:.1f} s", set.name,
-                       scenes.size(), wanted, elapsed, eta);
-        });
-        loaded.generation.scenes = std::move(scenes);
+        loaded.generation = generator::generate_set_with_progress(*config, request, set.name);
       } catch (const Error& e) {
         throw Error(where + ": " + e.message());
       }

@@ -43,3 +43,21 @@ TEST_CASE("A million-scene set streams its first scenes at once, as generate_set
   CHECK(counts.scenes.empty());
   CHECK(counts.candidates == whole.candidates);
 }
+
+TEST_CASE("generate_set_with_progress makes generate_set's scenes, checked ones included",
+          "[generator]") {
+  const GeneratorConfig config = default_generator_config();
+  SetRequest request;
+  request.family = Family::Parallel;
+  request.seed = 1'000'000;
+  request.n = 6;
+  const SetResult plain = generate_set(config, request);
+  const SetResult logged = generate_set_with_progress(config, request, "test set");
+  REQUIRE(logged.scenes.size() == plain.scenes.size());
+  for (std::size_t i = 0; i < plain.scenes.size(); ++i) {
+    CHECK(logged.scenes[i].name == plain.scenes[i].name);
+    CHECK(logged.scenes[i].start.x == plain.scenes[i].start.x);
+  }
+  CHECK(logged.candidates == plain.candidates);
+  CHECK(logged.discarded == plain.discarded);
+}

@@ -80,5 +80,10 @@ inline constexpr int kMaxBatch = 256;
 //! as it comes. The same scenes in the same order as generate_set; a throw from `sink` ends it.
 SetResult stream_set(const GeneratorConfig& config, const SetRequest& request,
                      const SceneSink& sink, const mpi::Communicator* comm = nullptr);
+//! generate_set for a caller that holds the set (a suite, a training run): the same scenes, with
+//! a progress line (scenes made, elapsed time, ETA) logged as "`label`: ..." at most every 2 s,
+//! so that a long generation shows where it stands.
+SetResult generate_set_with_progress(const GeneratorConfig& config, const SetRequest& request,
+                                     const std::string& label);
 
 }  // namespace parkbench::generator
