@@ -13,6 +13,33 @@ from ._inputs import SHIPPED_POLICY, PathLike, ScenesLike, config_dict, load_sce
 
 
 @dataclass
+class Trajectory:
+    """A plan smoothed and timed (docs/trajectory.md): curvature-continuous pieces, a
+    jerk-limited speed profile per piece, a stop at every gear change."""
+
+    points: np.ndarray           #: (N, 8): t_s, x, y, yaw_rad, v_mps, a_mps2, steer_rad, gear
+    duration_s: float
+    segments: List[Dict[str, Any]]  #: per piece: gear, outcome, length_m, start_s, stop_s, ...
+    _texts: Dict[str, str] = field(default_factory=dict, repr=False)
+
+    def to_csv(self) -> str:
+        """The CSV parkbench writes (header t_s,x_m,y_m,yaw_rad,v_mps,a_mps2,steer_rad,gear)."""
+        return self._texts["csv"]
+
+    def to_json(self) -> str:
+        """The JSON parkbench writes ({"duration_s", "segments", "points"})."""
+        return self._texts["json"]
+
+    def speed_svg(self) -> str:
+        """Speed and acceleration against time, as SVG text."""
+        return self._texts["speed_svg"]
+
+    def curvature_svg(self) -> str:
+        """Curvature and steering against time, as SVG text."""
+        return self._texts["curvature_svg"]
+
+
+@dataclass
 class Plan:
     """One planner answer, judged by the evaluator's own check (as parkbench_eval judges it).
 
@@ -33,10 +60,41 @@ class Plan:
     pivots: int
     final_position_error_m: float
     final_heading_error_rad: float
+    scene: Optional[_core.Scene] = field(default=None, repr=False, compare=False)  #: planned in
 
     def to_json(self) -> str:
         """The path as the JSON the CLIs read ({"path": [{"x", "y", "heading", ...}]})."""
         return _core.path_to_json(self.path)
+
+    def trajectory(self, config: Any = None, *, limits: str = "default",
+                   margin_m: Optional[float] = None, dt_s: Optional[float] = None) -> Trajectory:
+        """The path smoothed against the scene it was planned in and timed (docs/trajectory.md).
+
+        Args:
+            config: the module's settings (dict, JSON file or text), keys as parkbench_eval
+                --track-config takes them: {"smoother": {...}, "limits": {...},
+                "trajectory": {...}}.
+            limits: "default" (2 m/s, 1 m/s², 2 m/s³, 0.5 rad/s) or "tpcap" (TPCAP 2022's),
+                under the config's "limits".
+            margin_m: clearance every smoothed pose keeps from the obstacles (where a piece
+                cannot keep it the planner's own is kept: segments[i]["outcome"] == "kept").
+            dt_s: spacing of the samples in time.
+
+        Raises ValueError (parkbench.Error) for a plan without a path or scene, or a bad setting.
+        """
+        if self.scene is None:
+            raise ValueError("trajectory: this Plan has no scene (parkbench.plan() keeps it)")
+        if len(self.path) == 0:
+            raise ValueError("trajectory: the plan has no path")
+        c = config_dict(config, "trajectory config")
+        if margin_m is not None:
+            c.setdefault("smoother", {})["margin_m"] = float(margin_m)
+        if dt_s is not None:
+            c.setdefault("trajectory", {})["dt_s"] = float(dt_s)
+        d = _core.plan_trajectory(self.scene, self.path, json.dumps(c), str(limits))
+        return Trajectory(points=d["points"], duration_s=d["duration_s"],
+                          segments=json.loads(d["json"])["segments"],
+                          _texts={k: d[k] for k in ("csv", "json", "speed_svg", "curvature_svg")})
 
 
 def planners() -> List[Tuple[str, str]]:
@@ -90,7 +148,7 @@ def plan(scene: Any, planner: str = "hybrid_astar", preset: Optional[str] = None
     c = _planner_config(planner, preset, config, policy)
     d = _core.plan(scene, planner, json.dumps(c), float(time_budget_s))
     return Plan(planner=d["planner"], status=d["status"], path=d["path"], time_s=d["time_s"],
-                message=d["message"], **d["metrics"])
+                message=d["message"], **d["metrics"], scene=scene)
 
 
 def score(scene: Any, path: Any) -> Dict[str, Any]:

@@ -19,6 +19,10 @@
 #include "parkbench/learned/rl_planner.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
 #include "parkbench/rl/checkpoint.hpp"
+#include "parkbench/trajectory/trajectory.hpp"
+#include "parkbench/trajectory/trajectory_config_json.hpp"
+#include "parkbench/trajectory/trajectory_io.hpp"
+#include "parkbench/trajectory/trajectory_plots.hpp"
 
 namespace parkbench::python {
 
@@ -150,6 +154,53 @@ std::string evaluate(const std::vector<Scenario>& scenes, const std::string& pla
   return eval::report_to_json(report);
 }
 
+//! Plan.trajectory(): the path smoothed against the scene and timed (docs/trajectory.md) with
+//! the car the evaluator judges; `config_json` is a TrackingOptions object (its "smoother",
+//! "limits" and "trajectory" apply) read onto TPCAP's limits when `limits` is "tpcap".
+py::dict plan_trajectory(const Scenario& scene, py::handle path, const std::string& config_json,
+                         const std::string& limits) {
+  const std::vector<PathPoint> points = array_to_path(path);
+  trajectory::TrackingOptions options;
+  if (limits == "tpcap")
+    options.limits = trajectory::MotionLimits::tpcap();
+  else if (limits != "default")
+    throw Error("limits = '" + limits + "': expected 'default' or 'tpcap'");
+  const nlohmann::json j = nlohmann::json::parse(config_json, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded() || !(j.is_object() || j.is_null()))
+    throw Error("trajectory config: expected a JSON object");
+  if (j.is_object()) {
+    try {
+      trajectory::from_json(j, options);
+    } catch (const Error& e) {
+      throw Error("trajectory config: " + e.message());
+    }
+  }
+  const VehicleParams vehicle = eval::SuccessCriteria{}.vehicle;
+  trajectory::Trajectory t;
+  {
+    py::gil_scoped_release release;
+    t = trajectory::make_trajectory(
+        trajectory::smooth_path(points, scene, vehicle, options.smoother), vehicle, options.limits,
+        options.trajectory);
+  }
+  py::array_t<double> samples({static_cast<py::ssize_t>(t.points.size()), py::ssize_t{8}});
+  auto s = samples.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < t.points.size(); ++i) {
+    const trajectory::TrajectoryPoint& p = t.points[i];
+    const double row[8] = {p.t_s,   p.pose.x, p.pose.y,    p.pose.heading_rad,
+                           p.v_mps, p.a_mps2, p.steer_rad, static_cast<double>(p.gear)};
+    for (py::ssize_t c = 0; c < 8; ++c) s(static_cast<py::ssize_t>(i), c) = row[c];
+  }
+  py::dict d;
+  d["points"] = samples;
+  d["duration_s"] = t.duration_s();
+  d["json"] = trajectory::trajectory_to_json(t);
+  d["csv"] = trajectory::trajectory_to_csv(t);
+  d["speed_svg"] = trajectory::speed_plot_svg(t);
+  d["curvature_svg"] = trajectory::curvature_plot_svg(t);
+  return d;
+}
+
 }  // namespace
 
 void bind_planning(py::module_& m) {
@@ -181,6 +232,8 @@ void bind_planning(py::module_& m) {
       [](const std::filesystem::path& file) { return path_to_array(io::load_path(file)); },
       py::arg("file"));
   m.def("derive_env_seed", &derive_env_seed, py::arg("seed"), py::arg("index"));
+  m.def("plan_trajectory", &plan_trajectory, py::arg("scene"), py::arg("path"),
+        py::arg("config_json"), py::arg("limits"));
 }
 
 }  // namespace parkbench::python
