@@ -192,8 +192,7 @@ std::string scenario_svg(const Scenario& scenario, const SvgOptions& options) {
     svg.add("</g>");
   }
   if (!options.expanded.empty()) {
-    svg.add("<g class=\"expanded\" fill=\"" + std::string(kExpanded) +
-            "\" fill-opacity=\"0.7\">");
+    svg.add("<g class=\"expanded\" fill=\"" + std::string(kExpanded) + "\" fill-opacity=\"0.7\">");
     for (const Point2& p : options.expanded)
       svg.add("<circle cx=\"" + num(view.px(p.x)) + "\" cy=\"" + num(view.py(p.y)) + "\" r=\"" +
               num(2.0 * point_r) + "\"/>");
