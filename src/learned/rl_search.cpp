@@ -399,8 +399,8 @@ PlanResult RlSearch::plan(const Scenario& scenario, const PlanOptions& options) 
   };
   if (elapsed() > options.time_budget_s)
     return plan_failure(PlanStatus::Timeout, "time budget exceeded before the search began", t0);
-  const int dummy_chunk[64] = {};
-  search.add(env.lookahead_state(), -1, dummy_chunk, 0.0);
+  const std::vector<int> no_chunk(static_cast<std::size_t>(search.heads), 0);  // the root's
+  search.add(env.lookahead_state(), -1, no_chunk.data(), 0.0);
   search.seen.insert(search.key(search.nodes[0].state));
   search.evaluate({0}, stats_);
   stats_.root_value = search.values[0];
