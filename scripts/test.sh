@@ -37,7 +37,9 @@ ctest --test-dir "$build" --output-on-failure --no-tests=error -j "$(nproc)" ${P
 log="$build/Testing/Temporary/LastTest.log"
 if [ -f "$log" ] && grep -qE '^PARKBENCH_TEST_SKIPPED: |^SKIPPED \[' "$log"; then
   echo "Skipped, by reason (count, reason):"
-  { grep -hE '^PARKBENCH_TEST_SKIPPED: ' "$log" | sed 's/^PARKBENCH_TEST_SKIPPED: //'
-    grep -hE '^SKIPPED \[' "$log" | sed -E 's/^SKIPPED \[[0-9]+\] [^ ]+: //'; } | sort | uniq -c
+  # Either kind may be absent (grep then exits 1, which pipefail would turn into a failure).
+  { grep -hE '^PARKBENCH_TEST_SKIPPED: ' "$log" | sed 's/^PARKBENCH_TEST_SKIPPED: //' || true
+    grep -hE '^SKIPPED \[' "$log" | sed -E 's/^SKIPPED \[[0-9]+\] [^ ]+: //' || true; } |
+    sort | uniq -c
 fi
 exit "$status"
