@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# CI check of the README's two set-up commands in their order (issue 17): scripts/run.sh
+# CI check of the README's two set-up commands in their order scripts/run.sh
 # configures build/ without the tests; scripts/test.sh afterwards must still build and run them,
 # and must fail when it finds no test. Cheap on a built tree: one label of tests is run.
 set -euo pipefail

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Issue 19 items 2 and 6: the generalist v2 against its one-change runs, compared at equal PPO
-# updates on the 160 validation scenes (docs/generalist.md, "Session 15"), and v2 against its run
-# without chunking at equal env steps (an update of it holds a quarter of v2's steps; "Session 16").
+# The generalist v2 against its one-change runs, compared at equal PPO
+# updates on the 160 validation scenes (docs/generalist.md), and v2 against its run
+# without chunking at equal env steps (an update of it holds a quarter of v2's steps).
 #   scripts/generalist_ablations.sh report   # the validation tables, docs/img/generalist_ablations.svg
 #                                            # and docs/img/generalist_no_chunking.svg
 #   scripts/generalist_ablations.sh eval     # each run's best.pbck, greedy, on the generalisation suite

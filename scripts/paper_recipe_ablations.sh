@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 14 item 5: the paper's recipe on ParkBench with one design choice changed at a time, at
+# The paper's recipe on ParkBench with one design choice changed at a time, at
 # an equal budget (20 M primitive steps, seed 1, one thread), then the greedy success of each
 # run's last checkpoint from 500 spawns of each curriculum stage and from the 51 logged starts
 # (parkbench_eval --sweep configs/sweeps/curriculum_stages.json, into NAME/eval.json).

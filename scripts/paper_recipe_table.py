@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The ablation table of issue 14 item 5 (docs/ppo_check.md): one row per run of
+"""The paper-recipe ablation table (docs/ppo_check.md): one row per run of
 scripts/paper_recipe_ablations.sh, from each run's progress.csv, its config.json and the sweep
 report its `eval` step wrote (NAME/eval.json: greedy success from 500 spawns of each curriculum
 stage and on the 51 logged starts, configs/sweeps/curriculum_stages.json).

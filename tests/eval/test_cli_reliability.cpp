@@ -1,4 +1,4 @@
-// parkbench_eval on degenerate input, as a new user would try it (issue 17): start == target with
+// parkbench_eval on degenerate input, as a new user would try it: start == target with
 // the goal-shot presets, a scenario of 100,000 nested arrays, and --planner rl without --policy
 // from an installed, then moved, executable (and from a lone copy that has no policy near it).
 // Skipped when the tool has not been built.

@@ -1,4 +1,4 @@
-// Input limits shared by every reader (issue 17): JSON nested deeper than io::kMaxJsonDepth, JSON
+// Input limits shared by every reader: JSON nested deeper than io::kMaxJsonDepth, JSON
 // text over io::kMaxJsonBytes and files over io::kMaxReadBytes get a parkbench::Error naming the
 // file, before anything can overflow the stack or exhaust memory. Each reader is tried, since each
 // must go through io::parse_json / io::read_file.
@@ -51,7 +51,7 @@ TEST_CASE("JSON nesting: the limit, brackets in strings, objects", "[input_limit
 }
 
 TEST_CASE("100,000 nested arrays: every JSON reader says so, none overflows", "[input_limits]") {
-  // Regression (issue 17): this scenario file killed parkbench_eval with SIGSEGV (nlohmann's
+  // Regression: this scenario file killed parkbench_eval with SIGSEGV (nlohmann's
   // copy constructor recursing once per level).
   const parkbench::test::TempDir dir("input_limits");
   const std::string deep = nested(100000);

@@ -1,4 +1,4 @@
-// Bounded resources (issue 17): huge scenes and configs are handled within the bounds
+// Bounded resources: huge scenes and configs are handled within the bounds
 // docs/reliability.md states, or rejected with a parkbench::Error naming the limit; never left
 // to the kernel's OOM killer. The inputs trip the limits cheaply (no test allocates more than
 // ~20 MB): a loader that counts before it interpolates, limits checked before allocation.

@@ -151,7 +151,7 @@ TEST_CASE("Goal shot refuses far targets and blocked ones", "[goal_shot]") {
 
 TEST_CASE("Goal shot from the target pose itself: one standstill step, no empty word",
           "[goal_shot]") {
-  // Regression (issue 17): start == target gave a zero-length Reeds-Shepp word, no steps, and
+  // Regression: start == target gave a zero-length Reeds-Shepp word, no steps, and
   // out.back() of an empty vector (SIGSEGV in --preset shielded_shot / retry).
   const ShotPrimitives p = *find_shot_primitives(ActionSet{});
   Scenario s = open_scene({0.0, 0.0, 0.0});

@@ -361,7 +361,7 @@ TEST_CASE("Hybrid A* on a real ParkBench scenario", "[hybrid_astar][parkbench]")
 
 TEST_CASE("Hybrid A* checks its path against obstacles beyond obstacle_radius_m",
           "[hybrid_astar]") {
-  // Issue 17, TPCAP case 19: the goal lies farther from the start than the obstacle radius, so the
+  // TPCAP case 19: the goal lies farther from the start than the obstacle radius, so the
   // search does not see the obstacles around the goal. The straight shot below crosses a wall it
   // cannot see; it must be rejected, and any success must be free of every obstacle.
   Scenario s = open_space({40.0, 0.0, 0.0});

@@ -226,7 +226,7 @@ TEST_CASE("A checkpoint from before point selection and charge_remaining_time lo
 
 TEST_CASE("A checkpoint whose checksum holds but whose values are invalid is refused",
           "[checkpoint]") {
-  // A hand-made or foreign file passes the checksum with any values (issue 17): validated like a
+  // A hand-made or foreign file passes the checksum with any values: validated like a
   // config file, the error names the file and the field.
   const TrainConfig config = small_train_config();
   Trainer trainer(config, worlds(config));

@@ -1,4 +1,4 @@
-// Crash-safe training (issue 17): parkbench_train is killed with SIGKILL at random moments, some
+// Crash-safe training: parkbench_train is killed with SIGKILL at random moments, some
 // of them inside a checkpoint write, and resumed each time. After every kill the newest
 // checkpoint loads and is a finished file (never a temp file of a killed writer), at most one
 // checkpoint interval of updates is lost, and the checkpoints only move forward; at the end a
