@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "parkbench/eval/metrics.hpp"
 #include "parkbench/generator/generator_config.hpp"
 #include "parkbench/generator/scene_generator.hpp"
 #include "parkbench/io/scenario_io.hpp"
@@ -98,11 +99,8 @@ void plan_set(benchmark::State& state, const std::string& set, P& planner, Expan
       times.push_back(r.time_s);
       if (r.status == PlanStatus::Success) {
         successes += 1.0;
-        for (std::size_t i = 1; i < r.path.size(); ++i) {
-          length += std::hypot(r.path[i].pose.x - r.path[i - 1].pose.x,
-                               r.path[i].pose.y - r.path[i - 1].pose.y);
-          pivots += r.path[i].direction != r.path[i - 1].direction ? 1.0 : 0.0;
-        }
+        length += eval::path_length(r.path);
+        pivots += eval::count_pivots(r.path);
       }
       expanded += static_cast<double>(expansions(planner));
       by_fallback += fallback(planner) ? 1.0 : 0.0;
@@ -120,7 +118,7 @@ void plan_set(benchmark::State& state, const std::string& set, P& planner, Expan
   state.counters["max_ms"] = 1e3 * times.back();
   state.counters["expansions"] = expanded / n;
   state.counters["fallback_pct"] = 100.0 * by_fallback / n;
-  // Over the successes, as the paper's table (the evaluation's path_length and count_pivots).
+  // Over the successes, as the paper's table.
   state.counters["length_m"] = successes > 0.0 ? length / successes : 0.0;
   state.counters["pivots"] = successes > 0.0 ? pivots / successes : 0.0;
 }

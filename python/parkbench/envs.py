@@ -18,6 +18,11 @@ OUTCOMES = ("running", "goal", "collision", "out_of_bounds", "truncated")
 RENDER_MODES = (None, "svg", "rgb_array")
 
 
+def _check_render_mode(render_mode: Optional[str]) -> None:
+    if render_mode not in RENDER_MODES:
+        raise ValueError(f"render_mode: {render_mode!r} is not one of None, 'svg', 'rgb_array'")
+
+
 def derive_env_seed(seed: int, index: int) -> int:
     """The seed VectorEnv.reset(seed=seed) gives env `index`: a splitmix64 hash of the pair."""
     return _core.derive_env_seed(check_seed(seed, allow_none=False), operator.index(index))
@@ -76,8 +81,7 @@ class ParkingEnv(Seeding, EnvBase):
     def __init__(self, scenarios: ScenesLike, config: Any = None, *, chunking: Any = None,
                  curriculum: Any = None, curriculum_stage: int = 1, promote: bool = True,
                  observe: bool = True, render_mode: Optional[str] = "svg") -> None:
-        if render_mode not in RENDER_MODES:
-            raise ValueError(f"render_mode: {render_mode!r} is not one of None, 'svg', 'rgb_array'")
+        _check_render_mode(render_mode)
         text, source = config_json(config)
         self._core = _core.ParkingEnv(load_scenes(scenarios), text, source,
                                       chunking_json(chunking), curriculum_json(curriculum),
@@ -195,8 +199,7 @@ class VectorEnv(Seeding, VectorEnvBase):
                  num_threads: int = 1, copy: bool = True, chunking: Any = None,
                  curriculum: Any = None, curriculum_stage: int = 1, promote: bool = True,
                  observe: bool = True, render_mode: Optional[str] = "svg") -> None:
-        if render_mode not in RENDER_MODES:
-            raise ValueError(f"render_mode: {render_mode!r} is not one of None, 'svg', 'rgb_array'")
+        _check_render_mode(render_mode)
         self.render_mode = render_mode
         text, source = config_json(config)
         self._core = _core.VectorEnv(load_scenes(scenarios), num_envs, num_threads, copy, text,

@@ -46,6 +46,15 @@ std::optional<ShotPrimitives> find_shot_primitives(const ActionSet& actions) {
   return p;
 }
 
+ShotPrimitives require_shot_primitives(const ActionSet& actions, const std::string& owner) {
+  const std::optional<ShotPrimitives> found = find_shot_primitives(actions);
+  if (!found)
+    throw Error(owner +
+                ".goal_shot: the policy's action set lacks a forward or reverse "
+                "primitive that keeps the steering, or a standstill steering primitive");
+  return *found;
+}
+
 void shot_actions(const rs::Path& path, double arc_steer_rad, double steer_rad,
                   const ShotPrimitives& primitives, const VehicleParams& vehicle,
                   std::vector<int>& out) {

@@ -49,12 +49,7 @@ void RlPlanner::init(const rl::Checkpoint& policy) {
   chunking_ = policy.chunking;
   network_ = std::make_unique<rl::PolicyNetwork>(rl::deserialize_network(policy.network, "policy"));
   if (config_.goal_shot.enabled) {
-    const std::optional<ShotPrimitives> found = find_shot_primitives(env_config_.actions);
-    if (!found)
-      throw Error(
-          "RlPlannerConfig.goal_shot: the policy's action set lacks a forward or reverse "
-          "primitive that keeps the steering, or a standstill steering primitive");
-    shot_primitives_ = *found;
+    shot_primitives_ = require_shot_primitives(env_config_.actions, "RlPlannerConfig");
     shot_env_config_ = env_config_;
     shot_env_config_.collision.safety_margin_m += config_.goal_shot.margin_m;
   }

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <optional>
 #include <queue>
 #include <unordered_set>
 #include <utility>
@@ -296,14 +295,8 @@ void RlSearch::init(const rl::Checkpoint& policy) {
   network_ = std::make_unique<rl::PolicyNetwork>(rl::deserialize_network(policy.network, "policy"));
   // The fallback drives the policy's car, so that both parts are judged on one vehicle.
   config_.search_fallback.vehicle = env_config_.vehicle;
-  if (config_.goal_shot.enabled) {
-    const std::optional<ShotPrimitives> found = find_shot_primitives(env_config_.actions);
-    if (!found)
-      throw Error(
-          "RlSearchConfig.goal_shot: the policy's action set lacks a forward or reverse "
-          "primitive that keeps the steering, or a standstill steering primitive");
-    shot_primitives_ = *found;
-  }
+  if (config_.goal_shot.enabled)
+    shot_primitives_ = require_shot_primitives(env_config_.actions, "RlSearchConfig");
   shot_env_config_ = env_config_;
   shot_env_config_.collision.safety_margin_m += config_.goal_shot.margin_m;
 }

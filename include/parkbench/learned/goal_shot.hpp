@@ -6,6 +6,7 @@
 // Executed this way the path is a plain sequence of primitive steps, so it is judged exactly
 // like the policy's own steps.
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "parkbench/core/actions.hpp"
@@ -46,6 +47,9 @@ struct ShotPrimitives {
 
 //! The four primitives of a shot; std::nullopt when the set lacks one (then no shot is possible).
 std::optional<ShotPrimitives> find_shot_primitives(const ActionSet& actions);
+//! The same for a planner that needs them: throws parkbench::Error naming `owner` (the config
+//! whose goal shot is on) when the set lacks one.
+ShotPrimitives require_shot_primitives(const ActionSet& actions, const std::string& owner);
 
 //! The primitive steps that drive `path` (arcs at steering +-`arc_steer_rad`) from steering
 //! `steer_rad`: before each segment the steering goes to +arc_steer_rad (L), -arc_steer_rad (R)
