@@ -35,10 +35,11 @@ file(REMOVE_RECURSE ${seeds})
 file(GLOB scenario_seeds ${PROJECT_SOURCE_DIR}/scenarios/*.json)
 # TPCAP seeds: the loader's own test writes cases in the released layout; here two written ones
 # (the competition's CSVs may not be redistributed).
-file(GLOB_RECURSE config_seeds ${PROJECT_SOURCE_DIR}/models/*.json ${PROJECT_SOURCE_DIR}/configs/*.json)
+file(GLOB_RECURSE config_seeds ${PROJECT_SOURCE_DIR}/experiments/*config.json
+     ${PROJECT_SOURCE_DIR}/configs/*.json)
 list(FILTER config_seeds EXCLUDE REGEX "demonstrations\\.json$")
 file(GLOB checkpoint_seeds ${PROJECT_SOURCE_DIR}/models/*/policy.pbck
-     ${PROJECT_SOURCE_DIR}/models/*/bc_policy.pbck ${PROJECT_SOURCE_DIR}/models/ablations/*/*.pbck)
+     ${PROJECT_SOURCE_DIR}/experiments/ablations/*/*.pbck ${PROJECT_SOURCE_DIR}/tests/data/*.pbck)
 file(GLOB sweep_seeds ${PROJECT_SOURCE_DIR}/configs/sweeps/*.json
      ${PROJECT_SOURCE_DIR}/configs/suites/*.json)
 file(COPY ${scenario_seeds} DESTINATION ${seeds}/scenario)

@@ -14,11 +14,11 @@ cd "$(dirname "$0")/.."
 mode=${1:?usage: $0 report|eval}
 bin=${BIN:-build/bin}
 out=${OUT:-out/generalist_ablations}
-runs=(v2=models/generalist/run/progress.csv.xz=models/generalist/policy.pbck
-  fixed_curriculum=models/generalist_fixed_curriculum/run/progress.csv.gz=models/generalist_fixed_curriculum/run/best.pbck
-  no_demos=models/generalist_no_demos/run/progress.csv.gz=models/generalist_no_demos/run/best.pbck)
+runs=(v2=experiments/generalist/progress.csv.xz=models/generalist/policy.pbck
+  fixed_curriculum=experiments/generalist_fixed_curriculum/progress.csv.gz=experiments/generalist_fixed_curriculum/best.pbck
+  no_demos=experiments/generalist_no_demos/progress.csv.gz=experiments/generalist_no_demos/best.pbck)
 [[ -n ${RUNS:-} ]] && read -r -a runs <<<"$RUNS"
-no_chunking=${NO_CHUNKING:-models/generalist_no_chunking/run/progress.csv.gz=models/generalist_no_chunking/run/best.pbck}
+no_chunking=${NO_CHUNKING:-experiments/generalist_no_chunking/progress.csv.gz=experiments/generalist_no_chunking/best.pbck}
 mkdir -p "$out"
 # A progress file's CSV text, whether plain, gzipped or xz-compressed.
 unpack() {

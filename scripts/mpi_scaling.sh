@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Measures parkbench_train on 1 process and on N ranks (default 2) with configs/mpi_scaling.json
+# Measures parkbench_train on 1 process and on N ranks (default 2) with experiments/mpi_scaling/config.json
 # (the generalist recipe's PPO sizes on the bundled scenes; docs/cluster.md, "Scaling"): steps/s
 # and the time per update split into rollout, rollout exchange, shard compute, shard exchange
 # and the rest of the learner, as means over the updates after the first.
@@ -15,7 +15,7 @@ echo "ranks  steps/s  collect_s  (rollout exchange)  learn_s  (shards  shard exc
 for ranks in 1 "${@:-2}"; do
   launch=()
   [ "$ranks" -gt 1 ] && launch=(mpirun --oversubscribe -np "$ranks")
-  "${launch[@]}" "$bin" --scenarios scenarios --config configs/mpi_scaling.json \
+  "${launch[@]}" "$bin" --scenarios scenarios --config experiments/mpi_scaling/config.json \
     --out "$out/r$ranks" --verbose > "$out/r$ranks.log" 2>&1
   # rank 0's debug lines: "update U: collect C s (rollout exchange G s), learn L s (shards S s,
   # shard exchange X s)"; the info line's "N steps/s".

@@ -6,8 +6,8 @@
 #   scripts/paper_recipe_ablations.sh train [NAME ...]   # default: every config, in order
 #   scripts/paper_recipe_ablations.sh eval  [NAME ...]
 #   python3 scripts/paper_recipe_table.py   # the table of docs/ppo_check.md from the above
-# Configs: models/paper_recipe/ablations/NAME.json: `recipe` is the recipe itself
-# (models/paper_recipe/train_config.json at this budget), every other one adds one change.
+# Configs: experiments/paper_recipe/ablations/NAME.json: `recipe` is the recipe itself
+# (experiments/paper_recipe/config.json at this budget), every other one adds one change.
 # Runs: $RUN_ROOT/NAME (default runs/paper_recipe_ablations), resumed when a checkpoint exists.
 # Two workers may share the list: each claims a run with an atomic mkdir of NAME.claim (released
 # on exit, also by Ctrl-C); a finished run leaves NAME.done.
@@ -33,7 +33,7 @@ last_checkpoint() { ls "$1"/checkpoints/update_*.pbck 2>/dev/null | sort | tail 
 case $mode in
 train)
   for name in "${names[@]}"; do
-    config=models/paper_recipe/ablations/$name.json
+    config=experiments/paper_recipe/ablations/$name.json
     [[ -f $config ]] || { echo "no config $config" >&2; exit 1; }
     [[ -e $root/$name.done ]] && continue
     mkdir "$root/$name.claim" 2>/dev/null || continue # another worker has it

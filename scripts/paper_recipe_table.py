@@ -9,7 +9,7 @@ stage and on the 51 logged starts, configs/sweeps/curriculum_stages.json).
 RUN_ROOT defaults to runs/paper_recipe_ablations; NAME defaults to every folder in it with an
 eval.json, `recipe` first. The "change" column is the difference of the run's effective config
 (config.json) from the recipe run's, so it cannot drift from what ran. A run's progress.csv may
-be gzipped (progress.csv.gz), as the committed runs in models/paper_recipe/ablations/runs are.
+be gzipped (progress.csv.gz), as the committed runs in experiments/paper_recipe/ablations/runs are.
 All numbers are training numbers: the stages' spawns and the logged starts are the scenes these
 policies trained on.
 """

@@ -26,16 +26,16 @@ eval_rl "the same + shield + goal shot (ours, shipped, --preset shielded_shot)" 
   models/ppo_cl_chunk_demo/policy.pbck ppo_cl_chunk_demo_shot --preset shielded_shot
 eval_rl "the same + shield + goal shot + retries (ours, shipped, --preset retry)" \
   models/ppo_cl_chunk_demo/policy.pbck ppo_cl_chunk_demo_retry --preset retry
-eval_rl "behaviour cloning only (its start)" models/ppo_cl_chunk_demo/bc_policy.pbck bc_only \
+eval_rl "behaviour cloning only (its start)" experiments/ppo_cl_chunk_demo/bc_policy.pbck bc_only \
   --cl "✗"
-eval_rl "PPO + rollout CL + chunking (ours)" models/ppo_cl_chunk/policy.pbck ppo_cl_chunk
+eval_rl "PPO + rollout CL + chunking (ours)" experiments/ppo_cl_chunk/policy.pbck ppo_cl_chunk
 # Policy-guided search (rl_search) with the shipped default policy, then Hybrid A* where its tree
 # holds no path; one thread, as the RL rows.
 build/bin/parkbench_eval --planner rl_search --policy models/generalist/policy.pbck \
   --scenarios "$scenarios" --threads 1 --label "rl_search: policy-guided search + Hybrid A* (ours)" \
   --json "$out/rl_search.json" --csv "$out/rl_search.csv"
 for name in ppo_cl_repeat ppo_cl ppo; do
-  policy=models/ablations/$name/policy.pbck
+  policy=experiments/ablations/$name/policy.pbck
   [ -f "$policy" ] || { echo "skipping $name: $policy not found"; continue; }
   case $name in
     ppo_cl_repeat) label="PPO + rollout CL + repeat chunks (ours)";;

@@ -2,8 +2,8 @@
 # Trains the ablations of docs/results.md one after the other, each resumable:
 #   scripts/train_ablations.sh [RUN_ROOT] [SCENARIO_DIR]
 # ppo (no curriculum, no chunking), ppo_cl (curriculum, no chunking), ppo_cl_repeat
-# (curriculum, h = 4 repeated-action chunks); configs in models/ablations/NAME/train_config.json,
-# same env, network and PPO settings as models/ppo_cl_chunk. Run dirs: RUN_ROOT/NAME.
+# (curriculum, h = 4 repeated-action chunks); configs in experiments/ablations/NAME/config.json,
+# same env, network and PPO settings as experiments/ppo_cl_chunk. Run dirs: RUN_ROOT/NAME.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=${1:-runs/ablations}
@@ -14,6 +14,6 @@ for name in ppo ppo_cl ppo_cl_repeat; do
   run_dir=$root/$name
   resume=()
   ls "$run_dir"/checkpoints/*.pbck >/dev/null 2>&1 && resume=(--resume)
-  build/bin/parkbench_train --scenarios "$scenarios" --config models/ablations/$name/train_config.json \
+  build/bin/parkbench_train --scenarios "$scenarios" --config experiments/ablations/$name/config.json \
     --out "$run_dir" --seed 1 "${resume[@]}"
 done

@@ -8,15 +8,15 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 run_dir=${1:-runs/ppo_cl_chunk}
 scenarios=${2:-${PARKBENCH_DATA:-../shared/parkbench/rear_in}}
-config=models/ppo_cl_chunk/train_config.json
+config=experiments/ppo_cl_chunk/config.json
 scripts/install_deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j "$(nproc)" --target parkbench_train
 # A fresh run dir starts from the checkpoint committed in models/ (so training goes on across
 # machines and sessions) when there is one.
-if [ ! -d "$run_dir/checkpoints" ] && ls models/ppo_cl_chunk/checkpoints/*.pbck >/dev/null 2>&1; then
+if [ ! -d "$run_dir/checkpoints" ] && ls experiments/ppo_cl_chunk/checkpoints/*.pbck >/dev/null 2>&1; then
   mkdir -p "$run_dir"
-  cp -r models/ppo_cl_chunk/checkpoints models/ppo_cl_chunk/progress.csv "$run_dir"/
+  cp -r experiments/ppo_cl_chunk/checkpoints experiments/ppo_cl_chunk/progress.csv "$run_dir"/
 fi
 resume=()
 [ -d "$run_dir/checkpoints" ] && ls "$run_dir"/checkpoints/*.pbck >/dev/null 2>&1 && resume=(--resume)

@@ -1,13 +1,12 @@
 // Reading config files: the JSON text with its size limits, and errors that name the file.
 #include "parkbench/config/config_json.hpp"
 
-#include "parkbench/io/atomic_file.hpp"
-#include "parkbench/io/json_limits.hpp"
+#include "parkbench/io/json_file.hpp"
 
 namespace parkbench::detail {
 
 nlohmann::json read_json_file(const std::filesystem::path& file) {
-  return io::parse_json(io::read_file(file, io::kMaxJsonBytes), file.string());
+  return io::read_config_json(file);
 }
 
 Error file_error(const std::filesystem::path& file, const Error& inner) {
@@ -15,9 +14,3 @@ Error file_error(const std::filesystem::path& file, const Error& inner) {
 }
 
 }  // namespace parkbench::detail
-
-namespace parkbench::io {
-void write_json_file(const nlohmann::json& j, const std::filesystem::path& file) {
-  write_file_atomically(file, j.dump(2) + "\n");
-}
-}  // namespace parkbench::io

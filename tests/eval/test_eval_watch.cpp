@@ -20,7 +20,6 @@ using nlohmann::json;
 
 namespace {
 using Run = parkbench::test::CommandRun;
-const fs::path kModel = parkbench::test::bundled_dir().parent_path() / "models/ppo_cl_chunk_demo";
 Run watch_eval(const std::string& flags) {
   return parkbench::test::run_command("'" + parkbench::test::eval_tool().string() +
                                       "' --scenarios '" + parkbench::test::bundled_dir().string() +
@@ -51,8 +50,9 @@ TEST_CASE("parkbench_eval --watch: a row per checkpoint, the best kept", "[cli][
   const parkbench::test::TempDir dir("eval_watch");
   const fs::path run = dir.path / "run";
   fs::create_directories(run / "checkpoints");
-  const fs::path first = kModel / "bc_policy.pbck";
-  const fs::path second = kModel / "checkpoints/update_00055042.pbck";
+  // The two shipped policies.
+  const fs::path first = parkbench::test::repo_dir() / "models/generalist/policy.pbck";
+  const fs::path second = parkbench::test::repo_dir() / "models/ppo_cl_chunk_demo/policy.pbck";
   fs::copy_file(first, run / "checkpoints/update_00000005.pbck");
   // No trainer runs for this folder: the newest checkpoint is scored and the watch ends.
   Run r = watch_eval("--watch '" + run.string() + "' --period 0");
@@ -85,7 +85,8 @@ TEST_CASE("parkbench_eval --watch: runs while the trainer does", "[cli][watch]")
   const parkbench::test::TempDir dir("eval_watch");
   const fs::path run = dir.path / "run";
   fs::create_directories(run / "checkpoints");
-  fs::copy_file(kModel / "bc_policy.pbck", run / "checkpoints/update_00000005.pbck");
+  fs::copy_file((parkbench::test::repo_dir() / "models/generalist/policy.pbck"),
+                run / "checkpoints/update_00000005.pbck");
   // A stand-in trainer for 2 s: a process named "parkbench_train --out RUN". The name is put
   // together in the shell, so that the shell's own command line does not match it.
   const auto start = std::chrono::steady_clock::now();
@@ -120,7 +121,8 @@ TEST_CASE("parkbench_eval --watch: flags that do not apply", "[cli][watch]") {
       {watch + " --period -1", "--period: '-1' must be >= 0"},
       {watch + " --planner hybrid_astar", "--planner rl only"},
       {watch + " --json r.json", "--watch: --json does not apply"},
-      {watch + " --policy '" + (kModel / "policy.pbck").string() + "'",
+      {watch + " --policy '" +
+           (parkbench::test::repo_dir() / "models/ppo_cl_chunk_demo/policy.pbck").string() + "'",
        "--watch: --policy does not apply"},
   };
   for (const auto& c : cases) {

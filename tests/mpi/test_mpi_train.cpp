@@ -130,7 +130,7 @@ TEST_CASE("2 ranks with E envs each give the checkpoints of one process with 2E 
 
 TEST_CASE("the whole pipeline on 2 ranks ends as in one process", "[mpi][cli][pipeline]") {
   if (!built()) return;
-  const fs::path smoke = test::bundled_dir().parent_path() / "configs" / "generalist_smoke.json";
+  const fs::path smoke = test::repo_dir() / "tests/data/generalist_smoke.json";
   // DAgger rounds run in one process: under mpirun they are refused, clearly, before any work.
   const fs::path dir = fresh("parkbench_test_mpi_pipeline");
   const Run refused = run_shell_train(mpirun(2) + train_bin() + " --config " + smoke.string() +

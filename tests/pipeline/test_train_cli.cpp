@@ -1,4 +1,4 @@
-// The one-command pipeline through parkbench_train with configs/generalist_smoke.json (a few
+// The one-command pipeline through parkbench_train with tests/data/generalist_smoke.json (a few
 // generated scenes, a few updates, three DAgger rounds): every phase runs and leaves its files; an
 // interrupted run resumed with --resume ends bit-identical to an uninterrupted one; a run folder
 // is never restarted by accident; a config that trains on validation seeds is refused. Skipped
@@ -22,9 +22,7 @@ using Run = test::CommandRun;
 Run train(const std::string& arguments) {
   return test::run_command((test::bin_dir() / "parkbench_train").string() + " " + arguments);
 }
-fs::path smoke_config() {
-  return test::bundled_dir().parent_path() / "configs" / "generalist_smoke.json";
-}
+fs::path smoke_config() { return test::repo_dir() / "tests/data/generalist_smoke.json"; }
 fs::path fresh(const char* name) {
   const fs::path dir = fs::temp_directory_path() / name;
   fs::remove_all(dir);

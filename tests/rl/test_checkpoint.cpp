@@ -202,8 +202,7 @@ TEST_CASE("A resume starts from the newest checkpoint on a boundary", "[checkpoi
 TEST_CASE("A checkpoint from before point selection and charge_remaining_time loads as before",
           "[checkpoint]") {
   // Written by the first training run (PBCKPT v1 without env.observation.selection).
-  const fs::path old = fs::path(PARKBENCH_TEST_SCENARIO_DIR).parent_path() / "models" /
-                       "ppo_cl_chunk_nearest" / "checkpoints" / "update_00004876.pbck";
+  const fs::path old = test::repo_dir() / "tests/data/checkpoint_v1_nearest.pbck";
   if (!fs::exists(old)) {
     WARN(old << " not found; skipped");
     return;

@@ -27,6 +27,7 @@
 #include "parkbench/core/error.hpp"
 #include "parkbench/core/vehicle.hpp"
 #include "parkbench/env/parking_env.hpp"
+#include "parkbench/io/json_file.hpp"
 #include "parkbench/io/scenario_io.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
 #include "parkbench/planners/ompl_planner.hpp"
@@ -51,6 +52,7 @@ void from_json(const nlohmann::json& j, EnvConfig& value);
 
 namespace detail {
 
+//! A config file with its "base" chain resolved (io::read_config_json).
 nlohmann::json read_json_file(const std::filesystem::path& file);
 //! Prefixes "file: " to a config error message.
 Error file_error(const std::filesystem::path& file, const Error& inner);
@@ -79,9 +81,6 @@ std::string config_to_string(const T& value) {
   to_json(j, value);
   return j.dump(2) + "\n";
 }
-
-//! Writes JSON (2-space indented), atomically (temp file + rename).
-void write_json_file(const nlohmann::json& j, const std::filesystem::path& file);
 
 //! Writes a config struct as JSON, atomically.
 template <class T>
