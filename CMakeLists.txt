@@ -81,7 +81,17 @@ function(parkbench_add_module name)
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
   add_library(parkbench::${name} ALIAS ${target})
   set(PARKBENCH_MODULES ${PARKBENCH_MODULES} ${target} PARENT_SCOPE)
+  # For the layering check (src/cmake/module_includes.cmake): the parkbench modules linked.
+  set(deps "")
+  foreach(dep ${ARGN})
+    if(dep MATCHES "^parkbench_(.+)_lib$")
+      list(APPEND deps ${CMAKE_MATCH_1})
+    endif()
+  endforeach()
+  set_property(GLOBAL PROPERTY PARKBENCH_DEPS_${name} ${deps})
+  set_property(GLOBAL APPEND PROPERTY PARKBENCH_MODULE_NAMES ${name})
 endfunction()
+include(${PROJECT_SOURCE_DIR}/src/cmake/module_includes.cmake)
 
 # The planning core (include/parkbench/core/): pose, vehicle, bicycle model, footprint, collision
 # checker, Reeds-Shepp, scenario. Header-only (no src/core/), so parkbench::core is an INTERFACE
@@ -100,7 +110,7 @@ set(MPI_CXX_SKIP_MPICXX ON)  # the C API only; the C++ bindings are deprecated
 find_package(MPI QUIET COMPONENTS CXX)
 option(PARKBENCH_MPI "Data-parallel training and evaluation over MPI (needs e.g. Debian libopenmpi-dev)"
        ${MPI_CXX_FOUND})
-parkbench_add_module(mpi)
+parkbench_add_module(mpi parkbench_core_lib)
 if(PARKBENCH_MPI)
   if(NOT MPI_CXX_FOUND)
     message(FATAL_ERROR "PARKBENCH_MPI=ON but MPI was not found (Debian: apt-get install libopenmpi-dev openmpi-bin)")
@@ -114,28 +124,36 @@ endif()
 parkbench_add_module(rl parkbench_env_lib parkbench_io_lib parkbench_mpi_lib Eigen3::Eigen)
 # The search planners (Hybrid A*, primitive A*, OMPL): no PPO or network code.
 parkbench_add_module(planners parkbench_env_lib parkbench_core_lib)
-# Planning with a learned policy and for one (include/parkbench/learned/): the RL planner, its
-# safety shield and goal shot, and the primitive A* expert's demonstrations for behaviour cloning.
+# Judging a path (include/parkbench/score/): success criteria, metrics, perturbed scenes. Core
+# only, so a search-only program scores its paths without linking any planner or PPO.
+parkbench_add_module(score parkbench_core_lib)
+# Planning with a learned policy (include/parkbench/learned/): the RL planner, its safety shield
+# and goal shot, and the policy-guided search.
 parkbench_add_module(learned parkbench_planners_lib parkbench_rl_lib parkbench_mpi_lib)
 parkbench_add_module(render parkbench_core_lib parkbench_io_lib)
 parkbench_add_module(config parkbench_io_lib parkbench_env_lib parkbench_rl_lib parkbench_planners_lib
                      parkbench_learned_lib)
-# The planner registry (include/parkbench/eval/planner_registry.hpp) lives here, the lowest
-# module that sees every planner and its JSON config.
-parkbench_add_module(eval parkbench_config_lib parkbench_planners_lib parkbench_learned_lib parkbench_render_lib
-                     parkbench_io_lib spdlog::spdlog)
-parkbench_add_module(generator parkbench_eval_lib parkbench_config_lib parkbench_planners_lib parkbench_io_lib)
-# Evaluation suites (include/parkbench/suite/suite.hpp): above eval and the generator, whose
-# solvability check itself uses eval.
-parkbench_add_module(suite parkbench_eval_lib parkbench_generator_lib parkbench_config_lib)
+# Procedural scenes, each proven solvable by Hybrid A* and judged by score.
+parkbench_add_module(generator parkbench_score_lib parkbench_config_lib parkbench_planners_lib
+                     parkbench_io_lib parkbench_mpi_lib)
+# Evaluation (include/parkbench/eval/): the planner registry (the lowest module that sees every
+# planner and its JSON config), runs over folders, reports, and the suites of generated and
+# recorded sets.
+parkbench_add_module(eval parkbench_score_lib parkbench_config_lib parkbench_planners_lib
+                     parkbench_learned_lib parkbench_render_lib parkbench_generator_lib parkbench_io_lib
+                     spdlog::spdlog)
 
-# The training pipeline of parkbench_train (docs/generalist.md): scenes, expert phases.
-parkbench_add_module(pipeline parkbench_generator_lib parkbench_config_lib parkbench_planners_lib
+# The training pipeline of parkbench_train (docs/generalist.md): scenes, the primitive A*
+# expert's demonstrations, cloning, DAgger rounds.
+parkbench_add_module(train parkbench_generator_lib parkbench_config_lib parkbench_planners_lib
                      parkbench_learned_lib parkbench_rl_lib)
-parkbench_add_module(classic parkbench_config_lib parkbench_rl_lib parkbench_env_lib)
+# CartPole and Acrobot: PPO checked against the RL Zoo's published results (docs/ppo_check.md).
+parkbench_add_module(classic_control parkbench_config_lib parkbench_rl_lib parkbench_env_lib)
 # From a path to a drive (include/parkbench/trajectory/, docs/trajectory.md): smoothing, speed
 # profiles, time-stamped trajectories, closed-loop tracking judged by the evaluator's check.
 parkbench_add_module(trajectory parkbench_eval_lib parkbench_render_lib parkbench_io_lib)
+
+parkbench_check_module_includes()
 
 # OMPL (optional, Debian libompl-dev): the ompl_* planners of the registry (planners/ompl_planner.hpp).
 find_package(ompl QUIET)

@@ -8,9 +8,9 @@
 #include <string>
 
 #include "parkbench/io/scenario_io.hpp"
-#include "parkbench/learned/demonstration_search.hpp"
 #include "parkbench/planners/primitive_search.hpp"
 #include "parkbench/rl/behaviour_cloning.hpp"
+#include "parkbench/train/demonstration_search.hpp"
 
 namespace {
 
@@ -46,9 +46,9 @@ void BM_BehaviourCloningEpoch(benchmark::State& state) {
   for (const char* name : {"angled_slot", "narrow_aisle", "perpendicular_slot", "tight_corner"})
     scenarios.push_back(parkbench::load_scenario(scenario_file(name)));
   const parkbench::WorldSet worlds = parkbench::make_worlds(scenarios, env);
-  parkbench::DemonstrationConfig demo_config;
+  parkbench::train::DemonstrationConfig demo_config;
   demo_config.extra_per_scenario = 8;
-  const auto set = parkbench::generate_demonstrations(worlds, env, demo_config);
+  const auto set = parkbench::train::generate_demonstrations(worlds, env, demo_config);
   const parkbench::rl::DemoSamples samples =
       parkbench::rl::replay_demonstrations(set.demos, worlds, env, {});
   parkbench::rl::NetworkConfig net;

@@ -20,7 +20,6 @@
 #include <string>
 #include <vector>
 
-#include "parkbench/eval/metrics.hpp"
 #include "parkbench/generator/generator_config.hpp"
 #include "parkbench/generator/scene_generator.hpp"
 #include "parkbench/io/scenario_io.hpp"
@@ -28,6 +27,7 @@
 #include "parkbench/planners/hybrid_astar.hpp"
 #include "parkbench/rl/checkpoint.hpp"
 #include "parkbench/rl/network_io.hpp"
+#include "parkbench/score/metrics.hpp"
 
 namespace {
 
@@ -99,8 +99,8 @@ void plan_set(benchmark::State& state, const std::string& set, P& planner, Expan
       times.push_back(r.time_s);
       if (r.status == PlanStatus::Success) {
         successes += 1.0;
-        length += eval::path_length(r.path);
-        pivots += eval::count_pivots(r.path);
+        length += score::path_length(r.path);
+        pivots += score::count_pivots(r.path);
       }
       expanded += static_cast<double>(expansions(planner));
       by_fallback += fallback(planner) ? 1.0 : 0.0;

@@ -24,12 +24,12 @@ int main(int argc, char** argv) {
     search_config.policy = config.policy;
     RlSearch search(search_config);
 
-    const eval::SuccessCriteria criteria;  // 0.2 m, 3 degrees, no collision
+    const score::SuccessCriteria criteria;  // 0.2 m, 3 degrees, no collision
     const CollisionChecker judge(scene, criteria.vehicle);
     for (Planner* planner : {static_cast<Planner*>(&astar), static_cast<Planner*>(&policy),
                              static_cast<Planner*>(&search)}) {
       const PlanResult plan = planner->plan(scene, PlanOptions{});
-      const auto m = eval::evaluate_case(scene, plan, plan.time_s, judge, criteria);
+      const auto m = score::evaluate_case(scene, plan, plan.time_s, judge, criteria);
       std::printf("%-12s %-8s %6.2f m %2d pivots %8.2f ms\n", planner->name().c_str(),
                   m.success ? "parked" : "failed", m.distance_m, m.pivots, 1e3 * plan.time_s);
       render::SvgOptions picture;

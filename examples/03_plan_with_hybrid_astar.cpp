@@ -9,9 +9,9 @@
 
 #include "parkbench/core/collision.hpp"
 #include "parkbench/core/error.hpp"
-#include "parkbench/eval/metrics.hpp"
 #include "parkbench/io/scenario_io.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
+#include "parkbench/score/metrics.hpp"
 
 int main(int argc, char** argv) {
   namespace fs = std::filesystem;
@@ -35,10 +35,10 @@ int main(int argc, char** argv) {
     const parkbench::PlanResult result = planner.plan(scenario, options);
 
     // Judge the path as the evaluation does: against every obstacle of the scenario.
-    const parkbench::eval::SuccessCriteria criteria;
+    const parkbench::score::SuccessCriteria criteria;
     const parkbench::CollisionChecker all(scenario, criteria.vehicle);
     const auto metrics =
-        parkbench::eval::evaluate_case(scenario, result, result.time_s, all, criteria);
+        parkbench::score::evaluate_case(scenario, result, result.time_s, all, criteria);
 
     std::cout << "scenario  " << scenario.name << '\n'
               << "status    " << parkbench::to_string(result.status) << "  (" << result.message

@@ -5,8 +5,8 @@
 #include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/eval/planner_registry.hpp"
+#include "parkbench/eval/suite.hpp"
 #include "parkbench/io/json_limits.hpp"
-#include "parkbench/suite/suite.hpp"
 
 namespace {
 template <class T>

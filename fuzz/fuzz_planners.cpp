@@ -2,7 +2,7 @@
 // budgets: random polylines; start and goal anywhere (inside obstacles too, equal, far apart);
 // tiny and huge scenes. Each plan must end in a valid status (or a parkbench::Error for a scene
 // too large), and every reported success must be a success by the evaluation's own check
-// (eval::evaluate_case: reaches the target and no path pose collides with any obstacle).
+// (score::evaluate_case: reaches the target and no path pose collides with any obstacle).
 #include <fuzzer/FuzzedDataProvider.h>
 #include <unistd.h>
 
@@ -16,12 +16,12 @@
 
 #include "fuzz_support.hpp"
 #include "parkbench/core/error.hpp"
-#include "parkbench/eval/metrics.hpp"
 #include "parkbench/eval/planner_registry.hpp"
 #include "parkbench/io/detail/polyline_ops.hpp"
 #include "parkbench/learned/rl_planner.hpp"
 #include "parkbench/rl/checkpoint.hpp"
 #include "parkbench/rl/trainer.hpp"
+#include "parkbench/score/metrics.hpp"
 
 using namespace parkbench;
 
@@ -146,9 +146,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const int status = static_cast<int>(r.status);
   if (status < 0 || status > static_cast<int>(PlanStatus::InvalidInput)) std::abort();
   if (r.status == PlanStatus::Success) {
-    const eval::SuccessCriteria criteria;
+    const score::SuccessCriteria criteria;
     const CollisionChecker all(s, criteria.vehicle, criteria.collision);
-    const eval::CaseMetrics m = eval::evaluate_case(s, r, r.time_s, all, criteria);
+    const score::CaseMetrics m = score::evaluate_case(s, r, r.time_s, all, criteria);
     if (!m.success) {
       std::fprintf(stderr,
                    "%s reported success, the evaluation says: reached %d, collision-free %d\n",

@@ -4,8 +4,8 @@
 #include "eval_sweep.hpp"
 #include "fuzz_support.hpp"
 #include "parkbench/core/error.hpp"
+#include "parkbench/eval/suite.hpp"
 #include "parkbench/io/json_limits.hpp"
-#include "parkbench/suite/suite.hpp"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   parkbench::fuzz::quiet();

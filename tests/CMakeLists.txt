@@ -18,8 +18,8 @@ target_include_directories(parkbench_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 # short: the parkbench, Eigen, Boost and Catch2 headers are parsed once per module, not once per
 # file (403 s of compiler time for the tests before, 180 s after, on this 2-core machine; helpers
 # that two files of a module share live in test_support.hpp, names private to a file are unique).
-set(test_modules core io env rl planners learned render config eval generator suite pipeline classic
-    trajectory)
+set(test_modules core io env rl planners score learned render config eval generator train
+    classic_control trajectory)
 if(PARKBENCH_MPI)
   list(APPEND test_modules mpi)  # tests/mpi/: mpirun -np 2 against one process
 endif()
@@ -45,6 +45,14 @@ endforeach()
 if(PARKBENCH_MPI)
   target_compile_definitions(test_mpi PRIVATE PARKBENCH_TEST_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
+
+# The layering check (src/cmake/module_includes.cmake) fails on an include of an unlinked module.
+add_test(NAME layering_check_catches_an_unlinked_include
+         COMMAND ${CMAKE_COMMAND} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/layering_check.cmake
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(layering_check_catches_an_unlinked_include PROPERTIES
+  PASS_REGULAR_EXPRESSION "the closure passes.*layering broken:.*bad.cpp.*module 'high' is not linked by module 'mid'"
+  FAIL_REGULAR_EXPRESSION "not reached")
 
 # The scripts that make the docs' comparison tables (tests/scripts/): plain python3, no packages.
 find_package(Python3 COMPONENTS Interpreter)

@@ -91,11 +91,11 @@
 #include "parkbench/planners/primitive_search.hpp"
 
 // Planning with a learned policy
-#include "parkbench/learned/demonstration_search.hpp"
 #include "parkbench/learned/goal_shot.hpp"
 #include "parkbench/learned/rl_planner.hpp"
 #include "parkbench/learned/rl_search.hpp"
 #include "parkbench/learned/safety_shield.hpp"
+#include "parkbench/train/demonstration_search.hpp"
 
 // Rendering
 #include "parkbench/render/line_plot.hpp"
@@ -107,11 +107,11 @@
 
 // Evaluation and the planner registry
 #include "parkbench/eval/evaluation.hpp"
-#include "parkbench/eval/metrics.hpp"
-#include "parkbench/eval/perturbation.hpp"
 #include "parkbench/eval/planner_registry.hpp"
 #include "parkbench/eval/rank_evaluation.hpp"
 #include "parkbench/eval/report.hpp"
+#include "parkbench/score/metrics.hpp"
+#include "parkbench/score/perturbation.hpp"
 
 // Scene generator
 #include "parkbench/generator/generator_config.hpp"
@@ -120,7 +120,7 @@
 #include "parkbench/generator/solvability.hpp"
 
 // Evaluation suites
-#include "parkbench/suite/suite.hpp"
+#include "parkbench/eval/suite.hpp"
 
 // From a path to a drive: smoothing, speed profiles, trajectories, closed-loop tracking
 #include "parkbench/trajectory/motion_limits.hpp"
@@ -134,12 +134,12 @@
 #include "parkbench/trajectory/trajectory_plots.hpp"
 
 // Training pipeline
-#include "parkbench/pipeline/expert_phases.hpp"
-#include "parkbench/pipeline/scene_cache.hpp"
-#include "parkbench/pipeline/training_scenes.hpp"
+#include "parkbench/train/expert_phases.hpp"
+#include "parkbench/train/scene_cache.hpp"
+#include "parkbench/train/training_scenes.hpp"
 
 // Classic-control tasks (the PPO check against published SB3 results)
-#include "parkbench/classic/acrobot.hpp"
-#include "parkbench/classic/cartpole.hpp"
-#include "parkbench/classic/classic_config_json.hpp"
-#include "parkbench/classic/classic_trainer.hpp"
+#include "parkbench/classic_control/acrobot.hpp"
+#include "parkbench/classic_control/cartpole.hpp"
+#include "parkbench/classic_control/classic_config_json.hpp"
+#include "parkbench/classic_control/classic_trainer.hpp"

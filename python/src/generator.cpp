@@ -10,9 +10,9 @@
 #include "bindings.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/eval/planner_registry.hpp"
+#include "parkbench/eval/suite.hpp"
 #include "parkbench/generator/generator_config.hpp"
 #include "parkbench/generator/scene_generator.hpp"
-#include "parkbench/suite/suite.hpp"
 
 namespace parkbench::python {
 namespace {
@@ -95,10 +95,10 @@ void bind_generator(py::module_& m) {
       py::arg("family"), py::arg("config_file"));
   m.attr("SEED_RANGES") =
       py::dict(py::arg("train") =
-                   py::make_tuple(generator::kTrainSeedBegin, generator::kValidationSeedBegin),
+                   py::make_tuple(parkbench::kTrainSeedBegin, parkbench::kValidationSeedBegin),
                py::arg("validation") =
-                   py::make_tuple(generator::kValidationSeedBegin, generator::kTestSeedBegin),
-               py::arg("test") = py::make_tuple(generator::kTestSeedBegin, generator::kSeedEnd));
+                   py::make_tuple(parkbench::kValidationSeedBegin, parkbench::kTestSeedBegin),
+               py::arg("test") = py::make_tuple(parkbench::kTestSeedBegin, parkbench::kSeedEnd));
   m.def("evaluate_suite", &evaluate_suite, py::arg("suite"), py::arg("search_dirs"),
         py::arg("planner"), py::arg("config_json"), py::arg("threads"), py::arg("time_budget_s"),
         py::arg("label"), py::arg("json_file"));

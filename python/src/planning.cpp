@@ -12,13 +12,13 @@
 #include "parkbench/core/error.hpp"
 #include "parkbench/env/vector_env.hpp"
 #include "parkbench/eval/evaluation.hpp"
-#include "parkbench/eval/metrics.hpp"
 #include "parkbench/eval/planner_registry.hpp"
 #include "parkbench/eval/report.hpp"
 #include "parkbench/io/path_io.hpp"
 #include "parkbench/learned/rl_planner.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
 #include "parkbench/rl/checkpoint.hpp"
+#include "parkbench/score/metrics.hpp"
 #include "parkbench/trajectory/trajectory.hpp"
 #include "parkbench/trajectory/trajectory_config_json.hpp"
 #include "parkbench/trajectory/trajectory_io.hpp"
@@ -48,7 +48,7 @@ std::unique_ptr<Planner> make_named_planner(const std::string& name, const nlohm
   }
 }
 
-py::dict metrics_dict(const eval::CaseMetrics& m) {
+py::dict metrics_dict(const score::CaseMetrics& m) {
   py::dict d;
   d["success"] = m.success;
   d["reached"] = m.reached;
@@ -69,7 +69,7 @@ py::dict plan(const Scenario& scene, const std::string& planner_name,
   if (!(time_budget_s > 0.0))
     throw Error("time_budget_s = " + std::to_string(time_budget_s) + ": must be > 0");
   PlanResult result;
-  eval::CaseMetrics metrics;
+  score::CaseMetrics metrics;
   {
     py::gil_scoped_release release;
     const auto t0 = std::chrono::steady_clock::now();
@@ -77,9 +77,9 @@ py::dict plan(const Scenario& scene, const std::string& planner_name,
     const double time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     // Judged as evaluate() judges a case: against all of the scene's obstacles.
-    const eval::SuccessCriteria criteria;
+    const score::SuccessCriteria criteria;
     const CollisionChecker checker(scene, criteria.vehicle, criteria.collision);
-    metrics = eval::evaluate_case(scene, result, time_s, checker, criteria);
+    metrics = score::evaluate_case(scene, result, time_s, checker, criteria);
   }
   py::dict d;
   d["planner"] = planner->name();
@@ -95,9 +95,9 @@ py::dict score(const Scenario& scene, py::handle path) {
   PlanResult result;
   result.status = PlanStatus::Success;
   result.path = array_to_path(path);
-  const eval::SuccessCriteria criteria;
+  const score::SuccessCriteria criteria;
   const CollisionChecker checker(scene, criteria.vehicle, criteria.collision);
-  return metrics_dict(eval::evaluate_case(scene, result, 0.0, checker, criteria));
+  return metrics_dict(score::evaluate_case(scene, result, 0.0, checker, criteria));
 }
 
 //! parkbench_eval's CL and Chunking columns for a policy file (src/tools/parkbench_eval.cpp,
@@ -175,7 +175,7 @@ py::dict plan_trajectory(const Scenario& scene, py::handle path, const std::stri
       throw Error("trajectory config: " + e.message());
     }
   }
-  const VehicleParams vehicle = eval::SuccessCriteria{}.vehicle;
+  const VehicleParams vehicle = score::SuccessCriteria{}.vehicle;
   trajectory::Trajectory t;
   {
     py::gil_scoped_release release;

@@ -47,7 +47,10 @@ def test_unseeded_reset_draws_a_seed_and_then_continues_the_stream(scenario_dir)
     a, _ = again.reset(seed=drawn)
     b, _ = again.reset()
     assert np.array_equal(a["ego"], first["ego"]) and np.array_equal(b["ego"], second["ego"])
-    assert not np.array_equal(first["ego"], second["ego"])
+    # The stream goes on: later resets differ. Two resets alone may meet the same start (5
+    # scenes, early curriculum stages), so ten are drawn; all ten alike would be a stuck stream.
+    later = [env.reset()[0]["ego"] for _ in range(10)]
+    assert any(not np.array_equal(later[0], other) for other in later[1:])
     assert again.np_random_seed == drawn
     assert isinstance(env.np_random, np.random.Generator)
     assert env.np_random.integers(2**32) == again.np_random.integers(2**32)

@@ -1,7 +1,7 @@
 // to_json / from_json of every config struct with a field table: one line per struct, the
 // fields themselves are in the struct's own header (core/field_table.hpp explains the table).
 #include "parkbench/config/config_json.hpp"
-#include "parkbench/config/field_json.hpp"
+#include "parkbench/io/field_json.hpp"
 
 namespace parkbench {
 PARKBENCH_FIELD_TABLE_JSON(VehicleParams)

@@ -69,9 +69,9 @@ EvalReport evaluate(const std::vector<Scenario>& scenarios, const PlannerFactory
         // Judged against every obstacle of the scenario, whatever subset the planner used; a
         // perturbation only moves the start, so the same checker serves it.
         const CollisionChecker all(logged, options.criteria.vehicle, options.criteria.collision);
-        std::optional<PerturbedCase> perturbed;
+        std::optional<score::PerturbedCase> perturbed;
         if (options.perturbation.active())
-          perturbed = perturb(logged, options.perturbation, case_key(logged.name), all);
+          perturbed = score::perturb(logged, options.perturbation, case_key(logged.name), all);
         const Scenario& s = perturbed ? perturbed->truth : logged;
         out.start = s.start;
         out.start_kept = perturbed && perturbed->start_kept;
@@ -79,7 +79,7 @@ EvalReport evaluate(const std::vector<Scenario>& scenarios, const PlannerFactory
         out.plan = planner.plan(perturbed ? perturbed->perceived : s, options.plan);
         const double time_s =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        out.metrics = evaluate_case(s, out.plan, time_s, all, options.criteria);
+        out.metrics = score::evaluate_case(s, out.plan, time_s, all, options.criteria);
         std::lock_guard<std::mutex> lock(mutex);
         ++done;
         if (on_case) on_case(done, scenarios.size(), out);
@@ -100,9 +100,9 @@ EvalReport evaluate(const std::vector<Scenario>& scenarios, const PlannerFactory
   }
   if (error) std::rethrow_exception(error);
 
-  std::vector<CaseMetrics> metrics;
+  std::vector<score::CaseMetrics> metrics;
   for (const CaseResult& c : report.cases) metrics.push_back(c.metrics);
-  report.summary = summarize(metrics);
+  report.summary = score::summarize(metrics);
   return report;
 }
 

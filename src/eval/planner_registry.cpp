@@ -7,8 +7,8 @@
 #include <utility>
 
 #include "parkbench/config/config_json.hpp"
-#include "parkbench/config/field_json.hpp"
 #include "parkbench/core/error.hpp"
+#include "parkbench/io/field_json.hpp"
 #include "parkbench/learned/rl_planner.hpp"
 #include "parkbench/learned/rl_search.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
@@ -35,7 +35,7 @@ std::vector<PlannerEntry> builtin_planners() {
          if (!config.is_null()) {
            nlohmann::json rest = config;
            if (rest.is_object() && rest.contains("env")) {
-             config::read_json(rest.at("env"), env, "env");
+             io::read_json(rest.at("env"), env, "env");
              rest.erase("env");
            }
            from_json(rest, c);

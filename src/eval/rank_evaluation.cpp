@@ -30,7 +30,7 @@ std::vector<CaseResult> unpack_cases(const std::string& bytes) {
   std::vector<CaseResult> cases(static_cast<std::size_t>(r.get<std::uint64_t>()));
   for (CaseResult& c : cases) {
     c.scenario = r.get_string();
-    c.metrics = r.get<CaseMetrics>();
+    c.metrics = r.get<score::CaseMetrics>();
     c.plan.status = r.get<PlanStatus>();
     c.plan.path.resize(static_cast<std::size_t>(r.get<std::uint64_t>()));
     for (PathPoint& p : c.plan.path) p = r.get<PathPoint>();
@@ -71,9 +71,9 @@ EvalReport evaluate_on_ranks(const mpi::Communicator& comm, const std::vector<Sc
     for (CaseResult& c : unpack_cases(piece.substr(1))) all.push_back(std::move(c));
   }
   report.cases = std::move(all);
-  std::vector<CaseMetrics> metrics;
+  std::vector<score::CaseMetrics> metrics;
   for (const CaseResult& c : report.cases) metrics.push_back(c.metrics);
-  report.summary = summarize(metrics);
+  report.summary = score::summarize(metrics);
   return report;
 }
 

@@ -29,7 +29,7 @@ std::string report_to_json(const EvalReport& report) {
                      {"pivots", c.metrics.pivots},
                      {"message", c.plan.message}});
   }
-  const Summary& s = report.summary;
+  const score::Summary& s = report.summary;
   json j{{"planner", report.planner},
          {"n", s.n},
          {"success_rate", s.success_rate},
@@ -169,7 +169,7 @@ std::string report_to_csv(const EvalReport& report) {
   out << "scenario,success,status,time_s,distance_m,pivots,final_position_error_m,"
          "final_heading_error_deg\n";
   for (const CaseResult& c : report.cases) {
-    const CaseMetrics& m = c.metrics;
+    const score::CaseMetrics& m = c.metrics;
     out << csv_field(c.scenario) << ',' << (m.success ? 1 : 0) << ',' << to_string(m.status) << ','
         << m.time_s << ',' << m.distance_m << ',' << m.pivots << ',' << m.final_position_error_m
         << ',' << rad_to_deg(m.final_heading_error_rad) << '\n';
@@ -295,7 +295,7 @@ std::string format_table(const std::vector<TableRow>& rows, const std::string& f
                     (tracked ? "|---:" : "") + "|\n";
   char numbers[160];  // the numbers only: the method text may be any length
   for (const TableRow& r : rows) {
-    const Summary& s = r.summary;
+    const score::Summary& s = r.summary;
     const std::string method = columns ? r.method + " | " + (r.cl.empty() ? "-" : r.cl) + " | " +
                                              (r.chunking.empty() ? "-" : r.chunking)
                                        : r.method;

@@ -6,9 +6,9 @@
 #include <sstream>
 
 #include "parkbench/config/config_json.hpp"
-#include "parkbench/config/field_json.hpp"
 #include "parkbench/core/detail/require.hpp"
 #include "parkbench/core/error.hpp"
+#include "parkbench/io/field_json.hpp"
 
 namespace parkbench::generator {
 
@@ -172,10 +172,10 @@ void GeneratorConfig::validate() const {
 PARKBENCH_FIELD_TABLE_JSON(LevelConfig)
 PARKBENCH_FIELD_TABLE_JSON(FamilyConfig)
 PARKBENCH_FIELD_TABLE_JSON(CheckConfig)
-void to_json(json& j, const GeneratorConfig& value) { config::write_json(j, value); }
+void to_json(json& j, const GeneratorConfig& value) { io::write_json(j, value); }
 void from_json(const json& j, GeneratorConfig& value) {
   value = default_generator_config();
-  config::read_json(j, value);  // runs GeneratorConfig::validate()
+  io::read_json(j, value);  // runs GeneratorConfig::validate()
 }
 
 std::string generator_config_to_string(const GeneratorConfig& value) {

@@ -5,9 +5,9 @@
 
 #include "parkbench/core/collision.hpp"
 #include "parkbench/env/parking_env.hpp"
-#include "parkbench/eval/metrics.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
 #include "parkbench/planners/primitive_search.hpp"
+#include "parkbench/score/metrics.hpp"
 
 namespace parkbench::generator {
 
@@ -19,14 +19,14 @@ constexpr double kUnlimited_s = 1e9;
 SolvabilityResult check_solvable(const Scenario& scene, const GeneratorConfig& config) {
   const auto t0 = std::chrono::steady_clock::now();
   SolvabilityResult out;
-  eval::SuccessCriteria criteria;
+  score::SuccessCriteria criteria;
   criteria.vehicle = config.vehicle;
   const CollisionChecker all_obstacles(scene, config.vehicle, criteria.collision);
   PlanOptions options;
   options.time_budget_s = kUnlimited_s;
   auto judge = [&](const PlanResult& plan, const char* name) {
-    const eval::CaseMetrics m =
-        eval::evaluate_case(scene, plan, plan.time_s, all_obstacles, criteria);
+    const score::CaseMetrics m =
+        score::evaluate_case(scene, plan, plan.time_s, all_obstacles, criteria);
     if (!m.success) return false;
     out.solved = true;
     out.planner = name;

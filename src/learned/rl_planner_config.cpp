@@ -3,9 +3,9 @@
 
 #include <cmath>
 
-#include "parkbench/config/field_json.hpp"
 #include "parkbench/core/detail/require.hpp"
 #include "parkbench/core/error.hpp"
+#include "parkbench/io/field_json.hpp"
 
 namespace parkbench {
 using detail::require;
@@ -73,7 +73,7 @@ RlPlannerConfig RlPlannerConfig::preset(const std::string& name) {
     // Read field by field, not with read_json: a preset has no policy, which validate() wants.
     RlPlannerConfig c;
     const nlohmann::json settings = nlohmann::json::parse(p.json);
-    config::detail::JsonReader reader(settings, "");
+    io::detail::JsonReader reader(settings, "");
     RlPlannerConfig::fields(c, reader);
     reader.finish();
     return c;

@@ -133,7 +133,7 @@ bool any_collision(const std::vector<Pose>& poses, const CollisionChecker& check
 }
 
 //! Index of the first colliding point, or path.size(): the evaluation's test
-//! (eval::first_collision; the planners module does not depend on eval).
+//! (score::first_collision; the planners module does not depend on eval).
 std::size_t eval_first_collision(const std::vector<PathPoint>& path,
                                  const CollisionChecker& checker) {
   for (std::size_t i = 0; i < path.size(); ++i)

@@ -100,7 +100,7 @@ private:
 };
 
 //! The project's goal test as an OMPL goal region: centre within position_tol_m and heading within
-//! heading_tol_rad (eval::reaches_target), which no OMPL distance threshold can express. Samples
+//! heading_tol_rad (score::reaches_target), which no OMPL distance threshold can express. Samples
 //! are the exact target first, then poses well inside the tolerance.
 class ParkingGoal final : public ob::GoalSampleableRegion {
 public:

@@ -5,7 +5,7 @@
 
 #include "parkbench/core/detail/require.hpp"
 #include "parkbench/core/error.hpp"
-#include "parkbench/generator/scene_generator.hpp"
+#include "parkbench/core/seed_ranges.hpp"
 #include "parkbench/rl/train_config.hpp"
 
 namespace parkbench::rl {
@@ -25,8 +25,8 @@ void SceneSources::validate(const std::string& owner, std::uint64_t seed_begin,
                 g.family == "angled",
             owner, field + ".family", g.family, "is not one of rear_in, head_in, parallel, angled");
     // The generator's own bound, checked here so that the message names the config key.
-    require(g.n >= 1 && g.n <= generator::kMaxSetScenes, owner, field + ".n", g.n,
-            "must be in [1, " + std::to_string(generator::kMaxSetScenes) + "]");
+    require(g.n >= 1 && g.n <= parkbench::kMaxSetScenes, owner, field + ".n", g.n,
+            "must be in [1, " + std::to_string(parkbench::kMaxSetScenes) + "]");
     require(g.seed >= seed_begin && g.seed < seed_end, owner, field + ".seed", g.seed,
             "lies outside the " + range + " seed range [" + std::to_string(seed_begin) + ", " +
                 std::to_string(seed_end) + ")");
@@ -49,7 +49,7 @@ void ValidationConfig::validate() const {
   require(max_episode_steps >= 1, owner, "max_episode_steps", max_episode_steps, "must be >= 1");
   require(scenes.folders.empty(), owner, "scenes.folders.size()", scenes.folders.size(),
           "validation uses generated validation sets only (their seeds are checked)");
-  scenes.validate(owner + ".scenes", generator::kValidationSeedBegin, generator::kTestSeedBegin,
+  scenes.validate(owner + ".scenes", parkbench::kValidationSeedBegin, parkbench::kTestSeedBegin,
                   "validation");
 }
 

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "parkbench/core/error.hpp"
-#include "parkbench/generator/scene_generator.hpp"
+#include "parkbench/core/seed_ranges.hpp"
 #include "parkbench/rl/demonstration.hpp"
 #include "parkbench/rl/network_io.hpp"
 
@@ -42,7 +42,7 @@ void TrainConfig::validate() const {
   if (start_stage < 1 || start_stage > static_cast<int>(curriculum.stages.size()))
     fail("start_stage", start_stage, "must lie in [1, number of curriculum stages]");
   // Training scenes from the training seed range only: validation and test scenes stay unseen.
-  scenes.validate("TrainConfig.scenes", generator::kTrainSeedBegin, generator::kValidationSeedBegin,
+  scenes.validate("TrainConfig.scenes", parkbench::kTrainSeedBegin, parkbench::kValidationSeedBegin,
                   "training");
   validation.validate();
   expert.validate();

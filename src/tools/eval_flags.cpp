@@ -22,7 +22,7 @@ time, travel distance and pivots (means over successful cases), as the paper's T
 
 namespace {
 
-//! "M,DEG": two finite numbers, M in [0, 10] and DEG in [0, 180] (eval::Perturbation's bounds,
+//! "M,DEG": two finite numbers, M in [0, 10] and DEG in [0, 180] (score::Perturbation's bounds,
 //! checked here so that the message names the flag, not the field).
 const CLI::Validator kMetresDegrees(
     [](std::string& text) -> std::string {

@@ -6,23 +6,23 @@
 #include "cli_common.hpp"
 #include "eval_flags.hpp"
 #include "parkbench/config/config_json.hpp"
-#include "parkbench/config/field_json.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
+#include "parkbench/io/field_json.hpp"
 #include "parkbench/io/json_limits.hpp"
 
 namespace parkbench::cli {
 
 namespace {
 
-using config::join_path;
-using config::key_error;
+using io::join_path;
+using io::key_error;
 
 std::vector<SweepSetting> read_settings(const nlohmann::json& list) {
   std::vector<SweepSetting> settings;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string path = join_path("settings", std::to_string(i));
-    config::detail::JsonReader r(list[i], path);
+    io::detail::JsonReader r(list[i], path);
     SweepSetting s;
     r.required("label", s.label, "the row's name");
     if (s.label.empty()) throw key_error(join_path(path, "label"), "empty");
@@ -46,7 +46,7 @@ std::vector<SweepPerturbation> read_perturbations(const nlohmann::json& list) {
   std::vector<SweepPerturbation> out;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string path = join_path("perturbations", std::to_string(i));
-    config::detail::JsonReader r(list[i], path);
+    io::detail::JsonReader r(list[i], path);
     SweepPerturbation p;
     r.required("label", p.label, "the row's name");
     if (p.label.empty()) throw key_error(join_path(path, "label"), "empty");
@@ -106,20 +106,20 @@ Sweep load_sweep(const std::string& file) {
 Sweep parse_sweep(const std::string& text, const std::string& file) {
   const nlohmann::json document = io::parse_json(text, file);
   try {
-    config::detail::JsonReader r(document, "");
+    io::detail::JsonReader r(document, "");
     const nlohmann::json& settings =
         r.require("settings", "the list of settings, [{\"label\": ..}, ...]");
     const nlohmann::json* perturbations = r.take("perturbations");
     r.finish();
     if (!settings.is_array() || settings.empty())
       throw key_error("settings", "expected an array with at least one setting, got " +
-                                      config::short_dump(settings));
+                                      io::short_dump(settings));
     Sweep sweep;
     sweep.settings = read_settings(settings);
     if (perturbations) {
       if (!perturbations->is_array() || perturbations->empty())
         throw key_error("perturbations",
-                        "expected a non-empty array, got " + config::short_dump(*perturbations));
+                        "expected a non-empty array, got " + io::short_dump(*perturbations));
       sweep.perturbations = read_perturbations(*perturbations);
     }
     return sweep;
@@ -133,7 +133,7 @@ std::string format_sweep_table(const std::vector<SweepRow>& rows) {
       "| setting | success | time (ms) | distance (m) | pivots |\n"
       "|---|---:|---:|---:|---:|\n";
   for (const SweepRow& row : rows) {
-    const eval::Summary& s = row.summary;
+    const score::Summary& s = row.summary;
     auto mean = [&](double value, const char* format) {
       if (s.successes == 0) return std::string("-");
       char text[64];

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "parkbench/eval/metrics.hpp"
-#include "parkbench/eval/perturbation.hpp"
+#include "parkbench/score/metrics.hpp"
+#include "parkbench/score/perturbation.hpp"
 
 namespace parkbench::cli {
 
@@ -25,9 +25,9 @@ struct SweepSetting {
 
 //! One perturbation of the grid: replaces the command line's robustness options.
 struct SweepPerturbation {
-  std::string label;                //!< the row's name
-  eval::Perturbation perturbation;  //!< seed unset: --seed, --seed + 1, ... per repeat
-  int repeat{1};                    //!< seeds, as --repeat [1, 1000]
+  std::string label;                 //!< the row's name
+  score::Perturbation perturbation;  //!< seed unset: --seed, --seed + 1, ... per repeat
+  int repeat{1};                     //!< seeds, as --repeat [1, 1000]
   std::string flags;  //!< the same as parkbench_eval flags, for the table: "--point-noise 0.05"
 };
 
@@ -47,7 +47,7 @@ Sweep parse_sweep(const std::string& text, const std::string& source);
 
 struct SweepRow {
   std::string label;
-  eval::Summary summary;
+  score::Summary summary;
 };
 
 //! "| setting | success | time (ms) | distance (m) | pivots |" and a row per setting; the means

@@ -90,7 +90,7 @@ void watch_checkpoints(const WatchOptions& options, const EvaluateCheckpoint& ev
       update.erase(0, std::min(update.find_first_not_of('0'), update.size()));
       try {
         if (ec) throw Error(latest + ": cannot copy: " + ec.message());
-        const eval::Summary s = evaluate(snap.string(), "update " + update);
+        const score::Summary s = evaluate(snap.string(), "update " + update);
         const std::string pivots = fixed(s.successes ? s.mean_pivots : 0.0, "%.2f");
         const std::string row =
             update + "," + std::to_string(s.successes) + "," + std::to_string(s.n) + "," +

@@ -5,7 +5,7 @@
 #include <functional>
 #include <string>
 
-#include "parkbench/eval/metrics.hpp"
+#include "parkbench/score/metrics.hpp"
 
 namespace parkbench::cli {
 
@@ -16,7 +16,7 @@ struct WatchOptions {
 
 //! Evaluates the checkpoint at `policy_file` (a snapshot of update `label`) on every case.
 using EvaluateCheckpoint =
-    std::function<eval::Summary(const std::string& policy_file, const std::string& label)>;
+    std::function<score::Summary(const std::string& policy_file, const std::string& label)>;
 
 //! Every period_s the newest checkpoint of RUN_DIR/checkpoints (copied first: the trainer may
 //! delete it) is evaluated; a row goes to RUN_DIR/logged_starts.csv (update, successes, cases,

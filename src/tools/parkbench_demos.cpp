@@ -1,5 +1,5 @@
 // parkbench_demos: demonstrations for behaviour cloning, from the primitive A* expert
-// (learned/demonstration_search.hpp). See docs/training.md, "Demonstrations".
+// (train/demonstration_search.hpp). See docs/training.md, "Demonstrations".
 //
 //   parkbench_demos [--scenarios DIR] [--config TRAIN.json] [--extra N] [--threads N]
 //                   [--seed S] -o DEMOS.json
@@ -15,11 +15,11 @@
 #include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/io/scenario_io.hpp"
-#include "parkbench/learned/demonstration_search.hpp"
 #include "parkbench/learned/rl_planner.hpp"
 #include "parkbench/mpi/job.hpp"
 #include "parkbench/mpi/rank_checks.hpp"
 #include "parkbench/rl/train_config.hpp"
+#include "parkbench/train/demonstration_search.hpp"
 
 namespace fs = std::filesystem;
 using namespace parkbench;
@@ -91,7 +91,7 @@ int demos_main(int argc, char** argv) {
   if (comm.is_root()) cli::prepare_outputs({{"-o/--out", *out}});
   rl::TrainConfig train;
   if (config_file) train = io::load_config<rl::TrainConfig>(*config_file);
-  DemonstrationConfig config;
+  train::DemonstrationConfig config;
   config.extra_per_scenario = extra.value_or(config.extra_per_scenario);
   config.threads = threads.value_or(config.threads);
   config.seed = seed.value_or(1);
@@ -123,7 +123,7 @@ int demos_main(int argc, char** argv) {
       }
     }
     cli::Progress progress("recovery demonstrations", starts.size(), "searches");
-    const DemonstrationSet set = demonstrations_from_states(
+    const train::DemonstrationSet set = train::demonstrations_from_states(
         worlds, train.env, config, world_index, starts,
         [&](int done, int) { progress.update(static_cast<std::size_t>(done)); });
     progress.finish();
@@ -139,7 +139,7 @@ int demos_main(int argc, char** argv) {
   }
   cli::Progress progress("demonstrations", scenarios.size() * (1 + config.extra_per_scenario),
                          "searches");
-  const DemonstrationSet set = generate_demonstrations(
+  const train::DemonstrationSet set = train::generate_demonstrations(
       worlds, train.env, config,
       [&](int done, int) {
         if (comm.is_root())  // rank 0's own searches, scaled to the whole job
@@ -148,11 +148,11 @@ int demos_main(int argc, char** argv) {
       &comm);
   if (!comm.is_root()) return 0;
   progress.finish();
-  for (const DemonstrationFailure& f : set.failures)
+  for (const train::DemonstrationFailure& f : set.failures)
     if (f.logged_start)
       spdlog::warn("no demonstration from the logged start of {}: {}", f.scenario, f.reason);
   int logged = 0;
-  for (const DemonstrationFailure& f : set.failures) logged += f.logged_start ? 1 : 0;
+  for (const train::DemonstrationFailure& f : set.failures) logged += f.logged_start ? 1 : 0;
   std::size_t steps = 0;
   for (const rl::Demonstration& d : set.demos) steps += d.actions.size();
   merged.insert(merged.end(), set.demos.begin(), set.demos.end());

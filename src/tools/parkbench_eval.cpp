@@ -31,6 +31,7 @@
 #include "parkbench/eval/planner_registry.hpp"
 #include "parkbench/eval/rank_evaluation.hpp"
 #include "parkbench/eval/report.hpp"
+#include "parkbench/eval/suite.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/io/json_limits.hpp"
 #include "parkbench/io/path_io.hpp"
@@ -39,7 +40,6 @@
 #include "parkbench/mpi/rank_checks.hpp"
 #include "parkbench/render/svg_renderer.hpp"
 #include "parkbench/rl/checkpoint.hpp"
-#include "parkbench/suite/suite.hpp"
 #include "parkbench/trajectory/tracked_evaluation.hpp"
 #include "parkbench/trajectory/trajectory_config_json.hpp"
 #include "parkbench/trajectory/trajectory_plots.hpp"
@@ -254,7 +254,7 @@ Pooled evaluate_repeats(const parkbench::mpi::Communicator& comm,
   std::size_t successes = 0, finished = 0;
   Pooled out;
   parkbench::eval::EvalReport& report = out.report;
-  std::vector<parkbench::eval::CaseMetrics> pooled;
+  std::vector<parkbench::score::CaseMetrics> pooled;
   for (std::int64_t r = 0; r < repeats; ++r) {
     options.perturbation.seed = first_seed + static_cast<std::uint64_t>(r);
     options.plan.seed = options.perturbation.seed;
@@ -280,7 +280,7 @@ Pooled evaluate_repeats(const parkbench::mpi::Communicator& comm,
       out.case_scenario.push_back(i);
     }
   }
-  report.summary = parkbench::eval::summarize(pooled);
+  report.summary = parkbench::score::summarize(pooled);
   if (comm.is_root())
     progress.finish("success " + std::to_string(report.summary.successes) + "/" +
                     std::to_string(total));
@@ -733,7 +733,7 @@ int run(int argc, char** argv) {
   options.threads = flags.threads.value_or(1);
   options.plan.time_budget_s = flags.time_budget.value_or(options.plan.time_budget_s);
   if (vehicle) options.criteria.vehicle = *vehicle;
-  parkbench::eval::Perturbation& perturbation = options.perturbation;
+  parkbench::score::Perturbation& perturbation = options.perturbation;
   if (const auto& start = flags.perturb_start) {  // two finite numbers (kMetresDegrees)
     const std::vector<std::string> parts = split(*start, ',');
     perturbation.start_position_m =

@@ -24,7 +24,7 @@ Rows are named by their label, else planner (preset); a policy planner's row add
 std::vector<eval::TableRow> paper_rows() {
   auto row = [](const char* method, const char* cl, const char* chunking, double success,
                 double time, double distance, double pivots) {
-    eval::Summary s;
+    score::Summary s;
     s.success_rate = success;
     s.mean_time_s = time;
     s.mean_distance_m = distance;

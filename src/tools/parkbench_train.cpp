@@ -34,8 +34,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_common.hpp"
-#include "parkbench/classic/classic_config_json.hpp"
-#include "parkbench/classic/classic_trainer.hpp"
+#include "parkbench/classic_control/classic_config_json.hpp"
+#include "parkbench/classic_control/classic_trainer.hpp"
 #include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
@@ -44,15 +44,15 @@
 #include "parkbench/mpi/job.hpp"
 #include "parkbench/mpi/rank_checks.hpp"
 #include "parkbench/mpi/root_work.hpp"
-#include "parkbench/pipeline/dagger_rounds.hpp"
-#include "parkbench/pipeline/expert_phases.hpp"
-#include "parkbench/pipeline/scene_cache.hpp"
-#include "parkbench/pipeline/training_scenes.hpp"
 #include "parkbench/render/line_plot.hpp"
 #include "parkbench/rl/behaviour_cloning.hpp"
 #include "parkbench/rl/callbacks.hpp"
 #include "parkbench/rl/network_io.hpp"
 #include "parkbench/rl/trainer.hpp"
+#include "parkbench/train/dagger_rounds.hpp"
+#include "parkbench/train/expert_phases.hpp"
+#include "parkbench/train/scene_cache.hpp"
+#include "parkbench/train/training_scenes.hpp"
 
 namespace fs = std::filesystem;
 using namespace parkbench;
@@ -124,7 +124,7 @@ void declare(CLI::App& app, Flags& f) {
                  "PPO on a classic-control task with the RL Zoo's hyper-parameters\n"
                  "(configs/<env>.json); writes progress.csv and summary.json")
       ->type_name("cartpole|acrobot")
-      ->check(CLI::IsMember(classic::env_names()).description(""));
+      ->check(CLI::IsMember(classic_control::env_names()).description(""));
   app.add_option("--set", f.set,
                  "override config keys, values in JSON (nested keys with '/', as the RL Zoo's\n"
                  "--hyperparams): --set ppo/learning_rate=1e-4,num_envs=4")
@@ -371,33 +371,32 @@ int pipeline_main(const CLI::App& app, const Flags& flags, rl::TrainConfig confi
       throw Error(run_dir.string() +
                   " holds a run; pass --resume to continue it, or choose a new --out");
     fs::create_directories(run_dir);
-    pipeline::check_run_sources(config, run_dir, false);
+    train::check_run_sources(config, run_dir, false);
   });
   auto log = [](const std::string& line) { spdlog::info("{}", line); };
 
   // Scenes, made in-process: deterministic, so every start trains on the same scenes.
   int cached = 0;
-  const auto generator_configs = std::make_shared<pipeline::GeneratorConfigs>();
-  const pipeline::SetMaker generator = pipeline::generator_set_maker(generator_configs);
-  const pipeline::SetMaker generate = [generator](const rl::GeneratedScenes& set,
-                                                  const rl::SceneSources& sources) {
+  const auto generator_configs = std::make_shared<train::GeneratorConfigs>();
+  const train::SetMaker generator = train::generator_set_maker(generator_configs);
+  const train::SetMaker generate = [generator](const rl::GeneratedScenes& set,
+                                               const rl::SceneSources& sources) {
     spdlog::info("generating {} {}/{} scenes, seed {} ...", set.n, set.family,
                  set.level.empty() ? "default" : set.level, set.seed);
     return generator(set, sources);
   };
-  const pipeline::SetMaker make_set =
-      pipeline::cached_set_maker(generate, run_dir / "scenes", &cached, generator_configs);
-  pipeline::SceneSet train;
+  const train::SetMaker make_set =
+      train::cached_set_maker(generate, run_dir / "scenes", &cached, generator_configs);
+  train::SceneSet train;
   WorldSet worlds, validation_worlds;
   SceneGroups validation_groups;
   // Rank 0 first (it generates and caches the sets), then the others (they read its cache).
   auto make_scenes = [&] {
-    train = pipeline::make_scene_set(config.scenes, make_set);
+    train = train::make_scene_set(config.scenes, make_set);
     for (const std::string& line : train.summary) spdlog::info("training scenes: {}", line);
     worlds = make_worlds(train.scenes, config.env);
     if (config.validation.enabled()) {
-      const pipeline::SceneSet validation =
-          pipeline::make_scene_set(config.validation.scenes, make_set);
+      const train::SceneSet validation = train::make_scene_set(config.validation.scenes, make_set);
       for (const std::string& line : validation.summary)
         spdlog::info("validation scenes: {}", line);
       validation_worlds = make_worlds(validation.scenes, config.env);
@@ -408,7 +407,7 @@ int pipeline_main(const CLI::App& app, const Flags& flags, rl::TrainConfig confi
     make_scenes();
     if (cached > 0)
       spdlog::info("{} generated sets read from {}", cached, (run_dir / "scenes").string());
-    pipeline::check_run_sources(config, run_dir);  // the scenes exist: record what they came from
+    train::check_run_sources(config, run_dir);  // the scenes exist: record what they came from
   });
   if (!comm.is_root()) make_scenes();
   std::signal(SIGINT, on_signal);
@@ -416,8 +415,8 @@ int pipeline_main(const CLI::App& app, const Flags& flags, rl::TrainConfig confi
   // Phase 1: expert demonstrations (cached in parts, resumable), the searches split over the
   // ranks, the files written by rank 0.
   if (config.expert.enabled) {
-    const bool complete = pipeline::expert_demonstrations(worlds, config.env, config.expert,
-                                                          run_dir, log, &g_stop, &comm)
+    const bool complete = train::expert_demonstrations(worlds, config.env, config.expert, run_dir,
+                                                       log, &g_stop, &comm)
                               .complete;
     // Rank 0 has written demonstrations.json once it gets here: the others may then read it.
     if (mpi::broadcast_string(comm, complete ? "1" : "0") != "1") {
@@ -454,7 +453,7 @@ int pipeline_main(const CLI::App& app, const Flags& flags, rl::TrainConfig confi
     spdlog::info("resumed from {} (update {}, {} env steps)", from.string(), trainer.updates(),
                  trainer.env_steps());
     resumed = true;
-    if (config.dagger.enabled()) pipeline::restore_dagger_rounds(trainer, run_dir, log);
+    if (config.dagger.enabled()) train::restore_dagger_rounds(trainer, run_dir, log);
   }
   if (!resumed) {
     // Phase 2: behaviour cloning on rank 0 (skipped when its policy exists: the cloned weights
@@ -468,10 +467,10 @@ int pipeline_main(const CLI::App& app, const Flags& flags, rl::TrainConfig confi
                               bc_file.string());
           spdlog::info("behaviour cloning done before: weights from {}", bc_file.string());
         } else {
-          pipeline::behaviour_clone_phase(trainer, rl::load_demonstrations(config.demonstrations),
-                                          worlds, config.expert.bc_epochs,
-                                          config.expert.bc_learning_rate, config.seed, run_dir,
-                                          config_json, log);
+          train::behaviour_clone_phase(trainer, rl::load_demonstrations(config.demonstrations),
+                                       worlds, config.expert.bc_epochs,
+                                       config.expert.bc_learning_rate, config.seed, run_dir,
+                                       config_json, log);
         }
       }
     });
@@ -490,7 +489,7 @@ int pipeline_main(const CLI::App& app, const Flags& flags, rl::TrainConfig confi
   LearningCurve curve(run_dir / "learning_curve.svg", 5);
   LogGroupEvents group_events;
   // Before the checkpoints: a round's demonstrations belong to the update it ran after.
-  pipeline::DaggerRounds dagger(worlds, config.dagger, run_dir, log);
+  train::DaggerRounds dagger(worlds, config.dagger, run_dir, log);
   std::vector<rl::TrainCallback*> root_callbacks{&log_progress, progress_csv.get(), &curve,
                                                  &group_events};
   if (config.dagger.enabled()) root_callbacks.push_back(&dagger);
@@ -520,8 +519,9 @@ int classic_main(const CLI::App& app, const Flags& flags, const std::string& env
   const auto& out = flags.out;
   if (!out && !flags.print_config) throw Error("--env " + env + " needs --out RUN_DIR");
   const auto& config_file = flags.config;
-  classic::ClassicTrainConfig config = config_file ? classic::load_classic_config(*config_file, env)
-                                                   : classic::ClassicTrainConfig::zoo(env);
+  classic_control::ClassicTrainConfig config =
+      config_file ? classic_control::load_classic_config(*config_file, env)
+                  : classic_control::ClassicTrainConfig::zoo(env);
   if (flags.seed) config.seed = *flags.seed;  // non-negative (cli::add_seed)
   if (flags.total_steps) config.total_env_steps = *flags.total_steps;
   if (flags.threads) config.num_threads = *flags.threads;
@@ -535,33 +535,34 @@ int classic_main(const CLI::App& app, const Flags& flags, const std::string& env
   nlohmann::json effective = config;
   io::write_file_atomically(run_dir / "config.json", effective.dump(2) + "\n");
 
-  classic::ClassicTrainer trainer(config);
+  classic_control::ClassicTrainer trainer(config);
   spdlog::info("{} ({}): {} envs, {} env steps, seed {}, {} network parameters", env,
-               classic::gym_id(env), config.num_envs, config.total_env_steps, config.seed,
+               classic_control::gym_id(env), config.num_envs, config.total_env_steps, config.seed,
                trainer.network().num_parameters());
   std::string csv =
       "update,env_steps,episodes,rollout_episodes,mean_return,mean_length,eval_mean_return,"
       "eval_std_return,learning_rate,clip_range,policy_loss,value_loss,entropy_loss,approx_kl,"
       "clip_fraction,explained_variance,elapsed_s\n";
   double wall_s = 0.0;
-  const classic::ClassicEval final_eval = trainer.train([&](const classic::ClassicProgress& p) {
-    const double nan = std::nan("");
-    csv +=
-        fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", p.update, p.env_steps,
-                    p.episodes, p.rollout_episodes, csv_number(p.mean_return),
-                    csv_number(p.mean_length), csv_number(p.evaluated ? p.eval.mean_return : nan),
-                    csv_number(p.evaluated ? p.eval.std_return : nan), p.ppo.learning_rate,
-                    p.ppo.clip_range, p.ppo.policy_loss, p.ppo.value_loss, p.ppo.entropy_loss,
-                    p.ppo.approx_kl, p.ppo.clip_fraction, p.ppo.explained_variance, p.elapsed_s);
-    wall_s = p.elapsed_s;
-    if (p.evaluated)
-      spdlog::info("update {}  {} steps  train return {:.1f}  eval {:.1f} +- {:.1f}  {:.1f} s",
-                   p.update, p.env_steps, p.mean_return, p.eval.mean_return, p.eval.std_return,
-                   p.elapsed_s);
-  });
+  const classic_control::ClassicEval final_eval =
+      trainer.train([&](const classic_control::ClassicProgress& p) {
+        const double nan = std::nan("");
+        csv += fmt::format(
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", p.update, p.env_steps,
+            p.episodes, p.rollout_episodes, csv_number(p.mean_return), csv_number(p.mean_length),
+            csv_number(p.evaluated ? p.eval.mean_return : nan),
+            csv_number(p.evaluated ? p.eval.std_return : nan), p.ppo.learning_rate,
+            p.ppo.clip_range, p.ppo.policy_loss, p.ppo.value_loss, p.ppo.entropy_loss,
+            p.ppo.approx_kl, p.ppo.clip_fraction, p.ppo.explained_variance, p.elapsed_s);
+        wall_s = p.elapsed_s;
+        if (p.evaluated)
+          spdlog::info("update {}  {} steps  train return {:.1f}  eval {:.1f} +- {:.1f}  {:.1f} s",
+                       p.update, p.env_steps, p.mean_return, p.eval.mean_return, p.eval.std_return,
+                       p.elapsed_s);
+      });
   io::write_file_atomically(run_dir / "progress.csv", csv);
   const nlohmann::json summary{{"env", env},
-                               {"gym_id", classic::gym_id(env)},
+                               {"gym_id", classic_control::gym_id(env)},
                                {"seed", config.seed},
                                {"steps", trainer.env_steps()},
                                {"eval_episodes", final_eval.episodes},
@@ -600,7 +601,7 @@ int train_main(int argc, char** argv) {
   const mpi::Communicator& comm = mpi::job();
   if (comm.size() > 1 && (flags.env || flags.export_checkpoint))
     throw mpi::CollectiveError("--env and --export run in one process; start them without mpirun");
-  if (const auto& env = flags.env) {  // one of classic::env_names()
+  if (const auto& env = flags.env) {  // one of classic_control::env_names()
     cli::setup_logging(flags.verbose);
     return classic_main(app, flags, *env);
   }

@@ -1,10 +1,10 @@
 #include "provenance.hpp"
 
 #include "parkbench/config/config_json.hpp"
-#include "parkbench/config/field_json.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/eval/report.hpp"
 #include "parkbench/io/atomic_file.hpp"
+#include "parkbench/io/field_json.hpp"
 #include "parkbench/learned/rl_planner.hpp"
 #include "parkbench/learned/rl_search.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
@@ -36,7 +36,7 @@ json resolved_settings(const std::string& planner, const json& config) {
     json rest = config.is_object() ? config : json::object();
     EnvConfig env;
     if (rest.contains("env")) {
-      config::read_json(rest.at("env"), env, "env");
+      io::read_json(rest.at("env"), env, "env");
       rest.erase("env");
     }
     json j = through<PrimitiveSearchConfig>(rest);
@@ -59,7 +59,7 @@ json provenance(const RunFacts& facts, const eval::EvalOptions& options) {
     const std::string file = p->get<std::string>();
     policy = {{"file", file}, {"sha256", eval::sha256_hex(io::read_file(file))}};
   }
-  const eval::Perturbation& q = options.perturbation;
+  const score::Perturbation& q = options.perturbation;
   json vehicle;
   to_json(vehicle, options.criteria.vehicle);
   return {

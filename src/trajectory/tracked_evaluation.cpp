@@ -21,18 +21,18 @@ void TrackingOptions::validate() const {
 }
 
 TrackedCase track_case(const Scenario& scenario, const PlanResult& plan,
-                       const eval::SuccessCriteria& criteria, const TrackingOptions& options) {
+                       const score::SuccessCriteria& criteria, const TrackingOptions& options) {
   criteria.validate();
   options.validate();
   TrackedCase out;
   out.scenario = scenario.name;
   const CollisionChecker all(scenario, criteria.vehicle, criteria.collision);
-  out.planned = eval::evaluate_case(scenario, plan, 0.0, all, criteria).success;
+  out.planned = score::evaluate_case(scenario, plan, 0.0, all, criteria).success;
   if (!out.planned) return out;
   const SmoothedPath smoothed =
       smooth_path(plan.path, scenario, criteria.vehicle, options.smoother);
   const std::vector<PathPoint> smoothed_path = smoothed.path();
-  out.smoothed_collides = eval::first_collision(smoothed_path, all) != smoothed_path.size();
+  out.smoothed_collides = score::first_collision(smoothed_path, all) != smoothed_path.size();
   out.segments = smoothed.segments.size();
   out.kept_segments = smoothed.kept();
   const Trajectory trajectory =
@@ -47,7 +47,7 @@ TrackedCase track_case(const Scenario& scenario, const PlanResult& plan,
   PlanResult driven;
   driven.status = PlanStatus::Success;
   driven.path = drive.driven;
-  out.driven = eval::evaluate_case(scenario, driven, plan.time_s, all, criteria);
+  out.driven = score::evaluate_case(scenario, driven, plan.time_s, all, criteria);
   // A car still rolling when the time is up has not parked, wherever it is.
   out.settled = drive.settled;
   out.driven.success = out.driven.success && drive.settled;
@@ -86,7 +86,7 @@ TrackSummary summarize_tracking(const std::vector<TrackedCase>& cases) {
 
 std::vector<TrackedCase> track_report(const std::vector<Scenario>& scenarios,
                                       const eval::EvalReport& report,
-                                      const eval::SuccessCriteria& criteria,
+                                      const score::SuccessCriteria& criteria,
                                       const TrackingOptions& options, int threads) {
   if (scenarios.size() != report.cases.size())
     throw Error("track_report: " + std::to_string(scenarios.size()) + " scenarios for " +

@@ -1,6 +1,6 @@
 #include "parkbench/trajectory/trajectory_config_json.hpp"
 
-#include "parkbench/config/field_json.hpp"
+#include "parkbench/io/field_json.hpp"
 
 namespace parkbench::trajectory {
 

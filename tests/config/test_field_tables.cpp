@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "parkbench/config/config_json.hpp"
-#include "parkbench/config/field_json.hpp"
+#include "parkbench/io/field_json.hpp"
 #include "parkbench/rl/checkpoint.hpp"
 #include "parkbench/rl/network_io.hpp"
 #include "parkbench/rl/policy_network.hpp"
@@ -255,7 +255,7 @@ TEST_CASE("the reader's ranges: a number outside its bounds names the key and th
   const json j = json::parse(R"({"repeat": 1001, "n": 0, "scale": 0.5})");
   auto error = [&](auto read) {
     try {
-      config::detail::JsonReader r(j, "sets/0");
+      io::detail::JsonReader r(j, "sets/0");
       read(r);
     } catch (const Error& e) {
       return e.message();

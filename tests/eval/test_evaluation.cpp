@@ -113,7 +113,7 @@ TEST_CASE("report JSON, CSV and table", "[evaluation][report]") {
   CHECK(csv.rfind("scenario,success,status,time_s,distance_m,pivots", 0) == 0);
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 3);
 
-  eval::Summary s;
+  score::Summary s;
   s.success_rate = 0.471;
   s.mean_time_s = 0.4249;
   s.mean_distance_m = 22.34;
@@ -151,10 +151,10 @@ TEST_CASE("paper-layout table with CL and Chunking columns, from saved reports",
   CHECK_THAT(table, Catch::StartsWith("| Method | CL | Chunking | Succ. (%) | Time (s) |"));
   CHECK_THAT(table, Catch::Contains("| PPO (ours) | yes | h = 4 | 98.0 | 0.0031 | 18.3 | 2.0 |"));
   CHECK_THAT(table, Catch::Contains("| Hybrid A* | - | - | 98.0 |"));
-  eval::Summary none;
+  score::Summary none;
   none.n = 51;
   CHECK_THAT(eval::format_table({{"PPO", none}}), Catch::Contains("| PPO | 0.0 | - | - | - |"));
-  eval::Summary paper;  // a row typed in from a paper: no case count
+  score::Summary paper;  // a row typed in from a paper: no case count
   paper.success_rate = 0.922;
   paper.mean_time_s = 0.2;
   CHECK_THAT(eval::format_table({{"paper", paper}}), Catch::Contains("| paper | 92.2 | 0.20 |"));

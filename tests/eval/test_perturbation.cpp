@@ -9,7 +9,7 @@
 #include "parkbench/core/error.hpp"
 #include "parkbench/core/footprint.hpp"
 #include "parkbench/eval/evaluation.hpp"
-#include "parkbench/eval/perturbation.hpp"
+#include "parkbench/score/perturbation.hpp"
 
 using namespace parkbench;
 
@@ -49,7 +49,7 @@ public:
 
 TEST_CASE("An inactive perturbation changes nothing", "[perturbation]") {
   const Scenario s = aisle();
-  const eval::PerturbedCase c = eval::perturb(s, {}, 7);
+  const score::PerturbedCase c = score::perturb(s, {}, 7);
   CHECK(c.truth.start.x == s.start.x);
   CHECK(c.perceived.obstacle_points.size() == s.obstacle_points.size());
   CHECK(c.perceived.obstacles.size() == s.obstacles.size());
@@ -58,14 +58,14 @@ TEST_CASE("An inactive perturbation changes nothing", "[perturbation]") {
 
 TEST_CASE("Shifted starts stay in range, clear and reproducible", "[perturbation]") {
   const Scenario s = aisle();
-  eval::Perturbation p;
+  score::Perturbation p;
   p.start_position_m = 0.3;
   p.start_heading_deg = 5.0;
   p.seed = 3;
   const CollisionChecker checker(s, VehicleParams{}, CollisionConfig{});
   bool moved = false;
   for (std::uint64_t k = 0; k < 200; ++k) {
-    const eval::PerturbedCase c = eval::perturb(s, p, k);
+    const score::PerturbedCase c = score::perturb(s, p, k);
     REQUIRE(std::abs(c.truth.start.x) <= 0.3);
     REQUIRE(std::abs(c.truth.start.y) <= 0.3);
     REQUIRE(std::abs(c.truth.start.heading_rad) <= deg_to_rad(5.0) + 1e-12);
@@ -73,14 +73,14 @@ TEST_CASE("Shifted starts stay in range, clear and reproducible", "[perturbation
     REQUIRE(c.perceived.start.x == c.truth.start.x);
     REQUIRE(c.perceived.obstacle_points.size() == s.obstacle_points.size());  // points untouched
     moved = moved || c.truth.start.x != 0.0;
-    const eval::PerturbedCase again = eval::perturb(s, p, k);
+    const score::PerturbedCase again = score::perturb(s, p, k);
     REQUIRE(again.truth.start.x == c.truth.start.x);
     REQUIRE(again.truth.start.heading_rad == c.truth.start.heading_rad);
   }
   CHECK(moved);
-  eval::Perturbation other = p;
+  score::Perturbation other = p;
   other.seed = 4;
-  CHECK(eval::perturb(s, other, 0).truth.start.x != eval::perturb(s, p, 0).truth.start.x);
+  CHECK(score::perturb(s, other, 0).truth.start.x != score::perturb(s, p, 0).truth.start.x);
 }
 
 TEST_CASE("A start that cannot be shifted clear keeps the logged one", "[perturbation]") {
@@ -89,10 +89,10 @@ TEST_CASE("A start that cannot be shifted clear keeps the logged one", "[perturb
   s.obstacle_points.clear();
   s.obstacles.clear();
   for (double y : {-1.0001, 1.0001}) s.obstacles.push_back({{{-5.0, y}, {20.0, y}}});
-  eval::Perturbation p;
+  score::Perturbation p;
   p.start_position_m = 2.0;
   p.start_heading_deg = 60.0;
-  const eval::PerturbedCase c = eval::perturb(s, p, 1);
+  const score::PerturbedCase c = score::perturb(s, p, 1);
   CHECK(c.start_kept);
   CHECK(c.start_draws == 100);
   CHECK(c.truth.start.x == 0.0);
@@ -106,11 +106,11 @@ TEST_CASE("Perceived points: thinning, noise, no polylines, target footprint kep
     s.obstacle_points.push_back({8.5 + 0.1 * i, 1.05});
     s.obstacle_points.push_back({8.5 + 0.1 * i, -1.05});
   }
-  eval::Perturbation p;
+  score::Perturbation p;
   p.point_noise_sigma_m = 0.05;
   p.keep_fraction = 0.5;
   p.seed = 9;
-  const eval::PerturbedCase c = eval::perturb(s, p, 0);
+  const score::PerturbedCase c = score::perturb(s, p, 0);
   CHECK(c.perceived.obstacles.empty());
   CHECK(c.truth.obstacles.size() == s.obstacles.size());
   CHECK(c.truth.obstacle_points.size() == s.obstacle_points.size());
@@ -121,9 +121,9 @@ TEST_CASE("Perceived points: thinning, noise, no polylines, target footprint kep
   for (const Point2& q : c.perceived.obstacle_points)
     REQUIRE_FALSE(footprint.contains_local(to_local(s.target, q)));
 
-  eval::Perturbation noise_only;
+  score::Perturbation noise_only;
   noise_only.point_noise_sigma_m = 0.05;
-  const eval::PerturbedCase n = eval::perturb(aisle(), noise_only, 0);
+  const score::PerturbedCase n = score::perturb(aisle(), noise_only, 0);
   REQUIRE(n.perceived.obstacle_points.size() == aisle().obstacle_points.size());
   double sum2 = 0.0;
   for (std::size_t i = 0; i < n.perceived.obstacle_points.size(); ++i)
@@ -133,7 +133,7 @@ TEST_CASE("Perceived points: thinning, noise, no polylines, target footprint kep
 }
 
 TEST_CASE("Invalid perturbations are rejected", "[perturbation][errors]") {
-  eval::Perturbation p;
+  score::Perturbation p;
   p.keep_fraction = 0.0;
   CHECK_THROWS_WITH(p.validate(), Catch::Contains("keep_fraction"));
   p = {};

@@ -256,7 +256,7 @@ TEST_CASE("parkbench_curve: bounded input, rows in order", "[cli][reliability]")
 
 TEST_CASE("Table rows keep their numbers and line ends with a 600-character label",
           "[cli][reliability][report]") {
-  parkbench::eval::Summary s;
+  parkbench::score::Summary s;
   s.n = 2;
   s.successes = 1;
   s.success_rate = 0.5;

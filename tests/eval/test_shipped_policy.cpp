@@ -14,8 +14,8 @@
 using namespace parkbench;
 
 namespace {
-eval::Summary run(const std::vector<Scenario>& scenes, const std::string& preset,
-                  const char* model = "ppo_cl_chunk_demo") {
+score::Summary run(const std::vector<Scenario>& scenes, const std::string& preset,
+                   const char* model = "ppo_cl_chunk_demo") {
   RlPlannerConfig config = RlPlannerConfig::preset(preset);
   config.policy = (test::bundled_dir().parent_path() / "models" / model / "policy.pbck").string();
   eval::EvalOptions options;
@@ -34,14 +34,14 @@ TEST_CASE("The ParkBench-trained policy meets the targets on its training scenes
   std::vector<Scenario> scenes;
   for (const auto& f : files) scenes.push_back(load_scenario(f));
 
-  const eval::Summary greedy = run(scenes, "greedy");
+  const score::Summary greedy = run(scenes, "greedy");
   CHECK(greedy.successes >= 40);
-  const eval::Summary shot = run(scenes, "shielded_shot");
+  const score::Summary shot = run(scenes, "shielded_shot");
   CHECK(shot.successes >= 48);
   CHECK(shot.mean_pivots <= 4.3);
   CHECK(shot.mean_distance_m <= 19.2);
   // The issue's targets: at least 47 of 51, at most 19.2 m and 4.3 pivots on average.
-  const eval::Summary retry = run(scenes, "retry");
+  const score::Summary retry = run(scenes, "retry");
   CHECK(retry.successes >= 50);
   CHECK(retry.mean_pivots <= 4.3);
   CHECK(retry.mean_distance_m <= 19.2);
@@ -63,7 +63,7 @@ TEST_CASE("The default policy parks in ParkBench scenes it never trained on",
   for (const auto& f : files) scenes.push_back(load_scenario(f));
   // docs/results.md: 11 greedy, 45 with retry at 20.2 m; one case of slack for other compilers.
   CHECK(run(scenes, "greedy", "generalist").successes >= 10);
-  const eval::Summary retry = run(scenes, "retry", "generalist");
+  const score::Summary retry = run(scenes, "retry", "generalist");
   CHECK(retry.successes >= 44);
   CHECK(retry.mean_distance_m <= 21.0);
 }

@@ -30,7 +30,7 @@ void check_ompl_path(const Scenario& s, const PlanResult& r) {
   CHECK(r.path.front().pose.y == Approx(s.start.y).margin(1e-9));
   const CollisionChecker checker(s, VehicleParams{});
   for (const PathPoint& p : r.path) REQUIRE_FALSE(checker.collides(p.pose));
-  // The evaluation's goal test (eval::reaches_target): centre within 0.2 m, heading within 3 deg.
+  // The evaluation's goal test (score::reaches_target): centre within 0.2 m, heading within 3 deg.
   const VehicleParams car;
   const Point2 end = geometric_center(r.path.back().pose, car);
   const Point2 goal = geometric_center(s.target, car);

@@ -212,13 +212,13 @@ TEST_CASE("Runs without the new features write the five sections as before", "[c
 TEST_CASE("Training scenes must come from the training seed range", "[config][seeds]") {
   TrainConfig c;
   c.scenes.generated.push_back({"rear_in", "", 0, 10});
-  c.scenes.generated.push_back({"parallel", "hard", generator::kValidationSeedBegin - 1, 10});
+  c.scenes.generated.push_back({"parallel", "hard", parkbench::kValidationSeedBegin - 1, 10});
   CHECK_NOTHROW(c.validate());
-  c.scenes.generated.push_back({"angled", "", generator::kValidationSeedBegin, 10});
+  c.scenes.generated.push_back({"angled", "", parkbench::kValidationSeedBegin, 10});
   CHECK_THROWS_WITH(c.validate(),
                     Catch::Contains("TrainConfig.scenes.generated[2].seed = 1000000") &&
                         Catch::Contains("training seed range"));
-  c.scenes.generated.back().seed = generator::kTestSeedBegin + 5;
+  c.scenes.generated.back().seed = parkbench::kTestSeedBegin + 5;
   CHECK_THROWS_WITH(c.validate(), Catch::Contains("training seed range"));
   c.scenes.generated.back() = {"garage", "", 3, 10};
   CHECK_THROWS_WITH(c.validate(), Catch::Contains("family = garage"));
@@ -232,9 +232,9 @@ TEST_CASE("Training scenes must come from the training seed range", "[config][se
   CHECK_THROWS_WITH(c.validate(),
                     Catch::Contains("TrainConfig.validation.scenes.generated[0].seed = 7") &&
                         Catch::Contains("validation seed range"));
-  c.validation.scenes.generated[0].seed = generator::kTestSeedBegin;
+  c.validation.scenes.generated[0].seed = parkbench::kTestSeedBegin;
   CHECK_THROWS_WITH(c.validate(), Catch::Contains("validation seed range"));
-  c.validation.scenes.generated[0].seed = generator::kValidationSeedBegin;
+  c.validation.scenes.generated[0].seed = parkbench::kValidationSeedBegin;
   CHECK_NOTHROW(c.validate());
   c.validation.scenes.folders.push_back("../shared/parkbench/rear_in");
   CHECK_THROWS_WITH(c.validate(), Catch::Contains("generated validation sets only"));

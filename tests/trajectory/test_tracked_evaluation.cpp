@@ -17,7 +17,7 @@ TEST_CASE("tracked judge: a Hybrid A* plan on a bundled scene is driven into the
   const auto planner = make_planner("hybrid_astar", nlohmann::json::object());
   const PlanResult plan = planner->plan(scene, {});
   REQUIRE(plan.status == PlanStatus::Success);
-  const eval::SuccessCriteria criteria;
+  const score::SuccessCriteria criteria;
   const TrackedCase c = track_case(scene, plan, criteria);
   CHECK(c.planned);
   CHECK(c.success());

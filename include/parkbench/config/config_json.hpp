@@ -11,10 +11,10 @@
 //    struct's validate() runs last. Errors read "config key 'env/vehicle/max_stear_deg': ...".
 //
 // The structs below have field tables (core/field_table.hpp); their functions are the generic
-// config::write_json / read_json (config/field_json.hpp), one line each in
+// io::write_json / read_json (config/field_json.hpp), one line each in
 // src/config/field_tables_json.cpp. The generator's and classic-control configs have field tables
 // too, with their JSON functions in their own modules; suite files are read with the same reader
-// (config::detail::JsonReader), so every config error has the one form above.
+// (io::detail::JsonReader), so every config error has the one form above.
 #include <filesystem>
 #include <initializer_list>
 #include <nlohmann/json.hpp>

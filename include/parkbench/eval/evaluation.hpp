@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "parkbench/core/scenario.hpp"
-#include "parkbench/eval/metrics.hpp"
-#include "parkbench/eval/perturbation.hpp"
 #include "parkbench/planners/planner.hpp"
+#include "parkbench/score/metrics.hpp"
+#include "parkbench/score/perturbation.hpp"
 
 namespace parkbench::eval {
 
@@ -22,22 +22,22 @@ using PlannerFactory = std::function<std::unique_ptr<Planner>()>;
 std::uint64_t case_key(const std::string& scenario_name);
 
 struct EvalOptions {
-  int threads{1};              //!< worker threads, each with its own planner instance
-  PlanOptions plan{};          //!< passed to every plan() call (time budget)
-  SuccessCriteria criteria{};  //!< how a path is judged
-  //! Robustness runs: each case is planned on perturb(scenario, perturbation, hash of its name)
-  //! and judged in that case's true scene. Inactive by default (the paper's protocol).
-  Perturbation perturbation{};
+  int threads{1};                     //!< worker threads, each with its own planner instance
+  PlanOptions plan{};                 //!< passed to every plan() call (time budget)
+  score::SuccessCriteria criteria{};  //!< how a path is judged
+  //! Robustness runs: each case is planned on score::perturb(scenario, perturbation, hash of its
+  //! name) and judged in that case's true scene. Inactive by default (the paper's protocol).
+  score::Perturbation perturbation{};
   void validate() const;
 };
 
 //! One scenario's outcome.
 struct CaseResult {
-  std::string scenario;    //!< scenario name
-  CaseMetrics metrics;     //!< metrics.time_s is steady_clock around this case's plan() call
-  PlanResult plan;         //!< the planner's answer (path, status, message)
-  Pose start{};            //!< the start planned from (shifted under a perturbation)
-  bool start_kept{false};  //!< perturbation: no clear shifted start, the logged one was used
+  std::string scenario;        //!< scenario name
+  score::CaseMetrics metrics;  //!< metrics.time_s is steady_clock around this case's plan() call
+  PlanResult plan;             //!< the planner's answer (path, status, message)
+  Pose start{};                //!< the start planned from (shifted under a perturbation)
+  bool start_kept{false};      //!< perturbation: no clear shifted start, the logged one was used
 };
 
 struct EvalReport {
@@ -45,7 +45,7 @@ struct EvalReport {
   std::string label;              //!< method name for tables (empty: the planner's name)
   std::string cl, chunking;       //!< table columns "CL" and "Chunking" (empty: not shown)
   std::vector<CaseResult> cases;  //!< in the order of the scenarios given
-  Summary summary;
+  score::Summary summary;
 };
 
 //! Called after each finished case (from a worker thread, serialised by a mutex).

@@ -60,7 +60,7 @@ std::vector<TableRow> load_table_rows(const std::filesystem::path& file);
 
 struct TableRow {
   std::string method;
-  Summary summary;
+  score::Summary summary;
   std::string cl{}, chunking{};  //!< shown as columns when any row has them
   //! parkbench_eval --track's column (trajectory::track_column), last, when any row has one.
   std::string tracked{};

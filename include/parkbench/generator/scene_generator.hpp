@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "parkbench/core/scenario.hpp"
+#include "parkbench/core/seed_ranges.hpp"
 #include "parkbench/mpi/communicator.hpp"
 
 namespace parkbench::generator {
@@ -19,17 +20,6 @@ enum class Family { RearIn, HeadIn, Parallel, Angled };
 const char* to_string(Family family);  //!< "rear_in", "head_in", "parallel", "angled"
 //! Throws parkbench::Error naming the unknown family and the known ones.
 Family family_from_string(const std::string& name);
-
-//! Seed ranges reserved per purpose, so that training, validation and test scenes never
-//! overlap: a set's seed must lie in exactly one range (docs/generator.md).
-inline constexpr std::uint64_t kTrainSeedBegin = 0;
-inline constexpr std::uint64_t kValidationSeedBegin = 1'000'000;
-inline constexpr std::uint64_t kTestSeedBegin = 2'000'000;
-inline constexpr std::uint64_t kSeedEnd = 3'000'000;
-
-//! The most scenes one set may have (SetRequest::n), wherever a set is asked for: the command
-//! line, a suite file, a training config.
-inline constexpr int kMaxSetScenes = 1'000'000;
 
 struct GeneratorConfig;  // all families and named levels; defined in generator_config.hpp
 

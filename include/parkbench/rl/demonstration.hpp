@@ -1,6 +1,6 @@
 #pragma once
 // Demonstrations: primitive action sequences that drive ParkingEnv from a start state to the goal
-// (made by the primitive A* expert, learned/demonstration_search.hpp), their JSON file, and
+// (made by the primitive A* expert, train/demonstration_search.hpp), their JSON file, and
 // their replay into (observation, chunk action, return) samples for behaviour cloning.
 #include <filesystem>
 #include <string>

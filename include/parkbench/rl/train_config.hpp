@@ -34,7 +34,7 @@ struct ValidationConfig {
 };
 
 //! The expert phases before PPO, run by parkbench_train when `enabled`: demonstrations from
-//! the primitive A* expert (learned/demonstration_search.hpp) on every training scene, cached
+//! the primitive A* expert (train/demonstration_search.hpp) on every training scene, cached
 //! in the run folder in parts of `part_scenes` scenes, then behaviour cloning on them.
 struct ExpertConfig {
   bool enabled{false};
@@ -65,7 +65,7 @@ struct ExpertConfig {
 
 //! DAgger rounds during PPO, run by parkbench_train's pipeline when `every_updates` > 0: every
 //! that many updates the current policy plans greedily from each training scene's logged start,
-//! and the expert (learned/demonstration_search.hpp) searches from `states_per_failure` states
+//! and the expert (train/demonstration_search.hpp) searches from `states_per_failure` states
 //! of each failed rollout, spread evenly before its end; its demonstrations join the cloning
 //! term's samples (ppo.bc_coef) for the rest of the run. Each round is cached in the run folder
 //! (dagger/round_UUUUUUUU.json), so a resumed run aggregates exactly the same demonstrations.
@@ -113,7 +113,7 @@ struct TrainConfig {
   //! empty: none (those stages then fall back to rollouts).
   std::string demonstrations{};
   //! Not in the paper: the scenes to train on (parkbench_train then needs no --scenarios).
-  //! Generated sets must use training seeds (generator::kTrainSeedBegin ..).
+  //! Generated sets must use training seeds (parkbench::kTrainSeedBegin ..).
   SceneSources scenes{};
   ValidationConfig validation{};
   ExpertConfig expert{};

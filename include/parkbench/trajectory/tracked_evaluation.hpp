@@ -1,7 +1,7 @@
 #pragma once
 // Judging the driven path instead of the planned one: a plan is smoothed, timed, tracked in
 // closed loop, and the path the car drove is scored with the evaluator's own check
-// (eval::evaluate_case: goal tolerance, no collision against all obstacles).
+// (score::evaluate_case: goal tolerance, no collision against all obstacles).
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -9,7 +9,7 @@
 #include "parkbench/core/plan_result.hpp"
 #include "parkbench/core/scenario.hpp"
 #include "parkbench/eval/evaluation.hpp"
-#include "parkbench/eval/metrics.hpp"
+#include "parkbench/score/metrics.hpp"
 #include "parkbench/trajectory/motion_limits.hpp"
 #include "parkbench/trajectory/smoother.hpp"
 #include "parkbench/trajectory/tracker.hpp"
@@ -38,7 +38,7 @@ struct TrackingOptions {
 struct TrackedCase {
   std::string scenario;              //!< scenario name
   bool planned{false};               //!< the plan itself succeeded (only those are tracked)
-  eval::CaseMetrics driven{};        //!< the evaluator's metrics of the driven path
+  score::CaseMetrics driven{};       //!< the evaluator's metrics of the driven path
   bool smoothed_collides{false};     //!< a smoothed pose touches an obstacle (margin 0)
   std::size_t segments{0};           //!< pieces driven without stopping (SmoothedPath::segments)
   std::size_t kept_segments{0};      //!< pieces that could not be smoothed clear: the plan's kept
@@ -55,7 +55,7 @@ struct TrackedCase {
 //! Smooths, times and tracks `plan` and judges the drive in `scenario`, against all its
 //! obstacles with `criteria` (the evaluation's). A failed plan is not tracked (planned false).
 TrackedCase track_case(const Scenario& scenario, const PlanResult& plan,
-                       const eval::SuccessCriteria& criteria, const TrackingOptions& options = {});
+                       const score::SuccessCriteria& criteria, const TrackingOptions& options = {});
 
 //! The tracked row: over the planned successes.
 struct TrackSummary {
@@ -77,7 +77,7 @@ TrackSummary summarize_tracking(const std::vector<TrackedCase>& cases);
 //! on `threads` threads; the result is in case order and independent of the thread count.
 std::vector<TrackedCase> track_report(const std::vector<Scenario>& scenarios,
                                       const eval::EvalReport& report,
-                                      const eval::SuccessCriteria& criteria,
+                                      const score::SuccessCriteria& criteria,
                                       const TrackingOptions& options, int threads = 1);
 
 //! The table column "Tracked": "tracked/planned (rate %)" and the lateral error, e.g.
