@@ -11,7 +11,7 @@
 //    struct's validate() runs last. Errors read "config key 'env/vehicle/max_stear_deg': ...".
 //
 // The structs below have field tables (core/field_table.hpp); their functions are the generic
-// io::write_json / read_json (config/field_json.hpp), one line each in
+// io::write_json / read_json (io/field_json.hpp), one line each in
 // src/config/field_tables_json.cpp. The generator's and classic-control configs have field tables
 // too, with their JSON functions in their own modules; suite files are read with the same reader
 // (io::detail::JsonReader), so every config error has the one form above.
