@@ -131,24 +131,22 @@ parkbench_add_module(score parkbench_core_lib)
 # and goal shot, and the policy-guided search.
 parkbench_add_module(learned parkbench_planners_lib parkbench_rl_lib parkbench_mpi_lib)
 parkbench_add_module(render parkbench_core_lib parkbench_io_lib)
-parkbench_add_module(config parkbench_io_lib parkbench_env_lib parkbench_rl_lib parkbench_planners_lib
-                     parkbench_learned_lib)
 # Procedural scenes, each proven solvable by Hybrid A* and judged by score.
-parkbench_add_module(generator parkbench_score_lib parkbench_config_lib parkbench_planners_lib
+parkbench_add_module(generator parkbench_score_lib parkbench_planners_lib
                      parkbench_io_lib parkbench_mpi_lib)
 # Evaluation (include/parkbench/eval/): the planner registry (the lowest module that sees every
 # planner and its JSON config), runs over folders, reports, and the suites of generated and
 # recorded sets.
-parkbench_add_module(eval parkbench_score_lib parkbench_config_lib parkbench_planners_lib
+parkbench_add_module(eval parkbench_score_lib parkbench_planners_lib
                      parkbench_learned_lib parkbench_render_lib parkbench_generator_lib parkbench_io_lib
                      spdlog::spdlog)
 
 # The training pipeline of parkbench_train (docs/generalist.md): scenes, the primitive A*
 # expert's demonstrations, cloning, DAgger rounds.
-parkbench_add_module(train parkbench_generator_lib parkbench_config_lib parkbench_planners_lib
+parkbench_add_module(train parkbench_generator_lib parkbench_planners_lib
                      parkbench_learned_lib parkbench_rl_lib)
 # CartPole and Acrobot: PPO checked against the RL Zoo's published results (docs/ppo_check.md).
-parkbench_add_module(classic_control parkbench_config_lib parkbench_rl_lib parkbench_env_lib)
+parkbench_add_module(classic_control parkbench_rl_lib parkbench_env_lib)
 # From a path to a drive (include/parkbench/trajectory/, docs/trajectory.md): smoothing, speed
 # profiles, time-stamped trajectories, closed-loop tracking judged by the evaluator's check.
 parkbench_add_module(trajectory parkbench_eval_lib parkbench_render_lib parkbench_io_lib)

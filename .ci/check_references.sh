@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The repository says what is true now: no reference to a numbered work session, issue or item
-# ("session 14", "issue 19", "item 6", "issue-19", "issues #3"), which a reader cannot open.
+# ("session" / "issue" / "item" followed by a number, "issue-N", "issues #N"), which a reader
+# cannot open.
 # History lives in git log. A link to another project's issue is written as its full URL, which
 # this check does not match. Run by .ci/run; exits 1 listing every match.
 set -euo pipefail

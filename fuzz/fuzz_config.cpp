@@ -2,10 +2,10 @@
 // same input (from_json, then validate()), the registry builds its planners from it, and it is
 // parsed as an evaluation suite file.
 #include "fuzz_support.hpp"
-#include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/eval/planner_registry.hpp"
 #include "parkbench/eval/suite.hpp"
+#include "parkbench/io/json_file.hpp"
 #include "parkbench/io/json_limits.hpp"
 
 namespace {
@@ -13,7 +13,7 @@ template <class T>
 void read_as(const nlohmann::json& j) {
   try {
     T value{};
-    from_json(j, value);
+    parkbench::io::read_into(j, value);
     value.validate();
   } catch (const parkbench::Error&) {
   }
@@ -44,7 +44,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   read_as<rl::TrainConfig>(j);
   try {
     RlPlannerConfig c;
-    from_json(j, c);
+    parkbench::io::read_into(j, c);
     c.policy = "(fuzz)";  // a file is not read here: fuzz_checkpoint covers those
     c.validate();
   } catch (const Error&) {

@@ -30,7 +30,12 @@ foreach(module ${test_modules})
   endif()
   set(name test_${module})
   add_executable(${name} ${test_sources})
-  target_link_libraries(${name} PRIVATE parkbench_${module}_lib parkbench_io_lib parkbench_test_main
+  # tests/config/ checks the JSON form of every config struct, so it links them all.
+  set(module_lib parkbench_${module}_lib)
+  if(module STREQUAL "config")
+    set(module_lib parkbench::parkbench)
+  endif()
+  target_link_libraries(${name} PRIVATE ${module_lib} parkbench_io_lib parkbench_test_main
                         parkbench_warnings)
   target_precompile_headers(${name} PRIVATE <catch2/catch.hpp>)
   set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)

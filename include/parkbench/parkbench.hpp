@@ -103,7 +103,7 @@
 #include "parkbench/render/svg_writer.hpp"
 
 // JSON configs
-#include "parkbench/config/config_json.hpp"
+#include "parkbench/io/json_file.hpp"
 
 // Evaluation and the planner registry
 #include "parkbench/eval/evaluation.hpp"

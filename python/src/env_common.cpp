@@ -5,8 +5,8 @@
 #include <string>
 
 #include "bindings.hpp"
-#include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
+#include "parkbench/io/json_file.hpp"
 
 namespace parkbench::python {
 
@@ -29,7 +29,7 @@ T parse_config(const std::string& text, const std::string& source) {
   const nlohmann::json j = parse_json(text, source);
   T value{};
   try {
-    if (!j.is_null()) from_json(j, value);
+    if (!j.is_null()) parkbench::io::read_into(j, value);
   } catch (const Error& e) {
     throw Error(source + ": " + e.message());
   }

@@ -170,7 +170,7 @@ py::dict plan_trajectory(const Scenario& scene, py::handle path, const std::stri
     throw Error("trajectory config: expected a JSON object");
   if (j.is_object()) {
     try {
-      trajectory::from_json(j, options);
+      parkbench::io::read_into(j, options);
     } catch (const Error& e) {
       throw Error("trajectory config: " + e.message());
     }

@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "bindings.hpp"
-#include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
+#include "parkbench/io/json_file.hpp"
 #include "parkbench/io/scenario_io.hpp"
 #include "parkbench/render/svg_renderer.hpp"
 
@@ -57,7 +57,7 @@ LoaderConfig parse_loader_config(const std::string& text) {
   if (j.is_discarded()) throw Error("loader: not valid JSON");
   LoaderConfig config;
   try {
-    from_json(j, config);
+    parkbench::io::read_into(j, config);
   } catch (const Error& e) {
     throw Error("loader: " + e.message());
   }

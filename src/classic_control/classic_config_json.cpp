@@ -2,15 +2,13 @@
 
 #include <algorithm>
 
-#include "parkbench/config/config_json.hpp"
 #include "parkbench/io/field_json.hpp"
+#include "parkbench/io/json_file.hpp"
 
 namespace parkbench::classic_control {
 
 using nlohmann::json;
 
-PARKBENCH_FIELD_TABLE_JSON(CartPoleConfig)
-PARKBENCH_FIELD_TABLE_JSON(AcrobotConfig)
 void to_json(json& j, const ClassicTrainConfig& value) { io::write_json(j, value); }
 
 void from_json(const json& j, ClassicTrainConfig& v) {
@@ -33,13 +31,13 @@ void from_json(const json& j, ClassicTrainConfig& v) {
 ClassicTrainConfig load_classic_config(const std::filesystem::path& file, const std::string& env) {
   ClassicTrainConfig config;
   config.env = env;
-  const json j = parkbench::detail::read_json_file(file);
+  const json j = parkbench::io::read_config_json(file);
   try {
     if (j.is_object() && j.contains("env") && j.at("env") != json(env))
       throw io::key_error("classic/env", j.at("env").dump() + " does not match --env " + env);
-    from_json(j, config);
+    parkbench::io::read_into(j, config);
   } catch (const Error& e) {
-    throw parkbench::detail::file_error(file, e);
+    throw parkbench::io::file_error(file, e);
   }
   return config;
 }

@@ -6,9 +6,9 @@
 #include <nlohmann/json.hpp>
 #include <utility>
 
-#include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/io/field_json.hpp"
+#include "parkbench/io/json_file.hpp"
 #include "parkbench/learned/rl_planner.hpp"
 #include "parkbench/learned/rl_search.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
@@ -24,7 +24,7 @@ std::vector<PlannerEntry> builtin_planners() {
       {"hybrid_astar", "Hybrid A* (PythonRobotics port; paper section 2.1, appendix E)",
        [](const nlohmann::json& config) -> std::unique_ptr<Planner> {
          HybridAStarConfig c;
-         if (!config.is_null()) from_json(config, c);
+         if (!config.is_null()) parkbench::io::read_into(config, c);
          return std::make_unique<HybridAStar>(c);
        }},
       {"primitive_astar",
@@ -38,14 +38,14 @@ std::vector<PlannerEntry> builtin_planners() {
              io::read_json(rest.at("env"), env, "env");
              rest.erase("env");
            }
-           from_json(rest, c);
+           parkbench::io::read_into(rest, c);
          }
          return std::make_unique<PrimitiveAStar>(c, env);
        }},
       {"rl", "learned PPO policy (paper section 3); config {\"policy\": FILE.pbck}",
        [](const nlohmann::json& config) -> std::unique_ptr<Planner> {
          RlPlannerConfig c;
-         if (!config.is_null()) from_json(config, c);
+         if (!config.is_null()) parkbench::io::read_into(config, c);
          return std::make_unique<RlPlanner>(c);
        }},
       {"rl_search",
@@ -53,7 +53,7 @@ std::vector<PlannerEntry> builtin_planners() {
        "config {\"policy\": FILE.pbck}",
        [](const nlohmann::json& config) -> std::unique_ptr<Planner> {
          RlSearchConfig c;
-         if (!config.is_null()) from_json(config, c);
+         if (!config.is_null()) parkbench::io::read_into(config, c);
          return std::make_unique<RlSearch>(c);
        }},
   };
@@ -79,7 +79,7 @@ void add_ompl_planners(std::vector<PlannerEntry>& entries) {
            if (!config.is_null()) {
              if (config.is_object() && config.contains("algorithm"))
                throw Error("config key 'algorithm' (OmplPlannerConfig): set by the planner's name");
-             from_json(config, c);
+             parkbench::io::read_into(config, c);
            }
            return make_ompl_planner(c);
          }});

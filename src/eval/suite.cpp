@@ -11,13 +11,13 @@
 #include <set>
 #include <system_error>
 
-#include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/eval/rank_evaluation.hpp"
 #include "parkbench/eval/report.hpp"
 #include "parkbench/generator/generator_config.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/io/field_json.hpp"
+#include "parkbench/io/json_file.hpp"
 #include "parkbench/io/scenario_io.hpp"
 
 namespace parkbench::eval {
@@ -177,13 +177,13 @@ Suite parse_suite(const json& document, const std::string& source) {
     }
     return suite;
   } catch (const Error& e) {
-    throw detail::file_error(source, e);
+    throw parkbench::io::file_error(source, e);
   }
 }
 
 Suite load_suite(const fs::path& file) {
   if (!fs::is_regular_file(file)) throw Error(file.string() + ": no such suite file");
-  return parse_suite(detail::read_json_file(file), file.string());
+  return parse_suite(parkbench::io::read_config_json(file), file.string());
 }
 
 fs::path find_suite(const std::string& name_or_file, const std::vector<fs::path>& search_dirs) {

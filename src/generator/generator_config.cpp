@@ -1,14 +1,14 @@
 // The generator config: defaults, validation and its JSON form (conventions of
-// config/config_json.hpp: a missing key keeps the default, an unknown key is an error naming it).
+// io/field_json.hpp: a missing key keeps the default, an unknown key is an error naming it).
 #include "parkbench/generator/generator_config.hpp"
 
 #include <cmath>
 #include <sstream>
 
-#include "parkbench/config/config_json.hpp"
 #include "parkbench/core/detail/require.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/io/field_json.hpp"
+#include "parkbench/io/json_file.hpp"
 
 namespace parkbench::generator {
 
@@ -169,9 +169,6 @@ void GeneratorConfig::validate() const {
 
 // ---- JSON: the field tables of the header --------------------------------------------------
 
-PARKBENCH_FIELD_TABLE_JSON(LevelConfig)
-PARKBENCH_FIELD_TABLE_JSON(FamilyConfig)
-PARKBENCH_FIELD_TABLE_JSON(CheckConfig)
 void to_json(json& j, const GeneratorConfig& value) { io::write_json(j, value); }
 void from_json(const json& j, GeneratorConfig& value) {
   value = default_generator_config();
@@ -180,17 +177,17 @@ void from_json(const json& j, GeneratorConfig& value) {
 
 std::string generator_config_to_string(const GeneratorConfig& value) {
   json j;
-  to_json(j, value);
+  j = nlohmann::json(value);
   return j.dump(2) + "\n";
 }
 
 GeneratorConfig load_generator_config(const std::filesystem::path& file) {
-  const json j = detail::read_json_file(file);
+  const json j = parkbench::io::read_config_json(file);
   GeneratorConfig config;
   try {
-    from_json(j, config);
+    parkbench::io::read_into(j, config);
   } catch (const Error& e) {
-    throw detail::file_error(file, e);
+    throw parkbench::io::file_error(file, e);
   }
   return config;
 }

@@ -73,6 +73,10 @@ nlohmann::json read_config_json(const fs::path& file) {
   return read_chain(file, chain);
 }
 
+Error file_error(const fs::path& file, const Error& inner) {
+  return Error(file.string() + ": " + inner.message());
+}
+
 void write_json_file(const nlohmann::json& j, const fs::path& file) {
   write_file_atomically(file, j.dump(2) + "\n");
 }

@@ -5,10 +5,10 @@
 
 #include "cli_common.hpp"
 #include "eval_flags.hpp"
-#include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/io/field_json.hpp"
+#include "parkbench/io/json_file.hpp"
 #include "parkbench/io/json_limits.hpp"
 
 namespace parkbench::cli {
@@ -124,7 +124,7 @@ Sweep parse_sweep(const std::string& text, const std::string& file) {
     }
     return sweep;
   } catch (const Error& e) {
-    throw detail::file_error(file, e);
+    throw parkbench::io::file_error(file, e);
   }
 }
 

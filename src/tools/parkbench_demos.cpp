@@ -12,8 +12,8 @@
 #include <iostream>
 
 #include "cli_common.hpp"
-#include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
+#include "parkbench/io/json_file.hpp"
 #include "parkbench/io/scenario_io.hpp"
 #include "parkbench/learned/rl_planner.hpp"
 #include "parkbench/mpi/job.hpp"

@@ -20,7 +20,6 @@
 #include "eval_flags.hpp"
 #include "eval_sweep.hpp"
 #include "eval_watch.hpp"
-#include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/core/rng.hpp"
 #include "parkbench/core/vehicle.hpp"
@@ -33,6 +32,7 @@
 #include "parkbench/eval/report.hpp"
 #include "parkbench/eval/suite.hpp"
 #include "parkbench/io/atomic_file.hpp"
+#include "parkbench/io/json_file.hpp"
 #include "parkbench/io/json_limits.hpp"
 #include "parkbench/io/path_io.hpp"
 #include "parkbench/io/scenario_io.hpp"
@@ -99,7 +99,7 @@ parkbench::trajectory::TrackingOptions tracking_options(const parkbench::cli::Ev
                                                         bool tpcap_case) {
   parkbench::trajectory::TrackingOptions track;
   json file = json::object();
-  if (flags.track_config) file = parkbench::detail::read_json_file(*flags.track_config);
+  if (flags.track_config) file = parkbench::io::read_config_json(*flags.track_config);
   try {
     track = file.get<parkbench::trajectory::TrackingOptions>();
   } catch (const parkbench::Error& e) {
@@ -660,7 +660,7 @@ int run(int argc, char** argv) {
 
   const std::string planner_name = flags.watch ? "rl" : flags.planner;
   json config = json::object();
-  if (flags.config) config = parkbench::detail::read_json_file(*flags.config);
+  if (flags.config) config = parkbench::io::read_config_json(*flags.config);
   if (!config.is_object()) throw parkbench::Error("--config: expected a JSON object");
   if (flags.preset) config["preset"] = *flags.preset;
   if (flags.set) apply_overrides(config, *flags.set, "option --set");

@@ -36,9 +36,9 @@
 #include "cli_common.hpp"
 #include "parkbench/classic_control/classic_config_json.hpp"
 #include "parkbench/classic_control/classic_trainer.hpp"
-#include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
+#include "parkbench/io/json_file.hpp"
 #include "parkbench/io/json_limits.hpp"
 #include "parkbench/io/scenario_io.hpp"
 #include "parkbench/mpi/job.hpp"
@@ -621,10 +621,10 @@ int train_main(int argc, char** argv) {
   rl::TrainConfig config;
   if (flags.set) {
     nlohmann::json j =
-        flags.config ? detail::read_json_file(*flags.config) : nlohmann::json::object();
+        flags.config ? parkbench::io::read_config_json(*flags.config) : nlohmann::json::object();
     cli::apply_settings(j, *flags.set, "--set");
     try {
-      from_json(j, config);
+      parkbench::io::read_into(j, config);
     } catch (const Error& e) {
       throw Error((flags.config ? *flags.config + " with " : std::string()) + "--set '" +
                   *flags.set + "': " + e.message());

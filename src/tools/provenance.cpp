@@ -1,10 +1,10 @@
 #include "provenance.hpp"
 
-#include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/eval/report.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/io/field_json.hpp"
+#include "parkbench/io/json_file.hpp"
 #include "parkbench/learned/rl_planner.hpp"
 #include "parkbench/learned/rl_search.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
@@ -20,9 +20,9 @@ namespace {
 //! `config` read into the struct `Config` and written back: every field, defaults included.
 template <class Config>
 json through(const json& config, Config c = {}) {
-  if (!config.is_null()) from_json(config, c);
+  if (!config.is_null()) parkbench::io::read_into(config, c);
   json j;
-  to_json(j, c);
+  j = nlohmann::json(c);
   return j;
 }
 
@@ -40,7 +40,7 @@ json resolved_settings(const std::string& planner, const json& config) {
       rest.erase("env");
     }
     json j = through<PrimitiveSearchConfig>(rest);
-    to_json(j["env"], env);
+    j["env"] = nlohmann::json(env);
     return j;
   }
   for (const OmplAlgorithm a :
@@ -61,7 +61,7 @@ json provenance(const RunFacts& facts, const eval::EvalOptions& options) {
   }
   const score::Perturbation& q = options.perturbation;
   json vehicle;
-  to_json(vehicle, options.criteria.vehicle);
+  vehicle = nlohmann::json(options.criteria.vehicle);
   return {
       {"parkbench",
        {{"version", eval::parkbench_version()}, {"commit", eval::parkbench_git_commit()}}},

@@ -4,9 +4,9 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
+#include "parkbench/io/json_file.hpp"
 #include "parkbench/rl/behaviour_cloning.hpp"
 #include "parkbench/rl/checkpoint.hpp"
 #include "parkbench/train/demonstration_search.hpp"
@@ -166,7 +166,7 @@ void check_run_sources(const rl::TrainConfig& config, const fs::path& run_dir, b
     if (write) io::write_file_atomically(file, record.dump(2) + "\n");
     return;
   }
-  const nlohmann::json old = parkbench::detail::read_json_file(file);
+  const nlohmann::json old = parkbench::io::read_config_json(file);
   std::vector<std::string> keys;
   for (const auto& item : record.items()) keys.push_back(item.key());
   for (const auto& item : old.items())

@@ -3,10 +3,10 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/generator/generator_config.hpp"
 #include "parkbench/generator/scene_generator.hpp"
+#include "parkbench/io/json_file.hpp"
 #include "parkbench/train/training_scenes.hpp"
 
 namespace parkbench::train {

@@ -5,9 +5,9 @@
 #include <cstring>
 #include <nlohmann/json.hpp>
 
-#include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
+#include "parkbench/io/json_file.hpp"
 #include "parkbench/rl/network_io.hpp"
 
 namespace parkbench::train {

@@ -3,7 +3,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "parkbench/config/config_json.hpp"
+#include "parkbench/io/json_file.hpp"
+#include "parkbench/parkbench.hpp"
 
 using namespace parkbench;
 using nlohmann::json;

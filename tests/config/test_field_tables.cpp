@@ -7,8 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "parkbench/config/config_json.hpp"
 #include "parkbench/io/field_json.hpp"
+#include "parkbench/io/json_file.hpp"
+#include "parkbench/parkbench.hpp"
 #include "parkbench/rl/checkpoint.hpp"
 #include "parkbench/rl/network_io.hpp"
 #include "parkbench/rl/policy_network.hpp"
@@ -135,7 +136,7 @@ FieldReport check_every_field(const T& base) {
       const json written = changed;
       T back = base;
       try {
-        from_json(written, back);
+        parkbench::io::read_into(written, back);
       } catch (const Error&) {
         continue;  // this candidate is out of the field's range: try the next one
       }

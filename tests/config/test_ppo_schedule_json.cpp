@@ -5,8 +5,9 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
-#include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
+#include "parkbench/io/json_file.hpp"
+#include "parkbench/parkbench.hpp"
 
 using namespace parkbench;
 using namespace parkbench::rl;

@@ -3,10 +3,11 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/core/footprint.hpp"
 #include "parkbench/core/vehicle.hpp"
+#include "parkbench/io/json_file.hpp"
+#include "parkbench/parkbench.hpp"
 
 using namespace parkbench;
 using nlohmann::json;

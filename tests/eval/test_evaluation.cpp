@@ -7,12 +7,12 @@
 #include <nlohmann/json.hpp>
 #include <utility>
 
-#include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/eval/evaluation.hpp"
 #include "parkbench/eval/planner_registry.hpp"
 #include "parkbench/eval/report.hpp"
 #include "parkbench/io/atomic_file.hpp"
+#include "parkbench/io/json_file.hpp"
 #include "parkbench/io/scenario_io.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
 #include "parkbench/planners/ompl_planner.hpp"
@@ -208,10 +208,10 @@ TEST_CASE("planner registry", "[evaluation][registry]") {
   CHECK(make_planner("straight_line", json())->name() == "straight_line");
   // JSON round trip of the config, degrees included.
   json j;
-  to_json(j, HybridAStarConfig::preset("paper_new"));
+  j = nlohmann::json(HybridAStarConfig::preset("paper_new"));
   CHECK(j["yaw_resolution_deg"].get<double>() == Approx(5.0));
   HybridAStarConfig back;
-  from_json(j, back);
+  parkbench::io::read_into(j, back);
   CHECK(back.heuristic_cost == 1.0);
   CHECK(back.yaw_resolution_rad == Approx(deg_to_rad(5.0)));
 }

@@ -9,13 +9,14 @@
 #include <fstream>
 #include <string>
 
-#include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/eval/report.hpp"
 #include "parkbench/io/atomic_file.hpp"
+#include "parkbench/io/json_file.hpp"
 #include "parkbench/io/json_limits.hpp"
 #include "parkbench/io/path_io.hpp"
 #include "parkbench/io/scenario_io.hpp"
+#include "parkbench/learned/rl_planner_config.hpp"
 #include "parkbench/rl/checkpoint.hpp"
 #include "parkbench/rl/demonstration.hpp"
 
@@ -65,7 +66,8 @@ TEST_CASE("100,000 nested arrays: every JSON reader says so, none overflows", "[
   rejects(deep_file("path.json"), [](const fs::path& f) { return io::load_path(f); });
   rejects(deep_file("config.json"),
           [](const fs::path& f) { return io::load_config<RlPlannerConfig>(f); });
-  rejects(deep_file("train.json"), [](const fs::path& f) { return detail::read_json_file(f); });
+  rejects(deep_file("train.json"),
+          [](const fs::path& f) { return parkbench::io::read_config_json(f); });
   rejects(deep_file("report.json"), [](const fs::path& f) { return eval::load_report_summary(f); });
   rejects(deep_file("demos.json"), [](const fs::path& f) { return rl::load_demonstrations(f); });
   CHECK_THROWS_WITH(parse_scenario(nested_objects(100000), "objects.json"),

@@ -30,18 +30,18 @@ TEST_CASE("a config's base is found from its folder upwards and merged under it"
   write(dir.path / "configs/base.json", R"({"seed": 0, "ppo": {"lr": 0.1, "epochs": 10}})");
   write(dir.path / "experiments/run/config.json",
         R"({"base": "configs/base.json", "ppo": {"epochs": 2}})");
-  const json j = io::read_config_json(dir.path / "experiments/run/config.json");
+  const json j = parkbench::io::read_config_json(dir.path / "experiments/run/config.json");
   CHECK(j == json{{"seed", 0}, {"ppo", {{"lr", 0.1}, {"epochs", 2}}}});
   CHECK_FALSE(j.contains("base"));
 
   SECTION("a base may itself have a base") {
     write(dir.path / "experiments/run2/config.json",
           R"({"base": "experiments/run/config.json", "seed": 5})");
-    const json k = io::read_config_json(dir.path / "experiments/run2/config.json");
+    const json k = parkbench::io::read_config_json(dir.path / "experiments/run2/config.json");
     CHECK(k == json{{"seed", 5}, {"ppo", {{"lr", 0.1}, {"epochs", 2}}}});
   }
   SECTION("a file without base reads as it is") {
-    CHECK(io::read_config_json(dir.path / "configs/base.json") ==
+    CHECK(parkbench::io::read_config_json(dir.path / "configs/base.json") ==
           io::read_json_file(dir.path / "configs/base.json"));
   }
 }
@@ -51,21 +51,21 @@ TEST_CASE("bad base chains are clear errors naming the file", "[json_file]") {
   const fs::path a = dir.path / "a.json", b = dir.path / "b.json";
   SECTION("missing base") {
     write(a, R"({"base": "nowhere.json"})");
-    CHECK_THROWS_WITH(io::read_config_json(a),
+    CHECK_THROWS_WITH(parkbench::io::read_config_json(a),
                       Catch::Contains("a.json") && Catch::Contains("nowhere.json"));
   }
   SECTION("base that is not a string") {
     write(a, R"({"base": 3})");
-    CHECK_THROWS_WITH(io::read_config_json(a), Catch::Contains("non-empty string"));
+    CHECK_THROWS_WITH(parkbench::io::read_config_json(a), Catch::Contains("non-empty string"));
   }
   SECTION("a cycle") {
     write(a, R"({"base": "b.json"})");
     write(b, R"({"base": "a.json"})");
-    CHECK_THROWS_WITH(io::read_config_json(a), Catch::Contains("comes back"));
+    CHECK_THROWS_WITH(parkbench::io::read_config_json(a), Catch::Contains("comes back"));
   }
   SECTION("a base that is not an object") {
     write(b, "[1, 2]");
     write(a, R"({"base": "b.json"})");
-    CHECK_THROWS_WITH(io::read_config_json(a), Catch::Contains("JSON object"));
+    CHECK_THROWS_WITH(parkbench::io::read_config_json(a), Catch::Contains("JSON object"));
   }
 }

@@ -8,11 +8,11 @@
 #include <set>
 #include <string>
 
-#include "parkbench/config/config_json.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/generator/generator_config.hpp"
 #include "parkbench/generator/scene_generator.hpp"
 #include "parkbench/io/atomic_file.hpp"
+#include "parkbench/io/json_file.hpp"
 #include "parkbench/rl/checkpoint.hpp"
 #include "parkbench/rl/network_io.hpp"
 #include "parkbench/train/dagger_rounds.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// JSON form of the classic-control configs (conventions: parkbench/config/config_json.hpp). A
+// JSON form of the classic-control configs (conventions: parkbench/io/json_file.hpp). A
 // ClassicTrainConfig file reads as the RL Zoo's hyperparams/ppo.yml entry does: keys left out
 // keep SB3's defaults; "learning_rate" and "clip_range" take a number or "lin_<number>"; the
 // env's own section ("cartpole" or "acrobot") is allowed only for that env.
@@ -8,13 +8,11 @@
 #include <string>
 
 #include "parkbench/classic_control/classic_trainer.hpp"
+#include "parkbench/io/field_json.hpp"
 
 namespace parkbench::classic_control {
 
-void to_json(nlohmann::json& j, const CartPoleConfig& value);
-void from_json(const nlohmann::json& j, CartPoleConfig& value);
-void to_json(nlohmann::json& j, const AcrobotConfig& value);
-void from_json(const nlohmann::json& j, AcrobotConfig& value);
+// CartPoleConfig and AcrobotConfig read and write through their field tables alone.
 void to_json(nlohmann::json& j, const ClassicTrainConfig& value);
 //! Reads onto `value` (its env is the default when the object has no "env" key).
 void from_json(const nlohmann::json& j, ClassicTrainConfig& value);
@@ -25,3 +23,8 @@ void from_json(const nlohmann::json& j, ClassicTrainConfig& value);
 ClassicTrainConfig load_classic_config(const std::filesystem::path& file, const std::string& env);
 
 }  // namespace parkbench::classic_control
+
+namespace parkbench::io {
+template <>
+struct CustomJson<classic_control::ClassicTrainConfig> : std::true_type {};
+}  // namespace parkbench::io

@@ -15,6 +15,7 @@
 
 #include "parkbench/core/vehicle.hpp"
 #include "parkbench/generator/scene_generator.hpp"
+#include "parkbench/io/field_json.hpp"
 
 namespace parkbench::generator {
 
@@ -175,15 +176,17 @@ void validate_seed(std::uint64_t seed);
 //! "training", "validation" or "test": the reserved range holding `seed` (throws outside them).
 const char* seed_purpose(std::uint64_t seed);
 
-void to_json(nlohmann::json& j, const LevelConfig& value);
-void from_json(const nlohmann::json& j, LevelConfig& value);
-void to_json(nlohmann::json& j, const FamilyConfig& value);
-void from_json(const nlohmann::json& j, FamilyConfig& value);
-void to_json(nlohmann::json& j, const CheckConfig& value);
-void from_json(const nlohmann::json& j, CheckConfig& value);
+// JSON: LevelConfig, FamilyConfig and CheckConfig through their field tables alone
+// (io/field_json.hpp); a GeneratorConfig object is read over the built-in config, not over an
+// empty one, so that a file may name only the keys it changes.
 void to_json(nlohmann::json& j, const GeneratorConfig& value);
 void from_json(const nlohmann::json& j, GeneratorConfig& value);
 //! The config as JSON text, as configs/generator.json holds it.
 std::string generator_config_to_string(const GeneratorConfig& value);
 
 }  // namespace parkbench::generator
+
+namespace parkbench::io {
+template <>
+struct CustomJson<generator::GeneratorConfig> : std::true_type {};
+}  // namespace parkbench::io

@@ -1,8 +1,14 @@
 #pragma once
-// JSON in and out of any struct with a field table (core/field_table.hpp). The conventions of the
-// JSON form are those of io/config_json.hpp: keys are the field names, angles in degrees under a
-// "_deg" key; reading keeps the default of a missing key and rejects unknown keys and wrong
-// types. Every error is built here, as "config key 'a/b/0/c': what is wrong".
+// JSON in and out of any struct with a field table (core/field_table.hpp), through one generic
+// nlohmann serializer: for such a struct `json j = value;` and `j.get<T>()` work with no per-type
+// code. Conventions of the JSON form:
+//  - Keys are the C++ field names, except that angles are written in DEGREES under a "_deg" key:
+//    VehicleParams::max_steer_rad <-> "max_steer_deg". Every other unit is the one of the field's
+//    suffix (_m, _s, _mps).
+//  - Reading: a missing key keeps the struct's value; an unknown key is an error naming the key
+//    and its path (catches typos such as "max_stear_deg"); a wrong type is an error; "preset" is
+//    applied first where the struct has preset(name); the struct's validate() runs last. Errors
+//    read "config key 'env/vehicle/max_stear_deg': ...", built here and nowhere else.
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -18,12 +24,6 @@
 #include "parkbench/core/error.hpp"
 #include "parkbench/core/field_table.hpp"
 #include "parkbench/core/pose.hpp"
-
-//! Defines nlohmann's to_json / from_json of a struct T with a field table, in T's namespace:
-//! one line per struct in each module's JSON source.
-#define PARKBENCH_FIELD_TABLE_JSON(T)                                                        \
-  void to_json(nlohmann::json& j, const T& value) { ::parkbench::io::write_json(j, value); } \
-  void from_json(const nlohmann::json& j, T& value) { ::parkbench::io::read_json(j, value); }
 
 namespace parkbench::io {
 
@@ -406,4 +406,28 @@ void read_json(const nlohmann::json& j, T& value, const std::string& path) {
   }
 }
 
+//! A struct whose JSON is more than its field table (it checks keys across sections, or starts
+//! from other values than its default) opts out of the generic serializer with a specialisation
+//! `template <> struct io::CustomJson<T> : std::true_type {};` and defines to_json / from_json
+//! beside it, found by argument-dependent lookup as nlohmann's convention has it.
+template <class T>
+struct CustomJson : std::false_type {};
+
+//! Reads `j` into `value` through whichever serializer T has (generic or custom); missing keys
+//! keep `value`'s values.
+template <class T>
+void read_into(const nlohmann::json& j, T& value) {
+  nlohmann::adl_serializer<T>::from_json(j, value);
+}
+
 }  // namespace parkbench::io
+
+namespace nlohmann {
+//! The generic serializer of every struct with a field table.
+template <class T>
+struct adl_serializer<
+    T, std::enable_if_t<parkbench::io::has_fields<T> && !parkbench::io::CustomJson<T>::value>> {
+  static void to_json(json& j, const T& value) { parkbench::io::write_json(j, value); }
+  static void from_json(const json& j, T& value) { parkbench::io::read_json(j, value); }
+};
+}  // namespace nlohmann

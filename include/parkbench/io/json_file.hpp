@@ -6,6 +6,10 @@
 // the generalist recipe with another seed. So a variant is its differences, never a copy.
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <string>
+
+#include "parkbench/core/error.hpp"
+#include "parkbench/io/field_json.hpp"
 
 namespace parkbench::io {
 
@@ -25,5 +29,35 @@ void merge_json(nlohmann::json& base, const nlohmann::json& overrides);
 
 //! Writes `j` (2-space indented, final newline) atomically.
 void write_json_file(const nlohmann::json& j, const std::filesystem::path& file);
+
+//! `inner` with "file: " in front of its message.
+Error file_error(const std::filesystem::path& file, const Error& inner);
+
+//! Reads a config struct (any type with a JSON serializer) from a config file, its "base" chain
+//! resolved; errors name the file and the key.
+template <class T>
+T load_config(const std::filesystem::path& file) {
+  const nlohmann::json j = read_config_json(file);
+  T value{};
+  try {
+    read_into(j, value);
+  } catch (const Error& e) {
+    throw file_error(file, e);
+  }
+  return value;
+}
+
+//! The config as JSON text (2-space indented, final newline).
+template <class T>
+std::string config_to_string(const T& value) {
+  const nlohmann::json j = value;
+  return j.dump(2) + "\n";
+}
+
+//! Writes a config struct as JSON, atomically.
+template <class T>
+void save_config(const T& value, const std::filesystem::path& file) {
+  write_json_file(nlohmann::json(value), file);
+}
 
 }  // namespace parkbench::io
