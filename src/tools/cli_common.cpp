@@ -369,7 +369,7 @@ std::string scenario_folder(const std::optional<std::string>& given) {
     if (!fs::is_directory(env, ec))
       throw Error(std::string("$PARKBENCH_DATA '") + env +
                   "': no such scenario folder (unset it, or fill it with "
-                  "scripts/download_parkbench.sh " +
+                  "scripts/download_data.sh parkbench " +
                   env + ")");
     return env;
   }
@@ -379,7 +379,7 @@ std::string scenario_folder(const std::optional<std::string>& given) {
     searched += (searched.empty() ? "" : ", ") + dir;
   }
   throw Error("no --scenarios given and no scenario folder in the default places (" + searched +
-              "): get ParkBench with scripts/download_parkbench.sh, or give --scenarios DIR");
+              "): get ParkBench with scripts/download_data.sh parkbench, or give --scenarios DIR");
 }
 
 void apply_settings(nlohmann::json& config, const std::string& text, const std::string& what) {

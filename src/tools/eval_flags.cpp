@@ -107,7 +107,7 @@ void declare_eval_flags(CLI::App& app, EvalFlags& f) {
       ->type_name("NAME");
   add_scenarios(app, f.scenarios,
                 "scenario folder; default the first folder of $PARKBENCH_DATA,\n"
-                "data/parkbench/rear_in (scripts/download_parkbench.sh),\n"
+                "data/parkbench/rear_in (scripts/download_data.sh parkbench),\n"
                 "../shared/parkbench/rear_in, scenarios/");
   app.add_option("--only", f.only, "only the scenarios with these names (file stems)")
       ->type_name("A[,B..]");

@@ -304,6 +304,6 @@ TEST_CASE("Without --scenarios the tools look where the download script puts the
       parkbench::test::run_command("cd " + trust_q(empty) + " && env -u PARKBENCH_DATA " +
                                    trust_q(parkbench::test::bin_dir() / "parkbench_eval"));
   CHECK(none.code == 1);
-  CHECK_THAT(none.output, Catch::Contains("scripts/download_parkbench.sh"));
+  CHECK_THAT(none.output, Catch::Contains("scripts/download_data.sh parkbench"));
   CHECK(std::count(none.output.begin(), none.output.end(), '\n') == 1);
 }

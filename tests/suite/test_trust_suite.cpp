@@ -121,23 +121,22 @@ TEST_CASE(
       parkbench_set = true;
       CHECK(set.folder == "data/parkbench/rear_in");
       CHECK(set.env == "PARKBENCH_DATA");
-      CHECK(set.get == "scripts/download_parkbench.sh");
+      CHECK(set.get == "scripts/download_data.sh parkbench");
     }
     if (set.name == "tpcap") {
       tpcap_set = true;
       CHECK(set.folder == "data/tpcap");
       CHECK(set.env == "PARKBENCH_TPCAP_DATA");
-      CHECK(set.get == "scripts/download_tpcap.sh");
+      CHECK(set.get == "scripts/download_data.sh tpcap");
     }
   }
   CHECK(parkbench_set);
   CHECK(tpcap_set);
-  // The scripts' defaults are those folders.
-  CHECK_THAT(
-      parkbench::io::read_file(parkbench::test::repo_dir() / "scripts/download_parkbench.sh"),
-      Catch::Contains(R"(target="${1:-data/parkbench/rear_in}")"));
-  CHECK_THAT(parkbench::io::read_file(parkbench::test::repo_dir() / "scripts/download_tpcap.sh"),
-             Catch::Contains(R"(target="${1:-data/tpcap}")"));
+  // The script's defaults are those folders.
+  const std::string script =
+      parkbench::io::read_file(parkbench::test::repo_dir() / "scripts/download_data.sh");
+  CHECK_THAT(script, Catch::Contains(R"(parkbench) target=${2:-data/parkbench/rear_in})"));
+  CHECK_THAT(script, Catch::Contains(R"(tpcap) target=${2:-data/tpcap})"));
 }
 
 TEST_CASE("A suite's generated set, streamed with its progress, holds generate_set's scenes",

@@ -42,7 +42,7 @@ void save_scenario(const Scenario& scenario, const std::filesystem::path& file);
 std::string scenario_to_json(const Scenario& scenario);
 
 //! Where scenarios are read from by default: $PARKBENCH_DATA if set, else the first folder that
-//! exists of data/parkbench/rear_in (where scripts/download_parkbench.sh puts the scenes) and
+//! exists of data/parkbench/rear_in (where scripts/download_data.sh parkbench puts the scenes) and
 //! ../shared/parkbench/rear_in (both relative to the working directory), else `fallback`.
 std::filesystem::path default_scenario_dir(const std::filesystem::path& fallback = "scenarios");
 
