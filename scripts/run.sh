@@ -12,7 +12,7 @@ export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DPARKBENCH_BUILD_TESTS=OFF "${launcher[@]}" >/dev/null
-# scripts/check_test_command.sh stops here, to check the README's order: this, then test.sh.
+# .ci/check_test_command.sh stops here, to check the README's order: this, then test.sh.
 [ -n "${PARKBENCH_CONFIGURE_ONLY:-}" ] && exit 0
 cmake --build build -j "$(nproc)" --target parkbench_eval parkbench_table parkbench_render parkbench_train
 default=scenarios
