@@ -1,15 +1,17 @@
 #!/usr/bin/env python3
 """The paper-recipe ablation table (docs/ppo_check.md): one row per run of
-scripts/paper_recipe_ablations.sh, from each run's progress.csv, its config.json and the sweep
+experiments/paper_recipe/ablations.sh, from each run's progress.csv, its config.json and the sweep
 report its `eval` step wrote (NAME/eval.json: greedy success from 500 spawns of each curriculum
 stage and on the 51 logged starts, configs/sweeps/curriculum_stages.json).
 
-    python3 scripts/paper_recipe_table.py [RUN_ROOT] [NAME ...]
+    python3 experiments/paper_recipe/ablations_table.py [RUN_ROOT] [NAME ...]
 
 RUN_ROOT defaults to runs/paper_recipe_ablations; NAME defaults to every folder in it with an
 eval.json, `recipe` first. The "change" column is the difference of the run's effective config
-(config.json) from the recipe run's, so it cannot drift from what ran. A run's progress.csv may
-be gzipped (progress.csv.gz), as the committed runs in experiments/paper_recipe/ablations/runs are.
+(config.json) from the recipe run's, so it cannot drift from what ran; a committed run (in
+experiments/paper_recipe/ablations/runs, without its config.json) is compared by its config file
+NAME.json beside this script against recipe.json. A run's progress.csv may be gzipped
+(progress.csv.gz), as the committed runs' are.
 All numbers are training numbers: the stages' spawns and the logged starts are the scenes these
 policies trained on.
 """
@@ -18,6 +20,8 @@ import gzip
 import json
 import sys
 from pathlib import Path
+
+CONFIGS = Path(__file__).resolve().parent / "ablations"  # NAME.json, as the runs were started
 
 
 def flatten(value, path=""):
@@ -32,14 +36,24 @@ def flatten(value, path=""):
     return out
 
 
+def config(run):
+    """The run's effective config.json, else (a committed run) the config file it started from."""
+    effective = run / "config.json"
+    return effective if effective.exists() else CONFIGS / f"{run.name}.json"
+
+
 def change(run, recipe):
     if run == recipe:
         return "none (the recipe)"
-    if not (recipe / "config.json").exists():
+    if not config(recipe).exists():
         return "? (no recipe run to compare with)"
-    mine = flatten(json.loads((run / "config.json").read_text()))
-    base = flatten(json.loads((recipe / "config.json").read_text()))
-    diffs = [f"`{k}` {json.dumps(base.get(k))} → {json.dumps(mine.get(k))}"
+    if (run / "config.json").exists() != (recipe / "config.json").exists():
+        return "? (one of the two runs has no config.json)"
+    mine = flatten(json.loads(config(run).read_text()))
+    base = flatten(json.loads(config(recipe).read_text()))
+    # A key that one of two config files leaves out has the default value.
+    shown = lambda c, k: json.dumps(c[k]) if k in c else "(default)"
+    diffs = [f"`{k}` {shown(base, k)} → {shown(mine, k)}"
              for k in sorted(set(mine) | set(base)) if mine.get(k) != base.get(k)]
     return "; ".join(diffs) or "none"
 
