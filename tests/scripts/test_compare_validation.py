@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""scripts/compare_validation.py on hand-made progress files whose differences are known."""
+"""experiments/generalist/compare_validation.py on hand-made progress files whose differences are
+known."""
 import gzip
 import lzma
 import os
@@ -9,7 +10,8 @@ import sys
 import tempfile
 import unittest
 
-SCRIPT = os.path.join(os.path.dirname(__file__), "..", "..", "scripts", "compare_validation.py")
+SCRIPT = os.path.join(os.path.dirname(__file__), "..", "..", "experiments", "generalist",
+                      "compare_validation.py")
 
 
 def write_progress(path, steps_per_update, validations, updates):

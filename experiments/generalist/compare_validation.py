@@ -6,7 +6,7 @@ Reads each run's progress.csv (or progress.csv.gz, progress.csv.xz) and takes th
 updates, over the updates where every run has a validation, so the runs are compared on the same
 evaluations.
 
-    python3 scripts/compare_validation.py RUN_A/progress.csv[.gz][=LABEL] RUN_B/... [--window N]
+    python3 experiments/generalist/compare_validation.py RUN_A/progress.csv[.gz][=LABEL] RUN_B/... [--window N]
         [--from UPDATE] [--by steps]
 
 Below the table: for each later run, the mean difference from the first run over the common
