@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
-# Measures parkbench_train on 1 process and on N ranks (default 2) with experiments/mpi_scaling/config.json
+# Measures parkbench_train on 1 process and on N ranks (default 2) with this folder's config.json
 # (the generalist recipe's PPO sizes on the bundled scenes; docs/cluster.md, "Scaling"): steps/s
 # and the time per update split into rollout, rollout exchange, shard compute, shard exchange
 # and the rest of the learner, as means over the updates after the first.
-#   scripts/mpi_scaling.sh [RANKS...]      e.g. scripts/mpi_scaling.sh 2 4
+#   experiments/mpi_scaling/run.sh [RANKS...]      e.g. experiments/mpi_scaling/run.sh 2 4
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 bin=build/bin/parkbench_train
 [ -x "$bin" ] || { echo "build parkbench_train first (scripts/run.sh)"; exit 1; }
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
