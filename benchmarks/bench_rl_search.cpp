@@ -7,8 +7,9 @@
 // Each Set benchmark plans every scene of its set once per iteration; its counters are the
 // set's success rate, mean / p90 / max plan time [ms] over all cases, mean expansions (Hybrid
 // A*'s own, or the policy tree's), for rl_search the share that Hybrid A* found after the tree,
-// and length and direction changes over the successes. scripts/rl_search_table.py makes the
-// tables of docs/rl_search.md from its --benchmark_out JSON.
+// and length and direction changes over the successes. scripts/tables.py rl_search makes the
+// tables of docs/rl_search.md from its --benchmark_out JSON (scripts/results.sh rl_search runs
+// both).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>

@@ -1,6 +1,6 @@
 #pragma once
 // parkbench_eval --watch RUN_DIR: scores a training run's checkpoints on the cases while it
-// trains and keeps the best (what scripts/watch_checkpoints.sh did with a loop and inline Python).
+// trains and keeps the best.
 #include <filesystem>
 #include <functional>
 #include <string>

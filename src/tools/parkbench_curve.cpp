@@ -24,7 +24,7 @@ constexpr const char* kUsage =
 Plots the success rate (window of parkbench_train's success column) of each run against env
 steps (or PPO updates); the first run's stage promotions are marked. Any CSV with an
 "update" (or "env_steps") and a "success_rate" column works, e.g. the logged_starts.csv of
-scripts/watch_checkpoints.sh; "stage" and "promoted" columns are optional.
+parkbench_eval --watch; "stage" and "promoted" columns are optional.
 )";
 
 //! The largest CSV read [bytes]: a progress.csv of 10^5 updates is ~30 MB; a device or a

@@ -25,7 +25,7 @@ Run watch_eval(const std::string& flags) {
                                       "' --scenarios '" + parkbench::test::bundled_dir().string() +
                                       "' " + flags);
 }
-//! The CSV row parkbench_eval --policy FILE gives (as scripts/watch_checkpoints.sh wrote it).
+//! The CSV row parkbench_eval --policy FILE gives, as --watch writes it for each checkpoint.
 std::string expected_row(const std::string& update, const fs::path& policy, const fs::path& dir) {
   const fs::path report = dir / "one.json";
   const Run r = watch_eval("--planner rl --threads 1 --policy '" + policy.string() + "' --json '" +
