@@ -280,7 +280,9 @@ table_spawn_stages() {
 table_gallery() {
   local policy=${1:-$parkbench_policy} scenarios=${2:-$parkbench_data} out=docs/gallery
   build parkbench_eval parkbench_attention
-  rm -rf "$out" && mkdir -p "$out/rl" "$out/rl_retry" "$out/hybrid_astar"
+  # Its own files only: docs/gallery/generated/ is the generated_gallery's.
+  rm -rf "$out/rl" "$out/rl_retry" "$out/hybrid_astar" "$out"/attention_*.svg "$out/README.md"
+  mkdir -p "$out/rl" "$out/rl_retry" "$out/hybrid_astar"
   "$eval_bin" --planner rl --policy "$policy" --scenarios "$scenarios" \
     --label "PPO + CL + chunking" --svg-dir "$out/rl" --json "$out/rl/eval.json"
   "$eval_bin" --planner rl --preset retry --policy "$policy" --scenarios "$scenarios" \
