@@ -11,7 +11,7 @@
 # (experiments/paper_recipe/config.json at this budget), every other one adds one change.
 # Runs: $RUN_ROOT/NAME (default runs/paper_recipe_ablations), resumed when a checkpoint exists.
 # The committed runs (experiments/paper_recipe/ablations/runs/NAME: policy and progress) are
-# evaluated with RUN_ROOT=experiments/paper_recipe/ablations/runs.
+# evaluated without training once copied: cp -r experiments/paper_recipe/ablations/runs/. RUN_ROOT/
 # Two workers may share the list: each claims a run with an atomic mkdir of NAME.claim (released
 # on exit, also by Ctrl-C); a finished run leaves NAME.done.
 # BIN (default build/bin) picks the binaries, CORE=N pins a worker with taskset.
