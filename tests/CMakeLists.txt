@@ -42,6 +42,17 @@ foreach(module ${test_modules})
                        EXTRA_ARGS --warn NoTests
                        PROPERTIES LABELS ${module} SKIP_REGULAR_EXPRESSION "PARKBENCH_TEST_SKIPPED:")
 endforeach()
+# The command-line tools' tests (tests/tools/): they run the built tools, so they link no module
+# of their own, and building them builds the tools.
+file(GLOB tool_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_*.cpp)
+if(tool_test_sources AND PARKBENCH_BUILD_TOOLS)
+  add_executable(test_tools ${tool_test_sources})
+  target_link_libraries(test_tools PRIVATE parkbench_io_lib parkbench_test_main parkbench_warnings)
+  add_dependencies(test_tools parkbench_eval)
+  catch_discover_tests(test_tools WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       EXTRA_ARGS --warn NoTests
+                       PROPERTIES LABELS tools SKIP_REGULAR_EXPRESSION "PARKBENCH_TEST_SKIPPED:")
+endif()
 if(PARKBENCH_MPI)
   target_compile_definitions(test_mpi PRIVATE PARKBENCH_TEST_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
