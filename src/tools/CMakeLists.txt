@@ -16,10 +16,10 @@ foreach(source ${tool_sources})
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE parkbench_cli_common parkbench_warnings)
   if(name STREQUAL "parkbench_eval")
-    target_sources(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/eval_flags.cpp
-                                   ${CMAKE_CURRENT_SOURCE_DIR}/eval_compare.cpp
-                                   ${CMAKE_CURRENT_SOURCE_DIR}/eval_sweep.cpp
-                                   ${CMAKE_CURRENT_SOURCE_DIR}/eval_watch.cpp)
+    # Its command line (eval_flags), one run's set-up (eval_run) and a file per mode.
+    foreach(part flags run compare compare_mode folder_mode suite_mode sweep sweep_mode watch)
+      target_sources(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/eval_${part}.cpp)
+    endforeach()
     # Where --suite NAME finds configs/suites/NAME.json (docs/suite.md).
     target_compile_definitions(${name} PRIVATE
       PARKBENCH_SOURCE_SUITE_DIR="${PROJECT_SOURCE_DIR}/configs/suites"
