@@ -3,10 +3,11 @@ find_package(spdlog REQUIRED)
 # The tools' argument parsing (cli_common.hpp); header-only, Debian libcli11-dev. Linked to the
 # tools alone: the library and its installed package do not need it.
 find_package(CLI11 CONFIG REQUIRED)
-# What every tool shares (cli_common.cpp: CLI11 set-up, logging, the shipped policy's lookup),
+# What every tool shares (cli_common.cpp: CLI11 set-up, logging; cli_paths.cpp: the output
+# checks, the scenario folder's and the shipped policy's lookup),
 # compiled once: it costs 11-17 s per compile, and there are eight tools.
 add_library(parkbench_cli_common STATIC ${CMAKE_CURRENT_SOURCE_DIR}/cli_common.cpp
-            ${CMAKE_CURRENT_SOURCE_DIR}/provenance.cpp)
+            ${CMAKE_CURRENT_SOURCE_DIR}/cli_paths.cpp ${CMAKE_CURRENT_SOURCE_DIR}/provenance.cpp)
 target_include_directories(parkbench_cli_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(parkbench_cli_common PUBLIC parkbench::parkbench spdlog::spdlog CLI11::CLI11
                       PRIVATE parkbench_warnings)
@@ -28,10 +29,10 @@ foreach(source ${tool_sources})
   install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()
 
-# The shipped policy, for --planner rl without --policy (cli_common.cpp: find_shipped_policy looks
+# The shipped policy, for --planner rl without --policy (cli_paths.cpp: find_shipped_policy looks
 # in <prefix>/share/parkbench/ beside the executable and in the configured install prefix).
 set(PARKBENCH_DATA_SUBDIR ${CMAKE_INSTALL_DATADIR}/parkbench)
-set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/cli_common.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/cli_paths.cpp APPEND PROPERTY COMPILE_DEFINITIONS
   PARKBENCH_DATA_SUBDIR="${PARKBENCH_DATA_SUBDIR}"
   PARKBENCH_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/parkbench")
 install(FILES ${PROJECT_SOURCE_DIR}/models/generalist/policy.pbck

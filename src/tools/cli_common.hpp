@@ -1,6 +1,7 @@
 #pragma once
 // Small shared pieces of the command-line tools: argument parsing on CLI11 with clear errors
 // and the flags several tools share, logging set-up, and a progress line with rate and ETA.
+// The paths a tool reads and writes are cli_paths.hpp's (included here: every tool uses them).
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdint>
@@ -10,6 +11,8 @@
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "cli_paths.hpp"
 
 namespace parkbench::cli {
 
@@ -62,41 +65,6 @@ CLI::Option* add_input_file(CLI::App& app, const std::string& name,
                             std::optional<std::string>& file, const std::string& help,
                             const std::string& metavar = "FILE");
 
-//! A path the command line gave, with the flag (or positional name) that gave it.
-struct PathFlag {
-  std::string flag;    //!< "--json", "-o/--out", "SCENARIO.json", ...
-  std::string path;    //!< as typed
-  bool folder{false};  //!< a folder: its files are the inputs, or the outputs go inside it
-};
-
-//! The one check every tool makes of its outputs before any work starts: throws
-//! parkbench::Error, naming both flags and the path, when an output resolves to an input file
-//! (or an input folder), when an output folder holds an input (or an input folder holds an
-//! existing output file), or when two outputs are the same file. Paths are compared by their
-//! canonical form and, where both exist, by device and inode, so links, "..", and other
-//! spellings of the same file are caught. Missing outputs are fine (they are to be made).
-void check_outputs(const std::vector<PathFlag>& outputs, const std::vector<PathFlag>& inputs);
-
-//! After check_outputs, still before any work: makes every output writable, so that nothing
-//! computed is lost to a bad path. Creates an output folder (or a file's parent folders) and
-//! writes and removes a probe file in it. Throws parkbench::Error naming the flag, the path and
-//! the OS's reason ("--json 'no/r.json': cannot write in 'no': Permission denied"); refuses a
-//! file output that is a folder and a folder output that is a file.
-void prepare_outputs(const std::vector<PathFlag>& outputs);
-
-//! Runs `write` (which writes the output of `flag`), prefixing any error with the flag, so that
-//! a failure after the work names what the user typed.
-void write_output(const PathFlag& output, const std::function<void()>& write);
-
-//! Where a tool looks for scenarios when --scenarios is not given, in order: $PARKBENCH_DATA,
-//! data/parkbench/rear_in (scripts/download_parkbench.sh's default), ../shared/parkbench/rear_in,
-//! scenarios/ (the bundled five).
-std::vector<std::string> default_scenario_candidates();
-//! The scenario folder of a run: `given` (--scenarios; refused in one line when it is a file or
-//! missing), else the first default candidate that is a folder. Throws parkbench::Error in one
-//! line naming the places searched and how to get the data when none is.
-std::string scenario_folder(const std::optional<std::string>& given);
-
 //! "parkbench 0.1.0 (commit 1a2b3c4d5e6f)": what --version prints after the tool's name.
 std::string version_text();
 
@@ -129,15 +97,6 @@ private:
   bool tty_;
   bool finishing_{false};  // finish() prints the last line: update() leaves it to it off a tty
 };
-
-//! Where the shipped policy (models/generalist/policy.pbck, relative to a data root) is
-//! looked for, in order: the working directory (a repository checkout), the installed data
-//! directory next to the executable (<prefix>/bin/.. /share/parkbench, so a moved installation
-//! works), the repository above a build tree's bin/ (<repo>/<build>/bin/../..), and the data
-//! directory of the configured install prefix.
-std::vector<std::string> shipped_policy_candidates();
-//! The first candidate that exists; else throws parkbench::Error naming every place searched.
-std::string find_shipped_policy();
 
 //! Runs `body`, turning a parkbench::Error or std::exception into "error: ..." and exit code 1.
 int run_main(int (*body)(int, char**), int argc, char** argv);
