@@ -13,7 +13,7 @@ for env in cartpole acrobot; do
   for seed in 0 1 2 3 4; do
     run="$out/${env}_s${seed}"
     /usr/bin/time -f "%e %U %S" -o "$run.time" \
-      nice -n 10 build/bin/parkbench_train --env "$env" --out "$run" --seed "$seed" > "$run.log" 2>&1
+      nice -n 10 build/bin/parkbench_ppo_check --env "$env" --out "$run" --seed "$seed" > "$run.log" 2>&1
   done
 done
 scripts/ppo_check_report.sh "$out"

@@ -16,6 +16,6 @@ cmake --build build -j "$(nproc)" --target parkbench_train
 for entry in demo_no_chunking:2124800 demo_chunking_2m:2124800 demo_chunking_8m:8000000; do
   name=${entry%%:*}
   build/bin/parkbench_train --scenarios "$scenarios" --config models/ablations/$name/train_config.json \
-    --out "$root/$name" --demos models/ppo_cl_chunk_demo/demonstrations.json --bc-epochs 30 \
-    --bc-lr 1e-3 --threads 1 --total-steps "${entry#*:}"
+    --out "$root/$name" --demos models/ppo_cl_chunk_demo/demonstrations.json \
+    --set expert/bc_epochs=30,expert/bc_learning_rate=1e-3 --threads 1 --total-steps "${entry#*:}"
 done

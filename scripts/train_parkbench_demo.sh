@@ -30,9 +30,11 @@ if [ ! -d "$run_dir/checkpoints" ] && ls models/ppo_cl_chunk_demo/checkpoints/*.
   mkdir -p "$run_dir"
   cp -r models/ppo_cl_chunk_demo/checkpoints models/ppo_cl_chunk_demo/progress.csv "$run_dir"/
 fi
+# The cloning's epochs and step size (the config's expert section; a resume passes the same).
+cloning=(--set expert/bc_epochs=150,expert/bc_learning_rate=1e-3)
 if [ -d "$run_dir/checkpoints" ] && ls "$run_dir"/checkpoints/*.pbck >/dev/null 2>&1; then
   exec build/bin/parkbench_train --scenarios "$scenarios" --config "$config" --out "$run_dir" \
-    --resume
+    "${cloning[@]}" --resume
 fi
 exec build/bin/parkbench_train --scenarios "$scenarios" --config "$config" --out "$run_dir" \
-  --demos "$demos" --bc-epochs 150 --bc-lr 1e-3
+  --demos "$demos" "${cloning[@]}"

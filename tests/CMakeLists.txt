@@ -48,7 +48,7 @@ file(GLOB tool_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/
 if(tool_test_sources AND PARKBENCH_BUILD_TOOLS)
   add_executable(test_tools ${tool_test_sources})
   target_link_libraries(test_tools PRIVATE parkbench_io_lib parkbench_test_main parkbench_warnings)
-  add_dependencies(test_tools parkbench_eval)
+  add_dependencies(test_tools parkbench_eval parkbench_train parkbench_ppo_check)
   catch_discover_tests(test_tools WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                        EXTRA_ARGS --warn NoTests
                        PROPERTIES LABELS tools SKIP_REGULAR_EXPRESSION "PARKBENCH_TEST_SKIPPED:")

@@ -4,10 +4,12 @@ find_package(spdlog REQUIRED)
 # tools alone: the library and its installed package do not need it.
 find_package(CLI11 CONFIG REQUIRED)
 # What every tool shares (cli_common.cpp: CLI11 set-up, logging; cli_paths.cpp: the output
-# checks, the scenario folder's and the shipped policy's lookup),
+# checks, the scenario folder's and the shipped policy's lookup; run_folder.cpp: the training
+# tools' run folder),
 # compiled once: it costs 11-17 s per compile, and there are eight tools.
 add_library(parkbench_cli_common STATIC ${CMAKE_CURRENT_SOURCE_DIR}/cli_common.cpp
-            ${CMAKE_CURRENT_SOURCE_DIR}/cli_paths.cpp ${CMAKE_CURRENT_SOURCE_DIR}/provenance.cpp)
+            ${CMAKE_CURRENT_SOURCE_DIR}/cli_paths.cpp ${CMAKE_CURRENT_SOURCE_DIR}/provenance.cpp
+            ${CMAKE_CURRENT_SOURCE_DIR}/run_folder.cpp)
 target_include_directories(parkbench_cli_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(parkbench_cli_common PUBLIC parkbench::parkbench spdlog::spdlog CLI11::CLI11
                       PRIVATE parkbench_warnings)
@@ -25,6 +27,9 @@ foreach(source ${tool_sources})
     target_compile_definitions(${name} PRIVATE
       PARKBENCH_SOURCE_SUITE_DIR="${PROJECT_SOURCE_DIR}/configs/suites"
       PARKBENCH_INSTALL_SUITE_DIR="${CMAKE_INSTALL_FULL_DATADIR}/parkbench/suites")
+  endif()
+  if(name STREQUAL "parkbench_train")
+    target_sources(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/train_pipeline.cpp)
   endif()
   install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()

@@ -1,7 +1,8 @@
 // PPO on the classic-control tasks: the CI proof that our PPO reaches the RL Zoo's CartPole-v1
 // result (>= 475 within 100 k steps, one fixed seed; named "PPO learns ..." so that the ASan run
 // of .ci/run leaves it out as it does the parking learning test), determinism, the committed
-// configs equal the built-in Zoo values, and bad configs and CLI input.
+// configs equal the built-in Zoo values, and bad configs (the command line, parkbench_ppo_check, is
+// tests/tools/test_training_cli.cpp's).
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
@@ -29,10 +30,6 @@ fs::path write_config(const std::string& name, const std::string& text) {
   return file;
 }
 
-using Run = test::CommandRun;
-Run run_train(const std::string& arguments) {
-  return test::run_command((test::bin_dir() / "parkbench_train").string() + " " + arguments);
-}
 }  // namespace
 
 TEST_CASE("PPO learns CartPole-v1 within 100k steps (RL Zoo hyper-parameters)",
@@ -116,51 +113,4 @@ TEST_CASE("bad classic configs name the key", "[classic][config]") {
   fails("acrobot", R"({"clip_observations": 0})", "clip_observations = 0");
   REQUIRE_THROWS_WITH(ClassicTrainConfig::zoo("pendulum"),
                       Catch::Contains("unknown env 'pendulum'"));
-}
-
-TEST_CASE("parkbench_train --env: outputs and bad input", "[classic][cli]") {
-  if (!fs::exists(test::bin_dir() / "parkbench_train")) {
-    WARN("parkbench_train not built; skipping");
-    return;
-  }
-  const fs::path out = fs::temp_directory_path() / "parkbench_test_classic_run";
-  fs::remove_all(out);
-  const fs::path small =
-      write_config("small", R"({"env": "cartpole", "total_env_steps": 512, "eval_every_steps": 256,
-                   "eval_episodes": 3, "ppo": {"n_steps": 32, "batch_size": 128}})");
-  const Run ok = run_train("--env cartpole --config " + small.string() + " --out " + out.string() +
-                           " --seed 3");
-  INFO(ok.output);
-  REQUIRE(ok.code == 0);
-  const json summary = json::parse(io::read_file(out / "summary.json"));
-  for (const char* key :
-       {"env", "seed", "steps", "eval_episodes", "eval_mean_return", "eval_std_return", "wall_s"})
-    CHECK(summary.contains(key));
-  CHECK(summary.at("env") == "cartpole");
-  CHECK(summary.at("seed") == 3);
-  CHECK(summary.at("steps") == 512);
-  CHECK(summary.at("eval_episodes") == 3);
-  const std::string progress = io::read_file(out / "progress.csv");
-  CHECK(progress.rfind("update,env_steps,", 0) == 0);
-  CHECK(std::count(progress.begin(), progress.end(), '\n') == 3);  // header + 2 updates
-  CHECK(fs::exists(out / "config.json"));
-
-  Run bad = run_train("--env pendulum --out " + out.string());
-  CHECK(bad.code == 1);
-  CHECK_THAT(bad.output, Catch::Contains("--env: pendulum not in {cartpole,acrobot}"));
-  const fs::path other = write_config("other", R"({"acrobot": {}})");
-  bad = run_train("--env cartpole --config " + other.string() + " --out " + out.string());
-  CHECK(bad.code == 1);
-  CHECK_THAT(bad.output, Catch::Contains("classic/acrobot"));
-  const fs::path neg = write_config("neg", R"({"ppo": {"clip_range": "lin_-0.2"}})");
-  bad = run_train("--env acrobot --config " + neg.string() + " --out " + out.string());
-  CHECK(bad.code == 1);
-  CHECK_THAT(bad.output, Catch::Contains("ppo/clip_range"));
-  bad = run_train("--env cartpole --out " + out.string() + " --seed -4");
-  CHECK(bad.code == 1);
-  bad = run_train("--env cartpole --scenarios scenarios --out " + out.string());
-  CHECK(bad.code == 1);
-  CHECK_THAT(bad.output, Catch::Contains("--scenarios does not apply"));
-  for (const fs::path& f : {small, other, neg}) fs::remove(f);
-  fs::remove_all(out);
 }

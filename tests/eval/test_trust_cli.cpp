@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "parkbench/io/atomic_file.hpp"
@@ -155,11 +156,14 @@ TEST_CASE(
   INFO(first.output);
   REQUIRE(first.code == 0);
   const auto before = trust_snapshot(run);
-  // Again without --resume, in every mode: refused, nothing in the folder changes.
-  for (const std::string& again :
-       {base + " --config " + trust_q(config), "--env cartpole --out " + trust_q(run)}) {
-    const auto r = trust_run("parkbench_train", again);
-    INFO(again << "\n" << r.output);
+  // Again without --resume, by either training tool: refused, nothing in the folder changes.
+  for (const auto& [tool, again] :
+       {std::pair<std::string, std::string>{"parkbench_train",
+                                            base + " --config " + trust_q(config)},
+        {"parkbench_ppo_check", "--env cartpole --out " + trust_q(run)}}) {
+    if (!trust_built(tool)) continue;
+    const auto r = trust_run(tool, again);
+    INFO(tool << " " << again << "\n" << r.output);
     CHECK(r.code == 1);
     CHECK_THAT(r.output, Catch::Contains("--out '" + run.string() + "' holds a run"));
     CHECK_THAT(r.output, Catch::Contains("pass --resume"));

@@ -145,7 +145,7 @@ TEST_CASE("parkbench_train --set and --print-config, --quiet, parkbench_generate
     CHECK_THAT(typo.output, Catch::Contains("learnin_rate"));
     const auto classic = compare_run("parkbench_train", "--env cartpole --set seed=1");
     CHECK(classic.code == 1);
-    CHECK_THAT(classic.output, Catch::Contains("--set does not apply to --env cartpole"));
+    CHECK_THAT(classic.output, Catch::Contains("parkbench_ppo_check --env cartpole"));
   }
   if (compare_built("parkbench_generate")) {
     const std::string args = "--family rear_in --n 2 --seed 3 --no-check --out ";

@@ -97,7 +97,7 @@ TEST_CASE("Every mistake of docs/mistakes.md exits 1 with its message", "[trust]
        "--out '{R}' holds a run (policy.pbck); pass --resume to continue it"},
       {31, "parkbench_train", "--scenarios {S} --out /proc/run",
        "--out '/proc/run': cannot create the folder '/proc/run'"},
-      {32, "parkbench_train", "--env cartpole", "--env cartpole needs --out RUN_DIR"},
+      {32, "parkbench_ppo_check", "--env cartpole", "--env cartpole needs --out RUN_DIR"},
       {33, "parkbench_train", "--scenarios {S} --out {S}", "--out '{S}' is the input folder"},
       {34, "parkbench_train", "--scenarios {S} --out {D}/fresh --resume", "no checkpoint"},
       {35, "parkbench_render", "{S}/angled_slot.json", "--out is required"},

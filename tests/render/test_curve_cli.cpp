@@ -1,4 +1,4 @@
-// parkbench_curve's options for evaluation curves (parkbench_train --env): another column than
+// parkbench_curve's options for evaluation curves (parkbench_ppo_check): another column than
 // success_rate with empty cells skipped, a dashed reference line, a fixed y range.
 #include <catch2/catch.hpp>
 #include <cstdlib>
