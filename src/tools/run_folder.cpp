@@ -25,8 +25,12 @@ bool has_checkpoint(const fs::path& run_dir) {
 std::string run_file_in(const fs::path& dir) {
   std::error_code ec;
   if (has_checkpoint(dir)) return "checkpoints/update_*.pbck";
-  for (const char* name : {"sources.json", "policy.pbck", "bc_policy.pbck", "summary.json"})
+  for (const char* name : {"policy.pbck", "bc_policy.pbck", "summary.json", "demonstrations.json"})
     if (fs::exists(dir / name, ec)) return name;
+  // The pipeline's work before PPO: generated scenes, the expert's parts, DAgger rounds.
+  for (const char* folder : {"scenes", "demos", "dagger"})
+    if (fs::is_directory(dir / folder, ec) && !fs::is_empty(dir / folder, ec))
+      return std::string(folder) + "/";
   return "";
 }
 

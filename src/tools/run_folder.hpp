@@ -13,9 +13,9 @@ namespace parkbench::cli {
 bool has_checkpoint(const std::filesystem::path& run_dir);
 
 //! What a run leaves in RUN_DIR that a fresh start would mix with or overwrite (any tool): a
-//! checkpoint, the pipeline's record of its scenes, a cloned or exported policy, a finished PPO
-//! check's summary; "" when none. A start killed before its first checkpoint leaves none of
-//! them: it is started again (it has nothing to resume).
+//! checkpoint, a cloned or exported policy, a finished PPO check's summary, the pipeline's
+//! generated scenes, demonstrations or DAgger rounds; "" when none. A start killed before any of
+//! them leaves nothing to resume: it is started again (its sources.json alone is replaced).
 std::string run_file_in(const std::filesystem::path& dir);
 
 //! Before any work: a run folder that holds a run is refused without `resume` (nothing in it

@@ -149,15 +149,17 @@ void check_plan(const TrainPlan& plan, const mpi::Communicator& comm) {
         "section) and no --resume");
   const fs::path& run_dir = plan.run_dir;
   mpi::on_root(comm, [&] {
-    const bool has_run = fs::exists(run_dir / "sources.json") || has_checkpoint(run_dir);
+    const bool has_run = !run_file_in(run_dir).empty();
     if (has_run && !plan.resume)
       throw Error(run_dir.string() +
                   " holds a run; pass --resume to continue it, or choose a new --out");
-    // A run records its sources before any other work: without them there is nothing to resume.
     if (plan.resume && !has_run)
       throw Error((run_dir / "checkpoints").string() +
                   ": no checkpoint (update_*.pbck) to resume from");
     fs::create_directories(run_dir);
+    // A start killed before it made anything to resume left at most its record of the sources:
+    // a fresh start replaces it.
+    if (!plan.resume) fs::remove(run_dir / "sources.json");
     pipeline::check_run_sources(config, run_dir, false);
   });
 }
