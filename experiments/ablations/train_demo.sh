@@ -27,6 +27,6 @@ for entry in demo_no_chunking:2124800 demo_chunking_2m:2124800 demo_chunking_8m:
   name=${entry%%:*}
   build/bin/parkbench_train --scenarios "$scenarios" \
     --config "experiments/ablations/$name/config.json" --set "demonstrations=\"$demos\"" \
-    --out "$root/$name" --demos "$demos" --bc-epochs 30 --bc-lr 1e-3 --threads 1 \
+    --out "$root/$name" --demos "$demos" --set expert/bc_epochs=30,expert/bc_learning_rate=1e-3 --threads 1 \
     --total-steps "${entry#*:}"
 done

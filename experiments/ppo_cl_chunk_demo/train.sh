@@ -30,8 +30,8 @@ if [ ! -f "$demos" ]; then
     --threads "$(nproc)" --out "$demos"
 fi
 train=(build/bin/parkbench_train --scenarios "$scenarios" --config "$config" --out "$run_dir"
-  --set "demonstrations=\"$demos\"")
+  --set "demonstrations=\"$demos\",expert/bc_epochs=150,expert/bc_learning_rate=1e-3")
 if ls "$run_dir"/checkpoints/*.pbck >/dev/null 2>&1; then
   exec "${train[@]}" --resume
 fi
-exec "${train[@]}" --demos "$demos" --bc-epochs 150 --bc-lr 1e-3
+exec "${train[@]}" --demos "$demos"

@@ -141,7 +141,7 @@ int curve_main(int argc, char** argv) {
   app.add_option("--y-label", y_label, "the y axis' label")->type_name("T");
   app.add_option("--column", y_column,
                  "plot that column instead of success_rate (rows where it is empty are\n"
-                 "skipped, e.g. eval_mean_return of parkbench_train --env); the y range\n"
+                 "skipped, e.g. eval_mean_return of parkbench_ppo_check); the y range\n"
                  "is then automatic unless --y-min/--y-max give it")
       ->type_name("NAME");
   app.add_option("--y-min", y_min, "the y range's low end (with --y-max)")
