@@ -127,6 +127,54 @@ void add_dead_end(FamilyConfig& family, const Range& gap_m) {
   family.levels["dead_end"] = c;
 }
 
+//! real_lot: the family's medium slot row inside a whole car park (lot_layout.cpp), with real
+//! car parks' spread of cars and starts, seen through a sensor. The distances follow what the
+//! row alone cannot give: starts 5-40 m from the slot, from the same aisle, round the corner of
+//! the cross aisle or from the second aisle (docs/generator.md).
+void add_real_lot(FamilyConfig& family, const Range& start_along_m, int slots_per_side) {
+  LevelConfig c = family.levels.at("medium");
+  // Rows of city cars to large SUVs, with gaps, standing askew.
+  c.car_length_m = {3.6, 5.3};
+  c.car_width_m = {1.6, 2.05};
+  c.car_angle_deg = 5.0;
+  c.occupied_prob = 0.75;
+  c.adjacent_occupied_prob = 0.8;
+  c.aisle_width_m = {5.0, 8.0};
+  c.slots_per_side = slots_per_side;  // a row of about 45 m
+  c.far_row_prob = 0.85;
+  c.far_wall_prob = 0.5;
+  c.back_boundary_prob = 0.8;
+  c.pillar_prob = 0.3;
+  c.pillar_size_m = {0.4, 0.8};
+  // The car park around the row.
+  c.lot_prob = 1.0;
+  c.cross_aisle_width_m = {5.0, 8.0};
+  c.second_aisle_width_m = {5.0, 8.0};
+  c.island_width_m = {0.8, 2.0};
+  c.bush_prob = 0.5;
+  c.bush_radius_m = {0.3, 0.9};
+  c.outline_jitter_m = 0.1;
+  // Starts 5-40 m away: 60 % in the row's aisle, 20 % round the corner, 20 % from the next aisle.
+  c.start_along_m = start_along_m;
+  c.start_distance_m = {5.0, 40.0};
+  c.start_lane = {0.3, 0.7};
+  c.start_heading_deg = 8.0;
+  c.start_cross_aisle_prob = 0.2;
+  c.start_second_aisle_prob = 0.2;
+  // The sensor: cars seen from the aisle, points every 10 cm with 3 cm of noise, 5 % of them
+  // missing, and stray points.
+  c.facing_outline_prob = 0.7;
+  c.facing_side_share = {0.2, 0.6};
+  c.gap_prob = 0.3;
+  c.sensor_spacing_m = 0.1;
+  c.point_noise_m = 0.03;
+  c.point_dropout_prob = 0.05;
+  c.clutter_points = {0.0, 40.0};
+  c.clutter_radius_m = 0.6;
+  c.check_hybrid_preset = "default";
+  family.levels["real_lot"] = c;
+}
+
 }  // namespace
 
 GeneratorConfig default_generator_config() {
@@ -145,6 +193,12 @@ GeneratorConfig default_generator_config() {
   add_dead_end(c.head_in, {2.5, 8.0});
   add_dead_end(c.parallel, {0.5, 4.5});
   add_dead_end(c.angled, {2.5, 8.0});
+  // Rear-in and parallel drivers often pass the slot and reverse; head-in and angled ones
+  // arrive before it.
+  add_real_lot(c.rear_in, {-30.0, 12.0}, 8);
+  add_real_lot(c.head_in, {-30.0, -4.0}, 8);
+  add_real_lot(c.parallel, {-30.0, 12.0}, 3);
+  add_real_lot(c.angled, {-30.0, -4.0}, 7);
   return c;
 }
 

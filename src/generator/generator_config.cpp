@@ -2,6 +2,7 @@
 // config/config_json.hpp: a missing key keeps the default, an unknown key is an error naming it).
 #include "parkbench/generator/generator_config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -9,6 +10,7 @@
 #include "parkbench/config/field_json.hpp"
 #include "parkbench/core/detail/require.hpp"
 #include "parkbench/core/error.hpp"
+#include "parkbench/planners/hybrid_astar.hpp"
 
 namespace parkbench::generator {
 
@@ -60,7 +62,7 @@ void LevelConfig::validate(Family family, const VehicleParams& vehicle,
   require_range(slot_depth_m, owner, "slot_depth_m", 0.0, 20.0);
   require_range(slot_angle_deg, owner, "slot_angle_deg", 30.0, 90.0);
   require_range(aisle_width_m, owner, "aisle_width_m", 0.0, 30.0);
-  require_value(slots_per_side, owner, "slots_per_side", 0, 10);
+  require_value(slots_per_side, owner, "slots_per_side", 0, 16);
   require_range(target_back_gap_m, owner, "target_back_gap_m", 0.05, 5.0);
   require_value(target_offset_m, owner, "target_offset_m", 0.0, 2.0);
   require_value(target_angle_deg, owner, "target_angle_deg", 0.0, 10.0);
@@ -81,12 +83,45 @@ void LevelConfig::validate(Family family, const VehicleParams& vehicle,
   require_range(pillar_size_m, owner, "pillar_size_m", 0.1, 2.0);
   require_prob(far_row_prob, owner, "far_row_prob");
   require_prob(far_wall_prob, owner, "far_wall_prob");
-  require_range(start_along_m, owner, "start_along_m", -30.0, 30.0);
+  require_range(start_along_m, owner, "start_along_m", -45.0, 45.0);
   require_range(start_lane, owner, "start_lane", 0.0, 1.0);
   require_value(start_heading_deg, owner, "start_heading_deg", 0.0, 45.0);
   require_prob(reverse_travel_prob, owner, "reverse_travel_prob");
   require_prob(aisle_end_prob, owner, "aisle_end_prob");
   require_range(aisle_end_gap_m, owner, "aisle_end_gap_m", 0.1, 20.0);
+  require_range(start_distance_m, owner, "start_distance_m", 0.0, 100.0);
+  require_prob(lot_prob, owner, "lot_prob");
+  require_range(cross_aisle_width_m, owner, "cross_aisle_width_m", 3.0, 20.0);
+  require_range(second_aisle_width_m, owner, "second_aisle_width_m", 3.0, 20.0);
+  require_range(island_width_m, owner, "island_width_m", 0.3, 10.0);
+  require_prob(bush_prob, owner, "bush_prob");
+  require_range(bush_radius_m, owner, "bush_radius_m", 0.1, 3.0);
+  require_value(outline_jitter_m, owner, "outline_jitter_m", 0.0, 0.5);
+  require_prob(start_cross_aisle_prob, owner, "start_cross_aisle_prob");
+  require_prob(start_second_aisle_prob, owner, "start_second_aisle_prob");
+  require(start_cross_aisle_prob + start_second_aisle_prob <= 1.0, owner,
+          "start_cross_aisle_prob + start_second_aisle_prob",
+          number_text(start_cross_aisle_prob + start_second_aisle_prob), "must be <= 1");
+  require_prob(facing_outline_prob, owner, "facing_outline_prob");
+  require_range(facing_side_share, owner, "facing_side_share", 0.0, 1.0);
+  require_value(sensor_spacing_m, owner, "sensor_spacing_m", 0.0, 2.0);
+  require(sensor_spacing_m == 0.0 || sensor_spacing_m >= 0.02, owner, "sensor_spacing_m",
+          number_text(sensor_spacing_m), "must be 0 (off) or >= 0.02");
+  require_value(point_noise_m, owner, "point_noise_m", 0.0, 0.3);
+  require_prob(point_dropout_prob, owner, "point_dropout_prob");
+  // Noise and dropout act on sensor points; without them there are none to act on.
+  require((point_noise_m == 0.0 && point_dropout_prob == 0.0) || sensor_spacing_m > 0.0, owner,
+          "sensor_spacing_m", number_text(sensor_spacing_m),
+          "must be > 0 when point_noise_m or point_dropout_prob is");
+  require_range(clutter_points, owner, "clutter_points", 0.0, 1000.0);
+  require_value(clutter_radius_m, owner, "clutter_radius_m", 0.0, 5.0);
+  {
+    const std::vector<std::string> presets = HybridAStarConfig::preset_names();
+    std::string known;
+    for (const std::string& name : presets) known += (known.empty() ? "" : ", ") + name;
+    require(std::find(presets.begin(), presets.end(), check_hybrid_preset) != presets.end(), owner,
+            "check_hybrid_preset", "'" + check_hybrid_preset + "'", "is not one of " + known);
+  }
 
   // Impossible combinations, checked for the worst case of every range.
   if (family == Family::Parallel) {

@@ -17,6 +17,8 @@
 #include "parkbench/generator/generator_config.hpp"
 #include "parkbench/io/detail/polyline_ops.hpp"
 #include "parkbench/io/scenario_io.hpp"
+#include "scene_builder.hpp"
+#include "sensor_model.hpp"
 
 namespace parkbench::generator {
 
@@ -43,200 +45,7 @@ Family family_from_string(const std::string& name) {
 
 namespace {
 
-constexpr double kHalfPi = 1.5707963267948966;
-//! Obstacles keep this far from the target footprint, so that the loader's clearing of the
-//! target (1 mm) never cuts anything and a saved scene loads back unchanged [m].
-constexpr double kTargetClearance_m = 0.05;
-//! Coordinates are rounded to this grid: short files, and the same text wherever the last bits
-//! of sin / cos differ between maths libraries [m, rad].
-constexpr double kRound = 1e-4;
-
-double draw(Rng& rng, const Range& r) { return r.min == r.max ? r.min : rng.uniform(r.min, r.max); }
-double symmetric(Rng& rng, double half_width) { return rng.uniform(-half_width, half_width); }
-bool chance(Rng& rng, double p) { return rng.uniform() < p; }
-
-Point2 rotate(const Point2& p, double angle_rad) {
-  const double c = std::cos(angle_rad), s = std::sin(angle_rad);
-  return {c * p.x - s * p.y, s * p.x + c * p.y};
-}
-double distance(const Point2& a, const Point2& b) { return std::hypot(a.x - b.x, a.y - b.y); }
-Point2 add(const Point2& a, const Point2& b) { return {a.x + b.x, a.y + b.y}; }
-Point2 scale(const Point2& a, double k) { return {a.x * k, a.y * k}; }
-
-//! A parked car (or pillar) as an oriented box: centre, yaw (+x of the box), length, width.
-struct Box {
-  Point2 center{};
-  double yaw_rad{0.0};
-  double length_m{0.0};
-  double width_m{0.0};
-  bool contains(const Point2& p, double margin_m) const {
-    const Point2 local = rotate({p.x - center.x, p.y - center.y}, -yaw_rad);
-    return std::abs(local.x) <= 0.5 * length_m + margin_m &&
-           std::abs(local.y) <= 0.5 * width_m + margin_m;
-  }
-  std::array<Point2, 4> corners() const {
-    const double hl = 0.5 * length_m, hw = 0.5 * width_m;
-    std::array<Point2, 4> out{};
-    const Point2 local[4] = {{hl, hw}, {-hl, hw}, {-hl, -hw}, {hl, -hw}};
-    for (int i = 0; i < 4; ++i)
-      out[static_cast<std::size_t>(i)] = add(center, rotate(local[i], yaw_rad));
-    return out;
-  }
-  double min_y() const {
-    double y = center.y;
-    for (const Point2& c : corners()) y = std::min(y, c.y);
-    return y;
-  }
-  double max_y() const {
-    double y = center.y;
-    for (const Point2& c : corners()) y = std::max(y, c.y);
-    return y;
-  }
-};
-
-bool boxes_overlap(const Box& a, const Box& b, double margin_m) {
-  for (const Point2& c : a.corners())
-    if (b.contains(c, margin_m)) return true;
-  for (const Point2& c : b.corners())
-    if (a.contains(c, margin_m)) return true;
-  return a.contains(b.center, margin_m) || b.contains(a.center, margin_m);
-}
-
-//! Parked cars keep this far from the target footprint and from each other [m]; more than
-//! kTargetClearance_m, so that no outline fragment of a car is ever dropped near the target.
-constexpr double kCarClearance_m = 0.1;
-
-//! Does the box come within the region (a footprint grown by its margin)? Tests the box's edges
-//! at 5 cm and the footprint's vertices inside the box.
-bool box_meets_region(const Box& box, const detail::ConvexRegion& region,
-                      const Footprint::Vertices& footprint) {
-  const auto c = box.corners();
-  for (std::size_t e = 0; e < 4; ++e) {
-    const Point2& a = c[e];
-    const Point2& b = c[(e + 1) % 4];
-    const int steps = static_cast<int>(std::ceil(distance(a, b) / 0.05));
-    for (int k = 0; k <= steps; ++k) {
-      const double t = static_cast<double>(k) / steps;
-      if (region.contains({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)})) return true;
-    }
-  }
-  for (const Point2& v : footprint)
-    if (box.contains(v, kCarClearance_m)) return true;
-  return false;
-}
-
-//! Builds the scene in the slot frame.
-class SceneBuilder {
-public:
-  SceneBuilder(const LevelConfig& level, const VehicleParams& vehicle, Rng& rng)
-      : level_(level), vehicle_(vehicle), rng_(rng) {}
-
-  //! Draws an outline as ParkBench's sensors see it: fragments of segment_length_m with gaps.
-  //! `nodes` is an open polyline (repeat the first node at the end for a closed one).
-  void draw_fragments(const std::vector<Point2>& nodes) {
-    std::vector<double> cum(nodes.size(), 0.0);
-    for (std::size_t i = 1; i < nodes.size(); ++i)
-      cum[i] = cum[i - 1] + distance(nodes[i - 1], nodes[i]);
-    const double total = cum.back();
-    if (total <= 0.0) return;
-    auto point_at = [&](double s) {
-      std::size_t k = 1;
-      while (k + 1 < nodes.size() && cum[k] < s) ++k;
-      const double seg = cum[k] - cum[k - 1];
-      const double t = seg > 0.0 ? (s - cum[k - 1]) / seg : 0.0;
-      return Point2{nodes[k - 1].x + t * (nodes[k].x - nodes[k - 1].x),
-                    nodes[k - 1].y + t * (nodes[k].y - nodes[k - 1].y)};
-    };
-    // A random phase, so that fragments and gaps do not always start at the same corner.
-    double s = rng_.uniform(0.0, 0.5 * level_.gap_length_m.max);
-    while (s < total - 1e-6) {
-      const double end = std::min(total, s + draw(rng_, level_.segment_length_m));
-      Polyline line;
-      line.nodes.push_back(point_at(s));
-      for (std::size_t i = 1; i + 1 < nodes.size(); ++i)
-        if (cum[i] > s && cum[i] < end) line.nodes.push_back(nodes[i]);
-      line.nodes.push_back(point_at(end));
-      obstacles_.push_back(std::move(line));
-      s = end;
-      if (chance(rng_, level_.gap_prob)) s += draw(rng_, level_.gap_length_m);
-    }
-  }
-
-  //! A parked car's outline with cropped corners; the end facing away from the aisle
-  //! (`hidden_end` = +1 the box's +x end, -1 its -x end) is left out with hidden_side_prob.
-  void draw_car(const Box& car, int hidden_end) {
-    const double hl = 0.5 * car.length_m, hw = 0.5 * car.width_m;
-    const double cl = std::min(0.3, 0.25 * car.length_m), cw = std::min(0.2, 0.25 * car.width_m);
-    // Counter-clockwise from the -x end's lower corner, so that the -x end is the last edge.
-    std::vector<Point2> local = {{-hl, -hw + cw}, {-hl + cl, -hw}, {hl - cl, -hw}, {hl, -hw + cw},
-                                 {hl, hw - cw},   {hl - cl, hw},   {-hl + cl, hw}, {-hl, hw - cw}};
-    if (hidden_end > 0) {
-      // Start after the +x end instead, so that it is the edge left out.
-      std::rotate(local.begin(), local.begin() + 4, local.end());
-    }
-    if (!chance(rng_, level_.hidden_side_prob)) local.push_back(local.front());
-    std::vector<Point2> world;
-    world.reserve(local.size());
-    for (const Point2& p : local) world.push_back(add(car.center, rotate(p, car.yaw_rad)));
-    draw_fragments(world);
-    boxes_.push_back(car);
-  }
-
-  void draw_pillar(const Box& pillar) {
-    const auto c = pillar.corners();
-    draw_fragments({c[0], c[1], c[2], c[3], c[0]});
-    boxes_.push_back(pillar);
-  }
-
-  //! A kerb or wall (solid, fragmented) or fence (dashed) along y = y0 from x0 to x1.
-  void draw_line(double x0, double x1, double y0, bool dashed) {
-    if (!dashed) {
-      draw_fragments({{x0, y0}, {x1, y0}});
-      return;
-    }
-    for (double x = x0; x < x1;) {
-      const double end = std::min(x1, x + rng_.uniform(0.8, 2.0));
-      obstacles_.push_back(Polyline{{{x, y0}, {end, y0}}});
-      x = end + rng_.uniform(0.3, 1.0);
-    }
-  }
-
-  //! Slides `car` along `away` (a unit vector) in 2 cm steps until it keeps kCarClearance_m from
-  //! the target footprint and from every box drawn so far; false when 2 m do not suffice.
-  bool make_room(Box& car, const Footprint::Vertices& target, const Point2& away) const {
-    const detail::ConvexRegion region(target, kCarClearance_m);
-    for (int step = 0; step <= 100; ++step) {
-      if (!box_meets_region(car, region, target) && !overlaps_any_box(car, kCarClearance_m))
-        return true;
-      car.center = add(car.center, scale(away, 0.02));
-    }
-    return false;
-  }
-
-  bool overlaps_any_box(const Box& b, double margin_m) const {
-    for (const Box& other : boxes_)
-      if (boxes_overlap(b, other, margin_m)) return true;
-    return false;
-  }
-
-  std::vector<Polyline>& obstacles() { return obstacles_; }
-  const LevelConfig& level() const { return level_; }
-  const VehicleParams& vehicle() const { return vehicle_; }
-  Rng& rng() { return rng_; }
-
-private:
-  const LevelConfig& level_;
-  const VehicleParams& vehicle_;
-  Rng& rng_;
-  std::vector<Polyline> obstacles_;
-  std::vector<Box> boxes_;
-};
-
-struct LocalScene {
-  Pose target{};
-  double aisle_width_m{0.0};
-  double row_half_length_m{0.0};  //!< the slot row spans x in [-this, +this]
-};
+using namespace detail;
 
 //! A random parked car of a slot: size, offsets and yaw from the level. `axis_rad` is the slot
 //! axis pointing out of the slot towards the aisle; `mouth` is where that axis crosses y = 0;
@@ -297,6 +106,7 @@ LocalScene build_slot_row(SceneBuilder& b, Family family, const Footprint& footp
   const double pitch = width / std::sin(angle);  // slot spacing along the aisle
   const double back_y = -depth * std::sin(angle);
   LocalScene scene;
+  scene.back_y_m = back_y;
   scene.aisle_width_m = draw(rng, l.aisle_width_m);
   const bool facing_aisle = family == Family::RearIn;
   const double back_gap = draw(rng, l.target_back_gap_m);
@@ -320,7 +130,7 @@ LocalScene build_slot_row(SceneBuilder& b, Family family, const Footprint& footp
                 chance(rng, l.back_fence_prob));
   }
   // Pillars at the back ends of the slot lines, where they leave the cars and the target room.
-  const detail::ConvexRegion keep_clear(target_vertices, kCarClearance_m);
+  const ::parkbench::detail::ConvexRegion keep_clear(target_vertices, kCarClearance_m);
   for (int i = -n; i < n; ++i) {
     if (!chance(rng, l.pillar_prob)) continue;
     Box pillar;
@@ -343,6 +153,7 @@ LocalScene build_parallel_row(SceneBuilder& b, const Footprint& footprint) {
   const double depth = draw(rng, l.slot_depth_m);
   const double back_y = -depth;
   LocalScene scene;
+  scene.back_y_m = back_y;
   scene.aisle_width_m = draw(rng, l.aisle_width_m);
   // The target: facing the travel direction, centred in the slot (up to target_offset_m along
   // it), back_gap from the kerb side.
@@ -381,7 +192,8 @@ LocalScene build_parallel_row(SceneBuilder& b, const Footprint& footprint) {
 }
 
 //! The far side of the aisle (y > aisle width): a facing row of cars, a wall, or nothing.
-void build_far_side(SceneBuilder& b, Family family, const LocalScene& scene) {
+//! Returns the y where what it drew ends (the aisle's far edge when it drew nothing).
+double build_far_side(SceneBuilder& b, Family family, const LocalScene& scene) {
   const LevelConfig& l = b.level();
   Rng& rng = b.rng();
   const double y0 = scene.aisle_width_m;
@@ -401,6 +213,7 @@ void build_far_side(SceneBuilder& b, Family family, const LocalScene& scene) {
         }
         x += car_length + rng.uniform(0.6, 1.5);
       }
+      return y0 + 0.2 + l.car_width_m.max + l.car_offset_m;
     } else {
       const double width = draw(rng, l.slot_width_m);
       const double depth = draw(rng, l.slot_depth_m);
@@ -419,22 +232,18 @@ void build_far_side(SceneBuilder& b, Family family, const LocalScene& scene) {
         if (low < 0.0) car.center.y -= low;
         b.draw_car(car, -1);  // -x end of a car with yaw -pi/2 is its end at the far back
       }
+      // A car longer than the slot is pushed out of it at the front, not through its back.
+      return y0 + std::max(depth, 0.05 + l.car_length_m.max) + 0.1;
     }
   } else if (chance(rng, l.far_wall_prob)) {
     b.draw_line(-half, half, y0 + rng.uniform(0.0, 0.3), chance(rng, l.back_fence_prob));
+    return y0 + 0.4;
   }
+  return y0;
 }
 
-double round_to_grid(double v) { return std::round(v / kRound) * kRound; }
 Pose round_pose(const Pose& p) {
   return {round_to_grid(p.x), round_to_grid(p.y), round_to_grid(normalize_angle(p.heading_rad))};
-}
-
-//! splitmix64's finaliser: a bijective mix, so distinct (seed, index) give distinct streams.
-std::uint64_t mix64(std::uint64_t z) {
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
 }
 
 std::uint64_t fnv1a(const std::string& text) {
@@ -461,9 +270,13 @@ Scenario generate_scene(const GeneratorConfig& config, Family family, const std:
   const VehicleParams& v = config.vehicle;
   const Footprint footprint(v);
   SceneBuilder builder(level, v, rng);
-  const LocalScene local = family == Family::Parallel ? build_parallel_row(builder, footprint)
-                                                      : build_slot_row(builder, family, footprint);
-  build_far_side(builder, family, local);
+  LocalScene local = family == Family::Parallel ? build_parallel_row(builder, footprint)
+                                                : build_slot_row(builder, family, footprint);
+  local.far_back_y_m = build_far_side(builder, family, local);
+  // The car park around the row: drawn only for a level that has one, so that the others keep
+  // every random draw they had before it existed.
+  LotLayout lot;
+  if (level.lot_prob > 0.0 && chance(rng, level.lot_prob)) lot = build_lot(builder, local);
 
   // World placement: optional mirror (travel along -x), a random rotation and offset.
   const bool mirror = chance(rng, level.reverse_travel_prob);
@@ -486,7 +299,8 @@ Scenario generate_scene(const GeneratorConfig& config, Family family, const std:
   scene.target = place_pose(local.target);
   // Safety net: no fragment may come near the target footprint (the builders keep their clearance
   // by construction and validate(); this keeps the loader's clearing a no-op in every case).
-  const detail::ConvexRegion keep_out(footprint.vertices_at(scene.target), kTargetClearance_m);
+  const ::parkbench::detail::ConvexRegion keep_out(footprint.vertices_at(scene.target),
+                                                   kTargetClearance_m);
   const LoaderConfig loader{};
   auto place_obstacles = [&](std::size_t first) {
     for (std::size_t i = first; i < builder.obstacles().size(); ++i) {
@@ -502,7 +316,8 @@ Scenario generate_scene(const GeneratorConfig& config, Family family, const std:
                        keep_out.clip(placed.nodes[k], placed.nodes[k + 1], t0, t1));
       }
       if (near_target || placed.nodes.size() < 2) continue;
-      detail::interpolate_polyline(placed, loader.point_spacing_m, scene.obstacle_points);
+      ::parkbench::detail::interpolate_polyline(placed, loader.point_spacing_m,
+                                                scene.obstacle_points);
       scene.obstacles.push_back(std::move(placed));
     }
   };
@@ -512,15 +327,40 @@ Scenario generate_scene(const GeneratorConfig& config, Family family, const std:
   // its footprint is free (a start that stays blocked is left to the solvability check).
   const CollisionChecker checker(scene.obstacles, scene.obstacle_points, v, CollisionConfig{});
   Pose local_start{};
+  const double lot_start_prob = level.start_cross_aisle_prob + level.start_second_aisle_prob;
   for (int attempt = 0; attempt < 32; ++attempt) {
-    const double along = draw(rng, level.start_along_m);
-    const double lane = draw(rng, level.start_lane);
-    const double heading = symmetric(rng, deg_to_rad(level.start_heading_deg));
-    // start_along_m places the car's geometric centre relative to the slot centre.
-    local_start = {along - v.center_offset() * std::cos(heading),
-                   lane * local.aisle_width_m - v.center_offset() * std::sin(heading), heading};
+    // Where the driver is: the row's aisle, or (in a lot) the cross or the second aisle. Drawn
+    // only where there is a choice, so that the other levels keep their draws.
+    const double where = lot.present && lot_start_prob > 0.0 ? rng.uniform() : 1.0;
+    Point2 center{};
+    double heading = 0.0;
+    if (where < level.start_cross_aisle_prob) {
+      // Coming down the cross aisle towards the row's aisle: round a corner to the slot.
+      const double lane = draw(rng, level.start_lane);
+      heading = -kHalfPi + symmetric(rng, deg_to_rad(level.start_heading_deg));
+      center = {lot.cross_x0_m + lane * lot.cross_width_m,
+                rng.uniform(local.aisle_width_m + 1.5, lot.second_y0_m + 0.5 * lot.second_width_m)};
+    } else if (where < lot_start_prob) {
+      // Along the second aisle towards the cross aisle: from another aisle.
+      const double lane = draw(rng, level.start_lane);
+      heading = symmetric(rng, deg_to_rad(level.start_heading_deg));
+      center = {rng.uniform(-local.row_half_length_m + 3.0, lot.cross_x0_m - 3.0),
+                lot.second_y0_m + (1.0 - lane) * lot.second_width_m};
+    } else {
+      const double along = draw(rng, level.start_along_m);
+      const double lane = draw(rng, level.start_lane);
+      heading = symmetric(rng, deg_to_rad(level.start_heading_deg));
+      // start_along_m places the car's geometric centre relative to the slot centre.
+      center = {along, lane * local.aisle_width_m};
+    }
+    local_start = {center.x - v.center_offset() * std::cos(heading),
+                   center.y - v.center_offset() * std::sin(heading), heading};
     scene.start = place_pose(local_start);
-    if (!checker.collides(scene.start)) break;
+    const double start_distance =
+        std::hypot(local_start.x - local.target.x, local_start.y - local.target.y);
+    if (!checker.collides(scene.start) && start_distance >= level.start_distance_m.min &&
+        start_distance <= level.start_distance_m.max)
+      break;
   }
   // The dead end: drawn last, in front of the start's foremost corner, so that the scenes of
   // levels without it keep every random draw they had before the field existed.
@@ -532,6 +372,16 @@ Scenario generate_scene(const GeneratorConfig& config, Family family, const std:
     const std::size_t first = builder.obstacles().size();
     builder.draw_fragments({{wall_x, 0.0}, {wall_x, local.aisle_width_m + 0.3}});
     place_obstacles(first);
+  }
+  // The sensor acts on everything drawn, last, from streams of its own.
+  if (sensor_active(level)) {
+    const ConvexRegion start_keep_out(footprint.vertices_at(scene.start), 0.2);
+    const ConvexRegion target_keep_out(footprint.vertices_at(scene.target), kCarClearance_m);
+    apply_sensor(scene.obstacles, level, key, target_keep_out, start_keep_out, &round_to_grid);
+    scene.obstacle_points.clear();
+    for (const Polyline& line : scene.obstacles)
+      ::parkbench::detail::interpolate_polyline(line, loader.point_spacing_m,
+                                                scene.obstacle_points);
   }
   return scene;
 }

@@ -9,6 +9,7 @@
 #include "parkbench/env/thread_pool.hpp"
 #include "parkbench/generator/generator_config.hpp"
 #include "parkbench/generator/scene_generator.hpp"
+#include "parkbench/generator/scene_mirror.hpp"
 #include "parkbench/generator/solvability.hpp"
 #include "parkbench/mpi/work_share.hpp"
 #include "spdlog/spdlog.h"
@@ -51,7 +52,8 @@ SetResult stream_set(const GeneratorConfig& config, const SetRequest& request,
   const int ranks = comm ? comm->size() : 1;
   config.validate();
   const std::string level = config.level_name(request.family, request.level);
-  (void)config.level(request.family, level);  // throws on an unknown level
+  // Throws on an unknown level.
+  const std::string& preset = config.level(request.family, level).check_hybrid_preset;
   if (request.n < 1 || request.n > kMaxSetScenes)
     throw Error("generator: n = " + std::to_string(request.n) + " must be in [1, " +
                 std::to_string(kMaxSetScenes) + "]");
@@ -95,7 +97,7 @@ SetResult stream_set(const GeneratorConfig& config, const SetRequest& request,
       const mpi::Block mine = comm ? mpi::my_block(size, *comm) : mpi::Block{0, size};
       auto check = [&](int k) {
         const auto i = static_cast<std::size_t>(mine.begin + k);
-        solved[i] = check_solvable(batch[i], config).solved ? 1 : 0;
+        solved[i] = check_solvable(batch[i], config, preset).solved ? 1 : 0;
       };
       pool.parallel_for(mine.count, check);
       result.check_s += seconds_since(t1);
@@ -108,7 +110,8 @@ SetResult stream_set(const GeneratorConfig& config, const SetRequest& request,
       ++result.candidates;
       if (solved[static_cast<std::size_t>(i)]) {
         ++kept;
-        sink(std::move(batch[static_cast<std::size_t>(i)]));
+        Scenario& scene = batch[static_cast<std::size_t>(i)];
+        sink(request.mirror ? mirror_scene(scene) : std::move(scene));
       } else {
         ++result.discarded;
       }

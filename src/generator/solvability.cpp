@@ -16,7 +16,8 @@ namespace {
 constexpr double kUnlimited_s = 1e9;
 }  // namespace
 
-SolvabilityResult check_solvable(const Scenario& scene, const GeneratorConfig& config) {
+SolvabilityResult check_solvable(const Scenario& scene, const GeneratorConfig& config,
+                                 const std::string& hybrid_preset) {
   const auto t0 = std::chrono::steady_clock::now();
   SolvabilityResult out;
   eval::SuccessCriteria criteria;
@@ -37,9 +38,9 @@ SolvabilityResult check_solvable(const Scenario& scene, const GeneratorConfig& c
   // Reeds-Shepp shots finish most parking manoeuvres in a few hundred expansions); the primitive
   // expert catches the scenes where its coarse grid misses a tight slot.
   if (config.check.hybrid_max_expansions > 0) {
-    // Pinned to the paper's port, the settings the discard rates in docs/generator.md were
-    // measured with: a new Hybrid A* default must not change which scenes a seed gives.
-    HybridAStarConfig hybrid = HybridAStarConfig::preset("paper");
+    // Pinned per level (LevelConfig::check_hybrid_preset; "paper" unless the level says other):
+    // a new Hybrid A* default must not change which scenes a seed of those levels gives.
+    HybridAStarConfig hybrid = HybridAStarConfig::preset(hybrid_preset);
     hybrid.vehicle = config.vehicle;
     hybrid.max_expansions = config.check.hybrid_max_expansions;
     HybridAStar planner(hybrid);

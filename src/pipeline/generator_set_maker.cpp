@@ -31,6 +31,7 @@ SetMaker generator_set_maker(std::shared_ptr<GeneratorConfigs> configs) {
     request.n = set.n;
     request.threads = sources.threads;
     request.check_solvable = sources.check_solvable;
+    request.mirror = set.mirror;
     return generator::generate_set_with_progress(
                configs->of(sources), request,
                "generated set " + set.family + " seed " + std::to_string(set.seed))

@@ -11,6 +11,10 @@ namespace parkbench::pipeline {
 
 SceneSet make_scene_set(const rl::SceneSources& sources, const SetMaker& make_set,
                         const LoaderConfig& loader) {
+  if (!sources.streamed.empty())
+    throw Error(
+        "scenes.streamed: the trainer takes fixed scene sets only so far; a stream's scenes "
+        "are made by generator::SceneStream (docs/generator.md)");
   SceneSet set;
   std::map<std::pair<std::string, std::string>, int> group_of;  // (family, level) -> group
   std::map<std::string, int> levels_of_family;

@@ -16,27 +16,41 @@ using ::parkbench::detail::require;
 void SceneSources::validate(const std::string& owner, std::uint64_t seed_begin,
                             std::uint64_t seed_end, const std::string& range) const {
   require(threads >= 1, owner, "threads", threads, "must be >= 1");
+  // The generator's family names (generator::to_string(Family)); checked here without
+  // linking the generator, which sits above this library.
+  auto require_family = [&](const std::string& family, const std::string& field) {
+    require(
+        family == "rear_in" || family == "head_in" || family == "parallel" || family == "angled",
+        owner, field + ".family", family, "is not one of rear_in, head_in, parallel, angled");
+  };
+  auto require_seed = [&](std::uint64_t seed, const std::string& field) {
+    require(seed >= seed_begin && seed < seed_end, owner, field + ".seed", seed,
+            "lies outside the " + range + " seed range [" + std::to_string(seed_begin) + ", " +
+                std::to_string(seed_end) + ")");
+  };
+  for (std::size_t i = 0; i < streamed.size(); ++i) {
+    const StreamedScenes& s = streamed[i];
+    const std::string field = "streamed[" + std::to_string(i) + "]";
+    require_family(s.family, field);
+    require_seed(s.seed, field);
+    require(std::isfinite(s.mirror_share) && s.mirror_share >= 0.0 && s.mirror_share <= 1.0, owner,
+            field + ".mirror_share", s.mirror_share, "must be in [0, 1]");
+  }
   for (std::size_t i = 0; i < generated.size(); ++i) {
     const GeneratedScenes& g = generated[i];
     const std::string field = "generated[" + std::to_string(i) + "]";
-    // The generator's family names (generator::to_string(Family)); checked here without
-    // linking the generator, which sits above this library.
-    require(g.family == "rear_in" || g.family == "head_in" || g.family == "parallel" ||
-                g.family == "angled",
-            owner, field + ".family", g.family, "is not one of rear_in, head_in, parallel, angled");
+    require_family(g.family, field);
     // The generator's own bound, checked here so that the message names the config key.
     require(g.n >= 1 && g.n <= generator::kMaxSetScenes, owner, field + ".n", g.n,
             "must be in [1, " + std::to_string(generator::kMaxSetScenes) + "]");
-    require(g.seed >= seed_begin && g.seed < seed_end, owner, field + ".seed", g.seed,
-            "lies outside the " + range + " seed range [" + std::to_string(seed_begin) + ", " +
-                std::to_string(seed_end) + ")");
-    // A set's scenes are (seed, index 0 .. n-1); two sets of one family and level must not
-    // share a seed, or they would hold the same scenes twice.
+    require_seed(g.seed, field);
+    // A set's scenes are (seed, index 0 .. n-1); two sets of one family, level and mirroring
+    // must not share a seed, or they would hold the same scenes twice.
     for (std::size_t k = 0; k < i; ++k)
       require(!(generated[k].family == g.family && generated[k].level == g.level &&
-                generated[k].seed == g.seed),
+                generated[k].seed == g.seed && generated[k].mirror == g.mirror),
               owner, field + ".seed", g.seed,
-              "repeats generated[" + std::to_string(k) + "] (same family, level and seed)");
+              "repeats generated[" + std::to_string(k) + "] (same family, level, seed, mirror)");
   }
   for (std::size_t i = 0; i < folders.size(); ++i)
     require(!folders[i].empty(), owner, "folders[" + std::to_string(i) + "]", "\"\"",
@@ -49,6 +63,8 @@ void ValidationConfig::validate() const {
   require(max_episode_steps >= 1, owner, "max_episode_steps", max_episode_steps, "must be >= 1");
   require(scenes.folders.empty(), owner, "scenes.folders.size()", scenes.folders.size(),
           "validation uses generated validation sets only (their seeds are checked)");
+  require(scenes.streamed.empty(), owner, "scenes.streamed.size()", scenes.streamed.size(),
+          "validation uses fixed generated sets only, the same scenes at every validation");
   scenes.validate(owner + ".scenes", generator::kValidationSeedBegin, generator::kTestSeedBegin,
                   "validation");
 }

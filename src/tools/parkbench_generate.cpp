@@ -127,7 +127,7 @@ std::string measure_table(const std::vector<Measured>& sets) {
   for (std::size_t f = 0; f < names.size(); ++f) {
     for (const Measured& m : sets) {
       const std::vector<double> v = field_values(m, f);
-      const int d = names[f] == "points" ? 0 : 2;
+      const int d = names[f] == "points" || names[f] == "obstacles" ? 0 : 2;
       out << "| " << names[f] << " | " << m.label << " | " << v.size() << "/" << m.stats.size()
           << " | " << fixed(quantile(v, 0.0), d) << " | " << fixed(quantile(v, 0.25), d) << " | "
           << fixed(quantile(v, 0.5), d) << " | " << fixed(quantile(v, 0.75), d) << " | "

@@ -39,13 +39,17 @@ TEST_CASE("the committed configs/generator.json equals default_generator_config(
         generator_config_to_string(default_generator_config()));
 }
 
-TEST_CASE("the default config validates and every family has easy, medium, hard and dead_end",
+TEST_CASE("the default config validates; every family has easy, medium, hard, dead_end, real_lot",
           "[generator]") {
   const GeneratorConfig config = default_generator_config();
   REQUIRE_NOTHROW(config.validate());
   for (const Family f : {Family::RearIn, Family::HeadIn, Family::Parallel, Family::Angled}) {
-    CHECK(config.family(f).levels.size() == 4);
+    CHECK(config.family(f).levels.size() == 5);
     CHECK(config.level(f, "dead_end").aisle_end_prob == 1.0);
+    CHECK(config.level(f, "real_lot").lot_prob == 1.0);
+    CHECK(config.level(f, "real_lot").start_distance_m.max == 40.0);
+    CHECK(config.level(f, "medium").lot_prob == 0.0);
+    CHECK(config.level(f, "medium").sensor_spacing_m == 0.0);
     CHECK(config.level(f, "medium").aisle_end_prob == 0.0);
     CHECK(config.level_name(f, "") == "medium");
     CHECK_NOTHROW(config.level(f, "easy"));
@@ -61,11 +65,11 @@ TEST_CASE("a config file may override single fields of a level", "[generator]") 
   CHECK(config.level(Family::RearIn, "medium").slot_width_m.min ==
         default_generator_config().level(Family::RearIn, "medium").slot_width_m.min);
   // Levels the file does not name keep their built-in values; a new name adds a level.
-  CHECK(config.rear_in.levels.size() == 4);
+  CHECK(config.rear_in.levels.size() == 5);
   const auto added = temp_file(
       "added.json", R"({"head_in": {"levels": {"tight": {"slot_width_m": [2.2, 2.3]}}}})");
   const GeneratorConfig more = load_generator_config(added);
-  CHECK(more.head_in.levels.size() == 5);
+  CHECK(more.head_in.levels.size() == 6);
   CHECK(more.level(Family::HeadIn, "tight").slot_width_m.max == 2.3);
 }
 

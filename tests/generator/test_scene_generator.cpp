@@ -104,7 +104,7 @@ TEST_CASE("every family and level emits loadable, collision-free-start, solvable
         CHECK_FALSE(checker.collides(loaded.target));
         // Enough obstacles to be a car park, not an empty field.
         CHECK(loaded.obstacle_points.size() > 100);
-        CHECK(check_solvable(loaded, config).solved);
+        CHECK(check_solvable(loaded, config, config.level(f, level).check_hybrid_preset).solved);
       }
     }
   }
@@ -184,9 +184,38 @@ TEST_CASE("measure_scene against hand values", "[generator]") {
   CHECK(m.points == 5.0);
   s.obstacle_points.erase(s.obstacle_points.begin() + 3);
   CHECK(std::isnan(measure_scene(s, v).start_free_ahead_m));  // open ahead
-  REQUIRE(scene_stat_names().size() == 8);
+  REQUIRE(scene_stat_names().size() == 13);
   CHECK(scene_stat_names()[7] == "start_free_ahead_m");
   CHECK(scene_stat(m, 7) == m.start_free_ahead_m);
+  CHECK(scene_stat_names()[12] == "point_spacing_m");
+  CHECK(std::isnan(scene_stat(m, 12)));  // point_spacing_m: no two points within 1 m
+  CHECK(std::isnan(m.point_spacing_m));
+}
+
+TEST_CASE("measure_scene: the aisle at the start, the outlines and the point spacing",
+          "[generator]") {
+  const VehicleParams v;  // front overhang 3.925 m, rear 1.025 m, width 2.0 m
+  Scenario s;
+  s.target = {0.0, 0.0, 0.0};
+  s.start = {20.0, 0.0, 0.0};
+  // A closed 1 m square far from both cars, a 3 m wall left of the start 2.5 m away and a 1 m
+  // one right of it 3.5 m away (both beside its length), and a 2-node fragment.
+  s.obstacles = {Polyline{{{-10, -10}, {-9, -10}, {-9, -9}, {-10, -9}, {-10, -10}}},
+                 Polyline{{{19.0, 2.5}, {22.0, 2.5}}}, Polyline{{{20.0, -3.5}, {21.0, -3.5}}},
+                 Polyline{{{-20.0, 5.0}, {-19.5, 5.0}}}};
+  // Points: three 0.1 m apart and two 0.3 m apart; nearest-neighbour distances 0.1, 0.1, 0.1,
+  // 0.3, 0.3 (median 0.1); a lone point 5 m from all the others is not counted.
+  s.obstacle_points = {{19.0, 2.5},  {19.1, 2.5},  {19.2, 2.5},
+                       {20.0, -3.5}, {20.3, -3.5}, {40.0, 40.0}};
+  const SceneStats m = measure_scene(s, v);
+  CHECK(m.start_free_across_m == Approx(2.5 + 3.5));
+  CHECK(m.obstacles == 4.0);
+  CHECK(m.outline_length_m == Approx((1.0 + 3.0) / 2.0));  // lengths 4, 3, 1, 0.5: median 2
+  CHECK(m.closed_share == Approx(0.25));
+  CHECK(m.point_spacing_m == Approx(0.1));
+  s.obstacle_points = {{19.0, 2.5}};  // nothing right of the start: the aisle is unbounded
+  CHECK(std::isnan(measure_scene(s, v).start_free_across_m));
+  CHECK(std::isnan(measure_scene(s, v).point_spacing_m));
 }
 
 TEST_CASE("dead_end: a wall across the aisle ahead of the start, drawn after everything else",

@@ -60,18 +60,28 @@ std::string small_suite_text() {
 
 }  // namespace
 
-TEST_CASE("the default suite: ParkBench, a 50-scene test set per family, TPCAP, bundled",
-          "[suite]") {
+TEST_CASE(
+    "the default suite: ParkBench, a 50-scene test set per family, real_lot validation and test "
+    "sets, TPCAP, bundled",
+    "[suite]") {
   const fs::path file = eval::find_suite("generalisation", {"configs/suites"});
   CHECK(file == fs::path("configs/suites/generalisation.json"));
   const eval::Suite suite = eval::load_suite(file);
   CHECK(suite.name == "generalisation");
-  REQUIRE(suite.sets.size() == 7);
+  REQUIRE(suite.sets.size() == 15);
   std::set<generator::Family> families;
   std::set<std::string> folders;
+  int lot_sets = 0;
   for (const eval::SuiteSet& set : suite.sets) {
     INFO(set.name);
-    if (set.generated) {
+    if (set.generated && set.generate.level == "real_lot") {
+      // One validation and one test set per family: choose on the first, report the second.
+      ++lot_sets;
+      const bool validation = set.name.find("_val") != std::string::npos;
+      CHECK(eval::seed_range(set.generate.seed) ==
+            (validation ? eval::SeedRange::Validation : eval::SeedRange::Test));
+      CHECK(set.generate.n == 25);
+    } else if (set.generated) {
       families.insert(set.generate.family);
       CHECK(set.generate.n == 50);
       CHECK(eval::seed_range(set.generate.seed) == eval::SeedRange::Test);
@@ -81,6 +91,7 @@ TEST_CASE("the default suite: ParkBench, a 50-scene test set per family, TPCAP, 
     }
   }
   CHECK(families.size() == 4);
+  CHECK(lot_sets == 8);
   // The download scripts' folders first (../shared/ and $PARKBENCH_DATA: test_trust_suite.cpp).
   CHECK(folders == std::set<std::string>{"data/parkbench/rear_in", "data/tpcap", "scenarios"});
   REQUIRE_THROWS_WITH(eval::find_suite("nope", {"configs/suites"}),

@@ -72,6 +72,46 @@ struct LevelConfig {
   //! driver has stopped with a wall or car 2.2 m ahead of the bumper, median; docs/generator.md).
   double aisle_end_prob{0.0};
   Range aisle_end_gap_m{0.3, 4.5};  //!< free distance from the start's front bumper to it [m]
+  //! The start's rear axle lies this far from the target's; the start is redrawn until it does
+  //! (up to 32 draws, like a blocked start) [m].
+  Range start_distance_m{0.0, 100.0};
+
+  // A car park around the row (real_lot levels). Off by default, and each drawn only when on,
+  // so that the levels without them keep every scene they had.
+  //! The row is one of a car park's: past its +x end a cross aisle, beyond the far side a planted
+  //! island, a second aisle and its row of cars; an outer wall with pillars.
+  double lot_prob{0.0};
+  Range cross_aisle_width_m{5.0, 8.0};   //!< free width of the aisle across the rows' ends [m]
+  Range second_aisle_width_m{5.0, 8.0};  //!< free width of the aisle beyond the far side [m]
+  Range island_width_m{0.8, 2.0};  //!< planted strips: beyond the far side, at the rows' ends [m]
+  double bush_prob{0.5};           //!< a bush on each 3 m of island
+  Range bush_radius_m{0.3, 1.0};   //!< mean radius of a bush's irregular outline [m]
+  double outline_jitter_m{0.1};    //!< max wobble of the lot's kerbs, walls and pillars [m]
+  //! With a lot: the start stands in the cross aisle, heading for the row's aisle (the driver
+  //! comes round a corner).
+  double start_cross_aisle_prob{0.0};
+  //! With a lot: the start stands in the second aisle, heading for the cross aisle (the driver
+  //! comes from another aisle).
+  double start_second_aisle_prob{0.0};
+
+  // The sensor: how the outlines reach the planner (each drawn from its own random stream).
+  //! A parked car shows only what a sensor in the aisle sees: its end facing the aisle and the
+  //! near part of both sides.
+  double facing_outline_prob{0.0};
+  Range facing_side_share{0.2, 0.6};  //!< that near part of a side, a share of the car's length
+  //! > 0: every outline becomes sensor points this far apart, one polyline node each (what the
+  //! noise and dropout act on); 0: the fragments as drawn [m].
+  double sensor_spacing_m{0.0};
+  double point_noise_m{0.0};       //!< sigma of each point's position noise, cut at 3 sigma [m]
+  double point_dropout_prob{0.0};  //!< each point is missing (a gap in its outline)
+  Range clutter_points{0.0, 0.0};  //!< stray points (reflections, kerb stones) near obstacles
+  double clutter_radius_m{0.6};    //!< how far from an obstacle point a stray point lies [m]
+
+  //! The Hybrid A* preset the solvability check runs on this level's scenes. "paper" (Appendix E,
+  //! which sees obstacles within 25 m of the start only and shoots at every expansion) is what
+  //! the discard rates in docs/generator.md were measured with; a car park's 40 m starts need
+  //! "default", 20-100 times faster there.
+  std::string check_hybrid_preset{"paper"};
 
   //! Throws parkbench::Error naming `owner`, the field and the value on a bad or impossible
   //! combination (slot narrower than the car, aisle too narrow to drive along, ...).
@@ -110,6 +150,24 @@ struct LevelConfig {
     v.field("reverse_travel_prob", self.reverse_travel_prob);
     v.field("aisle_end_prob", self.aisle_end_prob);
     v.range("aisle_end_gap_m", self.aisle_end_gap_m);
+    v.range("start_distance_m", self.start_distance_m);
+    v.field("lot_prob", self.lot_prob);
+    v.range("cross_aisle_width_m", self.cross_aisle_width_m);
+    v.range("second_aisle_width_m", self.second_aisle_width_m);
+    v.range("island_width_m", self.island_width_m);
+    v.field("bush_prob", self.bush_prob);
+    v.range("bush_radius_m", self.bush_radius_m);
+    v.field("outline_jitter_m", self.outline_jitter_m);
+    v.field("start_cross_aisle_prob", self.start_cross_aisle_prob);
+    v.field("start_second_aisle_prob", self.start_second_aisle_prob);
+    v.field("facing_outline_prob", self.facing_outline_prob);
+    v.range("facing_side_share", self.facing_side_share);
+    v.field("sensor_spacing_m", self.sensor_spacing_m);
+    v.field("point_noise_m", self.point_noise_m);
+    v.field("point_dropout_prob", self.point_dropout_prob);
+    v.range("clutter_points", self.clutter_points);
+    v.field("clutter_radius_m", self.clutter_radius_m);
+    v.field("check_hybrid_preset", self.check_hybrid_preset);
   }
 };
 

@@ -50,10 +50,13 @@ struct SetRequest {
   int n{1};                   //!< scenes wanted
   int threads{1};             //!< worker threads; the result does not depend on it
   bool check_solvable{true};  //!< keep only scenes an expert planner parks within its budget
+  //! Every scene of the set mirrored (generator/scene_mirror.hpp), named "..._mirror": the same
+  //! candidates are checked and kept, so the set is the exact mirror of the unmirrored one.
+  bool mirror{false};
 };
 
 struct SetResult {
-  std::vector<Scenario> scenes;  //!< n scenes, named "<family>_<level>_<seed>_<index>"
+  std::vector<Scenario> scenes;  //!< n scenes, named "<family>_<level>_<seed>_<index>[_mirror]"
   int candidates{0};             //!< candidates generated (kept + discarded)
   int discarded{0};              //!< candidates the solvability check rejected
   double generate_s{0.0};        //!< wall time spent generating [s]

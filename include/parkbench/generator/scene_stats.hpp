@@ -26,6 +26,19 @@ struct SceneStats {
   //! Free distance straight ahead of the *start's* front bumper, within the car's width, up to
   //! 20 m: how far the driver can go on before a wall or car (the dead end) [m].
   double start_free_ahead_m{0.0};
+  //! Free width across the *start*: nearest obstacle point left plus nearest right, among the
+  //! points beside the car's length, each side searched up to 10 m: the aisle's width where the
+  //! driver starts [m].
+  double start_free_across_m{0.0};
+  double obstacles{0.0};  //!< obstacle polylines (contours or sensor fragments)
+  //! Median length of one obstacle polyline: short sensor fragments or whole outlines [m].
+  double outline_length_m{0.0};
+  //! Share of polylines that close on themselves (last node on the first, within 1 cm): 1 for
+  //! complete outlines (TPCAP's polygons), near 0 for sensor fragments.
+  double closed_share{0.0};
+  //! Median distance from an obstacle point to its nearest other point, up to 1 m: the spacing
+  //! of the points an observation sees [m].
+  double point_spacing_m{0.0};
 };
 
 SceneStats measure_scene(const Scenario& scene, const VehicleParams& vehicle = {});

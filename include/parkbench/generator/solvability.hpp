@@ -20,8 +20,10 @@ struct SolvabilityResult {
   double time_s{0.0};                //!< wall time of the whole check [s] (reported, never decides)
 };
 
-//! Tries Hybrid A*, then the primitive expert, each within its budget of config.check (a budget
-//! of 0 skips that planner). Deterministic; never throws on a bad scene.
-SolvabilityResult check_solvable(const Scenario& scene, const GeneratorConfig& config);
+//! Tries Hybrid A* (the named preset, LevelConfig::check_hybrid_preset), then the primitive
+//! expert, each within its budget of config.check (a budget of 0 skips that planner).
+//! Deterministic; never throws on a bad scene (an unknown preset throws parkbench::Error).
+SolvabilityResult check_solvable(const Scenario& scene, const GeneratorConfig& config,
+                                 const std::string& hybrid_preset);
 
 }  // namespace parkbench::generator
