@@ -1,7 +1,7 @@
 // parkbench_generate: procedural parking scenes in the ParkBench JSON format.
 //
 //   parkbench_generate --family rear_in|head_in|parallel|angled [--level L] --n N --seed S
-//                      --out DIR [--threads T] [--config FILE] [--no-check]
+//                      --out DIR [--threads T] [--config FILE] [--no-check] [--mirror]
 //   parkbench_generate --print-config                      (the built-in config as JSON)
 //   parkbench_generate --measure DIR [--measure-against DIR2] [--plot OUT.svg] [--table OUT.md]
 //
@@ -37,6 +37,7 @@ using namespace parkbench::generator;
 constexpr const char* kUsage =
     "usage: parkbench_generate --family rear_in|head_in|parallel|angled [--level L] --n N\n"
     "                          --seed S --out DIR [--threads T] [--config FILE] [--no-check]\n"
+    "                          [--mirror]\n"
     "       parkbench_generate --print-config\n"
     "       parkbench_generate --measure DIR [--measure-against DIR2] [--plot OUT.svg]\n"
     "                          [--table OUT.md]\n"
@@ -47,7 +48,7 @@ struct Flags {
   std::optional<std::string> family, level, out, config, measure, measure_against, plot, table;
   std::optional<int> n, threads;
   std::optional<std::uint64_t> seed;
-  bool no_check{false}, print_config{false}, verbose{false};
+  bool no_check{false}, mirror{false}, print_config{false}, verbose{false};
 };
 
 void declare(CLI::App& app, Flags& f) {
@@ -70,6 +71,8 @@ void declare(CLI::App& app, Flags& f) {
   cli::add_threads(app, f.threads, "threads generating and checking scenes (default 1)");
   cli::add_config(app, f.config, "the generator config (default: the built-in one)");
   app.add_flag("--no-check", f.no_check, "skip the solvability check of each scene");
+  app.add_flag("--mirror", f.mirror,
+               "write the mirrored scenes (left and right swapped, named ..._mirror)");
   app.add_flag("--print-config", f.print_config, "print the generator config as JSON and exit");
   app.add_option("--measure", f.measure, "measure the scenes of DIR and print a table")
       ->type_name("DIR");
@@ -231,6 +234,7 @@ int body(int argc, char** argv) {
   request.n = *flags.n;                         // in [1, 1000000]
   request.threads = flags.threads.value_or(1);  // in [1, 256]
   request.check_solvable = !flags.no_check;
+  request.mirror = flags.mirror;
   const std::filesystem::path out = *flags.out;
   (void)config.level(request.family, request.level);  // an unknown level fails before any work
 

@@ -18,6 +18,7 @@
 #include "parkbench/generator/solvability.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/io/scenario_io.hpp"
+#include "parkbench/rl/scene_sources.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;
@@ -385,4 +386,27 @@ TEST_CASE("SceneStream: one fresh scene per episode, the same for any thread cou
   request.mirror_share = 0.0;
   request.level = "nope";
   CHECK_THROWS_WITH(SceneStream(default_generator_config(), request), Contains("unknown level"));
+}
+
+TEST_CASE("training scene sources: a stream in the training range, mirrored sets beside plain ones",
+          "[generator][real_lot]") {
+  rl::SceneSources sources;
+  sources.generated.push_back({"rear_in", "real_lot", 5, 10, false});
+  sources.generated.push_back({"rear_in", "real_lot", 5, 10, true});  // its mirror: allowed
+  sources.streamed.push_back({"rear_in", "real_lot", 6, 0.5});
+  const auto train = [&] {
+    sources.validate("TrainConfig.scenes", kTrainSeedBegin, kValidationSeedBegin, "training");
+  };
+  CHECK_NOTHROW(train());
+  sources.generated.push_back({"rear_in", "real_lot", 5, 10, true});
+  CHECK_THROWS_WITH(train(), Contains("generated[2].seed") && Contains("repeats generated[1]"));
+  sources.generated.pop_back();
+  sources.streamed[0].seed = kValidationSeedBegin;
+  CHECK_THROWS_WITH(train(), Contains("streamed[0].seed") && Contains("training seed range"));
+  sources.streamed[0].seed = 6;
+  sources.streamed[0].mirror_share = 1.5;
+  CHECK_THROWS_WITH(train(), Contains("streamed[0].mirror_share"));
+  sources.streamed[0].mirror_share = 0.5;
+  sources.streamed[0].family = "diagonal";
+  CHECK_THROWS_WITH(train(), Contains("streamed[0].family"));
 }

@@ -11,6 +11,7 @@
 #include "parkbench/core/footprint.hpp"
 #include "parkbench/generator/generator_config.hpp"
 #include "parkbench/generator/scene_generator.hpp"
+#include "parkbench/generator/scene_mirror.hpp"
 #include "parkbench/generator/scene_stats.hpp"
 #include "parkbench/generator/solvability.hpp"
 #include "parkbench/io/scenario_io.hpp"
@@ -311,6 +312,12 @@ TEST_CASE("parkbench_generate writes a set and rejects bad input with exit code 
   CHECK(run("--family parallel --level easy --n 2 --seed 5 --no-check --threads 2 --out " +
             (dir / "set").string()) == 0);
   CHECK(test::json_files(dir / "set").size() == 2);
+  // --mirror: the same scenes, left and right swapped, named ..._mirror.
+  CHECK(run("--family parallel --level easy --n 2 --seed 5 --no-check --mirror --out " +
+            (dir / "mirrored").string()) == 0);
+  CHECK(std::filesystem::exists(dir / "mirrored" / "parallel_easy_5_1_mirror.json"));
+  CHECK(scenario_to_json(load_scenario(dir / "mirrored" / "parallel_easy_5_1_mirror.json")) ==
+        scenario_to_json(mirror_scene(load_scenario(dir / "set" / "parallel_easy_5_1.json"))));
   CHECK(run("--family head_in --n 2 --seed 3000000 --out " + (dir / "bad").string()) == 1);
   CHECK(run("--family diagonal --n 2 --seed 5 --out " + (dir / "bad").string()) == 1);
   CHECK(run("--family rear_in --level extreme --n 2 --seed 5 --out " + (dir / "bad").string()) ==
