@@ -39,8 +39,9 @@ TEST_CASE("the committed configs/generator.json equals default_generator_config(
         generator_config_to_string(default_generator_config()));
 }
 
-TEST_CASE("the default config validates; every family has easy, medium, hard, dead_end, real_lot",
-          "[generator]") {
+TEST_CASE(
+    "the default config validates and every family has easy, medium, hard, dead_end, real_lot",
+    "[generator]") {
   const GeneratorConfig config = default_generator_config();
   REQUIRE_NOTHROW(config.validate());
   for (const Family f : {Family::RearIn, Family::HeadIn, Family::Parallel, Family::Angled}) {

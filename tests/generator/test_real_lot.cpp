@@ -52,7 +52,7 @@ GeneratorConfig with_level(Edit edit) {
 
 using namespace real_lot_test;
 
-TEST_CASE("seed ranges: training, validation and test are disjoint and cover [0, kSeedEnd)",
+TEST_CASE("seed ranges: training, validation and test are disjoint, up to kSeedEnd",
           "[generator][real_lot]") {
   STATIC_REQUIRE(kTrainSeedBegin == 0);
   STATIC_REQUIRE(kTrainSeedBegin < kValidationSeedBegin);
