@@ -32,6 +32,7 @@ ActionChunking::ActionChunking(std::unique_ptr<Environment> inner,
   if (!inner_) throw Error("ActionChunking: the wrapped environment is null");
   config_.validate();
   inner_space_ = inner_->action_space();
+  parking_ = dynamic_cast<const ParkingEnv*>(inner_.get());
   if (inner_space_.heads < 1 || inner_space_.choices < 1)
     throw Error("ActionChunking: the wrapped environment's action space {heads = " +
                 std::to_string(inner_space_.heads) +
@@ -74,6 +75,77 @@ void ActionChunking::step(const int* action, StepResult& out) {
   out.info.primitive_steps = executed;
   out.info.direction_change = any_direction_change;
   out.info.idle = any_idle;
+}
+
+}  // namespace parkbench
+
+namespace parkbench {
+
+bool ActionChunking::simulate_head(LookaheadState& s, int choice) const {
+  const int repeats = config_.mode == ChunkMode::Sequence ? 1 : config_.horizon;
+  for (int k = 0; k < repeats; ++k)
+    if (parking_->simulate(s, choice).outcome != Outcome::Running) return false;
+  return true;
+}
+
+// At a dead end (where step() ends the episode as Stuck) it is 0 in both modes.
+PrimitiveMask ActionChunking::head_mask(const LookaheadState& s) const {
+  const ActionMaskKind kind = parking_->config().action_mask;
+  if (config_.mode == ChunkMode::Sequence) return allowed_primitives(*parking_, s, kind);
+  PrimitiveMask mask = 0;
+  LookaheadStep step;
+  for (int j = 0; j < static_cast<int>(kNumPrimitives); ++j) {
+    LookaheadState next = s;
+    bool allowed = true;
+    for (int k = 0; k < config_.horizon && allowed; ++k) {
+      allowed = simulate_allowed(*parking_, next, j, kind, step);
+      if (step.outcome != Outcome::Running) break;  // the rest of the head is not executed
+    }
+    if (allowed) mask |= PrimitiveMask{1} << j;
+  }
+  return mask;
+}
+
+int ActionChunking::action_mask(const int* prefix, int head, std::uint8_t* out) const {
+  if (!parking_ || !parking_->masks_actions()) {
+    if (head == 0) return inner_->action_mask(nullptr, 0, out);
+    return Environment::action_mask(prefix, head, out);
+  }
+  // Sequence: the env computed head 0's mask with its last step.
+  PrimitiveMask mask = parking_->current_mask();
+  if (mask != 0 && (head > 0 || config_.mode == ChunkMode::Repeat)) {
+    LookaheadState s = parking_->lookahead_state();
+    bool running = true;
+    for (int k = 0; k < head && running; ++k) running = simulate_head(s, prefix[k]);
+    mask = running ? head_mask(s) : 0;
+  }
+  for (int j = 0; j < inner_space_.choices; ++j) out[j] = allows(mask, j) ? 1 : 0;
+  return count_allowed(mask);
+}
+
+int ActionChunking::choose_masked_action(HeadChooser choose, int fill, int* action,
+                                         std::uint8_t* masks) const {
+  if (!parking_ || !parking_->masks_actions())
+    return Environment::choose_masked_action(choose, fill, action, masks);
+  const ActionSpace space = action_space();
+  LookaheadState s = parking_->lookahead_state();
+  // Sequence: the env computed head 0's mask with its last step.
+  PrimitiveMask mask = config_.mode == ChunkMode::Sequence || parking_->current_mask() == 0
+                           ? parking_->current_mask()
+                           : head_mask(s);
+  int chosen = 0;
+  for (int head = 0; head < space.heads; ++head) {
+    std::uint8_t* row = masks + static_cast<std::ptrdiff_t>(head) * space.choices;
+    for (int j = 0; j < space.choices; ++j) row[j] = allows(mask, j) ? 1 : 0;
+    if (mask == 0) {
+      action[head] = fill;
+      continue;
+    }
+    action[head] = choose(head, row);
+    ++chosen;
+    if (head + 1 < space.heads) mask = simulate_head(s, action[head]) ? head_mask(s) : 0;
+  }
+  return chosen;
 }
 
 }  // namespace parkbench

@@ -10,7 +10,7 @@
 namespace parkbench {
 namespace {
 
-constexpr int kEgoDim = 6;
+constexpr int kEgoDim = 6;  // without the action mask features
 
 float clip_unit(double v) { return static_cast<float>(std::clamp(v, -1.0, 1.0)); }
 
@@ -33,7 +33,8 @@ ParkingEnv::ParkingEnv(WorldSet worlds, const EnvConfig& config)
 
 ObservationSpace ParkingEnv::observation_space() const {
   ObservationSpace space;
-  space.ego_dim = kEgoDim;
+  space.ego_dim =
+      kEgoDim + (config_.observation.action_mask_features ? static_cast<int>(kNumPrimitives) : 0);
   space.max_points = config_.observation.max_points;
   space.point_dim = 2;
   space.low = -1.0f;
@@ -123,6 +124,10 @@ void ParkingEnv::reset(std::optional<std::uint64_t> seed, const ResetOptions& op
   trajectory_.reserve(static_cast<std::size_t>(max_episode_steps_) + 1);
   trajectory_.push_back({state_, 0});
   observed_.reserve(static_cast<std::size_t>(config_.observation.max_points));
+  last_terminated_ = false;
+  last_truncated_ = false;
+  mask_known_ = false;
+  dead_start_ = !has_allowed_primitive(*this, lookahead_state(), config_.action_mask);
 
   const ObservationSpace space = observation_space();
   out.observation.ego.assign(static_cast<std::size_t>(space.ego_dim), 0.0f);
@@ -131,8 +136,6 @@ void ParkingEnv::reset(std::optional<std::uint64_t> seed, const ResetOptions& op
   observe(out.observation);
 
   last_reward_ = 0.0;
-  last_terminated_ = false;
-  last_truncated_ = false;
   last_info_ = StepInfo{};
   last_info_.scenario_index = scenario_index_;
   const Pose& target = world.scenario().target;
@@ -193,6 +196,12 @@ void ParkingEnv::advance(const int* action, StepResult& out, bool observe_always
     out.info = last_info_;
     return;
   }
+  const RewardConfig& r = config_.reward;
+  const bool masked = config_.action_mask != ActionMaskKind::Off;
+  if (masked && dead_start_) {
+    stuck(out);  // a start from which every primitive is masked
+    return;
+  }
   const int index = std::clamp(action ? *action : 0, 0, static_cast<int>(kNumPrimitives) - 1);
   const Control control = config_.actions.control(static_cast<std::size_t>(index));
 
@@ -203,12 +212,18 @@ void ParkingEnv::advance(const int* action, StepResult& out, bool observe_always
   path_length_m_ += std::abs(control.ds_m);
 
   // Eq. (2): the terminal events are exclusive; the shaping terms add to whichever applies.
-  const RewardConfig& r = config_.reward;
   StepInfo info;
   double reward = r.time;
   info.outcome = terminal_outcome(state_, info.position_error_m, info.heading_error_rad);
+  mask_known_ = false;
+  // No way on is needed where the episode ends anyway (terminal event or step limit).
+  if (masked && info.outcome == Outcome::Running && steps_ < max_episode_steps_ &&
+      !has_allowed_primitive(*this, {state_, direction != 0 ? direction : last_direction_, steps_},
+                             config_.action_mask))
+    info.outcome = Outcome::Stuck;
   const bool terminated = info.outcome != Outcome::Running;
-  if (info.outcome == Outcome::Collision) reward += r.collision;
+  // Stuck is charged as a collision: every way on from there is one.
+  if (info.outcome == Outcome::Collision || info.outcome == Outcome::Stuck) reward += r.collision;
   if (info.outcome == Outcome::OutOfBounds) reward += r.out_of_bounds;
   if (info.outcome == Outcome::Goal) reward += r.goal;
   if (direction != 0 && last_direction_ != 0 && direction != last_direction_) {
@@ -222,7 +237,8 @@ void ParkingEnv::advance(const int* action, StepResult& out, bool observe_always
               state_.steer_rad == previous.steer_rad;
   if (info.idle) reward += r.idle;
   if (r.charge_remaining_time &&
-      (info.outcome == Outcome::Collision || info.outcome == Outcome::OutOfBounds))
+      (info.outcome == Outcome::Collision || info.outcome == Outcome::OutOfBounds ||
+       info.outcome == Outcome::Stuck))
     reward += r.time * std::max(0, max_episode_steps_ - steps_);
   const bool truncated = !terminated && steps_ >= max_episode_steps_;
   if (truncated) info.outcome = Outcome::Truncated;
@@ -246,9 +262,67 @@ void ParkingEnv::advance(const int* action, StepResult& out, bool observe_always
   last_info_ = info;
 }
 
-// Ego-centric observation (section 3.2): everything in the rear-axle frame, divided by the
-// sensing range and clipped to [-1, 1].
+void ParkingEnv::stuck(StepResult& out) noexcept {
+  // No primitive is executed: the car stays, and the episode ends.
+  const RewardConfig& r = config_.reward;
+  ++steps_;
+  trajectory_.push_back({state_, 0});
+  StepInfo info;
+  info.outcome = terminal_outcome(state_, info.position_error_m, info.heading_error_rad);
+  info.outcome = Outcome::Stuck;
+  info.idle = true;
+  info.steps = steps_;
+  info.primitive_steps = 1;
+  info.path_length_m = path_length_m_;
+  info.pivots = pivots_;
+  info.scenario_index = scenario_index_;
+  double reward = r.time + r.collision;
+  if (r.charge_remaining_time) reward += r.time * std::max(0, max_episode_steps_ - steps_);
+  observe(out.observation);
+  out.reward = reward;
+  out.terminated = true;
+  out.truncated = false;
+  out.info = info;
+  last_reward_ = reward;
+  last_terminated_ = true;
+  last_truncated_ = false;
+  last_info_ = info;
+}
+
+PrimitiveMask ParkingEnv::current_mask() const {
+  if (!mask_known_) {
+    const bool ended = last_terminated_ || last_truncated_;
+    mask_ = ended && masks_actions()
+                ? 0
+                : allowed_primitives(*this, lookahead_state(), config_.action_mask);
+    mask_known_ = true;
+  }
+  return mask_;
+}
+
+void ParkingEnv::observe(Observation& out) const {
+  observe(lookahead_state(),
+          config_.observation.action_mask_features ? current_mask() : kAllPrimitives, out);
+}
+
+int ParkingEnv::action_mask(const int* /*prefix*/, int head, std::uint8_t* out) const {
+  // One head: a later one is never executed.
+  const PrimitiveMask mask = head == 0 ? current_mask() : 0;
+  for (int j = 0; j < static_cast<int>(kNumPrimitives); ++j) out[j] = allows(mask, j) ? 1 : 0;
+  return count_allowed(mask);
+}
+
 void ParkingEnv::observe(const LookaheadState& state, Observation& out) const {
+  observe(state,
+          config_.observation.action_mask_features
+              ? allowed_primitives(*this, state, config_.action_mask)
+              : kAllPrimitives,
+          out);
+}
+
+// Ego-centric observation (section 3.2): everything in the rear-axle frame, divided by the
+// sensing range and clipped to [-1, 1]; with action_mask_features the mask's bits follow.
+void ParkingEnv::observe(const LookaheadState& state, PrimitiveMask mask, Observation& out) const {
   const ObservationConfig& oc = config_.observation;
   const World& world = current_world();
   const Scenario& scenario = world.scenario();
@@ -256,7 +330,8 @@ void ParkingEnv::observe(const LookaheadState& state, Observation& out) const {
   const double inv_range = 1.0 / oc.sensing_range_m;
   const double c = std::cos(ego.heading_rad), s = std::sin(ego.heading_rad);
 
-  out.ego.resize(kEgoDim);
+  const bool mask_features = oc.action_mask_features;
+  out.ego.resize(kEgoDim + (mask_features ? kNumPrimitives : 0));
   const double tdx = scenario.target.x - ego.x, tdy = scenario.target.y - ego.y;
   const double dtheta = scenario.target.heading_rad - ego.heading_rad;
   out.ego[0] = clip_unit((c * tdx + s * tdy) * inv_range);
@@ -265,6 +340,9 @@ void ParkingEnv::observe(const LookaheadState& state, Observation& out) const {
   out.ego[3] = static_cast<float>(std::sin(dtheta));
   out.ego[4] = clip_unit(state.vehicle.steer_rad / config_.vehicle.max_steer_rad);
   out.ego[5] = static_cast<float>(state.last_direction);
+  if (mask_features)
+    for (int j = 0; j < static_cast<int>(kNumPrimitives); ++j)
+      out.ego[static_cast<std::size_t>(kEgoDim + j)] = allows(mask, j) ? 1.0f : 0.0f;
 
   const auto n = static_cast<std::size_t>(oc.max_points);
   out.points.resize(2 * n);

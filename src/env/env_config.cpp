@@ -55,6 +55,11 @@ void EnvConfig::validate() const {
           owner, "goal_heading_tol_rad", goal_heading_tol_rad, "must be in (0, pi]");
   require(max_episode_steps >= 1, owner, "max_episode_steps", max_episode_steps, "must be >= 1");
   require_non_negative(owner, "bounds_margin_m", bounds_margin_m);
+  require(action_mask == ActionMaskKind::Off || action_mask == ActionMaskKind::Exact ||
+              action_mask == ActionMaskKind::Lookahead,
+          owner, "action_mask", static_cast<int>(action_mask), "must be off, exact or lookahead");
+  require(!observation.action_mask_features || action_mask != ActionMaskKind::Off, owner,
+          "observation.action_mask_features", 1, "needs action_mask exact or lookahead");
 }
 
 const char* to_string(Outcome outcome) {
@@ -69,6 +74,8 @@ const char* to_string(Outcome outcome) {
       return "out_of_bounds";
     case Outcome::Truncated:
       return "truncated";
+    case Outcome::Stuck:
+      return "stuck";
   }
   return "unknown";
 }

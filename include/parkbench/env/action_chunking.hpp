@@ -5,6 +5,7 @@
 
 #include "parkbench/core/field_table.hpp"
 #include "parkbench/env/environment.hpp"
+#include "parkbench/env/parking_env.hpp"
 
 namespace parkbench {
 
@@ -41,6 +42,9 @@ struct ActionChunkingConfig {
 //!    direction_change / idle = true if any executed inner step had that flag.
 //! reset() forwards unchanged. The inner steps write straight into the caller's StepResult, so
 //! the wrapper adds no copy and no allocation per step.
+//! Action masks (a ParkingEnv inside, env/action_mask.hpp): head k's mask is the inner env's, in
+//! the state that heads 0..k-1 reach (Repeat: a choice is allowed when none of its `horizon`
+//! steps is masked); a head after the episode would end has no allowed choice.
 class ActionChunking final : public Environment {
 public:
   //! Throws parkbench::Error on a null env or an invalid config.
@@ -55,13 +59,26 @@ public:
              StepResult& out) override;
   //! `action` holds action_space().heads integers (see ChunkMode). Never throws.
   void step(const int* action, StepResult& out) override;
+  bool masks_actions() const override { return inner_->masks_actions(); }
+  //! Simulates the prefix from the inner ParkingEnv's state; another inner env: its head-0 mask
+  //! for head 0, every choice for the others.
+  int action_mask(const int* prefix, int head, std::uint8_t* out) const override;
+  //! As the default, with the prefix simulated once rather than once per head.
+  int choose_masked_action(HeadChooser choose, int fill, int* action,
+                           std::uint8_t* masks) const override;
 
   const ActionChunkingConfig& config() const { return config_; }
   Environment& inner() { return *inner_; }
   const Environment& inner() const { return *inner_; }
 
 private:
+  //! The mask of one head's choices from `s` (Sequence: one primitive; Repeat: `horizon` of it).
+  PrimitiveMask head_mask(const LookaheadState& s) const;
+  //! Executes one head's choice from `s`; false when it ends the episode.
+  bool simulate_head(LookaheadState& s, int choice) const;
+
   std::unique_ptr<Environment> inner_;
+  const ParkingEnv* parking_{nullptr};  // inner_ when it is a ParkingEnv (masks need it)
   ActionChunkingConfig config_;
   ActionSpace inner_space_;
 };

@@ -6,6 +6,7 @@
 #include "parkbench/core/field_table.hpp"
 #include "parkbench/core/pose.hpp"
 #include "parkbench/core/vehicle.hpp"
+#include "parkbench/env/action_mask.hpp"
 
 namespace parkbench {
 
@@ -53,6 +54,9 @@ struct ObservationConfig {
   double sensing_range_m{
       12.0};  //!< points farther from the rear axle are masked; positions are divided by it [m]
   PointSelection selection{PointSelection::Sectors};
+  //! Appends the action mask of the current state (EnvConfig::action_mask, one 0/1 feature per
+  //! primitive) to the ego features, as HOPE feeds it to its network: ego_dim 6 + 8.
+  bool action_mask_features{false};
   template <class Self, class Visitor>
   static void fields(Self& self, Visitor& v) {
     v.field("max_points", self.max_points);
@@ -60,6 +64,8 @@ struct ObservationConfig {
     // Checkpoints older than the field observed the nearest points (0 = Nearest).
     v.choice("point_selection", self.selection, kPointSelectionNames,
              config::checkpoint_legacy("0"));
+    // Checkpoints older than the field had 6 ego features.
+    v.field("action_mask_features", self.action_mask_features, config::checkpoint_legacy("0"));
   }
   void validate() const;
 };
@@ -76,6 +82,9 @@ struct EnvConfig {
   //! Out of bounds: the rear axle leaves the box around start, target and obstacle points,
   //! grown by this margin [m].
   double bounds_margin_m{3.0};
+  //! Which primitives the env masks before each decision (env/action_mask.hpp); a state with none
+  //! allowed ends the episode as Stuck.
+  ActionMaskKind action_mask{ActionMaskKind::Exact};
   template <class Self, class Visitor>
   static void fields(Self& self, Visitor& v) {
     v.object("vehicle", self.vehicle);
@@ -87,6 +96,8 @@ struct EnvConfig {
     v.angle("goal_heading_tol_rad", self.goal_heading_tol_rad);
     v.field("max_episode_steps", self.max_episode_steps);
     v.field("bounds_margin_m", self.bounds_margin_m);
+    // Checkpoints older than the field ran unmasked (0 = Off).
+    v.choice("action_mask", self.action_mask, kActionMaskNames, config::checkpoint_legacy("0"));
   }
   void validate() const;
 };

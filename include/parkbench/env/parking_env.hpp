@@ -34,6 +34,14 @@ public:
     advance(action, out, false);
   }
 
+  //! Whether EnvConfig::action_mask is not Off.
+  bool masks_actions() const override { return config_.action_mask != ActionMaskKind::Off; }
+  //! Head 0 only (one head): the primitives allowed from the current state (current_mask()).
+  int action_mask(const int* prefix, int head, std::uint8_t* out) const override;
+  //! The primitives allowed from the current state under EnvConfig::action_mask, computed on the
+  //! first call in a state (all when Off; else none once the episode ended).
+  PrimitiveMask current_mask() const;
+
   //! Default start: the scenario's logged start pose with zero steering.
   void set_start_sampler(StartSampler sampler);
   void set_max_episode_steps(int steps);
@@ -52,19 +60,24 @@ public:
   LookaheadState lookahead_state() const { return {state_, last_direction_, steps_}; }
   //! Advances `s` by `primitive` (clamped like step()'s action) with step()'s dynamics, terminal
   //! checks (collision, out of bounds, goal, in that order) and step limit, in the current
-  //! scenario; the env is not changed. Allocation-free.
+  //! scenario; the env is not changed. Allocation-free. It does not detect Stuck, which is a
+  //! property of the successors (allowed_primitives), not of the state itself.
   LookaheadStep simulate(LookaheadState& s, int primitive) const noexcept;
   const std::vector<TrajectoryPoint>& trajectory() const { return trajectory_; }
   //! Writes the observation for the current state (what reset/step return).
-  void observe(Observation& out) const { observe(lookahead_state(), out); }
+  void observe(Observation& out) const;
   //! The observation the env would return in state `s` (look-ahead); like observe(), it sets
   //! observed_point_indices().
   void observe(const LookaheadState& s, Observation& out) const;
+  //! The same with `s`'s action mask already known (for ObservationConfig::action_mask_features).
+  void observe(const LookaheadState& s, PrimitiveMask mask, Observation& out) const;
   //! Indices (into the current scenario's obstacle_points) behind the last observation's points.
   const std::vector<int>& observed_point_indices() const { return observed_; }
 
 private:
   void advance(const int* action, StepResult& out, bool observe_always) noexcept;
+  //! The step from a state where every primitive is masked: ends the episode as Stuck.
+  void stuck(StepResult& out) noexcept;
   //! Eq. (2)'s terminal event at `s`, Running when none; writes the goal errors.
   Outcome terminal_outcome(const VehicleState& s, double& position_error_m,
                            double& heading_error_rad) const noexcept;
@@ -81,6 +94,10 @@ private:
   int pivots_{0};
   double path_length_m_{0.0};
   int max_episode_steps_{1000};
+  // current_mask()'s, once known in this state; one env is used by one thread at a time.
+  mutable PrimitiveMask mask_{kAllPrimitives};
+  mutable bool mask_known_{true};
+  bool dead_start_{false};  // the episode's start has no allowed primitive
   std::vector<TrajectoryPoint> trajectory_;
   mutable std::vector<int> observed_;
   // The episode's last step result, replayed by step() after termination or truncation.
