@@ -45,6 +45,10 @@ std::vector<BcEpochStats> behaviour_clone(
                   std::to_string(net.action_choices - 1));
   for (int i = 0; i < n; ++i)
     check_observation(net, samples.observations[static_cast<std::size_t>(i)], i);
+  const int row = net.action_heads * net.action_choices;
+  const bool masked = !samples.masks.empty();
+  if (masked && samples.masks.size() != static_cast<std::size_t>(n) * static_cast<std::size_t>(row))
+    throw Error("behaviour cloning: samples' action masks do not match their observations");
 
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
@@ -57,8 +61,8 @@ std::vector<BcEpochStats> behaviour_clone(
   ObservationBatch batch;
   ForwardCache cache;
   NetworkOutput out;
-  const int row = net.action_heads * net.action_choices;
   std::vector<int> actions;
+  std::vector<std::uint8_t> masks;
   std::vector<float> returns;
   Mat<float> dlogits;
   Vec<float> dvalues;
@@ -83,13 +87,19 @@ std::vector<BcEpochStats> behaviour_clone(
                     net.action_heads,
                     actions.begin() + static_cast<std::ptrdiff_t>(b) * net.action_heads);
         returns[static_cast<std::size_t>(b)] = samples.returns[static_cast<std::size_t>(s)];
+        if (masked) {
+          masks.resize(static_cast<std::size_t>(size) * static_cast<std::size_t>(row));
+          std::copy_n(samples.masks.begin() + static_cast<std::ptrdiff_t>(s) * row, row,
+                      masks.begin() + static_cast<std::ptrdiff_t>(b) * row);
+        }
       }
       network.forward(batch, cache, out);
       dlogits.resize(row, size);
       dvalues.resize(size);
-      const BcLossTerms t = bc_loss(size, net.action_heads, net.action_choices, out.logits.data(),
-                                    out.values.data(), actions.data(), returns.data(),
-                                    config.value_coef, dlogits.data(), dvalues.data());
+      const BcLossTerms t =
+          bc_loss(size, net.action_heads, net.action_choices, out.logits.data(), out.values.data(),
+                  actions.data(), returns.data(), config.value_coef, dlogits.data(), dvalues.data(),
+                  masked ? masks.data() : nullptr);
       network.zero_grad();
       network.backward(cache, dlogits, dvalues);
       clip_grad_norm(network.gradients(), static_cast<float>(config.max_grad_norm));

@@ -133,6 +133,8 @@ DemoSamples replay_demonstrations(const std::vector<Demonstration>& demos, const
   const bool sequence = chunking.mode == ChunkMode::Sequence;
   DemoSamples samples;
   samples.heads = sequence ? h : 1;
+  samples.choices = static_cast<int>(kNumPrimitives);
+  const auto mask_row = static_cast<std::size_t>(samples.heads * samples.choices);
 
   auto parking = std::make_unique<ParkingEnv>(worlds, env);
   ParkingEnv* inner = parking.get();
@@ -177,6 +179,15 @@ DemoSamples replay_demonstrations(const std::vector<Demonstration>& demos, const
             actions[static_cast<std::size_t>(std::min(n - 1, k + j))];
       samples.actions.insert(samples.actions.end(), chunk.begin(), chunk.end());
       samples.demo_index.push_back(static_cast<int>(d));
+      if (wrapped.masks_actions()) {
+        const std::size_t at = samples.masks.size();
+        samples.masks.resize(at + mask_row);
+        for (int j = 0; j < samples.heads; ++j)
+          wrapped.action_mask(
+              chunk.data(), j,
+              samples.masks.data() + at +
+                  static_cast<std::size_t>(j) * static_cast<std::size_t>(samples.choices));
+      }
       wrapped.step(chunk.data(), r);
       rewards.push_back(r.reward);
     }
@@ -184,6 +195,7 @@ DemoSamples replay_demonstrations(const std::vector<Demonstration>& demos, const
       samples.observations.resize(first);
       samples.actions.resize(first * static_cast<std::size_t>(samples.heads));
       samples.demo_index.resize(first);
+      if (wrapped.masks_actions()) samples.masks.resize(first * mask_row);
       fail(static_cast<int>(d), std::string("replay ended in ") + to_string(r.info.outcome) +
                                     " after " + std::to_string(r.info.steps) + " steps");
       continue;

@@ -8,6 +8,7 @@
 #include "parkbench/core/error.hpp"
 #include "parkbench/rl/behaviour_cloning.hpp"
 #include "parkbench/rl/grad_clip.hpp"
+#include "parkbench/rl/masked_categorical.hpp"
 
 namespace parkbench::rl {
 
@@ -72,6 +73,37 @@ float greedy_actions(const float* logits, int heads, int choices, int* actions) 
     actions[k] = static_cast<int>(std::max_element(z, z + choices) - z);
     log_prob += z[actions[k]] - detail::log_sum_exp(z, choices);
   }
+  return static_cast<float>(log_prob);
+}
+
+float sample_masked_actions(const Environment& env, const float* logits, const double* uniforms,
+                            int* actions, std::uint8_t* masks) {
+  const int choices = env.action_space().choices;
+  double log_prob = 0.0;
+  env.choose_masked_action(
+      [&](int head, const std::uint8_t* mask) {
+        double head_log_prob = 0.0;
+        const int chosen = sample_masked_head(logits + head * choices, mask, choices,
+                                              uniforms[head], head_log_prob);
+        log_prob += head_log_prob;
+        return chosen;
+      },
+      0, actions, masks);
+  return static_cast<float>(log_prob);
+}
+
+float greedy_masked_actions(const Environment& env, const float* logits, int* actions,
+                            std::uint8_t* masks) {
+  const int choices = env.action_space().choices;
+  double log_prob = 0.0;
+  env.choose_masked_action(
+      [&](int head, const std::uint8_t* mask) {
+        const float* z = logits + head * choices;
+        const int chosen = greedy_masked_head(z, mask, choices);
+        log_prob += z[chosen] - masked_log_sum_exp(z, mask, choices);
+        return chosen;
+      },
+      0, actions, masks);
   return static_cast<float>(log_prob);
 }
 
@@ -197,6 +229,11 @@ void Ppo::set_demonstrations(const DemoSamples* demos) {
   if (demos && demos->size() > 0 && demos->heads != network_.config().action_heads)
     throw Error("Ppo::set_demonstrations: samples have " + std::to_string(demos->heads) +
                 " action heads, the network " + std::to_string(network_.config().action_heads));
+  if (demos && !demos->masks.empty() &&
+      demos->masks.size() != static_cast<std::size_t>(demos->size()) *
+                                 static_cast<std::size_t>(network_.config().logits_size()))
+    throw Error("Ppo::set_demonstrations: the samples' action masks do not match the network's " +
+                std::to_string(network_.config().logits_size()) + " logits per sample");
   demos_ = demos;
 }
 
@@ -209,20 +246,26 @@ double Ppo::add_bc_gradient(Rng& rng) {
   bc_batch_.resize(net, count);
   bc_actions_.resize(static_cast<std::size_t>(count) * net.action_heads);
   bc_returns_.assign(static_cast<std::size_t>(count), 0.0f);
+  const int row = net.logits_size();
+  const bool masked = !demos_->masks.empty();
+  bc_masks_.resize(masked ? static_cast<std::size_t>(count) * static_cast<std::size_t>(row) : 0);
   for (int b = 0; b < count; ++b) {
     const auto s = static_cast<std::size_t>(rng.below(static_cast<std::uint64_t>(demos_->size())));
     bc_batch_.set(b, demos_->observations[s]);
     std::copy_n(demos_->actions.begin() + static_cast<std::ptrdiff_t>(s) * net.action_heads,
                 net.action_heads,
                 bc_actions_.begin() + static_cast<std::ptrdiff_t>(b) * net.action_heads);
+    if (masked)
+      std::copy_n(demos_->masks.begin() + static_cast<std::ptrdiff_t>(s) * row, row,
+                  bc_masks_.begin() + static_cast<std::ptrdiff_t>(b) * row);
   }
   network_.forward(bc_batch_, bc_cache_, bc_output_);
   bc_dlogits_.resize(net.logits_size(), count);
   bc_dvalues_.setZero(count);
-  const BcLossTerms terms =
-      bc_loss(count, net.action_heads, net.action_choices, bc_output_.logits.data(),
-              bc_output_.values.data(), bc_actions_.data(), bc_returns_.data(), 0.0,
-              bc_dlogits_.data(), static_cast<float*>(nullptr));
+  const BcLossTerms terms = bc_loss(
+      count, net.action_heads, net.action_choices, bc_output_.logits.data(),
+      bc_output_.values.data(), bc_actions_.data(), bc_returns_.data(), 0.0, bc_dlogits_.data(),
+      static_cast<float*>(nullptr), masked ? bc_masks_.data() : nullptr);
   bc_dlogits_ *= static_cast<float>(config_.bc_coef);
   network_.backward(bc_cache_, bc_dlogits_, bc_dvalues_);  // accumulates
   return terms.action_loss;
@@ -287,6 +330,7 @@ UpdateStats Ppo::update(const RolloutBuffer& buffer, Rng& rng, double progress_r
       batch.old_values = minibatch_.old_values.data();
       batch.advantages = advantages_.data();
       batch.returns = minibatch_.returns.data();
+      batch.masks = minibatch_.masks.empty() ? nullptr : minibatch_.masks.data();
       const PpoLossTerms terms = ppo_loss(batch, params, dlogits_.data(), dvalues_.data());
       pg_sum += terms.policy_loss;
       vl_sum += terms.value_loss;

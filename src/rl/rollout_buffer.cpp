@@ -8,8 +8,13 @@
 
 namespace parkbench::rl {
 
-RolloutBuffer::RolloutBuffer(const NetworkConfig& config, int n_steps, int n_envs)
-    : config_(config), n_steps_(n_steps), n_envs_(n_envs), heads_(config.action_heads) {
+RolloutBuffer::RolloutBuffer(const NetworkConfig& config, int n_steps, int n_envs, bool masked)
+    : config_(config),
+      n_steps_(n_steps),
+      n_envs_(n_envs),
+      heads_(config.action_heads),
+      row_(config.logits_size()),
+      masked_(masked) {
   if (n_steps <= 0)
     throw Error(
         parkbench::detail::field_message("RolloutBuffer", "n_steps", n_steps, "must be > 0"));
@@ -24,6 +29,7 @@ RolloutBuffer::RolloutBuffer(const NetworkConfig& config, int n_steps, int n_env
   advantages_.assign(total, 0.0f);
   returns_.assign(total, 0.0f);
   dones_.assign(total, 0);
+  if (masked_) masks_.assign(total * static_cast<std::size_t>(row_), 1);
 }
 
 void RolloutBuffer::set_observation(int env, const Observation& observation) {
@@ -31,8 +37,10 @@ void RolloutBuffer::set_observation(int env, const Observation& observation) {
 }
 
 void RolloutBuffer::set_transition(int env, const int* actions, float log_prob, float value,
-                                   float reward, bool done) {
+                                   float reward, bool done, const std::uint8_t* masks) {
   const int i = pos_ * n_envs_ + env;
+  if (masked_ && masks)
+    std::copy(masks, masks + row_, masks_.begin() + static_cast<long>(i) * row_);
   std::copy(actions, actions + heads_, actions_.begin() + static_cast<long>(i) * heads_);
   log_probs_[static_cast<std::size_t>(i)] = log_prob;
   values_[static_cast<std::size_t>(i)] = value;
@@ -71,6 +79,7 @@ void RolloutBuffer::gather(const std::vector<int>& indices, int begin, int count
   out.old_values.resize(n);
   out.advantages.resize(n);
   out.returns.resize(n);
+  out.masks.resize(masked_ ? n * static_cast<std::size_t>(row_) : 0);
   const int points = config_.max_points;
   for (int k = 0; k < count; ++k) {
     const int i = indices[static_cast<std::size_t>(begin + k)];
@@ -86,6 +95,9 @@ void RolloutBuffer::gather(const std::vector<int>& indices, int begin, int count
     out.old_values[sk] = values_[si];
     out.advantages[sk] = advantages_[si];
     out.returns[sk] = returns_[si];
+    if (masked_)
+      std::copy_n(masks_.begin() + static_cast<long>(i) * row_, row_,
+                  out.masks.begin() + static_cast<long>(k) * row_);
   }
 }
 
@@ -116,14 +128,15 @@ void RolloutBuffer::pack(std::vector<std::uint8_t>& bytes) const {
   put(advantages_.data(), bytes_of(advantages_));
   put(returns_.data(), bytes_of(returns_));
   put(dones_.data(), bytes_of(dones_));
+  put(masks_.data(), bytes_of(masks_));
 }
 
 void RolloutBuffer::unpack(const std::uint8_t* bytes, std::size_t size) {
-  const std::size_t expected = bytes_of_matrix(observations_.ego) +
-                               bytes_of_matrix(observations_.points) +
-                               bytes_of_matrix(observations_.mask) + bytes_of(actions_) +
-                               bytes_of(log_probs_) + bytes_of(values_) + bytes_of(rewards_) +
-                               bytes_of(advantages_) + bytes_of(returns_) + bytes_of(dones_);
+  const std::size_t expected =
+      bytes_of_matrix(observations_.ego) + bytes_of_matrix(observations_.points) +
+      bytes_of_matrix(observations_.mask) + bytes_of(actions_) + bytes_of(log_probs_) +
+      bytes_of(values_) + bytes_of(rewards_) + bytes_of(advantages_) + bytes_of(returns_) +
+      bytes_of(dones_) + bytes_of(masks_);
   if (size != expected)
     throw Error("RolloutBuffer::unpack: " + std::to_string(size) + " bytes for a buffer of " +
                 std::to_string(expected) + " (ranks with different configs?)");
@@ -141,12 +154,13 @@ void RolloutBuffer::unpack(const std::uint8_t* bytes, std::size_t size) {
   get(advantages_.data(), bytes_of(advantages_));
   get(returns_.data(), bytes_of(returns_));
   get(dones_.data(), bytes_of(dones_));
+  get(masks_.data(), bytes_of(masks_));
   pos_ = n_steps_;
 }
 
 void RolloutBuffer::copy_envs_from(const RolloutBuffer& part, int first_env) {
   if (part.n_steps_ != n_steps_ || !part.full() || first_env < 0 ||
-      first_env + part.n_envs_ > n_envs_ || part.heads_ != heads_)
+      first_env + part.n_envs_ > n_envs_ || part.heads_ != heads_ || part.masked_ != masked_)
     throw Error("RolloutBuffer::copy_envs_from: a part of " + std::to_string(part.n_envs_) +
                 " envs x " + std::to_string(part.n_steps_) + " steps does not fit at env " +
                 std::to_string(first_env) + " of " + std::to_string(n_envs_) + " x " +
@@ -169,6 +183,9 @@ void RolloutBuffer::copy_envs_from(const RolloutBuffer& part, int first_env) {
       advantages_[st] = part.advantages_[sf];
       returns_[st] = part.returns_[sf];
       dones_[st] = part.dones_[sf];
+      if (masked_)
+        std::copy_n(part.masks_.begin() + static_cast<long>(sf) * row_, row_,
+                    masks_.begin() + static_cast<long>(st) * row_);
     }
   pos_ = n_steps_;
 }

@@ -117,10 +117,12 @@ Trainer::Trainer(const TrainConfig& config, WorldSet worlds, SceneGroups groups,
   network_ = std::make_unique<PolicyNetwork>(network_config_, rng_.split());
   ppo_ = std::make_unique<Ppo>(*network_, config_.ppo, config_.num_threads);
   ppo_->set_communicator(comm_);
-  buffer_ = std::make_unique<RolloutBuffer>(network_config_, config_.ppo.n_steps, config_.num_envs);
+  masked_ = config_.env.action_mask != ActionMaskKind::Off;
+  buffer_ = std::make_unique<RolloutBuffer>(network_config_, config_.ppo.n_steps, config_.num_envs,
+                                            masked_);
   if (comm_->size() > 1)
-    local_buffer_ =
-        std::make_unique<RolloutBuffer>(network_config_, config_.ppo.n_steps, share_.count);
+    local_buffer_ = std::make_unique<RolloutBuffer>(network_config_, config_.ppo.n_steps,
+                                                    share_.count, masked_);
   if (stage > 1) {
     CurriculumState s;
     s.stage = stage;
@@ -154,6 +156,11 @@ Trainer::Trainer(const TrainConfig& config, WorldSet worlds, SceneGroups groups,
   actions_.assign(static_cast<std::size_t>(n * network_config_.action_heads), 0);
   last_values_.assign(static_cast<std::size_t>(n), 0.0f);
   log_probs_.assign(static_cast<std::size_t>(n), 0.0f);
+  if (masked_) {
+    mask_pool_ = std::make_unique<ThreadPool>(std::min(config_.num_threads, n));
+    uniforms_.assign(static_cast<std::size_t>(n * network_config_.action_heads), 0.0);
+    masks_.assign(static_cast<std::size_t>(n * network_config_.logits_size()), 1);
+  }
   finals_per_step_.assign(static_cast<std::size_t>(config_.ppo.n_steps), 0);
 }
 
@@ -205,10 +212,24 @@ void Trainer::collect_rollout() {
     }
     forward_like_one_process(act_batch_, n, config_.num_envs, act_out_);
     rng_.discard(skip_before);
-    for (int e = 0; e < n; ++e)
-      log_probs_[static_cast<std::size_t>(e)] =
-          sample_actions(act_out_.logits.data() + static_cast<long>(e) * row, heads, choices, rng_,
-                         actions_.data() + static_cast<long>(e) * heads);
+    if (masked_) {
+      // The same draws as unmasked sampling (one uniform per head, env order), made first: the
+      // envs then choose head by head in parallel, each from its own draws.
+      for (double& u : uniforms_) u = rng_.uniform();
+      auto choose = [&](int e) {
+        log_probs_[static_cast<std::size_t>(e)] = sample_masked_actions(
+            envs_->env(e), act_out_.logits.data() + static_cast<long>(e) * row,
+            uniforms_.data() + static_cast<long>(e) * heads,
+            actions_.data() + static_cast<long>(e) * heads,
+            masks_.data() + static_cast<long>(e) * row);
+      };
+      mask_pool_->parallel_for(n, choose);
+    } else {
+      for (int e = 0; e < n; ++e)
+        log_probs_[static_cast<std::size_t>(e)] =
+            sample_actions(act_out_.logits.data() + static_cast<long>(e) * row, heads, choices,
+                           rng_, actions_.data() + static_cast<long>(e) * heads);
+    }
     rng_.discard(skip_after);
     envs_->step(actions_.data());
     for (int e = 0; e < n; ++e) {
@@ -221,7 +242,8 @@ void Trainer::collect_rollout() {
       }
       buffer.set_transition(e, actions_.data() + static_cast<long>(e) * heads,
                             log_probs_[static_cast<std::size_t>(e)], act_out_.values[e],
-                            static_cast<float>(envs_->rewards()[e]), envs_->done(e));
+                            static_cast<float>(envs_->rewards()[e]), envs_->done(e),
+                            masked_ ? masks_.data() + static_cast<long>(e) * row : nullptr);
     }
     buffer.advance();
   }
@@ -354,6 +376,7 @@ int Trainer::add_demonstrations(const std::vector<Demonstration>& demos,
   append(demo_samples_.actions, added.actions);
   append(demo_samples_.returns, added.returns);
   append(demo_samples_.demo_index, added.demo_index);
+  append(demo_samples_.masks, added.masks);
   demo_samples_.heads = added.heads;
   ppo_->set_demonstrations(&demo_samples_);  // checks the heads again
   return added.size();
@@ -491,6 +514,7 @@ std::vector<std::uint8_t> Trainer::validate_policy() const {
   StepResult r;
   SingleOutput out;
   std::vector<int> actions(static_cast<std::size_t>(network_config_.action_heads));
+  std::vector<std::uint8_t> masks(static_cast<std::size_t>(network_config_.logits_size()));
   // Each rank runs its block of the scenes (an episode depends on its scene alone).
   const mpi::Block mine = mpi::my_block(static_cast<int>(validation_worlds_.size()), *comm_);
   std::vector<std::uint8_t> success(static_cast<std::size_t>(mine.count), 0);
@@ -502,8 +526,11 @@ std::vector<std::uint8_t> Trainer::validate_policy() const {
     env.reset(std::uint64_t{0}, options, r);
     while (!r.terminated && !r.truncated) {
       network_->act(r.observation, out);
-      greedy_actions(out.logits.data(), network_config_.action_heads,
-                     network_config_.action_choices, actions.data());
+      if (masked_)
+        greedy_masked_actions(env, out.logits.data(), actions.data(), masks.data());
+      else
+        greedy_actions(out.logits.data(), network_config_.action_heads,
+                       network_config_.action_choices, actions.data());
       env.step(actions.data(), r);
     }
     success[i] = r.info.outcome == Outcome::Goal ? 1 : 0;
@@ -541,18 +568,27 @@ EvalResult Trainer::evaluate(int episodes, std::uint64_t seed, bool greedy) {
   StepResult r;
   SingleOutput out;
   std::vector<int> actions(static_cast<std::size_t>(network_config_.action_heads));
+  std::vector<std::uint8_t> masks(static_cast<std::size_t>(network_config_.logits_size()));
+  std::vector<double> uniforms(static_cast<std::size_t>(network_config_.action_heads));
   EvalResult result;
   result.episodes = episodes;
   for (int k = 0; k < episodes; ++k) {
     env->reset(k == 0 ? std::optional<std::uint64_t>(seed) : std::nullopt, {}, r);
     while (!r.terminated && !r.truncated) {
       network_->act(r.observation, out);
-      if (greedy)
+      if (masked_ && greedy) {
+        greedy_masked_actions(*env, out.logits.data(), actions.data(), masks.data());
+      } else if (masked_) {
+        for (double& u : uniforms) u = rng.uniform();
+        sample_masked_actions(*env, out.logits.data(), uniforms.data(), actions.data(),
+                              masks.data());
+      } else if (greedy) {
         greedy_actions(out.logits.data(), network_config_.action_heads,
                        network_config_.action_choices, actions.data());
-      else
+      } else {
         sample_actions(out.logits.data(), network_config_.action_heads,
                        network_config_.action_choices, rng, actions.data());
+      }
       env->step(actions.data(), r);
     }
     const Outcome o = r.info.outcome;
@@ -560,6 +596,7 @@ EvalResult Trainer::evaluate(int episodes, std::uint64_t seed, bool greedy) {
     result.collision_rate += o == Outcome::Collision;
     result.out_of_bounds_rate += o == Outcome::OutOfBounds;
     result.truncated_rate += o == Outcome::Truncated || (r.truncated && o != Outcome::Goal);
+    result.stuck_rate += o == Outcome::Stuck;
     result.mean_length += r.info.steps;
   }
   if (episodes > 0) {
@@ -567,6 +604,7 @@ EvalResult Trainer::evaluate(int episodes, std::uint64_t seed, bool greedy) {
     result.collision_rate /= episodes;
     result.out_of_bounds_rate /= episodes;
     result.truncated_rate /= episodes;
+    result.stuck_rate /= episodes;
     result.mean_length /= episodes;
   }
   return result;

@@ -27,8 +27,8 @@ void Trainer::gather_rollout(std::int64_t local_steps) {
                                [&](const auto& p) { return p->n_envs() == block.count; });
       if (part == rank_parts_.end())
         part = rank_parts_.insert(
-            rank_parts_.end(),
-            std::make_unique<RolloutBuffer>(network_config_, config_.ppo.n_steps, block.count));
+            rank_parts_.end(), std::make_unique<RolloutBuffer>(network_config_, config_.ppo.n_steps,
+                                                               block.count, masked_));
       (*part)->unpack(all.data() + at, sizes[static_cast<std::size_t>(r)]);
       buffer_->copy_envs_from(**part, block.begin);
       at += sizes[static_cast<std::size_t>(r)];

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "parkbench/rl/demonstration.hpp"
+#include "parkbench/rl/masked_categorical.hpp"
 #include "parkbench/rl/policy_network.hpp"
 
 namespace parkbench::rl {
@@ -34,11 +35,15 @@ struct BcLossTerms {
 
 //! The behaviour-cloning loss of `size` samples (logits head-major, `heads * choices` per
 //! sample) and its gradients d loss / d logits and d loss / d values (either may be null).
+//! With `masks` (heads * choices per sample, 1 = allowed; null: none) each head's cross-entropy
+//! is under the categorical over its allowed choices (masked_categorical.hpp); a head that does
+//! not count (no allowed choice, or the demonstrated one masked) adds nothing and is not right.
 //! Header-only and templated so that the tests check it by finite differences in double.
 template <class T>
 BcLossTerms bc_loss(int size, int heads, int choices, const T* logits, const T* values,
                     const int* actions, const T* returns, double value_coef,
-                    T* grad_logits = nullptr, T* grad_values = nullptr) {
+                    T* grad_logits = nullptr, T* grad_values = nullptr,
+                    const std::uint8_t* masks = nullptr) {
   BcLossTerms terms;
   if (size <= 0) return terms;
   const double inv_n = 1.0 / size;
@@ -48,6 +53,20 @@ BcLossTerms bc_loss(int size, int heads, int choices, const T* logits, const T* 
     for (int k = 0; k < heads; ++k) {
       const T* z = logits + (b * heads + k) * choices;
       const int a = actions[b * heads + k];
+      if (masks) {
+        const std::uint8_t* mask = masks + (b * heads + k) * choices;
+        T log_prob, entropy;
+        masked_head_log_prob_entropy(z, mask, choices, a, log_prob, entropy);
+        terms.action_loss -= static_cast<double>(log_prob) * inv_n;
+        if (head_counts(mask, choices, a) && greedy_masked_head(z, mask, choices) == a)
+          ++right_heads;
+        else
+          all_right = false;
+        if (grad_logits)  // d(-log p_a)/dz: -1 times d log p_a / dz
+          masked_head_gradient(z, mask, choices, a, -inv_n, 0.0,
+                               grad_logits + (b * heads + k) * choices);
+        continue;
+      }
       T m = z[0];
       int best = 0;
       for (int j = 1; j < choices; ++j)

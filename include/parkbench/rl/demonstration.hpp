@@ -41,7 +41,11 @@ struct DemoSamples {
   std::vector<int> actions;     //!< heads per sample, row-major (padding: the last primitive)
   std::vector<float> returns;   //!< undiscounted return from the decision to the goal
   std::vector<int> demo_index;  //!< the demonstration each sample came from
+  //! With an action mask (EnvConfig::action_mask): heads * choices bytes per sample, 1 = allowed
+  //! (each head's in the state the earlier heads reach); empty without one.
+  std::vector<std::uint8_t> masks;
   int heads{1};
+  int choices{8};
   int size() const { return static_cast<int>(observations.size()); }
 };
 

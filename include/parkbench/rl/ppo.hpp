@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "parkbench/core/rng.hpp"
+#include "parkbench/env/environment.hpp"
 #include "parkbench/env/thread_pool.hpp"
 #include "parkbench/mpi/communicator.hpp"
 #include "parkbench/mpi/work_share.hpp"
@@ -51,6 +52,16 @@ struct UpdateStats {
 float sample_actions(const float* logits, int heads, int choices, Rng& rng, int* actions);
 //! Greedy actions (arg-max per head; lowest index on ties). Returns the log-prob.
 float greedy_actions(const float* logits, int heads, int choices, int* actions);
+//! Under `env`'s action masks (env/action_mask.hpp), head by head through
+//! env.choose_masked_action: head k is sampled from its masked categorical with `uniforms[k]` (one
+//! per head, drawn by the caller, so that the draws do not depend on the masks) in the state heads
+//! 0..k-1 reach. `masks` gets heads * choices bytes; a head without an allowed choice gets 0 and
+//! adds nothing. Returns the log-prob under the masked distribution.
+float sample_masked_actions(const Environment& env, const float* logits, const double* uniforms,
+                            int* actions, std::uint8_t* masks);
+//! The same with the allowed arg-max per head (lowest index on ties).
+float greedy_masked_actions(const Environment& env, const float* logits, int* actions,
+                            std::uint8_t* masks);
 
 //! Shards per minibatch (fixed, so that results do not depend on the thread count).
 constexpr int kPpoShards = 4;
@@ -115,6 +126,7 @@ private:
   Mat<float> bc_dlogits_;
   Vec<float> bc_dvalues_;
   std::vector<int> bc_actions_;
+  std::vector<std::uint8_t> bc_masks_;
   std::vector<float> bc_returns_;
   Vec<float> dvalues_;
   std::vector<Shard> shards_;

@@ -2,13 +2,17 @@
 // The PPO objective of Schulman et al. (2017) exactly as Stable-Baselines3's PPO.train() forms it
 // (paper section 3.5 trains with SB3's PPO), for a MultiDiscrete policy: every action head is an
 // independent categorical, so log-prob and entropy are sums over heads (sequence chunking,
-// section 3.6). Returns the loss terms, the diagnostics and the analytic gradients with respect
-// to the logits and values, which the network back-propagates. Header-only and templated on the
-// scalar so that the tests can check the gradients by finite differences in double.
+// section 3.6). With action masks (env/action_mask.hpp) every head is the categorical over its
+// allowed choices (masked_categorical.hpp), as sb3-contrib's MaskablePPO. Returns the loss terms,
+// the diagnostics and the analytic gradients with respect to the logits and values, which the
+// network back-propagates. Header-only and templated on the scalar so that the tests can check the
+// gradients by finite differences in double.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <optional>
+
+#include "parkbench/rl/masked_categorical.hpp"
 
 namespace parkbench::rl {
 
@@ -35,6 +39,8 @@ struct PpoBatch {
   const T* old_values{nullptr};     //!< size, V_old(s) from the rollout (value clipping only)
   const T* advantages{nullptr};     //!< size, already normalised if normalisation is on
   const T* returns{nullptr};        //!< size, value targets
+  //! size * heads * choices, 1 = allowed (the rollout's masks); null: no masking.
+  const std::uint8_t* masks{nullptr};
 };
 
 //! SB3's logged quantities for one minibatch ("train/..." keys).
@@ -59,13 +65,23 @@ T log_sum_exp(const T* z, int n) {
 }
 }  // namespace detail
 
-//! log pi(a|s) and entropy of one sample: sums over the heads' categoricals.
+//! log pi(a|s) and entropy of one sample: sums over the heads' categoricals; with `masks`
+//! (heads * choices, null: none) each head's is restricted to its allowed choices.
 template <class T>
 void multi_categorical_log_prob_entropy(const T* logits, const int* actions, int heads, int choices,
-                                        T& log_prob, T& entropy) {
+                                        T& log_prob, T& entropy,
+                                        const std::uint8_t* masks = nullptr) {
   log_prob = 0;
   entropy = 0;
   for (int k = 0; k < heads; ++k) {
+    if (masks) {
+      T head_log_prob, head_entropy;
+      masked_head_log_prob_entropy(logits + k * choices, masks + k * choices, choices, actions[k],
+                                   head_log_prob, head_entropy);
+      log_prob += head_log_prob;
+      entropy += head_entropy;
+      continue;
+    }
     const T* z = logits + k * choices;
     const T lse = detail::log_sum_exp(z, choices);
     log_prob += z[actions[k]] - lse;
@@ -108,8 +124,10 @@ PpoLossTerms ppo_loss(const PpoBatch<T>& batch, const PpoLossParams& params,
   for (int b = 0; b < batch.size; ++b) {
     const T* z = batch.logits + b * row;
     const int* a = batch.actions + b * batch.heads;
+    const std::uint8_t* m =
+        batch.masks ? batch.masks + static_cast<std::ptrdiff_t>(b) * row : nullptr;
     T log_prob, entropy;
-    multi_categorical_log_prob_entropy(z, a, batch.heads, batch.choices, log_prob, entropy);
+    multi_categorical_log_prob_entropy(z, a, batch.heads, batch.choices, log_prob, entropy, m);
     const double adv = batch.advantages[b];
     const double log_ratio = static_cast<double>(log_prob) - batch.old_log_probs[b];
     const double ratio = std::exp(log_ratio);
@@ -141,6 +159,11 @@ PpoLossTerms ppo_loss(const PpoBatch<T>& batch, const PpoLossParams& params,
       T* g = grad_logits + b * row;
       for (int k = 0; k < batch.heads; ++k) {
         const T* zk = z + k * batch.choices;
+        if (m) {
+          masked_head_gradient(zk, m + k * batch.choices, batch.choices, a[k], dloss_dlogp,
+                               dloss_dentropy, g + k * batch.choices);
+          continue;
+        }
         const double lse = detail::log_sum_exp(zk, batch.choices);
         double head_entropy = 0.0;
         for (int j = 0; j < batch.choices; ++j) {

@@ -19,17 +19,20 @@ struct Minibatch {
   std::vector<float> old_values;     //!< size
   std::vector<float> advantages;     //!< size (raw; the update normalises them)
   std::vector<float> returns;        //!< size
+  std::vector<std::uint8_t> masks;   //!< size * heads * choices with action masks, else empty
   int size() const { return static_cast<int>(old_log_probs.size()); }
 };
 
 class RolloutBuffer {
 public:
-  //! `config` gives the observation and action sizes. Allocates everything once.
-  RolloutBuffer(const NetworkConfig& config, int n_steps, int n_envs);
+  //! `config` gives the observation and action sizes; `masked`: it also stores each transition's
+  //! action masks (heads * choices bytes). Allocates everything once.
+  RolloutBuffer(const NetworkConfig& config, int n_steps, int n_envs, bool masked = false);
 
   int n_steps() const { return n_steps_; }
   int n_envs() const { return n_envs_; }
   int capacity() const { return n_steps_ * n_envs_; }
+  bool masked() const { return masked_; }
   int size() const { return pos_ * n_envs_; }
   bool full() const { return pos_ == n_steps_; }
   //! Starts a new rollout (keeps the storage).
@@ -38,9 +41,10 @@ public:
   //! Stores the observation of env `e` at the current step (no allocation).
   void set_observation(int env, const Observation& observation);
   //! Stores what the policy did and what followed for env `e` at the current step. `reward`
-  //! already includes the truncation bootstrap gamma * V(terminal observation).
+  //! already includes the truncation bootstrap gamma * V(terminal observation). `masks`
+  //! (heads * choices bytes) is read when the buffer is masked.
   void set_transition(int env, const int* actions, float log_prob, float value, float reward,
-                      bool done);
+                      bool done, const std::uint8_t* masks = nullptr);
   //! Adds `delta` to the reward stored for env `env` at step `step` (the truncation bootstrap,
   //! added once the rollout is complete).
   void add_reward(int step, int env, float delta) {
@@ -75,15 +79,18 @@ public:
   const std::vector<std::uint8_t>& dones() const { return dones_; }
   const std::vector<float>& advantages() const { return advantages_; }
   const std::vector<float>& returns() const { return returns_; }
+  const std::vector<std::uint8_t>& masks() const { return masks_; }  //!< empty unless masked
 
 private:
   NetworkConfig config_;
-  int n_steps_, n_envs_, heads_;
+  int n_steps_, n_envs_, heads_, row_;
+  bool masked_;
   int pos_{0};
   ObservationBatch observations_;
   std::vector<int> actions_;
   std::vector<float> log_probs_, values_, rewards_, advantages_, returns_;
   std::vector<std::uint8_t> dones_;
+  std::vector<std::uint8_t> masks_;
 };
 
 }  // namespace parkbench::rl

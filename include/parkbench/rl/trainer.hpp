@@ -82,6 +82,7 @@ struct EvalResult {
   double collision_rate{0.0};  //!< share that hit an obstacle
   double out_of_bounds_rate{0.0};
   double truncated_rate{0.0};  //!< share that ran into the step limit
+  double stuck_rate{0.0};      //!< share that ended where the action mask allows nothing
   double mean_length{0.0};     //!< mean episode length [primitive steps]
 };
 
@@ -243,6 +244,11 @@ private:
   std::vector<Observation> final_observations_;
   std::vector<int> final_env_, finals_per_step_;
   std::vector<float> last_values_, log_probs_;
+  // Action masks (EnvConfig::action_mask): one head-by-head choice per env, on its own pool.
+  bool masked_{false};
+  std::unique_ptr<ThreadPool> mask_pool_;
+  std::vector<double> uniforms_;
+  std::vector<std::uint8_t> masks_;
 };
 
 }  // namespace parkbench::rl
