@@ -46,6 +46,11 @@ RlPlanner::RlPlanner(const rl::Checkpoint& policy, int max_steps) {
 void RlPlanner::init(const rl::Checkpoint& policy) {
   env_config_ = policy.env;
   env_config_.max_episode_steps = config_.max_steps;
+  env_config_.action_mask = config_.action_mask;
+  if (env_config_.observation.action_mask_features && config_.action_mask == ActionMaskKind::Off)
+    throw Error(
+        "RlPlannerConfig.action_mask = off: the policy observes the action mask "
+        "(observation.action_mask_features), so it needs one (exact or lookahead)");
   chunking_ = policy.chunking;
   network_ = std::make_unique<rl::PolicyNetwork>(rl::deserialize_network(policy.network, "policy"));
   if (config_.goal_shot.enabled) {
@@ -62,6 +67,9 @@ bool RlPlanner::rollout(ActionChunking& env, ParkingEnv& inner, const ParkingEnv
   const rl::NetworkConfig& net = network_->config();
   const int heads = net.action_heads, choices = net.action_choices;
   std::vector<int> actions(static_cast<std::size_t>(heads));
+  std::vector<std::uint8_t> masks(static_cast<std::size_t>(heads * choices));
+  std::vector<double> uniforms(static_cast<std::size_t>(heads));
+  const bool masked = env.masks_actions();
   rl::SingleOutput out;
   StepResult& r = summary.last;
   ResetOptions reset;
@@ -107,12 +115,20 @@ bool RlPlanner::rollout(ActionChunking& env, ParkingEnv& inner, const ParkingEnv
     if (observed) observer_(decision, inner, r.observation, out);
     const float* logits = out.logits.data();
     if (sampler == nullptr) {
-      rl::greedy_actions(logits, heads, choices, actions.data());
+      if (masked)
+        rl::greedy_masked_actions(env, logits, actions.data(), masks.data());
+      else
+        rl::greedy_actions(logits, heads, choices, actions.data());
     } else {
       tempered_logits_.assign(out.logits.begin(), out.logits.end());
       for (float& z : tempered_logits_) z = static_cast<float>(z / config_.retry.temperature);
       logits = tempered_logits_.data();
-      rl::sample_actions(logits, heads, choices, *sampler, actions.data());
+      if (masked) {
+        for (double& u : uniforms) u = sampler->uniform();
+        rl::sample_masked_actions(env, logits, uniforms.data(), actions.data(), masks.data());
+      } else {
+        rl::sample_actions(logits, heads, choices, *sampler, actions.data());
+      }
     }
     if (config_.shield.avoid_revisits) visited_.insert(detail::state_key(inner.lookahead_state()));
     if (config_.shield.enabled && shield(inner, logits, actions)) ++summary.interventions;

@@ -18,7 +18,8 @@ struct RlPreset {
 // With the goal shot the look-ahead no longer pays for itself (same successes and pivots on
 // ParkBench, twice the time), so the shot presets check the chunk itself only.
 constexpr RlPreset kPresets[] = {
-    {"greedy", "{}"},  // the paper's planner
+    {"greedy", "{}"},                           // masked greedy
+    {"unmasked", R"({"action_mask": "off"})"},  // the paper's planner
     {"shielded", R"({"shield": {"enabled": true, "lookahead": 1, "avoid_revisits": true}})"},
     {"shielded_shot", R"({"shield": {"enabled": true}, "goal_shot": {"enabled": true}})"},
     {"retry", R"({"shield": {"enabled": true}, "goal_shot": {"enabled": true},

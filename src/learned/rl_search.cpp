@@ -169,8 +169,10 @@ struct RlSearch::Search {
   rl::SingleOutput single;
   Observation observation;
   std::vector<std::vector<int>> kids;
+  std::vector<SafeChunk> allowed_kids;
   std::vector<int> shot;
   std::vector<float> uniform;
+  std::vector<int> uniform_fill;  // heads after the episode ends inside a chunk: not executed
   double yaw_rad, steer_step;
 
   Search(const RlSearch& s, const ParkingEnv& e, const ParkingEnv& shot_e)
@@ -180,6 +182,7 @@ struct RlSearch::Search {
         heads(s.network_->config().action_heads),
         choices(s.network_->config().action_choices),
         uniform(static_cast<std::size_t>(heads * choices), 0.0f),
+        uniform_fill(static_cast<std::size_t>(heads), 0),
         yaw_rad(deg_to_rad(s.config_.yaw_resolution_deg)),
         steer_step(std::max(e.config().vehicle.max_steer_rad / 64.0, 1e-6)) {}
 
@@ -246,13 +249,27 @@ struct RlSearch::Search {
     const Node& n = nodes[static_cast<std::size_t>(id)];
     const bool uniform_prior = c.prior_weight == 0.0;
     const float* node_logits = logits_of(n);
-    most_probable_chunks(uniform_prior ? uniform.data() : node_logits, heads, choices, c.children,
-                         kids);
+    const float* prior = uniform_prior ? uniform.data() : node_logits;
+    if (c.action_mask == ActionMaskKind::Off) {
+      most_probable_chunks(prior, heads, choices, c.children, kids);
+    } else {
+      // The most probable chunks among those the mask allows: the shield's exact best-first
+      // search over allowed prefixes.
+      safe_chunks(env, n.state, self.chunking_, prior, heads, choices, ShieldConfig{}, c.children,
+                  uniform_fill.data(), allowed_kids, c.action_mask);
+      kids.clear();
+      for (const SafeChunk& kid : allowed_kids) kids.push_back(kid.actions);
+    }
     if (c.lattice_children)
       for (int primitive = 0; primitive < choices; ++primitive) {
         std::vector<int> hold(static_cast<std::size_t>(heads), primitive);
-        if (std::find(kids.begin(), kids.end(), hold) == kids.end()) kids.push_back(hold);
+        if (std::find(kids.begin(), kids.end(), hold) != kids.end()) continue;
+        if (c.action_mask != ActionMaskKind::Off &&
+            !chunk_allowed(env, self.chunking_, n.state, hold.data(), heads, c.action_mask))
+          continue;
+        kids.push_back(hold);
       }
+    if (kids.empty()) return;  // a dead end: nothing is allowed
     // Each child's log-probability relative to the most probable chunk (kids[0]): following
     // the policy costs nothing, each deviation its log-odds against the policy's choice.
     double best = 0.0;
@@ -291,6 +308,11 @@ RlSearch::~RlSearch() = default;
 void RlSearch::init(const rl::Checkpoint& policy) {
   env_config_ = policy.env;
   env_config_.max_episode_steps = config_.max_steps;
+  env_config_.action_mask = config_.action_mask;
+  if (env_config_.observation.action_mask_features && config_.action_mask == ActionMaskKind::Off)
+    throw Error(
+        "RlSearchConfig.action_mask = off: the policy observes the action mask "
+        "(observation.action_mask_features), so it needs one (exact or lookahead)");
   chunking_ = policy.chunking;
   network_ = std::make_unique<rl::PolicyNetwork>(rl::deserialize_network(policy.network, "policy"));
   // The fallback drives the policy's car, so that both parts are judged on one vehicle.

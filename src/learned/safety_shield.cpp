@@ -9,13 +9,16 @@ namespace parkbench {
 
 namespace {
 // Executes one head's choice from `s`: one primitive in Sequence mode, `horizon` in Repeat mode;
-// stops at the first step that ends the episode.
+// stops at the first step that ends the episode. `allowed` tells whether `mask` allows every
+// step executed (the mask's own rule, simulate_allowed).
 LookaheadStep simulate_head(const ParkingEnv& env, const ActionChunkingConfig& chunking, int choice,
-                            LookaheadState& s, int& direction_changes) {
+                            LookaheadState& s, int& direction_changes, ActionMaskKind mask,
+                            bool& allowed) {
   LookaheadStep step;
+  allowed = true;
   const int repeats = chunking.mode == ChunkMode::Sequence ? 1 : chunking.horizon;
   for (int k = 0; k < repeats && step.outcome == Outcome::Running; ++k) {
-    step = env.simulate(s, choice);
+    allowed = simulate_allowed(env, s, choice, mask, step) && allowed;
     direction_changes += step.direction_change ? 1 : 0;
   }
   return step;
@@ -27,24 +30,40 @@ Outcome simulate_chunk(const ParkingEnv& env, const ActionChunkingConfig& chunki
                        LookaheadState& end) {
   end = from;
   int ignored = 0;
+  bool allowed = true;
   for (int head = 0; head < heads; ++head) {
-    const LookaheadStep step = simulate_head(env, chunking, actions[head], end, ignored);
+    const LookaheadStep step =
+        simulate_head(env, chunking, actions[head], end, ignored, ActionMaskKind::Off, allowed);
     if (step.outcome != Outcome::Running) return step.outcome;
   }
   return Outcome::Running;
 }
 
+bool chunk_allowed(const ParkingEnv& env, const ActionChunkingConfig& chunking,
+                   const LookaheadState& from, const int* actions, int heads, ActionMaskKind mask) {
+  LookaheadState s = from;
+  int ignored = 0;
+  bool allowed = true;
+  for (int head = 0; head < heads; ++head) {
+    const LookaheadStep step =
+        simulate_head(env, chunking, actions[head], s, ignored, mask, allowed);
+    if (!allowed) return false;
+    if (step.outcome != Outcome::Running) return true;
+  }
+  return true;
+}
+
 void safe_chunks(const ParkingEnv& env, const ActionChunkingConfig& chunking, const float* logits,
                  int heads, int choices, const ShieldConfig& config, int count, const int* fill,
-                 std::vector<SafeChunk>& out) {
+                 std::vector<SafeChunk>& out, ActionMaskKind mask) {
   safe_chunks(env, env.lookahead_state(), chunking, logits, heads, choices, config, count, fill,
-              out);
+              out, mask);
 }
 
 void safe_chunks(const ParkingEnv& env, const LookaheadState& from,
                  const ActionChunkingConfig& chunking, const float* logits, int heads, int choices,
                  const ShieldConfig& config, int count, const int* fill,
-                 std::vector<SafeChunk>& out) {
+                 std::vector<SafeChunk>& out, ActionMaskKind mask) {
   out.clear();
   struct Node {
     double score;
@@ -85,8 +104,10 @@ void safe_chunks(const ParkingEnv& env, const LookaheadState& from,
       child.choice = choice;
       child.depth = head + 1;
       int changes = 0;
-      const LookaheadStep step = simulate_head(env, chunking, choice, child.state, changes);
-      if (is_crash(step.outcome)) continue;
+      bool allowed = true;
+      const LookaheadStep step =
+          simulate_head(env, chunking, choice, child.state, changes, mask, allowed);
+      if (!allowed) continue;
       child.score +=
           logits[head * choices + choice] - log_norm[head] - config.pivot_penalty * changes;
       child.ended = step.outcome != Outcome::Running;

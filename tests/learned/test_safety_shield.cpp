@@ -151,6 +151,7 @@ TEST_CASE("RlPlanner with the shield never ends in a collision", "[shield][rl_pl
     const rl::Checkpoint policy = test::untrained_policy(s, 11);
     RlPlannerConfig config;
     config.max_steps = 300;
+    config.action_mask = ActionMaskKind::Off;  // the shield's work, without the mask's
     RlPlanner plain(policy, config);
     config.shield.enabled = true;
     RlPlanner shielded(policy, config);
@@ -190,9 +191,15 @@ TEST_CASE("Shield config is validated", "[shield][config]") {
   REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("RlShieldConfig.max_nodes"));
 }
 
-TEST_CASE("RL presets: greedy is the paper's planner, the others add test-time aids",
-          "[shield][config]") {
+TEST_CASE(
+    "RL presets: greedy is the masked policy, unmasked the paper's planner, the others add "
+    "test-time aids",
+    "[shield][config]") {
   const RlPlannerConfig greedy = RlPlannerConfig::preset("greedy");
+  CHECK(greedy.action_mask == ActionMaskKind::Exact);
+  const RlPlannerConfig unmasked = RlPlannerConfig::preset("unmasked");
+  CHECK(unmasked.action_mask == ActionMaskKind::Off);
+  CHECK_FALSE(unmasked.shield.enabled);
   CHECK_FALSE(greedy.shield.enabled);
   CHECK_FALSE(greedy.goal_shot.enabled);
   CHECK(greedy.retry.rollouts == 1);
@@ -215,7 +222,7 @@ TEST_CASE("RL presets: greedy is the paper's planner, the others add test-time a
   CHECK(retry.retry.stop_greedy_loops);
   CHECK_FALSE(shot.retry.stop_greedy_loops);
   CHECK(RlPlannerConfig::preset_names() ==
-        std::vector<std::string>{"greedy", "shielded", "shielded_shot", "retry"});
+        std::vector<std::string>{"greedy", "unmasked", "shielded", "shielded_shot", "retry"});
   REQUIRE_THROWS_WITH(RlPlannerConfig::preset("bogus"),
-                      Catch::Contains("known: greedy, shielded, shielded_shot, retry"));
+                      Catch::Contains("known: greedy, unmasked, shielded, shielded_shot, retry"));
 }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "parkbench/core/field_table.hpp"
+#include "parkbench/env/action_mask.hpp"
 #include "parkbench/learned/goal_shot.hpp"
 #include "parkbench/learned/safety_shield.hpp"
 
@@ -103,6 +104,10 @@ struct RetryConfig {
 struct RlPlannerConfig {
   std::string policy;   //!< checkpoint or exported policy file (.pbck)
   int max_steps{1000};  //!< give up after this many primitive steps [steps]
+  //! The action mask the policy acts under (env/action_mask.hpp), whatever it was trained with:
+  //! each head takes its best allowed primitive in the state the earlier heads reach. "off": the
+  //! paper's planner, which may drive into an obstacle.
+  ActionMaskKind action_mask{ActionMaskKind::Exact};
   RlShieldConfig shield{};
   RlGoalShotConfig goal_shot{};
   RetryConfig retry{};
@@ -110,12 +115,14 @@ struct RlPlannerConfig {
   static void fields(Self& self, Visitor& v) {
     v.field("policy", self.policy);
     v.field("max_steps", self.max_steps);
+    v.choice("action_mask", self.action_mask, kActionMaskNames);
     v.object("shield", self.shield);
     v.object("goal_shot", self.goal_shot);
     v.object("retry", self.retry);
   }
   void validate() const;  //!< throws parkbench::Error naming the field
-  //! "greedy": the paper's planner (the defaults); "shielded": the shield with a one-decision
+  //! "greedy": the policy's masked greedy actions (the defaults); "unmasked": the paper's
+  //! planner, greedy without the mask; "shielded": the shield with a one-decision
   //! look-ahead and the loop guard; "shielded_shot": the shield (crash check only) and the goal
   //! shot; "retry": "shielded_shot", and where it fails up to 7 more rollouts sampled at
   //! temperature 0.5 until one succeeds (docs/results.md, "Test-time aids"). `policy` stays

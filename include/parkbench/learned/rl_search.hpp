@@ -43,6 +43,10 @@ inline constexpr config::Choice<SearchOrder> kSearchOrderNames[] = {
 struct RlSearchConfig {
   std::string policy;   //!< checkpoint or exported policy file (.pbck)
   int max_steps{1000};  //!< primitive steps of a path at most (the env's step limit) [steps]
+  //! The support of the prior (env/action_mask.hpp): children only from chunks whose every
+  //! executed primitive the mask allows, each head in the state the earlier heads reach. "off":
+  //! any chunk (one that crashes is dropped when simulated).
+  ActionMaskKind action_mask{ActionMaskKind::Exact};
   SearchOrder order{SearchOrder::Probability};
   //! Children per expansion: the most probable chunks under the policy (simulated only when
   //! popped; one that crashes is dropped then).
@@ -77,6 +81,7 @@ struct RlSearchConfig {
   static void fields(Self& self, Visitor& v) {
     v.field("policy", self.policy);
     v.field("max_steps", self.max_steps);
+    v.choice("action_mask", self.action_mask, kActionMaskNames);
     v.choice("order", self.order, kSearchOrderNames);
     v.field("children", self.children);
     v.field("lattice_children", self.lattice_children);

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "parkbench/env/action_chunking.hpp"
+#include "parkbench/env/action_mask.hpp"
 #include "parkbench/env/parking_env.hpp"
 
 namespace parkbench {
@@ -18,11 +19,6 @@ struct ShieldConfig {
     v.field("max_nodes", self.max_nodes);
   }
 };
-
-//! What the shield prevents: a collision or leaving the bounds.
-inline bool is_crash(Outcome outcome) {
-  return outcome == Outcome::Collision || outcome == Outcome::OutOfBounds;
-}
 
 //! A chunk that does not crash, with where it leaves the car.
 struct SafeChunk {
@@ -42,15 +38,20 @@ Outcome simulate_chunk(const ParkingEnv& env, const ActionChunkingConfig& chunki
 //! policy with `heads` x `choices` logits. Exact: best-first search over the chunk's steps with
 //! crashing prefixes pruned (scores only fall with depth), at most config.max_nodes nodes. A chunk
 //! that reaches the goal or the step limit early is complete; its unexecuted heads are taken from
-//! `fill`. Ties: the first in choice order.
+//! `fill`. Ties: the first in choice order. What the shield prevents is what action mask `mask`
+//! forbids (env/action_mask.hpp; Exact: a crash).
 void safe_chunks(const ParkingEnv& env, const ActionChunkingConfig& chunking, const float* logits,
                  int heads, int choices, const ShieldConfig& config, int count, const int* fill,
-                 std::vector<SafeChunk>& out);
+                 std::vector<SafeChunk>& out, ActionMaskKind mask = ActionMaskKind::Exact);
 //! The same from state `from` instead of the env's own (a search's node).
 void safe_chunks(const ParkingEnv& env, const LookaheadState& from,
                  const ActionChunkingConfig& chunking, const float* logits, int heads, int choices,
                  const ShieldConfig& config, int count, const int* fill,
-                 std::vector<SafeChunk>& out);
+                 std::vector<SafeChunk>& out, ActionMaskKind mask = ActionMaskKind::Exact);
+//! Whether every executed step of chunk `actions` from `from` is allowed by `mask` (it may end the
+//! episode early: the rest is not executed).
+bool chunk_allowed(const ParkingEnv& env, const ActionChunkingConfig& chunking,
+                   const LookaheadState& from, const int* actions, int heads, ActionMaskKind mask);
 
 //! The one-decision shield. `actions` holds the policy's greedy choice. When executing it would
 //! crash, writes the best safe chunk (safe_chunks) into `actions` and returns true; returns

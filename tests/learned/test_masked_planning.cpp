@@ -1,0 +1,146 @@
+// Masked planning: the RL planner's masked greedy rollout never crashes where the unmasked one
+// does, it is the unmasked rollout wherever nothing is masked, its sampled retries are masked
+// too, and rl_search's children come from allowed chunks only.
+#include <catch2/catch.hpp>
+#include <string>
+#include <vector>
+
+#include "parkbench/core/collision.hpp"
+#include "parkbench/io/scenario_io.hpp"
+#include "parkbench/learned/rl_planner.hpp"
+#include "parkbench/learned/rl_search.hpp"
+#include "parkbench/learned/safety_shield.hpp"
+#include "test_support.hpp"
+#include "untrained_policy.hpp"
+
+using namespace parkbench;
+
+namespace {
+std::vector<Scenario> masked_planning_scenes() {
+  std::vector<Scenario> scenes;
+  for (const auto& file : test::json_files(test::bundled_dir()))
+    scenes.push_back(load_scenario(file));
+  REQUIRE(!scenes.empty());
+  return scenes;
+}
+
+bool masked_planning_crashes(const PlanResult& r, const Scenario& s, const EnvConfig& env) {
+  const CollisionChecker checker(s, env.vehicle, env.collision);
+  for (const PathPoint& p : r.path)
+    if (checker.collides(p.pose)) return true;
+  return r.message.find("out_of_bounds") != std::string::npos;
+}
+
+RlPlannerConfig masked_planner_config(ActionMaskKind kind, int max_steps) {
+  RlPlannerConfig c;
+  c.action_mask = kind;
+  c.max_steps = max_steps;
+  return c;
+}
+}  // namespace
+
+TEST_CASE("Masked RL planner: an untrained policy never crashes, unmasked it does",
+          "[rl_planner][action_mask]") {
+  const std::vector<Scenario> scenes = masked_planning_scenes();
+  int unmasked_crashes = 0;
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const rl::Checkpoint policy = test::untrained_policy(scenes.front(), seed);
+    RlPlanner masked(policy, masked_planner_config(ActionMaskKind::Exact, 300));
+    RlPlanner plain(policy, masked_planner_config(ActionMaskKind::Off, 300));
+    for (const Scenario& s : scenes) {
+      const PlanResult a = masked.plan(s, {});
+      INFO(s.name << ": " << a.message);
+      CHECK_FALSE(masked_planning_crashes(a, s, masked.env_config()));
+      CHECK(a.message.find("collision") == std::string::npos);
+      unmasked_crashes += masked_planning_crashes(plain.plan(s, {}), s, plain.env_config()) ? 1 : 0;
+    }
+  }
+  CHECK(unmasked_crashes > 0);  // the test can fail
+}
+
+TEST_CASE("Masked RL planner: the unmasked rollout wherever nothing is masked",
+          "[rl_planner][action_mask]") {
+  // Far from every obstacle the mask allows everything: both rollouts are the same, step by step.
+  Scenario open;
+  open.name = "open";
+  open.start = {0.0, 0.0, 0.0};
+  open.target = {6.0, 0.0, 0.0};
+  test::add_wall(open, {-30.0, 30.0}, {30.0, 30.0});
+  const rl::Checkpoint policy = test::untrained_policy(open, 4);
+  RlPlanner masked(policy, masked_planner_config(ActionMaskKind::Exact, 80));
+  RlPlanner plain(policy, masked_planner_config(ActionMaskKind::Off, 80));
+  const PlanResult a = masked.plan(open, {});
+  const PlanResult b = plain.plan(open, {});
+  REQUIRE(a.path.size() == b.path.size());
+  for (std::size_t i = 0; i < a.path.size(); ++i) {
+    CHECK(a.path[i].pose.x == b.path[i].pose.x);
+    CHECK(a.path[i].pose.y == b.path[i].pose.y);
+    CHECK(a.path[i].pose.heading_rad == b.path[i].pose.heading_rad);
+  }
+}
+
+TEST_CASE("Masked RL planner: sampled retries are masked and repeatable",
+          "[rl_planner][action_mask]") {
+  const std::vector<Scenario> scenes = masked_planning_scenes();
+  const rl::Checkpoint policy = test::untrained_policy(scenes.front(), 8);
+  RlPlannerConfig c = masked_planner_config(ActionMaskKind::Exact, 200);
+  c.retry.rollouts = 3;
+  c.retry.max_steps = 200;
+  c.retry.selection = RolloutSelection::BestOfAll;
+  RlPlanner planner(policy, c);
+  for (const Scenario& s : scenes) {
+    const PlanResult a = planner.plan(s, {});
+    CHECK_FALSE(masked_planning_crashes(a, s, planner.env_config()));
+    const PlanResult b = planner.plan(s, {});
+    REQUIRE(a.path.size() == b.path.size());
+    CHECK(a.path.back().pose.x == b.path.back().pose.x);
+  }
+}
+
+TEST_CASE("Masked RL planner: presets and config", "[rl_planner][action_mask]") {
+  CHECK(RlPlannerConfig::preset("greedy").action_mask == ActionMaskKind::Exact);
+  CHECK(RlPlannerConfig::preset("unmasked").action_mask == ActionMaskKind::Off);
+  CHECK(RlSearchConfig{}.action_mask == ActionMaskKind::Exact);
+}
+
+TEST_CASE("Masked safe chunks: only chunks the mask allows, best first",
+          "[safety_shield][action_mask]") {
+  const std::vector<Scenario> scenes = masked_planning_scenes();
+  const Scenario& s = scenes.front();
+  EnvConfig env_config;
+  ParkingEnv env(make_worlds({s}, env_config), env_config);
+  env.reset(0);
+  const ActionChunkingConfig chunking;
+  std::vector<float> logits(32);
+  for (int i = 0; i < 32; ++i)
+    logits[static_cast<std::size_t>(i)] = static_cast<float>((i * 7) % 5);
+  const std::vector<int> fill(4, 0);
+  for (const ActionMaskKind kind : {ActionMaskKind::Exact, ActionMaskKind::Lookahead}) {
+    std::vector<SafeChunk> chunks;
+    safe_chunks(env, chunking, logits.data(), 4, 8, ShieldConfig{}, 6, fill.data(), chunks, kind);
+    REQUIRE(!chunks.empty());
+    for (std::size_t i = 0; i < chunks.size(); ++i) {
+      CHECK(chunk_allowed(env, chunking, env.lookahead_state(), chunks[i].actions.data(), 4, kind));
+      if (i > 0) CHECK(chunks[i].score <= chunks[i - 1].score);
+    }
+  }
+}
+
+TEST_CASE("Masked rl_search: plans and its paths pass the evaluator's check",
+          "[rl_search][action_mask]") {
+  const std::vector<Scenario> scenes = masked_planning_scenes();
+  const rl::Checkpoint policy = test::untrained_policy(scenes.front(), 2);
+  RlSearchConfig c;
+  c.max_expansions = 30;
+  c.hybrid_fallback = false;
+  RlSearch masked(policy, c);
+  for (const Scenario& s : scenes) {
+    PlanOptions options;
+    options.time_budget_s = 30.0;
+    const PlanResult r = masked.plan(s, options);
+    INFO(s.name << ": " << r.message);
+    CHECK(masked.last_stats().expansions >= 1);
+    if (r.status == PlanStatus::Success)
+      CHECK_FALSE(masked_planning_crashes(r, s, masked.env_config()));
+  }
+}
