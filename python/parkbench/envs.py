@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import functools
 import operator
-from typing import Any, Dict, Optional, Tuple, Union
+from typing import Any, Dict, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -124,6 +124,14 @@ class ParkingEnv(Seeding, EnvBase):
     def close(self) -> None:
         """Releases the C++ env; any later use raises RuntimeError. Closing twice is fine."""
         self._core = Closed("ParkingEnv")
+
+    def action_masks(self, prefix: Sequence[int] = ()) -> np.ndarray:
+        """sb3-contrib's MaskablePPO convention: which choices of the next action's head
+        len(prefix) are allowed (bool, one per choice), given that the heads before it take
+        ``prefix``. A plain env has one head, so ``action_masks()`` is MaskablePPO's mask; under
+        chunking each head is masked in the state the earlier heads reach. All True when the
+        config's "action_mask" is "off"."""
+        return self._core.action_masks(list(prefix))
 
     def set_curriculum_stage(self, stage: int) -> None:
         """Moves the curriculum to `stage` (1-based): start sampler and step limit."""

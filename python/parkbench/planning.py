@@ -137,7 +137,7 @@ def plan(scene: Any, planner: str = "hybrid_astar", preset: Optional[str] = None
         scene: a Scene or a ParkBench JSON file.
         planner: a name of planners(): "hybrid_astar", "primitive_astar", "rl", "rl_search", ...
         preset: a named config (planner_presets(planner)), e.g. "paper_new" for Hybrid A*,
-            "greedy", "shielded", "shielded_shot" or "retry" for "rl".
+            "greedy", "unmasked", "shielded", "shielded_shot" or "retry" for "rl".
         config: the planner's config keys (dict, JSON file or text), applied after the preset.
         policy: "rl", "rl_search": the checkpoint or exported policy; default the shipped one.
         time_budget_s: the planner returns "timeout" past this wall time.

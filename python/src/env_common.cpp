@@ -171,10 +171,10 @@ static void parse_reset_option(const std::string& key, py::handle value, ResetOp
 
 py::str outcome_name(Outcome outcome) {
   // Leaked on purpose: destroying Python objects after the interpreter finalised would crash.
-  static const std::array<py::str, 5>* names = new std::array<py::str, 5>{
-      py::str(to_string(Outcome::Running)), py::str(to_string(Outcome::Goal)),
+  static const std::array<py::str, 6>* names = new std::array<py::str, 6>{
+      py::str(to_string(Outcome::Running)),   py::str(to_string(Outcome::Goal)),
       py::str(to_string(Outcome::Collision)), py::str(to_string(Outcome::OutOfBounds)),
-      py::str(to_string(Outcome::Truncated))};
+      py::str(to_string(Outcome::Truncated)), py::str(to_string(Outcome::Stuck))};
   return (*names)[static_cast<std::size_t>(outcome)];
 }
 

@@ -86,6 +86,26 @@ public:
     return rgb_array(render::scenario_rgb(shown, options));
   }
 
+  //! sb3-contrib's action_masks(): head len(prefix)'s mask, given that the heads before it take
+  //! `prefix` (a plain env has one head: the call without arguments is MaskablePPO's).
+  py::array_t<bool> action_masks(const std::vector<int>& prefix) const {
+    require_started("action_masks");
+    if (prefix.size() >= static_cast<std::size_t>(act_space_.heads))
+      throw py::value_error("ParkingEnv.action_masks: prefix of " + std::to_string(prefix.size()) +
+                            " choices for an action of " + std::to_string(act_space_.heads) +
+                            " heads (at most heads - 1)");
+    for (int choice : prefix)
+      if (choice < 0 || choice >= act_space_.choices)
+        throw py::value_error("ParkingEnv.action_masks: prefix choice " + std::to_string(choice) +
+                              " outside [0, " + std::to_string(act_space_.choices) + ")");
+    std::vector<std::uint8_t> row(static_cast<std::size_t>(act_space_.choices));
+    env_->action_mask(prefix.data(), static_cast<int>(prefix.size()), row.data());
+    py::array_t<bool> out(static_cast<py::ssize_t>(row.size()));
+    auto v = out.mutable_unchecked<1>();
+    for (std::size_t j = 0; j < row.size(); ++j) v(static_cast<py::ssize_t>(j)) = row[j] != 0;
+    return out;
+  }
+
   void set_stage(int stage) {
     if (!scheduler_)
       throw std::runtime_error("no curriculum: construct the env with curriculum=True or a config");
@@ -227,6 +247,7 @@ void bind_parking_env(py::module_& m) {
       .def("render", &CoreEnv::render, py::arg("footprints_every_m") = 1.0)
       .def("render_rgb", &CoreEnv::render_rgb, py::arg("footprints_every_m") = 1.0,
            py::arg("size_px") = 600.0)
+      .def("action_masks", &CoreEnv::action_masks, py::arg("prefix") = std::vector<int>{})
       .def("set_curriculum_stage", &CoreEnv::set_stage, py::arg("stage"))
       .def_property_readonly("curriculum_stage", &CoreEnv::stage)
       .def_property_readonly("ego_dim", [](const CoreEnv& e) { return e.obs_space().ego_dim; })
