@@ -14,7 +14,7 @@ from ._inputs import (ScenesLike, check_seed, chunking_json, config_json, curric
                       load_scenes)
 
 #: The values of info["outcome"] (the VectorEnv's info["outcome"] holds their index).
-OUTCOMES = ("running", "goal", "collision", "out_of_bounds", "truncated")
+OUTCOMES = ("running", "goal", "collision", "out_of_bounds", "truncated", "stuck")
 RENDER_MODES = (None, "svg", "rgb_array")
 
 

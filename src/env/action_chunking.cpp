@@ -81,29 +81,68 @@ void ActionChunking::step(const int* action, StepResult& out) {
 
 namespace parkbench {
 
-bool ActionChunking::simulate_head(LookaheadState& s, int choice) const {
-  const int repeats = config_.mode == ChunkMode::Sequence ? 1 : config_.horizon;
+namespace {
+
+//! Executes one head's choice from `s`; false when it ends the episode.
+bool simulate_head(const ParkingEnv& env, const ActionChunkingConfig& chunking, LookaheadState& s,
+                   int choice) {
+  const int repeats = chunking.mode == ChunkMode::Sequence ? 1 : chunking.horizon;
   for (int k = 0; k < repeats; ++k)
-    if (parking_->simulate(s, choice).outcome != Outcome::Running) return false;
+    if (env.simulate(s, choice).outcome != Outcome::Running) return false;
   return true;
 }
 
-// At a dead end (where step() ends the episode as Stuck) it is 0 in both modes.
-PrimitiveMask ActionChunking::head_mask(const LookaheadState& s) const {
-  const ActionMaskKind kind = parking_->config().action_mask;
-  if (config_.mode == ChunkMode::Sequence) return allowed_primitives(*parking_, s, kind);
+//! The mask of one head's choices from `s` (Sequence: one primitive; Repeat: `horizon` of it). At
+//! a dead end (where step() ends the episode as Stuck) it is 0 in both modes.
+PrimitiveMask head_mask(const ParkingEnv& env, const ActionChunkingConfig& chunking,
+                        const LookaheadState& s) {
+  const ActionMaskKind kind = env.config().action_mask;
+  if (chunking.mode == ChunkMode::Sequence) return allowed_primitives(env, s, kind);
   PrimitiveMask mask = 0;
   LookaheadStep step;
   for (int j = 0; j < static_cast<int>(kNumPrimitives); ++j) {
     LookaheadState next = s;
     bool allowed = true;
-    for (int k = 0; k < config_.horizon && allowed; ++k) {
-      allowed = simulate_allowed(*parking_, next, j, kind, step);
+    for (int k = 0; k < chunking.horizon && allowed; ++k) {
+      allowed = simulate_allowed(env, next, j, kind, step);
       if (step.outcome != Outcome::Running) break;  // the rest of the head is not executed
     }
     if (allowed) mask |= PrimitiveMask{1} << j;
   }
   return mask;
+}
+
+//! choose_masked_chunk with head 0's mask `first` already known.
+int choose_chunk(const ParkingEnv& env, const ActionChunkingConfig& chunking,
+                 const LookaheadState& from, PrimitiveMask first, HeadChooser choose, int fill,
+                 int* action, std::uint8_t* masks) {
+  const int heads = chunking.mode == ChunkMode::Sequence ? chunking.horizon : 1;
+  const int choices = static_cast<int>(kNumPrimitives);
+  LookaheadState s = from;
+  PrimitiveMask mask = first;
+  int chosen = 0;
+  for (int head = 0; head < heads; ++head) {
+    std::uint8_t* row = masks + static_cast<std::ptrdiff_t>(head) * choices;
+    for (int j = 0; j < choices; ++j) row[j] = allows(mask, j) ? 1 : 0;
+    if (mask == 0) {
+      action[head] = fill;
+      continue;
+    }
+    action[head] = choose(head, row);
+    ++chosen;
+    if (head + 1 < heads)
+      mask = simulate_head(env, chunking, s, action[head]) ? head_mask(env, chunking, s) : 0;
+  }
+  return chosen;
+}
+
+}  // namespace
+
+int choose_masked_chunk(const ParkingEnv& env, const ActionChunkingConfig& chunking,
+                        const LookaheadState& from, HeadChooser choose, int fill, int* action,
+                        std::uint8_t* masks) {
+  return choose_chunk(env, chunking, from, head_mask(env, chunking, from), choose, fill, action,
+                      masks);
 }
 
 int ActionChunking::action_mask(const int* prefix, int head, std::uint8_t* out) const {
@@ -116,8 +155,9 @@ int ActionChunking::action_mask(const int* prefix, int head, std::uint8_t* out) 
   if (mask != 0 && (head > 0 || config_.mode == ChunkMode::Repeat)) {
     LookaheadState s = parking_->lookahead_state();
     bool running = true;
-    for (int k = 0; k < head && running; ++k) running = simulate_head(s, prefix[k]);
-    mask = running ? head_mask(s) : 0;
+    for (int k = 0; k < head && running; ++k)
+      running = simulate_head(*parking_, config_, s, prefix[k]);
+    mask = running ? head_mask(*parking_, config_, s) : 0;
   }
   for (int j = 0; j < inner_space_.choices; ++j) out[j] = allows(mask, j) ? 1 : 0;
   return count_allowed(mask);
@@ -127,25 +167,12 @@ int ActionChunking::choose_masked_action(HeadChooser choose, int fill, int* acti
                                          std::uint8_t* masks) const {
   if (!parking_ || !parking_->masks_actions())
     return Environment::choose_masked_action(choose, fill, action, masks);
-  const ActionSpace space = action_space();
-  LookaheadState s = parking_->lookahead_state();
-  // Sequence: the env computed head 0's mask with its last step.
-  PrimitiveMask mask = config_.mode == ChunkMode::Sequence || parking_->current_mask() == 0
-                           ? parking_->current_mask()
-                           : head_mask(s);
-  int chosen = 0;
-  for (int head = 0; head < space.heads; ++head) {
-    std::uint8_t* row = masks + static_cast<std::ptrdiff_t>(head) * space.choices;
-    for (int j = 0; j < space.choices; ++j) row[j] = allows(mask, j) ? 1 : 0;
-    if (mask == 0) {
-      action[head] = fill;
-      continue;
-    }
-    action[head] = choose(head, row);
-    ++chosen;
-    if (head + 1 < space.heads) mask = simulate_head(s, action[head]) ? head_mask(s) : 0;
-  }
-  return chosen;
+  const LookaheadState from = parking_->lookahead_state();
+  // Sequence: the env knows head 0's mask (it may have computed it already).
+  const PrimitiveMask first = config_.mode == ChunkMode::Sequence || parking_->current_mask() == 0
+                                  ? parking_->current_mask()
+                                  : head_mask(*parking_, config_, from);
+  return choose_chunk(*parking_, config_, from, first, choose, fill, action, masks);
 }
 
 }  // namespace parkbench

@@ -19,6 +19,8 @@ float clip_unit(double v) { return static_cast<float>(std::clamp(v, -1.0, 1.0));
 ParkingEnv::ParkingEnv(WorldSet worlds, const EnvConfig& config)
     : worlds_(std::move(worlds)), config_(config), max_episode_steps_(config.max_episode_steps) {
   config_.validate();
+  for (std::size_t j = 0; j < kNumPrimitives; ++j)
+    stands_still_ = stands_still_ || config_.actions.control(j).ds_m == 0.0;
   if (worlds_.empty()) throw Error("ParkingEnv: the world set is empty");
   for (std::size_t i = 0; i < worlds_.size(); ++i)
     if (!worlds_[i]) throw Error("ParkingEnv: worlds[" + std::to_string(i) + "] is null");
@@ -216,8 +218,10 @@ void ParkingEnv::advance(const int* action, StepResult& out, bool observe_always
   double reward = r.time;
   info.outcome = terminal_outcome(state_, info.position_error_m, info.heading_error_rad);
   mask_known_ = false;
-  // No way on is needed where the episode ends anyway (terminal event or step limit).
-  if (masked && info.outcome == Outcome::Running && steps_ < max_episode_steps_ &&
+  // No way on is needed where the episode ends anyway (terminal event or step limit). With a
+  // primitive that stands still (ds = 0 leaves x, y and the normalised heading bit for bit) a
+  // running state always has one, as its own pose was just found free and in bounds.
+  if (masked && !stands_still_ && info.outcome == Outcome::Running && steps_ < max_episode_steps_ &&
       !has_allowed_primitive(*this, {state_, direction != 0 ? direction : last_direction_, steps_},
                              config_.action_mask))
     info.outcome = Outcome::Stuck;

@@ -6,6 +6,7 @@
 #include "decision_state_key.hpp"
 #include "parkbench/env/parking_env.hpp"
 #include "parkbench/learned/rl_planner.hpp"
+#include "parkbench/rl/masked_categorical.hpp"
 #include "parkbench/rl/ppo.hpp"
 
 namespace parkbench {
@@ -17,8 +18,20 @@ bool RlPlanner::continuation_crashes(const ParkingEnv& env, LookaheadState s) {
     env.observe(s, lookahead_observation_);
     network_->act(lookahead_observation_, lookahead_output_);
     if (decision == 0) next_output_ = lookahead_output_;  // the next decision's, if it is taken
-    rl::greedy_actions(lookahead_output_.logits.data(), net.action_heads, net.action_choices,
-                       lookahead_actions_.data());
+    const float* logits = lookahead_output_.logits.data();
+    if (env.masks_actions()) {
+      // The continuation the masked planner would drive: the best allowed choice per head.
+      lookahead_masks_.resize(static_cast<std::size_t>(net.logits_size()));
+      choose_masked_chunk(
+          env, chunking_, s,
+          [&](int head, const std::uint8_t* mask) {
+            return rl::greedy_masked_head(logits + head * net.action_choices, mask,
+                                          net.action_choices);
+          },
+          0, lookahead_actions_.data(), lookahead_masks_.data());
+    } else {
+      rl::greedy_actions(logits, net.action_heads, net.action_choices, lookahead_actions_.data());
+    }
     const LookaheadState from = s;
     const Outcome outcome =
         simulate_chunk(env, chunking_, from, lookahead_actions_.data(), net.action_heads, s);

@@ -288,3 +288,39 @@ TEST_CASE("Action mask: a masked env steps as an unmasked one until it is stuck"
     CHECK(a.observation.ego == b.observation.ego);
   }
 }
+
+TEST_CASE("Action mask: choose_masked_chunk from a state is the env's own choice there",
+          "[env][action_mask][chunking]") {
+  for (const ChunkMode mode : {ChunkMode::Sequence, ChunkMode::Repeat}) {
+    ActionChunkingConfig chunking;
+    chunking.mode = mode;
+    ActionChunking env(
+        std::make_unique<ParkingEnv>(mask_test_env(mask_walled_scene(0.3), EnvConfig{})), chunking);
+    const auto& inner = static_cast<const ParkingEnv&>(env.inner());
+    StepResult r = env.reset(0);
+    Rng rng(5);
+    for (int decision = 0; decision < 30 && !r.terminated && !r.truncated; ++decision) {
+      // The same uniforms for both: pick the k-th allowed choice.
+      const std::uint64_t draw = rng.next_u64();
+      auto pick = [&](int head, const std::uint8_t* mask) {
+        int allowed = 0;
+        for (int j = 0; j < 8; ++j) allowed += mask[j];
+        int k = static_cast<int>((draw >> (8 * head)) % static_cast<std::uint64_t>(allowed));
+        for (int j = 0; j < 8; ++j)
+          if (mask[j] && k-- == 0) return j;
+        return -1;
+      };
+      int a[4], b[4];
+      std::uint8_t ma[32], mb[32];
+      const int na = env.choose_masked_action(pick, 0, a, ma);
+      const int nb = choose_masked_chunk(inner, chunking, inner.lookahead_state(), pick, 0, b, mb);
+      const int heads = env.action_space().heads;
+      REQUIRE(na == nb);
+      for (int k = 0; k < heads; ++k) CHECK(a[k] == b[k]);
+      for (int j = 0; j < heads * 8; ++j) CHECK(ma[j] == mb[j]);
+      env.step(a, r);
+      CHECK(r.info.outcome != Outcome::Collision);
+      CHECK(r.info.outcome != Outcome::OutOfBounds);
+    }
+  }
+}

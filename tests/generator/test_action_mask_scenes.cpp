@@ -23,30 +23,31 @@ using namespace parkbench;
 
 namespace {
 
-constexpr generator::Family kFamilies[] = {generator::Family::RearIn, generator::Family::HeadIn,
-                                           generator::Family::Parallel, generator::Family::Angled};
+constexpr generator::Family kMaskFamilies[] = {generator::Family::RearIn, generator::Family::HeadIn,
+                                               generator::Family::Parallel,
+                                               generator::Family::Angled};
 
 //! `per_family` unchecked scenes of each family (the default level), from the training range.
-std::vector<Scenario> generated_scenes(int per_family) {
+std::vector<Scenario> mask_generated_scenes(int per_family) {
   const generator::GeneratorConfig config = generator::default_generator_config();
   std::vector<Scenario> scenes;
-  for (const generator::Family family : kFamilies)
+  for (const generator::Family family : kMaskFamilies)
     for (int i = 0; i < per_family; ++i)
       scenes.push_back(
           generator::generate_scene(config, family, "", 4242, static_cast<std::size_t>(i)));
   return scenes;
 }
 
-std::filesystem::path shipped_policy() {
+std::filesystem::path mask_shipped_policy() {
   return test::repo_dir() / "models/generalist/policy.pbck";
 }
 
 //! The masked greedy rollout (the default RlPlanner) of every scene: no pose of the path may
 //! collide under the evaluator's checker (all obstacles) nor leave the env's bounds. Returns how
 //! many reached the goal.
-int check_masked_rollouts(const std::vector<Scenario>& scenes) {
+int mask_check_rollouts(const std::vector<Scenario>& scenes) {
   RlPlannerConfig config;
-  config.policy = shipped_policy().string();
+  config.policy = mask_shipped_policy().string();
   REQUIRE(config.action_mask == ActionMaskKind::Exact);
   RlPlanner planner(config);
   eval::SuccessCriteria criteria;
@@ -79,7 +80,7 @@ int check_masked_rollouts(const std::vector<Scenario>& scenes) {
 
 TEST_CASE("Action mask: agrees with the evaluator's check on 100,000 random states",
           "[action_mask][property]") {
-  const std::vector<Scenario> scenes = generated_scenes(5);
+  const std::vector<Scenario> scenes = mask_generated_scenes(5);
   EnvConfig config;
   const int states_per_scene = 100'000 / static_cast<int>(scenes.size()) + 1;
   Rng rng(2026);
@@ -129,12 +130,12 @@ TEST_CASE("Action mask: the shipped policy's masked greedy rollout never crashes
   for (const auto& file : test::json_files(test::bundled_dir()))
     scenes.push_back(load_scenario(file));
   REQUIRE(!scenes.empty());
-  check_masked_rollouts(scenes);
+  mask_check_rollouts(scenes);
 }
 
 TEST_CASE("Action mask: the shipped policy's masked greedy rollout never crashes (generated)",
           "[action_mask][policy]") {
-  check_masked_rollouts(generated_scenes(3));
+  mask_check_rollouts(mask_generated_scenes(3));
 }
 
 TEST_CASE("Action mask: the shipped policy's masked greedy rollout never crashes (ParkBench)",
@@ -143,5 +144,5 @@ TEST_CASE("Action mask: the shipped policy's masked greedy rollout never crashes
   if (files.empty()) return;
   std::vector<Scenario> scenes;
   for (const auto& file : files) scenes.push_back(load_scenario(file));
-  check_masked_rollouts(scenes);
+  mask_check_rollouts(scenes);
 }

@@ -72,15 +72,18 @@ public:
   const Environment& inner() const { return *inner_; }
 
 private:
-  //! The mask of one head's choices from `s` (Sequence: one primitive; Repeat: `horizon` of it).
-  PrimitiveMask head_mask(const LookaheadState& s) const;
-  //! Executes one head's choice from `s`; false when it ends the episode.
-  bool simulate_head(LookaheadState& s, int choice) const;
-
   std::unique_ptr<Environment> inner_;
   const ParkingEnv* parking_{nullptr};  // inner_ when it is a ParkingEnv (masks need it)
   ActionChunkingConfig config_;
   ActionSpace inner_space_;
 };
+
+//! ActionChunking::choose_masked_action's rule from any state `from` of `env` (a look-ahead, a
+//! search node) under `chunking`, with env's mask kind: head k's mask goes to masks[k * 8 ..),
+//! then choose(k, mask) gives its choice; a head with nothing allowed gets `fill`. Returns the
+//! heads chosen by `choose`. Writes horizon heads (Sequence) or one (Repeat).
+int choose_masked_chunk(const ParkingEnv& env, const ActionChunkingConfig& chunking,
+                        const LookaheadState& from, HeadChooser choose, int fill, int* action,
+                        std::uint8_t* masks);
 
 }  // namespace parkbench

@@ -97,7 +97,8 @@ private:
   // current_mask()'s, once known in this state; one env is used by one thread at a time.
   mutable PrimitiveMask mask_{kAllPrimitives};
   mutable bool mask_known_{true};
-  bool dead_start_{false};  // the episode's start has no allowed primitive
+  bool dead_start_{false};    // the episode's start has no allowed primitive
+  bool stands_still_{false};  // some primitive has ds = 0
   std::vector<TrajectoryPoint> trajectory_;
   mutable std::vector<int> observed_;
   // The episode's last step result, replayed by step() after termination or truncation.

@@ -94,6 +94,7 @@ private:
   Observation lookahead_observation_;
   rl::SingleOutput lookahead_output_;
   std::vector<int> lookahead_actions_;
+  std::vector<std::uint8_t> lookahead_masks_;
   std::vector<SafeChunk> candidates_;
   // The look-ahead's network output at the state the executed chunk leads to, reused there.
   rl::SingleOutput next_output_;
