@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "parkbench/io/scenario_io.hpp"
+#include "parkbench/rl/checkpoint.hpp"
 #include "parkbench/rl/trainer.hpp"
 #include "rl_test_network.hpp"
 #include "test_support.hpp"
@@ -91,4 +92,35 @@ TEST_CASE("Masked training: a car that gets stuck trains on with finite losses",
   CHECK(std::isfinite(p.ppo.policy_loss));
   CHECK(std::isfinite(p.ppo.entropy_loss));
   CHECK(trainer.network().parameters().allFinite());
+}
+
+TEST_CASE("Masked training: old checkpoints mean unmasked, new ones keep their mask",
+          "[masked_ppo][checkpoint]") {
+  // The shipped policy was written before the fields existed.
+  const Checkpoint shipped = load_checkpoint(test::repo_dir() / "models/generalist/policy.pbck");
+  CHECK(shipped.env.action_mask == ActionMaskKind::Off);
+  CHECK_FALSE(shipped.env.observation.action_mask_features);
+  CHECK(shipped.network_config.ego_dim == 6);
+  // Resuming it under a new config's default mask is refused, naming the field.
+  EnvConfig masked_env = shipped.env;
+  masked_env.action_mask = EnvConfig{}.action_mask;
+  CHECK_THROWS_WITH(
+      check_compatible(shipped, masked_env, shipped.chunking, shipped.network_config, "resume"),
+      Catch::Contains("env.action_mask = 0 in the checkpoint, 1 in the config"));
+  EnvConfig old_env = shipped.env;
+  CHECK_NOTHROW(
+      check_compatible(shipped, old_env, shipped.chunking, shipped.network_config, "resume"));
+
+  // A run with the look-ahead mask and the mask features: the network sees 6 + 8 ego features,
+  // and the checkpoint brings both back.
+  TrainConfig c = masked_train_config(1);
+  c.env.action_mask = ActionMaskKind::Lookahead;
+  c.env.observation.action_mask_features = true;
+  Trainer trainer(c, make_worlds(masked_training_scenes(), c.env));
+  CHECK(trainer.network_config().ego_dim == 14);
+  const Checkpoint saved = deserialize_checkpoint(serialize_checkpoint(trainer.checkpoint()), "t");
+  CHECK(saved.env.action_mask == ActionMaskKind::Lookahead);
+  CHECK(saved.env.observation.action_mask_features);
+  CHECK(saved.network_config.ego_dim == 14);
+  CHECK(trainer.evaluate(10, 3, false).collision_rate == 0.0);
 }
