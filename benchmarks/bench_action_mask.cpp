@@ -5,8 +5,8 @@
 //   0 = off (the unmasked step), 1 = exact, 2 = look-ahead, 3 = exact with the mask features in
 //   the observation.
 // Run (compare the kinds within one run; report medians):
-//   build-bench/bin/bench_action_mask --benchmark_repetitions=5 \
-//     --benchmark_report_aggregates_only=true
+//   build-bench/bin/bench_action_mask --benchmark_repetitions=5
+//       --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <cstdint>

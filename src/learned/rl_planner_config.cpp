@@ -16,13 +16,17 @@ struct RlPreset {
   const char* json;  //!< applied to the defaults; the reasons are in docs/results.md
 };
 // With the goal shot the look-ahead no longer pays for itself (same successes and pivots on
-// ParkBench, twice the time), so the shot presets check the chunk itself only.
+// ParkBench, twice the time), so the shot presets check the chunk itself only. The shield
+// presets run unmasked, as they were measured (docs/results.md): their shield already swaps a
+// chunk that would crash for the most probable safe one.
 constexpr RlPreset kPresets[] = {
     {"greedy", "{}"},                           // masked greedy
     {"unmasked", R"({"action_mask": "off"})"},  // the paper's planner
-    {"shielded", R"({"shield": {"enabled": true, "lookahead": 1, "avoid_revisits": true}})"},
-    {"shielded_shot", R"({"shield": {"enabled": true}, "goal_shot": {"enabled": true}})"},
-    {"retry", R"({"shield": {"enabled": true}, "goal_shot": {"enabled": true},
+    {"shielded", R"({"action_mask": "off",
+                     "shield": {"enabled": true, "lookahead": 1, "avoid_revisits": true}})"},
+    {"shielded_shot",
+     R"({"action_mask": "off", "shield": {"enabled": true}, "goal_shot": {"enabled": true}})"},
+    {"retry", R"({"action_mask": "off", "shield": {"enabled": true}, "goal_shot": {"enabled": true},
                   "retry": {"rollouts": 8, "temperature": 0.5,
                             "selection": "best_if_greedy_fails", "stop_greedy_loops": true}})"},
 };

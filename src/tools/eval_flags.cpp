@@ -94,8 +94,9 @@ void declare_eval_flags(CLI::App& app, EvalFlags& f) {
                  "the working directory, then in the installed share/parkbench/");
   app.add_option("--preset", f.preset,
                  "named planner config: default, paper or paper_new (Hybrid A*); greedy,\n"
-                 "shielded, shielded_shot or retry (rl: the safety shield, the goal\n"
-                 "shot, sampled retries; docs/results.md, \"Test-time aids\")")
+                 "unmasked, shielded, shielded_shot or retry (rl: greedy under the action\n"
+                 "mask, without it, the safety shield, the goal shot, sampled retries;\n"
+                 "docs/environment.md \"Action masks\", docs/results.md \"Test-time aids\")")
       ->type_name("NAME");
   app.add_option("--set", f.set,
                  "override config keys, values in JSON (nested keys with '/':\n"

@@ -221,6 +221,8 @@ TEST_CASE(
   CHECK(retry.retry.selection == RolloutSelection::BestIfGreedyFails);
   CHECK(retry.retry.stop_greedy_loops);
   CHECK_FALSE(shot.retry.stop_greedy_loops);
+  for (const char* name : {"shielded", "shielded_shot", "retry"})
+    CHECK(RlPlannerConfig::preset(name).action_mask == ActionMaskKind::Off);
   CHECK(RlPlannerConfig::preset_names() ==
         std::vector<std::string>{"greedy", "unmasked", "shielded", "shielded_shot", "retry"});
   REQUIRE_THROWS_WITH(RlPlannerConfig::preset("bogus"),

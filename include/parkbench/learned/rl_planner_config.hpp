@@ -125,8 +125,8 @@ struct RlPlannerConfig {
   //! planner, greedy without the mask; "shielded": the shield with a one-decision
   //! look-ahead and the loop guard; "shielded_shot": the shield (crash check only) and the goal
   //! shot; "retry": "shielded_shot", and where it fails up to 7 more rollouts sampled at
-  //! temperature 0.5 until one succeeds (docs/results.md, "Test-time aids"). `policy` stays
-  //! empty.
+  //! temperature 0.5 until one succeeds (docs/results.md, "Test-time aids"). The shield presets
+  //! run unmasked, as they were measured. `policy` stays empty.
   static RlPlannerConfig preset(const std::string& name);
   static std::vector<std::string> preset_names();
 };
