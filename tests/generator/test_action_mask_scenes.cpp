@@ -12,7 +12,7 @@
 #include "parkbench/core/rng.hpp"
 #include "parkbench/env/action_mask.hpp"
 #include "parkbench/env/parking_env.hpp"
-#include "parkbench/eval/metrics.hpp"
+#include "parkbench/score/metrics.hpp"
 #include "parkbench/generator/generator_config.hpp"
 #include "parkbench/generator/scene_generator.hpp"
 #include "parkbench/io/scenario_io.hpp"
@@ -50,7 +50,7 @@ int mask_check_rollouts(const std::vector<Scenario>& scenes) {
   config.policy = mask_shipped_policy().string();
   REQUIRE(config.action_mask == ActionMaskKind::Exact);
   RlPlanner planner(config);
-  eval::SuccessCriteria criteria;
+  score::SuccessCriteria criteria;
   criteria.vehicle = planner.env_config().vehicle;
   criteria.collision = planner.env_config().collision;
   int successes = 0;
@@ -63,7 +63,7 @@ int mask_check_rollouts(const std::vector<Scenario>& scenes) {
     const PlanResult result = planner.plan(scene, options);
     INFO(scene.name << ": " << result.message);
     REQUIRE(!result.path.empty());
-    CHECK(eval::first_collision(result.path, all_obstacles) == result.path.size());
+    CHECK(score::first_collision(result.path, all_obstacles) == result.path.size());
     for (const PathPoint& p : result.path) {
       if (world.bounds().contains({p.pose.x, p.pose.y})) continue;
       FAIL_CHECK("the path leaves the bounds");
