@@ -1,6 +1,9 @@
 #include "parkbench/rl/linear.hpp"
 
 #include <Eigen/QR>
+#include <type_traits>
+
+#include "parkbench/rl/dense_kernels.hpp"
 
 namespace parkbench::rl {
 
@@ -46,36 +49,69 @@ void Linear<S>::init_orthogonal(Parameters<S>& params, Rng& rng, double gain) co
 template <class S>
 void Linear<S>::forward(const Parameters<S>& params, const Eigen::Ref<const Mat<S>>& x,
                         Mat<S>& y) const {
-  const Eigen::Index n = x.cols();
-  y.resize(out_, n);
+  forward(params, x, y, false);
+}
+
+template <class S>
+void Linear<S>::forward(const Parameters<S>& params, const Eigen::Ref<const Mat<S>>& x, Mat<S>& y,
+                        bool relu) const {
+  y.resize(out_, x.cols());
+  forward_into(params, x.data(), static_cast<int>(x.outerStride()), static_cast<int>(x.cols()),
+               y.data(), relu);
+}
+
+template <class S>
+void Linear<S>::forward_into(const Parameters<S>& params, const S* x, int ldx, int n, S* y,
+                             bool relu) const {
   const S* w = params.values().data() + weight_offset_;
   const S* b = params.values().data() + bias_offset_;
-  // Bias first, then accumulate: Eigen's "y = W x" zero-fills y before its GEMM, so this saves
-  // one pass over y. Plain loops over a column of out_ (<= a few dozen) values stay in L1 and
-  // vectorise.
-  for (Eigen::Index j = 0; j < n; ++j) {
-    S* yj = y.data() + j * out_;
-    for (int i = 0; i < out_; ++i) yj[i] = b[i];
-    if (in_ <= kNarrowInput) {
-      // A GEMM of depth 2 (the point encoder's first layer) spends its time packing.
-      for (int k = 0; k < in_; ++k) {
-        const S xk = x(k, j);
-        const S* wk = w + static_cast<Eigen::Index>(k) * out_;
-        for (int i = 0; i < out_; ++i) yj[i] += wk[i] * xk;
+  if constexpr (std::is_same_v<S, float>) {
+    kernels::affine(w, b, out_, in_, x, ldx, n, y, relu);
+  } else {
+    // The double instance (gradient checks) keeps Eigen's products. Bias first, then
+    // accumulate: Eigen's "y = W x" zero-fills y before its GEMM.
+    const Eigen::Map<const Mat<S>, 0, Eigen::OuterStride<>> xs(x, in_, n,
+                                                               Eigen::OuterStride<>(ldx));
+    Eigen::Map<Mat<S>> ys(y, out_, n);
+    for (int j = 0; j < n; ++j) {
+      S* yj = y + static_cast<Eigen::Index>(j) * out_;
+      for (int i = 0; i < out_; ++i) yj[i] = b[i];
+      if (in_ <= kNarrowInput) {
+        // A GEMM of depth 2 (the point encoder's first layer) spends its time packing.
+        for (int k = 0; k < in_; ++k) {
+          const S xk = xs(k, j);
+          const S* wk = w + static_cast<Eigen::Index>(k) * out_;
+          for (int i = 0; i < out_; ++i) yj[i] += wk[i] * xk;
+        }
       }
     }
+    if (in_ > kNarrowInput) ys.noalias() += weight(params) * xs;
+    if (relu) ys = ys.array().max(S(0)).matrix();
   }
-  if (in_ > kNarrowInput) y.noalias() += weight(params) * x;
 }
 
 template <class S>
 void Linear<S>::backward(Parameters<S>& params, const Eigen::Ref<const Mat<S>>& x,
                          const Eigen::Ref<const Mat<S>>& dy, Mat<S>* dx) const {
-  params.gradient(weight_offset_, out_, in_).noalias() += dy * x.transpose();
-  params.gradient(bias_offset_, out_, 1).col(0) += dy.rowwise().sum();
-  if (dx) {
-    dx->resize(in_, dy.cols());
-    dx->noalias() = weight(params).transpose() * dy;
+  if constexpr (std::is_same_v<S, float>) {
+    const int n = static_cast<int>(dy.cols());
+    const auto lddy = static_cast<int>(dy.outerStride());
+    S* grads = params.gradients().data();
+    kernels::accumulate_outer(dy.data(), lddy, out_, x.data(), static_cast<int>(x.outerStride()),
+                              in_, n, grads + weight_offset_);
+    kernels::accumulate_row_sums(dy.data(), lddy, out_, n, grads + bias_offset_);
+    if (dx) {
+      dx->resize(in_, n);
+      kernels::transposed_product(params.values().data() + weight_offset_, out_, in_, dy.data(),
+                                  lddy, n, dx->data());
+    }
+  } else {
+    params.gradient(weight_offset_, out_, in_).noalias() += dy * x.transpose();
+    params.gradient(bias_offset_, out_, 1).col(0) += dy.rowwise().sum();
+    if (dx) {
+      dx->resize(in_, dy.cols());
+      dx->noalias() = weight(params).transpose() * dy;
+    }
   }
 }
 

@@ -63,13 +63,24 @@ void BasicPolicyNetwork<S>::init(std::uint64_t seed) {
 }
 
 template <class S>
+void BasicPolicyNetwork<S>::forward_activated(const Linear<S>& layer,
+                                              const Eigen::Ref<const Mat<S>>& x, Mat<S>& y,
+                                              Activation activation) const {
+  if (activation == Activation::ReLU) {
+    layer.forward(params_, x, y, true);
+  } else {
+    layer.forward(params_, x, y);
+    activate(activation, y);
+  }
+}
+
+template <class S>
 void BasicPolicyNetwork<S>::forward_trunk(const Trunk& trunk, const Mat<S>& x,
                                           std::vector<Mat<S>>& hidden) const {
   hidden.resize(trunk.layers.size());
-  for (std::size_t i = 0; i < trunk.layers.size(); ++i) {
-    trunk.layers[i].forward(params_, i == 0 ? x : hidden[i - 1], hidden[i]);
-    activate(config_.trunk_activation, hidden[i]);
-  }
+  for (std::size_t i = 0; i < trunk.layers.size(); ++i)
+    forward_activated(trunk.layers[i], i == 0 ? x : hidden[i - 1], hidden[i],
+                      config_.trunk_activation);
 }
 
 template <class S>
@@ -88,15 +99,23 @@ void BasicPolicyNetwork<S>::forward(const BasicObservationBatch<S>& batch,
     else
       cache.trunk_input = cache.input.ego;
   } else {
-    point_l1_.forward(params_, cache.input.points, cache.point_hidden);
-    activate(c.encoder_activation, cache.point_hidden);
+    // Only the valid points go through the encoder: a padded one has attention weight 0, so it
+    // changes neither the output nor any gradient.
+    cache.segments.assign(cache.input.mask);
+    const int n = c.max_points;
+    cache.compact_points.resize(c.point_dim, cache.segments.total());
+    for (int s = 0; s < cache.segments.samples(); ++s)
+      for (int p = cache.segments.offsets[static_cast<std::size_t>(s)];
+           p < cache.segments.offsets[static_cast<std::size_t>(s) + 1]; ++p)
+        cache.compact_points.col(p) = cache.input.points.col(
+            static_cast<Eigen::Index>(s) * n + cache.segments.slots[static_cast<std::size_t>(p)]);
+    forward_activated(point_l1_, cache.compact_points, cache.point_hidden, c.encoder_activation);
     point_l2_.forward(params_, cache.point_hidden, cache.point_embed);
-    ego_l1_.forward(params_, cache.input.ego, cache.ego_hidden);
-    activate(c.encoder_activation, cache.ego_hidden);
+    forward_activated(ego_l1_, cache.input.ego, cache.ego_hidden, c.encoder_activation);
     ego_l2_.forward(params_, cache.ego_hidden, cache.ego_embed);
 
-    attention_.forward(params_, cache.ego_embed, cache.point_embed, cache.input.mask,
-                       cache.attention, cache.attention_out);
+    attention_.forward(params_, cache.ego_embed, cache.point_embed, cache.segments, cache.attention,
+                       cache.attention_out);
     cache.features.resize(2 * c.embed_dim, b);
     cache.features.topRows(c.embed_dim) = cache.ego_embed;
     cache.features.bottomRows(c.embed_dim) = cache.attention_out;
@@ -169,7 +188,7 @@ void BasicPolicyNetwork<S>::backward(const BasicForwardCache<S>& cache, const Ma
 
   g_ego_embed_ = g_features_.topRows(c.embed_dim);
   g_attention_out_ = g_features_.bottomRows(c.embed_dim);
-  attention_.backward(params_, cache.ego_embed, cache.point_embed, cache.attention,
+  attention_.backward(params_, cache.ego_embed, cache.point_embed, cache.segments, cache.attention,
                       g_attention_out_, attention_scratch_, g_tmp_, g_point_embed_);
   g_ego_embed_ += g_tmp_;
 
@@ -178,8 +197,19 @@ void BasicPolicyNetwork<S>::backward(const BasicForwardCache<S>& cache, const Ma
   ego_l1_.backward(params_, cache.input.ego, g_hidden_, input_grads ? &input_grads->ego : nullptr);
   point_l2_.backward(params_, cache.point_hidden, g_point_embed_, &g_hidden_);
   activation_backward(c.encoder_activation, cache.point_hidden, g_hidden_);
-  point_l1_.backward(params_, cache.input.points, g_hidden_,
-                     input_grads ? &input_grads->points : nullptr);
+  point_l1_.backward(params_, cache.compact_points, g_hidden_,
+                     input_grads ? &g_compact_points_ : nullptr);
+  if (input_grads) {  // padded points: exactly zero
+    const PointSegments& segments = cache.segments;
+    const int n = c.max_points;
+    input_grads->points.setZero(c.point_dim, static_cast<Eigen::Index>(n) * segments.samples());
+    for (int s = 0; s < segments.samples(); ++s)
+      for (int p = segments.offsets[static_cast<std::size_t>(s)];
+           p < segments.offsets[static_cast<std::size_t>(s) + 1]; ++p)
+        input_grads->points.col(static_cast<Eigen::Index>(s) * n +
+                                segments.slots[static_cast<std::size_t>(p)]) =
+            g_compact_points_.col(p);
+  }
 }
 
 template class BasicPolicyNetwork<float>;

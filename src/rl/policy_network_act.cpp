@@ -66,22 +66,19 @@ const Mat<S>* BasicPolicyNetwork<S>::features(const Observation& observation,
     for (int k = 0; k < pd; ++k) ws.points(k, j) = static_cast<S>(point[k]);
   }
 
-  auto points = ws.points.leftCols(m);
   auto point_hidden = ws.point_hidden.leftCols(m);
   auto point_embed = ws.point_embed.leftCols(m);
-  point_hidden.noalias() = point_l1_.weight(params_) * points;
-  point_hidden.colwise() += point_l1_.bias(params_).col(0);
-  activate(c.encoder_activation, point_hidden);
-  point_embed.noalias() = point_l2_.weight(params_) * point_hidden;
-  point_embed.colwise() += point_l2_.bias(params_).col(0);
+  const bool relu = c.encoder_activation == Activation::ReLU;
+  point_l1_.forward_into(params_, ws.points.data(), pd, m, ws.point_hidden.data(), relu);
+  if (!relu) activate(c.encoder_activation, point_hidden);
+  point_l2_.forward_into(params_, ws.point_hidden.data(), c.point_hidden, m, ws.point_embed.data(),
+                         false);
 
   for (int k = 0; k < c.ego_dim; ++k)
     ws.ego(k, 0) = static_cast<S>(observation.ego[static_cast<std::size_t>(k)]);
-  ws.ego_hidden.noalias() = ego_l1_.weight(params_) * ws.ego;
-  ws.ego_hidden += ego_l1_.bias(params_);
-  activate(c.encoder_activation, ws.ego_hidden);
-  ws.ego_embed.noalias() = ego_l2_.weight(params_) * ws.ego_hidden;
-  ws.ego_embed += ego_l2_.bias(params_);
+  ego_l1_.forward_into(params_, ws.ego.data(), c.ego_dim, 1, ws.ego_hidden.data(), relu);
+  if (!relu) activate(c.encoder_activation, ws.ego_hidden);
+  ego_l2_.forward_into(params_, ws.ego_hidden.data(), c.ego_hidden, 1, ws.ego_embed.data(), false);
 
   // Attention, refactored for one query: q_h . (Wk_h p + bk_h) = (Wk_h^T q_h) . p + const, and
   // the constant cancels in the softmax; sum_n w_n (Wv_h p_n + bv_h) = Wv_h (P w) + bv_h since
@@ -139,16 +136,17 @@ void BasicPolicyNetwork<S>::act(const Observation& observation, BasicActWorkspac
     Mat<S>* buffers[2] = {&ws.hidden_a, &ws.hidden_b};
     for (std::size_t i = 0; i < trunk.layers.size(); ++i) {
       Mat<S>& y = *buffers[i % 2];
-      y.noalias() = trunk.layers[i].weight(params_) * *in;
-      y += trunk.layers[i].bias(params_);
-      activate(c.trunk_activation, y);
+      const bool relu_trunk = c.trunk_activation == Activation::ReLU;
+      trunk.layers[i].forward_into(params_, in->data(), static_cast<int>(in->rows()), 1, y.data(),
+                                   relu_trunk);
+      if (!relu_trunk) activate(c.trunk_activation, y);
       in = &y;
     }
     return in;
   };
   const Mat<S>* actor_last = run_trunk(actor_);
-  out.logits.noalias() = actor_head_.weight(params_) * *actor_last;
-  out.logits += actor_head_.bias(params_).col(0);
+  actor_head_.forward_into(params_, actor_last->data(), static_cast<int>(actor_last->rows()), 1,
+                           out.logits.data(), false);
   const Mat<S>* critic_last = c.shared_trunk ? actor_last : run_trunk(critic_);
   out.value = critic_head_.weight(params_).row(0).transpose().dot(critic_last->col(0)) +
               critic_head_.bias(params_)(0, 0);

@@ -1,5 +1,7 @@
 #pragma once
 // Fully connected layer y = W x + b on a batch (features x batch), with hand-written backward.
+// The float instance runs on rl/dense_kernels.hpp (a sample's result does not depend on the
+// batch it is in); the double one (gradient checks) on Eigen's products.
 #include <string>
 
 #include "parkbench/core/rng.hpp"
@@ -30,6 +32,12 @@ public:
 
   //! y = W x + b; y is resized (allocates only when the shape grows or changes).
   void forward(const Parameters<S>& params, const Eigen::Ref<const Mat<S>>& x, Mat<S>& y) const;
+  //! y = relu(W x + b) if `relu` (fused: one pass over y), else W x + b.
+  void forward(const Parameters<S>& params, const Eigen::Ref<const Mat<S>>& x, Mat<S>& y,
+               bool relu) const;
+  //! The same into caller storage: x is in x n with column stride ldx, y is out x n (dense),
+  //! neither resized (the single-observation path works on pre-sized buffers).
+  void forward_into(const Parameters<S>& params, const S* x, int ldx, int n, S* y, bool relu) const;
   //! Accumulates dW += dy x^T and db += sum_cols dy into params' gradients; if `dx` is not null,
   //! writes dx = W^T dy (resized).
   void backward(Parameters<S>& params, const Eigen::Ref<const Mat<S>>& x,

@@ -30,7 +30,9 @@ struct BasicNetworkOutput {
 template <class S>
 struct BasicForwardCache {
   BasicObservationBatch<S> input;
-  Mat<S> point_hidden, point_embed;  //!< point encoder: hidden (post-activation), embedding
+  PointSegments segments;  //!< the valid points of each sample (the point encoder sees only them)
+  Mat<S> compact_points;   //!< point_dim x segments.total(): the valid points, sample by sample
+  Mat<S> point_hidden, point_embed;  //!< point encoder on compact_points: hidden, embedding
   Mat<S> ego_hidden, ego_embed;
   CrossAttentionCache<S> attention;
   Mat<S> attention_out;  //!< E x B
@@ -115,6 +117,9 @@ private:
     std::vector<Linear<S>> layers;
   };
   void forward_trunk(const Trunk& trunk, const Mat<S>& x, std::vector<Mat<S>>& hidden) const;
+  //! y = f(layer(x)); ReLU is fused into the layer's kernel.
+  void forward_activated(const Linear<S>& layer, const Eigen::Ref<const Mat<S>>& x, Mat<S>& y,
+                         Activation activation) const;
   //! `grad` holds d/d(last output) on entry; dx receives d/d(x).
   void backward_trunk(const Trunk& trunk, const Mat<S>& x, const std::vector<Mat<S>>& hidden,
                       Mat<S>& grad, Mat<S>& dx);
@@ -134,7 +139,7 @@ private:
   // Backward scratch.
   CrossAttentionScratch<S> attention_scratch_;
   Mat<S> g_logits_, g_values_, g_actor_, g_critic_, g_trunk_in_, g_features_, g_ego_embed_,
-      g_attention_out_, g_point_embed_, g_hidden_, g_tmp_, g_trunk_tmp_;
+      g_attention_out_, g_point_embed_, g_hidden_, g_tmp_, g_trunk_tmp_, g_compact_points_;
 };
 
 using PolicyNetwork = BasicPolicyNetwork<float>;
