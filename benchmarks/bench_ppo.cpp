@@ -3,6 +3,10 @@
 //                  transitions of real ParkBench observations; samples/s = 10 * 1024 / time.
 //   BM_TrainE2E/T  Trainer::train() with the defaults (8 envs, h = 4, 128 steps per env, 10
 //                  epochs) on real scenes, T threads: primitive env steps/s, collection + update.
+//   BM_TrainE2EGeneralist/T  the same with configs/generalist.json's settings (PPO with target_kl
+//                  and the cloning term, network, env, automatic curriculum, 8 envs) on the
+//                  ParkBench scenes with their bundled demonstrations; validation off (profiled
+//                  apart, docs/training_speed.md).
 // Target: >= 20,000 primitive env steps/s end to end on 2 threads. Run:
 //   cmake -B build -DCMAKE_BUILD_TYPE=Release -DPARKBENCH_BUILD_BENCHMARKS=ON
 //   cmake --build build --target bench_ppo
@@ -15,6 +19,7 @@
 #include <vector>
 
 #include "bench_support.hpp"
+#include "parkbench/config/config_json.hpp"
 #include "parkbench/env/action_chunking.hpp"
 #include "parkbench/env/parking_env.hpp"
 #include "parkbench/io/scenario_io.hpp"
@@ -113,6 +118,31 @@ void BM_TrainE2E(benchmark::State& state) {
 }
 // Argument: threads.
 BENCHMARK(BM_TrainE2E)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+
+void BM_TrainE2EGeneralist(benchmark::State& state) {
+  TrainConfig config =
+      io::load_config<TrainConfig>(PARKBENCH_BENCH_MODELS_DIR "/../configs/generalist.json");
+  config.num_threads = static_cast<int>(state.range(0));
+  config.total_env_steps = std::int64_t{1} << 40;
+  config.seed = 11;
+  config.validation.every_updates = 0;  // needs generated validation scenes
+  config.expert.enabled = false;        // the pipeline's phase, not the trainer's
+  config.demonstrations = PARKBENCH_BENCH_MODELS_DIR "/ppo_cl_chunk_demo/demonstrations.json";
+  Trainer trainer(config, worlds());
+  StopAfterOne stop;
+  for (int i = 0; i < 3; ++i) trainer.train(stop);  // warm-up
+  const std::int64_t before = trainer.env_steps();
+  for (auto _ : state) trainer.train(stop);
+  state.counters["env_steps_per_s"] = benchmark::Counter(
+      static_cast<double>(trainer.env_steps() - before), benchmark::Counter::kIsRate);
+}
+// Argument: threads.
+BENCHMARK(BM_TrainE2EGeneralist)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(4.0);
 
 }  // namespace
 
