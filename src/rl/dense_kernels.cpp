@@ -142,6 +142,32 @@ PARKBENCH_AVX2 void run_avx2(const Block& k) {
   }
 }
 
+PARKBENCH_AVX2 void relu_backward_avx2(const float* y, float* g, std::ptrdiff_t n) {
+  const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
+  std::ptrdiff_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    const __m256 keep = _mm256_and_ps(_mm256_cmp_ps(_mm256_loadu_ps(y + i), zero, _CMP_GT_OQ), one);
+    _mm256_storeu_ps(g + i, _mm256_mul_ps(_mm256_loadu_ps(g + i), keep));
+  }
+  for (; i < n; ++i) g[i] *= y[i] > 0.0f ? 1.0f : 0.0f;
+}
+
+//! The row sums with eight rows a register; adds in the same order as the portable loop.
+PARKBENCH_AVX2 void row_sums_avx2(const float* dy, int lddy, int out, int n, float* db) {
+  int i = 0;
+  for (; i + 8 <= out; i += 8) {
+    __m256 acc = _mm256_loadu_ps(db + i);
+    for (int j = 0; j < n; ++j)
+      acc = _mm256_add_ps(acc, _mm256_loadu_ps(dy + i + static_cast<std::ptrdiff_t>(j) * lddy));
+    _mm256_storeu_ps(db + i, acc);
+  }
+  for (; i < out; ++i) {
+    float acc = db[i];
+    for (int j = 0; j < n; ++j) acc += dy[i + static_cast<std::ptrdiff_t>(j) * lddy];
+    db[i] = acc;
+  }
+}
+
 #endif
 
 bool cpu_has_avx2_fma() {
@@ -226,21 +252,45 @@ void accumulate_outer(const float* dy, int lddy, int out, const float* x, int ld
 }
 
 void accumulate_row_sums(const float* dy, int lddy, int out, int n, float* db) {
-  // No multiply: both sets give the same bits, so one portable loop serves them.
+  // No multiply: both sets give the same bits (each row's sum in increasing j).
+#if PARKBENCH_HAVE_AVX2_KERNELS
+  if (current() == Isa::Avx2Fma) {
+    row_sums_avx2(dy, lddy, out, n, db);
+    return;
+  }
+#endif
   for (int j = 0; j < n; ++j) {
     const float* col = dy + static_cast<std::ptrdiff_t>(j) * lddy;
     for (int i = 0; i < out; ++i) db[i] += col[i];
   }
 }
 
+void relu_backward(const float* y, float* g, std::ptrdiff_t n) {
+#if PARKBENCH_HAVE_AVX2_KERNELS
+  if (current() == Isa::Avx2Fma) {
+    relu_backward_avx2(y, g, n);
+    return;
+  }
+#endif
+  for (std::ptrdiff_t i = 0; i < n; ++i) g[i] *= y[i] > 0.0f ? 1.0f : 0.0f;
+}
+
 void transposed_product(const float* weight, int out, int in, const float* dy, int lddy, int n,
                         float* dx) {
   thread_local std::vector<float> transposed;
   transposed.resize(static_cast<std::size_t>(out) * static_cast<std::size_t>(in));
-  for (int r = 0; r < in; ++r)
-    for (int c = 0; c < out; ++c)
-      transposed[static_cast<std::size_t>(r) + static_cast<std::size_t>(c) * in] =
-          weight[static_cast<std::size_t>(c) + static_cast<std::size_t>(r) * out];
+  // In 16 x 16 blocks: a plain double loop strides one side by a whole column per element,
+  // and for the 128 x 128 trunk layers that missed L1 on every store.
+  constexpr int kTile = 16;
+  float* to = transposed.data();
+  for (int r0 = 0; r0 < in; r0 += kTile)
+    for (int c0 = 0; c0 < out; c0 += kTile) {
+      const int r1 = std::min(in, r0 + kTile), c1 = std::min(out, c0 + kTile);
+      for (int r = r0; r < r1; ++r) {
+        const float* from = weight + static_cast<std::ptrdiff_t>(r) * out;
+        for (int c = c0; c < c1; ++c) to[r + static_cast<std::ptrdiff_t>(c) * in] = from[c];
+      }
+    }
   Block k;
   k.a = transposed.data();
   k.lda = in;

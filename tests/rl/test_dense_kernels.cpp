@@ -2,6 +2,7 @@
 // has AVX2 + FMA), on sizes that leave partial register tiles; plus the properties the network
 // relies on: a column's result does not depend on the batch around it, and exact zero terms do
 // not change a sum.
+#include <Eigen/Core>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <vector>
@@ -151,4 +152,28 @@ TEST_CASE("the instruction sets are named and checked", "[kernels]") {
     CHECK_THROWS_AS(kernels::set_isa(kernels::Isa::Avx2Fma), Error);
   else
     CHECK_NOTHROW(kernels::set_isa(kernels::active_isa()));
+}
+
+TEST_CASE("relu_backward and the row sums give the same bits in both sets", "[kernels]") {
+  INFO("seed " << kSeed);
+  Rng rng(kSeed + 3);
+  const int out = 37, n = 13;  // partial vectors at both ends
+  const auto y = random_values(rng, static_cast<std::size_t>(out * n));
+  const auto g0 = random_values(rng, static_cast<std::size_t>(out * n));
+  // Eigen's form, the reference: g *= (y > 0).cast<float>() (negative g times 0 gives -0).
+  Eigen::ArrayXf expected = Eigen::Map<const Eigen::ArrayXf>(g0.data(), out * n);
+  expected *= (Eigen::Map<const Eigen::ArrayXf>(y.data(), out * n) > 0.0f).cast<float>();
+  std::vector<std::vector<float>> sums;
+  for_each_isa([&] {
+    std::vector<float> g = g0;
+    kernels::relu_backward(y.data(), g.data(), out * n);
+    for (int i = 0; i < out * n; ++i) {
+      REQUIRE(std::signbit(g[static_cast<std::size_t>(i)]) == std::signbit(expected(i)));
+      REQUIRE(g[static_cast<std::size_t>(i)] == expected(i));
+    }
+    std::vector<float> db(static_cast<std::size_t>(out), 0.25f);
+    kernels::accumulate_row_sums(g0.data(), out, out, n, db.data());
+    sums.push_back(db);
+  });
+  for (const auto& s : sums) CHECK(s == sums.front());
 }

@@ -2,8 +2,10 @@
 // Element-wise activations with backward passes written in terms of the forward OUTPUT, so that
 // the cache holds one matrix per layer.
 #include <cstdint>
+#include <type_traits>
 
 #include "parkbench/core/field_table.hpp"
+#include "parkbench/rl/dense_kernels.hpp"
 #include "parkbench/rl/parameters.hpp"
 
 namespace parkbench::rl {
@@ -28,6 +30,12 @@ template <class DerivedY, class DerivedG>
 void activation_backward(Activation kind, const Eigen::MatrixBase<DerivedY>& output,
                          Eigen::MatrixBase<DerivedG>& grad) {
   using S = typename DerivedG::Scalar;
+  if constexpr (std::is_same_v<DerivedY, Mat<float>> && std::is_same_v<DerivedG, Mat<float>>) {
+    if (kind == Activation::ReLU) {  // the network's own matrices: the kernels' vector path
+      kernels::relu_backward(output.derived().data(), grad.derived().data(), grad.size());
+      return;
+    }
+  }
   if (kind == Activation::Tanh)
     grad.derived().array() *= S(1) - output.array().square();
   else

@@ -43,6 +43,10 @@ void accumulate_outer(const float* dy, int lddy, int out, const float* x, int ld
 //! db(i) += sum_j dy(i, j), j in increasing order. dy is out x n.
 void accumulate_row_sums(const float* dy, int lddy, int out, int n, float* db);
 
+//! g(i) *= [y(i) > 0] for i < n: ReLU's backward from its output y (no rounding: both sets give
+//! the same bits, those of Eigen's `g *= (y > 0).cast<float>()`).
+void relu_backward(const float* y, float* g, std::ptrdiff_t n);
+
 //! dx = W^T dy. W is out x in, dy is out x n, dx is in x n (must not alias the others).
 //! Uses a thread-local copy of W^T (grows once per thread).
 void transposed_product(const float* weight, int out, int in, const float* dy, int lddy, int n,
