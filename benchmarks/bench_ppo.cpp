@@ -19,9 +19,9 @@
 #include <vector>
 
 #include "bench_support.hpp"
-#include "parkbench/config/config_json.hpp"
 #include "parkbench/env/action_chunking.hpp"
 #include "parkbench/env/parking_env.hpp"
+#include "parkbench/io/json_file.hpp"
 #include "parkbench/io/scenario_io.hpp"
 #include "parkbench/rl/ppo.hpp"
 #include "parkbench/rl/trainer.hpp"

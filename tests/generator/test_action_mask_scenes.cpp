@@ -12,11 +12,11 @@
 #include "parkbench/core/rng.hpp"
 #include "parkbench/env/action_mask.hpp"
 #include "parkbench/env/parking_env.hpp"
-#include "parkbench/score/metrics.hpp"
 #include "parkbench/generator/generator_config.hpp"
 #include "parkbench/generator/scene_generator.hpp"
 #include "parkbench/io/scenario_io.hpp"
 #include "parkbench/learned/rl_planner.hpp"
+#include "parkbench/score/metrics.hpp"
 #include "test_support.hpp"
 
 using namespace parkbench;
