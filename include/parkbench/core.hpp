@@ -1,0 +1,20 @@
+#pragma once
+// Module core in one include: the planning core: pose, vehicle, bicycle model, footprint, collision
+// checker, Reeds-Shepp, scenario (header-only).
+#include "parkbench/core/actions.hpp"
+#include "parkbench/core/bicycle_model.hpp"
+#include "parkbench/core/collision.hpp"
+#include "parkbench/core/collision_brute_force.hpp"
+#include "parkbench/core/collision_config.hpp"
+#include "parkbench/core/error.hpp"
+#include "parkbench/core/field_table.hpp"
+#include "parkbench/core/footprint.hpp"
+#include "parkbench/core/limits.hpp"
+#include "parkbench/core/path_point.hpp"
+#include "parkbench/core/plan_result.hpp"
+#include "parkbench/core/pose.hpp"
+#include "parkbench/core/reeds_shepp.hpp"
+#include "parkbench/core/rng.hpp"
+#include "parkbench/core/scenario.hpp"
+#include "parkbench/core/seed_ranges.hpp"
+#include "parkbench/core/vehicle.hpp"
