@@ -5,15 +5,10 @@
 #include <utility>
 
 #include "parkbench/core/error.hpp"
+#include "parkbench/core/hash.hpp"
 
 namespace parkbench {
 namespace {
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ULL;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
-  return x ^ (x >> 31);
-}
 std::size_t at(int i) { return static_cast<std::size_t>(i); }
 }  // namespace
 

@@ -12,6 +12,7 @@
 
 #include "parkbench/core/collision.hpp"
 #include "parkbench/core/error.hpp"
+#include "parkbench/core/hash.hpp"
 
 namespace parkbench::eval {
 
@@ -25,14 +26,7 @@ void EvalOptions::validate() const {
   perturbation.validate();
 }
 
-std::uint64_t case_key(const std::string& scenario_name) {
-  std::uint64_t h = 14695981039346656037ULL;
-  for (const char c : scenario_name) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 1099511628211ULL;
-  }
-  return h;
-}
+std::uint64_t case_key(const std::string& scenario_name) { return fnv1a(scenario_name); }
 
 EvalReport evaluate(const std::vector<Scenario>& scenarios, const PlannerFactory& factory,
                     const EvalOptions& options, const CaseCallback& on_case) {

@@ -1,5 +1,5 @@
 // The generator config: defaults, validation and its JSON form (conventions of
-// config/config_json.hpp: a missing key keeps the default, an unknown key is an error naming it).
+// io/field_json.hpp: a missing key keeps the default, an unknown key is an error naming it).
 #include "parkbench/generator/generator_config.hpp"
 
 #include <algorithm>

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "parkbench/core/footprint.hpp"
+#include "parkbench/core/hash.hpp"
 #include "parkbench/core/rng.hpp"
 #include "parkbench/core/scenario.hpp"
 #include "parkbench/generator/generator_config.hpp"
@@ -30,12 +31,7 @@ constexpr double kRound = 1e-4;
 //! Rounds a coordinate to the kRound grid.
 inline double round_to_grid(double v) { return std::round(v / kRound) * kRound; }
 
-//! splitmix64's finaliser: a bijective mix, so distinct (seed, index) give distinct streams.
-inline std::uint64_t mix64(std::uint64_t z) {
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
+using ::parkbench::mix64;  // core/hash.hpp: distinct (seed, index) give distinct streams
 
 inline double draw(Rng& rng, const Range& r) {
   return r.min == r.max ? r.min : rng.uniform(r.min, r.max);

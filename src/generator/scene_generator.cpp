@@ -13,6 +13,7 @@
 #include "parkbench/core/collision.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/core/footprint.hpp"
+#include "parkbench/core/hash.hpp"
 #include "parkbench/core/rng.hpp"
 #include "parkbench/generator/generator_config.hpp"
 #include "parkbench/io/detail/polyline_ops.hpp"
@@ -244,15 +245,6 @@ double build_far_side(SceneBuilder& b, Family family, const LocalScene& scene) {
 
 Pose round_pose(const Pose& p) {
   return {round_to_grid(p.x), round_to_grid(p.y), round_to_grid(normalize_angle(p.heading_rad))};
-}
-
-std::uint64_t fnv1a(const std::string& text) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (const char ch : text) {
-    h ^= static_cast<unsigned char>(ch);
-    h *= 0x100000001b3ULL;
-  }
-  return h;
 }
 
 }  // namespace

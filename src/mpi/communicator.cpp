@@ -32,16 +32,10 @@ Block block_of(int total, int rank, int ranks) {
   return {static_cast<int>(lo), static_cast<int>(hi - lo)};
 }
 
-std::uint64_t fnv1a(const void* data, std::size_t size, std::uint64_t hash) {
-  const auto* p = static_cast<const std::uint8_t*>(data);
-  for (std::size_t i = 0; i < size; ++i) hash = (hash ^ p[i]) * 0x100000001b3ULL;
-  return hash;
-}
-
 std::uint64_t executable_checksum() {
   std::ifstream in("/proc/self/exe", std::ios::binary);
   if (!in) return 0;
-  std::uint64_t hash = 0xcbf29ce484222325ULL;
+  std::uint64_t hash = kFnvOffsetBasis;
   std::vector<char> chunk(1 << 16);
   while (in.read(chunk.data(), static_cast<std::streamsize>(chunk.size())) || in.gcount() > 0)
     hash = fnv1a(chunk.data(), static_cast<std::size_t>(in.gcount()), hash);

@@ -3,6 +3,7 @@
 #include "parkbench/planners/ompl_planner.hpp"
 
 #include "parkbench/core/error.hpp"
+#include "parkbench/core/hash.hpp"
 
 #ifdef PARKBENCH_HAVE_OMPL
 
@@ -162,15 +163,6 @@ private:
 std::mutex& seed_mutex() {
   static std::mutex mutex;
   return mutex;
-}
-
-std::uint64_t fnv1a(const std::string& text) {
-  std::uint64_t h = 14695981039346656037ULL;
-  for (const char c : text) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 1099511628211ULL;
-  }
-  return h;
 }
 
 bool finite_obstacles(const Scenario& s) {

@@ -72,7 +72,7 @@ std::string Adam::serialize() const {
     std::memcpy(payload.data(), m_.data(), payload_bytes);
     std::memcpy(payload.data() + payload_bytes, v_.data(), payload_bytes);
   }
-  w.put(fnv1a64(payload.data(), payload.size()));
+  w.put(fnv1a(payload.data(), payload.size()));
   w.put_bytes(payload.data(), payload.size());
   return std::move(w.str());
 }
@@ -103,7 +103,7 @@ void Adam::deserialize(std::string_view bytes, const std::string& context) {
     throw Error(context + ": Adam state payload is " + std::to_string(r.remaining()) +
                 " bytes, expected " + std::to_string(2 * payload_bytes) +
                 (r.remaining() < 2 * payload_bytes ? " (truncated)" : " (trailing bytes)"));
-  if (fnv1a64(r.current(), 2 * payload_bytes) != checksum)
+  if (fnv1a(r.current(), 2 * payload_bytes) != checksum)
     throw Error(context + ": Adam state checksum mismatch (corrupt data)");
   config.validate();
   if (steps < 0) throw Error(context + ": negative Adam step count " + std::to_string(steps));

@@ -222,7 +222,7 @@ std::string serialize_checkpoint(const Checkpoint& checkpoint) {
       throw Error("checkpoint: extra section name '" + name + "' must have 1 to 64 characters");
     put_section(w, name, payload);
   }
-  const std::uint64_t hash = fnv1a64(w.str().data(), w.str().size());
+  const std::uint64_t hash = fnv1a(w.str().data(), w.str().size());
   w.put(hash);
   return std::move(w.str());
 }
@@ -258,7 +258,7 @@ Checkpoint deserialize_checkpoint(std::string_view bytes, const std::string& con
   if (r.remaining() != sizeof stored_hash)
     throw Error(context + ": truncated or has trailing bytes (" + std::to_string(r.remaining()) +
                 " bytes after the sections, expected 8)");
-  if (fnv1a64(bytes.data(), body) != stored_hash)
+  if (fnv1a(bytes.data(), body) != stored_hash)
     throw Error(context + ": checksum mismatch (the file is corrupt)");
 
   auto section = [&](const char* name) -> std::string& {

@@ -102,7 +102,7 @@ void read_payload(binary::ByteReader& r, const Header& header, Vec<float>& value
     throw Error(context + ": parameter payload is " + std::to_string(r.remaining()) +
                 " bytes, expected " + std::to_string(bytes) +
                 (r.remaining() < bytes ? " (truncated)" : " (trailing bytes)"));
-  if (fnv1a64(r.current(), bytes) != header.checksum)
+  if (fnv1a(r.current(), bytes) != header.checksum)
     throw Error(context + ": checksum mismatch (corrupt parameters)");
   r.get_bytes(values.data(), bytes, "parameters");
 }
@@ -130,16 +130,6 @@ std::uint64_t parameter_count(const NetworkConfig& c) {
   return n;
 }
 
-std::uint64_t fnv1a64(const void* data, std::size_t size) {
-  std::uint64_t hash = 0xcbf29ce484222325ULL;
-  const auto* bytes = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < size; ++i) {
-    hash ^= bytes[i];
-    hash *= 0x100000001b3ULL;
-  }
-  return hash;
-}
-
 std::string serialize_network(const PolicyNetwork& network) {
   binary::ByteWriter w;
   w.put_bytes(kMagic, sizeof(kMagic));
@@ -148,7 +138,7 @@ std::string serialize_network(const PolicyNetwork& network) {
   const Vec<float>& values = network.parameters();
   const std::size_t bytes = static_cast<std::size_t>(values.size()) * sizeof(float);
   w.put(static_cast<std::uint64_t>(values.size()));
-  w.put(fnv1a64(values.data(), bytes));
+  w.put(fnv1a(values.data(), bytes));
   w.put_bytes(values.data(), bytes);
   return std::move(w.str());
 }

@@ -98,12 +98,10 @@ void Trainer::check_same_state() const {
   if (comm_->size() == 1) return;
   const auto& p = network_->parameters();
   const Adam& adam = ppo_->optimizer();
-  std::uint64_t h = mpi::fnv1a(p.data(), sizeof(float) * static_cast<std::size_t>(p.size()));
-  h = mpi::fnv1a(adam.first_moment().data(), sizeof(float) * static_cast<std::size_t>(adam.size()),
-                 h);
-  h = mpi::fnv1a(adam.second_moment().data(), sizeof(float) * static_cast<std::size_t>(adam.size()),
-                 h);
-  h = mpi::fnv1a(rng_.state(), 4 * sizeof(std::uint64_t), h);
+  std::uint64_t h = fnv1a(p.data(), sizeof(float) * static_cast<std::size_t>(p.size()));
+  h = fnv1a(adam.first_moment().data(), sizeof(float) * static_cast<std::size_t>(adam.size()), h);
+  h = fnv1a(adam.second_moment().data(), sizeof(float) * static_cast<std::size_t>(adam.size()), h);
+  h = fnv1a(rng_.state(), 4 * sizeof(std::uint64_t), h);
   mpi::require_same_on_all_ranks(
       *comm_, h, "the parameters, optimiser state and RNG at update " + std::to_string(updates_));
 }

@@ -148,7 +148,7 @@ std::string scenario_folder(const std::optional<std::string>& given) {
     if (!fs::is_directory(env, ec))
       throw Error(std::string("$PARKBENCH_DATA '") + env +
                   "': no such scenario folder (unset it, or fill it with "
-                  "scripts/download_parkbench.sh " +
+                  "scripts/download_data.sh parkbench " +
                   env + ")");
     return env;
   }
@@ -158,7 +158,7 @@ std::string scenario_folder(const std::optional<std::string>& given) {
     searched += (searched.empty() ? "" : ", ") + dir;
   }
   throw Error("no --scenarios given and no scenario folder in the default places (" + searched +
-              "): get ParkBench with scripts/download_parkbench.sh, or give --scenarios DIR");
+              "): get ParkBench with scripts/download_data.sh parkbench, or give --scenarios DIR");
 }
 
 std::vector<std::string> shipped_policy_candidates() {

@@ -36,8 +36,8 @@ void prepare_outputs(const std::vector<PathFlag>& outputs);
 void write_output(const PathFlag& output, const std::function<void()>& write);
 
 //! Where a tool looks for scenarios when --scenarios is not given, in order: $PARKBENCH_DATA,
-//! data/parkbench/rear_in (scripts/download_parkbench.sh's default), ../shared/parkbench/rear_in,
-//! scenarios/ (the bundled five).
+//! data/parkbench/rear_in (scripts/download_data.sh parkbench's default),
+//! ../shared/parkbench/rear_in, scenarios/ (the bundled five).
 std::vector<std::string> default_scenario_candidates();
 //! The scenario folder of a run: `given` (--scenarios; refused in one line when it is a file or
 //! missing), else the first default candidate that is a folder. Throws parkbench::Error in one

@@ -117,7 +117,7 @@ void save_scene_cache(const std::filesystem::path& file, const std::string& key,
   for (int g : set.groups.scenario_group) w.put(static_cast<std::int32_t>(g));
   w.put(static_cast<std::uint64_t>(set.summary.size()));
   for (const std::string& line : set.summary) w.put(line);
-  w.put(rl::fnv1a64(w.out.data(), w.out.size()));
+  w.put(fnv1a(w.out.data(), w.out.size()));
   io::write_file_atomically(file, w.out);
 }
 
@@ -131,7 +131,7 @@ std::optional<SceneSet> load_scene_cache(const std::filesystem::path& file,
   const std::size_t end = bytes.size() - 8;
   std::uint64_t hash = 0;
   std::memcpy(&hash, bytes.data() + end, sizeof hash);
-  if (rl::fnv1a64(bytes.data(), end) != hash)
+  if (fnv1a(bytes.data(), end) != hash)
     throw Error(context +
                 ": checksum mismatch (the scene cache is damaged); delete it to regenerate");
   Reader r(bytes, end, context);

@@ -40,5 +40,5 @@ TEST_CASE("SingleProcess collectives are copies and its checks always pass", "[m
   CHECK_NOTHROW(mpi::require_same_on_all_ranks(single, 42, "anything"));
   CHECK_THROWS_WITH(mpi::on_root(single, [] { throw Error("boom"); }), "[parkbench] boom");
   CHECK(mpi::executable_checksum() != 0);
-  CHECK(mpi::fnv1a("a", 1) != mpi::fnv1a("b", 1));
+  CHECK(fnv1a("a", 1) != fnv1a("b", 1));
 }

@@ -1,6 +1,6 @@
 #pragma once
 // The field table of a config struct: one list of its fields, next to the struct, that drives
-// JSON in and out (src/config/), the checkpoint's metadata and the resume compatibility check
+// JSON in and out (io/field_json.hpp), the checkpoint's metadata and the resume compatibility check
 // (src/rl/checkpoint.cpp). A field is declared once, in the struct and in its table.
 //
 // A config struct S declares

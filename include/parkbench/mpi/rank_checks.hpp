@@ -5,12 +5,11 @@
 #include <cstdint>
 #include <string>
 
+#include "parkbench/core/hash.hpp"  // fnv1a: the checksums compared across ranks
 #include "parkbench/mpi/communicator.hpp"
 
 namespace parkbench::mpi {
 
-//! FNV-1a 64 of raw bytes (a checksum, not a cryptographic hash).
-std::uint64_t fnv1a(const void* data, std::size_t size, std::uint64_t hash = 0xcbf29ce484222325ULL);
 //! FNV-1a of this process's executable file (/proc/self/exe); 0 where it cannot be read.
 std::uint64_t executable_checksum();
 

@@ -8,12 +8,10 @@
 #include <string>
 #include <string_view>
 
+#include "parkbench/core/hash.hpp"  // fnv1a: the blobs' checksum
 #include "parkbench/rl/policy_network.hpp"
 
 namespace parkbench::rl {
-
-//! FNV-1a 64-bit hash of `size` bytes (used as checksum by the rl blobs).
-std::uint64_t fnv1a64(const void* data, std::size_t size);
 
 //! The parameters a network of `config` has, counted without building it: a blob's header is
 //! checked against this and against the blob's bytes before anything is allocated (a forged
