@@ -7,6 +7,7 @@
 #include "parkbench/eval/suite.hpp"
 #include "parkbench/io/json_file.hpp"
 #include "parkbench/io/json_limits.hpp"
+#include "parkbench/parkbench.hpp"  // every config struct the fuzzer reads
 
 namespace {
 template <class T>
