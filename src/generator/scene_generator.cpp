@@ -111,9 +111,13 @@ LocalScene build_slot_row(SceneBuilder& b, Family family, const Footprint& footp
   scene.aisle_width_m = draw(rng, l.aisle_width_m);
   const bool facing_aisle = family == Family::RearIn;
   const double back_gap = draw(rng, l.target_back_gap_m);
+  // Each draw is its own statement: arguments of one call are evaluated in an unspecified order
+  // (GCC right to left, Clang left to right), and a seed must give one scene with any compiler.
+  // The order is the one every documented seed's scenes were made in.
+  const double angle_offset_rad = symmetric(rng, deg_to_rad(l.target_angle_deg));
+  const double lateral_offset_m = symmetric(rng, l.target_offset_m);
   scene.target = parked_target(footprint, v, {0.0, 0.0}, axis_rad, back_y, back_gap,
-                               symmetric(rng, l.target_offset_m),
-                               symmetric(rng, deg_to_rad(l.target_angle_deg)), facing_aisle);
+                               lateral_offset_m, angle_offset_rad, facing_aisle);
   const int n = l.slots_per_side;
   const Footprint::Vertices target_vertices = footprint.vertices_at(scene.target);
   // Inner slots first, so that a car pushed aside by the target pushes the next one in turn.
@@ -186,9 +190,11 @@ LocalScene build_parallel_row(SceneBuilder& b, const Footprint& footprint) {
     if (b.make_room(rotated, target_vertices, {i > 0 ? 1.0 : -1.0, 0.0})) b.draw_car(rotated, -1);
   }
   scene.row_half_length_m = (n + 0.5) * length;
-  if (chance(rng, l.back_boundary_prob))
+  if (chance(rng, l.back_boundary_prob)) {
+    const bool fence = chance(rng, l.back_fence_prob);  // drawn first (see build_slot_row)
     b.draw_line(-scene.row_half_length_m, scene.row_half_length_m, back_y - rng.uniform(0.0, 0.2),
-                chance(rng, l.back_fence_prob));
+                fence);
+  }
   return scene;
 }
 
@@ -237,7 +243,8 @@ double build_far_side(SceneBuilder& b, Family family, const LocalScene& scene) {
       return y0 + std::max(depth, 0.05 + l.car_length_m.max) + 0.1;
     }
   } else if (chance(rng, l.far_wall_prob)) {
-    b.draw_line(-half, half, y0 + rng.uniform(0.0, 0.3), chance(rng, l.back_fence_prob));
+    const bool fence = chance(rng, l.back_fence_prob);  // drawn first (see build_slot_row)
+    b.draw_line(-half, half, y0 + rng.uniform(0.0, 0.3), fence);
     return y0 + 0.4;
   }
   return y0;

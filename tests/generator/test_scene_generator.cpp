@@ -2,13 +2,16 @@
 // the ParkBench round trip, and bad requests.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <string>
 
 #include "parkbench/core/collision.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/core/footprint.hpp"
+#include "parkbench/core/hash.hpp"
 #include "parkbench/generator/generator_config.hpp"
 #include "parkbench/generator/scene_generator.hpp"
 #include "parkbench/generator/scene_mirror.hpp"
@@ -326,4 +329,31 @@ TEST_CASE("parkbench_generate writes a set and rejects bad input with exit code 
   CHECK(run("--family rear_in --n 2 --seed 5 --config /nonexistent.json --out " +
             (dir / "bad").string()) == 1);
   CHECK_FALSE(std::filesystem::exists(dir / "bad"));
+}
+
+// The scenes of every documented training, validation and test set are named by seeds alone, so
+// a seed must give the same scene with any compiler and optimisation level (the sanitizer build
+// is Clang at -O1, the default one GCC at -O3). Fingerprints of scene 0 and 5 of seed 1,000,000
+// for every family and level; a deliberate change to the generator updates them (the failure
+// prints the new value) and regenerates what the docs measured on generated scenes.
+TEST_CASE("a seed gives the same scenes with any compiler (scene fingerprints)", "[generator]") {
+  const GeneratorConfig config = default_generator_config();
+  std::map<std::string, std::uint64_t> fingerprints;
+  for (const Family f : kFamilies)
+    for (const auto& [level, unused] : config.family(f).levels)
+      for (const int index : {0, 5}) {
+        const std::string json =
+            scenario_to_json(generate_scene(config, f, level, 1'000'000, index));
+        fingerprints[std::string(to_string(f)) + "/" + level + "/" + std::to_string(index)] =
+            fnv1a(json);
+      }
+  const std::map<std::string, std::uint64_t> expected = {
+#include "scene_fingerprints.inc"
+  };
+  for (const auto& [name, value] : fingerprints) {
+    INFO(name << ": 0x" << std::hex << value);
+    const auto it = expected.find(name);
+    CHECK((it != expected.end() && it->second == value));
+  }
+  CHECK(expected.size() == fingerprints.size());
 }

@@ -230,12 +230,16 @@ TEST_CASE("rl_search: the policy's prior cuts the expansions against a uniform p
   learned.max_expansions = uniform.max_expansions = 3000;
   uniform.prior_weight = 0.0;
   RlSearch with_prior(shipped_policy(), learned), without(shipped_policy(), uniform);
+  // Both searches end at the expansion cap, never at a deadline: the sanitizer build runs the
+  // uniform search five times slower, and a clock would then decide the count.
+  PlanOptions unhurried;
+  unhurried.time_budget_s = 1e6;
   std::size_t prior_expansions = 0, uniform_expansions = 0;
   int prior_found = 0, uniform_found = 0;
   for (const Scenario& s : scenes) {
-    prior_found += with_prior.plan(s, {}).status == PlanStatus::Success;
+    prior_found += with_prior.plan(s, unhurried).status == PlanStatus::Success;
     prior_expansions += with_prior.last_stats().expansions;
-    uniform_found += without.plan(s, {}).status == PlanStatus::Success;
+    uniform_found += without.plan(s, unhurried).status == PlanStatus::Success;
     uniform_expansions += without.last_stats().expansions;
   }
   INFO("prior: " << prior_found << " found, " << prior_expansions << " expansions; uniform: "
