@@ -122,14 +122,16 @@ else()
   target_sources(parkbench_mpi_lib PRIVATE ${PROJECT_SOURCE_DIR}/src/mpi/single/job.cpp)
 endif()
 parkbench_add_module(rl parkbench_env_lib parkbench_io_lib parkbench_mpi_lib Eigen3::Eigen)
-# The search planners (Hybrid A*, primitive A*, OMPL): no PPO or network code.
-parkbench_add_module(planners parkbench_env_lib parkbench_core_lib)
 # Judging a path (include/parkbench/score/): success criteria, metrics, perturbed scenes. Core
 # only, so a search-only program scores its paths without linking any planner or PPO.
 parkbench_add_module(score parkbench_core_lib)
+# The search planners (Hybrid A*, primitive A*, OMPL): no PPO or network code. They accept a
+# path by the evaluation's own test (score).
+parkbench_add_module(planners parkbench_env_lib parkbench_score_lib parkbench_core_lib)
 # Planning with a learned policy (include/parkbench/learned/): the RL planner, its safety shield
 # and goal shot, and the policy-guided search.
-parkbench_add_module(learned parkbench_planners_lib parkbench_rl_lib parkbench_mpi_lib)
+parkbench_add_module(learned parkbench_planners_lib parkbench_score_lib parkbench_rl_lib
+                     parkbench_mpi_lib)
 parkbench_add_module(render parkbench_core_lib parkbench_io_lib)
 # Procedural scenes, each proven solvable by Hybrid A* and judged by score.
 parkbench_add_module(generator parkbench_score_lib parkbench_planners_lib

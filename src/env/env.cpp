@@ -249,21 +249,7 @@ void ParkingEnv::advance(const int* action, StepResult& out, bool observe_always
 
   // Capacity max_episode_steps + 1 was reserved, and an episode never outgrows it.
   trajectory_.push_back({state_, direction});
-  info.steps = steps_;
-  info.primitive_steps = 1;
-  info.path_length_m = path_length_m_;
-  info.pivots = pivots_;
-  info.scenario_index = scenario_index_;
-
-  if (observe_always || terminated || truncated) observe(out.observation);
-  out.reward = reward;
-  out.terminated = terminated;
-  out.truncated = truncated;
-  out.info = info;
-  last_reward_ = reward;
-  last_terminated_ = terminated;
-  last_truncated_ = truncated;
-  last_info_ = info;
+  finish_step(info, reward, terminated, truncated, observe_always || terminated || truncated, out);
 }
 
 void ParkingEnv::stuck(StepResult& out) noexcept {
@@ -275,21 +261,26 @@ void ParkingEnv::stuck(StepResult& out) noexcept {
   info.outcome = terminal_outcome(state_, info.position_error_m, info.heading_error_rad);
   info.outcome = Outcome::Stuck;
   info.idle = true;
+  double reward = r.time + r.collision;
+  if (r.charge_remaining_time) reward += r.time * std::max(0, max_episode_steps_ - steps_);
+  finish_step(info, reward, true, false, true, out);
+}
+
+void ParkingEnv::finish_step(StepInfo& info, double reward, bool terminated, bool truncated,
+                             bool observe_now, StepResult& out) noexcept {
   info.steps = steps_;
   info.primitive_steps = 1;
   info.path_length_m = path_length_m_;
   info.pivots = pivots_;
   info.scenario_index = scenario_index_;
-  double reward = r.time + r.collision;
-  if (r.charge_remaining_time) reward += r.time * std::max(0, max_episode_steps_ - steps_);
-  observe(out.observation);
+  if (observe_now) observe(out.observation);
   out.reward = reward;
-  out.terminated = true;
-  out.truncated = false;
+  out.terminated = terminated;
+  out.truncated = truncated;
   out.info = info;
   last_reward_ = reward;
-  last_terminated_ = true;
-  last_truncated_ = false;
+  last_terminated_ = terminated;
+  last_truncated_ = truncated;
   last_info_ = info;
 }
 

@@ -16,6 +16,7 @@
 #include "parkbench/rl/network_io.hpp"
 #include "parkbench/rl/ppo.hpp"
 #include "parkbench/rl/ppo_loss.hpp"
+#include "parkbench/score/metrics.hpp"
 
 namespace parkbench {
 
@@ -327,6 +328,10 @@ PlanResult RlSearch::plan(const Scenario& scenario, const PlanOptions& options) 
   // pose free of every obstacle (the env's checker: its margin is >= 0, so at least as strict as
   // the evaluation's) and within the goal tolerances.
   PlanResult result;
+  score::SuccessCriteria goal;
+  goal.position_tol_m = env_config_.goal_position_tol_m;
+  goal.heading_tol_rad = env_config_.goal_heading_tol_rad;
+  goal.vehicle = env_config_.vehicle;
   auto accept = [&](const std::vector<int>& primitives) {
     env.reset(0, reset, step);
     for (const int primitive : primitives) {
@@ -340,18 +345,9 @@ PlanResult RlSearch::plan(const Scenario& scenario, const PlanOptions& options) 
       if (p.direction != 0) direction = p.direction;
       path.push_back({p.state.pose, p.state.steer_rad, direction});
     }
-    const Pose& end = path.back().pose;
-    const double centre_error =
-        std::hypot(geometric_center(end, env_config_.vehicle).x -
-                       geometric_center(scenario.target, env_config_.vehicle).x,
-                   geometric_center(end, env_config_.vehicle).y -
-                       geometric_center(scenario.target, env_config_.vehicle).y);
-    if (centre_error > env_config_.goal_position_tol_m ||
-        std::abs(angle_diff(end.heading_rad, scenario.target.heading_rad)) >
-            env_config_.goal_heading_tol_rad)
+    if (!score::reaches_target(path.back().pose, scenario.target, goal) ||
+        score::first_collision(path, world->checker()) != path.size())
       return false;
-    for (const PathPoint& p : path)
-      if (world->checker().collides(p.pose)) return false;
     result.status = PlanStatus::Success;
     result.path = std::move(path);
     return true;

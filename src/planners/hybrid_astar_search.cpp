@@ -16,6 +16,7 @@
 
 #include "parkbench/core/bicycle_model.hpp"
 #include "parkbench/core/reeds_shepp.hpp"
+#include "parkbench/score/metrics.hpp"
 
 namespace parkbench::detail {
 namespace {
@@ -93,15 +94,6 @@ bool any_collision(const std::vector<Pose>& poses, const CollisionChecker& check
   for (std::size_t i = 0; i < poses.size(); ++i)
     if ((i + 1) % kStride != 0 && checker.collides(poses[i])) return true;
   return false;
-}
-
-//! Index of the first colliding point, or path.size(): the evaluation's test
-//! (score::first_collision; the planners module does not depend on eval).
-std::size_t eval_first_collision(const std::vector<PathPoint>& path,
-                                 const CollisionChecker& checker) {
-  for (std::size_t i = 0; i < path.size(); ++i)
-    if (checker.collides(path[i].pose)) return i;
-  return path.size();
 }
 
 //! One Hybrid A* search, from the start or (reversed) from the goal: PythonRobotics'
@@ -304,7 +296,7 @@ bool Search::analytic_expansion(int id, const Node& current) {
     if (rs_collides(candidates_[index], current.pose, radius_, c_.path_step_m, s_.checker))
       continue;
     motions_ = get_final_path(id, candidates_[index], path_);
-    if (eval_first_collision(path_, s_.judge) != path_.size()) {
+    if (score::first_collision(path_, s_.judge) != path_.size()) {
       ++stats_.rejected_final;
       continue;
     }

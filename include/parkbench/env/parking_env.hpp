@@ -78,6 +78,10 @@ private:
   void advance(const int* action, StepResult& out, bool observe_always) noexcept;
   //! The step from a state where every primitive is masked: ends the episode as Stuck.
   void stuck(StepResult& out) noexcept;
+  //! The end of every step, executed or stuck: the episode's counters into `info`, then `out`
+  //! and the last step's record (observed when `observe_now`).
+  void finish_step(StepInfo& info, double reward, bool terminated, bool truncated, bool observe_now,
+                   StepResult& out) noexcept;
   //! Eq. (2)'s terminal event at `s`, Running when none; writes the goal errors.
   Outcome terminal_outcome(const VehicleState& s, double& position_error_m,
                            double& heading_error_rad) const noexcept;
