@@ -81,7 +81,7 @@ const rl::Checkpoint& policy(const std::string& name) {
 //! Plans every scene of `set` with `planner`; `expansions` reads the planner's own count.
 template <class P, class Expansions, class Fallback>
 void plan_set(benchmark::State& state, const std::string& set, P& planner, Expansions expansions,
-              Fallback fallback) {
+              Fallback fallback, double budget_s = 1.0) {
   const auto found = sets().find(set);
   if (found == sets().end()) {
     state.SkipWithError(("set " + set + ": its data is not on this machine").c_str());
@@ -89,7 +89,7 @@ void plan_set(benchmark::State& state, const std::string& set, P& planner, Expan
   }
   const std::vector<Scenario>& scenes = found->second;
   PlanOptions options;
-  options.time_budget_s = 1.0;
+  options.time_budget_s = budget_s;
   std::vector<double> times;
   double successes = 0.0, expanded = 0.0, by_fallback = 0.0, length = 0.0, pivots = 0.0;
   for (auto _ : state) {
@@ -133,7 +133,8 @@ void BM_SetHybridAStar(benchmark::State& state, const std::string& set) {
 
 //! `variant`: "default"; "tree": the policy's tree alone (no Hybrid A* after it), up to 2000
 //! expansions; "uniform_tree": the same with a uniform prior (prior_weight 0), the baseline of
-//! what the policy's prior saves.
+//! what the policy's prior saves. The two tree variants end at their expansion cap, never at a
+//! deadline (a 60 s budget), so that the count compares the priors and not the machine's load.
 void BM_SetRlSearch(benchmark::State& state, const std::string& set, const std::string& model,
                     const std::string& variant) {
   RlSearchConfig config;
@@ -145,7 +146,8 @@ void BM_SetRlSearch(benchmark::State& state, const std::string& set, const std::
   RlSearch planner(policy(model), config);
   plan_set(
       state, set, planner, [](const RlSearch& p) { return p.last_stats().expansions; },
-      [](const RlSearch& p) { return p.last_stats().by_fallback; });
+      [](const RlSearch& p) { return p.last_stats().by_fallback; },
+      variant == "default" ? 1.0 : 60.0);
 }
 
 //! One plan of the policy's tree alone on a bundled scene, per expansion.

@@ -239,7 +239,11 @@ struct RlSearch::Search {
       for (int primitive = 0; primitive < choices; ++primitive) {
         std::vector<int> hold(static_cast<std::size_t>(heads), primitive);
         if (std::find(kids.begin(), kids.end(), hold) != kids.end()) continue;
-        if (c.action_mask != ActionMaskKind::Off &&
+        // The exact mask allows what the pop's simulation keeps (no collision, within bounds),
+        // so a held primitive is tested only if it is popped: the same tree, without eight
+        // chunk simulations per expansion. The look-ahead mask also rejects chunks that end in
+        // a dead end, which the pop does not see, so it is tested here.
+        if (c.action_mask == ActionMaskKind::Lookahead &&
             !chunk_allowed(env, self.chunking_, n.state, hold.data(), heads, c.action_mask))
           continue;
         kids.push_back(hold);
