@@ -65,15 +65,20 @@ void safe_chunks(const ParkingEnv& env, const LookaheadState& from,
                  const ShieldConfig& config, int count, const int* fill,
                  std::vector<SafeChunk>& out, ActionMaskKind mask) {
   out.clear();
+  // Best first over prefixes, each head simulated only when its prefix is popped (deferred
+  // evaluation): a prefix is queued at its parent's score plus the head's log-probability, an
+  // upper bound of its true score (the simulation can only subtract a pivot penalty), so the
+  // chunks still come out best first, and the choices never popped cost no simulation.
   struct Node {
     double score;
     int depth;  // heads chosen (heads once complete)
     int parent;
     int choice;
-    bool ended;  // the episode ended inside the chunk
+    bool ended;      // the episode ended inside the chunk
+    bool simulated;  // `state` is the state after its head
     LookaheadState state;
   };
-  std::vector<Node> nodes{{0.0, 0, -1, -1, false, from}};
+  std::vector<Node> nodes{{0.0, 0, -1, -1, false, true, from}};
   std::vector<double> log_norm(static_cast<std::size_t>(heads));
   for (int head = 0; head < heads; ++head)
     log_norm[head] = rl::detail::log_sum_exp(logits + head * choices, choices);
@@ -85,6 +90,23 @@ void safe_chunks(const ParkingEnv& env, const LookaheadState& from,
   while (!open.empty() && static_cast<int>(out.size()) < count) {
     const int index = open.top();
     open.pop();
+    if (!nodes[index].simulated) {
+      Node& n = nodes[index];
+      n.state = nodes[static_cast<std::size_t>(n.parent)].state;
+      int changes = 0;
+      bool allowed = true;
+      const LookaheadStep step =
+          simulate_head(env, chunking, n.choice, n.state, changes, mask, allowed);
+      if (!allowed) continue;
+      n.simulated = true;
+      n.ended = step.outcome != Outcome::Running;
+      if (n.ended) n.depth = heads;  // later heads: unexecuted
+      if (changes > 0 && config.pivot_penalty > 0.0) {
+        n.score -= config.pivot_penalty * changes;  // back in the queue at its true score
+        open.push(index);
+        continue;
+      }
+    }
     if (nodes[index].depth == heads) {
       SafeChunk chunk;
       chunk.actions.assign(fill, fill + heads);
@@ -98,20 +120,15 @@ void safe_chunks(const ParkingEnv& env, const LookaheadState& from,
     }
     if (static_cast<int>(nodes.size()) + choices > config.max_nodes) continue;
     const int head = nodes[index].depth;
+    const double score = nodes[index].score;
     for (int choice = 0; choice < choices; ++choice) {
-      Node child = nodes[index];
-      child.parent = index;
-      child.choice = choice;
-      child.depth = head + 1;
-      int changes = 0;
-      bool allowed = true;
-      const LookaheadStep step =
-          simulate_head(env, chunking, choice, child.state, changes, mask, allowed);
-      if (!allowed) continue;
-      child.score +=
-          logits[head * choices + choice] - log_norm[head] - config.pivot_penalty * changes;
-      child.ended = step.outcome != Outcome::Running;
-      if (child.ended) child.depth = heads;  // later heads: unexecuted
+      Node child{score + logits[head * choices + choice] - log_norm[head],
+                 head + 1,
+                 index,
+                 choice,
+                 false,
+                 false,
+                 {}};
       nodes.push_back(child);
       open.push(static_cast<int>(nodes.size()) - 1);
     }
