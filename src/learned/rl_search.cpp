@@ -119,6 +119,13 @@ struct RlSearch::Search {
     double log_prior;
     std::size_t chunk;  // offset of its `heads` actions in `pending`
     int reached{-1};    // the node it reached, once simulated and requeued for its pivots
+    int simulated{-1};  // index into `simulations` when the mask's search drove it
+  };
+  //! A child chunk the mask's search already drove: the pop reads it instead of driving again.
+  struct Simulation {
+    LookaheadState end;
+    Outcome outcome;
+    int direction_changes;
   };
   struct Later {  // the open list pops the lowest priority first, of equal ones the newest
     bool operator()(const Open& a, const Open& b) const {
@@ -133,6 +140,7 @@ struct RlSearch::Search {
   std::vector<Node> nodes;
   std::vector<int> chunks;   // heads actions per node: the chunk that reached it
   std::vector<int> pending;  // heads actions per open entry
+  std::vector<Simulation> simulations;
   std::vector<float> logits;
   std::vector<float> values;
   std::priority_queue<Open, std::vector<Open>, Later> open;
@@ -235,6 +243,7 @@ struct RlSearch::Search {
       kids.clear();
       for (const SafeChunk& kid : allowed_kids) kids.push_back(kid.actions);
     }
+    const std::size_t driven_kids = c.action_mask == ActionMaskKind::Off ? 0 : kids.size();
     if (c.lattice_children)
       for (int primitive = 0; primitive < choices; ++primitive) {
         std::vector<int> hold(static_cast<std::size_t>(heads), primitive);
@@ -253,7 +262,8 @@ struct RlSearch::Search {
     // the policy costs nothing, each deviation its log-odds against the policy's choice.
     double best = 0.0;
     for (int head = 0; head < heads; ++head) best += node_logits[head * choices + kids[0][head]];
-    for (const std::vector<int>& kid : kids) {
+    for (std::size_t k = 0; k < kids.size(); ++k) {
+      const std::vector<int>& kid = kids[k];
       double step = 0.0;
       if (!uniform_prior) {
         double sum = 0.0;
@@ -265,7 +275,13 @@ struct RlSearch::Search {
       if (c.order == SearchOrder::Levin) priority += std::log(n.depth + 2.0);
       if (c.value_weight > 0.0)
         priority -= c.value_weight * values[static_cast<std::size_t>(n.output)];
-      open.push({priority, pushed++, id, log_prior, pending.size(), -1});
+      int simulated = -1;
+      if (k < driven_kids) {
+        const SafeChunk& driven = allowed_kids[k];
+        simulated = static_cast<int>(simulations.size());
+        simulations.push_back({driven.end, driven.outcome, driven.direction_changes});
+      }
+      open.push({priority, pushed++, id, log_prior, pending.size(), -1, simulated});
       pending.insert(pending.end(), kid.begin(), kid.end());
     }
   }
@@ -421,10 +437,18 @@ PlanResult RlSearch::plan(const Scenario& scenario, const PlanOptions& options) 
       append_primitives(chunking_, chunk, search.heads, tail);
       Outcome outcome = Outcome::Running;
       int changes = 0;
-      for (const int primitive : tail) {
-        const LookaheadStep step = env.simulate(end, primitive);
-        changes += step.direction_change ? 1 : 0;
-        if ((outcome = step.outcome) != Outcome::Running) break;
+      if (entry.simulated >= 0) {
+        const Search::Simulation& driven =
+            search.simulations[static_cast<std::size_t>(entry.simulated)];
+        end = driven.end;
+        outcome = driven.outcome;
+        changes = driven.direction_changes;
+      } else {
+        for (const int primitive : tail) {
+          const LookaheadStep step = env.simulate(end, primitive);
+          changes += step.direction_change ? 1 : 0;
+          if ((outcome = step.outcome) != Outcome::Running) break;
+        }
       }
       if (outcome == Outcome::Goal) {
         found = accept(search.primitives_to(entry.parent, tail));

@@ -77,8 +77,10 @@ void safe_chunks(const ParkingEnv& env, const LookaheadState& from,
     bool ended;      // the episode ended inside the chunk
     bool simulated;  // `state` is the state after its head
     LookaheadState state;
+    Outcome outcome;  // of the head's last step
+    int changes;      // direction changes from the chunk's start
   };
-  std::vector<Node> nodes{{0.0, 0, -1, -1, false, true, from}};
+  std::vector<Node> nodes{{0.0, 0, -1, -1, false, true, from, Outcome::Running, 0}};
   std::vector<double> log_norm(static_cast<std::size_t>(heads));
   for (int head = 0; head < heads; ++head)
     log_norm[head] = rl::detail::log_sum_exp(logits + head * choices, choices);
@@ -92,13 +94,16 @@ void safe_chunks(const ParkingEnv& env, const LookaheadState& from,
     open.pop();
     if (!nodes[index].simulated) {
       Node& n = nodes[index];
-      n.state = nodes[static_cast<std::size_t>(n.parent)].state;
+      const Node& parent = nodes[static_cast<std::size_t>(n.parent)];
+      n.state = parent.state;
       int changes = 0;
       bool allowed = true;
       const LookaheadStep step =
           simulate_head(env, chunking, n.choice, n.state, changes, mask, allowed);
       if (!allowed) continue;
       n.simulated = true;
+      n.outcome = step.outcome;
+      n.changes = parent.changes + changes;
       n.ended = step.outcome != Outcome::Running;
       if (n.ended) n.depth = heads;  // later heads: unexecuted
       if (changes > 0 && config.pivot_penalty > 0.0) {
@@ -115,6 +120,8 @@ void safe_chunks(const ParkingEnv& env, const LookaheadState& from,
       chunk.score = nodes[index].score;
       chunk.end = nodes[index].state;
       chunk.ends_episode = nodes[index].ended;
+      chunk.outcome = nodes[index].outcome;
+      chunk.direction_changes = nodes[index].changes;
       out.push_back(std::move(chunk));
       continue;
     }
@@ -128,7 +135,9 @@ void safe_chunks(const ParkingEnv& env, const LookaheadState& from,
                  choice,
                  false,
                  false,
-                 {}};
+                 {},
+                 Outcome::Running,
+                 0};
       nodes.push_back(child);
       open.push(static_cast<int>(nodes.size()) - 1);
     }
