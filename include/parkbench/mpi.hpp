@@ -1,6 +1,5 @@
 #pragma once
 // Module mpi in one include: ranks of a data-parallel job.
-#include "parkbench/mpi/byte_stream.hpp"
 #include "parkbench/mpi/communicator.hpp"
 #include "parkbench/mpi/job.hpp"
 #include "parkbench/mpi/rank_checks.hpp"

@@ -2,14 +2,15 @@
 
 #include <exception>
 
+#include "parkbench/core/byte_stream.hpp"
 #include "parkbench/core/error.hpp"
-#include "parkbench/mpi/byte_stream.hpp"
+#include "parkbench/mpi/communicator.hpp"
 #include "parkbench/mpi/work_share.hpp"
 
 namespace parkbench::eval {
 
 std::string pack_cases(const std::vector<CaseResult>& cases) {
-  mpi::ByteWriter w;
+  ByteWriter w;
   w.put<std::uint64_t>(cases.size());
   for (const CaseResult& c : cases) {
     w.put_string(c.scenario);
@@ -26,7 +27,7 @@ std::string pack_cases(const std::vector<CaseResult>& cases) {
 }
 
 std::vector<CaseResult> unpack_cases(const std::string& bytes) {
-  mpi::ByteReader r(bytes, "unpack_cases");
+  ByteReader r(bytes, "unpack_cases");
   std::vector<CaseResult> cases(static_cast<std::size_t>(r.get<std::uint64_t>()));
   for (CaseResult& c : cases) {
     c.scenario = r.get_string();

@@ -3,7 +3,7 @@
 #include <cassert>
 #include <cmath>
 
-#include "binary_io.hpp"
+#include "parkbench/core/byte_stream.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/rl/network_io.hpp"
 
@@ -57,7 +57,7 @@ void Adam::step(Eigen::Ref<Eigen::VectorXf> params,
 }
 
 std::string Adam::serialize() const {
-  binary::ByteWriter w;
+  ByteWriter w;
   w.put_bytes(kMagic, sizeof(kMagic));
   w.put(kVersion);
   w.put(static_cast<std::uint64_t>(m_.size()));
@@ -74,11 +74,11 @@ std::string Adam::serialize() const {
   }
   w.put(fnv1a(payload.data(), payload.size()));
   w.put_bytes(payload.data(), payload.size());
-  return std::move(w.str());
+  return w.take();
 }
 
 void Adam::deserialize(std::string_view bytes, const std::string& context) {
-  binary::ByteReader r(bytes, context);
+  ByteReader r(bytes, context);
   char magic[8];
   r.get_bytes(magic, sizeof(magic), "magic");
   if (std::memcmp(magic, kMagic, sizeof(kMagic)) != 0)

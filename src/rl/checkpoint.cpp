@@ -13,7 +13,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "binary_io.hpp"
+#include "parkbench/core/byte_stream.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/core/field_table.hpp"
 #include "parkbench/io/atomic_file.hpp"
@@ -184,7 +184,7 @@ std::map<std::string, std::string> parse_meta(const std::string& text, const std
   return meta;
 }
 
-void put_section(binary::ByteWriter& w, const std::string& name, const std::string& payload) {
+void put_section(ByteWriter& w, const std::string& name, const std::string& payload) {
   w.put(static_cast<std::uint32_t>(name.size()));
   w.put_bytes(name.data(), name.size());
   w.put(static_cast<std::uint64_t>(payload.size()));
@@ -206,7 +206,7 @@ std::string serialize_checkpoint(const Checkpoint& checkpoint) {
   for (const auto& [key, value] : meta.fields) meta_text += key + " " + value + "\n";
 
   const std::string window(c.curriculum.window.begin(), c.curriculum.window.end());
-  binary::ByteWriter w;
+  ByteWriter w;
   w.put_bytes(kMagic, sizeof kMagic);
   w.put(kCheckpointVersion);
   const std::uint32_t count =
@@ -222,13 +222,13 @@ std::string serialize_checkpoint(const Checkpoint& checkpoint) {
       throw Error("checkpoint: extra section name '" + name + "' must have 1 to 64 characters");
     put_section(w, name, payload);
   }
-  const std::uint64_t hash = fnv1a(w.str().data(), w.str().size());
+  const std::uint64_t hash = fnv1a(w.bytes().data(), w.bytes().size());
   w.put(hash);
-  return std::move(w.str());
+  return w.take();
 }
 
 Checkpoint deserialize_checkpoint(std::string_view bytes, const std::string& context) {
-  binary::ByteReader r(bytes, context);
+  ByteReader r(bytes, context);
   char magic[8];
   r.get_bytes(magic, sizeof magic, "magic");
   if (std::memcmp(magic, kMagic, sizeof magic) != 0)

@@ -3,7 +3,7 @@
 #include <array>
 #include <cstring>
 
-#include "binary_io.hpp"
+#include "parkbench/core/byte_stream.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
 
@@ -58,7 +58,7 @@ struct Header {
   std::uint64_t checksum{0};
 };
 
-Header read_header(binary::ByteReader& r) {
+Header read_header(ByteReader& r) {
   const std::string& context = r.context();
   char magic[8];
   r.get_bytes(magic, sizeof(magic), "magic");
@@ -92,7 +92,7 @@ Header read_header(binary::ByteReader& r) {
   return header;
 }
 
-void read_payload(binary::ByteReader& r, const Header& header, Vec<float>& values) {
+void read_payload(ByteReader& r, const Header& header, Vec<float>& values) {
   const std::string& context = r.context();
   if (header.count != static_cast<std::uint64_t>(values.size()))
     throw Error(context + ": stores " + std::to_string(header.count) +
@@ -131,7 +131,7 @@ std::uint64_t parameter_count(const NetworkConfig& c) {
 }
 
 std::string serialize_network(const PolicyNetwork& network) {
-  binary::ByteWriter w;
+  ByteWriter w;
   w.put_bytes(kMagic, sizeof(kMagic));
   w.put(kVersion);
   for (const std::int32_t field : config_fields(network.config())) w.put(field);
@@ -140,16 +140,16 @@ std::string serialize_network(const PolicyNetwork& network) {
   w.put(static_cast<std::uint64_t>(values.size()));
   w.put(fnv1a(values.data(), bytes));
   w.put_bytes(values.data(), bytes);
-  return std::move(w.str());
+  return w.take();
 }
 
 NetworkConfig read_network_config(std::string_view bytes, const std::string& context) {
-  binary::ByteReader r(bytes, context);
+  ByteReader r(bytes, context);
   return read_header(r).config;
 }
 
 PolicyNetwork deserialize_network(std::string_view bytes, const std::string& context) {
-  binary::ByteReader r(bytes, context);
+  ByteReader r(bytes, context);
   const Header header = read_header(r);
   PolicyNetwork network(header.config);
   read_payload(r, header, network.parameters());
@@ -157,7 +157,7 @@ PolicyNetwork deserialize_network(std::string_view bytes, const std::string& con
 }
 
 void load_parameters(PolicyNetwork& network, std::string_view bytes, const std::string& context) {
-  binary::ByteReader r(bytes, context);
+  ByteReader r(bytes, context);
   const Header header = read_header(r);
   if (header.config != network.config())
     throw Error(context + ": stored network architecture differs from this network's");

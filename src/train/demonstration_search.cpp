@@ -8,9 +8,10 @@
 #include <optional>
 #include <thread>
 
+#include "parkbench/core/byte_stream.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/core/rng.hpp"
-#include "parkbench/mpi/byte_stream.hpp"
+#include "parkbench/mpi/communicator.hpp"
 #include "parkbench/mpi/work_share.hpp"
 
 namespace parkbench::train {
@@ -147,7 +148,7 @@ void run_parallel(int count, int threads, const Work& work,
 }  // namespace
 
 namespace {
-void pack_outcome(mpi::ByteWriter& w, const SearchOutcome& o) {
+void pack_outcome(ByteWriter& w, const SearchOutcome& o) {
   w.put<std::uint8_t>(o.demo ? 1 : 0);
   if (o.demo) {
     w.put_string(o.demo->scenario);
@@ -158,7 +159,7 @@ void pack_outcome(mpi::ByteWriter& w, const SearchOutcome& o) {
   w.put(o.time_s);
 }
 
-SearchOutcome unpack_outcome(mpi::ByteReader& r) {
+SearchOutcome unpack_outcome(ByteReader& r) {
   SearchOutcome o;
   if (r.get<std::uint8_t>()) {
     rl::Demonstration d;
@@ -176,7 +177,7 @@ SearchOutcome unpack_outcome(mpi::ByteReader& r) {
 void exchange_outcomes(const mpi::Communicator& comm, int n, int per_world,
                        std::vector<SearchOutcome>& base, std::vector<SearchOutcome>& extra) {
   const mpi::Block mine = mpi::my_block(n, comm);
-  mpi::ByteWriter w;
+  ByteWriter w;
   for (int i = mine.begin; i < mine.end(); ++i) pack_outcome(w, base[static_cast<std::size_t>(i)]);
   for (int job = mine.begin * per_world; job < mine.end() * per_world; ++job)
     pack_outcome(w, extra[static_cast<std::size_t>(job)]);
@@ -184,8 +185,8 @@ void exchange_outcomes(const mpi::Communicator& comm, int n, int per_world,
   for (int rank = 0; rank < comm.size(); ++rank) {
     if (rank == comm.rank()) continue;
     const mpi::Block b = mpi::block_of(n, rank, comm.size());
-    mpi::ByteReader r(pieces[static_cast<std::size_t>(rank)],
-                      "demonstrations of rank " + std::to_string(rank));
+    ByteReader r(pieces[static_cast<std::size_t>(rank)],
+                 "demonstrations of rank " + std::to_string(rank));
     for (int i = b.begin; i < b.end(); ++i) base[static_cast<std::size_t>(i)] = unpack_outcome(r);
     for (int job = b.begin * per_world; job < b.end() * per_world; ++job)
       extra[static_cast<std::size_t>(job)] = unpack_outcome(r);

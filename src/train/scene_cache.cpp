@@ -4,7 +4,9 @@
 #include <cstdint>
 #include <cstring>
 #include <nlohmann/json.hpp>
+#include <string_view>
 
+#include "parkbench/core/byte_stream.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/io/json_file.hpp"
@@ -14,111 +16,63 @@ namespace parkbench::train {
 namespace {
 constexpr char kMagic[8] = {'P', 'B', 'S', 'C', 'E', 'N', 'E', '1'};
 
-class Writer {
-public:
-  template <class T>
-  void put(T v) {
-    out.append(reinterpret_cast<const char*>(&v), sizeof v);
-  }
-  void put(const std::string& s) {
-    put(static_cast<std::uint64_t>(s.size()));
-    out.append(s);
-  }
-  void put(const Point2& p) {
-    put(p.x);
-    put(p.y);
-  }
-  void put(const Pose& p) {
-    put(p.x);
-    put(p.y);
-    put(p.heading_rad);
-  }
-  std::string out;
-};
-
-class Reader {
-public:
-  Reader(const std::string& bytes, std::size_t end, std::string context)
-      : bytes_(bytes), end_(end), context_(std::move(context)) {}
-  template <class T>
-  T get() {
-    T v;
-    need(sizeof v);
-    std::memcpy(&v, bytes_.data() + pos_, sizeof v);
-    pos_ += sizeof v;
-    return v;
-  }
-  std::string text() {
-    const auto n = get<std::uint64_t>();
-    need(n);
-    std::string s = bytes_.substr(pos_, n);
-    pos_ += n;
-    return s;
-  }
-  std::uint64_t count(std::size_t item_bytes) {
-    const auto n = get<std::uint64_t>();
-    // A damaged count cannot make us allocate beyond the file (division: no overflow).
-    if (n > (end_ - pos_) / item_bytes) throw Error(context_ + ": truncated scene cache");
-    return n;
-  }
-  Point2 point() {
-    Point2 p;
-    p.x = get<double>();
-    p.y = get<double>();
-    return p;
-  }
-  Pose pose() {
-    Pose p;
-    p.x = get<double>();
-    p.y = get<double>();
-    p.heading_rad = get<double>();
-    return p;
-  }
-  bool done() const { return pos_ == end_; }
-
-private:
-  void need(std::uint64_t n) const {
-    if (n > end_ - pos_) throw Error(context_ + ": truncated scene cache");
-  }
-  const std::string& bytes_;
-  std::size_t end_;
-  std::string context_;
-  std::size_t pos_{sizeof kMagic};
-};
+// Poses and points field by field: the file's layout does not depend on the structs' padding.
+void put_point(ByteWriter& w, const Point2& p) {
+  w.put(p.x);
+  w.put(p.y);
+}
+void put_pose(ByteWriter& w, const Pose& p) {
+  w.put(p.x);
+  w.put(p.y);
+  w.put(p.heading_rad);
+}
+Point2 get_point(ByteReader& r) {
+  Point2 p;
+  p.x = r.get<double>("a point");
+  p.y = r.get<double>("a point");
+  return p;
+}
+Pose get_pose(ByteReader& r) {
+  Pose p;
+  p.x = r.get<double>("a pose");
+  p.y = r.get<double>("a pose");
+  p.heading_rad = r.get<double>("a pose");
+  return p;
+}
 }  // namespace
 
 void save_scene_cache(const std::filesystem::path& file, const std::string& key,
                       const SceneSet& set) {
-  Writer w;
-  w.out.append(kMagic, sizeof kMagic);
-  w.put(key);
+  ByteWriter w;
+  w.put_bytes(kMagic, sizeof kMagic);
+  w.put_string(key);
   w.put(static_cast<std::uint64_t>(set.scenes.size()));
   for (const Scenario& s : set.scenes) {
-    w.put(s.name);
-    w.put(s.source_path);
-    w.put(s.start);
-    w.put(s.target);
+    w.put_string(s.name);
+    w.put_string(s.source_path);
+    put_pose(w, s.start);
+    put_pose(w, s.target);
     w.put(static_cast<std::uint64_t>(s.obstacles.size()));
     for (const Polyline& p : s.obstacles) {
       w.put(static_cast<std::uint64_t>(p.nodes.size()));
-      for (const Point2& q : p.nodes) w.put(q);
+      for (const Point2& q : p.nodes) put_point(w, q);
     }
     w.put(static_cast<std::uint64_t>(s.obstacle_points.size()));
-    for (const Point2& q : s.obstacle_points) w.put(q);
+    for (const Point2& q : s.obstacle_points) put_point(w, q);
     w.put(static_cast<std::uint64_t>(s.dropped_outliers));
   }
   w.put(static_cast<std::uint64_t>(set.groups.groups.size()));
   for (const SceneGroup& g : set.groups.groups) {
-    w.put(g.name);
-    w.put(g.family);
+    w.put_string(g.name);
+    w.put_string(g.family);
     w.put(static_cast<std::int32_t>(g.level));
   }
   w.put(static_cast<std::uint64_t>(set.groups.scenario_group.size()));
   for (int g : set.groups.scenario_group) w.put(static_cast<std::int32_t>(g));
   w.put(static_cast<std::uint64_t>(set.summary.size()));
-  for (const std::string& line : set.summary) w.put(line);
-  w.put(fnv1a(w.out.data(), w.out.size()));
-  io::write_file_atomically(file, w.out);
+  for (const std::string& line : set.summary) w.put_string(line);
+  w.put(fnv1a(w.bytes().data(), w.bytes().size()));
+  io::write_file_atomically(file, w.bytes());
 }
 
 std::optional<SceneSet> load_scene_cache(const std::filesystem::path& file,
@@ -134,34 +88,34 @@ std::optional<SceneSet> load_scene_cache(const std::filesystem::path& file,
   if (fnv1a(bytes.data(), end) != hash)
     throw Error(context +
                 ": checksum mismatch (the scene cache is damaged); delete it to regenerate");
-  Reader r(bytes, end, context);
-  if (r.text() != key) return std::nullopt;  // made for other sources
+  ByteReader r(std::string_view(bytes).substr(sizeof kMagic, end - sizeof kMagic), context);
+  if (r.get_string("the key") != key) return std::nullopt;  // made for other sources
   SceneSet set;
-  set.scenes.resize(r.count(1));
+  set.scenes.resize(r.get_count(1, "the scene count"));
   for (Scenario& s : set.scenes) {
-    s.name = r.text();
-    s.source_path = r.text();
-    s.start = r.pose();
-    s.target = r.pose();
-    s.obstacles.resize(r.count(8));
+    s.name = r.get_string("a scene name");
+    s.source_path = r.get_string("a source path");
+    s.start = get_pose(r);
+    s.target = get_pose(r);
+    s.obstacles.resize(r.get_count(8, "an obstacle count"));
     for (Polyline& p : s.obstacles) {
-      p.nodes.resize(r.count(16));
-      for (Point2& q : p.nodes) q = r.point();
+      p.nodes.resize(r.get_count(16, "a polyline's node count"));
+      for (Point2& q : p.nodes) q = get_point(r);
     }
-    s.obstacle_points.resize(r.count(16));
-    for (Point2& q : s.obstacle_points) q = r.point();
-    s.dropped_outliers = static_cast<std::size_t>(r.get<std::uint64_t>());
+    s.obstacle_points.resize(r.get_count(16, "an obstacle point count"));
+    for (Point2& q : s.obstacle_points) q = get_point(r);
+    s.dropped_outliers = static_cast<std::size_t>(r.get<std::uint64_t>("dropped outliers"));
   }
-  set.groups.groups.resize(r.count(1));
+  set.groups.groups.resize(r.get_count(1, "the group count"));
   for (SceneGroup& g : set.groups.groups) {
-    g.name = r.text();
-    g.family = r.text();
-    g.level = r.get<std::int32_t>();
+    g.name = r.get_string("a group name");
+    g.family = r.get_string("a group family");
+    g.level = r.get<std::int32_t>("a group level");
   }
-  set.groups.scenario_group.resize(r.count(4));
-  for (int& g : set.groups.scenario_group) g = r.get<std::int32_t>();
-  set.summary.resize(r.count(8));
-  for (std::string& line : set.summary) line = r.text();
+  set.groups.scenario_group.resize(r.get_count(4, "the scene-to-group count"));
+  for (int& g : set.groups.scenario_group) g = r.get<std::int32_t>("a scene's group");
+  set.summary.resize(r.get_count(8, "the summary's line count"));
+  for (std::string& line : set.summary) line = r.get_string("a summary line");
   if (!r.done()) throw Error(context + ": trailing bytes in the scene cache");
   if (!set.groups.empty()) {
     try {

@@ -96,4 +96,20 @@ inline std::string broadcast_string(const Communicator& comm, const std::string&
   return std::string(bytes.begin(), bytes.end());
 }
 
+//! Every rank's string, in rank order (one string per rank): with core/byte_stream.hpp, the
+//! results of each rank's share of a job.
+inline std::vector<std::string> allgather_strings(const Communicator& comm,
+                                                  const std::string& mine) {
+  std::vector<std::uint8_t> bytes;
+  std::vector<std::size_t> sizes;
+  comm.allgather(mine.data(), mine.size(), bytes, sizes);
+  std::vector<std::string> out;
+  std::size_t at = 0;
+  for (std::size_t s : sizes) {
+    out.emplace_back(reinterpret_cast<const char*>(bytes.data()) + at, s);
+    at += s;
+  }
+  return out;
+}
+
 }  // namespace parkbench::mpi
