@@ -28,6 +28,8 @@
 #include <string>
 #include <type_traits>
 
+#include "parkbench/core/error.hpp"
+
 namespace parkbench::config {
 
 //! One name of an enum's JSON form.
@@ -58,6 +60,23 @@ std::string names_list(const Choice<E> (&names)[N]) {
   std::string list;
   for (const Choice<E>& c : names) list += (list.empty() ? "" : ", ") + std::string(c.name);
   return list;
+}
+
+//! The value named `name` in `names`; throws parkbench::Error
+//! "<what> = '<name>' is unknown (known: a, b, c)" for a name the table lacks.
+template <class E, std::size_t N>
+E value_of(const std::string& name, const Choice<E> (&names)[N], const std::string& what) {
+  for (const Choice<E>& c : names)
+    if (name == c.name) return c.value;
+  throw Error(what + " = '" + name + "' is unknown (known: " + names_list(names) + ")");
+}
+
+//! Whether `names` has `value`: validate()'s check of an enum field (a cast may make any value).
+template <class E, std::size_t N>
+bool is_named(E value, const Choice<E> (&names)[N]) {
+  for (const Choice<E>& c : names)
+    if (c.value == value) return true;
+  return false;
 }
 
 //! The JSON key of a radian field: "max_steer_rad" -> "max_steer_deg".

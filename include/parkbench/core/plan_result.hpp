@@ -7,26 +7,21 @@
 #include <utility>
 #include <vector>
 
+#include "parkbench/core/field_table.hpp"
 #include "parkbench/core/path_point.hpp"
 
 namespace parkbench {
 
 enum class PlanStatus { Success, NoPath, Timeout, StartInCollision, InvalidInput };
+inline constexpr config::Choice<PlanStatus> kPlanStatusNames[] = {
+    {"success", PlanStatus::Success},
+    {"no_path", PlanStatus::NoPath},
+    {"timeout", PlanStatus::Timeout},
+    {"start_in_collision", PlanStatus::StartInCollision},
+    {"invalid_input", PlanStatus::InvalidInput}};
 
 inline const char* to_string(PlanStatus status) {
-  switch (status) {
-    case PlanStatus::Success:
-      return "success";
-    case PlanStatus::NoPath:
-      return "no_path";
-    case PlanStatus::Timeout:
-      return "timeout";
-    case PlanStatus::StartInCollision:
-      return "start_in_collision";
-    case PlanStatus::InvalidInput:
-      return "invalid_input";
-  }
-  return "unknown";
+  return config::name_of(status, kPlanStatusNames);
 }
 
 //! What every planner returns. `path` is sampled at most 0.1 m apart and starts at the start pose.
