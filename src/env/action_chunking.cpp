@@ -6,15 +6,7 @@
 
 namespace parkbench {
 
-const char* to_string(ChunkMode mode) {
-  switch (mode) {
-    case ChunkMode::Sequence:
-      return "sequence";
-    case ChunkMode::Repeat:
-      return "repeat";
-  }
-  return "unknown";
-}
+const char* to_string(ChunkMode mode) { return config::name_of(mode, kChunkModeNames); }
 
 void ActionChunkingConfig::validate() const {
   // An upper limit keeps a typo (400 instead of 4) from silently producing a huge action head.

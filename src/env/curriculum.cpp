@@ -18,19 +18,7 @@ namespace {
 using ::parkbench::detail::require;
 }  // namespace
 
-const char* to_string(StartMode mode) {
-  switch (mode) {
-    case StartMode::RolloutHeading:
-      return "rollout_heading";
-    case StartMode::SampledHeading:
-      return "sampled_heading";
-    case StartMode::LoggedStart:
-      return "logged_start";
-    case StartMode::Demonstration:
-      return "demonstration";
-  }
-  return "unknown";
-}
+const char* to_string(StartMode mode) { return config::name_of(mode, kStartModeNames); }
 
 std::vector<CurriculumStage> default_curriculum_stages() {
   // Distances grow so that each stage overlaps the previous one; heading ranges grow to ±100 deg,
@@ -46,9 +34,8 @@ std::vector<CurriculumStage> default_curriculum_stages() {
 
 void CurriculumStage::validate(int stage) const {
   const std::string owner = "CurriculumConfig.stages[" + std::to_string(stage - 1) + "]";
-  require(mode == StartMode::RolloutHeading || mode == StartMode::SampledHeading ||
-              mode == StartMode::LoggedStart || mode == StartMode::Demonstration,
-          owner, "mode", static_cast<int>(mode), "unknown start mode");
+  require(config::is_named(mode, kStartModeNames), owner, "mode", static_cast<int>(mode),
+          "must be one of " + config::names_list(kStartModeNames));
   require(std::isfinite(min_share) && min_share >= 0.0 && min_share <= 1.0, owner, "min_share",
           min_share, "must be in [0, 1]");
   require(std::isfinite(max_share) && max_share >= min_share && max_share <= 1.0, owner,

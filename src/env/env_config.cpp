@@ -55,29 +55,12 @@ void EnvConfig::validate() const {
           owner, "goal_heading_tol_rad", goal_heading_tol_rad, "must be in (0, pi]");
   require(max_episode_steps >= 1, owner, "max_episode_steps", max_episode_steps, "must be >= 1");
   require_non_negative(owner, "bounds_margin_m", bounds_margin_m);
-  require(action_mask == ActionMaskKind::Off || action_mask == ActionMaskKind::Exact ||
-              action_mask == ActionMaskKind::Lookahead,
-          owner, "action_mask", static_cast<int>(action_mask), "must be off, exact or lookahead");
+  require(config::is_named(action_mask, kActionMaskNames), owner, "action_mask",
+          static_cast<int>(action_mask), "must be one of " + config::names_list(kActionMaskNames));
   require(!observation.action_mask_features || action_mask != ActionMaskKind::Off, owner,
           "observation.action_mask_features", 1, "needs action_mask exact or lookahead");
 }
 
-const char* to_string(Outcome outcome) {
-  switch (outcome) {
-    case Outcome::Running:
-      return "running";
-    case Outcome::Goal:
-      return "goal";
-    case Outcome::Collision:
-      return "collision";
-    case Outcome::OutOfBounds:
-      return "out_of_bounds";
-    case Outcome::Truncated:
-      return "truncated";
-    case Outcome::Stuck:
-      return "stuck";
-  }
-  return "unknown";
-}
+const char* to_string(Outcome outcome) { return config::name_of(outcome, kOutcomeNames); }
 
 }  // namespace parkbench

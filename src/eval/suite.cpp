@@ -127,17 +127,7 @@ std::string describe(const generator::GeneratorConfig& config, const generator::
 
 }  // namespace
 
-const char* to_string(SeedRange range) {
-  switch (range) {
-    case SeedRange::Train:
-      return "train";
-    case SeedRange::Validation:
-      return "validation";
-    case SeedRange::Test:
-      return "test";
-  }
-  return "?";
-}
+const char* to_string(SeedRange range) { return config::name_of(range, kSeedRangeNames); }
 
 SeedRange seed_range(std::uint64_t seed) {
   if (seed >= parkbench::kTestSeedBegin && seed < parkbench::kSeedEnd) return SeedRange::Test;

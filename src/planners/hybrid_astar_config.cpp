@@ -11,7 +11,7 @@ namespace parkbench {
 namespace {
 
 //! The library's field check with this file's owner.
-void require(bool ok, const char* field, double value, const char* reason) {
+void require(bool ok, const char* field, double value, const std::string& reason) {
   ::parkbench::detail::require(ok, "HybridAStarConfig", field, value, reason);
 }
 void require_positive(const char* field, double value) {
@@ -37,8 +37,9 @@ void HybridAStarConfig::validate() const {
   require_non_negative("steer_change_cost", steer_change_cost);
   require_non_negative("steer_cost", steer_cost);
   require_non_negative("heuristic_cost", heuristic_cost);
-  require(heuristic == HybridHeuristic::Holonomic || heuristic == HybridHeuristic::ReedsSheppGrid,
-          "heuristic", static_cast<int>(heuristic), "must be holonomic or reeds_shepp_grid");
+  require(config::is_named(heuristic, kHybridHeuristicNames), "heuristic",
+          static_cast<int>(heuristic),
+          "must be one of " + config::names_list(kHybridHeuristicNames));
   require_non_negative("shot_spacing_m", shot_spacing_m);
   require(max_shot_candidates >= 0 && max_shot_candidates <= 1000, "max_shot_candidates",
           max_shot_candidates, "must be in [0, 1000] (0: all)");
@@ -59,14 +60,11 @@ double HybridAStarConfig::heuristic_robot_radius() const {
 }
 
 const char* to_string(HybridHeuristic heuristic) {
-  return heuristic == HybridHeuristic::Holonomic ? "holonomic" : "reeds_shepp_grid";
+  return config::name_of(heuristic, kHybridHeuristicNames);
 }
 
 HybridHeuristic hybrid_heuristic_from_string(const std::string& name) {
-  if (name == "holonomic") return HybridHeuristic::Holonomic;
-  if (name == "reeds_shepp_grid") return HybridHeuristic::ReedsSheppGrid;
-  throw Error("HybridAStarConfig: heuristic = '" + name +
-              "' is unknown (known: holonomic, reeds_shepp_grid)");
+  return config::value_of(name, kHybridHeuristicNames, "HybridAStarConfig: heuristic");
 }
 
 std::vector<std::string> HybridAStarConfig::preset_names() {

@@ -10,36 +10,23 @@ namespace parkbench {
 namespace {
 
 //! The library's field check with this file's owner.
-void require(bool ok, const char* field, double value, const char* reason) {
+void require(bool ok, const char* field, double value, const std::string& reason) {
   ::parkbench::detail::require(ok, "OmplPlannerConfig", field, value, reason);
 }
 
 }  // namespace
 
 const char* to_string(OmplAlgorithm algorithm) {
-  switch (algorithm) {
-    case OmplAlgorithm::RrtConnect:
-      return "rrtconnect";
-    case OmplAlgorithm::RrtStar:
-      return "rrtstar";
-    case OmplAlgorithm::BitStar:
-      return "bitstar";
-  }
-  return "?";
+  return config::name_of(algorithm, kOmplAlgorithmNames);
 }
 
 OmplAlgorithm ompl_algorithm_from_string(const std::string& name) {
-  if (name == "rrtconnect") return OmplAlgorithm::RrtConnect;
-  if (name == "rrtstar") return OmplAlgorithm::RrtStar;
-  if (name == "bitstar") return OmplAlgorithm::BitStar;
-  throw Error("OmplPlannerConfig: algorithm = '" + name +
-              "' is unknown (known: rrtconnect, rrtstar, bitstar)");
+  return config::value_of(name, kOmplAlgorithmNames, "OmplPlannerConfig: algorithm");
 }
 
 void OmplPlannerConfig::validate() const {
-  require(algorithm == OmplAlgorithm::RrtConnect || algorithm == OmplAlgorithm::RrtStar ||
-              algorithm == OmplAlgorithm::BitStar,
-          "algorithm", static_cast<int>(algorithm), "must be rrtconnect, rrtstar or bitstar");
+  require(config::is_named(algorithm, kOmplAlgorithmNames), "algorithm",
+          static_cast<int>(algorithm), "must be one of " + config::names_list(kOmplAlgorithmNames));
   require(std::isfinite(range_m) && range_m >= 0.0, "range_m", range_m,
           "must be finite and >= 0 (0: OMPL's default)");
   require(

@@ -181,7 +181,7 @@ bool cpu_has_avx2_fma() {
 
 Isa initial_isa() {
   const char* forced = std::getenv("PARKBENCH_KERNELS");
-  if (forced && std::strcmp(forced, "generic") == 0) return Isa::Generic;
+  if (forced && std::strcmp(forced, to_string(Isa::Generic)) == 0) return Isa::Generic;
   return cpu_has_avx2_fma() ? Isa::Avx2Fma : Isa::Generic;
 }
 
@@ -203,7 +203,7 @@ void run(const Block& k) {
 
 }  // namespace
 
-const char* to_string(Isa isa) { return isa == Isa::Avx2Fma ? "avx2_fma" : "generic"; }
+const char* to_string(Isa isa) { return config::name_of(isa, kIsaNames); }
 
 Isa active_isa() { return current(); }
 

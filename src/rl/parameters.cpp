@@ -20,13 +20,7 @@ template class Parameters<float>;
 template class Parameters<double>;
 
 const char* to_string(Activation activation) {
-  switch (activation) {
-    case Activation::Tanh:
-      return "tanh";
-    case Activation::ReLU:
-      return "relu";
-  }
-  return "unknown";
+  return config::name_of(activation, kActivationNames);
 }
 
 }  // namespace parkbench::rl

@@ -28,17 +28,7 @@ void SmootherConfig::validate() const {
 }
 
 const char* to_string(SegmentOutcome outcome) {
-  switch (outcome) {
-    case SegmentOutcome::Smoothed:
-      return "smoothed";
-    case SegmentOutcome::Repaired:
-      return "repaired";
-    case SegmentOutcome::Kept:
-      return "kept";
-    case SegmentOutcome::Short:
-      return "short";
-  }
-  return "unknown";
+  return config::name_of(outcome, kSegmentOutcomeNames);
 }
 
 std::size_t SmoothedPath::kept() const {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "parkbench/core/field_table.hpp"
 #include "parkbench/core/scenario.hpp"
 #include "parkbench/eval/evaluation.hpp"
 #include "parkbench/generator/scene_generator.hpp"
@@ -19,7 +20,9 @@ namespace parkbench::eval {
 
 //! Which reserved seed range (generator/scene_generator.hpp) a generated set's seed lies in.
 enum class SeedRange { Train, Validation, Test };
-const char* to_string(SeedRange range);  //!< "train", "validation", "test"
+inline constexpr config::Choice<SeedRange> kSeedRangeNames[] = {
+    {"train", SeedRange::Train}, {"validation", SeedRange::Validation}, {"test", SeedRange::Test}};
+const char* to_string(SeedRange range);  //!< its name in kSeedRangeNames
 //! Throws parkbench::Error when `seed` lies outside every reserved range.
 SeedRange seed_range(std::uint64_t seed);
 

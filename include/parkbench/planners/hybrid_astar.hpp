@@ -28,17 +28,17 @@ enum class HybridHeuristic {
   //! and gives blocked cells next to free ones a value, so the slot is never walled off.
   ReedsSheppGrid,
 };
+inline constexpr config::Choice<HybridHeuristic> kHybridHeuristicNames[] = {
+    {"holonomic", HybridHeuristic::Holonomic},
+    {"reeds_shepp_grid", HybridHeuristic::ReedsSheppGrid}};
+//! Its name in kHybridHeuristicNames.
 const char* to_string(HybridHeuristic heuristic);
-//! "holonomic" or "reeds_shepp_grid"; throws parkbench::Error naming the value otherwise.
+//! A name of kHybridHeuristicNames; throws parkbench::Error naming the value otherwise.
 HybridHeuristic hybrid_heuristic_from_string(const std::string& name);
 
 //! Defaults: our configuration (faster and with shorter paths than the paper's on ParkBench,
 //! see docs/planners.md). The paper's best configuration (appendix E, bold row) is
 //! preset("paper"), and appendix E's "new values" are preset("paper_new").
-inline constexpr config::Choice<HybridHeuristic> kHybridHeuristicNames[] = {
-    {"holonomic", HybridHeuristic::Holonomic},
-    {"reeds_shepp_grid", HybridHeuristic::ReedsSheppGrid}};
-
 struct HybridAStarConfig {
   double xy_resolution_m{0.5};                 //!< (x, y) cell edge of the search grid [m]
   double yaw_resolution_rad{deg_to_rad(5.0)};  //!< heading bin of the search grid [rad]

@@ -21,15 +21,14 @@ enum class OmplAlgorithm {
   RrtStar,     //!< og::RRTstar: anytime, uses the whole budget
   BitStar,     //!< og::BITstar without pruning (pruning crashes OMPL 1.5.2 on these scenes)
 };
-//! "rrtconnect", "rrtstar", "bitstar".
-const char* to_string(OmplAlgorithm algorithm);
-//! Throws parkbench::Error naming the value and the known ones.
-OmplAlgorithm ompl_algorithm_from_string(const std::string& name);
-
 inline constexpr config::Choice<OmplAlgorithm> kOmplAlgorithmNames[] = {
     {"rrtconnect", OmplAlgorithm::RrtConnect},
     {"rrtstar", OmplAlgorithm::RrtStar},
     {"bitstar", OmplAlgorithm::BitStar}};
+//! Its name in kOmplAlgorithmNames.
+const char* to_string(OmplAlgorithm algorithm);
+//! Throws parkbench::Error naming the value and the known ones.
+OmplAlgorithm ompl_algorithm_from_string(const std::string& name);
 
 struct OmplPlannerConfig {
   OmplAlgorithm algorithm{OmplAlgorithm::RrtConnect};  //!< which OMPL planner

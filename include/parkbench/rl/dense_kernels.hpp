@@ -14,10 +14,14 @@
 // environment forces the portable set.
 #include <cstddef>
 
+#include "parkbench/core/field_table.hpp"
+
 namespace parkbench::rl::kernels {
 
 enum class Isa { Generic, Avx2Fma };
-//! "generic" or "avx2_fma".
+inline constexpr config::Choice<Isa> kIsaNames[] = {{"generic", Isa::Generic},
+                                                    {"avx2_fma", Isa::Avx2Fma}};
+//! Its name in kIsaNames.
 const char* to_string(Isa isa);
 //! The set in use.
 Isa active_isa();

@@ -56,6 +56,11 @@ enum class SegmentOutcome {
   Kept,      //!< every window collided (or the shooting failed): the planner's segment is kept
   Short,     //!< shorter than min_segment_m: kept as planned
 };
+inline constexpr config::Choice<SegmentOutcome> kSegmentOutcomeNames[] = {
+    {"smoothed", SegmentOutcome::Smoothed},
+    {"repaired", SegmentOutcome::Repaired},
+    {"kept", SegmentOutcome::Kept},
+    {"short", SegmentOutcome::Short}};
 const char* to_string(SegmentOutcome outcome);
 
 //! One piece of a smoothed path, driven without stopping (a gear segment, or a part of one):
