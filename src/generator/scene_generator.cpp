@@ -23,25 +23,13 @@
 
 namespace parkbench::generator {
 
-const char* to_string(Family family) {
-  switch (family) {
-    case Family::RearIn:
-      return "rear_in";
-    case Family::HeadIn:
-      return "head_in";
-    case Family::Parallel:
-      return "parallel";
-    case Family::Angled:
-      return "angled";
-  }
-  return "?";
-}
+const char* to_string(Family family) { return config::name_of(family, kFamilyNames); }
 
 Family family_from_string(const std::string& name) {
-  for (const Family f : {Family::RearIn, Family::HeadIn, Family::Parallel, Family::Angled})
-    if (name == to_string(f)) return f;
+  for (const config::Choice<Family>& f : kFamilyNames)
+    if (name == f.name) return f.value;
   throw Error("unknown scene family '" + name +
-              "'; known families: rear_in, head_in, parallel, angled");
+              "'; known families: " + config::names_list(kFamilyNames));
 }
 
 namespace {

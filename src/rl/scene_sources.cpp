@@ -1,10 +1,13 @@
 // Validation of the scene sources and of the pipeline sections of TrainConfig.
 #include "parkbench/rl/scene_sources.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 
 #include "parkbench/core/detail/require.hpp"
 #include "parkbench/core/error.hpp"
+#include "parkbench/core/scene_families.hpp"
 #include "parkbench/core/seed_ranges.hpp"
 #include "parkbench/rl/train_config.hpp"
 
@@ -16,12 +19,14 @@ using ::parkbench::detail::require;
 void SceneSources::validate(const std::string& owner, std::uint64_t seed_begin,
                             std::uint64_t seed_end, const std::string& range) const {
   require(threads >= 1, owner, "threads", threads, "must be >= 1");
-  // The generator's family names (generator::to_string(Family)); checked here without
-  // linking the generator, which sits above this library.
+  // The generator's family names, from core: the generator sits above this library.
+  std::string families;
+  for (const char* f : kSceneFamilyNames)
+    families += (families.empty() ? "" : ", ") + std::string(f);
   auto require_family = [&](const std::string& family, const std::string& field) {
-    require(
-        family == "rear_in" || family == "head_in" || family == "parallel" || family == "angled",
-        owner, field + ".family", family, "is not one of rear_in, head_in, parallel, angled");
+    const bool known = std::find(std::begin(kSceneFamilyNames), std::end(kSceneFamilyNames),
+                                 family) != std::end(kSceneFamilyNames);
+    require(known, owner, field + ".family", family, "is not one of " + families);
   };
   auto require_seed = [&](std::uint64_t seed, const std::string& field) {
     require(seed >= seed_begin && seed < seed_end, owner, field + ".seed", seed,

@@ -153,6 +153,11 @@ TEST_CASE("seeds must lie in a reserved range", "[generator]") {
 TEST_CASE("family names", "[generator]") {
   for (const Family f : {Family::RearIn, Family::HeadIn, Family::Parallel, Family::Angled})
     CHECK(family_from_string(to_string(f)) == f);
+  // The names are core's (what a training config is checked against), in the enum's order.
+  for (std::size_t i = 0; i < std::size(kFamilyNames); ++i) {
+    CHECK(std::string(kFamilyNames[i].name) == kSceneFamilyNames[i]);
+    CHECK(static_cast<std::size_t>(kFamilyNames[i].value) == i);
+  }
   REQUIRE_THROWS_WITH(family_from_string("diagonal"),
                       Contains("unknown scene family 'diagonal'") && Contains("rear_in, head_in"));
 }

@@ -221,7 +221,9 @@ TEST_CASE("Training scenes must come from the training seed range", "[config][se
   c.scenes.generated.back().seed = parkbench::kTestSeedBegin + 5;
   CHECK_THROWS_WITH(c.validate(), Catch::Contains("training seed range"));
   c.scenes.generated.back() = {"garage", "", 3, 10};
-  CHECK_THROWS_WITH(c.validate(), Catch::Contains("family = garage"));
+  CHECK_THROWS_WITH(
+      c.validate(),
+      Catch::Contains("family = garage: is not one of rear_in, head_in, parallel, angled"));
   c.scenes.generated.back() = {"rear_in", "", 0, 10};
   CHECK_THROWS_WITH(c.validate(), Catch::Contains("repeats generated[0]"));
   c.scenes.generated.pop_back();

@@ -10,14 +10,22 @@
 #include <string>
 #include <vector>
 
+#include "parkbench/core/field_table.hpp"
 #include "parkbench/core/scenario.hpp"
+#include "parkbench/core/scene_families.hpp"
 #include "parkbench/core/seed_ranges.hpp"
 #include "parkbench/mpi/communicator.hpp"
 
 namespace parkbench::generator {
 
 enum class Family { RearIn, HeadIn, Parallel, Angled };
-const char* to_string(Family family);  //!< "rear_in", "head_in", "parallel", "angled"
+inline constexpr config::Choice<Family> kFamilyNames[] = {{kSceneFamilyNames[0], Family::RearIn},
+                                                          {kSceneFamilyNames[1], Family::HeadIn},
+                                                          {kSceneFamilyNames[2], Family::Parallel},
+                                                          {kSceneFamilyNames[3], Family::Angled}};
+static_assert(std::size(kFamilyNames) == std::size(kSceneFamilyNames),
+              "every scene family has a name in core/scene_families.hpp");
+const char* to_string(Family family);  //!< its name in kFamilyNames
 //! Throws parkbench::Error naming the unknown family and the known ones.
 Family family_from_string(const std::string& name);
 
