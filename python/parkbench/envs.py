@@ -13,8 +13,9 @@ from ._gym import (HAVE_GYMNASIUM, AutoresetMode, Closed, EnvBase, Seeding, Vect
 from ._inputs import (ScenesLike, check_seed, chunking_json, config_json, curriculum_json,
                       load_scenes)
 
-#: The values of info["outcome"] (the VectorEnv's info["outcome"] holds their index).
-OUTCOMES = ("running", "goal", "collision", "out_of_bounds", "truncated", "stuck")
+#: The values of info["outcome"] (the VectorEnv's info["outcome"] holds their index):
+#: "running", "goal", "collision", "out_of_bounds", "truncated", "stuck" (C++ kOutcomeNames).
+OUTCOMES: Tuple[str, ...] = tuple(_core.OUTCOMES)
 RENDER_MODES = (None, "svg", "rgb_array")
 
 

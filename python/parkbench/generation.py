@@ -10,8 +10,8 @@ from . import _core
 from ._inputs import PathLike, check_seed
 from .planning import _planner_config
 
-#: Families of generate(): "rear_in", "head_in", "parallel", "angled".
-FAMILIES = ("rear_in", "head_in", "parallel", "angled")
+#: Families of generate(): "rear_in", "head_in", "parallel", "angled" (C++ kFamilyNames).
+FAMILIES: Tuple[str, ...] = tuple(_core.FAMILIES)
 #: The reserved seed ranges [begin, end) per purpose (docs/generator.md): training,
 #: validation and test scenes never share a seed.
 SEED_RANGES: Dict[str, Tuple[int, int]] = dict(_core.SEED_RANGES)

@@ -66,7 +66,10 @@ inline py::array_t<std::uint8_t> rgb_array(const render::RgbImage& image) {
 //! and "start_steer_rad"; any other key is a ValueError.
 ResetOptions parse_reset_options(py::handle options);
 
-//! The Python info value of an outcome ("running", "goal", ...), interned once.
+//! The names of kOutcomeNames, indexed by Outcome value (the VectorEnv's info["outcome"] codes),
+//! interned once: the module's OUTCOMES.
+py::tuple outcome_names();
+//! The Python info value of an outcome ("running", "goal", ...): an item of outcome_names().
 py::str outcome_name(Outcome outcome);
 
 }  // namespace parkbench::python

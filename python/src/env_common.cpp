@@ -1,6 +1,6 @@
 #include <pybind11/stl.h>
 
-#include <array>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -169,13 +169,19 @@ static void parse_reset_option(const std::string& key, py::handle value, ResetOp
   }
 }
 
-py::str outcome_name(Outcome outcome) {
+py::tuple outcome_names() {
   // Leaked on purpose: destroying Python objects after the interpreter finalised would crash.
-  static const std::array<py::str, 6>* names = new std::array<py::str, 6>{
-      py::str(to_string(Outcome::Running)),   py::str(to_string(Outcome::Goal)),
-      py::str(to_string(Outcome::Collision)), py::str(to_string(Outcome::OutOfBounds)),
-      py::str(to_string(Outcome::Truncated)), py::str(to_string(Outcome::Stuck))};
-  return (*names)[static_cast<std::size_t>(outcome)];
+  static const py::tuple* names = [] {
+    auto* tuple = new py::tuple(std::size(kOutcomeNames));
+    for (std::size_t i = 0; i < std::size(kOutcomeNames); ++i)
+      (*tuple)[i] = py::str(to_string(static_cast<Outcome>(i)));
+    return tuple;
+  }();
+  return *names;
+}
+
+py::str outcome_name(Outcome outcome) {
+  return outcome_names()[static_cast<std::size_t>(outcome)].cast<py::str>();
 }
 
 }  // namespace parkbench::python

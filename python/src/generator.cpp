@@ -93,6 +93,10 @@ void bind_generator(py::module_& m) {
         return py::make_tuple(names, f.default_level);
       },
       py::arg("family"), py::arg("config_file"));
+  py::tuple families(std::size(generator::kFamilyNames));
+  for (std::size_t i = 0; i < families.size(); ++i)
+    families[i] = py::str(generator::kFamilyNames[i].name);
+  m.attr("FAMILIES") = families;
   m.attr("SEED_RANGES") =
       py::dict(py::arg("train") =
                    py::make_tuple(parkbench::kTrainSeedBegin, parkbench::kValidationSeedBegin),

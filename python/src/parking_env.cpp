@@ -229,6 +229,7 @@ EnvSpec make_spec(const std::vector<Scenario>& scenes, const std::string& config
 }
 
 void bind_parking_env(py::module_& m) {
+  m.attr("OUTCOMES") = outcome_names();
   py::class_<CoreEnv>(m, "ParkingEnv",
                       "One parking env in C++ (see parkbench.ParkingEnv for the Gymnasium class).")
       .def(py::init([](const std::vector<Scenario>& scenes, const std::string& config_json,

@@ -24,6 +24,10 @@ def random_rollout(env, seed, steps, actions_seed=None):
     return out
 
 
+def test_outcome_names():
+    assert pb.OUTCOMES == ("running", "goal", "collision", "out_of_bounds", "truncated", "stuck")
+
+
 def assert_same(a, b):
     assert len(a) == len(b)
     for x, y in zip(a, b):

@@ -43,8 +43,12 @@ def test_checked_sets_are_solvable():
     assert plan.status in {"success", "no_path"}  # the check may have used the primitive expert
 
 
+def test_family_names_come_from_the_generator():
+    assert pb.FAMILIES == ("rear_in", "head_in", "parallel", "angled")
+
+
 def test_generator_errors():
-    with pytest.raises(pb.Error, match="unknown family 'diagonal'|'diagonal'"):
+    with pytest.raises(pb.Error, match="unknown scene family 'diagonal'.*rear_in, head_in"):
         pb.generate("diagonal")
     with pytest.raises(pb.Error, match="level"):
         pb.generate("rear_in", "impossible", seed=TRAIN_SEED)
