@@ -104,11 +104,10 @@ py::dict score(const Scenario& scene, py::handle path) {
 //! policy_columns): from its chunking and whether its training started before the last stage.
 std::pair<std::string, std::string> policy_columns(const std::string& file) {
   const rl::Checkpoint c = rl::load_checkpoint(file);
-  const std::string chunking =
-      c.chunking.horizon <= 1
-          ? "✗"
-          : "✓ (h = " + std::to_string(c.chunking.horizon) + ", " +
-                (c.chunking.mode == ChunkMode::Repeat ? "repeat" : "sequence") + ")";
+  const std::string chunking = c.chunking.horizon <= 1
+                                   ? "✗"
+                                   : "✓ (h = " + std::to_string(c.chunking.horizon) + ", " +
+                                         to_string(c.chunking.mode) + ")";
   const nlohmann::json config = nlohmann::json::parse(c.config_json, nullptr, false);
   int start_stage = 1, stages = 8;
   if (config.is_object()) {

@@ -9,6 +9,7 @@
 #include "cli_common.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/core/rng.hpp"
+#include "parkbench/env/action_chunking.hpp"
 #include "parkbench/env/curriculum.hpp"
 #include "parkbench/env/parking_env.hpp"
 #include "parkbench/eval/planner_registry.hpp"
@@ -37,11 +38,9 @@ std::vector<std::string> split_list(const std::string& text, char sep) {
 PolicyColumns policy_columns(const std::string& file) {
   const parkbench::rl::Checkpoint c = parkbench::rl::load_checkpoint(file);
   PolicyColumns out;
-  out.chunking =
-      c.chunking.horizon <= 1
-          ? "✗"
-          : "✓ (h = " + std::to_string(c.chunking.horizon) + ", " +
-                (c.chunking.mode == parkbench::ChunkMode::Repeat ? "repeat" : "sequence") + ")";
+  out.chunking = c.chunking.horizon <= 1 ? "✗"
+                                         : "✓ (h = " + std::to_string(c.chunking.horizon) + ", " +
+                                               parkbench::to_string(c.chunking.mode) + ")";
   parkbench::io::check_json_limits(c.config_json, file + ": the training config it embeds");
   const json config = json::parse(c.config_json, nullptr, /*allow_exceptions=*/false);
   int start_stage = 1, stages = 8;
