@@ -150,9 +150,9 @@ PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options)
   shield_interventions_ = 0;
   chosen_rollout_ = 0;
   ended_with_shot_ = false;
-  if (!is_finite(scenario.start) || !is_finite(scenario.target)) {
+  if (const std::string why = invalid_plan_input(scenario, options); !why.empty()) {
     result.status = PlanStatus::InvalidInput;
-    result.message = "start or target pose is not finite";
+    result.message = why;
     result.time_s = elapsed();
     return result;
   }

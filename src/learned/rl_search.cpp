@@ -323,8 +323,8 @@ PlanResult RlSearch::plan(const Scenario& scenario, const PlanOptions& options) 
   const auto t0 = Clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
   stats_ = RlSearchStats{};
-  if (!is_finite(scenario.start) || !is_finite(scenario.target))
-    return plan_failure(PlanStatus::InvalidInput, "start or target pose is not finite", t0);
+  if (const std::string why = invalid_plan_input(scenario, options); !why.empty())
+    return plan_failure(PlanStatus::InvalidInput, why, t0);
   auto world = std::make_shared<const World>(scenario, env_config_);
   if (world->checker().collides(scenario.start))
     return plan_failure(PlanStatus::StartInCollision, "the start pose collides with an obstacle",

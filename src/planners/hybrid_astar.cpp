@@ -70,15 +70,6 @@ void sample_polyline(const Polyline& line, double step, std::vector<Point2>& out
   }
 }
 
-bool finite_obstacles(const Scenario& s) {
-  for (const Point2& p : s.obstacle_points)
-    if (!std::isfinite(p.x) || !std::isfinite(p.y)) return false;
-  for (const Polyline& line : s.obstacles)
-    for (const Point2& p : line.nodes)
-      if (!std::isfinite(p.x) || !std::isfinite(p.y)) return false;
-  return true;
-}
-
 //! True when filter_obstacles kept every obstacle unchanged, so the search's checker is the
 //! evaluation's.
 bool same_obstacles(const Scenario& a, const Scenario& b) {
@@ -113,13 +104,8 @@ PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& option
   const Clock::time_point t0 = Clock::now();
   stats_ = {};
   const HybridAStarConfig& c = config_;
-  if (!is_finite(scenario.start) || !is_finite(scenario.target) || !finite_obstacles(scenario))
-    return plan_failure(PlanStatus::InvalidInput, "non-finite start, target or obstacle coordinate",
-                        t0);
-  if (!(std::isfinite(options.time_budget_s) && options.time_budget_s > 0.0))
-    return plan_failure(PlanStatus::InvalidInput,
-                        "time_budget_s = " + std::to_string(options.time_budget_s) + " must be > 0",
-                        t0);
+  if (const std::string why = invalid_plan_input(scenario, options); !why.empty())
+    return plan_failure(PlanStatus::InvalidInput, why, t0);
   const auto deadline = detail::deadline_after<Clock>(t0, options.time_budget_s);
   const Pose start{scenario.start.x, scenario.start.y, normalize_angle(scenario.start.heading_rad)};
   const Pose goal{scenario.target.x, scenario.target.y,

@@ -165,15 +165,6 @@ std::mutex& seed_mutex() {
   return mutex;
 }
 
-bool finite_obstacles(const Scenario& s) {
-  for (const Point2& p : s.obstacle_points)
-    if (!std::isfinite(p.x) || !std::isfinite(p.y)) return false;
-  for (const Polyline& line : s.obstacles)
-    for (const Point2& p : line.nodes)
-      if (!std::isfinite(p.x) || !std::isfinite(p.y)) return false;
-  return true;
-}
-
 class OmplPlanner final : public Planner {
 public:
   explicit OmplPlanner(const OmplPlannerConfig& config) : config_(config) {
@@ -192,13 +183,8 @@ private:
 PlanResult OmplPlanner::plan(const Scenario& scenario, const PlanOptions& options) {
   const Clock::time_point t0 = Clock::now();
   const OmplPlannerConfig& c = config_;
-  if (!is_finite(scenario.start) || !is_finite(scenario.target) || !finite_obstacles(scenario))
-    return plan_failure(PlanStatus::InvalidInput, "non-finite start, target or obstacle coordinate",
-                        t0);
-  if (!(std::isfinite(options.time_budget_s) && options.time_budget_s > 0.0))
-    return plan_failure(PlanStatus::InvalidInput,
-                        "time_budget_s = " + std::to_string(options.time_budget_s) + " must be > 0",
-                        t0);
+  if (const std::string why = invalid_plan_input(scenario, options); !why.empty())
+    return plan_failure(PlanStatus::InvalidInput, why, t0);
   const Pose start{scenario.start.x, scenario.start.y, normalize_angle(scenario.start.heading_rad)};
   const Pose target{scenario.target.x, scenario.target.y,
                     normalize_angle(scenario.target.heading_rad)};

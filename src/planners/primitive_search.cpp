@@ -206,9 +206,9 @@ PrimitiveAStar::PrimitiveAStar(const PrimitiveSearchConfig& config, const EnvCon
 
 PlanResult PrimitiveAStar::plan(const Scenario& scenario, const PlanOptions& options) {
   PlanResult result;
-  if (!is_finite(scenario.start) || !is_finite(scenario.target)) {
+  if (const std::string why = invalid_plan_input(scenario, options); !why.empty()) {
     result.status = PlanStatus::InvalidInput;
-    result.message = "start or target pose is not finite";
+    result.message = why;
     return result;
   }
   const auto t0 = std::chrono::steady_clock::now();

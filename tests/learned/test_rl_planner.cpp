@@ -56,6 +56,15 @@ TEST_CASE("RlPlanner reports start in collision and invalid input", "[rl_planner
   bad.start.x = std::numeric_limits<double>::quiet_NaN();
   CHECK(planner.plan(bad, {}).status == PlanStatus::InvalidInput);
   REQUIRE(!s.obstacle_points.empty());
+  // The search planners' rules: a non-finite obstacle or a budget that is not positive.
+  Scenario bad_obstacle = s;
+  bad_obstacle.obstacle_points.back().y = std::numeric_limits<double>::infinity();
+  const PlanResult obstacle = planner.plan(bad_obstacle, {});
+  CHECK(obstacle.status == PlanStatus::InvalidInput);
+  CHECK(obstacle.message == "non-finite start, target or obstacle coordinate");
+  PlanOptions no_time;
+  no_time.time_budget_s = 0.0;
+  CHECK(planner.plan(s, no_time).status == PlanStatus::InvalidInput);
   Scenario blocked = s;
   blocked.start = {s.obstacle_points.front().x - 1.0, s.obstacle_points.front().y, 0.0};
   CHECK(planner.plan(blocked, {}).status == PlanStatus::StartInCollision);

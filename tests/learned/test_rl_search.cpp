@@ -254,6 +254,12 @@ TEST_CASE("rl_search: bad input, a blocked start and an exhausted budget", "[rl_
   Scenario nan = s;
   nan.start.y = std::numeric_limits<double>::quiet_NaN();
   CHECK(search.plan(nan, {}).status == PlanStatus::InvalidInput);
+  Scenario bad_obstacle = s;
+  bad_obstacle.obstacles.front().nodes.front().x = std::numeric_limits<double>::quiet_NaN();
+  CHECK(search.plan(bad_obstacle, {}).status == PlanStatus::InvalidInput);
+  PlanOptions no_time;
+  no_time.time_budget_s = -1.0;
+  CHECK(search.plan(s, no_time).status == PlanStatus::InvalidInput);
   Scenario blocked = s;
   blocked.start = {s.obstacle_points.front().x, s.obstacle_points.front().y, 0.0};
   CHECK(search.plan(blocked, {}).status == PlanStatus::StartInCollision);

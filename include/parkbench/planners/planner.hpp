@@ -1,6 +1,7 @@
 #pragma once
 // The interface every planner implements (Hybrid A*, the RL planner, ...); its result type is
 // core/plan_result.hpp.
+#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -15,6 +16,22 @@ struct PlanOptions {
   //! plans the same whichever thread or order runs it. parkbench_eval's --seed.
   std::uint64_t seed{1};
 };
+
+//! Why `scenario` and `options` cannot be planned, "" when they can: a non-finite start, target
+//! or obstacle coordinate, or a time budget that is not a positive number. Every planner answers
+//! such input with PlanStatus::InvalidInput and this message, before any work.
+inline std::string invalid_plan_input(const Scenario& scenario, const PlanOptions& options) {
+  auto finite = [](const Point2& p) { return std::isfinite(p.x) && std::isfinite(p.y); };
+  bool obstacles_finite = true;
+  for (const Point2& p : scenario.obstacle_points) obstacles_finite = obstacles_finite && finite(p);
+  for (const Polyline& line : scenario.obstacles)
+    for (const Point2& p : line.nodes) obstacles_finite = obstacles_finite && finite(p);
+  if (!is_finite(scenario.start) || !is_finite(scenario.target) || !obstacles_finite)
+    return "non-finite start, target or obstacle coordinate";
+  if (!(std::isfinite(options.time_budget_s) && options.time_budget_s > 0.0))
+    return "time_budget_s = " + std::to_string(options.time_budget_s) + " must be > 0";
+  return "";
+}
 
 class Planner {
 public:
