@@ -63,7 +63,7 @@ bool RlPlanner::shield(const ParkingEnv& env, const float* logits, std::vector<i
     // Loop guard: a state the rollout has already decided in would replay the same decision.
     if (config_.shield.avoid_revisits && visited_.count(detail::state_key(c.end)) != 0) continue;
     if (pick == nullptr) pick = &c;  // the fallback: the best safe chunk
-    if (config_.shield.lookahead == 0 || c.ends_episode) {
+    if (config_.shield.lookahead == 0 || c.ends_episode()) {
       pick = &c;
       break;
     }

@@ -74,13 +74,12 @@ void safe_chunks(const ParkingEnv& env, const LookaheadState& from,
     int depth;  // heads chosen (heads once complete)
     int parent;
     int choice;
-    bool ended;      // the episode ended inside the chunk
     bool simulated;  // `state` is the state after its head
     LookaheadState state;
     Outcome outcome;  // of the head's last step
     int changes;      // direction changes from the chunk's start
   };
-  std::vector<Node> nodes{{0.0, 0, -1, -1, false, true, from, Outcome::Running, 0}};
+  std::vector<Node> nodes{{0.0, 0, -1, -1, true, from, Outcome::Running, 0}};
   std::vector<double> log_norm(static_cast<std::size_t>(heads));
   for (int head = 0; head < heads; ++head)
     log_norm[head] = rl::detail::log_sum_exp(logits + head * choices, choices);
@@ -104,8 +103,7 @@ void safe_chunks(const ParkingEnv& env, const LookaheadState& from,
       n.simulated = true;
       n.outcome = step.outcome;
       n.changes = parent.changes + changes;
-      n.ended = step.outcome != Outcome::Running;
-      if (n.ended) n.depth = heads;  // later heads: unexecuted
+      if (n.outcome != Outcome::Running) n.depth = heads;  // later heads: unexecuted
       if (changes > 0 && config.pivot_penalty > 0.0) {
         n.score -= config.pivot_penalty * changes;  // back in the queue at its true score
         open.push(index);
@@ -119,7 +117,6 @@ void safe_chunks(const ParkingEnv& env, const LookaheadState& from,
         chunk.actions[nodes[nodes[i].parent].depth] = nodes[i].choice;
       chunk.score = nodes[index].score;
       chunk.end = nodes[index].state;
-      chunk.ends_episode = nodes[index].ended;
       chunk.outcome = nodes[index].outcome;
       chunk.direction_changes = nodes[index].changes;
       out.push_back(std::move(chunk));
@@ -133,7 +130,6 @@ void safe_chunks(const ParkingEnv& env, const LookaheadState& from,
                  head + 1,
                  index,
                  choice,
-                 false,
                  false,
                  {},
                  Outcome::Running,

@@ -25,9 +25,10 @@ struct SafeChunk {
   std::vector<int> actions;  //!< the policy's heads (ChunkMode)
   double score{0.0};         //!< sum of the heads' log-softmax - pivot_penalty * direction changes
   LookaheadState end;        //!< the state after it
-  bool ends_episode{false};  //!< it reaches the goal or the step limit (later heads unexecuted)
   Outcome outcome{Outcome::Running};  //!< the outcome of its last executed step
   int direction_changes{0};           //!< forward <-> reverse changes inside it
+  //! It reaches the goal or the step limit (its later heads are not executed).
+  bool ends_episode() const { return outcome != Outcome::Running; }
 };
 
 //! Simulates `actions` (`heads` integers, ChunkMode `chunking.mode`) from `from`; returns the
