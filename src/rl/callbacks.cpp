@@ -65,48 +65,105 @@ std::string format_progress(const TrainProgress& p) {
   return line;
 }
 
+namespace {
+
+//! One column of progress.csv: its name, its printf format (of a double: "%.0f" prints a
+//! count exactly up to 2^53) and what it holds.
+struct ProgressColumn {
+  const char* name;
+  const char* format;
+  double (*value)(const TrainProgress&);
+};
+
+// The columns of every run, in file order. The CSV's readers (parkbench_curve, scripts/)
+// find columns by name, so a column is added at the end of its block, never renamed.
+constexpr ProgressColumn kColumns[] = {
+    {"update", "%.0f", [](const TrainProgress& p) { return double(p.update); }},
+    {"env_steps", "%.0f", [](const TrainProgress& p) { return double(p.env_steps); }},
+    {"stage", "%.0f", [](const TrainProgress& p) { return double(p.stage); }},
+    {"promoted", "%.0f", [](const TrainProgress& p) { return p.promoted ? 1.0 : 0.0; }},
+    {"steps_per_s", "%.1f", [](const TrainProgress& p) { return p.steps_per_s; }},
+    {"eta_s", "%.1f", [](const TrainProgress& p) { return p.eta_s; }},
+    {"elapsed_s", "%.2f", [](const TrainProgress& p) { return p.elapsed_s; }},
+    {"episodes", "%.0f", [](const TrainProgress& p) { return double(p.episodes); }},
+    {"success_rate", "%.4f", [](const TrainProgress& p) { return p.success_rate; }},
+    {"window", "%.0f", [](const TrainProgress& p) { return double(p.window); }},
+    {"rollout_episodes", "%.0f", [](const TrainProgress& p) { return double(p.rollout_episodes); }},
+    {"mean_return", "%.5f", [](const TrainProgress& p) { return p.mean_return; }},
+    {"mean_length", "%.2f", [](const TrainProgress& p) { return p.mean_length; }},
+    {"policy_loss", "%.6g", [](const TrainProgress& p) { return p.ppo.policy_loss; }},
+    {"value_loss", "%.6g", [](const TrainProgress& p) { return p.ppo.value_loss; }},
+    {"entropy", "%.6g", [](const TrainProgress& p) { return -p.ppo.entropy_loss; }},
+    {"approx_kl", "%.6g", [](const TrainProgress& p) { return p.ppo.approx_kl; }},
+    {"clip_fraction", "%.5f", [](const TrainProgress& p) { return p.ppo.clip_fraction; }},
+    {"explained_variance", "%.5f", [](const TrainProgress& p) { return p.ppo.explained_variance; }},
+    {"grad_norm", "%.5g", [](const TrainProgress& p) { return p.ppo.grad_norm; }},
+    {"loss", "%.6g", [](const TrainProgress& p) { return p.ppo.loss; }},
+};
+
+//! The columns each automatic-curriculum group adds, named <group><suffix>.
+struct GroupColumn {
+  const char* suffix;
+  const char* format;
+  double (*value)(const GroupProgress&);
+};
+constexpr GroupColumn kGroupColumns[] = {
+    {":stage", "%.0f", [](const GroupProgress& g) { return double(g.stage); }},
+    {":success", "%.4f", [](const GroupProgress& g) { return g.success_rate; }},
+    {":share", "%.4f", [](const GroupProgress& g) { return g.share; }},
+};
+
+//! The validation columns; the latest measurement is repeated until the next one (val_update
+//! says when it was). val:<group> columns follow, one per validation group ("%.4f").
+struct ValidationColumn {
+  const char* name;
+  const char* format;
+  double (*value)(const ValidationProgress&);
+};
+constexpr ValidationColumn kValidationColumns[] = {
+    {"val_update", "%.0f", [](const ValidationProgress& v) { return double(v.update); }},
+    {"val_success", "%.4f", [](const ValidationProgress& v) { return v.success_rate; }},
+    {"val_best", "%.4f", [](const ValidationProgress& v) { return v.best_success; }},
+    {"val_best_update", "%.0f", [](const ValidationProgress& v) { return double(v.best_update); }},
+};
+
+void append_value(std::string& row, const char* format, double value) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, value);
+  if (!row.empty()) row += ',';
+  row += buf;
+}
+
+void append_name(std::string& header, const std::string& name) {
+  if (!header.empty()) header += ',';
+  header += name;
+}
+
+}  // namespace
+
 std::string progress_csv_header(const std::vector<std::string>& groups,
                                 const std::vector<std::string>& validation_groups,
                                 bool validation) {
-  std::string header =
-      "update,env_steps,stage,promoted,steps_per_s,eta_s,elapsed_s,episodes,success_rate,"
-      "window,rollout_episodes,mean_return,mean_length,policy_loss,value_loss,entropy,"
-      "approx_kl,clip_fraction,explained_variance,grad_norm,loss";
+  std::string header;
+  for (const ProgressColumn& c : kColumns) append_name(header, c.name);
   for (const std::string& g : groups)
-    header += "," + g + ":stage," + g + ":success," + g + ":share";
+    for (const GroupColumn& c : kGroupColumns) append_name(header, g + c.suffix);
   if (validation) {
-    header += ",val_update,val_success,val_best,val_best_update";
-    for (const std::string& g : validation_groups) header += ",val:" + g;
+    for (const ValidationColumn& c : kValidationColumns) append_name(header, c.name);
+    for (const std::string& g : validation_groups) append_name(header, "val:" + g);
   }
   return header;
 }
 
 std::string progress_csv_row(const TrainProgress& p, bool validation) {
-  char buf[512];
-  std::snprintf(buf, sizeof buf,
-                "%lld,%lld,%d,%d,%.1f,%.1f,%.2f,%lld,%.4f,%d,%d,%.5f,%.2f,%.6g,%.6g,%.6g,%.6g,"
-                "%.5f,%.5f,%.5g,%.6g",
-                static_cast<long long>(p.update), static_cast<long long>(p.env_steps), p.stage,
-                p.promoted ? 1 : 0, p.steps_per_s, p.eta_s, p.elapsed_s,
-                static_cast<long long>(p.episodes), p.success_rate, p.window, p.rollout_episodes,
-                p.mean_return, p.mean_length, p.ppo.policy_loss, p.ppo.value_loss,
-                -p.ppo.entropy_loss, p.ppo.approx_kl, p.ppo.clip_fraction, p.ppo.explained_variance,
-                p.ppo.grad_norm, p.ppo.loss);
-  std::string row = buf;
-  for (const GroupProgress& g : p.groups) {
-    std::snprintf(buf, sizeof buf, ",%d,%.4f,%.4f", g.stage, g.success_rate, g.share);
-    row += buf;
-  }
+  std::string row;
+  for (const ProgressColumn& c : kColumns) append_value(row, c.format, c.value(p));
+  for (const GroupProgress& g : p.groups)
+    for (const GroupColumn& c : kGroupColumns) append_value(row, c.format, c.value(g));
   if (validation) {
-    // The latest measurement is repeated until the next one (val_update says when it was).
-    const ValidationProgress& v = p.validation;
-    std::snprintf(buf, sizeof buf, ",%lld,%.4f,%.4f,%lld", static_cast<long long>(v.update),
-                  v.success_rate, v.best_success, static_cast<long long>(v.best_update));
-    row += buf;
-    for (double x : v.group_success) {
-      std::snprintf(buf, sizeof buf, ",%.4f", x);
-      row += buf;
-    }
+    for (const ValidationColumn& c : kValidationColumns)
+      append_value(row, c.format, c.value(p.validation));
+    for (double x : p.validation.group_success) append_value(row, "%.4f", x);
   }
   return row;
 }
