@@ -34,6 +34,15 @@ inline std::filesystem::path bundled_dir() { return PARKBENCH_TEST_SCENARIO_DIR;
 inline std::filesystem::path bin_dir() { return PARKBENCH_TEST_BIN_DIR; }
 inline std::filesystem::path repo_dir() { return bundled_dir().parent_path(); }
 inline std::filesystem::path eval_tool() { return bin_dir() / "parkbench_eval"; }
+//! Fixed policies for tests (tests/data/policies/README.md), so that shipping a new policy in
+//! models/ changes no test but the shipped-policy one: one trained on generated scenes only...
+inline std::filesystem::path generated_scenes_policy() {
+  return repo_dir() / "tests/data/policies/generated_scenes.pbck";
+}
+//! ...and one trained on the 51 ParkBench scenes.
+inline std::filesystem::path parkbench_trained_policy() {
+  return repo_dir() / "tests/data/policies/parkbench_trained.pbck";
+}
 //! The description of planners that tests register (fakes that may claim anything), so that a
 //! test about the library's planners can pass over them.
 inline constexpr const char* kTestPlannerDescription = "test planner";

@@ -1,5 +1,5 @@
 // Action masks on generated and real scenes: the mask agrees with the evaluator's check of every
-// simulated primitive on 100,000 random states, and the shipped policy's masked greedy rollout
+// simulated primitive on 100,000 random states, and a trained policy's masked greedy rollout
 // never collides nor leaves the bounds (bundled scenes, generated scenes, and ParkBench's where
 // the data is present).
 #include <catch2/catch.hpp>
@@ -38,8 +38,8 @@ std::vector<Scenario> mask_generated_scenes(int per_family) {
   return scenes;
 }
 
-std::filesystem::path mask_shipped_policy() {
-  return test::repo_dir() / "models/generalist/policy.pbck";
+std::filesystem::path fixture_policy() {
+  return test::generated_scenes_policy();
 }
 
 //! The masked greedy rollout (the default RlPlanner) of every scene: no pose of the path may
@@ -47,7 +47,7 @@ std::filesystem::path mask_shipped_policy() {
 //! many reached the goal.
 int mask_check_rollouts(const std::vector<Scenario>& scenes) {
   RlPlannerConfig config;
-  config.policy = mask_shipped_policy().string();
+  config.policy = fixture_policy().string();
   REQUIRE(config.action_mask == ActionMaskKind::Exact);
   RlPlanner planner(config);
   score::SuccessCriteria criteria;
@@ -124,7 +124,7 @@ TEST_CASE("Action mask: agrees with the evaluator's check on 100,000 random stat
   CHECK(allowed > states);
 }
 
-TEST_CASE("Action mask: the shipped policy's masked greedy rollout never crashes (bundled)",
+TEST_CASE("Action mask: a trained policy's masked greedy rollout never crashes (bundled)",
           "[action_mask][policy]") {
   std::vector<Scenario> scenes;
   for (const auto& file : test::json_files(test::bundled_dir()))
@@ -133,12 +133,12 @@ TEST_CASE("Action mask: the shipped policy's masked greedy rollout never crashes
   mask_check_rollouts(scenes);
 }
 
-TEST_CASE("Action mask: the shipped policy's masked greedy rollout never crashes (generated)",
+TEST_CASE("Action mask: a trained policy's masked greedy rollout never crashes (generated)",
           "[action_mask][policy]") {
   mask_check_rollouts(mask_generated_scenes(3));
 }
 
-TEST_CASE("Action mask: the shipped policy's masked greedy rollout never crashes (ParkBench)",
+TEST_CASE("Action mask: a trained policy's masked greedy rollout never crashes (ParkBench)",
           "[action_mask][policy][parkbench]") {
   const std::vector<std::filesystem::path> files = test::dataset_files(test::Dataset::ParkBench);
   if (files.empty()) return;

@@ -21,12 +21,12 @@ using nlohmann::json;
 
 namespace {
 using Run = parkbench::test::CommandRun;
-//! parkbench_eval with the shipped policy on the bundled scenarios (deterministic: greedy or
+//! parkbench_eval with the ParkBench-trained fixture policy on the bundled scenarios (deterministic: greedy or
 //! seeded samples), one thread.
 Run sweep_eval(const std::string& flags) {
   return parkbench::test::run_command(
       "'" + parkbench::test::eval_tool().string() + "' --planner rl --policy '" +
-      (parkbench::test::repo_dir() / "models/ppo_cl_chunk_demo/policy.pbck").string() +
+      (parkbench::test::parkbench_trained_policy()).string() +
       "' --scenarios '" + parkbench::test::bundled_dir().string() + "' --threads 1 " + flags);
 }
 }  // namespace

@@ -50,9 +50,9 @@ TEST_CASE("parkbench_eval --watch: a row per checkpoint, the best kept", "[cli][
   const parkbench::test::TempDir dir("eval_watch");
   const fs::path run = dir.path / "run";
   fs::create_directories(run / "checkpoints");
-  // The two shipped policies.
-  const fs::path first = parkbench::test::repo_dir() / "models/generalist/policy.pbck";
-  const fs::path second = parkbench::test::repo_dir() / "models/ppo_cl_chunk_demo/policy.pbck";
+  // Two trained policies (the test fixtures).
+  const fs::path first = parkbench::test::generated_scenes_policy();
+  const fs::path second = parkbench::test::parkbench_trained_policy();
   fs::copy_file(first, run / "checkpoints/update_00000005.pbck");
   // No trainer runs for this folder: the newest checkpoint is scored and the watch ends.
   Run r = watch_eval("--watch '" + run.string() + "' --period 0");
@@ -85,7 +85,7 @@ TEST_CASE("parkbench_eval --watch: runs while the trainer does", "[cli][watch]")
   const parkbench::test::TempDir dir("eval_watch");
   const fs::path run = dir.path / "run";
   fs::create_directories(run / "checkpoints");
-  fs::copy_file((parkbench::test::repo_dir() / "models/generalist/policy.pbck"),
+  fs::copy_file((parkbench::test::generated_scenes_policy()),
                 run / "checkpoints/update_00000005.pbck");
   // A stand-in trainer for 2 s: a process named "parkbench_train --out RUN". The name is put
   // together in the shell, so that the shell's own command line does not match it.
@@ -122,7 +122,7 @@ TEST_CASE("parkbench_eval --watch: flags that do not apply", "[cli][watch]") {
       {watch + " --planner hybrid_astar", "--planner rl only"},
       {watch + " --json r.json", "--watch: --json does not apply"},
       {watch + " --policy '" +
-           (parkbench::test::repo_dir() / "models/ppo_cl_chunk_demo/policy.pbck").string() + "'",
+           (parkbench::test::parkbench_trained_policy()).string() + "'",
        "--watch: --policy does not apply"},
   };
   for (const auto& c : cases) {

@@ -35,7 +35,7 @@ struct RelInputs {
   RelInputs() : dir("reliability_cli") {
     fs::create_directories(scenes);
     fs::copy_file(parkbench::test::bundled_dir() / "perpendicular_slot.json", scene);
-    fs::copy_file(parkbench::test::repo_dir() / "models/generalist/policy.pbck", policy);
+    fs::copy_file(parkbench::test::generated_scenes_policy(), policy);
     dir.write("config.json", "{}");
     dir.write("sweep.json", R"({"settings": [{"label": "a"}]})");
     dir.write("progress.csv", "env_steps,success_rate\n0,0.1\n100,0.5\n");

@@ -71,7 +71,7 @@ TEST_CASE("Scenes built in code with too many points are refused by the checker 
     INFO("planner " << e.name);
     nlohmann::json config = nlohmann::json::object();
     if (e.name == "rl" || e.name == "rl_search")  // the planners driven by a policy
-      config["policy"] = (test::repo_dir() / "models/generalist/policy.pbck").string();
+      config["policy"] = (test::generated_scenes_policy()).string();
     std::unique_ptr<Planner> planner = make_planner(e.name, config);
     try {
       const PlanResult r = planner->plan(s, {});

@@ -196,7 +196,7 @@ TEST_CASE("Every --json report carries its provenance: folder, suite and sweep",
   }
   const TrustScenes in;
   const fs::path policy = in.dir.path / "policy.pbck";
-  fs::copy_file(parkbench::test::repo_dir() / "models/generalist/policy.pbck", policy);
+  fs::copy_file(parkbench::test::generated_scenes_policy(), policy);
   const fs::path report = in.dir.path / "r.json";
   const auto r =
       trust_run("parkbench_eval", "--planner rl --preset retry --policy " + trust_q(policy) +

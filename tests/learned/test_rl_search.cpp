@@ -17,9 +17,9 @@ using namespace parkbench;
 
 namespace {
 
-const rl::Checkpoint& shipped_policy() {
+const rl::Checkpoint& trained_policy() {
   static const rl::Checkpoint policy =
-      rl::load_checkpoint(test::repo_dir() / "models/generalist/policy.pbck");
+      rl::load_checkpoint(test::generated_scenes_policy());
   return policy;
 }
 
@@ -110,8 +110,8 @@ TEST_CASE("rl_search parks in the bundled scenes, and every path passes the eval
           "[rl_search]") {
   const std::vector<Scenario> scenes = load_scenario_dir(test::bundled_dir());
   REQUIRE(scenes.size() == 5);
-  RlSearch with_fallback(shipped_policy(), RlSearchConfig{});
-  RlSearch tree(shipped_policy(), tree_only());
+  RlSearch with_fallback(trained_policy(), RlSearchConfig{});
+  RlSearch tree(trained_policy(), tree_only());
   CHECK(with_fallback.name() == "rl_search");
   int by_tree = 0;
   for (const Scenario& s : scenes) {
@@ -136,7 +136,7 @@ TEST_CASE("rl_search parks in the bundled scenes, and every path passes the eval
 
 TEST_CASE("rl_search and Hybrid A* report the nodes they expanded", "[rl_search]") {
   const Scenario s = load_scenario(test::bundled_dir() / "narrow_aisle.json");
-  RlSearch tree(shipped_policy(), tree_only());
+  RlSearch tree(trained_policy(), tree_only());
   const PlanResult own = tree.plan(s, {});
   CHECK(own.expanded.size() == tree.last_stats().expansions);
   REQUIRE(!own.expanded.empty());
@@ -148,7 +148,7 @@ TEST_CASE("rl_search and Hybrid A* report the nodes they expanded", "[rl_search]
   hand_over.hybrid_fallback = true;
   hand_over.max_expansions = 1;  // one expansion of the tree, then Hybrid A*
   hand_over.goal_shot.enabled = false;
-  RlSearch both(shipped_policy(), hand_over);
+  RlSearch both(trained_policy(), hand_over);
   const PlanResult joined = both.plan(s, {});
   CHECK(joined.status == PlanStatus::Success);
   CHECK(both.last_stats().by_fallback);
@@ -161,7 +161,7 @@ TEST_CASE("rl_search: the same scene twice gives the same path, bit for bit", "[
   for (int batch : {1, 4}) {
     RlSearchConfig c = tree_only();
     c.batch = batch;
-    RlSearch search(shipped_policy(), c);
+    RlSearch search(trained_policy(), c);
     for (const Scenario& s : scenes) {
       INFO(s.name << ", batch " << batch);
       const PlanResult a = search.plan(s, {});
@@ -229,7 +229,7 @@ TEST_CASE("rl_search: the policy's prior cuts the expansions against a uniform p
   RlSearchConfig learned = tree_only(), uniform = tree_only();
   learned.max_expansions = uniform.max_expansions = 3000;
   uniform.prior_weight = 0.0;
-  RlSearch with_prior(shipped_policy(), learned), without(shipped_policy(), uniform);
+  RlSearch with_prior(trained_policy(), learned), without(trained_policy(), uniform);
   // Both searches end at the expansion cap, never at a deadline: the sanitizer build runs the
   // uniform search five times slower, and a clock would then decide the count.
   PlanOptions unhurried;
@@ -250,7 +250,7 @@ TEST_CASE("rl_search: the policy's prior cuts the expansions against a uniform p
 
 TEST_CASE("rl_search: bad input, a blocked start and an exhausted budget", "[rl_search]") {
   const Scenario s = load_scenario_dir(test::bundled_dir()).front();
-  RlSearch search(shipped_policy(), RlSearchConfig{});
+  RlSearch search(trained_policy(), RlSearchConfig{});
   Scenario nan = s;
   nan.start.y = std::numeric_limits<double>::quiet_NaN();
   CHECK(search.plan(nan, {}).status == PlanStatus::InvalidInput);

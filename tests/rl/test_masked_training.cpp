@@ -96,20 +96,20 @@ TEST_CASE("Masked training: a car that gets stuck trains on with finite losses",
 
 TEST_CASE("Masked training: old checkpoints mean unmasked, new ones keep their mask",
           "[masked_ppo][checkpoint]") {
-  // The shipped policy was written before the fields existed.
-  const Checkpoint shipped = load_checkpoint(test::repo_dir() / "models/generalist/policy.pbck");
-  CHECK(shipped.env.action_mask == ActionMaskKind::Off);
-  CHECK_FALSE(shipped.env.observation.action_mask_features);
-  CHECK(shipped.network_config.ego_dim == 6);
+  // The fixture policy was written before the fields existed.
+  const Checkpoint old = load_checkpoint(test::generated_scenes_policy());
+  CHECK(old.env.action_mask == ActionMaskKind::Off);
+  CHECK_FALSE(old.env.observation.action_mask_features);
+  CHECK(old.network_config.ego_dim == 6);
   // Resuming it under a new config's default mask is refused, naming the field.
-  EnvConfig masked_env = shipped.env;
+  EnvConfig masked_env = old.env;
   masked_env.action_mask = EnvConfig{}.action_mask;
   CHECK_THROWS_WITH(
-      check_compatible(shipped, masked_env, shipped.chunking, shipped.network_config, "resume"),
+      check_compatible(old, masked_env, old.chunking, old.network_config, "resume"),
       Catch::Contains("env.action_mask = 0 in the checkpoint, 1 in the config"));
-  EnvConfig old_env = shipped.env;
+  EnvConfig old_env = old.env;
   CHECK_NOTHROW(
-      check_compatible(shipped, old_env, shipped.chunking, shipped.network_config, "resume"));
+      check_compatible(old, old_env, old.chunking, old.network_config, "resume"));
 
   // A run with the look-ahead mask and the mask features: the network sees 6 + 8 ego features,
   // and the checkpoint brings both back.
