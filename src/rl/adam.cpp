@@ -79,14 +79,8 @@ std::string Adam::serialize() const {
 
 void Adam::deserialize(std::string_view bytes, const std::string& context) {
   ByteReader r(bytes, context);
-  char magic[8];
-  r.get_bytes(magic, sizeof(magic), "magic");
-  if (std::memcmp(magic, kMagic, sizeof(kMagic)) != 0)
-    throw Error(context + ": not an Adam state (bad magic)");
-  const auto version = r.get<std::uint32_t>("version");
-  if (version != kVersion)
-    throw Error(context + ": unsupported Adam state version " + std::to_string(version) +
-                " (expected " + std::to_string(kVersion) + ")");
+  r.expect_magic(kMagic, "an Adam state");
+  r.expect_version(kVersion, "Adam state");
   const auto size = r.get<std::uint64_t>("size");
   if (size != static_cast<std::uint64_t>(m_.size()))
     throw Error(context + ": Adam state has " + std::to_string(size) +

@@ -229,10 +229,7 @@ std::string serialize_checkpoint(const Checkpoint& checkpoint) {
 
 Checkpoint deserialize_checkpoint(std::string_view bytes, const std::string& context) {
   ByteReader r(bytes, context);
-  char magic[8];
-  r.get_bytes(magic, sizeof magic, "magic");
-  if (std::memcmp(magic, kMagic, sizeof magic) != 0)
-    throw Error(context + ": not a parkbench checkpoint (bad magic)");
+  r.expect_magic(kMagic, "a parkbench checkpoint");
   const auto version = r.get<std::uint32_t>("version");
   if (version != kCheckpointVersion)
     throw Error(context + ": checkpoint version " + std::to_string(version) +

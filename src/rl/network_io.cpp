@@ -60,14 +60,8 @@ struct Header {
 
 Header read_header(ByteReader& r) {
   const std::string& context = r.context();
-  char magic[8];
-  r.get_bytes(magic, sizeof(magic), "magic");
-  if (std::memcmp(magic, kMagic, sizeof(kMagic)) != 0)
-    throw Error(context + ": not a parkbench network (bad magic)");
-  const auto version = r.get<std::uint32_t>("version");
-  if (version != kVersion)
-    throw Error(context + ": unsupported network format version " + std::to_string(version) +
-                " (expected " + std::to_string(kVersion) + ")");
+  r.expect_magic(kMagic, "a parkbench network");
+  r.expect_version(kVersion, "network format");
   std::array<std::int32_t, kConfigFields> fields{};
   for (auto& field : fields) field = r.get<std::int32_t>("network config");
   Header header;

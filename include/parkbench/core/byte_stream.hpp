@@ -68,9 +68,7 @@ public:
   std::size_t get_count(std::size_t item_bytes, const char* what = "a count") {
     const auto n = get<std::uint64_t>(what);
     if (item_bytes > 0 && n > remaining() / item_bytes)
-      throw Error(context_ + ": truncated while reading " + what + " (" + std::to_string(n) +
-                  " items of " + std::to_string(item_bytes) + " bytes at offset " +
-                  std::to_string(at_) + ", have " + std::to_string(remaining()) + ")");
+      throw truncated(what, std::to_string(n) + " items of " + std::to_string(item_bytes));
     return static_cast<std::size_t>(n);
   }
   std::string get_string(const char* what = "a string") {
@@ -86,6 +84,22 @@ public:
     get_bytes(v.data(), v.size() * sizeof(T), what);
     return v;
   }
+  //! Reads a format's 8-byte magic; another one throws "<context>: not <format> (bad magic)",
+  //! `format` with its article ("a parkbench network").
+  void expect_magic(const char (&magic)[8], const char* format) {
+    char read[8];
+    get_bytes(read, sizeof(read), "magic");
+    if (std::memcmp(read, magic, sizeof(magic)) != 0)
+      throw Error(context_ + ": not " + format + " (bad magic)");
+  }
+  //! Reads a 32-bit format version; another one throws "<context>: unsupported <format> version
+  //! N (expected M)".
+  void expect_version(std::uint32_t expected, const char* format) {
+    const auto version = get<std::uint32_t>("version");
+    if (version != expected)
+      throw Error(context_ + ": unsupported " + format + " version " + std::to_string(version) +
+                  " (expected " + std::to_string(expected) + ")");
+  }
   std::size_t remaining() const { return bytes_.size() - at_; }
   const char* current() const { return bytes_.data() + at_; }
   bool done() const { return at_ == bytes_.size(); }
@@ -93,10 +107,13 @@ public:
 
 private:
   void need(std::size_t size, const char* what) const {
-    if (size > remaining())
-      throw Error(context_ + ": truncated while reading " + what + " (need " +
-                  std::to_string(size) + " bytes at offset " + std::to_string(at_) + ", have " +
-                  std::to_string(remaining()) + ")");
+    if (size > remaining()) throw truncated(what, "need " + std::to_string(size));
+  }
+  //! "<context>: truncated while reading <what> (<wanted> bytes at offset N, have M)".
+  Error truncated(const char* what, const std::string& wanted) const {
+    return Error(context_ + ": truncated while reading " + what + " (" + wanted +
+                 " bytes at offset " + std::to_string(at_) + ", have " +
+                 std::to_string(remaining()) + ")");
   }
   std::string_view bytes_;
   std::string context_;
