@@ -76,7 +76,7 @@ struct World::PointGrid {
   //! True when some point may lie within `range` of p: p and range are valid and the points'
   //! box is within reach (which also keeps the callers' cell arithmetic bounded).
   bool in_reach(const Point2& p, double range) const {
-    if (ids.empty() || !(range >= 0.0) || !std::isfinite(p.x) || !std::isfinite(p.y)) return false;
+    if (ids.empty() || !(range >= 0.0) || !is_finite(p)) return false;
     const double gap_x = std::max({origin_x - p.x, p.x - max_x, 0.0});
     const double gap_y = std::max({origin_y - p.y, p.y - max_y, 0.0});
     return gap_x * gap_x + gap_y * gap_y <= range * range;

@@ -32,7 +32,7 @@ struct Box {
   double min_x{std::numeric_limits<double>::infinity()}, min_y{min_x};
   double max_x{-min_x}, max_y{-min_x};
   void add(const Point2& p) {
-    if (!std::isfinite(p.x) || !std::isfinite(p.y)) return;
+    if (!is_finite(p)) return;
     min_x = std::min(min_x, p.x);
     min_y = std::min(min_y, p.y);
     max_x = std::max(max_x, p.x);

@@ -33,6 +33,8 @@ struct Pose {
   double heading_rad{0.0};  //!< [rad] in [-pi, pi]
 };
 
+inline bool is_finite(const Point2& p) { return std::isfinite(p.x) && std::isfinite(p.y); }
+
 inline bool is_finite(const Pose& p) {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.heading_rad);
 }

@@ -21,11 +21,11 @@ struct PlanOptions {
 //! or obstacle coordinate, or a time budget that is not a positive number. Every planner answers
 //! such input with PlanStatus::InvalidInput and this message, before any work.
 inline std::string invalid_plan_input(const Scenario& scenario, const PlanOptions& options) {
-  auto finite = [](const Point2& p) { return std::isfinite(p.x) && std::isfinite(p.y); };
   bool obstacles_finite = true;
-  for (const Point2& p : scenario.obstacle_points) obstacles_finite = obstacles_finite && finite(p);
+  for (const Point2& p : scenario.obstacle_points)
+    obstacles_finite = obstacles_finite && is_finite(p);
   for (const Polyline& line : scenario.obstacles)
-    for (const Point2& p : line.nodes) obstacles_finite = obstacles_finite && finite(p);
+    for (const Point2& p : line.nodes) obstacles_finite = obstacles_finite && is_finite(p);
   if (!is_finite(scenario.start) || !is_finite(scenario.target) || !obstacles_finite)
     return "non-finite start, target or obstacle coordinate";
   if (!(std::isfinite(options.time_budget_s) && options.time_budget_s > 0.0))
