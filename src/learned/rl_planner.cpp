@@ -11,6 +11,7 @@
 #include "parkbench/env/parking_env.hpp"
 #include "parkbench/rl/network_io.hpp"
 #include "parkbench/rl/ppo.hpp"
+#include "planning_env.hpp"
 
 namespace parkbench {
 
@@ -44,13 +45,8 @@ RlPlanner::RlPlanner(const rl::Checkpoint& policy, int max_steps) {
 }
 
 void RlPlanner::init(const rl::Checkpoint& policy) {
-  env_config_ = policy.env;
-  env_config_.max_episode_steps = config_.max_steps;
-  env_config_.action_mask = config_.action_mask;
-  if (env_config_.observation.action_mask_features && config_.action_mask == ActionMaskKind::Off)
-    throw Error(
-        "RlPlannerConfig.action_mask = off: the policy observes the action mask "
-        "(observation.action_mask_features), so it needs one (exact or lookahead)");
+  env_config_ = detail::planning_env_config(policy, config_.max_steps, config_.action_mask,
+                                            "RlPlannerConfig");
   chunking_ = policy.chunking;
   network_ = std::make_unique<rl::PolicyNetwork>(rl::deserialize_network(policy.network, "policy"));
   if (config_.goal_shot.enabled) {

@@ -9,6 +9,7 @@
 #include <unordered_set>
 #include <utility>
 
+#include "chunk_enumeration.hpp"
 #include "parkbench/core/detail/require.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/env/parking_env.hpp"
@@ -17,6 +18,7 @@
 #include "parkbench/rl/ppo.hpp"
 #include "parkbench/rl/ppo_loss.hpp"
 #include "parkbench/score/metrics.hpp"
+#include "planning_env.hpp"
 
 namespace parkbench {
 
@@ -35,66 +37,6 @@ std::uint64_t grid_key(const LookaheadState& s, double xy_m, double yaw_rad, dou
          cell(normalize_angle(v.pose.heading_rad) + kPi, yaw_rad, 10) << 40 |
          cell(v.steer_rad + 0.5 * steer_step, steer_step, 8) << 50 |
          static_cast<std::uint64_t>(s.last_direction + 1) << 58;
-}
-
-//! The primitives a chunk executes, in order (Repeat mode holds each head `horizon` steps).
-void append_primitives(const ActionChunkingConfig& chunking, const int* actions, int heads,
-                       std::vector<int>& out) {
-  const int repeats = chunking.mode == ChunkMode::Sequence ? 1 : chunking.horizon;
-  for (int head = 0; head < heads; ++head)
-    for (int k = 0; k < repeats; ++k) out.push_back(actions[head]);
-}
-
-//! The `count` most probable chunks under independent per-head logits, most probable first
-//! (ties: the lower choice indices first): a best-first walk over index tuples into each head's
-//! choices sorted by probability, as for the k best sums of sorted lists.
-void most_probable_chunks(const float* logits, int heads, int choices, int count,
-                          std::vector<std::vector<int>>& out) {
-  out.clear();
-  std::vector<std::vector<int>> order(static_cast<std::size_t>(heads));
-  for (int head = 0; head < heads; ++head) {
-    std::vector<int>& o = order[static_cast<std::size_t>(head)];
-    o.resize(static_cast<std::size_t>(choices));
-    for (int c = 0; c < choices; ++c) o[static_cast<std::size_t>(c)] = c;
-    const float* z = logits + head * choices;
-    std::stable_sort(o.begin(), o.end(), [z](int x, int y) { return z[x] > z[y]; });
-  }
-  struct Tuple {
-    double score;
-    std::vector<int> rank;  // per head, the position in `order`
-  };
-  auto score = [&](const std::vector<int>& rank) {
-    double sum = 0.0;
-    for (int head = 0; head < heads; ++head)
-      sum += logits[head * choices +
-                    order[static_cast<std::size_t>(head)][static_cast<std::size_t>(rank[head])]];
-    return sum;
-  };
-  auto later = [](const Tuple& a, const Tuple& b) {
-    return a.score < b.score || (a.score == b.score && a.rank > b.rank);
-  };
-  std::priority_queue<Tuple, std::vector<Tuple>, decltype(later)> open(later);
-  std::vector<std::vector<int>> seen;
-  std::vector<int> first(static_cast<std::size_t>(heads), 0);
-  open.push({score(first), first});
-  seen.push_back(first);
-  while (!open.empty() && static_cast<int>(out.size()) < count) {
-    const Tuple best = open.top();
-    open.pop();
-    std::vector<int> chunk(static_cast<std::size_t>(heads));
-    for (int head = 0; head < heads; ++head)
-      chunk[static_cast<std::size_t>(head)] =
-          order[static_cast<std::size_t>(head)][static_cast<std::size_t>(best.rank[head])];
-    out.push_back(std::move(chunk));
-    for (int head = 0; head < heads; ++head) {
-      if (best.rank[head] + 1 >= choices) continue;
-      std::vector<int> next = best.rank;
-      ++next[static_cast<std::size_t>(head)];
-      if (std::find(seen.begin(), seen.end(), next) != seen.end()) continue;
-      seen.push_back(next);
-      open.push({score(next), next});
-    }
-  }
 }
 
 }  // namespace
@@ -210,8 +152,8 @@ struct RlSearch::Search {
     for (int i = id; i > 0; i = nodes[static_cast<std::size_t>(i)].parent) path_nodes.push_back(i);
     std::vector<int> out;
     for (auto it = path_nodes.rbegin(); it != path_nodes.rend(); ++it)
-      append_primitives(self.chunking_, chunks.data() + static_cast<std::ptrdiff_t>(*it) * heads,
-                        heads, out);
+      detail::append_primitives(
+          self.chunking_, chunks.data() + static_cast<std::ptrdiff_t>(*it) * heads, heads, out);
     out.insert(out.end(), tail.begin(), tail.end());
     return out;
   }
@@ -234,7 +176,7 @@ struct RlSearch::Search {
     const float* node_logits = logits_of(n);
     const float* prior = uniform_prior ? uniform.data() : node_logits;
     if (c.action_mask == ActionMaskKind::Off) {
-      most_probable_chunks(prior, heads, choices, c.children, kids);
+      detail::most_probable_chunks(prior, heads, choices, c.children, kids);
     } else {
       // The most probable chunks among those the mask allows: the shield's exact best-first
       // search over allowed prefixes.
@@ -301,13 +243,8 @@ RlSearch::RlSearch(const rl::Checkpoint& policy, const RlSearchConfig& config) :
 RlSearch::~RlSearch() = default;
 
 void RlSearch::init(const rl::Checkpoint& policy) {
-  env_config_ = policy.env;
-  env_config_.max_episode_steps = config_.max_steps;
-  env_config_.action_mask = config_.action_mask;
-  if (env_config_.observation.action_mask_features && config_.action_mask == ActionMaskKind::Off)
-    throw Error(
-        "RlSearchConfig.action_mask = off: the policy observes the action mask "
-        "(observation.action_mask_features), so it needs one (exact or lookahead)");
+  env_config_ =
+      detail::planning_env_config(policy, config_.max_steps, config_.action_mask, "RlSearchConfig");
   chunking_ = policy.chunking;
   network_ = std::make_unique<rl::PolicyNetwork>(rl::deserialize_network(policy.network, "policy"));
   // The fallback drives the policy's car, so that both parts are judged on one vehicle.
@@ -434,7 +371,7 @@ PlanResult RlSearch::plan(const Scenario& scenario, const PlanOptions& options) 
       const Search::Node& parent = search.nodes[static_cast<std::size_t>(entry.parent)];
       LookaheadState end = parent.state;
       tail.clear();
-      append_primitives(chunking_, chunk, search.heads, tail);
+      detail::append_primitives(chunking_, chunk, search.heads, tail);
       Outcome outcome = Outcome::Running;
       int changes = 0;
       if (entry.simulated >= 0) {

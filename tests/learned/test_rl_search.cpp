@@ -3,10 +3,12 @@
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "parkbench/core/collision.hpp"
 #include "parkbench/io/scenario_io.hpp"
+#include "parkbench/learned/rl_planner.hpp"
 #include "parkbench/learned/rl_search.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
 #include "parkbench/rl/checkpoint.hpp"
@@ -268,4 +270,19 @@ TEST_CASE("rl_search: bad input, a blocked start and an exhausted budget", "[rl_
   const PlanResult late = search.plan(s, none);
   CHECK(late.status == PlanStatus::Timeout);
   CHECK(late.path.empty());
+}
+
+TEST_CASE("A policy that observes the action mask cannot plan with the mask off",
+          "[rl_search][rl_planner]") {
+  rl::Checkpoint policy = test::untrained_policy(small_bay(), 3);
+  policy.env.observation.action_mask_features = true;
+  const char* why =
+      ".action_mask = off: the policy observes the action mask "
+      "(observation.action_mask_features), so it needs one (exact or lookahead)";
+  RlSearchConfig search;
+  search.action_mask = ActionMaskKind::Off;
+  REQUIRE_THROWS_WITH(RlSearch(policy, search), "[parkbench] RlSearchConfig" + std::string(why));
+  RlPlannerConfig planner;
+  planner.action_mask = ActionMaskKind::Off;
+  REQUIRE_THROWS_WITH(RlPlanner(policy, planner), "[parkbench] RlPlannerConfig" + std::string(why));
 }

@@ -1,0 +1,16 @@
+#pragma once
+// The env config the policy planners (RlPlanner, RlSearch) drive a policy in.
+#include <string>
+
+#include "parkbench/env/env_config.hpp"
+#include "parkbench/rl/checkpoint.hpp"
+
+namespace parkbench::detail {
+
+//! The policy's own env config (observation, actions, vehicle) with the planner's step limit and
+//! action mask. Throws parkbench::Error naming `owner` (the planner's config) when the mask is
+//! off but the policy observes it.
+EnvConfig planning_env_config(const rl::Checkpoint& policy, int max_steps, ActionMaskKind mask,
+                              const std::string& owner);
+
+}  // namespace parkbench::detail
