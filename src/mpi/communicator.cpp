@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "launched_world.hpp"
 #include "parkbench/mpi/job.hpp"
 #include "parkbench/mpi/rank_checks.hpp"
 #include "parkbench/mpi/work_share.hpp"
@@ -23,6 +24,19 @@ bool launched_by_mpirun() {
   for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK"})
     if (std::getenv(name)) return true;
   return false;
+}
+
+namespace {
+const Communicator* g_started = nullptr;
+}  // namespace
+
+const Communicator* started_job() { return g_started; }
+
+const Communicator& job() {
+  static const SingleProcess single;
+  const Communicator* world = detail::launched_world();
+  g_started = world ? world : &single;
+  return *g_started;
 }
 
 Block block_of(int total, int rank, int ranks) {

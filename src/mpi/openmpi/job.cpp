@@ -1,4 +1,5 @@
-// job() of a build with MPI (PARKBENCH_MPI=ON): the MPI world when started by mpirun.
+// The MPI side of job() in a build with MPI (PARKBENCH_MPI=ON): the MPI world when started by
+// mpirun.
 #include "parkbench/mpi/job.hpp"
 
 #include <mpi.h>
@@ -7,6 +8,8 @@
 #include <climits>
 #include <cstdlib>
 #include <thread>
+
+#include "../launched_world.hpp"
 
 namespace parkbench::mpi {
 namespace {
@@ -88,21 +91,10 @@ private:
 
 bool built_with_mpi() { return true; }
 
-namespace {
-const Communicator* g_started = nullptr;
-}  // namespace
-
-const Communicator* started_job() { return g_started; }
-
-const Communicator& job() {
-  static const SingleProcess single;
-  if (!launched_by_mpirun()) {
-    g_started = &single;
-    return single;
-  }
+const Communicator* detail::launched_world() {
+  if (!launched_by_mpirun()) return nullptr;
   static const MpiWorld world;
-  g_started = &world;
-  return world;
+  return &world;
 }
 
 }  // namespace parkbench::mpi
