@@ -10,6 +10,7 @@
 
 #include "parkbench/core/detail/require.hpp"
 #include "parkbench/core/error.hpp"
+#include "parkbench/core/text_lines.hpp"
 #include "parkbench/env/detail/format_steps.hpp"
 #include "parkbench/env/vector_env.hpp"
 
@@ -295,15 +296,12 @@ void AutoCurriculum::set_recovery_starts(std::shared_ptr<const RecoveryStarts> s
 
 void AutoCurriculum::apply(VectorEnv& envs) const {
   for (int i = 0; i < envs.num_envs(); ++i) {
-    ParkingEnv* env = find_parking_env(envs.env(i));
-    if (!env)
-      throw Error("AutoCurriculum::apply: env " + std::to_string(i) +
-                  " is neither a ParkingEnv nor a wrapper around one");
-    if (env->worlds().size() != groups_.scenario_group.size())
+    ParkingEnv& env = parking_env_at(envs, i, "AutoCurriculum::apply");
+    if (env.worlds().size() != groups_.scenario_group.size())
       throw Error("AutoCurriculum::apply: env " + std::to_string(i) + " has " +
-                  std::to_string(env->worlds().size()) + " worlds, the curriculum " +
+                  std::to_string(env.worlds().size()) + " worlds, the curriculum " +
                   std::to_string(groups_.scenario_group.size()));
-    apply(*env);
+    apply(env);
   }
 }
 
@@ -348,12 +346,7 @@ std::string AutoCurriculum::serialize_state() const {
 
 void AutoCurriculum::restore_serialized(const std::string& text, const std::string& context) {
   std::vector<GroupState> state;
-  std::istringstream in(text);
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.empty()) continue;
+  for_each_line(text, [&](int number, const std::string& line) {
     std::istringstream fields(line);
     std::string name, window;
     int unlocked = -1, mastered = -1;
@@ -380,7 +373,7 @@ void AutoCurriculum::restore_serialized(const std::string& text, const std::stri
         s.window.push_back(c == '1' ? 1 : 0);
       }
     state.push_back(std::move(s));
-  }
+  });
   try {
     restore(state);
   } catch (const Error& e) {

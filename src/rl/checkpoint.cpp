@@ -7,7 +7,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <map>
-#include <sstream>
 #include <string>
 #include <tuple>
 #include <type_traits>
@@ -16,6 +15,7 @@
 #include "parkbench/core/byte_stream.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/core/field_table.hpp"
+#include "parkbench/core/text_lines.hpp"
 #include "parkbench/io/atomic_file.hpp"
 #include "parkbench/rl/network_io.hpp"
 
@@ -169,18 +169,13 @@ struct Reader {
 
 std::map<std::string, std::string> parse_meta(const std::string& text, const std::string& context) {
   std::map<std::string, std::string> meta;
-  std::istringstream in(text);
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.empty()) continue;
+  for_each_line(text, [&](int number, const std::string& line) {
     const auto space = line.find(' ');
     if (space == std::string::npos || space == 0)
       throw Error(context + ": meta line " + std::to_string(number) + " is not 'key value': '" +
                   line + "'");
     meta[line.substr(0, space)] = line.substr(space + 1);
-  }
+  });
   return meta;
 }
 

@@ -71,4 +71,7 @@ TEST_CASE("is_finite flags any non-finite component", "[pose]") {
   CHECK_FALSE(is_finite(Pose{nan, 0.0, 0.0}));
   CHECK_FALSE(is_finite(Pose{0.0, inf, 0.0}));
   CHECK_FALSE(is_finite(Pose{0.0, 0.0, -inf}));
+  CHECK(is_finite(Point2{-1.0, 1e300}));
+  CHECK_FALSE(is_finite(Point2{nan, 0.0}));
+  CHECK_FALSE(is_finite(Point2{0.0, -inf}));
 }
