@@ -144,6 +144,14 @@ ParkingEnv* find_parking_env(Environment& env) {
   return nullptr;
 }
 
+ParkingEnv& parking_env_at(VectorEnv& envs, int i, const std::string& caller) {
+  ParkingEnv* env = find_parking_env(envs.env(i));
+  if (!env)
+    throw Error(caller + ": env " + std::to_string(i) +
+                " is neither a ParkingEnv nor a wrapper around one");
+  return *env;
+}
+
 std::string PromotionEvent::message() const {
   char rate[32];
   std::snprintf(rate, sizeof rate, "%.2f", success_rate);
@@ -201,13 +209,8 @@ bool CurriculumScheduler::maybe_promote(std::int64_t env_steps) {
 }
 
 void CurriculumScheduler::apply(VectorEnv& envs) const {
-  for (int i = 0; i < envs.num_envs(); ++i) {
-    ParkingEnv* env = find_parking_env(envs.env(i));
-    if (!env)
-      throw Error("CurriculumScheduler::apply: env " + std::to_string(i) +
-                  " is neither a ParkingEnv nor a wrapper around one");
-    apply(*env);
-  }
+  for (int i = 0; i < envs.num_envs(); ++i)
+    apply(parking_env_at(envs, i, "CurriculumScheduler::apply"));
 }
 
 CurriculumState CurriculumScheduler::state() const {

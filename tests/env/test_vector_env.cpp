@@ -408,3 +408,14 @@ TEST_CASE("VectorEnv with observe = false: same rewards, ends and final observat
   CHECK(observed.second == unobserved.second);
   CHECK(observed.first == unobserved.first);
 }
+
+TEST_CASE("A curriculum applied to envs without a ParkingEnv names the env and itself",
+          "[vector_env][curriculum]") {
+  VectorEnv venv([](int i) { return std::make_unique<FixedLengthEnv>(i); }, {2, 1});
+  REQUIRE_THROWS_WITH(parking_env_at(venv, 1, "Caller"),
+                      "[parkbench] Caller: env 1 is neither a ParkingEnv nor a wrapper around one");
+  const CurriculumScheduler scheduler{CurriculumConfig{}};
+  REQUIRE_THROWS_WITH(scheduler.apply(venv),
+                      "[parkbench] CurriculumScheduler::apply: env 0 is neither a ParkingEnv nor "
+                      "a wrapper around one");
+}

@@ -3,12 +3,15 @@
 // model (Algorithm 1's RolloutFromTarget), part-way along an expert demonstration, or at the
 // logged start; and the StartSampler that puts a stage into a ParkingEnv.
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "parkbench/env/curriculum_config.hpp"
 #include "parkbench/env/parking_env.hpp"
 
 namespace parkbench {
+
+class VectorEnv;
 
 //! Diagnostics of one spawn (for tests and statistics).
 struct SpawnInfo {
@@ -51,5 +54,8 @@ void apply_curriculum_stage(ParkingEnv& env, const CurriculumConfig& config, int
 
 //! The ParkingEnv inside `env` (itself, or under ActionChunking wrappers), or nullptr.
 ParkingEnv* find_parking_env(Environment& env);
+//! The ParkingEnv inside env `i` of `envs`, for a curriculum's apply(); throws parkbench::Error
+//! naming `caller` when that env is neither a ParkingEnv nor a wrapper around one.
+ParkingEnv& parking_env_at(VectorEnv& envs, int i, const std::string& caller);
 
 }  // namespace parkbench
