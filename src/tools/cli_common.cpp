@@ -232,17 +232,18 @@ double parse_double(const std::string& what, const std::string& text) {
   return value;
 }
 
+std::vector<std::string> split_list(const std::string& text, char sep) {
+  std::vector<std::string> parts;
+  std::string part;
+  std::istringstream in(text);
+  while (std::getline(in, part, sep))
+    if (!part.empty()) parts.push_back(part);
+  return parts;
+}
+
 void apply_settings(nlohmann::json& config, const std::string& text, const std::string& what) {
   using nlohmann::json;
-  const auto split = [](const std::string& line, char sep) {
-    std::vector<std::string> parts;
-    std::string part;
-    std::istringstream in(line);
-    while (std::getline(in, part, sep))
-      if (!part.empty()) parts.push_back(part);
-    return parts;
-  };
-  for (const std::string& item : split(text, ',')) {
+  for (const std::string& item : split_list(text, ',')) {
     const auto eq = item.find('=');
     if (eq == std::string::npos || eq == 0) throw Error(what + ": '" + item + "' is not KEY=VALUE");
     const std::string value_text = item.substr(eq + 1);
@@ -250,7 +251,7 @@ void apply_settings(nlohmann::json& config, const std::string& text, const std::
     json value = json::parse(value_text, nullptr, /*allow_exceptions=*/false);
     if (value.is_discarded()) value = value_text;
     json* node = &config;
-    const std::vector<std::string> keys = split(item.substr(0, eq), '/');
+    const std::vector<std::string> keys = split_list(item.substr(0, eq), '/');
     if (keys.empty()) throw Error(what + ": '" + item + "' is not KEY=VALUE");
     for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
       if (!node->contains(keys[i])) (*node)[keys[i]] = json::object();

@@ -68,6 +68,9 @@ CLI::Option* add_input_file(CLI::App& app, const std::string& name,
 //! "parkbench 0.1.0 (commit 1a2b3c4d5e6f)": what --version prints after the tool's name.
 std::string version_text();
 
+//! The non-empty parts of `text` between the separators.
+std::vector<std::string> split_list(const std::string& text, char sep);
+
 //! Applies "K=V,a/b=V" to a JSON config: each value parsed as JSON, else taken as a string;
 //! nested keys with '/'. `what` names where the text came from in errors ("--set").
 void apply_settings(nlohmann::json& config, const std::string& text, const std::string& what);

@@ -3,7 +3,6 @@
 #include <spdlog/spdlog.h>
 
 #include <set>
-#include <sstream>
 #include <utility>
 
 #include "cli_common.hpp"
@@ -25,15 +24,6 @@ namespace parkbench::cli {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-std::vector<std::string> split_list(const std::string& text, char sep) {
-  std::vector<std::string> parts;
-  std::string part;
-  std::istringstream in(text);
-  while (std::getline(in, part, sep))
-    if (!part.empty()) parts.push_back(part);
-  return parts;
-}
 
 PolicyColumns policy_columns(const std::string& file) {
   const parkbench::rl::Checkpoint c = parkbench::rl::load_checkpoint(file);

@@ -32,9 +32,6 @@ struct EvalRun {
   RunFacts facts;  //!< for the reports' provenance
 };
 
-//! The non-empty parts of `text` between the separators.
-std::vector<std::string> split_list(const std::string& text, char sep);
-
 //! The table's CL and Chunking entries for a policy.
 struct PolicyColumns {
   std::string cl, chunking;

@@ -18,83 +18,83 @@ namespace {
 using io::join_path;
 using io::key_error;
 
-std::vector<SweepSetting> read_settings(const nlohmann::json& list) {
-  std::vector<SweepSetting> settings;
+//! The rows of the sweep's array `name`: each row's "label" (not empty, and unlike those before
+//! it: rows are told apart by their labels alone, as a suite's set names), then
+//! read_fields(reader, path, row) reads the rest.
+template <class Row, class ReadFields>
+std::vector<Row> read_rows(const nlohmann::json& list, const char* name, ReadFields read_fields) {
+  std::vector<Row> rows;
   for (std::size_t i = 0; i < list.size(); ++i) {
-    const std::string path = join_path("settings", std::to_string(i));
+    const std::string path = join_path(name, std::to_string(i));
     io::detail::JsonReader r(list[i], path);
-    SweepSetting s;
-    r.required("label", s.label, "the row's name");
-    if (s.label.empty()) throw key_error(join_path(path, "label"), "empty");
-    // Rows are told apart by their labels alone (as a suite's set names).
-    for (std::size_t k = 0; k < settings.size(); ++k)
-      if (settings[k].label == s.label)
-        throw key_error(join_path(path, "label"),
-                        "'" + s.label + "' repeats settings[" + std::to_string(k) + "]'s label");
-    r.optional("preset", s.preset);
-    r.optional("set", s.set);
-    int stage = 0;  // not given; 0 itself is out of range
-    r.field_in("spawn_stage", stage, 1, max_spawn_stage());
-    if (stage > 0) s.spawn_stage = stage;
-    r.finish();
-    settings.push_back(std::move(s));
+    Row row;
+    r.required("label", row.label, "the row's name");
+    if (row.label.empty()) throw key_error(join_path(path, "label"), "empty");
+    for (std::size_t k = 0; k < rows.size(); ++k)
+      if (rows[k].label == row.label)
+        throw key_error(join_path(path, "label"), "'" + row.label + "' repeats " + name + "[" +
+                                                      std::to_string(k) + "]'s label");
+    read_fields(r, path, row);
+    rows.push_back(std::move(row));
   }
-  return settings;
+  return rows;
+}
+
+std::vector<SweepSetting> read_settings(const nlohmann::json& list) {
+  return read_rows<SweepSetting>(
+      list, "settings", [](io::detail::JsonReader& r, const std::string&, SweepSetting& s) {
+        r.optional("preset", s.preset);
+        r.optional("set", s.set);
+        int stage = 0;  // not given; 0 itself is out of range
+        r.field_in("spawn_stage", stage, 1, max_spawn_stage());
+        if (stage > 0) s.spawn_stage = stage;
+        r.finish();
+      });
 }
 
 std::vector<SweepPerturbation> read_perturbations(const nlohmann::json& list) {
-  std::vector<SweepPerturbation> out;
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    const std::string path = join_path("perturbations", std::to_string(i));
-    io::detail::JsonReader r(list[i], path);
-    SweepPerturbation p;
-    r.required("label", p.label, "the row's name");
-    if (p.label.empty()) throw key_error(join_path(path, "label"), "empty");
-    for (std::size_t k = 0; k < out.size(); ++k)
-      if (out[k].label == p.label)
-        throw key_error(join_path(path, "label"), "'" + p.label + "' repeats perturbations[" +
-                                                      std::to_string(k) + "]'s label");
-    // The flags in parkbench_eval's order, not the file's.
-    std::optional<std::string> start;
-    r.optional("perturb_start", start);
-    if (start) {
-      const std::string at = join_path(path, "perturb_start");
-      const auto comma = start->find(',');
-      if (comma == std::string::npos)
-        throw key_error(at, "expected \"M,DEG\", got \"" + *start + "\"");
-      try {
-        p.perturbation.start_position_m = parse_double("M", start->substr(0, comma));
-        p.perturbation.start_heading_deg = parse_double("DEG", start->substr(comma + 1));
-      } catch (const Error& e) {
-        throw key_error(at, e.message());
-      }
-      p.flags = "--perturb-start " + *start;
-    }
-    std::optional<double> noise, keep;
-    r.optional("point_noise", noise);
-    r.optional("keep_points", keep);
-    auto flag = [&](const char* name, const std::optional<double>& value) {
-      if (value)
-        p.flags +=
-            (p.flags.empty() ? "" : " ") + std::string(name) + " " + nlohmann::json(*value).dump();
-    };
-    if (noise) p.perturbation.point_noise_sigma_m = *noise;
-    if (keep) p.perturbation.keep_fraction = *keep;
-    flag("--point-noise", noise);
-    flag("--keep-points", keep);
-    r.field_in("repeat", p.repeat, 1, 1000);
-    r.finish();
-    try {
-      p.perturbation.validate();
-    } catch (const Error& e) {
-      throw key_error(path, e.message());
-    }
-    if (p.repeat > 1 && !p.perturbation.active())
-      throw key_error(join_path(path, "repeat"),
-                      "without a perturbation every repeat is the same run");
-    out.push_back(std::move(p));
-  }
-  return out;
+  return read_rows<SweepPerturbation>(
+      list, "perturbations",
+      [](io::detail::JsonReader& r, const std::string& path, SweepPerturbation& p) {
+        // The flags in parkbench_eval's order, not the file's.
+        std::optional<std::string> start;
+        r.optional("perturb_start", start);
+        if (start) {
+          const std::string at = join_path(path, "perturb_start");
+          const auto comma = start->find(',');
+          if (comma == std::string::npos)
+            throw key_error(at, "expected \"M,DEG\", got \"" + *start + "\"");
+          try {
+            p.perturbation.start_position_m = parse_double("M", start->substr(0, comma));
+            p.perturbation.start_heading_deg = parse_double("DEG", start->substr(comma + 1));
+          } catch (const Error& e) {
+            throw key_error(at, e.message());
+          }
+          p.flags = "--perturb-start " + *start;
+        }
+        std::optional<double> noise, keep;
+        r.optional("point_noise", noise);
+        r.optional("keep_points", keep);
+        auto flag = [&](const char* name, const std::optional<double>& value) {
+          if (value)
+            p.flags += (p.flags.empty() ? "" : " ") + std::string(name) + " " +
+                       nlohmann::json(*value).dump();
+        };
+        if (noise) p.perturbation.point_noise_sigma_m = *noise;
+        if (keep) p.perturbation.keep_fraction = *keep;
+        flag("--point-noise", noise);
+        flag("--keep-points", keep);
+        r.field_in("repeat", p.repeat, 1, 1000);
+        r.finish();
+        try {
+          p.perturbation.validate();
+        } catch (const Error& e) {
+          throw key_error(path, e.message());
+        }
+        if (p.repeat > 1 && !p.perturbation.active())
+          throw key_error(join_path(path, "repeat"),
+                          "without a perturbation every repeat is the same run");
+      });
 }
 
 }  // namespace
