@@ -36,26 +36,35 @@ render::LineSeries series(const Trajectory& trajectory, const std::string& name,
   return s;
 }
 
-}  // namespace
+//! A quantity of the trajectory over time: its name and how to read it from a point.
+struct Quantity {
+  std::string name;
+  double (*value)(const TrajectoryPoint&);
+};
 
-std::string speed_plot_svg(const Trajectory& trajectory, const std::string& title) {
-  render::LinePlot plot = time_plot(trajectory, title.empty() ? "speed" : title, "m/s, m/s^2");
-  plot.series.push_back(
-      series(trajectory, "v (m/s)", [](const TrajectoryPoint& p) { return p.v_mps; }));
-  plot.series.push_back(
-      series(trajectory, "a (m/s^2)", [](const TrajectoryPoint& p) { return p.a_mps2; }));
+//! The SVG of `solid` and, dashed, `dashed` (its derivative or its control) against time.
+std::string two_series_plot(const Trajectory& trajectory, const std::string& title,
+                            const std::string& y_label, const Quantity& solid,
+                            const Quantity& dashed) {
+  render::LinePlot plot = time_plot(trajectory, title, y_label);
+  plot.series.push_back(series(trajectory, solid.name, solid.value));
+  plot.series.push_back(series(trajectory, dashed.name, dashed.value));
   plot.series.back().dashed = true;
   return render::line_plot_svg(plot);
 }
 
+}  // namespace
+
+std::string speed_plot_svg(const Trajectory& trajectory, const std::string& title) {
+  return two_series_plot(trajectory, title.empty() ? "speed" : title, "m/s, m/s^2",
+                         {"v (m/s)", [](const TrajectoryPoint& p) { return p.v_mps; }},
+                         {"a (m/s^2)", [](const TrajectoryPoint& p) { return p.a_mps2; }});
+}
+
 std::string curvature_plot_svg(const Trajectory& trajectory, const std::string& title) {
-  render::LinePlot plot = time_plot(trajectory, title.empty() ? "curvature" : title, "1/m, rad");
-  plot.series.push_back(
-      series(trajectory, "curvature (1/m)", [](const TrajectoryPoint& p) { return p.curvature; }));
-  plot.series.push_back(
-      series(trajectory, "steering (rad)", [](const TrajectoryPoint& p) { return p.steer_rad; }));
-  plot.series.back().dashed = true;
-  return render::line_plot_svg(plot);
+  return two_series_plot(trajectory, title.empty() ? "curvature" : title, "1/m, rad",
+                         {"curvature (1/m)", [](const TrajectoryPoint& p) { return p.curvature; }},
+                         {"steering (rad)", [](const TrajectoryPoint& p) { return p.steer_rad; }});
 }
 
 }  // namespace parkbench::trajectory
