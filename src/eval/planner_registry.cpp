@@ -18,15 +18,20 @@
 namespace parkbench {
 namespace {
 
+//! A planner made from its config struct alone: the JSON config holds the struct's keys (null:
+//! the defaults).
+template <class PlannerType, class Config>
+std::unique_ptr<Planner> from_config(const nlohmann::json& config) {
+  Config c;
+  if (!config.is_null()) parkbench::io::read_into(config, c);
+  return std::make_unique<PlannerType>(c);
+}
+
 //! The built-in planners: one row each.
 std::vector<PlannerEntry> builtin_planners() {
   return {
       {"hybrid_astar", "Hybrid A* (PythonRobotics port; paper section 2.1, appendix E)",
-       [](const nlohmann::json& config) -> std::unique_ptr<Planner> {
-         HybridAStarConfig c;
-         if (!config.is_null()) parkbench::io::read_into(config, c);
-         return std::make_unique<HybridAStar>(c);
-       }},
+       from_config<HybridAStar, HybridAStarConfig>},
       {"primitive_astar",
        "A* over the env's 8 primitives (the demonstration expert); config: its keys + \"env\"",
        [](const nlohmann::json& config) -> std::unique_ptr<Planner> {
@@ -43,19 +48,11 @@ std::vector<PlannerEntry> builtin_planners() {
          return std::make_unique<PrimitiveAStar>(c, env);
        }},
       {"rl", "learned PPO policy (paper section 3); config {\"policy\": FILE.pbck}",
-       [](const nlohmann::json& config) -> std::unique_ptr<Planner> {
-         RlPlannerConfig c;
-         if (!config.is_null()) parkbench::io::read_into(config, c);
-         return std::make_unique<RlPlanner>(c);
-       }},
+       from_config<RlPlanner, RlPlannerConfig>},
       {"rl_search",
        "policy-guided search: best-first over the policy's chunks, goal shots, then Hybrid A*; "
        "config {\"policy\": FILE.pbck}",
-       [](const nlohmann::json& config) -> std::unique_ptr<Planner> {
-         RlSearchConfig c;
-         if (!config.is_null()) parkbench::io::read_into(config, c);
-         return std::make_unique<RlSearch>(c);
-       }},
+       from_config<RlSearch, RlSearchConfig>},
   };
 }
 
