@@ -3,14 +3,14 @@
 #include <algorithm>
 #include <cmath>
 
-#include "parkbench/core/error.hpp"
+#include "episode_steps.hpp"
+#include "parkbench/core/detail/require.hpp"
 
 namespace parkbench::classic_control {
 
 void AcrobotConfig::validate() const {
-  if (max_episode_steps <= 0)
-    throw Error(detail::field_message("AcrobotConfig", "max_episode_steps", max_episode_steps,
-                                      "must be > 0"));
+  detail::require(max_episode_steps > 0, "AcrobotConfig", "max_episode_steps", max_episode_steps,
+                  "must be > 0");
 }
 
 Acrobot::Acrobot(const AcrobotConfig& config) : config_(config) { config_.validate(); }
@@ -105,25 +105,16 @@ void Acrobot::reset(std::optional<std::uint64_t> seed, const ResetOptions& /*opt
   for (double& v : state_) v = static_cast<double>(static_cast<float>(rng_.uniform(-0.1, 0.1)));
   steps_ = 0;
   observe(out.observation);
-  out.reward = 0.0;
-  out.terminated = out.truncated = false;
-  out.info = StepInfo{};
+  start_episode(out);
 }
 
 void Acrobot::step(const int* action, StepResult& out) {
   state_ = dynamics(state_, action[0]);
   ++steps_;
-  out.terminated = terminal(state_);
-  // As Gymnasium's TimeLimit: set at the limit even when the step also terminates.
-  out.truncated = steps_ >= config_.max_episode_steps;
-  out.reward = out.terminated ? 0.0 : -1.0;
+  const bool swung_up = terminal(state_);
+  finish_step(out, swung_up, swung_up ? 0.0 : -1.0, steps_, config_.max_episode_steps,
+              Outcome::Goal);
   observe(out.observation);
-  out.info = StepInfo{};
-  out.info.steps = steps_;
-  out.info.primitive_steps = 1;
-  out.info.outcome = out.terminated  ? Outcome::Goal
-                     : out.truncated ? Outcome::Truncated
-                                     : Outcome::Running;
 }
 
 }  // namespace parkbench::classic_control

@@ -4,14 +4,14 @@
 #include <cmath>
 #include <limits>
 
-#include "parkbench/core/error.hpp"
+#include "episode_steps.hpp"
+#include "parkbench/core/detail/require.hpp"
 
 namespace parkbench::classic_control {
 
 void CartPoleConfig::validate() const {
-  if (max_episode_steps <= 0)
-    throw Error(detail::field_message("CartPoleConfig", "max_episode_steps", max_episode_steps,
-                                      "must be > 0"));
+  detail::require(max_episode_steps > 0, "CartPoleConfig", "max_episode_steps", max_episode_steps,
+                  "must be > 0");
 }
 
 CartPole::CartPole(const CartPoleConfig& config) : config_(config) { config_.validate(); }
@@ -63,9 +63,7 @@ void CartPole::reset(std::optional<std::uint64_t> seed, const ResetOptions& /*op
   for (double& v : state_) v = rng_.uniform(-0.05, 0.05);
   steps_ = 0;
   observe(out.observation);
-  out.reward = 0.0;
-  out.terminated = out.truncated = false;
-  out.info = StepInfo{};
+  start_episode(out);
 }
 
 void CartPole::step(const int* action, StepResult& out) {
@@ -73,19 +71,12 @@ void CartPole::step(const int* action, StepResult& out) {
   state_ = dynamics(state_, a);
   ++steps_;
   const double x = state_[0], theta = state_[2];
-  out.terminated =
+  const bool fell =
       x < -kXThreshold || x > kXThreshold || theta < -kThetaThreshold || theta > kThetaThreshold;
-  // As Gymnasium's TimeLimit: set at the limit even when the step also terminates.
-  out.truncated = steps_ >= config_.max_episode_steps;
-  out.reward = 1.0;  // every step, the terminating one included
+  // +1 every step, the terminating one included. The pole fell or the cart left the track: a
+  // failure, reported as leaving the bounds.
+  finish_step(out, fell, 1.0, steps_, config_.max_episode_steps, Outcome::OutOfBounds);
   observe(out.observation);
-  out.info = StepInfo{};
-  out.info.steps = steps_;
-  out.info.primitive_steps = 1;
-  // The pole fell or the cart left the track: a failure, reported as leaving the bounds.
-  out.info.outcome = out.terminated  ? Outcome::OutOfBounds
-                     : out.truncated ? Outcome::Truncated
-                                     : Outcome::Running;
 }
 
 }  // namespace parkbench::classic_control
