@@ -112,49 +112,39 @@ std::size_t bytes_of_matrix(const M& m) {
 }
 }  // namespace
 
+template <class Self, class F>
+void RolloutBuffer::for_each_array(Self& self, F&& f) {
+  f(self.observations_.ego.data(), bytes_of_matrix(self.observations_.ego));
+  f(self.observations_.points.data(), bytes_of_matrix(self.observations_.points));
+  f(self.observations_.mask.data(), bytes_of_matrix(self.observations_.mask));
+  f(self.actions_.data(), bytes_of(self.actions_));
+  f(self.log_probs_.data(), bytes_of(self.log_probs_));
+  f(self.values_.data(), bytes_of(self.values_));
+  f(self.rewards_.data(), bytes_of(self.rewards_));
+  f(self.advantages_.data(), bytes_of(self.advantages_));
+  f(self.returns_.data(), bytes_of(self.returns_));
+  f(self.dones_.data(), bytes_of(self.dones_));
+  f(self.masks_.data(), bytes_of(self.masks_));
+}
+
 void RolloutBuffer::pack(std::vector<std::uint8_t>& bytes) const {
   bytes.clear();
-  auto put = [&bytes](const void* data, std::size_t size) {
+  for_each_array(*this, [&bytes](const void* data, std::size_t size) {
     const auto* p = static_cast<const std::uint8_t*>(data);
     bytes.insert(bytes.end(), p, p + size);
-  };
-  put(observations_.ego.data(), bytes_of_matrix(observations_.ego));
-  put(observations_.points.data(), bytes_of_matrix(observations_.points));
-  put(observations_.mask.data(), bytes_of_matrix(observations_.mask));
-  put(actions_.data(), bytes_of(actions_));
-  put(log_probs_.data(), bytes_of(log_probs_));
-  put(values_.data(), bytes_of(values_));
-  put(rewards_.data(), bytes_of(rewards_));
-  put(advantages_.data(), bytes_of(advantages_));
-  put(returns_.data(), bytes_of(returns_));
-  put(dones_.data(), bytes_of(dones_));
-  put(masks_.data(), bytes_of(masks_));
+  });
 }
 
 void RolloutBuffer::unpack(const std::uint8_t* bytes, std::size_t size) {
-  const std::size_t expected =
-      bytes_of_matrix(observations_.ego) + bytes_of_matrix(observations_.points) +
-      bytes_of_matrix(observations_.mask) + bytes_of(actions_) + bytes_of(log_probs_) +
-      bytes_of(values_) + bytes_of(rewards_) + bytes_of(advantages_) + bytes_of(returns_) +
-      bytes_of(dones_) + bytes_of(masks_);
+  std::size_t expected = 0;
+  for_each_array(*this, [&expected](const void*, std::size_t n) { expected += n; });
   if (size != expected)
     throw Error("RolloutBuffer::unpack: " + std::to_string(size) + " bytes for a buffer of " +
                 std::to_string(expected) + " (ranks with different configs?)");
-  auto get = [&bytes](void* data, std::size_t n) {
+  for_each_array(*this, [&bytes](void* data, std::size_t n) {
     std::copy_n(bytes, n, static_cast<std::uint8_t*>(data));
     bytes += n;
-  };
-  get(observations_.ego.data(), bytes_of_matrix(observations_.ego));
-  get(observations_.points.data(), bytes_of_matrix(observations_.points));
-  get(observations_.mask.data(), bytes_of_matrix(observations_.mask));
-  get(actions_.data(), bytes_of(actions_));
-  get(log_probs_.data(), bytes_of(log_probs_));
-  get(values_.data(), bytes_of(values_));
-  get(rewards_.data(), bytes_of(rewards_));
-  get(advantages_.data(), bytes_of(advantages_));
-  get(returns_.data(), bytes_of(returns_));
-  get(dones_.data(), bytes_of(dones_));
-  get(masks_.data(), bytes_of(masks_));
+  });
   pos_ = n_steps_;
 }
 

@@ -82,6 +82,11 @@ public:
   const std::vector<std::uint8_t>& masks() const { return masks_; }  //!< empty unless masked
 
 private:
+  //! f(data, bytes) for each stored array of `self` (this buffer, const or not), in the one order
+  //! that pack() and unpack() share.
+  template <class Self, class F>
+  static void for_each_array(Self& self, F&& f);
+
   NetworkConfig config_;
   int n_steps_, n_envs_, heads_, row_;
   bool masked_;
