@@ -96,6 +96,17 @@ Scenario within_limits(Scenario scenario) {
     throw Error("World: scenario '" + scenario.name + "' has " +
                 std::to_string(scenario.obstacle_points.size()) +
                 " obstacle points, more than the limit of " + std::to_string(kMaxObstaclePoints));
+  if (!is_finite(scenario.start) || !is_finite(scenario.target))
+    throw Error("World: scenario '" + scenario.name + "' has a non-finite start or target");
+  // Each point on its own: min/max pass over a NaN, so a box of them would not show it, and the
+  // checker and the point grid must never see one.
+  auto finite = [](const Point2& p) { return is_finite(p); };
+  bool all_finite =
+      std::all_of(scenario.obstacle_points.begin(), scenario.obstacle_points.end(), finite);
+  for (const Polyline& line : scenario.obstacles)
+    all_finite = all_finite && std::all_of(line.nodes.begin(), line.nodes.end(), finite);
+  if (!all_finite)
+    throw Error("World: scenario '" + scenario.name + "' has a non-finite obstacle coordinate");
   return scenario;
 }
 }  // namespace
@@ -103,17 +114,12 @@ Scenario within_limits(Scenario scenario) {
 World::World(Scenario scenario, const EnvConfig& config)
     : scenario_(within_limits(std::move(scenario))),
       checker_(scenario_, config.vehicle, config.collision) {
-  if (!is_finite(scenario_.start) || !is_finite(scenario_.target))
-    throw Error("World: scenario '" + scenario_.name + "' has a non-finite start or target");
-
   // Out-of-bounds box: start, target, every obstacle point and polyline node, grown by the margin.
   bounds_ = {scenario_.start.x, scenario_.start.y, scenario_.start.x, scenario_.start.y};
   grow(bounds_, scenario_.target.x, scenario_.target.y);
   for (const Point2& p : scenario_.obstacle_points) grow(bounds_, p.x, p.y);
   for (const Polyline& line : scenario_.obstacles)
     for (const Point2& p : line.nodes) grow(bounds_, p.x, p.y);
-  if (!std::isfinite(bounds_.min_x + bounds_.min_y + bounds_.max_x + bounds_.max_y))
-    throw Error("World: scenario '" + scenario_.name + "' has a non-finite obstacle coordinate");
   bounds_.min_x -= config.bounds_margin_m;
   bounds_.min_y -= config.bounds_margin_m;
   bounds_.max_x += config.bounds_margin_m;

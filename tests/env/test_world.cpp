@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -49,6 +50,22 @@ TEST_CASE("World bounds: box of start, target and obstacles, grown by the margin
   CHECK_FALSE(world.bounds().contains({0.0, 12.1}));
   CHECK(world.scenario().name == "points");
   CHECK(world.checker().num_points() == 2);
+}
+
+TEST_CASE("World refuses a non-finite coordinate, a NaN among finite ones too", "[env][world]") {
+  const double nan = std::nan("");
+  const double inf = std::numeric_limits<double>::infinity();
+  // A NaN between finite points: min/max over them would pass over it.
+  for (const Point2& bad : {Point2{nan, 1.0}, Point2{2.0, nan}, Point2{inf, 0.0}}) {
+    CHECK_THROWS_WITH(World(scenario_with_points({{-4.0, 2.0}, bad, {7.0, -6.0}}), EnvConfig{}),
+                      Catch::Contains("non-finite obstacle coordinate"));
+    Scenario line = scenario_with_points({{-4.0, 2.0}});
+    line.obstacles.push_back({{{1.0, 9.0}, bad, {2.0, 9.5}}});
+    CHECK_THROWS_WITH(World(line, EnvConfig{}), Catch::Contains("non-finite obstacle coordinate"));
+  }
+  Scenario start = scenario_with_points({{-4.0, 2.0}});
+  start.start.heading_rad = nan;
+  CHECK_THROWS_WITH(World(start, EnvConfig{}), Catch::Contains("non-finite start or target"));
 }
 
 TEST_CASE("World::nearest_points matches brute force on random clouds", "[env][world]") {
