@@ -500,12 +500,13 @@ for against in parkbench tpcap; do
 done
 
 declare -A label=([hybrid_default]="hybrid_astar" [hybrid_paper]="hybrid_astar --preset paper"
-  [rl]="rl (models/generalist/policy.pbck)")
+  [rl]="rl (experiments/generalist/policy.pbck, unmasked)")
 for method in hybrid_default hybrid_paper rl; do
   case $method in
     hybrid_default) flags=(--planner hybrid_astar) ;;
     hybrid_paper) flags=(--planner hybrid_astar --preset paper) ;;
-    rl) flags=(--planner rl) ;;
+    # The generalist recipe's policy without the action mask: what the scenes' starts beat.
+    rl) flags=(--planner rl --policy experiments/generalist/policy.pbck --preset unmasked) ;;
   esac
   "$eval" "${flags[@]}" --scenarios "$work/real_lot_val" --threads "$threads" --time-budget 10 \
     --csv "$work/$method.csv" --quiet >/dev/null 2>&1 || true

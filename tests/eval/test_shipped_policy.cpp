@@ -1,7 +1,7 @@
 // The two shipped policies, with the success, distance and pivot figures docs/results.md reports
 // as floors and ceilings a regression breaks (planning time is measured by
 // benchmarks/bench_rl_planner.cpp, not here): the ParkBench-trained policy of the paper's table
-// on its 51 training scenes, and the default policy, the generalist that never saw them.
+// on its 51 training scenes, and the default policy, trained on generated scenes only.
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <memory>
@@ -48,10 +48,11 @@ TEST_CASE("The ParkBench-trained policy meets the targets on its training scenes
 }
 
 TEST_CASE("The default policy parks in scenes it never trained on", "[evaluation][shipped]") {
-  // Trained on generated scenes of the training seed range only (models/generalist/README.md).
+  // Trained on generated scenes of the training seed range only (models/generalist/README.md):
+  // masked greedy it parks all 5 bundled scenes, one of slack for other compilers.
   const std::vector<Scenario> bundled = load_scenario_dir(test::bundled_dir());
   REQUIRE(bundled.size() == 5);
-  CHECK(run(bundled, "greedy", "generalist").successes >= 3);
+  CHECK(run(bundled, "greedy", "generalist").successes >= 4);
   CHECK(run(bundled, "retry", "generalist").successes == 5);
 }
 
@@ -61,9 +62,10 @@ TEST_CASE("The default policy parks in ParkBench scenes it never trained on",
   if (files.empty()) return;
   std::vector<Scenario> scenes;
   for (const auto& f : files) scenes.push_back(load_scenario(f));
-  // docs/results.md: 11 greedy, 45 with retry at 20.2 m; one case of slack for other compilers.
-  CHECK(run(scenes, "greedy", "generalist").successes >= 10);
+  // models/generalist/README.md: 31 masked greedy, 44 with retry at 19.2 m; one case of slack
+  // for other compilers.
+  CHECK(run(scenes, "greedy", "generalist").successes >= 30);
   const score::Summary retry = run(scenes, "retry", "generalist");
-  CHECK(retry.successes >= 44);
-  CHECK(retry.mean_distance_m <= 21.0);
+  CHECK(retry.successes >= 43);
+  CHECK(retry.mean_distance_m <= 20.0);
 }
