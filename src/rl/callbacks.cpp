@@ -67,17 +67,19 @@ std::string format_progress(const TrainProgress& p) {
 
 namespace {
 
-//! One column of progress.csv: its name, its printf format (of a double: "%.0f" prints a
-//! count exactly up to 2^53) and what it holds.
-struct ProgressColumn {
+//! One column of progress.csv, read from a `Source` (the update, a curriculum group or the
+//! validation): its name (a suffix to the group's name for group columns), its printf format (of
+//! a double: "%.0f" prints a count exactly up to 2^53) and what it holds.
+template <class Source>
+struct Column {
   const char* name;
   const char* format;
-  double (*value)(const TrainProgress&);
+  double (*value)(const Source&);
 };
 
 // The columns of every run, in file order. The CSV's readers (parkbench_curve, scripts/)
 // find columns by name, so a column is added at the end of its block, never renamed.
-constexpr ProgressColumn kColumns[] = {
+constexpr Column<TrainProgress> kColumns[] = {
     {"update", "%.0f", [](const TrainProgress& p) { return double(p.update); }},
     {"env_steps", "%.0f", [](const TrainProgress& p) { return double(p.env_steps); }},
     {"stage", "%.0f", [](const TrainProgress& p) { return double(p.stage); }},
@@ -102,12 +104,7 @@ constexpr ProgressColumn kColumns[] = {
 };
 
 //! The columns each automatic-curriculum group adds, named <group><suffix>.
-struct GroupColumn {
-  const char* suffix;
-  const char* format;
-  double (*value)(const GroupProgress&);
-};
-constexpr GroupColumn kGroupColumns[] = {
+constexpr Column<GroupProgress> kGroupColumns[] = {
     {":stage", "%.0f", [](const GroupProgress& g) { return double(g.stage); }},
     {":success", "%.4f", [](const GroupProgress& g) { return g.success_rate; }},
     {":share", "%.4f", [](const GroupProgress& g) { return g.share; }},
@@ -115,12 +112,7 @@ constexpr GroupColumn kGroupColumns[] = {
 
 //! The validation columns; the latest measurement is repeated until the next one (val_update
 //! says when it was). val:<group> columns follow, one per validation group ("%.4f").
-struct ValidationColumn {
-  const char* name;
-  const char* format;
-  double (*value)(const ValidationProgress&);
-};
-constexpr ValidationColumn kValidationColumns[] = {
+constexpr Column<ValidationProgress> kValidationColumns[] = {
     {"val_update", "%.0f", [](const ValidationProgress& v) { return double(v.update); }},
     {"val_success", "%.4f", [](const ValidationProgress& v) { return v.success_rate; }},
     {"val_best", "%.4f", [](const ValidationProgress& v) { return v.best_success; }},
@@ -145,11 +137,11 @@ std::string progress_csv_header(const std::vector<std::string>& groups,
                                 const std::vector<std::string>& validation_groups,
                                 bool validation) {
   std::string header;
-  for (const ProgressColumn& c : kColumns) append_name(header, c.name);
+  for (const Column<TrainProgress>& c : kColumns) append_name(header, c.name);
   for (const std::string& g : groups)
-    for (const GroupColumn& c : kGroupColumns) append_name(header, g + c.suffix);
+    for (const Column<GroupProgress>& c : kGroupColumns) append_name(header, g + c.name);
   if (validation) {
-    for (const ValidationColumn& c : kValidationColumns) append_name(header, c.name);
+    for (const Column<ValidationProgress>& c : kValidationColumns) append_name(header, c.name);
     for (const std::string& g : validation_groups) append_name(header, "val:" + g);
   }
   return header;
@@ -157,11 +149,11 @@ std::string progress_csv_header(const std::vector<std::string>& groups,
 
 std::string progress_csv_row(const TrainProgress& p, bool validation) {
   std::string row;
-  for (const ProgressColumn& c : kColumns) append_value(row, c.format, c.value(p));
+  for (const Column<TrainProgress>& c : kColumns) append_value(row, c.format, c.value(p));
   for (const GroupProgress& g : p.groups)
-    for (const GroupColumn& c : kGroupColumns) append_value(row, c.format, c.value(g));
+    for (const Column<GroupProgress>& c : kGroupColumns) append_value(row, c.format, c.value(g));
   if (validation) {
-    for (const ValidationColumn& c : kValidationColumns)
+    for (const Column<ValidationProgress>& c : kValidationColumns)
       append_value(row, c.format, c.value(p.validation));
     for (double x : p.validation.group_success) append_value(row, "%.4f", x);
   }

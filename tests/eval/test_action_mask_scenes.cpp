@@ -38,9 +38,7 @@ std::vector<Scenario> mask_generated_scenes(int per_family) {
   return scenes;
 }
 
-std::filesystem::path fixture_policy() {
-  return test::generated_scenes_policy();
-}
+std::filesystem::path fixture_policy() { return test::generated_scenes_policy(); }
 
 //! The masked greedy rollout (the default RlPlanner) of every scene: no pose of the path may
 //! collide under the evaluator's checker (all obstacles) nor leave the env's bounds. Returns how

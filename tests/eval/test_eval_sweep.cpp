@@ -21,13 +21,13 @@ using nlohmann::json;
 
 namespace {
 using Run = parkbench::test::CommandRun;
-//! parkbench_eval with the ParkBench-trained fixture policy on the bundled scenarios (deterministic: greedy or
-//! seeded samples), one thread.
+//! parkbench_eval with the ParkBench-trained fixture policy on the bundled scenarios
+//! (deterministic: greedy or seeded samples), one thread.
 Run sweep_eval(const std::string& flags) {
   return parkbench::test::run_command(
       "'" + parkbench::test::eval_tool().string() + "' --planner rl --policy '" +
-      (parkbench::test::parkbench_trained_policy()).string() +
-      "' --scenarios '" + parkbench::test::bundled_dir().string() + "' --threads 1 " + flags);
+      (parkbench::test::parkbench_trained_policy()).string() + "' --scenarios '" +
+      parkbench::test::bundled_dir().string() + "' --threads 1 " + flags);
 }
 }  // namespace
 

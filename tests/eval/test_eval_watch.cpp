@@ -121,8 +121,7 @@ TEST_CASE("parkbench_eval --watch: flags that do not apply", "[cli][watch]") {
       {watch + " --period -1", "--period: '-1' must be >= 0"},
       {watch + " --planner hybrid_astar", "--planner rl only"},
       {watch + " --json r.json", "--watch: --json does not apply"},
-      {watch + " --policy '" +
-           (parkbench::test::parkbench_trained_policy()).string() + "'",
+      {watch + " --policy '" + (parkbench::test::parkbench_trained_policy()).string() + "'",
        "--watch: --policy does not apply"},
   };
   for (const auto& c : cases) {

@@ -20,8 +20,7 @@ using namespace parkbench;
 namespace {
 
 const rl::Checkpoint& trained_policy() {
-  static const rl::Checkpoint policy =
-      rl::load_checkpoint(test::generated_scenes_policy());
+  static const rl::Checkpoint policy = rl::load_checkpoint(test::generated_scenes_policy());
   return policy;
 }
 

@@ -104,12 +104,10 @@ TEST_CASE("Masked training: old checkpoints mean unmasked, new ones keep their m
   // Resuming it under a new config's default mask is refused, naming the field.
   EnvConfig masked_env = old.env;
   masked_env.action_mask = EnvConfig{}.action_mask;
-  CHECK_THROWS_WITH(
-      check_compatible(old, masked_env, old.chunking, old.network_config, "resume"),
-      Catch::Contains("env.action_mask = 0 in the checkpoint, 1 in the config"));
+  CHECK_THROWS_WITH(check_compatible(old, masked_env, old.chunking, old.network_config, "resume"),
+                    Catch::Contains("env.action_mask = 0 in the checkpoint, 1 in the config"));
   EnvConfig old_env = old.env;
-  CHECK_NOTHROW(
-      check_compatible(old, old_env, old.chunking, old.network_config, "resume"));
+  CHECK_NOTHROW(check_compatible(old, old_env, old.chunking, old.network_config, "resume"));
 
   // A run with the look-ahead mask and the mask features: the network sees 6 + 8 ego features,
   // and the checkpoint brings both back.

@@ -33,7 +33,8 @@ struct Variant {
 };
 
 //! The planners whose results are held fixed: Hybrid A* in its default set-up and with either
-//! search direction and heuristic, the fixture policy (trained on generated scenes) alone and searching with it.
+//! search direction and heuristic, the fixture policy (trained on generated scenes) alone and
+//! searching with it.
 std::vector<Variant> variants() {
   const std::string policy = test::generated_scenes_policy().string();
   return {{"hybrid_astar", "--planner hybrid_astar"},
