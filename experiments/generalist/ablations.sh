@@ -15,7 +15,7 @@ cd "$(dirname "$0")/../.."
 mode=${1:?usage: $0 report|eval}
 bin=${BIN:-build/bin}
 out=${OUT:-out/generalist_ablations}
-runs=(v2=experiments/generalist/progress.csv.gz=models/generalist/policy.pbck
+runs=(v2=experiments/generalist/progress.csv.gz=experiments/generalist/policy.pbck
   fixed_curriculum=experiments/generalist_fixed_curriculum/progress.csv.gz=experiments/generalist_fixed_curriculum/best.pbck
   no_demos=experiments/generalist_no_demos/progress.csv.gz=experiments/generalist_no_demos/best.pbck)
 [[ -n ${RUNS:-} ]] && read -r -a runs <<<"$RUNS"
