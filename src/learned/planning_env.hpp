@@ -7,10 +7,10 @@
 
 namespace parkbench::detail {
 
-//! The policy's own env config (observation, actions, vehicle) with the planner's step limit and
-//! action mask. Throws parkbench::Error naming `owner` (the planner's config) when the mask is
-//! off but the policy observes it.
+//! The policy's own env config (observation, actions, vehicle) with the planner's step limit,
+//! action mask and extra clearance (added to the collision margin) [m]. Throws parkbench::Error
+//! naming `owner` (the planner's config) when the mask is off but the policy observes it.
 EnvConfig planning_env_config(const rl::Checkpoint& policy, int max_steps, ActionMaskKind mask,
-                              const std::string& owner);
+                              double clearance_m, const std::string& owner);
 
 }  // namespace parkbench::detail

@@ -46,7 +46,7 @@ RlPlanner::RlPlanner(const rl::Checkpoint& policy, int max_steps) {
 
 void RlPlanner::init(const rl::Checkpoint& policy) {
   env_config_ = detail::planning_env_config(policy, config_.max_steps, config_.action_mask,
-                                            "RlPlannerConfig");
+                                            config_.clearance_m, "RlPlannerConfig");
   chunking_ = policy.chunking;
   network_ = std::make_unique<rl::PolicyNetwork>(rl::deserialize_network(policy.network, "policy"));
   if (config_.goal_shot.enabled) {

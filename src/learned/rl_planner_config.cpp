@@ -29,6 +29,9 @@ constexpr RlPreset kPresets[] = {
     {"retry", R"({"action_mask": "off", "shield": {"enabled": true}, "goal_shot": {"enabled": true},
                   "retry": {"rollouts": 8, "temperature": 0.5,
                             "selection": "best_if_greedy_fails", "stop_greedy_loops": true}})"},
+    // Masked greedy 3 cm clear of everything, for a plan a tracker drives: of 0, 3, 5 and 10 cm,
+    // 3 cm gave the most tracked successes on validation scenes (docs/trajectory.md).
+    {"clearance", R"({"clearance_m": 0.03})"},
 };
 
 }  // namespace
@@ -61,6 +64,8 @@ void RlPlannerConfig::validate() const {
   if (policy.empty())
     throw Error("RlPlannerConfig.policy is empty: give the policy file (\"policy\": PATH)");
   require(max_steps > 0, "RlPlannerConfig", "max_steps", max_steps, "must be > 0");
+  require(clearance_m >= 0.0 && clearance_m <= 1.0, "RlPlannerConfig", "clearance_m", clearance_m,
+          "must be in [0, 1]");
   shield.validate();
   goal_shot.validate();
   retry.validate();

@@ -243,8 +243,8 @@ RlSearch::RlSearch(const rl::Checkpoint& policy, const RlSearchConfig& config) :
 RlSearch::~RlSearch() = default;
 
 void RlSearch::init(const rl::Checkpoint& policy) {
-  env_config_ =
-      detail::planning_env_config(policy, config_.max_steps, config_.action_mask, "RlSearchConfig");
+  env_config_ = detail::planning_env_config(policy, config_.max_steps, config_.action_mask, 0.0,
+                                            "RlSearchConfig");
   chunking_ = policy.chunking;
   network_ = std::make_unique<rl::PolicyNetwork>(rl::deserialize_network(policy.network, "policy"));
   // The fallback drives the policy's car, so that both parts are judged on one vehicle.

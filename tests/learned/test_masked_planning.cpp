@@ -2,6 +2,7 @@
 // does, it is the unmasked rollout wherever nothing is masked, its sampled retries are masked
 // too, and rl_search's children come from allowed chunks only.
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,35 @@ TEST_CASE("Masked RL planner: an untrained policy never crashes, unmasked it doe
     }
   }
   CHECK(unmasked_crashes > 0);  // the test can fail
+}
+
+TEST_CASE("Masked RL planner: clearance_m keeps the rollout that far from every obstacle",
+          "[rl_planner][action_mask]") {
+  const std::vector<Scenario> scenes = masked_planning_scenes();
+  constexpr double kClearance = 0.1;
+  int close_without = 0;
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const rl::Checkpoint policy = test::untrained_policy(scenes.front(), seed);
+    RlPlannerConfig config = masked_planner_config(ActionMaskKind::Exact, 300);
+    RlPlanner exact(policy, config);
+    config.clearance_m = kClearance;
+    RlPlanner clear(policy, config);
+    CHECK(clear.env_config().collision.safety_margin_m ==
+          Approx(policy.env.collision.safety_margin_m + kClearance));
+    for (const Scenario& s : scenes) {
+      INFO(s.name);
+      // The clearance checker: the env's, with the footprint grown by the clearance.
+      CHECK_FALSE(masked_planning_crashes(clear.plan(s, {}), s, clear.env_config()));
+      close_without += masked_planning_crashes(exact.plan(s, {}), s, clear.env_config()) ? 1 : 0;
+    }
+  }
+  CHECK(close_without > 0);  // without it the rollouts come closer: the test can fail
+  RlPlannerConfig bad = masked_planner_config(ActionMaskKind::Exact, 300);
+  bad.policy = "p.pbck";
+  bad.clearance_m = -0.1;
+  CHECK_THROWS_WITH(bad.validate(), Catch::Contains("clearance_m"));
+  bad.clearance_m = std::nan("");
+  CHECK_THROWS_WITH(bad.validate(), Catch::Contains("clearance_m"));
 }
 
 TEST_CASE("Masked RL planner: the unmasked rollout wherever nothing is masked",

@@ -223,8 +223,12 @@ TEST_CASE(
   CHECK_FALSE(shot.retry.stop_greedy_loops);
   for (const char* name : {"shielded", "shielded_shot", "retry"})
     CHECK(RlPlannerConfig::preset(name).action_mask == ActionMaskKind::Off);
-  CHECK(RlPlannerConfig::preset_names() ==
-        std::vector<std::string>{"greedy", "unmasked", "shielded", "shielded_shot", "retry"});
-  REQUIRE_THROWS_WITH(RlPlannerConfig::preset("bogus"),
-                      Catch::Contains("known: greedy, unmasked, shielded, shielded_shot, retry"));
+  CHECK(RlPlannerConfig::preset_names() == std::vector<std::string>{"greedy", "unmasked",
+                                                                    "shielded", "shielded_shot",
+                                                                    "retry", "clearance"});
+  CHECK(RlPlannerConfig::preset("clearance").clearance_m == 0.03);
+  CHECK(RlPlannerConfig::preset("clearance").action_mask == ActionMaskKind::Exact);
+  REQUIRE_THROWS_WITH(
+      RlPlannerConfig::preset("bogus"),
+      Catch::Contains("known: greedy, unmasked, shielded, shielded_shot, retry, clearance"));
 }

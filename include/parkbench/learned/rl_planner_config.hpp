@@ -108,6 +108,10 @@ struct RlPlannerConfig {
   //! each head takes its best allowed primitive in the state the earlier heads reach. "off": the
   //! paper's planner, which may drive into an obstacle.
   ActionMaskKind action_mask{ActionMaskKind::Exact};
+  //! Clearance the rollout keeps from every obstacle [m], added to the policy's collision
+  //! margin: under the mask no primitive comes closer, so a tracker that stays within this of
+  //! the plan drives it without contact (docs/trajectory.md). 0: the policy's own env.
+  double clearance_m{0.0};
   RlShieldConfig shield{};
   RlGoalShotConfig goal_shot{};
   RetryConfig retry{};
@@ -116,6 +120,7 @@ struct RlPlannerConfig {
     v.field("policy", self.policy);
     v.field("max_steps", self.max_steps);
     v.choice("action_mask", self.action_mask, kActionMaskNames);
+    v.field("clearance_m", self.clearance_m);
     v.object("shield", self.shield);
     v.object("goal_shot", self.goal_shot);
     v.object("retry", self.retry);
@@ -125,7 +130,8 @@ struct RlPlannerConfig {
   //! planner, greedy without the mask; "shielded": the shield with a one-decision
   //! look-ahead and the loop guard; "shielded_shot": the shield (crash check only) and the goal
   //! shot; "retry": "shielded_shot", and where it fails up to 7 more rollouts sampled at
-  //! temperature 0.5 until one succeeds (docs/results.md, "Test-time aids"). The shield presets
+  //! temperature 0.5 until one succeeds (docs/results.md, "Test-time aids"); "clearance": masked
+  //! greedy 3 cm clear of every obstacle, for tracking (docs/trajectory.md). The shield presets
   //! run unmasked, as they were measured. `policy` stays empty.
   static RlPlannerConfig preset(const std::string& name);
   static std::vector<std::string> preset_names();
