@@ -98,14 +98,8 @@ Scenario within_limits(Scenario scenario) {
                 " obstacle points, more than the limit of " + std::to_string(kMaxObstaclePoints));
   if (!is_finite(scenario.start) || !is_finite(scenario.target))
     throw Error("World: scenario '" + scenario.name + "' has a non-finite start or target");
-  // Each point on its own: min/max pass over a NaN, so a box of them would not show it, and the
-  // checker and the point grid must never see one.
-  auto finite = [](const Point2& p) { return is_finite(p); };
-  bool all_finite =
-      std::all_of(scenario.obstacle_points.begin(), scenario.obstacle_points.end(), finite);
-  for (const Polyline& line : scenario.obstacles)
-    all_finite = all_finite && std::all_of(line.nodes.begin(), line.nodes.end(), finite);
-  if (!all_finite)
+  // Before the checker and the point grid see them.
+  if (!obstacles_finite(scenario))
     throw Error("World: scenario '" + scenario.name + "' has a non-finite obstacle coordinate");
   return scenario;
 }

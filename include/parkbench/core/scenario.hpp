@@ -25,4 +25,15 @@ struct Scenario {
   std::size_t dropped_outliers{0};      //!< obstacle nodes dropped as far outliers
 };
 
+//! Every obstacle point and polyline node is finite, each checked on its own (a bounding box of
+//! them would not show a NaN: min and max pass over it).
+inline bool obstacles_finite(const Scenario& s) {
+  for (const Point2& p : s.obstacle_points)
+    if (!is_finite(p)) return false;
+  for (const Polyline& line : s.obstacles)
+    for (const Point2& p : line.nodes)
+      if (!is_finite(p)) return false;
+  return true;
+}
+
 }  // namespace parkbench

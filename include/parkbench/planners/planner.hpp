@@ -21,12 +21,7 @@ struct PlanOptions {
 //! or obstacle coordinate, or a time budget that is not a positive number. Every planner answers
 //! such input with PlanStatus::InvalidInput and this message, before any work.
 inline std::string invalid_plan_input(const Scenario& scenario, const PlanOptions& options) {
-  bool obstacles_finite = true;
-  for (const Point2& p : scenario.obstacle_points)
-    obstacles_finite = obstacles_finite && is_finite(p);
-  for (const Polyline& line : scenario.obstacles)
-    for (const Point2& p : line.nodes) obstacles_finite = obstacles_finite && is_finite(p);
-  if (!is_finite(scenario.start) || !is_finite(scenario.target) || !obstacles_finite)
+  if (!is_finite(scenario.start) || !is_finite(scenario.target) || !obstacles_finite(scenario))
     return "non-finite start, target or obstacle coordinate";
   if (!(std::isfinite(options.time_budget_s) && options.time_budget_s > 0.0))
     return "time_budget_s = " + std::to_string(options.time_budget_s) + " must be > 0";
