@@ -98,10 +98,13 @@ void declare_eval_flags(CLI::App& app, EvalFlags& f) {
                  "mask, without it, the safety shield, the goal shot, sampled retries;\n"
                  "docs/environment.md \"Action masks\", docs/results.md \"Test-time aids\")")
       ->type_name("NAME");
-  app.add_option("--set", f.set,
-                 "override config keys, values in JSON (nested keys with '/':\n"
-                 "--set xy_resolution_m=1.0,vehicle/max_steer_deg=30)")
-      ->type_name("K=V[,K=V..]");
+  app.add_option(
+         "--set", f.set,
+         "override config keys, values in JSON (nested keys with '/':\n"
+         "--set xy_resolution_m=1.0,vehicle/max_steer_deg=30; repeatable, applied in order)")
+      ->type_name("K=V[,K=V..]")
+      ->expected(1)
+      ->take_all();
   app.add_option("--vehicle", f.vehicle,
                  "the car, parkbench (default) or tpcap: the planner's and the judge's\n"
                  "(not for rl, whose policy fixes its car)")

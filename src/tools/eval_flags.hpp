@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace parkbench::cli {
 
@@ -18,8 +19,9 @@ int max_spawn_stage();
 //! parkbench_eval's command line, parsed; unset optionals take the defaults in the help texts.
 struct EvalFlags {
   std::string planner{"hybrid_astar"};
-  std::optional<std::string> config, policy, preset, set, vehicle, scenarios, only, csv, json,
-      svg_dir, label, cl, chunking, perturb_start, suite, sweep, watch, track_config;
+  std::optional<std::string> config, policy, preset, vehicle, scenarios, only, csv, json, svg_dir,
+      label, cl, chunking, perturb_start, suite, sweep, watch, track_config;
+  std::vector<std::string> set;  //!< every --set, applied in order
   std::optional<int> threads;
   std::optional<double> time_budget, point_noise, keep_points, period;
   std::optional<long> spawn_stage, spawns, repeat;

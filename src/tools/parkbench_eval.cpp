@@ -79,7 +79,7 @@ json planner_config(const CLI::App& app, const EvalFlags& flags, const std::stri
   if (flags.config) config = parkbench::io::read_config_json(*flags.config);
   if (!config.is_object()) throw Error("--config: expected a JSON object");
   if (flags.preset) config["preset"] = *flags.preset;
-  if (flags.set) apply_settings(config, *flags.set, "option --set");
+  for (const std::string& settings : flags.set) apply_settings(config, settings, "option --set");
   // --planner rl --policy FILE: shorthand for the RL planner's {"policy": FILE}.
   if (flags.policy) config["policy"] = *flags.policy;
   if (flags.watch) check_watch_flags(app, flags, comm);

@@ -24,6 +24,8 @@
 // The classic-control PPO check is parkbench_ppo_check.
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "cli_common.hpp"
 #include "parkbench/core/error.hpp"
@@ -51,7 +53,8 @@ constexpr const char* kUsage =
 
 //! The command line, parsed.
 struct Flags {
-  std::optional<std::string> scenarios, config, out, demos, export_checkpoint, init, set;
+  std::optional<std::string> scenarios, config, out, demos, export_checkpoint, init;
+  std::vector<std::string> set;  //!< every --set, applied in order
   std::optional<int> threads;
   std::optional<long> total_steps;
   std::optional<std::uint64_t> seed;
@@ -95,8 +98,11 @@ void declare(CLI::App& app, Flags& f) {
                  "CKPT");
   app.add_option("--set", f.set,
                  "override config keys, values in JSON (nested keys with '/', as the RL Zoo's\n"
-                 "--hyperparams): --set ppo/learning_rate=1e-4,num_envs=4")
-      ->type_name("K=V[,K=V..]");
+                 "--hyperparams): --set ppo/learning_rate=1e-4,num_envs=4; repeatable, applied\n"
+                 "in order)")
+      ->type_name("K=V[,K=V..]")
+      ->expected(1)
+      ->take_all();
   app.add_flag("--print-config", f.print_config,
                "print the effective config (--config, --set and the flags applied, defaults\n"
                "filled in) as JSON and exit; no run folder is touched");
@@ -168,15 +174,19 @@ int export_policy(const Flags& flags) {
 //! and --scenarios DIR as the `scenes` section's one folder.
 rl::TrainConfig train_config(const Flags& flags) {
   rl::TrainConfig config;
-  if (flags.set) {
+  if (!flags.set.empty()) {
     nlohmann::json j =
         flags.config ? parkbench::io::read_config_json(*flags.config) : nlohmann::json::object();
-    apply_settings(j, *flags.set, "--set");
+    std::string given;  // the settings as typed, for the error message
+    for (const std::string& settings : flags.set) {
+      apply_settings(j, settings, "--set");
+      given += (given.empty() ? "--set '" : " --set '") + settings + "'";
+    }
     try {
       parkbench::io::read_into(j, config);
     } catch (const Error& e) {
-      throw Error((flags.config ? *flags.config + " with " : std::string()) + "--set '" +
-                  *flags.set + "': " + e.message());
+      throw Error((flags.config ? *flags.config + " with " : std::string()) + given + ": " +
+                  e.message());
     }
   } else if (flags.config) {
     config = io::load_config<rl::TrainConfig>(*flags.config);

@@ -6,8 +6,10 @@
 
 #include <catch2/catch.hpp>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
+#include "parkbench/io/atomic_file.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -134,4 +136,25 @@ TEST_CASE("integers are read as decimal, an option given twice takes the last va
   REQUIRE(r.code == 0);
   CHECK(r.output.find("wrote 10 scenes") != std::string::npos);
   CHECK(parkbench::test::json_files(dir.path / "scenes").size() == 10);
+}
+
+TEST_CASE("--set is repeatable: every occurrence applies, in order", "[cli]") {
+  if (!built("parkbench_eval")) {
+    WARN("parkbench_eval not built; skipping");
+    return;
+  }
+  // A second --set once replaced the first, silently (the "last value" rule of other options).
+  const parkbench::test::TempDir dir("cli_set_twice");
+  const fs::path json = dir.path / "eval.json";
+  const Run r = run_tool("parkbench_eval",
+                         "--planner hybrid_astar --set n_steer=3 --set search_from_goal=false "
+                         "--set n_steer=5 --quiet --scenarios '" +
+                             parkbench::test::bundled_dir().string() + "' --only '" +
+                             fs::path(kScene).stem().string() + "' --json '" + json.string() + "'");
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  const nlohmann::json settings =
+      nlohmann::json::parse(parkbench::io::read_file(json))["provenance"]["planner"]["settings"];
+  CHECK(settings["search_from_goal"] == false);
+  CHECK(settings["n_steer"] == 5);
 }
