@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "parkbench/core/error.hpp"
 
@@ -155,6 +156,29 @@ bool goal_shot(const ParkingEnv& env, const LookaheadState& from, const ShotPrim
     }
   }
   return false;
+}
+
+std::optional<rs::Path> exact_goal_shot(const LookaheadState& from, const Pose& target,
+                                        const VehicleParams& vehicle, int max_pivots,
+                                        const HybridAStarConfig& costs,
+                                        const CollisionChecker& checker,
+                                        std::vector<rs::Path>& candidates) {
+  const double radius = vehicle.min_turning_radius();
+  candidates = rs::all_paths(from.vehicle.pose, target, radius);
+  std::vector<std::pair<double, std::size_t>> ranked;
+  ranked.reserve(candidates.size());
+  for (std::size_t i = 0; i < candidates.size(); ++i)
+    if (shot_pivots(candidates[i], from.last_direction) <= max_pivots)
+      ranked.emplace_back(detail::rs_path_cost(candidates[i], costs), i);
+  std::stable_sort(ranked.begin(), ranked.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [cost, index] : ranked) {
+    (void)cost;
+    if (!detail::rs_collides(candidates[index], from.vehicle.pose, radius, costs.path_step_m,
+                             checker))
+      return candidates[index];
+  }
+  return std::nullopt;
 }
 
 }  // namespace parkbench

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <queue>
 #include <unordered_set>
 #include <utility>
@@ -12,6 +13,7 @@
 #include "chunk_enumeration.hpp"
 #include "parkbench/core/detail/require.hpp"
 #include "parkbench/core/error.hpp"
+#include "parkbench/core/reeds_shepp.hpp"
 #include "parkbench/env/parking_env.hpp"
 #include "parkbench/learned/safety_shield.hpp"
 #include "parkbench/rl/network_io.hpp"
@@ -96,6 +98,7 @@ struct RlSearch::Search {
   std::vector<std::vector<int>> kids;
   std::vector<SafeChunk> allowed_kids;
   std::vector<int> shot;
+  std::vector<rs::Path> curves;  // the exact shot's candidates
   std::vector<float> uniform;
   std::vector<int> uniform_fill;  // heads after the episode ends inside a chunk: not executed
   double yaw_rad, steer_step;
@@ -289,18 +292,28 @@ PlanResult RlSearch::plan(const Scenario& scenario, const PlanOptions& options) 
   goal.position_tol_m = env_config_.goal_position_tol_m;
   goal.heading_tol_rad = env_config_.goal_heading_tol_rad;
   goal.vehicle = env_config_.vehicle;
-  auto accept = [&](const std::vector<int>& primitives) {
+  // With `curves`, the primitives end on a node and the path goes on along those exact curves.
+  const double turning_radius = env_config_.vehicle.min_turning_radius();
+  auto accept = [&](const std::vector<int>& primitives, const rs::Path* curves = nullptr) {
     env.reset(0, reset, step);
     for (const int primitive : primitives) {
       env.step_unobserved(&primitive, step);
       if (step.terminated || step.truncated) break;
     }
-    if (!step.terminated || step.info.outcome != Outcome::Goal) return false;
+    if (curves ? step.terminated || step.truncated
+               : !step.terminated || step.info.outcome != Outcome::Goal)
+      return false;
     std::vector<PathPoint> path;
     int direction = 1;
     for (const TrajectoryPoint& p : env.trajectory()) {
       if (p.direction != 0) direction = p.direction;
       path.push_back({p.state.pose, p.state.steer_rad, direction});
+    }
+    if (curves) {
+      const std::vector<PathPoint> tail =
+          rs::interpolate(*curves, path.back().pose, turning_radius,
+                          config_.search_fallback.path_step_m, env_config_.vehicle.wheelbase);
+      path.insert(path.end(), tail.begin() + 1, tail.end());
     }
     if (!score::reaches_target(path.back().pose, scenario.target, goal) ||
         score::first_collision(path, world->checker()) != path.size())
@@ -328,9 +341,18 @@ PlanResult RlSearch::plan(const Scenario& scenario, const PlanOptions& options) 
                     (config_.shot_spacing_m > 0.0
                          ? static_cast<std::size_t>(std::ceil(d / config_.shot_spacing_m))
                          : 0);
-        if (goal_shot(search.shot_env, state, shot_primitives_, config_.goal_shot.shot,
-                      search.shot) &&
-            accept(search.primitives_to(id, search.shot))) {
+        if (config_.exact_shot) {
+          const std::optional<rs::Path> curves = exact_goal_shot(
+              state, scenario.target, env_config_.vehicle, config_.goal_shot.shot.max_pivots,
+              config_.search_fallback, search.shot_env.current_world().checker(), search.curves);
+          if (curves && accept(search.primitives_to(id, {}), &*curves)) {
+            stats_.by_shot = true;
+            found = true;
+            return;
+          }
+        } else if (goal_shot(search.shot_env, state, shot_primitives_, config_.goal_shot.shot,
+                             search.shot) &&
+                   accept(search.primitives_to(id, search.shot))) {
           stats_.by_shot = true;
           found = true;
           return;

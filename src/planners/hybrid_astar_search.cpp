@@ -52,39 +52,6 @@ void simulate_motion(const Pose& from, double steer, int direction, double arc_m
   }
 }
 
-//! Does any pose of rs::interpolate(path, start, radius, step_m) collide? The same poses, computed
-//! one by one (each closed-form from its segment's start, as rs::interpolate does), every 8th
-//! first, so that a blocked candidate, the common case, costs a few poses instead of all of them.
-bool rs_collides(const rs::Path& path, const Pose& start, double radius, double step_m,
-                 const CollisionChecker& checker) {
-  constexpr int kStride = 8;
-  std::array<Pose, 5> seg_start{};
-  std::array<int, 5> pieces{};
-  Pose p = start;
-  p.heading_rad = normalize_angle(start.heading_rad);
-  for (int i = 0; i < path.count; ++i) {
-    const rs::Segment& s = path.segments[static_cast<std::size_t>(i)];
-    seg_start[static_cast<std::size_t>(i)] = p;
-    pieces[static_cast<std::size_t>(i)] =
-        std::max(1, static_cast<int>(std::ceil(std::fabs(s.length) / step_m)));
-    p = rs::advance(p, s, radius);
-  }
-  for (const bool coarse : {true, false}) {
-    int index = 0;
-    for (int i = 0; i < path.count; ++i) {
-      const rs::Segment& s = path.segments[static_cast<std::size_t>(i)];
-      const int n = pieces[static_cast<std::size_t>(i)];
-      for (int k = 1; k <= n; ++k, ++index) {
-        if (((index + 1) % kStride == 0) != coarse) continue;
-        const Pose q = rs::advance(seg_start[static_cast<std::size_t>(i)],
-                                   {s.type, k == n ? s.length : s.length * k / n}, radius);
-        if (checker.collides(q)) return true;
-      }
-    }
-  }
-  return false;
-}
-
 //! Any pose in collision? Checks every `stride`-th pose first, so that a colliding candidate
 //! is usually rejected after a few checks; the answer is the same as checking all in order.
 bool any_collision(const std::vector<Pose>& poses, const CollisionChecker& checker) {
@@ -406,6 +373,39 @@ PlanResult Search::found_path() {
 }
 
 }  // namespace
+
+// The same poses as rs::interpolate, computed one by one (each closed-form from its segment's
+// start), every 8th first, so that a blocked candidate, the common case, costs a few poses
+// instead of all of them.
+bool rs_collides(const rs::Path& path, const Pose& start, double radius, double step_m,
+                 const CollisionChecker& checker) {
+  constexpr int kStride = 8;
+  std::array<Pose, 5> seg_start{};
+  std::array<int, 5> pieces{};
+  Pose p = start;
+  p.heading_rad = normalize_angle(start.heading_rad);
+  for (int i = 0; i < path.count; ++i) {
+    const rs::Segment& s = path.segments[static_cast<std::size_t>(i)];
+    seg_start[static_cast<std::size_t>(i)] = p;
+    pieces[static_cast<std::size_t>(i)] =
+        std::max(1, static_cast<int>(std::ceil(std::fabs(s.length) / step_m)));
+    p = rs::advance(p, s, radius);
+  }
+  for (const bool coarse : {true, false}) {
+    int index = 0;
+    for (int i = 0; i < path.count; ++i) {
+      const rs::Segment& s = path.segments[static_cast<std::size_t>(i)];
+      const int n = pieces[static_cast<std::size_t>(i)];
+      for (int k = 1; k <= n; ++k, ++index) {
+        if (((index + 1) % kStride == 0) != coarse) continue;
+        const Pose q = rs::advance(seg_start[static_cast<std::size_t>(i)],
+                                   {s.type, k == n ? s.length : s.length * k / n}, radius);
+        if (checker.collides(q)) return true;
+      }
+    }
+  }
+  return false;
+}
 
 PlanResult hybrid_astar_search(const HybridSearchSetup& setup, bool from_goal,
                                HybridAStarStats& stats, std::vector<Point2>& expanded) {

@@ -48,6 +48,30 @@ TEST_CASE("parkbench_eval: start == target with every rl preset", "[cli][rl_plan
   }
 }
 
+TEST_CASE("parkbench_eval: start == target with rl_search, either goal shot", "[cli][rl_search]") {
+  if (!fs::exists(parkbench::test::eval_tool())) {
+    WARN("parkbench_eval not built; skipping");
+    return;
+  }
+  // The exact shot's word is empty there: the path is the start alone, already on the goal.
+  const parkbench::test::TempDir dir("cli_reliability");
+  fs::create_directories(dir.path / "scenes");
+  Scenario s = load_scenario(test::bundled_dir() / "perpendicular_slot.json");
+  s.start = s.target;
+  save_scenario(s, dir.path / "scenes" / "at_target.json");
+  for (const char* exact : {"true", "false"}) {
+    INFO("exact_shot " << exact);
+    const Run r =
+        run_in(parkbench::test::repo_dir(),
+               "'" + parkbench::test::eval_tool().string() + "' --planner rl_search --policy '" +
+                   test::generated_scenes_policy().string() + "' --set exact_shot=" + exact +
+                   " --scenarios '" + (dir.path / "scenes").string() + "'");
+    INFO(r.output);
+    CHECK(r.code == 0);
+    CHECK(r.output.find("failed cases (0)") != std::string::npos);
+  }
+}
+
 TEST_CASE("parkbench_eval: 100,000 nested arrays are a clear error for every planner", "[cli]") {
   if (!fs::exists(parkbench::test::eval_tool())) {
     WARN("parkbench_eval not built; skipping");

@@ -5,11 +5,15 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <vector>
 
+#include "parkbench/core/collision.hpp"
+#include "parkbench/core/reeds_shepp.hpp"
 #include "parkbench/env/parking_env.hpp"
 #include "parkbench/learned/goal_shot.hpp"
 #include "parkbench/learned/rl_planner.hpp"
+#include "parkbench/planners/hybrid_astar.hpp"
 #include "test_support.hpp"
 #include "untrained_policy.hpp"
 
@@ -258,4 +262,68 @@ TEST_CASE("Goal shot margin: the shot keeps its distance from obstacles", "[goal
   config.goal_shot.margin_m = 1.5;
   config.policy = "p.pbck";
   REQUIRE_THROWS_WITH(config.validate(), Catch::Contains("RlGoalShotConfig.margin_m"));
+}
+
+TEST_CASE("Exact goal shot: the cheapest free Reeds-Shepp path, as brute force finds it",
+          "[goal_shot]") {
+  const VehicleParams car;
+  const HybridAStarConfig costs;
+  const double radius = car.min_turning_radius();
+  std::vector<rs::Path> scratch;
+  // Open ground, and the same with a wall across the straight way to each target.
+  const Pose targets[] = {{6.0, 2.5, 0.3}, {-5.0, 3.0, 0.0}, {4.0, -4.0, -1.2}, {-3.0, -6.0, 2.8}};
+  int found = 0, none = 0;
+  for (const bool walled : {false, true}) {
+    for (const Pose& target : targets) {
+      Scenario s = open_scene(target);
+      if (walled)
+        test::add_wall(s, {0.5 * target.x - 1.0, 0.5 * target.y - 3.0},
+                       {0.5 * target.x + 1.0, 0.5 * target.y + 3.0});
+      const CollisionChecker checker(s, car);
+      LookaheadState from;
+      from.vehicle.pose = s.start;
+      for (const int max_pivots : {0, 1, 3}) {
+        INFO("target " << target.x << ", " << target.y << (walled ? ", walled" : "")
+                       << ", max pivots " << max_pivots);
+        // Brute force: every candidate within max_pivots, sampled as interpolate samples it.
+        double best = std::numeric_limits<double>::infinity();
+        for (const rs::Path& p : rs::all_paths(s.start, target, radius)) {
+          if (shot_pivots(p, 0) > max_pivots) continue;
+          bool free = true;
+          for (const PathPoint& q : rs::interpolate(p, s.start, radius, costs.path_step_m))
+            free = free && !checker.collides(q.pose);
+          if (free) best = std::min(best, detail::rs_path_cost(p, costs));
+        }
+        const std::optional<rs::Path> shot =
+            exact_goal_shot(from, target, car, max_pivots, costs, checker, scratch);
+        REQUIRE(shot.has_value() == std::isfinite(best));
+        if (!shot) {
+          ++none;
+          continue;
+        }
+        ++found;
+        CHECK(detail::rs_path_cost(*shot, costs) == Approx(best).epsilon(1e-12));
+        CHECK(shot_pivots(*shot, 0) <= max_pivots);
+        const Pose end = rs::end_pose(*shot, s.start, radius);
+        CHECK(std::hypot(end.x - target.x, end.y - target.y) < 1e-6);
+        CHECK(std::abs(normalize_angle(end.heading_rad - target.heading_rad)) < 1e-6);
+      }
+    }
+  }
+  CHECK(found >= 8);  // both answers occur, so the comparison is not empty
+  CHECK(none >= 1);
+}
+
+TEST_CASE("Exact goal shot: a walled-in target has none", "[goal_shot]") {
+  Scenario s = open_scene({7.0, 0.0, 0.0});
+  const Point2 c = geometric_center(s.target, VehicleParams{});
+  test::add_wall(s, {c.x - 3.5, c.y - 1.8}, {c.x + 3.5, c.y - 1.8});
+  test::add_wall(s, {c.x + 3.5, c.y - 1.8}, {c.x + 3.5, c.y + 1.8});
+  test::add_wall(s, {c.x + 3.5, c.y + 1.8}, {c.x - 3.5, c.y + 1.8});
+  test::add_wall(s, {c.x - 3.5, c.y + 1.8}, {c.x - 3.5, c.y - 1.8});
+  LookaheadState from;
+  from.vehicle.pose = s.start;
+  std::vector<rs::Path> scratch;
+  CHECK_FALSE(exact_goal_shot(from, s.target, VehicleParams{}, 9, HybridAStarConfig{},
+                              CollisionChecker(s, VehicleParams{}), scratch));
 }

@@ -13,6 +13,7 @@
 #include "parkbench/core/reeds_shepp.hpp"
 #include "parkbench/core/vehicle.hpp"
 #include "parkbench/env/parking_env.hpp"
+#include "parkbench/planners/hybrid_astar.hpp"
 
 namespace parkbench {
 
@@ -72,5 +73,16 @@ bool goal_shot(const ParkingEnv& env, const ShotPrimitives& primitives,
 //! collision margin, so that the shot keeps its distance from obstacles it may not see exactly).
 bool goal_shot(const ParkingEnv& env, const LookaheadState& from, const ShotPrimitives& primitives,
                const GoalShotConfig& config, std::vector<int>& out);
+
+//! Hybrid A*'s analytic expansion itself, for a planner that may end its path on exact curves:
+//! the Reeds-Shepp paths from state `from` to `target` at the car's tightest turn that add at
+//! most `max_pivots` direction changes (shot_pivots), cheapest first by Hybrid A*'s path cost
+//! under `costs`, the first whose poses (costs.path_step_m apart) are all free in `checker`.
+//! std::nullopt when none is. `candidates` is scratch space.
+std::optional<rs::Path> exact_goal_shot(const LookaheadState& from, const Pose& target,
+                                        const VehicleParams& vehicle, int max_pivots,
+                                        const HybridAStarConfig& costs,
+                                        const CollisionChecker& checker,
+                                        std::vector<rs::Path>& candidates);
 
 }  // namespace parkbench

@@ -4,10 +4,10 @@
 // where it crashes or wanders the search backs up to the decision where the policy was least
 // sure (policy-guided best-first search; with order Levin, Levin tree search, Orseau et al.
 // 2018). Children are simulated with the env's own rules when popped, so a crash is never
-// expanded; the network runs once per reached node (or once per batch of them); a Reeds-Shepp
-// goal shot, driven with the primitives, is tried on Hybrid A*'s schedule; duplicate states are
-// pruned on a grid. Where the policy's tree holds no path within `max_expansions`, Hybrid A*
-// plans in the time that is left: the planner fails only where Hybrid A* fails in that time.
+// expanded; the network runs once per reached node (or once per batch of them); Hybrid A*'s
+// Reeds-Shepp goal shot is tried at every expanded node; duplicate states are pruned on a grid.
+// Where the policy's tree holds no path within `max_expansions`, Hybrid A* plans in the time that
+// is left: the planner fails only where Hybrid A* fails in that time.
 #include <cstddef>
 #include <memory>
 #include <string>
@@ -72,9 +72,15 @@ struct RlSearchConfig {
   //! then after every ceil(d / shot_spacing_m) expansions, d the distance to the target (Hybrid
   //! A*'s schedule); shot_spacing_m 0: at every expansion.
   RlGoalShotConfig goal_shot{true, GoalShotConfig{}, 0.0};
-  double shot_spacing_m{2.0};
+  double shot_spacing_m{0.0};
+  //! true: the shot is Hybrid A*'s analytic expansion itself (exact_goal_shot: the Reeds-Shepp
+  //! paths at full lock within goal_shot's max_pivots, cheapest first by search_fallback's path
+  //! cost, checked pose by pose), and the path ends on those curves; false: the shot driven with
+  //! the primitives (goal_shot's candidates, steer_levels and max_pivots), so that the path is
+  //! primitive steps throughout.
+  bool exact_shot{true};
   //! Then Hybrid A* (search_fallback) plans in the remaining budget [expansions].
-  int max_expansions{100};
+  int max_expansions{200};
   bool hybrid_fallback{true};         //!< false: NoPath once the policy's tree is exhausted
   HybridAStarConfig search_fallback;  //!< the fallback's settings (its vehicle: the policy's)
   template <class Self, class Visitor>
@@ -93,6 +99,7 @@ struct RlSearchConfig {
     v.field("yaw_resolution_deg", self.yaw_resolution_deg);
     v.object("goal_shot", self.goal_shot);
     v.field("shot_spacing_m", self.shot_spacing_m);
+    v.field("exact_shot", self.exact_shot);
     v.field("max_expansions", self.max_expansions);
     v.field("hybrid_fallback", self.hybrid_fallback);
     v.object("search_fallback", self.search_fallback);
@@ -124,9 +131,10 @@ public:
   ~RlSearch() override;
 
   std::string name() const override { return "rl_search"; }
-  //! Success: one PathPoint per primitive step (0.08 m apart) from the start, every pose free of
+  //! Success: one PathPoint per primitive step (0.08 m apart) from the start, then, after an
+  //! exact shot, the Reeds-Shepp curves search_fallback.path_step_m apart; every pose free of
   //! ALL the scenario's obstacles and the last within the goal tolerances (the evaluation's
-  //! check, repeated before returning), or Hybrid A*'s path. NoPath when both searches are
+  //! check, repeated before returning); or Hybrid A*'s path. NoPath when both searches are
   //! exhausted, Timeout past options.time_budget_s, StartInCollision, InvalidInput.
   PlanResult plan(const Scenario& scenario, const PlanOptions& options) override;
 

@@ -167,6 +167,10 @@ std::vector<double> steering_values(const HybridAStarConfig& config);
 //! STEER_COST * max_steer per curved segment + STEER_CHANGE_COST * |steering change| between
 //! neighbouring segments.
 double rs_path_cost(const rs::Path& path, const HybridAStarConfig& config);
+//! Does any pose of rs::interpolate(path, start, radius, step_m) collide in `checker`? The
+//! analytic expansion's test, so that every goal shot of this kind judges alike.
+bool rs_collides(const rs::Path& path, const Pose& start, double radius, double step_m,
+                 const CollisionChecker& checker);
 }  // namespace detail
 
 }  // namespace parkbench
