@@ -44,8 +44,10 @@ fs::path tpcap_dir() {
   return fs::path(PARKBENCH_BENCH_SHARED_DIR).parent_path().parent_path() / "tpcap";
 }
 
-const char* const kSets[] = {"parkbench",  "gen_rear_in", "gen_head_in", "gen_parallel",
-                             "gen_angled", "tpcap",       "bundled"};
+const char* const kSets[] = {
+    "parkbench",        "gen_rear_in",      "gen_head_in",       "gen_parallel",    "gen_angled",
+    "lot_rear_in_test", "lot_head_in_test", "lot_parallel_test", "lot_angled_test", "tpcap",
+    "bundled"};
 
 //! The suite's sets, loaded or generated on first use (a set whose data is missing is absent).
 const std::map<std::string, std::vector<Scenario>>& sets() {
@@ -59,6 +61,9 @@ const std::map<std::string, std::vector<Scenario>>& sets() {
       request.seed = 2'000'000;
       request.n = 50;
       out[std::string("gen_") + family] = generator::generate_set(config, request).scenes;
+      request.level = "real_lot";  // the suite's car parks of the test seeds
+      request.n = 25;
+      out[std::string("lot_") + family + "_test"] = generator::generate_set(config, request).scenes;
     }
     if (fs::is_directory(tpcap_dir())) out["tpcap"] = load_scenario_dir(tpcap_dir());
     out["bundled"] = load_scenario_dir(PARKBENCH_BENCH_SCENARIO_DIR);
