@@ -45,6 +45,7 @@ PLANNER_SETS = ["parkbench", "gen_rear_in", "gen_head_in", "gen_parallel", "gen_
 PLANNER_FILE = re.compile(r"^(?:(?:small|genset|gena|genb)_)?(?P<tpcap>tpcapcar_)?(?P<row>.+?)"
                           r"(?:_s(?:eed)?(?P<seed>\d+))?\.b(?P<budget>\d+)\.json$")
 RL_SEARCH_SETS = ["parkbench", "gen_rear_in", "gen_head_in", "gen_parallel", "gen_angled",
+                  "lot_rear_in_test", "lot_head_in_test", "lot_parallel_test", "lot_angled_test",
                   "tpcap", "bundled"]
 
 
