@@ -138,7 +138,7 @@ TEST_CASE("integers are read as decimal, an option given twice takes the last va
   CHECK(parkbench::test::json_files(dir.path / "scenes").size() == 10);
 }
 
-TEST_CASE("--set is repeatable: every occurrence applies, in order", "[cli]") {
+TEST_CASE("every tool's --set is repeatable: each occurrence applies, in order", "[cli]") {
   if (!built("parkbench_eval")) {
     WARN("parkbench_eval not built; skipping");
     return;
@@ -157,4 +157,10 @@ TEST_CASE("--set is repeatable: every occurrence applies, in order", "[cli]") {
       nlohmann::json::parse(parkbench::io::read_file(json))["provenance"]["planner"]["settings"];
   CHECK(settings["search_from_goal"] == false);
   CHECK(settings["n_steer"] == 5);
+  if (!built("parkbench_train")) return;
+  const Run train = run_tool("parkbench_train", "--set seed=3 --set num_envs=2 --print-config");
+  INFO(train.output);
+  REQUIRE(train.code == 0);
+  CHECK(train.output.find("\"seed\": 3,") != std::string::npos);
+  CHECK(train.output.find("\"num_envs\": 2,") != std::string::npos);
 }
