@@ -246,8 +246,8 @@ RlSearch::RlSearch(const rl::Checkpoint& policy, const RlSearchConfig& config) :
 RlSearch::~RlSearch() = default;
 
 void RlSearch::init(const rl::Checkpoint& policy) {
-  env_config_ = detail::planning_env_config(policy, config_.max_steps, config_.action_mask, 0.0,
-                                            "RlSearchConfig");
+  env_config_ = detail::planning_env_config(policy, config_.max_steps, config_.action_mask,
+                                            config_.clearance_m, "RlSearchConfig");
   chunking_ = policy.chunking;
   network_ = std::make_unique<rl::PolicyNetwork>(rl::deserialize_network(policy.network, "policy"));
   // The fallback drives the policy's car, so that both parts are judged on one vehicle.
@@ -266,9 +266,13 @@ PlanResult RlSearch::plan(const Scenario& scenario, const PlanOptions& options) 
   if (const std::string why = invalid_plan_input(scenario, options); !why.empty())
     return plan_failure(PlanStatus::InvalidInput, why, t0);
   auto world = std::make_shared<const World>(scenario, env_config_);
-  if (world->checker().collides(scenario.start))
+  if (world->checker().collides(scenario.start)) {
+    // Within the clearance of an obstacle, but perhaps not touching it: Hybrid A* decides.
+    if (config_.clearance_m > 0.0 && config_.hybrid_fallback)
+      return hand_over(scenario, options, "the start lies within the clearance", t0);
     return plan_failure(PlanStatus::StartInCollision, "the start pose collides with an obstacle",
                         t0);
+  }
   ParkingEnv env(WorldSet{world}, env_config_);
   env.set_max_episode_steps(config_.max_steps);
   ResetOptions reset;
@@ -450,18 +454,10 @@ PlanResult RlSearch::plan(const Scenario& scenario, const PlanOptions& options) 
   }
   const double left = options.time_budget_s - elapsed();
   if (config_.hybrid_fallback && left > 0.0) {
-    HybridAStar fallback(config_.search_fallback);
-    PlanOptions rest = options;
-    rest.time_budget_s = left;
-    PlanResult r = fallback.plan(scenario, rest);
-    stats_.fallback_expansions = fallback.last_stats().expansions;
-    stats_.by_fallback = r.status == PlanStatus::Success;
-    r.time_s = elapsed();
-    r.message = "the policy's tree (" + std::to_string(stats_.expansions) +
-                " expansions) held no path, then Hybrid A*" +
-                (r.status == PlanStatus::Success
-                     ? ", " + std::to_string(stats_.fallback_expansions) + " expansions"
-                     : ": " + r.message);
+    PlanResult r = hand_over(
+        scenario, options,
+        "the policy's tree (" + std::to_string(stats_.expansions) + " expansions) held no path",
+        t0);
     r.expanded.insert(r.expanded.begin(), stats_.expanded.begin(), stats_.expanded.end());
     return r;
   }

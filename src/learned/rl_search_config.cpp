@@ -18,6 +18,8 @@ void RlSearchConfig::validate() const {
           "must be finite and >= 0");
   require(std::isfinite(value_weight) && value_weight >= 0.0, owner, "value_weight", value_weight,
           "must be finite and >= 0");
+  require(clearance_m >= 0.0 && clearance_m <= 1.0, owner, "clearance_m", clearance_m,
+          "must be in [0, 1]");
   require(std::isfinite(pivot_weight) && pivot_weight >= 0.0, owner, "pivot_weight", pivot_weight,
           "must be finite and >= 0");
   require(batch >= 1 && batch <= 256, owner, "batch", batch, "must be in [1, 256]");

@@ -11,6 +11,7 @@
 #include "parkbench/learned/rl_planner.hpp"
 #include "parkbench/learned/rl_search.hpp"
 #include "parkbench/learned/safety_shield.hpp"
+#include "parkbench/rl/checkpoint.hpp"
 #include "test_support.hpp"
 #include "untrained_policy.hpp"
 
@@ -173,4 +174,58 @@ TEST_CASE("Masked rl_search: plans and its paths pass the evaluator's check",
     if (r.status == PlanStatus::Success)
       CHECK_FALSE(masked_planning_crashes(r, s, masked.env_config()));
   }
+}
+
+TEST_CASE("rl_search: clearance_m keeps every path that far, Hybrid A* without it where it must",
+          "[rl_search][action_mask]") {
+  const std::vector<Scenario> scenes = masked_planning_scenes();
+  const rl::Checkpoint policy = rl::load_checkpoint(test::generated_scenes_policy());
+  constexpr double kClearance = 0.1;
+  RlSearchConfig config;
+  RlSearch exact(policy, config);
+  config.clearance_m = kClearance;
+  RlSearch clear(policy, config);
+  CHECK(clear.env_config().collision.safety_margin_m ==
+        Approx(policy.env.collision.safety_margin_m + kClearance));
+  int close_without = 0, kept = 0;
+  for (const Scenario& s : scenes) {
+    const PlanResult r = clear.plan(s, {});
+    INFO(s.name << ": " << r.message);
+    REQUIRE(r.status == PlanStatus::Success);  // Hybrid A* parks all five: so must the search
+    if (r.message.find("without the clearance") == std::string::npos) {
+      ++kept;
+      CHECK_FALSE(masked_planning_crashes(r, s, clear.env_config()));
+    }
+    close_without += masked_planning_crashes(exact.plan(s, {}), s, clear.env_config()) ? 1 : 0;
+  }
+  CHECK(kept >= 3);
+  CHECK(close_without > 0);  // without it the paths come closer: the test can fail
+
+  // A start within the clearance of a wall but touching nothing: Hybrid A* plans from it.
+  Scenario s = scenes.front();
+  const CollisionChecker touching(s, exact.env_config().vehicle, exact.env_config().collision);
+  const CollisionChecker within(s, clear.env_config().vehicle, clear.env_config().collision);
+  Pose start = s.start;
+  bool placed = false;
+  for (int k = 0; k < 4000 && !placed; ++k) {  // slide towards the target until within
+    const double t = k / 4000.0;
+    start = {s.start.x + t * (s.target.x - s.start.x), s.start.y + t * (s.target.y - s.start.y),
+             s.start.heading_rad};
+    placed = within.collides(start) && !touching.collides(start);
+  }
+  if (placed) {
+    s.start = start;
+    const PlanResult r = clear.plan(s, {});
+    INFO(r.message);
+    CHECK(r.status == PlanStatus::Success);
+    CHECK_THAT(r.message, Catch::Contains("the start lies within the clearance"));
+  } else {
+    WARN("no start within the clearance on the way to the target; that part is skipped");
+  }
+  RlSearchConfig bad = config;
+  bad.policy = "p.pbck";
+  bad.clearance_m = -0.1;
+  CHECK_THROWS_WITH(bad.validate(), Catch::Contains("clearance_m"));
+  bad.clearance_m = std::nan("");
+  CHECK_THROWS_WITH(bad.validate(), Catch::Contains("clearance_m"));
 }

@@ -8,6 +8,7 @@
 // Reeds-Shepp goal shot is tried at every expanded node; duplicate states are pruned on a grid.
 // Where the policy's tree holds no path within `max_expansions`, Hybrid A* plans in the time that
 // is left: the planner fails only where Hybrid A* fails in that time.
+#include <chrono>
 #include <cstddef>
 #include <memory>
 #include <string>
@@ -47,6 +48,10 @@ struct RlSearchConfig {
   //! executed primitive the mask allows, each head in the state the earlier heads reach. "off":
   //! any chunk (one that crashes is dropped when simulated).
   ActionMaskKind action_mask{ActionMaskKind::Exact};
+  //! Clearance every path keeps from every obstacle [m], as RlPlannerConfig's: added to the
+  //! policy's collision margin in the search's env (its mask, its shots, its acceptance) and to
+  //! search_fallback's safety margin. 0: the policy's own env.
+  double clearance_m{0.0};
   SearchOrder order{SearchOrder::Probability};
   //! Children per expansion: the most probable chunks under the policy (simulated only when
   //! popped; one that crashes is dropped then).
@@ -88,6 +93,7 @@ struct RlSearchConfig {
     v.field("policy", self.policy);
     v.field("max_steps", self.max_steps);
     v.choice("action_mask", self.action_mask, kActionMaskNames);
+    v.field("clearance_m", self.clearance_m);
     v.choice("order", self.order, kSearchOrderNames);
     v.field("children", self.children);
     v.field("lattice_children", self.lattice_children);
@@ -145,6 +151,9 @@ public:
 private:
   struct Search;  // one plan()'s tree (rl_search.cpp)
   void init(const rl::Checkpoint& policy);
+  //! Hybrid A* in the time left, after `why` (the start of its message).
+  PlanResult hand_over(const Scenario& scenario, const PlanOptions& options, const std::string& why,
+                       std::chrono::steady_clock::time_point t0);
 
   RlSearchConfig config_;
   EnvConfig env_config_;
