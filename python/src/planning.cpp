@@ -16,6 +16,7 @@
 #include "parkbench/eval/report.hpp"
 #include "parkbench/io/path_io.hpp"
 #include "parkbench/learned/rl_planner.hpp"
+#include "parkbench/learned/rl_search.hpp"
 #include "parkbench/planners/hybrid_astar.hpp"
 #include "parkbench/rl/checkpoint.hpp"
 #include "parkbench/score/metrics.hpp"
@@ -213,6 +214,7 @@ void bind_planning(py::module_& m) {
       [](const std::string& name) -> std::vector<std::string> {
         if (name == "hybrid_astar") return HybridAStarConfig::preset_names();
         if (name == "rl") return RlPlannerConfig::preset_names();
+        if (name == "rl_search") return RlSearchConfig::preset_names();
         if (!has_planner(name)) (void)make_planner(name, nullptr);  // throws "unknown planner"
         return {};
       },

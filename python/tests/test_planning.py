@@ -25,6 +25,7 @@ def test_registry_lists_every_planner_and_its_presets():
     assert "paper_new" in pb.planner_presets("hybrid_astar")
     assert {"greedy", "shielded", "shielded_shot", "retry"} <= set(pb.planner_presets("rl"))
     assert pb.planner_presets("primitive_astar") == []
+    assert pb.planner_presets("rl_search") == ["default", "clearance"]
 
 
 def test_hybrid_astar_plan_is_judged_by_the_evaluator(scenario_dir):

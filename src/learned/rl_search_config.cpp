@@ -1,11 +1,48 @@
-// The bounds of RlSearchConfig: each field checked once, with a message naming it.
+// The bounds of RlSearchConfig, each field checked once with a message naming it, and its
+// presets, which are data.
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "parkbench/core/detail/require.hpp"
 #include "parkbench/core/error.hpp"
+#include "parkbench/io/field_json.hpp"
 #include "parkbench/learned/rl_search.hpp"
 
 namespace parkbench {
+namespace {
+struct RlSearchPreset {
+  const char* name;
+  const char* json;  //!< applied to the defaults
+};
+constexpr RlSearchPreset kSearchPresets[] = {
+    {"default", "{}"},
+    // Of 0, 3 and 5 cm, 3 cm tracked the most planned successes on validation scenes and kept
+    // every one of them (docs/trajectory.md, "rl_search").
+    {"clearance", R"({"clearance_m": 0.03})"},
+};
+}  // namespace
+
+std::vector<std::string> RlSearchConfig::preset_names() {
+  std::vector<std::string> names;
+  for (const RlSearchPreset& p : kSearchPresets) names.emplace_back(p.name);
+  return names;
+}
+
+RlSearchConfig RlSearchConfig::preset(const std::string& name) {
+  for (const RlSearchPreset& p : kSearchPresets) {
+    if (name != p.name) continue;
+    // Field by field, not read_json: a preset has no policy, which validate() wants.
+    RlSearchConfig c;
+    const nlohmann::json settings = nlohmann::json::parse(p.json);
+    io::detail::JsonReader reader(settings, "");
+    RlSearchConfig::fields(c, reader);
+    reader.finish();
+    return c;
+  }
+  std::string known;
+  for (const std::string& n : preset_names()) known += (known.empty() ? "" : ", ") + n;
+  throw Error("RlSearchConfig: unknown preset '" + name + "' (known: " + known + ")");
+}
 
 void RlSearchConfig::validate() const {
   using detail::require;

@@ -94,9 +94,10 @@ void declare_eval_flags(CLI::App& app, EvalFlags& f) {
                  "the working directory, then in the installed share/parkbench/");
   app.add_option("--preset", f.preset,
                  "named planner config: default, paper or paper_new (Hybrid A*); greedy,\n"
-                 "unmasked, shielded, shielded_shot or retry (rl: greedy under the action\n"
-                 "mask, without it, the safety shield, the goal shot, sampled retries;\n"
-                 "docs/environment.md \"Action masks\", docs/results.md \"Test-time aids\")")
+                 "unmasked, shielded, shielded_shot, retry or clearance (rl: greedy under the\n"
+                 "action mask, without it, the safety shield, the goal shot, sampled retries,\n"
+                 "3 cm from obstacles; docs/environment.md \"Action masks\", docs/results.md\n"
+                 "\"Test-time aids\"); default or clearance (rl_search, docs/rl_search.md)")
       ->type_name("NAME");
   app.add_option(
          "--set", f.set,

@@ -102,6 +102,10 @@ TEST_CASE("RlSearchConfig: every bad field is named with its value", "[rl_search
   bad([](RlSearchConfig& d) { d.yaw_resolution_deg = 100.0; }, "yaw_resolution_deg = 100");
   bad([](RlSearchConfig& d) { d.shot_spacing_m = -2.0; }, "shot_spacing_m = -2");
   bad([](RlSearchConfig& d) { d.search_fallback.xy_resolution_m = -1.0; }, "xy_resolution_m");
+  CHECK(RlSearchConfig::preset_names() == std::vector<std::string>{"default", "clearance"});
+  CHECK(RlSearchConfig::preset("clearance").clearance_m == 0.03);
+  CHECK(RlSearchConfig::preset("default").clearance_m == 0.0);
+  CHECK_THROWS_WITH(RlSearchConfig::preset("nope"), Catch::Contains("known: default, clearance"));
   RlSearchConfig missing;
   missing.policy = "no/such.pbck";
   CHECK_THROWS_WITH(RlSearch(missing), Catch::Contains("no/such.pbck"));

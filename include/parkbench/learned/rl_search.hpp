@@ -111,6 +111,10 @@ struct RlSearchConfig {
     v.object("search_fallback", self.search_fallback);
   }
   void validate() const;  //!< throws parkbench::Error naming the field and its value
+  //! "default"; "clearance": every path 3 cm clear of every obstacle where one exists, for a
+  //! plan a tracker drives (docs/trajectory.md, "rl_search"). Throws parkbench::Error on others.
+  static RlSearchConfig preset(const std::string& name);
+  static std::vector<std::string> preset_names();
 };
 
 //! What the last plan() did.
