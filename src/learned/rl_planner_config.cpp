@@ -5,21 +5,17 @@
 
 #include "parkbench/core/detail/require.hpp"
 #include "parkbench/core/error.hpp"
-#include "parkbench/io/field_json.hpp"
+#include "parkbench/io/config_presets.hpp"
 
 namespace parkbench {
 using detail::require;
 namespace {
 
-struct RlPreset {
-  const char* name;
-  const char* json;  //!< applied to the defaults; the reasons are in docs/results.md
-};
 // With the goal shot the look-ahead no longer pays for itself (same successes and pivots on
 // ParkBench, twice the time), so the shot presets check the chunk itself only. The shield
 // presets run unmasked, as they were measured (docs/results.md): their shield already swaps a
 // chunk that would crash for the most probable safe one.
-constexpr RlPreset kPresets[] = {
+constexpr io::ConfigPreset kPresets[] = {
     {"greedy", "{}"},                           // masked greedy
     {"unmasked", R"({"action_mask": "off"})"},  // the paper's planner
     {"shielded", R"({"action_mask": "off",
@@ -71,26 +67,10 @@ void RlPlannerConfig::validate() const {
   retry.validate();
 }
 
-std::vector<std::string> RlPlannerConfig::preset_names() {
-  std::vector<std::string> names;
-  for (const RlPreset& p : kPresets) names.emplace_back(p.name);
-  return names;
-}
+std::vector<std::string> RlPlannerConfig::preset_names() { return io::preset_names(kPresets); }
 
 RlPlannerConfig RlPlannerConfig::preset(const std::string& name) {
-  for (const RlPreset& p : kPresets) {
-    if (name != p.name) continue;
-    // Read field by field, not with read_json: a preset has no policy, which validate() wants.
-    RlPlannerConfig c;
-    const nlohmann::json settings = nlohmann::json::parse(p.json);
-    io::detail::JsonReader reader(settings, "");
-    RlPlannerConfig::fields(c, reader);
-    reader.finish();
-    return c;
-  }
-  std::string known;
-  for (const std::string& n : preset_names()) known += (known.empty() ? "" : ", ") + n;
-  throw Error("RlPlannerConfig: unknown preset '" + name + "' (known: " + known + ")");
+  return io::apply_preset<RlPlannerConfig>(kPresets, name, "RlPlannerConfig");
 }
 
 }  // namespace parkbench

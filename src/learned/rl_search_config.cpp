@@ -1,20 +1,15 @@
 // The bounds of RlSearchConfig, each field checked once with a message naming it, and its
 // presets, which are data.
 #include <cmath>
-#include <nlohmann/json.hpp>
 
 #include "parkbench/core/detail/require.hpp"
 #include "parkbench/core/error.hpp"
-#include "parkbench/io/field_json.hpp"
+#include "parkbench/io/config_presets.hpp"
 #include "parkbench/learned/rl_search.hpp"
 
 namespace parkbench {
 namespace {
-struct RlSearchPreset {
-  const char* name;
-  const char* json;  //!< applied to the defaults
-};
-constexpr RlSearchPreset kSearchPresets[] = {
+constexpr io::ConfigPreset kSearchPresets[] = {
     {"default", "{}"},
     // Of 0, 3 and 5 cm, 3 cm tracked the most planned successes on validation scenes and kept
     // every one of them (docs/trajectory.md, "rl_search").
@@ -22,26 +17,10 @@ constexpr RlSearchPreset kSearchPresets[] = {
 };
 }  // namespace
 
-std::vector<std::string> RlSearchConfig::preset_names() {
-  std::vector<std::string> names;
-  for (const RlSearchPreset& p : kSearchPresets) names.emplace_back(p.name);
-  return names;
-}
+std::vector<std::string> RlSearchConfig::preset_names() { return io::preset_names(kSearchPresets); }
 
 RlSearchConfig RlSearchConfig::preset(const std::string& name) {
-  for (const RlSearchPreset& p : kSearchPresets) {
-    if (name != p.name) continue;
-    // Field by field, not read_json: a preset has no policy, which validate() wants.
-    RlSearchConfig c;
-    const nlohmann::json settings = nlohmann::json::parse(p.json);
-    io::detail::JsonReader reader(settings, "");
-    RlSearchConfig::fields(c, reader);
-    reader.finish();
-    return c;
-  }
-  std::string known;
-  for (const std::string& n : preset_names()) known += (known.empty() ? "" : ", ") + n;
-  throw Error("RlSearchConfig: unknown preset '" + name + "' (known: " + known + ")");
+  return io::apply_preset<RlSearchConfig>(kSearchPresets, name, "RlSearchConfig");
 }
 
 void RlSearchConfig::validate() const {
