@@ -222,6 +222,14 @@ EvalReport load_report_summary(const std::filesystem::path& file) {
   return summary_from_json(io::parse_json(io::read_file(file, io::kMaxJsonBytes), where), where);
 }
 
+std::string tracked_cell(std::size_t tracked, std::size_t planned, double max_lateral_error_m) {
+  char text[128];
+  std::snprintf(text, sizeof text, "%zu/%zu (%.1f %%), %.3f m", tracked, planned,
+                planned ? 100.0 * static_cast<double>(tracked) / static_cast<double>(planned) : 0.0,
+                max_lateral_error_m);
+  return text;
+}
+
 std::vector<TableRow> load_table_rows(const std::filesystem::path& file) {
   const std::string where = file.string();
   const json j = io::parse_json(io::read_file(file, io::kMaxJsonBytes), where);
@@ -246,7 +254,18 @@ std::vector<TableRow> load_table_rows(const std::filesystem::path& file) {
   auto row = [&](const json& report, const std::string& what, const json& provenance,
                  const std::string& prefix) {
     const EvalReport r = summary_from_json(report, what);
-    return TableRow{prefix + name(provenance, r), r.summary, r.cl, r.chunking};
+    TableRow out{prefix + name(provenance, r), r.summary, r.cl, r.chunking};
+    if (report.contains("track")) {  // --track: the Tracked column
+      const json& t = report["track"];
+      try {
+        out.tracked =
+            tracked_cell(t.at("tracked").get<std::size_t>(), t.at("planned").get<std::size_t>(),
+                         t.at("max_lateral_error_m").get<double>());
+      } catch (const json::exception& e) {
+        throw Error(what + ": track: " + e.what());
+      }
+    }
+    return out;
   };
   const json top = j.value("provenance", json());
   std::vector<TableRow> rows;

@@ -10,6 +10,7 @@
 
 #include "parkbench/core/collision.hpp"
 #include "parkbench/core/error.hpp"
+#include "parkbench/eval/report.hpp"
 
 namespace parkbench::trajectory {
 
@@ -124,10 +125,7 @@ std::vector<TrackedCase> track_report(const std::vector<Scenario>& scenarios,
 }
 
 std::string track_column(const TrackSummary& s) {
-  char text[128];
-  std::snprintf(text, sizeof text, "%zu/%zu (%.1f %%), %.3f m", s.tracked, s.planned,
-                100.0 * s.tracked_rate(), s.max_lateral_error_m);
-  return text;
+  return eval::tracked_cell(s.tracked, s.planned, s.max_lateral_error_m);
 }
 
 std::string format_track_table(const std::vector<std::pair<std::string, TrackSummary>>& rows,

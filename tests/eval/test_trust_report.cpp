@@ -131,6 +131,33 @@ TEST_CASE("load_table_rows names rows by planner, preset and policy in every kin
                     Catch::Contains("broken.json: sets/0: 'n' is missing"));
 }
 
+TEST_CASE("load_table_rows: a --track report fills the Tracked column of the paper's table",
+          "[trust][report]") {
+  const parkbench::test::TempDir dir("trust_table_tracked");
+  const std::string summary =
+      R"("n": 4, "successes": 4, "success_rate": 1.0, "mean_time_s": 0.1, "mean_distance_m": 3,
+         "mean_pivots": 1)";
+  const fs::path tracked =
+      dir.write("tracked.json",
+                R"({"planner": "hybrid_astar", )" + summary +
+                    R"(, "track": {"tracked": 3, "planned": 4, "max_lateral_error_m": 0.0421}})");
+  const fs::path plain = dir.write("plain.json", R"({"planner": "rl", )" + summary + "}");
+  std::vector<parkbench::eval::TableRow> rows = parkbench::eval::load_table_rows(tracked);
+  REQUIRE(rows.size() == 1);
+  CHECK(rows[0].tracked == "3/4 (75.0 %), 0.042 m");
+  rows.push_back(parkbench::eval::load_table_rows(plain)[0]);
+  CHECK(rows[1].tracked.empty());
+  const std::string table = parkbench::eval::format_table(rows);
+  CHECK_THAT(table, Catch::Contains("| Pivots | Tracked |"));
+  CHECK_THAT(table, Catch::Contains("| 3/4 (75.0 %), 0.042 m |"));
+  CHECK_THAT(table, Catch::Contains("| - |"));  // the row without tracking
+  const fs::path broken =
+      dir.write("broken_track.json",
+                R"({"planner": "hybrid_astar", )" + summary + R"(, "track": {"tracked": 3}})");
+  CHECK_THROWS_WITH(parkbench::eval::load_table_rows(broken),
+                    Catch::Contains("broken_track.json: track:"));
+}
+
 TEST_CASE("The machine, date and version helpers give plausible values", "[trust][report]") {
   CHECK(parkbench::eval::cpu_cores() >= 1);
   CHECK(!parkbench::eval::cpu_model().empty());

@@ -1,6 +1,7 @@
 #pragma once
 // Writing an evaluation: the JSON and CSV files of parkbench_eval and the table in the paper's
 // layout (Method | Succ. (%) | Time (s) | Dist. (m) | Pivots).
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -65,6 +66,10 @@ struct TableRow {
   //! parkbench_eval --track's column (trajectory::track_column), last, when any row has one.
   std::string tracked{};
 };
+//! The Tracked column's cell: "TRACKED/PLANNED (RATE %), MAX_LATERAL m", the planned successes
+//! also parked in closed loop (parkbench_eval --track) and the largest lateral error.
+std::string tracked_cell(std::size_t tracked, std::size_t planned, double max_lateral_error_m);
+
 //! A Markdown table in the paper's layout (Method | [CL | Chunking |] Succ. (%) | Time (s) |
 //! Dist. (m) | Pivots): success in percent with one decimal, time with two decimals (four below
 //! 0.1 s, so milliseconds stay visible), distance and pivots with one; "-" for the means of a
