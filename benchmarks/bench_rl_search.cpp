@@ -173,6 +173,17 @@ void BM_Expansion(benchmark::State& state) {
       static_cast<double>(expansions), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+//! Making the planner from its config: the policy file read, checked and its network built, what
+//! every parkbench.plan(scene, "rl_search") call in Python pays before it plans.
+void BM_MakePlanner(benchmark::State& state) {
+  RlSearchConfig config;
+  config.policy = (fs::path(PARKBENCH_BENCH_MODELS_DIR) / "generalist" / "policy.pbck").string();
+  for (auto _ : state) {
+    RlSearch planner(config);
+    benchmark::DoNotOptimize(&planner);
+  }
+}
+
 //! The network on `batch` observations of a bundled scene: act() one by one (batch 1) or one
 //! batched forward().
 void BM_Forward(benchmark::State& state) {
@@ -220,6 +231,7 @@ int register_all() {
       }
   }
   benchmark::RegisterBenchmark("Expansion", BM_Expansion)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("MakePlanner", BM_MakePlanner)->Unit(benchmark::kMillisecond);
   for (int batch : {1, 4, 16})
     benchmark::RegisterBenchmark("Forward", BM_Forward)->Arg(batch)->Unit(benchmark::kMicrosecond);
   return 0;

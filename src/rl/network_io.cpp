@@ -145,7 +145,7 @@ NetworkConfig read_network_config(std::string_view bytes, const std::string& con
 PolicyNetwork deserialize_network(std::string_view bytes, const std::string& context) {
   ByteReader r(bytes, context);
   const Header header = read_header(r);
-  PolicyNetwork network(header.config);
+  PolicyNetwork network(header.config, WeightsFollow{});  // the payload sets every parameter
   read_payload(r, header, network.parameters());
   return network;
 }

@@ -17,6 +17,12 @@ constexpr double kCriticGain = 1.0;
 
 template <class S>
 BasicPolicyNetwork<S>::BasicPolicyNetwork(const NetworkConfig& config, std::uint64_t seed)
+    : BasicPolicyNetwork(config, WeightsFollow{}) {
+  init(seed);
+}
+
+template <class S>
+BasicPolicyNetwork<S>::BasicPolicyNetwork(const NetworkConfig& config, WeightsFollow)
     : config_(config) {
   config_.validate();
   const NetworkConfig& c = config_;
@@ -41,7 +47,8 @@ BasicPolicyNetwork<S>::BasicPolicyNetwork(const NetworkConfig& config, std::uint
   const int critic_out = c.shared_trunk ? actor_out : build_trunk(critic_, "critic_trunk");
   actor_head_ = Linear<S>(params_, actor_out, c.logits_size(), "actor_head");
   critic_head_ = Linear<S>(params_, critic_out, 1, "critic_head");
-  init(seed);
+  params_.values().setZero();
+  params_.zero_grad();
 }
 
 template <class S>

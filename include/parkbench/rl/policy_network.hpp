@@ -73,12 +73,19 @@ struct BasicActWorkspace {
   std::vector<int> valid_index;
 };
 
+//! Tag: build a network's layers without drawing its initial weights, for a caller that sets
+//! every parameter next (a saved network being read back).
+struct WeightsFollow {};
+
 template <class S>
 class BasicPolicyNetwork {
 public:
   //! Validates `config` (throws parkbench::Error), builds the layers and initialises them from
   //! `seed` (orthogonal, SB3 gains: sqrt(2) hidden, 1 attention, 0.01 actor head, 1 value head).
   explicit BasicPolicyNetwork(const NetworkConfig& config, std::uint64_t seed = 0);
+  //! The same layers with every parameter 0 and no random draw: the orthogonal initialisation
+  //! (QR decompositions) is half the cost of loading a policy, and its values would be replaced.
+  BasicPolicyNetwork(const NetworkConfig& config, WeightsFollow);
 
   const NetworkConfig& config() const { return config_; }
   //! Re-initialises every parameter from `seed` (deterministic).
