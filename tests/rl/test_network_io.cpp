@@ -38,6 +38,18 @@ TEST_CASE("network blobs round-trip bit-exactly with their config", "[nn][io]") 
   CHECK(target.parameters() == net.parameters());
 }
 
+TEST_CASE("a network built for the weights to follow has the seeded layout, all zeros",
+          "[nn][io]") {
+  // deserialize_network builds it so, then the file sets every parameter: a read-back network
+  // must act exactly as the saved one (the round trip above), and nothing of a draw may remain.
+  const PolicyNetwork seeded(odd_config(), 7);
+  const PolicyNetwork empty(odd_config(), WeightsFollow{});
+  REQUIRE(empty.num_parameters() == seeded.num_parameters());
+  CHECK(empty.parameters().isZero(0.0f));
+  CHECK_FALSE(seeded.parameters().isZero(0.0f));
+  CHECK(empty.config() == seeded.config());
+}
+
 TEST_CASE("network files are written atomically and read back", "[nn][io]") {
   const auto dir = std::filesystem::temp_directory_path() / "parkbench_test_network_io";
   std::filesystem::create_directories(dir);
