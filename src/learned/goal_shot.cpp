@@ -161,10 +161,9 @@ bool goal_shot(const ParkingEnv& env, const LookaheadState& from, const ShotPrim
 std::optional<rs::Path> exact_goal_shot(const LookaheadState& from, const Pose& target,
                                         const VehicleParams& vehicle, int max_pivots,
                                         const HybridAStarConfig& costs,
-                                        const CollisionChecker& checker,
-                                        std::vector<rs::Path>& candidates) {
+                                        const CollisionChecker& checker) {
   const double radius = vehicle.min_turning_radius();
-  candidates = rs::all_paths(from.vehicle.pose, target, radius);
+  const std::vector<rs::Path> candidates = rs::all_paths(from.vehicle.pose, target, radius);
   std::vector<std::pair<double, std::size_t>> ranked;
   ranked.reserve(candidates.size());
   for (std::size_t i = 0; i < candidates.size(); ++i)

@@ -98,7 +98,6 @@ struct RlSearch::Search {
   std::vector<std::vector<int>> kids;
   std::vector<SafeChunk> allowed_kids;
   std::vector<int> shot;
-  std::vector<rs::Path> curves;  // the exact shot's candidates
   std::vector<float> uniform;
   std::vector<int> uniform_fill;  // heads after the episode ends inside a chunk: not executed
   double yaw_rad, steer_step;
@@ -348,7 +347,7 @@ PlanResult RlSearch::plan(const Scenario& scenario, const PlanOptions& options) 
         if (config_.exact_shot) {
           const std::optional<rs::Path> curves = exact_goal_shot(
               state, scenario.target, env_config_.vehicle, config_.goal_shot.shot.max_pivots,
-              config_.search_fallback, search.shot_env.current_world().checker(), search.curves);
+              config_.search_fallback, search.shot_env.current_world().checker());
           if (curves && accept(search.primitives_to(id, {}), &*curves)) {
             stats_.by_shot = true;
             found = true;

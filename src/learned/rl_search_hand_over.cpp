@@ -14,26 +14,27 @@ PlanResult RlSearch::hand_over(const Scenario& scenario, const PlanOptions& opti
                                const std::string& why, std::chrono::steady_clock::time_point t0) {
   using Clock = std::chrono::steady_clock;
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
-  PlanResult r;
   std::string message = why + ", then Hybrid A*";
-  for (const double clearance : {config_.clearance_m, 0.0}) {
-    if (clearance == 0.0 && config_.clearance_m > 0.0) {
-      if (r.status == PlanStatus::Success || elapsed() >= options.time_budget_s) break;
-      message += "; without the clearance, Hybrid A*";
-    }
+  // Hybrid A* with `clearance` on top of its own margin, in `share` of the time left.
+  auto search = [&](double clearance, double share) {
     HybridAStarConfig c = config_.search_fallback;
     c.collision.safety_margin_m += clearance;
     HybridAStar fallback(c);
     PlanOptions rest = options;
-    rest.time_budget_s = options.time_budget_s - elapsed();
-    // The search that keeps the clearance may find none and run out of time: it gets half.
-    if (clearance > 0.0) rest.time_budget_s *= 0.5;
-    r = fallback.plan(scenario, rest);
+    rest.time_budget_s = share * (options.time_budget_s - elapsed());
+    PlanResult r = fallback.plan(scenario, rest);
     stats_.fallback_expansions += fallback.last_stats().expansions;
     message += r.status == PlanStatus::Success
                    ? ", " + std::to_string(fallback.last_stats().expansions) + " expansions"
                    : ": " + r.message;
-    if (config_.clearance_m == 0.0) break;
+    return r;
+  };
+  // The search that keeps the clearance may find none and run out of time: it gets half.
+  PlanResult r = search(config_.clearance_m, config_.clearance_m > 0.0 ? 0.5 : 1.0);
+  if (config_.clearance_m > 0.0 && r.status != PlanStatus::Success &&
+      elapsed() < options.time_budget_s) {
+    message += "; without the clearance, Hybrid A*";
+    r = search(0.0, 1.0);
   }
   stats_.by_fallback = r.status == PlanStatus::Success;
   r.time_s = elapsed();

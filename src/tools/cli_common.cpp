@@ -218,6 +218,14 @@ CLI::Option* add_verbose(CLI::App& app, bool& verbose) {
   return option;
 }
 
+CLI::Option* add_settings(CLI::App& app, std::vector<std::string>& settings,
+                          const std::string& help) {
+  return app.add_option("--set", settings, help + "; repeatable, applied in order)")
+      ->type_name("K=V[,K=V..]")
+      ->expected(1)
+      ->take_all();
+}
+
 CLI::Option* add_input_file(CLI::App& app, const std::string& name,
                             std::optional<std::string>& file, const std::string& help,
                             const std::string& metavar) {

@@ -65,6 +65,11 @@ CLI::Option* add_input_file(CLI::App& app, const std::string& name,
                             std::optional<std::string>& file, const std::string& help,
                             const std::string& metavar = "FILE");
 
+//! --set K=V[,K=V..], repeatable: each occurrence kept, in order (a single option would keep
+//! only the last, silently); `help` is the option's text before "; repeatable, applied in order".
+CLI::Option* add_settings(CLI::App& app, std::vector<std::string>& settings,
+                          const std::string& help);
+
 //! "parkbench 0.1.0 (commit 1a2b3c4d5e6f)": what --version prints after the tool's name.
 std::string version_text();
 

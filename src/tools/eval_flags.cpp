@@ -99,13 +99,9 @@ void declare_eval_flags(CLI::App& app, EvalFlags& f) {
                  "3 cm from obstacles; docs/environment.md \"Action masks\", docs/results.md\n"
                  "\"Test-time aids\"); default or clearance (rl_search, docs/rl_search.md)")
       ->type_name("NAME");
-  app.add_option(
-         "--set", f.set,
-         "override config keys, values in JSON (nested keys with '/':\n"
-         "--set xy_resolution_m=1.0,vehicle/max_steer_deg=30; repeatable, applied in order)")
-      ->type_name("K=V[,K=V..]")
-      ->expected(1)
-      ->take_all();
+  add_settings(app, f.set,
+               "override config keys, values in JSON (nested keys with '/':\n"
+               "--set xy_resolution_m=1.0,vehicle/max_steer_deg=30");
   app.add_option("--vehicle", f.vehicle,
                  "the car, parkbench (default) or tpcap: the planner's and the judge's\n"
                  "(not for rl, whose policy fixes its car)")

@@ -96,13 +96,9 @@ void declare(CLI::App& app, Flags& f) {
                  "with --out POLICY.pbck: writes checkpoint CKPT as an exported policy\n"
                  "(no optimiser state)",
                  "CKPT");
-  app.add_option("--set", f.set,
-                 "override config keys, values in JSON (nested keys with '/', as the RL Zoo's\n"
-                 "--hyperparams): --set ppo/learning_rate=1e-4,num_envs=4; repeatable, applied\n"
-                 "in order)")
-      ->type_name("K=V[,K=V..]")
-      ->expected(1)
-      ->take_all();
+  add_settings(app, f.set,
+               "override config keys, values in JSON (nested keys with '/', as the RL Zoo's\n"
+               "--hyperparams): --set ppo/learning_rate=1e-4,num_envs=4");
   app.add_flag("--print-config", f.print_config,
                "print the effective config (--config, --set and the flags applied, defaults\n"
                "filled in) as JSON and exit; no run folder is touched");

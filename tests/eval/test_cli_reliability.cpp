@@ -26,6 +26,27 @@ Run run_in(const fs::path& dir, const std::string& command) {
 }
 }  // namespace
 
+namespace {
+//! A folder in `dir` with one bundled scene whose start is its target.
+fs::path at_target_scenes(const test::TempDir& dir) {
+  fs::create_directories(dir.path / "scenes");
+  Scenario s = load_scenario(test::bundled_dir() / "perpendicular_slot.json");
+  s.start = s.target;
+  save_scenario(s, dir.path / "scenes" / "at_target.json");
+  return dir.path / "scenes";
+}
+
+//! parkbench_eval ARGUMENTS on `scenes` exits 0 with no failed case.
+void parks_every_case(const std::string& arguments, const fs::path& scenes) {
+  const Run r =
+      run_in(parkbench::test::repo_dir(), "'" + parkbench::test::eval_tool().string() + "' " +
+                                              arguments + " --scenarios '" + scenes.string() + "'");
+  INFO(r.output);
+  CHECK(r.code == 0);
+  CHECK(r.output.find("failed cases (0)") != std::string::npos);
+}
+}  // namespace
+
 TEST_CASE("parkbench_eval: start == target with every rl preset", "[cli][rl_planner]") {
   if (!fs::exists(parkbench::test::eval_tool())) {
     WARN("parkbench_eval not built; skipping");
@@ -33,18 +54,10 @@ TEST_CASE("parkbench_eval: start == target with every rl preset", "[cli][rl_plan
   }
   // Regression: shielded_shot and retry died with SIGSEGV here (the goal shot's empty word).
   const parkbench::test::TempDir dir("cli_reliability");
-  fs::create_directories(dir.path / "scenes");
-  Scenario s = load_scenario(test::bundled_dir() / "perpendicular_slot.json");
-  s.start = s.target;
-  save_scenario(s, dir.path / "scenes" / "at_target.json");
+  const fs::path scenes = at_target_scenes(dir);
   for (const char* preset : {"greedy", "shielded", "shielded_shot", "retry"}) {
     INFO("preset " << preset);
-    const Run r = run_in(parkbench::test::repo_dir(),
-                         "'" + parkbench::test::eval_tool().string() + "' --planner rl --preset " +
-                             preset + " --scenarios '" + (dir.path / "scenes").string() + "'");
-    INFO(r.output);
-    CHECK(r.code == 0);
-    CHECK(r.output.find("failed cases (0)") != std::string::npos);
+    parks_every_case(std::string("--planner rl --preset ") + preset, scenes);
   }
 }
 
@@ -55,20 +68,12 @@ TEST_CASE("parkbench_eval: start == target with rl_search, either goal shot", "[
   }
   // The exact shot's word is empty there: the path is the start alone, already on the goal.
   const parkbench::test::TempDir dir("cli_reliability");
-  fs::create_directories(dir.path / "scenes");
-  Scenario s = load_scenario(test::bundled_dir() / "perpendicular_slot.json");
-  s.start = s.target;
-  save_scenario(s, dir.path / "scenes" / "at_target.json");
+  const fs::path scenes = at_target_scenes(dir);
   for (const char* exact : {"true", "false"}) {
     INFO("exact_shot " << exact);
-    const Run r =
-        run_in(parkbench::test::repo_dir(),
-               "'" + parkbench::test::eval_tool().string() + "' --planner rl_search --policy '" +
-                   test::generated_scenes_policy().string() + "' --set exact_shot=" + exact +
-                   " --scenarios '" + (dir.path / "scenes").string() + "'");
-    INFO(r.output);
-    CHECK(r.code == 0);
-    CHECK(r.output.find("failed cases (0)") != std::string::npos);
+    parks_every_case("--planner rl_search --policy '" + test::generated_scenes_policy().string() +
+                         "' --set exact_shot=" + exact,
+                     scenes);
   }
 }
 

@@ -31,6 +31,17 @@ Scenario open_scene(const Pose& target) {
   return s;
 }
 
+// open_scene with the target walled in all round: every path to it crosses a wall.
+Scenario walled_in_scene() {
+  Scenario s = open_scene({7.0, 0.0, 0.0});
+  const Point2 c = geometric_center(s.target, VehicleParams{});
+  test::add_wall(s, {c.x - 3.5, c.y - 1.8}, {c.x + 3.5, c.y - 1.8});
+  test::add_wall(s, {c.x + 3.5, c.y - 1.8}, {c.x + 3.5, c.y + 1.8});
+  test::add_wall(s, {c.x + 3.5, c.y + 1.8}, {c.x - 3.5, c.y + 1.8});
+  test::add_wall(s, {c.x - 3.5, c.y + 1.8}, {c.x - 3.5, c.y - 1.8});
+  return s;
+}
+
 ParkingEnv env_at_start(const Scenario& s) {
   ParkingEnv env(make_worlds({s}, EnvConfig{}), EnvConfig{});
   StepResult r;
@@ -142,12 +153,7 @@ TEST_CASE("Goal shot refuses far targets and blocked ones", "[goal_shot]") {
     config.radius_m = 12.0;
   }
   {  // the target is walled in: every candidate crashes
-    Scenario s = open_scene({7.0, 0.0, 0.0});
-    const Point2 c = geometric_center(s.target, VehicleParams{});
-    test::add_wall(s, {c.x - 3.5, c.y - 1.8}, {c.x + 3.5, c.y - 1.8});
-    test::add_wall(s, {c.x + 3.5, c.y - 1.8}, {c.x + 3.5, c.y + 1.8});
-    test::add_wall(s, {c.x + 3.5, c.y + 1.8}, {c.x - 3.5, c.y + 1.8});
-    test::add_wall(s, {c.x - 3.5, c.y + 1.8}, {c.x - 3.5, c.y - 1.8});
+    const Scenario s = walled_in_scene();
     config.candidates = 48;
     CHECK_FALSE(goal_shot(env_at_start(s), p, config, steps));
   }
@@ -269,7 +275,6 @@ TEST_CASE("Exact goal shot: the cheapest free Reeds-Shepp path, as brute force f
   const VehicleParams car;
   const HybridAStarConfig costs;
   const double radius = car.min_turning_radius();
-  std::vector<rs::Path> scratch;
   // Open ground, and the same with a wall across the straight way to each target.
   const Pose targets[] = {{6.0, 2.5, 0.3}, {-5.0, 3.0, 0.0}, {4.0, -4.0, -1.2}, {-3.0, -6.0, 2.8}};
   int found = 0, none = 0;
@@ -295,7 +300,7 @@ TEST_CASE("Exact goal shot: the cheapest free Reeds-Shepp path, as brute force f
           if (free) best = std::min(best, detail::rs_path_cost(p, costs));
         }
         const std::optional<rs::Path> shot =
-            exact_goal_shot(from, target, car, max_pivots, costs, checker, scratch);
+            exact_goal_shot(from, target, car, max_pivots, costs, checker);
         REQUIRE(shot.has_value() == std::isfinite(best));
         if (!shot) {
           ++none;
@@ -315,15 +320,9 @@ TEST_CASE("Exact goal shot: the cheapest free Reeds-Shepp path, as brute force f
 }
 
 TEST_CASE("Exact goal shot: a walled-in target has none", "[goal_shot]") {
-  Scenario s = open_scene({7.0, 0.0, 0.0});
-  const Point2 c = geometric_center(s.target, VehicleParams{});
-  test::add_wall(s, {c.x - 3.5, c.y - 1.8}, {c.x + 3.5, c.y - 1.8});
-  test::add_wall(s, {c.x + 3.5, c.y - 1.8}, {c.x + 3.5, c.y + 1.8});
-  test::add_wall(s, {c.x + 3.5, c.y + 1.8}, {c.x - 3.5, c.y + 1.8});
-  test::add_wall(s, {c.x - 3.5, c.y + 1.8}, {c.x - 3.5, c.y - 1.8});
+  const Scenario s = walled_in_scene();
   LookaheadState from;
   from.vehicle.pose = s.start;
-  std::vector<rs::Path> scratch;
   CHECK_FALSE(exact_goal_shot(from, s.target, VehicleParams{}, 9, HybridAStarConfig{},
-                              CollisionChecker(s, VehicleParams{}), scratch));
+                              CollisionChecker(s, VehicleParams{})));
 }

@@ -78,11 +78,10 @@ bool goal_shot(const ParkingEnv& env, const LookaheadState& from, const ShotPrim
 //! the Reeds-Shepp paths from state `from` to `target` at the car's tightest turn that add at
 //! most `max_pivots` direction changes (shot_pivots), cheapest first by Hybrid A*'s path cost
 //! under `costs`, the first whose poses (costs.path_step_m apart) are all free in `checker`.
-//! std::nullopt when none is. `candidates` is scratch space.
+//! std::nullopt when none is.
 std::optional<rs::Path> exact_goal_shot(const LookaheadState& from, const Pose& target,
                                         const VehicleParams& vehicle, int max_pivots,
                                         const HybridAStarConfig& costs,
-                                        const CollisionChecker& checker,
-                                        std::vector<rs::Path>& candidates);
+                                        const CollisionChecker& checker);
 
 }  // namespace parkbench
