@@ -23,6 +23,9 @@ void SmootherConfig::validate() const {
                              "must be in (0, 0.1] (planners' paths are at most 0.1 m apart)");
   parkbench::detail::require(std::isfinite(margin_m) && margin_m >= 0.0 && margin_m <= 5.0, owner,
                              "margin_m", margin_m, "must be in [0, 5]");
+  parkbench::detail::require(
+      std::isfinite(keep_clearance_m) && keep_clearance_m >= 0.0 && keep_clearance_m <= 5.0, owner,
+      "keep_clearance_m", keep_clearance_m, "must be in [0, 5]");
   parkbench::detail::require(std::isfinite(min_segment_m) && min_segment_m >= 0.0, owner,
                              "min_segment_m", min_segment_m, "must be finite and >= 0");
 }
@@ -262,6 +265,8 @@ constexpr double kSteerJumpRad = 0.05;
 constexpr double kSteerJumpRadPerM = 2.0;
 //! How often a piece that cannot be smoothed is cut at its largest curvature jump.
 constexpr int kMaxSplitDepth = 8;
+//! keep_clearance_m, its half and its quarter.
+constexpr std::size_t kClearanceLevels = 3;
 
 using Piece = std::vector<PathPoint>;
 
@@ -284,13 +289,30 @@ SmoothedPath smooth_path(const std::vector<PathPoint>& path, const Scenario& sce
                          const VehicleParams& vehicle, const SmootherConfig& config) {
   config.validate();
   vehicle.validate();
-  CollisionConfig grown;
-  grown.safety_margin_m = config.margin_m;
-  const CollisionChecker checker(scenario, vehicle, grown);
-  auto collides = [&](const SmoothedSegment& s) {
-    for (const PathPoint& p : s.points)
+  // The obstacles grown by each clearance a piece may have to keep, the largest first; the last
+  // is margin_m.
+  std::vector<CollisionChecker> grown;
+  auto add_checker = [&](double clearance) {
+    CollisionConfig c;
+    c.safety_margin_m = clearance;
+    grown.emplace_back(scenario, vehicle, c);
+  };
+  for (double c = config.keep_clearance_m; grown.size() < kClearanceLevels && c > config.margin_m;
+       c *= 0.5)
+    add_checker(c);
+  add_checker(config.margin_m);
+  auto collides_with = [](const CollisionChecker& checker, const std::vector<PathPoint>& points) {
+    for (const PathPoint& p : points)
       if (checker.collides(p.pose)) return true;
     return false;
+  };
+  const CollisionChecker& margin = grown.back();
+  auto collides = [&](const SmoothedSegment& s) { return collides_with(margin, s.points); };
+  // The checker a smoothing of `piece` must pass: the largest clearance the plan itself keeps.
+  auto kept_by = [&](const Piece& piece) -> const CollisionChecker& {
+    for (std::size_t i = 0; i + 1 < grown.size(); ++i)
+      if (!collides_with(grown[i], piece)) return grown[i];
+    return margin;
   };
   SmoothedPath out;
   bool steer_stop = false;  // the next piece starts with a stop inside its gear segment
@@ -315,11 +337,12 @@ SmoothedPath smooth_path(const std::vector<PathPoint>& path, const Scenario& sce
     const SmoothedSegment kept = detail::keep_segment(piece, vehicle);
     if (kept.length_m() < config.min_segment_m) return keep(piece, SegmentOutcome::Short);
     bool collided = false;
+    const CollisionChecker& checker = kept_by(piece);
     // Halving the window until one is clear: a smaller window hugs the planner's path closer.
     for (double w = config.window_m; w >= config.min_window_m * (1.0 - 1e-9); w *= 0.5) {
       SmoothedSegment smoothed = detail::smooth_segment(piece, w, config.step_m, vehicle);
       if (smoothed.points.empty()) continue;
-      if (collides(smoothed)) {
+      if (collides_with(checker, smoothed.points)) {
         collided = true;
         continue;
       }

@@ -1,8 +1,10 @@
 // The smoother on known curves: a circle stays a circle, a straight line stays straight, a
-// curvature step becomes a ramp that ends at the planner's pose; collision repair and the margin.
+// curvature step becomes a ramp that ends at the planner's pose; collision repair, the margin and
+// the plan's own clearance.
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "parkbench/core/collision.hpp"
 #include "parkbench/trajectory/smoother.hpp"
 #include "trajectory_test_paths.hpp"
 
@@ -121,6 +123,63 @@ TEST_CASE("smoother: gear segments are cut at every cusp", "[trajectory][smoothe
   CHECK(trajectory::split_gear_segments({path.front()}).empty());
 }
 
+namespace {
+//! Does any pose of `points` come within `clearance` of the obstacles of `scene`?
+bool comes_within(const std::vector<PathPoint>& points, const Scenario& scene, double clearance) {
+  CollisionConfig grown;
+  grown.safety_margin_m = clearance;
+  const CollisionChecker checker(scene, VehicleParams{}, grown);
+  for (const PathPoint& p : points)
+    if (checker.collides(p.pose)) return true;
+  return false;
+}
+SmootherConfig config_without_keep() {
+  SmootherConfig c;
+  c.keep_clearance_m = 0.0;
+  return c;
+}
+}  // namespace
+
+TEST_CASE("smoother: a corner cut does not eat the plan's own clearance",
+          "[trajectory][smoother]") {
+  // Straight, a left turn at 0.2 /m, straight: the full window cuts the corner by 3.5 cm.
+  std::vector<PathPoint> path;
+  test::drive_exact(path, 0.0, 4.0, 1);
+  test::drive_exact(path, 0.2, 3.0, 1);
+  test::drive_exact(path, 0.0, 4.0, 1);
+  // A post inside the turn that the plan passes 3.77 cm clear; the full-window smoothing passes
+  // it 3 mm clear (found by a scan over posts around the path).
+  Scenario scene;
+  scene.obstacles = {Polyline{{{5.75, 1.45}, {5.76, 1.45}}}};
+  REQUIRE_FALSE(comes_within(path, scene, 0.035));
+  SmootherConfig config = config_without_keep();  // only the margin, 0: the corner cut is accepted
+  auto smoothed = trajectory::smooth_path(path, scene, VehicleParams{}, config);
+  REQUIRE(smoothed.segments.size() == 1);
+  CHECK(smoothed.segments[0].outcome == SegmentOutcome::Smoothed);
+  CHECK(comes_within(smoothed.path(), scene, 0.005));
+  // Keeping 1 cm of the plan's clearance: a smaller window, which hugs the plan.
+  config.keep_clearance_m = 0.01;
+  smoothed = trajectory::smooth_path(path, scene, VehicleParams{}, config);
+  REQUIRE(smoothed.segments.size() == 1);
+  CHECK(smoothed.segments[0].outcome == SegmentOutcome::Repaired);
+  CHECK_FALSE(comes_within(smoothed.path(), scene, 0.01));
+  // 4 cm is more than the plan keeps: the largest of 4, 2 and 1 cm that it keeps, 2 cm, is kept.
+  config.keep_clearance_m = 0.04;
+  smoothed = trajectory::smooth_path(path, scene, VehicleParams{}, config);
+  CHECK_FALSE(comes_within(smoothed.path(), scene, 0.02));
+  // A plan 1.8 mm clear keeps less than a quarter of 1 cm: only the margin is asked for, and the
+  // smoothing is the one without keep_clearance_m.
+  scene.obstacles = {Polyline{{{5.75, 1.41}, {5.76, 1.41}}}};
+  REQUIRE(comes_within(path, scene, 0.0025));
+  REQUIRE_FALSE(comes_within(path, scene, 0.0));
+  const auto plain = trajectory::smooth_path(path, scene, VehicleParams{}, config_without_keep());
+  smoothed = trajectory::smooth_path(path, scene, VehicleParams{}, SmootherConfig{});
+  REQUIRE(smoothed.path().size() == plain.path().size());
+  for (std::size_t i = 0; i < plain.path().size(); ++i)
+    CHECK(smoother_test_distance(smoothed.path()[i].pose, plain.path()[i].pose) == 0.0);
+  CHECK_FALSE(comes_within(smoothed.path(), scene, 0.0));
+}
+
 TEST_CASE("smoother: the margin is kept, and where it cannot be the plan is kept and reported",
           "[trajectory][smoother]") {
   std::vector<PathPoint> path;
@@ -179,4 +238,7 @@ TEST_CASE("smoother: configs are validated with the field and value named",
   c = {};
   c.margin_m = 6.0;
   REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("SmootherConfig.margin_m = 6"));
+  c = {};
+  c.keep_clearance_m = -0.01;
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("SmootherConfig.keep_clearance_m = -0.01"));
 }

@@ -14,7 +14,9 @@
 // Hybrid A*: no continuous curvature within the limit stays close to it) is cut at its largest
 // curvature jump, where the car stops and steers in place, and each part is smoothed on its own.
 //
-// Every output pose is checked against the obstacles grown by margin_m. A piece that collides is
+// Every output pose is checked against the obstacles grown by margin_m, or by more where the
+// planner's own piece keeps more: a smoothing that cuts a corner must not eat the clearance a
+// planner left for the car to be tracked in (keep_clearance_m). A piece that collides is
 // smoothed again with half the window, down to min_window_m; if every window collides, the
 // planner's own piece is kept (the outcome says so), cut where its steering jumps, so that the
 // car stops to steer there instead of crawling through the jump.
@@ -33,6 +35,11 @@ struct SmootherConfig {
   double min_window_m{0.25};  //!< the smallest window collision repair tries [m]
   double step_m{0.05};        //!< spacing of the output poses [m]
   double margin_m{0.0};       //!< clearance every output pose must keep from the obstacles [m]
+  //! Up to this much of the planner's own clearance is kept: a piece whose plan stays c clear
+  //! of every obstacle is smoothed only where the smoothed poses stay clear by the largest of
+  //! keep_clearance_m, keep_clearance_m / 2, keep_clearance_m / 4 that is <= c (and by margin_m
+  //! at least). 0: only margin_m [m].
+  double keep_clearance_m{0.01};
   //! Segments shorter than this are too short to smooth and are kept as planned [m].
   double min_segment_m{0.2};
   //! The field table (core/field_table.hpp): JSON in trajectory/trajectory_config_json.hpp.
@@ -42,10 +49,12 @@ struct SmootherConfig {
     v.field("min_window_m", self.min_window_m);
     v.field("step_m", self.step_m);
     v.field("margin_m", self.margin_m);
+    v.field("keep_clearance_m", self.keep_clearance_m);
     v.field("min_segment_m", self.min_segment_m);
   }
   //! Throws parkbench::Error naming the field: windows > 0 with min_window_m <= window_m,
-  //! step_m in (0, 0.1], margin_m in [0, 5] (the collision checker's bound), min_segment_m >= 0.
+  //! step_m in (0, 0.1], margin_m and keep_clearance_m in [0, 5] (the collision checker's
+  //! bound), min_segment_m >= 0.
   void validate() const;
 };
 
@@ -95,7 +104,8 @@ struct SmoothedPath {
 std::vector<std::vector<PathPoint>> split_gear_segments(const std::vector<PathPoint>& path);
 
 //! Smooths every gear segment of `path` (see the top of this file) against all obstacles of
-//! `scenario` grown by config.margin_m. Throws parkbench::Error on an invalid config or vehicle.
+//! `scenario` grown by config.margin_m (or the plan's own clearance, config.keep_clearance_m).
+//! Throws parkbench::Error on an invalid config or vehicle.
 SmoothedPath smooth_path(const std::vector<PathPoint>& path, const Scenario& scenario,
                          const VehicleParams& vehicle, const SmootherConfig& config = {});
 

@@ -36,12 +36,15 @@ struct TrackerConfig {
   double dt_s{0.01};                       //!< simulation step [s]
   double lookahead_min_m{1.0};             //!< pure pursuit: the lookahead at standstill [m]
   double lookahead_gain_s{0.5};            //!< pure pursuit: lookahead grows by this times |v| [s]
-  double stanley_gain{2.0};                //!< Stanley's k [1/s]
-  double stanley_soft_mps{0.5};            //!< Stanley's softening speed [m/s]
-  double heading_gain{1.0};                //!< Stanley: weight of the heading error
-  double speed_gain{2.0};                  //!< acceleration per speed error [1/s]
-  double position_gain{1.0};               //!< acceleration per along-path error [1/s^2]
-  double settle_s{3.0};  //!< time allowed after the trajectory's end to come to rest [s]
+  //! Stanley's k [1/s]. Gentle: a path at full lock leaves the car no room to steer back from
+  //! an overshoot, so a stiff gain ratchets the car outwards (0.25 chosen on validation scenes,
+  //! docs/trajectory.md).
+  double stanley_gain{0.25};
+  double stanley_soft_mps{0.5};  //!< Stanley's softening speed [m/s]
+  double heading_gain{1.0};      //!< Stanley: weight of the heading error
+  double speed_gain{2.0};        //!< acceleration per speed error [1/s]
+  double position_gain{1.0};     //!< acceleration per along-path error [1/s^2]
+  double settle_s{3.0};          //!< time allowed after the trajectory's end to come to rest [s]
   template <class Self, class Visitor>
   static void fields(Self& self, Visitor& v) {
     v.choice("kind", self.kind, kTrackerKindNames);
