@@ -23,6 +23,7 @@ def test_registry_lists_every_planner_and_its_presets():
     names = [name for name, _ in pb.planners()]
     assert {"hybrid_astar", "primitive_astar", "rl", "rl_search"} <= set(names)
     assert "paper_new" in pb.planner_presets("hybrid_astar")
+    assert "headroom" in pb.planner_presets("hybrid_astar")
     assert {"greedy", "shielded", "shielded_shot", "retry"} <= set(pb.planner_presets("rl"))
     assert pb.planner_presets("primitive_astar") == []
     assert pb.planner_presets("rl_search") == ["default", "clearance"]

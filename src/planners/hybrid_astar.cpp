@@ -103,9 +103,30 @@ HybridAStar::HybridAStar(const HybridAStarConfig& config) : config_(config) { co
 PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& options) {
   const Clock::time_point t0 = Clock::now();
   stats_ = {};
-  const HybridAStarConfig& c = config_;
   if (const std::string why = invalid_plan_input(scenario, options); !why.empty())
     return plan_failure(PlanStatus::InvalidInput, why, t0);
+  if (!config_.headroom.enabled()) return search(scenario, options, config_, t0);
+  HybridAStarConfig tight = config_;
+  tight.vehicle.max_steer_rad -= config_.headroom.steer_rad;
+  tight.collision.safety_margin_m += config_.headroom.clearance_m;
+  PlanOptions first = options;
+  first.time_budget_s = config_.headroom.share * options.time_budget_s;
+  PlanResult with_headroom = search(scenario, first, tight, t0);
+  if (with_headroom.status == PlanStatus::Success) {
+    with_headroom.message = "with headroom: " + with_headroom.message;
+    return with_headroom;
+  }
+  stats_.without_headroom = true;
+  std::vector<Point2> expanded = std::move(with_headroom.expanded);
+  PlanResult found = search(scenario, options, config_, t0);
+  found.message = "with headroom: " + with_headroom.message + "; without: " + found.message;
+  expanded.insert(expanded.end(), found.expanded.begin(), found.expanded.end());
+  found.expanded = std::move(expanded);
+  return found;
+}
+
+PlanResult HybridAStar::search(const Scenario& scenario, const PlanOptions& options,
+                               const HybridAStarConfig& c, Clock::time_point t0) {
   const auto deadline = detail::deadline_after<Clock>(t0, options.time_budget_s);
   const Pose start{scenario.start.x, scenario.start.y, normalize_angle(scenario.start.heading_rad)};
   const Pose goal{scenario.target.x, scenario.target.y,

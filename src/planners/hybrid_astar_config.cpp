@@ -51,6 +51,15 @@ void HybridAStarConfig::validate() const {
   require(max_expansions >= 0, "max_expansions", max_expansions, "must be >= 0 (0: no limit)");
   vehicle.validate();
   collision.validate();
+  require(std::isfinite(headroom.steer_rad) && headroom.steer_rad >= 0.0 &&
+              headroom.steer_rad < vehicle.max_steer_rad,
+          "headroom.steer_rad", headroom.steer_rad, "must be in [0, vehicle.max_steer_rad)");
+  require(std::isfinite(headroom.clearance_m) && headroom.clearance_m >= 0.0 &&
+              collision.safety_margin_m + headroom.clearance_m <= 5.0,
+          "headroom.clearance_m", headroom.clearance_m,
+          "must be >= 0 with collision.safety_margin_m + it <= 5");
+  require(std::isfinite(headroom.share) && headroom.share > 0.0 && headroom.share <= 1.0,
+          "headroom.share", headroom.share, "must be in (0, 1]");
 }
 
 double HybridAStarConfig::heuristic_robot_radius() const {
@@ -68,12 +77,19 @@ HybridHeuristic hybrid_heuristic_from_string(const std::string& name) {
 }
 
 std::vector<std::string> HybridAStarConfig::preset_names() {
-  return {"default", "paper", "paper_new"};
+  return {"default", "paper", "paper_new", "headroom"};
 }
 
 HybridAStarConfig HybridAStarConfig::preset(const std::string& name) {
   HybridAStarConfig config;
   if (name == "default" || name.empty()) return config;
+  if (name == "headroom") {
+    // 30 of the car's 32 deg and 5 cm: chosen on the bundled scenes, where the lateral error
+    // fell from 0.041 to 0.002 m (docs/trajectory.md).
+    config.headroom.steer_rad = deg_to_rad(2.0);
+    config.headroom.clearance_m = 0.05;
+    return config;
+  }
   if (name == "paper" || name == "paper_new") {
     // Appendix E's best configuration (bold row: xy 0.5 m, yaw 5 deg, motion 1.0 m, 20 steering
     // values, obstacles within 25 m of the start) with PythonRobotics' default cost weights and
@@ -105,7 +121,7 @@ HybridAStarConfig HybridAStarConfig::preset(const std::string& name) {
     return config;
   }
   throw Error("HybridAStarConfig: unknown preset '" + name +
-              "' (known: default, paper, paper_new)");
+              "' (known: default, paper, paper_new, headroom)");
 }
 
 namespace {

@@ -93,7 +93,8 @@ void declare_eval_flags(CLI::App& app, EvalFlags& f) {
                  "default the shipped models/generalist/policy.pbck, looked up in\n"
                  "the working directory, then in the installed share/parkbench/");
   app.add_option("--preset", f.preset,
-                 "named planner config: default, paper or paper_new (Hybrid A*); greedy,\n"
+                 "named planner config: default, paper, paper_new or headroom (Hybrid A*;\n"
+                 "headroom: room for a car to track, docs/planners.md); greedy,\n"
                  "unmasked, shielded, shielded_shot, retry or clearance (rl: greedy under the\n"
                  "action mask, without it, the safety shield, the goal shot, sampled retries,\n"
                  "3 cm from obstacles; docs/environment.md \"Action masks\", docs/results.md\n"

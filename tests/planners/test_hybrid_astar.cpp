@@ -414,3 +414,86 @@ TEST_CASE("Hybrid A* falls back to the start side when the target leaves no room
   CHECK_THAT(r.message, Catch::Contains("from the goal: open list exhausted after 1 expansions") &&
                             Catch::Contains("from the start: open list exhausted"));
 }
+
+namespace {
+//! The largest |steering| along a path [rad].
+double largest_steer(const PlanResult& r) {
+  double most = 0.0;
+  for (const PathPoint& p : r.path) most = std::max(most, std::abs(p.steer_rad));
+  return most;
+}
+//! Does any pose of the path come within `clearance` of the obstacles?
+bool comes_within(const PlanResult& r, const Scenario& s, double clearance) {
+  CollisionConfig grown;
+  grown.safety_margin_m = clearance;
+  const CollisionChecker checker(s, VehicleParams{}, grown);
+  for (const PathPoint& p : r.path)
+    if (checker.collides(p.pose)) return true;
+  return false;
+}
+}  // namespace
+
+TEST_CASE("Hybrid A* with headroom keeps it where it can and plans without it where it cannot",
+          "[hybrid_astar][headroom]") {
+  const HybridAStarConfig headroom = HybridAStarConfig::preset("headroom");
+  CHECK(headroom.headroom.steer_rad == Approx(deg_to_rad(2.0)));
+  CHECK(headroom.headroom.clearance_m == 0.05);
+  CHECK(headroom.headroom.share == 0.5);
+  CHECK_FALSE(HybridAStarConfig{}.headroom.enabled());
+  const double max_steer = VehicleParams{}.max_steer_rad;
+
+  // Into a slot 10 cm wider than the car on each side: the default steers at full lock, and with
+  // 2 deg less steering alone the path comes within 5 cm of a wall; with headroom it keeps both.
+  Scenario s = open_space({10.0, -5.0, -kPi / 2.0});
+  add_wall(s, {8.9, -9.0}, {8.9, -2.5});
+  add_wall(s, {11.1, -9.0}, {11.1, -2.5});
+  HybridAStarConfig config;
+  config.grid_margin_cells = 16;
+  const PlanResult plain = HybridAStar(config).plan(s, {});
+  check_path(s, plain);
+  CHECK(largest_steer(plain) == Approx(max_steer));
+  HybridAStarConfig less_steering = config;
+  less_steering.vehicle.max_steer_rad -= deg_to_rad(2.0);
+  const PlanResult steer_only = HybridAStar(less_steering).plan(s, {});
+  check_path(s, steer_only);
+  CHECK(comes_within(steer_only, s, 0.05));
+  config.headroom = headroom.headroom;
+  HybridAStar with(config);
+  const PlanResult kept = with.plan(s, {});
+  INFO(kept.message);
+  check_path(s, kept);
+  CHECK(largest_steer(kept) <= max_steer - deg_to_rad(2.0) + 1e-9);
+  CHECK_FALSE(comes_within(kept, s, 0.05));
+  CHECK_FALSE(with.last_stats().without_headroom);
+  CHECK_THAT(kept.message, Catch::StartsWith("with headroom: "));
+
+  // A wall 3 cm beside the target: no path keeps 5 cm, so the default search plans, with the
+  // same path as without headroom.
+  Scenario tight = open_space({10.0, 0.0, 0.0});
+  add_wall(tight, {8.0, 1.03}, {15.0, 1.03});
+  const PlanResult reference = HybridAStar(HybridAStarConfig{}).plan(tight, {});
+  check_path(tight, reference);
+  HybridAStar fallback(headroom);
+  const PlanResult r = fallback.plan(tight, {});
+  INFO(r.message);
+  check_path(tight, r);
+  CHECK(fallback.last_stats().without_headroom);
+  CHECK_THAT(r.message, Catch::Contains("with headroom: the target pose collides") &&
+                            Catch::Contains("; without: "));
+  REQUIRE(r.path.size() == reference.path.size());
+  for (std::size_t i = 0; i < r.path.size(); ++i) {
+    CHECK(r.path[i].pose.x == reference.path[i].pose.x);
+    CHECK(r.path[i].pose.y == reference.path[i].pose.y);
+  }
+
+  // Bad headroom is named.
+  HybridAStarConfig bad;
+  bad.headroom.steer_rad = max_steer;
+  REQUIRE_THROWS_WITH(bad.validate(), Catch::Contains("headroom.steer_rad"));
+  bad = {};
+  bad.headroom.share = 0.0;
+  REQUIRE_THROWS_WITH(bad.validate(), Catch::Contains("headroom.share = 0"));
+  bad = {};
+  bad.headroom.clearance_m = -0.01;
+  REQUIRE_THROWS_WITH(bad.validate(), Catch::Contains("headroom.clearance_m = -0.01"));
+}

@@ -6,6 +6,7 @@
 // preset("paper") is the port as the paper ran it (holonomic heuristic, a shot at every
 // expansion); the default replaces the heuristic, which walls off tight slots, and spaces the
 // shots out.
+#include <chrono>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -35,6 +36,25 @@ inline constexpr config::Choice<HybridHeuristic> kHybridHeuristicNames[] = {
 const char* to_string(HybridHeuristic heuristic);
 //! A name of kHybridHeuristicNames; throws parkbench::Error naming the value otherwise.
 HybridHeuristic hybrid_heuristic_from_string(const std::string& name);
+
+//! Room for a car to follow the path (docs/trajectory.md): a path planned at full lock and
+//! millimetres from the obstacles leaves a tracking controller nothing to correct with. With
+//! headroom, Hybrid A* first searches with `steer_rad` less steering and `clearance_m` more
+//! collision margin, in `share` of the budget; where that finds no path, it searches as
+//! configured in the time left, so it parks wherever it parks in that time without headroom.
+//! Off (the default) while both are 0.
+struct HybridHeadroomConfig {
+  double steer_rad{0.0};    //!< steering kept in reserve [rad], below the vehicle's limit
+  double clearance_m{0.0};  //!< added to the collision margin [m]
+  double share{0.5};        //!< of the budget for the search with headroom, in (0, 1]
+  template <class Self, class Visitor>
+  static void fields(Self& self, Visitor& v) {
+    v.angle("steer_rad", self.steer_rad);
+    v.field("clearance_m", self.clearance_m);
+    v.field("share", self.share);
+  }
+  bool enabled() const { return steer_rad > 0.0 || clearance_m > 0.0; }
+};
 
 //! Defaults: our configuration (faster and with shorter paths than the paper's on ParkBench,
 //! see docs/planners.md). The paper's best configuration (appendix E, bold row) is
@@ -82,8 +102,9 @@ struct HybridAStarConfig {
   //! same verdict on every machine (the scene generator's solvability check uses it).
   int max_expansions{0};
 
-  VehicleParams vehicle{};      //!< same footprint and steering limit as the environment
-  CollisionConfig collision{};  //!< same collision checker settings as the environment
+  VehicleParams vehicle{};          //!< same footprint and steering limit as the environment
+  CollisionConfig collision{};      //!< same collision checker settings as the environment
+  HybridHeadroomConfig headroom{};  //!< a first search that leaves a tracker room (off)
 
   //! Throws parkbench::Error naming the first bad field and its value.
   template <class Self, class Visitor>
@@ -109,6 +130,7 @@ struct HybridAStarConfig {
     v.field("max_expansions", self.max_expansions);
     v.object("vehicle", self.vehicle);
     v.object("collision", self.collision);
+    v.object("headroom", self.headroom);
   }
 
   void validate() const;
@@ -117,7 +139,8 @@ struct HybridAStarConfig {
   //! A named configuration: "default" (the above); "paper" (appendix E's best configuration with
   //! PythonRobotics' cost weights and heuristic, the paper's Table 1 row); "paper_new" (as
   //! "paper" with appendix E's "new values": switch-back 2.0, reverse 1.3, steer 0.2, steer
-  //! change 0.1, heuristic 1.0). Throws parkbench::Error on others.
+  //! change 0.1, heuristic 1.0); "headroom" (the default with 2 deg of steering and 5 cm of
+  //! clearance as headroom, for paths a car tracks). Throws parkbench::Error on others.
   static HybridAStarConfig preset(const std::string& name);
   static std::vector<std::string> preset_names();
 };
@@ -131,6 +154,8 @@ struct HybridAStarStats {
   std::size_t rejected_final{0};   //!< shots free in the search but colliding in the full scene
   int heuristic_cells{0};          //!< reachable cells of the holonomic heuristic
   std::size_t obstacle_points{0};  //!< obstacle points after the radius filter
+  //! Headroom was on and its search found no path: the plan, if any, is without it.
+  bool without_headroom{false};
 };
 
 class HybridAStar final : public Planner {
@@ -148,6 +173,10 @@ public:
   const HybridAStarStats& last_stats() const { return stats_; }
 
 private:
+  //! One search with `config` (config_ or its headroom variant), its deadline t0 + budget.
+  PlanResult search(const Scenario& scenario, const PlanOptions& options,
+                    const HybridAStarConfig& config, std::chrono::steady_clock::time_point t0);
+
   HybridAStarConfig config_;
   HybridAStarStats stats_{};
 };
