@@ -9,6 +9,7 @@
 #include "parkbench/core/error.hpp"
 #include "parkbench/env/action_chunking.hpp"
 #include "parkbench/env/parking_env.hpp"
+#include "parkbench/planners/hybrid_astar.hpp"
 #include "parkbench/rl/network_io.hpp"
 #include "parkbench/rl/ppo.hpp"
 #include "planning_env.hpp"
@@ -49,8 +50,10 @@ void RlPlanner::init(const rl::Checkpoint& policy) {
                                             config_.clearance_m, "RlPlannerConfig");
   chunking_ = policy.chunking;
   network_ = std::make_unique<rl::PolicyNetwork>(rl::deserialize_network(policy.network, "policy"));
-  if (config_.goal_shot.enabled) {
+  if (config_.goal_shot.enabled && !config_.goal_shot.exact) {
     shot_primitives_ = require_shot_primitives(env_config_.actions, "RlPlannerConfig");
+  }
+  if (config_.goal_shot.enabled) {
     shot_env_config_ = env_config_;
     shot_env_config_.collision.safety_margin_m += config_.goal_shot.margin_m;
   }
@@ -93,8 +96,21 @@ bool RlPlanner::rollout(ActionChunking& env, ParkingEnv& inner, const ParkingEnv
       summary.looped = true;
       break;
     }
-    if (config_.goal_shot.enabled &&
-        goal_shot(shot_env, inner.lookahead_state(), shot_primitives_, goal_shot_, shot_actions_)) {
+    if (config_.goal_shot.enabled && config_.goal_shot.exact) {
+      const LookaheadState& at = inner.lookahead_state();
+      const Pose& target = inner.current_world().scenario().target;
+      if (std::hypot(at.vehicle.pose.x - target.x, at.vehicle.pose.y - target.y) <=
+          goal_shot_.radius_m) {
+        summary.curves = exact_goal_shot(at, target, env_config_.vehicle, goal_shot_.max_pivots,
+                                         HybridAStarConfig{}, shot_env.current_world().checker());
+        if (summary.curves) {
+          summary.shot = true;
+          break;
+        }
+      }
+    } else if (config_.goal_shot.enabled &&
+               goal_shot(shot_env, inner.lookahead_state(), shot_primitives_, goal_shot_,
+                         shot_actions_)) {
       for (const int primitive : shot_actions_) {
         inner.step_unobserved(&primitive, r);
         if (r.terminated || r.truncated) break;
@@ -130,9 +146,14 @@ bool RlPlanner::rollout(ActionChunking& env, ParkingEnv& inner, const ParkingEnv
     if (config_.shield.enabled && shield(inner, logits, actions)) ++summary.interventions;
     env.step(actions.data(), r);
   }
-  summary.goal = !summary.pruned && !summary.looped && r.info.outcome == Outcome::Goal;
+  summary.goal = !summary.pruned && !summary.looped &&
+                 (r.info.outcome == Outcome::Goal || summary.curves.has_value());
   summary.pivots = r.info.pivots;
   summary.length_m = r.info.path_length_m;
+  if (summary.curves) {
+    summary.pivots += shot_pivots(*summary.curves, inner.lookahead_state().last_direction);
+    summary.length_m += summary.curves->total_length;
+  }
   return true;
 }
 
@@ -172,13 +193,19 @@ PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options)
   }
   const ParkingEnv& shot_env = margin_env ? *margin_env : *inner;
 
-  auto take_path = [&] {
+  // The rollout's poses, then the exact shot's curves when it ended with one.
+  auto take_path = [&](const std::optional<rs::Path>& curves) {
     result.path.clear();
     int direction = 1;
     for (const TrajectoryPoint& p : inner->trajectory()) {
       if (p.direction != 0) direction = p.direction;
       result.path.push_back({p.state.pose, p.state.steer_rad, direction});
     }
+    if (!curves) return;
+    const std::vector<PathPoint> tail =
+        rs::interpolate(*curves, result.path.back().pose, env_config_.vehicle.min_turning_radius(),
+                        HybridAStarConfig{}.path_step_m, env_config_.vehicle.wheelbase);
+    result.path.insert(result.path.end(), tail.begin() + 1, tail.end());
   };
   RolloutSummary best, current;
   bool found = false, timed_out = false;
@@ -194,7 +221,7 @@ PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options)
     if (!rollout(env, *inner, shot_env, scenario.start, i == 0 ? nullptr : &sampler,
                  found ? &best : nullptr, elapsed, options.time_budget_s, current)) {
       timed_out = true;
-      if (i == 0) take_path();
+      if (i == 0) take_path(std::nullopt);
       break;
     }
     if (i == 0) {
@@ -207,10 +234,10 @@ PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options)
       chosen_rollout_ = i;
       shield_interventions_ = current.interventions;
       ended_with_shot_ = current.shot;
-      take_path();
+      take_path(current.curves);
     } else if (i == 0) {
       shield_interventions_ = current.interventions;
-      take_path();  // the fallback when no rollout succeeds
+      take_path(std::nullopt);  // the fallback when no rollout succeeds
     }
   }
   if (found) {

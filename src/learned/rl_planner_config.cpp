@@ -25,9 +25,11 @@ constexpr io::ConfigPreset kPresets[] = {
     {"retry", R"({"action_mask": "off", "shield": {"enabled": true}, "goal_shot": {"enabled": true},
                   "retry": {"rollouts": 8, "temperature": 0.5,
                             "selection": "best_if_greedy_fails", "stop_greedy_loops": true}})"},
-    // Masked greedy 3 cm clear of everything, for a plan a tracker drives: of 0, 3, 5 and 10 cm,
-    // 3 cm gave the most tracked successes on validation scenes (docs/trajectory.md).
-    {"clearance", R"({"clearance_m": 0.03})"},
+    // Masked greedy 3 cm clear of everything, ending with Hybrid A*'s exact shot, for a plan a
+    // tracker drives: of 0, 3, 5 and 10 cm, 3 cm gave the most tracked successes on validation
+    // scenes, and the shot, which ends on the target instead of at the tolerance's edge, more
+    // (docs/trajectory.md).
+    {"clearance", R"({"clearance_m": 0.03, "goal_shot": {"enabled": true, "exact": true}})"},
 };
 
 }  // namespace

@@ -97,7 +97,8 @@ void declare_eval_flags(CLI::App& app, EvalFlags& f) {
                  "headroom: room for a car to track, docs/planners.md); greedy,\n"
                  "unmasked, shielded, shielded_shot, retry or clearance (rl: greedy under the\n"
                  "action mask, without it, the safety shield, the goal shot, sampled retries,\n"
-                 "3 cm from obstacles; docs/environment.md \"Action masks\", docs/results.md\n"
+                 "3 cm from obstacles with the exact goal shot; docs/environment.md \"Action\n"
+                 "masks\", docs/results.md "
                  "\"Test-time aids\"); default or clearance (rl_search, docs/rl_search.md)")
       ->type_name("NAME");
   add_settings(app, f.set,

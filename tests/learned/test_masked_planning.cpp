@@ -1,6 +1,7 @@
 // Masked planning: the RL planner's masked greedy rollout never crashes where the unmasked one
 // does, it is the unmasked rollout wherever nothing is masked, its sampled retries are masked
-// too, and rl_search's children come from allowed chunks only.
+// too, rl_search's children come from allowed chunks only, and the exact goal shot ends on the
+// target.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <string>
@@ -228,4 +229,48 @@ TEST_CASE("rl_search: clearance_m keeps every path that far, Hybrid A* without i
   CHECK_THROWS_WITH(bad.validate(), Catch::Contains("clearance_m"));
   bad.clearance_m = std::nan("");
   CHECK_THROWS_WITH(bad.validate(), Catch::Contains("clearance_m"));
+}
+
+TEST_CASE("RL planner: the exact goal shot ends the path on the target, clear of everything",
+          "[rl_planner][goal_shot]") {
+  // Targets within the shot's radius beside a wall: an untrained policy wanders, the shot parks.
+  std::vector<Scenario> scenes;
+  for (const Pose& target : {Pose{8.0, 3.0, 0.0}, Pose{-6.0, 2.0, 0.0}, Pose{5.0, -4.0, 1.0}}) {
+    Scenario s;
+    s.name = "open";
+    s.start = {0.0, 0.0, 0.0};
+    s.target = target;
+    test::add_wall(s, {-20.0, 6.0}, {20.0, 6.0});
+    scenes.push_back(s);
+  }
+  constexpr double kClearance = 0.1;
+  int shot_ends = 0, parked_only_with_shot = 0;
+  for (std::uint64_t seed : {1u, 2u}) {
+    const rl::Checkpoint policy = test::untrained_policy(scenes.front(), seed);
+    RlPlannerConfig config = masked_planner_config(ActionMaskKind::Exact, 300);
+    config.clearance_m = kClearance;
+    RlPlanner plain(policy, config);
+    config.goal_shot.enabled = true;
+    config.goal_shot.exact = true;
+    RlPlanner shot(policy, config);
+    for (const Scenario& s : scenes) {
+      const PlanResult r = shot.plan(s, {});
+      INFO(s.name << ": " << r.message);
+      CHECK_FALSE(masked_planning_crashes(r, s, shot.env_config()));  // the clearance kept
+      const bool plain_parks = plain.plan(s, {}).status == PlanStatus::Success;
+      if (r.status != PlanStatus::Success) continue;
+      parked_only_with_shot += plain_parks ? 0 : 1;
+      if (!shot.ended_with_shot()) continue;
+      ++shot_ends;
+      const Pose& end = r.path.back().pose;
+      CHECK(std::hypot(end.x - s.target.x, end.y - s.target.y) < 1e-6);
+      CHECK(std::abs(angle_diff(end.heading_rad, s.target.heading_rad)) < 1e-6);
+      for (std::size_t i = 1; i < r.path.size(); ++i) {
+        const Pose& a = r.path[i - 1].pose;
+        CHECK(std::hypot(r.path[i].pose.x - a.x, r.path[i].pose.y - a.y) <= 0.1 + 1e-9);
+      }
+    }
+  }
+  CHECK(shot_ends > 0);
+  CHECK(parked_only_with_shot > 0);  // an untrained policy parks only by the shot: it can fail
 }

@@ -9,11 +9,13 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <unordered_set>
 #include <utility>
 #include <vector>
 
+#include "parkbench/core/reeds_shepp.hpp"
 #include "parkbench/core/rng.hpp"
 #include "parkbench/env/action_chunking.hpp"
 #include "parkbench/learned/goal_shot.hpp"
@@ -67,8 +69,9 @@ private:
     int pivots{0};
     double length_m{0.0};
     int interventions{0};
-    bool shot{false};    // it ended with a goal shot
-    bool looped{false};  // stop_greedy_loops ended it
+    bool shot{false};                // it ended with a goal shot
+    bool looped{false};              // stop_greedy_loops ended it
+    std::optional<rs::Path> curves;  // the exact shot it ended with
   };
   //! Runs one rollout of `env` (wrapping `inner`) from `start`; greedy when `sampler` is null;
   //! goal shots are simulated in `shot_env`. `bound`, when set, is the best success so far: the

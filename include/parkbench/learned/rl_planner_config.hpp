@@ -49,11 +49,17 @@ struct RlGoalShotConfig {
   //! The shot is simulated with the footprint grown by this much more than the env's [m]: a
   //! Reeds-Shepp path at full lock hugs the obstacles, and the planner may see them inexactly.
   double margin_m{0.0};
+  //! true: Hybrid A*'s exact shot (exact_goal_shot, as rl_search's exact_shot): the Reeds-Shepp
+  //! paths at full lock within shot.max_pivots, cheapest first by Hybrid A*'s path cost, checked
+  //! pose by pose; the path ends on those curves, on the target exactly, and needs no shot
+  //! primitives. false: the shot driven with the primitives.
+  bool exact{false};
   template <class Self, class Visitor>
   static void fields(Self& self, Visitor& v) {
     v.field("enabled", self.enabled);
     GoalShotConfig::fields(self.shot, v);  // "radius_m", "candidates", ... beside "enabled"
     v.field("margin_m", self.margin_m);
+    v.field("exact", self.exact);
   }
   void validate() const;
 };
@@ -131,7 +137,8 @@ struct RlPlannerConfig {
   //! look-ahead and the loop guard; "shielded_shot": the shield (crash check only) and the goal
   //! shot; "retry": "shielded_shot", and where it fails up to 7 more rollouts sampled at
   //! temperature 0.5 until one succeeds (docs/results.md, "Test-time aids"); "clearance": masked
-  //! greedy 3 cm clear of every obstacle, for tracking (docs/trajectory.md). The shield presets
+  //! greedy 3 cm clear of every obstacle, ending with the exact goal shot, for tracking
+  //! (docs/trajectory.md). The shield presets
   //! run unmasked, as they were measured. `policy` stays empty.
   static RlPlannerConfig preset(const std::string& name);
   static std::vector<std::string> preset_names();
