@@ -19,6 +19,8 @@ PlanResult RlSearch::hand_over(const Scenario& scenario, const PlanOptions& opti
   HybridAStar fallback(c);
   PlanOptions rest = options;
   rest.time_budget_s = options.time_budget_s - elapsed();
+  if (!(rest.time_budget_s > 0.0))  // spent between the caller's check and here
+    return plan_failure(PlanStatus::Timeout, why + ", and no time was left for Hybrid A*", t0);
   PlanResult r = fallback.plan(scenario, rest);
   const HybridAStarStats& searched = fallback.last_stats();
   stats_.fallback_expansions += searched.expansions;

@@ -138,8 +138,8 @@ struct RlPlannerConfig {
   //! shot; "retry": "shielded_shot", and where it fails up to 7 more rollouts sampled at
   //! temperature 0.5 until one succeeds (docs/results.md, "Test-time aids"); "clearance": masked
   //! greedy 3 cm clear of every obstacle, ending with the exact goal shot, for tracking
-  //! (docs/trajectory.md). The shield presets
-  //! run unmasked, as they were measured. `policy` stays empty.
+  //! (docs/trajectory.md). The shield presets run unmasked, as they were measured. `policy`
+  //! stays empty.
   static RlPlannerConfig preset(const std::string& name);
   static std::vector<std::string> preset_names();
 };
