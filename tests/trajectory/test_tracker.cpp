@@ -1,8 +1,13 @@
 // Closed-loop tracking: the car follows smoothed paths within 0.02 m, forward and in reverse,
-// stops at the cusp, and never breaks its steering and acceleration limits.
+// stops at the cusp, never breaks its steering and acceleration limits, and keeps a planner's
+// full-lock car-park drive on its path.
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "parkbench/generator/generator_config.hpp"
+#include "parkbench/generator/scene_generator.hpp"
+#include "parkbench/planners/hybrid_astar.hpp"
+#include "parkbench/trajectory/tracked_evaluation.hpp"
 #include "parkbench/trajectory/tracker.hpp"
 #include "trajectory_test_paths.hpp"
 
@@ -106,4 +111,23 @@ TEST_CASE("tracker: configs are validated with the field and value named",
   c.stanley_gain = -1.0;
   REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("TrackerConfig.stanley_gain = -1"));
   CHECK(track(Trajectory{}, VehicleParams{}).driven.empty());
+}
+
+TEST_CASE("tracker: a gentle gain keeps Hybrid A*'s full-lock car-park drive on its path",
+          "[trajectory][tracker]") {
+  // A generated car park of the validation seeds (angled family, real_lot level, seed 1,000,000,
+  // scene 23) where Hybrid A* drives long arcs at full lock. There a stiff gain answers a
+  // millimetre inside the arc with less steering, overshoots outwards and cannot steer back.
+  const Scenario scene = generator::generate_scene(
+      generator::default_generator_config(), generator::Family::Angled, "real_lot", 1000000, 23);
+  const PlanResult plan = HybridAStar().plan(scene, {});
+  REQUIRE(plan.status == PlanStatus::Success);
+  const TrackedCase gentle = track_case(scene, plan, score::SuccessCriteria{});
+  CHECK(gentle.success());
+  CHECK(gentle.max_lateral_error_m < 0.06);
+  TrackingOptions stiff_options;
+  stiff_options.tracker.stanley_gain = 2.0;  // the gain before: ratchets outwards, touches
+  const TrackedCase stiff = track_case(scene, plan, score::SuccessCriteria{}, stiff_options);
+  CHECK_FALSE(stiff.success());
+  CHECK(stiff.max_lateral_error_m > 0.1);
 }
