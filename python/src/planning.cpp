@@ -15,9 +15,6 @@
 #include "parkbench/eval/planner_registry.hpp"
 #include "parkbench/eval/report.hpp"
 #include "parkbench/io/path_io.hpp"
-#include "parkbench/learned/rl_planner.hpp"
-#include "parkbench/learned/rl_search.hpp"
-#include "parkbench/planners/hybrid_astar.hpp"
 #include "parkbench/rl/checkpoint.hpp"
 #include "parkbench/score/metrics.hpp"
 #include "parkbench/trajectory/trajectory.hpp"
@@ -212,10 +209,9 @@ void bind_planning(py::module_& m) {
   m.def(
       "planner_presets",
       [](const std::string& name) -> std::vector<std::string> {
-        if (name == "hybrid_astar") return HybridAStarConfig::preset_names();
-        if (name == "rl") return RlPlannerConfig::preset_names();
-        if (name == "rl_search") return RlSearchConfig::preset_names();
-        if (!has_planner(name)) (void)make_planner(name, nullptr);  // throws "unknown planner"
+        for (const PlannerEntry& e : planner_entries())
+          if (e.name == name) return e.presets;
+        (void)make_planner(name, nullptr);  // throws "unknown planner", naming the known ones
         return {};
       },
       py::arg("planner"));

@@ -31,7 +31,7 @@ std::unique_ptr<Planner> from_config(const nlohmann::json& config) {
 std::vector<PlannerEntry> builtin_planners() {
   return {
       {"hybrid_astar", "Hybrid A* (PythonRobotics port; paper section 2.1, appendix E)",
-       from_config<HybridAStar, HybridAStarConfig>},
+       from_config<HybridAStar, HybridAStarConfig>, HybridAStarConfig::preset_names()},
       {"primitive_astar",
        "A* over the env's 8 primitives (the demonstration expert); config: its keys + \"env\"",
        [](const nlohmann::json& config) -> std::unique_ptr<Planner> {
@@ -48,11 +48,11 @@ std::vector<PlannerEntry> builtin_planners() {
          return std::make_unique<PrimitiveAStar>(c, env);
        }},
       {"rl", "learned PPO policy (paper section 3); config {\"policy\": FILE.pbck}",
-       from_config<RlPlanner, RlPlannerConfig>},
+       from_config<RlPlanner, RlPlannerConfig>, RlPlannerConfig::preset_names()},
       {"rl_search",
        "policy-guided search: best-first over the policy's chunks, goal shots, then Hybrid A*; "
        "config {\"policy\": FILE.pbck}",
-       from_config<RlSearch, RlSearchConfig>},
+       from_config<RlSearch, RlSearchConfig>, RlSearchConfig::preset_names()},
   };
 }
 

@@ -180,4 +180,11 @@ std::optional<rs::Path> exact_goal_shot(const LookaheadState& from, const Pose& 
   return std::nullopt;
 }
 
+void append_exact_shot(std::vector<PathPoint>& path, const rs::Path& curves,
+                       const VehicleParams& vehicle, const HybridAStarConfig& costs) {
+  const std::vector<PathPoint> tail = rs::interpolate(
+      curves, path.back().pose, vehicle.min_turning_radius(), costs.path_step_m, vehicle.wheelbase);
+  path.insert(path.end(), tail.begin() + 1, tail.end());
+}
+
 }  // namespace parkbench

@@ -9,7 +9,6 @@
 #include "parkbench/core/error.hpp"
 #include "parkbench/env/action_chunking.hpp"
 #include "parkbench/env/parking_env.hpp"
-#include "parkbench/planners/hybrid_astar.hpp"
 #include "parkbench/rl/network_io.hpp"
 #include "parkbench/rl/ppo.hpp"
 #include "planning_env.hpp"
@@ -102,7 +101,7 @@ bool RlPlanner::rollout(ActionChunking& env, ParkingEnv& inner, const ParkingEnv
       if (std::hypot(at.vehicle.pose.x - target.x, at.vehicle.pose.y - target.y) <=
           goal_shot_.radius_m) {
         summary.curves = exact_goal_shot(at, target, env_config_.vehicle, goal_shot_.max_pivots,
-                                         HybridAStarConfig{}, shot_env.current_world().checker());
+                                         shot_costs_, shot_env.current_world().checker());
         if (summary.curves) {
           summary.shot = true;
           break;
@@ -201,11 +200,7 @@ PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options)
       if (p.direction != 0) direction = p.direction;
       result.path.push_back({p.state.pose, p.state.steer_rad, direction});
     }
-    if (!curves) return;
-    const std::vector<PathPoint> tail =
-        rs::interpolate(*curves, result.path.back().pose, env_config_.vehicle.min_turning_radius(),
-                        HybridAStarConfig{}.path_step_m, env_config_.vehicle.wheelbase);
-    result.path.insert(result.path.end(), tail.begin() + 1, tail.end());
+    if (curves) append_exact_shot(result.path, *curves, env_config_.vehicle, shot_costs_);
   };
   RolloutSummary best, current;
   bool found = false, timed_out = false;

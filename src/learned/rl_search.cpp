@@ -296,7 +296,6 @@ PlanResult RlSearch::plan(const Scenario& scenario, const PlanOptions& options) 
   goal.heading_tol_rad = env_config_.goal_heading_tol_rad;
   goal.vehicle = env_config_.vehicle;
   // With `curves`, the primitives end on a node and the path goes on along those exact curves.
-  const double turning_radius = env_config_.vehicle.min_turning_radius();
   auto accept = [&](const std::vector<int>& primitives, const rs::Path* curves = nullptr) {
     env.reset(0, reset, step);
     for (const int primitive : primitives) {
@@ -312,12 +311,7 @@ PlanResult RlSearch::plan(const Scenario& scenario, const PlanOptions& options) 
       if (p.direction != 0) direction = p.direction;
       path.push_back({p.state.pose, p.state.steer_rad, direction});
     }
-    if (curves) {
-      const std::vector<PathPoint> tail =
-          rs::interpolate(*curves, path.back().pose, turning_radius,
-                          config_.search_fallback.path_step_m, env_config_.vehicle.wheelbase);
-      path.insert(path.end(), tail.begin() + 1, tail.end());
-    }
+    if (curves) append_exact_shot(path, *curves, env_config_.vehicle, config_.search_fallback);
     if (!score::reaches_target(path.back().pose, scenario.target, goal) ||
         score::first_collision(path, world->checker()) != path.size())
       return false;

@@ -206,6 +206,11 @@ TEST_CASE("planner registry", "[evaluation][registry]") {
       {"straight_line", test::kTestPlannerDescription,
        [](const json&) -> std::unique_ptr<Planner> { return std::make_unique<StraightLine>(); }});
   CHECK(make_planner("straight_line", json())->name() == "straight_line");
+  // Each entry names the presets its config takes; one without presets names none.
+  for (const PlannerEntry& e : planner_entries()) {
+    if (e.name == "hybrid_astar") CHECK(e.presets == HybridAStarConfig::preset_names());
+    if (e.name == "straight_line" || e.name == "primitive_astar") CHECK(e.presets.empty());
+  }
   // JSON round trip of the config, degrees included.
   json j;
   j = nlohmann::json(HybridAStarConfig::preset("paper_new"));

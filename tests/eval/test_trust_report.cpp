@@ -21,6 +21,13 @@ parkbench::eval::CaseResult trust_case(const std::string& name, bool success, do
   return c;
 }
 
+//! A report's summary keys, as JSON members to splice into an object: n cases, `successes` of them.
+std::string trust_summary(int n, int successes) {
+  return "\"n\": " + std::to_string(n) + ", \"successes\": " + std::to_string(successes) +
+         ", \"success_rate\": " + std::to_string(static_cast<double>(successes) / n) +
+         R"(, "mean_time_s": 0.1, "mean_distance_m": 3, "mean_pivots": 1)";
+}
+
 }  // namespace trust_report
 
 using namespace trust_report;
@@ -83,9 +90,7 @@ TEST_CASE("time_distribution: median, nearest-rank p90 and max over the successe
 TEST_CASE("load_table_rows names rows by planner, preset and policy in every kind of report",
           "[trust][report]") {
   const parkbench::test::TempDir dir("trust_table_rows");
-  const std::string summary =
-      R"("n": 2, "successes": 1, "success_rate": 0.5, "mean_time_s": 0.1, "mean_distance_m": 3,
-         "mean_pivots": 1)";
+  const std::string summary = trust_summary(2, 1);
   const std::string policy_a =
       R"({"planner": {"name": "rl", "preset": "retry", "settings": {},
           "policy": {"file": "a/policy.pbck", "sha256": "1a2b3c4d5e6f"}}})";
@@ -134,9 +139,7 @@ TEST_CASE("load_table_rows names rows by planner, preset and policy in every kin
 TEST_CASE("load_table_rows: a --track report fills the Tracked column of the paper's table",
           "[trust][report]") {
   const parkbench::test::TempDir dir("trust_table_tracked");
-  const std::string summary =
-      R"("n": 4, "successes": 4, "success_rate": 1.0, "mean_time_s": 0.1, "mean_distance_m": 3,
-         "mean_pivots": 1)";
+  const std::string summary = trust_summary(4, 4);
   const fs::path tracked =
       dir.write("tracked.json",
                 R"({"planner": "hybrid_astar", )" + summary +

@@ -34,6 +34,17 @@ bool masked_planning_crashes(const PlanResult& r, const Scenario& s, const EnvCo
   return r.message.find("out_of_bounds") != std::string::npos;
 }
 
+//! A negative or NaN clearance_m is an error that names the field (RlPlannerConfig or
+//! RlSearchConfig).
+template <class Config>
+void check_clearance_is_validated(Config bad) {
+  bad.policy = "p.pbck";
+  bad.clearance_m = -0.1;
+  CHECK_THROWS_WITH(bad.validate(), Catch::Contains("clearance_m"));
+  bad.clearance_m = std::nan("");
+  CHECK_THROWS_WITH(bad.validate(), Catch::Contains("clearance_m"));
+}
+
 RlPlannerConfig masked_planner_config(ActionMaskKind kind, int max_steps) {
   RlPlannerConfig c;
   c.action_mask = kind;
@@ -82,12 +93,7 @@ TEST_CASE("Masked RL planner: clearance_m keeps the rollout that far from every 
     }
   }
   CHECK(close_without > 0);  // without it the rollouts come closer: the test can fail
-  RlPlannerConfig bad = masked_planner_config(ActionMaskKind::Exact, 300);
-  bad.policy = "p.pbck";
-  bad.clearance_m = -0.1;
-  CHECK_THROWS_WITH(bad.validate(), Catch::Contains("clearance_m"));
-  bad.clearance_m = std::nan("");
-  CHECK_THROWS_WITH(bad.validate(), Catch::Contains("clearance_m"));
+  check_clearance_is_validated(masked_planner_config(ActionMaskKind::Exact, 300));
 }
 
 TEST_CASE("Masked RL planner: the unmasked rollout wherever nothing is masked",
@@ -223,12 +229,7 @@ TEST_CASE("rl_search: clearance_m keeps every path that far, Hybrid A* without i
   } else {
     WARN("no start within the clearance on the way to the target; that part is skipped");
   }
-  RlSearchConfig bad = config;
-  bad.policy = "p.pbck";
-  bad.clearance_m = -0.1;
-  CHECK_THROWS_WITH(bad.validate(), Catch::Contains("clearance_m"));
-  bad.clearance_m = std::nan("");
-  CHECK_THROWS_WITH(bad.validate(), Catch::Contains("clearance_m"));
+  check_clearance_is_validated(config);
 }
 
 TEST_CASE("RL planner: the exact goal shot ends the path on the target, clear of everything",

@@ -20,6 +20,8 @@ struct PlannerEntry {
   std::string name;         //!< e.g. "hybrid_astar"
   std::string description;  //!< one line for --help
   PlannerMaker make;
+  //! The names its config's "preset" key takes (--preset), none for a planner without presets.
+  std::vector<std::string> presets{};
 };
 
 //! Adds a planner, or replaces the one of the same name. Thread-safe.

@@ -83,5 +83,9 @@ std::optional<rs::Path> exact_goal_shot(const LookaheadState& from, const Pose& 
                                         const VehicleParams& vehicle, int max_pivots,
                                         const HybridAStarConfig& costs,
                                         const CollisionChecker& checker);
+//! Appends the exact shot's poses to `path`, which ends where the shot starts: the curves at the
+//! car's tightest turn, costs.path_step_m apart (the spacing exact_goal_shot checked).
+void append_exact_shot(std::vector<PathPoint>& path, const rs::Path& curves,
+                       const VehicleParams& vehicle, const HybridAStarConfig& costs);
 
 }  // namespace parkbench

@@ -108,6 +108,7 @@ private:
   std::unordered_set<std::uint64_t> decided_;  // the greedy rollout's decision states
   std::vector<float> tempered_logits_;
   ShotPrimitives shot_primitives_;
+  HybridAStarConfig shot_costs_;  // the exact shot's path costs and spacing: Hybrid A*'s defaults
   std::vector<int> shot_actions_;
   EnvConfig shot_env_config_;  // env_config_ with the shot's margin
   bool ended_with_shot_{false};
