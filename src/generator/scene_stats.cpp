@@ -8,6 +8,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include "parkbench/core/clearance.hpp"
+
 namespace parkbench::generator {
 
 namespace {
@@ -121,15 +123,17 @@ SceneStats measure_scene(const Scenario& scene, const VehicleParams& v) {
                        ? nan
                        : static_cast<double>(closed) / static_cast<double>(scene.obstacles.size());
   s.point_spacing_m = median_point_spacing(scene.obstacle_points);
+  s.target_clearance_m = footprint_clearance(scene, v, scene.target);
+  s.start_clearance_m = footprint_clearance(scene, v, scene.start);
   return s;
 }
 
 const std::vector<std::string>& scene_stat_names() {
   static const std::vector<std::string> names = {
-      "slot_width_m",        "free_ahead_m",    "start_distance_m", "heading_change_deg",
-      "start_ahead_m",       "start_lateral_m", "points",           "start_free_ahead_m",
-      "start_free_across_m", "obstacles",       "outline_length_m", "closed_share",
-      "point_spacing_m"};
+      "slot_width_m",        "free_ahead_m",       "start_distance_m", "heading_change_deg",
+      "start_ahead_m",       "start_lateral_m",    "points",           "start_free_ahead_m",
+      "start_free_across_m", "obstacles",          "outline_length_m", "closed_share",
+      "point_spacing_m",     "target_clearance_m", "start_clearance_m"};
   return names;
 }
 
@@ -161,6 +165,10 @@ double scene_stat(const SceneStats& s, std::size_t field) {
       return s.closed_share;
     case 12:
       return s.point_spacing_m;
+    case 13:
+      return s.target_clearance_m;
+    case 14:
+      return s.start_clearance_m;
     default:
       return std::numeric_limits<double>::quiet_NaN();
   }

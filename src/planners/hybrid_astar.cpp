@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "parkbench/core/clearance.hpp"
 #include "parkbench/core/reeds_shepp.hpp"
 #include "parkbench/planners/detail/deadline.hpp"
 #include "parkbench/planners/detail/hybrid_astar_search.hpp"
@@ -96,6 +97,64 @@ GridBox search_box(const std::vector<Point2>& points, const Pose& start, const P
   return box;
 }
 
+// The goal and clearance of the search with headroom (HybridHeadroomConfig): the target where
+// it leaves the room, else the nearest pose within the shift and turn that does, else the one
+// with the most room; then the largest of the clearance, its half and its quarter that both
+// ends leave. A margin grows the footprint with mitred corners, farther than the margin
+// (margin_reach): the ends need that much more room.
+struct HeadroomGoal {
+  Pose goal;
+  double clearance_m{0.0};
+};
+
+HeadroomGoal headroom_goal(const Scenario& scenario, const HybridAStarConfig& c) {
+  const double reach = margin_reach(c.vehicle);
+  const HybridHeadroomConfig& h = c.headroom;
+  const double base = c.collision.safety_margin_m;
+  const double needed = reach * (base + h.clearance_m);
+  auto room = [&](const Pose& p) { return footprint_clearance(scenario, c.vehicle, p, needed); };
+  Pose goal = scenario.target;
+  double goal_room = room(goal);
+  if (goal_room < needed && (h.goal_shift_m > 0.0 || h.goal_turn_rad > 0.0)) {
+    // Candidates on a grid a fifth of the shift apart, nearest first (shift and turn each
+    // counted as a share of its limit).
+    struct Candidate {
+      double along, across, turn, distance;
+    };
+    std::vector<Candidate> candidates;
+    const double step = h.goal_shift_m / 5.0;
+    for (int i = -5; i <= 5; ++i)
+      for (int j = -5; j <= 5; ++j)
+        for (int k = -1; k <= 1; ++k) {
+          const double a = i * step, b = j * step, t = k * h.goal_turn_rad;
+          if ((i == 0 && j == 0 && k == 0) || (h.goal_shift_m == 0.0 && (i || j)) ||
+              (h.goal_turn_rad == 0.0 && k) || std::hypot(i, j) > 5.0)
+            continue;
+          const double d = std::hypot(i, j) / 5.0 + std::abs(k);
+          candidates.push_back({a, b, t, d});
+        }
+    std::stable_sort(
+        candidates.begin(), candidates.end(),
+        [](const Candidate& x, const Candidate& y) { return x.distance < y.distance; });
+    const Pose& t = scenario.target;
+    const double cs = std::cos(t.heading_rad), sn = std::sin(t.heading_rad);
+    for (const Candidate& k : candidates) {
+      const Pose p{t.x + cs * k.along - sn * k.across, t.y + sn * k.along + cs * k.across,
+                   normalize_angle(t.heading_rad + k.turn)};
+      const double r = room(p);
+      if (r > goal_room) {
+        goal = p;
+        goal_room = r;
+      }
+      if (goal_room >= needed) break;
+    }
+  }
+  const double ends = std::min(goal_room, room(scenario.start));
+  for (const double share : {1.0, 0.5, 0.25})
+    if (reach * (base + share * h.clearance_m) <= ends) return {goal, share * h.clearance_m};
+  return {goal, 0.0};
+}
+
 }  // namespace
 
 HybridAStar::HybridAStar(const HybridAStarConfig& config) : config_(config) { config_.validate(); }
@@ -106,12 +165,23 @@ PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& option
   if (const std::string why = invalid_plan_input(scenario, options); !why.empty())
     return plan_failure(PlanStatus::InvalidInput, why, t0);
   if (!config_.headroom.enabled()) return search(scenario, options, config_, t0);
+  const HeadroomGoal aim = headroom_goal(scenario, config_);
+  stats_.headroom_clearance_m = aim.clearance_m;
+  stats_.headroom_goal_shift_m =
+      std::hypot(aim.goal.x - scenario.target.x, aim.goal.y - scenario.target.y);
   HybridAStarConfig tight = config_;
   tight.vehicle.max_steer_rad -= config_.headroom.steer_rad;
-  tight.collision.safety_margin_m += config_.headroom.clearance_m;
+  tight.collision.safety_margin_m += aim.clearance_m;
   PlanOptions first = options;
   first.time_budget_s = config_.headroom.share * options.time_budget_s;
-  PlanResult with_headroom = search(scenario, first, tight, t0);
+  Scenario aimed;
+  const bool moved = aim.goal.x != scenario.target.x || aim.goal.y != scenario.target.y ||
+                     aim.goal.heading_rad != scenario.target.heading_rad;
+  if (moved) {
+    aimed = scenario;
+    aimed.target = aim.goal;
+  }
+  PlanResult with_headroom = search(moved ? aimed : scenario, first, tight, t0);
   if (with_headroom.status == PlanStatus::Success) {
     with_headroom.message = "with headroom: " + with_headroom.message;
     return with_headroom;

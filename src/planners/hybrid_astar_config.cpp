@@ -60,6 +60,12 @@ void HybridAStarConfig::validate() const {
           "must be >= 0 with collision.safety_margin_m + it <= 5");
   require(std::isfinite(headroom.share) && headroom.share > 0.0 && headroom.share <= 1.0,
           "headroom.share", headroom.share, "must be in (0, 1]");
+  require(std::isfinite(headroom.goal_shift_m) && headroom.goal_shift_m >= 0.0 &&
+              headroom.goal_shift_m <= 1.0,
+          "headroom.goal_shift_m", headroom.goal_shift_m, "must be in [0, 1]");
+  require(std::isfinite(headroom.goal_turn_rad) && headroom.goal_turn_rad >= 0.0 &&
+              headroom.goal_turn_rad <= deg_to_rad(10.0),
+          "headroom.goal_turn_rad", headroom.goal_turn_rad, "must be in [0, 10 deg]");
 }
 
 double HybridAStarConfig::heuristic_robot_radius() const {

@@ -186,14 +186,18 @@ TEST_CASE("measure_scene against hand values", "[generator]") {
   CHECK(m.start_ahead_m == Approx(10.0));
   CHECK(m.start_lateral_m == Approx(4.0));
   CHECK(m.points == 5.0);
+  CHECK(m.target_clearance_m == 0.0);         // (2.0, -0.9) lies inside the parked car
+  CHECK(m.start_clearance_m == Approx(1.5));  // the point ahead of the start's bumper
   s.obstacle_points.erase(s.obstacle_points.begin() + 3);
   CHECK(std::isnan(measure_scene(s, v).start_free_ahead_m));  // open ahead
-  REQUIRE(scene_stat_names().size() == 13);
+  REQUIRE(scene_stat_names().size() == 15);
   CHECK(scene_stat_names()[7] == "start_free_ahead_m");
   CHECK(scene_stat(m, 7) == m.start_free_ahead_m);
   CHECK(scene_stat_names()[12] == "point_spacing_m");
   CHECK(std::isnan(scene_stat(m, 12)));  // point_spacing_m: no two points within 1 m
   CHECK(std::isnan(m.point_spacing_m));
+  CHECK(scene_stat_names()[13] == "target_clearance_m");
+  CHECK(scene_stat(m, 14) == m.start_clearance_m);
 }
 
 TEST_CASE("measure_scene: the aisle at the start, the outlines and the point spacing",

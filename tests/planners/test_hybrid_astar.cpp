@@ -467,19 +467,62 @@ TEST_CASE("Hybrid A* with headroom keeps it where it can and plans without it wh
   CHECK_FALSE(with.last_stats().without_headroom);
   CHECK_THAT(kept.message, Catch::StartsWith("with headroom: "));
 
-  // A wall 3 cm beside the target: no path keeps 5 cm, so the default search plans, with the
-  // same path as without headroom.
+  // A wall 3 cm beside the target: no drive into it keeps 5 cm, so the search aims at the
+  // nearest pose within 0.1 m and 1.5 deg that has the room, and keeps 5 cm all the way.
   Scenario tight = open_space({10.0, 0.0, 0.0});
   add_wall(tight, {8.0, 1.03}, {15.0, 1.03});
-  const PlanResult reference = HybridAStar(HybridAStarConfig{}).plan(tight, {});
-  check_path(tight, reference);
+  HybridAStar aiming(headroom);
+  const PlanResult moved = aiming.plan(tight, {});
+  INFO(moved.message);
+  REQUIRE(moved.status == PlanStatus::Success);
+  const Pose end = moved.path.back().pose;
+  Scenario ends_there = tight;
+  ends_there.target = end;
+  check_path(ends_there, moved);
+  const double shift = std::hypot(end.x - tight.target.x, end.y - tight.target.y);
+  CHECK(shift > 0.0);
+  CHECK(shift <= 0.1 + 1e-9);
+  CHECK(std::abs(angle_diff(end.heading_rad, tight.target.heading_rad)) <= deg_to_rad(1.5) + 1e-9);
+  CHECK(aiming.last_stats().headroom_goal_shift_m == Approx(shift));
+  CHECK(aiming.last_stats().headroom_clearance_m == 0.05);
+  CHECK_FALSE(aiming.last_stats().without_headroom);
+  CHECK_FALSE(comes_within(moved, tight, 0.05));
+
+  // Held to the target, it asks for the largest of 5, 2.5 and 1.25 cm that the target leaves.
+  HybridAStarConfig held = headroom;
+  held.headroom.goal_shift_m = 0.0;
+  held.headroom.goal_turn_rad = 0.0;
+  HybridAStar graded(held);
+  const PlanResult kept_to_target = graded.plan(tight, {});
+  INFO(kept_to_target.message);
+  check_path(tight, kept_to_target);
+  CHECK(graded.last_stats().headroom_clearance_m == 0.025);
+  CHECK(graded.last_stats().headroom_goal_shift_m == 0.0);
+  CHECK_FALSE(comes_within(kept_to_target, tight, 0.025));
+  CHECK(comes_within(kept_to_target, tight, 0.05));
+
+  // Two rooms joined by a passage 2 cm wider than the car on each side: both ends leave 5 cm,
+  // the search with it finds no way through, and the default search plans, with the same path
+  // as without headroom.
+  Scenario passage = open_space({22.0, 0.0, 0.0});
+  add_wall(passage, {-8.0, -10.0}, {30.0, -10.0});
+  add_wall(passage, {30.0, -10.0}, {30.0, 10.0});
+  add_wall(passage, {30.0, 10.0}, {-8.0, 10.0});
+  add_wall(passage, {-8.0, 10.0}, {-8.0, -10.0});
+  for (const double y : {1.02, -1.02}) {
+    add_wall(passage, {8.0, y}, {14.0, y});
+    add_wall(passage, {8.0, y}, {8.0, y * 10.0 / 1.02});
+    add_wall(passage, {14.0, y}, {14.0, y * 10.0 / 1.02});
+  }
+  const PlanResult reference = HybridAStar(HybridAStarConfig{}).plan(passage, {});
+  check_path(passage, reference);
   HybridAStar fallback(headroom);
-  const PlanResult r = fallback.plan(tight, {});
+  const PlanResult r = fallback.plan(passage, {});
   INFO(r.message);
-  check_path(tight, r);
+  check_path(passage, r);
+  CHECK(fallback.last_stats().headroom_clearance_m == 0.05);
   CHECK(fallback.last_stats().without_headroom);
-  CHECK_THAT(r.message, Catch::Contains("with headroom: the target pose collides") &&
-                            Catch::Contains("; without: "));
+  CHECK_THAT(r.message, Catch::StartsWith("with headroom: ") && Catch::Contains("; without: "));
   REQUIRE(r.path.size() == reference.path.size());
   for (std::size_t i = 0; i < r.path.size(); ++i) {
     CHECK(r.path[i].pose.x == reference.path[i].pose.x);
@@ -496,4 +539,10 @@ TEST_CASE("Hybrid A* with headroom keeps it where it can and plans without it wh
   bad = {};
   bad.headroom.clearance_m = -0.01;
   REQUIRE_THROWS_WITH(bad.validate(), Catch::Contains("headroom.clearance_m = -0.01"));
+  bad = {};
+  bad.headroom.goal_shift_m = std::nan("");
+  REQUIRE_THROWS_WITH(bad.validate(), Catch::Contains("headroom.goal_shift_m"));
+  bad = {};
+  bad.headroom.goal_turn_rad = -0.1;
+  REQUIRE_THROWS_WITH(bad.validate(), Catch::Contains("headroom.goal_turn"));
 }

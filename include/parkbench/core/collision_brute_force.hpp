@@ -8,20 +8,16 @@
 #endif
 #include <boost/geometry/algorithms/covered_by.hpp>
 #include <boost/geometry/algorithms/intersects.hpp>
-#include <boost/geometry/geometries/polygon.hpp>
-#include <boost/geometry/geometries/register/point.hpp>
-#include <boost/geometry/geometries/segment.hpp>
 
 #include "parkbench/core/collision.hpp"
-
-BOOST_GEOMETRY_REGISTER_POINT_2D(parkbench::Point2, double, boost::geometry::cs::cartesian, x, y)
+#include "parkbench/core/detail/boost_point.hpp"
 
 namespace parkbench {
 
 inline bool CollisionChecker::collides_brute_force(const Pose& pose) const {
   namespace bg = boost::geometry;
-  using BgPolygon = bg::model::polygon<Point2, /*ClockWise=*/false, /*Closed=*/true>;
-  using BgSegment = bg::model::segment<Point2>;
+  using detail::BgPolygon;
+  using detail::BgSegment;
   if (!is_finite(pose)) return true;
   BgPolygon polygon;
   for (const Point2& v : impl_->shape.vertices(impl_->center_x))

@@ -39,6 +39,10 @@ struct SceneStats {
   //! Median distance from an obstacle point to its nearest other point, up to 1 m: the spacing
   //! of the points an observation sees [m].
   double point_spacing_m{0.0};
+  //! Distance from the parked car's footprint to the nearest obstacle: the room a drive into
+  //! the slot has for its last centimetres (core/clearance.hpp) [m].
+  double target_clearance_m{0.0};
+  double start_clearance_m{0.0};  //!< the same at the start [m]
 };
 
 SceneStats measure_scene(const Scenario& scene, const VehicleParams& vehicle = {});

@@ -42,16 +42,27 @@ HybridHeuristic hybrid_heuristic_from_string(const std::string& name);
 //! headroom, Hybrid A* first searches with `steer_rad` less steering and `clearance_m` more
 //! collision margin, in `share` of the budget; where that finds no path, it searches as
 //! configured in the time left, so it parks wherever it parks in that time without headroom.
-//! Off (the default) while both are 0.
+//! A target with less room than `clearance_m` (a logged slot whose outlines the loader cut 1 mm
+//! around the car) would rule the headroom out: the search then aims at the pose nearest the
+//! target, within `goal_shift_m` and `goal_turn_rad`, that has the room, or else at the one
+//! with the most, and asks for the largest of the clearance, its half and its quarter that the
+//! start and that goal leave (none: the steering headroom alone). Off (the default) while
+//! `steer_rad` and `clearance_m` are 0.
 struct HybridHeadroomConfig {
   double steer_rad{0.0};    //!< steering kept in reserve [rad], below the vehicle's limit
   double clearance_m{0.0};  //!< added to the collision margin [m]
   double share{0.5};        //!< of the budget for the search with headroom, in (0, 1]
+  //! How far the search with headroom may end from the target [m] and [rad]: half the
+  //! evaluator's default tolerance (0.2 m, 3 deg), so that a tracked drive ends well inside it.
+  double goal_shift_m{0.1};
+  double goal_turn_rad{deg_to_rad(1.5)};
   template <class Self, class Visitor>
   static void fields(Self& self, Visitor& v) {
     v.angle("steer_rad", self.steer_rad);
     v.field("clearance_m", self.clearance_m);
     v.field("share", self.share);
+    v.field("goal_shift_m", self.goal_shift_m);
+    v.angle("goal_turn_rad", self.goal_turn_rad);
   }
   bool enabled() const { return steer_rad > 0.0 || clearance_m > 0.0; }
 };
@@ -156,6 +167,8 @@ struct HybridAStarStats {
   std::size_t obstacle_points{0};  //!< obstacle points after the radius filter
   //! Headroom was on and its search found no path: the plan, if any, is without it.
   bool without_headroom{false};
+  double headroom_clearance_m{0.0};   //!< the clearance the search with headroom asked for [m]
+  double headroom_goal_shift_m{0.0};  //!< how far from the target it aimed [m]
 };
 
 class HybridAStar final : public Planner {
@@ -164,7 +177,8 @@ public:
   explicit HybridAStar(const HybridAStarConfig& config = {});
 
   std::string name() const override { return "hybrid_astar"; }
-  //! Success: path from start to the exact target, sampled <= path_step_m, every pose checked
+  //! Success: path from start to the exact target (with headroom: to a pose within
+  //! headroom.goal_shift_m and goal_turn_rad of it), sampled <= path_step_m, every pose checked
   //! free against ALL the scenario's obstacles (as the evaluation checks it). NoPath: open list
   //! exhausted. Timeout: options.time_budget_s passed. StartInCollision, InvalidInput as named.
   PlanResult plan(const Scenario& scenario, const PlanOptions& options) override;
