@@ -9,6 +9,7 @@
 
 #include "parkbench/core/collision.hpp"
 #include "parkbench/core/detail/require.hpp"
+#include "parkbench/score/metrics.hpp"
 
 namespace parkbench::trajectory {
 
@@ -28,6 +29,12 @@ void SmootherConfig::validate() const {
       "keep_clearance_m", keep_clearance_m, "must be in [0, 5]");
   parkbench::detail::require(std::isfinite(min_segment_m) && min_segment_m >= 0.0, owner,
                              "min_segment_m", min_segment_m, "must be finite and >= 0");
+  parkbench::detail::require(
+      std::isfinite(target_aim_m) && target_aim_m >= 0.0 && target_aim_m <= 1.0, owner,
+      "target_aim_m", target_aim_m, "must be in [0, 1]");
+  parkbench::detail::require(
+      std::isfinite(target_aim_rad) && target_aim_rad >= 0.0 && target_aim_rad <= deg_to_rad(10.0),
+      owner, "target_aim_rad", target_aim_rad, "must be in [0, 10 deg]");
 }
 
 const char* to_string(SegmentOutcome outcome) {
@@ -136,7 +143,7 @@ SmoothedSegment keep_segment(const std::vector<PathPoint>& segment, const Vehicl
 }
 
 SmoothedSegment smooth_segment(const std::vector<PathPoint>& segment, double window_m,
-                               double step_m, const VehicleParams& vehicle) {
+                               double step_m, const VehicleParams& vehicle, const Pose* end) {
   SmoothedSegment out;
   out.outcome = SegmentOutcome::Smoothed;
   out.window_m = window_m;
@@ -180,7 +187,7 @@ SmoothedSegment smooth_segment(const std::vector<PathPoint>& segment, double win
   const double kappa_max = std::tan(vehicle.max_steer_rad) / vehicle.wheelbase;
   std::vector<double> room(filtered.size());
   bool scaled = true;
-  const Pose start = segment.front().pose, goal = segment.back().pose;
+  const Pose start = segment.front().pose, goal = end ? *end : segment.back().pose;
   auto curvature_at = [&](const Eigen::Vector3d& p, int j) {
     const double u = static_cast<double>(j) / n;
     const auto i = static_cast<std::size_t>(j);
@@ -330,25 +337,50 @@ SmoothedPath smooth_path(const std::vector<PathPoint>& path, const Scenario& sce
       push(std::move(s));
     }
   };
-  // One piece driven without stopping: smoothed with the largest window that is clear; if no
-  // window gives a feasible curve (full-lock S-bends: no continuous curvature within the limit
-  // stays close), cut at the largest curvature jump, where the car will stop and steer in place.
-  std::function<void(const Piece&, int)> smooth_piece = [&](const Piece& piece, int depth) {
-    const SmoothedSegment kept = detail::keep_segment(piece, vehicle);
-    if (kept.length_m() < config.min_segment_m) return keep(piece, SegmentOutcome::Short);
-    bool collided = false;
-    const CollisionChecker& checker = kept_by(piece);
+  // The target, where the plan ends within target_aim_m / _rad of it but not on it.
+  const Pose* aim = nullptr;
+  if (!path.empty()) {
+    const Pose& end = path.back().pose;
+    const double off_m = score::center_distance(end, scenario.target, vehicle);
+    const double off_rad = std::abs(angle_diff(end.heading_rad, scenario.target.heading_rad));
+    if (off_m <= config.target_aim_m && off_rad <= config.target_aim_rad &&
+        (off_m > 1e-6 || off_rad > 1e-6))
+      aim = &scenario.target;
+  }
+  // Smoothed with the largest window that is clear, ending at `end` (null: the piece's own end);
+  // `collided` is set where a window's curve collided.
+  auto smooth_to = [&](const Piece& piece, const CollisionChecker& checker, const Pose* end,
+                       bool& collided) {
     // Halving the window until one is clear: a smaller window hugs the planner's path closer.
     for (double w = config.window_m; w >= config.min_window_m * (1.0 - 1e-9); w *= 0.5) {
-      SmoothedSegment smoothed = detail::smooth_segment(piece, w, config.step_m, vehicle);
+      SmoothedSegment smoothed = detail::smooth_segment(piece, w, config.step_m, vehicle, end);
       if (smoothed.points.empty()) continue;
       if (collides_with(checker, smoothed.points)) {
         collided = true;
         continue;
       }
       smoothed.outcome = w == config.window_m ? SegmentOutcome::Smoothed : SegmentOutcome::Repaired;
-      return push(std::move(smoothed));
+      push(std::move(smoothed));
+      return true;
     }
+    return false;
+  };
+  // One piece driven without stopping: smoothed with the largest window that is clear; if no
+  // window gives a feasible curve (full-lock S-bends: no continuous curvature within the limit
+  // stays close), cut at the largest curvature jump, where the car will stop and steer in place.
+  // `last`: the path's last piece, which ends on the target where it can.
+  std::function<void(const Piece&, int, bool)> smooth_piece = [&](const Piece& piece, int depth,
+                                                                  bool last) {
+    const SmoothedSegment kept = detail::keep_segment(piece, vehicle);
+    if (kept.length_m() < config.min_segment_m) return keep(piece, SegmentOutcome::Short);
+    const CollisionChecker& checker = kept_by(piece);
+    bool aim_collided = false;
+    if (last && aim && smooth_to(piece, checker, aim, aim_collided)) {
+      out.on_target = true;
+      return;
+    }
+    bool collided = false;
+    if (smooth_to(piece, checker, nullptr, collided)) return;
     if (!collided && depth < kMaxSplitDepth) {
       std::size_t cut = 0;
       double jump = 1e-9;
@@ -359,16 +391,17 @@ SmoothedPath smooth_path(const std::vector<PathPoint>& path, const Scenario& sce
         }
       if (cut > 0) {
         const auto at = piece.begin() + static_cast<std::ptrdiff_t>(cut);
-        smooth_piece(Piece(piece.begin(), at + 1), depth + 1);
-        smooth_piece(Piece(at, piece.end()), depth + 1);
+        smooth_piece(Piece(piece.begin(), at + 1), depth + 1, false);
+        smooth_piece(Piece(at, piece.end()), depth + 1, last);
         return;
       }
     }
     keep(piece, SegmentOutcome::Kept);
   };
-  for (const std::vector<PathPoint>& segment : split_gear_segments(path)) {
+  const std::vector<Piece> segments = split_gear_segments(path);
+  for (std::size_t i = 0; i < segments.size(); ++i) {
     steer_stop = false;
-    smooth_piece(segment, 0);
+    smooth_piece(segments[i], 0, i + 1 == segments.size());
   }
   return out;
 }

@@ -36,6 +36,7 @@ TrackedCase track_case(const Scenario& scenario, const PlanResult& plan,
   out.smoothed_collides = score::first_collision(smoothed_path, all) != smoothed_path.size();
   out.segments = smoothed.segments.size();
   out.kept_segments = smoothed.kept();
+  out.on_target = smoothed.on_target;
   const Trajectory trajectory =
       make_trajectory(smoothed, criteria.vehicle, options.limits, options.trajectory);
   out.within_limits = limit_usage(trajectory).within(options.limits, criteria.vehicle);
@@ -178,6 +179,7 @@ std::string tracking_to_json(const TrackSummary& s, const std::vector<TrackedCas
                     {"manoeuvre_s", c.manoeuvre_s},
                     {"trajectory_s", c.trajectory_s},
                     {"kept_segments", c.kept_segments},
+                    {"on_target", c.on_target},
                     {"within_limits", c.within_limits},
                     {"final_position_error_m", c.driven.final_position_error_m},
                     {"final_heading_error_deg", rad_to_deg(c.driven.final_heading_error_rad)}});

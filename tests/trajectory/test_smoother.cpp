@@ -224,6 +224,44 @@ TEST_CASE("smoother: the margin is kept, and where it cannot be the plan is kept
   CHECK(short_one.segments[0].outcome == SegmentOutcome::Short);
 }
 
+TEST_CASE("smoother: a plan that ends within the tolerance is driven onto the target",
+          "[trajectory][smoother]") {
+  std::vector<PathPoint> path;
+  test::drive_exact(path, 0.0, 6.0, 1);  // ends at (6, 0, 0)
+  Scenario scene;
+  scene.target = {6.1, 0.03, deg_to_rad(1.0)};  // 0.1 m on, 3 cm aside, 1 deg turned
+  SmootherConfig config;
+  auto smoothed = trajectory::smooth_path(path, scene, VehicleParams{}, config);
+  CHECK(smoothed.on_target);
+  REQUIRE(smoothed.segments.size() == 1);
+  CHECK(smoothed.segments[0].outcome == SegmentOutcome::Smoothed);
+  const Pose end = smoothed.path().back().pose;
+  CHECK(smoother_test_distance(end, scene.target) < 1e-6);
+  CHECK(std::abs(angle_diff(end.heading_rad, scene.target.heading_rad)) < 1e-6);
+  CHECK(smoother_test_distance(smoothed.path().front().pose, path.front().pose) < 1e-12);
+  // Not asked to: it ends where the plan does.
+  SmootherConfig plain = config;
+  plain.target_aim_m = plain.target_aim_rad = 0.0;
+  smoothed = trajectory::smooth_path(path, scene, VehicleParams{}, plain);
+  CHECK_FALSE(smoothed.on_target);
+  CHECK(smoother_test_distance(smoothed.path().back().pose, path.back().pose) < 1e-6);
+  // Beyond the tolerance (0.3 m off): the plan's end.
+  Scenario far = scene;
+  far.target.x = 6.3;
+  smoothed = trajectory::smooth_path(path, far, VehicleParams{}, config);
+  CHECK_FALSE(smoothed.on_target);
+  CHECK(smoother_test_distance(smoothed.path().back().pose, path.back().pose) < 1e-6);
+  // A wall 6 cm beside the plan's end: the target, which turns the car towards it, would take
+  // the plan's 1 cm of kept clearance, so the drive ends where the plan does.
+  Scenario walled = scene;
+  walled.obstacles = {Polyline{{{4.0, 1.06}, {12.0, 1.06}}}};
+  smoothed = trajectory::smooth_path(path, walled, VehicleParams{}, config);
+  CHECK_FALSE(smoothed.on_target);
+  REQUIRE(smoothed.segments.size() == 1);
+  CHECK_FALSE(smoothed.segments[0].collides);
+  CHECK(smoother_test_distance(smoothed.path().back().pose, path.back().pose) < 1e-6);
+}
+
 TEST_CASE("smoother: configs are validated with the field and value named",
           "[trajectory][smoother]") {
   SmootherConfig c;
@@ -241,4 +279,10 @@ TEST_CASE("smoother: configs are validated with the field and value named",
   c = {};
   c.keep_clearance_m = -0.01;
   REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("SmootherConfig.keep_clearance_m = -0.01"));
+  c = {};
+  c.target_aim_m = 2.0;
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("SmootherConfig.target_aim_m = 2"));
+  c = {};
+  c.target_aim_rad = std::nan("");
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("SmootherConfig.target_aim_rad"));
 }

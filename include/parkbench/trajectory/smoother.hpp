@@ -42,6 +42,13 @@ struct SmootherConfig {
   double keep_clearance_m{0.01};
   //! Segments shorter than this are too short to smooth and are kept as planned [m].
   double min_segment_m{0.2};
+  //! A plan may end anywhere within the goal tolerance, and one that ends at its edge leaves the
+  //! tracker nothing: where the plan ends within target_aim_m (geometric centre) and
+  //! target_aim_rad of the scenario's target, the last piece is smoothed to end on the target
+  //! itself, if such a smoothing is clear; else it ends where the plan does. 0 and 0: never.
+  //! The defaults are the evaluator's tolerance (score::SuccessCriteria).
+  double target_aim_m{0.2};
+  double target_aim_rad{deg_to_rad(3.0)};
   //! The field table (core/field_table.hpp): JSON in trajectory/trajectory_config_json.hpp.
   template <class Self, class Visitor>
   static void fields(Self& self, Visitor& v) {
@@ -51,10 +58,12 @@ struct SmootherConfig {
     v.field("margin_m", self.margin_m);
     v.field("keep_clearance_m", self.keep_clearance_m);
     v.field("min_segment_m", self.min_segment_m);
+    v.field("target_aim_m", self.target_aim_m);
+    v.angle("target_aim_rad", self.target_aim_rad);
   }
   //! Throws parkbench::Error naming the field: windows > 0 with min_window_m <= window_m,
   //! step_m in (0, 0.1], margin_m and keep_clearance_m in [0, 5] (the collision checker's
-  //! bound), min_segment_m >= 0.
+  //! bound), min_segment_m >= 0, target_aim_m in [0, 1] and target_aim_rad in [0, 10 deg].
   void validate() const;
 };
 
@@ -92,6 +101,7 @@ struct SmoothedSegment {
 
 struct SmoothedPath {
   std::vector<SmoothedSegment> segments;  //!< the pieces, in driving order
+  bool on_target{false};  //!< the last piece ends on the target, not where the plan ends
   //! Pieces where the smoothed path collided and the planner's was kept.
   std::size_t kept() const;
   //! All points in driving order, each cusp once: a path as a planner returns it.
@@ -110,11 +120,12 @@ SmoothedPath smooth_path(const std::vector<PathPoint>& path, const Scenario& sce
                          const VehicleParams& vehicle, const SmootherConfig& config = {});
 
 namespace detail {
-//! One segment smoothed with one window, without collision checks. No points when the shooting
-//! does not converge or the curvature exceeds the vehicle's. Exposed so that tests can prove the
-//! filter and the shooting on known curves.
+//! One segment smoothed with one window, without collision checks, ending at `end` (null: the
+//! segment's own end). No points when the shooting does not converge or the curvature exceeds
+//! the vehicle's. Exposed so that tests can prove the filter and the shooting on known curves.
 SmoothedSegment smooth_segment(const std::vector<PathPoint>& segment, double window_m,
-                               double step_m, const VehicleParams& vehicle);
+                               double step_m, const VehicleParams& vehicle,
+                               const Pose* end = nullptr);
 //! The planner's segment as it is: its points, arc lengths and curvature from its poses.
 SmoothedSegment keep_segment(const std::vector<PathPoint>& segment, const VehicleParams& vehicle);
 }  // namespace detail

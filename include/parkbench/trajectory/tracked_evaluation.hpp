@@ -42,6 +42,7 @@ struct TrackedCase {
   bool smoothed_collides{false};     //!< a smoothed pose touches an obstacle (margin 0)
   std::size_t segments{0};           //!< pieces driven without stopping (SmoothedPath::segments)
   std::size_t kept_segments{0};      //!< pieces that could not be smoothed clear: the plan's kept
+  bool on_target{false};             //!< the trajectory ends on the target (SmoothedPath)
   bool within_limits{false};         //!< the trajectory keeps the motion limits
   double max_lateral_error_m{0.0};   //!< the rear axle's largest distance from the path [m]
   double mean_lateral_error_m{0.0};  //!< over the simulation's steps [m]
@@ -93,8 +94,8 @@ std::string format_track_failures(const std::vector<TrackedCase>& cases);
 //! {"n","planned","tracked","tracked_rate","max_lateral_error_m","mean_lateral_error_m",
 //!  "mean_manoeuvre_s","smoothed_collisions","kept_segments","segments","outside_limits",
 //!  "cases":[{"scenario","planned","success","reached","collision_free","max_lateral_error_m",
-//!  "mean_lateral_error_m","manoeuvre_s","trajectory_s","kept_segments","within_limits",
-//!  "final_position_error_m","final_heading_error_deg"}]}
+//!  "mean_lateral_error_m","manoeuvre_s","trajectory_s","kept_segments","on_target",
+//!  "within_limits","final_position_error_m","final_heading_error_deg"}]}
 std::string tracking_to_json(const TrackSummary& summary, const std::vector<TrackedCase>& cases);
 
 }  // namespace parkbench::trajectory
