@@ -4,7 +4,8 @@
 //   BM_TrainE2E/T  Trainer::train() with the defaults (8 envs, h = 4, 128 steps per env, 10
 //                  epochs) on real scenes, T threads: primitive env steps/s, collection + update.
 //   BM_TrainE2EGeneralist/T  the same with configs/generalist.json's settings (PPO with target_kl
-//                  and the cloning term, network, env, automatic curriculum, 8 envs) on the
+//                  and the cloning term, network, env with the exact action mask, automatic
+//                  curriculum, 8 envs) on the
 //                  ParkBench scenes with their bundled demonstrations; validation off (profiled
 //                  apart, docs/training_speed.md).
 // Target: >= 20,000 primitive env steps/s end to end on 2 threads. Run:
@@ -125,6 +126,9 @@ void BM_TrainE2EGeneralist(benchmark::State& state) {
   config.num_threads = static_cast<int>(state.range(0));
   config.total_env_steps = std::int64_t{1} << 40;
   config.seed = 11;
+  // The recipe as the default policy trains it (experiments/real_lots_demos): with the mask, whose
+  // env work per decision the trainer pays; the recipe's own run predates it.
+  config.env.action_mask = ActionMaskKind::Exact;
   config.validation.every_updates = 0;  // needs generated validation scenes
   config.expert.enabled = false;        // the pipeline's phase, not the trainer's
   config.demonstrations = PARKBENCH_BENCH_MODELS_DIR "/ppo_cl_chunk_demo/demonstrations.json";

@@ -374,8 +374,8 @@ SmoothedPath smooth_path(const std::vector<PathPoint>& path, const Scenario& sce
     const SmoothedSegment kept = detail::keep_segment(piece, vehicle);
     if (kept.length_m() < config.min_segment_m) return keep(piece, SegmentOutcome::Short);
     const CollisionChecker& checker = kept_by(piece);
-    bool aim_collided = false;
-    if (last && aim && smooth_to(piece, checker, aim, aim_collided)) {
+    bool aimed_collided = false;  // no reason to cut the piece: its own end is tried next
+    if (last && aim && smooth_to(piece, checker, aim, aimed_collided)) {
       out.on_target = true;
       return;
     }
