@@ -56,6 +56,10 @@ void RlPlanner::init(const rl::Checkpoint& policy) {
     shot_env_config_ = env_config_;
     shot_env_config_.collision.safety_margin_m += config_.goal_shot.margin_m;
   }
+  loose_env_config_ = detail::planning_env_config(policy, config_.max_steps, config_.action_mask,
+                                                  0.0, "RlPlannerConfig");
+  loose_shot_env_config_ = loose_env_config_;
+  loose_shot_env_config_.collision.safety_margin_m += config_.goal_shot.margin_m;
 }
 
 bool RlPlanner::rollout(ActionChunking& env, ParkingEnv& inner, const ParkingEnv& shot_env,
@@ -157,6 +161,27 @@ bool RlPlanner::rollout(ActionChunking& env, ParkingEnv& inner, const ParkingEnv
 }
 
 PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options) {
+  without_clearance_ = false;
+  PlanResult kept = plan_in(scenario, options, env_config_, shot_env_config_);
+  const bool fallback = config_.clearance_m > 0.0 && config_.clearance_fallback;
+  if (!fallback ||
+      (kept.status != PlanStatus::NoPath && kept.status != PlanStatus::StartInCollision))
+    return kept;
+  // No rollout kept the clearance (or the start lies within it): the same without it, in the
+  // time left.
+  PlanOptions rest = options;
+  rest.time_budget_s = options.time_budget_s - kept.time_s;
+  if (!(rest.time_budget_s > 0.0)) return kept;
+  PlanResult loose = plan_in(scenario, rest, loose_env_config_, loose_shot_env_config_);
+  without_clearance_ = true;
+  loose.message = "with the clearance: " + kept.message +
+                  (loose.message.empty() ? "; planned without it" : "; without: " + loose.message);
+  loose.time_s += kept.time_s;
+  return loose;
+}
+
+PlanResult RlPlanner::plan_in(const Scenario& scenario, const PlanOptions& options,
+                              const EnvConfig& env_config, const EnvConfig& shot_env_config) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   const std::function<double()> elapsed = [&] {
@@ -172,14 +197,14 @@ PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options)
     result.time_s = elapsed();
     return result;
   }
-  auto world = std::make_shared<const World>(scenario, env_config_);
+  auto world = std::make_shared<const World>(scenario, env_config);
   if (world->checker().collides(scenario.start)) {
     result.status = PlanStatus::StartInCollision;
     result.message = "the start pose collides with an obstacle";
     result.time_s = elapsed();
     return result;
   }
-  auto parking = std::make_unique<ParkingEnv>(WorldSet{world}, env_config_);
+  auto parking = std::make_unique<ParkingEnv>(WorldSet{world}, env_config);
   ParkingEnv* inner = parking.get();
   inner->set_max_episode_steps(config_.max_steps);
   ActionChunking env(std::move(parking), chunking_);
@@ -187,7 +212,7 @@ PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options)
   std::unique_ptr<ParkingEnv> margin_env;
   if (config_.goal_shot.enabled && config_.goal_shot.margin_m > 0.0) {
     margin_env = std::make_unique<ParkingEnv>(
-        WorldSet{std::make_shared<const World>(scenario, shot_env_config_)}, shot_env_config_);
+        WorldSet{std::make_shared<const World>(scenario, shot_env_config)}, shot_env_config);
     margin_env->set_max_episode_steps(config_.max_steps);
   }
   const ParkingEnv& shot_env = margin_env ? *margin_env : *inner;

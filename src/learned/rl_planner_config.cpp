@@ -27,9 +27,11 @@ constexpr io::ConfigPreset kPresets[] = {
                             "selection": "best_if_greedy_fails", "stop_greedy_loops": true}})"},
     // Masked greedy 3 cm clear of everything, ending with Hybrid A*'s exact shot, for a plan a
     // tracker drives: of 0, 3, 5 and 10 cm, 3 cm gave the most tracked successes on validation
-    // scenes, and the shot, which ends on the target instead of at the tolerance's edge, more
-    // (docs/trajectory.md).
-    {"clearance", R"({"clearance_m": 0.03, "goal_shot": {"enabled": true, "exact": true}})"},
+    // scenes, the shot, which ends on the target instead of at the tolerance's edge, more, and
+    // planning again without the clearance where none keeps it more still, with more planned
+    // than the default (docs/trajectory.md).
+    {"clearance", R"({"clearance_m": 0.03, "clearance_fallback": true,
+                      "goal_shot": {"enabled": true, "exact": true}})"},
 };
 
 }  // namespace

@@ -96,6 +96,46 @@ TEST_CASE("Masked RL planner: clearance_m keeps the rollout that far from every 
   check_clearance_is_validated(masked_planner_config(ActionMaskKind::Exact, 300));
 }
 
+TEST_CASE("Masked RL planner: clearance_fallback plans without the clearance where it must",
+          "[rl_planner][action_mask]") {
+  // A wall 5 cm beside the start's left side (half width 1 m): no plan keeps 10 cm from it.
+  Scenario tight;
+  tight.name = "tight";
+  tight.start = {0.0, 0.0, 0.0};
+  tight.target = {4.0, 0.0, 0.0};
+  test::add_wall(tight, {-3.0, 1.05}, {12.0, 1.05});
+  const rl::Checkpoint policy = test::untrained_policy(tight, 5);
+  RlPlannerConfig config = masked_planner_config(ActionMaskKind::Exact, 200);
+  config.goal_shot.enabled = config.goal_shot.exact = true;
+  RlPlanner plain(policy, config);
+  config.clearance_m = 0.1;
+  RlPlanner strict(policy, config);
+  config.clearance_fallback = true;
+  RlPlanner falling_back(policy, config);
+  CHECK(strict.plan(tight, {}).status == PlanStatus::StartInCollision);
+  const PlanResult reference = plain.plan(tight, {});
+  const PlanResult r = falling_back.plan(tight, {});
+  INFO(r.message);
+  CHECK(falling_back.without_clearance());
+  CHECK(r.status == reference.status);
+  CHECK_THAT(r.message, Catch::StartsWith("with the clearance: the start pose collides"));
+  REQUIRE(r.path.size() == reference.path.size());
+  for (std::size_t i = 0; i < r.path.size(); ++i) {
+    CHECK(r.path[i].pose.x == reference.path[i].pose.x);
+    CHECK(r.path[i].pose.y == reference.path[i].pose.y);
+  }
+  // With room for it, the clearance is kept and nothing is planned twice.
+  Scenario open = tight;
+  open.obstacles.clear();
+  open.obstacle_points.clear();
+  test::add_wall(open, {-3.0, 3.0}, {12.0, 3.0});
+  const PlanResult kept = falling_back.plan(open, {});
+  INFO(kept.message);
+  CHECK(kept.status == PlanStatus::Success);
+  CHECK_FALSE(falling_back.without_clearance());
+  CHECK_FALSE(masked_planning_crashes(kept, open, strict.env_config()));
+}
+
 TEST_CASE("Masked RL planner: the unmasked rollout wherever nothing is masked",
           "[rl_planner][action_mask]") {
   // Far from every obstacle the mask allows everything: both rollouts are the same, step by step.

@@ -58,6 +58,8 @@ public:
   int chosen_rollout() const { return chosen_rollout_; }
   //! Whether the last plan()'s chosen rollout ended with a goal shot.
   bool ended_with_shot() const { return ended_with_shot_; }
+  //! Whether the last plan() planned without the clearance (RlPlannerConfig::clearance_fallback).
+  bool without_clearance() const { return without_clearance_; }
   void set_decision_observer(DecisionObserver observer) { observer_ = std::move(observer); }
 
 private:
@@ -81,6 +83,10 @@ private:
                const Pose& start, Rng* sampler, const RolloutSummary* bound,
                const std::function<double()>& elapsed, double time_budget_s,
                RolloutSummary& summary);
+  //! One plan in `env_config` (the clearance's or the loose one), its goal shot in
+  //! `shot_env_config`.
+  PlanResult plan_in(const Scenario& scenario, const PlanOptions& options,
+                     const EnvConfig& env_config, const EnvConfig& shot_env_config);
   void configure(const RlPlannerConfig& config);  // config_ and what derives from it
   void init(const rl::Checkpoint& policy);
   //! Whether the greedy policy, from `s`, crashes within shield_lookahead_ decisions.
@@ -111,6 +117,9 @@ private:
   HybridAStarConfig shot_costs_;  // the exact shot's path costs and spacing: Hybrid A*'s defaults
   std::vector<int> shot_actions_;
   EnvConfig shot_env_config_;  // env_config_ with the shot's margin
+  // The two without config_.clearance_m, for clearance_fallback.
+  EnvConfig loose_env_config_, loose_shot_env_config_;
+  bool without_clearance_{false};
   bool ended_with_shot_{false};
   int shield_interventions_{0};
   int chosen_rollout_{0};

@@ -118,6 +118,9 @@ struct RlPlannerConfig {
   //! margin: under the mask no primitive comes closer, so a tracker that stays within this of
   //! the plan drives it without contact (docs/trajectory.md). 0: the policy's own env.
   double clearance_m{0.0};
+  //! Where no rollout keeps clearance_m (or the start lies within it), plan again without it in
+  //! the time left, so that the planner parks wherever it parks without the clearance.
+  bool clearance_fallback{false};
   RlShieldConfig shield{};
   RlGoalShotConfig goal_shot{};
   RetryConfig retry{};
@@ -127,6 +130,7 @@ struct RlPlannerConfig {
     v.field("max_steps", self.max_steps);
     v.choice("action_mask", self.action_mask, kActionMaskNames);
     v.field("clearance_m", self.clearance_m);
+    v.field("clearance_fallback", self.clearance_fallback);
     v.object("shield", self.shield);
     v.object("goal_shot", self.goal_shot);
     v.object("retry", self.retry);
@@ -137,9 +141,9 @@ struct RlPlannerConfig {
   //! look-ahead and the loop guard; "shielded_shot": the shield (crash check only) and the goal
   //! shot; "retry": "shielded_shot", and where it fails up to 7 more rollouts sampled at
   //! temperature 0.5 until one succeeds (docs/results.md, "Test-time aids"); "clearance": masked
-  //! greedy 3 cm clear of every obstacle, ending with the exact goal shot, for tracking
-  //! (docs/trajectory.md). The shield presets run unmasked, as they were measured. `policy`
-  //! stays empty.
+  //! greedy 3 cm clear of every obstacle, ending with the exact goal shot, and without the
+  //! clearance where no plan keeps it, for tracking (docs/trajectory.md). The shield presets run
+  //! unmasked, as they were measured. `policy` stays empty.
   static RlPlannerConfig preset(const std::string& name);
   static std::vector<std::string> preset_names();
 };
