@@ -45,6 +45,17 @@ void check_clearance_is_validated(Config bad) {
   CHECK_THROWS_WITH(bad.validate(), Catch::Contains("clearance_m"));
 }
 
+//! A start at the origin heading +x, the target `target_x` ahead, one wall along y = wall_y.
+Scenario masked_planning_wall_scene(const char* name, double target_x, double wall_y,
+                                    double wall_from_x, double wall_to_x) {
+  Scenario s;
+  s.name = name;
+  s.start = {0.0, 0.0, 0.0};
+  s.target = {target_x, 0.0, 0.0};
+  test::add_wall(s, {wall_from_x, wall_y}, {wall_to_x, wall_y});
+  return s;
+}
+
 RlPlannerConfig masked_planner_config(ActionMaskKind kind, int max_steps) {
   RlPlannerConfig c;
   c.action_mask = kind;
@@ -99,11 +110,7 @@ TEST_CASE("Masked RL planner: clearance_m keeps the rollout that far from every 
 TEST_CASE("Masked RL planner: clearance_fallback plans without the clearance where it must",
           "[rl_planner][action_mask]") {
   // A wall 5 cm beside the start's left side (half width 1 m): no plan keeps 10 cm from it.
-  Scenario tight;
-  tight.name = "tight";
-  tight.start = {0.0, 0.0, 0.0};
-  tight.target = {4.0, 0.0, 0.0};
-  test::add_wall(tight, {-3.0, 1.05}, {12.0, 1.05});
+  const Scenario tight = masked_planning_wall_scene("tight", 4.0, 1.05, -3.0, 12.0);
   const rl::Checkpoint policy = test::untrained_policy(tight, 5);
   RlPlannerConfig config = masked_planner_config(ActionMaskKind::Exact, 200);
   config.goal_shot.enabled = config.goal_shot.exact = true;
@@ -125,10 +132,7 @@ TEST_CASE("Masked RL planner: clearance_fallback plans without the clearance whe
     CHECK(r.path[i].pose.y == reference.path[i].pose.y);
   }
   // With room for it, the clearance is kept and nothing is planned twice.
-  Scenario open = tight;
-  open.obstacles.clear();
-  open.obstacle_points.clear();
-  test::add_wall(open, {-3.0, 3.0}, {12.0, 3.0});
+  const Scenario open = masked_planning_wall_scene("open", 4.0, 3.0, -3.0, 12.0);
   const PlanResult kept = falling_back.plan(open, {});
   INFO(kept.message);
   CHECK(kept.status == PlanStatus::Success);
@@ -139,11 +143,7 @@ TEST_CASE("Masked RL planner: clearance_fallback plans without the clearance whe
 TEST_CASE("Masked RL planner: the unmasked rollout wherever nothing is masked",
           "[rl_planner][action_mask]") {
   // Far from every obstacle the mask allows everything: both rollouts are the same, step by step.
-  Scenario open;
-  open.name = "open";
-  open.start = {0.0, 0.0, 0.0};
-  open.target = {6.0, 0.0, 0.0};
-  test::add_wall(open, {-30.0, 30.0}, {30.0, 30.0});
+  const Scenario open = masked_planning_wall_scene("open", 6.0, 30.0, -30.0, 30.0);
   const rl::Checkpoint policy = test::untrained_policy(open, 4);
   RlPlanner masked(policy, masked_planner_config(ActionMaskKind::Exact, 80));
   RlPlanner plain(policy, masked_planner_config(ActionMaskKind::Off, 80));
