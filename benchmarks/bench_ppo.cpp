@@ -3,11 +3,11 @@
 //                  transitions of real ParkBench observations; samples/s = 10 * 1024 / time.
 //   BM_TrainE2E/T  Trainer::train() with the defaults (8 envs, h = 4, 128 steps per env, 10
 //                  epochs) on real scenes, T threads: primitive env steps/s, collection + update.
-//   BM_TrainE2EGeneralist/T  the same with configs/generalist.json's settings (PPO with target_kl
-//                  and the cloning term, network, env with the exact action mask, automatic
-//                  curriculum, 8 envs) on the
-//                  ParkBench scenes with their bundled demonstrations; validation off (profiled
-//                  apart, docs/training_speed.md).
+//   BM_TrainE2EGeneralist/T/E  the same with configs/generalist.json's settings (PPO with
+//                  target_kl and the cloning term, network, env with the exact action mask,
+//                  automatic curriculum, 8 envs) on the ParkBench scenes with their bundled
+//                  demonstrations; validation off (profiled apart, docs/training_speed.md); T
+//                  threads, E PPO epochs.
 // Target: >= 20,000 primitive env steps/s end to end on 2 threads. Run:
 //   cmake -B build -DCMAKE_BUILD_TYPE=Release -DPARKBENCH_BUILD_BENCHMARKS=ON
 //   cmake --build build --target bench_ppo
@@ -124,6 +124,7 @@ void BM_TrainE2EGeneralist(benchmark::State& state) {
   TrainConfig config =
       io::load_config<TrainConfig>(PARKBENCH_BENCH_MODELS_DIR "/../configs/generalist.json");
   config.num_threads = static_cast<int>(state.range(0));
+  config.ppo.n_epochs = static_cast<int>(state.range(1));
   config.total_env_steps = std::int64_t{1} << 40;
   config.seed = 11;
   // The recipe as the default policy trains it (experiments/real_lots_demos): with the mask, whose
@@ -140,10 +141,11 @@ void BM_TrainE2EGeneralist(benchmark::State& state) {
   state.counters["env_steps_per_s"] = benchmark::Counter(
       static_cast<double>(trainer.env_steps() - before), benchmark::Counter::kIsRate);
 }
-// Argument: threads.
+// Arguments: threads, PPO epochs (the recipe's 10, and the 4 of experiments/sample_efficiency).
 BENCHMARK(BM_TrainE2EGeneralist)
-    ->Arg(1)
-    ->Arg(2)
+    ->Args({1, 10})
+    ->Args({2, 10})
+    ->Args({2, 4})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(4.0);
