@@ -132,7 +132,8 @@ void BM_TrainE2EGeneralist(benchmark::State& state) {
   config.env.action_mask = ActionMaskKind::Exact;
   config.validation.every_updates = 0;  // needs generated validation scenes
   config.expert.enabled = false;        // the pipeline's phase, not the trainer's
-  config.demonstrations = PARKBENCH_BENCH_MODELS_DIR "/ppo_cl_chunk_demo/demonstrations.json";
+  config.demonstrations =
+      PARKBENCH_BENCH_MODELS_DIR "/../experiments/ppo_cl_chunk_demo/demonstrations.json";
   Trainer trainer(config, worlds());
   StopAfterOne stop;
   for (int i = 0; i < 3; ++i) trainer.train(stop);  // warm-up
