@@ -164,7 +164,7 @@ PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& option
   stats_ = {};
   if (const std::string why = invalid_plan_input(scenario, options); !why.empty())
     return plan_failure(PlanStatus::InvalidInput, why, t0);
-  if (!config_.headroom.enabled()) return search(scenario, options, config_, t0);
+  if (!config_.headroom.enabled()) return search(scenario, scenario.target, options, config_, t0);
   const HeadroomGoal aim = headroom_goal(scenario, config_);
   stats_.headroom_clearance_m = aim.clearance_m;
   stats_.headroom_goal_shift_m =
@@ -174,33 +174,26 @@ PlanResult HybridAStar::plan(const Scenario& scenario, const PlanOptions& option
   tight.collision.safety_margin_m += aim.clearance_m;
   PlanOptions first = options;
   first.time_budget_s = config_.headroom.share * options.time_budget_s;
-  Scenario aimed;
-  const bool moved = aim.goal.x != scenario.target.x || aim.goal.y != scenario.target.y ||
-                     aim.goal.heading_rad != scenario.target.heading_rad;
-  if (moved) {
-    aimed = scenario;
-    aimed.target = aim.goal;
-  }
-  PlanResult with_headroom = search(moved ? aimed : scenario, first, tight, t0);
+  PlanResult with_headroom = search(scenario, aim.goal, first, tight, t0);
   if (with_headroom.status == PlanStatus::Success) {
     with_headroom.message = "with headroom: " + with_headroom.message;
     return with_headroom;
   }
   stats_.without_headroom = true;
   std::vector<Point2> expanded = std::move(with_headroom.expanded);
-  PlanResult found = search(scenario, options, config_, t0);
+  PlanResult found = search(scenario, scenario.target, options, config_, t0);
   found.message = "with headroom: " + with_headroom.message + "; without: " + found.message;
   expanded.insert(expanded.end(), found.expanded.begin(), found.expanded.end());
   found.expanded = std::move(expanded);
   return found;
 }
 
-PlanResult HybridAStar::search(const Scenario& scenario, const PlanOptions& options,
-                               const HybridAStarConfig& c, Clock::time_point t0) {
+PlanResult HybridAStar::search(const Scenario& scenario, const Pose& target,
+                               const PlanOptions& options, const HybridAStarConfig& c,
+                               Clock::time_point t0) {
   const auto deadline = detail::deadline_after<Clock>(t0, options.time_budget_s);
   const Pose start{scenario.start.x, scenario.start.y, normalize_angle(scenario.start.heading_rad)};
-  const Pose goal{scenario.target.x, scenario.target.y,
-                  normalize_angle(scenario.target.heading_rad)};
+  const Pose goal{target.x, target.y, normalize_angle(target.heading_rad)};
 
   // Appendix E: only obstacles within obstacle_radius_m of the start take part in the search.
   // The evaluation judges a path against every obstacle, so when the filter dropped any, a second

@@ -187,8 +187,9 @@ public:
   const HybridAStarStats& last_stats() const { return stats_; }
 
 private:
-  //! One search with `config` (config_ or its headroom variant), its deadline t0 + budget.
-  PlanResult search(const Scenario& scenario, const PlanOptions& options,
+  //! One search to `target` (the scenario's, or the headroom's aim) with `config` (config_ or
+  //! its headroom variant), its deadline t0 + budget.
+  PlanResult search(const Scenario& scenario, const Pose& target, const PlanOptions& options,
                     const HybridAStarConfig& config, std::chrono::steady_clock::time_point t0);
 
   HybridAStarConfig config_;
