@@ -1,5 +1,6 @@
 #include "parkbench/rl/demonstration.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -114,7 +115,14 @@ DemonstrationStates demonstration_states(const std::vector<Demonstration>& demos
   for (const Demonstration& demo : demos) {
     const auto found = index_of.find(demo.scenario);
     if (found == index_of.end()) continue;
-    out[found->second].push_back(demonstration_path(demo, env));
+    std::vector<VehicleState> path = demonstration_path(demo, env);
+    // A start must be free under the env's own checker: an env with a wider safety margin than
+    // the expert planned with would otherwise begin episodes inside an obstacle.
+    const CollisionChecker& checker = worlds[found->second]->checker();
+    if (std::any_of(path.begin(), path.end(),
+                    [&](const VehicleState& s) { return checker.collides(s.pose); }))
+      continue;
+    out[found->second].push_back(std::move(path));
   }
   return out;
 }

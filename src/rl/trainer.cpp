@@ -129,9 +129,15 @@ Trainer::Trainer(const TrainConfig& config, WorldSet worlds, SceneGroups groups,
         demonstration_states(demos, worlds_, config_.env));
     curriculum_.set_demonstrations(states);
     if (auto_) auto_->set_demonstrations(states);
+    demo_use_.read = static_cast<int>(demos.size());
+    for (const auto& paths : *states) demo_use_.start_paths += static_cast<int>(paths.size());
     if (config_.ppo.bc_coef > 0.0) {
-      demo_samples_ = replay_demonstrations(demos, worlds_, config_.env, config_.chunking);
+      std::vector<ReplayFailure> failures;
+      demo_samples_ =
+          replay_demonstrations(demos, worlds_, config_.env, config_.chunking, &failures);
       demo_count_ = static_cast<int>(demos.size());
+      demo_use_.cloned = demo_use_.read - static_cast<int>(failures.size());
+      demo_use_.cloning_samples = demo_samples_.size();
       ppo_->set_demonstrations(&demo_samples_);
     }
   } else if (config_.ppo.bc_coef > 0.0) {

@@ -322,6 +322,13 @@ int train_pipeline(TrainPlan plan, const mpi::Communicator& comm) {
       comm.size() > 1 ? fmt::format(" per rank and {} ranks", comm.size()) : std::string(),
       trainer.network().num_parameters());
 
+  if (const rl::DemonstrationUse& use = trainer.demonstration_use(); use.read > 0)
+    spdlog::info(
+        "demonstrations: {} read; {} free under the env's checker (margin {} m) give starts; {} "
+        "replay to the goal, {} decisions for the cloning term",
+        use.read, use.start_paths, config.env.collision.safety_margin_m, use.cloned,
+        use.cloning_samples);
+
   const bool has_checkpoint_file =
       mpi::broadcast_string(comm, comm.is_root() && has_checkpoint(run_dir) ? "1" : "0") == "1";
   if (plan.resume && has_checkpoint_file) {

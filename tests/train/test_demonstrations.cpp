@@ -1,11 +1,13 @@
 // Demonstrations: expert generation, the JSON file, replay into cloning samples, and the
 // Demonstration curriculum starts.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 
+#include "parkbench/core/clearance.hpp"
 #include "parkbench/core/error.hpp"
 #include "parkbench/env/curriculum.hpp"
 #include "parkbench/io/scenario_io.hpp"
@@ -139,6 +141,23 @@ TEST_CASE("demonstrations: generated, replayed to the goal, independent of threa
     stage.max_share = 1.5;
     CHECK_THROWS_WITH(stage.validate(1), Catch::Contains("max_share"));
   }
+
+  SECTION("under a wider safety margin, paths that come closer are left out of the starts") {
+    // The margin that the closest pass of the first demonstration leaves no room for.
+    double closest = 1e9;
+    for (const VehicleState& s : rl::demonstration_path(one.demos.front(), env))
+      closest =
+          std::min(closest, footprint_clearance(worlds[0]->scenario(), env.vehicle, s.pose, 1.0));
+    REQUIRE(closest < 0.5);
+    EnvConfig wide = env;
+    wide.collision.safety_margin_m = closest + 0.01;
+    const WorldSet tight = make_worlds({worlds[0]->scenario()}, wide);
+    const DemonstrationStates kept = rl::demonstration_states(one.demos, tight, wide);
+    REQUIRE(kept.size() == 1);
+    CHECK(kept[0].size() < one.demos.size());
+    for (const auto& path : kept[0])
+      for (const VehicleState& s : path) CHECK(!tight[0]->checker().collides(s.pose));
+  }
 }
 
 TEST_CASE("malformed demonstration files give clear errors", "[demonstrations]") {
@@ -220,6 +239,11 @@ TEST_CASE("PPO with the behaviour-cloning term trains on Demonstration stages, r
   };
   auto run = [&] {
     rl::Trainer trainer(c, worlds);
+    const rl::DemonstrationUse& use = trainer.demonstration_use();
+    CHECK(use.read == 3);
+    CHECK(use.start_paths == 3);
+    CHECK(use.cloned == 3);
+    CHECK(use.cloning_samples > 0);
     Record record;
     trainer.train(record);
     return std::make_pair(record.bc, trainer.network().parameters());

@@ -31,7 +31,8 @@ std::vector<VehicleState> demonstration_path(const Demonstration& demo, const En
 
 //! The states each demonstration passes through (demonstration_path),
 //! grouped by the index of its scenario in `worlds`, for Demonstration curriculum stages.
-//! Demonstrations of scenarios not in `worlds` are left out.
+//! Demonstrations of scenarios not in `worlds`, and those with a state that collides under the
+//! world's checker (an env with a wider safety margin than the expert's), are left out.
 DemonstrationStates demonstration_states(const std::vector<Demonstration>& demos,
                                          const WorldSet& worlds, const EnvConfig& env);
 

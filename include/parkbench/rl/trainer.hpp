@@ -75,6 +75,14 @@ struct TrainProgress {
 
 class Trainer;
 
+//! What the config's demonstrations file gave the trainer at construction.
+struct DemonstrationUse {
+  int read{0};             //!< demonstrations in the file
+  int start_paths{0};      //!< of them, free under the env's checker: Demonstration stage starts
+  int cloned{0};           //!< of them, replayed to the goal: the cloning term's (ppo.bc_coef > 0)
+  int cloning_samples{0};  //!< the chunked decisions the cloning term trains on
+};
+
 //! Outcome shares of an evaluation run (Trainer::evaluate).
 struct EvalResult {
   int episodes{0};
@@ -175,6 +183,9 @@ public:
   //! > 1 (each runs its block of the scenes).
   std::vector<std::uint8_t> validate_policy() const;
   std::int64_t updates() const { return updates_; }
+  //! How many of config.demonstrations' demonstrations serve as starts and as cloning samples
+  //! (a wider safety margin than the expert's leaves some out).
+  const DemonstrationUse& demonstration_use() const { return demo_use_; }
   const mpi::Communicator& communicator() const { return *comm_; }
   //! This rank's block of the config.num_envs envs (all of them in one process).
   mpi::Block env_share() const { return share_; }
@@ -214,6 +225,7 @@ private:
   std::unique_ptr<Ppo> ppo_;
   DemoSamples demo_samples_;                                // for ppo.bc_coef > 0
   int demo_count_{0};                                       // demonstrations behind them
+  DemonstrationUse demo_use_;                               // of the config's file
   RecoveryStarts recovery_starts_;                          // per world, dagger.start_fraction
   std::unique_ptr<RolloutBuffer> buffer_;                   // the whole rollout (all ranks' envs)
   std::unique_ptr<RolloutBuffer> local_buffer_;             // ranks > 1: this rank's envs
