@@ -187,4 +187,31 @@ void append_exact_shot(std::vector<PathPoint>& path, const rs::Path& curves,
   path.insert(path.end(), tail.begin() + 1, tail.end());
 }
 
+bool finish_on_target(std::vector<PathPoint>& path, const Pose& target, double back_m,
+                      const VehicleParams& vehicle, int max_pivots, const HybridAStarConfig& costs,
+                      const CollisionChecker& checker) {
+  if (path.size() < 2) return false;
+  const Pose& end = path.back().pose;
+  if (end.x == target.x && end.y == target.y && end.heading_rad == target.heading_rad) return false;
+  // Back along the path, the latest pose first: the shortest stretch driven again.
+  double driven_m = 0.0;
+  for (std::size_t i = path.size() - 1; i-- > 0;) {
+    const PathPoint& p = path[i];
+    const PathPoint& next = path[i + 1];
+    driven_m += std::hypot(next.pose.x - p.pose.x, next.pose.y - p.pose.y);
+    if (driven_m > back_m) break;
+    LookaheadState from;
+    from.vehicle.pose = p.pose;
+    from.vehicle.steer_rad = p.steer_rad;
+    from.last_direction = next.direction;  // the way the car moved on from p
+    const std::optional<rs::Path> curves =
+        exact_goal_shot(from, target, vehicle, max_pivots, costs, checker);
+    if (!curves) continue;
+    path.resize(i + 1);
+    append_exact_shot(path, *curves, vehicle, costs);
+    return true;
+  }
+  return false;
+}
+
 }  // namespace parkbench

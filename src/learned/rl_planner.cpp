@@ -262,6 +262,10 @@ PlanResult RlPlanner::plan_in(const Scenario& scenario, const PlanOptions& optio
   }
   if (found) {
     result.status = PlanStatus::Success;
+    if (!ended_with_shot_ && config_.goal_shot.exact && config_.goal_shot.finish_m > 0.0)
+      finish_on_target(result.path, scenario.target, config_.goal_shot.finish_m,
+                       env_config_.vehicle, goal_shot_.max_pivots, shot_costs_,
+                       shot_env.current_world().checker());
   } else if (timed_out) {
     result.status = PlanStatus::Timeout;
     result.message = "time budget exceeded";

@@ -27,11 +27,12 @@ constexpr io::ConfigPreset kPresets[] = {
                             "selection": "best_if_greedy_fails", "stop_greedy_loops": true}})"},
     // Masked greedy 3 cm clear of everything, ending with Hybrid A*'s exact shot, for a plan a
     // tracker drives: of 0, 3, 5 and 10 cm, 3 cm gave the most tracked successes on validation
-    // scenes, the shot, which ends on the target instead of at the tolerance's edge, more, and
+    // scenes, the shot, which ends on the target instead of at the tolerance's edge, more,
     // planning again without the clearance where none keeps it more still, with more planned
-    // than the default (docs/trajectory.md).
+    // than the default, and a policy's own end driven again onto the target from up to 3 m
+    // back two more (docs/trajectory.md).
     {"clearance", R"({"clearance_m": 0.03, "clearance_fallback": true,
-                      "goal_shot": {"enabled": true, "exact": true}})"},
+                      "goal_shot": {"enabled": true, "exact": true, "finish_m": 3.0}})"},
 };
 
 }  // namespace
@@ -49,6 +50,10 @@ void RlGoalShotConfig::validate() const {
   if (enabled) shot.validate();
   require(std::isfinite(margin_m) && margin_m >= 0.0 && margin_m <= 1.0, "RlGoalShotConfig",
           "margin_m", margin_m, "must be in [0, 1]");
+  require(std::isfinite(finish_m) && finish_m >= 0.0 && finish_m <= 50.0, "RlGoalShotConfig",
+          "finish_m", finish_m, "must be in [0, 50]");
+  require(finish_m == 0.0 || exact, "RlGoalShotConfig", "finish_m", finish_m,
+          "needs exact: true (the end is driven again on the exact shot)");
 }
 
 void RetryConfig::validate() const {

@@ -188,6 +188,7 @@ TEST_CASE("every field of every config table goes out to JSON and back", "[confi
   check_table(AutoCurriculumConfig{});
   RlPlannerConfig rl_planner;
   rl_planner.policy = "policy.pbck";  // validate() wants one
+  rl_planner.goal_shot.exact = true;  // goal_shot.finish_m needs it
   check_table(rl_planner);
   check_table(rl::NetworkConfig{});
   check_table(rl::PpoConfig{});

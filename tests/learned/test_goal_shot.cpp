@@ -326,3 +326,52 @@ TEST_CASE("Exact goal shot: a walled-in target has none", "[goal_shot]") {
   CHECK_FALSE(exact_goal_shot(from, s.target, VehicleParams{}, 9, HybridAStarConfig{},
                               CollisionChecker(s, VehicleParams{})));
 }
+
+TEST_CASE("finish_on_target ends a path inside the tolerance on the target exactly",
+          "[goal_shot]") {
+  // A straight drive along x that stops 0.1 m left of the target, turned 2 degrees.
+  const Pose target{12.0, 0.0, 0.0};
+  const Scenario s = open_scene(target);
+  const VehicleParams car;
+  const CollisionChecker checker(s, car);
+  const HybridAStarConfig costs;
+  std::vector<PathPoint> path;
+  for (int k = 0; k <= 120; ++k) {
+    const double t = k / 120.0;
+    path.push_back({{t * 11.95, 0.1 * t, deg_to_rad(2.0) * t}, 0.0, 1});
+  }
+  SECTION("from the latest pose that has a shot, the prefix kept as it was") {
+    std::vector<PathPoint> finished = path;
+    REQUIRE(finish_on_target(finished, target, 5.0, car, 1, costs, checker));
+    const Pose& end = finished.back().pose;
+    CHECK(end.x == Approx(target.x).margin(1e-6));
+    CHECK(end.y == Approx(target.y).margin(1e-6));
+    CHECK(std::abs(angle_diff(end.heading_rad, target.heading_rad)) < 1e-6);
+    // The cut lies within 5 m of the end, and what comes before it is the path as driven.
+    std::size_t kept = 0;
+    while (kept < path.size() && finished[kept].pose.x == path[kept].pose.x &&
+           finished[kept].pose.y == path[kept].pose.y)
+      ++kept;
+    CHECK(kept >= 60);  // 11.95 m / 120 steps: at most 5 m driven again
+    CHECK(kept < path.size());
+    for (const PathPoint& p : finished) CHECK_FALSE(checker.collides(p.pose));
+  }
+  SECTION("no pose close enough, or a target that collides: the path stays as it was") {
+    std::vector<PathPoint> same = path;
+    CHECK_FALSE(finish_on_target(same, target, 0.0, car, 1, costs, checker));
+    CHECK(same.size() == path.size());
+    Scenario blocked_scene = s;  // a post through the middle of the target's footprint
+    const Point2 c = geometric_center(target, car);
+    test::add_wall(blocked_scene, {c.x, c.y - 0.2}, {c.x, c.y + 0.2});
+    std::vector<PathPoint> blocked = path;
+    CHECK_FALSE(finish_on_target(blocked, target, 5.0, car, 1, costs,
+                                 CollisionChecker(blocked_scene, car)));
+    CHECK(blocked.size() == path.size());
+    CHECK(blocked.back().pose.x == path.back().pose.x);
+  }
+  SECTION("a path on the target already is left alone") {
+    std::vector<PathPoint> on = path;
+    on.back().pose = target;
+    CHECK_FALSE(finish_on_target(on, target, 5.0, car, 1, costs, checker));
+  }
+}

@@ -192,6 +192,14 @@ TEST_CASE("RlPlanner rollout and goal-shot settings are validated", "[rl_planner
   REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("max_pivots"));
   c.goal_shot.shot.max_pivots = 1;
   CHECK_NOTHROW(c.validate());
+  c.goal_shot.finish_m = 3.0;  // the end is driven again on the exact shot only
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("finish_m") && Catch::Contains("exact"));
+  c.goal_shot.exact = true;
+  CHECK_NOTHROW(c.validate());
+  c.goal_shot.finish_m = -1.0;
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("finish_m"));
+  c.goal_shot.finish_m = std::numeric_limits<double>::quiet_NaN();
+  REQUIRE_THROWS_WITH(c.validate(), Catch::Contains("finish_m"));
 }
 
 TEST_CASE("RlPlanner stop_greedy_loops ends a circling greedy rollout early", "[rl_planner]") {

@@ -87,5 +87,12 @@ std::optional<rs::Path> exact_goal_shot(const LookaheadState& from, const Pose& 
 //! car's tightest turn, costs.path_step_m apart (the spacing exact_goal_shot checked).
 void append_exact_shot(std::vector<PathPoint>& path, const rs::Path& curves,
                        const VehicleParams& vehicle, const HybridAStarConfig& costs);
+//! Ends `path` on `target` exactly: the exact shot (exact_goal_shot) from the latest of its
+//! poses within `back_m` of its end that has one replaces the rest. For a path that reaches the
+//! goal tolerance off the target, where a tracker's centimetres fall outside. False, `path`
+//! unchanged, where no pose within back_m has a shot or the path ends on the target already.
+bool finish_on_target(std::vector<PathPoint>& path, const Pose& target, double back_m,
+                      const VehicleParams& vehicle, int max_pivots, const HybridAStarConfig& costs,
+                      const CollisionChecker& checker);
 
 }  // namespace parkbench

@@ -54,12 +54,18 @@ struct RlGoalShotConfig {
   //! pose by pose; the path ends on those curves, on the target exactly, and needs no shot
   //! primitives. false: the shot driven with the primitives.
   bool exact{false};
+  //! With `exact`: where the rollout reaches the goal tolerance by itself, off the target, its
+  //! last finish_m of path are driven again on the exact shot from the latest of its poses that
+  //! has one, so that the path ends on the target and not at the tolerance's edge, where a
+  //! tracker's centimetres fall outside (docs/trajectory.md). 0: the path is kept as driven [m].
+  double finish_m{0.0};
   template <class Self, class Visitor>
   static void fields(Self& self, Visitor& v) {
     v.field("enabled", self.enabled);
     GoalShotConfig::fields(self.shot, v);  // "radius_m", "candidates", ... beside "enabled"
     v.field("margin_m", self.margin_m);
     v.field("exact", self.exact);
+    v.field("finish_m", self.finish_m);
   }
   void validate() const;
 };
@@ -141,9 +147,9 @@ struct RlPlannerConfig {
   //! look-ahead and the loop guard; "shielded_shot": the shield (crash check only) and the goal
   //! shot; "retry": "shielded_shot", and where it fails up to 7 more rollouts sampled at
   //! temperature 0.5 until one succeeds (docs/results.md, "Test-time aids"); "clearance": masked
-  //! greedy 3 cm clear of every obstacle, ending with the exact goal shot, and without the
-  //! clearance where no plan keeps it, for tracking (docs/trajectory.md). The shield presets run
-  //! unmasked, as they were measured. `policy` stays empty.
+  //! greedy 3 cm clear of every obstacle, ending with the exact goal shot (finish_m 3), and
+  //! without the clearance where no plan keeps it, for tracking (docs/trajectory.md). The shield
+  //! presets run unmasked, as they were measured. `policy` stays empty.
   static RlPlannerConfig preset(const std::string& name);
   static std::vector<std::string> preset_names();
 };
