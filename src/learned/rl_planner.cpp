@@ -56,8 +56,10 @@ void RlPlanner::init(const rl::Checkpoint& policy) {
     shot_env_config_ = env_config_;
     shot_env_config_.collision.safety_margin_m += config_.goal_shot.margin_m;
   }
+  // Without any margin: the evaluation's own checker, even for a policy trained with one.
   loose_env_config_ = detail::planning_env_config(policy, config_.max_steps, config_.action_mask,
                                                   0.0, "RlPlannerConfig");
+  loose_env_config_.collision.safety_margin_m = 0.0;
   loose_shot_env_config_ = loose_env_config_;
   loose_shot_env_config_.collision.safety_margin_m += config_.goal_shot.margin_m;
 }
@@ -163,7 +165,7 @@ bool RlPlanner::rollout(ActionChunking& env, ParkingEnv& inner, const ParkingEnv
 PlanResult RlPlanner::plan(const Scenario& scenario, const PlanOptions& options) {
   without_clearance_ = false;
   PlanResult kept = plan_in(scenario, options, env_config_, shot_env_config_);
-  const bool fallback = config_.clearance_m > 0.0 && config_.clearance_fallback;
+  const bool fallback = config_.clearance_fallback && env_config_.collision.safety_margin_m > 0.0;
   if (!fallback ||
       (kept.status != PlanStatus::NoPath && kept.status != PlanStatus::StartInCollision))
     return kept;

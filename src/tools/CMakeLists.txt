@@ -45,3 +45,6 @@ install(FILES ${PROJECT_SOURCE_DIR}/models/generalist/policy.pbck
 # The ParkBench-trained policy of the paper's table, by name (--policy <share>/models/...).
 install(FILES ${PROJECT_SOURCE_DIR}/models/ppo_cl_chunk_demo/policy.pbck
         DESTINATION ${PARKBENCH_DATA_SUBDIR}/models/ppo_cl_chunk_demo)
+# The policy trained 3 cm clear of every obstacle, for plans a tracker drives (--policy ...).
+install(FILES ${PROJECT_SOURCE_DIR}/models/clearance/policy.pbck
+        DESTINATION ${PARKBENCH_DATA_SUBDIR}/models/clearance)

@@ -1,11 +1,13 @@
-// The two shipped policies, with the success, distance and pivot figures docs/results.md reports
+// The shipped policies, with the success, distance and pivot figures docs/results.md reports
 // as floors and ceilings a regression breaks (planning time is measured by
 // benchmarks/bench_rl_planner.cpp, not here): the ParkBench-trained policy of the paper's table
-// on its 51 training scenes, and the default policy, trained on generated scenes only.
+// on its 51 training scenes, the default policy, trained on generated scenes only, and the one
+// trained 3 cm clear of every obstacle.
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <memory>
 
+#include "parkbench/core/collision.hpp"
 #include "parkbench/eval/evaluation.hpp"
 #include "parkbench/io/scenario_io.hpp"
 #include "parkbench/learned/rl_planner.hpp"
@@ -68,4 +70,28 @@ TEST_CASE("The default policy parks in ParkBench scenes it never trained on",
   const score::Summary retry = run(scenes, "retry", "generalist");
   CHECK(retry.successes >= 43);
   CHECK(retry.mean_distance_m <= 20.0);
+}
+
+TEST_CASE("The clearance policy plans 3 cm clear of every obstacle, by its own env",
+          "[evaluation][shipped]") {
+  // models/clearance/README.md: masked greedy it parks 4 of the 5 bundled scenes (one of slack
+  // for other compilers), and its plans keep the 3 cm it trained with.
+  const std::vector<Scenario> bundled = load_scenario_dir(test::bundled_dir());
+  REQUIRE(bundled.size() == 5);
+  CHECK(run(bundled, "greedy", "clearance").successes >= 3);
+  RlPlannerConfig config;
+  config.policy = (test::bundled_dir().parent_path() / "models/clearance/policy.pbck").string();
+  RlPlanner planner(config);
+  REQUIRE(planner.env_config().collision.safety_margin_m == Approx(0.03));
+  CollisionConfig three_cm;
+  three_cm.safety_margin_m = 0.03;
+  int planned = 0;
+  for (const Scenario& s : bundled) {
+    const PlanResult r = planner.plan(s, {});
+    if (r.status != PlanStatus::Success) continue;
+    ++planned;
+    const CollisionChecker clear(s, planner.env_config().vehicle, three_cm);
+    for (const PathPoint& p : r.path) CHECK_FALSE(clear.collides(p.pose));
+  }
+  CHECK(planned >= 3);
 }

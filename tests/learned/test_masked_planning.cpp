@@ -140,6 +140,30 @@ TEST_CASE("Masked RL planner: clearance_fallback plans without the clearance whe
   CHECK_FALSE(masked_planning_crashes(kept, open, strict.env_config()));
 }
 
+TEST_CASE("Masked RL planner: clearance_fallback drops a policy's own training margin too",
+          "[rl_planner][action_mask]") {
+  // The same tight start, for a policy trained with a 10 cm collision margin and no clearance
+  // asked: its margin cannot be kept there either, and the fallback plans under the
+  // evaluation's checker, as for the policy without a margin.
+  const Scenario tight = masked_planning_wall_scene("tight", 4.0, 1.05, -3.0, 12.0);
+  const rl::Checkpoint policy = test::untrained_policy(tight, 5);
+  rl::Checkpoint wide = policy;
+  wide.env.collision.safety_margin_m = 0.1;
+  RlPlannerConfig config = masked_planner_config(ActionMaskKind::Exact, 200);
+  config.goal_shot.enabled = config.goal_shot.exact = true;
+  const PlanResult reference = RlPlanner(policy, config).plan(tight, {});
+  CHECK(RlPlanner(wide, config).plan(tight, {}).status == PlanStatus::StartInCollision);
+  config.clearance_fallback = true;
+  RlPlanner falling_back(wide, config);
+  const PlanResult r = falling_back.plan(tight, {});
+  INFO(r.message);
+  CHECK(falling_back.without_clearance());
+  CHECK(r.status == reference.status);
+  REQUIRE(r.path.size() == reference.path.size());
+  for (std::size_t i = 0; i < r.path.size(); ++i)
+    CHECK(r.path[i].pose.x == reference.path[i].pose.x);
+}
+
 TEST_CASE("Masked RL planner: the unmasked rollout wherever nothing is masked",
           "[rl_planner][action_mask]") {
   // Far from every obstacle the mask allows everything: both rollouts are the same, step by step.

@@ -117,7 +117,7 @@ private:
   HybridAStarConfig shot_costs_;  // the exact shot's path costs and spacing: Hybrid A*'s defaults
   std::vector<int> shot_actions_;
   EnvConfig shot_env_config_;  // env_config_ with the shot's margin
-  // The two without config_.clearance_m, for clearance_fallback.
+  // The two without any collision margin (the evaluation's checker), for clearance_fallback.
   EnvConfig loose_env_config_, loose_shot_env_config_;
   bool without_clearance_{false};
   bool ended_with_shot_{false};

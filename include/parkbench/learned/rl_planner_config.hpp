@@ -124,8 +124,9 @@ struct RlPlannerConfig {
   //! margin: under the mask no primitive comes closer, so a tracker that stays within this of
   //! the plan drives it without contact (docs/trajectory.md). 0: the policy's own env.
   double clearance_m{0.0};
-  //! Where no rollout keeps clearance_m (or the start lies within it), plan again without it in
-  //! the time left, so that the planner parks wherever it parks without the clearance.
+  //! Where no rollout keeps the planning margin, clearance_m plus the policy's own collision
+  //! margin (or the start lies within it), plan again without any in the time left, so that the
+  //! planner parks wherever it parks under the evaluation's checker.
   bool clearance_fallback{false};
   RlShieldConfig shield{};
   RlGoalShotConfig goal_shot{};
