@@ -9,5 +9,6 @@ foreach(source ${bench_sources})
   target_compile_definitions(${name} PRIVATE
     PARKBENCH_BENCH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared/parkbench/rear_in"
     PARKBENCH_BENCH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios"
-    PARKBENCH_BENCH_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+    PARKBENCH_BENCH_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
+    PARKBENCH_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()

@@ -122,7 +122,7 @@ BENCHMARK(BM_TrainE2E)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTi
 
 void BM_TrainE2EGeneralist(benchmark::State& state) {
   TrainConfig config =
-      io::load_config<TrainConfig>(PARKBENCH_BENCH_MODELS_DIR "/../configs/generalist.json");
+      io::load_config<TrainConfig>(PARKBENCH_BENCH_SOURCE_DIR "/configs/generalist.json");
   config.num_threads = static_cast<int>(state.range(0));
   config.ppo.n_epochs = static_cast<int>(state.range(1));
   config.total_env_steps = std::int64_t{1} << 40;
@@ -133,7 +133,7 @@ void BM_TrainE2EGeneralist(benchmark::State& state) {
   config.validation.every_updates = 0;  // needs generated validation scenes
   config.expert.enabled = false;        // the pipeline's phase, not the trainer's
   config.demonstrations =
-      PARKBENCH_BENCH_MODELS_DIR "/../experiments/ppo_cl_chunk_demo/demonstrations.json";
+      PARKBENCH_BENCH_SOURCE_DIR "/experiments/ppo_cl_chunk_demo/demonstrations.json";
   Trainer trainer(config, worlds());
   StopAfterOne stop;
   for (int i = 0; i < 3; ++i) trainer.train(stop);  // warm-up

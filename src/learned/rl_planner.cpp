@@ -57,8 +57,7 @@ void RlPlanner::init(const rl::Checkpoint& policy) {
     shot_env_config_.collision.safety_margin_m += config_.goal_shot.margin_m;
   }
   // Without any margin: the evaluation's own checker, even for a policy trained with one.
-  loose_env_config_ = detail::planning_env_config(policy, config_.max_steps, config_.action_mask,
-                                                  0.0, "RlPlannerConfig");
+  loose_env_config_ = env_config_;
   loose_env_config_.collision.safety_margin_m = 0.0;
   loose_shot_env_config_ = loose_env_config_;
   loose_shot_env_config_.collision.safety_margin_m += config_.goal_shot.margin_m;
