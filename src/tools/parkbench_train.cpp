@@ -1,8 +1,8 @@
 // parkbench_train: trains the RL planner with PPO, action chunking and the curriculum
 // (paper appendix F, Algorithm 1), in one pipeline (train_pipeline.hpp). See docs/training.md.
 //
-//   parkbench_train --config FILE --out RUN_DIR [--resume] [--threads N] [--seed S]
-//                   [--total-steps N] [--set K=V,..] [--print-config] [--verbose]
+//   parkbench_train --config FILE --out RUN_DIR [--resume | --reuse RUN_DIR] [--threads N]
+//                   [--seed S] [--total-steps N] [--set K=V,..] [--print-config] [--verbose]
 //   parkbench_train --scenarios DIR --config FILE --out RUN_DIR [--init CKPT]
 //                   [--demos FILE [--bc-only]] [...]
 //   parkbench_train --export CKPT --out POLICY.pbck
@@ -43,7 +43,8 @@ using namespace parkbench::cli;
 namespace {
 
 constexpr const char* kUsage =
-    "usage: parkbench_train --config FILE --out RUN_DIR [--resume] [--threads N]\n"
+    "usage: parkbench_train --config FILE --out RUN_DIR [--resume | --reuse RUN_DIR]\n"
+    "                       [--threads N]\n"
     "         (a config with a 'scenes' section: the whole pipeline, docs/generalist.md)\n"
     "       parkbench_train --scenarios DIR --config FILE --out RUN_DIR [--resume]\n"
     "                       [--threads N] [--seed S] [--total-steps N] [--verbose]\n"
@@ -53,7 +54,7 @@ constexpr const char* kUsage =
 
 //! The command line, parsed.
 struct Flags {
-  std::optional<std::string> scenarios, config, out, demos, export_checkpoint, init;
+  std::optional<std::string> scenarios, config, out, demos, export_checkpoint, init, reuse;
   std::vector<std::string> set;  //!< every --set, applied in order
   std::optional<int> threads;
   std::optional<long> total_steps;
@@ -74,6 +75,11 @@ void declare(CLI::App& app, Flags& f) {
   app.add_flag("--resume", f.resume,
                "continue the run in RUN_DIR from its newest checkpoint on a boundary\n"
                "(docs/training.md, \"Exact resume\")");
+  auto* reuse = app.add_option("--reuse", f.reuse,
+                               "a fresh run takes RUN_DIR's generated scenes, and its expert\n"
+                               "demonstrations when made from the same scenes, env and expert\n"
+                               "sections (docs/training.md, \"Reusing a run's inputs\")")
+                    ->type_name("RUN_DIR");
   add_threads(app, f.threads, "threads stepping the envs (default: the config's)");
   add_seed(app, f.seed, "the run's seed (default: the config's)");
   // Bounds checked here, so that a bad value names the flag rather than the config field.
@@ -104,6 +110,7 @@ void declare(CLI::App& app, Flags& f) {
                "filled in) as JSON and exit; no run folder is touched");
   add_verbose(app, f.verbose);
   init->excludes("--resume");
+  reuse->excludes("--resume");
   // Moved flags, left out of --help (an empty group hides them).
   app.add_option("--env", f.env, "")->group("");
   app.add_option("--bc-epochs", f.bc_epochs, "")->group("");
@@ -131,7 +138,7 @@ std::string run_identity(const CLI::App& app, const rl::TrainConfig& config) {
   rl::TrainConfig compared = config;
   compared.num_threads = 1;  // threads per rank may differ by machine: they never change results
   std::string text = nlohmann::json(compared).dump();
-  for (const char* option : {"scenarios", "demos", "init"}) {
+  for (const char* option : {"scenarios", "demos", "init", "reuse"}) {
     const CLI::Option* o = app.get_option(std::string("--") + option);
     text += std::string("\n") + option + " " + (o->count() ? o->as<std::string>() : "-");
   }
@@ -145,6 +152,7 @@ void check_train_outputs(const Flags& flags) {
   if (!flags.out) return;
   std::vector<PathFlag> inputs;
   if (flags.scenarios) inputs.push_back({"--scenarios", *flags.scenarios, true});
+  if (flags.reuse) inputs.push_back({"--reuse", *flags.reuse, true});
   for (const auto& [flag, file] : {std::pair{"--config", &flags.config},
                                    {"--demos", &flags.demos},
                                    {"--init", &flags.init},
@@ -233,6 +241,7 @@ int train_main(int argc, char** argv) {
   plan.run_dir = *flags.out;
   plan.clone_demos = flags.demos.value_or("");
   plan.init = flags.init.value_or("");
+  plan.reuse = flags.reuse.value_or("");
   plan.resume = flags.resume;
   plan.bc_only = flags.bc_only;
   return train_pipeline(std::move(plan), comm);

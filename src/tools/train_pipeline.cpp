@@ -19,6 +19,7 @@
 #include "parkbench/rl/trainer.hpp"
 #include "parkbench/train/dagger_rounds.hpp"
 #include "parkbench/train/expert_phases.hpp"
+#include "parkbench/train/reused_inputs.hpp"
 #include "parkbench/train/scene_cache.hpp"
 #include "parkbench/train/training_scenes.hpp"
 #include "run_folder.hpp"
@@ -132,6 +133,17 @@ public:
 
 void log_line(const std::string& line) { spdlog::info("{}", line); }
 
+//! What --reuse took, and why it left the demonstrations behind.
+void log_reused(const train::ReusedInputs& reused, const TrainPlan& plan) {
+  spdlog::info("--reuse: {} generated scene sets copied from {}", reused.scene_sets,
+               plan.reuse.string());
+  if (reused.demonstrations)
+    spdlog::info("--reuse: the expert's demonstrations copied from {}", plan.reuse.string());
+  else
+    spdlog::info("--reuse: the expert's demonstrations not taken ({}){}", reused.why_not,
+                 plan.config.expert.enabled ? "; the expert searches them" : "");
+}
+
 //! The config's sections that contradict each other or the run.
 void check_plan(const TrainPlan& plan, const mpi::Communicator& comm) {
   const rl::TrainConfig& config = plan.config;
@@ -160,6 +172,7 @@ void check_plan(const TrainPlan& plan, const mpi::Communicator& comm) {
     // A start killed before it made anything to resume left at most its record of the sources:
     // a fresh start replaces it.
     if (!plan.resume) fs::remove(run_dir / "sources.json");
+    if (!plan.reuse.empty()) log_reused(train::reuse_run_inputs(config, plan.reuse, run_dir), plan);
     train::check_run_sources(config, run_dir, false);
   });
 }

@@ -21,6 +21,7 @@ struct TrainPlan {
   std::filesystem::path run_dir;  //!< --out
   std::string clone_demos{};      //!< --demos FILE: cloned on before PPO (else the expert's)
   std::string init{};             //!< --init CKPT: the first network weights ("" = fresh)
+  std::filesystem::path reuse{};  //!< --reuse RUN_DIR: scenes and demonstrations taken from it
   bool resume{false};             //!< --resume
   bool bc_only{false};            //!< --bc-only: stop after the behaviour cloning
 };

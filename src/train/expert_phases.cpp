@@ -144,7 +144,7 @@ void behaviour_clone_phase(rl::Trainer& trainer, const std::vector<rl::Demonstra
   say(log, "cloned policy written to " + (run_dir / "bc_policy.pbck").string());
 }
 
-void check_run_sources(const rl::TrainConfig& config, const fs::path& run_dir, bool write) {
+nlohmann::json run_sources(const rl::TrainConfig& config) {
   rl::SceneSources scenes = config.scenes;
   rl::SceneSources validation = config.validation.scenes;
   rl::ExpertConfig expert = config.expert;
@@ -161,6 +161,11 @@ void check_run_sources(const rl::TrainConfig& config, const fs::path& run_dir, b
     dagger.start_fraction = 0.0;  // where episodes start, not how a round is made or cached
     record["dagger"] = dagger;
   }
+  return record;
+}
+
+void check_run_sources(const rl::TrainConfig& config, const fs::path& run_dir, bool write) {
+  const nlohmann::json record = run_sources(config);
   const fs::path file = run_dir / "sources.json";
   if (!fs::exists(file)) {
     if (write) io::write_file_atomically(file, record.dump(2) + "\n");

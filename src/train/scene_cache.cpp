@@ -133,9 +133,10 @@ SetMaker cached_set_maker(SetMaker inner, const std::filesystem::path& dir, int*
              const rl::GeneratedScenes& set, const rl::SceneSources& sources) {
     const std::string key = generated_set_key(set, sources, *configs);
     const std::string level = set.level.empty() ? "default" : set.level;
+    // A set and its mirror image (the same seed) have files of their own.
     const std::filesystem::path file =
         dir / ("set_" + set.family + "_" + level + "_" + std::to_string(set.seed) + "_" +
-               std::to_string(set.n) + ".bin");
+               std::to_string(set.n) + (set.mirror ? "_mirror" : "") + ".bin");
     if (std::optional<SceneSet> hit = load_scene_cache(file, key)) {
       if (cached) ++*cached;
       return std::move(hit->scenes);

@@ -35,8 +35,8 @@ train::SetMaker bundled_maker(int* calls = nullptr) {
     std::vector<Scenario> out;
     for (int i = 0; i < set.n; ++i) {
       Scenario s = bundled[static_cast<std::size_t>(i) % bundled.size()];
-      s.name =
-          set.family + "_" + set.level + "_" + std::to_string(set.seed) + "_" + std::to_string(i);
+      s.name = set.family + "_" + set.level + "_" + std::to_string(set.seed) + "_" +
+               std::to_string(i) + (set.mirror ? "_mirror" : "");
       out.push_back(s);
     }
     return out;
@@ -354,6 +354,16 @@ TEST_CASE("The scene cache gives back each generated set bit for bit, only for i
   train::make_scene_set(sources, train::cached_set_maker(bundled_maker(&calls), dir, &cached));
   CHECK(cached == 1);
   CHECK(calls == 1);
+  // A set and its mirror image are both kept: the second start makes neither again.
+  sources.generated.push_back(sources.generated[0]);
+  sources.generated.back().mirror = true;
+  train::make_scene_set(sources, train::cached_set_maker(bundled_maker(&calls), dir, &cached));
+  CHECK(fs::exists(dir / "set_parallel_easy_3_3_mirror.bin"));
+  calls = cached = 0;
+  train::make_scene_set(sources, train::cached_set_maker(bundled_maker(&calls), dir, &cached));
+  CHECK(calls == 0);
+  CHECK(cached == 3);
+  sources.generated.pop_back();
   // A damaged file is an error naming it.
   const fs::path file = dir / "set_parallel_easy_3_3.bin";
   std::string bytes = io::read_file(file);

@@ -1,7 +1,8 @@
 // The one-command pipeline through parkbench_train with tests/data/generalist_smoke.json (a few
 // generated scenes, a few updates, three DAgger rounds): every phase runs and leaves its files; an
 // interrupted run resumed with --resume ends bit-identical to an uninterrupted one; a run folder
-// is never restarted by accident; a config that trains on validation seeds is refused. Skipped
+// is never restarted by accident; --reuse takes another run's scenes and demonstrations where the
+// config would make them the same way; a config that trains on validation seeds is refused. Skipped
 // when the tool has not been built.
 #include <catch2/catch.hpp>
 #include <cstdlib>
@@ -130,4 +131,64 @@ TEST_CASE("parkbench_train runs the whole pipeline from a config and resumes it 
   fs::remove(bad_file);
   fs::remove_all(a);
   fs::remove_all(b);
+}
+
+TEST_CASE("parkbench_train --reuse takes another run's scenes and demonstrations, and only those",
+          "[pipeline][cli][reuse]") {
+  if (!fs::exists(test::bin_dir() / "parkbench_train")) {
+    WARN("parkbench_train not built; skipping");
+    return;
+  }
+  const std::string config = "--config " + smoke_config().string();
+  const fs::path a = fresh("parkbench_test_reuse_a");
+  const Run first = run_train(config + " --out " + a.string());
+  INFO(first.output);
+  REQUIRE(first.code == 0);
+  REQUIRE(first.output.find("demonstrations: part 1/") != std::string::npos);
+
+  // Same config: nothing is generated or searched again, and the run ends as the first did.
+  const fs::path b = fresh("parkbench_test_reuse_b");
+  const Run reused = run_train(config + " --out " + b.string() + " --reuse " + a.string());
+  INFO(reused.output);
+  REQUIRE(reused.code == 0);
+  CHECK(reused.output.find("--reuse: 3 generated scene sets copied from") != std::string::npos);
+  CHECK(reused.output.find("--reuse: the expert's demonstrations copied") != std::string::npos);
+  CHECK(reused.output.find("3 generated sets read from") != std::string::npos);
+  CHECK(reused.output.find("generating") == std::string::npos);
+  CHECK(reused.output.find("demonstrations: part") == std::string::npos);
+  CHECK(reused.output.find("behaviour cloning on") != std::string::npos);  // not taken
+  CHECK(io::read_file(a / "demonstrations.json") == io::read_file(b / "demonstrations.json"));
+  CHECK(io::read_file(a / "sources.json") == io::read_file(b / "sources.json"));
+  const fs::path end_a = rl::latest_checkpoint(a), end_b = rl::latest_checkpoint(b);
+  CHECK(end_a.filename() == end_b.filename());
+  CHECK(rl::load_checkpoint(end_a).network == rl::load_checkpoint(end_b).network);
+
+  // Another env: the scenes are still taken (their cache key is the scene request), the
+  // demonstrations are searched again under the new env.
+  const fs::path c = fresh("parkbench_test_reuse_c");
+  const Run other = run_train(config + " --set env/collision/safety_margin_m=0.01 --total-steps 1" +
+                              " --out " + c.string() + " --reuse " + a.string());
+  INFO(other.output);
+  REQUIRE(other.code == 0);
+  CHECK(other.output.find("not taken (" + (a / "sources.json").string() +
+                          " records another 'env' section); the expert searches them") !=
+        std::string::npos);
+  CHECK(other.output.find("3 generated sets read from") != std::string::npos);
+  CHECK(other.output.find("demonstrations: part 1/") != std::string::npos);
+
+  // Refused before any work: a folder that is not a run, --out itself, and with --resume.
+  const fs::path d = fresh("parkbench_test_reuse_d");
+  const Run not_run =
+      run_train(config + " --out " + d.string() + " --reuse " + (a / "scenes").string());
+  CHECK(not_run.code == 1);
+  CHECK(not_run.output.find("no sources.json, so not a parkbench_train run folder") !=
+        std::string::npos);
+  const Run itself = run_train(config + " --out " + a.string() + " --reuse " + a.string());
+  CHECK(itself.code == 1);
+  CHECK(itself.output.find("is the input folder") != std::string::npos);
+  const Run with_resume =
+      run_train(config + " --out " + b.string() + " --resume --reuse " + a.string());
+  CHECK(with_resume.code == 1);
+  CHECK(with_resume.output.find("excludes") != std::string::npos);
+  for (const fs::path& dir : {a, b, c, d}) fs::remove_all(dir);
 }

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
@@ -55,9 +56,13 @@ void behaviour_clone_phase(rl::Trainer& trainer, const std::vector<rl::Demonstra
                            std::uint64_t seed, const std::filesystem::path& run_dir,
                            const std::string& config_json, const LogFn& log = {});
 
-//! The run folder's record of what it was made from: the scene sources, the validation scenes,
-//! the expert settings, the env and the chunking, as JSON (thread counts left out: they change
-//! no result). When RUN_DIR/sources.json exists the config must match it (else parkbench::Error
+//! What a run folder is made from: the scene sources, the validation scenes, the expert
+//! settings, the env and the chunking (and the DAgger rounds when used), as JSON, thread counts
+//! left out (they change no result).
+nlohmann::json run_sources(const rl::TrainConfig& config);
+
+//! The run folder's record of run_sources(), RUN_DIR/sources.json. When it exists the config
+//! must match it (else parkbench::Error
 //! naming the section that changed), so cached scenes, demonstrations and checkpoints are never
 //! mixed with another config's; when it does not and `write`, it is written (parkbench_train
 //! does so once the scenes are made, so a config that fails there leaves no record).

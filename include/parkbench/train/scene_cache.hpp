@@ -18,7 +18,8 @@ void save_scene_cache(const std::filesystem::path& file, const std::string& key,
 //! parkbench::Error naming the file when it is damaged (bad magic, truncated, checksum).
 std::optional<SceneSet> load_scene_cache(const std::filesystem::path& file, const std::string& key);
 
-//! `inner` with a cache per generated set in `dir` (set_<family>_<level>_<seed>_<n>.bin): a set
+//! `inner` with a cache per generated set in `dir` (set_<family>_<level>_<seed>_<n>.bin, with
+//! _mirror before .bin for a mirrored set): a set
 //! is read when its file holds the same request, else made and written at once, so a run
 //! interrupted while generating resumes with the sets already made. The key is
 //! generated_set_key(): the request and the resolved generator settings it depends on.
