@@ -3,12 +3,13 @@
 //                  transitions of real ParkBench observations; samples/s = 10 * 1024 / time.
 //   BM_TrainE2E/T  Trainer::train() with the defaults (8 envs, h = 4, 128 steps per env, 10
 //                  epochs) on real scenes, T threads: primitive env steps/s, collection + update.
-//   BM_TrainE2EGeneralist/T/E  the same with configs/generalist.json's settings (PPO with
+//   BM_TrainE2EGeneralist/T/E/B  the same with configs/generalist.json's settings (PPO with
 //                  target_kl and the cloning term, network, env with the exact action mask,
 //                  automatic curriculum, 8 envs) on the ParkBench scenes with their bundled
 //                  demonstrations; validation off (profiled apart, docs/training_speed.md); T
-//                  threads, E PPO epochs.
-// Target: >= 20,000 primitive env steps/s end to end on 2 threads. Run:
+//                  threads, E PPO epochs of minibatches of B.
+// Target: >= 55,000 primitive env steps/s end to end on 2 threads with the recipe
+// (BM_TrainE2EGeneralist/2/4/512). Run:
 //   cmake -B build -DCMAKE_BUILD_TYPE=Release -DPARKBENCH_BUILD_BENCHMARKS=ON
 //   cmake --build build --target bench_ppo
 //   build/bin/bench_ppo --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
@@ -125,6 +126,7 @@ void BM_TrainE2EGeneralist(benchmark::State& state) {
       io::load_config<TrainConfig>(PARKBENCH_BENCH_SOURCE_DIR "/configs/generalist.json");
   config.num_threads = static_cast<int>(state.range(0));
   config.ppo.n_epochs = static_cast<int>(state.range(1));
+  config.ppo.batch_size = static_cast<int>(state.range(2));
   config.total_env_steps = std::int64_t{1} << 40;
   config.seed = 11;
   // The recipe as the default policy trains it (experiments/real_lots_demos): with the mask, whose
@@ -142,11 +144,12 @@ void BM_TrainE2EGeneralist(benchmark::State& state) {
   state.counters["env_steps_per_s"] = benchmark::Counter(
       static_cast<double>(trainer.env_steps() - before), benchmark::Counter::kIsRate);
 }
-// Arguments: threads, PPO epochs (the recipe's 10, and the 4 of experiments/sample_efficiency).
+// Arguments: threads, PPO epochs, minibatch: the recipe's 4 of 512, and the 10 of 256 that the
+// default policy trained with (experiments/generalist, experiments/real_lots_demos).
 BENCHMARK(BM_TrainE2EGeneralist)
-    ->Args({1, 10})
-    ->Args({2, 10})
-    ->Args({2, 4})
+    ->Args({1, 4, 512})
+    ->Args({2, 4, 512})
+    ->Args({2, 10, 256})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(4.0);

@@ -58,9 +58,14 @@ ReusedInputs reuse_run_inputs(const rl::TrainConfig& config, const fs::path& fro
     reused.why_not = "the config runs no expert";
     return reused;
   }
-  // The demonstrations depend on the training scenes, the env and the expert settings alone.
-  const nlohmann::json recorded = io::read_config_json(sources);
-  const nlohmann::json wanted = run_sources(config);
+  // The demonstrations depend on the training scenes, the env and the expert's search settings
+  // alone: the cloning's epochs and learning rate act after them.
+  nlohmann::json recorded = io::read_config_json(sources);
+  nlohmann::json wanted = run_sources(config);
+  for (nlohmann::json* record : {&recorded, &wanted})
+    if (record->contains("expert") && (*record)["expert"].is_object())
+      for (const char* cloning : {"bc_epochs", "bc_learning_rate"})
+        (*record)["expert"].erase(cloning);
   for (const char* section : {"scenes", "env", "expert"})
     if (!recorded.contains(section) || recorded[section] != wanted[section]) {
       reused.why_not = sources.string() + " records another '" + section + "' section";

@@ -348,15 +348,15 @@ SmoothedPath smooth_path(const std::vector<PathPoint>& path, const Scenario& sce
       aim = &scenario.target;
   }
   // Smoothed with the largest window that is clear, ending at `end` (null: the piece's own end);
-  // `collided` is set where a window's curve collided.
+  // `collided` (if given) is set where a window's curve collided.
   auto smooth_to = [&](const Piece& piece, const CollisionChecker& checker, const Pose* end,
-                       bool& collided) {
+                       bool* collided) {
     // Halving the window until one is clear: a smaller window hugs the planner's path closer.
     for (double w = config.window_m; w >= config.min_window_m * (1.0 - 1e-9); w *= 0.5) {
       SmoothedSegment smoothed = detail::smooth_segment(piece, w, config.step_m, vehicle, end);
       if (smoothed.points.empty()) continue;
       if (collides_with(checker, smoothed.points)) {
-        collided = true;
+        if (collided) *collided = true;
         continue;
       }
       smoothed.outcome = w == config.window_m ? SegmentOutcome::Smoothed : SegmentOutcome::Repaired;
@@ -374,13 +374,13 @@ SmoothedPath smooth_path(const std::vector<PathPoint>& path, const Scenario& sce
     const SmoothedSegment kept = detail::keep_segment(piece, vehicle);
     if (kept.length_m() < config.min_segment_m) return keep(piece, SegmentOutcome::Short);
     const CollisionChecker& checker = kept_by(piece);
-    bool aimed_collided = false;  // no reason to cut the piece: its own end is tried next
-    if (last && aim && smooth_to(piece, checker, aim, aimed_collided)) {
+    // An aimed curve that collides is no reason to cut the piece: its own end is tried next.
+    if (last && aim && smooth_to(piece, checker, aim, nullptr)) {
       out.on_target = true;
       return;
     }
     bool collided = false;
-    if (smooth_to(piece, checker, nullptr, collided)) return;
+    if (smooth_to(piece, checker, nullptr, &collided)) return;
     if (!collided && depth < kMaxSplitDepth) {
       std::size_t cut = 0;
       double jump = 1e-9;

@@ -17,8 +17,11 @@ namespace fs = std::filesystem;
 
 namespace {
 // The shipped recipe, the test fixture, and the experiments' variants (overrides of the recipe).
+// "v2" is the run of experiments/generalist/: the recipe with its 10 epochs of minibatches of
+// 256, which every recorded variant pins.
 fs::path recipe_config(const std::string& name) {
   if (name == "generalist") return test::repo_dir() / "configs/generalist.json";
+  if (name == "v2") return test::repo_dir() / "experiments/generalist/config.json";
   if (name == "generalist_smoke") return test::repo_dir() / "tests/data/generalist_smoke.json";
   return test::repo_dir() / "experiments" / name / "config.json";
 }
@@ -52,7 +55,7 @@ TEST_CASE("configs/generalist.json: all four families, training seeds only, no P
   CHECK(families == std::set<std::string>{"angled", "head_in", "parallel", "rear_in"});
   CHECK(dead_ends == families);  // v2: every family also learns the aisle's dead end
   // The DAgger candidate is v2 plus its rounds, nothing else: their effect is measured alone.
-  nlohmann::json v2 = g,
+  nlohmann::json v2 = io::load_config<rl::TrainConfig>(recipe_config("v2")),
                  with_rounds = io::load_config<rl::TrainConfig>(recipe_config("generalist_dagger"));
   CHECK(with_rounds["dagger"]["every_updates"].get<int>() > 0);
   with_rounds.erase("dagger");
@@ -60,7 +63,7 @@ TEST_CASE("configs/generalist.json: all four families, training seeds only, no P
 }
 
 TEST_CASE("The generalist ablation configs are v2 with one change each", "[pipeline][config]") {
-  const nlohmann::json v2 = io::load_config<rl::TrainConfig>(recipe_config("generalist"));
+  const nlohmann::json v2 = io::load_config<rl::TrainConfig>(recipe_config("v2"));
   // The sections and keys (two levels deep) in which a config's effective JSON differs from v2's.
   const auto changed = [&](const char* name) {
     const nlohmann::json c = io::load_config<rl::TrainConfig>(recipe_config(name));  // validates
@@ -73,6 +76,8 @@ TEST_CASE("The generalist ablation configs are v2 with one change each", "[pipel
     }
     return paths;
   };
+  // The recipe now: v2 with 4 epochs of minibatches of 512 (experiments/sample_efficiency).
+  CHECK(changed("generalist") == std::set<std::string>{"/ppo/batch_size", "/ppo/n_epochs"});
   CHECK(changed("generalist_seed1") == std::set<std::string>{"/seed"});
   // One primitive per decision instead of v2's chunks of 4; the demonstrations replay either way.
   CHECK(changed("generalist_no_chunking") == std::set<std::string>{"/chunking/horizon"});

@@ -163,6 +163,15 @@ TEST_CASE("parkbench_train --reuse takes another run's scenes and demonstrations
   CHECK(end_a.filename() == end_b.filename());
   CHECK(rl::load_checkpoint(end_a).network == rl::load_checkpoint(end_b).network);
 
+  // Other cloning settings: the demonstrations are still the same search's.
+  const fs::path e = fresh("parkbench_test_reuse_e");
+  const Run cloning = run_train(config + " --set expert/bc_epochs=1 --total-steps 1 --out " +
+                                e.string() + " --reuse " + a.string());
+  INFO(cloning.output);
+  REQUIRE(cloning.code == 0);
+  CHECK(cloning.output.find("--reuse: the expert's demonstrations copied") != std::string::npos);
+  CHECK(cloning.output.find("demonstrations: part") == std::string::npos);
+
   // Another env: the scenes are still taken (their cache key is the scene request), the
   // demonstrations are searched again under the new env.
   const fs::path c = fresh("parkbench_test_reuse_c");
@@ -190,5 +199,5 @@ TEST_CASE("parkbench_train --reuse takes another run's scenes and demonstrations
       run_train(config + " --out " + b.string() + " --resume --reuse " + a.string());
   CHECK(with_resume.code == 1);
   CHECK(with_resume.output.find("excludes") != std::string::npos);
-  for (const fs::path& dir : {a, b, c, d}) fs::remove_all(dir);
+  for (const fs::path& dir : {a, b, c, d, e}) fs::remove_all(dir);
 }

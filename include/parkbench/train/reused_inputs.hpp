@@ -22,7 +22,8 @@ struct ReusedInputs {
 //! - every generated scene set: each file carries the request it was made for
 //!   (train/scene_cache.hpp), so a set the config asks for differently is made again;
 //! - the expert's demonstrations, when `from`'s sources.json records the same 'scenes', 'env'
-//!   and 'expert' sections as `config` and `config` runs the expert.
+//!   and 'expert' sections as `config` (the cloning's bc_epochs and bc_learning_rate aside) and
+//!   `config` runs the expert.
 //! Not the cloned policy, checkpoints or DAgger rounds: they depend on the network, --init and
 //! the seed. Throws parkbench::Error naming `from` when it has no sources.json (not a
 //! parkbench_train run folder) or is `run_dir` itself.
