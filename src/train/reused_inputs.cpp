@@ -32,7 +32,7 @@ std::vector<fs::path> files_in(const fs::path& dir, const std::string& prefix,
         entry.path().extension() == extension)
       files.push_back(entry.path());
   }
-  std::sort(files.begin(), files.end());  // a fixed order, so that the log reads the same
+  std::sort(files.begin(), files.end());  // the listing's order is the file system's
   return files;
 }
 

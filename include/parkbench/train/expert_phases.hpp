@@ -62,10 +62,10 @@ void behaviour_clone_phase(rl::Trainer& trainer, const std::vector<rl::Demonstra
 nlohmann::json run_sources(const rl::TrainConfig& config);
 
 //! The run folder's record of run_sources(), RUN_DIR/sources.json. When it exists the config
-//! must match it (else parkbench::Error
-//! naming the section that changed), so cached scenes, demonstrations and checkpoints are never
-//! mixed with another config's; when it does not and `write`, it is written (parkbench_train
-//! does so once the scenes are made, so a config that fails there leaves no record).
+//! must match it (else parkbench::Error naming the section that changed), so cached scenes,
+//! demonstrations and checkpoints are never mixed with another config's; when it does not and
+//! `write`, it is written (parkbench_train does so once the scenes are made, so a config that
+//! fails there leaves no record).
 void check_run_sources(const rl::TrainConfig& config, const std::filesystem::path& run_dir,
                        bool write = true);
 

@@ -19,12 +19,11 @@ void save_scene_cache(const std::filesystem::path& file, const std::string& key,
 std::optional<SceneSet> load_scene_cache(const std::filesystem::path& file, const std::string& key);
 
 //! `inner` with a cache per generated set in `dir` (set_<family>_<level>_<seed>_<n>.bin, with
-//! _mirror before .bin for a mirrored set): a set
-//! is read when its file holds the same request, else made and written at once, so a run
-//! interrupted while generating resumes with the sets already made. The key is
-//! generated_set_key(): the request and the resolved generator settings it depends on.
-//! `cached`, if given, counts the sets read from the cache. Pass the `configs` that `inner` reads
-//! (generator_set_maker's) so that each generator config file is read once.
+//! _mirror before .bin for a mirrored set): a set is read when its file holds the same request,
+//! else made and written at once, so a run interrupted while generating resumes with the sets
+//! already made. The key is generated_set_key(): the request and the resolved generator settings
+//! it depends on. `cached`, if given, counts the sets read from the cache. Pass the `configs`
+//! that `inner` reads (generator_set_maker's) so that each generator config file is read once.
 SetMaker cached_set_maker(
     SetMaker inner, const std::filesystem::path& dir, int* cached = nullptr,
     std::shared_ptr<GeneratorConfigs> configs = std::make_shared<GeneratorConfigs>());
