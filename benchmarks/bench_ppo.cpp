@@ -129,8 +129,8 @@ void BM_TrainE2EGeneralist(benchmark::State& state) {
   config.ppo.batch_size = static_cast<int>(state.range(2));
   config.total_env_steps = std::int64_t{1} << 40;
   config.seed = 11;
-  // The recipe as the default policy trains it (experiments/real_lots_demos): with the mask, whose
-  // env work per decision the trainer pays; the recipe's own run predates it.
+  // With the mask, whose env work per decision the trainer pays (the recipe has it; set here so
+  // that the benchmark measures the same work whatever the config's env says).
   config.env.action_mask = ActionMaskKind::Exact;
   config.validation.every_updates = 0;  // needs generated validation scenes
   config.expert.enabled = false;        // the pipeline's phase, not the trainer's

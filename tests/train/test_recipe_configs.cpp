@@ -17,8 +17,8 @@ namespace fs = std::filesystem;
 
 namespace {
 // The shipped recipe, the test fixture, and the experiments' variants (overrides of the recipe).
-// "v2" is the run of experiments/generalist/: the recipe with its 10 epochs of minibatches of
-// 256, which every recorded variant pins.
+// "v2" is the run of experiments/generalist/: the first recipe (1200 scenes, no action mask, 10
+// epochs of minibatches of 256), the base of its recorded variants.
 fs::path recipe_config(const std::string& name) {
   if (name == "generalist") return test::repo_dir() / "configs/generalist.json";
   if (name == "v2") return test::repo_dir() / "experiments/generalist/config.json";
@@ -29,9 +29,9 @@ fs::path recipe_config(const std::string& name) {
 
 TEST_CASE("configs/generalist.json: all four families, training seeds only, no ParkBench",
           "[pipeline][config]") {
-  for (const char* name : {"generalist", "generalist_v1", "generalist_smoke", "generalist_dagger",
-                           "generalist_dagger_bc1", "generalist_dagger_starts", "generalist_seed1",
-                           "real_lots_demos"}) {
+  for (const char* name : {"generalist", "v2", "generalist_v1", "generalist_smoke",
+                           "generalist_dagger", "generalist_dagger_bc1", "generalist_dagger_starts",
+                           "generalist_seed1", "real_lots_demos", "generalist_real_lots"}) {
     INFO(name);
     const rl::TrainConfig c = io::load_config<rl::TrainConfig>(recipe_config(name));  // validates
     CHECK(c.scenes.folders.empty());  // ParkBench (or any folder) stays out
@@ -53,7 +53,11 @@ TEST_CASE("configs/generalist.json: all four families, training seeds only, no P
     if (s.level == "dead_end") dead_ends.insert(s.family);
   }
   CHECK(families == std::set<std::string>{"angled", "head_in", "parallel", "rear_in"});
-  CHECK(dead_ends == families);  // v2: every family also learns the aisle's dead end
+  CHECK(dead_ends == families);  // every family also learns the aisle's dead end
+  // The recipe is the run that made it: experiments/generalist_real_lots/.
+  CHECK(nlohmann::json(g) ==
+        nlohmann::json(io::load_config<rl::TrainConfig>(recipe_config("generalist_real_lots"))));
+  CHECK(g.env.action_mask == ActionMaskKind::Exact);
   // The DAgger candidate is v2 plus its rounds, nothing else: their effect is measured alone.
   nlohmann::json v2 = io::load_config<rl::TrainConfig>(recipe_config("v2")),
                  with_rounds = io::load_config<rl::TrainConfig>(recipe_config("generalist_dagger"));
@@ -76,8 +80,11 @@ TEST_CASE("The generalist ablation configs are v2 with one change each", "[pipel
     }
     return paths;
   };
-  // The recipe now: v2 with 4 epochs of minibatches of 512 (experiments/sample_efficiency).
-  CHECK(changed("generalist") == std::set<std::string>{"/ppo/batch_size", "/ppo/n_epochs"});
+  // The recipe now: v2 with 4 epochs of minibatches of 512 (experiments/sample_efficiency), the
+  // action mask and the car parks in training and validation (experiments/generalist_real_lots).
+  CHECK(changed("generalist") == std::set<std::string>{"/ppo/batch_size", "/ppo/n_epochs",
+                                                       "/env/action_mask", "/scenes/generated",
+                                                       "/validation/scenes"});
   CHECK(changed("generalist_seed1") == std::set<std::string>{"/seed"});
   // One primitive per decision instead of v2's chunks of 4; the demonstrations replay either way.
   CHECK(changed("generalist_no_chunking") == std::set<std::string>{"/chunking/horizon"});
