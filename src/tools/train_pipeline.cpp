@@ -172,7 +172,6 @@ void check_plan(const TrainPlan& plan, const mpi::Communicator& comm) {
     // A start killed before it made anything to resume left at most its record of the sources:
     // a fresh start replaces it.
     if (!plan.resume) fs::remove(run_dir / "sources.json");
-    if (!plan.reuse.empty()) log_reused(train::reuse_run_inputs(config, plan.reuse, run_dir), plan);
     train::check_run_sources(config, run_dir, false);
   });
 }
@@ -300,6 +299,10 @@ int train_pipeline(TrainPlan plan, const mpi::Communicator& comm) {
   rl::TrainConfig& config = plan.config;
   const fs::path& run_dir = plan.run_dir;
   check_plan(plan, comm);
+  // Before the scenes: a fresh run takes another run's scene sets and demonstrations.
+  if (!plan.reuse.empty())
+    mpi::on_root(comm,
+                 [&] { log_reused(train::reuse_run_inputs(config, plan.reuse, run_dir), plan); });
   const TrainingScenes scenes = make_training_scenes(plan, comm);
   stop_on_signals();
   // Phase 1: expert demonstrations (cached in parts, resumable), the searches split over the

@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <memory>
+#include <string>
 
 #include "parkbench/core/collision.hpp"
 #include "parkbench/eval/evaluation.hpp"
@@ -16,10 +17,14 @@
 using namespace parkbench;
 
 namespace {
+std::string shipped_policy(const char* model) {
+  return (test::repo_dir() / "models" / model / "policy.pbck").string();
+}
+
 score::Summary run(const std::vector<Scenario>& scenes, const std::string& preset,
                    const char* model = "ppo_cl_chunk_demo") {
   RlPlannerConfig config = RlPlannerConfig::preset(preset);
-  config.policy = (test::bundled_dir().parent_path() / "models" / model / "policy.pbck").string();
+  config.policy = shipped_policy(model);
   eval::EvalOptions options;
   options.threads = 2;
   return eval::evaluate(
@@ -80,7 +85,7 @@ TEST_CASE("The clearance policy plans 3 cm clear of every obstacle, by its own e
   REQUIRE(bundled.size() == 5);
   CHECK(run(bundled, "greedy", "clearance").successes >= 3);
   RlPlannerConfig config;
-  config.policy = (test::bundled_dir().parent_path() / "models/clearance/policy.pbck").string();
+  config.policy = shipped_policy("clearance");
   RlPlanner planner(config);
   REQUIRE(planner.env_config().collision.safety_margin_m == Approx(0.03));
   CollisionConfig three_cm;
